@@ -1,0 +1,8 @@
+// SPDX-License-Identifier: MIT
+#include "bindings.hpp"
+
+namespace xcsrr::bindings {
+
+void bind_agent(nanobind::module_& m) { (void)m; }
+
+}  // namespace xcsrr::bindings

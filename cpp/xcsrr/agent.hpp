@@ -1,0 +1,164 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "xcsrr/cluster.hpp"
+#include "xcsrr/params.hpp"
+#include "xcsrr/rng.hpp"
+
+namespace xcsrr {
+
+// Per-step statistics of the last act().
+struct StepStats {
+  int match_size = 0;       // macro-classifiers in [M]
+  double match_numerosity = 0;
+  int clusters = 0;         // action clusters of [M]
+  int action_set_size = 0;  // macro-classifiers in the chosen cluster
+  int covered = 0;          // covering insertions this step
+  bool fallback = false;    // [M] was empty on a test step (nearest rules used)
+  double threshold = 0;     // clustering threshold used (scaled units)
+};
+
+// The XCSRR learner: XCS with interval conditions, real action vectors and action sets
+// formed by clustering the matched actions. Population storage is a fixed set of slots
+// (structure of arrays, capacity fixed at construction), so a step allocates nothing.
+class Agent {
+ public:
+  // bounds: rows of [low, high], one per input / action dimension.
+  Agent(const Params& params, const Eigen::MatrixX2d& input_bounds,
+        const Eigen::MatrixX2d& action_bounds, std::uint64_t seed);
+
+  int n_inputs() const { return d_; }
+  int n_actions() const { return na_; }
+  const Params& params() const { return p_; }
+  const Eigen::MatrixX2d& input_bounds() const { return in_b_; }
+  const Eigen::MatrixX2d& action_bounds() const { return act_b_; }
+
+  // One decision for input x (n_inputs values). explore: roulette on the prediction
+  // array; otherwise argmax. learn=false: no covering, no update, no GA, no draw from the
+  // training stream (explore draws from a separate test stream). Returns the applied
+  // action (n_actions values, valid until the next call).
+  const double* act(const double* x, bool explore, bool learn);
+  // Reward for the last learning act(); done ends the episode (single-step credit).
+  void reward(double r, bool done);
+  // Batch exploit: n inputs (row-major) to n actions, learn=false semantics.
+  void predict(const double* X, int n, double* out);
+
+  const StepStats& last_stats() const { return last_; }
+  std::uint64_t time() const { return t_; }
+
+  // Population access (alive macro-classifiers, in slot order).
+  int macro_size() const { return alive_count_; }
+  int micro_size() const { return micro_; }
+  int capacity() const { return cap_; }
+  bool alive(int slot) const { return alive_[slot] != 0; }
+  // Gene and parameter arrays by slot.
+  double g1(int slot, int i) const { return g1_[i * cap_ + slot]; }
+  double g2(int slot, int i) const { return g2_[i * cap_ + slot]; }
+  double lower(int slot, int i) const { return lo_[i * cap_ + slot]; }
+  double upper(int slot, int i) const { return hi_[i * cap_ + slot]; }
+  double action(int slot, int k) const { return act_[slot * na_ + k]; }
+  double prediction(int slot) const { return pred_[slot]; }
+  double error(int slot) const { return err_[slot]; }
+  double fitness(int slot) const { return fit_[slot]; }
+  double experience(int slot) const { return exp_[slot]; }
+  double time_stamp(int slot) const { return ts_[slot]; }
+  double set_size(int slot) const { return as_[slot]; }
+  int numerosity(int slot) const { return num_[slot]; }
+
+  // Insert a classifier explicitly (tests, seeding). Returns its slot. Checks nothing but
+  // shapes; deletes to keep the population within N.
+  int insert(const double* g1, const double* g2, const double* action, double prediction,
+             double error, double fitness, double experience, double time_stamp,
+             double set_size, int numerosity);
+  void clear();
+
+  // Deletion vote of a slot under the current population (standard XCS formula).
+  double deletion_vote(int slot) const;
+  // Whether the GA would run on the last action set now.
+  bool ga_due() const;
+
+  // Versioned, checksummed, portable byte image of the complete state.
+  std::string serialize() const;
+  static Agent deserialize(const std::string& bytes);  // throws std::invalid_argument
+
+  // Fast path of serialization for copies.
+  Agent(const Agent&) = default;
+  Agent& operator=(const Agent&) = default;
+
+ private:
+  Agent() = default;
+  void allocate();
+  void set_genes(int slot, const double* g1, const double* g2);
+  void match(const double* x);
+  void nearest_match(const double* x);
+  void cover(const double* x);
+  void cluster();
+  void build_prediction_array();
+  int select_cluster(bool explore, Rng& rng);
+  void apply_action(int cluster);
+  void update_set(const std::vector<int>& set, double payoff);
+  void run_ga(std::vector<int>& set);
+  void do_action_set_subsumption(std::vector<int>& set);
+  int alloc_slot();
+  void free_slot(int slot);
+  int insert_child(const double* g1, const double* g2, const double* a, double p, double e,
+                   double f);
+  void delete_until_fits();
+  bool more_general(int gen, int spec) const;
+  bool could_subsume(int slot) const;
+  bool same_action(int a, int b) const;
+  void credit(std::vector<int>& set, double payoff);
+  bool valid(int slot, std::uint32_t gen) const { return alive_[slot] && gen_[slot] == gen; }
+
+  Params p_;
+  Eigen::MatrixX2d in_b_, act_b_;
+  int d_ = 0, na_ = 0, cap_ = 0;
+  Condition cond_ = Condition::LowerUpper;
+  Linkage link_ = Linkage::Median;
+
+  // Slots: conditions by input (SoA: [i * cap + slot]), actions by slot ([slot * na + k]).
+  std::vector<double> g1_, g2_, lo_, hi_, act_;
+  std::vector<double> pred_, err_, fit_, exp_, ts_, as_;
+  std::vector<int> num_;
+  std::vector<std::uint8_t> alive_;
+  std::vector<std::uint32_t> gen_;
+  std::vector<int> free_;  // stack of free slots
+  int alive_count_ = 0, micro_ = 0;
+
+  // Per-step work buffers (sized at construction).
+  std::vector<int> M_;              // matched slots
+  std::vector<double> Mact_;        // scaled actions of [M], row-major
+  std::vector<double> Mw_;          // numerosities of [M]
+  std::vector<int> labels_;         // cluster of each [M] member
+  int nclusters_ = 0;
+  std::vector<double> pa_, pa_fsum_;  // prediction array
+  std::vector<int> A_;              // chosen action set (slots)
+  std::vector<double> applied_;     // applied action
+  std::vector<std::uint8_t> mark_;  // scratch per slot
+  std::vector<double> scratch_;
+  Clusterer clusterer_;
+
+  // Pending multi-step credit: previous action set with slot generations.
+  std::vector<int> prev_;
+  std::vector<std::uint32_t> prev_gen_;
+  double prev_reward_ = 0.0;
+  bool has_prev_ = false;
+  bool prev_rewarded_ = false;
+  // Current (last learning) action set awaiting reward().
+  std::vector<int> cur_;
+  std::vector<std::uint32_t> cur_gen_;
+  bool has_cur_ = false;
+  double cur_max_pa_ = 0.0;
+
+  std::uint64_t t_ = 0;
+  std::uint64_t seed_ = 0;
+  Rng rng_;       // training stream
+  Rng test_rng_;  // test (learn=false) stream
+  StepStats last_;
+};
+
+}  // namespace xcsrr

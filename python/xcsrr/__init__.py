@@ -1,0 +1,13 @@
+# SPDX-License-Identifier: MIT
+"""xcsrr: an eXtended Classifier System with real-valued inputs and real-valued actions."""
+
+import os as _os
+
+# Developer override: load the compiled module from a plain CMake build directory.
+if _os.environ.get("XCSRR_CORE_DIR"):
+    __path__.insert(0, _os.environ["XCSRR_CORE_DIR"])  # noqa: F821
+
+from . import _core  # noqa: E402
+
+__version__ = "0.1.0"
+WITH_SIM = bool(_core.with_sim)
