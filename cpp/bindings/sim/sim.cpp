@@ -3,6 +3,8 @@
 
 namespace xcsrr::bindings {
 
-void bind_sim(nanobind::module_& m) { (void)m; }
+void bind_render(nanobind::module_& m);  // render.cpp
+
+void bind_sim(nanobind::module_& m) { bind_render(m); }
 
 }  // namespace xcsrr::bindings
