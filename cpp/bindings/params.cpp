@@ -1,8 +1,41 @@
 // SPDX-License-Identifier: MIT
+#include <nanobind/stl/map.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/tuple.h>
+#include <nanobind/stl/vector.h>
+
 #include "bindings.hpp"
+#include "params_convert.hpp"
+
+namespace nb = nanobind;
 
 namespace xcsrr::bindings {
 
-void bind_params(nanobind::module_& m) { (void)m; }
+Params params_from_map(const std::map<std::string, double>& values) {
+  Params p;
+  for (const auto& [name, v] : values) set_param(p, name, v);
+  p.validate();
+  return p;
+}
+
+std::map<std::string, double> params_to_map(const Params& p) {
+  std::map<std::string, double> out;
+  for (const auto& s : param_specs()) out[s.name] = get_param(p, s.name);
+  return out;
+}
+
+void bind_params(nb::module_& m) {
+  m.def("param_specs", [] {
+    std::vector<std::tuple<std::string, std::string, std::string, std::vector<std::string>>> out;
+    static const char* kinds[] = {"int", "real", "bool", "choice"};
+    for (const auto& s : param_specs())
+      out.emplace_back(s.name, kinds[static_cast<int>(s.kind)], s.doc, s.choices);
+    return out;
+  });
+  m.def("param_defaults", [] { return params_to_map(Params{}); });
+  m.def("validate_params", [](const std::map<std::string, double>& values) {
+    return params_to_map(params_from_map(values));
+  }, nb::arg("values"));
+}
 
 }  // namespace xcsrr::bindings

@@ -11,6 +11,9 @@
 
 namespace xcsrr {
 
+// Throws std::invalid_argument unless every row is finite with low < high.
+void check_bounds(const Eigen::MatrixX2d& bounds, const char* what);
+
 // Per-step statistics of the last act().
 struct StepStats {
   int match_size = 0;       // macro-classifiers in [M]
@@ -49,6 +52,7 @@ class Agent {
 
   const StepStats& last_stats() const { return last_; }
   std::uint64_t time() const { return t_; }
+  std::uint64_t seed() const { return seed_; }
 
   // Population access (alive macro-classifiers, in slot order).
   int macro_size() const { return alive_count_; }
@@ -112,6 +116,10 @@ class Agent {
   bool could_subsume(int slot) const;
   bool same_action(int a, int b) const;
   void credit(std::vector<int>& set, double payoff);
+  void remove_micro(int slot);
+  void filter_valid(std::vector<int>& set, const std::vector<std::uint32_t>& gens);
+  double scaled_action_distance(int a, int b) const;
+  void gene_vector(int slot, double* genes) const;
   bool valid(int slot, std::uint32_t gen) const { return alive_[slot] && gen_[slot] == gen; }
 
   Params p_;
@@ -138,8 +146,11 @@ class Agent {
   std::vector<double> pa_, pa_fsum_;  // prediction array
   std::vector<int> A_;              // chosen action set (slots)
   std::vector<double> applied_;     // applied action
+  std::vector<double> x_;           // clipped input
   std::vector<std::uint8_t> mark_;  // scratch per slot
   std::vector<double> scratch_;
+  std::vector<double> genes1_, genes2_;  // GA children
+  std::vector<double> child_cond1_, child_cond2_;
   Clusterer clusterer_;
 
   // Pending multi-step credit: previous action set with slot generations.
@@ -155,6 +166,7 @@ class Agent {
   double cur_max_pa_ = 0.0;
 
   std::uint64_t t_ = 0;
+  std::uint64_t last_ga_ = 0;  // GaTrigger::Periodic
   std::uint64_t seed_ = 0;
   Rng rng_;       // training stream
   Rng test_rng_;  // test (learn=false) stream

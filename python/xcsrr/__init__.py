@@ -8,6 +8,10 @@ if _os.environ.get("XCSRR_CORE_DIR"):
     __path__.insert(0, _os.environ["XCSRR_CORE_DIR"])  # noqa: F821
 
 from . import _core  # noqa: E402
+from .agent import XCSRR  # noqa: E402
+from .params import Params  # noqa: E402
 
 __version__ = "0.1.0"
 WITH_SIM = bool(_core.with_sim)
+
+__all__ = ["XCSRR", "Params", "WITH_SIM", "__version__"]

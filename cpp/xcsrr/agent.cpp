@@ -1,0 +1,788 @@
+// SPDX-License-Identifier: MIT
+#include "xcsrr/agent.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace xcsrr {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+void check_bounds(const Eigen::MatrixX2d& b, const char* what) {
+  if (b.rows() < 1) throw std::invalid_argument(std::string(what) + " must have at least one row");
+  for (int i = 0; i < b.rows(); ++i) {
+    if (!std::isfinite(b(i, 0)) || !std::isfinite(b(i, 1)))
+      throw std::invalid_argument(std::string(what) + " must be finite (row " + std::to_string(i) + ")");
+    if (!(b(i, 0) < b(i, 1)))
+      throw std::invalid_argument(std::string(what) + " need low < high (row " + std::to_string(i) + ")");
+  }
+}
+
+Agent::Agent(const Params& params, const Eigen::MatrixX2d& input_bounds,
+             const Eigen::MatrixX2d& action_bounds, std::uint64_t seed)
+    : p_(params), in_b_(input_bounds), act_b_(action_bounds), seed_(seed) {
+  p_.validate();
+  check_bounds(in_b_, "input_bounds");
+  check_bounds(act_b_, "action_bounds");
+  d_ = static_cast<int>(in_b_.rows());
+  na_ = static_cast<int>(act_b_.rows());
+  cap_ = p_.N + 2;
+  rng_.reseed(seed);
+  std::uint64_t z = seed ^ 0x5deece66dULL;
+  test_rng_.reseed(Rng::splitmix64(z));
+  allocate();
+  clear();
+}
+
+void Agent::allocate() {
+  cond_ = static_cast<Condition>(p_.condition);
+  link_ = static_cast<Linkage>(p_.linkage);
+  const std::size_t cd = static_cast<std::size_t>(cap_) * d_;
+  g1_.assign(cd, 0.0);
+  g2_.assign(cd, 0.0);
+  lo_.assign(cd, kInf);
+  hi_.assign(cd, -kInf);
+  act_.assign(static_cast<std::size_t>(cap_) * na_, 0.0);
+  pred_.assign(cap_, 0.0);
+  err_.assign(cap_, 0.0);
+  fit_.assign(cap_, 0.0);
+  exp_.assign(cap_, 0.0);
+  ts_.assign(cap_, 0.0);
+  as_.assign(cap_, 0.0);
+  num_.assign(cap_, 0);
+  alive_.assign(cap_, 0);
+  gen_.assign(cap_, 0);
+  M_.reserve(cap_);
+  Mact_.reserve(static_cast<std::size_t>(cap_) * na_);
+  Mw_.reserve(cap_);
+  labels_.assign(cap_, 0);
+  pa_.reserve(cap_);
+  pa_fsum_.reserve(cap_);
+  A_.reserve(cap_);
+  applied_.assign(na_, 0.0);
+  x_.assign(d_, 0.0);
+  mark_.assign(cap_, 0);
+  scratch_.reserve(cap_);
+  genes1_.assign(2 * d_ + na_, 0.0);
+  genes2_.assign(2 * d_ + na_, 0.0);
+  child_cond1_.assign(2 * d_, 0.0);
+  child_cond2_.assign(2 * d_, 0.0);
+  prev_.reserve(cap_);
+  prev_gen_.reserve(cap_);
+  cur_.reserve(cap_);
+  cur_gen_.reserve(cap_);
+  free_.reserve(cap_);
+}
+
+void Agent::clear() {
+  std::fill(lo_.begin(), lo_.end(), kInf);
+  std::fill(hi_.begin(), hi_.end(), -kInf);
+  std::fill(alive_.begin(), alive_.end(), 0);
+  std::fill(num_.begin(), num_.end(), 0);
+  free_.clear();
+  for (int s = cap_ - 1; s >= 0; --s) free_.push_back(s);
+  alive_count_ = 0;
+  micro_ = 0;
+  prev_.clear();
+  prev_gen_.clear();
+  cur_.clear();
+  cur_gen_.clear();
+  has_prev_ = has_cur_ = prev_rewarded_ = false;
+  M_.clear();
+  A_.clear();
+  nclusters_ = 0;
+}
+
+// ---- slots -------------------------------------------------------------------------
+
+int Agent::alloc_slot() {
+  if (free_.empty()) throw std::logic_error("population capacity exhausted");
+  const int s = free_.back();
+  free_.pop_back();
+  alive_[s] = 1;
+  ++alive_count_;
+  return s;
+}
+
+void Agent::free_slot(int s) {
+  alive_[s] = 0;
+  ++gen_[s];
+  num_[s] = 0;
+  for (int i = 0; i < d_; ++i) {
+    lo_[i * cap_ + s] = kInf;
+    hi_[i * cap_ + s] = -kInf;
+  }
+  free_.push_back(s);
+  --alive_count_;
+}
+
+void Agent::set_genes(int s, const double* a, const double* b) {
+  for (int i = 0; i < d_; ++i) {
+    double x = a[i], y = b[i];
+    if (cond_ == Condition::LowerUpper && x > y) std::swap(x, y);
+    if (cond_ == Condition::CenterSpread) y = std::fabs(y);
+    g1_[i * cap_ + s] = x;
+    g2_[i * cap_ + s] = y;
+    if (cond_ == Condition::CenterSpread) {
+      lo_[i * cap_ + s] = x - y;
+      hi_[i * cap_ + s] = x + y;
+    } else {
+      lo_[i * cap_ + s] = std::min(x, y);
+      hi_[i * cap_ + s] = std::max(x, y);
+    }
+  }
+}
+
+int Agent::insert(const double* g1, const double* g2, const double* action, double prediction,
+                  double error, double fitness, double experience, double time_stamp,
+                  double set_size, int numerosity) {
+  if (numerosity < 1) throw std::invalid_argument("numerosity must be >= 1");
+  if (numerosity > p_.N) throw std::invalid_argument("numerosity must be <= N");
+  const int s = alloc_slot();
+  set_genes(s, g1, g2);
+  for (int k = 0; k < na_; ++k)
+    act_[s * na_ + k] = std::min(act_b_(k, 1), std::max(act_b_(k, 0), action[k]));
+  pred_[s] = prediction;
+  err_[s] = error;
+  fit_[s] = fitness;
+  exp_[s] = experience;
+  ts_[s] = time_stamp;
+  as_[s] = set_size;
+  num_[s] = numerosity;
+  micro_ += numerosity;
+  // Keep the population within N; the new rule may itself be the victim.
+  delete_until_fits();
+  return alive_[s] ? s : -1;
+}
+
+void Agent::remove_micro(int s) {
+  --num_[s];
+  --micro_;
+  if (num_[s] == 0) free_slot(s);
+}
+
+void Agent::filter_valid(std::vector<int>& set, const std::vector<std::uint32_t>& gens) {
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < set.size(); ++i)
+    if (valid(set[i], gens[i])) set[w++] = set[i];
+  set.resize(w);
+}
+
+// ---- matching ----------------------------------------------------------------------
+
+void Agent::match(const double* x) {
+  // Column-wise interval tests (vectorisable), then gather the matching slots.
+  std::uint8_t* mk = mark_.data();
+  {
+    const double* lo = lo_.data();
+    const double* hi = hi_.data();
+    const double xi = x[0];
+    for (int s = 0; s < cap_; ++s) mk[s] = (lo[s] <= xi) & (xi <= hi[s]);
+  }
+  for (int i = 1; i < d_; ++i) {
+    const double* lo = lo_.data() + static_cast<std::size_t>(i) * cap_;
+    const double* hi = hi_.data() + static_cast<std::size_t>(i) * cap_;
+    const double xi = x[i];
+    for (int s = 0; s < cap_; ++s) mk[s] &= (lo[s] <= xi) & (xi <= hi[s]);
+  }
+  M_.clear();
+  for (int s = 0; s < cap_; ++s)
+    if (mk[s]) M_.push_back(s);
+}
+
+void Agent::nearest_match(const double* x) {
+  // Fallback on an empty [M] (test steps): the rules whose condition is nearest to x,
+  // distances scaled by the input ranges.
+  M_.clear();
+  double best = kInf;
+  for (int s = 0; s < cap_; ++s) {
+    if (!alive_[s]) continue;
+    double d2 = 0.0;
+    for (int i = 0; i < d_; ++i) {
+      const double r = in_b_(i, 1) - in_b_(i, 0);
+      const double lo = lo_[i * cap_ + s], hi = hi_[i * cap_ + s];
+      const double e = x[i] < lo ? (lo - x[i]) / r : (x[i] > hi ? (x[i] - hi) / r : 0.0);
+      d2 += e * e;
+    }
+    if (d2 < best) {
+      best = d2;
+      M_.clear();
+      M_.push_back(s);
+    } else if (d2 == best) {
+      M_.push_back(s);
+    }
+  }
+}
+
+// ---- covering ----------------------------------------------------------------------
+
+void Agent::cover(const double* x) {
+  int covered = 0;
+  auto numerosity_of_M = [&] {
+    double n = 0;
+    for (int s : M_) n += num_[s];
+    return n;
+  };
+  // At most about (1/threshold + 1)^na clusters can coexist at a fixed threshold.
+  double cluster_target = p_.theta_mna;
+  if (static_cast<MnaMode>(p_.mna_mode) == MnaMode::Clusters && p_.cluster_threshold > 0) {
+    const double per_dim = std::floor(1.0 / p_.cluster_threshold) + 1.0;
+    cluster_target = std::min(cluster_target, std::pow(per_dim, na_));
+  }
+  const bool by_clusters = static_cast<MnaMode>(p_.mna_mode) == MnaMode::Clusters;
+  while (covered < p_.max_cover) {
+    if (by_clusters) {
+      if (!M_.empty()) cluster();
+      if (!M_.empty() && nclusters_ >= cluster_target) break;
+    } else if (numerosity_of_M() >= p_.theta_mna) {
+      break;
+    }
+    // Condition: an interval around x per input, or don't care with probability P#.
+    for (int i = 0; i < d_; ++i) {
+      const double L = in_b_(i, 0), U = in_b_(i, 1), R = U - L;
+      double a, b;
+      if (rng_.uniform() < p_.p_hash) {
+        if (cond_ == Condition::CenterSpread) {
+          a = 0.5 * (L + U);
+          b = 0.5 * R;
+        } else {
+          a = L;
+          b = U;
+        }
+      } else if (cond_ == Condition::CenterSpread) {
+        a = x[i];
+        b = rng_.uniform() * p_.r0 * R;
+      } else {
+        a = std::max(L, x[i] - rng_.uniform() * p_.r0 * R);
+        b = std::min(U, x[i] + rng_.uniform() * p_.r0 * R);
+        if (cond_ == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
+      }
+      child_cond1_[i] = a;
+      child_cond2_[i] = b;
+    }
+    // Action: uniform in the bounds; by clusters, away from the existing clusters.
+    double* a = genes1_.data();
+    double best_gap = -1.0;
+    const int tries = by_clusters && nclusters_ > 0 ? 16 : 1;
+    for (int t = 0; t < tries; ++t) {
+      double* cand = genes2_.data();
+      for (int k = 0; k < na_; ++k) cand[k] = rng_.uniform(act_b_(k, 0), act_b_(k, 1));
+      double gap = kInf;
+      if (tries > 1) {
+        for (std::size_t j = 0; j < M_.size(); ++j) {
+          double d2 = 0.0;
+          for (int k = 0; k < na_; ++k) {
+            const double e = (cand[k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0)) -
+                             Mact_[j * na_ + k];
+            d2 += e * e;
+          }
+          gap = std::min(gap, std::sqrt(d2));
+        }
+      }
+      if (gap > best_gap) {
+        best_gap = gap;
+        std::copy(cand, cand + na_, a);
+      }
+      if (gap > p_.cluster_threshold) break;
+    }
+    insert(child_cond1_.data(), child_cond2_.data(), a, p_.p_init, p_.epsilon_init, p_.f_init,
+           0.0, static_cast<double>(t_), 1.0, 1);
+    ++covered;
+    match(x);
+  }
+  last_.covered = covered;
+}
+
+// ---- clustering and prediction array -----------------------------------------------
+
+void Agent::cluster() {
+  const int n = static_cast<int>(M_.size());
+  Mact_.resize(static_cast<std::size_t>(n) * na_);
+  Mw_.resize(n);
+  for (int j = 0; j < n; ++j) {
+    const int s = M_[j];
+    for (int k = 0; k < na_; ++k)
+      Mact_[j * na_ + k] = (act_[s * na_ + k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
+    Mw_[j] = num_[s];
+  }
+  double thr = p_.cluster_threshold;
+  if (static_cast<Threshold>(p_.threshold_mode) == Threshold::Adaptive)
+    thr = adaptive_threshold(Mact_.data(), Mw_.data(), n, na_, p_.cluster_threshold, p_.adaptive_k);
+  last_.threshold = thr;
+  nclusters_ = clusterer_.cut(Mact_.data(), n, na_, Mw_.data(), thr, link_, labels_.data());
+}
+
+void Agent::build_prediction_array() {
+  pa_.assign(nclusters_, 0.0);
+  pa_fsum_.assign(nclusters_, 0.0);
+  scratch_.assign(nclusters_, 0.0);  // plain prediction sums, for clusters of zero fitness
+  for (std::size_t j = 0; j < M_.size(); ++j) {
+    const int s = M_[j], c = labels_[j];
+    pa_[c] += pred_[s] * fit_[s];
+    pa_fsum_[c] += fit_[s];
+    scratch_[c] += pred_[s];
+  }
+  // Eq. 1; the unweighted mean where every fitness in the cluster is zero.
+  for (int c = 0; c < nclusters_; ++c) {
+    if (pa_fsum_[c] > 0.0) {
+      pa_[c] /= pa_fsum_[c];
+    } else {
+      int members = 0;
+      for (std::size_t j = 0; j < M_.size(); ++j) members += labels_[j] == c;
+      pa_[c] = scratch_[c] / members;
+    }
+  }
+}
+
+int Agent::select_cluster(bool explore, Rng& rng) {
+  if (nclusters_ == 1) return 0;
+  if (explore) {
+    // Roulette wheel on the prediction array (negative entries count as zero).
+    double total = 0.0;
+    for (int c = 0; c < nclusters_; ++c) total += std::max(0.0, pa_[c]);
+    if (total <= 0.0) return static_cast<int>(rng.below(nclusters_));
+    double r = rng.uniform() * total;
+    for (int c = 0; c < nclusters_; ++c) {
+      r -= std::max(0.0, pa_[c]);
+      if (r < 0.0) return c;
+    }
+    for (int c = nclusters_ - 1; c >= 0; --c)
+      if (pa_[c] > 0.0) return c;
+    return nclusters_ - 1;
+  }
+  int best = 0;
+  for (int c = 1; c < nclusters_; ++c)
+    if (pa_[c] > pa_[best]) best = c;
+  return best;
+}
+
+void Agent::apply_action(int c) {
+  // Eq. 2, numerosity-weighted for macro-classifiers.
+  A_.clear();
+  std::fill(applied_.begin(), applied_.end(), 0.0);
+  double w = 0.0;
+  for (std::size_t j = 0; j < M_.size(); ++j) {
+    if (labels_[j] != c) continue;
+    const int s = M_[j];
+    A_.push_back(s);
+    for (int k = 0; k < na_; ++k) applied_[k] += num_[s] * act_[s * na_ + k];
+    w += num_[s];
+  }
+  for (int k = 0; k < na_; ++k) applied_[k] /= w;
+}
+
+// ---- the step ----------------------------------------------------------------------
+
+const double* Agent::act(const double* xin, bool explore, bool learn) {
+  // Inputs are clipped to their declared bounds.
+  double* x = x_.data();
+  for (int i = 0; i < d_; ++i) x[i] = std::min(in_b_(i, 1), std::max(in_b_(i, 0), xin[i]));
+  last_ = StepStats{};
+  if (learn) ++t_;
+  match(x);
+  if (learn) {
+    cover(x);
+  } else if (M_.empty()) {
+    nearest_match(x);
+    last_.fallback = true;
+  }
+  if (M_.empty()) {
+    // Only on an empty population at a test step: the centre of the action bounds.
+    for (int k = 0; k < na_; ++k) applied_[k] = 0.5 * (act_b_(k, 0) + act_b_(k, 1));
+    A_.clear();
+    return applied_.data();
+  }
+  cluster();
+  build_prediction_array();
+  const int c = select_cluster(explore, learn ? rng_ : test_rng_);
+  apply_action(c);
+  last_.match_size = static_cast<int>(M_.size());
+  for (int s : M_) last_.match_numerosity += num_[s];
+  last_.clusters = nclusters_;
+  last_.action_set_size = static_cast<int>(A_.size());
+  if (!learn) return applied_.data();
+
+  // The current action set awaits reward(); keep it with slot generations.
+  cur_.assign(A_.begin(), A_.end());
+  cur_gen_.resize(cur_.size());
+  for (std::size_t i = 0; i < cur_.size(); ++i) cur_gen_[i] = gen_[cur_[i]];
+  has_cur_ = true;
+  // Multi-step credit of the previous action set: P = r_{-1} + gamma max PA.
+  if (has_prev_) {
+    double mx = pa_[0];
+    for (int k = 1; k < nclusters_; ++k) mx = std::max(mx, pa_[k]);
+    filter_valid(prev_, prev_gen_);
+    credit(prev_, prev_reward_ + p_.gamma * mx);
+    has_prev_ = false;
+    prev_.clear();
+    prev_gen_.clear();
+  }
+  return applied_.data();
+}
+
+void Agent::reward(double r, bool done) {
+  if (!has_cur_) throw std::logic_error("reward() needs a preceding act(..., learn=True)");
+  if (!std::isfinite(r)) throw std::invalid_argument("reward must be finite");
+  filter_valid(cur_, cur_gen_);
+  if (done || p_.gamma == 0.0) {
+    credit(cur_, r);
+    has_prev_ = false;
+    prev_.clear();
+    prev_gen_.clear();
+  } else {
+    prev_.assign(cur_.begin(), cur_.end());
+    prev_gen_.resize(prev_.size());
+    for (std::size_t i = 0; i < prev_.size(); ++i) prev_gen_[i] = gen_[prev_[i]];
+    prev_reward_ = r;
+    has_prev_ = true;
+  }
+  has_cur_ = false;
+  cur_.clear();
+  cur_gen_.clear();
+}
+
+void Agent::predict(const double* X, int n, double* out) {
+  for (int i = 0; i < n; ++i) {
+    const double* a = act(X + static_cast<std::size_t>(i) * d_, false, false);
+    std::copy(a, a + na_, out + static_cast<std::size_t>(i) * na_);
+  }
+}
+
+// ---- credit: update, subsumption, GA -----------------------------------------------
+
+void Agent::credit(std::vector<int>& set, double payoff) {
+  if (set.empty()) return;
+  update_set(set, payoff);
+  if (p_.set_subsumption) do_action_set_subsumption(set);
+  run_ga(set);
+}
+
+void Agent::update_set(const std::vector<int>& set, double P) {
+  const bool paper = static_cast<Table2>(p_.table2) == Table2::Paper;
+  double ns = 0.0;
+  for (int s : set) ns += num_[s];
+  // Prediction, then error (with the updated prediction), then the set-size estimate;
+  // learning rate 1/exp while exp < 1/beta (MAM), beta afterwards.
+  for (int s : set) {
+    exp_[s] += 1.0;
+    const double lr = exp_[s] < 1.0 / p_.beta ? 1.0 / exp_[s] : p_.beta;
+    pred_[s] += lr * (P - pred_[s]);
+    const double dev = paper ? (P - pred_[s]) : std::fabs(P - pred_[s]);
+    err_[s] += lr * (dev - err_[s]);
+    as_[s] += lr * (ns - as_[s]);
+  }
+  // Accuracy and fitness sharing (no MAM for fitness).
+  double ksum = 0.0;
+  scratch_.resize(set.size());
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    const int s = set[j];
+    double k;
+    if (err_[s] < p_.epsilon_0)
+      k = 1.0;
+    else if (paper)
+      k = p_.beta * std::pow(err_[s] / p_.epsilon_0, -p_.gamma);
+    else
+      k = p_.alpha * std::pow(err_[s] / p_.epsilon_0, -p_.nu);
+    scratch_[j] = paper ? k : k * num_[s];
+    ksum += scratch_[j];
+  }
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    const int s = set[j];
+    fit_[s] += p_.beta * (scratch_[j] / ksum - fit_[s]);
+  }
+}
+
+bool Agent::ga_due() const {
+  const std::vector<int>& set = A_;
+  if (set.empty()) return false;
+  if (static_cast<GaTrigger>(p_.ga_trigger) == GaTrigger::Periodic)
+    return static_cast<double>(t_ - last_ga_) >= p_.theta_ga;
+  double tsn = 0.0, n = 0.0;
+  for (int s : set) {
+    tsn += ts_[s] * num_[s];
+    n += num_[s];
+  }
+  return static_cast<double>(t_) - tsn / n > p_.theta_ga;
+}
+
+void Agent::gene_vector(int s, double* g) const {
+  for (int i = 0; i < d_; ++i) {
+    g[2 * i] = g1_[i * cap_ + s];
+    g[2 * i + 1] = g2_[i * cap_ + s];
+  }
+  for (int k = 0; k < na_; ++k) g[2 * d_ + k] = act_[s * na_ + k];
+}
+
+void Agent::run_ga(std::vector<int>& set) {
+  if (set.empty()) return;
+  // Trigger: XCS time stamps (default) or every theta_ga steps (the paper's wording).
+  if (static_cast<GaTrigger>(p_.ga_trigger) == GaTrigger::Periodic) {
+    if (static_cast<double>(t_ - last_ga_) < p_.theta_ga) return;
+  } else {
+    double tsn = 0.0, n = 0.0;
+    for (int s : set) {
+      tsn += ts_[s] * num_[s];
+      n += num_[s];
+    }
+    if (static_cast<double>(t_) - tsn / n <= p_.theta_ga) return;
+  }
+  last_ga_ = t_;
+  for (int s : set) ts_[s] = static_cast<double>(t_);
+
+  // Parent selection.
+  auto pick = [&]() -> int {
+    if (static_cast<Selection>(p_.selection) == Selection::Tournament) {
+      // Each micro-classifier enters with probability tau; best fitness per micro wins.
+      int best = -1;
+      double bf = -1.0;
+      while (best < 0) {
+        for (int s : set) {
+          bool in = false;
+          for (int k = 0; k < num_[s] && !in; ++k) in = rng_.uniform() < p_.tau;
+          if (in && fit_[s] / num_[s] > bf) {
+            bf = fit_[s] / num_[s];
+            best = s;
+          }
+        }
+      }
+      return best;
+    }
+    double total = 0.0;
+    for (int s : set) total += fit_[s];
+    if (total <= 0.0) return set[rng_.below(set.size())];
+    double r = rng_.uniform() * total;
+    for (int s : set) {
+      r -= fit_[s];
+      if (r < 0.0) return s;
+    }
+    return set.back();
+  };
+  const int p1 = pick(), p2 = pick();
+  const int L = 2 * d_ + na_;
+  double* c1 = genes1_.data();
+  double* c2 = genes2_.data();
+  gene_vector(p1, c1);
+  gene_vector(p2, c2);
+  double pr1 = pred_[p1], pr2 = pred_[p2];
+  double er1 = err_[p1], er2 = err_[p2];
+  double f1 = fit_[p1] / num_[p1], f2 = fit_[p2] / num_[p2];
+  // Two-point crossover over condition and action genes.
+  if (rng_.uniform() < p_.chi) {
+    std::uint64_t a = rng_.below(L + 1), b = rng_.below(L + 1);
+    if (a > b) std::swap(a, b);
+    for (std::uint64_t g = a; g < b; ++g) std::swap(c1[g], c2[g]);
+    pr1 = pr2 = 0.5 * (pred_[p1] + pred_[p2]);
+    er1 = er2 = 0.5 * (err_[p1] + err_[p2]);
+    f1 = f2 = 0.5 * (fit_[p1] / num_[p1] + fit_[p2] / num_[p2]);
+  }
+  // Mutation: each gene moves by U(-m, m) of its range with probability mu, clamped.
+  auto mutate = [&](double* g) {
+    for (int i = 0; i < d_; ++i) {
+      const double Lb = in_b_(i, 0), Ub = in_b_(i, 1), R = Ub - Lb;
+      for (int h = 0; h < 2; ++h) {
+        if (rng_.uniform() >= p_.mu) continue;
+        double& v = g[2 * i + h];
+        v += rng_.uniform(-p_.m, p_.m) * R;
+        if (cond_ == Condition::CenterSpread && h == 1)
+          v = std::min(R, std::max(0.0, v));
+        else
+          v = std::min(Ub, std::max(Lb, v));
+      }
+    }
+    for (int k = 0; k < na_; ++k) {
+      if (rng_.uniform() >= p_.mu) continue;
+      const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
+      double& v = g[2 * d_ + k];
+      v = std::min(Ub, std::max(Lb, v + rng_.uniform(-p_.m_action, p_.m_action) * (Ub - Lb)));
+    }
+  };
+  mutate(c1);
+  mutate(c2);
+  double* kids[2] = {c1, c2};
+  const double kp[2] = {pr1, pr2}, ke[2] = {er1, er2}, kf[2] = {0.1 * f1, 0.1 * f2};
+  for (int c = 0; c < 2; ++c) {
+    double* g = kids[c];
+    for (int i = 0; i < d_; ++i) {
+      child_cond1_[i] = g[2 * i];
+      child_cond2_[i] = g[2 * i + 1];
+    }
+    insert_child(child_cond1_.data(), child_cond2_.data(), g + 2 * d_, kp[c], ke[c], kf[c]);
+  }
+  delete_until_fits();
+}
+
+int Agent::insert_child(const double* g1, const double* g2, const double* a, double p, double e,
+                        double f) {
+  // Stage the child in a free slot to compare it with the population.
+  const int s = alloc_slot();
+  set_genes(s, g1, g2);
+  for (int k = 0; k < na_; ++k) act_[s * na_ + k] = a[k];
+  pred_[s] = p;
+  err_[s] = e;
+  fit_[s] = f;
+  exp_[s] = 0.0;
+  ts_[s] = static_cast<double>(t_);
+  as_[s] = 1.0;
+  num_[s] = 1;
+  ++micro_;
+  // GA subsumption: an accurate, experienced, more general rule of the same action
+  // cluster in the credited set absorbs the child.
+  if (p_.ga_subsumption) {
+    int best = -1;
+    for (int q : A_) {
+      if (q == s || !alive_[q]) continue;
+      if (could_subsume(q) && more_general(q, s) && same_action(q, s)) {
+        best = q;
+        break;
+      }
+    }
+    if (best >= 0) {
+      --micro_;
+      num_[s] = 0;
+      free_slot(s);
+      ++num_[best];
+      ++micro_;
+      return best;
+    }
+  }
+  // An identical macro-classifier gains numerosity instead.
+  for (int q = 0; q < cap_; ++q) {
+    if (q == s || !alive_[q]) continue;
+    bool same = true;
+    for (int i = 0; i < d_ && same; ++i)
+      same = g1_[i * cap_ + q] == g1_[i * cap_ + s] && g2_[i * cap_ + q] == g2_[i * cap_ + s];
+    for (int k = 0; k < na_ && same; ++k) same = act_[q * na_ + k] == act_[s * na_ + k];
+    if (same) {
+      --micro_;
+      num_[s] = 0;
+      free_slot(s);
+      ++num_[q];
+      ++micro_;
+      return q;
+    }
+  }
+  return s;
+}
+
+bool Agent::could_subsume(int s) const {
+  return exp_[s] > p_.theta_sub && err_[s] < p_.epsilon_0;
+}
+
+bool Agent::more_general(int g, int s) const {
+  bool strictly = false;
+  for (int i = 0; i < d_; ++i) {
+    const double lg = lo_[i * cap_ + g], hg = hi_[i * cap_ + g];
+    const double ls = lo_[i * cap_ + s], hs = hi_[i * cap_ + s];
+    if (lg > ls || hg < hs) return false;
+    if (lg < ls || hg > hs) strictly = true;
+  }
+  return strictly;
+}
+
+double Agent::scaled_action_distance(int a, int b) const {
+  double d2 = 0.0;
+  for (int k = 0; k < na_; ++k) {
+    const double e = (act_[a * na_ + k] - act_[b * na_ + k]) / (act_b_(k, 1) - act_b_(k, 0));
+    d2 += e * e;
+  }
+  return std::sqrt(d2);
+}
+
+bool Agent::same_action(int a, int b) const {
+  return scaled_action_distance(a, b) <= p_.cluster_threshold;
+}
+
+void Agent::do_action_set_subsumption(std::vector<int>& set) {
+  // The most general accurate, experienced rule absorbs every more specific one.
+  int best = -1;
+  double best_vol = -1.0;
+  for (int s : set) {
+    if (!could_subsume(s)) continue;
+    double vol = 0.0;
+    for (int i = 0; i < d_; ++i)
+      vol += (hi_[i * cap_ + s] - lo_[i * cap_ + s]) / (in_b_(i, 1) - in_b_(i, 0));
+    if (vol > best_vol) {
+      best_vol = vol;
+      best = s;
+    }
+  }
+  if (best < 0) return;
+  std::size_t w = 0;
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    const int s = set[j];
+    if (s != best && more_general(best, s)) {
+      num_[best] += num_[s];
+      num_[s] = 0;
+      free_slot(s);
+    } else {
+      set[w++] = s;
+    }
+  }
+  set.resize(w);
+}
+
+// ---- deletion ----------------------------------------------------------------------
+
+double Agent::deletion_vote(int s) const {
+  if (!alive_[s]) return 0.0;
+  double fsum = 0.0;
+  for (int q = 0; q < cap_; ++q)
+    if (alive_[q]) fsum += fit_[q];
+  const double fbar = fsum / micro_;
+  const double fm = fit_[s] / num_[s];
+  if (static_cast<Deletion>(p_.deletion) == Deletion::Paper) return num_[s] / std::max(fm, 1e-12);
+  double vote = as_[s] * num_[s];
+  if (exp_[s] > p_.theta_del && fm < p_.delta * fbar) vote *= fbar / std::max(fm, 1e-300);
+  return vote;
+}
+
+void Agent::delete_until_fits() {
+  while (micro_ > p_.N) {
+    double fsum = 0.0;
+    for (int q = 0; q < cap_; ++q)
+      if (alive_[q]) fsum += fit_[q];
+    const double fbar = fsum / micro_;
+    const bool paper = static_cast<Deletion>(p_.deletion) == Deletion::Paper;
+    // The paper's variant: roulette on low fitness among exp > theta_del, else among all.
+    bool experienced_only = false;
+    if (paper)
+      for (int q = 0; q < cap_ && !experienced_only; ++q)
+        experienced_only = alive_[q] && exp_[q] > p_.theta_del;
+    double total = 0.0;
+    scratch_.resize(cap_);
+    for (int q = 0; q < cap_; ++q) {
+      double v = 0.0;
+      if (alive_[q]) {
+        const double fm = fit_[q] / num_[q];
+        if (paper) {
+          if (!experienced_only || exp_[q] > p_.theta_del) v = num_[q] / std::max(fm, 1e-12);
+        } else {
+          v = as_[q] * num_[q];
+          if (exp_[q] > p_.theta_del && fm < p_.delta * fbar) v *= fbar / std::max(fm, 1e-300);
+        }
+      }
+      scratch_[q] = v;
+      total += v;
+    }
+    int victim = -1;
+    if (total > 0.0) {
+      double r = rng_.uniform() * total;
+      for (int q = 0; q < cap_; ++q) {
+        if (scratch_[q] <= 0.0) continue;
+        victim = q;
+        r -= scratch_[q];
+        if (r < 0.0) break;
+      }
+    } else {
+      for (int q = 0; q < cap_ && victim < 0; ++q)
+        if (alive_[q]) victim = q;
+    }
+    remove_micro(victim);
+  }
+}
+
+}  // namespace xcsrr

@@ -1,0 +1,296 @@
+// SPDX-License-Identifier: MIT
+// The agent's saved format: magic "XCSRRAG\0", u32 version, u64 payload size, payload,
+// u32 CRC-32 of the payload. All integers and doubles little-endian, doubles as IEEE-754
+// bit patterns, so files are portable across machines.
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "xcsrr/agent.hpp"
+
+namespace xcsrr {
+
+namespace {
+
+constexpr char kMagic[8] = {'X', 'C', 'S', 'R', 'R', 'A', 'G', '\0'};
+constexpr std::uint32_t kVersion = 1;
+
+std::uint32_t crc32(const unsigned char* data, std::size_t n) {
+  static const auto table = [] {
+    std::array<std::uint32_t, 256> t{};
+    for (std::uint32_t i = 0; i < 256; ++i) {
+      std::uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < n; ++i) c = table[(c ^ data[i]) & 0xFF] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+class Writer {
+ public:
+  void u8(std::uint8_t v) { out_.push_back(static_cast<char>(v)); }
+  void u32(std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) u8(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+  void u64(std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) u8(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+  void i32(int v) { u32(static_cast<std::uint32_t>(v)); }
+  void f64(double v) {
+    std::uint64_t b;
+    std::memcpy(&b, &v, 8);
+    u64(b);
+  }
+  void str(const std::string& s) {
+    u32(static_cast<std::uint32_t>(s.size()));
+    out_.append(s);
+  }
+  std::string& bytes() { return out_; }
+
+ private:
+  std::string out_;
+};
+
+class Reader {
+ public:
+  Reader(const unsigned char* p, std::size_t n) : p_(p), n_(n) {}
+  void need(std::size_t k) {
+    if (n_ - pos_ < k) throw std::invalid_argument("saved agent is truncated or damaged");
+  }
+  std::uint8_t u8() {
+    need(1);
+    return p_[pos_++];
+  }
+  std::uint32_t u32() {
+    need(4);
+    std::uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p_[pos_++]) << (8 * i);
+    return v;
+  }
+  std::uint64_t u64() {
+    need(8);
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(p_[pos_++]) << (8 * i);
+    return v;
+  }
+  int i32() { return static_cast<int>(u32()); }
+  double f64() {
+    const std::uint64_t b = u64();
+    double v;
+    std::memcpy(&v, &b, 8);
+    return v;
+  }
+  std::string str() {
+    const std::uint32_t n = u32();
+    need(n);
+    std::string s(reinterpret_cast<const char*>(p_ + pos_), n);
+    pos_ += n;
+    return s;
+  }
+  std::size_t count(std::size_t limit) {
+    const std::uint32_t n = u32();
+    if (n > limit) throw std::invalid_argument("saved agent has an implausible array size");
+    return n;
+  }
+  bool done() const { return pos_ == n_; }
+
+ private:
+  const unsigned char* p_;
+  std::size_t n_, pos_ = 0;
+};
+
+[[noreturn]] void damaged(const std::string& why) {
+  throw std::invalid_argument("saved agent is damaged: " + why);
+}
+
+}  // namespace
+
+std::string Agent::serialize() const {
+  Writer w;
+  const auto& specs = param_specs();
+  w.u32(static_cast<std::uint32_t>(specs.size()));
+  for (const auto& s : specs) {
+    w.str(s.name);
+    w.f64(get_param(p_, s.name));
+  }
+  w.u32(d_);
+  w.u32(na_);
+  for (int i = 0; i < d_; ++i) {
+    w.f64(in_b_(i, 0));
+    w.f64(in_b_(i, 1));
+  }
+  for (int k = 0; k < na_; ++k) {
+    w.f64(act_b_(k, 0));
+    w.f64(act_b_(k, 1));
+  }
+  w.u64(seed_);
+  w.u64(t_);
+  w.u64(last_ga_);
+  for (auto v : rng_.state()) w.u64(v);
+  for (auto v : test_rng_.state()) w.u64(v);
+  w.u32(cap_);
+  for (double v : g1_) w.f64(v);
+  for (double v : g2_) w.f64(v);
+  for (double v : act_) w.f64(v);
+  for (const auto* a : {&pred_, &err_, &fit_, &exp_, &ts_, &as_})
+    for (double v : *a) w.f64(v);
+  for (int v : num_) w.i32(v);
+  for (auto v : alive_) w.u8(v);
+  for (auto v : gen_) w.u32(v);
+  w.u32(static_cast<std::uint32_t>(free_.size()));
+  for (int v : free_) w.i32(v);
+  w.u8(has_prev_);
+  w.f64(prev_reward_);
+  w.u32(static_cast<std::uint32_t>(prev_.size()));
+  for (std::size_t i = 0; i < prev_.size(); ++i) {
+    w.i32(prev_[i]);
+    w.u32(prev_gen_[i]);
+  }
+  w.u8(has_cur_);
+  w.u32(static_cast<std::uint32_t>(cur_.size()));
+  for (std::size_t i = 0; i < cur_.size(); ++i) {
+    w.i32(cur_[i]);
+    w.u32(cur_gen_[i]);
+  }
+  const std::string& payload = w.bytes();
+  Writer h;
+  for (char c : kMagic) h.u8(static_cast<std::uint8_t>(c));
+  h.u32(kVersion);
+  h.u64(payload.size());
+  h.bytes().append(payload);
+  h.u32(crc32(reinterpret_cast<const unsigned char*>(payload.data()), payload.size()));
+  return std::move(h.bytes());
+}
+
+Agent Agent::deserialize(const std::string& bytes) {
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  if (bytes.size() < 24 || std::memcmp(p, kMagic, 8) != 0)
+    throw std::invalid_argument("not a saved xcsrr agent (bad magic)");
+  Reader head(p + 8, 12);
+  const std::uint32_t version = head.u32();
+  if (version != kVersion)
+    throw std::invalid_argument("saved agent has format version " + std::to_string(version) +
+                                ", this build reads version " + std::to_string(kVersion));
+  const std::uint64_t size = head.u64();
+  if (size != bytes.size() - 24) damaged("payload size does not match the file size");
+  const unsigned char* payload = p + 20;
+  Reader tail(payload + size, 4);
+  if (tail.u32() != crc32(payload, size)) damaged("checksum mismatch");
+
+  Reader r(payload, size);
+  Agent a;
+  const std::size_t np = r.count(1000);
+  for (std::size_t i = 0; i < np; ++i) {
+    const std::string name = r.str();
+    const double v = r.f64();
+    try {
+      set_param(a.p_, name, v);
+    } catch (const std::invalid_argument& e) {
+      damaged(e.what());
+    }
+  }
+  try {
+    a.p_.validate();
+  } catch (const std::invalid_argument& e) {
+    damaged(e.what());
+  }
+  a.d_ = static_cast<int>(r.u32());
+  a.na_ = static_cast<int>(r.u32());
+  if (a.d_ < 1 || a.d_ > 100000 || a.na_ < 1 || a.na_ > 100000) damaged("bad dimensions");
+  a.in_b_.resize(a.d_, 2);
+  a.act_b_.resize(a.na_, 2);
+  for (int i = 0; i < a.d_; ++i) {
+    a.in_b_(i, 0) = r.f64();
+    a.in_b_(i, 1) = r.f64();
+  }
+  for (int k = 0; k < a.na_; ++k) {
+    a.act_b_(k, 0) = r.f64();
+    a.act_b_(k, 1) = r.f64();
+  }
+  try {
+    check_bounds(a.in_b_, "input_bounds");
+    check_bounds(a.act_b_, "action_bounds");
+  } catch (const std::invalid_argument& e) {
+    damaged(e.what());
+  }
+  a.seed_ = r.u64();
+  a.t_ = r.u64();
+  a.last_ga_ = r.u64();
+  std::array<std::uint64_t, 4> st;
+  for (auto& v : st) v = r.u64();
+  a.rng_.set_state(st);
+  for (auto& v : st) v = r.u64();
+  a.test_rng_.set_state(st);
+  a.cap_ = static_cast<int>(r.u32());
+  if (a.cap_ != a.p_.N + 2) damaged("capacity does not match N");
+  a.allocate();
+  r.need(static_cast<std::size_t>(a.cap_) * (8 * (2 * a.d_ + a.na_ + 6) + 9));
+  for (auto& v : a.g1_) v = r.f64();
+  for (auto& v : a.g2_) v = r.f64();
+  for (auto& v : a.act_) v = r.f64();
+  for (auto* arr : {&a.pred_, &a.err_, &a.fit_, &a.exp_, &a.ts_, &a.as_})
+    for (auto& v : *arr) v = r.f64();
+  for (auto& v : a.num_) v = r.i32();
+  for (auto& v : a.alive_) v = r.u8();
+  for (auto& v : a.gen_) v = r.u32();
+  const std::size_t nf = r.count(a.cap_);
+  a.free_.resize(nf);
+  for (auto& v : a.free_) {
+    v = r.i32();
+    if (v < 0 || v >= a.cap_ || a.alive_[v]) damaged("bad free-slot list");
+  }
+  a.alive_count_ = 0;
+  a.micro_ = 0;
+  for (int s = 0; s < a.cap_; ++s) {
+    if (a.alive_[s] > 1) damaged("bad slot flag");
+    if (!a.alive_[s]) continue;
+    ++a.alive_count_;
+    if (a.num_[s] < 1) damaged("numerosity below 1");
+    a.micro_ += a.num_[s];
+    for (double v : {a.pred_[s], a.err_[s], a.fit_[s], a.exp_[s], a.ts_[s], a.as_[s]})
+      if (!std::isfinite(v)) damaged("non-finite classifier parameter");
+    for (int i = 0; i < a.d_; ++i) {
+      if (!std::isfinite(a.g1_[i * a.cap_ + s]) || !std::isfinite(a.g2_[i * a.cap_ + s]))
+        damaged("non-finite condition");
+    }
+    for (int k = 0; k < a.na_; ++k)
+      if (!std::isfinite(a.act_[s * a.na_ + k])) damaged("non-finite action");
+  }
+  if (a.alive_count_ + static_cast<int>(nf) != a.cap_) damaged("slot count mismatch");
+  if (a.micro_ > a.p_.N) damaged("population exceeds N");
+  // Derived interval bounds.
+  std::vector<double> c1(a.d_), c2(a.d_);
+  for (int s = 0; s < a.cap_; ++s) {
+    if (!a.alive_[s]) continue;
+    for (int i = 0; i < a.d_; ++i) {
+      c1[i] = a.g1_[i * a.cap_ + s];
+      c2[i] = a.g2_[i * a.cap_ + s];
+    }
+    a.set_genes(s, c1.data(), c2.data());
+  }
+  auto read_set = [&](std::vector<int>& set, std::vector<std::uint32_t>& gens) {
+    const std::size_t n = r.count(a.cap_);
+    set.resize(n);
+    gens.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      set[i] = r.i32();
+      gens[i] = r.u32();
+      if (set[i] < 0 || set[i] >= a.cap_) damaged("bad action-set slot");
+    }
+  };
+  a.has_prev_ = r.u8() != 0;
+  a.prev_reward_ = r.f64();
+  if (!std::isfinite(a.prev_reward_)) damaged("non-finite pending reward");
+  read_set(a.prev_, a.prev_gen_);
+  a.has_cur_ = r.u8() != 0;
+  read_set(a.cur_, a.cur_gen_);
+  if (!r.done()) damaged("trailing bytes");
+  return a;
+}
+
+}  // namespace xcsrr

@@ -1,0 +1,281 @@
+# SPDX-License-Identifier: MIT
+"""The XCSRR learner: the public Python face of the C++ classifier system."""
+
+from __future__ import annotations
+
+import json
+import os
+import secrets
+import tempfile
+from typing import Any, Dict, Optional, Union
+
+import numpy as np
+
+from . import _core
+from .params import Params
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def _bounds(b: Any, what: str) -> np.ndarray:
+    try:
+        arr = np.array(b, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"{what} must be an array of [low, high] rows") from exc
+    if arr.ndim == 1 and arr.shape == (2,):
+        arr = arr[None, :]
+    if arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] < 1:
+        raise ValueError(f"{what} must have shape (n, 2) with n >= 1, got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{what} must be finite")
+    if not np.all(arr[:, 0] < arr[:, 1]):
+        raise ValueError(f"{what} need low < high in every row")
+    return np.ascontiguousarray(arr)
+
+
+def _vector(x: Any, n: int, what: str) -> np.ndarray:
+    try:
+        arr = np.asarray(x, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"{what} must be a numeric array") from exc
+    if arr.ndim == 0 and n == 1:
+        arr = arr.reshape(1)
+    if arr.shape != (n,):
+        raise ValueError(f"{what} must have shape ({n},), got {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{what} must be finite (got NaN or inf)")
+    return np.ascontiguousarray(arr)
+
+
+class XCSRR:
+    """XCS with interval conditions and real-valued action vectors (XCSRR).
+
+    Parameters
+    ----------
+    input_bounds : array (n_inputs, 2)
+        ``[low, high]`` of every input; inputs are clipped to them.
+    action_bounds : array (n_actions, 2)
+        ``[low, high]`` of every action component.
+    params : Params, optional
+        Defaults are the paper's Table 1; keyword ``overrides`` are applied on top.
+    seed : int, optional
+        Every random choice flows from it; ``None`` draws one (kept in ``self.seed``).
+
+    One step: ``a = agent.act(x)`` then ``agent.reward(r, done)``. ``act`` forms the match
+    set, covers, clusters the matched actions, builds the prediction array (Eq. 1),
+    selects a cluster (roulette when exploring, argmax otherwise) and returns the
+    numerosity-weighted mean action of that cluster (Eq. 2).
+    """
+
+    def __init__(self, input_bounds: Any, action_bounds: Any,
+                 params: Optional[Params] = None, seed: Optional[int] = None,
+                 **overrides: Any) -> None:
+        if params is not None and not isinstance(params, Params):
+            raise TypeError("params must be an xcsrr.Params")
+        p = (params.copy() if params is not None else Params()).update(**overrides)
+        ib = _bounds(input_bounds, "input_bounds")
+        ab = _bounds(action_bounds, "action_bounds")
+        if seed is None:
+            seed = secrets.randbits(63)
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ValueError("seed must be a non-negative integer")
+        self._core = _core.Agent(p._core_dict(), ib, ab, int(seed) & (2**64 - 1))
+        self._params = p
+
+    @classmethod
+    def from_spaces(cls, observation_space: Any, action_space: Any, **kwargs: Any) -> "XCSRR":
+        """An agent whose bounds come from two Gymnasium ``Box`` spaces."""
+        lo, hi = np.asarray(observation_space.low, float), np.asarray(observation_space.high, float)
+        alo, ahi = np.asarray(action_space.low, float), np.asarray(action_space.high, float)
+        return cls(np.stack([lo.ravel(), hi.ravel()], 1), np.stack([alo.ravel(), ahi.ravel()], 1),
+                   **kwargs)
+
+    @classmethod
+    def _wrap(cls, core: "_core.Agent") -> "XCSRR":
+        self = cls.__new__(cls)
+        self._core = core
+        self._params = Params()
+        self._params.__setstate__({k: v for k, v in _params_from_core(core).items()})
+        return self
+
+    # ---- the step ----------------------------------------------------------------
+
+    def act(self, x: Any, explore: bool = True, learn: bool = True) -> np.ndarray:
+        """The action for input ``x``: shape (n_actions,), float64.
+
+        ``explore=True`` selects a cluster by roulette on the prediction array,
+        ``explore=False`` takes the best. ``learn=False`` is a pure test step: no covering,
+        no update, no GA, and no draw from the training random stream (exploration at a
+        test step draws from a separate stream). If no rule matches at a test step, the
+        rules whose conditions lie nearest to ``x`` (distances scaled by the input ranges)
+        stand in for the match set.
+        """
+        return self._core.act(_vector(x, self.n_inputs, "x"), bool(explore), bool(learn))
+
+    def reward(self, r: float, done: bool = False) -> None:
+        """Reward for the last learning ``act()``; ``done`` ends the episode.
+
+        With ``gamma == 0`` or ``done`` the action set is credited with ``r`` at once;
+        otherwise it is credited with ``r + gamma * max(PA)`` when the next learning step's
+        prediction array is known.
+        """
+        try:
+            r = float(r)
+        except (TypeError, ValueError) as exc:
+            raise TypeError("reward must be a number") from exc
+        if not np.isfinite(r):
+            raise ValueError("reward must be finite (got NaN or inf)")
+        try:
+            self._core.reward(r, bool(done))
+        except RuntimeError as exc:
+            raise RuntimeError(str(exc)) from None
+
+    def predict(self, X: Any) -> np.ndarray:
+        """Exploit actions for a batch of inputs: (n, n_inputs) -> (n, n_actions)."""
+        arr = np.asarray(X, dtype=np.float64)
+        if arr.ndim == 1 and self.n_inputs == 1:
+            arr = arr[:, None]
+        if arr.ndim != 2 or arr.shape[1] != self.n_inputs:
+            raise ValueError(f"X must have shape (n, {self.n_inputs}), got {arr.shape}")
+        if not np.all(np.isfinite(arr)):
+            raise ValueError("X must be finite (got NaN or inf)")
+        return self._core.predict(np.ascontiguousarray(arr))
+
+    # ---- inspection --------------------------------------------------------------
+
+    @property
+    def params(self) -> Params:
+        """A copy of the parameters."""
+        return self._params.copy()
+
+    @property
+    def seed(self) -> int:
+        return int(self._core.seed)
+
+    @property
+    def n_inputs(self) -> int:
+        return int(self._core.n_inputs)
+
+    @property
+    def n_actions(self) -> int:
+        return int(self._core.n_actions)
+
+    @property
+    def input_bounds(self) -> np.ndarray:
+        return np.array(self._core.input_bounds)
+
+    @property
+    def action_bounds(self) -> np.ndarray:
+        return np.array(self._core.action_bounds)
+
+    @property
+    def time(self) -> int:
+        """Learning steps taken."""
+        return int(self._core.time)
+
+    def population(self) -> Dict[str, np.ndarray]:
+        """One row per macro-classifier: ``lower``, ``upper`` (matched interval per input),
+        ``gene1``, ``gene2`` (raw condition genes), ``action``, ``prediction``, ``error``,
+        ``fitness``, ``experience``, ``time_stamp``, ``set_size``, ``numerosity``, ``slot``."""
+        return self._core.population()
+
+    def stats(self) -> Dict[str, Any]:
+        """Last step (|[M]|, clusters, |[A]|, covering) and population summaries."""
+        s = dict(self._core.last_stats())
+        pop = self.population()
+        n = pop["numerosity"].astype(float)
+        s.update(time=self.time, macro_size=int(self._core.macro_size),
+                 micro_size=int(self._core.micro_size))
+        if n.sum() > 0:
+            w = n / n.sum()
+            width = (pop["upper"] - pop["lower"]) / np.diff(self.input_bounds, axis=1).T
+            s.update(mean_error=float(w @ pop["error"]),
+                     mean_prediction=float(w @ pop["prediction"]),
+                     mean_fitness_per_micro=float(pop["fitness"].sum() / n.sum()),
+                     mean_experience=float(w @ pop["experience"]),
+                     mean_generality=float(w @ width.mean(axis=1)))
+        return s
+
+    def rules(self, format: str = "text", top: Optional[int] = None) -> str:
+        """The population as a rule table, strongest first (``format="text"`` or ``"json"``)."""
+        if format not in ("text", "json"):
+            raise ValueError("format must be 'text' or 'json'")
+        pop = self.population()
+        order = np.argsort(-(pop["fitness"] * pop["numerosity"]), kind="stable")
+        if top is not None:
+            order = order[:top]
+        rows = [{
+            "condition": [[float(a), float(b)] for a, b in zip(pop["lower"][i], pop["upper"][i])],
+            "action": [float(v) for v in pop["action"][i]],
+            "prediction": float(pop["prediction"][i]), "error": float(pop["error"][i]),
+            "fitness": float(pop["fitness"][i]), "experience": float(pop["experience"][i]),
+            "numerosity": int(pop["numerosity"][i]),
+        } for i in order]
+        if format == "json":
+            return json.dumps(rows, indent=1)
+        lines = []
+        for r in rows:
+            cond = " AND ".join(f"x{j} in [{a:.4g}, {b:.4g}]" for j, (a, b) in enumerate(r["condition"]))
+            act = ", ".join(f"{v:.4g}" for v in r["action"])
+            lines.append(f"IF {cond} THEN ({act})  p={r['prediction']:.4g} e={r['error']:.3g} "
+                         f"F={r['fitness']:.3g} exp={r['experience']:.0f} n={r['numerosity']}")
+        return "\n".join(lines)
+
+    def __repr__(self) -> str:
+        return (f"XCSRR(n_inputs={self.n_inputs}, n_actions={self.n_actions}, "
+                f"macro={self._core.macro_size}, micro={self._core.micro_size}, t={self.time})")
+
+    # ---- copies and files --------------------------------------------------------
+
+    def copy(self) -> "XCSRR":
+        """An independent copy that continues exactly as this agent would."""
+        return XCSRR._wrap(self._core.copy())
+
+    __copy__ = copy
+
+    def __deepcopy__(self, memo: Any) -> "XCSRR":
+        return self.copy()
+
+    def to_bytes(self) -> bytes:
+        """The versioned, checksummed, portable saved image."""
+        return self._core.serialize()
+
+    @classmethod
+    def from_bytes(cls, data: bytes) -> "XCSRR":
+        if not isinstance(data, (bytes, bytearray, memoryview)):
+            raise TypeError("data must be bytes")
+        return cls._wrap(_core.Agent.deserialize(bytes(data)))
+
+    def save(self, path: PathLike) -> None:
+        """Write the agent to ``path`` atomically."""
+        data = self.to_bytes()
+        path = os.fspath(path)
+        d = os.path.dirname(os.path.abspath(path))
+        fd, tmp = tempfile.mkstemp(dir=d, prefix=".xcsrr-")
+        try:
+            with os.fdopen(fd, "wb") as f:
+                f.write(data)
+            os.replace(tmp, path)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+
+    @classmethod
+    def load(cls, path: PathLike) -> "XCSRR":
+        """Read an agent written by ``save``; a damaged or foreign file raises ValueError."""
+        with open(os.fspath(path), "rb") as f:
+            return cls.from_bytes(f.read())
+
+    def __getstate__(self) -> bytes:
+        return self.to_bytes()
+
+    def __setstate__(self, state: bytes) -> None:
+        other = XCSRR.from_bytes(state)
+        self._core = other._core
+        self._params = other._params
+
+
+def _params_from_core(core: "_core.Agent") -> Dict[str, Any]:
+    from .params import _to_python
+    return {k: _to_python(k, v) for k, v in core.params().items()}
