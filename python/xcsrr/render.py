@@ -1,0 +1,286 @@
+# SPDX-License-Identifier: MIT
+"""Headless OSMesa rendering of scenes and plants, and a PNG writer on the standard library."""
+
+from __future__ import annotations
+
+import math
+import os
+import struct
+import threading
+import zlib
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from . import _core
+
+Renderer = _core.Renderer
+Camera = _core.Camera
+Ground = _core.Ground
+Primitive = _core.Primitive
+PrimitiveKind = _core.PrimitiveKind
+
+#: Primitive kind codes by name, as in ``PrimitiveKind``.
+KINDS = {"box": 0, "sphere": 1, "cylinder": 2, "arrow": 3}
+
+_DEFAULT_RGBA = (0.7, 0.7, 0.7, 1.0)
+_CACHE_MAX = 4
+_cache: dict[tuple[int, int], Renderer] = {}
+_cache_lock = threading.Lock()
+
+
+def _kind_code(k) -> int:
+    if isinstance(k, str):
+        if k.lower() not in KINDS:
+            raise ValueError(f"unknown primitive kind {k!r}; expected one of {sorted(KINDS)}")
+        return KINDS[k.lower()]
+    if isinstance(k, (bool, np.bool_)):
+        raise TypeError(f"primitive kind must be an int or a name, got {k!r}")
+    try:
+        code = int(k)
+    except (TypeError, ValueError):
+        raise ValueError(f"primitive kind must be an int or a name, got {k!r}") from None
+    if code != k or code not in KINDS.values():
+        raise ValueError(
+            f"primitive kind {k!r} is not 0 (box), 1 (sphere), 2 (cylinder) or 3 (arrow)"
+        )
+    return code
+
+
+def _array(value, name: str, shape: tuple[int, ...], dtype) -> np.ndarray:
+    try:
+        a = np.asarray(value, dtype=dtype)
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"{name} must be numeric: {e}") from None
+    if a.shape != shape:
+        raise ValueError(f"{name} must have shape {shape}, got {a.shape}")
+    return np.ascontiguousarray(a)
+
+
+def scene_arrays(scene) -> dict[str, np.ndarray]:
+    """Convert a scene to parallel arrays.
+
+    ``scene`` is a mapping with arrays ``kind`` (n,), ``pos`` (n, 3), ``size`` (n, 3) and
+    optionally ``rot`` (n, 3, 3, body-to-world) and ``rgba`` (n, 4, in [0, 1]); or a
+    sequence of ``Primitive`` objects or of mappings with keys ``kind``, ``pos``, ``size``
+    and optionally ``rot``, ``rgba``. Kinds are codes of ``KINDS`` or their names.
+    Returns a dict of those five arrays (int32, float64, float64, float64, float32).
+    Raises ValueError for wrong shapes or unknown kinds, TypeError for other types.
+    """
+    if isinstance(scene, Mapping):
+        kinds = scene.get("kind")
+        if kinds is None:
+            raise ValueError("scene mapping needs a 'kind' array")
+        kinds = np.asarray(kinds)
+        if kinds.ndim != 1:
+            raise ValueError(f"kind must have shape (n,), got {kinds.shape}")
+        n = kinds.shape[0]
+        kind = np.array([_kind_code(k) for k in kinds.tolist()], dtype=np.int32).reshape(n)
+        for key in ("pos", "size"):
+            if key not in scene:
+                raise ValueError(f"scene mapping needs a {key!r} array")
+        rot = scene.get("rot")
+        rgba = scene.get("rgba")
+        return {
+            "kind": kind,
+            "pos": _array(scene["pos"], "pos", (n, 3), np.float64),
+            "rot": _array(
+                np.broadcast_to(np.eye(3), (n, 3, 3)) if rot is None else rot,
+                "rot",
+                (n, 3, 3),
+                np.float64,
+            ),
+            "size": _array(scene["size"], "size", (n, 3), np.float64),
+            "rgba": _array(
+                np.broadcast_to(_DEFAULT_RGBA, (n, 4)) if rgba is None else rgba,
+                "rgba",
+                (n, 4),
+                np.float32,
+            ),
+        }
+    if isinstance(scene, (str, bytes)) or not isinstance(scene, Sequence):
+        raise TypeError("scene must be a mapping of arrays or a sequence of primitives")
+    rows = []
+    for i, p in enumerate(scene):
+        if isinstance(p, Primitive):
+            rows.append((int(p.kind), p.pos, np.reshape(p.rot, (3, 3)), p.size, p.rgba))
+        elif isinstance(p, Mapping):
+            try:
+                rows.append(
+                    (
+                        p["kind"],
+                        p["pos"],
+                        p.get("rot", np.eye(3)),
+                        p["size"],
+                        p.get("rgba", _DEFAULT_RGBA),
+                    )
+                )
+            except KeyError as e:
+                raise ValueError(f"primitive {i} lacks key {e}") from None
+        else:
+            raise TypeError(
+                f"primitive {i} is neither a Primitive nor a mapping: {type(p).__name__}"
+            )
+    n = len(rows)
+    return scene_arrays(
+        {
+            "kind": np.array([r[0] for r in rows], dtype=object).reshape(n),
+            "pos": [r[1] for r in rows] if n else np.zeros((0, 3)),
+            "rot": [r[2] for r in rows] if n else np.zeros((0, 3, 3)),
+            "size": [r[3] for r in rows] if n else np.zeros((0, 3)),
+            "rgba": [r[4] for r in rows] if n else np.zeros((0, 4)),
+        }
+    )
+
+
+def _check_size(width, height) -> tuple[int, int]:
+    for name, v in (("width", width), ("height", height)):
+        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
+            raise TypeError(f"{name} must be an int, got {v!r}")
+        if v < 1:
+            raise ValueError(f"{name} must be positive, got {v}")
+    return int(width), int(height)
+
+
+def _shared_renderer(width: int, height: int) -> Renderer:
+    with _cache_lock:
+        r = _cache.get((width, height))
+        if r is None:
+            r = Renderer(width, height)
+            if len(_cache) >= _CACHE_MAX:
+                _cache.pop(next(iter(_cache)))
+            _cache[(width, height)] = r
+        return r
+
+
+def frame_camera(scene, camera: Camera | None = None, margin: float = 1.15) -> Camera:
+    """Return a camera looking at the centre of the scene's bounding sphere from the
+    direction of ``camera`` (default ``Camera()``), far enough to show all of it."""
+    a = scene_arrays(scene)
+    base = Camera() if camera is None else camera
+    pts = []
+    for k, p, r, s in zip(a["kind"], a["pos"], a["rot"], a["size"]):
+        if k == KINDS["arrow"]:
+            pts += [p, p + s]
+            continue
+        if k == KINDS["box"]:
+            half = 0.5 * np.abs(s)
+        elif k == KINDS["sphere"]:
+            half = np.full(3, s[0])
+        else:
+            half = np.array([s[0], s[0], 0.5 * s[1]])
+        ext = np.abs(r) @ half
+        pts += [p - ext, p + ext]
+    if not pts:
+        return base
+    pts = np.array(pts)
+    if not np.all(np.isfinite(pts)):
+        raise ValueError("scene has non-finite positions or sizes")
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    centre = 0.5 * (lo + hi)
+    radius = max(0.5 * float(np.linalg.norm(hi - lo)), 1e-3)
+    view = np.subtract(base.eye, base.target)
+    view = view / np.linalg.norm(view)
+    half_fov = math.radians(base.fovy_deg) / 2
+    dist = margin * radius / math.sin(half_fov)
+    eye = centre + dist * view
+    return Camera(
+        eye=tuple(eye),
+        target=tuple(centre),
+        up=base.up,
+        fovy_deg=base.fovy_deg,
+        znear=max(1e-3, min(base.znear, 0.1 * dist)),
+        zfar=max(base.zfar, 4 * dist),
+    )
+
+
+def render_scene(
+    scene,
+    camera: Camera | None = None,
+    *,
+    width: int = 640,
+    height: int = 480,
+    renderer: Renderer | None = None,
+) -> np.ndarray:
+    """Render a scene headless (OSMesa) and return an (height, width, 3) uint8 RGB array,
+    top row first.
+
+    ``scene`` is anything ``scene_arrays`` accepts; ``camera`` defaults to ``Camera()``.
+    Without ``renderer`` a renderer of the requested size is shared within the process;
+    with one, its own size, background and ground are used. The GIL is released while
+    drawing. Raises ValueError for bad shapes, non-finite values or a size below 1.
+    """
+    if renderer is None:
+        renderer = _shared_renderer(*_check_size(width, height))
+    a = scene_arrays(scene)
+    cam = Camera() if camera is None else camera
+    return renderer.render_arrays(a["kind"], a["pos"], a["rot"], a["size"], a["rgba"], cam)
+
+
+def _chunk(kind: bytes, data: bytes) -> bytes:
+    return (
+        struct.pack(">I", len(data))
+        + kind
+        + data
+        + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+    )
+
+
+def save_png(path, rgb) -> str:
+    """Write an (H, W, 3) RGB or (H, W, 4) RGBA uint8 array, top row first, as a PNG
+    file; returns the path. Raises ValueError for other shapes or dtypes."""
+    a = np.asarray(rgb)
+    if a.dtype != np.uint8:
+        raise ValueError(f"image must be uint8, got {a.dtype}")
+    if a.ndim != 3 or a.shape[2] not in (3, 4) or a.shape[0] < 1 or a.shape[1] < 1:
+        raise ValueError(f"image must have shape (H, W, 3) or (H, W, 4), got {a.shape}")
+    h, w, c = a.shape
+    rows = np.empty((h, 1 + w * c), dtype=np.uint8)
+    rows[:, 0] = 0  # filter type None on every row
+    rows[:, 1:] = np.ascontiguousarray(a).reshape(h, w * c)
+    ihdr = struct.pack(">IIBBBBB", w, h, 8, 2 if c == 3 else 6, 0, 0, 0)
+    data = (
+        b"\x89PNG\r\n\x1a\n"
+        + _chunk(b"IHDR", ihdr)
+        + _chunk(b"IDAT", zlib.compress(rows.tobytes(), 6))
+        + _chunk(b"IEND", b"")
+    )
+    path = os.fspath(path)
+    with open(path, "wb") as f:
+        f.write(data)
+    return path
+
+
+def _scene_of(obj):
+    # Walks Gymnasium wrappers and environments down to something with scene().
+    seen = 0
+    while not callable(getattr(obj, "scene", None)):
+        seen += 1
+        nxt = getattr(obj, "plant", None)
+        if nxt is None and getattr(obj, "unwrapped", obj) is not obj:
+            nxt = obj.unwrapped
+        if nxt is None or seen > 16:
+            raise ValueError(
+                f"{type(obj).__name__} has no scene(): pass a plant or an environment of one"
+            )
+        obj = nxt
+    return obj.scene()
+
+
+def snapshot(
+    env_or_plant,
+    path=None,
+    width: int = 640,
+    height: int = 480,
+    camera: Camera | None = None,
+) -> np.ndarray:
+    """Render the current state of a plant, or of an environment (or wrapper) holding one
+    as ``plant``, to an (height, width, 3) uint8 array; also write it as a PNG when
+    ``path`` is given. Without ``camera`` the view is framed on the scene from the
+    direction of ``Camera()``."""
+    scene = _scene_of(env_or_plant)
+    cam = frame_camera(scene, camera) if camera is None else camera
+    img = render_scene(scene, cam, width=width, height=height)
+    if path is not None:
+        save_png(path, img)
+    return img
