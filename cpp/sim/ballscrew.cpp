@@ -1,0 +1,193 @@
+// SPDX-License-Identifier: MIT
+#include "sim/ballscrew.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "sim/ode_init.hpp"
+#include "sim/scene_util.hpp"
+
+namespace xcsrr::sim {
+
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+
+double clampd(double v, double lo, double hi) { return std::min(hi, std::max(lo, v)); }
+
+void check_params(const BallScrewParams& p) {
+  const double pos[] = {p.dt, p.gravity, p.carriage_mass, p.frame_mass, p.stroke, p.voltage,
+                        p.resistance, p.inductance, p.torque_constant, p.emf_constant,
+                        p.rotor_inertia, p.lead, p.efficiency, p.reward_scale, p.force_ref,
+                        p.disturbance.hold};
+  for (double v : pos) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument("ball-screw parameter must be > 0");
+  }
+  const double nonneg[] = {p.carriage_height, p.coulomb, p.viscous, p.disturbance.max,
+                           p.disturbance.smooth};
+  for (double v : nonneg) {
+    if (!(v >= 0.0) || !std::isfinite(v)) throw std::invalid_argument("ball-screw parameter must be >= 0");
+  }
+  if (!std::isfinite(p.disturbance.scale) || !std::isfinite(p.disturbance.f_lo) ||
+      !std::isfinite(p.disturbance.f_hi) || !(p.disturbance.f_lo > 0) ||
+      p.disturbance.f_hi < p.disturbance.f_lo)
+    throw std::invalid_argument("ball-screw disturbance parameters invalid");
+  if (p.substeps < 1 || p.substeps > 1000) throw std::invalid_argument("substeps out of [1, 1000]");
+}
+
+}  // namespace
+
+BallScrew::BallScrew(const BallScrewParams& p, std::uint64_t seed) : p_(p) {
+  check_params(p_);
+  dt_ = p_.dt;
+  const double dmax = p_.disturbance.max * std::max(1.0, std::fabs(p_.disturbance.scale));
+  const double fb = 2.0 * std::max(dmax, 1.0), vb = 1.2 * no_load_speed();
+  lo_[0] = -fb, hi_[0] = fb;
+  lo_[1] = -p_.stroke, hi_[1] = p_.stroke;
+  lo_[2] = -vb, hi_[2] = vb;
+  reset(seed);
+}
+
+BallScrew::~BallScrew() { destroy(); }
+
+void BallScrew::destroy() {
+  if (world_) dWorldDestroy(world_);
+  world_ = nullptr;
+}
+
+double BallScrew::ratio() const { return kTwoPi / p_.lead; }
+double BallScrew::reflected_mass() const { return p_.rotor_inertia * ratio() * ratio(); }
+double BallScrew::no_load_speed() const { return p_.voltage / p_.emf_constant / ratio(); }
+
+void BallScrew::build() {
+  ensure_ode();
+  destroy();
+  world_ = dWorldCreate();
+  dWorldSetGravity(world_, 0, -p_.gravity, 0);
+  dMass m;
+  frame_ = dBodyCreate(world_);
+  dMassSetBoxTotal(&m, p_.frame_mass, 2.0 * p_.stroke + 0.2, 0.04, 0.12);
+  dBodySetMass(frame_, &m);
+  dBodySetPosition(frame_, 0, 0.02, 0);
+  // The carriage carries the rotor's reflected mass for the dynamics (see step()).
+  carriage_ = dBodyCreate(world_);
+  dMassSetBoxTotal(&m, p_.carriage_mass + reflected_mass(), 0.08, 0.06, 0.08);
+  dBodySetMass(carriage_, &m);
+  dBodySetPosition(carriage_, 0, p_.carriage_height, 0);
+  sensor_ = dJointCreateFixed(world_, nullptr);
+  dJointAttach(sensor_, frame_, nullptr);
+  dJointSetFixed(sensor_);
+  dJointSetFeedback(sensor_, &fb_);
+  slider_ = dJointCreateSlider(world_, nullptr);
+  dJointAttach(slider_, carriage_, frame_);
+  dJointSetSliderAxis(slider_, 1, 0, 0);
+  dJointSetSliderParam(slider_, dParamLoStop, -p_.stroke);
+  dJointSetSliderParam(slider_, dParamHiStop, p_.stroke);
+  dJointSetSliderParam(slider_, dParamBounce, 0.0);
+  // Coulomb friction of the screw: a zero-speed motor limited to the friction force.
+  dJointSetSliderParam(slider_, dParamVel, 0.0);
+  dJointSetSliderParam(slider_, dParamFMax, p_.coulomb);
+}
+
+void BallScrew::reset(std::uint64_t seed) {
+  build();
+  dist_x_.reset(p_.disturbance, stream_seed(seed, 0));
+  i_ = v_ = 0.0;
+  t_ = 0.0;
+  k_ = 0;
+  for (int i = 0; i < 3; ++i) dist_[i] = torque_[i] = force_[i] = 0.0;
+  force_[1] = -(p_.frame_mass + p_.carriage_mass) * p_.gravity;
+  torque_[2] = 0.0;
+  reward_ = p_.reward_scale;
+}
+
+double BallScrew::step(const double* action) {
+  check_finite(action, 1, "action");
+  ensure_ode();
+  v_ = clampd(action[0], -1.0, 1.0) * p_.voltage;
+  const double fd = dist_x_.next(dt_);
+  const double h = dt_ / p_.substeps, k = ratio(), mr = reflected_mass();
+  const double R = p_.resistance, L = p_.inductance;
+  const double e = std::exp(-h * R / L), avg = (L / (R * h)) * (1.0 - e);
+  const double me = p_.carriage_mass + mr;
+  const double damping = p_.efficiency * k * p_.torque_constant * p_.emf_constant * k / R * (1.0 - avg) + p_.viscous;
+  const double gain = me / (me + h * damping);
+  const double* c = dBodyGetPosition(frame_);
+  double f[3] = {0, 0, 0}, tq[3] = {0, 0, 0};
+  for (int s = 0; s < p_.substeps; ++s) {
+    // Armature current exact over the sub-step at frozen speed; its mean drives the nut.
+    const double speed = dJointGetSliderPositionRate(slider_);
+    const double iinf = (v_ - p_.emf_constant * k * speed) / R;
+    const double imean = iinf + (i_ - iinf) * avg;
+    i_ = iinf + (i_ - iinf) * e;
+    // Linearly implicit in speed: the force is scaled by m / (m + h c), c = -dF/dv.
+    const double force = (p_.efficiency * k * p_.torque_constant * imean - p_.viscous * speed) * gain;
+    dJointAddSliderForce(slider_, force);
+    dBodyAddForceAtPos(frame_, fd, 0, 0, 0, p_.carriage_height, 0);
+    // The reflected mass has no weight.
+    dBodyAddForce(carriage_, 0, mr * p_.gravity, 0);
+    dWorldStep(world_, h);
+    // Load on the sensor about its point (origin); the rotor's reflected mass is no
+    // linear momentum, so its inertial force is removed from the reading.
+    const double acc = (dJointGetSliderPositionRate(slider_) - speed) / h;
+    const double* F = fb_.f1;
+    const double* T = fb_.t1;
+    const double th[3] = {T[0] + c[1] * F[2] - c[2] * F[1], T[1] + c[2] * F[0] - c[0] * F[2],
+                          T[2] + c[0] * F[1] - c[1] * F[0]};
+    const double* cp = dBodyGetPosition(carriage_);
+    const double corr = mr * acc;
+    f[0] -= F[0] - corr, f[1] -= F[1], f[2] -= F[2];
+    tq[0] -= th[0];
+    tq[1] -= th[1] - cp[2] * corr;
+    tq[2] -= th[2] + cp[1] * corr;
+  }
+  for (int i = 0; i < 3; ++i) {
+    force_[i] = f[i] / p_.substeps;
+    torque_[i] = tq[i] / p_.substeps;
+  }
+  check_finite(force_, 3, "sensor force");
+  check_finite(torque_, 3, "sensor torque");
+  dist_[0] = fd, dist_[1] = 0.0, dist_[2] = 0.0;
+  t_ += dt_;
+  ++k_;
+  reward_ = p_.reward_scale * std::max(0.0, 1.0 - std::fabs(force_[0]) / p_.force_ref);
+  return reward_;
+}
+
+void BallScrew::observe(double* out) const {
+  const double v[3] = {force_[0], dJointGetSliderPosition(slider_),
+                       dJointGetSliderPositionRate(slider_)};
+  for (int i = 0; i < 3; ++i) out[i] = clampd(v[i], lo_[i], hi_[i]);
+}
+
+void BallScrew::joint_positions(double* out) const { out[0] = dJointGetSliderPosition(slider_); }
+void BallScrew::joint_velocities(double* out) const {
+  out[0] = dJointGetSliderPositionRate(slider_);
+}
+
+Scene BallScrew::scene() const {
+  Scene s;
+  const float plate[4] = {0.35f, 0.36f, 0.40f, 1.0f};
+  const float frame[4] = {0.55f, 0.57f, 0.62f, 1.0f};
+  const float screw[4] = {0.75f, 0.75f, 0.70f, 1.0f};
+  const float cart[4] = {0.85f, 0.25f, 0.20f, 1.0f};
+  const float motor[4] = {0.20f, 0.40f, 0.85f, 1.0f};
+  const float arrow[4] = {0.95f, 0.55f, 0.05f, 1.0f};
+  // Sensor plate, frame, screw, motor at the -X end, carriage.
+  s.push_back(make_cylinder(0, -0.01, 0, 1, 0.06, 0.02, plate));
+  s.push_back(make_box(dBodyGetPosition(frame_), nullptr, 2.0 * p_.stroke + 0.2, 0.04, 0.12, frame));
+  const double len = 2.0 * p_.stroke + 0.12;
+  s.push_back(make_cylinder(0, p_.carriage_height, 0, 0, 0.008, len, screw));
+  s.push_back(make_cylinder(-0.5 * len - 0.04, p_.carriage_height, 0, 0, 0.03, 0.08, motor));
+  s.push_back(make_box(dBodyGetPosition(carriage_), nullptr, 0.08, 0.06, 0.08, cart));
+  // Disturbance arrow at the carriage height (0.01 m per N), ending at the frame end.
+  if (dist_[0] != 0.0) {
+    const double kx = 0.01 * dist_[0];
+    const double tail[3] = {0.5 * len + 0.06 - kx, p_.carriage_height + 0.06, 0};
+    s.push_back(make_arrow(tail, kx, 0, 0, arrow));
+  }
+  return s;
+}
+
+}  // namespace xcsrr::sim

@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: MIT
+#include "sim/loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "xcsrr/agent.hpp"
+
+namespace xcsrr::sim {
+
+void Trace::allocate(const Plant& p, int n) {
+  if (n < 0) throw std::invalid_argument("steps must be >= 0");
+  steps = n, n_obs = p.n_obs(), n_act = p.n_act(), n_joints = p.n_joints();
+  const std::size_t s = static_cast<std::size_t>(n);
+  obs.assign(s * n_obs, 0.0);
+  action.assign(s * n_act, 0.0);
+  reward.assign(s, 0.0);
+  hip_force.assign(s * 3, 0.0);
+  hip_torque.assign(s * 3, 0.0);
+  disturbance.assign(s * 3, 0.0);
+  q.assign(s * n_joints, 0.0);
+  qd.assign(s * n_joints, 0.0);
+}
+
+void Trace::record(int k, const Plant& p, const double* o, const double* a) {
+  const std::size_t i = static_cast<std::size_t>(k);
+  std::copy(o, o + n_obs, obs.begin() + i * n_obs);
+  for (int j = 0; j < n_act; ++j) action[i * n_act + j] = std::min(1.0, std::max(-1.0, a[j]));
+  reward[i] = p.last_reward();
+  std::copy(p.hip_force(), p.hip_force() + 3, hip_force.begin() + i * 3);
+  std::copy(p.hip_torque(), p.hip_torque() + 3, hip_torque.begin() + i * 3);
+  std::copy(p.disturbance(), p.disturbance() + 3, disturbance.begin() + i * 3);
+  p.joint_positions(q.data() + i * n_joints);
+  p.joint_velocities(qd.data() + i * n_joints);
+}
+
+Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
+  if (agent.n_inputs() != plant.n_obs() || agent.n_actions() != plant.n_act())
+    throw std::invalid_argument("agent and plant dimensions differ");
+  if (opt.episode < 1) throw std::invalid_argument("episode must be >= 1");
+  Trace tr;
+  tr.allocate(plant, steps);
+  std::vector<double> o(plant.n_obs());
+  for (int k = 0; k < steps; ++k) {
+    // Observe, act, step, credit.
+    plant.observe(o.data());
+    const double* a = agent.act(o.data(), opt.explore, opt.learn);
+    const double r = plant.step(a);
+    if (opt.learn) agent.reward(r, (k + 1) % opt.episode == 0 || k + 1 == steps);
+    tr.record(k, plant, o.data(), a);
+  }
+  return tr;
+}
+
+Trace run_actions(Plant& plant, const double* actions, int steps) {
+  Trace tr;
+  tr.allocate(plant, steps);
+  check_finite(actions, steps * plant.n_act(), "actions");
+  std::vector<double> o(plant.n_obs());
+  for (int k = 0; k < steps; ++k) {
+    const double* a = actions + static_cast<std::size_t>(k) * plant.n_act();
+    plant.observe(o.data());
+    plant.step(a);
+    tr.record(k, plant, o.data(), a);
+  }
+  return tr;
+}
+
+int n_features(const Plant& p) { return 3 + 3 + 2 * p.n_joints() + p.n_act() + 3 + 1; }
+
+std::vector<std::string> feature_names(const Plant& p) {
+  std::vector<std::string> n = {"force_x", "force_y", "force_z",
+                                "torque_x", "torque_y", "torque_z"};
+  for (int j = 0; j < p.n_joints(); ++j) n.push_back("q" + std::to_string(j));
+  for (int j = 0; j < p.n_joints(); ++j) n.push_back("qd" + std::to_string(j));
+  for (int j = 0; j < p.n_act(); ++j) n.push_back("u" + std::to_string(j));
+  n.insert(n.end(), {"disturbance_x", "disturbance_y", "disturbance_z", "one"});
+  return n;
+}
+
+void features(const Plant& p, const double* prev, double* z) {
+  int i = 0;
+  for (int j = 0; j < 3; ++j) z[i++] = p.hip_force()[j];
+  for (int j = 0; j < 3; ++j) z[i++] = p.hip_torque()[j];
+  p.joint_positions(z + i);
+  i += p.n_joints();
+  p.joint_velocities(z + i);
+  i += p.n_joints();
+  for (int j = 0; j < p.n_act(); ++j) z[i++] = prev[j];
+  for (int j = 0; j < 3; ++j) z[i++] = p.disturbance()[j];
+  z[i] = 1.0;
+}
+
+Trace run_linear(Plant& plant, const double* K, int steps) {
+  const int nz = n_features(plant), na = plant.n_act();
+  check_finite(K, nz * na, "gain");
+  Trace tr;
+  tr.allocate(plant, steps);
+  std::vector<double> o(plant.n_obs()), z(nz), u(na, 0.0);
+  for (int k = 0; k < steps; ++k) {
+    // u = clip(-K z) on the features after the previous step.
+    features(plant, u.data(), z.data());
+    for (int a = 0; a < na; ++a) {
+      double s = 0.0;
+      for (int j = 0; j < nz; ++j) s -= K[a * nz + j] * z[j];
+      u[a] = std::min(1.0, std::max(-1.0, s));
+    }
+    plant.observe(o.data());
+    plant.step(u.data());
+    tr.record(k, plant, o.data(), u.data());
+  }
+  return tr;
+}
+
+double bench_plant_step_us(Plant& plant, int steps, int warmup, std::uint64_t seed) {
+  plant.reset(seed);
+  std::vector<double> a(plant.n_act());
+  auto command = [&](int k) {
+    for (int j = 0; j < plant.n_act(); ++j) a[j] = 0.8 * std::sin(0.01 * k + j);
+  };
+  for (int k = 0; k < warmup; ++k) command(k), plant.step(a.data());
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) command(k), plant.step(a.data());
+  const auto t1 = std::chrono::steady_clock::now();
+  return std::chrono::duration<double, std::micro>(t1 - t0).count() / std::max(1, steps);
+}
+
+}  // namespace xcsrr::sim

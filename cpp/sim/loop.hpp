@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/plant.hpp"
+
+namespace xcsrr {
+class Agent;
+}
+
+namespace xcsrr::sim {
+
+// Per-step records of a run, row-major, one row per control step. obs is the
+// observation the action was chosen on; the sensor values are those of the step.
+struct Trace {
+  int steps = 0, n_obs = 0, n_act = 0, n_joints = 0;
+  std::vector<double> obs;         // steps x n_obs
+  std::vector<double> action;      // steps x n_act (as applied, clipped to [-1, 1])
+  std::vector<double> reward;      // steps
+  std::vector<double> hip_force;   // steps x 3
+  std::vector<double> hip_torque;  // steps x 3
+  std::vector<double> disturbance; // steps x 3
+  std::vector<double> q, qd;       // steps x n_joints, after the step
+  void allocate(const Plant& p, int steps);
+  void record(int k, const Plant& p, const double* obs, const double* action);
+};
+
+// How an agent is run: learn (covering, updates, GA) and explore (roulette) flags, and
+// the episode length for credit: reward(r, done) is called with done on every
+// episode-th step (1: single-step credit) and on the last step.
+struct LoopOptions {
+  bool learn = true;
+  bool explore = true;
+  int episode = 1;
+};
+
+// Runs agent and plant together for steps control steps from the plant's current state
+// (the caller resets it). The agent needs n_inputs = n_obs and n_actions = n_act.
+Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& options);
+
+// Replays an action sequence (steps x n_act, row-major) from the current state.
+Trace run_actions(Plant& plant, const double* actions, int steps);
+
+// Linear state feedback u = clip(-K z, -1, 1), K of shape n_act x n_features
+// (row-major), z the feature vector of feature_names() (constant 1 last, for offsets).
+Trace run_linear(Plant& plant, const double* K, int steps);
+int n_features(const Plant& plant);
+std::vector<std::string> feature_names(const Plant& plant);
+// Features of the plant's current state after applying prev_action.
+void features(const Plant& plant, const double* prev_action, double* z);
+
+// Mean wall time of one plant step (microseconds) over steps steps of a slow sine
+// command after warmup steps, from reset(seed).
+double bench_plant_step_us(Plant& plant, int steps, int warmup = 1000, std::uint64_t seed = 1);
+
+}  // namespace xcsrr::sim

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "sim/scene.hpp"
+
+namespace xcsrr::sim {
+
+// A simulated plant stepped at a fixed control period. Frame convention: Y is vertical
+// (gravity along -Y), X and Z are horizontal. The hip (or rig) sensor reports the load
+// the mechanism exerts on its support: force in N and torque in N m about the sensor
+// point, world frame.
+class Plant {
+ public:
+  virtual ~Plant() = default;
+
+  // Rebuilds the plant at its initial state; seed selects the disturbance sequence.
+  virtual void reset(std::uint64_t seed) = 0;
+  // Advances one control step under action (n_act values, normalised to [-1, 1], clipped
+  // to it); returns the reward. Throws std::invalid_argument for non-finite values.
+  virtual double step(const double* action) = 0;
+
+  virtual int n_obs() const = 0;
+  virtual int n_act() const = 0;
+  // Observation (n_obs values, clipped to the bounds) of the current state.
+  virtual void observe(double* out) const = 0;
+  virtual const double* obs_low() const = 0;
+  virtual const double* obs_high() const = 0;
+
+  // Joint coordinates (m or rad) and their rates, n_joints values each.
+  virtual int n_joints() const = 0;
+  virtual void joint_positions(double* out) const = 0;
+  virtual void joint_velocities(double* out) const = 0;
+  // Joint indices driven by the action, in action order (n_act values).
+  virtual const int* active_joints() const = 0;
+
+  // Drawable primitives of the current state (metres, world frame).
+  virtual Scene scene() const = 0;
+  virtual std::string name() const = 0;
+
+  // Sensor load (force, torque about the sensor point) and disturbance force, all
+  // measured over the last step.
+  const double* hip_force() const { return force_; }
+  const double* hip_torque() const { return torque_; }
+  const double* disturbance() const { return dist_; }
+  double last_reward() const { return reward_; }
+  double time() const { return t_; }
+  double dt() const { return dt_; }
+  std::uint64_t steps() const { return k_; }
+
+ protected:
+  double force_[3] = {0, 0, 0};
+  double torque_[3] = {0, 0, 0};
+  double dist_[3] = {0, 0, 0};
+  double reward_ = 0.0;
+  double t_ = 0.0;
+  double dt_ = 0.005;
+  std::uint64_t k_ = 0;
+};
+
+// Throws std::invalid_argument unless all n values are finite.
+void check_finite(const double* v, int n, const char* what);
+
+}  // namespace xcsrr::sim

@@ -1,0 +1,249 @@
+// SPDX-License-Identifier: MIT
+#include "sim/torso.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "sim/ode_init.hpp"
+#include "sim/scene_util.hpp"
+
+namespace xcsrr::sim {
+
+namespace {
+
+double clampd(double v, double lo, double hi) { return std::min(hi, std::max(lo, v)); }
+
+void check_params(const TorsoParams& p) {
+  const double pos[] = {p.dt, p.gravity, p.base_mass, p.column_mass, p.mass_x, p.mass_y,
+                        p.mass_z, p.stroke_x, p.stroke_y, p.stroke_z, p.motor_kp,
+                        p.motor_vmax, p.motor_fmax, p.yaw_kp, p.yaw_vmax, p.yaw_tmax,
+                        p.reward_scale, p.force_ref, p.disturbance.hold};
+  for (double v : pos) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument("torso parameter must be > 0");
+  }
+  const double any[] = {p.base_height, p.column_height, p.height_x, p.height_y, p.height_z,
+                        p.yaw, p.shoulder_height, p.moment_ref, p.force_weight,
+                        p.disturbance.max, p.disturbance.smooth, p.disturbance.scale,
+                        p.disturbance.f_lo, p.disturbance.f_hi};
+  for (double v : any) {
+    if (!std::isfinite(v)) throw std::invalid_argument("torso parameter is not finite");
+  }
+  if (p.substeps < 1 || p.substeps > 1000) throw std::invalid_argument("substeps out of [1, 1000]");
+  if (p.iterations < 0) throw std::invalid_argument("iterations must be >= 0");
+  if (p.force_weight < 0 || p.disturbance.max < 0 || p.disturbance.smooth < 0)
+    throw std::invalid_argument("torso parameter must be >= 0");
+}
+
+}  // namespace
+
+Torso::Torso(const TorsoParams& p, std::uint64_t seed) : p_(p) {
+  check_params(p_);
+  dt_ = p_.dt;
+  na_ = p_.drive_z ? 2 : 1;
+  // Observation bounds: static moment range (mass at a stroke end plus the largest
+  // disturbance moment) and force range, doubled; mass positions within the strokes.
+  const double dmax = p_.disturbance.max * std::max(1.0, std::fabs(p_.disturbance.scale));
+  for (int k = 0; k < na_; ++k) {
+    const bool z = (k == 1);
+    const double m = z ? p_.mass_z : p_.mass_x, s = z ? p_.stroke_z : p_.stroke_x;
+    const double mb = 2.0 * (m * p_.gravity * s + std::fabs(p_.shoulder_height) * dmax);
+    const double fb = 2.0 * std::max(dmax, 1.0);
+    lo_[3 * k] = -mb, hi_[3 * k] = mb;
+    lo_[3 * k + 1] = -fb, hi_[3 * k + 1] = fb;
+    lo_[3 * k + 2] = -s, hi_[3 * k + 2] = s;
+  }
+  reset(seed);
+}
+
+Torso::~Torso() { destroy(); }
+
+void Torso::destroy() {
+  if (world_) dWorldDestroy(world_);
+  world_ = nullptr;
+}
+
+double Torso::moment_ref() const {
+  return p_.moment_ref > 0.0 ? p_.moment_ref
+                             : std::max(1e-9, std::fabs(p_.shoulder_height) * p_.disturbance.max);
+}
+
+void Torso::build() {
+  ensure_ode();
+  destroy();
+  world_ = dWorldCreate();
+  dWorldSetGravity(world_, 0, -p_.gravity, 0);
+  if (p_.iterations > 0) dWorldSetQuickStepNumIterations(world_, p_.iterations);
+  // Bodies: point-like masses with small box inertias.
+  auto body = [&](double m, double y, double lx, double ly, double lz) {
+    dBodyID b = dBodyCreate(world_);
+    dMass ms;
+    dMassSetBoxTotal(&ms, m, lx, ly, lz);
+    dBodySetMass(b, &ms);
+    dBodySetPosition(b, 0, y, 0);
+    return b;
+  };
+  base_ = body(p_.base_mass, p_.base_height, 0.30, 0.20, 0.20);
+  column_ = body(p_.column_mass, p_.column_height, 0.08, 0.30, 0.08);
+  mass_[0] = body(p_.mass_x, p_.height_x, 0.08, 0.08, 0.08);
+  mass_[1] = body(p_.mass_y, p_.height_y, 0.08, 0.08, 0.08);
+  mass_[2] = body(p_.mass_z, p_.height_z, 0.08, 0.08, 0.08);
+  // Hip sensor: fixed joint between the trunk frame and the world, with feedback.
+  hip_ = dJointCreateFixed(world_, nullptr);
+  dJointAttach(hip_, base_, nullptr);
+  dJointSetFixed(hip_);
+  dJointSetFeedback(hip_, &fb_);
+  // Column rotation about the vertical axis.
+  yaw_ = dJointCreateHinge(world_, nullptr);
+  dJointAttach(yaw_, column_, base_);
+  dJointSetHingeAnchor(yaw_, 0, p_.column_height, 0);
+  dJointSetHingeAxis(yaw_, 0, 1, 0);
+  dJointSetHingeParam(yaw_, dParamFMax, p_.yaw_tmax);
+  // Prismatic joints along X, Y, Z with stroke stops.
+  const double strokes[3] = {p_.stroke_x, p_.stroke_y, p_.stroke_z};
+  for (int i = 0; i < 3; ++i) {
+    slider_[i] = dJointCreateSlider(world_, nullptr);
+    dJointAttach(slider_[i], mass_[i], column_);
+    dJointSetSliderAxis(slider_[i], i == 0, i == 1, i == 2);
+    dJointSetSliderParam(slider_[i], dParamLoStop, -strokes[i]);
+    dJointSetSliderParam(slider_[i], dParamHiStop, strokes[i]);
+    dJointSetSliderParam(slider_[i], dParamBounce, 0.0);
+    dJointSetSliderParam(slider_[i], dParamFMax, p_.motor_fmax);
+  }
+}
+
+void Torso::reset(std::uint64_t seed) {
+  build();
+  dx_.reset(p_.disturbance, stream_seed(seed, 0));
+  dz_.reset(p_.disturbance, stream_seed(seed, 2));
+  target_[0] = p_.yaw;
+  target_[1] = target_[2] = target_[3] = 0.0;
+  t_ = 0.0;
+  k_ = 0;
+  reward_ = 0.0;
+  for (int i = 0; i < 3; ++i) dist_[i] = 0.0;
+  // Sensor at rest: the weight and the moments of the masses at their positions.
+  double m = p_.base_mass + p_.column_mass + p_.mass_x + p_.mass_y + p_.mass_z;
+  force_[0] = 0.0, force_[1] = -m * p_.gravity, force_[2] = 0.0;
+  torque_[0] = torque_[1] = torque_[2] = 0.0;
+  reward_ = reward_of(force_, torque_);
+}
+
+void Torso::servo() {
+  // Column yaw servo, then the three linear motors' position servos.
+  const double yerr = target_[0] - dJointGetHingeAngle(yaw_);
+  dJointSetHingeParam(yaw_, dParamVel, clampd(p_.yaw_kp * yerr, -p_.yaw_vmax, p_.yaw_vmax));
+  for (int i = 0; i < 3; ++i) {
+    const double err = target_[i + 1] - dJointGetSliderPosition(slider_[i]);
+    dJointSetSliderParam(slider_[i], dParamVel,
+                         clampd(p_.motor_kp * err, -p_.motor_vmax, p_.motor_vmax));
+  }
+}
+
+double Torso::reward_of(const double* f, const double* tq) const {
+  const double mref = moment_ref();
+  double e2 = 0.0;
+  // X drives the moment about Z; Z drives the moment about X.
+  e2 += (tq[2] / mref) * (tq[2] / mref) + p_.force_weight * (f[0] / p_.force_ref) * (f[0] / p_.force_ref);
+  if (na_ == 2)
+    e2 += (tq[0] / mref) * (tq[0] / mref) +
+          p_.force_weight * (f[2] / p_.force_ref) * (f[2] / p_.force_ref);
+  return p_.reward_scale * std::max(0.0, 1.0 - std::sqrt(e2));
+}
+
+double Torso::step(const double* action) {
+  check_finite(action, na_, "action");
+  ensure_ode();
+  const double strokes[4] = {0.0, p_.stroke_x, p_.stroke_y, p_.stroke_z};
+  for (int k = 0; k < na_; ++k) {
+    const int j = active_[k];
+    target_[j] = clampd(action[k], -1.0, 1.0) * strokes[j];
+  }
+  // The disturbance is held over the control step.
+  const double fx = p_.disturb_x ? dx_.next(dt_) : 0.0;
+  const double fz = p_.disturb_z ? dz_.next(dt_) : 0.0;
+  const double h = dt_ / p_.substeps;
+  const double* c = dBodyGetPosition(base_);
+  double f[3] = {0, 0, 0}, tq[3] = {0, 0, 0};
+  for (int s = 0; s < p_.substeps; ++s) {
+    servo();
+    dBodyAddForceAtPos(column_, fx, 0, fz, 0, p_.shoulder_height, 0);
+    if (p_.iterations > 0) dWorldQuickStep(world_, h); else dWorldStep(world_, h);
+    // Load on the support: minus the joint's force on the frame, and minus its torque
+    // moved from the frame's centre of mass to the hip point (the origin).
+    const double* F = fb_.f1;
+    const double* T = fb_.t1;
+    const double th[3] = {T[0] + c[1] * F[2] - c[2] * F[1], T[1] + c[2] * F[0] - c[0] * F[2],
+                          T[2] + c[0] * F[1] - c[1] * F[0]};
+    for (int i = 0; i < 3; ++i) f[i] -= F[i], tq[i] -= th[i];
+  }
+  for (int i = 0; i < 3; ++i) {
+    force_[i] = f[i] / p_.substeps;
+    torque_[i] = tq[i] / p_.substeps;
+  }
+  check_finite(force_, 3, "hip force");
+  check_finite(torque_, 3, "hip torque");
+  dist_[0] = fx, dist_[1] = 0.0, dist_[2] = fz;
+  t_ += dt_;
+  ++k_;
+  reward_ = reward_of(force_, torque_);
+  return reward_;
+}
+
+void Torso::observe(double* out) const {
+  for (int k = 0; k < na_; ++k) {
+    const bool z = (k == 1);
+    double v[3] = {z ? torque_[0] : torque_[2], z ? force_[2] : force_[0],
+                   dJointGetSliderPosition(slider_[z ? 2 : 0])};
+    for (int i = 0; i < 3; ++i) out[3 * k + i] = clampd(v[i], lo_[3 * k + i], hi_[3 * k + i]);
+  }
+}
+
+void Torso::joint_positions(double* out) const {
+  out[0] = dJointGetHingeAngle(yaw_);
+  for (int i = 0; i < 3; ++i) out[i + 1] = dJointGetSliderPosition(slider_[i]);
+}
+
+void Torso::joint_velocities(double* out) const {
+  out[0] = dJointGetHingeAngleRate(yaw_);
+  for (int i = 0; i < 3; ++i) out[i + 1] = dJointGetSliderPositionRate(slider_[i]);
+}
+
+Scene Torso::scene() const {
+  Scene s;
+  const float frame[4] = {0.55f, 0.57f, 0.62f, 1.0f};
+  const float rail[4] = {0.35f, 0.36f, 0.40f, 1.0f};
+  const float colors[3][4] = {{0.85f, 0.25f, 0.20f, 1.0f}, {0.25f, 0.65f, 0.30f, 1.0f},
+                              {0.20f, 0.40f, 0.85f, 1.0f}};
+  // Hip sensor plate and trunk frame.
+  s.push_back(make_cylinder(0, 0.0, 0, 1, 0.09, 0.03, rail));
+  s.push_back(make_box(dBodyGetPosition(base_), dBodyGetRotation(base_), 0.30, 0.20, 0.20, frame));
+  // Rotating column up to the shoulder.
+  const double* cp = dBodyGetPosition(column_);
+  s.push_back(make_cylinder(cp[0], 0.5 * (p_.base_height + p_.shoulder_height), cp[2], 1, 0.03,
+                            p_.shoulder_height - p_.base_height, frame));
+  // Rails (the strokes) and the sliding masses.
+  const double strokes[3] = {p_.stroke_x, p_.stroke_y, p_.stroke_z};
+  const double heights[3] = {p_.height_x, p_.height_y, p_.height_z};
+  const double* R = dBodyGetRotation(column_);
+  for (int i = 0; i < 3; ++i) {
+    double ext[3] = {0.02, 0.02, 0.02};
+    ext[i] = 2.0 * strokes[i] + 0.1;
+    const double pc[3] = {cp[0], heights[i], cp[2]};
+    s.push_back(make_box(pc, R, ext[0], ext[1], ext[2], rail));
+    const double* mp = dBodyGetPosition(mass_[i]);
+    s.push_back(make_sphere(mp, 0.045, colors[i]));
+  }
+  // Shoulder bar and the disturbance arrow at the shoulder point (0.03 m per N).
+  const double sp[3] = {cp[0], p_.shoulder_height, cp[2]};
+  s.push_back(make_box(sp, R, 0.36, 0.04, 0.06, frame));
+  const float red[4] = {0.95f, 0.55f, 0.05f, 1.0f};
+  if (dist_[0] != 0.0 || dist_[2] != 0.0) {
+    const double k = 0.03;
+    const double tail[3] = {sp[0] - k * dist_[0], sp[1], sp[2] - k * dist_[2]};
+    s.push_back(make_arrow(tail, k * dist_[0], 0.0, k * dist_[2], red));
+  }
+  return s;
+}
+
+}  // namespace xcsrr::sim
