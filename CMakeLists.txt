@@ -62,6 +62,11 @@ if(XCSRR_PYTHON)
     target_link_libraries(_core PRIVATE xcsrr_core)
   endif()
   install(TARGETS _core LIBRARY DESTINATION xcsrr)
+  # Type stubs generated from the compiled module.
+  nanobind_add_stub(_core_stub MODULE _core OUTPUT _core.pyi MARKER_FILE py.typed
+                    PYTHON_PATH $<TARGET_FILE_DIR:_core> DEPENDS _core)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_core.pyi ${CMAKE_CURRENT_BINARY_DIR}/py.typed
+          DESTINATION xcsrr)
 endif()
 
 if(XCSRR_BENCH)

@@ -179,6 +179,35 @@ class XCSRR:
         ``fitness``, ``experience``, ``time_stamp``, ``set_size``, ``numerosity``, ``slot``."""
         return self._core.population()
 
+    def insert(self, gene1: Any, gene2: Any, action: Any, prediction: Optional[float] = None,
+               error: Optional[float] = None, fitness: Optional[float] = None,
+               experience: float = 0.0, numerosity: int = 1, set_size: float = 1.0) -> None:
+        """Add a classifier by hand (seeding, tests). ``gene1, gene2`` are the condition
+        genes in the agent's encoding (lower/upper, or center/spread); unset parameters take
+        the initial values p_I, epsilon_I, F_I. Deletes to stay within N."""
+        g1 = _vector(gene1, self.n_inputs, "gene1")
+        g2 = _vector(gene2, self.n_inputs, "gene2")
+        a = _vector(action, self.n_actions, "action")
+        p = self._params
+        vals = [p.p_init if prediction is None else prediction,
+                p.epsilon_init if error is None else error,
+                p.f_init if fitness is None else fitness, experience, set_size]
+        for name, v in zip(("prediction", "error", "fitness", "experience", "set_size"), vals):
+            if not np.isfinite(float(v)):
+                raise ValueError(f"{name} must be finite")
+        if not 0.0 <= vals[2] <= 1.0:
+            raise ValueError("fitness must be in [0, 1]")
+        if vals[1] < 0 or vals[3] < 0 or vals[4] <= 0:
+            raise ValueError("error and experience must be >= 0, set_size > 0")
+        if not isinstance(numerosity, (int, np.integer)) or not 1 <= numerosity <= p.N:
+            raise ValueError(f"numerosity must be an integer in [1, N={p.N}]")
+        self._core.insert(g1, g2, a, float(vals[0]), float(vals[1]), float(vals[2]),
+                          float(vals[3]), float(self.time), float(vals[4]), int(numerosity))
+
+    def deletion_votes(self) -> np.ndarray:
+        """The deletion vote of every macro-classifier, in ``population()`` order."""
+        return np.array([self._core.deletion_vote(int(s)) for s in self.population()["slot"]])
+
     def stats(self) -> Dict[str, Any]:
         """Last step (|[M]|, clusters, |[A]|, covering) and population summaries."""
         s = dict(self._core.last_stats())

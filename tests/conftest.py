@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: MIT
+import numpy as np
+import pytest
+
+import xcsrr
+
+
+def near(a, b, tol=1e-12):
+    """The one tolerance helper: elementwise |a - b| <= tol * max(1, |b|)."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    return bool(np.all(np.abs(a - b) <= tol * np.maximum(1.0, np.abs(b))))
+
+
+@pytest.fixture
+def bare_agent():
+    """A 1-D agent that never covers (theta_mna = 1) and never runs the GA."""
+    def make(**kw):
+        opts = dict(gamma=0.0, theta_mna=1, theta_ga=1e9, N=50, seed=3)
+        opts.update(kw)
+        return xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.0]], **opts)
+    return make

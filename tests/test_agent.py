@@ -1,0 +1,267 @@
+# SPDX-License-Identifier: MIT
+"""Hand-computed checks of the XCSRR formulas on tiny populations."""
+import numpy as np
+import pytest
+from conftest import near
+
+import xcsrr
+
+
+def test_mam_prediction_and_error(bare_agent):
+    ag = bare_agent(beta=0.2)
+    ag.insert([0.0], [1.0], [0.5], prediction=3.0, error=0.02, fitness=0.01)
+    p, e = 3.0, 0.02
+    for k, r in enumerate([10.0, 4.0, 7.0, 1.0, 9.0, 2.0, 8.0], start=1):
+        ag.act([0.3])
+        ag.reward(r, done=True)
+        lr = 1.0 / k if k < 1.0 / 0.2 else 0.2
+        p = p + lr * (r - p)
+        e = e + lr * (abs(r - p) - e)
+        pop = ag.population()
+        assert near(pop["prediction"][0], p) and near(pop["error"][0], e)
+        assert pop["experience"][0] == k
+    # Exactly 1/beta = 5 experiences switches to beta (5 < 5 is false).
+    assert k >= 5
+
+
+def test_set_size_estimate_uses_numerosity(bare_agent):
+    ag = bare_agent()
+    ag.insert([0.0], [1.0], [0.5], numerosity=3)
+    ag.insert([0.0], [1.0], [0.51], numerosity=2)
+    ag.act([0.5])
+    ag.reward(5.0, done=True)
+    # exp = 1 -> as = as + (5 - as) / 1 = 5 for both.
+    assert np.all(ag.population()["set_size"] == 5.0)
+
+
+def test_accuracy_and_fitness_sharing(bare_agent):
+    e0, alpha, nu, beta = 0.2, 0.1, 5.0, 0.15
+    ag = bare_agent(epsilon_0=e0, alpha=alpha, nu=nu, beta=beta)
+    # Two rules in one cluster; experience high so the learning rate is beta.
+    ag.insert([0.0], [1.0], [0.50], prediction=5.0, error=0.0, fitness=0.3, experience=100, numerosity=2)
+    ag.insert([0.0], [1.0], [0.52], prediction=3.0, error=2.0, fitness=0.6, experience=100, numerosity=1)
+    ag.act([0.5], explore=False)
+    R = 5.0
+    ag.reward(R, done=True)
+    p1 = 5.0 + beta * (R - 5.0)
+    e1 = 0.0 + beta * (abs(R - p1) - 0.0)
+    p2 = 3.0 + beta * (R - 3.0)
+    e2 = 2.0 + beta * (abs(R - p2) - 2.0)
+    k1 = 1.0 if e1 < e0 else alpha * (e1 / e0) ** -nu
+    k2 = 1.0 if e2 < e0 else alpha * (e2 / e0) ** -nu
+    s = k1 * 2 + k2 * 1
+    f1 = 0.3 + beta * (k1 * 2 / s - 0.3)
+    f2 = 0.6 + beta * (k2 * 1 / s - 0.6)
+    pop = ag.population()
+    order = np.argsort(pop["action"][:, 0])
+    assert near(pop["prediction"][order], [p1, p2])
+    assert near(pop["error"][order], [e1, e2])
+    assert near(pop["fitness"][order], [f1, f2])
+
+
+def test_table2_as_printed_uses_beta_gamma_and_signed_error(bare_agent):
+    ag = bare_agent(table2="paper", beta=0.5, gamma=0.0, epsilon_0=0.2)
+    ag.insert([0.0], [1.0], [0.5], prediction=5.0, error=1.0, fitness=0.5, experience=100)
+    ag.insert([0.0], [1.0], [0.51], prediction=5.0, error=0.0, fitness=0.5, experience=100)
+    ag.act([0.5], explore=False)
+    ag.reward(2.0, done=True)
+    p = 5.0 + 0.5 * (2.0 - 5.0)
+    e_signed = 1.0 + 0.5 * ((2.0 - p) - 1.0)     # no absolute value, as printed
+    pop = ag.population()
+    i = int(np.argmin(np.abs(pop["action"][:, 0] - 0.5)))
+    assert near(pop["error"][i], e_signed)
+    # k = beta (e/e0)^-gamma with gamma = 0 -> k = beta for an inaccurate rule.
+    e_other = 0.0 + 0.5 * ((2.0 - p) - 0.0)      # -0.75 < e0 -> k = 1
+    k1 = 0.5 if e_signed >= 0.2 else 1.0
+    k2 = 0.5 if e_other >= 0.2 else 1.0
+    assert near(pop["fitness"][i], 0.5 + 0.5 * (k1 / (k1 + k2) - 0.5))
+
+
+def test_prediction_array_and_mean_action(bare_agent):
+    ag = bare_agent(cluster_threshold=0.1)
+    # Cluster A: actions 0.10 (n=1) and 0.12 (n=3), PA = (6*0.2 + 4*0.6)/0.8 = 4.5.
+    ag.insert([0.0], [1.0], [0.10], prediction=6.0, fitness=0.2, numerosity=1)
+    ag.insert([0.0], [1.0], [0.12], prediction=4.0, fitness=0.6, numerosity=3)
+    # Cluster B: action 0.9, PA = 4.4.
+    ag.insert([0.0], [1.0], [0.90], prediction=4.4, fitness=0.5)
+    a = ag.act([0.5], explore=False, learn=False)
+    assert near(a, [(0.10 * 1 + 0.12 * 3) / 4])
+    st = ag.stats()
+    assert st["clusters"] == 2 and st["action_set_size"] == 2 and st["match_size"] == 3
+
+
+def test_explore_roulette_follows_prediction_array(bare_agent):
+    ag = bare_agent(cluster_threshold=0.05)
+    ag.insert([0.0], [1.0], [0.1], prediction=1.0, fitness=0.5)
+    ag.insert([0.0], [1.0], [0.9], prediction=3.0, fitness=0.5)
+    picks = np.array([ag.act([0.5], explore=True, learn=False)[0] for _ in range(4000)])
+    share = np.mean(picks > 0.5)
+    assert abs(share - 0.75) < 0.03  # roulette: 3 / (1 + 3)
+
+
+def test_deletion_vote(bare_agent):
+    ag = bare_agent(N=100, theta_del=20, delta=0.1)
+    ag.insert([0.0], [1.0], [0.1], fitness=0.5, experience=30, set_size=4.0, numerosity=2)
+    ag.insert([0.0], [1.0], [0.2], fitness=0.001, experience=30, set_size=3.0, numerosity=1)
+    ag.insert([0.0], [1.0], [0.3], fitness=0.001, experience=10, set_size=5.0, numerosity=1)
+    fbar = (0.5 + 0.001 + 0.001) / 4
+    votes = ag.deletion_votes()
+    assert near(votes, [4.0 * 2, 3.0 * 1 * fbar / 0.001, 5.0 * 1], 1e-12)
+
+
+def test_population_never_exceeds_n():
+    ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], N=40, theta_mna=30, gamma=0.0, seed=5, theta_ga=5)
+    rng = np.random.default_rng(1)
+    for _ in range(300):
+        ag.act([rng.uniform()])
+        ag.reward(rng.uniform(0, 10), done=True)
+        assert ag.stats()["micro_size"] <= 40
+        assert int(ag.population()["numerosity"].sum()) == ag.stats()["micro_size"]
+
+
+def test_ga_trigger_timestamps():
+    ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], N=200, theta_mna=2, theta_ga=3, gamma=0.0, seed=2,
+                     p_hash=1.0, cluster_threshold=1.5)
+    # p_hash = 1 and one all-embracing cluster: every rule is in [A] at every step.
+    # Covering at t = 1 stamps ts = 1; the GA runs once t - mean(ts) > 3, at t = 5.
+    for t in range(1, 5):
+        ag.act([0.5])
+        ag.reward(5.0, done=True)
+        assert ag.stats()["micro_size"] == 2
+    ag.act([0.5])
+    ag.reward(5.0, done=True)
+    pop = ag.population()
+    assert int(pop["numerosity"].sum()) == 4
+    assert np.all(pop["time_stamp"] == 5)
+
+
+def test_ga_periodic_trigger():
+    ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], N=200, theta_mna=2, theta_ga=2, gamma=0.0, seed=2,
+                     p_hash=1.0, cluster_threshold=1.5, ga_trigger="periodic")
+    sizes = []
+    for _ in range(6):
+        ag.act([0.5])
+        ag.reward(5.0, done=True)
+        sizes.append(ag.stats()["micro_size"])
+    assert sizes == [2, 4, 4, 6, 6, 8]
+
+
+def test_covering_numerosity_mode():
+    ag = xcsrr.XCSRR([[0, 1], [-2, 2]], [[-1, 1]], theta_mna=7, seed=0, p_hash=0.0, r0=0.3)
+    x = np.array([0.2, -1.0])
+    ag.act(x)
+    pop = ag.population()
+    assert int(pop["numerosity"].sum()) == 7 and ag.stats()["covered"] == 7
+    assert np.all(pop["lower"] <= x) and np.all(x <= pop["upper"])
+    width = (pop["upper"] - pop["lower"]) / np.array([1.0, 4.0])
+    assert np.all(width <= 2 * 0.3 + 1e-12)
+    assert np.all(pop["prediction"] == 3.0) and np.all(pop["error"] == 0.02)
+    assert np.all(pop["fitness"] == 0.01) and np.all(pop["experience"] == 0)
+    assert np.all(np.abs(pop["action"]) <= 1)
+
+
+def test_covering_dont_care():
+    ag = xcsrr.XCSRR([[0, 1], [-2, 2]], [[-1, 1]], theta_mna=5, seed=0, p_hash=1.0)
+    ag.act([0.5, 0.5])
+    pop = ag.population()
+    assert np.all(pop["lower"] == [0, -2]) and np.all(pop["upper"] == [1, 2])
+
+
+def test_covering_cluster_mode_terminates_and_spreads():
+    ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], theta_mna=25, mna_mode="clusters",
+                     cluster_threshold=0.05, max_cover=8, seed=4)
+    ag.act([0.5])
+    assert ag.stats()["covered"] <= 8
+    for _ in range(20):
+        ag.act([0.5])
+        ag.reward(1.0, done=True)
+    st = ag.stats()
+    # At most floor(1/0.05) + 1 = 21 clusters can coexist; covering stops there.
+    assert 15 <= st["clusters"] <= 21
+    ag.act([0.5])
+    assert ag.stats()["covered"] == 0 or st["clusters"] < 21
+
+
+def test_center_spread_and_unordered_match():
+    for cond in ("center_spread", "unordered", "lower_upper"):
+        ag = xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]], condition=cond, seed=9, theta_mna=10)
+        rng = np.random.default_rng(0)
+        for _ in range(200):
+            x = rng.uniform(size=3)
+            ag.act(x)
+            ag.reward(float(x.sum()), done=True)
+        pop = ag.population()
+        x = rng.uniform(size=3)
+        ag.act(x, learn=False)
+        matched = np.all((pop["lower"] <= x) & (x <= pop["upper"]), axis=1).sum()
+        assert ag.stats()["match_size"] == matched or ag.stats()["fallback"]
+        if cond == "center_spread":
+            assert near(pop["lower"], pop["gene1"] - pop["gene2"])
+        if cond == "lower_upper":
+            assert np.all(pop["gene1"] <= pop["gene2"])
+
+
+def test_multistep_credit(bare_agent):
+    ag = bare_agent(gamma=0.5, cluster_threshold=0.05)
+    ag.insert([0.0], [0.5], [0.1], prediction=0.0, fitness=0.5, experience=100)
+    ag.insert([0.5], [1.0], [0.9], prediction=8.0, fitness=0.5, experience=100)
+    ag.act([0.2])                 # [A] = rule on [0, 0.5]
+    ag.reward(1.0, done=False)    # pending: credited when the next PA is known
+    assert ag.population()["experience"][0] == 100
+    ag.act([0.8])                 # PA max = 8 -> P = 1 + 0.5 * 8 = 5
+    pop = ag.population()
+    i = int(np.argmin(pop["upper"]))
+    assert pop["experience"][i] == 101
+    assert near(pop["prediction"][i], 0.0 + 0.15 * (5.0 - 0.0))
+    ag.reward(2.0, done=True)     # the episode ends: single-step credit with r
+    j = 1 - i
+    assert near(ag.population()["prediction"][j], 8.0 + 0.15 * (2.0 - 8.0))
+
+
+def test_test_steps_change_nothing():
+    ag = xcsrr.XCSRR([[0, 1], [0, 1]], [[-1, 1], [-1, 1]], seed=11, theta_mna=5, gamma=0.71)
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        ag.act(rng.uniform(size=2))
+        ag.reward(rng.uniform(0, 10))
+    before = ag.to_bytes()
+    twin = ag.copy()
+    for _ in range(50):
+        ag.act(rng.uniform(size=2), explore=True, learn=False)
+        ag.act(rng.uniform(size=2), explore=False, learn=False)
+    ag.predict(rng.uniform(size=(20, 2)))
+    # The test stream is separate; everything the training stream decides is the same.
+    x = rng.uniform(size=2)
+    assert np.array_equal(ag.act(x), twin.act(x))
+    assert np.array_equal(xcsrr.XCSRR.from_bytes(before).population()["prediction"],
+                          twin.population()["prediction"])
+    pop_a, pop_b = ag.population(), twin.population()
+    for k in pop_a:
+        assert np.array_equal(pop_a[k], pop_b[k]), k
+
+
+def test_test_step_fallback_on_empty_match(bare_agent):
+    ag = bare_agent()
+    ag.insert([0.0], [0.2], [0.3], prediction=5.0)
+    ag.insert([0.7], [0.8], [0.9], prediction=5.0)
+    a = ag.act([0.6], explore=False, learn=False)   # nearest condition: [0.7, 0.8]
+    assert near(a, [0.9]) and ag.stats()["fallback"]
+    empty = bare_agent()
+    assert near(empty.act([0.5], learn=False), [0.5])
+
+
+def test_reward_without_act_raises(bare_agent):
+    ag = bare_agent()
+    with pytest.raises(RuntimeError, match="act"):
+        ag.reward(1.0)
+    ag.insert([0.0], [1.0], [0.5])
+    ag.act([0.5])
+    with pytest.raises(ValueError, match="finite"):
+        ag.reward(float("nan"))
+    ag.reward(1.0, done=True)
+
+
+def test_inputs_outside_bounds_are_clipped(bare_agent):
+    ag = bare_agent()
+    ag.insert([0.9], [1.0], [0.7])
+    assert near(ag.act([5.0], learn=False), [0.7])
