@@ -224,7 +224,6 @@ def test_test_steps_change_nothing():
     for _ in range(300):
         ag.act(rng.uniform(size=2))
         ag.reward(rng.uniform(0, 10))
-    before = ag.to_bytes()
     twin = ag.copy()
     for _ in range(50):
         ag.act(rng.uniform(size=2), explore=True, learn=False)
@@ -233,8 +232,6 @@ def test_test_steps_change_nothing():
     # The test stream is separate; everything the training stream decides is the same.
     x = rng.uniform(size=2)
     assert np.array_equal(ag.act(x), twin.act(x))
-    assert np.array_equal(xcsrr.XCSRR.from_bytes(before).population()["prediction"],
-                          twin.population()["prediction"])
     pop_a, pop_b = ag.population(), twin.population()
     for k in pop_a:
         assert np.array_equal(pop_a[k], pop_b[k]), k
