@@ -287,6 +287,58 @@ def test_snapshot_frames_the_plant_and_writes_a_png(tmp_path):
         R.snapshot(object())
 
 
+def test_plant_scene_rows_render_like_primitives():
+    rows = np.zeros((2, 20))
+    rows[0, :] = [0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.6, 0.6, 0.6, *RED]
+    rows[1, :] = [1, 0.6, 0.6, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.2, 0, 0, 0, 1, 0, 1]
+    prims = [
+        box(),
+        {"kind": "sphere", "pos": (0.6, 0.6, 0), "size": (0.2, 0, 0), "rgba": (0, 1, 0, 1)},
+    ]
+    r = plain_renderer()
+    assert np.array_equal(
+        R.render_scene(rows, FRONT, renderer=r), R.render_scene(prims, FRONT, renderer=r)
+    )
+    with pytest.raises(ValueError, match="20"):
+        R.render_scene(rows[:, :19], FRONT, renderer=r)
+
+
+class RowsPlant:
+    def scene_array(self):
+        rows = np.zeros((1, 20))
+        rows[0, :] = [0, 0, 1, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.4, 0.4, 0.4, *RED]
+        return rows
+
+
+def test_snapshot_takes_scene_array_from_a_plant():
+    img = R.snapshot(RowsPlant(), width=320, height=240)
+    ref = R.snapshot(FakePlant(), width=320, height=240)
+    assert np.array_equal(img, ref)
+
+
+@pytest.mark.parametrize("name", ["Torso", "BallScrew"])
+def test_snapshot_of_the_simulated_plants_shows_their_parts(name, tmp_path):
+    from xcsrr import _core
+
+    plant = getattr(_core, name)()
+    rows = plant.scene_array()
+    img = R.snapshot(plant, tmp_path / "p.png", width=320, height=240)
+    assert img.shape == (240, 320, 3)
+    assert np.array_equal(decode_png((tmp_path / "p.png").read_bytes()), img)
+    # Framed: the middle of the picture is mechanism, not background.
+    bg = np.array([round(c * 255) for c in R.Renderer(8, 8).background], dtype=np.uint8)
+    middle = img[90:150, 120:200]
+    assert np.mean(np.any(middle != bg, axis=-1)) > 0.5
+    # Each saturated colour of the scene shows up somewhere.
+    for rgba in rows[:, 16:20]:
+        if rgba.max() - rgba.min() > 0.5:
+            c = np.argmax(rgba[:3])
+            others = [k for k in range(3) if k != c]
+            px = img.astype(int)
+            hit = (px[..., c] > 100) & np.all(px[..., others] < px[..., c : c + 1] - 60, axis=-1)
+            assert hit.sum() > 20
+
+
 @pytest.mark.parametrize(
     "scene",
     [

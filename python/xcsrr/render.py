@@ -60,13 +60,27 @@ def _array(value, name: str, shape: tuple[int, ...], dtype) -> np.ndarray:
 def scene_arrays(scene) -> dict[str, np.ndarray]:
     """Convert a scene to parallel arrays.
 
-    ``scene`` is a mapping with arrays ``kind`` (n,), ``pos`` (n, 3), ``size`` (n, 3) and
+    ``scene`` is an (n, 20) array of rows kind, pos[3], rot[9] (row-major), size[3],
+    rgba[4] (a plant's ``scene_array()``); or a mapping with arrays ``kind`` (n,), ``pos`` (n, 3), ``size`` (n, 3) and
     optionally ``rot`` (n, 3, 3, body-to-world) and ``rgba`` (n, 4, in [0, 1]); or a
     sequence of ``Primitive`` objects or of mappings with keys ``kind``, ``pos``, ``size``
     and optionally ``rot``, ``rgba``. Kinds are codes of ``KINDS`` or their names.
     Returns a dict of those five arrays (int32, float64, float64, float64, float32).
     Raises ValueError for wrong shapes or unknown kinds, TypeError for other types.
     """
+    if isinstance(scene, np.ndarray) and scene.dtype != object:
+        # Rows as a plant's scene_array(): kind, pos[3], rot[9] (row-major), size[3], rgba[4].
+        if scene.ndim != 2 or scene.shape[1] != 20:
+            raise ValueError(f"a scene array must have shape (n, 20), got {scene.shape}")
+        return scene_arrays(
+            {
+                "kind": scene[:, 0],
+                "pos": scene[:, 1:4],
+                "rot": scene[:, 4:13].reshape(-1, 3, 3),
+                "size": scene[:, 13:16],
+                "rgba": scene[:, 16:20],
+            }
+        )
     if isinstance(scene, Mapping):
         kinds = scene.get("kind")
         if kinds is None:
@@ -252,19 +266,18 @@ def save_png(path, rgb) -> str:
 
 
 def _scene_of(obj):
-    # Walks Gymnasium wrappers and environments down to something with scene().
-    seen = 0
-    while not callable(getattr(obj, "scene", None)):
-        seen += 1
+    # Walks Gymnasium wrappers and environments down to a plant with scene_array().
+    for _ in range(16):
+        for name in ("scene_array", "scene"):
+            if callable(getattr(obj, name, None)):
+                return getattr(obj, name)()
         nxt = getattr(obj, "plant", None)
         if nxt is None and getattr(obj, "unwrapped", obj) is not obj:
             nxt = obj.unwrapped
-        if nxt is None or seen > 16:
-            raise ValueError(
-                f"{type(obj).__name__} has no scene(): pass a plant or an environment of one"
-            )
+        if nxt is None:
+            break
         obj = nxt
-    return obj.scene()
+    raise ValueError(f"{type(obj).__name__} has no scene: pass a plant or an environment of one")
 
 
 def snapshot(
