@@ -14,31 +14,71 @@ namespace xcsrr::bindings {
 using Points = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
 using Weights = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 
+// Shapes are checked here; values (NaN, weights > 0) in python/xcsrr/cluster.py.
+static const double* weights_of(const std::optional<Weights>& w, size_t n) {
+  if (!w) return nullptr;
+  if (w->shape(0) != n) throw nb::value_error("weights must have one entry per point");
+  return w->data();
+}
+
 void bind_cluster(nb::module_& m) {
   m.def(
       "linkage",
-      [](const Eigen::Ref<const RowMatrix>& points, const std::string& method) {
+      [](Points points, const std::string& method, std::optional<Weights> weights) {
         const Linkage l = linkage_from_string(method);
-        nb::gil_scoped_release release;
-        return linkage(points, l);
+        const int n = static_cast<int>(points.shape(0));
+        const int dim = static_cast<int>(points.shape(1));
+        const double* w = weights_of(weights, points.shape(0));
+        RowMatrix Z(n > 0 ? n - 1 : 0, 4);
+        {
+          nb::gil_scoped_release release;
+          Clusterer c;
+          c.linkage(points.data(), n, dim, w, l, Z.data());
+        }
+        return Z;
       },
-      nb::arg("points"), nb::arg("method"));
+      nb::arg("points"), nb::arg("method"), nb::arg("weights").none());
   m.def(
       "cluster_actions",
       [](Points points, double threshold, const std::string& method, std::optional<Weights> weights) {
         const Linkage l = linkage_from_string(method);
         const int n = static_cast<int>(points.shape(0));
         const int dim = static_cast<int>(points.shape(1));
+        const double* w = weights_of(weights, points.shape(0));
         int* labels = new int[n > 0 ? n : 1];
         nb::capsule owner(labels, [](void* p) noexcept { delete[] static_cast<int*>(p); });
         {
           nb::gil_scoped_release release;
           Clusterer c;
-          c.cut(points.data(), n, dim, weights ? weights->data() : nullptr, threshold, l, labels);
+          c.cut(points.data(), n, dim, w, threshold, l, labels);
         }
         return nb::ndarray<nb::numpy, int, nb::ndim<1>>(labels, {static_cast<size_t>(n)}, owner);
       },
       nb::arg("points"), nb::arg("threshold"), nb::arg("method"), nb::arg("weights").none());
+  m.def(
+      "adaptive_threshold",
+      [](Points points, double base, double k, std::optional<Weights> weights) {
+        const double* w = weights_of(weights, points.shape(0));
+        return adaptive_threshold(points.data(), w, static_cast<int>(points.shape(0)),
+                                  static_cast<int>(points.shape(1)), base, k);
+      },
+      nb::arg("points"), nb::arg("base"), nb::arg("k"), nb::arg("weights").none());
+  // Repeated cuts on one reused workspace (benchmarks: the agent's per-step cost).
+  m.def(
+      "_cut_repeat",
+      [](Points points, double threshold, const std::string& method, int repeats) {
+        const Linkage l = linkage_from_string(method);
+        const int n = static_cast<int>(points.shape(0));
+        const int dim = static_cast<int>(points.shape(1));
+        std::vector<int> labels(n > 0 ? n : 1);
+        int k = 0;
+        nb::gil_scoped_release release;
+        Clusterer c;
+        for (int r = 0; r < repeats; ++r)
+          k = c.cut(points.data(), n, dim, nullptr, threshold, l, labels.data());
+        return k;
+      },
+      nb::arg("points"), nb::arg("threshold"), nb::arg("method"), nb::arg("repeats"));
 }
 
 }  // namespace xcsrr::bindings

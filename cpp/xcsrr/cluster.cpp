@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "xcsrr/cluster.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 
 namespace xcsrr {
@@ -30,114 +32,407 @@ const char* linkage_name(Linkage method) {
 
 namespace {
 
-// Generic agglomeration on an explicit distance matrix (first correct version: O(n^3)).
-// Calls merge(a, b, d) for each merge of the two active clusters a < b at distance d;
-// the merged cluster keeps slot a. Stops when the nearest pair is farther than stop.
-template <class OnMerge>
-void agglomerate(const double* points, int n, int dim, const double* weights, Linkage method,
-                 double stop, std::vector<double>& centers, std::vector<double>& size,
-                 std::vector<double>& dist, std::vector<int>& active, OnMerge&& merge) {
-  centers.assign(points, points + static_cast<std::size_t>(n) * dim);
-  size.resize(n);
-  for (int i = 0; i < n; ++i) size[i] = weights ? weights[i] : 1.0;
-  dist.resize(static_cast<std::size_t>(n) * n);
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      double s = 0.0;
-      for (int k = 0; k < dim; ++k) {
-        const double d = points[i * dim + k] - points[j * dim + k];
-        s += d * d;
-      }
-      dist[static_cast<std::size_t>(i) * n + j] = std::sqrt(s);
-    }
-  active.resize(n);
-  for (int i = 0; i < n; ++i) active[i] = 1;
-  auto D = [&](int i, int j) -> double& {
-    return i < j ? dist[static_cast<std::size_t>(i) * n + j] : dist[static_cast<std::size_t>(j) * n + i];
-  };
-  for (int step = 0; step < n - 1; ++step) {
-    int ba = -1, bb = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < n; ++i) {
-      if (!active[i]) continue;
-      for (int j = i + 1; j < n; ++j) {
-        if (!active[j]) continue;
-        const double d = dist[static_cast<std::size_t>(i) * n + j];
-        if (d < best) { best = d; ba = i; bb = j; }
-      }
-    }
-    if (ba < 0 || best > stop) return;
-    merge(ba, bb, best);
-    const double sa = size[ba], sb = size[bb];
-    if (method == Linkage::Median || method == Linkage::Centroid) {
-      const double wa = method == Linkage::Median ? 0.5 : sa / (sa + sb);
-      for (int k = 0; k < dim; ++k)
-        centers[ba * dim + k] = wa * centers[ba * dim + k] + (1.0 - wa) * centers[bb * dim + k];
-    }
-    active[bb] = 0;
-    for (int i = 0; i < n; ++i) {
-      if (!active[i] || i == ba) continue;
-      double d;
-      if (method == Linkage::Median || method == Linkage::Centroid) {
-        double s = 0.0;
-        for (int k = 0; k < dim; ++k) {
-          const double e = centers[ba * dim + k] - centers[i * dim + k];
-          s += e * e;
-        }
-        d = std::sqrt(s);
-      } else if (method == Linkage::Single) {
-        d = std::min(D(i, ba), D(i, bb));
-      } else if (method == Linkage::Complete) {
-        d = std::max(D(i, ba), D(i, bb));
-      } else {
-        d = (sa * D(i, ba) + sb * D(i, bb)) / (sa + sb);
-      }
-      D(i, ba) = d;
-    }
-    size[ba] = sa + sb;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Key order of candidate merges: distance, then the lowest member indices of the pair.
+inline bool key_less(double d1, int a1, int b1, double d2, int a2, int b2) {
+  if (d1 != d2) return d1 < d2;
+  if (a1 != a2) return a1 < a2;
+  return b1 < b2;
+}
+
+inline double distance(const double* a, const double* b, int dim) {
+  if (dim == 1) return std::fabs(a[0] - b[0]);
+  double s = 0.0;
+  for (int k = 0; k < dim; ++k) {
+    const double e = a[k] - b[k];
+    s += e * e;
   }
+  return std::sqrt(s);
+}
+
+// Moves a towards b by fraction f (b's share of the weight), per coordinate within [a, b].
+inline void merge_center(double* a, const double* b, int dim, double f) {
+  for (int k = 0; k < dim; ++k) {
+    const double lo = std::min(a[k], b[k]), hi = std::max(a[k], b[k]);
+    a[k] = std::min(hi, std::max(lo, a[k] + (b[k] - a[k]) * f));
+  }
+}
+
+inline std::size_t condensed(int n, int i, int j) {
+  return static_cast<std::size_t>(i) * n - static_cast<std::size_t>(i) * (i + 1) / 2 +
+         static_cast<std::size_t>(j - i - 1);
+}
+
+inline unsigned cell_hash(const int* c, int g) {
+  static constexpr unsigned kPrimes[3] = {73856093u, 19349663u, 83492791u};
+  unsigned h = 0;
+  for (int k = 0; k < g; ++k) h ^= static_cast<unsigned>(c[k]) * kPrimes[k];
+  return h;
 }
 
 }  // namespace
 
-RowMatrix linkage(const Eigen::Ref<const RowMatrix>& points, Linkage method) {
-  const int n = static_cast<int>(points.rows());
-  const int dim = static_cast<int>(points.cols());
-  RowMatrix Z(n > 0 ? n - 1 : 0, 4);
-  if (n < 2) return Z;
-  RowMatrix P = points;  // contiguous copy
-  std::vector<double> centers, size, dist;
-  std::vector<int> active;
-  std::vector<int> id(n);
-  std::vector<double> count(n, 1.0);
-  for (int i = 0; i < n; ++i) id[i] = i;
-  int row = 0;
-  agglomerate(P.data(), n, dim, nullptr, method, std::numeric_limits<double>::infinity(),
-              centers, size, dist, active, [&](int a, int b, double d) {
-                const int ia = std::min(id[a], id[b]), ib = std::max(id[a], id[b]);
-                Z(row, 0) = ia;
-                Z(row, 1) = ib;
-                Z(row, 2) = d;
-                Z(row, 3) = count[a] + count[b];
-                count[a] += count[b];
-                id[a] = n + row;
-                ++row;
-              });
-  return Z;
+int Clusterer::find(int i) {
+  while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
+  return i;
+}
+
+// Min-heap of candidate merges; compacts stale entries instead of growing past 4n + 16.
+void Clusterer::heap_push(const Entry& e, int n) {
+  auto greater = [](const Entry& x, const Entry& y) {
+    return key_less(y.d, y.s1, y.s2, x.d, x.s1, x.s2);
+  };
+  if (heap_.size() >= static_cast<std::size_t>(4 * n + 16)) {
+    std::size_t keep = 0;
+    for (const Entry& x : heap_)
+      if (alive_[x.c] && x.stamp == stamp_[x.c]) heap_[keep++] = x;
+    heap_.resize(keep);
+    std::make_heap(heap_.begin(), heap_.end(), greater);
+  }
+  heap_.push_back(e);
+  std::push_heap(heap_.begin(), heap_.end(), greater);
+}
+
+// Hash grid over the first g <= 3 coordinates, cell side h >= t: all points within t of
+// a point lie in its 3^g neighbouring cells. g = 0 (one cell) when t is infinite or
+// spans the data.
+void Clusterer::grid_build(const double* points, int n, int dim, double t) {
+  const int g = std::min(dim, 3);
+  double span = 0.0;
+  for (int k = 0; k < g; ++k) {
+    double lo = kInf, hi = -kInf;
+    for (int i = 0; i < n; ++i) {
+      lo = std::min(lo, points[i * dim + k]);
+      hi = std::max(hi, points[i * dim + k]);
+    }
+    lo_[k] = lo;
+    span = std::max(span, hi - lo);
+  }
+  g_ = (std::isfinite(t) && span > 0.0 && t < span) ? g : 0;
+  h_ = std::max(t, span / 1048576.0);
+  unsigned buckets = 16;
+  while (buckets < 2u * static_cast<unsigned>(n)) buckets <<= 1;
+  mask_ = buckets - 1;
+  head_.assign(buckets, -1);
+  cell_.resize(static_cast<std::size_t>(n) * 3);
+  next_.resize(n);
+  prev_.resize(n);
+}
+
+void Clusterer::grid_insert(int i, const double* p) {
+  int* c = &cell_[static_cast<std::size_t>(i) * 3];
+  for (int k = 0; k < g_; ++k) c[k] = static_cast<int>(std::floor((p[k] - lo_[k]) / h_));
+  const unsigned b = cell_hash(c, g_) & mask_;
+  prev_[i] = -1;
+  next_[i] = head_[b];
+  if (head_[b] >= 0) prev_[head_[b]] = i;
+  head_[b] = i;
+}
+
+void Clusterer::grid_remove(int i) {
+  if (prev_[i] >= 0) {
+    next_[prev_[i]] = next_[i];
+  } else {
+    head_[cell_hash(&cell_[static_cast<std::size_t>(i) * 3], g_) & mask_] = next_[i];
+  }
+  if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
+}
+
+// Calls f(j) once for every member of the cells around p.
+template <class F>
+void Clusterer::grid_visit(const double* p, F&& f) const {
+  if (g_ == 0) {
+    for (int j = head_[0]; j >= 0; j = next_[j]) f(j);
+    return;
+  }
+  int base[3], c[3];
+  for (int k = 0; k < g_; ++k) base[k] = static_cast<int>(std::floor((p[k] - lo_[k]) / h_));
+  int total = 1;
+  for (int k = 0; k < g_; ++k) total *= 3;
+  for (int o = 0; o < total; ++o) {
+    int r = o;
+    for (int k = 0; k < g_; ++k) {
+      c[k] = base[k] + r % 3 - 1;
+      r /= 3;
+    }
+    for (int j = head_[cell_hash(c, g_) & mask_]; j >= 0; j = next_[j]) {
+      const int* cj = &cell_[static_cast<std::size_t>(j) * 3];
+      bool same = true;
+      for (int k = 0; k < g_; ++k) same = same && cj[k] == c[k];
+      if (same) f(j);
+    }
+  }
+}
+
+// 1-D median/centroid: clusters stay contiguous in sorted order, so the nearest pair is
+// an adjacent one; a heap of adjacent pairs gives O(n log n). Equal values are ordered by
+// index, so the lexicographic tie rule also picks an adjacent pair.
+template <class OnMerge>
+void Clusterer::centers_1d(const double* x, int n, const double* w, double t, bool median,
+                           OnMerge&& merge) {
+  order_.resize(n);
+  std::iota(order_.begin(), order_.end(), 0);
+  std::sort(order_.begin(), order_.end(),
+            [x](int a, int b) { return x[a] < x[b] || (x[a] == x[b] && a < b); });
+  centers_.resize(n);
+  size_.resize(n);
+  slot_.resize(n);
+  left_.resize(n);
+  right_.resize(n);
+  alive_.assign(n, 1);
+  ver_.assign(n, 0);
+  stamp_.assign(n, 0);
+  for (int p = 0; p < n; ++p) {
+    centers_[p] = x[order_[p]];
+    size_[p] = w ? w[order_[p]] : 1.0;
+    slot_[p] = order_[p];
+    left_[p] = p - 1;
+    right_[p] = p + 1 < n ? p + 1 : -1;
+  }
+  heap_.clear();
+  heap_.reserve(static_cast<std::size_t>(4 * n + 16));
+  // Entry c is the left position of the pair, stamp its version then.
+  auto push = [&](int p) {
+    const int q = right_[p];
+    const double d = centers_[q] - centers_[p];
+    if (!(d <= t)) return;
+    stamp_[p] = ver_[p];
+    heap_push({d, std::min(slot_[p], slot_[q]), std::max(slot_[p], slot_[q]), p, ver_[p]}, n);
+  };
+  for (int p = 0; p + 1 < n; ++p) push(p);
+  auto greater = [](const Entry& a, const Entry& b) {
+    return key_less(b.d, b.s1, b.s2, a.d, a.s1, a.s2);
+  };
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), greater);
+    const Entry e = heap_.back();
+    heap_.pop_back();
+    const int p = e.c;
+    if (!alive_[p] || ver_[p] != e.stamp) continue;
+    const int q = right_[p];
+    merge(e.s1, e.s2, e.d);
+    // The merged cluster keeps position p; the lower slot is the reference end.
+    const double f = median ? 0.5 : size_[q] / (size_[p] + size_[q]);
+    const double g = median ? 0.5 : size_[p] / (size_[p] + size_[q]);
+    if (slot_[p] < slot_[q]) {
+      merge_center(&centers_[p], &centers_[q], 1, f);
+    } else {
+      double c = centers_[q];
+      merge_center(&c, &centers_[p], 1, g);
+      centers_[p] = c;
+    }
+    size_[p] += size_[q];
+    slot_[p] = std::min(slot_[p], slot_[q]);
+    alive_[q] = 0;
+    const int r = right_[q];
+    right_[p] = r;
+    if (r >= 0) left_[r] = p;
+    ++ver_[p];
+    const int l = left_[p];
+    if (l >= 0) {
+      ++ver_[l];
+      push(l);
+    }
+    if (r >= 0) push(p);
+  }
+}
+
+// Median/centroid in any dimension: the generic algorithm with nearest-neighbour caching
+// (lower bounds in a heap, re-checked when popped), neighbours taken from the grid.
+template <class OnMerge>
+void Clusterer::centers_grid(const double* points, int n, int dim, const double* w, double t,
+                             bool median, OnMerge&& merge) {
+  centers_.assign(points, points + static_cast<std::size_t>(n) * dim);
+  size_.resize(n);
+  for (int i = 0; i < n; ++i) size_[i] = w ? w[i] : 1.0;
+  alive_.assign(n, 1);
+  ver_.assign(n, 0);
+  stamp_.assign(n, 0);
+  nnver_.assign(n, 0);
+  nn_.assign(n, -1);
+  nnd_.assign(n, kInf);
+  heap_.clear();
+  heap_.reserve(static_cast<std::size_t>(4 * n + 16));
+  grid_build(points, n, dim, t);
+  for (int i = 0; i < n; ++i) grid_insert(i, &centers_[static_cast<std::size_t>(i) * dim]);
+  auto C = [&](int i) { return &centers_[static_cast<std::size_t>(i) * dim]; };
+  // Nearest cluster of c within t by key; with update, also offers c to each neighbour.
+  auto scan = [&](int c, bool update) {
+    double bd = kInf;
+    int bj = -1;
+    grid_visit(C(c), [&](int j) {
+      if (j == c) return;
+      const double d = distance(C(c), C(j), dim);
+      if (!(d <= t)) return;
+      const int s1 = std::min(c, j), s2 = std::max(c, j);
+      if (bj < 0 || key_less(d, s1, s2, bd, std::min(c, bj), std::max(c, bj))) {
+        bd = d;
+        bj = j;
+      }
+      if (update && (nn_[j] < 0 || key_less(d, s1, s2, nnd_[j], std::min(j, nn_[j]),
+                                            std::max(j, nn_[j])))) {
+        nn_[j] = c;
+        nnd_[j] = d;
+        nnver_[j] = ver_[c];
+        heap_push({d, s1, s2, j, ++stamp_[j]}, n);
+      }
+    });
+    nn_[c] = bj;
+    nnd_[c] = bd;
+    ++stamp_[c];
+    if (bj >= 0) {
+      nnver_[c] = ver_[bj];
+      heap_push({bd, std::min(c, bj), std::max(c, bj), c, stamp_[c]}, n);
+    }
+  };
+  for (int i = 0; i < n; ++i) scan(i, false);
+  auto greater = [](const Entry& a, const Entry& b) {
+    return key_less(b.d, b.s1, b.s2, a.d, a.s1, a.s2);
+  };
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), greater);
+    const Entry e = heap_.back();
+    heap_.pop_back();
+    const int c = e.c;
+    if (!alive_[c] || e.stamp != stamp_[c]) continue;
+    const int j = nn_[c];
+    if (!alive_[j] || ver_[j] != nnver_[c]) {
+      scan(c, false);
+      continue;
+    }
+    const int a = std::min(c, j), b = std::max(c, j);
+    merge(a, b, e.d);
+    grid_remove(a);
+    grid_remove(b);
+    merge_center(C(a), C(b), dim, median ? 0.5 : size_[b] / (size_[a] + size_[b]));
+    size_[a] += size_[b];
+    alive_[b] = 0;
+    ++ver_[a];
+    ++ver_[b];
+    ++stamp_[b];
+    grid_insert(a, C(a));
+    scan(a, true);
+  }
+}
+
+// Complete, average (and single for full dendrograms) on a condensed distance matrix with
+// Lance-Williams updates (SciPy's formulas); exact one-sided nearest neighbours
+// (j > i, lowest j on ties), global minimum by lowest i: O(n^2) typical.
+template <class OnMerge>
+void Clusterer::dense(const double* points, int n, int dim, const double* w, double t,
+                      Linkage method, OnMerge&& merge) {
+  dist_.resize(static_cast<std::size_t>(n) * (n - 1) / 2);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      dist_[condensed(n, i, j)] = distance(points + static_cast<std::size_t>(i) * dim,
+                                           points + static_cast<std::size_t>(j) * dim, dim);
+  size_.resize(n);
+  for (int i = 0; i < n; ++i) size_[i] = (w && method == Linkage::Average) ? w[i] : 1.0;
+  alive_.assign(n, 1);
+  nn_.assign(n, -1);
+  nnd_.assign(n, kInf);
+  auto D = [&](int i, int j) -> double& {
+    return i < j ? dist_[condensed(n, i, j)] : dist_[condensed(n, j, i)];
+  };
+  auto recompute = [&](int i) {
+    double bd = kInf;
+    int bj = -1;
+    for (int j = i + 1; j < n; ++j) {
+      if (!alive_[j]) continue;
+      const double d = dist_[condensed(n, i, j)];
+      if (bj < 0 || d < bd) {
+        bd = d;
+        bj = j;
+      }
+    }
+    nn_[i] = bj;
+    nnd_[i] = bd;
+  };
+  for (int i = 0; i + 1 < n; ++i) recompute(i);
+  for (int step = 0; step + 1 < n; ++step) {
+    int i = -1;
+    for (int k = 0; k < n; ++k)
+      if (alive_[k] && nn_[k] >= 0 && (i < 0 || nnd_[k] < nnd_[i])) i = k;
+    if (i < 0 || !(nnd_[i] <= t)) return;
+    const int j = nn_[i];
+    const double dij = nnd_[i];
+    merge(i, j, dij);
+    const double si = size_[i], sj = size_[j];
+    for (int k = 0; k < n; ++k) {
+      if (!alive_[k] || k == i || k == j) continue;
+      const double a = D(k, i), b = D(k, j);
+      double d;
+      if (method == Linkage::Single) d = std::min(a, b);
+      else if (method == Linkage::Complete) d = std::max(a, b);
+      else d = (si * a + sj * b) / (si + sj);
+      D(k, i) = d;
+    }
+    size_[i] = si + sj;
+    alive_[j] = 0;
+    for (int k = 0; k < j; ++k) {
+      if (!alive_[k] || k == i) continue;
+      if (nn_[k] == i || nn_[k] == j) {
+        recompute(k);
+      } else if (k < i) {
+        const double d = D(k, i);
+        if (d < nnd_[k] || (d == nnd_[k] && i < nn_[k])) {
+          nn_[k] = i;
+          nnd_[k] = d;
+        }
+      }
+    }
+    recompute(i);
+  }
+}
+
+template <class OnMerge>
+void Clusterer::run(const double* points, int n, int dim, const double* weights, double t,
+                    Linkage method, OnMerge&& merge) {
+  if (n < 2) return;
+  switch (method) {
+    case Linkage::Median:
+    case Linkage::Centroid: {
+      const bool median = method == Linkage::Median;
+      const double* w = median ? nullptr : weights;
+      if (dim == 1) centers_1d(points, n, w, t, median, merge);
+      else centers_grid(points, n, dim, w, t, median, merge);
+      break;
+    }
+    default:
+      dense(points, n, dim, weights, t, method, merge);
+  }
+}
+
+// Single linkage cut: connected components of the graph of pairs within t (grid).
+void Clusterer::single_cut(const double* points, int n, int dim, double t) {
+  grid_build(points, n, dim, t);
+  for (int i = 0; i < n; ++i) grid_insert(i, points + static_cast<std::size_t>(i) * dim);
+  for (int i = 0; i < n; ++i) {
+    const double* p = points + static_cast<std::size_t>(i) * dim;
+    grid_visit(p, [&](int j) {
+      if (j <= i) return;
+      if (!(distance(p, points + static_cast<std::size_t>(j) * dim, dim) <= t)) return;
+      const int a = find(i), b = find(j);
+      if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+    });
+  }
 }
 
 int Clusterer::cut(const double* points, int n, int dim, const double* weights, double threshold,
                    Linkage method, int* labels) {
-  if (n <= 0) return 0;
+  if (n < 0) throw std::invalid_argument("cut: negative number of points");
+  if (dim < 1) throw std::invalid_argument("cut: dimension must be >= 1");
+  if (!(threshold >= 0.0)) throw std::invalid_argument("cut: threshold must be >= 0");
+  if (n == 0) return 0;
   parent_.resize(n);
-  for (int i = 0; i < n; ++i) parent_[i] = i;
-  auto find = [&](int i) {
-    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
-    return i;
-  };
-  const double* w = (method == Linkage::Centroid || method == Linkage::Average) ? weights : nullptr;
-  agglomerate(points, n, dim, w, method, threshold, centers_, size_, dist_, active_,
-              [&](int a, int b, double) { parent_[find(b)] = find(a); });
+  std::iota(parent_.begin(), parent_.end(), 0);
+  if (method == Linkage::Single) {
+    single_cut(points, n, dim, threshold);
+  } else {
+    // Slots are union-find roots: the merged cluster keeps the lower slot.
+    run(points, n, dim, weights, threshold, method, [&](int a, int b, double) { parent_[b] = a; });
+  }
   relabel_.assign(n, -1);
   int k = 0;
   for (int i = 0; i < n; ++i) {
@@ -148,34 +443,98 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   return k;
 }
 
-}  // namespace xcsrr
+void Clusterer::linkage(const double* points, int n, int dim, const double* weights,
+                        Linkage method, double* Z) {
+  if (n < 2) return;
+  const bool weighted = weights && (method == Linkage::Centroid || method == Linkage::Average);
+  id_.resize(n);
+  std::iota(id_.begin(), id_.end(), 0);
+  std::vector<double> count(n);
+  for (int i = 0; i < n; ++i) count[i] = weighted ? weights[i] : 1.0;
+  int row = 0;
+  run(points, n, dim, weights, kInf, method, [&](int a, int b, double d) {
+    double* z = Z + 4 * row;
+    z[0] = std::min(id_[a], id_[b]);
+    z[1] = std::max(id_[a], id_[b]);
+    z[2] = d;
+    z[3] = count[a] + count[b];
+    count[a] += count[b];
+    id_[a] = n + row;
+    ++row;
+  });
+  if (method == Linkage::Median || method == Linkage::Centroid) return;
+  // Reducible methods: stable sort by height and relabel, as SciPy does.
+  std::vector<int> ord(n - 1);
+  std::iota(ord.begin(), ord.end(), 0);
+  std::stable_sort(ord.begin(), ord.end(),
+                   [Z](int a, int b) { return Z[4 * a + 2] < Z[4 * b + 2]; });
+  bool sorted = true;
+  for (int k = 0; k < n - 1; ++k) sorted = sorted && ord[k] == k;
+  if (sorted) return;
+  std::vector<double> copy(Z, Z + 4 * static_cast<std::size_t>(n - 1));
+  std::vector<int> leaf_of(2 * n - 1), uf(2 * n - 1);
+  std::vector<double> cnt(2 * n - 1, 1.0);
+  // Each old cluster id is represented by one of its leaves.
+  for (int i = 0; i < n; ++i) leaf_of[i] = i;
+  for (int k = 0; k < n - 1; ++k) leaf_of[n + k] = leaf_of[static_cast<int>(copy[4 * k])];
+  std::iota(uf.begin(), uf.end(), 0);
+  for (int i = 0; i < n; ++i) cnt[i] = weighted ? weights[i] : 1.0;
+  auto root = [&](int x) {
+    while (uf[x] != x) x = uf[x] = uf[uf[x]];
+    return x;
+  };
+  for (int k = 0; k < n - 1; ++k) {
+    const double* src = &copy[4 * static_cast<std::size_t>(ord[k])];
+    const int x = root(leaf_of[static_cast<int>(src[0])]);
+    const int y = root(leaf_of[static_cast<int>(src[1])]);
+    double* z = Z + 4 * k;
+    z[0] = std::min(x, y);
+    z[1] = std::max(x, y);
+    z[2] = src[2];
+    cnt[n + k] = cnt[x] + cnt[y];
+    z[3] = cnt[n + k];
+    uf[x] = uf[y] = n + k;
+  }
+}
 
-namespace xcsrr {
+RowMatrix linkage(const Eigen::Ref<const RowMatrix>& points, Linkage method,
+                  const double* weights) {
+  const int n = static_cast<int>(points.rows());
+  const int dim = static_cast<int>(points.cols());
+  RowMatrix Z(n > 0 ? n - 1 : 0, 4);
+  if (n < 2) return Z;
+  RowMatrix P = points;  // contiguous copy
+  Clusterer c;
+  c.linkage(P.data(), n, dim, weights, method, Z.data());
+  return Z;
+}
+
+RowMatrix linkage(const Eigen::Ref<const RowMatrix>& points, Linkage method) {
+  return linkage(points, method, nullptr);
+}
 
 double adaptive_threshold(const double* points, const double* weights, int n, int dim,
                           double base, double k) {
-  // First version: the weighted RMS spread of [M]'s actions, shrunk by the cube root of
-  // the matched numerosity, never below half nor above twice the fixed threshold.
-  if (n < 2) return base;
+  if (n < 2 || dim < 1) return base;
   double wsum = 0.0;
-  std::vector<double> mean(dim, 0.0);
-  for (int i = 0; i < n; ++i) {
-    const double w = weights ? weights[i] : 1.0;
-    wsum += w;
-    for (int j = 0; j < dim; ++j) mean[j] += w * points[i * dim + j];
-  }
-  for (int j = 0; j < dim; ++j) mean[j] /= wsum;
+  for (int i = 0; i < n; ++i) wsum += weights ? weights[i] : 1.0;
+  if (!(wsum > 0.0)) return base;
+  // Weighted variance per coordinate (two passes, nothing allocated).
   double var = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double w = weights ? weights[i] : 1.0;
-    for (int j = 0; j < dim; ++j) {
-      const double e = points[i * dim + j] - mean[j];
-      var += w * e * e;
+  for (int j = 0; j < dim; ++j) {
+    double mean = 0.0;
+    for (int i = 0; i < n; ++i) mean += (weights ? weights[i] : 1.0) * points[i * dim + j];
+    mean /= wsum;
+    double v = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double e = points[i * dim + j] - mean;
+      v += (weights ? weights[i] : 1.0) * e * e;
     }
+    var += v / wsum;
   }
-  const double sd = std::sqrt(var / wsum);
-  const double t = k * sd / std::cbrt(wsum);
-  return std::min(2.0 * base, std::max(0.5 * base, t));
+  const double sigma = std::sqrt(var / dim);
+  const double t = k * sigma * std::pow(wsum, -1.0 / (dim + 4));
+  return std::min(4.0 * base, std::max(0.25 * base, t));
 }
 
 }  // namespace xcsrr

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,37 +18,88 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 
 // Full dendrogram in SciPy's format: (n-1) x 4 rows [id_a, id_b, distance, size],
 // ids < n are points, id n + k is the cluster formed at row k. Euclidean distances.
+// Rows are in merge order (ascending except for median/centroid inversions).
 RowMatrix linkage(const Eigen::Ref<const RowMatrix>& points, Linkage method);
+// The same with weights (multiplicities, > 0) used by Centroid and Average; the size
+// column then holds summed weights.
+RowMatrix linkage(const Eigen::Ref<const RowMatrix>& points, Linkage method,
+                  const double* weights);
 
 // Threshold cut with a reusable workspace: no heap allocation once warmed up to the
 // largest (n, dim) seen. Produces the partition of SciPy's
 // fcluster(linkage(points, method), threshold, criterion="distance"): two points share
 // a cluster iff they are joined at a height <= threshold.
+// Merge rule everywhere: the nearest pair of clusters; exact ties go to the pair whose
+// lowest member indices (i, j), i < j, are lexicographically smallest.
 class Clusterer {
  public:
   // points: n rows of dim doubles, row-major. weights: n multiplicities or nullptr
   // (used by Centroid and Average; ignored by Median, Single, Complete).
   // labels: n outputs in [0, k), numbered by first appearance. Returns k.
+  // Throws std::invalid_argument on n < 0, dim < 1 or a NaN / negative threshold.
   int cut(const double* points, int n, int dim, const double* weights, double threshold,
           Linkage method, int* labels);
 
+  // Full dendrogram into Z ((n-1) x 4, row-major, SciPy format).
+  void linkage(const double* points, int n, int dim, const double* weights, Linkage method,
+               double* Z);
+
  private:
-  std::vector<double> centers_;   // n x dim cluster representatives
-  std::vector<double> size_;      // cluster weights
-  std::vector<double> dist_;      // n x n pairwise distances (naive path)
-  std::vector<int> parent_;       // union-find over points
-  std::vector<int> active_;
+  // One candidate merge in a heap: key (d, s1, s2); c owns it, stamp tells if current.
+  struct Entry {
+    double d;
+    int s1, s2;
+    int c;
+    std::uint32_t stamp;
+  };
+  template <class OnMerge>
+  void run(const double* points, int n, int dim, const double* weights, double threshold,
+           Linkage method, OnMerge&& merge);
+  template <class OnMerge>
+  void centers_1d(const double* x, int n, const double* w, double t, bool median,
+                  OnMerge&& merge);
+  template <class OnMerge>
+  void centers_grid(const double* points, int n, int dim, const double* w, double t,
+                    bool median, OnMerge&& merge);
+  template <class OnMerge>
+  void dense(const double* points, int n, int dim, const double* w, double t, Linkage method,
+             OnMerge&& merge);
+  void single_cut(const double* points, int n, int dim, double t);
+  void grid_build(const double* points, int n, int dim, double t);
+  void grid_insert(int i, const double* p);
+  void grid_remove(int i);
+  template <class F>
+  void grid_visit(const double* p, F&& f) const;
+  void heap_push(const Entry& e, int n);
+  int find(int i);
+
+  // Cluster state, indexed by slot (the lowest member index) or sorted position.
+  std::vector<double> centers_;
+  std::vector<double> size_;
+  std::vector<std::uint8_t> alive_;
+  std::vector<std::uint32_t> ver_, stamp_, nnver_;
+  std::vector<int> nn_, order_, left_, right_, slot_;
+  std::vector<double> nnd_;
+  std::vector<double> dist_;  // condensed distance matrix (complete, average)
+  std::vector<Entry> heap_;
+  // Hash grid of cells of side >= threshold over the first g coordinates.
+  int g_ = 0;
+  double h_ = 1.0;
+  double lo_[3] = {0, 0, 0};
+  std::vector<int> cell_, head_, next_, prev_;
+  unsigned mask_ = 0;
+  // Union-find and output bookkeeping.
+  std::vector<int> parent_;
   std::vector<int> relabel_;
+  std::vector<int> id_;
 };
-
-}  // namespace xcsrr
-
-namespace xcsrr {
 
 // Adaptive clustering threshold (the paper's Discussion: "a changeable threshold number
 // based on the action size and the standard deviation of the actions value").
 // points: n x dim scaled actions of [M], weights: numerosities (or nullptr), base: the
-// fixed threshold, k: scale. Returns the threshold to cut at.
+// fixed threshold, k: scale. Returns k * sigma * N^(-1 / (dim + 4)) clamped to
+// [base / 4, 4 * base], sigma the weighted RMS per-dimension standard deviation and N the
+// summed weight (Scott's bandwidth rule); base when n < 2. Allocates nothing.
 double adaptive_threshold(const double* points, const double* weights, int n, int dim,
                           double base, double k);
 
