@@ -277,8 +277,16 @@ Renderer::~Renderer() {
 
 int Renderer::width() const { return impl_->width; }
 int Renderer::height() const { return impl_->height; }
-RenderOptions& Renderer::options() { return impl_->options; }
-const RenderOptions& Renderer::options() const { return impl_->options; }
+RenderOptions Renderer::options() const {
+  std::lock_guard<std::mutex> lock(gl_mutex());
+  return impl_->options;
+}
+
+void Renderer::set_options(const RenderOptions& options) {
+  validate(options);
+  std::lock_guard<std::mutex> lock(gl_mutex());
+  impl_->options = options;
+}
 
 Image Renderer::render(const Scene& scene, const Camera& camera) {
   Image img;
@@ -292,7 +300,6 @@ Image Renderer::render(const Scene& scene, const Camera& camera) {
 void Renderer::render_into(const Scene& scene, const Camera& camera, std::uint8_t* out) {
   validate(scene);
   validate(camera);
-  validate(impl_->options);
   Impl& s = *impl_;
   std::lock_guard<std::mutex> lock(gl_mutex());
   if (!OSMesaMakeCurrent(s.ctx, s.rgba.data(), GL_UNSIGNED_BYTE, s.width, s.height)) {

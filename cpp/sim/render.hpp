@@ -66,8 +66,10 @@ class Renderer {
 
   int width() const;
   int height() const;
-  RenderOptions& options();
-  const RenderOptions& options() const;
+  // Background and ground; set_options validates (std::invalid_argument) and may be
+  // called while another thread renders.
+  RenderOptions options() const;
+  void set_options(const RenderOptions& options);
 
   // Draws the scene; the result has rows top first.
   Image render(const Scene& scene, const Camera& camera);

@@ -189,8 +189,7 @@ void bind_render(nb::module_& m) {
           [](Renderer& r, std::array<float, 3> a) {
             sim::RenderOptions o = r.options();
             set_array(o.background, a);
-            sim::validate(o);
-            r.options() = o;
+            r.set_options(o);
           },
           "Background colour, RGB in [0, 1].")
       .def_prop_rw(
@@ -198,8 +197,7 @@ void bind_render(nb::module_& m) {
           [](Renderer& r, const Ground& g) {
             sim::RenderOptions o = r.options();
             o.ground = g;
-            sim::validate(o);
-            r.options() = o;
+            r.set_options(o);
           },
           "A copy of the ground grid settings; assign a Ground to change them.")
       .def(
