@@ -217,7 +217,7 @@ Scene Torso::scene() const {
                               {0.20f, 0.40f, 0.85f, 1.0f}};
   // Hip sensor plate and trunk frame.
   s.push_back(make_cylinder(0, 0.0, 0, 1, 0.09, 0.03, rail));
-  s.push_back(make_box(dBodyGetPosition(base_), dBodyGetRotation(base_), 0.30, 0.20, 0.20, frame));
+  s.push_back(make_box(dBodyGetPosition(base_), dBodyGetRotation(base_), 0.30, 0.05, 0.22, frame));
   // Rotating column up to the shoulder.
   const double* cp = dBodyGetPosition(column_);
   s.push_back(make_cylinder(cp[0], 0.5 * (p_.base_height + p_.shoulder_height), cp[2], 1, 0.03,
@@ -227,19 +227,19 @@ Scene Torso::scene() const {
   const double heights[3] = {p_.height_x, p_.height_y, p_.height_z};
   const double* R = dBodyGetRotation(column_);
   for (int i = 0; i < 3; ++i) {
-    double ext[3] = {0.02, 0.02, 0.02};
-    ext[i] = 2.0 * strokes[i] + 0.1;
+    double ext[3] = {0.015, 0.015, 0.015};
+    ext[i] = 2.0 * strokes[i] + 0.08;
     const double pc[3] = {cp[0], heights[i], cp[2]};
     s.push_back(make_box(pc, R, ext[0], ext[1], ext[2], rail));
     const double* mp = dBodyGetPosition(mass_[i]);
-    s.push_back(make_sphere(mp, 0.045, colors[i]));
+    s.push_back(make_sphere(mp, 0.04, colors[i]));
   }
-  // Shoulder bar and the disturbance arrow at the shoulder point (0.03 m per N).
+  // Shoulder bar and the disturbance arrow ending at the shoulder point (0.04 m per N).
   const double sp[3] = {cp[0], p_.shoulder_height, cp[2]};
-  s.push_back(make_box(sp, R, 0.36, 0.04, 0.06, frame));
+  s.push_back(make_box(sp, R, 0.34, 0.03, 0.05, frame));
   const float red[4] = {0.95f, 0.55f, 0.05f, 1.0f};
   if (dist_[0] != 0.0 || dist_[2] != 0.0) {
-    const double k = 0.03;
+    const double k = 0.04;
     const double tail[3] = {sp[0] - k * dist_[0], sp[1], sp[2] - k * dist_[2]};
     s.push_back(make_arrow(tail, k * dist_[0], 0.0, k * dist_[2], red));
   }

@@ -1,0 +1,187 @@
+# SPDX-License-Identifier: MIT
+"""Simulated plants (the ROBIAN-like torso and the ball-screw rig), their parameters,
+the C++ train/test loop, and the analytic bounds of docs/physics.md.
+
+Frame convention: Y is vertical (gravity along -Y), X and Z are horizontal. Sensor
+readings are the load the mechanism exerts on its support, in N and N m about the
+sensor point, world frame.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Dict, Optional
+
+import numpy as np
+
+from . import _core
+
+Torso = _core.Torso
+BallScrew = _core.BallScrew
+Plant = _core.Plant
+Disturbance = _core.Disturbance
+TorsoParams = _core.TorsoParams
+BallScrewParams = _core.BallScrewParams
+DisturbanceParams = _core.DisturbanceParams
+feature_names = _core.feature_names
+bench_plant_step_us = _core.bench_plant_step_us
+
+#: Disturbance modes of ``DisturbanceParams.mode``.
+STEPS, CYCLES = 0, 1
+
+#: Offset separating evaluation disturbance seeds from training seeds.
+TEST_SEED_BASE = 1 << 62
+
+
+def _fields(obj: Any) -> list:
+    return sorted(k for k in dir(type(obj)) if not k.startswith("_"))
+
+
+def params_dict(p: Any) -> Dict[str, Any]:
+    """All fields of a parameter object as a plain dict (nested for the disturbance)."""
+    out: Dict[str, Any] = {}
+    for k in _fields(p):
+        v = getattr(p, k)
+        out[k] = params_dict(v) if isinstance(v, DisturbanceParams) else v
+    return out
+
+
+def _fill(p: Any, kw: Dict[str, Any], what: str) -> Any:
+    names = set(_fields(p))
+    for k, v in kw.items():
+        if k not in names:
+            raise TypeError(f"unknown {what} parameter {k!r}; known: {sorted(names)}")
+        if k == "disturbance":
+            v = v if isinstance(v, DisturbanceParams) else disturbance_params(**dict(v))
+        setattr(p, k, v)
+    return p
+
+
+def disturbance_params(**kw: Any) -> DisturbanceParams:
+    """A ``DisturbanceParams`` with the given fields changed (``mode`` may be "steps"
+    or "cycles")."""
+    if isinstance(kw.get("mode"), str):
+        modes = {"steps": STEPS, "cycles": CYCLES}
+        if kw["mode"] not in modes:
+            raise ValueError(f"mode must be 'steps' or 'cycles', got {kw['mode']!r}")
+        kw["mode"] = modes[kw["mode"]]
+    return _fill(DisturbanceParams(), kw, "disturbance")
+
+
+def torso_params(**kw: Any) -> TorsoParams:
+    """A ``TorsoParams`` with the given fields changed; ``motors="x"`` or ``"xz"`` sets
+    ``drive_z``; ``disturbance`` may be a dict of disturbance fields."""
+    motors = kw.pop("motors", None)
+    if motors is not None:
+        if motors not in ("x", "xz"):
+            raise ValueError(f"motors must be 'x' or 'xz', got {motors!r}")
+        kw["drive_z"] = motors == "xz"
+    return _fill(TorsoParams(), kw, "torso")
+
+
+def ballscrew_params(**kw: Any) -> BallScrewParams:
+    """A ``BallScrewParams`` with the given fields changed; ``disturbance`` may be a dict
+    of disturbance fields."""
+    return _fill(BallScrewParams(), kw, "ball-screw")
+
+
+def train_seed(i: int) -> int:
+    """Disturbance seed of training run i (never equal to a test seed)."""
+    if not 0 <= int(i) < TEST_SEED_BASE:
+        raise ValueError("seed index out of range")
+    return int(i)
+
+
+def eval_seed(i: int) -> int:
+    """Disturbance seed of test sequence i (never equal to a training seed)."""
+    if not 0 <= int(i) < TEST_SEED_BASE:
+        raise ValueError("seed index out of range")
+    return TEST_SEED_BASE + int(i)
+
+
+def _core_agent(agent: Any) -> Any:
+    return getattr(agent, "_core", agent)
+
+
+def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
+              explore: bool = True, episode: int = 1) -> Dict[str, np.ndarray]:
+    """Run an agent (``XCSRR`` or its core) and a plant together for ``steps`` control
+    steps in C++ with the GIL released, from the plant's current state. ``episode``:
+    reward(r, done) has done on every episode-th step (1: single-step credit).
+    Returns per-step arrays obs, action, reward, hip_force, hip_torque, disturbance,
+    q, qd."""
+    return _core.run_agent(_core_agent(agent), plant, int(steps), bool(learn), bool(explore),
+                           int(episode))
+
+
+def run_actions(plant: Any, actions: Any) -> Dict[str, np.ndarray]:
+    """Replay an action sequence of shape (steps, n_act) from the plant's current state;
+    returns the trace (as ``run_agent``). Raises ValueError for a wrong shape or
+    non-finite values."""
+    a = np.ascontiguousarray(np.asarray(actions, dtype=np.float64))
+    if a.ndim == 1 and plant.n_act == 1:
+        a = a.reshape(-1, 1)
+    return _core.run_actions(plant, a)
+
+
+def run_linear(plant: Any, K: Any, steps: int) -> Dict[str, np.ndarray]:
+    """Run the state feedback u = clip(-K z, -1, 1), K of shape (n_act, n_features), z
+    the features named by ``feature_names(plant)`` (sensor, joints, previous action,
+    disturbance, 1); returns the trace."""
+    k = np.ascontiguousarray(np.asarray(K, dtype=np.float64))
+    return _core.run_linear(plant, k, int(steps))
+
+
+# Analytic bounds (docs/physics.md, "Analysis").
+
+def torso_cancel_offset(force: float, params: Optional[TorsoParams] = None) -> float:
+    """X mass offset (m) whose weight cancels the tipping moment of a steady force
+    (N) along X at the shoulder: x = -h F / (m g)."""
+    p = params or TorsoParams()
+    return -p.shoulder_height * force / (p.mass_x * p.gravity)
+
+
+def torso_max_cancellable_force(params: Optional[TorsoParams] = None) -> float:
+    """Largest steady shoulder force (N) whose moment the X mass can cancel within its
+    stroke: m g s / h."""
+    p = params or TorsoParams()
+    return p.mass_x * p.gravity * p.stroke_x / p.shoulder_height
+
+
+def torso_zero(params: Optional[TorsoParams] = None) -> float:
+    """Right-half-plane zero (rad/s) from X mass position to the tipping moment,
+    M_z = m (y s^2 - g) x: sqrt(g / y)."""
+    p = params or TorsoParams()
+    return math.sqrt(p.gravity / p.height_x)
+
+
+def force_reduction_bound(force: Any) -> float:
+    """Upper bound on the RMS reduction of a horizontal force F(t) by any bounded-stroke
+    mass over a long record: 1 - |mean F| / RMS F."""
+    f = np.asarray(force, dtype=np.float64)
+    rms = float(np.sqrt(np.mean(f * f)))
+    return 0.0 if rms == 0 else 1.0 - abs(float(np.mean(f))) / rms
+
+
+def ballscrew_excursion(amplitude: float, frequency: float,
+                        params: Optional[BallScrewParams] = None) -> float:
+    """Carriage travel (m) that cancels one disturbance cycle of amplitude (N) and
+    frequency (Hz) exactly: A / (m w^2)."""
+    p = params or BallScrewParams()
+    w = 2 * math.pi * frequency
+    return amplitude / (p.carriage_mass * w * w)
+
+
+def ballscrew_min_frequency(params: Optional[BallScrewParams] = None) -> float:
+    """Lowest cycle frequency (Hz) at which a full-amplitude cycle fits in the half
+    stroke: sqrt(max / (m s)) / (2 pi)."""
+    p = params or BallScrewParams()
+    return math.sqrt(p.disturbance.max / (p.carriage_mass * p.stroke)) / (2 * math.pi)
+
+
+def steady_force_travel(force: float, duration: float,
+                        params: Optional[BallScrewParams] = None) -> float:
+    """Travel (m) a carriage needs to cancel a constant force for a duration (s) from
+    rest: F t^2 / (2 m)."""
+    p = params or BallScrewParams()
+    return force * duration * duration / (2 * p.carriage_mass)
