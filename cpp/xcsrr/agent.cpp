@@ -143,6 +143,7 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
   if (numerosity < 1) throw std::invalid_argument("numerosity must be >= 1");
   if (numerosity > p_.N) throw std::invalid_argument("numerosity must be <= N");
   const int s = alloc_slot();
+  if (protect_ == -2) protect_ = s;
   set_genes(s, g1, g2);
   for (int k = 0; k < na_; ++k)
     act_[s * na_ + k] = std::min(act_b_(k, 1), std::max(act_b_(k, 0), action[k]));
@@ -289,8 +290,11 @@ void Agent::cover(const double* x) {
       }
       if (gap > p_.cluster_threshold) break;
     }
+    // The new rule is spared by the deletion it triggers, so [M] is never left empty.
+    protect_ = -2;
     insert(child_cond1_.data(), child_cond2_.data(), a, p_.p_init, p_.epsilon_init, p_.f_init,
            0.0, static_cast<double>(t_), 1.0, 1);
+    protect_ = -1;
     ++covered;
     match(x);
   }
@@ -756,7 +760,7 @@ void Agent::delete_until_fits() {
     scratch_.resize(cap_);
     for (int q = 0; q < cap_; ++q) {
       double v = 0.0;
-      if (alive_[q]) {
+      if (alive_[q] && (q != protect_ || alive_count_ == 1)) {
         const double fm = fit_[q] / num_[q];
         if (paper) {
           if (!experienced_only || exp_[q] > p_.theta_del) v = num_[q] / std::max(fm, 1e-12);
@@ -779,7 +783,8 @@ void Agent::delete_until_fits() {
       }
     } else {
       for (int q = 0; q < cap_ && victim < 0; ++q)
-        if (alive_[q]) victim = q;
+        if (alive_[q] && q != protect_) victim = q;
+      if (victim < 0) victim = protect_;
     }
     remove_micro(victim);
   }

@@ -136,6 +136,7 @@ class Agent {
   std::vector<std::uint32_t> gen_;
   std::vector<int> free_;  // stack of free slots
   int alive_count_ = 0, micro_ = 0;
+  int protect_ = -1;  // slot spared by deletion during covering
 
   // Per-step work buffers (sized at construction).
   std::vector<int> M_;              // matched slots

@@ -1,0 +1,102 @@
+# SPDX-License-Identifier: MIT
+import math
+import pickle
+
+import numpy as np
+import pytest
+
+import xcsrr
+
+TABLE1 = dict(N=7000, beta=0.15, alpha=0.1, nu=5.0, epsilon_0=0.2, gamma=0.71, theta_ga=60.0,
+              chi=1.0, mu=0.03, theta_del=20.0, p_hash=0.08, p_init=3.0, epsilon_init=0.02,
+              f_init=0.01, theta_mna=25)
+
+
+def test_defaults_are_table1():
+    p = xcsrr.Params()
+    for k, v in TABLE1.items():
+        assert getattr(p, k) == v, k
+    assert p.linkage == "median" and p.condition == "lower_upper"
+    assert p.mna_mode == "numerosity" and p.deletion == "xcs"
+    assert not p.ga_subsumption and not p.set_subsumption
+
+
+def test_every_param_documented():
+    for name in xcsrr.Params.names():
+        assert len(xcsrr.Params.doc(name)) > 10
+
+
+@pytest.mark.parametrize("name,value", [
+    ("N", 0), ("N", -5), ("beta", 0.0), ("beta", 1.5), ("alpha", 2.0), ("nu", -1.0),
+    ("epsilon_0", 0.0), ("gamma", 1.2), ("chi", -0.1), ("mu", 1.1), ("p_hash", 2.0),
+    ("f_init", 1.5), ("theta_mna", 0), ("r0", 0.0), ("cluster_threshold", -0.1),
+    ("beta", math.nan), ("p_init", math.inf), ("tau", 0.0), ("max_cover", 0),
+])
+def test_out_of_range_raises_and_leaves_unchanged(name, value):
+    p = xcsrr.Params()
+    before = p.to_dict()
+    with pytest.raises(ValueError, match=name):
+        setattr(p, name, value)
+    assert p.to_dict() == before
+    with pytest.raises(ValueError, match=name):
+        xcsrr.XCSRR([[0, 1]], [[0, 1]], **{name: value})
+
+
+def test_unknown_and_wrong_types():
+    p = xcsrr.Params()
+    with pytest.raises(ValueError, match="unknown parameter 'betta'"):
+        p.betta = 0.1
+    with pytest.raises(ValueError, match="unknown parameter"):
+        xcsrr.XCSRR([[0, 1]], [[0, 1]], betta=0.1)
+    with pytest.raises(TypeError, match="N"):
+        p.N = 2.5
+    with pytest.raises(TypeError, match="beta"):
+        p.beta = "fast"
+    with pytest.raises(ValueError, match="linkage"):
+        p.linkage = "ward"
+    with pytest.raises(TypeError, match="params"):
+        xcsrr.XCSRR([[0, 1]], [[0, 1]], params={"N": 3})
+
+
+def test_update_is_atomic():
+    p = xcsrr.Params()
+    with pytest.raises(ValueError):
+        p.update(N=100, beta=7.0)
+    assert p.N == 7000
+
+
+def test_params_roundtrip_through_agent_and_pickle():
+    p = xcsrr.Params(N=123, linkage="centroid", ga_subsumption=True)
+    ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], params=p, seed=1, beta=0.3)
+    q = ag.params
+    assert q.N == 123 and q.linkage == "centroid" and q.ga_subsumption and q.beta == 0.3
+    assert pickle.loads(pickle.dumps(p)) == p
+    assert p.beta == 0.15  # the agent's override did not touch the caller's Params
+
+
+@pytest.mark.parametrize("bounds", [[[0, 0]], [[1, 0]], [[0, np.nan]], [[0, np.inf]], [0, 1, 2],
+                                    np.zeros((0, 2))])
+def test_bad_bounds(bounds):
+    with pytest.raises(ValueError, match="bounds"):
+        xcsrr.XCSRR(bounds, [[0, 1]])
+    with pytest.raises(ValueError, match="bounds"):
+        xcsrr.XCSRR([[0, 1]], bounds)
+
+
+def test_bad_inputs_raise_and_leave_agent_unchanged():
+    ag = xcsrr.XCSRR([[0, 1], [0, 1]], [[0, 1]], seed=2, theta_mna=3)
+    ag.act([0.5, 0.5])
+    ag.reward(1.0)
+    before = ag.to_bytes()
+    for bad in ([0.5], [0.1, 0.2, 0.3], [[0.5, 0.5]], [np.nan, 0.1], [np.inf, 0.1]):
+        with pytest.raises(ValueError, match="x"):
+            ag.act(bad)
+    with pytest.raises(TypeError):
+        ag.act(["a", "b"])
+    with pytest.raises(ValueError, match="X"):
+        ag.predict(np.zeros((3, 3)))
+    with pytest.raises(ValueError, match="X"):
+        ag.predict([[np.nan, 0.0]])
+    with pytest.raises(ValueError, match="seed"):
+        xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=-1)
+    assert ag.to_bytes() == before

@@ -1,0 +1,89 @@
+# SPDX-License-Identifier: MIT
+"""Saved format: determinism, exact continuation, damage detection."""
+import pickle
+
+import numpy as np
+import pytest
+
+import xcsrr
+
+
+def run(ag, steps, rng, done_every=5):
+    out = []
+    for t in range(steps):
+        x = rng.uniform(size=ag.n_inputs)
+        a = ag.act(x)
+        out.append(a)
+        ag.reward(float(10 - np.abs(a - x[: ag.n_actions]).sum()), done=(t % done_every == 4))
+    return np.array(out)
+
+
+def make(seed=7):
+    return xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=seed, N=300, theta_mna=6, theta_ga=10)
+
+
+def test_same_seed_same_actions_same_bytes():
+    a, b = make(), make()
+    ra, rb = run(a, 500, np.random.default_rng(0)), run(b, 500, np.random.default_rng(0))
+    assert np.array_equal(ra, rb)
+    assert a.to_bytes() == b.to_bytes()
+    c = make(seed=8)
+    assert not np.array_equal(run(c, 500, np.random.default_rng(0)), ra)
+
+
+def test_load_continues_exactly(tmp_path):
+    a = make()
+    run(a, 400, np.random.default_rng(1))
+    # Leave multi-step credit pending (gamma = 0.71 and no episode end).
+    a.act(np.full(3, 0.3))
+    a.reward(4.0, done=False)
+    path = tmp_path / "agent.xcsrr"
+    a.save(path)
+    b = xcsrr.XCSRR.load(path)
+    c = pickle.loads(pickle.dumps(a))
+    d = a.copy()
+    ra = run(a, 300, np.random.default_rng(2))
+    for other in (b, c, d):
+        assert np.array_equal(run(other, 300, np.random.default_rng(2)), ra)
+        assert other.to_bytes() == a.to_bytes()
+    assert b.params == a.params and b.seed == a.seed
+
+
+def test_save_bytes_are_stable():
+    a = make()
+    run(a, 100, np.random.default_rng(3))
+    data = a.to_bytes()
+    assert data[:8] == b"XCSRRAG\0"
+    assert xcsrr.XCSRR.from_bytes(data).to_bytes() == data
+
+
+def test_damaged_files_raise_value_error(tmp_path):
+    a = make()
+    run(a, 100, np.random.default_rng(4))
+    data = bytearray(a.to_bytes())
+    rng = np.random.default_rng(5)
+    for pos in rng.integers(0, len(data), size=40):
+        bad = bytearray(data)
+        bad[pos] ^= 0x5A
+        with pytest.raises(ValueError):
+            xcsrr.XCSRR.from_bytes(bytes(bad))
+    for cut in (0, 7, 20, len(data) // 2, len(data) - 1):
+        with pytest.raises(ValueError):
+            xcsrr.XCSRR.from_bytes(bytes(data[:cut]))
+    with pytest.raises(ValueError, match="magic"):
+        xcsrr.XCSRR.from_bytes(b"PK\x03\x04" + bytes(100))
+    with pytest.raises(ValueError):
+        xcsrr.XCSRR.from_bytes(bytes(data) + b"x")
+    foreign = tmp_path / "foreign.bin"
+    foreign.write_bytes(b"\x89PNG\r\n\x1a\n" + bytes(64))
+    with pytest.raises(ValueError):
+        xcsrr.XCSRR.load(foreign)
+    with pytest.raises(TypeError):
+        xcsrr.XCSRR.from_bytes("not bytes")
+
+
+def test_version_mismatch_named():
+    data = bytearray(make().to_bytes())
+    data[8] = 99
+    with pytest.raises(ValueError, match="version 99"):
+        xcsrr.XCSRR.from_bytes(bytes(data))
