@@ -1,2 +1,125 @@
 // SPDX-License-Identifier: MIT
-int main() { return 0; }
+// Standalone benchmark: per-step cost of the XCSRR loop (act + reward) on a learned
+// population, and of the simulated plants. Prints one JSON object.
+// Usage: xcsrr_bench [--quick] [--train STEPS] [--measure STEPS]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "xcsrr/agent.hpp"
+#ifdef XCSRR_WITH_SIM
+#include "sim/ballscrew.hpp"
+#include "sim/loop.hpp"
+#include "sim/ode_init.hpp"
+#include "sim/torso.hpp"
+#endif
+
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// A 3-input, 3-action problem whose best action is a smooth function of the input.
+void target(const double* x, double* a) {
+  a[0] = 0.5 + 0.4 * std::sin(3.0 * x[0] + x[1]);
+  a[1] = x[1] * x[2];
+  a[2] = 1.0 - 0.5 * (x[0] + x[2]);
+}
+
+double reward_of(const double* x, const double* a) {
+  double t[3], d2 = 0.0;
+  target(x, t);
+  for (int k = 0; k < 3; ++k) d2 += (a[k] - t[k]) * (a[k] - t[k]);
+  return 10.0 * std::max(0.0, 1.0 - std::sqrt(d2 / 3.0));
+}
+
+double pct(std::vector<double>& v, double q) {
+  std::sort(v.begin(), v.end());
+  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+std::string agent_case(int N, int train, int measure) {
+  xcsrr::Params p;
+  p.N = N;
+  p.gamma = 0.0;
+  Eigen::MatrixX2d b(3, 2);
+  b << 0, 1, 0, 1, 0, 1;
+  xcsrr::Agent agent(p, b, b, 42);
+  xcsrr::Rng env(7);
+  double x[3];
+  const auto t0 = Clock::now();
+  for (int t = 0; t < train; ++t) {
+    for (double& v : x) v = env.uniform();
+    const double* a = agent.act(x, true, true);
+    agent.reward(reward_of(x, a), true);
+  }
+  const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::vector<double> lat(measure), lat_test(measure);
+  double msize = 0, clusters = 0, err = 0;
+  for (int t = 0; t < measure; ++t) {
+    for (double& v : x) v = env.uniform();
+    const auto s = Clock::now();
+    const double* a = agent.act(x, true, true);
+    agent.reward(reward_of(x, a), true);
+    lat[t] = std::chrono::duration<double, std::micro>(Clock::now() - s).count();
+    msize += agent.last_stats().match_size;
+    clusters += agent.last_stats().clusters;
+  }
+  for (int t = 0; t < measure; ++t) {
+    for (double& v : x) v = env.uniform();
+    const auto s = Clock::now();
+    const double* a = agent.act(x, false, false);
+    lat_test[t] = std::chrono::duration<double, std::micro>(Clock::now() - s).count();
+    err += 10.0 - reward_of(x, a);
+  }
+  double total = 0;
+  for (double v : lat) total += v;
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "{\"N\": %d, \"train_steps\": %d, \"train_seconds\": %.3f, \"measure_steps\": %d, "
+                "\"steps_per_second\": %.1f, \"median_us\": %.3f, \"p90_us\": %.3f, "
+                "\"p99_us\": %.3f, \"max_us\": %.3f, \"exploit_median_us\": %.3f, "
+                "\"mean_match_size\": %.1f, \"mean_clusters\": %.1f, \"macro_size\": %d, "
+                "\"exploit_regret\": %.4f}",
+                N, train, train_s, measure, 1e6 * measure / total, pct(lat, 0.5), pct(lat, 0.9),
+                pct(lat, 0.99), pct(lat, 1.0), pct(lat_test, 0.5), msize / measure,
+                clusters / measure, agent.macro_size(), err / measure);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int train = 100000, measure = 20000;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--quick")) {
+      train = 5000;
+      measure = 2000;
+    } else if (!std::strcmp(argv[i], "--train") && i + 1 < argc) {
+      train = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--measure") && i + 1 < argc) {
+      measure = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: %s [--quick] [--train STEPS] [--measure STEPS]\n", argv[0]);
+      return 2;
+    }
+  }
+  std::printf("{\"benchmark\": \"xcsrr_bench\", \"inputs\": 3, \"actions\": 3, \"agent\": [\n");
+  std::printf("  %s,\n", agent_case(2000, train, measure).c_str());
+  std::printf("  %s\n]", agent_case(7000, train, measure).c_str());
+#ifdef XCSRR_WITH_SIM
+  xcsrr::sim::ensure_ode();
+  xcsrr::sim::Torso torso;
+  xcsrr::sim::BallScrew rig;
+  const int steps = std::max(2000, measure);
+  std::printf(",\n\"sim\": {\"torso_step_us\": %.3f, \"ballscrew_step_us\": %.3f}",
+              xcsrr::sim::bench_plant_step_us(torso, steps),
+              xcsrr::sim::bench_plant_step_us(rig, steps));
+#endif
+  std::printf("\n}\n");
+  return 0;
+}
