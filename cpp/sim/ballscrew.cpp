@@ -85,6 +85,8 @@ void BallScrew::build() {
   dJointSetSliderParam(slider_, dParamLoStop, -p_.stroke);
   dJointSetSliderParam(slider_, dParamHiStop, p_.stroke);
   dJointSetSliderParam(slider_, dParamBounce, 0.0);
+  dJointSetSliderParam(slider_, dParamStopERP, 0.9);
+  dJointSetFeedback(slider_, &sfb_);
   // Coulomb friction of the screw: a zero-speed motor limited to the friction force.
   dJointSetSliderParam(slider_, dParamVel, 0.0);
   dJointSetSliderParam(slider_, dParamFMax, p_.coulomb);
@@ -93,7 +95,7 @@ void BallScrew::build() {
 void BallScrew::reset(std::uint64_t seed) {
   build();
   dist_x_.reset(p_.disturbance, stream_seed(seed, 0));
-  i_ = v_ = 0.0;
+  i_ = v_ = axial_ = 0.0;
   t_ = 0.0;
   k_ = 0;
   for (int i = 0; i < 3; ++i) dist_[i] = torque_[i] = force_[i] = 0.0;
@@ -121,13 +123,17 @@ double BallScrew::step(const double* action) {
     const double iinf = (v_ - p_.emf_constant * k * speed) / R;
     const double imean = iinf + (i_ - iinf) * avg;
     i_ = iinf + (i_ - iinf) * e;
-    // Linearly implicit in speed: the force is scaled by m / (m + h c), c = -dF/dv.
-    const double force = (p_.efficiency * k * p_.torque_constant * imean - p_.viscous * speed) * gain;
+    // Linearly implicit in speed (c = -dF/dv, gain = m / (m + h c)): stable for any c.
+    // With G the last constraint force along the axis (friction, stops), applying
+    // gain F + (gain - 1) G is linearly implicit Euler for m v' = F(v) + G.
+    const double drive = p_.efficiency * k * p_.torque_constant * imean - p_.viscous * speed;
+    const double force = gain * drive + (gain - 1.0) * axial_;
     dJointAddSliderForce(slider_, force);
     dBodyAddForceAtPos(frame_, fd, 0, 0, 0, p_.carriage_height, 0);
     // The reflected mass has no weight.
     dBodyAddForce(carriage_, 0, mr * p_.gravity, 0);
     dWorldStep(world_, h);
+    axial_ = sfb_.f1[0];
     // Load on the sensor about its point (origin); the rotor's reflected mass is no
     // linear momentum, so its inertial force is removed from the reading.
     const double acc = (dJointGetSliderPositionRate(slider_) - speed) / h;

@@ -77,7 +77,8 @@ class BallScrew final : public Plant {
   dWorldID world_ = nullptr;
   dBodyID frame_ = nullptr, carriage_ = nullptr;
   dJointID sensor_ = nullptr, slider_ = nullptr;
-  dJointFeedback fb_{};
+  dJointFeedback fb_{}, sfb_{};
+  double axial_ = 0.0;  // last slider constraint force on the carriage along X
 };
 
 }  // namespace xcsrr::sim

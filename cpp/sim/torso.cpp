@@ -108,6 +108,7 @@ void Torso::build() {
     dJointSetSliderParam(slider_[i], dParamLoStop, -strokes[i]);
     dJointSetSliderParam(slider_[i], dParamHiStop, strokes[i]);
     dJointSetSliderParam(slider_[i], dParamBounce, 0.0);
+    dJointSetSliderParam(slider_[i], dParamStopERP, 0.9);
     dJointSetSliderParam(slider_[i], dParamFMax, p_.motor_fmax);
   }
 }

@@ -1,0 +1,115 @@
+# SPDX-License-Identifier: MIT
+import numpy as np
+import pytest
+
+import xcsrr
+from xcsrr import envs, sim
+
+
+def agent_for(plant, seed=1, **kw):
+    lo, hi = plant.obs_low, plant.obs_high
+    kw.setdefault("N", 400)
+    return xcsrr.XCSRR(np.stack([lo, hi], 1), [[-1.0, 1.0]] * plant.n_act, seed=seed, **kw)
+
+
+def test_agent_loop_trace_shapes_and_ranges():
+    plant = sim.Torso(seed=sim.train_seed(0))
+    tr = sim.run_agent(agent_for(plant), plant, 1500)
+    assert tr["obs"].shape == (1500, 3) and tr["action"].shape == (1500, 1)
+    assert tr["q"].shape == (1500, 4) and tr["qd"].shape == (1500, 4)
+    for k in ("hip_force", "hip_torque", "disturbance"):
+        assert tr[k].shape == (1500, 3) and np.all(np.isfinite(tr[k]))
+    assert np.all((tr["reward"] >= 0) & (tr["reward"] <= 10))
+    assert np.all(np.abs(tr["action"]) <= 1.0)
+    assert plant.steps == 1500
+    # The trace is the plant's own record: obs rows are the observations acted on.
+    assert np.all(tr["obs"] >= plant.obs_low) and np.all(tr["obs"] <= plant.obs_high)
+
+
+def test_agent_loop_is_deterministic_bit_for_bit():
+    runs = []
+    for _ in range(2):
+        plant = sim.BallScrew(seed=3)
+        agent = agent_for(plant, seed=9)
+        tr = sim.run_agent(agent, plant, 1000, episode=30)
+        runs.append((tr, agent.to_bytes()))
+    for k in runs[0][0]:
+        assert np.array_equal(runs[0][0][k], runs[1][0][k]), k
+    assert runs[0][1] == runs[1][1]
+
+
+def test_test_mode_leaves_the_agent_unchanged():
+    plant = sim.Torso(seed=1)
+    agent = agent_for(plant)
+    sim.run_agent(agent, plant, 600)
+    before = agent.to_bytes()
+    plant.reset(sim.eval_seed(0))
+    tr = sim.run_agent(agent, plant, 300, learn=False, explore=False)
+    assert agent.to_bytes() == before
+    assert tr["reward"].shape == (300,)
+
+
+def test_loop_matches_python_stepping():
+    plant = sim.Torso(seed=5)
+    agent_c = agent_for(plant, seed=4)
+    tr = sim.run_agent(agent_c, plant, 400)
+    env = envs.TorsoEnv()
+    obs, _ = env.reset(options={"plant_seed": 5})
+    agent_p = agent_for(plant, seed=4)
+    for k in range(400):
+        assert np.array_equal(obs, tr["obs"][k])
+        a = agent_p.act(obs)
+        obs, r, _, _, info = env.step(a)
+        agent_p.reward(r, True)
+        assert r == tr["reward"][k]
+        assert np.array_equal(info["hip_torque"], tr["hip_torque"][k])
+
+
+def test_replay_and_zero_gain_are_the_locked_controller():
+    a = np.zeros((800, 1))
+    locked = sim.run_actions(sim.Torso(seed=2), a)
+    K = np.zeros((1, len(sim.feature_names(sim.Torso()))))
+    lin = sim.run_linear(sim.Torso(seed=2), K, 800)
+    for k in locked:
+        assert np.array_equal(locked[k], lin[k]), k
+
+
+def test_disturbance_feedforward_cancels_most_of_a_slow_moment():
+    # Slow disturbances: the inertial moment m y x'' of the moving mass stays small.
+    p = sim.torso_params(disturbance=dict(hold=4.0, smooth=0.5))
+    names = sim.feature_names(sim.Torso(p))
+    K = np.zeros((1, len(names)))
+    # u = x / stroke with x = -h F / (m g): the analysis' cancelling offset.
+    K[0, names.index("disturbance_x")] = p.shoulder_height / (p.mass_x * p.gravity * p.stroke_x)
+    locked = sim.run_actions(sim.Torso(p, 8), np.zeros((12000, 1)))
+    ff = sim.run_linear(sim.Torso(p, 8), K, 12000)
+    rms = lambda tr: np.sqrt(np.mean(tr["hip_torque"][:, 2] ** 2))  # noqa: E731
+    assert rms(ff) < 0.3 * rms(locked)
+    fast = sim.run_linear(sim.Torso(sim.TorsoParams(), 8), K, 12000)
+    assert rms(fast) > rms(ff)  # the right-half-plane zero: fast moves cost moment
+    # The same controller cannot remove the mean of the horizontal force.
+    f = lambda tr: np.sqrt(np.mean(tr["hip_force"][:, 0] ** 2))  # noqa: E731
+    assert f(ff) > 0.7 * f(locked)
+
+
+def test_loop_validates_shapes():
+    plant = sim.Torso()
+    with pytest.raises(ValueError):
+        sim.run_actions(plant, np.zeros((10, 2)))
+    with pytest.raises(ValueError):
+        sim.run_actions(plant, np.full((10, 1), np.nan))
+    with pytest.raises(ValueError):
+        sim.run_linear(plant, np.zeros((1, 3)), 10)
+    with pytest.raises(ValueError):
+        sim.run_agent(agent_for(sim.BallScrew(), N=50), sim.Torso(sim.torso_params(motors="xz")), 5)
+
+
+def test_feature_names_layout():
+    names = sim.feature_names(sim.Torso())
+    assert names[:6] == ["force_x", "force_y", "force_z", "torque_x", "torque_y", "torque_z"]
+    assert names[-1] == "one" and "disturbance_x" in names and "u0" in names
+    assert len(names) == 6 + 2 * 4 + 1 + 3 + 1
+
+
+def test_bench_reports_positive_time():
+    assert 0.0 < sim.bench_plant_step_us(sim.Torso(), steps=200, warmup=10) < 1e4
