@@ -3,10 +3,8 @@ import math
 
 import numpy as np
 import pytest
-
-from xcsrr import sim
-
 from conftest import near
+from xcsrr import sim
 
 
 def quiet(**kw):

@@ -3,7 +3,6 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
-
 from xcsrr import envs
 
 envs.register_envs()

@@ -1,7 +1,6 @@
 # SPDX-License-Identifier: MIT
 import numpy as np
 import pytest
-
 import xcsrr
 from xcsrr import envs, sim
 
@@ -83,12 +82,12 @@ def test_disturbance_feedforward_cancels_most_of_a_slow_moment():
     K[0, names.index("disturbance_x")] = p.shoulder_height / (p.mass_x * p.gravity * p.stroke_x)
     locked = sim.run_actions(sim.Torso(p, 8), np.zeros((12000, 1)))
     ff = sim.run_linear(sim.Torso(p, 8), K, 12000)
-    rms = lambda tr: np.sqrt(np.mean(tr["hip_torque"][:, 2] ** 2))  # noqa: E731
+    rms = lambda tr: np.sqrt(np.mean(tr["hip_torque"][:, 2] ** 2))
     assert rms(ff) < 0.3 * rms(locked)
     fast = sim.run_linear(sim.Torso(sim.TorsoParams(), 8), K, 12000)
     assert rms(fast) > rms(ff)  # the right-half-plane zero: fast moves cost moment
     # The same controller cannot remove the mean of the horizontal force.
-    f = lambda tr: np.sqrt(np.mean(tr["hip_force"][:, 0] ** 2))  # noqa: E731
+    f = lambda tr: np.sqrt(np.mean(tr["hip_force"][:, 0] ** 2))
     assert f(ff) > 0.7 * f(locked)
 
 

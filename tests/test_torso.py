@@ -1,10 +1,8 @@
 # SPDX-License-Identifier: MIT
 import numpy as np
 import pytest
-
-from xcsrr import sim
-
 from conftest import near
+from xcsrr import sim
 
 
 def quiet(**kw):
