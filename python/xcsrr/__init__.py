@@ -9,9 +9,24 @@ if _os.environ.get("XCSRR_CORE_DIR"):
 
 from . import _core  # noqa: E402
 from .agent import XCSRR  # noqa: E402
+from .cluster import cluster_actions, linkage, threshold_profile  # noqa: E402
 from .params import Params  # noqa: E402
 
 __version__ = "0.1.0"
 WITH_SIM = bool(_core.with_sim)
 
-__all__ = ["XCSRR", "Params", "WITH_SIM", "__version__"]
+__all__ = ["XCSRR", "Params", "linkage", "cluster_actions", "threshold_profile", "WITH_SIM",
+           "__version__"]
+
+if WITH_SIM:
+    from . import envs, render, sim  # noqa: E402,F401
+    from .render import save_png, snapshot  # noqa: E402,F401
+    from .sim import (BallScrew, BallScrewParams, DisturbanceParams, Torso,  # noqa: E402,F401
+                      TorsoParams)
+
+    __all__ += ["sim", "envs", "render", "Torso", "BallScrew", "TorsoParams", "BallScrewParams",
+                "DisturbanceParams", "save_png", "snapshot"]
+    try:
+        envs.register_envs()
+    except ImportError:  # gymnasium is optional (the "sim" extra)
+        pass

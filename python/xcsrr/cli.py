@@ -1,0 +1,62 @@
+# SPDX-License-Identifier: MIT
+"""Command line: ``xcsrr demo`` (a short learning run) and ``xcsrr reproduce``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from typing import List, Optional
+
+import numpy as np
+
+
+def demo(steps: int = 20000, seed: int = 1) -> dict:
+    """Learn a*(x) = 0.5 + 0.4 sin(2 pi x) online from a reward; print exploit error."""
+    from .agent import XCSRR
+
+    agent = XCSRR([[0.0, 1.0]], [[0.0, 1.0]], seed=seed, N=1000, gamma=0.0)
+    rng = np.random.default_rng(seed)
+    best = lambda x: 0.5 + 0.4 * np.sin(2 * np.pi * x)  # noqa: E731
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        x = rng.uniform()
+        a = agent.act([x])[0]
+        agent.reward(10.0 * (1.0 - abs(a - best(x))), done=True)
+    elapsed = time.perf_counter() - t0
+    X = np.linspace(0.0, 1.0, 201)
+    err = float(np.mean(np.abs(agent.predict(X[:, None])[:, 0] - best(X))))
+    rand = float(np.mean(np.abs(rng.uniform(size=X.size) - best(X))))
+    out = {"steps": steps, "exploit_mean_abs_error": err, "random_mean_abs_error": rand,
+           "us_per_step": 1e6 * elapsed / steps, **agent.stats()}
+    print(f"xcsrr demo: {steps} online steps learning a*(x) = 0.5 + 0.4 sin(2 pi x)")
+    print(f"  exploit mean |a - a*| = {err:.4f}   (random actions: {rand:.4f})")
+    print(f"  {out['us_per_step']:.1f} us per act+reward from Python; population "
+          f"{out['macro_size']} macro / {out['micro_size']} micro classifiers")
+    print("  strongest rules:")
+    print("   " + agent.rules(top=5).replace("\n", "\n   "))
+    return out
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = argparse.ArgumentParser(prog="xcsrr", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    d = sub.add_parser("demo", help="a short online learning run")
+    d.add_argument("--steps", type=int, default=20000)
+    d.add_argument("--seed", type=int, default=1)
+    try:
+        from . import experiment
+        experiment.add_parser(sub)
+    except ImportError:
+        experiment = None
+    args = parser.parse_args(argv)
+    if args.command == "demo":
+        if args.steps < 1:
+            parser.error("--steps must be >= 1")
+        demo(args.steps, args.seed)
+        return 0
+    return experiment.run_from_args(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
