@@ -262,3 +262,26 @@ def test_inputs_outside_bounds_are_clipped(bare_agent):
     ag = bare_agent()
     ag.insert([0.9], [1.0], [0.7])
     assert near(ag.act([5.0], learn=False), [0.7])
+
+
+def test_discrete_action_levels_is_xcsr():
+    ag = xcsrr.XCSRR([[0, 1]], [[-1, 1]], action_levels=5, theta_mna=12, seed=3, mu=0.5,
+                     theta_ga=2, gamma=0.0)
+    levels = np.linspace(-1, 1, 5)
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        x = rng.uniform()
+        a = ag.act([x])
+        ag.reward(10 - 5 * abs(a[0] - (2 * x - 1)), done=True)
+        # Action sets hold identical actions only: the applied action is a level.
+        assert np.min(np.abs(levels - a[0])) < 1e-12
+    # A test step: clusters are exactly the distinct matched actions.
+    x = 0.37
+    ag.act([x], learn=False)
+    pop = ag.population()
+    m = np.all((pop["lower"] <= x) & (x <= pop["upper"]), 1)
+    assert ag.stats()["clusters"] == len(np.unique(pop["action"][m, 0]))
+    acts = pop["action"][:, 0]
+    assert np.all(np.min(np.abs(acts[:, None] - levels[None, :]), axis=1) < 1e-12)
+    with pytest.raises(ValueError, match="action_levels"):
+        xcsrr.XCSRR([[0, 1]], [[0, 1]], action_levels=1)

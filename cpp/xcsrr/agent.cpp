@@ -230,8 +230,11 @@ void Agent::cover(const double* x) {
   };
   // At most about (1/threshold + 1)^na clusters can coexist at a fixed threshold.
   double cluster_target = p_.theta_mna;
-  if (static_cast<MnaMode>(p_.mna_mode) == MnaMode::Clusters && p_.cluster_threshold > 0) {
-    const double per_dim = std::floor(1.0 / p_.cluster_threshold) + 1.0;
+  const bool discrete = p_.action_levels >= 2;
+  if (static_cast<MnaMode>(p_.mna_mode) == MnaMode::Clusters &&
+      (discrete || p_.cluster_threshold > 0)) {
+    const double per_dim =
+        discrete ? p_.action_levels : std::floor(1.0 / p_.cluster_threshold) + 1.0;
     cluster_target = std::min(cluster_target, std::pow(per_dim, na_));
   }
   const bool by_clusters = static_cast<MnaMode>(p_.mna_mode) == MnaMode::Clusters;
@@ -271,7 +274,7 @@ void Agent::cover(const double* x) {
     const int tries = by_clusters && nclusters_ > 0 ? 16 : 1;
     for (int t = 0; t < tries; ++t) {
       double* cand = genes2_.data();
-      for (int k = 0; k < na_; ++k) cand[k] = rng_.uniform(act_b_(k, 0), act_b_(k, 1));
+      for (int k = 0; k < na_; ++k) cand[k] = random_action(k);
       double gap = kInf;
       if (tries > 1) {
         for (std::size_t j = 0; j < M_.size(); ++j) {
@@ -288,7 +291,7 @@ void Agent::cover(const double* x) {
         best_gap = gap;
         std::copy(cand, cand + na_, a);
       }
-      if (gap > p_.cluster_threshold) break;
+      if (gap > (discrete ? 0.0 : p_.cluster_threshold)) break;
     }
     // The new rule is spared by the deletion it triggers, so [M] is never left empty.
     protect_ = -2;
@@ -299,6 +302,15 @@ void Agent::cover(const double* x) {
     match(x);
   }
   last_.covered = covered;
+}
+
+double Agent::random_action(int k) {
+  const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
+  if (p_.action_levels >= 2) {
+    const int i = static_cast<int>(rng_.below(p_.action_levels));
+    return i == p_.action_levels - 1 ? Ub : Lb + i * (Ub - Lb) / (p_.action_levels - 1);
+  }
+  return rng_.uniform(Lb, Ub);
 }
 
 // ---- clustering and prediction array -----------------------------------------------
@@ -314,7 +326,9 @@ void Agent::cluster() {
     Mw_[j] = num_[s];
   }
   double thr = p_.cluster_threshold;
-  if (static_cast<Threshold>(p_.threshold_mode) == Threshold::Adaptive)
+  if (p_.action_levels >= 2)
+    thr = 0.0;  // discrete actions: one action set per distinct action (XCS)
+  else if (static_cast<Threshold>(p_.threshold_mode) == Threshold::Adaptive)
     thr = adaptive_threshold(Mact_.data(), Mw_.data(), n, na_, p_.cluster_threshold, p_.adaptive_k);
   last_.threshold = thr;
   nclusters_ = clusterer_.cut(Mact_.data(), n, na_, Mw_.data(), thr, link_, labels_.data());
@@ -601,7 +615,16 @@ void Agent::run_ga(std::vector<int>& set) {
       if (rng_.uniform() >= p_.mu) continue;
       const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
       double& v = g[2 * d_ + k];
-      v = std::min(Ub, std::max(Lb, v + rng_.uniform(-p_.m_action, p_.m_action) * (Ub - Lb)));
+      if (p_.action_levels >= 2) {
+        // Discrete actions: another level, uniformly.
+        const double step = (Ub - Lb) / (p_.action_levels - 1);
+        const int cur = static_cast<int>(std::lround((v - Lb) / step));
+        int nxt = static_cast<int>(rng_.below(p_.action_levels - 1));
+        if (nxt >= cur) ++nxt;
+        v = nxt == p_.action_levels - 1 ? Ub : Lb + nxt * step;
+      } else {
+        v = std::min(Ub, std::max(Lb, v + rng_.uniform(-p_.m_action, p_.m_action) * (Ub - Lb)));
+      }
     }
   };
   mutate(c1);

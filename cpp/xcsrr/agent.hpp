@@ -100,6 +100,7 @@ class Agent {
   void match(const double* x);
   void nearest_match(const double* x);
   void cover(const double* x);
+  double random_action(int k);
   void cluster();
   void build_prediction_array();
   int select_cluster(bool explore, Rng& rng);

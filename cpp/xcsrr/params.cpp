@@ -20,7 +20,7 @@ void visit(P& p, F&& f) {
   f("tau", p.tau); f("condition", p.condition); f("r0", p.r0); f("m", p.m);
   f("m_action", p.m_action); f("cluster_threshold", p.cluster_threshold);
   f("linkage", p.linkage); f("threshold_mode", p.threshold_mode);
-  f("adaptive_k", p.adaptive_k); f("mna_mode", p.mna_mode); f("max_cover", p.max_cover);
+  f("adaptive_k", p.adaptive_k); f("action_levels", p.action_levels); f("mna_mode", p.mna_mode); f("max_cover", p.max_cover);
   f("deletion", p.deletion); f("selection", p.selection); f("ga_trigger", p.ga_trigger);
   f("table2", p.table2);
 }
@@ -63,6 +63,9 @@ const std::vector<ParamSpec>& param_specs() {
        {"median", "centroid", "single", "complete", "average"}},
       {"threshold_mode", K::Choice, "fixed threshold (paper) or adaptive", {"fixed", "adaptive"}},
       {"adaptive_k", K::Real, "scale of the adaptive threshold", {}},
+      {"action_levels", K::Int,
+       "0: real-valued actions (XCSRR); k >= 2: k discrete levels per action dimension, "
+       "action sets of identical actions (XCSR with a discretised action set)", {}},
       {"mna_mode", K::Choice, "what theta_mna counts", {"numerosity", "clusters"}},
       {"max_cover", K::Int, "covering insertions per step at most", {}},
       {"deletion", K::Choice, "deletion vote: standard XCS or the paper's", {"xcs", "paper"}},
@@ -152,6 +155,8 @@ void Params::validate() const {
   in_closed("m_action", m_action, 0.0, 1.0);
   nonneg("cluster_threshold", cluster_threshold);
   positive("adaptive_k", adaptive_k);
+  if (action_levels < 0 || action_levels == 1 || action_levels > 1000000)
+    bad("action_levels", "must be 0 or in [2, 1000000], got " + std::to_string(action_levels));
   if (max_cover < 1 || max_cover > 100000) bad("max_cover", "must be in [1, 100000], got " + std::to_string(max_cover));
   for (const auto& s : param_specs()) {
     if (s.kind != ParamKind::Choice) continue;

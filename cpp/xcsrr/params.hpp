@@ -49,6 +49,7 @@ struct Params {
   int linkage = 0;            // Linkage::Median
   int threshold_mode = static_cast<int>(Threshold::Fixed);
   double adaptive_k = 1.0;    // adaptive threshold scale
+  int action_levels = 0;      // 0: real actions; k >= 2: k levels per dimension (XCSR)
   // Variants
   int mna_mode = static_cast<int>(MnaMode::Numerosity);
   int max_cover = 32;         // covering insertions per step at most
