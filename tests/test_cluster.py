@@ -6,7 +6,6 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.cluster import hierarchy as sch
-
 from xcsrr import cluster as xc
 
 METHODS = xc.METHODS
