@@ -1,0 +1,32 @@
+# SPDX-License-Identifier: MIT
+"""The controllers of the experiment, all behind one interface (docs/controllers.md).
+
+``make(name, plant_factory, seed, **options)`` builds one; ``train(plant, steps)`` learns
+online on the caller's plant, ``test(plant, steps, seed=None)`` runs with learning off.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+from ._base import Controller, PlantSpec, describe
+from .classifier import ClassifierController
+from .linear import LQR, Locked
+from .nn import CTRNNController
+from .oracle import Oracle
+
+NAMES = ("locked", "xcsrr", "xcsrr_adaptive", "xcsr", "nn", "lqr", "oracle")
+
+
+def make(name: str, plant_factory: Callable[[], Any], seed: int, **options: Any) -> Controller:
+    """A controller by name (one of ``NAMES``) for plants from ``plant_factory``; every
+    random choice flows from ``seed``. Unknown names or options raise ValueError."""
+    if name not in NAMES:
+        raise ValueError(f"unknown controller {name!r}; known: {', '.join(NAMES)}")
+    if name in ("xcsrr", "xcsrr_adaptive", "xcsr"):
+        return ClassifierController(name, plant_factory, seed, **options)
+    cls = {"locked": Locked, "nn": CTRNNController, "lqr": LQR, "oracle": Oracle}[name]
+    return cls(plant_factory, seed, **options)
+
+
+__all__ = ["NAMES", "make", "Controller", "PlantSpec", "describe"]

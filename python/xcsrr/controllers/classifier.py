@@ -1,0 +1,72 @@
+# SPDX-License-Identifier: MIT
+"""The classifier-system controllers: XCSRR (fixed or adaptive threshold) and XCSR."""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Dict, Optional
+
+import numpy as np
+
+from .. import sim
+from ..agent import XCSRR
+from ..params import Params
+from ._base import Controller, check_options
+
+# Credit: multi-step (Table 1's gamma) within episodes of one epoch (30 steps).
+DEFAULTS = {"gamma": Params().gamma, "episode": 30, "params": None, "action_levels": 7}
+
+
+class ClassifierController(Controller):
+    """An ``XCSRR`` agent on the plant's observation bounds and the action box
+    [-1, 1]^n_act, trained and tested in the C++ loop."""
+
+    learns = True
+    causal = True
+
+    def __init__(self, name: str, plant_factory: Callable[[], Any], seed: int,
+                 **options: Any) -> None:
+        super().__init__(plant_factory, seed)
+        self.name = name
+        allowed = {k: v for k, v in DEFAULTS.items() if k != "action_levels" or name == "xcsr"}
+        opt = check_options(name, options, allowed)
+        overrides = dict(opt["params"] or {})
+        if not isinstance(overrides, dict):
+            raise ValueError("params must be a dict of Params overrides")
+        gamma = float(opt["gamma"])
+        if not 0.0 <= gamma < 1.0:
+            raise ValueError("gamma must be in [0, 1)")
+        episode = opt["episode"]
+        if isinstance(episode, bool) or not isinstance(episode, (int, np.integer)) or episode < 1:
+            raise ValueError("episode must be a positive integer")
+        overrides["gamma"] = gamma
+        if name == "xcsrr_adaptive":
+            overrides.setdefault("threshold_mode", "adaptive")
+        if name == "xcsr":
+            k = opt["action_levels"]
+            if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 2:
+                raise ValueError("action_levels must be an integer >= 2")
+            overrides["action_levels"] = int(k)
+        # Single-step credit when gamma is 0: every step ends an episode.
+        self.episode = 1 if gamma == 0.0 else int(episode)
+        try:
+            params = Params(**overrides)
+        except (TypeError, KeyError) as exc:
+            raise ValueError(str(exc)) from None
+        plant = plant_factory()
+        obs = np.stack([np.asarray(plant.obs_low, float), np.asarray(plant.obs_high, float)], 1)
+        act = np.tile([-1.0, 1.0], (plant.n_act, 1))
+        self.agent = XCSRR(obs, act, params=params, seed=self.seed)
+        self.options = opt
+
+    def train(self, plant: Any, steps: int) -> Dict[str, np.ndarray]:
+        steps = self._check(plant, steps)
+        return sim.run_agent(self.agent, plant, steps, learn=True, explore=True,
+                             episode=self.episode)
+
+    def test(self, plant: Any, steps: int, seed: Optional[int] = None) -> Dict[str, np.ndarray]:
+        steps = self._check(plant, steps)
+        return sim.run_agent(self.agent, plant, steps, learn=False, explore=False,
+                             episode=self.episode)
+
+    def state_bytes(self) -> bytes:
+        return self.agent.to_bytes()

@@ -1,0 +1,190 @@
+# SPDX-License-Identifier: MIT
+"""An online-learning continuous-time recurrent neural network (CTRNN) controller.
+
+The network maps the observation to the action; it is trained online by truncated
+backpropagation through time from the measured hip load. The plant's gradient comes
+from a linear model of the next observation, o' = A o + B u + c, identified online by
+recursive least squares (exponential forgetting, updated once per window in block
+form); BPTT runs through the network's recurrence and through the model.
+"""
+
+from __future__ import annotations
+
+import pickle
+from typing import Any, Callable, Dict, Optional
+
+import numpy as np
+
+from ._base import Controller, check_options
+
+DEFAULTS = {"hidden": 6, "tau": 4.0, "window": 60, "lr": 1e-3, "action_penalty": 1e-3,
+            "forgetting": 0.999, "explore": 0.005, "explore_tau": 100.0, "clip": 1.0,
+            "smooth": 10.0}
+
+
+class CTRNNController(Controller):
+    """CTRNN controller trained online by truncated BPTT through an RLS plant model."""
+
+    name = "nn"
+    learns = True
+
+    def __init__(self, plant_factory: Callable[[], Any], seed: int, **options: Any) -> None:
+        super().__init__(plant_factory, seed)
+        o = check_options(self.name, options, DEFAULTS)
+        self.options = o
+        for key in ("hidden", "window"):
+            if isinstance(o[key], bool) or not isinstance(o[key], (int, np.integer)) or o[key] < 1:
+                raise ValueError(f"{key} must be a positive integer")
+        for key in ("tau", "lr", "explore_tau", "clip", "smooth"):
+            if not float(o[key]) > 0:
+                raise ValueError(f"{key} must be positive")
+        if not 0.0 < float(o["forgetting"]) <= 1.0:
+            raise ValueError("forgetting must be in (0, 1]")
+        plant = plant_factory()
+        spec = self.spec
+        self.rng = np.random.default_rng(self.seed)
+        self.scale = np.maximum(np.abs(np.asarray(plant.obs_high, float)), 1e-9)
+        # Cost on the normalised observation: the tipping moment(s), or the rig's force.
+        self.cost_idx = [3 * a for a in range(spec.n_act)] if spec.kind == "torso" else [0]
+        self.cost_w = np.zeros(spec.n_obs)
+        self.cost_w[self.cost_idx] = (self.scale[self.cost_idx] / spec.cost_ref) ** 2
+        nh, ni, na = int(o["hidden"]), spec.n_obs + 1, spec.n_act
+        self.alpha = 1.0 / float(o["tau"])
+        # The command passes a first-order lag (steps): fast action changes would make
+        # large inertial moments.
+        self.beta = 1.0 / max(1.0, float(o["smooth"]))
+        r = self.rng
+        self.theta = {"W": r.normal(0, 0.5 / np.sqrt(ni), (nh, ni)),
+                      "V": r.normal(0, 0.5 / np.sqrt(nh), (nh, nh)),
+                      "Wo": r.normal(0, 0.01, (na, nh)), "bo": np.zeros(na)}
+        self.adam = {k: (np.zeros_like(v), np.zeros_like(v)) for k, v in self.theta.items()}
+        self.t_adam = 0
+        # Block RLS of o' = Theta (o, u, 1): weighted normal equations.
+        nphi = spec.n_obs + na + 1
+        self.R = 1e-3 * np.eye(nphi)
+        self.Z = np.zeros((nphi, spec.n_obs))
+        self.M = np.zeros((spec.n_obs, nphi))
+        self.h = np.zeros(nh)
+        self.noise = np.zeros(na)
+        self.u = np.zeros(na)
+        self.costs: list = []
+
+    # One forward step of the network from state h on input x: new state, activation, u.
+    def _forward(self, h: np.ndarray, a_prev: np.ndarray, x: np.ndarray) -> tuple:
+        th = self.theta
+        h = (1.0 - self.alpha) * h + self.alpha * (th["W"] @ x + th["V"] @ a_prev)
+        a = np.tanh(h)
+        return h, a, np.tanh(th["Wo"] @ a + th["bo"])
+
+    def _run(self, plant: Any, steps: int, learn: bool) -> Dict[str, np.ndarray]:
+        spec, o = self.spec, self.options
+        n_obs, na = spec.n_obs, spec.n_act
+        L = int(o["window"])
+        buf = np.zeros(n_obs + 9)
+        tr = {k: np.zeros((steps, w)) for k, w in
+              (("obs", n_obs), ("action", na), ("hip_force", 3), ("hip_torque", 3),
+               ("disturbance", 3), ("q", spec.n_joints), ("qd", spec.n_joints))}
+        tr["reward"] = np.zeros(steps)
+        h = self.h.copy() if learn else np.zeros_like(self.h)
+        a = np.tanh(h)
+        xs = np.zeros((L, n_obs + 1))
+        xs[:, -1] = 1.0
+        hs, As, us = np.zeros((L, h.size)), np.zeros((L + 1, h.size)), np.zeros((L, na))
+        vs = np.zeros((L, na))
+        u = self.u.copy() if learn else np.zeros(na)
+        be = self.beta
+        os_next = np.zeros((L, n_obs))
+        As[0] = a
+        decay = np.exp(-1.0 / float(o["explore_tau"]))
+        sig = float(o["explore"]) * np.sqrt(1 - decay * decay)
+        noise = self.noise.copy()
+        obs = plant.observe() / self.scale
+        j = 0
+        for k in range(steps):
+            xs[j, :-1] = obs
+            h, a, v = self._forward(h, a, xs[j])
+            u = (1.0 - be) * u + be * v
+            if learn:
+                noise = decay * noise + sig * self.rng.standard_normal(na)
+                u = np.clip(u + noise, -1.0, 1.0)
+            tr["reward"][k] = plant.step_into(u, buf)
+            tr["obs"][k] = obs * self.scale
+            obs = buf[:n_obs] / self.scale
+            tr["action"][k] = u
+            tr["hip_force"][k] = buf[n_obs:n_obs + 3]
+            tr["hip_torque"][k] = buf[n_obs + 3:n_obs + 6]
+            tr["disturbance"][k] = buf[n_obs + 6:]
+            if learn:
+                hs[j], As[j + 1], us[j], vs[j], os_next[j] = h, a, u, v, obs
+                j += 1
+                if j == L:
+                    self._learn(xs, hs, As, us, vs, os_next)
+                    As[0] = As[L]
+                    j = 0
+        if learn:
+            self.h, self.noise, self.u = h, noise, u
+        return tr
+
+    def _learn(self, xs: np.ndarray, hs: np.ndarray, As: np.ndarray, us: np.ndarray,
+               vs: np.ndarray, os_next: np.ndarray) -> None:
+        o, th = self.options, self.theta
+        n_obs, na = self.spec.n_obs, self.spec.n_act
+        L = len(us)
+        # Block RLS update of the observation model, then its Jacobians.
+        phi = np.concatenate([xs[:, :-1], us, np.ones((L, 1))], 1)
+        lam = float(o["forgetting"]) ** L
+        self.R = lam * self.R + phi.T @ phi
+        self.Z = lam * self.Z + phi.T @ os_next
+        self.M = np.linalg.solve(self.R, self.Z).T
+        A, B = self.M[:, :n_obs], self.M[:, n_obs:n_obs + na]
+        cw = self.cost_w
+        r = float(o["action_penalty"])
+        self.costs.append(float(np.mean(os_next ** 2 @ cw)))
+        # Truncated BPTT over the window, through the network and the model.
+        g = {k: np.zeros_like(v) for k, v in th.items()}
+        al = self.alpha
+        WT, VT, WoT, AT, BT = th["W"][:, :-1].T, th["V"].T, th["Wo"].T, A.T, B.T
+        g_o_next = np.zeros(n_obs)
+        g_x_next = np.zeros(n_obs)
+        g_h_next = np.zeros(hs.shape[1])
+        g_u_next = np.zeros(na)
+        be = self.beta
+        for k in range(L - 1, -1, -1):
+            g_o = 2.0 * cw * os_next[k] + AT @ g_o_next + g_x_next
+            g_u = 2.0 * r * us[k] + BT @ g_o + (1.0 - be) * g_u_next
+            g_z = be * g_u * (1.0 - vs[k] ** 2)
+            g_u_next = g_u
+            a = As[k + 1]
+            g["Wo"] += np.outer(g_z, a)
+            g["bo"] += g_z
+            g_h = (WoT @ g_z + al * (VT @ g_h_next)) * (1.0 - a * a) + (1.0 - al) * g_h_next
+            gh = al * g_h
+            g["W"] += np.outer(gh, xs[k])
+            g["V"] += np.outer(gh, As[k])
+            g_x_next = WT @ gh
+            g_o_next, g_h_next = g_o, g_h
+        # Adam step on the clipped gradient.
+        norm = np.sqrt(sum(float(np.sum(v * v)) for v in g.values())) / L
+        c = min(1.0, float(o["clip"]) / max(norm, 1e-12)) / L
+        self.t_adam += 1
+        b1, b2, lr = 0.9, 0.999, float(o["lr"])
+        for key, v in g.items():
+            m, s = self.adam[key]
+            m *= b1
+            m += (1 - b1) * c * v
+            s *= b2
+            s += (1 - b2) * (c * v) ** 2
+            mh, sh = m / (1 - b1 ** self.t_adam), s / (1 - b2 ** self.t_adam)
+            th[key] -= lr * mh / (np.sqrt(sh) + 1e-8)
+
+    def train(self, plant: Any, steps: int) -> Dict[str, np.ndarray]:
+        return self._run(plant, self._check(plant, steps), True)
+
+    def test(self, plant: Any, steps: int, seed: Optional[int] = None) -> Dict[str, np.ndarray]:
+        return self._run(plant, self._check(plant, steps), False)
+
+    def state_bytes(self) -> bytes:
+        state = {"theta": self.theta, "adam": self.adam, "t": self.t_adam, "R": self.R,
+                 "Z": self.Z, "M": self.M, "h": self.h, "noise": self.noise, "u": self.u,
+                 "rng": self.rng.bit_generator.state}
+        return pickle.dumps(state, protocol=4)
