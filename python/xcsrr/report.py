@@ -1,0 +1,185 @@
+# SPDX-License-Identifier: MIT
+"""``report.md`` of ``xcsrr reproduce``: the results tables, the targets stated with
+their numbers, and the figures."""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Dict, List, Optional
+
+from .experiment import PAPER_NN_REDUCTION, PAPER_REDUCTION
+
+
+def _f(v: Optional[float], pct: bool = True) -> str:
+    if v is None:
+        return "-"
+    return f"{100 * v:.1f}%" if pct else f"{v:.2f}"
+
+
+def _st(st: Optional[Dict[str, Any]], pct: bool = True) -> str:
+    if not st or st.get("mean") is None:
+        return "-"
+    lo, hi = st["ci95"]
+    if st.get("n", 0) < 2:
+        return _f(st["mean"], pct)
+    return f"{_f(st['mean'], pct)} [{_f(lo, pct)}, {_f(hi, pct)}]"
+
+
+def _n(st: Optional[Dict[str, Any]]) -> str:
+    if not st:
+        return "-"
+    return f"{st['n']} {'train' if st.get('over') == 'training seeds' else 'test'}"
+
+
+def _table(header: List[str], rows: List[List[str]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def _img(paths: Dict[str, str], key: str, alt: str) -> str:
+    return f"![{alt}]({paths[key]})" if key in paths else ""
+
+
+def _verdict(out: Dict[str, Any]) -> List[str]:
+    t = out["targets"]
+    head = out["controllers"]
+    lines = []
+    x = head.get("xcsrr")
+    if x is None:
+        return ["xcsrr has no finished seed yet."]
+    reach = "reaches" if t["xcsrr_reaches_paper"] else "does not reach"
+    lines.append(f"- **xcsrr {reach} the paper's {PAPER_REDUCTION:.0%}**: its tipping-moment "
+                 f"reduction is {_st(x)} (mean and 95% CI over {x['n']} training seeds).")
+    d = t.get("xcsrr_minus_nn")
+    if d is not None and head.get("nn") is not None:
+        verdict = "beats" if t["xcsrr_beats_nn"] else "does not beat"
+        sure = ("; the paired 95% CI excludes 0" if d["n"] >= 2 and
+                (d["ci95"][0] > 0 or d["ci95"][1] < 0) else "; the paired 95% CI includes 0")
+        lines.append(f"- **xcsrr {verdict} nn**: nn reaches {_st(head['nn'])} (the paper "
+                     f"quotes {PAPER_NN_REDUCTION:.0%} for its neural network); xcsrr - nn = "
+                     f"{_st(d)} paired over the same training seeds{sure}.")
+    for ref in ("lqr", "oracle"):
+        fr = out[f"fraction_of_{ref}"].get("xcsrr")
+        if fr is not None and head.get(ref) is not None:
+            lines.append(f"- xcsrr reaches **{_f(fr)} of {ref}** ({ref}: {_st(head[ref])}).")
+    return lines
+
+
+def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
+    """The report as Markdown text."""
+    cfg = out["config"]
+    run = out.get("run", {})
+    d = cfg["default"]
+    head, force = out["controllers"], out["force_reduction"]
+    hz = out["headline"]
+    names = list(head)
+    s: List[str] = ["# xcsrr reproduce: the paper's experiment", ""]
+    mode = " --quick" if cfg.get("quick") else ""
+    s.append(f"Command: `xcsrr reproduce{mode} --seeds {cfg['seeds']}`; "
+             f"{run.get('done', '?')}/{run.get('tasks', '?')} tasks "
+             f"({run.get('cached', 0)} from the cache), {run.get('elapsed_s', 0):.0f} s wall time "
+             f"with {run.get('jobs', 1)} local workers"
+             + (f" on the Dask cluster {run['scheduler']}" if run.get("scheduler") else "")
+             + ("." if run.get("complete") else ". **The run is incomplete.**"))
+    if cfg.get("quick"):
+        s.append("")
+        s.append("**This is a `--quick` smoke run** (short training and tests, few seeds): its "
+                 "numbers say nothing about the paper's claims.")
+    s += ["", "## Headline", "",
+          f"Torso, {'X motor only (the paper)' if d['motors'] == 'x' else 'X and Z motors'}, "
+          f"disturbance steps of mean hold {d['hold']:g} s, {d['credit']}-step credit; "
+          f"{cfg['train_steps'] * cfg['dt']:g} s of online training, then the final test on "
+          f"{len(cfg['test_seeds'])} held-out sequences of {cfg['test_steps'] * cfg['dt']:g} s. "
+          "Reduction = 1 - RMS(controlled) / RMS(locked); learners: mean and 95% t interval "
+          "over training seeds; non-learning controllers (locked, lqr, oracle): the reduction "
+          "on the pooled test set, interval over test sequences.", ""]
+    rows = []
+    for n in names:
+        fl = out["fraction_of_lqr"].get(n)
+        fo = out["fraction_of_oracle"].get(n)
+        rows.append([n, _st(head[n]), _st(force.get(n)), _st(hz["moment_z"].get(n)),
+                     _n(head[n]), _f(fl), _f(fo)])
+    s.append(_table(["controller", "tipping moment M_z (X)", "force F_x", "moment M_x (Z)",
+                     "seeds", "of lqr", "of oracle"], rows))
+    s += ["", "### Against the paper", ""] + _verdict(out)
+    s += ["", "The horizontal force cannot be reduced much by a mass with a finite stroke: "
+          "over a long record the mean force stays (docs/physics.md, analysis 1), so the "
+          "paper's 65% can only be a moment. With the X motor alone the Z force's moment M_x "
+          "is out of reach (analysis 4): its reduction is 0 by physics.", "",
+          _img(paths, "bars", "bar chart"), ""]
+    s += ["## Learning curves (Fig. 5)", "",
+          f"A test of {cfg['curve_steps'] * cfg['dt']:g} s on one unseen sequence "
+          f"(eval seed {cfg['curve_seed']}) with learning off before training and after every "
+          f"{cfg['chunk'] // cfg['epoch']} epochs ({cfg['chunk'] * cfg['dt']:g} s); bands: 95% "
+          "CI over training seeds; dashed: non-learning controllers on the same sequence.", "",
+          _img(paths, "fig5_torso_x", "learning curves, X motor"), "",
+          _img(paths, "fig5_torso_xz", "learning curves, X and Z motors"), ""]
+    xz = out["xz"]
+    s += ["## Both motor configurations", "",
+          "X and Z motors (the two-axis torso), same protocol; per axis.", ""]
+    rows = [[n, _st(xz["moment_x"].get(n)), _st(xz["moment_z"].get(n)),
+             _st(xz["force_x"].get(n)), _st(xz["force_z"].get(n)), _n(xz["moment_x"].get(n))]
+            for n in xz["moment_x"]]
+    s += [_table(["controller", "M_z (X)", "M_x (Z)", "F_x", "F_z", "seeds"], rows), ""]
+    cr = out["credit"]
+    modes = [m for m in ("single", "multi") if m in cr]
+    s += ["## Credit assignment", "",
+          f"Single-step (`{cr['options']['single']}`) versus multi-step "
+          f"(`{cr['options']['multi']}`, episodes of one epoch); the default is "
+          f"**{cr['default']}**-step. Tipping-moment reduction:", ""]
+    cn = sorted({n for m in modes for n in cr[m]})
+    s += [_table(["controller"] + [f"{m}-step" for m in modes],
+                 [[n] + [_st(cr[m].get(n)) for m in modes] for n in cn]), ""]
+    ts = out["timescale"]
+    s += ["## Time scale of the disturbances", "",
+          "Tipping-moment reduction against the mean hold time of the disturbance steps "
+          "(the headline at the default hold; elsewhere "
+          f"{cfg['timescale']['seeds']} training seeds and {len(cfg['timescale']['test_seeds'])}"
+          " test sequences).", ""]
+    rows = []
+    for n, c in ts["controllers"].items():
+        rows.append([n] + [_st({"mean": m, "ci95": ci, "n": len(ps)})
+                           for m, ci, ps in zip(c["mean"], c["ci95"], c["per_seed"])])
+    s += [_table(["controller"] + [f"hold {h:g} s" for h in ts["holds"]], rows), "",
+          _img(paths, "timescale", "time-scale curve"), ""]
+    b = out["ballscrew"]
+    s += ["## Ball-screw rig (Fig. 6)", "",
+          "Total sensor force under zero-impulse disturbance cycles of up to 10 N; the paper "
+          "reports a peak never above 3 N. RMS reduction and the largest peak over the test "
+          "sequences (learners: mean over training seeds).", ""]
+    rows = [[n, _st(b["controllers"].get(n)), _st(b["peak"].get(n), pct=False) + " N",
+             _n(b["controllers"].get(n))] for n in b["controllers"]]
+    s += [_table(["controller", "RMS reduction", "peak force", "seeds"], rows), ""]
+    op, xp = b["peak"].get("oracle"), b["peak"].get("xcsrr")
+    if op is not None:
+        reach = "within" if op["mean"] <= b["paper_peak"] else "beyond"
+        s.append(f"The oracle's peak, {op['mean']:.2f} N, puts the paper's 3 N {reach} "
+                 "physical reach on this rig"
+                 + (f"; xcsrr's peak is {xp['mean']:.2f} N." if xp else "."))
+        s.append("")
+    s += [_img(paths, "fig6_ballscrew", "rig total force"), "", _img(paths, "fig5_ballscrew",
+                                                                     "rig learning curve"), ""]
+    s += ["## Clustering of actions (Figs. 1 and 2)", "",
+          _img(paths, "fig1_dendrogram", "dendrogram"), "",
+          _img(paths, "fig2_threshold", "threshold profile"), "",
+          "## Disturbances (Fig. 4) and the torso", "",
+          _img(paths, "fig4_disturbances", "disturbances"), "",
+          _img(paths, "snapshot", "torso snapshot"), ""]
+    cost = out.get("cost", {}).get("seconds_per_learning_run", {})
+    if cost:
+        s += ["## Cost", "", _table(["controller", "seconds per learning run"],
+                                    [[n, f"{v:.1f}"] for n, v in cost.items()]), ""]
+    s += ["Protocol and choices: docs/experiment.md. Raw numbers: results.json.", ""]
+    return "\n".join(x for x in s if x is not None)
+
+
+def write_report(out: Dict[str, Any], paths: Dict[str, str], out_dir: str) -> str:
+    """Write ``out_dir/report.md``; returns its path."""
+    path = os.path.join(out_dir, "report.md")
+    with open(path, "w") as f:
+        f.write(render(out, paths))
+    return path
+
+
+__all__ = ["render", "write_report"]

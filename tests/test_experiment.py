@@ -1,0 +1,231 @@
+# SPDX-License-Identifier: MIT
+import json
+import os
+
+import numpy as np
+import pytest
+import scipy.stats
+
+import xcsrr
+from xcsrr import cli, experiment, sim
+
+# Tiny stand-in controllers with the registry's protocol (NAMES, make): fast and
+# deterministic, so the runner's machinery is tested apart from the real learners.
+NAMES = ("locked", "xcsrr", "nn", "lqr", "oracle")
+
+
+class TinyController:
+    def __init__(self, name, plant_factory, seed, **options):
+        self.name, self.seed, self.options = name, int(seed), options
+        self.learns = name not in experiment.FIXED
+        self.causal = name != "oracle"
+        plant = plant_factory()
+        self.features = sim.feature_names(plant)
+        self.n_act = plant.n_act
+        self.gain = {"locked": 0.0, "lqr": 0.005, "oracle": 0.01}.get(name, 0.0)
+        if name == "xcsrr":
+            bounds = np.stack([plant.obs_low, plant.obs_high], 1)
+            self.agent = xcsrr.XCSRR(bounds, [[-1.0, 1.0]] * plant.n_act, seed=self.seed,
+                                     N=100, gamma=options.get("gamma", 0.0))
+
+    def _K(self):
+        K = np.zeros((self.n_act, len(self.features)))
+        K[0, self.features.index("disturbance_x")] = self.gain
+        return K
+
+    def train(self, plant, steps):
+        if self.name == "xcsrr":
+            return sim.run_agent(self.agent, plant, steps)
+        tr = sim.run_linear(plant, self._K(), steps)
+        # A gain that grows with training, by a seed-dependent rate.
+        self.gain += 0.001 * (1 + self.seed % 3)
+        return tr
+
+    def test(self, plant, steps, seed=None):
+        if self.name == "xcsrr":
+            return sim.run_agent(self.agent, plant, steps, learn=False, explore=False)
+        return sim.run_linear(plant, self._K(), steps)
+
+
+def make(name, plant_factory, seed, **options):
+    if name not in NAMES:
+        raise ValueError(name)
+    return TinyController(name, plant_factory, seed, **options)
+
+
+def tiny_config(seeds=2):
+    cfg = experiment.default_config(quick=True, seeds=seeds)
+    cfg["controllers_module"] = __name__
+    cfg["train_steps"], cfg["chunk"], cfg["curve_steps"], cfg["test_steps"] = 600, 300, 100, 200
+    return cfg
+
+
+def strip_run(out):
+    return {k: v for k, v in out.items() if k not in ("run", "cost")}
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    d = tmp_path_factory.mktemp("tiny")
+    return experiment.run(tiny_config(), str(d), jobs=1, progress=False), d
+
+
+def test_ci95_matches_scipy_t_interval():
+    rng = np.random.default_rng(0)
+    for n in (2, 3, 10, 31):
+        v = rng.normal(0.4, 0.2, n)
+        st = experiment.ci95(v)
+        lo, hi = scipy.stats.t.interval(0.95, n - 1, loc=v.mean(), scale=scipy.stats.sem(v))
+        assert st["n"] == n and st["mean"] == pytest.approx(v.mean(), abs=1e-15)
+        assert st["ci95"] == pytest.approx([lo, hi], rel=1e-10, abs=1e-14)
+        res = scipy.stats.ttest_1samp(v, 0.0).confidence_interval(0.95)
+        assert st["ci95"] == pytest.approx([res.low, res.high], rel=1e-10, abs=1e-14)
+    assert experiment.ci95([0.3]) == {"mean": 0.3, "ci95": [0.3, 0.3], "n": 1}
+    assert experiment.ci95([])["mean"] is None
+
+
+def test_trace_metrics_pick_the_tipping_moments_and_forces():
+    p = experiment.make_plant("torso", "x", 1.0)
+    p.reset(sim.eval_seed(0))
+    tr = sim.run_actions(p, np.zeros((400, 1)))
+    m = experiment.trace_metrics(tr)
+    assert m["ms"]["moment_x"] == pytest.approx(np.mean(tr["hip_torque"][:, 2] ** 2))
+    assert m["ms"]["moment_z"] == pytest.approx(np.mean(tr["hip_torque"][:, 0] ** 2))
+    assert m["peak"]["force_z"] == pytest.approx(np.max(np.abs(tr["hip_force"][:, 2])))
+    # Locked: the moment of the X force is -h F_x at the shoulder.
+    h = p.params.shoulder_height
+    assert np.allclose(tr["hip_torque"][:, 2], -h * tr["disturbance"][:, 0], atol=1e-3)
+    assert experiment._reduction([0.25], [1.0]) == pytest.approx(0.5)
+    assert experiment._reduction([1.0], [1.0]) == 0.0
+
+
+def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
+    out, d = tiny_run
+    on_disk = json.loads((d / "results.json").read_text())
+    assert on_disk["run"]["complete"] and on_disk["run"]["done"] == on_disk["run"]["tasks"]
+    head = on_disk["controllers"]
+    assert set(head) == set(NAMES)
+    for name, st in head.items():
+        lo, hi = st["ci95"]
+        assert isinstance(st["mean"], float) and lo <= st["mean"] <= hi
+        assert len(st["per_seed"]) == st["n"]
+    assert head["locked"]["mean"] == 0.0
+    assert head["xcsrr"]["n"] == 2 and head["lqr"]["over"] == "test seeds"
+    # The stand-in lqr cancels part of the moment: a positive reduction, below the oracle's.
+    assert 0.0 < head["lqr"]["mean"] < head["oracle"]["mean"]
+    assert on_disk["fraction_of_lqr"]["xcsrr"] == pytest.approx(
+        head["xcsrr"]["mean"] / head["lqr"]["mean"])
+    for key in ("force_reduction", "timescale", "xz", "credit", "ballscrew", "learning_curves",
+                "targets", "fraction_of_oracle", "config"):
+        assert key in on_disk, key
+    ts = on_disk["timescale"]
+    assert ts["holds"] == [0.5, 1.0, 2.0]
+    assert all(len(c["mean"]) == 3 and None not in c["mean"] for c in ts["controllers"].values())
+    assert on_disk["credit"]["default"] == experiment.DEFAULT_CREDIT
+    assert set(on_disk["credit"]["multi"]) == {"xcsrr"}
+    assert on_disk["targets"]["paper_reduction"] == 0.65
+    lc = on_disk["learning_curves"]["torso_x"]
+    # A point before training and one after each of the two chunks, per axis.
+    assert lc["t"] == [0.0, 1.5, 3.0]
+    assert len(lc["controllers"]["nn"]["moment_x"]["mean"]) == 3
+    assert set(lc["reference"]) == {"locked", "lqr", "oracle"}
+    # The stand-in nn's gain grows with training: its curve rises.
+    nn = lc["controllers"]["nn"]["moment_x"]["mean"]
+    assert nn[0] == pytest.approx(0.0, abs=1e-12) and nn[2] > nn[1] > nn[0]
+    assert on_disk["ballscrew"]["peak"]["locked"]["mean"] > 0
+    for name in ("fig1_dendrogram", "fig2_threshold", "fig4_disturbances", "fig5_torso_x",
+                 "fig5_torso_xz", "fig5_ballscrew", "fig6_ballscrew", "bars", "timescale",
+                 "torso_snapshot"):
+        png = d / "figures" / f"{name}.png"
+        data = png.read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name
+    report = (d / "report.md").read_text()
+    assert "| xcsrr |" in report and "figures/fig5_torso_x.png" in report
+    assert "65%" in report and "smoke run" in report
+
+
+def test_snapshot_is_not_blank(tiny_run):
+    _, d = tiny_run
+    img = xcsrr.render.snapshot(experiment.make_plant("torso", "x", 1.0), None, 64, 48)
+    assert img.std() > 0
+    data = (d / "figures" / "torso_snapshot.png").read_bytes()
+    assert len(data) > 5000
+
+
+def test_resume_reuses_finished_seeds(tmp_path, tiny_run):
+    first = experiment.run(tiny_config(seeds=1), str(tmp_path), jobs=1, progress=False,
+                           figures=False)
+    assert first["run"]["cached"] == 0 and first["controllers"]["xcsrr"]["n"] == 1
+    # A damaged cache file is recomputed, not trusted.
+    cache = sorted(os.listdir(tmp_path / "cache"))
+    (tmp_path / "cache" / cache[0]).write_text("{not json")
+    second = experiment.run(tiny_config(seeds=2), str(tmp_path), jobs=1, progress=False,
+                            figures=False)
+    assert second["run"]["cached"] == first["run"]["tasks"] - 1
+    assert second["run"]["computed"] == second["run"]["tasks"] - second["run"]["cached"]
+    assert second["controllers"]["xcsrr"]["n"] == 2
+    # Same seeds, same numbers, whether computed at once or resumed.
+    assert strip_run(second) == strip_run(tiny_run[0])
+
+
+def test_interrupted_run_keeps_its_finished_tasks(tmp_path, monkeypatch):
+    real, calls = experiment.run_task, []
+
+    def flaky(spec):
+        if len(calls) == 5:
+            raise KeyboardInterrupt
+        calls.append(spec)
+        return real(spec)
+
+    monkeypatch.setattr(experiment, "run_task", flaky)
+    with pytest.raises(KeyboardInterrupt):
+        experiment.run(tiny_config(), str(tmp_path), jobs=1, progress=False, figures=False)
+    partial = json.loads((tmp_path / "results.json").read_text())
+    assert partial["run"]["done"] == 5 and not partial["run"]["complete"]
+    assert len(os.listdir(tmp_path / "cache")) == 5
+    monkeypatch.setattr(experiment, "run_task", real)
+    out = experiment.run(tiny_config(), str(tmp_path), jobs=1, progress=False, figures=False)
+    assert out["run"]["cached"] == 5 and out["run"]["complete"]
+
+
+def test_process_pool_and_dask_give_identical_results(tmp_path, tiny_run):
+    from distributed import LocalCluster
+    pool = experiment.run(tiny_config(), str(tmp_path / "pool"), jobs=2, progress=False,
+                          figures=False)
+    with LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=None,
+                      processes=False) as cluster:
+        dask = experiment.run(tiny_config(), str(tmp_path / "dask"), progress=False,
+                              figures=False, scheduler=cluster.scheduler_address)
+    assert dask["run"]["scheduler"] and dask["run"]["computed"] == dask["run"]["tasks"]
+    assert strip_run(pool) == strip_run(dask) == strip_run(tiny_run[0])
+
+
+def test_cli_registers_reproduce(tmp_path):
+    import argparse
+    parser = argparse.ArgumentParser()
+    sub = parser.add_subparsers(dest="command")
+    experiment.add_parser(sub)
+    args = parser.parse_args(["reproduce", "--seeds", "3", "--out", str(tmp_path), "--quick",
+                              "--scheduler", "tcp://127.0.0.1:8786", "--jobs", "1"])
+    assert (args.seeds, args.out, args.quick, args.scheduler, args.jobs) == (
+        3, str(tmp_path), True, "tcp://127.0.0.1:8786", 1)
+    assert experiment.run_from_args(parser.parse_args(
+        ["reproduce", "--seeds", "0", "--out", str(tmp_path)])) == 2
+    cfg = experiment.default_config()
+    assert cfg["train_steps"] * cfg["dt"] == pytest.approx(165.0)
+    assert cfg["chunk"] == 25 * cfg["epoch"] and cfg["seeds"] >= 10
+    assert len(cfg["timescale"]["holds"]) >= 5 and cfg["timescale"]["seeds"] >= 3
+    assert min(cfg["timescale"]["holds"]) == 0.25 and max(cfg["timescale"]["holds"]) == 4.0
+
+
+def test_quick_reproduce_with_the_real_controllers(tmp_path):
+    out_dir = tmp_path / "quick"
+    rc = cli.main(["reproduce", "--quick", "--out", str(out_dir), "--no-progress"])
+    assert rc == 0
+    out = json.loads((out_dir / "results.json").read_text())
+    assert out["run"]["complete"]
+    from xcsrr import controllers
+    expect = {n for n in controllers.NAMES if n != "sac"}
+    assert set(out["controllers"]) == expect
+    assert out["controllers"]["locked"]["mean"] == 0.0
+    assert (out_dir / "report.md").exists() and (out_dir / "figures" / "bars.png").exists()
