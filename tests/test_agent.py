@@ -285,3 +285,11 @@ def test_discrete_action_levels_is_xcsr():
     assert np.all(np.min(np.abs(acts[:, None] - levels[None, :]), axis=1) < 1e-12)
     with pytest.raises(ValueError, match="action_levels"):
         xcsrr.XCSRR([[0, 1]], [[0, 1]], action_levels=1)
+
+
+def test_fitness_weighted_mean_action(bare_agent):
+    ag = bare_agent(cluster_threshold=0.1, action_weight="fitness")
+    ag.insert([0.0], [1.0], [0.10], prediction=6.0, fitness=0.2, numerosity=1)
+    ag.insert([0.0], [1.0], [0.12], prediction=4.0, fitness=0.6, numerosity=3)
+    a = ag.act([0.5], explore=False, learn=False)
+    assert near(a, [(0.10 * 0.2 + 0.12 * 0.6) / 0.8])

@@ -359,3 +359,17 @@ def test_threshold_profile_table3():
     for t, k in zip(ts, prof["n_sets"]):
         Zs = sch.linkage(xc.TABLE3_ACTIONS.reshape(-1, 1), "median")
         assert k == len(set(sch.fcluster(Zs, t, "distance")))
+
+
+def test_duplicates_collapse_exactly():
+    # Many exact duplicates (as GA children copy actions): same partition as SciPy.
+    from scipy.cluster.hierarchy import fcluster, linkage as sp_linkage
+    rng = np.random.default_rng(12)
+    base = rng.uniform(size=(30, 3))
+    pts = base[rng.integers(0, 30, size=200)]
+    for method in ("median", "centroid", "complete", "average", "single"):
+        labels = xc.cluster_actions(pts, 0.23, method=method)
+        ref = fcluster(sp_linkage(pts, method=method), 0.23, criterion="distance")
+        pairs = labels[:, None] == labels[None, :]
+        ref_pairs = ref[:, None] == ref[None, :]
+        assert np.array_equal(pairs, ref_pairs), method

@@ -379,7 +379,8 @@ int Agent::select_cluster(bool explore, Rng& rng) {
 }
 
 void Agent::apply_action(int c) {
-  // Eq. 2, numerosity-weighted for macro-classifiers.
+  // Eq. 2, numerosity-weighted for macro-classifiers (or fitness-weighted).
+  const bool by_fitness = static_cast<ActionWeight>(p_.action_weight) == ActionWeight::Fitness;
   A_.clear();
   std::fill(applied_.begin(), applied_.end(), 0.0);
   double w = 0.0;
@@ -387,10 +388,21 @@ void Agent::apply_action(int c) {
     if (labels_[j] != c) continue;
     const int s = M_[j];
     A_.push_back(s);
-    for (int k = 0; k < na_; ++k) applied_[k] += num_[s] * act_[s * na_ + k];
-    w += num_[s];
+    const double ws = by_fitness ? fit_[s] : num_[s];
+    for (int k = 0; k < na_; ++k) applied_[k] += ws * act_[s * na_ + k];
+    w += ws;
   }
-  for (int k = 0; k < na_; ++k) applied_[k] /= w;
+  if (w > 0.0) {
+    for (int k = 0; k < na_; ++k) applied_[k] /= w;
+  } else {
+    // Zero total fitness: the numerosity-weighted mean.
+    std::fill(applied_.begin(), applied_.end(), 0.0);
+    for (int s : A_) {
+      for (int k = 0; k < na_; ++k) applied_[k] += num_[s] * act_[s * na_ + k];
+      w += num_[s];
+    }
+    for (int k = 0; k < na_; ++k) applied_[k] /= w;
+  }
 }
 
 // ---- the step ----------------------------------------------------------------------

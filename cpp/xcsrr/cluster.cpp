@@ -425,6 +425,63 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   if (dim < 1) throw std::invalid_argument("cut: dimension must be >= 1");
   if (!(threshold >= 0.0)) throw std::invalid_argument("cut: threshold must be >= 0");
   if (n == 0) return 0;
+  if (n < 8) return cut_unique(points, n, dim, weights, threshold, method, labels);
+  // Exact duplicates merge first, at distance 0, in every method, into a cluster at the
+  // same point (weights add up): cluster the distinct points, each represented by its
+  // lowest index, in index order, so the tie rule is unchanged. GA children copy their
+  // parents' actions, so match sets hold many duplicates.
+  dorder_.resize(n);
+  std::iota(dorder_.begin(), dorder_.end(), 0);
+  std::sort(dorder_.begin(), dorder_.end(), [&](int a, int b) {
+    const double* pa = points + static_cast<std::size_t>(a) * dim;
+    const double* pb = points + static_cast<std::size_t>(b) * dim;
+    for (int k = 0; k < dim; ++k)
+      if (pa[k] != pb[k]) return pa[k] < pb[k];
+    return a < b;
+  });
+  uid_.resize(n);
+  rep_.clear();
+  for (int r = 0; r < n; ++r) {
+    const int i = dorder_[r];
+    bool same = r > 0;
+    if (same) {
+      const double* pa = points + static_cast<std::size_t>(i) * dim;
+      const double* pb = points + static_cast<std::size_t>(dorder_[r - 1]) * dim;
+      for (int k = 0; k < dim && same; ++k) same = pa[k] == pb[k];
+    }
+    if (!same) rep_.push_back(i);  // the lowest index of its group (sorted by index)
+    uid_[i] = static_cast<int>(rep_.size()) - 1;
+  }
+  const int nu = static_cast<int>(rep_.size());
+  if (nu == n) return cut_unique(points, n, dim, weights, threshold, method, labels);
+  // Distinct points in order of their representatives.
+  rank_.resize(nu);
+  std::iota(rank_.begin(), rank_.end(), 0);
+  std::sort(rank_.begin(), rank_.end(), [&](int a, int b) { return rep_[a] < rep_[b]; });
+  pos_.resize(nu);
+  for (int q = 0; q < nu; ++q) pos_[rank_[q]] = q;
+  upoints_.resize(static_cast<std::size_t>(nu) * dim);
+  uweights_.assign(nu, 0.0);
+  for (int q = 0; q < nu; ++q) {
+    const double* p = points + static_cast<std::size_t>(rep_[rank_[q]]) * dim;
+    std::copy(p, p + dim, upoints_.begin() + static_cast<std::size_t>(q) * dim);
+  }
+  for (int i = 0; i < n; ++i) uweights_[pos_[uid_[i]]] += weights ? weights[i] : 1.0;
+  ulabels_.resize(nu);
+  cut_unique(upoints_.data(), nu, dim, uweights_.data(), threshold, method, ulabels_.data());
+  // Labels by first appearance over the original points.
+  relabel_.assign(nu, -1);
+  int k = 0;
+  for (int i = 0; i < n; ++i) {
+    const int u = ulabels_[pos_[uid_[i]]];
+    if (relabel_[u] < 0) relabel_[u] = k++;
+    labels[i] = relabel_[u];
+  }
+  return k;
+}
+
+int Clusterer::cut_unique(const double* points, int n, int dim, const double* weights,
+                          double threshold, Linkage method, int* labels) {
   parent_.resize(n);
   std::iota(parent_.begin(), parent_.end(), 0);
   if (method == Linkage::Single) {

@@ -45,6 +45,11 @@ class Clusterer {
                double* Z);
 
  private:
+  int cut_unique(const double* points, int n, int dim, const double* weights, double threshold,
+                 Linkage method, int* labels);
+  // Duplicate removal: sort order, group of each point, group representatives, etc.
+  std::vector<int> dorder_, uid_, rep_, rank_, pos_, ulabels_;
+  std::vector<double> upoints_, uweights_;
   // One candidate merge in a heap: key (d, s1, s2); c owns it, stamp tells if current.
   struct Entry {
     double d;

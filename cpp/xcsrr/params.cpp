@@ -20,7 +20,8 @@ void visit(P& p, F&& f) {
   f("tau", p.tau); f("condition", p.condition); f("r0", p.r0); f("m", p.m);
   f("m_action", p.m_action); f("cluster_threshold", p.cluster_threshold);
   f("linkage", p.linkage); f("threshold_mode", p.threshold_mode);
-  f("adaptive_k", p.adaptive_k); f("action_levels", p.action_levels); f("mna_mode", p.mna_mode); f("max_cover", p.max_cover);
+  f("adaptive_k", p.adaptive_k); f("action_levels", p.action_levels);
+  f("action_weight", p.action_weight); f("mna_mode", p.mna_mode); f("max_cover", p.max_cover);
   f("deletion", p.deletion); f("selection", p.selection); f("ga_trigger", p.ga_trigger);
   f("table2", p.table2);
 }
@@ -66,6 +67,9 @@ const std::vector<ParamSpec>& param_specs() {
       {"action_levels", K::Int,
        "0: real-valued actions (XCSRR); k >= 2: k discrete levels per action dimension, "
        "action sets of identical actions (XCSR with a discretised action set)", {}},
+      {"action_weight", K::Choice,
+       "weights of the applied mean action of the chosen cluster (Eq. 2)",
+       {"numerosity", "fitness"}},
       {"mna_mode", K::Choice, "what theta_mna counts", {"numerosity", "clusters"}},
       {"max_cover", K::Int, "covering insertions per step at most", {}},
       {"deletion", K::Choice, "deletion vote: standard XCS or the paper's", {"xcs", "paper"}},

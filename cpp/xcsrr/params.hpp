@@ -14,6 +14,9 @@ enum class Selection { Roulette = 0, Tournament = 1 };
 enum class GaTrigger { Timestamp = 0, Periodic = 1 };
 enum class Table2 { Standard = 0, Paper = 1 };
 enum class Threshold { Fixed = 0, Adaptive = 1 };
+// Weights of the applied mean action of a cluster (Eq. 2): numerosity (the paper, for
+// macro-classifiers) or fitness (accurate rules dominate the applied action).
+enum class ActionWeight { Numerosity = 0, Fitness = 1 };
 
 // Every parameter, with its default. The defaults are the paper's Table 1 where it gives
 // one; this struct is the single source of defaults for C++ and Python.
@@ -49,6 +52,7 @@ struct Params {
   int linkage = 0;            // Linkage::Median
   int threshold_mode = static_cast<int>(Threshold::Fixed);
   double adaptive_k = 1.0;    // adaptive threshold scale
+  int action_weight = static_cast<int>(ActionWeight::Numerosity);
   int action_levels = 0;      // 0: real actions; k >= 2: k levels per dimension (XCSR)
   // Variants
   int mna_mode = static_cast<int>(MnaMode::Numerosity);
