@@ -1,7 +1,6 @@
 # SPDX-License-Identifier: MIT
 import numpy as np
 import pytest
-
 from xcsrr import controllers, sim
 from xcsrr.controllers._base import outputs_of
 

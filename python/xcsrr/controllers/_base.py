@@ -73,9 +73,6 @@ def outputs_of(trace: Dict[str, np.ndarray], outs: List[tuple]) -> np.ndarray:
     return np.stack(cols, 1) if cols else np.zeros((len(trace["reward"]), 0))
 
 
-def empty_trace() -> Dict[str, np.ndarray]:
-    return {}
-
 
 class Controller:
     """A controller of the experiment: ``train(plant, steps)`` learns online from the

@@ -17,7 +17,6 @@ from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
-from .. import sim
 from ._base import PlantSpec, describe, outputs_of
 
 

@@ -52,7 +52,6 @@ def solve_window(model: LinearModel, s0: np.ndarray, d: np.ndarray, r: float = 1
     My = sp.hstack([sp.kron(I_T, Dc), sp.kron(I_T, Cc) @ Sh]).tocsc()
     my = np.kron(I_T.diagonal(), ec) + (d @ Hc.T).ravel() + sp.kron(I_T, Cc) @ s0_term
     w = np.full(T * nc, 1.0 / spec.cost_ref ** 2)
-    nz = T * (na + n)
     # Position weight on q of s_1..s_T.
     pos = np.zeros(T * n)
     pos.reshape(T, n)[:, :nq] = position_weight / spec.stroke ** 2
