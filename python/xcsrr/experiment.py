@@ -67,6 +67,8 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
         "xz": {"seeds": 3},
         "credit": {"seeds": 5, "controllers": ["xcsrr"]},
         "ballscrew": {"seeds": 5},
+        # Per-controller options on top of the registry's defaults.
+        "controller_options": {},
     }
     if quick:
         cfg.update(train_steps=1500, curve_steps=200, test_steps=400, test_seeds=[0], seeds=2)
@@ -74,6 +76,7 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
         cfg["xz"] = {"seeds": 2}
         cfg["credit"] = {"seeds": 2, "controllers": ["xcsrr"]}
         cfg["ballscrew"] = {"seeds": 2}
+        cfg["controller_options"] = {"lqr": {"valid_steps": 1000}}
     if seeds is not None:
         if int(seeds) < 1:
             raise ValueError("--seeds must be >= 1")
@@ -125,29 +128,34 @@ def task_key(spec: Dict[str, Any]) -> str:
     """A readable, unique file name for a task: its fields and a hash of its spec."""
     blob = json.dumps(spec, sort_keys=True, separators=(",", ":")).encode()
     h = hashlib.sha1(blob).hexdigest()[:12]
-    seed = spec["seed"] if spec["kind"] == "learn" else spec["test_seed"]
+    seed = f"-s{spec['seed']}" if spec["kind"] == "learn" else ""
     hold = "" if spec["hold"] is None else f"-h{spec['hold']:g}"
     cred = f"-{spec['credit']}" if spec.get("credit") else ""
     return (f"{spec['kind']}-{spec['controller']}-{spec['rig']}-{spec['motors']}{hold}{cred}"
-            f"-s{seed}-{h}")
+            f"{seed}-{h}")
 
 
-def _options(name: str, credit: Optional[str]) -> Dict[str, Any]:
+def _options(cfg, name: str, credit: Optional[str]) -> Dict[str, Any]:
+    opt = dict(cfg.get("controller_options", {}).get(name, {}))
     if credit and name in CREDIT_LEARNERS:
-        return dict(CREDIT_OPTIONS[credit])
-    return {}
+        opt.update(CREDIT_OPTIONS[credit])
+    return opt
 
 
-def _fixed_spec(cfg, st, name, seed, steps, extras=False) -> Dict[str, Any]:
+def _fixed_spec(cfg, st, name, curve, extras=False) -> Dict[str, Any]:
+    # One task per setting and controller: every test sequence, one controller build.
     return {"kind": "fixed", "controller": name, "rig": st["rig"], "motors": st["motors"],
-            "hold": st["hold"], "credit": None, "options": {}, "test_seed": int(seed),
-            "steps": int(steps), "extras": bool(extras), "module": cfg["controllers_module"]}
+            "hold": st["hold"], "credit": None, "options": _options(cfg, name, None),
+            "test_seeds": [int(s) for s in st["test_seeds"]], "test_steps": int(cfg["test_steps"]),
+            "curve_steps": int(cfg["curve_steps"]) if curve else 0,
+            "curve_seed": int(cfg["curve_seed"]), "extras": bool(extras),
+            "module": cfg["controllers_module"]}
 
 
 def _learn_spec(cfg, st, name, seed, extras=False) -> Dict[str, Any]:
     credit = st["credit"] if name in CREDIT_LEARNERS else None
     return {"kind": "learn", "controller": name, "rig": st["rig"], "motors": st["motors"],
-            "hold": st["hold"], "credit": credit, "options": _options(name, credit),
+            "hold": st["hold"], "credit": credit, "options": _options(cfg, name, credit),
             "seed": int(seed), "train_steps": int(cfg["train_steps"]), "chunk": int(cfg["chunk"]),
             "curve_steps": int(cfg["curve_steps"]) if st["curve"] else 0,
             "curve_seed": int(cfg["curve_seed"]), "test_steps": int(cfg["test_steps"]),
@@ -155,40 +163,37 @@ def _learn_spec(cfg, st, name, seed, extras=False) -> Dict[str, Any]:
             "module": cfg["controllers_module"]}
 
 
-def plan(cfg: Dict[str, Any], names: Sequence[str]) -> Dict[str, List[Dict[str, Any]]]:
-    """Every task of a run, per setting: {"learn": {name: [spec per seed]},
-    "fixed": {name: [spec per test seed]}, "curve_fixed": {name: spec}}."""
+def plan(cfg: Dict[str, Any], names: Sequence[str]) -> Dict[str, Dict[str, Any]]:
+    """Every task of a run, per setting: {"learn": {name: [spec per training seed]},
+    "fixed": {name: spec}}."""
     out: Dict[str, Any] = {}
     for sname, st in settings(cfg).items():
         learners = [n for n in names if n not in FIXED]
         fixed = [n for n in names if n in FIXED]
+        curve = st["curve"]
         if "only" in st:
+            # Compared with the headline: its locked baseline is the headline's task.
             learners = [n for n in learners if n in st["only"]]
-            fixed = [n for n in fixed if n == "locked"]
+            fixed, curve = [n for n in fixed if n == "locked"], True
         extras = sname in ("headline", "ballscrew", "xz")
-        p = {"learn": {n: [_learn_spec(cfg, st, n, i, extras and i == 0)
-                           for i in range(st["seeds"])] for n in learners},
-             "fixed": {n: [_fixed_spec(cfg, st, n, j, cfg["test_steps"],
-                                       extras and j == st["test_seeds"][0])
-                           for j in st["test_seeds"]] for n in fixed}}
-        if st["curve"]:
-            p["curve_fixed"] = {n: _fixed_spec(cfg, st, n, cfg["curve_seed"], cfg["curve_steps"])
-                                for n in fixed}
-        out[sname] = p
+        out[sname] = {
+            "learn": {n: [_learn_spec(cfg, st, n, i, extras and i == 0)
+                          for i in range(st["seeds"])] for n in learners},
+            "fixed": {n: _fixed_spec(cfg, st, n, curve, extras) for n in fixed}}
     return out
 
 
 def all_specs(tasks: Dict[str, Any]) -> List[Dict[str, Any]]:
-    """The distinct specs of a plan, learning tasks first (the longest)."""
+    """The distinct specs of a plan, the longest first (controller builds of lqr and
+    oracle, then the learning runs)."""
     seen, learn, fixed = set(), [], []
     for p in tasks.values():
         for specs in p["learn"].values():
             learn += specs
-        for specs in p["fixed"].values():
-            fixed += specs
-        fixed += list(p.get("curve_fixed", {}).values())
+        fixed += list(p["fixed"].values())
+    fixed.sort(key=lambda s: s["controller"] == "locked")
     out = []
-    for s in learn + fixed:
+    for s in fixed[:1] + learn + fixed[1:]:
         k = task_key(s)
         if k not in seen:
             seen.add(k)
@@ -245,29 +250,24 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
     mod = importlib.import_module(spec["module"])
     factory = functools.partial(make_plant, spec["rig"], spec["motors"], spec["hold"])
     out: Dict[str, Any] = {"key": task_key(spec), "spec": spec}
-    if spec["kind"] == "fixed":
-        ctl = mod.make(spec["controller"], factory, 0, **spec["options"])
-        if getattr(ctl, "learns", False):
-            raise ValueError(f"{spec['controller']} learns: it needs training seeds")
-        plant = factory()
-        plant.reset(sim.eval_seed(spec["test_seed"]))
-        tr = ctl.test(plant, spec["steps"], seed=sim.eval_seed(spec["test_seed"]))
-        out["test"] = trace_metrics(tr)
-        if spec["extras"]:
-            out["trace"] = _trace_extract(tr)
-    else:
-        ctl = mod.make(spec["controller"], factory, spec["seed"], **spec["options"])
-        train_plant, test_plant = factory(), factory()
+    learns = spec["kind"] == "learn"
+    ctl = mod.make(spec["controller"], factory, spec["seed"] if learns else 0, **spec["options"])
+    if bool(getattr(ctl, "learns", learns)) != learns:
+        raise ValueError(f"{spec['controller']}: learns={ctl.learns} but a {spec['kind']} task")
+    test_plant = factory()
+    curve: List[Dict[str, Any]] = []
+    rewards: List[float] = []
+
+    def curve_point() -> None:
+        test_plant.reset(sim.eval_seed(spec["curve_seed"]))
+        tr = ctl.test(test_plant, spec["curve_steps"], seed=sim.eval_seed(spec["curve_seed"]))
+        curve.append(trace_metrics(tr))
+
+    if spec["curve_steps"]:
+        curve_point()
+    if learns:
+        train_plant = factory()
         train_plant.reset(sim.train_seed(spec["seed"]))
-        curve, rewards = [], []
-
-        def curve_point():
-            test_plant.reset(sim.eval_seed(spec["curve_seed"]))
-            tr = ctl.test(test_plant, spec["curve_steps"], seed=sim.eval_seed(spec["curve_seed"]))
-            curve.append(trace_metrics(tr))
-
-        if spec["curve_steps"]:
-            curve_point()
         done = 0
         # Online training in chunks; the training plant continues its sequence.
         while done < spec["train_steps"]:
@@ -277,18 +277,18 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
             done += n
             if spec["curve_steps"]:
                 curve_point()
-        final = []
-        for j in spec["test_seeds"]:
-            test_plant.reset(sim.eval_seed(j))
-            tr = ctl.test(test_plant, spec["test_steps"], seed=sim.eval_seed(j))
-            final.append(trace_metrics(tr))
-            if spec["extras"] and j == spec["test_seeds"][0]:
-                out["trace"] = _trace_extract(tr)
-                k = int(np.argmax(np.abs(np.asarray(tr["disturbance"])[:, 0])))
-                m = _matched_actions(ctl, np.asarray(tr["obs"])[k])
-                if m is not None:
-                    out["matched"] = m
-        out.update(curve=curve, train_reward=rewards, test=final)
+    final = []
+    for j in spec["test_seeds"]:
+        test_plant.reset(sim.eval_seed(j))
+        tr = ctl.test(test_plant, spec["test_steps"], seed=sim.eval_seed(j))
+        final.append(trace_metrics(tr))
+        if spec["extras"] and j == spec["test_seeds"][0]:
+            out["trace"] = _trace_extract(tr)
+            k = int(np.argmax(np.abs(np.asarray(tr["disturbance"])[:, 0])))
+            m = _matched_actions(ctl, np.asarray(tr["obs"])[k])
+            if m is not None:
+                out["matched"] = m
+    out.update(curve=curve, train_reward=rewards, test=final)
     out["seconds"] = time.perf_counter() - t0
     return out
 
@@ -319,11 +319,9 @@ def _reduction(ms_ctl: Sequence[float], ms_locked: Sequence[float]) -> float:
 # ---- aggregation ---------------------------------------------------------------------
 
 def _locked_ms(p, res, sig) -> Optional[List[float]]:
-    specs = p["fixed"].get("locked", [])
-    rows = [res.get(task_key(s)) for s in specs]
-    if not specs or any(r is None for r in rows):
-        return None
-    return [r["test"]["ms"][sig] for r in rows]
+    spec = p["fixed"].get("locked")
+    r = None if spec is None else res.get(task_key(spec))
+    return None if r is None else [t["ms"][sig] for t in r["test"]]
 
 
 def _stats_for(p, res, name, sig, what="ms") -> Optional[Dict[str, Any]]:
@@ -344,15 +342,16 @@ def _stats_for(p, res, name, sig, what="ms") -> Optional[Dict[str, Any]]:
         st = ci95(vals)
         st.update(per_seed=vals, over="training seeds")
         return st
-    rows = [res.get(task_key(s)) for s in p["fixed"].get(name, [])]
-    if not rows or any(r is None for r in rows) or (what == "ms" and locked is None):
+    spec = p["fixed"].get(name)
+    r = None if spec is None else res.get(task_key(spec))
+    if r is None or (what == "ms" and locked is None):
         return None
     if what == "peak":
-        vals = [r["test"]["peak"][sig] for r in rows]
+        vals = [t["peak"][sig] for t in r["test"]]
         st = ci95(vals)
         st["mean"] = max(vals)
     else:
-        ms = [r["test"]["ms"][sig] for r in rows]
+        ms = [t["ms"][sig] for t in r["test"]]
         vals = [_reduction([a], [b]) for a, b in zip(ms, locked)]
         st = ci95(vals)
         st["mean"] = _reduction(ms, locked)
@@ -373,11 +372,12 @@ def _curves(cfg, p, res, names, sigs) -> Dict[str, Any]:
     steps = cfg["train_steps"]
     chunks = list(range(0, steps, cfg["chunk"]))[1:] + [steps]
     t = [0.0] + [c * cfg["dt"] for c in chunks]
-    locked_spec = p.get("curve_fixed", {}).get("locked")
+    locked_spec = p["fixed"].get("locked")
     locked = None if locked_spec is None else res.get(task_key(locked_spec))
     out: Dict[str, Any] = {"t": t, "controllers": {}, "reference": {}}
-    if locked is None:
+    if locked is None or not locked["curve"]:
         return out
+    base = locked["curve"][0]["ms"]
     for n in names:
         if n in p["learn"]:
             rows = [res.get(task_key(s)) for s in p["learn"][n]]
@@ -386,18 +386,17 @@ def _curves(cfg, p, res, names, sigs) -> Dict[str, Any]:
                 continue
             c = {}
             for sig in sigs:
-                red = np.array([[_reduction([pt["ms"][sig]], [locked["test"]["ms"][sig]])
+                red = np.array([[_reduction([pt["ms"][sig]], [base[sig]])
                                  for pt in r["curve"]] for r in rows])
                 cols = [ci95(red[:, k]) for k in range(red.shape[1])]
                 c[sig] = {"mean": [x["mean"] for x in cols],
                           "lo": [x["ci95"][0] for x in cols], "hi": [x["ci95"][1] for x in cols],
                           "n": len(rows)}
             out["controllers"][n] = c
-        elif n in p.get("curve_fixed", {}):
-            r = res.get(task_key(p["curve_fixed"][n]))
-            if r is not None:
-                out["reference"][n] = {sig: _reduction([r["test"]["ms"][sig]],
-                                                       [locked["test"]["ms"][sig]])
+        elif n in p["fixed"]:
+            r = res.get(task_key(p["fixed"][n]))
+            if r is not None and r["curve"]:
+                out["reference"][n] = {sig: _reduction([r["curve"][0]["ms"][sig]], [base[sig]])
                                        for sig in sigs}
     return out
 

@@ -254,7 +254,7 @@ def make_all(out: Dict[str, Any], res: Dict[str, Any], tasks: Dict[str, Any],
                                                      lc[key], title)
     traces = {}
     for name in ("locked", "oracle", "lqr"):
-        r = _result(res, (bp["fixed"].get(name) or [None])[0])
+        r = _result(res, bp["fixed"].get(name))
         if r is not None and "trace" in r:
             traces[name] = r["trace"]
     r = _result(res, (bp["learn"].get("xcsrr") or [None])[0])
