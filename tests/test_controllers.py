@@ -94,12 +94,20 @@ def sim_keys():
 
 
 def test_xcsr_discrete_actions():
-    c = controllers.make("xcsr", torso, 0, action_levels=3)
+    # Without the command lag the applied actions are the discrete levels themselves.
+    c = controllers.make("xcsr", torso, 0, action_levels=3, smooth=1.0, decision=1)
     p = torso()
     p.reset(sim.train_seed(0))
     tr = c.train(p, 300)
     levels = np.unique(np.round(tr["action"], 9))
     assert set(levels) <= {-1.0, 0.0, 1.0}
+    # With decisions every 30 steps the agent's command is held: the lagged command
+    # approaches one level geometrically within each decision period.
+    c = controllers.make("xcsr", torso, 0, action_levels=3, smooth=10.0, decision=30)
+    tr = c.train(p, 300)
+    u = tr["action"][:, 0]
+    target = u[29] + (u[29] - u[28]) * 9.0  # u[k] = u[k-1] + (a - u[k-1]) / 10
+    assert np.round(target, 6) in (-1.0, 0.0, 1.0)
 
 
 def test_lqr_beats_locked(lqr, locked_rms):

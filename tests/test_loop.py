@@ -112,3 +112,22 @@ def test_feature_names_layout():
 
 def test_bench_reports_positive_time():
     assert 0.0 < sim.bench_plant_step_us(sim.Torso(), steps=200, warmup=10) < 1e4
+
+
+def test_decision_period_and_command_lag():
+    plant = sim.Torso(seed=3)
+    agent = agent_for(plant, seed=1)
+    tr = sim.run_agent(agent, plant, 100, decision=5)
+    a = tr["action"][:, 0]
+    assert agent.time == 20                      # one learning decision per 5 steps
+    assert all(np.all(a[k:k + 5] == a[k]) for k in range(0, 100, 5))
+    plant.reset(3)
+    lagged = sim.run_agent(agent_for(plant, seed=1), plant, 100, decision=5, smooth=4.0,
+                           u0=[0.5])
+    u = lagged["action"][:, 0]
+    # u_k = u_{k-1} + (a_k - u_{k-1}) / 4, from u0 = 0.5: the held command is recoverable.
+    held = u[0] + 3.0 * (u[0] - 0.5)
+    assert abs(u[1] - (u[0] + (held - u[0]) / 4.0)) < 1e-12
+    for bad in (dict(smooth=0.5), dict(decision=0), dict(u0=[0.1, 0.2]), dict(u0=[np.nan])):
+        with pytest.raises(ValueError):
+            sim.run_agent(agent_for(plant, seed=1), plant, 10, **bad)

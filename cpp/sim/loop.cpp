@@ -42,14 +42,38 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
   if (opt.episode < 1) throw std::invalid_argument("episode must be >= 1");
   Trace tr;
   tr.allocate(plant, steps);
-  std::vector<double> o(plant.n_obs());
+  if (!(opt.smooth >= 1.0) || !std::isfinite(opt.smooth))
+    throw std::invalid_argument("smooth must be a finite number >= 1");
+  const int na = plant.n_act();
+  if (!opt.u0.empty() && static_cast<int>(opt.u0.size()) != na)
+    throw std::invalid_argument("u0 must have n_act values");
+  std::vector<double> o(plant.n_obs()), u(na, 0.0);
+  if (!opt.u0.empty()) {
+    check_finite(opt.u0.data(), na, "u0");
+    u = opt.u0;
+  }
+  if (opt.decision < 1) throw std::invalid_argument("decision must be >= 1");
+  const double g = 1.0 / opt.smooth;
+  std::vector<double> a(na, 0.0);
+  double racc = 0.0;
+  int held = 0, decisions = 0;
   for (int k = 0; k < steps; ++k) {
-    // Observe, act, step, credit.
+    // Observe, decide every `decision` steps, lag the command, step, credit.
     plant.observe(o.data());
-    const double* a = agent.act(o.data(), opt.explore, opt.learn);
-    const double r = plant.step(a);
-    if (opt.learn) agent.reward(r, (k + 1) % opt.episode == 0 || k + 1 == steps);
-    tr.record(k, plant, o.data(), a);
+    if (k % opt.decision == 0) {
+      const double* d = agent.act(o.data(), opt.explore, opt.learn);
+      std::copy(d, d + na, a.begin());
+      racc = 0.0;
+      held = 0;
+    }
+    for (int j = 0; j < na; ++j) u[j] = g == 1.0 ? a[j] : u[j] + g * (a[j] - u[j]);
+    racc += plant.step(u.data());
+    ++held;
+    if (opt.learn && ((k + 1) % opt.decision == 0 || k + 1 == steps)) {
+      ++decisions;
+      agent.reward(racc / held, decisions % opt.episode == 0 || k + 1 == steps);
+    }
+    tr.record(k, plant, o.data(), u.data());
   }
   return tr;
 }

@@ -34,6 +34,14 @@ struct LoopOptions {
   bool learn = true;
   bool explore = true;
   int episode = 1;
+  // Command lag in steps (1: none): the plant receives u += (a - u) / smooth, starting
+  // from u0 (n_act values; empty: zeros). Fast command changes are what excite the
+  // torso's inertial moment; the same lag serves every learning controller.
+  double smooth = 1.0;
+  std::vector<double> u0;
+  // Decision period in steps: the agent acts every `decision` steps and is rewarded with
+  // the mean reward over them; `episode` then counts decisions.
+  int decision = 1;
 };
 
 // Runs agent and plant together for steps control steps from the plant's current state

@@ -39,10 +39,14 @@ void check_steps(int steps) {
 void bind_sim_loop(nb::module_& m) {
   m.def(
       "run_agent",
-      [](Agent& agent, sim::Plant& plant, int steps, bool learn, bool explore, int episode) {
+      [](Agent& agent, sim::Plant& plant, int steps, bool learn, bool explore, int episode,
+         double smooth, std::vector<double> u0, int decision) {
         check_steps(steps);
         sim::LoopOptions o;
         o.learn = learn, o.explore = explore, o.episode = episode;
+        o.smooth = smooth;
+        o.u0 = std::move(u0);
+        o.decision = decision;
         sim::Trace t;
         {
           nb::gil_scoped_release release;
@@ -51,6 +55,7 @@ void bind_sim_loop(nb::module_& m) {
         return trace_dict(std::move(t));
       },
       "agent"_a, "plant"_a, "steps"_a, "learn"_a = true, "explore"_a = true, "episode"_a = 1,
+      "smooth"_a = 1.0, "u0"_a = std::vector<double>(), "decision"_a = 1,
       "Run agent and plant together for steps control steps (GIL released); returns the trace.");
   m.def(
       "run_actions",

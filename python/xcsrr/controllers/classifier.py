@@ -13,7 +13,10 @@ from ..params import Params
 from ._base import Controller, check_options
 
 # Credit: multi-step (Table 1's gamma) within episodes of one epoch (30 steps).
-DEFAULTS = {"gamma": Params().gamma, "episode": 30, "params": None, "action_levels": 7}
+# One decision per epoch (30 steps), the command through a 60-step first-order lag:
+# faster command changes excite the torso's inertial moment (docs/controllers.md).
+DEFAULTS = {"gamma": Params().gamma, "episode": 30, "params": None, "action_levels": 7,
+            "smooth": 60.0, "decision": 30}
 
 
 class ClassifierController(Controller):
@@ -48,6 +51,16 @@ class ClassifierController(Controller):
             overrides["action_levels"] = int(k)
         # Single-step credit when gamma is 0: every step ends an episode.
         self.episode = 1 if gamma == 0.0 else int(episode)
+        smooth = opt["smooth"]
+        if isinstance(smooth, bool) or not isinstance(smooth, (int, float, np.number)) \
+                or not np.isfinite(smooth) or smooth < 1:
+            raise ValueError("smooth must be a number >= 1 (steps)")
+        self.smooth = float(smooth)
+        decision = opt["decision"]
+        if isinstance(decision, bool) or not isinstance(decision, (int, np.integer)) \
+                or decision < 1:
+            raise ValueError("decision must be a positive integer (steps)")
+        self.decision = int(decision)
         try:
             params = Params(**overrides)
         except (TypeError, KeyError) as exc:
@@ -57,16 +70,22 @@ class ClassifierController(Controller):
         act = np.tile([-1.0, 1.0], (plant.n_act, 1))
         self.agent = XCSRR(obs, act, params=params, seed=self.seed)
         self.options = opt
+        self._u = np.zeros(plant.n_act)  # lagged command, carried across training chunks
 
     def train(self, plant: Any, steps: int) -> Dict[str, np.ndarray]:
         steps = self._check(plant, steps)
-        return sim.run_agent(self.agent, plant, steps, learn=True, explore=True,
-                             episode=self.episode)
+        tr = sim.run_agent(self.agent, plant, steps, learn=True, explore=True,
+                           episode=self.episode, smooth=self.smooth, u0=self._u,
+                           decision=self.decision)
+        if steps:
+            self._u = tr["action"][-1].copy()
+        return tr
 
     def test(self, plant: Any, steps: int, seed: Optional[int] = None) -> Dict[str, np.ndarray]:
         steps = self._check(plant, steps)
         return sim.run_agent(self.agent, plant, steps, learn=False, explore=False,
-                             episode=self.episode)
+                             episode=self.episode, smooth=self.smooth,
+                             decision=self.decision)
 
     def state_bytes(self) -> bytes:
         return self.agent.to_bytes()
