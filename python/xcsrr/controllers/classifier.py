@@ -12,10 +12,12 @@ from ..agent import XCSRR
 from ..params import Params
 from ._base import Controller, check_options
 
-# Credit: multi-step (Table 1's gamma) within episodes of one epoch (30 steps).
+# Credit: single-step by default (validation sweep in docs/controllers.md: single-step
+# 0.38 against at most 0.12 for gamma = 0.71 at the chosen decision period and lag);
+# multi-step with gamma > 0 within episodes of `episode` decisions.
 # One decision per epoch (30 steps), the command through a 60-step first-order lag:
 # faster command changes excite the torso's inertial moment (docs/controllers.md).
-DEFAULTS = {"gamma": Params().gamma, "episode": 30, "params": None, "action_levels": 7,
+DEFAULTS = {"gamma": 0.0, "episode": 5, "params": None, "action_levels": 7,
             "smooth": 60.0, "decision": 30}
 
 
