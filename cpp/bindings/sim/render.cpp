@@ -111,8 +111,8 @@ void bind_render(nb::module_& m) {
                         "rot is the body-to-world rotation, row-major.")
       .def(
           "__init__",
-          [](Primitive* p, Primitive::Kind kind, std::array<double, 3> pos, std::array<double, 9> rot,
-             std::array<double, 3> size, std::array<float, 4> rgba) {
+          [](Primitive* p, Primitive::Kind kind, std::array<double, 3> pos,
+             std::array<double, 3> size, std::array<double, 9> rot, std::array<float, 4> rgba) {
             new (p) Primitive{};
             p->kind = kind;
             set_array(p->pos, pos);
@@ -120,7 +120,7 @@ void bind_render(nb::module_& m) {
             set_array(p->size, size);
             set_array(p->rgba, rgba);
           },
-          "kind"_a, "pos"_a, "rot"_a = std::array<double, 9>{1, 0, 0, 0, 1, 0, 0, 0, 1}, "size"_a,
+          "kind"_a, "pos"_a, "size"_a, "rot"_a = std::array<double, 9>{1, 0, 0, 0, 1, 0, 0, 0, 1},
           "rgba"_a = std::array<float, 4>{0.7f, 0.7f, 0.7f, 1.0f})
       .def_rw("kind", &Primitive::kind)
       .def_prop_rw(
