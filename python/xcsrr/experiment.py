@@ -63,10 +63,11 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
         "test_seeds": [0, 1, 2, 3, 4],
         "seeds": 10,
         "default": {"rig": "torso", "motors": "x", "hold": 1.0, "credit": DEFAULT_CREDIT},
-        "timescale": {"holds": [0.25, 0.5, 1.0, 2.0, 4.0], "seeds": 3, "test_seeds": [0, 1]},
-        "xz": {"seeds": 3},
-        "credit": {"seeds": 5, "controllers": ["xcsrr"]},
-        "ballscrew": {"seeds": 5},
+        "timescale": {"holds": [0.25, 0.5, 1.0, 2.0, 4.0], "seeds": 5, "test_seeds": [0, 1]},
+        "xz": {"seeds": 5},
+        # The other credit mode, on the classifier systems (seeds: the headline's).
+        "credit": {"seeds": None, "controllers": list(CREDIT_LEARNERS)},
+        "ballscrew": {"seeds": 10},
         # Per-controller options on top of the registry's defaults.
         "controller_options": {},
     }
@@ -74,7 +75,7 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
         cfg.update(train_steps=1500, curve_steps=200, test_steps=400, test_seeds=[0], seeds=2)
         cfg["timescale"] = {"holds": [0.5, 1.0, 2.0], "seeds": 2, "test_seeds": [0]}
         cfg["xz"] = {"seeds": 2}
-        cfg["credit"] = {"seeds": 2, "controllers": ["xcsrr"]}
+        cfg["credit"] = {"seeds": None, "controllers": ["xcsrr"]}
         cfg["ballscrew"] = {"seeds": 2}
         cfg["controller_options"] = {"lqr": {"valid_steps": 1000}}
     if seeds is not None:
@@ -114,7 +115,8 @@ def settings(cfg: Dict[str, Any]) -> Dict[str, Dict[str, Any]]:
                      test_seeds=cfg["test_seeds"], curve=True)
     other = "multi" if d["credit"] == "single" else "single"
     out["credit_" + other] = dict(_setting("torso", d["motors"], d["hold"], other),
-                                  seeds=cfg["credit"]["seeds"], test_seeds=cfg["test_seeds"],
+                                  seeds=cfg["credit"]["seeds"] or cfg["seeds"],
+                                  test_seeds=cfg["test_seeds"],
                                   curve=False, only=list(cfg["credit"]["controllers"]))
     out["ballscrew"] = dict(_setting("ballscrew", "-", 0.0, d["credit"]),
                             seeds=cfg["ballscrew"]["seeds"], test_seeds=cfg["test_seeds"],
@@ -453,6 +455,9 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
                      cfg["default"]["credit"]: _table(hp, res, cn, "moment_x"),
                      other[len("credit_"):]: _table(cp, res, cn, "moment_x"),
                      "options": CREDIT_OPTIONS}
+    means = {m: out["credit"][m].get("xcsrr", {}).get("mean") for m in CREDIT_OPTIONS}
+    if None not in means.values():
+        out["credit"]["better"] = max(means, key=lambda m: means[m])
     # Time-scale curve over the mean hold time.
     holds = [float(h) for h in cfg["timescale"]["holds"]]
     ts: Dict[str, Any] = {"holds": holds, "controllers": {}}

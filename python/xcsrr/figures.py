@@ -132,7 +132,7 @@ def learning_curve_figure(path: str, curves: Dict[str, Any], title: str) -> str:
             if sig in r and name != "locked":
                 ax.axhline(r[sig], color=_color(name), ls="--", lw=1, label=name)
         ax.axhline(0.0, color="0.5", lw=0.8)
-        ax.set_ylim(max(-1.5, ax.get_ylim()[0]), 1.05)
+        ax.set_ylim(max(-1.5, min(-0.1, ax.get_ylim()[0])), 1.05)
         ax.set_xlabel("training time (s)")
         ax.set_ylabel("reduction 1 - RMS/RMS(locked)")
         ax.set_title(AXIS_LABEL.get(sig, sig), fontsize=10)
@@ -200,7 +200,7 @@ def timescale_figure(path: str, ts: Dict[str, Any]) -> str:
     ax.set_xscale("log")
     ax.set_xticks(h, [f"{v:g}" for v in h])
     ax.axhline(0.0, color="0.5", lw=0.8)
-    ax.set_ylim(max(-1.5, ax.get_ylim()[0]), 1.05)
+    ax.set_ylim(max(-1.5, min(-0.1, ax.get_ylim()[0])), 1.05)
     ax.set_xlabel("mean hold time of the disturbance steps (s)")
     ax.set_ylabel("tipping-moment reduction")
     ax.legend(fontsize=7)

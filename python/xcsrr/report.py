@@ -13,7 +13,8 @@ from .experiment import PAPER_NN_REDUCTION, PAPER_REDUCTION
 def _f(v: Optional[float], pct: bool = True) -> str:
     if v is None:
         return "-"
-    return f"{100 * v:.1f}%" if pct else f"{v:.2f}"
+    s = f"{100 * v:.1f}%" if pct else f"{v:.2f}"
+    return s[1:] if s in ("-0.0%", "-0.00") else s
 
 
 def _st(st: Optional[Dict[str, Any]], pct: bool = True) -> str:
@@ -131,6 +132,10 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     cn = sorted({n for m in modes for n in cr[m]})
     s += [_table(["controller"] + [f"{m}-step" for m in modes],
                  [[n] + [_st(cr[m].get(n)) for m in modes] for n in cn]), ""]
+    if "better" in cr:
+        agree = ("the default" if cr["better"] == cr["default"] else
+                 "**not the default: switch `experiment.DEFAULT_CREDIT`**")
+        s += [f"The measurements favour {cr['better']}-step credit for xcsrr ({agree}).", ""]
     ts = out["timescale"]
     s += ["## Time scale of the disturbances", "",
           "Tipping-moment reduction against the mean hold time of the disturbance steps "
