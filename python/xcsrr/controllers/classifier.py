@@ -63,6 +63,9 @@ class ClassifierController(Controller):
                 or decision < 1:
             raise ValueError("decision must be a positive integer (steps)")
         self.decision = int(decision)
+        # Table 1: theta_GA = 60 steps ("every two epochs"). The agent's clock counts
+        # decisions, so the threshold is converted: 60 / 30 = 2 decisions by default.
+        overrides.setdefault("theta_ga", Params().theta_ga / self.decision)
         try:
             params = Params(**overrides)
         except (TypeError, KeyError) as exc:
