@@ -105,7 +105,7 @@ def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
     assert on_disk["run"]["complete"] and on_disk["run"]["done"] == on_disk["run"]["tasks"]
     head = on_disk["controllers"]
     assert set(head) == set(NAMES)
-    for name, st in head.items():
+    for st in head.values():
         lo, hi = st["ci95"]
         assert isinstance(st["mean"], float) and lo <= st["mean"] <= hi
         assert len(st["per_seed"]) == st["n"]

@@ -186,16 +186,17 @@ def plan(cfg: Dict[str, Any], names: Sequence[str]) -> Dict[str, Dict[str, Any]]
 
 
 def all_specs(tasks: Dict[str, Any]) -> List[Dict[str, Any]]:
-    """The distinct specs of a plan, the longest first (controller builds of lqr and
-    oracle, then the learning runs)."""
+    """The distinct specs of a plan: the locked baselines, then the longest (one build of
+    lqr or oracle per setting), then the learning runs."""
     seen, learn, fixed = set(), [], []
     for p in tasks.values():
         for specs in p["learn"].values():
             learn += specs
         fixed += list(p["fixed"].values())
-    fixed.sort(key=lambda s: s["controller"] == "locked")
+    # The locked baselines (cheap) first, so partial results already show reductions.
+    locked = [s for s in fixed if s["controller"] == "locked"]
     out = []
-    for s in fixed[:1] + learn + fixed[1:]:
+    for s in locked + [s for s in fixed if s["controller"] != "locked"] + learn:
         k = task_key(s)
         if k not in seen:
             seen.add(k)
@@ -348,17 +349,18 @@ def _stats_for(p, res, name, sig, what="ms") -> Optional[Dict[str, Any]]:
     r = None if spec is None else res.get(task_key(spec))
     if r is None or (what == "ms" and locked is None):
         return None
+    # Deterministic on the fixed test set: a zero-width interval (the learners' intervals
+    # are over training seeds on the same set); the spread over test sequences apart.
     if what == "peak":
         vals = [t["peak"][sig] for t in r["test"]]
-        st = ci95(vals)
-        st["mean"] = max(vals)
+        m = max(vals)
     else:
         ms = [t["ms"][sig] for t in r["test"]]
         vals = [_reduction([a], [b]) for a, b in zip(ms, locked)]
-        st = ci95(vals)
-        st["mean"] = _reduction(ms, locked)
-    st.update(per_seed=vals, over="test seeds")
-    return st
+        m = _reduction(ms, locked)
+    spread = ci95(vals)
+    return {"mean": m, "ci95": [m, m], "n": len(vals), "per_seed": vals, "over": "test seeds",
+            "test_seed_mean": spread["mean"], "test_seed_ci95": spread["ci95"]}
 
 
 def _table(p, res, names, sig, what="ms") -> Dict[str, Any]:
@@ -575,7 +577,8 @@ def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]
 
 
 def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[str] = None,
-        progress: bool = True, figures: bool = True) -> Dict[str, Any]:
+        progress: bool = True, figures: bool = True,
+        command: Optional[str] = None) -> Dict[str, Any]:
     """Run (or resume) the experiment into ``out_dir``; returns results.json's content.
 
     Finished tasks are read back from ``out_dir/cache``; results.json is rewritten after
@@ -594,7 +597,7 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
 
     def write() -> Dict[str, Any]:
         out = aggregate(cfg, names, tasks, res)
-        out["run"] = {"tasks": len(specs), "done": len(res), "cached": cached,
+        out["run"] = {"command": command, "tasks": len(specs), "done": len(res), "cached": cached,
                       "computed": len(res) - cached, "jobs": jobs, "scheduler": scheduler,
                       "elapsed_s": time.perf_counter() - t0, "complete": len(res) == len(specs)}
         write_json(results_path, out)
@@ -664,9 +667,14 @@ def run_from_args(args: argparse.Namespace) -> int:
     cfg["sac"] = bool(args.sac)
     jobs = args.jobs if args.jobs is not None else (os.cpu_count() or 1)
     t0 = time.perf_counter()
+    command = " ".join(["xcsrr reproduce"] + (["--quick"] if args.quick else [])
+                       + ([f"--seeds {args.seeds}"] if args.seeds is not None else [])
+                       + [f"--out {args.out}"]
+                       + ([f"--scheduler {args.scheduler}"] if args.scheduler else [])
+                       + ([f"--jobs {args.jobs}"] if args.jobs is not None else []))
     try:
         out = run(cfg, args.out, jobs=max(1, jobs), scheduler=args.scheduler,
-                  progress=not args.no_progress, figures=not args.no_figures)
+                  progress=not args.no_progress, figures=not args.no_figures, command=command)
     except KeyboardInterrupt:
         print(f"\ninterrupted: finished tasks are kept in {args.out}/cache; rerun to resume",
               file=sys.stderr)

@@ -143,21 +143,33 @@ def learning_curve_figure(path: str, curves: Dict[str, Any], title: str) -> str:
 
 
 def rig_figure(path: str, traces: Dict[str, Dict[str, List[float]]]) -> str:
-    """Fig. 6: the rig's total force, controlled versus locked, on one test sequence."""
-    fig = _figure(8, 3.8)
-    ax = fig.add_subplot()
-    for name, tr in traces.items():
-        f = np.asarray(tr["force_x"])
+    """Fig. 6: the rig's total force, controlled versus locked, on one test sequence
+    (whole test and a 2 s window around the largest disturbance)."""
+    fig = _figure(9, 5.5)
+    ax1, ax2 = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2)
+    order = [n for n in ("locked", "xcsrr", "lqr", "oracle") if n in traces]
+    order += [n for n in traces if n not in order]
+    ref = np.abs(np.asarray(traces[order[0]]["force_x"])) if order else np.zeros(1)
+    k = int(np.argmax(np.abs(np.asarray(traces[order[0]]["dist_x"])))) if order else 0
+    lim = 1.4 * max(float(ref.max()), 3.0)
+    for name in order:
+        f = np.asarray(traces[name]["force_x"])
         t = DT * np.arange(len(f))
-        lw = 1.4 if name == "locked" else 1.0
-        ax.plot(t, f, color=_color(name), lw=lw,
-                label=f"{name} (peak {np.max(np.abs(f)):.1f} N)")
-    ax.axhline(3, color="0.6", ls=":", lw=1)
-    ax.axhline(-3, color="0.6", ls=":", lw=1, label="paper: never above 3 N")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("total force on the sensor (N)")
-    ax.legend(fontsize=8, loc="upper right")
-    ax.set_title("Fig. 6 analogue: ball-screw rig, total force")
+        lw = 2.8 if name == "locked" else 1.0
+        for ax in (ax1, ax2):
+            ax.plot(t, f, color=_color(name), lw=lw, zorder=1 if name == "locked" else 2,
+                    label=f"{name} (peak {np.max(np.abs(f)):.1f} N)")
+    for ax in (ax1, ax2):
+        ax.axhline(3, color="0.6", ls=":", lw=1)
+        ax.axhline(-3, color="0.6", ls=":", lw=1)
+        ax.set_ylim(-lim, lim)
+        ax.set_ylabel("total force (N)")
+    t0 = max(0.0, DT * k - 1.0)
+    ax2.set_xlim(t0, t0 + 2.0)
+    ax2.set_xlabel("time (s)")
+    ax1.legend(fontsize=7, loc="upper right", ncol=2,
+               title="peaks beyond the axes are clipped; dotted: 3 N", title_fontsize=7)
+    ax1.set_title("Fig. 6 analogue: ball-screw rig, total force on the sensor")
     return _save(fig, path)
 
 
@@ -198,6 +210,7 @@ def timescale_figure(path: str, ts: Dict[str, Any]) -> str:
         ax.plot(h, m, "o-", color=_color(name), label=name, ms=3)
         ax.fill_between(h, lo, hi, color=_color(name), alpha=0.15, lw=0)
     ax.set_xscale("log")
+    ax.minorticks_off()
     ax.set_xticks(h, [f"{v:g}" for v in h])
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set_ylim(max(-1.5, min(-0.1, ax.get_ylim()[0])), 1.05)

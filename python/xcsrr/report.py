@@ -21,7 +21,11 @@ def _st(st: Optional[Dict[str, Any]], pct: bool = True) -> str:
     if not st or st.get("mean") is None:
         return "-"
     lo, hi = st["ci95"]
-    if st.get("n", 0) < 2:
+    if st.get("over") == "test seeds" and len(st.get("per_seed", [])) >= 2:
+        # Non-learning controllers: the pooled value, and the range over test sequences.
+        v = st["per_seed"]
+        return f"{_f(st['mean'], pct)} ({_f(min(v), pct)} to {_f(max(v), pct)})"
+    if st.get("n", 0) < 2 or lo == hi:
         return _f(st["mean"], pct)
     return f"{_f(st['mean'], pct)} [{_f(lo, pct)}, {_f(hi, pct)}]"
 
@@ -76,8 +80,8 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     hz = out["headline"]
     names = list(head)
     s: List[str] = ["# xcsrr reproduce: the paper's experiment", ""]
-    mode = " --quick" if cfg.get("quick") else ""
-    s.append(f"Command: `xcsrr reproduce{mode} --seeds {cfg['seeds']}`; "
+    cmd = run.get("command") or f"xcsrr reproduce{' --quick' if cfg.get('quick') else ''}"
+    s.append(f"Command: `{cmd}`; "
              f"{run.get('done', '?')}/{run.get('tasks', '?')} tasks "
              f"({run.get('cached', 0)} from the cache), {run.get('elapsed_s', 0):.0f} s wall time "
              f"with {run.get('jobs', 1)} local workers"
@@ -88,13 +92,14 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
         s.append("**This is a `--quick` smoke run** (short training and tests, few seeds): its "
                  "numbers say nothing about the paper's claims.")
     s += ["", "## Headline", "",
-          f"Torso, {'X motor only (the paper)' if d['motors'] == 'x' else 'X and Z motors'}, "
-          f"disturbance steps of mean hold {d['hold']:g} s, {d['credit']}-step credit; "
-          f"{cfg['train_steps'] * cfg['dt']:g} s of online training, then the final test on "
-          f"{len(cfg['test_seeds'])} held-out sequences of {cfg['test_steps'] * cfg['dt']:g} s. "
-          "Reduction = 1 - RMS(controlled) / RMS(locked); learners: mean and 95% t interval "
-          "over training seeds; non-learning controllers (locked, lqr, oracle): the reduction "
-          "on the pooled test set, interval over test sequences.", ""]
+          (f"Torso, {'X motor only (the paper)' if d['motors'] == 'x' else 'X and Z motors'}, "
+            f"disturbance steps of mean hold {d['hold']:g} s, {d['credit']}-step credit; "
+           f"{cfg['train_steps'] * cfg['dt']:g} s of online training, then the final test on "
+           f"{len(cfg['test_seeds'])} held-out sequences of {cfg['test_steps'] * cfg['dt']:g} s."
+           " Reduction = 1 - RMS(controlled) / RMS(locked); learners: mean and 95% t interval "
+           "over training seeds [in brackets]; non-learning controllers (locked, lqr, oracle) "
+           "are deterministic on the test set: the pooled value, and (in parentheses) the range "
+           "of the per-sequence values. The controllers: docs/controllers.md."), ""]
     rows = []
     for n in names:
         fl = out["fraction_of_lqr"].get(n)
@@ -104,16 +109,16 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     s.append(_table(["controller", "tipping moment M_z (X)", "force F_x", "moment M_x (Z)",
                      "seeds", "of lqr", "of oracle"], rows))
     s += ["", "### Against the paper", ""] + _verdict(out)
-    s += ["", "The horizontal force cannot be reduced much by a mass with a finite stroke: "
-          "over a long record the mean force stays (docs/physics.md, analysis 1), so the "
-          "paper's 65% can only be a moment. With the X motor alone the Z force's moment M_x "
-          "is out of reach (analysis 4): its reduction is 0 by physics.", "",
+    s += ["", ("The horizontal force cannot be reduced much by a mass with a finite stroke: "
+               "over a long record the mean force stays (docs/physics.md, analysis 1), so the "
+               "paper's 65% can only be a moment. With the X motor alone the Z force's moment "
+               "M_x is out of reach (analysis 4): its reduction is 0 by physics."), "",
           _img(paths, "bars", "bar chart"), ""]
     s += ["## Learning curves (Fig. 5)", "",
-          f"A test of {cfg['curve_steps'] * cfg['dt']:g} s on one unseen sequence "
-          f"(eval seed {cfg['curve_seed']}) with learning off before training and after every "
-          f"{cfg['chunk'] // cfg['epoch']} epochs ({cfg['chunk'] * cfg['dt']:g} s); bands: 95% "
-          "CI over training seeds; dashed: non-learning controllers on the same sequence.", "",
+          (f"A test of {cfg['curve_steps'] * cfg['dt']:g} s on one unseen sequence "
+           f"(eval seed {cfg['curve_seed']}) with learning off before training and after every "
+           f"{cfg['chunk'] // cfg['epoch']} epochs ({cfg['chunk'] * cfg['dt']:g} s); bands: 95% "
+           "CI over training seeds; dashed: non-learning controllers on the same sequence."), "",
           _img(paths, "fig5_torso_x", "learning curves, X motor"), "",
           _img(paths, "fig5_torso_xz", "learning curves, X and Z motors"), ""]
     xz = out["xz"]
@@ -126,9 +131,9 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     cr = out["credit"]
     modes = [m for m in ("single", "multi") if m in cr]
     s += ["## Credit assignment", "",
-          f"Single-step (`{cr['options']['single']}`) versus multi-step "
-          f"(`{cr['options']['multi']}`, episodes of one epoch); the default is "
-          f"**{cr['default']}**-step. Tipping-moment reduction:", ""]
+          (f"Single-step (`{cr['options']['single']}`) versus multi-step "
+           f"(`{cr['options']['multi']}`, within the controllers' episodes); the default is "
+           f"**{cr['default']}**-step. Tipping-moment reduction:"), ""]
     cn = sorted({n for m in modes for n in cr[m]})
     s += [_table(["controller"] + [f"{m}-step" for m in modes],
                  [[n] + [_st(cr[m].get(n)) for m in modes] for n in cn]), ""]
@@ -138,10 +143,10 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
         s += [f"The measurements favour {cr['better']}-step credit for xcsrr ({agree}).", ""]
     ts = out["timescale"]
     s += ["## Time scale of the disturbances", "",
-          "Tipping-moment reduction against the mean hold time of the disturbance steps "
-          "(the headline at the default hold; elsewhere "
-          f"{cfg['timescale']['seeds']} training seeds and {len(cfg['timescale']['test_seeds'])}"
-          " test sequences).", ""]
+          ("Tipping-moment reduction against the mean hold time of the disturbance steps "
+           "(the headline at the default hold; elsewhere "
+           f"{cfg['timescale']['seeds']} training seeds and "
+           f"{len(cfg['timescale']['test_seeds'])} test sequences)."), ""]
     rows = []
     for n, c in ts["controllers"].items():
         rows.append([n] + [_st({"mean": m, "ci95": ci, "n": len(ps)})
@@ -150,9 +155,9 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
           _img(paths, "timescale", "time-scale curve"), ""]
     b = out["ballscrew"]
     s += ["## Ball-screw rig (Fig. 6)", "",
-          "Total sensor force under zero-impulse disturbance cycles of up to 10 N; the paper "
-          "reports a peak never above 3 N. RMS reduction and the largest peak over the test "
-          "sequences (learners: mean over training seeds).", ""]
+          ("Total sensor force under zero-impulse disturbance cycles of up to 10 N; the paper "
+           "reports a peak never above 3 N. RMS reduction and the largest peak over the test "
+           "sequences (learners: mean over training seeds)."), ""]
     rows = [[n, _st(b["controllers"].get(n)), _st(b["peak"].get(n), pct=False) + " N",
              _n(b["controllers"].get(n))] for n in b["controllers"]]
     s += [_table(["controller", "RMS reduction", "peak force", "seeds"], rows), ""]
