@@ -95,6 +95,17 @@ def test_trace_metrics_pick_the_tipping_moments_and_forces():
     # Locked: the moment of the X force is -h F_x at the shoulder.
     h = p.params.shoulder_height
     assert np.allclose(tr["hip_torque"][:, 2], -h * tr["disturbance"][:, 0], atol=1e-3)
+    assert "static_x" not in m["ms"]
+    # The inertial part of M_z from the sensor, y (F_d - F_x), is m y x'' of the X mass.
+    p.reset(sim.eval_seed(0))
+    u = 0.5 * np.sin(np.arange(400) * 2 * np.pi / 200)[:, None]
+    tr = sim.run_actions(p, u)
+    m = experiment.trace_metrics(tr, p.params.height_x)
+    acc = np.diff(tr["qd"][:, 1], prepend=0.0) / p.dt
+    inertial = p.params.mass_x * p.params.height_x * acc
+    assert m["ms"]["inertial_x"] == pytest.approx(np.mean(inertial[1:] ** 2), rel=0.02)
+    static = tr["hip_torque"][:, 2] - inertial
+    assert m["ms"]["static_x"] == pytest.approx(np.mean(static[1:] ** 2), rel=0.02)
     assert experiment._reduction([0.25], [1.0]) == pytest.approx(0.5)
     assert experiment._reduction([1.0], [1.0]) == 0.0
 
@@ -133,6 +144,9 @@ def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
     nn = lc["controllers"]["nn"]["moment_x"]["mean"]
     assert nn[0] == pytest.approx(0.0, abs=1e-12) and nn[2] > nn[1] > nn[0]
     assert on_disk["ballscrew"]["peak"]["locked"]["mean"] > 0
+    parts = on_disk["moment_parts"]
+    assert parts["locked"] == pytest.approx({"total": 1.0, "static": 1.0, "inertial": 0.0}, abs=1e-6)
+    assert parts["lqr"]["total"] == pytest.approx(1.0 - head["lqr"]["mean"])
     for name in ("fig1_dendrogram", "fig2_threshold", "fig4_disturbances", "fig5_torso_x",
                  "fig5_torso_xz", "fig5_ballscrew", "fig6_ballscrew", "bars", "timescale",
                  "torso_snapshot"):

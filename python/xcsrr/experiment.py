@@ -214,11 +214,18 @@ def make_plant(rig: str, motors: str, hold: Optional[float]):
     raise ValueError(f"unknown rig {rig!r}")
 
 
-def trace_metrics(tr: Dict[str, np.ndarray]) -> Dict[str, Dict[str, float]]:
-    """Mean square, peak and mean of the four signals of a trace."""
+def trace_metrics(tr: Dict[str, np.ndarray], height_x: Optional[float] = None
+                  ) -> Dict[str, Dict[str, float]]:
+    """Mean square, peak and mean of the four signals of a trace. With the X mass's
+    height (torso), also M_z split into its inertial part m y x'' = y (F_d - F_x) and the
+    rest, -m g x - h F_d (the static cancellation error)."""
     f = np.asarray(tr["hip_force"], dtype=np.float64)
     m = np.asarray(tr["hip_torque"], dtype=np.float64)
     sig = {"moment_x": m[:, 2], "moment_z": m[:, 0], "force_x": f[:, 0], "force_z": f[:, 2]}
+    if height_x is not None:
+        d = np.asarray(tr["disturbance"], dtype=np.float64)
+        sig["inertial_x"] = height_x * (d[:, 0] - f[:, 0])
+        sig["static_x"] = m[:, 2] - sig["inertial_x"]
     return {"ms": {k: float(np.mean(v * v)) for k, v in sig.items()},
             "peak": {k: float(np.max(np.abs(v))) for k, v in sig.items()},
             "mean": {k: float(np.mean(v)) for k, v in sig.items()}}
@@ -253,6 +260,8 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
     mod = importlib.import_module(spec["module"])
     factory = functools.partial(make_plant, spec["rig"], spec["motors"], spec["hold"])
     out: Dict[str, Any] = {"key": task_key(spec), "spec": spec}
+    hx = factory().params.height_x if spec["rig"] == "torso" else None
+    metrics = functools.partial(trace_metrics, height_x=hx)
     learns = spec["kind"] == "learn"
     ctl = mod.make(spec["controller"], factory, spec["seed"] if learns else 0, **spec["options"])
     if bool(getattr(ctl, "learns", learns)) != learns:
@@ -264,7 +273,7 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
     def curve_point() -> None:
         test_plant.reset(sim.eval_seed(spec["curve_seed"]))
         tr = ctl.test(test_plant, spec["curve_steps"], seed=sim.eval_seed(spec["curve_seed"]))
-        curve.append(trace_metrics(tr))
+        curve.append(metrics(tr))
 
     if spec["curve_steps"]:
         curve_point()
@@ -284,7 +293,7 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
     for j in spec["test_seeds"]:
         test_plant.reset(sim.eval_seed(j))
         tr = ctl.test(test_plant, spec["test_steps"], seed=sim.eval_seed(j))
-        final.append(trace_metrics(tr))
+        final.append(metrics(tr))
         if spec["extras"] and j == spec["test_seeds"][0]:
             out["trace"] = _trace_extract(tr)
             k = int(np.argmax(np.abs(np.asarray(tr["disturbance"])[:, 0])))
@@ -405,6 +414,25 @@ def _curves(cfg, p, res, names, sigs) -> Dict[str, Any]:
     return out
 
 
+def _parts(p, res, names) -> Dict[str, Dict[str, float]]:
+    # RMS of M_z and of its static and inertial parts, as fractions of the locked RMS.
+    locked = _locked_ms(p, res, "moment_x")
+    out: Dict[str, Dict[str, float]] = {}
+    if locked is None:
+        return out
+    den = math.sqrt(float(np.mean(locked)))
+    for n in names:
+        specs = p["learn"].get(n) or [p["fixed"].get(n)]
+        rows = [res.get(task_key(s)) for s in specs if s is not None]
+        rows = [r for r in rows if r is not None and "static_x" in r["test"][0]["ms"]]
+        if rows and den > 0:
+            out[n] = {k: float(np.mean([math.sqrt(np.mean([t["ms"][sig] for t in r["test"]]))
+                                        for r in rows])) / den
+                      for k, sig in (("total", "moment_x"), ("static", "static_x"),
+                                     ("inertial", "inertial_x"))}
+    return out
+
+
 def _ratio(a: Optional[Dict], b: Optional[Dict]) -> Optional[float]:
     if not a or not b or a["mean"] is None or not b["mean"]:
         return None
@@ -447,6 +475,7 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
                      "moment_z": _table(hp, res, names, "moment_z"),
                      "force_z": _table(hp, res, names, "force_z")},
     }
+    out["moment_parts"] = _parts(hp, res, names)
     xp = tasks["xz"]
     out["xz"] = {sig: _table(xp, res, names, sig) for sig in SIGNALS}
     # Credit: the default arm is the headline, the other its own setting.

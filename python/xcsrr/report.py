@@ -109,6 +109,16 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     s.append(_table(["controller", "tipping moment M_z (X)", "force F_x", "moment M_x (Z)",
                      "seeds", "of lqr", "of oracle"], rows))
     s += ["", "### Against the paper", ""] + _verdict(out)
+    parts = out.get("moment_parts", {})
+    if parts:
+        s += ["", "### Where the remaining moment comes from", "",
+              ("M_z = -m g x - h F_d + m y x'': the *static* part (-m g x - h F_d: the mass is "
+               "not where it would cancel the disturbance's moment) and the *inertial* part "
+               "(m y x'' = y (F_d - F_x), from the sensor: the mass accelerates). RMS as a "
+               "fraction of the locked RMS (learners: mean over training seeds)."), "",
+              _table(["controller", "RMS M_z", "static part", "inertial part"],
+                     [[n, _f(v["total"], False), _f(v["static"], False),
+                       _f(v["inertial"], False)] for n, v in parts.items()])]
     s += ["", ("The horizontal force cannot be reduced much by a mass with a finite stroke: "
                "over a long record the mean force stays (docs/physics.md, analysis 1), so the "
                "paper's 65% can only be a moment. With the X motor alone the Z force's moment "
