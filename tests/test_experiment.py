@@ -145,7 +145,8 @@ def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
     assert nn[0] == pytest.approx(0.0, abs=1e-12) and nn[2] > nn[1] > nn[0]
     assert on_disk["ballscrew"]["peak"]["locked"]["mean"] > 0
     parts = on_disk["moment_parts"]
-    assert parts["locked"] == pytest.approx({"total": 1.0, "static": 1.0, "inertial": 0.0}, abs=1e-6)
+    assert parts["locked"] == pytest.approx({"total": 1.0, "static": 1.0, "inertial": 0.0},
+                                            abs=1e-6)
     assert parts["lqr"]["total"] == pytest.approx(1.0 - head["lqr"]["mean"])
     for name in ("fig1_dendrogram", "fig2_threshold", "fig4_disturbances", "fig5_torso_x",
                  "fig5_torso_xz", "fig5_ballscrew", "fig6_ballscrew", "bars", "timescale",
