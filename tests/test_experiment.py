@@ -229,8 +229,15 @@ def test_cli_registers_reproduce(tmp_path):
     cfg = experiment.default_config()
     assert cfg["train_steps"] * cfg["dt"] == pytest.approx(165.0)
     assert cfg["chunk"] == 25 * cfg["epoch"] and cfg["seeds"] >= 10
-    assert len(cfg["timescale"]["holds"]) >= 5 and cfg["timescale"]["seeds"] >= 3
+    assert len(cfg["timescale"]["holds"]) >= 5
     assert min(cfg["timescale"]["holds"]) == 0.25 and max(cfg["timescale"]["holds"]) == 4.0
+    sets = experiment.settings(cfg)
+    assert sets["headline"]["seeds"] >= 10 and all(s["seeds"] >= 3 for s in sets.values())
+    assert {s["hold"] for s in sets.values() if s["rig"] == "torso"} == set(
+        cfg["timescale"]["holds"])
+    # --seeds sets every setting's training seeds.
+    assert {s["seeds"] for s in experiment.settings(experiment.default_config(seeds=4)).values()
+            } == {4}
 
 
 def test_quick_reproduce_with_the_real_controllers(tmp_path):

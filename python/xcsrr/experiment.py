@@ -3,8 +3,9 @@
 
 The run is a list of independent tasks, each a pure function of its JSON spec:
 a *learn* task trains one learning controller on one training seed (with a learning
-curve) and tests it on the held-out test seeds; a *fixed* task runs one non-learning
-controller (locked, lqr, oracle) on one test sequence. Results are cached per task
+curve) and tests it on the held-out test seeds; a *fixed* task builds one non-learning
+controller (locked, lqr, oracle) once per setting and runs it on every test sequence
+of that setting. Results are cached per task
 under ``DIR/cache/``, aggregated into ``DIR/results.json`` after every task, and turned
 into figures and ``DIR/report.md`` at the end.
 """
@@ -27,7 +28,8 @@ import numpy as np
 
 #: Control step (s): 200 Hz, an epoch of 30 steps is 0.15 s.
 DT = 0.005
-#: Controllers that do not learn: run once per test sequence, not per training seed.
+#: Controllers that do not learn: run once per setting and test sequence, not per
+#: training seed.
 FIXED = ("locked", "lqr", "oracle")
 #: Controllers whose credit assignment (single-step or multi-step) is a choice.
 CREDIT_LEARNERS = ("xcsrr", "xcsrr_adaptive", "xcsr")
@@ -61,22 +63,21 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
         # Final test: 10 s (Fig. 4's window) on each held-out sequence eval_seed(j).
         "test_steps": 2000,
         "test_seeds": [0, 1, 2, 3, 4],
+        # Training seeds of every setting (a setting's own "seeds" overrides it).
         "seeds": 10,
         "default": {"rig": "torso", "motors": "x", "hold": 1.0, "credit": DEFAULT_CREDIT},
-        "timescale": {"holds": [0.25, 0.5, 1.0, 2.0, 4.0], "seeds": 5, "test_seeds": [0, 1]},
-        "xz": {"seeds": 5},
-        # The other credit mode, on the classifier systems (seeds: the headline's).
+        "timescale": {"holds": [0.25, 0.5, 1.0, 2.0, 4.0], "seeds": None, "test_seeds": [0, 1]},
+        "xz": {"seeds": None},
+        # The other credit mode, on the classifier systems.
         "credit": {"seeds": None, "controllers": list(CREDIT_LEARNERS)},
-        "ballscrew": {"seeds": 10},
+        "ballscrew": {"seeds": None},
         # Per-controller options on top of the registry's defaults.
         "controller_options": {},
     }
     if quick:
         cfg.update(train_steps=1500, curve_steps=200, test_steps=400, test_seeds=[0], seeds=2)
-        cfg["timescale"] = {"holds": [0.5, 1.0, 2.0], "seeds": 2, "test_seeds": [0]}
-        cfg["xz"] = {"seeds": 2}
+        cfg["timescale"] = {"holds": [0.5, 1.0, 2.0], "seeds": None, "test_seeds": [0]}
         cfg["credit"] = {"seeds": None, "controllers": ["xcsrr"]}
-        cfg["ballscrew"] = {"seeds": 2}
         cfg["controller_options"] = {"lqr": {"valid_steps": 1000}}
     if seeds is not None:
         if int(seeds) < 1:
@@ -103,23 +104,28 @@ def _setting(rig: str, motors: str, hold: float, credit: Optional[str]) -> Dict[
 def settings(cfg: Dict[str, Any]) -> Dict[str, Dict[str, Any]]:
     """Named experimental settings: rig, motors, hold, credit, seeds, test seeds, curve."""
     d = cfg["default"]
+
+    def seeds(key: str) -> int:
+        return int(cfg[key]["seeds"] or cfg["seeds"])
+
     out = {"headline": dict(_setting("torso", d["motors"], d["hold"], d["credit"]),
                             seeds=cfg["seeds"], test_seeds=cfg["test_seeds"], curve=True)}
     ts = cfg["timescale"]
     for h in ts["holds"]:
         if float(h) != float(d["hold"]):
             out[f"hold_{float(h):g}"] = dict(_setting("torso", d["motors"], h, d["credit"]),
-                                             seeds=ts["seeds"], test_seeds=ts["test_seeds"],
+                                             seeds=seeds("timescale"),
+                                             test_seeds=ts["test_seeds"],
                                              curve=False)
-    out["xz"] = dict(_setting("torso", "xz", d["hold"], d["credit"]), seeds=cfg["xz"]["seeds"],
+    out["xz"] = dict(_setting("torso", "xz", d["hold"], d["credit"]), seeds=seeds("xz"),
                      test_seeds=cfg["test_seeds"], curve=True)
     other = "multi" if d["credit"] == "single" else "single"
     out["credit_" + other] = dict(_setting("torso", d["motors"], d["hold"], other),
-                                  seeds=cfg["credit"]["seeds"] or cfg["seeds"],
+                                  seeds=seeds("credit"),
                                   test_seeds=cfg["test_seeds"],
                                   curve=False, only=list(cfg["credit"]["controllers"]))
     out["ballscrew"] = dict(_setting("ballscrew", "-", 0.0, d["credit"]),
-                            seeds=cfg["ballscrew"]["seeds"], test_seeds=cfg["test_seeds"],
+                            seeds=seeds("ballscrew"), test_seeds=cfg["test_seeds"],
                             curve=True)
     return out
 
@@ -673,7 +679,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                     "(the paper's section 4 protocol; docs/experiment.md). Resumes from "
                     "DIR/cache.")
     p.add_argument("--seeds", type=int, default=None, metavar="K",
-                   help="training seeds of the headline setting (default 10; quick 2)")
+                   help="training seeds of every setting (default 10; quick 2)")
     p.add_argument("--out", default="results", metavar="DIR", help="output folder")
     p.add_argument("--quick", action="store_true", help="a short smoke run (< 1 minute)")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",

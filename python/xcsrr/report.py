@@ -155,7 +155,7 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     s += ["## Time scale of the disturbances", "",
           ("Tipping-moment reduction against the mean hold time of the disturbance steps "
            "(the headline at the default hold; elsewhere "
-           f"{cfg['timescale']['seeds']} training seeds and "
+           f"{cfg['timescale']['seeds'] or cfg['seeds']} training seeds and "
            f"{len(cfg['timescale']['test_seeds'])} test sequences)."), ""]
     rows = []
     for n, c in ts["controllers"].items():
