@@ -144,6 +144,9 @@ def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
     nn = lc["controllers"]["nn"]["moment_x"]["mean"]
     assert nn[0] == pytest.approx(0.0, abs=1e-12) and nn[2] > nn[1] > nn[0]
     assert on_disk["ballscrew"]["peak"]["locked"]["mean"] > 0
+    # One-signed forces keep their mean: the force reduction bound is well below 1.
+    bound = on_disk["headline"]["force_reduction_bound"]
+    assert 0.0 < bound < 0.5
     parts = on_disk["moment_parts"]
     assert parts["locked"] == pytest.approx({"total": 1.0, "static": 1.0, "inertial": 0.0},
                                             abs=1e-6)

@@ -482,6 +482,12 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
                      "force_z": _table(hp, res, names, "force_z")},
     }
     out["moment_parts"] = _parts(hp, res, names)
+    # Bound on any bounded-stroke controller's force reduction: 1 - |mean F| / RMS F.
+    lk = res.get(task_key(hp["fixed"]["locked"])) if "locked" in hp["fixed"] else None
+    if lk is not None:
+        mf = float(np.mean([t["mean"]["force_x"] for t in lk["test"]]))
+        rf = math.sqrt(float(np.mean([t["ms"]["force_x"] for t in lk["test"]])))
+        out["headline"]["force_reduction_bound"] = 1.0 - abs(mf) / rf if rf > 0 else 0.0
     xp = tasks["xz"]
     out["xz"] = {sig: _table(xp, res, names, sig) for sig in SIGNALS}
     # Credit: the default arm is the headline, the other its own setting.

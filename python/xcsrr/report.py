@@ -119,10 +119,14 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
               _table(["controller", "RMS M_z", "static part", "inertial part"],
                      [[n, _f(v["total"], False), _f(v["static"], False),
                        _f(v["inertial"], False)] for n, v in parts.items()])]
+    bound = hz.get("force_reduction_bound")
+    bound_txt = "" if bound is None else (
+        f" (on these test sequences at most {_f(bound)}: 1 - |mean F_x| / RMS F_x)")
     s += ["", ("The horizontal force cannot be reduced much by a mass with a finite stroke: "
-               "over a long record the mean force stays (docs/physics.md, analysis 1), so the "
-               "paper's 65% can only be a moment. With the X motor alone the Z force's moment "
-               "M_x is out of reach (analysis 4): its reduction is 0 by physics."), "",
+               "over a long record the mean force stays (docs/physics.md, analysis 1)"
+               f"{bound_txt}, so the paper's 65% can only be a moment. With the X motor alone "
+               "the Z force's moment M_x is out of reach (analysis 4): its reduction is 0 by "
+               "physics."), "",
           _img(paths, "bars", "bar chart"), ""]
     s += ["## Learning curves (Fig. 5)", "",
           (f"A test of {cfg['curve_steps'] * cfg['dt']:g} s on one unseen sequence "
