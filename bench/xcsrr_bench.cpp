@@ -3,10 +3,13 @@
 // population, and of the simulated plants. Prints one JSON object.
 // Usage: xcsrr_bench [--quick] [--train STEPS] [--measure STEPS]
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -19,6 +22,16 @@
 #endif
 
 using Clock = std::chrono::steady_clock;
+
+// Every heap allocation of the process is counted, to check that a step allocates nothing.
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -60,6 +73,7 @@ std::string agent_case(int N, int train, int measure) {
   const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
   std::vector<double> lat(measure), lat_test(measure);
   double msize = 0, clusters = 0, err = 0;
+  const long alloc0 = g_allocations.load();
   for (int t = 0; t < measure; ++t) {
     for (double& v : x) v = env.uniform();
     const auto s = Clock::now();
@@ -69,6 +83,7 @@ std::string agent_case(int N, int train, int measure) {
     msize += agent.last_stats().match_size;
     clusters += agent.last_stats().clusters;
   }
+  const long allocs = g_allocations.load() - alloc0;
   for (int t = 0; t < measure; ++t) {
     for (double& v : x) v = env.uniform();
     const auto s = Clock::now();
@@ -84,10 +99,11 @@ std::string agent_case(int N, int train, int measure) {
                 "\"steps_per_second\": %.1f, \"median_us\": %.3f, \"p90_us\": %.3f, "
                 "\"p99_us\": %.3f, \"max_us\": %.3f, \"exploit_median_us\": %.3f, "
                 "\"mean_match_size\": %.1f, \"mean_clusters\": %.1f, \"macro_size\": %d, "
-                "\"exploit_regret\": %.4f}",
+                "\"exploit_regret\": %.4f, \"allocations_per_step\": %.4f}",
                 N, train, train_s, measure, 1e6 * measure / total, pct(lat, 0.5), pct(lat, 0.9),
                 pct(lat, 0.99), pct(lat, 1.0), pct(lat_test, 0.5), msize / measure,
-                clusters / measure, agent.macro_size(), err / measure);
+                clusters / measure, agent.macro_size(), err / measure,
+                static_cast<double>(allocs) / measure);
   return buf;
 }
 

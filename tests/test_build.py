@@ -22,5 +22,6 @@ def test_learner_alone_builds_and_benchmarks(tmp_path):
     for c in res["agent"]:
         assert c["median_us"] > 0 and c["p99_us"] >= c["median_us"]
         assert c["mean_match_size"] >= 1 and c["mean_clusters"] >= 1
+        assert c["allocations_per_step"] == 0.0   # a learning step allocates nothing
     bad = subprocess.run([str(build / "xcsrr_bench"), "--nonsense"], capture_output=True)
     assert bad.returncode == 2

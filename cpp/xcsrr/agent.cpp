@@ -66,6 +66,7 @@ void Agent::allocate() {
   applied_.assign(na_, 0.0);
   x_.assign(d_, 0.0);
   mark_.assign(cap_, 0);
+  clusterer_.reserve(cap_, na_);
   scratch_.reserve(cap_);
   genes1_.assign(2 * d_ + na_, 0.0);
   genes2_.assign(2 * d_ + na_, 0.0);

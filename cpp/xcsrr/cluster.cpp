@@ -419,6 +419,24 @@ void Clusterer::single_cut(const double* points, int n, int dim, double t) {
   }
 }
 
+void Clusterer::reserve(int n, int dim) {
+  const std::size_t N = static_cast<std::size_t>(std::max(n, 1));
+  const std::size_t D = static_cast<std::size_t>(std::max(dim, 1));
+  for (auto* v : {&dorder_, &uid_, &rep_, &rank_, &pos_, &ulabels_, &nn_, &order_, &left_,
+                  &right_, &slot_, &next_, &prev_, &parent_, &relabel_, &id_})
+    v->reserve(N);
+  for (auto* v : {&size_, &nnd_, &uweights_}) v->reserve(N);
+  upoints_.reserve(N * D);
+  centers_.reserve(N * D);
+  alive_.reserve(N);
+  for (auto* v : {&ver_, &stamp_, &nnver_}) v->reserve(N);
+  heap_.reserve(4 * N + 16);
+  cell_.reserve(3 * N);
+  std::size_t buckets = 16;
+  while (buckets < 2 * N) buckets <<= 1;
+  head_.reserve(buckets);
+}
+
 int Clusterer::cut(const double* points, int n, int dim, const double* weights, double threshold,
                    Linkage method, int* labels) {
   if (n < 0) throw std::invalid_argument("cut: negative number of points");

@@ -40,6 +40,11 @@ class Clusterer {
   int cut(const double* points, int n, int dim, const double* weights, double threshold,
           Linkage method, int* labels);
 
+  // Sizes the workspace for cuts of up to n points in dim dimensions, so that median and
+  // centroid cuts (and single) of that size never allocate. Complete and average keep a
+  // distance matrix of n (n - 1) / 2 doubles, grown on first use.
+  void reserve(int n, int dim);
+
   // Full dendrogram into Z ((n-1) x 4, row-major, SciPy format).
   void linkage(const double* points, int n, int dim, const double* weights, Linkage method,
                double* Z);
