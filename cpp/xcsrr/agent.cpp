@@ -527,8 +527,9 @@ void Agent::update_set(const std::vector<int>& set, double P) {
   }
 }
 
-bool Agent::ga_due() const {
-  const std::vector<int>& set = A_;
+bool Agent::ga_due() const { return ga_due_for(A_); }
+
+bool Agent::ga_due_for(const std::vector<int>& set) const {
   if (set.empty()) return false;
   if (static_cast<GaTrigger>(p_.ga_trigger) == GaTrigger::Periodic)
     return static_cast<double>(t_ - last_ga_) >= p_.theta_ga;
@@ -549,18 +550,8 @@ void Agent::gene_vector(int s, double* g) const {
 }
 
 void Agent::run_ga(std::vector<int>& set) {
-  if (set.empty()) return;
   // Trigger: XCS time stamps (default) or every theta_ga steps (the paper's wording).
-  if (static_cast<GaTrigger>(p_.ga_trigger) == GaTrigger::Periodic) {
-    if (static_cast<double>(t_ - last_ga_) < p_.theta_ga) return;
-  } else {
-    double tsn = 0.0, n = 0.0;
-    for (int s : set) {
-      tsn += ts_[s] * num_[s];
-      n += num_[s];
-    }
-    if (static_cast<double>(t_) - tsn / n <= p_.theta_ga) return;
-  }
+  if (!ga_due_for(set)) return;
   last_ga_ = t_;
   for (int s : set) ts_[s] = static_cast<double>(t_);
 
@@ -767,46 +758,43 @@ void Agent::do_action_set_subsumption(std::vector<int>& set) {
 
 // ---- deletion ----------------------------------------------------------------------
 
-double Agent::deletion_vote(int s) const {
-  if (!alive_[s]) return 0.0;
+double Agent::mean_fitness() const {
   double fsum = 0.0;
   for (int q = 0; q < cap_; ++q)
     if (alive_[q]) fsum += fit_[q];
-  const double fbar = fsum / micro_;
-  const double fm = fit_[s] / num_[s];
-  if (static_cast<Deletion>(p_.deletion) == Deletion::Paper) return num_[s] / std::max(fm, 1e-12);
-  double vote = as_[s] * num_[s];
-  if (exp_[s] > p_.theta_del && fm < p_.delta * fbar) vote *= fbar / std::max(fm, 1e-300);
-  return vote;
+  return fsum / micro_;
+}
+
+double Agent::vote(int q, double fbar, bool experienced_only) const {
+  const double fm = fit_[q] / num_[q];
+  if (static_cast<Deletion>(p_.deletion) == Deletion::Paper) {
+    // The paper's variant: low fitness, among exp > theta_del when there are such rules.
+    if (experienced_only && !(exp_[q] > p_.theta_del)) return 0.0;
+    return num_[q] / std::max(fm, 1e-12);
+  }
+  double v = as_[q] * num_[q];
+  if (exp_[q] > p_.theta_del && fm < p_.delta * fbar) v *= fbar / std::max(fm, 1e-300);
+  return v;
+}
+
+double Agent::deletion_vote(int s) const {
+  if (!alive_[s]) return 0.0;
+  return vote(s, mean_fitness(), false);
 }
 
 void Agent::delete_until_fits() {
   while (micro_ > p_.N) {
-    double fsum = 0.0;
-    for (int q = 0; q < cap_; ++q)
-      if (alive_[q]) fsum += fit_[q];
-    const double fbar = fsum / micro_;
-    const bool paper = static_cast<Deletion>(p_.deletion) == Deletion::Paper;
-    // The paper's variant: roulette on low fitness among exp > theta_del, else among all.
+    const double fbar = mean_fitness();
     bool experienced_only = false;
-    if (paper)
+    if (static_cast<Deletion>(p_.deletion) == Deletion::Paper)
       for (int q = 0; q < cap_ && !experienced_only; ++q)
         experienced_only = alive_[q] && exp_[q] > p_.theta_del;
     double total = 0.0;
     scratch_.resize(cap_);
     for (int q = 0; q < cap_; ++q) {
-      double v = 0.0;
-      if (alive_[q] && (q != protect_ || alive_count_ == 1)) {
-        const double fm = fit_[q] / num_[q];
-        if (paper) {
-          if (!experienced_only || exp_[q] > p_.theta_del) v = num_[q] / std::max(fm, 1e-12);
-        } else {
-          v = as_[q] * num_[q];
-          if (exp_[q] > p_.theta_del && fm < p_.delta * fbar) v *= fbar / std::max(fm, 1e-300);
-        }
-      }
-      scratch_[q] = v;
-      total += v;
+      const bool candidate = alive_[q] && (q != protect_ || alive_count_ == 1);
+      scratch_[q] = candidate ? vote(q, fbar, experienced_only) : 0.0;
+      total += scratch_[q];
     }
     int victim = -1;
     if (total > 0.0) {

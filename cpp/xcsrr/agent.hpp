@@ -113,6 +113,9 @@ class Agent {
   int insert_child(const double* g1, const double* g2, const double* a, double p, double e,
                    double f);
   void delete_until_fits();
+  double mean_fitness() const;  // per micro-classifier, over [P]
+  double vote(int slot, double fbar, bool experienced_only) const;
+  bool ga_due_for(const std::vector<int>& set) const;
   bool more_general(int gen, int spec) const;
   bool could_subsume(int slot) const;
   bool same_action(int a, int b) const;
