@@ -218,7 +218,7 @@ def test_process_pool_and_dask_give_identical_results(tmp_path, tiny_run):
     assert strip_run(pool) == strip_run(dask) == strip_run(tiny_run[0])
 
 
-def test_cli_registers_reproduce(tmp_path):
+def test_cli_registers_reproduce(tmp_path, monkeypatch):
     import argparse
     parser = argparse.ArgumentParser()
     sub = parser.add_subparsers(dest="command")
@@ -229,6 +229,11 @@ def test_cli_registers_reproduce(tmp_path):
         3, str(tmp_path), True, "tcp://127.0.0.1:8786", 1)
     assert experiment.run_from_args(parser.parse_args(
         ["reproduce", "--seeds", "0", "--out", str(tmp_path)])) == 2
+    # --sac without the sac extra is an error, not a silent omission.
+    from xcsrr import controllers
+    monkeypatch.setattr(controllers, "NAMES", tuple(n for n in controllers.NAMES if n != "sac"))
+    assert experiment.run_from_args(parser.parse_args(
+        ["reproduce", "--sac", "--out", str(tmp_path)])) == 2
     cfg = experiment.default_config()
     assert cfg["train_steps"] * cfg["dt"] == pytest.approx(165.0)
     assert cfg["chunk"] == 25 * cfg["epoch"] and cfg["seeds"] >= 10

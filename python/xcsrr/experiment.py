@@ -706,6 +706,10 @@ def run_from_args(args: argparse.Namespace) -> int:
         print(f"xcsrr reproduce: {exc}", file=sys.stderr)
         return 2
     cfg["sac"] = bool(args.sac)
+    if cfg["sac"] and "sac" not in controller_names(cfg):
+        print("xcsrr reproduce: --sac needs the sac extra (stable-baselines3, torch==2.13.0)",
+              file=sys.stderr)
+        return 2
     jobs = args.jobs if args.jobs is not None else (os.cpu_count() or 1)
     t0 = time.perf_counter()
     command = " ".join(["xcsrr reproduce"] + (["--quick"] if args.quick else [])
