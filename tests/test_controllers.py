@@ -161,3 +161,12 @@ def test_nn_determinism():
         p.reset(sim.train_seed(2))
         out.append(c.train(p, 400)["action"])
     np.testing.assert_array_equal(out[0], out[1])
+
+
+def test_nn_trace_records_the_joints():
+    c = controllers.make("nn", torso, 0)
+    p = torso()
+    p.reset(sim.train_seed(0))
+    tr = c.train(p, 200)
+    assert np.any(tr["q"] != 0) and np.any(tr["qd"] != 0)
+    assert np.array_equal(tr["q"][-1], p.joint_positions)

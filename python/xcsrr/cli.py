@@ -44,11 +44,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     d = sub.add_parser("demo", help="a short online learning run")
     d.add_argument("--steps", type=int, default=20000)
     d.add_argument("--seed", type=int, default=1)
-    try:
-        from . import experiment
-        experiment.add_parser(sub)
-    except ImportError:
-        experiment = None
+    from . import experiment  # its heavy imports (matplotlib, dask) happen on use
+
+    experiment.add_parser(sub)
     args = parser.parse_args(argv)
     if args.command == "demo":
         if args.steps < 1:

@@ -114,6 +114,8 @@ class CTRNNController(Controller):
             tr["hip_force"][k] = buf[n_obs:n_obs + 3]
             tr["hip_torque"][k] = buf[n_obs + 3:n_obs + 6]
             tr["disturbance"][k] = buf[n_obs + 6:]
+            tr["q"][k] = plant.joint_positions
+            tr["qd"][k] = plant.joint_velocities
             if learn:
                 hs[j], As[j + 1], us[j], vs[j], os_next[j] = h, a, u, v, obs
                 j += 1
