@@ -1,0 +1,68 @@
+# SPDX-License-Identifier: MIT
+"""Validation sweep of the classifier controllers' options on the torso (the figures of
+docs/controllers.md). Each configuration is trained for 165 s on training seeds 101..,
+then tested with learning off on validation disturbances (neither training nor test
+seeds). Prints one line per configuration: mean tipping-moment reduction against
+locked, per-seed values, options.
+
+Usage: python bench/sweep_classifier.py [--seeds K] [--controller xcsrr] CONFIG_JSON ...
+e.g.   python bench/sweep_classifier.py '{}' '{"decision": 10}' '{"params": {"theta_ga": 60}}'
+"""
+import argparse
+import json
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+from xcsrr import controllers, sim
+from xcsrr.controllers._base import VALID_SEED_BASE
+
+STEPS, CHUNK, TEST_STEPS, VALID_RUNS = 33000, 750, 2000, 2
+
+
+def _torso():
+    return sim.Torso(sim.torso_params(), 0)
+
+
+def _rms(x):
+    return float(np.sqrt(np.mean(np.square(x))))
+
+
+def run(task):
+    name, opts, seed = task
+    c = controllers.make(name, _torso, seed, **opts)
+    plant = _torso()
+    plant.reset(sim.train_seed(100 + seed))
+    for _ in range(STEPS // CHUNK):
+        c.train(plant, CHUNK)
+    red = []
+    for i in range(VALID_RUNS):
+        p = _torso()
+        p.reset(VALID_SEED_BASE + i)
+        tr = c.test(p, TEST_STEPS, seed=VALID_SEED_BASE + i)
+        q = _torso()
+        q.reset(VALID_SEED_BASE + i)
+        locked = sim.run_actions(q, np.zeros((TEST_STEPS, q.n_act)))
+        red.append(1.0 - _rms(tr["hip_torque"][:, 2]) / _rms(locked["hip_torque"][:, 2]))
+    return json.dumps(opts, sort_keys=True), seed, float(np.mean(red))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("configs", nargs="+", help="controller options as JSON objects")
+    ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--controller", default="xcsrr")
+    ap.add_argument("--jobs", type=int, default=2)
+    args = ap.parse_args()
+    tasks = [(args.controller, json.loads(c), s) for c in args.configs
+             for s in range(1, args.seeds + 1)]
+    res = {}
+    with ProcessPoolExecutor(args.jobs) as ex:
+        for key, seed, r in ex.map(run, tasks):
+            res.setdefault(key, []).append(round(r, 3))
+    for key, v in res.items():
+        print(f"{np.mean(v):7.3f} {v} {key}")
+
+
+if __name__ == "__main__":
+    main()
