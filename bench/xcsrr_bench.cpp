@@ -55,8 +55,8 @@ double pct(std::vector<double>& v, double q) {
   return v[i];
 }
 
-std::string agent_case(int N, int train, int measure) {
-  xcsrr::Params p;
+std::string agent_case(int N, int train, int measure, const xcsrr::Params& base) {
+  xcsrr::Params p = base;
   p.N = N;
   p.gamma = 0.0;
   Eigen::MatrixX2d b(3, 2);
@@ -111,7 +111,33 @@ std::string agent_case(int N, int train, int measure) {
 
 int main(int argc, char** argv) {
   int train = 100000, measure = 20000;
+  xcsrr::Params base;
+  std::string overrides;
   for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--param") && i + 1 < argc) {
+      // name=value; choices by name (e.g. selection=tournament).
+      const std::string kv = argv[++i];
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) {
+        std::fprintf(stderr, "--param needs name=value\n");
+        return 2;
+      }
+      const std::string name = kv.substr(0, eq), value = kv.substr(eq + 1);
+      try {
+        char* end = nullptr;
+        const double v = std::strtod(value.c_str(), &end);
+        if (end && *end == '\0' && !value.empty())
+          xcsrr::set_param(base, name, v);
+        else
+          xcsrr::set_param(base, name, xcsrr::choice_index(name, value));
+        base.validate();
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 2;
+      }
+      overrides += (overrides.empty() ? "\"" : ", \"") + name + "\": \"" + value + "\"";
+      continue;
+    }
     if (!std::strcmp(argv[i], "--quick")) {
       train = 5000;
       measure = 2000;
@@ -120,13 +146,16 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--measure") && i + 1 < argc) {
       measure = std::atoi(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: %s [--quick] [--train STEPS] [--measure STEPS]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--quick] [--train STEPS] [--measure STEPS] [--param NAME=VALUE]\n",
+                   argv[0]);
       return 2;
     }
   }
-  std::printf("{\"benchmark\": \"xcsrr_bench\", \"inputs\": 3, \"actions\": 3, \"agent\": [\n");
-  std::printf("  %s,\n", agent_case(2000, train, measure).c_str());
-  std::printf("  %s\n]", agent_case(7000, train, measure).c_str());
+  std::printf("{\"benchmark\": \"xcsrr_bench\", \"inputs\": 3, \"actions\": 3, "
+              "\"overrides\": {%s}, \"agent\": [\n", overrides.c_str());
+  std::printf("  %s,\n", agent_case(2000, train, measure, base).c_str());
+  std::printf("  %s\n]", agent_case(7000, train, measure, base).c_str());
 #ifdef XCSRR_WITH_SIM
   xcsrr::sim::ensure_ode();
   xcsrr::sim::Torso torso;
