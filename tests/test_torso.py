@@ -182,3 +182,28 @@ def test_horizontal_force_bound_for_one_signed_disturbance():
     f = sim.Disturbance(sim.DisturbanceParams(), 3).sample(0.005, 100000)
     bound = sim.force_reduction_bound(f)
     assert 0.0 < bound < 0.3
+
+
+@pytest.mark.parametrize("motors", ["x", "xz"])
+def test_welded_idle_joints_match_servo_held_joints(motors):
+    # Merging the joints no action drives into the trunk (the default) changes the
+    # solver's work, not the physics: the sensor agrees with the all-joints model.
+    rng = np.random.default_rng(3)
+    n = 1 if motors == "x" else 2
+    u, acts = np.zeros(n), []
+    for _ in range(1500):
+        u = u + (rng.uniform(-1, 1, n) - u) / 40
+        acts.append(u.copy())
+    traces = []
+    for weld in (False, True):
+        p = sim.Torso(sim.torso_params(motors=motors, weld_idle=weld), 0)
+        p.reset(sim.eval_seed(2))
+        traces.append(sim.run_actions(p, np.array(acts)))
+    for key in ("hip_force", "hip_torque"):
+        a, b = traces[0][key], traces[1][key]
+        assert np.sqrt(np.mean((a - b) ** 2)) <= 1e-4 * np.sqrt(np.mean(a ** 2))
+    assert np.allclose(traces[0]["q"], traces[1]["q"], atol=1e-6)
+    # Welded joints report their held targets.
+    p = sim.Torso(sim.torso_params(motors=motors, yaw=0.3), 0)
+    q = np.asarray(p.joint_positions)
+    assert q[0] == 0.3 and q[2] == 0.0

@@ -83,28 +83,68 @@ void Torso::build() {
     dBodySetPosition(b, 0, y, 0);
     return b;
   };
-  base_ = body(p_.base_mass, p_.base_height, 0.30, 0.20, 0.20);
-  column_ = body(p_.column_mass, p_.column_height, 0.08, 0.30, 0.08);
-  mass_[0] = body(p_.mass_x, p_.height_x, 0.08, 0.08, 0.08);
-  mass_[1] = body(p_.mass_y, p_.height_y, 0.08, 0.08, 0.08);
-  mass_[2] = body(p_.mass_z, p_.height_z, 0.08, 0.08, 0.08);
+  const double masses[3] = {p_.mass_x, p_.mass_y, p_.mass_z};
+  const double heights[3] = {p_.height_x, p_.height_y, p_.height_z};
+  const double strokes[3] = {p_.stroke_x, p_.stroke_y, p_.stroke_z};
+  const bool driven[3] = {true, false, p_.drive_z};
+  for (int j = 0; j < 4; ++j) welded_[j] = p_.weld_idle && (j == 0 || !driven[j - 1]);
+  const double cy = std::cos(p_.yaw), sy = std::sin(p_.yaw);
+  const double Ry[9] = {cy, 0, sy, 0, 1, 0, -sy, 0, cy};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) yaw_rot_[4 * r + c] = c < 3 ? Ry[3 * r + c] : 0.0;
+  if (p_.weld_idle) {
+    // One rigid trunk: frame, column (at its yaw) and the idle masses at their centres.
+    dMass total, part;
+    dMassSetZero(&total);
+    auto add = [&](double m, double y, double lx, double ly, double lz, const double* R) {
+      dMassSetBoxTotal(&part, m, lx, ly, lz);
+      if (R) {
+        dMatrix3 r = {R[0], R[1], R[2], 0, R[3], R[4], R[5], 0, R[6], R[7], R[8], 0};
+        dMassRotate(&part, r);
+      }
+      dMassTranslate(&part, 0, y, 0);
+      dMassAdd(&total, &part);
+    };
+    add(p_.base_mass, p_.base_height, 0.30, 0.20, 0.20, nullptr);
+    add(p_.column_mass, p_.column_height, 0.08, 0.30, 0.08, Ry);
+    for (int i = 0; i < 3; ++i)
+      if (welded_[i + 1]) add(masses[i], heights[i], 0.08, 0.08, 0.08, nullptr);
+    const double c[3] = {total.c[0], total.c[1], total.c[2]};
+    dMassTranslate(&total, -c[0], -c[1], -c[2]);
+    base_ = dBodyCreate(world_);
+    dBodySetMass(base_, &total);
+    dBodySetPosition(base_, c[0], c[1], c[2]);
+    column_ = base_;
+  } else {
+    base_ = body(p_.base_mass, p_.base_height, 0.30, 0.20, 0.20);
+    column_ = body(p_.column_mass, p_.column_height, 0.08, 0.30, 0.08);
+  }
+  for (int i = 0; i < 3; ++i)
+    mass_[i] = welded_[i + 1] ? nullptr : body(masses[i], heights[i], 0.08, 0.08, 0.08);
   // Hip sensor: fixed joint between the trunk frame and the world, with feedback.
   hip_ = dJointCreateFixed(world_, nullptr);
   dJointAttach(hip_, base_, nullptr);
   dJointSetFixed(hip_);
   dJointSetFeedback(hip_, &fb_);
   // Column rotation about the vertical axis.
-  yaw_ = dJointCreateHinge(world_, nullptr);
-  dJointAttach(yaw_, column_, base_);
-  dJointSetHingeAnchor(yaw_, 0, p_.column_height, 0);
-  dJointSetHingeAxis(yaw_, 0, 1, 0);
-  dJointSetHingeParam(yaw_, dParamFMax, p_.yaw_tmax);
-  // Prismatic joints along X, Y, Z with stroke stops.
-  const double strokes[3] = {p_.stroke_x, p_.stroke_y, p_.stroke_z};
+  yaw_ = nullptr;
+  if (!welded_[0]) {
+    yaw_ = dJointCreateHinge(world_, nullptr);
+    dJointAttach(yaw_, column_, base_);
+    dJointSetHingeAnchor(yaw_, 0, p_.column_height, 0);
+    dJointSetHingeAxis(yaw_, 0, 1, 0);
+    dJointSetHingeParam(yaw_, dParamFMax, p_.yaw_tmax);
+  }
+  // Prismatic joints along X, Y, Z (of the column's frame when welded) with stroke stops.
   for (int i = 0; i < 3; ++i) {
+    slider_[i] = nullptr;
+    if (welded_[i + 1]) continue;
     slider_[i] = dJointCreateSlider(world_, nullptr);
     dJointAttach(slider_[i], mass_[i], column_);
-    dJointSetSliderAxis(slider_[i], i == 0, i == 1, i == 2);
+    if (welded_[0])
+      dJointSetSliderAxis(slider_[i], Ry[0 + i], Ry[3 + i], Ry[6 + i]);
+    else
+      dJointSetSliderAxis(slider_[i], i == 0, i == 1, i == 2);
     dJointSetSliderParam(slider_[i], dParamLoStop, -strokes[i]);
     dJointSetSliderParam(slider_[i], dParamHiStop, strokes[i]);
     dJointSetSliderParam(slider_[i], dParamBounce, 0.0);
@@ -132,9 +172,12 @@ void Torso::reset(std::uint64_t seed) {
 
 void Torso::servo() {
   // Column yaw servo, then the three linear motors' position servos.
-  const double yerr = target_[0] - dJointGetHingeAngle(yaw_);
-  dJointSetHingeParam(yaw_, dParamVel, clampd(p_.yaw_kp * yerr, -p_.yaw_vmax, p_.yaw_vmax));
+  if (yaw_) {
+    const double yerr = target_[0] - dJointGetHingeAngle(yaw_);
+    dJointSetHingeParam(yaw_, dParamVel, clampd(p_.yaw_kp * yerr, -p_.yaw_vmax, p_.yaw_vmax));
+  }
   for (int i = 0; i < 3; ++i) {
+    if (!slider_[i]) continue;
     const double err = target_[i + 1] - dJointGetSliderPosition(slider_[i]);
     dJointSetSliderParam(slider_[i], dParamVel,
                          clampd(p_.motor_kp * err, -p_.motor_vmax, p_.motor_vmax));
@@ -201,13 +244,15 @@ void Torso::observe(double* out) const {
 }
 
 void Torso::joint_positions(double* out) const {
-  out[0] = dJointGetHingeAngle(yaw_);
-  for (int i = 0; i < 3; ++i) out[i + 1] = dJointGetSliderPosition(slider_[i]);
+  // Welded joints sit at their targets (the yaw at p.yaw, idle sliders at 0).
+  out[0] = yaw_ ? dJointGetHingeAngle(yaw_) : p_.yaw;
+  for (int i = 0; i < 3; ++i) out[i + 1] = slider_[i] ? dJointGetSliderPosition(slider_[i]) : 0.0;
 }
 
 void Torso::joint_velocities(double* out) const {
-  out[0] = dJointGetHingeAngleRate(yaw_);
-  for (int i = 0; i < 3; ++i) out[i + 1] = dJointGetSliderPositionRate(slider_[i]);
+  out[0] = yaw_ ? dJointGetHingeAngleRate(yaw_) : 0.0;
+  for (int i = 0; i < 3; ++i)
+    out[i + 1] = slider_[i] ? dJointGetSliderPositionRate(slider_[i]) : 0.0;
 }
 
 Scene Torso::scene() const {
@@ -218,7 +263,9 @@ Scene Torso::scene() const {
                               {0.20f, 0.40f, 0.85f, 1.0f}};
   // Hip sensor plate and trunk frame.
   s.push_back(make_cylinder(0, 0.0, 0, 1, 0.09, 0.03, rail));
-  s.push_back(make_box(dBodyGetPosition(base_), dBodyGetRotation(base_), 0.30, 0.05, 0.22, frame));
+  const double frame_at[3] = {0.0, p_.base_height, 0.0};
+  const double* fp = p_.weld_idle ? frame_at : dBodyGetPosition(base_);
+  s.push_back(make_box(fp, dBodyGetRotation(base_), 0.30, 0.05, 0.22, frame));
   // Rotating column up to the shoulder.
   const double* cp = dBodyGetPosition(column_);
   s.push_back(make_cylinder(cp[0], 0.5 * (p_.base_height + p_.shoulder_height), cp[2], 1, 0.03,
@@ -226,13 +273,14 @@ Scene Torso::scene() const {
   // Rails (the strokes) and the sliding masses.
   const double strokes[3] = {p_.stroke_x, p_.stroke_y, p_.stroke_z};
   const double heights[3] = {p_.height_x, p_.height_y, p_.height_z};
-  const double* R = dBodyGetRotation(column_);
+  const double* R = welded_[0] ? yaw_rot_ : dBodyGetRotation(column_);
   for (int i = 0; i < 3; ++i) {
     double ext[3] = {0.015, 0.015, 0.015};
     ext[i] = 2.0 * strokes[i] + 0.08;
     const double pc[3] = {cp[0], heights[i], cp[2]};
     s.push_back(make_box(pc, R, ext[0], ext[1], ext[2], rail));
-    const double* mp = dBodyGetPosition(mass_[i]);
+    const double idle[3] = {cp[0], heights[i], cp[2]};
+    const double* mp = mass_[i] ? dBodyGetPosition(mass_[i]) : idle;
     s.push_back(make_sphere(mp, 0.04, colors[i]));
   }
   // Shoulder bar and the disturbance arrow ending at the shoulder point (0.04 m per N).

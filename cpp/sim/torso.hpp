@@ -34,6 +34,10 @@ struct TorsoParams {
   // Reward: scale * max(0, 1 - e), e = sqrt(sum over driven axes of (M/moment_ref)^2
   // + force_weight * (F/force_ref)^2); moment_ref <= 0 means shoulder_height * max.
   double reward_scale = 10.0, moment_ref = 0.0, force_ref = 10.0, force_weight = 0.0;
+  // Joints no action drives (yaw, the Y slider, and Z with X alone) held rigid: their
+  // bodies merge into the trunk, so the solver carries only the hip sensor and the driven
+  // sliders (about 3x faster). false: every joint is a servo-held ODE joint.
+  bool weld_idle = true;
 };
 
 // The ROBIAN-like torso: a trunk frame fixed to the world through the 6-axis hip sensor
@@ -86,6 +90,8 @@ class Torso final : public Plant {
   dBodyID base_ = nullptr, column_ = nullptr, mass_[3] = {nullptr, nullptr, nullptr};
   dJointID hip_ = nullptr, yaw_ = nullptr, slider_[3] = {nullptr, nullptr, nullptr};
   dJointFeedback fb_{};
+  bool welded_[4] = {false, false, false, false};  // per joint: merged into the trunk
+  dMatrix3 yaw_rot_ = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};  // column rotation (ODE 3x4)
 };
 
 }  // namespace xcsrr::sim

@@ -96,6 +96,7 @@ void bind_sim_plants(nb::module_& m) {
       .def_rw("yaw_vmax", &sim::TorsoParams::yaw_vmax)
       .def_rw("yaw_tmax", &sim::TorsoParams::yaw_tmax)
       .def_rw("drive_z", &sim::TorsoParams::drive_z)
+      .def_rw("weld_idle", &sim::TorsoParams::weld_idle)
       .def_rw("shoulder_height", &sim::TorsoParams::shoulder_height)
       .def_rw("disturbance", &sim::TorsoParams::disturbance)
       .def_rw("disturb_x", &sim::TorsoParams::disturb_x)
