@@ -420,6 +420,8 @@ void Clusterer::single_cut(const double* points, int n, int dim, double t) {
 }
 
 void Clusterer::reserve(int n, int dim) {
+  reserved_n_ = std::max(reserved_n_, n);
+  reserved_dim_ = std::max(reserved_dim_, dim);
   const std::size_t N = static_cast<std::size_t>(std::max(n, 1));
   const std::size_t D = static_cast<std::size_t>(std::max(dim, 1));
   for (auto* v : {&dorder_, &uid_, &rep_, &rank_, &pos_, &ulabels_, &nn_, &order_, &left_,

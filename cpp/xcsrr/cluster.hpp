@@ -33,6 +33,14 @@ RowMatrix linkage(const Eigen::Ref<const RowMatrix>& points, Linkage method,
 // lowest member indices (i, j), i < j, are lexicographically smallest.
 class Clusterer {
  public:
+  Clusterer() = default;
+  // The workspace holds no state between cuts: a copy gets a fresh workspace of the
+  // same reserved size (so a copied agent's step allocates nothing either).
+  Clusterer(const Clusterer& o) { reserve(o.reserved_n_, o.reserved_dim_); }
+  Clusterer& operator=(const Clusterer& o) {
+    if (this != &o) reserve(o.reserved_n_, o.reserved_dim_);
+    return *this;
+  }
   // points: n rows of dim doubles, row-major. weights: n multiplicities or nullptr
   // (used by Centroid and Average; ignored by Median, Single, Complete).
   // labels: n outputs in [0, k), numbered by first appearance. Returns k.
@@ -53,6 +61,7 @@ class Clusterer {
   int cut_unique(const double* points, int n, int dim, const double* weights, double threshold,
                  Linkage method, int* labels);
   // Duplicate removal: sort order, group of each point, group representatives, etc.
+  int reserved_n_ = 0, reserved_dim_ = 1;
   std::vector<int> dorder_, uid_, rep_, rank_, pos_, ulabels_;
   std::vector<double> upoints_, uweights_;
   // One candidate merge in a heap: key (d, s1, s2); c owns it, stamp tells if current.
