@@ -373,3 +373,26 @@ def test_duplicates_collapse_exactly():
         pairs = labels[:, None] == labels[None, :]
         ref_pairs = ref[:, None] == ref[None, :]
         assert np.array_equal(pairs, ref_pairs), method
+
+
+def test_merged_center_reaching_another_component():
+    # A and B (0.95 t apart) merge; their midpoint lies 0.9 t from C, which is farther
+    # than t from both: the single-linkage components at t are not closed under median
+    # merges, and the component-wise path must notice it and fall back.
+    from scipy.cluster.hierarchy import fcluster, linkage as sp_linkage
+    t = 0.1
+    pts = np.array([[-0.475 * t, 0.0, 0.0], [0.475 * t, 0.0, 0.0], [0.0, 0.9 * t, 0.0],
+                    [0.8, 0.8, 0.8], [0.8, 0.8 + 0.5 * t, 0.8], [0.3, 0.9, 0.1]]) + 0.5
+    labels = xc.cluster_actions(pts, t, method="median")
+    ref = fcluster(sp_linkage(pts, method="median"), t, criterion="distance")
+    assert np.array_equal(labels[:, None] == labels[None, :], ref[:, None] == ref[None, :])
+    assert labels[0] == labels[1] == labels[2] and labels[3] == labels[4] != labels[0]
+    # Clumps of similar actions (the agent's match sets), against SciPy.
+    rng = np.random.default_rng(4)
+    for method in ("median", "centroid"):
+        for _ in range(20):
+            c = rng.uniform(size=(6, 3))
+            p = c[rng.integers(0, 6, 80)] + rng.normal(0, 0.03, (80, 3))
+            lab = xc.cluster_actions(p, t, method=method)
+            ref = fcluster(sp_linkage(p, method=method), t, criterion="distance")
+            assert np.array_equal(lab[:, None] == lab[None, :], ref[:, None] == ref[None, :])

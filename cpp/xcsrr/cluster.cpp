@@ -59,6 +59,9 @@ inline void merge_center(double* a, const double* b, int dim, double f) {
   }
 }
 
+// Components up to this size are clustered by the dense path (O(s^3) at worst).
+constexpr int kDenseMax = 64;
+
 inline std::size_t condensed(int n, int i, int j) {
   return static_cast<std::size_t>(i) * n - static_cast<std::size_t>(i) * (i + 1) / 2 +
          static_cast<std::size_t>(j - i - 1);
@@ -146,23 +149,21 @@ void Clusterer::grid_visit(const double* p, F&& f) const {
     for (int j = head_[0]; j >= 0; j = next_[j]) f(j);
     return;
   }
-  int base[3], c[3];
-  for (int k = 0; k < g_; ++k) base[k] = static_cast<int>(std::floor((p[k] - lo_[k]) / h_));
-  int total = 1;
-  for (int k = 0; k < g_; ++k) total *= 3;
-  for (int o = 0; o < total; ++o) {
-    int r = o;
-    for (int k = 0; k < g_; ++k) {
-      c[k] = base[k] + r % 3 - 1;
-      r /= 3;
-    }
-    for (int j = head_[cell_hash(c, g_) & mask_]; j >= 0; j = next_[j]) {
-      const int* cj = &cell_[static_cast<std::size_t>(j) * 3];
-      bool same = true;
-      for (int k = 0; k < g_; ++k) same = same && cj[k] == c[k];
-      if (same) f(j);
-    }
+  // The 3^g cells around p's cell (unused coordinates stay 0).
+  int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  for (int k = 0; k < g_; ++k) {
+    const int b = static_cast<int>(std::floor((p[k] - lo_[k]) / h_));
+    lo[k] = b - 1;
+    hi[k] = b + 1;
   }
+  int c[3];
+  for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0])
+    for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
+      for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
+        for (int j = head_[cell_hash(c, g_) & mask_]; j >= 0; j = next_[j]) {
+          const int* cj = &cell_[static_cast<std::size_t>(j) * 3];
+          if (cj[0] == c[0] && (g_ < 2 || cj[1] == c[1]) && (g_ < 3 || cj[2] == c[2])) f(j);
+        }
 }
 
 // 1-D median/centroid: clusters stay contiguous in sorted order, so the nearest pair is
@@ -386,6 +387,151 @@ void Clusterer::dense(const double* points, int n, int dim, const double* w, dou
   }
 }
 
+// Median/centroid on a small set (local indices 0..n-1 in global index order): condensed
+// distance matrix between current centers and one-sided nearest neighbours (j > i, lowest
+// j on ties); the global minimum by lowest i on ties gives the grid path's key order
+// (d, i, j), and centers merge with the same arithmetic, so both paths agree bit for bit.
+template <class OnMerge>
+void Clusterer::centers_dense(const double* points, int n, int dim, const double* w, double t,
+                              bool median, OnMerge&& merge) {
+  centers_.assign(points, points + static_cast<std::size_t>(n) * dim);
+  size_.resize(n);
+  for (int i = 0; i < n; ++i) size_[i] = w ? w[i] : 1.0;
+  dist_.resize(static_cast<std::size_t>(n) * (n - 1) / 2);
+  auto C = [&](int i) { return &centers_[static_cast<std::size_t>(i) * dim]; };
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) dist_[condensed(n, i, j)] = distance(C(i), C(j), dim);
+  alive_.assign(n, 1);
+  nn_.assign(n, -1);
+  nnd_.assign(n, kInf);
+  auto recompute = [&](int i) {
+    double bd = kInf;
+    int bj = -1;
+    for (int j = i + 1; j < n; ++j) {
+      if (!alive_[j]) continue;
+      const double d = dist_[condensed(n, i, j)];
+      if (d < bd) {
+        bd = d;
+        bj = j;
+      }
+    }
+    nn_[i] = bj;
+    nnd_[i] = bd;
+  };
+  for (int i = 0; i + 1 < n; ++i) recompute(i);
+  for (int step = 0; step + 1 < n; ++step) {
+    int a = -1;
+    double best = kInf;
+    for (int k = 0; k < n; ++k)
+      if (alive_[k] && nn_[k] >= 0 && nnd_[k] < best) {
+        best = nnd_[k];
+        a = k;
+      }
+    if (a < 0 || !(best <= t)) return;
+    const int b = nn_[a];
+    merge_center(C(a), C(b), dim, median ? 0.5 : size_[b] / (size_[a] + size_[b]));
+    size_[a] += size_[b];
+    alive_[b] = 0;
+    merge(a, b, C(a));
+    for (int k = 0; k < n; ++k) {
+      if (!alive_[k] || k == a) continue;
+      const double d = distance(C(a), C(k), dim);
+      if (k < a) {
+        dist_[condensed(n, k, a)] = d;
+        if (nn_[k] == a || nn_[k] == b) {
+          recompute(k);
+        } else if (d < nnd_[k] || (d == nnd_[k] && a < nn_[k])) {
+          nn_[k] = a;
+          nnd_[k] = d;
+        }
+      } else {
+        dist_[condensed(n, a, k)] = d;
+        if (k < b && nn_[k] == b) recompute(k);
+      }
+    }
+    recompute(a);
+  }
+}
+
+// Median/centroid cut of the components of the single-linkage graph at t, each run on its
+// own. Merges inside one component never depend on another, so the union of the runs is
+// the run on the whole set as long as no center ever formed comes within t of a point or
+// center of another component; that is checked on a grid, and on failure (rare) this
+// returns false and leaves parent_ as it was. Match sets are clumps of similar actions:
+// the cost falls from the cube of the set's size to the sum of the clumps' cubes.
+bool Clusterer::components_cut(const double* points, int n, int dim, const double* w,
+                               double t, bool median) {
+  // Components: union-find over pairs within t, found on the grid.
+  cparent_.resize(n);
+  std::iota(cparent_.begin(), cparent_.end(), 0);
+  auto cfind = [&](int i) {
+    while (cparent_[i] != i) i = cparent_[i] = cparent_[cparent_[i]];
+    return i;
+  };
+  grid_build(points, n, dim, t);
+  for (int i = 0; i < n; ++i) grid_insert(i, points + static_cast<std::size_t>(i) * dim);
+  for (int i = 0; i < n; ++i) {
+    const double* p = points + static_cast<std::size_t>(i) * dim;
+    grid_visit(p, [&](int j) {
+      if (j <= i || !(distance(p, points + static_cast<std::size_t>(j) * dim, dim) <= t)) return;
+      const int a = cfind(i), b = cfind(j);
+      if (a != b) cparent_[std::max(a, b)] = std::min(a, b);
+    });
+  }
+  // Members of each component (named by its root) in index order, by counting sort; a
+  // component too large for the dense path sends the whole set to the grid path.
+  vcomp_.resize(n);
+  cstart_.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i) ++cstart_[(vcomp_[i] = cfind(i)) + 1];
+  for (int i = 0; i < n; ++i) {
+    if (cstart_[i + 1] > kDenseMax) return false;
+    cstart_[i + 1] += cstart_[i];
+  }
+  members_.resize(n);
+  cfill_.assign(cstart_.begin(), cstart_.end() - 1);
+  for (int i = 0; i < n; ++i) members_[cfill_[vcomp_[i]]++] = i;
+  // Points and every center formed, with their component, for the check.
+  vpts_.assign(points, points + static_cast<std::size_t>(n) * dim);
+  for (int r = 0; r < n; ++r) {
+    const int s = cstart_[r + 1] - cstart_[r];
+    if (s < 2) continue;
+    const int* mem = &members_[cstart_[r]];
+    lpts_.resize(static_cast<std::size_t>(s) * dim);
+    lw_.resize(s);
+    for (int q = 0; q < s; ++q) {
+      std::copy(points + static_cast<std::size_t>(mem[q]) * dim,
+                points + static_cast<std::size_t>(mem[q] + 1) * dim,
+                lpts_.begin() + static_cast<std::size_t>(q) * dim);
+      lw_[q] = w ? w[mem[q]] : 1.0;
+    }
+    centers_dense(lpts_.data(), s, dim, w ? lw_.data() : nullptr, t, median,
+                  [&](int a, int b, const double* c) {
+                    parent_[mem[b]] = mem[a];
+                    vpts_.insert(vpts_.end(), c, c + dim);
+                    vcomp_.push_back(r);
+                  });
+  }
+  // The check: no formed center within t of anything of another component.
+  const int nv = static_cast<int>(vcomp_.size());
+  if (nv == n) return true;
+  grid_build(vpts_.data(), nv, dim, t);
+  for (int i = 0; i < nv; ++i) grid_insert(i, &vpts_[static_cast<std::size_t>(i) * dim]);
+  for (int i = n; i < nv; ++i) {
+    const double* p = &vpts_[static_cast<std::size_t>(i) * dim];
+    bool clash = false;
+    grid_visit(p, [&](int j) {
+      if (!clash && vcomp_[j] != vcomp_[i] &&
+          distance(p, &vpts_[static_cast<std::size_t>(j) * dim], dim) <= t)
+        clash = true;
+    });
+    if (clash) {
+      std::iota(parent_.begin(), parent_.end(), 0);
+      return false;
+    }
+  }
+  return true;
+}
+
 template <class OnMerge>
 void Clusterer::run(const double* points, int n, int dim, const double* weights, double t,
                     Linkage method, OnMerge&& merge) {
@@ -433,10 +579,19 @@ void Clusterer::reserve(int n, int dim) {
   alive_.reserve(N);
   for (auto* v : {&ver_, &stamp_, &nnver_}) v->reserve(N);
   heap_.reserve(4 * N + 16);
-  cell_.reserve(3 * N);
+  // The component check grids up to 2N - 1 points and centers.
+  cell_.reserve(6 * N);
+  next_.reserve(2 * N);
+  prev_.reserve(2 * N);
   std::size_t buckets = 16;
-  while (buckets < 2 * N) buckets <<= 1;
+  while (buckets < 4 * N) buckets <<= 1;
   head_.reserve(buckets);
+  for (auto* v : {&cparent_, &members_, &cfill_, &vcomp_}) v->reserve(2 * N + 1);
+  cstart_.reserve(N + 1);
+  vpts_.reserve(2 * N * D);
+  lpts_.reserve(N * D);
+  lw_.reserve(N);
+  dist_.reserve(static_cast<std::size_t>(kDenseMax) * (kDenseMax - 1) / 2);
 }
 
 int Clusterer::cut(const double* points, int n, int dim, const double* weights, double threshold,
@@ -506,6 +661,10 @@ int Clusterer::cut_unique(const double* points, int n, int dim, const double* we
   std::iota(parent_.begin(), parent_.end(), 0);
   if (method == Linkage::Single) {
     single_cut(points, n, dim, threshold);
+  } else if ((method == Linkage::Median || method == Linkage::Centroid) && dim >= 2 && n > 2 &&
+             components_cut(points, n, dim, method == Linkage::Median ? nullptr : weights,
+                            threshold, method == Linkage::Median)) {
+    // Done component by component.
   } else {
     // Slots are union-find roots: the merged cluster keeps the lower slot.
     run(points, n, dim, weights, threshold, method, [&](int a, int b, double) { parent_[b] = a; });

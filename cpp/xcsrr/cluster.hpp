@@ -62,6 +62,9 @@ class Clusterer {
                  Linkage method, int* labels);
   // Duplicate removal: sort order, group of each point, group representatives, etc.
   int reserved_n_ = 0, reserved_dim_ = 1;
+  // Component path: union-find, members by component, points and formed centers.
+  std::vector<int> cparent_, cstart_, members_, cfill_, vcomp_;
+  std::vector<double> vpts_, lpts_, lw_;
   std::vector<int> dorder_, uid_, rep_, rank_, pos_, ulabels_;
   std::vector<double> upoints_, uweights_;
   // One candidate merge in a heap: key (d, s1, s2); c owns it, stamp tells if current.
@@ -77,6 +80,11 @@ class Clusterer {
   template <class OnMerge>
   void centers_1d(const double* x, int n, const double* w, double t, bool median,
                   OnMerge&& merge);
+  template <class OnMerge>
+  void centers_dense(const double* points, int n, int dim, const double* w, double t,
+                     bool median, OnMerge&& merge);
+  bool components_cut(const double* points, int n, int dim, const double* w, double t,
+                      bool median);
   template <class OnMerge>
   void centers_grid(const double* points, int n, int dim, const double* w, double t,
                     bool median, OnMerge&& merge);
