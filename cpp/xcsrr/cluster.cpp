@@ -468,25 +468,31 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
     while (cparent_[i] != i) i = cparent_[i] = cparent_[cparent_[i]];
     return i;
   };
+  // A component growing past the dense path's size sends the set to the grid at once.
+  cfill_.assign(n, 1);  // component sizes, by root
   grid_build(points, n, dim, t);
   for (int i = 0; i < n; ++i) grid_insert(i, points + static_cast<std::size_t>(i) * dim);
-  for (int i = 0; i < n; ++i) {
+  bool small = true;
+  for (int i = 0; i < n && small; ++i) {
     const double* p = points + static_cast<std::size_t>(i) * dim;
     grid_visit(p, [&](int j) {
-      if (j <= i || !(distance(p, points + static_cast<std::size_t>(j) * dim, dim) <= t)) return;
+      if (!small || j <= i ||
+          !(distance(p, points + static_cast<std::size_t>(j) * dim, dim) <= t))
+        return;
       const int a = cfind(i), b = cfind(j);
-      if (a != b) cparent_[std::max(a, b)] = std::min(a, b);
+      if (a == b) return;
+      const int lo = std::min(a, b), hi = std::max(a, b);
+      cparent_[hi] = lo;
+      cfill_[lo] += cfill_[hi];
+      small = cfill_[lo] <= kDenseMax;
     });
   }
-  // Members of each component (named by its root) in index order, by counting sort; a
-  // component too large for the dense path sends the whole set to the grid path.
+  if (!small) return false;
+  // Members of each component (named by its root) in index order, by counting sort.
   vcomp_.resize(n);
   cstart_.assign(n + 1, 0);
   for (int i = 0; i < n; ++i) ++cstart_[(vcomp_[i] = cfind(i)) + 1];
-  for (int i = 0; i < n; ++i) {
-    if (cstart_[i + 1] > kDenseMax) return false;
-    cstart_[i + 1] += cstart_[i];
-  }
+  for (int i = 0; i < n; ++i) cstart_[i + 1] += cstart_[i];
   members_.resize(n);
   cfill_.assign(cstart_.begin(), cstart_.end() - 1);
   for (int i = 0; i < n; ++i) members_[cfill_[vcomp_[i]]++] = i;
