@@ -8,7 +8,6 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
-
 import xcsrr
 
 PROBLEMS = {

@@ -13,7 +13,6 @@ import json
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
-
 from xcsrr import controllers, sim
 from xcsrr.controllers._base import VALID_SEED_BASE
 
@@ -58,7 +57,7 @@ def main():
              for s in range(1, args.seeds + 1)]
     res = {}
     with ProcessPoolExecutor(args.jobs) as ex:
-        for key, seed, r in ex.map(run, tasks):
+        for key, _seed, r in ex.map(run, tasks):
             res.setdefault(key, []).append(round(r, 3))
     for key, v in res.items():
         print(f"{np.mean(v):7.3f} {v} {key}")

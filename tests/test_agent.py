@@ -2,9 +2,8 @@
 """Hand-computed checks of the XCSRR formulas on tiny populations."""
 import numpy as np
 import pytest
-from conftest import near
-
 import xcsrr
+from conftest import near
 
 
 def test_mam_prediction_and_error(bare_agent):
@@ -38,8 +37,10 @@ def test_accuracy_and_fitness_sharing(bare_agent):
     e0, alpha, nu, beta = 0.2, 0.1, 5.0, 0.15
     ag = bare_agent(epsilon_0=e0, alpha=alpha, nu=nu, beta=beta)
     # Two rules in one cluster; experience high so the learning rate is beta.
-    ag.insert([0.0], [1.0], [0.50], prediction=5.0, error=0.0, fitness=0.3, experience=100, numerosity=2)
-    ag.insert([0.0], [1.0], [0.52], prediction=3.0, error=2.0, fitness=0.6, experience=100, numerosity=1)
+    ag.insert([0.0], [1.0], [0.50], prediction=5.0, error=0.0, fitness=0.3, experience=100,
+              numerosity=2)
+    ag.insert([0.0], [1.0], [0.52], prediction=3.0, error=2.0, fitness=0.6, experience=100,
+              numerosity=1)
     ag.act([0.5], explore=False)
     R = 5.0
     ag.reward(R, done=True)
@@ -124,7 +125,7 @@ def test_ga_trigger_timestamps():
                      p_hash=1.0, cluster_threshold=1.5)
     # p_hash = 1 and one all-embracing cluster: every rule is in [A] at every step.
     # Covering at t = 1 stamps ts = 1; the GA runs once t - mean(ts) > 3, at t = 5.
-    for t in range(1, 5):
+    for _ in range(1, 5):
         ag.act([0.5])
         ag.reward(5.0, done=True)
         assert ag.stats()["micro_size"] == 2

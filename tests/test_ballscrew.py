@@ -108,7 +108,8 @@ def test_cycles_are_absorbable_within_the_stroke():
     assert np.abs(x).max() < p.stroke
     rest = np.flatnonzero(f == 0.0)
     assert np.abs(x[rest]).max() < 2e-3
-    assert np.abs(x).max() <= sim.ballscrew_excursion(p.disturbance.max, p.disturbance.f_lo, p) + 1e-3
+    bound = sim.ballscrew_excursion(p.disturbance.max, p.disturbance.f_lo, p)
+    assert np.abs(x).max() <= bound + 1e-3
     assert sim.ballscrew_min_frequency(p) < p.disturbance.f_lo
 
 

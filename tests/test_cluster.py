@@ -363,7 +363,8 @@ def test_threshold_profile_table3():
 
 def test_duplicates_collapse_exactly():
     # Many exact duplicates (as GA children copy actions): same partition as SciPy.
-    from scipy.cluster.hierarchy import fcluster, linkage as sp_linkage
+    from scipy.cluster.hierarchy import fcluster
+    from scipy.cluster.hierarchy import linkage as sp_linkage
     rng = np.random.default_rng(12)
     base = rng.uniform(size=(30, 3))
     pts = base[rng.integers(0, 30, size=200)]
@@ -379,7 +380,8 @@ def test_merged_center_reaching_another_component():
     # A and B (0.95 t apart) merge; their midpoint lies 0.9 t from C, which is farther
     # than t from both: the single-linkage components at t are not closed under median
     # merges, and the component-wise path must notice it and fall back.
-    from scipy.cluster.hierarchy import fcluster, linkage as sp_linkage
+    from scipy.cluster.hierarchy import fcluster
+    from scipy.cluster.hierarchy import linkage as sp_linkage
     t = 0.1
     pts = np.array([[-0.475 * t, 0.0, 0.0], [0.475 * t, 0.0, 0.0], [0.0, 0.9 * t, 0.0],
                     [0.8, 0.8, 0.8], [0.8, 0.8 + 0.5 * t, 0.8], [0.3, 0.9, 0.1]]) + 0.5

@@ -5,7 +5,6 @@ import os
 import numpy as np
 import pytest
 import scipy.stats
-
 import xcsrr
 from xcsrr import cli, experiment, sim
 

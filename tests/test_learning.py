@@ -5,7 +5,6 @@ of a real input. Exploit error against the best action, and against random actio
 as RMS distance of the action to the best action, actions in [0, 1])."""
 import numpy as np
 import pytest
-
 import xcsrr
 
 PROBLEMS = {

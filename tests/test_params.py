@@ -4,7 +4,6 @@ import pickle
 
 import numpy as np
 import pytest
-
 import xcsrr
 
 TABLE1 = dict(N=7000, beta=0.15, alpha=0.1, nu=5.0, epsilon_0=0.2, gamma=0.71, theta_ga=60.0,

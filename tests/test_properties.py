@@ -3,10 +3,9 @@
 import json
 
 import numpy as np
+import xcsrr
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-import xcsrr
 
 
 @settings(max_examples=25, deadline=None)

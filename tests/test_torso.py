@@ -124,7 +124,7 @@ def test_reward_formula_and_range():
 
 def test_observation_is_moment_force_position_clipped_to_bounds():
     t = sim.Torso(sim.torso_params(motors="xz"), 6)
-    for k in range(300):
+    for _ in range(300):
         t.step(np.array([0.3, -0.2]))
         o = t.observe()
         raw = np.array([t.hip_torque[2], t.hip_force[0], t.joint_positions[1],

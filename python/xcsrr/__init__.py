@@ -21,8 +21,7 @@ __all__ = ["XCSRR", "Params", "linkage", "cluster_actions", "threshold_profile",
 if WITH_SIM:
     from . import envs, render, sim  # noqa: E402,F401
     from .render import save_png, snapshot  # noqa: E402,F401
-    from .sim import (BallScrew, BallScrewParams, DisturbanceParams, Torso,  # noqa: E402,F401
-                      TorsoParams)
+    from .sim import BallScrew, BallScrewParams, DisturbanceParams, Torso, TorsoParams  # noqa: E402,F401
 
     __all__ += ["sim", "envs", "render", "Torso", "BallScrew", "TorsoParams", "BallScrewParams",
                 "DisturbanceParams", "save_png", "snapshot"]

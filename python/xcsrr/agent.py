@@ -244,7 +244,8 @@ class XCSRR:
             return json.dumps(rows, indent=1)
         lines = []
         for r in rows:
-            cond = " AND ".join(f"x{j} in [{a:.4g}, {b:.4g}]" for j, (a, b) in enumerate(r["condition"]))
+            cond = " AND ".join(f"x{j} in [{a:.4g}, {b:.4g}]"
+                                for j, (a, b) in enumerate(r["condition"]))
             act = ", ".join(f"{v:.4g}" for v in r["action"])
             lines.append(f"IF {cond} THEN ({act})  p={r['prediction']:.4g} e={r['error']:.3g} "
                          f"F={r['fitness']:.3g} exp={r['experience']:.0f} n={r['numerosity']}")

@@ -61,7 +61,8 @@ def scene_arrays(scene) -> dict[str, np.ndarray]:
     """Convert a scene to parallel arrays.
 
     ``scene`` is an (n, 20) array of rows kind, pos[3], rot[9] (row-major), size[3],
-    rgba[4] (a plant's ``scene_array()``); or a mapping with arrays ``kind`` (n,), ``pos`` (n, 3), ``size`` (n, 3) and
+    rgba[4] (a plant's ``scene_array()``); or a mapping with arrays ``kind`` (n,),
+    ``pos`` (n, 3), ``size`` (n, 3) and
     optionally ``rot`` (n, 3, 3, body-to-world) and ``rgba`` (n, 4, in [0, 1]); or a
     sequence of ``Primitive`` objects or of mappings with keys ``kind``, ``pos``, ``size``
     and optionally ``rot``, ``rgba``. Kinds are codes of ``KINDS`` or their names.

@@ -39,7 +39,8 @@ class LinearModel:
     def n_state(self) -> int:
         return self.A.shape[0]
 
-    def simulate(self, s0: np.ndarray, u: np.ndarray, d: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    def simulate(self, s0: np.ndarray, u: np.ndarray,
+                 d: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
         """States (T+1, n) and outputs (T, n_y) from s0 under u (T, n_act), d (T, n_d)."""
         T = len(u)
         s = np.zeros((T + 1, self.n_state))
@@ -50,7 +51,8 @@ class LinearModel:
         return s, y
 
 
-def states(trace: Dict[str, np.ndarray], spec: PlantSpec, s0: Optional[np.ndarray] = None) -> np.ndarray:
+def states(trace: Dict[str, np.ndarray], spec: PlantSpec,
+           s0: Optional[np.ndarray] = None) -> np.ndarray:
     """Driven-joint states before each step, (T+1, 2 n_act): s_0 (rest unless given), then
     the state after every step."""
     q = trace["q"][:, spec.joints]
@@ -84,7 +86,8 @@ def smooth_noise(steps: int, n: int, rng: np.random.Generator, amp: float,
     return out
 
 
-def excite(plant: Any, spec: PlantSpec, steps: int, rng: np.random.Generator) -> Dict[str, np.ndarray]:
+def excite(plant: Any, spec: PlantSpec, steps: int,
+           rng: np.random.Generator) -> Dict[str, np.ndarray]:
     """Run a random excitation from the plant's current state, stepping from Python; the
     trace has the keys of ``sim.run_actions``. The torso's servos take smooth position
     targets plus a small white dither (within the servo's linear range); the rig's

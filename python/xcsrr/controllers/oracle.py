@@ -22,7 +22,8 @@ from .ident import LinearModel, identify, plant_state
 STROKE_MARGIN, SPEED_MARGIN, ACCEL_MARGIN = 0.95, 0.95, 0.9
 
 
-def disturbance_of(plant_factory: Callable[[], Any], seed: int, steps: int, axes: list) -> np.ndarray:
+def disturbance_of(plant_factory: Callable[[], Any], seed: int, steps: int,
+                   axes: list) -> np.ndarray:
     """The disturbance sequence (steps, len(axes)) of disturbance seed ``seed``; it does
     not depend on the actions, so a locked run on a fresh plant reads it."""
     probe = plant_factory()
@@ -79,7 +80,8 @@ def solve_window(model: LinearModel, s0: np.ndarray, d: np.ndarray, r: float = 1
     if spec.kind == "torso":
         # The servo's speed command kp (stroke u - q) within vmax: the linear range.
         k_u = sp.kron(I_T, sp.diags(spec.servo_gain * spec.stroke))
-        cmd = sp.hstack([k_u, sp.csc_matrix((T * nq, T * n))]) - spec.servo_gain * pick_q @ Sh @ sel_S
+        cmd = (sp.hstack([k_u, sp.csc_matrix((T * nq, T * n))])
+               - spec.servo_gain * pick_q @ Sh @ sel_S)
         off = spec.servo_gain * (pick_q @ s0_term)
         box(cmd, -vmax + off, vmax + off)
         # Acceleration within the motor force: |v_{k+1} - v_k| <= a dt.
@@ -133,14 +135,14 @@ class Oracle(Controller):
                              "with: test(plant, steps, seed=s)")
         spec = self.spec
         d = disturbance_of(self.plant_factory, seed, steps, spec.disturbance_axes)
-        W, O = int(self.options["window"]), int(self.options["overlap"])
+        W, overlap = int(self.options["window"]), int(self.options["overlap"])
         parts, pred = [], []
         k = 0
         while k < steps:
             end = min(k + W, steps)
             plan = solve_window(self.model, plant_state(plant, spec), d[k:end],
                                 float(self.options["r"]), float(self.options["position_weight"]))
-            n = end - k if end == steps else W - O
+            n = end - k if end == steps else W - overlap
             parts.append(sim.run_actions(plant, plan["u"][:n]))
             pred.append(plan["y"][:n])
             k += n
