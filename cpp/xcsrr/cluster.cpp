@@ -81,6 +81,23 @@ int Clusterer::find(int i) {
   return i;
 }
 
+// One-sided nearest neighbour of i in the condensed matrix: the alive j > i at the least
+// distance, the lowest j on ties (nn_[i] = -1 when there is none).
+void Clusterer::nearest_after(int i, int n) {
+  double bd = kInf;
+  int bj = -1;
+  for (int j = i + 1; j < n; ++j) {
+    if (!alive_[j]) continue;
+    const double d = dist_[condensed(n, i, j)];
+    if (bj < 0 || d < bd) {
+      bd = d;
+      bj = j;
+    }
+  }
+  nn_[i] = bj;
+  nnd_[i] = bd;
+}
+
 // Min-heap of candidate merges; compacts stale entries instead of growing past 4n + 16.
 void Clusterer::heap_push(const Entry& e, int n) {
   auto greater = [](const Entry& x, const Entry& y) {
@@ -336,20 +353,7 @@ void Clusterer::dense(const double* points, int n, int dim, const double* w, dou
   auto D = [&](int i, int j) -> double& {
     return i < j ? dist_[condensed(n, i, j)] : dist_[condensed(n, j, i)];
   };
-  auto recompute = [&](int i) {
-    double bd = kInf;
-    int bj = -1;
-    for (int j = i + 1; j < n; ++j) {
-      if (!alive_[j]) continue;
-      const double d = dist_[condensed(n, i, j)];
-      if (bj < 0 || d < bd) {
-        bd = d;
-        bj = j;
-      }
-    }
-    nn_[i] = bj;
-    nnd_[i] = bd;
-  };
+  auto recompute = [&](int i) { nearest_after(i, n); };
   for (int i = 0; i + 1 < n; ++i) recompute(i);
   for (int step = 0; step + 1 < n; ++step) {
     int i = -1;
@@ -404,20 +408,7 @@ void Clusterer::centers_dense(const double* points, int n, int dim, const double
   alive_.assign(n, 1);
   nn_.assign(n, -1);
   nnd_.assign(n, kInf);
-  auto recompute = [&](int i) {
-    double bd = kInf;
-    int bj = -1;
-    for (int j = i + 1; j < n; ++j) {
-      if (!alive_[j]) continue;
-      const double d = dist_[condensed(n, i, j)];
-      if (d < bd) {
-        bd = d;
-        bj = j;
-      }
-    }
-    nn_[i] = bj;
-    nnd_[i] = bd;
-  };
+  auto recompute = [&](int i) { nearest_after(i, n); };
   for (int i = 0; i + 1 < n; ++i) recompute(i);
   for (int step = 0; step + 1 < n; ++step) {
     int a = -1;

@@ -98,6 +98,7 @@ class Clusterer {
   template <class F>
   void grid_visit(const double* p, F&& f) const;
   void heap_push(const Entry& e, int n);
+  void nearest_after(int i, int n);
   int find(int i);
 
   // Cluster state, indexed by slot (the lowest member index) or sorted position.
