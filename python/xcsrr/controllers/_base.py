@@ -67,6 +67,29 @@ def describe(plant: Any) -> PlantSpec:
     raise ValueError(f"unsupported plant {type(plant).__name__}")
 
 
+def new_trace(spec: "PlantSpec", steps: int) -> Dict[str, np.ndarray]:
+    """Zeroed trace arrays (the keys of ``xcsrr.sim.run_agent``) for ``steps`` steps."""
+    tr = {k: np.zeros((steps, w)) for k, w in
+          (("obs", spec.n_obs), ("action", spec.n_act), ("hip_force", 3), ("hip_torque", 3),
+           ("disturbance", 3), ("q", spec.n_joints), ("qd", spec.n_joints))}
+    tr["reward"] = np.zeros(steps)
+    return tr
+
+
+def record(tr: Dict[str, np.ndarray], k: int, plant: Any, u: np.ndarray, r: float,
+           buf: np.ndarray) -> None:
+    """Row k of a trace after ``plant.step_into(u, buf)`` returned r (buf: observation,
+    then hip force, hip torque, disturbance)."""
+    n = plant.n_obs
+    tr["reward"][k] = r
+    tr["action"][k] = u
+    tr["hip_force"][k] = buf[n:n + 3]
+    tr["hip_torque"][k] = buf[n + 3:n + 6]
+    tr["disturbance"][k] = buf[n + 6:]
+    tr["q"][k] = plant.joint_positions
+    tr["qd"][k] = plant.joint_velocities
+
+
 def outputs_of(trace: Dict[str, np.ndarray], outs: List[tuple]) -> np.ndarray:
     """Columns of the sensor trace named by (kind, axis) pairs: shape (steps, len(outs))."""
     cols = [trace["hip_torque" if k == "torque" else "hip_force"][:, a] for k, a in outs]

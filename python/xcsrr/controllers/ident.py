@@ -17,7 +17,7 @@ from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
-from ._base import PlantSpec, describe, outputs_of
+from ._base import PlantSpec, describe, new_trace, outputs_of, record
 
 
 @dataclass
@@ -96,10 +96,7 @@ def excite(plant: Any, spec: PlantSpec, steps: int,
     dither = 0.004 * rng.standard_normal((steps, spec.n_act))
     n_obs = plant.n_obs
     buf = np.zeros(n_obs + 9)
-    tr = {k: np.zeros((steps, w)) for k, w in
-          (("obs", n_obs), ("action", spec.n_act), ("hip_force", 3), ("hip_torque", 3),
-           ("disturbance", 3), ("q", spec.n_joints), ("qd", spec.n_joints))}
-    tr["reward"] = np.zeros(steps)
+    tr = new_trace(spec, steps)
     for k in range(steps):
         tr["obs"][k] = plant.observe()
         if spec.kind == "ballscrew":
@@ -108,13 +105,7 @@ def excite(plant: Any, spec: PlantSpec, steps: int,
         else:
             u = ref[k].copy()
         u = np.clip(u + dither[k], -1.0, 1.0)
-        tr["reward"][k] = plant.step_into(u, buf)
-        tr["action"][k] = u
-        tr["hip_force"][k] = buf[n_obs:n_obs + 3]
-        tr["hip_torque"][k] = buf[n_obs + 3:n_obs + 6]
-        tr["disturbance"][k] = buf[n_obs + 6:]
-        tr["q"][k] = plant.joint_positions
-        tr["qd"][k] = plant.joint_velocities
+        record(tr, k, plant, u, plant.step_into(u, buf), buf)
     return tr
 
 

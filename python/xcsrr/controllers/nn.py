@@ -15,7 +15,7 @@ from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 
-from ._base import Controller, check_options
+from ._base import Controller, check_options, new_trace, record
 
 DEFAULTS = {"hidden": 6, "tau": 4.0, "window": 60, "lr": 1e-3, "action_penalty": 1e-3,
             "forgetting": 0.999, "explore": 0.005, "explore_tau": 100.0, "clip": 1.0,
@@ -81,10 +81,7 @@ class CTRNNController(Controller):
         n_obs, na = spec.n_obs, spec.n_act
         L = int(o["window"])
         buf = np.zeros(n_obs + 9)
-        tr = {k: np.zeros((steps, w)) for k, w in
-              (("obs", n_obs), ("action", na), ("hip_force", 3), ("hip_torque", 3),
-               ("disturbance", 3), ("q", spec.n_joints), ("qd", spec.n_joints))}
-        tr["reward"] = np.zeros(steps)
+        tr = new_trace(spec, steps)
         h = self.h.copy() if learn else np.zeros_like(self.h)
         a = np.tanh(h)
         xs = np.zeros((L, n_obs + 1))
@@ -107,15 +104,9 @@ class CTRNNController(Controller):
             if learn:
                 noise = decay * noise + sig * self.rng.standard_normal(na)
                 u = np.clip(u + noise, -1.0, 1.0)
-            tr["reward"][k] = plant.step_into(u, buf)
+            record(tr, k, plant, u, plant.step_into(u, buf), buf)
             tr["obs"][k] = obs * self.scale
             obs = buf[:n_obs] / self.scale
-            tr["action"][k] = u
-            tr["hip_force"][k] = buf[n_obs:n_obs + 3]
-            tr["hip_torque"][k] = buf[n_obs + 3:n_obs + 6]
-            tr["disturbance"][k] = buf[n_obs + 6:]
-            tr["q"][k] = plant.joint_positions
-            tr["qd"][k] = plant.joint_velocities
             if learn:
                 hs[j], As[j + 1], us[j], vs[j], os_next[j] = h, a, u, v, obs
                 j += 1
