@@ -1,11 +1,12 @@
 # SPDX-License-Identifier: MIT
-"""Validation sweep of the classifier controllers' options on the torso (the figures of
-docs/controllers.md). Each configuration is trained for 165 s on training seeds 101..,
-then tested with learning off on validation disturbances (neither training nor test
-seeds). Prints one line per configuration: mean tipping-moment reduction against
-locked, per-seed values, options.
+"""Validation sweep of the classifier controllers' options on the torso or the ball-screw
+rig (the figures of docs/controllers.md). Each configuration is trained for 165 s on
+training seeds 101.., then tested with learning off on validation disturbances (neither training nor test
+seeds). Prints one line per configuration: mean reduction against locked of the
+tipping moment (torso) or of the total force (rig), per-seed values, options.
 
-Usage: python bench/sweep_classifier.py [--seeds K] [--controller xcsrr] CONFIG_JSON ...
+Usage: python bench/sweep_classifier.py [--seeds K] [--controller xcsrr] [--rig ballscrew]
+       CONFIG_JSON ...
 e.g.   python bench/sweep_classifier.py '{}' '{"decision": 10}' '{"params": {"theta_ga": 60}}'
 """
 import argparse
@@ -23,26 +24,34 @@ def _torso():
     return sim.Torso(sim.torso_params(), 0)
 
 
+def _rig():
+    return sim.BallScrew(sim.ballscrew_params(), 0)
+
+
+PLANTS = {"torso": (_torso, "hip_torque", 2), "ballscrew": (_rig, "hip_force", 0)}
+
+
 def _rms(x):
     return float(np.sqrt(np.mean(np.square(x))))
 
 
 def run(task):
-    name, opts, seed = task
-    c = controllers.make(name, _torso, seed, **opts)
-    plant = _torso()
+    name, opts, seed, rig = task
+    factory, key, col = PLANTS[rig]
+    c = controllers.make(name, factory, seed, **opts)
+    plant = factory()
     plant.reset(sim.train_seed(100 + seed))
     for _ in range(STEPS // CHUNK):
         c.train(plant, CHUNK)
     red = []
     for i in range(VALID_RUNS):
-        p = _torso()
+        p = factory()
         p.reset(VALID_SEED_BASE + i)
         tr = c.test(p, TEST_STEPS, seed=VALID_SEED_BASE + i)
-        q = _torso()
+        q = factory()
         q.reset(VALID_SEED_BASE + i)
         locked = sim.run_actions(q, np.zeros((TEST_STEPS, q.n_act)))
-        red.append(1.0 - _rms(tr["hip_torque"][:, 2]) / _rms(locked["hip_torque"][:, 2]))
+        red.append(1.0 - _rms(tr[key][:, col]) / _rms(locked[key][:, col]))
     return json.dumps(opts, sort_keys=True), seed, float(np.mean(red))
 
 
@@ -52,8 +61,9 @@ def main():
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--controller", default="xcsrr")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--rig", choices=sorted(PLANTS), default="torso")
     args = ap.parse_args()
-    tasks = [(args.controller, json.loads(c), s) for c in args.configs
+    tasks = [(args.controller, json.loads(c), s, args.rig) for c in args.configs
              for s in range(1, args.seeds + 1)]
     res = {}
     with ProcessPoolExecutor(args.jobs) as ex:
