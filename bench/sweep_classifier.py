@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
 """Validation sweep of the classifier controllers' options on the torso or the ball-screw
 rig (the figures of docs/controllers.md). Each configuration is trained for 165 s on
-training seeds 101.., then tested with learning off on validation disturbances (neither training nor test
-seeds). Prints one line per configuration: mean reduction against locked of the
+training seeds 101.., then tested with learning off on validation disturbances (neither
+training nor test seeds). Prints one line per configuration: mean reduction against locked of the
 tipping moment (torso) or of the total force (rig), per-seed values, options.
 
 Usage: python bench/sweep_classifier.py [--seeds K] [--controller xcsrr] [--rig ballscrew]
