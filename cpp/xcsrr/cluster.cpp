@@ -98,20 +98,29 @@ void Clusterer::nearest_after(int i, int n) {
   nnd_[i] = bd;
 }
 
+// Heap order: the least key (d, s1, s2) on top.
+bool Clusterer::entry_after(const Entry& x, const Entry& y) {
+  return key_less(y.d, y.s1, y.s2, x.d, x.s1, x.s2);
+}
+
 // Min-heap of candidate merges; compacts stale entries instead of growing past 4n + 16.
 void Clusterer::heap_push(const Entry& e, int n) {
-  auto greater = [](const Entry& x, const Entry& y) {
-    return key_less(y.d, y.s1, y.s2, x.d, x.s1, x.s2);
-  };
   if (heap_.size() >= static_cast<std::size_t>(4 * n + 16)) {
     std::size_t keep = 0;
     for (const Entry& x : heap_)
       if (alive_[x.c] && x.stamp == stamp_[x.c]) heap_[keep++] = x;
     heap_.resize(keep);
-    std::make_heap(heap_.begin(), heap_.end(), greater);
+    std::make_heap(heap_.begin(), heap_.end(), entry_after);
   }
   heap_.push_back(e);
-  std::push_heap(heap_.begin(), heap_.end(), greater);
+  std::push_heap(heap_.begin(), heap_.end(), entry_after);
+}
+
+Clusterer::Entry Clusterer::heap_pop() {
+  std::pop_heap(heap_.begin(), heap_.end(), entry_after);
+  const Entry e = heap_.back();
+  heap_.pop_back();
+  return e;
 }
 
 // Hash grid over the first g <= 3 coordinates, cell side h >= t: all points within t of
@@ -219,13 +228,8 @@ void Clusterer::centers_1d(const double* x, int n, const double* w, double t, bo
     heap_push({d, std::min(slot_[p], slot_[q]), std::max(slot_[p], slot_[q]), p, ver_[p]}, n);
   };
   for (int p = 0; p + 1 < n; ++p) push(p);
-  auto greater = [](const Entry& a, const Entry& b) {
-    return key_less(b.d, b.s1, b.s2, a.d, a.s1, a.s2);
-  };
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), greater);
-    const Entry e = heap_.back();
-    heap_.pop_back();
+    const Entry e = heap_pop();
     const int p = e.c;
     if (!alive_[p] || ver_[p] != e.stamp) continue;
     const int q = right_[p];
@@ -305,13 +309,8 @@ void Clusterer::centers_grid(const double* points, int n, int dim, const double*
     }
   };
   for (int i = 0; i < n; ++i) scan(i, false);
-  auto greater = [](const Entry& a, const Entry& b) {
-    return key_less(b.d, b.s1, b.s2, a.d, a.s1, a.s2);
-  };
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), greater);
-    const Entry e = heap_.back();
-    heap_.pop_back();
+    const Entry e = heap_pop();
     const int c = e.c;
     if (!alive_[c] || e.stamp != stamp_[c]) continue;
     const int j = nn_[c];

@@ -98,6 +98,8 @@ class Clusterer {
   template <class F>
   void grid_visit(const double* p, F&& f) const;
   void heap_push(const Entry& e, int n);
+  Entry heap_pop();
+  static bool entry_after(const Entry& x, const Entry& y);
   void nearest_after(int i, int n);
   int find(int i);
 
