@@ -72,7 +72,7 @@ std::string agent_case(int N, int train, int measure, const xcsrr::Params& base)
   }
   const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
   std::vector<double> lat(measure), lat_test(measure);
-  double msize = 0, clusters = 0, err = 0;
+  double msize = 0, clusters = 0, err = 0, covered = 0, ga = 0;
   const long alloc0 = g_allocations.load();
   for (int t = 0; t < measure; ++t) {
     for (double& v : x) v = env.uniform();
@@ -82,6 +82,8 @@ std::string agent_case(int N, int train, int measure, const xcsrr::Params& base)
     lat[t] = std::chrono::duration<double, std::micro>(Clock::now() - s).count();
     msize += agent.last_stats().match_size;
     clusters += agent.last_stats().clusters;
+    covered += agent.last_stats().covered;
+    ga += agent.last_stats().ga_runs;
   }
   const long allocs = g_allocations.load() - alloc0;
   for (int t = 0; t < measure; ++t) {
@@ -99,10 +101,12 @@ std::string agent_case(int N, int train, int measure, const xcsrr::Params& base)
                 "\"steps_per_second\": %.1f, \"median_us\": %.3f, \"p90_us\": %.3f, "
                 "\"p99_us\": %.3f, \"max_us\": %.3f, \"exploit_median_us\": %.3f, "
                 "\"mean_match_size\": %.1f, \"mean_clusters\": %.1f, \"macro_size\": %d, "
+                "\"covered_per_step\": %.3f, \"ga_per_step\": %.3f, "
                 "\"exploit_regret\": %.4f, \"allocations_per_step\": %.4f}",
                 N, train, train_s, measure, 1e6 * measure / total, pct(lat, 0.5), pct(lat, 0.9),
                 pct(lat, 0.99), pct(lat, 1.0), pct(lat_test, 0.5), msize / measure,
-                clusters / measure, agent.macro_size(), err / measure,
+                clusters / measure, agent.macro_size(), covered / measure, ga / measure,
+                err / measure,
                 static_cast<double>(allocs) / measure);
   return buf;
 }

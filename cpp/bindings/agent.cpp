@@ -128,6 +128,8 @@ void bind_agent(nb::module_& m) {
              d["clusters"] = s.clusters;
              d["action_set_size"] = s.action_set_size;
              d["covered"] = s.covered;
+             d["ga_runs"] = s.ga_runs;
+             d["deleted"] = s.deleted;
              d["fallback"] = s.fallback;
              d["threshold"] = s.threshold;
              return d;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -10,6 +11,7 @@ namespace xcsrr {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kUnindexed = -2;  // hprev_ of a slot outside the gene index
 }  // namespace
 
 void check_bounds(const Eigen::MatrixX2d& b, const char* what) {
@@ -65,7 +67,7 @@ void Agent::allocate() {
   A_.reserve(cap_);
   applied_.assign(na_, 0.0);
   x_.assign(d_, 0.0);
-  mark_.assign(cap_, 0);
+  mbuf_.assign(cap_, 0);
   clusterer_.reserve(cap_, na_);
   scratch_.reserve(cap_);
   genes1_.assign(2 * d_ + na_, 0.0);
@@ -77,6 +79,12 @@ void Agent::allocate() {
   cur_.reserve(cap_);
   cur_gen_.reserve(cap_);
   free_.reserve(cap_);
+  std::size_t buckets = 16;
+  while (buckets < 2 * static_cast<std::size_t>(cap_)) buckets <<= 1;
+  hhead_.assign(buckets, -1);
+  hnext_.assign(cap_, -1);
+  hprev_.assign(cap_, kUnindexed);
+  hval_.assign(cap_, 0);
 }
 
 void Agent::clear() {
@@ -84,10 +92,15 @@ void Agent::clear() {
   std::fill(hi_.begin(), hi_.end(), -kInf);
   std::fill(alive_.begin(), alive_.end(), 0);
   std::fill(num_.begin(), num_.end(), 0);
+  std::fill(fit_.begin(), fit_.end(), 0.0);
+  std::fill(as_.begin(), as_.end(), 0.0);
+  std::fill(hhead_.begin(), hhead_.end(), -1);
+  std::fill(hprev_.begin(), hprev_.end(), kUnindexed);
   free_.clear();
   for (int s = cap_ - 1; s >= 0; --s) free_.push_back(s);
   alive_count_ = 0;
   micro_ = 0;
+  hw_ = 0;
   prev_.clear();
   prev_gen_.clear();
   cur_.clear();
@@ -106,11 +119,15 @@ int Agent::alloc_slot() {
   free_.pop_back();
   alive_[s] = 1;
   ++alive_count_;
+  hw_ = std::max(hw_, s + 1);
   return s;
 }
 
 void Agent::free_slot(int s) {
+  index_remove(s);
   alive_[s] = 0;
+  fit_[s] = 0.0;
+  as_[s] = 0.0;
   ++gen_[s];
   num_[s] = 0;
   for (int i = 0; i < d_; ++i) {
@@ -148,6 +165,7 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
   set_genes(s, g1, g2);
   for (int k = 0; k < na_; ++k)
     act_[s * na_ + k] = std::min(act_b_(k, 1), std::max(act_b_(k, 0), action[k]));
+  index_add(s);
   pred_[s] = prediction;
   err_[s] = error;
   fit_[s] = fitness;
@@ -159,6 +177,65 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
   // Keep the population within N; the new rule may itself be the victim.
   delete_until_fits();
   return alive_[s] ? s : -1;
+}
+
+// ---- gene index --------------------------------------------------------------------
+
+std::uint64_t Agent::gene_hash(int s) const {
+  // FNV-1a over the bit patterns (0.0 and -0.0 alike, as == treats them).
+  std::uint64_t h = 1469598103934665603ULL;
+  auto mix = [&](double v) {
+    if (v == 0.0) v = 0.0;
+    std::uint64_t b;
+    std::memcpy(&b, &v, sizeof b);
+    h = (h ^ b) * 1099511628211ULL;
+    h ^= h >> 29;
+  };
+  for (int i = 0; i < d_; ++i) {
+    mix(g1_[i * cap_ + s]);
+    mix(g2_[i * cap_ + s]);
+  }
+  for (int k = 0; k < na_; ++k) mix(act_[s * na_ + k]);
+  return h;
+}
+
+bool Agent::same_genes(int q, int s) const {
+  for (int i = 0; i < d_; ++i)
+    if (g1_[i * cap_ + q] != g1_[i * cap_ + s] || g2_[i * cap_ + q] != g2_[i * cap_ + s])
+      return false;
+  for (int k = 0; k < na_; ++k)
+    if (act_[q * na_ + k] != act_[s * na_ + k]) return false;
+  return true;
+}
+
+void Agent::index_add(int s) {
+  hval_[s] = gene_hash(s);
+  const std::size_t b = hval_[s] & (hhead_.size() - 1);
+  hprev_[s] = -1;
+  hnext_[s] = hhead_[b];
+  if (hhead_[b] >= 0) hprev_[hhead_[b]] = s;
+  hhead_[b] = s;
+}
+
+void Agent::index_remove(int s) {
+  if (hprev_[s] == kUnindexed) return;
+  if (hprev_[s] >= 0)
+    hnext_[hprev_[s]] = hnext_[s];
+  else
+    hhead_[hval_[s] & (hhead_.size() - 1)] = hnext_[s];
+  if (hnext_[s] >= 0) hprev_[hnext_[s]] = hprev_[s];
+  hnext_[s] = -1;
+  hprev_[s] = kUnindexed;
+}
+
+void Agent::rebuild_index() {
+  hw_ = 0;
+  for (int s = 0; s < cap_; ++s)
+    if (alive_[s]) hw_ = s + 1;
+  std::fill(hhead_.begin(), hhead_.end(), -1);
+  std::fill(hprev_.begin(), hprev_.end(), kUnindexed);
+  for (int s = cap_ - 1; s >= 0; --s)
+    if (alive_[s]) index_add(s);
 }
 
 void Agent::remove_micro(int s) {
@@ -177,23 +254,32 @@ void Agent::filter_valid(std::vector<int>& set, const std::vector<std::uint32_t>
 // ---- matching ----------------------------------------------------------------------
 
 void Agent::match(const double* x) {
-  // Column-wise interval tests (vectorisable), then gather the matching slots.
-  std::uint8_t* mk = mark_.data();
+  // One column of interval tests per input, each compacting the surviving slots without
+  // branches (dead slots hold empty intervals); [M] comes out in slot order.
+  int* m = mbuf_.data();
+  int n = 0;
   {
     const double* lo = lo_.data();
     const double* hi = hi_.data();
     const double xi = x[0];
-    for (int s = 0; s < cap_; ++s) mk[s] = (lo[s] <= xi) & (xi <= hi[s]);
+    for (int s = 0; s < hw_; ++s) {
+      m[n] = s;
+      n += (lo[s] <= xi) & (xi <= hi[s]);
+    }
   }
-  for (int i = 1; i < d_; ++i) {
+  for (int i = 1; i < d_ && n > 0; ++i) {
     const double* lo = lo_.data() + static_cast<std::size_t>(i) * cap_;
     const double* hi = hi_.data() + static_cast<std::size_t>(i) * cap_;
     const double xi = x[i];
-    for (int s = 0; s < cap_; ++s) mk[s] &= (lo[s] <= xi) & (xi <= hi[s]);
+    int w = 0;
+    for (int j = 0; j < n; ++j) {
+      const int s = m[j];
+      m[w] = s;
+      w += (lo[s] <= xi) & (xi <= hi[s]);
+    }
+    n = w;
   }
-  M_.clear();
-  for (int s = 0; s < cap_; ++s)
-    if (mk[s]) M_.push_back(s);
+  M_.assign(m, m + n);
 }
 
 void Agent::nearest_match(const double* x) {
@@ -201,7 +287,7 @@ void Agent::nearest_match(const double* x) {
   // distances scaled by the input ranges.
   M_.clear();
   double best = kInf;
-  for (int s = 0; s < cap_; ++s) {
+  for (int s = 0; s < hw_; ++s) {
     if (!alive_[s]) continue;
     double d2 = 0.0;
     for (int i = 0; i < d_; ++i) {
@@ -553,6 +639,7 @@ void Agent::run_ga(std::vector<int>& set) {
   // Trigger: XCS time stamps (default) or every theta_ga steps (the paper's wording).
   if (!ga_due_for(set)) return;
   last_ga_ = t_;
+  ++last_.ga_runs;
   for (int s : set) ts_[s] = static_cast<double>(t_);
 
   // Parent selection.
@@ -652,6 +739,7 @@ int Agent::insert_child(const double* g1, const double* g2, const double* a, dou
   const int s = alloc_slot();
   set_genes(s, g1, g2);
   for (int k = 0; k < na_; ++k) act_[s * na_ + k] = a[k];
+  index_add(s);
   pred_[s] = p;
   err_[s] = e;
   fit_[s] = f;
@@ -680,21 +768,17 @@ int Agent::insert_child(const double* g1, const double* g2, const double* a, dou
       return best;
     }
   }
-  // An identical macro-classifier gains numerosity instead.
-  for (int q = 0; q < cap_; ++q) {
-    if (q == s || !alive_[q]) continue;
-    bool same = true;
-    for (int i = 0; i < d_ && same; ++i)
-      same = g1_[i * cap_ + q] == g1_[i * cap_ + s] && g2_[i * cap_ + q] == g2_[i * cap_ + s];
-    for (int k = 0; k < na_ && same; ++k) same = act_[q * na_ + k] == act_[s * na_ + k];
-    if (same) {
-      --micro_;
-      num_[s] = 0;
-      free_slot(s);
-      ++num_[q];
-      ++micro_;
-      return q;
-    }
+  // An identical macro-classifier (the lowest such slot) gains numerosity instead.
+  int same = -1;
+  for (int q = hhead_[hval_[s] & (hhead_.size() - 1)]; q >= 0; q = hnext_[q])
+    if (q != s && hval_[q] == hval_[s] && same_genes(q, s) && (same < 0 || q < same)) same = q;
+  if (same >= 0) {
+    --micro_;
+    num_[s] = 0;
+    free_slot(s);
+    ++num_[same];
+    ++micro_;
+    return same;
   }
   return s;
 }
@@ -760,8 +844,7 @@ void Agent::do_action_set_subsumption(std::vector<int>& set) {
 
 double Agent::mean_fitness() const {
   double fsum = 0.0;
-  for (int q = 0; q < cap_; ++q)
-    if (alive_[q]) fsum += fit_[q];
+  for (int q = 0; q < hw_; ++q) fsum += fit_[q];  // 0 in free slots
   return fsum / micro_;
 }
 
@@ -783,34 +866,53 @@ double Agent::deletion_vote(int s) const {
 }
 
 void Agent::delete_until_fits() {
+  const bool paper = static_cast<Deletion>(p_.deletion) == Deletion::Paper;
   while (micro_ > p_.N) {
     const double fbar = mean_fitness();
     bool experienced_only = false;
-    if (static_cast<Deletion>(p_.deletion) == Deletion::Paper)
-      for (int q = 0; q < cap_ && !experienced_only; ++q)
+    if (paper)
+      for (int q = 0; q < hw_ && !experienced_only; ++q)
         experienced_only = alive_[q] && exp_[q] > p_.theta_del;
+    // The rule just inserted by covering is spared, unless it is the only one.
+    const int spared = protect_ >= 0 && alive_count_ > 1 ? protect_ : -1;
     double total = 0.0;
     scratch_.resize(cap_);
-    for (int q = 0; q < cap_; ++q) {
-      const bool candidate = alive_[q] && (q != protect_ || alive_count_ == 1);
-      scratch_[q] = candidate ? vote(q, fbar, experienced_only) : 0.0;
-      total += scratch_[q];
+    double* v = scratch_.data();
+    if (paper) {
+      for (int q = 0; q < hw_; ++q) {
+        v[q] = alive_[q] && q != spared ? vote(q, fbar, experienced_only) : 0.0;
+        total += v[q];
+      }
+    } else {
+      // vote() inlined: dead slots have numerosity 0, so as * n is 0 there; the
+      // fitness factor needs a division only for experienced rules.
+      const double dfbar = p_.delta * fbar;
+      for (int q = 0; q < hw_; ++q) {
+        double vq = as_[q] * num_[q];
+        if (exp_[q] > p_.theta_del && num_[q] > 0) {
+          const double fm = fit_[q] / num_[q];
+          if (fm < dfbar) vq *= fbar / std::max(fm, 1e-300);
+        }
+        v[q] = q != spared ? vq : 0.0;
+        total += v[q];
+      }
     }
     int victim = -1;
     if (total > 0.0) {
       double r = rng_.uniform() * total;
-      for (int q = 0; q < cap_; ++q) {
-        if (scratch_[q] <= 0.0) continue;
+      for (int q = 0; q < hw_; ++q) {
+        if (v[q] <= 0.0) continue;
         victim = q;
-        r -= scratch_[q];
+        r -= v[q];
         if (r < 0.0) break;
       }
     } else {
-      for (int q = 0; q < cap_ && victim < 0; ++q)
+      for (int q = 0; q < hw_ && victim < 0; ++q)
         if (alive_[q] && q != protect_) victim = q;
       if (victim < 0) victim = protect_;
     }
     remove_micro(victim);
+    ++last_.deleted;
   }
 }
 

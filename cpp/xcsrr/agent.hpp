@@ -21,6 +21,8 @@ struct StepStats {
   int clusters = 0;         // action clusters of [M]
   int action_set_size = 0;  // macro-classifiers in the chosen cluster
   int covered = 0;          // covering insertions this step
+  int ga_runs = 0;          // GA events since act() (in act() and the following reward())
+  int deleted = 0;          // micro-classifiers deleted since act()
   bool fallback = false;    // [M] was empty on a test step (nearest rules used)
   double threshold = 0;     // clustering threshold used (scaled units)
 };
@@ -125,6 +127,13 @@ class Agent {
   double scaled_action_distance(int a, int b) const;
   void gene_vector(int slot, double* genes) const;
   bool valid(int slot, std::uint32_t gen) const { return alive_[slot] && gen_[slot] == gen; }
+  // Index of alive slots by their genes (condition and action), for the identity test of
+  // GA children: hash chains threaded through the slots, no allocation.
+  std::uint64_t gene_hash(int slot) const;
+  bool same_genes(int a, int b) const;
+  void index_add(int slot);
+  void index_remove(int slot);
+  void rebuild_index();
 
   Params p_;
   Eigen::MatrixX2d in_b_, act_b_;
@@ -140,7 +149,10 @@ class Agent {
   std::vector<std::uint32_t> gen_;
   std::vector<int> free_;  // stack of free slots
   int alive_count_ = 0, micro_ = 0;
+  int hw_ = 0;  // slots >= hw_ have never been used since clear(): scans stop there
   int protect_ = -1;  // slot spared by deletion during covering
+  std::vector<int> hhead_, hnext_, hprev_;  // gene index: buckets, chains
+  std::vector<std::uint64_t> hval_;         // gene hash by slot
 
   // Per-step work buffers (sized at construction).
   std::vector<int> M_;              // matched slots
@@ -152,7 +164,7 @@ class Agent {
   std::vector<int> A_;              // chosen action set (slots)
   std::vector<double> applied_;     // applied action
   std::vector<double> x_;           // clipped input
-  std::vector<std::uint8_t> mark_;  // scratch per slot
+  std::vector<int> mbuf_;           // matching scratch, one per slot
   std::vector<double> scratch_;
   std::vector<double> genes1_, genes2_;  // GA children
   std::vector<double> child_cond1_, child_cond2_;

@@ -61,6 +61,9 @@ inline void merge_center(double* a, const double* b, int dim, double f) {
 
 // Components up to this size are clustered by the dense path (O(s^3) at worst).
 constexpr int kDenseMax = 64;
+// Up to this many points, neighbours within t are found by a sweep over the points sorted
+// by their first coordinate instead of a hash grid (cheaper for small sets).
+constexpr int kSweepMax = 384;
 
 inline std::size_t condensed(int n, int i, int j) {
   return static_cast<std::size_t>(i) * n - static_cast<std::size_t>(i) * (i + 1) / 2 +
@@ -443,6 +446,19 @@ void Clusterer::centers_dense(const double* points, int n, int dim, const double
   }
 }
 
+// Points in order of their first coordinate (sorder_), with that coordinate (sx_).
+void Clusterer::sweep_order(const double* points, int n, int dim) {
+  sorder_.resize(n);
+  std::iota(sorder_.begin(), sorder_.end(), 0);
+  std::sort(sorder_.begin(), sorder_.end(), [&](int a, int b) {
+    const double xa = points[static_cast<std::size_t>(a) * dim];
+    const double xb = points[static_cast<std::size_t>(b) * dim];
+    return xa < xb || (xa == xb && a < b);
+  });
+  sx_.resize(n);
+  for (int r = 0; r < n; ++r) sx_[r] = points[static_cast<std::size_t>(sorder_[r]) * dim];
+}
+
 // Median/centroid cut of the components of the single-linkage graph at t, each run on its
 // own. Merges inside one component never depend on another, so the union of the runs is
 // the run on the whole set as long as no center ever formed comes within t of a point or
@@ -460,22 +476,36 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   };
   // A component growing past the dense path's size sends the set to the grid at once.
   cfill_.assign(n, 1);  // component sizes, by root
-  grid_build(points, n, dim, t);
-  for (int i = 0; i < n; ++i) grid_insert(i, points + static_cast<std::size_t>(i) * dim);
   bool small = true;
-  for (int i = 0; i < n && small; ++i) {
-    const double* p = points + static_cast<std::size_t>(i) * dim;
-    grid_visit(p, [&](int j) {
-      if (!small || j <= i ||
-          !(distance(p, points + static_cast<std::size_t>(j) * dim, dim) <= t))
-        return;
-      const int a = cfind(i), b = cfind(j);
-      if (a == b) return;
-      const int lo = std::min(a, b), hi = std::max(a, b);
-      cparent_[hi] = lo;
-      cfill_[lo] += cfill_[hi];
-      small = cfill_[lo] <= kDenseMax;
-    });
+  auto join = [&](int i, int j) {
+    if (!small ||
+        !(distance(points + static_cast<std::size_t>(i) * dim,
+                   points + static_cast<std::size_t>(j) * dim, dim) <= t))
+      return;
+    const int a = cfind(i), b = cfind(j);
+    if (a == b) return;
+    const int lo = std::min(a, b), hi = std::max(a, b);
+    cparent_[hi] = lo;
+    cfill_[lo] += cfill_[hi];
+    small = cfill_[lo] <= kDenseMax;
+  };
+  // The components do not depend on the order in which the pairs are joined.
+  // The sweep window is a little wider than t, so rounding never hides a pair.
+  const double window = t + 1e-9 * t;
+  if (n <= kSweepMax) {
+    sweep_order(points, n, dim);
+    for (int r = 0; r < n && small; ++r)
+      for (int q = r + 1; q < n && small; ++q) {
+        if (!(sx_[q] - sx_[r] <= window)) break;
+        join(sorder_[r], sorder_[q]);
+      }
+  } else {
+    grid_build(points, n, dim, t);
+    for (int i = 0; i < n; ++i) grid_insert(i, points + static_cast<std::size_t>(i) * dim);
+    for (int i = 0; i < n && small; ++i)
+      grid_visit(points + static_cast<std::size_t>(i) * dim, [&](int j) {
+        if (j > i) join(i, j);
+      });
   }
   if (!small) return false;
   // Members of each component (named by its root) in index order, by counting sort.
@@ -510,20 +540,32 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   // The check: no formed center within t of anything of another component.
   const int nv = static_cast<int>(vcomp_.size());
   if (nv == n) return true;
-  grid_build(vpts_.data(), nv, dim, t);
-  for (int i = 0; i < nv; ++i) grid_insert(i, &vpts_[static_cast<std::size_t>(i) * dim]);
-  for (int i = n; i < nv; ++i) {
-    const double* p = &vpts_[static_cast<std::size_t>(i) * dim];
-    bool clash = false;
-    grid_visit(p, [&](int j) {
-      if (!clash && vcomp_[j] != vcomp_[i] &&
-          distance(p, &vpts_[static_cast<std::size_t>(j) * dim], dim) <= t)
-        clash = true;
-    });
-    if (clash) {
-      std::iota(parent_.begin(), parent_.end(), 0);
-      return false;
-    }
+  auto near_other = [&](int i, int j) {
+    return vcomp_[j] != vcomp_[i] &&
+           distance(&vpts_[static_cast<std::size_t>(i) * dim],
+                    &vpts_[static_cast<std::size_t>(j) * dim], dim) <= t;
+  };
+  bool clash = false;
+  if (nv <= kSweepMax) {
+    // Every pair within t in the first coordinate that involves a formed center.
+    sweep_order(vpts_.data(), nv, dim);
+    for (int r = 0; r < nv && !clash; ++r)
+      for (int q = r + 1; q < nv && !clash; ++q) {
+        if (!(sx_[q] - sx_[r] <= window)) break;
+        const int i = sorder_[r], j = sorder_[q];
+        if ((i >= n || j >= n) && near_other(i, j)) clash = true;
+      }
+  } else {
+    grid_build(vpts_.data(), nv, dim, t);
+    for (int i = 0; i < nv; ++i) grid_insert(i, &vpts_[static_cast<std::size_t>(i) * dim]);
+    for (int i = n; i < nv && !clash; ++i)
+      grid_visit(&vpts_[static_cast<std::size_t>(i) * dim], [&](int j) {
+        if (!clash && near_other(i, j)) clash = true;
+      });
+  }
+  if (clash) {
+    std::iota(parent_.begin(), parent_.end(), 0);
+    return false;
   }
   return true;
 }
@@ -584,6 +626,8 @@ void Clusterer::reserve(int n, int dim) {
   head_.reserve(buckets);
   for (auto* v : {&cparent_, &members_, &cfill_, &vcomp_}) v->reserve(2 * N + 1);
   cstart_.reserve(N + 1);
+  sorder_.reserve(2 * N);
+  sx_.reserve(2 * N);
   vpts_.reserve(2 * N * D);
   lpts_.reserve(N * D);
   lw_.reserve(N);
@@ -657,7 +701,13 @@ int Clusterer::cut_unique(const double* points, int n, int dim, const double* we
   std::iota(parent_.begin(), parent_.end(), 0);
   if (method == Linkage::Single) {
     single_cut(points, n, dim, threshold);
-  } else if ((method == Linkage::Median || method == Linkage::Centroid) && dim >= 2 && n > 2 &&
+  } else if ((method == Linkage::Median || method == Linkage::Centroid) && dim >= 2 &&
+             n <= kDenseMax) {
+    // Small sets: the dense path on the whole set (no grid to build).
+    const bool median = method == Linkage::Median;
+    centers_dense(points, n, dim, median ? nullptr : weights, threshold, median,
+                  [&](int a, int b, const double*) { parent_[b] = a; });
+  } else if ((method == Linkage::Median || method == Linkage::Centroid) && dim >= 2 &&
              components_cut(points, n, dim, method == Linkage::Median ? nullptr : weights,
                             threshold, method == Linkage::Median)) {
     // Done component by component.

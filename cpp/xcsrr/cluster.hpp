@@ -65,6 +65,8 @@ class Clusterer {
   // Component path: union-find, members by component, points and formed centers.
   std::vector<int> cparent_, cstart_, members_, cfill_, vcomp_;
   std::vector<double> vpts_, lpts_, lw_;
+  std::vector<int> sorder_;  // sweep: points by first coordinate
+  std::vector<double> sx_;
   std::vector<int> dorder_, uid_, rep_, rank_, pos_, ulabels_;
   std::vector<double> upoints_, uweights_;
   // One candidate merge in a heap: key (d, s1, s2); c owns it, stamp tells if current.
@@ -83,6 +85,7 @@ class Clusterer {
   template <class OnMerge>
   void centers_dense(const double* points, int n, int dim, const double* w, double t,
                      bool median, OnMerge&& merge);
+  void sweep_order(const double* points, int n, int dim);
   bool components_cut(const double* points, int n, int dim, const double* w, double t,
                       bool median);
   template <class OnMerge>

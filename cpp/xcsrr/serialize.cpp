@@ -273,6 +273,7 @@ Agent Agent::deserialize(const std::string& bytes) {
     }
     a.set_genes(s, c1.data(), c2.data());
   }
+  a.rebuild_index();
   auto read_set = [&](std::vector<int>& set, std::vector<std::uint32_t>& gens) {
     const std::size_t n = r.count(a.cap_);
     set.resize(n);
