@@ -51,6 +51,23 @@ inline double distance(const double* a, const double* b, int dim) {
   return std::sqrt(s);
 }
 
+// distance(a, b) <= t, deciding on the squared distance away from the boundary (a
+// relative margin far above rounding) and on the exact distance near it.
+struct Within {
+  double t, lo, hi;
+  explicit Within(double thr) : t(thr), lo(thr * thr * (1.0 - 1e-12)), hi(thr * thr * (1.0 + 1e-12)) {}
+  bool operator()(const double* a, const double* b, int dim) const {
+    double s = 0.0;
+    for (int k = 0; k < dim; ++k) {
+      const double e = a[k] - b[k];
+      s += e * e;
+    }
+    if (s <= lo) return true;
+    if (s > hi) return false;
+    return std::sqrt(s) <= t;
+  }
+};
+
 // Moves a towards b by fraction f (b's share of the weight), per coordinate within [a, b].
 inline void merge_center(double* a, const double* b, int dim, double f) {
   for (int k = 0; k < dim; ++k) {
@@ -61,6 +78,11 @@ inline void merge_center(double* a, const double* b, int dim, double f) {
 
 // Components up to this size are clustered by the dense path (O(s^3) at worst).
 constexpr int kDenseMax = 64;
+// Sets up to this size skip the components and run the dense path on the whole set.
+#ifndef XCSRR_DIRECT_DENSE
+#define XCSRR_DIRECT_DENSE 16
+#endif
+constexpr int kDirectDenseMax = XCSRR_DIRECT_DENSE;
 // Up to this many points, neighbours within t are found by a sweep over the points sorted
 // by their first coordinate instead of a hash grid (cheaper for small sets).
 constexpr int kSweepMax = 384;
@@ -447,14 +469,18 @@ void Clusterer::centers_dense(const double* points, int n, int dim, const double
 }
 
 // Points in order of their first coordinate (sorder_), with that coordinate (sx_).
-void Clusterer::sweep_order(const double* points, int n, int dim) {
-  sorder_.resize(n);
-  std::iota(sorder_.begin(), sorder_.end(), 0);
-  std::sort(sorder_.begin(), sorder_.end(), [&](int a, int b) {
-    const double xa = points[static_cast<std::size_t>(a) * dim];
-    const double xb = points[static_cast<std::size_t>(b) * dim];
-    return xa < xb || (xa == xb && a < b);
-  });
+void Clusterer::sweep_order(const double* points, int n, int dim, const int* order) {
+  if (order) {
+    sorder_.assign(order, order + n);  // already sorted by the first coordinate
+  } else {
+    sorder_.resize(n);
+    std::iota(sorder_.begin(), sorder_.end(), 0);
+    std::sort(sorder_.begin(), sorder_.end(), [&](int a, int b) {
+      const double xa = points[static_cast<std::size_t>(a) * dim];
+      const double xb = points[static_cast<std::size_t>(b) * dim];
+      return xa < xb || (xa == xb && a < b);
+    });
+  }
   sx_.resize(n);
   for (int r = 0; r < n; ++r) sx_[r] = points[static_cast<std::size_t>(sorder_[r]) * dim];
 }
@@ -466,7 +492,7 @@ void Clusterer::sweep_order(const double* points, int n, int dim) {
 // returns false and leaves parent_ as it was. Match sets are clumps of similar actions:
 // the cost falls from the cube of the set's size to the sum of the clumps' cubes.
 bool Clusterer::components_cut(const double* points, int n, int dim, const double* w,
-                               double t, bool median) {
+                               double t, bool median, const int* order) {
   // Components: union-find over pairs within t, found on the grid.
   cparent_.resize(n);
   std::iota(cparent_.begin(), cparent_.end(), 0);
@@ -477,10 +503,11 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   // A component growing past the dense path's size sends the set to the grid at once.
   cfill_.assign(n, 1);  // component sizes, by root
   bool small = true;
+  const Within within(t);
   auto join = [&](int i, int j) {
     if (!small ||
-        !(distance(points + static_cast<std::size_t>(i) * dim,
-                   points + static_cast<std::size_t>(j) * dim, dim) <= t))
+        !within(points + static_cast<std::size_t>(i) * dim,
+                points + static_cast<std::size_t>(j) * dim, dim))
       return;
     const int a = cfind(i), b = cfind(j);
     if (a == b) return;
@@ -493,7 +520,7 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   // The sweep window is a little wider than t, so rounding never hides a pair.
   const double window = t + 1e-9 * t;
   if (n <= kSweepMax) {
-    sweep_order(points, n, dim);
+    sweep_order(points, n, dim, order);
     for (int r = 0; r < n && small; ++r)
       for (int q = r + 1; q < n && small; ++q) {
         if (!(sx_[q] - sx_[r] <= window)) break;
@@ -542,19 +569,32 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   if (nv == n) return true;
   auto near_other = [&](int i, int j) {
     return vcomp_[j] != vcomp_[i] &&
-           distance(&vpts_[static_cast<std::size_t>(i) * dim],
-                    &vpts_[static_cast<std::size_t>(j) * dim], dim) <= t;
+           within(&vpts_[static_cast<std::size_t>(i) * dim],
+                  &vpts_[static_cast<std::size_t>(j) * dim], dim);
   };
   bool clash = false;
-  if (nv <= kSweepMax) {
-    // Every pair within t in the first coordinate that involves a formed center.
-    sweep_order(vpts_.data(), nv, dim);
-    for (int r = 0; r < nv && !clash; ++r)
-      for (int q = r + 1; q < nv && !clash; ++q) {
-        if (!(sx_[q] - sx_[r] <= window)) break;
-        const int i = sorder_[r], j = sorder_[q];
-        if ((i >= n || j >= n) && near_other(i, j)) clash = true;
+  if (n <= kSweepMax) {
+    // Formed centers by first coordinate; each against the points (sorted in sorder_)
+    // and the later centers within the window.
+    const int m = nv - n;
+    corder_.resize(m);
+    std::iota(corder_.begin(), corder_.end(), n);
+    std::sort(corder_.begin(), corder_.end(), [&](int a, int b) {
+      return vpts_[static_cast<std::size_t>(a) * dim] < vpts_[static_cast<std::size_t>(b) * dim];
+    });
+    for (int r = 0; r < m && !clash; ++r) {
+      const int i = corder_[r];
+      const double xi = vpts_[static_cast<std::size_t>(i) * dim];
+      int q = static_cast<int>(std::lower_bound(sx_.begin(), sx_.begin() + n, xi - window) -
+                               sx_.begin());
+      for (; q < n && !clash && sx_[q] <= xi + window; ++q)
+        if (near_other(i, sorder_[q])) clash = true;
+      for (int u = r + 1; u < m && !clash; ++u) {
+        const int j = corder_[u];
+        if (!(vpts_[static_cast<std::size_t>(j) * dim] - xi <= window)) break;
+        if (near_other(i, j)) clash = true;
       }
+    }
   } else {
     grid_build(vpts_.data(), nv, dim, t);
     for (int i = 0; i < nv; ++i) grid_insert(i, &vpts_[static_cast<std::size_t>(i) * dim]);
@@ -627,6 +667,8 @@ void Clusterer::reserve(int n, int dim) {
   for (auto* v : {&cparent_, &members_, &cfill_, &vcomp_}) v->reserve(2 * N + 1);
   cstart_.reserve(N + 1);
   sorder_.reserve(2 * N);
+  corder_.reserve(N);
+  uorder_.reserve(N);
   sx_.reserve(2 * N);
   vpts_.reserve(2 * N * D);
   lpts_.reserve(N * D);
@@ -640,7 +682,7 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   if (dim < 1) throw std::invalid_argument("cut: dimension must be >= 1");
   if (!(threshold >= 0.0)) throw std::invalid_argument("cut: threshold must be >= 0");
   if (n == 0) return 0;
-  if (n < 8) return cut_unique(points, n, dim, weights, threshold, method, labels);
+  if (n < 8) return cut_unique(points, n, dim, weights, threshold, method, labels, nullptr);
   // Exact duplicates merge first, at distance 0, in every method, into a cluster at the
   // same point (weights add up): cluster the distinct points, each represented by its
   // lowest index, in index order, so the tie rule is unchanged. GA children copy their
@@ -668,22 +710,26 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
     uid_[i] = static_cast<int>(rep_.size()) - 1;
   }
   const int nu = static_cast<int>(rep_.size());
-  if (nu == n) return cut_unique(points, n, dim, weights, threshold, method, labels);
-  // Distinct points in order of their representatives.
-  rank_.resize(nu);
-  std::iota(rank_.begin(), rank_.end(), 0);
-  std::sort(rank_.begin(), rank_.end(), [&](int a, int b) { return rep_[a] < rep_[b]; });
+  // The lexicographic order is also an order by the first coordinate (for the sweep).
+  if (nu == n) return cut_unique(points, n, dim, weights, threshold, method, labels, dorder_.data());
+  // Distinct points in order of their representatives (pos_: group -> position), by
+  // marking the representatives; their sweep order is the order of the groups.
+  rank_.assign(n, -1);
+  for (int g = 0; g < nu; ++g) rank_[rep_[g]] = g;
   pos_.resize(nu);
-  for (int q = 0; q < nu; ++q) pos_[rank_[q]] = q;
+  for (int i = 0, q = 0; i < n; ++i)
+    if (rank_[i] >= 0) pos_[rank_[i]] = q++;
+  uorder_.assign(pos_.begin(), pos_.end());
   upoints_.resize(static_cast<std::size_t>(nu) * dim);
   uweights_.assign(nu, 0.0);
-  for (int q = 0; q < nu; ++q) {
-    const double* p = points + static_cast<std::size_t>(rep_[rank_[q]]) * dim;
-    std::copy(p, p + dim, upoints_.begin() + static_cast<std::size_t>(q) * dim);
+  for (int g = 0; g < nu; ++g) {
+    const double* p = points + static_cast<std::size_t>(rep_[g]) * dim;
+    std::copy(p, p + dim, upoints_.begin() + static_cast<std::size_t>(pos_[g]) * dim);
   }
   for (int i = 0; i < n; ++i) uweights_[pos_[uid_[i]]] += weights ? weights[i] : 1.0;
   ulabels_.resize(nu);
-  cut_unique(upoints_.data(), nu, dim, uweights_.data(), threshold, method, ulabels_.data());
+  cut_unique(upoints_.data(), nu, dim, uweights_.data(), threshold, method, ulabels_.data(),
+             uorder_.data());
   // Labels by first appearance over the original points.
   relabel_.assign(nu, -1);
   int k = 0;
@@ -696,20 +742,20 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
 }
 
 int Clusterer::cut_unique(const double* points, int n, int dim, const double* weights,
-                          double threshold, Linkage method, int* labels) {
+                          double threshold, Linkage method, int* labels, const int* order) {
   parent_.resize(n);
   std::iota(parent_.begin(), parent_.end(), 0);
   if (method == Linkage::Single) {
     single_cut(points, n, dim, threshold);
   } else if ((method == Linkage::Median || method == Linkage::Centroid) && dim >= 2 &&
-             n <= kDenseMax) {
+             n <= kDirectDenseMax) {
     // Small sets: the dense path on the whole set (no grid to build).
     const bool median = method == Linkage::Median;
     centers_dense(points, n, dim, median ? nullptr : weights, threshold, median,
                   [&](int a, int b, const double*) { parent_[b] = a; });
   } else if ((method == Linkage::Median || method == Linkage::Centroid) && dim >= 2 &&
              components_cut(points, n, dim, method == Linkage::Median ? nullptr : weights,
-                            threshold, method == Linkage::Median)) {
+                            threshold, method == Linkage::Median, order)) {
     // Done component by component.
   } else {
     // Slots are union-find roots: the merged cluster keeps the lower slot.

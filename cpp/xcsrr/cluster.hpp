@@ -58,14 +58,15 @@ class Clusterer {
                double* Z);
 
  private:
+  // order: the points sorted by their first coordinate, or nullptr.
   int cut_unique(const double* points, int n, int dim, const double* weights, double threshold,
-                 Linkage method, int* labels);
+                 Linkage method, int* labels, const int* order);
   // Duplicate removal: sort order, group of each point, group representatives, etc.
   int reserved_n_ = 0, reserved_dim_ = 1;
   // Component path: union-find, members by component, points and formed centers.
   std::vector<int> cparent_, cstart_, members_, cfill_, vcomp_;
   std::vector<double> vpts_, lpts_, lw_;
-  std::vector<int> sorder_;  // sweep: points by first coordinate
+  std::vector<int> sorder_, corder_, uorder_;  // sweep orders by first coordinate
   std::vector<double> sx_;
   std::vector<int> dorder_, uid_, rep_, rank_, pos_, ulabels_;
   std::vector<double> upoints_, uweights_;
@@ -85,9 +86,9 @@ class Clusterer {
   template <class OnMerge>
   void centers_dense(const double* points, int n, int dim, const double* w, double t,
                      bool median, OnMerge&& merge);
-  void sweep_order(const double* points, int n, int dim);
+  void sweep_order(const double* points, int n, int dim, const int* order);
   bool components_cut(const double* points, int n, int dim, const double* w, double t,
-                      bool median);
+                      bool median, const int* order);
   template <class OnMerge>
   void centers_grid(const double* points, int n, int dim, const double* w, double t,
                     bool median, OnMerge&& merge);
