@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Standalone benchmark: per-step cost of the XCSRR loop (act + reward) on a learned
 // population, and of the simulated plants. Prints one JSON object.
-// Usage: xcsrr_bench [--quick] [--train STEPS] [--measure STEPS]
+// Usage: xcsrr_bench [--quick] [--train STEPS] [--measure STEPS] [--N SIZE] [--param NAME=VALUE]
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -115,6 +115,7 @@ std::string agent_case(int N, int train, int measure, const xcsrr::Params& base)
 
 int main(int argc, char** argv) {
   int train = 100000, measure = 20000;
+  std::vector<int> sizes = {2000, 7000};
   xcsrr::Params base;
   std::string overrides;
   for (int i = 1; i < argc; ++i) {
@@ -149,17 +150,26 @@ int main(int argc, char** argv) {
       train = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--measure") && i + 1 < argc) {
       measure = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--N") && i + 1 < argc) {
+      sizes = {std::atoi(argv[++i])};
+      if (sizes[0] < 1) {
+        std::fprintf(stderr, "--N needs a positive population size\n");
+        return 2;
+      }
     } else {
       std::fprintf(stderr,
-                   "usage: %s [--quick] [--train STEPS] [--measure STEPS] [--param NAME=VALUE]\n",
+                   "usage: %s [--quick] [--train STEPS] [--measure STEPS] [--N SIZE] "
+                   "[--param NAME=VALUE]\n",
                    argv[0]);
       return 2;
     }
   }
   std::printf("{\"benchmark\": \"xcsrr_bench\", \"inputs\": 3, \"actions\": 3, "
               "\"overrides\": {%s}, \"agent\": [\n", overrides.c_str());
-  std::printf("  %s,\n", agent_case(2000, train, measure, base).c_str());
-  std::printf("  %s\n]", agent_case(7000, train, measure, base).c_str());
+  for (std::size_t k = 0; k < sizes.size(); ++k)
+    std::printf("  %s%s\n", agent_case(sizes[k], train, measure, base).c_str(),
+                k + 1 < sizes.size() ? "," : "");
+  std::printf("]");
 #ifdef XCSRR_WITH_SIM
   xcsrr::sim::ensure_ode();
   xcsrr::sim::Torso torso;

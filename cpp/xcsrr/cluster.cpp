@@ -84,7 +84,7 @@ constexpr int kDenseMax = 64;
 #endif
 constexpr int kDirectDenseMax = XCSRR_DIRECT_DENSE;
 // Up to this many points, neighbours within t are found by a sweep over the points sorted
-// by their first coordinate instead of a hash grid (cheaper for small sets).
+// along their widest coordinate instead of a hash grid (cheaper for small sets).
 constexpr int kSweepMax = 384;
 
 inline std::size_t condensed(int n, int i, int j) {
@@ -468,21 +468,40 @@ void Clusterer::centers_dense(const double* points, int n, int dim, const double
   }
 }
 
-// Points in order of their first coordinate (sorder_), with that coordinate (sx_).
+// Points in order along the sweep axis (sorder_), with that coordinate (sx_).
+int Clusterer::widest_axis(const double* points, int n, int dim) {
+  int best = 0;
+  double span = -1.0;
+  for (int k = 0; k < dim; ++k) {
+    double lo = kInf, hi = -kInf;
+    for (int i = 0; i < n; ++i) {
+      const double v = points[static_cast<std::size_t>(i) * dim + k];
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    if (hi - lo > span) {
+      span = hi - lo;
+      best = k;
+    }
+  }
+  return best;
+}
+
 void Clusterer::sweep_order(const double* points, int n, int dim, const int* order) {
+  const int ax = sweep_axis_;
   if (order) {
-    sorder_.assign(order, order + n);  // already sorted by the first coordinate
+    sorder_.assign(order, order + n);  // already sorted along the sweep axis
   } else {
     sorder_.resize(n);
     std::iota(sorder_.begin(), sorder_.end(), 0);
     std::sort(sorder_.begin(), sorder_.end(), [&](int a, int b) {
-      const double xa = points[static_cast<std::size_t>(a) * dim];
-      const double xb = points[static_cast<std::size_t>(b) * dim];
+      const double xa = points[static_cast<std::size_t>(a) * dim + ax];
+      const double xb = points[static_cast<std::size_t>(b) * dim + ax];
       return xa < xb || (xa == xb && a < b);
     });
   }
   sx_.resize(n);
-  for (int r = 0; r < n; ++r) sx_[r] = points[static_cast<std::size_t>(sorder_[r]) * dim];
+  for (int r = 0; r < n; ++r) sx_[r] = points[static_cast<std::size_t>(sorder_[r]) * dim + ax];
 }
 
 // Median/centroid cut of the components of the single-linkage graph at t, each run on its
@@ -549,6 +568,18 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
     const int s = cstart_[r + 1] - cstart_[r];
     if (s < 2) continue;
     const int* mem = &members_[cstart_[r]];
+    if (s == 2) {
+      // A pair within t: one merge into its (weighted) mean, as the dense path does it.
+      lpts_.assign(points + static_cast<std::size_t>(mem[0]) * dim,
+                   points + static_cast<std::size_t>(mem[0] + 1) * dim);
+      const double wa = w ? w[mem[0]] : 1.0, wb = w ? w[mem[1]] : 1.0;
+      merge_center(lpts_.data(), points + static_cast<std::size_t>(mem[1]) * dim, dim,
+                   median ? 0.5 : wb / (wa + wb));
+      parent_[mem[1]] = mem[0];
+      vpts_.insert(vpts_.end(), lpts_.begin(), lpts_.end());
+      vcomp_.push_back(r);
+      continue;
+    }
     lpts_.resize(static_cast<std::size_t>(s) * dim);
     lw_.resize(s);
     for (int q = 0; q < s; ++q) {
@@ -574,24 +605,26 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   };
   bool clash = false;
   if (n <= kSweepMax) {
-    // Formed centers by first coordinate; each against the points (sorted in sorder_)
+    // Formed centers along the sweep axis; each against the points (sorted in sorder_)
     // and the later centers within the window.
     const int m = nv - n;
     corder_.resize(m);
     std::iota(corder_.begin(), corder_.end(), n);
+    const int ax = sweep_axis_;
     std::sort(corder_.begin(), corder_.end(), [&](int a, int b) {
-      return vpts_[static_cast<std::size_t>(a) * dim] < vpts_[static_cast<std::size_t>(b) * dim];
+      return vpts_[static_cast<std::size_t>(a) * dim + ax] <
+             vpts_[static_cast<std::size_t>(b) * dim + ax];
     });
     for (int r = 0; r < m && !clash; ++r) {
       const int i = corder_[r];
-      const double xi = vpts_[static_cast<std::size_t>(i) * dim];
+      const double xi = vpts_[static_cast<std::size_t>(i) * dim + ax];
       int q = static_cast<int>(std::lower_bound(sx_.begin(), sx_.begin() + n, xi - window) -
                                sx_.begin());
       for (; q < n && !clash && sx_[q] <= xi + window; ++q)
         if (near_other(i, sorder_[q])) clash = true;
       for (int u = r + 1; u < m && !clash; ++u) {
         const int j = corder_[u];
-        if (!(vpts_[static_cast<std::size_t>(j) * dim] - xi <= window)) break;
+        if (!(vpts_[static_cast<std::size_t>(j) * dim + ax] - xi <= window)) break;
         if (near_other(i, j)) clash = true;
       }
     }
@@ -668,6 +701,7 @@ void Clusterer::reserve(int n, int dim) {
   cstart_.reserve(N + 1);
   sorder_.reserve(2 * N);
   corder_.reserve(N);
+  keyed_.reserve(N);
   uorder_.reserve(N);
   sx_.reserve(2 * N);
   vpts_.reserve(2 * N * D);
@@ -682,20 +716,29 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   if (dim < 1) throw std::invalid_argument("cut: dimension must be >= 1");
   if (!(threshold >= 0.0)) throw std::invalid_argument("cut: threshold must be >= 0");
   if (n == 0) return 0;
-  if (n < 8) return cut_unique(points, n, dim, weights, threshold, method, labels, nullptr);
+  if (n < 8) {
+    sweep_axis_ = widest_axis(points, n, dim);
+    return cut_unique(points, n, dim, weights, threshold, method, labels, nullptr);
+  }
   // Exact duplicates merge first, at distance 0, in every method, into a cluster at the
   // same point (weights add up): cluster the distinct points, each represented by its
   // lowest index, in index order, so the tie rule is unchanged. GA children copy their
   // parents' actions, so match sets hold many duplicates.
-  dorder_.resize(n);
-  std::iota(dorder_.begin(), dorder_.end(), 0);
-  std::sort(dorder_.begin(), dorder_.end(), [&](int a, int b) {
-    const double* pa = points + static_cast<std::size_t>(a) * dim;
-    const double* pb = points + static_cast<std::size_t>(b) * dim;
+  // The sort is lexicographic with the widest coordinate first: duplicates end up
+  // adjacent, and the order serves the sweep along that coordinate.
+  const int ax = sweep_axis_ = widest_axis(points, n, dim);
+  keyed_.resize(n);
+  for (int i = 0; i < n; ++i) keyed_[i] = {points[static_cast<std::size_t>(i) * dim + ax], i};
+  std::sort(keyed_.begin(), keyed_.end(), [&](const Keyed& a, const Keyed& b) {
+    if (a.key != b.key) return a.key < b.key;
+    const double* pa = points + static_cast<std::size_t>(a.i) * dim;
+    const double* pb = points + static_cast<std::size_t>(b.i) * dim;
     for (int k = 0; k < dim; ++k)
       if (pa[k] != pb[k]) return pa[k] < pb[k];
-    return a < b;
+    return a.i < b.i;
   });
+  dorder_.resize(n);
+  for (int r = 0; r < n; ++r) dorder_[r] = keyed_[r].i;
   uid_.resize(n);
   rep_.clear();
   for (int r = 0; r < n; ++r) {
@@ -710,7 +753,7 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
     uid_[i] = static_cast<int>(rep_.size()) - 1;
   }
   const int nu = static_cast<int>(rep_.size());
-  // The lexicographic order is also an order by the first coordinate (for the sweep).
+  // The lexicographic order is also an order along the sweep axis.
   if (nu == n) return cut_unique(points, n, dim, weights, threshold, method, labels, dorder_.data());
   // Distinct points in order of their representatives (pos_: group -> position), by
   // marking the representatives; their sweep order is the order of the groups.

@@ -68,6 +68,12 @@ class Clusterer {
   std::vector<double> vpts_, lpts_, lw_;
   std::vector<int> sorder_, corder_, uorder_;  // sweep orders by first coordinate
   std::vector<double> sx_;
+  struct Keyed {
+    double key;
+    int i;
+  };
+  std::vector<Keyed> keyed_;  // points with their sweep coordinate, for the sort
+  int sweep_axis_ = 0;       // coordinate of the sweep (the widest one of the set)
   std::vector<int> dorder_, uid_, rep_, rank_, pos_, ulabels_;
   std::vector<double> upoints_, uweights_;
   // One candidate merge in a heap: key (d, s1, s2); c owns it, stamp tells if current.
@@ -86,6 +92,7 @@ class Clusterer {
   template <class OnMerge>
   void centers_dense(const double* points, int n, int dim, const double* w, double t,
                      bool median, OnMerge&& merge);
+  static int widest_axis(const double* points, int n, int dim);
   void sweep_order(const double* points, int n, int dim, const int* order);
   bool components_cut(const double* points, int n, int dim, const double* w, double t,
                       bool median, const int* order);
