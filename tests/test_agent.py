@@ -147,6 +147,25 @@ def test_ga_periodic_trigger():
     assert sizes == [2, 4, 4, 6, 6, 8]
 
 
+def test_step_counts_ga_runs_and_deletions():
+    # Periodic GA every 2 steps; N = 4 binds from the third GA on (2 covered + 2 + 2 + 2).
+    ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], N=6, theta_mna=2, theta_ga=2, gamma=0.0, seed=2,
+                     p_hash=1.0, cluster_threshold=1.5, ga_trigger="periodic")
+    runs, deleted = [], []
+    for _ in range(8):
+        ag.act([0.5])
+        ag.reward(5.0, done=True)
+        runs.append(ag.stats()["ga_runs"])
+        deleted.append(ag.stats()["deleted"])
+    assert runs == [0, 1, 0, 1, 0, 1, 0, 1]
+    # 2 + 2 + 2 = 6 fit; every later GA adds 2 and deletes 2.
+    assert deleted == [0, 0, 0, 0, 0, 2, 0, 2]
+    assert ag.stats()["micro_size"] == 6
+    # A test step counts nothing.
+    ag.act([0.5], explore=False, learn=False)
+    assert ag.stats()["ga_runs"] == 0 and ag.stats()["deleted"] == 0
+
+
 def test_covering_numerosity_mode():
     ag = xcsrr.XCSRR([[0, 1], [-2, 2]], [[-1, 1]], theta_mna=7, seed=0, p_hash=0.0, r0=0.3)
     x = np.array([0.2, -1.0])

@@ -398,3 +398,30 @@ def test_merged_center_reaching_another_component():
             lab = xc.cluster_actions(p, t, method=method)
             ref = fcluster(sp_linkage(p, method=method), t, criterion="distance")
             assert np.array_equal(lab[:, None] == lab[None, :], ref[:, None] == ref[None, :])
+
+
+@pytest.mark.parametrize("n", [12, 40, 150, 380, 600])
+@pytest.mark.parametrize("method", ["median", "centroid"])
+def test_clumped_sets_every_path_vs_scipy(method, n):
+    # Match-set-like clumps with exact duplicates, at sizes that take the direct dense
+    # path, the sorted sweep with its pair and component runs, and the hash grid.
+    from scipy.cluster.hierarchy import fcluster
+    from scipy.cluster.hierarchy import linkage as sp_linkage
+    rng = np.random.default_rng(n)
+    for trial in range(6):
+        c = rng.uniform(size=(max(2, n // 12), 3))
+        p = c[rng.integers(0, len(c), n)] + rng.normal(0, 0.02 + 0.01 * trial, (n, 3))
+        p[rng.random(n) < 0.3] = p[0]
+        w = rng.integers(1, 4, n).astype(float)
+        for t in (0.05, 0.1, 0.2):
+            lab = xc.cluster_actions(p, t, method=method, weights=w)
+            if method == "centroid":
+                # SciPy has no weights: repeat each point by its weight.
+                rep = np.repeat(np.arange(n), w.astype(int))
+                ref = fcluster(sp_linkage(p[rep], method=method), t, criterion="distance")
+                first = np.searchsorted(rep, np.arange(n))
+                ref = ref[first]
+            else:
+                ref = fcluster(sp_linkage(p, method=method), t, criterion="distance")
+            assert same_partition(lab, ref), (method, n, trial, t)
+
