@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -681,7 +682,7 @@ void Clusterer::reserve(int n, int dim) {
   reserved_dim_ = std::max(reserved_dim_, dim);
   const std::size_t N = static_cast<std::size_t>(std::max(n, 1));
   const std::size_t D = static_cast<std::size_t>(std::max(dim, 1));
-  for (auto* v : {&dorder_, &uid_, &rep_, &rank_, &pos_, &ulabels_, &nn_, &order_, &left_,
+  for (auto* v : {&uid_, &rep_, &ulabels_, &nn_, &order_, &left_,
                   &right_, &slot_, &next_, &prev_, &parent_, &relabel_, &id_})
     v->reserve(N);
   for (auto* v : {&size_, &nnd_, &uweights_}) v->reserve(N);
@@ -702,6 +703,11 @@ void Clusterer::reserve(int n, int dim) {
   sorder_.reserve(2 * N);
   corder_.reserve(N);
   keyed_.reserve(N);
+  {
+    std::size_t hb = 16;
+    while (hb < 2 * N) hb <<= 1;
+    htab_.reserve(hb);
+  }
   uorder_.reserve(N);
   sx_.reserve(2 * N);
   vpts_.reserve(2 * N * D);
@@ -723,53 +729,59 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   // Exact duplicates merge first, at distance 0, in every method, into a cluster at the
   // same point (weights add up): cluster the distinct points, each represented by its
   // lowest index, in index order, so the tie rule is unchanged. GA children copy their
-  // parents' actions, so match sets hold many duplicates.
-  // The sort is lexicographic with the widest coordinate first: duplicates end up
-  // adjacent, and the order serves the sweep along that coordinate.
-  const int ax = sweep_axis_ = widest_axis(points, n, dim);
-  keyed_.resize(n);
-  for (int i = 0; i < n; ++i) keyed_[i] = {points[static_cast<std::size_t>(i) * dim + ax], i};
-  std::sort(keyed_.begin(), keyed_.end(), [&](const Keyed& a, const Keyed& b) {
-    if (a.key != b.key) return a.key < b.key;
-    const double* pa = points + static_cast<std::size_t>(a.i) * dim;
-    const double* pb = points + static_cast<std::size_t>(b.i) * dim;
-    for (int k = 0; k < dim; ++k)
-      if (pa[k] != pb[k]) return pa[k] < pb[k];
-    return a.i < b.i;
-  });
-  dorder_.resize(n);
-  for (int r = 0; r < n; ++r) dorder_[r] = keyed_[r].i;
+  // parents' actions, so match sets hold many duplicates. Groups come from a hash table
+  // filled in index order, so group g is the g-th distinct point by lowest index.
+  auto P = [&](int i) { return points + static_cast<std::size_t>(i) * dim; };
+  unsigned buckets = 16;
+  while (buckets < 2u * static_cast<unsigned>(n)) buckets <<= 1;
+  htab_.assign(buckets, -1);
   uid_.resize(n);
   rep_.clear();
-  for (int r = 0; r < n; ++r) {
-    const int i = dorder_[r];
-    bool same = r > 0;
-    if (same) {
-      const double* pa = points + static_cast<std::size_t>(i) * dim;
-      const double* pb = points + static_cast<std::size_t>(dorder_[r - 1]) * dim;
-      for (int k = 0; k < dim && same; ++k) same = pa[k] == pb[k];
+  for (int i = 0; i < n; ++i) {
+    const double* p = P(i);
+    std::uint64_t hv = 1469598103934665603ULL;
+    for (int k = 0; k < dim; ++k) {
+      double v = p[k];
+      if (v == 0.0) v = 0.0;  // -0.0 == 0.0
+      std::uint64_t bits;
+      std::memcpy(&bits, &v, sizeof bits);
+      hv = (hv ^ bits) * 1099511628211ULL;
+      hv ^= hv >> 31;
     }
-    if (!same) rep_.push_back(i);  // the lowest index of its group (sorted by index)
-    uid_[i] = static_cast<int>(rep_.size()) - 1;
+    unsigned h = static_cast<unsigned>(hv) & (buckets - 1);
+    int g;
+    for (;;) {
+      g = htab_[h];
+      if (g < 0) {
+        g = static_cast<int>(rep_.size());
+        rep_.push_back(i);
+        htab_[h] = g;
+        break;
+      }
+      const double* q = P(rep_[g]);
+      bool same = true;
+      for (int k = 0; k < dim && same; ++k) same = q[k] == p[k];
+      if (same) break;
+      h = (h + 1) & (buckets - 1);
+    }
+    uid_[i] = g;
   }
   const int nu = static_cast<int>(rep_.size());
-  // The lexicographic order is also an order along the sweep axis.
-  if (nu == n) return cut_unique(points, n, dim, weights, threshold, method, labels, dorder_.data());
-  // Distinct points in order of their representatives (pos_: group -> position), by
-  // marking the representatives; their sweep order is the order of the groups.
-  rank_.assign(n, -1);
-  for (int g = 0; g < nu; ++g) rank_[rep_[g]] = g;
-  pos_.resize(nu);
-  for (int i = 0, q = 0; i < n; ++i)
-    if (rank_[i] >= 0) pos_[rank_[i]] = q++;
-  uorder_.assign(pos_.begin(), pos_.end());
+  // The distinct points along the widest coordinate, for the sweep.
+  const int ax = sweep_axis_ = widest_axis(points, n, dim);
+  keyed_.resize(nu);
+  for (int g = 0; g < nu; ++g) keyed_[g] = {P(rep_[g])[ax], g};
+  std::sort(keyed_.begin(), keyed_.end(), [](const Keyed& x, const Keyed& y) {
+    return x.key < y.key || (x.key == y.key && x.i < y.i);
+  });
+  uorder_.resize(nu);
+  for (int r = 0; r < nu; ++r) uorder_[r] = keyed_[r].i;
+  if (nu == n) return cut_unique(points, n, dim, weights, threshold, method, labels, uorder_.data());
   upoints_.resize(static_cast<std::size_t>(nu) * dim);
   uweights_.assign(nu, 0.0);
-  for (int g = 0; g < nu; ++g) {
-    const double* p = points + static_cast<std::size_t>(rep_[g]) * dim;
-    std::copy(p, p + dim, upoints_.begin() + static_cast<std::size_t>(pos_[g]) * dim);
-  }
-  for (int i = 0; i < n; ++i) uweights_[pos_[uid_[i]]] += weights ? weights[i] : 1.0;
+  for (int g = 0; g < nu; ++g)
+    std::copy(P(rep_[g]), P(rep_[g]) + dim, upoints_.begin() + static_cast<std::size_t>(g) * dim);
+  for (int i = 0; i < n; ++i) uweights_[uid_[i]] += weights ? weights[i] : 1.0;
   ulabels_.resize(nu);
   cut_unique(upoints_.data(), nu, dim, uweights_.data(), threshold, method, ulabels_.data(),
              uorder_.data());
@@ -777,7 +789,7 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   relabel_.assign(nu, -1);
   int k = 0;
   for (int i = 0; i < n; ++i) {
-    const int u = ulabels_[pos_[uid_[i]]];
+    const int u = ulabels_[uid_[i]];
     if (relabel_[u] < 0) relabel_[u] = k++;
     labels[i] = relabel_[u];
   }

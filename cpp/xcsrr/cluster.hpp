@@ -58,23 +58,25 @@ class Clusterer {
                double* Z);
 
  private:
-  // order: the points sorted by their first coordinate, or nullptr.
+  // order: the points sorted along the sweep axis, or nullptr.
   int cut_unique(const double* points, int n, int dim, const double* weights, double threshold,
                  Linkage method, int* labels, const int* order);
-  // Duplicate removal: sort order, group of each point, group representatives, etc.
   int reserved_n_ = 0, reserved_dim_ = 1;
   // Component path: union-find, members by component, points and formed centers.
   std::vector<int> cparent_, cstart_, members_, cfill_, vcomp_;
   std::vector<double> vpts_, lpts_, lw_;
-  std::vector<int> sorder_, corder_, uorder_;  // sweep orders by first coordinate
+  std::vector<int> sorder_, corder_, uorder_;  // sweep orders along the sweep axis
   std::vector<double> sx_;
   struct Keyed {
     double key;
     int i;
   };
-  std::vector<Keyed> keyed_;  // points with their sweep coordinate, for the sort
-  int sweep_axis_ = 0;       // coordinate of the sweep (the widest one of the set)
-  std::vector<int> dorder_, uid_, rep_, rank_, pos_, ulabels_;
+  std::vector<Keyed> keyed_;  // distinct points with their sweep coordinate, for the sort
+  int sweep_axis_ = 0;        // coordinate of the sweep (the widest one of the set)
+  // Duplicate removal: open-addressing table of groups, group of each point, the
+  // representative (lowest index) of each group, labels of the groups.
+  std::vector<int> htab_;
+  std::vector<int> uid_, rep_, ulabels_;
   std::vector<double> upoints_, uweights_;
   // One candidate merge in a heap: key (d, s1, s2); c owns it, stamp tells if current.
   struct Entry {
