@@ -767,16 +767,22 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
     uid_[i] = g;
   }
   const int nu = static_cast<int>(rep_.size());
-  // The distinct points along the widest coordinate, for the sweep.
+  // The distinct points along the widest coordinate, for the sweep (only the component
+  // path of median and centroid sweeps).
   const int ax = sweep_axis_ = widest_axis(points, n, dim);
-  keyed_.resize(nu);
-  for (int g = 0; g < nu; ++g) keyed_[g] = {P(rep_[g])[ax], g};
-  std::sort(keyed_.begin(), keyed_.end(), [](const Keyed& x, const Keyed& y) {
-    return x.key < y.key || (x.key == y.key && x.i < y.i);
-  });
-  uorder_.resize(nu);
-  for (int r = 0; r < nu; ++r) uorder_[r] = keyed_[r].i;
-  if (nu == n) return cut_unique(points, n, dim, weights, threshold, method, labels, uorder_.data());
+  const bool sweep = (method == Linkage::Median || method == Linkage::Centroid) && dim >= 2 &&
+                     nu > kDirectDenseMax && nu <= kSweepMax;
+  if (sweep) {
+    keyed_.resize(nu);
+    for (int g = 0; g < nu; ++g) keyed_[g] = {P(rep_[g])[ax], g};
+    std::sort(keyed_.begin(), keyed_.end(), [](const Keyed& x, const Keyed& y) {
+      return x.key < y.key || (x.key == y.key && x.i < y.i);
+    });
+    uorder_.resize(nu);
+    for (int r = 0; r < nu; ++r) uorder_[r] = keyed_[r].i;
+  }
+  const int* order = sweep ? uorder_.data() : nullptr;
+  if (nu == n) return cut_unique(points, n, dim, weights, threshold, method, labels, order);
   upoints_.resize(static_cast<std::size_t>(nu) * dim);
   uweights_.assign(nu, 0.0);
   for (int g = 0; g < nu; ++g)
@@ -784,7 +790,7 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   for (int i = 0; i < n; ++i) uweights_[uid_[i]] += weights ? weights[i] : 1.0;
   ulabels_.resize(nu);
   cut_unique(upoints_.data(), nu, dim, uweights_.data(), threshold, method, ulabels_.data(),
-             uorder_.data());
+             order);
   // Labels by first appearance over the original points.
   relabel_.assign(nu, -1);
   int k = 0;
