@@ -3,9 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <stdexcept>
+
+#include "xcsrr/hash.hpp"
 
 namespace xcsrr {
 
@@ -182,21 +183,13 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
 // ---- gene index --------------------------------------------------------------------
 
 std::uint64_t Agent::gene_hash(int s) const {
-  // FNV-1a over the bit patterns (0.0 and -0.0 alike, as == treats them).
-  std::uint64_t h = 1469598103934665603ULL;
-  auto mix = [&](double v) {
-    if (v == 0.0) v = 0.0;
-    std::uint64_t b;
-    std::memcpy(&b, &v, sizeof b);
-    h = (h ^ b) * 1099511628211ULL;
-    h ^= h >> 29;
-  };
+  ValueHash h;
   for (int i = 0; i < d_; ++i) {
-    mix(g1_[i * cap_ + s]);
-    mix(g2_[i * cap_ + s]);
+    h.add(g1_[i * cap_ + s]);
+    h.add(g2_[i * cap_ + s]);
   }
-  for (int k = 0; k < na_; ++k) mix(act_[s * na_ + k]);
-  return h;
+  for (int k = 0; k < na_; ++k) h.add(act_[s * na_ + k]);
+  return h.h;
 }
 
 bool Agent::same_genes(int q, int s) const {

@@ -3,10 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+
+#include "xcsrr/hash.hpp"
 
 namespace xcsrr {
 
@@ -739,16 +740,9 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   rep_.clear();
   for (int i = 0; i < n; ++i) {
     const double* p = P(i);
-    std::uint64_t hv = 1469598103934665603ULL;
-    for (int k = 0; k < dim; ++k) {
-      double v = p[k];
-      if (v == 0.0) v = 0.0;  // -0.0 == 0.0
-      std::uint64_t bits;
-      std::memcpy(&bits, &v, sizeof bits);
-      hv = (hv ^ bits) * 1099511628211ULL;
-      hv ^= hv >> 31;
-    }
-    unsigned h = static_cast<unsigned>(hv) & (buckets - 1);
+    ValueHash hv;
+    for (int k = 0; k < dim; ++k) hv.add(p[k]);
+    unsigned h = static_cast<unsigned>(hv.h) & (buckets - 1);
     int g;
     for (;;) {
       g = htab_[h];
