@@ -425,3 +425,27 @@ def test_clumped_sets_every_path_vs_scipy(method, n):
                 ref = fcluster(sp_linkage(p, method=method), t, criterion="distance")
             assert same_partition(lab, ref), (method, n, trial, t)
 
+
+def test_clash_chains_regroup():
+    # A and B merge (0.95 t); their midpoint reaches C (0.9 t); the midpoint of that
+    # reaches D (0.97 t): two rounds of regrouping, each joining a component that lies
+    # farther than t from everything the previous group held. Far clumps ride along.
+    from scipy.cluster.hierarchy import fcluster
+    from scipy.cluster.hierarchy import linkage as sp_linkage
+    t = 0.1
+    chain = np.array([[-0.475, 0.0, 0.0], [0.475, 0.0, 0.0], [0.0, 0.9, 0.0],
+                      [0.0, 0.45, 0.97]]) * t + 0.3
+    rng = np.random.default_rng(5)
+    far = rng.uniform(0.6, 1.0, size=(40, 3))
+    for pts in (np.vstack([chain, far]), np.vstack([far, chain])):
+        labels = xc.cluster_actions(pts, t, method="median")
+        ref = fcluster(sp_linkage(pts, method="median"), t, criterion="distance")
+        assert same_partition(labels, ref)
+        at = [i for i in range(len(pts)) if np.allclose(pts[i], chain[0])][0]
+        assert len(set(labels[at:at + 4])) == 1
+        # Below 0.95 t, A and B never merge, so nothing of the chain does.
+        labels3 = xc.cluster_actions(pts, 0.93 * t, method="median")
+        ref3 = fcluster(sp_linkage(pts, method="median"), 0.93 * t, criterion="distance")
+        assert same_partition(labels3, ref3)
+        assert len(set(labels3[at:at + 4])) == 4
+

@@ -88,6 +88,9 @@ constexpr int kDirectDenseMax = XCSRR_DIRECT_DENSE;
 // Up to this many points, neighbours within t are found by a sweep over the points sorted
 // along their widest coordinate instead of a hash grid (cheaper for small sets).
 constexpr int kSweepMax = 384;
+// Rounds of regrouping after a clash before the whole set goes to the grid path.
+constexpr int kRegroupRounds = 4;
+constexpr int kRunsOk = 0, kClash = 1, kGroupTooLarge = 2;
 
 inline std::size_t condensed(int n, int i, int j) {
   return static_cast<std::size_t>(i) * n - static_cast<std::size_t>(i) * (i + 1) / 2 +
@@ -556,6 +559,25 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
       });
   }
   if (!small) return false;
+  // A clash joins the two components into one group, which is run again: groups that are
+  // unions of components are as independent as the components themselves.
+  for (int round = 0; round < kRegroupRounds; ++round) {
+    if (round > 0) std::iota(parent_.begin(), parent_.end(), 0);
+    const int status = runs_independent(points, n, dim, w, t, median, window, cfind);
+    if (status == kRunsOk) return true;
+    if (status == kGroupTooLarge) break;
+  }
+  std::iota(parent_.begin(), parent_.end(), 0);
+  return false;
+}
+
+// One round of the component path: runs every group of cparent_ on its own, then checks
+// that no formed center comes within t of another group. Returns kRunsOk, kGroupTooLarge
+// (nothing run), or kClash after uniting every clashing pair of groups.
+template <class Find>
+int Clusterer::runs_independent(const double* points, int n, int dim, const double* w,
+                                 double t, bool median, double window, Find&& cfind) {
+  const Within within(t);
   // Members of each component (named by its root) in index order, by counting sort.
   vcomp_.resize(n);
   cstart_.assign(n + 1, 0);
@@ -564,6 +586,8 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   members_.resize(n);
   cfill_.assign(cstart_.begin(), cstart_.end() - 1);
   for (int i = 0; i < n; ++i) members_[cfill_[vcomp_[i]]++] = i;
+  for (int r = 0; r < n; ++r)
+    if (cstart_[r + 1] - cstart_[r] > kDenseMax) return kGroupTooLarge;
   // Points and every center formed, with their component, for the check.
   vpts_.assign(points, points + static_cast<std::size_t>(n) * dim);
   for (int r = 0; r < n; ++r) {
@@ -599,13 +623,18 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   }
   // The check: no formed center within t of anything of another component.
   const int nv = static_cast<int>(vcomp_.size());
-  if (nv == n) return true;
+  if (nv == n) return kRunsOk;
   auto near_other = [&](int i, int j) {
     return vcomp_[j] != vcomp_[i] &&
            within(&vpts_[static_cast<std::size_t>(i) * dim],
                   &vpts_[static_cast<std::size_t>(j) * dim], dim);
   };
   bool clash = false;
+  auto unite = [&](int i, int j) {
+    const int a = cfind(vcomp_[i]), b = cfind(vcomp_[j]);
+    if (a != b) cparent_[std::max(a, b)] = std::min(a, b);
+    clash = true;
+  };
   if (n <= kSweepMax) {
     // Formed centers along the sweep axis; each against the points (sorted in sorder_)
     // and the later centers within the window.
@@ -617,32 +646,28 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
       return vpts_[static_cast<std::size_t>(a) * dim + ax] <
              vpts_[static_cast<std::size_t>(b) * dim + ax];
     });
-    for (int r = 0; r < m && !clash; ++r) {
+    for (int r = 0; r < m; ++r) {
       const int i = corder_[r];
       const double xi = vpts_[static_cast<std::size_t>(i) * dim + ax];
       int q = static_cast<int>(std::lower_bound(sx_.begin(), sx_.begin() + n, xi - window) -
                                sx_.begin());
-      for (; q < n && !clash && sx_[q] <= xi + window; ++q)
-        if (near_other(i, sorder_[q])) clash = true;
-      for (int u = r + 1; u < m && !clash; ++u) {
+      for (; q < n && sx_[q] <= xi + window; ++q)
+        if (near_other(i, sorder_[q])) unite(i, sorder_[q]);
+      for (int u = r + 1; u < m; ++u) {
         const int j = corder_[u];
         if (!(vpts_[static_cast<std::size_t>(j) * dim + ax] - xi <= window)) break;
-        if (near_other(i, j)) clash = true;
+        if (near_other(i, j)) unite(i, j);
       }
     }
   } else {
     grid_build(vpts_.data(), nv, dim, t);
     for (int i = 0; i < nv; ++i) grid_insert(i, &vpts_[static_cast<std::size_t>(i) * dim]);
-    for (int i = n; i < nv && !clash; ++i)
+    for (int i = n; i < nv; ++i)
       grid_visit(&vpts_[static_cast<std::size_t>(i) * dim], [&](int j) {
-        if (!clash && near_other(i, j)) clash = true;
+        if (near_other(i, j)) unite(i, j);
       });
   }
-  if (clash) {
-    std::iota(parent_.begin(), parent_.end(), 0);
-    return false;
-  }
-  return true;
+  return clash ? kClash : kRunsOk;
 }
 
 template <class OnMerge>

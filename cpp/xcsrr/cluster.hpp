@@ -98,6 +98,9 @@ class Clusterer {
   void sweep_order(const double* points, int n, int dim, const int* order);
   bool components_cut(const double* points, int n, int dim, const double* w, double t,
                       bool median, const int* order);
+  template <class Find>
+  int runs_independent(const double* points, int n, int dim, const double* w, double t,
+                        bool median, double window, Find&& cfind);
   template <class OnMerge>
   void centers_grid(const double* points, int n, int dim, const double* w, double t,
                     bool median, OnMerge&& merge);
