@@ -741,6 +741,15 @@ int Agent::insert_child(const double* g1, const double* g2, const double* a, dou
   as_[s] = 1.0;
   num_[s] = 1;
   ++micro_;
+  // The staged child is dropped and q gains a micro-classifier instead.
+  auto absorb = [&](int q) {
+    --micro_;
+    num_[s] = 0;
+    free_slot(s);
+    ++num_[q];
+    ++micro_;
+    return q;
+  };
   // GA subsumption: an accurate, experienced, more general rule of the same action
   // cluster in the credited set absorbs the child.
   if (p_.ga_subsumption) {
@@ -752,27 +761,13 @@ int Agent::insert_child(const double* g1, const double* g2, const double* a, dou
         break;
       }
     }
-    if (best >= 0) {
-      --micro_;
-      num_[s] = 0;
-      free_slot(s);
-      ++num_[best];
-      ++micro_;
-      return best;
-    }
+    if (best >= 0) return absorb(best);
   }
   // An identical macro-classifier (the lowest such slot) gains numerosity instead.
   int same = -1;
   for (int q = hhead_[hval_[s] & (hhead_.size() - 1)]; q >= 0; q = hnext_[q])
     if (q != s && hval_[q] == hval_[s] && same_genes(q, s) && (same < 0 || q < same)) same = q;
-  if (same >= 0) {
-    --micro_;
-    num_[s] = 0;
-    free_slot(s);
-    ++num_[same];
-    ++micro_;
-    return same;
-  }
+  if (same >= 0) return absorb(same);
   return s;
 }
 

@@ -81,10 +81,7 @@ inline void merge_center(double* a, const double* b, int dim, double f) {
 // Components up to this size are clustered by the dense path (O(s^3) at worst).
 constexpr int kDenseMax = 64;
 // Sets up to this size skip the components and run the dense path on the whole set.
-#ifndef XCSRR_DIRECT_DENSE
-#define XCSRR_DIRECT_DENSE 16
-#endif
-constexpr int kDirectDenseMax = XCSRR_DIRECT_DENSE;
+constexpr int kDirectDenseMax = 16;
 // Up to this many points, neighbours within t are found by a sweep over the points sorted
 // along their widest coordinate instead of a hash grid (cheaper for small sets).
 constexpr int kSweepMax = 384;
@@ -473,7 +470,8 @@ void Clusterer::centers_dense(const double* points, int n, int dim, const double
   }
 }
 
-// Points in order along the sweep axis (sorder_), with that coordinate (sx_).
+// The points in sweep order (given by cut(), sorted along sweep_axis_), with their
+// coordinate on that axis (sx_).
 int Clusterer::widest_axis(const double* points, int n, int dim) {
   int best = 0;
   double span = -1.0;
@@ -493,20 +491,10 @@ int Clusterer::widest_axis(const double* points, int n, int dim) {
 }
 
 void Clusterer::sweep_order(const double* points, int n, int dim, const int* order) {
-  const int ax = sweep_axis_;
-  if (order) {
-    sorder_.assign(order, order + n);  // already sorted along the sweep axis
-  } else {
-    sorder_.resize(n);
-    std::iota(sorder_.begin(), sorder_.end(), 0);
-    std::sort(sorder_.begin(), sorder_.end(), [&](int a, int b) {
-      const double xa = points[static_cast<std::size_t>(a) * dim + ax];
-      const double xb = points[static_cast<std::size_t>(b) * dim + ax];
-      return xa < xb || (xa == xb && a < b);
-    });
-  }
+  sorder_.assign(order, order + n);
   sx_.resize(n);
-  for (int r = 0; r < n; ++r) sx_[r] = points[static_cast<std::size_t>(sorder_[r]) * dim + ax];
+  for (int r = 0; r < n; ++r)
+    sx_[r] = points[static_cast<std::size_t>(sorder_[r]) * dim + sweep_axis_];
 }
 
 // Median/centroid cut of the components of the single-linkage graph at t, each run on its
@@ -543,7 +531,8 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   // The components do not depend on the order in which the pairs are joined.
   // The sweep window is a little wider than t, so rounding never hides a pair.
   const double window = t + 1e-9 * t;
-  if (n <= kSweepMax) {
+  const bool swept = order != nullptr;
+  if (swept) {
     sweep_order(points, n, dim, order);
     for (int r = 0; r < n && small; ++r)
       for (int q = r + 1; q < n && small; ++q) {
@@ -563,7 +552,7 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   // unions of components are as independent as the components themselves.
   for (int round = 0; round < kRegroupRounds; ++round) {
     if (round > 0) std::iota(parent_.begin(), parent_.end(), 0);
-    const int status = runs_independent(points, n, dim, w, t, median, window, cfind);
+    const int status = runs_independent(points, n, dim, w, t, median, window, swept, cfind);
     if (status == kRunsOk) return true;
     if (status == kGroupTooLarge) break;
   }
@@ -576,7 +565,8 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
 // (nothing run), or kClash after uniting every clashing pair of groups.
 template <class Find>
 int Clusterer::runs_independent(const double* points, int n, int dim, const double* w,
-                                 double t, bool median, double window, Find&& cfind) {
+                                 double t, bool median, double window, bool swept,
+                                 Find&& cfind) {
   const Within within(t);
   // Members of each component (named by its root) in index order, by counting sort.
   vcomp_.resize(n);
@@ -635,7 +625,7 @@ int Clusterer::runs_independent(const double* points, int n, int dim, const doub
     if (a != b) cparent_[std::max(a, b)] = std::min(a, b);
     clash = true;
   };
-  if (n <= kSweepMax) {
+  if (swept) {
     // Formed centers along the sweep axis; each against the points (sorted in sorder_)
     // and the later centers within the window.
     const int m = nv - n;
@@ -748,10 +738,7 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   if (dim < 1) throw std::invalid_argument("cut: dimension must be >= 1");
   if (!(threshold >= 0.0)) throw std::invalid_argument("cut: threshold must be >= 0");
   if (n == 0) return 0;
-  if (n < 8) {
-    sweep_axis_ = widest_axis(points, n, dim);
-    return cut_unique(points, n, dim, weights, threshold, method, labels, nullptr);
-  }
+  if (n < 8) return cut_unique(points, n, dim, weights, threshold, method, labels, nullptr);
   // Exact duplicates merge first, at distance 0, in every method, into a cluster at the
   // same point (weights add up): cluster the distinct points, each represented by its
   // lowest index, in index order, so the tie rule is unchanged. GA children copy their
@@ -788,10 +775,10 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   const int nu = static_cast<int>(rep_.size());
   // The distinct points along the widest coordinate, for the sweep (only the component
   // path of median and centroid sweeps).
-  const int ax = sweep_axis_ = widest_axis(points, n, dim);
   const bool sweep = (method == Linkage::Median || method == Linkage::Centroid) && dim >= 2 &&
                      nu > kDirectDenseMax && nu <= kSweepMax;
   if (sweep) {
+    const int ax = sweep_axis_ = widest_axis(points, n, dim);
     keyed_.resize(nu);
     for (int g = 0; g < nu; ++g) keyed_[g] = {P(rep_[g])[ax], g};
     std::sort(keyed_.begin(), keyed_.end(), [](const Keyed& x, const Keyed& y) {

@@ -58,7 +58,8 @@ class Clusterer {
                double* Z);
 
  private:
-  // order: the points sorted along the sweep axis, or nullptr.
+  // order: the points sorted along sweep_axis_; nullptr where no sweep runs (fewer than
+  // kDirectDenseMax or more than kSweepMax points, or a method without components).
   int cut_unique(const double* points, int n, int dim, const double* weights, double threshold,
                  Linkage method, int* labels, const int* order);
   int reserved_n_ = 0, reserved_dim_ = 1;
@@ -100,7 +101,7 @@ class Clusterer {
                       bool median, const int* order);
   template <class Find>
   int runs_independent(const double* points, int n, int dim, const double* w, double t,
-                        bool median, double window, Find&& cfind);
+                        bool median, double window, bool swept, Find&& cfind);
   template <class OnMerge>
   void centers_grid(const double* points, int n, int dim, const double* w, double t,
                     bool median, OnMerge&& merge);
