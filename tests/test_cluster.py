@@ -449,3 +449,33 @@ def test_clash_chains_regroup():
         assert same_partition(labels3, ref3)
         assert len(set(labels3[at:at + 4])) == 4
 
+
+
+@pytest.mark.parametrize("method", ["median", "centroid"])
+@pytest.mark.parametrize("dim", [2, 3, 4])
+def test_large_component_beside_small_ones_vs_scipy(method, dim):
+    # One chained clump of ~150 points (more than the dense path takes, less than 3/4 of
+    # the set: it runs on the grid by itself) among a few hundred points in small clumps;
+    # array cells of the grid, and spreads so wide against t that cells are hashed and the
+    # sweep order falls back to a full sort.
+    from scipy.cluster.hierarchy import fcluster
+    from scipy.cluster.hierarchy import linkage as sp_linkage
+    rng = np.random.default_rng(dim)
+    for scale, n_small in ((1.0, 300), (1.0, 120), (500.0, 60), (500.0, 300)):
+        big = 0.3 + np.cumsum(rng.normal(0.0, 0.02, (150, dim)), axis=0) * 0.5
+        centres = rng.uniform(0.0, scale, (n_small // 3, dim))
+        small = centres[rng.integers(0, len(centres), n_small)] + rng.normal(
+            0.0, 0.01, (n_small, dim))
+        p = np.vstack([small[: n_small // 2], big, small[n_small // 2:]])
+        p[rng.random(len(p)) < 0.1] = p[3]
+        n = len(p)
+        w = rng.integers(1, 4, n).astype(float)
+        for t in (0.05, 0.1):
+            lab = xc.cluster_actions(p, t, method=method, weights=w)
+            if method == "centroid":
+                rep = np.repeat(np.arange(n), w.astype(int))
+                ref = fcluster(sp_linkage(p[rep], method=method), t, criterion="distance")
+                ref = ref[np.searchsorted(rep, np.arange(n))]
+            else:
+                ref = fcluster(sp_linkage(p, method=method), t, criterion="distance")
+            assert same_partition(lab, ref), (method, dim, scale, n_small, t)

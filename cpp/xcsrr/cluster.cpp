@@ -43,14 +43,28 @@ inline bool key_less(double d1, int a1, int b1, double d2, int a2, int b2) {
   return b1 < b2;
 }
 
-inline double distance(const double* a, const double* b, int dim) {
-  if (dim == 1) return std::fabs(a[0] - b[0]);
+// Squared Euclidean distance, summed in coordinate order (unrolled for 2 and 3
+// dimensions, the common action sizes; the same sums either way).
+inline double squared_distance(const double* a, const double* b, int dim) {
+  if (dim == 3) {
+    const double e0 = a[0] - b[0], e1 = a[1] - b[1], e2 = a[2] - b[2];
+    return (e0 * e0 + e1 * e1) + e2 * e2;
+  }
+  if (dim == 2) {
+    const double e0 = a[0] - b[0], e1 = a[1] - b[1];
+    return e0 * e0 + e1 * e1;
+  }
   double s = 0.0;
   for (int k = 0; k < dim; ++k) {
     const double e = a[k] - b[k];
     s += e * e;
   }
-  return std::sqrt(s);
+  return s;
+}
+
+inline double distance(const double* a, const double* b, int dim) {
+  if (dim == 1) return std::fabs(a[0] - b[0]);
+  return std::sqrt(squared_distance(a, b, dim));
 }
 
 // distance(a, b) <= t, deciding on the squared distance away from the boundary (a
@@ -59,11 +73,7 @@ struct Within {
   double t, lo, hi;
   explicit Within(double thr) : t(thr), lo(thr * thr * (1.0 - 1e-12)), hi(thr * thr * (1.0 + 1e-12)) {}
   bool operator()(const double* a, const double* b, int dim) const {
-    double s = 0.0;
-    for (int k = 0; k < dim; ++k) {
-      const double e = a[k] - b[k];
-      s += e * e;
-    }
+    const double s = squared_distance(a, b, dim);
     if (s <= lo) return true;
     if (s > hi) return false;
     return std::sqrt(s) <= t;
@@ -78,8 +88,12 @@ inline void merge_center(double* a, const double* b, int dim, double f) {
   }
 }
 
-// Components up to this size are clustered by the dense path (O(s^3) at worst).
+// Components up to this size are clustered by the dense path (O(s^3) at worst), larger
+// ones by the grid path.
 constexpr int kDenseMax = 64;
+// A component of more than kDenseMax points and 3/4 of the set: the whole set goes to the
+// grid path (the split would save little and the check would add to it).
+inline bool too_large(int size, int n) { return size > kDenseMax && 4 * size > 3 * n; }
 // Sets up to this size skip the components and run the dense path on the whole set.
 constexpr int kDirectDenseMax = 16;
 // Up to this many points, neighbours within t are found by a sweep over the points sorted
@@ -150,12 +164,13 @@ Clusterer::Entry Clusterer::heap_pop() {
   return e;
 }
 
-// Hash grid over the first g <= 3 coordinates, cell side h >= t: all points within t of
-// a point lie in its 3^g neighbouring cells. g = 0 (one cell) when t is infinite or
-// spans the data.
+// Grid over the first g <= 3 coordinates, cell side h >= t: all points within t of a
+// point lie in its 3^g neighbouring cells. g = 0 (one cell) when t is infinite or spans
+// the data. Cells are an array when there are at most 4n + 64 of them (the usual case:
+// sets a few thresholds across), else a hash table of cells.
 void Clusterer::grid_build(const double* points, int n, int dim, double t) {
   const int g = std::min(dim, 3);
-  double span = 0.0;
+  double span = 0.0, spans[3] = {0, 0, 0};
   for (int k = 0; k < g; ++k) {
     double lo = kInf, hi = -kInf;
     for (int i = 0; i < n; ++i) {
@@ -163,23 +178,50 @@ void Clusterer::grid_build(const double* points, int n, int dim, double t) {
       hi = std::max(hi, points[i * dim + k]);
     }
     lo_[k] = lo;
+    spans[k] = hi - lo;
     span = std::max(span, hi - lo);
   }
   g_ = (std::isfinite(t) && span > 0.0 && t < span) ? g : 0;
   h_ = std::max(t, span / 1048576.0);
-  unsigned buckets = 16;
-  while (buckets < 2u * static_cast<unsigned>(n)) buckets <<= 1;
-  mask_ = buckets - 1;
-  head_.assign(buckets, -1);
+  double cells = 1.0;
+  for (int k = 0; k < g_; ++k) {
+    gn_[k] = std::floor(spans[k] / h_) + 1.0;
+    cells *= gn_[k];
+  }
+  for (int k = g_; k < 3; ++k) gn_[k] = 1.0;
+  dense_ = cells <= 4.0 * n + 64.0;
+  if (dense_) {
+    for (int k = 0; k < 3; ++k) gcells_[k] = static_cast<int>(gn_[k]);
+    head_.assign(static_cast<std::size_t>(cells), -1);
+  } else {
+    unsigned buckets = 16;
+    while (buckets < 2u * static_cast<unsigned>(n)) buckets <<= 1;
+    mask_ = buckets - 1;
+    head_.assign(buckets, -1);
+  }
   cell_.resize(static_cast<std::size_t>(n) * 3);
   next_.resize(n);
   prev_.resize(n);
 }
 
+// Cell of coordinate v on grid axis k (clamped to the array in dense mode).
+int Clusterer::grid_coord(double v, int k) const {
+  const int b = static_cast<int>(std::floor((v - lo_[k]) / h_));
+  return dense_ ? std::min(gcells_[k] - 1, std::max(0, b)) : b;
+}
+
+// Bucket of a cell: its index in the array, or its hash.
+unsigned Clusterer::grid_bucket(const int* c) const {
+  if (dense_)
+    return static_cast<unsigned>((c[0] * gcells_[1] + c[1]) * gcells_[2] + c[2]);
+  return cell_hash(c, g_) & mask_;
+}
+
 void Clusterer::grid_insert(int i, const double* p) {
   int* c = &cell_[static_cast<std::size_t>(i) * 3];
-  for (int k = 0; k < g_; ++k) c[k] = static_cast<int>(std::floor((p[k] - lo_[k]) / h_));
-  const unsigned b = cell_hash(c, g_) & mask_;
+  c[0] = c[1] = c[2] = 0;
+  for (int k = 0; k < g_; ++k) c[k] = grid_coord(p[k], k);
+  const unsigned b = grid_bucket(c);
   prev_[i] = -1;
   next_[i] = head_[b];
   if (head_[b] >= 0) prev_[head_[b]] = i;
@@ -190,7 +232,7 @@ void Clusterer::grid_remove(int i) {
   if (prev_[i] >= 0) {
     next_[prev_[i]] = next_[i];
   } else {
-    head_[cell_hash(&cell_[static_cast<std::size_t>(i) * 3], g_) & mask_] = next_[i];
+    head_[grid_bucket(&cell_[static_cast<std::size_t>(i) * 3])] = next_[i];
   }
   if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
 }
@@ -208,8 +250,22 @@ void Clusterer::grid_visit(const double* p, F&& f) const {
     const int b = static_cast<int>(std::floor((p[k] - lo_[k]) / h_));
     lo[k] = b - 1;
     hi[k] = b + 1;
+    if (dense_) {
+      lo[k] = std::max(0, lo[k]);
+      hi[k] = std::min(gcells_[k] - 1, hi[k]);
+    }
   }
   int c[3];
+  if (dense_) {
+    // Exact cells: no test of membership.
+    for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0])
+      for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1]) {
+        const int row = (c[0] * gcells_[1] + c[1]) * gcells_[2];
+        for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
+          for (int j = head_[row + c[2]]; j >= 0; j = next_[j]) f(j);
+      }
+    return;
+  }
   for (c[0] = lo[0]; c[0] <= hi[0]; ++c[0])
     for (c[1] = lo[1]; c[1] <= hi[1]; ++c[1])
       for (c[2] = lo[2]; c[2] <= hi[2]; ++c[2])
@@ -217,6 +273,54 @@ void Clusterer::grid_visit(const double* p, F&& f) const {
           const int* cj = &cell_[static_cast<std::size_t>(j) * 3];
           if (cj[0] == c[0] && (g_ < 2 || cj[1] == c[1]) && (g_ < 3 || cj[2] == c[2])) f(j);
         }
+}
+
+// A grid of all n points at once, for sets that do not change: with array cells, the
+// points sorted by cell (a counting sort in index order), so that each row of three cells
+// around a point is one run of the sorted points; hashed cells are filled one by one.
+void Clusterer::grid_fill(const double* points, int n, int dim, double t) {
+  grid_build(points, n, dim, t);
+  if (!dense_) {
+    for (int i = 0; i < n; ++i) grid_insert(i, points + static_cast<std::size_t>(i) * dim);
+    return;
+  }
+  const int cells = gcells_[0] * gcells_[1] * gcells_[2];
+  gstart_.assign(cells + 1, 0);
+  gcell_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double* p = points + static_cast<std::size_t>(i) * dim;
+    int c[3] = {0, 0, 0};
+    for (int k = 0; k < g_; ++k) c[k] = grid_coord(p[k], k);
+    gcell_[i] = static_cast<int>(grid_bucket(c));
+    ++gstart_[gcell_[i] + 1];
+  }
+  for (int c = 0; c < cells; ++c) gstart_[c + 1] += gstart_[c];
+  gitem_.resize(n);
+  for (int i = 0; i < n; ++i) gitem_[gstart_[gcell_[i]]++] = i;
+  // The fill advanced each start to the next cell's: shift back.
+  for (int c = cells; c > 0; --c) gstart_[c] = gstart_[c - 1];
+  gstart_[0] = 0;
+}
+
+// Calls f(j) once for every point of the cells around p in a grid made by grid_fill.
+template <class F>
+void Clusterer::grid_visit_filled(const double* p, F&& f) const {
+  if (!dense_) {
+    grid_visit(p, f);
+    return;
+  }
+  int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  for (int k = 0; k < g_; ++k) {
+    const int b = static_cast<int>(std::floor((p[k] - lo_[k]) / h_));
+    lo[k] = std::max(0, b - 1);
+    hi[k] = std::min(gcells_[k] - 1, b + 1);
+  }
+  for (int c0 = lo[0]; c0 <= hi[0]; ++c0)
+    for (int c1 = lo[1]; c1 <= hi[1]; ++c1) {
+      const int row = (c0 * gcells_[1] + c1) * gcells_[2];
+      const int end = gstart_[row + hi[2] + 1];
+      for (int q = gstart_[row + lo[2]]; q < end; ++q) f(gitem_[q]);
+    }
 }
 
 // 1-D median/centroid: clusters stay contiguous in sorted order, so the nearest pair is
@@ -346,12 +450,12 @@ void Clusterer::centers_grid(const double* points, int n, int dim, const double*
       continue;
     }
     const int a = std::min(c, j), b = std::max(c, j);
-    merge(a, b, e.d);
     grid_remove(a);
     grid_remove(b);
     merge_center(C(a), C(b), dim, median ? 0.5 : size_[b] / (size_[a] + size_[b]));
     size_[a] += size_[b];
     alive_[b] = 0;
+    merge(a, b, e.d);  // the merged center is C(a) by now
     ++ver_[a];
     ++ver_[b];
     ++stamp_[b];
@@ -512,13 +616,11 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
     while (cparent_[i] != i) i = cparent_[i] = cparent_[cparent_[i]];
     return i;
   };
-  // A component growing past the dense path's size sends the set to the grid at once.
   cfill_.assign(n, 1);  // component sizes, by root
-  bool small = true;
+  int largest = 1;
   const Within within(t);
   auto join = [&](int i, int j) {
-    if (!small ||
-        !within(points + static_cast<std::size_t>(i) * dim,
+    if (!within(points + static_cast<std::size_t>(i) * dim,
                 points + static_cast<std::size_t>(j) * dim, dim))
       return;
     const int a = cfind(i), b = cfind(j);
@@ -526,7 +628,7 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
     const int lo = std::min(a, b), hi = std::max(a, b);
     cparent_[hi] = lo;
     cfill_[lo] += cfill_[hi];
-    small = cfill_[lo] <= kDenseMax;
+    largest = std::max(largest, cfill_[lo]);
   };
   // The components do not depend on the order in which the pairs are joined.
   // The sweep window is a little wider than t, so rounding never hides a pair.
@@ -534,20 +636,20 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   const bool swept = order != nullptr;
   if (swept) {
     sweep_order(points, n, dim, order);
-    for (int r = 0; r < n && small; ++r)
-      for (int q = r + 1; q < n && small; ++q) {
+    for (int r = 0; r < n; ++r)
+      for (int q = r + 1; q < n; ++q) {
         if (!(sx_[q] - sx_[r] <= window)) break;
         join(sorder_[r], sorder_[q]);
       }
   } else {
-    grid_build(points, n, dim, t);
-    for (int i = 0; i < n; ++i) grid_insert(i, points + static_cast<std::size_t>(i) * dim);
-    for (int i = 0; i < n && small; ++i)
-      grid_visit(points + static_cast<std::size_t>(i) * dim, [&](int j) {
+    grid_fill(points, n, dim, t);
+    for (int i = 0; i < n; ++i)
+      grid_visit_filled(points + static_cast<std::size_t>(i) * dim, [&](int j) {
         if (j > i) join(i, j);
       });
   }
-  if (!small) return false;
+  // One component holding most of the set: nothing to gain from the split.
+  if (too_large(largest, n)) return false;
   // A clash joins the two components into one group, which is run again: groups that are
   // unions of components are as independent as the components themselves.
   for (int round = 0; round < kRegroupRounds; ++round) {
@@ -577,7 +679,7 @@ int Clusterer::runs_independent(const double* points, int n, int dim, const doub
   cfill_.assign(cstart_.begin(), cstart_.end() - 1);
   for (int i = 0; i < n; ++i) members_[cfill_[vcomp_[i]]++] = i;
   for (int r = 0; r < n; ++r)
-    if (cstart_[r + 1] - cstart_[r] > kDenseMax) return kGroupTooLarge;
+    if (too_large(cstart_[r + 1] - cstart_[r], n)) return kGroupTooLarge;
   // Points and every center formed, with their component, for the check.
   vpts_.assign(points, points + static_cast<std::size_t>(n) * dim);
   for (int r = 0; r < n; ++r) {
@@ -604,12 +706,22 @@ int Clusterer::runs_independent(const double* points, int n, int dim, const doub
                 lpts_.begin() + static_cast<std::size_t>(q) * dim);
       lw_[q] = w ? w[mem[q]] : 1.0;
     }
-    centers_dense(lpts_.data(), s, dim, w ? lw_.data() : nullptr, t, median,
-                  [&](int a, int b, const double* c) {
-                    parent_[mem[b]] = mem[a];
-                    vpts_.insert(vpts_.end(), c, c + dim);
-                    vcomp_.push_back(r);
-                  });
+    const double* lw = w ? lw_.data() : nullptr;
+    if (s <= kDenseMax) {
+      centers_dense(lpts_.data(), s, dim, lw, t, median, [&](int a, int b, const double* c) {
+        parent_[mem[b]] = mem[a];
+        vpts_.insert(vpts_.end(), c, c + dim);
+        vcomp_.push_back(r);
+      });
+    } else {
+      // A large component: the grid path on its own.
+      centers_grid(lpts_.data(), s, dim, lw, t, median, [&](int a, int b, double) {
+        parent_[mem[b]] = mem[a];
+        const double* c = &centers_[static_cast<std::size_t>(a) * dim];
+        vpts_.insert(vpts_.end(), c, c + dim);
+        vcomp_.push_back(r);
+      });
+    }
   }
   // The check: no formed center within t of anything of another component.
   const int nv = static_cast<int>(vcomp_.size());
@@ -650,10 +762,9 @@ int Clusterer::runs_independent(const double* points, int n, int dim, const doub
       }
     }
   } else {
-    grid_build(vpts_.data(), nv, dim, t);
-    for (int i = 0; i < nv; ++i) grid_insert(i, &vpts_[static_cast<std::size_t>(i) * dim]);
+    grid_fill(vpts_.data(), nv, dim, t);
     for (int i = n; i < nv; ++i)
-      grid_visit(&vpts_[static_cast<std::size_t>(i) * dim], [&](int j) {
+      grid_visit_filled(&vpts_[static_cast<std::size_t>(i) * dim], [&](int j) {
         if (near_other(i, j)) unite(i, j);
       });
   }
@@ -680,11 +791,10 @@ void Clusterer::run(const double* points, int n, int dim, const double* weights,
 
 // Single linkage cut: connected components of the graph of pairs within t (grid).
 void Clusterer::single_cut(const double* points, int n, int dim, double t) {
-  grid_build(points, n, dim, t);
-  for (int i = 0; i < n; ++i) grid_insert(i, points + static_cast<std::size_t>(i) * dim);
+  grid_fill(points, n, dim, t);
   for (int i = 0; i < n; ++i) {
     const double* p = points + static_cast<std::size_t>(i) * dim;
-    grid_visit(p, [&](int j) {
+    grid_visit_filled(p, [&](int j) {
       if (j <= i) return;
       if (!(distance(p, points + static_cast<std::size_t>(j) * dim, dim) <= t)) return;
       const int a = find(i), b = find(j);
@@ -713,12 +823,18 @@ void Clusterer::reserve(int n, int dim) {
   prev_.reserve(2 * N);
   std::size_t buckets = 16;
   while (buckets < 4 * N) buckets <<= 1;
-  head_.reserve(buckets);
+  head_.reserve(std::max(buckets, 8 * N + 64));  // hashed, or 4 cells per point (2N points)
+  gstart_.reserve(8 * N + 65);
+  gcell_.reserve(2 * N);
+  gitem_.reserve(2 * N);
   for (auto* v : {&cparent_, &members_, &cfill_, &vcomp_}) v->reserve(2 * N + 1);
   cstart_.reserve(N + 1);
   sorder_.reserve(2 * N);
   corder_.reserve(N);
   keyed_.reserve(N);
+  sorted_.reserve(N);
+  bucket_.reserve(N);
+  bstart_.reserve(2 * N + 18);
   {
     std::size_t hb = 16;
     while (hb < 2 * N) hb <<= 1;
@@ -730,6 +846,48 @@ void Clusterer::reserve(int n, int dim) {
   lpts_.reserve(N * D);
   lw_.reserve(N);
   dist_.reserve(static_cast<std::size_t>(kDenseMax) * (kDenseMax - 1) / 2);
+}
+
+// keyed_ in (key, index) order. Keys spread over few multiples of t: a stable counting
+// sort into buckets of t / 4 leaves the keys nearly sorted, and an insertion sort finishes
+// the work with few moves (both keep equal keys in index order); std::sort otherwise.
+void Clusterer::sort_keyed(double t) {
+  const int n = static_cast<int>(keyed_.size());
+  double lo = kInf, hi = -kInf;
+  for (const Keyed& k : keyed_) {
+    lo = std::min(lo, k.key);
+    hi = std::max(hi, k.key);
+  }
+  const double h = 0.25 * t;
+  const double span = h > 0.0 && h < kInf ? (hi - lo) / h : kInf;
+  if (!(span <= 2.0 * n + 16.0)) {
+    std::sort(keyed_.begin(), keyed_.end(), [](const Keyed& x, const Keyed& y) {
+      return x.key < y.key || (x.key == y.key && x.i < y.i);
+    });
+    return;
+  }
+  const int nb = static_cast<int>(span) + 1;
+  bstart_.assign(nb + 1, 0);
+  bucket_.resize(n);
+  for (int r = 0; r < n; ++r) {
+    const int b = std::min(nb - 1, static_cast<int>((keyed_[r].key - lo) / h));
+    bucket_[r] = b;
+    ++bstart_[b + 1];
+  }
+  for (int b = 0; b < nb; ++b) bstart_[b + 1] += bstart_[b];
+  sorted_.resize(n);
+  for (int r = 0; r < n; ++r) sorted_[bstart_[bucket_[r]]++] = keyed_[r];
+  // Indices rise within equal keys already (stable passes over index order).
+  for (int r = 1; r < n; ++r) {
+    const Keyed x = sorted_[r];
+    int q = r;
+    while (q > 0 && x.key < sorted_[q - 1].key) {
+      sorted_[q] = sorted_[q - 1];
+      --q;
+    }
+    sorted_[q] = x;
+  }
+  keyed_.swap(sorted_);
 }
 
 int Clusterer::cut(const double* points, int n, int dim, const double* weights, double threshold,
@@ -781,9 +939,7 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
     const int ax = sweep_axis_ = widest_axis(points, n, dim);
     keyed_.resize(nu);
     for (int g = 0; g < nu; ++g) keyed_[g] = {P(rep_[g])[ax], g};
-    std::sort(keyed_.begin(), keyed_.end(), [](const Keyed& x, const Keyed& y) {
-      return x.key < y.key || (x.key == y.key && x.i < y.i);
-    });
+    sort_keyed(threshold);
     uorder_.resize(nu);
     for (int r = 0; r < nu; ++r) uorder_[r] = keyed_[r].i;
   }

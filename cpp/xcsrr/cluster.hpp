@@ -73,6 +73,9 @@ class Clusterer {
     int i;
   };
   std::vector<Keyed> keyed_;  // distinct points with their sweep coordinate, for the sort
+  std::vector<Keyed> sorted_;  // sort_keyed's output
+  std::vector<int> bucket_, bstart_;
+  void sort_keyed(double t);
   int sweep_axis_ = 0;        // coordinate of the sweep (the widest one of the set)
   // Duplicate removal: open-addressing table of groups, group of each point, the
   // representative (lowest index) of each group, labels of the groups.
@@ -135,6 +138,15 @@ class Clusterer {
   double lo_[3] = {0, 0, 0};
   std::vector<int> cell_, head_, next_, prev_;
   unsigned mask_ = 0;
+  bool dense_ = false;        // cells in an array (else hashed)
+  double gn_[3] = {1, 1, 1};  // cells per grid axis
+  int gcells_[3] = {1, 1, 1};
+  std::vector<int> gstart_, gcell_, gitem_;  // grid_fill: cell starts, cells, sorted points
+  void grid_fill(const double* points, int n, int dim, double t);
+  template <class F>
+  void grid_visit_filled(const double* p, F&& f) const;
+  int grid_coord(double v, int k) const;
+  unsigned grid_bucket(const int* c) const;
   // Union-find and output bookkeeping.
   std::vector<int> parent_;
   std::vector<int> relabel_;
