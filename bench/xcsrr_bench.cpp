@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Standalone benchmark: per-step cost of the XCSRR loop (act + reward) on a learned
 // population, and of the simulated plants. Prints one JSON object.
-// Usage: xcsrr_bench [--quick] [--train STEPS] [--measure STEPS] [--N SIZE] [--param NAME=VALUE]
+// Usage: xcsrr_bench [--quick] [--train STEPS] [--fill MAX_STEPS] [--measure STEPS] [--N SIZE]
+//                    [--param NAME=VALUE]
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -55,7 +56,9 @@ double pct(std::vector<double>& v, double q) {
   return v[i];
 }
 
-std::string agent_case(int N, int train, int measure, const xcsrr::Params& base) {
+// train steps, then (fill > train) more until the population holds N micro-classifiers or
+// fill steps have run in all; the measured steps learn on.
+std::string agent_case(int N, int train, int fill, int measure, const xcsrr::Params& base) {
   xcsrr::Params p = base;
   p.N = N;
   p.gamma = 0.0;
@@ -65,11 +68,13 @@ std::string agent_case(int N, int train, int measure, const xcsrr::Params& base)
   xcsrr::Rng env(7);
   double x[3];
   const auto t0 = Clock::now();
-  for (int t = 0; t < train; ++t) {
+  int trained = 0;
+  for (; trained < train || (trained < fill && agent.micro_size() < N); ++trained) {
     for (double& v : x) v = env.uniform();
     const double* a = agent.act(x, true, true);
     agent.reward(reward_of(x, a), true);
   }
+  const int micro_trained = agent.micro_size();
   const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
   std::vector<double> lat(measure), lat_test(measure);
   double msize = 0, clusters = 0, err = 0, covered = 0, ga = 0;
@@ -97,13 +102,14 @@ std::string agent_case(int N, int train, int measure, const xcsrr::Params& base)
   for (double v : lat) total += v;
   char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "{\"N\": %d, \"train_steps\": %d, \"train_seconds\": %.3f, \"measure_steps\": %d, "
+                "{\"N\": %d, \"train_steps\": %d, \"micro_after_training\": %d, "
+                "\"micro_after_measure\": %d, \"train_seconds\": %.3f, \"measure_steps\": %d, "
                 "\"steps_per_second\": %.1f, \"median_us\": %.3f, \"p90_us\": %.3f, "
                 "\"p99_us\": %.3f, \"max_us\": %.3f, \"exploit_median_us\": %.3f, "
                 "\"mean_match_size\": %.1f, \"mean_clusters\": %.1f, \"macro_size\": %d, "
                 "\"covered_per_step\": %.3f, \"ga_per_step\": %.3f, "
                 "\"exploit_regret\": %.4f, \"allocations_per_step\": %.4f}",
-                N, train, train_s, measure, 1e6 * measure / total, pct(lat, 0.5), pct(lat, 0.9),
+                N, trained, micro_trained, agent.micro_size(), train_s, measure, 1e6 * measure / total, pct(lat, 0.5), pct(lat, 0.9),
                 pct(lat, 0.99), pct(lat, 1.0), pct(lat_test, 0.5), msize / measure,
                 clusters / measure, agent.macro_size(), covered / measure, ga / measure,
                 err / measure,
@@ -114,7 +120,7 @@ std::string agent_case(int N, int train, int measure, const xcsrr::Params& base)
 }  // namespace
 
 int main(int argc, char** argv) {
-  int train = 100000, measure = 20000;
+  int train = 100000, measure = 20000, fill = 0;
   std::vector<int> sizes = {2000, 7000};
   xcsrr::Params base;
   std::string overrides;
@@ -148,6 +154,8 @@ int main(int argc, char** argv) {
       measure = 2000;
     } else if (!std::strcmp(argv[i], "--train") && i + 1 < argc) {
       train = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--fill") && i + 1 < argc) {
+      fill = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--measure") && i + 1 < argc) {
       measure = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--N") && i + 1 < argc) {
@@ -158,8 +166,10 @@ int main(int argc, char** argv) {
       }
     } else {
       std::fprintf(stderr,
-                   "usage: %s [--quick] [--train STEPS] [--measure STEPS] [--N SIZE] "
-                   "[--param NAME=VALUE]\n",
+                   "usage: %s [--quick] [--train STEPS] [--fill MAX_STEPS] [--measure STEPS] "
+                   "[--N SIZE] [--param NAME=VALUE]\n"
+                   "  --fill: train on after --train steps until the population holds N\n"
+                   "          micro-classifiers (at most MAX_STEPS training steps in all)\n",
                    argv[0]);
       return 2;
     }
@@ -167,7 +177,7 @@ int main(int argc, char** argv) {
   std::printf("{\"benchmark\": \"xcsrr_bench\", \"inputs\": 3, \"actions\": 3, "
               "\"overrides\": {%s}, \"agent\": [\n", overrides.c_str());
   for (std::size_t k = 0; k < sizes.size(); ++k)
-    std::printf("  %s%s\n", agent_case(sizes[k], train, measure, base).c_str(),
+    std::printf("  %s%s\n", agent_case(sizes[k], train, fill, measure, base).c_str(),
                 k + 1 < sizes.size() ? "," : "");
   std::printf("]");
 #ifdef XCSRR_WITH_SIM
