@@ -618,6 +618,7 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   };
   cfill_.assign(n, 1);  // component sizes, by root
   int largest = 1;
+  bool giant = false;  // one component holds most of the set: stop looking
   const Within within(t);
   auto join = [&](int i, int j) {
     if (!within(points + static_cast<std::size_t>(i) * dim,
@@ -629,6 +630,7 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
     cparent_[hi] = lo;
     cfill_[lo] += cfill_[hi];
     largest = std::max(largest, cfill_[lo]);
+    giant = too_large(largest, n);
   };
   // The components do not depend on the order in which the pairs are joined.
   // The sweep window is a little wider than t, so rounding never hides a pair.
@@ -636,20 +638,20 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   const bool swept = order != nullptr;
   if (swept) {
     sweep_order(points, n, dim, order);
-    for (int r = 0; r < n; ++r)
+    for (int r = 0; r < n && !giant; ++r)
       for (int q = r + 1; q < n; ++q) {
         if (!(sx_[q] - sx_[r] <= window)) break;
         join(sorder_[r], sorder_[q]);
       }
   } else {
     grid_fill(points, n, dim, t);
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n && !giant; ++i)
       grid_visit_filled(points + static_cast<std::size_t>(i) * dim, [&](int j) {
         if (j > i) join(i, j);
       });
   }
   // One component holding most of the set: nothing to gain from the split.
-  if (too_large(largest, n)) return false;
+  if (giant) return false;
   // A clash joins the two components into one group, which is run again: groups that are
   // unions of components are as independent as the components themselves.
   for (int round = 0; round < kRegroupRounds; ++round) {
