@@ -654,9 +654,10 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
   if (giant) return false;
   // A clash joins the two components into one group, which is run again: groups that are
   // unions of components are as independent as the components themselves.
+  cdirty_.assign(n, 1);  // groups (by root) to run: all at first, then the united ones
   for (int round = 0; round < kRegroupRounds; ++round) {
-    if (round > 0) std::iota(parent_.begin(), parent_.end(), 0);
-    const int status = runs_independent(points, n, dim, w, t, median, window, swept, cfind);
+    const int status =
+        runs_independent(points, n, dim, w, t, median, window, swept, round > 0, cfind);
     if (status == kRunsOk) return true;
     if (status == kGroupTooLarge) break;
   }
@@ -670,8 +671,13 @@ bool Clusterer::components_cut(const double* points, int n, int dim, const doubl
 template <class Find>
 int Clusterer::runs_independent(const double* points, int n, int dim, const double* w,
                                  double t, bool median, double window, bool swept,
-                                 Find&& cfind) {
+                                 bool rerun, Find&& cfind) {
   const Within within(t);
+  // On a rerun, the centers of the groups that did not change are kept.
+  if (rerun) {
+    opts_.assign(vpts_.begin() + static_cast<std::size_t>(n) * dim, vpts_.end());
+    ocomp_.assign(vcomp_.begin() + n, vcomp_.end());
+  }
   // Members of each component (named by its root) in index order, by counting sort.
   vcomp_.resize(n);
   cstart_.assign(n + 1, 0);
@@ -684,9 +690,19 @@ int Clusterer::runs_independent(const double* points, int n, int dim, const doub
     if (too_large(cstart_[r + 1] - cstart_[r], n)) return kGroupTooLarge;
   // Points and every center formed, with their component, for the check.
   vpts_.assign(points, points + static_cast<std::size_t>(n) * dim);
+  if (rerun) {
+    for (int i = 0; i < n; ++i)
+      if (cdirty_[vcomp_[i]]) parent_[i] = i;
+    for (std::size_t c = 0; c < ocomp_.size(); ++c) {
+      const int r = cfind(ocomp_[c]);
+      if (cdirty_[r]) continue;
+      vpts_.insert(vpts_.end(), opts_.begin() + c * dim, opts_.begin() + (c + 1) * dim);
+      vcomp_.push_back(r);
+    }
+  }
   for (int r = 0; r < n; ++r) {
     const int s = cstart_[r + 1] - cstart_[r];
-    if (s < 2) continue;
+    if (s < 2 || !cdirty_[r]) continue;
     const int* mem = &members_[cstart_[r]];
     if (s == 2) {
       // A pair within t: one merge into its (weighted) mean, as the dense path does it.
@@ -726,6 +742,7 @@ int Clusterer::runs_independent(const double* points, int n, int dim, const doub
     }
   }
   // The check: no formed center within t of anything of another component.
+  std::fill(cdirty_.begin(), cdirty_.end(), 0);
   const int nv = static_cast<int>(vcomp_.size());
   if (nv == n) return kRunsOk;
   auto near_other = [&](int i, int j) {
@@ -737,6 +754,7 @@ int Clusterer::runs_independent(const double* points, int n, int dim, const doub
   auto unite = [&](int i, int j) {
     const int a = cfind(vcomp_[i]), b = cfind(vcomp_[j]);
     if (a != b) cparent_[std::max(a, b)] = std::min(a, b);
+    cdirty_[a] = cdirty_[b] = 1;
     clash = true;
   };
   if (swept) {
@@ -829,7 +847,9 @@ void Clusterer::reserve(int n, int dim) {
   gstart_.reserve(8 * N + 65);
   gcell_.reserve(2 * N);
   gitem_.reserve(2 * N);
-  for (auto* v : {&cparent_, &members_, &cfill_, &vcomp_}) v->reserve(2 * N + 1);
+  for (auto* v : {&cparent_, &members_, &cfill_, &vcomp_, &ocomp_}) v->reserve(2 * N + 1);
+  cdirty_.reserve(N);
+  opts_.reserve(2 * N * D);
   cstart_.reserve(N + 1);
   sorder_.reserve(2 * N);
   corder_.reserve(N);

@@ -66,6 +66,10 @@ class Clusterer {
   // Component path: union-find, members by component, points and formed centers.
   std::vector<int> cparent_, cstart_, members_, cfill_, vcomp_;
   std::vector<double> vpts_, lpts_, lw_;
+  // Regrouping: groups to run again (by root), centers kept from the previous round.
+  std::vector<std::uint8_t> cdirty_;
+  std::vector<double> opts_;
+  std::vector<int> ocomp_;
   std::vector<int> sorder_, corder_, uorder_;  // sweep orders along the sweep axis
   std::vector<double> sx_;
   struct Keyed {
@@ -104,7 +108,7 @@ class Clusterer {
                       bool median, const int* order);
   template <class Find>
   int runs_independent(const double* points, int n, int dim, const double* w, double t,
-                        bool median, double window, bool swept, Find&& cfind);
+                        bool median, double window, bool swept, bool rerun, Find&& cfind);
   template <class OnMerge>
   void centers_grid(const double* points, int n, int dim, const double* w, double t,
                     bool median, OnMerge&& merge);
