@@ -183,15 +183,14 @@ void Clusterer::grid_build(const double* points, int n, int dim, double t) {
   }
   g_ = (std::isfinite(t) && span > 0.0 && t < span) ? g : 0;
   h_ = std::max(t, span / 1048576.0);
-  double cells = 1.0;
+  double cells = 1.0, per_axis[3] = {1.0, 1.0, 1.0};
   for (int k = 0; k < g_; ++k) {
-    gn_[k] = std::floor(spans[k] / h_) + 1.0;
-    cells *= gn_[k];
+    per_axis[k] = std::floor(spans[k] / h_) + 1.0;
+    cells *= per_axis[k];
   }
-  for (int k = g_; k < 3; ++k) gn_[k] = 1.0;
   dense_ = cells <= 4.0 * n + 64.0;
   if (dense_) {
-    for (int k = 0; k < 3; ++k) gcells_[k] = static_cast<int>(gn_[k]);
+    for (int k = 0; k < 3; ++k) gcells_[k] = static_cast<int>(per_axis[k]);
     head_.assign(static_cast<std::size_t>(cells), -1);
   } else {
     unsigned buckets = 16;

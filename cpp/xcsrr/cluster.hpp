@@ -136,15 +136,14 @@ class Clusterer {
   std::vector<double> nnd_;
   std::vector<double> dist_;  // condensed distance matrix (complete, average)
   std::vector<Entry> heap_;
-  // Hash grid of cells of side >= threshold over the first g coordinates.
+  // Grid of cells of side >= threshold over the first g coordinates (array or hashed).
   int g_ = 0;
   double h_ = 1.0;
   double lo_[3] = {0, 0, 0};
   std::vector<int> cell_, head_, next_, prev_;
   unsigned mask_ = 0;
-  bool dense_ = false;        // cells in an array (else hashed)
-  double gn_[3] = {1, 1, 1};  // cells per grid axis
-  int gcells_[3] = {1, 1, 1};
+  bool dense_ = false;         // cells in an array (else hashed)
+  int gcells_[3] = {1, 1, 1};  // cells per grid axis (array cells)
   std::vector<int> gstart_, gcell_, gitem_;  // grid_fill: cell starts, cells, sorted points
   void grid_fill(const double* points, int n, int dim, double t);
   template <class F>
