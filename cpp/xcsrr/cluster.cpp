@@ -236,6 +236,17 @@ void Clusterer::grid_remove(int i) {
   if (next_[i] >= 0) prev_[next_[i]] = prev_[i];
 }
 
+// The 3^g cells around p's cell, as ranges per grid axis (unused axes stay at 0; array
+// cells clipped to the array).
+void Clusterer::grid_around(const double* p, int* lo, int* hi) const {
+  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = 0;
+  for (int k = 0; k < g_; ++k) {
+    const int b = static_cast<int>(std::floor((p[k] - lo_[k]) / h_));
+    lo[k] = dense_ ? std::max(0, b - 1) : b - 1;
+    hi[k] = dense_ ? std::min(gcells_[k] - 1, b + 1) : b + 1;
+  }
+}
+
 // Calls f(j) once for every member of the cells around p.
 template <class F>
 void Clusterer::grid_visit(const double* p, F&& f) const {
@@ -243,17 +254,8 @@ void Clusterer::grid_visit(const double* p, F&& f) const {
     for (int j = head_[0]; j >= 0; j = next_[j]) f(j);
     return;
   }
-  // The 3^g cells around p's cell (unused coordinates stay 0).
-  int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-  for (int k = 0; k < g_; ++k) {
-    const int b = static_cast<int>(std::floor((p[k] - lo_[k]) / h_));
-    lo[k] = b - 1;
-    hi[k] = b + 1;
-    if (dense_) {
-      lo[k] = std::max(0, lo[k]);
-      hi[k] = std::min(gcells_[k] - 1, hi[k]);
-    }
-  }
+  int lo[3], hi[3];
+  grid_around(p, lo, hi);
   int c[3];
   if (dense_) {
     // Exact cells: no test of membership.
@@ -308,12 +310,8 @@ void Clusterer::grid_visit_filled(const double* p, F&& f) const {
     grid_visit(p, f);
     return;
   }
-  int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
-  for (int k = 0; k < g_; ++k) {
-    const int b = static_cast<int>(std::floor((p[k] - lo_[k]) / h_));
-    lo[k] = std::max(0, b - 1);
-    hi[k] = std::min(gcells_[k] - 1, b + 1);
-  }
+  int lo[3], hi[3];
+  grid_around(p, lo, hi);
   for (int c0 = lo[0]; c0 <= hi[0]; ++c0)
     for (int c1 = lo[1]; c1 <= hi[1]; ++c1) {
       const int row = (c0 * gcells_[1] + c1) * gcells_[2];
