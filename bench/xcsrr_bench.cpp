@@ -2,7 +2,7 @@
 // Standalone benchmark: per-step cost of the XCSRR loop (act + reward) on a learned
 // population, and of the simulated plants. Prints one JSON object.
 // Usage: xcsrr_bench [--quick] [--train STEPS] [--fill MAX_STEPS] [--measure STEPS] [--N SIZE]
-//                    [--param NAME=VALUE]
+//                    [--cut-sets K] [--param NAME=VALUE]
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -58,7 +58,58 @@ double pct(std::vector<double>& v, double q) {
 
 // train steps, then (fill > train) more until the population holds N micro-classifiers or
 // fill steps have run in all; the measured steps learn on.
-std::string agent_case(int N, int train, int fill, int measure, const xcsrr::Params& base) {
+// The threshold cut alone on `sets` match sets of the trained agent (fresh inputs): each
+// set cut three times by one reused Clusterer, the fastest kept. Returns JSON fields.
+std::string cut_sets_case(const xcsrr::Agent& agent, xcsrr::Rng& env, int sets) {
+  const int na = agent.n_actions(), d = agent.n_inputs();
+  std::vector<std::vector<double>> pts(sets), wts(sets);
+  std::vector<double> x(d);
+  for (int q = 0; q < sets; ++q) {
+    for (double& v : x) v = env.uniform();
+    for (int s = 0; s < agent.capacity(); ++s) {
+      if (!agent.alive(s)) continue;
+      bool in = true;
+      for (int i = 0; i < d && in; ++i) in = agent.lower(s, i) <= x[i] && x[i] <= agent.upper(s, i);
+      if (!in) continue;
+      // Scaled as the agent scales them (the bench's action bounds are [0, 1]).
+      for (int k = 0; k < na; ++k) {
+        const double lo = agent.action_bounds()(k, 0), hi = agent.action_bounds()(k, 1);
+        pts[q].push_back((agent.action(s, k) - lo) / (hi - lo));
+      }
+      wts[q].push_back(agent.numerosity(s));
+    }
+  }
+  xcsrr::Clusterer c;
+  c.reserve(agent.capacity(), na);
+  std::vector<int> labels(agent.capacity());
+  std::vector<double> best(sets, 1e300);
+  double points = 0, clusters = 0;
+  for (int rep = 0; rep < 3; ++rep)
+    for (int q = 0; q < sets; ++q) {
+      const int n = static_cast<int>(wts[q].size());
+      const auto s = Clock::now();
+      const int k = c.cut(pts[q].data(), n, na, wts[q].data(), agent.params().cluster_threshold,
+                          static_cast<xcsrr::Linkage>(agent.params().linkage), labels.data());
+      best[q] = std::min(best[q], std::chrono::duration<double, std::micro>(Clock::now() - s).count());
+      if (rep == 0) {
+        points += n;
+        clusters += k;
+      }
+    }
+  double mean = 0;
+  for (double v : best) mean += v;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                ", \"cut_sets\": %d, \"cut_mean_points\": %.1f, \"cut_mean_clusters\": %.1f, "
+                "\"cut_median_us\": %.3f, \"cut_mean_us\": %.3f, \"cut_p90_us\": %.3f, "
+                "\"cut_p99_us\": %.3f, \"cut_max_us\": %.3f",
+                sets, points / sets, clusters / sets, pct(best, 0.5), mean / sets, pct(best, 0.9),
+                pct(best, 0.99), pct(best, 1.0));
+  return buf;
+}
+
+std::string agent_case(int N, int train, int fill, int measure, int sets,
+                       const xcsrr::Params& base) {
   xcsrr::Params p = base;
   p.N = N;
   p.gamma = 0.0;
@@ -114,13 +165,18 @@ std::string agent_case(int N, int train, int fill, int measure, const xcsrr::Par
                 clusters / measure, agent.macro_size(), covered / measure, ga / measure,
                 err / measure,
                 static_cast<double>(allocs) / measure);
-  return buf;
+  std::string out = buf;
+  if (sets > 0) {
+    out.pop_back();  // the closing brace
+    out += cut_sets_case(agent, env, sets) + "}";
+  }
+  return out;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  int train = 100000, measure = 20000, fill = 0;
+  int train = 100000, measure = 20000, fill = 0, sets = 0;
   std::vector<int> sizes = {2000, 7000};
   xcsrr::Params base;
   std::string overrides;
@@ -154,6 +210,8 @@ int main(int argc, char** argv) {
       measure = 2000;
     } else if (!std::strcmp(argv[i], "--train") && i + 1 < argc) {
       train = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--cut-sets") && i + 1 < argc) {
+      sets = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--fill") && i + 1 < argc) {
       fill = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--measure") && i + 1 < argc) {
@@ -167,9 +225,10 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: %s [--quick] [--train STEPS] [--fill MAX_STEPS] [--measure STEPS] "
-                   "[--N SIZE] [--param NAME=VALUE]\n"
+                   "[--N SIZE] [--cut-sets K] [--param NAME=VALUE]\n"
                    "  --fill: train on after --train steps until the population holds N\n"
-                   "          micro-classifiers (at most MAX_STEPS training steps in all)\n",
+                   "          micro-classifiers (at most MAX_STEPS training steps in all)\n"
+                   "  --cut-sets: also time the clustering alone on K match sets\n",
                    argv[0]);
       return 2;
     }
@@ -177,7 +236,7 @@ int main(int argc, char** argv) {
   std::printf("{\"benchmark\": \"xcsrr_bench\", \"inputs\": 3, \"actions\": 3, "
               "\"overrides\": {%s}, \"agent\": [\n", overrides.c_str());
   for (std::size_t k = 0; k < sizes.size(); ++k)
-    std::printf("  %s%s\n", agent_case(sizes[k], train, fill, measure, base).c_str(),
+    std::printf("  %s%s\n", agent_case(sizes[k], train, fill, measure, sets, base).c_str(),
                 k + 1 < sizes.size() ? "," : "");
   std::printf("]");
 #ifdef XCSRR_WITH_SIM
