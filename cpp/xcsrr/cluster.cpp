@@ -209,6 +209,12 @@ int Clusterer::grid_coord(double v, int k) const {
   return dense_ ? std::min(gcells_[k] - 1, std::max(0, b)) : b;
 }
 
+// Cell coordinates of p (unused grid axes stay at 0).
+void Clusterer::grid_cell(const double* p, int* c) const {
+  c[0] = c[1] = c[2] = 0;
+  for (int k = 0; k < g_; ++k) c[k] = grid_coord(p[k], k);
+}
+
 // Bucket of a cell: its index in the array, or its hash.
 unsigned Clusterer::grid_bucket(const int* c) const {
   if (dense_)
@@ -218,8 +224,7 @@ unsigned Clusterer::grid_bucket(const int* c) const {
 
 void Clusterer::grid_insert(int i, const double* p) {
   int* c = &cell_[static_cast<std::size_t>(i) * 3];
-  c[0] = c[1] = c[2] = 0;
-  for (int k = 0; k < g_; ++k) c[k] = grid_coord(p[k], k);
+  grid_cell(p, c);
   const unsigned b = grid_bucket(c);
   prev_[i] = -1;
   next_[i] = head_[b];
@@ -289,9 +294,8 @@ void Clusterer::grid_fill(const double* points, int n, int dim, double t) {
   gstart_.assign(cells + 1, 0);
   gcell_.resize(n);
   for (int i = 0; i < n; ++i) {
-    const double* p = points + static_cast<std::size_t>(i) * dim;
-    int c[3] = {0, 0, 0};
-    for (int k = 0; k < g_; ++k) c[k] = grid_coord(p[k], k);
+    int c[3];
+    grid_cell(points + static_cast<std::size_t>(i) * dim, c);
     gcell_[i] = static_cast<int>(grid_bucket(c));
     ++gstart_[gcell_[i] + 1];
   }

@@ -149,6 +149,7 @@ class Clusterer {
   template <class F>
   void grid_visit_filled(const double* p, F&& f) const;
   int grid_coord(double v, int k) const;
+  void grid_cell(const double* p, int* c) const;
   void grid_around(const double* p, int* lo, int* hi) const;
   unsigned grid_bucket(const int* c) const;
   // Union-find and output bookkeeping.
