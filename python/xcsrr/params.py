@@ -53,6 +53,18 @@ def _to_core(name: str, value: Any) -> float:
     return value
 
 
+# The paper's configuration (Table 1 and the readings of its text; docs/algorithm.md).
+TABLE1: Dict[str, Any] = {
+    "N": 7000, "beta": 0.15, "alpha": 0.1, "nu": 5.0, "epsilon_0": 0.2, "gamma": 0.71,
+    "theta_ga": 60.0, "chi": 1.0, "mu": 0.03, "theta_del": 20.0, "p_hash": 0.08,
+    "p_init": 3.0, "epsilon_init": 0.02, "f_init": 0.01, "theta_mna": 25,
+    "ga_trigger": "periodic", "selection": "roulette", "deletion": "paper",
+    "table2": "standard", "mna_mode": "numerosity", "action_weight": "numerosity",
+    "threshold_mode": "fixed", "linkage": "median", "condition": "lower_upper",
+    "ga_subsumption": False, "set_subsumption": False, "action_levels": 0,
+}
+
+
 class Params:
     """XCSRR parameters; defaults are the paper's Table 1.
 
@@ -68,6 +80,14 @@ class Params:
         object.__setattr__(self, "_values", {k: _to_python(k, v)
                                              for k, v in _core.param_defaults().items()})
         self.update(**overrides)
+
+    @classmethod
+    def table1(cls, **overrides: Any) -> "Params":
+        """The paper's literal configuration: Table 1's values and the paper's own
+        readings of what it leaves to the text (GA once every theta_GA steps, roulette
+        parents, its deletion rule; Table 2 with its typos resolved). Keyword overrides
+        are applied on top."""
+        return cls(**TABLE1).update(**overrides)
 
     @staticmethod
     def names() -> list:

@@ -1,0 +1,428 @@
+# SPDX-License-Identifier: MIT
+"""The learning suite: every problem class XCSRR must learn, with fixed seeds, a table
+and a JSON file. Mean and 95% CI over the seeds; trivial baselines beside each score.
+
+    python studies/learning_suite.py [--seeds 5] [--quick] [--only a,b] [--jobs 2]
+                                     [--json out.json] [--table1] [NAME=VALUE ...]
+
+NAME=VALUE overrides a parameter of ``xcsrr.Params()`` on every problem (``--table1``
+starts from ``xcsrr.Params.table1()`` instead). Problems (inputs and actions in [0, 1]):
+
+- sine    1 -> 1, best action 0.5 + 0.4 sin(2 pi x)                 RMS of the exploit action
+- plane   2 -> 1, best action 0.5 + 0.35 (x0 - x1)                  RMS
+- curve   1 -> 2, best action (x, 1 - x^2)                          RMS
+- bandit  2 -> 2, smooth best action, reward 10 (1 - |a - y| / sqrt 2)   MAE
+- bench   3 -> 3, the problem of xcsrr_bench                        regret of 10
+- steps   2 -> 1, piecewise-constant best action (4 x 4 cells)      MAE
+- mux6    the real 6-multiplexer, action read as a bit, reward 1/0  accuracy (and xcsf)
+- corridor  multi-step (gamma > 0): reach x >= 1 by steps of 0.15 (2a - 1)  steps / optimum
+- torso   the experiment's classifier controller at the paper's budget   moment reduction
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import multiprocessing as mp
+import os
+import sys
+import time
+from typing import Any, Callable, Dict, List
+
+import numpy as np
+
+import xcsrr
+
+SEEDS = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+TEST_SEED = 12345  # held-out inputs, the same for every training seed
+
+
+# ---- problems ------------------------------------------------------------------------
+
+def _sine(x):
+    return np.array([0.5 + 0.4 * math.sin(2 * math.pi * x[0])])
+
+
+def _plane(x):
+    return np.array([0.5 + 0.35 * (x[0] - x[1])])
+
+
+def _curve(x):
+    return np.array([x[0], 1.0 - x[0] ** 2])
+
+
+def _bandit(x):
+    return np.array([0.5 + 0.3 * math.sin(2.0 * x[0] + 3.0 * x[1]),
+                     0.5 + 0.3 * math.cos(3.0 * x[0] - x[1])])
+
+
+def _bench(x):
+    return np.array([0.5 + 0.4 * math.sin(3.0 * x[0] + x[1]), x[1] * x[2],
+                     1.0 - 0.5 * (x[0] + x[2])])
+
+
+_LEVELS = np.array([[0.1, 0.9, 0.3, 0.7], [0.6, 0.2, 0.8, 0.4],
+                    [0.9, 0.5, 0.1, 0.3], [0.2, 0.7, 0.6, 0.95]])
+
+
+def _steps(x):
+    i, j = min(3, int(4 * x[0])), min(3, int(4 * x[1]))
+    return np.array([_LEVELS[i, j]])
+
+
+def _mux6(x):
+    return int(x[2 + 2 * (x[0] > 0.5) + (x[1] > 0.5)] > 0.5)
+
+
+# name -> inputs, actions, best action, steps, N, metric
+MAPS: Dict[str, tuple] = {
+    "sine": (1, 1, _sine, 20000, 1000, "rms"),
+    "plane": (2, 1, _plane, 20000, 1000, "rms"),
+    "curve": (1, 2, _curve, 20000, 1000, "rms"),
+    "bandit": (2, 2, _bandit, 100000, 2000, "mae"),
+    "bench": (3, 3, _bench, 100000, 2000, "regret"),
+    "steps": (2, 1, _steps, 50000, 2000, "mae"),
+}
+QUICK_STEPS = {"sine": 10000, "plane": 10000, "curve": 10000, "bandit": 30000,
+               "bench": 30000, "steps": 20000, "mux6": 30000, "corridor": 20000}
+
+
+def _reward_map(a, y):
+    # 10 at the best action, falling linearly with the Euclidean distance (scaled).
+    return 10.0 * max(0.0, 1.0 - float(np.linalg.norm(a - y)) / math.sqrt(len(y)))
+
+
+def _pop_summary(agent, d):
+    pop = agent.population()
+    n = pop["numerosity"].astype(float)
+    width = float((n @ (pop["upper"] - pop["lower"]).clip(0, 1).mean(axis=1)) / n.sum())
+    return {"macro": int(agent._core.macro_size), "micro": int(agent._core.micro_size),
+            "width": width}
+
+
+def _match_summary(agent, X):
+    m = c = 0.0
+    for x in X:
+        agent.act(x, explore=False, learn=False)
+        st = agent._core.last_stats()
+        m += st["match_size"]
+        c += st["clusters"]
+    return m / len(X), c / len(X)
+
+
+def run_map(name: str, seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
+    d, na, best, steps, N, metric = MAPS[name]
+    if quick:
+        steps = QUICK_STEPS[name]
+    agent = xcsrr.XCSRR([[0, 1]] * d, [[0, 1]] * na, params=params, seed=seed, N=N, gamma=0.0)
+    rng = np.random.default_rng(seed + 1000)
+    test = np.random.default_rng(TEST_SEED).uniform(size=(1000, d))
+    target = np.array([best(x) for x in test])
+    ga = 0
+    widths = []
+    t0 = time.perf_counter()
+    for t in range(steps):
+        x = rng.uniform(size=d)
+        a = agent.act(x)
+        agent.reward(_reward_map(a, best(x)), done=True)
+        ga += agent._core.last_stats()["ga_runs"]
+        if (t + 1) % (steps // 10) == 0:
+            widths.append(_pop_summary(agent, d)["width"])
+    wall = time.perf_counter() - t0
+    pred = agent.predict(test)
+    out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
+           "ga_per_step": ga / steps, "width_curve": widths}
+    out.update(_pop_summary(agent, d))
+    out["match"], out["clusters"] = _match_summary(agent, test[:200])
+    err = pred - target
+    const = np.median(target, axis=0) if metric == "mae" else target.mean(axis=0)
+    if metric == "rms":
+        out["score"] = float(np.sqrt(np.mean(err ** 2)))
+        out["baseline"] = float(np.sqrt(np.mean((target - const) ** 2)))
+    elif metric == "mae":
+        out["score"] = float(np.mean(np.abs(err)))
+        out["baseline"] = float(np.mean(np.abs(target - const)))
+    else:
+        out["score"] = float(np.mean([10.0 - _reward_map(p, y) for p, y in zip(pred, target)]))
+        out["baseline"] = float(np.mean([10.0 - _reward_map(const, y) for y in target]))
+    return out
+
+
+def run_mux6(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
+    # One explore trial, then one exploit trial on a fresh input; accuracy over the last
+    # 5% of exploit trials and on 2000 held-out inputs.
+    pairs = QUICK_STEPS["mux6"] if quick else 100000
+    agent = xcsrr.XCSRR([[0, 1]] * 6, [[0, 1]], params=params, seed=seed, N=2000, gamma=0.0)
+    rng = np.random.default_rng(seed + 2000)
+    X = rng.uniform(size=(2 * pairs, 6))
+    hits = []
+    ga = 0
+    t0 = time.perf_counter()
+    for i in range(pairs):
+        x = X[2 * i]
+        a = agent.act(x)
+        agent.reward(1.0 if int(a[0] > 0.5) == _mux6(x) else 0.0, done=True)
+        ga += agent._core.last_stats()["ga_runs"]
+        y = X[2 * i + 1]
+        hits.append(int(agent.act(y, explore=False, learn=False)[0] > 0.5) == _mux6(y))
+    wall = time.perf_counter() - t0
+    test = np.random.default_rng(TEST_SEED).uniform(size=(2000, 6))
+    truth = np.array([_mux6(x) for x in test])
+    acc = float(np.mean((agent.predict(test)[:, 0] > 0.5).astype(int) == truth))
+    out = {"steps": pairs, "seconds": wall, "us_per_step": 1e6 * wall / pairs,
+           "ga_per_step": ga / pairs, "score": acc, "baseline": float(max(truth.mean(),
+                                                                          1 - truth.mean())),
+           "online": float(np.mean(hits[-max(1, pairs // 20):]))}
+    out.update(_pop_summary(agent, 6))
+    out["match"], out["clusters"] = _match_summary(agent, test[:200])
+    out.update(_xcsf_mux6(seed, pairs, X, test, truth))
+    return out
+
+
+def _xcsf_mux6(seed, pairs, X, test, truth) -> Dict[str, Any]:
+    # xcsf 1.5 on the same inputs and trials, single-threaded (its settings mirror Table 1
+    # where both have a parameter; docs/xcsf.md). Absent xcsf: no figures.
+    try:
+        import xcsf
+    except ImportError:
+        return {}
+    xc = xcsf.XCS(
+        x_dim=6, y_dim=1, n_actions=2, omp_num_threads=1, random_state=seed,
+        pop_init=False, pop_size=2000, loss_func="mae", gamma=0.0, p_explore=1.0,
+        e0=0.01, alpha=0.1, nu=5, beta=0.2, delta=0.1, theta_del=20, init_fitness=0.01,
+        init_error=0.0, set_subsumption=False, theta_sub=20,
+        ea={"select_type": "tournament", "theta_ea": 25, "lambda": 2, "p_crossover": 0.8,
+            "err_reduc": 1.0, "fit_reduc": 0.1, "subsumption": True, "pred_reset": False},
+        condition={"type": "hyperrectangle_csr",
+                   "args": {"min": 0.0, "max": 1.0, "spread_min": 0.1, "eta": 0.0,
+                            "sam": False, "p_mu": 0.04, "mu": 0.1}},
+        prediction={"type": "constant"}, action={"type": "integer"})
+    t0 = time.perf_counter()
+    for i in range(pairs):
+        x = np.ascontiguousarray(X[2 * i])
+        xc.init_trial()
+        xc.init_step()
+        act = xc.decision(x, True)
+        xc.update(1.0 if act == _mux6(x) else 0.0, True)
+        xc.end_step()
+        xc.end_trial()
+        y = np.ascontiguousarray(X[2 * i + 1])
+        xc.init_trial()
+        xc.init_step()
+        xc.decision(y, False)
+        xc.end_step()
+        xc.end_trial()
+    wall = time.perf_counter() - t0
+    acts = []
+    for x in test:
+        xc.init_trial()
+        xc.init_step()
+        acts.append(xc.decision(np.ascontiguousarray(x), False))
+        xc.end_step()
+        xc.end_trial()
+    return {"xcsf_score": float(np.mean(np.array(acts) == truth)), "xcsf_seconds": wall,
+            "xcsf_us_per_step": 1e6 * wall / pairs}
+
+
+STEP = 0.15      # corridor: x += STEP (2a - 1), goal at x >= 1
+MAX_STEPS = 60   # per episode
+GOAL_REWARD = 10.0
+
+
+def _corridor_optimum(x0):
+    return math.ceil((1.0 - x0) / STEP - 1e-12)
+
+
+def _corridor_test(agent, starts):
+    total = 0
+    for x0 in starts:
+        x, n = x0, 0
+        while x < 1.0 and n < MAX_STEPS:
+            a = agent.act([x], explore=False, learn=False)[0]
+            x = min(1.0, max(0.0, x + STEP * (2 * a - 1)))
+            n += 1
+        total += n
+    return total / len(starts)
+
+
+def run_corridor(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
+    # Episodes from x0 ~ U[0, 0.3]; reward 10 at the goal, 0 elsewhere; gamma > 0.
+    steps = QUICK_STEPS["corridor"] if quick else 50000
+    g = params.gamma if params.gamma > 0 else 0.71
+    agent = xcsrr.XCSRR([[0, 1]], [[0, 1]], params=params, seed=seed, N=1000, gamma=g)
+    rng = np.random.default_rng(seed + 3000)
+    starts = np.linspace(0.0, 0.3, 16)
+    opt = float(np.mean([_corridor_optimum(s) for s in starts]))
+    curve = []
+    t, ga = 0, 0
+    t0 = time.perf_counter()
+    while t < steps:
+        x, n = rng.uniform(0, 0.3), 0
+        while True:
+            a = agent.act([x])[0]
+            x = min(1.0, max(0.0, x + STEP * (2 * a - 1)))
+            n += 1
+            t += 1
+            done = x >= 1.0
+            agent.reward(GOAL_REWARD if done else 0.0, done=done or n >= MAX_STEPS)
+            ga += agent._core.last_stats()["ga_runs"]
+            if t % (steps // 10) == 0:
+                curve.append(_corridor_test(agent, starts) / opt)
+            if done or n >= MAX_STEPS or t >= steps:
+                break
+    wall = time.perf_counter() - t0
+    out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
+           "ga_per_step": ga / steps, "score": _corridor_test(agent, starts) / opt,
+           "baseline": MAX_STEPS / opt, "curve": curve,
+           "worst_late": float(max(curve[len(curve) // 2:]))}
+    out.update(_pop_summary(agent, 1))
+    out["match"], out["clusters"] = _match_summary(agent, np.linspace(0, 1, 50)[:, None])
+    return out
+
+
+def run_torso(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
+    # The experiment's xcsrr controller, headline setting, paper's budget (165 s online),
+    # on the experiment's held-out test sequences; baseline: the locked torso.
+    from xcsrr import experiment as ex
+    cfg = ex.default_config()  # the full protocol even in --quick: a run takes ~1 s
+    overrides = {k: v for k, v in params.to_dict().items() if v != xcsrr.Params()._values[k]}
+    cfg["controller_options"] = {"xcsrr": {"params": overrides}} if overrides else {}
+    p = ex.plan(cfg, ["locked", "xcsrr"])["headline"]
+    t0 = time.perf_counter()
+    spec = p["learn"]["xcsrr"][0]
+    spec = dict(spec, seed=int(seed), extras=False, curve_steps=0)
+    r = ex.run_task(spec)
+    locked = ex.run_task(dict(p["fixed"]["locked"], extras=False, curve_steps=0))
+    ms = [t["ms"]["moment_x"] for t in r["test"]]
+    ms_l = [t["ms"]["moment_x"] for t in locked["test"]]
+    return {"steps": spec["train_steps"], "seconds": time.perf_counter() - t0,
+            "score": ex._reduction(ms, ms_l), "baseline": 0.0}
+
+
+PROBLEMS: Dict[str, Callable] = {n: (lambda n: lambda s, p, q: run_map(n, s, p, q))(n)
+                                 for n in MAPS}
+PROBLEMS.update(mux6=run_mux6, corridor=run_corridor, torso=run_torso)
+# What a score means and which way is better.
+METRIC = {"sine": ("RMS", -1), "plane": ("RMS", -1), "curve": ("RMS", -1),
+          "bandit": ("MAE", -1), "bench": ("regret", -1), "steps": ("MAE", -1),
+          "mux6": ("accuracy", 1), "corridor": ("steps/optimum", -1),
+          "torso": ("moment reduction", 1)}
+GOALS = {"sine": 0.02, "bandit": 0.03, "bench": 0.5, "mux6": 0.99, "corridor": 1.10,
+         "torso": 0.60}
+
+
+# ---- running and summarising ---------------------------------------------------------
+
+def _job(args):
+    name, seed, values, quick = args
+    params = xcsrr.Params(**values)
+    return name, seed, PROBLEMS[name](seed, params, quick)
+
+
+def ci95(v: List[float]) -> Dict[str, Any]:
+    a = np.asarray(v, float)
+    if a.size < 2:
+        return {"mean": float(a.mean()), "ci95": None, "n": int(a.size)}
+    from scipy.special import stdtrit
+    h = float(stdtrit(a.size - 1, 0.975)) * float(a.std(ddof=1)) / math.sqrt(a.size)
+    return {"mean": float(a.mean()), "ci95": [float(a.mean() - h), float(a.mean() + h)],
+            "n": int(a.size)}
+
+
+def summarise(results: Dict[str, List[Dict[str, Any]]]) -> Dict[str, Any]:
+    out = {}
+    for name, runs in results.items():
+        s = {k: ci95([r[k] for r in runs]) for k in runs[0]
+             if isinstance(runs[0][k], (int, float)) and not isinstance(runs[0][k], bool)}
+        s["metric"], s["better"] = METRIC[name]
+        s["goal"] = GOALS.get(name)
+        s["per_seed"] = [r["score"] for r in runs]
+        out[name] = s
+    return out
+
+
+def table(summary: Dict[str, Any]) -> str:
+    def f(s, k, fmt="{:.3f}"):
+        if k not in s:
+            return ""
+        m = fmt.format(s[k]["mean"])
+        ci = s[k]["ci95"]
+        return m if ci is None or k != "score" else f"{m} [{fmt.format(ci[0])}, {fmt.format(ci[1])}]"
+
+    rows = ["| problem | metric | score [95% CI] | goal | trivial baseline | xcsf | steps | "
+            "s/run | us/step | [M] | clusters | macro | width | GA/step |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, s in summary.items():
+        rows.append(" | ".join([
+            f"| {name}", s["metric"], f(s, "score"),
+            "" if s["goal"] is None else f"{'<=' if s['better'] < 0 else '>='} {s['goal']}",
+            f(s, "baseline"), f(s, "xcsf_score"), f(s, "steps", "{:.0f}"),
+            f(s, "seconds", "{:.1f}"), f(s, "us_per_step", "{:.0f}"), f(s, "match", "{:.0f}"),
+            f(s, "clusters", "{:.1f}"), f(s, "macro", "{:.0f}"), f(s, "width", "{:.2f}"),
+            f(s, "ga_per_step", "{:.3f}")]) + " |")
+    return "\n".join(rows)
+
+
+def parse_value(v: str) -> Any:
+    for conv in (int, float):
+        try:
+            return conv(v)
+        except ValueError:
+            pass
+    if v in ("true", "false", "True", "False"):
+        return v.lower() == "true"
+    return v
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--quick", action="store_true", help="reduced budgets")
+    ap.add_argument("--only", default="", help="comma-separated problems")
+    ap.add_argument("--skip", default="", help="comma-separated problems to leave out")
+    ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1))
+    ap.add_argument("--json", default="", help="write the results here")
+    ap.add_argument("--table1", action="store_true", help="start from Params.table1()")
+    ap.add_argument("overrides", nargs="*", help="NAME=VALUE parameter overrides")
+    a = ap.parse_args(argv)
+    if not 1 <= a.seeds <= len(SEEDS):
+        ap.error(f"--seeds must be in [1, {len(SEEDS)}]")
+    names = [n for n in (a.only.split(",") if a.only else PROBLEMS) if n]
+    bad = [n for n in names if n not in PROBLEMS]
+    if bad:
+        ap.error(f"unknown problems: {', '.join(bad)}")
+    names = [n for n in names if n not in a.skip.split(",")]
+    base = xcsrr.Params.table1() if a.table1 else xcsrr.Params()
+    try:
+        base.update(**dict(kv.split("=", 1) and (kv.split("=", 1)[0],
+                                                 parse_value(kv.split("=", 1)[1]))
+                           for kv in a.overrides))
+    except (ValueError, TypeError) as exc:
+        ap.error(str(exc))
+    values = base.to_dict()
+    jobs = [(n, s, values, a.quick) for n in names for s in SEEDS[:a.seeds]]
+    results: Dict[str, List[Dict[str, Any]]] = {n: [] for n in names}
+    t0 = time.perf_counter()
+    ctx = mp.get_context("fork")
+    with ctx.Pool(max(1, a.jobs)) as pool:
+        for name, seed, r in pool.imap_unordered(_job, jobs):
+            results[name].append(dict(r, seed=seed))
+            print(f"{name} seed {seed}: {METRIC[name][0]} {r['score']:.4f} "
+                  f"({r['seconds']:.1f} s)", file=sys.stderr, flush=True)
+    for n in names:
+        results[n].sort(key=lambda r: r["seed"])
+    summary = summarise(results)
+    print(table(summary))
+    print(f"\n{a.seeds} seeds, {'quick' if a.quick else 'full'} budgets, "
+          f"{time.perf_counter() - t0:.0f} s wall on {a.jobs} processes", file=sys.stderr)
+    if a.json:
+        doc = {"params": values, "quick": a.quick, "seeds": SEEDS[:a.seeds],
+               "summary": summary, "runs": results}
+        with open(a.json, "w") as fh:
+            json.dump(doc, fh, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
