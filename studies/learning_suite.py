@@ -22,6 +22,7 @@ starts from ``xcsrr.Params.table1()`` instead). Problems (inputs and actions in 
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import multiprocessing as mp
@@ -31,7 +32,6 @@ import time
 from typing import Any, Callable, Dict, List
 
 import numpy as np
-
 import xcsrr
 
 SEEDS = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
@@ -111,10 +111,10 @@ def _match_summary(agent, X):
     return m / len(X), c / len(X)
 
 
-def run_map(name: str, seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
-    d, na, best, steps, N, metric = MAPS[name]
-    if quick:
-        steps = QUICK_STEPS[name]
+def run_map(name: str, seed: int, params: xcsrr.Params, quick: bool,
+            steps: int = 0) -> Dict[str, Any]:
+    d, na, best, full, N, metric = MAPS[name]
+    steps = steps or (QUICK_STEPS[name] if quick else full)
     agent = xcsrr.XCSRR([[0, 1]] * d, [[0, 1]] * na, params=params, seed=seed, N=N, gamma=0.0)
     rng = np.random.default_rng(seed + 1000)
     test = np.random.default_rng(TEST_SEED).uniform(size=(1000, d))
@@ -300,8 +300,7 @@ def run_torso(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
             "score": ex._reduction(ms, ms_l), "baseline": 0.0}
 
 
-PROBLEMS: Dict[str, Callable] = {n: (lambda n: lambda s, p, q: run_map(n, s, p, q))(n)
-                                 for n in MAPS}
+PROBLEMS: Dict[str, Callable] = {n: functools.partial(run_map, n) for n in MAPS}
 PROBLEMS.update(mux6=run_mux6, corridor=run_corridor, torso=run_torso)
 # What a score means and which way is better.
 METRIC = {"sine": ("RMS", -1), "plane": ("RMS", -1), "curve": ("RMS", -1),
@@ -348,7 +347,9 @@ def table(summary: Dict[str, Any]) -> str:
             return ""
         m = fmt.format(s[k]["mean"])
         ci = s[k]["ci95"]
-        return m if ci is None or k != "score" else f"{m} [{fmt.format(ci[0])}, {fmt.format(ci[1])}]"
+        if ci is None or k != "score":
+            return m
+        return f"{m} [{fmt.format(ci[0])}, {fmt.format(ci[1])}]"
 
     rows = ["| problem | metric | score [95% CI] | goal | trivial baseline | xcsf | steps | "
             "s/run | us/step | [M] | clusters | macro | width | GA/step |",

@@ -188,7 +188,8 @@ def test_covering_dont_care():
 
 
 def test_covering_cluster_mode_terminates_and_spreads():
-    ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], theta_mna=25, mna_mode="clusters",
+    ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], theta_mna=25, mna_mode="clusters", action_update="none",
+                     exploration="roulette", action_noise=0.0,
                      cluster_threshold=0.05, max_cover=8, seed=4)
     ag.act([0.5])
     assert ag.stats()["covered"] <= 8

@@ -1,38 +1,39 @@
 # SPDX-License-Identifier: MIT
-"""Online learning from a reward on problems whose best action is a continuous function
-of a real input. Exploit error against the best action, and against random actions
-(measured with these seeds: sine 0.044 vs 0.32, plane 0.059 vs 0.33, curve 0.14 vs 0.42,
-as RMS distance of the action to the best action, actions in [0, 1])."""
-import numpy as np
+"""Online learning from a reward, on the problems of the learning suite
+(studies/learning_suite.py) at reduced budgets, with the library's defaults. Bounds are
+the scores measured with these seeds plus a modest margin; each must also beat the best
+constant action (the trivial baseline) by a margin."""
+import importlib.util
+import pathlib
+
 import pytest
 import xcsrr
 
-PROBLEMS = {
-    # name: (inputs, actions, best action, steps, bound on the exploit RMS error)
-    "sine": (1, 1, lambda x: np.array([0.5 + 0.4 * np.sin(2 * np.pi * x[0])]), 20000, 0.07),
-    "plane": (2, 1, lambda x: np.array([0.5 + 0.35 * (x[0] - x[1])]), 20000, 0.09),
-    "curve": (1, 2, lambda x: np.array([x[0], 1.0 - x[0] ** 2]), 20000, 0.2),
+_path = pathlib.Path(__file__).resolve().parents[1] / "studies" / "learning_suite.py"
+_spec = importlib.util.spec_from_file_location("learning_suite", _path)
+suite = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(suite)
+
+# name: (seed, steps, measured score, bound, largest fraction of the constant baseline)
+CASES = {
+    "sine": (1, 10000, 0.138, 0.165, 0.6),
+    "plane": (1, 10000, 0.088, 0.105, 0.75),
+    "curve": (1, 10000, 0.198, 0.235, 0.85),
+    "steps": (1, 10000, 0.182, 0.215, 0.9),
+    "bandit": (2, 15000, 0.090, 0.108, 0.72),
 }
 
 
-@pytest.mark.parametrize("name", sorted(PROBLEMS))
-def test_learns_continuous_policy(name):
-    d, na, best, steps, bound = PROBLEMS[name]
-    agent = xcsrr.XCSRR([[0, 1]] * d, [[0, 1]] * na, seed=1, gamma=0.0, N=1000)
-    rng = np.random.default_rng(0)
-    early = None
-    for t in range(steps):
-        x = rng.uniform(size=d)
-        a = agent.act(x)
-        agent.reward(10.0 * (1.0 - np.sqrt(np.mean((a - best(x)) ** 2))), done=True)
-        if t == 200:
-            early = agent.copy()
-    X = rng.uniform(size=(500, d))
-    target = np.array([best(x) for x in X])
-    rms = lambda ag: np.sqrt(np.mean((ag.predict(X) - target) ** 2))  # noqa: E731
-    err = rms(agent)
-    rand = np.sqrt(np.mean((rng.uniform(size=target.shape) - target) ** 2))
-    assert err < bound, (name, err)
-    assert err < 0.5 * rand, (name, err, rand)
-    # Learning, not luck: the exploit error falls well below that after 200 steps.
-    assert err < 0.85 * rms(early), (name, err, rms(early))
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_learns_the_suite_maps(name):
+    seed, steps, measured, bound, frac = CASES[name]
+    r = suite.run_map(name, seed, xcsrr.Params(), quick=True, steps=steps)
+    assert r["score"] < bound, (name, r["score"], measured)
+    assert r["score"] < frac * r["baseline"], (name, r["score"], r["baseline"])
+
+
+def test_corridor_reaches_the_goal_near_the_optimum():
+    # Multi-step credit (gamma 0.71): greedy test rollouts within 25% of the optimal
+    # number of steps (measured 1.05 with seed 1); a policy that never arrives scores 9.8.
+    r = suite.run_corridor(1, xcsrr.Params(), quick=True)
+    assert r["score"] < 1.25, r

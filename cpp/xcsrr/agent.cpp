@@ -67,6 +67,11 @@ void Agent::allocate() {
   pa_fsum_.reserve(cap_);
   A_.reserve(cap_);
   applied_.assign(na_, 0.0);
+  prev_applied_.assign(na_, 0.0);
+  cur_applied_.assign(na_, 0.0);
+  pre_pred_.reserve(cap_);
+  for (auto* v : {&prev_M_, &cur_M_}) v->reserve(cap_);
+  for (auto* v : {&prev_M_gen_, &cur_M_gen_}) v->reserve(cap_);
   x_.assign(d_, 0.0);
   mbuf_.assign(cap_, 0);
   clusterer_.reserve(cap_, na_);
@@ -106,6 +111,8 @@ void Agent::clear() {
   prev_gen_.clear();
   cur_.clear();
   cur_gen_.clear();
+  for (auto* v : {&prev_M_, &cur_M_}) v->clear();
+  for (auto* v : {&prev_M_gen_, &cur_M_gen_}) v->clear();
   has_prev_ = has_cur_ = prev_rewarded_ = false;
   M_.clear();
   A_.clear();
@@ -438,7 +445,10 @@ void Agent::build_prediction_array() {
 
 int Agent::select_cluster(bool explore, Rng& rng) {
   if (nclusters_ == 1) return 0;
-  if (explore) {
+  const auto mode = static_cast<Exploration>(p_.exploration);
+  if (explore && mode == Exploration::Epsilon && rng.uniform() < p_.epsilon)
+    return static_cast<int>(rng.below(nclusters_));
+  if (explore && mode == Exploration::Roulette) {
     // Roulette wheel on the prediction array (negative entries count as zero).
     double total = 0.0;
     for (int c = 0; c < nclusters_; ++c) total += std::max(0.0, pa_[c]);
@@ -510,6 +520,14 @@ const double* Agent::act(const double* xin, bool explore, bool learn) {
   build_prediction_array();
   const int c = select_cluster(explore, learn ? rng_ : test_rng_);
   apply_action(c);
+  if (explore && p_.action_noise > 0.0 && p_.action_levels < 2) {
+    // Exploration around the chosen cluster's action, clipped to the bounds.
+    Rng& r = learn ? rng_ : test_rng_;
+    for (int k = 0; k < na_; ++k) {
+      const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
+      applied_[k] = std::min(Ub, std::max(Lb, applied_[k] + r.normal() * p_.action_noise * (Ub - Lb)));
+    }
+  }
   last_.match_size = static_cast<int>(M_.size());
   for (int s : M_) last_.match_numerosity += num_[s];
   last_.clusters = nclusters_;
@@ -521,12 +539,18 @@ const double* Agent::act(const double* xin, bool explore, bool learn) {
   cur_gen_.resize(cur_.size());
   for (std::size_t i = 0; i < cur_.size(); ++i) cur_gen_[i] = gen_[cur_[i]];
   has_cur_ = true;
+  std::copy(applied_.begin(), applied_.end(), cur_applied_.begin());
+  if (static_cast<FitnessNiche>(p_.fitness_niche) == FitnessNiche::MatchSet) {
+    cur_M_.assign(M_.begin(), M_.end());
+    cur_M_gen_.resize(cur_M_.size());
+    for (std::size_t i = 0; i < cur_M_.size(); ++i) cur_M_gen_[i] = gen_[cur_M_[i]];
+  }
   // Multi-step credit of the previous action set: P = r_{-1} + gamma max PA.
   if (has_prev_) {
     double mx = pa_[0];
     for (int k = 1; k < nclusters_; ++k) mx = std::max(mx, pa_[k]);
     filter_valid(prev_, prev_gen_);
-    credit(prev_, prev_reward_ + p_.gamma * mx);
+    credit(prev_, prev_reward_ + p_.gamma * mx, prev_applied_, prev_M_, prev_M_gen_);
     has_prev_ = false;
     prev_.clear();
     prev_gen_.clear();
@@ -539,7 +563,7 @@ void Agent::reward(double r, bool done) {
   if (!std::isfinite(r)) throw std::invalid_argument("reward must be finite");
   filter_valid(cur_, cur_gen_);
   if (done || p_.gamma == 0.0) {
-    credit(cur_, r);
+    credit(cur_, r, cur_applied_, cur_M_, cur_M_gen_);
     has_prev_ = false;
     prev_.clear();
     prev_gen_.clear();
@@ -548,6 +572,9 @@ void Agent::reward(double r, bool done) {
     prev_gen_.resize(prev_.size());
     for (std::size_t i = 0; i < prev_.size(); ++i) prev_gen_[i] = gen_[prev_[i]];
     prev_reward_ = r;
+    prev_applied_ = cur_applied_;
+    prev_M_.assign(cur_M_.begin(), cur_M_.end());
+    prev_M_gen_.assign(cur_M_gen_.begin(), cur_M_gen_.end());
     has_prev_ = true;
   }
   has_cur_ = false;
@@ -564,14 +591,32 @@ void Agent::predict(const double* X, int n, double* out) {
 
 // ---- credit: update, subsumption, GA -----------------------------------------------
 
-void Agent::credit(std::vector<int>& set, double payoff) {
+void Agent::credit(std::vector<int>& set, double payoff, const std::vector<double>& applied,
+                   std::vector<int>& niche, const std::vector<std::uint32_t>& niche_gen) {
   if (set.empty()) return;
-  update_set(set, payoff);
+  const bool by_match = static_cast<FitnessNiche>(p_.fitness_niche) == FitnessNiche::MatchSet;
+  if (by_match) filter_valid(niche, niche_gen);
+  // Discrete actions (XCSR) stay on their levels: no action update.
+  const bool cacla = static_cast<ActionUpdate>(p_.action_update) == ActionUpdate::Cacla &&
+                     p_.action_levels < 2;
+  if (cacla) {
+    pre_pred_.resize(set.size());
+    for (std::size_t j = 0; j < set.size(); ++j) pre_pred_[j] = pred_[set[j]];
+  }
+  update_set(set, payoff, by_match ? niche : set);
+  if (cacla) move_actions(set, payoff, applied);
   if (p_.set_subsumption) do_action_set_subsumption(set);
   run_ga(set);
 }
 
-void Agent::update_set(const std::vector<int>& set, double P) {
+double Agent::accuracy(int s) const {
+  if (err_[s] < p_.epsilon_0) return 1.0;
+  if (static_cast<Table2>(p_.table2) == Table2::Paper)
+    return p_.beta * std::pow(err_[s] / p_.epsilon_0, -p_.gamma);
+  return p_.alpha * std::pow(err_[s] / p_.epsilon_0, -p_.nu);
+}
+
+void Agent::update_set(const std::vector<int>& set, double P, const std::vector<int>& niche) {
   const bool paper = static_cast<Table2>(p_.table2) == Table2::Paper;
   double ns = 0.0;
   for (int s : set) ns += num_[s];
@@ -585,24 +630,40 @@ void Agent::update_set(const std::vector<int>& set, double P) {
     err_[s] += lr * (dev - err_[s]);
     as_[s] += lr * (ns - as_[s]);
   }
-  // Accuracy and fitness sharing (no MAM for fitness).
+  // Accuracy and fitness sharing (no MAM for fitness), over the set or its match set.
   double ksum = 0.0;
   scratch_.resize(set.size());
   for (std::size_t j = 0; j < set.size(); ++j) {
     const int s = set[j];
-    double k;
-    if (err_[s] < p_.epsilon_0)
-      k = 1.0;
-    else if (paper)
-      k = p_.beta * std::pow(err_[s] / p_.epsilon_0, -p_.gamma);
-    else
-      k = p_.alpha * std::pow(err_[s] / p_.epsilon_0, -p_.nu);
+    const double k = accuracy(s);
     scratch_[j] = paper ? k : k * num_[s];
-    ksum += scratch_[j];
+    if (&niche == &set) ksum += scratch_[j];
   }
+  if (&niche != &set)
+    for (int s : niche) ksum += paper ? accuracy(s) : accuracy(s) * num_[s];
+  // Accuracies that all underflow to 0 share equally (fitness stays finite).
+  const bool flat = !(ksum > 0.0);
   for (std::size_t j = 0; j < set.size(); ++j) {
     const int s = set[j];
-    fit_[s] += p_.beta * (scratch_[j] / ksum - fit_[s]);
+    const double share = flat ? 1.0 / static_cast<double>(set.size()) : scratch_[j] / ksum;
+    fit_[s] += p_.beta * (share - fit_[s]);
+  }
+}
+
+void Agent::move_actions(const std::vector<int>& set, double payoff,
+                         const std::vector<double>& applied) {
+  // CACLA: a rule whose prediction the payoff beat moves its action toward the applied
+  // one (re-indexed, since the gene index hashes actions).
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    const int s = set[j];
+    if (!(payoff > pre_pred_[j])) continue;
+    index_remove(s);
+    for (int k = 0; k < na_; ++k) {
+      double& a = act_[s * na_ + k];
+      a += p_.beta_action * (applied[k] - a);
+      a = std::min(act_b_(k, 1), std::max(act_b_(k, 0), a));
+    }
+    index_add(s);
   }
 }
 

@@ -107,7 +107,8 @@ class Agent {
   void build_prediction_array();
   int select_cluster(bool explore, Rng& rng);
   void apply_action(int cluster);
-  void update_set(const std::vector<int>& set, double payoff);
+  void update_set(const std::vector<int>& set, double payoff, const std::vector<int>& niche);
+  double accuracy(int slot) const;
   void run_ga(std::vector<int>& set);
   void do_action_set_subsumption(std::vector<int>& set);
   int alloc_slot();
@@ -121,7 +122,10 @@ class Agent {
   bool more_general(int gen, int spec) const;
   bool could_subsume(int slot) const;
   bool same_action(int a, int b) const;
-  void credit(std::vector<int>& set, double payoff);
+  void credit(std::vector<int>& set, double payoff, const std::vector<double>& applied,
+              std::vector<int>& niche, const std::vector<std::uint32_t>& niche_gen);
+  void move_actions(const std::vector<int>& set, double payoff,
+                    const std::vector<double>& applied);
   void remove_micro(int slot);
   void filter_valid(std::vector<int>& set, const std::vector<std::uint32_t>& gens);
   double scaled_action_distance(int a, int b) const;
@@ -173,6 +177,12 @@ class Agent {
   // Pending multi-step credit: previous action set with slot generations.
   std::vector<int> prev_;
   std::vector<std::uint32_t> prev_gen_;
+  std::vector<double> prev_applied_;  // the action applied for prev_ / cur_
+  std::vector<double> cur_applied_;
+  std::vector<double> pre_pred_;      // predictions of a credited set before its update
+  // The match sets of prev_ / cur_ (FitnessNiche::MatchSet), with slot generations.
+  std::vector<int> prev_M_, cur_M_;
+  std::vector<std::uint32_t> prev_M_gen_, cur_M_gen_;
   double prev_reward_ = 0.0;
   bool has_prev_ = false;
   bool prev_rewarded_ = false;

@@ -23,7 +23,9 @@ void visit(P& p, F&& f) {
   f("adaptive_k", p.adaptive_k); f("action_levels", p.action_levels);
   f("action_weight", p.action_weight); f("mna_mode", p.mna_mode); f("max_cover", p.max_cover);
   f("deletion", p.deletion); f("selection", p.selection); f("ga_trigger", p.ga_trigger);
-  f("table2", p.table2);
+  f("table2", p.table2); f("exploration", p.exploration); f("epsilon", p.epsilon);
+  f("action_noise", p.action_noise); f("action_update", p.action_update);
+  f("beta_action", p.beta_action); f("fitness_niche", p.fitness_niche);
 }
 
 [[noreturn]] void bad(const std::string& name, const std::string& why) {
@@ -78,6 +80,21 @@ const std::vector<ParamSpec>& param_specs() {
        {"timestamp", "periodic"}},
       {"table2", K::Choice, "update formulas: standard XCS or Table 2 as printed",
        {"standard", "paper"}},
+      {"exploration", K::Choice,
+       "explore steps: roulette on the prediction array (paper), the best cluster, or a "
+       "random cluster with probability epsilon", {"roulette", "greedy", "epsilon"}},
+      {"epsilon", K::Real, "exploration=epsilon: probability of a uniformly random cluster", {}},
+      {"action_noise", K::Real,
+       "explore steps: standard deviation of Gaussian noise on the applied action, as a "
+       "fraction of each action range (0: none; never with action_levels >= 2)", {}},
+      {"action_update", K::Choice,
+       "credit moves the credited rules' actions toward the applied action when the payoff "
+       "beats their prediction (cacla) or leaves them (none, the paper); discrete actions "
+       "(action_levels >= 2) are never moved", {"none", "cacla"}},
+      {"beta_action", K::Real, "action_update=cacla: step toward the applied action", {}},
+      {"fitness_niche", K::Choice,
+       "the set over which relative accuracy is shared: the credited action set (XCS) or "
+       "the match set it came from", {"action_set", "match_set"}},
   };
   return specs;
 }
@@ -161,6 +178,9 @@ void Params::validate() const {
   positive("adaptive_k", adaptive_k);
   if (action_levels < 0 || action_levels == 1 || action_levels > 1000000)
     bad("action_levels", "must be 0 or in [2, 1000000], got " + std::to_string(action_levels));
+  in_closed("epsilon", epsilon, 0.0, 1.0);
+  in_closed("action_noise", action_noise, 0.0, 1.0);
+  in_open_closed("beta_action", beta_action, 0.0, 1.0);
   if (max_cover < 1 || max_cover > 100000) bad("max_cover", "must be in [1, 100000], got " + std::to_string(max_cover));
   for (const auto& s : param_specs()) {
     if (s.kind != ParamKind::Choice) continue;

@@ -13,13 +13,25 @@ enum class Deletion { Xcs = 0, Paper = 1 };
 enum class Selection { Roulette = 0, Tournament = 1 };
 enum class GaTrigger { Timestamp = 0, Periodic = 1 };
 enum class Table2 { Standard = 0, Paper = 1 };
+// How an explore step picks a cluster: roulette on the prediction array (the paper),
+// the best one (greedy), or a uniformly random one with probability epsilon.
+enum class Exploration { Roulette = 0, Greedy = 1, Epsilon = 2 };
+// How credit moves the actions of the credited rules: not at all (the paper), or toward
+// the applied action when the payoff beat the rule's prediction (continuous actor-critic
+// learning automaton, CACLA).
+enum class ActionUpdate { None = 0, Cacla = 1 };
+// The niche of fitness sharing: the credited action set (XCS), or the whole match set it
+// came from (accuracy then competes across the clusters of [M]).
+enum class FitnessNiche { ActionSet = 0, MatchSet = 1 };
 enum class Threshold { Fixed = 0, Adaptive = 1 };
 // Weights of the applied mean action of a cluster (Eq. 2): numerosity (the paper, for
 // macro-classifiers) or fitness (accurate rules dominate the applied action).
 enum class ActionWeight { Numerosity = 0, Fitness = 1 };
 
-// Every parameter, with its default. The defaults are the paper's Table 1 where it gives
-// one; this struct is the single source of defaults for C++ and Python.
+// Every parameter, with its default: Table 1's values, and for what the paper leaves open
+// the settings that do best across the learning suite (docs/algorithm.md lists every
+// departure from the paper with its figures). This struct is the single source of
+// defaults for C++ and Python; Python's Params.table1() is the paper's configuration.
 struct Params {
   // Table 1
   int N = 7000;               // population bound (micro-classifiers)
@@ -52,7 +64,7 @@ struct Params {
   int linkage = 0;            // Linkage::Median
   int threshold_mode = static_cast<int>(Threshold::Fixed);
   double adaptive_k = 1.0;    // adaptive threshold scale
-  int action_weight = static_cast<int>(ActionWeight::Numerosity);
+  int action_weight = static_cast<int>(ActionWeight::Fitness);   // suite; paper: numerosity
   int action_levels = 0;      // 0: real actions; k >= 2: k levels per dimension (XCSR)
   // Variants
   int mna_mode = static_cast<int>(MnaMode::Numerosity);
@@ -61,6 +73,12 @@ struct Params {
   int selection = static_cast<int>(Selection::Roulette);
   int ga_trigger = static_cast<int>(GaTrigger::Timestamp);
   int table2 = static_cast<int>(Table2::Standard);
+  int exploration = static_cast<int>(Exploration::Greedy);   // suite; paper: roulette
+  double epsilon = 0.1;       // Exploration::Epsilon: probability of a random cluster
+  double action_noise = 0.02; // explore steps: Gaussian noise on the applied action (range)
+  int action_update = static_cast<int>(ActionUpdate::Cacla);  // suite; paper: none
+  double beta_action = 0.15;  // ActionUpdate::Cacla: step toward the applied action
+  int fitness_niche = static_cast<int>(FitnessNiche::ActionSet);
 
   // Throws std::invalid_argument naming the first bad parameter.
   void validate() const;

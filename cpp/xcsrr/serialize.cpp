@@ -14,7 +14,7 @@ namespace xcsrr {
 namespace {
 
 constexpr char kMagic[8] = {'X', 'C', 'S', 'R', 'R', 'A', 'G', '\0'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
 
 std::uint32_t crc32(const unsigned char* data, std::size_t n) {
   static const auto table = [] {
@@ -157,6 +157,17 @@ std::string Agent::serialize() const {
     w.i32(cur_[i]);
     w.u32(cur_gen_[i]);
   }
+  for (double v : prev_applied_) w.f64(v);
+  for (double v : cur_applied_) w.f64(v);
+  for (const auto* pr : {&prev_M_, &cur_M_}) {
+    const auto& set = *pr;
+    const auto& gens = pr == &prev_M_ ? prev_M_gen_ : cur_M_gen_;
+    w.u32(static_cast<std::uint32_t>(set.size()));
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      w.i32(set[i]);
+      w.u32(gens[i]);
+    }
+  }
   const std::string& payload = w.bytes();
   Writer h;
   for (char c : kMagic) h.u8(static_cast<std::uint8_t>(c));
@@ -290,6 +301,13 @@ Agent Agent::deserialize(const std::string& bytes) {
   read_set(a.prev_, a.prev_gen_);
   a.has_cur_ = r.u8() != 0;
   read_set(a.cur_, a.cur_gen_);
+  for (auto* v : {&a.prev_applied_, &a.cur_applied_})
+    for (double& x : *v) {
+      x = r.f64();
+      if (!std::isfinite(x)) damaged("non-finite applied action");
+    }
+  read_set(a.prev_M_, a.prev_M_gen_);
+  read_set(a.cur_M_, a.cur_M_gen_);
   if (!r.done()) damaged("trailing bytes");
   return a;
 }

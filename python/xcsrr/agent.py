@@ -57,7 +57,7 @@ class XCSRR:
     action_bounds : array (n_actions, 2)
         ``[low, high]`` of every action component.
     params : Params, optional
-        Defaults are the paper's Table 1; keyword ``overrides`` are applied on top.
+        Defaults are ``Params()``; keyword ``overrides`` are applied on top.
     seed : int, optional
         Every random choice flows from it; ``None`` draws one (kept in ``self.seed``).
 

@@ -32,7 +32,7 @@ DT = 0.005
 #: training seed.
 FIXED = ("locked", "lqr", "oracle")
 #: Controllers whose credit assignment (single-step or multi-step) is a choice.
-CREDIT_LEARNERS = ("xcsrr", "xcsrr_adaptive", "xcsr")
+CREDIT_LEARNERS = ("xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr")
 #: Controller options of each credit mode.
 CREDIT_OPTIONS = {"single": {"gamma": 0.0}, "multi": {"gamma": 0.71}}
 #: The default credit, chosen from the measured comparison (docs/experiment.md).

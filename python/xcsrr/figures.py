@@ -17,8 +17,8 @@ from matplotlib.figure import Figure  # noqa: E402
 
 from .experiment import DT, task_key  # noqa: E402
 
-COLORS = {"locked": "0.5", "xcsrr": "C0", "xcsrr_adaptive": "C9", "xcsr": "C2", "nn": "C1",
-          "lqr": "C3", "oracle": "k", "sac": "C4"}
+COLORS = {"locked": "0.5", "xcsrr": "C0", "xcsrr_table1": "C5", "xcsrr_adaptive": "C9",
+          "xcsr": "C2", "nn": "C1", "lqr": "C3", "oracle": "k", "sac": "C4"}
 AXIS_LABEL = {"moment_x": "X: tipping moment M_z", "moment_z": "Z: tipping moment M_x",
               "force_x": "total force F_x"}
 

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""The parameters of XCSRR, with the paper's Table 1 as defaults."""
+"""The parameters of XCSRR: the library's defaults and the paper's configuration."""
 
 from __future__ import annotations
 
@@ -62,11 +62,16 @@ TABLE1: Dict[str, Any] = {
     "table2": "standard", "mna_mode": "numerosity", "action_weight": "numerosity",
     "threshold_mode": "fixed", "linkage": "median", "condition": "lower_upper",
     "ga_subsumption": False, "set_subsumption": False, "action_levels": 0,
+    "exploration": "roulette", "action_noise": 0.0, "action_update": "none",
+    "fitness_niche": "action_set",
 }
 
 
 class Params:
-    """XCSRR parameters; defaults are the paper's Table 1.
+    """XCSRR parameters. The defaults are Table 1's values, and for the mechanisms the
+    paper leaves open the settings that do best across the learning suite
+    (``studies/learning_suite.py``; every departure is listed in docs/algorithm.md).
+    ``Params.table1()`` is the paper's literal configuration.
 
     Table 1: ``N beta alpha nu epsilon_0 gamma theta_ga chi mu theta_del p_hash p_init
     epsilon_init f_init theta_mna``; further XCS, XCSR and XCSRR settings are listed in

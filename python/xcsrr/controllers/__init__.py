@@ -15,7 +15,8 @@ from .linear import LQR, Locked
 from .nn import CTRNNController
 from .oracle import Oracle
 
-NAMES = ("locked", "xcsrr", "xcsrr_adaptive", "xcsr", "nn", "lqr", "oracle")
+NAMES = ("locked", "xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr", "nn", "lqr", "oracle")
+CLASSIFIERS = ("xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr")
 
 
 def make(name: str, plant_factory: Callable[[], Any], seed: int, **options: Any) -> Controller:
@@ -23,7 +24,7 @@ def make(name: str, plant_factory: Callable[[], Any], seed: int, **options: Any)
     random choice flows from ``seed``. Unknown names or options raise ValueError."""
     if name not in NAMES:
         raise ValueError(f"unknown controller {name!r}; known: {', '.join(NAMES)}")
-    if name in ("xcsrr", "xcsrr_adaptive", "xcsr"):
+    if name in CLASSIFIERS:
         return ClassifierController(name, plant_factory, seed, **options)
     cls = {"locked": Locked, "nn": CTRNNController, "lqr": LQR, "oracle": Oracle}[name]
     return cls(plant_factory, seed, **options)

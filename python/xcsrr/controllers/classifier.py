@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""The classifier-system controllers: XCSRR (fixed or adaptive threshold) and XCSR."""
+"""The classifier-system controllers: XCSRR with the library's defaults, with the paper's
+Table 1 configuration (``xcsrr_table1``) or with an adaptive threshold, and XCSR."""
 
 from __future__ import annotations
 
@@ -63,11 +64,12 @@ class ClassifierController(Controller):
                 or decision < 1:
             raise ValueError("decision must be a positive integer (steps)")
         self.decision = int(decision)
-        # Table 1: theta_GA = 60 steps ("every two epochs"). The agent's clock counts
-        # decisions, so the threshold is converted: 60 / 30 = 2 decisions by default.
-        overrides.setdefault("theta_ga", Params().theta_ga / self.decision)
+        # theta_GA is given in control steps (Table 1: 60, "every two epochs"). The agent's
+        # clock counts decisions, so the threshold is converted: 60 / 30 = 2 decisions.
+        base = Params.table1() if name == "xcsrr_table1" else Params()
+        overrides.setdefault("theta_ga", base.theta_ga / self.decision)
         try:
-            params = Params(**overrides)
+            params = base.update(**overrides)
         except (TypeError, KeyError) as exc:
             raise ValueError(str(exc)) from None
         plant = plant_factory()

@@ -1,0 +1,103 @@
+# SPDX-License-Identifier: MIT
+"""Hand-computed checks of the mechanisms the paper leaves open: exploration (greedy,
+epsilon, action noise), the action update (CACLA) and the niche of fitness sharing."""
+import numpy as np
+import xcsrr
+from conftest import near
+
+
+def test_cacla_moves_only_rules_the_payoff_beat(bare_agent):
+    ag = bare_agent(action_update="cacla", beta_action=0.5)
+    ag.insert([0.0], [1.0], [0.40], prediction=5.0, fitness=0.5)
+    ag.insert([0.0], [1.0], [0.42], prediction=8.0, fitness=0.5)
+    a = ag.act([0.5], explore=False)  # one cluster; numerosity mean 0.41
+    assert near(a, [0.41])
+    ag.reward(6.0, done=True)
+    acts = sorted(ag.population()["action"][:, 0])
+    # 6 > 5: 0.40 + 0.5 (0.41 - 0.40) = 0.405; 6 < 8: 0.42 stays.
+    assert near(acts, [0.405, 0.42])
+
+
+def test_no_action_update_keeps_actions(bare_agent):
+    ag = bare_agent(action_update="none")
+    ag.insert([0.0], [1.0], [0.40], prediction=5.0, fitness=0.5)
+    ag.act([0.5], explore=False)
+    ag.reward(9.0, done=True)
+    assert near(ag.population()["action"][:, 0], [0.40])
+
+
+def test_cacla_multistep_credits_the_applied_action_of_its_own_step(bare_agent):
+    # The pending set moves toward the action applied at its own step, not the next one.
+    ag = bare_agent(action_update="cacla", beta_action=1.0, gamma=0.5, cluster_threshold=0.05)
+    ag.insert([0.0], [0.5], [0.2], prediction=0.0, fitness=0.5)
+    ag.insert([0.5], [1.0], [0.8], prediction=4.0, fitness=0.5)
+    ag.act([0.25], explore=False)
+    ag.reward(1.0, done=False)
+    ag.act([0.75], explore=False)  # credits the first rule with 1 + 0.5 * 4 = 3 > 0
+    pop = ag.population()
+    first = pop["action"][np.argmin(pop["lower"][:, 0] + pop["upper"][:, 0]), 0]
+    assert near(first, 0.2)  # moved toward its own applied action, 0.2 itself
+    assert near(pop["prediction"].min(), 3.0)
+
+
+def test_action_noise_is_gaussian_around_the_cluster_and_clipped(bare_agent):
+    ag = bare_agent(exploration="greedy", action_noise=0.1)
+    ag.insert([0.0], [1.0], [0.5], prediction=5.0, fitness=0.5)
+    a = np.array([ag.act([0.5], explore=True, learn=False)[0] for _ in range(4000)])
+    assert abs(a.mean() - 0.5) < 0.01 and abs(a.std() - 0.1) < 0.006
+    assert ag.act([0.5], explore=False, learn=False)[0] == 0.5
+    edge = bare_agent(exploration="greedy", action_noise=0.5)
+    edge.insert([0.0], [1.0], [0.95], prediction=5.0, fitness=0.5)
+    b = np.array([edge.act([0.5], explore=True, learn=False)[0] for _ in range(500)])
+    assert b.min() >= 0.0 and b.max() <= 1.0 and np.mean(b == 1.0) > 0.3
+
+
+def test_greedy_and_epsilon_exploration(bare_agent):
+    def share_of_worse(**kw):
+        ag = bare_agent(cluster_threshold=0.05, **kw)
+        ag.insert([0.0], [1.0], [0.1], prediction=1.0, fitness=0.5)
+        ag.insert([0.0], [1.0], [0.9], prediction=3.0, fitness=0.5)
+        picks = np.array([ag.act([0.5], explore=True, learn=False)[0] for _ in range(4000)])
+        return np.mean(picks < 0.5)
+    assert share_of_worse(exploration="greedy") == 0.0
+    # epsilon 0.2: a uniformly random cluster 20% of the time, the worse one half of those.
+    assert abs(share_of_worse(exploration="epsilon", epsilon=0.2) - 0.1) < 0.015
+    assert abs(share_of_worse(exploration="roulette") - 0.25) < 0.03
+
+
+def test_fitness_shared_over_the_match_set(bare_agent):
+    def fitness_after(niche):
+        ag = bare_agent(fitness_niche=niche, exploration="greedy", cluster_threshold=0.05)
+        ag.insert([0.0], [1.0], [0.1], prediction=5.0, error=0.0, fitness=0.5)
+        ag.insert([0.0], [1.0], [0.9], prediction=1.0, error=0.4, fitness=0.5)
+        ag.act([0.5], explore=False)  # the first cluster (PA 5 > 1)
+        ag.reward(5.0, done=True)
+        pop = ag.population()
+        return pop["fitness"][np.argmin(pop["action"][:, 0])]
+    # Accuracies: 1 for the credited rule (error 0), 0.1 (0.4 / 0.2)^-5 = 0.003125 for the
+    # other; shared over [M]: 0.5 + 0.15 (1 / 1.003125 - 0.5).
+    assert near(fitness_after("match_set"), 0.5 + 0.15 * (1.0 / 1.003125 - 0.5))
+    assert near(fitness_after("action_set"), 0.5 + 0.15 * (1.0 - 0.5))
+
+
+def test_fitness_stays_finite_when_every_accuracy_underflows(bare_agent):
+    ag = bare_agent()
+    ag.insert([0.0], [1.0], [0.5], prediction=0.0, fitness=0.5, experience=100)
+    ag.act([0.5], explore=False)
+    # lr = beta: p = 1.5e299, error ~1.3e299, accuracy 0.1 (6e299)^-5 underflows to 0.
+    ag.reward(1e300, done=True)
+    f = ag.population()["fitness"]
+    assert np.all(np.isfinite(f)) and near(f, [0.5 + 0.15 * (1.0 - 0.5)])
+    xcsrr.XCSRR.from_bytes(ag.to_bytes())  # the state saves and loads back
+
+
+def test_defaults_and_table1_differ_only_where_documented():
+    d, t = xcsrr.Params().to_dict(), xcsrr.Params.table1().to_dict()
+    changed = {k for k in d if d[k] != t[k]}
+    assert changed == {"exploration", "action_noise", "action_update", "action_weight",
+                       "ga_trigger", "deletion"}
+    assert t["ga_trigger"] == "periodic" and t["exploration"] == "roulette"
+    assert t["action_update"] == "none" and t["action_noise"] == 0.0
+    for k in ("N", "beta", "alpha", "nu", "epsilon_0", "gamma", "theta_ga", "chi", "mu",
+              "theta_del", "p_hash", "p_init", "epsilon_init", "f_init", "theta_mna"):
+        assert d[k] == t[k], k
