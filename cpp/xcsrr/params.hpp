@@ -64,7 +64,7 @@ struct Params {
   int linkage = 0;            // Linkage::Median
   int threshold_mode = static_cast<int>(Threshold::Fixed);
   double adaptive_k = 1.0;    // adaptive threshold scale
-  int action_weight = static_cast<int>(ActionWeight::Fitness);   // suite; paper: numerosity
+  int action_weight = static_cast<int>(ActionWeight::Numerosity);
   int action_levels = 0;      // 0: real actions; k >= 2: k levels per dimension (XCSR)
   // Variants
   int mna_mode = static_cast<int>(MnaMode::Numerosity);
@@ -73,10 +73,10 @@ struct Params {
   int selection = static_cast<int>(Selection::Roulette);
   int ga_trigger = static_cast<int>(GaTrigger::Timestamp);
   int table2 = static_cast<int>(Table2::Standard);
-  int exploration = static_cast<int>(Exploration::Greedy);   // suite; paper: roulette
+  int exploration = static_cast<int>(Exploration::Roulette);
   double epsilon = 0.1;       // Exploration::Epsilon: probability of a random cluster
-  double action_noise = 0.02; // explore steps: Gaussian noise on the applied action (range)
-  int action_update = static_cast<int>(ActionUpdate::Cacla);  // suite; paper: none
+  double action_noise = 0.0;  // explore steps: Gaussian noise on the applied action (range)
+  int action_update = static_cast<int>(ActionUpdate::None);
   double beta_action = 0.15;  // ActionUpdate::Cacla: step toward the applied action
   int fitness_niche = static_cast<int>(FitnessNiche::ActionSet);
 
