@@ -93,7 +93,7 @@ def _reward_map(a, y):
     return 10.0 * max(0.0, 1.0 - float(np.linalg.norm(a - y)) / math.sqrt(len(y)))
 
 
-def _pop_summary(agent, d):
+def _pop_summary(agent):
     pop = agent.population()
     n = pop["numerosity"].astype(float)
     width = float((n @ (pop["upper"] - pop["lower"]).clip(0, 1).mean(axis=1)) / n.sum())
@@ -128,12 +128,12 @@ def run_map(name: str, seed: int, params: xcsrr.Params, quick: bool,
         agent.reward(_reward_map(a, best(x)), done=True)
         ga += agent._core.last_stats()["ga_runs"]
         if (t + 1) % (steps // 10) == 0:
-            widths.append(_pop_summary(agent, d)["width"])
+            widths.append(_pop_summary(agent)["width"])
     wall = time.perf_counter() - t0
     pred = agent.predict(test)
     out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
            "ga_per_step": ga / steps, "width_curve": widths}
-    out.update(_pop_summary(agent, d))
+    out.update(_pop_summary(agent))
     out["match"], out["clusters"] = _match_summary(agent, test[:200])
     err = pred - target
     const = np.median(target, axis=0) if metric == "mae" else target.mean(axis=0)
@@ -174,7 +174,7 @@ def run_mux6(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
            "ga_per_step": ga / pairs, "score": acc, "baseline": float(max(truth.mean(),
                                                                           1 - truth.mean())),
            "online": float(np.mean(hits[-max(1, pairs // 20):]))}
-    out.update(_pop_summary(agent, 6))
+    out.update(_pop_summary(agent))
     out["match"], out["clusters"] = _match_summary(agent, test[:200])
     out.update(_xcsf_mux6(seed, pairs, X, test, truth))
     return out
@@ -276,7 +276,7 @@ def run_corridor(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]
            "ga_per_step": ga / steps, "score": _corridor_test(agent, starts) / opt,
            "baseline": MAX_STEPS / opt, "curve": curve,
            "worst_late": float(max(curve[len(curve) // 2:]))}
-    out.update(_pop_summary(agent, 1))
+    out.update(_pop_summary(agent))
     out["match"], out["clusters"] = _match_summary(agent, np.linspace(0, 1, 50)[:, None])
     return out
 
@@ -286,7 +286,8 @@ def run_torso(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
     # on the experiment's held-out test sequences; baseline: the locked torso.
     from xcsrr import experiment as ex
     cfg = ex.default_config()  # the full protocol even in --quick: a run takes ~1 s
-    overrides = {k: v for k, v in params.to_dict().items() if v != xcsrr.Params()._values[k]}
+    defaults = xcsrr.Params().to_dict()
+    overrides = {k: v for k, v in params.to_dict().items() if v != defaults[k]}
     cfg["controller_options"] = {"xcsrr": {"params": overrides}} if overrides else {}
     p = ex.plan(cfg, ["locked", "xcsrr"])["headline"]
     t0 = time.perf_counter()
@@ -395,10 +396,10 @@ def main(argv=None) -> int:
         ap.error(f"unknown problems: {', '.join(bad)}")
     names = [n for n in names if n not in a.skip.split(",")]
     base = xcsrr.Params.table1() if a.table1 else xcsrr.Params()
+    if any("=" not in kv for kv in a.overrides):
+        ap.error("overrides are NAME=VALUE")
     try:
-        base.update(**dict(kv.split("=", 1) and (kv.split("=", 1)[0],
-                                                 parse_value(kv.split("=", 1)[1]))
-                           for kv in a.overrides))
+        base.update(**{k: parse_value(v) for k, v in (kv.split("=", 1) for kv in a.overrides)})
     except (ValueError, TypeError) as exc:
         ap.error(str(exc))
     values = base.to_dict()

@@ -603,7 +603,7 @@ void Agent::credit(std::vector<int>& set, double payoff, const std::vector<doubl
     pre_pred_.resize(set.size());
     for (std::size_t j = 0; j < set.size(); ++j) pre_pred_[j] = pred_[set[j]];
   }
-  update_set(set, payoff, by_match ? niche : set);
+  update_set(set, payoff, by_match ? &niche : nullptr);
   if (cacla) move_actions(set, payoff, applied);
   if (p_.set_subsumption) do_action_set_subsumption(set);
   run_ga(set);
@@ -616,7 +616,7 @@ double Agent::accuracy(int s) const {
   return p_.alpha * std::pow(err_[s] / p_.epsilon_0, -p_.nu);
 }
 
-void Agent::update_set(const std::vector<int>& set, double P, const std::vector<int>& niche) {
+void Agent::update_set(const std::vector<int>& set, double P, const std::vector<int>* niche) {
   const bool paper = static_cast<Table2>(p_.table2) == Table2::Paper;
   double ns = 0.0;
   for (int s : set) ns += num_[s];
@@ -631,16 +631,15 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
     as_[s] += lr * (ns - as_[s]);
   }
   // Accuracy and fitness sharing (no MAM for fitness), over the set or its match set.
+  auto share_weight = [&](int s) { return paper ? accuracy(s) : accuracy(s) * num_[s]; };
   double ksum = 0.0;
   scratch_.resize(set.size());
   for (std::size_t j = 0; j < set.size(); ++j) {
-    const int s = set[j];
-    const double k = accuracy(s);
-    scratch_[j] = paper ? k : k * num_[s];
-    if (&niche == &set) ksum += scratch_[j];
+    scratch_[j] = share_weight(set[j]);
+    if (!niche) ksum += scratch_[j];
   }
-  if (&niche != &set)
-    for (int s : niche) ksum += paper ? accuracy(s) : accuracy(s) * num_[s];
+  if (niche)
+    for (int s : *niche) ksum += share_weight(s);
   // Accuracies that all underflow to 0 share equally (fitness stays finite).
   const bool flat = !(ksum > 0.0);
   for (std::size_t j = 0; j < set.size(); ++j) {

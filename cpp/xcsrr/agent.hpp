@@ -107,8 +107,9 @@ class Agent {
   void build_prediction_array();
   int select_cluster(bool explore, Rng& rng);
   void apply_action(int cluster);
-  void update_set(const std::vector<int>& set, double payoff, const std::vector<int>& niche);
-  double accuracy(int slot) const;
+  // niche: the set relative accuracy is shared over (nullptr: the credited set itself).
+  void update_set(const std::vector<int>& set, double payoff, const std::vector<int>* niche);
+  double accuracy(int slot) const;  // XCS accuracy k of a slot (Table 2 reading as set)
   void run_ga(std::vector<int>& set);
   void do_action_set_subsumption(std::vector<int>& set);
   int alloc_slot();

@@ -28,10 +28,10 @@ enum class Threshold { Fixed = 0, Adaptive = 1 };
 // macro-classifiers) or fitness (accurate rules dominate the applied action).
 enum class ActionWeight { Numerosity = 0, Fitness = 1 };
 
-// Every parameter, with its default: Table 1's values, and for what the paper leaves open
-// the settings that do best across the learning suite (docs/algorithm.md lists every
-// departure from the paper with its figures). This struct is the single source of
-// defaults for C++ and Python; Python's Params.table1() is the paper's configuration.
+// Every parameter, with its default: Table 1's values, the paper's own mechanics, and the
+// XCS time-stamp GA and deletion (docs/algorithm.md: the departures from the paper and
+// the learning-suite figures behind them). This struct is the single source of defaults
+// for C++ and Python; Python's Params.table1() is the paper's configuration.
 struct Params {
   // Table 1
   int N = 7000;               // population bound (micro-classifiers)

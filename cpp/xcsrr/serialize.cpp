@@ -144,30 +144,22 @@ std::string Agent::serialize() const {
   for (auto v : gen_) w.u32(v);
   w.u32(static_cast<std::uint32_t>(free_.size()));
   for (int v : free_) w.i32(v);
-  w.u8(has_prev_);
-  w.f64(prev_reward_);
-  w.u32(static_cast<std::uint32_t>(prev_.size()));
-  for (std::size_t i = 0; i < prev_.size(); ++i) {
-    w.i32(prev_[i]);
-    w.u32(prev_gen_[i]);
-  }
-  w.u8(has_cur_);
-  w.u32(static_cast<std::uint32_t>(cur_.size()));
-  for (std::size_t i = 0; i < cur_.size(); ++i) {
-    w.i32(cur_[i]);
-    w.u32(cur_gen_[i]);
-  }
-  for (double v : prev_applied_) w.f64(v);
-  for (double v : cur_applied_) w.f64(v);
-  for (const auto* pr : {&prev_M_, &cur_M_}) {
-    const auto& set = *pr;
-    const auto& gens = pr == &prev_M_ ? prev_M_gen_ : cur_M_gen_;
+  auto write_set = [&](const std::vector<int>& set, const std::vector<std::uint32_t>& gens) {
     w.u32(static_cast<std::uint32_t>(set.size()));
     for (std::size_t i = 0; i < set.size(); ++i) {
       w.i32(set[i]);
       w.u32(gens[i]);
     }
-  }
+  };
+  w.u8(has_prev_);
+  w.f64(prev_reward_);
+  write_set(prev_, prev_gen_);
+  w.u8(has_cur_);
+  write_set(cur_, cur_gen_);
+  for (double v : prev_applied_) w.f64(v);
+  for (double v : cur_applied_) w.f64(v);
+  write_set(prev_M_, prev_M_gen_);
+  write_set(cur_M_, cur_M_gen_);
   const std::string& payload = w.bytes();
   Writer h;
   for (char c : kMagic) h.u8(static_cast<std::uint8_t>(c));

@@ -68,10 +68,10 @@ TABLE1: Dict[str, Any] = {
 
 
 class Params:
-    """XCSRR parameters. The defaults are Table 1's values, and for the mechanisms the
-    paper leaves open the settings that do best across the learning suite
-    (``studies/learning_suite.py``; every departure is listed in docs/algorithm.md).
-    ``Params.table1()`` is the paper's literal configuration.
+    """XCSRR parameters. The defaults are Table 1's values with the paper's mechanics and
+    the XCS time-stamp GA and deletion (the departures, with the learning-suite figures
+    behind them: docs/algorithm.md). ``Params.table1()`` is the paper's literal
+    configuration.
 
     Table 1: ``N beta alpha nu epsilon_0 gamma theta_ga chi mu theta_del p_hash p_init
     epsilon_init f_init theta_mna``; further XCS, XCSR and XCSRR settings are listed in
