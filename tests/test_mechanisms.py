@@ -100,3 +100,34 @@ def test_defaults_and_table1_differ_only_where_documented():
     for k in ("N", "beta", "alpha", "nu", "epsilon_0", "gamma", "theta_ga", "chi", "mu",
               "theta_del", "p_hash", "p_init", "epsilon_init", "f_init", "theta_mna"):
         assert d[k] == t[k], k
+
+
+def test_linear_actions_follow_the_nlms_update(bare_agent):
+    ag = bare_agent(action_model="linear", action_update="cacla", beta_action=0.5)
+    ag.insert([0.0], [1.0], [0.50], prediction=5.0, fitness=0.5)   # centre 0.5
+    ag.insert([0.8], [1.0], [0.56], prediction=8.0, fitness=0.5)   # centre 0.9
+    assert near(ag.act([0.9], explore=False), [0.53])  # one cluster, numerosity mean
+    ag.reward(6.0, done=True)
+    # Only the first rule is beaten (6 > 5): z = (1, 0.9 - 0.5), z.z = 1.16,
+    # step = 0.5 (0.53 - 0.50) / 1.16; a += step, slope += step * 0.4.
+    step = 0.5 * 0.03 / 1.16
+    pop = ag.population()
+    i = int(np.argmin(pop["lower"][:, 0]))
+    assert near(pop["action"][i], [0.5 + step]) and near(pop["slope"][i], [[0.4 * step]])
+    assert near(pop["slope"][1 - i], [[0.0]])
+    # At x = 0.1 only the first rule matches: a + slope (0.1 - 0.5).
+    assert near(ag.predict([[0.1]]), [[0.5 + step - 0.4 * 0.4 * step]])
+    back = xcsrr.XCSRR.from_bytes(ag.to_bytes())
+    assert near(back.population()["slope"], pop["slope"])
+
+
+def test_cover_spread_by_volume():
+    def mean_width(mode):
+        ag = xcsrr.XCSRR([[0, 1]] * 2, [[0, 1]], seed=5, r0=0.25, p_hash=0.0, theta_mna=60,
+                         max_cover=60, cover_spread=mode)
+        ag.act([0.5, 0.5])
+        pop = ag.population()
+        return float(np.mean(pop["upper"] - pop["lower"]))
+    # Each side U(0, r) of the range: mean width r; by volume r = 0.25^(1/2) = 0.5.
+    assert abs(mean_width("per_input") - 0.25) < 0.04
+    assert abs(mean_width("volume") - 0.5) < 0.07

@@ -37,6 +37,7 @@ nb::dict population(const Agent& a) {
   auto lower = owned<double>({n, d}), upper = owned<double>({n, d});
   auto g1 = owned<double>({n, d}), g2 = owned<double>({n, d});
   auto action = owned<double>({n, na});
+  auto slope = owned<double>({n, na, d});
   auto pred = owned<double>({n}), err = owned<double>({n}), fit = owned<double>({n});
   auto exp = owned<double>({n}), ts = owned<double>({n}), as = owned<double>({n});
   auto num = owned<std::int64_t>({n}), slot = owned<std::int64_t>({n});
@@ -49,7 +50,10 @@ nb::dict population(const Agent& a) {
       g1.data()[r * d + i] = a.g1(s, i);
       g2.data()[r * d + i] = a.g2(s, i);
     }
-    for (std::size_t k = 0; k < na; ++k) action.data()[r * na + k] = a.action(s, k);
+    for (std::size_t k = 0; k < na; ++k) {
+      action.data()[r * na + k] = a.action(s, k);
+      for (std::size_t i = 0; i < d; ++i) slope.data()[(r * na + k) * d + i] = a.slope(s, k, i);
+    }
     pred.data()[r] = a.prediction(s);
     err.data()[r] = a.error(s);
     fit.data()[r] = a.fitness(s);
@@ -66,6 +70,7 @@ nb::dict population(const Agent& a) {
   out["gene1"] = g1;
   out["gene2"] = g2;
   out["action"] = action;
+  out["slope"] = slope;
   out["prediction"] = pred;
   out["error"] = err;
   out["fitness"] = fit;

@@ -50,6 +50,12 @@ void Agent::allocate() {
   lo_.assign(cd, kInf);
   hi_.assign(cd, -kInf);
   act_.assign(static_cast<std::size_t>(cap_) * na_, 0.0);
+  W_.assign(static_cast<std::size_t>(cap_) * na_ * d_, 0.0);
+  Mraw_.reserve(static_cast<std::size_t>(cap_) * na_);
+  prev_x_.assign(d_, 0.0);
+  cur_x_.assign(d_, 0.0);
+  wbuf1_.assign(static_cast<std::size_t>(na_) * d_, 0.0);
+  wbuf2_.assign(static_cast<std::size_t>(na_) * d_, 0.0);
   pred_.assign(cap_, 0.0);
   err_.assign(cap_, 0.0);
   fit_.assign(cap_, 0.0);
@@ -173,6 +179,7 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
   set_genes(s, g1, g2);
   for (int k = 0; k < na_; ++k)
     act_[s * na_ + k] = std::min(act_b_(k, 1), std::max(act_b_(k, 0), action[k]));
+  std::fill_n(W_.begin() + static_cast<std::size_t>(s) * na_ * d_, na_ * d_, 0.0);
   index_add(s);
   pred_[s] = prediction;
   err_[s] = error;
@@ -325,6 +332,9 @@ void Agent::cover(const double* x) {
     cluster_target = std::min(cluster_target, std::pow(per_dim, na_));
   }
   const bool by_clusters = static_cast<MnaMode>(p_.mna_mode) == MnaMode::Clusters;
+  const double r0 = static_cast<CoverSpread>(p_.cover_spread) == CoverSpread::Volume
+                        ? std::pow(p_.r0, 1.0 / d_)
+                        : p_.r0;
   while (covered < p_.max_cover) {
     if (by_clusters) {
       if (!M_.empty()) cluster();
@@ -346,10 +356,10 @@ void Agent::cover(const double* x) {
         }
       } else if (cond_ == Condition::CenterSpread) {
         a = x[i];
-        b = rng_.uniform() * p_.r0 * R;
+        b = rng_.uniform() * r0 * R;
       } else {
-        a = std::max(L, x[i] - rng_.uniform() * p_.r0 * R);
-        b = std::min(U, x[i] + rng_.uniform() * p_.r0 * R);
+        a = std::max(L, x[i] - rng_.uniform() * r0 * R);
+        b = std::min(U, x[i] + rng_.uniform() * r0 * R);
         if (cond_ == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
       }
       child_cond1_[i] = a;
@@ -402,14 +412,30 @@ double Agent::random_action(int k) {
 
 // ---- clustering and prediction array -----------------------------------------------
 
+void Agent::rule_action(int s, const double* x, double* out) const {
+  const double* a = act_.data() + static_cast<std::size_t>(s) * na_;
+  if (static_cast<ActionModel>(p_.action_model) == ActionModel::Constant) {
+    std::copy(a, a + na_, out);
+    return;
+  }
+  const double* w = W_.data() + static_cast<std::size_t>(s) * na_ * d_;
+  for (int k = 0; k < na_; ++k) {
+    double v = a[k];
+    for (int i = 0; i < d_; ++i) v += w[k * d_ + i] * centred_input(s, x, i);
+    out[k] = std::min(act_b_(k, 1), std::max(act_b_(k, 0), v));
+  }
+}
+
 void Agent::cluster() {
   const int n = static_cast<int>(M_.size());
   Mact_.resize(static_cast<std::size_t>(n) * na_);
+  Mraw_.resize(static_cast<std::size_t>(n) * na_);
   Mw_.resize(n);
   for (int j = 0; j < n; ++j) {
     const int s = M_[j];
+    rule_action(s, x_.data(), &Mraw_[j * na_]);
     for (int k = 0; k < na_; ++k)
-      Mact_[j * na_ + k] = (act_[s * na_ + k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
+      Mact_[j * na_ + k] = (Mraw_[j * na_ + k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
     Mw_[j] = num_[s];
   }
   double thr = p_.cluster_threshold;
@@ -473,26 +499,24 @@ void Agent::apply_action(int c) {
   const bool by_fitness = static_cast<ActionWeight>(p_.action_weight) == ActionWeight::Fitness;
   A_.clear();
   std::fill(applied_.begin(), applied_.end(), 0.0);
-  double w = 0.0;
-  for (std::size_t j = 0; j < M_.size(); ++j) {
-    if (labels_[j] != c) continue;
-    const int s = M_[j];
-    A_.push_back(s);
-    const double ws = by_fitness ? fit_[s] : num_[s];
-    for (int k = 0; k < na_; ++k) applied_[k] += ws * act_[s * na_ + k];
-    w += ws;
-  }
-  if (w > 0.0) {
-    for (int k = 0; k < na_; ++k) applied_[k] /= w;
-  } else {
-    // Zero total fitness: the numerosity-weighted mean.
+  auto mean = [&](bool fitness) {
     std::fill(applied_.begin(), applied_.end(), 0.0);
-    for (int s : A_) {
-      for (int k = 0; k < na_; ++k) applied_[k] += num_[s] * act_[s * na_ + k];
-      w += num_[s];
+    double w = 0.0;
+    for (std::size_t j = 0; j < M_.size(); ++j) {
+      if (labels_[j] != c) continue;
+      const int s = M_[j];
+      const double ws = fitness ? fit_[s] : num_[s];
+      for (int k = 0; k < na_; ++k) applied_[k] += ws * Mraw_[j * na_ + k];
+      w += ws;
     }
-    for (int k = 0; k < na_; ++k) applied_[k] /= w;
-  }
+    if (w > 0.0)
+      for (int k = 0; k < na_; ++k) applied_[k] /= w;
+    return w > 0.0;
+  };
+  for (std::size_t j = 0; j < M_.size(); ++j)
+    if (labels_[j] == c) A_.push_back(M_[j]);
+  // Zero total fitness: the numerosity-weighted mean.
+  if (!mean(by_fitness)) mean(false);
 }
 
 // ---- the step ----------------------------------------------------------------------
@@ -540,6 +564,7 @@ const double* Agent::act(const double* xin, bool explore, bool learn) {
   for (std::size_t i = 0; i < cur_.size(); ++i) cur_gen_[i] = gen_[cur_[i]];
   has_cur_ = true;
   std::copy(applied_.begin(), applied_.end(), cur_applied_.begin());
+  std::copy(x_.begin(), x_.end(), cur_x_.begin());
   if (static_cast<FitnessNiche>(p_.fitness_niche) == FitnessNiche::MatchSet) {
     cur_M_.assign(M_.begin(), M_.end());
     cur_M_gen_.resize(cur_M_.size());
@@ -550,7 +575,7 @@ const double* Agent::act(const double* xin, bool explore, bool learn) {
     double mx = pa_[0];
     for (int k = 1; k < nclusters_; ++k) mx = std::max(mx, pa_[k]);
     filter_valid(prev_, prev_gen_);
-    credit(prev_, prev_reward_ + p_.gamma * mx, prev_applied_, prev_M_, prev_M_gen_);
+    credit(prev_, prev_reward_ + p_.gamma * mx, prev_applied_, prev_x_, prev_M_, prev_M_gen_);
     has_prev_ = false;
     prev_.clear();
     prev_gen_.clear();
@@ -563,7 +588,7 @@ void Agent::reward(double r, bool done) {
   if (!std::isfinite(r)) throw std::invalid_argument("reward must be finite");
   filter_valid(cur_, cur_gen_);
   if (done || p_.gamma == 0.0) {
-    credit(cur_, r, cur_applied_, cur_M_, cur_M_gen_);
+    credit(cur_, r, cur_applied_, cur_x_, cur_M_, cur_M_gen_);
     has_prev_ = false;
     prev_.clear();
     prev_gen_.clear();
@@ -573,6 +598,7 @@ void Agent::reward(double r, bool done) {
     for (std::size_t i = 0; i < prev_.size(); ++i) prev_gen_[i] = gen_[prev_[i]];
     prev_reward_ = r;
     prev_applied_ = cur_applied_;
+    prev_x_ = cur_x_;
     prev_M_.assign(cur_M_.begin(), cur_M_.end());
     prev_M_gen_.assign(cur_M_gen_.begin(), cur_M_gen_.end());
     has_prev_ = true;
@@ -592,7 +618,8 @@ void Agent::predict(const double* X, int n, double* out) {
 // ---- credit: update, subsumption, GA -----------------------------------------------
 
 void Agent::credit(std::vector<int>& set, double payoff, const std::vector<double>& applied,
-                   std::vector<int>& niche, const std::vector<std::uint32_t>& niche_gen) {
+                   const std::vector<double>& x, std::vector<int>& niche,
+                   const std::vector<std::uint32_t>& niche_gen) {
   if (set.empty()) return;
   const bool by_match = static_cast<FitnessNiche>(p_.fitness_niche) == FitnessNiche::MatchSet;
   if (by_match) filter_valid(niche, niche_gen);
@@ -604,7 +631,7 @@ void Agent::credit(std::vector<int>& set, double payoff, const std::vector<doubl
     for (std::size_t j = 0; j < set.size(); ++j) pre_pred_[j] = pred_[set[j]];
   }
   update_set(set, payoff, by_match ? &niche : nullptr);
-  if (cacla) move_actions(set, payoff, applied);
+  if (cacla) move_actions(set, payoff, applied, x);
   if (p_.set_subsumption) do_action_set_subsumption(set);
   run_ga(set);
 }
@@ -650,17 +677,27 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
 }
 
 void Agent::move_actions(const std::vector<int>& set, double payoff,
-                         const std::vector<double>& applied) {
-  // CACLA: a rule whose prediction the payoff beat moves its action toward the applied
-  // one (re-indexed, since the gene index hashes actions).
+                         const std::vector<double>& applied, const std::vector<double>& x) {
+  // CACLA: a rule whose prediction the payoff beat moves its action at x toward the
+  // applied one; linear actions by normalised least mean squares on z = (1, x - c).
+  // Re-indexed, since the gene index hashes actions.
+  const bool linear = static_cast<ActionModel>(p_.action_model) == ActionModel::Linear;
+  double* out = genes1_.data();  // scratch, n_actions values
   for (std::size_t j = 0; j < set.size(); ++j) {
     const int s = set[j];
     if (!(payoff > pre_pred_[j])) continue;
+    rule_action(s, x.data(), out);
+    double zz = 1.0;
+    if (linear)
+      for (int i = 0; i < d_; ++i) zz += centred_input(s, x.data(), i) * centred_input(s, x.data(), i);
     index_remove(s);
     for (int k = 0; k < na_; ++k) {
+      const double step = p_.beta_action * (applied[k] - out[k]) / zz;
       double& a = act_[s * na_ + k];
-      a += p_.beta_action * (applied[k] - a);
-      a = std::min(act_b_(k, 1), std::max(act_b_(k, 0), a));
+      a = std::min(act_b_(k, 1), std::max(act_b_(k, 0), a + step));
+      if (linear)
+        for (int i = 0; i < d_; ++i)
+          W_[(static_cast<std::size_t>(s) * na_ + k) * d_ + i] += step * centred_input(s, x.data(), i);
     }
     index_add(s);
   }
@@ -724,6 +761,9 @@ void Agent::run_ga(std::vector<int>& set) {
     return set.back();
   };
   const int p1 = pick(), p2 = pick();
+  const std::size_t nw = static_cast<std::size_t>(na_) * d_;
+  std::copy_n(W_.begin() + p1 * nw, nw, wbuf1_.begin());
+  std::copy_n(W_.begin() + p2 * nw, nw, wbuf2_.begin());
   const int L = 2 * d_ + na_;
   double* c1 = genes1_.data();
   double* c2 = genes2_.data();
@@ -781,17 +821,19 @@ void Agent::run_ga(std::vector<int>& set) {
       child_cond1_[i] = g[2 * i];
       child_cond2_[i] = g[2 * i + 1];
     }
-    insert_child(child_cond1_.data(), child_cond2_.data(), g + 2 * d_, kp[c], ke[c], kf[c]);
+    insert_child(child_cond1_.data(), child_cond2_.data(), g + 2 * d_,
+                 c == 0 ? wbuf1_.data() : wbuf2_.data(), kp[c], ke[c], kf[c]);
   }
   delete_until_fits();
 }
 
-int Agent::insert_child(const double* g1, const double* g2, const double* a, double p, double e,
-                        double f) {
+int Agent::insert_child(const double* g1, const double* g2, const double* a, const double* w,
+                        double p, double e, double f) {
   // Stage the child in a free slot to compare it with the population.
   const int s = alloc_slot();
   set_genes(s, g1, g2);
   for (int k = 0; k < na_; ++k) act_[s * na_ + k] = a[k];
+  std::copy_n(w, na_ * d_, W_.begin() + static_cast<std::size_t>(s) * na_ * d_);
   index_add(s);
   pred_[s] = p;
   err_[s] = e;

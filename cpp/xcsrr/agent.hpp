@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -67,6 +68,8 @@ class Agent {
   double lower(int slot, int i) const { return lo_[i * cap_ + slot]; }
   double upper(int slot, int i) const { return hi_[i * cap_ + slot]; }
   double action(int slot, int k) const { return act_[slot * na_ + k]; }
+  // Slope of action k along input i (ActionModel::Linear; 0 otherwise).
+  double slope(int slot, int k, int i) const { return W_[(slot * na_ + k) * d_ + i]; }
   double prediction(int slot) const { return pred_[slot]; }
   double error(int slot) const { return err_[slot]; }
   double fitness(int slot) const { return fit_[slot]; }
@@ -114,8 +117,8 @@ class Agent {
   void do_action_set_subsumption(std::vector<int>& set);
   int alloc_slot();
   void free_slot(int slot);
-  int insert_child(const double* g1, const double* g2, const double* a, double p, double e,
-                   double f);
+  int insert_child(const double* g1, const double* g2, const double* a, const double* w,
+                   double p, double e, double f);
   void delete_until_fits();
   double mean_fitness() const;  // per micro-classifier, over [P]
   double vote(int slot, double fbar, bool experienced_only) const;
@@ -124,9 +127,18 @@ class Agent {
   bool could_subsume(int slot) const;
   bool same_action(int a, int b) const;
   void credit(std::vector<int>& set, double payoff, const std::vector<double>& applied,
-              std::vector<int>& niche, const std::vector<std::uint32_t>& niche_gen);
+              const std::vector<double>& x, std::vector<int>& niche,
+              const std::vector<std::uint32_t>& niche_gen);
   void move_actions(const std::vector<int>& set, double payoff,
-                    const std::vector<double>& applied);
+                    const std::vector<double>& applied, const std::vector<double>& x);
+  // The action of a slot at input x (constant, or linear around its condition's centre).
+  void rule_action(int slot, const double* x, double* out) const;
+  // Input i of x relative to the centre of a slot's interval, scaled by the input range.
+  double centred_input(int slot, const double* x, int i) const {
+    const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
+    const double lo = std::max(L, lo_[i * cap_ + slot]), hi = std::min(L + R, hi_[i * cap_ + slot]);
+    return (x[i] - 0.5 * (lo + hi)) / R;
+  }
   void remove_micro(int slot);
   void filter_valid(std::vector<int>& set, const std::vector<std::uint32_t>& gens);
   double scaled_action_distance(int a, int b) const;
@@ -148,6 +160,7 @@ class Agent {
 
   // Slots: conditions by input (SoA: [i * cap + slot]), actions by slot ([slot * na + k]).
   std::vector<double> g1_, g2_, lo_, hi_, act_;
+  std::vector<double> W_;  // action slopes by slot ([(slot * na + k) * d + i])
   std::vector<double> pred_, err_, fit_, exp_, ts_, as_;
   std::vector<int> num_;
   std::vector<std::uint8_t> alive_;
@@ -162,6 +175,7 @@ class Agent {
   // Per-step work buffers (sized at construction).
   std::vector<int> M_;              // matched slots
   std::vector<double> Mact_;        // scaled actions of [M], row-major
+  std::vector<double> Mraw_;        // actions of [M] at x, row-major
   std::vector<double> Mw_;          // numerosities of [M]
   std::vector<int> labels_;         // cluster of each [M] member
   int nclusters_ = 0;
@@ -180,6 +194,8 @@ class Agent {
   std::vector<std::uint32_t> prev_gen_;
   std::vector<double> prev_applied_;  // the action applied for prev_ / cur_
   std::vector<double> cur_applied_;
+  std::vector<double> prev_x_, cur_x_;  // the inputs of prev_ / cur_
+  std::vector<double> wbuf1_, wbuf2_;   // slopes of GA parents
   std::vector<double> pre_pred_;      // predictions of a credited set before its update
   // The match sets of prev_ / cur_ (FitnessNiche::MatchSet), with slot generations.
   std::vector<int> prev_M_, cur_M_;

@@ -26,6 +26,7 @@ void visit(P& p, F&& f) {
   f("table2", p.table2); f("exploration", p.exploration); f("epsilon", p.epsilon);
   f("action_noise", p.action_noise); f("action_update", p.action_update);
   f("beta_action", p.beta_action); f("fitness_niche", p.fitness_niche);
+  f("action_model", p.action_model); f("cover_spread", p.cover_spread);
 }
 
 [[noreturn]] void bad(const std::string& name, const std::string& why) {
@@ -95,6 +96,12 @@ const std::vector<ParamSpec>& param_specs() {
       {"fitness_niche", K::Choice,
        "the set over which relative accuracy is shared: the credited action set (XCS) or "
        "the match set it came from", {"action_set", "match_set"}},
+      {"action_model", K::Choice,
+       "a rule's action: constant (the paper) or linear in the input around its condition's "
+       "centre (computed actions, trained by action_update)", {"constant", "linear"}},
+      {"cover_spread", K::Choice,
+       "r0 per input, or by volume (per-input spread r0^(1/n_inputs): a covering rule "
+       "matches about r0 of the input space in any dimension)", {"per_input", "volume"}},
   };
   return specs;
 }

@@ -23,6 +23,12 @@ enum class ActionUpdate { None = 0, Cacla = 1 };
 // The niche of fitness sharing: the credited action set (XCS), or the whole match set it
 // came from (accuracy then competes across the clusters of [M]).
 enum class FitnessNiche { ActionSet = 0, MatchSet = 1 };
+// A rule's action: a constant vector (the paper), or linear in the input around the
+// centre of its condition, a + W (x - c), inputs scaled to [0, 1] (computed actions).
+enum class ActionModel { Constant = 0, Linear = 1 };
+// The covering spread r0: per input (each interval spans ~r0 of its range), or by volume
+// (per-input spread r0^(1/d), so a covering rule matches ~r0 of the input space).
+enum class CoverSpread { PerInput = 0, Volume = 1 };
 enum class Threshold { Fixed = 0, Adaptive = 1 };
 // Weights of the applied mean action of a cluster (Eq. 2): numerosity (the paper, for
 // macro-classifiers) or fitness (accurate rules dominate the applied action).
@@ -79,6 +85,8 @@ struct Params {
   int action_update = static_cast<int>(ActionUpdate::None);
   double beta_action = 0.15;  // ActionUpdate::Cacla: step toward the applied action
   int fitness_niche = static_cast<int>(FitnessNiche::ActionSet);
+  int action_model = static_cast<int>(ActionModel::Constant);
+  int cover_spread = static_cast<int>(CoverSpread::PerInput);
 
   // Throws std::invalid_argument naming the first bad parameter.
   void validate() const;

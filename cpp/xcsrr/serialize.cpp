@@ -14,7 +14,7 @@ namespace xcsrr {
 namespace {
 
 constexpr char kMagic[8] = {'X', 'C', 'S', 'R', 'R', 'A', 'G', '\0'};
-constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kVersion = 3;
 
 std::uint32_t crc32(const unsigned char* data, std::size_t n) {
   static const auto table = [] {
@@ -158,6 +158,9 @@ std::string Agent::serialize() const {
   write_set(cur_, cur_gen_);
   for (double v : prev_applied_) w.f64(v);
   for (double v : cur_applied_) w.f64(v);
+  for (double v : prev_x_) w.f64(v);
+  for (double v : cur_x_) w.f64(v);
+  for (double v : W_) w.f64(v);
   write_set(prev_M_, prev_M_gen_);
   write_set(cur_M_, cur_M_gen_);
   const std::string& payload = w.bytes();
@@ -293,11 +296,16 @@ Agent Agent::deserialize(const std::string& bytes) {
   read_set(a.prev_, a.prev_gen_);
   a.has_cur_ = r.u8() != 0;
   read_set(a.cur_, a.cur_gen_);
-  for (auto* v : {&a.prev_applied_, &a.cur_applied_})
+  for (auto* v : {&a.prev_applied_, &a.cur_applied_, &a.prev_x_, &a.cur_x_})
     for (double& x : *v) {
       x = r.f64();
-      if (!std::isfinite(x)) damaged("non-finite applied action");
+      if (!std::isfinite(x)) damaged("non-finite pending action or input");
     }
+  r.need(a.W_.size() * 8);
+  for (double& x : a.W_) {
+    x = r.f64();
+    if (!std::isfinite(x)) damaged("non-finite action slope");
+  }
   read_set(a.prev_M_, a.prev_M_gen_);
   read_set(a.cur_M_, a.cur_M_gen_);
   if (!r.done()) damaged("trailing bytes");

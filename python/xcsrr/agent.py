@@ -175,7 +175,9 @@ class XCSRR:
 
     def population(self) -> Dict[str, np.ndarray]:
         """One row per macro-classifier: ``lower``, ``upper`` (matched interval per input),
-        ``gene1``, ``gene2`` (raw condition genes), ``action``, ``prediction``, ``error``,
+        ``gene1``, ``gene2`` (raw condition genes), ``action`` (at the condition's centre),
+        ``slope`` (n, n_actions, n_inputs: d action / d input scaled to [0, 1], zero unless
+        ``action_model="linear"``), ``prediction``, ``error``,
         ``fitness``, ``experience``, ``time_stamp``, ``set_size``, ``numerosity``, ``slot``."""
         return self._core.population()
 
