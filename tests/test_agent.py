@@ -167,7 +167,8 @@ def test_step_counts_ga_runs_and_deletions():
 
 
 def test_covering_numerosity_mode():
-    ag = xcsrr.XCSRR([[0, 1], [-2, 2]], [[-1, 1]], theta_mna=7, seed=0, p_hash=0.0, r0=0.3)
+    ag = xcsrr.XCSRR([[0, 1], [-2, 2]], [[-1, 1]], theta_mna=7, seed=0, p_hash=0.0, r0=0.3,
+                     cover_spread="per_input")
     x = np.array([0.2, -1.0])
     ag.act(x)
     pop = ag.population()

@@ -34,10 +34,10 @@ enum class Threshold { Fixed = 0, Adaptive = 1 };
 // macro-classifiers) or fitness (accurate rules dominate the applied action).
 enum class ActionWeight { Numerosity = 0, Fitness = 1 };
 
-// Every parameter, with its default: Table 1's values, the paper's own mechanics, and the
-// XCS time-stamp GA and deletion (docs/algorithm.md: the departures from the paper and
-// the learning-suite figures behind them). This struct is the single source of defaults
-// for C++ and Python; Python's Params.table1() is the paper's configuration.
+// Every parameter, with its default: Table 1's values, and for what the paper leaves open
+// the settings that did best on the learning suite (docs/algorithm.md: every departure
+// from the paper with its figures). This struct is the single source of defaults for C++
+// and Python; Python's Params.table1() is the paper's configuration.
 struct Params {
   // Table 1
   int N = 7000;               // population bound (micro-classifiers)
@@ -63,14 +63,14 @@ struct Params {
   double tau = 0.4;           // tournament size as a fraction of [A]
   // XCSR / XCSRR representation
   int condition = static_cast<int>(Condition::LowerUpper);
-  double r0 = 0.5;            // covering spread, fraction of the input range
+  double r0 = 0.2;            // covering spread (by volume: fraction of the input space)
   double m = 0.1;             // condition mutation step, fraction of the input range
   double m_action = 0.1;      // action mutation step, fraction of the action range
   double cluster_threshold = 0.1;  // in action units scaled to [0, 1] per dimension
   int linkage = 0;            // Linkage::Median
   int threshold_mode = static_cast<int>(Threshold::Fixed);
   double adaptive_k = 1.0;    // adaptive threshold scale
-  int action_weight = static_cast<int>(ActionWeight::Numerosity);
+  int action_weight = static_cast<int>(ActionWeight::Fitness);
   int action_levels = 0;      // 0: real actions; k >= 2: k levels per dimension (XCSR)
   // Variants
   int mna_mode = static_cast<int>(MnaMode::Numerosity);
@@ -81,12 +81,12 @@ struct Params {
   int table2 = static_cast<int>(Table2::Standard);
   int exploration = static_cast<int>(Exploration::Roulette);
   double epsilon = 0.1;       // Exploration::Epsilon: probability of a random cluster
-  double action_noise = 0.0;  // explore steps: Gaussian noise on the applied action (range)
-  int action_update = static_cast<int>(ActionUpdate::None);
+  double action_noise = 0.02; // explore steps: Gaussian noise on the applied action (range)
+  int action_update = static_cast<int>(ActionUpdate::Cacla);
   double beta_action = 0.15;  // ActionUpdate::Cacla: step toward the applied action
   int fitness_niche = static_cast<int>(FitnessNiche::ActionSet);
   int action_model = static_cast<int>(ActionModel::Constant);
-  int cover_spread = static_cast<int>(CoverSpread::PerInput);
+  int cover_spread = static_cast<int>(CoverSpread::Volume);
 
   // Throws std::invalid_argument naming the first bad parameter.
   void validate() const;

@@ -63,15 +63,17 @@ TABLE1: Dict[str, Any] = {
     "threshold_mode": "fixed", "linkage": "median", "condition": "lower_upper",
     "ga_subsumption": False, "set_subsumption": False, "action_levels": 0,
     "exploration": "roulette", "action_noise": 0.0, "action_update": "none",
-    "fitness_niche": "action_set",
+    "fitness_niche": "action_set", "action_model": "constant",
+    # XCSR's covering (the paper gives no spread): each interval up to 0.5 of its range.
+    "r0": 0.5, "cover_spread": "per_input",
 }
 
 
 class Params:
-    """XCSRR parameters. The defaults are Table 1's values with the paper's mechanics and
-    the XCS time-stamp GA and deletion (the departures, with the learning-suite figures
-    behind them: docs/algorithm.md). ``Params.table1()`` is the paper's literal
-    configuration.
+    """XCSRR parameters. The defaults are Table 1's values, and for the mechanisms the
+    paper leaves open the settings that did best on the learning suite
+    (``studies/learning_suite.py``; every departure is listed in docs/algorithm.md).
+    ``Params.table1()`` is the paper's literal configuration.
 
     Table 1: ``N beta alpha nu epsilon_0 gamma theta_ga chi mu theta_del p_hash p_init
     epsilon_init f_init theta_mna``; further XCS, XCSR and XCSRR settings are listed in
