@@ -89,7 +89,7 @@ std::string cut_sets_case(const xcsrr::Agent& agent, xcsrr::Rng& env, int sets) 
       const int n = static_cast<int>(wts[q].size());
       const auto s = Clock::now();
       const int k = c.cut(pts[q].data(), n, na, wts[q].data(), agent.params().cluster_threshold,
-                          static_cast<xcsrr::Linkage>(agent.params().linkage), labels.data());
+                          agent.params().linkage, labels.data());
       best[q] = std::min(best[q], std::chrono::duration<double, std::micro>(Clock::now() - s).count());
       if (rep == 0) {
         points += n;

@@ -42,8 +42,6 @@ Agent::Agent(const Params& params, const Eigen::MatrixX2d& input_bounds,
 }
 
 void Agent::allocate() {
-  cond_ = static_cast<Condition>(p_.condition);
-  link_ = static_cast<Linkage>(p_.linkage);
   const std::size_t cd = static_cast<std::size_t>(cap_) * d_;
   g1_.assign(cd, 0.0);
   g2_.assign(cd, 0.0);
@@ -155,11 +153,11 @@ void Agent::free_slot(int s) {
 void Agent::set_genes(int s, const double* a, const double* b) {
   for (int i = 0; i < d_; ++i) {
     double x = a[i], y = b[i];
-    if (cond_ == Condition::LowerUpper && x > y) std::swap(x, y);
-    if (cond_ == Condition::CenterSpread) y = std::fabs(y);
+    if (p_.condition == Condition::LowerUpper && x > y) std::swap(x, y);
+    if (p_.condition == Condition::CenterSpread) y = std::fabs(y);
     g1_[i * cap_ + s] = x;
     g2_[i * cap_ + s] = y;
-    if (cond_ == Condition::CenterSpread) {
+    if (p_.condition == Condition::CenterSpread) {
       lo_[i * cap_ + s] = x - y;
       hi_[i * cap_ + s] = x + y;
     } else {
@@ -325,14 +323,14 @@ void Agent::cover(const double* x) {
   // At most about (1/threshold + 1)^na clusters can coexist at a fixed threshold.
   double cluster_target = p_.theta_mna;
   const bool discrete = p_.action_levels >= 2;
-  if (static_cast<MnaMode>(p_.mna_mode) == MnaMode::Clusters &&
+  if (p_.mna_mode == MnaMode::Clusters &&
       (discrete || p_.cluster_threshold > 0)) {
     const double per_dim =
         discrete ? p_.action_levels : std::floor(1.0 / p_.cluster_threshold) + 1.0;
     cluster_target = std::min(cluster_target, std::pow(per_dim, na_));
   }
-  const bool by_clusters = static_cast<MnaMode>(p_.mna_mode) == MnaMode::Clusters;
-  const double r0 = static_cast<CoverSpread>(p_.cover_spread) == CoverSpread::Volume
+  const bool by_clusters = p_.mna_mode == MnaMode::Clusters;
+  const double r0 = p_.cover_spread == CoverSpread::Volume
                         ? std::pow(p_.r0, 1.0 / d_)
                         : p_.r0;
   while (covered < p_.max_cover) {
@@ -347,20 +345,20 @@ void Agent::cover(const double* x) {
       const double L = in_b_(i, 0), U = in_b_(i, 1), R = U - L;
       double a, b;
       if (rng_.uniform() < p_.p_hash) {
-        if (cond_ == Condition::CenterSpread) {
+        if (p_.condition == Condition::CenterSpread) {
           a = 0.5 * (L + U);
           b = 0.5 * R;
         } else {
           a = L;
           b = U;
         }
-      } else if (cond_ == Condition::CenterSpread) {
+      } else if (p_.condition == Condition::CenterSpread) {
         a = x[i];
         b = rng_.uniform() * r0 * R;
       } else {
         a = std::max(L, x[i] - rng_.uniform() * r0 * R);
         b = std::min(U, x[i] + rng_.uniform() * r0 * R);
-        if (cond_ == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
+        if (p_.condition == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
       }
       child_cond1_[i] = a;
       child_cond2_[i] = b;
@@ -414,7 +412,7 @@ double Agent::random_action(int k) {
 
 void Agent::rule_action(int s, const double* x, double* out) const {
   const double* a = act_.data() + static_cast<std::size_t>(s) * na_;
-  if (static_cast<ActionModel>(p_.action_model) == ActionModel::Constant) {
+  if (p_.action_model == ActionModel::Constant) {
     std::copy(a, a + na_, out);
     return;
   }
@@ -441,10 +439,10 @@ void Agent::cluster() {
   double thr = p_.cluster_threshold;
   if (p_.action_levels >= 2)
     thr = 0.0;  // discrete actions: one action set per distinct action (XCS)
-  else if (static_cast<Threshold>(p_.threshold_mode) == Threshold::Adaptive)
+  else if (p_.threshold_mode == Threshold::Adaptive)
     thr = adaptive_threshold(Mact_.data(), Mw_.data(), n, na_, p_.cluster_threshold, p_.adaptive_k);
   last_.threshold = thr;
-  nclusters_ = clusterer_.cut(Mact_.data(), n, na_, Mw_.data(), thr, link_, labels_.data());
+  nclusters_ = clusterer_.cut(Mact_.data(), n, na_, Mw_.data(), thr, p_.linkage, labels_.data());
 }
 
 void Agent::build_prediction_array() {
@@ -471,7 +469,7 @@ void Agent::build_prediction_array() {
 
 int Agent::select_cluster(bool explore, Rng& rng) {
   if (nclusters_ == 1) return 0;
-  const auto mode = static_cast<Exploration>(p_.exploration);
+  const auto mode = p_.exploration;
   if (explore && mode == Exploration::Epsilon && rng.uniform() < p_.epsilon)
     return static_cast<int>(rng.below(nclusters_));
   if (explore && mode == Exploration::Roulette) {
@@ -496,7 +494,7 @@ int Agent::select_cluster(bool explore, Rng& rng) {
 
 void Agent::apply_action(int c) {
   // Eq. 2, numerosity-weighted for macro-classifiers (or fitness-weighted).
-  const bool by_fitness = static_cast<ActionWeight>(p_.action_weight) == ActionWeight::Fitness;
+  const bool by_fitness = p_.action_weight == ActionWeight::Fitness;
   A_.clear();
   std::fill(applied_.begin(), applied_.end(), 0.0);
   auto mean = [&](bool fitness) {
@@ -565,7 +563,7 @@ const double* Agent::act(const double* xin, bool explore, bool learn) {
   has_cur_ = true;
   std::copy(applied_.begin(), applied_.end(), cur_applied_.begin());
   std::copy(x_.begin(), x_.end(), cur_x_.begin());
-  if (static_cast<FitnessNiche>(p_.fitness_niche) == FitnessNiche::MatchSet) {
+  if (p_.fitness_niche == FitnessNiche::MatchSet) {
     cur_M_.assign(M_.begin(), M_.end());
     cur_M_gen_.resize(cur_M_.size());
     for (std::size_t i = 0; i < cur_M_.size(); ++i) cur_M_gen_[i] = gen_[cur_M_[i]];
@@ -621,10 +619,10 @@ void Agent::credit(std::vector<int>& set, double payoff, const std::vector<doubl
                    const std::vector<double>& x, std::vector<int>& niche,
                    const std::vector<std::uint32_t>& niche_gen) {
   if (set.empty()) return;
-  const bool by_match = static_cast<FitnessNiche>(p_.fitness_niche) == FitnessNiche::MatchSet;
+  const bool by_match = p_.fitness_niche == FitnessNiche::MatchSet;
   if (by_match) filter_valid(niche, niche_gen);
   // Discrete actions (XCSR) stay on their levels: no action update.
-  const bool cacla = static_cast<ActionUpdate>(p_.action_update) == ActionUpdate::Cacla &&
+  const bool cacla = p_.action_update == ActionUpdate::Cacla &&
                      p_.action_levels < 2;
   if (cacla) {
     pre_pred_.resize(set.size());
@@ -638,13 +636,13 @@ void Agent::credit(std::vector<int>& set, double payoff, const std::vector<doubl
 
 double Agent::accuracy(int s) const {
   if (err_[s] < p_.epsilon_0) return 1.0;
-  if (static_cast<Table2>(p_.table2) == Table2::Paper)
+  if (p_.table2 == Table2::Paper)
     return p_.beta * std::pow(err_[s] / p_.epsilon_0, -p_.gamma);
   return p_.alpha * std::pow(err_[s] / p_.epsilon_0, -p_.nu);
 }
 
 void Agent::update_set(const std::vector<int>& set, double P, const std::vector<int>* niche) {
-  const bool paper = static_cast<Table2>(p_.table2) == Table2::Paper;
+  const bool paper = p_.table2 == Table2::Paper;
   double ns = 0.0;
   for (int s : set) ns += num_[s];
   // Prediction, then error (with the updated prediction), then the set-size estimate;
@@ -681,7 +679,7 @@ void Agent::move_actions(const std::vector<int>& set, double payoff,
   // CACLA: a rule whose prediction the payoff beat moves its action at x toward the
   // applied one; linear actions by normalised least mean squares on z = (1, x - c).
   // Re-indexed, since the gene index hashes actions.
-  const bool linear = static_cast<ActionModel>(p_.action_model) == ActionModel::Linear;
+  const bool linear = p_.action_model == ActionModel::Linear;
   double* out = genes1_.data();  // scratch, n_actions values
   for (std::size_t j = 0; j < set.size(); ++j) {
     const int s = set[j];
@@ -707,7 +705,7 @@ bool Agent::ga_due() const { return ga_due_for(A_); }
 
 bool Agent::ga_due_for(const std::vector<int>& set) const {
   if (set.empty()) return false;
-  if (static_cast<GaTrigger>(p_.ga_trigger) == GaTrigger::Periodic)
+  if (p_.ga_trigger == GaTrigger::Periodic)
     return static_cast<double>(t_ - last_ga_) >= p_.theta_ga;
   double tsn = 0.0, n = 0.0;
   for (int s : set) {
@@ -734,7 +732,7 @@ void Agent::run_ga(std::vector<int>& set) {
 
   // Parent selection.
   auto pick = [&]() -> int {
-    if (static_cast<Selection>(p_.selection) == Selection::Tournament) {
+    if (p_.selection == Selection::Tournament) {
       // Each micro-classifier enters with probability tau; best fitness per micro wins.
       int best = -1;
       double bf = -1.0;
@@ -789,7 +787,7 @@ void Agent::run_ga(std::vector<int>& set) {
         if (rng_.uniform() >= p_.mu) continue;
         double& v = g[2 * i + h];
         v += rng_.uniform(-p_.m, p_.m) * R;
-        if (cond_ == Condition::CenterSpread && h == 1)
+        if (p_.condition == Condition::CenterSpread && h == 1)
           v = std::min(R, std::max(0.0, v));
         else
           v = std::min(Ub, std::max(Lb, v));
@@ -940,7 +938,7 @@ double Agent::mean_fitness() const {
 
 double Agent::vote(int q, double fbar, bool experienced_only) const {
   const double fm = fit_[q] / num_[q];
-  if (static_cast<Deletion>(p_.deletion) == Deletion::Paper) {
+  if (p_.deletion == Deletion::Paper) {
     // The paper's variant: low fitness, among exp > theta_del when there are such rules.
     if (experienced_only && !(exp_[q] > p_.theta_del)) return 0.0;
     return num_[q] / std::max(fm, 1e-12);
@@ -956,7 +954,7 @@ double Agent::deletion_vote(int s) const {
 }
 
 void Agent::delete_until_fits() {
-  const bool paper = static_cast<Deletion>(p_.deletion) == Deletion::Paper;
+  const bool paper = p_.deletion == Deletion::Paper;
   while (micro_ > p_.N) {
     const double fbar = mean_fitness();
     bool experienced_only = false;

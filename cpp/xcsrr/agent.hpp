@@ -155,8 +155,6 @@ class Agent {
   Params p_;
   Eigen::MatrixX2d in_b_, act_b_;
   int d_ = 0, na_ = 0, cap_ = 0;
-  Condition cond_ = Condition::LowerUpper;
-  Linkage link_ = Linkage::Median;
 
   // Slots: conditions by input (SoA: [i * cap + slot]), actions by slot ([slot * na + k]).
   std::vector<double> g1_, g2_, lo_, hi_, act_;

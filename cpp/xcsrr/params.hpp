@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "xcsrr/cluster.hpp"  // Linkage
+
 namespace xcsrr {
 
 // How a condition gene pair (g1, g2) encodes an interval.
@@ -34,59 +36,121 @@ enum class Threshold { Fixed = 0, Adaptive = 1 };
 // macro-classifiers) or fitness (accurate rules dominate the applied action).
 enum class ActionWeight { Numerosity = 0, Fitness = 1 };
 
-// Every parameter, with its default: Table 1's values, and for what the paper leaves open
-// the settings that did best on the learning suite (docs/algorithm.md: every departure
-// from the paper with its figures). This struct is the single source of defaults for C++
-// and Python; Python's Params.table1() is the paper's configuration.
+// The parameter table, the single source of every parameter: its type, name, default,
+// (for choices) the names of the enum's values in order, and its documentation. The
+// struct's fields, the specs, get/set by name and the saved format (in this order) are all
+// generated from it.
+//   X(type, name, default, doc)           int, double or bool
+//   C(Enum, name, default, "a b c", doc)  a choice among the enum's values, in order
+// Defaults: Table 1's values, and for what the paper leaves open the settings that did
+// best on the learning suite (docs/algorithm.md: every departure from the paper with its
+// figures). Python's Params.table1() is the paper's configuration.
+// clang-format off
+#define XCSRR_PARAMS(X, C)                                                                         \
+  X(int, N, 7000,                                                                                  \
+    "maximum population size in micro-classifiers (Table 1: N)")                                   \
+  X(double, beta, 0.15,                                                                            \
+    "learning rate of prediction, error, fitness (Table 1: beta)")                                 \
+  X(double, alpha, 0.1,                                                                            \
+    "accuracy fall-off (Table 1: alpha)")                                                          \
+  X(double, nu, 5.0,                                                                               \
+    "accuracy exponent (Table 1: nu)")                                                             \
+  X(double, epsilon_0, 0.2,                                                                        \
+    "error below which a classifier is accurate (Table 1: epsilon_0)")                             \
+  X(double, gamma, 0.71,                                                                           \
+    "discount factor of multi-step payoff (Table 1: gamma)")                                       \
+  X(double, theta_ga, 60.0,                                                                        \
+    "GA threshold in steps (Table 1: theta_GA)")                                                   \
+  X(double, chi, 1.0,                                                                              \
+    "crossover probability (Table 1: chi)")                                                        \
+  X(double, mu, 0.03,                                                                              \
+    "mutation probability per gene (Table 1: mu)")                                                 \
+  X(double, theta_del, 20.0,                                                                       \
+    "deletion experience threshold (Table 1: theta_del)")                                          \
+  X(double, p_hash, 0.08,                                                                          \
+    "probability of a don't-care interval in covering (Table 1: P#)")                              \
+  X(double, p_init, 3.0,                                                                           \
+    "initial prediction (Table 1: p_I)")                                                           \
+  X(double, epsilon_init, 0.02,                                                                    \
+    "initial error (Table 1: epsilon_I)")                                                          \
+  X(double, f_init, 0.01,                                                                          \
+    "initial fitness (Table 1: F_I)")                                                              \
+  X(int, theta_mna, 25,                                                                            \
+    "covering threshold (Table 1: theta_mna)")                                                     \
+  X(double, delta, 0.1,                                                                            \
+    "deletion: fitness fraction below which the vote grows")                                       \
+  X(double, theta_sub, 20.0,                                                                       \
+    "subsumption experience threshold")                                                            \
+  X(bool, ga_subsumption, false,                                                                   \
+    "GA subsumption (off in the paper)")                                                           \
+  X(bool, set_subsumption, false,                                                                  \
+    "action-set subsumption (off in the paper)")                                                   \
+  X(double, tau, 0.4,                                                                              \
+    "tournament size as a fraction of the action set")                                             \
+  C(Condition, condition, Condition::LowerUpper, "lower_upper unordered center_spread",            \
+    "interval encoding")                                                                           \
+  X(double, r0, 0.2,                                                                               \
+    "covering spread, fraction of each input range")                                               \
+  X(double, m, 0.1,                                                                                \
+    "condition mutation step, fraction of each input range")                                       \
+  X(double, m_action, 0.1,                                                                         \
+    "action mutation step, fraction of each action range")                                         \
+  X(double, cluster_threshold, 0.1,                                                                \
+    "clustering distance threshold, actions scaled to [0, 1]")                                     \
+  C(Linkage, linkage, Linkage::Median, "median centroid single complete average",                  \
+    "linkage method of the action clustering")                                                     \
+  C(Threshold, threshold_mode, Threshold::Fixed, "fixed adaptive",                                 \
+    "fixed threshold (paper) or adaptive")                                                         \
+  X(double, adaptive_k, 1.0,                                                                       \
+    "scale of the adaptive threshold")                                                             \
+  X(int, action_levels, 0,                                                                         \
+    "0: real-valued actions (XCSRR); k >= 2: k discrete levels per action dimension, "             \
+    "action sets of identical actions (XCSR with a discretised action set)")                       \
+  C(ActionWeight, action_weight, ActionWeight::Fitness, "numerosity fitness",                      \
+    "weights of the applied mean action of the chosen cluster (Eq. 2)")                            \
+  C(MnaMode, mna_mode, MnaMode::Numerosity, "numerosity clusters",                                 \
+    "what theta_mna counts")                                                                       \
+  X(int, max_cover, 32,                                                                            \
+    "covering insertions per step at most")                                                        \
+  C(Deletion, deletion, Deletion::Xcs, "xcs paper",                                                \
+    "deletion vote: standard XCS or the paper's")                                                  \
+  C(Selection, selection, Selection::Roulette, "roulette tournament",                              \
+    "GA parent selection")                                                                         \
+  C(GaTrigger, ga_trigger, GaTrigger::Timestamp, "timestamp periodic",                             \
+    "GA trigger: XCS time stamps or every theta_ga steps")                                         \
+  C(Table2, table2, Table2::Standard, "standard paper",                                            \
+    "update formulas: standard XCS or Table 2 as printed")                                         \
+  C(Exploration, exploration, Exploration::Roulette, "roulette greedy epsilon",                    \
+    "explore steps: roulette on the prediction array (paper), the best cluster, or a "             \
+    "random cluster with probability epsilon")                                                     \
+  X(double, epsilon, 0.1,                                                                          \
+    "exploration=epsilon: probability of a uniformly random cluster")                              \
+  X(double, action_noise, 0.02,                                                                    \
+    "explore steps: standard deviation of Gaussian noise on the applied action, as a "             \
+    "fraction of each action range (0: none; never with action_levels >= 2)")                      \
+  C(ActionUpdate, action_update, ActionUpdate::Cacla, "none cacla",                                \
+    "credit moves the credited rules' actions toward the applied action when the payoff "          \
+    "beats their prediction (cacla) or leaves them (none, the paper); discrete actions "           \
+    "(action_levels >= 2) are never moved")                                                        \
+  X(double, beta_action, 0.15,                                                                     \
+    "action_update=cacla: step toward the applied action")                                         \
+  C(FitnessNiche, fitness_niche, FitnessNiche::ActionSet, "action_set match_set",                  \
+    "the set over which relative accuracy is shared: the credited action set (XCS) or the "        \
+    "match set it came from")                                                                      \
+  C(ActionModel, action_model, ActionModel::Constant, "constant linear",                           \
+    "a rule's action: constant (the paper) or linear in the input around its condition's "         \
+    "centre (computed actions, trained by action_update)")                                         \
+  C(CoverSpread, cover_spread, CoverSpread::Volume, "per_input volume",                            \
+    "r0 per input, or by volume (per-input spread r0^(1/n_inputs): a covering rule "               \
+    "matches about r0 of the input space in any dimension)")
+// clang-format on
+
 struct Params {
-  // Table 1
-  int N = 7000;               // population bound (micro-classifiers)
-  double beta = 0.15;         // learning rate
-  double alpha = 0.1;         // accuracy fall-off
-  double nu = 5.0;            // accuracy exponent
-  double epsilon_0 = 0.2;     // error tolerance
-  double gamma = 0.71;        // discount of multi-step payoff
-  double theta_ga = 60.0;     // GA threshold (steps)
-  double chi = 1.0;           // crossover probability
-  double mu = 0.03;           // mutation probability per gene
-  double theta_del = 20.0;    // deletion experience threshold
-  double p_hash = 0.08;       // don't-care probability in covering
-  double p_init = 3.0;        // initial prediction
-  double epsilon_init = 0.02; // initial error
-  double f_init = 0.01;       // initial fitness
-  int theta_mna = 25;         // covering threshold
-  // XCS literature
-  double delta = 0.1;         // deletion fitness fraction
-  double theta_sub = 20.0;    // subsumption experience threshold
-  bool ga_subsumption = false;
-  bool set_subsumption = false;
-  double tau = 0.4;           // tournament size as a fraction of [A]
-  // XCSR / XCSRR representation
-  int condition = static_cast<int>(Condition::LowerUpper);
-  double r0 = 0.2;            // covering spread (by volume: fraction of the input space)
-  double m = 0.1;             // condition mutation step, fraction of the input range
-  double m_action = 0.1;      // action mutation step, fraction of the action range
-  double cluster_threshold = 0.1;  // in action units scaled to [0, 1] per dimension
-  int linkage = 0;            // Linkage::Median
-  int threshold_mode = static_cast<int>(Threshold::Fixed);
-  double adaptive_k = 1.0;    // adaptive threshold scale
-  int action_weight = static_cast<int>(ActionWeight::Fitness);
-  int action_levels = 0;      // 0: real actions; k >= 2: k levels per dimension (XCSR)
-  // Variants
-  int mna_mode = static_cast<int>(MnaMode::Numerosity);
-  int max_cover = 32;         // covering insertions per step at most
-  int deletion = static_cast<int>(Deletion::Xcs);
-  int selection = static_cast<int>(Selection::Roulette);
-  int ga_trigger = static_cast<int>(GaTrigger::Timestamp);
-  int table2 = static_cast<int>(Table2::Standard);
-  int exploration = static_cast<int>(Exploration::Roulette);
-  double epsilon = 0.1;       // Exploration::Epsilon: probability of a random cluster
-  double action_noise = 0.02; // explore steps: Gaussian noise on the applied action (range)
-  int action_update = static_cast<int>(ActionUpdate::Cacla);
-  double beta_action = 0.15;  // ActionUpdate::Cacla: step toward the applied action
-  int fitness_niche = static_cast<int>(FitnessNiche::ActionSet);
-  int action_model = static_cast<int>(ActionModel::Constant);
-  int cover_spread = static_cast<int>(CoverSpread::Volume);
+#define XCSRR_FIELD(type, name, value, ...) type name = value;
+#define XCSRR_CHOICE_FIELD(type, name, value, choices, ...) type name = value;
+  XCSRR_PARAMS(XCSRR_FIELD, XCSRR_CHOICE_FIELD)
+#undef XCSRR_FIELD
+#undef XCSRR_CHOICE_FIELD
 
   // Throws std::invalid_argument naming the first bad parameter.
   void validate() const;
@@ -101,10 +165,14 @@ struct ParamSpec {
   std::vector<std::string> choices;  // for Choice
 };
 
+// In the table's order (the order of the saved format).
 const std::vector<ParamSpec>& param_specs();
-// Generic access by name (for bindings and serialization); throw on unknown names.
+// Generic access by name (bindings and serialization), choices as their index; throw
+// std::invalid_argument on unknown names and on values the field cannot hold.
 double get_param(const Params& p, const std::string& name);
 void set_param(Params& p, const std::string& name, double value);
 int choice_index(const std::string& param, const std::string& value);  // throws
+// The choice names of a table entry ("a b c" -> {a, b, c}).
+std::vector<std::string> split_choices(const char* names);
 
 }  // namespace xcsrr
