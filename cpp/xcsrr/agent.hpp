@@ -8,6 +8,7 @@
 
 #include "xcsrr/cluster.hpp"
 #include "xcsrr/params.hpp"
+#include "xcsrr/population.hpp"
 #include "xcsrr/rng.hpp"
 
 namespace xcsrr {
@@ -58,25 +59,25 @@ class Agent {
   std::uint64_t seed() const { return seed_; }
 
   // Population access (alive macro-classifiers, in slot order).
-  int macro_size() const { return alive_count_; }
-  int micro_size() const { return micro_; }
-  int capacity() const { return cap_; }
-  bool alive(int slot) const { return alive_[slot] != 0; }
+  int macro_size() const { return pop_.alive_count; }
+  int micro_size() const { return pop_.micro; }
+  int capacity() const { return pop_.cap; }
+  bool alive(int slot) const { return pop_.alive[slot] != 0; }
   // Gene and parameter arrays by slot.
-  double g1(int slot, int i) const { return g1_[i * cap_ + slot]; }
-  double g2(int slot, int i) const { return g2_[i * cap_ + slot]; }
-  double lower(int slot, int i) const { return lo_[i * cap_ + slot]; }
-  double upper(int slot, int i) const { return hi_[i * cap_ + slot]; }
-  double action(int slot, int k) const { return act_[slot * na_ + k]; }
+  double g1(int slot, int i) const { return pop_.g1[i * pop_.cap + slot]; }
+  double g2(int slot, int i) const { return pop_.g2[i * pop_.cap + slot]; }
+  double lower(int slot, int i) const { return pop_.lo[i * pop_.cap + slot]; }
+  double upper(int slot, int i) const { return pop_.hi[i * pop_.cap + slot]; }
+  double action(int slot, int k) const { return pop_.act[slot * na_ + k]; }
   // Slope of action k along input i (ActionModel::Linear; 0 otherwise).
-  double slope(int slot, int k, int i) const { return W_[(slot * na_ + k) * d_ + i]; }
-  double prediction(int slot) const { return pred_[slot]; }
-  double error(int slot) const { return err_[slot]; }
-  double fitness(int slot) const { return fit_[slot]; }
-  double experience(int slot) const { return exp_[slot]; }
-  double time_stamp(int slot) const { return ts_[slot]; }
-  double set_size(int slot) const { return as_[slot]; }
-  int numerosity(int slot) const { return num_[slot]; }
+  double slope(int slot, int k, int i) const { return pop_.W[(slot * na_ + k) * d_ + i]; }
+  double prediction(int slot) const { return pop_.pred[slot]; }
+  double error(int slot) const { return pop_.err[slot]; }
+  double fitness(int slot) const { return pop_.fit[slot]; }
+  double experience(int slot) const { return pop_.exp[slot]; }
+  double time_stamp(int slot) const { return pop_.ts[slot]; }
+  double set_size(int slot) const { return pop_.as[slot]; }
+  int numerosity(int slot) const { return pop_.num[slot]; }
 
   // Insert a classifier explicitly (tests, seeding). Returns its slot. Checks nothing but
   // shapes; deletes to keep the population within N.
@@ -87,8 +88,6 @@ class Agent {
 
   // Deletion vote of a slot under the current population (standard XCS formula).
   double deletion_vote(int slot) const;
-  // Whether the GA would run on the last action set now.
-  bool ga_due() const;
 
   // Versioned, checksummed, portable byte image of the complete state.
   std::string serialize() const;
@@ -101,7 +100,6 @@ class Agent {
  private:
   Agent() = default;
   void allocate();
-  void set_genes(int slot, const double* g1, const double* g2);
   void match(const double* x);
   void nearest_match(const double* x);
   void cover(const double* x);
@@ -115,15 +113,12 @@ class Agent {
   double accuracy(int slot) const;  // XCS accuracy k of a slot (Table 2 reading as set)
   void run_ga(std::vector<int>& set);
   void do_action_set_subsumption(std::vector<int>& set);
-  int alloc_slot();
-  void free_slot(int slot);
   int insert_child(const double* g1, const double* g2, const double* a, const double* w,
                    double p, double e, double f);
   void delete_until_fits();
   double mean_fitness() const;  // per micro-classifier, over [P]
   double vote(int slot, double fbar, bool experienced_only) const;
   bool ga_due_for(const std::vector<int>& set) const;
-  bool more_general(int gen, int spec) const;
   bool could_subsume(int slot) const;
   bool same_action(int a, int b) const;
   void credit(std::vector<int>& set, double payoff, const std::vector<double>& applied,
@@ -136,39 +131,17 @@ class Agent {
   // Input i of x relative to the centre of a slot's interval, scaled by the input range.
   double centred_input(int slot, const double* x, int i) const {
     const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
-    const double lo = std::max(L, lo_[i * cap_ + slot]), hi = std::min(L + R, hi_[i * cap_ + slot]);
+    const double lo = std::max(L, pop_.lo[i * pop_.cap + slot]), hi = std::min(L + R, pop_.hi[i * pop_.cap + slot]);
     return (x[i] - 0.5 * (lo + hi)) / R;
   }
-  void remove_micro(int slot);
-  void filter_valid(std::vector<int>& set, const std::vector<std::uint32_t>& gens);
   double scaled_action_distance(int a, int b) const;
   void gene_vector(int slot, double* genes) const;
-  bool valid(int slot, std::uint32_t gen) const { return alive_[slot] && gen_[slot] == gen; }
-  // Index of alive slots by their genes (condition and action), for the identity test of
-  // GA children: hash chains threaded through the slots, no allocation.
-  std::uint64_t gene_hash(int slot) const;
-  bool same_genes(int a, int b) const;
-  void index_add(int slot);
-  void index_remove(int slot);
-  void rebuild_index();
 
   Params p_;
   Eigen::MatrixX2d in_b_, act_b_;
-  int d_ = 0, na_ = 0, cap_ = 0;
-
-  // Slots: conditions by input (SoA: [i * cap + slot]), actions by slot ([slot * na + k]).
-  std::vector<double> g1_, g2_, lo_, hi_, act_;
-  std::vector<double> W_;  // action slopes by slot ([(slot * na + k) * d + i])
-  std::vector<double> pred_, err_, fit_, exp_, ts_, as_;
-  std::vector<int> num_;
-  std::vector<std::uint8_t> alive_;
-  std::vector<std::uint32_t> gen_;
-  std::vector<int> free_;  // stack of free slots
-  int alive_count_ = 0, micro_ = 0;
-  int hw_ = 0;  // slots >= hw_ have never been used since clear(): scans stop there
+  int d_ = 0, na_ = 0;
+  Population pop_;
   int protect_ = -1;  // slot spared by deletion during covering
-  std::vector<int> hhead_, hnext_, hprev_;  // gene index: buckets, chains
-  std::vector<std::uint64_t> hval_;         // gene hash by slot
 
   // Per-step work buffers (sized at construction).
   std::vector<int> M_;              // matched slots

@@ -133,17 +133,17 @@ std::string Agent::serialize() const {
   w.u64(last_ga_);
   for (auto v : rng_.state()) w.u64(v);
   for (auto v : test_rng_.state()) w.u64(v);
-  w.u32(cap_);
-  for (double v : g1_) w.f64(v);
-  for (double v : g2_) w.f64(v);
-  for (double v : act_) w.f64(v);
-  for (const auto* a : {&pred_, &err_, &fit_, &exp_, &ts_, &as_})
+  w.u32(pop_.cap);
+  for (double v : pop_.g1) w.f64(v);
+  for (double v : pop_.g2) w.f64(v);
+  for (double v : pop_.act) w.f64(v);
+  for (const auto* a : {&pop_.pred, &pop_.err, &pop_.fit, &pop_.exp, &pop_.ts, &pop_.as})
     for (double v : *a) w.f64(v);
-  for (int v : num_) w.i32(v);
-  for (auto v : alive_) w.u8(v);
-  for (auto v : gen_) w.u32(v);
-  w.u32(static_cast<std::uint32_t>(free_.size()));
-  for (int v : free_) w.i32(v);
+  for (int v : pop_.num) w.i32(v);
+  for (auto v : pop_.alive) w.u8(v);
+  for (auto v : pop_.gen) w.u32(v);
+  w.u32(static_cast<std::uint32_t>(pop_.free.size()));
+  for (int v : pop_.free) w.i32(v);
   auto write_set = [&](const std::vector<int>& set, const std::vector<std::uint32_t>& gens) {
     w.u32(static_cast<std::uint32_t>(set.size()));
     for (std::size_t i = 0; i < set.size(); ++i) {
@@ -160,7 +160,7 @@ std::string Agent::serialize() const {
   for (double v : cur_applied_) w.f64(v);
   for (double v : prev_x_) w.f64(v);
   for (double v : cur_x_) w.f64(v);
-  for (double v : W_) w.f64(v);
+  for (double v : pop_.W) w.f64(v);
   write_set(prev_M_, prev_M_gen_);
   write_set(cur_M_, cur_M_gen_);
   const std::string& payload = w.bytes();
@@ -232,62 +232,64 @@ Agent Agent::deserialize(const std::string& bytes) {
   a.rng_.set_state(st);
   for (auto& v : st) v = r.u64();
   a.test_rng_.set_state(st);
-  a.cap_ = static_cast<int>(r.u32());
-  if (a.cap_ != a.p_.N + 2) damaged("capacity does not match N");
+  const std::uint32_t cap = r.u32();
+  if (cap != static_cast<std::uint32_t>(Population::capacity_for(a.p_.N)))
+    damaged("capacity does not match N");
+  // The slot arrays must be in the file before they are allocated.
+  r.need(static_cast<std::size_t>(cap) * (8 * (2 * a.d_ + a.na_ + 6) + 9));
   a.allocate();
-  r.need(static_cast<std::size_t>(a.cap_) * (8 * (2 * a.d_ + a.na_ + 6) + 9));
-  for (auto& v : a.g1_) v = r.f64();
-  for (auto& v : a.g2_) v = r.f64();
-  for (auto& v : a.act_) v = r.f64();
-  for (auto* arr : {&a.pred_, &a.err_, &a.fit_, &a.exp_, &a.ts_, &a.as_})
+  for (auto& v : a.pop_.g1) v = r.f64();
+  for (auto& v : a.pop_.g2) v = r.f64();
+  for (auto& v : a.pop_.act) v = r.f64();
+  for (auto* arr : {&a.pop_.pred, &a.pop_.err, &a.pop_.fit, &a.pop_.exp, &a.pop_.ts, &a.pop_.as})
     for (auto& v : *arr) v = r.f64();
-  for (auto& v : a.num_) v = r.i32();
-  for (auto& v : a.alive_) v = r.u8();
-  for (auto& v : a.gen_) v = r.u32();
-  const std::size_t nf = r.count(a.cap_);
-  a.free_.resize(nf);
-  for (auto& v : a.free_) {
+  for (auto& v : a.pop_.num) v = r.i32();
+  for (auto& v : a.pop_.alive) v = r.u8();
+  for (auto& v : a.pop_.gen) v = r.u32();
+  const std::size_t nf = r.count(a.pop_.cap);
+  a.pop_.free.resize(nf);
+  for (auto& v : a.pop_.free) {
     v = r.i32();
-    if (v < 0 || v >= a.cap_ || a.alive_[v]) damaged("bad free-slot list");
+    if (v < 0 || v >= a.pop_.cap || a.pop_.alive[v]) damaged("bad free-slot list");
   }
-  a.alive_count_ = 0;
-  a.micro_ = 0;
-  for (int s = 0; s < a.cap_; ++s) {
-    if (a.alive_[s] > 1) damaged("bad slot flag");
-    if (!a.alive_[s]) continue;
-    ++a.alive_count_;
-    if (a.num_[s] < 1) damaged("numerosity below 1");
-    a.micro_ += a.num_[s];
-    for (double v : {a.pred_[s], a.err_[s], a.fit_[s], a.exp_[s], a.ts_[s], a.as_[s]})
+  a.pop_.alive_count = 0;
+  a.pop_.micro = 0;
+  for (int s = 0; s < a.pop_.cap; ++s) {
+    if (a.pop_.alive[s] > 1) damaged("bad slot flag");
+    if (!a.pop_.alive[s]) continue;
+    ++a.pop_.alive_count;
+    if (a.pop_.num[s] < 1) damaged("numerosity below 1");
+    a.pop_.micro += a.pop_.num[s];
+    for (double v : {a.pop_.pred[s], a.pop_.err[s], a.pop_.fit[s], a.pop_.exp[s], a.pop_.ts[s], a.pop_.as[s]})
       if (!std::isfinite(v)) damaged("non-finite classifier parameter");
     for (int i = 0; i < a.d_; ++i) {
-      if (!std::isfinite(a.g1_[i * a.cap_ + s]) || !std::isfinite(a.g2_[i * a.cap_ + s]))
+      if (!std::isfinite(a.pop_.g1[i * a.pop_.cap + s]) || !std::isfinite(a.pop_.g2[i * a.pop_.cap + s]))
         damaged("non-finite condition");
     }
     for (int k = 0; k < a.na_; ++k)
-      if (!std::isfinite(a.act_[s * a.na_ + k])) damaged("non-finite action");
+      if (!std::isfinite(a.pop_.act[s * a.na_ + k])) damaged("non-finite action");
   }
-  if (a.alive_count_ + static_cast<int>(nf) != a.cap_) damaged("slot count mismatch");
-  if (a.micro_ > a.p_.N) damaged("population exceeds N");
+  if (a.pop_.alive_count + static_cast<int>(nf) != a.pop_.cap) damaged("slot count mismatch");
+  if (a.pop_.micro > a.p_.N) damaged("population exceeds N");
   // Derived interval bounds.
   std::vector<double> c1(a.d_), c2(a.d_);
-  for (int s = 0; s < a.cap_; ++s) {
-    if (!a.alive_[s]) continue;
+  for (int s = 0; s < a.pop_.cap; ++s) {
+    if (!a.pop_.alive[s]) continue;
     for (int i = 0; i < a.d_; ++i) {
-      c1[i] = a.g1_[i * a.cap_ + s];
-      c2[i] = a.g2_[i * a.cap_ + s];
+      c1[i] = a.pop_.g1[i * a.pop_.cap + s];
+      c2[i] = a.pop_.g2[i * a.pop_.cap + s];
     }
-    a.set_genes(s, c1.data(), c2.data());
+    a.pop_.set_genes(s, c1.data(), c2.data());
   }
-  a.rebuild_index();
+  a.pop_.rebuild_index();
   auto read_set = [&](std::vector<int>& set, std::vector<std::uint32_t>& gens) {
-    const std::size_t n = r.count(a.cap_);
+    const std::size_t n = r.count(a.pop_.cap);
     set.resize(n);
     gens.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       set[i] = r.i32();
       gens[i] = r.u32();
-      if (set[i] < 0 || set[i] >= a.cap_) damaged("bad action-set slot");
+      if (set[i] < 0 || set[i] >= a.pop_.cap) damaged("bad action-set slot");
     }
   };
   a.has_prev_ = r.u8() != 0;
@@ -301,8 +303,8 @@ Agent Agent::deserialize(const std::string& bytes) {
       x = r.f64();
       if (!std::isfinite(x)) damaged("non-finite pending action or input");
     }
-  r.need(a.W_.size() * 8);
-  for (double& x : a.W_) {
+  r.need(a.pop_.W.size() * 8);
+  for (double& x : a.pop_.W) {
     x = r.f64();
     if (!std::isfinite(x)) damaged("non-finite action slope");
   }

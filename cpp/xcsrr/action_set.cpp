@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: MIT
+// The action sets: clustering the matched actions (the paper's step), the prediction
+// array over the clusters (Eq. 1), the choice of a cluster and its applied action (Eq. 2).
+#include <algorithm>
+#include <cmath>
+
+#include "xcsrr/agent.hpp"
+
+namespace xcsrr {
+
+void Agent::rule_action(int s, const double* x, double* out) const {
+  const double* a = pop_.act.data() + static_cast<std::size_t>(s) * na_;
+  if (p_.action_model == ActionModel::Constant) {
+    std::copy(a, a + na_, out);
+    return;
+  }
+  const double* w = pop_.W.data() + static_cast<std::size_t>(s) * na_ * d_;
+  for (int k = 0; k < na_; ++k) {
+    double v = a[k];
+    for (int i = 0; i < d_; ++i) v += w[k * d_ + i] * centred_input(s, x, i);
+    out[k] = std::min(act_b_(k, 1), std::max(act_b_(k, 0), v));
+  }
+}
+
+void Agent::cluster() {
+  const int n = static_cast<int>(M_.size());
+  Mact_.resize(static_cast<std::size_t>(n) * na_);
+  Mraw_.resize(static_cast<std::size_t>(n) * na_);
+  Mw_.resize(n);
+  for (int j = 0; j < n; ++j) {
+    const int s = M_[j];
+    rule_action(s, x_.data(), &Mraw_[j * na_]);
+    for (int k = 0; k < na_; ++k)
+      Mact_[j * na_ + k] = (Mraw_[j * na_ + k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
+    Mw_[j] = pop_.num[s];
+  }
+  double thr = p_.cluster_threshold;
+  if (p_.action_levels >= 2)
+    thr = 0.0;  // discrete actions: one action set per distinct action (XCS)
+  else if (p_.threshold_mode == Threshold::Adaptive)
+    thr = adaptive_threshold(Mact_.data(), Mw_.data(), n, na_, p_.cluster_threshold, p_.adaptive_k);
+  last_.threshold = thr;
+  nclusters_ = clusterer_.cut(Mact_.data(), n, na_, Mw_.data(), thr, p_.linkage, labels_.data());
+}
+
+void Agent::build_prediction_array() {
+  pa_.assign(nclusters_, 0.0);
+  pa_fsum_.assign(nclusters_, 0.0);
+  scratch_.assign(nclusters_, 0.0);  // plain prediction sums, for clusters of zero fitness
+  for (std::size_t j = 0; j < M_.size(); ++j) {
+    const int s = M_[j], c = labels_[j];
+    pa_[c] += pop_.pred[s] * pop_.fit[s];
+    pa_fsum_[c] += pop_.fit[s];
+    scratch_[c] += pop_.pred[s];
+  }
+  // Eq. 1; the unweighted mean where every fitness in the cluster is zero.
+  for (int c = 0; c < nclusters_; ++c) {
+    if (pa_fsum_[c] > 0.0) {
+      pa_[c] /= pa_fsum_[c];
+    } else {
+      int members = 0;
+      for (std::size_t j = 0; j < M_.size(); ++j) members += labels_[j] == c;
+      pa_[c] = scratch_[c] / members;
+    }
+  }
+}
+
+int Agent::select_cluster(bool explore, Rng& rng) {
+  if (nclusters_ == 1) return 0;
+  const auto mode = p_.exploration;
+  if (explore && mode == Exploration::Epsilon && rng.uniform() < p_.epsilon)
+    return static_cast<int>(rng.below(nclusters_));
+  if (explore && mode == Exploration::Roulette) {
+    // Roulette wheel on the prediction array (negative entries count as zero).
+    double total = 0.0;
+    for (int c = 0; c < nclusters_; ++c) total += std::max(0.0, pa_[c]);
+    if (total <= 0.0) return static_cast<int>(rng.below(nclusters_));
+    double r = rng.uniform() * total;
+    for (int c = 0; c < nclusters_; ++c) {
+      r -= std::max(0.0, pa_[c]);
+      if (r < 0.0) return c;
+    }
+    for (int c = nclusters_ - 1; c >= 0; --c)
+      if (pa_[c] > 0.0) return c;
+    return nclusters_ - 1;
+  }
+  int best = 0;
+  for (int c = 1; c < nclusters_; ++c)
+    if (pa_[c] > pa_[best]) best = c;
+  return best;
+}
+
+void Agent::apply_action(int c) {
+  // Eq. 2, numerosity-weighted for macro-classifiers (or fitness-weighted).
+  const bool by_fitness = p_.action_weight == ActionWeight::Fitness;
+  A_.clear();
+  std::fill(applied_.begin(), applied_.end(), 0.0);
+  auto mean = [&](bool fitness) {
+    std::fill(applied_.begin(), applied_.end(), 0.0);
+    double w = 0.0;
+    for (std::size_t j = 0; j < M_.size(); ++j) {
+      if (labels_[j] != c) continue;
+      const int s = M_[j];
+      const double ws = fitness ? pop_.fit[s] : pop_.num[s];
+      for (int k = 0; k < na_; ++k) applied_[k] += ws * Mraw_[j * na_ + k];
+      w += ws;
+    }
+    if (w > 0.0)
+      for (int k = 0; k < na_; ++k) applied_[k] /= w;
+    return w > 0.0;
+  };
+  for (std::size_t j = 0; j < M_.size(); ++j)
+    if (labels_[j] == c) A_.push_back(M_[j]);
+  // Zero total fitness: the numerosity-weighted mean.
+  if (!mean(by_fitness)) mean(false);
+}
+
+}  // namespace xcsrr

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: MIT
+// Deletion: the vote of each rule and the roulette that keeps [P] within N.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "xcsrr/agent.hpp"
+
+namespace xcsrr {
+
+double Agent::mean_fitness() const {
+  double fsum = 0.0;
+  for (int q = 0; q < pop_.hw; ++q) fsum += pop_.fit[q];  // 0 in free slots
+  return fsum / pop_.micro;
+}
+
+double Agent::vote(int q, double fbar, bool experienced_only) const {
+  const int n = pop_.num[q];
+  if (n == 0) return 0.0;  // a free slot
+  if (p_.deletion == Deletion::Paper) {
+    // The paper's variant: low fitness, among exp > theta_del when there are such rules.
+    if (experienced_only && !(pop_.exp[q] > p_.theta_del)) return 0.0;
+    return n / std::max(pop_.fit[q] / n, 1e-12);
+  }
+  // XCS: the set-size estimate, times fbar / F for experienced rules of low fitness
+  // (the division only where it is needed: this runs for every slot).
+  double v = pop_.as[q] * n;
+  if (pop_.exp[q] > p_.theta_del) {
+    const double fm = pop_.fit[q] / n;
+    if (fm < p_.delta * fbar) v *= fbar / std::max(fm, 1e-300);
+  }
+  return v;
+}
+
+double Agent::deletion_vote(int s) const {
+  if (!pop_.alive[s]) return 0.0;
+  return vote(s, mean_fitness(), false);
+}
+
+void Agent::delete_until_fits() {
+  const bool paper = p_.deletion == Deletion::Paper;
+  while (pop_.micro > p_.N) {
+    const double fbar = mean_fitness();
+    bool experienced_only = false;
+    if (paper)
+      for (int q = 0; q < pop_.hw && !experienced_only; ++q)
+        experienced_only = pop_.alive[q] && pop_.exp[q] > p_.theta_del;
+    // The rule just inserted by covering is spared, unless it is the only one.
+    const int spared = protect_ >= 0 && pop_.alive_count > 1 ? protect_ : -1;
+    double total = 0.0;
+    scratch_.resize(pop_.cap);
+    double* v = scratch_.data();
+    for (int q = 0; q < pop_.hw; ++q) {
+      v[q] = q != spared ? vote(q, fbar, experienced_only) : 0.0;
+      total += v[q];
+    }
+    int victim = -1;
+    if (total > 0.0) {
+      double r = rng_.uniform() * total;
+      for (int q = 0; q < pop_.hw; ++q) {
+        if (v[q] <= 0.0) continue;
+        victim = q;
+        r -= v[q];
+        if (r < 0.0) break;
+      }
+    } else {
+      for (int q = 0; q < pop_.hw && victim < 0; ++q)
+        if (pop_.alive[q] && q != protect_) victim = q;
+      if (victim < 0) victim = protect_;
+    }
+    pop_.remove_micro(victim);
+    ++last_.deleted;
+  }
+}
+
+}  // namespace xcsrr

@@ -1,0 +1,224 @@
+// SPDX-License-Identifier: MIT
+// The genetic algorithm on an action set: its trigger, parent selection, crossover,
+// mutation, insertion of the children (GA subsumption, identical rules) and action-set
+// subsumption.
+#include <algorithm>
+#include <cmath>
+
+#include "xcsrr/agent.hpp"
+
+namespace xcsrr {
+
+bool Agent::ga_due_for(const std::vector<int>& set) const {
+  if (set.empty()) return false;
+  if (p_.ga_trigger == GaTrigger::Periodic)
+    return static_cast<double>(t_ - last_ga_) >= p_.theta_ga;
+  double tsn = 0.0, n = 0.0;
+  for (int s : set) {
+    tsn += pop_.ts[s] * pop_.num[s];
+    n += pop_.num[s];
+  }
+  return static_cast<double>(t_) - tsn / n > p_.theta_ga;
+}
+
+void Agent::gene_vector(int s, double* g) const {
+  for (int i = 0; i < d_; ++i) {
+    g[2 * i] = pop_.g1[i * pop_.cap + s];
+    g[2 * i + 1] = pop_.g2[i * pop_.cap + s];
+  }
+  for (int k = 0; k < na_; ++k) g[2 * d_ + k] = pop_.act[s * na_ + k];
+}
+
+void Agent::run_ga(std::vector<int>& set) {
+  // Trigger: XCS time stamps (default) or every theta_ga steps (the paper's wording).
+  if (!ga_due_for(set)) return;
+  last_ga_ = t_;
+  ++last_.ga_runs;
+  for (int s : set) pop_.ts[s] = static_cast<double>(t_);
+
+  // Parent selection.
+  auto pick = [&]() -> int {
+    if (p_.selection == Selection::Tournament) {
+      // Each micro-classifier enters with probability tau; best fitness per micro wins.
+      int best = -1;
+      double bf = -1.0;
+      while (best < 0) {
+        for (int s : set) {
+          bool in = false;
+          for (int k = 0; k < pop_.num[s] && !in; ++k) in = rng_.uniform() < p_.tau;
+          if (in && pop_.fit[s] / pop_.num[s] > bf) {
+            bf = pop_.fit[s] / pop_.num[s];
+            best = s;
+          }
+        }
+      }
+      return best;
+    }
+    double total = 0.0;
+    for (int s : set) total += pop_.fit[s];
+    if (total <= 0.0) return set[rng_.below(set.size())];
+    double r = rng_.uniform() * total;
+    for (int s : set) {
+      r -= pop_.fit[s];
+      if (r < 0.0) return s;
+    }
+    return set.back();
+  };
+  const int p1 = pick(), p2 = pick();
+  const std::size_t nw = static_cast<std::size_t>(na_) * d_;
+  std::copy_n(pop_.W.begin() + p1 * nw, nw, wbuf1_.begin());
+  std::copy_n(pop_.W.begin() + p2 * nw, nw, wbuf2_.begin());
+  const int L = 2 * d_ + na_;
+  double* c1 = genes1_.data();
+  double* c2 = genes2_.data();
+  gene_vector(p1, c1);
+  gene_vector(p2, c2);
+  double pr1 = pop_.pred[p1], pr2 = pop_.pred[p2];
+  double er1 = pop_.err[p1], er2 = pop_.err[p2];
+  double f1 = pop_.fit[p1] / pop_.num[p1], f2 = pop_.fit[p2] / pop_.num[p2];
+  // Two-point crossover over condition and action genes.
+  if (rng_.uniform() < p_.chi) {
+    std::uint64_t a = rng_.below(L + 1), b = rng_.below(L + 1);
+    if (a > b) std::swap(a, b);
+    for (std::uint64_t g = a; g < b; ++g) std::swap(c1[g], c2[g]);
+    pr1 = pr2 = 0.5 * (pop_.pred[p1] + pop_.pred[p2]);
+    er1 = er2 = 0.5 * (pop_.err[p1] + pop_.err[p2]);
+    f1 = f2 = 0.5 * (pop_.fit[p1] / pop_.num[p1] + pop_.fit[p2] / pop_.num[p2]);
+  }
+  // Mutation: each gene moves by U(-m, m) of its range with probability mu, clamped.
+  auto mutate = [&](double* g) {
+    for (int i = 0; i < d_; ++i) {
+      const double Lb = in_b_(i, 0), Ub = in_b_(i, 1), R = Ub - Lb;
+      for (int h = 0; h < 2; ++h) {
+        if (rng_.uniform() >= p_.mu) continue;
+        double& v = g[2 * i + h];
+        v += rng_.uniform(-p_.m, p_.m) * R;
+        if (p_.condition == Condition::CenterSpread && h == 1)
+          v = std::min(R, std::max(0.0, v));
+        else
+          v = std::min(Ub, std::max(Lb, v));
+      }
+    }
+    for (int k = 0; k < na_; ++k) {
+      if (rng_.uniform() >= p_.mu) continue;
+      const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
+      double& v = g[2 * d_ + k];
+      if (p_.action_levels >= 2) {
+        // Discrete actions: another level, uniformly.
+        const double step = (Ub - Lb) / (p_.action_levels - 1);
+        const int cur = static_cast<int>(std::lround((v - Lb) / step));
+        int nxt = static_cast<int>(rng_.below(p_.action_levels - 1));
+        if (nxt >= cur) ++nxt;
+        v = nxt == p_.action_levels - 1 ? Ub : Lb + nxt * step;
+      } else {
+        v = std::min(Ub, std::max(Lb, v + rng_.uniform(-p_.m_action, p_.m_action) * (Ub - Lb)));
+      }
+    }
+  };
+  mutate(c1);
+  mutate(c2);
+  double* kids[2] = {c1, c2};
+  const double kp[2] = {pr1, pr2}, ke[2] = {er1, er2}, kf[2] = {0.1 * f1, 0.1 * f2};
+  for (int c = 0; c < 2; ++c) {
+    double* g = kids[c];
+    for (int i = 0; i < d_; ++i) {
+      child_cond1_[i] = g[2 * i];
+      child_cond2_[i] = g[2 * i + 1];
+    }
+    insert_child(child_cond1_.data(), child_cond2_.data(), g + 2 * d_,
+                 c == 0 ? wbuf1_.data() : wbuf2_.data(), kp[c], ke[c], kf[c]);
+  }
+  delete_until_fits();
+}
+
+int Agent::insert_child(const double* g1, const double* g2, const double* a, const double* w,
+                        double p, double e, double f) {
+  // Stage the child in a free slot to compare it with the population.
+  const int s = pop_.alloc_slot();
+  pop_.set_genes(s, g1, g2);
+  for (int k = 0; k < na_; ++k) pop_.act[s * na_ + k] = a[k];
+  std::copy_n(w, na_ * d_, pop_.W.begin() + static_cast<std::size_t>(s) * na_ * d_);
+  pop_.index_add(s);
+  pop_.pred[s] = p;
+  pop_.err[s] = e;
+  pop_.fit[s] = f;
+  pop_.exp[s] = 0.0;
+  pop_.ts[s] = static_cast<double>(t_);
+  pop_.as[s] = 1.0;
+  pop_.num[s] = 1;
+  ++pop_.micro;
+  // The staged child is dropped and q gains a micro-classifier instead.
+  auto absorb = [&](int q) {
+    --pop_.micro;
+    pop_.num[s] = 0;
+    pop_.free_slot(s);
+    ++pop_.num[q];
+    ++pop_.micro;
+    return q;
+  };
+  // GA subsumption: an accurate, experienced, more general rule of the same action
+  // cluster in the credited set absorbs the child.
+  if (p_.ga_subsumption) {
+    int best = -1;
+    for (int q : A_) {
+      if (q == s || !pop_.alive[q]) continue;
+      if (could_subsume(q) && pop_.more_general(q, s) && same_action(q, s)) {
+        best = q;
+        break;
+      }
+    }
+    if (best >= 0) return absorb(best);
+  }
+  // An identical macro-classifier (the lowest such slot) gains numerosity instead.
+  const int same = pop_.find_identical(s);
+  if (same >= 0) return absorb(same);
+  return s;
+}
+
+bool Agent::could_subsume(int s) const {
+  return pop_.exp[s] > p_.theta_sub && pop_.err[s] < p_.epsilon_0;
+}
+
+double Agent::scaled_action_distance(int a, int b) const {
+  double d2 = 0.0;
+  for (int k = 0; k < na_; ++k) {
+    const double e = (pop_.act[a * na_ + k] - pop_.act[b * na_ + k]) / (act_b_(k, 1) - act_b_(k, 0));
+    d2 += e * e;
+  }
+  return std::sqrt(d2);
+}
+
+bool Agent::same_action(int a, int b) const {
+  return scaled_action_distance(a, b) <= p_.cluster_threshold;
+}
+
+void Agent::do_action_set_subsumption(std::vector<int>& set) {
+  // The most general accurate, experienced rule absorbs every more specific one.
+  int best = -1;
+  double best_vol = -1.0;
+  for (int s : set) {
+    if (!could_subsume(s)) continue;
+    double vol = 0.0;
+    for (int i = 0; i < d_; ++i)
+      vol += (pop_.hi[i * pop_.cap + s] - pop_.lo[i * pop_.cap + s]) / (in_b_(i, 1) - in_b_(i, 0));
+    if (vol > best_vol) {
+      best_vol = vol;
+      best = s;
+    }
+  }
+  if (best < 0) return;
+  std::size_t w = 0;
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    const int s = set[j];
+    if (s != best && pop_.more_general(best, s)) {
+      pop_.num[best] += pop_.num[s];
+      pop_.num[s] = 0;
+      pop_.free_slot(s);
+    } else {
+      set[w++] = s;
+    }
+  }
+  set.resize(w);
+}
+
+}  // namespace xcsrr

@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: MIT
+// Matching and covering: the match set [M] of an input, and new rules where [M] is too small.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "xcsrr/agent.hpp"
+
+namespace xcsrr {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+void Agent::match(const double* x) {
+  // One column of interval tests per input, each compacting the surviving slots without
+  // branches (dead slots hold empty intervals); [M] comes out in slot order.
+  int* m = mbuf_.data();
+  int n = 0;
+  {
+    const double* lo = pop_.lo.data();
+    const double* hi = pop_.hi.data();
+    const double xi = x[0];
+    for (int s = 0; s < pop_.hw; ++s) {
+      m[n] = s;
+      n += (lo[s] <= xi) & (xi <= hi[s]);
+    }
+  }
+  for (int i = 1; i < d_ && n > 0; ++i) {
+    const double* lo = pop_.lo.data() + static_cast<std::size_t>(i) * pop_.cap;
+    const double* hi = pop_.hi.data() + static_cast<std::size_t>(i) * pop_.cap;
+    const double xi = x[i];
+    int w = 0;
+    for (int j = 0; j < n; ++j) {
+      const int s = m[j];
+      m[w] = s;
+      w += (lo[s] <= xi) & (xi <= hi[s]);
+    }
+    n = w;
+  }
+  M_.assign(m, m + n);
+}
+
+void Agent::nearest_match(const double* x) {
+  // Fallback on an empty [M] (test steps): the rules whose condition is nearest to x,
+  // distances scaled by the input ranges.
+  M_.clear();
+  double best = kInf;
+  for (int s = 0; s < pop_.hw; ++s) {
+    if (!pop_.alive[s]) continue;
+    double d2 = 0.0;
+    for (int i = 0; i < d_; ++i) {
+      const double r = in_b_(i, 1) - in_b_(i, 0);
+      const double lo = pop_.lo[i * pop_.cap + s], hi = pop_.hi[i * pop_.cap + s];
+      const double e = x[i] < lo ? (lo - x[i]) / r : (x[i] > hi ? (x[i] - hi) / r : 0.0);
+      d2 += e * e;
+    }
+    if (d2 < best) {
+      best = d2;
+      M_.clear();
+      M_.push_back(s);
+    } else if (d2 == best) {
+      M_.push_back(s);
+    }
+  }
+}
+
+void Agent::cover(const double* x) {
+  int covered = 0;
+  auto numerosity_of_M = [&] {
+    double n = 0;
+    for (int s : M_) n += pop_.num[s];
+    return n;
+  };
+  // At most about (1/threshold + 1)^na clusters can coexist at a fixed threshold.
+  double cluster_target = p_.theta_mna;
+  const bool discrete = p_.action_levels >= 2;
+  if (p_.mna_mode == MnaMode::Clusters &&
+      (discrete || p_.cluster_threshold > 0)) {
+    const double per_dim =
+        discrete ? p_.action_levels : std::floor(1.0 / p_.cluster_threshold) + 1.0;
+    cluster_target = std::min(cluster_target, std::pow(per_dim, na_));
+  }
+  const bool by_clusters = p_.mna_mode == MnaMode::Clusters;
+  const double r0 = p_.cover_spread == CoverSpread::Volume
+                        ? std::pow(p_.r0, 1.0 / d_)
+                        : p_.r0;
+  while (covered < p_.max_cover) {
+    if (by_clusters) {
+      if (!M_.empty()) cluster();
+      if (!M_.empty() && nclusters_ >= cluster_target) break;
+    } else if (numerosity_of_M() >= p_.theta_mna) {
+      break;
+    }
+    // Condition: an interval around x per input, or don't care with probability P#.
+    for (int i = 0; i < d_; ++i) {
+      const double L = in_b_(i, 0), U = in_b_(i, 1), R = U - L;
+      double a, b;
+      if (rng_.uniform() < p_.p_hash) {
+        if (p_.condition == Condition::CenterSpread) {
+          a = 0.5 * (L + U);
+          b = 0.5 * R;
+        } else {
+          a = L;
+          b = U;
+        }
+      } else if (p_.condition == Condition::CenterSpread) {
+        a = x[i];
+        b = rng_.uniform() * r0 * R;
+      } else {
+        a = std::max(L, x[i] - rng_.uniform() * r0 * R);
+        b = std::min(U, x[i] + rng_.uniform() * r0 * R);
+        if (p_.condition == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
+      }
+      child_cond1_[i] = a;
+      child_cond2_[i] = b;
+    }
+    // Action: uniform in the bounds; by clusters, away from the existing clusters.
+    double* a = genes1_.data();
+    double best_gap = -1.0;
+    const int tries = by_clusters && nclusters_ > 0 ? 16 : 1;
+    for (int t = 0; t < tries; ++t) {
+      double* cand = genes2_.data();
+      for (int k = 0; k < na_; ++k) cand[k] = random_action(k);
+      double gap = kInf;
+      if (tries > 1) {
+        for (std::size_t j = 0; j < M_.size(); ++j) {
+          double d2 = 0.0;
+          for (int k = 0; k < na_; ++k) {
+            const double e = (cand[k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0)) -
+                             Mact_[j * na_ + k];
+            d2 += e * e;
+          }
+          gap = std::min(gap, std::sqrt(d2));
+        }
+      }
+      if (gap > best_gap) {
+        best_gap = gap;
+        std::copy(cand, cand + na_, a);
+      }
+      if (gap > (discrete ? 0.0 : p_.cluster_threshold)) break;
+    }
+    // The new rule is spared by the deletion it triggers, so [M] is never left empty.
+    protect_ = -2;
+    insert(child_cond1_.data(), child_cond2_.data(), a, p_.p_init, p_.epsilon_init, p_.f_init,
+           0.0, static_cast<double>(t_), 1.0, 1);
+    protect_ = -1;
+    ++covered;
+    match(x);
+  }
+  last_.covered = covered;
+}
+
+double Agent::random_action(int k) {
+  const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
+  if (p_.action_levels >= 2) {
+    const int i = static_cast<int>(rng_.below(p_.action_levels));
+    return i == p_.action_levels - 1 ? Ub : Lb + i * (Ub - Lb) / (p_.action_levels - 1);
+  }
+  return rng_.uniform(Lb, Ub);
+}
+
+}  // namespace xcsrr

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: MIT
+// Credit of an action set: prediction, error and set-size updates, accuracy and fitness
+// sharing (Table 2), the action update, then subsumption and the GA.
+#include <algorithm>
+#include <cmath>
+
+#include "xcsrr/agent.hpp"
+
+namespace xcsrr {
+
+void Agent::credit(std::vector<int>& set, double payoff, const std::vector<double>& applied,
+                   const std::vector<double>& x, std::vector<int>& niche,
+                   const std::vector<std::uint32_t>& niche_gen) {
+  if (set.empty()) return;
+  const bool by_match = p_.fitness_niche == FitnessNiche::MatchSet;
+  if (by_match) pop_.filter_valid(niche, niche_gen);
+  // Discrete actions (XCSR) stay on their levels: no action update.
+  const bool cacla = p_.action_update == ActionUpdate::Cacla &&
+                     p_.action_levels < 2;
+  if (cacla) {
+    pre_pred_.resize(set.size());
+    for (std::size_t j = 0; j < set.size(); ++j) pre_pred_[j] = pop_.pred[set[j]];
+  }
+  update_set(set, payoff, by_match ? &niche : nullptr);
+  if (cacla) move_actions(set, payoff, applied, x);
+  if (p_.set_subsumption) do_action_set_subsumption(set);
+  run_ga(set);
+}
+
+double Agent::accuracy(int s) const {
+  if (pop_.err[s] < p_.epsilon_0) return 1.0;
+  if (p_.table2 == Table2::Paper)
+    return p_.beta * std::pow(pop_.err[s] / p_.epsilon_0, -p_.gamma);
+  return p_.alpha * std::pow(pop_.err[s] / p_.epsilon_0, -p_.nu);
+}
+
+void Agent::update_set(const std::vector<int>& set, double P, const std::vector<int>* niche) {
+  const bool paper = p_.table2 == Table2::Paper;
+  double ns = 0.0;
+  for (int s : set) ns += pop_.num[s];
+  // Prediction, then error (with the updated prediction), then the set-size estimate;
+  // learning rate 1/exp while exp < 1/beta (MAM), beta afterwards.
+  for (int s : set) {
+    pop_.exp[s] += 1.0;
+    const double lr = pop_.exp[s] < 1.0 / p_.beta ? 1.0 / pop_.exp[s] : p_.beta;
+    pop_.pred[s] += lr * (P - pop_.pred[s]);
+    const double dev = paper ? (P - pop_.pred[s]) : std::fabs(P - pop_.pred[s]);
+    pop_.err[s] += lr * (dev - pop_.err[s]);
+    pop_.as[s] += lr * (ns - pop_.as[s]);
+  }
+  // Accuracy and fitness sharing (no MAM for fitness), over the set or its match set.
+  auto share_weight = [&](int s) { return paper ? accuracy(s) : accuracy(s) * pop_.num[s]; };
+  double ksum = 0.0;
+  scratch_.resize(set.size());
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    scratch_[j] = share_weight(set[j]);
+    if (!niche) ksum += scratch_[j];
+  }
+  if (niche)
+    for (int s : *niche) ksum += share_weight(s);
+  // Accuracies that all underflow to 0 share equally (fitness stays finite).
+  const bool flat = !(ksum > 0.0);
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    const int s = set[j];
+    const double share = flat ? 1.0 / static_cast<double>(set.size()) : scratch_[j] / ksum;
+    pop_.fit[s] += p_.beta * (share - pop_.fit[s]);
+  }
+}
+
+void Agent::move_actions(const std::vector<int>& set, double payoff,
+                         const std::vector<double>& applied, const std::vector<double>& x) {
+  // CACLA: a rule whose prediction the payoff beat moves its action at x toward the
+  // applied one; linear actions by normalised least mean squares on z = (1, x - c).
+  // Re-indexed, since the gene index hashes actions.
+  const bool linear = p_.action_model == ActionModel::Linear;
+  double* out = genes1_.data();  // scratch, n_actions values
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    const int s = set[j];
+    if (!(payoff > pre_pred_[j])) continue;
+    rule_action(s, x.data(), out);
+    double zz = 1.0;
+    if (linear)
+      for (int i = 0; i < d_; ++i) zz += centred_input(s, x.data(), i) * centred_input(s, x.data(), i);
+    pop_.index_remove(s);
+    for (int k = 0; k < na_; ++k) {
+      const double step = p_.beta_action * (applied[k] - out[k]) / zz;
+      double& a = pop_.act[s * na_ + k];
+      a = std::min(act_b_(k, 1), std::max(act_b_(k, 0), a + step));
+      if (linear)
+        for (int i = 0; i < d_; ++i)
+          pop_.W[(static_cast<std::size_t>(s) * na_ + k) * d_ + i] += step * centred_input(s, x.data(), i);
+    }
+    pop_.index_add(s);
+  }
+}
+
+}  // namespace xcsrr
