@@ -4,6 +4,7 @@ project(xcsrr VERSION 0.1.0 LANGUAGES C CXX)
 
 option(XCSRR_WITH_SIM "Build the ODE simulation and OSMesa rendering" ON)
 option(XCSRR_BENCH "Build the standalone benchmark binary" ON)
+option(XCSRR_TESTS "Build the C++ unit tests (doctest; run by ctest)" OFF)
 if(SKBUILD)
   set(XCSRR_PYTHON_DEFAULT ON)
 else()
@@ -29,6 +30,11 @@ add_library(xcsrr_core STATIC ${XCSRR_CORE_SOURCES})
 target_include_directories(xcsrr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 target_link_libraries(xcsrr_core PUBLIC Eigen3::Eigen)
 target_compile_options(xcsrr_core PRIVATE -Wall -Wextra)
+
+if(XCSRR_TESTS)
+  enable_testing()
+  add_subdirectory(cpp/xcsrr/tests)
+endif()
 
 # The simulation: ODE torso and ball-screw rig, OSMesa snapshots, the train/test loop.
 if(XCSRR_WITH_SIM)

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""The learner builds alone (no ODE, no OSMesa), and the standalone benchmark binary runs
-and prints JSON."""
+"""The learner builds alone (no ODE, no OSMesa), its C++ unit tests pass under ctest, and
+the standalone benchmark binary runs and prints JSON."""
 import json
 import pathlib
 import subprocess
@@ -11,9 +11,13 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 def test_learner_alone_builds_and_benchmarks(tmp_path):
     build = tmp_path / "build"
     subprocess.run(["cmake", "-S", str(ROOT), "-B", str(build), "-DXCSRR_WITH_SIM=OFF",
-                    "-DXCSRR_PYTHON=OFF", "-DXCSRR_BENCH=ON", "-DCMAKE_BUILD_TYPE=Release"],
+                    "-DXCSRR_PYTHON=OFF", "-DXCSRR_BENCH=ON", "-DXCSRR_TESTS=ON", "-DCMAKE_BUILD_TYPE=Release"],
                    check=True, capture_output=True)
     subprocess.run(["cmake", "--build", str(build), "-j2"], check=True, capture_output=True)
+    ctest = subprocess.run(["ctest", "--test-dir", str(build), "--output-on-failure"],
+                           capture_output=True, text=True)
+    assert ctest.returncode == 0, ctest.stdout + ctest.stderr
+    assert "xcsrr_core_tests" in ctest.stdout
     out = subprocess.run([str(build / "xcsrr_bench"), "--train", "500", "--measure", "200"],
                          check=True, capture_output=True, text=True).stdout
     res = json.loads(out)

@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: MIT
+// Small builders shared by the learner's tests.
+#pragma once
+#include <Eigen/Core>
+#include <vector>
+
+#include "xcsrr/agent.hpp"
+
+namespace xcsrr::test {
+
+inline Eigen::MatrixX2d unit_bounds(int rows) {
+  Eigen::MatrixX2d b(rows, 2);
+  b.col(0).setZero();
+  b.col(1).setOnes();
+  return b;
+}
+
+// The paper's mechanics with nothing random in the update: no GA (theta_ga huge), no
+// noise, no action update, no don't-cares.
+inline Params quiet_params() {
+  Params p;
+  p.N = 100;
+  p.theta_ga = 1e9;
+  p.action_noise = 0.0;
+  p.action_update = ActionUpdate::None;
+  p.p_hash = 0.0;
+  p.theta_mna = 1;
+  p.gamma = 0.0;
+  return p;
+}
+
+// A rule over [lo, hi] in every input with the given action, prediction, error,
+// fitness, experience, set size and numerosity.
+inline int put(Agent& a, double lo, double hi, std::vector<double> action, double p = 10.0,
+               double e = 0.0, double f = 0.5, double exp = 0.0, double as = 1.0, int n = 1) {
+  std::vector<double> g1(a.n_inputs(), lo), g2(a.n_inputs(), hi);
+  return a.insert(g1.data(), g2.data(), action.data(), p, e, f, exp, 0.0, as, n);
+}
+
+}  // namespace xcsrr::test

@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: MIT
+#include <doctest/doctest.h>
+
+#include <set>
+
+#include "support.hpp"
+
+using namespace xcsrr;
+using test::put;
+using test::quiet_params;
+using test::unit_bounds;
+
+namespace {
+Params ga_params() {
+  Params p = quiet_params();
+  p.ga_trigger = GaTrigger::Periodic;
+  p.theta_ga = 0.0;  // a GA on every credit
+  return p;
+}
+void step(Agent& a, double r, int d = 1) {
+  std::vector<double> x(d, 0.3);
+  a.act(x.data(), false, true);
+  a.reward(r, true);
+}
+std::vector<int> slots(const Agent& a) {
+  std::vector<int> out;
+  for (int s = 0; s < a.capacity(); ++s)
+    if (a.alive(s)) out.push_back(s);
+  return out;
+}
+}  // namespace
+
+TEST_CASE("the time-stamp trigger waits theta_ga steps of the set's mean stamp") {
+  Params p = quiet_params();
+  p.theta_ga = 3.0;
+  p.chi = 0.0;
+  p.mu = 0.0;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  put(a, 0.0, 1.0, {0.5});
+  int runs = 0;
+  for (int t = 1; t <= 8; ++t) {
+    const double x[1] = {0.3};
+    a.act(x, false, true);
+    a.reward(3.0, true);
+    runs += a.last_stats().ga_runs;
+  }
+  CHECK(runs == 2);  // at t = 4 (4 - 0 > 3) and t = 8 (8 - 4 > 3)
+}
+
+TEST_CASE("unmutated children of one rule are absorbed into it") {
+  Params p = ga_params();
+  p.chi = 0.0;
+  p.mu = 0.0;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  const int s = put(a, 0.0, 1.0, {0.5}, 10.0, 0.0, 0.5);
+  step(a, 10.0);
+  CHECK(a.last_stats().ga_runs == 1);
+  CHECK(a.numerosity(s) == 3);
+  CHECK(a.macro_size() == 1);
+  CHECK(a.micro_size() == 3);
+}
+
+TEST_CASE("children inherit prediction and error and get a tenth of the parent's fitness") {
+  Params p = ga_params();
+  p.chi = 0.0;
+  p.mu = 1.0;
+  p.m_action = 0.3;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 2);
+  const int s = put(a, 0.0, 1.0, {0.5}, 10.0, 0.0, 0.5, 0.0, 1.0, 2);
+  step(a, 10.0);
+  const double fpar = 0.5 + 0.15 * (1.0 - 0.5);
+  CHECK(a.fitness(s) == doctest::Approx(fpar));
+  int kids = 0;
+  for (int c : slots(a)) {
+    if (c == s) continue;
+    ++kids;
+    CHECK(a.prediction(c) == 10.0);
+    CHECK(a.error(c) == 0.0);
+    CHECK(a.fitness(c) == doctest::Approx(0.1 * fpar / 2));  // per micro-classifier
+    CHECK(a.experience(c) == 0.0);
+    CHECK(a.numerosity(c) == 1);
+  }
+  CHECK(kids == 2);
+}
+
+TEST_CASE("crossover children share the mean of their parents' predictions") {
+  std::set<double> seen;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    Params p = ga_params();
+    p.chi = 1.0;
+    p.mu = 1.0;
+    Agent a(p, unit_bounds(1), unit_bounds(1), seed);
+    const int A = put(a, 0.0, 1.0, {0.50}, 10.0, 0.0, 0.5, 10.0);
+    const int B = put(a, 0.0, 1.0, {0.52}, 0.0, 0.0, 0.5, 10.0);
+    step(a, 10.0);  // A stays 10, B moves to 1.5
+    std::vector<double> kids;
+    for (int c : slots(a))
+      if (c != A && c != B) kids.push_back(a.prediction(c));
+    for (double v : kids) seen.insert(v);
+    if (kids.size() == 2) CHECK(kids[0] == kids[1]);
+  }
+  CHECK(seen.count(0.5 * (10.0 + 1.5)) == 1);  // two different parents averaged
+  for (double v : seen) CHECK((v == 10.0 || v == 1.5 || v == 5.75));
+}
+
+TEST_CASE("GA subsumption needs an accurate, experienced, more general parent") {
+  auto children = [](double exp, double err) {
+    int total = 0;
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      Params p = ga_params();
+      p.chi = 0.0;
+      p.mu = 1.0;
+      p.m_action = 0.0;
+      p.ga_subsumption = true;
+      Agent a(p, unit_bounds(3), unit_bounds(1), seed);
+      const int s = put(a, 0.0, 1.0, {0.5}, 10.0, err, 0.5, exp);
+      step(a, 10.0, 3);
+      total += a.macro_size() - 1;
+      if (a.macro_size() == 1) CHECK(a.numerosity(s) == 3);
+    }
+    return total;
+  };
+  CHECK(children(30.0, 0.0) == 0);  // every child subsumed (or identical)
+  CHECK(children(5.0, 0.0) > 10);   // inexperienced: children stay
+  CHECK(children(30.0, 3.0) > 10);  // inaccurate: children stay
+}
+
+TEST_CASE("action-set subsumption absorbs only strictly more specific rules") {
+  Params p = quiet_params();
+  p.set_subsumption = true;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  const int G = put(a, 0.0, 1.0, {0.50}, 10.0, 0.0, 0.5, 30.0);
+  const int T = put(a, 0.2, 0.4, {0.52}, 10.0, 5.0, 0.5, 0.0);
+  const int E = put(a, 0.0, 1.0, {0.53}, 10.0, 5.0, 0.5, 0.0);
+  step(a, 10.0);
+  CHECK(a.numerosity(G) == 2);
+  CHECK(!a.alive(T));
+  CHECK(a.alive(E));  // as general as G: not subsumed
+}

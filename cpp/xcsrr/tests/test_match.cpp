@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: MIT
+#include <doctest/doctest.h>
+
+#include "support.hpp"
+
+using namespace xcsrr;
+using test::put;
+using test::quiet_params;
+using test::unit_bounds;
+
+TEST_CASE("closed intervals match, inputs are clipped to their bounds") {
+  Agent a(quiet_params(), unit_bounds(1), unit_bounds(1), 1);
+  put(a, 0.0, 0.5, {0.2});
+  put(a, 0.5, 1.0, {0.8});
+  const double x1[1] = {0.2}, x2[1] = {0.5}, x3[1] = {7.0};
+  a.act(x1, false, false);
+  CHECK(a.last_stats().match_size == 1);
+  a.act(x2, false, false);
+  CHECK(a.last_stats().match_size == 2);
+  const double* out = a.act(x3, false, false);  // clipped to 1.0
+  CHECK(a.last_stats().match_size == 1);
+  CHECK(out[0] == 0.8);
+}
+
+TEST_CASE("a test step without a match uses the nearest rules") {
+  Agent a(quiet_params(), unit_bounds(1), unit_bounds(1), 1);
+  put(a, 0.0, 0.1, {0.2});
+  put(a, 0.6, 0.7, {0.9});
+  const double x[1] = {0.45};
+  const double* out = a.act(x, false, false);
+  CHECK(a.last_stats().fallback);
+  CHECK(out[0] == 0.9);  // 0.15 from [0.6, 0.7], 0.35 from [0, 0.1]
+}
+
+TEST_CASE("covering fills [M] up to theta_mna, at most max_cover rules per step") {
+  Params p = quiet_params();
+  p.theta_mna = 3;
+  Agent a(p, unit_bounds(2), unit_bounds(1), 3);
+  const double x[2] = {0.3, 0.9};
+  a.act(x, true, true);
+  CHECK(a.last_stats().covered == 3);
+  CHECK(a.last_stats().match_size == 3);
+  for (int s = 0; s < a.capacity(); ++s) {
+    if (!a.alive(s)) continue;
+    for (int i = 0; i < 2; ++i) {
+      CHECK(a.lower(s, i) <= x[i]);
+      CHECK(x[i] <= a.upper(s, i));
+      CHECK(a.lower(s, i) >= 0.0);
+      CHECK(a.upper(s, i) <= 1.0);
+    }
+    CHECK(a.prediction(s) == p.p_init);
+    CHECK(a.fitness(s) == p.f_init);
+  }
+  a.reward(1.0, true);
+  p.theta_mna = 50;
+  p.max_cover = 4;
+  Agent b(p, unit_bounds(2), unit_bounds(1), 3);
+  b.act(x, true, true);
+  CHECK(b.last_stats().covered == 4);
+}
+
+TEST_CASE("covering by volume spans about r0 of the input space") {
+  // Per input r0^(1/d): with r0 = 0.04 in 2-D each half-width is below 0.2 of the range.
+  Params p = quiet_params();
+  p.r0 = 0.04;
+  p.theta_mna = 20;
+  p.max_cover = 20;
+  Agent a(p, unit_bounds(2), unit_bounds(1), 4);
+  const double x[2] = {0.5, 0.5};
+  a.act(x, true, true);
+  double widest = 0.0;
+  for (int s = 0; s < a.capacity(); ++s)
+    if (a.alive(s)) widest = std::max(widest, a.upper(s, 0) - a.lower(s, 0));
+  CHECK(widest <= 0.4);
+  CHECK(widest > 0.2);  // per input it would be at most 0.08
+}

@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: MIT
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "support.hpp"
+
+using namespace xcsrr;
+using test::put;
+using test::quiet_params;
+using test::unit_bounds;
+
+namespace {
+void step(Agent& a, double r) {
+  const double x[1] = {0.3};
+  a.act(x, false, true);
+  a.reward(r, true);
+}
+}  // namespace
+
+TEST_CASE("MAM updates: prediction, then error with the new prediction, then fitness") {
+  Agent a(quiet_params(), unit_bounds(1), unit_bounds(1), 1);
+  const int s = put(a, 0.0, 1.0, {0.5}, 3.0, 0.0, 0.5);
+  step(a, 10.0);  // exp 1, rate 1
+  CHECK(a.experience(s) == 1.0);
+  CHECK(a.prediction(s) == 10.0);
+  CHECK(a.error(s) == 0.0);
+  CHECK(a.fitness(s) == doctest::Approx(0.5 + 0.15 * (1.0 - 0.5)));  // alone: share 1
+  step(a, 0.0);  // exp 2, rate 1/2
+  CHECK(a.prediction(s) == 5.0);
+  CHECK(a.error(s) == 2.5);
+  CHECK(a.fitness(s) == doctest::Approx(0.575 + 0.15 * (1.0 - 0.575)));
+}
+
+TEST_CASE("accuracy is shared by numerosity within the action set") {
+  Agent a(quiet_params(), unit_bounds(1), unit_bounds(1), 1);
+  // Experienced rules (rate beta) in one cluster, both above epsilon_0 after the update.
+  const int A = put(a, 0.0, 1.0, {0.50}, 10.0, 0.30, 0.3, 10.0, 1.0, 2);
+  const int B = put(a, 0.0, 1.0, {0.52}, 10.0, 0.25, 0.3, 10.0, 1.0, 1);
+  const int C = put(a, 0.0, 1.0, {0.54}, 0.0, 5.0, 0.3, 10.0, 1.0, 1);
+  step(a, 10.0);
+  const double eA = 0.30 * 0.85, eB = 0.25 * 0.85, eC = 5.0 + 0.15 * (8.5 - 5.0);
+  CHECK(a.prediction(C) == doctest::Approx(1.5));
+  CHECK(a.error(A) == doctest::Approx(eA));
+  CHECK(a.error(C) == doctest::Approx(eC));
+  auto k = [](double e) { return 0.1 * std::pow(e / 0.2, -5.0); };
+  const double ksum = 2 * k(eA) + k(eB) + k(eC);
+  CHECK(a.fitness(A) == doctest::Approx(0.3 + 0.15 * (2 * k(eA) / ksum - 0.3)));
+  CHECK(a.fitness(B) == doctest::Approx(0.3 + 0.15 * (k(eB) / ksum - 0.3)));
+  CHECK(a.set_size(A) == doctest::Approx(1.0 + 0.15 * (4.0 - 1.0)));
+}
+
+TEST_CASE("Table 2 as printed: signed error, accuracy beta (e / e0)^-gamma, no numerosity") {
+  Params p = quiet_params();
+  p.table2 = Table2::Paper;
+  p.gamma = 0.5;  // Table 2 uses gamma as the accuracy exponent
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  const int A = put(a, 0.0, 1.0, {0.50}, 10.0, 1.0, 0.3, 10.0, 1.0, 3);
+  const int B = put(a, 0.0, 1.0, {0.52}, 4.0, 1.0, 0.3, 10.0, 1.0, 1);
+  const double x[1] = {0.3};
+  a.act(x, false, true);
+  a.reward(6.0, true);
+  const double pA = 10.0 + 0.15 * (6.0 - 10.0), pB = 4.0 + 0.15 * 2.0;
+  const double eA = 1.0 + 0.15 * ((6.0 - pA) - 1.0), eB = 1.0 + 0.15 * ((6.0 - pB) - 1.0);
+  CHECK(a.error(A) == doctest::Approx(eA));
+  CHECK(a.error(B) == doctest::Approx(eB));
+  const double kA = 0.15 * std::pow(eA / 0.2, -0.5), kB = 0.15 * std::pow(eB / 0.2, -0.5);
+  CHECK(a.fitness(A) == doctest::Approx(0.3 + 0.15 * (kA / (kA + kB) - 0.3)));
+}
+
+TEST_CASE("CACLA moves an action toward the applied one only when the payoff beat it") {
+  Params p = quiet_params();
+  p.action_update = ActionUpdate::Cacla;
+  p.beta_action = 0.5;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  const int A = put(a, 0.0, 1.0, {0.40}, 5.0, 0.0, 0.5);
+  const int B = put(a, 0.0, 1.0, {0.48}, 5.0, 0.0, 0.5);
+  const double x[1] = {0.3};
+  const double applied = a.act(x, false, true)[0];  // the fitness-weighted mean 0.44
+  CHECK(applied == doctest::Approx(0.44));
+  a.reward(8.0, true);  // beats both predictions
+  CHECK(a.action(A, 0) == doctest::Approx(0.40 + 0.5 * (0.44 - 0.40)));
+  CHECK(a.action(B, 0) == doctest::Approx(0.48 + 0.5 * (0.44 - 0.48)));
+  const double before = a.action(A, 0);
+  a.act(x, false, true);
+  a.reward(0.0, true);  // below the predictions: no move
+  CHECK(a.action(A, 0) == before);
+}
+
+TEST_CASE("multi-step credit: r + gamma max PA of the next step") {
+  Params p = quiet_params();
+  p.gamma = 0.5;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  const int A = put(a, 0.0, 0.5, {0.2}, 0.0, 0.0, 0.5, 10.0);
+  const int B = put(a, 0.5001, 1.0, {0.8}, 8.0, 0.0, 0.5, 10.0);
+  const double x1[1] = {0.2}, x2[1] = {0.9};
+  a.act(x1, false, true);
+  a.reward(2.0, false);  // pending: credited at the next act
+  CHECK(a.prediction(A) == 0.0);
+  a.act(x2, false, true);
+  CHECK(a.prediction(A) == doctest::Approx(0.15 * (2.0 + 0.5 * 8.0)));
+  a.reward(8.0, true);
+  CHECK(a.prediction(B) == doctest::Approx(8.0));
+}
