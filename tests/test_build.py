@@ -11,7 +11,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 def test_learner_alone_builds_and_benchmarks(tmp_path):
     build = tmp_path / "build"
     subprocess.run(["cmake", "-S", str(ROOT), "-B", str(build), "-DXCSRR_WITH_SIM=OFF",
-                    "-DXCSRR_PYTHON=OFF", "-DXCSRR_BENCH=ON", "-DXCSRR_TESTS=ON", "-DCMAKE_BUILD_TYPE=Release"],
+                    "-DXCSRR_PYTHON=OFF", "-DXCSRR_BENCH=ON",
+                    "-DXCSRR_TESTS=ON", "-DCMAKE_BUILD_TYPE=Release"],
                    check=True, capture_output=True)
     subprocess.run(["cmake", "--build", str(build), "-j2"], check=True, capture_output=True)
     ctest = subprocess.run(["ctest", "--test-dir", str(build), "--output-on-failure"],

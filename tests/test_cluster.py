@@ -313,7 +313,6 @@ def test_bad_points(points, match):
     [
         ({"threshold": -0.1}, "threshold must be >= 0"),
         ({"threshold": float("nan")}, "threshold is NaN"),
-        ({"threshold": "x"}, "threshold must be a number"),
         ({"threshold": 0.1, "method": "ward"}, "unknown method"),
         ({"threshold": 0.1, "weights": [1, 2]}, "weights must have shape"),
         ({"threshold": 0.1, "weights": [1, 0, 1]}, "weights must be > 0"),
@@ -325,6 +324,12 @@ def test_bad_points(points, match):
 def test_bad_arguments(kwargs, match):
     with pytest.raises(ValueError, match=match):
         xc.cluster_actions(np.zeros((3, 2)), **kwargs)
+
+
+@pytest.mark.parametrize("threshold", ["x", "0.1", True, None])
+def test_threshold_must_be_a_real_number(threshold):
+    with pytest.raises(TypeError, match="threshold must be a real number"):
+        xc.cluster_actions(np.zeros((3, 2)), threshold)
 
 
 def test_adaptive_threshold_rule():

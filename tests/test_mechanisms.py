@@ -2,6 +2,7 @@
 """Hand-computed checks of the mechanisms the paper leaves open: exploration (greedy,
 epsilon, action noise), the action update (CACLA) and the niche of fitness sharing."""
 import numpy as np
+import pytest
 import xcsrr
 from conftest import near
 
@@ -84,11 +85,30 @@ def test_fitness_stays_finite_when_every_accuracy_underflows(bare_agent):
     ag = bare_agent()
     ag.insert([0.0], [1.0], [0.5], prediction=0.0, fitness=0.5, experience=100)
     ag.act([0.5], explore=False)
-    # lr = beta: p = 1.5e299, error ~1.3e299, accuracy 0.1 (6e299)^-5 underflows to 0.
-    ag.reward(1e300, done=True)
+    # lr = beta: p = 1.5e99, error ~1.3e99, accuracy 0.1 (6e99)^-5 underflows to 0.
+    ag.reward(xcsrr.agent.MAX_REWARD, done=True)
     f = ag.population()["fitness"]
     assert np.all(np.isfinite(f)) and near(f, [0.5 + 0.15 * (1.0 - 0.5)])
     xcsrr.XCSRR.from_bytes(ag.to_bytes())  # the state saves and loads back
+
+
+@pytest.mark.parametrize("selection", ["roulette", "tournament"])
+def test_extreme_rewards_keep_every_state_finite_and_loadable(selection):
+    ag = xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.0]], seed=3, N=60, selection=selection,
+                     ga_trigger="periodic", theta_ga=1)
+    rng = np.random.default_rng(3)
+    for t in range(400):
+        ag.act([rng.uniform()])
+        ag.reward(float(rng.choice([-1.0, 1.0])) * xcsrr.agent.MAX_REWARD, done=t % 2 == 0)
+        if t % 50 == 0:
+            back = xcsrr.XCSRR.from_bytes(ag.to_bytes())
+            assert back.to_bytes() == ag.to_bytes()
+    pop = ag.population()
+    for key in ("prediction", "error", "fitness"):
+        assert np.all(np.isfinite(pop[key])), key
+    with pytest.raises(ValueError, match="reward must be finite with"):
+        ag.act([0.5])
+        ag.reward(1e101, done=True)
 
 
 def test_defaults_and_table1_differ_only_where_documented():

@@ -166,6 +166,7 @@ void bind_agent(nb::module_& m) {
         return Agent::deserialize(std::string(b.c_str(), b.size()));
       }, nb::arg("data"))
       .def("copy", [](const Agent& a) { return Agent(a); });
+  m.attr("MAX_REWARD") = kMaxReward;
 }
 
 }  // namespace xcsrr::bindings

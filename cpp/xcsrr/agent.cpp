@@ -172,7 +172,8 @@ const double* Agent::act(const double* xin, bool explore, bool learn) {
 
 void Agent::reward(double r, bool done) {
   if (!has_cur_) throw std::logic_error("reward() needs a preceding act(..., learn=True)");
-  if (!std::isfinite(r)) throw std::invalid_argument("reward must be finite");
+  if (!(std::fabs(r) <= kMaxReward))
+    throw std::invalid_argument("reward must be finite with |r| <= 1e100");
   pop_.filter_valid(cur_, cur_gen_);
   if (done || p_.gamma == 0.0) {
     credit(cur_, r, cur_applied_, cur_x_, cur_M_, cur_M_gen_);

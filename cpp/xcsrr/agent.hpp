@@ -16,6 +16,11 @@ namespace xcsrr {
 // Throws std::invalid_argument unless every row is finite with low < high.
 void check_bounds(const Eigen::MatrixX2d& bounds, const char* what);
 
+// Rewards (and the initial prediction) are bounded so that every prediction, error and
+// fitness stays finite: payoffs r + gamma max PA stay below 2e100 and their squares and
+// accuracy powers below DBL_MAX or at zero.
+constexpr double kMaxReward = 1e100;
+
 // Per-step statistics of the last act().
 struct StepStats {
   int match_size = 0;       // macro-classifiers in [M]

@@ -40,9 +40,11 @@ void Agent::run_ga(std::vector<int>& set) {
   auto pick = [&]() -> int {
     if (p_.selection == Selection::Tournament) {
       // Each micro-classifier enters with probability tau; best fitness per micro wins.
+      // Rounds repeat while nobody entered; after kMaxRounds, the first member.
+      constexpr int kMaxRounds = 1000;
       int best = -1;
       double bf = -1.0;
-      while (best < 0) {
+      for (int round = 0; best < 0 && round < kMaxRounds; ++round) {
         for (int s : set) {
           bool in = false;
           for (int k = 0; k < pop_.num[s] && !in; ++k) in = rng_.uniform() < p_.tau;
@@ -52,6 +54,7 @@ void Agent::run_ga(std::vector<int>& set) {
           }
         }
       }
+      if (best < 0) best = set.front();
       return best;
     }
     double total = 0.0;

@@ -98,8 +98,12 @@ void Agent::cover(const double* x) {
       double a, b;
       if (rng_.uniform() < p_.p_hash) {
         if (p_.condition == Condition::CenterSpread) {
+          // The smallest spread whose interval a -/+ b contains [L, U] in floating point
+          // (0.5 R can miss a bound by an ulp, and a clipped input at it would match
+          // nothing); at most a few steps.
           a = 0.5 * (L + U);
           b = 0.5 * R;
+          for (int k = 0; k < 8 && (a - b > L || a + b < U); ++k) b = std::nextafter(b, kInf);
         } else {
           a = L;
           b = U;

@@ -147,7 +147,7 @@ void Params::validate() const {
   in_closed("mu", mu, 0.0, 1.0);
   nonneg("theta_del", theta_del);
   in_closed("p_hash", p_hash, 0.0, 1.0);
-  if (!std::isfinite(p_init)) bad("p_init", "must be finite");
+  if (!(std::fabs(p_init) <= 1e100)) bad("p_init", "must be finite with |p_init| <= 1e100");
   nonneg("epsilon_init", epsilon_init);
   in_closed("f_init", f_init, 0.0, 1.0);
   if (theta_mna < 1 || theta_mna > 100000) bad("theta_mna", "must be in [1, 100000], got " + std::to_string(theta_mna));

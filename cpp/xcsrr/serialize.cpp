@@ -229,14 +229,22 @@ Agent Agent::deserialize(const std::string& bytes) {
   a.last_ga_ = r.u64();
   std::array<std::uint64_t, 4> st;
   for (auto& v : st) v = r.u64();
+  auto nonzero = [](const std::array<std::uint64_t, 4>& v) {
+    return (v[0] | v[1] | v[2] | v[3]) != 0;  // xoshiro's all-zero state is a fixed point
+  };
+  if (!nonzero(st)) damaged("zero random state");
   a.rng_.set_state(st);
   for (auto& v : st) v = r.u64();
+  if (!nonzero(st)) damaged("zero random state");
   a.test_rng_.set_state(st);
   const std::uint32_t cap = r.u32();
   if (cap != static_cast<std::uint32_t>(Population::capacity_for(a.p_.N)))
     damaged("capacity does not match N");
-  // The slot arrays must be in the file before they are allocated.
-  r.need(static_cast<std::size_t>(cap) * (8 * (2 * a.d_ + a.na_ + 6) + 9));
+  // The slot arrays (and the action slopes, further on) must be in the file before they
+  // are allocated, so a forged size cannot make the loader allocate more than the file.
+  const std::size_t slots = cap;
+  r.need(slots * (8 * (2 * static_cast<std::size_t>(a.d_) + a.na_ + 6) + 9) +
+         slots * a.na_ * a.d_ * 8);
   a.allocate();
   for (auto& v : a.pop_.g1) v = r.f64();
   for (auto& v : a.pop_.g2) v = r.f64();
@@ -248,20 +256,26 @@ Agent Agent::deserialize(const std::string& bytes) {
   for (auto& v : a.pop_.gen) v = r.u32();
   const std::size_t nf = r.count(a.pop_.cap);
   a.pop_.free.resize(nf);
+  // The free list is a permutation of the free slots (each once: the slot chains and the
+  // gene index rely on it).
+  std::vector<std::uint8_t> listed(a.pop_.cap, 0);
   for (auto& v : a.pop_.free) {
     v = r.i32();
-    if (v < 0 || v >= a.pop_.cap || a.pop_.alive[v]) damaged("bad free-slot list");
+    if (v < 0 || v >= a.pop_.cap || a.pop_.alive[v] || listed[v]) damaged("bad free-slot list");
+    listed[v] = 1;
   }
   a.pop_.alive_count = 0;
-  a.pop_.micro = 0;
+  std::int64_t micro = 0;
   for (int s = 0; s < a.pop_.cap; ++s) {
     if (a.pop_.alive[s] > 1) damaged("bad slot flag");
     if (!a.pop_.alive[s]) continue;
     ++a.pop_.alive_count;
-    if (a.pop_.num[s] < 1) damaged("numerosity below 1");
-    a.pop_.micro += a.pop_.num[s];
+    if (a.pop_.num[s] < 1 || a.pop_.num[s] > a.p_.N) damaged("numerosity outside [1, N]");
+    micro += a.pop_.num[s];
     for (double v : {a.pop_.pred[s], a.pop_.err[s], a.pop_.fit[s], a.pop_.exp[s], a.pop_.ts[s], a.pop_.as[s]})
       if (!std::isfinite(v)) damaged("non-finite classifier parameter");
+    if (!(a.pop_.fit[s] >= 0.0 && a.pop_.fit[s] <= 1.0)) damaged("fitness outside [0, 1]");
+    if (!(a.pop_.exp[s] >= 0.0 && a.pop_.as[s] >= 0.0)) damaged("negative experience or set size");
     for (int i = 0; i < a.d_; ++i) {
       if (!std::isfinite(a.pop_.g1[i * a.pop_.cap + s]) || !std::isfinite(a.pop_.g2[i * a.pop_.cap + s]))
         damaged("non-finite condition");
@@ -270,7 +284,8 @@ Agent Agent::deserialize(const std::string& bytes) {
       if (!std::isfinite(a.pop_.act[s * a.na_ + k])) damaged("non-finite action");
   }
   if (a.pop_.alive_count + static_cast<int>(nf) != a.pop_.cap) damaged("slot count mismatch");
-  if (a.pop_.micro > a.p_.N) damaged("population exceeds N");
+  if (micro > a.p_.N) damaged("population exceeds N");
+  a.pop_.micro = static_cast<int>(micro);
   // Derived interval bounds.
   std::vector<double> c1(a.d_), c2(a.d_);
   for (int s = 0; s < a.pop_.cap; ++s) {
@@ -303,7 +318,6 @@ Agent Agent::deserialize(const std::string& bytes) {
       x = r.f64();
       if (!std::isfinite(x)) damaged("non-finite pending action or input");
     }
-  r.need(a.pop_.W.size() * 8);
   for (double& x : a.pop_.W) {
     x = r.f64();
     if (!std::isfinite(x)) damaged("non-finite action slope");

@@ -6,15 +6,19 @@ from __future__ import annotations
 import json
 import os
 import secrets
+import stat
 import tempfile
 from typing import Any, Dict, Optional, Union
 
 import numpy as np
 
-from . import _core
+from . import _check, _core
 from .params import Params
 
 PathLike = Union[str, "os.PathLike[str]"]
+
+# Rewards are bounded so that predictions, errors and fitness stay finite (C++ kMaxReward).
+MAX_REWARD: float = _core.MAX_REWARD
 
 
 def _bounds(b: Any, what: str) -> np.ndarray:
@@ -34,10 +38,7 @@ def _bounds(b: Any, what: str) -> np.ndarray:
 
 
 def _vector(x: Any, n: int, what: str) -> np.ndarray:
-    try:
-        arr = np.asarray(x, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"{what} must be a numeric array") from exc
+    arr = _check.numeric_array(x, what)
     if arr.ndim == 0 and n == 1:
         arr = arr.reshape(1)
     if arr.shape != (n,):
@@ -77,9 +78,7 @@ class XCSRR:
         ab = _bounds(action_bounds, "action_bounds")
         if seed is None:
             seed = secrets.randbits(63)
-        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-            raise ValueError("seed must be a non-negative integer")
-        self._core = _core.Agent(p._core_dict(), ib, ab, int(seed) & (2**64 - 1))
+        self._core = _core.Agent(p._core_dict(), ib, ab, _check.seed(seed))
         self._params = p
 
     @classmethod
@@ -110,7 +109,8 @@ class XCSRR:
         rules whose conditions lie nearest to ``x`` (distances scaled by the input ranges)
         stand in for the match set.
         """
-        return self._core.act(_vector(x, self.n_inputs, "x"), bool(explore), bool(learn))
+        return self._core.act(_vector(x, self.n_inputs, "x"), _check.flag(explore, "explore"),
+                              _check.flag(learn, "learn"))
 
     def reward(self, r: float, done: bool = False) -> None:
         """Reward for the last learning ``act()``; ``done`` ends the episode.
@@ -119,20 +119,18 @@ class XCSRR:
         otherwise it is credited with ``r + gamma * max(PA)`` when the next learning step's
         prediction array is known.
         """
+        r = _check.real(r, "reward")
+        if not abs(r) <= MAX_REWARD:
+            raise ValueError(f"reward must be finite with |r| <= {MAX_REWARD:g} (got {r})")
+        done = _check.flag(done, "done")
         try:
-            r = float(r)
-        except (TypeError, ValueError) as exc:
-            raise TypeError("reward must be a number") from exc
-        if not np.isfinite(r):
-            raise ValueError("reward must be finite (got NaN or inf)")
-        try:
-            self._core.reward(r, bool(done))
+            self._core.reward(r, done)
         except RuntimeError as exc:
             raise RuntimeError(str(exc)) from None
 
     def predict(self, X: Any) -> np.ndarray:
         """Exploit actions for a batch of inputs: (n, n_inputs) -> (n, n_actions)."""
-        arr = np.asarray(X, dtype=np.float64)
+        arr = _check.numeric_array(X, "X")
         if arr.ndim == 1 and self.n_inputs == 1:
             arr = arr[:, None]
         if arr.ndim != 2 or arr.shape[1] != self.n_inputs:
@@ -194,14 +192,17 @@ class XCSRR:
         vals = [p.p_init if prediction is None else prediction,
                 p.epsilon_init if error is None else error,
                 p.f_init if fitness is None else fitness, experience, set_size]
+        vals = [_check.real(v, name) for name, v in
+                zip(("prediction", "error", "fitness", "experience", "set_size"), vals)]
         for name, v in zip(("prediction", "error", "fitness", "experience", "set_size"), vals):
-            if not np.isfinite(float(v)):
+            if not np.isfinite(v):
                 raise ValueError(f"{name} must be finite")
         if not 0.0 <= vals[2] <= 1.0:
             raise ValueError("fitness must be in [0, 1]")
         if vals[1] < 0 or vals[3] < 0 or vals[4] <= 0:
             raise ValueError("error and experience must be >= 0, set_size > 0")
-        if not isinstance(numerosity, (int, np.integer)) or not 1 <= numerosity <= p.N:
+        if (isinstance(numerosity, (bool, np.bool_))
+                or not isinstance(numerosity, (int, np.integer)) or not 1 <= numerosity <= p.N):
             raise ValueError(f"numerosity must be an integer in [1, N={p.N}]")
         self._core.insert(g1, g2, a, float(vals[0]), float(vals[1]), float(vals[2]),
                           float(vals[3]), float(self.time), float(vals[4]), int(numerosity))
@@ -296,7 +297,10 @@ class XCSRR:
     @classmethod
     def load(cls, path: PathLike) -> "XCSRR":
         """Read an agent written by ``save``; a damaged or foreign file raises ValueError."""
-        with open(os.fspath(path), "rb") as f:
+        path = os.fspath(path)
+        with open(path, "rb") as f:
+            if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
+                raise ValueError(f"{path} is not a regular file (a saved agent is one)")
             return cls.from_bytes(f.read())
 
     def __getstate__(self) -> bytes:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _core
+from . import _check, _core
 
 METHODS = ("median", "centroid", "single", "complete", "average")
 
@@ -61,10 +61,7 @@ def _weights(weights, n: int):
 
 
 def _threshold(threshold) -> float:
-    try:
-        t = float(threshold)
-    except (TypeError, ValueError):
-        raise ValueError(f"threshold must be a number, got {threshold!r}") from None
+    t = _check.real(threshold, "threshold")
     if np.isnan(t):
         raise ValueError("threshold is NaN")
     if t < 0:

@@ -149,8 +149,10 @@ class Params:
         return self._values
 
     def __setstate__(self, state):
-        object.__setattr__(self, "_values", {k: _to_python(k, _to_core(k, v))
-                                             for k, v in state.items()})
+        if not isinstance(state, dict) or set(state) != set(SPECS):
+            raise ValueError("a Params state is a dict of every parameter")
+        checked = _core.validate_params({k: _to_core(k, v) for k, v in state.items()})
+        object.__setattr__(self, "_values", {k: _to_python(k, checked[k]) for k in SPECS})
 
     def __dir__(self):
         return list(SPECS) + ["names", "doc", "update", "to_dict", "copy"]

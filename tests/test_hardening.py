@@ -1,0 +1,182 @@
+# SPDX-License-Identifier: MIT
+"""Bad input is refused with a clear exception, and forged saved files with a valid
+checksum load to a ValueError in bounded time and memory."""
+import struct
+import subprocess
+import sys
+import zlib
+
+import numpy as np
+import pytest
+import xcsrr
+
+
+def _agent(**kw):
+    kw.setdefault("N", 50)
+    return xcsrr.XCSRR([[0.0, 1.0], [0.0, 1.0]], [[0.0, 1.0]], seed=1, **kw)
+
+
+# ---- numbers are numbers, flags are bools --------------------------------------------
+
+@pytest.mark.parametrize("call, match", [
+    (lambda a: a.act(["0.5", "0.5"]), "x must be a numeric array"),
+    (lambda a: a.act([True, False]), "x must be a numeric array"),
+    (lambda a: a.act([0.5, 0.5], explore="no"), "explore must be a bool"),
+    (lambda a: a.act([0.5, 0.5], learn=float("nan")), "learn must be a bool"),
+    (lambda a: a.act([0.5, 0.5], explore=1), "explore must be a bool"),
+    (lambda a: a.predict([["0.1", "0.2"]]), "X must be a numeric array"),
+])
+def test_non_numbers_and_non_bools_are_refused(call, match):
+    a = _agent()
+    before = a.to_bytes()
+    with pytest.raises(TypeError, match=match):
+        call(a)
+    assert a.to_bytes() == before
+
+
+@pytest.mark.parametrize("r", ["1.0", True, None, [1.0]])
+def test_reward_must_be_a_real_number(r):
+    a = _agent()
+    a.act([0.5, 0.5])
+    with pytest.raises(TypeError, match="reward must be a real number"):
+        a.reward(r)
+    with pytest.raises(TypeError, match="done must be a bool"):
+        a.reward(1.0, done="yes")
+    a.reward(np.float32(1.0), done=np.bool_(True))  # NumPy scalars are fine
+
+
+def test_seeds_outside_64_bits_and_bool_numerosity_are_refused():
+    with pytest.raises(ValueError, match=r"seed must be in \[0, 2\*\*64\)"):
+        xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=2**64)
+    with pytest.raises(ValueError, match="seed must be in"):
+        xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=-1)
+    with pytest.raises(TypeError, match="seed must be an integer"):
+        xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=1.5)
+    assert xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=2**64 - 1).seed == 2**64 - 1
+    a = _agent()
+    with pytest.raises(ValueError, match="numerosity must be an integer"):
+        a.insert([0, 0], [1, 1], [0.5], numerosity=True)
+    with pytest.raises(TypeError, match="fitness must be a real number"):
+        a.insert([0, 0], [1, 1], [0.5], fitness="0.5")
+
+
+def test_params_state_is_validated():
+    p = xcsrr.Params()
+    state = p.__getstate__().copy()
+    state["beta"] = 0.0
+    with pytest.raises(ValueError, match="beta"):
+        xcsrr.Params().__setstate__(state)
+    with pytest.raises(ValueError, match="every parameter"):
+        xcsrr.Params().__setstate__({"beta": 0.1})
+
+
+# ---- center-spread don't-care rules cover the bounds ----------------------------------
+
+def test_center_spread_dont_care_rules_match_clipped_inputs_at_both_bounds():
+    rng = np.random.default_rng(5)
+    misses = 0
+    for _ in range(400):
+        lo = rng.uniform(-100, 100)
+        hi = lo + 10 ** rng.uniform(-3, 3)
+        a = xcsrr.XCSRR([[lo, hi]], [[0.0, 1.0]], seed=1, N=10, condition="center_spread",
+                        p_hash=1.0, theta_mna=1)
+        a.act([hi + 1.0])
+        a.reward(1.0, done=True)
+        for x in (lo - 1.0, hi + 1.0, lo, hi):
+            a.act([x], explore=False, learn=False)
+            misses += a.stats()["fallback"]
+    assert misses == 0
+
+
+# ---- forged files ----------------------------------------------------------------------
+
+class Saved:
+    """Offsets of the fields of a saved agent (format version 3), to forge files."""
+
+    def __init__(self, data: bytes):
+        self.data = bytearray(data)
+        p = 20
+        (n_params,) = struct.unpack_from("<I", data, p)
+        p += 4
+        for _ in range(n_params):
+            (k,) = struct.unpack_from("<I", data, p)
+            p += 4 + k + 8
+        self.d, self.na = struct.unpack_from("<II", data, p)
+        p += 8 + 16 * (self.d + self.na)
+        p += 24
+        self.rng = p
+        p += 64
+        (self.cap,) = struct.unpack_from("<I", data, p)
+        self.cap_at = p
+        p += 4
+        p += 8 * self.cap * (2 * self.d + self.na + 6)
+        self.num = p
+        p += 4 * self.cap
+        self.alive = p
+        p += self.cap + 4 * self.cap
+        self.nfree_at = p
+        (self.nfree,) = struct.unpack_from("<I", data, p)
+        self.free = p + 4
+
+    def alive_slots(self):
+        return [s for s in range(self.cap) if self.data[self.alive + s]]
+
+    def seal(self) -> bytes:
+        payload = bytes(self.data[20:-4])
+        return bytes(self.data[:-4]) + struct.pack("<I", zlib.crc32(payload))
+
+
+def _trained():
+    a = _agent(N=40)
+    rng = np.random.default_rng(2)
+    for _ in range(300):
+        out = a.act(rng.uniform(size=2))
+        a.reward(10 - abs(out[0] - 0.5), done=True)
+    return a
+
+
+def test_forged_files_with_valid_checksums_are_refused():
+    data = _trained().to_bytes()
+    base = Saved(data)
+    assert base.nfree >= 2 and xcsrr.XCSRR.from_bytes(base.seal()).to_bytes() == data
+
+    dup = Saved(data)  # a free slot listed twice (a cycle in the slot chains)
+    first = struct.unpack_from("<i", dup.data, dup.free)[0]
+    struct.pack_into("<i", dup.data, dup.free + 4, first)
+    zero = Saved(data)  # an all-zero random state (xoshiro's fixed point)
+    zero.data[zero.rng:zero.rng + 32] = bytes(32)
+    huge = Saved(data)  # numerosity 2^31 - 1
+    struct.pack_into("<i", huge.data, huge.num + 4 * huge.alive_slots()[0], 2**31 - 1)
+    cap = Saved(data)  # a capacity that does not match N
+    struct.pack_into("<I", cap.data, cap.cap_at, 10**9)
+    for forged, match in ((dup, "free-slot list"), (zero, "zero random state"),
+                          (huge, "numerosity outside"), (cap, "capacity")):
+        with pytest.raises(ValueError, match=match):
+            xcsrr.XCSRR.from_bytes(forged.seal())
+
+
+def test_forged_sizes_fail_before_allocating():
+    # N = 10^7 with the matching capacity in a file of a few kB: the slot arrays would
+    # need over 1 GB; the loader must refuse before allocating (a child limited to 1 GB).
+    data = _trained().to_bytes()
+    f = Saved(data)
+    p = 24
+    for _ in range(struct.unpack_from("<I", data, 20)[0]):
+        (k,) = struct.unpack_from("<I", data, p)
+        if data[p + 4:p + 4 + k] == b"N":
+            struct.pack_into("<d", f.data, p + 4 + k, 1e7)
+        p += 4 + k + 8
+    struct.pack_into("<I", f.data, f.cap_at, 10**7 + 2)
+    forged = f.seal()
+    code = ("import resource, sys, xcsrr\n"
+            "resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))\n"
+            "try:\n    xcsrr.XCSRR.from_bytes(sys.stdin.buffer.read())\n"
+            "except ValueError as e:\n    print('refused', e)\n")
+    out = subprocess.run([sys.executable, "-c", code], input=forged, capture_output=True,
+                         timeout=60)
+    assert b"refused" in out.stdout, out.stderr[-400:]
+
+
+def test_loading_a_device_is_refused():
+    with pytest.raises(ValueError, match="not a regular file"):
+        xcsrr.XCSRR.load("/dev/zero")
