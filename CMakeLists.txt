@@ -4,6 +4,7 @@ project(xcsrr VERSION 0.1.0 LANGUAGES C CXX)
 
 option(XCSRR_WITH_SIM "Build the ODE simulation and OSMesa rendering" ON)
 option(XCSRR_BENCH "Build the standalone benchmark binary" ON)
+option(XCSRR_TESTS "Build the C++ unit tests (doctest)" OFF)
 if(SKBUILD)
   set(XCSRR_PYTHON_DEFAULT ON)
 else()
@@ -22,12 +23,19 @@ endif()
 add_compile_options(-ffp-contract=off -fno-fast-math)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+if(XCSRR_TESTS)
+  enable_testing()
+  find_package(doctest REQUIRED)
+endif()
 
-# The learner: classifier system and clustering (no Python, no ODE).
+# Clustering: its own library (standard library only; cpp/cluster/CMakeLists.txt).
+add_subdirectory(cpp/cluster)
+
+# The learner: classifier system (no Python, no ODE).
 file(GLOB XCSRR_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/xcsrr/*.cpp)
 add_library(xcsrr_core STATIC ${XCSRR_CORE_SOURCES})
 target_include_directories(xcsrr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
-target_link_libraries(xcsrr_core PUBLIC Eigen3::Eigen)
+target_link_libraries(xcsrr_core PUBLIC Eigen3::Eigen xcsrr_cluster)
 target_compile_options(xcsrr_core PRIVATE -Wall -Wextra)
 
 # The simulation: ODE torso and ball-screw rig, OSMesa snapshots, the train/test loop.

@@ -2,17 +2,27 @@
 """Clustering benchmark: xcsrr threshold cuts against SciPy, printed as JSON.
 
 Run: PYTHONPATH=python XCSRR_CORE_DIR=<build dir> python bench/bench_cluster.py [--quick]
+     [--bench PATH]
+
+The per-call figures time the C++ cut alone in the standalone binary (``xcsrr_bench --cut``,
+one reused workspace, as in the agent's step); ``--bench`` names it, else it is looked up in
+XCSRR_CORE_DIR, next to the installed package (xcsrr/bin) and on PATH.
 """
 
 import argparse
 import json
+import os
+import pathlib
 import platform
+import shutil
+import subprocess
+import tempfile
 import time
 
 import numpy as np
 import scipy
+import xcsrr
 from scipy.cluster import hierarchy as sch
-from xcsrr import _core
 from xcsrr import cluster as xc
 
 
@@ -43,21 +53,50 @@ def headline(rng):
     return out
 
 
-def per_call(rng, sizes, dims, threshold):
-    # The agent's path: one Clusterer reused (no allocation), median linkage.
+def find_bench(path=None):
+    # The standalone benchmark binary: --bench, the build directory, the package, PATH.
+    if path:
+        return path
+    places = [pathlib.Path(os.environ["XCSRR_CORE_DIR"]) / "xcsrr_bench"] \
+        if os.environ.get("XCSRR_CORE_DIR") else []
+    places.append(pathlib.Path(xcsrr.__file__).parent / "bin" / "xcsrr_bench")
+    for p in places:
+        if p.is_file() and os.access(p, os.X_OK):
+            return str(p)
+    found = shutil.which("xcsrr_bench")
+    if not found:
+        raise SystemExit("xcsrr_bench not found: build it (XCSRR_BENCH=ON) or pass --bench")
+    return found
+
+
+def cut_in_binary(bench, X, threshold, method, repeats):
+    # Microseconds per cut and the number of clusters, timed inside xcsrr_bench --cut.
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "points.f64")
+        np.ascontiguousarray(X, dtype="<f8").tofile(path)
+        out = subprocess.run([bench, "--cut", path, str(X.shape[1]), repr(float(threshold)),
+                              method, str(repeats)], check=True, capture_output=True,
+                             text=True).stdout
+    res = json.loads(out)
+    return res["cut_us"], res["clusters"]
+
+
+def per_call(rng, sizes, dims, threshold, bench):
+    # The agent's path: one Clusterer reused (no allocation), median linkage; the public
+    # call's overhead (array checks and conversion, a fresh workspace) is given apart.
     rows = []
     for dim in dims:
         for n in sizes:
             X = rng.random((n, dim))
             reps = max(1, int(2e5 / (n * max(1.0, np.log2(n)))))
-            _core._cut_repeat(X, threshold, "median", 1)
-            t0 = time.perf_counter()
-            k = _core._cut_repeat(X, threshold, "median", reps)
-            t_x = (time.perf_counter() - t0) / reps
+            t_x, k = cut_in_binary(bench, X, threshold, "median", reps)
+            t_p = timeit(lambda X=X: xc.cluster_actions(X, threshold, "median"),
+                         min_time=0.1, max_reps=reps)
             t_s = timeit(lambda X=X: sch.fcluster(sch.linkage(X, "median"), threshold, "distance"),
                          min_time=0.1, max_reps=50 if n <= 1000 else 2)
-            rows.append({"n": n, "dim": dim, "clusters": int(k), "xcsrr_us": t_x * 1e6,
-                         "scipy_us": t_s * 1e6, "speedup": t_s / t_x})
+            rows.append({"n": n, "dim": dim, "clusters": int(k), "xcsrr_us": t_x,
+                         "public_call_us": t_p * 1e6, "overhead_us": t_p * 1e6 - t_x,
+                         "scipy_us": t_s * 1e6, "speedup": t_s * 1e6 / t_x})
     return rows
 
 
@@ -106,7 +145,9 @@ def adaptive_study(rng, trials):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--bench", default=None, help="path of the xcsrr_bench binary")
     args = ap.parse_args()
+    bench = find_bench(args.bench)
     rng = np.random.default_rng(12345)
     sizes = [10, 30, 100, 300, 1000] if args.quick else [10, 30, 100, 300, 1000, 3000, 5000]
     result = {
@@ -115,7 +156,7 @@ def main():
         "numpy": np.__version__,
         "scipy": scipy.__version__,
         "threshold_cut_500x3_t0.1": headline(rng),
-        "per_call_median_t0.1": per_call(rng, sizes, [1, 3], 0.1),
+        "per_call_median_t0.1": per_call(rng, sizes, [1, 3], 0.1, bench),
         "adaptive_vs_fixed": adaptive_study(rng, 20 if args.quick else 100),
     }
     print(json.dumps(result, indent=1))

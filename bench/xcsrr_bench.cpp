@@ -3,6 +3,9 @@
 // population, and of the simulated plants. Prints one JSON object.
 // Usage: xcsrr_bench [--quick] [--train STEPS] [--fill MAX_STEPS] [--measure STEPS] [--N SIZE]
 //                    [--cut-sets K] [--param NAME=VALUE]
+//        xcsrr_bench --cut FILE DIM THRESHOLD METHOD REPEATS
+// The second form times threshold cuts alone on the points of FILE (raw float64 rows of
+// DIM values, as numpy's tofile writes them) and prints one JSON object.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -10,10 +13,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <new>
 #include <string>
 #include <vector>
 
+#include "cluster/cluster.hpp"
 #include "xcsrr/agent.hpp"
 #ifdef XCSRR_WITH_SIM
 #include "sim/ballscrew.hpp"
@@ -173,9 +179,60 @@ std::string agent_case(int N, int train, int fill, int measure, int sets,
   return out;
 }
 
+// Threshold cuts of the points in `path` by one reused, reserved Clusterer (the agent's
+// path): one cut to warm up, then `repeats` timed together. Returns the exit status.
+int cut_file_case(const char* path, int dim, double threshold, const std::string& method,
+                  int repeats) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in || dim < 1 || repeats < 1) {
+    std::fprintf(stderr, "--cut needs a readable FILE, DIM >= 1 and REPEATS >= 1\n");
+    return 2;
+  }
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t row = sizeof(double) * static_cast<std::size_t>(dim);
+  if (bytes.size() % row != 0) {
+    std::fprintf(stderr, "--cut: the size of %s is not a whole number of rows\n", path);
+    return 2;
+  }
+  const int n = static_cast<int>(bytes.size() / row);
+  std::vector<double> pts(static_cast<std::size_t>(n) * dim);
+  if (!bytes.empty()) std::memcpy(pts.data(), bytes.data(), bytes.size());
+  xcsrr::Linkage link;
+  try {
+    link = xcsrr::linkage_from_string(method);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+  xcsrr::Clusterer c;
+  c.reserve(n, dim);
+  std::vector<int> labels(n > 0 ? n : 1);
+  int k = c.cut(pts.data(), n, dim, nullptr, threshold, link, labels.data());
+  const long alloc0 = g_allocations.load();
+  const auto s = Clock::now();
+  for (int r = 0; r < repeats; ++r)
+    k = c.cut(pts.data(), n, dim, nullptr, threshold, link, labels.data());
+  const double us = std::chrono::duration<double, std::micro>(Clock::now() - s).count();
+  const long allocs = g_allocations.load() - alloc0;
+  std::printf("{\"benchmark\": \"xcsrr_bench_cut\", \"n\": %d, \"dim\": %d, \"threshold\": %.17g, "
+              "\"method\": \"%s\", \"repeats\": %d, \"clusters\": %d, \"cut_us\": %.3f, "
+              "\"allocations_per_cut\": %.4f}\n",
+              n, dim, threshold, method.c_str(), repeats, k, us / repeats,
+              static_cast<double>(allocs) / repeats);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && !std::strcmp(argv[1], "--cut")) {
+    if (argc != 7) {
+      std::fprintf(stderr, "usage: %s --cut FILE DIM THRESHOLD METHOD REPEATS\n", argv[0]);
+      return 2;
+    }
+    return cut_file_case(argv[2], std::atoi(argv[3]), std::strtod(argv[4], nullptr), argv[5],
+                         std::atoi(argv[6]));
+  }
   int train = 100000, measure = 20000, fill = 0, sets = 0;
   std::vector<int> sizes = {2000, 7000};
   xcsrr::Params base;
@@ -226,10 +283,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: %s [--quick] [--train STEPS] [--fill MAX_STEPS] [--measure STEPS] "
                    "[--N SIZE] [--cut-sets K] [--param NAME=VALUE]\n"
+                   "       %s --cut FILE DIM THRESHOLD METHOD REPEATS\n"
                    "  --fill: train on after --train steps until the population holds N\n"
                    "          micro-classifiers (at most MAX_STEPS training steps in all)\n"
-                   "  --cut-sets: also time the clustering alone on K match sets\n",
-                   argv[0]);
+                   "  --cut-sets: also time the clustering alone on K match sets\n"
+                   "  --cut: time threshold cuts alone on the float64 rows of FILE\n",
+                   argv[0], argv[0]);
       return 2;
     }
   }

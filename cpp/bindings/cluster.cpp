@@ -5,12 +5,13 @@
 #include <nanobind/stl/string.h>
 
 #include "bindings.hpp"
-#include "xcsrr/cluster.hpp"
+#include "cluster/cluster.hpp"
 
 namespace nb = nanobind;
 
 namespace xcsrr::bindings {
 
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using Points = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
 using Weights = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 
@@ -63,22 +64,6 @@ void bind_cluster(nb::module_& m) {
                                   static_cast<int>(points.shape(1)), base, k);
       },
       nb::arg("points"), nb::arg("base"), nb::arg("k"), nb::arg("weights").none());
-  // Repeated cuts on one reused workspace (benchmarks: the agent's per-step cost).
-  m.def(
-      "_cut_repeat",
-      [](Points points, double threshold, const std::string& method, int repeats) {
-        const Linkage l = linkage_from_string(method);
-        const int n = static_cast<int>(points.shape(0));
-        const int dim = static_cast<int>(points.shape(1));
-        std::vector<int> labels(n > 0 ? n : 1);
-        int k = 0;
-        nb::gil_scoped_release release;
-        Clusterer c;
-        for (int r = 0; r < repeats; ++r)
-          k = c.cut(points.data(), n, dim, nullptr, threshold, l, labels.data());
-        return k;
-      },
-      nb::arg("points"), nb::arg("threshold"), nb::arg("method"), nb::arg("repeats"));
 }
 
 }  // namespace xcsrr::bindings

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "xcsrr/cluster.hpp"
+#include "cluster/cluster.hpp"
 #include "xcsrr/params.hpp"
 #include "xcsrr/rng.hpp"
 

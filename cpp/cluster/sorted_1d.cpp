@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: MIT
+#include "cluster/sorted_1d.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace xcsrr::cluster_detail {
+
+void Sorted1dWork::reserve(std::size_t n) {
+  for (auto* v : {&order, &slot, &left, &right}) v->reserve(n);
+  centers.reserve(n);
+  size.reserve(n);
+  alive.reserve(n);
+  ver.reserve(n);
+  stamp.reserve(n);
+  heap.reserve(n);
+}
+
+void centers_sorted_1d(const double* x, int n, const double* w, double t, bool median,
+                       Sorted1dWork& ws, MergeFn merge) {
+  auto& order = ws.order;
+  auto& centers = ws.centers;
+  auto& size = ws.size;
+  auto& slot = ws.slot;
+  auto& left = ws.left;
+  auto& right = ws.right;
+  auto& alive = ws.alive;
+  auto& ver = ws.ver;
+  auto& stamp = ws.stamp;
+  order.resize(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [x](int a, int b) { return x[a] < x[b] || (x[a] == x[b] && a < b); });
+  centers.resize(n);
+  size.resize(n);
+  slot.resize(n);
+  left.resize(n);
+  right.resize(n);
+  alive.assign(n, 1);
+  ver.assign(n, 0);
+  stamp.assign(n, 0);
+  for (int p = 0; p < n; ++p) {
+    centers[p] = x[order[p]];
+    size[p] = w ? w[order[p]] : 1.0;
+    slot[p] = order[p];
+    left[p] = p - 1;
+    right[p] = p + 1 < n ? p + 1 : -1;
+  }
+  ws.heap.start(n);
+  // Entry c is the left position of the pair, stamp its version then.
+  auto push = [&](int p) {
+    const int q = right[p];
+    const double d = centers[q] - centers[p];
+    if (!(d <= t)) return;
+    stamp[p] = ver[p];
+    ws.heap.push({d, std::min(slot[p], slot[q]), std::max(slot[p], slot[q]), p, ver[p]}, n, alive,
+                 stamp);
+  };
+  for (int p = 0; p + 1 < n; ++p) push(p);
+  while (!ws.heap.empty()) {
+    const MergeEntry e = ws.heap.pop();
+    const int p = e.c;
+    if (!alive[p] || ver[p] != e.stamp) continue;
+    const int q = right[p];
+    merge(e.s1, e.s2, e.d, nullptr);
+    // The merged cluster keeps position p; the lower slot is the reference end.
+    const double f = median ? 0.5 : size[q] / (size[p] + size[q]);
+    const double g = median ? 0.5 : size[p] / (size[p] + size[q]);
+    if (slot[p] < slot[q]) {
+      merge_center(&centers[p], &centers[q], 1, f);
+    } else {
+      double c = centers[q];
+      merge_center(&c, &centers[p], 1, g);
+      centers[p] = c;
+    }
+    size[p] += size[q];
+    slot[p] = std::min(slot[p], slot[q]);
+    alive[q] = 0;
+    const int r = right[q];
+    right[p] = r;
+    if (r >= 0) left[r] = p;
+    ++ver[p];
+    const int l = left[p];
+    if (l >= 0) {
+      ++ver[l];
+      push(l);
+    }
+    if (r >= 0) push(p);
+  }
+}
+
+}  // namespace xcsrr::cluster_detail
