@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+#include <doctest/doctest.h>
+
+#include <random>
+#include <vector>
+
+#include "cluster/components.hpp"
+#include "cluster/sweep.hpp"
+#include "helpers.hpp"
+
+using namespace xcsrr::cluster_detail;
+
+namespace {
+
+// k clumps of spread s around random centers in [0, 1]^dim.
+std::vector<double> clumps(unsigned seed, int n, int dim, int k, double s) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, s);
+  std::vector<double> c(static_cast<std::size_t>(k) * dim), p(static_cast<std::size_t>(n) * dim);
+  for (double& v : c) v = u(rng);
+  for (int i = 0; i < n; ++i) {
+    const int j = static_cast<int>(rng() % k);
+    for (int d = 0; d < dim; ++d) p[i * dim + d] = c[j * dim + d] + g(rng);
+  }
+  return p;
+}
+
+struct Paths {
+  DenseWork dense;
+  GenericGridWork generic;
+  Grid grid;
+  ComponentsWork ws;
+  ComponentPaths ref() { return {dense, generic, grid}; }
+};
+
+}  // namespace
+
+TEST_CASE("components_cut agrees with the generic path on the whole set (sweep and grid)") {
+  int split = 0;
+  for (unsigned seed = 0; seed < 30; ++seed)
+    for (int dim = 2; dim <= 3; ++dim)
+      for (bool median : {true, false})
+        for (bool swept : {true, false}) {
+          const int n = 40 + static_cast<int>(seed) * 12;
+          const auto p = clumps(seed, n, dim, 3 + static_cast<int>(seed % 8), 0.02);
+          const auto w = xcsrr::cluster_test::random_weights(seed, n);
+          const double* wp = median ? nullptr : w.data();
+          const double t = 0.05;
+          std::vector<int> idx(n);
+          for (int i = 0; i < n; ++i) idx[i] = i;
+          SweepOrder sweep;
+          const int* order = swept ? sweep.sort(p.data(), n, dim, idx.data(), n, t) : nullptr;
+          Paths a;
+          UnionFind ua;
+          ua.reset(n);
+          const bool done = components_cut(p.data(), n, dim, wp, t, median, order, sweep.axis(),
+                                           a.ws, a.ref(), ua);
+          Paths b;
+          UnionFind ub;
+          ub.reset(n);
+          auto rec = [&](int i, int j, double, const double*) { ub.link(j, i); };
+          generic_linkage_grid(p.data(), n, dim, wp, t, median, b.generic, b.grid, rec);
+          if (!done) {
+            for (int i = 0; i < n; ++i) CHECK(ua.find(i) == i);  // left as singletons
+            continue;
+          }
+          ++split;
+          for (int i = 0; i < n; ++i) CHECK(ua.find(i) == ub.find(i));
+        }
+  CHECK(split > 100);  // most of these sets split into components
+}
+
+TEST_CASE("components_cut gives up on one giant component") {
+  const int n = 200, dim = 2;
+  const auto p = xcsrr::cluster_test::random_points(9, n, dim);
+  Paths a;
+  UnionFind uf;
+  uf.reset(n);
+  CHECK_FALSE(components_cut(p.data(), n, dim, nullptr, 0.5, true, nullptr, 0, a.ws, a.ref(), uf));
+  for (int i = 0; i < n; ++i) CHECK(uf.find(i) == i);
+}
