@@ -26,40 +26,36 @@ void sweep_order(const double* points, int n, int dim, const int* order, int axi
     ws.sx[r] = points[static_cast<std::size_t>(ws.sorder[r]) * dim + axis];
 }
 
-// One round: runs every dirty group of ws.groups on its own, then checks that no formed
-// center comes within t of another group. Returns kRunsOk, kGroupTooLarge (nothing run),
-// or kClash after uniting every clashing pair of groups.
-RunStatus runs_independent(const double* points, int n, int dim, const double* w, double t,
-                           bool median, double window, bool swept, int axis, bool rerun,
-                           ComponentsWork& ws, ComponentPaths paths, UnionFind& parent) {
-  const Within within(t);
-  UnionFind& groups = ws.groups;
-  auto& vcomp = ws.vcomp;
-  auto& vpts = ws.vpts;
+// Members of each group (named by its root) in index order, by counting sort, into
+// cstart/members; vcomp[i] = group of point i. Returns false when a group is too large.
+bool group_members(int n, ComponentsWork& ws) {
   auto& cstart = ws.cstart;
-  auto& cdirty = ws.cdirty;
-  // On a rerun, the centers of the groups that did not change are kept.
-  if (rerun) {
-    ws.opts.assign(vpts.begin() + static_cast<std::size_t>(n) * dim, vpts.end());
-    ws.ocomp.assign(vcomp.begin() + n, vcomp.end());
-  }
-  // Members of each component (named by its root) in index order, by counting sort.
-  vcomp.resize(n);
+  ws.vcomp.resize(n);
   cstart.assign(n + 1, 0);
-  for (int i = 0; i < n; ++i) ++cstart[(vcomp[i] = groups.find(i)) + 1];
+  for (int i = 0; i < n; ++i) ++cstart[(ws.vcomp[i] = ws.groups.find(i)) + 1];
   for (int i = 0; i < n; ++i) cstart[i + 1] += cstart[i];
   ws.members.resize(n);
   ws.cfill.assign(cstart.begin(), cstart.end() - 1);
-  for (int i = 0; i < n; ++i) ws.members[ws.cfill[vcomp[i]]++] = i;
+  for (int i = 0; i < n; ++i) ws.members[ws.cfill[ws.vcomp[i]]++] = i;
   for (int r = 0; r < n; ++r)
-    if (too_large(cstart[r + 1] - cstart[r], n)) return kGroupTooLarge;
-  // Points and every center formed, with their component, for the check.
+    if (too_large(cstart[r + 1] - cstart[r], n)) return false;
+  return true;
+}
+
+// Runs every dirty group on its own into parent; vpts/vcomp get the points, then the
+// centers kept from the previous round (rerun), then every center formed.
+void run_groups(const double* points, int n, int dim, const double* w, double t, bool median,
+                bool rerun, ComponentsWork& ws, ComponentPaths paths, UnionFind& parent) {
+  auto& vcomp = ws.vcomp;
+  auto& vpts = ws.vpts;
+  const auto& cstart = ws.cstart;
+  const auto& cdirty = ws.cdirty;
   vpts.assign(points, points + static_cast<std::size_t>(n) * dim);
   if (rerun) {
     for (int i = 0; i < n; ++i)
       if (cdirty[vcomp[i]]) parent.link(i, i);
     for (std::size_t c = 0; c < ws.ocomp.size(); ++c) {
-      const int r = groups.find(ws.ocomp[c]);
+      const int r = ws.groups.find(ws.ocomp[c]);
       if (cdirty[r]) continue;
       vpts.insert(vpts.end(), ws.opts.begin() + c * dim, ws.opts.begin() + (c + 1) * dim);
       vcomp.push_back(r);
@@ -103,18 +99,28 @@ RunStatus runs_independent(const double* points, int n, int dim, const double* w
                            record);
     }
   }
-  // The check: no formed center within t of anything of another component.
+}
+
+// The check: no formed center (vpts rows n..) within t of anything of another group.
+// Unites every clashing pair of groups and marks them dirty (cdirty cleared first).
+// Returns whether any clashed.
+bool check_groups(int n, int dim, double t, double window, bool swept, int axis, ComponentsWork& ws,
+                  ComponentPaths paths) {
+  const Within within(t);
+  const auto& vcomp = ws.vcomp;
+  const auto& vpts = ws.vpts;
+  auto& cdirty = ws.cdirty;
   std::fill(cdirty.begin(), cdirty.end(), 0);
   const int nv = static_cast<int>(vcomp.size());
-  if (nv == n) return kRunsOk;
+  if (nv == n) return false;
   auto near_other = [&](int i, int j) {
     return vcomp[j] != vcomp[i] && within(&vpts[static_cast<std::size_t>(i) * dim],
                                           &vpts[static_cast<std::size_t>(j) * dim], dim);
   };
   bool clash = false;
   auto unite = [&](int i, int j) {
-    const int a = groups.find(vcomp[i]), b = groups.find(vcomp[j]);
-    groups.join_roots(a, b);
+    const int a = ws.groups.find(vcomp[i]), b = ws.groups.find(vcomp[j]);
+    ws.groups.join_roots(a, b);
     cdirty[a] = cdirty[b] = 1;
     clash = true;
   };
@@ -151,7 +157,23 @@ RunStatus runs_independent(const double* points, int n, int dim, const double* w
         if (near_other(i, j)) unite(i, j);
       });
   }
-  return clash ? kClash : kRunsOk;
+  return clash;
+}
+
+// One round: runs every dirty group of ws.groups on its own, then checks that no formed
+// center comes within t of another group. Returns kRunsOk, kGroupTooLarge (nothing run),
+// or kClash after uniting every clashing pair of groups.
+RunStatus runs_independent(const double* points, int n, int dim, const double* w, double t,
+                           bool median, double window, bool swept, int axis, bool rerun,
+                           ComponentsWork& ws, ComponentPaths paths, UnionFind& parent) {
+  // On a rerun, the centers of the groups that did not change are kept.
+  if (rerun) {
+    ws.opts.assign(ws.vpts.begin() + static_cast<std::size_t>(n) * dim, ws.vpts.end());
+    ws.ocomp.assign(ws.vcomp.begin() + n, ws.vcomp.end());
+  }
+  if (!group_members(n, ws)) return kGroupTooLarge;
+  run_groups(points, n, dim, w, t, median, rerun, ws, paths, parent);
+  return check_groups(n, dim, t, window, swept, axis, ws, paths) ? kClash : kRunsOk;
 }
 
 }  // namespace
