@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "xcsrr/cluster.hpp"  // Linkage
+#include "cluster/cluster.hpp"  // Linkage
 
 namespace xcsrr {
 
