@@ -14,8 +14,8 @@ import json
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
-from xcsrr import controllers, sim
-from xcsrr.controllers._base import VALID_SEED_BASE
+from xcsrr import controllers, loop, sim
+from xcsrr.seeds import STUDY_SEED_BASE, VALID_SEED_BASE, train_seed
 
 STEPS, CHUNK, TEST_STEPS, VALID_RUNS = 33000, 750, 2000, 2
 
@@ -40,7 +40,7 @@ def run(task):
     factory, key, col = PLANTS[rig]
     c = controllers.make(name, factory, seed, **opts)
     plant = factory()
-    plant.reset(sim.train_seed(100 + seed))
+    plant.reset(train_seed(STUDY_SEED_BASE + seed))
     for _ in range(STEPS // CHUNK):
         c.train(plant, CHUNK)
     red = []
@@ -50,7 +50,7 @@ def run(task):
         tr = c.test(p, TEST_STEPS, seed=VALID_SEED_BASE + i)
         q = factory()
         q.reset(VALID_SEED_BASE + i)
-        locked = sim.run_actions(q, np.zeros((TEST_STEPS, q.n_act)))
+        locked = loop.run_actions(q, np.zeros((TEST_STEPS, q.n_act)))
         red.append(1.0 - _rms(tr[key][:, col]) / _rms(locked[key][:, col]))
     return json.dumps(opts, sort_keys=True), seed, float(np.mean(red))
 

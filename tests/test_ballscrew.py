@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 from conftest import near
-from xcsrr import sim
+from xcsrr import loop, sim
 
 
 def quiet(**kw):
@@ -90,8 +90,8 @@ def test_bad_commands_raise_value_error(bad):
 
 def test_same_seed_same_rollout_bit_for_bit():
     a = np.random.default_rng(0).uniform(-1, 1, (3000, 1))
-    r1 = sim.run_actions(sim.BallScrew(seed=5), a)
-    r2 = sim.run_actions(sim.BallScrew(seed=5), a)
+    r1 = loop.run_actions(sim.BallScrew(seed=5), a)
+    r2 = loop.run_actions(sim.BallScrew(seed=5), a)
     for k in r1:
         assert np.array_equal(r1[k], r2[k]), k
 
@@ -127,7 +127,7 @@ def test_one_substep_matches_fine_steps_in_closed_loop():
         K[0, names.index("q0")] = 10.0
         K[0, names.index("qd0")] = 1.0
         K[0, names.index("disturbance_x")] = -0.03
-        return sim.run_linear(b, K, 4000)["hip_force"][:, 0]
+        return loop.run_linear(b, K, 4000)["hip_force"][:, 0]
 
     ref, one = run(50), run(1)
     assert np.sqrt(np.mean((ref - one) ** 2)) < 0.1 * np.sqrt(np.mean(ref ** 2))

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 import numpy as np
 import pytest
-from xcsrr import controllers, sim
+from xcsrr import controllers, seeds, sim
 from xcsrr.controllers._base import outputs_of
 
 STEPS = 1500
@@ -33,7 +33,7 @@ def lqr():
 @pytest.fixture(scope="module")
 def locked_rms():
     c = controllers.make("locked", torso, 0)
-    return rms_cost(run_test(c, torso, sim.eval_seed(0)), c)
+    return rms_cost(run_test(c, torso, seeds.eval_seed(0)), c)
 
 
 def test_names_and_errors():
@@ -62,7 +62,7 @@ def test_flags():
 def test_locked_zero_actions():
     c = controllers.make("locked", torso, 0)
     p = torso()
-    p.reset(sim.eval_seed(0))
+    p.reset(seeds.eval_seed(0))
     assert c.train(p, 10) == {}
     tr = c.test(p, 200)
     assert np.all(tr["action"] == 0.0) and tr["action"].shape == (200, 1)
@@ -75,10 +75,10 @@ def test_classifier_determinism_and_frozen_test(name):
     for _ in range(2):
         c = controllers.make(name, torso, 3, gamma=0.0)
         p = torso()
-        p.reset(sim.train_seed(1))
+        p.reset(seeds.train_seed(1))
         tr = c.train(p, 300)
         before = c.state_bytes()
-        p.reset(sim.eval_seed(1))
+        p.reset(seeds.eval_seed(1))
         tt = c.test(p, 200)
         assert c.state_bytes() == before
         traces.append((tr, tt))
@@ -97,7 +97,7 @@ def test_xcsr_discrete_actions():
     # Without the command lag the applied actions are the discrete levels themselves.
     c = controllers.make("xcsr", torso, 0, action_levels=3, smooth=1.0, decision=1)
     p = torso()
-    p.reset(sim.train_seed(0))
+    p.reset(seeds.train_seed(0))
     tr = c.train(p, 300)
     levels = np.unique(np.round(tr["action"], 9))
     assert set(levels) <= {-1.0, 0.0, 1.0}
@@ -111,7 +111,7 @@ def test_xcsr_discrete_actions():
 
 
 def test_lqr_beats_locked(lqr, locked_rms):
-    tr = run_test(lqr, torso, sim.eval_seed(0))
+    tr = run_test(lqr, torso, seeds.eval_seed(0))
     assert rms_cost(tr, lqr) < 0.6 * locked_rms
     assert lqr.learns is False and lqr.causal
 
@@ -119,22 +119,22 @@ def test_lqr_beats_locked(lqr, locked_rms):
 def test_oracle_beats_lqr_within_limits(lqr):
     o = controllers.make("oracle", torso, 0)
     assert not o.causal and not o.learns
-    tr = run_test(o, torso, sim.eval_seed(0))
-    assert rms_cost(tr, o) < rms_cost(run_test(lqr, torso, sim.eval_seed(0)), lqr)
+    tr = run_test(o, torso, seeds.eval_seed(0))
+    assert rms_cost(tr, o) < rms_cost(run_test(lqr, torso, seeds.eval_seed(0)), lqr)
     p = torso().params
     assert np.abs(tr["q"][:, 1]).max() <= p.stroke_x
     assert np.abs(tr["qd"][:, 1]).max() <= p.motor_vmax + 1e-9
     # The identified model replays the plan within 1% of the locked moment's RMS.
     assert o.replay_error < 0.01
     p2 = torso()
-    p2.reset(sim.eval_seed(0))
+    p2.reset(seeds.eval_seed(0))
     with pytest.raises(ValueError):
         o.test(p2, 10)
 
 
 def test_oracle_ballscrew_limits():
     o = controllers.make("oracle", sim.BallScrew, 0)
-    tr = run_test(o, sim.BallScrew, sim.eval_seed(0), 800)
+    tr = run_test(o, sim.BallScrew, seeds.eval_seed(0), 800)
     assert np.abs(tr["q"][:, 0]).max() < sim.BallScrew().params.stroke
     assert o.replay_error < 0.5
 
@@ -142,13 +142,13 @@ def test_oracle_ballscrew_limits():
 def test_nn_learns_slow_disturbance():
     c = controllers.make("nn", slow_torso, 0)
     lk = controllers.make("locked", slow_torso, 0)
-    base = rms_cost(run_test(lk, slow_torso, sim.eval_seed(0), 2000), lk)
-    before = rms_cost(run_test(c, slow_torso, sim.eval_seed(0), 2000), c)
+    base = rms_cost(run_test(lk, slow_torso, seeds.eval_seed(0), 2000), lk)
+    before = rms_cost(run_test(c, slow_torso, seeds.eval_seed(0), 2000), c)
     p = slow_torso()
-    p.reset(sim.train_seed(0))
+    p.reset(seeds.train_seed(0))
     c.train(p, 5000)
     blob = c.state_bytes()
-    after = rms_cost(run_test(c, slow_torso, sim.eval_seed(0), 2000), c)
+    after = rms_cost(run_test(c, slow_torso, seeds.eval_seed(0), 2000), c)
     assert c.state_bytes() == blob
     assert after < 0.8 * before and after < 0.8 * base
 
@@ -158,7 +158,7 @@ def test_nn_determinism():
     for _ in range(2):
         c = controllers.make("nn", torso, 5)
         p = torso()
-        p.reset(sim.train_seed(2))
+        p.reset(seeds.train_seed(2))
         out.append(c.train(p, 400)["action"])
     np.testing.assert_array_equal(out[0], out[1])
 
@@ -166,7 +166,7 @@ def test_nn_determinism():
 def test_nn_trace_records_the_joints():
     c = controllers.make("nn", torso, 0)
     p = torso()
-    p.reset(sim.train_seed(0))
+    p.reset(seeds.train_seed(0))
     tr = c.train(p, 200)
     assert np.any(tr["q"] != 0) and np.any(tr["qd"] != 0)
     assert np.array_equal(tr["q"][-1], p.joint_positions)

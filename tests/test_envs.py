@@ -90,12 +90,12 @@ def test_parameters_reach_the_plant():
 
 
 def test_plant_seed_option_matches_the_plant():
-    from xcsrr import sim
+    from xcsrr import loop, sim
 
     e = gym.make("xcsrr/Torso-v0").unwrapped
     e.reset(seed=0, options={"plant_seed": 77})
     d = np.array([e.step(np.zeros(1))[4]["disturbance"] for _ in range(300)])
-    tr = sim.run_actions(sim.Torso(seed=77), np.zeros((300, 1)))
+    tr = loop.run_actions(sim.Torso(seed=77), np.zeros((300, 1)))
     assert np.array_equal(d, tr["disturbance"])
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import scipy.stats
 import xcsrr
-from xcsrr import cli, experiment, sim
+from xcsrr import cli, experiment, loop, seeds, sim
 
 # Tiny stand-in controllers with the registry's protocol (NAMES, make): fast and
 # deterministic, so the runner's machinery is tested apart from the real learners.
@@ -34,16 +34,16 @@ class TinyController:
 
     def train(self, plant, steps):
         if self.name == "xcsrr":
-            return sim.run_agent(self.agent, plant, steps)
-        tr = sim.run_linear(plant, self._K(), steps)
+            return loop.run_agent(self.agent, plant, steps)
+        tr = loop.run_linear(plant, self._K(), steps)
         # A gain that grows with training, by a seed-dependent rate.
         self.gain += 0.001 * (1 + self.seed % 3)
         return tr
 
     def test(self, plant, steps, seed=None):
         if self.name == "xcsrr":
-            return sim.run_agent(self.agent, plant, steps, learn=False, explore=False)
-        return sim.run_linear(plant, self._K(), steps)
+            return loop.run_agent(self.agent, plant, steps, learn=False, explore=False)
+        return loop.run_linear(plant, self._K(), steps)
 
 
 def make(name, plant_factory, seed, **options):
@@ -85,8 +85,8 @@ def test_ci95_matches_scipy_t_interval():
 
 def test_trace_metrics_pick_the_tipping_moments_and_forces():
     p = experiment.make_plant("torso", "x", 1.0)
-    p.reset(sim.eval_seed(0))
-    tr = sim.run_actions(p, np.zeros((400, 1)))
+    p.reset(seeds.eval_seed(0))
+    tr = loop.run_actions(p, np.zeros((400, 1)))
     m = experiment.trace_metrics(tr)
     assert m["ms"]["moment_x"] == pytest.approx(np.mean(tr["hip_torque"][:, 2] ** 2))
     assert m["ms"]["moment_z"] == pytest.approx(np.mean(tr["hip_torque"][:, 0] ** 2))
@@ -96,9 +96,9 @@ def test_trace_metrics_pick_the_tipping_moments_and_forces():
     assert np.allclose(tr["hip_torque"][:, 2], -h * tr["disturbance"][:, 0], atol=1e-3)
     assert "static_x" not in m["ms"]
     # The inertial part of M_z from the sensor, y (F_d - F_x), is m y x'' of the X mass.
-    p.reset(sim.eval_seed(0))
+    p.reset(seeds.eval_seed(0))
     u = 0.5 * np.sin(np.arange(400) * 2 * np.pi / 200)[:, None]
-    tr = sim.run_actions(p, u)
+    tr = loop.run_actions(p, u)
     m = experiment.trace_metrics(tr, p.params.height_x)
     acc = np.diff(tr["qd"][:, 1], prepend=0.0) / p.dt
     inertial = p.params.mass_x * p.params.height_x * acc

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 import xcsrr
-from xcsrr import envs, sim
+from xcsrr import envs, loop, seeds, sim
 
 
 def agent_for(plant, seed=1, **kw):
@@ -12,8 +12,8 @@ def agent_for(plant, seed=1, **kw):
 
 
 def test_agent_loop_trace_shapes_and_ranges():
-    plant = sim.Torso(seed=sim.train_seed(0))
-    tr = sim.run_agent(agent_for(plant), plant, 1500)
+    plant = sim.Torso(seed=seeds.train_seed(0))
+    tr = loop.run_agent(agent_for(plant), plant, 1500)
     assert tr["obs"].shape == (1500, 3) and tr["action"].shape == (1500, 1)
     assert tr["q"].shape == (1500, 4) and tr["qd"].shape == (1500, 4)
     for k in ("hip_force", "hip_torque", "disturbance"):
@@ -30,7 +30,7 @@ def test_agent_loop_is_deterministic_bit_for_bit():
     for _ in range(2):
         plant = sim.BallScrew(seed=3)
         agent = agent_for(plant, seed=9)
-        tr = sim.run_agent(agent, plant, 1000, episode=30)
+        tr = loop.run_agent(agent, plant, 1000, episode=30)
         runs.append((tr, agent.to_bytes()))
     for k in runs[0][0]:
         assert np.array_equal(runs[0][0][k], runs[1][0][k]), k
@@ -40,10 +40,10 @@ def test_agent_loop_is_deterministic_bit_for_bit():
 def test_test_mode_leaves_the_agent_unchanged():
     plant = sim.Torso(seed=1)
     agent = agent_for(plant)
-    sim.run_agent(agent, plant, 600)
+    loop.run_agent(agent, plant, 600)
     before = agent.to_bytes()
-    plant.reset(sim.eval_seed(0))
-    tr = sim.run_agent(agent, plant, 300, learn=False, explore=False)
+    plant.reset(seeds.eval_seed(0))
+    tr = loop.run_agent(agent, plant, 300, learn=False, explore=False)
     assert agent.to_bytes() == before
     assert tr["reward"].shape == (300,)
 
@@ -51,7 +51,7 @@ def test_test_mode_leaves_the_agent_unchanged():
 def test_loop_matches_python_stepping():
     plant = sim.Torso(seed=5)
     agent_c = agent_for(plant, seed=4)
-    tr = sim.run_agent(agent_c, plant, 400)
+    tr = loop.run_agent(agent_c, plant, 400)
     env = envs.TorsoEnv()
     obs, _ = env.reset(options={"plant_seed": 5})
     agent_p = agent_for(plant, seed=4)
@@ -66,9 +66,9 @@ def test_loop_matches_python_stepping():
 
 def test_replay_and_zero_gain_are_the_locked_controller():
     a = np.zeros((800, 1))
-    locked = sim.run_actions(sim.Torso(seed=2), a)
+    locked = loop.run_actions(sim.Torso(seed=2), a)
     K = np.zeros((1, len(sim.feature_names(sim.Torso()))))
-    lin = sim.run_linear(sim.Torso(seed=2), K, 800)
+    lin = loop.run_linear(sim.Torso(seed=2), K, 800)
     for k in locked:
         assert np.array_equal(locked[k], lin[k]), k
 
@@ -80,11 +80,11 @@ def test_disturbance_feedforward_cancels_most_of_a_slow_moment():
     K = np.zeros((1, len(names)))
     # u = x / stroke with x = -h F / (m g): the analysis' cancelling offset.
     K[0, names.index("disturbance_x")] = p.shoulder_height / (p.mass_x * p.gravity * p.stroke_x)
-    locked = sim.run_actions(sim.Torso(p, 8), np.zeros((12000, 1)))
-    ff = sim.run_linear(sim.Torso(p, 8), K, 12000)
+    locked = loop.run_actions(sim.Torso(p, 8), np.zeros((12000, 1)))
+    ff = loop.run_linear(sim.Torso(p, 8), K, 12000)
     rms = lambda tr: np.sqrt(np.mean(tr["hip_torque"][:, 2] ** 2))
     assert rms(ff) < 0.3 * rms(locked)
-    fast = sim.run_linear(sim.Torso(sim.TorsoParams(), 8), K, 12000)
+    fast = loop.run_linear(sim.Torso(sim.TorsoParams(), 8), K, 12000)
     assert rms(fast) > rms(ff)  # the right-half-plane zero: fast moves cost moment
     # The same controller cannot remove the mean of the horizontal force.
     f = lambda tr: np.sqrt(np.mean(tr["hip_force"][:, 0] ** 2))
@@ -94,13 +94,14 @@ def test_disturbance_feedforward_cancels_most_of_a_slow_moment():
 def test_loop_validates_shapes():
     plant = sim.Torso()
     with pytest.raises(ValueError):
-        sim.run_actions(plant, np.zeros((10, 2)))
+        loop.run_actions(plant, np.zeros((10, 2)))
     with pytest.raises(ValueError):
-        sim.run_actions(plant, np.full((10, 1), np.nan))
+        loop.run_actions(plant, np.full((10, 1), np.nan))
     with pytest.raises(ValueError):
-        sim.run_linear(plant, np.zeros((1, 3)), 10)
+        loop.run_linear(plant, np.zeros((1, 3)), 10)
     with pytest.raises(ValueError):
-        sim.run_agent(agent_for(sim.BallScrew(), N=50), sim.Torso(sim.torso_params(motors="xz")), 5)
+        loop.run_agent(agent_for(sim.BallScrew(), N=50),
+                       sim.Torso(sim.torso_params(motors="xz")), 5)
 
 
 def test_feature_names_layout():
@@ -117,12 +118,12 @@ def test_bench_reports_positive_time():
 def test_decision_period_and_command_lag():
     plant = sim.Torso(seed=3)
     agent = agent_for(plant, seed=1)
-    tr = sim.run_agent(agent, plant, 100, decision=5)
+    tr = loop.run_agent(agent, plant, 100, decision=5)
     a = tr["action"][:, 0]
     assert agent.time == 20                      # one learning decision per 5 steps
     assert all(np.all(a[k:k + 5] == a[k]) for k in range(0, 100, 5))
     plant.reset(3)
-    lagged = sim.run_agent(agent_for(plant, seed=1), plant, 100, decision=5, smooth=4.0,
+    lagged = loop.run_agent(agent_for(plant, seed=1), plant, 100, decision=5, smooth=4.0,
                            u0=[0.5])
     u = lagged["action"][:, 0]
     # u_k = u_{k-1} + (a_k - u_{k-1}) / 4, from u0 = 0.5: the held command is recoverable.
@@ -130,4 +131,4 @@ def test_decision_period_and_command_lag():
     assert abs(u[1] - (u[0] + (held - u[0]) / 4.0)) < 1e-12
     for bad in (dict(smooth=0.5), dict(decision=0), dict(u0=[0.1, 0.2]), dict(u0=[np.nan])):
         with pytest.raises(ValueError):
-            sim.run_agent(agent_for(plant, seed=1), plant, 10, **bad)
+            loop.run_agent(agent_for(plant, seed=1), plant, 10, **bad)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 from conftest import near
-from xcsrr import sim
+from xcsrr import loop, seeds, sim
 
 
 def quiet(**kw):
@@ -95,26 +95,26 @@ def test_same_seed_same_rollout_bit_for_bit():
     runs = []
     for _ in range(2):
         t = sim.Torso(sim.torso_params(motors="xz"), 11)
-        runs.append(sim.run_actions(t, a))
+        runs.append(loop.run_actions(t, a))
     for k in runs[0]:
         assert np.array_equal(runs[0][k], runs[1][k]), k
-    other = sim.run_actions(sim.Torso(sim.torso_params(motors="xz"), 12), a)
+    other = loop.run_actions(sim.Torso(sim.torso_params(motors="xz"), 12), a)
     assert not np.array_equal(other["disturbance"], runs[0]["disturbance"])
 
 
 def test_reset_restores_the_initial_rollout():
     t = sim.Torso(seed=4)
     a = np.linspace(-1, 1, 500)[:, None]
-    first = sim.run_actions(t, a)
+    first = loop.run_actions(t, a)
     t.reset(4)
-    again = sim.run_actions(t, a)
+    again = loop.run_actions(t, a)
     assert np.array_equal(first["hip_torque"], again["hip_torque"])
 
 
 def test_reward_formula_and_range():
     t = sim.Torso(seed=3)
     p = t.params
-    tr = sim.run_actions(t, np.random.default_rng(1).uniform(-1, 1, (3000, 1)))
+    tr = loop.run_actions(t, np.random.default_rng(1).uniform(-1, 1, (3000, 1)))
     r = tr["reward"]
     assert r.min() >= 0.0 and r.max() <= p.reward_scale
     e = np.abs(tr["hip_torque"][:, 2]) / t.moment_ref
@@ -150,8 +150,8 @@ def test_cancelling_offset_cancels_a_steady_moment():
 
 def test_one_substep_matches_fine_steps():
     a = 0.8 * np.sin(np.arange(2000) * 0.01)[:, None]
-    ref = sim.run_actions(sim.Torso(sim.torso_params(substeps=20), 2), a)
-    one = sim.run_actions(sim.Torso(sim.torso_params(substeps=1), 2), a)
+    ref = loop.run_actions(sim.Torso(sim.torso_params(substeps=20), 2), a)
+    one = loop.run_actions(sim.Torso(sim.torso_params(substeps=1), 2), a)
     err = ref["hip_torque"][:, 2] - one["hip_torque"][:, 2]
     rms = np.sqrt(np.mean(ref["hip_torque"][:, 2] ** 2))
     assert np.sqrt(np.mean(err ** 2)) < 0.05 * rms
@@ -197,8 +197,8 @@ def test_welded_idle_joints_match_servo_held_joints(motors):
     traces = []
     for weld in (False, True):
         p = sim.Torso(sim.torso_params(motors=motors, weld_idle=weld), 0)
-        p.reset(sim.eval_seed(2))
-        traces.append(sim.run_actions(p, np.array(acts)))
+        p.reset(seeds.eval_seed(2))
+        traces.append(loop.run_actions(p, np.array(acts)))
     for key in ("hip_force", "hip_torque"):
         a, b = traces[0][key], traces[1][key]
         assert np.sqrt(np.mean((a - b) ** 2)) <= 1e-4 * np.sqrt(np.mean(a ** 2))

@@ -80,12 +80,12 @@ def sim_hashes() -> dict:
     plant = xcsrr.Torso(seed=3)
     agent = xcsrr.XCSRR([[-20.0, 20.0]] * plant.n_obs, [[-1.0, 1.0]] * plant.n_act,
                         seed=3, N=200)
-    tr = xcsrr.sim.run_agent(agent, plant, 2000)
+    tr = xcsrr.loop.run_agent(agent, plant, 2000)
     out["torso_run_agent"] = _sha(b"".join(np.ascontiguousarray(tr[k]).tobytes()
                                            for k in sorted(tr)))
     rig = xcsrr.BallScrew(seed=4)
     acts = np.linspace(-1.0, 1.0, 1000)[:, None] * np.ones((1, rig.n_act))
-    tr = xcsrr.sim.run_actions(rig, acts)
+    tr = xcsrr.loop.run_actions(rig, acts)
     out["ballscrew_run_actions"] = _sha(b"".join(np.ascontiguousarray(tr[k]).tobytes()
                                                  for k in sorted(tr)))
     out["torso_snapshot"] = _sha(np.ascontiguousarray(

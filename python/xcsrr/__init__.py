@@ -19,12 +19,12 @@ __all__ = ["XCSRR", "Params", "linkage", "cluster_actions", "threshold_profile",
            "__version__"]
 
 if WITH_SIM:
-    from . import envs, render, sim  # noqa: E402,F401
+    from . import envs, loop, render, sim  # noqa: E402,F401
     from .render import save_png, snapshot  # noqa: E402,F401
     from .sim import BallScrew, BallScrewParams, DisturbanceParams, Torso, TorsoParams  # noqa: E402,F401
 
-    __all__ += ["sim", "envs", "render", "Torso", "BallScrew", "TorsoParams", "BallScrewParams",
-                "DisturbanceParams", "save_png", "snapshot"]
+    __all__ += ["sim", "loop", "envs", "render", "Torso", "BallScrew", "TorsoParams",
+                "BallScrewParams", "DisturbanceParams", "save_png", "snapshot"]
     try:
         envs.register_envs()
     except ImportError:  # gymnasium is optional (the "sim" extra)

@@ -261,7 +261,7 @@ def _matched_actions(ctl, obs: np.ndarray) -> Optional[Dict[str, Any]]:
 
 def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
     """Run one task (picklable, pure: the same spec gives the same result anywhere)."""
-    from . import sim
+    from .seeds import eval_seed, train_seed
     t0 = time.perf_counter()
     mod = importlib.import_module(spec["module"])
     factory = functools.partial(make_plant, spec["rig"], spec["motors"], spec["hold"])
@@ -277,15 +277,15 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
     rewards: List[float] = []
 
     def curve_point() -> None:
-        test_plant.reset(sim.eval_seed(spec["curve_seed"]))
-        tr = ctl.test(test_plant, spec["curve_steps"], seed=sim.eval_seed(spec["curve_seed"]))
+        test_plant.reset(eval_seed(spec["curve_seed"]))
+        tr = ctl.test(test_plant, spec["curve_steps"], seed=eval_seed(spec["curve_seed"]))
         curve.append(metrics(tr))
 
     if spec["curve_steps"]:
         curve_point()
     if learns:
         train_plant = factory()
-        train_plant.reset(sim.train_seed(spec["seed"]))
+        train_plant.reset(train_seed(spec["seed"]))
         done = 0
         # Online training in chunks; the training plant continues its sequence.
         while done < spec["train_steps"]:
@@ -297,8 +297,8 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
                 curve_point()
     final = []
     for j in spec["test_seeds"]:
-        test_plant.reset(sim.eval_seed(j))
-        tr = ctl.test(test_plant, spec["test_steps"], seed=sim.eval_seed(j))
+        test_plant.reset(eval_seed(j))
+        tr = ctl.test(test_plant, spec["test_steps"], seed=eval_seed(j))
         final.append(metrics(tr))
         if spec["extras"] and j == spec["test_seeds"][0]:
             out["trace"] = _trace_extract(tr)

@@ -86,13 +86,13 @@ def threshold_figure(path: str, matched: Optional[Dict[str, Any]]) -> str:
 
 def disturbance_figure(path: str, hold: float = 1.0) -> str:
     """Fig. 4: the torso's disturbances along X and Z (10 s), and the rig's."""
-    from . import sim
+    from . import loop, seeds
     from .experiment import make_plant
     fig = _figure(8, 4.5)
     ax1, ax2 = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2)
     p = make_plant("torso", "x", hold)
-    p.reset(sim.train_seed(0))
-    d = sim.run_actions(p, np.zeros((2000, p.n_act)))["disturbance"]
+    p.reset(seeds.train_seed(0))
+    d = loop.run_actions(p, np.zeros((2000, p.n_act)))["disturbance"]
     t = DT * np.arange(len(d))
     ax1.plot(t, d[:, 0], label="X")
     ax1.plot(t, d[:, 2], label="Z", alpha=0.7)
@@ -100,8 +100,8 @@ def disturbance_figure(path: str, hold: float = 1.0) -> str:
     ax1.set_title(f"torso: steps, mean hold {hold:g} s, lag 50 ms")
     ax1.legend(fontsize=8)
     b = make_plant("ballscrew", "-", None)
-    b.reset(sim.train_seed(0))
-    d = sim.run_actions(b, np.zeros((2000, 1)))["disturbance"]
+    b.reset(seeds.train_seed(0))
+    d = loop.run_actions(b, np.zeros((2000, 1)))["disturbance"]
     ax2.plot(t, d[:, 0], color="C2")
     ax2.set_ylabel("force (N)")
     ax2.set_xlabel("time (s)")
@@ -225,17 +225,17 @@ def torso_snapshot(path: str, trace: Optional[Dict[str, Any]], hold: float,
                    test_seed: int) -> str:
     """A render of the torso at the test step with the largest X disturbance, reached by
     replaying a controller's test actions (or the locked torso)."""
-    from . import sim
+    from . import loop, seeds
     from .experiment import make_plant
     from .render import snapshot
     p = make_plant("torso", "x", hold)
-    p.reset(sim.eval_seed(test_seed))
+    p.reset(seeds.eval_seed(test_seed))
     if trace is not None:
         a = np.asarray(trace["action"], float)
         k = int(np.argmax(np.abs(np.asarray(trace["dist_x"]))))
-        sim.run_actions(p, a[:k + 1].reshape(k + 1, -1))
+        loop.run_actions(p, a[:k + 1].reshape(k + 1, -1))
     else:
-        sim.run_actions(p, np.zeros((200, p.n_act)))
+        loop.run_actions(p, np.zeros((200, p.n_act)))
     snapshot(p, path, width=480, height=360)
     return path
 

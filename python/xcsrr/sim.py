@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 """Simulated plants (the ROBIAN-like torso and the ball-screw rig), their parameters,
-the C++ train/test loop, and the analytic bounds of docs/physics.md.
+and the analytic bounds of docs/physics.md (the loop that runs them: ``xcsrr.loop``).
 
 Frame convention: Y is vertical (gravity along -Y), X and Z are horizontal. Sensor
 readings are the load the mechanism exerts on its support, in N and N m about the
@@ -15,6 +15,7 @@ from typing import Any, Dict, Optional
 import numpy as np
 
 from . import _core
+from .seeds import TEST_SEED_BASE  # noqa: F401  (envs draws its training seeds below it)
 
 Torso = _core.Torso
 BallScrew = _core.BallScrew
@@ -29,21 +30,8 @@ bench_plant_step_us = _core.bench_plant_step_us
 #: Disturbance modes of ``DisturbanceParams.mode``.
 STEPS, CYCLES = 0, 1
 
-#: Offset separating evaluation disturbance seeds from training seeds.
-TEST_SEED_BASE = 1 << 62
-
-
 def _fields(obj: Any) -> list:
     return sorted(k for k in dir(type(obj)) if not k.startswith("_"))
-
-
-def params_dict(p: Any) -> Dict[str, Any]:
-    """All fields of a parameter object as a plain dict (nested for the disturbance)."""
-    out: Dict[str, Any] = {}
-    for k in _fields(p):
-        v = getattr(p, k)
-        out[k] = params_dict(v) if isinstance(v, DisturbanceParams) else v
-    return out
 
 
 def _fill(p: Any, kw: Dict[str, Any], what: str) -> Any:
@@ -83,58 +71,6 @@ def ballscrew_params(**kw: Any) -> BallScrewParams:
     """A ``BallScrewParams`` with the given fields changed; ``disturbance`` may be a dict
     of disturbance fields."""
     return _fill(BallScrewParams(), kw, "ball-screw")
-
-
-def train_seed(i: int) -> int:
-    """Disturbance seed of training run i (never equal to a test seed)."""
-    if not 0 <= int(i) < TEST_SEED_BASE:
-        raise ValueError("seed index out of range")
-    return int(i)
-
-
-def eval_seed(i: int) -> int:
-    """Disturbance seed of test sequence i (never equal to a training seed)."""
-    if not 0 <= int(i) < TEST_SEED_BASE:
-        raise ValueError("seed index out of range")
-    return TEST_SEED_BASE + int(i)
-
-
-def _core_agent(agent: Any) -> Any:
-    return getattr(agent, "_core", agent)
-
-
-def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
-              explore: bool = True, episode: int = 1, smooth: float = 1.0,
-              u0: Any = None, decision: int = 1) -> Dict[str, np.ndarray]:
-    """Run an agent (``XCSRR`` or its core) and a plant together for ``steps`` control
-    steps in C++ with the GIL released, from the plant's current state. ``episode``:
-    reward(r, done) has done on every episode-th step (1: single-step credit).
-    ``smooth``: command lag in steps (the plant gets ``u += (a - u) / smooth`` from
-    ``u0``, zeros by default; 1: none). ``decision``: the agent acts every
-    ``decision`` steps and is rewarded with the mean reward over them (``episode`` then
-    counts decisions). Returns per-step arrays obs, action (as applied),
-    reward, hip_force, hip_torque, disturbance, q, qd."""
-    u = [] if u0 is None else [float(v) for v in np.asarray(u0, dtype=float).ravel()]
-    return _core.run_agent(_core_agent(agent), plant, int(steps), bool(learn), bool(explore),
-                           int(episode), float(smooth), u, int(decision))
-
-
-def run_actions(plant: Any, actions: Any) -> Dict[str, np.ndarray]:
-    """Replay an action sequence of shape (steps, n_act) from the plant's current state;
-    returns the trace (as ``run_agent``). Raises ValueError for a wrong shape or
-    non-finite values."""
-    a = np.ascontiguousarray(np.asarray(actions, dtype=np.float64))
-    if a.ndim == 1 and plant.n_act == 1:
-        a = a.reshape(-1, 1)
-    return _core.run_actions(plant, a)
-
-
-def run_linear(plant: Any, K: Any, steps: int) -> Dict[str, np.ndarray]:
-    """Run the state feedback u = clip(-K z, -1, 1), K of shape (n_act, n_features), z
-    the features named by ``feature_names(plant)`` (sensor, joints, previous action,
-    disturbance, 1); returns the trace."""
-    k = np.ascontiguousarray(np.asarray(K, dtype=np.float64))
-    return _core.run_linear(plant, k, int(steps))
 
 
 # Analytic bounds (docs/physics.md, "Analysis").

@@ -10,13 +10,6 @@ import numpy as np
 
 from .. import sim
 
-TRACE_KEYS = ("obs", "action", "reward", "hip_force", "hip_torque", "disturbance", "q", "qd")
-
-# Disturbance seeds of the controllers' own runs (identification, validation): below the
-# test seeds (2^62 + i) and far above the training seeds (i).
-IDENT_SEED_BASE = 1 << 61
-VALID_SEED_BASE = (1 << 61) + (1 << 60)
-
 
 @dataclass
 class PlantSpec:
@@ -68,7 +61,7 @@ def describe(plant: Any) -> PlantSpec:
 
 
 def new_trace(spec: "PlantSpec", steps: int) -> Dict[str, np.ndarray]:
-    """Zeroed trace arrays (the keys of ``xcsrr.sim.run_agent``) for ``steps`` steps."""
+    """Zeroed trace arrays (the keys of ``xcsrr.loop.run_agent``) for ``steps`` steps."""
     tr = {k: np.zeros((steps, w)) for k, w in
           (("obs", spec.n_obs), ("action", spec.n_act), ("hip_force", 3), ("hip_torque", 3),
            ("disturbance", 3), ("q", spec.n_joints), ("qd", spec.n_joints))}
@@ -100,7 +93,7 @@ def outputs_of(trace: Dict[str, np.ndarray], outs: List[tuple]) -> np.ndarray:
 class Controller:
     """A controller of the experiment: ``train(plant, steps)`` learns online from the
     caller's plant, ``test(plant, steps)`` runs with learning off and leaves the learned
-    state unchanged; both return the trace of ``xcsrr.sim.run_agent``."""
+    state unchanged; both return the trace of ``xcsrr.loop.run_agent``."""
 
     name = "controller"
     learns = True

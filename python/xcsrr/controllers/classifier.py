@@ -8,7 +8,7 @@ from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 
-from .. import sim
+from .. import loop
 from ..agent import XCSRR
 from ..params import Params
 from ._base import Controller, check_options
@@ -81,7 +81,7 @@ class ClassifierController(Controller):
 
     def train(self, plant: Any, steps: int) -> Dict[str, np.ndarray]:
         steps = self._check(plant, steps)
-        tr = sim.run_agent(self.agent, plant, steps, learn=True, explore=True,
+        tr = loop.run_agent(self.agent, plant, steps, learn=True, explore=True,
                            episode=self.episode, smooth=self.smooth, u0=self._u,
                            decision=self.decision)
         if steps:
@@ -90,7 +90,7 @@ class ClassifierController(Controller):
 
     def test(self, plant: Any, steps: int, seed: Optional[int] = None) -> Dict[str, np.ndarray]:
         steps = self._check(plant, steps)
-        return sim.run_agent(self.agent, plant, steps, learn=False, explore=False,
+        return loop.run_agent(self.agent, plant, steps, learn=False, explore=False,
                              episode=self.episode, smooth=self.smooth,
                              decision=self.decision)
 

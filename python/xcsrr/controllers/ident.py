@@ -89,7 +89,7 @@ def smooth_noise(steps: int, n: int, rng: np.random.Generator, amp: float,
 def excite(plant: Any, spec: PlantSpec, steps: int,
            rng: np.random.Generator) -> Dict[str, np.ndarray]:
     """Run a random excitation from the plant's current state, stepping from Python; the
-    trace has the keys of ``sim.run_actions``. The torso's servos take smooth position
+    trace has the keys of ``loop.run_actions``. The torso's servos take smooth position
     targets plus a small white dither (within the servo's linear range); the rig's
     voltage holds the carriage near a smooth random reference by a PD law, plus dither."""
     ref = smooth_noise(steps, spec.n_act, rng, 0.6, (20.0, 60.0), (20, 200))

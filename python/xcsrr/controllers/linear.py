@@ -8,8 +8,9 @@ from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 
-from .. import sim
-from ._base import IDENT_SEED_BASE, VALID_SEED_BASE, Controller, check_options, outputs_of
+from .. import loop, sim
+from ..seeds import IDENT_SEED_BASE, VALID_SEED_BASE
+from ._base import Controller, check_options, outputs_of
 from .ident import LinearModel, identify
 
 
@@ -25,7 +26,7 @@ class Locked(Controller):
 
     def test(self, plant: Any, steps: int, seed: Optional[int] = None) -> Dict[str, np.ndarray]:
         steps = self._check(plant, steps)
-        return sim.run_actions(plant, np.zeros((steps, self.spec.n_act)))
+        return loop.run_actions(plant, np.zeros((steps, self.spec.n_act)))
 
 
 def lqr_gain(model: LinearModel, r: float, rho: float, force_weight: float = 0.0,
@@ -75,7 +76,7 @@ GRID_POS = (0.0, 0.01, 0.1, 1.0)
 class LQR(Controller):
     """Discrete LQR on a model identified from a random-excitation run, the gains tuned
     on a validation disturbance seed (neither training nor test) by a grid over the
-    action penalty and the disturbance pole, realised by ``sim.run_linear``."""
+    action penalty and the disturbance pole, realised by ``loop.run_linear``."""
 
     name = "lqr"
     learns = False
@@ -99,7 +100,7 @@ class LQR(Controller):
             except (np.linalg.LinAlgError, ValueError):
                 continue
             plant.reset(VALID_SEED_BASE + self.seed)
-            tr = sim.run_linear(plant, Kf, int(opt["valid_steps"]))
+            tr = loop.run_linear(plant, Kf, int(opt["valid_steps"]))
             y = outputs_of(tr, self.spec.cost)
             cost = float(np.sqrt(np.mean(y ** 2))) if np.all(np.isfinite(y)) else np.inf
             self.tuning.append({"r": r, "rho": rho, "position_weight": pw, "rms": cost})
@@ -116,4 +117,4 @@ class LQR(Controller):
 
     def test(self, plant: Any, steps: int, seed: Optional[int] = None) -> Dict[str, np.ndarray]:
         steps = self._check(plant, steps)
-        return sim.run_linear(plant, self.K, steps)
+        return loop.run_linear(plant, self.K, steps)

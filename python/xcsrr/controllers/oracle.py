@@ -3,7 +3,7 @@
 
 A convex QP on the identified linear model over the test horizon, in overlapping
 windows: each window is solved from the simulation's true state, its first part is
-replayed in the simulation with ``sim.run_actions``, and the next window starts from
+replayed in the simulation with ``loop.run_actions``, and the next window starts from
 where the simulation got to. Stroke, speed and force limits are constraints.
 """
 
@@ -14,8 +14,9 @@ from typing import Any, Callable, Dict, Optional
 import numpy as np
 import scipy.sparse as sp
 
-from .. import sim
-from ._base import IDENT_SEED_BASE, Controller, check_options, outputs_of
+from .. import loop
+from ..seeds import IDENT_SEED_BASE
+from ._base import Controller, check_options, outputs_of
 from .ident import LinearModel, identify, plant_state
 
 # Margins on the limits, for the model's error.
@@ -28,7 +29,7 @@ def disturbance_of(plant_factory: Callable[[], Any], seed: int, steps: int,
     not depend on the actions, so a locked run on a fresh plant reads it."""
     probe = plant_factory()
     probe.reset(int(seed))
-    tr = sim.run_actions(probe, np.zeros((steps, probe.n_act)))
+    tr = loop.run_actions(probe, np.zeros((steps, probe.n_act)))
     return tr["disturbance"][:, axes]
 
 
@@ -143,7 +144,7 @@ class Oracle(Controller):
             plan = solve_window(self.model, plant_state(plant, spec), d[k:end],
                                 float(self.options["r"]), float(self.options["position_weight"]))
             n = end - k if end == steps else W - overlap
-            parts.append(sim.run_actions(plant, plan["u"][:n]))
+            parts.append(loop.run_actions(plant, plan["u"][:n]))
             pred.append(plan["y"][:n])
             k += n
         tr = {key: np.concatenate([p[key] for p in parts], 0) for key in parts[0]}

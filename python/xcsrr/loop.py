@@ -1,0 +1,54 @@
+# SPDX-License-Identifier: MIT
+"""The control loop's Python face (the C++ part ``cpp/loop``): an agent, a fixed action
+sequence or a linear state feedback stepped together with a plant in C++, with the GIL
+released. Every function returns the per-step trace: obs, action (as applied), reward,
+hip_force, hip_torque, disturbance, q, qd."""
+
+from __future__ import annotations
+
+from typing import Any, Dict
+
+import numpy as np
+
+from . import _core
+
+
+def _core_agent(agent: Any) -> Any:
+    return getattr(agent, "_core", agent)
+
+
+def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
+              explore: bool = True, episode: int = 1, smooth: float = 1.0,
+              u0: Any = None, decision: int = 1) -> Dict[str, np.ndarray]:
+    """Run an agent (``XCSRR`` or its core) and a plant together for ``steps`` control
+    steps in C++ with the GIL released, from the plant's current state. ``episode``:
+    reward(r, done) has done on every episode-th step (1: single-step credit).
+    ``smooth``: command lag in steps (the plant gets ``u += (a - u) / smooth`` from
+    ``u0``, zeros by default; 1: none). ``decision``: the agent acts every
+    ``decision`` steps and is rewarded with the mean reward over them (``episode`` then
+    counts decisions). Returns per-step arrays obs, action (as applied),
+    reward, hip_force, hip_torque, disturbance, q, qd."""
+    u = [] if u0 is None else [float(v) for v in np.asarray(u0, dtype=float).ravel()]
+    return _core.run_agent(_core_agent(agent), plant, int(steps), bool(learn), bool(explore),
+                           int(episode), float(smooth), u, int(decision))
+
+
+def run_actions(plant: Any, actions: Any) -> Dict[str, np.ndarray]:
+    """Replay an action sequence of shape (steps, n_act) from the plant's current state;
+    returns the trace (as ``run_agent``). Raises ValueError for a wrong shape or
+    non-finite values."""
+    a = np.ascontiguousarray(np.asarray(actions, dtype=np.float64))
+    if a.ndim == 1 and plant.n_act == 1:
+        a = a.reshape(-1, 1)
+    return _core.run_actions(plant, a)
+
+
+def run_linear(plant: Any, K: Any, steps: int) -> Dict[str, np.ndarray]:
+    """Run the state feedback u = clip(-K z, -1, 1), K of shape (n_act, n_features), z
+    the features named by ``xcsrr.sim.feature_names(plant)`` (sensor, joints, previous
+    action, disturbance, 1); returns the trace."""
+    k = np.ascontiguousarray(np.asarray(K, dtype=np.float64))
+    return _core.run_linear(plant, k, int(steps))
+
+
+__all__ = ["run_agent", "run_actions", "run_linear"]
