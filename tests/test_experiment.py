@@ -7,6 +7,7 @@ import pytest
 import scipy.stats
 import xcsrr
 from xcsrr import cli, experiment, loop, seeds, sim
+from xcsrr.experiment import runner
 
 # Tiny stand-in controllers with the registry's protocol (NAMES, make): fast and
 # deterministic, so the runner's machinery is tested apart from the real learners.
@@ -105,8 +106,8 @@ def test_trace_metrics_pick_the_tipping_moments_and_forces():
     assert m["ms"]["inertial_x"] == pytest.approx(np.mean(inertial[1:] ** 2), rel=0.02)
     static = tr["hip_torque"][:, 2] - inertial
     assert m["ms"]["static_x"] == pytest.approx(np.mean(static[1:] ** 2), rel=0.02)
-    assert experiment._reduction([0.25], [1.0]) == pytest.approx(0.5)
-    assert experiment._reduction([1.0], [1.0]) == 0.0
+    assert experiment.reduction([0.25], [1.0]) == pytest.approx(0.5)
+    assert experiment.reduction([1.0], [1.0]) == 0.0
 
 
 def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
@@ -186,7 +187,7 @@ def test_resume_reuses_finished_seeds(tmp_path, tiny_run):
 
 
 def test_interrupted_run_keeps_its_finished_tasks(tmp_path, monkeypatch):
-    real, calls = experiment.run_task, []
+    real, calls = runner.run_task, []
 
     def flaky(spec):
         if len(calls) == 5:
@@ -194,13 +195,13 @@ def test_interrupted_run_keeps_its_finished_tasks(tmp_path, monkeypatch):
         calls.append(spec)
         return real(spec)
 
-    monkeypatch.setattr(experiment, "run_task", flaky)
+    monkeypatch.setattr(runner, "run_task", flaky)
     with pytest.raises(KeyboardInterrupt):
         experiment.run(tiny_config(), str(tmp_path), jobs=1, progress=False, figures=False)
     partial = json.loads((tmp_path / "results.json").read_text())
     assert partial["run"]["done"] == 5 and not partial["run"]["complete"]
     assert len(os.listdir(tmp_path / "cache")) == 5
-    monkeypatch.setattr(experiment, "run_task", real)
+    monkeypatch.setattr(runner, "run_task", real)
     out = experiment.run(tiny_config(), str(tmp_path), jobs=1, progress=False, figures=False)
     assert out["run"]["cached"] == 5 and out["run"]["complete"]
 

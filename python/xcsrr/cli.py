@@ -44,16 +44,16 @@ def main(argv: Optional[List[str]] = None) -> int:
     d = sub.add_parser("demo", help="a short online learning run")
     d.add_argument("--steps", type=int, default=20000)
     d.add_argument("--seed", type=int, default=1)
-    from . import experiment  # its heavy imports (matplotlib, dask) happen on use
+    from .experiment import cli as reproduce  # its heavy imports happen on use
 
-    experiment.add_parser(sub)
+    reproduce.add_parser(sub)
     args = parser.parse_args(argv)
     if args.command == "demo":
         if args.steps < 1:
             parser.error("--steps must be >= 1")
         demo(args.steps, args.seed)
         return 0
-    return experiment.run_from_args(args)
+    return reproduce.run_from_args(args)
 
 
 if __name__ == "__main__":

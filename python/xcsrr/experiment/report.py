@@ -7,7 +7,7 @@ from __future__ import annotations
 import os
 from typing import Any, Dict, List, Optional
 
-from .experiment import PAPER_NN_REDUCTION, PAPER_REDUCTION
+from .protocol import PAPER_NN_REDUCTION, PAPER_REDUCTION
 
 
 def _f(v: Optional[float], pct: bool = True) -> str:
@@ -124,7 +124,8 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
         f" (on these test sequences at most {_f(bound)}: 1 - |mean F_x| / RMS F_x)")
     s += ["", ("The horizontal force cannot be reduced much by a mass with a finite stroke: "
                "over a long record the mean force stays (docs/physics.md, analysis 1)"
-               f"{bound_txt}, so the paper's 65% can only be a moment. With the X motor alone "
+               f"{bound_txt}, so the paper's {PAPER_REDUCTION:.0%} can only be a moment. "
+               "With the X motor alone "
                "the Z force's moment M_x is out of reach (analysis 4): its reduction is 0 by "
                "physics."), "",
           _img(paths, "bars", "bar chart"), ""]
@@ -169,8 +170,9 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
           _img(paths, "timescale", "time-scale curve"), ""]
     b = out["ballscrew"]
     s += ["## Ball-screw rig (Fig. 6)", "",
-          ("Total sensor force under zero-impulse disturbance cycles of up to 10 N; the paper "
-           "reports a peak never above 3 N. RMS reduction and the largest peak over the test "
+          ("Total sensor force under zero-impulse disturbance cycles of up to "
+           f"{b['disturbance_max']:g} N; the paper reports a peak never above "
+           f"{b['paper_peak']:g} N. RMS reduction and the largest peak over the test "
            "sequences (learners: mean over training seeds)."), ""]
     rows = [[n, _st(b["controllers"].get(n)), _st(b["peak"].get(n), pct=False) + " N",
              _n(b["controllers"].get(n))] for n in b["controllers"]]
@@ -178,7 +180,8 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     op, xp = b["peak"].get("oracle"), b["peak"].get("xcsrr")
     if op is not None:
         reach = "within" if op["mean"] <= b["paper_peak"] else "beyond"
-        s.append(f"The oracle's peak, {op['mean']:.2f} N, puts the paper's 3 N {reach} "
+        s.append(f"The oracle's peak, {op['mean']:.2f} N, puts the paper's "
+                 f"{b['paper_peak']:g} N {reach} "
                  "physical reach on this rig"
                  + (f"; xcsrr's peak is {xp['mean']:.2f} N." if xp else "."))
         s.append("")

@@ -1,11 +1,14 @@
 # SPDX-License-Identifier: MIT
 """Figures of ``xcsrr reproduce``: analogues of the paper's Figs. 1, 2, 4, 5 and 6, a
-torso snapshot, the controllers' bar chart and the time-scale curve (PNG, Agg only)."""
+torso snapshot, the controllers' bar chart and the time-scale curve (PNG, Agg only).
+
+Drawing only: the numbers come from results.json and from ``figdata.figure_data`` (run
+by the runner); the paper's claims from the protocol."""
 
 from __future__ import annotations
 
 import os
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List
 
 import matplotlib
 
@@ -15,7 +18,7 @@ import numpy as np  # noqa: E402
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from .experiment import DT, task_key  # noqa: E402
+from .protocol import PAPER_NN_REDUCTION, PAPER_PEAK, PAPER_REDUCTION  # noqa: E402
 
 COLORS = {"locked": "0.5", "xcsrr": "C0", "xcsrr_table1": "C5", "xcsrr_adaptive": "C9",
           "xcsr": "C2", "nn": "C1", "lqr": "C3", "oracle": "k", "sac": "C4"}
@@ -39,43 +42,32 @@ def _color(name: str) -> str:
     return COLORS.get(name, "C5")
 
 
-def dendrogram_figure(path: str) -> str:
-    """Fig. 1: the dendrogram of Table 3's actions (median linkage)."""
-    from scipy.cluster.hierarchy import dendrogram
-
-    from .cluster import dendrogram_data
-    d = dendrogram_data()
-    dd = dendrogram(d["Z"], labels=[str(i) for i in d["labels"]], no_plot=True)
+def dendrogram_figure(path: str, dd: Dict[str, Any]) -> str:
+    """Fig. 1: the dendrogram of Table 3's actions (``figdata.dendrogram``)."""
     fig = _figure(6, 4)
     ax = fig.add_subplot()
     for xs, ys in zip(dd["icoord"], dd["dcoord"]):
         ax.plot(xs, ys, color="C0")
     ticks = 5 + 10 * np.arange(len(dd["ivl"]))
-    ax.set_xticks(ticks, [f"{lab}\n{d['points'][int(lab) - 1, 0]:.2f}" for lab in dd["ivl"]])
+    ax.set_xticks(ticks, [f"{lab}\n{dd['points'][int(lab) - 1, 0]:.2f}" for lab in dd["ivl"]])
     ax.set_xlabel("classifier (Table 3) and its action")
     ax.set_ylabel("merge distance")
     ax.set_title("Fig. 1 analogue: agglomerative clustering of Table 3's actions")
     return _save(fig, path)
 
 
-def threshold_figure(path: str, matched: Optional[Dict[str, Any]]) -> str:
-    """Fig. 2: number of action sets and within-set spread versus the threshold, for
-    Table 3 and, when given, the matched actions of a trained agent."""
-    from .cluster import TABLE3_ACTIONS, threshold_profile
+def threshold_figure(path: str, th: Dict[str, Any]) -> str:
+    """Fig. 2: number of action sets and within-set spread versus the threshold
+    (``figdata.threshold_profiles``)."""
     fig = _figure(9, 3.6)
     ax1, ax2 = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
-    t3 = (TABLE3_ACTIONS - TABLE3_ACTIONS.min()) / np.ptp(TABLE3_ACTIONS)
-    sets = [("Table 3 (scaled to [0, 1])", t3[:, None], None)]
-    if matched and len(matched["actions"]) >= 2:
-        sets.append((f"trained xcsrr, one match set ({len(matched['actions'])} rules)",
-                     np.asarray(matched["actions"]), np.asarray(matched["numerosity"], float)))
-    ts = np.linspace(0.005, 0.6, 120)
-    for (label, pts, w), c in zip(sets, ("C1", "C0")):
-        prof = threshold_profile(pts, ts, weights=w)
-        ax1.plot(ts, prof["n_sets"], color=c, label=label)
-        ax2.plot(ts, prof["mean_spread"], color=c, label=label)
+    ts = th["thresholds"]
+    for prof, c in zip(th["profiles"], ("C1", "C0")):
+        ax1.plot(ts, prof["n_sets"], color=c, label=prof["label"])
+        ax2.plot(ts, prof["mean_spread"], color=c, label=prof["label"])
     for ax in (ax1, ax2):
-        ax.axvline(0.1, color="0.6", ls=":", label="default threshold 0.1")
+        ax.axvline(th["default"], color="0.6", ls=":",
+                   label=f"default threshold {th['default']:g}")
         ax.set_xlabel("threshold (scaled action units)")
     ax1.set_ylabel("number of action sets")
     ax2.set_ylabel("within-set spread (weighted RMS)")
@@ -84,24 +76,18 @@ def threshold_figure(path: str, matched: Optional[Dict[str, Any]]) -> str:
     return _save(fig, path)
 
 
-def disturbance_figure(path: str, hold: float = 1.0) -> str:
-    """Fig. 4: the torso's disturbances along X and Z (10 s), and the rig's."""
-    from . import loop, seeds
-    from .experiment import make_plant
+def disturbance_figure(path: str, dist: Dict[str, Any]) -> str:
+    """Fig. 4: the torso's disturbances along X and Z (10 s), and the rig's
+    (``figdata.disturbances``)."""
     fig = _figure(8, 4.5)
     ax1, ax2 = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2)
-    p = make_plant("torso", "x", hold)
-    p.reset(seeds.train_seed(0))
-    d = loop.run_actions(p, np.zeros((2000, p.n_act)))["disturbance"]
-    t = DT * np.arange(len(d))
+    t, d = dist["torso"]["t"], dist["torso"]["force"]
     ax1.plot(t, d[:, 0], label="X")
     ax1.plot(t, d[:, 2], label="Z", alpha=0.7)
     ax1.set_ylabel("force (N)")
-    ax1.set_title(f"torso: steps, mean hold {hold:g} s, lag 50 ms")
+    ax1.set_title(f"torso: steps, mean hold {dist['hold']:g} s, lag 50 ms")
     ax1.legend(fontsize=8)
-    b = make_plant("ballscrew", "-", None)
-    b.reset(seeds.train_seed(0))
-    d = loop.run_actions(b, np.zeros((2000, 1)))["disturbance"]
+    t, d = dist["ballscrew"]["t"], dist["ballscrew"]["force"]
     ax2.plot(t, d[:, 0], color="C2")
     ax2.set_ylabel("force (N)")
     ax2.set_xlabel("time (s)")
@@ -142,33 +128,34 @@ def learning_curve_figure(path: str, curves: Dict[str, Any], title: str) -> str:
     return _save(fig, path)
 
 
-def rig_figure(path: str, traces: Dict[str, Dict[str, List[float]]]) -> str:
+def rig_figure(path: str, traces: Dict[str, Dict[str, List[float]]], dt: float) -> str:
     """Fig. 6: the rig's total force, controlled versus locked, on one test sequence
-    (whole test and a 2 s window around the largest disturbance)."""
+    (whole test and a 2 s window around the largest disturbance); ``dt``: control step."""
     fig = _figure(9, 5.5)
     ax1, ax2 = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2)
     order = [n for n in ("locked", "xcsrr", "lqr", "oracle") if n in traces]
     order += [n for n in traces if n not in order]
     ref = np.abs(np.asarray(traces[order[0]]["force_x"])) if order else np.zeros(1)
     k = int(np.argmax(np.abs(np.asarray(traces[order[0]]["dist_x"])))) if order else 0
-    lim = 1.4 * max(float(ref.max()), 3.0)
+    lim = 1.4 * max(float(ref.max()), PAPER_PEAK)
     for name in order:
         f = np.asarray(traces[name]["force_x"])
-        t = DT * np.arange(len(f))
+        t = dt * np.arange(len(f))
         lw = 2.8 if name == "locked" else 1.0
         for ax in (ax1, ax2):
             ax.plot(t, f, color=_color(name), lw=lw, zorder=1 if name == "locked" else 2,
                     label=f"{name} (peak {np.max(np.abs(f)):.1f} N)")
     for ax in (ax1, ax2):
-        ax.axhline(3, color="0.6", ls=":", lw=1)
-        ax.axhline(-3, color="0.6", ls=":", lw=1)
+        ax.axhline(PAPER_PEAK, color="0.6", ls=":", lw=1)
+        ax.axhline(-PAPER_PEAK, color="0.6", ls=":", lw=1)
         ax.set_ylim(-lim, lim)
         ax.set_ylabel("total force (N)")
-    t0 = max(0.0, DT * k - 1.0)
+    t0 = max(0.0, dt * k - 1.0)
     ax2.set_xlim(t0, t0 + 2.0)
     ax2.set_xlabel("time (s)")
     ax1.legend(fontsize=7, loc="upper right", ncol=2,
-               title="peaks beyond the axes are clipped; dotted: 3 N", title_fontsize=7)
+               title=f"peaks beyond the axes are clipped; dotted: {PAPER_PEAK:g} N",
+               title_fontsize=7)
     ax1.set_title("Fig. 6 analogue: ball-screw rig, total force on the sensor")
     return _save(fig, path)
 
@@ -189,8 +176,10 @@ def bar_figure(path: str, out: Dict[str, Any]) -> str:
         ax.set_xticks(range(len(names)), names, rotation=30, ha="right", fontsize=8)
         ax.axhline(0.0, color="0.4", lw=0.8)
         if key == "controllers":
-            ax.axhline(0.65, color="C0", ls=":", lw=1, label="paper 65%")
-            ax.axhline(0.50, color="C1", ls=":", lw=1, label="paper nn 50%")
+            ax.axhline(PAPER_REDUCTION, color="C0", ls=":", lw=1,
+                       label=f"paper {PAPER_REDUCTION:.0%}")
+            ax.axhline(PAPER_NN_REDUCTION, color="C1", ls=":", lw=1,
+                       label=f"paper nn {PAPER_NN_REDUCTION:.0%}")
             ax.legend(fontsize=7)
         ax.set_ylabel("reduction")
         ax.set_title(label, fontsize=10)
@@ -221,43 +210,20 @@ def timescale_figure(path: str, ts: Dict[str, Any]) -> str:
     return _save(fig, path)
 
 
-def torso_snapshot(path: str, trace: Optional[Dict[str, Any]], hold: float,
-                   test_seed: int) -> str:
-    """A render of the torso at the test step with the largest X disturbance, reached by
-    replaying a controller's test actions (or the locked torso)."""
-    from . import loop, seeds
-    from .experiment import make_plant
-    from .render import snapshot
-    p = make_plant("torso", "x", hold)
-    p.reset(seeds.eval_seed(test_seed))
-    if trace is not None:
-        a = np.asarray(trace["action"], float)
-        k = int(np.argmax(np.abs(np.asarray(trace["dist_x"]))))
-        loop.run_actions(p, a[:k + 1].reshape(k + 1, -1))
-    else:
-        loop.run_actions(p, np.zeros((200, p.n_act)))
-    snapshot(p, path, width=480, height=360)
-    return path
-
-
-def _result(res, spec) -> Optional[Dict[str, Any]]:
-    return None if spec is None else res.get(task_key(spec))
-
-
-def make_all(out: Dict[str, Any], res: Dict[str, Any], tasks: Dict[str, Any],
-             out_dir: str) -> Dict[str, str]:
-    """Write every figure under ``out_dir/figures``; returns {name: path relative to
-    out_dir}."""
+def make_all(out: Dict[str, Any], data: Dict[str, Any], out_dir: str) -> Dict[str, str]:
+    """Write every figure under ``out_dir/figures`` from results.json's content ``out``
+    and the figure data ``data`` (``figdata.figure_data``); returns {name: path relative
+    to out_dir}."""
+    from ..render import save_png
     fdir = os.path.join(out_dir, "figures")
     os.makedirs(fdir, exist_ok=True)
-    hp, bp = tasks["headline"], tasks["ballscrew"]
-    head_x = _result(res, hp["learn"].get("xcsrr", [None])[0])
     paths = {
-        "fig1_dendrogram": dendrogram_figure(os.path.join(fdir, "fig1_dendrogram.png")),
+        "fig1_dendrogram": dendrogram_figure(os.path.join(fdir, "fig1_dendrogram.png"),
+                                             data["dendrogram"]),
         "fig2_threshold": threshold_figure(os.path.join(fdir, "fig2_threshold.png"),
-                                           None if head_x is None else head_x.get("matched")),
+                                           data["threshold"]),
         "fig4_disturbances": disturbance_figure(os.path.join(fdir, "fig4_disturbances.png"),
-                                                out["config"]["default"]["hold"]),
+                                                data["disturbances"]),
     }
     lc = out["learning_curves"]
     for key, title in (("torso_x", "Fig. 5 analogue: torso, X motor (the paper's)"),
@@ -265,23 +231,13 @@ def make_all(out: Dict[str, Any], res: Dict[str, Any], tasks: Dict[str, Any],
                        ("ballscrew", "ball-screw rig")):
         paths[f"fig5_{key}"] = learning_curve_figure(os.path.join(fdir, f"fig5_{key}.png"),
                                                      lc[key], title)
-    traces = {}
-    for name in ("locked", "oracle", "lqr"):
-        r = _result(res, bp["fixed"].get(name))
-        if r is not None and "trace" in r:
-            traces[name] = r["trace"]
-    r = _result(res, (bp["learn"].get("xcsrr") or [None])[0])
-    if r is not None and "trace" in r:
-        traces["xcsrr"] = r["trace"]
-    paths["fig6_ballscrew"] = rig_figure(os.path.join(fdir, "fig6_ballscrew.png"), traces)
+    paths["fig6_ballscrew"] = rig_figure(os.path.join(fdir, "fig6_ballscrew.png"),
+                                         data["rig_traces"], data["dt"])
     paths["bars"] = bar_figure(os.path.join(fdir, "bars.png"), out)
     paths["timescale"] = timescale_figure(os.path.join(fdir, "timescale.png"), out["timescale"])
-    paths["snapshot"] = torso_snapshot(
-        os.path.join(fdir, "torso_snapshot.png"), None if head_x is None else head_x.get("trace"),
-        out["config"]["default"]["hold"], out["config"]["test_seeds"][0])
+    paths["snapshot"] = save_png(os.path.join(fdir, "torso_snapshot.png"), data["snapshot"])
     return {k: os.path.relpath(v, out_dir) for k, v in paths.items()}
 
 
 __all__ = ["make_all", "dendrogram_figure", "threshold_figure", "disturbance_figure",
-           "learning_curve_figure", "rig_figure", "bar_figure", "timescale_figure",
-           "torso_snapshot"]
+           "learning_curve_figure", "rig_figure", "bar_figure", "timescale_figure"]

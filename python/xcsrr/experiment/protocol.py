@@ -1,0 +1,217 @@
+# SPDX-License-Identifier: MIT
+"""The protocol of ``xcsrr reproduce`` (docs/experiment.md): the paper's claims, the
+configuration, the named settings and the plan of tasks, each a JSON spec.
+
+The bottom of the experiment's imports: everything else of ``xcsrr.experiment`` reads
+its constants and specs from here.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import importlib
+import json
+from typing import Any, Dict, List, Optional, Sequence
+
+from ..seeds import CURVE_SEED, TEST_SEEDS
+
+#: Controllers that do not learn: run once per setting and test sequence, not per
+#: training seed.
+FIXED = ("locked", "lqr", "oracle")
+#: Controllers whose credit assignment (single-step or multi-step) is a choice.
+CREDIT_LEARNERS = ("xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr")
+#: Controller options of each credit mode.
+CREDIT_OPTIONS = {"single": {"gamma": 0.0}, "multi": {"gamma": 0.71}}
+#: The default credit, chosen from the measured comparison (docs/experiment.md).
+DEFAULT_CREDIT = "single"
+#: The paper's headline claim (section 4.1) and its neural-network reference.
+PAPER_REDUCTION, PAPER_NN_REDUCTION = 0.65, 0.50
+#: Signals of a trace: the tipping moment of the X force (M_z) and of the Z force (M_x),
+#: and the horizontal hip force along X and Z.
+SIGNALS = ("moment_x", "moment_z", "force_x", "force_z")
+
+#: The paper's largest total force on the ball-screw rig (section 4.2), N.
+PAPER_PEAK = 3.0
+
+
+@functools.lru_cache(maxsize=None)
+def control_dt() -> float:
+    """Control step (s) of the plants, read from the torso: 200 Hz, an epoch of 30 steps
+    is 0.15 s."""
+    from .. import sim
+    return float(sim.Torso().dt)
+
+
+@functools.lru_cache(maxsize=None)
+def cluster_threshold() -> float:
+    """The library's default clustering threshold (scaled action units)."""
+    from ..params import Params
+    return float(Params().cluster_threshold)
+
+
+# ---- configuration -------------------------------------------------------------------
+
+def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str, Any]:
+    """The protocol as a plain dict: the full run, or the ``--quick`` smoke run."""
+    cfg: Dict[str, Any] = {
+        "quick": bool(quick),
+        "controllers_module": "xcsrr.controllers",
+        "sac": False,
+        "dt": control_dt(),
+        "epoch": 30,
+        # 165 s of online training in chunks of 25 epochs (3.75 s), a test after each.
+        "train_steps": 33000,
+        "chunk": 750,
+        # Learning-curve test: 3 s of one fixed unseen sequence (eval_seed(curve_seed)).
+        "curve_steps": 600,
+        "curve_seed": CURVE_SEED,
+        # Final test: 10 s (Fig. 4's window) on each held-out sequence eval_seed(j).
+        "test_steps": 2000,
+        "test_seeds": list(TEST_SEEDS),
+        # Training seeds of every setting (a setting's own "seeds" overrides it).
+        "seeds": 10,
+        "default": {"rig": "torso", "motors": "x", "hold": 1.0, "credit": DEFAULT_CREDIT},
+        "timescale": {"holds": [0.25, 0.5, 1.0, 2.0, 4.0], "seeds": None,
+                      "test_seeds": list(TEST_SEEDS[:2])},
+        "xz": {"seeds": None},
+        # The other credit mode, on the classifier systems.
+        "credit": {"seeds": None, "controllers": list(CREDIT_LEARNERS)},
+        "ballscrew": {"seeds": None},
+        # Per-controller options on top of the registry's defaults.
+        "controller_options": {},
+    }
+    if quick:
+        cfg.update(train_steps=1500, curve_steps=200, test_steps=400,
+                   test_seeds=list(TEST_SEEDS[:1]), seeds=2)
+        cfg["timescale"] = {"holds": [0.5, 1.0, 2.0], "seeds": None,
+                           "test_seeds": list(TEST_SEEDS[:1])}
+        cfg["credit"] = {"seeds": None, "controllers": ["xcsrr"]}
+        cfg["controller_options"] = {"lqr": {"valid_steps": 1000}}
+    if seeds is not None:
+        if int(seeds) < 1:
+            raise ValueError("--seeds must be >= 1")
+        cfg["seeds"] = int(seeds)
+    return cfg
+
+
+def _module(cfg: Dict[str, Any]):
+    return importlib.import_module(cfg["controllers_module"])
+
+
+def controller_names(cfg: Dict[str, Any]) -> List[str]:
+    """The controllers of a run: the registry's names, without sac unless asked."""
+    names = [str(n) for n in _module(cfg).NAMES]
+    return [n for n in names if n != "sac" or cfg.get("sac")]
+
+
+def _setting(rig: str, motors: str, hold: float, credit: Optional[str]) -> Dict[str, Any]:
+    return {"rig": rig, "motors": motors if rig == "torso" else "-",
+            "hold": float(hold) if rig == "torso" else None, "credit": credit}
+
+
+def settings(cfg: Dict[str, Any]) -> Dict[str, Dict[str, Any]]:
+    """Named experimental settings: rig, motors, hold, credit, seeds, test seeds, curve."""
+    d = cfg["default"]
+
+    def seeds(key: str) -> int:
+        return int(cfg[key]["seeds"] or cfg["seeds"])
+
+    out = {"headline": dict(_setting("torso", d["motors"], d["hold"], d["credit"]),
+                            seeds=cfg["seeds"], test_seeds=cfg["test_seeds"], curve=True)}
+    ts = cfg["timescale"]
+    for h in ts["holds"]:
+        if float(h) != float(d["hold"]):
+            out[f"hold_{float(h):g}"] = dict(_setting("torso", d["motors"], h, d["credit"]),
+                                             seeds=seeds("timescale"),
+                                             test_seeds=ts["test_seeds"],
+                                             curve=False)
+    out["xz"] = dict(_setting("torso", "xz", d["hold"], d["credit"]), seeds=seeds("xz"),
+                     test_seeds=cfg["test_seeds"], curve=True)
+    other = "multi" if d["credit"] == "single" else "single"
+    out["credit_" + other] = dict(_setting("torso", d["motors"], d["hold"], other),
+                                  seeds=seeds("credit"),
+                                  test_seeds=cfg["test_seeds"],
+                                  curve=False, only=list(cfg["credit"]["controllers"]))
+    out["ballscrew"] = dict(_setting("ballscrew", "-", 0.0, d["credit"]),
+                            seeds=seeds("ballscrew"), test_seeds=cfg["test_seeds"],
+                            curve=True)
+    return out
+
+
+def task_key(spec: Dict[str, Any]) -> str:
+    """A readable, unique file name for a task: its fields and a hash of its spec."""
+    blob = json.dumps(spec, sort_keys=True, separators=(",", ":")).encode()
+    h = hashlib.sha1(blob).hexdigest()[:12]
+    seed = f"-s{spec['seed']}" if spec["kind"] == "learn" else ""
+    hold = "" if spec["hold"] is None else f"-h{spec['hold']:g}"
+    cred = f"-{spec['credit']}" if spec.get("credit") else ""
+    return (f"{spec['kind']}-{spec['controller']}-{spec['rig']}-{spec['motors']}{hold}{cred}"
+            f"{seed}-{h}")
+
+
+def _options(cfg, name: str, credit: Optional[str]) -> Dict[str, Any]:
+    opt = dict(cfg.get("controller_options", {}).get(name, {}))
+    if credit and name in CREDIT_LEARNERS:
+        opt.update(CREDIT_OPTIONS[credit])
+    return opt
+
+
+def _fixed_spec(cfg, st, name, curve, extras=False) -> Dict[str, Any]:
+    # One task per setting and controller: every test sequence, one controller build.
+    return {"kind": "fixed", "controller": name, "rig": st["rig"], "motors": st["motors"],
+            "hold": st["hold"], "credit": None, "options": _options(cfg, name, None),
+            "test_seeds": [int(s) for s in st["test_seeds"]], "test_steps": int(cfg["test_steps"]),
+            "curve_steps": int(cfg["curve_steps"]) if curve else 0,
+            "curve_seed": int(cfg["curve_seed"]), "extras": bool(extras),
+            "module": cfg["controllers_module"]}
+
+
+def _learn_spec(cfg, st, name, seed, extras=False) -> Dict[str, Any]:
+    credit = st["credit"] if name in CREDIT_LEARNERS else None
+    return {"kind": "learn", "controller": name, "rig": st["rig"], "motors": st["motors"],
+            "hold": st["hold"], "credit": credit, "options": _options(cfg, name, credit),
+            "seed": int(seed), "train_steps": int(cfg["train_steps"]), "chunk": int(cfg["chunk"]),
+            "curve_steps": int(cfg["curve_steps"]) if st["curve"] else 0,
+            "curve_seed": int(cfg["curve_seed"]), "test_steps": int(cfg["test_steps"]),
+            "test_seeds": [int(s) for s in st["test_seeds"]], "extras": bool(extras),
+            "module": cfg["controllers_module"]}
+
+
+def plan(cfg: Dict[str, Any], names: Sequence[str]) -> Dict[str, Dict[str, Any]]:
+    """Every task of a run, per setting: {"learn": {name: [spec per training seed]},
+    "fixed": {name: spec}}."""
+    out: Dict[str, Any] = {}
+    for sname, st in settings(cfg).items():
+        learners = [n for n in names if n not in FIXED]
+        fixed = [n for n in names if n in FIXED]
+        curve = st["curve"]
+        if "only" in st:
+            # Compared with the headline: its locked baseline is the headline's task.
+            learners = [n for n in learners if n in st["only"]]
+            fixed, curve = [n for n in fixed if n == "locked"], True
+        extras = sname in ("headline", "ballscrew", "xz")
+        out[sname] = {
+            "learn": {n: [_learn_spec(cfg, st, n, i, extras and i == 0)
+                          for i in range(st["seeds"])] for n in learners},
+            "fixed": {n: _fixed_spec(cfg, st, n, curve, extras) for n in fixed}}
+    return out
+
+
+def all_specs(tasks: Dict[str, Any]) -> List[Dict[str, Any]]:
+    """The distinct specs of a plan: the locked baselines, then the longest (one build of
+    lqr or oracle per setting), then the learning runs."""
+    seen, learn, fixed = set(), [], []
+    for p in tasks.values():
+        for specs in p["learn"].values():
+            learn += specs
+        fixed += list(p["fixed"].values())
+    # The locked baselines (cheap) first, so partial results already show reductions.
+    locked = [s for s in fixed if s["controller"] == "locked"]
+    out = []
+    for s in locked + [s for s in fixed if s["controller"] != "locked"] + learn:
+        k = task_key(s)
+        if k not in seen:
+            seen.add(k)
+            out.append(s)
+    return out

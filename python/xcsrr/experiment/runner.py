@@ -1,0 +1,112 @@
+# SPDX-License-Identifier: MIT
+"""Execution of ``xcsrr reproduce``: the tasks serially, on local processes or on a Dask
+cluster, results.json after every task, then the figure data, the figures and report.md.
+The only module of the experiment that imports ``figures`` and ``report``."""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from typing import Any, Callable, Dict, Optional, Sequence
+
+from .aggregate import aggregate
+from .files import load_cache, write_json
+from .protocol import all_specs, controller_names, plan, task_key
+from .tasks import run_task
+
+
+def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]], None],
+            jobs: int = 1, scheduler: Optional[str] = None) -> None:
+    """Run tasks serially, on a local process pool (jobs > 1), or on the Dask cluster
+    at ``scheduler``; call ``on_result`` in this process as each one finishes."""
+    if not specs:
+        return
+    if scheduler:
+        from distributed import Client, as_completed
+        with Client(scheduler) as client:
+            futs = [client.submit(run_task, s, key="xcsrr-" + task_key(s), pure=False)
+                    for s in specs]
+            try:
+                for fut in as_completed(futs):
+                    on_result(fut.result())
+            except BaseException:
+                client.cancel(futs)
+                raise
+        return
+    if jobs <= 1:
+        for s in specs:
+            on_result(run_task(s))
+        return
+    import multiprocessing
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    # Fresh interpreters (spawn): workers inherit nothing but the environment.
+    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"))
+    try:
+        pending = {pool.submit(run_task, s) for s in specs}
+        while pending:
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in done:
+                on_result(fut.result())
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[str] = None,
+        progress: bool = True, figures: bool = True,
+        command: Optional[str] = None) -> Dict[str, Any]:
+    """Run (or resume) the experiment into ``out_dir``; returns results.json's content.
+
+    Finished tasks are read back from ``out_dir/cache``; results.json is rewritten after
+    every task; figures and report.md are written when every task has finished.
+    """
+    t0 = time.perf_counter()
+    names = controller_names(cfg)
+    tasks = plan(cfg, names)
+    specs = all_specs(tasks)
+    cache_dir = os.path.join(out_dir, "cache")
+    os.makedirs(cache_dir, exist_ok=True)
+    res = load_cache(cache_dir, specs)
+    todo = [s for s in specs if task_key(s) not in res]
+    cached = len(res)
+    results_path = os.path.join(out_dir, "results.json")
+
+    def write() -> Dict[str, Any]:
+        out = aggregate(cfg, names, tasks, res)
+        out["run"] = {"command": command, "tasks": len(specs), "done": len(res), "cached": cached,
+                      "computed": len(res) - cached, "jobs": jobs, "scheduler": scheduler,
+                      "elapsed_s": time.perf_counter() - t0, "complete": len(res) == len(specs)}
+        write_json(results_path, out)
+        return out
+
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(specs), initial=cached, desc="reproduce", unit="task",
+                   file=sys.stderr, dynamic_ncols=True)
+
+    def on_result(r: Dict[str, Any]) -> None:
+        write_json(os.path.join(cache_dir, r["key"] + ".json"), r)
+        res[r["key"]] = r
+        write()
+        if bar is not None:
+            bar.set_postfix_str(r["key"].rsplit("-", 1)[0], refresh=False)
+            bar.update(1)
+
+    out = write()
+    try:
+        execute(todo, on_result, jobs=jobs, scheduler=scheduler)
+    finally:
+        if bar is not None:
+            bar.close()
+    out = write()
+    if figures:
+        # Matplotlib and the renderer load here, on use.
+        from . import figures as figs
+        from . import report
+        from .figdata import figure_data
+        paths = figs.make_all(out, figure_data(out, res, tasks), out_dir)
+        out["run"]["elapsed_s"] = time.perf_counter() - t0
+        report.write_report(out, paths, out_dir)
+        write_json(results_path, out)
+    return out

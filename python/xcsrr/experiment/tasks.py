@@ -1,0 +1,115 @@
+# SPDX-License-Identifier: MIT
+"""One task of ``xcsrr reproduce`` from its spec: the plant of a setting, the learning
+or fixed run of one controller, and the metrics of its traces."""
+
+from __future__ import annotations
+
+import functools
+import importlib
+import time
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+from ..seeds import eval_seed, train_seed
+from .protocol import task_key
+
+
+def make_plant(rig: str, motors: str, hold: Optional[float]):
+    """A fresh plant of a setting (the plant factory handed to the controllers)."""
+    from .. import sim
+    if rig == "torso":
+        return sim.Torso(sim.torso_params(motors=motors, disturbance={"hold": float(hold)}), 0)
+    if rig == "ballscrew":
+        return sim.BallScrew(sim.ballscrew_params(), 0)
+    raise ValueError(f"unknown rig {rig!r}")
+
+
+def trace_metrics(tr: Dict[str, np.ndarray], height_x: Optional[float] = None
+                  ) -> Dict[str, Dict[str, float]]:
+    """Mean square, peak and mean of the four signals of a trace. With the X mass's
+    height (torso), also M_z split into its inertial part m y x'' = y (F_d - F_x) and the
+    rest, -m g x - h F_d (the static cancellation error)."""
+    f = np.asarray(tr["hip_force"], dtype=np.float64)
+    m = np.asarray(tr["hip_torque"], dtype=np.float64)
+    sig = {"moment_x": m[:, 2], "moment_z": m[:, 0], "force_x": f[:, 0], "force_z": f[:, 2]}
+    if height_x is not None:
+        d = np.asarray(tr["disturbance"], dtype=np.float64)
+        sig["inertial_x"] = height_x * (d[:, 0] - f[:, 0])
+        sig["static_x"] = m[:, 2] - sig["inertial_x"]
+    return {"ms": {k: float(np.mean(v * v)) for k, v in sig.items()},
+            "peak": {k: float(np.max(np.abs(v))) for k, v in sig.items()},
+            "mean": {k: float(np.mean(v)) for k, v in sig.items()}}
+
+
+def _trace_extract(tr: Dict[str, np.ndarray]) -> Dict[str, List[float]]:
+    f, m, d = (np.asarray(tr[k]) for k in ("hip_force", "hip_torque", "disturbance"))
+    a = np.asarray(tr["action"]).reshape(len(f), -1)
+    return {"force_x": f[:, 0].tolist(), "moment_x": m[:, 2].tolist(),
+            "moment_z": m[:, 0].tolist(), "dist_x": d[:, 0].tolist(), "dist_z": d[:, 2].tolist(),
+            "action": a.tolist()}
+
+
+def _matched_actions(ctl, obs: np.ndarray) -> Optional[Dict[str, Any]]:
+    # The actions of the rules matching one observation, if the controller is an XCSRR.
+    agent = getattr(ctl, "agent", None)
+    if agent is None or not callable(getattr(agent, "population", None)):
+        return None
+    pop = agent.population()
+    x = np.clip(obs, agent.input_bounds[:, 0], agent.input_bounds[:, 1])
+    ok = np.all((pop["lower"] <= x) & (x <= pop["upper"]), axis=1)
+    lo, hi = agent.action_bounds[:, 0], agent.action_bounds[:, 1]
+    scaled = (np.asarray(pop["action"])[ok] - lo) / (hi - lo)
+    return {"obs": x.tolist(), "actions": scaled.tolist(),
+            "numerosity": np.asarray(pop["numerosity"])[ok].tolist()}
+
+
+def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
+    """Run one task (picklable, pure: the same spec gives the same result anywhere)."""
+    t0 = time.perf_counter()
+    mod = importlib.import_module(spec["module"])
+    factory = functools.partial(make_plant, spec["rig"], spec["motors"], spec["hold"])
+    out: Dict[str, Any] = {"key": task_key(spec), "spec": spec}
+    hx = factory().params.height_x if spec["rig"] == "torso" else None
+    metrics = functools.partial(trace_metrics, height_x=hx)
+    learns = spec["kind"] == "learn"
+    ctl = mod.make(spec["controller"], factory, spec["seed"] if learns else 0, **spec["options"])
+    if bool(getattr(ctl, "learns", learns)) != learns:
+        raise ValueError(f"{spec['controller']}: learns={ctl.learns} but a {spec['kind']} task")
+    test_plant = factory()
+    curve: List[Dict[str, Any]] = []
+    rewards: List[float] = []
+
+    def curve_point() -> None:
+        test_plant.reset(eval_seed(spec["curve_seed"]))
+        tr = ctl.test(test_plant, spec["curve_steps"], seed=eval_seed(spec["curve_seed"]))
+        curve.append(metrics(tr))
+
+    if spec["curve_steps"]:
+        curve_point()
+    if learns:
+        train_plant = factory()
+        train_plant.reset(train_seed(spec["seed"]))
+        done = 0
+        # Online training in chunks; the training plant continues its sequence.
+        while done < spec["train_steps"]:
+            n = min(spec["chunk"], spec["train_steps"] - done)
+            tr = ctl.train(train_plant, n)
+            rewards.append(float(np.mean(tr["reward"])))
+            done += n
+            if spec["curve_steps"]:
+                curve_point()
+    final = []
+    for j in spec["test_seeds"]:
+        test_plant.reset(eval_seed(j))
+        tr = ctl.test(test_plant, spec["test_steps"], seed=eval_seed(j))
+        final.append(metrics(tr))
+        if spec["extras"] and j == spec["test_seeds"][0]:
+            out["trace"] = _trace_extract(tr)
+            k = int(np.argmax(np.abs(np.asarray(tr["disturbance"])[:, 0])))
+            m = _matched_actions(ctl, np.asarray(tr["obs"])[k])
+            if m is not None:
+                out["matched"] = m
+    out.update(curve=curve, train_reward=rewards, test=final)
+    out["seconds"] = time.perf_counter() - t0
+    return out
