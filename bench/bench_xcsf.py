@@ -124,7 +124,7 @@ def match_stats(ag, rng, d, n=200):
     m = c = 0.0
     for x in rng.random((n, d)):
         ag.act(x, explore=False, learn=False)
-        st = ag._core.last_stats()
+        st = ag.stats()
         m += st["match_size"]
         c += st["clusters"]
     return m / n, c / n

@@ -33,6 +33,7 @@ from typing import Any, Callable, Dict, List
 
 import numpy as np
 import xcsrr
+from xcsrr import problems
 
 SEEDS = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
 TEST_SEED = 12345  # held-out inputs, the same for every training seed
@@ -40,49 +41,14 @@ TEST_SEED = 12345  # held-out inputs, the same for every training seed
 
 # ---- problems ------------------------------------------------------------------------
 
-def _sine(x):
-    return np.array([0.5 + 0.4 * math.sin(2 * math.pi * x[0])])
-
-
-def _plane(x):
-    return np.array([0.5 + 0.35 * (x[0] - x[1])])
-
-
-def _curve(x):
-    return np.array([x[0], 1.0 - x[0] ** 2])
-
-
-def _bandit(x):
-    return np.array([0.5 + 0.3 * math.sin(2.0 * x[0] + 3.0 * x[1]),
-                     0.5 + 0.3 * math.cos(3.0 * x[0] - x[1])])
-
-
-def _bench(x):
-    return np.array([0.5 + 0.4 * math.sin(3.0 * x[0] + x[1]), x[1] * x[2],
-                     1.0 - 0.5 * (x[0] + x[2])])
-
-
-_LEVELS = np.array([[0.1, 0.9, 0.3, 0.7], [0.6, 0.2, 0.8, 0.4],
-                    [0.9, 0.5, 0.1, 0.3], [0.2, 0.7, 0.6, 0.95]])
-
-
-def _steps(x):
-    i, j = min(3, int(4 * x[0])), min(3, int(4 * x[1]))
-    return np.array([_LEVELS[i, j]])
-
-
-def _mux6(x):
-    return int(x[2 + 2 * (x[0] > 0.5) + (x[1] > 0.5)] > 0.5)
-
-
 # name -> inputs, actions, best action, steps, N, metric
 MAPS: Dict[str, tuple] = {
-    "sine": (1, 1, _sine, 20000, 1000, "rms"),
-    "plane": (2, 1, _plane, 20000, 1000, "rms"),
-    "curve": (1, 2, _curve, 20000, 1000, "rms"),
-    "bandit": (2, 2, _bandit, 100000, 2000, "mae"),
-    "bench": (3, 3, _bench, 100000, 2000, "regret"),
-    "steps": (2, 1, _steps, 50000, 2000, "mae"),
+    "sine": (1, 1, problems.sine, 20000, 1000, "rms"),
+    "plane": (2, 1, problems.plane, 20000, 1000, "rms"),
+    "curve": (1, 2, problems.curve, 20000, 1000, "rms"),
+    "bandit": (2, 2, problems.bandit, 100000, 2000, "mae"),
+    "bench": (3, 3, problems.bench, 100000, 2000, "regret"),
+    "steps": (2, 1, problems.steps, 50000, 2000, "mae"),
 }
 QUICK_STEPS = {"sine": 10000, "plane": 10000, "curve": 10000, "bandit": 30000,
                "bench": 30000, "steps": 20000, "mux6": 30000, "corridor": 20000}
@@ -97,18 +63,31 @@ def _pop_summary(agent):
     pop = agent.population()
     n = pop["numerosity"].astype(float)
     width = float((n @ (pop["upper"] - pop["lower"]).clip(0, 1).mean(axis=1)) / n.sum())
-    return {"macro": int(agent._core.macro_size), "micro": int(agent._core.micro_size),
-            "width": width}
+    st = agent.stats()
+    return {"macro": int(st["macro_size"]), "micro": int(st["micro_size"]), "width": width}
 
 
 def _match_summary(agent, X):
     m = c = 0.0
     for x in X:
         agent.act(x, explore=False, learn=False)
-        st = agent._core.last_stats()
+        st = agent.stats()
         m += st["match_size"]
         c += st["clusters"]
     return m / len(X), c / len(X)
+
+
+class _GACount:
+    """GA runs of the last steps from the public ``stats()``; the time it takes (a copy of
+    the population) is kept out of the step timings."""
+
+    def __init__(self):
+        self.runs, self.seconds = 0, 0.0
+
+    def add(self, agent):
+        t = time.perf_counter()
+        self.runs += agent.stats()["ga_runs"]
+        self.seconds += time.perf_counter() - t
 
 
 def run_map(name: str, seed: int, params: xcsrr.Params, quick: bool,
@@ -119,20 +98,20 @@ def run_map(name: str, seed: int, params: xcsrr.Params, quick: bool,
     rng = np.random.default_rng(seed + 1000)
     test = np.random.default_rng(TEST_SEED).uniform(size=(1000, d))
     target = np.array([best(x) for x in test])
-    ga = 0
+    ga = _GACount()
     widths = []
     t0 = time.perf_counter()
     for t in range(steps):
         x = rng.uniform(size=d)
         a = agent.act(x)
         agent.reward(_reward_map(a, best(x)), done=True)
-        ga += agent._core.last_stats()["ga_runs"]
+        ga.add(agent)
         if (t + 1) % (steps // 10) == 0:
             widths.append(_pop_summary(agent)["width"])
-    wall = time.perf_counter() - t0
+    wall = time.perf_counter() - t0 - ga.seconds
     pred = agent.predict(test)
     out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
-           "ga_per_step": ga / steps, "width_curve": widths}
+           "ga_per_step": ga.runs / steps, "width_curve": widths}
     out.update(_pop_summary(agent))
     out["match"], out["clusters"] = _match_summary(agent, test[:200])
     err = pred - target
@@ -157,21 +136,21 @@ def run_mux6(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
     rng = np.random.default_rng(seed + 2000)
     X = rng.uniform(size=(2 * pairs, 6))
     hits = []
-    ga = 0
+    ga = _GACount()
     t0 = time.perf_counter()
     for i in range(pairs):
         x = X[2 * i]
         a = agent.act(x)
-        agent.reward(1.0 if int(a[0] > 0.5) == _mux6(x) else 0.0, done=True)
-        ga += agent._core.last_stats()["ga_runs"]
+        agent.reward(1.0 if int(a[0] > 0.5) == problems.mux6(x) else 0.0, done=True)
+        ga.add(agent)
         y = X[2 * i + 1]
-        hits.append(int(agent.act(y, explore=False, learn=False)[0] > 0.5) == _mux6(y))
-    wall = time.perf_counter() - t0
+        hits.append(int(agent.act(y, explore=False, learn=False)[0] > 0.5) == problems.mux6(y))
+    wall = time.perf_counter() - t0 - ga.seconds
     test = np.random.default_rng(TEST_SEED).uniform(size=(2000, 6))
-    truth = np.array([_mux6(x) for x in test])
+    truth = np.array([problems.mux6(x) for x in test])
     acc = float(np.mean((agent.predict(test)[:, 0] > 0.5).astype(int) == truth))
     out = {"steps": pairs, "seconds": wall, "us_per_step": 1e6 * wall / pairs,
-           "ga_per_step": ga / pairs, "score": acc, "baseline": float(max(truth.mean(),
+           "ga_per_step": ga.runs / pairs, "score": acc, "baseline": float(max(truth.mean(),
                                                                           1 - truth.mean())),
            "online": float(np.mean(hits[-max(1, pairs // 20):]))}
     out.update(_pop_summary(agent))
@@ -204,7 +183,7 @@ def _xcsf_mux6(seed, pairs, X, test, truth) -> Dict[str, Any]:
         xc.init_trial()
         xc.init_step()
         act = xc.decision(x, True)
-        xc.update(1.0 if act == _mux6(x) else 0.0, True)
+        xc.update(1.0 if act == problems.mux6(x) else 0.0, True)
         xc.end_step()
         xc.end_trial()
         y = np.ascontiguousarray(X[2 * i + 1])
@@ -255,7 +234,7 @@ def run_corridor(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]
     starts = np.linspace(0.0, 0.3, 16)
     opt = float(np.mean([_corridor_optimum(s) for s in starts]))
     curve = []
-    t, ga = 0, 0
+    t, ga = 0, _GACount()
     t0 = time.perf_counter()
     while t < steps:
         x, n = rng.uniform(0, 0.3), 0
@@ -266,14 +245,14 @@ def run_corridor(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]
             t += 1
             done = x >= 1.0
             agent.reward(GOAL_REWARD if done else 0.0, done=done or n >= MAX_STEPS)
-            ga += agent._core.last_stats()["ga_runs"]
+            ga.add(agent)
             if t % (steps // 10) == 0:
                 curve.append(_corridor_test(agent, starts) / opt)
             if done or n >= MAX_STEPS or t >= steps:
                 break
-    wall = time.perf_counter() - t0
+    wall = time.perf_counter() - t0 - ga.seconds
     out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
-           "ga_per_step": ga / steps, "score": _corridor_test(agent, starts) / opt,
+           "ga_per_step": ga.runs / steps, "score": _corridor_test(agent, starts) / opt,
            "baseline": MAX_STEPS / opt, "curve": curve,
            "worst_late": float(max(curve[len(curve) // 2:]))}
     out.update(_pop_summary(agent))
@@ -298,7 +277,7 @@ def run_torso(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
     ms = [t["ms"]["moment_x"] for t in r["test"]]
     ms_l = [t["ms"]["moment_x"] for t in locked["test"]]
     return {"steps": spec["train_steps"], "seconds": time.perf_counter() - t0,
-            "score": ex._reduction(ms, ms_l), "baseline": 0.0}
+            "score": ex.reduction(ms, ms_l), "baseline": 0.0}
 
 
 PROBLEMS: Dict[str, Callable] = {n: functools.partial(run_map, n) for n in MAPS}

@@ -14,10 +14,10 @@ import numpy as np
 def demo(steps: int = 20000, seed: int = 1) -> dict:
     """Learn a*(x) = 0.5 + 0.4 sin(2 pi x) online from a reward; print exploit error."""
     from .agent import XCSRR
+    from .problems import sine as best
 
     agent = XCSRR([[0.0, 1.0]], [[0.0, 1.0]], seed=seed, N=1000, gamma=0.0)
     rng = np.random.default_rng(seed)
-    best = lambda x: 0.5 + 0.4 * np.sin(2 * np.pi * x)  # noqa: E731
     t0 = time.perf_counter()
     for _ in range(steps):
         x = rng.uniform()

@@ -5,9 +5,9 @@ training seeds 101.., then tested with learning off on validation disturbances (
 training nor test seeds). Prints one line per configuration: mean reduction against locked of the
 tipping moment (torso) or of the total force (rig), per-seed values, options.
 
-Usage: python bench/sweep_classifier.py [--seeds K] [--controller xcsrr] [--rig ballscrew]
+Usage: python studies/classifier_sweep.py [--seeds K] [--controller xcsrr] [--rig ballscrew]
        CONFIG_JSON ...
-e.g.   python bench/sweep_classifier.py '{}' '{"decision": 10}' '{"params": {"theta_ga": 60}}'
+e.g.   python studies/classifier_sweep.py '{}' '{"decision": 10}' '{"params": {"theta_ga": 60}}'
 """
 import argparse
 import json

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """How general the population grows while it learns: mean interval width, |[M]| and regret.
 
-Run: PYTHONPATH=python XCSRR_CORE_DIR=<build dir> python bench/bench_generality.py \
+Run: PYTHONPATH=python XCSRR_CORE_DIR=<build dir> python studies/generality.py \
      [--task smooth|octant|linear] [--N 2000] [--steps 60000] [--scale 10] [NAME=VALUE ...]
 
 The task is xcsrr_bench's (3 inputs in [0, 1], 3 actions in [0, 1], single-step reward
@@ -18,11 +18,12 @@ import json
 
 import numpy as np
 import xcsrr
+from xcsrr.problems import bench
 
 
 def target(task, x):
     if task == "smooth":
-        return np.array([0.5 + 0.4 * np.sin(3 * x[0] + x[1]), x[1] * x[2], 1 - 0.5 * (x[0] + x[2])])
+        return bench(x)
     if task == "octant":
         b = (x > 0.5).astype(float)
         return np.array([0.2 + 0.6 * b[0], 0.2 + 0.3 * b[1] + 0.3 * b[2], 0.8 - 0.6 * b[0] * b[2]])

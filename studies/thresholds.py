@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """Fixed against adaptive clustering thresholds on the learning problems of
 tests/test_learning.py: exploit RMS error of the action, |[M]|, clusters, time per step.
-Prints JSON. Usage: python bench/bench_threshold.py [--steps N] [--seeds K]"""
+Prints JSON. Usage: python studies/thresholds.py [--steps N] [--seeds K]"""
 import argparse
 import json
 import time
@@ -9,12 +9,9 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import xcsrr
+from xcsrr.problems import curve, plane, sine
 
-PROBLEMS = {
-    "sine": (1, 1, lambda x: np.array([0.5 + 0.4 * np.sin(2 * np.pi * x[0])])),
-    "plane": (2, 1, lambda x: np.array([0.5 + 0.35 * (x[0] - x[1])])),
-    "curve": (1, 2, lambda x: np.array([x[0], 1.0 - x[0] ** 2])),
-}
+PROBLEMS = {"sine": (1, 1, sine), "plane": (2, 1, plane), "curve": (1, 2, curve)}
 SETTINGS = {
     "fixed 0.05": dict(cluster_threshold=0.05),
     "fixed 0.1": dict(cluster_threshold=0.1),
