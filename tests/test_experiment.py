@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 import scipy.stats
 import xcsrr
-from xcsrr import cli, experiment, sim
+from xcsrr import cli, experiment, loop, seeds, sim
+from xcsrr.experiment import runner
 
 # Tiny stand-in controllers with the registry's protocol (NAMES, make): fast and
 # deterministic, so the runner's machinery is tested apart from the real learners.
@@ -34,16 +35,16 @@ class TinyController:
 
     def train(self, plant, steps):
         if self.name == "xcsrr":
-            return sim.run_agent(self.agent, plant, steps)
-        tr = sim.run_linear(plant, self._K(), steps)
+            return loop.run_agent(self.agent, plant, steps)
+        tr = loop.run_linear(plant, self._K(), steps)
         # A gain that grows with training, by a seed-dependent rate.
         self.gain += 0.001 * (1 + self.seed % 3)
         return tr
 
     def test(self, plant, steps, seed=None):
         if self.name == "xcsrr":
-            return sim.run_agent(self.agent, plant, steps, learn=False, explore=False)
-        return sim.run_linear(plant, self._K(), steps)
+            return loop.run_agent(self.agent, plant, steps, learn=False, explore=False)
+        return loop.run_linear(plant, self._K(), steps)
 
 
 def make(name, plant_factory, seed, **options):
@@ -85,8 +86,8 @@ def test_ci95_matches_scipy_t_interval():
 
 def test_trace_metrics_pick_the_tipping_moments_and_forces():
     p = experiment.make_plant("torso", "x", 1.0)
-    p.reset(sim.eval_seed(0))
-    tr = sim.run_actions(p, np.zeros((400, 1)))
+    p.reset(seeds.eval_seed(0))
+    tr = loop.run_actions(p, np.zeros((400, 1)))
     m = experiment.trace_metrics(tr)
     assert m["ms"]["moment_x"] == pytest.approx(np.mean(tr["hip_torque"][:, 2] ** 2))
     assert m["ms"]["moment_z"] == pytest.approx(np.mean(tr["hip_torque"][:, 0] ** 2))
@@ -96,17 +97,17 @@ def test_trace_metrics_pick_the_tipping_moments_and_forces():
     assert np.allclose(tr["hip_torque"][:, 2], -h * tr["disturbance"][:, 0], atol=1e-3)
     assert "static_x" not in m["ms"]
     # The inertial part of M_z from the sensor, y (F_d - F_x), is m y x'' of the X mass.
-    p.reset(sim.eval_seed(0))
+    p.reset(seeds.eval_seed(0))
     u = 0.5 * np.sin(np.arange(400) * 2 * np.pi / 200)[:, None]
-    tr = sim.run_actions(p, u)
+    tr = loop.run_actions(p, u)
     m = experiment.trace_metrics(tr, p.params.height_x)
     acc = np.diff(tr["qd"][:, 1], prepend=0.0) / p.dt
     inertial = p.params.mass_x * p.params.height_x * acc
     assert m["ms"]["inertial_x"] == pytest.approx(np.mean(inertial[1:] ** 2), rel=0.02)
     static = tr["hip_torque"][:, 2] - inertial
     assert m["ms"]["static_x"] == pytest.approx(np.mean(static[1:] ** 2), rel=0.02)
-    assert experiment._reduction([0.25], [1.0]) == pytest.approx(0.5)
-    assert experiment._reduction([1.0], [1.0]) == 0.0
+    assert experiment.reduction([0.25], [1.0]) == pytest.approx(0.5)
+    assert experiment.reduction([1.0], [1.0]) == 0.0
 
 
 def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
@@ -186,7 +187,7 @@ def test_resume_reuses_finished_seeds(tmp_path, tiny_run):
 
 
 def test_interrupted_run_keeps_its_finished_tasks(tmp_path, monkeypatch):
-    real, calls = experiment.run_task, []
+    real, calls = runner.run_task, []
 
     def flaky(spec):
         if len(calls) == 5:
@@ -194,13 +195,13 @@ def test_interrupted_run_keeps_its_finished_tasks(tmp_path, monkeypatch):
         calls.append(spec)
         return real(spec)
 
-    monkeypatch.setattr(experiment, "run_task", flaky)
+    monkeypatch.setattr(runner, "run_task", flaky)
     with pytest.raises(KeyboardInterrupt):
         experiment.run(tiny_config(), str(tmp_path), jobs=1, progress=False, figures=False)
     partial = json.loads((tmp_path / "results.json").read_text())
     assert partial["run"]["done"] == 5 and not partial["run"]["complete"]
     assert len(os.listdir(tmp_path / "cache")) == 5
-    monkeypatch.setattr(experiment, "run_task", real)
+    monkeypatch.setattr(runner, "run_task", real)
     out = experiment.run(tiny_config(), str(tmp_path), jobs=1, progress=False, figures=False)
     assert out["run"]["cached"] == 5 and out["run"]["complete"]
 
