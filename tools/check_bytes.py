@@ -42,6 +42,19 @@ def _strip_timings(obj):
     return obj
 
 
+def _report_without_timings(text: str) -> str:
+    """The report without its command line and its cost section (CPU seconds)."""
+    out, skip = [], False
+    for line in text.splitlines():
+        if line.startswith("Command:"):
+            continue
+        if line.startswith("#"):
+            skip = "cost" in line.lower()
+        if not skip:
+            out.append(line)
+    return "\n".join(out)
+
+
 def bench_hash(bench: str) -> str:
     out = subprocess.run([bench, "--train", "3000", "--measure", "200", "--N", "400"],
                          check=True, capture_output=True, text=True).stdout
@@ -110,8 +123,7 @@ def reproduce_hashes() -> dict:
                         out["reproduce_" + rel] = _sha(f.read())
                 elif rel.endswith(".md"):
                     with open(path) as f:
-                        text = "\n".join(line for line in f.read().splitlines()
-                                         if not line.startswith("Command:"))
+                        text = _report_without_timings(f.read())
                     out["reproduce_" + rel] = _sha(text.encode())
     return out
 
