@@ -2,7 +2,9 @@
 cmake_minimum_required(VERSION 3.18)
 project(xcsrr VERSION 0.1.0 LANGUAGES C CXX)
 
-option(XCSRR_WITH_SIM "Build the ODE simulation and OSMesa rendering" ON)
+option(XCSRR_WITH_SIM "Build the ODE plants and the agent-plant loop" ON)
+# Off by default when the simulation is off, so -DXCSRR_WITH_SIM=OFF builds the learner alone.
+option(XCSRR_WITH_RENDER "Build the OSMesa renderer" ${XCSRR_WITH_SIM})
 option(XCSRR_BENCH "Build the standalone benchmark binary" ON)
 if(SKBUILD)
   set(XCSRR_PYTHON_DEFAULT ON)
@@ -23,23 +25,25 @@ add_compile_options(-ffp-contract=off -fno-fast-math)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# Header-only parts shared by all others (random generator, hash, scene contract).
+add_subdirectory(cpp/common)
+
 # The learner: classifier system and clustering (no Python, no ODE).
 file(GLOB XCSRR_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/xcsrr/*.cpp)
 add_library(xcsrr_core STATIC ${XCSRR_CORE_SOURCES})
 target_include_directories(xcsrr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
-target_link_libraries(xcsrr_core PUBLIC Eigen3::Eigen)
+target_link_libraries(xcsrr_core PUBLIC xcsrr_common Eigen3::Eigen)
 target_compile_options(xcsrr_core PRIVATE -Wall -Wextra)
 
-# The simulation: ODE torso and ball-screw rig, OSMesa snapshots, the train/test loop.
+# The ODE plants (xcsrr_sim) and the agent-plant loop (xcsrr_loop).
 if(XCSRR_WITH_SIM)
-  find_package(PkgConfig REQUIRED)
-  pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
-  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-  file(GLOB XCSRR_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/sim/*.cpp)
-  add_library(xcsrr_sim STATIC ${XCSRR_SIM_SOURCES})
-  target_link_libraries(xcsrr_sim PUBLIC xcsrr_core PkgConfig::ODE PkgConfig::OSMESA)
-  target_compile_definitions(xcsrr_sim PUBLIC XCSRR_WITH_SIM=1 dDOUBLE)
-  target_compile_options(xcsrr_sim PRIVATE -Wall -Wextra)
+  add_subdirectory(cpp/sim)
+  add_subdirectory(cpp/loop)
+endif()
+
+# The OSMesa renderer of scenes (xcsrr_render).
+if(XCSRR_WITH_RENDER)
+  add_subdirectory(cpp/render)
 endif()
 
 if(XCSRR_PYTHON)
@@ -49,18 +53,24 @@ if(XCSRR_PYTHON)
                     OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
   endif()
   find_package(nanobind CONFIG REQUIRED)
-  file(GLOB XCSRR_BIND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bindings/*.cpp)
+  # Bindings of the learner in cpp/bindings, of each other part in cpp/bindings/<part>.
+  set(XCSRR_BIND_DIR ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bindings)
+  file(GLOB XCSRR_BIND_SOURCES CONFIGURE_DEPENDS ${XCSRR_BIND_DIR}/*.cpp)
+  set(XCSRR_BIND_LIBS xcsrr_core)
   if(XCSRR_WITH_SIM)
-    file(GLOB XCSRR_BIND_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bindings/sim/*.cpp)
-    list(APPEND XCSRR_BIND_SOURCES ${XCSRR_BIND_SIM_SOURCES})
+    file(GLOB XCSRR_BIND_PART_SOURCES CONFIGURE_DEPENDS ${XCSRR_BIND_DIR}/sim/*.cpp
+         ${XCSRR_BIND_DIR}/loop/*.cpp)
+    list(APPEND XCSRR_BIND_SOURCES ${XCSRR_BIND_PART_SOURCES})
+    list(APPEND XCSRR_BIND_LIBS xcsrr_sim xcsrr_loop)
+  endif()
+  if(XCSRR_WITH_RENDER)
+    file(GLOB XCSRR_BIND_PART_SOURCES CONFIGURE_DEPENDS ${XCSRR_BIND_DIR}/render/*.cpp)
+    list(APPEND XCSRR_BIND_SOURCES ${XCSRR_BIND_PART_SOURCES})
+    list(APPEND XCSRR_BIND_LIBS xcsrr_render)
   endif()
   nanobind_add_module(_core NB_STATIC ${XCSRR_BIND_SOURCES})
   target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
-  if(XCSRR_WITH_SIM)
-    target_link_libraries(_core PRIVATE xcsrr_sim)
-  else()
-    target_link_libraries(_core PRIVATE xcsrr_core)
-  endif()
+  target_link_libraries(_core PRIVATE ${XCSRR_BIND_LIBS})
   install(TARGETS _core LIBRARY DESTINATION xcsrr)
   # Type stubs generated from the compiled module.
   nanobind_add_stub(_core_stub MODULE _core OUTPUT _core.pyi MARKER_FILE py.typed
@@ -71,10 +81,9 @@ endif()
 
 if(XCSRR_BENCH)
   add_executable(xcsrr_bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/xcsrr_bench.cpp)
+  target_link_libraries(xcsrr_bench PRIVATE xcsrr_core)
   if(XCSRR_WITH_SIM)
     target_link_libraries(xcsrr_bench PRIVATE xcsrr_sim)
-  else()
-    target_link_libraries(xcsrr_bench PRIVATE xcsrr_core)
   endif()
   if(SKBUILD)
     install(TARGETS xcsrr_bench RUNTIME DESTINATION xcsrr/bin)

@@ -16,14 +16,14 @@ from xcsrr import render as R
 def scene_rows(n):
     # A fixed scene: boxes, spheres, cylinders and an arrow on a ring.
     rng = np.random.default_rng(7)
-    rows = np.zeros((n, 20))
+    rows = np.zeros((n, _core.SCENE_COLUMNS))
     for i in range(n):
         a = 2 * np.pi * i / n
         rows[i, 0] = i % 4
         rows[i, 1:4] = (np.cos(a), 0.3 + 0.5 * rng.random(), np.sin(a))
         rows[i, 4:13] = np.eye(3).ravel()
         rows[i, 13:16] = (0.15, 0.3, 0.15) if i % 4 != 3 else (0.0, 0.4, 0.0)
-        rows[i, 16:20] = (*rng.random(3), 1.0)
+        rows[i, 16:_core.SCENE_COLUMNS] = (*rng.random(3), 1.0)
     return rows
 
 

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,8 +18,8 @@
 #include "xcsrr/agent.hpp"
 #ifdef XCSRR_WITH_SIM
 #include "sim/ballscrew.hpp"
-#include "sim/loop.hpp"
 #include "sim/ode_init.hpp"
+#include "sim/plant.hpp"
 #include "sim/torso.hpp"
 #endif
 
@@ -173,6 +174,24 @@ std::string agent_case(int N, int train, int fill, int measure, int sets,
   return out;
 }
 
+#ifdef XCSRR_WITH_SIM
+// Mean wall time of one plant step (microseconds) over steps steps of a slow sine
+// command after warmup steps, from reset(seed).
+double plant_step_us(xcsrr::sim::Plant& plant, int steps, int warmup = 1000,
+                     std::uint64_t seed = 1) {
+  plant.reset(seed);
+  std::vector<double> a(plant.n_act());
+  auto command = [&](int k) {
+    for (int j = 0; j < plant.n_act(); ++j) a[j] = 0.8 * std::sin(0.01 * k + j);
+  };
+  for (int k = 0; k < warmup; ++k) command(k), plant.step(a.data());
+  const auto t0 = Clock::now();
+  for (int k = 0; k < steps; ++k) command(k), plant.step(a.data());
+  const auto t1 = Clock::now();
+  return std::chrono::duration<double, std::micro>(t1 - t0).count() / std::max(1, steps);
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -243,10 +262,14 @@ int main(int argc, char** argv) {
   xcsrr::sim::ensure_ode();
   xcsrr::sim::Torso torso;
   xcsrr::sim::BallScrew rig;
+  xcsrr::sim::TorsoParams xz;
+  xz.drive_z = true;
+  xcsrr::sim::Torso torso_xz(xz);
   const int steps = std::max(2000, measure);
-  std::printf(",\n\"sim\": {\"torso_step_us\": %.3f, \"ballscrew_step_us\": %.3f}",
-              xcsrr::sim::bench_plant_step_us(torso, steps),
-              xcsrr::sim::bench_plant_step_us(rig, steps));
+  std::printf(",\n\"sim\": {\"torso_step_us\": %.3f, \"ballscrew_step_us\": %.3f, "
+              "\"torso_xz_step_us\": %.3f}",
+              plant_step_us(torso, steps), plant_step_us(rig, steps),
+              plant_step_us(torso_xz, steps));
 #endif
   std::printf("\n}\n");
   return 0;

@@ -1,27 +1,50 @@
 # SPDX-License-Identifier: MIT
-"""The learner builds alone (no ODE, no OSMesa), and the standalone benchmark binary runs
-and prints JSON."""
+"""The learner builds alone (no ODE, no OSMesa), the plants and the loop build without the
+renderer, and the standalone benchmark binary runs and prints JSON."""
 import json
 import pathlib
+import shutil
 import subprocess
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
-def test_learner_alone_builds_and_benchmarks(tmp_path):
-    build = tmp_path / "build"
-    subprocess.run(["cmake", "-S", str(ROOT), "-B", str(build), "-DXCSRR_WITH_SIM=OFF",
-                    "-DXCSRR_PYTHON=OFF", "-DXCSRR_BENCH=ON", "-DCMAKE_BUILD_TYPE=Release"],
+def build(tmp_path, *options):
+    out = tmp_path / "build"
+    subprocess.run(["cmake", "-S", str(ROOT), "-B", str(out), *options, "-DXCSRR_PYTHON=OFF",
+                    "-DXCSRR_BENCH=ON", "-DCMAKE_BUILD_TYPE=Release"],
                    check=True, capture_output=True)
-    subprocess.run(["cmake", "--build", str(build), "-j2"], check=True, capture_output=True)
-    out = subprocess.run([str(build / "xcsrr_bench"), "--train", "500", "--measure", "200"],
-                         check=True, capture_output=True, text=True).stdout
-    res = json.loads(out)
+    subprocess.run(["cmake", "--build", str(out), "-j2"], check=True, capture_output=True)
+    return out
+
+
+def test_learner_alone_builds_and_benchmarks(tmp_path):
+    out = build(tmp_path, "-DXCSRR_WITH_SIM=OFF", "-DXCSRR_WITH_RENDER=OFF")
+    assert not (out / "cpp" / "sim").exists() and not (out / "cpp" / "render").exists()
+    res = json.loads(subprocess.run([str(out / "xcsrr_bench"), "--train", "500", "--measure",
+                                     "200"], check=True, capture_output=True, text=True).stdout)
     assert "sim" not in res
     assert [c["N"] for c in res["agent"]] == [2000, 7000]
     for c in res["agent"]:
         assert c["median_us"] > 0 and c["p99_us"] >= c["median_us"]
         assert c["mean_match_size"] >= 1 and c["mean_clusters"] >= 1
         assert c["allocations_per_step"] == 0.0   # a learning step allocates nothing
-    bad = subprocess.run([str(build / "xcsrr_bench"), "--nonsense"], capture_output=True)
+    bad = subprocess.run([str(out / "xcsrr_bench"), "--nonsense"], capture_output=True)
     assert bad.returncode == 2
+
+
+def test_sim_builds_without_the_renderer(tmp_path):
+    out = build(tmp_path, "-DXCSRR_WITH_SIM=ON", "-DXCSRR_WITH_RENDER=OFF")
+    assert (out / "cpp" / "sim" / "libxcsrr_sim.a").is_file()
+    assert (out / "cpp" / "loop" / "libxcsrr_loop.a").is_file()
+    assert not (out / "cpp" / "render").exists()
+    if shutil.which("ldd"):
+        libs = subprocess.run(["ldd", str(out / "xcsrr_bench")], capture_output=True,
+                              text=True).stdout
+        assert "libode" in libs and "OSMesa" not in libs
+    # The plant step timing lives in the bench binary.
+    res = json.loads(subprocess.run([str(out / "xcsrr_bench"), "--train", "100", "--measure",
+                                     "200", "--N", "100"], check=True, capture_output=True,
+                                    text=True).stdout)
+    for name in ("torso", "torso_xz", "ballscrew"):
+        assert 0.0 < res["sim"][f"{name}_step_us"] < 1e4

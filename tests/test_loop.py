@@ -110,10 +110,6 @@ def test_feature_names_layout():
     assert len(names) == 6 + 2 * 4 + 1 + 3 + 1
 
 
-def test_bench_reports_positive_time():
-    assert 0.0 < sim.bench_plant_step_us(sim.Torso(), steps=200, warmup=10) < 1e4
-
-
 def test_decision_period_and_command_lag():
     plant = sim.Torso(seed=3)
     agent = agent_for(plant, seed=1)

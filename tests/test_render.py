@@ -257,7 +257,7 @@ class FakePlant:
     def __init__(self):
         self.calls = 0
 
-    def scene(self):
+    def scene_array(self):
         self.calls += 1
         return [R.Primitive(R.PrimitiveKind.Box, (0, 1.0, 0), size=(0.4, 0.4, 0.4), rgba=RED)]
 

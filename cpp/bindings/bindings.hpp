@@ -8,7 +8,11 @@ void bind_params(nanobind::module_& m);
 void bind_cluster(nanobind::module_& m);
 void bind_agent(nanobind::module_& m);
 #ifdef XCSRR_WITH_SIM
-void bind_sim(nanobind::module_& m);  // cpp/bindings/sim/
+void bind_plants(nanobind::module_& m);  // sim/plants.cpp
+void bind_loop(nanobind::module_& m);    // loop/loop.cpp
+#endif
+#ifdef XCSRR_WITH_RENDER
+void bind_render(nanobind::module_& m);  // render/render.cpp
 #endif
 
 }  // namespace xcsrr::bindings

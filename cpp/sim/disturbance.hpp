@@ -2,7 +2,7 @@
 #pragma once
 #include <cstdint>
 
-#include "xcsrr/rng.hpp"
+#include "common/rng.hpp"
 
 namespace xcsrr::sim {
 

@@ -12,4 +12,16 @@ void check_finite(const double* v, int n, const char* what) {
   }
 }
 
+double step_into(Plant& p, const double* action, double* out) {
+  const int no = p.n_obs();
+  const double r = p.step(action);
+  p.observe(out);
+  for (int i = 0; i < 3; ++i) {
+    out[no + i] = p.hip_force()[i];
+    out[no + 3 + i] = p.hip_torque()[i];
+    out[no + 6 + i] = p.disturbance()[i];
+  }
+  return r;
+}
+
 }  // namespace xcsrr::sim

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <string>
 
-#include "sim/scene.hpp"
+#include "common/scene.hpp"
 
 namespace xcsrr::sim {
 
@@ -61,5 +61,13 @@ class Plant {
 
 // Throws std::invalid_argument unless all n values are finite.
 void check_finite(const double* v, int n, const char* what);
+
+// Values a step record holds after the observation: hip force (3), hip torque (3) and
+// disturbance (3) of the step.
+inline constexpr int kStepInfoSize = 9;
+
+// Steps the plant under action, then writes the observation (n_obs values), hip force,
+// hip torque and disturbance (kStepInfoSize values) to out; returns the reward.
+double step_into(Plant& plant, const double* action, double* out);
 
 }  // namespace xcsrr::sim

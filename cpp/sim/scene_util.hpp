@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-#include "sim/scene.hpp"
+#include "common/scene.hpp"
 
 namespace xcsrr::sim {
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "xcsrr/hash.hpp"
+#include "common/hash.hpp"
 
 namespace xcsrr {
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "common/rng.hpp"
 #include "xcsrr/cluster.hpp"
 #include "xcsrr/params.hpp"
-#include "xcsrr/rng.hpp"
 
 namespace xcsrr {
 

@@ -7,7 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "xcsrr/hash.hpp"
+#include "common/hash.hpp"
 
 namespace xcsrr {
 

@@ -13,18 +13,26 @@ from .cluster import cluster_actions, linkage, threshold_profile  # noqa: E402
 from .params import Params  # noqa: E402
 
 __version__ = "0.1.0"
+#: Whether the compiled core has the ODE plants and the agent-plant loop.
 WITH_SIM = bool(_core.with_sim)
+#: Whether the compiled core has the OSMesa renderer.
+WITH_RENDER = bool(_core.with_render)
 
 __all__ = ["XCSRR", "Params", "linkage", "cluster_actions", "threshold_profile", "WITH_SIM",
-           "__version__"]
+           "WITH_RENDER", "__version__"]
+
+if WITH_RENDER:
+    from . import render  # noqa: E402,F401
+    from .render import save_png, snapshot  # noqa: E402,F401
+
+    __all__ += ["render", "save_png", "snapshot"]
 
 if WITH_SIM:
-    from . import envs, render, sim  # noqa: E402,F401
-    from .render import save_png, snapshot  # noqa: E402,F401
+    from . import envs, sim  # noqa: E402,F401
     from .sim import BallScrew, BallScrewParams, DisturbanceParams, Torso, TorsoParams  # noqa: E402,F401
 
-    __all__ += ["sim", "envs", "render", "Torso", "BallScrew", "TorsoParams", "BallScrewParams",
-                "DisturbanceParams", "save_png", "snapshot"]
+    __all__ += ["sim", "envs", "Torso", "BallScrew", "TorsoParams", "BallScrewParams",
+                "DisturbanceParams"]
     try:
         envs.register_envs()
     except ImportError:  # gymnasium is optional (the "sim" extra)

@@ -14,19 +14,24 @@ try:
 except ImportError:  # pragma: no cover - gymnasium is the "sim" extra
     gym = None
 
-from . import sim
+from . import _core, sim
 
 _ENV_BASE = gym.Env if gym is not None else object
 
 
 class _PlantEnv(_ENV_BASE):
-    """Common part: a C++ plant stepped once per ``step``, actions in [-1, 1]."""
+    """Common part: a C++ plant stepped once per ``step``, actions in [-1, 1]. The plant
+    is ``self.plant`` (its ``scene_array()`` is what ``render.snapshot`` draws)."""
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 200}
+    # rgb_array needs the renderer (xcsrr.WITH_RENDER).
+    metadata = {"render_modes": ["rgb_array"] if _core.with_render else [], "render_fps": 200}
     _camera = dict(eye=(0.75, 0.65, 0.95), target=(0.0, 0.27, 0.0), up=(0.0, 1.0, 0.0))
 
     def __init__(self, plant: Any, render_mode: Optional[str], episode_steps: int,
                  width: int, height: int) -> None:
+        if render_mode == "rgb_array" and not _core.with_render:
+            raise ValueError("render_mode 'rgb_array' needs the renderer, and xcsrr was built "
+                             "without it (XCSRR_WITH_RENDER=OFF)")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         if int(episode_steps) < 1:
@@ -40,7 +45,7 @@ class _PlantEnv(_ENV_BASE):
         self.observation_space = spaces.Box(plant.obs_low, plant.obs_high, dtype=np.float64)
         self.action_space = spaces.Box(-1.0, 1.0, shape=self._ashape, dtype=np.float64)
         self.metadata = dict(self.metadata, render_fps=int(round(1.0 / plant.dt)))
-        self._buf = np.zeros(self._n + 9)
+        self._buf = np.zeros(self._n + _core.STEP_INFO_SIZE)
         self._t = 0
         self._renderer = None
 
@@ -79,10 +84,6 @@ class _PlantEnv(_ENV_BASE):
         return (b[:n].copy(), r, False, self._t >= self.episode_steps,
                 self._info(b[n:n + 3].copy(), b[n + 3:n + 6].copy(), b[n + 6:n + 9].copy()))
 
-    def scene_array(self) -> np.ndarray:
-        """Drawable primitives of the current state (rows as ``Plant.scene_array``)."""
-        return self.plant.scene_array()
-
     def render(self):
         """An RGB snapshot (height, width, 3) of the current state in ``rgb_array``
         mode; None otherwise."""
@@ -92,7 +93,9 @@ class _PlantEnv(_ENV_BASE):
 
     def snapshot(self, path: Any = None) -> np.ndarray:
         """Render the current state (any render mode); also write a PNG when ``path``
-        is given."""
+        is given. Raises RuntimeError when the core is built without the renderer."""
+        if not _core.with_render:
+            raise RuntimeError("xcsrr was built without the renderer (XCSRR_WITH_RENDER=OFF)")
         from . import render
 
         if self._renderer is None:

@@ -14,6 +14,10 @@ import numpy as np
 
 from . import _core
 
+if not _core.with_render:
+    raise ImportError("xcsrr was built without the renderer (XCSRR_WITH_RENDER=OFF): "
+                      "xcsrr.render is unavailable")
+
 Renderer = _core.Renderer
 Camera = _core.Camera
 Ground = _core.Ground
@@ -22,6 +26,8 @@ PrimitiveKind = _core.PrimitiveKind
 
 #: Primitive kind codes by name, as in ``PrimitiveKind``.
 KINDS = {"box": 0, "sphere": 1, "cylinder": 2, "arrow": 3}
+#: Values of a scene row: kind, pos[3], rot[9] (row-major), size[3], rgba[4].
+SCENE_COLUMNS = _core.SCENE_COLUMNS
 
 _DEFAULT_RGBA = (0.7, 0.7, 0.7, 1.0)
 _CACHE_MAX = 4
@@ -60,9 +66,9 @@ def _array(value, name: str, shape: tuple[int, ...], dtype) -> np.ndarray:
 def scene_arrays(scene) -> dict[str, np.ndarray]:
     """Convert a scene to parallel arrays.
 
-    ``scene`` is an (n, 20) array of rows kind, pos[3], rot[9] (row-major), size[3],
-    rgba[4] (a plant's ``scene_array()``); or a mapping with arrays ``kind`` (n,),
-    ``pos`` (n, 3), ``size`` (n, 3) and
+    ``scene`` is an (n, SCENE_COLUMNS) array of rows kind, pos[3], rot[9] (row-major),
+    size[3], rgba[4] (a plant's ``scene_array()``); or a mapping with arrays ``kind``
+    (n,), ``pos`` (n, 3), ``size`` (n, 3) and
     optionally ``rot`` (n, 3, 3, body-to-world) and ``rgba`` (n, 4, in [0, 1]); or a
     sequence of ``Primitive`` objects or of mappings with keys ``kind``, ``pos``, ``size``
     and optionally ``rot``, ``rgba``. Kinds are codes of ``KINDS`` or their names.
@@ -71,15 +77,17 @@ def scene_arrays(scene) -> dict[str, np.ndarray]:
     """
     if isinstance(scene, np.ndarray) and scene.dtype != object:
         # Rows as a plant's scene_array(): kind, pos[3], rot[9] (row-major), size[3], rgba[4].
-        if scene.ndim != 2 or scene.shape[1] != 20:
-            raise ValueError(f"a scene array must have shape (n, 20), got {scene.shape}")
+        if scene.ndim != 2 or scene.shape[1] != SCENE_COLUMNS:
+            raise ValueError(
+                f"a scene array must have shape (n, {SCENE_COLUMNS}), got {scene.shape}"
+            )
         return scene_arrays(
             {
                 "kind": scene[:, 0],
                 "pos": scene[:, 1:4],
                 "rot": scene[:, 4:13].reshape(-1, 3, 3),
                 "size": scene[:, 13:16],
-                "rgba": scene[:, 16:20],
+                "rgba": scene[:, 16:SCENE_COLUMNS],
             }
         )
     if isinstance(scene, Mapping):
@@ -267,18 +275,17 @@ def save_png(path, rgb) -> str:
 
 
 def _scene_of(obj):
-    # Walks Gymnasium wrappers and environments down to a plant with scene_array().
-    for _ in range(16):
-        for name in ("scene_array", "scene"):
-            if callable(getattr(obj, name, None)):
-                return getattr(obj, name)()
-        nxt = getattr(obj, "plant", None)
-        if nxt is None and getattr(obj, "unwrapped", obj) is not obj:
-            nxt = obj.unwrapped
-        if nxt is None:
-            break
-        obj = nxt
-    raise ValueError(f"{type(obj).__name__} has no scene: pass a plant or an environment of one")
+    # A plant hands over its scene as scene_array(); an environment holds its plant as
+    # ``plant``; a Gymnasium wrapper reaches its environment through ``unwrapped``.
+    env = getattr(obj, "unwrapped", obj)
+    plant = getattr(env, "plant", env)
+    scene_array = getattr(plant, "scene_array", None)
+    if not callable(scene_array):
+        raise ValueError(
+            f"{type(obj).__name__} has no scene: pass a plant (with scene_array()) or an "
+            "environment holding one as plant"
+        )
+    return scene_array()
 
 
 def snapshot(
@@ -288,10 +295,10 @@ def snapshot(
     height: int = 480,
     camera: Camera | None = None,
 ) -> np.ndarray:
-    """Render the current state of a plant, or of an environment (or wrapper) holding one
-    as ``plant``, to an (height, width, 3) uint8 array; also write it as a PNG when
-    ``path`` is given. Without ``camera`` the view is framed on the scene from the
-    direction of ``Camera()``."""
+    """Render the current state of a plant (its ``scene_array()``), or of an environment
+    (or Gymnasium wrapper of one) holding one as ``plant``, to an (height, width, 3)
+    uint8 array; also write it as a PNG when ``path`` is given. Without ``camera`` the
+    view is framed on the scene from the direction of ``Camera()``."""
     scene = _scene_of(env_or_plant)
     cam = frame_camera(scene, camera) if camera is None else camera
     img = render_scene(scene, cam, width=width, height=height)

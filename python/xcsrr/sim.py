@@ -24,7 +24,6 @@ TorsoParams = _core.TorsoParams
 BallScrewParams = _core.BallScrewParams
 DisturbanceParams = _core.DisturbanceParams
 feature_names = _core.feature_names
-bench_plant_step_us = _core.bench_plant_step_us
 
 #: Disturbance modes of ``DisturbanceParams.mode``.
 STEPS, CYCLES = 0, 1

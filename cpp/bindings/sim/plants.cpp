@@ -4,8 +4,9 @@
 
 #include <string>
 
-#include "../bindings.hpp"
-#include "arrays.hpp"
+#include "bindings/bindings.hpp"
+#include "bindings/ndarray.hpp"
+#include "common/scene.hpp"
 #include "sim/ballscrew.hpp"
 #include "sim/disturbance.hpp"
 #include "sim/torso.hpp"
@@ -20,29 +21,23 @@ namespace {
 using sim::Plant;
 
 // An action array of the plant's shape, else ValueError.
-const double* action_ptr(const Plant& p, const InArray& a) {
+const double* action_ptr(const Plant& p, const In<double>& a) {
   if (a.ndim() != 1 || static_cast<int>(a.shape(0)) != p.n_act())
     throw nb::value_error(("action must have shape (" + std::to_string(p.n_act()) + ",)").c_str());
   return a.data();
 }
 
-Array scene_array(const Plant& p) {
-  const sim::Scene s = p.scene();
-  std::vector<double> v;
-  v.reserve(s.size() * 20);
-  for (const auto& q : s) {
-    v.push_back(static_cast<double>(q.kind));
-    v.insert(v.end(), q.pos, q.pos + 3);
-    v.insert(v.end(), q.rot, q.rot + 9);
-    v.insert(v.end(), q.size, q.size + 3);
-    for (float c : q.rgba) v.push_back(static_cast<double>(c));
-  }
-  return to_numpy(std::move(v), s.size(), 20);
+// A vector of n values filled by fill(out).
+template <class Fill>
+Out<double> vector_of(int n, Fill fill) {
+  std::vector<double> v(static_cast<std::size_t>(n));
+  fill(v.data());
+  return to_numpy(std::move(v), {v.size()});
 }
 
 }  // namespace
 
-void bind_sim_plants(nb::module_& m) {
+void bind_plants(nb::module_& m) {
   nb::class_<sim::DisturbanceParams> dp(m, "DisturbanceParams",
                                        "Law of one disturbance force (see docs/physics.md).");
   dp.def(nb::init<>())
@@ -64,7 +59,7 @@ void bind_sim_plants(nb::module_& m) {
             if (n < 0) throw nb::value_error("n must be >= 0");
             std::vector<double> v(static_cast<std::size_t>(n));
             for (auto& x : v) x = d.next(dt);
-            return to_numpy(std::move(v), static_cast<std::size_t>(n));
+            return to_numpy(std::move(v), {static_cast<std::size_t>(n)});
           },
           "dt"_a, "n"_a, "The next n values at step dt.");
   m.def("stream_seed", &sim::stream_seed, "seed"_a, "axis"_a);
@@ -133,31 +128,24 @@ void bind_sim_plants(nb::module_& m) {
   nb::class_<Plant>(m, "Plant", "A simulated plant at a fixed control step (Y vertical).")
       .def("reset", &Plant::reset, "seed"_a, "Rebuild at the initial state; seed selects the disturbances.")
       .def(
-          "step", [](Plant& p, const InArray& a) { return p.step(action_ptr(p, a)); }, "action"_a,
+          "step", [](Plant& p, const In<double>& a) { return p.step(action_ptr(p, a)); }, "action"_a,
           "One control step (action in [-1, 1], clipped); returns the reward.")
       .def(
           "step_into",
-          [](Plant& p, const InArray& a, nb::ndarray<double, nb::c_contig, nb::device::cpu> out) {
-            const int no = p.n_obs();
-            if (out.ndim() != 1 || static_cast<int>(out.shape(0)) != no + 9)
-              throw nb::value_error("out must have shape (n_obs + 9,)");
-            const double r = p.step(action_ptr(p, a));
-            double* o = out.data();
-            p.observe(o);
-            for (int i = 0; i < 3; ++i) {
-              o[no + i] = p.hip_force()[i];
-              o[no + 3 + i] = p.hip_torque()[i];
-              o[no + 6 + i] = p.disturbance()[i];
-            }
-            return r;
+          [](Plant& p, const In<double>& a, InOut<double> out) {
+            if (out.ndim() != 1 || static_cast<int>(out.shape(0)) != p.n_obs() + sim::kStepInfoSize)
+              throw nb::value_error(
+                  ("out must have shape (n_obs + " + std::to_string(sim::kStepInfoSize) + ",)")
+                      .c_str());
+            return sim::step_into(p, action_ptr(p, a), out.data());
           },
           "action"_a, "out"_a,
-          "Step, then write observation, hip force, hip torque, disturbance into out.")
-      .def("observe", [](const Plant& p) {
-            std::vector<double> v(p.n_obs());
-            p.observe(v.data());
-            return to_numpy(std::move(v), v.size());
-          })
+          "Step, then write observation, hip force, hip torque, disturbance into out "
+          "(n_obs + STEP_INFO_SIZE values); returns the reward.")
+      .def("observe",
+           [](const Plant& p) {
+             return vector_of(p.n_obs(), [&](double* o) { p.observe(o); });
+           })
       .def_prop_ro("n_obs", &Plant::n_obs)
       .def_prop_ro("n_act", &Plant::n_act)
       .def_prop_ro("n_joints", &Plant::n_joints)
@@ -167,14 +155,10 @@ void bind_sim_plants(nb::module_& m) {
       .def_prop_ro("hip_torque", [](const Plant& p) { return copy_numpy(p.hip_torque(), 3); }, nb::rv_policy::move)
       .def_prop_ro("disturbance", [](const Plant& p) { return copy_numpy(p.disturbance(), 3); }, nb::rv_policy::move)
       .def_prop_ro("joint_positions", [](const Plant& p) {
-            std::vector<double> v(p.n_joints());
-            p.joint_positions(v.data());
-            return to_numpy(std::move(v), v.size());
+            return vector_of(p.n_joints(), [&](double* o) { p.joint_positions(o); });
           }, nb::rv_policy::move)
       .def_prop_ro("joint_velocities", [](const Plant& p) {
-            std::vector<double> v(p.n_joints());
-            p.joint_velocities(v.data());
-            return to_numpy(std::move(v), v.size());
+            return vector_of(p.n_joints(), [&](double* o) { p.joint_velocities(o); });
           }, nb::rv_policy::move)
       .def_prop_ro("active_joints", [](const Plant& p) {
             return std::vector<int>(p.active_joints(), p.active_joints() + p.n_act());
@@ -184,8 +168,14 @@ void bind_sim_plants(nb::module_& m) {
       .def_prop_ro("dt", &Plant::dt)
       .def_prop_ro("steps", &Plant::steps)
       .def_prop_ro("name", &Plant::name)
-      .def("scene_array", &scene_array,
-           "Drawable primitives, one row each: kind, pos[3], rot[9] (row-major), size[3], rgba[4].");
+      .def(
+          "scene_array",
+          [](const Plant& p) {
+            const Scene s = p.scene();
+            return to_numpy(scene_rows(s), {s.size(), static_cast<std::size_t>(kSceneColumns)});
+          },
+          "Drawable primitives, one row each (SCENE_COLUMNS values): kind, pos[3], rot[9] "
+          "(row-major), size[3], rgba[4].");
 
   nb::class_<sim::Torso, Plant>(m, "Torso", "The R3P torso on the 6-axis hip sensor.")
       .def(nb::init<const sim::TorsoParams&, std::uint64_t>(), "params"_a = sim::TorsoParams(),

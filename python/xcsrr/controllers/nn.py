@@ -15,6 +15,7 @@ from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 
+from .. import _core
 from ._base import Controller, check_options, new_trace, record
 
 DEFAULTS = {"hidden": 6, "tau": 4.0, "window": 60, "lr": 1e-3, "action_penalty": 1e-3,
@@ -80,7 +81,7 @@ class CTRNNController(Controller):
         spec, o = self.spec, self.options
         n_obs, na = spec.n_obs, spec.n_act
         L = int(o["window"])
-        buf = np.zeros(n_obs + 9)
+        buf = np.zeros(n_obs + _core.STEP_INFO_SIZE)
         tr = new_trace(spec, steps)
         h = self.h.copy() if learn else np.zeros_like(self.h)
         a = np.tanh(h)

@@ -4,9 +4,9 @@
 #include <memory>
 #include <vector>
 
-#include "sim/scene.hpp"
+#include "common/scene.hpp"
 
-namespace xcsrr::sim {
+namespace xcsrr::render {
 
 // A pinhole camera: position, point looked at, up direction, vertical field of view.
 // The defaults follow the plants' frame (Y vertical) and frame a human-scale torso.
@@ -81,4 +81,4 @@ class Renderer {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace xcsrr::sim
+}  // namespace xcsrr::render

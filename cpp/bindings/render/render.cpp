@@ -1,16 +1,16 @@
 // SPDX-License-Identifier: MIT
-#include <nanobind/nanobind.h>
-#include <nanobind/ndarray.h>
 #include <nanobind/stl/array.h>
 #include <nanobind/stl/vector.h>
 
 #include <array>
 #include <cstdint>
-#include <memory>
 #include <stdexcept>
 #include <string>
 
-#include "sim/render.hpp"
+#include "bindings/bindings.hpp"
+#include "bindings/ndarray.hpp"
+#include "common/scene.hpp"
+#include "render/render.hpp"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -18,11 +18,9 @@ using namespace nb::literals;
 namespace xcsrr::bindings {
 namespace {
 
-using sim::Camera;
-using sim::Ground;
-using sim::Primitive;
-using sim::Renderer;
-using sim::Scene;
+using render::Camera;
+using render::Ground;
+using render::Renderer;
 
 template <std::size_t N, class T>
 std::array<T, N> get_array(const T* src) {
@@ -36,10 +34,10 @@ void set_array(T* dst, const std::array<T, N>& a) {
   for (std::size_t i = 0; i < N; ++i) dst[i] = a[i];
 }
 
-using Doubles = nb::ndarray<const double, nb::c_contig, nb::device::cpu>;
-using Floats = nb::ndarray<const float, nb::c_contig, nb::device::cpu>;
-using Ints = nb::ndarray<const std::int32_t, nb::c_contig, nb::device::cpu>;
-using ImageArray = nb::ndarray<nb::numpy, std::uint8_t, nb::shape<-1, -1, 3>>;
+using Doubles = In<double>;
+using Floats = In<float>;
+using Ints = In<std::int32_t>;
+using ImageArray = Out<std::uint8_t, nb::shape<-1, -1, 3>>;
 
 // Throws ValueError unless a has shape (n, tail...).
 template <class A>
@@ -54,8 +52,8 @@ void check_shape(const A& a, const char* name, std::size_t n, std::initializer_l
   }
 }
 
-// Scene from parallel arrays: kind (n,), pos (n, 3), rot (n, 3, 3), size (n, 3), rgba (n, 4).
-Scene scene_from_arrays(const Ints& kind, const Doubles& pos, const Doubles& rot,
+// Scene from parallel arrays of checked shapes: kind (n,), pos (n, 3), rot (n, 3, 3), size (n, 3), rgba (n, 4).
+Scene checked_scene(const Ints& kind, const Doubles& pos, const Doubles& rot,
                         const Doubles& size, const Floats& rgba) {
   if (kind.ndim() != 1) throw std::invalid_argument("kind must have shape (n,)");
   const std::size_t n = kind.shape(0);
@@ -63,36 +61,20 @@ Scene scene_from_arrays(const Ints& kind, const Doubles& pos, const Doubles& rot
   check_shape(rot, "rot", n, {3, 3});
   check_shape(size, "size", n, {3});
   check_shape(rgba, "rgba", n, {4});
-  Scene scene(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    Primitive& p = scene[i];
-    const std::int32_t k = kind.data()[i];
-    if (k < Primitive::Box || k > Primitive::Arrow) {
-      throw std::invalid_argument("kind " + std::to_string(k) + " of primitive " + std::to_string(i) +
-                                  " is not 0 (box), 1 (sphere), 2 (cylinder) or 3 (arrow)");
-    }
-    p.kind = static_cast<Primitive::Kind>(k);
-    for (int j = 0; j < 3; ++j) p.pos[j] = pos.data()[3 * i + j];
-    for (int j = 0; j < 9; ++j) p.rot[j] = rot.data()[9 * i + j];
-    for (int j = 0; j < 3; ++j) p.size[j] = size.data()[3 * i + j];
-    for (int j = 0; j < 4; ++j) p.rgba[j] = rgba.data()[4 * i + j];
-  }
-  return scene;
+  return xcsrr::scene_from_arrays(n, kind.data(), pos.data(), rot.data(), size.data(), rgba.data());
 }
 
 // Renders with the GIL released into a new (H, W, 3) uint8 array.
 ImageArray render_to_numpy(Renderer& r, const Scene& scene, const Camera& camera) {
-  sim::validate(scene);
-  sim::validate(camera);
+  render::validate(scene);
+  render::validate(camera);
   const std::size_t h = r.height(), w = r.width();
-  std::unique_ptr<std::uint8_t[]> data(new std::uint8_t[h * w * 3]);
+  ImageArray out = owned<std::uint8_t, nb::shape<-1, -1, 3>>({h, w, 3});
   {
     nb::gil_scoped_release release;
-    r.render_into(scene, camera, data.get());
+    r.render_into(scene, camera, out.data());
   }
-  std::uint8_t* raw = data.release();
-  nb::capsule owner(raw, [](void* p) noexcept { delete[] static_cast<std::uint8_t*>(p); });
-  return ImageArray(raw, {h, w, 3}, owner);
+  return out;
 }
 
 }  // namespace
@@ -149,7 +131,7 @@ void bind_render(nb::module_& m) {
             c->fovy_deg = fovy_deg;
             c->znear = znear;
             c->zfar = zfar;
-            sim::validate(*c);
+            render::validate(*c);
           },
           "eye"_a = get_array<3>(def_cam.eye), "target"_a = get_array<3>(def_cam.target),
           "up"_a = get_array<3>(def_cam.up), "fovy_deg"_a = def_cam.fovy_deg,
@@ -187,7 +169,7 @@ void bind_render(nb::module_& m) {
       .def_prop_rw(
           "background", [](const Renderer& r) { return get_array<3>(r.options().background); },
           [](Renderer& r, std::array<float, 3> a) {
-            sim::RenderOptions o = r.options();
+            render::RenderOptions o = r.options();
             set_array(o.background, a);
             r.set_options(o);
           },
@@ -195,7 +177,7 @@ void bind_render(nb::module_& m) {
       .def_prop_rw(
           "ground", [](const Renderer& r) { return r.options().ground; },
           [](Renderer& r, const Ground& g) {
-            sim::RenderOptions o = r.options();
+            render::RenderOptions o = r.options();
             o.ground = g;
             r.set_options(o);
           },
@@ -210,7 +192,7 @@ void bind_render(nb::module_& m) {
           "render_arrays",
           [](Renderer& r, const Ints& kind, const Doubles& pos, const Doubles& rot,
              const Doubles& size, const Floats& rgba, const Camera& camera) {
-            return render_to_numpy(r, scene_from_arrays(kind, pos, rot, size, rgba), camera);
+            return render_to_numpy(r, checked_scene(kind, pos, rot, size, rgba), camera);
           },
           "kind"_a, "pos"_a, "rot"_a, "size"_a, "rgba"_a, "camera"_a,
           "Renders a scene given as arrays kind (n,), pos (n, 3), rot (n, 3, 3), size (n, 3), "

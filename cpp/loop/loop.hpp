@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -10,7 +9,10 @@ namespace xcsrr {
 class Agent;
 }
 
-namespace xcsrr::sim {
+// The agent-plant loop: a learner and a simulated plant run together in C++.
+namespace xcsrr::loop {
+
+using sim::Plant;
 
 // Per-step records of a run, row-major, one row per control step. obs is the
 // observation the action was chosen on; the sensor values are those of the step.
@@ -59,8 +61,4 @@ std::vector<std::string> feature_names(const Plant& plant);
 // Features of the plant's current state after applying prev_action.
 void features(const Plant& plant, const double* prev_action, double* z);
 
-// Mean wall time of one plant step (microseconds) over steps steps of a slow sine
-// command after warmup steps, from reset(seed).
-double bench_plant_step_us(Plant& plant, int steps, int warmup = 1000, std::uint64_t seed = 1);
-
-}  // namespace xcsrr::sim
+}  // namespace xcsrr::loop

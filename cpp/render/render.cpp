@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "sim/render.hpp"
+#include "render/render.hpp"
 
 #include <GL/osmesa.h>
 
@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace xcsrr::sim {
+namespace xcsrr::render {
 namespace {
 
 // GL entry points, fetched through OSMesaGetProcAddress so that a libGL loaded into
@@ -475,4 +475,4 @@ void Renderer::Impl::draw(const Gl& g, const Scene& scene, const Camera& cam) {
   g.glDisable(GL_BLEND);
 }
 
-}  // namespace xcsrr::sim
+}  // namespace xcsrr::render

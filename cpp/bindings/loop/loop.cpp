@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: MIT
-#include "sim/loop.hpp"
-
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
-#include "../bindings.hpp"
-#include "arrays.hpp"
+#include "bindings/bindings.hpp"
+#include "bindings/ndarray.hpp"
+#include "loop/loop.hpp"
 #include "xcsrr/agent.hpp"
 
 namespace nb = nanobind;
@@ -16,17 +15,17 @@ namespace xcsrr::bindings {
 namespace {
 
 // A trace as a dict of NumPy arrays.
-nb::dict trace_dict(sim::Trace&& t) {
+nb::dict trace_dict(loop::Trace&& t) {
   nb::dict d;
   const std::size_t n = static_cast<std::size_t>(t.steps);
-  d["obs"] = to_numpy(std::move(t.obs), n, t.n_obs);
-  d["action"] = to_numpy(std::move(t.action), n, t.n_act);
-  d["reward"] = to_numpy(std::move(t.reward), n);
-  d["hip_force"] = to_numpy(std::move(t.hip_force), n, 3);
-  d["hip_torque"] = to_numpy(std::move(t.hip_torque), n, 3);
-  d["disturbance"] = to_numpy(std::move(t.disturbance), n, 3);
-  d["q"] = to_numpy(std::move(t.q), n, t.n_joints);
-  d["qd"] = to_numpy(std::move(t.qd), n, t.n_joints);
+  d["obs"] = to_numpy(std::move(t.obs), {n, static_cast<std::size_t>(t.n_obs)});
+  d["action"] = to_numpy(std::move(t.action), {n, static_cast<std::size_t>(t.n_act)});
+  d["reward"] = to_numpy(std::move(t.reward), {n});
+  d["hip_force"] = to_numpy(std::move(t.hip_force), {n, 3});
+  d["hip_torque"] = to_numpy(std::move(t.hip_torque), {n, 3});
+  d["disturbance"] = to_numpy(std::move(t.disturbance), {n, 3});
+  d["q"] = to_numpy(std::move(t.q), {n, static_cast<std::size_t>(t.n_joints)});
+  d["qd"] = to_numpy(std::move(t.qd), {n, static_cast<std::size_t>(t.n_joints)});
   return d;
 }
 
@@ -36,21 +35,21 @@ void check_steps(int steps) {
 
 }  // namespace
 
-void bind_sim_loop(nb::module_& m) {
+void bind_loop(nb::module_& m) {
   m.def(
       "run_agent",
       [](Agent& agent, sim::Plant& plant, int steps, bool learn, bool explore, int episode,
          double smooth, std::vector<double> u0, int decision) {
         check_steps(steps);
-        sim::LoopOptions o;
+        loop::LoopOptions o;
         o.learn = learn, o.explore = explore, o.episode = episode;
         o.smooth = smooth;
         o.u0 = std::move(u0);
         o.decision = decision;
-        sim::Trace t;
+        loop::Trace t;
         {
           nb::gil_scoped_release release;
-          t = sim::run_agent(agent, plant, steps, o);
+          t = loop::run_agent(agent, plant, steps, o);
         }
         return trace_dict(std::move(t));
       },
@@ -59,43 +58,35 @@ void bind_sim_loop(nb::module_& m) {
       "Run agent and plant together for steps control steps (GIL released); returns the trace.");
   m.def(
       "run_actions",
-      [](sim::Plant& plant, const InArray& actions) {
+      [](sim::Plant& plant, const In<double>& actions) {
         if (actions.ndim() != 2 || static_cast<int>(actions.shape(1)) != plant.n_act())
           throw nb::value_error("actions must have shape (steps, n_act)");
         const int steps = static_cast<int>(actions.shape(0));
-        sim::Trace t;
+        loop::Trace t;
         {
           nb::gil_scoped_release release;
-          t = sim::run_actions(plant, actions.data(), steps);
+          t = loop::run_actions(plant, actions.data(), steps);
         }
         return trace_dict(std::move(t));
       },
       "plant"_a, "actions"_a, "Replay an action sequence (steps, n_act); returns the trace.");
   m.def(
       "run_linear",
-      [](sim::Plant& plant, const InArray& K, int steps) {
+      [](sim::Plant& plant, const In<double>& K, int steps) {
         check_steps(steps);
         if (K.ndim() != 2 || static_cast<int>(K.shape(0)) != plant.n_act() ||
-            static_cast<int>(K.shape(1)) != sim::n_features(plant))
+            static_cast<int>(K.shape(1)) != loop::n_features(plant))
           throw nb::value_error("K must have shape (n_act, n_features)");
-        sim::Trace t;
+        loop::Trace t;
         {
           nb::gil_scoped_release release;
-          t = sim::run_linear(plant, K.data(), steps);
+          t = loop::run_linear(plant, K.data(), steps);
         }
         return trace_dict(std::move(t));
       },
       "plant"_a, "K"_a, "steps"_a,
       "Run u = clip(-K z, -1, 1) on the features z of feature_names(); returns the trace.");
-  m.def("feature_names", &sim::feature_names, "plant"_a);
-  m.def(
-      "bench_plant_step_us",
-      [](sim::Plant& plant, int steps, int warmup, std::uint64_t seed) {
-        nb::gil_scoped_release release;
-        return sim::bench_plant_step_us(plant, steps, warmup, seed);
-      },
-      "plant"_a, "steps"_a = 20000, "warmup"_a = 1000, "seed"_a = 1,
-      "Mean wall time of one plant step in microseconds.");
+  m.def("feature_names", &loop::feature_names, "plant"_a);
 }
 
 }  // namespace xcsrr::bindings

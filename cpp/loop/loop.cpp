@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: MIT
-#include "sim/loop.hpp"
+#include "loop/loop.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
 #include "xcsrr/agent.hpp"
 
-namespace xcsrr::sim {
+namespace xcsrr::loop {
+
+using sim::check_finite;
 
 void Trace::allocate(const Plant& p, int n) {
   if (n < 0) throw std::invalid_argument("steps must be >= 0");
@@ -138,17 +139,4 @@ Trace run_linear(Plant& plant, const double* K, int steps) {
   return tr;
 }
 
-double bench_plant_step_us(Plant& plant, int steps, int warmup, std::uint64_t seed) {
-  plant.reset(seed);
-  std::vector<double> a(plant.n_act());
-  auto command = [&](int k) {
-    for (int j = 0; j < plant.n_act(); ++j) a[j] = 0.8 * std::sin(0.01 * k + j);
-  };
-  for (int k = 0; k < warmup; ++k) command(k), plant.step(a.data());
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < steps; ++k) command(k), plant.step(a.data());
-  const auto t1 = std::chrono::steady_clock::now();
-  return std::chrono::duration<double, std::micro>(t1 - t0).count() / std::max(1, steps);
-}
-
-}  // namespace xcsrr::sim
+}  // namespace xcsrr::loop
