@@ -96,7 +96,7 @@ Trace run_actions(Plant& plant, const double* actions, int steps) {
 int n_features(const Plant& p) { return 3 + 3 + 2 * p.n_joints() + p.n_act() + 3 + 1; }
 
 std::vector<std::string> feature_names(const Plant& p) {
-  std::vector<std::string> n = {"force_x", "force_y", "force_z",
+  std::vector<std::string> n = {"force_x",  "force_y",  "force_z",
                                 "torque_x", "torque_y", "torque_z"};
   for (int j = 0; j < p.n_joints(); ++j) n.push_back("q" + std::to_string(j));
   for (int j = 0; j < p.n_joints(); ++j) n.push_back("qd" + std::to_string(j));

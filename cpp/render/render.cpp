@@ -15,14 +15,15 @@ namespace {
 
 // GL entry points, fetched through OSMesaGetProcAddress so that a libGL loaded into
 // the same process cannot shadow them (its symbols would dispatch to no context).
-#define XCSRR_GL_FUNCTIONS(X)                                                        \
-  X(glViewport) X(glClearColor) X(glClear) X(glEnable) X(glDisable) X(glMatrixMode) \
-  X(glLoadIdentity) X(glLoadMatrixd) X(glMultMatrixd) X(glFrustum) X(glLightfv)     \
-  X(glLightModelfv) X(glMaterialfv) X(glMaterialf) X(glShadeModel)                  \
-  X(glEnableClientState) X(glDisableClientState) X(glVertexPointer)                 \
-  X(glNormalPointer) X(glDrawArrays) X(glColor4f) X(glLineWidth) X(glBlendFunc)     \
-  X(glDepthMask) X(glDepthFunc) X(glFinish) X(glGetString) X(glGetError)            \
-  X(glPushMatrix) X(glPopMatrix) X(glScaled)
+#define XCSRR_GL_FUNCTIONS(X)                                                                 \
+  X(glViewport)                                                                               \
+  X(glClearColor) X(glClear) X(glEnable) X(glDisable) X(glMatrixMode) X(glLoadIdentity)       \
+      X(glLoadMatrixd) X(glMultMatrixd) X(glFrustum) X(glLightfv) X(glLightModelfv)           \
+          X(glMaterialfv) X(glMaterialf) X(glShadeModel) X(glEnableClientState)               \
+              X(glDisableClientState) X(glVertexPointer) X(glNormalPointer) X(glDrawArrays)   \
+                  X(glColor4f) X(glLineWidth) X(glBlendFunc) X(glDepthMask) X(glDepthFunc)    \
+                      X(glFinish) X(glGetString) X(glGetError) X(glPushMatrix) X(glPopMatrix) \
+                          X(glScaled)
 
 struct Gl {
 #define XCSRR_GL_MEMBER(name) decltype(&::name) name = nullptr;
@@ -42,7 +43,7 @@ const Gl& gl() {
   static Gl table;
   static bool loaded = false;
   if (!loaded) {
-#define XCSRR_GL_LOAD(name)                                                     \
+#define XCSRR_GL_LOAD(name)                                                      \
   table.name = reinterpret_cast<decltype(&::name)>(OSMesaGetProcAddress(#name)); \
   if (!table.name) throw std::runtime_error("OSMesa lacks GL function " #name);
     XCSRR_GL_FUNCTIONS(XCSRR_GL_LOAD)
@@ -198,7 +199,8 @@ void validate(const Scene& scene) {
     const Primitive& p = scene[i];
     const std::string at = "primitive " + std::to_string(i) + ": ";
     const int kind = static_cast<int>(p.kind);
-    if (kind < Primitive::Box || kind > Primitive::Arrow) bad(at + "unknown kind " + std::to_string(kind));
+    if (kind < Primitive::Box || kind > Primitive::Arrow)
+      bad(at + "unknown kind " + std::to_string(kind));
     if (!finite3(p.pos)) bad(at + "position is not finite");
     if (!finite3(p.size)) bad(at + "size is not finite");
     for (float c : p.rgba) {
@@ -214,21 +216,26 @@ void validate(const Scene& scene) {
       for (int c = 0; c < 3; ++c) {
         double dot = 0.0;
         for (int k = 0; k < 3; ++k) dot += p.rot[r * 3 + k] * p.rot[c * 3 + k];
-        if (!(std::fabs(dot - (r == c ? 1.0 : 0.0)) < 1e-3)) bad(at + "rot is not a rotation matrix");
+        if (!(std::fabs(dot - (r == c ? 1.0 : 0.0)) < 1e-3))
+          bad(at + "rot is not a rotation matrix");
       }
     }
   }
 }
 
 void validate(const Camera& cam) {
-  if (!finite3(cam.eye) || !finite3(cam.target) || !finite3(cam.up)) bad("camera: eye, target and up must be finite");
-  const double f[3] = {cam.target[0] - cam.eye[0], cam.target[1] - cam.eye[1], cam.target[2] - cam.eye[2]};
+  if (!finite3(cam.eye) || !finite3(cam.target) || !finite3(cam.up))
+    bad("camera: eye, target and up must be finite");
+  const double f[3] = {cam.target[0] - cam.eye[0], cam.target[1] - cam.eye[1],
+                       cam.target[2] - cam.eye[2]};
   double s[3];
   cross(f, cam.up, s);
   if (!(norm(f) > 0.0)) bad("camera: eye and target coincide");
-  if (!(norm(s) > 1e-9 * norm(f) * norm(cam.up))) bad("camera: up is zero or parallel to the view direction");
+  if (!(norm(s) > 1e-9 * norm(f) * norm(cam.up)))
+    bad("camera: up is zero or parallel to the view direction");
   if (!(cam.fovy_deg > 0.0 && cam.fovy_deg < 180.0)) bad("camera: fovy_deg must lie in (0, 180)");
-  if (!(cam.znear > 0.0 && cam.zfar > cam.znear && std::isfinite(cam.zfar))) bad("camera: need 0 < znear < zfar");
+  if (!(cam.znear > 0.0 && cam.zfar > cam.znear && std::isfinite(cam.zfar)))
+    bad("camera: need 0 < znear < zfar");
 }
 
 void validate(const RenderOptions& o) {
@@ -239,7 +246,8 @@ void validate(const RenderOptions& o) {
   if (!g.visible) return;
   if (g.up_axis < 0 || g.up_axis > 2) bad("ground: up_axis must be 0, 1 or 2");
   if (!std::isfinite(g.height)) bad("ground: height must be finite");
-  if (!(g.half_extent > 0.0 && g.spacing > 0.0 && std::isfinite(g.half_extent))) bad("ground: half_extent and spacing must be positive");
+  if (!(g.half_extent > 0.0 && g.spacing > 0.0 && std::isfinite(g.half_extent)))
+    bad("ground: half_extent and spacing must be positive");
   if (!(g.half_extent / g.spacing <= 1000.0)) bad("ground: at most 1000 lines each side");
   for (float c : g.rgb) {
     if (!(c >= 0.0f && c <= 1.0f)) bad("ground: rgb must lie in [0, 1]");
@@ -253,8 +261,8 @@ struct Renderer::Impl {
   RenderOptions options;
 
   void draw(const Gl& g, const Scene& scene, const Camera& cam);
-  void draw_mesh(const Gl& g, const Mesh& mesh, const double* rot, const double* pos,
-                 double sx, double sy, double sz);
+  void draw_mesh(const Gl& g, const Mesh& mesh, const double* rot, const double* pos, double sx,
+                 double sy, double sz);
 };
 
 Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>()) {
@@ -311,11 +319,13 @@ void Renderer::render_into(const Scene& scene, const Camera& camera, std::uint8_
   } release;
   OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 of the buffer is the top row
   const Gl& g = gl();
-  if (!g.glGetString(GL_VERSION)) throw std::runtime_error("GL dispatch is not bound to the OSMesa context");
+  if (!g.glGetString(GL_VERSION))
+    throw std::runtime_error("GL dispatch is not bound to the OSMesa context");
   s.draw(g, scene, camera);
   g.glFinish();
   const GLenum err = g.glGetError();
-  if (err != GL_NO_ERROR) throw std::runtime_error("GL error " + std::to_string(err) + " while rendering");
+  if (err != GL_NO_ERROR)
+    throw std::runtime_error("GL error " + std::to_string(err) + " while rendering");
   const std::size_t n = static_cast<std::size_t>(s.width) * s.height;
   const unsigned char* src = s.rgba.data();
   for (std::size_t i = 0; i < n; ++i) {
@@ -325,8 +335,8 @@ void Renderer::render_into(const Scene& scene, const Camera& camera, std::uint8_
   }
 }
 
-void Renderer::Impl::draw_mesh(const Gl& g, const Mesh& mesh, const double* rot,
-                               const double* pos, double sx, double sy, double sz) {
+void Renderer::Impl::draw_mesh(const Gl& g, const Mesh& mesh, const double* rot, const double* pos,
+                               double sx, double sy, double sz) {
   double m[16];
   model_matrix(rot, pos, m);
   g.glPushMatrix();
@@ -377,7 +387,8 @@ void Renderer::Impl::draw(const Gl& g, const Scene& scene, const Camera& cam) {
   g.glEnable(GL_NORMALIZE);
 
   // View matrix (gluLookAt).
-  double f[3] = {cam.target[0] - cam.eye[0], cam.target[1] - cam.eye[1], cam.target[2] - cam.eye[2]};
+  double f[3] = {cam.target[0] - cam.eye[0], cam.target[1] - cam.eye[1],
+                 cam.target[2] - cam.eye[2]};
   const double nf = norm(f);
   for (double& x : f) x /= nf;
   double side[3], up[3];

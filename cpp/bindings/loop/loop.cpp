@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
+#include "loop/loop.hpp"
+
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
 #include "bindings/bindings.hpp"
 #include "bindings/ndarray.hpp"
-#include "loop/loop.hpp"
 #include "xcsrr/agent.hpp"
 
 namespace nb = nanobind;

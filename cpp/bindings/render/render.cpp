@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+#include "render/render.hpp"
+
 #include <nanobind/stl/array.h>
 #include <nanobind/stl/vector.h>
 
@@ -10,7 +12,6 @@
 #include "bindings/bindings.hpp"
 #include "bindings/ndarray.hpp"
 #include "common/scene.hpp"
-#include "render/render.hpp"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -41,7 +42,8 @@ using ImageArray = Out<std::uint8_t, nb::shape<-1, -1, 3>>;
 
 // Throws ValueError unless a has shape (n, tail...).
 template <class A>
-void check_shape(const A& a, const char* name, std::size_t n, std::initializer_list<std::size_t> tail) {
+void check_shape(const A& a, const char* name, std::size_t n,
+                 std::initializer_list<std::size_t> tail) {
   bool ok = a.ndim() == 1 + tail.size() && a.shape(0) == n;
   std::size_t k = 1;
   for (std::size_t t : tail) ok = ok && a.shape(k++) == t;
@@ -52,9 +54,10 @@ void check_shape(const A& a, const char* name, std::size_t n, std::initializer_l
   }
 }
 
-// Scene from parallel arrays of checked shapes: kind (n,), pos (n, 3), rot (n, 3, 3), size (n, 3), rgba (n, 4).
-Scene checked_scene(const Ints& kind, const Doubles& pos, const Doubles& rot,
-                        const Doubles& size, const Floats& rgba) {
+// Scene from parallel arrays of checked shapes: kind (n,), pos (n, 3), rot (n, 3, 3), size (n, 3),
+// rgba (n, 4).
+Scene checked_scene(const Ints& kind, const Doubles& pos, const Doubles& rot, const Doubles& size,
+                    const Floats& rgba) {
   if (kind.ndim() != 1) throw std::invalid_argument("kind must have shape (n,)");
   const std::size_t n = kind.shape(0);
   check_shape(pos, "pos", n, {3});
@@ -86,11 +89,12 @@ void bind_render(nb::module_& m) {
       .value("Cylinder", Primitive::Cylinder)
       .value("Arrow", Primitive::Arrow);
 
-  nb::class_<Primitive>(m, "Primitive",
-                        "A drawable primitive in world coordinates (metres). Box: size = edge "
-                        "lengths; Sphere: size[0] = radius; Cylinder: size[0] = radius, size[1] = "
-                        "length along the local z axis; Arrow: from pos to pos + size (rot unused). "
-                        "rot is the body-to-world rotation, row-major.")
+  nb::class_<Primitive>(
+      m, "Primitive",
+      "A drawable primitive in world coordinates (metres). Box: size = edge "
+      "lengths; Sphere: size[0] = radius; Cylinder: size[0] = radius, size[1] = "
+      "length along the local z axis; Arrow: from pos to pos + size (rot unused). "
+      "rot is the body-to-world rotation, row-major.")
       .def(
           "__init__",
           [](Primitive* p, Primitive::Kind kind, std::array<double, 3> pos,
@@ -119,7 +123,8 @@ void bind_render(nb::module_& m) {
           [](Primitive& p, std::array<float, 4> a) { set_array(p.rgba, a); });
 
   const Camera def_cam;
-  nb::class_<Camera>(m, "Camera", "A pinhole camera: eye, target, up and vertical field of view in degrees.")
+  nb::class_<Camera>(m, "Camera",
+                     "A pinhole camera: eye, target, up and vertical field of view in degrees.")
       .def(
           "__init__",
           [](Camera* c, std::array<double, 3> eye, std::array<double, 3> target,
@@ -187,7 +192,8 @@ void bind_render(nb::module_& m) {
           [](Renderer& r, const std::vector<Primitive>& scene, const Camera& camera) {
             return render_to_numpy(r, scene, camera);
           },
-          "scene"_a, "camera"_a, "Renders a list of Primitive; returns an (H, W, 3) uint8 array, top row first.")
+          "scene"_a, "camera"_a,
+          "Renders a list of Primitive; returns an (H, W, 3) uint8 array, top row first.")
       .def(
           "render_arrays",
           [](Renderer& r, const Ints& kind, const Doubles& pos, const Doubles& rot,

@@ -39,7 +39,7 @@ Out<double> vector_of(int n, Fill fill) {
 
 void bind_plants(nb::module_& m) {
   nb::class_<sim::DisturbanceParams> dp(m, "DisturbanceParams",
-                                       "Law of one disturbance force (see docs/physics.md).");
+                                        "Law of one disturbance force (see docs/physics.md).");
   dp.def(nb::init<>())
       .def_rw("mode", &sim::DisturbanceParams::mode, "0: steps, 1: cycles")
       .def_rw("max", &sim::DisturbanceParams::max)
@@ -126,10 +126,11 @@ void bind_plants(nb::module_& m) {
       .def_rw("force_ref", &sim::BallScrewParams::force_ref);
 
   nb::class_<Plant>(m, "Plant", "A simulated plant at a fixed control step (Y vertical).")
-      .def("reset", &Plant::reset, "seed"_a, "Rebuild at the initial state; seed selects the disturbances.")
+      .def("reset", &Plant::reset, "seed"_a,
+           "Rebuild at the initial state; seed selects the disturbances.")
       .def(
-          "step", [](Plant& p, const In<double>& a) { return p.step(action_ptr(p, a)); }, "action"_a,
-          "One control step (action in [-1, 1], clipped); returns the reward.")
+          "step", [](Plant& p, const In<double>& a) { return p.step(action_ptr(p, a)); },
+          "action"_a, "One control step (action in [-1, 1], clipped); returns the reward.")
       .def(
           "step_into",
           [](Plant& p, const In<double>& a, InOut<double> out) {
@@ -143,26 +144,41 @@ void bind_plants(nb::module_& m) {
           "Step, then write observation, hip force, hip torque, disturbance into out "
           "(n_obs + STEP_INFO_SIZE values); returns the reward.")
       .def("observe",
-           [](const Plant& p) {
-             return vector_of(p.n_obs(), [&](double* o) { p.observe(o); });
-           })
+           [](const Plant& p) { return vector_of(p.n_obs(), [&](double* o) { p.observe(o); }); })
       .def_prop_ro("n_obs", &Plant::n_obs)
       .def_prop_ro("n_act", &Plant::n_act)
       .def_prop_ro("n_joints", &Plant::n_joints)
-      .def_prop_ro("obs_low", [](const Plant& p) { return copy_numpy(p.obs_low(), p.n_obs()); }, nb::rv_policy::move)
-      .def_prop_ro("obs_high", [](const Plant& p) { return copy_numpy(p.obs_high(), p.n_obs()); }, nb::rv_policy::move)
-      .def_prop_ro("hip_force", [](const Plant& p) { return copy_numpy(p.hip_force(), 3); }, nb::rv_policy::move)
-      .def_prop_ro("hip_torque", [](const Plant& p) { return copy_numpy(p.hip_torque(), 3); }, nb::rv_policy::move)
-      .def_prop_ro("disturbance", [](const Plant& p) { return copy_numpy(p.disturbance(), 3); }, nb::rv_policy::move)
-      .def_prop_ro("joint_positions", [](const Plant& p) {
+      .def_prop_ro(
+          "obs_low", [](const Plant& p) { return copy_numpy(p.obs_low(), p.n_obs()); },
+          nb::rv_policy::move)
+      .def_prop_ro(
+          "obs_high", [](const Plant& p) { return copy_numpy(p.obs_high(), p.n_obs()); },
+          nb::rv_policy::move)
+      .def_prop_ro(
+          "hip_force", [](const Plant& p) { return copy_numpy(p.hip_force(), 3); },
+          nb::rv_policy::move)
+      .def_prop_ro(
+          "hip_torque", [](const Plant& p) { return copy_numpy(p.hip_torque(), 3); },
+          nb::rv_policy::move)
+      .def_prop_ro(
+          "disturbance", [](const Plant& p) { return copy_numpy(p.disturbance(), 3); },
+          nb::rv_policy::move)
+      .def_prop_ro(
+          "joint_positions",
+          [](const Plant& p) {
             return vector_of(p.n_joints(), [&](double* o) { p.joint_positions(o); });
-          }, nb::rv_policy::move)
-      .def_prop_ro("joint_velocities", [](const Plant& p) {
+          },
+          nb::rv_policy::move)
+      .def_prop_ro(
+          "joint_velocities",
+          [](const Plant& p) {
             return vector_of(p.n_joints(), [&](double* o) { p.joint_velocities(o); });
-          }, nb::rv_policy::move)
-      .def_prop_ro("active_joints", [](const Plant& p) {
-            return std::vector<int>(p.active_joints(), p.active_joints() + p.n_act());
-          })
+          },
+          nb::rv_policy::move)
+      .def_prop_ro("active_joints",
+                   [](const Plant& p) {
+                     return std::vector<int>(p.active_joints(), p.active_joints() + p.n_act());
+                   })
       .def_prop_ro("last_reward", &Plant::last_reward)
       .def_prop_ro("time", &Plant::time)
       .def_prop_ro("dt", &Plant::dt)
@@ -184,7 +200,8 @@ void bind_plants(nb::module_& m) {
       .def_prop_ro("moment_ref", &sim::Torso::moment_ref)
       .def_prop_ro("targets", [](const sim::Torso& t) { return copy_numpy(t.targets(), 4); });
 
-  nb::class_<sim::BallScrew, Plant>(m, "BallScrew", "The one-axis ball-screw rig on a force sensor.")
+  nb::class_<sim::BallScrew, Plant>(m, "BallScrew",
+                                    "The one-axis ball-screw rig on a force sensor.")
       .def(nb::init<const sim::BallScrewParams&, std::uint64_t>(),
            "params"_a = sim::BallScrewParams(), "seed"_a = 0)
       .def_prop_ro("params", &sim::BallScrew::params)
