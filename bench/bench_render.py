@@ -9,21 +9,21 @@ import tempfile
 import time
 
 import numpy as np
-from xcsrr import _core
+import xcsrr
 from xcsrr import render as R
 
 
 def scene_rows(n):
     # A fixed scene: boxes, spheres, cylinders and an arrow on a ring.
     rng = np.random.default_rng(7)
-    rows = np.zeros((n, 20))
+    rows = np.zeros((n, R.SCENE_COLUMNS))
     for i in range(n):
         a = 2 * np.pi * i / n
         rows[i, 0] = i % 4
         rows[i, 1:4] = (np.cos(a), 0.3 + 0.5 * rng.random(), np.sin(a))
         rows[i, 4:13] = np.eye(3).ravel()
         rows[i, 13:16] = (0.15, 0.3, 0.15) if i % 4 != 3 else (0.0, 0.4, 0.0)
-        rows[i, 16:20] = (*rng.random(3), 1.0)
+        rows[i, 16:R.SCENE_COLUMNS] = (*rng.random(3), 1.0)
     return rows
 
 
@@ -64,7 +64,7 @@ def main():
             )
     # Real plants, framed as in snapshot().
     for name in ("Torso", "BallScrew"):
-        plant = getattr(_core, name)()
+        plant = getattr(xcsrr, name)()
         out["results"][f"snapshot_{name}_320x240"] = time_it(
             lambda plant=plant: R.snapshot(plant, width=320, height=240), args.repeat, args.warmup
         )

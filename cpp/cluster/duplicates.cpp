@@ -5,24 +5,9 @@
 #include <cstdint>
 #include <cstring>
 
+#include "common/hash.hpp"
+
 namespace xcsrr::cluster_detail {
-
-namespace {
-
-// Running hash of real values by their bit patterns (FNV-1a steps with a shift mix);
-// 0.0 and -0.0 hash alike, as == treats them. Only the probe sequence depends on it.
-struct ValueHash {
-  std::uint64_t h = 1469598103934665603ULL;
-  void add(double v) {
-    if (v == 0.0) v = 0.0;
-    std::uint64_t bits;
-    std::memcpy(&bits, &v, sizeof bits);
-    h = (h ^ bits) * 1099511628211ULL;
-    h ^= h >> 29;
-  }
-};
-
-}  // namespace
 
 void Duplicates::reserve(std::size_t n, std::size_t dim) {
   std::size_t hb = 16;

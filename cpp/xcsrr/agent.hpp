@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "cluster/cluster.hpp"
+#include "common/rng.hpp"
 #include "xcsrr/params.hpp"
 #include "xcsrr/population.hpp"
-#include "xcsrr/rng.hpp"
 
 namespace xcsrr {
 

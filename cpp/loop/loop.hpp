@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -10,19 +9,22 @@ namespace xcsrr {
 class Agent;
 }
 
-namespace xcsrr::sim {
+// The agent-plant loop: a learner and a simulated plant run together in C++.
+namespace xcsrr::loop {
+
+using sim::Plant;
 
 // Per-step records of a run, row-major, one row per control step. obs is the
 // observation the action was chosen on; the sensor values are those of the step.
 struct Trace {
   int steps = 0, n_obs = 0, n_act = 0, n_joints = 0;
-  std::vector<double> obs;         // steps x n_obs
-  std::vector<double> action;      // steps x n_act (as applied, clipped to [-1, 1])
-  std::vector<double> reward;      // steps
-  std::vector<double> hip_force;   // steps x 3
-  std::vector<double> hip_torque;  // steps x 3
-  std::vector<double> disturbance; // steps x 3
-  std::vector<double> q, qd;       // steps x n_joints, after the step
+  std::vector<double> obs;          // steps x n_obs
+  std::vector<double> action;       // steps x n_act (as applied, clipped to [-1, 1])
+  std::vector<double> reward;       // steps
+  std::vector<double> hip_force;    // steps x 3
+  std::vector<double> hip_torque;   // steps x 3
+  std::vector<double> disturbance;  // steps x 3
+  std::vector<double> q, qd;        // steps x n_joints, after the step
   void allocate(const Plant& p, int steps);
   void record(int k, const Plant& p, const double* obs, const double* action);
 };
@@ -59,8 +61,4 @@ std::vector<std::string> feature_names(const Plant& plant);
 // Features of the plant's current state after applying prev_action.
 void features(const Plant& plant, const double* prev_action, double* z);
 
-// Mean wall time of one plant step (microseconds) over steps steps of a slow sine
-// command after warmup steps, from reset(seed).
-double bench_plant_step_us(Plant& plant, int steps, int warmup = 1000, std::uint64_t seed = 1);
-
-}  // namespace xcsrr::sim
+}  // namespace xcsrr::loop
