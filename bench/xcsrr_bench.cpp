@@ -97,7 +97,8 @@ std::string cut_sets_case(const xcsrr::Agent& agent, xcsrr::Rng& env, int sets) 
       const auto s = Clock::now();
       const int k = c.cut(pts[q].data(), n, na, wts[q].data(), agent.params().cluster_threshold,
                           agent.params().linkage, labels.data());
-      best[q] = std::min(best[q], std::chrono::duration<double, std::micro>(Clock::now() - s).count());
+      best[q] =
+          std::min(best[q], std::chrono::duration<double, std::micro>(Clock::now() - s).count());
       if (rep == 0) {
         points += n;
         clusters += k;
@@ -167,10 +168,10 @@ std::string agent_case(int N, int train, int fill, int measure, int sets,
                 "\"mean_match_size\": %.1f, \"mean_clusters\": %.1f, \"macro_size\": %d, "
                 "\"covered_per_step\": %.3f, \"ga_per_step\": %.3f, "
                 "\"exploit_regret\": %.4f, \"allocations_per_step\": %.4f}",
-                N, trained, micro_trained, agent.micro_size(), train_s, measure, 1e6 * measure / total, pct(lat, 0.5), pct(lat, 0.9),
-                pct(lat, 0.99), pct(lat, 1.0), pct(lat_test, 0.5), msize / measure,
-                clusters / measure, agent.macro_size(), covered / measure, ga / measure,
-                err / measure,
+                N, trained, micro_trained, agent.micro_size(), train_s, measure,
+                1e6 * measure / total, pct(lat, 0.5), pct(lat, 0.9), pct(lat, 0.99), pct(lat, 1.0),
+                pct(lat_test, 0.5), msize / measure, clusters / measure, agent.macro_size(),
+                covered / measure, ga / measure, err / measure,
                 static_cast<double>(allocs) / measure);
   std::string out = buf;
   if (sets > 0) {
@@ -215,11 +216,12 @@ int cut_file_case(const char* path, int dim, double threshold, const std::string
     k = c.cut(pts.data(), n, dim, nullptr, threshold, link, labels.data());
   const double us = std::chrono::duration<double, std::micro>(Clock::now() - s).count();
   const long allocs = g_allocations.load() - alloc0;
-  std::printf("{\"benchmark\": \"xcsrr_bench_cut\", \"n\": %d, \"dim\": %d, \"threshold\": %.17g, "
-              "\"method\": \"%s\", \"repeats\": %d, \"clusters\": %d, \"cut_us\": %.3f, "
-              "\"allocations_per_cut\": %.4f}\n",
-              n, dim, threshold, method.c_str(), repeats, k, us / repeats,
-              static_cast<double>(allocs) / repeats);
+  std::printf(
+      "{\"benchmark\": \"xcsrr_bench_cut\", \"n\": %d, \"dim\": %d, \"threshold\": %.17g, "
+      "\"method\": \"%s\", \"repeats\": %d, \"clusters\": %d, \"cut_us\": %.3f, "
+      "\"allocations_per_cut\": %.4f}\n",
+      n, dim, threshold, method.c_str(), repeats, k, us / repeats,
+      static_cast<double>(allocs) / repeats);
   return 0;
 }
 
@@ -311,8 +313,10 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("{\"benchmark\": \"xcsrr_bench\", \"inputs\": 3, \"actions\": 3, "
-              "\"overrides\": {%s}, \"agent\": [\n", overrides.c_str());
+  std::printf(
+      "{\"benchmark\": \"xcsrr_bench\", \"inputs\": 3, \"actions\": 3, "
+      "\"overrides\": {%s}, \"agent\": [\n",
+      overrides.c_str());
   for (std::size_t k = 0; k < sizes.size(); ++k)
     std::printf("  %s%s\n", agent_case(sizes[k], train, fill, measure, sets, base).c_str(),
                 k + 1 < sizes.size() ? "," : "");
@@ -325,10 +329,10 @@ int main(int argc, char** argv) {
   xz.drive_z = true;
   xcsrr::sim::Torso torso_xz(xz);
   const int steps = std::max(2000, measure);
-  std::printf(",\n\"sim\": {\"torso_step_us\": %.3f, \"ballscrew_step_us\": %.3f, "
-              "\"torso_xz_step_us\": %.3f}",
-              plant_step_us(torso, steps), plant_step_us(rig, steps),
-              plant_step_us(torso_xz, steps));
+  std::printf(
+      ",\n\"sim\": {\"torso_step_us\": %.3f, \"ballscrew_step_us\": %.3f, "
+      "\"torso_xz_step_us\": %.3f}",
+      plant_step_us(torso, steps), plant_step_us(rig, steps), plant_step_us(torso_xz, steps));
 #endif
   std::printf("\n}\n");
   return 0;

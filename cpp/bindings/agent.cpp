@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: MIT
+#include "xcsrr/agent.hpp"
+
 #include <nanobind/eigen/dense.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/map.h>
@@ -8,7 +10,6 @@
 
 #include "bindings.hpp"
 #include "params_convert.hpp"
-#include "xcsrr/agent.hpp"
 
 namespace nb = nanobind;
 
@@ -86,13 +87,14 @@ nb::dict population(const Agent& a) {
 
 void bind_agent(nb::module_& m) {
   nb::class_<Agent>(m, "Agent")
-      .def("__init__",
-           [](Agent* self, const std::map<std::string, double>& params,
-              const Eigen::MatrixX2d& input_bounds, const Eigen::MatrixX2d& action_bounds,
-              std::uint64_t seed) {
-             new (self) Agent(params_from_map(params), input_bounds, action_bounds, seed);
-           },
-           nb::arg("params"), nb::arg("input_bounds"), nb::arg("action_bounds"), nb::arg("seed"))
+      .def(
+          "__init__",
+          [](Agent* self, const std::map<std::string, double>& params,
+             const Eigen::MatrixX2d& input_bounds, const Eigen::MatrixX2d& action_bounds,
+             std::uint64_t seed) {
+            new (self) Agent(params_from_map(params), input_bounds, action_bounds, seed);
+          },
+          nb::arg("params"), nb::arg("input_bounds"), nb::arg("action_bounds"), nb::arg("seed"))
       .def_prop_ro("n_inputs", &Agent::n_inputs)
       .def_prop_ro("n_actions", &Agent::n_actions)
       .def_prop_ro("time", &Agent::time)
@@ -102,28 +104,30 @@ void bind_agent(nb::module_& m) {
       .def_prop_ro("input_bounds", &Agent::input_bounds)
       .def_prop_ro("action_bounds", &Agent::action_bounds)
       .def("params", [](const Agent& a) { return params_to_map(a.params()); })
-      .def("act",
-           [](Agent& a, Vec x, bool explore, bool learn) {
-             need(x.shape(0) == static_cast<std::size_t>(a.n_inputs()), "x has the wrong length");
-             auto out = owned<double>({static_cast<std::size_t>(a.n_actions())});
-             const double* r = a.act(x.data(), explore, learn);
-             std::memcpy(out.data(), r, sizeof(double) * a.n_actions());
-             return out;
-           },
-           nb::arg("x"), nb::arg("explore"), nb::arg("learn"))
+      .def(
+          "act",
+          [](Agent& a, Vec x, bool explore, bool learn) {
+            need(x.shape(0) == static_cast<std::size_t>(a.n_inputs()), "x has the wrong length");
+            auto out = owned<double>({static_cast<std::size_t>(a.n_actions())});
+            const double* r = a.act(x.data(), explore, learn);
+            std::memcpy(out.data(), r, sizeof(double) * a.n_actions());
+            return out;
+          },
+          nb::arg("x"), nb::arg("explore"), nb::arg("learn"))
       .def("reward", &Agent::reward, nb::arg("r"), nb::arg("done"))
-      .def("predict",
-           [](Agent& a, Mat X) {
-             need(X.shape(1) == static_cast<std::size_t>(a.n_inputs()), "X has the wrong width");
-             const std::size_t n = X.shape(0);
-             auto out = owned<double>({n, static_cast<std::size_t>(a.n_actions())});
-             {
-               nb::gil_scoped_release release;
-               a.predict(X.data(), static_cast<int>(n), out.data());
-             }
-             return out;
-           },
-           nb::arg("X"))
+      .def(
+          "predict",
+          [](Agent& a, Mat X) {
+            need(X.shape(1) == static_cast<std::size_t>(a.n_inputs()), "X has the wrong width");
+            const std::size_t n = X.shape(0);
+            auto out = owned<double>({n, static_cast<std::size_t>(a.n_actions())});
+            {
+              nb::gil_scoped_release release;
+              a.predict(X.data(), static_cast<int>(n), out.data());
+            }
+            return out;
+          },
+          nb::arg("X"))
       .def("last_stats",
            [](const Agent& a) {
              const StepStats& s = a.last_stats();
@@ -140,31 +144,37 @@ void bind_agent(nb::module_& m) {
              return d;
            })
       .def("population", &population)
-      .def("insert",
-           [](Agent& a, Vec g1, Vec g2, Vec action, double p, double e, double f, double exp,
-              double ts, double as, int n) {
-             need(g1.shape(0) == static_cast<std::size_t>(a.n_inputs()) &&
-                      g2.shape(0) == static_cast<std::size_t>(a.n_inputs()),
-                  "condition genes have the wrong length");
-             need(action.shape(0) == static_cast<std::size_t>(a.n_actions()),
-                  "action has the wrong length");
-             return a.insert(g1.data(), g2.data(), action.data(), p, e, f, exp, ts, as, n);
-           },
-           nb::arg("gene1"), nb::arg("gene2"), nb::arg("action"), nb::arg("prediction"),
-           nb::arg("error"), nb::arg("fitness"), nb::arg("experience"), nb::arg("time_stamp"),
-           nb::arg("set_size"), nb::arg("numerosity"))
+      .def(
+          "insert",
+          [](Agent& a, Vec g1, Vec g2, Vec action, double p, double e, double f, double exp,
+             double ts, double as, int n) {
+            need(g1.shape(0) == static_cast<std::size_t>(a.n_inputs()) &&
+                     g2.shape(0) == static_cast<std::size_t>(a.n_inputs()),
+                 "condition genes have the wrong length");
+            need(action.shape(0) == static_cast<std::size_t>(a.n_actions()),
+                 "action has the wrong length");
+            return a.insert(g1.data(), g2.data(), action.data(), p, e, f, exp, ts, as, n);
+          },
+          nb::arg("gene1"), nb::arg("gene2"), nb::arg("action"), nb::arg("prediction"),
+          nb::arg("error"), nb::arg("fitness"), nb::arg("experience"), nb::arg("time_stamp"),
+          nb::arg("set_size"), nb::arg("numerosity"))
       .def("clear", &Agent::clear)
-      .def("deletion_vote", [](const Agent& a, int slot) {
-        need(slot >= 0 && slot < a.capacity() && a.alive(slot), "no classifier in that slot");
-        return a.deletion_vote(slot);
-      }, nb::arg("slot"))
-      .def("serialize", [](const Agent& a) {
-        const std::string s = a.serialize();
-        return nb::bytes(s.data(), s.size());
-      })
-      .def_static("deserialize", [](nb::bytes b) {
-        return Agent::deserialize(std::string(b.c_str(), b.size()));
-      }, nb::arg("data"))
+      .def(
+          "deletion_vote",
+          [](const Agent& a, int slot) {
+            need(slot >= 0 && slot < a.capacity() && a.alive(slot), "no classifier in that slot");
+            return a.deletion_vote(slot);
+          },
+          nb::arg("slot"))
+      .def("serialize",
+           [](const Agent& a) {
+             const std::string s = a.serialize();
+             return nb::bytes(s.data(), s.size());
+           })
+      .def_static(
+          "deserialize",
+          [](nb::bytes b) { return Agent::deserialize(std::string(b.c_str(), b.size())); },
+          nb::arg("data"))
       .def("copy", [](const Agent& a) { return Agent(a); });
   m.attr("MAX_REWARD") = kMaxReward;
 }

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: MIT
+#include "cluster/cluster.hpp"
+
 #include <nanobind/eigen/dense.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
 
 #include "bindings.hpp"
-#include "cluster/cluster.hpp"
 
 namespace nb = nanobind;
 
@@ -41,7 +42,8 @@ void bind_cluster(nb::module_& m) {
       nb::arg("points"), nb::arg("method"), nb::arg("weights").none());
   m.def(
       "cluster_actions",
-      [](Points points, double threshold, const std::string& method, std::optional<Weights> weights) {
+      [](Points points, double threshold, const std::string& method,
+         std::optional<Weights> weights) {
         const Linkage l = linkage_from_string(method);
         const int n = static_cast<int>(points.shape(0));
         const int dim = static_cast<int>(points.shape(1));

@@ -33,9 +33,12 @@ void bind_params(nb::module_& m) {
     return out;
   });
   m.def("param_defaults", [] { return params_to_map(Params{}); });
-  m.def("validate_params", [](const std::map<std::string, double>& values) {
-    return params_to_map(params_from_map(values));
-  }, nb::arg("values"));
+  m.def(
+      "validate_params",
+      [](const std::map<std::string, double>& values) {
+        return params_to_map(params_from_map(values));
+      },
+      nb::arg("values"));
 }
 
 }  // namespace xcsrr::bindings

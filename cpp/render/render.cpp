@@ -15,15 +15,15 @@ namespace {
 
 // GL entry points, fetched through OSMesaGetProcAddress so that a libGL loaded into
 // the same process cannot shadow them (its symbols would dispatch to no context).
-#define XCSRR_GL_FUNCTIONS(X)                                                                 \
-  X(glViewport)                                                                               \
-  X(glClearColor) X(glClear) X(glEnable) X(glDisable) X(glMatrixMode) X(glLoadIdentity)       \
-      X(glLoadMatrixd) X(glMultMatrixd) X(glFrustum) X(glLightfv) X(glLightModelfv)           \
-          X(glMaterialfv) X(glMaterialf) X(glShadeModel) X(glEnableClientState)               \
-              X(glDisableClientState) X(glVertexPointer) X(glNormalPointer) X(glDrawArrays)   \
-                  X(glColor4f) X(glLineWidth) X(glBlendFunc) X(glDepthMask) X(glDepthFunc)    \
-                      X(glFinish) X(glGetString) X(glGetError) X(glPushMatrix) X(glPopMatrix) \
-                          X(glScaled)
+// clang-format off
+#define XCSRR_GL_FUNCTIONS(X)                                                                      \
+  X(glViewport) X(glClearColor) X(glClear) X(glEnable) X(glDisable) X(glMatrixMode)                \
+  X(glLoadIdentity) X(glLoadMatrixd) X(glMultMatrixd) X(glFrustum) X(glLightfv)                    \
+  X(glLightModelfv) X(glMaterialfv) X(glMaterialf) X(glShadeModel) X(glEnableClientState)          \
+  X(glDisableClientState) X(glVertexPointer) X(glNormalPointer) X(glDrawArrays) X(glColor4f)       \
+  X(glLineWidth) X(glBlendFunc) X(glDepthMask) X(glDepthFunc) X(glFinish) X(glGetString)           \
+  X(glGetError) X(glPushMatrix) X(glPopMatrix) X(glScaled)
+// clang-format on
 
 struct Gl {
 #define XCSRR_GL_MEMBER(name) decltype(&::name) name = nullptr;

@@ -17,17 +17,31 @@ constexpr double kTwoPi = 6.283185307179586;
 double clampd(double v, double lo, double hi) { return std::min(hi, std::max(lo, v)); }
 
 void check_params(const BallScrewParams& p) {
-  const double pos[] = {p.dt, p.gravity, p.carriage_mass, p.frame_mass, p.stroke, p.voltage,
-                        p.resistance, p.inductance, p.torque_constant, p.emf_constant,
-                        p.rotor_inertia, p.lead, p.efficiency, p.reward_scale, p.force_ref,
+  const double pos[] = {p.dt,
+                        p.gravity,
+                        p.carriage_mass,
+                        p.frame_mass,
+                        p.stroke,
+                        p.voltage,
+                        p.resistance,
+                        p.inductance,
+                        p.torque_constant,
+                        p.emf_constant,
+                        p.rotor_inertia,
+                        p.lead,
+                        p.efficiency,
+                        p.reward_scale,
+                        p.force_ref,
                         p.disturbance.hold};
   for (double v : pos) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument("ball-screw parameter must be > 0");
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw std::invalid_argument("ball-screw parameter must be > 0");
   }
   const double nonneg[] = {p.carriage_height, p.coulomb, p.viscous, p.disturbance.max,
                            p.disturbance.smooth};
   for (double v : nonneg) {
-    if (!(v >= 0.0) || !std::isfinite(v)) throw std::invalid_argument("ball-screw parameter must be >= 0");
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw std::invalid_argument("ball-screw parameter must be >= 0");
   }
   if (!std::isfinite(p.disturbance.scale) || !std::isfinite(p.disturbance.f_lo) ||
       !std::isfinite(p.disturbance.f_hi) || !(p.disturbance.f_lo > 0) ||
@@ -113,7 +127,8 @@ double BallScrew::step(const double* action) {
   const double R = p_.resistance, L = p_.inductance;
   const double e = std::exp(-h * R / L), avg = (L / (R * h)) * (1.0 - e);
   const double me = p_.carriage_mass + mr;
-  const double damping = p_.efficiency * k * p_.torque_constant * p_.emf_constant * k / R * (1.0 - avg) + p_.viscous;
+  const double damping =
+      p_.efficiency * k * p_.torque_constant * p_.emf_constant * k / R * (1.0 - avg) + p_.viscous;
   const double gain = me / (me + h * damping);
   const double* c = dBodyGetPosition(frame_);
   double f[3] = {0, 0, 0}, tq[3] = {0, 0, 0};
@@ -182,7 +197,8 @@ Scene BallScrew::scene() const {
   const float arrow[4] = {0.95f, 0.55f, 0.05f, 1.0f};
   // Sensor plate, frame, screw, motor at the -X end, carriage.
   s.push_back(make_cylinder(0, -0.01, 0, 1, 0.06, 0.02, plate));
-  s.push_back(make_box(dBodyGetPosition(frame_), nullptr, 2.0 * p_.stroke + 0.2, 0.04, 0.12, frame));
+  s.push_back(
+      make_box(dBodyGetPosition(frame_), nullptr, 2.0 * p_.stroke + 0.2, 0.04, 0.12, frame));
   const double len = 2.0 * p_.stroke + 0.12;
   s.push_back(make_cylinder(0, p_.carriage_height, 0, 0, 0.008, len, screw));
   s.push_back(make_cylinder(-0.5 * len - 0.04, p_.carriage_height, 0, 0, 0.03, 0.08, motor));

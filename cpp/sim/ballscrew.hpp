@@ -10,23 +10,23 @@ namespace xcsrr::sim {
 // Parameters of the ball-screw rig (docs/physics.md gives each one's source or
 // assumption). SI units; the axis is X (horizontal), Y is vertical.
 struct BallScrewParams {
-  double dt = 0.005;         // control step
-  int substeps = 1;          // ODE steps per control step
+  double dt = 0.005;  // control step
+  int substeps = 1;   // ODE steps per control step
   double gravity = 9.81;
   double carriage_mass = 2.0, frame_mass = 5.0;
   double carriage_height = 0.08;  // above the sensor point
   double stroke = 0.10;           // +- from the centre
   // 12 V brushed DC motor and screw.
-  double voltage = 12.0;             // supply (action 1 = +voltage)
-  double resistance = 2.3;           // ohm
-  double inductance = 0.24e-3;       // H
-  double torque_constant = 0.0235;   // N m / A
-  double emf_constant = 0.0235;      // V s / rad
-  double rotor_inertia = 1.07e-6;    // kg m^2
-  double lead = 0.010;               // m per revolution
+  double voltage = 12.0;            // supply (action 1 = +voltage)
+  double resistance = 2.3;          // ohm
+  double inductance = 0.24e-3;      // H
+  double torque_constant = 0.0235;  // N m / A
+  double emf_constant = 0.0235;     // V s / rad
+  double rotor_inertia = 1.07e-6;   // kg m^2
+  double lead = 0.010;              // m per revolution
   double efficiency = 0.9;
-  double coulomb = 2.0;              // N, at the nut
-  double viscous = 5.0;              // N s / m
+  double coulomb = 2.0;  // N, at the nut
+  double viscous = 5.0;  // N s / m
   // Disturbance force along X on the frame at the carriage height.
   DisturbanceParams disturbance{DisturbanceParams::Cycles, 10.0, 0.5, 0.0, false, 1.5, 3.0, 1.0};
   // Reward: scale * max(0, 1 - |F_x| / force_ref).

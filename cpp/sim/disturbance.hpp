@@ -18,13 +18,13 @@ namespace xcsrr::sim {
 struct DisturbanceParams {
   enum Mode { Steps = 0, Cycles = 1 };
   int mode = Steps;
-  double max = 10.0;      // N
-  double hold = 1.0;      // s
-  double smooth = 0.05;   // s
+  double max = 10.0;     // N
+  double hold = 1.0;     // s
+  double smooth = 0.05;  // s
   bool symmetric = false;
-  double f_lo = 1.5;      // Hz (cycles)
-  double f_hi = 3.0;      // Hz (cycles)
-  double scale = 1.0;     // multiplies the output (0 disables the disturbance)
+  double f_lo = 1.5;   // Hz (cycles)
+  double f_hi = 3.0;   // Hz (cycles)
+  double scale = 1.0;  // multiplies the output (0 disables the disturbance)
 };
 
 // One seeded disturbance stream, advanced in steps of dt.

@@ -15,16 +15,17 @@ namespace {
 double clampd(double v, double lo, double hi) { return std::min(hi, std::max(lo, v)); }
 
 void check_params(const TorsoParams& p) {
-  const double pos[] = {p.dt, p.gravity, p.base_mass, p.column_mass, p.mass_x, p.mass_y,
-                        p.mass_z, p.stroke_x, p.stroke_y, p.stroke_z, p.motor_kp,
-                        p.motor_vmax, p.motor_fmax, p.yaw_kp, p.yaw_vmax, p.yaw_tmax,
-                        p.reward_scale, p.force_ref, p.disturbance.hold};
+  const double pos[] = {p.dt,       p.gravity,      p.base_mass,  p.column_mass,     p.mass_x,
+                        p.mass_y,   p.mass_z,       p.stroke_x,   p.stroke_y,        p.stroke_z,
+                        p.motor_kp, p.motor_vmax,   p.motor_fmax, p.yaw_kp,          p.yaw_vmax,
+                        p.yaw_tmax, p.reward_scale, p.force_ref,  p.disturbance.hold};
   for (double v : pos) {
     if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument("torso parameter must be > 0");
   }
-  const double any[] = {p.base_height, p.column_height, p.height_x, p.height_y, p.height_z,
-                        p.yaw, p.shoulder_height, p.moment_ref, p.force_weight,
-                        p.disturbance.max, p.disturbance.smooth, p.disturbance.scale,
+  const double any[] = {p.base_height,      p.column_height,      p.height_x,
+                        p.height_y,         p.height_z,           p.yaw,
+                        p.shoulder_height,  p.moment_ref,         p.force_weight,
+                        p.disturbance.max,  p.disturbance.smooth, p.disturbance.scale,
                         p.disturbance.f_lo, p.disturbance.f_hi};
   for (double v : any) {
     if (!std::isfinite(v)) throw std::invalid_argument("torso parameter is not finite");
@@ -188,7 +189,8 @@ double Torso::reward_of(const double* f, const double* tq) const {
   const double mref = moment_ref();
   double e2 = 0.0;
   // X drives the moment about Z; Z drives the moment about X.
-  e2 += (tq[2] / mref) * (tq[2] / mref) + p_.force_weight * (f[0] / p_.force_ref) * (f[0] / p_.force_ref);
+  e2 += (tq[2] / mref) * (tq[2] / mref) +
+        p_.force_weight * (f[0] / p_.force_ref) * (f[0] / p_.force_ref);
   if (na_ == 2)
     e2 += (tq[0] / mref) * (tq[0] / mref) +
           p_.force_weight * (f[2] / p_.force_ref) * (f[2] / p_.force_ref);
@@ -212,7 +214,10 @@ double Torso::step(const double* action) {
   for (int s = 0; s < p_.substeps; ++s) {
     servo();
     dBodyAddForceAtPos(column_, fx, 0, fz, 0, p_.shoulder_height, 0);
-    if (p_.iterations > 0) dWorldQuickStep(world_, h); else dWorldStep(world_, h);
+    if (p_.iterations > 0)
+      dWorldQuickStep(world_, h);
+    else
+      dWorldStep(world_, h);
     // Load on the support: minus the joint's force on the frame, and minus its torque
     // moved from the frame's centre of mass to the hip point (the origin).
     const double* F = fb_.f1;
@@ -259,8 +264,8 @@ Scene Torso::scene() const {
   Scene s;
   const float frame[4] = {0.55f, 0.57f, 0.62f, 1.0f};
   const float rail[4] = {0.35f, 0.36f, 0.40f, 1.0f};
-  const float colors[3][4] = {{0.85f, 0.25f, 0.20f, 1.0f}, {0.25f, 0.65f, 0.30f, 1.0f},
-                              {0.20f, 0.40f, 0.85f, 1.0f}};
+  const float colors[3][4] = {
+      {0.85f, 0.25f, 0.20f, 1.0f}, {0.25f, 0.65f, 0.30f, 1.0f}, {0.20f, 0.40f, 0.85f, 1.0f}};
   // Hip sensor plate and trunk frame.
   s.push_back(make_cylinder(0, 0.0, 0, 1, 0.09, 0.03, rail));
   const double frame_at[3] = {0.0, p_.base_height, 0.0};

@@ -11,9 +11,9 @@ namespace xcsrr::sim {
 // Lengths in m, masses in kg, forces in N, times in s. Heights are above the hip point,
 // which is the world origin; Y is vertical.
 struct TorsoParams {
-  double dt = 0.005;        // control step
-  int substeps = 1;         // ODE steps per control step
-  int iterations = 0;       // 0: exact solver (dWorldStep); > 0: dWorldQuickStep iterations
+  double dt = 0.005;   // control step
+  int substeps = 1;    // ODE steps per control step
+  int iterations = 0;  // 0: exact solver (dWorldStep); > 0: dWorldQuickStep iterations
   double gravity = 9.81;
   // Five mass points: trunk frame, rotating column, and the X, Y, Z sliding masses.
   double base_mass = 8.0, base_height = 0.15;
@@ -90,7 +90,7 @@ class Torso final : public Plant {
   dBodyID base_ = nullptr, column_ = nullptr, mass_[3] = {nullptr, nullptr, nullptr};
   dJointID hip_ = nullptr, yaw_ = nullptr, slider_[3] = {nullptr, nullptr, nullptr};
   dJointFeedback fb_{};
-  bool welded_[4] = {false, false, false, false};  // per joint: merged into the trunk
+  bool welded_[4] = {false, false, false, false};            // per joint: merged into the trunk
   dMatrix3 yaw_rot_ = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0};  // column rotation (ODE 3x4)
 };
 

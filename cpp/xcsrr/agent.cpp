@@ -11,9 +11,11 @@ void check_bounds(const Eigen::MatrixX2d& b, const char* what) {
   if (b.rows() < 1) throw std::invalid_argument(std::string(what) + " must have at least one row");
   for (int i = 0; i < b.rows(); ++i) {
     if (!std::isfinite(b(i, 0)) || !std::isfinite(b(i, 1)))
-      throw std::invalid_argument(std::string(what) + " must be finite (row " + std::to_string(i) + ")");
+      throw std::invalid_argument(std::string(what) + " must be finite (row " + std::to_string(i) +
+                                  ")");
     if (!(b(i, 0) < b(i, 1)))
-      throw std::invalid_argument(std::string(what) + " need low < high (row " + std::to_string(i) + ")");
+      throw std::invalid_argument(std::string(what) + " need low < high (row " + std::to_string(i) +
+                                  ")");
   }
 }
 
@@ -136,7 +138,8 @@ const double* Agent::act(const double* xin, bool explore, bool learn) {
     Rng& r = learn ? rng_ : test_rng_;
     for (int k = 0; k < na_; ++k) {
       const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
-      applied_[k] = std::min(Ub, std::max(Lb, applied_[k] + r.normal() * p_.action_noise * (Ub - Lb)));
+      applied_[k] =
+          std::min(Ub, std::max(Lb, applied_[k] + r.normal() * p_.action_noise * (Ub - Lb)));
     }
   }
   last_.match_size = static_cast<int>(M_.size());
@@ -202,6 +205,5 @@ void Agent::predict(const double* X, int n, double* out) {
     std::copy(a, a + na_, out + static_cast<std::size_t>(i) * na_);
   }
 }
-
 
 }  // namespace xcsrr

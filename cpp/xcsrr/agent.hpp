@@ -23,7 +23,7 @@ constexpr double kMaxReward = 1e100;
 
 // Per-step statistics of the last act().
 struct StepStats {
-  int match_size = 0;       // macro-classifiers in [M]
+  int match_size = 0;  // macro-classifiers in [M]
   double match_numerosity = 0;
   int clusters = 0;         // action clusters of [M]
   int action_set_size = 0;  // macro-classifiers in the chosen cluster
@@ -87,8 +87,8 @@ class Agent {
   // Insert a classifier explicitly (tests, seeding). Returns its slot. Checks nothing but
   // shapes; deletes to keep the population within N.
   int insert(const double* g1, const double* g2, const double* action, double prediction,
-             double error, double fitness, double experience, double time_stamp,
-             double set_size, int numerosity);
+             double error, double fitness, double experience, double time_stamp, double set_size,
+             int numerosity);
   void clear();
 
   // Deletion vote of a slot under the current population (standard XCS formula).
@@ -118,8 +118,8 @@ class Agent {
   double accuracy(int slot) const;  // XCS accuracy k of a slot (Table 2 reading as set)
   void run_ga(std::vector<int>& set);
   void do_action_set_subsumption(std::vector<int>& set);
-  int insert_child(const double* g1, const double* g2, const double* a, const double* w,
-                   double p, double e, double f);
+  int insert_child(const double* g1, const double* g2, const double* a, const double* w, double p,
+                   double e, double f);
   void delete_until_fits();
   double mean_fitness() const;  // per micro-classifier, over [P]
   double vote(int slot, double fbar, bool experienced_only) const;
@@ -129,14 +129,15 @@ class Agent {
   void credit(std::vector<int>& set, double payoff, const std::vector<double>& applied,
               const std::vector<double>& x, std::vector<int>& niche,
               const std::vector<std::uint32_t>& niche_gen);
-  void move_actions(const std::vector<int>& set, double payoff,
-                    const std::vector<double>& applied, const std::vector<double>& x);
+  void move_actions(const std::vector<int>& set, double payoff, const std::vector<double>& applied,
+                    const std::vector<double>& x);
   // The action of a slot at input x (constant, or linear around its condition's centre).
   void rule_action(int slot, const double* x, double* out) const;
   // Input i of x relative to the centre of a slot's interval, scaled by the input range.
   double centred_input(int slot, const double* x, int i) const {
     const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
-    const double lo = std::max(L, pop_.lo[i * pop_.cap + slot]), hi = std::min(L + R, pop_.hi[i * pop_.cap + slot]);
+    const double lo = std::max(L, pop_.lo[i * pop_.cap + slot]),
+                 hi = std::min(L + R, pop_.hi[i * pop_.cap + slot]);
     return (x[i] - 0.5 * (lo + hi)) / R;
   }
   double scaled_action_distance(int a, int b) const;
@@ -149,17 +150,17 @@ class Agent {
   int protect_ = -1;  // slot spared by deletion during covering
 
   // Per-step work buffers (sized at construction).
-  std::vector<int> M_;              // matched slots
-  std::vector<double> Mact_;        // scaled actions of [M], row-major
-  std::vector<double> Mraw_;        // actions of [M] at x, row-major
-  std::vector<double> Mw_;          // numerosities of [M]
-  std::vector<int> labels_;         // cluster of each [M] member
+  std::vector<int> M_;        // matched slots
+  std::vector<double> Mact_;  // scaled actions of [M], row-major
+  std::vector<double> Mraw_;  // actions of [M] at x, row-major
+  std::vector<double> Mw_;    // numerosities of [M]
+  std::vector<int> labels_;   // cluster of each [M] member
   int nclusters_ = 0;
   std::vector<double> pa_, pa_fsum_;  // prediction array
-  std::vector<int> A_;              // chosen action set (slots)
-  std::vector<double> applied_;     // applied action
-  std::vector<double> x_;           // clipped input
-  std::vector<int> mbuf_;           // matching scratch, one per slot
+  std::vector<int> A_;                // chosen action set (slots)
+  std::vector<double> applied_;       // applied action
+  std::vector<double> x_;             // clipped input
+  std::vector<int> mbuf_;             // matching scratch, one per slot
   std::vector<double> scratch_;
   std::vector<double> genes1_, genes2_;  // GA children
   std::vector<double> child_cond1_, child_cond2_;
@@ -172,7 +173,7 @@ class Agent {
   std::vector<double> cur_applied_;
   std::vector<double> prev_x_, cur_x_;  // the inputs of prev_ / cur_
   std::vector<double> wbuf1_, wbuf2_;   // slopes of GA parents
-  std::vector<double> pre_pred_;      // predictions of a credited set before its update
+  std::vector<double> pre_pred_;        // predictions of a credited set before its update
   // The match sets of prev_ / cur_ (FitnessNiche::MatchSet), with slot generations.
   std::vector<int> prev_M_, cur_M_;
   std::vector<std::uint32_t> prev_M_gen_, cur_M_gen_;

@@ -185,7 +185,8 @@ bool Agent::could_subsume(int s) const {
 double Agent::scaled_action_distance(int a, int b) const {
   double d2 = 0.0;
   for (int k = 0; k < na_; ++k) {
-    const double e = (pop_.act[a * na_ + k] - pop_.act[b * na_ + k]) / (act_b_(k, 1) - act_b_(k, 0));
+    const double e =
+        (pop_.act[a * na_ + k] - pop_.act[b * na_ + k]) / (act_b_(k, 1) - act_b_(k, 0));
     d2 += e * e;
   }
   return std::sqrt(d2);

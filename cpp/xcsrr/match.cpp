@@ -75,16 +75,13 @@ void Agent::cover(const double* x) {
   // At most about (1/threshold + 1)^na clusters can coexist at a fixed threshold.
   double cluster_target = p_.theta_mna;
   const bool discrete = p_.action_levels >= 2;
-  if (p_.mna_mode == MnaMode::Clusters &&
-      (discrete || p_.cluster_threshold > 0)) {
+  if (p_.mna_mode == MnaMode::Clusters && (discrete || p_.cluster_threshold > 0)) {
     const double per_dim =
         discrete ? p_.action_levels : std::floor(1.0 / p_.cluster_threshold) + 1.0;
     cluster_target = std::min(cluster_target, std::pow(per_dim, na_));
   }
   const bool by_clusters = p_.mna_mode == MnaMode::Clusters;
-  const double r0 = p_.cover_spread == CoverSpread::Volume
-                        ? std::pow(p_.r0, 1.0 / d_)
-                        : p_.r0;
+  const double r0 = p_.cover_spread == CoverSpread::Volume ? std::pow(p_.r0, 1.0 / d_) : p_.r0;
   while (covered < p_.max_cover) {
     if (by_clusters) {
       if (!M_.empty()) cluster();
@@ -131,8 +128,8 @@ void Agent::cover(const double* x) {
         for (std::size_t j = 0; j < M_.size(); ++j) {
           double d2 = 0.0;
           for (int k = 0; k < na_; ++k) {
-            const double e = (cand[k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0)) -
-                             Mact_[j * na_ + k];
+            const double e =
+                (cand[k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0)) - Mact_[j * na_ + k];
             d2 += e * e;
           }
           gap = std::min(gap, std::sqrt(d2));
@@ -146,8 +143,8 @@ void Agent::cover(const double* x) {
     }
     // The new rule is spared by the deletion it triggers, so [M] is never left empty.
     protect_ = -2;
-    insert(child_cond1_.data(), child_cond2_.data(), a, p_.p_init, p_.epsilon_init, p_.f_init,
-           0.0, static_cast<double>(t_), 1.0, 1);
+    insert(child_cond1_.data(), child_cond2_.data(), a, p_.p_init, p_.epsilon_init, p_.f_init, 0.0,
+           static_cast<double>(t_), 1.0, 1);
     protect_ = -1;
     ++covered;
     match(x);

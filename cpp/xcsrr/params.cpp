@@ -125,16 +125,22 @@ int choice_index(const std::string& param, const std::string& value) {
 
 void Params::validate() const {
   auto in_open_closed = [](const char* n, double v, double lo, double hi) {
-    if (!(v > lo && v <= hi)) bad(n, "must be in (" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+    if (!(v > lo && v <= hi))
+      bad(n, "must be in (" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                 std::to_string(v));
   };
   auto in_closed = [](const char* n, double v, double lo, double hi) {
-    if (!(v >= lo && v <= hi)) bad(n, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+    if (!(v >= lo && v <= hi))
+      bad(n, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                 std::to_string(v));
   };
   auto positive = [](const char* n, double v) {
-    if (!(v > 0.0) || !std::isfinite(v)) bad(n, "must be positive and finite, got " + std::to_string(v));
+    if (!(v > 0.0) || !std::isfinite(v))
+      bad(n, "must be positive and finite, got " + std::to_string(v));
   };
   auto nonneg = [](const char* n, double v) {
-    if (!(v >= 0.0) || !std::isfinite(v)) bad(n, "must be non-negative and finite, got " + std::to_string(v));
+    if (!(v >= 0.0) || !std::isfinite(v))
+      bad(n, "must be non-negative and finite, got " + std::to_string(v));
   };
   if (N < 1 || N > 10000000) bad("N", "must be in [1, 10000000], got " + std::to_string(N));
   in_open_closed("beta", beta, 0.0, 1.0);
@@ -150,7 +156,8 @@ void Params::validate() const {
   if (!(std::fabs(p_init) <= 1e100)) bad("p_init", "must be finite with |p_init| <= 1e100");
   nonneg("epsilon_init", epsilon_init);
   in_closed("f_init", f_init, 0.0, 1.0);
-  if (theta_mna < 1 || theta_mna > 100000) bad("theta_mna", "must be in [1, 100000], got " + std::to_string(theta_mna));
+  if (theta_mna < 1 || theta_mna > 100000)
+    bad("theta_mna", "must be in [1, 100000], got " + std::to_string(theta_mna));
   in_closed("delta", delta, 0.0, 1.0);
   nonneg("theta_sub", theta_sub);
   in_open_closed("tau", tau, 0.0, 1.0);
@@ -164,7 +171,8 @@ void Params::validate() const {
   in_closed("epsilon", epsilon, 0.0, 1.0);
   in_closed("action_noise", action_noise, 0.0, 1.0);
   in_open_closed("beta_action", beta_action, 0.0, 1.0);
-  if (max_cover < 1 || max_cover > 100000) bad("max_cover", "must be in [1, 100000], got " + std::to_string(max_cover));
+  if (max_cover < 1 || max_cover > 100000)
+    bad("max_cover", "must be in [1, 100000], got " + std::to_string(max_cover));
   visit(*this, [](const char* n, const auto& v, int n_choices) {
     using T = std::decay_t<decltype(v)>;
     if constexpr (std::is_enum_v<T>)

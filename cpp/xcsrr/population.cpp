@@ -104,8 +104,7 @@ void Population::remove_micro(int s) {
   if (num[s] == 0) free_slot(s);
 }
 
-void Population::filter_valid(std::vector<int>& set,
-                              const std::vector<std::uint32_t>& gens) const {
+void Population::filter_valid(std::vector<int>& set, const std::vector<std::uint32_t>& gens) const {
   std::size_t w = 0;
   for (std::size_t i = 0; i < set.size(); ++i)
     if (valid(set[i], gens[i])) set[w++] = set[i];

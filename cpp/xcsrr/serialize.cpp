@@ -272,12 +272,14 @@ Agent Agent::deserialize(const std::string& bytes) {
     ++a.pop_.alive_count;
     if (a.pop_.num[s] < 1 || a.pop_.num[s] > a.p_.N) damaged("numerosity outside [1, N]");
     micro += a.pop_.num[s];
-    for (double v : {a.pop_.pred[s], a.pop_.err[s], a.pop_.fit[s], a.pop_.exp[s], a.pop_.ts[s], a.pop_.as[s]})
+    for (double v :
+         {a.pop_.pred[s], a.pop_.err[s], a.pop_.fit[s], a.pop_.exp[s], a.pop_.ts[s], a.pop_.as[s]})
       if (!std::isfinite(v)) damaged("non-finite classifier parameter");
     if (!(a.pop_.fit[s] >= 0.0 && a.pop_.fit[s] <= 1.0)) damaged("fitness outside [0, 1]");
     if (!(a.pop_.exp[s] >= 0.0 && a.pop_.as[s] >= 0.0)) damaged("negative experience or set size");
     for (int i = 0; i < a.d_; ++i) {
-      if (!std::isfinite(a.pop_.g1[i * a.pop_.cap + s]) || !std::isfinite(a.pop_.g2[i * a.pop_.cap + s]))
+      if (!std::isfinite(a.pop_.g1[i * a.pop_.cap + s]) ||
+          !std::isfinite(a.pop_.g2[i * a.pop_.cap + s]))
         damaged("non-finite condition");
     }
     for (int k = 0; k < a.na_; ++k)

@@ -15,8 +15,7 @@ void Agent::credit(std::vector<int>& set, double payoff, const std::vector<doubl
   const bool by_match = p_.fitness_niche == FitnessNiche::MatchSet;
   if (by_match) pop_.filter_valid(niche, niche_gen);
   // Discrete actions (XCSR) stay on their levels: no action update.
-  const bool cacla = p_.action_update == ActionUpdate::Cacla &&
-                     p_.action_levels < 2;
+  const bool cacla = p_.action_update == ActionUpdate::Cacla && p_.action_levels < 2;
   if (cacla) {
     pre_pred_.resize(set.size());
     for (std::size_t j = 0; j < set.size(); ++j) pre_pred_[j] = pop_.pred[set[j]];
@@ -29,8 +28,7 @@ void Agent::credit(std::vector<int>& set, double payoff, const std::vector<doubl
 
 double Agent::accuracy(int s) const {
   if (pop_.err[s] < p_.epsilon_0) return 1.0;
-  if (p_.table2 == Table2::Paper)
-    return p_.beta * std::pow(pop_.err[s] / p_.epsilon_0, -p_.gamma);
+  if (p_.table2 == Table2::Paper) return p_.beta * std::pow(pop_.err[s] / p_.epsilon_0, -p_.gamma);
   return p_.alpha * std::pow(pop_.err[s] / p_.epsilon_0, -p_.nu);
 }
 
@@ -80,7 +78,8 @@ void Agent::move_actions(const std::vector<int>& set, double payoff,
     rule_action(s, x.data(), out);
     double zz = 1.0;
     if (linear)
-      for (int i = 0; i < d_; ++i) zz += centred_input(s, x.data(), i) * centred_input(s, x.data(), i);
+      for (int i = 0; i < d_; ++i)
+        zz += centred_input(s, x.data(), i) * centred_input(s, x.data(), i);
     pop_.index_remove(s);
     for (int k = 0; k < na_; ++k) {
       const double step = p_.beta_action * (applied[k] - out[k]) / zz;
@@ -88,7 +87,8 @@ void Agent::move_actions(const std::vector<int>& set, double payoff,
       a = std::min(act_b_(k, 1), std::max(act_b_(k, 0), a + step));
       if (linear)
         for (int i = 0; i < d_; ++i)
-          pop_.W[(static_cast<std::size_t>(s) * na_ + k) * d_ + i] += step * centred_input(s, x.data(), i);
+          pop_.W[(static_cast<std::size_t>(s) * na_ + k) * d_ + i] +=
+              step * centred_input(s, x.data(), i);
     }
     pop_.index_add(s);
   }

@@ -26,7 +26,7 @@ TEST_CASE("MAM updates: prediction, then error with the new prediction, then fit
   CHECK(a.prediction(s) == 10.0);
   CHECK(a.error(s) == 0.0);
   CHECK(a.fitness(s) == doctest::Approx(0.5 + 0.15 * (1.0 - 0.5)));  // alone: share 1
-  step(a, 0.0);  // exp 2, rate 1/2
+  step(a, 0.0);                                                      // exp 2, rate 1/2
   CHECK(a.prediction(s) == 5.0);
   CHECK(a.error(s) == 2.5);
   CHECK(a.fitness(s) == doctest::Approx(0.575 + 0.15 * (1.0 - 0.575)));
