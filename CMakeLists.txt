@@ -75,20 +75,30 @@ if(XCSRR_PYTHON)
     list(APPEND XCSRR_BIND_SOURCES ${XCSRR_BIND_PART_SOURCES})
     list(APPEND XCSRR_BIND_LIBS xcsrr_sim xcsrr_loop)
   endif()
-  if(XCSRR_WITH_RENDER)
-    file(GLOB XCSRR_BIND_PART_SOURCES CONFIGURE_DEPENDS ${XCSRR_BIND_DIR}/render/*.cpp)
-    list(APPEND XCSRR_BIND_SOURCES ${XCSRR_BIND_PART_SOURCES})
-    list(APPEND XCSRR_BIND_LIBS xcsrr_render)
-  endif()
   nanobind_add_module(_core NB_STATIC ${XCSRR_BIND_SOURCES})
   target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
   target_link_libraries(_core PRIVATE ${XCSRR_BIND_LIBS})
+  if(XCSRR_WITH_RENDER)
+    target_compile_definitions(_core PRIVATE XCSRR_WITH_RENDER=1)
+  endif()
   install(TARGETS _core LIBRARY DESTINATION xcsrr)
   # Type stubs generated from the compiled module.
   nanobind_add_stub(_core_stub MODULE _core OUTPUT _core.pyi MARKER_FILE py.typed
                     PYTHON_PATH $<TARGET_FILE_DIR:_core> DEPENDS _core)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_core.pyi ${CMAKE_CURRENT_BINARY_DIR}/py.typed
           DESTINATION xcsrr)
+  # The renderer is a module of its own, so that the learner imports without loading
+  # OSMesa (and its LLVM): xcsrr.render loads it on first use.
+  if(XCSRR_WITH_RENDER)
+    file(GLOB XCSRR_BIND_RENDER_SOURCES CONFIGURE_DEPENDS ${XCSRR_BIND_DIR}/render/*.cpp)
+    nanobind_add_module(_render NB_STATIC ${XCSRR_BIND_RENDER_SOURCES})
+    target_include_directories(_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
+    target_link_libraries(_render PRIVATE xcsrr_render)
+    install(TARGETS _render LIBRARY DESTINATION xcsrr)
+    nanobind_add_stub(_render_stub MODULE _render OUTPUT _render.pyi
+                      PYTHON_PATH $<TARGET_FILE_DIR:_render> DEPENDS _render)
+    install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_render.pyi DESTINATION xcsrr)
+  endif()
 endif()
 
 if(XCSRR_BENCH)

@@ -467,3 +467,13 @@ def test_still_draws_when_libgl_is_loaded_in_the_process():
         imgs.append(np.frombuffer(bytes.fromhex(out.stdout), dtype=np.uint8).reshape(48, 64, 3))
     assert np.array_equal(imgs[0], imgs[1])
     assert is_red(imgs[1][20:28, 28:36]).all()
+
+
+def test_the_learner_imports_without_loading_the_renderer():
+    code = ("import xcsrr\n"
+            "maps = open('/proc/self/maps').read()\n"
+            "assert 'OSMesa' not in maps and 'LLVM' not in maps, 'renderer loaded at import'\n"
+            "xcsrr.snapshot(xcsrr.Torso(seed=1), width=32, height=24)\n"
+            "assert 'OSMesa' in open('/proc/self/maps').read()\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-2000:]

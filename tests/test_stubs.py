@@ -1,10 +1,12 @@
 # SPDX-License-Identifier: MIT
 """The type stubs are generated from the compiled module and match it."""
 import ast
+import importlib
 import pathlib
 import subprocess
 import sys
 
+import pytest
 from xcsrr import _core
 
 
@@ -21,13 +23,18 @@ def _names(tree):
     return out
 
 
-def test_installed_stub_matches_a_fresh_generation(tmp_path):
-    stub = pathlib.Path(_core.__file__).with_name("_core.pyi")
-    assert stub.is_file(), "the build installs _core.pyi next to the module"
-    assert pathlib.Path(_core.__file__).with_name("py.typed").is_file()
+MODULES = ["_core"] + (["_render"] if _core.with_render else [])
+
+
+@pytest.mark.parametrize("module", MODULES)
+def test_installed_stub_matches_a_fresh_generation(tmp_path, module):
+    mod = importlib.import_module(f"xcsrr.{module}")
+    stub = pathlib.Path(mod.__file__).with_name(f"{module}.pyi")
+    assert stub.is_file(), f"the build installs {module}.pyi next to the module"
+    assert pathlib.Path(mod.__file__).with_name("py.typed").is_file()
     installed = _names(ast.parse(stub.read_text()))
-    out = tmp_path / "_core.pyi"
-    subprocess.run([sys.executable, "-m", "nanobind.stubgen", "-m", "xcsrr._core", "-o",
+    out = tmp_path / f"{module}.pyi"
+    subprocess.run([sys.executable, "-m", "nanobind.stubgen", "-m", f"xcsrr.{module}", "-o",
                     str(out)], check=True, capture_output=True)
     fresh = _names(ast.parse(out.read_text()))
     assert installed == fresh

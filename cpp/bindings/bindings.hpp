@@ -11,8 +11,8 @@ void bind_agent(nanobind::module_& m);
 void bind_plants(nanobind::module_& m);  // sim/plants.cpp
 void bind_loop(nanobind::module_& m);    // loop/loop.cpp
 #endif
-#ifdef XCSRR_WITH_RENDER
+
+// The renderer binds into its own module, xcsrr._render (render/module.cpp).
 void bind_render(nanobind::module_& m);  // render/render.cpp
-#endif
 
 }  // namespace xcsrr::bindings

@@ -30,7 +30,4 @@ NB_MODULE(_core, m) {
   xcsrr::bindings::bind_plants(m);
   xcsrr::bindings::bind_loop(m);
 #endif
-#ifdef XCSRR_WITH_RENDER
-  xcsrr::bindings::bind_render(m);
-#endif
 }

@@ -22,10 +22,17 @@ __all__ = ["XCSRR", "Params", "linkage", "cluster_actions", "threshold_profile",
            "WITH_RENDER", "__version__"]
 
 if WITH_RENDER:
-    from . import render  # noqa: E402,F401
-    from .render import save_png, snapshot  # noqa: E402,F401
-
     __all__ += ["render", "save_png", "snapshot"]
+
+
+def __getattr__(name):
+    # The renderer (OSMesa and its LLVM) loads on first use, not with the learner.
+    if WITH_RENDER and name in ("render", "save_png", "snapshot"):
+        import importlib
+
+        render = importlib.import_module(".render", __name__)
+        return render if name == "render" else getattr(render, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 if WITH_SIM:
     from . import envs, loop, sim  # noqa: E402,F401

@@ -18,11 +18,14 @@ if not _core.with_render:
     raise ImportError("xcsrr was built without the renderer (XCSRR_WITH_RENDER=OFF): "
                       "xcsrr.render is unavailable")
 
-Renderer = _core.Renderer
-Camera = _core.Camera
-Ground = _core.Ground
-Primitive = _core.Primitive
-PrimitiveKind = _core.PrimitiveKind
+# The renderer's own module: importing this one is what loads OSMesa.
+from . import _render  # noqa: E402
+
+Renderer = _render.Renderer
+Camera = _render.Camera
+Ground = _render.Ground
+Primitive = _render.Primitive
+PrimitiveKind = _render.PrimitiveKind
 
 #: Primitive kind codes by name, as in ``PrimitiveKind``.
 KINDS = {"box": 0, "sphere": 1, "cylinder": 2, "arrow": 3}
