@@ -1,0 +1,113 @@
+# SPDX-License-Identifier: MIT
+"""scikit-learn estimators on the learner (needs scikit-learn).
+
+``XCSRRRegressor`` learns a real-valued (vector) output the way XCSRR learns anything: from
+rewards. Each training step draws a sample (x, y), the agent acts ``a = act(x)`` and is
+rewarded ``10 (1 - mean_k |a_k - y_k| / range_k)`` (single-step credit), ``range_k`` the
+span of target k in the training data. ``predict`` is the exploit action. It follows
+scikit-learn's conventions (``get_params``/``set_params``/``clone``, ``fit`` returns self,
+``n_features_in_``, ``random_state``) and passes ``check_estimator``.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Dict, Optional
+
+import numpy as np
+
+try:
+    from sklearn.base import BaseEstimator, RegressorMixin
+    from sklearn.utils import check_random_state
+    from sklearn.utils.validation import check_is_fitted, validate_data
+except ImportError as exc:  # pragma: no cover - exercised without scikit-learn
+    raise ImportError("xcsrr.estimators needs scikit-learn: pip install scikit-learn") from exc
+
+from .agent import XCSRR
+from .params import Params
+
+
+def _bounds(a: np.ndarray) -> np.ndarray:
+    lo, hi = a.min(axis=0), a.max(axis=0)
+    span = np.where(hi > lo, hi - lo, 1.0)
+    # A little room beyond the training data, and a unit span for a constant column.
+    return np.stack([lo - 0.05 * span, np.where(hi > lo, hi, lo + 1.0) + 0.05 * span], axis=1)
+
+
+class XCSRRRegressor(RegressorMixin, BaseEstimator):
+    """An XCSRR agent trained on rewards ``10 (1 - mean |a - y| / range)``.
+
+    Parameters
+    ----------
+    n_steps : int
+        Training steps of ``fit`` (each one draw of a training sample, one act, one
+        reward); ``partial_fit`` runs ``n_steps`` more on the data it is given.
+    N : int
+        Population bound (micro-classifiers).
+    params : dict, optional
+        Further ``xcsrr.Params`` values (names as in ``Params.names()``).
+    random_state : int, RandomState or None
+        Seeds the agent and the order of the samples.
+    """
+
+    def __init__(self, n_steps: int = 20000, N: int = 1000,
+                 params: Optional[Dict[str, Any]] = None, random_state: Any = None):
+        self.n_steps = n_steps
+        self.N = N
+        self.params = params
+        self.random_state = random_state
+
+    def __sklearn_tags__(self):
+        tags = super().__sklearn_tags__()
+        # A reward-driven learner on a small budget: no promise of R^2 > 0.5 on the
+        # generic checks' data.
+        tags.regressor_tags.poor_score = True
+        tags.target_tags.multi_output = True
+        return tags
+
+    def _train(self, X: np.ndarray, Y: np.ndarray, rng: np.random.RandomState) -> None:
+        scale = 10.0 / (self.agent_.action_bounds[:, 1] - self.agent_.action_bounds[:, 0])
+        act, reward = self.agent_.act, self.agent_.reward
+        for i in rng.randint(0, X.shape[0], size=int(self.n_steps)):
+            a = act(X[i])
+            reward(10.0 - float(np.mean(np.abs(a - Y[i]) * scale)), done=True)
+
+    def _check_setup(self) -> None:
+        if not isinstance(self.n_steps, (int, np.integer)) or isinstance(self.n_steps, bool) \
+                or self.n_steps < 1:
+            raise ValueError(f"n_steps must be a positive integer, got {self.n_steps!r}")
+        if self.params is not None and not isinstance(self.params, dict):
+            raise TypeError("params must be a dict of xcsrr.Params values")
+
+    def fit(self, X: Any, y: Any) -> "XCSRRRegressor":
+        """Train a fresh agent for ``n_steps`` steps on (X, y); returns self."""
+        self._check_setup()
+        X, y = validate_data(self, X, y, multi_output=True, y_numeric=True, dtype=np.float64)
+        Y = y.reshape(len(y), -1)
+        rng = check_random_state(self.random_state)
+        params = Params(**(self.params or {})).update(N=self.N)
+        self.agent_ = XCSRR(_bounds(X), _bounds(Y), params=params,
+                            seed=int(rng.randint(0, 2**31 - 1)))
+        self.n_outputs_ = Y.shape[1]
+        self._y_1d = y.ndim == 1
+        self._train(X, Y, rng)
+        return self
+
+    def partial_fit(self, X: Any, y: Any) -> "XCSRRRegressor":
+        """``n_steps`` more training steps on (X, y) (a first call fits a new agent)."""
+        if not hasattr(self, "agent_"):
+            return self.fit(X, y)
+        self._check_setup()
+        X, y = validate_data(self, X, y, multi_output=True, y_numeric=True, dtype=np.float64,
+                             reset=False)
+        Y = y.reshape(len(y), -1)
+        if Y.shape[1] != self.n_outputs_:
+            raise ValueError(f"y has {Y.shape[1]} outputs, the fitted agent {self.n_outputs_}")
+        self._train(X, Y, check_random_state(self.random_state))
+        return self
+
+    def predict(self, X: Any) -> np.ndarray:
+        """Exploit actions: (n,) for a 1-D target, (n, n_outputs) otherwise."""
+        check_is_fitted(self, "agent_")
+        X = validate_data(self, X, reset=False, dtype=np.float64)
+        out = self.agent_.predict(X)
+        return out[:, 0] if self._y_1d else out

@@ -1,0 +1,66 @@
+# SPDX-License-Identifier: MIT
+"""The scikit-learn estimator: scikit-learn's own checks, clone/get_params, determinism,
+and learning a 1-D map from rewards (R^2 bounds measured over seeds 0-2: 0.955-0.971)."""
+import warnings
+
+import numpy as np
+import pytest
+
+sklearn = pytest.importorskip("sklearn")
+from sklearn.base import clone  # noqa: E402
+from sklearn.exceptions import SkipTestWarning  # noqa: E402
+from sklearn.utils.estimator_checks import check_estimator  # noqa: E402
+from xcsrr.estimators import XCSRRRegressor  # noqa: E402
+
+
+def test_passes_scikit_learns_estimator_checks():
+    with warnings.catch_warnings():
+        # Checks that need what is not installed (pandas, array-API) say so by a warning.
+        warnings.simplefilter("ignore", SkipTestWarning)
+        results = check_estimator(XCSRRRegressor(n_steps=2000, N=200, random_state=0),
+                                  on_fail=None)
+    failed = [(r["check_name"], repr(r["exception"])[:200]) for r in results
+              if r["status"] == "failed"]
+    assert not failed
+    assert sum(r["status"] == "passed" for r in results) >= 45
+
+
+def _sine(n, seed):
+    rng = np.random.default_rng(seed)
+    X = rng.uniform(size=(n, 1))
+    return X, 0.5 + 0.4 * np.sin(2 * np.pi * X[:, 0])
+
+
+def test_learns_a_sine_from_rewards():
+    X, y = _sine(500, 0)
+    Xt, yt = _sine(300, 1)
+    model = XCSRRRegressor(random_state=0).fit(X, y)
+    assert model.score(Xt, yt) > 0.93          # a constant predictor scores <= 0
+    assert model.predict(Xt).shape == (300,)
+
+
+def test_clone_params_and_determinism():
+    X, y = _sine(200, 2)
+    m = XCSRRRegressor(n_steps=3000, N=300, random_state=5, params={"beta": 0.2})
+    assert m.get_params() == {"n_steps": 3000, "N": 300, "params": {"beta": 0.2},
+                              "random_state": 5}
+    a = m.fit(X, y).predict(X[:20])
+    b = clone(m).fit(X, y).predict(X[:20])
+    assert np.array_equal(a, b)
+    assert m.agent_.params.beta == 0.2 and m.agent_.params.N == 300
+    m.set_params(n_steps=0)
+    with pytest.raises(ValueError, match="n_steps must be a positive integer"):
+        m.fit(X, y)
+
+
+def test_multi_output_and_partial_fit():
+    rng = np.random.default_rng(3)
+    X = rng.uniform(size=(300, 2))
+    Y = np.stack([X[:, 0], 1.0 - X[:, 1]], axis=1)
+    m = XCSRRRegressor(n_steps=2000, N=300, random_state=1).fit(X, Y)
+    assert m.predict(X).shape == (300, 2)
+    before = m.agent_.time
+    m.partial_fit(X, Y)
+    assert m.agent_.time == before + 2000
+    with pytest.raises(ValueError, match="outputs"):
+        m.partial_fit(X, Y[:, :1])
