@@ -194,6 +194,7 @@ def test_covering_cluster_mode_terminates_and_spreads():
                      cluster_threshold=0.05, max_cover=8, seed=4)
     ag.act([0.5])
     assert ag.stats()["covered"] <= 8
+    ag.reward(1.0, done=True)
     for _ in range(20):
         ag.act([0.5])
         ag.reward(1.0, done=True)

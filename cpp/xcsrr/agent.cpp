@@ -199,6 +199,34 @@ void Agent::reward(double r, bool done) {
   cur_gen_.clear();
 }
 
+void Agent::reward_truncated(double r, const double* next_x) {
+  if (!has_cur_) throw std::logic_error("reward() needs a preceding act(..., learn=True)");
+  if (!(std::fabs(r) <= kMaxReward))
+    throw std::invalid_argument("reward must be finite with |r| <= 1e100");
+  // The episode was cut (a time limit), not ended: the payoff bootstraps on the value of
+  // the state it was cut at, max PA there as a test step sees it (no covering, no draw).
+  const StepStats kept = last_;
+  double* x = x_.data();
+  for (int i = 0; i < d_; ++i) x[i] = std::min(in_b_(i, 1), std::max(in_b_(i, 0), next_x[i]));
+  match(x);
+  if (M_.empty()) nearest_match(x);
+  double mx = 0.0;
+  if (!M_.empty()) {
+    cluster();
+    build_prediction_array();
+    mx = *std::max_element(pa_.begin(), pa_.end());
+  }
+  last_ = kept;
+  pop_.filter_valid(cur_, cur_gen_);
+  credit(cur_, r + p_.gamma * mx, cur_applied_, cur_x_, cur_M_, cur_M_gen_);
+  has_prev_ = false;
+  prev_.clear();
+  prev_gen_.clear();
+  has_cur_ = false;
+  cur_.clear();
+  cur_gen_.clear();
+}
+
 void Agent::predict(const double* X, int n, double* out) {
   for (int i = 0; i < n; ++i) {
     const double* a = act(X + static_cast<std::size_t>(i) * d_, false, false);

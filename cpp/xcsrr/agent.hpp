@@ -56,6 +56,9 @@ class Agent {
   const double* act(const double* x, bool explore, bool learn);
   // Reward for the last learning act(); done ends the episode (single-step credit).
   void reward(double r, bool done);
+  // Reward for the last learning act() when a time limit cut the episode at next_x
+  // (n_inputs values): credited with r + gamma max PA(next_x), PA as a test step sees it.
+  void reward_truncated(double r, const double* next_x);
   // Batch exploit: n inputs (row-major) to n actions, learn=false semantics.
   void predict(const double* X, int n, double* out);
 

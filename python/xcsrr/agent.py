@@ -8,6 +8,7 @@ import os
 import secrets
 import stat
 import tempfile
+import warnings
 from typing import Any, Dict, Optional, Union
 
 import numpy as np
@@ -16,6 +17,10 @@ from . import _check, _core
 from .params import Params
 
 PathLike = Union[str, "os.PathLike[str]"]
+
+class CreditDroppedWarning(UserWarning):
+    """A learning act() replaced an action set that was never rewarded."""
+
 
 # Rewards are bounded so that predictions, errors and fitness stay finite (C++ kMaxReward).
 MAX_REWARD: float = _core.MAX_REWARD
@@ -109,24 +114,44 @@ class XCSRR:
         rules whose conditions lie nearest to ``x`` (distances scaled by the input ranges)
         stand in for the match set.
         """
-        return self._core.act(_vector(x, self.n_inputs, "x"), _check.flag(explore, "explore"),
-                              _check.flag(learn, "learn"))
+        x = _vector(x, self.n_inputs, "x")
+        explore, learn = _check.flag(explore, "explore"), _check.flag(learn, "learn")
+        if learn and getattr(self, "_pending", False):
+            warnings.warn("act(learn=True) again before reward(): the previous action set "
+                          "gets no credit", CreditDroppedWarning, stacklevel=2)
+        out = self._core.act(x, explore, learn)
+        if learn:
+            self._pending = True
+        return out
 
-    def reward(self, r: float, done: bool = False) -> None:
-        """Reward for the last learning ``act()``; ``done`` ends the episode.
+    def reward(self, r: float, done: bool = False, truncated: bool = False,
+               next_x: Any = None) -> None:
+        """Reward for the last learning ``act()``.
 
-        With ``gamma == 0`` or ``done`` the action set is credited with ``r`` at once;
-        otherwise it is credited with ``r + gamma * max(PA)`` when the next learning step's
-        prediction array is known.
+        ``done`` (Gymnasium's ``terminated``): the episode ended; the action set is
+        credited with ``r``. Otherwise, with ``gamma > 0``, it is credited with
+        ``r + gamma * max(PA)`` when the next learning step's prediction array is known.
+        ``truncated`` (a time limit cut the episode, which did not end): the credit
+        bootstraps on ``next_x``, the observation it was cut at:
+        ``r + gamma * max(PA(next_x))``, PA as a test step sees it. ``done`` wins when both
+        are set. With ``gamma == 0`` every reward is credited at once.
         """
         r = _check.real(r, "reward")
         if not abs(r) <= MAX_REWARD:
             raise ValueError(f"reward must be finite with |r| <= {MAX_REWARD:g} (got {r})")
         done = _check.flag(done, "done")
+        truncated = _check.flag(truncated, "truncated")
+        if truncated and not done and next_x is None:
+            raise ValueError("reward(truncated=True) needs next_x, the observation the "
+                             "episode was cut at")
         try:
-            self._core.reward(r, done)
+            if truncated and not done:
+                self._core.reward_truncated(r, _vector(next_x, self.n_inputs, "next_x"))
+            else:
+                self._core.reward(r, done)
         except RuntimeError as exc:
             raise RuntimeError(str(exc)) from None
+        self._pending = False
 
     def predict(self, X: Any) -> np.ndarray:
         """Exploit actions for a batch of inputs: (n, n_inputs) -> (n, n_actions)."""
@@ -171,13 +196,30 @@ class XCSRR:
         """Learning steps taken."""
         return int(self._core.time)
 
-    def population(self) -> Dict[str, np.ndarray]:
-        """One row per macro-classifier: ``lower``, ``upper`` (matched interval per input),
-        ``gene1``, ``gene2`` (raw condition genes), ``action`` (at the condition's centre),
-        ``slope`` (n, n_actions, n_inputs: d action / d input scaled to [0, 1], zero unless
-        ``action_model="linear"``), ``prediction``, ``error``,
-        ``fitness``, ``experience``, ``time_stamp``, ``set_size``, ``numerosity``, ``slot``."""
-        return self._core.population()
+    def population(self, flat: bool = False) -> Dict[str, np.ndarray]:
+        """One row per macro-classifier, in slot order: ``lower``, ``upper`` (matched
+        interval per input), ``gene1``, ``gene2`` (raw condition genes), ``action`` (at the
+        condition's centre), ``slope`` (n, n_actions, n_inputs: d action / d input scaled
+        to [0, 1], zero unless ``action_model="linear"``), ``prediction``, ``error``,
+        ``fitness``, ``experience``, ``time_stamp``, ``set_size``, ``numerosity``, ``slot``.
+
+        ``flat=True``: every column 1-D (``lower_0``, ..., ``action_0``, ...,
+        ``slope_0_0``, ... for action k along input i as ``slope_k_i``), ready for
+        ``pandas.DataFrame(agent.population(flat=True))``.
+        """
+        pop = self._core.population()
+        if not _check.flag(flat, "flat"):
+            return pop
+        out: Dict[str, np.ndarray] = {}
+        for key, arr in pop.items():
+            if arr.ndim == 1:
+                out[key] = arr
+            elif arr.ndim == 2:
+                out.update({f"{key}_{j}": arr[:, j] for j in range(arr.shape[1])})
+            else:
+                out.update({f"{key}_{k}_{i}": arr[:, k, i] for k in range(arr.shape[1])
+                            for i in range(arr.shape[2])})
+        return out
 
     def insert(self, gene1: Any, gene2: Any, action: Any, prediction: Optional[float] = None,
                error: Optional[float] = None, fitness: Optional[float] = None,
@@ -228,10 +270,17 @@ class XCSRR:
                      mean_generality=float(w @ width.mean(axis=1)))
         return s
 
-    def rules(self, format: str = "text", top: Optional[int] = None) -> str:
-        """The population as a rule table, strongest first (``format="text"`` or ``"json"``)."""
-        if format not in ("text", "json"):
-            raise ValueError("format must be 'text' or 'json'")
+    def rules(self, format: str = "text", top: Optional[int] = None) -> Any:
+        """The population as rules, strongest first: ordered by fitness x numerosity (ties
+        by slot). ``format="text"``: a table with a header line; ``"records"``: a list of
+        dicts (JSON-ready data: condition as [low, high] per input, action, prediction,
+        error, fitness, experience, numerosity); ``"json"``: those records as a JSON
+        string. ``top``: the first ``top`` rules only."""
+        if format not in ("text", "json", "records"):
+            raise ValueError("format must be 'text', 'records' or 'json'")
+        if top is not None and (isinstance(top, bool) or not isinstance(top, (int, np.integer))
+                                or top < 0):
+            raise ValueError("top must be a non-negative integer or None")
         pop = self.population()
         order = np.argsort(-(pop["fitness"] * pop["numerosity"]), kind="stable")
         if top is not None:
@@ -243,9 +292,13 @@ class XCSRR:
             "fitness": float(pop["fitness"][i]), "experience": float(pop["experience"][i]),
             "numerosity": int(pop["numerosity"][i]),
         } for i in order]
+        if format == "records":
+            return rows
         if format == "json":
             return json.dumps(rows, indent=1)
-        lines = []
+        lines = [f"# {len(rows)} of {len(pop['slot'])} macro-classifiers "
+                 f"({int(pop['numerosity'].sum())} micro), strongest first "
+                 "(fitness x numerosity)"]
         for r in rows:
             cond = " AND ".join(f"x{j} in [{a:.4g}, {b:.4g}]"
                                 for j, (a, b) in enumerate(r["condition"]))
