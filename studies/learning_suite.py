@@ -71,23 +71,20 @@ def _match_summary(agent, X):
     m = c = 0.0
     for x in X:
         agent.act(x, explore=False, learn=False)
-        st = agent.stats()
+        st = agent.step_stats()
         m += st["match_size"]
         c += st["clusters"]
     return m / len(X), c / len(X)
 
 
 class _GACount:
-    """GA runs of the last steps from the public ``stats()``; the time it takes (a copy of
-    the population) is kept out of the step timings."""
+    """GA runs of the last steps, from the public ``step_stats()``."""
 
     def __init__(self):
         self.runs, self.seconds = 0, 0.0
 
     def add(self, agent):
-        t = time.perf_counter()
-        self.runs += agent.stats()["ga_runs"]
-        self.seconds += time.perf_counter() - t
+        self.runs += agent.step_stats()["ga_runs"]
 
 
 def run_map(name: str, seed: int, params: xcsrr.Params, quick: bool,

@@ -253,6 +253,12 @@ class XCSRR:
         """The deletion vote of every macro-classifier, in ``population()`` order."""
         return np.array([self._core.deletion_vote(int(s)) for s in self.population()["slot"]])
 
+    def step_stats(self) -> Dict[str, Any]:
+        """The last step alone, cheaply: ``match_size``, ``match_numerosity``,
+        ``clusters``, ``action_set_size``, ``covered``, ``ga_runs`` and ``deleted`` (since
+        the last act), ``fallback``, ``threshold``."""
+        return dict(self._core.last_stats())
+
     def stats(self) -> Dict[str, Any]:
         """Last step (|[M]|, clusters, |[A]|, covering) and population summaries."""
         s = dict(self._core.last_stats())
