@@ -1,14 +1,16 @@
 // SPDX-License-Identifier: MIT
-#include "xcsrr/agent.hpp"
-
 #include <nanobind/eigen/dense.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/map.h>
 #include <nanobind/stl/string.h>
 
 #include <cstring>
+#include <initializer_list>
+#include <vector>
 
+#include "agent_lock.hpp"
 #include "bindings.hpp"
+#include "ndarray.hpp"
 #include "params_convert.hpp"
 
 namespace nb = nanobind;
@@ -20,117 +22,131 @@ namespace {
 using Vec = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 using Mat = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
 
-template <class T>
-nb::ndarray<nb::numpy, T> owned(std::vector<std::size_t> shape) {
-  std::size_t n = 1;
-  for (auto s : shape) n *= s;
-  T* data = new T[n > 0 ? n : 1]();
-  nb::capsule owner(data, [](void* p) noexcept { delete[] static_cast<T*>(p); });
-  return nb::ndarray<nb::numpy, T>(data, shape.size(), shape.data(), owner);
-}
-
 void need(bool ok, const char* msg) {
   if (!ok) throw nb::value_error(msg);
 }
 
-nb::dict population(const Agent& a) {
-  const std::size_t n = a.macro_size(), d = a.n_inputs(), na = a.n_actions();
-  auto lower = owned<double>({n, d}), upper = owned<double>({n, d});
-  auto g1 = owned<double>({n, d}), g2 = owned<double>({n, d});
-  auto action = owned<double>({n, na});
-  auto slope = owned<double>({n, na, d});
-  auto pred = owned<double>({n}), err = owned<double>({n}), fit = owned<double>({n});
-  auto exp = owned<double>({n}), ts = owned<double>({n}), as = owned<double>({n});
-  auto num = owned<std::int64_t>({n}), slot = owned<std::int64_t>({n});
-  std::size_t r = 0;
-  for (int s = 0; s < a.capacity(); ++s) {
-    if (!a.alive(s)) continue;
-    for (std::size_t i = 0; i < d; ++i) {
-      lower.data()[r * d + i] = a.lower(s, i);
-      upper.data()[r * d + i] = a.upper(s, i);
-      g1.data()[r * d + i] = a.g1(s, i);
-      g2.data()[r * d + i] = a.g2(s, i);
+// A NumPy array over v; an empty v still gets a buffer (NumPy wants a valid pointer).
+template <class T>
+Out<T> column(std::vector<T>&& v, std::initializer_list<std::size_t> shape) {
+  if (v.capacity() == 0) v.reserve(1);
+  return to_numpy(std::move(v), shape);
+}
+
+// The population's columns, read with the agent locked (C++ only), then handed to NumPy.
+nb::dict population(const BoundAgent& a) {
+  std::size_t n = 0, d = 0, na = 0;
+  std::vector<double> lower, upper, g1, g2, action, slope, pred, err, fit, exp, ts, as;
+  std::vector<std::int64_t> num, slot;
+  locked(a, [&] {
+    n = a.macro_size(), d = a.n_inputs(), na = a.n_actions();
+    for (auto* v : {&lower, &upper, &g1, &g2}) v->resize(n * d);
+    action.resize(n * na);
+    slope.resize(n * na * d);
+    for (auto* v : {&pred, &err, &fit, &exp, &ts, &as}) v->resize(n);
+    num.resize(n);
+    slot.resize(n);
+    std::size_t r = 0;
+    for (int s = 0; s < a.capacity(); ++s) {
+      if (!a.alive(s)) continue;
+      for (std::size_t i = 0; i < d; ++i) {
+        lower[r * d + i] = a.lower(s, i);
+        upper[r * d + i] = a.upper(s, i);
+        g1[r * d + i] = a.g1(s, i);
+        g2[r * d + i] = a.g2(s, i);
+      }
+      for (std::size_t k = 0; k < na; ++k) {
+        action[r * na + k] = a.action(s, k);
+        for (std::size_t i = 0; i < d; ++i) slope[(r * na + k) * d + i] = a.slope(s, k, i);
+      }
+      pred[r] = a.prediction(s);
+      err[r] = a.error(s);
+      fit[r] = a.fitness(s);
+      exp[r] = a.experience(s);
+      ts[r] = a.time_stamp(s);
+      as[r] = a.set_size(s);
+      num[r] = a.numerosity(s);
+      slot[r] = s;
+      ++r;
     }
-    for (std::size_t k = 0; k < na; ++k) {
-      action.data()[r * na + k] = a.action(s, k);
-      for (std::size_t i = 0; i < d; ++i) slope.data()[(r * na + k) * d + i] = a.slope(s, k, i);
-    }
-    pred.data()[r] = a.prediction(s);
-    err.data()[r] = a.error(s);
-    fit.data()[r] = a.fitness(s);
-    exp.data()[r] = a.experience(s);
-    ts.data()[r] = a.time_stamp(s);
-    as.data()[r] = a.set_size(s);
-    num.data()[r] = a.numerosity(s);
-    slot.data()[r] = s;
-    ++r;
-  }
+  });
   nb::dict out;
-  out["lower"] = lower;
-  out["upper"] = upper;
-  out["gene1"] = g1;
-  out["gene2"] = g2;
-  out["action"] = action;
-  out["slope"] = slope;
-  out["prediction"] = pred;
-  out["error"] = err;
-  out["fitness"] = fit;
-  out["experience"] = exp;
-  out["time_stamp"] = ts;
-  out["set_size"] = as;
-  out["numerosity"] = num;
-  out["slot"] = slot;
+  out["lower"] = column(std::move(lower), {n, d});
+  out["upper"] = column(std::move(upper), {n, d});
+  out["gene1"] = column(std::move(g1), {n, d});
+  out["gene2"] = column(std::move(g2), {n, d});
+  out["action"] = column(std::move(action), {n, na});
+  out["slope"] = column(std::move(slope), {n, na, d});
+  out["prediction"] = column(std::move(pred), {n});
+  out["error"] = column(std::move(err), {n});
+  out["fitness"] = column(std::move(fit), {n});
+  out["experience"] = column(std::move(exp), {n});
+  out["time_stamp"] = column(std::move(ts), {n});
+  out["set_size"] = column(std::move(as), {n});
+  out["numerosity"] = column(std::move(num), {n});
+  out["slot"] = column(std::move(slot), {n});
   return out;
 }
 
 }  // namespace
 
 void bind_agent(nb::module_& m) {
-  nb::class_<Agent>(m, "Agent")
+  // Every method that touches the agent's state holds its lock (agent_lock.hpp); the
+  // shape, seed, parameters and bounds are fixed at construction and read unlocked.
+  nb::class_<BoundAgent>(m, "Agent")
       .def(
           "__init__",
-          [](Agent* self, const std::map<std::string, double>& params,
+          [](BoundAgent* self, const std::map<std::string, double>& params,
              const Eigen::MatrixX2d& input_bounds, const Eigen::MatrixX2d& action_bounds,
              std::uint64_t seed) {
-            new (self) Agent(params_from_map(params), input_bounds, action_bounds, seed);
+            new (self) BoundAgent(params_from_map(params), input_bounds, action_bounds, seed);
           },
           nb::arg("params"), nb::arg("input_bounds"), nb::arg("action_bounds"), nb::arg("seed"))
-      .def_prop_ro("n_inputs", &Agent::n_inputs)
-      .def_prop_ro("n_actions", &Agent::n_actions)
-      .def_prop_ro("time", &Agent::time)
-      .def_prop_ro("seed", &Agent::seed)
-      .def_prop_ro("macro_size", &Agent::macro_size)
-      .def_prop_ro("micro_size", &Agent::micro_size)
-      .def_prop_ro("input_bounds", &Agent::input_bounds)
-      .def_prop_ro("action_bounds", &Agent::action_bounds)
-      .def("params", [](const Agent& a) { return params_to_map(a.params()); })
+      .def_prop_ro("n_inputs", [](const BoundAgent& a) { return a.n_inputs(); })
+      .def_prop_ro("n_actions", [](const BoundAgent& a) { return a.n_actions(); })
+      .def_prop_ro("time", [](const BoundAgent& a) { return locked(a, [&] { return a.time(); }); })
+      .def_prop_ro("seed", [](const BoundAgent& a) { return a.seed(); })
+      .def_prop_ro("macro_size",
+                   [](const BoundAgent& a) { return locked(a, [&] { return a.macro_size(); }); })
+      .def_prop_ro("micro_size",
+                   [](const BoundAgent& a) { return locked(a, [&] { return a.micro_size(); }); })
+      .def_prop_ro("input_bounds",
+                   [](const BoundAgent& a) -> const Eigen::MatrixX2d& { return a.input_bounds(); })
+      .def_prop_ro("action_bounds",
+                   [](const BoundAgent& a) -> const Eigen::MatrixX2d& { return a.action_bounds(); })
+      .def("params", [](const BoundAgent& a) { return params_to_map(a.params()); })
       .def(
           "act",
-          [](Agent& a, Vec x, bool explore, bool learn) {
+          [](BoundAgent& a, Vec x, bool explore, bool learn) {
             need(x.shape(0) == static_cast<std::size_t>(a.n_inputs()), "x has the wrong length");
             auto out = owned<double>({static_cast<std::size_t>(a.n_actions())});
-            const double* r = a.act(x.data(), explore, learn);
-            std::memcpy(out.data(), r, sizeof(double) * a.n_actions());
+            locked(a, [&] {
+              const double* r = a.act(x.data(), explore, learn);
+              std::memcpy(out.data(), r, sizeof(double) * a.n_actions());
+            });
             return out;
           },
           nb::arg("x"), nb::arg("explore"), nb::arg("learn"))
-      .def("reward", &Agent::reward, nb::arg("r"), nb::arg("done"))
+      .def(
+          "reward",
+          [](BoundAgent& a, double r, bool done) { locked(a, [&] { a.reward(r, done); }); },
+          nb::arg("r"), nb::arg("done"))
       .def(
           "predict",
-          [](Agent& a, Mat X) {
+          [](BoundAgent& a, Mat X) {
             need(X.shape(1) == static_cast<std::size_t>(a.n_inputs()), "X has the wrong width");
             const std::size_t n = X.shape(0);
             auto out = owned<double>({n, static_cast<std::size_t>(a.n_actions())});
             {
-              nb::gil_scoped_release release;
+              ReleasedLock lock(a);
               a.predict(X.data(), static_cast<int>(n), out.data());
             }
             return out;
           },
           nb::arg("X"))
       .def("last_stats",
-           [](const Agent& a) {
-             const StepStats& s = a.last_stats();
+           [](const BoundAgent& a) {
+             const StepStats s = locked(a, [&] { return a.last_stats(); });
              nb::dict d;
              d["match_size"] = s.match_size;
              d["match_numerosity"] = s.match_numerosity;
@@ -146,36 +162,44 @@ void bind_agent(nb::module_& m) {
       .def("population", &population)
       .def(
           "insert",
-          [](Agent& a, Vec g1, Vec g2, Vec action, double p, double e, double f, double exp,
+          [](BoundAgent& a, Vec g1, Vec g2, Vec action, double p, double e, double f, double exp,
              double ts, double as, int n) {
             need(g1.shape(0) == static_cast<std::size_t>(a.n_inputs()) &&
                      g2.shape(0) == static_cast<std::size_t>(a.n_inputs()),
                  "condition genes have the wrong length");
             need(action.shape(0) == static_cast<std::size_t>(a.n_actions()),
                  "action has the wrong length");
-            return a.insert(g1.data(), g2.data(), action.data(), p, e, f, exp, ts, as, n);
+            return locked(a, [&] {
+              return a.insert(g1.data(), g2.data(), action.data(), p, e, f, exp, ts, as, n);
+            });
           },
           nb::arg("gene1"), nb::arg("gene2"), nb::arg("action"), nb::arg("prediction"),
           nb::arg("error"), nb::arg("fitness"), nb::arg("experience"), nb::arg("time_stamp"),
           nb::arg("set_size"), nb::arg("numerosity"))
-      .def("clear", &Agent::clear)
+      .def("clear", [](BoundAgent& a) { locked(a, [&] { a.clear(); }); })
       .def(
           "deletion_vote",
-          [](const Agent& a, int slot) {
-            need(slot >= 0 && slot < a.capacity() && a.alive(slot), "no classifier in that slot");
-            return a.deletion_vote(slot);
+          [](const BoundAgent& a, int slot) {
+            return locked(a, [&] {
+              need(slot >= 0 && slot < a.capacity() && a.alive(slot), "no classifier in that slot");
+              return a.deletion_vote(slot);
+            });
           },
           nb::arg("slot"))
       .def("serialize",
-           [](const Agent& a) {
-             const std::string s = a.serialize();
+           [](const BoundAgent& a) {
+             const std::string s = locked(a, [&] { return a.serialize(); });
              return nb::bytes(s.data(), s.size());
            })
       .def_static(
           "deserialize",
-          [](nb::bytes b) { return Agent::deserialize(std::string(b.c_str(), b.size())); },
+          [](nb::bytes b) {
+            return new BoundAgent(Agent::deserialize(std::string(b.c_str(), b.size())));
+          },
           nb::arg("data"))
-      .def("copy", [](const Agent& a) { return Agent(a); });
+      .def("copy", [](const BoundAgent& a) {
+        return locked(a, [&] { return new BoundAgent(static_cast<const Agent&>(a)); });
+      });
   m.attr("MAX_REWARD") = kMaxReward;
 }
 

@@ -65,10 +65,7 @@ BallScrew::BallScrew(const BallScrewParams& p, std::uint64_t seed) : p_(p) {
 
 BallScrew::~BallScrew() { destroy(); }
 
-void BallScrew::destroy() {
-  if (world_) dWorldDestroy(world_);
-  world_ = nullptr;
-}
+void BallScrew::destroy() { destroy_world(world_, threading_); }
 
 double BallScrew::ratio() const { return kTwoPi / p_.lead; }
 double BallScrew::reflected_mass() const { return p_.rotor_inertia * ratio() * ratio(); }
@@ -77,7 +74,7 @@ double BallScrew::no_load_speed() const { return p_.voltage / p_.emf_constant / 
 void BallScrew::build() {
   ensure_ode();
   destroy();
-  world_ = dWorldCreate();
+  world_ = create_world(threading_);
   dWorldSetGravity(world_, 0, -p_.gravity, 0);
   dMass m;
   frame_ = dBodyCreate(world_);

@@ -75,6 +75,7 @@ class BallScrew final : public Plant {
   Disturbance dist_x_;
   double i_ = 0.0, v_ = 0.0;
   dWorldID world_ = nullptr;
+  dThreadingImplementationID threading_ = nullptr;  // the world's own (ode_init.hpp)
   dBodyID frame_ = nullptr, carriage_ = nullptr;
   dJointID sensor_ = nullptr, slider_ = nullptr;
   dJointFeedback fb_{}, sfb_{};

@@ -59,10 +59,7 @@ Torso::Torso(const TorsoParams& p, std::uint64_t seed) : p_(p) {
 
 Torso::~Torso() { destroy(); }
 
-void Torso::destroy() {
-  if (world_) dWorldDestroy(world_);
-  world_ = nullptr;
-}
+void Torso::destroy() { destroy_world(world_, threading_); }
 
 double Torso::moment_ref() const {
   return p_.moment_ref > 0.0 ? p_.moment_ref
@@ -72,7 +69,7 @@ double Torso::moment_ref() const {
 void Torso::build() {
   ensure_ode();
   destroy();
-  world_ = dWorldCreate();
+  world_ = create_world(threading_);
   dWorldSetGravity(world_, 0, -p_.gravity, 0);
   if (p_.iterations > 0) dWorldSetQuickStepNumIterations(world_, p_.iterations);
   // Bodies: point-like masses with small box inertias.

@@ -87,6 +87,7 @@ class Torso final : public Plant {
   double target_[4] = {0, 0, 0, 0};
   Disturbance dx_, dz_;
   dWorldID world_ = nullptr;
+  dThreadingImplementationID threading_ = nullptr;  // the world's own (ode_init.hpp)
   dBodyID base_ = nullptr, column_ = nullptr, mass_[3] = {nullptr, nullptr, nullptr};
   dJointID hip_ = nullptr, yaw_ = nullptr, slider_[3] = {nullptr, nullptr, nullptr};
   dJointFeedback fb_{};

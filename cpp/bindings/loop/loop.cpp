@@ -4,6 +4,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include "bindings/agent_lock.hpp"
 #include "bindings/bindings.hpp"
 #include "bindings/ndarray.hpp"
 #include "xcsrr/agent.hpp"
@@ -39,7 +40,7 @@ void check_steps(int steps) {
 void bind_loop(nb::module_& m) {
   m.def(
       "run_agent",
-      [](Agent& agent, sim::Plant& plant, int steps, bool learn, bool explore, int episode,
+      [](BoundAgent& agent, sim::Plant& plant, int steps, bool learn, bool explore, int episode,
          double smooth, std::vector<double> u0, int decision) {
         check_steps(steps);
         loop::LoopOptions o;
@@ -49,7 +50,7 @@ void bind_loop(nb::module_& m) {
         o.decision = decision;
         loop::Trace t;
         {
-          nb::gil_scoped_release release;
+          ReleasedLock lock(agent);  // the GIL released, the agent locked
           t = loop::run_agent(agent, plant, steps, o);
         }
         return trace_dict(std::move(t));
