@@ -191,7 +191,7 @@ def test_separate_plants_in_four_threads_step_bit_for_bit(kind):
         kind = {kind!r}
         make = (lambda s: sim.Torso(seed=s)) if kind == "torso" else (
             lambda s: sim.BallScrew(seed=s))
-        steps = 200 if kind == "torso" else 300
+        steps = 200 if kind == "torso" else 1000
         rng = np.random.default_rng(3)
         actions = [np.clip(rng.normal(size=(steps, make(0).n_act)), -1, 1) for _ in range(4)]
         def agent_run(i):

@@ -66,6 +66,14 @@ class XCSRR:
     set, covers, clusters the matched actions, builds the prediction array (Eq. 1),
     selects a cluster (roulette when exploring, argmax otherwise) and returns the
     numerosity-weighted mean action of that cluster (Eq. 2).
+
+    Threads: ``predict`` and ``xcsrr.loop.run_agent`` release the GIL while they work.
+    Each agent has a lock that every method (``act``, ``reward``, ``predict``,
+    ``insert``, ``population``, ``to_bytes``, ``copy``, ...) holds while it reads or
+    writes the agent, so calls on one agent from several threads are serialised: each
+    call is atomic and the outcome is that of some serial order of the calls (an
+    ``act``/``reward`` pair is two calls; keep a pair in one thread). Different agents
+    run in parallel.
     """
 
     def __init__(self, input_bounds: Any, action_bounds: Any,
@@ -129,7 +137,9 @@ class XCSRR:
             raise RuntimeError(str(exc)) from None
 
     def predict(self, X: Any) -> np.ndarray:
-        """Exploit actions for a batch of inputs: (n, n_inputs) -> (n, n_actions)."""
+        """Exploit actions for a batch of inputs: (n, n_inputs) -> (n, n_actions).
+
+        Runs with the GIL released and the agent locked (see the class notes)."""
         arr = _check.numeric_array(X, "X")
         if arr.ndim == 1 and self.n_inputs == 1:
             arr = arr[:, None]

@@ -2,7 +2,12 @@
 """The control loop's Python face (the C++ part ``cpp/loop``): an agent, a fixed action
 sequence or a linear state feedback stepped together with a plant in C++, with the GIL
 released. Every function returns the per-step trace: obs, action (as applied), reward,
-hip_force, hip_torque, disturbance, q, qd."""
+hip_force, hip_torque, disturbance, q, qd.
+
+Threads: ``run_agent`` holds the agent's lock for the whole run (other calls on that
+agent wait; other agents run on). Different plants step in parallel in different
+threads, each exactly as alone; one plant is not locked, so step it from one thread at
+a time."""
 
 from __future__ import annotations
 
