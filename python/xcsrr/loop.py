@@ -6,8 +6,10 @@ hip_force, hip_torque, disturbance, q, qd.
 
 Threads: ``run_agent`` holds the agent's lock for the whole run (other calls on that
 agent wait; other agents run on). Different plants step in parallel in different
-threads, each exactly as alone; one plant is not locked, so step it from one thread at
-a time."""
+threads, each exactly as alone (with the default exact solver: a Torso with
+``iterations > 0`` uses ODE's QuickStep, whose constraint reordering draws from ODE's
+process-wide random state, so its runs depend on what stepped before, even in one
+thread); one plant is not locked, so step it from one thread at a time."""
 
 from __future__ import annotations
 
