@@ -133,10 +133,10 @@ void bind_agent(nb::module_& m) {
           nb::arg("r"), nb::arg("done"))
       .def(
           "reward_truncated",
-          [](Agent& a, double r, Vec next_x) {
+          [](BoundAgent& a, double r, Vec next_x) {
             need(next_x.shape(0) == static_cast<std::size_t>(a.n_inputs()),
                  "next_x has the wrong length");
-            a.reward_truncated(r, next_x.data());
+            locked(a, [&] { a.reward_truncated(r, next_x.data()); });
           },
           nb::arg("r"), nb::arg("next_x"))
       .def(
