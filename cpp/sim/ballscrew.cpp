@@ -16,41 +16,37 @@ constexpr double kTwoPi = 6.283185307179586;
 
 double clampd(double v, double lo, double hi) { return std::min(hi, std::max(lo, v)); }
 
-void check_params(const BallScrewParams& p) {
-  const double pos[] = {p.dt,
-                        p.gravity,
-                        p.carriage_mass,
-                        p.frame_mass,
-                        p.stroke,
-                        p.voltage,
-                        p.resistance,
-                        p.inductance,
-                        p.torque_constant,
-                        p.emf_constant,
-                        p.rotor_inertia,
-                        p.lead,
-                        p.efficiency,
-                        p.reward_scale,
-                        p.force_ref,
-                        p.disturbance.hold};
-  for (double v : pos) {
-    if (!(v > 0.0) || !std::isfinite(v))
-      throw std::invalid_argument("ball-screw parameter must be > 0");
-  }
-  const double nonneg[] = {p.carriage_height, p.coulomb, p.viscous, p.disturbance.max,
-                           p.disturbance.smooth};
-  for (double v : nonneg) {
-    if (!(v >= 0.0) || !std::isfinite(v))
-      throw std::invalid_argument("ball-screw parameter must be >= 0");
-  }
-  if (!std::isfinite(p.disturbance.scale) || !std::isfinite(p.disturbance.f_lo) ||
-      !std::isfinite(p.disturbance.f_hi) || !(p.disturbance.f_lo > 0) ||
-      p.disturbance.f_hi < p.disturbance.f_lo)
-    throw std::invalid_argument("ball-screw disturbance parameters invalid");
-  if (p.substeps < 1 || p.substeps > 1000) throw std::invalid_argument("substeps out of [1, 1000]");
-}
-
 }  // namespace
+
+void check_params(const BallScrewParams& p) {
+  const char* w = "ball-screw";
+  check_range(w, "dt", p.dt, 1e-5, 1.0);
+  check_range(w, "substeps", p.substeps, 1, 1000);
+  check_range(w, "gravity", p.gravity, 1e-3, 1e3);
+  const struct {
+    const char* name;
+    double v, lo, hi;
+  } fields[] = {
+      {"carriage_mass", p.carriage_mass, 1e-3, 1e4},
+      {"frame_mass", p.frame_mass, 1e-3, 1e4},
+      {"carriage_height", p.carriage_height, 0, 100},
+      {"stroke", p.stroke, 1e-4, 10},
+      {"voltage", p.voltage, 1e-3, 1e4},
+      {"resistance", p.resistance, 1e-6, 1e6},
+      {"inductance", p.inductance, 1e-9, 1e3},
+      {"torque_constant", p.torque_constant, 1e-6, 1e3},
+      {"emf_constant", p.emf_constant, 1e-6, 1e3},
+      {"rotor_inertia", p.rotor_inertia, 1e-12, 1e3},
+      {"lead", p.lead, 1e-6, 10},
+      {"efficiency", p.efficiency, 1e-3, 1},
+      {"coulomb", p.coulomb, 0, 1e6},
+      {"viscous", p.viscous, 0, 1e6},
+      {"reward_scale", p.reward_scale, 1e-6, 1e6},
+      {"force_ref", p.force_ref, 1e-6, 1e9},
+  };
+  for (const auto& f : fields) check_range(w, f.name, f.v, f.lo, f.hi);
+  check_disturbance(p.disturbance, "ball-screw parameter disturbance.");
+}
 
 BallScrew::BallScrew(const BallScrewParams& p, std::uint64_t seed) : p_(p) {
   check_params(p_);

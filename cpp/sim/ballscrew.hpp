@@ -33,6 +33,11 @@ struct BallScrewParams {
   double reward_scale = 10.0, force_ref = 10.0;
 };
 
+// Throws std::invalid_argument naming the first field of p outside its range (the ranges
+// are in the .cpp: positive masses, lengths and gains, dt in [1e-5, 1] s, every value
+// finite and bounded; the disturbance as check_disturbance).
+void check_params(const BallScrewParams& p);
+
 // One-axis rig: a frame on a force sensor (fixed joint with feedback) carrying a
 // carriage on a slider, driven through a ball screw by a DC motor whose voltage is the
 // action. Joint 0: carriage position (m). Observation: total sensor force along X (N),

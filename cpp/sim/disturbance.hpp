@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 #include <cstdint>
+#include <string>
 
 #include "common/rng.hpp"
 
@@ -15,6 +16,9 @@ namespace xcsrr::sim {
 //   f uniform in [f_lo, f_hi] Hz and a random sign s, separated by rests (F = 0) of
 //   exponential length with mean `hold` seconds; a mass m cancels one exactly by moving
 //   at most A / (m w^2) from where it started and ending at rest there.
+// Ranges (check_disturbance): mode 0 or 1; max in [0, 1e6] N; hold in [1e-3, 1e12] s;
+// smooth in [0, 1e6] s; f_lo in [1e-3, 1e3] Hz; f_hi in [f_lo, 1e3] Hz; scale in
+// [-1e6, 1e6]. All must be finite.
 struct DisturbanceParams {
   enum Mode { Steps = 0, Cycles = 1 };
   int mode = Steps;
@@ -27,14 +31,23 @@ struct DisturbanceParams {
   double scale = 1.0;  // multiplies the output (0 disables the disturbance)
 };
 
+// Throws std::invalid_argument naming the first field of p outside its range (the name
+// is prefixed by `prefix`, e.g. "disturbance.").
+void check_disturbance(const DisturbanceParams& p, const std::string& prefix = "");
+
 // One seeded disturbance stream, advanced in steps of dt.
 class Disturbance {
  public:
   Disturbance() = default;
   Disturbance(const DisturbanceParams& p, std::uint64_t seed) { reset(p, seed); }
+  // Throws std::invalid_argument (check_disturbance) for parameters out of range.
   void reset(const DisturbanceParams& p, std::uint64_t seed);
-  // Value over the next interval of length dt, then advances the time by dt.
+  // Value over the next interval of length dt, then advances the time by dt. Throws
+  // std::invalid_argument unless dt is finite and in (0, 1e6] s. Runs in bounded time:
+  // at most kMaxRedraws level changes per call, after which the next change is drawn
+  // from the current time.
   double next(double dt);
+  static constexpr int kMaxRedraws = 1 << 16;
   double value() const { return out_; }
 
  private:

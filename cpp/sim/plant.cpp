@@ -2,7 +2,9 @@
 #include "sim/plant.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace xcsrr::sim {
 
@@ -10,6 +12,13 @@ void check_finite(const double* v, int n, const char* what) {
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(v[i])) throw std::invalid_argument(std::string(what) + " is not finite");
   }
+}
+
+void check_range(const char* what, const char* name, double v, double lo, double hi) {
+  if (std::isfinite(v) && v >= lo && v <= hi) return;
+  std::ostringstream m;
+  m << what << " parameter " << name << " must be in [" << lo << ", " << hi << "], got " << v;
+  throw std::invalid_argument(m.str());
 }
 
 double step_into(Plant& p, const double* action, double* out) {

@@ -62,6 +62,10 @@ class Plant {
 // Throws std::invalid_argument unless all n values are finite.
 void check_finite(const double* v, int n, const char* what);
 
+// Throws std::invalid_argument "<what> parameter <name> must be in [lo, hi], got v"
+// unless v is finite and in [lo, hi].
+void check_range(const char* what, const char* name, double v, double lo, double hi);
+
 // Values a step record holds after the observation: hip force (3), hip torque (3) and
 // disturbance (3) of the step.
 inline constexpr int kStepInfoSize = 9;

@@ -40,6 +40,11 @@ struct TorsoParams {
   bool weld_idle = true;
 };
 
+// Throws std::invalid_argument naming the first field of p outside its range (the ranges
+// are in the .cpp: positive masses, lengths and gains, dt in [1e-5, 1] s, every value
+// finite and bounded; the disturbance as check_disturbance).
+void check_params(const TorsoParams& p);
+
 // The ROBIAN-like torso: a trunk frame fixed to the world through the 6-axis hip sensor
 // (a fixed joint with feedback), a column rotating about Y on it, and three prismatic
 // joints on the column carrying masses along X, Y and Z.

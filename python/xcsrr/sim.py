@@ -41,6 +41,7 @@ def _fill(p: Any, kw: Dict[str, Any], what: str) -> Any:
         if k == "disturbance":
             v = v if isinstance(v, DisturbanceParams) else disturbance_params(**dict(v))
         setattr(p, k, v)
+    p.check()  # ValueError naming the first field out of its range
     return p
 
 

@@ -48,7 +48,13 @@ void bind_plants(nb::module_& m) {
       .def_rw("symmetric", &sim::DisturbanceParams::symmetric)
       .def_rw("f_lo", &sim::DisturbanceParams::f_lo)
       .def_rw("f_hi", &sim::DisturbanceParams::f_hi)
-      .def_rw("scale", &sim::DisturbanceParams::scale);
+      .def_rw("scale", &sim::DisturbanceParams::scale)
+      .def(
+          "check",
+          [](const sim::DisturbanceParams& p) {
+            sim::check_disturbance(p, "disturbance parameter ");
+          },
+          "Raise ValueError naming the first field out of its range.");
 
   nb::class_<sim::Disturbance>(m, "Disturbance", "A seeded disturbance stream.")
       .def(nb::init<const sim::DisturbanceParams&, std::uint64_t>(), "params"_a, "seed"_a)
@@ -99,7 +105,10 @@ void bind_plants(nb::module_& m) {
       .def_rw("reward_scale", &sim::TorsoParams::reward_scale)
       .def_rw("moment_ref", &sim::TorsoParams::moment_ref)
       .def_rw("force_ref", &sim::TorsoParams::force_ref)
-      .def_rw("force_weight", &sim::TorsoParams::force_weight);
+      .def_rw("force_weight", &sim::TorsoParams::force_weight)
+      .def(
+          "check", [](const sim::TorsoParams& p) { sim::check_params(p); },
+          "Raise ValueError naming the first field out of its range.");
 
   nb::class_<sim::BallScrewParams> bp(m, "BallScrewParams",
                                       "Parameters of the ball-screw rig (docs/physics.md).");
@@ -123,7 +132,10 @@ void bind_plants(nb::module_& m) {
       .def_rw("viscous", &sim::BallScrewParams::viscous)
       .def_rw("disturbance", &sim::BallScrewParams::disturbance)
       .def_rw("reward_scale", &sim::BallScrewParams::reward_scale)
-      .def_rw("force_ref", &sim::BallScrewParams::force_ref);
+      .def_rw("force_ref", &sim::BallScrewParams::force_ref)
+      .def(
+          "check", [](const sim::BallScrewParams& p) { sim::check_params(p); },
+          "Raise ValueError naming the first field out of its range.");
 
   nb::class_<Plant>(m, "Plant", "A simulated plant at a fixed control step (Y vertical).")
       .def("reset", &Plant::reset, "seed"_a,
