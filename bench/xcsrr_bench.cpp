@@ -8,6 +8,7 @@
 // DIM values, as numpy's tofile writes them) and prints one JSON object.
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -42,6 +43,32 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
+
+// Prints "xcsrr_bench: <message>" on one line and exits with status 2.
+[[noreturn]] void fail(const std::string& message) {
+  std::fprintf(stderr, "xcsrr_bench: %s\n", message.c_str());
+  std::exit(2);
+}
+
+// The whole decimal integer s in [lo, hi], else fail() naming what.
+int arg_int(const char* s, const char* what, long lo, long hi) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(s, &end, 10);
+  if (!*s || *end || errno == ERANGE || v < lo || v > hi)
+    fail(std::string(what) + " needs an integer in [" + std::to_string(lo) + ", " +
+         std::to_string(hi) + "], got '" + s + "'");
+  return static_cast<int>(v);
+}
+
+// The whole finite number s, else fail() naming what.
+double arg_real(const char* s, const char* what) {
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (!*s || *end || !std::isfinite(v))
+    fail(std::string(what) + " needs a finite number, got '" + s + "'");
+  return v;
+}
 
 // A 3-input, 3-action problem whose best action is a smooth function of the input.
 void target(const double* x, double* a) {
@@ -186,16 +213,11 @@ std::string agent_case(int N, int train, int fill, int measure, int sets,
 int cut_file_case(const char* path, int dim, double threshold, const std::string& method,
                   int repeats) {
   std::ifstream in(path, std::ios::binary);
-  if (!in || dim < 1 || repeats < 1) {
-    std::fprintf(stderr, "--cut needs a readable FILE, DIM >= 1 and REPEATS >= 1\n");
-    return 2;
-  }
+  if (!in) fail(std::string("--cut cannot read FILE '") + path + "'");
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::size_t row = sizeof(double) * static_cast<std::size_t>(dim);
-  if (bytes.size() % row != 0) {
-    std::fprintf(stderr, "--cut: the size of %s is not a whole number of rows\n", path);
-    return 2;
-  }
+  if (bytes.size() % row != 0)
+    fail(std::string("--cut: the size of ") + path + " is not a whole number of rows");
   const int n = static_cast<int>(bytes.size() / row);
   std::vector<double> pts(static_cast<std::size_t>(n) * dim);
   if (!bytes.empty()) std::memcpy(pts.data(), bytes.data(), bytes.size());
@@ -203,8 +225,7 @@ int cut_file_case(const char* path, int dim, double threshold, const std::string
   try {
     link = xcsrr::linkage_from_string(method);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 2;
+    fail(std::string("--cut METHOD: ") + e.what());
   }
   xcsrr::Clusterer c;
   c.reserve(n, dim);
@@ -247,12 +268,11 @@ double plant_step_us(xcsrr::sim::Plant& plant, int steps, int warmup = 1000,
 
 int main(int argc, char** argv) {
   if (argc >= 2 && !std::strcmp(argv[1], "--cut")) {
-    if (argc != 7) {
-      std::fprintf(stderr, "usage: %s --cut FILE DIM THRESHOLD METHOD REPEATS\n", argv[0]);
-      return 2;
-    }
-    return cut_file_case(argv[2], std::atoi(argv[3]), std::strtod(argv[4], nullptr), argv[5],
-                         std::atoi(argv[6]));
+    if (argc != 7) fail("usage: xcsrr_bench --cut FILE DIM THRESHOLD METHOD REPEATS");
+    const double threshold = arg_real(argv[4], "--cut THRESHOLD");
+    if (threshold < 0) fail("--cut THRESHOLD must be >= 0");
+    return cut_file_case(argv[2], arg_int(argv[3], "--cut DIM", 1, 1000000), threshold, argv[5],
+                         arg_int(argv[6], "--cut REPEATS", 1, 1000000000));
   }
   int train = 100000, measure = 20000, fill = 0, sets = 0;
   std::vector<int> sizes = {2000, 7000};
@@ -263,22 +283,24 @@ int main(int argc, char** argv) {
       // name=value; choices by name (e.g. selection=tournament).
       const std::string kv = argv[++i];
       const auto eq = kv.find('=');
-      if (eq == std::string::npos) {
-        std::fprintf(stderr, "--param needs name=value\n");
-        return 2;
-      }
+      if (eq == std::string::npos || eq == 0 || eq + 1 == kv.size())
+        fail("--param needs NAME=VALUE, got '" + kv + "'");
       const std::string name = kv.substr(0, eq), value = kv.substr(eq + 1);
       try {
         char* end = nullptr;
         const double v = std::strtod(value.c_str(), &end);
-        if (end && *end == '\0' && !value.empty())
+        if (end && *end == '\0') {
+          if (!std::isfinite(v)) fail("--param " + name + " needs a finite value, got " + value);
           xcsrr::set_param(base, name, v);
-        else
+        } else {
           xcsrr::set_param(base, name, xcsrr::choice_index(name, value));
+        }
         base.validate();
       } catch (const std::exception& e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return 2;
+        std::string m = e.what();
+        for (char& c : m)
+          if (c == '\n') c = ' ';
+        fail("--param " + kv + ": " + m);
       }
       overrides += (overrides.empty() ? "\"" : ", \"") + name + "\": \"" + value + "\"";
       continue;
@@ -287,30 +309,32 @@ int main(int argc, char** argv) {
       train = 5000;
       measure = 2000;
     } else if (!std::strcmp(argv[i], "--train") && i + 1 < argc) {
-      train = std::atoi(argv[++i]);
+      train = arg_int(argv[++i], "--train", 0, 1000000000);
     } else if (!std::strcmp(argv[i], "--cut-sets") && i + 1 < argc) {
-      sets = std::atoi(argv[++i]);
+      sets = arg_int(argv[++i], "--cut-sets", 0, 1000000);
     } else if (!std::strcmp(argv[i], "--fill") && i + 1 < argc) {
-      fill = std::atoi(argv[++i]);
+      fill = arg_int(argv[++i], "--fill", 0, 1000000000);
     } else if (!std::strcmp(argv[i], "--measure") && i + 1 < argc) {
-      measure = std::atoi(argv[++i]);
+      measure = arg_int(argv[++i], "--measure", 1, 100000000);
     } else if (!std::strcmp(argv[i], "--N") && i + 1 < argc) {
-      sizes = {std::atoi(argv[++i])};
-      if (sizes[0] < 1) {
-        std::fprintf(stderr, "--N needs a positive population size\n");
-        return 2;
-      }
+      sizes = {arg_int(argv[++i], "--N", 1, 10000000)};
+    } else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::printf(
+          "usage: %s [--quick] [--train STEPS] [--fill MAX_STEPS] [--measure STEPS] "
+          "[--N SIZE] [--cut-sets K] [--param NAME=VALUE]\n"
+          "       %s --cut FILE DIM THRESHOLD METHOD REPEATS\n"
+          "  --fill: train on after --train steps until the population holds N\n"
+          "          micro-classifiers (at most MAX_STEPS training steps in all)\n"
+          "  --cut-sets: also time the clustering alone on K match sets\n"
+          "  --cut: time threshold cuts alone on the float64 rows of FILE\n",
+          argv[0], argv[0]);
+      return 0;
     } else {
-      std::fprintf(stderr,
-                   "usage: %s [--quick] [--train STEPS] [--fill MAX_STEPS] [--measure STEPS] "
-                   "[--N SIZE] [--cut-sets K] [--param NAME=VALUE]\n"
-                   "       %s --cut FILE DIM THRESHOLD METHOD REPEATS\n"
-                   "  --fill: train on after --train steps until the population holds N\n"
-                   "          micro-classifiers (at most MAX_STEPS training steps in all)\n"
-                   "  --cut-sets: also time the clustering alone on K match sets\n"
-                   "  --cut: time threshold cuts alone on the float64 rows of FILE\n",
-                   argv[0], argv[0]);
-      return 2;
+      const bool known = !std::strcmp(argv[i], "--train") || !std::strcmp(argv[i], "--fill") ||
+                         !std::strcmp(argv[i], "--measure") || !std::strcmp(argv[i], "--N") ||
+                         !std::strcmp(argv[i], "--cut-sets") || !std::strcmp(argv[i], "--param");
+      fail(known ? std::string(argv[i]) + " needs a value"
+                 : "unknown argument '" + std::string(argv[i]) + "' (--help lists them)");
     }
   }
   std::printf(

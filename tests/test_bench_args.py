@@ -1,0 +1,55 @@
+# SPDX-License-Identifier: MIT
+"""The bench binary refuses bad arguments with one line on stderr and status 2 (before,
+``--measure 0`` crashed on an empty sample and other values were read by atoi)."""
+
+import os
+import pathlib
+import shutil
+import subprocess
+
+import pytest
+import xcsrr
+
+
+def _bench():
+    places = [pathlib.Path(os.environ["XCSRR_CORE_DIR"]) / "xcsrr_bench"] \
+        if os.environ.get("XCSRR_CORE_DIR") else []
+    places.append(pathlib.Path(xcsrr.__file__).parent / "bin" / "xcsrr_bench")
+    for p in places:
+        if p.is_file() and os.access(p, os.X_OK):
+            return str(p)
+    return shutil.which("xcsrr_bench")
+
+
+BENCH = _bench()
+pytestmark = pytest.mark.skipif(BENCH is None, reason="xcsrr_bench is not built")
+
+BAD = [["--measure", "0"], ["--measure", "-5"], ["--measure", "x"], ["--measure", "10x"],
+       ["--measure"], ["--train", "-1"], ["--train", "1e3"], ["--fill", "-2"],
+       ["--N", "0"], ["--N", "-3"], ["--N", "99999999999"], ["--N", "20000000"],
+       ["--cut-sets", "-1"], ["--cut-sets", "many"], ["--param", "foo"], ["--param", "=1"],
+       ["--param", "N="], ["--param", "N=nan"], ["--param", "N=0"],
+       ["--param", "nonsense=3"], ["--param", "selection=bogus"], ["--nonsense"],
+       ["--cut"], ["--cut", "/nonexistent", "1", "0.1", "single", "1"],
+       ["--cut", "/dev/null", "0", "0.1", "single", "1"],
+       ["--cut", "/dev/null", "x", "0.1", "single", "1"],
+       ["--cut", "/dev/null", "1", "nan", "single", "1"],
+       ["--cut", "/dev/null", "1", "-1", "single", "1"],
+       ["--cut", "/dev/null", "1", "0.1", "bogus", "1"],
+       ["--cut", "/dev/null", "1", "0.1", "single", "0"]]
+
+
+@pytest.mark.parametrize("args", BAD, ids=" ".join)
+def test_bad_argument_is_one_line_and_status_2(args):
+    r = subprocess.run([BENCH, *args], capture_output=True, text=True, timeout=30)
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("xcsrr_bench: "), r.stderr
+    assert r.stdout == ""
+
+
+def test_small_valid_run_still_works():
+    import json
+    r = subprocess.run([BENCH, "--train", "0", "--measure", "1", "--N", "50", "--cut-sets", "1"],
+                       capture_output=True, text=True, timeout=120, check=True)
+    assert json.loads(r.stdout)["agent"][0]["measure_steps"] == 1
