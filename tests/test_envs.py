@@ -62,12 +62,43 @@ def test_paper_observation_has_three_inputs_and_xz_has_two_actions():
 
 @pytest.mark.parametrize("env_id", IDS)
 @pytest.mark.parametrize("bad", [np.array([np.nan]), np.array([np.inf]), np.zeros(3),
-                                 np.zeros((1, 1)), "x"])
+                                 np.zeros((1, 1)), [0.0, 0.0], np.zeros(0)])
 def test_bad_actions_raise_value_error(env_id, bad):
     e = gym.make(env_id).unwrapped
     e.reset(seed=0)
     with pytest.raises(ValueError):
         e.step(bad)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize("bad", [["0.3"], "0.3", "x", [b"1"], np.array(["0.3"]), [None],
+                                 [True], np.array([True]), [object()], {"a": 1}, [1 + 2j]])
+def test_non_numeric_actions_raise_type_error(env_id, bad):
+    e = gym.make(env_id).unwrapped
+    e.reset(seed=0)
+    with pytest.raises(TypeError, match="action"):
+        e.step(bad)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_numeric_actions_of_any_number_type_step(env_id):
+    e = gym.make(env_id).unwrapped
+    e.reset(seed=0)
+    for a in ([0], [np.float32(0.25)], np.array([1], dtype=np.int64), (0.5,)):
+        e.step(a)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize("bad,error", [("1", TypeError), (1.5, TypeError), (True, TypeError),
+                                       ([1], TypeError), (-1, ValueError),
+                                       (2**64, ValueError)])
+def test_bad_seeds_are_refused(env_id, bad, error):
+    e = gym.make(env_id).unwrapped
+    with pytest.raises(error, match="seed"):
+        e.reset(seed=bad)
+    with pytest.raises(error, match="seed"):
+        e.reset(seed=0, options={"plant_seed": bad})
+    e.reset(seed=np.int64(3), options={"plant_seed": 2**64 - 1})
 
 
 def test_truncation_at_episode_steps():

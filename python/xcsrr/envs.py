@@ -14,7 +14,7 @@ try:
 except ImportError:  # pragma: no cover - gymnasium is the "sim" extra
     gym = None
 
-from . import _core, sim
+from . import _check, _core, sim
 
 _ENV_BASE = gym.Env if gym is not None else object
 
@@ -51,10 +51,15 @@ class _PlantEnv(_ENV_BASE):
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
         """Reset to rest. The disturbance seed is ``options["plant_seed"]`` when given,
-        else drawn from the environment's generator (seeded by ``seed``)."""
+        else drawn from the environment's generator (seeded by ``seed``). Seeds are
+        integers in [0, 2**64): TypeError for another type, ValueError out of range."""
+        if seed is not None:
+            seed = _check.seed(seed)
+        if options is not None and not isinstance(options, dict):
+            raise TypeError(f"options must be a dict or None, got {type(options).__name__}")
         super().reset(seed=seed)
         if options and "plant_seed" in options:
-            ps = int(options["plant_seed"])
+            ps = _check.seed(options["plant_seed"])
         else:
             ps = int(self.np_random.integers(0, sim.TEST_SEED_BASE))
         self.plant.reset(ps)
@@ -69,14 +74,14 @@ class _PlantEnv(_ENV_BASE):
         return info
 
     def step(self, action: Any):
-        """Apply an action in [-1, 1] (clipped) for one control step. Raises ValueError
-        for a wrong shape or non-finite values."""
-        try:
-            a = np.asarray(action, dtype=np.float64)
-        except (TypeError, ValueError) as e:
-            raise ValueError(f"action must be numeric: {e}") from None
+        """Apply an action in [-1, 1] (clipped) for one control step. Raises TypeError
+        for non-numeric actions (strings, objects, bools), ValueError for a wrong shape
+        or non-finite values."""
+        a = _check.numeric_array(action, "action")
         if a.shape != self._ashape:
             raise ValueError(f"action must have shape {self._ashape}, got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError("action must be finite")
         b = self._buf
         r = self.plant.step_into(np.ascontiguousarray(a), b)
         n = self._n
