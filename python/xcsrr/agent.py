@@ -7,12 +7,12 @@ import json
 import os
 import secrets
 import stat
-import tempfile
 from typing import Any, Dict, Optional, Union
 
 import numpy as np
 
 from . import _check, _core
+from ._atomic import atomic_write
 from .params import Params
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -281,18 +281,7 @@ class XCSRR:
 
     def save(self, path: PathLike) -> None:
         """Write the agent to ``path`` atomically."""
-        data = self.to_bytes()
-        path = os.fspath(path)
-        d = os.path.dirname(os.path.abspath(path))
-        fd, tmp = tempfile.mkstemp(dir=d, prefix=".xcsrr-")
-        try:
-            with os.fdopen(fd, "wb") as f:
-                f.write(data)
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        atomic_write(path, self.to_bytes(), prefix=".xcsrr-")
 
     @classmethod
     def load(cls, path: PathLike) -> "XCSRR":

@@ -7,6 +7,7 @@ from __future__ import annotations
 import os
 from typing import Any, Dict, List, Optional
 
+from .._atomic import atomic_write
 from .protocol import PAPER_NN_REDUCTION, PAPER_REDUCTION
 
 
@@ -204,8 +205,7 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
 def write_report(out: Dict[str, Any], paths: Dict[str, str], out_dir: str) -> str:
     """Write ``out_dir/report.md``; returns its path."""
     path = os.path.join(out_dir, "report.md")
-    with open(path, "w") as f:
-        f.write(render(out, paths))
+    atomic_write(path, render(out, paths).encode(), prefix=".tmp-", suffix=".md")
     return path
 
 
