@@ -177,13 +177,67 @@ def test_resume_reuses_finished_seeds(tmp_path, tiny_run):
     # A damaged cache file is recomputed, not trusted.
     cache = sorted(os.listdir(tmp_path / "cache"))
     (tmp_path / "cache" / cache[0]).write_text("{not json")
-    second = experiment.run(tiny_config(seeds=2), str(tmp_path), jobs=1, progress=False,
-                            figures=False)
+    with pytest.warns(RuntimeWarning, match="is not JSON"):
+        second = experiment.run(tiny_config(seeds=2), str(tmp_path), jobs=1, progress=False,
+                                figures=False)
     assert second["run"]["cached"] == first["run"]["tasks"] - 1
     assert second["run"]["computed"] == second["run"]["tasks"] - second["run"]["cached"]
     assert second["controllers"]["xcsrr"]["n"] == 2
     # Same seeds, same numbers, whether computed at once or resumed.
     assert strip_run(second) == strip_run(tiny_run[0])
+
+
+def _first_number(r):
+    return next(iter(r["test"][0]["ms"]))
+
+
+CORRUPTIONS = {
+    "a list": lambda r: [],
+    "null": lambda r: None,
+    "a number": lambda r: 3,
+    "no test": lambda r: {k: v for k, v in r.items() if k != "test"},
+    "no key": lambda r: {k: v for k, v in r.items() if k != "key"},
+    "a NaN": lambda r: dict(r, test=[dict(r["test"][0], ms=dict(
+        r["test"][0]["ms"], **{_first_number(r): float("nan")}))] + r["test"][1:]),
+    "test of strings": lambda r: dict(r, test=["x"] * len(r["test"])),
+    "changed numbers": lambda r: dict(r, test=[dict(r["test"][0], ms=dict(
+        r["test"][0]["ms"], **{_first_number(r): 2 * r["test"][0]["ms"][_first_number(r)]}))]
+        + r["test"][1:]),
+    "no digest": lambda r: {k: v for k, v in r.items() if k != "sha256"},
+    "another spec": lambda r: dict(r, spec=dict(r["spec"], test_steps=r["spec"]["test_steps"] + 1)),
+}
+
+
+def test_bad_cache_entries_are_recomputed_with_a_warning(tmp_path, tiny_run):
+    # Valid JSON of the wrong shape crashed every later resume, and changed numbers under
+    # the same spec were believed; each is now refused with a warning and recomputed.
+    from xcsrr.experiment import files
+    first = experiment.run(tiny_config(seeds=1), str(tmp_path), jobs=1, progress=False,
+                           figures=False)
+    cache = sorted(os.listdir(tmp_path / "cache"))
+    assert len(cache) >= len(CORRUPTIONS)
+    for name, how in zip(cache, CORRUPTIONS.values()):
+        path = tmp_path / "cache" / name
+        path.write_text(json.dumps(how(json.loads(path.read_text()))))
+    specs = experiment.all_specs(experiment.plan(tiny_config(seeds=1),
+                                                 experiment.controller_names(
+                                                     tiny_config(seeds=1))))
+    with pytest.warns(RuntimeWarning, match="recomputing") as got:
+        loaded = files.load_cache(str(tmp_path / "cache"), specs)
+    assert len(got) == len(CORRUPTIONS)
+    assert len(loaded) == first["run"]["tasks"] - len(CORRUPTIONS)
+    with pytest.warns(RuntimeWarning, match="recomputing"):
+        second = experiment.run(tiny_config(seeds=1), str(tmp_path), jobs=1, progress=False,
+                                figures=False)
+    assert second["run"]["cached"] == first["run"]["tasks"] - len(CORRUPTIONS)
+    assert strip_run(second) == strip_run(first)
+    # Rewritten: the third run takes everything from the cache, silently.
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        third = experiment.run(tiny_config(seeds=1), str(tmp_path), jobs=1, progress=False,
+                               figures=False)
+    assert third["run"]["cached"] == third["run"]["tasks"]
 
 
 def test_interrupted_run_keeps_its_finished_tasks(tmp_path, monkeypatch):

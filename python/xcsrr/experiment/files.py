@@ -1,14 +1,25 @@
 # SPDX-License-Identifier: MIT
-"""Files of ``xcsrr reproduce``: results written atomically, the per-task cache."""
+"""Files of ``xcsrr reproduce``: results written atomically, the per-task cache.
+
+A cache file is one task's result (``tasks.run_task``) with one more field, ``sha256``:
+the SHA-256 of the result's canonical JSON (sorted keys, no spaces). An entry is used
+only when it parses, has the result's shape (``check_result``), holds the spec asked
+for and matches its digest; any other file is recomputed, with a warning."""
 
 from __future__ import annotations
 
+import hashlib
 import json
+import math
+import numbers
 import os
+import warnings
 from typing import Any, Dict, Sequence
 
 from .._atomic import atomic_write
 from .protocol import task_key
+
+DIGEST = "sha256"
 
 
 def write_json(path: str, obj: Any) -> None:
@@ -18,17 +29,95 @@ def write_json(path: str, obj: Any) -> None:
                  suffix=".json")
 
 
+def digest(result: Dict[str, Any]) -> str:
+    """SHA-256 (hex) of the canonical JSON of a result (without its digest field)."""
+    body = {k: v for k, v in result.items() if k != DIGEST}
+    blob = json.dumps(body, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def write_cache_entry(cache_dir: str, result: Dict[str, Any]) -> str:
+    """Write one task's result and its digest to ``cache_dir/<key>.json``; returns the
+    path. ``result`` itself is not changed."""
+    path = os.path.join(cache_dir, result["key"] + ".json")
+    write_json(path, dict(result, **{DIGEST: digest(result)}))
+    return path
+
+
+def _finite(x: Any) -> bool:
+    if isinstance(x, bool) or x is None or isinstance(x, str):
+        return True
+    if isinstance(x, numbers.Real):
+        return math.isfinite(x)
+    if isinstance(x, dict):
+        return all(isinstance(k, str) and _finite(v) for k, v in x.items())
+    if isinstance(x, list):
+        return all(_finite(v) for v in x)
+    return False
+
+
+def _metrics(m: Any) -> bool:
+    return (isinstance(m, dict) and all(
+        isinstance(m.get(f), dict) and all(isinstance(v, numbers.Real) and not isinstance(v, bool)
+                                           for v in m[f].values())
+        for f in ("ms", "peak")))
+
+
+def check_result(r: Any, spec: Dict[str, Any]) -> str:
+    """Why ``r`` is not a valid result of ``spec`` (an empty string when it is)."""
+    if not isinstance(r, dict):
+        return f"not an object but {type(r).__name__}"
+    for k, t in (("key", str), ("spec", dict), ("curve", list), ("train_reward", list),
+                 ("test", list), ("seconds", numbers.Real)):
+        if not isinstance(r.get(k), t) or isinstance(r.get(k), bool):
+            return f"missing or mistyped field {k!r}"
+    if r["key"] != task_key(spec) or r["spec"] != spec:
+        return "it holds another task"
+    if not _finite(r):
+        return "it holds a non-finite or non-JSON value"
+    if len(r["test"]) != len(spec.get("test_seeds", r["test"])) or not r["test"]:
+        return "wrong number of test results"
+    if not all(_metrics(t) for t in r["test"] + r["curve"]):
+        return "malformed test or curve metrics"
+    if not all(isinstance(v, numbers.Real) and not isinstance(v, bool)
+               for v in r["train_reward"]):
+        return "malformed train_reward"
+    return ""
+
+
 def load_cache(cache_dir: str, specs: Sequence[Dict[str, Any]]) -> Dict[str, Dict[str, Any]]:
-    """The cached results of the given specs (unreadable or stale files are ignored)."""
+    """The cached results of the given specs. Missing files are silently absent; a file
+    that does not parse, has the wrong shape, holds another spec or fails its digest is
+    left out with a RuntimeWarning (its task is recomputed and the file rewritten)."""
     out = {}
     for s in specs:
         k = task_key(s)
         path = os.path.join(cache_dir, k + ".json")
         try:
-            with open(path) as f:
-                r = json.load(f)
-        except (OSError, ValueError):
+            with open(path, "rb") as f:
+                raw = f.read()
+        except FileNotFoundError:
             continue
-        if r.get("spec") == s:
-            out[k] = r
+        except OSError as exc:
+            warnings.warn(f"cache entry {path} unreadable ({exc}); recomputing", RuntimeWarning,
+                          stacklevel=2)
+            continue
+        try:
+            r = json.loads(raw)
+        except ValueError as exc:
+            warnings.warn(f"cache entry {path} is not JSON ({exc}); recomputing",
+                          RuntimeWarning, stacklevel=2)
+            continue
+        why = check_result(r, s)
+        if not why:
+            stored = r.pop(DIGEST, None)
+            if stored is None:
+                why = "it has no digest"
+            elif stored != digest(r):
+                why = "its content does not match its digest"
+        if why:
+            warnings.warn(f"cache entry {path} rejected: {why}; recomputing", RuntimeWarning,
+                          stacklevel=2)
+            continue
+        out[k] = r
     return out

@@ -11,7 +11,7 @@ import time
 from typing import Any, Callable, Dict, Optional, Sequence
 
 from .aggregate import aggregate
-from .files import load_cache, write_json
+from .files import load_cache, write_cache_entry, write_json
 from .protocol import all_specs, controller_names, plan, task_key
 from .tasks import run_task
 
@@ -86,7 +86,7 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
                    file=sys.stderr, dynamic_ncols=True)
 
     def on_result(r: Dict[str, Any]) -> None:
-        write_json(os.path.join(cache_dir, r["key"] + ".json"), r)
+        write_cache_entry(cache_dir, r)
         res[r["key"]] = r
         write()
         if bar is not None:
