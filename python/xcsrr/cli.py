@@ -38,6 +38,11 @@ def demo(steps: int = 20000, seed: int = 1) -> dict:
     return out
 
 
+def _error(command: str, msg: str) -> int:
+    print(f"xcsrr {command}: error: {msg}", file=sys.stderr)
+    return 2
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="xcsrr", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -49,8 +54,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     reproduce.add_parser(sub)
     args = parser.parse_args(argv)
     if args.command == "demo":
+        from ._check import MAX_SEED
         if args.steps < 1:
-            parser.error("--steps must be >= 1")
+            return _error("demo", f"--steps must be >= 1, got {args.steps}")
+        if not 0 <= args.seed <= MAX_SEED:
+            return _error("demo", f"--seed must be in [0, 2**64), got {args.seed}")
         demo(args.steps, args.seed)
         return 0
     return reproduce.run_from_args(args)

@@ -16,15 +16,33 @@ from .protocol import all_specs, controller_names, plan, task_key
 from .tasks import run_task
 
 
+class SchedulerUnreachable(ConnectionError):
+    """The Dask scheduler did not answer within the connect timeout."""
+
+
+def _connect(scheduler: str, timeout: Optional[float]):
+    from distributed import Client
+    try:
+        return Client(scheduler, **({} if timeout is None else {"timeout": timeout}))
+    except (OSError, TimeoutError) as exc:
+        raise SchedulerUnreachable(
+            f"no Dask scheduler answered at {scheduler} within "
+            f"{'the default timeout' if timeout is None else f'{timeout:g} s'} "
+            f"({type(exc).__name__})") from exc
+
+
 def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]], None],
-            jobs: int = 1, scheduler: Optional[str] = None) -> None:
+            jobs: int = 1, scheduler: Optional[str] = None,
+            connect_timeout: Optional[float] = None) -> None:
     """Run tasks serially, on a local process pool (jobs > 1), or on the Dask cluster
-    at ``scheduler``; call ``on_result`` in this process as each one finishes."""
+    at ``scheduler`` (SchedulerUnreachable when it does not answer within
+    ``connect_timeout`` seconds); call ``on_result`` in this process as each one
+    finishes."""
     if not specs:
         return
     if scheduler:
-        from distributed import Client, as_completed
-        with Client(scheduler) as client:
+        from distributed import as_completed
+        with _connect(scheduler, connect_timeout) as client:
             futs = [client.submit(run_task, s, key="xcsrr-" + task_key(s), pure=False)
                     for s in specs]
             try:
@@ -54,7 +72,7 @@ def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]
 
 def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[str] = None,
         progress: bool = True, figures: bool = True,
-        command: Optional[str] = None) -> Dict[str, Any]:
+        command: Optional[str] = None, connect_timeout: Optional[float] = None) -> Dict[str, Any]:
     """Run (or resume) the experiment into ``out_dir``; returns results.json's content.
 
     Finished tasks are read back from ``out_dir/cache``; results.json is rewritten after
@@ -95,7 +113,7 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
 
     out = write()
     try:
-        execute(todo, on_result, jobs=jobs, scheduler=scheduler)
+        execute(todo, on_result, jobs=jobs, scheduler=scheduler, connect_timeout=connect_timeout)
     finally:
         if bar is not None:
             bar.close()
