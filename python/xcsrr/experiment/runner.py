@@ -16,6 +16,32 @@ from .protocol import all_specs, controller_names, plan, task_key
 from .tasks import run_task
 
 
+def _exit_with_parent(parent: int) -> None:
+    """Pool worker initializer: end this process when ``parent`` (the process running
+    ``reproduce``) dies, however it dies (SIGKILL included). On Linux the kernel sends
+    SIGKILL at the parent's death (prctl PR_SET_PDEATHSIG); everywhere, a daemon thread
+    exits the process once its parent is no longer ``parent``."""
+    import signal
+    import threading
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+            libc = ctypes.CDLL(None, use_errno=True)
+            PR_SET_PDEATHSIG = 1
+            libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:  # the parent died before the line above
+        os._exit(1)
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="xcsrr-parent-watch", daemon=True).start()
+
+
 class SchedulerUnreachable(ConnectionError):
     """The Dask scheduler did not answer within the connect timeout."""
 
@@ -59,7 +85,9 @@ def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     # Fresh interpreters (spawn): workers inherit nothing but the environment.
-    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"))
+    # Workers end with this process, even when it is killed (no orphans on PID 1).
+    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_exit_with_parent, initargs=(os.getpid(),))
     try:
         pending = {pool.submit(run_task, s) for s in specs}
         while pending:
