@@ -11,20 +11,64 @@ import time
 from typing import Any, Callable, Dict, Optional, Sequence
 
 from .aggregate import aggregate
-from .files import load_cache, write_json
+from .files import load_cache, write_cache_entry, write_json
 from .protocol import all_specs, controller_names, plan, task_key
 from .tasks import run_task
 
 
+def _exit_with_parent(parent: int) -> None:
+    """Pool worker initializer: end this process when ``parent`` (the process running
+    ``reproduce``) dies, however it dies (SIGKILL included). On Linux the kernel sends
+    SIGKILL at the parent's death (prctl PR_SET_PDEATHSIG); everywhere, a daemon thread
+    exits the process once its parent is no longer ``parent``."""
+    import signal
+    import threading
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+            libc = ctypes.CDLL(None, use_errno=True)
+            PR_SET_PDEATHSIG = 1
+            libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:  # the parent died before the line above
+        os._exit(1)
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="xcsrr-parent-watch", daemon=True).start()
+
+
+class SchedulerUnreachable(ConnectionError):
+    """The Dask scheduler did not answer within the connect timeout."""
+
+
+def _connect(scheduler: str, timeout: Optional[float]):
+    from distributed import Client
+    try:
+        return Client(scheduler, **({} if timeout is None else {"timeout": timeout}))
+    except (OSError, TimeoutError) as exc:
+        raise SchedulerUnreachable(
+            f"no Dask scheduler answered at {scheduler} within "
+            f"{'the default timeout' if timeout is None else f'{timeout:g} s'} "
+            f"({type(exc).__name__})") from exc
+
+
 def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]], None],
-            jobs: int = 1, scheduler: Optional[str] = None) -> None:
+            jobs: int = 1, scheduler: Optional[str] = None,
+            connect_timeout: Optional[float] = None) -> None:
     """Run tasks serially, on a local process pool (jobs > 1), or on the Dask cluster
-    at ``scheduler``; call ``on_result`` in this process as each one finishes."""
+    at ``scheduler`` (SchedulerUnreachable when it does not answer within
+    ``connect_timeout`` seconds); call ``on_result`` in this process as each one
+    finishes."""
     if not specs:
         return
     if scheduler:
-        from distributed import Client, as_completed
-        with Client(scheduler) as client:
+        from distributed import as_completed
+        with _connect(scheduler, connect_timeout) as client:
             futs = [client.submit(run_task, s, key="xcsrr-" + task_key(s), pure=False)
                     for s in specs]
             try:
@@ -41,7 +85,9 @@ def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     # Fresh interpreters (spawn): workers inherit nothing but the environment.
-    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"))
+    # Workers end with this process, even when it is killed (no orphans on PID 1).
+    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_exit_with_parent, initargs=(os.getpid(),))
     try:
         pending = {pool.submit(run_task, s) for s in specs}
         while pending:
@@ -54,7 +100,7 @@ def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]
 
 def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[str] = None,
         progress: bool = True, figures: bool = True,
-        command: Optional[str] = None) -> Dict[str, Any]:
+        command: Optional[str] = None, connect_timeout: Optional[float] = None) -> Dict[str, Any]:
     """Run (or resume) the experiment into ``out_dir``; returns results.json's content.
 
     Finished tasks are read back from ``out_dir/cache``; results.json is rewritten after
@@ -86,7 +132,7 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
                    file=sys.stderr, dynamic_ncols=True)
 
     def on_result(r: Dict[str, Any]) -> None:
-        write_json(os.path.join(cache_dir, r["key"] + ".json"), r)
+        write_cache_entry(cache_dir, r)
         res[r["key"]] = r
         write()
         if bar is not None:
@@ -95,7 +141,7 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
 
     out = write()
     try:
-        execute(todo, on_result, jobs=jobs, scheduler=scheduler)
+        execute(todo, on_result, jobs=jobs, scheduler=scheduler, connect_timeout=connect_timeout)
     finally:
         if bar is not None:
             bar.close()
