@@ -1,0 +1,30 @@
+# SPDX-License-Identifier: MIT
+"""The README's two commands stay true: CI runs the test command verbatim, both go
+through tools/setup.sh and the project venv, and setup installs every Debian package the
+build needs."""
+import pathlib
+import re
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def _commands():
+    return re.findall(r"^(bash tools/setup\.sh .*)$", (ROOT / "README.md").read_text(), re.M)
+
+
+def test_readme_gives_exactly_two_commands_and_ci_runs_the_test_one():
+    cmds = _commands()
+    assert len(cmds) == 2
+    experiment, test = cmds
+    assert experiment.startswith("bash tools/setup.sh experiment && .venv/bin/python -m xcsrr")
+    assert test == "bash tools/setup.sh test && .venv/bin/python -m pytest -q"
+    ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()[-1]
+    assert ci == test
+
+
+def test_setup_installs_what_the_build_finds():
+    setup = (ROOT / "tools" / "setup.sh").read_text()
+    for pkg in ("libeigen3-dev", "libode-dev", "libosmesa6-dev", "doctest-dev", "clang-format",
+                "python3-venv", "cmake", "g++"):
+        assert pkg in setup, pkg
+    assert "-m venv .venv" in setup and "apt-get update" in setup
