@@ -123,21 +123,22 @@ def test_defaults_and_table1_differ_only_where_documented():
         assert d[k] == t[k], k
 
 
-def test_linear_actions_follow_the_nlms_update(bare_agent):
+def test_linear_actions_follow_the_width_normalised_nlms_update(bare_agent):
     ag = bare_agent(action_model="linear", action_update="cacla", beta_action=0.5)
     ag.insert([0.0], [1.0], [0.50], prediction=5.0, fitness=0.5)   # centre 0.5
     ag.insert([0.8], [1.0], [0.56], prediction=8.0, fitness=0.5)   # centre 0.9
     assert near(ag.act([0.9], explore=False), [0.53])  # one cluster, numerosity mean
     ag.reward(6.0, done=True)
-    # Only the first rule is beaten (6 > 5): z = (1, 0.9 - 0.5), z.z = 1.16,
-    # step = 0.5 (0.53 - 0.50) / 1.16; a += step, slope += step * 0.4.
-    step = 0.5 * 0.03 / 1.16
+    # Only the first rule is beaten (6 > 5). Its interval [0, 1] has half-width h = 0.5:
+    # z = (1, (0.9 - 0.5) / h) = (1, 0.8), z.z = 1.64, step = 0.5 (0.53 - 0.50) / 1.64;
+    # a += step, slope (per range) += step * 0.8 * (R / h) = 1.6 step.
+    step = 0.5 * 0.03 / 1.64
     pop = ag.population()
     i = int(np.argmin(pop["lower"][:, 0]))
-    assert near(pop["action"][i], [0.5 + step]) and near(pop["slope"][i], [[0.4 * step]])
+    assert near(pop["action"][i], [0.5 + step]) and near(pop["slope"][i], [[1.6 * step]])
     assert near(pop["slope"][1 - i], [[0.0]])
     # At x = 0.1 only the first rule matches: a + slope (0.1 - 0.5).
-    assert near(ag.predict([[0.1]]), [[0.5 + step - 0.4 * 0.4 * step]])
+    assert near(ag.predict([[0.1]]), [[0.5 + step - 0.4 * 1.6 * step]])
     back = xcsrr.XCSRR.from_bytes(ag.to_bytes())
     assert near(back.population()["slope"], pop["slope"])
 

@@ -68,18 +68,30 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
 void Agent::move_actions(const std::vector<int>& set, double payoff,
                          const std::vector<double>& applied, const std::vector<double>& x) {
   // CACLA: a rule whose prediction the payoff beat moves its action at x toward the
-  // applied one; linear actions by normalised least mean squares on z = (1, x - c).
+  // applied one. Linear actions a + W (x - c) / R by normalised least mean squares on
+  // z = (1, (x - c) / h), h the half-width of the rule's interval: each regressor of
+  // order 1, so slopes learn as fast as offsets (in units of R, dW = dtheta R / h).
   // Re-indexed, since the gene index hashes actions.
   const bool linear = p_.action_model == ActionModel::Linear;
   double* out = genes1_.data();  // scratch, n_actions values
+  double* z = genes2_.data();    // scratch, n_inputs values: (x - c) / h
+  double* gain = child_cond1_.data();  // scratch, n_inputs values: R / h
   for (std::size_t j = 0; j < set.size(); ++j) {
     const int s = set[j];
     if (!(payoff > pre_pred_[j])) continue;
     rule_action(s, x.data(), out);
     double zz = 1.0;
-    if (linear)
-      for (int i = 0; i < d_; ++i)
-        zz += centred_input(s, x.data(), i) * centred_input(s, x.data(), i);
+    if (linear) {
+      for (int i = 0; i < d_; ++i) {
+        const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
+        const double lo = std::max(L, pop_.lo[i * pop_.cap + s]);
+        const double hi = std::min(L + R, pop_.hi[i * pop_.cap + s]);
+        const double h = std::max(0.5 * (hi - lo), 1e-6 * R);
+        z[i] = centred_input(s, x.data(), i) * R / h;
+        gain[i] = R / h;
+        zz += z[i] * z[i];
+      }
+    }
     pop_.index_remove(s);
     for (int k = 0; k < na_; ++k) {
       const double step = p_.beta_action * (applied[k] - out[k]) / zz;
@@ -87,8 +99,7 @@ void Agent::move_actions(const std::vector<int>& set, double payoff,
       a = std::min(act_b_(k, 1), std::max(act_b_(k, 0), a + step));
       if (linear)
         for (int i = 0; i < d_; ++i)
-          pop_.W[(static_cast<std::size_t>(s) * na_ + k) * d_ + i] +=
-              step * centred_input(s, x.data(), i);
+          pop_.W[(static_cast<std::size_t>(s) * na_ + k) * d_ + i] += step * z[i] * gain[i];
     }
     pop_.index_add(s);
   }

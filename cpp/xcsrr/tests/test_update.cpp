@@ -102,3 +102,28 @@ TEST_CASE("multi-step credit: r + gamma max PA of the next step") {
   a.reward(8.0, true);
   CHECK(a.prediction(B) == doctest::Approx(8.0));
 }
+
+TEST_CASE("linear actions: NLMS on z = (1, (x - c) / h), slopes per range") {
+  Params p = quiet_params();
+  p.action_update = ActionUpdate::Cacla;
+  p.action_model = ActionModel::Linear;
+  p.beta_action = 0.5;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  const int A = put(a, 0.0, 1.0, {0.50}, 5.0, 0.0, 0.5);  // centre 0.5, half-width 0.5
+  const double x[1] = {0.9};
+  const double applied = a.act(x, false, true)[0];
+  CHECK(applied == 0.5);
+  a.reward(6.0, true);  // beats 5: but applied - own action = 0: nothing moves
+  CHECK(a.slope(A, 0, 0) == 0.0);
+  const int B = put(a, 0.8, 1.0, {0.56}, 8.0, 0.0, 0.5);
+  // Eq. 2 by fitness: A's rose to 0.575 with its first update.
+  const double u = (0.575 * 0.50 + 0.5 * 0.56) / 1.075;
+  CHECK(a.act(x, false, true)[0] == doctest::Approx(u));
+  a.reward(9.0, true);  // beats both (A now predicts 6, B 8)
+  // A: z = 0.4 / 0.5 = 0.8, z.z = 1.64; B: centre 0.9, z = 0, z.z = 1.
+  const double sA = 0.5 * (u - 0.50) / 1.64, sB = 0.5 * (u - 0.56);
+  CHECK(a.action(A, 0) == doctest::Approx(0.5 + sA));
+  CHECK(a.slope(A, 0, 0) == doctest::Approx(sA * 0.8 * 2.0));
+  CHECK(a.action(B, 0) == doctest::Approx(0.56 + sB));
+  CHECK(a.slope(B, 0, 0) == 0.0);
+}
