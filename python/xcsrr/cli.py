@@ -1,5 +1,7 @@
 # SPDX-License-Identifier: MIT
-"""Command line: ``xcsrr demo`` (a short learning run) and ``xcsrr reproduce``."""
+"""Command line: ``xcsrr demo`` (a short learning run), ``xcsrr reproduce`` (the paper's
+experiment), ``xcsrr plot`` (its figures again, from results.json) and ``xcsrr compare``
+(two results folders side by side)."""
 
 from __future__ import annotations
 
@@ -44,7 +46,9 @@ def _error(command: str, msg: str) -> int:
 
 
 def main(argv: Optional[List[str]] = None) -> int:
+    from . import __version__
     parser = argparse.ArgumentParser(prog="xcsrr", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"xcsrr {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     d = sub.add_parser("demo", help="a short online learning run")
     d.add_argument("--steps", type=int, default=20000)
@@ -52,6 +56,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     from .experiment import cli as reproduce  # its heavy imports happen on use
 
     reproduce.add_parser(sub)
+    reproduce.add_plot_parser(sub)
+    reproduce.add_compare_parser(sub)
     args = parser.parse_args(argv)
     if args.command == "demo":
         from ._check import MAX_SEED
@@ -61,6 +67,10 @@ def main(argv: Optional[List[str]] = None) -> int:
             return _error("demo", f"--seed must be in [0, 2**64), got {args.seed}")
         demo(args.steps, args.seed)
         return 0
+    if args.command == "plot":
+        return reproduce.plot_from_args(args)
+    if args.command == "compare":
+        return reproduce.compare_from_args(args)
     return reproduce.run_from_args(args)
 
 

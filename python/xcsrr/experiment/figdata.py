@@ -1,8 +1,13 @@
 # SPDX-License-Identifier: MIT
-"""The data of the figures of ``xcsrr reproduce``, computed here so that ``figures`` only
-draws: the dendrogram and threshold profiles of the clustering, the disturbance
-sequences, the rig's traces and the torso snapshot. Passed in memory (results.json
-holds none of it)."""
+"""The data of the figures of ``xcsrr reproduce`` and ``xcsrr plot``, computed here so
+that ``figures`` only draws: the dendrogram and threshold profiles of the clustering, the
+disturbance sequences, the rig's traces and the torso snapshot.
+
+What needs the trained controllers is kept in results.json under ``figure_inputs``
+(``figure_inputs``, at the end of every run): one trained xcsrr's matched actions (Fig.
+2), the rig's force traces (Fig. 6) and the torso scene at the snapshot's step. The rest
+is recomputed without training (``figure_data``), so ``xcsrr plot`` redraws the same
+figures from results.json alone."""
 
 from __future__ import annotations
 
@@ -65,10 +70,12 @@ def disturbances(hold: float) -> Dict[str, Any]:
             "ballscrew": _disturbance(make_plant("ballscrew", "-", None), DISTURBANCE_STEPS)}
 
 
-def torso_snapshot(trace: Optional[Dict[str, Any]], hold: float, test_seed: int) -> np.ndarray:
-    """A render of the torso at the test step with the largest X disturbance, reached by
-    replaying a controller's test actions (or the locked torso)."""
-    from ..render import snapshot
+def torso_scene(trace: Optional[Dict[str, Any]], hold: float, test_seed: int) -> np.ndarray:
+    """The torso's scene rows (``Torso.scene_array``) at the test step with the largest X
+    disturbance, reached by replaying a controller's test actions (or the locked torso);
+    the hip sensor disc is moved up against the trunk plate's underside (the C++ scene,
+    ``Torso::scene`` in cpp/sim/torso.cpp, draws it at the ground, 0.11 m below the
+    plate; the physics has no such gap)."""
     p = make_plant("torso", "x", hold)
     p.reset(eval_seed(test_seed))
     if trace is not None:
@@ -77,37 +84,70 @@ def torso_snapshot(trace: Optional[Dict[str, Any]], hold: float, test_seed: int)
         loop.run_actions(p, a[:k + 1].reshape(k + 1, -1))
     else:
         loop.run_actions(p, np.zeros((200, p.n_act)))
+    scene = np.array(p.scene_array(), dtype=float)
+    # Row 0: the sensor disc (a cylinder along Y of length size[1]); row 1: the plate
+    # (a box of height size[1]) at y = base_height.
+    disc, plate = scene[0], scene[1]
+    if int(disc[0]) == 2 and int(plate[0]) == 0:
+        disc[2] = plate[2] - 0.5 * plate[14] - 0.5 * disc[14]
+    return scene
+
+
+def torso_snapshot(scene: Any) -> Dict[str, Any]:
+    """The render of ``torso_scene``'s rows and what the snapshot figure states."""
+    from ..render import frame_camera, render_scene
+    scene = np.asarray(scene, float)
     w, h = SNAPSHOT_SIZE
-    return snapshot(p, None, width=w, height=h)
+    img = render_scene(scene, frame_camera(scene), width=w, height=h)
+    return {"image": img,
+            "title": "Torso at the final test's largest X disturbance\n"
+                     "(a trained xcsrr's test actions replayed; seed 0)"}
 
 
 def _result(res, spec) -> Optional[Dict[str, Any]]:
     return None if spec is None else res.get(task_key(spec))
 
 
-def figure_data(out: Dict[str, Any], res: Dict[str, Any], tasks: Dict[str, Any]
-                ) -> Dict[str, Any]:
-    """Everything ``figures.make_all`` draws beyond results.json's content."""
+def figure_inputs(out: Dict[str, Any], res: Dict[str, Any], tasks: Dict[str, Any]
+                  ) -> Dict[str, Any]:
+    """What the figures need from the finished tasks (results.json's ``figure_inputs``):
+    one trained xcsrr's matched actions, the rig's force traces (force_x and the step of
+    the largest disturbance) and the torso scene of the snapshot. Plain JSON values."""
     cfg = out["config"]
-    hold = cfg["default"]["hold"]
     hp, bp = tasks["headline"], tasks["ballscrew"]
-    head_x = _result(res, hp["learn"].get("xcsrr", [None])[0])
-    traces = {}
+    head_x = _result(res, (hp["learn"].get("xcsrr") or [None])[0])
+    found = {}
     for name in ("locked", "oracle", "lqr"):
-        r = _result(res, bp["fixed"].get(name))
+        found[name] = _result(res, bp["fixed"].get(name))
+    found["xcsrr"] = _result(res, (bp["learn"].get("xcsrr") or [None])[0])
+    traces = {}
+    for name, r in found.items():
         if r is not None and "trace" in r:
-            traces[name] = r["trace"]
-    r = _result(res, (bp["learn"].get("xcsrr") or [None])[0])
-    if r is not None and "trace" in r:
-        traces["xcsrr"] = r["trace"]
+            tr = r["trace"]
+            traces[name] = {"force_x": [float(v) for v in tr["force_x"]],
+                            "peak_step": int(np.argmax(np.abs(np.asarray(tr["dist_x"]))))}
+    matched = None if head_x is None else head_x.get("matched")
+    scene = torso_scene(None if head_x is None else head_x.get("trace"),
+                        cfg["default"]["hold"], cfg["test_seeds"][0])
+    return {"matched": None if matched is None else
+            {"actions": np.asarray(matched["actions"], float).tolist(),
+             "numerosity": np.asarray(matched["numerosity"], float).tolist()},
+            "rig_traces": traces, "torso_scene": scene.tolist()}
+
+
+def figure_data(out: Dict[str, Any]) -> Dict[str, Any]:
+    """Everything ``figures.make_all`` draws beyond results.json's tables, from its
+    ``figure_inputs`` and what is recomputed without training (the dendrogram, the
+    threshold profiles and the disturbance sequences)."""
+    cfg = out["config"]
+    fi = out["figure_inputs"]
     return {"dt": cfg["dt"],
             "dendrogram": dendrogram(),
-            "threshold": threshold_profiles(None if head_x is None else head_x.get("matched")),
-            "disturbances": disturbances(hold),
-            "rig_traces": traces,
-            "snapshot": torso_snapshot(None if head_x is None else head_x.get("trace"), hold,
-                                       cfg["test_seeds"][0])}
+            "threshold": threshold_profiles(fi["matched"]),
+            "disturbances": disturbances(cfg["default"]["hold"]),
+            "rig_traces": fi["rig_traces"],
+            "snapshot": torso_snapshot(fi["torso_scene"])}
 
 
-__all__ = ["figure_data", "dendrogram", "threshold_profiles", "disturbances",
-           "torso_snapshot"]
+__all__ = ["figure_inputs", "figure_data", "dendrogram", "threshold_profiles",
+           "disturbances", "torso_scene", "torso_snapshot"]

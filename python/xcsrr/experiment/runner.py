@@ -1,19 +1,27 @@
 # SPDX-License-Identifier: MIT
 """Execution of ``xcsrr reproduce``: the tasks serially, on local processes or on a Dask
-cluster, results.json after every task, then the figure data, the figures and report.md.
+cluster, results.json after every task, then the figure inputs, the figures and
+report.md; ``draw`` (also ``xcsrr plot``) redraws figures and report.md from results.json.
 The only module of the experiment that imports ``figures`` and ``report``."""
 
 from __future__ import annotations
 
+import json
 import os
 import sys
 import time
-from typing import Any, Callable, Dict, Optional, Sequence
+from typing import Any, Callable, Dict, List, Optional, Sequence, Union
 
 from .aggregate import aggregate
+from .figdata import figure_inputs
 from .files import load_cache, write_cache_entry, write_json
 from .protocol import all_specs, controller_names, plan, task_key
 from .tasks import run_task
+
+#: Plain progress lines (no terminal): one per this fraction of the tasks, or per
+#: ``PROGRESS_SECONDS`` when tasks finish slower.
+PROGRESS_FRACTION = 0.1
+PROGRESS_SECONDS = 30.0
 
 
 def _exit_with_parent(parent: int) -> None:
@@ -98,16 +106,90 @@ def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]
         pool.shutdown(wait=True, cancel_futures=True)
 
 
+def run_names(cfg: Dict[str, Any]) -> List[str]:
+    """The controllers of a run: the registry's (``controller_names``), restricted to
+    ``cfg["controllers"]`` when the config names some (``reproduce --controllers``)."""
+    names = controller_names(cfg)
+    if cfg.get("controllers"):
+        chosen = set(cfg["controllers"])
+        names = [n for n in names if n in chosen]
+    return names
+
+
+class _Lines:
+    """Progress as plain lines on stderr ("tasks 34/68, 12 s"), for logs: one line per
+    ``PROGRESS_FRACTION`` of the tasks or per ``PROGRESS_SECONDS``, and the last."""
+
+    def __init__(self, total: int, done: int, stream=None) -> None:
+        self.total, self.done = total, done
+        self.stream = sys.stderr if stream is None else stream
+        self.t0 = self.last_t = time.perf_counter()
+        self.step = max(1, int(round(PROGRESS_FRACTION * total)))
+        self.next = done + self.step
+        self.say()
+
+    def say(self) -> None:
+        print(f"tasks {self.done}/{self.total}, {time.perf_counter() - self.t0:.0f} s",
+              file=self.stream, flush=True)
+
+    def update(self, n: int = 1) -> None:
+        self.done += n
+        now = time.perf_counter()
+        if self.done >= self.next or self.done == self.total or \
+                now - self.last_t >= PROGRESS_SECONDS:
+            self.say()
+            self.last_t = now
+            while self.next <= self.done:
+                self.next += self.step
+
+    def close(self) -> None:
+        pass
+
+
+def _progress(mode: Union[bool, str], total: int, done: int):
+    """A progress reporter: tqdm's bar on a terminal, plain lines otherwise; ``mode``
+    True (choose by stderr), "bar", "lines" or False (none)."""
+    if mode is False or mode is None:
+        return None
+    if mode == "bar" or (mode is True and sys.stderr.isatty()):
+        from tqdm import tqdm
+        return tqdm(total=total, initial=done, desc="reproduce", unit="task",
+                    file=sys.stderr, dynamic_ncols=True)
+    return _Lines(total, done)
+
+
+def draw(out: Dict[str, Any], out_dir: str, fmt: str = "png", dpi: Optional[int] = None,
+         report: bool = True) -> Dict[str, str]:
+    """Draw the figures (and report.md) of results.json's content ``out`` into
+    ``out_dir``: ``figdata.figure_data`` (results.json's ``figure_inputs`` and what is
+    recomputed without training), then ``figures.make_all``. What ``reproduce`` ends with
+    and all that ``xcsrr plot`` does; returns {figure: path relative to out_dir}."""
+    # Matplotlib and the renderer load here, on use.
+    from . import figures as figs
+    from . import report as rep
+    from .figdata import figure_data
+    # The JSON values, as ``xcsrr plot`` reads them back: the same figures either way.
+    out = json.loads(json.dumps(out, allow_nan=False))
+    paths = figs.make_all(out, figure_data(out), out_dir, fmt=fmt,
+                          dpi=figs.DPI if dpi is None else dpi)
+    if report:
+        rep.write_report(out, paths, out_dir)
+    return paths
+
+
 def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[str] = None,
-        progress: bool = True, figures: bool = True,
-        command: Optional[str] = None, connect_timeout: Optional[float] = None) -> Dict[str, Any]:
+        progress: Union[bool, str] = True, figures: bool = True,
+        command: Optional[str] = None, connect_timeout: Optional[float] = None,
+        fmt: str = "png", dpi: Optional[int] = None) -> Dict[str, Any]:
     """Run (or resume) the experiment into ``out_dir``; returns results.json's content.
 
     Finished tasks are read back from ``out_dir/cache``; results.json is rewritten after
-    every task; figures and report.md are written when every task has finished.
+    every task, and once more with its ``figure_inputs`` when every task has run;
+    figures (``fmt``, ``dpi``) and report.md are written then. ``progress``: True (a bar
+    on a terminal, plain lines otherwise), "bar", "lines" or False.
     """
     t0 = time.perf_counter()
-    names = controller_names(cfg)
+    names = run_names(cfg)
     tasks = plan(cfg, names)
     specs = all_specs(tasks)
     cache_dir = os.path.join(out_dir, "cache")
@@ -116,27 +198,27 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
     todo = [s for s in specs if task_key(s) not in res]
     cached = len(res)
     results_path = os.path.join(out_dir, "results.json")
+    inputs: Dict[str, Any] = {}
 
     def write() -> Dict[str, Any]:
         out = aggregate(cfg, names, tasks, res)
         out["run"] = {"command": command, "tasks": len(specs), "done": len(res), "cached": cached,
                       "computed": len(res) - cached, "jobs": jobs, "scheduler": scheduler,
                       "elapsed_s": time.perf_counter() - t0, "complete": len(res) == len(specs)}
+        if inputs:
+            out["figure_inputs"] = inputs
         write_json(results_path, out)
         return out
 
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=len(specs), initial=cached, desc="reproduce", unit="task",
-                   file=sys.stderr, dynamic_ncols=True)
+    bar = _progress(progress, len(specs), cached)
 
     def on_result(r: Dict[str, Any]) -> None:
         write_cache_entry(cache_dir, r)
         res[r["key"]] = r
         write()
         if bar is not None:
-            bar.set_postfix_str(r["key"].rsplit("-", 1)[0], refresh=False)
+            if hasattr(bar, "set_postfix_str"):
+                bar.set_postfix_str(r["key"].rsplit("-", 1)[0], refresh=False)
             bar.update(1)
 
     out = write()
@@ -145,13 +227,11 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
     finally:
         if bar is not None:
             bar.close()
+    inputs.update(figure_inputs(out, res, tasks))
     out = write()
     if figures:
-        # Matplotlib and the renderer load here, on use.
-        from . import figures as figs
         from . import report
-        from .figdata import figure_data
-        paths = figs.make_all(out, figure_data(out, res, tasks), out_dir)
+        paths = draw(out, out_dir, fmt=fmt, dpi=dpi, report=False)
         out["run"]["elapsed_s"] = time.perf_counter() - t0
         report.write_report(out, paths, out_dir)
         write_json(results_path, out)
