@@ -206,8 +206,36 @@ def test_scene_forms_agree():
     )
 
 
-def decode_png(data):
-    """Independent PNG reader for 8-bit RGB/RGBA, filter type 0, checking every CRC."""
+def _unfilter(raw, h, stride, bpp):
+    # PNG's five row filters (None, Sub, Up, Average, Paeth), undone row by row.
+    out = np.zeros((h, stride), dtype=np.uint8)
+    prev = [0] * stride
+    for y in range(h):
+        f, row = raw[y, 0], [int(v) for v in raw[y, 1:]]
+        assert f in (0, 1, 2, 3, 4), f
+        for x in range(stride):
+            a = row[x - bpp] if x >= bpp else 0
+            b = prev[x]
+            c = prev[x - bpp] if x >= bpp else 0
+            if f == 1:
+                row[x] = (row[x] + a) & 0xFF
+            elif f == 2:
+                row[x] = (row[x] + b) & 0xFF
+            elif f == 3:
+                row[x] = (row[x] + (a + b) // 2) & 0xFF
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+                row[x] = (row[x] + pred) & 0xFF
+        out[y] = row
+        prev = row
+    return out
+
+
+def decode_png(data, filters=False):
+    """Independent PNG reader for 8-bit RGB/RGBA, checking every CRC; filter type 0 on
+    every row (the standard-library writer's), or any filters with ``filters``."""
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
     pos, idat, ihdr, kinds = 8, b"", None, []
     while pos < len(data):
@@ -223,22 +251,53 @@ def decode_png(data):
         pos += 12 + n
     assert kinds[0] == b"IHDR" and kinds[-1] == b"IEND"
     w, h, depth, ctype = ihdr[:4]
-    assert depth == 8
+    assert depth == 8 and ihdr[6] == 0  # not interlaced
     c = {2: 3, 6: 4}[ctype]
     raw = np.frombuffer(zlib.decompress(idat), dtype=np.uint8).reshape(h, 1 + w * c)
-    assert np.all(raw[:, 0] == 0)
-    return raw[:, 1:].reshape(h, w, c)
+    if not filters:
+        assert np.all(raw[:, 0] == 0)
+        return raw[:, 1:].reshape(h, w, c)
+    return _unfilter(raw, h, w * c, c).reshape(h, w, c)
 
 
 def test_png_round_trips(tmp_path):
     img = R.render_scene([box((0, 0.7, 0), (0.3, 0.3, 0.3))], FRONT, renderer=plain_renderer())
-    path = R.save_png(tmp_path / "snap.png", img)
-    with open(path, "rb") as f:
-        data = f.read()
-    assert np.array_equal(decode_png(data), img)
     rgba = np.random.default_rng(1).integers(0, 256, size=(7, 5, 4), dtype=np.uint8)
-    R.save_png(tmp_path / "rgba.png", rgba)
-    assert np.array_equal(decode_png((tmp_path / "rgba.png").read_bytes()), rgba)
+    for pillow in (False, True):
+        path = R.save_png(tmp_path / f"snap{pillow}.png", img, use_pillow=pillow)
+        with open(path, "rb") as f:
+            data = f.read()
+        assert np.array_equal(decode_png(data, filters=pillow), img)
+        R.save_png(tmp_path / f"rgba{pillow}.png", rgba, use_pillow=pillow)
+        back = decode_png((tmp_path / f"rgba{pillow}.png").read_bytes(), filters=pillow)
+        assert np.array_equal(back, rgba)
+
+
+def test_pillow_and_the_standard_library_writer_give_the_same_pixels(tmp_path):
+    from PIL import Image
+    rng = np.random.default_rng(2)
+    img = R.render_scene([box((0, 0.7, 0), (0.3, 0.3, 0.3))], FRONT, renderer=plain_renderer())
+    for a in (img, rng.integers(0, 256, size=(9, 13, 4), dtype=np.uint8),
+              rng.integers(0, 256, size=(1, 1, 3), dtype=np.uint8)):
+        pil = R.save_png(tmp_path / "pil.png", a, use_pillow=True)
+        std = R.save_png(tmp_path / "std.png", a, use_pillow=False)
+        with Image.open(pil) as p, Image.open(std) as s:
+            assert p.mode == s.mode == ("RGB" if a.shape[2] == 3 else "RGBA")
+            assert np.array_equal(np.asarray(p), np.asarray(s))
+            assert np.array_equal(np.asarray(p), a)
+        # The default is Pillow: the same file as use_pillow=True.
+        R.save_png(tmp_path / "default.png", a)
+        assert (tmp_path / "default.png").read_bytes() == (tmp_path / "pil.png").read_bytes()
+
+
+def test_save_png_falls_back_to_the_standard_library_without_pillow(tmp_path, monkeypatch):
+    a = np.random.default_rng(3).integers(0, 256, size=(6, 4, 3), dtype=np.uint8)
+    R.save_png(tmp_path / "std.png", a, use_pillow=False)
+    monkeypatch.setitem(sys.modules, "PIL", None)  # import PIL raises ImportError
+    R.save_png(tmp_path / "fallback.png", a)
+    assert (tmp_path / "fallback.png").read_bytes() == (tmp_path / "std.png").read_bytes()
+    with pytest.raises(ImportError):
+        R.save_png(tmp_path / "x.png", a, use_pillow=True)
 
 
 def test_png_reads_back_with_matplotlib_agg(tmp_path):
@@ -277,7 +336,7 @@ def test_snapshot_frames_the_plant_and_writes_a_png(tmp_path):
     img = R.snapshot(FakeWrapper(FakeEnv(plant)), tmp_path / "s.png", width=320, height=240)
     assert plant.calls == 1
     assert img.shape == (240, 320, 3)
-    assert np.array_equal(decode_png((tmp_path / "s.png").read_bytes()), img)
+    assert np.array_equal(decode_png((tmp_path / "s.png").read_bytes(), filters=True), img)
     # Framed on the box: it sits in the middle and fills a good part of the picture.
     red = (img[..., 0].astype(int) > 120) & (img[..., 1] < 60) & (img[..., 2] < 60)
     rows, cols = np.nonzero(red)
@@ -324,7 +383,7 @@ def test_snapshot_of_the_simulated_plants_shows_their_parts(name, tmp_path):
     rows = plant.scene_array()
     img = R.snapshot(plant, tmp_path / "p.png", width=320, height=240)
     assert img.shape == (240, 320, 3)
-    assert np.array_equal(decode_png((tmp_path / "p.png").read_bytes()), img)
+    assert np.array_equal(decode_png((tmp_path / "p.png").read_bytes(), filters=True), img)
     # Framed: the middle of the picture is mechanism, not background.
     bg = np.array([round(c * 255) for c in R.Renderer(8, 8).background], dtype=np.uint8)
     middle = img[90:150, 120:200]

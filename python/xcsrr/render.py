@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-"""Headless OSMesa rendering of scenes and plants, and a PNG writer on the standard library."""
+"""Headless OSMesa rendering of scenes and plants, and a PNG writer (Pillow where it is
+importable, else the standard library)."""
 
 from __future__ import annotations
 
@@ -252,26 +253,47 @@ def _chunk(kind: bytes, data: bytes) -> bytes:
     )
 
 
-def save_png(path, rgb) -> str:
-    """Write an (H, W, 3) RGB or (H, W, 4) RGBA uint8 array, top row first, as a PNG
-    file; returns the path. Raises ValueError for other shapes or dtypes."""
-    a = np.asarray(rgb)
-    if a.dtype != np.uint8:
-        raise ValueError(f"image must be uint8, got {a.dtype}")
-    if a.ndim != 3 or a.shape[2] not in (3, 4) or a.shape[0] < 1 or a.shape[1] < 1:
-        raise ValueError(f"image must have shape (H, W, 3) or (H, W, 4), got {a.shape}")
+def _png_bytes(a: np.ndarray) -> bytes:
+    # The standard-library writer: filter None on every row, zlib level 6.
     h, w, c = a.shape
     rows = np.empty((h, 1 + w * c), dtype=np.uint8)
     rows[:, 0] = 0  # filter type None on every row
     rows[:, 1:] = np.ascontiguousarray(a).reshape(h, w * c)
     ihdr = struct.pack(">IIBBBBB", w, h, 8, 2 if c == 3 else 6, 0, 0, 0)
-    data = (
+    return (
         b"\x89PNG\r\n\x1a\n"
         + _chunk(b"IHDR", ihdr)
         + _chunk(b"IDAT", zlib.compress(rows.tobytes(), 6))
         + _chunk(b"IEND", b"")
     )
+
+
+def save_png(path, rgb, use_pillow: bool | None = None) -> str:
+    """Write an (H, W, 3) RGB or (H, W, 4) RGBA uint8 array, top row first, as a PNG
+    file; returns the path. Raises ValueError for other shapes or dtypes.
+
+    Pillow writes it where it is importable (it comes with matplotlib); otherwise a
+    writer on the standard library does (xcsrr needs nothing but numpy). Both give the
+    same pixels. ``use_pillow``: None (Pillow if importable), True or False."""
+    a = np.asarray(rgb)
+    if a.dtype != np.uint8:
+        raise ValueError(f"image must be uint8, got {a.dtype}")
+    if a.ndim != 3 or a.shape[2] not in (3, 4) or a.shape[0] < 1 or a.shape[1] < 1:
+        raise ValueError(f"image must have shape (H, W, 3) or (H, W, 4), got {a.shape}")
+    Image = None
+    if use_pillow is not False:
+        try:
+            from PIL import Image
+        except ImportError:
+            if use_pillow:
+                raise
     path = os.fspath(path)
+    if Image is not None:
+        img = Image.fromarray(np.ascontiguousarray(a), "RGB" if a.shape[2] == 3 else "RGBA")
+        with open(path, "wb") as f:
+            img.save(f, format="PNG")
+        return path
+    data = _png_bytes(a)
     with open(path, "wb") as f:
         f.write(data)
     return path
