@@ -1,4 +1,6 @@
 # SPDX-License-Identifier: MIT
+import json
+
 import pytest
 from xcsrr import cli
 
@@ -61,3 +63,197 @@ def test_unreachable_scheduler_fails_fast(capsys, tmp_path):
                                     "--scheduler", f"tcp://127.0.0.1:{port}"])
     assert "no Dask scheduler answered" in line
     assert time.perf_counter() - t0 < 20
+
+
+# ---- --version, reproduce --set/--controllers/--format/--dpi, plot, compare ----------
+
+def test_version_prints_the_package_version(capsys):
+    import xcsrr
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["--version"])
+    assert exc.value.code == 0
+    assert capsys.readouterr().out.strip() == f"xcsrr {xcsrr.__version__}"
+
+
+@pytest.mark.parametrize("argv,what", [
+    (["reproduce", "--quick", "--set", "no_such_key=1"], "unknown key 'no_such_key'"),
+    (["reproduce", "--quick", "--set", "default.nope=1"], "unknown key 'default.nope'"),
+    (["reproduce", "--quick", "--set", "train_steps"], "KEY=VALUE"),
+    (["reproduce", "--quick", "--set", "train_steps=many"], "expected an integer"),
+    (["reproduce", "--quick", "--set", "train_steps=1.5"], "expected an integer"),
+    (["reproduce", "--quick", "--set", "train_steps=0"], ">= 1"),
+    (["reproduce", "--quick", "--set", "sac=1"], "expected true or false"),
+    (["reproduce", "--quick", "--set", "test_seeds=3"], "expected a list"),
+    (["reproduce", "--quick", "--controllers", "xcsrr,bogus"], "unknown controller 'bogus'"),
+    (["reproduce", "--quick", "--controllers", ","], "--controllers needs names"),
+    (["reproduce", "--quick", "--dpi", "0"], "--dpi"),
+    (["plot", "/nonexistent/folder"], "not a folder"),
+    (["compare", "/nonexistent/a", "/nonexistent/b"], "no results.json"),
+])
+def test_bad_new_option_is_one_line_and_status_2(capsys, argv, what):
+    assert what in _one_line_error(capsys, argv)
+
+
+def test_bad_format_is_a_usage_error(capsys):
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["reproduce", "--quick", "--format", "gif"])
+    assert exc.value.code == 2 and "--format" in capsys.readouterr().err
+
+
+def test_set_parses_json_numbers_bools_and_nested_keys():
+    from xcsrr.experiment import cli as ecli
+    from xcsrr.experiment.protocol import default_config
+    cfg = default_config(quick=True)
+    for item in ("train_steps=900", "default.hold=2", "timescale.holds=[0.5, 2]",
+                 "sac=false", "controller_options={\"lqr\": {\"valid_steps\": 500}}",
+                 "xz.seeds=3"):
+        assert ecli.apply_set(cfg, item) == "", item
+    assert cfg["train_steps"] == 900 and cfg["default"]["hold"] == 2.0
+    assert isinstance(cfg["default"]["hold"], float)
+    assert cfg["timescale"]["holds"] == [0.5, 2] and cfg["sac"] is False
+    assert cfg["controller_options"] == {"lqr": {"valid_steps": 500}}
+    assert cfg["xz"]["seeds"] == 3
+    assert ecli.parse_value("True") is True and ecli.parse_value("abc") == "abc"
+
+
+def test_set_and_controllers_go_into_the_plan():
+    from xcsrr.experiment import cli as ecli
+    from xcsrr.experiment.protocol import all_specs, default_config, plan, task_key
+    from xcsrr.experiment.runner import run_names
+    base = default_config(quick=True)
+    cfg = default_config(quick=True)
+    assert ecli.apply_set(cfg, "test_steps=123") == ""
+    assert ecli.apply_controllers(cfg, "lqr, xcsrr") == ""
+    # Registry order, locked always (the baseline of every reduction).
+    assert cfg["controllers"] == ["locked", "xcsrr", "lqr"] == run_names(cfg)
+    specs = all_specs(plan(cfg, run_names(cfg)))
+    assert {s["controller"] for s in specs} == {"locked", "xcsrr", "lqr"}
+    assert all(s["test_steps"] == 123 for s in specs)
+    keys = {task_key(s) for s in all_specs(plan(base, run_names(base)))}
+    assert not keys & {task_key(s) for s in specs}
+
+
+@pytest.fixture(scope="module")
+def quick_dir(tmp_path_factory):
+    import contextlib
+    import io
+    d = tmp_path_factory.mktemp("quick")
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        assert cli.main(["reproduce", "--quick", "--out", str(d), "--no-progress",
+                         "--jobs", "2"]) == 0
+    return d, err.getvalue()
+
+
+def _tree(d):
+    return {p.name: p.read_bytes() for p in sorted((d / "figures").iterdir())}
+
+
+def test_progress_without_a_terminal_is_plain_lines(quick_dir):
+    d, err = quick_dir
+    lines = [ln for ln in err.splitlines() if ln.startswith("tasks ")]
+    assert "\r" not in err and 2 <= len(lines) <= 15, err
+    import re
+    assert all(re.fullmatch(r"tasks \d+/\d+, \d+ s", ln) for ln in lines), lines
+    n = json.loads((d / "results.json").read_text())["run"]["tasks"]
+    assert lines[-1].startswith(f"tasks {n}/{n},")
+
+
+def test_plot_redraws_the_same_figures_and_report(quick_dir, capsys):
+    d, _ = quick_dir
+    figs, report = _tree(d), (d / "report.md").read_bytes()
+    results = (d / "results.json").read_bytes()
+    assert "figure_inputs" in json.loads(results)
+    for f in d.glob("figures/*"):
+        f.unlink()
+    (d / "report.md").unlink()
+    assert cli.main(["plot", str(d)]) == 0
+    assert "10 figures and report.md" in capsys.readouterr().out
+    assert _tree(d) == figs
+    assert (d / "report.md").read_bytes() == report
+    assert (d / "results.json").read_bytes() == results  # plot reads, never writes it
+
+
+def test_plot_from_a_copy_of_results_json_alone(quick_dir, tmp_path):
+    d, _ = quick_dir
+    (tmp_path / "results.json").write_bytes((d / "results.json").read_bytes())
+    assert cli.main(["plot", str(tmp_path), "--no-report"]) == 0
+    assert _tree(tmp_path) == _tree(d) and not (tmp_path / "report.md").exists()
+
+
+def test_plot_without_figure_inputs_uses_the_cache_or_says_so(quick_dir, tmp_path, capsys):
+    import shutil
+    d, _ = quick_dir
+    out = json.loads((d / "results.json").read_text())
+    del out["figure_inputs"]
+    (tmp_path / "results.json").write_text(json.dumps(out))
+    line = _one_line_error(capsys, ["plot", str(tmp_path)])
+    assert "figure_inputs" in line
+    shutil.copytree(d / "cache", tmp_path / "cache")
+    assert cli.main(["plot", str(tmp_path), "--no-report"]) == 0
+    assert _tree(tmp_path) == _tree(d)
+
+
+@pytest.mark.parametrize("fmt,magic", [("pdf", b"%PDF"), ("svg", b"<?xml"), ("png", b"\x89PNG")])
+def test_plot_formats_and_dpi_are_deterministic(quick_dir, tmp_path, fmt, magic):
+    d, _ = quick_dir
+    (tmp_path / "results.json").write_bytes((d / "results.json").read_bytes())
+    runs = []
+    for _ in range(2):
+        assert cli.main(["plot", str(tmp_path), "--format", fmt, "--dpi", "60",
+                         "--no-report"]) == 0
+        runs.append(_tree(tmp_path))
+    assert runs[0] == runs[1] and len(runs[0]) == 10
+    assert all(n.endswith("." + fmt) and b.startswith(magic) for n, b in runs[0].items())
+    if fmt == "png":
+        from PIL import Image
+        with Image.open(tmp_path / "figures" / "bars.png") as a, \
+                Image.open(d / "figures" / "bars.png") as b:
+            assert a.size[0] * 150 == pytest.approx(b.size[0] * 60, abs=150)
+
+
+def test_x_motor_learning_curve_has_no_m_x_panel(quick_dir):
+    from PIL import Image
+    d, _ = quick_dir
+    with Image.open(d / "figures" / "fig5_torso_x.png") as x, \
+            Image.open(d / "figures" / "fig5_torso_xz.png") as xz:
+        assert x.size[0] < 0.75 * xz.size[0]  # one panel against two
+
+
+def test_compare_tables_two_results_folders(quick_dir, capsys):
+    d, _ = quick_dir
+    assert cli.main(["compare", str(d), str(d / "results.json")]) == 0
+    text = capsys.readouterr().out
+    assert "| torso tipping moment | xcsrr |" in text and "| rig force | lqr |" in text
+    assert "+0.0 pt" in text and "%" in text
+
+
+def test_every_controller_has_its_own_fixed_colour():
+    import subprocess
+    import sys
+
+    from xcsrr import controllers
+    from xcsrr.experiment import figures
+    names = list(controllers.NAMES) + ["sac", "constant", "feedforward"]
+    cols = [figures.color(n) for n in dict.fromkeys(names)]
+    assert len(set(cols)) == len(cols)
+    assert figures.color("xcsrr") == "#1f77b4" and figures.color("xcsrr_adaptive") == "#ff7f0e"
+    # Unlisted names too: the same colour in every process (no hash randomisation).
+    code = "from xcsrr.experiment import figures; print(figures.color('someone_new'))"
+    got = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=dict(__import__("os").environ, PYTHONHASHSEED=str(s)),
+                          check=True).stdout.strip() for s in (1, 2)}
+    assert got == {figures.color("someone_new")}
+    assert figures.color("someone_new") in figures.FALLBACK
+
+
+def test_reproduce_with_set_and_controllers(tmp_path):
+    d = tmp_path / "o"
+    assert cli.main(["reproduce", "--quick", "--out", str(d), "--no-progress", "--no-figures",
+                     "--jobs", "1", "--controllers", "lqr", "--set", "test_steps=100",
+                     "--set", "timescale.holds=[1.0]"]) == 0
+    out = json.loads((d / "results.json").read_text())
+    assert set(out["controllers"]) == {"locked", "lqr"}
+    assert out["config"]["test_steps"] == 100 and out["config"]["controllers"] == ["locked", "lqr"]
+    assert "--set test_steps=100" in out["run"]["command"]
+    assert not (d / "figures").exists() and "figure_inputs" in out

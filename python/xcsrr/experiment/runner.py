@@ -118,7 +118,8 @@ def run_names(cfg: Dict[str, Any]) -> List[str]:
 
 class _Lines:
     """Progress as plain lines on stderr ("tasks 34/68, 12 s"), for logs: one line per
-    ``PROGRESS_FRACTION`` of the tasks or per ``PROGRESS_SECONDS``, and the last."""
+    ``PROGRESS_FRACTION`` of the tasks or per ``PROGRESS_SECONDS``, and the last; none
+    before the first finished task."""
 
     def __init__(self, total: int, done: int, stream=None) -> None:
         self.total, self.done = total, done
@@ -126,7 +127,6 @@ class _Lines:
         self.t0 = self.last_t = time.perf_counter()
         self.step = max(1, int(round(PROGRESS_FRACTION * total)))
         self.next = done + self.step
-        self.say()
 
     def say(self) -> None:
         print(f"tasks {self.done}/{self.total}, {time.perf_counter() - self.t0:.0f} s",
