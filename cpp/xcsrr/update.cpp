@@ -73,8 +73,8 @@ void Agent::move_actions(const std::vector<int>& set, double payoff,
   // order 1, so slopes learn as fast as offsets (in units of R, dW = dtheta R / h).
   // Re-indexed, since the gene index hashes actions.
   const bool linear = p_.action_model == ActionModel::Linear;
-  double* out = genes1_.data();  // scratch, n_actions values
-  double* z = genes2_.data();    // scratch, n_inputs values: (x - c) / h
+  double* out = genes1_.data();        // scratch, n_actions values
+  double* z = genes2_.data();          // scratch, n_inputs values: (x - c) / h
   double* gain = child_cond1_.data();  // scratch, n_inputs values: R / h
   for (std::size_t j = 0; j < set.size(); ++j) {
     const int s = set[j];
