@@ -484,3 +484,63 @@ def test_large_component_beside_small_ones_vs_scipy(method, dim):
             else:
                 ref = fcluster(sp_linkage(p, method=method), t, criterion="distance")
             assert same_partition(lab, ref), (method, dim, scale, n_small, t)
+
+
+# ---- extreme magnitudes ----------------------------------------------------------------
+
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("mag", [1e150, 1e151, 1e152])
+@pytest.mark.parametrize("n, dim", [(12, 2), (60, 3), (450, 2)])
+def test_huge_points_vs_scipy(method, mag, n, dim):
+    # Squared distances up to ~1e308: SciPy's pdist stays finite, so SciPy is well-defined.
+    X = make_points(int(math.log10(mag)) + n + dim, n, dim, 0.2) * mag
+    assert np.isfinite(sch.distance.pdist(X)).all()
+    try:
+        Zs = sch.linkage(X, method)
+    except ValueError:  # SciPy's update of squared distances overflowed: not well-defined
+        assert method in ("median", "centroid") and mag > 1e150
+        return
+    check_against_scipy(X, method)
+    for t in (float(np.finfo(float).max), math.inf):
+        assert same_partition(sch.fcluster(Zs, t, criterion="distance"),
+                              xc.cluster_actions(X, t, method))
+
+
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("mag", [1e200, 1e300, 1e308])
+@pytest.mark.parametrize("n", [12, 60, 200])
+def test_huge_points_on_a_line_scale_exactly(method, mag, n):
+    # On a line distances are differences, exact up to DBL_MAX: a power-of-two scale of the
+    # points and the threshold gives SciPy's partition and heights of the unscaled set.
+    X = make_points(n, n, 1, 0.2)
+    X = X / 2.0 ** math.ceil(math.log2(np.abs(X).max()))  # exact, |X| <= 1
+    scale = 2.0 ** (math.floor(math.log2(mag)) - 1)  # differences stay <= DBL_MAX
+    Y = X * scale
+    Zs = sch.linkage(X, method)
+    np.testing.assert_allclose(xc.linkage(Y, method)[:, 2], Zs[:, 2] * scale, rtol=RTOL)
+    ts = cut_thresholds(Zs[:, 2])
+    for t in ts[:: max(1, len(ts) // 20)] + [ts[-1], math.inf]:
+        ref = sch.fcluster(Zs, t, criterion="distance")
+        with np.errstate(over="ignore"):  # a threshold above DBL_MAX is inf
+            ts = np.float64(t) * scale
+        assert same_partition(ref, xc.cluster_actions(Y, float(ts), method)), (method, t)
+
+
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("n", [6, 40, 450])
+def test_points_at_infinite_distance_merge_only_under_an_infinite_threshold(method, n):
+    # Near +-DBL_MAX in 2-D every squared distance between distinct points overflows (SciPy's
+    # pdist says inf): only duplicates join under a finite threshold, all under inf.
+    rng = np.random.default_rng(n)
+    big = np.finfo(float).max
+    X = rng.choice([-big, -1e308, 1e308, big], size=(n, 2))
+    X[1::3] = X[::3][: len(X[1::3])]  # duplicates
+    d = sch.distance.pdist(X)
+    assert set(np.unique(d).tolist()) <= {0.0, math.inf}
+    for t in (1e300, big):
+        got = xc.cluster_actions(X, t, method)
+        _, first = np.unique(X, axis=0, return_inverse=True)
+        assert same_partition(got, first.ravel())
+    assert (xc.cluster_actions(X, math.inf, method) == 0).all()
+    Z = xc.linkage(X, method)
+    assert Z[-1, 3] == n and np.isfinite(Z[:, 2]).sum() == n - len(np.unique(X, axis=0))

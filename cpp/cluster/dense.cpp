@@ -69,6 +69,8 @@ void dense_lance_williams(const double* points, int n, int dim, const double* w,
         d = std::max(a, b);
       else
         d = (si * a + sj * b) / (si + sj);
+      // The weighted sum overflowed for distances near DBL_MAX: the mean term by term.
+      if (d == kInf && a < kInf && b < kInf) d = a * (si / (si + sj)) + b * (sj / (si + sj));
       D(k, i) = d;
     }
     size[i] = si + sj;
@@ -111,7 +113,7 @@ void dense_centers(const double* points, int n, int dim, const double* w, double
     int a = -1;
     double best = kInf;
     for (int k = 0; k < n; ++k)
-      if (alive[k] && nn[k] >= 0 && nnd[k] < best) {
+      if (alive[k] && nn[k] >= 0 && (a < 0 || nnd[k] < best)) {  // inf is a distance too
         best = nnd[k];
         a = k;
       }

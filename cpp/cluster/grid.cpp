@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "cluster/kernels.hpp"
 
@@ -36,8 +37,11 @@ void Grid::build(const double* points, int n, int dim, double t) {
     spans[k] = hi - lo;
     span = std::max(span, hi - lo);
   }
-  g_ = (std::isfinite(t) && span > 0.0 && t < span) ? g : 0;
-  h_ = std::max(t, span / 1048576.0);
+  // One cell (every pair visited) unless the span is finite: a span that overflows (points
+  // near +-DBL_MAX) has no cell side. The side is at least span / 2^20 and a normal number,
+  // so every cell coordinate of a point in the bounds is in [0, 2^20 + 1], far inside int.
+  g_ = (std::isfinite(t) && span > 0.0 && span < kInf && t < span) ? g : 0;
+  h_ = std::max({t, span / 1048576.0, std::numeric_limits<double>::min()});
   double cells = 1.0, per_axis[3] = {1.0, 1.0, 1.0};
   for (int k = 0; k < g_; ++k) {
     per_axis[k] = std::floor(spans[k] / h_) + 1.0;

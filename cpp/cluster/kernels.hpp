@@ -44,11 +44,20 @@ inline double distance(const double* a, const double* b, int dim) {
 }
 
 // distance(a, b) <= t, deciding on the squared distance away from the boundary (a
-// relative margin far above rounding) and on the exact distance near it.
+// relative margin far above rounding) and on the exact distance near it. Where t * t
+// leaves the normal range (it overflows, or underflows into subnormals, at extreme
+// thresholds) every pair is decided on the exact distance, so that a squared distance
+// that overflows to inf (a distance of inf, as distance() computes it) is within t only
+// when t is inf.
 struct Within {
   double t, lo, hi;
   explicit Within(double thr)
-      : t(thr), lo(thr * thr * (1.0 - 1e-12)), hi(thr * thr * (1.0 + 1e-12)) {}
+      : t(thr), lo(thr * thr * (1.0 - 1e-12)), hi(thr * thr * (1.0 + 1e-12)) {
+    if (!(lo >= std::numeric_limits<double>::min() && hi < kInf)) {
+      lo = -1.0;
+      hi = kInf;
+    }
+  }
   bool operator()(const double* a, const double* b, int dim) const {
     const double s = squared_distance(a, b, dim);
     if (s <= lo) return true;
@@ -58,10 +67,14 @@ struct Within {
 };
 
 // Moves a towards b by fraction f (b's share of the weight), per coordinate within [a, b].
+// Where b - a overflows (coordinates of opposite signs near DBL_MAX) the weighted mean is
+// taken term by term, which stays finite.
 inline void merge_center(double* a, const double* b, int dim, double f) {
   for (int k = 0; k < dim; ++k) {
     const double lo = std::min(a[k], b[k]), hi = std::max(a[k], b[k]);
-    a[k] = std::min(hi, std::max(lo, a[k] + (b[k] - a[k]) * f));
+    const double e = b[k] - a[k];
+    const double m = std::isfinite(e) ? a[k] + e * f : a[k] * (1.0 - f) + b[k] * f;
+    a[k] = std::min(hi, std::max(lo, m));
   }
 }
 
