@@ -259,3 +259,26 @@ def test_quick_reproduce_with_the_real_controllers(tmp_path):
     assert set(out["controllers"]) == expect
     assert out["controllers"]["locked"]["mean"] == 0.0
     assert (out_dir / "report.md").exists() and (out_dir / "figures" / "bars.png").exists()
+
+
+def test_verdict_on_the_papers_claims_from_hand_made_results():
+    from xcsrr.experiment.aggregate import verdict
+    from xcsrr.experiment.protocol import PAPER_REDUCTION
+    assert PAPER_REDUCTION == 0.65
+    above = {"mean": 0.70, "ci95": [0.66, 0.74]}
+    straddles = {"mean": 0.66, "ci95": [0.60, 0.72]}
+    exact = {"mean": 0.65, "ci95": [0.65, 0.65]}
+    below = {"mean": 0.50, "ci95": [0.45, 0.55]}
+    assert verdict(above, {"mean": 0.1}) == {"xcsrr_reaches_paper": True,
+                                             "xcsrr_ci_above_paper": True,
+                                             "xcsrr_beats_nn": True}
+    assert verdict(straddles, {"mean": -0.1}) == {"xcsrr_reaches_paper": True,
+                                                  "xcsrr_ci_above_paper": False,
+                                                  "xcsrr_beats_nn": False}
+    assert verdict(exact, {"mean": 0.0}) == {"xcsrr_reaches_paper": True,
+                                             "xcsrr_ci_above_paper": True,
+                                             "xcsrr_beats_nn": False}
+    assert verdict(below, None) == {"xcsrr_reaches_paper": False,
+                                    "xcsrr_ci_above_paper": False, "xcsrr_beats_nn": None}
+    assert verdict(None, None) == {"xcsrr_reaches_paper": None,
+                                   "xcsrr_ci_above_paper": None, "xcsrr_beats_nn": None}

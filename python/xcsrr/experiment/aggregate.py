@@ -156,6 +156,16 @@ def _paired(p, res, a, b, sig) -> Optional[Dict[str, Any]]:
     return paired(diffs)
 
 
+def verdict(x: Optional[Dict[str, Any]], diff: Optional[Dict[str, Any]]) -> Dict[str, Any]:
+    """The verdict on the paper's claims: xcsrr's mean reduction (x: stats with mean and
+    ci95) reaches PAPER_REDUCTION, its CI lies above it, and the paired xcsrr - nn mean
+    (diff) is positive; None where the stats are missing."""
+    return {
+        "xcsrr_reaches_paper": None if x is None else bool(x["mean"] >= PAPER_REDUCTION),
+        "xcsrr_ci_above_paper": None if x is None else bool(x["ci95"][0] >= PAPER_REDUCTION),
+        "xcsrr_beats_nn": None if diff is None else bool(diff["mean"] > 0)}
+
+
 def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
               res: Dict[str, Dict[str, Any]]) -> Dict[str, Any]:
     """results.json from the finished tasks (missing ones are left out)."""
@@ -222,9 +232,7 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
     out["targets"] = {
         "paper_reduction": PAPER_REDUCTION, "paper_nn_reduction": PAPER_NN_REDUCTION,
         "xcsrr": None if x is None else x["mean"], "nn": None if nn is None else nn["mean"],
-        "xcsrr_reaches_paper": None if x is None else bool(x["mean"] >= PAPER_REDUCTION),
-        "xcsrr_ci_above_paper": None if x is None else bool(x["ci95"][0] >= PAPER_REDUCTION),
-        "xcsrr_beats_nn": None if diff is None else bool(diff["mean"] > 0),
+        **verdict(x, diff),
         "xcsrr_minus_nn": diff,
         "xcsrr_fraction_of_lqr": out["fraction_of_lqr"].get("xcsrr"),
         "xcsrr_fraction_of_oracle": out["fraction_of_oracle"].get("xcsrr")}
