@@ -1,0 +1,50 @@
+# SPDX-License-Identifier: MIT
+"""The C++ unit tests of the learner and the clustering, built with AddressSanitizer and
+UndefinedBehaviorSanitizer (every UB report fatal), report nothing. A separate build of
+the learner alone (no ODE, no OSMesa, no Python), a few minutes on 2 cores; deselect with
+-m "not sanitizers". Skipped when the compiler has no sanitizer runtime."""
+import os
+import pathlib
+import shutil
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+FLAGS = "-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+ENV = {"ASAN_OPTIONS": "detect_leaks=0:abort_on_error=1:strict_string_checks=1",
+       "UBSAN_OPTIONS": "print_stacktrace=1:halt_on_error=1"}
+
+pytestmark = pytest.mark.sanitizers
+
+
+def _sanitizers_link(tmp_path):
+    cxx = os.environ.get("CXX") or shutil.which("c++") or shutil.which("g++")
+    if not cxx:
+        return False
+    src = tmp_path / "probe.cpp"
+    src.write_text("#include <vector>\nint main() { std::vector<int> v(3); return v[1]; }\n")
+    out = subprocess.run([cxx, *FLAGS.split(), str(src), "-o", str(tmp_path / "probe")],
+                         capture_output=True)
+    return out.returncode == 0 and subprocess.run([str(tmp_path / "probe")]).returncode == 0
+
+
+def test_unit_tests_under_asan_and_ubsan(tmp_path):
+    if not _sanitizers_link(tmp_path):
+        pytest.skip("the C++ compiler cannot build and run with -fsanitize=address,undefined")
+    out = tmp_path / "build"
+    generator = ["-G", "Ninja"] if shutil.which("ninja") else []
+    subprocess.run(["cmake", "-S", str(ROOT), "-B", str(out), *generator,
+                    "-DCMAKE_BUILD_TYPE=RelWithDebInfo", f"-DCMAKE_CXX_FLAGS={FLAGS}",
+                    f"-DCMAKE_EXE_LINKER_FLAGS={FLAGS}", "-DXCSRR_WITH_SIM=OFF",
+                    "-DXCSRR_WITH_RENDER=OFF", "-DXCSRR_PYTHON=OFF", "-DXCSRR_BENCH=OFF",
+                    "-DXCSRR_TESTS=ON"], check=True, capture_output=True)
+    build = subprocess.run(["cmake", "--build", str(out), "-j2"], capture_output=True, text=True)
+    assert build.returncode == 0, build.stdout[-3000:] + build.stderr[-3000:]
+    ctest = subprocess.run(["ctest", "--test-dir", str(out), "--output-on-failure"],
+                           capture_output=True, text=True, env={**os.environ, **ENV})
+    report = ctest.stdout + ctest.stderr
+    assert ctest.returncode == 0, report[-6000:]
+    for suite in ("xcsrr_core_tests", "xcsrr_cluster_tests"):
+        assert suite in ctest.stdout
+    assert "runtime error" not in report and "AddressSanitizer" not in report, report[-6000:]
