@@ -1,0 +1,141 @@
+# SPDX-License-Identifier: MIT
+"""Mutation testing by hand-picked mutations: each one replaces a piece of source text (that
+must occur exactly once), rebuilds, runs the tests and restores the file (always, even on
+Ctrl-C). A mutation is caught when the tests fail; one that survives points at a missing
+test. Prints a table: mutation, caught or survived, seconds.
+
+    python tools/mutate.py --build /tmp/bld [--only NAME ...] [--test "CMD"] [--list]
+
+The default test command runs the C++ unit tests (ctest in the build directory) and then a
+fast subset of the Python tests (stopping at the first failure), with XCSRR_CORE_DIR set
+to the build directory. Exit status 1 when any mutation survives."""
+import argparse
+import os
+import pathlib
+import shlex
+import subprocess
+import sys
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+# (name, file, old text, new text)
+MUTATIONS = [
+    ("deletion: no fitness factor in the vote", "cpp/xcsrr/deletion.cpp",
+     "if (fm < p_.delta * fbar) v *= fbar / std::max(fm, 1e-300);", ""),
+    ("ga: offspring fitness 0.1 F -> F", "cpp/xcsrr/ga.cpp",
+     "kf[2] = {0.1 * f1, 0.1 * f2};", "kf[2] = {f1, f2};"),
+    ("ga: no prediction averaging in crossover", "cpp/xcsrr/ga.cpp",
+     "    pr1 = pr2 = 0.5 * (pop_.pred[p1] + pop_.pred[p2]);\n", ""),
+    ("ga: GA subsumption without the accuracy/experience check", "cpp/xcsrr/ga.cpp",
+     "if (could_subsume(q) && pop_.more_general(q, s) && same_action(q, s)) {",
+     "if (pop_.more_general(q, s) && same_action(q, s)) {"),
+    ("ga: action-set subsumption without the generality check", "cpp/xcsrr/ga.cpp",
+     "if (s != best && pop_.more_general(best, s)) {", "if (s != best) {"),
+    ("update: no fitness sharing by numerosity", "cpp/xcsrr/update.cpp",
+     "return paper ? accuracy(s) : accuracy(s) * pop_.num[s];", "return accuracy(s);"),
+    ("update: no MAM rate", "cpp/xcsrr/update.cpp",
+     "const double lr = pop_.exp[s] < 1.0 / p_.beta ? 1.0 / pop_.exp[s] : p_.beta;",
+     "const double lr = p_.beta;"),
+    ("match: open interval", "cpp/xcsrr/match.cpp",
+     "n += (lo[s] <= xi) & (xi <= hi[s]);", "n += (lo[s] < xi) & (xi < hi[s]);"),
+    ("action_set: Eq. 2's weights swapped", "cpp/xcsrr/action_set.cpp",
+     "const double ws = fitness ? pop_.fit[s] : pop_.num[s];",
+     "const double ws = fitness ? pop_.num[s] : pop_.fit[s];"),
+    ("experiment: the 65% verdict inverted", "python/xcsrr/experiment/aggregate.py",
+     'bool(x["mean"] >= PAPER_REDUCTION)', 'bool(x["mean"] < PAPER_REDUCTION)'),
+    ("cluster: tie rule on the higher index", "cpp/cluster/kernels.hpp",
+     "  if (a1 != a2) return a1 < a2;\n", "  if (a1 != a2) return a1 > a2;\n"),
+    ("cluster: median merges off the midpoint", "cpp/cluster/generic_grid.cpp",
+     "merge_center(C(a), C(b), dim, median ? 0.5 : size[b] / (size[a] + size[b]));",
+     "merge_center(C(a), C(b), dim, median ? 0.4 : size[b] / (size[a] + size[b]));"),
+    ("cluster: centroid weights ignored", "cpp/cluster/dense.cpp",
+     "merge_center(C(a), C(b), dim, median ? 0.5 : size[b] / (size[a] + size[b]));",
+     "merge_center(C(a), C(b), dim, 0.5);"),
+    ("cluster: cut at < t instead of <= t", "cpp/cluster/sorted_1d.cpp",
+     "if (!(d <= t)) return;", "if (!(d < t)) return;"),
+    ("cluster: grid cells of side t / 2", "cpp/cluster/grid.cpp",
+     "h_ = std::max({t, span / 1048576.0", "h_ = std::max({0.5 * t, span / 1048576.0"),
+    ("cluster: overflowed distances within a finite t", "cpp/cluster/kernels.hpp",
+     "    if (!(lo >= std::numeric_limits<double>::min() && hi < kInf)) {",
+     "    if (!(lo >= std::numeric_limits<double>::min())) {"),
+    ("cluster: duplicates not summed into weights", "cpp/cluster/duplicates.cpp",
+     "uweights_[uid_[i]] += weights ? weights[i] : 1.0;",
+     "uweights_[uid_[i]] = weights ? weights[i] : 1.0;"),
+    ("cluster: adaptive threshold without the sample-size factor", "cpp/cluster/threshold.cpp",
+     "const double t = k * sigma * std::pow(wsum, -1.0 / (dim + 4));",
+     "const double t = k * sigma;"),
+]
+
+FAST_TESTS = ["tests/test_mechanisms.py", "tests/test_agent.py", "tests/test_cluster.py",
+              "tests/test_experiment.py", "tests/test_serialize.py", "tests/test_properties.py"]
+
+
+def default_test(build: pathlib.Path) -> str:
+    pytest = " ".join([shlex.quote(sys.executable), "-m", "pytest", "-q", "-x", "-p",
+                       "no:cacheprovider", *FAST_TESTS, "--deselect",
+                       "tests/test_experiment.py::test_quick_reproduce_with_the_real_controllers"])
+    return f"ctest --test-dir {shlex.quote(str(build))} --stop-on-failure && {pytest}"
+
+
+def run(cmd: str, env) -> bool:
+    return subprocess.run(cmd, shell=True, cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
+                          stderr=subprocess.DEVNULL).returncode == 0
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--build", type=pathlib.Path, help="a configured build directory (ninja)")
+    ap.add_argument("--test", help="test command (default: ctest and a fast pytest subset)")
+    ap.add_argument("--only", nargs="*", default=None, help="names (substrings) to run")
+    ap.add_argument("--list", action="store_true", help="list the mutations and exit")
+    args = ap.parse_args()
+    chosen = [m for m in MUTATIONS
+              if args.only is None or any(o in m[0] for o in args.only)]
+    if args.list:
+        for name, path, _, _ in chosen:
+            print(f"{name}  ({path})")
+        return 0
+    if args.build is None:
+        ap.error("--build is required")
+    build = args.build.resolve()
+    env = dict(os.environ, XCSRR_CORE_DIR=str(build),
+               PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT / "python"),
+                                                        os.environ.get("PYTHONPATH")])))
+    test = args.test or default_test(build)
+    # Every mutation must apply before any is run.
+    for name, path, old, _ in chosen:
+        n = (ROOT / path).read_text().count(old)
+        if n != 1:
+            print(f"mutation {name!r}: the text occurs {n} times in {path}", file=sys.stderr)
+            return 2
+    building = f"ninja -C {shlex.quote(str(build))}"
+    if not run(building, env) or not run(test, env):
+        print("the unmutated build or its tests fail: nothing to measure", file=sys.stderr)
+        return 2
+    rows = []
+    for name, path, old, new in chosen:
+        f = ROOT / path
+        original = f.read_bytes()
+        t0 = time.perf_counter()
+        try:
+            f.write_bytes(original.replace(old.encode(), new.encode(), 1))
+            caught = not run(building, env) or not run(test, env)
+        finally:
+            f.write_bytes(original)
+        rows.append((name, "caught" if caught else "SURVIVED", time.perf_counter() - t0))
+        print(f"  {rows[-1][1]:8} {rows[-1][2]:6.1f} s  {name}", file=sys.stderr, flush=True)
+    # Restore the build of the unmutated sources.
+    run(building, env)
+    width = max(len(r[0]) for r in rows)
+    print(f"| {'mutation':{width}} | result   | time (s) |")
+    print(f"|{'-' * (width + 2)}|----------|----------|")
+    for name, result, secs in rows:
+        print(f"| {name:{width}} | {result:8} | {secs:8.1f} |")
+    survived = sum(r[1] == "SURVIVED" for r in rows)
+    print(f"\n{len(rows) - survived} of {len(rows)} caught")
+    return 1 if survived else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
