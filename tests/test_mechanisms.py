@@ -152,3 +152,18 @@ def test_cover_spread_by_volume():
     # Each side U(0, r) of the range: mean width r; by volume r = 0.25^(1/2) = 0.5.
     assert abs(mean_width("per_input") - 0.25) < 0.04
     assert abs(mean_width("volume") - 0.5) < 0.07
+
+
+@pytest.mark.parametrize("weight, expected", [
+    ("numerosity", (3 * 0.20 + 1 * 0.24) / 4),    # Eq. 2 over macro-classifiers
+    ("fitness", (0.1 * 0.20 + 0.9 * 0.24) / 1.0),
+])
+def test_eq2_applied_action_is_the_weighted_mean_of_the_cluster(bare_agent, weight, expected):
+    # Two rules in one action cluster (0.04 apart), numerosities 3 and 1, fitnesses 0.1
+    # and 0.9: the applied action is their numerosity- (or fitness-) weighted mean.
+    a = bare_agent(action_weight=weight, exploration="greedy")
+    a.insert([0.0], [1.0], [0.20], prediction=5.0, fitness=0.1, numerosity=3)
+    a.insert([0.0], [1.0], [0.24], prediction=5.0, fitness=0.9, numerosity=1)
+    out = a.act([0.5], explore=False, learn=False)
+    assert a.stats()["clusters"] == 1
+    assert out[0] == pytest.approx(expected, rel=1e-12)
