@@ -19,19 +19,8 @@ namespace xcsrr::bindings {
 
 namespace {
 
-using Vec = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
-using Mat = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
-
-void need(bool ok, const char* msg) {
-  if (!ok) throw nb::value_error(msg);
-}
-
-// A NumPy array over v; an empty v still gets a buffer (NumPy wants a valid pointer).
-template <class T>
-Out<T> column(std::vector<T>&& v, std::initializer_list<std::size_t> shape) {
-  if (v.capacity() == 0) v.reserve(1);
-  return to_numpy(std::move(v), shape);
-}
+using Vec = In<double, nb::ndim<1>>;
+using Mat = In<double, nb::ndim<2>>;
 
 // The population's columns, read with the agent locked (C++ only), then handed to NumPy.
 nb::dict population(const BoundAgent& a) {
@@ -71,20 +60,20 @@ nb::dict population(const BoundAgent& a) {
     }
   });
   nb::dict out;
-  out["lower"] = column(std::move(lower), {n, d});
-  out["upper"] = column(std::move(upper), {n, d});
-  out["gene1"] = column(std::move(g1), {n, d});
-  out["gene2"] = column(std::move(g2), {n, d});
-  out["action"] = column(std::move(action), {n, na});
-  out["slope"] = column(std::move(slope), {n, na, d});
-  out["prediction"] = column(std::move(pred), {n});
-  out["error"] = column(std::move(err), {n});
-  out["fitness"] = column(std::move(fit), {n});
-  out["experience"] = column(std::move(exp), {n});
-  out["time_stamp"] = column(std::move(ts), {n});
-  out["set_size"] = column(std::move(as), {n});
-  out["numerosity"] = column(std::move(num), {n});
-  out["slot"] = column(std::move(slot), {n});
+  out["lower"] = to_numpy(std::move(lower), {n, d});
+  out["upper"] = to_numpy(std::move(upper), {n, d});
+  out["gene1"] = to_numpy(std::move(g1), {n, d});
+  out["gene2"] = to_numpy(std::move(g2), {n, d});
+  out["action"] = to_numpy(std::move(action), {n, na});
+  out["slope"] = to_numpy(std::move(slope), {n, na, d});
+  out["prediction"] = to_numpy(std::move(pred), {n});
+  out["error"] = to_numpy(std::move(err), {n});
+  out["fitness"] = to_numpy(std::move(fit), {n});
+  out["experience"] = to_numpy(std::move(exp), {n});
+  out["time_stamp"] = to_numpy(std::move(ts), {n});
+  out["set_size"] = to_numpy(std::move(as), {n});
+  out["numerosity"] = to_numpy(std::move(num), {n});
+  out["slot"] = to_numpy(std::move(slot), {n});
   return out;
 }
 

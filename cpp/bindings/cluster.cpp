@@ -7,19 +7,20 @@
 #include <nanobind/stl/string.h>
 
 #include "bindings.hpp"
+#include "ndarray.hpp"
 
 namespace nb = nanobind;
 
 namespace xcsrr::bindings {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using Points = nb::ndarray<const double, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
-using Weights = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+using Points = In<double, nb::ndim<2>>;
+using Weights = In<double, nb::ndim<1>>;
 
 // Shapes are checked here; values (NaN, weights > 0) in python/xcsrr/cluster.py.
 static const double* weights_of(const std::optional<Weights>& w, size_t n) {
   if (!w) return nullptr;
-  if (w->shape(0) != n) throw nb::value_error("weights must have one entry per point");
+  need(w->shape(0) == n, "weights must have one entry per point");
   return w->data();
 }
 

@@ -32,9 +32,11 @@ Out<T, Extra...> owned(std::initializer_list<std::size_t> shape) {
   return Out<T, Extra...>(data, shape.size(), shape.begin(), owner);
 }
 
-// A NumPy array of the given shape that takes over v (v.size() is the product of shape).
+// A NumPy array of the given shape that takes over v (v.size() is the product of shape);
+// an empty v still gets a buffer (NumPy wants a valid pointer).
 template <class T>
 Out<T> to_numpy(std::vector<T>&& v, std::initializer_list<std::size_t> shape) {
+  if (v.capacity() == 0) v.reserve(1);
   auto* p = new std::vector<T>(std::move(v));
   nanobind::capsule owner(p, [](void* x) noexcept { delete static_cast<std::vector<T>*>(x); });
   return Out<T>(p->data(), shape.size(), shape.begin(), owner);
@@ -44,6 +46,11 @@ Out<T> to_numpy(std::vector<T>&& v, std::initializer_list<std::size_t> shape) {
 template <class T>
 Out<T> copy_numpy(const T* v, std::size_t n) {
   return to_numpy(std::vector<T>(v, v + n), {n});
+}
+
+// Argument checks: a ValueError with msg unless ok.
+inline void need(bool ok, const char* msg) {
+  if (!ok) throw nanobind::value_error(msg);
 }
 
 }  // namespace xcsrr::bindings
