@@ -10,8 +10,7 @@
 namespace xcsrr::cluster_detail {
 
 void Duplicates::reserve(std::size_t n, std::size_t dim) {
-  std::size_t hb = 16;
-  while (hb < 2 * n) hb <<= 1;
+  const std::size_t hb = hash_buckets(2 * n);
   htab_.reserve(hb);
   uid_.reserve(n);
   rep_.reserve(n);
@@ -21,8 +20,7 @@ void Duplicates::reserve(std::size_t n, std::size_t dim) {
 
 int Duplicates::group(const double* points, int n, int dim) {
   auto P = [&](int i) { return points + static_cast<std::size_t>(i) * dim; };
-  unsigned buckets = 16;
-  while (buckets < 2u * static_cast<unsigned>(n)) buckets <<= 1;
+  const unsigned buckets = static_cast<unsigned>(hash_buckets(2 * static_cast<std::size_t>(n)));
   htab_.assign(buckets, -1);
   uid_.resize(n);
   rep_.clear();

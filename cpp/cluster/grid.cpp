@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "cluster/kernels.hpp"
+#include "common/hash.hpp"
 
 namespace xcsrr::cluster_detail {
 
@@ -14,8 +15,7 @@ void Grid::reserve(std::size_t n) {
   cell_.reserve(6 * N);
   next_.reserve(2 * N);
   prev_.reserve(2 * N);
-  std::size_t buckets = 16;
-  while (buckets < 4 * N) buckets <<= 1;
+  const std::size_t buckets = hash_buckets(4 * N);
   head_.reserve(std::max(buckets, 8 * N + 64));  // hashed, or 4 cells per point (2N points)
   gstart_.reserve(8 * N + 65);
   gcell_.reserve(2 * N);
@@ -52,8 +52,7 @@ void Grid::build(const double* points, int n, int dim, double t) {
     for (int k = 0; k < 3; ++k) gcells_[k] = static_cast<int>(per_axis[k]);
     head_.assign(static_cast<std::size_t>(cells), -1);
   } else {
-    unsigned buckets = 16;
-    while (buckets < 2u * static_cast<unsigned>(n)) buckets <<= 1;
+    const unsigned buckets = static_cast<unsigned>(hash_buckets(2 * static_cast<std::size_t>(n)));
     mask_ = buckets - 1;
     head_.assign(buckets, -1);
   }

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -17,5 +18,12 @@ struct ValueHash {
     h ^= h >> 29;
   }
 };
+
+// Bucket count of a hash table: the smallest power of two >= max(16, n).
+inline std::size_t hash_buckets(std::size_t n) {
+  std::size_t b = 16;
+  while (b < n) b <<= 1;
+  return b;
+}
 
 }  // namespace xcsrr

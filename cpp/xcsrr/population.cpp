@@ -32,8 +32,7 @@ void Population::allocate(int capacity, int n_inputs, int n_actions, Condition c
   alive.assign(cap, 0);
   gen.assign(cap, 0);
   free.reserve(cap);
-  std::size_t buckets = 16;
-  while (buckets < 2 * static_cast<std::size_t>(cap)) buckets <<= 1;
+  const std::size_t buckets = hash_buckets(2 * static_cast<std::size_t>(cap));
   hhead_.assign(buckets, -1);
   hnext_.assign(cap, -1);
   hprev_.assign(cap, kUnindexed);
