@@ -101,8 +101,8 @@ def test_bad_seeds_are_refused(env_id, bad, error):
     e.reset(seed=np.int64(3), options={"plant_seed": 2**64 - 1})
 
 
-def test_truncation_at_episode_steps():
-    e = gym.make("xcsrr/Torso-v0", episode_steps=5)
+def test_truncation_is_the_time_limit():
+    e = gym.make("xcsrr/Torso-v0", max_episode_steps=5)
     e.reset(seed=0)
     flags = [e.step(np.zeros(1))[3] for _ in range(5)]
     assert flags == [False] * 4 + [True]

@@ -26,21 +26,26 @@ if WITH_RENDER:
 
 
 def __getattr__(name):
-    # The renderer (OSMesa and its LLVM) loads on first use, not with the learner.
+    # The renderer (OSMesa and its LLVM) loads on first use, not with the learner; so do
+    # the Gymnasium environments (Gymnasium takes ~0.2 s to import).
     if WITH_RENDER and name in ("render", "save_png", "snapshot"):
         import importlib
 
         render = importlib.import_module(".render", __name__)
         return render if name == "render" else getattr(render, name)
+    if WITH_SIM and name == "envs":
+        import importlib
+
+        return importlib.import_module(".envs", __name__)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 if WITH_SIM:
-    from . import envs, loop, sim  # noqa: E402,F401
+    from . import loop, sim  # noqa: E402,F401
+    from ._gym import register_when_imported  # noqa: E402
     from .sim import BallScrew, BallScrewParams, DisturbanceParams, Torso, TorsoParams  # noqa: E402,F401
 
     __all__ += ["sim", "loop", "envs", "Torso", "BallScrew", "TorsoParams", "BallScrewParams",
                 "DisturbanceParams"]
-    try:
-        envs.register_envs()
-    except ImportError:  # gymnasium is optional (the "sim" extra)
-        pass
+    # xcsrr/Torso-v0 and xcsrr/BallScrew-v0: registered now if Gymnasium is imported,
+    # else as soon as it is (without importing it here).
+    register_when_imported()
