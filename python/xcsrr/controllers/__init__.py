@@ -15,8 +15,11 @@ from .linear import LQR, Locked
 from .nn import CTRNNController
 from .oracle import Oracle
 
-NAMES = ("locked", "xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr", "nn", "lqr", "oracle")
+NAMES = ("locked", "xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr", "nn", "lqr", "oracle",
+         "sac", "ppo")
 CLASSIFIERS = ("xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr")
+#: Stable-Baselines3 controllers (the optional "sac" extra; ImportError without it).
+SB3 = ("sac", "ppo")
 
 
 def make(name: str, plant_factory: Callable[[], Any], seed: int, **options: Any) -> Controller:
@@ -26,6 +29,10 @@ def make(name: str, plant_factory: Callable[[], Any], seed: int, **options: Any)
         raise ValueError(f"unknown controller {name!r}; known: {', '.join(NAMES)}")
     if name in CLASSIFIERS:
         return ClassifierController(name, plant_factory, seed, **options)
+    if name in SB3:
+        from .sb3 import SB3Controller
+
+        return SB3Controller(name, plant_factory, seed, **options)
     cls = {"locked": Locked, "nn": CTRNNController, "lqr": LQR, "oracle": Oracle}[name]
     return cls(plant_factory, seed, **options)
 
