@@ -150,3 +150,147 @@ def test_no_render_mode_renders_nothing():
     e = gym.make("xcsrr/Torso-v0").unwrapped
     e.reset(seed=0)
     assert e.render() is None
+
+
+# ---- registration, time limit, reward shapes, dtype, copies ---------------------------
+
+def _fresh(code):
+    import os
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=dict(os.environ), check=True).stdout.strip()
+
+
+def test_import_xcsrr_does_not_import_gymnasium_and_still_registers():
+    out = _fresh("import sys, xcsrr; print('gymnasium' in sys.modules); import gymnasium as gym;"
+                 " e = gym.make('xcsrr/Torso-v0'); print(e.spec.max_episode_steps);"
+                 " print(gym.make('xcsrr/BallScrew-v0').spec.id)")
+    assert out.split() == ["False", "2000", "xcsrr/BallScrew-v0"]
+    # Gymnasium first, then xcsrr; and without importing xcsrr ("module:id").
+    assert _fresh("import gymnasium as gym, xcsrr; print(gym.make('xcsrr/Torso-v0').spec.id)"
+                  ) == "xcsrr/Torso-v0"
+    assert _fresh("import gymnasium as gym; print(gym.make('xcsrr:xcsrr/Torso-v0').spec.id)"
+                  ) == "xcsrr/Torso-v0"
+
+
+def test_the_entry_point_is_declared_and_registers():
+    import importlib
+    import pathlib
+
+    try:
+        import tomllib
+    except ImportError:  # Python < 3.11
+        tomllib = pytest.importorskip("tomli")
+    root = pathlib.Path(__file__).resolve().parents[1]
+    meta = tomllib.loads((root / "pyproject.toml").read_text())
+    ep = meta["project"]["entry-points"]["gymnasium.envs"]["xcsrr"]
+    mod, attr = ep.split(":")
+    getattr(importlib.import_module(mod), attr)()
+    assert "xcsrr/Torso-v0" in gym.registry
+
+
+def test_time_limit_counts_and_the_env_never_truncates():
+    assert all(gym.spec(i).max_episode_steps == 2000 for i in IDS)
+    e = gym.make("xcsrr/Torso-v0", max_episode_steps=2500)
+    assert e.spec.max_episode_steps == 2500
+    e.reset(seed=0)
+    flags = [e.step(np.zeros(1))[3] for _ in range(2500)]
+    assert not any(flags[:-1]) and flags[-1]
+    u = gym.make("xcsrr/Torso-v0").unwrapped
+    u.reset(seed=0)
+    assert not any(u.step(np.zeros(1))[2] or u.step(np.zeros(1))[3] for _ in range(1100))
+    with pytest.raises(TypeError, match="max_episode_steps"):
+        envs.TorsoEnv(episode_steps=5)
+
+
+def _big_moments(env_id, reward, steps=300):
+    e = gym.make(env_id, reward=reward).unwrapped
+    e.reset(seed=0, options={"plant_seed": 3})
+    return np.array([e.step(np.ones(e.action_space.shape) * (-1) ** (k // 3))[1]
+                     for k in range(steps)])
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_reward_shapes(env_id):
+    clipped = _big_moments(env_id, "clipped")
+    linear = _big_moments(env_id, "linear")
+    quadratic = _big_moments(env_id, "quadratic")
+    pos = clipped > 0
+    assert np.allclose(linear[pos], clipped[pos], rtol=0, atol=1e-9)
+    assert np.all(linear[~pos] <= 1e-9) and (~pos).any() and linear.min() < -1.0
+    e = 1.0 - linear / 10.0
+    assert np.allclose(quadratic, 10.0 * (1.0 - e * e))
+    with pytest.raises(ValueError, match="reward"):
+        gym.make(env_id, reward="cubic")
+
+
+def test_motors_xz_linear_reward_matches_the_plant():
+    c = gym.make("xcsrr/Torso-v0", motors="xz").unwrapped
+    lin = gym.make("xcsrr/Torso-v0", motors="xz", reward="linear").unwrapped
+    for x in (c, lin):
+        x.reset(seed=1)
+    for k in range(300):
+        a = np.array([np.sin(k / 7.0), np.cos(k / 5.0)])
+        rc, rl = c.step(a)[1], lin.step(a)[1]
+        assert rc == 0.0 or abs(rc - rl) < 1e-9
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_float32_spaces(env_id):
+    e = gym.make(env_id, dtype=np.float32)
+    assert e.observation_space.dtype == np.float32 and e.action_space.dtype == np.float32
+    obs, _ = e.reset(seed=0)
+    assert obs.dtype == np.float32 and e.observation_space.contains(obs)
+    obs, *_ = e.step(e.action_space.sample())
+    assert obs.dtype == np.float32
+    check_env(gym.make(env_id, dtype=np.float32).unwrapped, skip_render_check=True)
+    with pytest.raises(ValueError, match="dtype"):
+        gym.make(env_id, dtype=np.int32)
+
+
+@pytest.mark.parametrize("env_id", IDS)
+def test_sb3_env_checker(env_id):
+    sb3_checker = pytest.importorskip("stable_baselines3.common.env_checker")
+    from xcsrr.envs.wrappers import ControlPath
+
+    sb3_checker.check_env(gym.make(env_id, dtype=np.float32).unwrapped)
+    sb3_checker.check_env(ControlPath(gym.make(env_id, dtype=np.float32)))
+
+
+@pytest.mark.parametrize("env_id", IDS)
+@pytest.mark.parametrize("how", ["pickle", "deepcopy"])
+def test_copies_continue_bit_for_bit(env_id, how):
+    import copy
+    import pickle
+
+    from xcsrr.envs.wrappers import ControlPath
+
+    e = ControlPath(gym.make(env_id, reward="linear", dtype=np.float32), decision=7, lag=9)
+    fresh = pickle.loads(pickle.dumps(e)) if how == "pickle" else copy.deepcopy(e)
+    e.reset(seed=5)
+    rng = np.random.default_rng(0)
+    for _ in range(40):
+        e.step(rng.uniform(-1, 1, e.action_space.shape))
+    c = pickle.loads(pickle.dumps(e)) if how == "pickle" else copy.deepcopy(e)
+    assert c.unwrapped.plant is not e.unwrapped.plant
+    for _ in range(246):
+        a = rng.uniform(-1, 1, e.action_space.shape)
+        x, y = e.step(a), c.step(a)
+        assert np.array_equal(x[0], y[0]) and x[1] == y[1] and x[2:4] == y[2:4]
+        assert all(np.array_equal(x[4][k], y[4][k]) for k in x[4])
+    # The copied TimeLimit counted on: 2000 control steps, the last decision of 5.
+    assert x[3] and y[3] and x[4]["control_steps"] == 2000 - 285 * 7
+    # The generator is copied too: the same reset draws the same plant seed.
+    assert c.reset()[1]["plant_seed"] == e.reset()[1]["plant_seed"]
+    assert fresh.reset(seed=5)[1]["plant_seed"] == c.reset(seed=5)[1]["plant_seed"]
+
+
+def test_make_vec_sync():
+    v = gym.make_vec("xcsrr/Torso-v0", num_envs=3, vectorization_mode="sync", dtype=np.float32)
+    obs, info = v.reset(seed=[1, 2, 3])
+    assert obs.shape == (3, 3) and obs.dtype == np.float32
+    o, r, term, trunc, info = v.step(np.zeros((3, 1), np.float32))
+    assert r.shape == (3,) and not term.any() and not trunc.any()
+    v.close()

@@ -1,0 +1,85 @@
+# SPDX-License-Identifier: MIT
+"""The Stable-Baselines3 controllers (sac, ppo) and the README's RL example; skipped
+without the optional sac extra, except the error that names it."""
+
+import functools
+import sys
+
+import numpy as np
+import pytest
+from xcsrr import controllers, seeds
+from xcsrr.experiment.tasks import make_plant
+
+factory = functools.partial(make_plant, "torso", "x", 1.0)
+
+
+def test_missing_sb3_is_a_one_line_import_error_naming_the_extra(monkeypatch):
+    monkeypatch.setitem(sys.modules, "stable_baselines3", None)
+    with pytest.raises(ImportError, match=r"pip install 'xcsrr\[sac\]'") as err:
+        controllers.make("sac", factory, 0)
+    assert "\n" not in str(err.value)
+
+
+def test_sb3_controllers_are_registered_but_not_in_the_default_run():
+    from xcsrr.experiment import protocol
+
+    assert {"sac", "ppo"} <= set(controllers.NAMES)
+    names = protocol.controller_names(protocol.default_config())
+    assert "sac" not in names and "ppo" not in names
+
+
+@pytest.mark.parametrize("name", ["sac", "ppo"])
+def test_train_and_test_on_the_callers_plant(name):
+    pytest.importorskip("stable_baselines3")
+    algo = {"learning_starts": 5, "batch_size": 16} if name == "sac" else {"n_steps": 8,
+                                                                            "batch_size": 8}
+
+    def run():
+        c = controllers.make(name, factory, 3, algo=algo)
+        p = factory()
+        p.reset(seeds.train_seed(3))
+        trs = [c.train(p, n) for n in (100, 200, 0, 130)]  # partial decisions; 14 in all
+        assert c.model.num_timesteps == 4 + 7 + 5
+        before = c.state_bytes()
+        tp = factory()
+        tp.reset(seeds.eval_seed(0))
+        te = c.test(tp, 95, seed=seeds.eval_seed(0))
+        assert c.state_bytes() == before
+        return trs, te
+
+    (trs, te), (trs2, te2) = run(), run()
+    assert [len(t["reward"]) for t in trs] == [100, 200, 0, 130]
+    for key in ("obs", "action", "reward", "hip_torque", "q"):
+        assert np.array_equal(te[key], te2[key]) and te[key].shape[0] == 95
+        assert all(np.array_equal(a[key], b[key]) for a, b in zip(trs, trs2))
+    # The command path: held for 30 steps, lagged by 60 from 0.
+    a = te["action"][:, 0]
+    assert a[0] != 0.0 or np.all(a == 0.0)
+    assert np.max(np.abs(np.diff(a))) <= 2.0 / 60 + 1e-12
+
+
+def test_unknown_options_raise():
+    pytest.importorskip("stable_baselines3")
+    with pytest.raises(ValueError):
+        controllers.make("sac", factory, 0, smooth=3)
+    with pytest.raises(ValueError):
+        controllers.make("ppo", factory, 0, algo={"no_such_argument": 1})
+
+
+def _readme_example():
+    import pathlib
+    import re
+
+    text = (pathlib.Path(__file__).resolve().parents[1] / "README.md").read_text()
+    block = re.search(r"<!-- rl-example -->\s*```python\n(.*?)```", text, re.S)
+    assert block, "README.md has no RL example"
+    return block.group(1)
+
+
+def test_readme_rl_example_runs():
+    pytest.importorskip("stable_baselines3")
+    code = _readme_example()
+    # A tiny budget: the example's budget is its last number of learn steps.
+    code = code.replace("total_timesteps=1100", "total_timesteps=40")
+    assert "total_timesteps=40" in code
+    exec(compile(code, "README.md", "exec"), {"__name__": "readme"})
