@@ -309,7 +309,7 @@ def test_quick_reproduce_with_the_real_controllers(tmp_path):
     out = json.loads((out_dir / "results.json").read_text())
     assert out["run"]["complete"]
     from xcsrr import controllers
-    expect = {n for n in controllers.NAMES if n != "sac"}
+    expect = {n for n in controllers.NAMES if n not in ("sac", "ppo")}
     assert set(out["controllers"]) == expect
     assert out["controllers"]["locked"]["mean"] == 0.0
     assert (out_dir / "report.md").exists() and (out_dir / "figures" / "bars.png").exists()

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import sys
 import time
@@ -88,7 +89,9 @@ def run_from_args(args: argparse.Namespace) -> int:
         if why:
             return _error(why)
     cfg["sac"] = bool(args.sac)
-    if cfg["sac"] and "sac" not in controller_names(cfg):
+    # sac is always registered; the extra may still be missing.
+    if cfg["sac"] and ("sac" not in controller_names(cfg)
+                       or importlib.util.find_spec("stable_baselines3") is None):
         return _error("--sac needs the sac extra (stable-baselines3, torch==2.13.0)")
     why = _check_out(args.out)
     if why:
