@@ -270,11 +270,14 @@ def test_copies_continue_bit_for_bit(env_id, how):
     e = ControlPath(gym.make(env_id, reward="linear", dtype=np.float32), decision=7, lag=9)
     fresh = pickle.loads(pickle.dumps(e)) if how == "pickle" else copy.deepcopy(e)
     e.reset(seed=5)
+    e.action_space.seed(11)
     rng = np.random.default_rng(0)
     for _ in range(40):
         e.step(rng.uniform(-1, 1, e.action_space.shape))
     c = pickle.loads(pickle.dumps(e)) if how == "pickle" else copy.deepcopy(e)
     assert c.unwrapped.plant is not e.unwrapped.plant
+    # The spaces' generators are copied too.
+    assert np.array_equal(c.action_space.sample(), e.action_space.sample())
     for _ in range(246):
         a = rng.uniform(-1, 1, e.action_space.shape)
         x, y = e.step(a), c.step(a)

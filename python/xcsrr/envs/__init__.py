@@ -77,6 +77,7 @@ class _PlantEnv(_ENV_BASE):
         self.plant = plant
         self.render_mode = render_mode
         self.reward_mode = reward
+        self._reward_scale = float(plant.params.reward_scale)
         self.dtype = dt.type
         self.width, self.height = int(width), int(height)
         self._n = plant.n_obs
@@ -141,8 +142,7 @@ class _PlantEnv(_ENV_BASE):
         f, t = b[n:n + 3].copy(), b[n + 3:n + 6].copy()
         if self.reward_mode != "clipped":
             e = self._error(f, t)
-            r = self.plant.params.reward_scale * (1.0 - (e if self.reward_mode == "linear"
-                                                         else e * e))
+            r = self._reward_scale * (1.0 - (e if self.reward_mode == "linear" else e * e))
         return (self._obs(b[:n].copy()), r, False, False,
                 self._info(f, t, b[n + 6:n + 9].copy()))
 
@@ -150,8 +150,7 @@ class _PlantEnv(_ENV_BASE):
     # last plant seed and replay the actions since (the plants have no state snapshot).
     def __getstate__(self) -> dict:
         state = {k: v for k, v in self.__dict__.items()
-                 if k not in ("plant", "_renderer", "_buf", "observation_space",
-                              "action_space")}
+                 if k not in ("plant", "_renderer", "_buf")}
         state["_actions"] = np.array(self._actions, dtype=np.float64).reshape(
             -1, self._ashape[0])
         return state
@@ -222,12 +221,14 @@ class TorsoEnv(_PlantEnv):
                       **params)
         super().__init__(sim.Torso(sim.torso_params(motors=motors, **params)), render_mode,
                          width, height, reward, dtype, kwargs)
+        p = self.plant.params
+        self._refs = (float(self.plant.moment_ref), float(p.force_weight), float(p.force_ref))
 
     def _error(self, f: np.ndarray, t: np.ndarray) -> float:
-        p, mref = self.plant.params, self.plant.moment_ref
-        e2 = (t[2] / mref) ** 2 + p.force_weight * (f[0] / p.force_ref) ** 2
+        mref, w, fref = self._refs
+        e2 = (t[2] / mref) ** 2 + w * (f[0] / fref) ** 2
         if self._ashape[0] == 2:
-            e2 += (t[0] / mref) ** 2 + p.force_weight * (f[2] / p.force_ref) ** 2
+            e2 += (t[0] / mref) ** 2 + w * (f[2] / fref) ** 2
         return float(np.sqrt(e2))
 
 
@@ -246,9 +247,10 @@ class BallScrewEnv(_PlantEnv):
         kwargs = dict(width=width, height=height, reward=reward, dtype=dtype, **params)
         super().__init__(sim.BallScrew(sim.ballscrew_params(**params)), render_mode,
                          width, height, reward, dtype, kwargs)
+        self._force_ref = float(self.plant.params.force_ref)
 
     def _error(self, f: np.ndarray, t: np.ndarray) -> float:
-        return float(abs(f[0]) / self.plant.params.force_ref)
+        return float(abs(f[0]) / self._force_ref)
 
 
 def register_envs() -> None:
