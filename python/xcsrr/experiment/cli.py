@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import importlib.util
 import json
 import os
 import sys
@@ -223,8 +224,10 @@ def run_from_args(args: argparse.Namespace) -> int:
         why = apply_controllers(cfg, args.controllers)
         if why:
             return _error(why)
-    if cfg["sac"] and "sac" not in controller_names(cfg):
-        return _error("sac needs the sac extra (stable-baselines3, torch==2.13.0)")
+    # sac is always registered; the extra may still be missing.
+    if cfg["sac"] and ("sac" not in controller_names(cfg)
+                       or importlib.util.find_spec("stable_baselines3") is None):
+        return _error("--sac needs the sac extra (stable-baselines3, torch==2.13.0)")
     fmt, dpi = getattr(args, "format", "png"), getattr(args, "dpi", DPI)
     why = _check_dpi(dpi)
     if why:
