@@ -24,8 +24,10 @@ STUDY_SEED_BASE = 100
 
 #: The experiment's held-out test sequences (indices for ``eval_seed``).
 TEST_SEEDS = (0, 1, 2, 3, 4)
-#: The experiment's learning-curve test sequence (index for ``eval_seed``).
-CURVE_SEED = 1000
+#: The experiment's validation sequences (indices for ``valid_seed``): disjoint from the
+#: training and test sequences; the controllers' own choices (lqr's tuning, the command
+#: path sweeps of docs/controllers.md) were made on sequences of this base.
+VALID_SEEDS = tuple(range(10))
 
 
 def train_seed(i: int) -> int:
@@ -42,5 +44,12 @@ def eval_seed(i: int) -> int:
     return TEST_SEED_BASE + int(i)
 
 
+def valid_seed(i: int) -> int:
+    """Disturbance seed of validation sequence i (neither training nor test)."""
+    if not 0 <= int(i) < (1 << 60):
+        raise ValueError("seed index out of range")
+    return VALID_SEED_BASE + int(i)
+
+
 __all__ = ["TEST_SEED_BASE", "IDENT_SEED_BASE", "VALID_SEED_BASE", "STUDY_SEED_BASE",
-           "TEST_SEEDS", "CURVE_SEED", "train_seed", "eval_seed"]
+           "TEST_SEEDS", "VALID_SEEDS", "train_seed", "eval_seed", "valid_seed"]

@@ -14,8 +14,10 @@ from .classifier import ClassifierController
 from .linear import LQR, Locked
 from .nn import CTRNNController
 from .oracle import Oracle
+from .yardstick import Constant, Feedforward
 
-NAMES = ("locked", "xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr", "nn", "lqr", "oracle")
+NAMES = ("locked", "xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr", "nn", "constant",
+         "feedforward", "lqr", "oracle")
 CLASSIFIERS = ("xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr")
 
 
@@ -26,7 +28,8 @@ def make(name: str, plant_factory: Callable[[], Any], seed: int, **options: Any)
         raise ValueError(f"unknown controller {name!r}; known: {', '.join(NAMES)}")
     if name in CLASSIFIERS:
         return ClassifierController(name, plant_factory, seed, **options)
-    cls = {"locked": Locked, "nn": CTRNNController, "lqr": LQR, "oracle": Oracle}[name]
+    cls = {"locked": Locked, "nn": CTRNNController, "constant": Constant,
+           "feedforward": Feedforward, "lqr": LQR, "oracle": Oracle}[name]
     return cls(plant_factory, seed, **options)
 
 

@@ -20,7 +20,7 @@ from ._base import Controller, check_options, new_trace, record
 
 DEFAULTS = {"hidden": 6, "tau": 4.0, "window": 60, "lr": 1e-3, "action_penalty": 1e-3,
             "forgetting": 0.999, "explore": 0.005, "explore_tau": 100.0, "clip": 1.0,
-            "smooth": 10.0}
+            "smooth": 60.0, "decision": 30}
 
 
 class CTRNNController(Controller):
@@ -39,6 +39,9 @@ class CTRNNController(Controller):
         for key in ("tau", "lr", "explore_tau", "clip", "smooth"):
             if not float(o[key]) > 0:
                 raise ValueError(f"{key} must be positive")
+        if isinstance(o["decision"], bool) or not isinstance(o["decision"], (int, np.integer)) \
+                or o["decision"] < 1:
+            raise ValueError("decision must be a positive integer (steps)")
         if not 0.0 < float(o["forgetting"]) <= 1.0:
             raise ValueError("forgetting must be in (0, 1]")
         plant = plant_factory()
@@ -51,9 +54,12 @@ class CTRNNController(Controller):
         self.cost_w[self.cost_idx] = (self.scale[self.cost_idx] / spec.cost_ref) ** 2
         nh, ni, na = int(o["hidden"]), spec.n_obs + 1, spec.n_act
         self.alpha = 1.0 / float(o["tau"])
-        # The command passes a first-order lag (steps): fast action changes would make
-        # large inertial moments.
+        # The classifier controllers' command path: the network's output is taken as the
+        # target every `decision` steps and the command follows it through a first-order
+        # lag of `smooth` steps (fast action changes would make large inertial moments).
         self.beta = 1.0 / max(1.0, float(o["smooth"]))
+        self.decision = int(o["decision"])
+        self.k = 0  # training steps so far: the phase of the decisions
         r = self.rng
         self.theta = {"W": r.normal(0, 0.5 / np.sqrt(ni), (nh, ni)),
                       "V": r.normal(0, 0.5 / np.sqrt(nh), (nh, nh)),
@@ -68,6 +74,7 @@ class CTRNNController(Controller):
         self.h = np.zeros(nh)
         self.noise = np.zeros(na)
         self.u = np.zeros(na)
+        self.target = np.zeros(na)
         self.costs: list = []
 
     # One forward step of the network from state h on input x: new state, activation, u.
@@ -89,7 +96,10 @@ class CTRNNController(Controller):
         xs[:, -1] = 1.0
         hs, As, us = np.zeros((L, h.size)), np.zeros((L + 1, h.size)), np.zeros((L, na))
         vs = np.zeros((L, na))
+        dec = np.zeros(L, dtype=bool)
         u = self.u.copy() if learn else np.zeros(na)
+        target = self.target.copy() if learn else np.zeros(na)
+        k0 = self.k if learn else 0
         be = self.beta
         os_next = np.zeros((L, n_obs))
         As[0] = a
@@ -101,7 +111,10 @@ class CTRNNController(Controller):
         for k in range(steps):
             xs[j, :-1] = obs
             h, a, v = self._forward(h, a, xs[j])
-            u = (1.0 - be) * u + be * v
+            is_dec = (k0 + k) % self.decision == 0
+            if is_dec:
+                target = v
+            u = (1.0 - be) * u + be * target
             if learn:
                 noise = decay * noise + sig * self.rng.standard_normal(na)
                 u = np.clip(u + noise, -1.0, 1.0)
@@ -109,18 +122,19 @@ class CTRNNController(Controller):
             tr["obs"][k] = obs * self.scale
             obs = buf[:n_obs] / self.scale
             if learn:
-                hs[j], As[j + 1], us[j], vs[j], os_next[j] = h, a, u, v, obs
+                hs[j], As[j + 1], us[j], vs[j], os_next[j], dec[j] = h, a, u, v, obs, is_dec
                 j += 1
                 if j == L:
-                    self._learn(xs, hs, As, us, vs, os_next)
+                    self._learn(xs, hs, As, us, vs, os_next, dec)
                     As[0] = As[L]
                     j = 0
         if learn:
-            self.h, self.noise, self.u = h, noise, u
+            self.h, self.noise, self.u, self.target = h, noise, u, target
+            self.k += steps
         return tr
 
     def _learn(self, xs: np.ndarray, hs: np.ndarray, As: np.ndarray, us: np.ndarray,
-               vs: np.ndarray, os_next: np.ndarray) -> None:
+               vs: np.ndarray, os_next: np.ndarray, dec: np.ndarray) -> None:
         o, th = self.options, self.theta
         n_obs, na = self.spec.n_obs, self.spec.n_act
         L = len(us)
@@ -142,11 +156,18 @@ class CTRNNController(Controller):
         g_x_next = np.zeros(n_obs)
         g_h_next = np.zeros(hs.shape[1])
         g_u_next = np.zeros(na)
+        g_target = np.zeros(na)
         be = self.beta
         for k in range(L - 1, -1, -1):
             g_o = 2.0 * cw * os_next[k] + AT @ g_o_next + g_x_next
             g_u = 2.0 * r * us[k] + BT @ g_o + (1.0 - be) * g_u_next
-            g_z = be * g_u * (1.0 - vs[k] ** 2)
+            # The target held since the last decision collects the gradient of its steps.
+            g_target = g_target + be * g_u
+            if dec[k]:
+                g_z = g_target * (1.0 - vs[k] ** 2)
+                g_target = np.zeros(na)
+            else:
+                g_z = np.zeros(na)
             g_u_next = g_u
             a = As[k + 1]
             g["Wo"] += np.outer(g_z, a)
@@ -180,5 +201,6 @@ class CTRNNController(Controller):
     def state_bytes(self) -> bytes:
         state = {"theta": self.theta, "adam": self.adam, "t": self.t_adam, "R": self.R,
                  "Z": self.Z, "M": self.M, "h": self.h, "noise": self.noise, "u": self.u,
+                 "target": self.target, "k": self.k,
                  "rng": self.rng.bit_generator.state}
         return pickle.dumps(state, protocol=4)

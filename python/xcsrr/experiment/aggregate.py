@@ -29,25 +29,26 @@ def _rig_disturbance_max() -> float:
     return make_plant("ballscrew", "-", None).params.disturbance.max
 
 
-def _locked_ms(p, res, sig) -> Optional[List[float]]:
+def _locked_ms(p, res, sig, part="test") -> Optional[List[float]]:
     spec = p["fixed"].get("locked")
     r = None if spec is None else res.get(task_key(spec))
-    return None if r is None else [t["ms"][sig] for t in r["test"]]
+    return None if r is None or part not in r else [t["ms"][sig] for t in r[part]]
 
 
-def _stats_for(p, res, name, sig, what="ms") -> Optional[Dict[str, Any]]:
-    # Reduction (what="ms") or peak (what="peak") of one controller in one setting.
-    locked = _locked_ms(p, res, sig)
+def _stats_for(p, res, name, sig, what="ms", part="test") -> Optional[Dict[str, Any]]:
+    # Reduction (what="ms") or peak (what="peak") of one controller in one setting, on
+    # the test (part="test") or the validation sequences (part="valid").
+    locked = _locked_ms(p, res, sig, part)
     if name in p["learn"]:
         vals = []
         for s in p["learn"][name]:
             r = res.get(task_key(s))
-            if r is None:
+            if r is None or part not in r:
                 continue
             if what == "peak":
-                vals.append(max(t["peak"][sig] for t in r["test"]))
+                vals.append(max(t["peak"][sig] for t in r[part]))
             elif locked is not None:
-                vals.append(reduction([t["ms"][sig] for t in r["test"]], locked))
+                vals.append(reduction([t["ms"][sig] for t in r[part]], locked))
         if not vals:
             return None
         st = ci95(vals)
@@ -55,15 +56,15 @@ def _stats_for(p, res, name, sig, what="ms") -> Optional[Dict[str, Any]]:
         return st
     spec = p["fixed"].get(name)
     r = None if spec is None else res.get(task_key(spec))
-    if r is None or (what == "ms" and locked is None):
+    if r is None or not r.get(part) or (what == "ms" and locked is None):
         return None
     # Deterministic on the fixed test set: a zero-width interval (the learners' intervals
     # are over training seeds on the same set); the spread over test sequences apart.
     if what == "peak":
-        vals = [t["peak"][sig] for t in r["test"]]
+        vals = [t["peak"][sig] for t in r[part]]
         m = max(vals)
     else:
-        ms = [t["ms"][sig] for t in r["test"]]
+        ms = [t["ms"][sig] for t in r[part]]
         vals = [reduction([a], [b]) for a, b in zip(ms, locked)]
         m = reduction(ms, locked)
     spread = ci95(vals)
@@ -71,10 +72,10 @@ def _stats_for(p, res, name, sig, what="ms") -> Optional[Dict[str, Any]]:
             "test_seed_mean": spread["mean"], "test_seed_ci95": spread["ci95"]}
 
 
-def _table(p, res, names, sig, what="ms") -> Dict[str, Any]:
+def _table(p, res, names, sig, what="ms", part="test") -> Dict[str, Any]:
     out = {}
     for n in names:
-        st = _stats_for(p, res, n, sig, what)
+        st = _stats_for(p, res, n, sig, what, part)
         if st is not None:
             out[n] = st
     return out
@@ -84,12 +85,15 @@ def _curves(cfg, p, res, names, sigs) -> Dict[str, Any]:
     steps = cfg["train_steps"]
     chunks = list(range(0, steps, cfg["chunk"]))[1:] + [steps]
     t = [0.0] + [c * cfg["dt"] for c in chunks]
-    locked_spec = p["fixed"].get("locked")
-    locked = None if locked_spec is None else res.get(task_key(locked_spec))
     out: Dict[str, Any] = {"t": t, "controllers": {}, "reference": {}}
-    if locked is None or not locked["curve"]:
-        return out
-    base = locked["curve"][0]["ms"]
+    # Every point is the test of the final table (its sequences pooled), against the
+    # locked test: the last point is the table's value.
+    base = {}
+    for sig in sigs:
+        lk = _locked_ms(p, res, sig)
+        if lk is None:
+            return out
+        base[sig] = float(np.mean(lk))
     for n in names:
         if n in p["learn"]:
             rows = [res.get(task_key(s)) for s in p["learn"][n]]
@@ -107,8 +111,9 @@ def _curves(cfg, p, res, names, sigs) -> Dict[str, Any]:
             out["controllers"][n] = c
         elif n in p["fixed"]:
             r = res.get(task_key(p["fixed"][n]))
-            if r is not None and r["curve"]:
-                out["reference"][n] = {sig: reduction([r["curve"][0]["ms"][sig]], [base[sig]])
+            if r is not None:
+                out["reference"][n] = {sig: reduction([t["ms"][sig] for t in r["test"]],
+                                                      _locked_ms(p, res, sig))
                                        for sig in sigs}
     return out
 
@@ -138,22 +143,69 @@ def _ratio(a: Optional[Dict], b: Optional[Dict]) -> Optional[float]:
     return a["mean"] / b["mean"]
 
 
-def _paired(p, res, a, b, sig) -> Optional[Dict[str, Any]]:
-    # Paired difference a - b over the training seeds both finished.
-    if a not in p["learn"] or b not in p["learn"]:
+def _per_sequence(p, res, name, sig, locked) -> Optional[List[float]]:
+    # Reduction per test sequence (learners: mean over the finished training seeds).
+    specs = p["learn"].get(name) or ([p["fixed"][name]] if name in p["fixed"] else [])
+    rows = [res.get(task_key(s)) for s in specs]
+    rows = [r for r in rows if r is not None]
+    if not rows:
         return None
+    per = np.array([[reduction([t["ms"][sig]], [lk]) for t, lk in zip(r["test"], locked)]
+                    for r in rows])
+    return [float(v) for v in per.mean(0)]
+
+
+def compare(p, res, a, b, sig="moment_x") -> Optional[Dict[str, Any]]:
+    """The paired difference of the reductions a - b with its 95% interval and verdict.
+    Two learners: paired over the training seeds both finished (seed i of each trained
+    on the same sequence, tested on the same set); otherwise paired over the test
+    sequences (learners: their mean over training seeds on each sequence)."""
     locked = _locked_ms(p, res, sig)
-    if locked is None:
+    if locked is None or not all(n in p["learn"] or n in p["fixed"] for n in (a, b)):
         return None
-    diffs = []
-    for sa, sb in zip(p["learn"][a], p["learn"][b]):
-        ra, rb = res.get(task_key(sa)), res.get(task_key(sb))
-        if ra is not None and rb is not None:
-            diffs.append(reduction([t["ms"][sig] for t in ra["test"]], locked)
-                         - reduction([t["ms"][sig] for t in rb["test"]], locked))
+    if a in p["learn"] and b in p["learn"]:
+        diffs = []
+        for sa, sb in zip(p["learn"][a], p["learn"][b]):
+            ra, rb = res.get(task_key(sa)), res.get(task_key(sb))
+            if ra is not None and rb is not None:
+                diffs.append(reduction([t["ms"][sig] for t in ra["test"]], locked)
+                             - reduction([t["ms"][sig] for t in rb["test"]], locked))
+        over = "training seeds"
+    else:
+        va, vb = _per_sequence(p, res, a, sig, locked), _per_sequence(p, res, b, sig, locked)
+        if va is None or vb is None:
+            return None
+        diffs = [x - y for x, y in zip(va, vb)]
+        over = "test sequences"
     if not diffs:
         return None
-    return paired(diffs)
+    out = paired(diffs)
+    out.update(a=a, b=b, over=over, verdict=verdict(out))
+    return out
+
+
+def verdict(d: Optional[Dict[str, Any]]) -> Optional[str]:
+    """"better" (the paired 95% interval of a - b above 0), "worse" (below 0), "tie"
+    (it includes 0), or None (no difference, or n = 1: no interval)."""
+    if not d or d.get("n", 0) < 2 or d["ci95"][0] is None:
+        return None
+    lo, hi = d["ci95"]
+    return "better" if lo > 0 else "worse" if hi < 0 else "tie"
+
+
+def _cpu(tasks, res, names) -> Dict[str, Dict[str, float]]:
+    # Process seconds per run of each controller in the headline setting (learners:
+    # mean over training seeds): build and training, final test, curve tests, validation.
+    hp = tasks["headline"]
+    out: Dict[str, Dict[str, float]] = {}
+    for n in names:
+        specs = hp["learn"].get(n) or ([hp["fixed"][n]] if n in hp["fixed"] else [])
+        rows = [res.get(task_key(s)) for s in specs]
+        rows = [r["cpu"] for r in rows if r is not None and "cpu" in r]
+        if rows:
+            out[n] = {k: float(np.mean([c[k] for c in rows])) for k in rows[0]}
+            out[n]["runs"] = len(rows)
+    return out
 
 
 def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
@@ -217,21 +269,44 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
                               if n not in FIXED}
     out["fraction_of_oracle"] = {n: _ratio(head.get(n), head.get("oracle")) for n in head
                                  if n not in FIXED}
+    out["fraction_of_constant"] = {n: _ratio(head.get(n), head.get("constant")) for n in head
+                                   if n not in FIXED}
+    out["validation"] = {"controllers": _table(hp, res, names, "moment_x", part="valid"),
+                         "sequences": len(cfg["valid_seeds"]),
+                         "steps": int(cfg["valid_steps"])}
     x, nn = head.get("xcsrr"), head.get("nn")
-    diff = _paired(hp, res, "xcsrr", "nn", "moment_x")
+    diff = compare(hp, res, "xcsrr", "nn")
+    dc = compare(hp, res, "xcsrr", "constant")
+    interval = x is not None and x["n"] >= 2
     out["targets"] = {
         "paper_reduction": PAPER_REDUCTION, "paper_nn_reduction": PAPER_NN_REDUCTION,
         "xcsrr": None if x is None else x["mean"], "nn": None if nn is None else nn["mean"],
+        "constant": None if head.get("constant") is None else head["constant"]["mean"],
         "xcsrr_reaches_paper": None if x is None else bool(x["mean"] >= PAPER_REDUCTION),
-        "xcsrr_ci_above_paper": None if x is None else bool(x["ci95"][0] >= PAPER_REDUCTION),
-        "xcsrr_beats_nn": None if diff is None else bool(diff["mean"] > 0),
+        "xcsrr_ci_above_paper": bool(x["ci95"][0] >= PAPER_REDUCTION) if interval else None,
+        "xcsrr_beats_nn": None if verdict(diff) is None else verdict(diff) == "better",
         "xcsrr_minus_nn": diff,
+        "xcsrr_beats_constant": None if verdict(dc) is None else verdict(dc) == "better",
+        "xcsrr_minus_constant": dc,
+        "nn_minus_constant": compare(hp, res, "nn", "constant"),
         "xcsrr_fraction_of_lqr": out["fraction_of_lqr"].get("xcsrr"),
+        "xcsrr_fraction_of_constant": out["fraction_of_constant"].get("xcsrr"),
         "xcsrr_fraction_of_oracle": out["fraction_of_oracle"].get("xcsrr")}
     seconds: Dict[str, List[float]] = {}
     for r in res.values():
         if r["spec"]["kind"] == "learn":
             seconds.setdefault(r["spec"]["controller"], []).append(r["seconds"])
-    out["cost"] = {"seconds_per_learning_run": {k: float(np.mean(v)) for k, v in seconds.items()}}
+    out["cost"] = {"seconds_per_learning_run": {k: float(np.mean(v)) for k, v in seconds.items()},
+                   "cpu_seconds": _cpu(tasks, res, names)}
+    out["command_path"] = _command_path(cfg)
     out["config"] = cfg
     return out
+
+
+def _command_path(cfg: Dict[str, Any]) -> Dict[str, Any]:
+    # The learners' shared command path: the classifier controllers' decision period and
+    # lag (nn, constant and feedforward take the same defaults; docs/controllers.md).
+    from ..controllers.classifier import DEFAULTS
+    opt = cfg.get("controller_options", {}).get("xcsrr", {})
+    return {"decision": int(opt.get("decision", DEFAULTS["decision"])),
+            "smooth": float(opt.get("smooth", DEFAULTS["smooth"]))}

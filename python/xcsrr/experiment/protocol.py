@@ -14,11 +14,15 @@ import importlib
 import json
 from typing import Any, Dict, List, Optional, Sequence
 
-from ..seeds import CURVE_SEED, TEST_SEEDS
+from ..seeds import TEST_SEEDS, VALID_SEEDS
 
-#: Controllers that do not learn: run once per setting and test sequence, not per
-#: training seed.
-FIXED = ("locked", "lqr", "oracle")
+#: Controllers that do not learn online: run once per setting and test sequence, not
+#: per training seed (constant and feedforward fit on the setting's training sequences).
+FIXED = ("locked", "constant", "feedforward", "lqr", "oracle")
+#: The yardsticks every learner is compared with in the report (beside lqr and oracle).
+YARDSTICKS = ("constant", "feedforward", "lqr", "oracle")
+#: Controllers that need the torso's model: left out on the ball-screw rig.
+TORSO_ONLY = ("feedforward",)
 #: Controllers whose credit assignment (single-step or multi-step) is a choice.
 CREDIT_LEARNERS = ("xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr")
 #: Controller options of each credit mode.
@@ -63,17 +67,21 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
         # 165 s of online training in chunks of 25 epochs (3.75 s), a test after each.
         "train_steps": 33000,
         "chunk": 750,
-        # Learning-curve test: 3 s of one fixed unseen sequence (eval_seed(curve_seed)).
-        "curve_steps": 600,
-        "curve_seed": CURVE_SEED,
-        # Final test: 10 s (Fig. 4's window) on each held-out sequence eval_seed(j).
+        # The test: 10 s (Fig. 4's window) on each held-out sequence eval_seed(j), before
+        # training and after every chunk (the learning curve); the last is the final test.
         "test_steps": 2000,
         "test_seeds": list(TEST_SEEDS),
+        # Validation after training: 10 s on each of 10 sequences valid_seed(i).
+        "valid_steps": 2000,
+        "valid_seeds": list(VALID_SEEDS),
+        # The yardstick feedforward chooses its lag on this many training sequences
+        # (fit_steps each); constant fits on every training sequence of the setting.
+        "feedforward_fit": {"seeds": 3, "steps": 6000},
         # Training seeds of every setting (a setting's own "seeds" overrides it).
         "seeds": 10,
         "default": {"rig": "torso", "motors": "x", "hold": 1.0, "credit": DEFAULT_CREDIT},
-        "timescale": {"holds": [0.25, 0.5, 1.0, 2.0, 4.0], "seeds": None,
-                      "test_seeds": list(TEST_SEEDS[:2])},
+        # Every hold: the same test and validation sequences as the headline.
+        "timescale": {"holds": [0.25, 0.5, 1.0, 2.0, 4.0], "seeds": None},
         "xz": {"seeds": None},
         # The other credit mode, on the classifier systems.
         "credit": {"seeds": None, "controllers": list(CREDIT_LEARNERS)},
@@ -82,10 +90,9 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
         "controller_options": {},
     }
     if quick:
-        cfg.update(train_steps=1500, curve_steps=200, test_steps=400,
-                   test_seeds=list(TEST_SEEDS[:1]), seeds=2)
-        cfg["timescale"] = {"holds": [0.5, 1.0, 2.0], "seeds": None,
-                           "test_seeds": list(TEST_SEEDS[:1])}
+        cfg.update(train_steps=1500, test_steps=400, test_seeds=list(TEST_SEEDS[:1]), seeds=2,
+                   valid_steps=200, feedforward_fit={"seeds": 1, "steps": 1500})
+        cfg["timescale"] = {"holds": [0.5, 1.0, 2.0], "seeds": None}
         cfg["credit"] = {"seeds": None, "controllers": ["xcsrr"]}
         cfg["controller_options"] = {"lqr": {"valid_steps": 1000}}
     if seeds is not None:
@@ -118,13 +125,13 @@ def settings(cfg: Dict[str, Any]) -> Dict[str, Dict[str, Any]]:
         return int(cfg[key]["seeds"] or cfg["seeds"])
 
     out = {"headline": dict(_setting("torso", d["motors"], d["hold"], d["credit"]),
-                            seeds=cfg["seeds"], test_seeds=cfg["test_seeds"], curve=True)}
+                            seeds=int(cfg["seeds"]), test_seeds=cfg["test_seeds"], curve=True)}
     ts = cfg["timescale"]
     for h in ts["holds"]:
         if float(h) != float(d["hold"]):
             out[f"hold_{float(h):g}"] = dict(_setting("torso", d["motors"], h, d["credit"]),
                                              seeds=seeds("timescale"),
-                                             test_seeds=ts["test_seeds"],
+                                             test_seeds=cfg["test_seeds"],
                                              curve=False)
     out["xz"] = dict(_setting("torso", "xz", d["hold"], d["credit"]), seeds=seeds("xz"),
                      test_seeds=cfg["test_seeds"], curve=True)
@@ -150,32 +157,42 @@ def task_key(spec: Dict[str, Any]) -> str:
             f"{seed}-{h}")
 
 
-def _options(cfg, name: str, credit: Optional[str]) -> Dict[str, Any]:
-    opt = dict(cfg.get("controller_options", {}).get(name, {}))
+def _options(cfg, st, name: str, credit: Optional[str]) -> Dict[str, Any]:
+    opt: Dict[str, Any] = {}
+    if name == "constant":
+        # Fitted on the training sequences the setting's learners see.
+        opt.update(fit_seeds=list(range(int(st["seeds"]))), fit_steps=int(cfg["train_steps"]))
+    if name == "feedforward":
+        ff = cfg["feedforward_fit"]
+        opt.update(fit_seeds=list(range(min(int(ff["seeds"]), int(st["seeds"])))),
+                   fit_steps=int(ff["steps"]))
+    opt.update(cfg.get("controller_options", {}).get(name, {}))
     if credit and name in CREDIT_LEARNERS:
         opt.update(CREDIT_OPTIONS[credit])
     return opt
 
 
-def _fixed_spec(cfg, st, name, curve, extras=False) -> Dict[str, Any]:
-    # One task per setting and controller: every test sequence, one controller build.
-    return {"kind": "fixed", "controller": name, "rig": st["rig"], "motors": st["motors"],
-            "hold": st["hold"], "credit": None, "options": _options(cfg, name, None),
-            "test_seeds": [int(s) for s in st["test_seeds"]], "test_steps": int(cfg["test_steps"]),
-            "curve_steps": int(cfg["curve_steps"]) if curve else 0,
-            "curve_seed": int(cfg["curve_seed"]), "extras": bool(extras),
-            "module": cfg["controllers_module"]}
+def _common(cfg, st, name, credit, curve, extras) -> Dict[str, Any]:
+    return {"controller": name, "rig": st["rig"], "motors": st["motors"], "hold": st["hold"],
+            "credit": credit, "options": _options(cfg, st, name, credit),
+            "test_seeds": [int(s) for s in st["test_seeds"]],
+            "test_steps": int(cfg["test_steps"]),
+            # The oracle knows the future: no validation (nothing of it is chosen there).
+            "valid_seeds": [] if name == "oracle" else [int(s) for s in cfg["valid_seeds"]],
+            "valid_steps": int(cfg["valid_steps"]), "curve": bool(curve),
+            "extras": bool(extras), "module": cfg["controllers_module"]}
+
+
+def _fixed_spec(cfg, st, name, extras=False) -> Dict[str, Any]:
+    # One task per setting and controller: every test sequence, one controller build;
+    # its learning curve is its test (drawn as a line).
+    return dict(_common(cfg, st, name, None, False, extras), kind="fixed")
 
 
 def _learn_spec(cfg, st, name, seed, extras=False) -> Dict[str, Any]:
     credit = st["credit"] if name in CREDIT_LEARNERS else None
-    return {"kind": "learn", "controller": name, "rig": st["rig"], "motors": st["motors"],
-            "hold": st["hold"], "credit": credit, "options": _options(cfg, name, credit),
-            "seed": int(seed), "train_steps": int(cfg["train_steps"]), "chunk": int(cfg["chunk"]),
-            "curve_steps": int(cfg["curve_steps"]) if st["curve"] else 0,
-            "curve_seed": int(cfg["curve_seed"]), "test_steps": int(cfg["test_steps"]),
-            "test_seeds": [int(s) for s in st["test_seeds"]], "extras": bool(extras),
-            "module": cfg["controllers_module"]}
+    return dict(_common(cfg, st, name, credit, st["curve"], extras), kind="learn",
+                seed=int(seed), train_steps=int(cfg["train_steps"]), chunk=int(cfg["chunk"]))
 
 
 def plan(cfg: Dict[str, Any], names: Sequence[str]) -> Dict[str, Dict[str, Any]]:
@@ -183,18 +200,18 @@ def plan(cfg: Dict[str, Any], names: Sequence[str]) -> Dict[str, Dict[str, Any]]
     "fixed": {name: spec}}."""
     out: Dict[str, Any] = {}
     for sname, st in settings(cfg).items():
-        learners = [n for n in names if n not in FIXED]
-        fixed = [n for n in names if n in FIXED]
-        curve = st["curve"]
+        here = [n for n in names if st["rig"] == "torso" or n not in TORSO_ONLY]
+        learners = [n for n in here if n not in FIXED]
+        fixed = [n for n in here if n in FIXED]
         if "only" in st:
             # Compared with the headline: its locked baseline is the headline's task.
             learners = [n for n in learners if n in st["only"]]
-            fixed, curve = [n for n in fixed if n == "locked"], True
+            fixed = [n for n in fixed if n == "locked"]
         extras = sname in ("headline", "ballscrew", "xz")
         out[sname] = {
             "learn": {n: [_learn_spec(cfg, st, n, i, extras and i == 0)
                           for i in range(st["seeds"])] for n in learners},
-            "fixed": {n: _fixed_spec(cfg, st, n, curve, extras) for n in fixed}}
+            "fixed": {n: _fixed_spec(cfg, st, n, extras) for n in fixed}}
     return out
 
 

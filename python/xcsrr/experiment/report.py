@@ -47,6 +47,31 @@ def _img(paths: Dict[str, str], key: str, alt: str) -> str:
     return f"![{alt}]({paths[key]})" if key in paths else ""
 
 
+def _diff_text(d: Optional[Dict[str, Any]]) -> str:
+    # A paired difference: "n = 1: no interval", or the mean, interval and what it says.
+    if d["n"] < 2 or d["ci95"][0] is None:
+        return f"{_f(d['mean'])} (n = 1: no interval)"
+    says = {"better": "lies above 0", "worse": "lies below 0",
+            "tie": "includes 0"}[d["verdict"]]
+    return (f"{_st(d)} paired over the same {d['n']} {d['over']}; the paired 95% CI "
+            f"{says}")
+
+
+def _compare_line(out: Dict[str, Any], key: str, other: str, note: str = "") -> Optional[str]:
+    d = out["targets"].get(key)
+    head = out["controllers"]
+    if d is None or head.get(other) is None:
+        return None
+    v = d.get("verdict")
+    if v is None:
+        head_txt = f"xcsrr against {other}: no verdict"
+    else:
+        head_txt = {"better": f"xcsrr beats {other}", "worse": f"{other} beats xcsrr",
+                    "tie": f"xcsrr and {other} are not told apart"}[v]
+    return (f"- **{head_txt}**: {other} reaches {_st(head[other])}{note}; xcsrr - {other} = "
+            f"{_diff_text(d)}.")
+
+
 def _verdict(out: Dict[str, Any]) -> List[str]:
     t = out["targets"]
     head = out["controllers"]
@@ -55,17 +80,19 @@ def _verdict(out: Dict[str, Any]) -> List[str]:
     if x is None:
         return ["xcsrr has no finished seed yet."]
     reach = "reaches" if t["xcsrr_reaches_paper"] else "does not reach"
+    over = (f"mean and 95% CI over {x['n']} training seeds" if x["n"] >= 2 else
+            "n = 1: no interval")
     lines.append(f"- **xcsrr {reach} the paper's {PAPER_REDUCTION:.0%}**: its tipping-moment "
-                 f"reduction is {_st(x)} (mean and 95% CI over {x['n']} training seeds).")
-    d = t.get("xcsrr_minus_nn")
-    if d is not None and head.get("nn") is not None:
-        verdict = "beats" if t["xcsrr_beats_nn"] else "does not beat"
-        sure = ("; the paired 95% CI excludes 0" if d["n"] >= 2 and
-                (d["ci95"][0] > 0 or d["ci95"][1] < 0) else "; the paired 95% CI includes 0")
-        lines.append(f"- **xcsrr {verdict} nn**: nn reaches {_st(head['nn'])} (the paper "
-                     f"quotes {PAPER_NN_REDUCTION:.0%} for its neural network); xcsrr - nn = "
-                     f"{_st(d)} paired over the same training seeds{sure}.")
-    for ref in ("lqr", "oracle"):
+                 f"reduction is {_st(x)} ({over}).")
+    for key, other, note in (
+            ("xcsrr_minus_constant", "constant", " (the best constant command through the "
+             "same command path, fitted on the training sequences)"),
+            ("xcsrr_minus_nn", "nn", f" (the paper quotes {PAPER_NN_REDUCTION:.0%} for its "
+             "neural network)")):
+        line = _compare_line(out, key, other, note)
+        if line is not None:
+            lines.append(line)
+    for ref in ("constant", "lqr", "oracle"):
         fr = out[f"fraction_of_{ref}"].get("xcsrr")
         if fr is not None and head.get(ref) is not None:
             lines.append(f"- xcsrr reaches **{_f(fr)} of {ref}** ({ref}: {_st(head[ref])}).")
@@ -98,17 +125,31 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
            f"{cfg['train_steps'] * cfg['dt']:g} s of online training, then the final test on "
            f"{len(cfg['test_seeds'])} held-out sequences of {cfg['test_steps'] * cfg['dt']:g} s."
            " Reduction = 1 - RMS(controlled) / RMS(locked); learners: mean and 95% t interval "
-           "over training seeds [in brackets]; non-learning controllers (locked, lqr, oracle) "
-           "are deterministic on the test set: the pooled value, and (in parentheses) the range "
-           "of the per-sequence values. The controllers: docs/controllers.md."), ""]
+           "over training seeds [in brackets]; the non-learning controllers (locked, constant, "
+           "feedforward, lqr, oracle) are deterministic on the test set: the pooled value, and "
+           "(in parentheses) the range of the per-sequence values. *Validation*: the same "
+           f"reduction on {out.get('validation', {}).get('sequences', '?')} validation "
+           "sequences (neither training nor test). *Command path*: every learner and the "
+           "yardsticks constant and feedforward decide every "
+           f"{out.get('command_path', {}).get('decision', '?')} steps and pass the command "
+           f"through a first-order lag of {out.get('command_path', {}).get('smooth', '?'):g} "
+           "steps (feedforward: its lag fitted on training sequences). "
+           "*CPU s*: process seconds per run, build and training / final test (learners: "
+           "mean over training seeds). The controllers: docs/controllers.md."), ""]
+    cpu = out.get("cost", {}).get("cpu_seconds", {})
+    valid = out.get("validation", {}).get("controllers", {})
     rows = []
     for n in names:
-        fl = out["fraction_of_lqr"].get(n)
-        fo = out["fraction_of_oracle"].get(n)
-        rows.append([n, _st(head[n]), _st(force.get(n)), _st(hz["moment_z"].get(n)),
-                     _n(head[n]), _f(fl), _f(fo)])
-    s.append(_table(["controller", "tipping moment M_z (X)", "force F_x", "moment M_x (Z)",
-                     "seeds", "of lqr", "of oracle"], rows))
+        c = cpu.get(n)
+        rows.append([n, _st(head[n]), _st(valid.get(n)), _st(force.get(n)),
+                     _st(hz["moment_z"].get(n)), _n(head[n]),
+                     _f(out["fraction_of_lqr"].get(n)),
+                     _f(out.get("fraction_of_constant", {}).get(n)),
+                     _f(out["fraction_of_oracle"].get(n)),
+                     "-" if c is None else f"{c['train']:.1f} / {c['test']:.1f}"])
+    s.append(_table(["controller", "tipping moment M_z (X), test", "M_z, validation",
+                     "force F_x", "moment M_x (Z)", "seeds", "of lqr", "of constant",
+                     "of oracle", "CPU s"], rows))
     s += ["", "### Against the paper", ""] + _verdict(out)
     parts = out.get("moment_parts", {})
     if parts:
@@ -131,10 +172,12 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
                "physics."), "",
           _img(paths, "bars", "bar chart"), ""]
     s += ["## Learning curves (Fig. 5)", "",
-          (f"A test of {cfg['curve_steps'] * cfg['dt']:g} s on one unseen sequence "
-           f"(eval seed {cfg['curve_seed']}) with learning off before training and after every "
-           f"{cfg['chunk'] // cfg['epoch']} epochs ({cfg['chunk'] * cfg['dt']:g} s); bands: 95% "
-           "CI over training seeds; dashed: non-learning controllers on the same sequence."), "",
+          (f"The final table's test ({len(cfg['test_seeds'])} held-out sequences of "
+           f"{cfg['test_steps'] * cfg['dt']:g} s, pooled) with learning off before training "
+           f"and after every {cfg['chunk'] // cfg['epoch']} epochs "
+           f"({cfg['chunk'] * cfg['dt']:g} s): the last point is the table's value; bands: "
+           "95% CI over training seeds; dashed: non-learning controllers on the same test."),
+          "",
           _img(paths, "fig5_torso_x", "learning curves, X motor"), "",
           _img(paths, "fig5_torso_xz", "learning curves, X and Z motors"), ""]
     xz = out["xz"]
@@ -161,8 +204,8 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     s += ["## Time scale of the disturbances", "",
           ("Tipping-moment reduction against the mean hold time of the disturbance steps "
            "(the headline at the default hold; elsewhere "
-           f"{cfg['timescale']['seeds'] or cfg['seeds']} training seeds and "
-           f"{len(cfg['timescale']['test_seeds'])} test sequences)."), ""]
+           f"{cfg['timescale']['seeds'] or cfg['seeds']} training seeds; at every hold the "
+           f"same {len(cfg['test_seeds'])} test sequences)."), ""]
     rows = []
     for n, c in ts["controllers"].items():
         rows.append([n] + [_st({"mean": m, "ci95": ci, "n": len(ps)})
@@ -194,10 +237,13 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
           "## Disturbances (Fig. 4) and the torso", "",
           _img(paths, "fig4_disturbances", "disturbances"), "",
           _img(paths, "snapshot", "torso snapshot"), ""]
-    cost = out.get("cost", {}).get("seconds_per_learning_run", {})
-    if cost:
-        s += ["## Cost", "", _table(["controller", "seconds per learning run"],
-                                    [[n, f"{v:.1f}"] for n, v in cost.items()]), ""]
+    if cpu:
+        s += ["## Cost", "", "Process seconds per run in the headline setting (learners: mean "
+              "over training seeds): build and training, the final test, the earlier "
+              "learning-curve tests, validation.", "",
+              _table(["controller", "runs", "train", "test", "curve tests", "validation"],
+                     [[n, str(c["runs"]), f"{c['train']:.1f}", f"{c['test']:.1f}",
+                       f"{c['curve']:.1f}", f"{c['valid']:.1f}"] for n, c in cpu.items()]), ""]
     s += ["Protocol and choices: docs/experiment.md. Raw numbers: results.json.", ""]
     return "\n".join(x for x in s if x is not None)
 

@@ -32,8 +32,11 @@ def reduction(ms_ctl: Sequence[float], ms_locked: Sequence[float]) -> float:
 
 
 def paired(diffs: Sequence[float]) -> Dict[str, Any]:
-    """The mean and 95% interval of paired differences, with the differences."""
+    """The mean and 95% interval of paired differences, with the differences; with one
+    difference there is no interval (``ci95`` [None, None])."""
     diffs = list(diffs)
     out = ci95(diffs)
+    if out["n"] < 2:
+        out["ci95"] = [None, None]
     out["per_seed"] = diffs
     return out

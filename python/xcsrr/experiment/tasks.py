@@ -11,7 +11,7 @@ from typing import Any, Dict, List, Optional
 
 import numpy as np
 
-from ..seeds import eval_seed, train_seed
+from ..seeds import eval_seed, train_seed, valid_seed
 from .protocol import task_key
 
 
@@ -64,9 +64,26 @@ def _matched_actions(ctl, obs: np.ndarray) -> Optional[Dict[str, Any]]:
             "numerosity": np.asarray(pop["numerosity"])[ok].tolist()}
 
 
+def pooled(ms: List[Dict[str, Dict[str, float]]]) -> Dict[str, Dict[str, float]]:
+    """The metrics of a set of equally long sequences as one: mean square and mean
+    averaged, peak the largest; ``stats.reduction`` of it equals that of the set."""
+    keys = ms[0]["ms"]
+    return {"ms": {k: float(np.mean([m["ms"][k] for m in ms])) for k in keys},
+            "peak": {k: float(np.max([m["peak"][k] for m in ms])) for k in keys},
+            "mean": {k: float(np.mean([m["mean"][k] for m in ms])) for k in keys}}
+
+
 def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
-    """Run one task (picklable, pure: the same spec gives the same result anywhere)."""
+    """Run one task (picklable, pure: the same spec gives the same result anywhere).
+
+    The test runs every test sequence (``test_steps`` each); with ``curve`` it runs
+    before training and after every chunk, and the last of these is the final test, so
+    the learning curve ends at the table's value. Then every validation sequence.
+    ``cpu``: process seconds of the controller's build and training (``train``), of the
+    final test (``test``), of the earlier curve tests (``curve``) and of validation."""
     t0 = time.perf_counter()
+    cpu = {"train": 0.0, "test": 0.0, "curve": 0.0, "valid": 0.0}
+    c0 = time.process_time()
     mod = importlib.import_module(spec["module"])
     factory = functools.partial(make_plant, spec["rig"], spec["motors"], spec["hold"])
     out: Dict[str, Any] = {"key": task_key(spec), "spec": spec}
@@ -76,40 +93,58 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
     ctl = mod.make(spec["controller"], factory, spec["seed"] if learns else 0, **spec["options"])
     if bool(getattr(ctl, "learns", learns)) != learns:
         raise ValueError(f"{spec['controller']}: learns={ctl.learns} but a {spec['kind']} task")
+    cpu["train"] += time.process_time() - c0
     test_plant = factory()
     curve: List[Dict[str, Any]] = []
+    tests: List[List[Dict[str, Any]]] = []
     rewards: List[float] = []
 
-    def curve_point() -> None:
-        test_plant.reset(eval_seed(spec["curve_seed"]))
-        tr = ctl.test(test_plant, spec["curve_steps"], seed=eval_seed(spec["curve_seed"]))
-        curve.append(metrics(tr))
+    def run_set(seed_of, seeds, steps, extras=False) -> List[Dict[str, Any]]:
+        res = []
+        for j in seeds:
+            test_plant.reset(seed_of(j))
+            tr = ctl.test(test_plant, steps, seed=seed_of(j))
+            res.append(metrics(tr))
+            if extras and j == seeds[0]:
+                out["trace"] = _trace_extract(tr)
+                k = int(np.argmax(np.abs(np.asarray(tr["disturbance"])[:, 0])))
+                m = _matched_actions(ctl, np.asarray(tr["obs"])[k])
+                if m is not None:
+                    out["matched"] = m
+        return res
 
-    if spec["curve_steps"]:
-        curve_point()
+    def test_point(final: bool) -> List[Dict[str, Any]]:
+        c = time.process_time()
+        res = run_set(eval_seed, spec["test_seeds"], spec["test_steps"],
+                      final and spec["extras"])
+        cpu["test" if final else "curve"] += time.process_time() - c
+        return res
+
+    curves = learns and spec["curve"]
+    if curves:
+        tests.append(test_point(spec["train_steps"] == 0))
     if learns:
+        c = time.process_time()
         train_plant = factory()
         train_plant.reset(train_seed(spec["seed"]))
+        cpu["train"] += time.process_time() - c
         done = 0
         # Online training in chunks; the training plant continues its sequence.
         while done < spec["train_steps"]:
             n = min(spec["chunk"], spec["train_steps"] - done)
+            c = time.process_time()
             tr = ctl.train(train_plant, n)
+            cpu["train"] += time.process_time() - c
             rewards.append(float(np.mean(tr["reward"])))
             done += n
-            if spec["curve_steps"]:
-                curve_point()
-    final = []
-    for j in spec["test_seeds"]:
-        test_plant.reset(eval_seed(j))
-        tr = ctl.test(test_plant, spec["test_steps"], seed=eval_seed(j))
-        final.append(metrics(tr))
-        if spec["extras"] and j == spec["test_seeds"][0]:
-            out["trace"] = _trace_extract(tr)
-            k = int(np.argmax(np.abs(np.asarray(tr["disturbance"])[:, 0])))
-            m = _matched_actions(ctl, np.asarray(tr["obs"])[k])
-            if m is not None:
-                out["matched"] = m
-    out.update(curve=curve, train_reward=rewards, test=final)
+            if curves:
+                tests.append(test_point(done >= spec["train_steps"]))
+    # A curve point: the test sequences pooled; the last point is the final test.
+    curve = [pooled(t) for t in tests]
+    final = tests[-1] if curves else test_point(True)
+    c = time.process_time()
+    valid = run_set(valid_seed, spec["valid_seeds"], spec["valid_steps"])
+    cpu["valid"] += time.process_time() - c
+    out.update(curve=curve, train_reward=rewards, test=final, valid=valid, cpu=cpu)
     out["seconds"] = time.perf_counter() - t0
     return out

@@ -1,0 +1,202 @@
+# SPDX-License-Identifier: MIT
+"""Yardsticks without learning: the best constant command and a disturbance
+feed-forward, both through the classifier controllers' command path (a decision every
+``decision`` steps, a first-order lag of ``smooth`` steps)."""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Callable, Dict, List, Optional, Sequence
+
+import numpy as np
+
+from .. import _core, loop
+from ..seeds import train_seed
+from ._base import Controller, check_options, new_trace, outputs_of, record
+from .classifier import DEFAULTS as CLASSIFIER_DEFAULTS
+
+#: The classifier controllers' command path: decision period and lag (steps).
+DECISION, SMOOTH = int(CLASSIFIER_DEFAULTS["decision"]), float(CLASSIFIER_DEFAULTS["smooth"])
+_GOLD = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+def lagged(c: Sequence[float], steps: int, smooth: float, u0: Optional[Sequence[float]] = None
+           ) -> np.ndarray:
+    """The applied commands (steps, n) of a constant command c through the lag
+    ``u += (c - u) / smooth`` from u0 (zeros), as ``loop.run_agent`` applies them."""
+    c = np.asarray(c, dtype=np.float64).reshape(1, -1)
+    u0 = np.zeros_like(c) if u0 is None else np.asarray(u0, dtype=np.float64).reshape(1, -1)
+    k = np.arange(1, int(steps) + 1, dtype=np.float64).reshape(-1, 1)
+    w = (1.0 - 1.0 / float(smooth)) ** k
+    return c + (u0 - c) * w
+
+
+def golden(f: Callable[[float], float], lo: float, hi: float, grid: int = 9,
+           tol: float = 1e-3) -> float:
+    """The minimiser of f on [lo, hi]: a grid of ``grid`` points, then golden-section
+    search in the bracket around the grid's best point down to ``tol``."""
+    xs = np.linspace(lo, hi, grid)
+    fs = [f(float(x)) for x in xs]
+    i = int(np.argmin(fs))
+    a, b = float(xs[max(i - 1, 0)]), float(xs[min(i + 1, grid - 1)])
+    best_x, best_f = float(xs[i]), float(fs[i])
+    c, d = b - _GOLD * (b - a), a + _GOLD * (b - a)
+    fc, fd = f(c), f(d)
+    while b - a > tol:
+        if fc < fd:
+            b, d, fd = d, c, fc
+            c = b - _GOLD * (b - a)
+            fc = f(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + _GOLD * (b - a)
+            fd = f(d)
+    for x, fx in ((c, fc), (d, fd)):
+        if fx < best_f:
+            best_x, best_f = x, fx
+    return best_x
+
+
+class Constant(Controller):
+    """The best constant command: c minimising the mean square of the cost outputs
+    (scaled by the plant's reference) over the training sequences ``train_seed(i)``,
+    i in ``fit_seeds``, of ``fit_steps`` steps each, through the lag of ``smooth``
+    steps from zero. One motor: a grid then golden-section search on [-1, 1]; two
+    motors: the same per axis, coordinate-wise for ``rounds`` rounds."""
+
+    name = "constant"
+    learns = False
+
+    def __init__(self, plant_factory: Callable[[], Any], seed: int, **options: Any) -> None:
+        super().__init__(plant_factory, seed)
+        o = check_options(self.name, options, {"fit_seeds": [0], "fit_steps": 33000,
+                                               "smooth": SMOOTH, "rounds": 2, "value": None})
+        self.options = o
+        if not float(o["smooth"]) >= 1:
+            raise ValueError("smooth must be a number >= 1 (steps)")
+        self.smooth = float(o["smooth"])
+        n = self.spec.n_act
+        if o["value"] is not None:
+            self.value = np.clip(np.asarray(o["value"], float).reshape(n), -1.0, 1.0)
+            self.evaluations = 0
+            return
+        seeds = [int(s) for s in o["fit_seeds"]]
+        steps = int(o["fit_steps"])
+        if not seeds or steps < 1:
+            raise ValueError("constant needs fit_seeds and fit_steps >= 1")
+        self.evaluations = 0
+        c = np.zeros(n)
+        for r in range(int(o["rounds"]) if n > 1 else 1):
+            for a in range(n):
+                def f(v: float, a: int = a) -> float:
+                    cc = c.copy()
+                    cc[a] = v
+                    return self.cost(cc, seeds, steps)
+                # Later rounds refine within +-0.1 of the last value (5-point grid).
+                lo, hi = (-1.0, 1.0) if r == 0 else (max(-1.0, c[a] - 0.1), min(1.0, c[a] + 0.1))
+                c[a] = golden(f, lo, hi, grid=9 if r == 0 else 5)
+        self.value = c
+        self.fit_cost = self.cost(c, seeds, steps)
+
+    def cost(self, c: Sequence[float], seeds: Sequence[int], steps: int) -> float:
+        """Mean square of the scaled cost outputs with the constant c on the training
+        sequences train_seed(i), i in seeds."""
+        self.evaluations += 1
+        acts = lagged(c, steps, self.smooth)
+        total = 0.0
+        for s in seeds:
+            plant = self.plant_factory()
+            plant.reset(train_seed(s))
+            y = outputs_of(loop.run_actions(plant, acts), self.spec.cost) / self.spec.cost_ref
+            total += float(np.mean(np.sum(y * y, 1)))
+        return total / len(seeds)
+
+    def test(self, plant: Any, steps: int, seed: Optional[int] = None) -> Dict[str, np.ndarray]:
+        steps = self._check(plant, steps)
+        return loop.run_actions(plant, lagged(self.value, steps, self.smooth))
+
+
+class Feedforward(Controller):
+    """Cancels the disturbance measured over the last step (torso only). From the hip
+    sensor's moment M, force F and the mass position x of each driven axis (the
+    observation), the torso's model (docs/physics.md) gives the disturbance force:
+    X: M_z = -m g x - h F_d + m y x'' and F_x = F_d - m x'', so
+    F_d = (M + m g x + y F) / (y - h); Z: M_x = m g z + h F_d - m y z'', so
+    F_d = (M - m g z - y F) / (h - y) (m, y: the axis's mass and height, h: the
+    shoulder). The command puts the mass where its weight cancels that disturbance's
+    moment, x = -h F_d / (m g), through the command path: a new target every
+    ``decision`` steps, a lag of ``smooth`` steps. ``smooth`` None: chosen from
+    ``smooth_grid`` on the training sequences ``fit_seeds`` (``fit_steps`` each)."""
+
+    name = "feedforward"
+    learns = False
+
+    def __init__(self, plant_factory: Callable[[], Any], seed: int, **options: Any) -> None:
+        super().__init__(plant_factory, seed)
+        o = check_options(self.name, options, {
+            "decision": DECISION, "smooth": None, "smooth_grid": [30.0, 60.0, 120.0, 240.0],
+            "fit_seeds": [0], "fit_steps": 6000})
+        self.options = o
+        if self.spec.kind != "torso":
+            raise ValueError("feedforward needs the torso's model (not the rig's)")
+        p = plant_factory().params
+        self.decision = int(o["decision"])
+        if self.decision < 1:
+            raise ValueError("decision must be a positive integer (steps)")
+        axes = []
+        for j in self.spec.joints:
+            if j == 1:
+                axes.append((p.mass_x, p.height_x, p.stroke_x, 1.0))
+            else:
+                axes.append((p.mass_z, p.height_z, p.stroke_z, -1.0))
+        self.axes = axes
+        self.h, self.g = float(p.shoulder_height), float(p.gravity)
+        self.tuning: List[Dict[str, float]] = []
+        if o["smooth"] is not None:
+            self.smooth = float(o["smooth"])
+        else:
+            best = (np.inf, None)
+            for s in o["smooth_grid"]:
+                self.smooth = float(s)
+                cost = 0.0
+                for i in o["fit_seeds"]:
+                    plant = plant_factory()
+                    plant.reset(train_seed(int(i)))
+                    y = outputs_of(self._run(plant, int(o["fit_steps"])), self.spec.cost)
+                    cost += float(np.mean(np.sum((y / self.spec.cost_ref) ** 2, 1)))
+                self.tuning.append({"smooth": float(s), "ms": cost / len(o["fit_seeds"])})
+                if cost < best[0]:
+                    best = (cost, float(s))
+            self.smooth = best[1]
+        if not self.smooth >= 1:
+            raise ValueError("smooth must be a number >= 1 (steps)")
+
+    def target(self, obs: np.ndarray) -> np.ndarray:
+        """The command that cancels the disturbance estimated from one observation."""
+        u = np.zeros(len(self.axes))
+        for k, (m, y, stroke, sign) in enumerate(self.axes):
+            M, F, x = obs[3 * k], obs[3 * k + 1], obs[3 * k + 2]
+            # X (sign 1): (M + m g x + y F) / (y - h); Z (sign -1): (M - m g z - y F) / (h - y).
+            d = (sign * M + m * self.g * x + y * F) / (y - self.h)
+            u[k] = -self.h * d / (m * self.g * stroke)
+        return np.clip(u, -1.0, 1.0)
+
+    def _run(self, plant: Any, steps: int) -> Dict[str, np.ndarray]:
+        spec = self.spec
+        buf = np.zeros(spec.n_obs + _core.STEP_INFO_SIZE)
+        tr = new_trace(spec, steps)
+        u = np.zeros(spec.n_act)
+        a = u.copy()
+        obs = np.asarray(plant.observe(), float)
+        be = 1.0 / self.smooth
+        for k in range(steps):
+            if k % self.decision == 0:
+                a = self.target(obs)
+            u = u + be * (a - u)
+            tr["obs"][k] = obs
+            record(tr, k, plant, u, plant.step_into(u, buf), buf)
+            obs = buf[:spec.n_obs].copy()
+        return tr
+
+    def test(self, plant: Any, steps: int, seed: Optional[int] = None) -> Dict[str, np.ndarray]:
+        return self._run(plant, self._check(plant, steps))
