@@ -170,3 +170,81 @@ def test_nn_trace_records_the_joints():
     tr = c.train(p, 200)
     assert np.any(tr["q"] != 0) and np.any(tr["qd"] != 0)
     assert np.array_equal(tr["q"][-1], p.joint_positions)
+
+
+# ---- the yardsticks ------------------------------------------------------------------
+
+def test_golden_finds_a_known_minimum():
+    from xcsrr.controllers.yardstick import golden
+    assert golden(lambda x: (x - 0.3137) ** 2, -1.0, 1.0) == pytest.approx(0.3137, abs=1e-3)
+    # At the bound, and with a kink.
+    assert golden(lambda x: (x - 2.0) ** 2, -1.0, 1.0) == pytest.approx(1.0, abs=1e-3)
+    assert golden(lambda x: abs(x + 0.61), -1.0, 1.0) == pytest.approx(-0.61, abs=1e-3)
+
+
+def test_lagged_is_run_agents_command_lag():
+    from xcsrr.controllers.yardstick import lagged
+    u, want = np.zeros(1), []
+    for _ in range(200):
+        u = u + (np.array([-0.4]) - u) / 60.0
+        want.append(u.copy())
+    np.testing.assert_allclose(lagged([-0.4], 200, 60.0), np.array(want), rtol=1e-12)
+
+
+def test_constant_fit_matches_brute_force_on_the_training_sequences():
+    # A hand-made case: a short training sequence, where the cost of every constant on
+    # a fine grid is computed by brute force; the fit must land at the grid's minimum.
+    c = controllers.make("constant", torso, 0, fit_seeds=[3], fit_steps=1200)
+    assert not c.learns and c.causal and c.value.shape == (1,)
+    grid = np.linspace(-1.0, 1.0, 401)
+    costs = [c.cost([v], [3], 1200) for v in grid]
+    best = grid[int(np.argmin(costs))]
+    assert abs(c.value[0] - best) <= 0.006
+    assert c.fit_cost <= min(costs) + 1e-9
+    # The test applies exactly the lagged constant.
+    tr = run_test(c, torso, seeds.eval_seed(0), 300)
+    from xcsrr.controllers.yardstick import lagged
+    np.testing.assert_allclose(tr["action"], lagged(c.value, 300, 60.0))
+
+
+def test_constant_two_motors_is_a_2d_fit():
+    xz = lambda: sim.Torso(sim.torso_params(motors="xz"))  # noqa: E731
+    c = controllers.make("constant", xz, 0, fit_seeds=[1], fit_steps=800)
+    assert c.value.shape == (2,)
+    base = c.cost(c.value, [1], 800)
+    for dx in ((0.02, 0), (-0.02, 0), (0, 0.02), (0, -0.02)):
+        assert c.cost(np.clip(c.value + dx, -1, 1), [1], 800) >= base - 1e-12
+
+
+def test_feedforward_estimates_the_disturbance_and_beats_locked(locked_rms):
+    ff = controllers.make("feedforward", torso, 0, smooth=120.0)
+    p = torso()
+    p.reset(seeds.eval_seed(0))
+    lk = controllers.make("locked", torso, 0).test(p, 1500)
+    # From the raw observation alone: the disturbance of the step just measured.
+    pp = torso().params
+    d_est = -np.array([ff.target(o)[0] for o in lk["obs"]]) * pp.mass_x * pp.gravity \
+        * pp.stroke_x / pp.shoulder_height
+    d = lk["disturbance"][:, 0]
+    ok = np.abs(d_est) < 0.99 * pp.mass_x * pp.gravity * pp.stroke_x / pp.shoulder_height
+    assert np.sqrt(np.mean((d_est[ok] - d[ok]) ** 2)) < 0.05 * np.sqrt(np.mean(d ** 2))
+    tr = run_test(ff, torso, seeds.eval_seed(0))
+    assert rms_cost(tr, ff) < 0.7 * locked_rms
+    # A new target only every decision (30 steps).
+    a = tr["action"][:, 0]
+    target = a[1:] - (1 - 1 / 120.0) * a[:-1]
+    changes = np.flatnonzero(np.abs(np.diff(target)) > 1e-12) + 2
+    assert np.all(changes % 30 == 0)
+    with pytest.raises(ValueError):
+        controllers.make("feedforward", lambda: sim.BallScrew(sim.ballscrew_params()), 0)
+
+
+def test_nn_shares_the_classifier_command_path():
+    from xcsrr.controllers.classifier import DEFAULTS
+    c = controllers.make("nn", torso, 0)
+    assert c.decision == DEFAULTS["decision"] and 1 / c.beta == DEFAULTS["smooth"]
+    c = controllers.make("nn", torso, 0, smooth=1.0, decision=10)
+    tr = run_test(c, torso, seeds.eval_seed(0), 100)
+    a = tr["action"][:, 0]
+    # Lag 1: the command is the target, held over each decision period.
+    assert np.all(np.diff(a).reshape(-1)[np.arange(99) % 10 != 9] == 0)

@@ -56,7 +56,8 @@ def make(name, plant_factory, seed, **options):
 def tiny_config(seeds=2):
     cfg = experiment.default_config(quick=True, seeds=seeds)
     cfg["controllers_module"] = __name__
-    cfg["train_steps"], cfg["chunk"], cfg["curve_steps"], cfg["test_steps"] = 600, 300, 100, 200
+    cfg["train_steps"], cfg["chunk"], cfg["test_steps"] = 600, 300, 200
+    cfg["valid_seeds"], cfg["valid_steps"] = [0, 1], 100
     return cfg
 
 
@@ -143,6 +144,16 @@ def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
     # The stand-in nn's gain grows with training: its curve rises.
     nn = lc["controllers"]["nn"]["moment_x"]["mean"]
     assert nn[0] == pytest.approx(0.0, abs=1e-12) and nn[2] > nn[1] > nn[0]
+    # One protocol: the curve's last point is the table's value, the references too.
+    for name in ("nn", "xcsrr"):
+        assert lc["controllers"][name]["moment_x"]["mean"][-1] == pytest.approx(
+            head[name]["mean"], rel=1e-12, abs=1e-15)
+    assert lc["reference"]["lqr"]["moment_x"] == pytest.approx(head["lqr"]["mean"], rel=1e-12)
+    # Validation beside the test, and CPU seconds per controller.
+    assert set(on_disk["validation"]["controllers"]) == set(NAMES) - {"oracle"}
+    cpu = on_disk["cost"]["cpu_seconds"]
+    assert set(cpu) == set(NAMES) and cpu["nn"]["runs"] == 2
+    assert all(c["train"] >= 0 and c["test"] > 0 for c in cpu.values())
     assert on_disk["ballscrew"]["peak"]["locked"]["mean"] > 0
     # One-signed forces keep their mean: the force reduction bound is well below 1.
     bound = on_disk["headline"]["force_reduction_bound"]
@@ -313,3 +324,88 @@ def test_quick_reproduce_with_the_real_controllers(tmp_path):
     assert set(out["controllers"]) == expect
     assert out["controllers"]["locked"]["mean"] == 0.0
     assert (out_dir / "report.md").exists() and (out_dir / "figures" / "bars.png").exists()
+
+
+# ---- the verdict logic on hand-made results ------------------------------------------
+
+def _spec(kind, name, seed=None):
+    s = {"kind": kind, "controller": name, "rig": "torso", "motors": "x", "hold": 1.0,
+         "credit": None}
+    if seed is not None:
+        s["seed"] = seed
+    return s
+
+
+def _hand_made(red_x, red_other, other="nn", locked_ms=(4.0, 1.0, 9.0)):
+    """A plan and results: locked on three test sequences, xcsrr with per-seed
+    reductions red_x (the same on every sequence), and `other` a learner with per-seed
+    reductions, or (other="constant") fixed with per-sequence reductions red_other."""
+    from xcsrr.experiment.aggregate import compare
+    p = {"learn": {"xcsrr": [_spec("learn", "xcsrr", i) for i in range(len(red_x))]},
+         "fixed": {"locked": _spec("fixed", "locked")}}
+    res = {}
+
+    def put(spec, reds):
+        res[experiment.task_key(spec)] = {
+            "test": [{"ms": {"moment_x": lk * (1.0 - r) ** 2}} for lk, r in zip(locked_ms, reds)]}
+
+    put(p["fixed"]["locked"], [0.0] * len(locked_ms))
+    for s, r in zip(p["learn"]["xcsrr"], red_x):
+        put(s, [r] * len(locked_ms))
+    if other == "constant":
+        p["fixed"]["constant"] = _spec("fixed", "constant")
+        put(p["fixed"]["constant"], red_other)
+    else:
+        p["learn"][other] = [_spec("learn", other, i) for i in range(len(red_other))]
+        for s, r in zip(p["learn"][other], red_other):
+            put(s, [r] * len(locked_ms))
+    return compare(p, res, "xcsrr", other)
+
+
+def test_verdict_paired_over_training_seeds():
+    d = _hand_made([0.50, 0.52, 0.51], [0.30, 0.31, 0.29])
+    assert d["over"] == "training seeds" and d["n"] == 3
+    assert d["mean"] == pytest.approx(0.21) and d["verdict"] == "better"
+    assert d["ci95"][0] > 0
+    assert _hand_made([0.30, 0.31, 0.29], [0.50, 0.52, 0.51])["verdict"] == "worse"
+    tie = _hand_made([0.5, 0.3, 0.4], [0.4, 0.4, 0.4])
+    assert tie["ci95"][0] < 0 < tie["ci95"][1] and tie["verdict"] == "tie"
+
+
+def test_verdict_paired_over_test_sequences_for_a_fixed_yardstick():
+    d = _hand_made([0.50, 0.54], [0.40, 0.45, 0.42], other="constant")
+    assert d["over"] == "test sequences" and d["n"] == 3
+    assert d["per_seed"] == pytest.approx([0.12, 0.07, 0.10])
+    assert d["verdict"] == "better"
+    assert _hand_made([0.2, 0.2], [0.40, 0.45, 0.42], other="constant")["verdict"] == "worse"
+    assert _hand_made([0.42, 0.42], [0.30, 0.55, 0.42], other="constant")["verdict"] == "tie"
+
+
+def test_one_seed_has_no_interval_and_no_verdict():
+    from xcsrr.experiment import report
+    d = _hand_made([0.5], [0.3])
+    assert d["n"] == 1 and d["ci95"] == [None, None] and d["verdict"] is None
+    # One test sequence against a fixed yardstick: the same.
+    c = _hand_made([0.5, 0.6], [0.3], other="constant", locked_ms=(4.0,))
+    assert c["n"] == 1 and c["verdict"] is None
+    out = {"controllers": {"xcsrr": {"mean": 0.5, "ci95": [0.5, 0.5], "n": 1},
+                           "nn": {"mean": 0.3, "ci95": [0.3, 0.3], "n": 1}},
+           "targets": {"xcsrr_minus_nn": d}}
+    line = report._compare_line(out, "xcsrr_minus_nn", "nn")
+    assert "n = 1: no interval" in line and "no verdict" in line and "beats" not in line
+
+
+def test_the_protocol_tests_curves_timescale_and_validation_alike():
+    cfg = experiment.default_config()
+    tasks = experiment.plan(cfg, ["locked", "xcsrr", "constant", "feedforward", "lqr"])
+    test_sets = {tuple(s["test_seeds"]) for s in experiment.all_specs(tasks)}
+    assert test_sets == {tuple(seeds.TEST_SEEDS)}
+    valid = {seeds.valid_seed(i) for i in cfg["valid_seeds"]}
+    assert len(valid) >= 10
+    assert not valid & {seeds.eval_seed(i) for i in seeds.TEST_SEEDS}
+    assert min(valid) > seeds.train_seed(10 ** 6) and max(valid) < seeds.TEST_SEED_BASE
+    # The yardstick constant fits on the setting's training sequences; feedforward
+    # needs the torso and is not planned on the rig.
+    assert tasks["headline"]["fixed"]["constant"]["options"]["fit_seeds"] == list(range(10))
+    assert "feedforward" not in tasks["ballscrew"]["fixed"]
+    assert "constant" in tasks["ballscrew"]["fixed"]
