@@ -82,8 +82,10 @@ def _table(p, res, names, sig, what="ms", part="test") -> Dict[str, Any]:
 
 
 def _curves(cfg, p, res, names, sigs) -> Dict[str, Any]:
-    steps = cfg["train_steps"]
-    chunks = list(range(0, steps, cfg["chunk"]))[1:] + [steps]
+    steps, every = cfg["train_steps"], int(cfg.get("curve_every", 1))
+    # The test before training, after every `every` chunks and at the end.
+    chunks = [c for i, c in enumerate(range(0, steps, cfg["chunk"])) if i and i % every == 0]
+    chunks = [c for c in chunks if c < steps] + [steps]
     t = [0.0] + [c * cfg["dt"] for c in chunks]
     out: Dict[str, Any] = {"t": t, "controllers": {}, "reference": {}}
     # Every point is the test of the final table (its sequences pooled), against the

@@ -68,7 +68,9 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
         "train_steps": 33000,
         "chunk": 750,
         # The test: 10 s (Fig. 4's window) on each held-out sequence eval_seed(j), before
-        # training and after every chunk (the learning curve); the last is the final test.
+        # training and after every `curve_every` chunks (the learning curve, 15 s apart);
+        # the last point, at the end of training, is the final test.
+        "curve_every": 4,
         "test_steps": 2000,
         "test_seeds": list(TEST_SEEDS),
         # Validation after training: 10 s on each of 10 sequences valid_seed(i).
@@ -90,8 +92,9 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
         "controller_options": {},
     }
     if quick:
-        cfg.update(train_steps=1500, test_steps=400, test_seeds=list(TEST_SEEDS[:1]), seeds=2,
-                   valid_steps=200, feedforward_fit={"seeds": 1, "steps": 1500})
+        cfg.update(train_steps=1500, test_steps=400, curve_every=1,
+                   test_seeds=list(TEST_SEEDS[:1]), seeds=2, valid_steps=200,
+                   feedforward_fit={"seeds": 1, "steps": 1500})
         cfg["timescale"] = {"holds": [0.5, 1.0, 2.0], "seeds": None}
         cfg["credit"] = {"seeds": None, "controllers": ["xcsrr"]}
         cfg["controller_options"] = {"lqr": {"valid_steps": 1000}}
@@ -191,8 +194,11 @@ def _fixed_spec(cfg, st, name, extras=False) -> Dict[str, Any]:
 
 def _learn_spec(cfg, st, name, seed, extras=False) -> Dict[str, Any]:
     credit = st["credit"] if name in CREDIT_LEARNERS else None
-    return dict(_common(cfg, st, name, credit, st["curve"], extras), kind="learn",
+    spec = dict(_common(cfg, st, name, credit, st["curve"], extras), kind="learn",
                 seed=int(seed), train_steps=int(cfg["train_steps"]), chunk=int(cfg["chunk"]))
+    if st["curve"]:
+        spec["curve_every"] = int(cfg["curve_every"])
+    return spec
 
 
 def plan(cfg: Dict[str, Any], names: Sequence[str]) -> Dict[str, Dict[str, Any]]:

@@ -174,8 +174,9 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     s += ["## Learning curves (Fig. 5)", "",
           (f"The final table's test ({len(cfg['test_seeds'])} held-out sequences of "
            f"{cfg['test_steps'] * cfg['dt']:g} s, pooled) with learning off before training "
-           f"and after every {cfg['chunk'] // cfg['epoch']} epochs "
-           f"({cfg['chunk'] * cfg['dt']:g} s): the last point is the table's value; bands: "
+           f"and after every {cfg.get('curve_every', 1) * cfg['chunk'] // cfg['epoch']} epochs "
+           f"({cfg.get('curve_every', 1) * cfg['chunk'] * cfg['dt']:g} s) of training: the last "
+           "point is the table's value; bands: "
            "95% CI over training seeds; dashed: non-learning controllers on the same test."),
           "",
           _img(paths, "fig5_torso_x", "learning curves, X motor"), "",

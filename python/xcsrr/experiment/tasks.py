@@ -77,8 +77,9 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
     """Run one task (picklable, pure: the same spec gives the same result anywhere).
 
     The test runs every test sequence (``test_steps`` each); with ``curve`` it runs
-    before training and after every chunk, and the last of these is the final test, so
-    the learning curve ends at the table's value. Then every validation sequence.
+    before training, after every ``curve_every`` chunks and at the end of training; the
+    last of these is the final test, so the learning curve ends at the table's value.
+    Then every validation sequence.
     ``cpu``: process seconds of the controller's build and training (``train``), of the
     final test (``test``), of the earlier curve tests (``curve``) and of validation."""
     t0 = time.perf_counter()
@@ -137,8 +138,9 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
             cpu["train"] += time.process_time() - c
             rewards.append(float(np.mean(tr["reward"])))
             done += n
-            if curves:
-                tests.append(test_point(done >= spec["train_steps"]))
+            last = done >= spec["train_steps"]
+            if curves and (last or (len(rewards) % int(spec.get("curve_every", 1))) == 0):
+                tests.append(test_point(last))
     # A curve point: the test sequences pooled; the last point is the final test.
     curve = [pooled(t) for t in tests]
     final = tests[-1] if curves else test_point(True)
