@@ -14,9 +14,10 @@ from .classifier import ClassifierController
 from .linear import LQR, Locked
 from .nn import CTRNNController
 from .oracle import Oracle
+from .yardstick import Constant, Feedforward
 
-NAMES = ("locked", "xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr", "nn", "lqr", "oracle",
-         "sac", "ppo")
+NAMES = ("locked", "xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr", "nn", "constant",
+         "feedforward", "lqr", "oracle", "sac", "ppo")
 CLASSIFIERS = ("xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr")
 #: Stable-Baselines3 controllers (the optional "sac" extra; ImportError without it).
 SB3 = ("sac", "ppo")
@@ -33,7 +34,8 @@ def make(name: str, plant_factory: Callable[[], Any], seed: int, **options: Any)
         from .sb3 import SB3Controller
 
         return SB3Controller(name, plant_factory, seed, **options)
-    cls = {"locked": Locked, "nn": CTRNNController, "lqr": LQR, "oracle": Oracle}[name]
+    cls = {"locked": Locked, "nn": CTRNNController, "constant": Constant,
+           "feedforward": Feedforward, "lqr": LQR, "oracle": Oracle}[name]
     return cls(plant_factory, seed, **options)
 
 
