@@ -257,3 +257,22 @@ def test_reproduce_with_set_and_controllers(tmp_path):
     assert out["config"]["test_steps"] == 100 and out["config"]["controllers"] == ["locked", "lqr"]
     assert "--set test_steps=100" in out["run"]["command"]
     assert not (d / "figures").exists() and "figure_inputs" in out
+
+
+def test_a_missing_extra_is_one_line_naming_it(monkeypatch, capsys):
+    import importlib.util
+
+    from xcsrr import cli
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "tqdm" else real(name, *a))
+    assert cli.main(["reproduce", "--quick", "--out", "/tmp/never-written"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "tqdm" in err[0] and "xcsrr[experiment]" in err[0]
+
+
+def test_envs_without_gymnasium_name_the_extra(monkeypatch):
+    import xcsrr.envs as envs
+    monkeypatch.setattr(envs, "gym", None)
+    with pytest.raises(ImportError, match=r"xcsrr\[sim\]"):
+        envs.TorsoEnv()

@@ -64,6 +64,9 @@ class _PlantEnv(_ENV_BASE):
     def __init__(self, plant: Any, render_mode: Optional[str], width: int, height: int,
                  reward: str = "clipped", dtype: Any = np.float64,
                  kwargs: Optional[dict] = None) -> None:
+        if gym is None:
+            raise ImportError("the xcsrr environments need gymnasium: "
+                              "pip install 'xcsrr[sim]'")
         if render_mode == "rgb_array" and not _core.with_render:
             raise ValueError("render_mode 'rgb_array' needs the renderer, and xcsrr was built "
                              "without it (XCSRR_WITH_RENDER=OFF)")

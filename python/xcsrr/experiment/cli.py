@@ -202,9 +202,25 @@ def _check_scheduler(address: str) -> str:
     return ""
 
 
+# What the experiment imports beyond the learner (the "experiment" extra).
+EXTRA_MODULES = ("scipy", "matplotlib", "tqdm", "gymnasium", "clarabel")
+
+
+def missing_extra(modules=EXTRA_MODULES) -> Optional[str]:
+    """A one-line message naming the extra when a module the experiment needs is absent."""
+    absent = [m for m in modules if importlib.util.find_spec(m) is None]
+    if not absent:
+        return None
+    return (f"the experiment needs {', '.join(absent)}: pip install 'xcsrr[experiment]' "
+            "(or bash tools/setup.sh experiment)")
+
+
 def run_from_args(args: argparse.Namespace) -> int:
     """Run ``reproduce`` from parsed arguments; returns the exit status (2, with one line
     on stderr, for bad arguments, an unusable --out or an unreachable scheduler)."""
+    missing = missing_extra()
+    if missing:
+        return _error(missing)
     try:
         cfg = default_config(quick=args.quick, seeds=args.seeds)
     except ValueError as exc:
@@ -305,6 +321,9 @@ def _inputs_from_cache(out: Dict[str, Any], out_dir: str) -> Optional[Dict[str, 
 
 def plot_from_args(args: argparse.Namespace) -> int:
     """Run ``plot``: redraw the figures (and report.md) of a results folder."""
+    missing = missing_extra(("matplotlib", "scipy"))
+    if missing:
+        return _error(missing, "plot")
     if not os.path.isdir(args.dir):
         return _error(f"{args.dir!r} is not a folder", "plot")
     why = _check_dpi(args.dpi)
