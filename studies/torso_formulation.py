@@ -26,7 +26,7 @@ from multiprocessing import Pool
 
 import numpy as np
 import xcsrr
-from xcsrr import _core, controllers, sim
+from xcsrr import controllers, sim
 from xcsrr.experiment import tasks
 from xcsrr.experiment.stats import reduction
 from xcsrr.seeds import STUDY_SEED_BASE, VALID_SEED_BASE, train_seed
@@ -60,7 +60,7 @@ class Formulation:
 
     def run(self, plant, steps, learn):
         n = plant.n_obs
-        buf = np.zeros(n + _core.STEP_INFO_SIZE)
+        buf = np.zeros(n + sim.STEP_INFO_SIZE)
         obs = np.asarray(plant.observe(), float)
         u = self.u if learn else 0.0
         fd, rewards, moments = 5.0, [], []

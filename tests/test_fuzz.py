@@ -12,6 +12,7 @@ import subprocess
 import sys
 
 import pytest
+import xcsrr
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -228,8 +229,11 @@ print(json.dumps({"loaded": loaded, "refused": refused, "slowest_s": slowest}))
 
 
 def test_forged_files_load_or_raise_value_error():
+    # The child imports the xcsrr this process imported (installed, or the source tree
+    # with XCSRR_CORE_DIR in a development build).
     env = dict(os.environ)
-    env.setdefault("PYTHONPATH", str(ROOT / "python"))
+    here = str(pathlib.Path(xcsrr.__file__).resolve().parents[1])
+    env["PYTHONPATH"] = os.pathsep.join([here] + [p for p in [env.get("PYTHONPATH")] if p])
     try:
         out = subprocess.run([sys.executable, "-c", CHILD, str(FILES), str(SEED)],
                              capture_output=True, text=True, timeout=240, env=env)

@@ -75,7 +75,8 @@ def test_python_tests_of_the_core_under_asan_and_ubsan(tmp_path):
                     "-DCMAKE_BUILD_TYPE=RelWithDebInfo", f"-DCMAKE_CXX_FLAGS={FLAGS}",
                     f"-DCMAKE_SHARED_LINKER_FLAGS={FLAGS}", f"-DCMAKE_MODULE_LINKER_FLAGS={FLAGS}",
                     "-DXCSRR_WITH_SIM=OFF", "-DXCSRR_WITH_RENDER=OFF", "-DXCSRR_PYTHON=ON",
-                    "-DXCSRR_BENCH=OFF"], check=True, capture_output=True)
+                    "-DXCSRR_BENCH=OFF", f"-DPython_EXECUTABLE={sys.executable}"],
+                   check=True, capture_output=True)
     build = subprocess.run(["cmake", "--build", str(out), "-j2", "--target", "_core"],
                            capture_output=True, text=True)
     assert build.returncode == 0, build.stdout[-3000:] + build.stderr[-3000:]

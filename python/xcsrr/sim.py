@@ -27,6 +27,9 @@ DisturbanceParams = _core.DisturbanceParams
 feature_names = _core.feature_names
 
 #: Disturbance modes of ``DisturbanceParams.mode``.
+#: Values ``Plant.step_into`` writes after the observation: hip force (3), hip torque (3),
+#: disturbance (3).
+STEP_INFO_SIZE: int = _core.STEP_INFO_SIZE
 STEPS, CYCLES = 0, 1
 
 def _fields(obj: Any) -> list:
