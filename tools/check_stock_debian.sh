@@ -2,10 +2,12 @@
 # Runs the README's two commands the way a user of a stock Debian 12 would: in a fresh
 # clone of this repository's HEAD, with the system Python only (PATH=/usr/bin:/bin, no
 # pyenv, no preinstalled packages). Prints each command's wall time and exit status.
-# Usage: tools/check_stock_debian.sh [--test-only] [WORKDIR]
+# Usage: tools/check_stock_debian.sh [--test-only | --experiment-only] [WORKDIR]
 set -uo pipefail
 test_only=0
+experiment_only=0
 if [ "${1:-}" = "--test-only" ]; then test_only=1; shift; fi
+if [ "${1:-}" = "--experiment-only" ]; then experiment_only=1; shift; fi
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 work="${1:-$(mktemp -d /tmp/xcsrr-stock.XXXXXX)}"
 git clone -q "$repo" "$work/xcsrr" || exit 1
@@ -20,7 +22,9 @@ run() {
   return $rc
 }
 status=0
-run test "$(grep -m1 '^bash tools/setup.sh test' README.md)" || status=1
+if [ "$experiment_only" = "0" ]; then
+  run test "$(grep -m1 '^bash tools/setup.sh test' README.md)" || status=1
+fi
 if [ "$test_only" = "0" ]; then
   run experiment "$(grep -m1 '^bash tools/setup.sh experiment' README.md)" || status=1
 fi
