@@ -137,3 +137,10 @@ def test_no_load_speed():
     b = sim.BallScrew()
     p = b.params
     assert b.no_load_speed == pytest.approx(p.voltage / p.emf_constant / (2 * math.pi / p.lead))
+
+
+def test_stall_force_is_the_motor_limit_of_the_docs():
+    # eta k Kt V / R = 0.9 (2 pi / 0.01 m) 0.0235 N m/A 12 V / 2.3 ohm = 69.3 N
+    assert sim.ballscrew_stall_force() == pytest.approx(0.9 * 2 * np.pi / 0.01 * 0.0235
+                                                        * 12.0 / 2.3)
+    assert 69.0 < sim.ballscrew_stall_force() < 69.5

@@ -123,6 +123,14 @@ def ballscrew_min_frequency(params: Optional[BallScrewParams] = None) -> float:
     return math.sqrt(p.disturbance.max / (p.carriage_mass * p.stroke)) / (2 * math.pi)
 
 
+def ballscrew_stall_force(params: Optional[BallScrewParams] = None) -> float:
+    """The motor's largest force on the carriage (N), at stall: eta k Kt V / R with
+    k = 2 pi / lead. Larger sensor forces come from the stroke stops, not the motor."""
+    p = params or BallScrewParams()
+    k = 2 * math.pi / p.lead
+    return p.efficiency * k * p.torque_constant * p.voltage / p.resistance
+
+
 def steady_force_travel(force: float, duration: float,
                         params: Optional[BallScrewParams] = None) -> float:
     """Travel (m) a carriage needs to cancel a constant force for a duration (s) from

@@ -99,6 +99,11 @@ def _verdict(out: Dict[str, Any]) -> List[str]:
     return lines
 
 
+def _stall_force() -> float:
+    from ..sim import ballscrew_stall_force
+    return ballscrew_stall_force()
+
+
 def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     """The report as Markdown text."""
     cfg = out["config"]
@@ -230,6 +235,12 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
                  "physical reach on this rig"
                  + (f"; xcsrr's peak is {xp['mean']:.2f} N." if xp else "."))
         s.append("")
+    stall = _stall_force()
+    above = [n for n, pk in b["peak"].items() if pk is not None and pk["mean"] > stall]
+    if above:
+        s += [f"Peaks above the motor's stall force ({stall:.0f} N: {', '.join(above)}) are "
+              "not the motor's: they come when the carriage reaches a stroke stop at speed, "
+              "and the stop's reaction shows on the sensor (docs/controllers.md, lqr).", ""]
     s += [_img(paths, "fig6_ballscrew", "rig total force"), "", _img(paths, "fig5_ballscrew",
                                                                      "rig learning curve"), ""]
     s += ["## Clustering of actions (Figs. 1 and 2)", "",
