@@ -207,3 +207,12 @@ def test_welded_idle_joints_match_servo_held_joints(motors):
     p = sim.Torso(sim.torso_params(motors=motors, yaw=0.3), 0)
     q = np.asarray(p.joint_positions)
     assert q[0] == 0.3 and q[2] == 0.0
+
+
+def test_the_sensor_disc_sits_right_under_the_trunk_plate():
+    # Rows: kind, pos[3], rot[9], size[3], rgba[4]; row 0 the disc (a cylinder along Y of
+    # length size[1]), row 1 the plate (a box of height size[1]).
+    scene = np.asarray(sim.Torso(seed=1).scene_array())
+    disc, plate = scene[0], scene[1]
+    assert int(disc[0]) == 2 and int(plate[0]) == 0
+    assert disc[2] + 0.5 * disc[14] == pytest.approx(plate[2] - 0.5 * plate[14])

@@ -281,11 +281,12 @@ Scene Torso::scene() const {
   const float rail[4] = {0.35f, 0.36f, 0.40f, 1.0f};
   const float colors[3][4] = {
       {0.85f, 0.25f, 0.20f, 1.0f}, {0.25f, 0.65f, 0.30f, 1.0f}, {0.20f, 0.40f, 0.85f, 1.0f}};
-  // Hip sensor plate and trunk frame.
-  s.push_back(make_cylinder(0, 0.0, 0, 1, 0.09, 0.03, rail));
+  // Hip sensor disc right under the trunk plate (the sensor joins them), and the plate.
   const double frame_at[3] = {0.0, p_.base_height, 0.0};
   const double* fp = p_.weld_idle ? frame_at : dBodyGetPosition(base_);
-  s.push_back(make_box(fp, dBodyGetRotation(base_), 0.30, 0.05, 0.22, frame));
+  const double plate_h = 0.05, disc_h = 0.03;
+  s.push_back(make_cylinder(0, fp[1] - 0.5 * plate_h - 0.5 * disc_h, 0, 1, 0.09, disc_h, rail));
+  s.push_back(make_box(fp, dBodyGetRotation(base_), 0.30, plate_h, 0.22, frame));
   // Rotating column up to the shoulder.
   const double* cp = dBodyGetPosition(column_);
   s.push_back(make_cylinder(cp[0], 0.5 * (p_.base_height + p_.shoulder_height), cp[2], 1, 0.03,

@@ -72,10 +72,7 @@ def disturbances(hold: float) -> Dict[str, Any]:
 
 def torso_scene(trace: Optional[Dict[str, Any]], hold: float, test_seed: int) -> np.ndarray:
     """The torso's scene rows (``Torso.scene_array``) at the test step with the largest X
-    disturbance, reached by replaying a controller's test actions (or the locked torso);
-    the hip sensor disc is moved up against the trunk plate's underside (the C++ scene,
-    ``Torso::scene`` in cpp/sim/torso.cpp, draws it at the ground, 0.11 m below the
-    plate; the physics has no such gap)."""
+    disturbance, reached by replaying a controller's test actions (or the locked torso)."""
     p = make_plant("torso", "x", hold)
     p.reset(eval_seed(test_seed))
     if trace is not None:
@@ -84,13 +81,7 @@ def torso_scene(trace: Optional[Dict[str, Any]], hold: float, test_seed: int) ->
         loop.run_actions(p, a[:k + 1].reshape(k + 1, -1))
     else:
         loop.run_actions(p, np.zeros((200, p.n_act)))
-    scene = np.array(p.scene_array(), dtype=float)
-    # Row 0: the sensor disc (a cylinder along Y of length size[1]); row 1: the plate
-    # (a box of height size[1]) at y = base_height.
-    disc, plate = scene[0], scene[1]
-    if int(disc[0]) == 2 and int(plate[0]) == 0:
-        disc[2] = plate[2] - 0.5 * plate[14] - 0.5 * disc[14]
-    return scene
+    return np.array(p.scene_array(), dtype=float)
 
 
 def torso_snapshot(scene: Any) -> Dict[str, Any]:
