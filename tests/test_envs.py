@@ -297,3 +297,15 @@ def test_make_vec_sync():
     o, r, term, trunc, info = v.step(np.zeros((3, 1), np.float32))
     assert r.shape == (3,) and not term.any() and not trunc.any()
     v.close()
+
+
+def test_importing_the_envs_module_first_registers_the_environments():
+    import subprocess
+    import sys
+    code = ("from xcsrr.envs import TorsoEnv\n"
+            "import gymnasium as gym\n"
+            "env = gym.make('xcsrr/Torso-v0')\n"
+            "assert isinstance(env.unwrapped, TorsoEnv)\n")
+    out = subprocess.run([sys.executable, "-W", "error", "-c", code], capture_output=True,
+                         text=True)
+    assert out.returncode == 0, out.stderr[-2000:]

@@ -20,6 +20,9 @@ from typing import Any, Optional
 
 
 def _register() -> None:
+    envs = sys.modules.get(__package__ + ".envs")
+    if envs is not None and not hasattr(envs, "register_envs"):
+        return  # xcsrr.envs is importing Gymnasium itself: it registers when it is done
     try:
         from .envs import register_envs
 

@@ -271,3 +271,6 @@ def register_envs() -> None:
 
 
 __all__ = ["TorsoEnv", "BallScrewEnv", "register_envs", "REWARDS", "MAX_EPISODE_STEPS"]
+
+# Importing this module first (before Gymnasium) registers the environments too.
+register_envs()
