@@ -47,7 +47,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                    help="run the tasks on the Dask cluster at ADDRESS (tcp://host:port)")
     p.add_argument("--jobs", type=int, default=None, metavar="N",
                    help="local worker processes (default: the number of CPUs)")
-    p.add_argument("--sac", action="store_true", help="include sac (needs the sac extra)")
+    p.add_argument("--sac", action="store_true",
+                   help="include the Stable-Baselines3 controllers sac and ppo (needs the sac "
+                        "extra)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="set",
                    help="set a protocol value of the config (protocol.default_config; "
                         "nested keys with dots, e.g. default.hold=2); VALUE is JSON "

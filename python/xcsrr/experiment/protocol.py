@@ -110,10 +110,10 @@ def _module(cfg: Dict[str, Any]):
 
 
 def controller_names(cfg: Dict[str, Any]) -> List[str]:
-    """The controllers of a run: the registry's names, without sac unless asked and
-    without ppo (the Stable-Baselines3 controllers are optional)."""
+    """The controllers of a run: the registry's names, without the Stable-Baselines3
+    controllers sac and ppo unless asked (``cfg["sac"]``: they are optional)."""
     names = [str(n) for n in _module(cfg).NAMES]
-    return [n for n in names if n != "ppo" and (n != "sac" or cfg.get("sac"))]
+    return [n for n in names if n not in ("sac", "ppo") or cfg.get("sac")]
 
 
 def _setting(rig: str, motors: str, hold: float, credit: Optional[str]) -> Dict[str, Any]:

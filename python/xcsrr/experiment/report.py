@@ -155,6 +155,11 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     s.append(_table(["controller", "tipping moment M_z (X), test", "M_z, validation",
                      "force F_x", "moment M_x (Z)", "seeds", "of lqr", "of constant",
                      "of oracle", "CPU s"], rows))
+    sb3 = [n for n in ("sac", "ppo") if n not in head]
+    if sb3:
+        s += ["", f"Not run: {', '.join(sb3)} (Stable-Baselines3 through the same command "
+              "path; they need the optional extra, `pip install 'xcsrr[sac]'`, and "
+              "`--sac`)."]
     s += ["", "### Against the paper", ""] + _verdict(out)
     parts = out.get("moment_parts", {})
     if parts:
