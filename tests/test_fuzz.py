@@ -34,12 +34,13 @@ rng = np.random.default_rng(seed)
 def agents():
     out = []
     for kw, d, na in ((dict(N=40), 2, 1), (dict(N=30, condition="center_spread"), 1, 2),
-                      (dict(N=25, action_update="cacla"), 3, 1)):
+                      (dict(N=25, action_update="cacla"), 3, 1),
+                      (dict(N=30, gamma=0.0, credit_window=4), 2, 1)):
         a = xcsrr.XCSRR([[0.0, 1.0]] * d, [[0.0, 1.0]] * na, seed=1, **kw)
         r = np.random.default_rng(d)
         for step in range(200):
             out_ = a.act(r.uniform(size=d))
-            a.reward(10 - abs(out_[0] - 0.5), done=step % 3 == 0)
+            a.reward(10 - abs(out_[0] - 0.5), done=step % 50 == 0)
         a.act(r.uniform(size=d))  # a pending action set
         out.append(a.to_bytes())
     return out
@@ -99,6 +100,20 @@ class Fields:
         for _ in range(2):
             self.sets.append(p)
             p += 4 + 8 * struct.unpack_from("<I", data, p)[0]
+        # Pending n-step credit: count, then per set two slot lists, the applied action,
+        # the input, the reward sum (f64) and count (i32).
+        self.window_at = p
+        (nwin,) = struct.unpack_from("<I", data, p)
+        p += 4
+        self.window_values = []
+        for _ in range(nwin):
+            for _ in range(2):
+                self.sets.append(p)
+                p += 4 + 8 * struct.unpack_from("<I", data, p)[0]
+            self.window_values += [p + 8 * j for j in range(self.na + self.d + 1)]
+            p += 8 * (self.na + self.d + 1)
+            self.window_values.append(-p)  # the count (i32), marked negative
+            p += 4
         assert p == len(data) - 4, (p, len(data))
 
 
@@ -133,7 +148,8 @@ def forge(base, f):
         for _ in range(int(rng.integers(1, 4))):
             put_f64(int(rng.choice(f.params)), f64())
     elif kind == 3:  # counts: parameters, dimensions, capacity, free list, slot lists
-        at = int(rng.choice([f.n_params, f.dims, f.dims + 4, f.cap_at, f.nfree_at] + f.sets))
+        at = int(rng.choice([f.n_params, f.dims, f.dims + 4, f.cap_at, f.nfree_at,
+                             f.window_at] + f.sets))
         put_u32(at, i32())
     elif kind == 4:  # numerosities
         for _ in range(int(rng.integers(1, 4))):
@@ -147,6 +163,12 @@ def forge(base, f):
         words = [0, 0, 0, 0] if choice == 0 else (
             [0, 0, 0, 1] if choice == 1 else rng.integers(0, 2**63, 4).tolist())
         struct.pack_into("<4Q", b, at, *words)
+    elif kind == 7 and f.window_values and rng.random() < 0.3:  # pending window values
+        at = int(rng.choice(f.window_values))
+        if at < 0:
+            struct.pack_into("<i", b, -at, i32())
+        else:
+            put_f64(at, f64())
     elif kind == 7:  # classifier parameters and genes, actions, slopes, pending values
         region = int(rng.integers(0, 4))
         lo, n = [(f.cls, 6 * f.cap), (f.genes, f.cap * (2 * f.d + f.na)),

@@ -67,6 +67,17 @@ void Agent::allocate() {
   prev_gen_.reserve(pop_.cap);
   cur_.reserve(pop_.cap);
   cur_gen_.reserve(pop_.cap);
+  window_.assign(p_.credit_window > 1 ? p_.credit_window : 0, Pending{});
+  for (Pending& e : window_) {
+    e.set.reserve(pop_.cap);
+    e.gen.reserve(pop_.cap);
+    e.applied.assign(na_, 0.0);
+    e.x.assign(d_, 0.0);
+    if (p_.fitness_niche == FitnessNiche::MatchSet) {
+      e.M.reserve(pop_.cap);
+      e.M_gen.reserve(pop_.cap);
+    }
+  }
 }
 
 void Agent::clear() {
@@ -78,6 +89,7 @@ void Agent::clear() {
   for (auto* v : {&prev_M_, &cur_M_}) v->clear();
   for (auto* v : {&prev_M_gen_, &cur_M_gen_}) v->clear();
   has_prev_ = has_cur_ = prev_rewarded_ = false;
+  window_head_ = window_len_ = 0;
   M_.clear();
   A_.clear();
   nclusters_ = 0;
@@ -178,7 +190,17 @@ void Agent::reward(double r, bool done) {
   if (!(std::fabs(r) <= kMaxReward))
     throw std::invalid_argument("reward must be finite with |r| <= 1e100");
   pop_.filter_valid(cur_, cur_gen_);
-  if (done || p_.gamma == 0.0) {
+  if (!window_.empty()) {
+    // n-step credit: the new set joins the window; every pending set receives r; a set
+    // with credit_window rewards (or every set, when the episode ends) is credited with
+    // their mean, oldest first.
+    push_pending();
+    for (int i = 0; i < window_len_; ++i) {
+      pending(i).sum += r;
+      ++pending(i).count;
+    }
+    while (window_len_ > 0 && (done || pending(0).count >= p_.credit_window)) credit_oldest();
+  } else if (done || p_.gamma == 0.0) {
     credit(cur_, r, cur_applied_, cur_x_, cur_M_, cur_M_gen_);
     has_prev_ = false;
     prev_.clear();
@@ -199,10 +221,33 @@ void Agent::reward(double r, bool done) {
   cur_gen_.clear();
 }
 
+void Agent::push_pending() {
+  Pending& e = pending(window_len_++);
+  e.set.assign(cur_.begin(), cur_.end());
+  e.gen.assign(cur_gen_.begin(), cur_gen_.end());
+  e.M.assign(cur_M_.begin(), cur_M_.end());
+  e.M_gen.assign(cur_M_gen_.begin(), cur_M_gen_.end());
+  std::copy(cur_applied_.begin(), cur_applied_.end(), e.applied.begin());
+  std::copy(cur_x_.begin(), cur_x_.end(), e.x.begin());
+  e.sum = 0.0;
+  e.count = 0;
+}
+
+void Agent::credit_oldest() {
+  Pending& e = pending(0);
+  window_head_ = (window_head_ + 1) % static_cast<int>(window_.size());
+  --window_len_;
+  // Rules deleted (or their slots reused) since the set was formed are skipped.
+  pop_.filter_valid(e.set, e.gen);
+  credit(e.set, e.sum / e.count, e.applied, e.x, e.M, e.M_gen);
+}
+
 void Agent::reward_truncated(double r, const double* next_x) {
   if (!has_cur_) throw std::logic_error("reward() needs a preceding act(..., learn=True)");
   if (!(std::fabs(r) <= kMaxReward))
     throw std::invalid_argument("reward must be finite with |r| <= 1e100");
+  // n-step credit has gamma = 0: nothing to bootstrap on; the window is flushed.
+  if (!window_.empty()) return reward(r, true);
   // The episode was cut (a time limit), not ended: the payoff bootstraps on the value of
   // the state it was cut at, max PA there as a test step sees it (no covering, no draw).
   const StepStats kept = last_;

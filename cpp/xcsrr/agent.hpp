@@ -183,6 +183,20 @@ class Agent {
   double prev_reward_ = 0.0;
   bool has_prev_ = false;
   bool prev_rewarded_ = false;
+  // n-step credit (credit_window > 1): action sets awaiting the rest of their window, a
+  // ring of credit_window entries from window_head_, oldest first.
+  struct Pending {
+    std::vector<int> set, M;
+    std::vector<std::uint32_t> gen, M_gen;
+    std::vector<double> applied, x;
+    double sum = 0.0;  // rewards received so far
+    int count = 0;
+  };
+  std::vector<Pending> window_;
+  int window_head_ = 0, window_len_ = 0;
+  Pending& pending(int i) { return window_[(window_head_ + i) % window_.size()]; }
+  void push_pending();
+  void credit_oldest();
   // Current (last learning) action set awaiting reward().
   std::vector<int> cur_;
   std::vector<std::uint32_t> cur_gen_;

@@ -148,6 +148,11 @@ void Params::validate() const {
   positive("nu", nu);
   positive("epsilon_0", epsilon_0);
   in_closed("gamma", gamma, 0.0, 1.0);
+  if (credit_window < 1 || credit_window > kMaxCreditWindow)
+    bad("credit_window", "must be in [1, " + std::to_string(kMaxCreditWindow) + "], got " +
+                             std::to_string(credit_window));
+  if (credit_window > 1 && gamma != 0.0)
+    bad("credit_window", "> 1 needs gamma = 0 (n-step credit replaces the discounted payoff)");
   nonneg("theta_ga", theta_ga);
   in_closed("chi", chi, 0.0, 1.0);
   in_closed("mu", mu, 0.0, 1.0);

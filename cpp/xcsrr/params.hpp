@@ -59,6 +59,10 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
     "error below which a classifier is accurate (Table 1: epsilon_0)")                             \
   X(double, gamma, 0.71,                                                                           \
     "discount factor of multi-step payoff (Table 1: gamma)")                                       \
+  X(int, credit_window, 1,                                                                        \
+    "gamma = 0: an action set is credited with the mean of the rewards of the credit_window "      \
+    "decisions starting with its own (1: its own reward, single-step XCS); done credits every "   \
+    "pending set with the mean of the rewards it has")                                             \
   X(double, theta_ga, 60.0,                                                                        \
     "GA threshold in steps (Table 1: theta_GA)")                                                   \
   X(double, chi, 1.0,                                                                              \
@@ -144,6 +148,9 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
     "r0 per input, or by volume (per-input spread r0^(1/n_inputs): a covering rule "               \
     "matches about r0 of the input space in any dimension)")
 // clang-format on
+
+// Largest credit_window (the pending action sets are kept in a ring of that many).
+constexpr int kMaxCreditWindow = 64;
 
 struct Params {
 #define XCSRR_FIELD(type, name, value, ...) type name = value;

@@ -14,7 +14,7 @@ namespace xcsrr {
 namespace {
 
 constexpr char kMagic[8] = {'X', 'C', 'S', 'R', 'R', 'A', 'G', '\0'};
-constexpr std::uint32_t kVersion = 3;
+constexpr std::uint32_t kVersion = 4;
 
 std::uint32_t crc32(const unsigned char* data, std::size_t n) {
   static const auto table = [] {
@@ -163,6 +163,16 @@ std::string Agent::serialize() const {
   for (double v : pop_.W) w.f64(v);
   write_set(prev_M_, prev_M_gen_);
   write_set(cur_M_, cur_M_gen_);
+  w.u32(static_cast<std::uint32_t>(window_len_));
+  for (int i = 0; i < window_len_; ++i) {
+    const Pending& e = window_[(window_head_ + i) % window_.size()];
+    write_set(e.set, e.gen);
+    write_set(e.M, e.M_gen);
+    for (double v : e.applied) w.f64(v);
+    for (double v : e.x) w.f64(v);
+    w.f64(e.sum);
+    w.i32(e.count);
+  }
   const std::string& payload = w.bytes();
   Writer h;
   for (char c : kMagic) h.u8(static_cast<std::uint8_t>(c));
@@ -326,6 +336,24 @@ Agent Agent::deserialize(const std::string& bytes) {
   }
   read_set(a.prev_M_, a.prev_M_gen_);
   read_set(a.cur_M_, a.cur_M_gen_);
+  // Pending n-step credit, oldest first: fewer than credit_window sets, the i-th oldest
+  // with fewer rewards than the window and more than every younger one.
+  a.window_len_ = static_cast<int>(r.count(a.window_.empty() ? 0 : a.window_.size() - 1));
+  a.window_head_ = 0;
+  for (int i = 0; i < a.window_len_; ++i) {
+    Pending& e = a.window_[i];
+    read_set(e.set, e.gen);
+    read_set(e.M, e.M_gen);
+    for (auto* v : {&e.applied, &e.x})
+      for (double& x : *v) {
+        x = r.f64();
+        if (!std::isfinite(x)) damaged("non-finite pending action or input");
+      }
+    e.sum = r.f64();
+    e.count = r.i32();
+    if (e.count != a.window_len_ - i) damaged("inconsistent pending credit counts");
+    if (!(std::fabs(e.sum) <= kMaxReward * e.count)) damaged("bad pending reward sum");
+  }
   if (!r.done()) damaged("trailing bytes");
   return a;
 }

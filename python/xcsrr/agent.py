@@ -142,7 +142,10 @@ class XCSRR:
         ``truncated`` (a time limit cut the episode, which did not end): the credit
         bootstraps on ``next_x``, the observation it was cut at:
         ``r + gamma * max(PA(next_x))``, PA as a test step sees it. ``done`` wins when both
-        are set. With ``gamma == 0`` every reward is credited at once.
+        are set. With ``gamma == 0`` every reward is credited at once; with
+        ``credit_window = W > 1`` each action set is credited with the mean of the rewards
+        of the W decisions starting with its own (``done`` or ``truncated``: every
+        pending set with the mean of the rewards it has).
         """
         r = _check.real(r, "reward")
         if not abs(r) <= MAX_REWARD:

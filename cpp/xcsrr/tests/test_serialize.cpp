@@ -9,9 +9,10 @@ using namespace xcsrr;
 using test::unit_bounds;
 
 namespace {
-Agent trained(std::uint64_t seed) {
+Agent trained(std::uint64_t seed, int window = 1) {
   Params p;
   p.N = 200;
+  if (window > 1) p.gamma = 0.0, p.credit_window = window;
   Agent a(p, unit_bounds(2), unit_bounds(1), seed);
   Rng env(seed + 1);
   for (int t = 0; t < 500; ++t) {
@@ -37,6 +38,25 @@ TEST_CASE("a saved agent loads to the same bytes and continues identically") {
     b.reward(vb, true);
   }
   CHECK(a.serialize() == b.serialize());
+}
+
+TEST_CASE("pending n-step credit is saved and continues identically") {
+  for (int window : {2, 5}) {
+    Agent a = trained(7, window);
+    const double x[2] = {0.4, 0.6};
+    const double v = a.act(x, true, true)[0];
+    a.reward(v, false);  // leaves sets pending in the window
+    const std::string bytes = a.serialize();
+    Agent b = Agent::deserialize(bytes);
+    CHECK(b.serialize() == bytes);
+    for (int t = 0; t < 20; ++t) {
+      const double va = a.act(x, true, true)[0];
+      CHECK(va == b.act(x, true, true)[0]);
+      a.reward(va, t == 19);
+      b.reward(va, t == 19);
+    }
+    CHECK(a.serialize() == b.serialize());
+  }
 }
 
 TEST_CASE("truncated, flipped and foreign bytes are rejected") {

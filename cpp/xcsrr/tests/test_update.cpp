@@ -127,3 +127,42 @@ TEST_CASE("linear actions: NLMS on z = (1, (x - c) / h), slopes per range") {
   CHECK(a.action(B, 0) == doctest::Approx(0.56 + sB));
   CHECK(a.slope(B, 0, 0) == 0.0);
 }
+
+TEST_CASE("n-step credit: each set gets the mean of the window's rewards, done flushes") {
+  Params p = quiet_params();
+  p.credit_window = 3;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  const int A = put(a, 0.0, 0.5, {0.2}, 0.0, 0.0, 0.5);
+  const int B = put(a, 0.5001, 1.0, {0.8}, 0.0, 0.0, 0.5);
+  const double xa[1] = {0.2}, xb[1] = {0.9};
+  // Decisions A, B, A, B with rewards 3, 6, 9, 12; the window is 3 decisions.
+  a.act(xa, false, true);
+  a.reward(3.0, false);
+  a.act(xb, false, true);
+  a.reward(6.0, false);
+  CHECK(a.prediction(A) == 0.0);  // still pending
+  CHECK(a.experience(A) == 0.0);
+  a.act(xa, false, true);
+  a.reward(9.0, false);  // the first A: (3 + 6 + 9) / 3, first update (rate 1)
+  CHECK(a.experience(A) == 1.0);
+  CHECK(a.prediction(A) == doctest::Approx(6.0));
+  CHECK(a.experience(B) == 0.0);
+  a.act(xb, false, true);
+  a.reward(12.0, true);  // B: (6 + 9 + 12) / 3; then done: A (9 + 12) / 2, B 12
+  CHECK(a.experience(A) == 2.0);
+  CHECK(a.prediction(A) == doctest::Approx(6.0 + 0.5 * (10.5 - 6.0)));
+  CHECK(a.experience(B) == 2.0);
+  CHECK(a.prediction(B) == doctest::Approx(9.0 + 0.5 * (12.0 - 9.0)));
+}
+
+TEST_CASE("n-step credit needs gamma = 0 and a window within bounds") {
+  Params p = quiet_params();
+  p.credit_window = 2;
+  p.gamma = 0.5;
+  CHECK_THROWS_AS(p.validate(), std::invalid_argument);
+  p.gamma = 0.0;
+  p.credit_window = kMaxCreditWindow + 1;
+  CHECK_THROWS_AS(p.validate(), std::invalid_argument);
+  p.credit_window = 0;
+  CHECK_THROWS_AS(p.validate(), std::invalid_argument);
+}
