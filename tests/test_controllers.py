@@ -95,19 +95,23 @@ def sim_keys():
 
 def test_xcsr_discrete_actions():
     # Without the command lag the applied actions are the discrete levels themselves.
+    # In the cancelling box [lo, hi] the 3 levels are lo, its centre and hi.
     c = controllers.make("xcsr", torso, 0, action_levels=3, smooth=1.0, decision=1)
+    lo, hi = c.agent.action_bounds[0]
+    assert lo == pytest.approx(-0.8645, abs=1e-3) and hi == pytest.approx(0.1)
+    allowed = np.round([lo, 0.5 * (lo + hi), hi], 6)
     p = torso()
     p.reset(seeds.train_seed(0))
     tr = c.train(p, 300)
-    levels = np.unique(np.round(tr["action"], 9))
-    assert set(levels) <= {-1.0, 0.0, 1.0}
+    levels = np.unique(np.round(tr["action"], 6))
+    assert len(levels) >= 2 and set(levels) <= set(allowed)
     # With decisions every 30 steps the agent's command is held: the lagged command
     # approaches one level geometrically within each decision period.
     c = controllers.make("xcsr", torso, 0, action_levels=3, smooth=10.0, decision=30)
     tr = c.train(p, 300)
     u = tr["action"][:, 0]
     target = u[29] + (u[29] - u[28]) * 9.0  # u[k] = u[k-1] + (a - u[k-1]) / 10
-    assert np.round(target, 6) in (-1.0, 0.0, 1.0)
+    assert np.round(target, 6) in allowed
 
 
 def test_lqr_beats_locked(lqr, locked_rms):

@@ -38,14 +38,21 @@ void Trace::record(int k, const Plant& p, const double* o, const double* a) {
 }
 
 Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
-  if (agent.n_inputs() != plant.n_obs() || agent.n_actions() != plant.n_act())
+  const bool by_estimate = opt.input == LoopOptions::Input::Disturbance;
+  const int na = plant.n_act();
+  std::vector<double> est(na, 0.0), est_sum(na, 0.0);
+  if (by_estimate && !plant.estimate_disturbance(est.data()))
+    throw std::invalid_argument("the " + plant.name() + " plant has no disturbance estimate");
+  if (agent.n_inputs() != (by_estimate ? na : plant.n_obs()) || agent.n_actions() != na)
     throw std::invalid_argument("agent and plant dimensions differ");
   if (opt.episode < 1) throw std::invalid_argument("episode must be >= 1");
   Trace tr;
   tr.allocate(plant, steps);
+  tr.n_input = agent.n_inputs();
+  tr.input.assign(static_cast<std::size_t>(steps) * tr.n_input, 0.0);
+  std::vector<double> decided(tr.n_input, 0.0);
   if (!(opt.smooth >= 1.0) || !std::isfinite(opt.smooth))
     throw std::invalid_argument("smooth must be a finite number >= 1");
-  const int na = plant.n_act();
   if (!opt.u0.empty() && static_cast<int>(opt.u0.size()) != na)
     throw std::invalid_argument("u0 must have n_act values");
   std::vector<double> o(plant.n_obs()), u(na, 0.0);
@@ -55,6 +62,7 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
   }
   if (opt.decision < 1) throw std::invalid_argument("decision must be >= 1");
   const double g = 1.0 / opt.smooth;
+  const double* seen = by_estimate ? est.data() : o.data();
   std::vector<double> a(na, 0.0);
   double racc = 0.0;
   int held = 0, decisions = 0;
@@ -62,19 +70,29 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
     // Observe, decide every `decision` steps, lag the command, step, credit.
     plant.observe(o.data());
     if (k % opt.decision == 0) {
-      const double* d = agent.act(o.data(), opt.explore, opt.learn);
+      if (by_estimate && held > 0)
+        for (int j = 0; j < na; ++j) est[j] = est_sum[j] / held;
+      const double* d = agent.act(seen, opt.explore, opt.learn);
       std::copy(d, d + na, a.begin());
+      std::copy(seen, seen + tr.n_input, decided.begin());
       racc = 0.0;
       held = 0;
+      std::fill(est_sum.begin(), est_sum.end(), 0.0);
     }
     for (int j = 0; j < na; ++j) u[j] = g == 1.0 ? a[j] : u[j] + g * (a[j] - u[j]);
     racc += plant.step(u.data());
     ++held;
+    if (by_estimate) {
+      plant.estimate_disturbance(est.data());
+      for (int j = 0; j < na; ++j) est_sum[j] += est[j];
+    }
     if (opt.learn && ((k + 1) % opt.decision == 0 || k + 1 == steps)) {
       ++decisions;
       agent.reward(racc / held, decisions % opt.episode == 0 || k + 1 == steps);
     }
     tr.record(k, plant, o.data(), u.data());
+    std::copy(decided.begin(), decided.end(),
+              tr.input.begin() + static_cast<std::size_t>(k) * tr.n_input);
   }
   return tr;
 }

@@ -25,6 +25,9 @@ struct Trace {
   std::vector<double> hip_torque;   // steps x 3
   std::vector<double> disturbance;  // steps x 3
   std::vector<double> q, qd;        // steps x n_joints, after the step
+  // run_agent only: the agent's input of the decision in force (steps x n_input).
+  int n_input = 0;
+  std::vector<double> input;
   void allocate(const Plant& p, int steps);
   void record(int k, const Plant& p, const double* obs, const double* action);
 };
@@ -44,10 +47,16 @@ struct LoopOptions {
   // Decision period in steps: the agent acts every `decision` steps and is rewarded with
   // the mean reward over them; `episode` then counts decisions.
   int decision = 1;
+  // What the agent sees: the plant's observation, or (Disturbance) the plant's
+  // disturbance estimate (Plant::estimate_disturbance, n_act values) averaged over the
+  // steps since the last decision. The trace records the observation either way.
+  enum class Input { Observation, Disturbance };
+  Input input = Input::Observation;
 };
 
 // Runs agent and plant together for steps control steps from the plant's current state
-// (the caller resets it). The agent needs n_inputs = n_obs and n_actions = n_act.
+// (the caller resets it). The agent needs n_actions = n_act and n_inputs = n_obs (or
+// n_act with Input::Disturbance).
 Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& options);
 
 // Replays an action sequence (steps x n_act, row-major) from the current state.

@@ -35,6 +35,14 @@ class Plant {
   // Joint indices driven by the action, in action order (n_act values).
   virtual const int* active_joints() const = 0;
 
+  // The disturbance force (N) along each driven axis estimated from the sensor's load
+  // over the last step (unclipped) and the joint positions through the plant's model,
+  // n_act values; false (out untouched) when the plant has no such model.
+  virtual bool estimate_disturbance(double* out) const {
+    (void)out;
+    return false;
+  }
+
   // Drawable primitives of the current state (metres, world frame).
   virtual Scene scene() const = 0;
   virtual std::string name() const = 0;

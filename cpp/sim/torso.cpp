@@ -263,6 +263,21 @@ void Torso::observe(double* out) const {
   }
 }
 
+bool Torso::estimate_disturbance(double* out) const {
+  // The sensor's balance of each axis (docs/physics.md): X: M_z = -m g x - h F_d + m y x''
+  // and F_x = F_d - m x'', so F_d = (M_z + m g x + y F_x) / (y - h); Z: M_x = m g z + h F_d
+  // - m y z'' and F_z = F_d - m z'', so F_d = (M_x - m g z - y F_z) / (h - y).
+  const double h = p_.shoulder_height, g = p_.gravity;
+  for (int k = 0; k < na_; ++k) {
+    const bool z = (k == 1);
+    const double m = z ? p_.mass_z : p_.mass_x, y = z ? p_.height_z : p_.height_x;
+    const double M = z ? -torque_[0] : torque_[2], F = z ? force_[2] : force_[0];
+    const double q = dJointGetSliderPosition(slider_[z ? 2 : 0]);
+    out[k] = (M + m * g * q + y * F) / (y - h);
+  }
+  return true;
+}
+
 void Torso::joint_positions(double* out) const {
   // Welded joints sit at their targets (the yaw at p.yaw, idle sliders at 0).
   out[0] = yaw_ ? dJointGetHingeAngle(yaw_) : p_.yaw;

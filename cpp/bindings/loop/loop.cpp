@@ -28,6 +28,8 @@ nb::dict trace_dict(loop::Trace&& t) {
   d["disturbance"] = to_numpy(std::move(t.disturbance), {n, 3});
   d["q"] = to_numpy(std::move(t.q), {n, static_cast<std::size_t>(t.n_joints)});
   d["qd"] = to_numpy(std::move(t.qd), {n, static_cast<std::size_t>(t.n_joints)});
+  if (t.n_input > 0)
+    d["input"] = to_numpy(std::move(t.input), {n, static_cast<std::size_t>(t.n_input)});
   return d;
 }
 
@@ -41,9 +43,14 @@ void bind_loop(nb::module_& m) {
   m.def(
       "run_agent",
       [](BoundAgent& agent, sim::Plant& plant, int steps, bool learn, bool explore, int episode,
-         double smooth, std::vector<double> u0, int decision) {
+         double smooth, std::vector<double> u0, int decision, const std::string& input) {
         check_steps(steps);
         loop::LoopOptions o;
+        if (input == "disturbance")
+          o.input = loop::LoopOptions::Input::Disturbance;
+        else if (input != "observation")
+          throw nb::value_error(
+              ("input must be 'observation' or 'disturbance', got '" + input + "'").c_str());
         o.learn = learn, o.explore = explore, o.episode = episode;
         o.smooth = smooth;
         o.u0 = std::move(u0);
@@ -56,7 +63,7 @@ void bind_loop(nb::module_& m) {
         return trace_dict(std::move(t));
       },
       "agent"_a, "plant"_a, "steps"_a, "learn"_a = true, "explore"_a = true, "episode"_a = 1,
-      "smooth"_a = 1.0, "u0"_a = std::vector<double>(), "decision"_a = 1,
+      "smooth"_a = 1.0, "u0"_a = std::vector<double>(), "decision"_a = 1, "input"_a = "observation",
       "Run agent and plant together for steps control steps (GIL released); returns the trace.");
   m.def(
       "run_actions",

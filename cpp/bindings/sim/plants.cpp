@@ -157,6 +157,17 @@ void bind_plants(nb::module_& m) {
           "(n_obs + STEP_INFO_SIZE values); returns the reward.")
       .def("observe",
            [](const Plant& p) { return vector_of(p.n_obs(), [&](double* o) { p.observe(o); }); })
+      .def(
+          "estimate_disturbance",
+          [](const Plant& p) {
+            return vector_of(p.n_act(), [&](double* o) {
+              if (!p.estimate_disturbance(o))
+                throw nb::value_error(
+                    ("the " + p.name() + " plant has no disturbance estimate").c_str());
+            });
+          },
+          "The disturbance force (N) along each driven axis estimated from the sensor's load "
+          "over the last step and the joint positions through the plant's model.")
       .def_prop_ro("n_obs", &Plant::n_obs)
       .def_prop_ro("n_act", &Plant::n_act)
       .def_prop_ro("n_joints", &Plant::n_joints)

@@ -19,12 +19,42 @@ from ._base import Controller, check_options
 # One decision per epoch (30 steps), the command through a 60-step first-order lag:
 # faster command changes excite the torso's inertial moment (docs/controllers.md).
 DEFAULTS = {"gamma": 0.0, "episode": 5, "params": None, "action_levels": 7,
-            "smooth": 60.0, "decision": 30}
+            "smooth": 60.0, "decision": 30, "input": "observation", "box": "full", "window": 1}
+# The torso formulation of the library's classifier controllers (all but xcsrr_table1,
+# which keeps the paper's: the observation, actions in [-1, 1], its own decision's
+# reward, roulette), chosen on validation sequences (docs/controllers.md,
+# studies/torso_formulation.py): the input is the disturbance estimated from the sensor,
+# the action box the cancelling range of the disturbance range, each decision credited
+# with the mean reward of the `window` decisions from it (the lag delays what a decision
+# does), a 160-step lag, the best cluster exploited while learning (with action noise).
+FORMULATION = {"input": "disturbance", "box": "cancel", "window": 4, "smooth": 160.0}
+FORMULATION_PARAMS = {"exploration": "greedy"}
+BOX_MARGIN = 0.1  # of the normalised command, either side of the cancelling range
+
+
+def disturbance_range(plant: Any) -> tuple:
+    """The range (N) of the torso's disturbance force along an axis."""
+    d = plant.params.disturbance
+    return (-float(d.max) if d.symmetric else 0.0), float(d.max)
+
+
+def cancelling_box(plant: Any, lo: float, hi: float) -> np.ndarray:
+    """Per driven axis, the normalised commands whose mass weight cancels a steady
+    disturbance in [lo, hi] (x = -h F / (m g), docs/physics.md), widened by BOX_MARGIN
+    and clipped to [-1, 1]."""
+    p = plant.params
+    rows = []
+    for j in plant.active_joints:
+        m, stroke = (p.mass_x, p.stroke_x) if j == 1 else (p.mass_z, p.stroke_z)
+        ends = [-p.shoulder_height * f / (m * p.gravity * stroke) for f in (lo, hi)]
+        rows.append([max(-1.0, min(ends) - BOX_MARGIN), min(1.0, max(ends) + BOX_MARGIN)])
+    return np.array(rows)
 
 
 class ClassifierController(Controller):
-    """An ``XCSRR`` agent on the plant's observation bounds and the action box
-    [-1, 1]^n_act, trained and tested in the C++ loop."""
+    """An ``XCSRR`` agent trained and tested in the C++ loop: on the torso it sees the
+    disturbance estimated from the sensor and acts in the cancelling range; on the rig
+    it sees the observation and acts in [-1, 1]^n_act (options ``input``, ``box``)."""
 
     learns = True
     causal = True
@@ -34,6 +64,10 @@ class ClassifierController(Controller):
         super().__init__(plant_factory, seed)
         self.name = name
         allowed = {k: v for k, v in DEFAULTS.items() if k != "action_levels" or name == "xcsr"}
+        torso = self.spec.kind == "torso"
+        formulated = torso and name != "xcsrr_table1"
+        if formulated:
+            allowed.update(FORMULATION)
         opt = check_options(name, options, allowed)
         overrides = dict(opt["params"] or {})
         if not isinstance(overrides, dict):
@@ -45,6 +79,17 @@ class ClassifierController(Controller):
         if isinstance(episode, bool) or not isinstance(episode, (int, np.integer)) or episode < 1:
             raise ValueError("episode must be a positive integer")
         overrides["gamma"] = gamma
+        if formulated:
+            for k, v in FORMULATION_PARAMS.items():
+                overrides.setdefault(k, v)
+        # Multi-step credit (gamma > 0) replaces the formulation's credit window.
+        window = opt["window"] if gamma == 0.0 or "window" in options else 1
+        if isinstance(window, bool) or not isinstance(window, (int, np.integer)) or window < 1:
+            raise ValueError("window must be a positive integer (decisions)")
+        if window > 1 and gamma != 0.0:
+            raise ValueError("window > 1 needs gamma = 0")
+        self.window = int(window)
+        overrides["credit_window"] = self.window
         if name == "xcsrr_adaptive":
             overrides.setdefault("threshold_mode", "adaptive")
         if name == "xcsr":
@@ -52,8 +97,12 @@ class ClassifierController(Controller):
             if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 2:
                 raise ValueError("action_levels must be an integer >= 2")
             overrides["action_levels"] = int(k)
-        # Single-step credit when gamma is 0: every step ends an episode.
-        self.episode = 1 if gamma == 0.0 else int(episode)
+        # Single-step credit when gamma is 0: every step ends an episode; with a credit
+        # window only the end of a training chunk does.
+        if self.window > 1:
+            self.episode = 2 ** 31 - 1
+        else:
+            self.episode = 1 if gamma == 0.0 else int(episode)
         smooth = opt["smooth"]
         if isinstance(smooth, bool) or not isinstance(smooth, (int, float, np.number)) \
                 or not np.isfinite(smooth) or smooth < 1:
@@ -73,9 +122,25 @@ class ClassifierController(Controller):
         except (TypeError, KeyError) as exc:
             raise ValueError(str(exc)) from None
         plant = plant_factory()
-        obs = np.stack([np.asarray(plant.obs_low, float), np.asarray(plant.obs_high, float)], 1)
+        self.input, box = opt["input"], opt["box"]
+        if self.input not in ("observation", "disturbance"):
+            raise ValueError("input must be 'observation' or 'disturbance'")
+        if box not in ("full", "cancel"):
+            raise ValueError("box must be 'full' or 'cancel'")
+        if not torso and (self.input == "disturbance" or box == "cancel"):
+            raise ValueError("input='disturbance' and box='cancel' need the torso's model")
+        lo, hi = disturbance_range(plant) if torso else (0.0, 0.0)
+        if self.input == "disturbance":
+            pad = 0.2 * (hi - lo)
+            inputs = np.tile([lo - pad, hi + pad], (plant.n_act, 1))
+        else:
+            inputs = np.stack([np.asarray(plant.obs_low, float),
+                               np.asarray(plant.obs_high, float)], 1)
         act = np.tile([-1.0, 1.0], (plant.n_act, 1))
-        self.agent = XCSRR(obs, act, params=params, seed=self.seed)
+        if box == "cancel":
+            act = cancelling_box(plant, lo, hi)
+        self.box = box
+        self.agent = XCSRR(inputs, act, params=params, seed=self.seed)
         self.options = opt
         self._u = np.zeros(plant.n_act)  # lagged command, carried across training chunks
 
@@ -83,7 +148,7 @@ class ClassifierController(Controller):
         steps = self._check(plant, steps)
         tr = loop.run_agent(self.agent, plant, steps, learn=True, explore=True,
                            episode=self.episode, smooth=self.smooth, u0=self._u,
-                           decision=self.decision)
+                           decision=self.decision, input=self.input)
         if steps:
             self._u = tr["action"][-1].copy()
         return tr
@@ -92,7 +157,7 @@ class ClassifierController(Controller):
         steps = self._check(plant, steps)
         return loop.run_agent(self.agent, plant, steps, learn=False, explore=False,
                              episode=self.episode, smooth=self.smooth,
-                             decision=self.decision)
+                             decision=self.decision, input=self.input)
 
     def state_bytes(self) -> bytes:
         return self.agent.to_bytes()

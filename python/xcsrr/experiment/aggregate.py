@@ -315,9 +315,21 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
 
 
 def _command_path(cfg: Dict[str, Any]) -> Dict[str, Any]:
-    # The learners' shared command path: the classifier controllers' decision period and
-    # lag (nn, constant and feedforward take the same defaults; docs/controllers.md).
-    from ..controllers.classifier import DEFAULTS
-    opt = cfg.get("controller_options", {}).get("xcsrr", {})
-    return {"decision": int(opt.get("decision", DEFAULTS["decision"])),
-            "smooth": float(opt.get("smooth", DEFAULTS["smooth"]))}
+    # The learners' command path: the shared decision period, and each learner's lag
+    # (chosen by one validation procedure, docs/controllers.md) on the torso.
+    from ..controllers.classifier import DEFAULTS, FORMULATION
+    from ..controllers.nn import DEFAULTS as NN
+    opts = cfg.get("controller_options", {})
+    base = {"xcsrr_table1": DEFAULTS["smooth"], "nn": NN["smooth"],
+            "constant": DEFAULTS["smooth"]}
+    smooth = {}
+    for name in cfg.get("controllers", []):
+        if name in ("xcsrr", "xcsrr_adaptive", "xcsr"):
+            default = FORMULATION["smooth"]
+        elif name in base:
+            default = base[name]
+        else:
+            continue
+        smooth[name] = float(opts.get(name, {}).get("smooth", default))
+    return {"decision": int(opts.get("xcsrr", {}).get("decision", DEFAULTS["decision"])),
+            "smooth": smooth}

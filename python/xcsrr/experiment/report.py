@@ -11,6 +11,12 @@ from .._atomic import atomic_write
 from .protocol import PAPER_NN_REDUCTION, PAPER_REDUCTION
 
 
+def _lags(out: Dict[str, Any]) -> str:
+    smooth = out.get("command_path", {}).get("smooth", {})
+    if not isinstance(smooth, dict):  # results of older versions: one shared lag
+        return f"{smooth:g}" if isinstance(smooth, (int, float)) else "?"
+    return ", ".join(f"{v:g} ({k})" for k, v in smooth.items()) or "?"
+
 def _f(v: Optional[float], pct: bool = True) -> str:
     if v is None:
         return "-"
@@ -137,8 +143,8 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
            "sequences (neither training nor test). *Command path*: every learner and the "
            "yardsticks constant and feedforward decide every "
            f"{out.get('command_path', {}).get('decision', '?')} steps and pass the command "
-           f"through a first-order lag of {out.get('command_path', {}).get('smooth', '?'):g} "
-           "steps (feedforward: its lag fitted on training sequences). "
+           f"through a first-order lag of {_lags(out)} steps, each learner's lag its best on "
+           "validation runs (feedforward: its lag fitted on training sequences). "
            "*CPU s*: process seconds per run, build and training / final test (learners: "
            "mean over training seeds). The controllers: docs/controllers.md."), ""]
     cpu = out.get("cost", {}).get("cpu_seconds", {})

@@ -51,7 +51,8 @@ def _trace_extract(tr: Dict[str, np.ndarray]) -> Dict[str, List[float]]:
 
 
 def _matched_actions(ctl, obs: np.ndarray) -> Optional[Dict[str, Any]]:
-    # The actions of the rules matching one observation, if the controller is an XCSRR.
+    # The actions of the rules matching one input (what the agent decided on), if the
+    # controller is an XCSRR.
     agent = getattr(ctl, "agent", None)
     if agent is None or not callable(getattr(agent, "population", None)):
         return None
@@ -109,7 +110,7 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
             if extras and j == seeds[0]:
                 out["trace"] = _trace_extract(tr)
                 k = int(np.argmax(np.abs(np.asarray(tr["disturbance"])[:, 0])))
-                m = _matched_actions(ctl, np.asarray(tr["obs"])[k])
+                m = _matched_actions(ctl, np.asarray(tr.get("input", tr["obs"]))[k])
                 if m is not None:
                     out["matched"] = m
         return res

@@ -1,0 +1,124 @@
+# SPDX-License-Identifier: MIT
+"""The torso formulation of the classifier controllers: the disturbance estimate, the
+loop's estimate input, the cancelling box, the credit window, and that together they
+learn (bounds from measured values, studies/torso_formulation.py)."""
+import numpy as np
+import pytest
+import xcsrr
+from xcsrr import controllers, loop, sim
+from xcsrr.experiment import tasks
+from xcsrr.experiment.stats import reduction
+from xcsrr.seeds import STUDY_SEED_BASE, VALID_SEED_BASE, train_seed
+
+
+def torso():
+    return tasks.make_plant("torso", "x", 1.0)
+
+
+def test_estimate_is_the_disturbance_when_the_masses_hold():
+    # The sensor balance of the rigid model: with the masses held (here after 1 s at a
+    # constant command) the estimate equals the applied disturbance force; while a mass
+    # moves, the servo's and column's dynamics the model omits make it err (measured
+    # up to 2.9 N with a 0.6-stroke sine command).
+    for motors, u in (("x", [-0.3]), ("xz", [-0.3, 0.2])):
+        p = tasks.make_plant("torso", motors, 1.0)
+        p.reset(train_seed(3))
+        buf = np.zeros(p.n_obs + sim.STEP_INFO_SIZE)
+        held, moving = [], []
+        for k in range(1200):
+            cmd = np.array(u) if k < 600 else np.array(u) * np.cos(k / 40.0)
+            p.step_into(cmd, buf)
+            d = buf[p.n_obs + 6:]
+            err = np.abs(p.estimate_disturbance() - np.array([d[0], d[2]][:p.n_act]))
+            (held if 200 <= k < 600 else moving if k >= 600 else []).append(err.max())
+        assert max(held) < 1e-6, motors
+        assert 0.05 < max(moving) < 5.0, motors
+    with pytest.raises(ValueError, match="no disturbance estimate"):
+        sim.BallScrew(sim.ballscrew_params(), 0).estimate_disturbance()
+
+
+def test_loop_decides_on_the_mean_estimate_of_the_last_decision():
+    p = torso()
+    p.reset(train_seed(2))
+    a = xcsrr.XCSRR([[-2.0, 12.0]], [[-0.9, 0.1]], seed=1, gamma=0.0)
+    tr = loop.run_agent(a, p, 300, decision=30, smooth=160.0, input="disturbance")
+    # The same steps replayed on a twin plant give the per-step estimates.
+    twin = torso()
+    twin.reset(train_seed(2))
+    first = twin.estimate_disturbance()[0]
+    est = []
+    for u in tr["action"]:
+        twin.step_into(u, np.zeros(twin.n_obs + sim.STEP_INFO_SIZE))
+        est.append(twin.estimate_disturbance()[0])
+    est = np.array(est)
+    assert np.all(tr["input"][:30, 0] == first)
+    for k in range(30, 300, 30):
+        # The input in force from step k on is the mean estimate over steps k-30..k-1.
+        assert tr["input"][k, 0] == pytest.approx(est[k - 30:k].mean(), abs=1e-9)
+        assert np.all(tr["input"][k:k + 30, 0] == tr["input"][k, 0])
+    assert tr["obs"].shape == (300, p.n_obs)
+    with pytest.raises(ValueError, match="dimensions"):
+        loop.run_agent(xcsrr.XCSRR([[-1.0, 1.0]] * 3, [[-1.0, 1.0]], seed=1), p, 10,
+                       input="disturbance")
+    with pytest.raises(ValueError, match="input must be"):
+        loop.run_agent(a, p, 10, input="estimate")
+    rig = sim.BallScrew(sim.ballscrew_params(), 0)
+    with pytest.raises(ValueError, match="no disturbance estimate"):
+        loop.run_agent(xcsrr.XCSRR([[-1.0, 1.0]], [[-1.0, 1.0]], seed=1), rig, 10,
+                       input="disturbance")
+
+
+def test_controllers_take_the_formulation_and_table1_the_papers():
+    c = controllers.make("xcsrr", torso, 0)
+    assert c.input == "disturbance" and c.window == 4 and c.smooth == 160.0
+    assert c.agent.params.exploration == "greedy" and c.agent.params.credit_window == 4
+    np.testing.assert_allclose(c.agent.input_bounds, [[-2.0, 12.0]])
+    # The cancelling box: x = -h F / (m g) for F in [0, 10] N, as a stroke fraction, +-0.1.
+    lo = sim.torso_cancel_offset(10.0) / torso().params.stroke_x
+    np.testing.assert_allclose(c.agent.action_bounds, [[lo - 0.1, 0.1]])
+    t = controllers.make("xcsrr_table1", torso, 0)
+    assert t.input == "observation" and t.window == 1 and t.smooth == 60.0
+    np.testing.assert_allclose(t.agent.action_bounds, [[-1.0, 1.0]])
+    assert t.agent.params.exploration == "roulette"
+    # Multi-step credit replaces the window; asking for both is an error.
+    assert controllers.make("xcsrr", torso, 0, gamma=0.71).window == 1
+    with pytest.raises(ValueError, match="window"):
+        controllers.make("xcsrr", torso, 0, gamma=0.71, window=4)
+    with pytest.raises(ValueError, match="torso"):
+        controllers.make("xcsrr", lambda: sim.BallScrew(sim.ballscrew_params(), 0), 0,
+                         input="disturbance")
+    rig = controllers.make("xcsrr", lambda: sim.BallScrew(sim.ballscrew_params(), 0), 0)
+    assert rig.input == "observation" and rig.window == 1
+
+
+def _reduction(options, seeds):
+    locked = controllers.make("locked", torso, 0)
+    valid = [VALID_SEED_BASE + j for j in range(5)]
+
+    def ms(ctl):
+        out = []
+        for s in valid:
+            p = torso()
+            p.reset(s)
+            out.append(float(np.mean(ctl.test(p, 2000)["hip_torque"][:, 2] ** 2)))
+        return out
+
+    base = ms(locked)
+    reds = []
+    for i in seeds:
+        ctl = controllers.make("xcsrr", torso, i, **options)
+        p = torso()
+        p.reset(train_seed(STUDY_SEED_BASE + i))
+        for _ in range(44):
+            ctl.train(p, 750)
+        reds.append(reduction(ms(ctl), base))
+    return np.array(reds)
+
+
+def test_the_formulation_learns_at_the_papers_budget():
+    # Measured on these 5 seeds: 0.553 0.512 0.439 0.553 0.507 (mean 0.513); roulette
+    # 0.378 (one seed 0.08). The bounds: every seed above 0.40, the mean above 0.48.
+    reds = _reduction({}, range(5))
+    assert reds.min() > 0.40 and reds.mean() > 0.48, reds
+    roulette = _reduction({"params": {"exploration": "roulette"}}, range(5))
+    assert reds.mean() > roulette.mean() + 0.08, (reds, roulette)
