@@ -255,9 +255,15 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
                      cfg["default"]["credit"]: _table(hp, res, cn, "moment_x"),
                      other[len("credit_"):]: _table(cp, res, cn, "moment_x"),
                      "options": CREDIT_OPTIONS}
-    means = {m: out["credit"][m].get("xcsrr", {}).get("mean") for m in CREDIT_OPTIONS}
-    if None not in means.values():
-        out["credit"]["better"] = max(means, key=lambda m: means[m])
+    # The better mode for xcsrr by the paired interval over the training seeds (the two
+    # arms share seeds and test sequences); "tie" when it includes 0.
+    seeds = {m: out["credit"][m].get("xcsrr", {}).get("per_seed") for m in CREDIT_OPTIONS}
+    if all(seeds.values()) and len(seeds["multi"]) == len(seeds["single"]):
+        d = paired([x - y for x, y in zip(seeds["multi"], seeds["single"])])
+        v = verdict(d)
+        if v is not None:
+            out["credit"]["multi_minus_single"] = d
+            out["credit"]["better"] = {"better": "multi", "worse": "single"}.get(v, "tie")
     # Time-scale curve over the mean hold time.
     holds = [float(h) for h in cfg["timescale"]["holds"]]
     ts: Dict[str, Any] = {"holds": holds, "controllers": {}}
@@ -309,12 +315,12 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
             seconds.setdefault(r["spec"]["controller"], []).append(r["seconds"])
     out["cost"] = {"seconds_per_learning_run": {k: float(np.mean(v)) for k, v in seconds.items()},
                    "cpu_seconds": _cpu(tasks, res, names)}
-    out["command_path"] = _command_path(cfg)
+    out["command_path"] = _command_path(cfg, names)
     out["config"] = cfg
     return out
 
 
-def _command_path(cfg: Dict[str, Any]) -> Dict[str, Any]:
+def _command_path(cfg: Dict[str, Any], names: Sequence[str]) -> Dict[str, Any]:
     # The learners' command path: the shared decision period, and each learner's lag
     # (chosen by one validation procedure, docs/controllers.md) on the torso.
     from ..controllers.classifier import DEFAULTS, FORMULATION
@@ -323,7 +329,7 @@ def _command_path(cfg: Dict[str, Any]) -> Dict[str, Any]:
     base = {"xcsrr_table1": DEFAULTS["smooth"], "nn": NN["smooth"],
             "constant": DEFAULTS["smooth"]}
     smooth = {}
-    for name in cfg.get("controllers", []):
+    for name in names:
         if name in ("xcsrr", "xcsrr_adaptive", "xcsr"):
             default = FORMULATION["smooth"]
         elif name in base:

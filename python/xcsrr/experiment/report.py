@@ -213,10 +213,16 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     cn = sorted({n for m in modes for n in cr[m]})
     s += [_table(["controller"] + [f"{m}-step" for m in modes],
                  [[n] + [_st(cr[m].get(n)) for m in modes] for n in cn]), ""]
-    if "better" in cr:
+    if cr.get("better") == "tie":
+        lo, hi = cr["multi_minus_single"]["ci95"]
+        s += ["The two modes are not told apart for xcsrr (multi - single paired over the "
+              f"training seeds: {_f(cr['multi_minus_single']['mean'])} "
+              f"[{_f(lo)}, {_f(hi)}]); the default stays {cr['default']}-step.", ""]
+    elif "better" in cr:
         agree = ("the default" if cr["better"] == cr["default"] else
                  "**not the default: switch `experiment.DEFAULT_CREDIT`**")
-        s += [f"The measurements favour {cr['better']}-step credit for xcsrr ({agree}).", ""]
+        s += [f"The measurements favour {cr['better']}-step credit for xcsrr by a paired "
+              f"95% interval ({agree}).", ""]
     ts = out["timescale"]
     s += ["## Time scale of the disturbances", "",
           ("Tipping-moment reduction against the mean hold time of the disturbance steps "
