@@ -6,8 +6,9 @@ command path as the experiment), trained at the paper's budget (44 chunks of 750
 on ``train_seed(STUDY_SEED_BASE + i)`` for i = 0..9 and tested on 5 validation sequences
 of 10 s (``VALID_SEED_BASE + j``), never on the experiment's test sequences. Variants
 (JSON, name -> options; ``"controller"`` names the controller, ``xcsrr`` by default;
-every other key is one of its options, e.g. ``input``, ``box``, ``window``,
-``decision``, ``smooth``, ``params``):
+``"budget"`` multiplies the training budget (1: the paper's 165 s); every other key is
+one of its options, e.g. ``input``, ``box``, ``window``, ``decision``, ``smooth``,
+``params``):
 
     python studies/torso_formulation.py '{"obs": {"input": "observation", "box": "full"},
                                           "default": {}, "ff": {"controller": "feedforward",
@@ -54,12 +55,13 @@ def job(args):
     variant, i = args
     opts = dict(variant)
     name = opts.pop("controller", "xcsrr")
+    budget = opts.pop("budget", 1)
     t0 = time.process_time()
     ctl = controllers.make(name, factory, i, **opts)
     if ctl.learns:
         plant = factory()
         plant.reset(train_seed(STUDY_SEED_BASE + i))
-        for _ in range(CHUNKS):
+        for _ in range(int(round(CHUNKS * budget))):
             ctl.train(plant, CHUNK)
     return tested(ctl), time.process_time() - t0, ctl.learns
 

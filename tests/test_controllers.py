@@ -157,6 +157,24 @@ def test_nn_learns_slow_disturbance():
     assert after < 0.8 * before and after < 0.8 * base
 
 
+def test_nn_step_size_decays():
+    # Adam's step lr / (1 + t / lr_decay): with lr_decay = 1 window the weights move far
+    # less over the same 20 windows than with a constant step (sum of steps ~3.6 vs 20).
+    def moved(decay):
+        c = controllers.make("nn", torso, 0, lr_decay=decay)
+        w0 = {k: v.copy() for k, v in c.theta.items()}
+        p = torso()
+        p.reset(seeds.train_seed(0))
+        c.train(p, 1200)
+        return sum(float(np.abs(c.theta[k] - w0[k]).sum()) for k in w0)
+
+    slow, constant = moved(1.0), moved(None)
+    assert slow < 0.5 * constant, (slow, constant)
+    assert controllers.make("nn", torso, 0).options["lr_decay"] == 550.0
+    with pytest.raises(ValueError, match="lr_decay"):
+        controllers.make("nn", torso, 0, lr_decay=0)
+
+
 def test_nn_determinism():
     out = []
     for _ in range(2):

@@ -18,9 +18,13 @@ import numpy as np
 from .. import _core
 from ._base import Controller, check_options, new_trace, record
 
+# lr_decay: Adam's step lr / (1 + t / lr_decay) after t windows (None: constant). With a
+# constant step longer training collapsed single seeds (validation, 10 seeds: 0.556 at
+# the paper's budget, 0.482 at 3x, 0.395 +- 0.115 at 10x); with 550 windows (the
+# paper's budget) 0.564, 0.533, 0.503 +- 0.013 (docs/controllers.md).
 DEFAULTS = {"hidden": 6, "tau": 4.0, "window": 60, "lr": 1e-3, "action_penalty": 1e-3,
             "forgetting": 0.999, "explore": 0.005, "explore_tau": 100.0, "clip": 1.0,
-            "smooth": 60.0, "decision": 30}
+            "smooth": 60.0, "decision": 30, "lr_decay": 550.0}
 
 
 class CTRNNController(Controller):
@@ -42,6 +46,8 @@ class CTRNNController(Controller):
         if isinstance(o["decision"], bool) or not isinstance(o["decision"], (int, np.integer)) \
                 or o["decision"] < 1:
             raise ValueError("decision must be a positive integer (steps)")
+        if o["lr_decay"] is not None and not float(o["lr_decay"]) > 0:
+            raise ValueError("lr_decay must be None or a positive number of windows")
         if not 0.0 < float(o["forgetting"]) <= 1.0:
             raise ValueError("forgetting must be in (0, 1]")
         plant = plant_factory()
@@ -183,6 +189,8 @@ class CTRNNController(Controller):
         c = min(1.0, float(o["clip"]) / max(norm, 1e-12)) / L
         self.t_adam += 1
         b1, b2, lr = 0.9, 0.999, float(o["lr"])
+        if o["lr_decay"] is not None:  # lr / (1 + t / T), T windows
+            lr /= 1.0 + self.t_adam / float(o["lr_decay"])
         for key, v in g.items():
             m, s = self.adam[key]
             m *= b1
