@@ -65,10 +65,23 @@ MUTATIONS = [
     ("cluster: adaptive threshold without the sample-size factor", "cpp/cluster/threshold.cpp",
      "const double t = k * sigma * std::pow(wsum, -1.0 / (dim + 4));",
      "const double t = k * sigma;"),
+    ("credit window: each set credited after one reward", "cpp/xcsrr/agent.cpp",
+     "(done || pending(0).count >= p_.credit_window)", "(done || pending(0).count >= 1)"),
+    ("credit window: done does not flush", "cpp/xcsrr/agent.cpp",
+     "(done || pending(0).count >= p_.credit_window)", "(pending(0).count >= p_.credit_window)"),
+    ("loop: the estimate input is the last step's, not the decision's mean",
+     "cpp/loop/loop.cpp", "for (int j = 0; j < na; ++j) est[j] = est_sum[j] / held;", ";"),
+    ("controller: the action box half the cancelling range",
+     "python/xcsrr/controllers/classifier.py",
+     "ends = [-p.shoulder_height * f / (m * p.gravity * stroke) for f in (lo, hi)]",
+     "ends = [-0.5 * p.shoulder_height * f / (m * p.gravity * stroke) for f in (lo, hi)]"),
+    ("nn: the step does not decay", "python/xcsrr/controllers/nn.py",
+     "lr /= 1.0 + self.t_adam / float(o[\"lr_decay\"])", "pass"),
 ]
 
 FAST_TESTS = ["tests/test_mechanisms.py", "tests/test_agent.py", "tests/test_cluster.py",
-              "tests/test_experiment.py", "tests/test_serialize.py", "tests/test_properties.py"]
+              "tests/test_experiment.py", "tests/test_serialize.py", "tests/test_properties.py",
+              "tests/test_formulation.py", "tests/test_controllers.py"]
 
 
 def default_test(build: pathlib.Path) -> str:
