@@ -327,7 +327,7 @@ def _command_path(cfg: Dict[str, Any], names: Sequence[str]) -> Dict[str, Any]:
     from ..controllers.nn import DEFAULTS as NN
     opts = cfg.get("controller_options", {})
     base = {"xcsrr_table1": DEFAULTS["smooth"], "nn": NN["smooth"],
-            "constant": DEFAULTS["smooth"]}
+            "constant": DEFAULTS["smooth"], "sac": 60.0, "ppo": 60.0}  # sb3: DEFAULTS["lag"]
     smooth = {}
     for name in names:
         if name in ("xcsrr", "xcsrr_adaptive", "xcsr"):

@@ -143,8 +143,9 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
            "sequences (neither training nor test). *Command path*: every learner and the "
            "yardsticks constant and feedforward decide every "
            f"{out.get('command_path', {}).get('decision', '?')} steps and pass the command "
-           f"through a first-order lag of {_lags(out)} steps, each learner's lag its best on "
-           "validation runs (feedforward: its lag fitted on training sequences). "
+           f"through a first-order lag of {_lags(out)} steps: the classifier systems' and nn's "
+           "lag their best on validation runs, sac's and ppo's the shared 60 (feedforward: "
+           "its lag fitted on training sequences). "
            "*CPU s*: process seconds per run, build and training / final test (learners: "
            "mean over training seeds). The controllers: docs/controllers.md."), ""]
     cpu = out.get("cost", {}).get("cpu_seconds", {})
