@@ -135,6 +135,13 @@ def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
     assert all(len(c["mean"]) == 3 and None not in c["mean"] for c in ts["controllers"].values())
     assert on_disk["credit"]["default"] == experiment.DEFAULT_CREDIT
     assert set(on_disk["credit"]["multi"]) == {"xcsrr"}
+    # The credit modes compared by the paired interval over the training seeds.
+    cr = on_disk["credit"]
+    diff = cr["multi_minus_single"]
+    multi, single = cr["multi"]["xcsrr"]["per_seed"], cr["single"]["xcsrr"]["per_seed"]
+    assert diff["per_seed"] == pytest.approx([m - s for m, s in zip(multi, single)])
+    lo, hi = diff["ci95"]
+    assert cr["better"] == ("multi" if lo > 0 else "single" if hi < 0 else "tie")
     assert on_disk["targets"]["paper_reduction"] == 0.65
     lc = on_disk["learning_curves"]["torso_x"]
     # A point before training and one after each of the two chunks, per axis.
