@@ -117,14 +117,11 @@ class Constant(Controller):
 
 
 class Feedforward(Controller):
-    """Cancels the disturbance measured over the last step (torso only). From the hip
-    sensor's moment M, force F and the mass position x of each driven axis (the
-    observation), the torso's model (docs/physics.md) gives the disturbance force:
-    X: M_z = -m g x - h F_d + m y x'' and F_x = F_d - m x'', so
-    F_d = (M + m g x + y F) / (y - h); Z: M_x = m g z + h F_d - m y z'', so
-    F_d = (M - m g z - y F) / (h - y) (m, y: the axis's mass and height, h: the
-    shoulder). The command puts the mass where its weight cancels that disturbance's
-    moment, x = -h F_d / (m g), through the command path: a new target every
+    """Cancels the disturbance measured over the last step (torso only): the plant's
+    ``estimate_disturbance()``, from the hip sensor's unclipped moment and force and the
+    mass positions through the torso's model (docs/physics.md). The command puts the
+    mass where its weight cancels that disturbance's moment, x = -h F_d / (m g) (m: the
+    axis's mass, h: the shoulder), through the command path: a new target every
     ``decision`` steps, a lag of ``smooth`` steps. ``smooth`` None: chosen from
     ``smooth_grid`` on the training sequences ``fit_seeds`` (``fit_steps`` each)."""
 
@@ -143,13 +140,8 @@ class Feedforward(Controller):
         self.decision = int(o["decision"])
         if self.decision < 1:
             raise ValueError("decision must be a positive integer (steps)")
-        axes = []
-        for j in self.spec.joints:
-            if j == 1:
-                axes.append((p.mass_x, p.height_x, p.stroke_x, 1.0))
-            else:
-                axes.append((p.mass_z, p.height_z, p.stroke_z, -1.0))
-        self.axes = axes
+        self.axes = [(p.mass_x, p.stroke_x) if j == 1 else (p.mass_z, p.stroke_z)
+                     for j in self.spec.joints]
         self.h, self.g = float(p.shoulder_height), float(p.gravity)
         self.tuning: List[Dict[str, float]] = []
         if o["smooth"] is not None:
@@ -171,14 +163,10 @@ class Feedforward(Controller):
         if not self.smooth >= 1:
             raise ValueError("smooth must be a number >= 1 (steps)")
 
-    def target(self, obs: np.ndarray) -> np.ndarray:
-        """The command that cancels the disturbance estimated from one observation."""
-        u = np.zeros(len(self.axes))
-        for k, (m, y, stroke, sign) in enumerate(self.axes):
-            M, F, x = obs[3 * k], obs[3 * k + 1], obs[3 * k + 2]
-            # X (sign 1): (M + m g x + y F) / (y - h); Z (sign -1): (M - m g z - y F) / (h - y).
-            d = (sign * M + m * self.g * x + y * F) / (y - self.h)
-            u[k] = -self.h * d / (m * self.g * stroke)
+    def target(self, disturbance: np.ndarray) -> np.ndarray:
+        """The command that cancels a steady disturbance force (N, per driven axis)."""
+        u = np.array([-self.h * d / (m * self.g * stroke)
+                      for d, (m, stroke) in zip(disturbance, self.axes)])
         return np.clip(u, -1.0, 1.0)
 
     def _run(self, plant: Any, steps: int) -> Dict[str, np.ndarray]:
@@ -191,7 +179,7 @@ class Feedforward(Controller):
         be = 1.0 / self.smooth
         for k in range(steps):
             if k % self.decision == 0:
-                a = self.target(obs)
+                a = self.target(plant.estimate_disturbance())
             u = u + be * (a - u)
             tr["obs"][k] = obs
             record(tr, k, plant, u, plant.step_into(u, buf), buf)
