@@ -122,3 +122,22 @@ def test_the_formulation_learns_at_the_papers_budget():
     assert reds.min() > 0.40 and reds.mean() > 0.48, reds
     roulette = _reduction({"params": {"exploration": "roulette"}}, range(5))
     assert reds.mean() > roulette.mean() + 0.08, (reds, roulette)
+
+
+def test_bad_options_name_the_problem():
+    with pytest.raises(ValueError, match="credit_window"):
+        xcsrr.Params(credit_window=2)  # gamma 0.71 by default: n-step credit needs 0
+    with pytest.raises(ValueError, match="credit_window"):
+        xcsrr.Params(gamma=0.0, credit_window=65)
+    with pytest.raises(ValueError, match="credit_window"):
+        xcsrr.Params(gamma=0.0, credit_window=0)
+    for bad in ({"window": 0}, {"window": True}, {"window": 2.5}, {"input": "obs"},
+                {"box": "half"}):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            controllers.make("xcsrr", torso, 0, **bad)
+    p = torso()
+    a = xcsrr.XCSRR([[-2.0, 12.0]], [[-0.9, 0.1]], seed=1, gamma=0.0)
+    before = a.to_bytes()
+    with pytest.raises(ValueError, match="input must be"):
+        loop.run_agent(a, p, 10, input=5)
+    assert a.to_bytes() == before
