@@ -60,6 +60,15 @@ def describe(plant: Any) -> PlantSpec:
     raise ValueError(f"unsupported plant {type(plant).__name__}")
 
 
+def cancel_command(params: Any, joint: int, force: float) -> float:
+    """The normalised command (fraction of the stroke) of torso joint ``joint`` (1: X,
+    3: Z) whose mass weight cancels a steady force (N) along its axis, unclipped:
+    x = -h F / (m g) (``sim.torso_cancel_offset`` in metres for X) over the stroke."""
+    m, stroke = (params.mass_x, params.stroke_x) if joint == 1 else (params.mass_z,
+                                                                      params.stroke_z)
+    return -params.shoulder_height * force / (m * params.gravity * stroke)
+
+
 def new_trace(spec: "PlantSpec", steps: int) -> Dict[str, np.ndarray]:
     """Zeroed trace arrays (the keys of ``xcsrr.loop.run_agent``) for ``steps`` steps."""
     tr = {k: np.zeros((steps, w)) for k, w in

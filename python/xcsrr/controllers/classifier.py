@@ -11,7 +11,7 @@ import numpy as np
 from .. import loop
 from ..agent import XCSRR
 from ..params import Params
-from ._base import Controller, check_options
+from ._base import Controller, cancel_command, check_options
 
 # Credit: single-step by default (validation sweep in docs/controllers.md: single-step
 # 0.38 against at most 0.12 for gamma = 0.71 at the chosen decision period and lag);
@@ -42,11 +42,9 @@ def cancelling_box(plant: Any, lo: float, hi: float) -> np.ndarray:
     """Per driven axis, the normalised commands whose mass weight cancels a steady
     disturbance in [lo, hi] (x = -h F / (m g), docs/physics.md), widened by BOX_MARGIN
     and clipped to [-1, 1]."""
-    p = plant.params
     rows = []
     for j in plant.active_joints:
-        m, stroke = (p.mass_x, p.stroke_x) if j == 1 else (p.mass_z, p.stroke_z)
-        ends = [-p.shoulder_height * f / (m * p.gravity * stroke) for f in (lo, hi)]
+        ends = [cancel_command(plant.params, j, f) for f in (lo, hi)]
         rows.append([max(-1.0, min(ends) - BOX_MARGIN), min(1.0, max(ends) + BOX_MARGIN)])
     return np.array(rows)
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from .. import _core, loop
 from ..seeds import train_seed
-from ._base import Controller, check_options, new_trace, outputs_of, record
+from ._base import Controller, cancel_command, check_options, new_trace, outputs_of, record
 from .classifier import DEFAULTS as CLASSIFIER_DEFAULTS
 
 #: The classifier controllers' command path: decision period and lag (steps).
@@ -140,9 +140,7 @@ class Feedforward(Controller):
         self.decision = int(o["decision"])
         if self.decision < 1:
             raise ValueError("decision must be a positive integer (steps)")
-        self.axes = [(p.mass_x, p.stroke_x) if j == 1 else (p.mass_z, p.stroke_z)
-                     for j in self.spec.joints]
-        self.h, self.g = float(p.shoulder_height), float(p.gravity)
+        self.params = p
         self.tuning: List[Dict[str, float]] = []
         if o["smooth"] is not None:
             self.smooth = float(o["smooth"])
@@ -165,9 +163,8 @@ class Feedforward(Controller):
 
     def target(self, disturbance: np.ndarray) -> np.ndarray:
         """The command that cancels a steady disturbance force (N, per driven axis)."""
-        u = np.array([-self.h * d / (m * self.g * stroke)
-                      for d, (m, stroke) in zip(disturbance, self.axes)])
-        return np.clip(u, -1.0, 1.0)
+        u = [cancel_command(self.params, j, d) for j, d in zip(self.spec.joints, disturbance)]
+        return np.clip(np.array(u), -1.0, 1.0)
 
     def _run(self, plant: Any, steps: int) -> Dict[str, np.ndarray]:
         spec = self.spec

@@ -325,9 +325,10 @@ def _command_path(cfg: Dict[str, Any], names: Sequence[str]) -> Dict[str, Any]:
     # (chosen by one validation procedure, docs/controllers.md) on the torso.
     from ..controllers.classifier import DEFAULTS, FORMULATION
     from ..controllers.nn import DEFAULTS as NN
+    from ..controllers.sb3 import DEFAULTS as SB3
     opts = cfg.get("controller_options", {})
     base = {"xcsrr_table1": DEFAULTS["smooth"], "nn": NN["smooth"],
-            "constant": DEFAULTS["smooth"], "sac": 60.0, "ppo": 60.0}  # sb3: DEFAULTS["lag"]
+            "constant": DEFAULTS["smooth"], "sac": SB3["lag"], "ppo": SB3["lag"]}
     smooth = {}
     for name in names:
         if name in ("xcsrr", "xcsrr_adaptive", "xcsr"):
