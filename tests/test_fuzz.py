@@ -34,7 +34,7 @@ rng = np.random.default_rng(seed)
 def agents():
     out = []
     for kw, d, na in ((dict(N=40), 2, 1), (dict(N=30, condition="center_spread"), 1, 2),
-                      (dict(N=25, action_update="cacla"), 3, 1),
+                      (dict(N=25, action_update="cacla", prediction_model="linear"), 3, 1),
                       (dict(N=30, gamma=0.0, credit_window=4), 2, 1)):
         a = xcsrr.XCSRR([[0.0, 1.0]] * d, [[0.0, 1.0]] * na, seed=1, **kw)
         r = np.random.default_rng(d)
@@ -47,7 +47,7 @@ def agents():
 
 
 class Fields:
-    """Offsets of the fields of a saved agent (format version 3; cpp/xcsrr/serialize.cpp)."""
+    """Offsets of the fields of a saved agent (format version 5; cpp/xcsrr/serialize.cpp)."""
 
     def __init__(self, data):
         p = 20
@@ -97,6 +97,8 @@ class Fields:
         p += 8 * (2 * self.na + 2 * self.d)
         self.slopes = p
         p += 8 * self.cap * self.na * self.d
+        self.pred_slopes = p
+        p += 8 * self.cap * self.d
         for _ in range(2):
             self.sets.append(p)
             p += 4 + 8 * struct.unpack_from("<I", data, p)[0]
@@ -170,9 +172,10 @@ def forge(base, f):
         else:
             put_f64(at, f64())
     elif kind == 7:  # classifier parameters and genes, actions, slopes, pending values
-        region = int(rng.integers(0, 4))
+        region = int(rng.integers(0, 5))
         lo, n = [(f.cls, 6 * f.cap), (f.genes, f.cap * (2 * f.d + f.na)),
-                 (f.slopes, f.cap * f.na * f.d), (f.pending, 2 * (f.na + f.d))][region]
+                 (f.slopes, f.cap * f.na * f.d), (f.pending, 2 * (f.na + f.d)),
+                 (f.pred_slopes, f.cap * f.d)][region]
         for _ in range(int(rng.integers(1, 4))):
             put_f64(lo + 8 * int(rng.integers(0, n)), f64())
     elif kind == 8:  # entries of the slot lists (slot and generation)

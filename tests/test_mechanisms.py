@@ -168,3 +168,43 @@ def test_eq2_applied_action_is_the_weighted_mean_of_the_cluster(bare_agent, weig
     out = a.act([0.5], explore=False, learn=False)
     assert a.stats()["clusters"] == 1
     assert out[0] == pytest.approx(expected, rel=1e-12)
+
+
+def test_linear_predictions_follow_the_width_normalised_nlms_update(bare_agent):
+    ag = bare_agent(prediction_model="linear", exploration="greedy")
+    ag.insert([0.2], [0.6], [0.3], prediction=3.0, fitness=0.5)   # centre 0.4, h = 0.2
+    ag.act([0.5], explore=False)
+    ag.reward(5.0, done=True)
+    # exp 1: lr = 1. z = (1, (0.5 - 0.4) / h) = (1, 0.5), z.z = 1.25; the error at x is
+    # 5 - 3 = 2: step = 2 / 1.25 = 1.6 on the offset, slope (per range) += 1.6 * 0.5 * R / h
+    # = 4. NLMS at rate 1 fits the payoff at x exactly: 4.6 + 4 (0.5 - 0.4) = 5.
+    pop = ag.population()
+    assert near(pop["prediction"], [4.6]) and near(pop["prediction_slope"], [[4.0]])
+    assert near(pop["error"], [0.02 + 1.0 * (0.0 - 0.02)])
+    ag.act([0.3], explore=False)
+    ag.reward(4.0, done=True)
+    # exp 2: lr = 1/2; p(0.3) = 4.6 - 0.4 = 4.2, z = (1, -0.5): step = 0.5 (4 - 4.2) / 1.25.
+    step = 0.5 * (4.0 - 4.2) / 1.25
+    pop = ag.population()
+    assert near(pop["prediction"], [4.6 + step])
+    assert near(pop["prediction_slope"], [[4.0 + step * -0.5 * 5.0]])
+    back = xcsrr.XCSRR.from_bytes(ag.to_bytes())
+    assert near(back.population()["prediction_slope"], pop["prediction_slope"])
+
+
+def test_linear_predictions_rank_clusters_by_their_value_at_x(bare_agent):
+    # Two general rules (c = 0.5, h = 0.5), actions 0.1 and 0.9, p = 5. Exploiting at 0.9
+    # the tie goes to the first; payoff 1 fits its p(0.9) = 1: offset 5 - 4 / 1.64 = 2.561,
+    # slope -3.902, so p(0.1) = 4.122 < 5 and x = 0.1 picks the second, which payoff 1
+    # fits the mirror way. Linear predictions then pick the rule that scored well at x;
+    # constant ones tie at 1 everywhere (the first cluster wins).
+    def picks(model):
+        ag = bare_agent(prediction_model=model, exploration="greedy")
+        ag.insert([0.0], [1.0], [0.1], prediction=5.0, fitness=0.5)
+        ag.insert([0.0], [1.0], [0.9], prediction=5.0, fitness=0.5)
+        for x in (0.9, 0.1):
+            ag.act([x], explore=False)
+            ag.reward(1.0, done=True)
+        return [ag.act([x], explore=False, learn=False)[0] for x in (0.1, 0.9)]
+    assert picks("linear") == pytest.approx([0.1, 0.9])
+    assert picks("constant") == pytest.approx([0.1, 0.1])

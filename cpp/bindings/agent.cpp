@@ -25,11 +25,11 @@ using Mat = In<double, nb::ndim<2>>;
 // The population's columns, read with the agent locked (C++ only), then handed to NumPy.
 nb::dict population(const BoundAgent& a) {
   std::size_t n = 0, d = 0, na = 0;
-  std::vector<double> lower, upper, g1, g2, action, slope, pred, err, fit, exp, ts, as;
+  std::vector<double> lower, upper, g1, g2, action, slope, pslope, pred, err, fit, exp, ts, as;
   std::vector<std::int64_t> num, slot;
   locked(a, [&] {
     n = a.macro_size(), d = a.n_inputs(), na = a.n_actions();
-    for (auto* v : {&lower, &upper, &g1, &g2}) v->resize(n * d);
+    for (auto* v : {&lower, &upper, &g1, &g2, &pslope}) v->resize(n * d);
     action.resize(n * na);
     slope.resize(n * na * d);
     for (auto* v : {&pred, &err, &fit, &exp, &ts, &as}) v->resize(n);
@@ -43,6 +43,7 @@ nb::dict population(const BoundAgent& a) {
         upper[r * d + i] = a.upper(s, i);
         g1[r * d + i] = a.g1(s, i);
         g2[r * d + i] = a.g2(s, i);
+        pslope[r * d + i] = a.prediction_slope(s, i);
       }
       for (std::size_t k = 0; k < na; ++k) {
         action[r * na + k] = a.action(s, k);
@@ -67,6 +68,7 @@ nb::dict population(const BoundAgent& a) {
   out["action"] = to_numpy(std::move(action), {n, na});
   out["slope"] = to_numpy(std::move(slope), {n, na, d});
   out["prediction"] = to_numpy(std::move(pred), {n});
+  out["prediction_slope"] = to_numpy(std::move(pslope), {n, d});
   out["error"] = to_numpy(std::move(err), {n});
   out["fitness"] = to_numpy(std::move(fit), {n});
   out["experience"] = to_numpy(std::move(exp), {n});

@@ -49,9 +49,10 @@ void Agent::build_prediction_array() {
   scratch_.assign(nclusters_, 0.0);  // plain prediction sums, for clusters of zero fitness
   for (std::size_t j = 0; j < M_.size(); ++j) {
     const int s = M_[j], c = labels_[j];
-    pa_[c] += pop_.pred[s] * pop_.fit[s];
+    const double p = rule_prediction(s, x_.data());
+    pa_[c] += p * pop_.fit[s];
     pa_fsum_[c] += pop_.fit[s];
-    scratch_[c] += pop_.pred[s];
+    scratch_[c] += p;
   }
   // Eq. 1; the unweighted mean where every fitness in the cluster is zero.
   for (int c = 0; c < nclusters_; ++c) {

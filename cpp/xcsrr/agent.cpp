@@ -40,8 +40,8 @@ void Agent::allocate() {
   Mraw_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
   prev_x_.assign(d_, 0.0);
   cur_x_.assign(d_, 0.0);
-  wbuf1_.assign(static_cast<std::size_t>(na_) * d_, 0.0);
-  wbuf2_.assign(static_cast<std::size_t>(na_) * d_, 0.0);
+  wbuf1_.assign(static_cast<std::size_t>(na_ + 1) * d_, 0.0);
+  wbuf2_.assign(static_cast<std::size_t>(na_ + 1) * d_, 0.0);
   M_.reserve(pop_.cap);
   Mact_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
   Mw_.reserve(pop_.cap);
@@ -106,6 +106,7 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
   for (int k = 0; k < na_; ++k)
     pop_.act[s * na_ + k] = std::min(act_b_(k, 1), std::max(act_b_(k, 0), action[k]));
   std::fill_n(pop_.W.begin() + static_cast<std::size_t>(s) * na_ * d_, na_ * d_, 0.0);
+  std::fill_n(pop_.V.begin() + static_cast<std::size_t>(s) * d_, d_, 0.0);
   pop_.index_add(s);
   pop_.pred[s] = prediction;
   pop_.err[s] = error;

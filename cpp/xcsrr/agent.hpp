@@ -79,6 +79,7 @@ class Agent {
   double action(int slot, int k) const { return pop_.act[slot * na_ + k]; }
   // Slope of action k along input i (ActionModel::Linear; 0 otherwise).
   double slope(int slot, int k, int i) const { return pop_.W[(slot * na_ + k) * d_ + i]; }
+  double prediction_slope(int slot, int i) const { return pop_.V[slot * d_ + i]; }
   double prediction(int slot) const { return pop_.pred[slot]; }
   double error(int slot) const { return pop_.err[slot]; }
   double fitness(int slot) const { return pop_.fit[slot]; }
@@ -117,7 +118,8 @@ class Agent {
   int select_cluster(bool explore, Rng& rng);
   void apply_action(int cluster);
   // niche: the set relative accuracy is shared over (nullptr: the credited set itself).
-  void update_set(const std::vector<int>& set, double payoff, const std::vector<int>* niche);
+  void update_set(const std::vector<int>& set, double payoff, const std::vector<double>& x,
+                  const std::vector<int>* niche);
   double accuracy(int slot) const;  // XCS accuracy k of a slot (Table 2 reading as set)
   void run_ga(std::vector<int>& set);
   void do_action_set_subsumption(std::vector<int>& set);
@@ -144,6 +146,14 @@ class Agent {
     return (x[i] - 0.5 * (lo + hi)) / R;
   }
   double scaled_action_distance(int a, int b) const;
+  // The rule's payoff prediction at x (p, or p + v (x - c) with linear predictions).
+  double rule_prediction(int s, const double* x) const {
+    double p = pop_.pred[s];
+    if (p_.prediction_model == PredictionModel::Linear)
+      for (int i = 0; i < d_; ++i)
+        p += pop_.V[static_cast<std::size_t>(s) * d_ + i] * centred_input(s, x, i);
+    return p;
+  }
   void gene_vector(int slot, double* genes) const;
 
   Params p_;
@@ -175,7 +185,7 @@ class Agent {
   std::vector<double> prev_applied_;  // the action applied for prev_ / cur_
   std::vector<double> cur_applied_;
   std::vector<double> prev_x_, cur_x_;  // the inputs of prev_ / cur_
-  std::vector<double> wbuf1_, wbuf2_;   // slopes of GA parents
+  std::vector<double> wbuf1_, wbuf2_;   // slopes of GA parents: action, then prediction
   std::vector<double> pre_pred_;        // predictions of a credited set before its update
   // The match sets of prev_ / cur_ (FitnessNiche::MatchSet), with slot generations.
   std::vector<int> prev_M_, cur_M_;

@@ -28,6 +28,10 @@ enum class FitnessNiche { ActionSet = 0, MatchSet = 1 };
 // A rule's action: a constant vector (the paper), or linear in the input around the
 // centre of its condition, a + W (x - c), inputs scaled to [0, 1] (computed actions).
 enum class ActionModel { Constant = 0, Linear = 1 };
+// A rule's payoff prediction: a constant (XCS), or linear in the input around the centre
+// of its condition, p + v (x - c), inputs scaled to [0, 1] (XCSF's computed prediction,
+// trained by normalised least mean squares).
+enum class PredictionModel { Constant = 0, Linear = 1 };
 // The covering spread r0: per input (each interval spans ~r0 of its range), or by volume
 // (per-input spread r0^(1/d), so a covering rule matches ~r0 of the input space).
 enum class CoverSpread { PerInput = 0, Volume = 1 };
@@ -146,7 +150,10 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
     "centre (computed actions, trained by action_update)")                                         \
   C(CoverSpread, cover_spread, CoverSpread::Volume, "per_input volume",                            \
     "r0 per input, or by volume (per-input spread r0^(1/n_inputs): a covering rule "               \
-    "matches about r0 of the input space in any dimension)")
+    "matches about r0 of the input space in any dimension)")                                     \
+  C(PredictionModel, prediction_model, PredictionModel::Constant, "constant linear",               \
+    "a rule's payoff prediction: constant (XCS) or linear in the input around its condition's "    \
+    "centre (XCSF's computed prediction, normalised least mean squares)")
 // clang-format on
 
 // Largest credit_window (the pending action sets are kept in a ring of that many).

@@ -47,6 +47,7 @@ class Population {
   Condition condition = Condition::LowerUpper;
   std::vector<double> g1, g2, lo, hi, act;
   std::vector<double> W;  // action slopes by slot ([(slot * na + k) * d + i])
+  std::vector<double> V;  // prediction slopes by slot ([slot * d + i])
   std::vector<double> pred, err, fit, exp, ts, as;
   std::vector<int> num;
   std::vector<std::uint8_t> alive;

@@ -14,7 +14,7 @@ namespace xcsrr {
 namespace {
 
 constexpr char kMagic[8] = {'X', 'C', 'S', 'R', 'R', 'A', 'G', '\0'};
-constexpr std::uint32_t kVersion = 4;
+constexpr std::uint32_t kVersion = 5;
 
 std::uint32_t crc32(const unsigned char* data, std::size_t n) {
   static const auto table = [] {
@@ -161,6 +161,7 @@ std::string Agent::serialize() const {
   for (double v : prev_x_) w.f64(v);
   for (double v : cur_x_) w.f64(v);
   for (double v : pop_.W) w.f64(v);
+  for (double v : pop_.V) w.f64(v);
   write_set(prev_M_, prev_M_gen_);
   write_set(cur_M_, cur_M_gen_);
   w.u32(static_cast<std::uint32_t>(window_len_));
@@ -333,6 +334,10 @@ Agent Agent::deserialize(const std::string& bytes) {
   for (double& x : a.pop_.W) {
     x = r.f64();
     if (!std::isfinite(x)) damaged("non-finite action slope");
+  }
+  for (double& x : a.pop_.V) {
+    x = r.f64();
+    if (!std::isfinite(x)) damaged("non-finite prediction slope");
   }
   read_set(a.prev_M_, a.prev_M_gen_);
   read_set(a.cur_M_, a.cur_M_gen_);

@@ -18,9 +18,9 @@ void Agent::credit(std::vector<int>& set, double payoff, const std::vector<doubl
   const bool cacla = p_.action_update == ActionUpdate::Cacla && p_.action_levels < 2;
   if (cacla) {
     pre_pred_.resize(set.size());
-    for (std::size_t j = 0; j < set.size(); ++j) pre_pred_[j] = pop_.pred[set[j]];
+    for (std::size_t j = 0; j < set.size(); ++j) pre_pred_[j] = rule_prediction(set[j], x.data());
   }
-  update_set(set, payoff, by_match ? &niche : nullptr);
+  update_set(set, payoff, x, by_match ? &niche : nullptr);
   if (cacla) move_actions(set, payoff, applied, x);
   if (p_.set_subsumption) do_action_set_subsumption(set);
   run_ga(set);
@@ -32,7 +32,8 @@ double Agent::accuracy(int s) const {
   return p_.alpha * std::pow(pop_.err[s] / p_.epsilon_0, -p_.nu);
 }
 
-void Agent::update_set(const std::vector<int>& set, double P, const std::vector<int>* niche) {
+void Agent::update_set(const std::vector<int>& set, double P, const std::vector<double>& x,
+                       const std::vector<int>* niche) {
   const bool paper = p_.table2 == Table2::Paper;
   double ns = 0.0;
   for (int s : set) ns += pop_.num[s];
@@ -41,8 +42,30 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
   for (int s : set) {
     pop_.exp[s] += 1.0;
     const double lr = pop_.exp[s] < 1.0 / p_.beta ? 1.0 / pop_.exp[s] : p_.beta;
-    pop_.pred[s] += lr * (P - pop_.pred[s]);
-    const double dev = paper ? (P - pop_.pred[s]) : std::fabs(P - pop_.pred[s]);
+    if (p_.prediction_model == PredictionModel::Linear) {
+      // Normalised LMS on z = (1, (x - c) / h), h the half-width of the interval, with the
+      // slopes kept per input range: v (x - c) / R = theta z, so dv = dtheta R / h.
+      double zz = 1.0;
+      double* z = genes2_.data();          // scratch, n_inputs values
+      double* gain = child_cond1_.data();  // scratch, n_inputs values: R / h
+      for (int i = 0; i < d_; ++i) {
+        const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
+        const double lo = std::max(L, pop_.lo[i * pop_.cap + s]);
+        const double hi = std::min(L + R, pop_.hi[i * pop_.cap + s]);
+        const double h = std::max(0.5 * (hi - lo), 1e-6 * R);
+        gain[i] = R / h;
+        z[i] = centred_input(s, x.data(), i) * gain[i];
+        zz += z[i] * z[i];
+      }
+      const double step = lr * (P - rule_prediction(s, x.data())) / zz;
+      pop_.pred[s] += step;
+      for (int i = 0; i < d_; ++i)
+        pop_.V[static_cast<std::size_t>(s) * d_ + i] += step * z[i] * gain[i];
+    } else {
+      pop_.pred[s] += lr * (P - pop_.pred[s]);
+    }
+    const double px = rule_prediction(s, x.data());
+    const double dev = paper ? (P - px) : std::fabs(P - px);
     pop_.err[s] += lr * (dev - pop_.err[s]);
     pop_.as[s] += lr * (ns - pop_.as[s]);
   }

@@ -213,7 +213,9 @@ class XCSRR:
         """One row per macro-classifier, in slot order: ``lower``, ``upper`` (matched
         interval per input), ``gene1``, ``gene2`` (raw condition genes), ``action`` (at the
         condition's centre), ``slope`` (n, n_actions, n_inputs: d action / d input scaled
-        to [0, 1], zero unless ``action_model="linear"``), ``prediction``, ``error``,
+        to [0, 1], zero unless ``action_model="linear"``), ``prediction`` (at the
+        condition's centre), ``prediction_slope`` (n, n_inputs: d prediction / d input
+        scaled to [0, 1], zero unless ``prediction_model="linear"``), ``error``,
         ``fitness``, ``experience``, ``time_stamp``, ``set_size``, ``numerosity``, ``slot``.
 
         ``flat=True``: every column 1-D (``lower_0``, ..., ``action_0``, ...,
