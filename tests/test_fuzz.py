@@ -97,8 +97,8 @@ class Fields:
         p += 8 * (2 * self.na + 2 * self.d)
         self.slopes = p
         p += 8 * self.cap * self.na * self.d
-        self.pred_slopes = p
-        p += 8 * self.cap * self.d
+        self.pred_slopes = p  # then the offsets of the linear predictions
+        p += 8 * self.cap * (self.d + 1)
         for _ in range(2):
             self.sets.append(p)
             p += 4 + 8 * struct.unpack_from("<I", data, p)[0]
@@ -175,7 +175,7 @@ def forge(base, f):
         region = int(rng.integers(0, 5))
         lo, n = [(f.cls, 6 * f.cap), (f.genes, f.cap * (2 * f.d + f.na)),
                  (f.slopes, f.cap * f.na * f.d), (f.pending, 2 * (f.na + f.d)),
-                 (f.pred_slopes, f.cap * f.d)][region]
+                 (f.pred_slopes, f.cap * (f.d + 1))][region]
         for _ in range(int(rng.integers(1, 4))):
             put_f64(lo + 8 * int(rng.integers(0, n)), f64())
     elif kind == 8:  # entries of the slot lists (slot and generation)

@@ -115,7 +115,7 @@ def test_defaults_and_table1_differ_only_where_documented():
     d, t = xcsrr.Params().to_dict(), xcsrr.Params.table1().to_dict()
     changed = {k for k in d if d[k] != t[k]}
     assert changed == {"ga_trigger", "deletion", "r0", "cover_spread", "action_update",
-                       "action_noise", "action_weight"}
+                       "action_noise", "action_weight", "prediction_model"}
     assert t["ga_trigger"] == "periodic" and t["exploration"] == "roulette"
     assert t["action_update"] == "none" and t["action_noise"] == 0.0
     for k in ("N", "beta", "alpha", "nu", "epsilon_0", "gamma", "theta_ga", "chi", "mu",
@@ -170,41 +170,57 @@ def test_eq2_applied_action_is_the_weighted_mean_of_the_cluster(bare_agent, weig
     assert out[0] == pytest.approx(expected, rel=1e-12)
 
 
-def test_linear_predictions_follow_the_width_normalised_nlms_update(bare_agent):
-    ag = bare_agent(prediction_model="linear", exploration="greedy")
+@pytest.mark.parametrize("model, error", [
+    # exp 3: the error of XCS's average payoff, |6 - 5| = 1, or of the linear model,
+    # |6 - 5.1667|; e = 0.25 + (dev - 0.25) / 3.
+    ("linear", 0.25 + (1.0 - 0.25) / 3.0),
+    ("xcsf", 0.25 + ((6.0 - (4.6 + 0.8 / 3.0 + 0.3)) - 0.25) / 3.0),
+])
+def test_linear_predictions_follow_the_width_normalised_nlms_update(bare_agent, model, error):
+    ag = bare_agent(prediction_model=model, exploration="greedy")
     ag.insert([0.2], [0.6], [0.3], prediction=3.0, fitness=0.5)   # centre 0.4, h = 0.2
-    ag.act([0.5], explore=False)
-    ag.reward(5.0, done=True)
-    # exp 1: lr = 1. z = (1, (0.5 - 0.4) / h) = (1, 0.5), z.z = 1.25; the error at x is
-    # 5 - 3 = 2: step = 2 / 1.25 = 1.6 on the offset, slope (per range) += 1.6 * 0.5 * R / h
-    # = 4. NLMS at rate 1 fits the payoff at x exactly: 4.6 + 4 (0.5 - 0.4) = 5.
     pop = ag.population()
-    assert near(pop["prediction"], [4.6]) and near(pop["prediction_slope"], [[4.0]])
-    assert near(pop["error"], [0.02 + 1.0 * (0.0 - 0.02)])
-    ag.act([0.3], explore=False)
-    ag.reward(4.0, done=True)
-    # exp 2: lr = 1/2; p(0.3) = 4.6 - 0.4 = 4.2, z = (1, -0.5): step = 0.5 (4 - 4.2) / 1.25.
-    step = 0.5 * (4.0 - 4.2) / 1.25
+    assert near(pop["prediction_offset"], [3.0]) and near(pop["prediction_slope"], [[0.0]])
+    for x, r in ((0.5, 5.0), (0.3, 4.0), (0.55, 6.0)):
+        ag.act([x], explore=False)
+        ag.reward(r, done=True)
+        if x == 0.5:
+            # exp 1: p = 5 and the offset alone fits the payoff: q = 5, slope 0, e = 0.
+            pop = ag.population()
+            assert near(pop["prediction"], [5.0]) and near(pop["prediction_offset"], [5.0])
+            assert near(pop["prediction_slope"], [[0.0]]) and near(pop["error"], [0.0])
+        if x == 0.3:
+            # exp 2, lr 1/2: p = 4.5; z = (1, (0.3 - 0.4) / h) = (1, -0.5), z.z = 1.25,
+            # s = 0.5 (4 - 5) / 1.25 = -0.4: q = 4.6, slope (per range) -0.4 (-0.5) R / h = 1.
+            pop = ag.population()
+            assert near(pop["prediction"], [4.5]) and near(pop["prediction_offset"], [4.6])
+            assert near(pop["prediction_slope"], [[1.0]]) and near(pop["error"], [0.25])
+    # exp 3, lr 1/3 at 0.55: p = 5; q(x) = 4.6 + 0.15 = 4.75, z = 0.75, z.z = 1.5625,
+    # s = (6 - 4.75) / 3 / 1.5625 = 0.8 / 3: q = 4.6 + 0.8 / 3, slope 1 + s 0.75 * 5 = 2.
     pop = ag.population()
-    assert near(pop["prediction"], [4.6 + step])
-    assert near(pop["prediction_slope"], [[4.0 + step * -0.5 * 5.0]])
+    assert near(pop["prediction"], [5.0]) and near(pop["prediction_offset"], [4.6 + 0.8 / 3])
+    assert near(pop["prediction_slope"], [[2.0]]) and near(pop["error"], [error])
     back = xcsrr.XCSRR.from_bytes(ag.to_bytes())
-    assert near(back.population()["prediction_slope"], pop["prediction_slope"])
+    for key in ("prediction", "prediction_offset", "prediction_slope", "error"):
+        assert near(back.population()[key], pop[key]), key
 
 
 def test_linear_predictions_rank_clusters_by_their_value_at_x(bare_agent):
-    # Two general rules (c = 0.5, h = 0.5), actions 0.1 and 0.9, p = 5. Exploiting at 0.9
-    # the tie goes to the first; payoff 1 fits its p(0.9) = 1: offset 5 - 4 / 1.64 = 2.561,
-    # slope -3.902, so p(0.1) = 4.122 < 5 and x = 0.1 picks the second, which payoff 1
-    # fits the mirror way. Linear predictions then pick the rule that scored well at x;
-    # constant ones tie at 1 everywhere (the first cluster wins).
+    # Two general rules (c = 0.5, h = 0.5), actions 0.1 and 0.9, p = 5 and 4. The first
+    # wins every training step (its prediction at x above 4) and is paid 9 at 0.1, then 1
+    # twice at 0.9. Its average payoff is 11/3 < 4; its linear prediction: q = 9; then at
+    # z = 0.8, z.z = 1.64: s = (1 - 9) / 2 / 1.64, q(0.9) = 5; s = (1 - 5) / 3 / 1.64,
+    # q(0.9) = 11/3 and q(0.1) = 7.83. At 0.1 the linear prediction array picks the rule
+    # paid well there; the constant one picks the other rule at both inputs.
     def picks(model):
         ag = bare_agent(prediction_model=model, exploration="greedy")
         ag.insert([0.0], [1.0], [0.1], prediction=5.0, fitness=0.5)
-        ag.insert([0.0], [1.0], [0.9], prediction=5.0, fitness=0.5)
-        for x in (0.9, 0.1):
-            ag.act([x], explore=False)
-            ag.reward(1.0, done=True)
+        ag.insert([0.0], [1.0], [0.9], prediction=4.0, fitness=0.5)
+        for x, r in ((0.1, 9.0), (0.9, 1.0), (0.9, 1.0)):
+            assert ag.act([x], explore=False)[0] == pytest.approx(0.1)
+            ag.reward(r, done=True)
+        pop = ag.population()
+        assert near(pop["prediction"][0], 11.0 / 3.0)
         return [ag.act([x], explore=False, learn=False)[0] for x in (0.1, 0.9)]
     assert picks("linear") == pytest.approx([0.1, 0.9])
-    assert picks("constant") == pytest.approx([0.1, 0.1])
+    assert picks("constant") == pytest.approx([0.9, 0.9])

@@ -57,7 +57,8 @@ def test_truncation_bootstraps_on_the_cut_state():
     # One rule at x < 0.5 (prediction 0), one at x > 0.5 (prediction 8); gamma 0.5.
     def agent():
         a = xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.0]], seed=1, N=10, gamma=0.5, theta_ga=1e9,
-                        action_noise=0.0, action_update="none", p_hash=0.0, theta_mna=1)
+                        action_noise=0.0, action_update="none", p_hash=0.0, theta_mna=1,
+                        prediction_model="constant")
         a.insert([0.0], [0.5], [0.2], prediction=0.0, fitness=0.5, experience=10)
         a.insert([0.5001], [1.0], [0.8], prediction=8.0, fitness=0.5, experience=10)
         return a

@@ -25,14 +25,15 @@ using Mat = In<double, nb::ndim<2>>;
 // The population's columns, read with the agent locked (C++ only), then handed to NumPy.
 nb::dict population(const BoundAgent& a) {
   std::size_t n = 0, d = 0, na = 0;
-  std::vector<double> lower, upper, g1, g2, action, slope, pslope, pred, err, fit, exp, ts, as;
+  std::vector<double> lower, upper, g1, g2, action, slope, pslope, poff, pred, err, fit, exp, ts,
+      as;
   std::vector<std::int64_t> num, slot;
   locked(a, [&] {
     n = a.macro_size(), d = a.n_inputs(), na = a.n_actions();
     for (auto* v : {&lower, &upper, &g1, &g2, &pslope}) v->resize(n * d);
     action.resize(n * na);
     slope.resize(n * na * d);
-    for (auto* v : {&pred, &err, &fit, &exp, &ts, &as}) v->resize(n);
+    for (auto* v : {&pred, &poff, &err, &fit, &exp, &ts, &as}) v->resize(n);
     num.resize(n);
     slot.resize(n);
     std::size_t r = 0;
@@ -50,6 +51,7 @@ nb::dict population(const BoundAgent& a) {
         for (std::size_t i = 0; i < d; ++i) slope[(r * na + k) * d + i] = a.slope(s, k, i);
       }
       pred[r] = a.prediction(s);
+      poff[r] = a.prediction_offset(s);
       err[r] = a.error(s);
       fit[r] = a.fitness(s);
       exp[r] = a.experience(s);
@@ -68,6 +70,7 @@ nb::dict population(const BoundAgent& a) {
   out["action"] = to_numpy(std::move(action), {n, na});
   out["slope"] = to_numpy(std::move(slope), {n, na, d});
   out["prediction"] = to_numpy(std::move(pred), {n});
+  out["prediction_offset"] = to_numpy(std::move(poff), {n});
   out["prediction_slope"] = to_numpy(std::move(pslope), {n, d});
   out["error"] = to_numpy(std::move(err), {n});
   out["fitness"] = to_numpy(std::move(fit), {n});

@@ -40,8 +40,8 @@ void Agent::allocate() {
   Mraw_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
   prev_x_.assign(d_, 0.0);
   cur_x_.assign(d_, 0.0);
-  wbuf1_.assign(static_cast<std::size_t>(na_ + 1) * d_, 0.0);
-  wbuf2_.assign(static_cast<std::size_t>(na_ + 1) * d_, 0.0);
+  wbuf1_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
+  wbuf2_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
   M_.reserve(pop_.cap);
   Mact_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
   Mw_.reserve(pop_.cap);
@@ -109,6 +109,7 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
   std::fill_n(pop_.V.begin() + static_cast<std::size_t>(s) * d_, d_, 0.0);
   pop_.index_add(s);
   pop_.pred[s] = prediction;
+  pop_.Q[s] = prediction;
   pop_.err[s] = error;
   pop_.fit[s] = fitness;
   pop_.exp[s] = experience;

@@ -79,6 +79,7 @@ class Agent {
   double action(int slot, int k) const { return pop_.act[slot * na_ + k]; }
   // Slope of action k along input i (ActionModel::Linear; 0 otherwise).
   double slope(int slot, int k, int i) const { return pop_.W[(slot * na_ + k) * d_ + i]; }
+  double prediction_offset(int slot) const { return pop_.Q[slot]; }
   double prediction_slope(int slot, int i) const { return pop_.V[slot * d_ + i]; }
   double prediction(int slot) const { return pop_.pred[slot]; }
   double error(int slot) const { return pop_.err[slot]; }
@@ -148,10 +149,10 @@ class Agent {
   double scaled_action_distance(int a, int b) const;
   // The rule's payoff prediction at x (p, or p + v (x - c) with linear predictions).
   double rule_prediction(int s, const double* x) const {
-    double p = pop_.pred[s];
-    if (p_.prediction_model == PredictionModel::Linear)
-      for (int i = 0; i < d_; ++i)
-        p += pop_.V[static_cast<std::size_t>(s) * d_ + i] * centred_input(s, x, i);
+    if (p_.prediction_model == PredictionModel::Constant) return pop_.pred[s];
+    double p = pop_.Q[s];
+    for (int i = 0; i < d_; ++i)
+      p += pop_.V[static_cast<std::size_t>(s) * d_ + i] * centred_input(s, x, i);
     return p;
   }
   void gene_vector(int slot, double* genes) const;

@@ -73,6 +73,8 @@ void Agent::run_ga(std::vector<int>& set) {
   std::copy_n(pop_.W.begin() + p2 * nw, nw, wbuf2_.begin());
   std::copy_n(pop_.V.begin() + static_cast<std::size_t>(p1) * d_, d_, wbuf1_.begin() + nw);
   std::copy_n(pop_.V.begin() + static_cast<std::size_t>(p2) * d_, d_, wbuf2_.begin() + nw);
+  wbuf1_[nw + d_] = pop_.Q[p1];
+  wbuf2_[nw + d_] = pop_.Q[p2];
   const int L = 2 * d_ + na_;
   double* c1 = genes1_.data();
   double* c2 = genes2_.data();
@@ -87,7 +89,7 @@ void Agent::run_ga(std::vector<int>& set) {
     if (a > b) std::swap(a, b);
     for (std::uint64_t g = a; g < b; ++g) std::swap(c1[g], c2[g]);
     pr1 = pr2 = 0.5 * (pop_.pred[p1] + pop_.pred[p2]);
-    for (int i = 0; i < d_; ++i)
+    for (int i = 0; i <= d_; ++i)
       wbuf1_[nw + i] = wbuf2_[nw + i] = 0.5 * (wbuf1_[nw + i] + wbuf2_[nw + i]);
     er1 = er2 = 0.5 * (pop_.err[p1] + pop_.err[p2]);
     f1 = f2 = 0.5 * (pop_.fit[p1] / pop_.num[p1] + pop_.fit[p2] / pop_.num[p2]);
@@ -146,6 +148,7 @@ int Agent::insert_child(const double* g1, const double* g2, const double* a, con
   for (int k = 0; k < na_; ++k) pop_.act[s * na_ + k] = a[k];
   std::copy_n(w, na_ * d_, pop_.W.begin() + static_cast<std::size_t>(s) * na_ * d_);
   std::copy_n(w + na_ * d_, d_, pop_.V.begin() + static_cast<std::size_t>(s) * d_);
+  pop_.Q[s] = w[(na_ + 1) * d_];
   pop_.index_add(s);
   pop_.pred[s] = p;
   pop_.err[s] = e;

@@ -28,10 +28,12 @@ enum class FitnessNiche { ActionSet = 0, MatchSet = 1 };
 // A rule's action: a constant vector (the paper), or linear in the input around the
 // centre of its condition, a + W (x - c), inputs scaled to [0, 1] (computed actions).
 enum class ActionModel { Constant = 0, Linear = 1 };
-// A rule's payoff prediction: a constant (XCS), or linear in the input around the centre
-// of its condition, p + v (x - c), inputs scaled to [0, 1] (XCSF's computed prediction,
-// trained by normalised least mean squares).
-enum class PredictionModel { Constant = 0, Linear = 1 };
+// A rule's payoff prediction: a constant (XCS); or a linear model of the input around the
+// centre of its condition, q + v (x - c), inputs scaled to [0, 1], trained by normalised
+// least mean squares, for the prediction array and CACLA, while the error (so accuracy
+// and fitness) stays that of XCS's average payoff p (linear); or the linear model for the
+// error too (xcsf, XCSF's computed prediction).
+enum class PredictionModel { Constant = 0, Linear = 1, Xcsf = 2 };
 // The covering spread r0: per input (each interval spans ~r0 of its range), or by volume
 // (per-input spread r0^(1/d), so a covering rule matches ~r0 of the input space).
 enum class CoverSpread { PerInput = 0, Volume = 1 };
@@ -151,9 +153,10 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
   C(CoverSpread, cover_spread, CoverSpread::Volume, "per_input volume",                            \
     "r0 per input, or by volume (per-input spread r0^(1/n_inputs): a covering rule "               \
     "matches about r0 of the input space in any dimension)")                                     \
-  C(PredictionModel, prediction_model, PredictionModel::Constant, "constant linear",               \
-    "a rule's payoff prediction: constant (XCS) or linear in the input around its condition's "    \
-    "centre (XCSF's computed prediction, normalised least mean squares)")
+  C(PredictionModel, prediction_model, PredictionModel::Linear, "constant linear xcsf",            \
+    "a rule's payoff prediction at x: constant (XCS); linear in the input around its "             \
+    "condition's centre for the prediction array and CACLA, with the error of the average "        \
+    "payoff (linear); or linear for the error too (xcsf, XCSF's computed prediction)")
 // clang-format on
 
 // Largest credit_window (the pending action sets are kept in a ring of that many).

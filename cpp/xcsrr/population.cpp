@@ -28,6 +28,7 @@ void Population::allocate(int capacity, int n_inputs, int n_actions, Condition c
   act.assign(static_cast<std::size_t>(cap) * na, 0.0);
   W.assign(static_cast<std::size_t>(cap) * na * d, 0.0);
   V.assign(static_cast<std::size_t>(cap) * d, 0.0);
+  Q.assign(cap, 0.0);
   for (auto* v : {&pred, &err, &fit, &exp, &ts, &as}) v->assign(cap, 0.0);
   num.assign(cap, 0);
   alive.assign(cap, 0);

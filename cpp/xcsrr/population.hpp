@@ -48,6 +48,7 @@ class Population {
   std::vector<double> g1, g2, lo, hi, act;
   std::vector<double> W;  // action slopes by slot ([(slot * na + k) * d + i])
   std::vector<double> V;  // prediction slopes by slot ([slot * d + i])
+  std::vector<double> Q;  // offsets of the linear predictions by slot
   std::vector<double> pred, err, fit, exp, ts, as;
   std::vector<int> num;
   std::vector<std::uint8_t> alive;

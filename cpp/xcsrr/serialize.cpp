@@ -162,6 +162,7 @@ std::string Agent::serialize() const {
   for (double v : cur_x_) w.f64(v);
   for (double v : pop_.W) w.f64(v);
   for (double v : pop_.V) w.f64(v);
+  for (double v : pop_.Q) w.f64(v);
   write_set(prev_M_, prev_M_gen_);
   write_set(cur_M_, cur_M_gen_);
   w.u32(static_cast<std::uint32_t>(window_len_));
@@ -338,6 +339,10 @@ Agent Agent::deserialize(const std::string& bytes) {
   for (double& x : a.pop_.V) {
     x = r.f64();
     if (!std::isfinite(x)) damaged("non-finite prediction slope");
+  }
+  for (double& x : a.pop_.Q) {
+    x = r.f64();
+    if (!std::isfinite(x)) damaged("non-finite prediction offset");
   }
   read_set(a.prev_M_, a.prev_M_gen_);
   read_set(a.cur_M_, a.cur_M_gen_);

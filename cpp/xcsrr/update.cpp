@@ -37,12 +37,17 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
   const bool paper = p_.table2 == Table2::Paper;
   double ns = 0.0;
   for (int s : set) ns += pop_.num[s];
-  // Prediction, then error (with the updated prediction), then the set-size estimate;
-  // learning rate 1/exp while exp < 1/beta (MAM), beta afterwards.
+  // Prediction (and the linear model), then error (with the updated prediction), then the
+  // set-size estimate; learning rate 1/exp while exp < 1/beta (MAM), beta afterwards.
   for (int s : set) {
     pop_.exp[s] += 1.0;
     const double lr = pop_.exp[s] < 1.0 / p_.beta ? 1.0 / pop_.exp[s] : p_.beta;
-    if (p_.prediction_model == PredictionModel::Linear) {
+    pop_.pred[s] += lr * (P - pop_.pred[s]);
+    const bool lin = p_.prediction_model != PredictionModel::Constant;
+    if (lin && pop_.exp[s] <= 1.0) {
+      // The first payoff fits the offset alone (a slope needs two inputs to be measured).
+      pop_.Q[s] += P - rule_prediction(s, x.data());
+    } else if (lin) {
       // Normalised LMS on z = (1, (x - c) / h), h the half-width of the interval, with the
       // slopes kept per input range: v (x - c) / R = theta z, so dv = dtheta R / h.
       double zz = 1.0;
@@ -58,14 +63,14 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
         zz += z[i] * z[i];
       }
       const double step = lr * (P - rule_prediction(s, x.data())) / zz;
-      pop_.pred[s] += step;
+      pop_.Q[s] += step;
       for (int i = 0; i < d_; ++i)
         pop_.V[static_cast<std::size_t>(s) * d_ + i] += step * z[i] * gain[i];
-    } else {
-      pop_.pred[s] += lr * (P - pop_.pred[s]);
     }
-    const double px = rule_prediction(s, x.data());
-    const double dev = paper ? (P - px) : std::fabs(P - px);
+    // The error of the average payoff (XCS), or of the linear model (XCSF).
+    const double pe =
+        p_.prediction_model == PredictionModel::Xcsf ? rule_prediction(s, x.data()) : pop_.pred[s];
+    const double dev = paper ? (P - pe) : std::fabs(P - pe);
     pop_.err[s] += lr * (dev - pop_.err[s]);
     pop_.as[s] += lr * (ns - pop_.as[s]);
   }

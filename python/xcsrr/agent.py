@@ -213,9 +213,10 @@ class XCSRR:
         """One row per macro-classifier, in slot order: ``lower``, ``upper`` (matched
         interval per input), ``gene1``, ``gene2`` (raw condition genes), ``action`` (at the
         condition's centre), ``slope`` (n, n_actions, n_inputs: d action / d input scaled
-        to [0, 1], zero unless ``action_model="linear"``), ``prediction`` (at the
-        condition's centre), ``prediction_slope`` (n, n_inputs: d prediction / d input
-        scaled to [0, 1], zero unless ``prediction_model="linear"``), ``error``,
+        to [0, 1], zero unless ``action_model="linear"``), ``prediction`` (XCS's average
+        payoff), ``prediction_offset`` and ``prediction_slope`` (n, n_inputs) (the linear
+        prediction ``offset + slope (x - c)``, inputs scaled to [0, 1], ``c`` the centre;
+        unused with ``prediction_model="constant"``), ``error``,
         ``fitness``, ``experience``, ``time_stamp``, ``set_size``, ``numerosity``, ``slot``.
 
         ``flat=True``: every column 1-D (``lower_0``, ..., ``action_0``, ...,

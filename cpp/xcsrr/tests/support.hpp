@@ -16,7 +16,7 @@ inline Eigen::MatrixX2d unit_bounds(int rows) {
 }
 
 // The paper's mechanics with nothing random in the update: no GA (theta_ga huge), no
-// noise, no action update, no don't-cares.
+// noise, no action update, no don't-cares, constant predictions.
 inline Params quiet_params() {
   Params p;
   p.N = 100;
@@ -26,6 +26,7 @@ inline Params quiet_params() {
   p.p_hash = 0.0;
   p.theta_mna = 1;
   p.gamma = 0.0;
+  p.prediction_model = PredictionModel::Constant;  // the hand-computed updates of XCS
   return p;
 }
 
