@@ -224,3 +224,22 @@ def test_linear_predictions_rank_clusters_by_their_value_at_x(bare_agent):
         return [ag.act([x], explore=False, learn=False)[0] for x in (0.1, 0.9)]
     assert picks("linear") == pytest.approx([0.1, 0.9])
     assert picks("constant") == pytest.approx([0.9, 0.9])
+
+
+def test_ga_children_inherit_the_linear_prediction(bare_agent):
+    # One rule; a GA after its credit (periodic, theta_ga 0) without crossover makes two
+    # children that differ from it by a tiny condition mutation: each starts from the
+    # parent's updated offset and slope (and its average payoff), with experience 0.
+    ag = bare_agent(prediction_model="linear", exploration="greedy", ga_trigger="periodic",
+                    theta_ga=0.0, chi=0.0, mu=1.0, m=1e-6, m_action=1e-6)
+    ag.insert([0.0], [1.0], [0.5], prediction=5.0, fitness=0.5, experience=10)
+    ag.act([0.2], explore=False)
+    ag.reward(6.0, done=True)  # lr = beta: a slope of its own, 0.15 / 1.36 * -0.6 * 2
+    pop = ag.population()
+    parent = int(np.argmax(pop["experience"]))
+    assert near(pop["prediction_slope"][parent], [0.15 / 1.36 * -0.6 * 2.0])
+    kids = [i for i in range(len(pop["slot"])) if i != parent]
+    assert kids and all(pop["experience"][i] == 0 for i in kids)
+    for i in kids:
+        for key in ("prediction", "prediction_offset", "prediction_slope"):
+            assert near(pop[key][i], pop[key][parent]), key
