@@ -122,6 +122,8 @@ class Agent {
   void update_set(const std::vector<int>& set, double payoff, const std::vector<double>& x,
                   const std::vector<int>* niche);
   double accuracy(int slot) const;  // XCS accuracy k of a slot (Table 2 reading as set)
+  // NLMS regressors z and gains R / h of a rule at x; returns 1 + z.z.
+  double regressors(int s, const double* x, double* z, double* gain) const;
   void run_ga(std::vector<int>& set);
   void do_action_set_subsumption(std::vector<int>& set);
   int insert_child(const double* g1, const double* g2, const double* a, const double* w, double p,

@@ -26,6 +26,23 @@ void Agent::credit(std::vector<int>& set, double payoff, const std::vector<doubl
   run_ga(set);
 }
 
+double Agent::regressors(int s, const double* x, double* z, double* gain) const {
+  // The NLMS regressors of a rule at x: z_i = (x_i - c_i) / h_i, h_i the half-width of
+  // its interval within the bounds (floored at 1e-6 of the range), gain_i = R_i / h_i;
+  // returns z.z with the constant regressor, 1 + sum z_i^2.
+  double zz = 1.0;
+  for (int i = 0; i < d_; ++i) {
+    const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
+    const double lo = std::max(L, pop_.lo[i * pop_.cap + s]);
+    const double hi = std::min(L + R, pop_.hi[i * pop_.cap + s]);
+    const double h = std::max(0.5 * (hi - lo), 1e-6 * R);
+    gain[i] = R / h;
+    z[i] = centred_input(s, x, i) * gain[i];
+    zz += z[i] * z[i];
+  }
+  return zz;
+}
+
 double Agent::accuracy(int s) const {
   if (pop_.err[s] < p_.epsilon_0) return 1.0;
   if (p_.table2 == Table2::Paper) return p_.beta * std::pow(pop_.err[s] / p_.epsilon_0, -p_.gamma);
@@ -50,18 +67,9 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
     } else if (lin) {
       // Normalised LMS on z = (1, (x - c) / h), h the half-width of the interval, with the
       // slopes kept per input range: v (x - c) / R = theta z, so dv = dtheta R / h.
-      double zz = 1.0;
       double* z = genes2_.data();          // scratch, n_inputs values
       double* gain = child_cond1_.data();  // scratch, n_inputs values: R / h
-      for (int i = 0; i < d_; ++i) {
-        const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
-        const double lo = std::max(L, pop_.lo[i * pop_.cap + s]);
-        const double hi = std::min(L + R, pop_.hi[i * pop_.cap + s]);
-        const double h = std::max(0.5 * (hi - lo), 1e-6 * R);
-        gain[i] = R / h;
-        z[i] = centred_input(s, x.data(), i) * gain[i];
-        zz += z[i] * z[i];
-      }
+      const double zz = regressors(s, x.data(), z, gain);
       const double step = lr * (P - rule_prediction(s, x.data())) / zz;
       pop_.Q[s] += step;
       for (int i = 0; i < d_; ++i)
@@ -108,18 +116,7 @@ void Agent::move_actions(const std::vector<int>& set, double payoff,
     const int s = set[j];
     if (!(payoff > pre_pred_[j])) continue;
     rule_action(s, x.data(), out);
-    double zz = 1.0;
-    if (linear) {
-      for (int i = 0; i < d_; ++i) {
-        const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
-        const double lo = std::max(L, pop_.lo[i * pop_.cap + s]);
-        const double hi = std::min(L + R, pop_.hi[i * pop_.cap + s]);
-        const double h = std::max(0.5 * (hi - lo), 1e-6 * R);
-        z[i] = centred_input(s, x.data(), i) * R / h;
-        gain[i] = R / h;
-        zz += z[i] * z[i];
-      }
-    }
+    const double zz = linear ? regressors(s, x.data(), z, gain) : 1.0;
     pop_.index_remove(s);
     for (int k = 0; k < na_; ++k) {
       const double step = p_.beta_action * (applied[k] - out[k]) / zz;
