@@ -116,13 +116,13 @@ def _reduction(options, seeds):
 
 
 def test_the_formulation_learns_at_the_papers_budget():
-    # Measured on these 5 seeds: 0.531 0.488 0.552 0.576 0.251 (mean 0.480); roulette
-    # 0.365 0.317 0.535 0.540 0.305 (mean 0.412); the locked torso 0. The bounds: every
-    # seed above 0.20, the mean above 0.44, greedy above roulette by 0.04.
+    # Measured on these 5 seeds: 0.568 0.491 0.509 0.574 0.546 (mean 0.538); roulette
+    # 0.556 0.256 0.488 0.297 0.468 (mean 0.413); the locked torso 0. The bounds: every
+    # seed above 0.44, the mean above 0.50, greedy above roulette by 0.08.
     reds = _reduction({}, range(5))
-    assert reds.min() > 0.20 and reds.mean() > 0.44, reds
+    assert reds.min() > 0.44 and reds.mean() > 0.50, reds
     roulette = _reduction({"params": {"exploration": "roulette"}}, range(5))
-    assert reds.mean() > roulette.mean() + 0.04, (reds, roulette)
+    assert reds.mean() > roulette.mean() + 0.08, (reds, roulette)
 
 
 def test_bad_options_name_the_problem():

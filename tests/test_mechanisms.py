@@ -115,7 +115,7 @@ def test_defaults_and_table1_differ_only_where_documented():
     d, t = xcsrr.Params().to_dict(), xcsrr.Params.table1().to_dict()
     changed = {k for k in d if d[k] != t[k]}
     assert changed == {"ga_trigger", "deletion", "r0", "cover_spread", "action_update",
-                       "action_noise", "action_weight", "prediction_model"}
+                       "action_noise", "action_weight", "prediction_model", "selection"}
     assert t["ga_trigger"] == "periodic" and t["exploration"] == "roulette"
     assert t["action_update"] == "none" and t["action_noise"] == 0.0
     for k in ("N", "beta", "alpha", "nu", "epsilon_0", "gamma", "theta_ga", "chi", "mu",

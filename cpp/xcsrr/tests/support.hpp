@@ -16,7 +16,7 @@ inline Eigen::MatrixX2d unit_bounds(int rows) {
 }
 
 // The paper's mechanics with nothing random in the update: no GA (theta_ga huge), no
-// noise, no action update, no don't-cares, constant predictions.
+// noise, no action update, no don't-cares, constant predictions, roulette parents.
 inline Params quiet_params() {
   Params p;
   p.N = 100;
@@ -27,6 +27,7 @@ inline Params quiet_params() {
   p.theta_mna = 1;
   p.gamma = 0.0;
   p.prediction_model = PredictionModel::Constant;  // the hand-computed updates of XCS
+  p.selection = Selection::Roulette;
   return p;
 }
 

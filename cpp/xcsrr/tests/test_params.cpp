@@ -19,6 +19,7 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.cover_spread == CoverSpread::Volume);
   CHECK(p.action_update == ActionUpdate::Cacla);
   CHECK(p.prediction_model == PredictionModel::Linear);
+  CHECK(p.selection == Selection::Tournament);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
