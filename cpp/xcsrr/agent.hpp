@@ -79,6 +79,7 @@ class Agent {
   double action(int slot, int k) const { return pop_.act[slot * na_ + k]; }
   // Slope of action k along input i (ActionModel::Linear; 0 otherwise).
   double slope(int slot, int k, int i) const { return pop_.W[(slot * na_ + k) * d_ + i]; }
+  // The linear prediction q + v (x - c) (PredictionModel::Linear and Xcsf).
   double prediction_offset(int slot) const { return pop_.Q[slot]; }
   double prediction_slope(int slot, int i) const { return pop_.V[slot * d_ + i]; }
   double prediction(int slot) const { return pop_.pred[slot]; }
@@ -149,7 +150,7 @@ class Agent {
     return (x[i] - 0.5 * (lo + hi)) / R;
   }
   double scaled_action_distance(int a, int b) const;
-  // The rule's payoff prediction at x (p, or p + v (x - c) with linear predictions).
+  // The rule's payoff prediction at x: p (constant), or q + v (x - c) (linear, xcsf).
   double rule_prediction(int s, const double* x) const {
     if (p_.prediction_model == PredictionModel::Constant) return pop_.pred[s];
     double p = pop_.Q[s];

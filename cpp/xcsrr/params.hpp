@@ -124,7 +124,7 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
     "covering insertions per step at most")                                                        \
   C(Deletion, deletion, Deletion::Xcs, "xcs paper",                                                \
     "deletion vote: standard XCS or the paper's")                                                  \
-  C(Selection, selection, Selection::Tournament, "roulette tournament",                              \
+  C(Selection, selection, Selection::Tournament, "roulette tournament",                            \
     "GA parent selection")                                                                         \
   C(GaTrigger, ga_trigger, GaTrigger::Timestamp, "timestamp periodic",                             \
     "GA trigger: XCS time stamps or every theta_ga steps")                                         \
