@@ -242,7 +242,8 @@ class XCSRR:
                experience: float = 0.0, numerosity: int = 1, set_size: float = 1.0) -> None:
         """Add a classifier by hand (seeding, tests). ``gene1, gene2`` are the condition
         genes in the agent's encoding (lower/upper, or center/spread); unset parameters take
-        the initial values p_I, epsilon_I, F_I. Deletes to stay within N."""
+        the initial values p_I, epsilon_I, F_I; the linear prediction starts flat at the
+        prediction (offset = prediction, slopes 0). Deletes to stay within N."""
         g1 = _vector(gene1, self.n_inputs, "gene1")
         g2 = _vector(gene2, self.n_inputs, "gene2")
         a = _vector(action, self.n_actions, "action")
