@@ -14,13 +14,13 @@ def near(a, b, tol=1e-12):
 def bare_agent():
     """A 1-D agent that never covers (theta_mna = 1) and never runs the GA, with the
     paper's selection, action and prediction mechanics (roulette, no action noise, no action
-    update, numerosity-weighted Eq. 2, constant predictions, roulette parents) unless a test
-    asks for others."""
+    update, numerosity-weighted Eq. 2, constant predictions, roulette parents, Table 1's
+    epsilon_0 in payoff units) unless a test asks for others."""
     def make(**kw):
         opts = dict(gamma=0.0, theta_mna=1, theta_ga=1e9, N=50, seed=3,
                     exploration="roulette", action_noise=0.0, action_update="none",
                     action_weight="numerosity", prediction_model="constant",
-                    selection="roulette")
+                    selection="roulette", epsilon_units="payoff", epsilon_0=0.2)
         opts.update(kw)
         return xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.0]], **opts)
     return make

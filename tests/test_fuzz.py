@@ -47,7 +47,7 @@ def agents():
 
 
 class Fields:
-    """Offsets of the fields of a saved agent (format version 5; cpp/xcsrr/serialize.cpp)."""
+    """Offsets of the fields of a saved agent (format version 6; cpp/xcsrr/serialize.cpp)."""
 
     def __init__(self, data):
         p = 20
@@ -66,6 +66,8 @@ class Fields:
         p += 16 * (self.d + self.na)
         self.counters = p  # seed, t, last_ga
         p += 24
+        self.payoff = p  # u8 whether a payoff was credited, f64 lowest, f64 highest
+        p += 17
         self.rng = p
         p += 64
         (self.cap,) = struct.unpack_from("<I", data, p)
@@ -196,10 +198,15 @@ def forge(base, f):
         del b[int(rng.integers(20, len(b))):]
     elif kind == 11:  # extension
         b += rng.integers(0, 256, int(rng.integers(1, 40)), dtype=np.uint8).tobytes()
-    elif kind == 12:  # bounds, counters, pending flags
-        choice = int(rng.integers(0, 3))
+    elif kind == 12:  # bounds, counters, pending flags, the payoff range
+        choice = int(rng.integers(0, 4))
         if choice == 0:
             put_f64(f.bounds + 8 * int(rng.integers(0, 2 * (f.d + f.na))), f64())
+        elif choice == 3:  # the payoff range: its flag or a bound
+            if rng.random() < 0.3:
+                b[f.payoff] = int(rng.choice([0, 1, 2, 255]))
+            else:
+                put_f64(f.payoff + 1 + 8 * int(rng.integers(0, 2)), f64())
         elif choice == 1:
             struct.pack_into("<Q", b, f.counters + 8 * int(rng.integers(0, 3)),
                              int(rng.integers(0, 2**63)) if rng.random() < 0.5 else 2**64 - 1)

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 """Bad input is refused with a clear exception, and forged saved files with a valid
 checksum load to a ValueError in bounded time and memory."""
+import math
 import struct
 import subprocess
 import sys
@@ -91,7 +92,7 @@ def test_center_spread_dont_care_rules_match_clipped_inputs_at_both_bounds():
 # ---- forged files ----------------------------------------------------------------------
 
 class Saved:
-    """Offsets of the fields of a saved agent (format version 3), to forge files."""
+    """Offsets of the fields of a saved agent (format version 6), to forge files."""
 
     def __init__(self, data: bytes):
         self.data = bytearray(data)
@@ -103,7 +104,9 @@ class Saved:
             p += 4 + k + 8
         self.d, self.na = struct.unpack_from("<II", data, p)
         p += 8 + 16 * (self.d + self.na)
-        p += 24
+        p += 24  # seed, time, last GA
+        self.payoff = p  # u8 whether a payoff was credited, f64 lowest, f64 highest
+        p += 17
         self.rng = p
         p += 64
         (self.cap,) = struct.unpack_from("<I", data, p)
@@ -149,8 +152,17 @@ def test_forged_files_with_valid_checksums_are_refused():
     struct.pack_into("<i", huge.data, huge.num + 4 * huge.alive_slots()[0], 2**31 - 1)
     cap = Saved(data)  # a capacity that does not match N
     struct.pack_into("<I", cap.data, cap.cap_at, 10**9)
+    flag = Saved(data)  # the payoff-range flag neither 0 nor 1
+    flag.data[flag.payoff] = 2
+    assert struct.unpack_from("<Bdd", base.data, base.payoff)[0] == 1
+    order = Saved(data)  # the lowest payoff above the highest
+    struct.pack_into("<dd", order.data, order.payoff + 1, 5.0, 1.0)
+    nan = Saved(data)  # a NaN bound
+    struct.pack_into("<d", nan.data, nan.payoff + 1, math.nan)
     for forged, match in ((dup, "free-slot list"), (zero, "zero random state"),
-                          (huge, "numerosity outside"), (cap, "capacity")):
+                          (huge, "numerosity outside"), (cap, "capacity"),
+                          (flag, "payoff-range flag"), (order, "payoff range"),
+                          (nan, "payoff range")):
         with pytest.raises(ValueError, match=match):
             xcsrr.XCSRR.from_bytes(forged.seal())
 

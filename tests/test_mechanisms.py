@@ -115,10 +115,14 @@ def test_defaults_and_table1_differ_only_where_documented():
     d, t = xcsrr.Params().to_dict(), xcsrr.Params.table1().to_dict()
     changed = {k for k in d if d[k] != t[k]}
     assert changed == {"ga_trigger", "deletion", "r0", "cover_spread", "action_update",
-                       "action_noise", "action_weight", "prediction_model", "selection"}
+                       "action_noise", "action_weight", "prediction_model", "selection",
+                       "epsilon_0", "epsilon_units"}
+    # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
+    assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
+    assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])
     assert t["ga_trigger"] == "periodic" and t["exploration"] == "roulette"
     assert t["action_update"] == "none" and t["action_noise"] == 0.0
-    for k in ("N", "beta", "alpha", "nu", "epsilon_0", "gamma", "theta_ga", "chi", "mu",
+    for k in ("N", "beta", "alpha", "nu", "gamma", "theta_ga", "chi", "mu",
               "theta_del", "p_hash", "p_init", "epsilon_init", "f_init", "theta_mna"):
         assert d[k] == t[k], k
 
@@ -243,3 +247,37 @@ def test_ga_children_inherit_the_linear_prediction(bare_agent):
     for i in kids:
         for key in ("prediction", "prediction_offset", "prediction_slope"):
             assert near(pop[key][i], pop[key][parent]), key
+
+
+@pytest.mark.parametrize("units,expect", [("range", 0.02 * 1.0), ("payoff", 0.02)])
+def test_epsilon_threshold_follows_the_payoff_range(units, expect):
+    # Rewards 0 / 1 (the multiplexer's): with epsilon_units="range" the threshold is
+    # epsilon_0 of the range seen, in payoff units 0.02 of 1; a later payoff of 10 widens
+    # it to 0.2 (payoff units: epsilon_0 whatever the payoffs). It survives a save.
+    ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=2, N=50, epsilon_units=units, epsilon_0=0.02)
+    assert ag.stats()["epsilon_threshold"] == 0.02
+    for r in (1.0, 0.0, 1.0):
+        ag.act([0.4])
+        ag.reward(r, done=True)
+    assert ag.stats()["epsilon_threshold"] == pytest.approx(expect)
+    ag.act([0.4])
+    ag.reward(10.0, done=True)
+    wide = 0.2 if units == "range" else 0.02
+    assert ag.stats()["epsilon_threshold"] == pytest.approx(wide)
+    back = xcsrr.XCSRR.from_bytes(ag.to_bytes())
+    assert back.stats()["epsilon_threshold"] == pytest.approx(wide)
+
+
+def test_epsilon_in_range_units_makes_a_0_1_problem_stricter():
+    # The same 0/1 rewards, the same seed: in range units (0.02 of 1) a rule erring
+    # 10% of the time is inaccurate, in payoff units (0.2) accurate; fitness differs.
+    def run(units, e0):
+        ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=5, N=200, epsilon_units=units, epsilon_0=e0)
+        rng = np.random.default_rng(0)
+        for _ in range(300):
+            x = rng.uniform(size=1)
+            a = ag.act(x)
+            ag.reward(float((a[0] > 0.5) == (x[0] > 0.5) and rng.uniform() > 0.1), done=True)
+        return ag.population()["fitness"]
+    assert not np.array_equal(run("range", 0.02), run("payoff", 0.2))
+    assert np.array_equal(run("range", 0.2), run("payoff", 0.2))

@@ -12,9 +12,14 @@ TABLE1 = dict(N=7000, beta=0.15, alpha=0.1, nu=5.0, epsilon_0=0.2, gamma=0.71, t
 
 
 def test_defaults_are_table1():
+    # Table 1's values; epsilon_0 in units of the payoff range (0.02 of a 0-10 range is
+    # Table 1's 0.2 in payoff units).
     p = xcsrr.Params()
     for k, v in TABLE1.items():
-        assert getattr(p, k) == v, k
+        assert getattr(p, k) == (0.02 if k == "epsilon_0" else v), k
+    assert p.epsilon_units == "range"
+    t = xcsrr.Params.table1()
+    assert t.epsilon_0 == 0.2 and t.epsilon_units == "payoff"
     assert p.linkage == "median" and p.condition == "lower_upper"
     assert p.mna_mode == "numerosity" and p.deletion == "xcs"
     assert not p.ga_subsumption and not p.set_subsumption
@@ -30,6 +35,7 @@ def test_every_param_documented():
     ("epsilon_0", 0.0), ("gamma", 1.2), ("chi", -0.1), ("mu", 1.1), ("p_hash", 2.0),
     ("f_init", 1.5), ("theta_mna", 0), ("r0", 0.0), ("cluster_threshold", -0.1),
     ("beta", math.nan), ("p_init", math.inf), ("tau", 0.0), ("max_cover", 0),
+    ("epsilon_0", 1.5),  # a fraction of the payoff range with the default epsilon_units
 ])
 def test_out_of_range_raises_and_leaves_unchanged(name, value):
     p = xcsrr.Params()

@@ -102,6 +102,9 @@ void bind_agent(nb::module_& m) {
       .def_prop_ro("seed", [](const BoundAgent& a) { return a.seed(); })
       .def_prop_ro("macro_size",
                    [](const BoundAgent& a) { return locked(a, [&] { return a.macro_size(); }); })
+      .def_prop_ro(
+          "epsilon_threshold",
+          [](const BoundAgent& a) { return locked(a, [&] { return a.epsilon_threshold(); }); })
       .def_prop_ro("micro_size",
                    [](const BoundAgent& a) { return locked(a, [&] { return a.micro_size(); }); })
       .def_prop_ro("input_bounds",

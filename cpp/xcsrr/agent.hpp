@@ -88,6 +88,10 @@ class Agent {
   double experience(int slot) const { return pop_.exp[slot]; }
   double time_stamp(int slot) const { return pop_.ts[slot]; }
   double set_size(int slot) const { return pop_.as[slot]; }
+  double accuracy(int slot) const;  // XCS accuracy k of a slot (Table 2 reading as set)
+  // The error threshold in payoff units: epsilon_0, or (epsilon_units = range) epsilon_0
+  // times the range of the payoffs credited so far, once it is positive.
+  double epsilon_threshold() const;
   int numerosity(int slot) const { return pop_.num[slot]; }
 
   // Insert a classifier explicitly (tests, seeding). Returns its slot. Checks nothing but
@@ -122,7 +126,6 @@ class Agent {
   // niche: the set relative accuracy is shared over (nullptr: the credited set itself).
   void update_set(const std::vector<int>& set, double payoff, const std::vector<double>& x,
                   const std::vector<int>* niche);
-  double accuracy(int slot) const;  // XCS accuracy k of a slot (Table 2 reading as set)
   // NLMS regressors z and gains R / h of a rule at x; returns 1 + z.z.
   double regressors(int s, const double* x, double* z, double* gain) const;
   void run_ga(std::vector<int>& set);
@@ -194,6 +197,9 @@ class Agent {
   // The match sets of prev_ / cur_ (FitnessNiche::MatchSet), with slot generations.
   std::vector<int> prev_M_, cur_M_;
   std::vector<std::uint32_t> prev_M_gen_, cur_M_gen_;
+  // The range of the payoffs credited so far (epsilon_units = range), and whether any was.
+  double payoff_lo_ = 0.0, payoff_hi_ = 0.0;
+  bool payoff_seen_ = false;
   double prev_reward_ = 0.0;
   bool has_prev_ = false;
   bool prev_rewarded_ = false;

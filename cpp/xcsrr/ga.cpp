@@ -187,7 +187,7 @@ int Agent::insert_child(const double* g1, const double* g2, const double* a, con
 }
 
 bool Agent::could_subsume(int s) const {
-  return pop_.exp[s] > p_.theta_sub && pop_.err[s] < p_.epsilon_0;
+  return pop_.exp[s] > p_.theta_sub && pop_.err[s] < epsilon_threshold();
 }
 
 double Agent::scaled_action_distance(int a, int b) const {

@@ -147,6 +147,8 @@ void Params::validate() const {
   in_open_closed("alpha", alpha, 0.0, 1.0);
   positive("nu", nu);
   positive("epsilon_0", epsilon_0);
+  if (epsilon_units == EpsilonUnits::Range && !(epsilon_0 <= 1.0))
+    bad("epsilon_0", "with epsilon_units = range is a fraction of the payoff range, in (0, 1]");
   in_closed("gamma", gamma, 0.0, 1.0);
   if (credit_window < 1 || credit_window > kMaxCreditWindow)
     bad("credit_window", "must be in [1, " + std::to_string(kMaxCreditWindow) + "], got " +

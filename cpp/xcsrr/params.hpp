@@ -38,6 +38,10 @@ enum class PredictionModel { Constant = 0, Linear = 1, Xcsf = 2 };
 // (per-input spread r0^(1/d), so a covering rule matches ~r0 of the input space).
 enum class CoverSpread { PerInput = 0, Volume = 1 };
 enum class Threshold { Fixed = 0, Adaptive = 1 };
+// The units of epsilon_0: payoff units (Table 1), or a fraction of the range of the
+// payoffs credited so far (XCS's "1% of the maximum payoff", invariant to the reward's
+// scale; until two different payoffs have been credited, payoff units).
+enum class EpsilonUnits { Payoff = 0, Range = 1 };
 // Weights of the applied mean action of a cluster (Eq. 2): numerosity (the paper, for
 // macro-classifiers) or fitness (accurate rules dominate the applied action).
 enum class ActionWeight { Numerosity = 0, Fitness = 1 };
@@ -61,8 +65,12 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
     "accuracy fall-off (Table 1: alpha)")                                                          \
   X(double, nu, 5.0,                                                                               \
     "accuracy exponent (Table 1: nu)")                                                             \
-  X(double, epsilon_0, 0.2,                                                                        \
-    "error below which a classifier is accurate (Table 1: epsilon_0)")                             \
+  X(double, epsilon_0, 0.02,                                                                       \
+    "error below which a classifier is accurate (Table 1: epsilon_0 = 0.2 in payoff units), in "   \
+    "epsilon_units")                                                                               \
+  C(EpsilonUnits, epsilon_units, EpsilonUnits::Range, "payoff range",                              \
+    "units of epsilon_0: payoff units (Table 1) or a fraction of the range of the payoffs "        \
+    "credited so far (payoff units until two different payoffs were credited)")                    \
   X(double, gamma, 0.71,                                                                           \
     "discount factor of multi-step payoff (Table 1: gamma)")                                       \
   X(int, credit_window, 1,                                                                        \

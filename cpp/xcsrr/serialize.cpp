@@ -14,7 +14,7 @@ namespace xcsrr {
 namespace {
 
 constexpr char kMagic[8] = {'X', 'C', 'S', 'R', 'R', 'A', 'G', '\0'};
-constexpr std::uint32_t kVersion = 5;
+constexpr std::uint32_t kVersion = 6;
 
 std::uint32_t crc32(const unsigned char* data, std::size_t n) {
   static const auto table = [] {
@@ -131,6 +131,9 @@ std::string Agent::serialize() const {
   w.u64(seed_);
   w.u64(t_);
   w.u64(last_ga_);
+  w.u8(payoff_seen_ ? 1 : 0);
+  w.f64(payoff_lo_);
+  w.f64(payoff_hi_);
   for (auto v : rng_.state()) w.u64(v);
   for (auto v : test_rng_.state()) w.u64(v);
   w.u32(pop_.cap);
@@ -239,6 +242,15 @@ Agent Agent::deserialize(const std::string& bytes) {
   a.seed_ = r.u64();
   a.t_ = r.u64();
   a.last_ga_ = r.u64();
+  const std::uint8_t seen = r.u8();
+  a.payoff_lo_ = r.f64();
+  a.payoff_hi_ = r.f64();
+  if (seen > 1) damaged("payoff-range flag is not 0 or 1");
+  a.payoff_seen_ = seen == 1;
+  if (!(std::isfinite(a.payoff_lo_) && std::isfinite(a.payoff_hi_) && a.payoff_lo_ <= a.payoff_hi_))
+    damaged("payoff range is not finite and ordered");
+  if (!a.payoff_seen_ && (a.payoff_lo_ != 0.0 || a.payoff_hi_ != 0.0))
+    damaged("payoff range without a credited payoff");
   std::array<std::uint64_t, 4> st;
   for (auto& v : st) v = r.u64();
   auto nonzero = [](const std::array<std::uint64_t, 4>& v) {

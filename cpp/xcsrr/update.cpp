@@ -12,6 +12,9 @@ void Agent::credit(std::vector<int>& set, double payoff, const std::vector<doubl
                    const std::vector<double>& x, std::vector<int>& niche,
                    const std::vector<std::uint32_t>& niche_gen) {
   if (set.empty()) return;
+  if (!payoff_seen_ || payoff < payoff_lo_) payoff_lo_ = payoff;
+  if (!payoff_seen_ || payoff > payoff_hi_) payoff_hi_ = payoff;
+  payoff_seen_ = true;
   const bool by_match = p_.fitness_niche == FitnessNiche::MatchSet;
   if (by_match) pop_.filter_valid(niche, niche_gen);
   // Discrete actions (XCSR) stay on their levels: no action update.
@@ -43,10 +46,17 @@ double Agent::regressors(int s, const double* x, double* z, double* gain) const 
   return zz;
 }
 
+double Agent::epsilon_threshold() const {
+  const double range = payoff_hi_ - payoff_lo_;
+  if (p_.epsilon_units == EpsilonUnits::Range && range > 0.0) return p_.epsilon_0 * range;
+  return p_.epsilon_0;
+}
+
 double Agent::accuracy(int s) const {
-  if (pop_.err[s] < p_.epsilon_0) return 1.0;
-  if (p_.table2 == Table2::Paper) return p_.beta * std::pow(pop_.err[s] / p_.epsilon_0, -p_.gamma);
-  return p_.alpha * std::pow(pop_.err[s] / p_.epsilon_0, -p_.nu);
+  const double e0 = epsilon_threshold();
+  if (pop_.err[s] < e0) return 1.0;
+  if (p_.table2 == Table2::Paper) return p_.beta * std::pow(pop_.err[s] / e0, -p_.gamma);
+  return p_.alpha * std::pow(pop_.err[s] / e0, -p_.nu);
 }
 
 void Agent::update_set(const std::vector<int>& set, double P, const std::vector<double>& x,

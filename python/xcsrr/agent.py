@@ -277,12 +277,15 @@ class XCSRR:
         return dict(self._core.last_stats())
 
     def stats(self) -> Dict[str, Any]:
-        """Last step (|[M]|, clusters, |[A]|, covering) and population summaries."""
+        """Last step (|[M]|, clusters, |[A]|, covering), population summaries and the error
+        threshold in payoff units (``epsilon_threshold``: epsilon_0, or with
+        ``epsilon_units="range"`` epsilon_0 times the range of the payoffs credited so far)."""
         s = dict(self._core.last_stats())
         pop = self.population()
         n = pop["numerosity"].astype(float)
         s.update(time=self.time, macro_size=int(self._core.macro_size),
-                 micro_size=int(self._core.micro_size))
+                 micro_size=int(self._core.micro_size),
+                 epsilon_threshold=float(self._core.epsilon_threshold))
         if n.sum() > 0:
             w = n / n.sum()
             width = (pop["upper"] - pop["lower"]) / np.diff(self.input_bounds, axis=1).T

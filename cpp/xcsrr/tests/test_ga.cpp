@@ -125,6 +125,42 @@ TEST_CASE("GA subsumption needs an accurate, experienced, more general parent") 
   CHECK(children(30.0, 3.0) > 10);  // inaccurate: children stay
 }
 
+TEST_CASE("GA subsumption reads the error threshold in the units of epsilon_units") {
+  // Payoffs 0 and 40 credited first (to a rule elsewhere): in range units epsilon_0 = 0.1
+  // is an error threshold of 4, so a parent erring ~2.5 is accurate and absorbs its
+  // children; in payoff units (0.1) it is not.
+  auto absorbed = [](EpsilonUnits units) {
+    int total = 0;
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      Params p = ga_params();
+      p.chi = 0.0;
+      p.mu = 1.0;
+      p.m_action = 0.0;
+      p.ga_subsumption = true;
+      p.epsilon_units = units;
+      p.epsilon_0 = 0.1;
+      Agent a(p, unit_bounds(3), unit_bounds(1), seed);
+      // Z over [0, 0.1] x [0, 1]^2, s over [0.2, 1] x [0, 1]^2 (so half its children
+      // are more specific than it).
+      const double zlo[3] = {0.0, 0.0, 0.0}, zhi[3] = {0.1, 1.0, 1.0};
+      const double slo[3] = {0.2, 0.0, 0.0}, shi[3] = {1.0, 1.0, 1.0}, act[1] = {0.5};
+      a.insert(zlo, zhi, act, 0.0, 0.0, 0.5, 30.0, 0.0, 1.0, 1);
+      const int s = a.insert(slo, shi, act, 10.0, 3.0, 0.5, 30.0, 0.0, 1.0, 1);
+      const double elsewhere[3] = {0.05, 0.5, 0.5};
+      for (double r : {0.0, 40.0}) {
+        a.act(elsewhere, false, true);
+        a.reward(r, true);
+      }
+      CHECK(a.epsilon_threshold() == doctest::Approx(units == EpsilonUnits::Range ? 4.0 : 0.1));
+      step(a, 10.0, 3);
+      total += a.numerosity(s) - 1;
+    }
+    return total;
+  };
+  CHECK(absorbed(EpsilonUnits::Range) >= 5);  // 10 measured
+  CHECK(absorbed(EpsilonUnits::Payoff) == 0);
+}
+
 TEST_CASE("action-set subsumption absorbs only strictly more specific rules") {
   Params p = quiet_params();
   p.set_subsumption = true;

@@ -20,11 +20,13 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.action_update == ActionUpdate::Cacla);
   CHECK(p.prediction_model == PredictionModel::Linear);
   CHECK(p.selection == Selection::Tournament);
+  CHECK(p.epsilon_units == EpsilonUnits::Range);
+  CHECK(p.epsilon_0 == 0.02);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 46);
+  REQUIRE(s.size() == 47);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "prediction_model");
   for (const auto& spec : s) {

@@ -50,6 +50,41 @@ TEST_CASE("accuracy is shared by numerosity within the action set") {
   CHECK(a.set_size(A) == doctest::Approx(1.0 + 0.15 * (4.0 - 1.0)));
 }
 
+TEST_CASE("epsilon_units = range: epsilon_0 times the range of the payoffs credited so far") {
+  Params p = quiet_params();
+  p.epsilon_units = EpsilonUnits::Range;
+  p.epsilon_0 = 0.02;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  // Two experienced rules (rate beta) in one cluster.
+  const int A = put(a, 0.0, 1.0, {0.50}, 1.0, 0.0, 0.3, 10.0, 1.0, 1);
+  put(a, 0.0, 1.0, {0.52}, 1.0, 0.0, 0.3, 10.0, 1.0, 1);
+  CHECK(a.epsilon_threshold() == 0.02);  // no payoff yet: payoff units
+  step(a, 1.0);                          // one payoff: range 0, still payoff units
+  CHECK(a.epsilon_threshold() == 0.02);
+  step(a, 0.0);  // range 1: threshold 0.02 of it
+  CHECK(a.epsilon_threshold() == doctest::Approx(0.02));
+  step(a, 10.0);  // range 10: threshold 0.2
+  CHECK(a.epsilon_threshold() == doctest::Approx(0.2));
+  step(a, -10.0);  // range 20: threshold 0.4
+  CHECK(a.epsilon_threshold() == doctest::Approx(0.4));
+  // Accuracy reads it.
+  const double eA = a.error(A);
+  REQUIRE(eA > 0.4);
+  CHECK(a.accuracy(A) == doctest::Approx(0.1 * std::pow(eA / 0.4, -5.0)));
+  const int E = put(a, 0.0, 1.0, {0.9}, 0.0, 0.3);  // not credited: the range stays 20
+  CHECK(a.accuracy(E) == 1.0);
+  // Payoff units: the same error against 0.02 whatever the payoffs.
+  p.epsilon_units = EpsilonUnits::Payoff;
+  Agent b(p, unit_bounds(1), unit_bounds(1), 1);
+  put(b, 0.0, 1.0, {0.50}, 0.0, 0.0, 0.3, 10.0, 1.0, 1);
+  step(b, 0.0);
+  step(b, -10.0);
+  step(b, 10.0);
+  const int F = put(b, 0.0, 1.0, {0.9}, 0.0, 0.3);
+  CHECK(b.epsilon_threshold() == 0.02);
+  CHECK(b.accuracy(F) == doctest::Approx(0.1 * std::pow(0.3 / 0.02, -5.0)));
+}
+
 TEST_CASE("Table 2 as printed: signed error, accuracy beta (e / e0)^-gamma, no numerosity") {
   Params p = quiet_params();
   p.table2 = Table2::Paper;

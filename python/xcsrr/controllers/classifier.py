@@ -26,9 +26,11 @@ DEFAULTS = {"gamma": 0.0, "episode": 5, "params": None, "action_levels": 7,
 # studies/torso_formulation.py): the input is the disturbance estimated from the sensor,
 # the action box the cancelling range of the disturbance range, each decision credited
 # with the mean reward of the `window` decisions from it (the lag delays what a decision
-# does), a 160-step lag, the best cluster exploited while learning (with action noise).
+# does), a 160-step lag, the best cluster exploited while learning (with action noise),
+# and Table 1's error threshold in payoff units (0.2; the learner's default, 0.02 of the
+# payoff range, is 0.15 here and measured lower on the same validation runs).
 FORMULATION = {"input": "disturbance", "box": "cancel", "window": 4, "smooth": 160.0}
-FORMULATION_PARAMS = {"exploration": "greedy"}
+FORMULATION_PARAMS = {"exploration": "greedy", "epsilon_units": "payoff", "epsilon_0": 0.2}
 BOX_MARGIN = 0.1  # of the normalised command, either side of the cancelling range
 
 
