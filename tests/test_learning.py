@@ -43,8 +43,9 @@ def test_corridor_reaches_the_goal_near_the_optimum():
 
 
 def test_mux6_learns_the_real_multiplexer():
-    # 30k explore/exploit trial pairs at N 2000: measured 0.962 on 2000 held-out inputs
-    # and 0.957 online with seed 1 (0.9355 and 0.929 with constant predictions and
-    # roulette parents); the majority class scores 0.51.
+    # 30k explore/exploit trial pairs at N 2000: measured 0.9655 on 2000 held-out inputs
+    # and 0.950 online with seed 1 (0.962 and 0.957 with epsilon_0 = 0.2 in payoff units;
+    # 0.9355 and 0.929 with constant predictions and roulette parents); the majority
+    # class scores 0.51.
     r = suite.run_mux6(1, xcsrr.Params(), quick=True)
     assert r["score"] > 0.945 and r["online"] > 0.94, r
