@@ -47,7 +47,7 @@ def agents():
 
 
 class Fields:
-    """Offsets of the fields of a saved agent (format version 6; cpp/xcsrr/serialize.cpp)."""
+    """Offsets of the fields of a saved agent (format version 7; cpp/xcsrr/serialize.cpp)."""
 
     def __init__(self, data):
         p = 20
@@ -101,6 +101,8 @@ class Fields:
         p += 8 * self.cap * self.na * self.d
         self.pred_slopes = p  # then the offsets of the linear predictions
         p += 8 * self.cap * (self.d + 1)
+        self.best = p  # the best-action shares
+        p += 8 * self.cap
         for _ in range(2):
             self.sets.append(p)
             p += 4 + 8 * struct.unpack_from("<I", data, p)[0]
@@ -174,10 +176,10 @@ def forge(base, f):
         else:
             put_f64(at, f64())
     elif kind == 7:  # classifier parameters and genes, actions, slopes, pending values
-        region = int(rng.integers(0, 5))
+        region = int(rng.integers(0, 6))
         lo, n = [(f.cls, 6 * f.cap), (f.genes, f.cap * (2 * f.d + f.na)),
                  (f.slopes, f.cap * f.na * f.d), (f.pending, 2 * (f.na + f.d)),
-                 (f.pred_slopes, f.cap * (f.d + 1))][region]
+                 (f.pred_slopes, f.cap * (f.d + 1)), (f.best, f.cap)][region]
         for _ in range(int(rng.integers(1, 4))):
             put_f64(lo + 8 * int(rng.integers(0, n)), f64())
     elif kind == 8:  # entries of the slot lists (slot and generation)

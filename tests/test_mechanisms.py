@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import xcsrr
 from conftest import near
+from xcsrr import problems
 
 
 def test_cacla_moves_only_rules_the_payoff_beat(bare_agent):
@@ -116,7 +117,7 @@ def test_defaults_and_table1_differ_only_where_documented():
     changed = {k for k in d if d[k] != t[k]}
     assert changed == {"ga_trigger", "deletion", "r0", "cover_spread", "action_update",
                        "action_noise", "action_weight", "prediction_model", "selection",
-                       "epsilon_0", "epsilon_units"}
+                       "epsilon_0", "epsilon_units", "best_action_deletion"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
     assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])
@@ -281,3 +282,33 @@ def test_epsilon_in_range_units_makes_a_0_1_problem_stricter():
         return ag.population()["fitness"]
     assert not np.array_equal(run("range", 0.02), run("payoff", 0.2))
     assert np.array_equal(run("range", 0.2), run("payoff", 0.2))
+
+
+def test_best_action_map_shrinks_the_match_sets_and_survives_a_save():
+    # The 3-in/3-out bench map at N 600, 6000 steps (seed 1): with the best-action
+    # deletion the match sets are smaller (measured 64.7 against 82.5 matched rules over
+    # 200 test inputs; mean share 0.24) and the shares fall below 1; off, every share
+    # stays 1.
+    def run(k):
+        ag = xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 3, seed=1, N=600, best_action_deletion=k)
+        rng = np.random.default_rng(0)
+        for _ in range(6000):
+            x = rng.uniform(size=3)
+            a = ag.act(x)
+            ag.reward(10.0 * max(0.0, 1.0 - np.linalg.norm(a - problems.bench(x)) / 3 ** 0.5),
+                      done=True)
+        test = np.random.default_rng(1).uniform(size=(200, 3))
+        m = 0
+        for x in test:
+            ag.act(x, explore=False, learn=False)
+            m += ag.stats()["match_size"]
+        return ag, m / 200
+    on, m_on = run(10.0)
+    off, m_off = run(0.0)
+    assert np.all(off.population()["best_action"] == 1.0)
+    best = on.population()["best_action"]
+    assert best.min() >= 0.0 and best.max() <= 1.0 and best.mean() < 0.9
+    assert m_on < 0.9 * m_off, (m_on, m_off)
+    back = xcsrr.XCSRR.from_bytes(on.to_bytes())
+    assert np.array_equal(back.population()["best_action"], best)
+    assert back.to_bytes() == on.to_bytes()

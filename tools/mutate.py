@@ -40,6 +40,12 @@ MUTATIONS = [
      "if (!payoff_seen_) payoff_lo_ = payoff;"),
     ("ga: subsumption's accuracy in payoff units", "cpp/xcsrr/ga.cpp",
      "pop_.err[s] < epsilon_threshold();", "pop_.err[s] < p_.epsilon_0;"),
+    ("deletion: no best-action factor in the vote", "cpp/xcsrr/deletion.cpp",
+     "if (p_.best_action_deletion > 0.0) v *= 1.0 + p_.best_action_deletion * (1.0 - "
+     "pop_.best[q]);", ""),
+    ("agent: best-action shares ignore the margin", "cpp/xcsrr/agent.cpp",
+     "b += p_.best_action_rate * ((pa_[labels_[j]] >= floor ? 1.0 : 0.0) - b);",
+     "b += p_.best_action_rate * ((pa_[labels_[j]] >= mx ? 1.0 : 0.0) - b);"),
     ("update: no fitness sharing by numerosity", "cpp/xcsrr/update.cpp",
      "return paper ? accuracy(s) : accuracy(s) * pop_.num[s];", "return accuracy(s);"),
     ("update: no MAM rate", "cpp/xcsrr/update.cpp",

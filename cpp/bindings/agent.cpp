@@ -26,14 +26,14 @@ using Mat = In<double, nb::ndim<2>>;
 nb::dict population(const BoundAgent& a) {
   std::size_t n = 0, d = 0, na = 0;
   std::vector<double> lower, upper, g1, g2, action, slope, pslope, poff, pred, err, fit, exp, ts,
-      as;
+      best, as;
   std::vector<std::int64_t> num, slot;
   locked(a, [&] {
     n = a.macro_size(), d = a.n_inputs(), na = a.n_actions();
     for (auto* v : {&lower, &upper, &g1, &g2, &pslope}) v->resize(n * d);
     action.resize(n * na);
     slope.resize(n * na * d);
-    for (auto* v : {&pred, &poff, &err, &fit, &exp, &ts, &as}) v->resize(n);
+    for (auto* v : {&pred, &poff, &err, &fit, &exp, &ts, &as, &best}) v->resize(n);
     num.resize(n);
     slot.resize(n);
     std::size_t r = 0;
@@ -52,6 +52,7 @@ nb::dict population(const BoundAgent& a) {
       }
       pred[r] = a.prediction(s);
       poff[r] = a.prediction_offset(s);
+      best[r] = a.best_action(s);
       err[r] = a.error(s);
       fit[r] = a.fitness(s);
       exp[r] = a.experience(s);
@@ -77,6 +78,7 @@ nb::dict population(const BoundAgent& a) {
   out["experience"] = to_numpy(std::move(exp), {n});
   out["time_stamp"] = to_numpy(std::move(ts), {n});
   out["set_size"] = to_numpy(std::move(as), {n});
+  out["best_action"] = to_numpy(std::move(best), {n});
   out["numerosity"] = to_numpy(std::move(num), {n});
   out["slot"] = to_numpy(std::move(slot), {n});
   return out;

@@ -110,6 +110,7 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
   pop_.index_add(s);
   pop_.pred[s] = prediction;
   pop_.Q[s] = prediction;
+  pop_.best[s] = 1.0;
   pop_.err[s] = error;
   pop_.fit[s] = fitness;
   pop_.exp[s] = experience;
@@ -145,6 +146,7 @@ const double* Agent::act(const double* xin, bool explore, bool learn) {
   }
   cluster();
   build_prediction_array();
+  if (learn && p_.best_action_deletion > 0.0) update_best_action();
   const int c = select_cluster(explore, learn ? rng_ : test_rng_);
   apply_action(c);
   if (explore && p_.action_noise > 0.0 && p_.action_levels < 2) {
@@ -272,6 +274,18 @@ void Agent::reward_truncated(double r, const double* next_x) {
   has_cur_ = false;
   cur_.clear();
   cur_gen_.clear();
+}
+
+void Agent::update_best_action() {
+  // Best-action map: each matched rule's share of steps in which its cluster's prediction
+  // was within best_action_margin error thresholds of the best of [M].
+  double mx = pa_[0];
+  for (int k = 1; k < nclusters_; ++k) mx = std::max(mx, pa_[k]);
+  const double floor = mx - p_.best_action_margin * epsilon_threshold();
+  for (std::size_t j = 0; j < M_.size(); ++j) {
+    double& b = pop_.best[M_[j]];
+    b += p_.best_action_rate * ((pa_[labels_[j]] >= floor ? 1.0 : 0.0) - b);
+  }
 }
 
 void Agent::predict(const double* X, int n, double* out) {

@@ -81,6 +81,7 @@ class Agent {
   double slope(int slot, int k, int i) const { return pop_.W[(slot * na_ + k) * d_ + i]; }
   // The linear prediction q + v (x - c) (PredictionModel::Linear and Xcsf).
   double prediction_offset(int slot) const { return pop_.Q[slot]; }
+  double best_action(int slot) const { return pop_.best[slot]; }
   double prediction_slope(int slot, int i) const { return pop_.V[slot * d_ + i]; }
   double prediction(int slot) const { return pop_.pred[slot]; }
   double error(int slot) const { return pop_.err[slot]; }
@@ -134,6 +135,7 @@ class Agent {
                    double e, double f);
   void delete_until_fits();
   double mean_fitness() const;  // per micro-classifier, over [P]
+  void update_best_action();    // the best-action shares of [M] (best_action_deletion > 0)
   double vote(int slot, double fbar, bool experienced_only) const;
   bool ga_due_for(const std::vector<int>& set) const;
   bool could_subsume(int slot) const;

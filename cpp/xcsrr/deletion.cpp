@@ -28,6 +28,8 @@ double Agent::vote(int q, double fbar, bool experienced_only) const {
   if (pop_.exp[q] > p_.theta_del) {
     const double fm = pop_.fit[q] / n;
     if (fm < p_.delta * fbar) v *= fbar / std::max(fm, 1e-300);
+    // Best-action map: rules seldom in a best cluster of their match sets go first.
+    if (p_.best_action_deletion > 0.0) v *= 1.0 + p_.best_action_deletion * (1.0 - pop_.best[q]);
   }
   return v;
 }

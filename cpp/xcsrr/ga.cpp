@@ -149,6 +149,7 @@ int Agent::insert_child(const double* g1, const double* g2, const double* a, con
   std::copy_n(w, na_ * d_, pop_.W.begin() + static_cast<std::size_t>(s) * na_ * d_);
   std::copy_n(w + na_ * d_, d_, pop_.V.begin() + static_cast<std::size_t>(s) * d_);
   pop_.Q[s] = w[(na_ + 1) * d_];
+  pop_.best[s] = 1.0;
   pop_.index_add(s);
   pop_.pred[s] = p;
   pop_.err[s] = e;

@@ -164,7 +164,16 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
   C(PredictionModel, prediction_model, PredictionModel::Linear, "constant linear xcsf",            \
     "a rule's payoff prediction at x: constant (XCS); linear in the input around its "             \
     "condition's centre for the prediction array and CACLA, with the error of the average "        \
-    "payoff (linear); or linear for the error too (xcsf, XCSF's computed prediction)")
+    "payoff (linear); or linear for the error too (xcsf, XCSF's computed prediction)")            \
+  X(double, best_action_deletion, 4.0,                                                             \
+    "best-action map deletion: an experienced rule's XCS deletion vote times 1 + this x (1 - "     \
+    "b), b its running share of steps its cluster was within best_action_margin of the best "      \
+    "prediction of [M] (0: off, XCS's complete map, Table 1)")                                     \
+  X(double, best_action_margin, 5.0,                                                               \
+    "best-action map: a cluster counts as best when its prediction is within this many error "     \
+    "thresholds of [M]'s best")                                                                    \
+  X(double, best_action_rate, 0.1,                                                                 \
+    "best-action map: learning rate of each matched rule's share b")
 // clang-format on
 
 // Largest credit_window (the pending action sets are kept in a ring of that many).

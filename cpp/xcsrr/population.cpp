@@ -29,6 +29,7 @@ void Population::allocate(int capacity, int n_inputs, int n_actions, Condition c
   W.assign(static_cast<std::size_t>(cap) * na * d, 0.0);
   V.assign(static_cast<std::size_t>(cap) * d, 0.0);
   Q.assign(cap, 0.0);
+  best.assign(cap, 1.0);
   for (auto* v : {&pred, &err, &fit, &exp, &ts, &as}) v->assign(cap, 0.0);
   num.assign(cap, 0);
   alive.assign(cap, 0);

@@ -46,9 +46,10 @@ class Population {
   int cap = 0, d = 0, na = 0;
   Condition condition = Condition::LowerUpper;
   std::vector<double> g1, g2, lo, hi, act;
-  std::vector<double> W;  // action slopes by slot ([(slot * na + k) * d + i])
-  std::vector<double> V;  // prediction slopes by slot ([slot * d + i])
-  std::vector<double> Q;  // offsets of the linear predictions by slot
+  std::vector<double> W;     // action slopes by slot ([(slot * na + k) * d + i])
+  std::vector<double> V;     // prediction slopes by slot ([slot * d + i])
+  std::vector<double> Q;     // offsets of the linear predictions by slot
+  std::vector<double> best;  // best-action map: share of steps in a best cluster of [M]
   std::vector<double> pred, err, fit, exp, ts, as;
   std::vector<int> num;
   std::vector<std::uint8_t> alive;

@@ -14,7 +14,7 @@ namespace xcsrr {
 namespace {
 
 constexpr char kMagic[8] = {'X', 'C', 'S', 'R', 'R', 'A', 'G', '\0'};
-constexpr std::uint32_t kVersion = 6;
+constexpr std::uint32_t kVersion = 7;
 
 std::uint32_t crc32(const unsigned char* data, std::size_t n) {
   static const auto table = [] {
@@ -166,6 +166,7 @@ std::string Agent::serialize() const {
   for (double v : pop_.W) w.f64(v);
   for (double v : pop_.V) w.f64(v);
   for (double v : pop_.Q) w.f64(v);
+  for (double v : pop_.best) w.f64(v);
   write_set(prev_M_, prev_M_gen_);
   write_set(cur_M_, cur_M_gen_);
   w.u32(static_cast<std::uint32_t>(window_len_));
@@ -268,7 +269,7 @@ Agent Agent::deserialize(const std::string& bytes) {
   // are allocated, so a forged size cannot make the loader allocate more than the file.
   const std::size_t slots = cap;
   r.need(slots * (8 * (2 * static_cast<std::size_t>(a.d_) + a.na_ + 6) + 9) +
-         slots * a.na_ * a.d_ * 8);
+         slots * a.na_ * a.d_ * 8 + slots * 8);
   a.allocate();
   for (auto& v : a.pop_.g1) v = r.f64();
   for (auto& v : a.pop_.g2) v = r.f64();
@@ -355,6 +356,10 @@ Agent Agent::deserialize(const std::string& bytes) {
   for (double& x : a.pop_.Q) {
     x = r.f64();
     if (!std::isfinite(x)) damaged("non-finite prediction offset");
+  }
+  for (double& x : a.pop_.best) {
+    x = r.f64();
+    if (!(x >= 0.0 && x <= 1.0)) damaged("best-action share outside [0, 1]");
   }
   read_set(a.prev_M_, a.prev_M_gen_);
   read_set(a.cur_M_, a.cur_M_gen_);

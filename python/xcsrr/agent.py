@@ -217,7 +217,9 @@ class XCSRR:
         payoff), ``prediction_offset`` and ``prediction_slope`` (n, n_inputs) (the linear
         prediction ``offset + slope (x - c)``, inputs scaled to [0, 1], ``c`` the centre;
         unused with ``prediction_model="constant"``), ``error``,
-        ``fitness``, ``experience``, ``time_stamp``, ``set_size``, ``numerosity``, ``slot``.
+        ``fitness``, ``experience``, ``time_stamp``, ``set_size``, ``best_action`` (the share of
+        steps its cluster was a best one of [M]; 1 unless ``best_action_deletion > 0``),
+        ``numerosity``, ``slot``.
 
         ``flat=True``: every column 1-D (``lower_0``, ..., ``action_0``, ...,
         ``slope_0_0``, ... for action k along input i as ``slope_k_i``), ready for

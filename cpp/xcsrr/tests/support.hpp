@@ -30,6 +30,7 @@ inline Params quiet_params() {
   p.selection = Selection::Roulette;
   p.epsilon_units = EpsilonUnits::Payoff;  // Table 1's epsilon_0 = 0.2 in payoff units
   p.epsilon_0 = 0.2;
+  p.best_action_deletion = 0.0;  // XCS's deletion vote
   return p;
 }
 

@@ -22,13 +22,14 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.selection == Selection::Tournament);
   CHECK(p.epsilon_units == EpsilonUnits::Range);
   CHECK(p.epsilon_0 == 0.02);
+  CHECK(p.best_action_deletion == 4.0);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 47);
+  REQUIRE(s.size() == 50);
   CHECK(std::string(s.front().name) == "N");
-  CHECK(std::string(s.back().name) == "prediction_model");
+  CHECK(std::string(s.back().name) == "best_action_rate");
   for (const auto& spec : s) {
     CHECK(spec.doc[0] != '\0');
     CHECK((spec.kind == ParamKind::Choice) == !spec.choices.empty());
