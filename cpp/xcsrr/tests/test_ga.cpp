@@ -17,6 +17,15 @@ Params ga_params() {
   p.theta_ga = 0.0;  // a GA on every credit
   return p;
 }
+// GA subsumption on, children by mutation of every condition gene only.
+Params subsumption_params() {
+  Params p = ga_params();
+  p.chi = 0.0;
+  p.mu = 1.0;
+  p.m_action = 0.0;
+  p.ga_subsumption = true;
+  return p;
+}
 void step(Agent& a, double r, int d = 1) {
   std::vector<double> x(d, 0.3);
   a.act(x.data(), false, true);
@@ -107,11 +116,7 @@ TEST_CASE("GA subsumption needs an accurate, experienced, more general parent") 
   auto children = [](double exp, double err) {
     int total = 0;
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-      Params p = ga_params();
-      p.chi = 0.0;
-      p.mu = 1.0;
-      p.m_action = 0.0;
-      p.ga_subsumption = true;
+      Params p = subsumption_params();
       Agent a(p, unit_bounds(3), unit_bounds(1), seed);
       const int s = put(a, 0.0, 1.0, {0.5}, 10.0, err, 0.5, exp);
       step(a, 10.0, 3);
@@ -132,11 +137,7 @@ TEST_CASE("GA subsumption reads the error threshold in the units of epsilon_unit
   auto absorbed = [](EpsilonUnits units) {
     int total = 0;
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-      Params p = ga_params();
-      p.chi = 0.0;
-      p.mu = 1.0;
-      p.m_action = 0.0;
-      p.ga_subsumption = true;
+      Params p = subsumption_params();
       p.epsilon_units = units;
       p.epsilon_0 = 0.1;
       Agent a(p, unit_bounds(3), unit_bounds(1), seed);
