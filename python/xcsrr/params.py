@@ -72,7 +72,8 @@ TABLE1: Dict[str, Any] = {
 
 
 class Params:
-    """XCSRR parameters. The defaults are Table 1's values, and for the mechanisms the
+    """XCSRR parameters. The defaults are Table 1's values (``epsilon_0`` as 0.02 of the
+    payoff range, Table 1's 0.2 on a 0-10 payoff), and for the mechanisms the
     paper leaves open the settings that did best on the learning suite
     (``studies/learning_suite.py``; every departure is listed in docs/algorithm.md).
     ``Params.table1()`` is the paper's literal configuration.
