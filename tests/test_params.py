@@ -36,6 +36,8 @@ def test_every_param_documented():
     ("f_init", 1.5), ("theta_mna", 0), ("r0", 0.0), ("cluster_threshold", -0.1),
     ("beta", math.nan), ("p_init", math.inf), ("tau", 0.0), ("max_cover", 0),
     ("epsilon_0", 1.5),  # a fraction of the payoff range with the default epsilon_units
+    ("best_action_deletion", -1.0), ("best_action_deletion", math.inf),
+    ("best_action_margin", -0.5), ("best_action_rate", 0.0), ("best_action_rate", 1.5),
 ])
 def test_out_of_range_raises_and_leaves_unchanged(name, value):
     p = xcsrr.Params()
