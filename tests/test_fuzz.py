@@ -47,7 +47,7 @@ def agents():
 
 
 class Fields:
-    """Offsets of the fields of a saved agent (format version 7; cpp/xcsrr/serialize.cpp)."""
+    """Offsets of the fields of a saved agent (format version 8; cpp/xcsrr/serialize.cpp)."""
 
     def __init__(self, data):
         p = 20

@@ -8,7 +8,7 @@
 
 namespace xcsrr {
 
-void Agent::rule_action(int s, const double* x, double* out) const {
+void Agent::rule_action(int s, const double* x, double* out, bool clip) const {
   const double* a = pop_.act.data() + static_cast<std::size_t>(s) * na_;
   if (p_.action_model == ActionModel::Constant) {
     std::copy(a, a + na_, out);
@@ -18,7 +18,7 @@ void Agent::rule_action(int s, const double* x, double* out) const {
   for (int k = 0; k < na_; ++k) {
     double v = a[k];
     for (int i = 0; i < d_; ++i) v += w[k * d_ + i] * centred_input(s, x, i);
-    out[k] = std::min(act_b_(k, 1), std::max(act_b_(k, 0), v));
+    out[k] = clip ? std::min(act_b_(k, 1), std::max(act_b_(k, 0), v)) : v;
   }
 }
 
@@ -27,11 +27,14 @@ void Agent::cluster() {
   Mact_.resize(static_cast<std::size_t>(n) * na_);
   Mraw_.resize(static_cast<std::size_t>(n) * na_);
   Mw_.resize(n);
+  // Clustered: the actions at x, or (linear actions, cluster_by=offset) the offsets.
+  const bool by_offset = p_.cluster_by == ClusterBy::Offset;
   for (int j = 0; j < n; ++j) {
     const int s = M_[j];
     rule_action(s, x_.data(), &Mraw_[j * na_]);
+    const double* a = by_offset ? &pop_.act[s * na_] : &Mraw_[j * na_];
     for (int k = 0; k < na_; ++k)
-      Mact_[j * na_ + k] = (Mraw_[j * na_ + k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
+      Mact_[j * na_ + k] = (a[k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
     Mw_[j] = pop_.num[s];
   }
   double thr = p_.cluster_threshold;

@@ -100,6 +100,10 @@ class Agent {
   int insert(const double* g1, const double* g2, const double* action, double prediction,
              double error, double fitness, double experience, double time_stamp, double set_size,
              int numerosity);
+  // Slope of action k along input i of a slot's linear action (tests, seeding).
+  void set_slope(int slot, int k, int i, double value) {
+    pop_.W[(slot * na_ + k) * d_ + i] = value;
+  }
   void clear();
 
   // Deletion vote of a slot under the current population (standard XCS formula).
@@ -146,7 +150,9 @@ class Agent {
   void move_actions(const std::vector<int>& set, double payoff, const std::vector<double>& applied,
                     const std::vector<double>& x);
   // The action of a slot at input x (constant, or linear around its condition's centre).
-  void rule_action(int slot, const double* x, double* out) const;
+  // The rule's action at x, clipped to the action bounds unless clip is false (the
+  // linear model's raw value, which its least-mean-squares update reads).
+  void rule_action(int slot, const double* x, double* out, bool clip = true) const;
   // Input i of x relative to the centre of a slot's interval, scaled by the input range.
   double centred_input(int slot, const double* x, int i) const {
     const double L = in_b_(i, 0), R = in_b_(i, 1) - L;

@@ -28,6 +28,11 @@ enum class FitnessNiche { ActionSet = 0, MatchSet = 1 };
 // A rule's action: a constant vector (the paper), or linear in the input around the
 // centre of its condition, a + W (x - c), inputs scaled to [0, 1] (computed actions).
 enum class ActionModel { Constant = 0, Linear = 1 };
+// What the clustering of [M] reads of a linear action: the action at the input (a + W (x -
+// c)), or its offset a, the action at the centre of the rule's condition (so that a rule's
+// cluster does not move with x). The applied action (Eq. 2) is the mean of the actions
+// at x either way; constant actions are the same under both.
+enum class ClusterBy { Action = 0, Offset = 1 };
 // A rule's payoff prediction: a constant (XCS); or a linear model of the input around the
 // centre of its condition, q + v (x - c), inputs scaled to [0, 1], trained by normalised
 // least mean squares, for the prediction array and CACLA, while the error (so accuracy
@@ -158,6 +163,9 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
   C(ActionModel, action_model, ActionModel::Constant, "constant linear",                           \
     "a rule's action: constant (the paper) or linear in the input around its condition's "         \
     "centre (computed actions, trained by action_update)")                                         \
+  C(ClusterBy, cluster_by, ClusterBy::Action, "action offset",                                     \
+    "linear actions: the clustering of [M] reads each rule's action at x (action) or at its "      \
+    "condition's centre (offset); the applied action is the mean of the actions at x")             \
   C(CoverSpread, cover_spread, CoverSpread::Volume, "per_input volume",                            \
     "r0 per input, or by volume (per-input spread r0^(1/n_inputs): a covering rule "               \
     "matches about r0 of the input space in any dimension)")                                     \

@@ -14,7 +14,7 @@ namespace xcsrr {
 namespace {
 
 constexpr char kMagic[8] = {'X', 'C', 'S', 'R', 'R', 'A', 'G', '\0'};
-constexpr std::uint32_t kVersion = 7;
+constexpr std::uint32_t kVersion = 8;
 
 std::uint32_t crc32(const unsigned char* data, std::size_t n) {
   static const auto table = [] {

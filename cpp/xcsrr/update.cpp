@@ -125,7 +125,7 @@ void Agent::move_actions(const std::vector<int>& set, double payoff,
   for (std::size_t j = 0; j < set.size(); ++j) {
     const int s = set[j];
     if (!(payoff > pre_pred_[j])) continue;
-    rule_action(s, x.data(), out);
+    rule_action(s, x.data(), out, false);
     const double zz = linear ? regressors(s, x.data(), z, gain) : 1.0;
     pop_.index_remove(s);
     for (int k = 0; k < na_; ++k) {

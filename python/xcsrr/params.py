@@ -64,7 +64,8 @@ TABLE1: Dict[str, Any] = {
     "threshold_mode": "fixed", "linkage": "median", "condition": "lower_upper",
     "ga_subsumption": False, "set_subsumption": False, "action_levels": 0,
     "exploration": "roulette", "action_noise": 0.0, "action_update": "none",
-    "fitness_niche": "action_set", "action_model": "constant", "prediction_model": "constant",
+    "fitness_niche": "action_set", "action_model": "constant", "cluster_by": "action",
+    "prediction_model": "constant",
     "best_action_deletion": 0.0,
     # XCSR's covering (the paper gives no spread): each interval up to 0.5 of its range.
     "r0": 0.5, "cover_spread": "per_input",

@@ -27,6 +27,8 @@ inline Params quiet_params() {
   p.theta_mna = 1;
   p.gamma = 0.0;
   p.prediction_model = PredictionModel::Constant;  // the hand-computed updates of XCS
+  p.action_model = ActionModel::Constant;          // and its constant actions
+  p.cluster_by = ClusterBy::Action;
   p.selection = Selection::Roulette;
   p.epsilon_units = EpsilonUnits::Payoff;  // Table 1's epsilon_0 = 0.2 in payoff units
   p.epsilon_0 = 0.2;

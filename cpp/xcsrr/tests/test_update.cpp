@@ -163,6 +163,46 @@ TEST_CASE("linear actions: NLMS on z = (1, (x - c) / h), slopes per range") {
   CHECK(a.slope(B, 0, 0) == 0.0);
 }
 
+TEST_CASE("linear actions: the update reads the raw action, not the clipped one") {
+  Params p = quiet_params();
+  p.action_update = ActionUpdate::Cacla;
+  p.action_model = ActionModel::Linear;
+  p.cluster_by = ClusterBy::Offset;
+  p.beta_action = 0.5;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  const int A = put(a, 0.0, 1.0, {0.90}, 5.0, 0.0, 0.5);  // centre 0.5, half-width 0.5
+  a.set_slope(A, 0, 0, 1.0);                              // raw 1.4 at x = 1, clipped 1
+  const int B = put(a, 0.9, 1.0, {0.85}, 5.0, 0.0, 0.5);  // offsets 0.05 apart: one set
+  const double x[1] = {1.0};
+  const double u = a.act(x, false, true)[0];
+  CHECK(a.last_stats().clusters == 1);
+  CHECK(u == doctest::Approx(0.5 * (1.0 + 0.85)));  // Eq. 2 on the clipped actions at x
+  a.reward(9.0, true);
+  // A: z = (1 - 0.5) / 0.5 = 1, z.z = 2, step 0.5 (u - 1.4) / 2 (1.0 in place of 1.4
+  // would move it less than half as far).
+  const double sA = 0.5 * (u - 1.4) / 2.0;
+  CHECK(a.action(A, 0) == doctest::Approx(0.9 + sA));
+  CHECK(a.slope(A, 0, 0) == doctest::Approx(1.0 + sA * 1.0 * 2.0));
+}
+
+TEST_CASE("cluster_by: linear actions clustered at x or by their offsets") {
+  for (const bool by_offset : {false, true}) {
+    CAPTURE(by_offset);
+    Params p = quiet_params();
+    p.action_model = ActionModel::Linear;
+    p.cluster_by = by_offset ? ClusterBy::Offset : ClusterBy::Action;
+    Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+    const int A = put(a, 0.0, 1.0, {0.2}, 9.0, 0.0, 0.5);
+    a.set_slope(A, 0, 0, 1.2);  // 0.2 + 1.2 (1.0 - 0.5) = 0.8 at x = 1
+    put(a, 0.0, 1.0, {0.8}, 1.0, 0.0, 0.5);
+    const double x[1] = {1.0};
+    const double u = a.act(x, false, false)[0];
+    // At x both act 0.8: one set at x; offsets 0.2 and 0.8: two, A's predicts more.
+    CHECK(a.last_stats().clusters == (by_offset ? 2 : 1));
+    CHECK(u == doctest::Approx(0.8));  // the applied action is A's action at x either way
+  }
+}
+
 TEST_CASE("n-step credit: each set gets the mean of the window's rewards, done flushes") {
   Params p = quiet_params();
   p.credit_window = 3;
