@@ -160,10 +160,10 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
   C(FitnessNiche, fitness_niche, FitnessNiche::ActionSet, "action_set match_set",                  \
     "the set over which relative accuracy is shared: the credited action set (XCS) or the "        \
     "match set it came from")                                                                      \
-  C(ActionModel, action_model, ActionModel::Constant, "constant linear",                           \
+  C(ActionModel, action_model, ActionModel::Linear, "constant linear",                           \
     "a rule's action: constant (the paper) or linear in the input around its condition's "         \
     "centre (computed actions, trained by action_update)")                                         \
-  C(ClusterBy, cluster_by, ClusterBy::Action, "action offset",                                     \
+  C(ClusterBy, cluster_by, ClusterBy::Offset, "action offset",                                     \
     "linear actions: the clustering of [M] reads each rule's action at x (action) or at its "      \
     "condition's centre (offset); the applied action is the mean of the actions at x")             \
   C(CoverSpread, cover_spread, CoverSpread::Volume, "per_input volume",                            \

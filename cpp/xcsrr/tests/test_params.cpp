@@ -19,6 +19,8 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.cover_spread == CoverSpread::Volume);
   CHECK(p.action_update == ActionUpdate::Cacla);
   CHECK(p.prediction_model == PredictionModel::Linear);
+  CHECK(p.action_model == ActionModel::Linear);
+  CHECK(p.cluster_by == ClusterBy::Offset);
   CHECK(p.selection == Selection::Tournament);
   CHECK(p.epsilon_units == EpsilonUnits::Range);
   CHECK(p.epsilon_0 == 0.02);
