@@ -149,9 +149,9 @@ class Agent {
               const std::vector<std::uint32_t>& niche_gen);
   void move_actions(const std::vector<int>& set, double payoff, const std::vector<double>& applied,
                     const std::vector<double>& x);
-  // The action of a slot at input x (constant, or linear around its condition's centre).
-  // The rule's action at x, clipped to the action bounds unless clip is false (the
-  // linear model's raw value, which its least-mean-squares update reads).
+  // The action of a slot at input x (constant, or linear around its condition's centre),
+  // clipped to the action bounds unless clip is false (the linear model's raw value,
+  // which its least-mean-squares update reads).
   void rule_action(int slot, const double* x, double* out, bool clip = true) const;
   // Input i of x relative to the centre of a slot's interval, scaled by the input range.
   double centred_input(int slot, const double* x, int i) const {

@@ -160,7 +160,7 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
   C(FitnessNiche, fitness_niche, FitnessNiche::ActionSet, "action_set match_set",                  \
     "the set over which relative accuracy is shared: the credited action set (XCS) or the "        \
     "match set it came from")                                                                      \
-  C(ActionModel, action_model, ActionModel::Linear, "constant linear",                           \
+  C(ActionModel, action_model, ActionModel::Linear, "constant linear",                             \
     "a rule's action: constant (the paper) or linear in the input around its condition's "         \
     "centre (computed actions, trained by action_update)")                                         \
   C(ClusterBy, cluster_by, ClusterBy::Offset, "action offset",                                     \
