@@ -33,8 +33,25 @@ def test_estimate_is_the_disturbance_when_the_masses_hold():
             (held if 200 <= k < 600 else moving if k >= 600 else []).append(err.max())
         assert max(held) < 1e-6, motors
         assert 0.05 < max(moving) < 5.0, motors
-    with pytest.raises(ValueError, match="no disturbance estimate"):
-        sim.BallScrew(sim.ballscrew_params(), 0).estimate_disturbance()
+
+
+def test_rig_estimate_is_the_disturbance():
+    # The rig's balance F_x = F_d - m_c x'' with the carriage's mean acceleration over the
+    # step is exact while the frame holds still, the carriage moving or not, with one or
+    # several sub-steps, and at the stroke stops (a full voltage drives it into one).
+    for substeps in (1, 3):
+        p = sim.BallScrew(sim.ballscrew_params(substeps=substeps), 0)
+        p.reset(train_seed(4))
+        rng = np.random.default_rng(0)
+        err, moved, stopped = [], 0.0, False
+        for k in range(2000):
+            x = p.joint_positions[0]
+            u = 1.0 if 1500 <= k < 1700 else float(np.clip(rng.normal(0, 0.2) - 5 * x, -1, 1))
+            p.step(np.array([u]))
+            err.append(abs(p.estimate_disturbance()[0] - p.disturbance[0]))
+            moved = max(moved, abs(p.joint_velocities[0]))
+            stopped |= p.joint_positions[0] > 0.099
+        assert max(err) < 1e-4 and moved > 0.05 and stopped, (substeps, max(err), moved)
 
 
 def test_loop_decides_on_the_mean_estimate_of_the_last_decision():
@@ -62,10 +79,12 @@ def test_loop_decides_on_the_mean_estimate_of_the_last_decision():
                        input="disturbance")
     with pytest.raises(ValueError, match="input must be"):
         loop.run_agent(a, p, 10, input="estimate")
+    # The rig has an estimate too: the loop decides on it there as well.
     rig = sim.BallScrew(sim.ballscrew_params(), 0)
-    with pytest.raises(ValueError, match="no disturbance estimate"):
-        loop.run_agent(xcsrr.XCSRR([[-1.0, 1.0]], [[-1.0, 1.0]], seed=1), rig, 10,
-                       input="disturbance")
+    rig.reset(train_seed(2))
+    tr = loop.run_agent(xcsrr.XCSRR([[-14.0, 14.0]], [[-1.0, 1.0]], seed=1), rig, 60,
+                        decision=30, input="disturbance")
+    assert tr["input"].shape == (60, 1) and np.all(tr["input"][:30, 0] == 0.0)
 
 
 def test_controllers_take_the_formulation_and_table1_the_papers():
@@ -84,11 +103,17 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
     assert controllers.make("xcsrr", torso, 0, gamma=0.71).window == 1
     with pytest.raises(ValueError, match="window"):
         controllers.make("xcsrr", torso, 0, gamma=0.71, window=4)
+    def ballscrew():
+        return sim.BallScrew(sim.ballscrew_params(), 0)
+
     with pytest.raises(ValueError, match="torso"):
-        controllers.make("xcsrr", lambda: sim.BallScrew(sim.ballscrew_params(), 0), 0,
-                         input="disturbance")
-    rig = controllers.make("xcsrr", lambda: sim.BallScrew(sim.ballscrew_params(), 0), 0)
+        controllers.make("xcsrr", ballscrew, 0, box="cancel")
+    rig = controllers.make("xcsrr", ballscrew, 0)
     assert rig.input == "observation" and rig.window == 1
+    # The rig's estimate as input: its cycles swing both ways, [-10, 10] N padded by 20 %.
+    est = controllers.make("xcsrr", ballscrew, 0, input="disturbance")
+    np.testing.assert_allclose(est.agent.input_bounds, [[-14.0, 14.0]])
+    np.testing.assert_allclose(est.agent.action_bounds, [[-1.0, 1.0]])
 
 
 def _reduction(options, seeds):

@@ -50,6 +50,8 @@ MUTATIONS = [
      "const bool by_offset = p_.cluster_by == ClusterBy::Offset;", "const bool by_offset = false;"),
     ("update: the action update reads the clipped linear action", "cpp/xcsrr/update.cpp",
      "rule_action(s, x.data(), out, false);", "rule_action(s, x.data(), out);"),
+    ("sim: the rig's disturbance estimate without the carriage's inertia", "cpp/sim/ballscrew.cpp",
+     "out[0] = force_[0] + p_.carriage_mass * acc_;", "out[0] = force_[0];"),
     ("update: no fitness sharing by numerosity", "cpp/xcsrr/update.cpp",
      "return paper ? accuracy(s) : accuracy(s) * pop_.num[s];", "return accuracy(s);"),
     ("update: no MAM rate", "cpp/xcsrr/update.cpp",

@@ -102,7 +102,7 @@ void BallScrew::build() {
 void BallScrew::reset(std::uint64_t seed) {
   build();
   dist_x_.reset(p_.disturbance, stream_seed(seed, 0));
-  i_ = v_ = axial_ = 0.0;
+  i_ = v_ = axial_ = acc_ = 0.0;
   t_ = 0.0;
   k_ = 0;
   for (int i = 0; i < 3; ++i) dist_[i] = torque_[i] = force_[i] = 0.0;
@@ -124,6 +124,7 @@ double BallScrew::step(const double* action) {
       p_.efficiency * k * p_.torque_constant * p_.emf_constant * k / R * (1.0 - avg) + p_.viscous;
   const double gain = me / (me + h * damping);
   const double* c = dBodyGetPosition(frame_);
+  const double speed0 = dJointGetSliderPositionRate(slider_);
   double f[3] = {0, 0, 0}, tq[3] = {0, 0, 0};
   for (int s = 0; s < p_.substeps; ++s) {
     // Armature current exact over the sub-step at frozen speed; its mean drives the nut.
@@ -163,6 +164,7 @@ double BallScrew::step(const double* action) {
   check_finite(force_, 3, "sensor force");
   check_finite(torque_, 3, "sensor torque");
   dist_[0] = fd, dist_[1] = 0.0, dist_[2] = 0.0;
+  acc_ = (dJointGetSliderPositionRate(slider_) - speed0) / dt_;
   t_ += dt_;
   ++k_;
   reward_ = p_.reward_scale * std::max(0.0, 1.0 - std::fabs(force_[0]) / p_.force_ref);
@@ -173,6 +175,11 @@ void BallScrew::observe(double* out) const {
   const double v[3] = {force_[0], dJointGetSliderPosition(slider_),
                        dJointGetSliderPositionRate(slider_)};
   for (int i = 0; i < 3; ++i) out[i] = clampd(v[i], lo_[i], hi_[i]);
+}
+
+bool BallScrew::estimate_disturbance(double* out) const {
+  out[0] = force_[0] + p_.carriage_mass * acc_;
+  return true;
 }
 
 void BallScrew::joint_positions(double* out) const { out[0] = dJointGetSliderPosition(slider_); }

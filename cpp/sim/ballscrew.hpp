@@ -60,6 +60,9 @@ class BallScrew final : public Plant {
   void joint_positions(double* out) const override;
   void joint_velocities(double* out) const override;
   const int* active_joints() const override { return active_; }
+  // The sensor's balance F_x = F_d - m_c x'' (docs/physics.md) with the carriage's mean
+  // acceleration over the last step: exact while the frame holds still.
+  bool estimate_disturbance(double* out) const override;
   Scene scene() const override;
   std::string name() const override { return "ballscrew"; }
 
@@ -85,6 +88,7 @@ class BallScrew final : public Plant {
   dJointID sensor_ = nullptr, slider_ = nullptr;
   dJointFeedback fb_{}, sfb_{};
   double axial_ = 0.0;  // last slider constraint force on the carriage along X
+  double acc_ = 0.0;    // the carriage's mean acceleration over the last step
 };
 
 }  // namespace xcsrr::sim

@@ -36,8 +36,9 @@ class Plant {
   virtual const int* active_joints() const = 0;
 
   // The disturbance force (N) along each driven axis estimated from the sensor's load
-  // over the last step (unclipped) and the joint positions through the plant's model,
-  // n_act values; false (out untouched) when the plant has no such model.
+  // over the last step (unclipped) and the joint positions (torso) or the carriage's
+  // acceleration over the step (rig) through the plant's model, n_act values; false (out
+  // untouched) when the plant has no such model.
   virtual bool estimate_disturbance(double* out) const {
     (void)out;
     return false;

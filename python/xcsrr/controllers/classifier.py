@@ -11,6 +11,7 @@ import numpy as np
 from .. import loop
 from ..agent import XCSRR
 from ..params import Params
+from ..sim import CYCLES
 from ._base import Controller, cancel_command, check_options
 
 # Credit: single-step by default (validation sweep in docs/controllers.md: single-step
@@ -35,9 +36,12 @@ BOX_MARGIN = 0.1  # of the normalised command, either side of the cancelling ran
 
 
 def disturbance_range(plant: Any) -> tuple:
-    """The range (N) of the torso's disturbance force along an axis."""
+    """The range (N) of a plant's disturbance force along an axis: the torso's steps in
+    [0, max] (or [-max, max] when symmetric); the rig's zero-impulse cycles, which swing
+    both ways, in [-max, max]."""
     d = plant.params.disturbance
-    return (-float(d.max) if d.symmetric else 0.0), float(d.max)
+    m = float(d.max)
+    return (-m if d.symmetric or d.mode == CYCLES else 0.0), m
 
 
 def cancelling_box(plant: Any, lo: float, hi: float) -> np.ndarray:
@@ -54,7 +58,8 @@ def cancelling_box(plant: Any, lo: float, hi: float) -> np.ndarray:
 class ClassifierController(Controller):
     """An ``XCSRR`` agent trained and tested in the C++ loop: on the torso it sees the
     disturbance estimated from the sensor and acts in the cancelling range; on the rig
-    it sees the observation and acts in [-1, 1]^n_act (options ``input``, ``box``)."""
+    it sees the observation (or, with ``input="disturbance"``, the rig's estimate) and
+    acts in [-1, 1]^n_act (options ``input``, ``box``)."""
 
     learns = True
     causal = True
@@ -127,9 +132,9 @@ class ClassifierController(Controller):
             raise ValueError("input must be 'observation' or 'disturbance'")
         if box not in ("full", "cancel"):
             raise ValueError("box must be 'full' or 'cancel'")
-        if not torso and (self.input == "disturbance" or box == "cancel"):
-            raise ValueError("input='disturbance' and box='cancel' need the torso's model")
-        lo, hi = disturbance_range(plant) if torso else (0.0, 0.0)
+        if not torso and box == "cancel":
+            raise ValueError("box='cancel' needs the torso's model")
+        lo, hi = disturbance_range(plant)
         if self.input == "disturbance":
             pad = 0.2 * (hi - lo)
             inputs = np.tile([lo - pad, hi + pad], (plant.n_act, 1))
