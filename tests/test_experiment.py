@@ -209,6 +209,12 @@ def _first_number(r):
     return next(iter(r["test"][0]["ms"]))
 
 
+def _reseal(r):
+    from xcsrr.experiment import files
+    body = {k: v for k, v in r.items() if k != "sha256"}
+    return dict(body, sha256=files.digest(body))
+
+
 CORRUPTIONS = {
     "a list": lambda r: [],
     "null": lambda r: None,
@@ -223,6 +229,8 @@ CORRUPTIONS = {
         + r["test"][1:]),
     "no digest": lambda r: {k: v for k, v in r.items() if k != "sha256"},
     "another spec": lambda r: dict(r, spec=dict(r["spec"], test_steps=r["spec"]["test_steps"] + 1)),
+    # A well-formed, sealed entry of another build: its numbers may differ from this one's.
+    "another build": lambda r: _reseal(dict(r, code="0" * 64)),
 }
 
 

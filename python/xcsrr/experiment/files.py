@@ -1,18 +1,22 @@
 # SPDX-License-Identifier: MIT
 """Files of ``xcsrr reproduce``: results written atomically, the per-task cache.
 
-A cache file is one task's result (``tasks.run_task``) with one more field, ``sha256``:
-the SHA-256 of the result's canonical JSON (sorted keys, no spaces). An entry is used
-only when it parses, has the result's shape (``check_result``), holds the spec asked
-for and matches its digest; any other file is recomputed, with a warning."""
+A cache file is one task's result (``tasks.run_task``) with two more fields: ``code``,
+the identity of the code that computed it (``code_identity``: the package's Python
+sources and its compiled core), and ``sha256``, the SHA-256 of the rest's canonical JSON
+(sorted keys, no spaces). An entry is used only when it parses, has the result's shape
+(``check_result``), holds the spec asked for, matches its digest and was computed by
+this code; any other file is recomputed, with a warning."""
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
 import numbers
 import os
+import pathlib
 import warnings
 from typing import Any, Dict, Sequence
 
@@ -20,6 +24,20 @@ from .._atomic import atomic_write
 from .protocol import task_key
 
 DIGEST = "sha256"
+CODE = "code"
+
+
+@functools.lru_cache(maxsize=None)
+def code_identity() -> str:
+    """SHA-256 (hex) of the code a result depends on: every Python source of the xcsrr
+    package (by relative path and content) and the loaded compiled core's file."""
+    from .. import _core
+    root = pathlib.Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
+    h.update(pathlib.Path(_core.__file__).read_bytes())
+    return h.hexdigest()
 
 
 def write_json(path: str, obj: Any) -> None:
@@ -37,10 +55,11 @@ def digest(result: Dict[str, Any]) -> str:
 
 
 def write_cache_entry(cache_dir: str, result: Dict[str, Any]) -> str:
-    """Write one task's result and its digest to ``cache_dir/<key>.json``; returns the
-    path. ``result`` itself is not changed."""
+    """Write one task's result, the code's identity and the digest to
+    ``cache_dir/<key>.json``; returns the path. ``result`` itself is not changed."""
     path = os.path.join(cache_dir, result["key"] + ".json")
-    write_json(path, dict(result, **{DIGEST: digest(result)}))
+    entry = dict(result, **{CODE: code_identity()})
+    write_json(path, dict(entry, **{DIGEST: digest(entry)}))
     return path
 
 
@@ -87,8 +106,9 @@ def check_result(r: Any, spec: Dict[str, Any]) -> str:
 
 def load_cache(cache_dir: str, specs: Sequence[Dict[str, Any]]) -> Dict[str, Dict[str, Any]]:
     """The cached results of the given specs. Missing files are silently absent; a file
-    that does not parse, has the wrong shape, holds another spec or fails its digest is
-    left out with a RuntimeWarning (its task is recomputed and the file rewritten)."""
+    that does not parse, has the wrong shape, holds another spec, fails its digest or was
+    computed by other code (another build or version of xcsrr) is left out with a
+    RuntimeWarning (its task is recomputed and the file rewritten)."""
     out = {}
     for s in specs:
         k = task_key(s)
@@ -115,6 +135,8 @@ def load_cache(cache_dir: str, specs: Sequence[Dict[str, Any]]) -> Dict[str, Dic
                 why = "it has no digest"
             elif stored != digest(r):
                 why = "its content does not match its digest"
+            elif r.pop(CODE, None) != code_identity():
+                why = "it was computed by other code (another build or version of xcsrr)"
         if why:
             warnings.warn(f"cache entry {path} rejected: {why}; recomputing", RuntimeWarning,
                           stacklevel=2)
