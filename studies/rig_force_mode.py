@@ -20,6 +20,7 @@ import math
 
 import numpy as np
 import xcsrr
+from learning_suite import parse_value
 from xcsrr import sim
 from xcsrr.seeds import STUDY_SEED_BASE, VALID_SEED_BASE, train_seed
 
@@ -34,7 +35,7 @@ class Driver:
         k = plant.ratio
         self.mc = p.carriage_mass
         self.me = p.carriage_mass + plant.reflected_mass
-        self.per_volt = p.efficiency * k * p.torque_constant / p.resistance * p.voltage
+        self.per_volt = sim.ballscrew_stall_force(p)  # N per unit of voltage, at rest
         self.emf = p.efficiency * k * p.torque_constant * p.emf_constant * k / p.resistance
         self.viscous, self.coulomb = p.viscous, p.coulomb
         wn = 2.0 * math.pi * centring_hz
@@ -74,11 +75,7 @@ def main():
     ap.add_argument("--force-box", type=float, default=15.0)
     ap.add_argument("overrides", nargs="*", help="NAME=VALUE Params overrides")
     a = ap.parse_args()
-    over = {}
-    for kv in a.overrides:
-        k, v = kv.split("=", 1)
-        cur = getattr(xcsrr.Params(), k)
-        over[k] = v if isinstance(cur, str) else type(cur)(v)
+    over = {k: parse_value(v) for k, v in (kv.split("=", 1) for kv in a.overrides)}
     driver = Driver(sim.BallScrew(sim.ballscrew_params(), 0), a.centring)
     valid = [VALID_SEED_BASE + j for j in range(VALID_RUNS)]
     locked = np.mean([run(s, TEST_STEPS, driver, "locked") for s in valid])
