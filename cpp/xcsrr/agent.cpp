@@ -90,6 +90,8 @@ void Agent::clear() {
   for (auto* v : {&prev_M_gen_, &cur_M_gen_}) v->clear();
   has_prev_ = has_cur_ = prev_rewarded_ = false;
   window_head_ = window_len_ = 0;
+  payoff_seen_ = false;  // the payoff range is learned with the rules
+  payoff_lo_ = payoff_hi_ = 0.0;
   M_.clear();
   A_.clear();
   nclusters_ = 0;

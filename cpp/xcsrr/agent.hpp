@@ -104,6 +104,8 @@ class Agent {
   void set_slope(int slot, int k, int i, double value) {
     pop_.W[(slot * na_ + k) * d_ + i] = value;
   }
+  // Empties the population and forgets pending credit and the payoff range (the clock and
+  // the random streams go on).
   void clear();
 
   // Deletion vote of a slot under the current population (standard XCS formula).

@@ -73,6 +73,15 @@ TEST_CASE("epsilon_units = range: epsilon_0 times the range of the payoffs credi
   CHECK(a.accuracy(A) == doctest::Approx(0.1 * std::pow(eA / 0.4, -5.0)));
   const int E = put(a, 0.0, 1.0, {0.9}, 0.0, 0.3);  // not credited: the range stays 20
   CHECK(a.accuracy(E) == 1.0);
+  CHECK(a.epsilon_threshold() == doctest::Approx(0.4));
+  // clear() forgets the payoffs with the rules: payoff units again until two differ.
+  a.clear();
+  CHECK(a.epsilon_threshold() == 0.02);
+  put(a, 0.0, 1.0, {0.50}, 1.0, 0.0, 0.3, 10.0, 1.0, 1);
+  step(a, 5.0);
+  CHECK(a.epsilon_threshold() == 0.02);
+  step(a, 6.0);
+  CHECK(a.epsilon_threshold() == doctest::Approx(0.02));
   // Payoff units: the same error against 0.02 whatever the payoffs.
   p.epsilon_units = EpsilonUnits::Payoff;
   Agent b(p, unit_bounds(1), unit_bounds(1), 1);
