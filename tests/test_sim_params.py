@@ -89,7 +89,8 @@ BAD_TORSO = [("dt", 0.0), ("dt", -0.005), ("dt", math.nan), ("dt", math.inf), ("
              ("substeps", 0), ("iterations", -1), ("force_weight", -1.0), ("yaw", math.nan)]
 BAD_BALLSCREW = [("dt", 0.0), ("dt", math.nan), ("dt", 1e-300), ("carriage_mass", 0.0),
                  ("frame_mass", -2.0), ("lead", 0.0), ("efficiency", 1.5),
-                 ("inductance", math.inf), ("coulomb", -1.0), ("substeps", 0)]
+                 ("inductance", math.inf), ("coulomb", -1.0), ("substeps", 0),
+                 ("drive_centring", -0.1), ("drive_breakaway", 0.0), ("drive_guard", math.nan)]
 
 
 @pytest.mark.parametrize("field,value", BAD_TORSO)

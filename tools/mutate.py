@@ -108,11 +108,19 @@ MUTATIONS = [
      "ends = [-0.5 * p.shoulder_height * f / (m * p.gravity * stroke) for f in (lo, hi)]"),
     ("nn: the step does not decay", "python/xcsrr/controllers/nn.py",
      "lr /= 1.0 + self.t_adam / float(o[\"lr_decay\"])", "pass"),
+    ("sim: the force drive ignores the step's implicit gain", "cpp/sim/ballscrew.cpp",
+     "out[0] = clampd((f / implicit_gain() + coulomb", "out[0] = clampd((f + coulomb"),
+    ("sim: the force drive does not break away from rest", "cpp/sim/ballscrew.cpp",
+     "clampd(s + (1.0 - std::fabs(s)) * force[0] / p_.drive_breakaway, -1.0, 1.0);",
+     "clampd(s, -1.0, 1.0);"),
+    ("loop: drive='force' hands the force to the plant as its action", "cpp/loop/loop.cpp",
+     "      plant.force_drive(u.data(), applied.data());\n", "      applied = u;\n"),
 ]
 
 FAST_TESTS = ["tests/test_mechanisms.py", "tests/test_agent.py", "tests/test_cluster.py",
               "tests/test_experiment.py", "tests/test_serialize.py", "tests/test_properties.py",
-              "tests/test_formulation.py", "tests/test_controllers.py"]
+              "tests/test_formulation.py", "tests/test_controllers.py",
+              "tests/test_force_drive.py"]
 
 
 def default_test(build: pathlib.Path) -> str:

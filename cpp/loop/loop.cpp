@@ -43,6 +43,10 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
   std::vector<double> est(na, 0.0), est_sum(na, 0.0);
   if (by_estimate && !plant.estimate_disturbance(est.data()))
     throw std::invalid_argument("the " + plant.name() + " plant has no disturbance estimate");
+  const bool by_force = opt.drive == LoopOptions::Drive::Force;
+  std::vector<double> applied(na, 0.0);
+  if (by_force && !plant.force_drive(applied.data(), applied.data()))
+    throw std::invalid_argument("the " + plant.name() + " plant has no force drive");
   if (agent.n_inputs() != (by_estimate ? na : plant.n_obs()) || agent.n_actions() != na)
     throw std::invalid_argument("agent and plant dimensions differ");
   if (opt.episode < 1) throw std::invalid_argument("episode must be >= 1");
@@ -50,6 +54,7 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
   tr.allocate(plant, steps);
   tr.n_input = agent.n_inputs();
   tr.input.assign(static_cast<std::size_t>(steps) * tr.n_input, 0.0);
+  tr.command.assign(static_cast<std::size_t>(steps) * na, 0.0);
   std::vector<double> decided(tr.n_input, 0.0);
   if (!(opt.smooth >= 1.0) || !std::isfinite(opt.smooth))
     throw std::invalid_argument("smooth must be a finite number >= 1");
@@ -80,7 +85,11 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
       std::fill(est_sum.begin(), est_sum.end(), 0.0);
     }
     for (int j = 0; j < na; ++j) u[j] = g == 1.0 ? a[j] : u[j] + g * (a[j] - u[j]);
-    racc += plant.step(u.data());
+    if (by_force)
+      plant.force_drive(u.data(), applied.data());
+    else
+      applied = u;
+    racc += plant.step(applied.data());
     ++held;
     if (by_estimate) {
       plant.estimate_disturbance(est.data());
@@ -90,7 +99,8 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
       ++decisions;
       agent.reward(racc / held, decisions % opt.episode == 0 || k + 1 == steps);
     }
-    tr.record(k, plant, o.data(), u.data());
+    tr.record(k, plant, o.data(), applied.data());
+    std::copy(u.begin(), u.end(), tr.command.begin() + static_cast<std::size_t>(k) * na);
     std::copy(decided.begin(), decided.end(),
               tr.input.begin() + static_cast<std::size_t>(k) * tr.n_input);
   }

@@ -25,9 +25,10 @@ struct Trace {
   std::vector<double> hip_torque;   // steps x 3
   std::vector<double> disturbance;  // steps x 3
   std::vector<double> q, qd;        // steps x n_joints, after the step
-  // run_agent only: the agent's input of the decision in force (steps x n_input).
+  // run_agent only: the agent's input of the decision in force (steps x n_input), and
+  // the lagged command (steps x n_act; with Drive::Force the joint forces, N).
   int n_input = 0;
-  std::vector<double> input;
+  std::vector<double> input, command;
   void allocate(const Plant& p, int steps);
   void record(int k, const Plant& p, const double* obs, const double* action);
 };
@@ -52,6 +53,11 @@ struct LoopOptions {
   // steps since the last decision. The trace records the observation either way.
   enum class Input { Observation, Disturbance };
   Input input = Input::Observation;
+  // What the lagged command is: the plant's action (Direct), or the force (N) each
+  // driven joint exerts, turned into the plant's action every step by the plant's
+  // force-mode driver (Plant::force_drive).
+  enum class Drive { Direct, Force };
+  Drive drive = Drive::Direct;
 };
 
 // Runs agent and plant together for steps control steps from the plant's current state

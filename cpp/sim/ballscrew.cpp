@@ -13,6 +13,9 @@ namespace xcsrr::sim {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
+// Force-mode driver: damping ratio of the centring, the speed (m/s) above which Coulomb
+// friction is compensated by the speed's sign alone.
+constexpr double kDriveDamping = 0.7, kDriveSpeed = 0.01;
 
 double clampd(double v, double lo, double hi) { return std::min(hi, std::max(lo, v)); }
 
@@ -41,6 +44,9 @@ void check_params(const BallScrewParams& p) {
       {"efficiency", p.efficiency, 1e-3, 1},
       {"coulomb", p.coulomb, 0, 1e6},
       {"viscous", p.viscous, 0, 1e6},
+      {"drive_centring", p.drive_centring, 0, 1e3},
+      {"drive_breakaway", p.drive_breakaway, 1e-6, 1e6},
+      {"drive_guard", p.drive_guard, 0, 10},
       {"reward_scale", p.reward_scale, 1e-6, 1e6},
       {"force_ref", p.force_ref, 1e-6, 1e9},
   };
@@ -64,6 +70,16 @@ BallScrew::~BallScrew() { destroy(); }
 void BallScrew::destroy() { destroy_world(world_, threading_); }
 
 double BallScrew::ratio() const { return kTwoPi / p_.lead; }
+
+double BallScrew::implicit_gain() const {
+  // The sub-step's speed damping c = -dF/dv (back-EMF over the current's mean, viscous).
+  const double h = dt_ / p_.substeps, k = ratio(), R = p_.resistance, L = p_.inductance;
+  const double avg = (L / (R * h)) * (1.0 - std::exp(-h * R / L));
+  const double me = p_.carriage_mass + reflected_mass();
+  const double damping =
+      p_.efficiency * k * p_.torque_constant * p_.emf_constant * k / R * (1.0 - avg) + p_.viscous;
+  return me / (me + h * damping);
+}
 double BallScrew::reflected_mass() const { return p_.rotor_inertia * ratio() * ratio(); }
 double BallScrew::no_load_speed() const { return p_.voltage / p_.emf_constant / ratio(); }
 
@@ -119,10 +135,7 @@ double BallScrew::step(const double* action) {
   const double h = dt_ / p_.substeps, k = ratio(), mr = reflected_mass();
   const double R = p_.resistance, L = p_.inductance;
   const double e = std::exp(-h * R / L), avg = (L / (R * h)) * (1.0 - e);
-  const double me = p_.carriage_mass + mr;
-  const double damping =
-      p_.efficiency * k * p_.torque_constant * p_.emf_constant * k / R * (1.0 - avg) + p_.viscous;
-  const double gain = me / (me + h * damping);
+  const double gain = implicit_gain();
   const double* c = dBodyGetPosition(frame_);
   const double speed0 = dJointGetSliderPositionRate(slider_);
   double f[3] = {0, 0, 0}, tq[3] = {0, 0, 0};
@@ -179,6 +192,38 @@ void BallScrew::observe(double* out) const {
 
 bool BallScrew::estimate_disturbance(double* out) const {
   out[0] = force_[0] + p_.carriage_mass * acc_;
+  return true;
+}
+
+bool BallScrew::force_drive(const double* force, double* out) const {
+  check_finite(force, 1, "force");
+  const double x = dJointGetSliderPosition(slider_), v = dJointGetSliderPositionRate(slider_);
+  const double k = ratio(), me = p_.carriage_mass + reflected_mass();
+  const double stall = p_.efficiency * k * p_.torque_constant * p_.voltage / p_.resistance;
+  const double emf = p_.efficiency * k * p_.torque_constant * p_.emf_constant * k / p_.resistance;
+  const double wn = kTwoPi * p_.drive_centring;
+  // The net force wanted on the carriage: the command, the centring spring and damper,
+  // and in the guard zone a spring of half the stall force over the zone's depth and a
+  // critically damped damper while moving outward.
+  double f = force[0] - me * wn * wn * x - 2.0 * kDriveDamping * me * wn * v;
+  const double over = std::fabs(x) - (p_.stroke - p_.drive_guard);
+  if (p_.drive_guard > 0.0 && over > 0.0) {
+    const double kg = 0.5 * stall / p_.drive_guard;
+    f -= std::copysign(kg * over, x);
+    if (v * x > 0.0) f -= 2.0 * std::sqrt(kg * me) * v;
+  }
+  // The voltage is held over the step while the back-EMF rises with the speed: the step's
+  // net force is the implicit gain times the drive's less friction (the step's own
+  // discretisation), so the wanted net force is divided by it. Coulomb friction is
+  // compensated by the speed's sign above kDriveSpeed; below it blended with the
+  // command's (in proportion below drive_breakaway), continuous in both.
+  const double s = v / kDriveSpeed;
+  const double coulomb =
+      std::fabs(s) >= 1.0
+          ? std::copysign(p_.coulomb, v)
+          : p_.coulomb *
+                clampd(s + (1.0 - std::fabs(s)) * force[0] / p_.drive_breakaway, -1.0, 1.0);
+  out[0] = clampd((f / implicit_gain() + coulomb + (emf + p_.viscous) * v) / stall, -1.0, 1.0);
   return true;
 }
 

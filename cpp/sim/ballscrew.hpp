@@ -29,6 +29,10 @@ struct BallScrewParams {
   double viscous = 5.0;  // N s / m
   // Disturbance force along X on the frame at the carriage height.
   DisturbanceParams disturbance{DisturbanceParams::Cycles, 10.0, 0.5, 0.0, false, 1.5, 3.0, 1.0};
+  // Force-mode driver (BallScrew::force_drive): a centring spring and damper of this
+  // natural frequency (Hz, damping ratio 0.7), the command at rest below which friction
+  // is compensated in proportion (N), and the guard zone before each stroke stop (m).
+  double drive_centring = 0.4, drive_breakaway = 0.5, drive_guard = 0.02;
   // Reward: scale * max(0, 1 - |F_x| / force_ref).
   double reward_scale = 10.0, force_ref = 10.0;
 };
@@ -63,6 +67,13 @@ class BallScrew final : public Plant {
   // The sensor's balance F_x = F_d - m_c x'' (docs/physics.md) with the carriage's mean
   // acceleration over the last step: exact while the frame holds still.
   bool estimate_disturbance(double* out) const override;
+  // The voltage (normalised) that makes the nut push the carriage with `force` (N): the
+  // motor's back-EMF and the viscous friction compensated, Coulomb friction compensated
+  // by the sign of the speed (at rest, of the command: in proportion below
+  // drive_breakaway), plus a centring spring and damper and, inside the guard zone, a
+  // spring and (moving outward) a damper toward the centre, clipped to [-1, 1]
+  // (docs/physics.md).
+  bool force_drive(const double* force, double* out) const override;
   Scene scene() const override;
   std::string name() const override { return "ballscrew"; }
 
@@ -73,6 +84,9 @@ class BallScrew final : public Plant {
   double ratio() const;
   double reflected_mass() const;
   double no_load_speed() const;
+  // m / (m + h c): the step's linearly implicit factor of the speed damping c (back-EMF
+  // and viscous) over a sub-step h (docs/physics.md).
+  double implicit_gain() const;
 
  private:
   void build();

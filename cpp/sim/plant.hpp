@@ -44,6 +44,14 @@ class Plant {
     return false;
   }
 
+  // The force-mode command path: the action (n_act values) that makes each driven joint
+  // exert `force` (N) on its load at the plant's current state, through the plant's
+  // model of its drive; false (out untouched) when the plant has none.
+  virtual bool force_drive(const double* force, double* out) const {
+    (void)force, (void)out;
+    return false;
+  }
+
   // Drawable primitives of the current state (metres, world frame).
   virtual Scene scene() const = 0;
   virtual std::string name() const = 0;

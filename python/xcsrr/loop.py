@@ -27,7 +27,7 @@ def _core_agent(agent: Any) -> Any:
 def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
               explore: bool = True, episode: int = 1, smooth: float = 1.0,
               u0: Any = None, decision: int = 1,
-              input: str = "observation") -> Dict[str, np.ndarray]:
+              input: str = "observation", drive: str = "direct") -> Dict[str, np.ndarray]:
     """Run an agent (``XCSRR`` or its core) and a plant together for ``steps`` control
     steps in C++ with the GIL released, from the plant's current state. ``episode``:
     reward(r, done) has done on every episode-th step (1: single-step credit).
@@ -36,15 +36,19 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
     ``decision`` steps and is rewarded with the mean reward over them (``episode`` then
     counts decisions). ``input``: what the agent sees, ``"observation"`` (the plant's,
     n_obs values) or ``"disturbance"`` (the plant's ``estimate_disturbance()``, n_act
-    values, averaged over the steps since the last decision; torso only). Returns
-    per-step arrays obs (the observation), action (as applied), reward, hip_force,
-    hip_torque, disturbance, q, qd, and input (the agent's input of the decision in
-    force)."""
+    values, averaged over the steps since the last decision). ``drive``: the lagged
+    command is the plant's action (``"direct"``) or the force (N) of each driven joint,
+    turned into the plant's action every step by ``plant.force_drive`` (``"force"``;
+    the rig's driver, docs/physics.md). Returns per-step arrays obs (the observation),
+    action (as applied), reward, hip_force, hip_torque, disturbance, q, qd, input (the
+    agent's input of the decision in force) and command (the lagged command)."""
     if not isinstance(input, str):
         raise ValueError("input must be 'observation' or 'disturbance'")
+    if not isinstance(drive, str):
+        raise ValueError("drive must be 'direct' or 'force'")
     u = [] if u0 is None else [float(v) for v in np.asarray(u0, dtype=float).ravel()]
     return _core.run_agent(_core_agent(agent), plant, int(steps), bool(learn), bool(explore),
-                           int(episode), float(smooth), u, int(decision), input)
+                           int(episode), float(smooth), u, int(decision), input, drive)
 
 
 def run_actions(plant: Any, actions: Any) -> Dict[str, np.ndarray]:

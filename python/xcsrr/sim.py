@@ -116,6 +116,15 @@ def ballscrew_excursion(amplitude: float, frequency: float,
     return amplitude / (p.carriage_mass * w * w)
 
 
+def ballscrew_cancel_force(force: float, params: Optional[BallScrewParams] = None) -> float:
+    """Nut force (N) whose carriage acceleration cancels a disturbance force (N) on the
+    sensor, F_x = F_d - m_c x'' = 0 with (m_c + m_r) x'' = f: f = (m_c + m_r) F_d / m_c,
+    m_r the rotor's inertia reflected to the nut, J (2 pi / lead)^2."""
+    p = params or BallScrewParams()
+    mr = p.rotor_inertia * (2 * math.pi / p.lead) ** 2
+    return (p.carriage_mass + mr) * force / p.carriage_mass
+
+
 def ballscrew_min_frequency(params: Optional[BallScrewParams] = None) -> float:
     """Lowest cycle frequency (Hz) at which a full-amplitude cycle fits in the half
     stroke: sqrt(max / (m s)) / (2 pi)."""

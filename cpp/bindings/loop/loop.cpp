@@ -30,6 +30,8 @@ nb::dict trace_dict(loop::Trace&& t) {
   d["qd"] = to_numpy(std::move(t.qd), {n, static_cast<std::size_t>(t.n_joints)});
   if (t.n_input > 0)
     d["input"] = to_numpy(std::move(t.input), {n, static_cast<std::size_t>(t.n_input)});
+  if (t.n_input > 0)
+    d["command"] = to_numpy(std::move(t.command), {n, static_cast<std::size_t>(t.n_act)});
   return d;
 }
 
@@ -43,7 +45,8 @@ void bind_loop(nb::module_& m) {
   m.def(
       "run_agent",
       [](BoundAgent& agent, sim::Plant& plant, int steps, bool learn, bool explore, int episode,
-         double smooth, std::vector<double> u0, int decision, const std::string& input) {
+         double smooth, std::vector<double> u0, int decision, const std::string& input,
+         const std::string& drive) {
         check_steps(steps);
         loop::LoopOptions o;
         if (input == "disturbance")
@@ -51,6 +54,10 @@ void bind_loop(nb::module_& m) {
         else if (input != "observation")
           throw nb::value_error(
               ("input must be 'observation' or 'disturbance', got '" + input + "'").c_str());
+        if (drive == "force")
+          o.drive = loop::LoopOptions::Drive::Force;
+        else if (drive != "direct")
+          throw nb::value_error(("drive must be 'direct' or 'force', got '" + drive + "'").c_str());
         o.learn = learn, o.explore = explore, o.episode = episode;
         o.smooth = smooth;
         o.u0 = std::move(u0);
@@ -64,6 +71,7 @@ void bind_loop(nb::module_& m) {
       },
       "agent"_a, "plant"_a, "steps"_a, "learn"_a = true, "explore"_a = true, "episode"_a = 1,
       "smooth"_a = 1.0, "u0"_a = std::vector<double>(), "decision"_a = 1, "input"_a = "observation",
+      "drive"_a = "direct",
       "Run agent and plant together for steps control steps (GIL released); returns the trace.");
   m.def(
       "run_actions",

@@ -21,9 +21,10 @@ namespace {
 using sim::Plant;
 
 // An action array of the plant's shape, else ValueError.
-const double* action_ptr(const Plant& p, const In<double>& a) {
+const double* action_ptr(const Plant& p, const In<double>& a, const char* what = "action") {
   if (a.ndim() != 1 || static_cast<int>(a.shape(0)) != p.n_act())
-    throw nb::value_error(("action must have shape (" + std::to_string(p.n_act()) + ",)").c_str());
+    throw nb::value_error(
+        (std::string(what) + " must have shape (" + std::to_string(p.n_act()) + ",)").c_str());
   return a.data();
 }
 
@@ -130,6 +131,9 @@ void bind_plants(nb::module_& m) {
       .def_rw("efficiency", &sim::BallScrewParams::efficiency)
       .def_rw("coulomb", &sim::BallScrewParams::coulomb)
       .def_rw("viscous", &sim::BallScrewParams::viscous)
+      .def_rw("drive_centring", &sim::BallScrewParams::drive_centring)
+      .def_rw("drive_breakaway", &sim::BallScrewParams::drive_breakaway)
+      .def_rw("drive_guard", &sim::BallScrewParams::drive_guard)
       .def_rw("disturbance", &sim::BallScrewParams::disturbance)
       .def_rw("reward_scale", &sim::BallScrewParams::reward_scale)
       .def_rw("force_ref", &sim::BallScrewParams::force_ref)
@@ -168,6 +172,18 @@ void bind_plants(nb::module_& m) {
           },
           "The disturbance force (N) along each driven axis estimated from the sensor's load "
           "over the last step and the joint positions through the plant's model.")
+      .def(
+          "force_drive",
+          [](const Plant& p, const In<double>& force) {
+            const double* f = action_ptr(p, force, "force");
+            return vector_of(p.n_act(), [&](double* o) {
+              if (!p.force_drive(f, o))
+                throw nb::value_error(("the " + p.name() + " plant has no force drive").c_str());
+            });
+          },
+          "force"_a,
+          "The action (n_act values in [-1, 1]) that makes each driven joint exert force (N) at "
+          "the current state, through the plant's force-mode driver (the rig's: docs/physics.md).")
       .def_prop_ro("n_obs", &Plant::n_obs)
       .def_prop_ro("n_act", &Plant::n_act)
       .def_prop_ro("n_joints", &Plant::n_joints)
@@ -232,7 +248,8 @@ void bind_plants(nb::module_& m) {
       .def_prop_ro("voltage", &sim::BallScrew::voltage)
       .def_prop_ro("ratio", &sim::BallScrew::ratio)
       .def_prop_ro("reflected_mass", &sim::BallScrew::reflected_mass)
-      .def_prop_ro("no_load_speed", &sim::BallScrew::no_load_speed);
+      .def_prop_ro("no_load_speed", &sim::BallScrew::no_load_speed)
+      .def_prop_ro("implicit_gain", &sim::BallScrew::implicit_gain);
 }
 
 }  // namespace xcsrr::bindings

@@ -1,0 +1,135 @@
+# SPDX-License-Identifier: MIT
+"""The rig's force-mode command path: the driver (hand-computed from the motor model,
+and the nut force it makes checked against the carriage's acceleration), the loop's
+``drive="force"``."""
+import math
+
+import numpy as np
+import pytest
+import xcsrr
+from xcsrr import loop, sim
+from xcsrr.seeds import train_seed
+
+
+def quiet(**kw):
+    return sim.BallScrew(sim.ballscrew_params(disturbance=dict(scale=0.0), **kw), 1)
+
+
+def rig():
+    return sim.BallScrew(sim.ballscrew_params(), 0)
+
+
+def constants(b):
+    p = b.params
+    k = b.ratio
+    stall = p.efficiency * k * p.torque_constant * p.voltage / p.resistance
+    emf = p.efficiency * k * p.torque_constant * p.emf_constant * k / p.resistance
+    return p, stall, emf, p.carriage_mass + b.reflected_mass
+
+
+def gain(b):
+    # The step's implicit factor m / (m + h c), c the back-EMF over the current's mean
+    # in a step of the motor's L / R and the viscous friction.
+    p, _, emf, me = constants(b)
+    h = p.dt / p.substeps
+    avg = p.inductance / (p.resistance * h) * (1 - math.exp(-h * p.resistance / p.inductance))
+    return me / (me + h * (emf * (1 - avg) + p.viscous))
+
+
+def test_driver_at_rest_by_hand():
+    b = quiet()
+    p, stall, _, me = constants(b)
+    assert stall == pytest.approx(sim.ballscrew_stall_force(p))
+    # At rest in the centre: the command over the step's implicit factor plus Coulomb
+    # friction by the command's sign, in proportion below the breakaway command.
+    g = gain(b)
+    assert b.implicit_gain == pytest.approx(g, rel=1e-12) and 0.8 < g < 0.9
+    for f, comp in ((3.0, p.coulomb), (-3.0, -p.coulomb), (0.25, 0.5 * p.coulomb), (0.0, 0.0)):
+        want = (f / g + comp) / stall
+        assert b.force_drive(np.array([f]))[0] == pytest.approx(want, abs=1e-12)
+    assert b.force_drive(np.array([1e6]))[0] == 1.0
+    assert b.force_drive(np.array([-1e6]))[0] == -1.0
+
+
+def test_driver_moving_and_in_the_guard_by_hand():
+    b = quiet()
+    p, stall, emf, me = constants(b)
+    assert (p.drive_centring, p.drive_guard) == (0.4, 0.02)
+    wn = 2 * math.pi * p.drive_centring
+    for _ in range(400):  # a steady speed, then into the guard zone near +stroke
+        b.step(np.array([0.3]))
+        x, v = b.joint_positions[0], b.joint_velocities[0]
+        if x > p.stroke - p.drive_guard or x > 0.09:
+            break
+    x, v = b.joint_positions[0], b.joint_velocities[0]
+    assert v > 0.01 and p.stroke - p.drive_guard < x < p.stroke
+    f = 1.0
+    want = f - me * wn * wn * x - 2 * 0.7 * me * wn * v
+    kg = 0.5 * stall / p.drive_guard
+    want -= kg * (x - (p.stroke - p.drive_guard)) + 2 * math.sqrt(kg * me) * v
+    u = (want / gain(b) + p.coulomb + (emf + p.viscous) * v) / stall
+    assert b.force_drive(np.array([f]))[0] == pytest.approx(max(-1.0, min(1.0, u)), abs=1e-12)
+    # Outside the guard the guard terms vanish; moving slowly, Coulomb blends the speed's
+    # sign with the command's.
+    c = quiet(drive_guard=0.0, drive_centring=0.0)
+    c.step(np.array([0.06]))
+    v = c.joint_velocities[0]
+    assert 0 < v < 0.01
+    s = v / 0.01
+    comp = p.coulomb * min(1.0, max(-1.0, s + (1 - s) * (-2.0) / p.drive_breakaway))
+    assert c.force_drive(np.array([-2.0]))[0] == pytest.approx(
+        (-2.0 / gain(c) + comp + (emf + p.viscous) * v) / stall, abs=1e-12)
+
+
+def test_driver_makes_the_commanded_nut_force():
+    # The net nut force on the carriage (drive less friction) is the command: from rest,
+    # without centring or guard, the carriage accelerates at f / (m_c + m_r) (the motor
+    # model's current lag costs a fraction of a per cent).
+    for f in (4.0, -6.0):
+        b = quiet(drive_centring=0.0, drive_guard=0.0)
+        _, _, _, me = constants(b)
+        vs = []
+        for _ in range(20):
+            b.step(b.force_drive(np.array([f])))
+            vs.append(b.joint_velocities[0])
+        acc = (vs[-1] - vs[9]) / (10 * b.params.dt)
+        assert acc == pytest.approx(f / me, rel=0.01), f
+        # The sensor then reads -m_c x'': the cancelling force of a disturbance F_d is
+        # (m_c + m_r) F_d / m_c.
+        mc = b.params.carriage_mass
+        assert sim.ballscrew_cancel_force(1.0, b.params) == pytest.approx(me / mc)
+
+
+def test_driver_bad_input_and_plants_without_one():
+    b = quiet()
+    for bad in (np.array([math.nan]), np.array([math.inf])):
+        with pytest.raises(ValueError, match="force"):
+            b.force_drive(bad)
+    with pytest.raises(ValueError, match="force must have shape"):
+        b.force_drive(np.zeros(2))
+    t = sim.Torso(sim.torso_params(), 0)
+    with pytest.raises(ValueError, match="no force drive"):
+        t.force_drive(np.zeros(1))
+    a = xcsrr.XCSRR([[-1.0, 1.0]] * t.n_obs, [[-1.0, 1.0]], seed=0)
+    with pytest.raises(ValueError, match="no force drive"):
+        loop.run_agent(a, t, 10, drive="force")
+    with pytest.raises(ValueError, match="drive must be"):
+        loop.run_agent(a, t, 10, drive="torque")
+
+
+def test_loop_applies_the_driver_to_the_lagged_command():
+    p = rig()
+    p.reset(train_seed(5))
+    a = xcsrr.XCSRR([[-14.0, 14.0]], [[-13.0, 13.0]], seed=2, gamma=0.0)
+    tr = loop.run_agent(a, p, 400, smooth=3.0, input="disturbance", drive="force")
+    twin = rig()
+    twin.reset(train_seed(5))
+    cmd = np.zeros(1)
+    for k in range(400):
+        assert tr["command"][k, 0] != 0.0 or k == 0
+        u = twin.force_drive(tr["command"][k])
+        assert tr["action"][k, 0] == pytest.approx(u[0], abs=1e-12)
+        twin.step(u)
+        cmd = tr["command"][k]
+    assert twin.hip_force[0] == pytest.approx(p.hip_force[0], abs=1e-9)
+    assert np.all(np.abs(tr["command"]) <= 13.0) and cmd.shape == (1,)
