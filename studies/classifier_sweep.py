@@ -6,10 +6,12 @@ training nor test seeds). Prints one line per configuration: mean reduction agai
 tipping moment (torso) or of the total force (rig), per-seed values, options.
 
 Usage: python studies/classifier_sweep.py [--seeds K] [--controller xcsrr] [--rig ballscrew]
-       CONFIG_JSON ...
+       [--plant PLANT_JSON] CONFIG_JSON ...
+(--plant: fields of the plant's parameters, e.g. '{"drive_centring": 0.3}' on the rig)
 e.g.   python studies/classifier_sweep.py '{}' '{"decision": 10}' '{"params": {"theta_ga": 60}}'
 """
 import argparse
+import functools
 import json
 from concurrent.futures import ProcessPoolExecutor
 
@@ -20,12 +22,12 @@ from xcsrr.seeds import STUDY_SEED_BASE, VALID_SEED_BASE, train_seed
 STEPS, CHUNK, TEST_STEPS, VALID_RUNS = 33000, 750, 2000, 2
 
 
-def _torso():
-    return sim.Torso(sim.torso_params(), 0)
+def _torso(**kw):
+    return sim.Torso(sim.torso_params(**kw), 0)
 
 
-def _rig():
-    return sim.BallScrew(sim.ballscrew_params(), 0)
+def _rig(**kw):
+    return sim.BallScrew(sim.ballscrew_params(**kw), 0)
 
 
 PLANTS = {"torso": (_torso, "hip_torque", 2), "ballscrew": (_rig, "hip_force", 0)}
@@ -36,8 +38,9 @@ def _rms(x):
 
 
 def run(task):
-    name, opts, seed, rig = task
-    factory, key, col = PLANTS[rig]
+    name, opts, seed, rig, plant_kw = task
+    make, key, col = PLANTS[rig]
+    factory = functools.partial(make, **plant_kw)
     c = controllers.make(name, factory, seed, **opts)
     plant = factory()
     plant.reset(train_seed(STUDY_SEED_BASE + seed))
@@ -62,8 +65,10 @@ def main():
     ap.add_argument("--controller", default="xcsrr")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--rig", choices=sorted(PLANTS), default="torso")
+    ap.add_argument("--plant", default="{}", help="plant parameter fields as a JSON object")
     args = ap.parse_args()
-    tasks = [(args.controller, json.loads(c), s, args.rig) for c in args.configs
+    plant_kw = json.loads(args.plant)
+    tasks = [(args.controller, json.loads(c), s, args.rig, plant_kw) for c in args.configs
              for s in range(1, args.seeds + 1)]
     res = {}
     with ProcessPoolExecutor(args.jobs) as ex:

@@ -254,8 +254,6 @@ def test_feedforward_estimates_the_disturbance_and_beats_locked(locked_rms):
     target = a[1:] - (1 - 1 / 120.0) * a[:-1]
     changes = np.flatnonzero(np.abs(np.diff(target)) > 1e-12) + 2
     assert np.all(changes % 30 == 0)
-    with pytest.raises(ValueError):
-        controllers.make("feedforward", lambda: sim.BallScrew(sim.ballscrew_params()), 0)
 
 
 def test_nn_shares_the_classifier_command_path():

@@ -448,8 +448,8 @@ def test_the_protocol_tests_curves_timescale_and_validation_alike():
     assert len(valid) >= 10
     assert not valid & {seeds.eval_seed(i) for i in seeds.TEST_SEEDS}
     assert min(valid) > seeds.train_seed(10 ** 6) and max(valid) < seeds.TEST_SEED_BASE
-    # The yardstick constant fits on the setting's training sequences; feedforward
-    # needs the torso and is not planned on the rig.
+    # The yardstick constant fits on the setting's training sequences; feedforward runs
+    # on both (on the rig through its force-mode driver).
     assert tasks["headline"]["fixed"]["constant"]["options"]["fit_seeds"] == list(range(10))
-    assert "feedforward" not in tasks["ballscrew"]["fixed"]
+    assert "feedforward" in tasks["ballscrew"]["fixed"]
     assert "constant" in tasks["ballscrew"]["fixed"]

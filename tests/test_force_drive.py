@@ -1,14 +1,15 @@
 # SPDX-License-Identifier: MIT
 """The rig's force-mode command path: the driver (hand-computed from the motor model,
 and the nut force it makes checked against the carriage's acceleration), the loop's
-``drive="force"``."""
+``drive="force"``, the feed-forward through it and the rig formulation of the
+classifier controllers (bounds from measured values, studies/classifier_sweep.py)."""
 import math
 
 import numpy as np
 import pytest
 import xcsrr
-from xcsrr import loop, sim
-from xcsrr.seeds import train_seed
+from xcsrr import controllers, loop, sim
+from xcsrr.seeds import STUDY_SEED_BASE, VALID_SEED_BASE, train_seed
 
 
 def quiet(**kw):
@@ -133,3 +134,84 @@ def test_loop_applies_the_driver_to_the_lagged_command():
         cmd = tr["command"][k]
     assert twin.hip_force[0] == pytest.approx(p.hip_force[0], abs=1e-9)
     assert np.all(np.abs(tr["command"]) <= 13.0) and cmd.shape == (1,)
+
+
+def test_rig_feedforward_through_the_driver():
+    ff = controllers.make("feedforward", rig, 0)
+    assert ff.decision == 1 and ff.smooth in (1.0, 2.0, 4.0, 8.0)
+    b = rig()
+    assert ff.target([5.0])[0] == pytest.approx(sim.ballscrew_cancel_force(5.0, b.params))
+    red = []
+    for j in range(2):
+        p, q = rig(), rig()
+        p.reset(VALID_SEED_BASE + j)
+        q.reset(VALID_SEED_BASE + j)
+        f = ff.test(p, 2000)["hip_force"][:, 0]
+        lk = loop.run_actions(q, np.zeros((2000, 1)))["hip_force"][:, 0]
+        red.append(1 - np.sqrt(np.mean(f ** 2)) / np.sqrt(np.mean(lk ** 2)))
+    # Measured 0.834 over these two sequences (studies/classifier_sweep.py).
+    assert np.mean(red) > 0.78, red
+
+
+def test_rig_formulation_options():
+    c = controllers.make("xcsrr", rig, 0)
+    assert (c.drive, c.input, c.decision, c.smooth) == ("force", "disturbance", 1, 1.0)
+    # Greedy exploitation while learning; the learner's own error threshold.
+    p = c.agent.params
+    assert (p.exploration, p.epsilon_units, p.epsilon_0) == ("greedy", "range", 0.02)
+    box = np.asarray(c.agent.action_bounds)
+    cancel = sim.ballscrew_cancel_force(10.0, rig().params)
+    assert box[0, 1] == pytest.approx(1.2 * cancel) and box[0, 0] == pytest.approx(-1.2 * cancel)
+    t1 = controllers.make("xcsrr_table1", rig, 0)
+    assert (t1.drive, t1.input, t1.decision) == ("direct", "observation", 30)
+    full = controllers.make("xcsrr", rig, 0, box="full")
+    stall = sim.ballscrew_stall_force(rig().params)
+    assert np.asarray(full.agent.action_bounds)[0, 1] == pytest.approx(stall)
+    with pytest.raises(ValueError, match="needs drive='force'"):
+        controllers.make("xcsrr", rig, 0, drive="direct")
+    with pytest.raises(ValueError, match="drive must be"):
+        controllers.make("xcsrr", rig, 0, drive="torque")
+    with pytest.raises(ValueError, match="force-mode driver"):
+        controllers.make("xcsrr", lambda: sim.Torso(sim.torso_params(), 0), 0, drive="force")
+
+
+def test_rig_xcsrr_learns_to_cancel():
+    # At the paper's budget (44 chunks of 750 steps) on two training seeds of the
+    # validation study; measured 0.674 and 0.827 (seeds 1 and 2).
+    for seed, bound in ((1, 0.6), (2, 0.75)):
+        c = controllers.make("xcsrr", rig, seed)
+        p = rig()
+        p.reset(train_seed(STUDY_SEED_BASE + seed))
+        for _ in range(44):
+            c.train(p, 750)
+        red = []
+        for j in range(2):
+            p, q = rig(), rig()
+            p.reset(VALID_SEED_BASE + j)
+            q.reset(VALID_SEED_BASE + j)
+            f = c.test(p, 2000)["hip_force"][:, 0]
+            lk = loop.run_actions(q, np.zeros((2000, 1)))["hip_force"][:, 0]
+            red.append(1 - np.sqrt(np.mean(f ** 2)) / np.sqrt(np.mean(lk ** 2)))
+        assert np.mean(red) > bound, (seed, red)
+
+
+def test_nn_can_take_the_force_drive():
+    # Measured and not kept (validation, 3 seeds: -0.020 against 0.000 with the voltage):
+    # the option runs the network's command, a fraction of the largest cancelling force,
+    # through the driver.
+    c = controllers.make("nn", rig, 0, drive="force", decision=1, smooth=1.0)
+    scale = sim.ballscrew_cancel_force(10.0, rig().params) * 1.2
+    assert c.force_scale == pytest.approx(scale)
+    p = rig()
+    p.reset(train_seed(3))
+    tr = c.train(p, 200)
+    twin = rig()
+    twin.reset(train_seed(3))
+    for k in range(200):
+        twin.step(tr["action"][k])
+    assert twin.hip_force[0] == pytest.approx(p.hip_force[0], abs=1e-9)
+    assert np.abs(tr["action"]).max() > 0
+    with pytest.raises(ValueError, match="force-mode driver"):
+        controllers.make("nn", lambda: sim.Torso(sim.torso_params(), 0), 0, drive="force")
+    with pytest.raises(ValueError, match="drive must be"):
+        controllers.make("nn", rig, 0, drive="volts")

@@ -106,14 +106,17 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
     def ballscrew():
         return sim.BallScrew(sim.ballscrew_params(), 0)
 
-    with pytest.raises(ValueError, match="torso"):
-        controllers.make("xcsrr", ballscrew, 0, box="cancel")
+    # The rig's formulation (tests/test_force_drive.py): its estimate as the input, its
+    # cycles swinging both ways, [-10, 10] N padded by 20 %; forces in the cancelling box.
     rig = controllers.make("xcsrr", ballscrew, 0)
-    assert rig.input == "observation" and rig.window == 1
-    # The rig's estimate as input: its cycles swing both ways, [-10, 10] N padded by 20 %.
-    est = controllers.make("xcsrr", ballscrew, 0, input="disturbance")
-    np.testing.assert_allclose(est.agent.input_bounds, [[-14.0, 14.0]])
-    np.testing.assert_allclose(est.agent.action_bounds, [[-1.0, 1.0]])
+    assert rig.input == "disturbance" and rig.window == 1 and rig.drive == "force"
+    np.testing.assert_allclose(rig.agent.input_bounds, [[-14.0, 14.0]])
+    with pytest.raises(ValueError, match="drive='force'"):
+        controllers.make("xcsrr", ballscrew, 0, drive="direct")
+    obs = controllers.make("xcsrr", ballscrew, 0, input="observation", drive="direct",
+                           box="full")
+    np.testing.assert_allclose(obs.agent.action_bounds, [[-1.0, 1.0]])
+    assert controllers.make("xcsrr_table1", ballscrew, 0).drive == "direct"
 
 
 def _reduction(options, seeds):

@@ -11,7 +11,7 @@ import numpy as np
 from .. import loop
 from ..agent import XCSRR
 from ..params import Params
-from ..sim import CYCLES
+from ..sim import CYCLES, BallScrew, ballscrew_cancel_force, ballscrew_stall_force
 from ._base import Controller, cancel_command, check_options
 
 # Credit: single-step by default (validation sweep in docs/controllers.md: single-step
@@ -20,7 +20,8 @@ from ._base import Controller, cancel_command, check_options
 # One decision per epoch (30 steps), the command through a 60-step first-order lag:
 # faster command changes excite the torso's inertial moment (docs/controllers.md).
 DEFAULTS = {"gamma": 0.0, "episode": 5, "params": None, "action_levels": 7,
-            "smooth": 60.0, "decision": 30, "input": "observation", "box": "full", "window": 1}
+            "smooth": 60.0, "decision": 30, "input": "observation", "box": "full", "window": 1,
+            "drive": "direct"}
 # The torso formulation of the library's classifier controllers (all but xcsrr_table1,
 # which keeps the paper's: the observation, actions in [-1, 1], its own decision's
 # reward, roulette), chosen on validation sequences (docs/controllers.md,
@@ -31,8 +32,21 @@ DEFAULTS = {"gamma": 0.0, "episode": 5, "params": None, "action_levels": 7,
 # and Table 1's error threshold in payoff units (0.2; the learner's default, 0.02 of the
 # payoff range, is 0.15 here and measured lower on the same validation runs).
 FORMULATION = {"input": "disturbance", "box": "cancel", "window": 4, "smooth": 160.0}
+# The rig formulation (all but xcsrr_table1, which keeps the paper's voltage command on
+# the observation), chosen on validation sequences (docs/controllers.md,
+# studies/classifier_sweep.py --rig ballscrew): the rig's disturbance estimate as the
+# input, the nut force as the action through the rig's force-mode driver (Plant.force_drive)
+# in the cancelling range, a decision every step without lag (the driver has none to
+# hide: its force follows the command within a step), and the best cluster exploited
+# while learning; the error threshold stays the learner's default (the torso's 0.2 in
+# payoff units measured the same there).
+RIG_FORMULATION = {"input": "disturbance", "box": "cancel", "drive": "force", "decision": 1,
+                   "smooth": 1.0, "window": 1}
+RIG_FORMULATION_PARAMS = {"exploration": "greedy"}
 FORMULATION_PARAMS = {"exploration": "greedy", "epsilon_units": "payoff", "epsilon_0": 0.2}
-BOX_MARGIN = 0.1  # of the normalised command, either side of the cancelling range
+# Either side of the cancelling range: of the normalised command (torso), of the range of
+# the cancelling forces (rig).
+BOX_MARGIN = 0.1
 
 
 def disturbance_range(plant: Any) -> tuple:
@@ -45,9 +59,15 @@ def disturbance_range(plant: Any) -> tuple:
 
 
 def cancelling_box(plant: Any, lo: float, hi: float) -> np.ndarray:
-    """Per driven axis, the normalised commands whose mass weight cancels a steady
-    disturbance in [lo, hi] (x = -h F / (m g), docs/physics.md), widened by BOX_MARGIN
-    and clipped to [-1, 1]."""
+    """Per driven axis, the commands that cancel a disturbance in [lo, hi]: on the
+    torso the normalised commands whose mass weight cancels it steadily (x = -h F /
+    (m g), docs/physics.md), widened by BOX_MARGIN and clipped to [-1, 1]; on the rig the
+    nut forces (N) whose carriage acceleration cancels it (``sim.ballscrew_cancel_force``),
+    widened by BOX_MARGIN of their range either side."""
+    if isinstance(plant, BallScrew):
+        f = sorted(ballscrew_cancel_force(v, plant.params) for v in (lo, hi))
+        pad = BOX_MARGIN * (f[1] - f[0])
+        return np.array([[f[0] - pad, f[1] + pad]])
     rows = []
     for j in plant.active_joints:
         ends = [cancel_command(plant.params, j, f) for f in (lo, hi)]
@@ -58,8 +78,9 @@ def cancelling_box(plant: Any, lo: float, hi: float) -> np.ndarray:
 class ClassifierController(Controller):
     """An ``XCSRR`` agent trained and tested in the C++ loop: on the torso it sees the
     disturbance estimated from the sensor and acts in the cancelling range; on the rig
-    it sees the observation (or, with ``input="disturbance"``, the rig's estimate) and
-    acts in [-1, 1]^n_act (options ``input``, ``box``)."""
+    it sees the rig's estimate of the disturbance and commands the nut's force through the
+    rig's force-mode driver, every step (options ``input``, ``box``, ``drive``, ...;
+    ``xcsrr_table1`` keeps the paper's observation and voltage on both)."""
 
     learns = True
     causal = True
@@ -70,9 +91,9 @@ class ClassifierController(Controller):
         self.name = name
         allowed = {k: v for k, v in DEFAULTS.items() if k != "action_levels" or name == "xcsr"}
         torso = self.spec.kind == "torso"
-        formulated = torso and name != "xcsrr_table1"
+        formulated = name != "xcsrr_table1"
         if formulated:
-            allowed.update(FORMULATION)
+            allowed.update(FORMULATION if torso else RIG_FORMULATION)
         opt = check_options(name, options, allowed)
         overrides = dict(opt["params"] or {})
         if not isinstance(overrides, dict):
@@ -85,7 +106,7 @@ class ClassifierController(Controller):
             raise ValueError("episode must be a positive integer")
         overrides["gamma"] = gamma
         if formulated:
-            for k, v in FORMULATION_PARAMS.items():
+            for k, v in (FORMULATION_PARAMS if torso else RIG_FORMULATION_PARAMS).items():
                 overrides.setdefault(k, v)
         # Multi-step credit (gamma > 0) replaces the formulation's credit window.
         window = opt["window"] if gamma == 0.0 or "window" in options else 1
@@ -127,13 +148,18 @@ class ClassifierController(Controller):
         except (TypeError, KeyError) as exc:
             raise ValueError(str(exc)) from None
         plant = plant_factory()
-        self.input, box = opt["input"], opt["box"]
+        self.input, box, self.drive = opt["input"], opt["box"], opt["drive"]
         if self.input not in ("observation", "disturbance"):
             raise ValueError("input must be 'observation' or 'disturbance'")
         if box not in ("full", "cancel"):
             raise ValueError("box must be 'full' or 'cancel'")
-        if not torso and box == "cancel":
-            raise ValueError("box='cancel' needs the torso's model")
+        if self.drive not in ("direct", "force"):
+            raise ValueError("drive must be 'direct' or 'force'")
+        if self.drive == "force" and not isinstance(plant, BallScrew):
+            raise ValueError("drive='force' needs the rig's force-mode driver")
+        if box == "cancel" and not torso and self.drive != "force":
+            raise ValueError("box='cancel' on the rig is a range of forces: it needs "
+                             "drive='force'")
         lo, hi = disturbance_range(plant)
         if self.input == "disturbance":
             pad = 0.2 * (hi - lo)
@@ -142,6 +168,8 @@ class ClassifierController(Controller):
             inputs = np.stack([np.asarray(plant.obs_low, float),
                                np.asarray(plant.obs_high, float)], 1)
         act = np.tile([-1.0, 1.0], (plant.n_act, 1))
+        if self.drive == "force":  # the motor's largest force
+            act = act * ballscrew_stall_force(plant.params)
         if box == "cancel":
             act = cancelling_box(plant, lo, hi)
         self.box = box
@@ -153,16 +181,16 @@ class ClassifierController(Controller):
         steps = self._check(plant, steps)
         tr = loop.run_agent(self.agent, plant, steps, learn=True, explore=True,
                            episode=self.episode, smooth=self.smooth, u0=self._u,
-                           decision=self.decision, input=self.input)
+                           decision=self.decision, input=self.input, drive=self.drive)
         if steps:
-            self._u = tr["action"][-1].copy()
+            self._u = tr["command"][-1].copy()
         return tr
 
     def test(self, plant: Any, steps: int, seed: Optional[int] = None) -> Dict[str, np.ndarray]:
         steps = self._check(plant, steps)
         return loop.run_agent(self.agent, plant, steps, learn=False, explore=False,
                              episode=self.episode, smooth=self.smooth,
-                             decision=self.decision, input=self.input)
+                             decision=self.decision, input=self.input, drive=self.drive)
 
     def state_bytes(self) -> bytes:
         return self.agent.to_bytes()

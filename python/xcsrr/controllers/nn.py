@@ -15,8 +15,9 @@ from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 
-from .. import _core
+from .. import _core, sim
 from ._base import Controller, check_options, new_trace, record
+from .classifier import cancelling_box, disturbance_range
 
 # lr_decay: Adam's step lr / (1 + t / lr_decay) after t windows (None: constant). With a
 # constant step longer training collapsed single seeds (validation, 10 seeds: 0.556 at
@@ -24,7 +25,7 @@ from ._base import Controller, check_options, new_trace, record
 # paper's budget) 0.564, 0.533, 0.503 +- 0.013 (docs/controllers.md).
 DEFAULTS = {"hidden": 6, "tau": 4.0, "window": 60, "lr": 1e-3, "action_penalty": 1e-3,
             "forgetting": 0.999, "explore": 0.005, "explore_tau": 100.0, "clip": 1.0,
-            "smooth": 60.0, "decision": 30, "lr_decay": 550.0}
+            "smooth": 60.0, "decision": 30, "lr_decay": 550.0, "drive": "direct"}
 
 
 class CTRNNController(Controller):
@@ -51,6 +52,15 @@ class CTRNNController(Controller):
         if not 0.0 < float(o["forgetting"]) <= 1.0:
             raise ValueError("forgetting must be in (0, 1]")
         plant = plant_factory()
+        # drive="force" (the rig): the command in [-1, 1] is a fraction of the largest
+        # cancelling nut force, through the rig's force-mode driver.
+        if o["drive"] not in ("direct", "force"):
+            raise ValueError("drive must be 'direct' or 'force'")
+        self.drive = o["drive"]
+        if self.drive == "force":
+            if not isinstance(plant, sim.BallScrew):
+                raise ValueError("drive='force' needs the rig's force-mode driver")
+            self.force_scale = float(np.abs(cancelling_box(plant, *disturbance_range(plant))).max())
         spec = self.spec
         self.rng = np.random.default_rng(self.seed)
         self.scale = np.maximum(np.abs(np.asarray(plant.obs_high, float)), 1e-9)
@@ -124,7 +134,8 @@ class CTRNNController(Controller):
             if learn:
                 noise = decay * noise + sig * self.rng.standard_normal(na)
                 u = np.clip(u + noise, -1.0, 1.0)
-            record(tr, k, plant, u, plant.step_into(u, buf), buf)
+            applied = plant.force_drive(u * self.force_scale) if self.drive == "force" else u
+            record(tr, k, plant, applied, plant.step_into(applied, buf), buf)
             tr["obs"][k] = obs * self.scale
             obs = buf[:n_obs] / self.scale
             if learn:

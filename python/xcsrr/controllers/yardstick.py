@@ -10,10 +10,11 @@ from typing import Any, Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
-from .. import _core, loop
+from .. import _core, loop, sim
 from ..seeds import train_seed
 from ._base import Controller, cancel_command, check_options, new_trace, outputs_of, record
 from .classifier import DEFAULTS as CLASSIFIER_DEFAULTS
+from .classifier import RIG_FORMULATION
 
 #: The classifier controllers' command path: decision period and lag (steps).
 DECISION, SMOOTH = int(CLASSIFIER_DEFAULTS["decision"]), float(CLASSIFIER_DEFAULTS["smooth"])
@@ -117,11 +118,14 @@ class Constant(Controller):
 
 
 class Feedforward(Controller):
-    """Cancels the disturbance measured over the last step (torso only): the plant's
-    ``estimate_disturbance()``, from the hip sensor's unclipped moment and force and the
-    mass positions through the torso's model (docs/physics.md). The command puts the
-    mass where its weight cancels that disturbance's moment, x = -h F_d / (m g) (m: the
-    axis's mass, h: the shoulder), through the command path: a new target every
+    """Cancels the disturbance measured over the last step: the plant's
+    ``estimate_disturbance()`` (torso: from the hip sensor's unclipped moment and force
+    and the mass positions through its model; rig: the sensor's force and the carriage's
+    acceleration, docs/physics.md). On the torso the command puts the mass where its
+    weight cancels that disturbance's moment, x = -h F_d / (m g) (m: the axis's mass, h:
+    the shoulder); on the rig it is the nut force whose carriage acceleration cancels
+    it, (m_c + m_r) F_d / m_c, through the rig's force-mode driver. Either through the
+    command path of the classifier controllers on that plant: a new target every
     ``decision`` steps, a lag of ``smooth`` steps. ``smooth`` None: chosen from
     ``smooth_grid`` on the training sequences ``fit_seeds`` (``fit_steps`` each)."""
 
@@ -130,12 +134,14 @@ class Feedforward(Controller):
 
     def __init__(self, plant_factory: Callable[[], Any], seed: int, **options: Any) -> None:
         super().__init__(plant_factory, seed)
+        torso = self.spec.kind == "torso"
         o = check_options(self.name, options, {
-            "decision": DECISION, "smooth": None, "smooth_grid": [30.0, 60.0, 120.0, 240.0],
+            "decision": DECISION if torso else int(RIG_FORMULATION["decision"]),
+            "smooth": None,
+            "smooth_grid": [30.0, 60.0, 120.0, 240.0] if torso else [1.0, 2.0, 4.0, 8.0],
             "fit_seeds": [0], "fit_steps": 6000})
         self.options = o
-        if self.spec.kind != "torso":
-            raise ValueError("feedforward needs the torso's model (not the rig's)")
+        self.force = not torso  # the rig: a nut force through the force-mode driver
         p = plant_factory().params
         self.decision = int(o["decision"])
         if self.decision < 1:
@@ -162,7 +168,11 @@ class Feedforward(Controller):
             raise ValueError("smooth must be a number >= 1 (steps)")
 
     def target(self, disturbance: np.ndarray) -> np.ndarray:
-        """The command that cancels a steady disturbance force (N, per driven axis)."""
+        """The command that cancels a disturbance force (N, per driven axis): the
+        torso's normalised mass command of a steady force, the rig's nut force (N)."""
+        if self.force:
+            return np.array([sim.ballscrew_cancel_force(float(d), self.params)
+                             for d in disturbance])
         u = [cancel_command(self.params, j, d) for j, d in zip(self.spec.joints, disturbance)]
         return np.clip(np.array(u), -1.0, 1.0)
 
@@ -178,8 +188,9 @@ class Feedforward(Controller):
             if k % self.decision == 0:
                 a = self.target(plant.estimate_disturbance())
             u = u + be * (a - u)
+            applied = plant.force_drive(u) if self.force else u
             tr["obs"][k] = obs
-            record(tr, k, plant, u, plant.step_into(u, buf), buf)
+            record(tr, k, plant, applied, plant.step_into(applied, buf), buf)
             obs = buf[:spec.n_obs].copy()
         return tr
 

@@ -21,8 +21,9 @@ from ..seeds import TEST_SEEDS, VALID_SEEDS
 FIXED = ("locked", "constant", "feedforward", "lqr", "oracle")
 #: The yardsticks every learner is compared with in the report (beside lqr and oracle).
 YARDSTICKS = ("constant", "feedforward", "lqr", "oracle")
-#: Controllers that need the torso's model: left out on the ball-screw rig.
-TORSO_ONLY = ("feedforward",)
+#: Controllers that need the torso's model: left out on the ball-screw rig (none: the
+#: feed-forward has the rig's force-mode driver there).
+TORSO_ONLY: tuple = ()
 #: Controllers whose credit assignment (single-step or multi-step) is a choice.
 CREDIT_LEARNERS = ("xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr")
 #: Controller options of each credit mode.

@@ -241,7 +241,13 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
           ("Total sensor force under zero-impulse disturbance cycles of up to "
            f"{b['disturbance_max']:g} N; the paper reports a peak never above "
            f"{b['paper_peak']:g} N. RMS reduction and the largest peak over the test "
-           "sequences (learners: mean over training seeds)."), ""]
+           "sequences (learners: mean over training seeds). *Command paths*: xcsrr, "
+           "xcsrr_adaptive, xcsr and feedforward decide every step on the rig's estimate of "
+           "the disturbance and command the nut's force through the rig's force-mode driver "
+           "(docs/physics.md; the formulation chosen on validation runs, "
+           "docs/controllers.md); xcsrr_table1 (the paper's configuration) and nn command "
+           "the motor's voltage on the observation through the torso's decision period and "
+           "lag; constant, lqr and oracle command the voltage every step."), ""]
     rows = [[n, _st(b["controllers"].get(n)), _st(b["peak"].get(n), pct=False) + " N",
              _n(b["controllers"].get(n))] for n in b["controllers"]]
     s += [_table(["controller", "RMS reduction", "peak force", "seeds"], rows), ""]
@@ -253,6 +259,14 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
                  "physical reach on this rig"
                  + (f"; xcsrr's peak is {xp['mean']:.2f} N." if xp else "."))
         s.append("")
+    om = (b["controllers"].get("oracle") or {}).get("mean")
+    above_oracle = [n for n, c in b["controllers"].items() if n != "oracle" and om is not None
+                    and (c or {}).get("mean") is not None and c["mean"] > om]
+    if above_oracle:
+        s += [f"On this rig the oracle is not a bound ({', '.join(above_oracle)} above it): its "
+              "identified linear model has no Coulomb friction (its replay error is about 0.3 "
+              "of the locked response; docs/controllers.md, oracle), which the force-mode "
+              "driver compensates.", ""]
     stall = _stall_force()
     above = [n for n, pk in b["peak"].items() if pk is not None and pk["mean"] > stall]
     if above:
