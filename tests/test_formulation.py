@@ -117,6 +117,16 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
                            box="full")
     np.testing.assert_allclose(obs.agent.action_bounds, [[-1.0, 1.0]])
     assert controllers.make("xcsrr_table1", ballscrew, 0).drive == "direct"
+    # The torso's error threshold is a pair (0.2 in payoff units): one of it alone is an
+    # error, both together are taken.
+    for one in ({"epsilon_0": 0.02}, {"epsilon_units": "range"}):
+        with pytest.raises(ValueError, match="epsilon_0 and epsilon_units together"):
+            controllers.make("xcsrr", torso, 0, params=one)
+    both = controllers.make("xcsrr", torso, 0,
+                            params={"epsilon_0": 0.02, "epsilon_units": "range"})
+    assert (both.agent.params.epsilon_0, both.agent.params.epsilon_units) == (0.02, "range")
+    assert controllers.make("xcsrr", ballscrew, 0, params={"epsilon_0": 0.05}) \
+        .agent.params.epsilon_0 == 0.05
 
 
 def _reduction(options, seeds):

@@ -106,7 +106,15 @@ class ClassifierController(Controller):
             raise ValueError("episode must be a positive integer")
         overrides["gamma"] = gamma
         if formulated:
-            for k, v in (FORMULATION_PARAMS if torso else RIG_FORMULATION_PARAMS).items():
+            fp = FORMULATION_PARAMS if torso else RIG_FORMULATION_PARAMS
+            # The threshold is a value in its units: one of the pair alone would be read
+            # in the formulation's units for the other (epsilon_0 = 0.02 as 0.02 payoff).
+            pair = {"epsilon_0", "epsilon_units"}
+            if "epsilon_0" in fp and len(pair & set(overrides)) == 1:
+                raise ValueError("params: give epsilon_0 and epsilon_units together (the "
+                                 f"formulation's are {fp['epsilon_0']} in "
+                                 f"{fp['epsilon_units']} units)")
+            for k, v in fp.items():
                 overrides.setdefault(k, v)
         # Multi-step credit (gamma > 0) replaces the formulation's credit window.
         window = opt["window"] if gamma == 0.0 or "window" in options else 1
