@@ -108,7 +108,7 @@ def figure_inputs(out: Dict[str, Any], res: Dict[str, Any], tasks: Dict[str, Any
     hp, bp = tasks["headline"], tasks["ballscrew"]
     head_x = _result(res, (hp["learn"].get("xcsrr") or [None])[0])
     found = {}
-    for name in ("locked", "oracle", "lqr"):
+    for name in ("locked", "oracle", "lqr", "feedforward"):
         found[name] = _result(res, bp["fixed"].get(name))
     found["xcsrr"] = _result(res, (bp["learn"].get("xcsrr") or [None])[0])
     traces = {}
