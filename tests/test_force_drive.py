@@ -37,6 +37,20 @@ def gain(b):
     return me / (me + h * (emf * (1 - avg) + p.viscous))
 
 
+def validation_reductions(ctl):
+    # The RMS force reduction against locked on the two 10 s validation sequences of
+    # studies/classifier_sweep.py.
+    red = []
+    for j in range(2):
+        p, q = rig(), rig()
+        p.reset(VALID_SEED_BASE + j)
+        q.reset(VALID_SEED_BASE + j)
+        f = ctl.test(p, 2000)["hip_force"][:, 0]
+        lk = loop.run_actions(q, np.zeros((2000, 1)))["hip_force"][:, 0]
+        red.append(1 - np.sqrt(np.mean(f ** 2)) / np.sqrt(np.mean(lk ** 2)))
+    return red
+
+
 def test_driver_at_rest_by_hand():
     b = quiet()
     p, stall, _, me = constants(b)
@@ -141,15 +155,8 @@ def test_rig_feedforward_through_the_driver():
     assert ff.decision == 1 and ff.smooth in (1.0, 2.0, 4.0, 8.0)
     b = rig()
     assert ff.target([5.0])[0] == pytest.approx(sim.ballscrew_cancel_force(5.0, b.params))
-    red = []
-    for j in range(2):
-        p, q = rig(), rig()
-        p.reset(VALID_SEED_BASE + j)
-        q.reset(VALID_SEED_BASE + j)
-        f = ff.test(p, 2000)["hip_force"][:, 0]
-        lk = loop.run_actions(q, np.zeros((2000, 1)))["hip_force"][:, 0]
-        red.append(1 - np.sqrt(np.mean(f ** 2)) / np.sqrt(np.mean(lk ** 2)))
     # Measured 0.834 over these two sequences (studies/classifier_sweep.py).
+    red = validation_reductions(ff)
     assert np.mean(red) > 0.78, red
 
 
@@ -184,14 +191,7 @@ def test_rig_xcsrr_learns_to_cancel():
         p.reset(train_seed(STUDY_SEED_BASE + seed))
         for _ in range(44):
             c.train(p, 750)
-        red = []
-        for j in range(2):
-            p, q = rig(), rig()
-            p.reset(VALID_SEED_BASE + j)
-            q.reset(VALID_SEED_BASE + j)
-            f = c.test(p, 2000)["hip_force"][:, 0]
-            lk = loop.run_actions(q, np.zeros((2000, 1)))["hip_force"][:, 0]
-            red.append(1 - np.sqrt(np.mean(f ** 2)) / np.sqrt(np.mean(lk ** 2)))
+        red = validation_reductions(c)
         assert np.mean(red) > bound, (seed, red)
 
 
