@@ -85,11 +85,12 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
       std::fill(est_sum.begin(), est_sum.end(), 0.0);
     }
     for (int j = 0; j < na; ++j) u[j] = g == 1.0 ? a[j] : u[j] + g * (a[j] - u[j]);
-    if (by_force)
+    const double* act = u.data();
+    if (by_force) {
       plant.force_drive(u.data(), applied.data());
-    else
-      applied = u;
-    racc += plant.step(applied.data());
+      act = applied.data();
+    }
+    racc += plant.step(act);
     ++held;
     if (by_estimate) {
       plant.estimate_disturbance(est.data());
@@ -99,7 +100,7 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
       ++decisions;
       agent.reward(racc / held, decisions % opt.episode == 0 || k + 1 == steps);
     }
-    tr.record(k, plant, o.data(), applied.data());
+    tr.record(k, plant, o.data(), act);
     std::copy(u.begin(), u.end(), tr.command.begin() + static_cast<std::size_t>(k) * na);
     std::copy(decided.begin(), decided.end(),
               tr.input.begin() + static_cast<std::size_t>(k) * tr.n_input);
