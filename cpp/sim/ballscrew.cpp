@@ -71,14 +71,20 @@ void BallScrew::destroy() { destroy_world(world_, threading_); }
 
 double BallScrew::ratio() const { return kTwoPi / p_.lead; }
 
+double BallScrew::stall_force() const {
+  return p_.efficiency * ratio() * p_.torque_constant * p_.voltage / p_.resistance;
+}
+
+double BallScrew::emf_damping() const {
+  return p_.efficiency * ratio() * p_.torque_constant * p_.emf_constant * ratio() / p_.resistance;
+}
+
 double BallScrew::implicit_gain() const {
   // The sub-step's speed damping c = -dF/dv (back-EMF over the current's mean, viscous).
-  const double h = dt_ / p_.substeps, k = ratio(), R = p_.resistance, L = p_.inductance;
+  const double h = dt_ / p_.substeps, R = p_.resistance, L = p_.inductance;
   const double avg = (L / (R * h)) * (1.0 - std::exp(-h * R / L));
   const double me = p_.carriage_mass + reflected_mass();
-  const double damping =
-      p_.efficiency * k * p_.torque_constant * p_.emf_constant * k / R * (1.0 - avg) + p_.viscous;
-  return me / (me + h * damping);
+  return me / (me + h * (emf_damping() * (1.0 - avg) + p_.viscous));
 }
 double BallScrew::reflected_mass() const { return p_.rotor_inertia * ratio() * ratio(); }
 double BallScrew::no_load_speed() const { return p_.voltage / p_.emf_constant / ratio(); }
@@ -198,9 +204,8 @@ bool BallScrew::estimate_disturbance(double* out) const {
 bool BallScrew::force_drive(const double* force, double* out) const {
   check_finite(force, 1, "force");
   const double x = dJointGetSliderPosition(slider_), v = dJointGetSliderPositionRate(slider_);
-  const double k = ratio(), me = p_.carriage_mass + reflected_mass();
-  const double stall = p_.efficiency * k * p_.torque_constant * p_.voltage / p_.resistance;
-  const double emf = p_.efficiency * k * p_.torque_constant * p_.emf_constant * k / p_.resistance;
+  const double me = p_.carriage_mass + reflected_mass();
+  const double stall = stall_force(), emf = emf_damping();
   const double wn = kTwoPi * p_.drive_centring;
   // The net force wanted on the carriage: the command, the centring spring and damper,
   // and in the guard zone a spring of half the stall force over the zone's depth and a

@@ -84,6 +84,10 @@ class BallScrew final : public Plant {
   double ratio() const;
   double reflected_mass() const;
   double no_load_speed() const;
+  // The motor's force on the nut at stall, eta k Kt V / R (N), and the back-EMF's speed
+  // damping at the nut, eta k Kt Ke k / R (N s/m).
+  double stall_force() const;
+  double emf_damping() const;
   // m / (m + h c): the step's linearly implicit factor of the speed damping c (back-EMF
   // and viscous) over a sub-step h (docs/physics.md).
   double implicit_gain() const;
