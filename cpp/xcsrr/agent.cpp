@@ -42,6 +42,7 @@ void Agent::allocate() {
   cur_x_.assign(d_, 0.0);
   wbuf1_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
   wbuf2_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
+  for (auto* v : {&cen1_, &cen2_, &cenc_}) v->assign(d_, 0.0);
   M_.reserve(pop_.cap);
   Mact_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
   Mw_.reserve(pop_.cap);
@@ -151,7 +152,10 @@ const double* Agent::act(const double* xin, bool explore, bool learn) {
   if (learn && p_.best_action_deletion > 0.0) update_best_action();
   const int c = select_cluster(explore, learn ? rng_ : test_rng_);
   apply_action(c);
-  if (explore && p_.action_noise > 0.0 && p_.action_levels < 2) {
+  bool noisy = explore && p_.action_noise > 0.0 && p_.action_levels < 2;
+  if (noisy && p_.noise_share < 1.0) noisy = (learn ? rng_ : test_rng_).uniform() < p_.noise_share;
+  if (learn) cur_noisy_ = noisy;
+  if (noisy) {
     // Exploration around the chosen cluster's action, clipped to the bounds.
     Rng& r = learn ? rng_ : test_rng_;
     for (int k = 0; k < na_; ++k) {
@@ -183,7 +187,8 @@ const double* Agent::act(const double* xin, bool explore, bool learn) {
     double mx = pa_[0];
     for (int k = 1; k < nclusters_; ++k) mx = std::max(mx, pa_[k]);
     pop_.filter_valid(prev_, prev_gen_);
-    credit(prev_, prev_reward_ + p_.gamma * mx, prev_applied_, prev_x_, prev_M_, prev_M_gen_);
+    credit(prev_noisy_, prev_, prev_reward_ + p_.gamma * mx, prev_applied_, prev_x_, prev_M_,
+           prev_M_gen_);
     has_prev_ = false;
     prev_.clear();
     prev_gen_.clear();
@@ -207,7 +212,7 @@ void Agent::reward(double r, bool done) {
     }
     while (window_len_ > 0 && (done || pending(0).count >= p_.credit_window)) credit_oldest();
   } else if (done || p_.gamma == 0.0) {
-    credit(cur_, r, cur_applied_, cur_x_, cur_M_, cur_M_gen_);
+    credit(cur_noisy_, cur_, r, cur_applied_, cur_x_, cur_M_, cur_M_gen_);
     has_prev_ = false;
     prev_.clear();
     prev_gen_.clear();
@@ -216,6 +221,7 @@ void Agent::reward(double r, bool done) {
     prev_gen_.resize(prev_.size());
     for (std::size_t i = 0; i < prev_.size(); ++i) prev_gen_[i] = pop_.gen[prev_[i]];
     prev_reward_ = r;
+    prev_noisy_ = cur_noisy_;
     prev_applied_ = cur_applied_;
     prev_x_ = cur_x_;
     prev_M_.assign(cur_M_.begin(), cur_M_.end());
@@ -237,6 +243,7 @@ void Agent::push_pending() {
   std::copy(cur_x_.begin(), cur_x_.end(), e.x.begin());
   e.sum = 0.0;
   e.count = 0;
+  e.noisy = cur_noisy_;
 }
 
 void Agent::credit_oldest() {
@@ -245,7 +252,7 @@ void Agent::credit_oldest() {
   --window_len_;
   // Rules deleted (or their slots reused) since the set was formed are skipped.
   pop_.filter_valid(e.set, e.gen);
-  credit(e.set, e.sum / e.count, e.applied, e.x, e.M, e.M_gen);
+  credit(e.noisy, e.set, e.sum / e.count, e.applied, e.x, e.M, e.M_gen);
 }
 
 void Agent::reward_truncated(double r, const double* next_x) {
@@ -269,7 +276,7 @@ void Agent::reward_truncated(double r, const double* next_x) {
   }
   last_ = kept;
   pop_.filter_valid(cur_, cur_gen_);
-  credit(cur_, r + p_.gamma * mx, cur_applied_, cur_x_, cur_M_, cur_M_gen_);
+  credit(cur_noisy_, cur_, r + p_.gamma * mx, cur_applied_, cur_x_, cur_M_, cur_M_gen_);
   has_prev_ = false;
   prev_.clear();
   prev_gen_.clear();

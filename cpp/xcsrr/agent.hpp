@@ -104,6 +104,8 @@ class Agent {
   void set_slope(int slot, int k, int i, double value) {
     pop_.W[(slot * na_ + k) * d_ + i] = value;
   }
+  // Slope of the linear prediction along input i of a slot (tests, seeding).
+  void set_prediction_slope(int slot, int i, double value) { pop_.V[slot * d_ + i] = value; }
   // Empties the population and forgets pending credit and the payoff range (the clock and
   // the random streams go on).
   void clear();
@@ -131,8 +133,10 @@ class Agent {
   int select_cluster(bool explore, Rng& rng);
   void apply_action(int cluster);
   // niche: the set relative accuracy is shared over (nullptr: the credited set itself).
+  // learn_error false: prediction, set size and fitness, not the error (a noisy step with
+  // noise_share < 1).
   void update_set(const std::vector<int>& set, double payoff, const std::vector<double>& x,
-                  const std::vector<int>* niche);
+                  const std::vector<int>* niche, bool learn_error = true);
   // NLMS regressors z and gains R / h of a rule at x; returns 1 + z.z.
   double regressors(int s, const double* x, double* z, double* gain) const;
   void run_ga(std::vector<int>& set);
@@ -146,7 +150,7 @@ class Agent {
   bool ga_due_for(const std::vector<int>& set) const;
   bool could_subsume(int slot) const;
   bool same_action(int a, int b) const;
-  void credit(std::vector<int>& set, double payoff, const std::vector<double>& applied,
+  void credit(bool noisy, std::vector<int>& set, double payoff, const std::vector<double>& applied,
               const std::vector<double>& x, std::vector<int>& niche,
               const std::vector<std::uint32_t>& niche_gen);
   void move_actions(const std::vector<int>& set, double payoff, const std::vector<double>& applied,
@@ -172,6 +176,9 @@ class Agent {
     return p;
   }
   void gene_vector(int slot, double* genes) const;
+  // Centre of the interval that genes (g1, g2) of input i encode, clipped to the input
+  // bounds as centred_input clips it.
+  double gene_centre(double g1, double g2, int i) const;
 
   Params p_;
   Eigen::MatrixX2d in_b_, act_b_;
@@ -201,9 +208,10 @@ class Agent {
   std::vector<std::uint32_t> prev_gen_;
   std::vector<double> prev_applied_;  // the action applied for prev_ / cur_
   std::vector<double> cur_applied_;
-  std::vector<double> prev_x_, cur_x_;  // the inputs of prev_ / cur_
-  std::vector<double> wbuf1_, wbuf2_;   // slopes of GA parents: action, then prediction
-  std::vector<double> pre_pred_;        // predictions of a credited set before its update
+  std::vector<double> prev_x_, cur_x_;      // the inputs of prev_ / cur_
+  std::vector<double> cen1_, cen2_, cenc_;  // interval centres of the GA parents and a child
+  std::vector<double> wbuf1_, wbuf2_;       // slopes of GA parents: action, then prediction
+  std::vector<double> pre_pred_;            // predictions of a credited set before its update
   // The match sets of prev_ / cur_ (FitnessNiche::MatchSet), with slot generations.
   std::vector<int> prev_M_, cur_M_;
   std::vector<std::uint32_t> prev_M_gen_, cur_M_gen_;
@@ -211,6 +219,7 @@ class Agent {
   double payoff_lo_ = 0.0, payoff_hi_ = 0.0;
   bool payoff_seen_ = false;
   double prev_reward_ = 0.0;
+  bool prev_noisy_ = false, cur_noisy_ = false;  // noise_share < 1: a noisy step's set
   bool has_prev_ = false;
   bool prev_rewarded_ = false;
   // n-step credit (credit_window > 1): action sets awaiting the rest of their window, a
@@ -220,6 +229,7 @@ class Agent {
     std::vector<std::uint32_t> gen, M_gen;
     std::vector<double> applied, x;
     double sum = 0.0;  // rewards received so far
+    bool noisy = false;
     int count = 0;
   };
   std::vector<Pending> window_;

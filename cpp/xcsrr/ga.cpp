@@ -29,6 +29,16 @@ void Agent::gene_vector(int s, double* g) const {
   for (int k = 0; k < na_; ++k) g[2 * d_ + k] = pop_.act[s * na_ + k];
 }
 
+double Agent::gene_centre(double g1, double g2, int i) const {
+  double lo = std::min(g1, g2), hi = std::max(g1, g2);
+  if (p_.condition == Condition::CenterSpread) {
+    lo = g1 - std::fabs(g2);
+    hi = g1 + std::fabs(g2);
+  }
+  const double L = in_b_(i, 0), U = in_b_(i, 1);
+  return 0.5 * (std::max(L, lo) + std::min(U, hi));
+}
+
 void Agent::run_ga(std::vector<int>& set) {
   // Trigger: XCS time stamps (default) or every theta_ga steps (the paper's wording).
   if (!ga_due_for(set)) return;
@@ -80,13 +90,23 @@ void Agent::run_ga(std::vector<int>& set) {
   double* c2 = genes2_.data();
   gene_vector(p1, c1);
   gene_vector(p2, c2);
+  // The parents' interval centres, where their linear models are anchored.
+  for (int i = 0; i < d_; ++i) {
+    cen1_[i] = gene_centre(c1[2 * i], c1[2 * i + 1], i);
+    cen2_[i] = gene_centre(c2[2 * i], c2[2 * i + 1], i);
+  }
   double pr1 = pop_.pred[p1], pr2 = pop_.pred[p2];
   double er1 = pop_.err[p1], er2 = pop_.err[p2];
   double f1 = pop_.fit[p1] / pop_.num[p1], f2 = pop_.fit[p2] / pop_.num[p2];
   // Two-point crossover over condition and action genes.
+  bool crossed = false;
+  std::uint64_t xa = 0, xb = 0;  // the swapped genes [xa, xb)
   if (rng_.uniform() < p_.chi) {
+    crossed = true;
     std::uint64_t a = rng_.below(L + 1), b = rng_.below(L + 1);
     if (a > b) std::swap(a, b);
+    xa = a;
+    xb = b;
     for (std::uint64_t g = a; g < b; ++g) std::swap(c1[g], c2[g]);
     pr1 = pr2 = 0.5 * (pop_.pred[p1] + pop_.pred[p2]);
     for (int i = 0; i <= d_; ++i)
@@ -128,6 +148,48 @@ void Agent::run_ga(std::vector<int>& set) {
   mutate(c2);
   double* kids[2] = {c1, c2};
   const double kp[2] = {pr1, pr2}, ke[2] = {er1, er2}, kf[2] = {0.1 * f1, 0.1 * f2};
+  if (p_.ga_recentre) {
+    // Each action's slope row goes with its action gene (a swapped gene brings its
+    // parent's row); then every inherited linear model is re-anchored on the child's own
+    // interval, so that it is the same function of x as in the parent it came from.
+    for (int k = 0; k < na_; ++k) {
+      const std::uint64_t g = static_cast<std::uint64_t>(2 * d_ + k);
+      if (g >= xa && g < xb)
+        std::swap_ranges(wbuf1_.begin() + k * d_, wbuf1_.begin() + (k + 1) * d_,
+                         wbuf2_.begin() + k * d_);
+    }
+    const int par[2] = {p1, p2};
+    const double* cen[2] = {cen1_.data(), cen2_.data()};
+    for (int c = 0; c < 2; ++c) {
+      double* g = kids[c];
+      double* w = c == 0 ? wbuf1_.data() : wbuf2_.data();
+      for (int i = 0; i < d_; ++i) cenc_[i] = gene_centre(g[2 * i], g[2 * i + 1], i);
+      auto shift = [&](const double* slope, const double* from) {
+        double v = 0.0;
+        for (int i = 0; i < d_; ++i)
+          v += slope[i] * (cenc_[i] - from[i]) / (in_b_(i, 1) - in_b_(i, 0));
+        return v;
+      };
+      if (p_.action_model == ActionModel::Linear)
+        for (int k = 0; k < na_; ++k) {
+          const std::uint64_t gk = static_cast<std::uint64_t>(2 * d_ + k);
+          const int src = (gk >= xa && gk < xb) ? 1 - c : c;
+          const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
+          g[gk] = std::min(Ub, std::max(Lb, g[gk] + shift(w + k * d_, cen[src])));
+        }
+      if (p_.prediction_model != PredictionModel::Constant) {
+        const std::size_t nw2 = static_cast<std::size_t>(na_) * d_;
+        double q = 0.0;
+        const int np = crossed ? 2 : 1;
+        for (int h = 0; h < np; ++h) {
+          const int src = crossed ? h : c;
+          q += pop_.Q[par[src]] +
+               shift(pop_.V.data() + static_cast<std::size_t>(par[src]) * d_, cen[src]);
+        }
+        w[nw2 + d_] = q / np;
+      }
+    }
+  }
   for (int c = 0; c < 2; ++c) {
     double* g = kids[c];
     for (int i = 0; i < d_; ++i) {

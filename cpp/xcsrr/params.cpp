@@ -178,6 +178,7 @@ void Params::validate() const {
   in_closed("epsilon", epsilon, 0.0, 1.0);
   in_closed("action_noise", action_noise, 0.0, 1.0);
   in_open_closed("beta_action", beta_action, 0.0, 1.0);
+  in_open_closed("noise_share", noise_share, 0.0, 1.0);
   in_closed("best_action_deletion", best_action_deletion, 0.0, 1e6);
   nonneg("best_action_margin", best_action_margin);
   in_open_closed("best_action_rate", best_action_rate, 0.0, 1.0);

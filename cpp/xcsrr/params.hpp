@@ -118,6 +118,9 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
     "condition mutation step, fraction of each input range")                                       \
   X(double, m_action, 0.1,                                                                         \
     "action mutation step, fraction of each action range")                                         \
+  X(bool, ga_recentre, false,                                                                     \
+    "GA children re-centre the linear action and prediction they inherit on their own "          \
+    "interval (the parent's functions of x; off: the parent's offsets at the child's centre)")    \
   X(double, cluster_threshold, 0.1,                                                                \
     "clustering distance threshold, actions scaled to [0, 1]")                                     \
   C(Linkage, linkage, Linkage::Median, "median centroid single complete average",                  \
@@ -151,6 +154,9 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
   X(double, action_noise, 0.02,                                                                    \
     "explore steps: standard deviation of Gaussian noise on the applied action, as a "             \
     "fraction of each action range (0: none; never with action_levels >= 2)")                      \
+  X(double, noise_share, 1.0,                                                                     \
+    "fraction of explore steps with action noise (1: every one); below 1 the error, and with "   \
+    "it accuracy and fitness, learns only from the explore steps without noise")                 \
   C(ActionUpdate, action_update, ActionUpdate::Cacla, "none cacla",                                \
     "credit moves the credited rules' actions toward the applied action when the payoff "          \
     "beats their prediction (cacla) or leaves them (none, the paper); discrete actions "           \

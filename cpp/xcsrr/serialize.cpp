@@ -179,6 +179,13 @@ std::string Agent::serialize() const {
     w.f64(e.sum);
     w.i32(e.count);
   }
+  // noise_share < 1: whether each pending set comes from a noisy step (files without the
+  // option hold none of these bytes).
+  if (p_.noise_share < 1.0) {
+    w.u8(prev_noisy_ ? 1 : 0);
+    w.u8(cur_noisy_ ? 1 : 0);
+    for (int i = 0; i < window_len_; ++i) w.u8(window_[(window_head_ + i) % window_.size()].noisy);
+  }
   const std::string& payload = w.bytes();
   Writer h;
   for (char c : kMagic) h.u8(static_cast<std::uint8_t>(c));
@@ -380,6 +387,16 @@ Agent Agent::deserialize(const std::string& bytes) {
     e.count = r.i32();
     if (e.count != a.window_len_ - i) damaged("inconsistent pending credit counts");
     if (!(std::fabs(e.sum) <= kMaxReward * e.count)) damaged("bad pending reward sum");
+  }
+  if (a.p_.noise_share < 1.0) {
+    auto flag = [&]() {
+      const std::uint8_t v = r.u8();
+      if (v > 1) damaged("bad noisy-step flag");
+      return v != 0;
+    };
+    a.prev_noisy_ = flag();
+    a.cur_noisy_ = flag();
+    for (int i = 0; i < a.window_len_; ++i) a.window_[i].noisy = flag();
   }
   if (!r.done()) damaged("trailing bytes");
   return a;

@@ -8,9 +8,9 @@
 
 namespace xcsrr {
 
-void Agent::credit(std::vector<int>& set, double payoff, const std::vector<double>& applied,
-                   const std::vector<double>& x, std::vector<int>& niche,
-                   const std::vector<std::uint32_t>& niche_gen) {
+void Agent::credit(bool noisy, std::vector<int>& set, double payoff,
+                   const std::vector<double>& applied, const std::vector<double>& x,
+                   std::vector<int>& niche, const std::vector<std::uint32_t>& niche_gen) {
   if (set.empty()) return;
   if (!payoff_seen_ || payoff < payoff_lo_) payoff_lo_ = payoff;
   if (!payoff_seen_ || payoff > payoff_hi_) payoff_hi_ = payoff;
@@ -23,7 +23,11 @@ void Agent::credit(std::vector<int>& set, double payoff, const std::vector<doubl
     pre_pred_.resize(set.size());
     for (std::size_t j = 0; j < set.size(); ++j) pre_pred_[j] = rule_prediction(set[j], x.data());
   }
-  update_set(set, payoff, x, by_match ? &niche : nullptr);
+  // noise_share < 1: the error (and with it accuracy and fitness) learns only from the
+  // explore steps without action noise, so that the spread of payoffs the noise itself
+  // makes does not set the accuracy floor.
+  const bool learn_error = !(noisy && p_.noise_share < 1.0);
+  update_set(set, payoff, x, by_match ? &niche : nullptr, learn_error);
   if (cacla) move_actions(set, payoff, applied, x);
   if (p_.set_subsumption) do_action_set_subsumption(set);
   run_ga(set);
@@ -60,7 +64,7 @@ double Agent::accuracy(int s) const {
 }
 
 void Agent::update_set(const std::vector<int>& set, double P, const std::vector<double>& x,
-                       const std::vector<int>* niche) {
+                       const std::vector<int>* niche, bool learn_error) {
   const bool paper = p_.table2 == Table2::Paper;
   double ns = 0.0;
   for (int s : set) ns += pop_.num[s];
@@ -89,7 +93,7 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
     const double pe =
         p_.prediction_model == PredictionModel::Xcsf ? rule_prediction(s, x.data()) : pop_.pred[s];
     const double dev = paper ? (P - pe) : std::fabs(P - pe);
-    pop_.err[s] += lr * (dev - pop_.err[s]);
+    if (learn_error) pop_.err[s] += lr * (dev - pop_.err[s]);
     pop_.as[s] += lr * (ns - pop_.as[s]);
   }
   // Accuracy and fitness sharing (no MAM for fitness), over the set or its match set.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <set>
 
 #include "support.hpp"
@@ -110,6 +111,106 @@ TEST_CASE("crossover children share the mean of their parents' predictions") {
   }
   CHECK(seen.count(0.5 * (10.0 + 1.5)) == 1);  // two different parents averaged
   for (double v : seen) CHECK((v == 10.0 || v == 1.5 || v == 5.75));
+}
+
+namespace {
+// A slot's linear action k and linear prediction at x (raw, unclipped).
+double centre(const Agent& a, int s, int i) {
+  return 0.5 * (std::max(0.0, a.lower(s, i)) + std::min(1.0, a.upper(s, i)));
+}
+double linear_action(const Agent& a, int s, int k, const std::vector<double>& x) {
+  double v = a.action(s, k);
+  for (int i = 0; i < a.n_inputs(); ++i) v += a.slope(s, k, i) * (x[i] - centre(a, s, i));
+  return v;
+}
+double linear_prediction(const Agent& a, int s, const std::vector<double>& x) {
+  double v = a.prediction_offset(s);
+  for (int i = 0; i < a.n_inputs(); ++i) v += a.prediction_slope(s, i) * (x[i] - centre(a, s, i));
+  return v;
+}
+Params linear_ga_params() {
+  Params p = ga_params();
+  p.action_model = ActionModel::Linear;
+  p.cluster_by = ClusterBy::Offset;
+  p.prediction_model = PredictionModel::Linear;
+  p.m = 0.2;
+  p.m_action = 0.0;  // action genes move only by the re-centring
+  return p;
+}
+}  // namespace
+
+TEST_CASE("mutated children keep their parent's linear action and prediction as functions of x") {
+  const std::vector<double> probe = {0.9, 0.05};
+  int moved = 0;
+  for (bool recentre : {true, false}) {
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      Params p = linear_ga_params();
+      p.chi = 0.0;
+      p.mu = 1.0;
+      p.ga_recentre = recentre;
+      Agent a(p, unit_bounds(2), unit_bounds(2), seed);
+      const int s = put(a, 0.2, 0.6, {0.5, 0.4}, 8.0, 0.0, 0.5, 10.0);
+      a.set_slope(s, 0, 0, 0.4);
+      a.set_slope(s, 0, 1, -0.2);
+      a.set_slope(s, 1, 0, 0.1);
+      a.set_prediction_slope(s, 0, 2.0);
+      a.set_prediction_slope(s, 1, 1.0);
+      step(a, 8.0, 2);
+      REQUIRE(a.last_stats().ga_runs == 1);
+      for (int c : slots(a)) {
+        if (c == s) continue;
+        for (int k = 0; k < 2; ++k) CHECK(a.slope(c, k, 0) == a.slope(s, k, 0));
+        if (recentre) {
+          for (int k = 0; k < 2; ++k)
+            CHECK(linear_action(a, c, k, probe) ==
+                  doctest::Approx(linear_action(a, s, k, probe)).epsilon(1e-12));
+          CHECK(linear_prediction(a, c, probe) ==
+                doctest::Approx(linear_prediction(a, s, probe)).epsilon(1e-12));
+        } else {
+          // The parent's offsets at the child's centre: another function of x.
+          CHECK(a.action(c, 0) == a.action(s, 0));
+          CHECK(a.prediction_offset(c) == a.prediction_offset(s));
+          if (std::fabs(linear_action(a, c, 0, probe) - linear_action(a, s, 0, probe)) > 1e-3)
+            ++moved;
+        }
+      }
+    }
+  }
+  CHECK(moved > 5);
+}
+
+TEST_CASE("crossover children take each action's slope with its gene and re-centre it") {
+  const std::vector<double> probe = {0.7};
+  int from_b = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    Params p = linear_ga_params();
+    p.chi = 1.0;
+    p.mu = 0.0;
+    p.ga_recentre = true;
+    Agent a(p, unit_bounds(1), unit_bounds(2), seed);
+    const int A = put(a, 0.1, 0.5, {0.50, 0.30}, 8.0, 0.0, 0.5, 10.0);
+    const int B = put(a, 0.2, 0.9, {0.52, 0.32}, 8.0, 0.0, 0.5, 10.0);
+    a.set_slope(A, 0, 0, 0.3);
+    a.set_slope(A, 1, 0, -0.1);
+    a.set_slope(B, 0, 0, -0.2);
+    a.set_slope(B, 1, 0, 0.25);
+    step(a, 8.0);
+    for (int c : slots(a)) {
+      if (c == A || c == B) continue;
+      for (int k = 0; k < 2; ++k) {
+        const int src = a.slope(c, k, 0) == a.slope(A, k, 0) ? A : B;
+        REQUIRE(a.slope(c, k, 0) == a.slope(src, k, 0));
+        if (src == B) ++from_b;
+        CHECK(linear_action(a, c, k, probe) ==
+              doctest::Approx(linear_action(a, src, k, probe)).epsilon(1e-12));
+      }
+      // The prediction: the mean of the parents' linear predictions, as a function of x.
+      CHECK(linear_prediction(a, c, probe) ==
+            doctest::Approx(0.5 * (linear_prediction(a, A, probe) + linear_prediction(a, B, probe)))
+                .epsilon(1e-12));
+    }
+  }
+  CHECK(from_b > 10);
 }
 
 TEST_CASE("GA subsumption needs an accurate, experienced, more general parent") {

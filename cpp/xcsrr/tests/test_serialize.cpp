@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include <doctest/doctest.h>
 
+#include <cstdlib>
 #include <stdexcept>
 
 #include "support.hpp"
@@ -9,9 +10,10 @@ using namespace xcsrr;
 using test::unit_bounds;
 
 namespace {
-Agent trained(std::uint64_t seed, int window = 1) {
+Agent trained(std::uint64_t seed, int window = 1, double noise_share = 1.0) {
   Params p;
   p.N = 200;
+  p.noise_share = noise_share;
   if (window > 1) p.gamma = 0.0, p.credit_window = window;
   Agent a(p, unit_bounds(2), unit_bounds(1), seed);
   Rng env(seed + 1);
@@ -41,8 +43,9 @@ TEST_CASE("a saved agent loads to the same bytes and continues identically") {
 }
 
 TEST_CASE("pending n-step credit is saved and continues identically") {
-  for (int window : {2, 5}) {
-    Agent a = trained(7, window);
+  for (int window : {2, 5, -5}) {
+    // -5: a window of 5 with noise_share 0.5, whose pending sets carry a noisy-step flag.
+    Agent a = trained(7, std::abs(window), window < 0 ? 0.5 : 1.0);
     const double x[2] = {0.4, 0.6};
     const double v = a.act(x, true, true)[0];
     a.reward(v, false);  // leaves sets pending in the window

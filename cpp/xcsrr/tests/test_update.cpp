@@ -194,6 +194,44 @@ TEST_CASE("linear actions: the update reads the raw action, not the clipped one"
   CHECK(a.slope(A, 0, 0) == doctest::Approx(1.0 + sA * 1.0 * 2.0));
 }
 
+TEST_CASE("noise_share < 1: the error learns only from the explore steps without noise") {
+  Params p = quiet_params();
+  p.action_noise = 0.1;
+  p.noise_share = 0.5;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 5);
+  const int s = put(a, 0.0, 1.0, {0.5}, 10.0, 0.0, 0.5, 100.0);
+  int noisy = 0, clean = 0;
+  for (int t = 0; t < 200; ++t) {
+    const double x[1] = {0.3};
+    const double u = a.act(x, true, true)[0];
+    const double e = a.error(s), pred = a.prediction(s);
+    a.reward(4.0, true);
+    CHECK(a.prediction(s) == doctest::Approx(pred + 0.15 * (4.0 - pred)));  // every step
+    if (u == 0.5) {
+      ++clean;
+      CHECK(a.error(s) == doctest::Approx(e + 0.15 * (std::fabs(4.0 - a.prediction(s)) - e)));
+    } else {
+      ++noisy;
+      CHECK(a.error(s) == e);
+    }
+  }
+  CHECK(noisy > 70);
+  CHECK(clean > 70);
+  // noise_share = 1: noise on every explore step.
+  Params q = quiet_params();
+  q.action_noise = 0.1;
+  q.noise_share = 1.0;
+  Agent b(q, unit_bounds(1), unit_bounds(1), 5);
+  put(b, 0.0, 1.0, {0.5}, 10.0, 0.0, 0.5, 100.0);
+  const double x[1] = {0.3};
+  int moved = 0;
+  for (int t = 0; t < 50; ++t) {
+    moved += b.act(x, true, true)[0] != 0.5;
+    b.reward(4.0, true);
+  }
+  CHECK(moved == 50);
+}
+
 TEST_CASE("cluster_by: linear actions clustered at x or by their offsets") {
   for (const bool by_offset : {false, true}) {
     CAPTURE(by_offset);
