@@ -47,7 +47,8 @@ def agents():
 
 
 class Fields:
-    """Offsets of the fields of a saved agent (format version 8; cpp/xcsrr/serialize.cpp)."""
+    """Offsets of the fields of a saved agent (format version 8, with the noisy-step flags;
+    cpp/xcsrr/serialize.cpp)."""
 
     def __init__(self, data):
         p = 20
@@ -55,9 +56,11 @@ class Fields:
         (n_params,) = struct.unpack_from("<I", data, p)
         self.n_params = p
         p += 4
+        values = {}
         for _ in range(n_params):
             (k,) = struct.unpack_from("<I", data, p)
             self.params.append(p + 4 + k)
+            values[data[p + 4:p + 4 + k].decode()] = struct.unpack_from("<d", data, p + 4 + k)[0]
             p += 4 + k + 8
         self.dims = p
         self.d, self.na = struct.unpack_from("<II", data, p)
@@ -120,6 +123,11 @@ class Fields:
             p += 8 * (self.na + self.d + 1)
             self.window_values.append(-p)  # the count (i32), marked negative
             p += 4
+        # noise_share < 1: a noisy-step flag (u8) for the previous, the current and each
+        # pending set.
+        self.flags = p if values["noise_share"] < 1.0 else None
+        if self.flags is not None:
+            p += 2 + nwin
         assert p == len(data) - 4, (p, len(data))
 
 
@@ -160,6 +168,8 @@ def forge(base, f):
     elif kind == 4:  # numerosities
         for _ in range(int(rng.integers(1, 4))):
             struct.pack_into("<i", b, f.num + 4 * int(rng.integers(0, f.cap)), i32())
+    elif kind == 5 and f.flags is not None and rng.random() < 0.3:  # noisy-step flags
+        b[f.flags + int(rng.integers(0, len(b) - f.flags))] = int(rng.choice([0, 1, 2, 255]))
     elif kind == 5:  # slot flags
         for _ in range(int(rng.integers(1, 4))):
             b[f.alive + int(rng.integers(0, f.cap))] = int(rng.choice([0, 1, 2, 255]))

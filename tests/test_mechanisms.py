@@ -42,13 +42,21 @@ def test_cacla_multistep_credits_the_applied_action_of_its_own_step(bare_agent):
     assert near(pop["prediction"].min(), 3.0)
 
 
+def test_noise_share_puts_the_noise_on_that_share_of_the_explore_steps(bare_agent):
+    ag = bare_agent(exploration="greedy", action_noise=0.1, noise_share=0.3)
+    ag.insert([0.0], [1.0], [0.5], prediction=5.0, fitness=0.5)
+    a = np.array([ag.act([0.5], explore=True, learn=False)[0] for _ in range(4000)])
+    assert abs(np.mean(a != 0.5) - 0.3) < 0.03
+    assert abs(a[a != 0.5].std() - 0.1) < 0.008
+
+
 def test_action_noise_is_gaussian_around_the_cluster_and_clipped(bare_agent):
-    ag = bare_agent(exploration="greedy", action_noise=0.1)
+    ag = bare_agent(exploration="greedy", action_noise=0.1, noise_share=1.0)
     ag.insert([0.0], [1.0], [0.5], prediction=5.0, fitness=0.5)
     a = np.array([ag.act([0.5], explore=True, learn=False)[0] for _ in range(4000)])
     assert abs(a.mean() - 0.5) < 0.01 and abs(a.std() - 0.1) < 0.006
     assert ag.act([0.5], explore=False, learn=False)[0] == 0.5
-    edge = bare_agent(exploration="greedy", action_noise=0.5)
+    edge = bare_agent(exploration="greedy", action_noise=0.5, noise_share=1.0)
     edge.insert([0.0], [1.0], [0.95], prediction=5.0, fitness=0.5)
     b = np.array([edge.act([0.5], explore=True, learn=False)[0] for _ in range(500)])
     assert b.min() >= 0.0 and b.max() <= 1.0 and np.mean(b == 1.0) > 0.3
@@ -118,7 +126,7 @@ def test_defaults_and_table1_differ_only_where_documented():
     assert changed == {"ga_trigger", "deletion", "r0", "cover_spread", "action_update",
                        "action_noise", "action_weight", "prediction_model", "selection",
                        "epsilon_0", "epsilon_units", "best_action_deletion", "action_model",
-                       "cluster_by"}
+                       "cluster_by", "m_action", "noise_share"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
     assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])

@@ -116,7 +116,7 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
     "covering spread, fraction of each input range")                                               \
   X(double, m, 0.1,                                                                                \
     "condition mutation step, fraction of each input range")                                       \
-  X(double, m_action, 0.1,                                                                         \
+  X(double, m_action, 0.0,                                                                         \
     "action mutation step, fraction of each action range")                                         \
   X(bool, ga_recentre, false,                                                                     \
     "GA children re-centre the linear action and prediction they inherit on their own "          \
@@ -151,10 +151,10 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
     "random cluster with probability epsilon")                                                     \
   X(double, epsilon, 0.1,                                                                          \
     "exploration=epsilon: probability of a uniformly random cluster")                              \
-  X(double, action_noise, 0.02,                                                                    \
+  X(double, action_noise, 0.05,                                                                    \
     "explore steps: standard deviation of Gaussian noise on the applied action, as a "             \
     "fraction of each action range (0: none; never with action_levels >= 2)")                      \
-  X(double, noise_share, 1.0,                                                                     \
+  X(double, noise_share, 0.5,                                                                     \
     "fraction of explore steps with action noise (1: every one); below 1 the error, and with "   \
     "it accuracy and fitness, learns only from the explore steps without noise")                 \
   C(ActionUpdate, action_update, ActionUpdate::Cacla, "none cacla",                                \
