@@ -115,6 +115,14 @@ MUTATIONS = [
      "clampd(s, -1.0, 1.0);"),
     ("loop: drive='force' hands the force to the plant as its action", "cpp/loop/loop.cpp",
      "      plant.force_drive(u.data(), applied.data());\n", "      applied = u;\n"),
+    ("update: the error learnt on the noisy steps too", "cpp/xcsrr/update.cpp",
+     "const bool learn_error = !(noisy && p_.noise_share < 1.0);",
+     "const bool learn_error = true;"),
+    ("agent: noise on every explore step whatever noise_share", "cpp/xcsrr/agent.cpp",
+     "if (noisy && p_.noise_share < 1.0) noisy =", "if (false) noisy ="),
+    ("ga: re-centring leaves the action offsets", "cpp/xcsrr/ga.cpp",
+     "g[gk] = std::min(Ub, std::max(Lb, g[gk] + shift(w + k * d_, cen[src])));",
+     "g[gk] = std::min(Ub, std::max(Lb, g[gk]));"),
 ]
 
 FAST_TESTS = ["tests/test_mechanisms.py", "tests/test_agent.py", "tests/test_cluster.py",
