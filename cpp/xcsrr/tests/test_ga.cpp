@@ -128,8 +128,13 @@ double linear_prediction(const Agent& a, int s, const std::vector<double>& x) {
   for (int i = 0; i < a.n_inputs(); ++i) v += a.prediction_slope(s, i) * (x[i] - centre(a, s, i));
   return v;
 }
-Params linear_ga_params() {
+// Linear actions and predictions, children by crossover with probability chi and
+// mutation of each condition gene with probability mu.
+Params linear_ga_params(double chi, double mu, bool recentre) {
   Params p = ga_params();
+  p.chi = chi;
+  p.mu = mu;
+  p.ga_recentre = recentre;
   p.action_model = ActionModel::Linear;
   p.cluster_by = ClusterBy::Offset;
   p.prediction_model = PredictionModel::Linear;
@@ -144,11 +149,7 @@ TEST_CASE("mutated children keep their parent's linear action and prediction as 
   int moved = 0;
   for (bool recentre : {true, false}) {
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-      Params p = linear_ga_params();
-      p.chi = 0.0;
-      p.mu = 1.0;
-      p.ga_recentre = recentre;
-      Agent a(p, unit_bounds(2), unit_bounds(2), seed);
+      Agent a(linear_ga_params(0.0, 1.0, recentre), unit_bounds(2), unit_bounds(2), seed);
       const int s = put(a, 0.2, 0.6, {0.5, 0.4}, 8.0, 0.0, 0.5, 10.0);
       a.set_slope(s, 0, 0, 0.4);
       a.set_slope(s, 0, 1, -0.2);
@@ -183,11 +184,7 @@ TEST_CASE("crossover children take each action's slope with its gene and re-cent
   const std::vector<double> probe = {0.7};
   int from_b = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {
-    Params p = linear_ga_params();
-    p.chi = 1.0;
-    p.mu = 0.0;
-    p.ga_recentre = true;
-    Agent a(p, unit_bounds(1), unit_bounds(2), seed);
+    Agent a(linear_ga_params(1.0, 0.0, true), unit_bounds(1), unit_bounds(2), seed);
     const int A = put(a, 0.1, 0.5, {0.50, 0.30}, 8.0, 0.0, 0.5, 10.0);
     const int B = put(a, 0.2, 0.9, {0.52, 0.32}, 8.0, 0.0, 0.5, 10.0);
     a.set_slope(A, 0, 0, 0.3);
