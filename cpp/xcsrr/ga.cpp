@@ -91,7 +91,7 @@ void Agent::run_ga(std::vector<int>& set) {
   gene_vector(p1, c1);
   gene_vector(p2, c2);
   // The parents' interval centres, where their linear models are anchored.
-  for (int i = 0; i < d_; ++i) {
+  for (int i = 0; i < d_ && p_.ga_recentre; ++i) {
     cen1_[i] = gene_centre(c1[2 * i], c1[2 * i + 1], i);
     cen2_[i] = gene_centre(c2[2 * i], c2[2 * i + 1], i);
   }
