@@ -30,11 +30,8 @@ void Agent::gene_vector(int s, double* g) const {
 }
 
 double Agent::gene_centre(double g1, double g2, int i) const {
-  double lo = std::min(g1, g2), hi = std::max(g1, g2);
-  if (p_.condition == Condition::CenterSpread) {
-    lo = g1 - std::fabs(g2);
-    hi = g1 + std::fabs(g2);
-  }
+  double lo, hi;
+  pop_.decode(g1, g2, lo, hi);
   const double L = in_b_(i, 0), U = in_b_(i, 1);
   return 0.5 * (std::max(L, lo) + std::min(U, hi));
 }

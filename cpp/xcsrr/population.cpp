@@ -83,6 +83,16 @@ void Population::free_slot(int s) {
   --alive_count;
 }
 
+void Population::decode(double a, double b, double& l, double& h) const {
+  if (condition == Condition::CenterSpread) {
+    l = a - std::fabs(b);
+    h = a + std::fabs(b);
+  } else {
+    l = std::min(a, b);
+    h = std::max(a, b);
+  }
+}
+
 void Population::set_genes(int s, const double* a, const double* b) {
   for (int i = 0; i < d; ++i) {
     double x = a[i], y = b[i];
@@ -90,13 +100,7 @@ void Population::set_genes(int s, const double* a, const double* b) {
     if (condition == Condition::CenterSpread) y = std::fabs(y);
     g1[i * cap + s] = x;
     g2[i * cap + s] = y;
-    if (condition == Condition::CenterSpread) {
-      lo[i * cap + s] = x - y;
-      hi[i * cap + s] = x + y;
-    } else {
-      lo[i * cap + s] = std::min(x, y);
-      hi[i * cap + s] = std::max(x, y);
-    }
+    decode(x, y, lo[i * cap + s], hi[i * cap + s]);
   }
 }
 

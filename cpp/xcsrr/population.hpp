@@ -26,6 +26,8 @@ class Population {
   void free_slot(int slot);
   // Genes of a slot and the interval they encode (the condition's reading).
   void set_genes(int slot, const double* g1, const double* g2);
+  // The interval [lo, hi] that the two genes of one input encode.
+  void decode(double a, double b, double& lo, double& hi) const;
   void remove_micro(int slot);  // one micro-classifier less; frees the slot at 0
   bool valid(int slot, std::uint32_t generation) const {
     return alive[slot] && gen[slot] == generation;
