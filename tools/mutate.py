@@ -123,6 +123,15 @@ MUTATIONS = [
     ("ga: re-centring leaves the action offsets", "cpp/xcsrr/ga.cpp",
      "g[gk] = std::min(Ub, std::max(Lb, g[gk] + shift(w + k * d_, cen[src])));",
      "g[gk] = std::min(Ub, std::max(Lb, g[gk]));"),
+    ("ga: the first near rule absorbs, not the nearest", "cpp/xcsrr/ga.cpp",
+     "(best < 0 || d < best_d)", "best < 0"),
+    ("ga: the absorb radius in the input range, not the rule's width", "cpp/xcsrr/ga.cpp",
+     "const double w = std::max(hq - lq, 1e-6 * (U - L));", "const double w = U - L;"),
+    ("ga: a near rule of another action absorbs", "cpp/xcsrr/ga.cpp",
+     "if (p_.action_levels >= 2 ? scaled_action_distance(q, s) > 0.0 : !same_action(q, s))",
+     "if (false)"),
+    ("ga: near children never absorbed", "cpp/xcsrr/ga.cpp",
+     "if (near >= 0) return absorb(near);", "(void)near;"),
 ]
 
 FAST_TESTS = ["tests/test_mechanisms.py", "tests/test_agent.py", "tests/test_cluster.py",

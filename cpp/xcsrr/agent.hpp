@@ -142,7 +142,10 @@ class Agent {
   void run_ga(std::vector<int>& set);
   void do_action_set_subsumption(std::vector<int>& set);
   int insert_child(const double* g1, const double* g2, const double* a, const double* w, double p,
-                   double e, double f);
+                   double e, double f, const std::vector<int>& set);
+  // The rule of set nearest to slot s within absorb_radius (interval bounds in widths of the
+  // rule's intervals, the action in s's cluster), or -1.
+  int near_rule(int s, const std::vector<int>& set) const;
   void delete_until_fits();
   double mean_fitness() const;  // per micro-classifier, over [P]
   void update_best_action();    // the best-action shares of [M] (best_action_deletion > 0)

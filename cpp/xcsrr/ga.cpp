@@ -194,13 +194,13 @@ void Agent::run_ga(std::vector<int>& set) {
       child_cond2_[i] = g[2 * i + 1];
     }
     insert_child(child_cond1_.data(), child_cond2_.data(), g + 2 * d_,
-                 c == 0 ? wbuf1_.data() : wbuf2_.data(), kp[c], ke[c], kf[c]);
+                 c == 0 ? wbuf1_.data() : wbuf2_.data(), kp[c], ke[c], kf[c], set);
   }
   delete_until_fits();
 }
 
 int Agent::insert_child(const double* g1, const double* g2, const double* a, const double* w,
-                        double p, double e, double f) {
+                        double p, double e, double f, const std::vector<int>& set) {
   // Stage the child in a free slot to compare it with the population.
   const int s = pop_.alloc_slot();
   pop_.set_genes(s, g1, g2);
@@ -243,7 +243,39 @@ int Agent::insert_child(const double* g1, const double* g2, const double* a, con
   // An identical macro-classifier (the lowest such slot) gains numerosity instead.
   const int same = pop_.find_identical(s);
   if (same >= 0) return absorb(same);
+  // A near rule of the action set absorbs it too: continuous mutation and crossover
+  // rarely repeat a rule exactly, and each distinct child would split its niche's
+  // experience (docs/algorithm.md).
+  if (p_.absorb_radius > 0.0) {
+    const int near = near_rule(s, set);
+    if (near >= 0) return absorb(near);
+  }
   return s;
+}
+
+int Agent::near_rule(int s, const std::vector<int>& set) const {
+  int best = -1;
+  double best_d = 0.0;
+  for (int q : set) {
+    if (q == s || !pop_.alive[q]) continue;
+    if (p_.action_levels >= 2 ? scaled_action_distance(q, s) > 0.0 : !same_action(q, s)) continue;
+    // The largest move of a bound, in widths of q's interval (both within the bounds).
+    double d = 0.0;
+    for (int i = 0; i < d_ && d <= p_.absorb_radius; ++i) {
+      const double L = in_b_(i, 0), U = in_b_(i, 1);
+      const std::size_t jq = static_cast<std::size_t>(i) * pop_.cap + q;
+      const std::size_t js = static_cast<std::size_t>(i) * pop_.cap + s;
+      const double lq = std::max(L, pop_.lo[jq]), hq = std::min(U, pop_.hi[jq]);
+      const double ls = std::max(L, pop_.lo[js]), hs = std::min(U, pop_.hi[js]);
+      const double w = std::max(hq - lq, 1e-6 * (U - L));
+      d = std::max(d, std::max(std::fabs(ls - lq), std::fabs(hs - hq)) / w);
+    }
+    if (d <= p_.absorb_radius && (best < 0 || d < best_d)) {
+      best = q;
+      best_d = d;
+    }
+  }
+  return best;
 }
 
 bool Agent::could_subsume(int s) const {

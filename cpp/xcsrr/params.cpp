@@ -157,6 +157,7 @@ void Params::validate() const {
     bad("credit_window", "> 1 needs gamma = 0 (n-step credit replaces the discounted payoff)");
   nonneg("theta_ga", theta_ga);
   in_closed("chi", chi, 0.0, 1.0);
+  in_closed("absorb_radius", absorb_radius, 0.0, 1.0);
   in_closed("mu", mu, 0.0, 1.0);
   nonneg("theta_del", theta_del);
   in_closed("p_hash", p_hash, 0.0, 1.0);

@@ -118,6 +118,11 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
     "condition mutation step, fraction of each input range")                                       \
   X(double, m_action, 0.0,                                                                         \
     "action mutation step, fraction of each action range")                                         \
+  X(double, absorb_radius, 0.05,                                                                   \
+    "GA children: a child whose interval bounds lie within this fraction of a rule's interval "  \
+    "widths of that rule's, the rule in the GA's action set with an action in the child's "      \
+    "cluster (discrete actions: the same), raises the nearest such rule's numerosity instead "   \
+    "of entering (0: only an identical rule does, XCS)")                                          \
   X(bool, ga_recentre, false,                                                                     \
     "GA children re-centre the linear action and prediction they inherit on their own "          \
     "interval (the parent's functions of x; off: the parent's offsets at the child's centre)")    \

@@ -64,7 +64,7 @@ TABLE1: Dict[str, Any] = {
     "threshold_mode": "fixed", "linkage": "median", "condition": "lower_upper",
     "ga_subsumption": False, "set_subsumption": False, "action_levels": 0,
     "exploration": "roulette", "action_noise": 0.0, "noise_share": 1.0, "action_update": "none",
-    "m_action": 0.1, "ga_recentre": False,
+    "m_action": 0.1, "ga_recentre": False, "absorb_radius": 0.0,
     "fitness_niche": "action_set", "action_model": "constant", "cluster_by": "action",
     "prediction_model": "constant",
     "best_action_deletion": 0.0,

@@ -33,6 +33,7 @@ inline Params quiet_params() {
   p.epsilon_units = EpsilonUnits::Payoff;  // Table 1's epsilon_0 = 0.2 in payoff units
   p.epsilon_0 = 0.2;
   p.best_action_deletion = 0.0;  // XCS's deletion vote
+  p.absorb_radius = 0.0;         // only identical children are absorbed (XCS)
   return p;
 }
 

@@ -210,6 +210,68 @@ TEST_CASE("crossover children take each action's slope with its gene and re-cent
   CHECK(from_b > 10);
 }
 
+// Children by mutation alone (every gene, by up to m of the range), each action kept.
+Params near_params(double radius, double m) {
+  Params p = ga_params();
+  p.chi = 0.0;
+  p.mu = 1.0;
+  p.m = m;
+  p.m_action = 0.0;
+  p.absorb_radius = radius;
+  return p;
+}
+// Children left in the population after one GA on a rule over [lo, hi] (n seeds).
+int near_children(const Params& p, double lo, double hi, int seeds = 20) {
+  int kids = 0;
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(seeds); ++seed) {
+    Agent a(p, unit_bounds(1), unit_bounds(1), seed);
+    put(a, lo, hi, {0.5}, 10.0, 0.0, 0.5);
+    const double x[1] = {0.5 * (lo + hi)};
+    a.act(x, false, true);
+    a.reward(10.0, true);
+    kids += a.macro_size() - 1;
+    CHECK(a.micro_size() == 3);
+  }
+  return kids;
+}
+
+TEST_CASE("a child within absorb_radius widths of a rule of the set is absorbed into it") {
+  // [0.2, 0.6]: width 0.4, radius 0.05 = 0.02 of the range; the bounds move <= 0.01.
+  CHECK(near_children(near_params(0.05, 0.01), 0.2, 0.6) == 0);
+  CHECK(near_children(near_params(0.0, 0.01), 0.2, 0.6) == 40);  // XCS: only identical
+  // Moves up to 0.3 of the range: a child is absorbed only when both bounds moved
+  // <= 0.02 (probability ~0.004), so nearly every child stays.
+  CHECK(near_children(near_params(0.05, 0.3), 0.2, 0.6) >= 38);
+  // The radius is in widths of the rule's interval: [0.5, 0.52] tolerates 0.001, and
+  // moves up to 0.01 leave both bounds within it with probability ~0.01.
+  CHECK(near_children(near_params(0.05, 0.01), 0.5, 0.52) >= 38);
+}
+
+TEST_CASE("the nearest rule of the set absorbs a near child, never one of another action") {
+  // B (first slot, fitness ~0: never a parent) is within the radius of A's children
+  // (0.01 / 0.4 = 0.025 widths) but A is nearer (<= 0.0025).
+  Params p = near_params(0.05, 0.001);
+  Agent a(p, unit_bounds(1), unit_bounds(1), 3);
+  const int B = put(a, 0.21, 0.61, {0.5}, 10.0, 0.0, 1e-12);
+  const int A = put(a, 0.2, 0.6, {0.5}, 10.0, 0.0, 0.5);
+  step(a, 10.0);
+  CHECK(a.numerosity(A) == 3);
+  CHECK(a.numerosity(B) == 1);
+  CHECK(a.macro_size() == 2);
+  // Discrete actions: a mutated child takes another level, so no rule of its parent's
+  // set (all on one level) absorbs it, however near its condition.
+  Params q = near_params(0.05, 0.001);
+  q.action_levels = 3;
+  CHECK(near_children(q, 0.2, 0.6) == 40);
+  // Continuous actions beyond the cluster threshold (0.1): moves up to 0.5 leave a child
+  // within it with probability 0.2.
+  Params r = near_params(0.05, 0.001);
+  r.m_action = 0.5;
+  const int far = near_children(r, 0.2, 0.6);
+  CHECK(far >= 24);  // 0.8 * 40 expected
+  CHECK(far <= 38);
+}
+
 TEST_CASE("GA subsumption needs an accurate, experienced, more general parent") {
   auto children = [](double exp, double err) {
     int total = 0;

@@ -25,11 +25,12 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.epsilon_units == EpsilonUnits::Range);
   CHECK(p.epsilon_0 == 0.02);
   CHECK(p.best_action_deletion == 4.0);
+  CHECK(p.absorb_radius == 0.05);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 53);
+  REQUIRE(s.size() == 54);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "best_action_rate");
   for (const auto& spec : s) {

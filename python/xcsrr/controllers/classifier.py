@@ -42,12 +42,15 @@ FORMULATION = {"input": "disturbance", "box": "cancel", "window": 4, "smooth": 1
 # payoff units measured the same there).
 RIG_FORMULATION = {"input": "disturbance", "box": "cancel", "drive": "force", "decision": 1,
                    "smooth": 1.0, "window": 1}
-RIG_FORMULATION_PARAMS = {"exploration": "greedy"}
+# Both keep XCS's absorption of identical children only (absorb_radius 0: validation
+# 0.557 against 0.517 on the torso, 0.783 against 0.761 on the rig; docs/controllers.md).
+RIG_FORMULATION_PARAMS = {"exploration": "greedy", "absorb_radius": 0.0}
 # The torso keeps the exploration it was validated with: noise 0.02 on every explore step
 # and action mutation (0.557 +- 0.025 against 0.478 +- 0.078 with the learner's defaults;
 # docs/controllers.md).
 FORMULATION_PARAMS = {"exploration": "greedy", "epsilon_units": "payoff", "epsilon_0": 0.2,
-                      "action_noise": 0.02, "noise_share": 1.0, "m_action": 0.1}
+                      "action_noise": 0.02, "noise_share": 1.0, "m_action": 0.1,
+                      "absorb_radius": 0.0}
 # Either side of the cancelling range: of the normalised command (torso), of the range of
 # the cancelling forces (rig).
 BOX_MARGIN = 0.1
