@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 """The scikit-learn estimator: scikit-learn's own checks, clone/get_params, determinism,
-and learning a 1-D map from rewards (R^2 bounds measured over seeds 0-2: 0.955-0.971)."""
+and learning a 1-D map from rewards (R^2 measured over seeds 0-2: 0.995-0.997; 0.955-0.971
+with roulette explore steps)."""
 import warnings
 
 import numpy as np
@@ -35,7 +36,7 @@ def test_learns_a_sine_from_rewards():
     X, y = _sine(500, 0)
     Xt, yt = _sine(300, 1)
     model = XCSRRRegressor(random_state=0).fit(X, y)
-    assert model.score(Xt, yt) > 0.93          # a constant predictor scores <= 0
+    assert model.score(Xt, yt) > 0.99          # a constant predictor scores <= 0
     assert model.predict(Xt).shape == (300,)
 
 

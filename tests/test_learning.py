@@ -16,18 +16,17 @@ _spec.loader.exec_module(suite)
 
 # name: (seed, steps, measured score, bound, largest fraction of the constant baseline)
 CASES = {
-    # The defaults (noise 0.05 on half the explore steps, the error learnt on the others,
-    # no action mutation, near children absorbed); without the absorption sine 0.041,
-    # plane 0.0186, curve 0.060, steps 0.075, bandit 0.060, bench 1.185 at these budgets.
-    # curve with seed 1 is a slow start with the absorption (0.116; seeds 2-4 0.060, 0.052,
-    # 0.064).
-    "sine": (1, 10000, 0.0211, 0.025, 0.3),
-    "plane": (1, 10000, 0.0348, 0.040, 0.5),
-    "curve": (2, 10000, 0.0596, 0.068, 0.4),
-    "steps": (1, 20000, 0.080, 0.090, 0.4),
-    "bandit": (2, 15000, 0.0522, 0.060, 0.5),
+    # The defaults (epsilon-greedy explore steps, epsilon 0.4; noise 0.05 on half of them,
+    # the error learnt on the others; no action mutation; near children absorbed). With
+    # roulette explore steps instead: sine 0.0211, plane 0.0348, curve 0.116, steps 0.080,
+    # bandit 0.0522, bench 1.105 at these budgets.
+    "sine": (1, 10000, 0.0392, 0.045, 0.3),
+    "plane": (1, 10000, 0.0082, 0.0095, 0.5),
+    "curve": (1, 10000, 0.0096, 0.011, 0.4),
+    "steps": (1, 20000, 0.0448, 0.051, 0.4),
+    "bandit": (2, 15000, 0.0309, 0.035, 0.5),
     # 3 -> 3: regret of 10; the best constant action 1.80, constant predictions 1.76.
-    "bench": (1, 15000, 1.105, 1.22, 0.75),
+    "bench": (1, 15000, 0.8245, 0.92, 0.75),
 }
 
 
@@ -40,18 +39,16 @@ def test_learns_the_suite_maps(name):
 
 
 def test_corridor_reaches_the_goal_near_the_optimum():
-    # Multi-step credit (gamma 0.71): greedy test rollouts within 25% of the optimal
-    # number of steps (measured 1.05 with seed 3, and at most 1.22 at every test during
+    # Multi-step credit (gamma 0.71): greedy test rollouts within 15% of the optimal
+    # number of steps (measured 1.031 with seed 3, and at most 1.071 at every test during
     # training); a policy that never arrives scores 9.8.
     r = suite.run_corridor(3, xcsrr.Params(), quick=True)
-    assert r["score"] < 1.3 and max(r["curve"]) < 1.45, r
+    assert r["score"] < 1.15 and max(r["curve"]) < 1.25, r
 
 
 def test_mux6_learns_the_real_multiplexer():
-    # 30k explore/exploit trial pairs at N 2000: measured 0.9005 on 2000 held-out inputs
-    # and 0.901 online with seed 1 (0.9465 and 0.941 without the absorption of near
-    # children, which is slower here on seeds 1-2 and faster on seed 3: 0.9245 against
-    # 0.8965; at the suite's 100k pairs 0.981 against 0.984 over 5 seeds); the majority
-    # class scores 0.51.
+    # 30k explore/exploit trial pairs at N 2000: measured 0.955 on 2000 held-out inputs
+    # and 0.956 online with seed 1 (seeds 2, 3: 0.9595, 0.948; with roulette explore
+    # steps 0.9005, 0.9215, 0.9245); the majority class scores 0.51.
     r = suite.run_mux6(1, xcsrr.Params(), quick=True)
-    assert r["score"] > 0.89 and r["online"] > 0.89, r
+    assert r["score"] > 0.945 and r["online"] > 0.945, r

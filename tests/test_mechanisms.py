@@ -126,7 +126,8 @@ def test_defaults_and_table1_differ_only_where_documented():
     assert changed == {"ga_trigger", "deletion", "r0", "cover_spread", "action_update",
                        "action_noise", "action_weight", "prediction_model", "selection",
                        "epsilon_0", "epsilon_units", "best_action_deletion", "action_model",
-                       "cluster_by", "m_action", "noise_share", "absorb_radius"}
+                       "cluster_by", "m_action", "noise_share", "absorb_radius",
+                       "exploration"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
     assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])

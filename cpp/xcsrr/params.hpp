@@ -151,10 +151,10 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
     "GA trigger: XCS time stamps or every theta_ga steps")                                         \
   C(Table2, table2, Table2::Standard, "standard paper",                                            \
     "update formulas: standard XCS or Table 2 as printed")                                         \
-  C(Exploration, exploration, Exploration::Roulette, "roulette greedy epsilon",                    \
+  C(Exploration, exploration, Exploration::Epsilon, "roulette greedy epsilon",                     \
     "explore steps: roulette on the prediction array (paper), the best cluster, or a "             \
-    "random cluster with probability epsilon")                                                     \
-  X(double, epsilon, 0.1,                                                                          \
+    "random cluster with probability epsilon and the best one otherwise")                          \
+  X(double, epsilon, 0.4,                                                                          \
     "exploration=epsilon: probability of a uniformly random cluster")                              \
   X(double, action_noise, 0.05,                                                                    \
     "explore steps: standard deviation of Gaussian noise on the applied action, as a "             \

@@ -30,6 +30,7 @@ inline Params quiet_params() {
   p.action_model = ActionModel::Constant;          // and its constant actions
   p.cluster_by = ClusterBy::Action;
   p.selection = Selection::Roulette;
+  p.exploration = Exploration::Roulette;   // the paper's explore steps
   p.epsilon_units = EpsilonUnits::Payoff;  // Table 1's epsilon_0 = 0.2 in payoff units
   p.epsilon_0 = 0.2;
   p.best_action_deletion = 0.0;  // XCS's deletion vote

@@ -26,6 +26,8 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.epsilon_0 == 0.02);
   CHECK(p.best_action_deletion == 4.0);
   CHECK(p.absorb_radius == 0.05);
+  CHECK(p.exploration == Exploration::Epsilon);
+  CHECK(p.epsilon == 0.4);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
