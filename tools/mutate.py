@@ -132,6 +132,9 @@ MUTATIONS = [
      "if (false)"),
     ("ga: near children never absorbed", "cpp/xcsrr/ga.cpp",
      "if (near >= 0) return absorb(near);", "(void)near;"),
+    ("ga: GA subsumption searches the current step's set", "cpp/xcsrr/ga.cpp",
+     "    for (int q : set) {\n      if (q == s || !pop_.alive[q]) continue;\n      if (could",
+     "    for (int q : A_) {\n      if (q == s || !pop_.alive[q]) continue;\n      if (could"),
 ]
 
 FAST_TESTS = ["tests/test_mechanisms.py", "tests/test_agent.py", "tests/test_cluster.py",

@@ -228,10 +228,11 @@ int Agent::insert_child(const double* g1, const double* g2, const double* a, con
     return q;
   };
   // GA subsumption: an accurate, experienced, more general rule of the same action
-  // cluster in the credited set absorbs the child.
+  // cluster in the credited set (the GA's, not the current step's: with multi-step or
+  // windowed credit they differ) absorbs the child.
   if (p_.ga_subsumption) {
     int best = -1;
-    for (int q : A_) {
+    for (int q : set) {
       if (q == s || !pop_.alive[q]) continue;
       if (could_subsume(q) && pop_.more_general(q, s) && same_action(q, s)) {
         best = q;

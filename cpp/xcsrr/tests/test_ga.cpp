@@ -322,6 +322,32 @@ TEST_CASE("GA subsumption reads the error threshold in the units of epsilon_unit
   CHECK(absorbed(EpsilonUnits::Payoff) == 0);
 }
 
+TEST_CASE("multi-step GA subsumption looks for the subsumer in the credited set only") {
+  // P over [0.1, 0.3] is credited (gamma > 0) during the act at 0.8, where the current
+  // set is G over [0.35, 1] alone: accurate, experienced, the same action. P's mutated
+  // children that G contains are not G's to absorb (G is not in P's set), and P is too
+  // young to subsume them.
+  int absorbed = 0, inside = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    Params p = subsumption_params();
+    p.gamma = 0.71;
+    p.m = 0.5;
+    Agent a(p, unit_bounds(1), unit_bounds(1), seed);
+    const int P = put(a, 0.1, 0.3, {0.5}, 10.0, 0.0, 0.5, 0.0);
+    const int G = put(a, 0.35, 1.0, {0.5}, 10.0, 0.0, 0.5, 30.0);
+    const double x0[1] = {0.2}, x1[1] = {0.8};
+    a.act(x0, false, true);
+    a.reward(10.0, false);
+    a.act(x1, false, true);  // credits P's set; the GA runs on it
+    CHECK(a.last_stats().ga_runs == 1);
+    absorbed += a.numerosity(G) - 1;
+    for (int c : slots(a))
+      if (c != P && c != G && a.lower(c, 0) >= 0.35 && a.upper(c, 0) <= 1.0) ++inside;
+  }
+  CHECK(inside >= 3);  // children G would have absorbed from the current set
+  CHECK(absorbed == 0);
+}
+
 TEST_CASE("action-set subsumption absorbs only strictly more specific rules") {
   Params p = quiet_params();
   p.set_subsumption = true;
