@@ -69,8 +69,9 @@ class XCSRR:
 
     One step: ``a = agent.act(x)`` then ``agent.reward(r, done)``. ``act`` forms the match
     set, covers, clusters the matched actions, builds the prediction array (Eq. 1),
-    selects a cluster (roulette when exploring, argmax otherwise) and returns the
-    numerosity-weighted mean action of that cluster (Eq. 2).
+    selects a cluster (when exploring, as ``params.exploration`` says: by default a random
+    one with probability ``epsilon``, else the best; argmax otherwise) and returns the
+    weighted mean action of that cluster (Eq. 2; weights as ``params.action_weight``).
 
     Threads: ``predict`` and ``xcsrr.loop.run_agent`` release the GIL while they work.
     Each agent has a lock that every method (``act``, ``reward``, ``predict``,
@@ -115,12 +116,13 @@ class XCSRR:
     def act(self, x: Any, explore: bool = True, learn: bool = True) -> np.ndarray:
         """The action for input ``x``: shape (n_actions,), float64.
 
-        ``explore=True`` selects a cluster by roulette on the prediction array,
-        ``explore=False`` takes the best. ``learn=False`` is a pure test step: no covering,
-        no update, no GA, and no draw from the training random stream (exploration at a
-        test step draws from a separate stream). If no rule matches at a test step, the
-        rules whose conditions lie nearest to ``x`` (distances scaled by the input ranges)
-        stand in for the match set.
+        ``explore=True`` selects a cluster as ``params.exploration`` says (epsilon-greedy
+        by default; ``"roulette"`` on the prediction array, the paper's) and adds the
+        action noise, ``explore=False`` takes the best. ``learn=False`` is a pure test
+        step: no covering, no update, no GA, and no draw from the training random stream
+        (exploration at a test step draws from a separate stream). If no rule matches at a
+        test step, the rules whose conditions lie nearest to ``x`` (distances scaled by the
+        input ranges) stand in for the match set.
         """
         x = _vector(x, self.n_inputs, "x")
         explore, learn = _check.flag(explore, "explore"), _check.flag(learn, "learn")
