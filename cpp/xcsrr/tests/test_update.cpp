@@ -192,6 +192,8 @@ TEST_CASE("linear actions: the update reads the raw action, not the clipped one"
   const double sA = 0.5 * (u - 1.4) / 2.0;
   CHECK(a.action(A, 0) == doctest::Approx(0.9 + sA));
   CHECK(a.slope(A, 0, 0) == doctest::Approx(1.0 + sA * 1.0 * 2.0));
+  // B (beaten too): centre 0.95, half-width 0.05, z = 1, z.z = 2, its action 0.85 at x.
+  CHECK(a.action(B, 0) == doctest::Approx(0.85 + 0.5 * (u - 0.85) / 2.0));
 }
 
 TEST_CASE("noise_share < 1: the error learns only from the explore steps without noise") {
