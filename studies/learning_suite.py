@@ -17,6 +17,7 @@ starts from ``xcsrr.Params.table1()`` instead). Problems (inputs and actions in 
 - mux6    the real 6-multiplexer, action read as a bit, reward 1/0  accuracy (and xcsf)
 - corridor  multi-step (gamma > 0): reach x >= 1 by steps of 0.15 (2a - 1)  steps / optimum
 - torso   the experiment's classifier controller at the paper's budget   moment reduction
+          (overrides reach it except those its formulation sets: FORMULATION_PARAMS)
 """
 
 from __future__ import annotations
@@ -261,9 +262,13 @@ def run_torso(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
     # The experiment's xcsrr controller, headline setting, paper's budget (165 s online),
     # on the experiment's held-out test sequences; baseline: the locked torso.
     from xcsrr import experiment as ex
+    from xcsrr.controllers.classifier import FORMULATION_PARAMS
     cfg = ex.default_config()  # the full protocol even in --quick: a run takes ~1 s
     defaults = xcsrr.Params().to_dict()
-    overrides = {k: v for k, v in params.to_dict().items() if v != defaults[k]}
+    # The parameters the torso formulation sets stay the formulation's (chosen on its
+    # validation runs), whether a screen overrides them or they are the defaults.
+    overrides = {k: v for k, v in params.to_dict().items()
+                 if v != defaults[k] and k not in FORMULATION_PARAMS}
     cfg["controller_options"] = {"xcsrr": {"params": overrides}} if overrides else {}
     p = ex.plan(cfg, ["locked", "xcsrr"])["headline"]
     t0 = time.perf_counter()
