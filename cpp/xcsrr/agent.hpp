@@ -162,12 +162,17 @@ class Agent {
   // clipped to the action bounds unless clip is false (the linear model's raw value,
   // which its least-mean-squares update reads).
   void rule_action(int slot, const double* x, double* out, bool clip = true) const;
+  // A slot's interval on input i within the input bounds [L, L + R].
+  void bounded_interval(int slot, int i, double& lo, double& hi) const {
+    const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
+    lo = std::max(L, pop_.lo[i * pop_.cap + slot]);
+    hi = std::min(L + R, pop_.hi[i * pop_.cap + slot]);
+  }
   // Input i of x relative to the centre of a slot's interval, scaled by the input range.
   double centred_input(int slot, const double* x, int i) const {
-    const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
-    const double lo = std::max(L, pop_.lo[i * pop_.cap + slot]),
-                 hi = std::min(L + R, pop_.hi[i * pop_.cap + slot]);
-    return (x[i] - 0.5 * (lo + hi)) / R;
+    double lo, hi;
+    bounded_interval(slot, i, lo, hi);
+    return (x[i] - 0.5 * (lo + hi)) / (in_b_(i, 1) - in_b_(i, 0));
   }
   double scaled_action_distance(int a, int b) const;
   // The rule's payoff prediction at x: p (constant), or q + v (x - c) (linear, xcsf).

@@ -263,12 +263,10 @@ int Agent::near_rule(int s, const std::vector<int>& set) const {
     // The largest move of a bound, in widths of q's interval (both within the bounds).
     double d = 0.0;
     for (int i = 0; i < d_ && d <= p_.absorb_radius; ++i) {
-      const double L = in_b_(i, 0), U = in_b_(i, 1);
-      const std::size_t jq = static_cast<std::size_t>(i) * pop_.cap + q;
-      const std::size_t js = static_cast<std::size_t>(i) * pop_.cap + s;
-      const double lq = std::max(L, pop_.lo[jq]), hq = std::min(U, pop_.hi[jq]);
-      const double ls = std::max(L, pop_.lo[js]), hs = std::min(U, pop_.hi[js]);
-      const double w = std::max(hq - lq, 1e-6 * (U - L));
+      double lq, hq, ls, hs;
+      bounded_interval(q, i, lq, hq);
+      bounded_interval(s, i, ls, hs);
+      const double w = std::max(hq - lq, 1e-6 * (in_b_(i, 1) - in_b_(i, 0)));
       d = std::max(d, std::max(std::fabs(ls - lq), std::fabs(hs - hq)) / w);
     }
     if (d <= p_.absorb_radius && (best < 0 || d < best_d)) {

@@ -39,9 +39,9 @@ double Agent::regressors(int s, const double* x, double* z, double* gain) const 
   // returns z.z with the constant regressor, 1 + sum z_i^2.
   double zz = 1.0;
   for (int i = 0; i < d_; ++i) {
-    const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
-    const double lo = std::max(L, pop_.lo[i * pop_.cap + s]);
-    const double hi = std::min(L + R, pop_.hi[i * pop_.cap + s]);
+    const double R = in_b_(i, 1) - in_b_(i, 0);
+    double lo, hi;
+    bounded_interval(s, i, lo, hi);
     const double h = std::max(0.5 * (hi - lo), 1e-6 * R);
     gain[i] = R / h;
     z[i] = centred_input(s, x, i) * gain[i];
