@@ -17,16 +17,18 @@ _spec.loader.exec_module(suite)
 # name: (seed, steps, measured score, bound, largest fraction of the constant baseline)
 CASES = {
     # The defaults (epsilon-greedy explore steps, epsilon 0.4; noise 0.05 on half of them,
-    # the error learnt on the others; no action mutation; near children absorbed). With
-    # roulette explore steps instead: sine 0.0211, plane 0.0348, curve 0.116, steps 0.080,
-    # bandit 0.0522, bench 1.105 at these budgets.
-    "sine": (1, 10000, 0.0392, 0.045, 0.3),
-    "plane": (1, 10000, 0.0082, 0.0095, 0.5),
-    "curve": (1, 10000, 0.0096, 0.011, 0.4),
-    "steps": (1, 20000, 0.0448, 0.051, 0.4),
-    "bandit": (2, 15000, 0.0309, 0.035, 0.5),
+    # the error learnt on the others; no action mutation; near children absorbed; the best
+    # cluster chosen by prediction less error, the best-supported within one error
+    # threshold). With XCS's choice (support_margin 0, pessimism 0) instead: sine 0.0392,
+    # plane 0.0082, curve 0.0096, steps 0.0448, bandit 0.0309, bench 0.8245 at these
+    # budgets (steps loses at this budget; over 5 seeds at its full one 0.029 -> 0.030).
+    "sine": (1, 10000, 0.0214, 0.0246, 0.3),
+    "plane": (1, 10000, 0.0102, 0.0117, 0.5),
+    "curve": (1, 10000, 0.0089, 0.0102, 0.4),
+    "steps": (1, 20000, 0.0550, 0.063, 0.4),
+    "bandit": (2, 15000, 0.0243, 0.028, 0.5),
     # 3 -> 3: regret of 10; the best constant action 1.80, constant predictions 1.76.
-    "bench": (1, 15000, 0.8245, 0.92, 0.75),
+    "bench": (1, 15000, 0.7093, 0.79, 0.75),
 }
 
 
@@ -40,15 +42,17 @@ def test_learns_the_suite_maps(name):
 
 def test_corridor_reaches_the_goal_near_the_optimum():
     # Multi-step credit (gamma 0.71): greedy test rollouts within 15% of the optimal
-    # number of steps (measured 1.031 with seed 3, and at most 1.071 at every test during
-    # training); a policy that never arrives scores 9.8.
+    # number of steps (measured 1.020 with seed 3, and at most 1.06 at every test from the
+    # second tenth of training on; the first, after 2,000 steps, 2.79: the support margin
+    # keeps early rollouts on the established clusters, 1.07 without it); a policy that
+    # never arrives scores 9.8.
     r = suite.run_corridor(3, xcsrr.Params(), quick=True)
-    assert r["score"] < 1.15 and max(r["curve"]) < 1.25, r
+    assert r["score"] < 1.15 and max(r["curve"][1:]) < 1.2 and r["curve"][0] < 3.3, r
 
 
 def test_mux6_learns_the_real_multiplexer():
-    # 30k explore/exploit trial pairs at N 2000: measured 0.955 on 2000 held-out inputs
-    # and 0.956 online with seed 1 (seeds 2, 3: 0.9595, 0.948; with roulette explore
-    # steps 0.9005, 0.9215, 0.9245); the majority class scores 0.51.
+    # 30k explore/exploit trial pairs at N 2000: measured 0.968 on 2000 held-out inputs
+    # and 0.956 online with seed 1 (seeds 2, 3: 0.9555, 0.977; with XCS's choice of the
+    # best cluster 0.955, 0.9595, 0.948); the majority class scores 0.51.
     r = suite.run_mux6(1, xcsrr.Params(), quick=True)
-    assert r["score"] > 0.945 and r["online"] > 0.945, r
+    assert r["score"] > 0.958 and r["online"] > 0.946, r

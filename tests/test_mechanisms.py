@@ -127,7 +127,7 @@ def test_defaults_and_table1_differ_only_where_documented():
                        "action_noise", "action_weight", "prediction_model", "selection",
                        "epsilon_0", "epsilon_units", "best_action_deletion", "action_model",
                        "cluster_by", "m_action", "noise_share", "absorb_radius",
-                       "exploration"}
+                       "exploration", "support_margin", "pessimism"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
     assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])

@@ -49,22 +49,37 @@ void Agent::cluster() {
 void Agent::build_prediction_array() {
   pa_.assign(nclusters_, 0.0);
   pa_fsum_.assign(nclusters_, 0.0);
+  choice_.assign(nclusters_, 0.0);
   scratch_.assign(nclusters_, 0.0);  // plain prediction sums, for clusters of zero fitness
+  const bool clip = p_.clip_prediction && p_.prediction_model != PredictionModel::Constant;
+  const double k = p_.pessimism;
   for (std::size_t j = 0; j < M_.size(); ++j) {
     const int s = M_[j], c = labels_[j];
-    const double p = rule_prediction(s, x_.data());
+    double p = rule_prediction(s, x_.data());
+    if (clip && payoff_seen_) p = std::min(payoff_hi_, std::max(payoff_lo_, p));
     pa_[c] += p * pop_.fit[s];
+    choice_[c] += (p - k * pop_.err[s]) * pop_.fit[s];
     pa_fsum_[c] += pop_.fit[s];
     scratch_[c] += p;
   }
-  // Eq. 1; the unweighted mean where every fitness in the cluster is zero.
+  // Eq. 1; the unweighted mean where every fitness in the cluster is zero. The choice of
+  // the best cluster reads the same mean of each prediction less k times its error (a
+  // lower bound: an inaccurate rule alone in its cluster does not outbid accurate ones);
+  // max PA, which the payoff bootstraps on, stays Eq. 1.
   for (int c = 0; c < nclusters_; ++c) {
     if (pa_fsum_[c] > 0.0) {
       pa_[c] /= pa_fsum_[c];
+      choice_[c] /= pa_fsum_[c];
     } else {
       int members = 0;
-      for (std::size_t j = 0; j < M_.size(); ++j) members += labels_[j] == c;
+      double err = 0.0;
+      for (std::size_t j = 0; j < M_.size(); ++j)
+        if (labels_[j] == c) {
+          ++members;
+          err += pop_.err[M_[j]];
+        }
       pa_[c] = scratch_[c] / members;
+      choice_[c] = pa_[c] - k * err / members;
     }
   }
 }
@@ -90,7 +105,16 @@ int Agent::select_cluster(bool explore, Rng& rng) {
   }
   int best = 0;
   for (int c = 1; c < nclusters_; ++c)
-    if (pa_[c] > pa_[best]) best = c;
+    if (choice_[c] > choice_[best]) best = c;
+  if (p_.support_margin > 0.0) {
+    // Predictions within the margin are not told apart: the best-supported cluster wins
+    // (a lone new rule whose prediction overshoots does not outbid an established one).
+    const double floor = choice_[best] - p_.support_margin * epsilon_threshold();
+    int chosen = best;
+    for (int c = 0; c < nclusters_; ++c)
+      if (choice_[c] >= floor && pa_fsum_[c] > pa_fsum_[chosen]) chosen = c;
+    best = chosen;
+  }
   return best;
 }
 

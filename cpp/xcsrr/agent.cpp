@@ -49,6 +49,7 @@ void Agent::allocate() {
   labels_.assign(pop_.cap, 0);
   pa_.reserve(pop_.cap);
   pa_fsum_.reserve(pop_.cap);
+  choice_.reserve(pop_.cap);
   A_.reserve(pop_.cap);
   applied_.assign(na_, 0.0);
   prev_applied_.assign(na_, 0.0);

@@ -202,6 +202,7 @@ class Agent {
   std::vector<int> labels_;   // cluster of each [M] member
   int nclusters_ = 0;
   std::vector<double> pa_, pa_fsum_;  // prediction array
+  std::vector<double> choice_;        // what the best cluster is chosen by (pessimism)
   std::vector<int> A_;                // chosen action set (slots)
   std::vector<double> applied_;       // applied action
   std::vector<double> x_;             // clipped input

@@ -156,6 +156,17 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
     "random cluster with probability epsilon and the best one otherwise")                          \
   X(double, epsilon, 0.4,                                                                          \
     "exploration=epsilon: probability of a uniformly random cluster")                              \
+  X(bool, clip_prediction, false,                                                                 \
+    "the prediction array reads each rule's prediction at x clipped into the range of the "      \
+    "payoffs credited so far (a linear prediction can extrapolate beyond it)")                     \
+  X(double, pessimism, 1.0,                                                                        \
+    "the prediction array reads each rule's prediction minus this multiple of its error (a "     \
+    "lower bound: an inaccurate rule alone in its cluster does not outbid accurate ones; 0: "   \
+    "XCS)")                                                                                        \
+  X(double, support_margin, 1.0,                                                                   \
+    "the best cluster: among the clusters whose prediction lies within this multiple of the "    \
+    "error threshold of the highest, the one of the largest fitness sum (0: the highest "        \
+    "prediction, XCS)")                                                                            \
   X(double, action_noise, 0.05,                                                                    \
     "explore steps: standard deviation of Gaussian noise on the applied action, as a "             \
     "fraction of each action range (0: none; never with action_levels >= 2)")                      \

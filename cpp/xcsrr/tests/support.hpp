@@ -35,6 +35,8 @@ inline Params quiet_params() {
   p.epsilon_0 = 0.2;
   p.best_action_deletion = 0.0;  // XCS's deletion vote
   p.absorb_radius = 0.0;         // only identical children are absorbed (XCS)
+  p.support_margin = 0.0;        // the highest prediction wins (XCS)
+  p.pessimism = 0.0;             // predictions read as they are (XCS)
   return p;
 }
 

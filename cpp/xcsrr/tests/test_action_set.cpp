@@ -65,3 +65,76 @@ TEST_CASE("exploration noise moves explore steps only") {
   CHECK(moved > 0.0);
   CHECK(moved / 20 < 0.2);
 }
+
+TEST_CASE("support_margin: within the margin the best-supported cluster wins") {
+  Params p = quiet_params();  // epsilon_0 = 0.2 in payoff units
+  auto pick = [&](double margin) {
+    p.support_margin = margin;
+    Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+    put(a, 0.0, 1.0, {0.1}, 10.0, 0.0, 0.01);  // a lone new rule, the higher prediction
+    put(a, 0.0, 1.0, {0.9}, 9.9, 0.0, 0.5);    // an established one, 0.1 below it
+    const double x[1] = {0.5};
+    return a.act(x, false, false)[0];
+  };
+  CHECK(pick(0.0) == 0.1);   // XCS: the highest prediction
+  CHECK(pick(0.25) == 0.1);  // 0.05 of payoff: the gap of 0.1 is beyond it
+  CHECK(pick(1.0) == 0.9);   // 0.2 of payoff: not told apart, fitness sum 0.5 > 0.01
+}
+
+TEST_CASE("clip_prediction: the prediction array reads predictions within the payoff range") {
+  auto pick = [&](bool clip) {
+    Params p = quiet_params();
+    p.prediction_model = PredictionModel::Linear;
+    p.clip_prediction = clip;
+    Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+    put(a, 0.0, 0.05, {0.5}, 0.5);           // takes the credits below
+    put(a, 0.2, 1.0, {0.1}, 1.0, 0.0, 0.5);  // flat at 1.0
+    const int b = put(a, 0.2, 1.0, {0.9}, 0.8, 0.0, 0.5);
+    a.set_prediction_slope(b, 0, 2.0);  // 0.8 + 2 (0.9 - 0.6) = 1.4 at x = 0.9
+    const double x0[1] = {0.01};
+    for (double r : {1.0, 0.0}) {  // payoffs credited so far: [0, 1]
+      a.act(x0, true, true);
+      a.reward(r, true);
+    }
+    const double x[1] = {0.9};
+    return a.act(x, false, false)[0];
+  };
+  CHECK(pick(false) == 0.9);  // 1.4 outbids 1.0
+  CHECK(pick(true) == 0.1);   // both read 1.0: the tie goes to the first cluster
+}
+
+TEST_CASE("pessimism: the prediction array reads each prediction minus a multiple of its error") {
+  auto pick = [&](double k) {
+    Params p = quiet_params();
+    p.pessimism = k;
+    Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+    put(a, 0.0, 1.0, {0.1}, 10.0, 1.2, 0.5);  // high and inaccurate
+    put(a, 0.0, 1.0, {0.9}, 9.8, 0.1, 0.5);   // a little lower, accurate
+    const double x[1] = {0.5};
+    return a.act(x, false, false)[0];
+  };
+  CHECK(pick(0.0) == 0.1);  // XCS: 10 > 9.8
+  CHECK(pick(0.1) == 0.1);  // 10 - 0.12 = 9.88 > 9.8 - 0.01 = 9.79
+  CHECK(pick(1.0) == 0.9);  // 10 - 1.2 = 8.8 < 9.8 - 0.1 = 9.7
+}
+
+TEST_CASE("clip_prediction: clipped from below too") {
+  auto pick = [&](bool clip) {
+    Params p = quiet_params();
+    p.prediction_model = PredictionModel::Linear;
+    p.clip_prediction = clip;
+    Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+    put(a, 0.0, 0.05, {0.5}, 0.5);
+    put(a, 0.2, 1.0, {0.9}, -0.6, 0.0, 0.5);  // first cluster, below the payoffs seen
+    put(a, 0.2, 1.0, {0.1}, -0.1, 0.0, 0.5);  // less so
+    const double x0[1] = {0.01};
+    for (double r : {1.0, 0.0}) {
+      a.act(x0, true, true);
+      a.reward(r, true);
+    }
+    const double x[1] = {0.9};
+    return a.act(x, false, false)[0];
+  };
+  CHECK(pick(false) == 0.1);  // -0.1 > -0.6
+  CHECK(pick(true) == 0.9);   // both read 0: the tie goes to the first cluster
+}

@@ -28,11 +28,14 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.absorb_radius == 0.05);
   CHECK(p.exploration == Exploration::Epsilon);
   CHECK(p.epsilon == 0.4);
+  CHECK(p.support_margin == 1.0);
+  CHECK(p.pessimism == 1.0);
+  CHECK(!p.clip_prediction);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 54);
+  REQUIRE(s.size() == 57);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "best_action_rate");
   for (const auto& spec : s) {

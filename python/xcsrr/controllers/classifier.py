@@ -44,13 +44,16 @@ RIG_FORMULATION = {"input": "disturbance", "box": "cancel", "drive": "force", "d
                    "smooth": 1.0, "window": 1}
 # Both keep XCS's absorption of identical children only (absorb_radius 0: validation
 # 0.557 against 0.517 on the torso, 0.783 against 0.761 on the rig; docs/controllers.md).
-RIG_FORMULATION_PARAMS = {"exploration": "greedy", "absorb_radius": 0.0}
+# Both read the prediction array as XCS does (support_margin 0, pessimism 0: validation
+# 0.557 against 0.503 on the torso, 0.783 against 0.747 on the rig; docs/controllers.md).
+RIG_FORMULATION_PARAMS = {"exploration": "greedy", "absorb_radius": 0.0, "support_margin": 0.0,
+                          "pessimism": 0.0}
 # The torso keeps the exploration it was validated with: noise 0.02 on every explore step
 # and action mutation (0.557 +- 0.025 against 0.478 +- 0.078 with the learner's defaults;
 # docs/controllers.md).
 FORMULATION_PARAMS = {"exploration": "greedy", "epsilon_units": "payoff", "epsilon_0": 0.2,
                       "action_noise": 0.02, "noise_share": 1.0, "m_action": 0.1,
-                      "absorb_radius": 0.0}
+                      "absorb_radius": 0.0, "support_margin": 0.0, "pessimism": 0.0}
 # Either side of the cancelling range: of the normalised command (torso), of the range of
 # the cancelling forces (rig).
 BOX_MARGIN = 0.1
