@@ -16,14 +16,19 @@ one of its options, e.g. ``input``, ``box``, ``window``, ``decision``, ``smooth`
 
 Prints the reduction of the tipping moment's RMS against the locked torso (mean and 95%
 t interval over the 10 training seeds; yardsticks that do not learn give one value), the
-per-seed values, and the CPU seconds of the variant.
+per-seed values, and the CPU seconds of the variant. ``--seeds N --first K`` trains on
+``train_seed(STUDY_SEED_BASE + i)`` for i = K..K+N-1 instead: fresh seeds, to recheck a
+choice made on seeds 0-9 (the formulation was chosen on them, so there it is favoured by
+its own selection); with two variants or more, the paired difference of each against the
+first is printed too.
 """
+import argparse
 import json
-import sys
 import time
 from multiprocessing import Pool
 
 import numpy as np
+from scipy import stats
 from xcsrr import controllers
 from xcsrr.experiment import tasks
 from xcsrr.experiment.stats import reduction
@@ -67,18 +72,40 @@ def job(args):
 
 
 def main():
-    variants = json.loads(sys.argv[1]) if len(sys.argv) > 1 else {"default": {}}
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("variants", nargs="?", default='{"default": {}}',
+                    help="JSON object: variant name -> controller options")
+    ap.add_argument("--seeds", type=int, default=len(SEEDS), help="training seeds (>= 2)")
+    ap.add_argument("--first", type=int, default=0, help="index of the first training seed")
+    args = ap.parse_args()
+    if args.seeds < 2 or args.first < 0:
+        ap.error("--seeds must be >= 2 and --first >= 0")
+    try:
+        variants = json.loads(args.variants)
+    except json.JSONDecodeError as exc:
+        ap.error(f"variants: not JSON ({exc})")
+    if not isinstance(variants, dict) or not all(isinstance(v, dict) for v in variants.values()):
+        ap.error("variants: a JSON object of name -> options objects")
+    seeds = list(range(args.first, args.first + args.seeds))
+    tcrit = float(stats.t.ppf(0.975, len(seeds) - 1))
     locked = tested(controllers.make("locked", factory, 0))
+    reference = None
     with Pool(2) as pool:
         for name, v in variants.items():
-            first = job((v, 0))
-            runs = [first] + (pool.map(job, [(v, i) for i in SEEDS[1:]]) if first[2] else [])
-            reds = [reduction(ms, locked) for ms, _, _ in runs]
+            first = job((v, seeds[0]))
+            runs = [first] + (pool.map(job, [(v, i) for i in seeds[1:]]) if first[2] else [])
+            reds = np.array([reduction(ms, locked) for ms, _, _ in runs])
             cpu = float(np.mean([c for _, c, _ in runs]))
             if len(reds) > 1:
-                half = 2.262 * float(np.std(reds, ddof=1)) / np.sqrt(len(reds))
-                print(f"{name}: {np.mean(reds):.3f} +- {half:.3f}",
-                      [round(r, 3) for r in reds], f"cpu {cpu:.1f} s", flush=True)
+                half = tcrit * float(np.std(reds, ddof=1)) / np.sqrt(len(reds))
+                line = f"{name}: {np.mean(reds):.3f} +- {half:.3f}"
+                if reference is None:
+                    reference = reds
+                else:
+                    d = reds - reference
+                    dh = tcrit * float(np.std(d, ddof=1)) / np.sqrt(len(d))
+                    line += f" (paired {np.mean(d):+.3f} +- {dh:.3f})"
+                print(line, [round(float(r), 3) for r in reds], f"cpu {cpu:.1f} s", flush=True)
             else:
                 print(f"{name}: {reds[0]:.3f} (no learning)", f"cpu {cpu:.1f} s", flush=True)
 
