@@ -82,15 +82,20 @@ TEST_CASE("support_margin: within the margin the best-supported cluster wins") {
 }
 
 TEST_CASE("clip_prediction: the prediction array reads predictions within the payoff range") {
-  auto pick = [&](bool clip) {
+  // Two rules over [0.2, 1] with linear predictions (offset, slope) and actions 0.1 and
+  // 0.9, after payoffs 1 and 0 credited elsewhere; the action exploited at x = 0.9.
+  auto pick = [&](bool clip, double q1, double v1, double q9, double v9, bool nine_first) {
     Params p = quiet_params();
     p.prediction_model = PredictionModel::Linear;
     p.clip_prediction = clip;
     Agent a(p, unit_bounds(1), unit_bounds(1), 1);
-    put(a, 0.0, 0.05, {0.5}, 0.5);           // takes the credits below
-    put(a, 0.2, 1.0, {0.1}, 1.0, 0.0, 0.5);  // flat at 1.0
-    const int b = put(a, 0.2, 1.0, {0.9}, 0.8, 0.0, 0.5);
-    a.set_prediction_slope(b, 0, 2.0);  // 0.8 + 2 (0.9 - 0.6) = 1.4 at x = 0.9
+    put(a, 0.0, 0.05, {0.5}, 0.5);  // takes the credits below
+    auto rule = [&](double act, double q, double v) {
+      a.set_prediction_slope(put(a, 0.2, 1.0, {act}, q, 0.0, 0.5), 0, v);
+    };
+    if (nine_first) rule(0.9, q9, v9);
+    rule(0.1, q1, v1);
+    if (!nine_first) rule(0.9, q9, v9);
     const double x0[1] = {0.01};
     for (double r : {1.0, 0.0}) {  // payoffs credited so far: [0, 1]
       a.act(x0, true, true);
@@ -99,8 +104,13 @@ TEST_CASE("clip_prediction: the prediction array reads predictions within the pa
     const double x[1] = {0.9};
     return a.act(x, false, false)[0];
   };
-  CHECK(pick(false) == 0.9);  // 1.4 outbids 1.0
-  CHECK(pick(true) == 0.1);   // both read 1.0: the tie goes to the first cluster
+  // Above: 1.0 flat against 0.8 + 2 (0.9 - 0.6) = 1.4; clipped, both read 1.0 and the tie
+  // goes to the first cluster (0.1's).
+  CHECK(pick(false, 1.0, 0.0, 0.8, 2.0, false) == 0.9);
+  CHECK(pick(true, 1.0, 0.0, 0.8, 2.0, false) == 0.1);
+  // Below: -0.1 against -0.6; clipped, both read 0 and the tie goes to 0.9's, first now.
+  CHECK(pick(false, -0.1, 0.0, -0.6, 0.0, true) == 0.1);
+  CHECK(pick(true, -0.1, 0.0, -0.6, 0.0, true) == 0.9);
 }
 
 TEST_CASE("pessimism: the prediction array reads each prediction minus a multiple of its error") {
@@ -116,25 +126,4 @@ TEST_CASE("pessimism: the prediction array reads each prediction minus a multipl
   CHECK(pick(0.0) == 0.1);  // XCS: 10 > 9.8
   CHECK(pick(0.1) == 0.1);  // 10 - 0.12 = 9.88 > 9.8 - 0.01 = 9.79
   CHECK(pick(1.0) == 0.9);  // 10 - 1.2 = 8.8 < 9.8 - 0.1 = 9.7
-}
-
-TEST_CASE("clip_prediction: clipped from below too") {
-  auto pick = [&](bool clip) {
-    Params p = quiet_params();
-    p.prediction_model = PredictionModel::Linear;
-    p.clip_prediction = clip;
-    Agent a(p, unit_bounds(1), unit_bounds(1), 1);
-    put(a, 0.0, 0.05, {0.5}, 0.5);
-    put(a, 0.2, 1.0, {0.9}, -0.6, 0.0, 0.5);  // first cluster, below the payoffs seen
-    put(a, 0.2, 1.0, {0.1}, -0.1, 0.0, 0.5);  // less so
-    const double x0[1] = {0.01};
-    for (double r : {1.0, 0.0}) {
-      a.act(x0, true, true);
-      a.reward(r, true);
-    }
-    const double x[1] = {0.9};
-    return a.act(x, false, false)[0];
-  };
-  CHECK(pick(false) == 0.1);  // -0.1 > -0.6
-  CHECK(pick(true) == 0.9);   // both read 0: the tie goes to the first cluster
 }
