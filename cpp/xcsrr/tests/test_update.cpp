@@ -132,33 +132,26 @@ TEST_CASE("CACLA moves an action toward the applied one only when the payoff bea
 }
 
 TEST_CASE("multi-step credit: r + gamma max PA of the next step") {
-  Params p = quiet_params();
-  p.gamma = 0.5;
-  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
-  const int A = put(a, 0.0, 0.5, {0.2}, 0.0, 0.0, 0.5, 10.0);
-  const int B = put(a, 0.5001, 1.0, {0.8}, 8.0, 0.0, 0.5, 10.0);
-  const double x1[1] = {0.2}, x2[1] = {0.9};
-  a.act(x1, false, true);
-  a.reward(2.0, false);  // pending: credited at the next act
-  CHECK(a.prediction(A) == 0.0);
-  a.act(x2, false, true);
-  CHECK(a.prediction(A) == doctest::Approx(0.15 * (2.0 + 0.5 * 8.0)));
-  a.reward(8.0, true);
-  CHECK(a.prediction(B) == doctest::Approx(8.0));
-}
-
-TEST_CASE("multi-step credit bootstraps on Eq. 1, not on the pessimistic choice") {
-  Params p = quiet_params();
-  p.gamma = 0.5;
-  p.pessimism = 1.0;
-  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
-  const int A = put(a, 0.0, 0.5, {0.2}, 0.0, 0.0, 0.5, 10.0);
-  put(a, 0.5001, 1.0, {0.8}, 8.0, 2.0, 0.5, 10.0);  // error 2: chosen as 6, worth 8
-  const double x1[1] = {0.2}, x2[1] = {0.9};
-  a.act(x1, false, true);
-  a.reward(2.0, false);
-  a.act(x2, false, true);
-  CHECK(a.prediction(A) == doctest::Approx(0.15 * (2.0 + 0.5 * 8.0)));
+  // A at x1 credited with 2 + 0.5 max PA at x2, where B predicts 8 with error eB. With
+  // pessimism, B is chosen as 8 - eB but max PA stays Eq. 1's 8.
+  auto run = [&](double pessimism, double eB) {
+    Params p = quiet_params();
+    p.gamma = 0.5;
+    p.pessimism = pessimism;
+    Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+    const int A = put(a, 0.0, 0.5, {0.2}, 0.0, 0.0, 0.5, 10.0);
+    const int B = put(a, 0.5001, 1.0, {0.8}, 8.0, eB, 0.5, 10.0);
+    const double x1[1] = {0.2}, x2[1] = {0.9};
+    a.act(x1, false, true);
+    a.reward(2.0, false);  // pending: credited at the next act
+    CHECK(a.prediction(A) == 0.0);
+    a.act(x2, false, true);
+    CHECK(a.prediction(A) == doctest::Approx(0.15 * (2.0 + 0.5 * 8.0)));
+    a.reward(8.0, true);
+    CHECK(a.prediction(B) == doctest::Approx(8.0));
+  };
+  run(0.0, 0.0);
+  run(1.0, 2.0);  // bootstraps on Eq. 1, not on the pessimistic choice (6)
 }
 
 TEST_CASE("linear actions: NLMS on z = (1, (x - c) / h), slopes per range") {
