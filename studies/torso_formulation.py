@@ -20,7 +20,8 @@ per-seed values, and the CPU seconds of the variant. ``--seeds N --first K`` tra
 ``train_seed(STUDY_SEED_BASE + i)`` for i = K..K+N-1 instead: fresh seeds, to recheck a
 choice made on seeds 0-9 (the formulation was chosen on them, so there it is favoured by
 its own selection); with two variants or more, the paired difference of each against the
-first is printed too.
+first is printed too. ``--hold H``: disturbance steps of mean hold H s (the time-scale
+settings) instead of the headline's 1 s.
 """
 import argparse
 import json
@@ -39,8 +40,11 @@ SEEDS = range(10)
 CHUNKS, CHUNK, TEST = 44, 750, 2000
 
 
+HOLD = [1.0]  # the disturbance's mean hold (s): --hold
+
+
 def factory():
-    return tasks.make_plant("torso", "x", 1.0)
+    return tasks.make_plant("torso", "x", HOLD[0])
 
 
 def mean_square(trace):
@@ -77,7 +81,12 @@ def main():
                     help="JSON object: variant name -> controller options")
     ap.add_argument("--seeds", type=int, default=len(SEEDS), help="training seeds (>= 2)")
     ap.add_argument("--first", type=int, default=0, help="index of the first training seed")
+    ap.add_argument("--hold", type=float, default=1.0,
+                    help="mean hold of the disturbance steps (s; the headline's 1)")
     args = ap.parse_args()
+    if not args.hold > 0:
+        ap.error("--hold must be positive")
+    HOLD[0] = args.hold
     if args.seeds < 2 or args.first < 0:
         ap.error("--seeds must be >= 2 and --first >= 0")
     try:

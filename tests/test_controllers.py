@@ -249,7 +249,16 @@ def test_feedforward_estimates_the_disturbance_and_beats_locked(locked_rms):
     assert ff.target([100.0])[0] == -1.0 and ff.target([-100.0])[0] == 1.0
     tr = run_test(ff, torso, seeds.eval_seed(0))
     assert rms_cost(tr, ff) < 0.7 * locked_rms
-    # A new target only every decision (30 steps).
+    # By default a new target every step, on the last step's estimate: the target
+    # recovered from the lagged command is the cancelling command of the step before.
+    assert ff.decision == 1
+    a = tr["action"][:, 0]
+    target = (a[1:] - (1 - 1 / 120.0) * a[:-1]) * 120.0
+    est = tr["disturbance"][:, 0]  # the true force: the estimate is close to it
+    assert np.abs(target[200:] - np.clip(-est[:-1][200:] / scale, -1, 1)).mean() < 0.02
+    # With decision 30: a new target only every 30 steps.
+    ff = controllers.make("feedforward", torso, 0, smooth=120.0, decision=30)
+    tr = run_test(ff, torso, seeds.eval_seed(0))
     a = tr["action"][:, 0]
     target = a[1:] - (1 - 1 / 120.0) * a[:-1]
     changes = np.flatnonzero(np.abs(np.diff(target)) > 1e-12) + 2
@@ -257,9 +266,13 @@ def test_feedforward_estimates_the_disturbance_and_beats_locked(locked_rms):
 
 
 def test_nn_shares_the_classifier_command_path():
-    from xcsrr.controllers.classifier import DEFAULTS
+    from xcsrr.controllers.classifier import DEFAULTS, FORMULATION
     c = controllers.make("nn", torso, 0)
-    assert c.decision == DEFAULTS["decision"] and 1 / c.beta == DEFAULTS["smooth"]
+    assert c.decision == FORMULATION["decision"] == 1
+    assert 1 / c.beta == FORMULATION["smooth"] == 120.0
+    # The rig keeps the paper's path (one decision per epoch, the 60-step lag).
+    rig = controllers.make("nn", lambda: sim.BallScrew(sim.ballscrew_params(), 0), 0)
+    assert rig.decision == DEFAULTS["decision"] and 1 / rig.beta == DEFAULTS["smooth"]
     c = controllers.make("nn", torso, 0, smooth=1.0, decision=10)
     tr = run_test(c, torso, seeds.eval_seed(0), 100)
     a = tr["action"][:, 0]

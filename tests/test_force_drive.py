@@ -163,6 +163,7 @@ def test_rig_feedforward_through_the_driver():
 def test_rig_formulation_options():
     c = controllers.make("xcsrr", rig, 0)
     assert (c.drive, c.input, c.decision, c.smooth) == ("force", "disturbance", 1, 1.0)
+    assert c.reward == "hindsight"
     # Greedy exploitation while learning; the learner's own error threshold.
     p = c.agent.params
     assert (p.exploration, p.epsilon_units, p.epsilon_0) == ("greedy", "range", 0.02)
@@ -170,7 +171,8 @@ def test_rig_formulation_options():
     cancel = sim.ballscrew_cancel_force(10.0, rig().params)
     assert box[0, 1] == pytest.approx(1.2 * cancel) and box[0, 0] == pytest.approx(-1.2 * cancel)
     t1 = controllers.make("xcsrr_table1", rig, 0)
-    assert (t1.drive, t1.input, t1.decision) == ("direct", "observation", 30)
+    assert (t1.drive, t1.input, t1.decision, t1.reward) == ("direct", "observation", 30,
+                                                             "measured")
     full = controllers.make("xcsrr", rig, 0, box="full")
     stall = sim.ballscrew_stall_force(rig().params)
     assert np.asarray(full.agent.action_bounds)[0, 1] == pytest.approx(stall)
@@ -184,8 +186,9 @@ def test_rig_formulation_options():
 
 def test_rig_xcsrr_learns_to_cancel():
     # At the paper's budget (44 chunks of 750 steps) on two training seeds of the
-    # validation study; measured 0.674 and 0.827 (seeds 1 and 2).
-    for seed, bound in ((1, 0.6), (2, 0.75)):
+    # validation study; measured 0.817 and 0.831 (seeds 1 and 2; with the measured reward
+    # instead of the hindsight reward 0.829 and 0.812).
+    for seed, bound in ((1, 0.78), (2, 0.79)):
         c = controllers.make("xcsrr", rig, seed)
         p = rig()
         p.reset(train_seed(STUDY_SEED_BASE + seed))

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 """The torso formulation of the classifier controllers: the disturbance estimate, the
-loop's estimate input, the cancelling box, the credit window, and that together they
+loop's estimate input, the cancelling box, the hindsight reward, and that together they
 learn (bounds from measured values, studies/torso_formulation.py)."""
 import numpy as np
 import pytest
@@ -54,6 +54,98 @@ def test_rig_estimate_is_the_disturbance():
         assert max(err) < 1e-4 and moved > 0.05 and stopped, (substeps, max(err), moved)
 
 
+def test_hindsight_reward_is_the_reward_of_the_held_command():
+    # By hand: the torso's mass at rest at command a leaves M = -(m g s a + h F) and the
+    # reward 10 max(0, 1 - |M| / (h F_max)) (force weight 0); commands clip to [-1, 1].
+    p = torso()
+    q = p.params
+    k, ref = q.mass_x * q.gravity * q.stroke_x, q.shoulder_height * 10.0
+    for a, f in ((-0.3, 4.0), (0.0, 0.0), (0.1, 9.0), (-0.8, 2.0), (-1.5, 10.0), (-0.5, 6.5)):
+        want = 10.0 * max(0.0, 1.0 - abs(k * np.clip(a, -1, 1) + q.shoulder_height * f) / ref)
+        got = p.hindsight_reward(np.array([a]), np.array([f]))
+        assert got == pytest.approx(want, abs=1e-12), (a, f)
+    # Physics: with the masses held at a constant command (after 1 s) the plant's own
+    # reward is the hindsight reward of that command against the step's disturbance.
+    for motors, u in (("x", [-0.3]), ("xz", [-0.3, 0.2])):
+        p = tasks.make_plant("torso", motors, 1.0)
+        p.reset(train_seed(3))
+        buf = np.zeros(p.n_obs + sim.STEP_INFO_SIZE)
+        gap = []
+        for step in range(600):
+            r = p.step_into(np.array(u), buf)
+            d = buf[p.n_obs + 6:]
+            if step >= 200:
+                dist = np.array([d[0], d[2]][:p.n_act])
+                gap.append(abs(r - p.hindsight_reward(np.array(u), dist)))
+        assert max(gap) < 1e-5, (motors, max(gap))
+    # The rig: the nut force f accelerates carriage and rotor, F_x = F_d - m_c f / (m_c + m_r).
+    rig = sim.BallScrew(sim.ballscrew_params(), 0)
+    b = rig.params
+    mc, mt = b.carriage_mass, sim.ballscrew_cancel_force(1.0, b) * b.carriage_mass
+    for f, d in ((0.0, 1.0), (5.0, 2.0), (-3.0, 4.0), (20.0, -1.0)):
+        want = b.reward_scale * max(0.0, 1.0 - abs(d - mc * f / mt) / b.force_ref)
+        assert rig.hindsight_reward(np.array([f]), np.array([d])) == pytest.approx(want, abs=1e-12)
+    assert rig.hindsight_reward(np.array([sim.ballscrew_cancel_force(3.0, b)]),
+                                np.array([3.0])) == \
+        pytest.approx(b.reward_scale)
+    for bad in (np.nan, np.inf):
+        with pytest.raises(ValueError, match="command"):
+            p.hindsight_reward(np.full(p.n_act, bad), np.ones(p.n_act))
+        with pytest.raises(ValueError, match="disturbance"):
+            rig.hindsight_reward(np.ones(1), np.array([bad]))
+    with pytest.raises(ValueError, match="shape"):
+        rig.hindsight_reward(np.ones(2), np.ones(1))
+
+
+def test_loop_credits_the_hindsight_reward_of_the_decision():
+    # The C++ loop against the same loop in Python: decisions every 3 steps on the mean
+    # estimate, a 5-step lag, each decision credited with the mean hindsight reward of
+    # its target over its steps: the agents end byte for byte the same.
+    def agent():
+        return xcsrr.XCSRR([[-2.0, 12.0]], [[-0.9, 0.1]], seed=4)
+
+    p = torso()
+    p.reset(train_seed(5))
+    a = agent()
+    tr = loop.run_agent(a, p, 300, decision=3, smooth=5.0, input="disturbance",
+                        reward="hindsight")
+    twin, b = torso(), agent()
+    twin.reset(train_seed(5))
+    buf = np.zeros(twin.n_obs + sim.STEP_INFO_SIZE)
+    est = twin.estimate_disturbance()
+    u = np.zeros(1)
+    total, seen, rewards = 0.0, [], []
+    for k in range(300):
+        if k % 3 == 0:
+            if seen:
+                est = np.array([sum(seen) / len(seen)])
+            target = b.act(est, True, True).copy()
+            total, seen = 0.0, []
+        u = u + (1.0 / 5.0) * (target - u)
+        rewards.append(twin.step_into(u, buf))
+        seen.append(twin.estimate_disturbance()[0])
+        total += twin.hindsight_reward(target, twin.estimate_disturbance())
+        if (k + 1) % 3 == 0:
+            b.reward(total / 3, True)
+    assert a.to_bytes() == b.to_bytes()
+    # The trace keeps the plant's own reward; the measured credit gives another agent.
+    np.testing.assert_array_equal(tr["command"][-1], u)
+    np.testing.assert_array_equal(tr["reward"], rewards)
+    twin.reset(train_seed(5))
+    c = agent()
+    loop.run_agent(c, twin, 300, decision=3, smooth=5.0, input="disturbance")
+    assert c.to_bytes() != a.to_bytes()
+    with pytest.raises(ValueError, match="reward must be"):
+        loop.run_agent(agent(), p, 10, input="disturbance", reward="static")
+    with pytest.raises(ValueError, match="reward must be"):
+        loop.run_agent(agent(), p, 10, input="disturbance", reward=1)
+    rig = sim.BallScrew(sim.ballscrew_params(), 0)
+    before = (r := xcsrr.XCSRR([[-14.0, 14.0]], [[-1.0, 1.0]], seed=1)).to_bytes()
+    with pytest.raises(ValueError, match="force drive"):
+        loop.run_agent(r, rig, 10, input="disturbance", reward="hindsight")
+    assert r.to_bytes() == before
+
+
 def test_loop_decides_on_the_mean_estimate_of_the_last_decision():
     p = torso()
     p.reset(train_seed(2))
@@ -89,8 +181,11 @@ def test_loop_decides_on_the_mean_estimate_of_the_last_decision():
 
 def test_controllers_take_the_formulation_and_table1_the_papers():
     c = controllers.make("xcsrr", torso, 0)
-    assert c.input == "disturbance" and c.window == 4 and c.smooth == 160.0
-    assert c.agent.params.exploration == "greedy" and c.agent.params.credit_window == 4
+    assert c.input == "disturbance" and c.window == 1 and c.smooth == 120.0
+    assert c.decision == 1 and c.reward == "hindsight"
+    # The learner's defaults for all the formulation does not set (theta_GA in decisions:
+    # Table 1's 60 steps at one decision per step).
+    assert c.agent.params == xcsrr.Params(gamma=0.0, credit_window=1)
     np.testing.assert_allclose(c.agent.input_bounds, [[-2.0, 12.0]])
     # The cancelling box: x = -h F / (m g) for F in [0, 10] N, as a stroke fraction, +-0.1.
     lo = sim.torso_cancel_offset(10.0) / torso().params.stroke_x
@@ -99,6 +194,7 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
     assert t.input == "observation" and t.window == 1 and t.smooth == 60.0
     np.testing.assert_allclose(t.agent.action_bounds, [[-1.0, 1.0]])
     assert t.agent.params.exploration == "roulette"
+    assert (t.decision, t.reward) == (30, "measured")
     # Multi-step credit replaces the window; asking for both is an error.
     assert controllers.make("xcsrr", torso, 0, gamma=0.71).window == 1
     with pytest.raises(ValueError, match="window"):
@@ -117,14 +213,6 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
                            box="full")
     np.testing.assert_allclose(obs.agent.action_bounds, [[-1.0, 1.0]])
     assert controllers.make("xcsrr_table1", ballscrew, 0).drive == "direct"
-    # The torso's error threshold is a pair (0.2 in payoff units): one of it alone is an
-    # error, both together are taken.
-    for one in ({"epsilon_0": 0.02}, {"epsilon_units": "range"}):
-        with pytest.raises(ValueError, match="epsilon_0 and epsilon_units together"):
-            controllers.make("xcsrr", torso, 0, params=one)
-    both = controllers.make("xcsrr", torso, 0,
-                            params={"epsilon_0": 0.02, "epsilon_units": "range"})
-    assert (both.agent.params.epsilon_0, both.agent.params.epsilon_units) == (0.02, "range")
     assert controllers.make("xcsrr", ballscrew, 0, params={"epsilon_0": 0.05}) \
         .agent.params.epsilon_0 == 0.05
 
@@ -154,13 +242,14 @@ def _reduction(options, seeds):
 
 
 def test_the_formulation_learns_at_the_papers_budget():
-    # Measured on these 5 seeds: 0.568 0.491 0.509 0.574 0.546 (mean 0.538); roulette
-    # 0.556 0.256 0.488 0.297 0.468 (mean 0.413); the locked torso 0. The bounds: every
-    # seed above 0.44, the mean above 0.50, greedy above roulette by 0.08.
+    # Measured on these 5 seeds: 0.665 0.663 0.665 0.665 0.665 (the feed-forward through
+    # the same path 0.665, the best constant 0.536); crediting each decision with the
+    # measured reward instead of the hindsight reward: 0.121 -0.015 0.016 0.074 -0.017.
+    # The bounds: every seed above 0.62, the mean above 0.65, measured credit 0.4 below.
     reds = _reduction({}, range(5))
-    assert reds.min() > 0.44 and reds.mean() > 0.50, reds
-    roulette = _reduction({"params": {"exploration": "roulette"}}, range(5))
-    assert reds.mean() > roulette.mean() + 0.08, (reds, roulette)
+    assert reds.min() > 0.62 and reds.mean() > 0.65, reds
+    measured = _reduction({"reward": "measured"}, range(5))
+    assert measured.mean() < reds.mean() - 0.4, (reds, measured)
 
 
 def test_bad_options_name_the_problem():
@@ -171,7 +260,7 @@ def test_bad_options_name_the_problem():
     with pytest.raises(ValueError, match="credit_window"):
         xcsrr.Params(gamma=0.0, credit_window=0)
     for bad in ({"window": 0}, {"window": True}, {"window": 2.5}, {"input": "obs"},
-                {"box": "half"}):
+                {"box": "half"}, {"reward": "static"}, {"reward": None}):
         with pytest.raises(ValueError, match=next(iter(bad))):
             controllers.make("xcsrr", torso, 0, **bad)
     p = torso()

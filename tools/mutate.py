@@ -149,6 +149,17 @@ MUTATIONS = [
     ("ga: GA subsumption searches the current step's set", "cpp/xcsrr/ga.cpp",
      "    for (int q : set) {\n      if (q == s || !pop_.alive[q]) continue;\n      if (could",
      "    for (int q : A_) {\n      if (q == s || !pop_.alive[q]) continue;\n      if (could"),
+    ("sim: the torso's hindsight moment adds the disturbance's the wrong way",
+     "cpp/sim/torso.cpp", "* stroke - h * disturbance[k];", "* stroke + h * disturbance[k];"),
+    ("sim: the torso's hindsight command unclipped", "cpp/sim/torso.cpp",
+     "clampd(command[k], -1.0, 1.0) * stroke", "command[k] * stroke"),
+    ("sim: the rig's hindsight force without the rotor's reflected mass",
+     "cpp/sim/ballscrew.cpp", "mc * command[0] / (mc + reflected_mass())", "command[0]"),
+    ("loop: the hindsight reward credited as the measured one", "cpp/loop/loop.cpp",
+     "      racc += rh;\n", "      racc += r;\n"),
+    ("loop: the hindsight reward of the lagged command, not the target", "cpp/loop/loop.cpp",
+     "plant.hindsight_reward(a.data(), now.data(), &rh);",
+     "plant.hindsight_reward(u.data(), now.data(), &rh);"),
 ]
 
 FAST_TESTS = ["tests/test_mechanisms.py", "tests/test_agent.py", "tests/test_cluster.py",

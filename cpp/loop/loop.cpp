@@ -47,6 +47,16 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
   std::vector<double> applied(na, 0.0);
   if (by_force && !plant.force_drive(applied.data(), applied.data()))
     throw std::invalid_argument("the " + plant.name() + " plant has no force drive");
+  const bool hindsight = opt.reward == LoopOptions::Reward::Hindsight;
+  std::vector<double> now(na, 0.0);
+  double rh = 0.0;
+  if (hindsight && !(plant.estimate_disturbance(now.data()) &&
+                     plant.hindsight_reward(applied.data(), now.data(), &rh)))
+    throw std::invalid_argument("the " + plant.name() + " plant has no hindsight reward");
+  // A plant with a force drive reads a hindsight command as a force.
+  if (hindsight && !by_force && plant.force_drive(applied.data(), now.data()))
+    throw std::invalid_argument("the " + plant.name() +
+                                " plant's hindsight reward reads forces: it needs the force drive");
   if (agent.n_inputs() != (by_estimate ? na : plant.n_obs()) || agent.n_actions() != na)
     throw std::invalid_argument("agent and plant dimensions differ");
   if (opt.episode < 1) throw std::invalid_argument("episode must be >= 1");
@@ -90,11 +100,18 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
       plant.force_drive(u.data(), applied.data());
       act = applied.data();
     }
-    racc += plant.step(act);
+    const double r = plant.step(act);
     ++held;
     if (by_estimate) {
       plant.estimate_disturbance(est.data());
       for (int j = 0; j < na; ++j) est_sum[j] += est[j];
+    }
+    if (hindsight) {
+      plant.estimate_disturbance(now.data());
+      plant.hindsight_reward(a.data(), now.data(), &rh);
+      racc += rh;
+    } else {
+      racc += r;
     }
     if (opt.learn && ((k + 1) % opt.decision == 0 || k + 1 == steps)) {
       ++decisions;

@@ -58,6 +58,13 @@ struct LoopOptions {
   // force-mode driver (Plant::force_drive).
   enum class Drive { Direct, Force };
   Drive drive = Drive::Direct;
+  // What a decision is credited with: the plant's reward over its steps (Measured), or
+  // (Hindsight) the mean over its steps of the reward its target would have earned
+  // against each step's disturbance estimate, through the plant's model
+  // (Plant::hindsight_reward): the lag and the joints' own inertia left out. The trace
+  // records the plant's reward either way.
+  enum class Reward { Measured, Hindsight };
+  Reward reward = Reward::Measured;
 };
 
 // Runs agent and plant together for steps control steps from the plant's current state

@@ -201,6 +201,18 @@ bool BallScrew::estimate_disturbance(double* out) const {
   return true;
 }
 
+bool BallScrew::hindsight_reward(const double* command, const double* disturbance,
+                                 double* out) const {
+  // The nut force f accelerates carriage and rotor, (m_c + m_r) x'' = f, and the sensor
+  // reads F_x = F_d - m_c x'' (docs/physics.md).
+  check_finite(command, 1, "command");
+  check_finite(disturbance, 1, "disturbance");
+  const double mc = p_.carriage_mass;
+  const double F = disturbance[0] - mc * command[0] / (mc + reflected_mass());
+  *out = p_.reward_scale * std::max(0.0, 1.0 - std::fabs(F) / p_.force_ref);
+  return true;
+}
+
 bool BallScrew::force_drive(const double* force, double* out) const {
   check_finite(force, 1, "force");
   const double x = dJointGetSliderPosition(slider_), v = dJointGetSliderPositionRate(slider_);

@@ -67,6 +67,8 @@ class BallScrew final : public Plant {
   // The sensor's balance F_x = F_d - m_c x'' (docs/physics.md) with the carriage's mean
   // acceleration over the last step: exact while the frame holds still.
   bool estimate_disturbance(double* out) const override;
+  bool hindsight_reward(const double* command, const double* disturbance,
+                        double* out) const override;
   // The voltage (normalised) that makes the nut push the carriage with `force` (N): the
   // motor's back-EMF and the viscous friction compensated, Coulomb friction compensated
   // by the sign of the speed (at rest, of the command: in proportion below

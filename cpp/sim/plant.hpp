@@ -52,6 +52,18 @@ class Plant {
     return false;
   }
 
+  // Hindsight reward: the reward the plant would give for `command` (n_act values: the
+  // torso's normalised mass positions, the masses at rest there; the rig's nut force, N,
+  // its carriage accelerated by it) against the disturbance `disturbance` (n_act values,
+  // N, as estimate_disturbance gives them), through the plant's rigid-body model of its
+  // driven axes; false (out untouched) when the plant has none. Throws
+  // std::invalid_argument for non-finite values.
+  virtual bool hindsight_reward(const double* command, const double* disturbance,
+                                double* out) const {
+    (void)command, (void)disturbance, (void)out;
+    return false;
+  }
+
   // Drawable primitives of the current state (metres, world frame).
   virtual Scene scene() const = 0;
   virtual std::string name() const = 0;

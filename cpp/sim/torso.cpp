@@ -278,6 +278,24 @@ bool Torso::estimate_disturbance(double* out) const {
   return true;
 }
 
+bool Torso::hindsight_reward(const double* command, const double* disturbance, double* out) const {
+  // Each driven mass at rest at its command: along X (Z with M = -M_x) the sensor reads
+  // M = -m g x - h F_d and F = F_d (docs/physics.md), the load the reward weighs.
+  check_finite(command, na_, "command");
+  check_finite(disturbance, na_, "disturbance");
+  const double mref = moment_ref(), h = p_.shoulder_height, g = p_.gravity;
+  double e2 = 0.0;
+  for (int k = 0; k < na_; ++k) {
+    const bool z = (k == 1);
+    const double m = z ? p_.mass_z : p_.mass_x, stroke = z ? p_.stroke_z : p_.stroke_x;
+    const double M = -m * g * clampd(command[k], -1.0, 1.0) * stroke - h * disturbance[k];
+    const double F = disturbance[k] / p_.force_ref;
+    e2 += (M / mref) * (M / mref) + p_.force_weight * F * F;
+  }
+  *out = p_.reward_scale * std::max(0.0, 1.0 - std::sqrt(e2));
+  return true;
+}
+
 void Torso::joint_positions(double* out) const {
   // Welded joints sit at their targets (the yaw at p.yaw, idle sliders at 0).
   out[0] = yaw_ ? dJointGetHingeAngle(yaw_) : p_.yaw;

@@ -65,6 +65,8 @@ class Torso final : public Plant {
   int n_act() const override { return na_; }
   void observe(double* out) const override;
   bool estimate_disturbance(double* out) const override;
+  bool hindsight_reward(const double* command, const double* disturbance,
+                        double* out) const override;
   const double* obs_low() const override { return lo_; }
   const double* obs_high() const override { return hi_; }
   int n_joints() const override { return 4; }

@@ -27,7 +27,8 @@ def _core_agent(agent: Any) -> Any:
 def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
               explore: bool = True, episode: int = 1, smooth: float = 1.0,
               u0: Any = None, decision: int = 1,
-              input: str = "observation", drive: str = "direct") -> Dict[str, np.ndarray]:
+              input: str = "observation", drive: str = "direct",
+              reward: str = "measured") -> Dict[str, np.ndarray]:
     """Run an agent (``XCSRR`` or its core) and a plant together for ``steps`` control
     steps in C++ with the GIL released, from the plant's current state. ``episode``:
     reward(r, done) has done on every episode-th step (1: single-step credit).
@@ -39,16 +40,24 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
     values, averaged over the steps since the last decision). ``drive``: the lagged
     command is the plant's action (``"direct"``) or the force (N) of each driven joint,
     turned into the plant's action every step by ``plant.force_drive`` (``"force"``;
-    the rig's driver, docs/physics.md). Returns per-step arrays obs (the observation),
+    the rig's driver, docs/physics.md). ``reward``: what a decision is credited with,
+    ``"measured"`` (the plant's reward over its steps) or ``"hindsight"`` (the mean over
+    its steps of ``plant.hindsight_reward`` of the decision's target against the step's
+    disturbance estimate: the reward the target would have earned with the driven joints
+    at rest there, the lag and their inertia left out; the trace's reward stays the
+    plant's). Returns per-step arrays obs (the observation),
     action (as applied), reward, hip_force, hip_torque, disturbance, q, qd, input (the
     agent's input of the decision in force) and command (the lagged command)."""
     if not isinstance(input, str):
         raise ValueError("input must be 'observation' or 'disturbance'")
     if not isinstance(drive, str):
         raise ValueError("drive must be 'direct' or 'force'")
+    if not isinstance(reward, str):
+        raise ValueError("reward must be 'measured' or 'hindsight'")
     u = [] if u0 is None else [float(v) for v in np.asarray(u0, dtype=float).ravel()]
     return _core.run_agent(_core_agent(agent), plant, int(steps), bool(learn), bool(explore),
-                           int(episode), float(smooth), u, int(decision), input, drive)
+                           int(episode), float(smooth), u, int(decision), input, drive,
+                           reward)
 
 
 def run_actions(plant: Any, actions: Any) -> Dict[str, np.ndarray]:

@@ -46,7 +46,7 @@ void bind_loop(nb::module_& m) {
       "run_agent",
       [](BoundAgent& agent, sim::Plant& plant, int steps, bool learn, bool explore, int episode,
          double smooth, std::vector<double> u0, int decision, const std::string& input,
-         const std::string& drive) {
+         const std::string& drive, const std::string& reward) {
         check_steps(steps);
         loop::LoopOptions o;
         if (input == "disturbance")
@@ -58,6 +58,11 @@ void bind_loop(nb::module_& m) {
           o.drive = loop::LoopOptions::Drive::Force;
         else if (drive != "direct")
           throw nb::value_error(("drive must be 'direct' or 'force', got '" + drive + "'").c_str());
+        if (reward == "hindsight")
+          o.reward = loop::LoopOptions::Reward::Hindsight;
+        else if (reward != "measured")
+          throw nb::value_error(
+              ("reward must be 'measured' or 'hindsight', got '" + reward + "'").c_str());
         o.learn = learn, o.explore = explore, o.episode = episode;
         o.smooth = smooth;
         o.u0 = std::move(u0);
@@ -71,7 +76,7 @@ void bind_loop(nb::module_& m) {
       },
       "agent"_a, "plant"_a, "steps"_a, "learn"_a = true, "explore"_a = true, "episode"_a = 1,
       "smooth"_a = 1.0, "u0"_a = std::vector<double>(), "decision"_a = 1, "input"_a = "observation",
-      "drive"_a = "direct",
+      "drive"_a = "direct", "reward"_a = "measured",
       "Run agent and plant together for steps control steps (GIL released); returns the trace.");
   m.def(
       "run_actions",

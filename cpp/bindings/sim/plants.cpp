@@ -184,6 +184,19 @@ void bind_plants(nb::module_& m) {
           "force"_a,
           "The action (n_act values in [-1, 1]) that makes each driven joint exert force (N) at "
           "the current state, through the plant's force-mode driver (the rig's: docs/physics.md).")
+      .def(
+          "hindsight_reward",
+          [](const Plant& p, const In<double>& command, const In<double>& disturbance) {
+            double r = 0.0;
+            if (!p.hindsight_reward(action_ptr(p, command, "command"),
+                                    action_ptr(p, disturbance, "disturbance"), &r))
+              throw nb::value_error(("the " + p.name() + " plant has no hindsight reward").c_str());
+            return r;
+          },
+          "command"_a, "disturbance"_a,
+          "The reward for command (torso: normalised mass positions, the masses at rest there; "
+          "rig: the nut force, N) against a disturbance (N per driven axis), through the "
+          "plant's model of its driven axes.")
       .def_prop_ro("n_obs", &Plant::n_obs)
       .def_prop_ro("n_act", &Plant::n_act)
       .def_prop_ro("n_joints", &Plant::n_joints)

@@ -21,39 +21,39 @@ from ._base import Controller, cancel_command, check_options
 # faster command changes excite the torso's inertial moment (docs/controllers.md).
 DEFAULTS = {"gamma": 0.0, "episode": 5, "params": None, "action_levels": 7,
             "smooth": 60.0, "decision": 30, "input": "observation", "box": "full", "window": 1,
-            "drive": "direct"}
+            "drive": "direct", "reward": "measured"}
 # The torso formulation of the library's classifier controllers (all but xcsrr_table1,
 # which keeps the paper's: the observation, actions in [-1, 1], its own decision's
-# reward, roulette), chosen on validation sequences (docs/controllers.md,
-# studies/torso_formulation.py): the input is the disturbance estimated from the sensor,
-# the action box the cancelling range of the disturbance range, each decision credited
-# with the mean reward of the `window` decisions from it (the lag delays what a decision
-# does), a 160-step lag, the best cluster exploited while learning (with action noise),
-# and Table 1's error threshold in payoff units (0.2; the learner's default, 0.02 of the
-# payoff range, is 0.15 here and measured lower on the same validation runs).
-FORMULATION = {"input": "disturbance", "box": "cancel", "window": 4, "smooth": 160.0}
+# measured reward, roulette, one decision per epoch through a 60-step lag), chosen on
+# validation sequences (docs/controllers.md, studies/torso_formulation.py): the input is
+# the disturbance estimated from the sensor, the action box the cancelling range of the
+# disturbance range, a decision every step through a 120-step lag, and each decision
+# credited with its hindsight reward (the reward its target would have earned with the
+# mass at rest there against the disturbance then measured: 0.664 on the validation
+# runs, 0.029 with the measured reward at the same path); the learner's defaults set
+# the rest.
+FORMULATION = {"input": "disturbance", "box": "cancel", "window": 1, "smooth": 120.0,
+               "decision": 1, "reward": "hindsight"}
 # The rig formulation (all but xcsrr_table1, which keeps the paper's voltage command on
 # the observation), chosen on validation sequences (docs/controllers.md,
 # studies/classifier_sweep.py --rig ballscrew): the rig's disturbance estimate as the
 # input, the nut force as the action through the rig's force-mode driver (Plant.force_drive)
 # in the cancelling range, a decision every step without lag (the driver has none to
-# hide: its force follows the command within a step), and the best cluster exploited
-# while learning; the error threshold stays the learner's default (the torso's 0.2 in
-# payoff units measured the same there).
+# hide: its force follows the command within a step), each decision credited with its
+# hindsight reward (the sensor force its nut force would leave against the estimated
+# disturbance: 0.828 on the validation runs against 0.783 with the measured reward), and
+# the best cluster exploited while learning; the error threshold stays the learner's
+# default (the torso's 0.2 in payoff units measured the same there).
 RIG_FORMULATION = {"input": "disturbance", "box": "cancel", "drive": "force", "decision": 1,
-                   "smooth": 1.0, "window": 1}
-# Both keep XCS's absorption of identical children only (absorb_radius 0: validation
-# 0.557 against 0.517 on the torso, 0.783 against 0.761 on the rig; docs/controllers.md).
-# Both read the prediction array as XCS does (support_margin 0, pessimism 0: validation
-# 0.557 against 0.503 on the torso, 0.783 against 0.747 on the rig; docs/controllers.md).
+                   "smooth": 1.0, "window": 1, "reward": "hindsight"}
+# The rig keeps XCS's absorption of identical children only and its choice of the best
+# cluster (absorb_radius, support_margin, pessimism 0: validation 0.783 against 0.761 and
+# 0.747 with the measured reward) and greedy exploitation (with the hindsight reward
+# and the learner's defaults: 0.544, one seed at -1.61, against 0.828;
+# docs/controllers.md).
 RIG_FORMULATION_PARAMS = {"exploration": "greedy", "absorb_radius": 0.0, "support_margin": 0.0,
                           "pessimism": 0.0}
-# The torso keeps the exploration it was validated with: noise 0.02 on every explore step
-# and action mutation (0.557 +- 0.025 against 0.478 +- 0.078 with the learner's defaults;
-# docs/controllers.md).
-FORMULATION_PARAMS = {"exploration": "greedy", "epsilon_units": "payoff", "epsilon_0": 0.2,
-                      "action_noise": 0.02, "noise_share": 1.0, "m_action": 0.1,
-                      "absorb_radius": 0.0, "support_margin": 0.0, "pessimism": 0.0}
+FORMULATION_PARAMS: dict = {}
 # Either side of the cancelling range: of the normalised command (torso), of the range of
 # the cancelling forces (rig).
 BOX_MARGIN = 0.1
@@ -117,13 +117,6 @@ class ClassifierController(Controller):
         overrides["gamma"] = gamma
         if formulated:
             fp = FORMULATION_PARAMS if torso else RIG_FORMULATION_PARAMS
-            # The threshold is a value in its units: one of the pair alone would be read
-            # in the formulation's units for the other (epsilon_0 = 0.02 as 0.02 payoff).
-            pair = {"epsilon_0", "epsilon_units"}
-            if "epsilon_0" in fp and len(pair & set(overrides)) == 1:
-                raise ValueError("params: give epsilon_0 and epsilon_units together (the "
-                                 f"formulation's are {fp['epsilon_0']} in "
-                                 f"{fp['epsilon_units']} units)")
             for k, v in fp.items():
                 overrides.setdefault(k, v)
         # Multi-step credit (gamma > 0) replaces the formulation's credit window.
@@ -167,6 +160,9 @@ class ClassifierController(Controller):
             raise ValueError(str(exc)) from None
         plant = plant_factory()
         self.input, box, self.drive = opt["input"], opt["box"], opt["drive"]
+        self.reward = opt["reward"]
+        if self.reward not in ("measured", "hindsight"):
+            raise ValueError("reward must be 'measured' or 'hindsight'")
         if self.input not in ("observation", "disturbance"):
             raise ValueError("input must be 'observation' or 'disturbance'")
         if box not in ("full", "cancel"):
@@ -199,7 +195,8 @@ class ClassifierController(Controller):
         steps = self._check(plant, steps)
         tr = loop.run_agent(self.agent, plant, steps, learn=True, explore=True,
                            episode=self.episode, smooth=self.smooth, u0=self._u,
-                           decision=self.decision, input=self.input, drive=self.drive)
+                           decision=self.decision, input=self.input, drive=self.drive,
+                           reward=self.reward)
         if steps:
             self._u = tr["command"][-1].copy()
         return tr

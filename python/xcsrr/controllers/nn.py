@@ -26,6 +26,10 @@ from .classifier import cancelling_box, disturbance_range
 DEFAULTS = {"hidden": 6, "tau": 4.0, "window": 60, "lr": 1e-3, "action_penalty": 1e-3,
             "forgetting": 0.999, "explore": 0.005, "explore_tau": 100.0, "clip": 1.0,
             "smooth": 60.0, "decision": 30, "lr_decay": 550.0, "drive": "direct"}
+# The torso's command path: a target every step through a 120-step lag, the best of
+# decision {1, 30} x lag {60, 120, 160} on the validation runs (the classifier
+# controllers' choice by the same procedure; docs/controllers.md).
+TORSO_PATH = {"decision": 1, "smooth": 120.0}
 
 
 class CTRNNController(Controller):
@@ -36,7 +40,8 @@ class CTRNNController(Controller):
 
     def __init__(self, plant_factory: Callable[[], Any], seed: int, **options: Any) -> None:
         super().__init__(plant_factory, seed)
-        o = check_options(self.name, options, DEFAULTS)
+        defaults = dict(DEFAULTS, **(TORSO_PATH if self.spec.kind == "torso" else {}))
+        o = check_options(self.name, options, defaults)
         self.options = o
         for key in ("hidden", "window"):
             if isinstance(o[key], bool) or not isinstance(o[key], (int, np.integer)) or o[key] < 1:

@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: MIT
 """Yardsticks without learning: the best constant command and a disturbance
-feed-forward, both through the classifier controllers' command path (a decision every
-``decision`` steps, a first-order lag of ``smooth`` steps)."""
+feed-forward, both through a command path (a decision every ``decision`` steps, a
+first-order lag of ``smooth`` steps): the constant through the paper's 60-step lag (its
+best: a lag only slows its start), the feed-forward on the last step's estimate, as the
+classifier controllers decide, through a lag fitted on training sequences."""
 
 from __future__ import annotations
 
@@ -14,10 +16,11 @@ from .. import _core, loop, sim
 from ..seeds import train_seed
 from ._base import Controller, cancel_command, check_options, new_trace, outputs_of, record
 from .classifier import DEFAULTS as CLASSIFIER_DEFAULTS
-from .classifier import RIG_FORMULATION
+from .classifier import FORMULATION, RIG_FORMULATION
 
-#: The classifier controllers' command path: decision period and lag (steps).
-DECISION, SMOOTH = int(CLASSIFIER_DEFAULTS["decision"]), float(CLASSIFIER_DEFAULTS["smooth"])
+#: The feed-forward's decision period on the torso (the classifier controllers': every
+#: step) and the constant's lag (the paper's path, steps).
+DECISION, SMOOTH = int(FORMULATION["decision"]), float(CLASSIFIER_DEFAULTS["smooth"])
 _GOLD = (math.sqrt(5.0) - 1.0) / 2.0
 
 

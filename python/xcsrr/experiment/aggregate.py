@@ -321,22 +321,26 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
 
 
 def _command_path(cfg: Dict[str, Any], names: Sequence[str]) -> Dict[str, Any]:
-    # The learners' command path: the shared decision period, and each learner's lag
-    # (chosen by one validation procedure, docs/controllers.md) on the torso.
+    # The torso's command paths: each learner's decision period and lag (chosen by one
+    # validation procedure, docs/controllers.md), the constant's and feedforward's.
     from ..controllers.classifier import DEFAULTS, FORMULATION
-    from ..controllers.nn import DEFAULTS as NN
+    from ..controllers.nn import TORSO_PATH
     from ..controllers.sb3 import DEFAULTS as SB3
+    from ..controllers.yardstick import DECISION
     opts = cfg.get("controller_options", {})
-    base = {"xcsrr_table1": DEFAULTS["smooth"], "nn": NN["smooth"],
-            "constant": DEFAULTS["smooth"], "sac": SB3["lag"], "ppo": SB3["lag"]}
-    smooth = {}
+    paper = (DEFAULTS["decision"], DEFAULTS["smooth"])
+    base = {"xcsrr_table1": paper, "nn": (TORSO_PATH["decision"], TORSO_PATH["smooth"]),
+            "constant": (1, DEFAULTS["smooth"]), "sac": (SB3["decision"], SB3["lag"]),
+            "ppo": (SB3["decision"], SB3["lag"])}
+    for name in ("xcsrr", "xcsrr_adaptive", "xcsr"):
+        base[name] = (FORMULATION["decision"], FORMULATION["smooth"])
+    decision, smooth = {}, {}
     for name in names:
-        if name in ("xcsrr", "xcsrr_adaptive", "xcsr"):
-            default = FORMULATION["smooth"]
-        elif name in base:
-            default = base[name]
-        else:
+        if name not in base:
             continue
-        smooth[name] = float(opts.get(name, {}).get("smooth", default))
-    return {"decision": int(opts.get("xcsrr", {}).get("decision", DEFAULTS["decision"])),
-            "smooth": smooth}
+        o = opts.get(name, {})
+        decision[name] = int(o.get("decision", base[name][0]))
+        smooth[name] = float(o.get("lag" if name in ("sac", "ppo") else "smooth", base[name][1]))
+    if "feedforward" in names:
+        decision["feedforward"] = int(opts.get("feedforward", {}).get("decision", DECISION))
+    return {"decision": decision, "smooth": smooth}

@@ -12,10 +12,19 @@ from .protocol import PAPER_NN_REDUCTION, PAPER_REDUCTION
 
 
 def _lags(out: Dict[str, Any]) -> str:
-    smooth = out.get("command_path", {}).get("smooth", {})
+    path = out.get("command_path", {})
+    smooth, decision = path.get("smooth", {}), path.get("decision", {})
     if not isinstance(smooth, dict):  # results of older versions: one shared lag
         return f"{smooth:g}" if isinstance(smooth, (int, float)) else "?"
-    return ", ".join(f"{v:g} ({k})" for k, v in smooth.items()) or "?"
+    if not isinstance(decision, dict):  # one shared decision period
+        decision = {k: decision for k in smooth}
+    return "; ".join(f"{k} {decision.get(k, '?')} / {v:g}" for k, v in smooth.items()) or "?"
+
+
+def _ff_decision(out: Dict[str, Any]) -> Any:
+    d = out.get("command_path", {}).get("decision", {})
+    return d.get("feedforward", "?") if isinstance(d, dict) else d
+
 
 def _f(v: Optional[float], pct: bool = True) -> str:
     if v is None:
@@ -140,12 +149,14 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
            "feedforward, lqr, oracle) are deterministic on the test set: the pooled value, and "
            "(in parentheses) the range of the per-sequence values. *Validation*: the same "
            f"reduction on {out.get('validation', {}).get('sequences', '?')} validation "
-           "sequences (neither training nor test). *Command path*: every learner and the "
-           "yardsticks constant and feedforward decide every "
-           f"{out.get('command_path', {}).get('decision', '?')} steps and pass the command "
-           f"through a first-order lag of {_lags(out)} steps: the classifier systems' and nn's "
-           "lag their best on validation runs, sac's and ppo's the shared 60 (feedforward: "
-           "its lag fitted on training sequences). "
+           "sequences (neither training nor test). *Command path* (torso): each controller takes a "
+           "new target every *d* steps and passes it through a first-order lag of *s* steps, "
+           f"*d* / *s*: {_lags(out)}; the classifier systems' and nn's the best of decision "
+           "{1, 30} x lag {60, 120, 160} on validation runs (xcsrr_table1 keeps the paper's), "
+           "sac's and ppo's the paper's (one decision per epoch: a decision per step would be "
+           "30 times their gradient steps), the constant's its best lag; feedforward decides "
+           f"every {_ff_decision(out)} step(s) "
+           "through its lag fitted on training sequences. "
            "*CPU s*: process seconds per run, build and training / final test (learners: "
            "mean over training seeds). The controllers: docs/controllers.md."), ""]
     cpu = out.get("cost", {}).get("cpu_seconds", {})
@@ -246,7 +257,7 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
            "the disturbance and command the nut's force through the rig's force-mode driver "
            "(docs/physics.md; the formulation chosen on validation runs, "
            "docs/controllers.md); xcsrr_table1 (the paper's configuration) and nn command "
-           "the motor's voltage on the observation through the torso's decision period and "
+           "the motor's voltage on the observation, one decision per epoch through a 60-step "
            "lag; constant, lqr and oracle command the voltage every step."), ""]
     rows = [[n, _st(b["controllers"].get(n)), _st(b["peak"].get(n), pct=False) + " N",
              _n(b["controllers"].get(n))] for n in b["controllers"]]
