@@ -152,7 +152,9 @@ int Clusterer::cut_unique(const double* points, int n, int dim, const double* we
              components_cut(points, n, dim, cw, threshold, median, order, w.sweep.axis(),
                             w.components, {w.dense, w.generic, w.grid}, parent)) {
     // Done component by component.
-  } else {
+  } else if (!(has_centers(method) && dim == 1 &&
+               cut_sorted_1d(points, n, median ? nullptr : weights, threshold, median, w.line,
+                             link))) {
     w.run(points, n, dim, weights, threshold, method, link);
   }
   return relabel_by_first_appearance(

@@ -2,12 +2,13 @@
 #include "cluster/sorted_1d.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace xcsrr::cluster_detail {
 
 void Sorted1dWork::reserve(std::size_t n) {
-  for (auto* v : {&order, &slot, &left, &right}) v->reserve(n);
+  for (auto* v : {&order, &slot, &left, &right, &stack, &pending}) v->reserve(n);
   centers.reserve(n);
   size.reserve(n);
   alive.reserve(n);
@@ -87,6 +88,82 @@ void centers_sorted_1d(const double* x, int n, const double* w, double t, bool m
     }
     if (r >= 0) push(p);
   }
+}
+
+bool cut_sorted_1d(const double* x, int n, const double* w, double t, bool median, Sorted1dWork& ws,
+                   MergeFn merge) {
+  auto& order = ws.order;
+  order.resize(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [x](int a, int b) { return x[a] < x[b] || (x[a] == x[b] && a < b); });
+  for (int p = 0; p < n; ++p)
+    if (!std::isfinite(x[order[p]]) || (p > 0 && x[order[p]] == x[order[p - 1]])) return false;
+  // Clusters by id (initially sorted positions); a merge keeps the left id.
+  auto& centers = ws.centers;
+  auto& size = ws.size;
+  auto& slot = ws.slot;
+  centers.resize(n);
+  size.resize(n);
+  slot.resize(n);
+  for (int p = 0; p < n; ++p) {
+    centers[p] = x[order[p]];
+    size[p] = w ? w[order[p]] : 1.0;
+    slot[p] = order[p];
+  }
+  struct Key {
+    double d;
+    int s1, s2;
+  };
+  auto key = [&](int a, int b) {
+    return Key{centers[b] - centers[a], std::min(slot[a], slot[b]), std::max(slot[a], slot[b])};
+  };
+  auto less = [](const Key& a, const Key& b) { return key_less(a.d, a.s1, a.s2, b.d, b.s1, b.s2); };
+  // stack: clusters whose adjacent pairs' keys decrease upward; pending: merged clusters
+  // to re-insert (top first), then the points from `next` on.
+  auto& st = ws.stack;
+  auto& pend = ws.pending;
+  st.clear();
+  pend.clear();
+  int next = 0;
+  for (;;) {
+    const bool more = !pend.empty() || next < n;
+    if (st.size() >= 2) {
+      const int a = st[st.size() - 2], b = st.back();
+      const Key k = key(a, b);
+      if (!more || less(k, key(b, pend.empty() ? next : pend.back()))) {
+        if (k.d <= t) {
+          merge(k.s1, k.s2, k.d, nullptr);
+          const double f = median ? 0.5 : size[b] / (size[a] + size[b]);
+          const double g = median ? 0.5 : size[a] / (size[a] + size[b]);
+          if (slot[a] < slot[b]) {
+            merge_center(&centers[a], &centers[b], 1, f);
+          } else {
+            double c = centers[b];
+            merge_center(&c, &centers[a], 1, g);
+            centers[a] = c;
+          }
+          size[a] += size[b];
+          slot[a] = std::min(slot[a], slot[b]);
+          st.pop_back();
+          st.pop_back();
+          pend.push_back(a);
+          continue;
+        }
+        // A local minimum beyond t: no pair of the stack below b merges any more.
+        st.clear();
+        st.push_back(b);
+      }
+    }
+    if (!more) break;
+    if (!pend.empty()) {
+      st.push_back(pend.back());
+      pend.pop_back();
+    } else {
+      st.push_back(next++);
+    }
+  }
+  return true;
 }
 
 }  // namespace xcsrr::cluster_detail

@@ -12,7 +12,7 @@ namespace xcsrr::cluster_detail {
 
 // State by sorted position: center, weight, slot (lowest member index), neighbours.
 struct Sorted1dWork {
-  std::vector<int> order, slot, left, right;
+  std::vector<int> order, slot, left, right, stack, pending;
   std::vector<double> centers, size;
   std::vector<std::uint8_t> alive;
   std::vector<std::uint32_t> ver, stamp;
@@ -26,5 +26,15 @@ struct Sorted1dWork {
 // (centroid) or nullptr. Reports merges by slot, without centers.
 void centers_sorted_1d(const double* x, int n, const double* w, double t, bool median,
                        Sorted1dWork& ws, MergeFn merge);
+
+// The same merges up to height t in O(n) after the sort, for distinct finite points (false,
+// nothing reported, otherwise). In one dimension a merged center lies between its two
+// parts, so it is farther from both neighbours than they were: the linkage is
+// reducible, merge heights only grow, and merging any pair that is nearer than both
+// its neighbour pairs (in the (d, s1, s2) order) gives the merges of the global order,
+// in another order (a chain over the sorted points; a local minimum beyond t is a
+// barrier no merge crosses). For cuts only: the merges are not reported by height.
+bool cut_sorted_1d(const double* x, int n, const double* w, double t, bool median, Sorted1dWork& ws,
+                   MergeFn merge);
 
 }  // namespace xcsrr::cluster_detail
