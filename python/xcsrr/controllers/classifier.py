@@ -54,6 +54,11 @@ RIG_FORMULATION = {"input": "disturbance", "box": "cancel", "drive": "force", "d
 RIG_FORMULATION_PARAMS = {"exploration": "greedy", "absorb_radius": 0.0, "support_margin": 0.0,
                           "pessimism": 0.0}
 FORMULATION_PARAMS: dict = {}
+# With both torso motors (2-D inputs and actions) the population is smaller: at N 7000
+# the match sets grow to ~600 rules and a step to ~2 ms (clustering 2-D actions); at N
+# 1000 the validation runs (4 seeds, M_z / M_x) give 0.676 / 0.617, N 2000 0.655 / 0.600,
+# the feed-forward 0.682 / 0.624 (docs/controllers.md).
+FORMULATION_PARAMS_XZ = {"N": 1000}
 # Either side of the cancelling range: of the normalised command (torso), of the range of
 # the cancelling forces (rig).
 BOX_MARGIN = 0.1
@@ -117,6 +122,8 @@ class ClassifierController(Controller):
         overrides["gamma"] = gamma
         if formulated:
             fp = FORMULATION_PARAMS if torso else RIG_FORMULATION_PARAMS
+            if torso and self.spec.n_act == 2:
+                fp = dict(fp, **FORMULATION_PARAMS_XZ)
             for k, v in fp.items():
                 overrides.setdefault(k, v)
         # Multi-step credit (gamma > 0) replaces the formulation's credit window.

@@ -100,8 +100,8 @@ def _verdict(out: Dict[str, Any]) -> List[str]:
     lines.append(f"- **xcsrr {reach} the paper's {PAPER_REDUCTION:.0%}**: its tipping-moment "
                  f"reduction is {_st(x)} ({over}).")
     for key, other, note in (
-            ("xcsrr_minus_constant", "constant", " (the best constant command through the "
-             "same command path, fitted on the training sequences)"),
+            ("xcsrr_minus_constant", "constant", " (the best constant command through its "
+             "best lag, fitted on the training sequences)"),
             ("xcsrr_minus_nn", "nn", f" (the paper quotes {PAPER_NN_REDUCTION:.0%} for its "
              "neural network)")):
         line = _compare_line(out, key, other, note)
@@ -175,7 +175,7 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
                      "of oracle", "CPU s"], rows))
     sb3 = [n for n in ("sac", "ppo") if n not in head]
     if sb3:
-        s += ["", f"Not run: {', '.join(sb3)} (Stable-Baselines3 through the same command "
+        s += ["", f"Not run: {', '.join(sb3)} (Stable-Baselines3 through the paper's command "
               "path; they need the optional extra, `pip install 'xcsrr[sac]'`, and "
               "`--sac`)."]
     s += ["", "### Against the paper", ""] + _verdict(out)
