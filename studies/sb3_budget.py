@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""SAC and PPO (Stable-Baselines3) through the classifier controllers' command path at the
+"""SAC and PPO (Stable-Baselines3) through the paper's command path at the
 paper's budget, measured as ``xcsrr reproduce`` measures its headline setting.
 
 Run: PYTHONPATH=python XCSRR_CORE_DIR=<build dir> python studies/sb3_budget.py \
