@@ -186,6 +186,11 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
     # The learner's defaults for all the formulation does not set (theta_GA in decisions:
     # Table 1's 60 steps at one decision per step).
     assert c.agent.params == xcsrr.Params(gamma=0.0, credit_window=1)
+    # Both motors: a population of 1,000 (2-D match sets of N 7000 cost ~2 ms a step);
+    # a given N stays the caller's.
+    xz = lambda: tasks.make_plant("torso", "xz", 1.0)  # noqa: E731
+    assert controllers.make("xcsrr", xz, 0).agent.params.N == 1000
+    assert controllers.make("xcsrr", xz, 0, params={"N": 500}).agent.params.N == 500
     np.testing.assert_allclose(c.agent.input_bounds, [[-2.0, 12.0]])
     # The cancelling box: x = -h F / (m g) for F in [0, 10] N, as a stroke fraction, +-0.1.
     lo = sim.torso_cancel_offset(10.0) / torso().params.stroke_x
