@@ -66,10 +66,16 @@ void Agent::build_prediction_array() {
   // the best cluster reads the same mean of each prediction less k times its error (a
   // lower bound: an inaccurate rule alone in its cluster does not outbid accurate ones);
   // max PA, which the payoff bootstraps on, stays Eq. 1.
+  // support_prior: the choice shrinks each cluster's value toward the lowest payoff
+  // credited so far, as if the cluster held a further support_prior of [M]'s fitness
+  // there: a cluster of little fitness cannot outbid on its prediction alone.
+  double fsum = 0.0;
+  for (int c = 0; c < nclusters_; ++c) fsum += pa_fsum_[c];
+  const double f0 = payoff_seen_ ? p_.support_prior * fsum : 0.0, m0 = payoff_lo_;
   for (int c = 0; c < nclusters_; ++c) {
     if (pa_fsum_[c] > 0.0) {
       pa_[c] /= pa_fsum_[c];
-      choice_[c] /= pa_fsum_[c];
+      choice_[c] = (choice_[c] + f0 * m0) / (pa_fsum_[c] + f0);
     } else {
       int members = 0;
       double err = 0.0;

@@ -160,6 +160,7 @@ void Params::validate() const {
   in_closed("absorb_radius", absorb_radius, 0.0, 1.0);
   in_closed("support_margin", support_margin, 0.0, 100.0);
   in_closed("pessimism", pessimism, 0.0, 100.0);
+  in_closed("support_prior", support_prior, 0.0, 100.0);
   in_closed("mu", mu, 0.0, 1.0);
   nonneg("theta_del", theta_del);
   in_closed("p_hash", p_hash, 0.0, 1.0);

@@ -163,6 +163,10 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
     "the prediction array reads each rule's prediction minus this multiple of its error (a "     \
     "lower bound: an inaccurate rule alone in its cluster does not outbid accurate ones; 0: "   \
     "XCS)")                                                                                        \
+  X(double, support_prior, 0.0,                                                                    \
+    "the best cluster: each cluster's value is shrunk toward the lowest payoff credited so "   \
+    "far, as if it held a further support_prior of [M]'s fitness there (a cluster of little "    \
+    "fitness cannot outbid on its prediction alone; 0: XCS)")                                      \
   X(double, support_margin, 1.0,                                                                   \
     "the best cluster: among the clusters whose prediction lies within this multiple of the "    \
     "error threshold of the highest, the one of the largest fitness sum (0: the highest "        \

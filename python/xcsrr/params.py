@@ -68,6 +68,7 @@ TABLE1: Dict[str, Any] = {
     "fitness_niche": "action_set", "action_model": "constant", "cluster_by": "action",
     "prediction_model": "constant",
     "best_action_deletion": 0.0, "clip_prediction": False, "pessimism": 0.0, "support_margin": 0.0,
+    "support_prior": 0.0,
     # XCSR's covering (the paper gives no spread): each interval up to 0.5 of its range.
     "r0": 0.5, "cover_spread": "per_input",
 }

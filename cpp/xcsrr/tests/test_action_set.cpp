@@ -127,3 +127,38 @@ TEST_CASE("pessimism: the prediction array reads each prediction minus a multipl
   CHECK(pick(0.1) == 0.1);  // 10 - 0.12 = 9.88 > 9.8 - 0.01 = 9.79
   CHECK(pick(1.0) == 0.9);  // 10 - 1.2 = 8.8 < 9.8 - 0.1 = 9.7
 }
+
+TEST_CASE("support_prior: a cluster's value shrinks toward the lowest payoff by its fitness") {
+  // A lone rule of fitness 0.01 predicting 12 against two rules of fitness 0.5 predicting
+  // 9.6 (payoffs 0 and 10 credited elsewhere first: the prior is 0). With support_prior
+  // s the value of a cluster of fitness sum F and prediction p is F p / (F + s 1.01):
+  // s = 0.01: 0.12 / 0.0201 = 5.97 against 9.6 / 1.0101 = 9.50, the established one;
+  // s = 0.0001: 0.12 / 0.010101 = 11.88 against 9.599: the lone rule still.
+  auto pick = [&](double s) {
+    Params p = quiet_params();
+    p.support_prior = s;
+    Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+    put(a, 0.0, 0.05, {0.5}, 5.0);  // takes the credits below
+    put(a, 0.2, 1.0, {0.1}, 12.0, 0.0, 0.01);
+    put(a, 0.2, 1.0, {0.9}, 9.6, 0.0, 0.5);
+    put(a, 0.2, 1.0, {0.9}, 9.6, 0.0, 0.5);
+    const double x0[1] = {0.01};
+    for (double r : {10.0, 0.0}) {
+      a.act(x0, true, true);
+      a.reward(r, true);
+    }
+    const double x[1] = {0.6};
+    return a.act(x, false, false)[0];
+  };
+  CHECK(pick(0.0) == 0.1);  // XCS: the highest prediction
+  CHECK(pick(0.0001) == 0.1);
+  CHECK(pick(0.01) == 0.9);
+  // Before any payoff is credited there is no prior: the values are XCS's.
+  Params p = quiet_params();
+  p.support_prior = 0.01;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  put(a, 0.2, 1.0, {0.1}, 12.0, 0.0, 0.01);
+  put(a, 0.2, 1.0, {0.9}, 9.6, 0.0, 0.5);
+  const double x[1] = {0.6};
+  CHECK(a.act(x, false, false)[0] == 0.1);
+}

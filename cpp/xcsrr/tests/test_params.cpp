@@ -31,11 +31,12 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.support_margin == 1.0);
   CHECK(p.pessimism == 1.0);
   CHECK(!p.clip_prediction);
+  CHECK(p.support_prior == 0.0);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 57);
+  REQUIRE(s.size() == 58);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "best_action_rate");
   for (const auto& spec : s) {
