@@ -94,8 +94,10 @@ class ClassifierController(Controller):
     """An ``XCSRR`` agent trained and tested in the C++ loop: on the torso it sees the
     disturbance estimated from the sensor and acts in the cancelling range; on the rig
     it sees the rig's estimate of the disturbance and commands the nut's force through the
-    rig's force-mode driver, every step (options ``input``, ``box``, ``drive``, ...;
-    ``xcsrr_table1`` keeps the paper's observation and voltage on both)."""
+    rig's force-mode driver; on both it decides every step and credits each decision with
+    its hindsight reward (options ``input``, ``box``, ``drive``, ``reward``, ...;
+    ``xcsrr_table1`` keeps the paper's observation, voltage and measured reward on
+    both)."""
 
     learns = True
     causal = True
