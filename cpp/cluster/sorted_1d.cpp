@@ -7,6 +7,29 @@
 
 namespace xcsrr::cluster_detail {
 
+namespace {
+
+// Merges the cluster at position q into the one at p (the merged cluster keeps p; the
+// lower slot is the reference end of the center's interpolation).
+void absorb_into(int p, int q, bool median, Sorted1dWork& ws) {
+  auto& centers = ws.centers;
+  auto& size = ws.size;
+  auto& slot = ws.slot;
+  const double f = median ? 0.5 : size[q] / (size[p] + size[q]);
+  const double g = median ? 0.5 : size[p] / (size[p] + size[q]);
+  if (slot[p] < slot[q]) {
+    merge_center(&centers[p], &centers[q], 1, f);
+  } else {
+    double c = centers[q];
+    merge_center(&c, &centers[p], 1, g);
+    centers[p] = c;
+  }
+  size[p] += size[q];
+  slot[p] = std::min(slot[p], slot[q]);
+}
+
+}  // namespace
+
 void Sorted1dWork::reserve(std::size_t n) {
   for (auto* v : {&order, &slot, &left, &right, &stack, &pending}) v->reserve(n);
   centers.reserve(n);
@@ -64,18 +87,7 @@ void centers_sorted_1d(const double* x, int n, const double* w, double t, bool m
     if (!alive[p] || ver[p] != e.stamp) continue;
     const int q = right[p];
     merge(e.s1, e.s2, e.d, nullptr);
-    // The merged cluster keeps position p; the lower slot is the reference end.
-    const double f = median ? 0.5 : size[q] / (size[p] + size[q]);
-    const double g = median ? 0.5 : size[p] / (size[p] + size[q]);
-    if (slot[p] < slot[q]) {
-      merge_center(&centers[p], &centers[q], 1, f);
-    } else {
-      double c = centers[q];
-      merge_center(&c, &centers[p], 1, g);
-      centers[p] = c;
-    }
-    size[p] += size[q];
-    slot[p] = std::min(slot[p], slot[q]);
+    absorb_into(p, q, median, ws);
     alive[q] = 0;
     const int r = right[q];
     right[p] = r;
@@ -134,17 +146,7 @@ bool cut_sorted_1d(const double* x, int n, const double* w, double t, bool media
       if (!more || less(k, key(b, pend.empty() ? next : pend.back()))) {
         if (k.d <= t) {
           merge(k.s1, k.s2, k.d, nullptr);
-          const double f = median ? 0.5 : size[b] / (size[a] + size[b]);
-          const double g = median ? 0.5 : size[a] / (size[a] + size[b]);
-          if (slot[a] < slot[b]) {
-            merge_center(&centers[a], &centers[b], 1, f);
-          } else {
-            double c = centers[b];
-            merge_center(&c, &centers[a], 1, g);
-            centers[a] = c;
-          }
-          size[a] += size[b];
-          slot[a] = std::min(slot[a], slot[b]);
+          absorb_into(a, b, median, ws);
           st.pop_back();
           st.pop_back();
           pend.push_back(a);

@@ -106,7 +106,7 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
       plant.estimate_disturbance(est.data());
       for (int j = 0; j < na; ++j) est_sum[j] += est[j];
     }
-    if (hindsight) {
+    if (hindsight && opt.learn) {  // the credit only: a test needs no hindsight
       plant.estimate_disturbance(now.data());
       plant.hindsight_reward(a.data(), now.data(), &rh);
       racc += rh;
