@@ -21,7 +21,8 @@ per-seed values, and the CPU seconds of the variant. ``--seeds N --first K`` tra
 choice made on seeds 0-9 (the formulation was chosen on them, so there it is favoured by
 its own selection); with two variants or more, the paired difference of each against the
 first is printed too. ``--hold H``: disturbance steps of mean hold H s (the time-scale
-settings) instead of the headline's 1 s.
+settings) instead of the headline's 1 s; ``--motors xz``: both torso motors, the M_x
+reduction printed beside M_z's.
 """
 import argparse
 import json
@@ -41,14 +42,17 @@ CHUNKS, CHUNK, TEST = 44, 750, 2000
 
 
 HOLD = [1.0]  # the disturbance's mean hold (s): --hold
+MOTORS = ["x"]  # the driven axes: --motors
 
 
 def factory():
-    return tasks.make_plant("torso", "x", HOLD[0])
+    return tasks.make_plant("torso", MOTORS[0], HOLD[0])
 
 
 def mean_square(trace):
-    return float(np.mean(np.square(trace["hip_torque"][:, 2])))
+    """Mean squares of the tipping moments of the driven axes: M_z (X), then M_x (Z)."""
+    axes = (2, 0)[:len(MOTORS[0])]
+    return [float(np.mean(np.square(trace["hip_torque"][:, a]))) for a in axes]
 
 
 def tested(ctl):
@@ -83,10 +87,13 @@ def main():
     ap.add_argument("--first", type=int, default=0, help="index of the first training seed")
     ap.add_argument("--hold", type=float, default=1.0,
                     help="mean hold of the disturbance steps (s; the headline's 1)")
+    ap.add_argument("--motors", choices=["x", "xz"], default="x",
+                    help="driven axes (xz: both moments are printed, M_z compared)")
     args = ap.parse_args()
     if not args.hold > 0:
         ap.error("--hold must be positive")
     HOLD[0] = args.hold
+    MOTORS[0] = args.motors
     if args.seeds < 2 or args.first < 0:
         ap.error("--seeds must be >= 2 and --first >= 0")
     try:
@@ -103,7 +110,14 @@ def main():
         for name, v in variants.items():
             first = job((v, seeds[0]))
             runs = [first] + (pool.map(job, [(v, i) for i in seeds[1:]]) if first[2] else [])
-            reds = np.array([reduction(ms, locked) for ms, _, _ in runs])
+            # One reduction per run and axis; the first axis (M_z) is the one compared.
+            axes = range(len(locked[0]))
+            per_axis = np.array([[reduction([m[a] for m in ms], [m[a] for m in locked])
+                                  for a in axes] for ms, _, _ in runs])
+            reds = per_axis[:, 0]
+            other = ""
+            if len(locked[0]) > 1:
+                other = f" M_x {np.mean(per_axis[:, 1]):.3f}"
             cpu = float(np.mean([c for _, c, _ in runs]))
             if len(reds) > 1:
                 half = tcrit * float(np.std(reds, ddof=1)) / np.sqrt(len(reds))
@@ -114,9 +128,11 @@ def main():
                     d = reds - reference
                     dh = tcrit * float(np.std(d, ddof=1)) / np.sqrt(len(d))
                     line += f" (paired {np.mean(d):+.3f} +- {dh:.3f})"
-                print(line, [round(float(r), 3) for r in reds], f"cpu {cpu:.1f} s", flush=True)
+                print(line + other, [round(float(r), 3) for r in reds], f"cpu {cpu:.1f} s",
+                      flush=True)
             else:
-                print(f"{name}: {reds[0]:.3f} (no learning)", f"cpu {cpu:.1f} s", flush=True)
+                print(f"{name}: {reds[0]:.3f}{other} (no learning)", f"cpu {cpu:.1f} s",
+                      flush=True)
 
 
 if __name__ == "__main__":

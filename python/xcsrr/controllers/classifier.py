@@ -56,8 +56,9 @@ RIG_FORMULATION_PARAMS = {"exploration": "greedy", "absorb_radius": 0.0, "suppor
 FORMULATION_PARAMS: dict = {}
 # With both torso motors (2-D inputs and actions) the population is smaller: at N 7000
 # the match sets grow to ~600 rules and a step to ~2 ms (clustering 2-D actions); at N
-# 1000 the validation runs (4 seeds, M_z / M_x) give 0.676 / 0.617, N 2000 0.655 / 0.600,
-# the feed-forward 0.682 / 0.624 (docs/controllers.md).
+# 1000 the validation runs (studies/torso_formulation.py --motors xz, 4 seeds, M_z / M_x)
+# give 0.658 / 0.650, N 2000 0.631 / 0.638, the feed-forward 0.665 / 0.654
+# (docs/controllers.md).
 FORMULATION_PARAMS_XZ = {"N": 1000}
 # Either side of the cancelling range: of the normalised command (torso), of the range of
 # the cancelling forces (rig).
