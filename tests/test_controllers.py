@@ -265,14 +265,16 @@ def test_feedforward_estimates_the_disturbance_and_beats_locked(locked_rms):
     assert np.all(changes % 30 == 0)
 
 
-def test_nn_shares_the_classifier_command_path():
+def test_nn_takes_its_own_validated_command_path():
     from xcsrr.controllers.classifier import DEFAULTS, FORMULATION
     c = controllers.make("nn", torso, 0)
-    assert c.decision == FORMULATION["decision"] == 1
-    assert 1 / c.beta == FORMULATION["smooth"] == 120.0
-    # The rig keeps the paper's path (one decision per epoch, the 60-step lag).
+    # The torso: a target every step (the classifier controllers' decision) through a
+    # 120-step lag (its best; theirs is 90).
+    assert c.decision == FORMULATION["decision"] == 1 and 1 / c.beta == 120.0
+    # The rig: one decision per epoch, the nut force through the force drive, lag 10.
     rig = controllers.make("nn", lambda: sim.BallScrew(sim.ballscrew_params(), 0), 0)
-    assert rig.decision == DEFAULTS["decision"] and 1 / rig.beta == DEFAULTS["smooth"]
+    assert rig.decision == DEFAULTS["decision"] and 1 / rig.beta == 10.0
+    assert rig.drive == "force"
     c = controllers.make("nn", torso, 0, smooth=1.0, decision=10)
     tr = run_test(c, torso, seeds.eval_seed(0), 100)
     a = tr["action"][:, 0]

@@ -163,7 +163,7 @@ def test_rig_feedforward_through_the_driver():
 def test_rig_formulation_options():
     c = controllers.make("xcsrr", rig, 0)
     assert (c.drive, c.input, c.decision, c.smooth) == ("force", "disturbance", 1, 1.0)
-    assert c.reward == "hindsight"
+    assert (c.reward, c.ahead) == ("counterfactual", 1.0)
     # Greedy exploitation while learning; the learner's own error threshold.
     p = c.agent.params
     assert (p.exploration, p.epsilon_units, p.epsilon_0) == ("greedy", "range", 0.02)

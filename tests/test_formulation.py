@@ -146,6 +146,96 @@ def test_loop_credits_the_hindsight_reward_of_the_decision():
     assert r.to_bytes() == before
 
 
+def _counterfactual_twin(steps, ahead, smooth, seed):
+    """The counterfactual loop in Python: the greedy map commands the plant; each step's
+    input learns once the ceil(3 ahead) estimates from its step on are known, every
+    cluster credited with its action's (and its probe's) hindsight reward against their
+    mean weighted by (1 - 1/ahead)^i."""
+    twin, b = torso(), xcsrr.XCSRR([[-2.0, 12.0]], [[-0.9, 0.1]], seed=4, gamma=0.0)
+    twin.reset(train_seed(seed))
+    H = int(np.ceil(3 * ahead - 1e-9))
+    w = [(1.0 - 1.0 / ahead) ** i for i in range(H)]
+    total = 0.0
+    for v in w:
+        total += v
+    w = [v / total for v in w]
+    buf = np.zeros(twin.n_obs + sim.STEP_INFO_SIZE)
+    est, u, ring = twin.estimate_disturbance(), np.zeros(1), []
+    for _ in range(steps):
+        target = b.act(est, False, False)
+        u = u + (1.0 / smooth) * (target - u)
+        twin.step_into(u, buf)
+        e = twin.estimate_disturbance().copy()
+        ring.append((est.copy(), e))
+        if len(ring) == H:
+            d = np.zeros(1)
+            for i in range(H):
+                d = d + w[i] * ring[i][1]
+            acts, probes = b.hindsight_act(ring[0][0])
+            b.reward_hindsight([twin.hindsight_reward(a, d) for a in acts],
+                               [twin.hindsight_reward(a, d) for a in probes])
+            ring.pop(0)
+        est = e
+    return b, u, ring
+
+
+def test_loop_counterfactual_credit_matches_the_same_loop_in_python():
+    # ahead 4: a look-ahead of 12 steps; 300 steps of a 5-step lag.
+    def agent():
+        return xcsrr.XCSRR([[-2.0, 12.0]], [[-0.9, 0.1]], seed=4, gamma=0.0)
+
+    p = torso()
+    p.reset(train_seed(5))
+    a = agent()
+    tr = loop.run_agent(a, p, 300, smooth=5.0, input="disturbance", reward="counterfactual",
+                        ahead=4.0)
+    b, u, ring = _counterfactual_twin(300, 4.0, 5.0, 5)
+    assert a.to_bytes() == b.to_bytes()
+    np.testing.assert_array_equal(tr["command"][-1], u)
+    # The 11 steps whose look-ahead is still open, (input, estimate) rows oldest first.
+    assert tr["pending"].shape == (11, 2)
+    np.testing.assert_array_equal(tr["pending"], [np.concatenate(r) for r in ring])
+    # Chunks carrying the command and the open rows learn the same bytes.
+    p.reset(train_seed(5))
+    c, u0, pend = agent(), None, None
+    for n in (100, 7, 193):
+        t = loop.run_agent(c, p, n, smooth=5.0, input="disturbance", reward="counterfactual",
+                           ahead=4.0, u0=u0, pending=pend)
+        u0, pend = t["command"][-1], t["pending"]
+    assert c.to_bytes() == a.to_bytes()
+    # The plant is commanded by the greedy map: the hindsight formulation's agent differs.
+    p.reset(train_seed(5))
+    h = agent()
+    loop.run_agent(h, p, 300, smooth=5.0, input="disturbance", reward="hindsight")
+    assert h.to_bytes() != a.to_bytes()
+    # A test run neither learns nor leaves rows open.
+    p.reset(train_seed(5))
+    before = a.to_bytes()
+    t = loop.run_agent(a, p, 50, learn=False, explore=False, smooth=5.0, input="disturbance",
+                       reward="counterfactual", ahead=4.0)
+    assert a.to_bytes() == before and t["pending"].shape == (0, 2)
+
+
+def test_loop_counterfactual_refuses_what_it_cannot_credit():
+    p = torso()
+    p.reset(train_seed(5))
+    a = xcsrr.XCSRR([[-2.0, 12.0]], [[-0.9, 0.1]], seed=4, gamma=0.0)
+    before, state = a.to_bytes(), (p.time, p.observe().tolist())
+    cf = dict(input="disturbance", reward="counterfactual")
+    for kw, msg in (({"ahead": 0.5}, "ahead must be"), ({"ahead": float("nan")}, "ahead must be"),
+                    ({"ahead": 2e4}, "ahead must be"), ({"decision": 2}, "decision 1"),
+                    ({"ahead": 2.0, "pending": np.zeros(12)}, "pending"),
+                    ({"ahead": 2.0, "pending": np.zeros(3)}, "pending"),
+                    ({"ahead": 2.0, "pending": [np.nan, 0.0]}, "pending")):
+        with pytest.raises(ValueError, match=msg):
+            loop.run_agent(a, p, 10, **dict(cf, **kw))
+    with pytest.raises(ValueError, match="pending needs"):
+        loop.run_agent(a, p, 10, input="disturbance", pending=[0.0, 0.0])
+    with pytest.raises(ValueError, match="gamma = 0"):
+        loop.run_agent(xcsrr.XCSRR([[-2.0, 12.0]], [[-0.9, 0.1]], seed=4), p, 10, **cf)
+    assert a.to_bytes() == before and (p.time, p.observe().tolist()) == state
+
+
 def test_loop_decides_on_the_mean_estimate_of_the_last_decision():
     p = torso()
     p.reset(train_seed(2))
@@ -181,11 +271,21 @@ def test_loop_decides_on_the_mean_estimate_of_the_last_decision():
 
 def test_controllers_take_the_formulation_and_table1_the_papers():
     c = controllers.make("xcsrr", torso, 0)
-    assert c.input == "disturbance" and c.window == 1 and c.smooth == 120.0
-    assert c.decision == 1 and c.reward == "hindsight"
+    assert c.input == "disturbance" and c.window == 1 and c.smooth == 90.0
+    assert c.decision == 1 and c.reward == "counterfactual" and c.ahead == 60.0
     # The learner's defaults for all the formulation does not set (theta_GA in decisions:
-    # Table 1's 60 steps at one decision per step).
-    assert c.agent.params == xcsrr.Params(gamma=0.0, credit_window=1)
+    # Table 1's 60 steps at one decision per step), but the counterfactual credit's slow
+    # learning rates.
+    assert c.agent.params == xcsrr.Params(gamma=0.0, credit_window=1, beta=0.005,
+                                          beta_action=0.005)
+    # A slower decision (or multi-step credit) takes the hindsight reward and the
+    # learner's rates; asked for explicitly, the counterfactual credit refuses them.
+    slow = controllers.make("xcsrr", torso, 0, decision=30)
+    assert slow.reward == "hindsight" and slow.agent.params.beta == xcsrr.Params().beta
+    with pytest.raises(ValueError, match="needs decision 1"):
+        controllers.make("xcsrr", torso, 0, decision=30, reward="counterfactual")
+    with pytest.raises(ValueError, match="ahead must be"):
+        controllers.make("xcsrr", torso, 0, ahead=0.0)
     # Both motors: a population of 1,000 (2-D match sets of N 7000 cost ~2 ms a step);
     # a given N stays the caller's.
     xz = lambda: tasks.make_plant("torso", "xz", 1.0)  # noqa: E731
@@ -222,7 +322,10 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
         .agent.params.epsilon_0 == 0.05
 
 
-def _reduction(options, seeds):
+def _reduction(options, seeds, hold=1.0):
+    def torso():  # noqa: F811 - the headline's plant at another hold
+        return tasks.make_plant("torso", "x", hold)
+
     locked = controllers.make("locked", torso, 0)
     valid = [VALID_SEED_BASE + j for j in range(5)]
 
@@ -247,14 +350,25 @@ def _reduction(options, seeds):
 
 
 def test_the_formulation_learns_at_the_papers_budget():
-    # Measured on these 5 seeds: 0.665 0.663 0.665 0.665 0.665 (the feed-forward through
-    # the same path 0.665, the best constant 0.536); crediting each decision with the
-    # measured reward instead of the hindsight reward: 0.121 -0.015 0.016 0.074 -0.017.
-    # The bounds: every seed above 0.62, the mean above 0.65, measured credit 0.4 below.
+    # Measured on these 5 seeds: 0.663 0.678 0.654 0.682 0.672 (the feed-forward 0.665,
+    # the best constant 0.536); crediting each decision with the measured reward instead:
+    # 0.4 lower and more. The bounds: every seed above 0.62, the mean above 0.65.
     reds = _reduction({}, range(5))
     assert reds.min() > 0.62 and reds.mean() > 0.65, reds
     measured = _reduction({"reward": "measured"}, range(5))
     assert measured.mean() < reds.mean() - 0.4, (reds, measured)
+
+
+def test_the_counterfactual_credit_beats_the_constant_at_short_holds():
+    # Hold 0.25 s (50 steps, shorter than the lag): the best constant 0.520 on these
+    # validation sequences. Measured: counterfactual 0.514 0.516 0.543 0.541 0.528 (mean
+    # 0.528); the hindsight reward of each step's own disturbance (its formulation, lag
+    # 120) 0.481 0.484 0.480 0.486 0.483: it learns the feed-forward, which the
+    # disturbance outruns.
+    cf = _reduction({}, range(5), hold=0.25)
+    hs = _reduction({"reward": "hindsight", "smooth": 120.0}, range(5), hold=0.25)
+    assert cf.min() > 0.5 and cf.mean() > 0.52, cf
+    assert cf.mean() > hs.mean() + 0.03, (cf, hs)
 
 
 def test_bad_options_name_the_problem():

@@ -130,6 +130,34 @@ void bind_agent(nb::module_& m) {
           "reward",
           [](BoundAgent& a, double r, bool done) { locked(a, [&] { a.reward(r, done); }); },
           nb::arg("r"), nb::arg("done"))
+      .def("hindsight_act",
+           [](BoundAgent& a, Vec x) {
+             need(x.shape(0) == static_cast<std::size_t>(a.n_inputs()), "x has the wrong length");
+             int K = 0;
+             std::vector<double> ca, pr;
+             locked(a, [&] {
+               K = a.hindsight_act(x.data());
+               ca.assign(a.cluster_actions(), a.cluster_actions() + K * a.n_actions());
+               pr.assign(a.probe_actions(), a.probe_actions() + K * a.n_actions());
+             });
+             auto o1 = owned<double>(
+                 {static_cast<std::size_t>(K), static_cast<std::size_t>(a.n_actions())});
+             auto o2 = owned<double>(
+                 {static_cast<std::size_t>(K), static_cast<std::size_t>(a.n_actions())});
+             std::memcpy(o1.data(), ca.data(), sizeof(double) * ca.size());
+             std::memcpy(o2.data(), pr.data(), sizeof(double) * pr.size());
+             return nb::make_tuple(o1, o2);
+           })
+      .def("reward_hindsight",
+           [](BoundAgent& a, Vec plain, Vec probe) {
+             locked(a, [&] {
+               need(plain.shape(0) == probe.shape(0), "plain and probe differ in length");
+               need(static_cast<int>(plain.shape(0)) * a.n_actions() ==
+                        static_cast<int>(a.cluster_actions_size()),
+                    "one payoff per cluster");
+               a.reward_hindsight(plain.data(), probe.data());
+             });
+           })
       .def(
           "reward_truncated",
           [](BoundAgent& a, double r, Vec next_x) {

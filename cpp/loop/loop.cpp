@@ -47,7 +47,8 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
   std::vector<double> applied(na, 0.0);
   if (by_force && !plant.force_drive(applied.data(), applied.data()))
     throw std::invalid_argument("the " + plant.name() + " plant has no force drive");
-  const bool hindsight = opt.reward == LoopOptions::Reward::Hindsight;
+  const bool counterfactual = opt.reward == LoopOptions::Reward::Counterfactual;
+  const bool hindsight = opt.reward == LoopOptions::Reward::Hindsight || counterfactual;
   std::vector<double> now(na, 0.0);
   double rh = 0.0;
   if (hindsight && !(plant.estimate_disturbance(now.data()) &&
@@ -76,6 +77,34 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
     u = opt.u0;
   }
   if (opt.decision < 1) throw std::invalid_argument("decision must be >= 1");
+  // Counterfactual credit: the look-ahead weights and the ring of open steps.
+  const int ni = tr.n_input, row = ni + na;
+  int H = 1, head = 0, open = 0;
+  std::vector<double> w, ring, dbar(na, 0.0), plain, probe;
+  if (counterfactual) {
+    if (opt.decision != 1) throw std::invalid_argument("counterfactual credit needs decision 1");
+    if (opt.learn && (agent.params().gamma != 0.0 || agent.params().credit_window > 1))
+      throw std::invalid_argument(
+          "counterfactual credit needs an agent with gamma = 0 and credit_window 1");
+    if (!(opt.ahead >= 1.0 && opt.ahead <= 1e4))
+      throw std::invalid_argument("ahead must be a number in [1, 1e4] (steps)");
+    H = static_cast<int>(std::ceil(3.0 * opt.ahead - 1e-9));
+    w.resize(H);
+    double sum = 0.0;
+    for (int i = 0; i < H; ++i) sum += (w[i] = std::pow(1.0 - 1.0 / opt.ahead, i));
+    for (double& v : w) v /= sum;
+    ring.assign(static_cast<std::size_t>(H) * row, 0.0);
+    if (opt.pending.size() % row != 0 || static_cast<int>(opt.pending.size() / row) >= H)
+      throw std::invalid_argument(
+          "pending must hold fewer than ceil(3 ahead) rows of n_input + "
+          "n_act values");
+    check_finite(opt.pending.data(), static_cast<int>(opt.pending.size()), "pending");
+    open = static_cast<int>(opt.pending.size() / row);
+    std::copy(opt.pending.begin(), opt.pending.end(), ring.begin());
+  } else if (!opt.pending.empty()) {
+    throw std::invalid_argument("pending needs counterfactual credit");
+  }
+  const bool greedy = counterfactual && opt.learn;  // the plant gets the greedy map
   const double g = 1.0 / opt.smooth;
   const double* seen = by_estimate ? est.data() : o.data();
   std::vector<double> a(na, 0.0);
@@ -87,7 +116,8 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
     if (k % opt.decision == 0) {
       if (by_estimate && held > 0)
         for (int j = 0; j < na; ++j) est[j] = est_sum[j] / held;
-      const double* d = agent.act(seen, opt.explore, opt.learn);
+      const double* d =
+          greedy ? agent.act(seen, false, false) : agent.act(seen, opt.explore, opt.learn);
       std::copy(d, d + na, a.begin());
       std::copy(seen, seen + tr.n_input, decided.begin());
       racc = 0.0;
@@ -106,14 +136,37 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
       plant.estimate_disturbance(est.data());
       for (int j = 0; j < na; ++j) est_sum[j] += est[j];
     }
-    if (hindsight && opt.learn) {  // the credit only: a test needs no hindsight
+    if (greedy) {
+      // The step joins the ring; the oldest open step, its look-ahead complete, learns.
+      double* r = ring.data() + static_cast<std::size_t>((head + open) % H) * row;
+      std::copy(decided.begin(), decided.end(), r);
+      plant.estimate_disturbance(r + ni);
+      if (++open == H) {
+        std::fill(dbar.begin(), dbar.end(), 0.0);
+        for (int i = 0; i < H; ++i) {
+          const double* e = ring.data() + static_cast<std::size_t>((head + i) % H) * row + ni;
+          for (int j = 0; j < na; ++j) dbar[j] += w[i] * e[j];
+        }
+        const double* x = ring.data() + static_cast<std::size_t>(head) * row;
+        const int K = agent.hindsight_act(x);
+        plain.resize(K);
+        probe.resize(K);
+        for (int c = 0; c < K; ++c) {
+          plant.hindsight_reward(agent.cluster_actions() + c * na, dbar.data(), &plain[c]);
+          plant.hindsight_reward(agent.probe_actions() + c * na, dbar.data(), &probe[c]);
+        }
+        if (K > 0) agent.reward_hindsight(plain.data(), probe.data());
+        head = (head + 1) % H;
+        --open;
+      }
+    } else if (hindsight && opt.learn) {  // the credit only: a test needs no hindsight
       plant.estimate_disturbance(now.data());
       plant.hindsight_reward(a.data(), now.data(), &rh);
       racc += rh;
     } else {
       racc += r;
     }
-    if (opt.learn && ((k + 1) % opt.decision == 0 || k + 1 == steps)) {
+    if (opt.learn && !greedy && ((k + 1) % opt.decision == 0 || k + 1 == steps)) {
       ++decisions;
       agent.reward(racc / held, decisions % opt.episode == 0 || k + 1 == steps);
     }
@@ -121,6 +174,13 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
     std::copy(u.begin(), u.end(), tr.command.begin() + static_cast<std::size_t>(k) * na);
     std::copy(decided.begin(), decided.end(),
               tr.input.begin() + static_cast<std::size_t>(k) * tr.n_input);
+  }
+  if (greedy) {
+    tr.n_pending = open;
+    tr.pending.resize(static_cast<std::size_t>(open) * row);
+    for (int i = 0; i < open; ++i)
+      std::copy_n(ring.begin() + static_cast<std::size_t>((head + i) % H) * row, row,
+                  tr.pending.begin() + static_cast<std::size_t>(i) * row);
   }
   return tr;
 }

@@ -29,6 +29,11 @@ struct Trace {
   // the lagged command (steps x n_act; with Drive::Force the joint forces, N).
   int n_input = 0;
   std::vector<double> input, command;
+  // Reward::Counterfactual with learning: the steps whose look-ahead was still open at
+  // the end, rows of (input, disturbance estimate after the step), oldest first: the
+  // next run's LoopOptions::pending continues their credit.
+  int n_pending = 0;
+  std::vector<double> pending;
   void allocate(const Plant& p, int steps);
   void record(int k, const Plant& p, const double* obs, const double* action);
 };
@@ -63,8 +68,19 @@ struct LoopOptions {
   // against each step's disturbance estimate, through the plant's model
   // (Plant::hindsight_reward): the lag and the joints' own inertia left out. The trace
   // records the plant's reward either way.
-  enum class Reward { Measured, Hindsight };
+  // (Counterfactual, learning only; decision 1) the plant is commanded by the greedy map
+  // (no exploration, no learning), and the agent learns on each step's input once the
+  // disturbance that follows is known: Agent::hindsight_act on the input of the step
+  // H - 1 steps before, every cluster of its [M] credited with the hindsight reward of
+  // its action (and of its probe) against the disturbance estimates of the H steps from
+  // that one, averaged with the weights (1 - 1/ahead)^i, i < H = ceil(3 ahead): the
+  // impulse response of a lag of `ahead` steps, so that the credit weighs how long a
+  // disturbance lasts against how long the command takes.
+  enum class Reward { Measured, Hindsight, Counterfactual };
   Reward reward = Reward::Measured;
+  double ahead = 1.0;
+  // Counterfactual: open look-ahead rows of a previous run (Trace::pending).
+  std::vector<double> pending;
 };
 
 // Runs agent and plant together for steps control steps from the plant's current state

@@ -134,7 +134,10 @@ const double* Agent::act(const double* xin, bool explore, bool learn) {
   double* x = x_.data();
   for (int i = 0; i < d_; ++i) x[i] = std::min(in_b_(i, 1), std::max(in_b_(i, 0), xin[i]));
   last_ = StepStats{};
-  if (learn) ++t_;
+  if (learn) {
+    ++t_;
+    hs_pending_ = false;  // a learning act ends a pending counterfactual credit
+  }
   match(x);
   if (learn) {
     cover(x);
@@ -152,6 +155,7 @@ const double* Agent::act(const double* xin, bool explore, bool learn) {
   build_prediction_array();
   if (learn && p_.best_action_deletion > 0.0) update_best_action();
   const int c = select_cluster(explore, learn ? rng_ : test_rng_);
+  chosen_ = c;
   apply_action(c);
   bool noisy = explore && p_.action_noise > 0.0 && p_.action_levels < 2;
   if (noisy && p_.noise_share < 1.0) noisy = (learn ? rng_ : test_rng_).uniform() < p_.noise_share;
@@ -230,6 +234,81 @@ void Agent::reward(double r, bool done) {
     has_prev_ = true;
   }
   has_cur_ = false;
+  cur_.clear();
+  cur_gen_.clear();
+}
+
+int Agent::hindsight_act(const double* xin) {
+  if (!window_.empty() || p_.gamma != 0.0)
+    throw std::invalid_argument("counterfactual credit needs gamma = 0 and credit_window 1");
+  act(xin, false, true);  // covering, the clusters, the greedy choice; has_cur_ is set
+  has_cur_ = false;
+  const int K = nclusters_;
+  hs_act_.assign(static_cast<std::size_t>(K) * na_, 0.0);
+  hs_probe_.assign(static_cast<std::size_t>(K) * na_, 0.0);
+  if (static_cast<int>(hs_sets_.size()) < K) {
+    hs_sets_.resize(K);
+    hs_gen_.resize(K);
+  }
+  for (int c = 0; c < K; ++c) {
+    hs_sets_[c].clear();
+    hs_gen_[c].clear();
+  }
+  for (std::size_t j = 0; j < M_.size(); ++j) {
+    hs_sets_[labels_[j]].push_back(M_[j]);
+    hs_gen_[labels_[j]].push_back(pop_.gen[M_[j]]);
+  }
+  // Each cluster's action (Eq. 2) and its probe; then the chosen cluster's again.
+  for (int c = 0; c < K; ++c) {
+    apply_action(c);
+    for (int k = 0; k < na_; ++k) {
+      const double a = applied_[k];
+      const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
+      hs_act_[c * na_ + k] = a;
+      hs_probe_[c * na_ + k] =
+          p_.action_noise > 0.0
+              ? std::min(Ub, std::max(Lb, a + rng_.normal() * p_.action_noise * (Ub - Lb)))
+              : a;
+    }
+  }
+  if (K > 0) apply_action(chosen_);
+  hs_pending_ = K > 0;
+  return K;
+}
+
+void Agent::reward_hindsight(const double* plain, const double* probe) {
+  if (!hs_pending_) throw std::logic_error("reward_hindsight() needs a preceding hindsight_act()");
+  const int K = static_cast<int>(hs_act_.size()) / na_;
+  for (int c = 0; c < K; ++c)
+    if (!(std::fabs(plain[c]) <= kMaxReward) || !(std::fabs(probe[c]) <= kMaxReward))
+      throw std::invalid_argument("payoffs must be finite with |r| <= 1e100");
+  hs_pending_ = false;
+  const bool cacla = p_.action_update == ActionUpdate::Cacla && p_.action_levels < 2;
+  const bool by_match = p_.fitness_niche == FitnessNiche::MatchSet;
+  if (by_match) pop_.filter_valid(cur_M_, cur_M_gen_);
+  std::vector<double>& probe_a = genes2_hs_;
+  for (int c = 0; c < K; ++c) {
+    std::vector<int>& set = hs_sets_[c];
+    pop_.filter_valid(set, hs_gen_[c]);
+    if (set.empty()) continue;
+    const double P = plain[c];
+    if (!payoff_seen_ || P < payoff_lo_) payoff_lo_ = P;
+    if (!payoff_seen_ || P > payoff_hi_) payoff_hi_ = P;
+    payoff_seen_ = true;
+    update_set(set, P, cur_x_, by_match ? &cur_M_ : nullptr, true);
+    if (cacla) {
+      probe_a.assign(hs_probe_.begin() + c * na_, hs_probe_.begin() + (c + 1) * na_);
+      move_actions(set, probe[c], probe_a, cur_x_, &plain[c]);
+    }
+  }
+  if (chosen_ >= 0 && chosen_ < K && !hs_sets_[chosen_].empty()) {
+    std::vector<int>& set = hs_sets_[chosen_];
+    if (p_.set_subsumption) do_action_set_subsumption(set);
+    run_ga(set);
+  }
+  has_prev_ = false;
+  prev_.clear();
+  prev_gen_.clear();
   cur_.clear();
   cur_gen_.clear();
 }

@@ -59,6 +59,23 @@ class Agent {
   // Reward for the last learning act() when a time limit cut the episode at next_x
   // (n_inputs values): credited with r + gamma max PA(next_x), PA as a test step sees it.
   void reward_truncated(double r, const double* next_x);
+  // Counterfactual credit, for payoffs that can be computed for any action (a model's, in
+  // hindsight): a learning decision for x (covering, the clusters, the greedy choice) that
+  // keeps every cluster of [M]: its action (Eq. 2) and a probe, that action with the
+  // exploration noise (action_noise; the action itself when 0). Returns the number of
+  // clusters K. Needs gamma = 0 and credit_window 1.
+  int hindsight_act(const double* x);
+  // K x n_actions, row-major, valid until the next hindsight_act.
+  const double* cluster_actions() const { return hs_act_.data(); }
+  const double* probe_actions() const { return hs_probe_.data(); }
+  std::size_t cluster_actions_size() const { return hs_act_.size(); }
+  // Credits every cluster of the last hindsight_act with the payoff of its action,
+  // plain[k] (prediction, error and fitness shared within the cluster); each cluster's
+  // rules move toward its probe when the probe's payoff, probe[k], beats plain[k] (the
+  // action update with common noise: the comparison is the action's own effect, which a
+  // noisy payoff hides from a comparison with a prediction); subsumption and the GA in
+  // the chosen cluster. A learning act() in between cancels it (logic_error).
+  void reward_hindsight(const double* plain, const double* probe);
   // Batch exploit: n inputs (row-major) to n actions, learn=false semantics.
   void predict(const double* X, int n, double* out);
 
@@ -153,11 +170,13 @@ class Agent {
   bool ga_due_for(const std::vector<int>& set) const;
   bool could_subsume(int slot) const;
   bool same_action(int a, int b) const;
+  // baseline (reward_hindsight): what the action update compares the payoff with, instead
+  // of each rule's prediction (nullptr).
   void credit(bool noisy, std::vector<int>& set, double payoff, const std::vector<double>& applied,
               const std::vector<double>& x, std::vector<int>& niche,
-              const std::vector<std::uint32_t>& niche_gen);
+              const std::vector<std::uint32_t>& niche_gen, const double* baseline = nullptr);
   void move_actions(const std::vector<int>& set, double payoff, const std::vector<double>& applied,
-                    const std::vector<double>& x);
+                    const std::vector<double>& x, const double* baseline);
   // The action of a slot at input x (constant, or linear around its condition's centre),
   // clipped to the action bounds unless clip is false (the linear model's raw value,
   // which its least-mean-squares update reads).
@@ -217,6 +236,13 @@ class Agent {
   std::vector<std::uint32_t> prev_gen_;
   std::vector<double> prev_applied_;  // the action applied for prev_ / cur_
   std::vector<double> cur_applied_;
+  // hindsight_act: each cluster's action and probe (K x n_actions), its rules (with slot
+  // generations), the chosen cluster, and whether a credit is pending.
+  std::vector<double> hs_act_, hs_probe_, genes2_hs_;
+  std::vector<std::vector<int>> hs_sets_;
+  std::vector<std::vector<std::uint32_t>> hs_gen_;
+  int chosen_ = -1;  // the cluster the last act() chose
+  bool hs_pending_ = false;
   std::vector<double> prev_x_, cur_x_;      // the inputs of prev_ / cur_
   std::vector<double> cen1_, cen2_, cenc_;  // interval centres of the GA parents and a child
   std::vector<double> wbuf1_, wbuf2_;       // slopes of GA parents: action, then prediction

@@ -10,7 +10,8 @@ namespace xcsrr {
 
 void Agent::credit(bool noisy, std::vector<int>& set, double payoff,
                    const std::vector<double>& applied, const std::vector<double>& x,
-                   std::vector<int>& niche, const std::vector<std::uint32_t>& niche_gen) {
+                   std::vector<int>& niche, const std::vector<std::uint32_t>& niche_gen,
+                   const double* baseline) {
   if (set.empty()) return;
   if (!payoff_seen_ || payoff < payoff_lo_) payoff_lo_ = payoff;
   if (!payoff_seen_ || payoff > payoff_hi_) payoff_hi_ = payoff;
@@ -28,7 +29,7 @@ void Agent::credit(bool noisy, std::vector<int>& set, double payoff,
   // makes does not set the accuracy floor.
   const bool learn_error = !(noisy && p_.noise_share < 1.0);
   update_set(set, payoff, x, by_match ? &niche : nullptr, learn_error);
-  if (cacla) move_actions(set, payoff, applied, x);
+  if (cacla) move_actions(set, payoff, applied, x, baseline);
   if (p_.set_subsumption) do_action_set_subsumption(set);
   run_ga(set);
 }
@@ -116,7 +117,8 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
 }
 
 void Agent::move_actions(const std::vector<int>& set, double payoff,
-                         const std::vector<double>& applied, const std::vector<double>& x) {
+                         const std::vector<double>& applied, const std::vector<double>& x,
+                         const double* baseline) {
   // CACLA: a rule whose prediction the payoff beat moves its action at x toward the
   // applied one. Linear actions a + W (x - c) / R by normalised least mean squares on
   // z = (1, (x - c) / h), h the half-width of the rule's interval: each regressor of
@@ -128,7 +130,7 @@ void Agent::move_actions(const std::vector<int>& set, double payoff,
   double* gain = child_cond1_.data();  // scratch, n_inputs values: R / h
   for (std::size_t j = 0; j < set.size(); ++j) {
     const int s = set[j];
-    if (!(payoff > pre_pred_[j])) continue;
+    if (!(payoff > (baseline ? *baseline : pre_pred_[j]))) continue;
     rule_action(s, x.data(), out, false);
     const double zz = linear ? regressors(s, x.data(), z, gain) : 1.0;
     pop_.index_remove(s);

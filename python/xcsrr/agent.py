@@ -8,7 +8,7 @@ import os
 import secrets
 import stat
 import warnings
-from typing import Any, Dict, Optional, Union
+from typing import Any, Dict, Optional, Tuple, Union
 
 import numpy as np
 
@@ -132,6 +132,7 @@ class XCSRR:
         out = self._core.act(x, explore, learn)
         if learn:
             self._pending = True
+            self._hindsight = None
         return out
 
     def reward(self, r: float, done: bool = False, truncated: bool = False,
@@ -165,6 +166,48 @@ class XCSRR:
         except RuntimeError as exc:
             raise RuntimeError(str(exc)) from None
         self._pending = False
+
+    def hindsight_act(self, x: Any) -> Tuple[np.ndarray, np.ndarray]:
+        """A learning decision for ``x`` whose credit is counterfactual: for payoffs that
+        can be computed for any action (a model's, in hindsight). Covers, clusters [M] and
+        keeps every cluster: returns ``(actions, probes)``, both of shape (K, n_actions):
+        each cluster's action (Eq. 2; row ``k`` for cluster ``k``) and that action with the
+        exploration noise (``action_noise``; the action itself when 0). Give each row's
+        payoffs to ``reward_hindsight``. Needs ``gamma == 0`` and ``credit_window == 1``.
+        """
+        x = _vector(x, self.n_inputs, "x")
+        if getattr(self, "_pending", False):
+            warnings.warn("hindsight_act() before reward(): the previous action set gets "
+                          "no credit", CreditDroppedWarning, stacklevel=2)
+        try:
+            actions, probes = self._core.hindsight_act(x)
+        except ValueError as exc:
+            raise ValueError(str(exc)) from None
+        self._pending = False
+        self._hindsight = len(actions)
+        return actions, probes
+
+    def reward_hindsight(self, payoffs: Any, probe_payoffs: Any) -> None:
+        """Credit for the last ``hindsight_act``: ``payoffs[k]``, what cluster ``k``'s action
+        earned, and ``probe_payoffs[k]``, what its probe earned on the same sample. Every
+        cluster's prediction, error and fitness learn from its own payoff (shared within the
+        cluster); a cluster's rules move toward its probe when the probe's payoff beats its
+        action's (the action update, compared on common noise); subsumption and the GA run
+        in the cluster the greedy choice picked. A learning ``act`` in between cancels the
+        credit (RuntimeError)."""
+        k = getattr(self, "_hindsight", None)
+        if k is None:
+            raise RuntimeError("reward_hindsight() needs a preceding hindsight_act()")
+        p = _vector(payoffs, k, "payoffs")
+        q = _vector(probe_payoffs, k, "probe_payoffs")
+        for name, v in (("payoffs", p), ("probe_payoffs", q)):
+            if not np.all(np.abs(v) <= MAX_REWARD):
+                raise ValueError(f"{name} must be finite with |r| <= {MAX_REWARD:g}")
+        try:
+            self._core.reward_hindsight(p, q)
+        except RuntimeError as exc:
+            raise RuntimeError(str(exc)) from None
+        self._hindsight = None
 
     def predict(self, X: Any) -> np.ndarray:
         """Exploit actions for a batch of inputs: (n, n_inputs) -> (n, n_actions).

@@ -28,7 +28,8 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
               explore: bool = True, episode: int = 1, smooth: float = 1.0,
               u0: Any = None, decision: int = 1,
               input: str = "observation", drive: str = "direct",
-              reward: str = "measured") -> Dict[str, np.ndarray]:
+              reward: str = "measured", ahead: float = 1.0,
+              pending: Any = None) -> Dict[str, np.ndarray]:
     """Run an agent (``XCSRR`` or its core) and a plant together for ``steps`` control
     steps in C++ with the GIL released, from the plant's current state. ``episode``:
     reward(r, done) has done on every episode-th step (1: single-step credit).
@@ -53,11 +54,12 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
     if not isinstance(drive, str):
         raise ValueError("drive must be 'direct' or 'force'")
     if not isinstance(reward, str):
-        raise ValueError("reward must be 'measured' or 'hindsight'")
+        raise ValueError("reward must be 'measured', 'hindsight' or 'counterfactual'")
     u = [] if u0 is None else [float(v) for v in np.asarray(u0, dtype=float).ravel()]
+    pend = [] if pending is None else [float(v) for v in np.asarray(pending, dtype=float).ravel()]
     return _core.run_agent(_core_agent(agent), plant, int(steps), bool(learn), bool(explore),
                            int(episode), float(smooth), u, int(decision), input, drive,
-                           reward)
+                           reward, float(ahead), pend)
 
 
 def run_actions(plant: Any, actions: Any) -> Dict[str, np.ndarray]:

@@ -32,6 +32,9 @@ nb::dict trace_dict(loop::Trace&& t) {
     d["input"] = to_numpy(std::move(t.input), {n, static_cast<std::size_t>(t.n_input)});
   if (t.n_input > 0)
     d["command"] = to_numpy(std::move(t.command), {n, static_cast<std::size_t>(t.n_act)});
+  if (t.n_input > 0)
+    d["pending"] = to_numpy(std::move(t.pending), {static_cast<std::size_t>(t.n_pending),
+                                                   static_cast<std::size_t>(t.n_input + t.n_act)});
   return d;
 }
 
@@ -46,7 +49,8 @@ void bind_loop(nb::module_& m) {
       "run_agent",
       [](BoundAgent& agent, sim::Plant& plant, int steps, bool learn, bool explore, int episode,
          double smooth, std::vector<double> u0, int decision, const std::string& input,
-         const std::string& drive, const std::string& reward) {
+         const std::string& drive, const std::string& reward, double ahead,
+         std::vector<double> pending) {
         check_steps(steps);
         loop::LoopOptions o;
         if (input == "disturbance")
@@ -60,9 +64,14 @@ void bind_loop(nb::module_& m) {
           throw nb::value_error(("drive must be 'direct' or 'force', got '" + drive + "'").c_str());
         if (reward == "hindsight")
           o.reward = loop::LoopOptions::Reward::Hindsight;
+        else if (reward == "counterfactual")
+          o.reward = loop::LoopOptions::Reward::Counterfactual;
         else if (reward != "measured")
           throw nb::value_error(
-              ("reward must be 'measured' or 'hindsight', got '" + reward + "'").c_str());
+              ("reward must be 'measured', 'hindsight' or 'counterfactual', got '" + reward + "'")
+                  .c_str());
+        o.ahead = ahead;
+        o.pending = std::move(pending);
         o.learn = learn, o.explore = explore, o.episode = episode;
         o.smooth = smooth;
         o.u0 = std::move(u0);
@@ -76,7 +85,8 @@ void bind_loop(nb::module_& m) {
       },
       "agent"_a, "plant"_a, "steps"_a, "learn"_a = true, "explore"_a = true, "episode"_a = 1,
       "smooth"_a = 1.0, "u0"_a = std::vector<double>(), "decision"_a = 1, "input"_a = "observation",
-      "drive"_a = "direct", "reward"_a = "measured",
+      "drive"_a = "direct", "reward"_a = "measured", "ahead"_a = 1.0,
+      "pending"_a = std::vector<double>(),
       "Run agent and plant together for steps control steps (GIL released); returns the trace.");
   m.def(
       "run_actions",

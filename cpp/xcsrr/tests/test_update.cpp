@@ -297,3 +297,60 @@ TEST_CASE("n-step credit needs gamma = 0 and a window within bounds") {
   p.credit_window = 0;
   CHECK_THROWS_AS(p.validate(), std::invalid_argument);
 }
+
+TEST_CASE("counterfactual credit: every cluster learns its own payoff, probes move actions") {
+  Params p = quiet_params();
+  p.action_update = ActionUpdate::Cacla;
+  p.beta_action = 0.5;
+  p.action_noise = 0.1;
+  p.cluster_threshold = 0.1;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  // Two clusters: {A, B} around 0.2 and C at 0.8 (predictions 5, experienced: rate beta).
+  const int A = put(a, 0.0, 1.0, {0.18}, 5.0, 0.0, 0.5, 100.0);
+  const int B = put(a, 0.0, 1.0, {0.22}, 5.0, 0.0, 0.5, 100.0);
+  const int C = put(a, 0.0, 1.0, {0.80}, 5.0, 0.0, 0.5, 100.0);
+  const double x[1] = {0.3};
+  const int K = a.hindsight_act(x);
+  REQUIRE(K == 2);
+  const int low = a.cluster_actions()[0] < a.cluster_actions()[1] ? 0 : 1;
+  CHECK(a.cluster_actions()[low] == doctest::Approx(0.20));
+  CHECK(a.cluster_actions()[1 - low] == doctest::Approx(0.80));
+  const double probe_low = a.probe_actions()[low];
+  const double probe_high = a.probe_actions()[1 - low];
+  CHECK(probe_low != 0.20);  // the noise was drawn
+  // The low cluster's probe beats its action (9 > 8); the high one's does not (1 < 2).
+  double plain[2], probe[2];
+  plain[low] = 8.0, probe[low] = 9.0;
+  plain[1 - low] = 2.0, probe[1 - low] = 1.0;
+  a.reward_hindsight(plain, probe);
+  // Each cluster's prediction moves by beta toward its own payoff, error likewise.
+  CHECK(a.prediction(A) == doctest::Approx(5.0 + 0.15 * 3.0));
+  CHECK(a.prediction(B) == doctest::Approx(5.0 + 0.15 * 3.0));
+  CHECK(a.prediction(C) == doctest::Approx(5.0 + 0.15 * -3.0));
+  CHECK(a.error(C) == doctest::Approx(0.15 * std::fabs(2.0 - (5.0 - 0.45))));
+  // Alone in its cluster, C's fitness share is 1; A and B share theirs.
+  CHECK(a.fitness(C) == doctest::Approx(0.5 + 0.15 * (1.0 - 0.5)));
+  CHECK(a.fitness(A) == doctest::Approx(0.5 + 0.15 * (0.5 - 0.5)));
+  // The low cluster's rules step toward its probe; C stays.
+  CHECK(a.action(A, 0) == doctest::Approx(0.18 + 0.5 * (probe_low - 0.18)));
+  CHECK(a.action(B, 0) == doctest::Approx(0.22 + 0.5 * (probe_low - 0.22)));
+  CHECK(a.action(C, 0) == 0.80);
+  (void)probe_high;
+  // Once credited, or after a learning act, there is nothing to credit.
+  CHECK_THROWS_AS(a.reward_hindsight(plain, probe), std::logic_error);
+  a.hindsight_act(x);
+  a.act(x, false, true);
+  CHECK_THROWS_AS(a.reward_hindsight(plain, probe), std::logic_error);
+  a.reward(1.0, true);
+  // Non-finite payoffs are refused before anything changes.
+  a.hindsight_act(x);
+  const double before = a.prediction(C);
+  double bad[2] = {NAN, 1.0};
+  CHECK_THROWS_AS(a.reward_hindsight(bad, probe), std::invalid_argument);
+  CHECK(a.prediction(C) == before);
+  // Multi-step or windowed credit has no counterfactual form.
+  Params q = quiet_params();
+  q.gamma = 0.5;
+  Agent m(q, unit_bounds(1), unit_bounds(1), 1);
+  CHECK_THROWS_AS(m.hindsight_act(x), std::invalid_argument);
+}

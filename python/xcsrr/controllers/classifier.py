@@ -21,7 +21,7 @@ from ._base import Controller, cancel_command, check_options
 # faster command changes excite the torso's inertial moment (docs/controllers.md).
 DEFAULTS = {"gamma": 0.0, "episode": 5, "params": None, "action_levels": 7,
             "smooth": 60.0, "decision": 30, "input": "observation", "box": "full", "window": 1,
-            "drive": "direct", "reward": "measured"}
+            "drive": "direct", "reward": "measured", "ahead": 1.0}
 # The torso formulation of the library's classifier controllers (all but xcsrr_table1,
 # which keeps the paper's: the observation, actions in [-1, 1], its own decision's
 # measured reward, roulette, one decision per epoch through a 60-step lag), chosen on
@@ -32,8 +32,8 @@ DEFAULTS = {"gamma": 0.0, "episode": 5, "params": None, "action_levels": 7,
 # mass at rest there against the disturbance then measured: 0.664 on the validation
 # runs, 0.029 with the measured reward at the same path); the learner's defaults set
 # the rest.
-FORMULATION = {"input": "disturbance", "box": "cancel", "window": 1, "smooth": 120.0,
-               "decision": 1, "reward": "hindsight"}
+FORMULATION = {"input": "disturbance", "box": "cancel", "window": 1, "smooth": 90.0,
+               "decision": 1, "reward": "counterfactual", "ahead": 60.0}
 # The rig formulation (all but xcsrr_table1, which keeps the paper's voltage command on
 # the observation), chosen on validation sequences (docs/controllers.md,
 # studies/classifier_sweep.py --rig ballscrew): the rig's disturbance estimate as the
@@ -45,7 +45,7 @@ FORMULATION = {"input": "disturbance", "box": "cancel", "window": 1, "smooth": 1
 # the best cluster exploited while learning; the error threshold stays the learner's
 # default (the torso's 0.2 in payoff units measured the same there).
 RIG_FORMULATION = {"input": "disturbance", "box": "cancel", "drive": "force", "decision": 1,
-                   "smooth": 1.0, "window": 1, "reward": "hindsight"}
+                   "smooth": 1.0, "window": 1, "reward": "counterfactual", "ahead": 1.0}
 # The rig keeps XCS's absorption of identical children only and its choice of the best
 # cluster (absorb_radius, support_margin, pessimism 0: validation 0.783 against 0.761 and
 # 0.747 with the measured reward) and greedy exploitation (with the hindsight reward
@@ -54,12 +54,17 @@ RIG_FORMULATION = {"input": "disturbance", "box": "cancel", "drive": "force", "d
 RIG_FORMULATION_PARAMS = {"exploration": "greedy", "absorb_radius": 0.0, "support_margin": 0.0,
                           "pessimism": 0.0}
 FORMULATION_PARAMS: dict = {}
+# The torso's counterfactual credit learns slowly (its look-ahead payoffs vary from step
+# to step with the disturbance to come, and a step's input lasts a hold): learning rates
+# 0.005 for the predictions and the actions (docs/controllers.md).
+COUNTERFACTUAL_PARAMS = {"beta": 0.005, "beta_action": 0.005}
 # With both torso motors (2-D inputs and actions) the population is smaller: at N 7000
 # the match sets grow to ~600 rules and a step to ~2 ms (clustering 2-D actions); at N
 # 1000 the validation runs (studies/torso_formulation.py --motors xz, 4 seeds, M_z / M_x)
 # give 0.658 / 0.650, N 2000 0.631 / 0.638, the feed-forward 0.665 / 0.654
 # (docs/controllers.md).
 FORMULATION_PARAMS_XZ = {"N": 1000}
+FORMULATION_XZ = {"reward": "hindsight", "smooth": 120.0}
 # Either side of the cancelling range: of the normalised command (torso), of the range of
 # the cancelling forces (rig).
 BOX_MARGIN = 0.1
@@ -110,8 +115,11 @@ class ClassifierController(Controller):
         allowed = {k: v for k, v in DEFAULTS.items() if k != "action_levels" or name == "xcsr"}
         torso = self.spec.kind == "torso"
         formulated = name != "xcsrr_table1"
+        xz = torso and self.spec.n_act == 2
         if formulated:
             allowed.update(FORMULATION if torso else RIG_FORMULATION)
+            if xz:
+                allowed.update(FORMULATION_XZ)
         opt = check_options(name, options, allowed)
         overrides = dict(opt["params"] or {})
         if not isinstance(overrides, dict):
@@ -125,8 +133,8 @@ class ClassifierController(Controller):
         overrides["gamma"] = gamma
         if formulated:
             fp = FORMULATION_PARAMS if torso else RIG_FORMULATION_PARAMS
-            if torso and self.spec.n_act == 2:
-                fp = dict(fp, **FORMULATION_PARAMS_XZ)
+            if xz:
+                fp = FORMULATION_PARAMS_XZ
             for k, v in fp.items():
                 overrides.setdefault(k, v)
         # Multi-step credit (gamma > 0) replaces the formulation's credit window.
@@ -160,6 +168,25 @@ class ClassifierController(Controller):
                 or decision < 1:
             raise ValueError("decision must be a positive integer (steps)")
         self.decision = int(decision)
+        self.reward = opt["reward"]
+        if self.reward not in ("measured", "hindsight", "counterfactual"):
+            raise ValueError("reward must be 'measured', 'hindsight' or 'counterfactual'")
+        ahead = opt["ahead"]
+        if isinstance(ahead, bool) or not isinstance(ahead, (int, float, np.number)) \
+                or not 1.0 <= ahead <= 1e4:
+            raise ValueError("ahead must be a number in [1, 1e4] (steps)")
+        self.ahead = float(ahead)
+        if self.reward == "counterfactual" and (self.decision != 1 or gamma != 0.0
+                                                or self.window != 1):
+            # The counterfactual credit learns every step: a slower decision, multi-step
+            # or windowed credit takes the formulation's hindsight reward instead.
+            if "reward" in options:
+                raise ValueError("reward='counterfactual' needs decision 1, gamma 0 and "
+                                 "window 1")
+            self.reward = "hindsight"
+        if formulated and torso and self.reward == "counterfactual":
+            for k, v in COUNTERFACTUAL_PARAMS.items():
+                overrides.setdefault(k, v)
         # theta_GA is given in control steps (Table 1: 60, "every two epochs"). The agent's
         # clock counts decisions, so the threshold is converted: 60 / 30 = 2 decisions.
         base = Params.table1() if name == "xcsrr_table1" else Params()
@@ -170,9 +197,7 @@ class ClassifierController(Controller):
             raise ValueError(str(exc)) from None
         plant = plant_factory()
         self.input, box, self.drive = opt["input"], opt["box"], opt["drive"]
-        self.reward = opt["reward"]
-        if self.reward not in ("measured", "hindsight"):
-            raise ValueError("reward must be 'measured' or 'hindsight'")
+
         if self.input not in ("observation", "disturbance"):
             raise ValueError("input must be 'observation' or 'disturbance'")
         if box not in ("full", "cancel"):
@@ -200,15 +225,18 @@ class ClassifierController(Controller):
         self.agent = XCSRR(inputs, act, params=params, seed=self.seed)
         self.options = opt
         self._u = np.zeros(plant.n_act)  # lagged command, carried across training chunks
+        self._pending = None  # counterfactual credit: the open look-ahead, carried likewise
 
     def train(self, plant: Any, steps: int) -> Dict[str, np.ndarray]:
         steps = self._check(plant, steps)
         tr = loop.run_agent(self.agent, plant, steps, learn=True, explore=True,
                            episode=self.episode, smooth=self.smooth, u0=self._u,
                            decision=self.decision, input=self.input, drive=self.drive,
-                           reward=self.reward)
+                           reward=self.reward, ahead=self.ahead, pending=self._pending)
         if steps:
             self._u = tr["command"][-1].copy()
+        if self.reward == "counterfactual":
+            self._pending = tr["pending"].copy()
         return tr
 
     def test(self, plant: Any, steps: int, seed: Optional[int] = None) -> Dict[str, np.ndarray]:

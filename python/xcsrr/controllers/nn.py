@@ -30,6 +30,12 @@ DEFAULTS = {"hidden": 6, "tau": 4.0, "window": 60, "lr": 1e-3, "action_penalty":
 # decision {1, 30} x lag {60, 120, 160} on the validation runs (the classifier
 # controllers' choice by the same procedure; docs/controllers.md).
 TORSO_PATH = {"decision": 1, "smooth": 120.0}
+# The rig's: the nut force through the rig's force-mode driver, a decision per epoch
+# through a 10-step lag, the best of drive {voltage, force} x decision {1, 30} x lag {1,
+# 10, 30, 60} on the validation runs (studies/classifier_sweep.py --rig ballscrew
+# --controller nn): 0.000, against -0.017 on the paper's path (voltage, 30, 60). On
+# every path tried the network learns to hold the carriage still (docs/controllers.md).
+RIG_PATH = {"drive": "force", "smooth": 10.0}
 
 
 class CTRNNController(Controller):
@@ -40,7 +46,7 @@ class CTRNNController(Controller):
 
     def __init__(self, plant_factory: Callable[[], Any], seed: int, **options: Any) -> None:
         super().__init__(plant_factory, seed)
-        defaults = dict(DEFAULTS, **(TORSO_PATH if self.spec.kind == "torso" else {}))
+        defaults = dict(DEFAULTS, **(TORSO_PATH if self.spec.kind == "torso" else RIG_PATH))
         o = check_options(self.name, options, defaults)
         self.options = o
         for key in ("hidden", "window"):
