@@ -258,20 +258,37 @@ int Agent::hindsight_act(const double* xin) {
     hs_sets_[labels_[j]].push_back(M_[j]);
     hs_gen_[labels_[j]].push_back(pop_.gen[M_[j]]);
   }
-  // Each cluster's action (Eq. 2) and its probe; then the chosen cluster's again.
-  for (int c = 0; c < K; ++c) {
-    apply_action(c);
+  // Each cluster's action (Eq. 2, as apply_action computes it, in one pass over [M]:
+  // the weighted sums of each cluster in [M]'s order, the numerosity-weighted mean when
+  // a cluster's fitness sums to zero), then its probe.
+  const bool by_fitness = p_.action_weight == ActionWeight::Fitness;
+  hs_num_.assign(static_cast<std::size_t>(K) * na_, 0.0);
+  hs_wf_.assign(K, 0.0);
+  hs_wn_.assign(K, 0.0);
+  for (std::size_t j = 0; j < M_.size(); ++j) {
+    const int c = labels_[j], s = M_[j];
+    const double wn = pop_.num[s], wf = by_fitness ? pop_.fit[s] : wn;
     for (int k = 0; k < na_; ++k) {
-      const double a = applied_[k];
+      hs_act_[c * na_ + k] += wf * Mraw_[j * na_ + k];
+      hs_num_[c * na_ + k] += wn * Mraw_[j * na_ + k];
+    }
+    hs_wf_[c] += wf;
+    hs_wn_[c] += wn;
+  }
+  for (int c = 0; c < K; ++c) {
+    for (int k = 0; k < na_; ++k) {
+      double& a = hs_act_[c * na_ + k];
+      if (hs_wf_[c] > 0.0)
+        a /= hs_wf_[c];
+      else
+        a = hs_wn_[c] > 0.0 ? hs_num_[c * na_ + k] / hs_wn_[c] : hs_num_[c * na_ + k];
       const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
-      hs_act_[c * na_ + k] = a;
       hs_probe_[c * na_ + k] =
           p_.action_noise > 0.0
               ? std::min(Ub, std::max(Lb, a + rng_.normal() * p_.action_noise * (Ub - Lb)))
               : a;
     }
   }
-  if (K > 0) apply_action(chosen_);
   hs_pending_ = K > 0;
   return K;
 }
