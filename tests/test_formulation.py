@@ -146,7 +146,7 @@ def test_loop_credits_the_hindsight_reward_of_the_decision():
     assert r.to_bytes() == before
 
 
-def _counterfactual_twin(steps, ahead, smooth, seed):
+def _counterfactual_twin(steps, ahead, smooth, seed, stride=1):
     """The counterfactual loop in Python: the greedy map commands the plant; each step's
     input learns once the ceil(3 ahead) estimates from its step on are known, every
     cluster credited with its action's (and its probe's) hindsight reward against their
@@ -160,14 +160,18 @@ def _counterfactual_twin(steps, ahead, smooth, seed):
         total += v
     w = [v / total for v in w]
     buf = np.zeros(twin.n_obs + sim.STEP_INFO_SIZE)
-    est, u, ring = twin.estimate_disturbance(), np.zeros(1), []
+    est, u, ring, done = twin.estimate_disturbance(), np.zeros(1), [], 0
     for _ in range(steps):
         target = b.act(est, False, False)
         u = u + (1.0 / smooth) * (target - u)
         twin.step_into(u, buf)
         e = twin.estimate_disturbance().copy()
         ring.append((est.copy(), e))
-        if len(ring) == H:
+        if len(ring) == H and done % stride != 0:
+            ring.pop(0)
+            done += 1
+        elif len(ring) == H:
+            done += 1
             d = np.zeros(1)
             for i in range(H):
                 d = d + w[i] * ring[i][1]
@@ -203,6 +207,20 @@ def test_loop_counterfactual_credit_matches_the_same_loop_in_python():
                            ahead=4.0, u0=u0, pending=pend)
         u0, pend = t["command"][-1], t["pending"]
     assert c.to_bytes() == a.to_bytes()
+    # Every third step learns (stride 3), the count carried across chunks (phase).
+    p.reset(train_seed(5))
+    d3 = agent()
+    loop.run_agent(d3, p, 300, smooth=5.0, input="disturbance", reward="counterfactual",
+                   ahead=4.0, stride=3)
+    b3, _, _ = _counterfactual_twin(300, 4.0, 5.0, 5, stride=3)
+    assert d3.to_bytes() == b3.to_bytes() != a.to_bytes()
+    p.reset(train_seed(5))
+    e3, u0, pend, ph = agent(), None, None, 0
+    for n in (100, 7, 193):
+        t = loop.run_agent(e3, p, n, smooth=5.0, input="disturbance", reward="counterfactual",
+                           ahead=4.0, u0=u0, pending=pend, stride=3, phase=ph)
+        u0, pend, ph = t["command"][-1], t["pending"], t["phase"]
+    assert e3.to_bytes() == d3.to_bytes()
     # The plant is commanded by the greedy map: the hindsight formulation's agent differs.
     p.reset(train_seed(5))
     h = agent()
@@ -226,7 +244,9 @@ def test_loop_counterfactual_refuses_what_it_cannot_credit():
                     ({"ahead": 2e4}, "ahead must be"), ({"decision": 2}, "decision 1"),
                     ({"ahead": 2.0, "pending": np.zeros(12)}, "pending"),
                     ({"ahead": 2.0, "pending": np.zeros(3)}, "pending"),
-                    ({"ahead": 2.0, "pending": [np.nan, 0.0]}, "pending")):
+                    ({"ahead": 2.0, "pending": [np.nan, 0.0]}, "pending"),
+                    ({"stride": 0}, "stride must be"), ({"stride": 1001}, "stride must be"),
+                    ({"stride": 3, "phase": 3}, "phase"), ({"phase": -1}, "phase")):
         with pytest.raises(ValueError, match=msg):
             loop.run_agent(a, p, 10, **dict(cf, **kw))
     with pytest.raises(ValueError, match="pending needs"):
@@ -273,11 +293,12 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
     c = controllers.make("xcsrr", torso, 0)
     assert c.input == "disturbance" and c.window == 1 and c.smooth == 90.0
     assert c.decision == 1 and c.reward == "counterfactual" and c.ahead == 60.0
+    assert c.stride == 1
     # The learner's defaults for all the formulation does not set (theta_GA in decisions:
     # Table 1's 60 steps at one decision per step), but the counterfactual credit's slow
     # learning rates.
     assert c.agent.params == xcsrr.Params(gamma=0.0, credit_window=1, beta=0.005,
-                                          beta_action=0.005)
+                                          beta_action=0.005, absorb_radius=0.2)
     # A slower decision (or multi-step credit) takes the hindsight reward and the
     # learner's rates; asked for explicitly, the counterfactual credit refuses them.
     slow = controllers.make("xcsrr", torso, 0, decision=30)
@@ -350,7 +371,7 @@ def _reduction(options, seeds, hold=1.0):
 
 
 def test_the_formulation_learns_at_the_papers_budget():
-    # Measured on these 5 seeds: 0.663 0.678 0.654 0.682 0.672 (the feed-forward 0.665,
+    # Measured on these 5 seeds: 0.674 0.681 0.684 0.676 0.667 (the feed-forward 0.665,
     # the best constant 0.536); crediting each decision with the measured reward instead:
     # 0.4 lower and more. The bounds: every seed above 0.62, the mean above 0.65.
     reds = _reduction({}, range(5))
@@ -361,8 +382,8 @@ def test_the_formulation_learns_at_the_papers_budget():
 
 def test_the_counterfactual_credit_beats_the_constant_at_short_holds():
     # Hold 0.25 s (50 steps, shorter than the lag): the best constant 0.520 on these
-    # validation sequences. Measured: counterfactual 0.514 0.516 0.543 0.541 0.528 (mean
-    # 0.528); the hindsight reward of each step's own disturbance (its formulation, lag
+    # validation sequences. Measured: counterfactual 0.540 0.520 0.545 0.524 0.530 (mean
+    # 0.532); the hindsight reward of each step's own disturbance (its formulation, lag
     # 120) 0.481 0.484 0.480 0.486 0.483: it learns the feed-forward, which the
     # disturbance outruns.
     cf = _reduction({}, range(5), hold=0.25)

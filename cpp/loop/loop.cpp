@@ -79,13 +79,15 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
   if (opt.decision < 1) throw std::invalid_argument("decision must be >= 1");
   // Counterfactual credit: the look-ahead weights and the ring of open steps.
   const int ni = tr.n_input, row = ni + na;
-  int H = 1, head = 0, open = 0;
+  int H = 1, head = 0, open = 0, phase = opt.phase;
   std::vector<double> w, ring, dbar(na, 0.0), plain, probe;
   if (counterfactual) {
     if (opt.decision != 1) throw std::invalid_argument("counterfactual credit needs decision 1");
     if (opt.learn && (agent.params().gamma != 0.0 || agent.params().credit_window > 1))
       throw std::invalid_argument(
           "counterfactual credit needs an agent with gamma = 0 and credit_window 1");
+    if (opt.stride < 1 || opt.stride > 1000 || opt.phase < 0 || opt.phase >= opt.stride)
+      throw std::invalid_argument("stride must be in [1, 1000] and phase in [0, stride)");
     if (!(opt.ahead >= 1.0 && opt.ahead <= 1e4))
       throw std::invalid_argument("ahead must be a number in [1, 1e4] (steps)");
     H = static_cast<int>(std::ceil(3.0 * opt.ahead - 1e-9));
@@ -141,7 +143,12 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
       double* r = ring.data() + static_cast<std::size_t>((head + open) % H) * row;
       std::copy(decided.begin(), decided.end(), r);
       plant.estimate_disturbance(r + ni);
-      if (++open == H) {
+      if (++open == H && phase != 0) {
+        phase = (phase + 1) % opt.stride;  // a row between the learning ones
+        head = (head + 1) % H;
+        --open;
+      } else if (open == H) {
+        phase = (phase + 1) % opt.stride;
         std::fill(dbar.begin(), dbar.end(), 0.0);
         for (int i = 0; i < H; ++i) {
           const double* e = ring.data() + static_cast<std::size_t>((head + i) % H) * row + ni;
@@ -176,6 +183,7 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
               tr.input.begin() + static_cast<std::size_t>(k) * tr.n_input);
   }
   if (greedy) {
+    tr.phase = phase;
     tr.n_pending = open;
     tr.pending.resize(static_cast<std::size_t>(open) * row);
     for (int i = 0; i < open; ++i)

@@ -34,6 +34,7 @@ struct Trace {
   // next run's LoopOptions::pending continues their credit.
   int n_pending = 0;
   std::vector<double> pending;
+  int phase = 0;  // LoopOptions::phase for the next run
   void allocate(const Plant& p, int steps);
   void record(int k, const Plant& p, const double* obs, const double* action);
 };
@@ -79,8 +80,11 @@ struct LoopOptions {
   enum class Reward { Measured, Hindsight, Counterfactual };
   Reward reward = Reward::Measured;
   double ahead = 1.0;
-  // Counterfactual: open look-ahead rows of a previous run (Trace::pending).
+  // Counterfactual: open look-ahead rows of a previous run (Trace::pending); every
+  // stride-th step learns, the first once phase more rows have completed (Trace::phase
+  // continues the count).
   std::vector<double> pending;
+  int stride = 1, phase = 0;
 };
 
 // Runs agent and plant together for steps control steps from the plant's current state

@@ -17,7 +17,7 @@ from typing import Any, Dict
 
 import numpy as np
 
-from . import _core
+from . import _check, _core
 
 
 def _core_agent(agent: Any) -> Any:
@@ -29,7 +29,7 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
               u0: Any = None, decision: int = 1,
               input: str = "observation", drive: str = "direct",
               reward: str = "measured", ahead: float = 1.0,
-              pending: Any = None) -> Dict[str, np.ndarray]:
+              pending: Any = None, stride: int = 1, phase: int = 0) -> Dict[str, np.ndarray]:
     """Run an agent (``XCSRR`` or its core) and a plant together for ``steps`` control
     steps in C++ with the GIL released, from the plant's current state. ``episode``:
     reward(r, done) has done on every episode-th step (1: single-step credit).
@@ -59,7 +59,8 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
     pend = [] if pending is None else [float(v) for v in np.asarray(pending, dtype=float).ravel()]
     return _core.run_agent(_core_agent(agent), plant, int(steps), bool(learn), bool(explore),
                            int(episode), float(smooth), u, int(decision), input, drive,
-                           reward, float(ahead), pend)
+                           reward, float(ahead), pend, _check.integer(stride, "stride"),
+                           _check.integer(phase, "phase"))
 
 
 def run_actions(plant: Any, actions: Any) -> Dict[str, np.ndarray]:

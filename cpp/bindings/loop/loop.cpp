@@ -32,6 +32,7 @@ nb::dict trace_dict(loop::Trace&& t) {
     d["input"] = to_numpy(std::move(t.input), {n, static_cast<std::size_t>(t.n_input)});
   if (t.n_input > 0)
     d["command"] = to_numpy(std::move(t.command), {n, static_cast<std::size_t>(t.n_act)});
+  if (t.n_input > 0) d["phase"] = t.phase;
   if (t.n_input > 0)
     d["pending"] = to_numpy(std::move(t.pending), {static_cast<std::size_t>(t.n_pending),
                                                    static_cast<std::size_t>(t.n_input + t.n_act)});
@@ -50,7 +51,7 @@ void bind_loop(nb::module_& m) {
       [](BoundAgent& agent, sim::Plant& plant, int steps, bool learn, bool explore, int episode,
          double smooth, std::vector<double> u0, int decision, const std::string& input,
          const std::string& drive, const std::string& reward, double ahead,
-         std::vector<double> pending) {
+         std::vector<double> pending, int stride, int phase) {
         check_steps(steps);
         loop::LoopOptions o;
         if (input == "disturbance")
@@ -72,6 +73,8 @@ void bind_loop(nb::module_& m) {
                   .c_str());
         o.ahead = ahead;
         o.pending = std::move(pending);
+        o.stride = stride;
+        o.phase = phase;
         o.learn = learn, o.explore = explore, o.episode = episode;
         o.smooth = smooth;
         o.u0 = std::move(u0);
@@ -86,7 +89,7 @@ void bind_loop(nb::module_& m) {
       "agent"_a, "plant"_a, "steps"_a, "learn"_a = true, "explore"_a = true, "episode"_a = 1,
       "smooth"_a = 1.0, "u0"_a = std::vector<double>(), "decision"_a = 1, "input"_a = "observation",
       "drive"_a = "direct", "reward"_a = "measured", "ahead"_a = 1.0,
-      "pending"_a = std::vector<double>(),
+      "pending"_a = std::vector<double>(), "stride"_a = 1, "phase"_a = 0,
       "Run agent and plant together for steps control steps (GIL released); returns the trace.");
   m.def(
       "run_actions",

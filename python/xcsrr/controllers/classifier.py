@@ -21,19 +21,24 @@ from ._base import Controller, cancel_command, check_options
 # faster command changes excite the torso's inertial moment (docs/controllers.md).
 DEFAULTS = {"gamma": 0.0, "episode": 5, "params": None, "action_levels": 7,
             "smooth": 60.0, "decision": 30, "input": "observation", "box": "full", "window": 1,
-            "drive": "direct", "reward": "measured", "ahead": 1.0}
+            "drive": "direct", "reward": "measured", "ahead": 1.0,
+            "stride": 1}
 # The torso formulation of the library's classifier controllers (all but xcsrr_table1,
 # which keeps the paper's: the observation, actions in [-1, 1], its own decision's
 # measured reward, roulette, one decision per epoch through a 60-step lag), chosen on
 # validation sequences (docs/controllers.md, studies/torso_formulation.py): the input is
 # the disturbance estimated from the sensor, the action box the cancelling range of the
-# disturbance range, a decision every step through a 120-step lag, and each decision
-# credited with its hindsight reward (the reward its target would have earned with the
-# mass at rest there against the disturbance then measured: 0.664 on the validation
-# runs, 0.029 with the measured reward at the same path); the learner's defaults set
-# the rest.
+# disturbance range, a decision every step through a 90-step lag, and counterfactual
+# credit: the greedy map commands the plant, and every step's input learns once
+# the disturbance after it is known, every cluster of its match set credited with the
+# reward its action would have earned with the mass at rest there against the
+# disturbance estimates of the next 180 steps, weighted like a 60-step lag (validation
+# 0.671 at hold 1 s and 0.534 at 0.25 s, against 0.664 and 0.468 with the hindsight
+# reward of each decision's target, the formulation before, and the best constant's
+# 0.536 and 0.520); the learner's defaults set the rest but the learning rates
+# (COUNTERFACTUAL_PARAMS).
 FORMULATION = {"input": "disturbance", "box": "cancel", "window": 1, "smooth": 90.0,
-               "decision": 1, "reward": "counterfactual", "ahead": 60.0}
+               "decision": 1, "reward": "counterfactual", "ahead": 60.0, "stride": 1}
 # The rig formulation (all but xcsrr_table1, which keeps the paper's voltage command on
 # the observation), chosen on validation sequences (docs/controllers.md,
 # studies/classifier_sweep.py --rig ballscrew): the rig's disturbance estimate as the
@@ -56,8 +61,13 @@ RIG_FORMULATION_PARAMS = {"exploration": "greedy", "absorb_radius": 0.0, "suppor
 FORMULATION_PARAMS: dict = {}
 # The torso's counterfactual credit learns slowly (its look-ahead payoffs vary from step
 # to step with the disturbance to come, and a step's input lasts a hold): learning rates
-# 0.005 for the predictions and the actions (docs/controllers.md).
-COUNTERFACTUAL_PARAMS = {"beta": 0.005, "beta_action": 0.005}
+# 0.005 for the predictions and the actions, every step learning (every second step at
+# 0.01 is as good on average at 0.58 of the time per step, but with weak seeds: 2 in 40
+# below 0.52). Near GA children are absorbed within 0.2 (the learner's setting for
+# continuous maps where a step's cost matters): 40 fresh validation seeds 0.675 +- 0.003
+# (worst 0.654) against 0.671 +- 0.005 (worst 0.611) at the default 0.05, at 0.68 of
+# the time per training step (docs/controllers.md).
+COUNTERFACTUAL_PARAMS = {"beta": 0.005, "beta_action": 0.005, "absorb_radius": 0.2}
 # With both torso motors (2-D inputs and actions) the population is smaller: at N 7000
 # the match sets grow to ~600 rules and a step to ~2 ms (clustering 2-D actions); at N
 # 1000 the validation runs (studies/torso_formulation.py --motors xz, 4 seeds, M_z / M_x)
@@ -176,6 +186,11 @@ class ClassifierController(Controller):
                 or not 1.0 <= ahead <= 1e4:
             raise ValueError("ahead must be a number in [1, 1e4] (steps)")
         self.ahead = float(ahead)
+        stride = opt["stride"]
+        if isinstance(stride, bool) or not isinstance(stride, (int, np.integer)) \
+                or not 1 <= stride <= 1000:
+            raise ValueError("stride must be an integer in [1, 1000] (steps)")
+        self.stride = int(stride)
         if self.reward == "counterfactual" and (self.decision != 1 or gamma != 0.0
                                                 or self.window != 1):
             # The counterfactual credit learns every step: a slower decision, multi-step
@@ -226,17 +241,20 @@ class ClassifierController(Controller):
         self.options = opt
         self._u = np.zeros(plant.n_act)  # lagged command, carried across training chunks
         self._pending = None  # counterfactual credit: the open look-ahead, carried likewise
+        self._phase = 0  # and the count of steps to the next learning one
 
     def train(self, plant: Any, steps: int) -> Dict[str, np.ndarray]:
         steps = self._check(plant, steps)
         tr = loop.run_agent(self.agent, plant, steps, learn=True, explore=True,
                            episode=self.episode, smooth=self.smooth, u0=self._u,
                            decision=self.decision, input=self.input, drive=self.drive,
-                           reward=self.reward, ahead=self.ahead, pending=self._pending)
+                           reward=self.reward, ahead=self.ahead, pending=self._pending,
+                           stride=self.stride, phase=self._phase)
         if steps:
             self._u = tr["command"][-1].copy()
         if self.reward == "counterfactual":
             self._pending = tr["pending"].copy()
+            self._phase = int(tr["phase"])
         return tr
 
     def test(self, plant: Any, steps: int, seed: Optional[int] = None) -> Dict[str, np.ndarray]:
