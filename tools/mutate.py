@@ -181,6 +181,8 @@ MUTATIONS = [
      "    open = static_cast<int>(opt.pending.size() / row);\n", ""),
     ("loop: counterfactual learning commands the plant with exploration", "cpp/loop/loop.cpp",
      "greedy ? agent.act(seen, false, false)", "greedy ? agent.act(seen, true, false)"),
+    ("loop: the counterfactual stride ignored", "cpp/loop/loop.cpp",
+     "if (++open == H && phase != 0) {", "if (++open == H && false) {"),
 ]
 
 FAST_TESTS = ["tests/test_mechanisms.py", "tests/test_agent.py", "tests/test_cluster.py",

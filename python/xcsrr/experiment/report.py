@@ -151,8 +151,10 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
            f"reduction on {out.get('validation', {}).get('sequences', '?')} validation "
            "sequences (neither training nor test). *Command path* (torso): each controller takes a "
            "new target every *d* steps and passes it through a first-order lag of *s* steps, "
-           f"*d* / *s*: {_lags(out)}; the classifier systems' and nn's the best of decision "
-           "{1, 30} x lag {60, 120, 160} on validation runs (xcsrr_table1 keeps the paper's), "
+           f"*d* / *s*: {_lags(out)}; nn's the best of decision {{1, 30}} x lag "
+           "{60, 120, 160} on validation runs, the classifier systems' (one decision per "
+           "step, counterfactual credit) the best lag of {60, 90, 120} there (xcsrr_table1 "
+           "keeps the paper's), "
            "sac's and ppo's the paper's (one decision per epoch: a decision per step would be "
            "30 times their gradient steps), the constant's its best lag; feedforward decides "
            f"every {_ff_decision(out)} step(s) "
@@ -256,9 +258,11 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
            "xcsrr_adaptive, xcsr and feedforward decide every step on the rig's estimate of "
            "the disturbance and command the nut's force through the rig's force-mode driver "
            "(docs/physics.md; the formulation chosen on validation runs, "
-           "docs/controllers.md); xcsrr_table1 (the paper's configuration) and nn command "
-           "the motor's voltage on the observation, one decision per epoch through a 60-step "
-           "lag; constant, lqr and oracle command the voltage every step."), ""]
+           "docs/controllers.md); xcsrr_table1 (the paper's configuration) commands the "
+           "motor's voltage on the observation, one decision per epoch through a 60-step "
+           "lag; nn the nut's force through the driver on the observation, one decision per "
+           "epoch through a 10-step lag (its best on validation runs); constant, lqr and "
+           "oracle command the voltage every step."), ""]
     rows = [[n, _st(b["controllers"].get(n)), _st(b["peak"].get(n), pct=False) + " N",
              _n(b["controllers"].get(n))] for n in b["controllers"]]
     s += [_table(["controller", "RMS reduction", "peak force", "seeds"], rows), ""]
