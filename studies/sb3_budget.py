@@ -52,17 +52,19 @@ def main():
     for r in results:
         red = reduction([t["ms"]["moment_x"] for t in r["test"]], base)
         name = r["spec"]["controller"]
-        per.setdefault(name, []).append((red, r["seconds"], r["cpu_seconds"]))
+        per.setdefault(name, []).append((red, r["seconds"], r["cpu_seconds"], r["cpu"]["train"]))
         print(json.dumps({"controller": name, "seed": r["spec"]["seed"],
                           "moment_reduction": round(red, 4), "seconds": round(r["seconds"], 1),
-                          "cpu_seconds": round(r["cpu_seconds"], 1)}), flush=True)
+                          "cpu_seconds": round(r["cpu_seconds"], 1),
+                          "train_cpu_seconds": round(r["cpu"]["train"], 2)}), flush=True)
     for name, rows in per.items():
         a = np.array(rows)
         print(json.dumps({"controller": name, "seeds": len(rows),
                           "mean_moment_reduction": round(float(a[:, 0].mean()), 4),
                           "min": round(float(a[:, 0].min()), 4),
                           "max": round(float(a[:, 0].max()), 4),
-                          "mean_cpu_seconds": round(float(a[:, 2].mean()), 1)}))
+                          "mean_cpu_seconds": round(float(a[:, 2].mean()), 1),
+                          "mean_train_cpu_seconds": round(float(a[:, 3].mean()), 2)}))
 
 
 if __name__ == "__main__":

@@ -149,9 +149,11 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
         --open;
       } else if (open == H) {
         phase = (phase + 1) % opt.stride;
+        // The weighted mean over the ring from head on, oldest first (two runs, no modulo).
         std::fill(dbar.begin(), dbar.end(), 0.0);
-        for (int i = 0; i < H; ++i) {
-          const double* e = ring.data() + static_cast<std::size_t>((head + i) % H) * row + ni;
+        const double* e = ring.data() + static_cast<std::size_t>(head) * row + ni;
+        for (int i = 0; i < H; ++i, e += row) {
+          if (i == H - head) e = ring.data() + ni;
           for (int j = 0; j < na; ++j) dbar[j] += w[i] * e[j];
         }
         const double* x = ring.data() + static_cast<std::size_t>(head) * row;
