@@ -316,3 +316,37 @@ def test_fitness_weighted_mean_action(bare_agent):
     ag.insert([0.0], [1.0], [0.12], prediction=4.0, fitness=0.6, numerosity=3)
     a = ag.act([0.5], explore=False, learn=False)
     assert near(a, [(0.10 * 0.2 + 0.12 * 0.6) / 0.8])
+
+
+def test_counterfactual_credit_through_the_python_api():
+    # Payoffs computable for any action: -|a - x|. Every cluster learns its own, so the
+    # greedy map approaches the identity (measured: 0.27 at 0.2 and 0.78 at 0.8 after 200
+    # decisions, seed 1; the bounds leave 0.1).
+    a = xcsrr.XCSRR([[0, 1]], [[-1, 1]], seed=1, gamma=0.0)
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        x = rng.uniform(size=1)
+        acts, probes = a.hindsight_act(x)
+        assert acts.shape == probes.shape == (len(acts), 1)
+        a.reward_hindsight(-np.abs(acts[:, 0] - x[0]), -np.abs(probes[:, 0] - x[0]))
+    lo, hi = a.predict(np.array([[0.2], [0.8]]))[:, 0]
+    assert abs(lo - 0.2) < 0.1 and abs(hi - 0.8) < 0.1, (lo, hi)
+    # Out of order, wrong shapes and non-finite payoffs raise and change nothing.
+    with pytest.raises(RuntimeError, match="hindsight_act"):
+        a.reward_hindsight([1.0], [1.0])
+    acts, _ = a.hindsight_act([0.5])
+    before = a.to_bytes()
+    k = len(acts)
+    with pytest.raises(ValueError, match="shape"):
+        a.reward_hindsight(np.ones(k + 1), np.ones(k + 1))
+    with pytest.raises(ValueError, match="finite"):
+        a.reward_hindsight(np.full(k, np.nan), np.ones(k))
+    assert a.to_bytes() == before
+    a.reward_hindsight(np.ones(k), np.ones(k))  # still pending after the refusals
+    a.hindsight_act([0.5])
+    a.act([0.5])  # a learning act in between cancels the credit
+    with pytest.raises(RuntimeError, match="hindsight_act"):
+        a.reward_hindsight(np.ones(k), np.ones(k))
+    a.reward(1.0, done=True)
+    with pytest.raises(ValueError, match="gamma = 0"):
+        xcsrr.XCSRR([[0, 1]], [[-1, 1]], seed=1).hindsight_act([0.5])
