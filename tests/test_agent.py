@@ -348,5 +348,17 @@ def test_counterfactual_credit_through_the_python_api():
     with pytest.raises(RuntimeError, match="hindsight_act"):
         a.reward_hindsight(np.ones(k), np.ones(k))
     a.reward(1.0, done=True)
+    # Test steps in between (the loop's greedy control) leave the credit as it was: the GA
+    # runs in the cluster hindsight_act chose, not in the last test step's.
+    twins = [xcsrr.XCSRR([[0, 1]], [[-1, 1]], seed=2, gamma=0.0, theta_ga=0.0)
+             for _ in range(2)]
+    for t in range(60):
+        x = (t % 10) / 10.0
+        for agent, probe_at in zip(twins, (None, [1.0 - x])):
+            acts, probes = agent.hindsight_act([x])
+            if probe_at is not None:
+                agent.act(probe_at, explore=False, learn=False)
+            agent.reward_hindsight(-np.abs(acts[:, 0] - x), -np.abs(probes[:, 0] - x))
+    assert twins[0].to_bytes() == twins[1].to_bytes()
     with pytest.raises(ValueError, match="gamma = 0"):
         xcsrr.XCSRR([[0, 1]], [[-1, 1]], seed=1).hindsight_act([0.5])

@@ -182,6 +182,11 @@ MUTATIONS = [
      "    open = static_cast<int>(opt.pending.size() / row);\n", ""),
     ("loop: counterfactual learning commands the plant with exploration", "cpp/loop/loop.cpp",
      "greedy ? agent.act(seen, false, false)", "greedy ? agent.act(seen, true, false)"),
+    ("agent: the counterfactual GA in the last act's cluster", "cpp/xcsrr/agent.cpp",
+     "  if (hs_chosen_ >= 0 && hs_chosen_ < K && !hs_sets_[hs_chosen_].empty()) {\n"
+     "    std::vector<int>& set = hs_sets_[hs_chosen_];",
+     "  if (chosen_ >= 0 && chosen_ < K && !hs_sets_[chosen_].empty()) {\n"
+     "    std::vector<int>& set = hs_sets_[chosen_];"),
     ("loop: the counterfactual stride ignored", "cpp/loop/loop.cpp",
      "if (++open == H && phase != 0) {", "if (++open == H && false) {"),
 ]

@@ -289,6 +289,7 @@ int Agent::hindsight_act(const double* xin) {
               : a;
     }
   }
+  hs_chosen_ = chosen_;
   hs_pending_ = K > 0;
   return K;
 }
@@ -303,7 +304,7 @@ void Agent::reward_hindsight(const double* plain, const double* probe) {
   const bool cacla = p_.action_update == ActionUpdate::Cacla && p_.action_levels < 2;
   const bool by_match = p_.fitness_niche == FitnessNiche::MatchSet;
   if (by_match) pop_.filter_valid(cur_M_, cur_M_gen_);
-  std::vector<double>& probe_a = genes2_hs_;
+  std::vector<double>& probe_a = hs_probe_one_;
   for (int c = 0; c < K; ++c) {
     std::vector<int>& set = hs_sets_[c];
     pop_.filter_valid(set, hs_gen_[c]);
@@ -318,8 +319,8 @@ void Agent::reward_hindsight(const double* plain, const double* probe) {
       move_actions(set, probe[c], probe_a, cur_x_, &plain[c]);
     }
   }
-  if (chosen_ >= 0 && chosen_ < K && !hs_sets_[chosen_].empty()) {
-    std::vector<int>& set = hs_sets_[chosen_];
+  if (hs_chosen_ >= 0 && hs_chosen_ < K && !hs_sets_[hs_chosen_].empty()) {
+    std::vector<int>& set = hs_sets_[hs_chosen_];
     if (p_.set_subsumption) do_action_set_subsumption(set);
     run_ga(set);
   }

@@ -238,10 +238,11 @@ class Agent {
   std::vector<double> cur_applied_;
   // hindsight_act: each cluster's action and probe (K x n_actions), its rules (with slot
   // generations), the chosen cluster, and whether a credit is pending.
-  std::vector<double> hs_act_, hs_probe_, genes2_hs_, hs_num_, hs_wf_, hs_wn_;
+  std::vector<double> hs_act_, hs_probe_, hs_probe_one_, hs_num_, hs_wf_, hs_wn_;
   std::vector<std::vector<int>> hs_sets_;
   std::vector<std::vector<std::uint32_t>> hs_gen_;
-  int chosen_ = -1;  // the cluster the last act() chose
+  int chosen_ = -1;     // the cluster the last act() chose
+  int hs_chosen_ = -1;  // the one the last hindsight_act chose (where the GA runs)
   bool hs_pending_ = false;
   std::vector<double> prev_x_, cur_x_;      // the inputs of prev_ / cur_
   std::vector<double> cen1_, cen2_, cenc_;  // interval centres of the GA parents and a child
