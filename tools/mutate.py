@@ -187,6 +187,9 @@ MUTATIONS = [
      "    std::vector<int>& set = hs_sets_[hs_chosen_];",
      "  if (chosen_ >= 0 && chosen_ < K && !hs_sets_[chosen_].empty()) {\n"
      "    std::vector<int>& set = hs_sets_[chosen_];"),
+    ("agent: a zero-fitness cluster's counterfactual action at 0", "cpp/xcsrr/agent.cpp",
+     "a = hs_wn_[c] > 0.0 ? hs_num_[c * na_ + k] / hs_wn_[c] : hs_num_[c * na_ + k];",
+     "a = 0.0;"),
     ("loop: the counterfactual stride ignored", "cpp/loop/loop.cpp",
      "if (++open == H && phase != 0) {", "if (++open == H && false) {"),
 ]

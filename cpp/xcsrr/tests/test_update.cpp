@@ -354,3 +354,23 @@ TEST_CASE("counterfactual credit: every cluster learns its own payoff, probes mo
   Agent m(q, unit_bounds(1), unit_bounds(1), 1);
   CHECK_THROWS_AS(m.hindsight_act(x), std::invalid_argument);
 }
+
+TEST_CASE("counterfactual credit: each cluster's action is Eq. 2 as a learning act applies it") {
+  Params p = quiet_params();
+  p.action_weight = ActionWeight::Fitness;
+  p.cluster_threshold = 0.1;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  // A cluster whose fitness sums to zero takes the numerosity-weighted mean:
+  // (1 * 0.20 + 3 * 0.24) / 4 = 0.23; the other, fitness-weighted:
+  // (0.2 * 0.70 + 0.6 * 0.78) / 0.8 = 0.76.
+  put(a, 0.0, 1.0, {0.20}, 5.0, 0.0, 0.0, 100.0, 1.0, 1);
+  put(a, 0.0, 1.0, {0.24}, 5.0, 0.0, 0.0, 100.0, 1.0, 3);
+  put(a, 0.0, 1.0, {0.70}, 5.0, 0.0, 0.2, 100.0, 1.0, 1);
+  put(a, 0.0, 1.0, {0.78}, 5.0, 0.0, 0.6, 100.0, 1.0, 1);
+  const double x[1] = {0.5};
+  REQUIRE(a.hindsight_act(x) == 2);
+  const double* c = a.cluster_actions();
+  const double lo = std::min(c[0], c[1]), hi = std::max(c[0], c[1]);
+  CHECK(lo == doctest::Approx(0.23));
+  CHECK(hi == doctest::Approx(0.76));
+}
