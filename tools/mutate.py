@@ -191,7 +191,7 @@ MUTATIONS = [
      "a = hs_wn_[c] > 0.0 ? hs_num_[c * na_ + k] / hs_wn_[c] : hs_num_[c * na_ + k];",
      "a = 0.0;"),
     ("loop: the counterfactual stride ignored", "cpp/loop/loop.cpp",
-     "if (++open == H && phase != 0) {", "if (++open == H && false) {"),
+     "const bool learns = phase == 0;", "const bool learns = true;"),
 ]
 
 FAST_TESTS = ["tests/test_mechanisms.py", "tests/test_agent.py", "tests/test_cluster.py",

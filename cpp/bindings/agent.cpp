@@ -133,20 +133,15 @@ void bind_agent(nb::module_& m) {
       .def("hindsight_act",
            [](BoundAgent& a, Vec x) {
              need(x.shape(0) == static_cast<std::size_t>(a.n_inputs()), "x has the wrong length");
-             int K = 0;
-             std::vector<double> ca, pr;
-             locked(a, [&] {
-               K = a.hindsight_act(x.data());
-               ca.assign(a.cluster_actions(), a.cluster_actions() + K * a.n_actions());
-               pr.assign(a.probe_actions(), a.probe_actions() + K * a.n_actions());
+             const std::size_t na = static_cast<std::size_t>(a.n_actions());
+             return locked(a, [&] {
+               const std::size_t K = static_cast<std::size_t>(a.hindsight_act(x.data()));
+               auto acts = owned<double>({K, na});
+               auto probes = owned<double>({K, na});
+               std::memcpy(acts.data(), a.cluster_actions(), sizeof(double) * K * na);
+               std::memcpy(probes.data(), a.probe_actions(), sizeof(double) * K * na);
+               return nb::make_tuple(acts, probes);
              });
-             auto o1 = owned<double>(
-                 {static_cast<std::size_t>(K), static_cast<std::size_t>(a.n_actions())});
-             auto o2 = owned<double>(
-                 {static_cast<std::size_t>(K), static_cast<std::size_t>(a.n_actions())});
-             std::memcpy(o1.data(), ca.data(), sizeof(double) * ca.size());
-             std::memcpy(o2.data(), pr.data(), sizeof(double) * pr.size());
-             return nb::make_tuple(o1, o2);
            })
       .def("reward_hindsight",
            [](BoundAgent& a, Vec plain, Vec probe) {

@@ -143,28 +143,27 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
       double* r = ring.data() + static_cast<std::size_t>((head + open) % H) * row;
       std::copy(decided.begin(), decided.end(), r);
       plant.estimate_disturbance(r + ni);
-      if (++open == H && phase != 0) {
-        phase = (phase + 1) % opt.stride;  // a row between the learning ones
-        head = (head + 1) % H;
-        --open;
-      } else if (open == H) {
+      if (++open == H) {
+        const bool learns = phase == 0;  // every stride-th completed step
         phase = (phase + 1) % opt.stride;
-        // The weighted mean over the ring from head on, oldest first (two runs, no modulo).
-        std::fill(dbar.begin(), dbar.end(), 0.0);
-        const double* e = ring.data() + static_cast<std::size_t>(head) * row + ni;
-        for (int i = 0; i < H; ++i, e += row) {
-          if (i == H - head) e = ring.data() + ni;
-          for (int j = 0; j < na; ++j) dbar[j] += w[i] * e[j];
+        if (learns) {
+          // The weighted mean over the ring from head on, oldest first (two runs, no modulo).
+          std::fill(dbar.begin(), dbar.end(), 0.0);
+          const double* e = ring.data() + static_cast<std::size_t>(head) * row + ni;
+          for (int i = 0; i < H; ++i, e += row) {
+            if (i == H - head) e = ring.data() + ni;
+            for (int j = 0; j < na; ++j) dbar[j] += w[i] * e[j];
+          }
+          const double* x = ring.data() + static_cast<std::size_t>(head) * row;
+          const int K = agent.hindsight_act(x);
+          plain.resize(K);
+          probe.resize(K);
+          for (int c = 0; c < K; ++c) {
+            plant.hindsight_reward(agent.cluster_actions() + c * na, dbar.data(), &plain[c]);
+            plant.hindsight_reward(agent.probe_actions() + c * na, dbar.data(), &probe[c]);
+          }
+          if (K > 0) agent.reward_hindsight(plain.data(), probe.data());
         }
-        const double* x = ring.data() + static_cast<std::size_t>(head) * row;
-        const int K = agent.hindsight_act(x);
-        plain.resize(K);
-        probe.resize(K);
-        for (int c = 0; c < K; ++c) {
-          plant.hindsight_reward(agent.cluster_actions() + c * na, dbar.data(), &plain[c]);
-          plant.hindsight_reward(agent.probe_actions() + c * na, dbar.data(), &probe[c]);
-        }
-        if (K > 0) agent.reward_hindsight(plain.data(), probe.data());
         head = (head + 1) % H;
         --open;
       }

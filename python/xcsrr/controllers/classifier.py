@@ -38,7 +38,7 @@ DEFAULTS = {"gamma": 0.0, "episode": 5, "params": None, "action_levels": 7,
 # 0.536 and 0.520); the learner's defaults set the rest but the learning rates
 # (COUNTERFACTUAL_PARAMS).
 FORMULATION = {"input": "disturbance", "box": "cancel", "window": 1, "smooth": 90.0,
-               "decision": 1, "reward": "counterfactual", "ahead": 60.0, "stride": 1}
+               "decision": 1, "reward": "counterfactual", "ahead": 60.0}
 # The rig formulation (all but xcsrr_table1, which keeps the paper's voltage command on
 # the observation), chosen on validation sequences (docs/controllers.md,
 # studies/classifier_sweep.py --rig ballscrew): the rig's disturbance estimate as the
