@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 import xcsrr
 from conftest import near
+from xcsrr.agent import CreditDroppedWarning
 
 
 def test_mam_prediction_and_error(bare_agent):
@@ -344,10 +345,15 @@ def test_counterfactual_credit_through_the_python_api():
     assert a.to_bytes() == before
     a.reward_hindsight(np.ones(k), np.ones(k))  # still pending after the refusals
     a.hindsight_act([0.5])
-    a.act([0.5])  # a learning act in between cancels the credit
+    with pytest.warns(CreditDroppedWarning):
+        a.act([0.5])  # a learning act in between cancels the credit
     with pytest.raises(RuntimeError, match="hindsight_act"):
         a.reward_hindsight(np.ones(k), np.ones(k))
     a.reward(1.0, done=True)
+    a.hindsight_act([0.5])
+    with pytest.warns(CreditDroppedWarning):
+        acts, _ = a.hindsight_act([0.5])  # the first one's credit is dropped, and said so
+    a.reward_hindsight(np.ones(len(acts)), np.ones(len(acts)))
     # Test steps in between (the loop's greedy control) leave the credit as it was: the GA
     # runs in the cluster hindsight_act chose, not in the last test step's.
     twins = [xcsrr.XCSRR([[0, 1]], [[-1, 1]], seed=2, gamma=0.0, theta_ga=0.0)

@@ -126,7 +126,8 @@ class XCSRR:
         """
         x = _vector(x, self.n_inputs, "x")
         explore, learn = _check.flag(explore, "explore"), _check.flag(learn, "learn")
-        if learn and getattr(self, "_pending", False):
+        if learn and (getattr(self, "_pending", False)
+                      or getattr(self, "_hindsight", None) is not None):
             warnings.warn("act(learn=True) again before reward(): the previous action set "
                           "gets no credit", CreditDroppedWarning, stacklevel=2)
         out = self._core.act(x, explore, learn)
@@ -176,8 +177,8 @@ class XCSRR:
         payoffs to ``reward_hindsight``. Needs ``gamma == 0`` and ``credit_window == 1``.
         """
         x = _vector(x, self.n_inputs, "x")
-        if getattr(self, "_pending", False):
-            warnings.warn("hindsight_act() before reward(): the previous action set gets "
+        if getattr(self, "_pending", False) or getattr(self, "_hindsight", None) is not None:
+            warnings.warn("hindsight_act() before the previous credit: its action sets get "
                           "no credit", CreditDroppedWarning, stacklevel=2)
         try:
             actions, probes = self._core.hindsight_act(x)

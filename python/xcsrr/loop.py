@@ -46,9 +46,17 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
     its steps of ``plant.hindsight_reward`` of the decision's target against the step's
     disturbance estimate: the reward the target would have earned with the driven joints
     at rest there, the lag and their inertia left out; the trace's reward stays the
-    plant's). Returns per-step arrays obs (the observation),
-    action (as applied), reward, hip_force, hip_torque, disturbance, q, qd, input (the
-    agent's input of the decision in force) and command (the lagged command)."""
+    plant's) or ``"counterfactual"`` (learning only; decision 1, an agent with gamma 0:
+    the plant follows the greedy map, and each step's input learns once the
+    ``ceil(3 ahead)`` estimates from its step on are known, every cluster of its match
+    set credited by ``XCSRR.hindsight_act`` / ``reward_hindsight`` with the hindsight
+    reward of its action against their mean weighted ``(1 - 1/ahead)^i``; every
+    ``stride``-th step learns). Counterfactual runs return ``pending`` (the rows whose
+    look-ahead is still open: input, estimate) and ``phase`` (steps to the next learning
+    one); pass both to the next run to continue exactly. Returns per-step arrays obs (the
+    observation), action (as applied), reward, hip_force, hip_torque, disturbance, q, qd,
+    input (the agent's input of the decision in force) and command (the lagged
+    command)."""
     if not isinstance(input, str):
         raise ValueError("input must be 'observation' or 'disturbance'")
     if not isinstance(drive, str):
