@@ -368,3 +368,68 @@ def test_counterfactual_credit_through_the_python_api():
     assert twins[0].to_bytes() == twins[1].to_bytes()
     with pytest.raises(ValueError, match="gamma = 0"):
         xcsrr.XCSRR([[0, 1]], [[-1, 1]], seed=1).hindsight_act([0.5])
+
+
+def test_deferred_counterfactual_credit_through_the_python_api():
+    # keep > 1: decisions wait, oldest first, for payoffs known later (a look-ahead).
+    a = xcsrr.XCSRR([[0, 1]], [[-1, 1]], seed=3, gamma=0.0)
+    ks = []
+    for x in (0.1, 0.5, 0.9):
+        acts, probes = a.hindsight_act([x], keep=3)
+        ks.append(len(acts))
+        assert 0 <= a.hindsight_choice < len(acts)
+    assert a.hindsight_pending == 3
+    with pytest.warns(CreditDroppedWarning):  # a fourth drops the oldest, and says so
+        acts, _ = a.hindsight_act([0.3], keep=3)
+    ks = ks[1:] + [len(acts)]
+    assert a.hindsight_pending == 3
+    # Saved and loaded, the waiting decisions go on as they were.
+    b = xcsrr.XCSRR.from_bytes(a.to_bytes())
+    assert b.hindsight_pending == 3 and b.to_bytes() == a.to_bytes()
+    for k, x in zip(ks, (0.5, 0.9, 0.3)):
+        for agent in (a, b):
+            acts, probes = agent.refresh_hindsight()
+            assert len(acts) == k  # the oldest is credited first
+            agent.reward_hindsight(-np.abs(acts[:, 0] - x), -np.abs(probes[:, 0] - x))
+    assert a.hindsight_pending == 0 and a.to_bytes() == b.to_bytes()
+    with pytest.raises(RuntimeError, match="hindsight_act"):
+        a.refresh_hindsight()
+    with pytest.raises(RuntimeError, match="hindsight_act"):
+        _ = a.hindsight_choice
+    for bad in (0, -1, 1 << 21):
+        with pytest.raises(ValueError, match="keep"):
+            a.hindsight_act([0.5], keep=bad)
+    with pytest.raises(TypeError):
+        a.hindsight_act([0.5], keep=2.5)
+    assert a.hindsight_pending == 0
+    # refresh: a waiting decision's clusters as they are when it is credited. Without
+    # action noise the probes are the actions; crediting the first decision (the action
+    # update with probes that beat the actions... here equal, so the update leaves them)
+    # leaves the second's actions where they were; a learning act cancels both.
+    c = xcsrr.XCSRR([[0, 1]], [[-1, 1]], seed=4, gamma=0.0, action_noise=0.0)
+    first, _ = c.hindsight_act([0.4], keep=2)
+    second, _ = c.hindsight_act([0.4], keep=2)
+    np.testing.assert_array_equal(first, second)
+    c.reward_hindsight(np.zeros(len(first)), np.zeros(len(first)))
+    again, probes = c.refresh_hindsight()
+    np.testing.assert_array_equal(again, probes)
+    with pytest.warns(CreditDroppedWarning):
+        c.act([0.4])
+    assert c.hindsight_pending == 0
+
+
+def test_refresh_recomputes_the_clusters_from_the_rules_as_they_are_now():
+    # One rule (a constant action 0.2) matched by two waiting decisions with probes p1, p2.
+    # The first's credit (its probe earned more) moves the rule halfway to p1
+    # (beta_action 0.5); the second, refreshed, holds the moved action a' and its own
+    # probe noise around it: a' + (p2 - 0.2).
+    a = xcsrr.XCSRR([[0, 1]], [[-1, 1]], seed=5, gamma=0.0, N=10, action_model="constant",
+                    beta_action=0.5, action_noise=0.05, theta_ga=1e9, theta_mna=1)
+    a.insert([0.0], [1.0], [0.2], prediction=0.0)  # matches everything: no covering
+    (first, p1), (second, p2) = (a.hindsight_act([0.5], keep=2) for _ in range(2))
+    assert first.tolist() == second.tolist() == [[0.2]] and p1[0, 0] != p2[0, 0]
+    a.reward_hindsight([0.0], [1.0])
+    moved = 0.2 + 0.5 * (p1[0, 0] - 0.2)
+    acts, probes = a.refresh_hindsight()
+    assert acts[0, 0] == pytest.approx(moved, abs=1e-12)
+    assert probes[0, 0] == pytest.approx(moved + (p2[0, 0] - 0.2), abs=1e-12)

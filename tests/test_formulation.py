@@ -147,10 +147,11 @@ def test_loop_credits_the_hindsight_reward_of_the_decision():
 
 
 def _counterfactual_twin(steps, ahead, smooth, seed, stride=1):
-    """The counterfactual loop in Python: the greedy map commands the plant; each step's
-    input learns once the ceil(3 ahead) estimates from its step on are known, every
-    cluster credited with its action's (and its probe's) hindsight reward against their
-    mean weighted by (1 - 1/ahead)^i."""
+    """The counterfactual loop in Python: every stride-th step is a learning decision
+    whose greedy choice commands the plant (the others the greedy map's test act); each
+    learning decision is credited once the ceil(3 ahead) estimates from its step on are
+    known, every cluster (as it is then) with its action's (and its probe's) hindsight
+    reward against their mean weighted by (1 - 1/ahead)^i."""
     twin, b = torso(), xcsrr.XCSRR([[-2.0, 12.0]], [[-0.9, 0.1]], seed=4, gamma=0.0)
     twin.reset(train_seed(seed))
     H = int(np.ceil(3 * ahead - 1e-9))
@@ -160,27 +161,29 @@ def _counterfactual_twin(steps, ahead, smooth, seed, stride=1):
         total += v
     w = [v / total for v in w]
     buf = np.zeros(twin.n_obs + sim.STEP_INFO_SIZE)
-    est, u, ring, done = twin.estimate_disturbance(), np.zeros(1), [], 0
-    for _ in range(steps):
-        target = b.act(est, False, False)
+    est, u, ring = twin.estimate_disturbance(), np.zeros(1), []
+    for k in range(steps):
+        learns = k % stride == 0
+        if learns:
+            acts, _ = b.hindsight_act(est, keep=H)
+            target = acts[b.hindsight_choice]
+        else:
+            target = b.act(est, False, False)
         u = u + (1.0 / smooth) * (target - u)
         twin.step_into(u, buf)
         e = twin.estimate_disturbance().copy()
-        ring.append((est.copy(), e))
-        if len(ring) == H and done % stride != 0:
-            ring.pop(0)
-            done += 1
-        elif len(ring) == H:
-            done += 1
-            d = np.zeros(1)
-            for i in range(H):
-                d = d + w[i] * ring[i][1]
-            acts, probes = b.hindsight_act(ring[0][0])
-            b.reward_hindsight([twin.hindsight_reward(a, d) for a in acts],
-                               [twin.hindsight_reward(a, d) for a in probes])
+        ring.append((est.copy(), e, learns))
+        if len(ring) == H:
+            if ring[0][2]:
+                d = np.zeros(1)
+                for i in range(H):
+                    d = d + w[i] * ring[i][1]
+                acts, probes = b.refresh_hindsight()
+                b.reward_hindsight([twin.hindsight_reward(a, d) for a in acts],
+                                   [twin.hindsight_reward(a, d) for a in probes])
             ring.pop(0)
         est = e
-    return b, u, ring
+    return b, u, [r[:2] for r in ring]
 
 
 def test_loop_counterfactual_credit_matches_the_same_loop_in_python():
@@ -251,6 +254,15 @@ def test_loop_counterfactual_refuses_what_it_cannot_credit():
             loop.run_agent(a, p, 10, **dict(cf, **kw))
     with pytest.raises(ValueError, match="pending needs"):
         loop.run_agent(a, p, 10, input="disturbance", pending=[0.0, 0.0])
+    # Open rows whose decisions the agent does not hold (a fresh agent), or the reverse.
+    with pytest.raises(ValueError, match="awaiting credit differ"):
+        loop.run_agent(a, p, 10, ahead=2.0, pending=[1.0, 0.5], **cf)
+    w = xcsrr.XCSRR([[-2.0, 12.0]], [[-0.9, 0.1]], seed=4, gamma=0.0)
+    w.hindsight_act([1.0], keep=5)
+    waiting = w.to_bytes()
+    with pytest.raises(ValueError, match="awaiting credit differ"):
+        loop.run_agent(w, p, 10, ahead=2.0, **cf)
+    assert w.to_bytes() == waiting
     with pytest.raises(ValueError, match="gamma = 0"):
         loop.run_agent(xcsrr.XCSRR([[-2.0, 12.0]], [[-0.9, 0.1]], seed=4), p, 10, **cf)
     assert a.to_bytes() == before and (p.time, p.observe().tolist()) == state

@@ -43,12 +43,21 @@ def agents():
             a.reward(10 - abs(out_[0] - 0.5), done=step % 50 == 0)
         a.act(r.uniform(size=d))  # a pending action set
         out.append(a.to_bytes())
+    # Decisions awaiting counterfactual credit.
+    a = xcsrr.XCSRR([[0.0, 1.0]] * 2, [[0.0, 1.0]], seed=1, N=30, gamma=0.0)
+    r = np.random.default_rng(9)
+    for step in range(200):
+        acts, probes = a.hindsight_act(r.uniform(size=2), keep=3)
+        if step % 3 == 0:
+            k = len(a.refresh_hindsight()[0])
+            a.reward_hindsight(np.ones(k), np.zeros(k))
+    out.append(a.to_bytes())
     return out
 
 
 class Fields:
-    """Offsets of the fields of a saved agent (format version 8, with the noisy-step flags;
-    cpp/xcsrr/serialize.cpp)."""
+    """Offsets of the fields of a saved agent (format version 9, with the noisy-step flags
+    and the decisions awaiting counterfactual credit; cpp/xcsrr/serialize.cpp)."""
 
     def __init__(self, data):
         p = 20
@@ -128,6 +137,17 @@ class Fields:
         self.flags = p if values["noise_share"] < 1.0 else None
         if self.flags is not None:
             p += 2 + nwin
+        # Decisions awaiting counterfactual credit: count, then per decision K (i32), the
+        # chosen cluster (i32), the input, K actions, probes and noise, K slot lists, [M].
+        (nhs,) = struct.unpack_from("<I", data, p)
+        self.has_at = p
+        p += 4
+        for _ in range(nhs):
+            (k,) = struct.unpack_from("<i", data, p)
+            p += 8 + 8 * (self.d + 3 * k * self.na)
+            for _ in range(k + 1):
+                self.sets.append(p)
+                p += 4 + 8 * struct.unpack_from("<I", data, p)[0]
         assert p == len(data) - 4, (p, len(data))
 
 

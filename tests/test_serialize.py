@@ -86,3 +86,43 @@ def test_version_mismatch_named():
     data[8] = 99
     with pytest.raises(ValueError, match="version 99"):
         xcsrr.XCSRR.from_bytes(bytes(data))
+
+
+def test_waiting_counterfactual_decisions_are_saved_and_forgeries_refused():
+    import struct
+    import zlib
+    a = xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=7, N=300, theta_mna=6, theta_ga=10,
+                    gamma=0.0)
+    rng = np.random.default_rng(8)
+    for _ in range(30):  # a population, then one decision left waiting
+        acts, _ = a.hindsight_act(rng.uniform(size=3))
+        a.reward_hindsight(-np.abs(acts).sum(1), -np.abs(acts).sum(1))
+    acts, _ = a.hindsight_act(rng.uniform(size=3))
+    data = a.to_bytes()
+    b = xcsrr.XCSRR.from_bytes(data)
+    assert b.hindsight_pending == 1 and b.to_bytes() == data
+    # The section, last in the payload: count, K, chosen, x, actions, probes, noise, the
+    # clusters' rules (count, then slot and generation each), [M] (empty here).
+    K, d, na, m = len(acts), 3, 2, a.step_stats()["match_size"]
+    length = 4 + 8 + 8 * d + 24 * K * na + 4 * K + 8 * m + 4
+    start = len(data) - 4 - length
+
+    def forged(pos, fmt, value):
+        body = bytearray(data[:-4])
+        struct.pack_into(fmt, body, pos, value)
+        return bytes(body) + struct.pack("<I", zlib.crc32(bytes(body[20:])))
+
+    assert struct.unpack_from("<I", data, start)[0] == 1
+    assert forged(start + 4, "<i", K) == data  # the layout is where the test says
+    for pos, fmt, value, msg in (
+            (start, "<I", 1 << 21, "implausible"),
+            (start, "<I", 2, "saved agent"),  # a second entry the bytes do not hold
+            (start + 4, "<i", 0, "pending clusters"),
+            (start + 4, "<i", 1 << 30, "pending clusters"),
+            (start + 8, "<i", K, "chosen"),
+            (start + 8, "<i", -1, "chosen"),
+            (start + 12, "<d", float("nan"), "pending input"),
+            (start + 12 + 8 * d, "<d", float("inf"), "pending cluster action"),
+            (start + 12 + 8 * d + 24 * K * na + 4, "<i", 1 << 30, "slot")):
+        with pytest.raises(ValueError, match=msg):
+            xcsrr.XCSRR.from_bytes(forged(pos, fmt, value))

@@ -183,15 +183,24 @@ MUTATIONS = [
     ("loop: counterfactual learning commands the plant with exploration", "cpp/loop/loop.cpp",
      "greedy ? agent.act(seen, false, false)", "greedy ? agent.act(seen, true, false)"),
     ("agent: the counterfactual GA in the last act's cluster", "cpp/xcsrr/agent.cpp",
-     "  if (hs_chosen_ >= 0 && hs_chosen_ < K && !hs_sets_[hs_chosen_].empty()) {\n"
-     "    std::vector<int>& set = hs_sets_[hs_chosen_];",
-     "  if (chosen_ >= 0 && chosen_ < K && !hs_sets_[chosen_].empty()) {\n"
-     "    std::vector<int>& set = hs_sets_[chosen_];"),
+     "  if (e.chosen >= 0 && e.chosen < K && !e.sets[e.chosen].empty()) {\n"
+     "    std::vector<int>& set = e.sets[e.chosen];",
+     "  if (chosen_ >= 0 && chosen_ < K && !e.sets[chosen_].empty()) {\n"
+     "    std::vector<int>& set = e.sets[chosen_];"),
     ("agent: a zero-fitness cluster's counterfactual action at 0", "cpp/xcsrr/agent.cpp",
-     "a = hs_wn_[c] > 0.0 ? hs_num_[c * na_ + k] / hs_wn_[c] : hs_num_[c * na_ + k];",
-     "a = 0.0;"),
+     "a[k] = wns > 0.0 ? num[k] / wns : num[k];", "a[k] = 0.0;"),
     ("loop: the counterfactual stride ignored", "cpp/loop/loop.cpp",
-     "const bool learns = phase == 0;", "const bool learns = true;"),
+     "if (greedy && phase == 0) {", "if (greedy) {"),
+    ("loop: a waiting decision credited with its clusters as they were", "cpp/loop/loop.cpp",
+     "const int K = agent.refresh_hindsight();", "const int K = agent.pending_clusters(0);"),
+    ("agent: the newest waiting decision credited first", "cpp/xcsrr/agent.cpp",
+     "  Hindsight& e = hs_[hs_head_];\n  const int K = e.K;",
+     "  Hindsight& e = hs_[(hs_head_ + hs_len_ - 1) % hs_.size()];\n  const int K = e.K;"),
+    ("agent: a refreshed probe draws no noise", "cpp/xcsrr/agent.cpp",
+     "a[k] + e.noise[c * na_ + k] * p_.action_noise", "a[k] + 0.0 * p_.action_noise"),
+    ("serialize: the waiting decisions' inputs not saved", "cpp/xcsrr/serialize.cpp",
+     "    for (double v : e.x) w.f64(v);\n    for (auto* v",
+     "    for (double v : e.x) w.f64(0.0 * v);\n    for (auto* v"),
 ]
 
 FAST_TESTS = ["tests/test_mechanisms.py", "tests/test_agent.py", "tests/test_cluster.py",

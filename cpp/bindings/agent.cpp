@@ -130,25 +130,48 @@ void bind_agent(nb::module_& m) {
           "reward",
           [](BoundAgent& a, double r, bool done) { locked(a, [&] { a.reward(r, done); }); },
           nb::arg("r"), nb::arg("done"))
-      .def("hindsight_act",
-           [](BoundAgent& a, Vec x) {
-             need(x.shape(0) == static_cast<std::size_t>(a.n_inputs()), "x has the wrong length");
+      .def(
+          "hindsight_act",
+          [](BoundAgent& a, Vec x, int keep) {
+            need(x.shape(0) == static_cast<std::size_t>(a.n_inputs()), "x has the wrong length");
+            const std::size_t na = static_cast<std::size_t>(a.n_actions());
+            return locked(a, [&] {
+              const std::size_t K = static_cast<std::size_t>(a.hindsight_act(x.data(), keep));
+              auto acts = owned<double>({K, na});
+              auto probes = owned<double>({K, na});
+              if (K > 0) {
+                const int last = a.hindsight_pending() - 1;
+                std::memcpy(acts.data(), a.pending_actions(last), sizeof(double) * K * na);
+                std::memcpy(probes.data(), a.pending_probes(last), sizeof(double) * K * na);
+              }
+              return nb::make_tuple(acts, probes);
+            });
+          },
+          nb::arg("x"), nb::arg("keep") = 1)
+      .def("hindsight_pending",
+           [](BoundAgent& a) { return locked(a, [&] { return a.hindsight_pending(); }); })
+      .def("refresh_hindsight",
+           [](BoundAgent& a) {
              const std::size_t na = static_cast<std::size_t>(a.n_actions());
              return locked(a, [&] {
-               const std::size_t K = static_cast<std::size_t>(a.hindsight_act(x.data()));
+               const std::size_t K = static_cast<std::size_t>(a.refresh_hindsight());
                auto acts = owned<double>({K, na});
                auto probes = owned<double>({K, na});
-               std::memcpy(acts.data(), a.cluster_actions(), sizeof(double) * K * na);
-               std::memcpy(probes.data(), a.probe_actions(), sizeof(double) * K * na);
+               std::memcpy(acts.data(), a.pending_actions(0), sizeof(double) * K * na);
+               std::memcpy(probes.data(), a.pending_probes(0), sizeof(double) * K * na);
                return nb::make_tuple(acts, probes);
              });
            })
+      .def("pending_clusters",
+           [](BoundAgent& a, int i) { return locked(a, [&] { return a.pending_clusters(i); }); })
+      .def("pending_choice",
+           [](BoundAgent& a, int i) { return locked(a, [&] { return a.pending_choice(i); }); })
       .def("reward_hindsight",
            [](BoundAgent& a, Vec plain, Vec probe) {
              locked(a, [&] {
                need(plain.shape(0) == probe.shape(0), "plain and probe differ in length");
-               need(static_cast<int>(plain.shape(0)) * a.n_actions() ==
-                        static_cast<int>(a.cluster_actions_size()),
+               need(a.hindsight_pending() == 0 ||
+                        static_cast<int>(plain.shape(0)) == a.pending_clusters(0),
                     "one payoff per cluster");
                a.reward_hindsight(plain.data(), probe.data());
              });

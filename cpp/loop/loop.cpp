@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "xcsrr/agent.hpp"
 
@@ -106,6 +107,19 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
   } else if (!opt.pending.empty()) {
     throw std::invalid_argument("pending needs counterfactual credit");
   }
+  // Row i of the open ones (oldest first) waits for credit when its step learned: the
+  // stride's count at its push was 0.
+  auto waits = [&](int i) {
+    return ((phase - open + i) % opt.stride + opt.stride) % opt.stride == 0;
+  };
+  if (counterfactual && opt.learn) {
+    int n = 0;
+    for (int i = 0; i < open; ++i) n += waits(i);
+    if (n != agent.hindsight_pending())
+      throw std::invalid_argument(
+          "pending rows and the agent's decisions awaiting credit differ (" + std::to_string(n) +
+          " against " + std::to_string(agent.hindsight_pending()) + ")");
+  }
   const bool greedy = counterfactual && opt.learn;  // the plant gets the greedy map
   const double g = 1.0 / opt.smooth;
   const double* seen = by_estimate ? est.data() : o.data();
@@ -118,8 +132,16 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
     if (k % opt.decision == 0) {
       if (by_estimate && held > 0)
         for (int j = 0; j < na; ++j) est[j] = est_sum[j] / held;
-      const double* d =
-          greedy ? agent.act(seen, false, false) : agent.act(seen, opt.explore, opt.learn);
+      const double* d;
+      if (greedy && phase == 0) {  // a learning step: its clusters wait for their credit
+        const int before = agent.hindsight_pending();
+        agent.hindsight_act(seen, H);
+        if (agent.hindsight_pending() != before + 1)
+          throw std::logic_error("a learning decision left no clusters to credit");
+        d = agent.applied();
+      } else {
+        d = greedy ? agent.act(seen, false, false) : agent.act(seen, opt.explore, opt.learn);
+      }
       std::copy(d, d + na, a.begin());
       std::copy(seen, seen + tr.n_input, decided.begin());
       racc = 0.0;
@@ -139,14 +161,15 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
       for (int j = 0; j < na; ++j) est_sum[j] += est[j];
     }
     if (greedy) {
-      // The step joins the ring; the oldest open step, its look-ahead complete, learns.
+      // The step joins the ring; the oldest open step, its look-ahead complete, learns if
+      // it waits for credit (every stride-th step).
       double* r = ring.data() + static_cast<std::size_t>((head + open) % H) * row;
       std::copy(decided.begin(), decided.end(), r);
       plant.estimate_disturbance(r + ni);
-      if (++open == H) {
-        const bool learns = phase == 0;  // every stride-th completed step
-        phase = (phase + 1) % opt.stride;
-        if (learns) {
+      ++open;
+      phase = (phase + 1) % opt.stride;
+      if (open == H) {
+        if (waits(0)) {
           // The weighted mean over the ring from head on, oldest first (two runs, no modulo).
           std::fill(dbar.begin(), dbar.end(), 0.0);
           const double* e = ring.data() + static_cast<std::size_t>(head) * row + ni;
@@ -154,15 +177,15 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
             if (i == H - head) e = ring.data() + ni;
             for (int j = 0; j < na; ++j) dbar[j] += w[i] * e[j];
           }
-          const double* x = ring.data() + static_cast<std::size_t>(head) * row;
-          const int K = agent.hindsight_act(x);
+          const int K = agent.refresh_hindsight();  // its clusters as they are now
+          const double *ca = agent.pending_actions(0), *cp = agent.pending_probes(0);
           plain.resize(K);
           probe.resize(K);
           for (int c = 0; c < K; ++c) {
-            plant.hindsight_reward(agent.cluster_actions() + c * na, dbar.data(), &plain[c]);
-            plant.hindsight_reward(agent.probe_actions() + c * na, dbar.data(), &probe[c]);
+            plant.hindsight_reward(ca + c * na, dbar.data(), &plain[c]);
+            plant.hindsight_reward(cp + c * na, dbar.data(), &probe[c]);
           }
-          if (K > 0) agent.reward_hindsight(plain.data(), probe.data());
+          agent.reward_hindsight(plain.data(), probe.data());
         }
         head = (head + 1) % H;
         --open;

@@ -92,6 +92,7 @@ void Agent::clear() {
   for (auto* v : {&prev_M_gen_, &cur_M_gen_}) v->clear();
   has_prev_ = has_cur_ = prev_rewarded_ = false;
   window_head_ = window_len_ = 0;
+  hs_head_ = hs_len_ = 0;
   payoff_seen_ = false;  // the payoff range is learned with the rules
   payoff_lo_ = payoff_hi_ = 0.0;
   M_.clear();
@@ -130,14 +131,16 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
 // ---- the step ----------------------------------------------------------------------
 
 const double* Agent::act(const double* xin, bool explore, bool learn) {
+  if (learn) hs_len_ = 0;  // a learning act cancels the decisions awaiting hindsight credit
+  return decide(xin, explore, learn);
+}
+
+const double* Agent::decide(const double* xin, bool explore, bool learn) {
   // Inputs are clipped to their declared bounds.
   double* x = x_.data();
   for (int i = 0; i < d_; ++i) x[i] = std::min(in_b_(i, 1), std::max(in_b_(i, 0), xin[i]));
   last_ = StepStats{};
-  if (learn) {
-    ++t_;
-    hs_pending_ = false;  // a learning act ends a pending counterfactual credit
-  }
+  if (learn) ++t_;
   match(x);
   if (learn) {
     cover(x);
@@ -238,89 +241,149 @@ void Agent::reward(double r, bool done) {
   cur_gen_.clear();
 }
 
-int Agent::hindsight_act(const double* xin) {
+int Agent::hindsight_act(const double* xin, int keep) {
   if (!window_.empty() || p_.gamma != 0.0)
     throw std::invalid_argument("counterfactual credit needs gamma = 0 and credit_window 1");
-  act(xin, false, true);  // covering, the clusters, the greedy choice; has_cur_ is set
+  if (keep < 1) throw std::invalid_argument("keep must be >= 1");
+  decide(xin, false, true);  // covering, the clusters, the greedy choice; has_cur_ is set
   has_cur_ = false;
   const int K = nclusters_;
-  hs_act_.assign(static_cast<std::size_t>(K) * na_, 0.0);
-  hs_probe_.assign(static_cast<std::size_t>(K) * na_, 0.0);
-  if (static_cast<int>(hs_sets_.size()) < K) {
-    hs_sets_.resize(K);
-    hs_gen_.resize(K);
+  if (K == 0) return 0;
+  while (hs_len_ >= keep) {  // the oldest waiting decisions are dropped
+    hs_head_ = (hs_head_ + 1) % static_cast<int>(hs_.size());
+    --hs_len_;
+  }
+  if (hs_len_ == static_cast<int>(hs_.size())) {  // a full ring grows, oldest first
+    std::rotate(hs_.begin(), hs_.begin() + hs_head_, hs_.end());
+    hs_head_ = 0;
+    hs_.emplace_back();
+  }
+  Hindsight& e = hs_[(hs_head_ + hs_len_) % hs_.size()];
+  e.K = K;
+  e.act.assign(static_cast<std::size_t>(K) * na_, 0.0);
+  e.probe.assign(static_cast<std::size_t>(K) * na_, 0.0);
+  if (static_cast<int>(e.sets.size()) < K) {
+    e.sets.resize(K);
+    e.gen.resize(K);
   }
   for (int c = 0; c < K; ++c) {
-    hs_sets_[c].clear();
-    hs_gen_[c].clear();
+    e.sets[c].clear();
+    e.gen[c].clear();
   }
   for (std::size_t j = 0; j < M_.size(); ++j) {
-    hs_sets_[labels_[j]].push_back(M_[j]);
-    hs_gen_[labels_[j]].push_back(pop_.gen[M_[j]]);
+    e.sets[labels_[j]].push_back(M_[j]);
+    e.gen[labels_[j]].push_back(pop_.gen[M_[j]]);
   }
-  // Each cluster's action (Eq. 2, as apply_action computes it, in one pass over [M]:
-  // the weighted sums of each cluster in [M]'s order, the numerosity-weighted mean when
-  // a cluster's fitness sums to zero), then its probe.
-  const bool by_fitness = p_.action_weight == ActionWeight::Fitness;
-  hs_num_.assign(static_cast<std::size_t>(K) * na_, 0.0);
-  hs_wf_.assign(K, 0.0);
-  hs_wn_.assign(K, 0.0);
-  for (std::size_t j = 0; j < M_.size(); ++j) {
-    const int c = labels_[j], s = M_[j];
-    const double wn = pop_.num[s], wf = by_fitness ? pop_.fit[s] : wn;
-    for (int k = 0; k < na_; ++k) {
-      hs_act_[c * na_ + k] += wf * Mraw_[j * na_ + k];
-      hs_num_[c * na_ + k] += wn * Mraw_[j * na_ + k];
-    }
-    hs_wf_[c] += wf;
-    hs_wn_[c] += wn;
+  // The rules' actions at x, cluster by cluster, and the exploration noise of each probe.
+  scratch_.resize(M_.size() * na_);
+  {
+    std::vector<int>& at = hs_start_;
+    at.assign(K + 1, 0);
+    for (std::size_t j = 0; j < M_.size(); ++j) ++at[labels_[j] + 1];
+    for (int c = 0; c < K; ++c) at[c + 1] += at[c];
+    for (std::size_t j = 0; j < M_.size(); ++j)
+      std::copy_n(&Mraw_[j * na_], na_, &scratch_[(at[labels_[j]]++) * na_]);
   }
-  for (int c = 0; c < K; ++c) {
-    for (int k = 0; k < na_; ++k) {
-      double& a = hs_act_[c * na_ + k];
-      if (hs_wf_[c] > 0.0)
-        a /= hs_wf_[c];
-      else
-        a = hs_wn_[c] > 0.0 ? hs_num_[c * na_ + k] / hs_wn_[c] : hs_num_[c * na_ + k];
-      const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
-      hs_probe_[c * na_ + k] =
-          p_.action_noise > 0.0
-              ? std::min(Ub, std::max(Lb, a + rng_.normal() * p_.action_noise * (Ub - Lb)))
-              : a;
-    }
+  e.noise.resize(static_cast<std::size_t>(K) * na_);
+  for (double& v : e.noise) v = p_.action_noise > 0.0 ? rng_.normal() : 0.0;
+  e.x.assign(x_.begin(), x_.end());
+  hindsight_actions(e, scratch_.data());
+  e.chosen = chosen_;
+  if (p_.fitness_niche == FitnessNiche::MatchSet) {
+    e.M.assign(cur_M_.begin(), cur_M_.end());
+    e.M_gen.assign(cur_M_gen_.begin(), cur_M_gen_.end());
   }
-  hs_chosen_ = chosen_;
-  hs_pending_ = K > 0;
+  ++hs_len_;
   return K;
 }
 
+void Agent::hindsight_actions(Hindsight& e, const double* ea) {
+  // Eq. 2 as apply_action computes it: fitness-weighted, the numerosity-weighted mean
+  // when a cluster's fitness sums to zero; then the probe.
+  const bool by_fitness = p_.action_weight == ActionWeight::Fitness;
+  std::vector<double>& num = hs_num_;
+  num.resize(na_);
+  const double* r = ea;
+  for (int c = 0; c < e.K; ++c) {
+    const std::vector<int>& set = e.sets[c];
+    if (set.empty()) continue;
+    double* a = &e.act[static_cast<std::size_t>(c) * na_];
+    std::fill(a, a + na_, 0.0);
+    std::fill(num.begin(), num.end(), 0.0);
+    double wfs = 0.0, wns = 0.0;
+    for (int s : set) {
+      const double wn = pop_.num[s], wf = by_fitness ? pop_.fit[s] : wn;
+      for (int k = 0; k < na_; ++k) {
+        a[k] += wf * r[k];
+        num[k] += wn * r[k];
+      }
+      wfs += wf;
+      wns += wn;
+      r += na_;
+    }
+    for (int k = 0; k < na_; ++k) {
+      if (wfs > 0.0)
+        a[k] /= wfs;
+      else
+        a[k] = wns > 0.0 ? num[k] / wns : num[k];
+      const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
+      e.probe[c * na_ + k] =
+          p_.action_noise > 0.0
+              ? std::min(Ub,
+                         std::max(Lb, a[k] + e.noise[c * na_ + k] * p_.action_noise * (Ub - Lb)))
+              : a[k];
+    }
+  }
+}
+
+int Agent::refresh_hindsight() {
+  if (hs_len_ == 0) throw std::logic_error("refresh_hindsight() needs a waiting hindsight_act()");
+  Hindsight& e = hs_[hs_head_];
+  std::size_t n = 0;
+  for (int c = 0; c < e.K; ++c) {
+    pop_.filter_valid(e.sets[c], e.gen[c]);
+    n += e.sets[c].size();
+  }
+  scratch_.resize(n * na_);
+  double* r = scratch_.data();
+  for (int c = 0; c < e.K; ++c)
+    for (int s : e.sets[c]) {
+      rule_action(s, e.x.data(), r);
+      r += na_;
+    }
+  hindsight_actions(e, scratch_.data());
+  return e.K;
+}
+
 void Agent::reward_hindsight(const double* plain, const double* probe) {
-  if (!hs_pending_) throw std::logic_error("reward_hindsight() needs a preceding hindsight_act()");
-  const int K = static_cast<int>(hs_act_.size()) / na_;
+  if (hs_len_ == 0) throw std::logic_error("reward_hindsight() needs a preceding hindsight_act()");
+  Hindsight& e = hs_[hs_head_];
+  const int K = e.K;
   for (int c = 0; c < K; ++c)
     if (!(std::fabs(plain[c]) <= kMaxReward) || !(std::fabs(probe[c]) <= kMaxReward))
       throw std::invalid_argument("payoffs must be finite with |r| <= 1e100");
-  hs_pending_ = false;
+  hs_head_ = (hs_head_ + 1) % static_cast<int>(hs_.size());
+  --hs_len_;
   const bool cacla = p_.action_update == ActionUpdate::Cacla && p_.action_levels < 2;
   const bool by_match = p_.fitness_niche == FitnessNiche::MatchSet;
-  if (by_match) pop_.filter_valid(cur_M_, cur_M_gen_);
+  if (by_match) pop_.filter_valid(e.M, e.M_gen);
   std::vector<double>& probe_a = hs_probe_one_;
   for (int c = 0; c < K; ++c) {
-    std::vector<int>& set = hs_sets_[c];
-    pop_.filter_valid(set, hs_gen_[c]);
+    std::vector<int>& set = e.sets[c];
+    pop_.filter_valid(set, e.gen[c]);
     if (set.empty()) continue;
     const double P = plain[c];
     if (!payoff_seen_ || P < payoff_lo_) payoff_lo_ = P;
     if (!payoff_seen_ || P > payoff_hi_) payoff_hi_ = P;
     payoff_seen_ = true;
-    update_set(set, P, cur_x_, by_match ? &cur_M_ : nullptr, true);
+    update_set(set, P, e.x, by_match ? &e.M : nullptr, true);
     if (cacla) {
-      probe_a.assign(hs_probe_.begin() + c * na_, hs_probe_.begin() + (c + 1) * na_);
-      move_actions(set, probe[c], probe_a, cur_x_, &plain[c]);
+      probe_a.assign(e.probe.begin() + c * na_, e.probe.begin() + (c + 1) * na_);
+      move_actions(set, probe[c], probe_a, e.x, &plain[c]);
     }
   }
-  if (hs_chosen_ >= 0 && hs_chosen_ < K && !hs_sets_[hs_chosen_].empty()) {
-    std::vector<int>& set = hs_sets_[hs_chosen_];
+  if (e.chosen >= 0 && e.chosen < K && !e.sets[e.chosen].empty()) {
+    std::vector<int>& set = e.sets[e.chosen];
     if (p_.set_subsumption) do_action_set_subsumption(set);
     run_ga(set);
   }

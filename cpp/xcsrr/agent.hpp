@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -62,20 +63,35 @@ class Agent {
   // Counterfactual credit, for payoffs that can be computed for any action (a model's, in
   // hindsight): a learning decision for x (covering, the clusters, the greedy choice) that
   // keeps every cluster of [M]: its action (Eq. 2) and a probe, that action with the
-  // exploration noise (action_noise; the action itself when 0). Returns the number of
-  // clusters K. Needs gamma = 0 and credit_window 1.
-  int hindsight_act(const double* x);
-  // K x n_actions, row-major, valid until the next hindsight_act.
-  const double* cluster_actions() const { return hs_act_.data(); }
-  const double* probe_actions() const { return hs_probe_.data(); }
-  std::size_t cluster_actions_size() const { return hs_act_.size(); }
-  // Credits every cluster of the last hindsight_act with the payoff of its action,
+  // exploration noise (action_noise; the action itself when 0). The decision waits for
+  // reward_hindsight with its clusters' rules (slot generations) and its input; at most
+  // `keep` decisions wait (the oldest is dropped when `keep` already do). Returns the number
+  // of clusters K; applied() is the greedy choice's action. Needs gamma = 0 and
+  // credit_window 1.
+  int hindsight_act(const double* x, int keep = 1);
+  // Decisions awaiting reward_hindsight; decision i of them (0: the oldest, which
+  // reward_hindsight credits next): its number of clusters, their actions and probes
+  // (K x n_actions, row-major, valid until the next hindsight_act or reward_hindsight).
+  int hindsight_pending() const { return hs_len_; }
+  int pending_clusters(int i) const { return hs_at(i).K; }
+  int pending_choice(int i) const { return hs_at(i).chosen; }  // the greedy choice's cluster
+  const double* pending_actions(int i) const { return hs_at(i).act.data(); }
+  const double* pending_probes(int i) const { return hs_at(i).probe.data(); }
+  // The oldest waiting decision's clusters as they are now: the rules still alive, each
+  // cluster's action (Eq. 2) recomputed from their actions at its input and its probe
+  // with the noise drawn at the decision (a cluster without rules keeps its action).
+  // Returns its number of clusters.
+  int refresh_hindsight();
+  // Credits every cluster of the oldest waiting decision with the payoff of its action,
   // plain[k] (prediction, error and fitness shared within the cluster); each cluster's
   // rules move toward its probe when the probe's payoff, probe[k], beats plain[k] (the
   // action update with common noise: the comparison is the action's own effect, which a
   // noisy payoff hides from a comparison with a prediction); subsumption and the GA in
-  // the chosen cluster. A learning act() in between cancels it (logic_error).
+  // the chosen cluster (its surviving rules). A learning act() cancels every waiting
+  // decision (reward_hindsight then throws logic_error).
   void reward_hindsight(const double* plain, const double* probe);
+  // The action of the last act() or hindsight_act().
+  const double* applied() const { return applied_.data(); }
   // Batch exploit: n inputs (row-major) to n actions, learn=false semantics.
   void predict(const double* X, int n, double* out);
 
@@ -236,14 +252,34 @@ class Agent {
   std::vector<std::uint32_t> prev_gen_;
   std::vector<double> prev_applied_;  // the action applied for prev_ / cur_
   std::vector<double> cur_applied_;
-  // hindsight_act: each cluster's action and probe (K x n_actions), its rules (with slot
-  // generations), the chosen cluster, and whether a credit is pending.
-  std::vector<double> hs_act_, hs_probe_, hs_probe_one_, hs_num_, hs_wf_, hs_wn_;
-  std::vector<std::vector<int>> hs_sets_;
-  std::vector<std::vector<std::uint32_t>> hs_gen_;
-  int chosen_ = -1;     // the cluster the last act() chose
-  int hs_chosen_ = -1;  // the one the last hindsight_act chose (where the GA runs)
-  bool hs_pending_ = false;
+  // hindsight_act's scratch: per cluster the numerosity-weighted action sums and the
+  // weights; the probe being credited.
+  std::vector<double> hs_probe_one_, hs_num_;
+  std::vector<int> hs_start_;
+  // Decisions awaiting reward_hindsight, oldest first: a ring of hs_len_ entries from
+  // hs_head_ (entries keep their buffers). Each: its clusters' actions and probes, their
+  // rules with slot generations, the chosen cluster (where the GA runs), the input and
+  // (FitnessNiche::MatchSet) [M].
+  struct Hindsight {
+    int K = 0, chosen = -1;
+    std::vector<double> act, probe, noise, x;
+    std::vector<std::vector<int>> sets;
+    std::vector<std::vector<std::uint32_t>> gen;
+    std::vector<int> M;
+    std::vector<std::uint32_t> M_gen;
+  };
+  std::vector<Hindsight> hs_;
+  int hs_head_ = 0, hs_len_ = 0;
+  const Hindsight& hs_at(int i) const {
+    if (i < 0 || i >= hs_len_) throw std::out_of_range("no such pending decision");
+    return hs_[(hs_head_ + i) % hs_.size()];
+  }
+  // A waiting decision's cluster actions (Eq. 2 over its rules' actions at its input)
+  // and probes; the rules' actions at x are in ea (one row per rule, cluster by cluster).
+  void hindsight_actions(Hindsight& e, const double* ea);
+  // The decision act() and hindsight_act() share (act() also cancels waiting credit).
+  const double* decide(const double* x, bool explore, bool learn);
+  int chosen_ = -1;                         // the cluster the last act() chose
   std::vector<double> prev_x_, cur_x_;      // the inputs of prev_ / cur_
   std::vector<double> cen1_, cen2_, cenc_;  // interval centres of the GA parents and a child
   std::vector<double> wbuf1_, wbuf2_;       // slopes of GA parents: action, then prediction

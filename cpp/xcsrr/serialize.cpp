@@ -14,7 +14,7 @@ namespace xcsrr {
 namespace {
 
 constexpr char kMagic[8] = {'X', 'C', 'S', 'R', 'R', 'A', 'G', '\0'};
-constexpr std::uint32_t kVersion = 8;
+constexpr std::uint32_t kVersion = 9;
 
 std::uint32_t crc32(const unsigned char* data, std::size_t n) {
   static const auto table = [] {
@@ -185,6 +185,18 @@ std::string Agent::serialize() const {
     w.u8(prev_noisy_ ? 1 : 0);
     w.u8(cur_noisy_ ? 1 : 0);
     for (int i = 0; i < window_len_; ++i) w.u8(window_[(window_head_ + i) % window_.size()].noisy);
+  }
+  // Decisions awaiting counterfactual credit, oldest first.
+  w.u32(static_cast<std::uint32_t>(hs_len_));
+  for (int i = 0; i < hs_len_; ++i) {
+    const Hindsight& e = hs_at(i);
+    w.i32(e.K);
+    w.i32(e.chosen);
+    for (double v : e.x) w.f64(v);
+    for (auto* v : {&e.act, &e.probe, &e.noise})
+      for (double x : *v) w.f64(x);
+    for (int c = 0; c < e.K; ++c) write_set(e.sets[c], e.gen[c]);
+    write_set(e.M, e.M_gen);
   }
   const std::string& payload = w.bytes();
   Writer h;
@@ -397,6 +409,36 @@ Agent Agent::deserialize(const std::string& bytes) {
     a.prev_noisy_ = flag();
     a.cur_noisy_ = flag();
     for (int i = 0; i < a.window_len_; ++i) a.window_[i].noisy = flag();
+  }
+  // Decisions awaiting counterfactual credit (only with gamma = 0 and no credit window),
+  // each with 1 to [P]'s capacity clusters and its chosen cluster among them.
+  const bool counterfactual = a.window_.empty() && a.p_.gamma == 0.0;
+  const int waiting = static_cast<int>(r.count(counterfactual ? 1u << 20 : 0));
+  a.hs_.clear();
+  a.hs_head_ = a.hs_len_ = 0;
+  for (int i = 0; i < waiting; ++i) {  // entries as the bytes hold them (bounded memory)
+    Hindsight& e = a.hs_.emplace_back();
+    e.K = r.i32();
+    e.chosen = r.i32();
+    if (e.K < 1 || e.K > a.pop_.cap) damaged("bad number of pending clusters");
+    if (e.chosen < 0 || e.chosen >= e.K) damaged("bad pending chosen cluster");
+    e.x.resize(a.d_);
+    for (double& x : e.x) {
+      x = r.f64();
+      if (!std::isfinite(x)) damaged("non-finite pending input");
+    }
+    for (auto* v : {&e.act, &e.probe, &e.noise}) {
+      v->resize(static_cast<std::size_t>(e.K) * a.na_);
+      for (double& x : *v) {
+        x = r.f64();
+        if (!std::isfinite(x)) damaged("non-finite pending cluster action");
+      }
+    }
+    e.sets.resize(e.K);
+    e.gen.resize(e.K);
+    for (int c = 0; c < e.K; ++c) read_set(e.sets[c], e.gen[c]);
+    read_set(e.M, e.M_gen);
+    ++a.hs_len_;
   }
   if (!r.done()) damaged("trailing bytes");
   return a;

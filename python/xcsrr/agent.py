@@ -126,14 +126,12 @@ class XCSRR:
         """
         x = _vector(x, self.n_inputs, "x")
         explore, learn = _check.flag(explore, "explore"), _check.flag(learn, "learn")
-        if learn and (getattr(self, "_pending", False)
-                      or getattr(self, "_hindsight", None) is not None):
+        if learn and (getattr(self, "_pending", False) or self._core.hindsight_pending()):
             warnings.warn("act(learn=True) again before reward(): the previous action set "
                           "gets no credit", CreditDroppedWarning, stacklevel=2)
         out = self._core.act(x, explore, learn)
         if learn:
             self._pending = True
-            self._hindsight = None
         return out
 
     def reward(self, r: float, done: bool = False, truncated: bool = False,
@@ -168,37 +166,68 @@ class XCSRR:
             raise RuntimeError(str(exc)) from None
         self._pending = False
 
-    def hindsight_act(self, x: Any) -> Tuple[np.ndarray, np.ndarray]:
+    def hindsight_act(self, x: Any, keep: int = 1) -> Tuple[np.ndarray, np.ndarray]:
         """A learning decision for ``x`` whose credit is counterfactual: for payoffs that
         can be computed for any action (a model's, in hindsight). Covers, clusters [M] and
         keeps every cluster: returns ``(actions, probes)``, both of shape (K, n_actions):
         each cluster's action (Eq. 2; row ``k`` for cluster ``k``) and that action with the
-        exploration noise (``action_noise``; the action itself when 0). Give each row's
-        payoffs to ``reward_hindsight``. Needs ``gamma == 0`` and ``credit_window == 1``.
+        exploration noise (``action_noise``; the action itself when 0). The decision
+        waits for ``reward_hindsight``; at most ``keep`` decisions wait, so that a payoff
+        known only later (a look-ahead) can credit a decision taken earlier: when ``keep``
+        already wait, the oldest is dropped (CreditDroppedWarning). The greedy choice's
+        action is ``actions[hindsight_choice]`` (what ``act(x, explore=False,
+        learn=False)`` right before would give, but for covering). Needs ``gamma == 0``
+        and ``credit_window == 1``.
         """
         x = _vector(x, self.n_inputs, "x")
-        if getattr(self, "_pending", False) or getattr(self, "_hindsight", None) is not None:
+        keep = _check.integer(keep, "keep")
+        if not 1 <= keep <= 1 << 20:
+            raise ValueError(f"keep must be in [1, {1 << 20}] (got {keep})")
+        if getattr(self, "_pending", False) or self._core.hindsight_pending() >= keep:
             warnings.warn("hindsight_act() before the previous credit: its action sets get "
                           "no credit", CreditDroppedWarning, stacklevel=2)
         try:
-            actions, probes = self._core.hindsight_act(x)
+            actions, probes = self._core.hindsight_act(x, keep)
         except ValueError as exc:
             raise ValueError(str(exc)) from None
         self._pending = False
-        self._hindsight = len(actions)
         return actions, probes
 
+    @property
+    def hindsight_pending(self) -> int:
+        """The decisions of ``hindsight_act`` awaiting ``reward_hindsight``."""
+        return int(self._core.hindsight_pending())
+
+    @property
+    def hindsight_choice(self) -> int:
+        """The cluster the greedy choice picked in the newest waiting decision (its row of
+        ``hindsight_act``'s arrays; where the GA runs when it is credited)."""
+        n = int(self._core.hindsight_pending())
+        if not n:
+            raise RuntimeError("hindsight_choice needs a waiting hindsight_act()")
+        return int(self._core.pending_choice(n - 1))
+
+    def refresh_hindsight(self) -> Tuple[np.ndarray, np.ndarray]:
+        """The oldest waiting decision's clusters as they are now: ``(actions, probes)``
+        as ``hindsight_act`` returned them, recomputed from the rules of each cluster that
+        are still alive, their actions at the decision's input (which the updates since
+        may have moved) and the probe noise drawn at the decision. What its payoffs should
+        be computed for when other decisions were credited since."""
+        if not self._core.hindsight_pending():
+            raise RuntimeError("refresh_hindsight() needs a waiting hindsight_act()")
+        return self._core.refresh_hindsight()
+
     def reward_hindsight(self, payoffs: Any, probe_payoffs: Any) -> None:
-        """Credit for the last ``hindsight_act``: ``payoffs[k]``, what cluster ``k``'s action
-        earned, and ``probe_payoffs[k]``, what its probe earned on the same sample. Every
-        cluster's prediction, error and fitness learn from its own payoff (shared within the
-        cluster); a cluster's rules move toward its probe when the probe's payoff beats its
-        action's (the action update, compared on common noise); subsumption and the GA run
-        in the cluster the greedy choice picked. A learning ``act`` in between cancels the
-        credit (RuntimeError)."""
-        k = getattr(self, "_hindsight", None)
-        if k is None:
+        """Credit for the oldest waiting ``hindsight_act``: ``payoffs[k]``, what cluster
+        ``k``'s action earned, and ``probe_payoffs[k]``, what its probe earned on the same
+        sample. Every cluster's prediction, error and fitness learn from its own payoff
+        (shared within the cluster); a cluster's rules move toward its probe when the
+        probe's payoff beats its action's (the action update, compared on common noise);
+        subsumption and the GA run in the cluster the greedy choice picked (its rules still
+        alive). A learning ``act`` cancels every waiting decision (RuntimeError)."""
+        if not self._core.hindsight_pending():
             raise RuntimeError("reward_hindsight() needs a preceding hindsight_act()")
+        k = int(self._core.pending_clusters(0))
         p = _vector(payoffs, k, "payoffs")
         q = _vector(probe_payoffs, k, "probe_payoffs")
         for name, v in (("payoffs", p), ("probe_payoffs", q)):
@@ -208,7 +237,6 @@ class XCSRR:
             self._core.reward_hindsight(p, q)
         except RuntimeError as exc:
             raise RuntimeError(str(exc)) from None
-        self._hindsight = None
 
     def predict(self, X: Any) -> np.ndarray:
         """Exploit actions for a batch of inputs: (n, n_inputs) -> (n, n_actions).

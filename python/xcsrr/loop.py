@@ -47,13 +47,16 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
     disturbance estimate: the reward the target would have earned with the driven joints
     at rest there, the lag and their inertia left out; the trace's reward stays the
     plant's) or ``"counterfactual"`` (learning only; decision 1, an agent with gamma 0:
-    the plant follows the greedy map, and each step's input learns once the
-    ``ceil(3 ahead)`` estimates from its step on are known, every cluster of its match
-    set credited by ``XCSRR.hindsight_act`` / ``reward_hindsight`` with the hindsight
-    reward of its action against their mean weighted ``(1 - 1/ahead)^i``; every
-    ``stride``-th step learns). Counterfactual runs return ``pending`` (the rows whose
-    look-ahead is still open: input, estimate) and ``phase`` (steps to the next learning
-    one); pass both to the next run to continue exactly. Returns per-step arrays obs (the
+    every step is a learning decision, ``XCSRR.hindsight_act(x, keep=ceil(3 ahead))``,
+    whose greedy choice commands the plant; once the ``ceil(3 ahead)`` estimates from its
+    step on are known, every cluster of its match set, refreshed
+    (``XCSRR.refresh_hindsight``), is credited (``reward_hindsight``) with the hindsight
+    reward of its action against their mean weighted ``(1 - 1/ahead)^i``; with
+    ``stride`` > 1 only every ``stride``-th step is a learning decision, the others the
+    greedy map's test act). Counterfactual runs return ``pending`` (the rows whose
+    look-ahead is still open: input, estimate; the agent holds their decisions) and
+    ``phase`` (steps to the next learning one); pass both, with the same agent, to the
+    next run to continue exactly. Returns per-step arrays obs (the
     observation), action (as applied), reward, hip_force, hip_torque, disturbance, q, qd,
     input (the agent's input of the decision in force) and command (the lagged
     command)."""
