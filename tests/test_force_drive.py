@@ -170,9 +170,17 @@ def test_rig_formulation_options():
     box = np.asarray(c.agent.action_bounds)
     cancel = sim.ballscrew_cancel_force(10.0, rig().params)
     assert box[0, 1] == pytest.approx(1.2 * cancel) and box[0, 0] == pytest.approx(-1.2 * cancel)
+    # xcsrr_table1: the same formulation with Table 1's parameters, but the covering
+    # spread Table 1 does not give (validation: 0.15).
     t1 = controllers.make("xcsrr_table1", rig, 0)
-    assert (t1.drive, t1.input, t1.decision, t1.reward) == ("direct", "observation", 30,
-                                                             "measured")
+    assert (t1.drive, t1.input, t1.decision, t1.reward, t1.ahead) == (
+        "force", "disturbance", 1, "counterfactual", 1.0)
+    assert t1.agent.params == xcsrr.Params.table1().update(
+        gamma=0.0, credit_window=1, theta_ga=xcsrr.Params.table1().theta_ga, r0=0.15)
+    np.testing.assert_allclose(t1.agent.action_bounds, box)
+    paper = controllers.make("xcsrr_table1", rig, 0, input="observation", drive="direct",
+                             box="full", decision=30, smooth=60.0, reward="measured")
+    assert paper.agent.params.r0 == 0.15 and paper.decision == 30
     full = controllers.make("xcsrr", rig, 0, box="full")
     stall = sim.ballscrew_stall_force(rig().params)
     assert np.asarray(full.agent.action_bounds)[0, 1] == pytest.approx(stall)
@@ -182,6 +190,20 @@ def test_rig_formulation_options():
         controllers.make("xcsrr", rig, 0, drive="torque")
     with pytest.raises(ValueError, match="force-mode driver"):
         controllers.make("xcsrr", lambda: sim.Torso(sim.torso_params(), 0), 0, drive="force")
+
+
+def test_rig_table1_stays_above_locked():
+    # Table 1's parameters in the rig formulation, at the paper's budget: measured 0.555
+    # and 0.449 on validation (seeds 1 and 2); with XCSR's covering spread 0.5 instead,
+    # 0.026 and -0.473.
+    for seed, bound in ((1, 0.45), (2, 0.35)):
+        c = controllers.make("xcsrr_table1", rig, seed)
+        p = rig()
+        p.reset(train_seed(STUDY_SEED_BASE + seed))
+        for _ in range(44):
+            c.train(p, 750)
+        red = validation_reductions(c)
+        assert np.mean(red) > bound, (seed, red)
 
 
 def test_rig_xcsrr_learns_to_cancel():

@@ -350,7 +350,8 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
     obs = controllers.make("xcsrr", ballscrew, 0, input="observation", drive="direct",
                            box="full")
     np.testing.assert_allclose(obs.agent.action_bounds, [[-1.0, 1.0]])
-    assert controllers.make("xcsrr_table1", ballscrew, 0).drive == "direct"
+    assert controllers.make("xcsrr_table1", ballscrew, 0).drive == "force"
+    assert controllers.make("xcsrr_table1", torso, 0).drive == "direct"
     assert controllers.make("xcsrr", ballscrew, 0, params={"epsilon_0": 0.05}) \
         .agent.params.epsilon_0 == 0.05
 

@@ -198,6 +198,9 @@ MUTATIONS = [
      "  Hindsight& e = hs_[(hs_head_ + hs_len_ - 1) % hs_.size()];\n  const int K = e.K;"),
     ("agent: a refreshed probe draws no noise", "cpp/xcsrr/agent.cpp",
      "a[k] + e.noise[c * na_ + k] * p_.action_noise", "a[k] + 0.0 * p_.action_noise"),
+    ("controllers: xcsrr_table1 on the rig in the paper's formulation",
+     "python/xcsrr/controllers/classifier.py", "        if formulated or not torso:\n"
+     "            allowed.update(", "        if formulated:\n            allowed.update("),
     ("serialize: the waiting decisions' inputs not saved", "cpp/xcsrr/serialize.cpp",
      "    for (double v : e.x) w.f64(v);\n    for (auto* v",
      "    for (double v : e.x) w.f64(0.0 * v);\n    for (auto* v"),

@@ -39,8 +39,8 @@ DEFAULTS = {"gamma": 0.0, "episode": 5, "params": None, "action_levels": 7,
 # (COUNTERFACTUAL_PARAMS).
 FORMULATION = {"input": "disturbance", "box": "cancel", "window": 1, "smooth": 90.0,
                "decision": 1, "reward": "counterfactual", "ahead": 60.0}
-# The rig formulation (all but xcsrr_table1, which keeps the paper's voltage command on
-# the observation), chosen on validation sequences (docs/controllers.md,
+# The rig formulation (xcsrr_table1 too, with Table 1's parameters: below), chosen on
+# validation sequences (docs/controllers.md,
 # studies/classifier_sweep.py --rig ballscrew): the rig's disturbance estimate as the
 # input, the nut force as the action through the rig's force-mode driver (Plant.force_drive)
 # in the cancelling range, a decision every step without lag (the driver has none to
@@ -51,6 +51,13 @@ FORMULATION = {"input": "disturbance", "box": "cancel", "window": 1, "smooth": 9
 # default (the torso's 0.2 in payoff units measured the same there).
 RIG_FORMULATION = {"input": "disturbance", "box": "cancel", "drive": "force", "decision": 1,
                    "smooth": 1.0, "window": 1, "reward": "counterfactual", "ahead": 1.0}
+# xcsrr_table1 on the rig: Table 1's parameters in the rig formulation above (its command
+# path chosen by the same validation: -0.04 against the paper's voltage on the
+# observation, -0.54), with the covering spread Table 1 does not give (XCSR's r0 = 0.5
+# in Params.table1()) chosen on the rig's validation runs: 0.15 (20 seeds 0.295, none
+# below locked; 0.1 0.324 with one seed at -0.10, 0.2 0.271, 0.3 0.155, 0.5 -0.04;
+# docs/controllers.md).
+RIG_TABLE1_PARAMS = {"r0": 0.15}
 # The rig keeps XCS's absorption of identical children only and its choice of the best
 # cluster (absorb_radius, support_margin, pessimism 0: validation 0.783 against 0.761 and
 # 0.747 with the measured reward) and greedy exploitation (with the hindsight reward
@@ -112,8 +119,8 @@ class ClassifierController(Controller):
     it sees the rig's estimate of the disturbance and commands the nut's force through the
     rig's force-mode driver; on both it decides every step and credits each decision with
     its hindsight reward (options ``input``, ``box``, ``drive``, ``reward``, ...;
-    ``xcsrr_table1`` keeps the paper's observation, voltage and measured reward on
-    both)."""
+    ``xcsrr_table1`` keeps the paper's observation and measured reward on the torso, and
+    takes the rig's formulation with Table 1's parameters there)."""
 
     learns = True
     causal = True
@@ -126,7 +133,7 @@ class ClassifierController(Controller):
         torso = self.spec.kind == "torso"
         formulated = name != "xcsrr_table1"
         xz = torso and self.spec.n_act == 2
-        if formulated:
+        if formulated or not torso:
             allowed.update(FORMULATION if torso else RIG_FORMULATION)
             if xz:
                 allowed.update(FORMULATION_XZ)
@@ -141,10 +148,12 @@ class ClassifierController(Controller):
         if isinstance(episode, bool) or not isinstance(episode, (int, np.integer)) or episode < 1:
             raise ValueError("episode must be a positive integer")
         overrides["gamma"] = gamma
-        if formulated:
+        if formulated or not torso:
             fp = FORMULATION_PARAMS if torso else RIG_FORMULATION_PARAMS
             if xz:
                 fp = FORMULATION_PARAMS_XZ
+            if not formulated:
+                fp = RIG_TABLE1_PARAMS
             for k, v in fp.items():
                 overrides.setdefault(k, v)
         # Multi-step credit (gamma > 0) replaces the formulation's credit window.

@@ -258,10 +258,12 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
            "xcsrr_adaptive, xcsr and feedforward decide every step on the rig's estimate of "
            "the disturbance and command the nut's force through the rig's force-mode driver "
            "(docs/physics.md; the formulation chosen on validation runs, "
-           "docs/controllers.md); xcsrr_table1 (the paper's configuration) commands the "
-           "motor's voltage on the observation, one decision per epoch through a 60-step "
-           "lag; nn the nut's force through the driver on the observation, one decision per "
-           "epoch through a 10-step lag (its best on validation runs); constant, lqr and "
+           "docs/controllers.md), xcsrr_table1 too, with Table 1's parameters (its covering "
+           "spread, which Table 1 does not give, 0.15 by the same validation; the paper's "
+           "formulation, the motor's voltage on the observation, made the force worse than "
+           "locked with them); nn the nut's force through the driver on the observation, "
+           "one decision per epoch through a 10-step lag (its best on validation runs); "
+           "constant, lqr and "
            "oracle command the voltage every step."), ""]
     rows = [[n, _st(b["controllers"].get(n)), _st(b["peak"].get(n), pct=False) + " N",
              _n(b["controllers"].get(n))] for n in b["controllers"]]
