@@ -29,8 +29,10 @@ def test_sb3_controllers_are_registered_but_not_in_the_default_run():
 
 
 @pytest.mark.parametrize("name", ["sac", "ppo"])
-def test_train_and_test_on_the_callers_plant(name):
+def test_train_and_test_on_the_callers_plant(name, tmp_path, monkeypatch):
     pytest.importorskip("stable_baselines3")
+    import tempfile
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # where SB3 logs by default
     algo = {"learning_starts": 5, "batch_size": 16} if name == "sac" else {"n_steps": 8,
                                                                             "batch_size": 8}
 
@@ -48,6 +50,7 @@ def test_train_and_test_on_the_callers_plant(name):
         return trs, te
 
     (trs, te), (trs2, te2) = run(), run()
+    assert not list(tmp_path.glob("SB3-*"))  # no log folders left behind
     assert [len(t["reward"]) for t in trs] == [100, 200, 0, 130]
     for key in ("obs", "action", "reward", "hip_torque", "q"):
         assert np.array_equal(te[key], te2[key]) and te[key].shape[0] == 95

@@ -124,6 +124,10 @@ class SB3Controller(Controller):
                              **algo)
         except TypeError as exc:
             raise ValueError(f"{name}: {exc}") from None
+        # A logger with no output: SB3's default makes a folder in the temporary
+        # directory at every learn() call (44 a training run).
+        from stable_baselines3.common.logger import Logger
+        self.model.set_logger(Logger(folder=None, output_formats=[]))
 
     def _learn(self, n: int) -> None:
         # n agent steps of learning, continuing the previous calls.
