@@ -310,7 +310,7 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
     # Table 1's 60 steps at one decision per step), but the counterfactual credit's slow
     # learning rates.
     assert c.agent.params == xcsrr.Params(gamma=0.0, credit_window=1, beta=0.005,
-                                          beta_action=0.005, absorb_radius=0.2)
+                                          beta_action=0.005, absorb_radius=0.3)
     # A slower decision (or multi-step credit) takes the hindsight reward and the
     # learner's rates; asked for explicitly, the counterfactual credit refuses them.
     slow = controllers.make("xcsrr", torso, 0, decision=30)

@@ -70,11 +70,13 @@ FORMULATION_PARAMS: dict = {}
 # to step with the disturbance to come, and a step's input lasts a hold): learning rates
 # 0.005 for the predictions and the actions, every step learning (every second step at
 # 0.01 is as good on average at 0.58 of the time per step, but with weak seeds: 2 in 40
-# below 0.52). Near GA children are absorbed within 0.2 (the learner's setting for
-# continuous maps where a step's cost matters): 40 fresh validation seeds 0.675 +- 0.003
-# (worst 0.654) against 0.671 +- 0.005 (worst 0.611) at the default 0.05, at 0.68 of
-# the time per training step (docs/controllers.md).
-COUNTERFACTUAL_PARAMS = {"beta": 0.005, "beta_action": 0.005, "absorb_radius": 0.2}
+# below 0.52). Near GA children are absorbed within 0.3 (the learner's setting for
+# continuous maps where a step's cost matters): with the deferred credit 40 fresh
+# validation seeds 0.672 +- 0.003 (worst 0.637) against 0.670 +- 0.005 (worst 0.596) at
+# 0.2, at 0.89 of the instructions per training step; 0.2 against the default 0.05
+# before it: 0.675 +- 0.003 (worst 0.654) against 0.671 +- 0.005 (worst 0.611), at 0.68
+# of the time (docs/controllers.md).
+COUNTERFACTUAL_PARAMS = {"beta": 0.005, "beta_action": 0.005, "absorb_radius": 0.3}
 # With both torso motors (2-D inputs and actions) the population is smaller: at N 7000
 # the match sets grow to ~600 rules and a step to ~2 ms (clustering 2-D actions); at N
 # 1000 the validation runs (studies/torso_formulation.py --motors xz, 4 seeds, M_z / M_x)
