@@ -11,7 +11,9 @@ run_task`` on the headline spec of ``protocol.plan``: the torso, X motor, hold 1
 ``eval_seed(j)``, j in ``seeds.TEST_SEEDS``, 2000 steps each). Prints one JSON line per
 task: the tipping-moment reduction 1 - RMS(M_z) / RMS(M_z, locked) over the test
 sequences, the task's wall seconds (``seconds``, as the runner records them) and its CPU
-seconds; then the mean per controller. Needs the sac extra.
+seconds; then the mean per controller (and the median training CPU). The tasks run
+interleaved by seed, so that the machine's speed drift falls on every controller alike.
+Needs the sac extra.
 """
 
 import argparse
@@ -42,8 +44,10 @@ def main():
     cfg = protocol.default_config(seeds=args.seeds)
     cfg["train_steps"] = args.train_steps
     plan = protocol.plan(cfg, ["locked"] + list(args.controllers))["headline"]
+    # Interleaved by seed (controller after controller), so that the machine's speed
+    # drift falls on every controller alike.
     specs = [dict(s, curve_steps=0, extras=False)
-             for n in args.controllers for s in plan["learn"][n]]
+             for runs in zip(*(plan["learn"][n] for n in args.controllers)) for s in runs]
     locked = run_task(dict(plan["fixed"]["locked"], curve_steps=0, extras=False))
     base = [t["ms"]["moment_x"] for t in locked["test"]]
     with multiprocessing.get_context("spawn").Pool(args.jobs) as pool:
@@ -64,7 +68,8 @@ def main():
                           "min": round(float(a[:, 0].min()), 4),
                           "max": round(float(a[:, 0].max()), 4),
                           "mean_cpu_seconds": round(float(a[:, 2].mean()), 1),
-                          "mean_train_cpu_seconds": round(float(a[:, 3].mean()), 2)}))
+                          "mean_train_cpu_seconds": round(float(a[:, 3].mean()), 2),
+                          "median_train_cpu_seconds": round(float(np.median(a[:, 3])), 3)}))
 
 
 if __name__ == "__main__":

@@ -18,6 +18,27 @@ def test_missing_sb3_is_a_one_line_import_error_naming_the_extra(monkeypatch):
     with pytest.raises(ImportError, match=r"pip install 'xcsrr\[sac\]'") as err:
         controllers.make("sac", factory, 0)
     assert "\n" not in str(err.value)
+    with pytest.raises(ImportError, match=r"pip install 'xcsrr\[sac\]'"):
+        controllers.preload("ppo")  # what make would import, imported ahead
+    controllers.preload("xcsrr")  # imports nothing
+
+
+def test_a_tasks_train_cpu_leaves_the_process_imports_out(monkeypatch):
+    # run_task calls the module's preload before its clock starts: a preload that burns
+    # CPU does not show in the task's train CPU.
+    import time
+
+    from xcsrr.experiment import protocol, tasks
+
+    def slow_preload(name):
+        t = time.process_time()
+        while time.process_time() - t < 0.5:
+            pass
+
+    monkeypatch.setattr(controllers, "preload", slow_preload)
+    plan = protocol.plan(protocol.default_config(seeds=1), ["locked"])["headline"]
+    out = tasks.run_task(dict(plan["fixed"]["locked"], curve_steps=0, extras=False))
+    assert out["cpu"]["train"] < 0.25
 
 
 def test_sb3_controllers_are_registered_but_not_in_the_default_run():

@@ -23,6 +23,16 @@ CLASSIFIERS = ("xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr")
 SB3 = ("sac", "ppo")
 
 
+def preload(name: str) -> None:
+    """Imports what ``make(name, ...)`` imports on first use (the SB3 controllers: SB3 and
+    torch), so that a caller timing a controller's build can leave the process's one-time
+    imports out. ImportError as ``make`` raises it."""
+    if name in SB3:
+        from .sb3 import _import_sb3
+
+        _import_sb3()
+
+
 def make(name: str, plant_factory: Callable[[], Any], seed: int, **options: Any) -> Controller:
     """A controller by name (one of ``NAMES``) for plants from ``plant_factory``; every
     random choice flows from ``seed``. Unknown names or options raise ValueError."""
@@ -39,4 +49,4 @@ def make(name: str, plant_factory: Callable[[], Any], seed: int, **options: Any)
     return cls(plant_factory, seed, **options)
 
 
-__all__ = ["NAMES", "make", "Controller", "PlantSpec", "describe"]
+__all__ = ["NAMES", "make", "preload", "Controller", "PlantSpec", "describe"]

@@ -81,12 +81,17 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
     before training, after every ``curve_every`` chunks and at the end of training; the
     last of these is the final test, so the learning curve ends at the table's value.
     Then every validation sequence.
-    ``cpu``: process seconds of the controller's build and training (``train``), of the
-    final test (``test``), of the earlier curve tests (``curve``) and of validation."""
+    ``cpu``: process seconds of the controller's build and training (``train``; the
+    process's one-time imports left out), of the final test (``test``), of the earlier
+    curve tests (``curve``) and of validation."""
     t0 = time.perf_counter()
     cpu = {"train": 0.0, "test": 0.0, "curve": 0.0, "valid": 0.0}
-    c0 = time.process_time()
+    # The process's one-time imports (the controllers' module and what a controller
+    # imports on first use) are not a controller's build.
     mod = importlib.import_module(spec["module"])
+    if hasattr(mod, "preload"):
+        mod.preload(spec["controller"])
+    c0 = time.process_time()
     factory = functools.partial(make_plant, spec["rig"], spec["motors"], spec["hold"])
     out: Dict[str, Any] = {"key": task_key(spec), "spec": spec}
     hx = factory().params.height_x if spec["rig"] == "torso" else None
