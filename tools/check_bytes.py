@@ -42,8 +42,12 @@ def _strip_timings(obj):
     return obj
 
 
+CPU_CELL = re.compile(r"\| [0-9.]+ / [0-9.]+ \|$")
+
+
 def _report_without_timings(text: str) -> str:
-    """The report without its command line and its cost section (CPU seconds)."""
+    """The report without its command line, its cost section and the tables' last "CPU s"
+    cells (train / test seconds)."""
     out, skip = [], False
     for line in text.splitlines():
         if line.startswith("Command:"):
@@ -51,7 +55,7 @@ def _report_without_timings(text: str) -> str:
         if line.startswith("#"):
             skip = "cost" in line.lower()
         if not skip:
-            out.append(line)
+            out.append(CPU_CELL.sub("| CPU |", line))
     return "\n".join(out)
 
 

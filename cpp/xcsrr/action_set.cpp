@@ -8,7 +8,7 @@
 
 namespace xcsrr {
 
-void Agent::rule_action(int s, const double* x, double* out, bool clip) const {
+void Agent::rule_action_any(int s, const double* x, double* out, bool clip) const {
   const double* a = pop_.act.data() + static_cast<std::size_t>(s) * na_;
   if (p_.action_model == ActionModel::Constant) {
     std::copy(a, a + na_, out);

@@ -196,7 +196,20 @@ class Agent {
   // The action of a slot at input x (constant, or linear around its condition's centre),
   // clipped to the action bounds unless clip is false (the linear model's raw value,
   // which its least-mean-squares update reads).
-  void rule_action(int slot, const double* x, double* out, bool clip = true) const;
+  void rule_action(int slot, const double* x, double* out, bool clip = true) const {
+    if (d_ == 1 && na_ == 1 && p_.action_model == ActionModel::Linear) {
+      // One input, one action (the torso's and the rig's formulation), inline: the
+      // general loop's arithmetic in its order (bounded_interval, centred_input).
+      const double L = in_b_(0, 0), R = in_b_(0, 1) - L;
+      const double lo = std::max(L, pop_.lo[slot]), hi = std::min(L + R, pop_.hi[slot]);
+      const double v =
+          pop_.act[slot] + pop_.W[slot] * ((x[0] - 0.5 * (lo + hi)) / (in_b_(0, 1) - in_b_(0, 0)));
+      out[0] = clip ? std::min(act_b_(0, 1), std::max(act_b_(0, 0), v)) : v;
+      return;
+    }
+    rule_action_any(slot, x, out, clip);
+  }
+  void rule_action_any(int slot, const double* x, double* out, bool clip) const;
   // A slot's interval on input i within the input bounds [L, L + R].
   void bounded_interval(int slot, int i, double& lo, double& hi) const {
     const double L = in_b_(i, 0), R = in_b_(i, 1) - L;

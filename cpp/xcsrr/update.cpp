@@ -45,7 +45,8 @@ double Agent::regressors(int s, const double* x, double* z, double* gain) const 
     bounded_interval(s, i, lo, hi);
     const double h = std::max(0.5 * (hi - lo), 1e-6 * R);
     gain[i] = R / h;
-    z[i] = centred_input(s, x, i) * gain[i];
+    // centred_input(s, x, i), from the interval just bounded.
+    z[i] = (x[i] - 0.5 * (lo + hi)) / (in_b_(i, 1) - in_b_(i, 0)) * gain[i];
     zz += z[i] * z[i];
   }
   return zz;
