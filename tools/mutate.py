@@ -201,6 +201,10 @@ MUTATIONS = [
     ("controllers: xcsrr_table1 on the rig in the paper's formulation",
      "python/xcsrr/controllers/classifier.py", "        if formulated or not torso:\n"
      "            allowed.update(", "        if formulated:\n            allowed.update("),
+    ("cluster: 1-D duplicates keep one point's weight", "cpp/cluster/sorted_1d.cpp",
+     "    size[p] += w ? w[i] : 1.0;", "    size[p] = w ? w[i] : 1.0;"),
+    ("cluster: 1-D duplicate groups numbered in sorted order", "cpp/cluster/sorted_1d.cpp",
+     "      slot[p] = rank[i];", "      slot[p] = p;"),
     ("serialize: the waiting decisions' inputs not saved", "cpp/xcsrr/serialize.cpp",
      "    for (double v : e.x) w.f64(v);\n    for (auto* v",
      "    for (double v : e.x) w.f64(0.0 * v);\n    for (auto* v"),

@@ -32,6 +32,7 @@ void absorb_into(int p, int q, bool median, Sorted1dWork& ws) {
 
 void Sorted1dWork::reserve(std::size_t n) {
   for (auto* v : {&order, &slot, &left, &right, &stack, &pending}) v->reserve(n);
+  byval.reserve(n);
   centers.reserve(n);
   size.reserve(n);
   alive.reserve(n);
@@ -123,6 +124,13 @@ bool cut_sorted_1d(const double* x, int n, const double* w, double t, bool media
     size[p] = w ? w[order[p]] : 1.0;
     slot[p] = order[p];
   }
+  chain_sorted_1d(n, t, median, ws, merge);
+  return true;
+}
+
+void chain_sorted_1d(int n, double t, bool median, Sorted1dWork& ws, MergeFn merge) {
+  auto& centers = ws.centers;
+  auto& slot = ws.slot;
   struct Key {
     double d;
     int s1, s2;
@@ -165,7 +173,48 @@ bool cut_sorted_1d(const double* x, int n, const double* w, double t, bool media
       st.push_back(next++);
     }
   }
-  return true;
+}
+
+int groups_sorted_1d(const double* x, int n, const double* w, bool median, Sorted1dWork& ws,
+                     std::vector<int>& group) {
+  // Sorted by (value, index): equal values are adjacent, each run's lowest index first.
+  auto& byval = ws.byval;
+  byval.resize(n);
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i])) return -1;
+    byval[i] = {x[i], i};
+  }
+  std::sort(byval.begin(), byval.end());
+  // A group's slot is the rank of its lowest index among the groups' lowest indices (the
+  // numbering of the duplicates path: groups by first appearance).
+  auto& rank = ws.order;
+  rank.assign(n, 0);
+  for (int r = 0; r < n; ++r)
+    if (r == 0 || byval[r].first != byval[r - 1].first) rank[byval[r].second] = 1;
+  int nu = 0;
+  for (int i = 0; i < n; ++i) rank[i] = rank[i] ? nu++ : -1;
+  auto& centers = ws.centers;
+  auto& size = ws.size;
+  auto& slot = ws.slot;
+  centers.resize(nu);
+  size.resize(nu);
+  slot.resize(nu);
+  group.resize(n);
+  int p = -1;
+  for (int r = 0; r < n; ++r) {
+    const int i = byval[r].second;
+    if (r == 0 || byval[r].first != byval[r - 1].first) {
+      ++p;
+      centers[p] = byval[r].first;
+      size[p] = 0.0;
+      slot[p] = rank[i];
+    }
+    // Weights summed in index order, from 0 (as the duplicates path collapses them).
+    size[p] += w ? w[i] : 1.0;
+    group[i] = slot[p];
+  }
+  if (median) std::fill(size.begin(), size.end(), 1.0);
+  return nu;
 }
 
 }  // namespace xcsrr::cluster_detail

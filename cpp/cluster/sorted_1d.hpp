@@ -3,6 +3,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "cluster/kernels.hpp"
@@ -13,6 +14,7 @@ namespace xcsrr::cluster_detail {
 // State by sorted position: center, weight, slot (lowest member index), neighbours.
 struct Sorted1dWork {
   std::vector<int> order, slot, left, right, stack, pending;
+  std::vector<std::pair<double, int>> byval;
   std::vector<double> centers, size;
   std::vector<std::uint8_t> alive;
   std::vector<std::uint32_t> ver, stamp;
@@ -36,5 +38,16 @@ void centers_sorted_1d(const double* x, int n, const double* w, double t, bool m
 // barrier no merge crosses). For cuts only: the merges are not reported by height.
 bool cut_sorted_1d(const double* x, int n, const double* w, double t, bool median, Sorted1dWork& ws,
                    MergeFn merge);
+
+// The chain of cut_sorted_1d on ws.centers / size / slot, n distinct sorted values.
+void chain_sorted_1d(int n, double t, bool median, Sorted1dWork& ws, MergeFn merge);
+
+// Points with exact duplicates (finite; -1 otherwise): their distinct values sorted into
+// ws.centers, each with the weight of its points (1 each without w; 1 per value for the
+// median) and its slot, the number of its group by first appearance; group[i] the slot of
+// point i. Returns the number of distinct values. What Clusterer::cut's duplicates path
+// hands the chain, without the hash table and the second sort.
+int groups_sorted_1d(const double* x, int n, const double* w, bool median, Sorted1dWork& ws,
+                     std::vector<int>& group);
 
 }  // namespace xcsrr::cluster_detail
