@@ -15,11 +15,13 @@ void absorb_into(int p, int q, bool median, Sorted1dWork& ws) {
   auto& centers = ws.centers;
   auto& size = ws.size;
   auto& slot = ws.slot;
-  const double f = median ? 0.5 : size[q] / (size[p] + size[q]);
-  const double g = median ? 0.5 : size[p] / (size[p] + size[q]);
+  // The fraction of the part that moves toward the other (the lower slot's is the
+  // reference end): only the one needed is computed.
   if (slot[p] < slot[q]) {
+    const double f = median ? 0.5 : size[q] / (size[p] + size[q]);
     merge_center(&centers[p], &centers[q], 1, f);
   } else {
+    const double g = median ? 0.5 : size[p] / (size[p] + size[q]);
     double c = centers[q];
     merge_center(&c, &centers[p], 1, g);
     centers[p] = c;
@@ -141,37 +143,50 @@ void chain_sorted_1d(int n, double t, bool median, Sorted1dWork& ws, MergeFn mer
   auto less = [](const Key& a, const Key& b) { return key_less(a.d, a.s1, a.s2, b.d, b.s1, b.s2); };
   // stack: clusters whose adjacent pairs' keys decrease upward; pending: merged clusters
   // to re-insert (top first), then the points from `next` on.
+  // top: the key of the stack's top pair while the stack holds two or more (the key of
+  // the pair each push forms is the one just compared, or computed at the push).
   auto& st = ws.stack;
   auto& pend = ws.pending;
   st.clear();
   pend.clear();
   int next = 0;
+  Key top{0.0, 0, 0}, right{0.0, 0, 0};
+  bool have_right = false;
   for (;;) {
     const bool more = !pend.empty() || next < n;
+    have_right = false;
     if (st.size() >= 2) {
       const int a = st[st.size() - 2], b = st.back();
-      const Key k = key(a, b);
-      if (!more || less(k, key(b, pend.empty() ? next : pend.back()))) {
+      const Key k = top;
+      if (more) {
+        right = key(b, pend.empty() ? next : pend.back());
+        have_right = true;
+      }
+      if (!more || less(k, right)) {
         if (k.d <= t) {
           merge(k.s1, k.s2, k.d, nullptr);
           absorb_into(a, b, median, ws);
           st.pop_back();
           st.pop_back();
           pend.push_back(a);
+          if (st.size() >= 2) top = key(st[st.size() - 2], st.back());
           continue;
         }
         // A local minimum beyond t: no pair of the stack below b merges any more.
         st.clear();
-        st.push_back(b);
+        st.push_back(b);  // right stays the key of b and the next candidate
       }
     }
     if (!more) break;
+    int c;
     if (!pend.empty()) {
-      st.push_back(pend.back());
+      c = pend.back();
       pend.pop_back();
     } else {
-      st.push_back(next++);
+      c = next++;
     }
+    if (!st.empty()) top = have_right ? right : key(st.back(), c);
+    st.push_back(c);
   }
 }
 

@@ -40,6 +40,7 @@ void Agent::allocate() {
   Mraw_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
   prev_x_.assign(d_, 0.0);
   cur_x_.assign(d_, 0.0);
+  centred_.assign(d_, 0.0);
   wbuf1_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
   wbuf2_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
   for (auto* v : {&cen1_, &cen2_, &cenc_}) v->assign(d_, 0.0);

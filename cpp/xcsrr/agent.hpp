@@ -123,6 +123,7 @@ class Agent {
   double time_stamp(int slot) const { return pop_.ts[slot]; }
   double set_size(int slot) const { return pop_.as[slot]; }
   double accuracy(int slot) const;  // XCS accuracy k of a slot (Table 2 reading as set)
+  double accuracy_at(int slot, double e0) const;  // ... with the error threshold e0 given
   // The error threshold in payoff units: epsilon_0, or (epsilon_units = range) epsilon_0
   // times the range of the payoffs credited so far, once it is positive.
   double epsilon_threshold() const;
@@ -170,7 +171,8 @@ class Agent {
   // noise_share < 1).
   void update_set(const std::vector<int>& set, double payoff, const std::vector<double>& x,
                   const std::vector<int>* niche, bool learn_error = true);
-  // NLMS regressors z and gains R / h of a rule at x; returns 1 + z.z.
+  // NLMS regressors z and gains R / h of a rule at x (its centred inputs in centred_);
+  // returns 1 + z.z.
   double regressors(int s, const double* x, double* z, double* gain) const;
   void run_ga(std::vector<int>& set);
   void do_action_set_subsumption(std::vector<int>& set);
@@ -256,6 +258,7 @@ class Agent {
   std::vector<double> x_;             // clipped input
   std::vector<int> mbuf_;             // matching scratch, one per slot
   std::vector<double> scratch_;
+  mutable std::vector<double> centred_;  // regressors(): the centred inputs, n_inputs
   std::vector<double> genes1_, genes2_;  // GA children
   std::vector<double> child_cond1_, child_cond2_;
   Clusterer clusterer_;

@@ -45,8 +45,9 @@ double Agent::regressors(int s, const double* x, double* z, double* gain) const 
     bounded_interval(s, i, lo, hi);
     const double h = std::max(0.5 * (hi - lo), 1e-6 * R);
     gain[i] = R / h;
-    // centred_input(s, x, i), from the interval just bounded.
-    z[i] = (x[i] - 0.5 * (lo + hi)) / (in_b_(i, 1) - in_b_(i, 0)) * gain[i];
+    // centred_input(s, x, i), from the interval just bounded (kept in centred_).
+    centred_[i] = (x[i] - 0.5 * (lo + hi)) / (in_b_(i, 1) - in_b_(i, 0));
+    z[i] = centred_[i] * gain[i];
     zz += z[i] * z[i];
   }
   return zz;
@@ -58,8 +59,9 @@ double Agent::epsilon_threshold() const {
   return p_.epsilon_0;
 }
 
-double Agent::accuracy(int s) const {
-  const double e0 = epsilon_threshold();
+double Agent::accuracy(int s) const { return accuracy_at(s, epsilon_threshold()); }
+
+double Agent::accuracy_at(int s, double e0) const {
   if (pop_.err[s] < e0) return 1.0;
   if (p_.table2 == Table2::Paper) return p_.beta * std::pow(pop_.err[s] / e0, -p_.gamma);
   return p_.alpha * std::pow(pop_.err[s] / e0, -p_.nu);
@@ -86,7 +88,11 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
       double* z = genes2_.data();          // scratch, n_inputs values
       double* gain = child_cond1_.data();  // scratch, n_inputs values: R / h
       const double zz = regressors(s, x.data(), z, gain);
-      const double step = lr * (P - rule_prediction(s, x.data())) / zz;
+      // rule_prediction(s, x), from the centred inputs z_i / gain_i the regressors held.
+      double pred = pop_.Q[s];
+      for (int i = 0; i < d_; ++i)
+        pred += pop_.V[static_cast<std::size_t>(s) * d_ + i] * centred_[i];
+      const double step = lr * (P - pred) / zz;
       pop_.Q[s] += step;
       for (int i = 0; i < d_; ++i)
         pop_.V[static_cast<std::size_t>(s) * d_ + i] += step * z[i] * gain[i];
@@ -99,7 +105,10 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
     pop_.as[s] += lr * (ns - pop_.as[s]);
   }
   // Accuracy and fitness sharing (no MAM for fitness), over the set or its match set.
-  auto share_weight = [&](int s) { return paper ? accuracy(s) : accuracy(s) * pop_.num[s]; };
+  const double e0 = epsilon_threshold();
+  auto share_weight = [&](int s) {
+    return paper ? accuracy_at(s, e0) : accuracy_at(s, e0) * pop_.num[s];
+  };
   double ksum = 0.0;
   scratch_.resize(set.size());
   for (std::size_t j = 0; j < set.size(); ++j) {
