@@ -165,8 +165,8 @@ def _counterfactual_twin(steps, ahead, smooth, seed, stride=1):
     for k in range(steps):
         learns = k % stride == 0
         if learns:
-            acts, _ = b.hindsight_act(est, keep=H)
-            target = acts[b.hindsight_choice]
+            b.hindsight_act(est, keep=H, actions=False)  # its actions: refreshed at its credit
+            target = b.last_action
         else:
             target = b.act(est, False, False)
         u = u + (1.0 / smooth) * (target - u)

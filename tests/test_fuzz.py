@@ -138,13 +138,14 @@ class Fields:
         if self.flags is not None:
             p += 2 + nwin
         # Decisions awaiting counterfactual credit: count, then per decision K (i32), the
-        # chosen cluster (i32), the input, K actions, probes and noise, K slot lists, [M].
+        # chosen cluster (i32), whether its actions are computed (u8), the input, K
+        # actions, probes and noise, K slot lists, [M].
         (nhs,) = struct.unpack_from("<I", data, p)
         self.has_at = p
         p += 4
         for _ in range(nhs):
             (k,) = struct.unpack_from("<i", data, p)
-            p += 8 + 8 * (self.d + 3 * k * self.na)
+            p += 9 + 8 * (self.d + 3 * k * self.na)
             for _ in range(k + 1):
                 self.sets.append(p)
                 p += 4 + 8 * struct.unpack_from("<I", data, p)[0]

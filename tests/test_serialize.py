@@ -101,10 +101,11 @@ def test_waiting_counterfactual_decisions_are_saved_and_forgeries_refused():
     data = a.to_bytes()
     b = xcsrr.XCSRR.from_bytes(data)
     assert b.hindsight_pending == 1 and b.to_bytes() == data
-    # The section, last in the payload: count, K, chosen, x, actions, probes, noise, the
-    # clusters' rules (count, then slot and generation each), [M] (empty here).
+    # The section, last in the payload: count, K, chosen, whether its actions are
+    # computed (u8), x, actions, probes, noise, the clusters' rules (count, then slot and
+    # generation each), [M] (empty here).
     K, d, na, m = len(acts), 3, 2, a.step_stats()["match_size"]
-    length = 4 + 8 + 8 * d + 24 * K * na + 4 * K + 8 * m + 4
+    length = 4 + 9 + 8 * d + 24 * K * na + 4 * K + 8 * m + 4
     start = len(data) - 4 - length
 
     def forged(pos, fmt, value):
@@ -121,8 +122,20 @@ def test_waiting_counterfactual_decisions_are_saved_and_forgeries_refused():
             (start + 4, "<i", 1 << 30, "pending clusters"),
             (start + 8, "<i", K, "chosen"),
             (start + 8, "<i", -1, "chosen"),
-            (start + 12, "<d", float("nan"), "pending input"),
-            (start + 12 + 8 * d, "<d", float("inf"), "pending cluster action"),
-            (start + 12 + 8 * d + 24 * K * na + 4, "<i", 1 << 30, "slot")):
+            (start + 12, "<B", 2, "pending-actions flag"),
+            (start + 13, "<d", float("nan"), "pending input"),
+            (start + 13 + 8 * d, "<d", float("inf"), "pending cluster action"),
+            (start + 13 + 8 * d + 24 * K * na + 4, "<i", 1 << 30, "slot")):
         with pytest.raises(ValueError, match=msg):
             xcsrr.XCSRR.from_bytes(forged(pos, fmt, value))
+    # A decision whose actions were left to the refresh is saved so and refused until
+    # refreshed.
+    a.hindsight_act(rng.uniform(size=3), keep=2, actions=False)
+    c = xcsrr.XCSRR.from_bytes(a.to_bytes())
+    c.reward_hindsight(-np.abs(acts).sum(1), -np.abs(acts).sum(1))  # the first: computed
+    with pytest.raises(RuntimeError, match="refresh_hindsight"):
+        c.reward_hindsight(np.zeros(c._core.pending_clusters(0)),
+                           np.zeros(c._core.pending_clusters(0)))
+    k = len(c.refresh_hindsight()[0])
+    c.reward_hindsight(np.zeros(k), np.zeros(k))
+    assert c.hindsight_pending == 0

@@ -132,11 +132,12 @@ void bind_agent(nb::module_& m) {
           nb::arg("r"), nb::arg("done"))
       .def(
           "hindsight_act",
-          [](BoundAgent& a, Vec x, int keep) {
+          [](BoundAgent& a, Vec x, int keep, bool actions) {
             need(x.shape(0) == static_cast<std::size_t>(a.n_inputs()), "x has the wrong length");
             const std::size_t na = static_cast<std::size_t>(a.n_actions());
             return locked(a, [&] {
-              const std::size_t K = static_cast<std::size_t>(a.hindsight_act(x.data(), keep));
+              const std::size_t K =
+                  static_cast<std::size_t>(a.hindsight_act(x.data(), keep, actions));
               auto acts = owned<double>({K, na});
               auto probes = owned<double>({K, na});
               if (K > 0) {
@@ -147,7 +148,14 @@ void bind_agent(nb::module_& m) {
               return nb::make_tuple(acts, probes);
             });
           },
-          nb::arg("x"), nb::arg("keep") = 1)
+          nb::arg("x"), nb::arg("keep") = 1, nb::arg("actions") = true)
+      .def("last_action",
+           [](BoundAgent& a) {
+             auto out = owned<double>({static_cast<std::size_t>(a.n_actions())});
+             locked(a,
+                    [&] { std::memcpy(out.data(), a.applied(), sizeof(double) * a.n_actions()); });
+             return out;
+           })
       .def("hindsight_pending",
            [](BoundAgent& a) { return locked(a, [&] { return a.hindsight_pending(); }); })
       .def("refresh_hindsight",

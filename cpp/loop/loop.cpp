@@ -135,7 +135,7 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
       const double* d;
       if (greedy && phase == 0) {  // a learning step: its clusters wait for their credit
         const int before = agent.hindsight_pending();
-        agent.hindsight_act(seen, H);
+        agent.hindsight_act(seen, H, false);  // its actions: refreshed at its credit
         if (agent.hindsight_pending() != before + 1)
           throw std::logic_error("a learning decision left no clusters to credit");
         d = agent.applied();

@@ -242,7 +242,7 @@ void Agent::reward(double r, bool done) {
   cur_gen_.clear();
 }
 
-int Agent::hindsight_act(const double* xin, int keep) {
+int Agent::hindsight_act(const double* xin, int keep, bool actions) {
   if (!window_.empty() || p_.gamma != 0.0)
     throw std::invalid_argument("counterfactual credit needs gamma = 0 and credit_window 1");
   if (keep < 1) throw std::invalid_argument("keep must be >= 1");
@@ -261,6 +261,7 @@ int Agent::hindsight_act(const double* xin, int keep) {
   }
   Hindsight& e = hs_[(hs_head_ + hs_len_) % hs_.size()];
   e.K = K;
+  e.ready = false;
   e.act.assign(static_cast<std::size_t>(K) * na_, 0.0);
   e.probe.assign(static_cast<std::size_t>(K) * na_, 0.0);
   if (static_cast<int>(e.sets.size()) < K) {
@@ -275,20 +276,20 @@ int Agent::hindsight_act(const double* xin, int keep) {
     e.sets[labels_[j]].push_back(M_[j]);
     e.gen[labels_[j]].push_back(pop_.gen[M_[j]]);
   }
-  // The rules' actions at x, cluster by cluster, and the exploration noise of each probe.
-  scratch_.resize(M_.size() * na_);
-  {
+  // The exploration noise of each probe; the rules' actions at x, cluster by cluster.
+  e.noise.resize(static_cast<std::size_t>(K) * na_);
+  for (double& v : e.noise) v = p_.action_noise > 0.0 ? rng_.normal() : 0.0;
+  e.x.assign(x_.begin(), x_.end());
+  if (actions) {
+    scratch_.resize(M_.size() * na_);
     std::vector<int>& at = hs_start_;
     at.assign(K + 1, 0);
     for (std::size_t j = 0; j < M_.size(); ++j) ++at[labels_[j] + 1];
     for (int c = 0; c < K; ++c) at[c + 1] += at[c];
     for (std::size_t j = 0; j < M_.size(); ++j)
       std::copy_n(&Mraw_[j * na_], na_, &scratch_[(at[labels_[j]]++) * na_]);
+    hindsight_actions(e, scratch_.data());
   }
-  e.noise.resize(static_cast<std::size_t>(K) * na_);
-  for (double& v : e.noise) v = p_.action_noise > 0.0 ? rng_.normal() : 0.0;
-  e.x.assign(x_.begin(), x_.end());
-  hindsight_actions(e, scratch_.data());
   e.chosen = chosen_;
   if (p_.fitness_niche == FitnessNiche::MatchSet) {
     e.M.assign(cur_M_.begin(), cur_M_.end());
@@ -335,6 +336,7 @@ void Agent::hindsight_actions(Hindsight& e, const double* ea) {
               : a[k];
     }
   }
+  e.ready = true;
 }
 
 int Agent::refresh_hindsight() {
@@ -359,6 +361,8 @@ int Agent::refresh_hindsight() {
 void Agent::reward_hindsight(const double* plain, const double* probe) {
   if (hs_len_ == 0) throw std::logic_error("reward_hindsight() needs a preceding hindsight_act()");
   Hindsight& e = hs_[hs_head_];
+  if (!e.ready)
+    throw std::logic_error("the waiting decision's actions were left to refresh_hindsight()");
   const int K = e.K;
   for (int c = 0; c < K; ++c)
     if (!(std::fabs(plain[c]) <= kMaxReward) || !(std::fabs(probe[c]) <= kMaxReward))

@@ -66,9 +66,10 @@ class Agent {
   // exploration noise (action_noise; the action itself when 0). The decision waits for
   // reward_hindsight with its clusters' rules (slot generations) and its input; at most
   // `keep` decisions wait (the oldest is dropped when `keep` already do). Returns the number
-  // of clusters K; applied() is the greedy choice's action. Needs gamma = 0 and
-  // credit_window 1.
-  int hindsight_act(const double* x, int keep = 1);
+  // of clusters K; applied() is the greedy choice's action. actions = false leaves the
+  // clusters' actions and probes to refresh_hindsight (for a caller that credits later
+  // and refreshes then: the same draws, less work). Needs gamma = 0 and credit_window 1.
+  int hindsight_act(const double* x, int keep = 1, bool actions = true);
   // Decisions awaiting reward_hindsight; decision i of them (0: the oldest, which
   // reward_hindsight credits next): its number of clusters, their actions and probes
   // (K x n_actions, row-major, valid until the next hindsight_act or reward_hindsight).
@@ -88,7 +89,8 @@ class Agent {
   // action update with common noise: the comparison is the action's own effect, which a
   // noisy payoff hides from a comparison with a prediction); subsumption and the GA in
   // the chosen cluster (its surviving rules). A learning act() cancels every waiting
-  // decision (reward_hindsight then throws logic_error).
+  // decision (reward_hindsight then throws logic_error), as does a decision whose
+  // actions were left to refresh_hindsight and not refreshed.
   void reward_hindsight(const double* plain, const double* probe);
   // The action of the last act() or hindsight_act().
   const double* applied() const { return applied_.data(); }
@@ -278,6 +280,7 @@ class Agent {
   // (FitnessNiche::MatchSet) [M].
   struct Hindsight {
     int K = 0, chosen = -1;
+    bool ready = false;  // act and probe computed (hindsight_act with actions, or refresh)
     std::vector<double> act, probe, noise, x;
     std::vector<std::vector<int>> sets;
     std::vector<std::vector<std::uint32_t>> gen;

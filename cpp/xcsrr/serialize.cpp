@@ -192,6 +192,7 @@ std::string Agent::serialize() const {
     const Hindsight& e = hs_at(i);
     w.i32(e.K);
     w.i32(e.chosen);
+    w.u8(e.ready ? 1 : 0);
     for (double v : e.x) w.f64(v);
     for (auto* v : {&e.act, &e.probe, &e.noise})
       for (double x : *v) w.f64(x);
@@ -422,6 +423,9 @@ Agent Agent::deserialize(const std::string& bytes) {
     e.chosen = r.i32();
     if (e.K < 1 || e.K > a.pop_.cap) damaged("bad number of pending clusters");
     if (e.chosen < 0 || e.chosen >= e.K) damaged("bad pending chosen cluster");
+    const std::uint8_t ready = r.u8();
+    if (ready > 1) damaged("bad pending-actions flag");
+    e.ready = ready != 0;
     e.x.resize(a.d_);
     for (double& x : e.x) {
       x = r.f64();

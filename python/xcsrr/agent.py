@@ -166,7 +166,8 @@ class XCSRR:
             raise RuntimeError(str(exc)) from None
         self._pending = False
 
-    def hindsight_act(self, x: Any, keep: int = 1) -> Tuple[np.ndarray, np.ndarray]:
+    def hindsight_act(self, x: Any, keep: int = 1, actions: bool = True
+                      ) -> Tuple[Optional[np.ndarray], Optional[np.ndarray]]:
         """A learning decision for ``x`` whose credit is counterfactual: for payoffs that
         can be computed for any action (a model's, in hindsight). Covers, clusters [M] and
         keeps every cluster: returns ``(actions, probes)``, both of shape (K, n_actions):
@@ -176,8 +177,11 @@ class XCSRR:
         known only later (a look-ahead) can credit a decision taken earlier: when ``keep``
         already wait, the oldest is dropped (CreditDroppedWarning). The greedy choice's
         action is ``actions[hindsight_choice]`` (what ``act(x, explore=False,
-        learn=False)`` right before would give, but for covering). Needs ``gamma == 0``
-        and ``credit_window == 1``.
+        learn=False)`` right before would give, but for covering). ``actions=False``
+        leaves the clusters' actions and probes to ``refresh_hindsight`` (the same random
+        draws, less work, for a caller that credits later and refreshes then) and returns
+        ``(None, None)``; ``reward_hindsight`` refuses such a decision until it is
+        refreshed. Needs ``gamma == 0`` and ``credit_window == 1``.
         """
         x = _vector(x, self.n_inputs, "x")
         keep = _check.integer(keep, "keep")
@@ -186,12 +190,19 @@ class XCSRR:
         if getattr(self, "_pending", False) or self._core.hindsight_pending() >= keep:
             warnings.warn("hindsight_act() before the previous credit: its action sets get "
                           "no credit", CreditDroppedWarning, stacklevel=2)
+        actions = _check.flag(actions, "actions")
         try:
-            actions, probes = self._core.hindsight_act(x, keep)
+            acts, probes = self._core.hindsight_act(x, keep, actions)
         except ValueError as exc:
             raise ValueError(str(exc)) from None
         self._pending = False
-        return actions, probes
+        return (acts, probes) if actions else (None, None)
+
+    @property
+    def last_action(self) -> np.ndarray:
+        """The action of the last ``act`` or ``hindsight_act`` (for ``hindsight_act``, the
+        greedy choice's: what the decision commands), shape (n_actions,)."""
+        return self._core.last_action()
 
     @property
     def hindsight_pending(self) -> int:
