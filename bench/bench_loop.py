@@ -2,7 +2,7 @@
 """The experiment's training loop per control step (JSON): the torso's xcsrr controller
 trained at the paper's budget (33,000 steps in chunks of 750) with its formulation's
 credit (counterfactual), the same with the learner's absorption radius (0.05 instead of
-the formulation's 0.2), with the hindsight reward of each decision's target (the
+the formulation's 0.3), with the hindsight reward of each decision's target (the
 previous formulation: lag 120, the learner's rates) and with the plant's measured reward,
 and the test loop (learning off). Process time per step, median over seeds 0-2, each
 variant run side by side with the others in one process; the population size at the end.
