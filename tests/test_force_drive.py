@@ -192,31 +192,30 @@ def test_rig_formulation_options():
         controllers.make("xcsrr", lambda: sim.Torso(sim.torso_params(), 0), 0, drive="force")
 
 
+def trained_reductions(name, seed):
+    # A controller trained at the paper's budget (44 chunks of 750 steps) on a training
+    # seed of the validation study, then its validation_reductions.
+    c = controllers.make(name, rig, seed)
+    p = rig()
+    p.reset(train_seed(STUDY_SEED_BASE + seed))
+    for _ in range(44):
+        c.train(p, 750)
+    return validation_reductions(c)
+
+
 def test_rig_table1_stays_above_locked():
-    # Table 1's parameters in the rig formulation, at the paper's budget: measured 0.555
-    # and 0.449 on validation (seeds 1 and 2); with XCSR's covering spread 0.5 instead,
-    # 0.026 and -0.473.
+    # Table 1's parameters in the rig formulation: measured 0.555 and 0.449 on validation
+    # (seeds 1 and 2); with XCSR's covering spread 0.5 instead, 0.026 and -0.473.
     for seed, bound in ((1, 0.45), (2, 0.35)):
-        c = controllers.make("xcsrr_table1", rig, seed)
-        p = rig()
-        p.reset(train_seed(STUDY_SEED_BASE + seed))
-        for _ in range(44):
-            c.train(p, 750)
-        red = validation_reductions(c)
+        red = trained_reductions("xcsrr_table1", seed)
         assert np.mean(red) > bound, (seed, red)
 
 
 def test_rig_xcsrr_learns_to_cancel():
-    # At the paper's budget (44 chunks of 750 steps) on two training seeds of the
-    # validation study; measured 0.817 and 0.831 (seeds 1 and 2; with the measured reward
-    # instead of the hindsight reward 0.829 and 0.812).
+    # Measured 0.834 and 0.832 (seeds 1 and 2, the counterfactual credit; 0.817 and 0.831
+    # with the hindsight reward, 0.829 and 0.812 with the measured reward).
     for seed, bound in ((1, 0.78), (2, 0.79)):
-        c = controllers.make("xcsrr", rig, seed)
-        p = rig()
-        p.reset(train_seed(STUDY_SEED_BASE + seed))
-        for _ in range(44):
-            c.train(p, 750)
-        red = validation_reductions(c)
+        red = trained_reductions("xcsrr", seed)
         assert np.mean(red) > bound, (seed, red)
 
 
