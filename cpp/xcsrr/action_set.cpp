@@ -126,27 +126,15 @@ int Agent::select_cluster(bool explore, Rng& rng) {
 
 void Agent::apply_action(int c) {
   // Eq. 2, numerosity-weighted for macro-classifiers (or fitness-weighted).
-  const bool by_fitness = p_.action_weight == ActionWeight::Fitness;
   A_.clear();
-  std::fill(applied_.begin(), applied_.end(), 0.0);
-  auto mean = [&](bool fitness) {
-    std::fill(applied_.begin(), applied_.end(), 0.0);
-    double w = 0.0;
-    for (std::size_t j = 0; j < M_.size(); ++j) {
-      if (labels_[j] != c) continue;
-      const int s = M_[j];
-      const double ws = fitness ? pop_.fit[s] : pop_.num[s];
-      for (int k = 0; k < na_; ++k) applied_[k] += ws * Mraw_[j * na_ + k];
-      w += ws;
-    }
-    if (w > 0.0)
-      for (int k = 0; k < na_; ++k) applied_[k] /= w;
-    return w > 0.0;
-  };
   for (std::size_t j = 0; j < M_.size(); ++j)
     if (labels_[j] == c) A_.push_back(M_[j]);
-  // Zero total fitness: the numerosity-weighted mean.
-  if (!mean(by_fitness)) mean(false);
+  eq2_action(
+      [&](auto&& f) {
+        for (std::size_t j = 0; j < M_.size(); ++j)
+          if (labels_[j] == c) f(M_[j], &Mraw_[j * na_]);
+      },
+      applied_.data());
 }
 
 }  // namespace xcsrr

@@ -41,6 +41,7 @@ void Agent::allocate() {
   prev_x_.assign(d_, 0.0);
   cur_x_.assign(d_, 0.0);
   centred_.assign(d_, 0.0);
+  eq2_num_.assign(na_, 0.0);
   wbuf1_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
   wbuf2_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
   for (auto* v : {&cen1_, &cen2_, &cenc_}) v->assign(d_, 0.0);
@@ -300,34 +301,22 @@ int Agent::hindsight_act(const double* xin, int keep, bool actions) {
 }
 
 void Agent::hindsight_actions(Hindsight& e, const double* ea) {
-  // Eq. 2 as apply_action computes it: fitness-weighted, the numerosity-weighted mean
-  // when a cluster's fitness sums to zero; then the probe.
-  const bool by_fitness = p_.action_weight == ActionWeight::Fitness;
-  std::vector<double>& num = hs_num_;
-  num.resize(na_);
+  // Each cluster's action (Eq. 2 over its rules' actions, the rows of ea in order), then
+  // its probe.
   const double* r = ea;
   for (int c = 0; c < e.K; ++c) {
     const std::vector<int>& set = e.sets[c];
     if (set.empty()) continue;
     double* a = &e.act[static_cast<std::size_t>(c) * na_];
-    std::fill(a, a + na_, 0.0);
-    std::fill(num.begin(), num.end(), 0.0);
-    double wfs = 0.0, wns = 0.0;
-    for (int s : set) {
-      const double wn = pop_.num[s], wf = by_fitness ? pop_.fit[s] : wn;
-      for (int k = 0; k < na_; ++k) {
-        a[k] += wf * r[k];
-        num[k] += wn * r[k];
-      }
-      wfs += wf;
-      wns += wn;
-      r += na_;
-    }
+    eq2_action(
+        [&](auto&& f) {
+          for (int s : set) {
+            f(s, r);
+            r += na_;
+          }
+        },
+        a);
     for (int k = 0; k < na_; ++k) {
-      if (wfs > 0.0)
-        a[k] /= wfs;
-      else
-        a[k] = wns > 0.0 ? num[k] / wns : num[k];
       const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
       e.probe[c * na_ + k] =
           p_.action_noise > 0.0

@@ -168,6 +168,27 @@ class Agent {
   void build_prediction_array();
   int select_cluster(bool explore, Rng& rng);
   void apply_action(int cluster);
+  // Eq. 2 over a cluster's rules, which each(f) visits in order as f(slot, its action at
+  // x): the action_weight-weighted mean (numerosity, or fitness), the numerosity-weighted
+  // mean when the weights sum to zero (the sums themselves when both do).
+  template <class Each>
+  void eq2_action(Each&& each, double* out) {
+    const bool by_fitness = p_.action_weight == ActionWeight::Fitness;
+    double* num = eq2_num_.data();
+    std::fill(out, out + na_, 0.0);
+    std::fill(num, num + na_, 0.0);
+    double wf = 0.0, wn = 0.0;
+    each([&](int s, const double* a) {
+      const double n = pop_.num[s], f = by_fitness ? pop_.fit[s] : n;
+      for (int k = 0; k < na_; ++k) {
+        out[k] += f * a[k];
+        num[k] += n * a[k];
+      }
+      wf += f;
+      wn += n;
+    });
+    for (int k = 0; k < na_; ++k) out[k] = wf > 0.0 ? out[k] / wf : wn > 0.0 ? num[k] / wn : num[k];
+  }
   // niche: the set relative accuracy is shared over (nullptr: the credited set itself).
   // learn_error false: prediction, set size and fitness, not the error (a noisy step with
   // noise_share < 1).
@@ -272,7 +293,8 @@ class Agent {
   std::vector<double> cur_applied_;
   // hindsight_act's scratch: per cluster the numerosity-weighted action sums and the
   // weights; the probe being credited.
-  std::vector<double> hs_probe_one_, hs_num_;
+  std::vector<double> hs_probe_one_;
+  std::vector<double> eq2_num_;  // eq2_action's numerosity-weighted sums, n_actions
   std::vector<int> hs_start_;
   // Decisions awaiting reward_hindsight, oldest first: a ring of hs_len_ entries from
   // hs_head_ (entries keep their buffers). Each: its clusters' actions and probes, their
