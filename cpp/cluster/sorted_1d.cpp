@@ -35,6 +35,7 @@ void absorb_into(int p, int q, bool median, Sorted1dWork& ws) {
 void Sorted1dWork::reserve(std::size_t n) {
   for (auto* v : {&order, &slot, &left, &right, &stack, &pending}) v->reserve(n);
   byval.reserve(n);
+  group.reserve(n);
   centers.reserve(n);
   size.reserve(n);
   alive.reserve(n);
@@ -107,25 +108,8 @@ void centers_sorted_1d(const double* x, int n, const double* w, double t, bool m
 
 bool cut_sorted_1d(const double* x, int n, const double* w, double t, bool median, Sorted1dWork& ws,
                    MergeFn merge) {
-  auto& order = ws.order;
-  order.resize(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [x](int a, int b) { return x[a] < x[b] || (x[a] == x[b] && a < b); });
-  for (int p = 0; p < n; ++p)
-    if (!std::isfinite(x[order[p]]) || (p > 0 && x[order[p]] == x[order[p - 1]])) return false;
-  // Clusters by id (initially sorted positions); a merge keeps the left id.
-  auto& centers = ws.centers;
-  auto& size = ws.size;
-  auto& slot = ws.slot;
-  centers.resize(n);
-  size.resize(n);
-  slot.resize(n);
-  for (int p = 0; p < n; ++p) {
-    centers[p] = x[order[p]];
-    size[p] = w ? w[order[p]] : 1.0;
-    slot[p] = order[p];
-  }
+  // Distinct finite points only: then every point is its own group, numbered by its index.
+  if (groups_sorted_1d(x, n, w, median, ws, ws.group) != n) return false;
   chain_sorted_1d(n, t, median, ws, merge);
   return true;
 }

@@ -15,6 +15,7 @@ namespace xcsrr::cluster_detail {
 struct Sorted1dWork {
   std::vector<int> order, slot, left, right, stack, pending;
   std::vector<std::pair<double, int>> byval;
+  std::vector<int> group;  // cut_sorted_1d: the groups of groups_sorted_1d
   std::vector<double> centers, size;
   std::vector<std::uint8_t> alive;
   std::vector<std::uint32_t> ver, stamp;

@@ -16,6 +16,17 @@ void step(Agent& a, double r) {
   a.act(x, false, true);
   a.reward(r, true);
 }
+
+// The counterfactual credit's tests: the action update at rate 0.5, probe noise 0.1 of
+// the action range, clusters of actions within 0.1.
+Params counterfactual_params() {
+  Params p = quiet_params();
+  p.action_update = ActionUpdate::Cacla;
+  p.beta_action = 0.5;
+  p.action_noise = 0.1;
+  p.cluster_threshold = 0.1;
+  return p;
+}
 }  // namespace
 
 TEST_CASE("MAM updates: prediction, then error with the new prediction, then fitness") {
@@ -299,12 +310,7 @@ TEST_CASE("n-step credit needs gamma = 0 and a window within bounds") {
 }
 
 TEST_CASE("counterfactual credit: every cluster learns its own payoff, probes move actions") {
-  Params p = quiet_params();
-  p.action_update = ActionUpdate::Cacla;
-  p.beta_action = 0.5;
-  p.action_noise = 0.1;
-  p.cluster_threshold = 0.1;
-  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  Agent a(counterfactual_params(), unit_bounds(1), unit_bounds(1), 1);
   // Two clusters: {A, B} around 0.2 and C at 0.8 (predictions 5, experienced: rate beta).
   const int A = put(a, 0.0, 1.0, {0.18}, 5.0, 0.0, 0.5, 100.0);
   const int B = put(a, 0.0, 1.0, {0.22}, 5.0, 0.0, 0.5, 100.0);
@@ -376,12 +382,7 @@ TEST_CASE("counterfactual credit: each cluster's action is Eq. 2 as a learning a
 }
 
 TEST_CASE("counterfactual credit deferred: decisions wait oldest first and refresh") {
-  Params p = quiet_params();
-  p.action_update = ActionUpdate::Cacla;
-  p.beta_action = 0.5;
-  p.action_noise = 0.1;
-  p.cluster_threshold = 0.1;
-  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  Agent a(counterfactual_params(), unit_bounds(1), unit_bounds(1), 1);
   const int A = put(a, 0.0, 1.0, {0.20}, 5.0, 0.0, 0.5, 100.0);
   put(a, 0.0, 1.0, {0.80}, 5.0, 0.0, 0.5, 100.0);
   const double x[1] = {0.3};
