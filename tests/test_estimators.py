@@ -32,10 +32,11 @@ def _sine(n, seed):
     return X, 0.5 + 0.4 * np.sin(2 * np.pi * X[:, 0])
 
 
-def test_learns_a_sine_from_rewards():
+@pytest.mark.parametrize("mode", ["supervised", "reward"])
+def test_learns_a_sine(mode):
     X, y = _sine(500, 0)
     Xt, yt = _sine(300, 1)
-    model = XCSRRRegressor(random_state=0).fit(X, y)
+    model = XCSRRRegressor(mode=mode, random_state=0).fit(X, y)
     assert model.score(Xt, yt) > 0.99          # a constant predictor scores <= 0
     assert model.predict(Xt).shape == (300,)
 
@@ -43,8 +44,8 @@ def test_learns_a_sine_from_rewards():
 def test_clone_params_and_determinism():
     X, y = _sine(200, 2)
     m = XCSRRRegressor(n_steps=3000, N=300, random_state=5, params={"beta": 0.2})
-    assert m.get_params() == {"n_steps": 3000, "N": 300, "params": {"beta": 0.2},
-                              "random_state": 5}
+    assert m.get_params() == {"n_steps": 3000, "N": 300, "mode": "supervised",
+                              "params": {"beta": 0.2}, "random_state": 5}
     a = m.fit(X, y).predict(X[:20])
     b = clone(m).fit(X, y).predict(X[:20])
     assert np.array_equal(a, b)

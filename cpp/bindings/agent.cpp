@@ -205,6 +205,36 @@ void bind_agent(nb::module_& m) {
             return out;
           },
           nb::arg("X"))
+      .def(
+          "fit",
+          [](BoundAgent& a, Mat X, Mat Y, In<std::int64_t, nb::ndim<1>> order) {
+            need(X.shape(1) == static_cast<std::size_t>(a.n_inputs()), "X has the wrong width");
+            need(Y.shape(1) == static_cast<std::size_t>(a.n_actions()), "Y has the wrong width");
+            need(X.shape(0) == Y.shape(0), "X and Y have different numbers of rows");
+            const std::size_t n = X.shape(0), m = order.shape(0);
+            for (std::size_t j = 0; j < m; ++j)
+              need(order.data()[j] >= 0 && static_cast<std::size_t>(order.data()[j]) < n,
+                   "order holds a row index out of range");
+            ReleasedLock lock(a);
+            for (std::size_t j = 0; j < m; ++j) {
+              const std::size_t r = static_cast<std::size_t>(order.data()[j]);
+              a.fit(X.data() + r * a.n_inputs(), Y.data() + r * a.n_actions());
+            }
+          },
+          nb::arg("X"), nb::arg("Y"), nb::arg("order"))
+      .def(
+          "estimate",
+          [](BoundAgent& a, Mat X) {
+            need(X.shape(1) == static_cast<std::size_t>(a.n_inputs()), "X has the wrong width");
+            const std::size_t n = X.shape(0);
+            auto out = owned<double>({n, static_cast<std::size_t>(a.n_actions())});
+            {
+              ReleasedLock lock(a);
+              a.estimate(X.data(), static_cast<int>(n), out.data());
+            }
+            return out;
+          },
+          nb::arg("X"))
       .def("last_stats",
            [](const BoundAgent& a) {
              const StepStats s = locked(a, [&] { return a.last_stats(); });

@@ -41,6 +41,7 @@ void Agent::allocate() {
   prev_x_.assign(d_, 0.0);
   cur_x_.assign(d_, 0.0);
   centred_.assign(d_, 0.0);
+  scratch_fit_.assign(2 * static_cast<std::size_t>(d_ + 1), 0.0);
   eq2_num_.assign(na_, 0.0);
   wbuf1_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
   wbuf2_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
@@ -114,6 +115,7 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
     pop_.act[s * na_ + k] = std::min(act_b_(k, 1), std::max(act_b_(k, 0), action[k]));
   std::fill_n(pop_.W.begin() + static_cast<std::size_t>(s) * na_ * d_, na_ * d_, 0.0);
   std::fill_n(pop_.V.begin() + static_cast<std::size_t>(s) * d_, d_, 0.0);
+  reset_gain(s);
   pop_.index_add(s);
   pop_.pred[s] = prediction;
   pop_.Q[s] = prediction;

@@ -96,6 +96,15 @@ class Agent {
   const double* applied() const { return applied_.data(); }
   // Batch exploit: n inputs (row-major) to n actions, learn=false semantics.
   void predict(const double* X, int n, double* out);
+  // Supervised trial (XCSF's function approximation) on input x and target y (n_actions
+  // values): covering (new rules act y), then every rule of [M] learns y as the action set
+  // [A] = [M]: its error of the action at x before the update, in units of the action
+  // ranges, its linear action by fit_update, its fitness shared over [M]; subsumption and
+  // the GA in [M]. Cancels pending reinforcement credit.
+  void fit(const double* x, const double* y);
+  // Batch estimate of the target: per input (row-major) the fitness-weighted mean of the
+  // matched rules' actions at x (the nearest rules when none matches); no learning.
+  void estimate(const double* X, int n, double* out);
 
   const StepStats& last_stats() const { return last_; }
   std::uint64_t time() const { return t_; }
@@ -198,6 +207,8 @@ class Agent {
   // returns 1 + z.z.
   double regressors(int s, const double* x, double* z, double* gain) const;
   void run_ga(std::vector<int>& set);
+  void update_fit(const std::vector<int>& set, const double* x, const double* y);
+  void reset_gain(int slot);  // a slot's RLS gain matrix to rls_delta I (if allocated)
   void do_action_set_subsumption(std::vector<int>& set);
   int insert_child(const double* g1, const double* g2, const double* a, const double* w, double p,
                    double e, double f, const std::vector<int>& set);
@@ -285,6 +296,11 @@ class Agent {
   std::vector<double> genes1_, genes2_;  // GA children
   std::vector<double> child_cond1_, child_cond2_;
   Clusterer clusterer_;
+  // Supervised trials: whether one runs (subsumption and absorption then ignore actions:
+  // [A] = [M] is one niche), the target covering gives its rules, the RLS work buffer.
+  bool fitting_ = false;
+  const double* fit_target_ = nullptr;
+  std::vector<double> scratch_fit_;
 
   // Pending multi-step credit: previous action set with slot generations.
   std::vector<int> prev_;

@@ -208,6 +208,7 @@ int Agent::insert_child(const double* g1, const double* g2, const double* a, con
   std::copy_n(w, na_ * d_, pop_.W.begin() + static_cast<std::size_t>(s) * na_ * d_);
   std::copy_n(w + na_ * d_, d_, pop_.V.begin() + static_cast<std::size_t>(s) * d_);
   pop_.Q[s] = w[(na_ + 1) * d_];
+  reset_gain(s);
   pop_.best[s] = 1.0;
   pop_.index_add(s);
   pop_.pred[s] = p;
@@ -292,6 +293,7 @@ double Agent::scaled_action_distance(int a, int b) const {
 }
 
 bool Agent::same_action(int a, int b) const {
+  if (fitting_) return true;  // a supervised trial's [M] is one niche
   return scaled_action_distance(a, b) <= p_.cluster_threshold;
 }
 

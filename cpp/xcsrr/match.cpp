@@ -80,7 +80,7 @@ void Agent::cover(const double* x) {
         discrete ? p_.action_levels : std::floor(1.0 / p_.cluster_threshold) + 1.0;
     cluster_target = std::min(cluster_target, std::pow(per_dim, na_));
   }
-  const bool by_clusters = p_.mna_mode == MnaMode::Clusters;
+  const bool by_clusters = p_.mna_mode == MnaMode::Clusters && !fitting_;
   const double r0 = p_.cover_spread == CoverSpread::Volume ? std::pow(p_.r0, 1.0 / d_) : p_.r0;
   while (covered < p_.max_cover) {
     if (by_clusters) {
@@ -141,6 +141,9 @@ void Agent::cover(const double* x) {
       }
       if (gap > (discrete ? 0.0 : p_.cluster_threshold)) break;
     }
+    // A supervised trial's new rule acts its target.
+    if (fit_target_)
+      for (int k = 0; k < na_; ++k) a[k] = fit_target_[k];
     // The new rule is spared by the deletion it triggers, so [M] is never left empty.
     protect_ = -2;
     insert(child_cond1_.data(), child_cond2_.data(), a, p_.p_init, p_.epsilon_init, p_.f_init, 0.0,

@@ -186,6 +186,9 @@ void Params::validate() const {
   in_closed("best_action_deletion", best_action_deletion, 0.0, 1e6);
   nonneg("best_action_margin", best_action_margin);
   in_open_closed("best_action_rate", best_action_rate, 0.0, 1.0);
+  in_open_closed("eta", eta, 0.0, 1.0);
+  if (!(rls_delta >= 1e-6 && rls_delta <= 1e12))
+    bad("rls_delta", "must be in [1e-6, 1e12], got " + std::to_string(rls_delta));
   if (max_cover < 1 || max_cover > 100000)
     bad("max_cover", "must be in [1, 100000], got " + std::to_string(max_cover));
   visit(*this, [](const char* n, const auto& v, int n_choices) {

@@ -50,6 +50,10 @@ enum class EpsilonUnits { Payoff = 0, Range = 1 };
 // Weights of the applied mean action of a cluster (Eq. 2): numerosity (the paper, for
 // macro-classifiers) or fitness (accurate rules dominate the applied action).
 enum class ActionWeight { Numerosity = 0, Fitness = 1 };
+// How a supervised trial (Agent::fit) moves a rule's linear action toward the target:
+// normalised least mean squares (rate eta), or recursive least squares (a gain matrix per
+// rule, XCSF's rls_linear).
+enum class FitUpdate { Nlms = 0, Rls = 1 };
 
 // The parameter table, the single source of every parameter: its type, name, default,
 // (for choices) the names of the enum's values in order, and its documentation. The
@@ -207,7 +211,14 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
     "best-action map: a cluster counts as best when its prediction is within this many error "     \
     "thresholds of [M]'s best")                                                                    \
   X(double, best_action_rate, 0.1,                                                                 \
-    "best-action map: learning rate of each matched rule's share b")
+    "best-action map: learning rate of each matched rule's share b")                               \
+  C(FitUpdate, fit_update, FitUpdate::Rls, "nlms rls",                                             \
+    "supervised trials (fit): each matched rule's linear action moves toward the target by "     \
+    "normalised least mean squares (rate eta) or recursive least squares (XCSF's rls_linear)")    \
+  X(double, eta, 0.1,                                                                              \
+    "supervised trials, fit_update=nlms: the learning rate of the linear action")                  \
+  X(double, rls_delta, 1000.0,                                                                     \
+    "supervised trials, fit_update=rls: the initial gain matrix, rls_delta times the identity")
 // clang-format on
 
 // Largest credit_window (the pending action sets are kept in a ring of that many).

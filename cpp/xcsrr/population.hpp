@@ -52,6 +52,11 @@ class Population {
   std::vector<double> V;     // prediction slopes by slot ([slot * d + i])
   std::vector<double> Q;     // offsets of the linear predictions by slot
   std::vector<double> best;  // best-action map: share of steps in a best cluster of [M]
+  // Recursive least squares (supervised trials, fit_update = rls): each slot's gain
+  // matrix over the regressors (1, z), (d + 1)^2 values at [slot * (d + 1)^2]; empty
+  // unless allocate_gains() was called.
+  std::vector<double> gain;
+  void allocate_gains() { gain.assign(static_cast<std::size_t>(cap) * (d + 1) * (d + 1), 0.0); }
   std::vector<double> pred, err, fit, exp, ts, as;
   std::vector<int> num;
   std::vector<std::uint8_t> alive;

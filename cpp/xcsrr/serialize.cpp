@@ -199,6 +199,12 @@ std::string Agent::serialize() const {
     for (int c = 0; c < e.K; ++c) write_set(e.sets[c], e.gen[c]);
     write_set(e.M, e.M_gen);
   }
+  // Supervised trials with recursive least squares: the gain matrices (an optional last
+  // section, present once a trial allocated them).
+  if (!pop_.gain.empty()) {
+    w.u8(1);
+    for (double v : pop_.gain) w.f64(v);
+  }
   const std::string& payload = w.bytes();
   Writer h;
   for (char c : kMagic) h.u8(static_cast<std::uint8_t>(c));
@@ -443,6 +449,16 @@ Agent Agent::deserialize(const std::string& bytes) {
     for (int c = 0; c < e.K; ++c) read_set(e.sets[c], e.gen[c]);
     read_set(e.M, e.M_gen);
     ++a.hs_len_;
+  }
+  if (!r.done()) {
+    if (r.u8() != 1) damaged("trailing bytes");
+    const double n = static_cast<double>(a.pop_.cap) * (a.d_ + 1.0) * (a.d_ + 1.0);
+    r.need(static_cast<std::size_t>(std::min(n * 8.0, 1e18)));
+    a.pop_.allocate_gains();
+    for (double& x : a.pop_.gain) {
+      x = r.f64();
+      if (!std::isfinite(x)) damaged("non-finite gain matrix");
+    }
   }
   if (!r.done()) damaged("trailing bytes");
   return a;

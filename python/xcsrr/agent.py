@@ -262,6 +262,64 @@ class XCSRR:
             raise ValueError("X must be finite (got NaN or inf)")
         return self._core.predict(np.ascontiguousarray(arr))
 
+    def fit(self, X: Any, Y: Any, order: Any = None) -> "XCSRR":
+        """Supervised trials (XCSF's function approximation): one per index of ``order``
+        (default: every row once, in order) on input ``X[i]`` and target ``Y[i]``.
+
+        ``X`` has shape (n, n_inputs), ``Y`` (n, n_actions): the targets are actions.
+        Covering gives a new rule the target as its action; every rule of the match set
+        then learns the target as the action set (its error of its action at x before
+        the update, in units of the action ranges; its linear action by
+        ``params.fit_update``, recursive least squares by default; its fitness shared
+        over the match set); subsumption and the GA run in the match set. ``estimate``
+        reads what was learnt. Pending reinforcement credit is dropped. Runs with the
+        GIL released and the agent locked. Returns self."""
+        Xa = _check.numeric_array(X, "X")
+        Ya = _check.numeric_array(Y, "Y")
+        if Xa.ndim == 1 and self.n_inputs == 1:
+            Xa = Xa[:, None]
+        if Ya.ndim == 1 and self.n_actions == 1:
+            Ya = Ya[:, None]
+        if Xa.ndim != 2 or Xa.shape[1] != self.n_inputs:
+            raise ValueError(f"X must have shape (n, {self.n_inputs}), got {Xa.shape}")
+        if Ya.ndim != 2 or Ya.shape != (Xa.shape[0], self.n_actions):
+            raise ValueError(f"Y must have shape ({Xa.shape[0]}, {self.n_actions}), "
+                             f"got {Ya.shape}")
+        if not (np.all(np.isfinite(Xa)) and np.all(np.isfinite(Ya))):
+            raise ValueError("X and Y must be finite (got NaN or inf)")
+        if np.any(np.abs(Ya) > 1e100):
+            raise ValueError("Y must have |y| <= 1e100")
+        if order is None:
+            idx = np.arange(Xa.shape[0], dtype=np.int64)
+        else:
+            idx = _check.numeric_array(order, "order")
+            if idx.ndim != 1 or (idx.size and not np.all(np.isfinite(idx))) or \
+                    (idx.size and np.any(idx != np.round(idx))):
+                raise ValueError("order must be a 1-D array of row indices")
+            idx = idx.astype(np.int64)
+            if idx.size and (idx.min() < 0 or idx.max() >= Xa.shape[0]):
+                raise ValueError(f"order holds a row index outside [0, {Xa.shape[0]})")
+        self._pending = False
+        Xc, Yc = np.ascontiguousarray(Xa), np.ascontiguousarray(Ya)
+        # Bounded chunks, so that Ctrl-C is seen between them.
+        for i in range(0, idx.size, 20000):
+            self._core.fit(Xc, Yc, np.ascontiguousarray(idx[i:i + 20000]))
+        return self
+
+    def estimate(self, X: Any) -> np.ndarray:
+        """What supervised trials learnt, for a batch of inputs: (n, n_inputs) -> (n,
+        n_actions), per input the fitness-weighted mean of the matched rules' actions at x
+        (XCSF's system prediction; the nearest rules when none matches). No learning;
+        runs with the GIL released and the agent locked."""
+        arr = _check.numeric_array(X, "X")
+        if arr.ndim == 1 and self.n_inputs == 1:
+            arr = arr[:, None]
+        if arr.ndim != 2 or arr.shape[1] != self.n_inputs:
+            raise ValueError(f"X must have shape (n, {self.n_inputs}), got {arr.shape}")
+        if not np.all(np.isfinite(arr)):
+            raise ValueError("X must be finite (got NaN or inf)")
+        return self._core.estimate(np.ascontiguousarray(arr))
+
     # ---- inspection --------------------------------------------------------------
 
     @property

@@ -1,10 +1,15 @@
 # SPDX-License-Identifier: MIT
 """scikit-learn estimators on the learner (needs scikit-learn).
 
-``XCSRRRegressor`` learns a real-valued (vector) output the way XCSRR learns anything: from
-rewards. Each training step draws a sample (x, y), the agent acts ``a = act(x)`` and is
-rewarded ``10 (1 - mean_k |a_k - y_k| / range_k)`` (single-step credit), ``range_k`` the
-span of target k in the training data. ``predict`` is the exploit action. It follows
+``XCSRRRegressor`` learns a real-valued (vector) output. By default (``mode="supervised"``)
+each training step draws a sample (x, y) and runs one supervised trial (``XCSRR.fit``,
+XCSF's function approximation): every matching rule learns y with its linear action, and
+``predict`` is the fitness-weighted mean of the matching rules' actions
+(``XCSRR.estimate``). ``mode="reward"`` learns from rewards instead, as an agent would:
+the agent acts ``a = act(x)`` and is rewarded ``10 (1 - mean_k |a_k - y_k| / range_k)``
+(single-step credit), ``range_k`` the span of target k in the training data, and
+``predict`` is the exploit action. Inputs and targets are scaled from the training data's
+range (with 5% room). It follows
 scikit-learn's conventions (``get_params``/``set_params``/``clone``, ``fit`` returns self,
 ``n_features_in_``, ``random_state``) and passes ``check_estimator``.
 """
@@ -25,6 +30,13 @@ except ImportError as exc:  # pragma: no cover - exercised without scikit-learn
 from .agent import XCSRR
 from .params import Params
 
+#: The supervised formulation's parameters under the user's ``params`` (docs/algorithm.md,
+#: "Supervised trials"; chosen on selection seeds of Friedman #1 and the 2-D sin-cos map):
+#: cover only an empty match set (XCSF), no don't-care intervals, GA children absorbed by
+#: identical rules only.
+SUPERVISED_PARAMS: Dict[str, Any] = {"theta_mna": 1, "p_hash": 0.0, "absorb_radius": 0.0}
+MODES = ("supervised", "reward")
+
 
 def _bounds(a: np.ndarray) -> np.ndarray:
     lo, hi = a.min(axis=0), a.max(axis=0)
@@ -34,37 +46,46 @@ def _bounds(a: np.ndarray) -> np.ndarray:
 
 
 class XCSRRRegressor(RegressorMixin, BaseEstimator):
-    """An XCSRR agent trained on rewards ``10 (1 - mean |a - y| / range)``.
+    """An XCSRR agent trained by supervised trials (default) or by rewards.
 
     Parameters
     ----------
     n_steps : int
-        Training steps of ``fit`` (each one draw of a training sample, one act, one
-        reward); ``partial_fit`` runs ``n_steps`` more on the data it is given.
+        Training steps of ``fit`` (each one draw of a training sample and one supervised
+        trial, or one act and one reward); ``partial_fit`` runs ``n_steps`` more on the
+        data it is given.
     N : int
         Population bound (micro-classifiers).
+    mode : {"supervised", "reward"}
+        ``"supervised"``: ``XCSRR.fit`` on the targets, with ``SUPERVISED_PARAMS`` under
+        ``params``; ``"reward"``: rewards ``10 (1 - mean |a - y| / range)`` with
+        ``Params()`` under ``params``.
     params : dict, optional
         Further ``xcsrr.Params`` values (names as in ``Params.names()``).
     random_state : int, RandomState or None
         Seeds the agent and the order of the samples.
     """
 
-    def __init__(self, n_steps: int = 20000, N: int = 1000,
+    def __init__(self, n_steps: int = 20000, N: int = 1000, mode: str = "supervised",
                  params: Optional[Dict[str, Any]] = None, random_state: Any = None):
         self.n_steps = n_steps
         self.N = N
+        self.mode = mode
         self.params = params
         self.random_state = random_state
 
     def __sklearn_tags__(self):
         tags = super().__sklearn_tags__()
-        # A reward-driven learner on a small budget: no promise of R^2 > 0.5 on the
-        # generic checks' data.
-        tags.regressor_tags.poor_score = True
+        # Learning from rewards on a small budget: no promise of R^2 > 0.5 on the generic
+        # checks' data (supervised trials keep it).
+        tags.regressor_tags.poor_score = self.mode != "supervised"
         tags.target_tags.multi_output = True
         return tags
 
     def _train(self, X: np.ndarray, Y: np.ndarray, rng: np.random.RandomState) -> None:
+        if self.mode_ == "supervised":
+            self.agent_.fit(X, Y, rng.randint(0, X.shape[0], size=int(self.n_steps)))
+            return
         scale = 10.0 / (self.agent_.action_bounds[:, 1] - self.agent_.action_bounds[:, 0])
         act, reward = self.agent_.act, self.agent_.reward
         for i in rng.randint(0, X.shape[0], size=int(self.n_steps)):
@@ -77,6 +98,8 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
             raise ValueError(f"n_steps must be a positive integer, got {self.n_steps!r}")
         if self.params is not None and not isinstance(self.params, dict):
             raise TypeError("params must be a dict of xcsrr.Params values")
+        if not isinstance(self.mode, str) or self.mode not in MODES:
+            raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
 
     def fit(self, X: Any, y: Any) -> "XCSRRRegressor":
         """Train a fresh agent for ``n_steps`` steps on (X, y); returns self."""
@@ -84,10 +107,12 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
         X, y = validate_data(self, X, y, multi_output=True, y_numeric=True, dtype=np.float64)
         Y = y.reshape(len(y), -1)
         rng = check_random_state(self.random_state)
-        params = Params(**(self.params or {})).update(N=self.N)
+        base = dict(SUPERVISED_PARAMS) if self.mode == "supervised" else {}
+        params = Params(**{**base, **(self.params or {})}).update(N=self.N)
         self.agent_ = XCSRR(_bounds(X), _bounds(Y), params=params,
                             seed=int(rng.randint(0, 2**31 - 1)))
         self.n_outputs_ = Y.shape[1]
+        self.mode_ = self.mode
         self._y_1d = y.ndim == 1
         self._train(X, Y, rng)
         return self
@@ -109,5 +134,5 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
         """Exploit actions: (n,) for a 1-D target, (n, n_outputs) otherwise."""
         check_is_fitted(self, "agent_")
         X = validate_data(self, X, reset=False, dtype=np.float64)
-        out = self.agent_.predict(X)
+        out = self.agent_.estimate(X) if self.mode_ == "supervised" else self.agent_.predict(X)
         return out[:, 0] if self._y_1d else out
