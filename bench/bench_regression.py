@@ -1,0 +1,110 @@
+# SPDX-License-Identifier: MIT
+"""Supervised regression: xcsrr's regressor against xcsf 1.5.0 and scikit-learn, side by
+side, printed as JSON.
+
+Run: OMP_NUM_THREADS=1 python bench/bench_regression.py [--seeds 0 1 2 3 4] [--quick]
+
+Problems (5000 train / 2000 test, noise 0): Friedman #1 with 10 inputs (5 irrelevant),
+with 15 (10 irrelevant), and sin(3x) cos(2y) on [-1, 1]^2. Inputs are min-max scaled to
+[0, 1] for xcsf (its conditions live there) and the target min-max scaled on the training
+data for both classifier systems. xcsf runs its README's regression settings (pop 500,
+20k trials, e0 1e-4 on the squared error, alpha 1, hyperrectangle_csr conditions,
+rls_linear predictions, one thread); xcsrr ``XCSRRRegressor()`` with its defaults (20k
+trials, N 1000). Every learner's fit is timed in process CPU seconds, one after the other
+in the same process, per seed.
+"""
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import time
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import numpy as np
+from sklearn.datasets import make_friedman1
+from sklearn.ensemble import GradientBoostingRegressor
+from sklearn.metrics import r2_score
+from sklearn.neighbors import KNeighborsRegressor
+from xcsrr.estimators import XCSRRRegressor
+
+
+def problem(name, seed):
+    if name == "friedman1":
+        X, y = make_friedman1(7000, n_features=10, noise=0.0, random_state=seed)
+    elif name == "friedman1_15":
+        X, y = make_friedman1(7000, n_features=15, noise=0.0, random_state=seed)
+    else:
+        rng = np.random.default_rng(seed)
+        X = rng.uniform(-1, 1, (7000, 2))
+        y = np.sin(3 * X[:, 0]) * np.cos(2 * X[:, 1])
+    return X[:5000], y[:5000], X[5000:], y[5000:]
+
+
+def fit_xcsf(Xtr, ytr, Xte, seed, trials):
+    import xcsf
+
+    lo, hi = Xtr.min(0), Xtr.max(0)
+    ylo, yhi = ytr.min(), ytr.max()
+    sx = lambda X: (X - lo) / (hi - lo)
+    m = xcsf.XCS(x_dim=Xtr.shape[1], y_dim=1, n_actions=1, pop_size=500, max_trials=trials,
+                 e0=1e-4, alpha=1, omp_num_threads=1, random_state=seed, loss_func="mse",
+                 condition={"type": "hyperrectangle_csr"},
+                 prediction={"type": "rls_linear"})
+    t = time.process_time()
+    m.fit(sx(Xtr), ((ytr - ylo) / (yhi - ylo))[:, None], verbose=False)
+    cpu = time.process_time() - t
+    return m.predict(sx(Xte))[:, 0] * (yhi - ylo) + ylo, cpu
+
+
+def fit_sklearn(model, Xtr, ytr, Xte):
+    t = time.process_time()
+    model.fit(Xtr, ytr)
+    return model.predict(Xte), time.process_time() - t
+
+
+def run(name, seed, trials, with_xcsf):
+    Xtr, ytr, Xte, yte = problem(name, seed)
+    out = {}
+    learners = {
+        "xcsrr": lambda: fit_sklearn(XCSRRRegressor(n_steps=trials, random_state=seed),
+                                     Xtr, ytr, Xte),
+        "gradient_boosting": lambda: fit_sklearn(GradientBoostingRegressor(random_state=seed),
+                                                 Xtr, ytr, Xte),
+        "knn": lambda: fit_sklearn(KNeighborsRegressor(), Xtr, ytr, Xte),
+    }
+    if with_xcsf:
+        learners["xcsf"] = lambda: fit_xcsf(Xtr, ytr, Xte, seed, trials)
+    for k, f in learners.items():
+        pred, cpu = f()
+        out[k] = {"r2": float(r2_score(yte, pred)),
+                  "rmse": float(np.sqrt(np.mean((pred - yte) ** 2))), "cpu_s": cpu}
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
+    ap.add_argument("--problems", nargs="+", default=["friedman1", "friedman1_15", "sincos"])
+    ap.add_argument("--trials", type=int, default=20000)
+    ap.add_argument("--quick", action="store_true", help="one seed, Friedman #1 only")
+    ap.add_argument("--no-xcsf", action="store_true", help="leave xcsf out (not installed)")
+    a = ap.parse_args()
+    if a.quick:
+        a.seeds, a.problems = a.seeds[:1], ["friedman1"]
+    with_xcsf = not a.no_xcsf
+    runs = {p: [run(p, s, a.trials, with_xcsf) for s in a.seeds] for p in a.problems}
+    summary = {}
+    for p, rs in runs.items():
+        summary[p] = {k: {m: statistics.median(r[k][m] for r in rs) for m in rs[0][k]}
+                      for k in rs[0]}
+        summary[p]["xcsrr_min_r2"] = min(r["xcsrr"]["r2"] for r in rs)
+    print(json.dumps({"machine": platform.processor() or platform.machine(),
+                      "seeds": a.seeds, "trials": a.trials, "median": summary, "runs": runs},
+                     indent=1))
+
+
+if __name__ == "__main__":
+    main()
