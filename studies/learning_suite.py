@@ -16,6 +16,10 @@ starts from ``xcsrr.Params.table1()`` instead). Problems (inputs and actions in 
 - steps   2 -> 1, piecewise-constant best action (4 x 4 cells)      MAE
 - mux6    the real 6-multiplexer, action read as a bit, reward 1/0  accuracy (and xcsf)
 - corridor  multi-step (gamma > 0): reach x >= 1 by steps of 0.15 (2a - 1)  steps / optimum
+- friedman1     supervised: make_friedman1 (10 inputs, 5 irrelevant), 5000 train /
+                2000 test, XCSRRRegressor's defaults                   test R^2
+- friedman1_15  the same with 15 inputs (10 irrelevant)                test R^2
+- sincos        supervised: sin(3x) cos(2y) on [-1, 1]^2               test RMSE
 - torso   the experiment's classifier controller at the paper's budget   moment reduction
           (overrides reach it except those its formulation sets: FORMULATION_PARAMS)
 """
@@ -123,6 +127,43 @@ def run_map(name: str, seed: int, params: xcsrr.Params, quick: bool,
     else:
         out["score"] = float(np.mean([10.0 - _reward_map(p, y) for p, y in zip(pred, target)]))
         out["baseline"] = float(np.mean([10.0 - _reward_map(const, y) for y in target]))
+    return out
+
+
+def _supervised_data(name: str, seed: int):
+    from sklearn.datasets import make_friedman1
+
+    if name == "sincos":
+        rng = np.random.default_rng(seed)
+        X = rng.uniform(-1, 1, (7000, 2))
+        y = np.sin(3 * X[:, 0]) * np.cos(2 * X[:, 1])
+    else:
+        X, y = make_friedman1(7000, n_features=15 if name == "friedman1_15" else 10,
+                              noise=0.0, random_state=seed)
+    return X[:5000], y[:5000], X[5000:], y[5000:]
+
+
+def run_supervised(name: str, seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
+    # The regressor with its defaults; the suite's overrides (parameters that differ from
+    # Params()) on top of its supervised formulation.
+    from xcsrr.estimators import XCSRRRegressor
+
+    base = xcsrr.Params()
+    over = {k: getattr(params, k) for k in base.names() if getattr(params, k) != getattr(base, k)}
+    steps = 10000 if quick else 20000
+    Xtr, ytr, Xte, yte = _supervised_data(name, seed)
+    t0 = time.perf_counter()
+    m = XCSRRRegressor(n_steps=steps, random_state=seed, params=over or None).fit(Xtr, ytr)
+    wall = time.perf_counter() - t0
+    pred = m.predict(Xte)
+    out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps}
+    out.update(_pop_summary(m.agent_))
+    if name == "sincos":
+        out["score"] = float(np.sqrt(np.mean((pred - yte) ** 2)))
+        out["baseline"] = float(np.sqrt(np.mean((yte - ytr.mean()) ** 2)))
+    else:
+        out["score"] = float(1.0 - np.sum((pred - yte) ** 2) / np.sum((yte - yte.mean()) ** 2))
+        out["baseline"] = 0.0
     return out
 
 
@@ -284,13 +325,18 @@ def run_torso(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
 
 PROBLEMS: Dict[str, Callable] = {n: functools.partial(run_map, n) for n in MAPS}
 PROBLEMS.update(mux6=run_mux6, corridor=run_corridor, torso=run_torso)
+PROBLEMS.update({n: functools.partial(run_supervised, n)
+                 for n in ("friedman1", "friedman1_15", "sincos")})
 # What a score means and which way is better.
 METRIC = {"sine": ("RMS", -1), "plane": ("RMS", -1), "curve": ("RMS", -1),
           "bandit": ("MAE", -1), "bench": ("regret", -1), "steps": ("MAE", -1),
           "mux6": ("accuracy", 1), "corridor": ("steps/optimum", -1),
-          "torso": ("moment reduction", 1)}
+          "torso": ("moment reduction", 1), "friedman1": ("R^2", 1),
+          "friedman1_15": ("R^2", 1), "sincos": ("RMSE", -1)}
+# The supervised goals: issue-level targets (R^2 0.9) and xcsf's RMSE on the same data
+# (bench/bench_regression.py, 0.061).
 GOALS = {"sine": 0.02, "bandit": 0.03, "bench": 0.5, "mux6": 0.99, "corridor": 1.10,
-         "torso": 0.60}
+         "torso": 0.60, "friedman1": 0.9, "friedman1_15": 0.9, "sincos": 0.061}
 
 
 # ---- running and summarising ---------------------------------------------------------
