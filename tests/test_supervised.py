@@ -116,7 +116,6 @@ def test_rls_gain_matrices_too_large_are_refused_with_the_way_out():
     with pytest.raises(ValueError, match="fit_update = nlms"):
         a.fit(np.zeros((1, 2000)), [[0.5]])
     assert a.to_bytes() == before
-    a.params  # still usable
     xcsrr.XCSRR([[0.0, 1.0]] * 2000, [[0.0, 1.0]], seed=8, N=10,
                 fit_update="nlms").fit(np.zeros((1, 2000)), [[0.5]])
 
