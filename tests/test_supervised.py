@@ -36,6 +36,24 @@ def test_rls_update_of_one_rule_by_hand():
     assert a.estimate([[2.5]])[0, 0] == pytest.approx(1.0 + 2.0 * 125.0 / 126.0, rel=1e-12)
 
 
+def test_rls_matches_a_numpy_recursive_least_squares_over_several_trials():
+    # The rule's (offset, slope) against theta of RLS on z = (1, (x - c) / h); the rule's
+    # slope is theta_1 R / h (R = 4, h = 1).
+    a = _one_rule("rls", rls_delta=50.0)
+    rng = np.random.default_rng(9)
+    xs, ys = rng.uniform(1.0, 3.0, 6), rng.uniform(-3.0, 3.0, 6)
+    P, theta = 50.0 * np.eye(2), np.array([1.0, 0.0])
+    for x, y in zip(xs, ys):
+        a.fit([[x]], [[y]])
+        z = np.array([1.0, x - 2.0])
+        k = P @ z / (1.0 + z @ P @ z)
+        theta = theta + k * (y - z @ theta)
+        P = P - np.outer(k, z @ P)
+    pop = a.population()
+    assert pop["action"][0, 0] == pytest.approx(theta[0], rel=1e-9)
+    assert pop["slope"][0, 0, 0] == pytest.approx(theta[1] * 4.0, rel=1e-9)
+
+
 def test_nlms_update_of_one_rule_by_hand():
     a = _one_rule("nlms", eta=0.5)
     a.fit([[2.5]], [[3.0]])

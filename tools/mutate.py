@@ -21,6 +21,15 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 # (name, file, old text, new text)
 MUTATIONS = [
+    ("supervised: covering ignores the target", "cpp/xcsrr/match.cpp",
+     "for (int k = 0; k < na_; ++k) a[k] = fit_target_[k];", ""),
+    ("supervised: the RLS gain matrix never shrinks", "cpp/xcsrr/supervised.cpp",
+     "for (int j = 0; j < n; ++j) P[i * n + j] -= kg[i] * Pz[j];", ""),
+    ("supervised: no action at x before the update", "cpp/xcsrr/supervised.cpp",
+     "    rule_action(s, x, out, false);\n    double e = 0.0;",
+     "    double e = 0.0;"),
+    ("supervised: the estimate weighted by numerosity", "cpp/xcsrr/supervised.cpp",
+     "o[k] = wf > 0.0 ? o[k] / wf : eq2_num_[k] / wn;", "o[k] = eq2_num_[k] / wn;"),
     ("deletion: no fitness factor in the vote", "cpp/xcsrr/deletion.cpp",
      "if (fm < p_.delta * fbar) v *= fbar / std::max(fm, 1e-300);", ""),
     ("ga: offspring fitness 0.1 F -> F", "cpp/xcsrr/ga.cpp",
