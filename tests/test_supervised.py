@@ -143,10 +143,11 @@ def _friedman(n_features, seed):
     return X[:5000], y[:5000], X[5000:], y[5000:]
 
 
-@pytest.mark.parametrize("n_features, bound", [(10, 0.95), (15, 0.91)])
+@pytest.mark.parametrize("n_features, bound", [(10, 0.975), (15, 0.965)])
 def test_regressor_defaults_learn_friedman1_with_irrelevant_inputs(n_features, bound):
-    # Measured on seed 0 (docs/algorithm.md): 0.977 with 10 inputs (5 irrelevant), 0.94
-    # with 15 (10 irrelevant); a constant scores 0, the reward mode -2.
+    # Measured on seed 0 (docs/bench/regression.json): 0.987 with 10 inputs (5
+    # irrelevant), 0.979 with 15 (10 irrelevant); xcsf 0.967 and 0.968; a constant scores
+    # 0, the reward mode -2.
     Xtr, ytr, Xte, yte = _friedman(n_features, 0)
     m = XCSRRRegressor(random_state=0).fit(Xtr, ytr)
     assert m.score(Xte, yte) > bound
@@ -158,4 +159,4 @@ def test_regressor_defaults_learn_a_2d_sine_cosine_map():
     y = np.sin(3 * X[:, 0]) * np.cos(2 * X[:, 1])
     m = XCSRRRegressor(random_state=0).fit(X[:5000], y[:5000])
     rmse = float(np.sqrt(np.mean((m.predict(X[5000:]) - y[5000:]) ** 2)))
-    assert rmse < 0.06  # measured 0.04; xcsf (rls_linear, 20k trials) about 0.08
+    assert rmse < 0.04  # measured 0.031; xcsf (rls_linear, 20k trials) about 0.06

@@ -31,10 +31,13 @@ from .agent import XCSRR
 from .params import Params
 
 #: The supervised formulation's parameters under the user's ``params`` (docs/algorithm.md,
-#: "Supervised trials"; chosen on selection seeds of Friedman #1 and the 2-D sin-cos map):
-#: cover only an empty match set (XCSF), no don't-care intervals, GA children absorbed by
-#: identical rules only.
-SUPERVISED_PARAMS: Dict[str, Any] = {"theta_mna": 1, "p_hash": 0.0, "absorb_radius": 0.0}
+#: "Supervised trials"; chosen on selection seeds of Friedman #1 with 10 and 15 inputs and
+#: of the 2-D sin-cos map): cover only an empty match set (XCSF), no don't-care intervals,
+#: GA children absorbed by identical rules only, and a more frequent GA (every 25 trials of
+#: a niche, XCSF's theta_ea) with smaller tournaments and a higher mutation rate, the
+#: pressure that narrows the relevant inputs and leaves the irrelevant ones wide.
+SUPERVISED_PARAMS: Dict[str, Any] = {"theta_mna": 1, "p_hash": 0.0, "absorb_radius": 0.0,
+                                     "theta_ga": 25.0, "tau": 0.2, "mu": 0.05}
 MODES = ("supervised", "reward")
 
 
