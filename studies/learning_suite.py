@@ -41,6 +41,9 @@ import xcsrr
 from xcsrr import problems
 
 SEEDS = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+# Params() is chosen on the first half of the seeds and reported on the second
+# (``--half report``), which no choice reads.
+HALVES = {"selection": SEEDS[:5], "report": SEEDS[5:], "all": SEEDS}
 TEST_SEED = 12345  # held-out inputs, the same for every training seed
 
 
@@ -406,7 +409,10 @@ def parse_value(v: str) -> Any:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--seeds", type=int, default=5, help="the first n seeds of the half")
+    ap.add_argument("--half", choices=sorted(HALVES), default="selection",
+                    help="selection seeds (1-5, where Params() is chosen), report seeds "
+                         "(6-10) or all")
     ap.add_argument("--quick", action="store_true", help="reduced budgets")
     ap.add_argument("--only", default="", help="comma-separated problems")
     ap.add_argument("--skip", default="", help="comma-separated problems to leave out")
@@ -415,8 +421,9 @@ def main(argv=None) -> int:
     ap.add_argument("--table1", action="store_true", help="start from Params.table1()")
     ap.add_argument("overrides", nargs="*", help="NAME=VALUE parameter overrides")
     a = ap.parse_args(argv)
-    if not 1 <= a.seeds <= len(SEEDS):
-        ap.error(f"--seeds must be in [1, {len(SEEDS)}]")
+    seeds = HALVES[a.half]
+    if not 1 <= a.seeds <= len(seeds):
+        ap.error(f"--seeds must be in [1, {len(seeds)}] with --half {a.half}")
     names = [n for n in (a.only.split(",") if a.only else PROBLEMS) if n]
     bad = [n for n in names if n not in PROBLEMS]
     if bad:
@@ -430,7 +437,7 @@ def main(argv=None) -> int:
     except (ValueError, TypeError) as exc:
         ap.error(str(exc))
     values = base.to_dict()
-    jobs = [(n, s, values, a.quick) for n in names for s in SEEDS[:a.seeds]]
+    jobs = [(n, s, values, a.quick) for n in names for s in seeds[:a.seeds]]
     results: Dict[str, List[Dict[str, Any]]] = {n: [] for n in names}
     t0 = time.perf_counter()
     ctx = mp.get_context("fork")
@@ -446,7 +453,7 @@ def main(argv=None) -> int:
     print(f"\n{a.seeds} seeds, {'quick' if a.quick else 'full'} budgets, "
           f"{time.perf_counter() - t0:.0f} s wall on {a.jobs} processes", file=sys.stderr)
     if a.json:
-        doc = {"params": values, "quick": a.quick, "seeds": SEEDS[:a.seeds],
+        doc = {"params": values, "quick": a.quick, "seeds": seeds[:a.seeds], "half": a.half,
                "summary": summary, "runs": results}
         with open(a.json, "w") as fh:
             json.dump(doc, fh, indent=1)
