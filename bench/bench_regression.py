@@ -3,6 +3,7 @@
 side, printed as JSON.
 
 Run: OMP_NUM_THREADS=1 python bench/bench_regression.py [--seeds 0 1 2 3 4] [--quick]
+(xcsf and scikit-learn: ``pip install '.[bench]'``; ``--no-xcsf`` runs without xcsf)
 
 Problems (5000 train / 2000 test, noise 0): Friedman #1 with 10 inputs (5 irrelevant),
 with 15 (10 irrelevant), and sin(3x) cos(2y) on [-1, 1]^2. Inputs are min-max scaled to
