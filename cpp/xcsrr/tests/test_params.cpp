@@ -36,9 +36,9 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 58);
+  REQUIRE(s.size() == 61);
   CHECK(std::string(s.front().name) == "N");
-  CHECK(std::string(s.back().name) == "best_action_rate");
+  CHECK(std::string(s.back().name) == "rls_delta");
   for (const auto& spec : s) {
     CHECK(spec.doc[0] != '\0');
     CHECK((spec.kind == ParamKind::Choice) == !spec.choices.empty());
