@@ -1,0 +1,146 @@
+# SPDX-License-Identifier: MIT
+"""xcsrr.rl: training and evaluating an agent on Gymnasium environments."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+import xcsrr
+from gymnasium import spaces
+from xcsrr.rl import evaluate, random_returns, train
+
+
+class Target(gym.Env):
+    """One step per episode: observe x in [-1, 1], act a in [-1, 1], reward -|a - g(x)|
+    with g(x) = 0.8 x (the best action is known)."""
+
+    def __init__(self):
+        self.observation_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.x = self.np_random.uniform(-1.0, 1.0, 1).astype(np.float32)
+        return self.x, {}
+
+    def step(self, a):
+        r = -abs(float(a[0]) - 0.8 * float(self.x[0]))
+        return self.x, r, True, False, {}
+
+
+class Drift(gym.Env):
+    """A point on [-1, 1] moved by the action; never terminates (TimeLimit truncates)."""
+
+    def __init__(self):
+        self.observation_space = spaces.Box(-1.0, 1.0, (2,), np.float64)
+        self.action_space = spaces.Box(-0.5, 0.5, (1,), np.float64)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.p = self.np_random.uniform(-1.0, 1.0)
+        return np.array([self.p, 0.0]), {}
+
+    def step(self, a):
+        self.p = float(np.clip(self.p + 0.2 * a[0], -1.0, 1.0))
+        return np.array([self.p, 0.0]), -abs(self.p), False, False, {}
+
+
+def _agent(env, seed=0):
+    return xcsrr.XCSRR.from_spaces(env.observation_space, env.action_space, seed=seed)
+
+
+def test_greedy_return_beats_random_on_a_known_target():
+    env = Target()
+    agent = _agent(env)
+    before = agent.to_bytes()
+    rand = random_returns(env, 200, seed=1).mean()
+    train_returns = train(agent, env, 3000, seed=0)
+    assert train_returns.shape == (3000,)  # one episode a step
+    test = evaluate(agent, env, 200, seed=1).mean()
+    # Measured: uniform random actions -0.602 on these 200 episodes; the greedy policy
+    # after 3000 steps -0.018 (agent seed 0; -0.029 the worst of seeds 0-4): a 2x margin.
+    assert -0.66 < rand < -0.54
+    assert test > -0.06
+    assert agent.to_bytes() != before
+
+
+def test_evaluate_leaves_the_agent_unchanged_and_is_repeatable():
+    env = Target()
+    agent = _agent(env)
+    train(agent, env, 500, seed=0)
+    data = agent.to_bytes()
+    a, b = evaluate(agent, env, 20, seed=3), evaluate(agent, env, 20, seed=3)
+    np.testing.assert_array_equal(a, b)
+    assert agent.to_bytes() == data
+
+
+def test_same_seeds_same_agent_and_returns():
+    def run(seed):
+        env = Target()
+        agent = _agent(env)
+        return train(agent, env, 400, seed=seed), agent.to_bytes()
+
+    (r0, b0), (r1, b1), (r2, b2) = run(0), run(0), run(1)
+    np.testing.assert_array_equal(r0, r1)
+    assert b0 == b1
+    assert b0 != b2 and not np.array_equal(r0, r2)
+
+
+def test_time_limit_truncation_and_the_cut_at_the_budget():
+    env = gym.wrappers.TimeLimit(Drift(), max_episode_steps=25)
+    agent = _agent(env)
+    # 110 steps: four truncated episodes, the fifth cut by the budget (not returned)
+    returns = train(agent, env, 110, seed=0)
+    assert returns.shape == (4,)
+    assert np.all(returns < 0) and np.all(returns >= -25)
+    # no action set is left waiting for credit: a learning act() does not warn
+    agent.act(np.zeros(2))
+    agent.reward(0.0, done=True)
+    test = evaluate(agent, env, 3, seed=0)
+    assert test.shape == (3,)
+
+
+def test_max_episode_steps_bounds_an_endless_test_episode():
+    env = Drift()
+    agent = _agent(env)
+    train(agent, gym.wrappers.TimeLimit(Drift(), max_episode_steps=10), 50, seed=0)
+    ret = evaluate(agent, env, 2, seed=0, max_episode_steps=7)
+    assert ret.shape == (2,)
+    assert np.all(ret >= -7) and np.all(ret < 0)
+
+
+def test_bad_pairs_and_arguments_raise_clear_errors():
+    env = Target()
+    agent = _agent(env)
+    data = agent.to_bytes()
+
+    class DiscreteActions(Target):
+        def __init__(self):
+            super().__init__()
+            self.action_space = spaces.Discrete(3)
+
+    with pytest.raises(TypeError, match="action space must be a gymnasium.spaces.Box"):
+        train(agent, DiscreteActions(), 10)
+    with pytest.raises(TypeError, match="action space must be a gymnasium.spaces.Box"):
+        random_returns(DiscreteActions(), 1)
+    with pytest.raises(ValueError, match="the agent has 2 inputs .* 1 components"):
+        train(_agent(Drift()), env, 10)
+    two = xcsrr.XCSRR([[-1, 1]], [[-1, 1], [-1, 1]], seed=0)
+    with pytest.raises(ValueError, match="2 action components .* have 1"):
+        evaluate(two, env, 1)
+    wide = xcsrr.XCSRR([[-1, 1]], [[-2, 2]], seed=0)
+    with pytest.raises(ValueError, match="reach outside the environment's action space"):
+        train(wide, env, 10)
+    with pytest.raises(TypeError, match="agent must be an xcsrr.XCSRR"):
+        train(object(), env, 10)
+    with pytest.raises(ValueError, match="steps must be >= 1"):
+        train(agent, env, 0)
+    with pytest.raises(TypeError, match="steps must be an integer"):
+        train(agent, env, 10.0)
+    with pytest.raises(ValueError, match="episodes must be >= 1"):
+        evaluate(agent, env, 0)
+    with pytest.raises(ValueError, match="seed must be in"):
+        train(agent, env, 10, seed=-1)
+    vec = gym.vector.SyncVectorEnv([Target, Target])
+    with pytest.raises(TypeError, match="not a vector environment"):
+        train(agent, vec, 10)
+    assert agent.to_bytes() == data
