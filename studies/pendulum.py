@@ -1,0 +1,78 @@
+# SPDX-License-Identifier: MIT
+"""XCSRR on Gymnasium's ``Pendulum-v1`` through ``xcsrr.rl``: greedy test returns after
+a training budget, uniform random actions beside them.
+
+Run: python studies/pendulum.py [--steps 100000] [--seeds 3] [--test-episodes 10]
+     [--jobs 1] [--gamma G] [--out results.json]
+
+Training seed i: ``XCSRR.from_spaces(..., seed=i)`` with ``Params()`` (``--gamma``
+overrides its discount), trained for ``--steps`` environment steps on
+``gym.make("Pendulum-v1")`` reset with seed i (200-step episodes, Gymnasium's
+``TimeLimit``). The test: ``--test-episodes`` greedy episodes without learning from
+``eval_seed(0)`` (apart from every training seed), the same episodes for every agent and
+for the random policy. Prints one JSON line per seed (mean test return, CPU seconds of
+training), then the mean over seeds beside the random policy's; ``--out`` also writes
+both, as one JSON object, to a file.
+"""
+
+import argparse
+import json
+import multiprocessing
+import time
+
+import gymnasium as gym
+import numpy as np
+import xcsrr
+from xcsrr.rl import evaluate, random_returns, train
+from xcsrr.seeds import eval_seed
+
+ENV = "Pendulum-v1"
+
+
+def run(task):
+    seed, steps, episodes, gamma = task
+    env = gym.make(ENV)
+    kw = {} if gamma is None else {"gamma": gamma}
+    agent = xcsrr.XCSRR.from_spaces(env.observation_space, env.action_space, seed=seed, **kw)
+    t0 = time.process_time()
+    train_returns = train(agent, env, steps, seed=seed)
+    cpu = time.process_time() - t0
+    test = evaluate(agent, env, episodes, seed=eval_seed(0))
+    return {"seed": seed, "steps": steps, "test_return": round(float(test.mean()), 1),
+            "last_train_returns": round(float(train_returns[-10:].mean()), 1),
+            "train_cpu_seconds": round(cpu, 1), "rules": agent.stats()["macro_size"]}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=int, default=100_000)
+    ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--test-episodes", type=int, default=10)
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--gamma", type=float, default=None)
+    ap.add_argument("--out", default=None, help="also write the rows and summary here")
+    args = ap.parse_args()
+    tasks = [(s, args.steps, args.test_episodes, args.gamma) for s in range(args.seeds)]
+    with multiprocessing.get_context("spawn").Pool(args.jobs) as pool:
+        rows = []
+        for row in pool.imap(run, tasks):
+            print(json.dumps(row), flush=True)
+            rows.append(row)
+    rand = random_returns(gym.make(ENV), args.test_episodes, seed=eval_seed(0))
+    tests = np.array([r["test_return"] for r in rows])
+    summary = {"env": ENV, "steps": args.steps, "seeds": args.seeds,
+               "gamma": xcsrr.Params().gamma if args.gamma is None else args.gamma,
+               "mean_test_return": round(float(tests.mean()), 1),
+               "min": round(float(tests.min()), 1), "max": round(float(tests.max()), 1),
+               "random_test_return": round(float(rand.mean()), 1),
+               "median_train_cpu_seconds":
+                   round(float(np.median([r["train_cpu_seconds"] for r in rows])), 1)}
+    print(json.dumps(summary))
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump({"summary": summary, "seeds": rows}, f, indent=1)
+            f.write("\n")
+
+
+if __name__ == "__main__":
+    main()
