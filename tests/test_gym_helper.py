@@ -144,3 +144,17 @@ def test_bad_pairs_and_arguments_raise_clear_errors():
     with pytest.raises(TypeError, match="not a vector environment"):
         train(agent, vec, 10)
     assert agent.to_bytes() == data
+
+
+def test_readme_example_runs(capsys):
+    import pathlib
+    import re
+
+    text = (pathlib.Path(__file__).resolve().parents[1] / "README.md").read_text()
+    block = re.search(r"<!-- rl-helper-example -->\s*```python\n(.*?)```", text, re.S)
+    assert block, "README.md has no xcsrr.rl example"
+    exec(compile(block.group(1), "README.md", "exec"), {"__name__": "readme"})
+    greedy, rand = map(float, capsys.readouterr().out.split())
+    # Measured -1218.9 (greedy after 20k steps, agent seed 0) and -1224.0 (random) on
+    # these 10 episodes: a Pendulum return in range, about 10% either side.
+    assert -1340 < greedy < -1100 and -1340 < rand < -1100
