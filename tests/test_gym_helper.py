@@ -158,3 +158,23 @@ def test_readme_example_runs(capsys):
     # Measured -1218.9 (greedy after 20k steps, agent seed 0) and -1224.0 (random) on
     # these 10 episodes: a Pendulum return in range, about 10% either side.
     assert -1340 < greedy < -1100 and -1340 < rand < -1100
+
+
+def test_an_interrupt_leaves_the_agent_usable():
+    class Interrupted(Target):
+        steps = 0
+
+        def step(self, a):
+            self.steps += 1
+            if self.steps == 50:
+                raise KeyboardInterrupt
+            return super().step(a)
+
+    env = Interrupted()
+    agent = _agent(env)
+    with pytest.raises(KeyboardInterrupt):
+        train(agent, env, 100, seed=0)
+    assert evaluate(agent, env, 2, seed=0).shape == (2,)
+    # only the action set in flight lost its credit, and the next learning act says so
+    with pytest.warns(xcsrr.agent.CreditDroppedWarning):
+        assert train(agent, env, 10, seed=0).shape == (10,)

@@ -97,7 +97,9 @@ def train(agent: XCSRR, env: Any, steps: int, seed: int = 0) -> np.ndarray:
     Returns the undiscounted return of every episode that ended (terminated or
     truncated) within the budget, in order, as float64. An episode still running when
     the budget ends is cut there: its last action set bootstraps on the observation
-    reached (as a truncation), and its partial return is not in the result.
+    reached (as a truncation), and its partial return is not in the result. An
+    interrupt (Ctrl-C) leaves the agent usable: only the action set in flight goes
+    without credit (the next learning ``act`` warns ``CreditDroppedWarning``).
     """
     act = _check_pair(agent, env)
     steps = _count(steps, "steps")
