@@ -66,3 +66,32 @@ def test_multi_output_and_partial_fit():
     assert m.agent_.time == before + 2000
     with pytest.raises(ValueError, match="outputs"):
         m.partial_fit(X, Y[:, :1])
+
+
+def test_classifier_passes_scikit_learns_estimator_checks():
+    from xcsrr.estimators import XCSRRClassifier
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SkipTestWarning)
+        results = check_estimator(XCSRRClassifier(n_steps=2000, N=200, random_state=0),
+                                  on_fail=None)
+    failed = [(r["check_name"], repr(r["exception"])[:200]) for r in results
+              if r["status"] == "failed"]
+    assert not failed
+    assert sum(r["status"] == "passed" for r in results) >= 45
+
+
+def test_classifier_learns_the_real_6_multiplexer():
+    # Supervised trials on the class (measured: test accuracy 0.993-0.9945 on seeds 0-2, 20k
+    # trials; a constant scores about 0.5).
+    from xcsrr import problems
+    from xcsrr.estimators import XCSRRClassifier
+
+    rng = np.random.default_rng(0)
+    X = rng.uniform(size=(7000, 6))
+    y = np.array([problems.mux6(x) for x in X])
+    m = XCSRRClassifier(random_state=0).fit(X[:5000], y[:5000])
+    assert m.score(X[5000:], y[5000:]) > 0.98
+    p = m.predict_proba(X[5000:5010])
+    assert p.shape == (10, 2) and np.allclose(p.sum(axis=1), 1.0)
+    assert set(m.classes_) == {0, 1}

@@ -21,8 +21,9 @@ from typing import Any, Dict, Optional
 import numpy as np
 
 try:
-    from sklearn.base import BaseEstimator, RegressorMixin
+    from sklearn.base import BaseEstimator, ClassifierMixin, RegressorMixin
     from sklearn.utils import check_random_state
+    from sklearn.utils.multiclass import check_classification_targets
     from sklearn.utils.validation import check_is_fitted, validate_data
 except ImportError as exc:  # pragma: no cover - exercised without scikit-learn
     raise ImportError("xcsrr.estimators needs scikit-learn: pip install scikit-learn") from exc
@@ -46,6 +47,15 @@ def _bounds(a: np.ndarray) -> np.ndarray:
     span = np.where(hi > lo, hi - lo, 1.0)
     # A little room beyond the training data, and a unit span for a constant column.
     return np.stack([lo - 0.05 * span, np.where(hi > lo, hi, lo + 1.0) + 0.05 * span], axis=1)
+
+
+def _check_budget(est: Any) -> None:
+    # The settings both estimators share: n_steps and params.
+    if not isinstance(est.n_steps, (int, np.integer)) or isinstance(est.n_steps, bool) \
+            or est.n_steps < 1:
+        raise ValueError(f"n_steps must be a positive integer, got {est.n_steps!r}")
+    if est.params is not None and not isinstance(est.params, dict):
+        raise TypeError("params must be a dict of xcsrr.Params values")
 
 
 class XCSRRRegressor(RegressorMixin, BaseEstimator):
@@ -96,11 +106,7 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
             reward(10.0 - float(np.mean(np.abs(a - Y[i]) * scale)), done=True)
 
     def _check_setup(self) -> None:
-        if not isinstance(self.n_steps, (int, np.integer)) or isinstance(self.n_steps, bool) \
-                or self.n_steps < 1:
-            raise ValueError(f"n_steps must be a positive integer, got {self.n_steps!r}")
-        if self.params is not None and not isinstance(self.params, dict):
-            raise TypeError("params must be a dict of xcsrr.Params values")
+        _check_budget(self)
         if not isinstance(self.mode, str) or self.mode not in MODES:
             raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
 
@@ -139,3 +145,58 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
         X = validate_data(self, X, reset=False, dtype=np.float64)
         out = self.agent_.estimate(X) if self.mode_ == "supervised" else self.agent_.predict(X)
         return out[:, 0] if self._y_1d else out
+
+
+class XCSRRClassifier(ClassifierMixin, BaseEstimator):
+    """A classifier on supervised trials: the agent learns the one-hot code of each
+    sample's class (``XCSRR.fit``, one action per class, ``SUPERVISED_PARAMS`` under
+    ``params``); ``predict_proba`` is the estimate clipped to [0, 1] and normalised,
+    ``predict`` its most probable class.
+
+    Parameters
+    ----------
+    n_steps : int
+        Supervised trials of ``fit``, each on a training sample drawn uniformly.
+    N : int
+        Population bound (micro-classifiers).
+    params : dict, optional
+        Further ``xcsrr.Params`` values (names as in ``Params.names()``).
+    random_state : int, RandomState or None
+        Seeds the agent and the order of the samples.
+    """
+
+    def __init__(self, n_steps: int = 20000, N: int = 1000,
+                 params: Optional[Dict[str, Any]] = None, random_state: Any = None):
+        self.n_steps = n_steps
+        self.N = N
+        self.params = params
+        self.random_state = random_state
+
+    def fit(self, X: Any, y: Any) -> "XCSRRClassifier":
+        """Train a fresh agent for ``n_steps`` supervised trials on (X, y); returns self."""
+        _check_budget(self)
+        X, y = validate_data(self, X, y, dtype=np.float64)
+        check_classification_targets(y)
+        self.classes_, code = np.unique(y, return_inverse=True)
+        Y = np.zeros((len(y), len(self.classes_)))
+        Y[np.arange(len(y)), code] = 1.0
+        rng = check_random_state(self.random_state)
+        params = Params(**{**SUPERVISED_PARAMS, **(self.params or {})}).update(N=self.N)
+        self.agent_ = XCSRR(_bounds(X), _bounds(Y), params=params,
+                            seed=int(rng.randint(0, 2**31 - 1)))
+        self.agent_.fit(X, Y, rng.randint(0, X.shape[0], size=int(self.n_steps)))
+        return self
+
+    def predict_proba(self, X: Any) -> np.ndarray:
+        """Class probabilities (n, n_classes): the estimate of the one-hot code, clipped
+        to [0, 1] and normalised (uniform where every component is 0)."""
+        check_is_fitted(self, "agent_")
+        X = validate_data(self, X, reset=False, dtype=np.float64)
+        p = np.clip(self.agent_.estimate(X), 0.0, 1.0)
+        s = p.sum(axis=1, keepdims=True)
+        return np.where(s > 0, p / np.where(s > 0, s, 1.0), 1.0 / p.shape[1])
+
+    def predict(self, X: Any) -> np.ndarray:
+        """The most probable class of each input."""
+        check_is_fitted(self, "agent_")
+        return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
