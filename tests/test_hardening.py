@@ -2,6 +2,7 @@
 """Bad input is refused with a clear exception, and forged saved files with a valid
 checksum load to a ValueError in bounded time and memory."""
 import math
+import pathlib
 import struct
 import subprocess
 import sys
@@ -112,7 +113,11 @@ class Saved:
         (self.cap,) = struct.unpack_from("<I", data, p)
         self.cap_at = p
         p += 4
-        p += 8 * self.cap * (2 * self.d + self.na + 6)
+        p += 8 * self.cap * (2 * self.d + self.na)
+        # pred, err, fit, exp, ts, as: one f64 per slot each
+        self.field = {k: p + 8 * self.cap * i
+                      for i, k in enumerate(("pred", "err", "fit", "exp", "ts", "as"))}
+        p += 8 * self.cap * 6
         self.num = p
         p += 4 * self.cap
         self.alive = p
@@ -123,6 +128,12 @@ class Saved:
 
     def alive_slots(self):
         return [s for s in range(self.cap) if self.data[self.alive + s]]
+
+    def free_slots(self):
+        return [s for s in range(self.cap) if not self.data[self.alive + s]]
+
+    def put(self, field, slot, value):
+        struct.pack_into("<d", self.data, self.field[field] + 8 * slot, value)
 
     def seal(self) -> bytes:
         payload = bytes(self.data[20:-4])
@@ -187,6 +198,28 @@ def test_forged_sizes_fail_before_allocating():
     out = subprocess.run([sys.executable, "-c", code], input=forged, capture_output=True,
                          timeout=60)
     assert b"refused" in out.stdout, out.stderr[-400:]
+
+
+def test_forged_free_slot_state_is_refused():
+    # A free slot holding a numerosity (or fitness, or set size) was voted for by the
+    # deletion roulette, freed twice and handed out twice: a crash in population().
+    data = _trained().to_bytes()
+    for field, value in (("num", 5), ("fit", 0.5), ("as", 1e6)):
+        f = Saved(data)
+        s = f.free_slots()[0]
+        if field == "num":
+            struct.pack_into("<i", f.data, f.num + 4 * s, value)
+        else:
+            f.put(field, s, value)
+        with pytest.raises(ValueError, match="free slot"):
+            xcsrr.XCSRR.from_bytes(f.seal())
+
+
+def test_forged_free_slot_repro_is_refused():
+    # The file of the report: num=5, as=1e6, exp=100 in a free slot of a valid file.
+    path = pathlib.Path(__file__).parent / "data" / "forged_free_slot.xcsrr"
+    with pytest.raises(ValueError, match="free slot"):
+        xcsrr.XCSRR.load(path)
 
 
 def test_loading_a_device_is_refused():

@@ -313,7 +313,14 @@ Agent Agent::deserialize(const std::string& bytes) {
   std::int64_t micro = 0;
   for (int s = 0; s < a.pop_.cap; ++s) {
     if (a.pop_.alive[s] > 1) damaged("bad slot flag");
-    if (!a.pop_.alive[s]) continue;
+    // A free slot is as free_slot() leaves it: the deletion vote and the mean fitness
+    // read these of every slot, so a numerosity there would be deleted from (and freed
+    // again) as if it held a rule.
+    if (!a.pop_.alive[s]) {
+      if (a.pop_.num[s] != 0 || a.pop_.fit[s] != 0.0 || a.pop_.as[s] != 0.0)
+        damaged("a free slot holds a numerosity, fitness or set size");
+      continue;
+    }
     ++a.pop_.alive_count;
     if (a.pop_.num[s] < 1 || a.pop_.num[s] > a.p_.N) damaged("numerosity outside [1, N]");
     micro += a.pop_.num[s];
