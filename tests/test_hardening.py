@@ -2,6 +2,7 @@
 """Bad input is refused with a clear exception, and forged saved files with a valid
 checksum load to a ValueError in bounded time and memory."""
 import math
+import os
 import pathlib
 import struct
 import subprocess
@@ -225,3 +226,39 @@ def test_forged_free_slot_repro_is_refused():
 def test_loading_a_device_is_refused():
     with pytest.raises(ValueError, match="not a regular file"):
         xcsrr.XCSRR.load("/dev/zero")
+
+
+# ---- files that are not files ----------------------------------------------------------
+
+def _in_child(code, timeout=30):
+    """Run ``code`` in a fresh interpreter (a hang is a failure, not a stuck suite)."""
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=timeout)
+
+
+@pytest.mark.parametrize("kind", ["fifo", "folder", "symlink to /dev/zero"])
+def test_loading_a_non_file_is_refused_before_reading(tmp_path, kind):
+    # A FIFO blocked open() for ever (the file-type check came after it); a symbolic link
+    # to /dev/zero would read without end.
+    p = tmp_path / "agent.xcsrr"
+    if kind == "fifo":
+        os.mkfifo(p)
+    elif kind == "folder":
+        p.mkdir()
+    else:
+        p.symlink_to("/dev/zero")
+    out = _in_child("import sys, xcsrr\n"
+                    "try:\n    xcsrr.XCSRR.load(sys.argv[1])\n"
+                    "except ValueError as e:\n    print('refused:', e)\n".replace(
+                        "sys.argv[1]", repr(str(p))), timeout=30)
+    assert "refused:" in out.stdout and "not a regular file" in out.stdout, out.stderr[-400:]
+
+
+def test_a_file_longer_than_its_header_says_is_refused_unread(tmp_path):
+    data = _trained().to_bytes()
+    p = tmp_path / "agent.xcsrr"
+    p.write_bytes(data + b"\0" * 100)
+    with pytest.raises(ValueError, match="payload size does not match the file size"):
+        xcsrr.XCSRR.load(p)
+    p.write_bytes(data)
+    assert xcsrr.XCSRR.load(p).to_bytes() == data

@@ -6,14 +6,13 @@ from __future__ import annotations
 import json
 import os
 import secrets
-import stat
 import warnings
 from typing import Any, Dict, Optional, Tuple, Union
 
 import numpy as np
 
 from . import _check, _core
-from ._atomic import atomic_write
+from ._atomic import atomic_write, open_regular
 from .params import Params
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -24,6 +23,10 @@ class CreditDroppedWarning(UserWarning):
 
 # Rewards are bounded so that predictions, errors and fitness stay finite (C++ kMaxReward).
 MAX_REWARD: float = _core.MAX_REWARD
+# The saved image's magic and header length (magic, u32 version, u64 payload size;
+# cpp/xcsrr/serialize.cpp).
+_MAGIC = b"XCSRRAG\0"
+_HEADER = 20
 
 
 def _bounds(b: Any, what: str) -> np.ndarray:
@@ -451,12 +454,23 @@ class XCSRR:
 
     @classmethod
     def load(cls, path: PathLike) -> "XCSRR":
-        """Read an agent written by ``save``; a damaged or foreign file raises ValueError."""
+        """Read an agent written by ``save``; a damaged or foreign file raises ValueError
+        (a folder, FIFO or device too, before reading from it)."""
         path = os.fspath(path)
-        with open(path, "rb") as f:
-            if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
-                raise ValueError(f"{path} is not a regular file (a saved agent is one)")
-            return cls.from_bytes(f.read())
+        f, size = open_regular(path, "saved agent")  # NotRegularFile is a ValueError
+        with f:
+            # The header first: a file whose length is not the one its header gives is
+            # refused without reading the rest.
+            head = f.read(_HEADER)
+            if len(head) == _HEADER and head[:8] == _MAGIC and \
+                    int.from_bytes(head[12:20], "little") != size - _HEADER - 4:
+                raise ValueError(f"{path}: saved agent is damaged: payload size does not "
+                                 "match the file size")
+            try:
+                data = head + f.read()
+            except MemoryError:
+                raise MemoryError(f"{path}: {size} bytes do not fit in memory") from None
+        return cls.from_bytes(data)
 
     def __getstate__(self) -> bytes:
         return self.to_bytes()
