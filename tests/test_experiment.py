@@ -453,3 +453,43 @@ def test_the_protocol_tests_curves_timescale_and_validation_alike():
     assert tasks["headline"]["fixed"]["constant"]["options"]["fit_seeds"] == list(range(10))
     assert "feedforward" in tasks["ballscrew"]["fixed"]
     assert "constant" in tasks["ballscrew"]["fixed"]
+
+
+def test_cache_entries_that_are_not_files_are_refused_in_bounded_time(tmp_path):
+    # A FIFO hung the resume; a symbolic link to /dev/zero read without end; JSON nested
+    # 10^6 deep raised RecursionError on every resume; a folder failed every resume when
+    # the recomputed entry was written over it (now: an error naming it, before any task).
+    import time
+    from xcsrr.experiment import files
+    first = experiment.run(tiny_config(seeds=1), str(tmp_path), jobs=1, progress=False,
+                           figures=False)
+    cache = tmp_path / "cache"
+    names = sorted(os.listdir(cache))
+    for name in names[:3]:
+        (cache / name).unlink()
+    os.mkfifo(cache / names[0])
+    (cache / names[1]).symlink_to("/dev/zero")
+    (cache / names[2]).write_text("[" * 10**6 + "]" * 10**6)
+    big = cache / names[3]
+    with open(big, "r+b") as f:  # over the size limit (sparse: nothing is written)
+        f.truncate(files.CACHE_LIMIT + 1)
+    t0 = time.perf_counter()
+    with pytest.warns(RuntimeWarning) as got:
+        second = experiment.run(tiny_config(seeds=1), str(tmp_path), jobs=1, progress=False,
+                                figures=False)
+    msgs = " | ".join(str(w.message) for w in got)
+    assert "FIFO" in msgs and "character device" in msgs and "RecursionError" in msgs
+    assert "more than" in msgs
+    assert second["run"]["cached"] == first["run"]["tasks"] - 4
+    assert strip_run(second) == strip_run(first)
+    assert time.perf_counter() - t0 < 60
+    # Rewritten as regular files: the next resume takes all from the cache.
+    third = experiment.run(tiny_config(seeds=1), str(tmp_path), jobs=1, progress=False,
+                           figures=False)
+    assert third["run"]["cached"] == third["run"]["tasks"]
+    # A folder in an entry's place: a clear error, nothing run.
+    (cache / names[0]).unlink()
+    (cache / names[0]).mkdir()
+    with pytest.raises(files.CacheBlocked, match="is a folder: remove it"):
+        experiment.run(tiny_config(seeds=1), str(tmp_path), jobs=1, progress=False,
+                       figures=False)

@@ -6,7 +6,10 @@ the identity of the code that computed it (``code_identity``: the package's Pyth
 sources and its compiled core), and ``sha256``, the SHA-256 of the rest's canonical JSON
 (sorted keys, no spaces). An entry is used only when it parses, has the result's shape
 (``check_result``), holds the spec asked for, matches its digest and was computed by
-this code; any other file is recomputed, with a warning."""
+this code; any other file is recomputed, with a warning. An entry is read only when it is
+a regular file of at most ``CACHE_LIMIT`` bytes (a FIFO, a device or a symbolic link to
+one is recomputed without being read); a folder in an entry's place is an error
+(CacheBlocked: it cannot be replaced by the recomputed entry)."""
 
 from __future__ import annotations
 
@@ -20,11 +23,17 @@ import pathlib
 import warnings
 from typing import Any, Dict, Sequence
 
-from .._atomic import atomic_write
+from .._atomic import atomic_write, read_regular
 from .protocol import task_key
 
 DIGEST = "sha256"
 CODE = "code"
+#: The largest cache entry read (bytes); a task's result is a few hundred kB.
+CACHE_LIMIT = 64 << 20
+
+
+class CacheBlocked(ValueError):
+    """A folder stands where a cache entry is to be written."""
 
 
 @functools.lru_cache(maxsize=None)
@@ -113,10 +122,15 @@ def load_cache(cache_dir: str, specs: Sequence[Dict[str, Any]]) -> Dict[str, Dic
     for s in specs:
         k = task_key(s)
         path = os.path.join(cache_dir, k + ".json")
+        if os.path.isdir(path) and not os.path.islink(path):
+            raise CacheBlocked(f"cache entry {path} is a folder: remove it (its task is then "
+                               "recomputed)")
         try:
-            with open(path, "rb") as f:
-                raw = f.read()
+            raw = read_regular(path, "cache entry", CACHE_LIMIT)
         except FileNotFoundError:
+            continue
+        except ValueError as exc:  # NotRegularFile, too large
+            warnings.warn(f"{exc}; recomputing", RuntimeWarning, stacklevel=2)
             continue
         except OSError as exc:
             warnings.warn(f"cache entry {path} unreadable ({exc}); recomputing", RuntimeWarning,
@@ -124,11 +138,14 @@ def load_cache(cache_dir: str, specs: Sequence[Dict[str, Any]]) -> Dict[str, Dic
             continue
         try:
             r = json.loads(raw)
-        except ValueError as exc:
-            warnings.warn(f"cache entry {path} is not JSON ({exc}); recomputing",
-                          RuntimeWarning, stacklevel=2)
+        except (ValueError, RecursionError) as exc:  # RecursionError: nested too deeply
+            warnings.warn(f"cache entry {path} is not JSON ({type(exc).__name__}: "
+                          f"{str(exc)[:200]}); recomputing", RuntimeWarning, stacklevel=2)
             continue
-        why = check_result(r, s)
+        try:
+            why = check_result(r, s)
+        except RecursionError:
+            why = "it is nested too deeply"
         if not why:
             stored = r.pop(DIGEST, None)
             if stored is None:
