@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
 import json
+import os
 
 import pytest
 from xcsrr import cli
@@ -63,6 +64,8 @@ def test_unreachable_scheduler_fails_fast(capsys, tmp_path):
                                     "--scheduler", f"tcp://127.0.0.1:{port}"])
     assert "no Dask scheduler answered" in line
     assert time.perf_counter() - t0 < 20
+    # Nothing of a run that never ran: no cache/, no all-null results.json.
+    assert os.listdir(tmp_path / "o") == []
 
 
 # ---- --version, reproduce --set/--controllers/--format/--dpi, plot, compare ----------
@@ -276,3 +279,21 @@ def test_envs_without_gymnasium_name_the_extra(monkeypatch):
     monkeypatch.setattr(envs, "gym", None)
     with pytest.raises(ImportError, match=r"xcsrr\[sim\]"):
         envs.TorsoEnv()
+
+
+def test_plot_refuses_results_of_no_task_and_files_that_are_not_files(quick_dir, tmp_path,
+                                                                     capsys):
+    # An all-null results.json (a run that computed nothing) drew 10 blank figures; a
+    # FIFO in results.json's place blocked plot for ever.
+    d, _ = quick_dir
+    out = json.loads((d / "results.json").read_text())
+    out["run"]["done"] = 0
+    (tmp_path / "results.json").write_text(json.dumps(out))
+    assert "no finished task" in _one_line_error(capsys, ["plot", str(tmp_path)])
+    assert not (tmp_path / "figures").exists()
+    (tmp_path / "results.json").unlink()
+    os.mkfifo(tmp_path / "results.json")
+    assert "FIFO" in _one_line_error(capsys, ["plot", str(tmp_path)])
+    (tmp_path / "results.json").unlink()
+    (tmp_path / "results.json").write_text("[" * 10**6 + "]" * 10**6)
+    assert "RecursionError" in _one_line_error(capsys, ["plot", str(tmp_path)])

@@ -14,6 +14,8 @@ import time
 from typing import Any, Dict, List, Optional, Tuple
 
 from .protocol import controller_names, default_config
+from .._atomic import read_regular
+from .files import CacheBlocked
 from .runner import SchedulerUnreachable, run
 
 #: Figure formats and the default resolution (as ``figures.FORMATS``, ``figures.DPI``;
@@ -88,6 +90,8 @@ def add_compare_parser(subparsers) -> argparse.ArgumentParser:
     return p
 
 
+#: The largest results.json read (bytes); the full experiment's is under 1 MB.
+RESULTS_LIMIT = 256 << 20
 SCHEDULER_SCHEMES = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
 #: Seconds to wait for the Dask scheduler before giving up.
 CONNECT_TIMEOUT = 5.0
@@ -268,7 +272,7 @@ def run_from_args(args: argparse.Namespace) -> int:
                   progress="lines" if args.no_progress else True,
                   figures=not args.no_figures, command=command,
                   connect_timeout=CONNECT_TIMEOUT, fmt=fmt, dpi=dpi)
-    except SchedulerUnreachable as exc:
+    except (SchedulerUnreachable, CacheBlocked) as exc:
         return _error(str(exc))
     except KeyboardInterrupt:
         print(f"\ninterrupted: finished tasks are kept in {args.out}/cache; rerun to resume",
@@ -297,10 +301,9 @@ def read_results(path: str) -> Tuple[Optional[Dict[str, Any]], str]:
     if not os.path.exists(f):
         return None, f"no results.json in {path!r}"
     try:
-        with open(f) as fh:
-            out = json.load(fh)
-    except (OSError, ValueError) as exc:
-        return None, f"{f!r} is not readable JSON: {exc}"
+        out = json.loads(read_regular(f, "results file", RESULTS_LIMIT))
+    except (OSError, ValueError, RecursionError) as exc:  # RecursionError: nested too deeply
+        return None, f"{f!r} is not readable JSON: {type(exc).__name__}: {str(exc)[:200]}"
     if not isinstance(out, dict) or not isinstance(out.get("config"), dict) or \
             not isinstance(out.get("controllers"), dict):
         return None, f"{f!r} is not a results.json of xcsrr reproduce"
@@ -334,8 +337,14 @@ def plot_from_args(args: argparse.Namespace) -> int:
     out, why = read_results(args.dir)
     if out is None:
         return _error(why, "plot")
+    if isinstance(out.get("run"), dict) and out["run"].get("done") == 0:
+        return _error(f"{args.dir!r} holds no finished task (its run computed none): "
+                      "nothing to draw", "plot")
     if "figure_inputs" not in out:
-        inputs = _inputs_from_cache(out, args.dir)
+        try:
+            inputs = _inputs_from_cache(out, args.dir)
+        except CacheBlocked as exc:
+            return _error(str(exc), "plot")
         if inputs is None:
             return _error("results.json has no figure_inputs (written before they were "
                           "kept) and there is no cache/ to recompute them from: rerun "

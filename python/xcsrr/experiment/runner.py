@@ -67,24 +67,27 @@ def _connect(scheduler: str, timeout: Optional[float]):
 
 def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]], None],
             jobs: int = 1, scheduler: Optional[str] = None,
-            connect_timeout: Optional[float] = None) -> None:
+            connect_timeout: Optional[float] = None, client: Any = None) -> None:
     """Run tasks serially, on a local process pool (jobs > 1), or on the Dask cluster
-    at ``scheduler`` (SchedulerUnreachable when it does not answer within
-    ``connect_timeout`` seconds); call ``on_result`` in this process as each one
-    finishes."""
+    of ``client`` (a connected ``distributed.Client``, left open) or at ``scheduler``
+    (SchedulerUnreachable when it does not answer within ``connect_timeout`` seconds);
+    call ``on_result`` in this process as each one finishes."""
     if not specs:
         return
-    if scheduler:
+    if client is None and scheduler:
+        with _connect(scheduler, connect_timeout) as own:
+            execute(specs, on_result, client=own)
+        return
+    if client is not None:
         from distributed import as_completed
-        with _connect(scheduler, connect_timeout) as client:
-            futs = [client.submit(run_task, s, key="xcsrr-" + task_key(s), pure=False)
-                    for s in specs]
-            try:
-                for fut in as_completed(futs):
-                    on_result(fut.result())
-            except BaseException:
-                client.cancel(futs)
-                raise
+        futs = [client.submit(run_task, s, key="xcsrr-" + task_key(s), pure=False)
+                for s in specs]
+        try:
+            for fut in as_completed(futs):
+                on_result(fut.result())
+        except BaseException:
+            client.cancel(futs)
+            raise
         return
     if jobs <= 1:
         for s in specs:
@@ -193,7 +196,6 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
     tasks = plan(cfg, names)
     specs = all_specs(tasks)
     cache_dir = os.path.join(out_dir, "cache")
-    os.makedirs(cache_dir, exist_ok=True)
     res = load_cache(cache_dir, specs)
     todo = [s for s in specs if task_key(s) not in res]
     cached = len(res)
@@ -210,6 +212,9 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
         write_json(results_path, out)
         return out
 
+    # The scheduler is reached before anything is written: an unreachable one leaves
+    # no cache/ and no results.json of a run that never ran.
+    client = _connect(scheduler, connect_timeout) if scheduler and todo else None
     bar = _progress(progress, len(specs), cached)
 
     def on_result(r: Dict[str, Any]) -> None:
@@ -221,10 +226,13 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
                 bar.set_postfix_str(r["key"].rsplit("-", 1)[0], refresh=False)
             bar.update(1)
 
-    out = write()
     try:
-        execute(todo, on_result, jobs=jobs, scheduler=scheduler, connect_timeout=connect_timeout)
+        os.makedirs(cache_dir, exist_ok=True)
+        out = write()
+        execute(todo, on_result, jobs=jobs, client=client)
     finally:
+        if client is not None:
+            client.close()
         if bar is not None:
             bar.close()
     inputs.update(figure_inputs(out, res, tasks))
