@@ -460,6 +460,7 @@ def test_cache_entries_that_are_not_files_are_refused_in_bounded_time(tmp_path):
     # 10^6 deep raised RecursionError on every resume; a folder failed every resume when
     # the recomputed entry was written over it (now: an error naming it, before any task).
     import time
+
     from xcsrr.experiment import files
     first = experiment.run(tiny_config(seeds=1), str(tmp_path), jobs=1, progress=False,
                            figures=False)

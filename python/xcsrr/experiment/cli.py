@@ -13,9 +13,9 @@ import sys
 import time
 from typing import Any, Dict, List, Optional, Tuple
 
-from .protocol import controller_names, default_config
 from .._atomic import read_regular
 from .files import CacheBlocked
+from .protocol import controller_names, default_config
 from .runner import SchedulerUnreachable, run
 
 #: Figure formats and the default resolution (as ``figures.FORMATS``, ``figures.DPI``;
