@@ -262,3 +262,69 @@ def test_a_file_longer_than_its_header_says_is_refused_unread(tmp_path):
         xcsrr.XCSRR.load(p)
     p.write_bytes(data)
     assert xcsrr.XCSRR.load(p).to_bytes() == data
+
+
+# ---- what the constructor accepts, save and load round-trip ----------------------------
+
+@pytest.mark.parametrize("model", ["linear", "xcsf", "constant"])
+def test_extreme_bounds_round_trip_or_are_refused(model):
+    # Bounds of +-1e308 were accepted and overflowed into non-finite slopes, which the
+    # agent's own save then carried and load refused.
+    with pytest.raises(ValueError, match=r"within \[-1e\+100, 1e\+100\]"):
+        xcsrr.XCSRR([[-1e308, 1e308]], [[0.0, 1.0]], seed=1)
+    with pytest.raises(ValueError, match="action_bounds must lie within"):
+        xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.01e100]], seed=1)
+    B = xcsrr.agent.MAX_BOUND
+    rng = np.random.default_rng(3)
+    for lo in (-B, 0.0, B / 2):
+        a = xcsrr.XCSRR([[lo, B]] * 2, [[lo, B]] * 2, seed=1, N=60, prediction_model=model)
+        for t in range(200):
+            x = [float(t), lo + (B - lo) * rng.uniform()] if t % 3 else [lo, B]
+            a.act(x)
+            a.reward(float(rng.uniform(-1e100, 1e100)), done=True)
+        data = a.to_bytes()
+        b = xcsrr.XCSRR.from_bytes(data)
+        assert b.to_bytes() == data
+        assert np.all(np.isfinite(b.predict([[lo, B], [B, lo]])))
+
+
+@pytest.mark.parametrize("d, na", [(100_001, 1), (1, 100_001)])
+def test_many_inputs_or_actions_round_trip(d, na):
+    # The loader refused more than 100,000 inputs or actions ("bad dimensions").
+    a = xcsrr.XCSRR([[0.0, 1.0]] * d, [[0.0, 1.0]] * na, seed=1, N=2)
+    for _ in range(3):
+        a.act([0.5] * d)
+        a.reward(1.0, done=True)
+    data = a.to_bytes()
+    assert xcsrr.XCSRR.from_bytes(data).to_bytes() == data
+
+
+def test_out_of_memory_says_what_does_not_fit():
+    out = _in_child("import resource, xcsrr\n"
+                    "resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))\n"
+                    "try:\n    xcsrr.XCSRR([[0, 1]] * 100000, [[0, 1]], seed=1)\n"
+                    "except MemoryError as e:\n    print('refused:', e)\n", timeout=60)
+    assert "refused: an agent of N=" in out.stdout and "GiB" in out.stdout, out.stderr[-400:]
+
+
+def test_forged_prediction_and_error_are_refused():
+    data = _trained().to_bytes()
+    for field, value, match in (("pred", 1e308, "prediction outside"),
+                                ("err", -1.0, "negative or implausible prediction error"),
+                                ("err", 1e308, "negative or implausible prediction error")):
+        f = Saved(data)
+        f.put(field, f.alive_slots()[0], value)
+        with pytest.raises(ValueError, match=match):
+            xcsrr.XCSRR.from_bytes(f.seal())
+    # Signed errors are Table 2 as printed (P - p): a negative one can be legitimate there.
+    a = _agent(N=40, table2="paper")
+    rng = np.random.default_rng(2)
+    for _ in range(300):
+        out = a.act(rng.uniform(size=2))
+        a.reward(10 - abs(out[0] - 0.5), done=True)
+    f = Saved(a.to_bytes())
+    f.put("err", f.alive_slots()[0], -1.0)
+    assert xcsrr.XCSRR.from_bytes(f.seal()).population()["error"].min() == -1.0
+    with pytest.raises(ValueError, match="prediction must be within"):
+        _agent().insert([0, 0], [1, 1], [0.5], prediction=1e101)
+

@@ -262,6 +262,7 @@ void bind_agent(nb::module_& m) {
         return locked(a, [&] { return new BoundAgent(static_cast<const Agent&>(a)); });
       });
   m.attr("MAX_REWARD") = kMaxReward;
+  m.attr("MAX_BOUND") = kMaxBound;
 }
 
 }  // namespace xcsrr::bindings

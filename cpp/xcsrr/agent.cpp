@@ -13,6 +13,9 @@ void check_bounds(const Eigen::MatrixX2d& b, const char* what) {
     if (!std::isfinite(b(i, 0)) || !std::isfinite(b(i, 1)))
       throw std::invalid_argument(std::string(what) + " must be finite (row " + std::to_string(i) +
                                   ")");
+    if (!(std::fabs(b(i, 0)) <= kMaxBound && std::fabs(b(i, 1)) <= kMaxBound))
+      throw std::invalid_argument(std::string(what) + " must lie within [-1e100, 1e100] (row " +
+                                  std::to_string(i) + ")");
     if (!(b(i, 0) < b(i, 1)))
       throw std::invalid_argument(std::string(what) + " need low < high (row " + std::to_string(i) +
                                   ")");

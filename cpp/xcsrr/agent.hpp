@@ -14,8 +14,14 @@
 
 namespace xcsrr {
 
-// Throws std::invalid_argument unless every row is finite with low < high.
+// Throws std::invalid_argument unless every row has low < high within [-kMaxBound,
+// kMaxBound].
 void check_bounds(const Eigen::MatrixX2d& bounds, const char* what);
+
+// Input and action bounds are at most this large in magnitude, so that widths, sums of
+// actions over [P] and their products with slopes stay finite (bounds near DBL_MAX
+// overflowed into non-finite slopes that the agent's own save file then carried).
+constexpr double kMaxBound = 1e100;
 
 // Rewards (and the initial prediction) are bounded so that every prediction, error and
 // fitness stays finite: payoffs r + gamma max PA stay below 2e100 and their squares and

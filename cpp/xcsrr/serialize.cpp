@@ -15,6 +15,11 @@ namespace {
 
 constexpr char kMagic[8] = {'X', 'C', 'S', 'R', 'R', 'A', 'G', '\0'};
 constexpr std::uint32_t kVersion = 9;
+// Dimensions as int indexes hold them; memory, not the format, limits them further.
+constexpr std::uint32_t kMaxDim = 1u << 30;
+// Predictions are means of payoffs (|r| <= 1e100, discounted, or summed over an episode
+// with gamma = 1): no legitimate one comes near this, and sums of it over [P] stay finite.
+constexpr double kMaxPrediction = 1e300;
 
 std::uint32_t crc32(const unsigned char* data, std::size_t n) {
   static const auto table = [] {
@@ -241,9 +246,11 @@ Agent Agent::deserialize(const std::string& bytes) {
   } catch (const std::invalid_argument& e) {
     damaged(e.what());
   }
-  a.d_ = static_cast<int>(r.u32());
-  a.na_ = static_cast<int>(r.u32());
-  if (a.d_ < 1 || a.d_ > 100000 || a.na_ < 1 || a.na_ > 100000) damaged("bad dimensions");
+  const std::uint32_t d = r.u32(), na = r.u32();
+  if (d < 1 || na < 1 || d > kMaxDim || na > kMaxDim) damaged("bad dimensions");
+  a.d_ = static_cast<int>(d);
+  a.na_ = static_cast<int>(na);
+  r.need(16 * (static_cast<std::size_t>(d) + na));  // the bounds, before they are allocated
   a.in_b_.resize(a.d_, 2);
   a.act_b_.resize(a.na_, 2);
   for (int i = 0; i < a.d_; ++i) {
@@ -287,9 +294,13 @@ Agent Agent::deserialize(const std::string& bytes) {
     damaged("capacity does not match N");
   // The slot arrays (and the action slopes, further on) must be in the file before they
   // are allocated, so a forged size cannot make the loader allocate more than the file.
-  const std::size_t slots = cap;
-  r.need(slots * (8 * (2 * static_cast<std::size_t>(a.d_) + a.na_ + 6) + 9) +
-         slots * a.na_ * a.d_ * 8 + slots * 8);
+  // Sizes in 128 bits: forged dimensions and N cannot wrap the sum around.
+  const unsigned __int128 slots = cap, dd = d, nn = na;
+  const unsigned __int128 want =
+      slots * (8 * (2 * dd + nn + 6) + 9) + slots * nn * dd * 8 + slots * 8;
+  if (want > static_cast<unsigned __int128>(size))
+    throw std::invalid_argument("saved agent is truncated or damaged");
+  r.need(static_cast<std::size_t>(want));
   a.allocate();
   for (auto& v : a.pop_.g1) v = r.f64();
   for (auto& v : a.pop_.g2) v = r.f64();
@@ -328,6 +339,11 @@ Agent Agent::deserialize(const std::string& bytes) {
          {a.pop_.pred[s], a.pop_.err[s], a.pop_.fit[s], a.pop_.exp[s], a.pop_.ts[s], a.pop_.as[s]})
       if (!std::isfinite(v)) damaged("non-finite classifier parameter");
     if (!(a.pop_.fit[s] >= 0.0 && a.pop_.fit[s] <= 1.0)) damaged("fitness outside [0, 1]");
+    if (!(std::fabs(a.pop_.pred[s]) <= kMaxPrediction)) damaged("prediction outside +-1e300");
+    // Errors are means of |P - p| (signed P - p with Table 2 as the paper prints it).
+    if (!(std::fabs(a.pop_.err[s]) <= 2 * kMaxPrediction) ||
+        (a.p_.table2 != Table2::Paper && a.pop_.err[s] < 0.0))
+      damaged("negative or implausible prediction error");
     if (!(a.pop_.exp[s] >= 0.0 && a.pop_.as[s] >= 0.0)) damaged("negative experience or set size");
     for (int i = 0; i < a.d_; ++i) {
       if (!std::isfinite(a.pop_.g1[i * a.pop_.cap + s]) ||

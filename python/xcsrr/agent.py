@@ -23,6 +23,8 @@ class CreditDroppedWarning(UserWarning):
 
 # Rewards are bounded so that predictions, errors and fitness stay finite (C++ kMaxReward).
 MAX_REWARD: float = _core.MAX_REWARD
+# Input and action bounds lie within +-MAX_BOUND, so widths and sums stay finite.
+MAX_BOUND: float = _core.MAX_BOUND
 # The saved image's magic and header length (magic, u32 version, u64 payload size;
 # cpp/xcsrr/serialize.cpp).
 _MAGIC = b"XCSRRAG\0"
@@ -40,6 +42,8 @@ def _bounds(b: Any, what: str) -> np.ndarray:
         raise ValueError(f"{what} must have shape (n, 2) with n >= 1, got {arr.shape}")
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{what} must be finite")
+    if not np.all(np.abs(arr) <= MAX_BOUND):
+        raise ValueError(f"{what} must lie within [-{MAX_BOUND:g}, {MAX_BOUND:g}]")
     if not np.all(arr[:, 0] < arr[:, 1]):
         raise ValueError(f"{what} need low < high in every row")
     return np.ascontiguousarray(arr)
@@ -95,7 +99,11 @@ class XCSRR:
         ab = _bounds(action_bounds, "action_bounds")
         if seed is None:
             seed = secrets.randbits(63)
-        self._core = _core.Agent(p._core_dict(), ib, ab, _check.seed(seed))
+        seed = _check.seed(seed)
+        try:
+            self._core = _core.Agent(p._core_dict(), ib, ab, seed)
+        except MemoryError:
+            raise MemoryError(_memory_message(p.N, len(ib), len(ab))) from None
         self._params = p
 
     @classmethod
@@ -346,6 +354,8 @@ class XCSRR:
         for name, v in zip(("prediction", "error", "fitness", "experience", "set_size"), vals):
             if not np.isfinite(v):
                 raise ValueError(f"{name} must be finite")
+        if not abs(vals[0]) <= MAX_REWARD:
+            raise ValueError(f"prediction must be within +-{MAX_REWARD:g} (as rewards)")
         if not 0.0 <= vals[2] <= 1.0:
             raise ValueError("fitness must be in [0, 1]")
         if vals[1] < 0 or vals[3] < 0 or vals[4] <= 0:
@@ -479,6 +489,16 @@ class XCSRR:
         other = XCSRR.from_bytes(state)
         self._core = other._core
         self._params = other._params
+
+
+def _memory_message(N: int, d: int, na: int) -> str:
+    # The slot arrays alone: genes, intervals, prediction slopes (4 + 1 per input),
+    # actions and their slopes (na (1 + d)), a dozen scalars; the capacity is N + 2.
+    need = 8 * (N + 2) * (5 * d + na * (1 + d) + 12)
+    return (f"an agent of N={N} with {d} input{'s' * (d != 1)} and {na} "
+            f"action{'s' * (na != 1)} needs at least {need / 2**30:.3g} GiB for its "
+            "population, more than can be allocated "
+            "(fewer inputs or actions, or a smaller N)")
 
 
 def _params_from_core(core: "_core.Agent") -> Dict[str, Any]:
