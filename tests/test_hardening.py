@@ -328,3 +328,13 @@ def test_forged_prediction_and_error_are_refused():
     with pytest.raises(ValueError, match="prediction must be within"):
         _agent().insert([0, 0], [1, 1], [0.5], prediction=1e101)
 
+
+def test_save_errors_name_the_path_asked(tmp_path):
+    # They named the temporary .xcsrr-XXXX file beside it.
+    a = _agent()
+    for target, kind in ((tmp_path / "no" / "a.xcsrr", FileNotFoundError),
+                         (tmp_path, IsADirectoryError)):
+        with pytest.raises(kind) as got:
+            a.save(target)
+        assert got.value.filename == str(target) and ".xcsrr-" not in str(got.value)
+    assert os.listdir(tmp_path) == []

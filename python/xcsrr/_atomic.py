@@ -6,6 +6,7 @@ not mkstemp's 0600. And bounded reads: a regular file of at most a given size, r
 
 from __future__ import annotations
 
+import errno
 import os
 import stat
 import tempfile
@@ -33,16 +34,29 @@ def atomic_write(path, data: bytes, prefix: str = ".tmp-", suffix: str = "") -> 
     0666 & ~umask, as for any file the process creates."""
     path = os.fspath(path)
     d = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=d, prefix=prefix, suffix=suffix)
+    try:
+        fd, tmp = tempfile.mkstemp(dir=d, prefix=prefix, suffix=suffix)
+    except OSError as exc:
+        raise _naming(exc, path) from None
     try:
         with os.fdopen(fd, "wb") as f:
             os.fchmod(f.fileno(), 0o666 & ~_umask())
             f.write(data)
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise _naming(exc, path) from None
         raise
+
+
+def _naming(exc: OSError, path: str) -> OSError:
+    """``exc`` as the same kind of error about ``path`` (the temporary file is an
+    implementation detail): "[Errno 13] Permission denied: 'out/agent.xcsrr'"."""
+    if os.path.isdir(path):
+        return IsADirectoryError(errno.EISDIR, "Is a directory", path)
+    return type(exc)(exc.errno, exc.strerror, path) if exc.errno else OSError(str(exc))
 
 
 class NotRegularFile(ValueError):
