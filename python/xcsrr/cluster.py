@@ -92,7 +92,14 @@ def linkage(points, method: str = "median", weights=None) -> np.ndarray:
         merge order (median/centroid may show inversions, as in SciPy).
     """
     a = _points(points)
-    return _core.linkage(a, _method(method), _weights(weights, a.shape[0]))
+    try:
+        return _core.linkage(a, _method(method), _weights(weights, a.shape[0]))
+    except MemoryError:
+        n = a.shape[0]
+        raise MemoryError(f"{method} linkage of {n} points in {a.shape[1]} dimension"
+                          f"{'s' * (a.shape[1] != 1)} ran out of memory (their "
+                          f"n(n-1)/2 pairwise distances alone take "
+                          f"{4 * n * (n - 1) / 2**30:.3g} GiB)") from None
 
 
 def cluster_actions(points, threshold: float, method: str = "median", weights=None) -> np.ndarray:
@@ -134,6 +141,8 @@ def adaptive_threshold(points, base: float, k: float = 1.0, weights=None) -> flo
     a = _points(points)
     b = _threshold(base)
     kk = _threshold(k)
+    if not np.isfinite(kk):
+        raise ValueError(f"k must be finite, got {kk}")
     return float(_core.adaptive_threshold(a, b, kk, _weights(weights, a.shape[0])))
 
 

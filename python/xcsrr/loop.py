@@ -68,10 +68,43 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
         raise ValueError("reward must be 'measured', 'hindsight' or 'counterfactual'")
     u = [] if u0 is None else [float(v) for v in np.asarray(u0, dtype=float).ravel()]
     pend = [] if pending is None else [float(v) for v in np.asarray(pending, dtype=float).ravel()]
-    return _core.run_agent(_core_agent(agent), plant, int(steps), bool(learn), bool(explore),
-                           int(episode), float(smooth), u, int(decision), input, drive,
-                           reward, float(ahead), pend, _check.integer(stride, "stride"),
-                           _check.integer(phase, "phase"))
+    n = _steps(steps)
+    with _trace_memory(plant, n):
+        return _core.run_agent(_core_agent(agent), plant, n, _check.flag(learn, "learn"),
+                               _check.flag(explore, "explore"),
+                               _check.integer(episode, "episode"),
+                               _check.real(smooth, "smooth"), u,
+                               _check.integer(decision, "decision"), input, drive,
+                               reward, _check.real(ahead, "ahead"), pend,
+                               _check.integer(stride, "stride"), _check.integer(phase, "phase"))
+
+
+def _steps(steps: Any) -> int:
+    """A step count: an integer in [0, 2**31) (1.5 steps ran one)."""
+    n = _check.integer(steps, "steps")
+    if not 0 <= n < 2**31:
+        raise ValueError(f"steps must be in [0, 2**31), got {n}")
+    return n
+
+
+class _trace_memory:
+    """Turns a MemoryError of a run into one that says how large its trace is."""
+
+    def __init__(self, plant: Any, steps: int) -> None:
+        self.plant, self.steps = plant, steps
+
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, kind, exc, tb) -> bool:
+        if kind is not None and issubclass(kind, MemoryError):
+            p = self.plant
+            per_step = 8 * (2 * p.n_obs + 3 * p.n_act + 10 + 2 * p.n_joints)
+            raise MemoryError(f"a trace of {self.steps} steps needs about "
+                              f"{per_step * self.steps / 2**30:.3g} GiB, more than can be "
+                              "allocated: run fewer steps per call (the plant and the "
+                              "agent continue from where a run ends)") from None
+        return False
 
 
 def run_actions(plant: Any, actions: Any) -> Dict[str, np.ndarray]:
@@ -81,7 +114,8 @@ def run_actions(plant: Any, actions: Any) -> Dict[str, np.ndarray]:
     a = np.ascontiguousarray(np.asarray(actions, dtype=np.float64))
     if a.ndim == 1 and plant.n_act == 1:
         a = a.reshape(-1, 1)
-    return _core.run_actions(plant, a)
+    with _trace_memory(plant, len(a)):
+        return _core.run_actions(plant, a)
 
 
 def run_linear(plant: Any, K: Any, steps: int) -> Dict[str, np.ndarray]:
@@ -89,7 +123,9 @@ def run_linear(plant: Any, K: Any, steps: int) -> Dict[str, np.ndarray]:
     the features named by ``xcsrr.sim.feature_names(plant)`` (sensor, joints, previous
     action, disturbance, 1); returns the trace."""
     k = np.ascontiguousarray(np.asarray(K, dtype=np.float64))
-    return _core.run_linear(plant, k, int(steps))
+    n = _steps(steps)
+    with _trace_memory(plant, n):
+        return _core.run_linear(plant, k, n)
 
 
 __all__ = ["run_agent", "run_actions", "run_linear"]
