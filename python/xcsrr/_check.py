@@ -11,24 +11,33 @@ import numpy as np
 MAX_SEED = 2**64 - 1
 
 
+def scalar(value: Any) -> Any:
+    """A 0-d array as its NumPy scalar; anything else as it is."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        return value[()]
+    return value
+
+
 def real(value: Any, name: str) -> float:
     """A real number (not a bool, not a string); a 0-d numeric array counts."""
-    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
-        value = value[()]
+    value = scalar(value)
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
     return float(value)
 
 
 def flag(value: Any, name: str) -> bool:
-    """A bool (Python's or NumPy's); truthy stand-ins such as "no" or nan are refused."""
+    """A bool (Python's or NumPy's, a 0-d bool array too); truthy stand-ins such as "no"
+    or nan are refused."""
+    value = scalar(value)
     if not isinstance(value, (bool, np.bool_)):
         raise TypeError(f"{name} must be a bool, got {type(value).__name__}")
     return bool(value)
 
 
 def integer(value: Any, name: str) -> int:
-    """An integer (not a bool)."""
+    """An integer (not a bool); a 0-d integer array counts."""
+    value = scalar(value)
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral)):
         raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
     return int(value)

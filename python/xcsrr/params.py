@@ -7,7 +7,9 @@ import math
 import numbers
 from typing import Any, Dict
 
-from . import _core
+import numpy as np
+
+from . import _check, _core
 
 # name -> (kind, doc, choices); kinds: "int", "real", "bool", "choice"
 SPECS: Dict[str, tuple] = {name: (kind, doc, tuple(choices))
@@ -29,6 +31,10 @@ def _to_core(name: str, value: Any) -> float:
     if name not in SPECS:
         raise ValueError(f"unknown parameter {name!r}")
     kind, _, choices = SPECS[name]
+    # NumPy scalars and 0-d arrays as the Python values they hold (np.True_ is a bool).
+    value = _check.scalar(value)
+    if isinstance(value, np.generic):
+        value = value.item()
     if kind == "choice":
         if not isinstance(value, str):
             raise TypeError(f"parameter {name} must be a string, one of {', '.join(choices)}")
