@@ -280,3 +280,15 @@ def test_nn_takes_its_own_validated_command_path():
     a = tr["action"][:, 0]
     # Lag 1: the command is the target, held over each decision period.
     assert np.all(np.diff(a).reshape(-1)[np.arange(99) % 10 != 9] == 0)
+
+
+@pytest.mark.parametrize("name", ["nn", "locked", "lqr"])
+def test_a_plant_of_the_other_kind_is_refused(name):
+    # The torso's and the rig's observations have the same shape: nn trained on the rig
+    # with the torso's scaling and cost (xcsrr refused the same call).
+    c = controllers.make(name, torso, 0)
+    rig = sim.BallScrew()
+    with pytest.raises(ValueError, match="made for a torso plant, got a ballscrew plant"):
+        c.train(rig, 10)
+    with pytest.raises(ValueError, match="made for a torso plant"):
+        c.test(rig, 10)

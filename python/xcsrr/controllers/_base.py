@@ -120,6 +120,11 @@ class Controller:
     def _check(self, plant: Any, steps: int) -> int:
         if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 0:
             raise ValueError("steps must be a non-negative integer")
+        kind = ("torso" if isinstance(plant, sim.Torso) else
+                "ballscrew" if isinstance(plant, sim.BallScrew) else type(plant).__name__)
+        if kind != self.spec.kind:
+            raise ValueError(f"the controller was made for a {self.spec.kind} plant, got a "
+                             f"{kind} plant")
         if plant.n_act != self.spec.n_act or plant.n_obs != self.spec.n_obs:
             raise ValueError("plant dimensions differ from the plant factory's")
         return int(steps)
