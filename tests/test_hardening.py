@@ -338,3 +338,57 @@ def test_save_errors_name_the_path_asked(tmp_path):
             a.save(target)
         assert got.value.filename == str(target) and ".xcsrr-" not in str(got.value)
     assert os.listdir(tmp_path) == []
+
+
+# ---- what was accepted silently, and what was refused wrongly ---------------------------
+
+def test_fractional_steps_and_infinite_k_are_refused():
+    from xcsrr import loop, sim
+    plant = sim.Torso()
+    agent = xcsrr.XCSRR([[-1.0, 1.0]] * plant.n_obs, [[-1.0, 1.0]], seed=1)
+    with pytest.raises(TypeError, match="steps must be an integer"):
+        loop.run_agent(agent, plant, 1.5)  # ran one step
+    with pytest.raises(ValueError, match=r"steps must be in \[0, 2\*\*31\)"):
+        loop.run_agent(agent, plant, 2**31)
+    assert agent.time == 0
+    with pytest.raises(ValueError, match="k must be finite"):
+        xcsrr.cluster.adaptive_threshold(np.linspace(0, 1, 10)[:, None], 0.1, math.inf)
+
+
+def test_numpy_scalars_and_0d_arrays_are_taken_for_bools_and_numbers():
+    from xcsrr import loop, sim
+    yes, one = np.bool_(True), np.array(True)
+    p = xcsrr.Params(ga_subsumption=yes, beta=np.array(0.2), N=np.int64(80),
+                     exploration=np.str_("roulette"))
+    assert (p.ga_subsumption, p.beta, p.N, p.exploration) == (True, 0.2, 80, "roulette")
+    a = xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.0]], seed=np.array(4), set_subsumption=yes)
+    b = xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.0]], seed=4, set_subsumption=True)
+    for ag, flag in ((a, one), (b, True)):
+        ag.act(np.array([0.5]), explore=flag, learn=flag)
+        ag.reward(np.float32(1.0), done=flag)
+    assert a.to_bytes() == b.to_bytes()
+    plant = sim.Torso()
+    tr = loop.run_agent(xcsrr.XCSRR([[-1.0, 1.0]] * plant.n_obs, [[-1.0, 1.0]], seed=1), plant,
+                        np.array(5), learn=one, explore=np.bool_(False), smooth=np.array(2.0))
+    assert len(tr["reward"]) == 5
+    # Still refused: truthy stand-ins.
+    with pytest.raises(TypeError, match="must be a bool"):
+        xcsrr.Params(ga_subsumption="yes")
+    with pytest.raises(TypeError, match="explore must be a bool"):
+        a.act([0.5], explore=np.array(1.0))
+
+
+def test_out_of_memory_of_a_run_and_a_linkage_says_what_does_not_fit():
+    out = _in_child(
+        "import resource, numpy as np, xcsrr\n"
+        "from xcsrr import loop, sim\n"
+        "resource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))\n"
+        "p = sim.Torso()\n"
+        "a = xcsrr.XCSRR([[-1.0, 1.0]] * p.n_obs, [[-1.0, 1.0]], seed=1)\n"
+        "for f in (lambda: loop.run_agent(a, p, 2**31 - 1),\n"
+        "          lambda: xcsrr.linkage(np.random.default_rng(0).uniform(size=(60000, 2)),\n"
+        "                                'complete')):\n"
+        "    try:\n        f()\n"
+        "    except MemoryError as e:\n        print('refused:', e)\n", timeout=120)
+    assert "refused: a trace of 2147483647 steps needs about" in out.stdout, out.stderr[-400:]
+    assert "refused: complete linkage of 60000 points" in out.stdout, out.stderr[-400:]
