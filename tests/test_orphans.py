@@ -55,3 +55,38 @@ def test_sigkill_of_reproduce_leaves_no_process(tmp_path):
         except ProcessLookupError:
             pass
         p.wait()
+
+
+def test_sigint_to_reproduce_alone_stops_it_and_its_workers(tmp_path):
+    # SIGINT to the main process alone (not its group, as a terminal sends) left the
+    # workers running their tasks (minutes each) while reproduce waited for them.
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    err = tmp_path / "stderr"
+    with open(err, "wb") as f:
+        p = subprocess.Popen([sys.executable, "-m", "xcsrr", "reproduce", "--quick", "--jobs",
+                              "2", "--no-progress", "--no-figures", "--set",
+                              "train_steps=300000", "--out", str(tmp_path / "out")],
+                             env=env, stdout=subprocess.DEVNULL, stderr=f,
+                             start_new_session=True)
+    try:
+        deadline = time.monotonic() + 60
+        while sum(1 for _, pp in _group(p.pid) if pp == p.pid) < 2:
+            assert p.poll() is None, "reproduce ended before starting its workers"
+            assert time.monotonic() < deadline, "the workers did not start"
+            time.sleep(0.1)
+        time.sleep(3.0)  # workers busy with their first (long) tasks
+        t0 = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        code = p.wait(timeout=30)
+        stopped = time.monotonic() - t0
+        while _group(p.pid) and time.monotonic() < t0 + 5:
+            time.sleep(0.1)
+        assert _group(p.pid) == []
+        assert code == 130 and b"interrupted" in err.read_bytes()
+        assert stopped < 2.0, stopped
+    finally:
+        try:
+            os.killpg(p.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        p.wait()

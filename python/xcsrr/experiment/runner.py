@@ -105,8 +105,26 @@ def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
             for fut in done:
                 on_result(fut.result())
+    except BaseException:
+        # Ctrl-C (or a failed task): the running tasks are ended, not waited for (they
+        # ran on for minutes); the finished ones are in the cache already.
+        _stop_workers(pool)
+        raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _stop_workers(pool: Any) -> None:
+    """Terminate the worker processes of a ProcessPoolExecutor (SIGTERM, then SIGKILL
+    after 2 s)."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    for p in procs:
+        p.terminate()
+    for p in procs:
+        p.join(timeout=2)
+        if p.is_alive():
+            p.kill()
+            p.join(timeout=2)
 
 
 def run_names(cfg: Dict[str, Any]) -> List[str]:
