@@ -128,3 +128,81 @@ def test_decision_period_and_command_lag():
     for bad in (dict(smooth=0.5), dict(decision=0), dict(u0=[0.1, 0.2]), dict(u0=[np.nan])):
         with pytest.raises(ValueError):
             loop.run_agent(agent_for(plant, seed=1), plant, 10, **bad)
+
+
+_INTERRUPT = """
+import os, signal, sys, threading, time
+import numpy as np, xcsrr
+from xcsrr import loop, sim
+a = xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.0]], seed=1)
+for t in range(500):
+    a.act([t / 500])
+    a.reward(1.0, done=True)
+work = {"predict": lambda: a.predict(np.linspace(0, 1, 20_000_000)[:, None]),
+        "run_actions": lambda: loop.run_actions(sim.Torso(), np.zeros((4_000_000, 1)))}
+if sys.argv[1] == "handler":  # a signal handler that calls the agent being predicted
+    def handler(*_):
+        a.act([0.5], learn=False)
+    signal.signal(signal.SIGUSR1, handler)
+    sig, f = signal.SIGUSR1, work["predict"]
+else:
+    sig, f = signal.SIGINT, work[sys.argv[1]]
+sent = []
+def fire():
+    time.sleep(1.5)
+    sent.append(time.perf_counter())
+    os.kill(os.getpid(), sig)
+threading.Thread(target=fire, daemon=True).start()
+try:
+    f()
+    print("ran to the end")
+except (KeyboardInterrupt, RuntimeError) as e:
+    print(type(e).__name__, time.perf_counter() - sent[0], e)
+"""
+
+
+@pytest.mark.parametrize("what", ["predict", "run_actions"])
+def test_ctrl_c_stops_long_calls_within_a_second(what):
+    # Ctrl-C waited for the end: predict on 30M rows ran 21.8 s on, run_actions on 10^7
+    # steps 180 s.
+    import subprocess
+    import sys
+    out = subprocess.run([sys.executable, "-c", _INTERRUPT, what], capture_output=True,
+                         text=True, timeout=120)
+    words = out.stdout.split()
+    assert words and words[0] == "KeyboardInterrupt", out.stdout + out.stderr[-400:]
+    assert float(words[1]) < 1.0, out.stdout
+
+
+def test_a_signal_handler_calling_the_busy_agent_is_refused_not_deadlocked():
+    import subprocess
+    import sys
+    out = subprocess.run([sys.executable, "-c", _INTERRUPT, "handler"], capture_output=True,
+                         text=True, timeout=120)
+    assert out.stdout.startswith("RuntimeError") and "busy in this thread" in out.stdout, \
+        out.stdout + out.stderr[-400:]
+
+
+def test_run_actions_in_pieces_is_one_run():
+    # The replay runs in pieces of 4096 steps (for Ctrl-C): the trace is that of one
+    # stepping loop, and bad actions anywhere leave the plant unstepped.
+    rng = np.random.default_rng(5)
+    A = rng.uniform(-1, 1, size=(10_000, 1))
+    p = sim.Torso()
+    p.reset(3)
+    whole = loop.run_actions(p, A)
+    q = sim.Torso()
+    q.reset(3)
+    obs = []
+    for a in A:
+        obs.append(q.observe())
+        q.step(a)
+    assert np.array_equal(whole["obs"], np.array(obs))
+    bad = A.copy()
+    bad[-1, 0] = np.nan
+    r = sim.Torso()
+    r.reset(3)
+    before = r.observe()
+    with pytest.raises(ValueError, match="actions is not finite"):
+        loop.run_actions(r, bad)
+    assert np.array_equal(r.observe(), before)

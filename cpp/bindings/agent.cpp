@@ -10,6 +10,7 @@
 
 #include "agent_lock.hpp"
 #include "bindings.hpp"
+#include "interrupt.hpp"
 #include "ndarray.hpp"
 #include "params_convert.hpp"
 
@@ -197,10 +198,15 @@ void bind_agent(nb::module_& m) {
           [](BoundAgent& a, Mat X) {
             need(X.shape(1) == static_cast<std::size_t>(a.n_inputs()), "X has the wrong width");
             const std::size_t n = X.shape(0);
-            auto out = owned<double>({n, static_cast<std::size_t>(a.n_actions())});
+            const std::size_t d = a.n_inputs(), na = a.n_actions();
+            auto out = owned<double>({n, na});
             {
+              // The agent stays locked from the first row to the last (one call, as
+              // for other threads); Ctrl-C is checked between pieces of rows.
               ReleasedLock lock(a);
-              a.predict(X.data(), static_cast<int>(n), out.data());
+              in_pieces(n, 1024, [&](std::size_t b, std::size_t e) {
+                a.predict(X.data() + b * d, static_cast<int>(e - b), out.data() + b * na);
+              });
             }
             return out;
           },

@@ -16,7 +16,10 @@
 #pragma once
 #include <nanobind/nanobind.h>
 
+#include <atomic>
 #include <mutex>
+#include <stdexcept>
+#include <thread>
 
 #include "xcsrr/agent.hpp"
 
@@ -31,9 +34,15 @@ class BoundAgent : public Agent {
   BoundAgent& operator=(const BoundAgent&) = delete;
 
   std::mutex& mutex() const { return mu_; }
+  // The thread holding the lock while the GIL is released (default id: none). A
+  // GIL-released region takes the GIL back between its pieces to run signal handlers
+  // (interrupt.hpp); a handler that calls the same agent from that thread is refused
+  // instead of waiting for ever on its own lock.
+  std::atomic<std::thread::id>& owner() const { return owner_; }
 
  private:
   mutable std::mutex mu_;
+  mutable std::atomic<std::thread::id> owner_{};
 };
 
 // Lock an agent from a method that holds the GIL.
@@ -41,6 +50,10 @@ class HeldLock {
  public:
   explicit HeldLock(const BoundAgent& a) : mu_(a.mutex()) {
     if (!mu_.try_lock()) {
+      if (a.owner().load() == std::this_thread::get_id())
+        throw std::runtime_error(
+            "the agent is busy in this thread (a signal handler called it "
+            "during predict)");
       nanobind::gil_scoped_release release;
       mu_.lock();
     }
@@ -56,11 +69,17 @@ class HeldLock {
 // Release the GIL, then lock the agent; on leaving unlock, then take the GIL back.
 class ReleasedLock {
  public:
-  explicit ReleasedLock(const BoundAgent& a) : lock_(a.mutex()) {}
+  explicit ReleasedLock(const BoundAgent& a) : lock_(a.mutex()), owner_(a.owner()) {}
 
  private:
+  struct Owner {
+    explicit Owner(std::atomic<std::thread::id>& o) : o(o) { o = std::this_thread::get_id(); }
+    ~Owner() { o = std::thread::id(); }
+    std::atomic<std::thread::id>& o;
+  };
   nanobind::gil_scoped_release release_;  // declared first: made first, undone last
   std::lock_guard<std::mutex> lock_;
+  Owner owner_;  // set once locked, cleared before unlocking
 };
 
 // f() with the agent locked from a GIL-held method.

@@ -4,8 +4,11 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <cmath>
+
 #include "bindings/agent_lock.hpp"
 #include "bindings/bindings.hpp"
+#include "bindings/interrupt.hpp"
 #include "bindings/ndarray.hpp"
 #include "xcsrr/agent.hpp"
 
@@ -37,6 +40,21 @@ nb::dict trace_dict(loop::Trace&& t) {
     d["pending"] = to_numpy(std::move(t.pending), {static_cast<std::size_t>(t.n_pending),
                                                    static_cast<std::size_t>(t.n_input + t.n_act)});
   return d;
+}
+
+// Rows [at, at + part.steps) of a trace allocated for the whole run: a piece's trace.
+void append(loop::Trace& t, std::size_t at, const loop::Trace& part) {
+  auto put = [&](std::vector<double>& all, const std::vector<double>& p, std::size_t width) {
+    std::copy(p.begin(), p.end(), all.begin() + at * width);
+  };
+  put(t.obs, part.obs, t.n_obs);
+  put(t.action, part.action, t.n_act);
+  put(t.reward, part.reward, 1);
+  put(t.hip_force, part.hip_force, 3);
+  put(t.hip_torque, part.hip_torque, 3);
+  put(t.disturbance, part.disturbance, 3);
+  put(t.q, part.q, t.n_joints);
+  put(t.qd, part.qd, t.n_joints);
 }
 
 void check_steps(int steps) {
@@ -97,10 +115,19 @@ void bind_loop(nb::module_& m) {
         if (actions.ndim() != 2 || static_cast<int>(actions.shape(1)) != plant.n_act())
           throw nb::value_error("actions must have shape (steps, n_act)");
         const int steps = static_cast<int>(actions.shape(0));
+        const std::size_t na = plant.n_act();
+        const double* a = actions.data();
+        // Every action checked before the first step (the plant is not stepped at all on
+        // bad input); then the steps in pieces, Ctrl-C checked between them.
+        for (std::size_t i = 0; i < static_cast<std::size_t>(steps) * na; ++i)
+          if (!std::isfinite(a[i])) throw nb::value_error("actions is not finite");
         loop::Trace t;
         {
           nb::gil_scoped_release release;
-          t = loop::run_actions(plant, actions.data(), steps);
+          t.allocate(plant, steps);
+          in_pieces(steps, 4096, [&](std::size_t b, std::size_t e) {
+            append(t, b, loop::run_actions(plant, a + b * na, static_cast<int>(e - b)));
+          });
         }
         return trace_dict(std::move(t));
       },
