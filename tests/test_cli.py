@@ -297,3 +297,21 @@ def test_plot_refuses_results_of_no_task_and_files_that_are_not_files(quick_dir,
     (tmp_path / "results.json").unlink()
     (tmp_path / "results.json").write_text("[" * 10**6 + "]" * 10**6)
     assert "RecursionError" in _one_line_error(capsys, ["plot", str(tmp_path)])
+
+
+def test_help_has_no_markup_and_every_option_says_what_and_its_default(capsys):
+    # The top-level --help showed raw ``double backticks``; demo --steps/--seed had no
+    # help; --out did not show its default.
+    import argparse
+    top = cli.parser()
+    subs = next(a for a in top._actions if isinstance(a, argparse._SubParsersAction))
+    for name, p in [("xcsrr", top)] + sorted(subs.choices.items()):
+        text = p.format_help()
+        assert "``" not in text, name
+        for a in p._actions:
+            if isinstance(a, (argparse._HelpAction, argparse._VersionAction,
+                              argparse._SubParsersAction)) or not a.option_strings:
+                continue
+            assert a.help, (name, a.option_strings)
+            if a.default not in (None, False, [], argparse.SUPPRESS):
+                assert f"default {a.default}" in a.help, (name, a.option_strings, a.help)

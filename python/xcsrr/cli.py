@@ -35,7 +35,8 @@ def demo(steps: int = 20000, seed: int = 1) -> dict:
     print(f"  exploit mean |a - a*| = {err:.4f}   (random actions: {rand:.4f})")
     print(f"  {out['us_per_step']:.1f} us per act+reward from Python; population "
           f"{out['macro_size']} macro / {out['micro_size']} micro classifiers")
-    print("  strongest rules:")
+    print("  strongest rules (accurate and widespread; a strong rule may predict a low "
+          "payoff):")
     print("   " + agent.rules(top=5).replace("\n", "\n   "))
     return out
 
@@ -45,20 +46,28 @@ def _error(command: str, msg: str) -> int:
     return 2
 
 
-def main(argv: Optional[List[str]] = None) -> int:
+def parser() -> argparse.ArgumentParser:
+    """The command line's parser (its subcommands' too)."""
     from . import __version__
-    parser = argparse.ArgumentParser(prog="xcsrr", description=__doc__)
+    parser = argparse.ArgumentParser(prog="xcsrr", description=__doc__.replace("``", ""))
     parser.add_argument("--version", action="version", version=f"xcsrr {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     d = sub.add_parser("demo", help="a short online learning run")
-    d.add_argument("--steps", type=int, default=20000)
-    d.add_argument("--seed", type=int, default=1)
+    d.add_argument("--steps", type=int, default=20000,
+                   help="online act/reward steps (default 20000)")
+    d.add_argument("--seed", type=int, default=1,
+                   help="seed of the agent and of the inputs (default 1)")
     from .experiment import cli as reproduce  # its heavy imports happen on use
 
     reproduce.add_parser(sub)
     reproduce.add_plot_parser(sub)
     reproduce.add_compare_parser(sub)
-    args = parser.parse_args(argv)
+    return parser
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    from .experiment import cli as reproduce
+    args = parser().parse_args(argv)
     if args.command == "demo":
         from ._check import MAX_SEED
         if args.steps < 1:

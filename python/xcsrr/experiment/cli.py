@@ -43,7 +43,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                     "DIR/cache.")
     p.add_argument("--seeds", type=int, default=None, metavar="K",
                    help="training seeds of every setting (default 10; quick 2)")
-    p.add_argument("--out", default="results", metavar="DIR", help="output folder")
+    p.add_argument("--out", default="results", metavar="DIR",
+                   help="output folder (default results)")
     p.add_argument("--quick", action="store_true", help="a short smoke run (< 1 minute)")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="run the tasks on the Dask cluster at ADDRESS (tcp://host:port)")
