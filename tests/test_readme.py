@@ -28,3 +28,10 @@ def test_setup_installs_what_the_build_finds():
                 "python3-venv", "cmake", "g++"):
         assert pkg in setup, pkg
     assert "-m venv .venv" in setup and "apt-get update" in setup
+
+
+def test_readme_usage_names_the_default_exploration():
+    # It said "explore: roulette" while the default is epsilon-greedy.
+    import xcsrr
+    said = re.findall(r"# explore: (\S+)", (ROOT / "README.md").read_text())
+    assert said and all(s.startswith(xcsrr.Params().exploration) for s in said), said

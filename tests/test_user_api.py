@@ -41,6 +41,14 @@ def test_rules_have_a_header_an_order_and_a_data_form():
     assert "strongest first" in text[0] and len(text) == 4
     with pytest.raises(ValueError, match="top must be"):
         a.rules(top=-1)
+    # order="prediction": the highest predicted payoff first (a strong rule can predict
+    # a low one).
+    by_pred = a.rules("records", order="prediction")
+    preds = [r["prediction"] for r in by_pred]
+    assert preds == sorted(preds, reverse=True) and len(by_pred) == len(records)
+    assert "highest predicted payoff first" in a.rules(top=1, order="prediction")
+    with pytest.raises(ValueError, match="order must be"):
+        a.rules(order="fitness")
 
 
 def test_a_second_learning_act_before_reward_warns():

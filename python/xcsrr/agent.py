@@ -396,35 +396,42 @@ class XCSRR:
                      mean_generality=float(w @ width.mean(axis=1)))
         return s
 
-    def rules(self, format: str = "text", top: Optional[int] = None) -> Any:
-        """The population as rules, strongest first: ordered by fitness x numerosity (ties
-        by slot). ``format="text"``: a table with a header line; ``"records"``: a list of
-        dicts (JSON-ready data: condition as [low, high] per input, action, prediction,
-        error, fitness, experience, numerosity); ``"json"``: those records as a JSON
-        string. ``top``: the first ``top`` rules only."""
+    def rules(self, format: str = "text", top: Optional[int] = None,
+              order: str = "strength") -> Any:
+        """The population as rules. ``order="strength"``: strongest first, by fitness x
+        numerosity (how accurate and how widespread a rule is; it says nothing of the
+        payoff: XCS keeps accurate rules of low payoffs too, so a strong rule can
+        predict a low payoff and hold a poor action); ``"prediction"``: the highest
+        predicted payoff first (the rules whose actions earn most). Ties by slot.
+        ``format="text"``: a table with a header line; ``"records"``: a list of dicts
+        (JSON-ready data: condition as [low, high] per input, action, prediction, error,
+        fitness, experience, numerosity); ``"json"``: those records as a JSON string.
+        ``top``: the first ``top`` rules only."""
         if format not in ("text", "json", "records"):
             raise ValueError("format must be 'text', 'records' or 'json'")
+        if not isinstance(order, str) or order not in _RULE_ORDERS:
+            raise ValueError("order must be 'strength' or 'prediction'")
         if top is not None and (isinstance(top, bool) or not isinstance(top, (int, np.integer))
                                 or top < 0):
             raise ValueError("top must be a non-negative integer or None")
         pop = self.population()
-        order = np.argsort(-(pop["fitness"] * pop["numerosity"]), kind="stable")
+        key = pop["fitness"] * pop["numerosity"] if order == "strength" else pop["prediction"]
+        idx = np.argsort(-key, kind="stable")
         if top is not None:
-            order = order[:top]
+            idx = idx[:top]
         rows = [{
             "condition": [[float(a), float(b)] for a, b in zip(pop["lower"][i], pop["upper"][i])],
             "action": [float(v) for v in pop["action"][i]],
             "prediction": float(pop["prediction"][i]), "error": float(pop["error"][i]),
             "fitness": float(pop["fitness"][i]), "experience": float(pop["experience"][i]),
             "numerosity": int(pop["numerosity"][i]),
-        } for i in order]
+        } for i in idx]
         if format == "records":
             return rows
         if format == "json":
             return json.dumps(rows, indent=1)
         lines = [f"# {len(rows)} of {len(pop['slot'])} macro-classifiers "
-                 f"({int(pop['numerosity'].sum())} micro), strongest first "
-                 "(fitness x numerosity)"]
+                 f"({int(pop['numerosity'].sum())} micro), {_RULE_ORDERS[order]}"]
         for r in rows:
             cond = " AND ".join(f"x{j} in [{a:.4g}, {b:.4g}]"
                                 for j, (a, b) in enumerate(r["condition"]))
@@ -489,6 +496,10 @@ class XCSRR:
         other = XCSRR.from_bytes(state)
         self._core = other._core
         self._params = other._params
+
+
+_RULE_ORDERS = {"strength": "strongest first (fitness x numerosity)",
+                "prediction": "highest predicted payoff first"}
 
 
 def _memory_message(N: int, d: int, na: int) -> str:
