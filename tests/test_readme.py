@@ -35,3 +35,23 @@ def test_readme_usage_names_the_default_exploration():
     import xcsrr
     said = re.findall(r"# explore: (\S+)", (ROOT / "README.md").read_text())
     assert said and all(s.startswith(xcsrr.Params().exploration) for s in said), said
+
+
+def test_setup_offers_the_extras_of_pyproject_and_refuses_others():
+    # It advertised an extra "rl" that pip said does not exist; sac pinned torch exactly.
+    import subprocess
+
+    import pytest
+    tomllib = pytest.importorskip("tomllib")
+    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
+        "optional-dependencies"]
+    setup = (ROOT / "tools" / "setup.sh").read_text()
+    listed = re.search(r'^extras="([^"]*)"$', setup, re.M).group(1).split()
+    assert sorted(listed) == sorted(extras)
+    usage = re.search(r"^# Usage: .*$", setup, re.M).group(0)
+    assert all(f'"{e}"' in usage for e in extras) and '"rl"' not in usage
+    assert not any("==" in req for reqs in extras.values() for req in reqs
+                   if not req.startswith(("nanobind", "scikit-build")))
+    out = subprocess.run(["bash", str(ROOT / "tools" / "setup.sh"), "rl"], capture_output=True,
+                         text=True, timeout=30)
+    assert out.returncode == 2 and "unknown extra 'rl'" in out.stderr

@@ -2,11 +2,18 @@
 # Sets xcsrr up on Debian 12: the system libraries (apt-get, with sudo when not root),
 # then a project virtual environment .venv (Debian's Python refuses pip outside one,
 # PEP 668) holding the package and its extra. The README's commands then run .venv's
-# Python.
-# Usage: tools/setup.sh [extra]   extra: "experiment" (default), "test", "rl" or "sim".
+# Python. The build's progress shows as it goes (ninja's [n/N] steps); pip's whole
+# output is kept in .venv/setup.log.
+# Usage: tools/setup.sh [extra]   extra: "experiment" (default), "test", "sim" or "sac"
+# (pyproject.toml's [project.optional-dependencies]).
 set -euo pipefail
 extra="${1:-experiment}"
 cd "$(dirname "$0")/.."
+extras="experiment test sim sac"
+case " $extras " in
+  *" $extra "*) ;;
+  *) echo "setup: unknown extra '$extra' (one of: $extras)" >&2; exit 2 ;;
+esac
 SUDO=""
 if [ "$(id -u)" != "0" ]; then
   if command -v sudo >/dev/null; then SUDO="sudo"; else
@@ -18,6 +25,7 @@ pkgs="libeigen3-dev libode-dev libosmesa6-dev pkg-config g++ cmake ninja-build d
 missing=""
 for p in $pkgs; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
 if [ -n "$missing" ]; then
+  echo "setup: installing the Debian packages$missing"
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $missing
 fi
@@ -26,5 +34,24 @@ if [ ! -x .venv/bin/python ]; then
   "$PY" -m venv .venv
 fi
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q ".[${extra}]"
+log=.venv/setup.log
+echo "setup: installing xcsrr[$extra] and building its C++ core (a few minutes on 2 cores)"
+# ninja's steps, as a line that rewrites itself on a terminal, else every tenth.
+progress() {
+  awk -v tty="$1" '
+    /^ *\[[0-9]+\/[0-9]+\] / {
+      split(substr($1, 2, length($1) - 2), f, "/"); n = f[1]; m = f[2]
+      if (tty) { printf "\rsetup: build step %d/%d", n, m; fflush(); shown = 1 }
+      else if (int(10 * n / m) > last) { last = int(10 * n / m); print "setup: build step " n "/" m; fflush() }
+    }
+    /^Successfully installed/ { if (shown) printf "\n"; print "setup: " $0; fflush() }'
+}
+tty=0
+[ -t 1 ] && tty=1
+if ! .venv/bin/python -m pip install -v ".[${extra}]" --config-settings=build.verbose=true \
+    2>&1 | tee "$log" | progress "$tty"; then
+  echo "setup: pip install failed; the end of $log:" >&2
+  tail -n 40 "$log" >&2
+  exit 1
+fi
 echo "setup: done; run with .venv/bin/python (or: source .venv/bin/activate)"

@@ -250,7 +250,8 @@ def run_from_args(args: argparse.Namespace) -> int:
     # sac is always registered; the extra may still be missing.
     if cfg["sac"] and ("sac" not in controller_names(cfg)
                        or importlib.util.find_spec("stable_baselines3") is None):
-        return _error("--sac needs the sac extra (stable-baselines3, torch==2.13.0)")
+        return _error("--sac needs the sac extra (stable-baselines3, torch): "
+                      "pip install 'xcsrr[sac]'")
     fmt, dpi = getattr(args, "format", "png"), getattr(args, "dpi", DPI)
     why = _check_dpi(dpi)
     if why:
