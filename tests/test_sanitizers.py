@@ -3,8 +3,8 @@
 them through the bindings (PYTHON_SUBSET, on the learner-only extension with the ASan
 runtime preloaded), built with AddressSanitizer and UndefinedBehaviorSanitizer (every UB
 report fatal), report nothing. Separate builds of the learner alone (no ODE, no OSMesa),
-a few minutes on 2 cores; deselect with -m "not sanitizers". Skipped when the compiler
-has no sanitizer runtime."""
+a few minutes on 2 cores; deselected by default (pyproject.toml), run by .ci/run with
+-m sanitizers. Skipped when the compiler has no sanitizer runtime."""
 import os
 import pathlib
 import shutil
