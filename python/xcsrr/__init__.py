@@ -3,9 +3,23 @@
 
 import os as _os
 
-# Developer override: load the compiled module from a plain CMake build directory.
+# Developer override: load the compiled modules from a plain CMake build directory (a
+# finder ahead of the others: an editable install's own finder maps them otherwise).
 if _os.environ.get("XCSRR_CORE_DIR"):
-    __path__.insert(0, _os.environ["XCSRR_CORE_DIR"])  # noqa: F821
+    import importlib.machinery as _machinery
+    import sys as _sys
+
+    class _CoreDir:
+        folder = _os.environ["XCSRR_CORE_DIR"]
+
+        @classmethod
+        def find_spec(cls, fullname, path=None, target=None):
+            if fullname in (__name__ + "._core", __name__ + "._render"):
+                return _machinery.PathFinder.find_spec(fullname, [cls.folder])
+            return None
+
+    _sys.meta_path.insert(0, _CoreDir)
+    __path__.insert(0, _CoreDir.folder)  # noqa: F821
 
 from . import _core  # noqa: E402
 from .agent import XCSRR  # noqa: E402
