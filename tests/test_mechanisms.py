@@ -322,3 +322,45 @@ def test_best_action_map_shrinks_the_match_sets_and_survives_a_save():
     back = xcsrr.XCSRR.from_bytes(on.to_bytes())
     assert np.array_equal(back.population()["best_action"], best)
     assert back.to_bytes() == on.to_bytes()
+
+
+def _by_lower(ag):
+    pop = ag.population()
+    return {round(float(lo), 3): int(n) for lo, n in zip(pop["lower"][:, 0], pop["numerosity"])}
+
+
+@pytest.mark.parametrize("where", ["set", "ga"])
+def test_subsumption_needs_a_condition_containing_the_other(bare_agent, where):
+    # An accurate, experienced rule subsumes only rules whose interval it contains:
+    # [0, 0.65] absorbs [0.45, 0.55], never the overlapping [0.4, 1] (more_general with
+    # an "and" of its two refusals let it).
+    if where == "set":
+        ag = bare_agent(set_subsumption=True, theta_sub=5)
+    else:  # the GA's children: copies of [0.4, 1] (the fitter; no crossover or mutation)
+        ag = bare_agent(ga_subsumption=True, theta_sub=5, theta_ga=0, chi=0.0, mu=0.0,
+                        selection="tournament", tau=1.0, N=100)
+    ag.insert([0.0], [0.65], [0.5], prediction=5.0, error=0.0, fitness=0.01, experience=100)
+    ag.insert([0.4], [1.0], [0.5], prediction=5.0, error=0.0, fitness=1.0, experience=1)
+    if where == "set":
+        ag.insert([0.45], [0.55], [0.5], prediction=5.0, error=0.0, fitness=0.01,
+                  experience=1)
+    ag.act([0.5], explore=False)
+    ag.reward(5.0, done=True)
+    got = _by_lower(ag)
+    if where == "set":
+        assert got == {0.0: 2, 0.4: 1}
+    else:  # the children are absorbed by their identical parent, not subsumed
+        assert got == {0.0: 1, 0.4: 3}
+
+
+def test_tournament_picks_the_fittest_per_micro_classifier(bare_agent):
+    # With tau = 1 every rule enters; the fittest per micro-classifier is both parents, and
+    # its copies (no crossover, no mutation) are absorbed into it.
+    for fits, winner in (((0.9, 0.1), 0.0), ((0.1, 0.9), 0.2)):
+        ag = bare_agent(theta_ga=0, chi=0.0, mu=0.0, selection="tournament", tau=1.0, N=100)
+        ag.insert([0.0], [1.0], [0.5], prediction=5.0, error=0.0, fitness=fits[0])
+        ag.insert([0.2], [0.8], [0.5], prediction=5.0, error=0.0, fitness=fits[1])
+        ag.act([0.5], explore=False)
+        ag.reward(5.0, done=True)
+        got = _by_lower(ag)
+        assert got[winner] == 3 and sum(got.values()) == 4, got
