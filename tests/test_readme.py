@@ -58,3 +58,18 @@ def test_setup_offers_the_extras_of_pyproject_and_refuses_others():
     out = subprocess.run(["bash", str(ROOT / "tools" / "setup.sh"), "rl"], capture_output=True,
                          text=True, timeout=30)
     assert out.returncode == 2 and "unknown extra 'rl'" in out.stderr
+
+
+def test_setup_shows_the_build_progress():
+    # pip -q kept the build silent for minutes: ninja's [n/N] steps are shown (every
+    # tenth off a terminal) as they come through the pipe.
+    import subprocess
+    setup = (ROOT / "tools" / "setup.sh").read_text()
+    fn = re.search(r"^progress\(\) \{\n.*?^\}\n", setup, re.M | re.S).group(0)
+    steps = "".join(f"  [{n}/20] g++ -c x{n}.cpp\n" for n in range(1, 21))
+    out = subprocess.run(["bash", "-c", fn + "progress 0"], input="noise\n" + steps
+                         + "Successfully installed xcsrr-0.1.0\n", capture_output=True,
+                         text=True, timeout=30)
+    lines = out.stdout.splitlines()
+    assert lines[0] == "setup: build step 2/20" and lines[-2] == "setup: build step 20/20"
+    assert len(lines) == 11 and lines[-1] == "setup: Successfully installed xcsrr-0.1.0"

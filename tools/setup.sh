@@ -38,13 +38,22 @@ log=.venv/setup.log
 echo "setup: installing xcsrr[$extra] and building its C++ core (a few minutes on 2 cores)"
 # ninja's steps, as a line that rewrites itself on a terminal, else every tenth.
 progress() {
-  awk -v tty="$1" '
-    /^ *\[[0-9]+\/[0-9]+\] / {
-      split(substr($1, 2, length($1) - 2), f, "/"); n = f[1]; m = f[2]
-      if (tty) { printf "\rsetup: build step %d/%d", n, m; fflush(); shown = 1 }
-      else if (int(10 * n / m) > last) { last = int(10 * n / m); print "setup: build step " n "/" m; fflush() }
-    }
-    /^Successfully installed/ { if (shown) printf "\n"; print "setup: " $0; fflush() }'
+  local tty="$1" last=0 shown=0 line n m
+  while IFS= read -r line; do
+    if [[ $line =~ ^\ *\[([0-9]+)/([0-9]+)\]\  ]]; then
+      n=${BASH_REMATCH[1]} m=${BASH_REMATCH[2]}
+      if [ "$tty" = 1 ]; then
+        printf '\rsetup: build step %d/%d' "$n" "$m"
+        shown=1
+      elif (( m > 0 && 10 * n / m > last )); then
+        last=$(( 10 * n / m ))
+        echo "setup: build step $n/$m"
+      fi
+    elif [[ $line == "Successfully installed"* ]]; then
+      if [ "$shown" = 1 ]; then printf '\n'; fi
+      echo "setup: $line"
+    fi
+  done
 }
 tty=0
 [ -t 1 ] && tty=1
