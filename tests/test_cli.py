@@ -157,7 +157,8 @@ def test_progress_without_a_terminal_is_plain_lines(quick_dir):
     lines = [ln for ln in err.splitlines() if ln.startswith("tasks ")]
     assert "\r" not in err and 2 <= len(lines) <= 15, err
     import re
-    assert all(re.fullmatch(r"tasks \d+/\d+, \d+ s", ln) for ln in lines), lines
+    assert all(re.fullmatch(r"tasks \d+/\d+, \d+ s(, about \d+ s left)?", ln)
+               for ln in lines), lines
     n = json.loads((d / "results.json").read_text())["run"]["tasks"]
     assert lines[-1].startswith(f"tasks {n}/{n},")
 
@@ -315,3 +316,25 @@ def test_help_has_no_markup_and_every_option_says_what_and_its_default(capsys):
             assert a.help, (name, a.option_strings)
             if a.default not in (None, False, [], argparse.SUPPRESS):
                 assert f"default {a.default}" in a.help, (name, a.option_strings, a.help)
+
+
+def test_progress_lines_beat_while_tasks_run_and_estimate_the_time_left(monkeypatch):
+    # Lines came only when a task ended (gaps of 267 s) and never said how long was left.
+    import io
+    import re
+    import time
+    from xcsrr.experiment import runner
+    monkeypatch.setattr(runner, "PROGRESS_SECONDS", 0.2)
+    buf = io.StringIO()
+    p = runner._Lines(8, 2, stream=buf)  # 2 tasks from the cache
+    time.sleep(0.9)
+    beats = buf.getvalue().splitlines()
+    assert 2 <= len(beats) <= 6 and all(re.fullmatch(r"tasks 2/8, \d+ s", b) for b in beats)
+    p.update(3)  # 3 tasks in about 0.9 s: 3 more take about 0.9 s
+    last = buf.getvalue().splitlines()[-1]
+    m = re.fullmatch(r"tasks 5/8, (\d+) s, about (\d+) s left", last)
+    assert m and m.group(1) == m.group(2), last
+    p.close()
+    n = len(buf.getvalue().splitlines())
+    time.sleep(0.5)
+    assert len(buf.getvalue().splitlines()) == n  # closed: no more beats

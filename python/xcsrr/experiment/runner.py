@@ -18,8 +18,8 @@ from .files import load_cache, write_cache_entry, write_json
 from .protocol import all_specs, controller_names, plan, task_key
 from .tasks import run_task
 
-#: Plain progress lines (no terminal): one per this fraction of the tasks, or per
-#: ``PROGRESS_SECONDS`` when tasks finish slower.
+#: Plain progress lines (no terminal): one per this fraction of the tasks, and one at
+#: least every ``PROGRESS_SECONDS`` while tasks run.
 PROGRESS_FRACTION = 0.1
 PROGRESS_SECONDS = 30.0
 
@@ -138,33 +138,56 @@ def run_names(cfg: Dict[str, Any]) -> List[str]:
 
 
 class _Lines:
-    """Progress as plain lines on stderr ("tasks 34/68, 12 s"), for logs: one line per
-    ``PROGRESS_FRACTION`` of the tasks or per ``PROGRESS_SECONDS``, and the last; none
-    before the first finished task."""
+    """Progress as plain lines on stderr ("tasks 34/68, 120 s, about 110 s left"), for
+    logs: one line per ``PROGRESS_FRACTION`` of the tasks, and the last; and, while tasks
+    run (a task can take minutes), one at least every ``PROGRESS_SECONDS``. The time left
+    is the mean time of the tasks finished in this run times the tasks left."""
 
     def __init__(self, total: int, done: int, stream=None) -> None:
-        self.total, self.done = total, done
+        import threading
+        self.total, self.done, self.done0 = total, done, done
         self.stream = sys.stderr if stream is None else stream
         self.t0 = self.last_t = time.perf_counter()
         self.step = max(1, int(round(PROGRESS_FRACTION * total)))
         self.next = done + self.step
+        self._lock = threading.Lock()
+        self._stop = threading.Event()
+        self._beat = threading.Thread(target=self._heartbeat, name="xcsrr-progress",
+                                      daemon=True)
+        if done < total:
+            self._beat.start()
+
+    def line(self) -> str:
+        elapsed = time.perf_counter() - self.t0
+        text = f"tasks {self.done}/{self.total}, {elapsed:.0f} s"
+        if self.done0 < self.done < self.total:
+            left = elapsed / (self.done - self.done0) * (self.total - self.done)
+            text += f", about {left:.0f} s left"
+        return text
 
     def say(self) -> None:
-        print(f"tasks {self.done}/{self.total}, {time.perf_counter() - self.t0:.0f} s",
-              file=self.stream, flush=True)
+        print(self.line(), file=self.stream, flush=True)
+        self.last_t = time.perf_counter()
+
+    def _heartbeat(self) -> None:
+        while not self._stop.wait(min(1.0, PROGRESS_SECONDS)):
+            with self._lock:
+                if time.perf_counter() - self.last_t >= PROGRESS_SECONDS:
+                    self.say()
 
     def update(self, n: int = 1) -> None:
-        self.done += n
-        now = time.perf_counter()
-        if self.done >= self.next or self.done == self.total or \
-                now - self.last_t >= PROGRESS_SECONDS:
-            self.say()
-            self.last_t = now
-            while self.next <= self.done:
-                self.next += self.step
+        with self._lock:
+            self.done += n
+            if self.done >= self.next or self.done == self.total or \
+                    time.perf_counter() - self.last_t >= PROGRESS_SECONDS:
+                self.say()
+                while self.next <= self.done:
+                    self.next += self.step
 
     def close(self) -> None:
-        pass
+        self._stop.set()
+        if self._beat.is_alive():
+            self._beat.join()
 
 
 def _progress(mode: Union[bool, str], total: int, done: int):
