@@ -323,6 +323,7 @@ def test_progress_lines_beat_while_tasks_run_and_estimate_the_time_left(monkeypa
     import io
     import re
     import time
+
     from xcsrr.experiment import runner
     monkeypatch.setattr(runner, "PROGRESS_SECONDS", 0.2)
     buf = io.StringIO()
