@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
 import json
+import os
 
 import pytest
 from xcsrr import cli
@@ -63,6 +64,8 @@ def test_unreachable_scheduler_fails_fast(capsys, tmp_path):
                                     "--scheduler", f"tcp://127.0.0.1:{port}"])
     assert "no Dask scheduler answered" in line
     assert time.perf_counter() - t0 < 20
+    # Nothing of a run that never ran: no cache/, no all-null results.json.
+    assert os.listdir(tmp_path / "o") == []
 
 
 # ---- --version, reproduce --set/--controllers/--format/--dpi, plot, compare ----------
@@ -154,7 +157,8 @@ def test_progress_without_a_terminal_is_plain_lines(quick_dir):
     lines = [ln for ln in err.splitlines() if ln.startswith("tasks ")]
     assert "\r" not in err and 2 <= len(lines) <= 15, err
     import re
-    assert all(re.fullmatch(r"tasks \d+/\d+, \d+ s", ln) for ln in lines), lines
+    assert all(re.fullmatch(r"tasks \d+/\d+, \d+ s(, about \d+ s left)?", ln)
+               for ln in lines), lines
     n = json.loads((d / "results.json").read_text())["run"]["tasks"]
     assert lines[-1].startswith(f"tasks {n}/{n},")
 
@@ -276,3 +280,62 @@ def test_envs_without_gymnasium_name_the_extra(monkeypatch):
     monkeypatch.setattr(envs, "gym", None)
     with pytest.raises(ImportError, match=r"xcsrr\[sim\]"):
         envs.TorsoEnv()
+
+
+def test_plot_refuses_results_of_no_task_and_files_that_are_not_files(quick_dir, tmp_path,
+                                                                     capsys):
+    # An all-null results.json (a run that computed nothing) drew 10 blank figures; a
+    # FIFO in results.json's place blocked plot for ever.
+    d, _ = quick_dir
+    out = json.loads((d / "results.json").read_text())
+    out["run"]["done"] = 0
+    (tmp_path / "results.json").write_text(json.dumps(out))
+    assert "no finished task" in _one_line_error(capsys, ["plot", str(tmp_path)])
+    assert not (tmp_path / "figures").exists()
+    (tmp_path / "results.json").unlink()
+    os.mkfifo(tmp_path / "results.json")
+    assert "FIFO" in _one_line_error(capsys, ["plot", str(tmp_path)])
+    (tmp_path / "results.json").unlink()
+    (tmp_path / "results.json").write_text("[" * 10**6 + "]" * 10**6)
+    assert "RecursionError" in _one_line_error(capsys, ["plot", str(tmp_path)])
+
+
+def test_help_has_no_markup_and_every_option_says_what_and_its_default(capsys):
+    # The top-level --help showed raw ``double backticks``; demo --steps/--seed had no
+    # help; --out did not show its default.
+    import argparse
+    top = cli.parser()
+    subs = next(a for a in top._actions if isinstance(a, argparse._SubParsersAction))
+    for name, p in [("xcsrr", top)] + sorted(subs.choices.items()):
+        text = p.format_help()
+        assert "``" not in text, name
+        for a in p._actions:
+            if isinstance(a, (argparse._HelpAction, argparse._VersionAction,
+                              argparse._SubParsersAction)) or not a.option_strings:
+                continue
+            assert a.help, (name, a.option_strings)
+            if a.default not in (None, False, [], argparse.SUPPRESS):
+                assert f"default {a.default}" in a.help, (name, a.option_strings, a.help)
+
+
+def test_progress_lines_beat_while_tasks_run_and_estimate_the_time_left(monkeypatch):
+    # Lines came only when a task ended (gaps of 267 s) and never said how long was left.
+    import io
+    import re
+    import time
+
+    from xcsrr.experiment import runner
+    monkeypatch.setattr(runner, "PROGRESS_SECONDS", 0.2)
+    buf = io.StringIO()
+    p = runner._Lines(8, 2, stream=buf)  # 2 tasks from the cache
+    time.sleep(0.9)
+    beats = buf.getvalue().splitlines()
+    assert 2 <= len(beats) <= 6 and all(re.fullmatch(r"tasks 2/8, \d+ s", b) for b in beats)
+    p.update(3)  # 3 tasks in about 0.9 s: 3 more take about 0.9 s
+    last = buf.getvalue().splitlines()[-1]
+    m = re.fullmatch(r"tasks 5/8, (\d+) s, about (\d+) s left", last)
+    assert m and m.group(1) == m.group(2), last
+    p.close()
+    n = len(buf.getvalue().splitlines())
+    time.sleep(0.5)
+    assert len(buf.getvalue().splitlines()) == n  # closed: no more beats

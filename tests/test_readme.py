@@ -18,8 +18,11 @@ def test_readme_gives_exactly_two_commands_and_ci_runs_the_test_one():
     experiment, test = cmds
     assert experiment.startswith("bash tools/setup.sh experiment && .venv/bin/python -m xcsrr")
     assert test == "bash tools/setup.sh test && .venv/bin/python -m pytest -q"
-    ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()[-1]
-    assert ci == test
+    ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()
+    # The README's command, then the sanitizer builds it deselects (pyproject's addopts).
+    assert ci[-2:] == [test, ".venv/bin/python -m pytest -q -m sanitizers"]
+    addopts = re.search(r"^addopts = (.*)$", (ROOT / "pyproject.toml").read_text(), re.M)
+    assert "-m 'not sanitizers'" in addopts.group(1)
 
 
 def test_setup_installs_what_the_build_finds():
@@ -28,3 +31,45 @@ def test_setup_installs_what_the_build_finds():
                 "python3-venv", "cmake", "g++"):
         assert pkg in setup, pkg
     assert "-m venv .venv" in setup and "apt-get update" in setup
+
+
+def test_readme_usage_names_the_default_exploration():
+    # It said "explore: roulette" while the default is epsilon-greedy.
+    import xcsrr
+    said = re.findall(r"# explore: (\S+)", (ROOT / "README.md").read_text())
+    assert said and all(s.startswith(xcsrr.Params().exploration) for s in said), said
+
+
+def test_setup_offers_the_extras_of_pyproject_and_refuses_others():
+    # It advertised an extra "rl" that pip said does not exist; sac pinned torch exactly.
+    import subprocess
+
+    import pytest
+    tomllib = pytest.importorskip("tomllib")
+    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
+        "optional-dependencies"]
+    setup = (ROOT / "tools" / "setup.sh").read_text()
+    listed = re.search(r'^extras="([^"]*)"$', setup, re.M).group(1).split()
+    assert sorted(listed) == sorted(extras)
+    usage = re.search(r"^# Usage: .*$", setup, re.M).group(0)
+    assert all(f'"{e}"' in usage for e in extras) and '"rl"' not in usage
+    assert not any("==" in req for reqs in extras.values() for req in reqs
+                   if not req.startswith(("nanobind", "scikit-build")))
+    out = subprocess.run(["bash", str(ROOT / "tools" / "setup.sh"), "rl"], capture_output=True,
+                         text=True, timeout=30)
+    assert out.returncode == 2 and "unknown extra 'rl'" in out.stderr
+
+
+def test_setup_shows_the_build_progress():
+    # pip -q kept the build silent for minutes: ninja's [n/N] steps are shown (every
+    # tenth off a terminal) as they come through the pipe.
+    import subprocess
+    setup = (ROOT / "tools" / "setup.sh").read_text()
+    fn = re.search(r"^progress\(\) \{\n.*?^\}\n", setup, re.M | re.S).group(0)
+    steps = "".join(f"  [{n}/20] g++ -c x{n}.cpp\n" for n in range(1, 21))
+    out = subprocess.run(["bash", "-c", fn + "progress 0"], input="noise\n" + steps
+                         + "Successfully installed xcsrr-0.1.0\n", capture_output=True,
+                         text=True, timeout=30)
+    lines = out.stdout.splitlines()
+    assert lines[0] == "setup: build step 2/20" and lines[-2] == "setup: build step 20/20"
+    assert len(lines) == 11 and lines[-1] == "setup: Successfully installed xcsrr-0.1.0"

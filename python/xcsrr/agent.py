@@ -6,14 +6,13 @@ from __future__ import annotations
 import json
 import os
 import secrets
-import stat
 import warnings
 from typing import Any, Dict, Optional, Tuple, Union
 
 import numpy as np
 
 from . import _check, _core
-from ._atomic import atomic_write
+from ._atomic import atomic_write, open_regular
 from .params import Params
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -24,6 +23,12 @@ class CreditDroppedWarning(UserWarning):
 
 # Rewards are bounded so that predictions, errors and fitness stay finite (C++ kMaxReward).
 MAX_REWARD: float = _core.MAX_REWARD
+# Input and action bounds lie within +-MAX_BOUND, so widths and sums stay finite.
+MAX_BOUND: float = _core.MAX_BOUND
+# The saved image's magic and header length (magic, u32 version, u64 payload size;
+# cpp/xcsrr/serialize.cpp).
+_MAGIC = b"XCSRRAG\0"
+_HEADER = 20
 
 
 def _bounds(b: Any, what: str) -> np.ndarray:
@@ -37,6 +42,8 @@ def _bounds(b: Any, what: str) -> np.ndarray:
         raise ValueError(f"{what} must have shape (n, 2) with n >= 1, got {arr.shape}")
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{what} must be finite")
+    if not np.all(np.abs(arr) <= MAX_BOUND):
+        raise ValueError(f"{what} must lie within [-{MAX_BOUND:g}, {MAX_BOUND:g}]")
     if not np.all(arr[:, 0] < arr[:, 1]):
         raise ValueError(f"{what} need low < high in every row")
     return np.ascontiguousarray(arr)
@@ -92,7 +99,11 @@ class XCSRR:
         ab = _bounds(action_bounds, "action_bounds")
         if seed is None:
             seed = secrets.randbits(63)
-        self._core = _core.Agent(p._core_dict(), ib, ab, _check.seed(seed))
+        seed = _check.seed(seed)
+        try:
+            self._core = _core.Agent(p._core_dict(), ib, ab, seed)
+        except MemoryError:
+            raise MemoryError(_memory_message(p.N, len(ib), len(ab))) from None
         self._params = p
 
     @classmethod
@@ -401,6 +412,8 @@ class XCSRR:
         for name, v in zip(("prediction", "error", "fitness", "experience", "set_size"), vals):
             if not np.isfinite(v):
                 raise ValueError(f"{name} must be finite")
+        if not abs(vals[0]) <= MAX_REWARD:
+            raise ValueError(f"prediction must be within +-{MAX_REWARD:g} (as rewards)")
         if not 0.0 <= vals[2] <= 1.0:
             raise ValueError("fitness must be in [0, 1]")
         if vals[1] < 0 or vals[3] < 0 or vals[4] <= 0:
@@ -441,35 +454,42 @@ class XCSRR:
                      mean_generality=float(w @ width.mean(axis=1)))
         return s
 
-    def rules(self, format: str = "text", top: Optional[int] = None) -> Any:
-        """The population as rules, strongest first: ordered by fitness x numerosity (ties
-        by slot). ``format="text"``: a table with a header line; ``"records"``: a list of
-        dicts (JSON-ready data: condition as [low, high] per input, action, prediction,
-        error, fitness, experience, numerosity); ``"json"``: those records as a JSON
-        string. ``top``: the first ``top`` rules only."""
+    def rules(self, format: str = "text", top: Optional[int] = None,
+              order: str = "strength") -> Any:
+        """The population as rules. ``order="strength"``: strongest first, by fitness x
+        numerosity (how accurate and how widespread a rule is; it says nothing of the
+        payoff: XCS keeps accurate rules of low payoffs too, so a strong rule can
+        predict a low payoff and hold a poor action); ``"prediction"``: the highest
+        predicted payoff first (the rules whose actions earn most). Ties by slot.
+        ``format="text"``: a table with a header line; ``"records"``: a list of dicts
+        (JSON-ready data: condition as [low, high] per input, action, prediction, error,
+        fitness, experience, numerosity); ``"json"``: those records as a JSON string.
+        ``top``: the first ``top`` rules only."""
         if format not in ("text", "json", "records"):
             raise ValueError("format must be 'text', 'records' or 'json'")
+        if not isinstance(order, str) or order not in _RULE_ORDERS:
+            raise ValueError("order must be 'strength' or 'prediction'")
         if top is not None and (isinstance(top, bool) or not isinstance(top, (int, np.integer))
                                 or top < 0):
             raise ValueError("top must be a non-negative integer or None")
         pop = self.population()
-        order = np.argsort(-(pop["fitness"] * pop["numerosity"]), kind="stable")
+        key = pop["fitness"] * pop["numerosity"] if order == "strength" else pop["prediction"]
+        idx = np.argsort(-key, kind="stable")
         if top is not None:
-            order = order[:top]
+            idx = idx[:top]
         rows = [{
             "condition": [[float(a), float(b)] for a, b in zip(pop["lower"][i], pop["upper"][i])],
             "action": [float(v) for v in pop["action"][i]],
             "prediction": float(pop["prediction"][i]), "error": float(pop["error"][i]),
             "fitness": float(pop["fitness"][i]), "experience": float(pop["experience"][i]),
             "numerosity": int(pop["numerosity"][i]),
-        } for i in order]
+        } for i in idx]
         if format == "records":
             return rows
         if format == "json":
             return json.dumps(rows, indent=1)
         lines = [f"# {len(rows)} of {len(pop['slot'])} macro-classifiers "
-                 f"({int(pop['numerosity'].sum())} micro), strongest first "
-                 "(fitness x numerosity)"]
+                 f"({int(pop['numerosity'].sum())} micro), {_RULE_ORDERS[order]}"]
         for r in rows:
             cond = " AND ".join(f"x{j} in [{a:.4g}, {b:.4g}]"
                                 for j, (a, b) in enumerate(r["condition"]))
@@ -509,12 +529,23 @@ class XCSRR:
 
     @classmethod
     def load(cls, path: PathLike) -> "XCSRR":
-        """Read an agent written by ``save``; a damaged or foreign file raises ValueError."""
+        """Read an agent written by ``save``; a damaged or foreign file raises ValueError
+        (a folder, FIFO or device too, before reading from it)."""
         path = os.fspath(path)
-        with open(path, "rb") as f:
-            if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
-                raise ValueError(f"{path} is not a regular file (a saved agent is one)")
-            return cls.from_bytes(f.read())
+        f, size = open_regular(path, "saved agent")  # NotRegularFile is a ValueError
+        with f:
+            # The header first: a file whose length is not the one its header gives is
+            # refused without reading the rest.
+            head = f.read(_HEADER)
+            if len(head) == _HEADER and head[:8] == _MAGIC and \
+                    int.from_bytes(head[12:20], "little") != size - _HEADER - 4:
+                raise ValueError(f"{path}: saved agent is damaged: payload size does not "
+                                 "match the file size")
+            try:
+                data = head + f.read()
+            except MemoryError:
+                raise MemoryError(f"{path}: {size} bytes do not fit in memory") from None
+        return cls.from_bytes(data)
 
     def __getstate__(self) -> bytes:
         return self.to_bytes()
@@ -523,6 +554,20 @@ class XCSRR:
         other = XCSRR.from_bytes(state)
         self._core = other._core
         self._params = other._params
+
+
+_RULE_ORDERS = {"strength": "strongest first (fitness x numerosity)",
+                "prediction": "highest predicted payoff first"}
+
+
+def _memory_message(N: int, d: int, na: int) -> str:
+    # The slot arrays alone: genes, intervals, prediction slopes (4 + 1 per input),
+    # actions and their slopes (na (1 + d)), a dozen scalars; the capacity is N + 2.
+    need = 8 * (N + 2) * (5 * d + na * (1 + d) + 12)
+    return (f"an agent of N={N} with {d} input{'s' * (d != 1)} and {na} "
+            f"action{'s' * (na != 1)} needs at least {need / 2**30:.3g} GiB for its "
+            "population, more than can be allocated "
+            "(fewer inputs or actions, or a smaller N)")
 
 
 def _params_from_core(core: "_core.Agent") -> Dict[str, Any]:

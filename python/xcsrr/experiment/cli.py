@@ -13,6 +13,8 @@ import sys
 import time
 from typing import Any, Dict, List, Optional, Tuple
 
+from .._atomic import read_regular
+from .files import CacheBlocked
 from .protocol import controller_names, default_config
 from .runner import SchedulerUnreachable, run
 
@@ -41,7 +43,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                     "DIR/cache.")
     p.add_argument("--seeds", type=int, default=None, metavar="K",
                    help="training seeds of every setting (default 10; quick 2)")
-    p.add_argument("--out", default="results", metavar="DIR", help="output folder")
+    p.add_argument("--out", default="results", metavar="DIR",
+                   help="output folder (default results)")
     p.add_argument("--quick", action="store_true", help="a short smoke run (< 1 minute)")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="run the tasks on the Dask cluster at ADDRESS (tcp://host:port)")
@@ -88,6 +91,8 @@ def add_compare_parser(subparsers) -> argparse.ArgumentParser:
     return p
 
 
+#: The largest results.json read (bytes); the full experiment's is under 1 MB.
+RESULTS_LIMIT = 256 << 20
 SCHEDULER_SCHEMES = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
 #: Seconds to wait for the Dask scheduler before giving up.
 CONNECT_TIMEOUT = 5.0
@@ -245,7 +250,8 @@ def run_from_args(args: argparse.Namespace) -> int:
     # sac is always registered; the extra may still be missing.
     if cfg["sac"] and ("sac" not in controller_names(cfg)
                        or importlib.util.find_spec("stable_baselines3") is None):
-        return _error("--sac needs the sac extra (stable-baselines3, torch==2.13.0)")
+        return _error("--sac needs the sac extra (stable-baselines3, torch): "
+                      "pip install 'xcsrr[sac]'")
     fmt, dpi = getattr(args, "format", "png"), getattr(args, "dpi", DPI)
     why = _check_dpi(dpi)
     if why:
@@ -268,7 +274,7 @@ def run_from_args(args: argparse.Namespace) -> int:
                   progress="lines" if args.no_progress else True,
                   figures=not args.no_figures, command=command,
                   connect_timeout=CONNECT_TIMEOUT, fmt=fmt, dpi=dpi)
-    except SchedulerUnreachable as exc:
+    except (SchedulerUnreachable, CacheBlocked) as exc:
         return _error(str(exc))
     except KeyboardInterrupt:
         print(f"\ninterrupted: finished tasks are kept in {args.out}/cache; rerun to resume",
@@ -297,10 +303,9 @@ def read_results(path: str) -> Tuple[Optional[Dict[str, Any]], str]:
     if not os.path.exists(f):
         return None, f"no results.json in {path!r}"
     try:
-        with open(f) as fh:
-            out = json.load(fh)
-    except (OSError, ValueError) as exc:
-        return None, f"{f!r} is not readable JSON: {exc}"
+        out = json.loads(read_regular(f, "results file", RESULTS_LIMIT))
+    except (OSError, ValueError, RecursionError) as exc:  # RecursionError: nested too deeply
+        return None, f"{f!r} is not readable JSON: {type(exc).__name__}: {str(exc)[:200]}"
     if not isinstance(out, dict) or not isinstance(out.get("config"), dict) or \
             not isinstance(out.get("controllers"), dict):
         return None, f"{f!r} is not a results.json of xcsrr reproduce"
@@ -334,8 +339,14 @@ def plot_from_args(args: argparse.Namespace) -> int:
     out, why = read_results(args.dir)
     if out is None:
         return _error(why, "plot")
+    if isinstance(out.get("run"), dict) and out["run"].get("done") == 0:
+        return _error(f"{args.dir!r} holds no finished task (its run computed none): "
+                      "nothing to draw", "plot")
     if "figure_inputs" not in out:
-        inputs = _inputs_from_cache(out, args.dir)
+        try:
+            inputs = _inputs_from_cache(out, args.dir)
+        except CacheBlocked as exc:
+            return _error(str(exc), "plot")
         if inputs is None:
             return _error("results.json has no figure_inputs (written before they were "
                           "kept) and there is no cache/ to recompute them from: rerun "

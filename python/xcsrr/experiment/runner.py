@@ -18,8 +18,8 @@ from .files import load_cache, write_cache_entry, write_json
 from .protocol import all_specs, controller_names, plan, task_key
 from .tasks import run_task
 
-#: Plain progress lines (no terminal): one per this fraction of the tasks, or per
-#: ``PROGRESS_SECONDS`` when tasks finish slower.
+#: Plain progress lines (no terminal): one per this fraction of the tasks, and one at
+#: least every ``PROGRESS_SECONDS`` while tasks run.
 PROGRESS_FRACTION = 0.1
 PROGRESS_SECONDS = 30.0
 
@@ -67,24 +67,27 @@ def _connect(scheduler: str, timeout: Optional[float]):
 
 def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]], None],
             jobs: int = 1, scheduler: Optional[str] = None,
-            connect_timeout: Optional[float] = None) -> None:
+            connect_timeout: Optional[float] = None, client: Any = None) -> None:
     """Run tasks serially, on a local process pool (jobs > 1), or on the Dask cluster
-    at ``scheduler`` (SchedulerUnreachable when it does not answer within
-    ``connect_timeout`` seconds); call ``on_result`` in this process as each one
-    finishes."""
+    of ``client`` (a connected ``distributed.Client``, left open) or at ``scheduler``
+    (SchedulerUnreachable when it does not answer within ``connect_timeout`` seconds);
+    call ``on_result`` in this process as each one finishes."""
     if not specs:
         return
-    if scheduler:
+    if client is None and scheduler:
+        with _connect(scheduler, connect_timeout) as own:
+            execute(specs, on_result, client=own)
+        return
+    if client is not None:
         from distributed import as_completed
-        with _connect(scheduler, connect_timeout) as client:
-            futs = [client.submit(run_task, s, key="xcsrr-" + task_key(s), pure=False)
-                    for s in specs]
-            try:
-                for fut in as_completed(futs):
-                    on_result(fut.result())
-            except BaseException:
-                client.cancel(futs)
-                raise
+        futs = [client.submit(run_task, s, key="xcsrr-" + task_key(s), pure=False)
+                for s in specs]
+        try:
+            for fut in as_completed(futs):
+                on_result(fut.result())
+        except BaseException:
+            client.cancel(futs)
+            raise
         return
     if jobs <= 1:
         for s in specs:
@@ -102,8 +105,26 @@ def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]
             done, pending = wait(pending, return_when=FIRST_COMPLETED)
             for fut in done:
                 on_result(fut.result())
+    except BaseException:
+        # Ctrl-C (or a failed task): the running tasks are ended, not waited for (they
+        # ran on for minutes); the finished ones are in the cache already.
+        _stop_workers(pool)
+        raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _stop_workers(pool: Any) -> None:
+    """Terminate the worker processes of a ProcessPoolExecutor (SIGTERM, then SIGKILL
+    after 2 s)."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    for p in procs:
+        p.terminate()
+    for p in procs:
+        p.join(timeout=2)
+        if p.is_alive():
+            p.kill()
+            p.join(timeout=2)
 
 
 def run_names(cfg: Dict[str, Any]) -> List[str]:
@@ -117,33 +138,56 @@ def run_names(cfg: Dict[str, Any]) -> List[str]:
 
 
 class _Lines:
-    """Progress as plain lines on stderr ("tasks 34/68, 12 s"), for logs: one line per
-    ``PROGRESS_FRACTION`` of the tasks or per ``PROGRESS_SECONDS``, and the last; none
-    before the first finished task."""
+    """Progress as plain lines on stderr ("tasks 34/68, 120 s, about 110 s left"), for
+    logs: one line per ``PROGRESS_FRACTION`` of the tasks, and the last; and, while tasks
+    run (a task can take minutes), one at least every ``PROGRESS_SECONDS``. The time left
+    is the mean time of the tasks finished in this run times the tasks left."""
 
     def __init__(self, total: int, done: int, stream=None) -> None:
-        self.total, self.done = total, done
+        import threading
+        self.total, self.done, self.done0 = total, done, done
         self.stream = sys.stderr if stream is None else stream
         self.t0 = self.last_t = time.perf_counter()
         self.step = max(1, int(round(PROGRESS_FRACTION * total)))
         self.next = done + self.step
+        self._lock = threading.Lock()
+        self._stop = threading.Event()
+        self._beat = threading.Thread(target=self._heartbeat, name="xcsrr-progress",
+                                      daemon=True)
+        if done < total:
+            self._beat.start()
+
+    def line(self) -> str:
+        elapsed = time.perf_counter() - self.t0
+        text = f"tasks {self.done}/{self.total}, {elapsed:.0f} s"
+        if self.done0 < self.done < self.total:
+            left = elapsed / (self.done - self.done0) * (self.total - self.done)
+            text += f", about {left:.0f} s left"
+        return text
 
     def say(self) -> None:
-        print(f"tasks {self.done}/{self.total}, {time.perf_counter() - self.t0:.0f} s",
-              file=self.stream, flush=True)
+        print(self.line(), file=self.stream, flush=True)
+        self.last_t = time.perf_counter()
+
+    def _heartbeat(self) -> None:
+        while not self._stop.wait(min(1.0, PROGRESS_SECONDS)):
+            with self._lock:
+                if time.perf_counter() - self.last_t >= PROGRESS_SECONDS:
+                    self.say()
 
     def update(self, n: int = 1) -> None:
-        self.done += n
-        now = time.perf_counter()
-        if self.done >= self.next or self.done == self.total or \
-                now - self.last_t >= PROGRESS_SECONDS:
-            self.say()
-            self.last_t = now
-            while self.next <= self.done:
-                self.next += self.step
+        with self._lock:
+            self.done += n
+            if self.done >= self.next or self.done == self.total or \
+                    time.perf_counter() - self.last_t >= PROGRESS_SECONDS:
+                self.say()
+                while self.next <= self.done:
+                    self.next += self.step
 
     def close(self) -> None:
-        pass
+        self._stop.set()
+        if self._beat.is_alive():
+            self._beat.join()
 
 
 def _progress(mode: Union[bool, str], total: int, done: int):
@@ -193,7 +237,6 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
     tasks = plan(cfg, names)
     specs = all_specs(tasks)
     cache_dir = os.path.join(out_dir, "cache")
-    os.makedirs(cache_dir, exist_ok=True)
     res = load_cache(cache_dir, specs)
     todo = [s for s in specs if task_key(s) not in res]
     cached = len(res)
@@ -210,6 +253,9 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
         write_json(results_path, out)
         return out
 
+    # The scheduler is reached before anything is written: an unreachable one leaves
+    # no cache/ and no results.json of a run that never ran.
+    client = _connect(scheduler, connect_timeout) if scheduler and todo else None
     bar = _progress(progress, len(specs), cached)
 
     def on_result(r: Dict[str, Any]) -> None:
@@ -221,10 +267,13 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
                 bar.set_postfix_str(r["key"].rsplit("-", 1)[0], refresh=False)
             bar.update(1)
 
-    out = write()
     try:
-        execute(todo, on_result, jobs=jobs, scheduler=scheduler, connect_timeout=connect_timeout)
+        os.makedirs(cache_dir, exist_ok=True)
+        out = write()
+        execute(todo, on_result, jobs=jobs, client=client)
     finally:
+        if client is not None:
+            client.close()
         if bar is not None:
             bar.close()
     inputs.update(figure_inputs(out, res, tasks))
