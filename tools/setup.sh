@@ -4,12 +4,12 @@
 # PEP 668) holding the package and its extra. The README's commands then run .venv's
 # Python. The build's progress shows as it goes (ninja's [n/N] steps); pip's whole
 # output is kept in .venv/setup.log.
-# Usage: tools/setup.sh [extra]   extra: "experiment" (default), "test", "sim" or "sac"
+# Usage: tools/setup.sh [extra]   extra: "experiment" (default), "test", "sim", "sac" or "bench"
 # (pyproject.toml's [project.optional-dependencies]).
 set -euo pipefail
 extra="${1:-experiment}"
 cd "$(dirname "$0")/.."
-extras="experiment test sim sac"
+extras="experiment test sim sac bench"
 case " $extras " in
   *" $extra "*) ;;
   *) echo "setup: unknown extra '$extra' (one of: $extras)" >&2; exit 2 ;;
