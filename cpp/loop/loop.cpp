@@ -41,24 +41,31 @@ void Trace::record(int k, const Plant& p, const double* o, const double* a) {
 Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
   const bool by_estimate = opt.input == LoopOptions::Input::Disturbance;
   const int na = plant.n_act();
-  std::vector<double> est(na, 0.0), est_sum(na, 0.0);
-  if (by_estimate && !plant.estimate_disturbance(est.data()))
-    throw std::invalid_argument("the " + plant.name() + " plant has no disturbance estimate");
+  std::vector<double> est(na, 0.0), est_sum(na, 0.0), step_est(na, 0.0);
   const bool by_force = opt.drive == LoopOptions::Drive::Force;
+  const bool counterfactual = opt.reward == LoopOptions::Reward::Counterfactual;
+  const bool hindsight = opt.reward == LoopOptions::Reward::Hindsight || counterfactual;
+  // The payoff model: the plant's own unless one is given.
+  const bool modelled = by_estimate || hindsight;
+  PlantModel own(&plant);
+  PayoffModel* model = opt.model ? opt.model : &own;
+  if (!opt.model && by_estimate && !plant.estimate_disturbance(est.data()))
+    throw std::invalid_argument("the " + plant.name() + " plant has no disturbance estimate");
   std::vector<double> applied(na, 0.0);
   if (by_force && !plant.force_drive(applied.data(), applied.data()))
     throw std::invalid_argument("the " + plant.name() + " plant has no force drive");
-  const bool counterfactual = opt.reward == LoopOptions::Reward::Counterfactual;
-  const bool hindsight = opt.reward == LoopOptions::Reward::Hindsight || counterfactual;
   std::vector<double> now(na, 0.0);
   double rh = 0.0;
-  if (hindsight && !(plant.estimate_disturbance(now.data()) &&
-                     plant.hindsight_reward(applied.data(), now.data(), &rh)))
-    throw std::invalid_argument("the " + plant.name() + " plant has no hindsight reward");
-  // A plant with a force drive reads a hindsight command as a force.
-  if (hindsight && !by_force && plant.force_drive(applied.data(), now.data()))
-    throw std::invalid_argument("the " + plant.name() +
-                                " plant's hindsight reward reads forces: it needs the force drive");
+  if (!opt.model && hindsight) {
+    if (!(plant.estimate_disturbance(now.data()) &&
+          plant.hindsight_reward(applied.data(), now.data(), &rh)))
+      throw std::invalid_argument("the " + plant.name() + " plant has no hindsight reward");
+    // A plant with a force drive reads a hindsight command as a force.
+    if (!by_force && plant.force_drive(applied.data(), now.data()))
+      throw std::invalid_argument(
+          "the " + plant.name() +
+          " plant's hindsight reward reads forces: it needs the force drive");
+  }
   if (agent.n_inputs() != (by_estimate ? na : plant.n_obs()) || agent.n_actions() != na)
     throw std::invalid_argument("agent and plant dimensions differ");
   if (opt.episode < 1) throw std::invalid_argument("episode must be >= 1");
@@ -77,6 +84,8 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
     check_finite(opt.u0.data(), na, "u0");
     u = opt.u0;
   }
+  // (The plant's own model was checked above, its estimate written.)
+  if (modelled && opt.model) opt.model->begin(plant, by_force, u.data(), est.data());
   if (opt.decision < 1) throw std::invalid_argument("decision must be >= 1");
   // Counterfactual credit: the look-ahead weights and the ring of open steps.
   const int ni = tr.n_input, row = ni + na;
@@ -156,8 +165,9 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
     }
     const double r = plant.step(act);
     ++held;
+    if (modelled) model->update(plant, u.data(), r, opt.learn, step_est.data());
     if (by_estimate) {
-      plant.estimate_disturbance(est.data());
+      est = step_est;
       for (int j = 0; j < na; ++j) est_sum[j] += est[j];
     }
     if (greedy) {
@@ -165,7 +175,7 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
       // it waits for credit (every stride-th step).
       double* r = ring.data() + static_cast<std::size_t>((head + open) % H) * row;
       std::copy(decided.begin(), decided.end(), r);
-      plant.estimate_disturbance(r + ni);
+      std::copy(step_est.begin(), step_est.end(), r + ni);
       ++open;
       phase = (phase + 1) % opt.stride;
       if (open == H) {
@@ -181,18 +191,15 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
           const double *ca = agent.pending_actions(0), *cp = agent.pending_probes(0);
           plain.resize(K);
           probe.resize(K);
-          for (int c = 0; c < K; ++c) {
-            plant.hindsight_reward(ca + c * na, dbar.data(), &plain[c]);
-            plant.hindsight_reward(cp + c * na, dbar.data(), &probe[c]);
-          }
+          model->payoff(ca, K, dbar.data(), plain.data());
+          model->payoff(cp, K, dbar.data(), probe.data());
           agent.reward_hindsight(plain.data(), probe.data());
         }
         head = (head + 1) % H;
         --open;
       }
     } else if (hindsight && opt.learn) {  // the credit only: a test needs no hindsight
-      plant.estimate_disturbance(now.data());
-      plant.hindsight_reward(a.data(), now.data(), &rh);
+      model->payoff(a.data(), 1, step_est.data(), &rh);
       racc += rh;
     } else {
       racc += r;

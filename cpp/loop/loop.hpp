@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "loop/payoff.hpp"
 #include "sim/plant.hpp"
 
 namespace xcsrr {
@@ -85,6 +86,11 @@ struct LoopOptions {
   // continues the count).
   std::vector<double> pending;
   int stride = 1, phase = 0;
+  // The payoff model behind the estimate input and the hindsight and counterfactual
+  // credit (payoff.hpp), not owned; null: the plant's own (PlantModel). It is updated
+  // after every step with the lagged command and the plant's reward, learning only with
+  // `learn`.
+  PayoffModel* model = nullptr;
 };
 
 // Runs agent and plant together for steps control steps from the plant's current state

@@ -29,7 +29,8 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
               u0: Any = None, decision: int = 1,
               input: str = "observation", drive: str = "direct",
               reward: str = "measured", ahead: float = 1.0,
-              pending: Any = None, stride: int = 1, phase: int = 0) -> Dict[str, np.ndarray]:
+              pending: Any = None, stride: int = 1, phase: int = 0,
+              model: Any = None) -> Dict[str, np.ndarray]:
     """Run an agent (``XCSRR`` or its core) and a plant together for ``steps`` control
     steps in C++ with the GIL released, from the plant's current state. ``episode``:
     reward(r, done) has done on every episode-th step (1: single-step credit).
@@ -59,7 +60,21 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
     next run to continue exactly. Returns per-step arrays obs (the
     observation), action (as applied), reward, hip_force, hip_torque, disturbance, q, qd,
     input (the agent's input of the decision in force) and command (the lagged
-    command)."""
+    command).
+
+    ``model``: the payoff model behind the estimate input and the hindsight and
+    counterfactual credit. None: the plant's own (``plant.estimate_disturbance`` and
+    ``plant.hindsight_reward``); an ``IdentifiedModel`` (identified online from the
+    measured data, no plant parameter; it keeps what it identified across runs, and learns
+    only in runs with ``learn``); or any Python object with
+    ``begin(obs, command) -> estimate`` (at the start: the observation and the lagged
+    command ``u0``), ``update(obs, command, reward, learn) -> estimate`` (after every step:
+    the observation after it, the lagged command the plant got, its reward, and whether
+    the run learns) and ``payoff(commands, estimate) -> payoffs`` (commands of shape (K,
+    n_act), K payoffs), every estimate n_act values. A Python model's methods run with the
+    GIL taken (about 2-4 us per call on top of the method's own time, docs/controllers.md);
+    they must not use the agent being run (it is locked for the run). An exception in one
+    ends the run as RuntimeError."""
     if not isinstance(input, str):
         raise ValueError("input must be 'observation' or 'disturbance'")
     if not isinstance(drive, str):
@@ -71,7 +86,7 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
     return _core.run_agent(_core_agent(agent), plant, int(steps), bool(learn), bool(explore),
                            int(episode), float(smooth), u, int(decision), input, drive,
                            reward, float(ahead), pend, _check.integer(stride, "stride"),
-                           _check.integer(phase, "phase"))
+                           _check.integer(phase, "phase"), model)
 
 
 def run_actions(plant: Any, actions: Any) -> Dict[str, np.ndarray]:
@@ -92,4 +107,9 @@ def run_linear(plant: Any, K: Any, steps: int) -> Dict[str, np.ndarray]:
     return _core.run_linear(plant, k, int(steps))
 
 
-__all__ = ["run_agent", "run_actions", "run_linear"]
+#: A payoff model identified online from measured data (cpp/loop/payoff.hpp):
+#: ``IdentifiedModel(load=0, actuation=-1, bins=256, forgetting=1.0, limit=1.5, warmup=50,
+#: prior=1e3)``; docs/controllers.md, "xcsrr_reward".
+IdentifiedModel = _core.IdentifiedModel
+
+__all__ = ["run_agent", "run_actions", "run_linear", "IdentifiedModel"]

@@ -4,6 +4,10 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
 #include "bindings/agent_lock.hpp"
 #include "bindings/bindings.hpp"
 #include "bindings/ndarray.hpp"
@@ -43,6 +47,77 @@ void check_steps(int steps) {
   if (steps < 0) throw nb::value_error("steps must be >= 0");
 }
 
+// A payoff model written in Python (loop.run_agent's model= docstring gives the
+// protocol): its methods run with the GIL taken for each call. A Python exception in
+// them ends the run as a RuntimeError naming the method and the exception.
+class PyPayoffModel final : public loop::PayoffModel {
+ public:
+  explicit PyPayoffModel(nb::object m) : m_(std::move(m)) {}
+
+  void begin(const sim::Plant& plant, bool force_drive, const double* command,
+             double* estimate) override {
+    (void)force_drive;
+    na_ = plant.n_act();
+    obs_.resize(plant.n_obs());
+    plant.observe(obs_.data());
+    call("begin", estimate, na_, [&] {
+      return m_.attr("begin")(copy_numpy(obs_.data(), obs_.size()), copy_numpy(command, na_));
+    });
+  }
+  void update(const sim::Plant& plant, const double* command, double reward, bool learn,
+              double* estimate) override {
+    plant.observe(obs_.data());
+    call("update", estimate, na_, [&] {
+      return m_.attr("update")(copy_numpy(obs_.data(), obs_.size()), copy_numpy(command, na_),
+                               reward, learn);
+    });
+  }
+  void payoff(const double* commands, int K, const double* estimate, double* payoffs) override {
+    call("payoff", payoffs, K, [&] {
+      auto c = owned<double>({static_cast<std::size_t>(K), static_cast<std::size_t>(na_)});
+      std::copy(commands, commands + static_cast<std::size_t>(K) * na_, c.data());
+      return m_.attr("payoff")(c, copy_numpy(estimate, na_));
+    });
+  }
+
+ private:
+  // Calls f with the GIL, writes its n values to out; errors as std::runtime_error.
+  template <class F>
+  void call(const char* what, double* out, int n, F&& f) {
+    std::string err;
+    {
+      nb::gil_scoped_acquire gil;
+      try {
+        nb::object r = f();
+        auto v = nb::cast<std::vector<double>>(
+            nb::module_::import_("numpy")
+                .attr("ravel")(nb::module_::import_("numpy").attr("asarray")(r, "float64"))
+                .attr("tolist")());
+        if (static_cast<int>(v.size()) != n) {
+          err = std::string("payoff model: ") + what + "() returned " + std::to_string(v.size()) +
+                " values, not " + std::to_string(n);
+        } else {
+          for (int i = 0; i < n; ++i) {
+            if (!std::isfinite(v[i])) {
+              err = std::string("payoff model: ") + what + "() returned a non-finite value";
+              break;
+            }
+            out[i] = v[i];
+          }
+        }
+      } catch (nb::python_error& e) {
+        err = std::string("payoff model: ") + what + "() raised " + e.what();
+      } catch (std::exception& e) {
+        err = std::string("payoff model: ") + what + "(): " + e.what();
+      }
+    }
+    if (!err.empty()) throw std::runtime_error(err);
+  }
+  nb::object m_;
+  int na_ = 0;
+  std::vector<double> obs_;
+};
+
 }  // namespace
 
 void bind_loop(nb::module_& m) {
@@ -51,9 +126,26 @@ void bind_loop(nb::module_& m) {
       [](BoundAgent& agent, sim::Plant& plant, int steps, bool learn, bool explore, int episode,
          double smooth, std::vector<double> u0, int decision, const std::string& input,
          const std::string& drive, const std::string& reward, double ahead,
-         std::vector<double> pending, int stride, int phase) {
+         std::vector<double> pending, int stride, int phase, nb::object model) {
         check_steps(steps);
         loop::LoopOptions o;
+        std::unique_ptr<PyPayoffModel> py;
+        if (!model.is_none()) {
+          loop::IdentifiedModel* im = nullptr;
+          if (nb::try_cast(model, im) && im) {
+            o.model = im;
+          } else {
+            for (const char* m : {"begin", "update", "payoff"})
+              if (!nb::hasattr(model, m))
+                throw nb::type_error(
+                    (std::string("model must be an IdentifiedModel or have begin(), update() "
+                                 "and payoff(); it has no ") +
+                     m + "()")
+                        .c_str());
+            py = std::make_unique<PyPayoffModel>(model);
+            o.model = py.get();
+          }
+        }
         if (input == "disturbance")
           o.input = loop::LoopOptions::Input::Disturbance;
         else if (input != "observation")
@@ -89,7 +181,7 @@ void bind_loop(nb::module_& m) {
       "agent"_a, "plant"_a, "steps"_a, "learn"_a = true, "explore"_a = true, "episode"_a = 1,
       "smooth"_a = 1.0, "u0"_a = std::vector<double>(), "decision"_a = 1, "input"_a = "observation",
       "drive"_a = "direct", "reward"_a = "measured", "ahead"_a = 1.0,
-      "pending"_a = std::vector<double>(), "stride"_a = 1, "phase"_a = 0,
+      "pending"_a = std::vector<double>(), "stride"_a = 1, "phase"_a = 0, "model"_a = nb::none(),
       "Run agent and plant together for steps control steps (GIL released); returns the trace.");
   m.def(
       "run_actions",
@@ -122,6 +214,48 @@ void bind_loop(nb::module_& m) {
       "plant"_a, "K"_a, "steps"_a,
       "Run u = clip(-K z, -1, 1) on the features z of feature_names(); returns the trace.");
   m.def("feature_names", &loop::feature_names, "plant"_a);
+
+  nb::class_<loop::IdentifiedModel>(m, "IdentifiedModel",
+                                    "A payoff model identified online from measured data "
+                                    "(cpp/loop/payoff.hpp; xcsrr.loop.IdentifiedModel).")
+      .def(
+          "__init__",
+          [](loop::IdentifiedModel* self, int load, std::vector<int> others, bool acceleration,
+             int bins, double forgetting, double limit, int warmup, double prior) {
+            loop::IdentifiedModel::Options o;
+            o.load = load, o.others = std::move(others), o.acceleration = acceleration;
+            o.bins = bins, o.forgetting = forgetting, o.limit = limit, o.warmup = warmup;
+            o.prior = prior;
+            new (self) loop::IdentifiedModel(o);
+          },
+          "load"_a = 0, "others"_a = std::vector<int>(), "acceleration"_a = false, "bins"_a = 256,
+          "forgetting"_a = 1.0, "limit"_a = 1.5, "warmup"_a = 50, "prior"_a = 1e3)
+      .def_prop_ro(
+          "theta",
+          [](const loop::IdentifiedModel& m) {
+            return copy_numpy(m.theta().data(), m.theta().size());
+          },
+          nb::rv_policy::move)
+      .def_prop_ro(
+          "phi",
+          [](const loop::IdentifiedModel& m) { return copy_numpy(m.phi().data(), m.phi().size()); },
+          nb::rv_policy::move)
+      .def_prop_ro(
+          "command_fit",
+          [](const loop::IdentifiedModel& m) {
+            return copy_numpy(m.command_fit().data(), m.command_fit().size());
+          },
+          nb::rv_policy::move)
+      .def_prop_ro("acceleration_response", &loop::IdentifiedModel::acceleration_response)
+      .def_prop_ro("gain", &loop::IdentifiedModel::gain)
+      .def_prop_ro("limit", [](const loop::IdentifiedModel& m) { return m.options().limit; })
+      .def_prop_ro("samples", &loop::IdentifiedModel::samples)
+      .def("reward_of", &loop::IdentifiedModel::reward_of, "load"_a)
+      .def("state", [](const loop::IdentifiedModel& m) {
+        std::vector<double> s = m.state();
+        const std::size_t n = s.size();
+        return to_numpy(std::move(s), {n});
+      });
 }
 
 }  // namespace xcsrr::bindings
