@@ -214,10 +214,42 @@ MUTATIONS = [
      "    for (double v : e.x) w.f64(0.0 * v);\n    for (auto* v"),
 ]
 
-FAST_TESTS = ["tests/test_mechanisms.py", "tests/test_agent.py", "tests/test_cluster.py",
-              "tests/test_experiment.py", "tests/test_serialize.py", "tests/test_properties.py",
-              "tests/test_formulation.py", "tests/test_controllers.py",
-              "tests/test_force_drive.py"]
+MUTATIONS += [
+    ("payoff: the identified estimate keeps the load's inertial part", "cpp/loop/payoff.cpp",
+     "const double rest = y - acceleration_response() * acc - th_[0] * a_;",
+     "const double rest = y - th_[0] * a_;"),
+    ("payoff: the other channels' acceleration responses left out", "cpp/loop/payoff.cpp",
+     "for (std::size_t i = 0; i < phi_o_.size(); ++i) G += th_[2 + i] * phi_o_[i];", ""),
+    ("payoff: the reward map learns a constant", "cpp/loop/payoff.cpp",
+     "cnt_[b] += 1.0, ysum_[b] += y, rsum_[b] += reward;",
+     "cnt_[b] += 1.0, ysum_[b] += y, rsum_[b] += 5.0;"),
+    ("payoff: the reward map's knot on the wrong side", "cpp/loop/payoff.cpp",
+     "    if (y >= kb) {\n      left = b;", "    if (y < kb) {\n      left = b;"),
+    ("payoff: the servo's static gain left out of the counterfactual load", "cpp/loop/payoff.cpp",
+     "return (o_.acceleration ? acceleration_response() : th_[0]) * k_[0];",
+     "return o_.acceleration ? acceleration_response() * k_[0] : th_[0];"),
+    ("loop: the payoff model never learns", "cpp/loop/loop.cpp",
+     "model->update(plant, u.data(), r, opt.learn, step_est.data());",
+     "model->update(plant, u.data(), r, false, step_est.data());"),
+    ("loop: the payoff model learns in test runs", "cpp/loop/loop.cpp",
+     "model->update(plant, u.data(), r, opt.learn, step_est.data());",
+     "model->update(plant, u.data(), r, true, step_est.data());"),
+    ("loop: the probes credited with the actions' payoffs", "cpp/loop/loop.cpp",
+     "model->payoff(cp, K, dbar.data(), probe.data());",
+     "model->payoff(ca, K, dbar.data(), probe.data());"),
+    ("bindings: a Python model's payoffs in reverse order", "cpp/bindings/loop/loop.cpp",
+     "            out[i] = v[i];", "            out[i] = v[n - 1 - i];"),
+    ("loop.py: run_credit's look-ahead weights reversed", "python/xcsrr/loop.py",
+     "d = d + w[i] * ring[i][1]", "d = d + w[H - 1 - i] * ring[i][1]"),
+    ("controllers: xcsrr_reward on the plant's own model", "python/xcsrr/controllers/classifier.py",
+     "stride=self.stride, phase=self._phase, model=self.model)",
+     "stride=self.stride, phase=self._phase, model=None)"),
+]
+
+FAST_TESTS = ["tests/test_payoff.py", "tests/test_mechanisms.py", "tests/test_agent.py",
+              "tests/test_cluster.py", "tests/test_experiment.py", "tests/test_serialize.py",
+              "tests/test_properties.py", "tests/test_formulation.py",
+              "tests/test_controllers.py", "tests/test_force_drive.py"]
 
 
 def default_test(build: pathlib.Path) -> str:

@@ -85,7 +85,7 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
     u = opt.u0;
   }
   // (The plant's own model was checked above, its estimate written.)
-  if (modelled && opt.model) opt.model->begin(plant, by_force, u.data(), est.data());
+  if (modelled && opt.model) opt.model->begin(plant, by_force, u.data(), opt.learn, est.data());
   if (opt.decision < 1) throw std::invalid_argument("decision must be >= 1");
   // Counterfactual credit: the look-ahead weights and the ring of open steps.
   const int ni = tr.n_input, row = ni + na;

@@ -8,9 +8,9 @@
 
 namespace xcsrr::loop {
 
-void PlantModel::begin(const Plant& plant, bool force_drive, const double* command,
+void PlantModel::begin(const Plant& plant, bool force_drive, const double* command, bool learn,
                        double* estimate) {
-  (void)command;
+  (void)command, (void)learn;
   const int na = plant.n_act();
   std::vector<double> zero(na, 0.0), d(na, 0.0);
   double r = 0.0;
@@ -43,36 +43,62 @@ IdentifiedModel::IdentifiedModel(const Options& o) : o_(o) {
   if (o.warmup < 0) throw std::invalid_argument("warmup must be >= 0");
   if (!(o.prior > 0.0 && std::isfinite(o.prior)))
     throw std::invalid_argument("prior must be a positive finite number");
-  if (o.load < 0) throw std::invalid_argument("load must be an observation channel (>= 0)");
+  if (o.load < 0 || o.actuation < 0 || o.actuation == o.load)
+    throw std::invalid_argument("load and actuation must be two observation channels (>= 0)");
   for (std::size_t i = 0; i < o.others.size(); ++i) {
     const int c = o.others[i];
-    if (c < 0 || c == o.load ||
+    if (c < 0 || c == o.load || c == o.actuation ||
         std::find(o.others.begin(), o.others.begin() + i, c) != o.others.begin() + i)
-      throw std::invalid_argument("others must be distinct observation channels besides the load");
+      throw std::invalid_argument(
+          "others must be distinct observation channels besides the load and the actuation");
   }
 }
 
-void IdentifiedModel::read(const Plant& plant) {
-  plant.observe(obs_.data());
-  plant.joint_positions(jq_.data());
-  a_ = jq_[joint_];
-  plant.joint_velocities(jq_.data());
-  v_ = jq_[joint_];
-}
-
-void IdentifiedModel::begin(const Plant& plant, bool force_drive, const double* command,
+void IdentifiedModel::begin(const Plant& plant, bool force_drive, const double* command, bool learn,
                             double* estimate) {
   (void)force_drive;
-  const int no = plant.n_obs();
   if (plant.n_act() != 1)
     throw std::invalid_argument("the identified model takes one driven axis, the " + plant.name() +
                                 " plant has " + std::to_string(plant.n_act()));
-  int top = o_.load;
+  const int no = plant.n_obs();
+  int top = std::max(o_.load, o_.actuation);
   for (int c : o_.others) top = std::max(top, c);
   if (top >= no)
     throw std::invalid_argument("the identified model's channels exceed the " + plant.name() +
                                 " plant's " + std::to_string(no) + " observation values");
+  std::vector<double> o(no);
+  plant.observe(o.data());
+  const bool given = std::isfinite(o_.low) && std::isfinite(o_.high);
+  begin_obs(no, given ? o_.low : plant.obs_low()[o_.load],
+            given ? o_.high : plant.obs_high()[o_.load], std::isfinite(o_.dt) ? o_.dt : plant.dt(),
+            o.data(), command, learn, estimate);
+}
+
+void IdentifiedModel::update(const Plant& plant, const double* command, double reward, bool learn,
+                             double* estimate) {
+  plant.observe(prev_obs_.data());  // (swapped into place by update_obs)
+  prev_obs_.swap(obs_);
+  update_obs(nullptr, command, reward, learn, estimate);
+}
+
+void IdentifiedModel::begin_obs(int no, double lo, double hi, double dt, const double* obs,
+                                const double* command, bool learn, double* estimate) {
+  int top = std::max(o_.load, o_.actuation);
+  for (int c : o_.others) top = std::max(top, c);
+  if (top >= no)
+    throw std::invalid_argument("the identified model's channels exceed the " + std::to_string(no) +
+                                " observation values");
+  if (n_obs_ >= 0 && no != n_obs_)
+    throw std::invalid_argument("the identified model was begun on " + std::to_string(n_obs_) +
+                                " observation values, not " + std::to_string(no));
+  sim::check_finite(obs, no, "observation");
+  sim::check_finite(command, 1, "command");
   if (n_obs_ < 0) {
+    if (!(hi > lo) || !std::isfinite(hi - lo))
+      throw std::invalid_argument("the load channel's bounds must be finite with lo < hi");
+    if (!(dt > 0.0 && std::isfinite(dt)))
+      throw std::invalid_argument("dt must be a positive finite number");
+    dt_ = dt;
     const int p = 3 + static_cast<int>(o_.others.size());  // a, a'', others, 1
     th_.assign(p, 0.0);
     P_.assign(static_cast<std::size_t>(p) * p, 0.0);
@@ -85,23 +111,28 @@ void IdentifiedModel::begin(const Plant& plant, bool force_drive, const double* 
     for (int i = 0; i < q; ++i) Pk_[i * q + i] = o_.prior;
     x_.assign(std::max(p, q), 0.0);
     tmp_.assign(std::max(p, q), 0.0);
-    lo_ = plant.obs_low()[o_.load], hi_ = plant.obs_high()[o_.load];
-    if (!(hi_ > lo_)) throw std::invalid_argument("the load channel's bounds are empty");
+    lo_ = lo, hi_ = hi;
     cnt_.assign(o_.bins, 0.0);
     ysum_.assign(o_.bins, 0.0);
     rsum_.assign(o_.bins, 0.0);
     obs_.assign(no, 0.0);
     prev_obs_.assign(no, 0.0);
-    jq_.assign(plant.n_joints(), 0.0);
-    joint_ = plant.active_joints()[0];
-    dt_ = plant.dt();
+    other_.obs.assign(no, 0.0);
+    other_.prev_obs.assign(no, 0.0);
     n_obs_ = no;
-  } else if (no != n_obs_ || plant.n_joints() != static_cast<int>(jq_.size())) {
-    throw std::invalid_argument("the identified model was begun on a plant of " +
-                                std::to_string(n_obs_) + " observation values, not " +
-                                std::to_string(no));
   }
-  read(plant);
+  if (learn != learning_) {  // the other kind of run: swap the step histories
+    obs_.swap(other_.obs), prev_obs_.swap(other_.prev_obs);
+    std::swap(a_, other_.a), std::swap(a1_, other_.a1), std::swap(a2_, other_.a2);
+    std::swap(acc_prev_, other_.acc_prev), std::swap(fresh_, other_.fresh);
+    learning_ = learn;
+  }
+  if (fresh_ || obs[o_.actuation] != a_) {  // not where the last step left it: at rest there
+    a_ = a1_ = a2_ = obs[o_.actuation];
+    acc_prev_ = 0.0;
+    fresh_ = false;
+  }
+  std::copy(obs, obs + no, obs_.begin());
   estimate[0] = cancel(command[0]);
 }
 
@@ -143,29 +174,38 @@ double IdentifiedModel::cancel(double command) const {
   if (o_.acceleration) {
     u = command - y / g;
   } else {
-    const double rest = y - acceleration_response() * acc_ - th_[0] * a_;
+    const double acc = (a_ - 2.0 * a1_ + a2_) / (dt_ * dt_);
+    const double rest = y - acceleration_response() * acc - th_[0] * a_;
     u = -(rest + th_[0] * k_[1]) / g;
   }
   return std::min(o_.limit, std::max(-o_.limit, u));
 }
 
-void IdentifiedModel::update(const Plant& plant, const double* command, double reward, bool learn,
-                             double* estimate) {
-  prev_obs_.swap(obs_);
-  a_prev_ = a_, v_prev_ = v_, acc_prev_ = acc_;
-  read(plant);
-  acc_ = (v_ - v_prev_) / dt_;
+void IdentifiedModel::update_obs(const double* obs, const double* command, double reward,
+                                 bool learn, double* estimate) {
+  if (n_obs_ < 0) throw std::logic_error("IdentifiedModel: update before begin");
+  if (learn && !learning_)
+    throw std::logic_error("IdentifiedModel: a learning update in a test run");
+  if (obs) {  // (the Plant path has put the observation in place already)
+    sim::check_finite(obs, n_obs_, "observation");
+    prev_obs_.swap(obs_);
+    std::copy(obs, obs + n_obs_, obs_.begin());
+  }
+  sim::check_finite(command, 1, "command");
+  const double* o = obs_.data();
+  const double a_prev = a_, v_prev = (a_ - a1_) / dt_;  // the step's start state
+  a2_ = a1_, a1_ = a_, a_ = o[o_.actuation];
+  const double acc = (a_ - 2.0 * a1_ + a2_) / (dt_ * dt_);
   if (learn) {
     sim::check_finite(&reward, 1, "reward");
-    const double* o = obs_.data();
     const int m = static_cast<int>(o_.others.size());
     // The load's fit.
-    x_[0] = a_, x_[1] = acc_;
+    x_[0] = a_, x_[1] = acc;
     for (int i = 0; i < m; ++i) x_[2 + i] = o[o_.others[i]];
     x_[2 + m] = 1.0;
     rls(th_, P_, x_.data(), o[o_.load]);
     // Each other channel's change on the acceleration's (scalar, through the origin).
-    const double da = acc_ - acc_prev_;
+    const double da = acc - acc_prev_;
     for (int i = 0; i < m; ++i) {
       const double dz = o[o_.others[i]] - prev_obs_[o_.others[i]];
       const double P = Pphi_[i], s = o_.forgetting + da * P * da;
@@ -174,8 +214,8 @@ void IdentifiedModel::update(const Plant& plant, const double* command, double r
     }
     // The command's fit.
     if (o_.acceleration) {
-      const double xk[4] = {command[0], a_prev_, v_prev_, 1.0};
-      rls(k_, Pk_, xk, acc_);
+      const double xk[4] = {command[0], a_prev, v_prev, 1.0};
+      rls(k_, Pk_, xk, acc);
     } else {
       const double xk[2] = {command[0], 1.0};
       rls(k_, Pk_, xk, a_);
@@ -188,6 +228,7 @@ void IdentifiedModel::update(const Plant& plant, const double* command, double r
     cnt_[b] += 1.0, ysum_[b] += y, rsum_[b] += reward;
     ++n_;
   }
+  acc_prev_ = acc;
   estimate[0] = cancel(command[0]);
 }
 
@@ -233,9 +274,17 @@ void IdentifiedModel::payoff(const double* commands, int K, const double* estima
 
 std::vector<double> IdentifiedModel::state() const {
   std::vector<double> s = th_;
-  for (const auto* v : {&P_, &phi_o_, &Pphi_, &k_, &Pk_, &obs_, &cnt_, &ysum_, &rsum_})
+  for (const auto* v : {&P_, &phi_o_, &Pphi_, &k_, &Pk_, &cnt_, &ysum_, &rsum_})
     s.insert(s.end(), v->begin(), v->end());
-  s.insert(s.end(), {a_, v_, acc_, static_cast<double>(n_)});
+  // The training history: the current one, or the one kept aside during a test.
+  if (learning_) {
+    s.insert(s.end(), obs_.begin(), obs_.end());
+    s.insert(s.end(), {a_, a1_, a2_, acc_prev_});
+  } else {
+    s.insert(s.end(), other_.obs.begin(), other_.obs.end());
+    s.insert(s.end(), {other_.a, other_.a1, other_.a2, other_.acc_prev});
+  }
+  s.push_back(static_cast<double>(n_));
   return s;
 }
 

@@ -67,14 +67,14 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
     ``plant.hindsight_reward``); an ``IdentifiedModel`` (identified online from the
     measured data, no plant parameter; it keeps what it identified across runs, and learns
     only in runs with ``learn``); or any Python object with
-    ``begin(obs, command) -> estimate`` (at the start: the observation and the lagged
-    command ``u0``), ``update(obs, command, reward, learn) -> estimate`` (after every step:
-    the observation after it, the lagged command the plant got, its reward, and whether
-    the run learns) and ``payoff(commands, estimate) -> payoffs`` (commands of shape (K,
-    n_act), K payoffs), every estimate n_act values. A Python model's methods run with the
-    GIL taken (about 2-4 us per call on top of the method's own time, docs/controllers.md);
-    they must not use the agent being run (it is locked for the run). An exception in one
-    ends the run as RuntimeError."""
+    ``begin(obs, command, learn) -> estimate`` (at the start: the observation, the lagged
+    command ``u0`` and whether the run learns), ``update(obs, command, reward, learn) ->
+    estimate`` (after every step: the observation after it, the lagged command the plant
+    got, its reward, and whether the run learns) and ``payoff(commands, estimate) ->
+    payoffs`` (commands of shape (K, n_act), K payoffs), every estimate n_act values. A
+    Python model's methods run with the GIL taken (its cost per step: docs/controllers.md,
+    "xcsrr_reward"); they must not use the agent being run (it is locked for the run). An
+    exception in one ends the run as RuntimeError."""
     if not isinstance(input, str):
         raise ValueError("input must be 'observation' or 'disturbance'")
     if not isinstance(drive, str):
@@ -107,9 +107,113 @@ def run_linear(plant: Any, K: Any, steps: int) -> Dict[str, np.ndarray]:
     return _core.run_linear(plant, k, int(steps))
 
 
+def run_credit(agent: Any, plant: Any, steps: int, model: Any, *, learn: bool = True,
+               smooth: float = 1.0, ahead: float = 1.0, u0: Any = None, pending: Any = None,
+               stride: int = 1, phase: int = 0) -> Dict[str, np.ndarray]:
+    """The counterfactual credit of ``run_agent(..., input="disturbance",
+    reward="counterfactual", model=model)`` for any plant, stepped from Python: ``plant``
+    needs ``observe() -> observation`` and ``step(command) -> reward`` (a Gymnasium
+    environment through a two-line adapter, docs/controllers.md), ``model`` the payoff-model
+    protocol of ``run_agent`` (``begin``, ``update``, ``payoff``; an ``IdentifiedModel``
+    made with ``low``, ``high`` and ``dt`` has it). The agent sees the model's estimate
+    of the last step and decides every step; the command follows its target through a
+    ``smooth``-step lag from ``u0``. With ``learn`` every ``stride``-th step is a learning
+    decision (``hindsight_act``) whose clusters are credited once the ``ceil(3 ahead)``
+    estimates from its step on are known, with the model's payoffs of their actions and
+    probes against the estimates' mean weighted ``(1 - 1/ahead)^i``; without, the greedy
+    map acts and neither the agent nor the model learns. The same agent, plant and model
+    give the bytes of ``run_agent`` on a C++ plant (tested on the torso). Returns obs,
+    command (the lagged command the plant got), reward, input (the agent's input), and
+    with ``learn`` pending and phase (pass them to the next run to continue exactly).
+    Cost per step: the agent's as in ``run_agent`` plus the plant's, the model's and the
+    Python loop's (docs/controllers.md, "xcsrr_reward")."""
+    steps = _check.integer(steps, "steps")
+    if steps < 0:
+        raise ValueError("steps must be >= 0")
+    stride = _check.integer(stride, "stride")
+    phase = _check.integer(phase, "phase")
+    if not 1 <= stride <= 1000 or not 0 <= phase < stride:
+        raise ValueError("stride must be in [1, 1000] and phase in [0, stride)")
+    smooth, ahead = float(smooth), float(ahead)
+    if not (np.isfinite(smooth) and smooth >= 1.0):
+        raise ValueError("smooth must be a finite number >= 1")
+    if not 1.0 <= ahead <= 1e4:
+        raise ValueError("ahead must be a number in [1, 1e4] (steps)")
+    for m in ("begin", "update", "payoff"):
+        if not callable(getattr(model, m, None)):
+            raise TypeError(f"model must have begin(), update() and payoff(); it has no {m}()")
+    na, ni = int(agent.n_actions), int(agent.n_inputs)
+    if ni != na:
+        raise ValueError("the agent's inputs must be the model's n_act estimate values")
+    if learn and (agent.params.gamma != 0.0 or agent.params.credit_window > 1):
+        raise ValueError("counterfactual credit needs an agent with gamma = 0 and "
+                         "credit_window 1")
+    u = np.zeros(na) if u0 is None else np.array(u0, dtype=float).reshape(na)
+    if not np.all(np.isfinite(u)):
+        raise ValueError("u0 must be finite")
+    H = int(np.ceil(3.0 * ahead - 1e-9))
+    w = [(1.0 - 1.0 / ahead) ** i for i in range(H)]
+    total = 0.0
+    for v in w:
+        total += v
+    w = [v / total for v in w]
+    rows = np.zeros((0, 2 * na)) if pending is None else np.asarray(pending, float)
+    rows = rows.reshape(-1, 2 * na)
+    if len(rows) >= H or not np.all(np.isfinite(rows)):
+        raise ValueError("pending must hold fewer than ceil(3 ahead) finite rows of "
+                         "n_input + n_act values")
+    if not learn and len(rows):
+        raise ValueError("pending needs a learning run")
+    # Each open row: (input, estimate, waits for credit), oldest first.
+    ring = [(r[:na].copy(), r[na:].copy(), (phase - len(rows) + i) % stride == 0)
+            for i, r in enumerate(rows)]
+    if learn and sum(r[2] for r in ring) != agent.hindsight_pending:
+        raise ValueError("pending rows and the agent's decisions awaiting credit differ")
+    g = 1.0 / smooth
+    est = np.asarray(model.begin(np.asarray(plant.observe(), float), u.copy(), bool(learn)),
+                     float)
+    est = est.reshape(na)
+    obs0 = np.asarray(plant.observe(), float)
+    out = {"obs": np.zeros((steps, obs0.size)), "command": np.zeros((steps, na)),
+           "reward": np.zeros(steps), "input": np.zeros((steps, na))}
+    for k in range(steps):
+        o = np.asarray(plant.observe(), float)
+        seen = est.copy()
+        if learn and phase == 0:
+            agent.hindsight_act(seen, keep=H, actions=False)
+            a = agent.last_action
+        else:
+            a = agent.act(seen, False, False)
+        u = a.copy() if g == 1.0 else u + g * (a - u)
+        r = float(plant.step(u.copy()))
+        after = np.asarray(plant.observe(), float)
+        est = np.asarray(model.update(after, u.copy(), r, bool(learn)), float).reshape(na)
+        out["obs"][k], out["command"][k], out["reward"][k], out["input"][k] = o, u, r, seen
+        if not learn:
+            continue
+        ring.append((seen, est.copy(), phase == 0))
+        phase = (phase + 1) % stride
+        if len(ring) == H:
+            if ring[0][2]:
+                d = np.zeros(na)
+                for i in range(H):
+                    d = d + w[i] * ring[i][1]
+                acts, probes = agent.refresh_hindsight()
+                agent.reward_hindsight(np.asarray(model.payoff(acts, d), float),
+                                       np.asarray(model.payoff(probes, d), float))
+            ring.pop(0)
+    if learn:
+        out["pending"] = np.array([np.concatenate(r[:2]) for r in ring]).reshape(-1, 2 * na)
+        out["phase"] = phase
+    return out
+
+
 #: A payoff model identified online from measured data (cpp/loop/payoff.hpp):
-#: ``IdentifiedModel(load=0, actuation=-1, bins=256, forgetting=1.0, limit=1.5, warmup=50,
-#: prior=1e3)``; docs/controllers.md, "xcsrr_reward".
+#: ``IdentifiedModel(load=0, actuation=2, others=[], acceleration=False, bins=256,
+#: forgetting=1.0, limit=1.5, warmup=50, prior=1e3, dt=nan, low=nan, high=nan)``; its
+#: ``begin``, ``update`` and ``payoff`` are the payoff-model protocol on the observation
+#: (``low``, ``high``: the load's range; ``dt``: the control step; NaN: the plant's, on a
+#: C++ plant only); docs/controllers.md, "xcsrr_reward".
 IdentifiedModel = _core.IdentifiedModel
 
-__all__ = ["run_agent", "run_actions", "run_linear", "IdentifiedModel"]
+__all__ = ["run_agent", "run_actions", "run_linear", "run_credit", "IdentifiedModel"]

@@ -54,14 +54,15 @@ class PyPayoffModel final : public loop::PayoffModel {
  public:
   explicit PyPayoffModel(nb::object m) : m_(std::move(m)) {}
 
-  void begin(const sim::Plant& plant, bool force_drive, const double* command,
+  void begin(const sim::Plant& plant, bool force_drive, const double* command, bool learn,
              double* estimate) override {
     (void)force_drive;
     na_ = plant.n_act();
     obs_.resize(plant.n_obs());
     plant.observe(obs_.data());
     call("begin", estimate, na_, [&] {
-      return m_.attr("begin")(copy_numpy(obs_.data(), obs_.size()), copy_numpy(command, na_));
+      return m_.attr("begin")(copy_numpy(obs_.data(), obs_.size()), copy_numpy(command, na_),
+                              learn);
     });
   }
   void update(const sim::Plant& plant, const double* command, double reward, bool learn,
@@ -106,7 +107,10 @@ class PyPayoffModel final : public loop::PayoffModel {
           }
         }
       } catch (nb::python_error& e) {
-        err = std::string("payoff model: ") + what + "() raised " + e.what();
+        // The exception's type and message, not its traceback.
+        err = std::string("payoff model: ") + what + "() raised " +
+              nb::cast<std::string>(e.type().attr("__name__")) + ": " +
+              nb::cast<std::string>(nb::str(e.value()));
       } catch (std::exception& e) {
         err = std::string("payoff model: ") + what + "(): " + e.what();
       }
@@ -220,16 +224,63 @@ void bind_loop(nb::module_& m) {
                                     "(cpp/loop/payoff.hpp; xcsrr.loop.IdentifiedModel).")
       .def(
           "__init__",
-          [](loop::IdentifiedModel* self, int load, std::vector<int> others, bool acceleration,
-             int bins, double forgetting, double limit, int warmup, double prior) {
+          [](loop::IdentifiedModel* self, int load, int actuation, std::vector<int> others,
+             bool acceleration, int bins, double forgetting, double limit, int warmup, double prior,
+             double dt, double low, double high) {
             loop::IdentifiedModel::Options o;
-            o.load = load, o.others = std::move(others), o.acceleration = acceleration;
-            o.bins = bins, o.forgetting = forgetting, o.limit = limit, o.warmup = warmup;
-            o.prior = prior;
+            o.load = load, o.actuation = actuation, o.others = std::move(others);
+            o.acceleration = acceleration, o.bins = bins, o.forgetting = forgetting;
+            o.limit = limit, o.warmup = warmup, o.prior = prior, o.dt = dt, o.low = low,
+            o.high = high;
             new (self) loop::IdentifiedModel(o);
           },
-          "load"_a = 0, "others"_a = std::vector<int>(), "acceleration"_a = false, "bins"_a = 256,
-          "forgetting"_a = 1.0, "limit"_a = 1.5, "warmup"_a = 50, "prior"_a = 1e3)
+          "load"_a = 0, "actuation"_a = 2, "others"_a = std::vector<int>(),
+          "acceleration"_a = false, "bins"_a = 256, "forgetting"_a = 1.0, "limit"_a = 1.5,
+          "warmup"_a = 50, "prior"_a = 1e3, "dt"_a = std::nan(""), "low"_a = std::nan(""),
+          "high"_a = std::nan(""))
+      // The Python payoff-model protocol (loop.run_credit), on the observation.
+      .def(
+          "begin",
+          [](loop::IdentifiedModel& m, const In<double>& obs, const In<double>& command,
+             bool learn) {
+            need(obs.ndim() == 1 && command.ndim() == 1 && command.shape(0) == 1,
+                 "begin(obs, command): a vector and one command value");
+            const auto& o = m.options();
+            need(m.n_obs() >= 0 ||
+                     (std::isfinite(o.low) && std::isfinite(o.high) && std::isfinite(o.dt)),
+                 "the first begin() on an observation needs the model's low and high (the "
+                 "load's range) and dt (the control step)");
+            double est = 0.0;
+            m.begin_obs(static_cast<int>(obs.shape(0)), o.low, o.high, o.dt, obs.data(),
+                        command.data(), learn, &est);
+            return copy_numpy(&est, 1);
+          },
+          "obs"_a, "command"_a, "learn"_a = true, nb::rv_policy::move)
+      .def(
+          "update",
+          [](loop::IdentifiedModel& m, const In<double>& obs, const In<double>& command,
+             double reward, bool learn) {
+            need(m.n_obs() >= 0, "update() before begin()");
+            need(obs.ndim() == 1 && static_cast<int>(obs.shape(0)) == m.n_obs() &&
+                     command.ndim() == 1 && command.shape(0) == 1,
+                 "update(obs, command, ...): the begun observation's size and one command");
+            double est = 0.0;
+            m.update_obs(obs.data(), command.data(), reward, learn, &est);
+            return copy_numpy(&est, 1);
+          },
+          "obs"_a, "command"_a, "reward"_a, "learn"_a = true, nb::rv_policy::move)
+      .def(
+          "payoff",
+          [](loop::IdentifiedModel& m, const In<double>& commands, const In<double>& estimate) {
+            need(commands.ndim() == 2 && commands.shape(1) == 1 && estimate.ndim() == 1 &&
+                     estimate.shape(0) == 1,
+                 "payoff(commands, estimate): commands of shape (K, 1), one estimate value");
+            const std::size_t K = commands.shape(0);
+            std::vector<double> out(K);
+            m.payoff(commands.data(), static_cast<int>(K), estimate.data(), out.data());
+            return to_numpy(std::move(out), {K});
+          },
+          "commands"_a, "estimate"_a, nb::rv_policy::move)
       .def_prop_ro(
           "theta",
           [](const loop::IdentifiedModel& m) {

@@ -16,9 +16,9 @@ from .nn import CTRNNController
 from .oracle import Oracle
 from .yardstick import Constant, Feedforward
 
-NAMES = ("locked", "xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr", "nn", "constant",
-         "feedforward", "lqr", "oracle", "sac", "ppo")
-CLASSIFIERS = ("xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr")
+NAMES = ("locked", "xcsrr", "xcsrr_reward", "xcsrr_table1", "xcsrr_adaptive", "xcsr", "nn",
+         "constant", "feedforward", "lqr", "oracle", "sac", "ppo")
+CLASSIFIERS = ("xcsrr", "xcsrr_reward", "xcsrr_table1", "xcsrr_adaptive", "xcsr")
 #: Stable-Baselines3 controllers (the optional "sac" extra; ImportError without it).
 SB3 = ("sac", "ppo")
 

@@ -84,6 +84,28 @@ COUNTERFACTUAL_PARAMS = {"beta": 0.005, "beta_action": 0.005, "absorb_radius": 0
 # (docs/controllers.md).
 FORMULATION_PARAMS_XZ = {"N": 1000}
 FORMULATION_XZ = {"reward": "hindsight", "smooth": 120.0}
+# xcsrr_reward: the library's formulation in the reward-only information class. The
+# plant's model gives way to one identified online from the measured data
+# (``loop.IdentifiedModel``, cpp/loop/payoff.hpp): the input is the command the identified
+# model says would cancel the load, the counterfactual credit's payoffs come from the
+# identified load response and the reward learnt as a function of the load, and the action
+# box is the whole command range (the cancelling box is computed from the plant's
+# parameters). Chosen on selection sequences (docs/controllers.md, "xcsrr_reward";
+# studies/reward_credit.py).
+REWARD_FORMULATION = {"box": "full", "model": None}
+REWARD_RIG_FORMULATION = {"box": "full", "model": None}
+# The identified model's channels: the load is the observation's first value (the
+# torso's tipping moment, the rig's sensor force: what the reward weighs), the actuation
+# the driven joint's observed position (the torso's mass, the rig's carriage); the torso's
+# hip force (its second value) is regressed beside it, the rig's nut force sets the
+# carriage's acceleration.
+REWARD_MODEL = {"load": 0, "actuation": 2, "others": [1]}
+REWARD_RIG_MODEL = {"load": 0, "actuation": 1, "others": [], "acceleration": True}
+# With both torso motors the identified model (one driven axis) is not available: the
+# reward-only controller takes the measured reward of each decision on the observation,
+# the paper's command path (xcsrr_table1's formulation with the library's learner).
+REWARD_FORMULATION_XZ = {"input": "observation", "box": "full", "reward": "measured",
+                         "decision": 30, "smooth": 60.0}
 # Either side of the cancelling range: of the normalised command (torso), of the range of
 # the cancelling forces (rig).
 BOX_MARGIN = 0.1
@@ -139,6 +161,11 @@ class ClassifierController(Controller):
             allowed.update(FORMULATION if torso else RIG_FORMULATION)
             if xz:
                 allowed.update(FORMULATION_XZ)
+        reward_only = name == "xcsrr_reward"
+        if reward_only:
+            allowed.update(REWARD_FORMULATION if torso else REWARD_RIG_FORMULATION)
+            if xz:
+                allowed.update(REWARD_FORMULATION_XZ)
         opt = check_options(name, options, allowed)
         overrides = dict(opt["params"] or {})
         if not isinstance(overrides, dict):
@@ -235,8 +262,31 @@ class ClassifierController(Controller):
         if box == "cancel" and not torso and self.drive != "force":
             raise ValueError("box='cancel' on the rig is a range of forces: it needs "
                              "drive='force'")
+        if reward_only and box == "cancel":
+            raise ValueError("box='cancel' is computed from the plant's parameters: "
+                             "xcsrr_reward takes box='full'")
+        # The reward-only controller's payoff model, identified online (None: the plant's).
+        self.model = None
+        if reward_only and (self.input == "disturbance" or self.reward != "measured"):
+            mopt = dict(REWARD_MODEL if torso else REWARD_RIG_MODEL)
+            if self.drive == "force":  # the estimate is a force: up to the motor's largest
+                mopt["limit"] = float(ballscrew_stall_force(plant.params))
+            given = opt["model"] or {}
+            if not isinstance(given, dict):
+                raise ValueError("model must be a dict of loop.IdentifiedModel options")
+            mopt.update(given)
+            try:
+                self.model = loop.IdentifiedModel(**mopt)
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"model: {exc}") from None
+            if plant.n_act != 1:
+                raise ValueError("the identified model takes one driven axis")
         lo, hi = disturbance_range(plant)
-        if self.input == "disturbance":
+        if self.model is not None and self.input == "disturbance":
+            # The estimate: the cancelling command, clipped to the model's limit.
+            lim = float(self.model.limit)
+            inputs = np.tile([-lim, lim], (plant.n_act, 1))
+        elif self.input == "disturbance":
             pad = 0.2 * (hi - lo)
             inputs = np.tile([lo - pad, hi + pad], (plant.n_act, 1))
         else:
@@ -260,7 +310,7 @@ class ClassifierController(Controller):
                            episode=self.episode, smooth=self.smooth, u0=self._u,
                            decision=self.decision, input=self.input, drive=self.drive,
                            reward=self.reward, ahead=self.ahead, pending=self._pending,
-                           stride=self.stride, phase=self._phase)
+                           stride=self.stride, phase=self._phase, model=self.model)
         if steps:
             self._u = tr["command"][-1].copy()
         if self.reward == "counterfactual":
@@ -272,7 +322,10 @@ class ClassifierController(Controller):
         steps = self._check(plant, steps)
         return loop.run_agent(self.agent, plant, steps, learn=False, explore=False,
                              episode=self.episode, smooth=self.smooth,
-                             decision=self.decision, input=self.input, drive=self.drive)
+                             decision=self.decision, input=self.input, drive=self.drive,
+                             model=self.model)
 
     def state_bytes(self) -> bytes:
+        if self.model is not None:  # the agent's bytes, then the identified model's state
+            return self.agent.to_bytes() + self.model.state().tobytes()
         return self.agent.to_bytes()

@@ -1,0 +1,252 @@
+# SPDX-License-Identifier: MIT
+"""The payoff-model interface of the loop's credit (cpp/loop/payoff.hpp): the plant's own
+model, a Python model through the binding, the model identified online from measured
+data, the Python loop for any plant, and the reward-only classifier controller."""
+import numpy as np
+import pytest
+import xcsrr
+from xcsrr import controllers, loop, sim
+from xcsrr.experiment import tasks
+from xcsrr.seeds import STUDY_SEED_BASE, train_seed
+
+MODEL_OPTIONS = {"load": 0, "actuation": 2, "others": [1]}
+
+
+def torso():
+    return tasks.make_plant("torso", "x", 1.0)
+
+
+def agent(bounds=((-2.0, 12.0),), box=((-0.9, 0.1),)):
+    return xcsrr.XCSRR(list(bounds), list(box), seed=4, gamma=0.0)
+
+
+class PlantModel:
+    """The plant's own model written as a Python payoff model."""
+
+    def __init__(self, plant):
+        self.plant = plant
+        self.calls = 0
+
+    def begin(self, obs, command, learn):
+        return self.plant.estimate_disturbance()
+
+    def update(self, obs, command, reward, learn):
+        self.calls += 1
+        return self.plant.estimate_disturbance()
+
+    def payoff(self, commands, estimate):
+        return [self.plant.hindsight_reward(c, estimate) for c in commands]
+
+
+class Stepped:
+    """A plant stepped from Python: observe() and step(command) -> reward."""
+
+    def __init__(self, plant):
+        self.plant = plant
+
+    def observe(self):
+        return self.plant.observe()
+
+    def step(self, command):
+        return self.plant.step(command)
+
+
+def identified(plant=None, **kw):
+    opts = dict(MODEL_OPTIONS, **kw)
+    if plant is not None:  # for a plant stepped from Python: the range and step given
+        opts.update(low=plant.obs_low[0], high=plant.obs_high[0], dt=plant.dt)
+    return loop.IdentifiedModel(**opts)
+
+
+def test_a_python_model_through_the_binding_gives_the_plant_models_bytes():
+    kw = dict(smooth=5.0, input="disturbance", reward="counterfactual", ahead=4.0)
+    p = torso()
+    p.reset(train_seed(5))
+    a = agent()
+    tr = loop.run_agent(a, p, 300, **kw)
+    q = torso()
+    q.reset(train_seed(5))
+    b, m = agent(), PlantModel(q)
+    tb = loop.run_agent(b, q, 300, model=m, **kw)
+    assert a.to_bytes() == b.to_bytes() and m.calls == 300
+    np.testing.assert_array_equal(tr["input"], tb["input"])
+    # The decision-level hindsight reward through the same interface.
+    for plant in (p, q):
+        plant.reset(train_seed(6))
+    c, d = agent(), agent()
+    loop.run_agent(c, p, 200, decision=3, smooth=5.0, input="disturbance", reward="hindsight")
+    loop.run_agent(d, q, 200, decision=3, smooth=5.0, input="disturbance", reward="hindsight",
+                   model=PlantModel(q))
+    assert c.to_bytes() == d.to_bytes()
+    # The rig's force-mode path too.
+    rig, twin = (sim.BallScrew(sim.ballscrew_params(), 0) for _ in range(2))
+    rig.reset(3), twin.reset(3)
+    e, f = (xcsrr.XCSRR([[-14.0, 14.0]], [[-15.0, 15.0]], seed=2, gamma=0.0) for _ in range(2))
+    rkw = dict(input="disturbance", drive="force", reward="counterfactual", ahead=1.0)
+    loop.run_agent(e, rig, 300, **rkw)
+    loop.run_agent(f, twin, 300, model=PlantModel(twin), **rkw)
+    assert e.to_bytes() == f.to_bytes()
+
+
+def test_a_python_models_errors_are_clear_and_a_refused_run_leaves_the_agent():
+    p = torso()
+    p.reset(1)
+    a = agent()
+    before = a.to_bytes()
+
+    class Raises(PlantModel):
+        def begin(self, obs, command, learn):
+            raise KeyError("no estimate here")
+
+    class Short(PlantModel):
+        def payoff(self, commands, estimate):
+            return [0.0]
+
+    kw = dict(input="disturbance", reward="counterfactual", ahead=2.0)
+    with pytest.raises(RuntimeError, match=r"begin\(\) raised .*no estimate here"):
+        loop.run_agent(a, p, 20, model=Raises(p), **kw)
+    assert a.to_bytes() == before
+    with pytest.raises(TypeError, match="has no begin"):
+        loop.run_agent(a, p, 20, model=object(), **kw)
+    assert a.to_bytes() == before
+    with pytest.raises(RuntimeError, match=r"payoff\(\) returned 1 values, not"):
+        loop.run_agent(agent(), p, 40, model=Short(p), **kw)
+
+
+def test_the_python_loop_on_a_stepped_plant_matches_the_cpp_loop():
+    # The identified model on both sides: the C++ loop and run_credit on a plant stepped
+    # from Python learn the same bytes (agent and model), in chunks as in one run.
+    kw = dict(smooth=5.0, ahead=4.0)
+    box = ((-1.0, 1.0),)
+    p = torso()
+    p.reset(train_seed(5))
+    a, ma = agent(((-1.5, 1.5),), box), identified()
+    tr = loop.run_agent(a, p, 400, input="disturbance", reward="counterfactual", model=ma, **kw)
+    q = torso()
+    q.reset(train_seed(5))
+    b, mb = agent(((-1.5, 1.5),), box), identified(q)
+    u0, pend, ph = None, None, 0
+    for n in (150, 7, 243):
+        t = loop.run_credit(b, Stepped(q), n, mb, u0=u0, pending=pend, phase=ph, **kw)
+        u0, pend, ph = t["command"][-1], t["pending"], t["phase"]
+    assert a.to_bytes() == b.to_bytes()
+    np.testing.assert_array_equal(ma.state(), mb.state())
+    np.testing.assert_array_equal(tr["pending"], pend)
+    np.testing.assert_array_equal(tr["command"][-1], u0)
+    # Every third step learning, and the plant's own model as a Python one.
+    p.reset(train_seed(5)), q.reset(train_seed(5))
+    c, d = agent(), agent()
+    loop.run_agent(c, p, 300, input="disturbance", reward="counterfactual", stride=3, **kw)
+    loop.run_credit(d, Stepped(q), 300, PlantModel(q), stride=3, **kw)
+    assert c.to_bytes() == d.to_bytes() != a.to_bytes()
+    # A test run learns nothing, on either side.
+    before, state = b.to_bytes(), mb.state()
+    t = loop.run_credit(b, Stepped(q), 50, mb, learn=False)
+    assert b.to_bytes() == before and "pending" not in t
+    np.testing.assert_array_equal(mb.state(), state)
+    with pytest.raises(ValueError, match="pending"):
+        loop.run_credit(agent(), Stepped(q), 10, PlantModel(q), pending=np.zeros((1, 2)))
+
+
+def test_the_identified_model_identifies_the_torso_from_measured_data():
+    # Trained at the paper's budget: the load's response to the mass position is -m g
+    # (-58.9 N m per m), to its acceleration m y_x (2.4 kg m, through the hip force's
+    # -m, -6 kg), the servo's static gain the stroke (0.1 m), and the reward as a function
+    # of the moment is 10 (1 - |M| / 4.5 N m). Measured (seed 0): theta_a -56.3, G 2.05,
+    # kappa 0.09998, g(0) 9.81, g(+-2.25) 5.00.
+    plant = torso()
+    c = controllers.make("xcsrr_reward", torso, 0)
+    plant.reset(train_seed(STUDY_SEED_BASE))
+    for _ in range(44):
+        c.train(plant, 750)
+    m = c.model
+    assert -60.0 < m.theta[0] < -53.0
+    assert -0.47 < m.theta[2] < -0.41  # the hip force's: -h
+    assert 1.7 < m.acceleration_response < 2.8
+    assert abs(m.command_fit[0] - 0.1) < 1e-3
+    assert m.gain == pytest.approx(m.theta[0] * m.command_fit[0])
+    assert m.reward_of(0.0) > 9.6
+    for y in (-2.25, 2.25):
+        assert m.reward_of(y) == pytest.approx(5.0, abs=0.1)
+    assert m.reward_of(-4.0) < 1.5 and m.reward_of(6.0) == pytest.approx(0.0, abs=0.05)
+    # Its estimate is the cancelling command of the disturbance, -h F_d / (m g stroke):
+    # within 0.03 of it RMS on a selection sequence (measured 0.023; the plant's own
+    # estimate through the same path: 0).
+    s = train_seed(STUDY_SEED_BASE + 1000)
+    q = torso()
+    q.reset(s)
+    before = c.state_bytes()
+    t = c.test(q, 2000, seed=s)
+    assert c.state_bytes() == before
+    cancel = -0.45 * t["disturbance"][:, 0] / (6.0 * 9.81 * 0.1)
+    assert np.sqrt(np.mean((t["input"][1:, 0] - cancel[:-1]) ** 2)) < 0.03
+
+
+def test_the_reward_only_controller_learns_the_torso_and_the_rig():
+    # xcsrr_reward at the paper's budget on two selection sequences (10 s): measured 0.566
+    # on the torso (seed 0; the best constant 0.469 on the study's five sequences, nn 0.526).
+    def reduction(c, factory, cost, seeds):
+        ms, ls = [], []
+        for s in seeds:
+            p, lk = factory(), factory()
+            p.reset(s), lk.reset(s)
+            ms.append(np.mean(cost(c.test(p, 2000, seed=s)) ** 2))
+            ls.append(np.mean(cost(loop.run_actions(lk, np.zeros((2000, 1)))) ** 2))
+        return 1.0 - np.sqrt(np.mean(ms) / np.mean(ls))
+
+    seeds = [train_seed(STUDY_SEED_BASE + 1000 + j) for j in range(2)]
+    c = controllers.make("xcsrr_reward", torso, 0)
+    plant = torso()
+    plant.reset(train_seed(STUDY_SEED_BASE))
+    for _ in range(44):
+        c.train(plant, 750)
+    assert reduction(c, torso, lambda t: t["hip_torque"][:, 2], seeds) > 0.52
+
+
+def test_the_reward_only_controllers_options():
+    c = controllers.make("xcsrr_reward", torso, 0)
+    assert (c.box, c.reward, c.input) == ("full", "counterfactual", "disturbance")
+    np.testing.assert_array_equal(c.agent.input_bounds, [[-1.5, 1.5]])
+    np.testing.assert_array_equal(c.agent.action_bounds, [[-1.0, 1.0]])
+    with pytest.raises(ValueError, match="plant's parameters"):
+        controllers.make("xcsrr_reward", torso, 0, box="cancel")
+    with pytest.raises(ValueError, match="model must be a dict"):
+        controllers.make("xcsrr_reward", torso, 0, model=3)
+    with pytest.raises(ValueError, match="model"):
+        controllers.make("xcsrr_reward", torso, 0, model={"bins": 1})
+    # Both motors: the identified model takes one axis; the measured reward instead.
+    xz = controllers.make("xcsrr_reward", lambda: tasks.make_plant("torso", "xz", 1.0), 0)
+    assert xz.model is None and (xz.reward, xz.input) == ("measured", "observation")
+    rig = controllers.make("xcsrr_reward", lambda: tasks.make_plant("ballscrew", "x", None), 0)
+    assert rig.drive == "force" and rig.model.limit == pytest.approx(
+        sim.ballscrew_stall_force(sim.ballscrew_params()))
+
+
+def test_the_identified_model_refuses_what_it_cannot_serve():
+    for bad in ({"bins": 1}, {"forgetting": 0.0}, {"forgetting": 1.5}, {"limit": 0.0},
+                {"warmup": -1}, {"prior": -1.0}, {"actuation": 0}, {"others": [0]},
+                {"others": [1, 1]}, {"load": -1}):
+        with pytest.raises(ValueError):
+            identified(**bad)
+    two = tasks.make_plant("torso", "xz", 1.0)
+    a = xcsrr.XCSRR([[-1.5, 1.5]] * 2, [[-1, 1]] * 2, seed=1, gamma=0.0)
+    before = a.to_bytes()
+    with pytest.raises(ValueError, match="one driven axis"):
+        loop.run_agent(a, two, 10, input="disturbance", reward="counterfactual",
+                       model=identified())
+    assert a.to_bytes() == before
+    m = identified(others=[5])
+    with pytest.raises(ValueError, match="channels exceed"):
+        loop.run_agent(agent(((-1.5, 1.5),)), torso(), 10, input="disturbance", model=m)
+    # On an observation: the first begin needs the load's range and the step.
+    with pytest.raises(ValueError, match="low and high"):
+        identified().begin(np.zeros(3), np.zeros(1))
+    with pytest.raises(ValueError, match="before begin"):
+        identified().update(np.zeros(3), np.zeros(1), 1.0)
+    p = torso()
+    m = identified(p)
+    m.begin(np.zeros(3), np.zeros(1))
+    with pytest.raises(ValueError, match="observation"):
+        m.update(np.zeros(4), np.zeros(1), 1.0)
+    with pytest.raises(ValueError, match="finite"):
+        m.update(np.array([0.0, np.nan, 0.0]), np.zeros(1), 1.0)
