@@ -152,8 +152,8 @@ def test_the_identified_model_identifies_the_torso_from_measured_data():
     # Trained at the paper's budget: the load's response to the mass position is -m g
     # (-58.9 N m per m), to its acceleration m y_x (2.4 kg m, through the hip force's
     # -m, -6 kg), the servo's static gain the stroke (0.1 m), and the reward as a function
-    # of the moment is 10 (1 - |M| / 4.5 N m). Measured (seed 0): theta_a -56.3, G 2.05,
-    # kappa 0.09998, g(0) 9.81, g(+-2.25) 5.00.
+    # of the moment is 10 (1 - |M| / 4.5 N m). Measured (seed 0): theta_a -54.2, the hip
+    # force's -0.420, G 2.09, kappa 0.09995, g(0) 9.83, g(+-2.25) 5.00.
     plant = torso()
     c = controllers.make("xcsrr_reward", torso, 0)
     plant.reset(train_seed(STUDY_SEED_BASE))
@@ -170,8 +170,7 @@ def test_the_identified_model_identifies_the_torso_from_measured_data():
         assert m.reward_of(y) == pytest.approx(5.0, abs=0.1)
     assert m.reward_of(-4.0) < 1.5 and m.reward_of(6.0) == pytest.approx(0.0, abs=0.05)
     # Its estimate is the cancelling command of the disturbance, -h F_d / (m g stroke):
-    # within 0.03 of it RMS on a selection sequence (measured 0.023; the plant's own
-    # estimate through the same path: 0).
+    # within 0.03 of it RMS on a selection sequence (measured 0.017).
     s = train_seed(STUDY_SEED_BASE + 1000)
     q = torso()
     q.reset(s)
@@ -182,9 +181,9 @@ def test_the_identified_model_identifies_the_torso_from_measured_data():
     assert np.sqrt(np.mean((t["input"][1:, 0] - cancel[:-1]) ** 2)) < 0.03
 
 
-def test_the_reward_only_controller_learns_the_torso_and_the_rig():
-    # xcsrr_reward at the paper's budget on two selection sequences (10 s): measured 0.566
-    # on the torso (seed 0; the best constant 0.469 on the study's five sequences, nn 0.526).
+def test_the_reward_only_controller_learns_the_torso():
+    # xcsrr_reward at the paper's budget on two selection sequences (10 s): measured 0.657
+    # on the torso (seed 0; on the study's five sequences the best constant 0.469, nn 0.526).
     def reduction(c, factory, cost, seeds):
         ms, ls = [], []
         for s in seeds:
@@ -200,13 +199,14 @@ def test_the_reward_only_controller_learns_the_torso_and_the_rig():
     plant.reset(train_seed(STUDY_SEED_BASE))
     for _ in range(44):
         c.train(plant, 750)
-    assert reduction(c, torso, lambda t: t["hip_torque"][:, 2], seeds) > 0.52
+    assert reduction(c, torso, lambda t: t["hip_torque"][:, 2], seeds) > 0.60
 
 
 def test_the_reward_only_controllers_options():
     c = controllers.make("xcsrr_reward", torso, 0)
     assert (c.box, c.reward, c.input) == ("full", "counterfactual", "disturbance")
-    np.testing.assert_array_equal(c.agent.input_bounds, [[-1.5, 1.5]])
+    np.testing.assert_array_equal(c.agent.input_bounds, [[-1.2, 1.2]])
+    assert c.ahead == 30.0
     np.testing.assert_array_equal(c.agent.action_bounds, [[-1.0, 1.0]])
     with pytest.raises(ValueError, match="plant's parameters"):
         controllers.make("xcsrr_reward", torso, 0, box="cancel")

@@ -90,16 +90,20 @@ FORMULATION_XZ = {"reward": "hindsight", "smooth": 120.0}
 # model says would cancel the load, the counterfactual credit's payoffs come from the
 # identified load response and the reward learnt as a function of the load, and the action
 # box is the whole command range (the cancelling box is computed from the plant's
-# parameters). Chosen on selection sequences (docs/controllers.md, "xcsrr_reward";
+# parameters). On the torso the look-ahead is shorter (`ahead` 30) and the estimate
+# clipped to +-1.2 of the stroke: chosen on selection sequences among 14 variants of the
+# look-ahead, lag, clip, warm-up, forgetting and bins (10 training seeds, 0.612 +- 0.006
+# against 0.595 +- 0.024 with `ahead` 60; on 20 fresh seeds 0.597 +- 0.018 against 0.594
+# +- 0.015, the model-given xcsrr 0.604 +- 0.010; docs/controllers.md, "xcsrr_reward";
 # studies/reward_credit.py).
-REWARD_FORMULATION = {"box": "full", "model": None}
+REWARD_FORMULATION = {"box": "full", "model": None, "ahead": 30.0}
 REWARD_RIG_FORMULATION = {"box": "full", "model": None}
 # The identified model's channels: the load is the observation's first value (the
 # torso's tipping moment, the rig's sensor force: what the reward weighs), the actuation
 # the driven joint's observed position (the torso's mass, the rig's carriage); the torso's
 # hip force (its second value) is regressed beside it, the rig's nut force sets the
 # carriage's acceleration.
-REWARD_MODEL = {"load": 0, "actuation": 2, "others": [1]}
+REWARD_MODEL = {"load": 0, "actuation": 2, "others": [1], "limit": 1.2}
 REWARD_RIG_MODEL = {"load": 0, "actuation": 1, "others": [], "acceleration": True}
 # With both torso motors the identified model (one driven axis) is not available: the
 # reward-only controller takes the measured reward of each decision on the observation,
