@@ -15,7 +15,9 @@ Prints per variant the mean reduction (1 - RMS / RMS(locked) of the tipping mome
 the torso, of the sensor force on the rig, over the selection sequences' pooled mean
 squares) with its 95% t interval over the training seeds, each variant's paired
 difference against the first, the per-seed values, the worst sequence's reduction, and
-the training CPU seconds per run (median).
+the training CPU seconds per run (median). ``--cost``: the CPU microseconds per training
+step of the torso's counterfactual credit with each payoff model (the plant's and the
+identified one in the C++ loop, a Python model through the binding, ``loop.run_credit``).
 """
 import argparse
 import json
@@ -75,6 +77,66 @@ def job(args):
     return tested(ctl), cpu, ctl.learns
 
 
+class _PlantModel:
+    """The torso's own model as a Python payoff model (for the --cost comparison)."""
+
+    def __init__(self, plant):
+        self.plant = plant
+
+    def begin(self, obs, command, learn):
+        return self.plant.estimate_disturbance()
+
+    def update(self, obs, command, reward, learn):
+        return self.plant.estimate_disturbance()
+
+    def payoff(self, commands, estimate):
+        return [self.plant.hindsight_reward(c, estimate) for c in commands]
+
+
+class _Stepped:
+    """A C++ plant stepped from Python (observe, step)."""
+
+    def __init__(self, plant):
+        self.plant = plant
+
+    def observe(self):
+        return self.plant.observe()
+
+    def step(self, command):
+        return self.plant.step(command)
+
+
+def cost_per_step(steps=33000):
+    """CPU microseconds per training step of the torso's counterfactual credit with each
+    payoff model: the plant's (C++ loop), the identified one (C++ loop), the plant's as a
+    Python model through the binding, and loop.run_credit on a plant stepped from Python
+    with the identified model."""
+    import xcsrr
+    from xcsrr import loop
+
+    out = {}
+    for kind in ("plant", "identified", "python model", "run_credit"):
+        p = factory()
+        p.reset(train_seed(STUDY_SEED_BASE))
+        own = kind in ("plant", "python model")
+        a = xcsrr.XCSRR([[-2.0, 12.0]] if own else [[-1.2, 1.2]],
+                        [[-0.86, 0.1]] if own else [[-1.0, 1.0]], seed=0, gamma=0.0,
+                        beta=0.005, beta_action=0.005, absorb_radius=0.3)
+        m = loop.IdentifiedModel(load=0, actuation=2, others=[1], limit=1.2,
+                                 low=p.obs_low[0], high=p.obs_high[0], dt=p.dt)
+        kw = dict(smooth=90.0, ahead=60.0 if own else 30.0)
+        t0 = time.process_time()
+        if kind == "run_credit":
+            loop.run_credit(a, _Stepped(p), steps, m, **kw)
+        else:
+            model = {"plant": None, "identified": m, "python model": _PlantModel(p)}[kind]
+            loop.run_agent(a, p, steps, input="disturbance", reward="counterfactual",
+                           model=model, **kw)
+        out[kind] = (time.process_time() - t0) / steps * 1e6
+        print(f"{kind}: {out[kind]:.1f} us per training step", flush=True)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("variants", nargs="?", default='{"reward": {}}',
@@ -84,7 +146,12 @@ def main():
     ap.add_argument("--first", type=int, default=0, help="index of the first training seed")
     ap.add_argument("--sequences", type=int, default=5, help="selection sequences (10 s)")
     ap.add_argument("--jobs", type=int, default=1, help="worker processes")
+    ap.add_argument("--cost", action="store_true",
+                    help="print the CPU cost per training step of each payoff model instead")
     args = ap.parse_args()
+    if args.cost:
+        cost_per_step()
+        return 0
     if args.seeds < 2 or args.first < 0 or args.first + args.seeds > SELECTION:
         ap.error("--seeds must be >= 2 and the training seeds below the selection offset")
     if not 1 <= args.sequences <= 1000:

@@ -218,8 +218,10 @@ def test_the_reward_only_controllers_options():
     xz = controllers.make("xcsrr_reward", lambda: tasks.make_plant("torso", "xz", 1.0), 0)
     assert xz.model is None and (xz.reward, xz.input) == ("measured", "observation")
     rig = controllers.make("xcsrr_reward", lambda: tasks.make_plant("ballscrew", "x", None), 0)
-    assert rig.drive == "force" and rig.model.limit == pytest.approx(
-        sim.ballscrew_stall_force(sim.ballscrew_params()))
+    assert rig.drive == "force" and rig.box == 30.0 and rig.model.limit == 30.0
+    np.testing.assert_array_equal(rig.agent.action_bounds, [[-30.0, 30.0]])
+    with pytest.raises(ValueError, match="half-width"):
+        controllers.make("xcsrr_reward", torso, 0, box=-1.0)
 
 
 def test_the_identified_model_refuses_what_it_cannot_serve():

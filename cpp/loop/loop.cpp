@@ -79,7 +79,7 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
     throw std::invalid_argument("smooth must be a finite number >= 1");
   if (!opt.u0.empty() && static_cast<int>(opt.u0.size()) != na)
     throw std::invalid_argument("u0 must have n_act values");
-  std::vector<double> o(plant.n_obs()), u(na, 0.0);
+  std::vector<double> o(plant.n_obs()), u(na, 0.0), excited(na, 0.0);
   if (!opt.u0.empty()) {
     check_finite(opt.u0.data(), na, "u0");
     u = opt.u0;
@@ -158,14 +158,20 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
       std::fill(est_sum.begin(), est_sum.end(), 0.0);
     }
     for (int j = 0; j < na; ++j) u[j] = g == 1.0 ? a[j] : u[j] + g * (a[j] - u[j]);
-    const double* act = u.data();
+    const double* cmd = u.data();
+    if (opt.model && modelled && opt.learn) {  // the model's identification dither, if any
+      excited = u;
+      opt.model->excite(excited.data());
+      cmd = excited.data();
+    }
+    const double* act = cmd;
     if (by_force) {
-      plant.force_drive(u.data(), applied.data());
+      plant.force_drive(cmd, applied.data());
       act = applied.data();
     }
     const double r = plant.step(act);
     ++held;
-    if (modelled) model->update(plant, u.data(), r, opt.learn, step_est.data());
+    if (modelled) model->update(plant, cmd, r, opt.learn, step_est.data());
     if (by_estimate) {
       est = step_est;
       for (int j = 0; j < na; ++j) est_sum[j] += est[j];

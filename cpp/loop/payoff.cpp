@@ -43,6 +43,9 @@ IdentifiedModel::IdentifiedModel(const Options& o) : o_(o) {
   if (o.warmup < 0) throw std::invalid_argument("warmup must be >= 0");
   if (!(o.prior > 0.0 && std::isfinite(o.prior)))
     throw std::invalid_argument("prior must be a positive finite number");
+  if (!(o.dither >= 0.0 && std::isfinite(o.dither)))
+    throw std::invalid_argument("dither must be a finite number >= 0");
+  rng_.reseed(o.seed);
   if (o.load < 0 || o.actuation < 0 || o.actuation == o.load)
     throw std::invalid_argument("load and actuation must be two observation channels (>= 0)");
   for (std::size_t i = 0; i < o.others.size(); ++i) {
@@ -111,6 +114,8 @@ void IdentifiedModel::begin_obs(int no, double lo, double hi, double dt, const d
     for (int i = 0; i < q; ++i) Pk_[i * q + i] = o_.prior;
     x_.assign(std::max(p, q), 0.0);
     tmp_.assign(std::max(p, q), 0.0);
+    z_.assign(p, 0.0);
+    xP_.assign(std::max(p, q), 0.0);
     lo_ = lo, hi_ = hi;
     cnt_.assign(o_.bins, 0.0);
     ysum_.assign(o_.bins, 0.0);
@@ -154,6 +159,31 @@ void IdentifiedModel::rls(std::vector<double>& th, std::vector<double>& P, const
     for (int j = 0; j < p; ++j) P[i * p + j] = (P[i * p + j] - tmp_[i] * tmp_[j] / s) / lam;
 }
 
+void IdentifiedModel::rls_iv(std::vector<double>& th, std::vector<double>& P, const double* x,
+                             const double* z, double y) {
+  // k = P z / (lambda + x' P z), theta += k e, P = (P - k x' P) / lambda.
+  const int p = static_cast<int>(th.size());
+  const double lam = o_.forgetting;
+  double s = lam, e = y;
+  for (int i = 0; i < p; ++i) {
+    double v = 0.0, w = 0.0;
+    for (int j = 0; j < p; ++j) v += P[i * p + j] * z[j], w += x[j] * P[j * p + i];
+    tmp_[i] = v, xP_[i] = w;
+    s += x[i] * v;
+    e -= th[i] * x[i];
+  }
+  for (int i = 0; i < p; ++i) th[i] += tmp_[i] / s * e;
+  for (int i = 0; i < p; ++i)
+    for (int j = 0; j < p; ++j) P[i * p + j] = (P[i * p + j] - tmp_[i] * xP_[j] / s) / lam;
+}
+
+void IdentifiedModel::excite(double* command) {
+  if (!(o_.dither > 0.0)) return;
+  dither_now_ = (rng_.next() >> 63) ? o_.dither : -o_.dither;
+  ++dithers_;
+  command[0] += dither_now_;
+}
+
 double IdentifiedModel::acceleration_response() const {
   if (th_.empty()) return 0.0;
   double G = th_[1];
@@ -169,14 +199,16 @@ double IdentifiedModel::gain() const {
 double IdentifiedModel::cancel(double command) const {
   const double g = gain();
   if (n_ < o_.warmup || !(std::fabs(g) > 1e-12)) return 0.0;
-  const double y = obs_[o_.load];
+  (void)command;
+  // The load with the acceleration's part taken out: what it would be with the joint at
+  // rest (the rig: the disturbance), then (torso) without the joint's position either.
+  const double acc = (a_ - 2.0 * a1_ + a2_) / (dt_ * dt_);
+  const double rest = obs_[o_.load] - acceleration_response() * acc;
   double u;
   if (o_.acceleration) {
-    u = command - y / g;
+    u = -rest / g;
   } else {
-    const double acc = (a_ - 2.0 * a1_ + a2_) / (dt_ * dt_);
-    const double rest = y - acceleration_response() * acc - th_[0] * a_;
-    u = -(rest + th_[0] * k_[1]) / g;
+    u = -(rest - th_[0] * a_ + th_[0] * k_[1]) / g;
   }
   return std::min(o_.limit, std::max(-o_.limit, u));
 }
@@ -203,7 +235,13 @@ void IdentifiedModel::update_obs(const double* obs, const double* command, doubl
     x_[0] = a_, x_[1] = acc;
     for (int i = 0; i < m; ++i) x_[2 + i] = o[o_.others[i]];
     x_[2 + m] = 1.0;
-    rls(th_, P_, x_.data(), o[o_.load]);
+    if (o_.dither > 0.0) {  // the step's dither instruments the acceleration
+      std::copy(x_.begin(), x_.begin() + 3 + m, z_.begin());
+      z_[1] = dither_now_;
+      rls_iv(th_, P_, x_.data(), z_.data(), o[o_.load]);
+    } else {
+      rls(th_, P_, x_.data(), o[o_.load]);
+    }
     // Each other channel's change on the acceleration's (scalar, through the origin).
     const double da = acc - acc_prev_;
     for (int i = 0; i < m; ++i) {
@@ -215,7 +253,12 @@ void IdentifiedModel::update_obs(const double* obs, const double* command, doubl
     // The command's fit.
     if (o_.acceleration) {
       const double xk[4] = {command[0], a_prev, v_prev, 1.0};
-      rls(k_, Pk_, xk, acc);
+      if (o_.dither > 0.0) {  // the dither instruments the command here too
+        const double zk[4] = {dither_now_, a_prev, v_prev, 1.0};
+        rls_iv(k_, Pk_, xk, zk, acc);
+      } else {
+        rls(k_, Pk_, xk, acc);
+      }
     } else {
       const double xk[2] = {command[0], 1.0};
       rls(k_, Pk_, xk, a_);
@@ -229,6 +272,7 @@ void IdentifiedModel::update_obs(const double* obs, const double* command, doubl
     ++n_;
   }
   acc_prev_ = acc;
+  dither_now_ = 0.0;
   estimate[0] = cancel(command[0]);
 }
 
@@ -285,6 +329,7 @@ std::vector<double> IdentifiedModel::state() const {
     s.insert(s.end(), {other_.a, other_.a1, other_.a2, other_.acc_prev});
   }
   s.push_back(static_cast<double>(n_));
+  s.push_back(static_cast<double>(dithers_));
   return s;
 }
 

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "common/rng.hpp"
 #include "sim/plant.hpp"
 
 // The payoff model behind the loop's estimate input and its hindsight and
@@ -36,6 +37,10 @@ class PayoffModel {
                       double* estimate) = 0;
   // payoffs[c] for the commands c < K (K x n_act, row-major) against `estimate`.
   virtual void payoff(const double* commands, int K, const double* estimate, double* payoffs) = 0;
+  // In learning runs, before each step: the model may perturb the command the plant gets
+  // (an identification dither; the loop's lagged command itself stays as it was). The
+  // perturbed command is the one update() then receives. Default: none.
+  virtual void excite(double* command) { (void)command; }
 };
 
 // The plant's own model: Plant::estimate_disturbance and Plant::hindsight_reward (the
@@ -67,6 +72,12 @@ struct IdentifiedOptions {
   double limit = 1.5;         // of the estimate, in command units
   int warmup = 50;            // identified steps before the estimate leaves 0
   double prior = 1e3;         // initial covariance (identity times it)
+  // Identification dither: +-dither (command units, random signs) on the plant's command in
+  // learning runs, the instrument of the load's fit in place of the acceleration (its fit
+  // then unbiased in closed loop without another channel that carries the disturbance);
+  // 0: none, ordinary least squares.
+  double dither = 0.0;
+  std::uint64_t seed = 0;  // of the dither's signs
   // The control step (s) the position differences are divided by; NaN: the plant's.
   double dt = std::numeric_limits<double>::quiet_NaN();
   // The load's range for the reward map; NaN: the plant's observation bounds of the load.
@@ -88,9 +99,10 @@ struct IdentifiedOptions {
 //     the torso), or with `acceleration` its acceleration a'' = kappa u + k_a a + k_v a' + c
 //     at the step's start (a force drive, the rig).
 //  3. The counterfactual load of a command u: position: y(u) = y - G a'' - theta_a a +
-//     theta_a (kappa u + a0) (the joint at rest at u); acceleration: y(u) = y + G kappa
-//     (u - u_applied). Linear in u: y(u) = gain (u - u*); the estimate is u*, the command
-//     that zeroes it, clipped to [-limit, limit] (0 until `warmup` steps are identified).
+//     theta_a (kappa u + a0) (the joint at rest at u); acceleration: y(u) = y - G a'' +
+//     G kappa u (the joint accelerated by u alone). Linear in u: y(u) = gain (u - u*); the
+//     estimate is u*, the command that zeroes it, clipped to [-limit, limit] (0 until
+//     `warmup` steps are identified).
 //  4. The reward as a function of the load, g(y), from the measured (load, reward)
 //     pairs: `bins` bins over the load channel's bounds, each a knot at its samples' mean
 //     load and mean reward, linear between knots (constant beyond the outer ones).
@@ -107,6 +119,7 @@ class IdentifiedModel final : public PayoffModel {
   void update(const Plant& plant, const double* command, double reward, bool learn,
               double* estimate) override;
   void payoff(const double* commands, int K, const double* estimate, double* payoffs) override;
+  void excite(double* command) override;
 
   // The same from the observation (n_obs values; the load channel's bounds lo, hi fix
   // the reward map's range and dt the step at the first begin). Learning and test runs
@@ -137,8 +150,11 @@ class IdentifiedModel final : public PayoffModel {
   std::vector<double> state() const;
 
  private:
-  // One step of recursive least squares of y on x (n values) with forgetting.
+  // One step of recursive least squares of y on x (n values) with forgetting; with the
+  // instruments z (n values), of instrumental-variable least squares.
   void rls(std::vector<double>& th, std::vector<double>& P, const double* x, double y);
+  void rls_iv(std::vector<double>& th, std::vector<double>& P, const double* x, const double* z,
+              double y);
   double cancel(double command) const;
   Options o_;
   int n_obs_ = -1;
@@ -154,6 +170,10 @@ class IdentifiedModel final : public PayoffModel {
   History other_;
   bool learning_ = true, fresh_ = true;  // the current history's kind; never begun
   std::int64_t n_ = 0;
+  Rng rng_;
+  double dither_now_ = 0.0;  // the dither of the step under way
+  std::int64_t dithers_ = 0;
+  std::vector<double> z_, xP_;
   // Reward map: per bin, sample count, load sum and reward sum; the filled bins ascending.
   std::vector<double> cnt_, ysum_, rsum_;
   std::vector<int> filled_;

@@ -115,7 +115,9 @@ def run_credit(agent: Any, plant: Any, steps: int, model: Any, *, learn: bool = 
     needs ``observe() -> observation`` and ``step(command) -> reward`` (a Gymnasium
     environment through a two-line adapter, docs/controllers.md), ``model`` the payoff-model
     protocol of ``run_agent`` (``begin``, ``update``, ``payoff``; an ``IdentifiedModel``
-    made with ``low``, ``high`` and ``dt`` has it). The agent sees the model's estimate
+    made with ``low``, ``high`` and ``dt`` has it; a model's optional ``excite(command) ->
+    command`` perturbs the plant's command in learning runs, as in ``run_agent``). The agent
+    sees the model's estimate
     of the last step and decides every step; the command follows its target through a
     ``smooth``-step lag from ``u0``. With ``learn`` every ``stride``-th step is a learning
     decision (``hindsight_act``) whose clusters are credited once the ``ceil(3 ahead)``
@@ -170,6 +172,7 @@ def run_credit(agent: Any, plant: Any, steps: int, model: Any, *, learn: bool = 
     if learn and sum(r[2] for r in ring) != agent.hindsight_pending:
         raise ValueError("pending rows and the agent's decisions awaiting credit differ")
     g = 1.0 / smooth
+    excite = getattr(model, "excite", None)
     est = np.asarray(model.begin(np.asarray(plant.observe(), float), u.copy(), bool(learn)),
                      float)
     est = est.reshape(na)
@@ -185,9 +188,12 @@ def run_credit(agent: Any, plant: Any, steps: int, model: Any, *, learn: bool = 
         else:
             a = agent.act(seen, False, False)
         u = a.copy() if g == 1.0 else u + g * (a - u)
-        r = float(plant.step(u.copy()))
+        cmd = u.copy()
+        if learn and excite is not None:  # the model's identification dither
+            cmd = np.asarray(excite(cmd), float).reshape(na)
+        r = float(plant.step(cmd.copy()))
         after = np.asarray(plant.observe(), float)
-        est = np.asarray(model.update(after, u.copy(), r, bool(learn)), float).reshape(na)
+        est = np.asarray(model.update(after, cmd, r, bool(learn)), float).reshape(na)
         out["obs"][k], out["command"][k], out["reward"][k], out["input"][k] = o, u, r, seen
         if not learn:
             continue

@@ -226,18 +226,18 @@ void bind_loop(nb::module_& m) {
           "__init__",
           [](loop::IdentifiedModel* self, int load, int actuation, std::vector<int> others,
              bool acceleration, int bins, double forgetting, double limit, int warmup, double prior,
-             double dt, double low, double high) {
+             double dt, double low, double high, double dither, std::uint64_t seed) {
             loop::IdentifiedModel::Options o;
             o.load = load, o.actuation = actuation, o.others = std::move(others);
             o.acceleration = acceleration, o.bins = bins, o.forgetting = forgetting;
-            o.limit = limit, o.warmup = warmup, o.prior = prior, o.dt = dt, o.low = low,
-            o.high = high;
+            o.limit = limit, o.warmup = warmup, o.prior = prior, o.dt = dt, o.dither = dither,
+            o.seed = seed, o.low = low, o.high = high;
             new (self) loop::IdentifiedModel(o);
           },
           "load"_a = 0, "actuation"_a = 2, "others"_a = std::vector<int>(),
           "acceleration"_a = false, "bins"_a = 256, "forgetting"_a = 1.0, "limit"_a = 1.5,
           "warmup"_a = 50, "prior"_a = 1e3, "dt"_a = std::nan(""), "low"_a = std::nan(""),
-          "high"_a = std::nan(""))
+          "high"_a = std::nan(""), "dither"_a = 0.0, "seed"_a = 0)
       // The Python payoff-model protocol (loop.run_credit), on the observation.
       .def(
           "begin",
@@ -269,6 +269,15 @@ void bind_loop(nb::module_& m) {
             return copy_numpy(&est, 1);
           },
           "obs"_a, "command"_a, "reward"_a, "learn"_a = true, nb::rv_policy::move)
+      .def(
+          "excite",
+          [](loop::IdentifiedModel& m, const In<double>& command) {
+            need(command.ndim() == 1 && command.shape(0) == 1, "excite(command): one value");
+            double c = command.data()[0];
+            m.excite(&c);
+            return copy_numpy(&c, 1);
+          },
+          "command"_a, nb::rv_policy::move)
       .def(
           "payoff",
           [](loop::IdentifiedModel& m, const In<double>& commands, const In<double>& estimate) {

@@ -97,14 +97,21 @@ FORMULATION_XZ = {"reward": "hindsight", "smooth": 120.0}
 # +- 0.015, the model-given xcsrr 0.604 +- 0.010; docs/controllers.md, "xcsrr_reward";
 # studies/reward_credit.py).
 REWARD_FORMULATION = {"box": "full", "model": None, "ahead": 30.0}
-REWARD_RIG_FORMULATION = {"box": "full", "model": None}
+# On the rig the action box is +-30 N of nut force (the motor's +-69 N let large commands
+# saturate the drive and bias the command's fit) and the model identifies through a +-2 N
+# dither on the training commands (the sensor force alone cannot tell the disturbance
+# from the carriage's inertia in closed loop; docs/controllers.md): on 5 training seeds
+# of the selection runs 0.608 +- 0.205 (every sequence above locked) against 0.298 +-
+# 0.449 without the dither and -3.7 (two seeds below -13) with the motor's whole range.
+REWARD_RIG_FORMULATION = {"box": 30.0, "model": None}
 # The identified model's channels: the load is the observation's first value (the
 # torso's tipping moment, the rig's sensor force: what the reward weighs), the actuation
 # the driven joint's observed position (the torso's mass, the rig's carriage); the torso's
 # hip force (its second value) is regressed beside it, the rig's nut force sets the
 # carriage's acceleration.
 REWARD_MODEL = {"load": 0, "actuation": 2, "others": [1], "limit": 1.2}
-REWARD_RIG_MODEL = {"load": 0, "actuation": 1, "others": [], "acceleration": True}
+REWARD_RIG_MODEL = {"load": 0, "actuation": 1, "others": [], "acceleration": True,
+                    "dither": 2.0}
 # With both torso motors the identified model (one driven axis) is not available: the
 # reward-only controller takes the measured reward of each decision on the observation,
 # the paper's command path (xcsrr_table1's formulation with the library's learner).
@@ -257,6 +264,14 @@ class ClassifierController(Controller):
 
         if self.input not in ("observation", "disturbance"):
             raise ValueError("input must be 'observation' or 'disturbance'")
+        # xcsrr_reward: box may be a number, the half-width of a symmetric action box in
+        # command units (the rig's nut force, N), chosen like any other option.
+        width = None
+        if reward_only and isinstance(box, (int, float, np.number)) \
+                and not isinstance(box, bool):
+            if not (np.isfinite(box) and box > 0):
+                raise ValueError("box must be 'full', 'cancel' or a positive half-width")
+            width, box = float(box), "full"
         if box not in ("full", "cancel"):
             raise ValueError("box must be 'full' or 'cancel'")
         if self.drive not in ("direct", "force"):
@@ -275,6 +290,9 @@ class ClassifierController(Controller):
             mopt = dict(REWARD_MODEL if torso else REWARD_RIG_MODEL)
             if self.drive == "force":  # the estimate is a force: up to the motor's largest
                 mopt["limit"] = float(ballscrew_stall_force(plant.params))
+            if width is not None:  # the estimate within the box
+                mopt["limit"] = width
+            mopt["seed"] = self.seed  # of the dither, if any
             given = opt["model"] or {}
             if not isinstance(given, dict):
                 raise ValueError("model must be a dict of loop.IdentifiedModel options")
@@ -301,7 +319,9 @@ class ClassifierController(Controller):
             act = act * ballscrew_stall_force(plant.params)
         if box == "cancel":
             act = cancelling_box(plant, lo, hi)
-        self.box = box
+        if width is not None:
+            act = np.tile([-width, width], (plant.n_act, 1))
+        self.box = box if width is None else width
         self.agent = XCSRR(inputs, act, params=params, seed=self.seed)
         self.options = opt
         self._u = np.zeros(plant.n_act)  # lagged command, carried across training chunks
