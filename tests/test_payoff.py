@@ -202,6 +202,31 @@ def test_the_reward_only_controller_learns_the_torso():
     assert reduction(c, torso, lambda t: t["hip_torque"][:, 2], seeds) > 0.60
 
 
+def test_the_reward_only_controller_identifies_and_learns_the_rig():
+    # Through the dither the rig's sensor response to the carriage's acceleration is
+    # -m_c (-2 kg), the drive's acceleration per newton about 1 / (m_c + m_r) (0.41 1/kg,
+    # less the driver's saturation and friction), and the controller cancels the cycles:
+    # measured (seed 0) G -1.96, kappa 0.39, 0.825 on the study's five selection sequences
+    # (the model-given xcsrr 0.820, nn 0.000).
+    def rig():
+        return tasks.make_plant("ballscrew", "x", None)
+
+    c = controllers.make("xcsrr_reward", rig, 0)
+    plant = rig()
+    plant.reset(train_seed(STUDY_SEED_BASE))
+    for _ in range(44):
+        c.train(plant, 750)
+    m = c.model
+    assert -2.1 < m.acceleration_response < -1.85
+    assert 0.34 < m.command_fit[0] < 0.43
+    s = train_seed(STUDY_SEED_BASE + 1000)
+    p, lk = rig(), rig()
+    p.reset(s), lk.reset(s)
+    f = c.test(p, 2000, seed=s)["hip_force"][:, 0]
+    f0 = loop.run_actions(lk, np.zeros((2000, 1)))["hip_force"][:, 0]
+    assert 1.0 - np.sqrt(np.mean(f ** 2) / np.mean(f0 ** 2)) > 0.75
+
+
 def test_the_reward_only_controllers_options():
     c = controllers.make("xcsrr_reward", torso, 0)
     assert (c.box, c.reward, c.input) == ("full", "counterfactual", "disturbance")
