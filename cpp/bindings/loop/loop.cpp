@@ -5,6 +5,8 @@
 #include <nanobind/stl/vector.h>
 
 #include <cmath>
+#include <memory>
+#include <stdexcept>
 
 #include "bindings/agent_lock.hpp"
 #include "bindings/bindings.hpp"
@@ -61,6 +63,81 @@ void check_steps(int steps) {
   if (steps < 0) throw nb::value_error("steps must be >= 0");
 }
 
+// A payoff model written in Python (loop.run_agent's model= docstring gives the
+// protocol): its methods run with the GIL taken for each call. A Python exception in
+// them ends the run as a RuntimeError naming the method and the exception.
+class PyPayoffModel final : public loop::PayoffModel {
+ public:
+  explicit PyPayoffModel(nb::object m) : m_(std::move(m)) {}
+
+  void begin(const sim::Plant& plant, bool force_drive, const double* command, bool learn,
+             double* estimate) override {
+    (void)force_drive;
+    na_ = plant.n_act();
+    obs_.resize(plant.n_obs());
+    plant.observe(obs_.data());
+    call("begin", estimate, na_, [&] {
+      return m_.attr("begin")(copy_numpy(obs_.data(), obs_.size()), copy_numpy(command, na_),
+                              learn);
+    });
+  }
+  void update(const sim::Plant& plant, const double* command, double reward, bool learn,
+              double* estimate) override {
+    plant.observe(obs_.data());
+    call("update", estimate, na_, [&] {
+      return m_.attr("update")(copy_numpy(obs_.data(), obs_.size()), copy_numpy(command, na_),
+                               reward, learn);
+    });
+  }
+  void payoff(const double* commands, int K, const double* estimate, double* payoffs) override {
+    call("payoff", payoffs, K, [&] {
+      auto c = owned<double>({static_cast<std::size_t>(K), static_cast<std::size_t>(na_)});
+      std::copy(commands, commands + static_cast<std::size_t>(K) * na_, c.data());
+      return m_.attr("payoff")(c, copy_numpy(estimate, na_));
+    });
+  }
+
+ private:
+  // Calls f with the GIL, writes its n values to out; errors as std::runtime_error.
+  template <class F>
+  void call(const char* what, double* out, int n, F&& f) {
+    std::string err;
+    {
+      nb::gil_scoped_acquire gil;
+      try {
+        nb::object r = f();
+        auto v = nb::cast<std::vector<double>>(
+            nb::module_::import_("numpy")
+                .attr("ravel")(nb::module_::import_("numpy").attr("asarray")(r, "float64"))
+                .attr("tolist")());
+        if (static_cast<int>(v.size()) != n) {
+          err = std::string("payoff model: ") + what + "() returned " + std::to_string(v.size()) +
+                " values, not " + std::to_string(n);
+        } else {
+          for (int i = 0; i < n; ++i) {
+            if (!std::isfinite(v[i])) {
+              err = std::string("payoff model: ") + what + "() returned a non-finite value";
+              break;
+            }
+            out[i] = v[i];
+          }
+        }
+      } catch (nb::python_error& e) {
+        // The exception's type and message, not its traceback.
+        err = std::string("payoff model: ") + what + "() raised " +
+              nb::cast<std::string>(e.type().attr("__name__")) + ": " +
+              nb::cast<std::string>(nb::str(e.value()));
+      } catch (std::exception& e) {
+        err = std::string("payoff model: ") + what + "(): " + e.what();
+      }
+    }
+    if (!err.empty()) throw std::runtime_error(err);
+  }
+  nb::object m_;
+  int na_ = 0;
+  std::vector<double> obs_;
+};
+
 }  // namespace
 
 void bind_loop(nb::module_& m) {
@@ -69,9 +146,26 @@ void bind_loop(nb::module_& m) {
       [](BoundAgent& agent, sim::Plant& plant, int steps, bool learn, bool explore, int episode,
          double smooth, std::vector<double> u0, int decision, const std::string& input,
          const std::string& drive, const std::string& reward, double ahead,
-         std::vector<double> pending, int stride, int phase) {
+         std::vector<double> pending, int stride, int phase, nb::object model) {
         check_steps(steps);
         loop::LoopOptions o;
+        std::unique_ptr<PyPayoffModel> py;
+        if (!model.is_none()) {
+          loop::IdentifiedModel* im = nullptr;
+          if (nb::try_cast(model, im) && im) {
+            o.model = im;
+          } else {
+            for (const char* m : {"begin", "update", "payoff"})
+              if (!nb::hasattr(model, m))
+                throw nb::type_error(
+                    (std::string("model must be an IdentifiedModel or have begin(), update() "
+                                 "and payoff(); it has no ") +
+                     m + "()")
+                        .c_str());
+            py = std::make_unique<PyPayoffModel>(model);
+            o.model = py.get();
+          }
+        }
         if (input == "disturbance")
           o.input = loop::LoopOptions::Input::Disturbance;
         else if (input != "observation")
@@ -107,7 +201,7 @@ void bind_loop(nb::module_& m) {
       "agent"_a, "plant"_a, "steps"_a, "learn"_a = true, "explore"_a = true, "episode"_a = 1,
       "smooth"_a = 1.0, "u0"_a = std::vector<double>(), "decision"_a = 1, "input"_a = "observation",
       "drive"_a = "direct", "reward"_a = "measured", "ahead"_a = 1.0,
-      "pending"_a = std::vector<double>(), "stride"_a = 1, "phase"_a = 0,
+      "pending"_a = std::vector<double>(), "stride"_a = 1, "phase"_a = 0, "model"_a = nb::none(),
       "Run agent and plant together for steps control steps (GIL released); returns the trace.");
   m.def(
       "run_actions",
@@ -149,6 +243,104 @@ void bind_loop(nb::module_& m) {
       "plant"_a, "K"_a, "steps"_a,
       "Run u = clip(-K z, -1, 1) on the features z of feature_names(); returns the trace.");
   m.def("feature_names", &loop::feature_names, "plant"_a);
+
+  nb::class_<loop::IdentifiedModel>(m, "IdentifiedModel",
+                                    "A payoff model identified online from measured data "
+                                    "(cpp/loop/payoff.hpp; xcsrr.loop.IdentifiedModel).")
+      .def(
+          "__init__",
+          [](loop::IdentifiedModel* self, int load, int actuation, std::vector<int> others,
+             bool acceleration, int bins, double forgetting, double limit, int warmup, double prior,
+             double dt, double low, double high, double dither, std::uint64_t seed) {
+            loop::IdentifiedModel::Options o;
+            o.load = load, o.actuation = actuation, o.others = std::move(others);
+            o.acceleration = acceleration, o.bins = bins, o.forgetting = forgetting;
+            o.limit = limit, o.warmup = warmup, o.prior = prior, o.dt = dt, o.dither = dither,
+            o.seed = seed, o.low = low, o.high = high;
+            new (self) loop::IdentifiedModel(o);
+          },
+          "load"_a = 0, "actuation"_a = 2, "others"_a = std::vector<int>(),
+          "acceleration"_a = false, "bins"_a = 256, "forgetting"_a = 1.0, "limit"_a = 1.5,
+          "warmup"_a = 50, "prior"_a = 1e3, "dt"_a = std::nan(""), "low"_a = std::nan(""),
+          "high"_a = std::nan(""), "dither"_a = 0.0, "seed"_a = 0)
+      // The Python payoff-model protocol (loop.run_credit), on the observation.
+      .def(
+          "begin",
+          [](loop::IdentifiedModel& m, const In<double>& obs, const In<double>& command,
+             bool learn) {
+            need(obs.ndim() == 1 && command.ndim() == 1 && command.shape(0) == 1,
+                 "begin(obs, command): a vector and one command value");
+            const auto& o = m.options();
+            need(m.n_obs() >= 0 ||
+                     (std::isfinite(o.low) && std::isfinite(o.high) && std::isfinite(o.dt)),
+                 "the first begin() on an observation needs the model's low and high (the "
+                 "load's range) and dt (the control step)");
+            double est = 0.0;
+            m.begin_obs(static_cast<int>(obs.shape(0)), o.low, o.high, o.dt, obs.data(),
+                        command.data(), learn, &est);
+            return copy_numpy(&est, 1);
+          },
+          "obs"_a, "command"_a, "learn"_a = true, nb::rv_policy::move)
+      .def(
+          "update",
+          [](loop::IdentifiedModel& m, const In<double>& obs, const In<double>& command,
+             double reward, bool learn) {
+            need(m.n_obs() >= 0, "update() before begin()");
+            need(obs.ndim() == 1 && static_cast<int>(obs.shape(0)) == m.n_obs() &&
+                     command.ndim() == 1 && command.shape(0) == 1,
+                 "update(obs, command, ...): the begun observation's size and one command");
+            double est = 0.0;
+            m.update_obs(obs.data(), command.data(), reward, learn, &est);
+            return copy_numpy(&est, 1);
+          },
+          "obs"_a, "command"_a, "reward"_a, "learn"_a = true, nb::rv_policy::move)
+      .def(
+          "excite",
+          [](loop::IdentifiedModel& m, const In<double>& command) {
+            need(command.ndim() == 1 && command.shape(0) == 1, "excite(command): one value");
+            double c = command.data()[0];
+            m.excite(&c);
+            return copy_numpy(&c, 1);
+          },
+          "command"_a, nb::rv_policy::move)
+      .def(
+          "payoff",
+          [](loop::IdentifiedModel& m, const In<double>& commands, const In<double>& estimate) {
+            need(commands.ndim() == 2 && commands.shape(1) == 1 && estimate.ndim() == 1 &&
+                     estimate.shape(0) == 1,
+                 "payoff(commands, estimate): commands of shape (K, 1), one estimate value");
+            const std::size_t K = commands.shape(0);
+            std::vector<double> out(K);
+            m.payoff(commands.data(), static_cast<int>(K), estimate.data(), out.data());
+            return to_numpy(std::move(out), {K});
+          },
+          "commands"_a, "estimate"_a, nb::rv_policy::move)
+      .def_prop_ro(
+          "theta",
+          [](const loop::IdentifiedModel& m) {
+            return copy_numpy(m.theta().data(), m.theta().size());
+          },
+          nb::rv_policy::move)
+      .def_prop_ro(
+          "phi",
+          [](const loop::IdentifiedModel& m) { return copy_numpy(m.phi().data(), m.phi().size()); },
+          nb::rv_policy::move)
+      .def_prop_ro(
+          "command_fit",
+          [](const loop::IdentifiedModel& m) {
+            return copy_numpy(m.command_fit().data(), m.command_fit().size());
+          },
+          nb::rv_policy::move)
+      .def_prop_ro("acceleration_response", &loop::IdentifiedModel::acceleration_response)
+      .def_prop_ro("gain", &loop::IdentifiedModel::gain)
+      .def_prop_ro("limit", [](const loop::IdentifiedModel& m) { return m.options().limit; })
+      .def_prop_ro("samples", &loop::IdentifiedModel::samples)
+      .def("reward_of", &loop::IdentifiedModel::reward_of, "load"_a)
+      .def("state", [](const loop::IdentifiedModel& m) {
+        std::vector<double> s = m.state();
+        const std::size_t n = s.size();
+        return to_numpy(std::move(s), {n});
+      });
 }
 
 }  // namespace xcsrr::bindings
