@@ -132,6 +132,9 @@ def test_decision_period_and_command_lag():
 
 _INTERRUPT = """
 import os, signal, sys, threading, time
+# Ctrl-C raises KeyboardInterrupt, as at a terminal (a run started in the background of a
+# shell without job control inherits SIGINT ignored).
+signal.signal(signal.SIGINT, signal.default_int_handler)
 import numpy as np, xcsrr
 from xcsrr import loop, sim
 a = xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.0]], seed=1)

@@ -57,6 +57,13 @@ def test_sigkill_of_reproduce_leaves_no_process(tmp_path):
         p.wait()
 
 
+def _sigint_default():
+    # SIGINT as at a terminal: a suite run in the background of a shell without job
+    # control hands its children SIGINT ignored, and Python then never raises
+    # KeyboardInterrupt.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_sigint_to_reproduce_alone_stops_it_and_its_workers(tmp_path):
     # SIGINT to the main process alone (not its group, as a terminal sends) left the
     # workers running their tasks (minutes each) while reproduce waited for them.
@@ -67,7 +74,7 @@ def test_sigint_to_reproduce_alone_stops_it_and_its_workers(tmp_path):
                               "2", "--no-progress", "--no-figures", "--set",
                               "train_steps=300000", "--out", str(tmp_path / "out")],
                              env=env, stdout=subprocess.DEVNULL, stderr=f,
-                             start_new_session=True)
+                             start_new_session=True, preexec_fn=_sigint_default)
     try:
         deadline = time.monotonic() + 60
         while sum(1 for _, pp in _group(p.pid) if pp == p.pid) < 2:
