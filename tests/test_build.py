@@ -1,13 +1,17 @@
 # SPDX-License-Identifier: MIT
 """The learner builds alone (no ODE, no OSMesa) and its C++ unit tests pass under ctest; the
 plants and the loop build without the renderer; the standalone benchmark binary runs and
-prints JSON."""
+prints JSON. Marker ``builds``: deselected by default, run with -m builds."""
 import json
 import pathlib
 import shutil
 import subprocess
 
+import pytest
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+# Two CMake builds (minutes on 2 cores): run by .ci/run after the README's test command.
+pytestmark = pytest.mark.builds
 
 
 def build(tmp_path, *options):

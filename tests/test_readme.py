@@ -19,10 +19,10 @@ def test_readme_gives_exactly_two_commands_and_ci_runs_the_test_one():
     assert experiment.startswith("bash tools/setup.sh experiment && .venv/bin/python -m xcsrr")
     assert test == "bash tools/setup.sh test && .venv/bin/python -m pytest -q"
     ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()
-    # The README's command, then the sanitizer builds it deselects (pyproject's addopts).
-    assert ci[-2:] == [test, ".venv/bin/python -m pytest -q -m sanitizers"]
+    # The README's command, then the separate builds it deselects (pyproject's addopts).
+    assert ci[-2:] == [test, ".venv/bin/python -m pytest -q -m 'sanitizers or builds'"]
     addopts = re.search(r"^addopts = (.*)$", (ROOT / "pyproject.toml").read_text(), re.M)
-    assert "-m 'not sanitizers'" in addopts.group(1)
+    assert "-m 'not sanitizers and not builds'" in addopts.group(1)
 
 
 def test_setup_installs_what_the_build_finds():
