@@ -35,7 +35,7 @@ def plant():
 
 
 def one(options, seed):
-    c = controllers.make("xcsrr", plant, seed, **options)
+    c = controllers.make("xcsrr_model", plant, seed, **options)
     p = plant()
     p.reset(train_seed(seed))
     t = time.process_time()

@@ -1,9 +1,9 @@
 # SPDX-License-Identifier: MIT
-"""Validation sweep of the classifier controllers' options on the torso or the ball-screw
+"""Selection sweep of the classifier controllers' options on the torso or the ball-screw
 rig (the figures of docs/controllers.md). Each configuration is trained for 165 s on
-training seeds 101.., then tested with learning off on validation disturbances (neither
-training nor test seeds). Prints one line per configuration: mean reduction against locked of the
-tipping moment (torso) or of the total force (rig), per-seed values, options.
+training seeds 101.., then tested with learning off on selection disturbances (neither
+training, validation nor test seeds). Prints one line per configuration: mean reduction
+against locked of the tipping moment (torso) or of the total force (rig), per-seed values, options.
 
 Usage: python studies/classifier_sweep.py [--seeds K] [--controller xcsrr] [--rig ballscrew]
        [--plant PLANT_JSON] CONFIG_JSON ...
@@ -17,7 +17,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 from xcsrr import controllers, loop, sim
-from xcsrr.seeds import STUDY_SEED_BASE, VALID_SEED_BASE, train_seed
+from xcsrr.seeds import STUDY_SEED_BASE, selecting, selection_seed, train_seed
 
 STEPS, CHUNK, TEST_STEPS, VALID_RUNS = 33000, 750, 2000, 2
 
@@ -49,10 +49,10 @@ def run(task):
     red = []
     for i in range(VALID_RUNS):
         p = factory()
-        p.reset(VALID_SEED_BASE + i)
-        tr = c.test(p, TEST_STEPS, seed=VALID_SEED_BASE + i)
+        p.reset(selection_seed(i))
+        tr = c.test(p, TEST_STEPS, seed=selection_seed(i))
         q = factory()
-        q.reset(VALID_SEED_BASE + i)
+        q.reset(selection_seed(i))
         locked = loop.run_actions(q, np.zeros((TEST_STEPS, q.n_act)))
         red.append(1.0 - _rms(tr[key][:, col]) / _rms(locked[key][:, col]))
     return json.dumps(opts, sort_keys=True), seed, float(np.mean(red))
@@ -79,4 +79,5 @@ def main():
 
 
 if __name__ == "__main__":
+    selecting()  # a study chooses: the validation and test sequences are out of reach
     main()

@@ -19,6 +19,7 @@ import json
 import numpy as np
 import xcsrr
 from xcsrr.problems import bench
+from xcsrr.seeds import selecting
 
 
 def target(task, x):
@@ -84,4 +85,5 @@ def main():
 
 
 if __name__ == "__main__":
+    selecting()  # a study chooses: the validation and test sequences are out of reach
     main()

@@ -35,9 +35,11 @@ from typing import Any, Callable, Dict, List
 import numpy as np
 import xcsrr
 from xcsrr import problems
+from xcsrr.seeds import SELECTION, selecting
 
 SEEDS = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
 TEST_SEED = 12345  # held-out inputs, the same for every training seed
+TORSO = "xcsrr_model"  # the torso row's controller
 
 
 # ---- problems ------------------------------------------------------------------------
@@ -258,24 +260,33 @@ def run_corridor(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]
     return out
 
 
-def run_torso(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
-    # The experiment's xcsrr controller, headline setting, paper's budget (165 s online),
-    # on the experiment's held-out test sequences; baseline: the locked torso.
+def torso_specs(seed: int, params: xcsrr.Params) -> tuple:
+    """The task specs of the torso row: the experiment's xcsrr_model controller in the
+    headline setting at the paper's budget (165 s online), tested on the first 5
+    selection sequences (never the experiment's validation or test sequences), and the
+    locked torso's on the same."""
     from xcsrr import experiment as ex
     from xcsrr.controllers.classifier import FORMULATION_PARAMS
     cfg = ex.default_config()  # the full protocol even in --quick: a run takes ~1 s
+    cfg["test_seeds"], cfg["valid_seeds"] = list(SELECTION[:5]), []
     defaults = xcsrr.Params().to_dict()
     # The parameters the torso formulation sets stay the formulation's (chosen on its
     # validation runs), whether a screen overrides them or they are the defaults.
     overrides = {k: v for k, v in params.to_dict().items()
                  if v != defaults[k] and k not in FORMULATION_PARAMS}
-    cfg["controller_options"] = {"xcsrr": {"params": overrides}} if overrides else {}
-    p = ex.plan(cfg, ["locked", "xcsrr"])["headline"]
+    cfg["controller_options"] = {TORSO: {"params": overrides}} if overrides else {}
+    p = ex.plan(cfg, ["locked", TORSO])["headline"]
+    spec = dict(p["learn"][TORSO][0], seed=int(seed), extras=False, curve=False)
+    return spec, dict(p["fixed"]["locked"], extras=False)
+
+
+def run_torso(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
+    # The torso row (torso_specs); baseline: the locked torso.
+    from xcsrr import experiment as ex
+    spec, locked_spec = torso_specs(seed, params)
     t0 = time.perf_counter()
-    spec = p["learn"]["xcsrr"][0]
-    spec = dict(spec, seed=int(seed), extras=False, curve_steps=0)
     r = ex.run_task(spec)
-    locked = ex.run_task(dict(p["fixed"]["locked"], extras=False, curve_steps=0))
+    locked = ex.run_task(locked_spec)
     ms = [t["ms"]["moment_x"] for t in r["test"]]
     ms_l = [t["ms"]["moment_x"] for t in locked["test"]]
     return {"steps": spec["train_steps"], "seconds": time.perf_counter() - t0,
@@ -408,4 +419,5 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
+    selecting()  # a study chooses: the validation and test sequences are out of reach
     sys.exit(main())

@@ -7,12 +7,14 @@ Run: PYTHONPATH=python XCSRR_CORE_DIR=<build dir> python studies/sb3_budget.py \
 
 Each (controller, training seed) is one task of the experiment (``experiment.tasks.
 run_task`` on the headline spec of ``protocol.plan``: the torso, X motor, hold 1 s,
-33000 control steps = 165 s in chunks of 750, the final test on the held-out sequences
-``eval_seed(j)``, j in ``seeds.TEST_SEEDS``, 2000 steps each). Prints one JSON line per
-task: the tipping-moment reduction 1 - RMS(M_z) / RMS(M_z, locked) over the test
-sequences, the task's wall seconds (``seconds``, as the runner records them) and its CPU
-seconds; then the mean per controller (and the median training CPU). The tasks run
-interleaved by seed, so that the machine's speed drift falls on every controller alike.
+33000 control steps = 165 s in chunks of 750, tested on the first 5 selection
+sequences ``seeds.SELECTION``, 2000 steps each: a study never reads the experiment's
+validation or test sequences; ``xcsrr reproduce --sac`` puts SAC and PPO in the
+experiment's table). Prints one JSON line per task: the tipping-moment reduction
+1 - RMS(M_z) / RMS(M_z, locked) over those sequences, the task's wall seconds
+(``seconds``, as the runner records them) and its CPU seconds; then the mean per
+controller (and the median training CPU). The tasks run interleaved by seed, so that
+the machine's speed drift falls on every controller alike.
 Needs the sac extra.
 """
 
@@ -25,6 +27,7 @@ import numpy as np
 from xcsrr.experiment import protocol
 from xcsrr.experiment.stats import reduction
 from xcsrr.experiment.tasks import run_task
+from xcsrr.seeds import SELECTION, selecting
 
 
 def timed(spec):
@@ -43,12 +46,13 @@ def main():
     args = ap.parse_args()
     cfg = protocol.default_config(seeds=args.seeds)
     cfg["train_steps"] = args.train_steps
+    cfg["test_seeds"], cfg["valid_seeds"] = list(SELECTION[:5]), []
     plan = protocol.plan(cfg, ["locked"] + list(args.controllers))["headline"]
     # Interleaved by seed (controller after controller), so that the machine's speed
     # drift falls on every controller alike.
-    specs = [dict(s, curve_steps=0, extras=False)
+    specs = [dict(s, curve=False, extras=False)
              for runs in zip(*(plan["learn"][n] for n in args.controllers)) for s in runs]
-    locked = run_task(dict(plan["fixed"]["locked"], curve_steps=0, extras=False))
+    locked = run_task(dict(plan["fixed"]["locked"], extras=False))
     base = [t["ms"]["moment_x"] for t in locked["test"]]
     with multiprocessing.get_context("spawn").Pool(args.jobs) as pool:
         results = pool.map(timed, specs, chunksize=1)
@@ -73,4 +77,5 @@ def main():
 
 
 if __name__ == "__main__":
+    selecting()  # a study chooses: the validation and test sequences are out of reach
     main()

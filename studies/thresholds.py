@@ -10,6 +10,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import xcsrr
 from xcsrr.problems import curve, plane, sine
+from xcsrr.seeds import selecting
 
 PROBLEMS = {"sine": (1, 1, sine), "plane": (2, 1, plane), "curve": (1, 2, curve)}
 SETTINGS = {
@@ -66,4 +67,5 @@ def main():
 
 
 if __name__ == "__main__":
+    selecting()  # a study chooses: the validation and test sequences are out of reach
     main()

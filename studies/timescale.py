@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""What might beat the best constant at short disturbance holds (validation only).
+"""What might beat the best constant at short disturbance holds (selection sequences only).
 
 Two Python-loop prototypes on the torso (X motor), neither a controller of the library:
 
@@ -12,7 +12,7 @@ Two Python-loop prototypes on the torso (X motor), neither a controller of the l
   is applied every step through the formulation's 120-step lag.
 
 Training seeds ``train_seed(STUDY_SEED_BASE + i)``, i < --seeds, at the paper's budget;
-5 validation sequences of 10 s (``VALID_SEED_BASE + j``), as studies/torso_formulation.py;
+5 selection sequences of 10 s (``selection_seed(j)``), as studies/torso_formulation.py;
 prints the tipping-moment reduction 1 - RMS / RMS(locked), mean and per seed:
 
     python studies/timescale.py --hold 0.25 --seeds 4 shrunk:0.25:60 shrunk:1:120 ahead:60
@@ -25,9 +25,9 @@ from xcsrr import XCSRR, controllers, sim
 from xcsrr.controllers.classifier import FORMULATION, cancelling_box
 from xcsrr.experiment import tasks
 from xcsrr.experiment.stats import reduction
-from xcsrr.seeds import STUDY_SEED_BASE, VALID_SEED_BASE, train_seed
+from xcsrr.seeds import STUDY_SEED_BASE, selecting, selection_seed, train_seed
 
-VALIDATION = [VALID_SEED_BASE + j for j in range(5)]
+SELECTION = [selection_seed(j) for j in range(5)]
 STEPS, TEST = 33000, 2000
 HOLD = [1.0]
 
@@ -51,9 +51,9 @@ def run(plant, steps, target, lag, learn=None):
     return ms / steps
 
 
-def validation(target, lag):
+def selection(target, lag):
     out = []
-    for s in VALIDATION:
+    for s in SELECTION:
         p = factory()
         p.reset(s)
         out.append(run(p, TEST, target, lag))
@@ -66,7 +66,7 @@ def shrunk(k, lag, constant):
     def cancel(f):  # the normalised command whose weight cancels f (sim.torso_cancel_offset)
         return float(np.clip(sim.torso_cancel_offset(f, p) / p.stroke_x, -1.0, 1.0))
 
-    return validation(lambda f: constant + k * (cancel(f) - constant), lag)
+    return selection(lambda f: constant + k * (cancel(f) - constant), lag)
 
 
 def ahead(args):
@@ -92,7 +92,7 @@ def ahead(args):
 
     plant.reset(train_seed(STUDY_SEED_BASE + i))
     run(plant, STEPS, greedy, FORMULATION["smooth"], learn)
-    return validation(greedy, FORMULATION["smooth"])
+    return selection(greedy, FORMULATION["smooth"])
 
 
 def main():
@@ -104,10 +104,10 @@ def main():
     if not args.hold > 0 or args.seeds < 1:
         ap.error("--hold must be positive and --seeds >= 1")
     HOLD[0] = args.hold
-    locked = validation(lambda f: 0.0, 1.0)
+    locked = selection(lambda f: 0.0, 1.0)
     constant = controllers.make("constant", factory, 0)
     c = float(constant.value[0])
-    print(f"constant {c:.3f}: {reduction(validation(lambda f: c, 60.0), locked):.3f}", flush=True)
+    print(f"constant {c:.3f}: {reduction(selection(lambda f: c, 60.0), locked):.3f}", flush=True)
     with Pool(2) as pool:
         for v in args.variants:
             kind, *vals = v.split(":")
@@ -125,4 +125,5 @@ def main():
 
 
 if __name__ == "__main__":
+    selecting()  # a study chooses: the validation and test sequences are out of reach
     main()

@@ -1,10 +1,10 @@
 # SPDX-License-Identifier: MIT
-"""How the classifier controller's formulation moves it on the torso (validation only).
+"""How the classifier controller's formulation moves it on the torso (selection sequences only).
 
 Each variant is a controller of the experiment with options (the C++ loop, the same
 command path as the experiment), trained at the paper's budget (44 chunks of 750 steps)
-on ``train_seed(STUDY_SEED_BASE + i)`` for i = 0..9 and tested on 5 validation sequences
-of 10 s (``VALID_SEED_BASE + j``), never on the experiment's test sequences. Variants
+on ``train_seed(STUDY_SEED_BASE + i)`` for i = 0..9 and tested on 5 selection sequences
+of 10 s (``selection_seed(j)``), never on the experiment's test sequences. Variants
 (JSON, name -> options; ``"controller"`` names the controller, ``xcsrr`` by default;
 ``"budget"`` multiplies the training budget (1: the paper's 165 s); every other key is
 one of its options, e.g. ``input``, ``box``, ``window``, ``decision``, ``smooth``,
@@ -34,9 +34,9 @@ from scipy import stats
 from xcsrr import controllers
 from xcsrr.experiment import tasks
 from xcsrr.experiment.stats import reduction
-from xcsrr.seeds import STUDY_SEED_BASE, VALID_SEED_BASE, train_seed
+from xcsrr.seeds import STUDY_SEED_BASE, selecting, selection_seed, train_seed
 
-VALIDATION = [VALID_SEED_BASE + j for j in range(5)]
+SELECTION = [selection_seed(j) for j in range(5)]
 SEEDS = range(10)
 CHUNKS, CHUNK, TEST = 44, 750, 2000
 
@@ -57,7 +57,7 @@ def mean_square(trace):
 
 def tested(ctl):
     out = []
-    for s in VALIDATION:
+    for s in SELECTION:
         plant = factory()
         plant.reset(s)
         out.append(mean_square(ctl.test(plant, TEST, seed=s)))
@@ -136,4 +136,5 @@ def main():
 
 
 if __name__ == "__main__":
+    selecting()  # a study chooses: the validation and test sequences are out of reach
     main()

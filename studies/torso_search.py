@@ -1,12 +1,12 @@
 # SPDX-License-Identifier: MIT
-"""Random search around the torso formulation of the classifier controller (validation
-only): is the formulation a local optimum of its command path and learner settings?
+"""Random search around the torso formulation of the classifier controller (selection
+sequences only): is the formulation a local optimum of its command path and learner settings?
 
 Each variant changes, each with probability 1/2, the decision period, the credit window
 and the command lag, and, each with probability 0.4, learner parameters (Params
 overrides on top of the formulation's); it is trained and tested exactly as in
-studies/torso_formulation.py (10 training seeds, 5 validation sequences, never the
-experiment's test sequences). Prints one JSON line per variant: the mean and the worst
+studies/torso_formulation.py (10 training seeds, 5 selection sequences, never the
+experiment's validation or test sequences). Prints one JSON line per variant: the mean and the worst
 seed's reduction of the tipping moment against the locked torso, and the variant.
 
     python studies/torso_search.py [--variants 40] [--seed 1]
@@ -22,6 +22,7 @@ import numpy as np
 import torso_formulation as tf
 from xcsrr import controllers
 from xcsrr.experiment.stats import reduction
+from xcsrr.seeds import selecting
 
 PATH = {"decision": [10, 15, 20, 30], "window": [2, 4, 6, 8, 12],
         "smooth": [60.0, 100.0, 160.0, 220.0]}
@@ -66,4 +67,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
+    selecting()  # a study chooses: the validation and test sequences are out of reach
     main()

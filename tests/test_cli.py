@@ -84,7 +84,7 @@ def test_version_prints_the_package_version(capsys):
     (["reproduce", "--quick", "--set", "train_steps=0"], ">= 1"),
     (["reproduce", "--quick", "--set", "sac=1"], "expected true or false"),
     (["reproduce", "--quick", "--set", "test_seeds=3"], "expected a list"),
-    (["reproduce", "--quick", "--controllers", "xcsrr,bogus"], "unknown controller 'bogus'"),
+    (["reproduce", "--quick", "--controllers", "xcsrr_model,bogus"], "unknown controller 'bogus'"),
     (["reproduce", "--quick", "--controllers", ","], "--controllers needs names"),
     (["reproduce", "--quick", "--dpi", "0"], "--dpi"),
     (["plot", "/nonexistent/folder"], "not a folder"),
@@ -123,11 +123,11 @@ def test_set_and_controllers_go_into_the_plan():
     base = default_config(quick=True)
     cfg = default_config(quick=True)
     assert ecli.apply_set(cfg, "test_steps=123") == ""
-    assert ecli.apply_controllers(cfg, "lqr, xcsrr") == ""
+    assert ecli.apply_controllers(cfg, "lqr, xcsrr_model") == ""
     # Registry order, locked always (the baseline of every reduction).
-    assert cfg["controllers"] == ["locked", "xcsrr", "lqr"] == run_names(cfg)
+    assert cfg["controllers"] == ["locked", "xcsrr_model", "lqr"] == run_names(cfg)
     specs = all_specs(plan(cfg, run_names(cfg)))
-    assert {s["controller"] for s in specs} == {"locked", "xcsrr", "lqr"}
+    assert {s["controller"] for s in specs} == {"locked", "xcsrr_model", "lqr"}
     assert all(s["test_steps"] == 123 for s in specs)
     keys = {task_key(s) for s in all_specs(plan(base, run_names(base)))}
     assert not keys & {task_key(s) for s in specs}
@@ -224,7 +224,7 @@ def test_compare_tables_two_results_folders(quick_dir, capsys):
     d, _ = quick_dir
     assert cli.main(["compare", str(d), str(d / "results.json")]) == 0
     text = capsys.readouterr().out
-    assert "| torso tipping moment | xcsrr |" in text and "| rig force | lqr |" in text
+    assert "| torso tipping moment | xcsrr_model |" in text and "| rig force | lqr |" in text
     assert "+0.0 pt" in text and "%" in text
 
 
@@ -237,7 +237,8 @@ def test_every_controller_has_its_own_fixed_colour():
     names = list(controllers.NAMES) + ["sac", "constant", "feedforward"]
     cols = [figures.color(n) for n in dict.fromkeys(names)]
     assert len(set(cols)) == len(cols)
-    assert figures.color("xcsrr") == "#1f77b4" and figures.color("xcsrr_adaptive") == "#ff7f0e"
+    assert figures.color("xcsrr_model") == "#1f77b4"
+    assert figures.color("xcsrr_model_adaptive") == "#ff7f0e"
     # Unlisted names too: the same colour in every process (no hash randomisation).
     code = "from xcsrr.experiment import figures; print(figures.color('someone_new'))"
     got = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

@@ -37,25 +37,25 @@ def locked_rms():
 
 
 def test_names_and_errors():
-    assert set(controllers.NAMES) >= {"locked", "xcsrr", "xcsrr_adaptive", "xcsr", "nn",
+    assert set(controllers.NAMES) >= {"locked", "xcsrr_model", "xcsrr_model_adaptive", "xcsr", "nn",
                                       "lqr", "oracle"}
     with pytest.raises(ValueError):
         controllers.make("pid", torso, 0)
     with pytest.raises(ValueError):
-        controllers.make("xcsrr", torso, 0, bogus=1)
+        controllers.make("xcsrr_model", torso, 0, bogus=1)
     with pytest.raises(ValueError):
-        controllers.make("xcsrr", torso, 0, params={"no_such_param": 1})
+        controllers.make("xcsrr_model", torso, 0, params={"no_such_param": 1})
     with pytest.raises(ValueError):
         controllers.make("locked", torso, -1)
     with pytest.raises(ValueError):
-        controllers.make("xcsrr", torso, 0, action_levels=5)  # only xcsr has levels
+        controllers.make("xcsrr_model", torso, 0, action_levels=5)  # only xcsr has levels
     with pytest.raises(ValueError):
         controllers.make("nn", torso, 0, hidden=0)
 
 
 def test_flags():
-    flags = {n: controllers.make(n, torso, 0) for n in ("locked", "xcsrr", "nn")}
-    assert not flags["locked"].learns and flags["xcsrr"].learns and flags["nn"].learns
+    flags = {n: controllers.make(n, torso, 0) for n in ("locked", "xcsrr_model", "nn")}
+    assert not flags["locked"].learns and flags["xcsrr_model"].learns and flags["nn"].learns
     assert all(c.causal for c in flags.values())
 
 
@@ -69,7 +69,7 @@ def test_locked_zero_actions():
     assert np.all(tr["q"][:, 1] == pytest.approx(0.0, abs=1e-6))
 
 
-@pytest.mark.parametrize("name", ["xcsrr", "xcsrr_adaptive", "xcsr"])
+@pytest.mark.parametrize("name", ["xcsrr_model", "xcsrr_model_adaptive", "xcsr"])
 def test_classifier_determinism_and_frozen_test(name):
     traces, blobs = [], []
     for _ in range(2):

@@ -11,7 +11,10 @@ from xcsrr.experiment import runner
 
 # Tiny stand-in controllers with the registry's protocol (NAMES, make): fast and
 # deterministic, so the runner's machinery is tested apart from the real learners.
-NAMES = ("locked", "xcsrr", "nn", "lqr", "oracle")
+NAMES = ("locked", "xcsrr_model", "nn", "lqr", "oracle")
+#: Their information classes, as the registry's (the report groups the table by them).
+INFORMATION = {"locked": "reward", "nn": "reward", "xcsrr_model": "model", "lqr": "model",
+               "oracle": "future"}
 
 
 class TinyController:
@@ -23,7 +26,7 @@ class TinyController:
         self.features = sim.feature_names(plant)
         self.n_act = plant.n_act
         self.gain = {"locked": 0.0, "lqr": 0.005, "oracle": 0.01}.get(name, 0.0)
-        if name == "xcsrr":
+        if name == "xcsrr_model":
             bounds = np.stack([plant.obs_low, plant.obs_high], 1)
             self.agent = xcsrr.XCSRR(bounds, [[-1.0, 1.0]] * plant.n_act, seed=self.seed,
                                      N=100, gamma=options.get("gamma", 0.0))
@@ -34,7 +37,7 @@ class TinyController:
         return K
 
     def train(self, plant, steps):
-        if self.name == "xcsrr":
+        if self.name == "xcsrr_model":
             return loop.run_agent(self.agent, plant, steps)
         tr = loop.run_linear(plant, self._K(), steps)
         # A gain that grows with training, by a seed-dependent rate.
@@ -42,7 +45,7 @@ class TinyController:
         return tr
 
     def test(self, plant, steps, seed=None):
-        if self.name == "xcsrr":
+        if self.name == "xcsrr_model":
             return loop.run_agent(self.agent, plant, steps, learn=False, explore=False)
         return loop.run_linear(plant, self._K(), steps)
 
@@ -57,7 +60,8 @@ def tiny_config(seeds=2):
     cfg = experiment.default_config(quick=True, seeds=seeds)
     cfg["controllers_module"] = __name__
     cfg["train_steps"], cfg["chunk"], cfg["test_steps"] = 600, 300, 200
-    cfg["valid_seeds"], cfg["valid_steps"] = [0, 1], 100
+    cfg["valid_seeds"], cfg["valid_steps"] = list(xcsrr.seeds.VALIDATION[:2]), 100
+    cfg["curve_sequences"] = len(cfg["test_seeds"])
     return cfg
 
 
@@ -122,11 +126,13 @@ def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
         assert isinstance(st["mean"], float) and lo <= st["mean"] <= hi
         assert len(st["per_seed"]) == st["n"]
     assert head["locked"]["mean"] == 0.0
-    assert head["xcsrr"]["n"] == 2 and head["lqr"]["over"] == "test seeds"
+    assert head["xcsrr_model"]["n"] == 2 and head["lqr"]["over"] == "sequences"
+    assert head["xcsrr_model"]["over"] == "training seeds x sequences"
+    assert all(len(st["per_sequence"]) == st["sequences"] == 2 for st in head.values())
     # The stand-in lqr cancels part of the moment: a positive reduction, below the oracle's.
     assert 0.0 < head["lqr"]["mean"] < head["oracle"]["mean"]
-    assert on_disk["fraction_of_lqr"]["xcsrr"] == pytest.approx(
-        head["xcsrr"]["mean"] / head["lqr"]["mean"])
+    assert on_disk["fraction_of_lqr"]["xcsrr_model"] == pytest.approx(
+        head["xcsrr_model"]["mean"] / head["lqr"]["mean"])
     for key in ("force_reduction", "timescale", "xz", "credit", "ballscrew", "learning_curves",
                 "targets", "fraction_of_oracle", "config"):
         assert key in on_disk, key
@@ -134,12 +140,13 @@ def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
     assert ts["holds"] == [0.5, 1.0, 2.0]
     assert all(len(c["mean"]) == 3 and None not in c["mean"] for c in ts["controllers"].values())
     assert on_disk["credit"]["default"] == experiment.DEFAULT_CREDIT
-    assert set(on_disk["credit"]["multi"]) == {"xcsrr"}
-    # The credit modes compared by the paired interval over the training seeds.
+    assert set(on_disk["credit"]["multi"]) == {"xcsrr_model"}
+    # The credit modes compared by the paired interval over seed x sequence pairs.
     cr = on_disk["credit"]
     diff = cr["multi_minus_single"]
-    multi, single = cr["multi"]["xcsrr"]["per_seed"], cr["single"]["xcsrr"]["per_seed"]
-    assert diff["per_seed"] == pytest.approx([m - s for m, s in zip(multi, single)])
+    multi, single = cr["multi"]["xcsrr_model"]["mean"], cr["single"]["xcsrr_model"]["mean"]
+    assert diff["mean"] == pytest.approx(multi - single)
+    assert diff["n"] == 4 and diff["over"] == "seed x sequence pairs"
     lo, hi = diff["ci95"]
     assert cr["better"] == ("multi" if lo > 0 else "single" if hi < 0 else "tie")
     assert on_disk["targets"]["paper_reduction"] == 0.65
@@ -152,7 +159,7 @@ def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
     nn = lc["controllers"]["nn"]["moment_x"]["mean"]
     assert nn[0] == pytest.approx(0.0, abs=1e-12) and nn[2] > nn[1] > nn[0]
     # One protocol: the curve's last point is the table's value, the references too.
-    for name in ("nn", "xcsrr"):
+    for name in ("nn", "xcsrr_model"):
         assert lc["controllers"][name]["moment_x"]["mean"][-1] == pytest.approx(
             head[name]["mean"], rel=1e-12, abs=1e-15)
     assert lc["reference"]["lqr"]["moment_x"] == pytest.approx(head["lqr"]["mean"], rel=1e-12)
@@ -176,7 +183,14 @@ def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
         data = png.read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name
     report = (d / "report.md").read_text()
-    assert "| xcsrr |" in report and "figures/fig5_torso_x.png" in report
+    assert "| given the plant's model | xcsrr_model |" in report
+    assert "figures/fig5_torso_x.png" in report
+    # One verdict sentence per class, the classes in the table.
+    assert set(on_disk["classes"]) == {"reward", "model", "future"}
+    assert on_disk["classes"]["model"]["members"] == sorted(
+        ["xcsrr_model", "lqr"], key=lambda n: -head[n]["mean"])
+    for label in ("**Reward only**", "**Given the plant's model**", "**Given the future**"):
+        assert label in report
     assert "65%" in report and "smoke run" in report
 
 
@@ -191,7 +205,7 @@ def test_snapshot_is_not_blank(tiny_run):
 def test_resume_reuses_finished_seeds(tmp_path, tiny_run):
     first = experiment.run(tiny_config(seeds=1), str(tmp_path), jobs=1, progress=False,
                            figures=False)
-    assert first["run"]["cached"] == 0 and first["controllers"]["xcsrr"]["n"] == 1
+    assert first["run"]["cached"] == 0 and first["controllers"]["xcsrr_model"]["n"] == 1
     # A damaged cache file is recomputed, not trusted.
     cache = sorted(os.listdir(tmp_path / "cache"))
     (tmp_path / "cache" / cache[0]).write_text("{not json")
@@ -200,7 +214,7 @@ def test_resume_reuses_finished_seeds(tmp_path, tiny_run):
                                 figures=False)
     assert second["run"]["cached"] == first["run"]["tasks"] - 1
     assert second["run"]["computed"] == second["run"]["tasks"] - second["run"]["cached"]
-    assert second["controllers"]["xcsrr"]["n"] == 2
+    assert second["controllers"]["xcsrr_model"]["n"] == 2
     # Same seeds, same numbers, whether computed at once or resumed.
     assert strip_run(second) == strip_run(tiny_run[0])
 
@@ -406,11 +420,12 @@ def _hand_made(red_x, red_other, other="nn", locked_ms=(4.0, 1.0, 9.0)):
     return compare(p, res, "xcsrr", other)
 
 
-def test_verdict_paired_over_training_seeds():
+def test_verdict_paired_over_seed_and_sequence_pairs():
     d = _hand_made([0.50, 0.52, 0.51], [0.30, 0.31, 0.29])
-    assert d["over"] == "training seeds" and d["n"] == 3
+    assert d["over"] == "seed x sequence pairs" and d["n"] == 9 and d["seeds"] == 3
     assert d["mean"] == pytest.approx(0.21) and d["verdict"] == "better"
-    assert d["ci95"][0] > 0
+    # Every resample's difference lies within the seeds' differences.
+    assert 0.19 <= d["ci95"][0] < 0.21 < d["ci95"][1] <= 0.23
     assert _hand_made([0.30, 0.31, 0.29], [0.50, 0.52, 0.51])["verdict"] == "worse"
     tie = _hand_made([0.5, 0.3, 0.4], [0.4, 0.4, 0.4])
     assert tie["ci95"][0] < 0 < tie["ci95"][1] and tie["verdict"] == "tie"
@@ -418,36 +433,74 @@ def test_verdict_paired_over_training_seeds():
 
 def test_verdict_paired_over_test_sequences_for_a_fixed_yardstick():
     d = _hand_made([0.50, 0.54], [0.40, 0.45, 0.42], other="constant")
-    assert d["over"] == "test sequences" and d["n"] == 3
-    assert d["per_seed"] == pytest.approx([0.12, 0.07, 0.10])
+    assert d["over"] == "seed x sequence pairs" and d["n"] == 6 and d["sequences"] == 3
+    # Per sequence: the learner's mean over seeds (0.52) less the yardstick's.
+    assert d["per_sequence"] == pytest.approx([0.12, 0.07, 0.10])
+    # The pooled reductions: locked mean squares 4, 1, 9 weight the sequences.
+    lk = np.array([4.0, 1.0, 9.0])
+    pooled = 1 - np.sqrt(np.sum(lk * (1 - np.array([0.40, 0.45, 0.42])) ** 2) / lk.sum())
+    assert d["mean"] == pytest.approx(0.52 - pooled)
     assert d["verdict"] == "better"
     assert _hand_made([0.2, 0.2], [0.40, 0.45, 0.42], other="constant")["verdict"] == "worse"
     assert _hand_made([0.42, 0.42], [0.30, 0.55, 0.42], other="constant")["verdict"] == "tie"
 
 
-def test_one_seed_has_no_interval_and_no_verdict():
+def test_one_pair_has_no_interval_and_no_verdict():
     from xcsrr.experiment import report
-    d = _hand_made([0.5], [0.3])
+    d = _hand_made([0.5], [0.3], locked_ms=(4.0,))
     assert d["n"] == 1 and d["ci95"] == [None, None] and d["verdict"] is None
-    # One test sequence against a fixed yardstick: the same.
-    c = _hand_made([0.5, 0.6], [0.3], other="constant", locked_ms=(4.0,))
-    assert c["n"] == 1 and c["verdict"] is None
-    out = {"controllers": {"xcsrr": {"mean": 0.5, "ci95": [0.5, 0.5], "n": 1},
-                           "nn": {"mean": 0.3, "ci95": [0.3, 0.3], "n": 1}},
-           "targets": {"xcsrr_minus_nn": d}}
-    line = report._compare_line(out, "xcsrr_minus_nn", "nn")
-    assert "n = 1: no interval" in line and "no verdict" in line and "beats" not in line
+    block = {"label": "reward only", "members": ["xcsrr", "nn"], "best": "xcsrr",
+             "versus": {"nn": d}}
+    head = {"xcsrr": {"mean": 0.5, "ci95": [0.5, 0.5], "n": 1},
+            "nn": {"mean": 0.3, "ci95": [0.3, 0.3], "n": 1}}
+    line = report.class_sentence(block, head)
+    assert "no verdict against nn (20.0% (no interval))" in line and "beats" not in line
+
+
+def test_two_level_bootstrap_covers_seeds_and_sequences():
+    from xcsrr.experiment.stats import reduction_stats
+    rng = np.random.default_rng(1)
+    locked = rng.uniform(1, 4, 30)
+    # Seeds alike, sequences apart: the interval is as wide as the sequences make it.
+    per_seq = rng.uniform(0.4, 0.8, 30)
+    ms = np.tile(locked * (1 - per_seq) ** 2, (10, 1))
+    st = reduction_stats(ms, locked)
+    assert st["n"] == 10 and st["sequences"] == 30
+    assert st["per_sequence"] == pytest.approx(per_seq)
+    assert st["ci95"][0] < st["mean"] < st["ci95"][1]
+    fixed = reduction_stats(ms[:1], locked)
+    assert fixed["ci95"] == pytest.approx(st["ci95"], abs=0.005)
+    assert fixed["over"] == "sequences"
+    width = st["ci95"][1] - st["ci95"][0]
+    assert 0.03 < width < 0.15
+    # Sequences alike, seeds apart: a t-like interval over seeds.
+    seeds_red = rng.uniform(0.5, 0.7, 10)
+    ms2 = locked[None, :] * (1 - seeds_red[:, None]) ** 2
+    st2 = reduction_stats(ms2, locked)
+    assert st2["mean"] == pytest.approx(seeds_red.mean())
+    t = experiment.ci95(seeds_red)["ci95"]
+    assert st2["ci95"][0] == pytest.approx(t[0], abs=0.02)
+    assert st2["ci95"][1] == pytest.approx(t[1], abs=0.02)
+    # The same input, the same interval (a fixed stream).
+    assert reduction_stats(ms2, locked) == st2
+    with pytest.raises(ValueError, match="one locked value per sequence"):
+        reduction_stats(ms2, locked[:5])
 
 
 def test_the_protocol_tests_curves_timescale_and_validation_alike():
     cfg = experiment.default_config()
-    tasks = experiment.plan(cfg, ["locked", "xcsrr", "constant", "feedforward", "lqr"])
-    test_sets = {tuple(s["test_seeds"]) for s in experiment.all_specs(tasks)}
-    assert test_sets == {tuple(seeds.TEST_SEEDS)}
-    valid = {seeds.valid_seed(i) for i in cfg["valid_seeds"]}
-    assert len(valid) >= 10
-    assert not valid & {seeds.eval_seed(i) for i in seeds.TEST_SEEDS}
-    assert min(valid) > seeds.train_seed(10 ** 6) and max(valid) < seeds.TEST_SEED_BASE
+    tasks = experiment.plan(cfg, ["locked", "xcsrr_model", "constant", "feedforward",
+                                  "feedforward_ls", "lqr"])
+    specs = experiment.all_specs(tasks)
+    test_sets = {tuple(s["test_seeds"]) for s in specs}
+    assert test_sets == {tuple(seeds.TEST)} and len(seeds.TEST) >= 30
+    assert cfg["test_steps"] * cfg["dt"] == pytest.approx(10.0) and cfg["seeds"] >= 10
+    assert {tuple(s["valid_seeds"]) for s in specs} == {tuple(seeds.VALIDATION)}
+    curve = {tuple(s["curve_seeds"]) for s in specs}
+    assert curve == {tuple(seeds.TEST[:cfg["curve_sequences"]])}
+    # feedforward_ls fits on training sequences and chooses its lag on selection ones.
+    ls = tasks["headline"]["fixed"]["feedforward_ls"]["options"]
+    assert ls["fit_seeds"] and set(ls["select_seeds"]) <= set(seeds.SELECTION)
     # The yardstick constant fits on the setting's training sequences; feedforward runs
     # on both (on the rig through its force-mode driver).
     assert tasks["headline"]["fixed"]["constant"]["options"]["fit_seeds"] == list(range(10))

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import xcsrr
 from xcsrr import controllers, loop, sim
-from xcsrr.seeds import STUDY_SEED_BASE, VALID_SEED_BASE, train_seed
+from xcsrr.seeds import SELECTION_SEED_BASE, STUDY_SEED_BASE, train_seed
 
 
 def quiet(**kw):
@@ -43,8 +43,8 @@ def validation_reductions(ctl):
     red = []
     for j in range(2):
         p, q = rig(), rig()
-        p.reset(VALID_SEED_BASE + j)
-        q.reset(VALID_SEED_BASE + j)
+        p.reset(SELECTION_SEED_BASE + j)
+        q.reset(SELECTION_SEED_BASE + j)
         f = ctl.test(p, 2000)["hip_force"][:, 0]
         lk = loop.run_actions(q, np.zeros((2000, 1)))["hip_force"][:, 0]
         red.append(1 - np.sqrt(np.mean(f ** 2)) / np.sqrt(np.mean(lk ** 2)))
@@ -161,7 +161,7 @@ def test_rig_feedforward_through_the_driver():
 
 
 def test_rig_formulation_options():
-    c = controllers.make("xcsrr", rig, 0)
+    c = controllers.make("xcsrr_model", rig, 0)
     assert (c.drive, c.input, c.decision, c.smooth) == ("force", "disturbance", 1, 1.0)
     assert (c.reward, c.ahead) == ("counterfactual", 1.0)
     # Greedy exploitation while learning; the learner's own error threshold.
@@ -181,15 +181,15 @@ def test_rig_formulation_options():
     paper = controllers.make("xcsrr_table1", rig, 0, input="observation", drive="direct",
                              box="full", decision=30, smooth=60.0, reward="measured")
     assert paper.agent.params.r0 == 0.15 and paper.decision == 30
-    full = controllers.make("xcsrr", rig, 0, box="full")
+    full = controllers.make("xcsrr_model", rig, 0, box="full")
     stall = sim.ballscrew_stall_force(rig().params)
     assert np.asarray(full.agent.action_bounds)[0, 1] == pytest.approx(stall)
     with pytest.raises(ValueError, match="needs drive='force'"):
-        controllers.make("xcsrr", rig, 0, drive="direct")
+        controllers.make("xcsrr_model", rig, 0, drive="direct")
     with pytest.raises(ValueError, match="drive must be"):
-        controllers.make("xcsrr", rig, 0, drive="torque")
+        controllers.make("xcsrr_model", rig, 0, drive="torque")
     with pytest.raises(ValueError, match="force-mode driver"):
-        controllers.make("xcsrr", lambda: sim.Torso(sim.torso_params(), 0), 0, drive="force")
+        controllers.make("xcsrr_model", lambda: sim.Torso(sim.torso_params(), 0), 0, drive="force")
 
 
 def trained_reductions(name, seed):
@@ -215,7 +215,7 @@ def test_rig_xcsrr_learns_to_cancel():
     # Measured 0.834 and 0.832 (seeds 1 and 2, the counterfactual credit; 0.817 and 0.831
     # with the hindsight reward, 0.829 and 0.812 with the measured reward).
     for seed, bound in ((1, 0.78), (2, 0.79)):
-        red = trained_reductions("xcsrr", seed)
+        red = trained_reductions("xcsrr_model", seed)
         assert np.mean(red) > bound, (seed, red)
 
 

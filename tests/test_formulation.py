@@ -8,7 +8,7 @@ import xcsrr
 from xcsrr import controllers, loop, sim
 from xcsrr.experiment import tasks
 from xcsrr.experiment.stats import reduction
-from xcsrr.seeds import STUDY_SEED_BASE, VALID_SEED_BASE, train_seed
+from xcsrr.seeds import SELECTION_SEED_BASE, STUDY_SEED_BASE, train_seed
 
 
 def torso():
@@ -302,7 +302,7 @@ def test_loop_decides_on_the_mean_estimate_of_the_last_decision():
 
 
 def test_controllers_take_the_formulation_and_table1_the_papers():
-    c = controllers.make("xcsrr", torso, 0)
+    c = controllers.make("xcsrr_model", torso, 0)
     assert c.input == "disturbance" and c.window == 1 and c.smooth == 90.0
     assert c.decision == 1 and c.reward == "counterfactual" and c.ahead == 60.0
     assert c.stride == 1
@@ -313,17 +313,17 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
                                           beta_action=0.005, absorb_radius=0.3)
     # A slower decision (or multi-step credit) takes the hindsight reward and the
     # learner's rates; asked for explicitly, the counterfactual credit refuses them.
-    slow = controllers.make("xcsrr", torso, 0, decision=30)
+    slow = controllers.make("xcsrr_model", torso, 0, decision=30)
     assert slow.reward == "hindsight" and slow.agent.params.beta == xcsrr.Params().beta
     with pytest.raises(ValueError, match="needs decision 1"):
-        controllers.make("xcsrr", torso, 0, decision=30, reward="counterfactual")
+        controllers.make("xcsrr_model", torso, 0, decision=30, reward="counterfactual")
     with pytest.raises(ValueError, match="ahead must be"):
-        controllers.make("xcsrr", torso, 0, ahead=0.0)
+        controllers.make("xcsrr_model", torso, 0, ahead=0.0)
     # Both motors: a population of 1,000 (2-D match sets of N 7000 cost ~2 ms a step);
     # a given N stays the caller's.
     xz = lambda: tasks.make_plant("torso", "xz", 1.0)  # noqa: E731
-    assert controllers.make("xcsrr", xz, 0).agent.params.N == 1000
-    assert controllers.make("xcsrr", xz, 0, params={"N": 500}).agent.params.N == 500
+    assert controllers.make("xcsrr_model", xz, 0).agent.params.N == 1000
+    assert controllers.make("xcsrr_model", xz, 0, params={"N": 500}).agent.params.N == 500
     np.testing.assert_allclose(c.agent.input_bounds, [[-2.0, 12.0]])
     # The cancelling box: x = -h F / (m g) for F in [0, 10] N, as a stroke fraction, +-0.1.
     lo = sim.torso_cancel_offset(10.0) / torso().params.stroke_x
@@ -334,25 +334,25 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
     assert t.agent.params.exploration == "roulette"
     assert (t.decision, t.reward) == (30, "measured")
     # Multi-step credit replaces the window; asking for both is an error.
-    assert controllers.make("xcsrr", torso, 0, gamma=0.71).window == 1
+    assert controllers.make("xcsrr_model", torso, 0, gamma=0.71).window == 1
     with pytest.raises(ValueError, match="window"):
-        controllers.make("xcsrr", torso, 0, gamma=0.71, window=4)
+        controllers.make("xcsrr_model", torso, 0, gamma=0.71, window=4)
     def ballscrew():
         return sim.BallScrew(sim.ballscrew_params(), 0)
 
     # The rig's formulation (tests/test_force_drive.py): its estimate as the input, its
     # cycles swinging both ways, [-10, 10] N padded by 20 %; forces in the cancelling box.
-    rig = controllers.make("xcsrr", ballscrew, 0)
+    rig = controllers.make("xcsrr_model", ballscrew, 0)
     assert rig.input == "disturbance" and rig.window == 1 and rig.drive == "force"
     np.testing.assert_allclose(rig.agent.input_bounds, [[-14.0, 14.0]])
     with pytest.raises(ValueError, match="drive='force'"):
-        controllers.make("xcsrr", ballscrew, 0, drive="direct")
-    obs = controllers.make("xcsrr", ballscrew, 0, input="observation", drive="direct",
+        controllers.make("xcsrr_model", ballscrew, 0, drive="direct")
+    obs = controllers.make("xcsrr_model", ballscrew, 0, input="observation", drive="direct",
                            box="full")
     np.testing.assert_allclose(obs.agent.action_bounds, [[-1.0, 1.0]])
     assert controllers.make("xcsrr_table1", ballscrew, 0).drive == "force"
     assert controllers.make("xcsrr_table1", torso, 0).drive == "direct"
-    assert controllers.make("xcsrr", ballscrew, 0, params={"epsilon_0": 0.05}) \
+    assert controllers.make("xcsrr_model", ballscrew, 0, params={"epsilon_0": 0.05}) \
         .agent.params.epsilon_0 == 0.05
 
 
@@ -361,7 +361,7 @@ def _reduction(options, seeds, hold=1.0):
         return tasks.make_plant("torso", "x", hold)
 
     locked = controllers.make("locked", torso, 0)
-    valid = [VALID_SEED_BASE + j for j in range(5)]
+    valid = [SELECTION_SEED_BASE + j for j in range(5)]
 
     def ms(ctl):
         out = []
@@ -374,7 +374,7 @@ def _reduction(options, seeds, hold=1.0):
     base = ms(locked)
     reds = []
     for i in seeds:
-        ctl = controllers.make("xcsrr", torso, i, **options)
+        ctl = controllers.make("xcsrr_model", torso, i, **options)
         p = torso()
         p.reset(train_seed(STUDY_SEED_BASE + i))
         for _ in range(44):
@@ -415,7 +415,7 @@ def test_bad_options_name_the_problem():
     for bad in ({"window": 0}, {"window": True}, {"window": 2.5}, {"input": "obs"},
                 {"box": "half"}, {"reward": "static"}, {"reward": None}):
         with pytest.raises(ValueError, match=next(iter(bad))):
-            controllers.make("xcsrr", torso, 0, **bad)
+            controllers.make("xcsrr_model", torso, 0, **bad)
     p = torso()
     a = xcsrr.XCSRR([[-2.0, 12.0]], [[-0.9, 0.1]], seed=1, gamma=0.0)
     before = a.to_bytes()

@@ -20,7 +20,7 @@ def test_missing_sb3_is_a_one_line_import_error_naming_the_extra(monkeypatch):
     assert "\n" not in str(err.value)
     with pytest.raises(ImportError, match=r"pip install 'xcsrr\[sac\]'"):
         controllers.preload("ppo")  # what make would import, imported ahead
-    controllers.preload("xcsrr")  # imports nothing
+    controllers.preload("xcsrr_model")  # imports nothing
 
 
 def test_a_tasks_train_cpu_leaves_the_process_imports_out(monkeypatch):

@@ -1,9 +1,12 @@
 # SPDX-License-Identifier: MIT
-"""Yardsticks without learning: the best constant command and a disturbance
-feed-forward, both through a command path (a decision every ``decision`` steps, a
+"""Yardsticks without learning: the best constant command and two disturbance
+feed-forwards, all through a command path (a decision every ``decision`` steps, a
 first-order lag of ``smooth`` steps): the constant through the paper's 60-step lag (its
 best: a lag only slows its start), the feed-forward on the last step's estimate, as the
-classifier controllers decide, through a lag fitted on training sequences."""
+classifier controllers decide, through a lag fitted on training sequences, and the
+regression feed-forward, the least-squares affine map of the estimate onto the
+lag-weighted estimate to come (fitted on training sequences, its lag chosen on
+selection sequences)."""
 
 from __future__ import annotations
 
@@ -13,7 +16,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence
 import numpy as np
 
 from .. import _core, loop, sim
-from ..seeds import train_seed
+from ..seeds import SELECTION, train_seed
 from ._base import Controller, cancel_command, check_options, new_trace, outputs_of, record
 from .classifier import DEFAULTS as CLASSIFIER_DEFAULTS
 from .classifier import FORMULATION, RIG_FORMULATION
@@ -199,3 +202,98 @@ class Feedforward(Controller):
 
     def test(self, plant: Any, steps: int, seed: Optional[int] = None) -> Dict[str, np.ndarray]:
         return self._run(plant, self._check(plant, steps))
+
+
+class FeedforwardLS(Feedforward):
+    """The regression feed-forward: the feed-forward's command path and cancelling
+    command, applied to a + b F (per driven axis) instead of the last step's estimate F.
+    (a, b) is the least-squares fit of the lag-weighted estimate to come,
+    sum_{k >= 1} w_k F_{t+k} with w_k = (1 - 1/s)^(k-1) / s (the weights with which the
+    command lag of s steps carries a target into the following steps), on the estimate
+    F_t, over the locked plant's estimates on the training sequences ``train_seed(i)``,
+    i in ``fit_seeds`` (``fit_steps`` each; the last 5 s of weights truncated). The lag
+    s (``smooth`` None): the best of ``smooth_grid`` on the selection sequences
+    ``select_seeds`` (``select_steps`` each), the map refitted for each."""
+
+    name = "feedforward_ls"
+
+    def __init__(self, plant_factory: Callable[[], Any], seed: int, **options: Any) -> None:
+        Controller.__init__(self, plant_factory, seed)
+        torso = self.spec.kind == "torso"
+        o = check_options(self.name, options, {
+            "decision": DECISION if torso else int(RIG_FORMULATION["decision"]),
+            "smooth": None,
+            "smooth_grid": [30.0, 60.0, 90.0, 120.0, 180.0] if torso else [1.0, 2.0, 4.0, 8.0],
+            "fit_seeds": [0], "fit_steps": 33000,
+            "select_seeds": list(SELECTION[:5]), "select_steps": 2000})
+        self.options = o
+        self.force = not torso
+        self.params = plant_factory().params
+        self.decision = int(o["decision"])
+        if self.decision < 1:
+            raise ValueError("decision must be a positive integer (steps)")
+        seeds, steps = [int(i) for i in o["fit_seeds"]], int(o["fit_steps"])
+        if not seeds or steps < 1:
+            raise ValueError("feedforward_ls needs fit_seeds and fit_steps >= 1")
+        logs = [self._locked_estimates(train_seed(i), steps) for i in seeds]
+        grid = [float(o["smooth"])] if o["smooth"] is not None else \
+            [float(s) for s in o["smooth_grid"]]
+        if not grid or not min(grid) >= 1:
+            raise ValueError("smooth must be a number >= 1 (steps)")
+        self.tuning: List[Dict[str, float]] = []
+        best = (np.inf, None, None)
+        for s in grid:
+            self.smooth = s
+            self.coef = self.fit(logs, s)
+            if o["smooth"] is not None:
+                best = (0.0, s, self.coef)
+                break
+            cost = 0.0
+            for q in o["select_seeds"]:
+                plant = plant_factory()
+                plant.reset(int(q))
+                y = outputs_of(self._run(plant, int(o["select_steps"])), self.spec.cost)
+                cost += float(np.mean(np.sum((y / self.spec.cost_ref) ** 2, 1)))
+            cost /= max(len(o["select_seeds"]), 1)
+            self.tuning.append({"smooth": s, "ms": cost, "a": self.coef[:, 0].tolist(),
+                                "b": self.coef[:, 1].tolist()})
+            if cost < best[0]:
+                best = (cost, s, self.coef)
+        self.smooth, self.coef = best[1], best[2]
+
+    def _locked_estimates(self, seed: int, steps: int) -> np.ndarray:
+        # The estimate before each step (as _run reads it) on the locked plant: (steps, n).
+        plant = self.plant_factory()
+        plant.reset(seed)
+        buf = np.zeros(plant.n_obs + _core.STEP_INFO_SIZE)
+        zero = np.zeros(self.spec.n_act)
+        out = np.zeros((steps, self.spec.n_act))
+        for k in range(steps):
+            out[k] = plant.estimate_disturbance()
+            plant.step_into(zero, buf)
+        return out
+
+    @staticmethod
+    def fit(logs: Sequence[np.ndarray], smooth: float) -> np.ndarray:
+        """Per axis (a, b) of the least-squares fit of the lag-weighted estimate to come on
+        the estimate, over the logs (each (steps, n)); rows: axes."""
+        from scipy.signal import lfilter
+        be = 1.0 / float(smooth)
+        xs, ys = [], []
+        for f in logs:
+            f = np.asarray(f, float)
+            # ahead[k] = be f[k+1] + (1 - be) ahead[k+1], backwards from the end.
+            ahead = lfilter([0.0, be], [1.0, be - 1.0], f[::-1], axis=0)[::-1]
+            keep = max(len(f) - int(5 * smooth), 1)
+            xs.append(f[:keep])
+            ys.append(ahead[:keep])
+        x, y = np.concatenate(xs), np.concatenate(ys)
+        coef = np.zeros((x.shape[1], 2))
+        for a in range(x.shape[1]):
+            A = np.stack([np.ones(len(x)), x[:, a]], 1)
+            coef[a] = np.linalg.lstsq(A, y[:, a], rcond=None)[0]
+        return coef
+
+    def target(self, disturbance: np.ndarray) -> np.ndarray:
+        d = np.asarray(disturbance, float)
+        return Feedforward.target(self, self.coef[:, 0] + self.coef[:, 1] * d)

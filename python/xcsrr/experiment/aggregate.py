@@ -5,6 +5,7 @@ the rig's peaks and the targets against the paper."""
 
 from __future__ import annotations
 
+import importlib
 import math
 from typing import Any, Dict, List, Optional, Sequence
 
@@ -13,6 +14,7 @@ import numpy as np
 from .protocol import (
     CREDIT_OPTIONS,
     FIXED,
+    HEADLINE_LEARNER,
     PAPER_NN_REDUCTION,
     PAPER_PEAK,
     PAPER_REDUCTION,
@@ -20,7 +22,7 @@ from .protocol import (
     settings,
     task_key,
 )
-from .stats import ci95, paired, reduction
+from .stats import ci95, paired_reduction, reduction, reduction_stats, verdict_of
 from .tasks import make_plant
 
 
@@ -35,20 +37,33 @@ def _locked_ms(p, res, sig, part="test") -> Optional[List[float]]:
     return None if r is None or part not in r else [t["ms"][sig] for t in r[part]]
 
 
+def _ms_matrix(p, res, name, sig, part="test") -> Optional[np.ndarray]:
+    # Mean squares (seeds, sequences) of a controller in a setting: one row per finished
+    # training seed of a learner, one row for a controller that does not learn.
+    specs = p["learn"].get(name) or ([p["fixed"][name]] if name in p["fixed"] else [])
+    rows = [res.get(task_key(s)) for s in specs]
+    rows = [[t["ms"][sig] for t in r[part]] for r in rows
+            if r is not None and r.get(part)]
+    return np.array(rows) if rows else None
+
+
 def _stats_for(p, res, name, sig, what="ms", part="test") -> Optional[Dict[str, Any]]:
     # Reduction (what="ms") or peak (what="peak") of one controller in one setting, on
-    # the test (part="test") or the validation sequences (part="valid").
-    locked = _locked_ms(p, res, sig, part)
+    # the test (part="test") or the validation sequences (part="valid"). Reductions:
+    # ``stats.reduction_stats``, the interval a two-level bootstrap over training seeds
+    # and sequences (one level for a controller that does not learn).
+    if what == "ms":
+        locked = _locked_ms(p, res, sig, part)
+        ms = _ms_matrix(p, res, name, sig, part)
+        if locked is None or ms is None:
+            return None
+        return reduction_stats(ms, locked)
     if name in p["learn"]:
         vals = []
         for s in p["learn"][name]:
             r = res.get(task_key(s))
-            if r is None or part not in r:
-                continue
-            if what == "peak":
+            if r is not None and part in r:
                 vals.append(max(t["peak"][sig] for t in r[part]))
-            elif locked is not None:
-                vals.append(reduction([t["ms"][sig] for t in r[part]], locked))
         if not vals:
             return None
         st = ci95(vals)
@@ -56,20 +71,11 @@ def _stats_for(p, res, name, sig, what="ms", part="test") -> Optional[Dict[str, 
         return st
     spec = p["fixed"].get(name)
     r = None if spec is None else res.get(task_key(spec))
-    if r is None or not r.get(part) or (what == "ms" and locked is None):
+    if r is None or not r.get(part):
         return None
-    # Deterministic on the fixed test set: a zero-width interval (the learners' intervals
-    # are over training seeds on the same set); the spread over test sequences apart.
-    if what == "peak":
-        vals = [t["peak"][sig] for t in r[part]]
-        m = max(vals)
-    else:
-        ms = [t["ms"][sig] for t in r[part]]
-        vals = [reduction([a], [b]) for a, b in zip(ms, locked)]
-        m = reduction(ms, locked)
-    spread = ci95(vals)
-    return {"mean": m, "ci95": [m, m], "n": len(vals), "per_seed": vals, "over": "test seeds",
-            "test_seed_mean": spread["mean"], "test_seed_ci95": spread["ci95"]}
+    vals = [t["peak"][sig] for t in r[part]]
+    m = max(vals)
+    return {"mean": m, "ci95": [m, m], "n": 1, "per_sequence": vals, "over": "sequences"}
 
 
 def _table(p, res, names, sig, what="ms", part="test") -> Dict[str, Any]:
@@ -88,14 +94,16 @@ def _curves(cfg, p, res, names, sigs) -> Dict[str, Any]:
     chunks = [c for c in chunks if c < steps] + [steps]
     t = [0.0] + [c * cfg["dt"] for c in chunks]
     out: Dict[str, Any] = {"t": t, "controllers": {}, "reference": {}}
-    # Every point is the test of the final table (its sequences pooled), against the
-    # locked test: the last point is the table's value.
+    # Every point is the test on the curve's sequences (the first test sequences,
+    # pooled), against the locked test on them: the last point is the final test there.
+    ncurve = int(cfg.get("curve_sequences", len(cfg["test_seeds"])))
+    out["sequences"] = ncurve
     base = {}
     for sig in sigs:
         lk = _locked_ms(p, res, sig)
         if lk is None:
             return out
-        base[sig] = float(np.mean(lk))
+        base[sig] = float(np.mean(lk[:ncurve]))
     for n in names:
         if n in p["learn"]:
             rows = [res.get(task_key(s)) for s in p["learn"][n]]
@@ -114,8 +122,8 @@ def _curves(cfg, p, res, names, sigs) -> Dict[str, Any]:
         elif n in p["fixed"]:
             r = res.get(task_key(p["fixed"][n]))
             if r is not None:
-                out["reference"][n] = {sig: reduction([t["ms"][sig] for t in r["test"]],
-                                                      _locked_ms(p, res, sig))
+                out["reference"][n] = {sig: reduction([t["ms"][sig] for t in
+                                                       r["test"][:ncurve]], [base[sig]])
                                        for sig in sigs}
     return out
 
@@ -145,54 +153,46 @@ def _ratio(a: Optional[Dict], b: Optional[Dict]) -> Optional[float]:
     return a["mean"] / b["mean"]
 
 
-def _per_sequence(p, res, name, sig, locked) -> Optional[List[float]]:
-    # Reduction per test sequence (learners: mean over the finished training seeds).
-    specs = p["learn"].get(name) or ([p["fixed"][name]] if name in p["fixed"] else [])
-    rows = [res.get(task_key(s)) for s in specs]
-    rows = [r for r in rows if r is not None]
-    if not rows:
-        return None
-    per = np.array([[reduction([t["ms"][sig]], [lk]) for t, lk in zip(r["test"], locked)]
-                    for r in rows])
-    return [float(v) for v in per.mean(0)]
-
-
 def compare(p, res, a, b, sig="moment_x") -> Optional[Dict[str, Any]]:
-    """The paired difference of the reductions a - b with its 95% interval and verdict.
-    Two learners: paired over the training seeds both finished (seed i of each trained
-    on the same sequence, tested on the same set); otherwise paired over the test
-    sequences (learners: their mean over training seeds on each sequence)."""
+    """The paired difference of the reductions a - b on the test sequences with its 95%
+    interval and verdict (``stats.paired_reduction``): over seed x sequence pairs, the
+    training seeds paired when both learn (seed i of each trained on the same
+    sequence), the sequences always."""
     locked = _locked_ms(p, res, sig)
-    if locked is None or not all(n in p["learn"] or n in p["fixed"] for n in (a, b)):
+    ma, mb = _ms_matrix(p, res, a, sig), _ms_matrix(p, res, b, sig)
+    if locked is None or ma is None or mb is None:
         return None
-    if a in p["learn"] and b in p["learn"]:
-        diffs = []
-        for sa, sb in zip(p["learn"][a], p["learn"][b]):
-            ra, rb = res.get(task_key(sa)), res.get(task_key(sb))
-            if ra is not None and rb is not None:
-                diffs.append(reduction([t["ms"][sig] for t in ra["test"]], locked)
-                             - reduction([t["ms"][sig] for t in rb["test"]], locked))
-        over = "training seeds"
-    else:
-        va, vb = _per_sequence(p, res, a, sig, locked), _per_sequence(p, res, b, sig, locked)
-        if va is None or vb is None:
-            return None
-        diffs = [x - y for x, y in zip(va, vb)]
-        over = "test sequences"
-    if not diffs:
-        return None
-    out = paired(diffs)
-    out.update(a=a, b=b, over=over, verdict=verdict(out))
+    out = paired_reduction(ma, mb, locked)
+    out.update(a=a, b=b)
     return out
 
 
 def verdict(d: Optional[Dict[str, Any]]) -> Optional[str]:
     """"better" (the paired 95% interval of a - b above 0), "worse" (below 0), "tie"
-    (it includes 0), or None (no difference, or n = 1: no interval)."""
-    if not d or d.get("n", 0) < 2 or d["ci95"][0] is None:
-        return None
-    lo, hi = d["ci95"]
-    return "better" if lo > 0 else "worse" if hi < 0 else "tie"
+    (it includes 0), or None (no difference, or no interval)."""
+    return verdict_of(d)
+
+
+def classes(p, res, names, head, info: Dict[str, str]) -> Dict[str, Any]:
+    """The information classes of the headline table (``info``: the controllers module's
+    ``INFORMATION``, name -> class): per class its members by test reduction, the best,
+    and the paired difference of the best less every other member (locked, the
+    baseline, left out of the comparisons). A controller of no class is in none."""
+    from ..controllers import CLASSES
+    out: Dict[str, Any] = {}
+    for c, label in CLASSES.items():
+        members = [n for n in names if n in head and info.get(n) == c]
+        if not members:
+            continue
+        members.sort(key=lambda n: -head[n]["mean"])
+        rivals = [n for n in members if n != "locked"]
+        block: Dict[str, Any] = {"label": label, "members": members}
+        if rivals:
+            best = rivals[0]
+            block["best"] = best
+            block["versus"] = {n: compare(p, res, best, n) for n in rivals[1:]}
+        out[c] = block
+    return out
 
 
 def _cpu(tasks, res, names) -> Dict[str, Dict[str, float]]:
@@ -255,12 +255,16 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
                      cfg["default"]["credit"]: _table(hp, res, cn, "moment_x"),
                      other[len("credit_"):]: _table(cp, res, cn, "moment_x"),
                      "options": CREDIT_OPTIONS}
-    # The better mode for xcsrr by the paired interval over the training seeds (the two
-    # arms share seeds and test sequences); "tie" when it includes 0.
-    seeds = {m: out["credit"][m].get("xcsrr", {}).get("per_seed") for m in CREDIT_OPTIONS}
-    if all(seeds.values()) and len(seeds["multi"]) == len(seeds["single"]):
-        d = paired([x - y for x, y in zip(seeds["multi"], seeds["single"])])
-        v = verdict(d)
+    # The better mode for the headline learner by the paired interval over seed x
+    # sequence pairs (the two arms share training seeds and test sequences); "tie" when
+    # it includes 0.
+    arms = {m: _ms_matrix(hp if m == cfg["default"]["credit"] else cp, res, HEADLINE_LEARNER,
+                          "moment_x") for m in CREDIT_OPTIONS}
+    lk = _locked_ms(hp, res, "moment_x")
+    if all(a is not None for a in arms.values()) and lk is not None:
+        d = paired_reduction(arms["multi"], arms["single"], lk)
+        d.update(a="multi", b="single", controller=HEADLINE_LEARNER)
+        v = verdict_of(d)
         if v is not None:
             out["credit"]["multi_minus_single"] = d
             out["credit"]["better"] = {"better": "multi", "worse": "single"}.get(v, "tie")
@@ -294,10 +298,14 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
     out["validation"] = {"controllers": _table(hp, res, names, "moment_x", part="valid"),
                          "sequences": len(cfg["valid_seeds"]),
                          "steps": int(cfg["valid_steps"])}
-    x, nn = head.get("xcsrr"), head.get("nn")
-    diff = compare(hp, res, "xcsrr", "nn")
-    dc = compare(hp, res, "xcsrr", "constant")
+    lead = HEADLINE_LEARNER
+    x, nn = head.get(lead), head.get("nn")
+    diff = compare(hp, res, lead, "nn")
+    dc = compare(hp, res, lead, "constant")
+    info = getattr(importlib.import_module(cfg["controllers_module"]), "INFORMATION", {})
+    out["classes"] = classes(hp, res, names, head, dict(info))
     out["targets"] = {
+        "learner": lead,
         "paper_reduction": PAPER_REDUCTION, "paper_nn_reduction": PAPER_NN_REDUCTION,
         "xcsrr": None if x is None else x["mean"], "nn": None if nn is None else nn["mean"],
         "constant": None if head.get("constant") is None else head["constant"]["mean"],
@@ -306,9 +314,9 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
         "xcsrr_beats_constant": None if verdict(dc) is None else verdict(dc) == "better",
         "xcsrr_minus_constant": dc,
         "nn_minus_constant": compare(hp, res, "nn", "constant"),
-        "xcsrr_fraction_of_lqr": out["fraction_of_lqr"].get("xcsrr"),
-        "xcsrr_fraction_of_constant": out["fraction_of_constant"].get("xcsrr"),
-        "xcsrr_fraction_of_oracle": out["fraction_of_oracle"].get("xcsrr")}
+        "xcsrr_fraction_of_lqr": out["fraction_of_lqr"].get(lead),
+        "xcsrr_fraction_of_constant": out["fraction_of_constant"].get(lead),
+        "xcsrr_fraction_of_oracle": out["fraction_of_oracle"].get(lead)}
     seconds: Dict[str, List[float]] = {}
     for r in res.values():
         if r["spec"]["kind"] == "learn":
@@ -316,6 +324,11 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
     out["cost"] = {"seconds_per_learning_run": {k: float(np.mean(v)) for k, v in seconds.items()},
                    "cpu_seconds": _cpu(tasks, res, names)}
     out["command_path"] = _command_path(cfg, names)
+    # The lags the controllers that do not learn chose when built (headline setting).
+    for n in names:
+        r = res.get(task_key(hp["fixed"][n])) if n in hp["fixed"] else None
+        if r is not None and "chosen" in r and n in out["command_path"]["decision"]:
+            out["command_path"]["smooth"][n] = float(r["chosen"]["smooth"])
     out["config"] = cfg
     return out
 
@@ -332,7 +345,7 @@ def _command_path(cfg: Dict[str, Any], names: Sequence[str]) -> Dict[str, Any]:
     base = {"xcsrr_table1": paper, "nn": (TORSO_PATH["decision"], TORSO_PATH["smooth"]),
             "constant": (1, DEFAULTS["smooth"]), "sac": (SB3["decision"], SB3["lag"]),
             "ppo": (SB3["decision"], SB3["lag"])}
-    for name in ("xcsrr", "xcsrr_adaptive", "xcsr"):
+    for name in ("xcsrr_model", "xcsrr_model_adaptive", "xcsr"):
         base[name] = (FORMULATION["decision"], FORMULATION["smooth"])
     decision, smooth = {}, {}
     for name in names:
@@ -341,6 +354,7 @@ def _command_path(cfg: Dict[str, Any], names: Sequence[str]) -> Dict[str, Any]:
         o = opts.get(name, {})
         decision[name] = int(o.get("decision", base[name][0]))
         smooth[name] = float(o.get("lag" if name in ("sac", "ppo") else "smooth", base[name][1]))
-    if "feedforward" in names:
-        decision["feedforward"] = int(opts.get("feedforward", {}).get("decision", DECISION))
+    for ff in ("feedforward", "feedforward_ls"):
+        if ff in names:
+            decision[ff] = int(opts.get(ff, {}).get("decision", DECISION))
     return {"decision": decision, "smooth": smooth}

@@ -73,6 +73,8 @@ def add_plot_parser(subparsers) -> argparse.ArgumentParser:
                     "nothing is trained or tested.")
     p.add_argument("dir", metavar="RESULTS_DIR", help="a folder written by xcsrr reproduce")
     p.add_argument("--no-report", action="store_true", help="figures only")
+    p.add_argument("--readme", metavar="PATH", default=None,
+                   help="also rewrite the results block of this README (between its markers)")
     _figure_options(p)
     return p
 
@@ -343,10 +345,22 @@ def plot_from_args(args: argparse.Namespace) -> int:
         out["figure_inputs"] = inputs
     if not os.access(args.dir, os.W_OK | os.X_OK):
         return _error(f"{args.dir!r} is not writable", "plot")
+    readme = None
+    if args.readme is not None:
+        from .runner import readme_text
+        try:
+            with open(args.readme, encoding="utf-8") as fh:
+                readme = readme_text(out, fh.read())
+        except (OSError, ValueError) as exc:
+            return _error(f"--readme {args.readme!r}: {exc}", "plot")
     from .runner import draw
     paths = draw(out, args.dir, fmt=args.format, dpi=args.dpi, report=not args.no_report)
+    if readme is not None:
+        from .._atomic import atomic_write
+        atomic_write(args.readme, readme.encode("utf-8"), prefix=".tmp-", suffix=".md")
     print(f"xcsrr plot: {len(paths)} figures"
-          + ("" if args.no_report else " and report.md") + f" -> {args.dir}")
+          + ("" if args.no_report else " and report.md") + f" -> {args.dir}"
+          + ("" if readme is None else f"; the results block of {args.readme}"))
     return 0
 
 

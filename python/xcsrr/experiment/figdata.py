@@ -16,8 +16,8 @@ from typing import Any, Dict, Optional
 import numpy as np
 
 from .. import loop
-from ..seeds import eval_seed, train_seed
-from .protocol import cluster_threshold, task_key
+from ..seeds import train_seed
+from .protocol import HEADLINE_LEARNER, cluster_threshold, task_key
 from .tasks import make_plant
 
 #: Thresholds of the profile of Fig. 2 (scaled action units).
@@ -74,7 +74,7 @@ def torso_scene(trace: Optional[Dict[str, Any]], hold: float, test_seed: int) ->
     """The torso's scene rows (``Torso.scene_array``) at the test step with the largest X
     disturbance, reached by replaying a controller's test actions (or the locked torso)."""
     p = make_plant("torso", "x", hold)
-    p.reset(eval_seed(test_seed))
+    p.reset(int(test_seed))
     if trace is not None:
         a = np.asarray(trace["action"], float)
         k = int(np.argmax(np.abs(np.asarray(trace["dist_x"]))))
@@ -106,11 +106,11 @@ def figure_inputs(out: Dict[str, Any], res: Dict[str, Any], tasks: Dict[str, Any
     the largest disturbance) and the torso scene of the snapshot. Plain JSON values."""
     cfg = out["config"]
     hp, bp = tasks["headline"], tasks["ballscrew"]
-    head_x = _result(res, (hp["learn"].get("xcsrr") or [None])[0])
+    head_x = _result(res, (hp["learn"].get(HEADLINE_LEARNER) or [None])[0])
     found = {}
     for name in ("locked", "oracle", "lqr", "feedforward"):
         found[name] = _result(res, bp["fixed"].get(name))
-    found["xcsrr"] = _result(res, (bp["learn"].get("xcsrr") or [None])[0])
+    found[HEADLINE_LEARNER] = _result(res, (bp["learn"].get(HEADLINE_LEARNER) or [None])[0])
     traces = {}
     for name, r in found.items():
         if r is not None and "trace" in r:

@@ -27,10 +27,10 @@ from .protocol import PAPER_NN_REDUCTION, PAPER_PEAK, PAPER_REDUCTION  # noqa: E
 
 #: One colour per controller, the same in every figure (tab10 and black: distinguishable,
 #: the learners apart from each other). Other names: ``FALLBACK`` by a stable hash.
-COLORS = {"locked": "#7f7f7f", "xcsrr": "#1f77b4", "xcsrr_adaptive": "#ff7f0e",
+COLORS = {"locked": "#7f7f7f", "xcsrr_model": "#1f77b4", "xcsrr_model_adaptive": "#ff7f0e",
           "xcsrr_table1": "#17becf", "xcsr": "#2ca02c", "nn": "#9467bd", "lqr": "#d62728",
           "oracle": "#000000", "sac": "#8c564b", "constant": "#bcbd22",
-          "feedforward": "#e377c2"}
+          "feedforward": "#e377c2", "feedforward_ls": "#c5b0d5"}
 #: Okabe-Ito colours for controllers without an entry in ``COLORS``.
 FALLBACK = ("#E69F00", "#56B4E9", "#009E73", "#F0E442", "#0072B2", "#D55E00", "#CC79A7")
 AXIS_LABEL = {"moment_x": "X: tipping moment M_z", "moment_z": "Z: tipping moment M_x",
@@ -179,7 +179,7 @@ def rig_figure(path: str, traces: Dict[str, Dict[str, Any]], dt: float,
     peaks = peaks or {}
     fig = _figure(9, 5.5)
     ax1, ax2 = fig.add_subplot(2, 1, 1), fig.add_subplot(2, 1, 2)
-    order = [n for n in ("locked", "xcsrr", "lqr", "oracle") if n in traces]
+    order = [n for n in ("locked", "xcsrr_model", "lqr", "oracle") if n in traces]
     order += [n for n in traces if n not in order]
     ref = np.abs(np.asarray(traces[order[0]]["force_x"])) if order else np.zeros(1)
     k = int(traces[order[0]].get("peak_step", 0)) if order else 0
@@ -230,7 +230,7 @@ def bar_figure(path: str, out: Dict[str, Any], dpi: int = DPI) -> str:
         ax.set_xticks(range(len(names)), names, rotation=30, ha="right", fontsize=8)
         ax.axhline(0.0, color="0.4", lw=0.8)
         if key == "controllers":
-            ax.axhline(PAPER_REDUCTION, color=color("xcsrr"), ls=":", lw=1,
+            ax.axhline(PAPER_REDUCTION, color=color("xcsrr_model"), ls=":", lw=1,
                        label=f"paper {PAPER_REDUCTION:.0%}")
             ax.axhline(PAPER_NN_REDUCTION, color=color("nn"), ls=":", lw=1,
                        label=f"paper nn {PAPER_NN_REDUCTION:.0%}")

@@ -14,18 +14,21 @@ import importlib
 import json
 from typing import Any, Dict, List, Optional, Sequence
 
-from ..seeds import TEST_SEEDS, VALID_SEEDS
+from ..seeds import SELECTION, TEST, VALIDATION
 
 #: Controllers that do not learn online: run once per setting and test sequence, not
 #: per training seed (constant and feedforward fit on the setting's training sequences).
-FIXED = ("locked", "constant", "feedforward", "lqr", "oracle")
+FIXED = ("locked", "constant", "feedforward", "feedforward_ls", "lqr", "oracle")
 #: The yardsticks every learner is compared with in the report (beside lqr and oracle).
-YARDSTICKS = ("constant", "feedforward", "lqr", "oracle")
+YARDSTICKS = ("constant", "feedforward", "feedforward_ls", "lqr", "oracle")
 #: Controllers that need the torso's model: left out on the ball-screw rig (none: the
 #: feed-forward has the rig's force-mode driver there).
 TORSO_ONLY: tuple = ()
 #: Controllers whose credit assignment (single-step or multi-step) is a choice.
-CREDIT_LEARNERS = ("xcsrr", "xcsrr_table1", "xcsrr_adaptive", "xcsr")
+CREDIT_LEARNERS = ("xcsrr_model", "xcsrr_table1", "xcsrr_model_adaptive", "xcsr")
+#: The learner whose reduction is set against the paper's claims (and whose credit
+#: modes are compared): the library's classifier controller.
+HEADLINE_LEARNER = "xcsrr_model"
 #: Controller options of each credit mode.
 CREDIT_OPTIONS = {"single": {"gamma": 0.0}, "multi": {"gamma": 0.71}}
 #: The default credit, chosen from the measured comparison (docs/experiment.md).
@@ -35,6 +38,11 @@ PAPER_REDUCTION, PAPER_NN_REDUCTION = 0.65, 0.50
 #: Signals of a trace: the tipping moment of the X force (M_z) and of the Z force (M_x),
 #: and the horizontal hip force along X and Z.
 SIGNALS = ("moment_x", "moment_z", "force_x", "force_z")
+
+#: Resamples of the two-level bootstrap of the intervals and the seed of its stream
+#: (fixed: the same results give the same intervals, whatever the order of the calls).
+BOOTSTRAP_RESAMPLES = 2000
+BOOTSTRAP_SEED = 0
 
 #: The paper's largest total force on the ball-screw rig (section 4.2), N.
 PAPER_PEAK = 3.0
@@ -68,15 +76,20 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
         # 165 s of online training in chunks of 25 epochs (3.75 s), a test after each.
         "train_steps": 33000,
         "chunk": 750,
-        # The test: 10 s (Fig. 4's window) on each held-out sequence eval_seed(j), before
-        # training and after every `curve_every` chunks (the learning curve, 15 s apart);
-        # the last point, at the end of training, is the final test.
+        # The final test: 10 s (Fig. 4's window) on each of the 30 test sequences
+        # seeds.TEST (disturbance seeds). The learning curve tests the first
+        # `curve_sequences` of them before training and after every `curve_every` chunks
+        # (15 s apart); its last point is the final test on those sequences.
         "curve_every": 4,
+        "curve_sequences": 5,
         "test_steps": 2000,
-        "test_seeds": list(TEST_SEEDS),
-        # Validation after training: 10 s on each of 10 sequences valid_seed(i).
+        "test_seeds": list(TEST),
+        # Validation after training: 10 s on each of the 10 sequences seeds.VALIDATION.
         "valid_steps": 2000,
-        "valid_seeds": list(VALID_SEEDS),
+        "valid_seeds": list(VALIDATION),
+        # The selection sequences of the controllers that choose a setting inside the
+        # experiment (feedforward_ls's lag): seeds.SELECTION, 10 s each.
+        "select_seeds": list(SELECTION[:5]),
         # The yardstick feedforward chooses its lag on this many training sequences
         # (fit_steps each); constant fits on every training sequence of the setting.
         "feedforward_fit": {"seeds": 3, "steps": 6000},
@@ -94,10 +107,11 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
     }
     if quick:
         cfg.update(train_steps=1500, test_steps=400, curve_every=1,
-                   test_seeds=list(TEST_SEEDS[:1]), seeds=2, valid_steps=200,
+                   test_seeds=list(TEST[:2]), seeds=2, valid_steps=200,
+                   curve_sequences=1, select_seeds=list(SELECTION[:1]),
                    feedforward_fit={"seeds": 1, "steps": 1500})
         cfg["timescale"] = {"holds": [0.5, 1.0, 2.0], "seeds": None}
-        cfg["credit"] = {"seeds": None, "controllers": ["xcsrr"]}
+        cfg["credit"] = {"seeds": None, "controllers": ["xcsrr_model"]}
         cfg["controller_options"] = {"lqr": {"valid_steps": 1000}}
     if seeds is not None:
         if int(seeds) < 1:
@@ -171,6 +185,14 @@ def _options(cfg, st, name: str, credit: Optional[str]) -> Dict[str, Any]:
         ff = cfg["feedforward_fit"]
         opt.update(fit_seeds=list(range(min(int(ff["seeds"]), int(st["seeds"])))),
                    fit_steps=int(ff["steps"]))
+    if name == "feedforward_ls":
+        # Least squares on the first training sequences (the setting's training length),
+        # the lag chosen on the selection sequences.
+        ff = cfg["feedforward_fit"]
+        opt.update(fit_seeds=list(range(min(int(ff["seeds"]), int(st["seeds"])))),
+                   fit_steps=int(cfg["train_steps"]),
+                   select_seeds=[int(s) for s in cfg["select_seeds"]],
+                   select_steps=int(cfg["test_steps"]))
     opt.update(cfg.get("controller_options", {}).get(name, {}))
     if credit and name in CREDIT_LEARNERS:
         opt.update(CREDIT_OPTIONS[credit])
@@ -181,6 +203,8 @@ def _common(cfg, st, name, credit, curve, extras) -> Dict[str, Any]:
     return {"controller": name, "rig": st["rig"], "motors": st["motors"], "hold": st["hold"],
             "credit": credit, "options": _options(cfg, st, name, credit),
             "test_seeds": [int(s) for s in st["test_seeds"]],
+            "curve_seeds": [int(s) for s in st["test_seeds"][:int(cfg.get("curve_sequences",
+                                                                     len(st["test_seeds"])))]],
             "test_steps": int(cfg["test_steps"]),
             # The oracle knows the future: no validation (nothing of it is chosen there).
             "valid_seeds": [] if name == "oracle" else [int(s) for s in cfg["valid_seeds"]],

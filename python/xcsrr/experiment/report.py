@@ -8,7 +8,7 @@ import os
 from typing import Any, Dict, List, Optional
 
 from .._atomic import atomic_write
-from .protocol import PAPER_NN_REDUCTION, PAPER_REDUCTION
+from .protocol import BOOTSTRAP_RESAMPLES, PAPER_NN_REDUCTION, PAPER_REDUCTION
 
 
 def _lags(out: Dict[str, Any]) -> str:
@@ -34,22 +34,34 @@ def _f(v: Optional[float], pct: bool = True) -> str:
 
 
 def _st(st: Optional[Dict[str, Any]], pct: bool = True) -> str:
+    # The value and, when there is one, its 95% interval in brackets.
     if not st or st.get("mean") is None:
         return "-"
-    lo, hi = st["ci95"]
-    if st.get("over") == "test seeds" and len(st.get("per_seed", [])) >= 2:
-        # Non-learning controllers: the pooled value, and the range over test sequences.
-        v = st["per_seed"]
-        return f"{_f(st['mean'], pct)} ({_f(min(v), pct)} to {_f(max(v), pct)})"
-    if st.get("n", 0) < 2 or lo == hi:
+    lo, hi = st.get("ci95") or [None, None]
+    if lo is None or lo == hi:
         return _f(st["mean"], pct)
-    return f"{_f(st['mean'], pct)} [{_f(lo, pct)}, {_f(hi, pct)}]"
+    return f"{_f(st['mean'], pct)} [{_g(lo, pct)}, {_g(hi, pct)}]"
+
+
+def _g(v: float, pct: bool = True) -> str:
+    # An interval's end: the number alone (percent points or the value).
+    return _f(v, pct).rstrip("%")
+
+
+def _spread(st: Optional[Dict[str, Any]]) -> str:
+    # The spread over sequences: the per-sequence reductions' range and standard deviation.
+    v = (st or {}).get("per_sequence") or []
+    if len(v) < 2:
+        return "-"
+    import statistics
+    return f"{_g(min(v))} to {_f(max(v))} (sd {100 * statistics.stdev(v):.1f})"
 
 
 def _n(st: Optional[Dict[str, Any]]) -> str:
     if not st:
         return "-"
-    return f"{st['n']} {'train' if st.get('over') == 'training seeds' else 'test'}"
+    q = st.get("sequences")
+    return f"{st['n']} x {q}" if q else str(st["n"])
 
 
 def _table(header: List[str], rows: List[List[str]]) -> str:
@@ -63,54 +75,116 @@ def _img(paths: Dict[str, str], key: str, alt: str) -> str:
 
 
 def _diff_text(d: Optional[Dict[str, Any]]) -> str:
-    # A paired difference: "n = 1: no interval", or the mean, interval and what it says.
-    if d["n"] < 2 or d["ci95"][0] is None:
-        return f"{_f(d['mean'])} (n = 1: no interval)"
-    says = {"better": "lies above 0", "worse": "lies below 0",
-            "tie": "includes 0"}[d["verdict"]]
-    return (f"{_st(d)} paired over the same {d['n']} {d['over']}; the paired 95% CI "
-            f"{says}")
+    # A paired difference: its mean and interval, or that it has none.
+    if d is None:
+        return "-"
+    if d.get("n", 0) < 2 or d["ci95"][0] is None:
+        return f"{_f(d['mean'])} (no interval)"
+    lo, hi = d["ci95"]
+    sign = "+" if d["mean"] > 0 else ""
+    return f"{sign}{_f(d['mean'])} [{_g(lo)}, {_g(hi)}]"
 
 
-def _compare_line(out: Dict[str, Any], key: str, other: str, note: str = "") -> Optional[str]:
-    d = out["targets"].get(key)
+def _names(names: List[str]) -> str:
+    names = list(names)
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+
+
+def class_sentence(block: Dict[str, Any], head: Dict[str, Any]) -> str:
+    """One sentence on an information class of results.json's ``classes``: the best of
+    the class and, by the paired 95% interval over seed x sequence pairs, whom it beats
+    and from whom it is not told apart."""
+    label = block["label"][0].upper() + block["label"][1:]
+    best = block.get("best")
+    if best is None:
+        return f"**{label}**: {_names(block['members'])} only (the baseline)."
+    txt = f"**{label}**: the best is {best}, {_st(head[best])}"
+    vs = block.get("versus") or {}
+    if not vs:
+        return txt + ", alone in its class."
+    groups: Dict[Optional[str], List[str]] = {}
+    for n, d in vs.items():
+        groups.setdefault(None if d is None else d.get("verdict"), []).append(
+            f"{n} ({_diff_text(d)})")
+    parts = []
+    if groups.get("better"):
+        parts.append(f"it beats {_names(groups['better'])}")
+    if groups.get("tie"):
+        parts.append(f"it is not told apart from {_names(groups['tie'])}")
+    if groups.get(None):
+        parts.append(f"there is no verdict against {_names(groups[None])}")
+    if groups.get("worse"):  # the best by mean below another by the interval: impossible
+        parts.append(f"it is below {_names(groups['worse'])}")
+    return txt + "; paired over seed x sequence pairs, " + "; ".join(parts) + "."
+
+
+def class_sentences(out: Dict[str, Any]) -> List[str]:
+    """The per-class verdicts of a results.json, one sentence per information class."""
     head = out["controllers"]
-    if d is None or head.get(other) is None:
-        return None
-    v = d.get("verdict")
-    if v is None:
-        head_txt = f"xcsrr against {other}: no verdict"
-    else:
-        head_txt = {"better": f"xcsrr beats {other}", "worse": f"{other} beats xcsrr",
-                    "tie": f"xcsrr and {other} are not told apart"}[v]
-    return (f"- **{head_txt}**: {other} reaches {_st(head[other])}{note}; xcsrr - {other} = "
-            f"{_diff_text(d)}.")
+    return [class_sentence(b, head) for b in (out.get("classes") or {}).values()]
+
+
+def _class_rows(out: Dict[str, Any]) -> List[tuple]:
+    # (class label, controller) in table order: class by class, best first; then any
+    # controller of no class.
+    rows, seen = [], set()
+    for b in (out.get("classes") or {}).values():
+        for n in b["members"]:
+            rows.append((b["label"], n))
+            seen.add(n)
+    rows += [("-", n) for n in out["controllers"] if n not in seen]
+    return rows
+
+
+def headline_table(out: Dict[str, Any], extra: bool = True) -> str:
+    """The headline table grouped by information class: the tipping-moment reduction on
+    the test with its two-level bootstrap interval, the spread over test sequences, the
+    reduction on validation, and (``extra``) the other axes, the fractions and costs."""
+    head, valid = out["controllers"], out.get("validation", {}).get("controllers", {})
+    cpu = out.get("cost", {}).get("cpu_seconds", {})
+    force, hz = out.get("force_reduction", {}), out.get("headline", {})
+    rows = []
+    for label, n in _class_rows(out):
+        c = cpu.get(n)
+        row = [label, n, _st(head[n]), _spread(head[n]), _st(valid.get(n))]
+        if extra:
+            row += [_st(force.get(n)), _st(hz.get("moment_z", {}).get(n)), _n(head[n]),
+                    _f(out.get("fraction_of_oracle", {}).get(n))]
+        row.append("-" if c is None else f"{c['train']:.1f} / {c['test']:.1f}")
+        rows.append(row)
+    header = ["information", "controller", "M_z reduction, test [95% CI]",
+              "per test sequence", "validation"]
+    if extra:
+        header += ["force F_x", "moment M_x (Z)", "seeds x sequences", "of oracle"]
+    return _table(header + ["CPU s (train / test)"], rows)
+
+
+def rig_table(out: Dict[str, Any]) -> str:
+    """The ball-screw rig's table: force reduction with its interval and the peak."""
+    b = out["ballscrew"]
+    return _table(["controller", "force reduction, test [95% CI]", "per test sequence",
+                   "peak force"],
+                  [[n, _st(b["controllers"].get(n)), _spread(b["controllers"].get(n)),
+                    _st(b["peak"].get(n), pct=False) + " N"] for n in b["controllers"]])
 
 
 def _verdict(out: Dict[str, Any]) -> List[str]:
     t = out["targets"]
     head = out["controllers"]
-    lines = []
-    x = head.get("xcsrr")
+    lead = t.get("learner", "xcsrr_model")
+    x = head.get(lead)
     if x is None:
-        return ["xcsrr has no finished seed yet."]
+        return [f"{lead} has no finished seed yet."]
     reach = "reaches" if t["xcsrr_reaches_paper"] else "does not reach"
-    over = (f"mean and 95% CI over {x['n']} training seeds" if x["n"] >= 2 else
-            "n = 1: no interval")
-    lines.append(f"- **xcsrr {reach} the paper's {PAPER_REDUCTION:.0%}**: its tipping-moment "
-                 f"reduction is {_st(x)} ({over}).")
-    for key, other, note in (
-            ("xcsrr_minus_constant", "constant", " (the best constant command through its "
-             "best lag, fitted on the training sequences)"),
-            ("xcsrr_minus_nn", "nn", f" (the paper quotes {PAPER_NN_REDUCTION:.0%} for its "
-             "neural network)")):
-        line = _compare_line(out, key, other, note)
-        if line is not None:
-            lines.append(line)
-    for ref in ("constant", "lqr", "oracle"):
-        fr = out[f"fraction_of_{ref}"].get("xcsrr")
-        if fr is not None and head.get(ref) is not None:
-            lines.append(f"- xcsrr reaches **{_f(fr)} of {ref}** ({ref}: {_st(head[ref])}).")
+    above = {True: "its interval lies above it", False: "its interval does not lie above it",
+             None: "no interval"}[t.get("xcsrr_ci_above_paper")]
+    lines = [f"- **{lead} {reach} the paper's {PAPER_REDUCTION:.0%}** by its mean: "
+             f"{_st(x)} over training seeds and test sequences ({above})."]
+    t1 = head.get("xcsrr_table1")
+    if t1 is not None:
+        lines.append(f"- The paper's configuration and formulation (xcsrr_table1, reward "
+                     f"only) reaches {_st(t1)}; the paper quotes {PAPER_NN_REDUCTION:.0%} "
+                     "for its neural network.")
     return lines
 
 
@@ -124,9 +198,8 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     cfg = out["config"]
     run = out.get("run", {})
     d = cfg["default"]
-    head, force = out["controllers"], out["force_reduction"]
+    head = out["controllers"]
     hz = out["headline"]
-    names = list(head)
     s: List[str] = ["# xcsrr reproduce: the paper's experiment", ""]
     cmd = run.get("command") or f"xcsrr reproduce{' --quick' if cfg.get('quick') else ''}"
     s.append(f"Command: `{cmd}`; "
@@ -144,37 +217,29 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
             f"disturbance steps of mean hold {d['hold']:g} s, {d['credit']}-step credit; "
            f"{cfg['train_steps'] * cfg['dt']:g} s of online training, then the final test on "
            f"{len(cfg['test_seeds'])} held-out sequences of {cfg['test_steps'] * cfg['dt']:g} s."
-           " Reduction = 1 - RMS(controlled) / RMS(locked); learners: mean and 95% t interval "
-           "over training seeds [in brackets]; the non-learning controllers (locked, constant, "
-           "feedforward, lqr, oracle) are deterministic on the test set: the pooled value, and "
-           "(in parentheses) the range of the per-sequence values. *Validation*: the same "
+           " Reduction = 1 - RMS(controlled) / RMS(locked), pooled over the sequences; a "
+           "learner's value is the mean over its training seeds. *[95% CI]*: a two-level "
+           "bootstrap (training seeds and test sequences resampled with replacement, "
+           f"{BOOTSTRAP_RESAMPLES} draws; sequences only for the controllers that do not "
+           "learn). *Per test sequence*: the range and standard deviation of the "
+           "per-sequence reductions (learners: mean over seeds). *Validation*: the same "
            f"reduction on {out.get('validation', {}).get('sequences', '?')} validation "
-           "sequences (neither training nor test). *Command path* (torso): each controller takes a "
+           "sequences (neither training, selection nor test: reported, never chosen on). "
+           "*Information*: what a controller is given (docs/controllers.md): the observation "
+           "and the measured reward only; the plant's model (its equations or parameters: the "
+           "model-based disturbance estimate, the cancelling command, the model-computed "
+           "credit); or the disturbance to come. Verdicts compare within a class. "
+           "*Command path* (torso): each controller takes a "
            "new target every *d* steps and passes it through a first-order lag of *s* steps, "
-           f"*d* / *s*: {_lags(out)}; nn's the best of decision {{1, 30}} x lag "
-           "{60, 120, 160} on validation runs, the classifier systems' (one decision per "
-           "step, counterfactual credit) the best lag of {60, 90, 120} there (xcsrr_table1 "
-           "keeps the paper's), "
-           "sac's and ppo's the paper's (one decision per epoch: a decision per step would be "
-           "30 times their gradient steps), the constant's its best lag; feedforward decides "
-           f"every {_ff_decision(out)} step(s) "
-           "through its lag fitted on training sequences. "
+           f"*d* / *s*: {_lags(out)}; each chosen on selection sequences "
+           "(docs/controllers.md; xcsrr_table1 keeps the paper's, sac's and ppo's the "
+           "paper's), the constant's its best lag, feedforward's fitted on training "
+           "sequences, feedforward_ls's chosen on selection sequences; feedforward decides "
+           f"every {_ff_decision(out)} step(s). "
            "*CPU s*: process seconds per run, build and training / final test (learners: "
-           "mean over training seeds). The controllers: docs/controllers.md."), ""]
-    cpu = out.get("cost", {}).get("cpu_seconds", {})
-    valid = out.get("validation", {}).get("controllers", {})
-    rows = []
-    for n in names:
-        c = cpu.get(n)
-        rows.append([n, _st(head[n]), _st(valid.get(n)), _st(force.get(n)),
-                     _st(hz["moment_z"].get(n)), _n(head[n]),
-                     _f(out["fraction_of_lqr"].get(n)),
-                     _f(out.get("fraction_of_constant", {}).get(n)),
-                     _f(out["fraction_of_oracle"].get(n)),
-                     "-" if c is None else f"{c['train']:.1f} / {c['test']:.1f}"])
-    s.append(_table(["controller", "tipping moment M_z (X), test", "M_z, validation",
-                     "force F_x", "moment M_x (Z)", "seeds", "of lqr", "of constant",
-                     "of oracle", "CPU s"], rows))
+           "mean over training seeds)."), ""]
+    s.append(headline_table(out))
+    s += ["", "### Per information class", ""] + [f"- {x}" for x in class_sentences(out)]
     sb3 = [n for n in ("sac", "ppo") if n not in head]
     if sb3:
         s += ["", f"Not run: {', '.join(sb3)} (Stable-Baselines3 through the paper's command "
@@ -202,12 +267,14 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
                "physics."), "",
           _img(paths, "bars", "bar chart"), ""]
     s += ["## Learning curves (Fig. 5)", "",
-          (f"The final table's test ({len(cfg['test_seeds'])} held-out sequences of "
-           f"{cfg['test_steps'] * cfg['dt']:g} s, pooled) with learning off before training "
+          (f"The test on the first {out['learning_curves']['torso_x'].get('sequences', '?')} "
+           f"test sequences ({cfg['test_steps'] * cfg['dt']:g} s each, pooled) with learning "
+           "off before training "
            f"and after every {cfg.get('curve_every', 1) * cfg['chunk'] // cfg['epoch']} epochs "
            f"({cfg.get('curve_every', 1) * cfg['chunk'] * cfg['dt']:g} s) of training: the last "
-           "point is the table's value; bands: "
-           "95% CI over training seeds; dashed: non-learning controllers on the same test."),
+           "point is the final test on those sequences; bands: "
+           "95% t interval over training seeds; dashed: non-learning controllers on the same "
+           "sequences."),
           "",
           _img(paths, "fig5_torso_x", "learning curves, X motor"), "",
           _img(paths, "fig5_torso_xz", "learning curves, X and Z motors"), ""]
@@ -217,7 +284,8 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     rows = [[n, _st(xz["moment_x"].get(n)), _st(xz["moment_z"].get(n)),
              _st(xz["force_x"].get(n)), _st(xz["force_z"].get(n)), _n(xz["moment_x"].get(n))]
             for n in xz["moment_x"]]
-    s += [_table(["controller", "M_z (X)", "M_x (Z)", "F_x", "F_z", "seeds"], rows), ""]
+    s += [_table(["controller", "M_z (X)", "M_x (Z)", "F_x", "F_z", "seeds x sequences"],
+                 rows), ""]
     cr = out["credit"]
     modes = [m for m in ("single", "multi") if m in cr]
     s += ["## Credit assignment", "",
@@ -229,14 +297,16 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
                  [[n] + [_st(cr[m].get(n)) for m in modes] for n in cn]), ""]
     if cr.get("better") == "tie":
         lo, hi = cr["multi_minus_single"]["ci95"]
-        s += ["The two modes are not told apart for xcsrr (multi - single paired over the "
-              f"training seeds: {_f(cr['multi_minus_single']['mean'])} "
+        s += [f"The two modes are not told apart for {cr['multi_minus_single']['controller']} "
+              "(multi - single paired over seed x sequence pairs: "
+              f"{_f(cr['multi_minus_single']['mean'])} "
               f"[{_f(lo)}, {_f(hi)}]); the default stays {cr['default']}-step.", ""]
     elif "better" in cr:
         agree = ("the default" if cr["better"] == cr["default"] else
                  "**not the default: switch `experiment.DEFAULT_CREDIT`**")
-        s += [f"The measurements favour {cr['better']}-step credit for xcsrr by a paired "
-              f"95% interval ({agree}).", ""]
+        s += [f"The measurements favour {cr['better']}-step credit for "
+              f"{cr['multi_minus_single']['controller']} by a paired 95% interval ({agree}).",
+              ""]
     ts = out["timescale"]
     s += ["## Time scale of the disturbances", "",
           ("Tipping-moment reduction against the mean hold time of the disturbance steps "
@@ -245,36 +315,35 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
            f"same {len(cfg['test_seeds'])} test sequences)."), ""]
     rows = []
     for n, c in ts["controllers"].items():
-        rows.append([n] + [_st({"mean": m, "ci95": ci, "n": len(ps)})
-                           for m, ci, ps in zip(c["mean"], c["ci95"], c["per_seed"])])
+        rows.append([n] + [_st({"mean": m, "ci95": ci}) for m, ci in zip(c["mean"], c["ci95"])])
     s += [_table(["controller"] + [f"hold {h:g} s" for h in ts["holds"]], rows), "",
           _img(paths, "timescale", "time-scale curve"), ""]
     b = out["ballscrew"]
     s += ["## Ball-screw rig (Fig. 6)", "",
           ("Total sensor force under zero-impulse disturbance cycles of up to "
            f"{b['disturbance_max']:g} N; the paper reports a peak never above "
-           f"{b['paper_peak']:g} N. RMS reduction and the largest peak over the test "
-           "sequences (learners: mean over training seeds). *Command paths*: xcsrr, "
-           "xcsrr_adaptive, xcsr and feedforward decide every step on the rig's estimate of "
+           f"{b['paper_peak']:g} N. RMS reduction (intervals as in the headline) and the "
+           "largest peak over the test sequences (learners: mean and t interval over "
+           "training seeds). *Command paths*: xcsrr_model, "
+           "xcsrr_model_adaptive, xcsr, feedforward and feedforward_ls decide every step on "
+           "the rig's estimate of "
            "the disturbance and command the nut's force through the rig's force-mode driver "
-           "(docs/physics.md; the formulation chosen on validation runs, "
+           "(docs/physics.md; the formulation chosen on selection runs, "
            "docs/controllers.md), xcsrr_table1 too, with Table 1's parameters (its covering "
-           "spread, which Table 1 does not give, 0.15 by the same validation; the paper's "
+           "spread, which Table 1 does not give, 0.15 by the same selection; the paper's "
            "formulation, the motor's voltage on the observation, made the force worse than "
            "locked with them); nn the nut's force through the driver on the observation, "
-           "one decision per epoch through a 10-step lag (its best on validation runs); "
+           "one decision per epoch through a 10-step lag (its best on selection runs); "
            "constant, lqr and "
            "oracle command the voltage every step."), ""]
-    rows = [[n, _st(b["controllers"].get(n)), _st(b["peak"].get(n), pct=False) + " N",
-             _n(b["controllers"].get(n))] for n in b["controllers"]]
-    s += [_table(["controller", "RMS reduction", "peak force", "seeds"], rows), ""]
-    op, xp = b["peak"].get("oracle"), b["peak"].get("xcsrr")
+    s += [rig_table(out), ""]
+    op, xp = b["peak"].get("oracle"), b["peak"].get("xcsrr_model")
     if op is not None:
         reach = "within" if op["mean"] <= b["paper_peak"] else "beyond"
         s.append(f"The oracle's peak, {op['mean']:.2f} N, puts the paper's "
                  f"{b['paper_peak']:g} N {reach} "
                  "physical reach on this rig"
-                 + (f"; xcsrr's peak is {xp['mean']:.2f} N." if xp else "."))
+                 + (f"; xcsrr_model's peak is {xp['mean']:.2f} N." if xp else "."))
         s.append("")
     om = (b["controllers"].get("oracle") or {}).get("mean")
     above_oracle = [n for n, c in b["controllers"].items() if n != "oracle" and om is not None
@@ -298,6 +367,7 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
           "## Disturbances (Fig. 4) and the torso", "",
           _img(paths, "fig4_disturbances", "disturbances"), "",
           _img(paths, "snapshot", "torso snapshot"), ""]
+    cpu = out.get("cost", {}).get("cpu_seconds", {})
     if cpu:
         s += ["## Cost", "", "Process seconds per run in the headline setting (learners: mean "
               "over training seeds): build and training, the final test, the earlier "
@@ -309,6 +379,40 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     return "\n".join(x for x in s if x is not None)
 
 
+#: The markers of the README's generated results block.
+README_BEGIN = "<!-- results: generated by `xcsrr plot docs/results --readme README.md` -->"
+README_END = "<!-- results: end -->"
+
+
+def readme_block(out: Dict[str, Any]) -> str:
+    """The README's results block from a results.json: the headline table by information
+    class, one verdict sentence per class, and the rig's table, between the markers."""
+    cfg = out["config"]
+    head = out["controllers"]
+    n = max((st.get("n", 1) for st in head.values()), default=1)
+    lines = [README_BEGIN, "",
+             (f"Tipping-moment reduction on {len(cfg['test_seeds'])} test sequences of "
+              f"{cfg['test_steps'] * cfg['dt']:g} s after {cfg['train_steps'] * cfg['dt']:g} s "
+              f"of online training (learners: mean over {n} training seeds); [95% CI]: "
+              "two-level bootstrap over training seeds and test sequences; validation: "
+              f"{out.get('validation', {}).get('sequences', '?')} other sequences, reported "
+              "only:"), "",
+             headline_table(out, extra=False), ""]
+    lines += [f"- {x}" for x in class_sentences(out)]
+    lines += ["", "The ball-screw rig (force reduction on the same number of test sequences):",
+              "", rig_table(out), "", README_END]
+    return "\n".join(lines)
+
+
+def replace_readme_block(text: str, block: str) -> str:
+    """``text`` with its results block (between the markers) replaced by ``block``;
+    ValueError without the markers."""
+    i, j = text.find(README_BEGIN), text.find(README_END)
+    if i < 0 or j < i:
+        raise ValueError("the README has no results block (its markers are missing)")
+    return text[:i] + block + text[j + len(README_END):]
+
+
 def write_report(out: Dict[str, Any], paths: Dict[str, str], out_dir: str) -> str:
     """Write ``out_dir/report.md``; returns its path."""
     path = os.path.join(out_dir, "report.md")
@@ -316,4 +420,5 @@ def write_report(out: Dict[str, Any], paths: Dict[str, str], out_dir: str) -> st
     return path
 
 
-__all__ = ["render", "write_report"]
+__all__ = ["render", "write_report", "headline_table", "rig_table", "class_sentences",
+           "readme_block", "replace_readme_block", "README_BEGIN", "README_END"]

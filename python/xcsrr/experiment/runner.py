@@ -158,6 +158,13 @@ def _progress(mode: Union[bool, str], total: int, done: int):
     return _Lines(total, done)
 
 
+def readme_text(out: Dict[str, Any], text: str) -> str:
+    """A README's text with its results block regenerated from a results.json
+    (``report.readme_block``); ValueError without the block's markers."""
+    from .report import readme_block, replace_readme_block
+    return replace_readme_block(text, readme_block(out))
+
+
 def draw(out: Dict[str, Any], out_dir: str, fmt: str = "png", dpi: Optional[int] = None,
          report: bool = True) -> Dict[str, str]:
     """Draw the figures (and report.md) of results.json's content ``out`` into

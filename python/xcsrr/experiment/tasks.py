@@ -11,7 +11,7 @@ from typing import Any, Dict, List, Optional
 
 import numpy as np
 
-from ..seeds import eval_seed, train_seed, valid_seed
+from ..seeds import check_reachable, train_seed
 from .protocol import task_key
 
 
@@ -77,13 +77,21 @@ def pooled(ms: List[Dict[str, Dict[str, float]]]) -> Dict[str, Dict[str, float]]
 def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
     """Run one task (picklable, pure: the same spec gives the same result anywhere).
 
-    The test runs every test sequence (``test_steps`` each); with ``curve`` it runs
-    before training, after every ``curve_every`` chunks and at the end of training; the
-    last of these is the final test, so the learning curve ends at the table's value.
-    Then every validation sequence.
+    The final test runs every test sequence (``test_seeds``, disturbance seeds,
+    ``test_steps`` each); with ``curve`` the curve's sequences (``curve_seeds``, the first
+    test sequences) are also tested before training and after every ``curve_every``
+    chunks, and the curve's last point is the final test on them, so the learning curve
+    ends at the table's value on those sequences. Then every validation sequence.
+    Refuses (RuntimeError) a validation or test sequence in a process that chooses
+    (``seeds.selecting()``).
     ``cpu``: process seconds of the controller's build and training (``train``; the
     process's one-time imports left out), of the final test (``test``), of the earlier
     curve tests (``curve``) and of validation."""
+    check_reachable(list(spec["test_seeds"]) + list(spec["valid_seeds"])
+                    + list(spec.get("curve_seeds", [])))
+    curve_seeds = list(spec.get("curve_seeds") or spec["test_seeds"])
+    if curve_seeds != list(spec["test_seeds"][:len(curve_seeds)]):
+        raise ValueError("curve_seeds must be the first of test_seeds")
     t0 = time.perf_counter()
     cpu = {"train": 0.0, "test": 0.0, "curve": 0.0, "valid": 0.0}
     # The process's one-time imports (the controllers' module and what a controller
@@ -106,11 +114,11 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
     tests: List[List[Dict[str, Any]]] = []
     rewards: List[float] = []
 
-    def run_set(seed_of, seeds, steps, extras=False) -> List[Dict[str, Any]]:
+    def run_set(seeds, steps, extras=False) -> List[Dict[str, Any]]:
         res = []
         for j in seeds:
-            test_plant.reset(seed_of(j))
-            tr = ctl.test(test_plant, steps, seed=seed_of(j))
+            test_plant.reset(int(j))
+            tr = ctl.test(test_plant, steps, seed=int(j))
             res.append(metrics(tr))
             if extras and j == seeds[0]:
                 out["trace"] = _trace_extract(tr)
@@ -122,7 +130,7 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
 
     def test_point(final: bool) -> List[Dict[str, Any]]:
         c = time.process_time()
-        res = run_set(eval_seed, spec["test_seeds"], spec["test_steps"],
+        res = run_set(spec["test_seeds"] if final else curve_seeds, spec["test_steps"],
                       final and spec["extras"])
         cpu["test" if final else "curve"] += time.process_time() - c
         return res
@@ -147,12 +155,16 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
             last = done >= spec["train_steps"]
             if curves and (last or (len(rewards) % int(spec.get("curve_every", 1))) == 0):
                 tests.append(test_point(last))
-    # A curve point: the test sequences pooled; the last point is the final test.
-    curve = [pooled(t) for t in tests]
+    # A curve point: the curve's sequences pooled; the last point is the final test on
+    # them.
     final = tests[-1] if curves else test_point(True)
+    curve = [pooled(t[:len(curve_seeds)]) for t in tests] if curves else []
     c = time.process_time()
-    valid = run_set(valid_seed, spec["valid_seeds"], spec["valid_steps"])
+    valid = run_set(spec["valid_seeds"], spec["valid_steps"])
     cpu["valid"] += time.process_time() - c
     out.update(curve=curve, train_reward=rewards, test=final, valid=valid, cpu=cpu)
+    # What a controller that does not learn chose when it was built (its command lag).
+    if not learns and isinstance(getattr(ctl, "smooth", None), (int, float)):
+        out["chosen"] = {"smooth": float(ctl.smooth)}
     out["seconds"] = time.perf_counter() - t0
     return out
