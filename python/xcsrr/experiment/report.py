@@ -163,9 +163,10 @@ def rig_table(out: Dict[str, Any]) -> str:
     """The ball-screw rig's table: force reduction with its interval and the peak."""
     b = out["ballscrew"]
     return _table(["controller", "force reduction, test [95% CI]", "per test sequence",
-                   "peak force"],
+                   "peak force (learners: mean over seeds)"],
                   [[n, _st(b["controllers"].get(n)), _spread(b["controllers"].get(n)),
-                    _st(b["peak"].get(n), pct=False) + " N"] for n in b["controllers"]])
+                    _f((b["peak"].get(n) or {}).get("mean"), pct=False) + " N"]
+                   for n in b["controllers"]])
 
 
 def _verdict(out: Dict[str, Any]) -> List[str]:
@@ -302,11 +303,12 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
               f"{_f(cr['multi_minus_single']['mean'])} "
               f"[{_f(lo)}, {_f(hi)}]); the default stays {cr['default']}-step.", ""]
     elif "better" in cr:
-        agree = ("the default" if cr["better"] == cr["default"] else
-                 "**not the default: switch `experiment.DEFAULT_CREDIT`**")
-        s += [f"The measurements favour {cr['better']}-step credit for "
+        agree = "the default" if cr["better"] == cr["default"] else "not the default"
+        s += [f"On the test sequences {cr['better']}-step credit is ahead for "
               f"{cr['multi_minus_single']['controller']} by a paired 95% interval ({agree}).",
               ""]
+    s += ["The default was chosen on selection sequences (docs/controllers.md); this "
+          "comparison on the test sequences is reported, never chosen on.", ""]
     ts = out["timescale"]
     s += ["## Time scale of the disturbances", "",
           ("Tipping-moment reduction against the mean hold time of the disturbance steps "
