@@ -28,3 +28,51 @@ def test_setup_installs_what_the_build_finds():
                 "python3-venv", "cmake", "g++"):
         assert pkg in setup, pkg
     assert "-m venv .venv" in setup and "apt-get update" in setup
+
+
+def test_readme_results_are_the_committed_results_file():
+    # The README's results block is generated from docs/results/results.json
+    # (`xcsrr plot docs/results --readme README.md`): no two places state other numbers.
+    import json
+
+    from xcsrr.experiment.report import README_BEGIN, README_END, readme_block
+    text = (ROOT / "README.md").read_text()
+    out = json.loads((ROOT / "docs" / "results" / "results.json").read_text())
+    block = readme_block(out)
+    assert text.count(README_BEGIN) == 1 and text.count(README_END) == 1
+    assert block in text
+    # It holds every controller of the headline and one sentence per information class.
+    for name in out["controllers"]:
+        assert f"| {name} |" in block, name
+    assert block.count("\n- **") == len(out["classes"])
+    # The committed report is the same run's.
+    report = (ROOT / "docs" / "results" / "report.md").read_text()
+    assert out["run"]["command"] in report
+
+
+def test_readme_quotes_no_sac_or_ppo_figures_without_a_results_file():
+    import json
+    out = json.loads((ROOT / "docs" / "results" / "results.json").read_text())
+    text = (ROOT / "README.md").read_text()
+    if "sac" not in out["controllers"]:
+        results = text[text.index("## Results"):text.index("## Usage")]
+        assert not re.search(r"\b(SAC|PPO)\b[^.]*\d\.\d", results)
+
+
+def test_readme_headline_is_true_of_the_results_file():
+    # The sentence under the table: given the model, xcsrr_model's interval includes the
+    # paper's 65% and feedforward_ls beats it; from the reward only, nn is the best,
+    # above the best constant, and no reward-only controller reaches 65%.
+    import json
+    out = json.loads((ROOT / "docs" / "results" / "results.json").read_text())
+    text = (ROOT / "README.md").read_text()
+    assert "**The paper's claim is not established here.**" in text
+    head, cls = out["controllers"], out["classes"]
+    lo, hi = head["xcsrr_model"]["ci95"]
+    assert lo < 0.65 < hi
+    assert cls["model"]["best"] == "feedforward_ls"
+    assert cls["model"]["versus"]["xcsrr_model"]["verdict"] == "better"
+    assert cls["reward"]["best"] == "nn"
+    assert cls["reward"]["versus"]["constant"]["verdict"] == "better"
+    assert all(head[n]["ci95"][1] < 0.65 for n in cls["reward"]["members"])
+    assert head["xcsrr_table1"]["mean"] < head["constant"]["mean"]
