@@ -9,10 +9,10 @@ Training seed i: ``XCSRR.from_spaces(..., seed=i)`` with ``Params()`` (``--gamma
 overrides its discount), trained for ``--steps`` environment steps on
 ``gym.make("Pendulum-v1")`` reset with seed i (200-step episodes, Gymnasium's
 ``TimeLimit``). The test: ``--test-episodes`` greedy episodes without learning from
-``eval_seed(0)`` (apart from every training seed), the same episodes for every agent and
-for the random policy. Prints one JSON line per seed (mean test return, CPU seconds of
-training), then the mean over seeds beside the random policy's; ``--out`` also writes
-both, as one JSON object, to a file.
+``TEST_EPISODE_SEED`` (a Gymnasium reset seed apart from every training seed), the same
+episodes for every agent and for the random policy. Prints one JSON line per seed (mean
+test return, CPU seconds of training), then the mean over seeds beside the random
+policy's; ``--out`` also writes both, as one JSON object, to a file.
 """
 
 import argparse
@@ -24,8 +24,10 @@ import gymnasium as gym
 import numpy as np
 import xcsrr
 from xcsrr.rl import evaluate, random_returns, train
-from xcsrr.seeds import eval_seed
+from xcsrr.seeds import selecting
 
+#: The reset seed of the test episodes (training episodes reset with seeds 0, 1, ...).
+TEST_EPISODE_SEED = 10**6
 ENV = "Pendulum-v1"
 
 
@@ -37,7 +39,7 @@ def run(task):
     t0 = time.process_time()
     train_returns = train(agent, env, steps, seed=seed)
     cpu = time.process_time() - t0
-    test = evaluate(agent, env, episodes, seed=eval_seed(0))
+    test = evaluate(agent, env, episodes, seed=TEST_EPISODE_SEED)
     return {"seed": seed, "steps": steps, "test_return": round(float(test.mean()), 1),
             "last_train_returns": round(float(train_returns[-10:].mean()), 1),
             "train_cpu_seconds": round(cpu, 1), "rules": agent.stats()["macro_size"]}
@@ -58,7 +60,7 @@ def main():
         for row in pool.imap(run, tasks):
             print(json.dumps(row), flush=True)
             rows.append(row)
-    rand = random_returns(gym.make(ENV), args.test_episodes, seed=eval_seed(0))
+    rand = random_returns(gym.make(ENV), args.test_episodes, seed=TEST_EPISODE_SEED)
     tests = np.array([r["test_return"] for r in rows])
     summary = {"env": ENV, "steps": args.steps, "seeds": args.seeds,
                "gamma": xcsrr.Params().gamma if args.gamma is None else args.gamma,
@@ -75,4 +77,5 @@ def main():
 
 
 if __name__ == "__main__":
+    selecting()  # a study chooses: the validation and test sequences are out of reach
     main()

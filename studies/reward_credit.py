@@ -28,7 +28,7 @@ import numpy as np
 from scipy import stats
 from xcsrr import controllers
 from xcsrr.experiment import tasks
-from xcsrr.seeds import STUDY_SEED_BASE, train_seed
+from xcsrr.seeds import STUDY_SEED_BASE, selecting, train_seed
 
 #: Offset of the selection sequences within the study range (no study trains there).
 SELECTION = 1000
@@ -197,4 +197,5 @@ def main():
 
 
 if __name__ == "__main__":
+    selecting()  # a study chooses: the validation and test sequences are out of reach
     main()

@@ -18,6 +18,7 @@ import time
 
 import numpy as np
 import xcsrr
+from xcsrr.seeds import selecting
 
 sys.path.insert(0, __file__.rsplit("/", 1)[0])
 from learning_suite import _supervised_data, parse_value  # noqa: E402
@@ -57,4 +58,5 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
+    selecting()  # a study chooses: the validation and test sequences are out of reach
     raise SystemExit(main())
