@@ -39,6 +39,9 @@ PAPER_REDUCTION, PAPER_NN_REDUCTION = 0.65, 0.50
 #: and the horizontal hip force along X and Z.
 SIGNALS = ("moment_x", "moment_z", "force_x", "force_z")
 
+#: Training seeds of the side settings (the other holds, both motors, the other credit).
+SIDE_SEEDS = 5
+
 #: Resamples of the two-level bootstrap of the intervals and the seed of its stream
 #: (fixed: the same results give the same intervals, whatever the order of the calls).
 BOOTSTRAP_RESAMPLES = 2000
@@ -96,11 +99,14 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
         # Training seeds of every setting (a setting's own "seeds" overrides it).
         "seeds": 10,
         "default": {"rig": "torso", "motors": "x", "hold": 1.0, "credit": DEFAULT_CREDIT},
-        # Every hold: the same test and validation sequences as the headline.
-        "timescale": {"holds": [0.25, 0.5, 1.0, 2.0, 4.0], "seeds": None},
-        "xz": {"seeds": None},
+        # Every hold: the same test and validation sequences as the headline. The side
+        # settings (the other holds, both motors, the other credit mode) train 5 seeds,
+        # so that the main job stays within 15 minutes on 2 cores (10 seeds in all: 23
+        # minutes); the headline and the rig keep 10.
+        "timescale": {"holds": [0.25, 0.5, 1.0, 2.0, 4.0], "seeds": SIDE_SEEDS},
+        "xz": {"seeds": SIDE_SEEDS},
         # The other credit mode, on the classifier systems.
-        "credit": {"seeds": None, "controllers": list(CREDIT_LEARNERS)},
+        "credit": {"seeds": SIDE_SEEDS, "controllers": list(CREDIT_LEARNERS)},
         "ballscrew": {"seeds": None},
         # Per-controller options on top of the registry's defaults.
         "controller_options": {},
@@ -141,7 +147,9 @@ def settings(cfg: Dict[str, Any]) -> Dict[str, Dict[str, Any]]:
     d = cfg["default"]
 
     def seeds(key: str) -> int:
-        return int(cfg[key]["seeds"] or cfg["seeds"])
+        # A side setting's own count, never above the run's (--seeds, --quick).
+        own = cfg[key]["seeds"]
+        return min(int(own), int(cfg["seeds"])) if own else int(cfg["seeds"])
 
     out = {"headline": dict(_setting("torso", d["motors"], d["hold"], d["credit"]),
                             seeds=int(cfg["seeds"]), test_seeds=cfg["test_seeds"], curve=True)}
