@@ -105,19 +105,21 @@ def test_readme_quotes_no_sac_or_ppo_figures_without_a_results_file():
 
 
 def test_readme_headline_is_true_of_the_results_file():
-    # The sentence under the table: given the model, xcsrr_model's interval includes the
-    # paper's 65% and feedforward_ls beats it; from the reward only, nn is the best,
-    # above the best constant, and no reward-only controller reaches 65%.
+    # The sentence under the table: from the reward only, xcsrr_reward is the best and beats
+    # nn and the best constant (paired), its interval holding the paper's 65%; given the
+    # model, feedforward_ls beats xcsrr_model; xcsrr_table1 is below the constant.
     import json
     out = json.loads((ROOT / "docs" / "results" / "results.json").read_text())
     text = (ROOT / "README.md").read_text()
-    assert "**The paper's claim is not established here.**" in text
+    assert ("**From the reward alone a classifier system beats the neural network, as the "
+            "paper\nclaims, but with the library's formulation, not the paper's.**") in text
     head, cls = out["controllers"], out["classes"]
-    lo, hi = head["xcsrr_model"]["ci95"]
+    assert cls["reward"]["best"] == "xcsrr_reward"
+    for other in ("nn", "constant"):
+        assert cls["reward"]["versus"][other]["verdict"] == "better", other
+    lo, hi = head["xcsrr_reward"]["ci95"]
     assert lo < 0.65 < hi
+    assert f"{100 * head['xcsrr_reward']['mean']:.1f}% [{100 * lo:.1f}, {100 * hi:.1f}]" in text
     assert cls["model"]["best"] == "feedforward_ls"
     assert cls["model"]["versus"]["xcsrr_model"]["verdict"] == "better"
-    assert cls["reward"]["best"] == "nn"
-    assert cls["reward"]["versus"]["constant"]["verdict"] == "better"
-    assert all(head[n]["ci95"][1] < 0.65 for n in cls["reward"]["members"])
     assert head["xcsrr_table1"]["mean"] < head["constant"]["mean"]
