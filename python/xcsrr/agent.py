@@ -264,14 +264,7 @@ class XCSRR:
         """Exploit actions for a batch of inputs: (n, n_inputs) -> (n, n_actions).
 
         Runs with the GIL released and the agent locked (see the class notes)."""
-        arr = _check.numeric_array(X, "X")
-        if arr.ndim == 1 and self.n_inputs == 1:
-            arr = arr[:, None]
-        if arr.ndim != 2 or arr.shape[1] != self.n_inputs:
-            raise ValueError(f"X must have shape (n, {self.n_inputs}), got {arr.shape}")
-        if not np.all(np.isfinite(arr)):
-            raise ValueError("X must be finite (got NaN or inf)")
-        return self._core.predict(np.ascontiguousarray(arr))
+        return self._core.predict(self._inputs(X))
 
     def fit(self, X: Any, Y: Any, order: Any = None) -> "XCSRR":
         """Supervised trials (XCSF's function approximation): one per index of ``order``
@@ -322,6 +315,10 @@ class XCSRR:
         n_actions), per input the fitness-weighted mean of the matched rules' actions at x
         (XCSF's system prediction; the nearest rules when none matches). No learning;
         runs with the GIL released and the agent locked."""
+        return self._core.estimate(self._inputs(X))
+
+    def _inputs(self, X: Any) -> np.ndarray:
+        # A batch of inputs as the core reads it: (n, n_inputs), finite, contiguous.
         arr = _check.numeric_array(X, "X")
         if arr.ndim == 1 and self.n_inputs == 1:
             arr = arr[:, None]
@@ -329,7 +326,7 @@ class XCSRR:
             raise ValueError(f"X must have shape (n, {self.n_inputs}), got {arr.shape}")
         if not np.all(np.isfinite(arr)):
             raise ValueError("X must be finite (got NaN or inf)")
-        return self._core.estimate(np.ascontiguousarray(arr))
+        return np.ascontiguousarray(arr)
 
     # ---- inspection --------------------------------------------------------------
 
