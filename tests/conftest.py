@@ -3,6 +3,11 @@ import numpy as np
 import pytest
 import xcsrr
 
+#: For tests that step a plant: skipped in a core built without the plants and the loop
+#: (the learner-only extension of tests/test_sanitizers.py, -DXCSRR_WITH_SIM=OFF).
+needs_plants = pytest.mark.skipif(not hasattr(xcsrr._core, "Torso"),
+                                  reason="the core was built without the plants")
+
 
 def near(a, b, tol=1e-12):
     """The one tolerance helper: elementwise |a - b| <= tol * max(1, |b|)."""

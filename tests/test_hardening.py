@@ -12,6 +12,7 @@ import zlib
 import numpy as np
 import pytest
 import xcsrr
+from conftest import needs_plants
 
 
 def _agent(**kw):
@@ -342,6 +343,7 @@ def test_save_errors_name_the_path_asked(tmp_path):
 
 # ---- what was accepted silently, and what was refused wrongly ---------------------------
 
+@needs_plants
 def test_fractional_steps_and_infinite_k_are_refused():
     from xcsrr import loop, sim
     plant = sim.Torso()
@@ -355,6 +357,7 @@ def test_fractional_steps_and_infinite_k_are_refused():
         xcsrr.cluster.adaptive_threshold(np.linspace(0, 1, 10)[:, None], 0.1, math.inf)
 
 
+@needs_plants
 def test_numpy_scalars_and_0d_arrays_are_taken_for_bools_and_numbers():
     from xcsrr import loop, sim
     yes, one = np.bool_(True), np.array(True)
@@ -378,6 +381,7 @@ def test_numpy_scalars_and_0d_arrays_are_taken_for_bools_and_numbers():
         a.act([0.5], explore=np.array(1.0))
 
 
+@needs_plants
 def test_out_of_memory_of_a_run_and_a_linkage_says_what_does_not_fit():
     out = _in_child(
         "import resource, numpy as np, xcsrr\n"

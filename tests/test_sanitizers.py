@@ -54,8 +54,9 @@ def test_unit_tests_under_asan_and_ubsan(tmp_path):
 
 
 # The Python tests that drive the learner and the clustering through the bindings (the
-# learner-only extension). test_forged_sizes_fail_before_allocating is left out: it
-# limits a child's address space, which ASan's shadow memory cannot live in.
+# learner-only extension). test_forged_sizes_fail_before_allocating and the out-of-memory
+# tests are left out: they limit a child's address space, which ASan's shadow memory
+# cannot live in.
 PYTHON_SUBSET = ["tests/test_agent.py", "tests/test_params.py", "tests/test_serialize.py",
                  "tests/test_mechanisms.py", "tests/test_hardening.py",
                  "tests/test_user_api.py", "tests/test_cluster.py"]
@@ -85,7 +86,7 @@ def test_python_tests_of_the_core_under_asan_and_ubsan(tmp_path):
            "PYTHONPATH": str(ROOT / "python"),
            "ASAN_OPTIONS": ENV["ASAN_OPTIONS"] + f":log_path={log}"}
     run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                          "-k", "not forged_sizes", *PYTHON_SUBSET],
+                          "-k", "not forged_sizes and not out_of_memory", *PYTHON_SUBSET],
                          cwd=ROOT, env=env, capture_output=True, text=True)
     reports = "".join(p.read_text() for p in tmp_path.glob("asan*"))
     assert run.returncode == 0, run.stdout[-4000:] + reports[-4000:]

@@ -257,6 +257,14 @@ def run_credit(agent: Any, plant: Any, steps: int, model: Any, *, learn: bool = 
 #: ``begin``, ``update`` and ``payoff`` are the payoff-model protocol on the observation
 #: (``low``, ``high``: the load's range; ``dt``: the control step; NaN: the plant's, on a
 #: C++ plant only); docs/controllers.md, "xcsrr_reward".
-IdentifiedModel = _core.IdentifiedModel
+if hasattr(_core, "IdentifiedModel"):
+    IdentifiedModel = _core.IdentifiedModel
+else:  # a core built without the plants and the loop (XCSRR_WITH_SIM=OFF)
+
+    def __getattr__(name: str) -> Any:
+        if name == "IdentifiedModel":
+            raise AttributeError("IdentifiedModel needs the core built with the plants and "
+                                 "the loop (-DXCSRR_WITH_SIM=ON)")
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = ["run_agent", "run_actions", "run_linear", "run_credit", "IdentifiedModel"]
