@@ -14,16 +14,19 @@ from sklearn.utils.estimator_checks import check_estimator  # noqa: E402
 from xcsrr.estimators import XCSRRRegressor  # noqa: E402
 
 
-def test_passes_scikit_learns_estimator_checks():
+def _assert_passes_estimator_checks(estimator):
     with warnings.catch_warnings():
         # Checks that need what is not installed (pandas, array-API) say so by a warning.
         warnings.simplefilter("ignore", SkipTestWarning)
-        results = check_estimator(XCSRRRegressor(n_steps=2000, N=200, random_state=0),
-                                  on_fail=None)
+        results = check_estimator(estimator, on_fail=None)
     failed = [(r["check_name"], repr(r["exception"])[:200]) for r in results
               if r["status"] == "failed"]
     assert not failed
     assert sum(r["status"] == "passed" for r in results) >= 45
+
+
+def test_passes_scikit_learns_estimator_checks():
+    _assert_passes_estimator_checks(XCSRRRegressor(n_steps=2000, N=200, random_state=0))
 
 
 def _sine(n, seed):
@@ -71,14 +74,7 @@ def test_multi_output_and_partial_fit():
 def test_classifier_passes_scikit_learns_estimator_checks():
     from xcsrr.estimators import XCSRRClassifier
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", SkipTestWarning)
-        results = check_estimator(XCSRRClassifier(n_steps=2000, N=200, random_state=0),
-                                  on_fail=None)
-    failed = [(r["check_name"], repr(r["exception"])[:200]) for r in results
-              if r["status"] == "failed"]
-    assert not failed
-    assert sum(r["status"] == "passed" for r in results) >= 45
+    _assert_passes_estimator_checks(XCSRRClassifier(n_steps=2000, N=200, random_state=0))
 
 
 def test_classifier_learns_the_real_6_multiplexer():
