@@ -100,14 +100,14 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
         "seeds": 10,
         "default": {"rig": "torso", "motors": "x", "hold": 1.0, "credit": DEFAULT_CREDIT},
         # Every hold: the same test and validation sequences as the headline. The side
-        # settings (the other holds, both motors, the other credit mode) train 5 seeds,
-        # so that the main job stays within 15 minutes on 2 cores (10 seeds in all: 23
-        # minutes); the headline and the rig keep 10.
+        # settings (the other holds, both motors, the other credit mode, the rig) train
+        # 5 seeds, so that the main job stays within 15 minutes on 2 cores (10 seeds in
+        # all: 23 minutes; the rig at 10 as well: 16 minutes); the headline keeps 10.
         "timescale": {"holds": [0.25, 0.5, 1.0, 2.0, 4.0], "seeds": SIDE_SEEDS},
         "xz": {"seeds": SIDE_SEEDS},
         # The other credit mode, on the classifier systems.
         "credit": {"seeds": SIDE_SEEDS, "controllers": list(CREDIT_LEARNERS)},
-        "ballscrew": {"seeds": None},
+        "ballscrew": {"seeds": SIDE_SEEDS},
         # Per-controller options on top of the registry's defaults.
         "controller_options": {},
     }
