@@ -150,6 +150,10 @@ def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
     lo, hi = diff["ci95"]
     assert cr["better"] == ("multi" if lo > 0 else "single" if hi < 0 else "tie")
     assert on_disk["targets"]["paper_reduction"] == 0.65
+    # Without the reward-only classifier controller in the run, the claim falls back to
+    # the headline learner and says its class.
+    assert on_disk["targets"]["learner"] == "xcsrr_model"
+    assert on_disk["targets"]["learner_information"] == "model"
     lc = on_disk["learning_curves"]["torso_x"]
     # A point before training and one after each of the two chunks, per axis.
     assert lc["t"] == [0.0, 1.5, 3.0]
@@ -184,6 +188,8 @@ def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name
     report = (d / "report.md").read_text()
     assert "| given the plant's model | xcsrr_model |" in report
+    assert "**xcsrr_model (given the plant's model) " in report
+    assert "- xcsrr_model is " in report and "nn (reward only: across classes)" in report
     assert "figures/fig5_torso_x.png" in report
     # One verdict sentence per class, the classes in the table.
     assert set(on_disk["classes"]) == {"reward", "model", "future"}

@@ -106,3 +106,12 @@ def test_a_chooser_cannot_reach_validation_or_test(monkeypatch):
     assert learn["controller"] == "xcsrr_model"
     out = experiment.run_task(dict(locked, test_steps=50))
     assert len(out["test"]) == 5
+
+
+def test_the_paper_claim_is_judged_on_a_reward_only_learner():
+    # The paper's claim is about learning from the sensor's reward: its learner must be in
+    # the class of nn and the constant it is compared with.
+    from xcsrr.controllers import INFORMATION
+    from xcsrr.experiment.protocol import PAPER_CLAIM_LEARNER
+    assert INFORMATION[PAPER_CLAIM_LEARNER] == "reward"
+    assert INFORMATION["nn"] == INFORMATION["constant"] == "reward"

@@ -15,6 +15,7 @@ from .protocol import (
     CREDIT_OPTIONS,
     FIXED,
     HEADLINE_LEARNER,
+    PAPER_CLAIM_LEARNER,
     PAPER_NN_REDUCTION,
     PAPER_PEAK,
     PAPER_REDUCTION,
@@ -298,7 +299,7 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
     out["validation"] = {"controllers": _table(hp, res, names, "moment_x", part="valid"),
                          "sequences": len(cfg["valid_seeds"]),
                          "steps": int(cfg["valid_steps"])}
-    lead = HEADLINE_LEARNER
+    lead = PAPER_CLAIM_LEARNER if PAPER_CLAIM_LEARNER in head else HEADLINE_LEARNER
     x, nn = head.get(lead), head.get("nn")
     diff = compare(hp, res, lead, "nn")
     dc = compare(hp, res, lead, "constant")
@@ -306,6 +307,7 @@ def aggregate(cfg: Dict[str, Any], names: Sequence[str], tasks: Dict[str, Any],
     out["classes"] = classes(hp, res, names, head, dict(info))
     out["targets"] = {
         "learner": lead,
+        "learner_information": dict(info).get(lead),
         "paper_reduction": PAPER_REDUCTION, "paper_nn_reduction": PAPER_NN_REDUCTION,
         "xcsrr": None if x is None else x["mean"], "nn": None if nn is None else nn["mean"],
         "constant": None if head.get("constant") is None else head["constant"]["mean"],

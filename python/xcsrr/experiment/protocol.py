@@ -29,6 +29,11 @@ CREDIT_LEARNERS = ("xcsrr_model", "xcsrr_table1", "xcsrr_model_adaptive", "xcsr"
 #: The learner whose reduction is set against the paper's claims (and whose credit
 #: modes are compared): the library's classifier controller.
 HEADLINE_LEARNER = "xcsrr_model"
+#: The learner the paper's claim (section 4.1: XCSRR learns from the sensor's reward and
+#: beats a neural network) is judged on: the library's reward-only classifier
+#: controller, compared with nn and the constant inside their information class. A run
+#: without it (``--controllers``) falls back to HEADLINE_LEARNER.
+PAPER_CLAIM_LEARNER = "xcsrr_reward"
 #: Controller options of each credit mode.
 CREDIT_OPTIONS = {"single": {"gamma": 0.0}, "multi": {"gamma": 0.71}}
 #: The default credit, chosen from the measured comparison (docs/experiment.md).

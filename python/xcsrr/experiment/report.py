@@ -179,8 +179,21 @@ def _verdict(out: Dict[str, Any]) -> List[str]:
     reach = "reaches" if t["xcsrr_reaches_paper"] else "does not reach"
     above = {True: "its interval lies above it", False: "its interval does not lie above it",
              None: "no interval"}[t.get("xcsrr_ci_above_paper")]
-    lines = [f"- **{lead} {reach} the paper's {PAPER_REDUCTION:.0%}** by its mean: "
+    labels = {"reward": "reward only", "model": "given the plant's model",
+              "future": "given the future"}
+    cls = labels.get(t.get("learner_information"), "class unknown")
+    member = {n: k for k, b in (out.get("classes") or {}).items() for n in b.get("members", [])}
+    lines = [f"- **{lead} ({cls}) {reach} the paper's {PAPER_REDUCTION:.0%}** by its mean: "
              f"{_st(x)} over training seeds and test sequences ({above})."]
+    for other, key in (("nn", "xcsrr_minus_nn"), ("constant", "xcsrr_minus_constant")):
+        d = t.get(key)
+        v = None if d is None else d.get("verdict")
+        if v is not None:
+            word = {"better": "above", "worse": "below", "tie": "not told apart from"}[v]
+            ocls = labels.get(member.get(other), "class unknown")
+            note = "the same class" if ocls == cls else f"{ocls}: across classes"
+            lines.append(f"- {lead} is {word} {other} ({note}): {lead} - {other} "
+                         f"{_diff_text(d)}, paired over seed x sequence pairs.")
     t1 = head.get("xcsrr_table1")
     if t1 is not None:
         lines.append(f"- The paper's configuration and formulation (xcsrr_table1, reward "
