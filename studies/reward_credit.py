@@ -8,12 +8,12 @@ training seeds i = first .. first + seeds - 1, and tested on the selection seque
 ``train_seed(STUDY_SEED_BASE + SELECTION + j)``, j < --sequences (10 s each): training
 seeds of the study range that no study trains on, never a validation or test sequence.
 
-    python studies/reward_credit.py [--rig ballscrew] [--seeds 10] \\
+    python studies/reward_credit.py [--rig ballscrew | --motors xz] [--seeds 10] \\
         '{"reward": {}, "model": {"controller": "xcsrr"}, "nn": {"controller": "nn"}}'
 
 Prints per variant the mean reduction (1 - RMS / RMS(locked) of the tipping moment M_z on
 the torso, of the sensor force on the rig, over the selection sequences' pooled mean
-squares) with its 95% t interval over the training seeds, each variant's paired
+squares; with ``--motors xz`` the mean of M_z's and M_x's, each axis's beside it) with its 95% t interval over the training seeds, each variant's paired
 difference against the first, the per-seed values, the worst sequence's reduction, and
 the training CPU seconds per run (median). ``--cost``: the CPU microseconds per training
 step of the torso's counterfactual credit with each payoff model (the plant's and the
@@ -34,19 +34,22 @@ from xcsrr.seeds import STUDY_SEED_BASE, selecting, train_seed
 SELECTION = 1000
 CHUNKS, CHUNK, TEST = 44, 750, 2000
 RIG = ["torso"]
+MOTORS = ["x"]
 SEQUENCES = [5]
 
 
 def factory():
     if RIG[0] == "ballscrew":
         return tasks.make_plant("ballscrew", "x", None)
-    return tasks.make_plant("torso", "x", 1.0)
+    return tasks.make_plant("torso", MOTORS[0], 1.0)
 
 
 def cost(trace):
+    """The loads weighed, one column each: the rig's sensor force; the torso's M_z (and
+    M_x with both motors)."""
     if RIG[0] == "ballscrew":
-        return trace["hip_force"][:, 0]
-    return trace["hip_torque"][:, 2]
+        return trace["hip_force"][:, [0]]
+    return trace["hip_torque"][:, [2, 0] if MOTORS[0] == "xz" else [2]]
 
 
 def selection():
@@ -58,7 +61,7 @@ def tested(ctl):
     for s in selection():
         plant = factory()
         plant.reset(s)
-        out.append(float(np.mean(np.square(cost(ctl.test(plant, TEST, seed=s))))))
+        out.append(np.mean(np.square(cost(ctl.test(plant, TEST, seed=s))), axis=0))
     return out
 
 
@@ -144,6 +147,8 @@ def main():
     ap.add_argument("--rig", choices=["torso", "ballscrew"], default="torso")
     ap.add_argument("--seeds", type=int, default=10, help="training seeds (>= 2)")
     ap.add_argument("--first", type=int, default=0, help="index of the first training seed")
+    ap.add_argument("--motors", choices=["x", "xz"], default="x",
+                    help="the torso's motors (xz: M_z and M_x reported per axis)")
     ap.add_argument("--sequences", type=int, default=5, help="selection sequences (10 s)")
     ap.add_argument("--jobs", type=int, default=1, help="worker processes")
     ap.add_argument("--cost", action="store_true",
@@ -156,7 +161,9 @@ def main():
         ap.error("--seeds must be >= 2 and the training seeds below the selection offset")
     if not 1 <= args.sequences <= 1000:
         ap.error("--sequences must be in [1, 1000]")
-    RIG[0], SEQUENCES[0] = args.rig, args.sequences
+    if args.motors == "xz" and args.rig != "torso":
+        ap.error("--motors xz is the torso's")
+    RIG[0], MOTORS[0], SEQUENCES[0] = args.rig, args.motors, args.sequences
     try:
         variants = json.loads(args.variants)
     except json.JSONDecodeError as exc:
@@ -173,8 +180,9 @@ def main():
             first = job((v, seeds[0]))
             rest = [(v, i) for i in seeds[1:]] if first[2] else []
             runs = [first] + (pool.map(job, rest) if pool else [job(r) for r in rest])
-            ms = np.array([r[0] for r in runs])  # runs x sequences
-            reds = 1.0 - np.sqrt(ms.mean(1) / locked.mean())
+            ms = np.array([r[0] for r in runs])  # runs x sequences x loads
+            per_load = 1.0 - np.sqrt(ms.mean(1) / locked.mean(0))  # runs x loads
+            reds = per_load.mean(1)  # the loads' mean (one load but with both motors)
             worst = float(np.min(1.0 - np.sqrt(ms / locked)))
             cpu = float(np.median([r[1] for r in runs]))
             if len(reds) > 1:
@@ -188,6 +196,8 @@ def main():
                     line += f" (paired {np.mean(d):+.3f} +- {dh:.3f})"
             else:
                 line = f"{name}: {reds[0]:.3f} (no learning)"
+            if per_load.shape[1] > 1:
+                line += " (per axis " + " / ".join(f"{v:.3f}" for v in per_load.mean(0)) + ")"
             print(line, [round(float(r), 3) for r in reds], f"worst sequence {worst:.3f}",
                   f"cpu {cpu:.2f} s", flush=True)
     finally:

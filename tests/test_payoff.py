@@ -239,9 +239,11 @@ def test_the_reward_only_controllers_options():
         controllers.make("xcsrr_reward", torso, 0, model=3)
     with pytest.raises(ValueError, match="model"):
         controllers.make("xcsrr_reward", torso, 0, model={"bins": 1})
-    # Both motors: the identified model takes one axis; the measured reward instead.
+    # Both motors: one identified model per axis, each on its own channels.
     xz = controllers.make("xcsrr_reward", lambda: tasks.make_plant("torso", "xz", 1.0), 0)
-    assert xz.model is None and (xz.reward, xz.input) == ("measured", "observation")
+    assert isinstance(xz.model, loop.AxesModel) and len(xz.model.models) == 2
+    assert (xz.reward, xz.input, xz.decision) == ("counterfactual", "disturbance", 1)
+    np.testing.assert_array_equal(xz.agent.input_bounds, [[-1.2, 1.2]] * 2)
     rig = controllers.make("xcsrr_reward", lambda: tasks.make_plant("ballscrew", "x", None), 0)
     assert rig.drive == "force" and rig.box == 30.0 and rig.model.limit == 30.0
     np.testing.assert_array_equal(rig.agent.action_bounds, [[-30.0, 30.0]])
@@ -277,3 +279,79 @@ def test_the_identified_model_refuses_what_it_cannot_serve():
         m.update(np.zeros(4), np.zeros(1), 1.0)
     with pytest.raises(ValueError, match="finite"):
         m.update(np.array([0.0, np.nan, 0.0]), np.zeros(1), 1.0)
+
+
+def two_axes():
+    return tasks.make_plant("torso", "xz", 1.0)
+
+
+def axis_model(plant, k):
+    o = {"load": 3 * k, "actuation": 3 * k + 2, "others": [3 * k + 1],
+         "low": plant.obs_low[3 * k], "high": plant.obs_high[3 * k], "dt": plant.dt}
+    return loop.IdentifiedModel(**o)
+
+
+def test_the_axes_model_is_its_axes_side_by_side():
+    # Fed the same steps, the composite's estimate is the axes' own estimates and its
+    # payoff the mean of theirs.
+    p = two_axes()
+    p.reset(train_seed(STUDY_SEED_BASE))
+    both = loop.AxesModel([axis_model(p, 0), axis_model(p, 1)])
+    alone = [axis_model(p, 0), axis_model(p, 1)]
+    rng = np.random.default_rng(3)
+    u = np.zeros(2)
+    e = both.begin(p.observe(), u, True)
+    for k in range(2):
+        assert e[k] == alone[k].begin(p.observe(), u[k:k + 1], True)[0]
+    for t in range(1500):  # each axis excited at its own period
+        u = 0.4 * np.sin(2 * np.pi * t / np.array([230.0, 170.0]))
+        r = p.step(u)
+        e = both.update(p.observe(), u, r, True)
+        for k in range(2):
+            assert e[k] == alone[k].update(p.observe(), u[k:k + 1], r, True)[0]
+    assert both.models[0].samples == 1500
+    assert both.models[0].gain < -1.0 and both.models[1].gain < -0.5  # measured -2.7, -0.9
+    cmds = np.clip(e + rng.uniform(-0.3, 0.3, (7, 2)), -1, 1)
+    # Each axis's payoff is of its own component: the Z axis's differs on X's.
+    assert not np.allclose(alone[1].payoff(cmds[:, 1:].copy(), e[1:]),
+                           alone[1].payoff(cmds[:, :1].copy(), e[:1]))
+    want = (alone[0].payoff(cmds[:, :1].copy(), e[:1]) +
+            alone[1].payoff(cmds[:, 1:].copy(), e[1:])) / 2
+    np.testing.assert_allclose(both.payoff(cmds, e), want, rtol=0, atol=0)
+    np.testing.assert_array_equal(both.state(), np.concatenate([m.state() for m in alone]))
+    assert both.limit == 1.5
+
+
+def test_the_axes_model_refuses_bad_input():
+    p = two_axes()
+    with pytest.raises(ValueError, match="at least one"):
+        loop.AxesModel([])
+    with pytest.raises(TypeError, match=r"models\[1\] has no begin"):
+        loop.AxesModel([axis_model(p, 0), object()])
+    m = loop.AxesModel([axis_model(p, 0), axis_model(p, 1)])
+    with pytest.raises(ValueError, match="2 values"):
+        m.begin(p.observe(), np.zeros(3), True)
+    m.begin(p.observe(), np.zeros(2), True)
+    with pytest.raises(ValueError, match="estimate must have 2"):
+        m.payoff(np.zeros((3, 2)), np.zeros(1))
+
+
+def test_the_reward_only_controller_learns_both_motors():
+    # Each axis identified apart, the 2-D counterfactual credit: measured (seed 0, the
+    # paper's budget, these two selection sequences) M_z 0.595, M_x 0.555; the measured
+    # reward on the observation (the paper's path, before) gave -0.22 / 0.08 on the test.
+    seeds = [train_seed(STUDY_SEED_BASE + 1000 + j) for j in range(2)]
+    c = controllers.make("xcsrr_reward", two_axes, 0)
+    plant = two_axes()
+    plant.reset(train_seed(STUDY_SEED_BASE))
+    for _ in range(44):
+        c.train(plant, 750)
+    ms, ls = np.zeros(2), np.zeros(2)
+    for s in seeds:
+        p, lk = two_axes(), two_axes()
+        p.reset(s), lk.reset(s)
+        t, t0 = c.test(p, 2000, seed=s)["hip_torque"], loop.run_actions(lk, np.zeros((2000, 2)))["hip_torque"]
+        ms += np.mean(t[:, [2, 0]] ** 2, 0)
+        ls += np.mean(t0[:, [2, 0]] ** 2, 0)
+    red = 1.0 - np.sqrt(ms / ls)
+    assert red[0] > 0.53 and red[1] > 0.49, red

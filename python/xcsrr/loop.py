@@ -267,4 +267,72 @@ else:  # a core built without the plants and the loop (XCSRR_WITH_SIM=OFF)
                                  "the loop (-DXCSRR_WITH_SIM=ON)")
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
-__all__ = ["run_agent", "run_actions", "run_linear", "run_credit", "IdentifiedModel"]
+
+
+class AxesModel:
+    """One payoff model per driven axis, as one model of the payoff-model protocol.
+
+    ``models[k]`` serves command component k: its ``begin`` and ``update`` get the whole
+    observation and command k (an ``IdentifiedModel`` reads its own load and actuation
+    channels, so each axis identifies its own response), and the estimate is theirs side
+    by side. The payoff of a command vector is the mean of the axes' payoffs of its
+    components: each axis's reward map is learnt from the same measured reward (a map of
+    its own load, the other axes' loads averaged in), so the mean ranks the commands as
+    the axes' loads do when the reward falls with every load. The torso with both motors
+    uses it for ``xcsrr_reward`` (docs/controllers.md, "xcsrr_reward"); any plant whose
+    axes load the sensor apart can. Its methods run in Python: the cost per step is in
+    the controller's CPU column.
+    """
+
+    def __init__(self, models: Any) -> None:
+        models = list(models)
+        if not models:
+            raise ValueError("AxesModel needs at least one model")
+        for i, m in enumerate(models):
+            for name in ("begin", "update", "payoff"):
+                if not callable(getattr(m, name, None)):
+                    raise TypeError(f"models[{i}] has no {name}() method")
+        self.models = models
+
+    @property
+    def limit(self) -> float:
+        """The smallest of the axes' estimate limits."""
+        return float(min(float(m.limit) for m in self.models))
+
+    def _command(self, command: Any) -> np.ndarray:
+        c = np.asarray(command, dtype=np.float64).ravel()
+        if c.shape != (len(self.models),):
+            raise ValueError(f"command must have {len(self.models)} values (one per axis), "
+                             f"got {c.size}")
+        return c
+
+    def begin(self, obs: Any, command: Any, learn: bool = True) -> np.ndarray:
+        c = self._command(command)
+        return np.array([float(np.asarray(m.begin(obs, c[k:k + 1], learn)).ravel()[0])
+                         for k, m in enumerate(self.models)])
+
+    def update(self, obs: Any, command: Any, reward: float, learn: bool = True) -> np.ndarray:
+        c = self._command(command)
+        return np.array([float(np.asarray(m.update(obs, c[k:k + 1], reward, learn)).ravel()[0])
+                         for k, m in enumerate(self.models)])
+
+    def payoff(self, commands: Any, estimate: Any) -> np.ndarray:
+        na = len(self.models)
+        c = np.asarray(commands, dtype=np.float64).reshape(-1, na)
+        e = np.asarray(estimate, dtype=np.float64).ravel()
+        if e.shape != (na,):
+            raise ValueError(f"estimate must have {na} values, got {e.size}")
+        total = np.zeros(c.shape[0])
+        for k, m in enumerate(self.models):
+            total += np.asarray(m.payoff(np.ascontiguousarray(c[:, k:k + 1]), e[k:k + 1]),
+                                dtype=np.float64)
+        return total / na
+
+    def state(self) -> np.ndarray:
+        """The axes' states, concatenated."""
+        return np.concatenate([np.asarray(m.state(), dtype=np.float64).ravel()
+                               for m in self.models])
+
+
+__all__ = ["run_agent", "run_actions", "run_linear", "run_credit", "IdentifiedModel",
+           "AxesModel"]

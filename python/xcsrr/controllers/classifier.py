@@ -112,14 +112,28 @@ REWARD_RIG_FORMULATION = {"box": 30.0, "model": None}
 REWARD_MODEL = {"load": 0, "actuation": 2, "others": [1], "limit": 1.2}
 REWARD_RIG_MODEL = {"load": 0, "actuation": 1, "others": [], "acceleration": True,
                     "dither": 2.0}
-# With both torso motors the identified model (one driven axis) is not available: the
-# reward-only controller takes the measured reward of each decision on the observation,
-# the paper's command path (xcsrr_table1's formulation with the library's learner).
-REWARD_FORMULATION_XZ = {"input": "observation", "box": "full", "reward": "measured",
-                         "decision": 30, "smooth": 60.0}
+# With both torso motors each axis identifies its own model (``loop.AxesModel`` of two
+# ``IdentifiedModel``: X on M_z and the X mass, Z on M_x and the Z mass, each axis's
+# hip force beside it) and the counterfactual credit runs on the 2-D estimate, as on
+# one axis.
+REWARD_FORMULATION_XZ = {"reward": "counterfactual", "smooth": 120.0}
 # Either side of the cancelling range: of the normalised command (torso), of the range of
 # the cancelling forces (rig).
 BOX_MARGIN = 0.1
+
+
+def _axis_model(options: Dict[str, Any], plant: Any, k: int) -> Dict[str, Any]:
+    """The identified-model options of the torso's axis k: its observation channels (the
+    three values of axis k, REWARD_MODEL's offsets within them), the load's range and the
+    control step (a Python-protocol model needs both)."""
+    o = dict(options)
+    o["load"] = 3 * k + int(options["load"])
+    o["actuation"] = 3 * k + int(options["actuation"])
+    o["others"] = [3 * k + int(c) for c in options["others"]]
+    o["low"] = float(np.asarray(plant.obs_low, float)[o["load"]])
+    o["high"] = float(np.asarray(plant.obs_high, float)[o["load"]])
+    o["dt"] = float(plant.dt)
+    return o
 
 
 def disturbance_range(plant: Any) -> tuple:
@@ -298,11 +312,14 @@ class ClassifierController(Controller):
                 raise ValueError("model must be a dict of loop.IdentifiedModel options")
             mopt.update(given)
             try:
-                self.model = loop.IdentifiedModel(**mopt)
+                if plant.n_act == 1:
+                    self.model = loop.IdentifiedModel(**mopt)
+                else:  # the torso's axes, each on its own channels
+                    self.model = loop.AxesModel(
+                        [loop.IdentifiedModel(**_axis_model(mopt, plant, k))
+                         for k in range(plant.n_act)])
             except (TypeError, ValueError) as exc:
                 raise ValueError(f"model: {exc}") from None
-            if plant.n_act != 1:
-                raise ValueError("the identified model takes one driven axis")
         lo, hi = disturbance_range(plant)
         if self.model is not None and self.input == "disturbance":
             # The estimate: the cancelling command, clipped to the model's limit.
