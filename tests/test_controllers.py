@@ -269,8 +269,9 @@ def test_nn_takes_its_own_validated_command_path():
     from xcsrr.controllers.classifier import DEFAULTS, FORMULATION
     c = controllers.make("nn", torso, 0)
     # The torso: a target every step (the classifier controllers' decision) through a
-    # 120-step lag (its best; theirs is 90).
-    assert c.decision == FORMULATION["decision"] == 1 and 1 / c.beta == 120.0
+    # 160-step lag, 16 neurons of time constant 8.6 (its search's best; theirs is 90).
+    assert c.decision == FORMULATION["decision"] == 1 and 1 / c.beta == 160.0
+    assert c.options["hidden"] == 16 and round(c.options["tau"], 1) == 8.6
     # The rig: one decision per epoch, the nut force through the force drive, lag 10.
     rig = controllers.make("nn", lambda: sim.BallScrew(sim.ballscrew_params(), 0), 0)
     assert rig.decision == DEFAULTS["decision"] and 1 / rig.beta == 10.0

@@ -26,10 +26,16 @@ from .classifier import cancelling_box, disturbance_range
 DEFAULTS = {"hidden": 6, "tau": 4.0, "window": 60, "lr": 1e-3, "action_penalty": 1e-3,
             "forgetting": 0.999, "explore": 0.005, "explore_tau": 100.0, "clip": 1.0,
             "smooth": 60.0, "decision": 30, "lr_decay": 550.0, "drive": "direct"}
-# The torso's command path: a target every step through a 120-step lag, the best of
-# decision {1, 30} x lag {60, 120, 160} on the validation runs (the classifier
-# controllers' choice by the same procedure; docs/controllers.md).
-TORSO_PATH = {"decision": 1, "smooth": 120.0}
+# The torso's options: the best of a random search with the reward-only classifier
+# controller's budget (studies/nn_search.py: the defaults and 9 draws of every option
+# above on 10 training seeds, the best rechecked on 20 fresh ones; selection sequences
+# only): a target every step through a 160-step lag, 16 neurons of time constant 8.6,
+# step 1.05e-3, action penalty 4.4e-4, exploration 2.75e-3 (the values as drawn). On the
+# 20 fresh seeds 0.559 +- 0.010 against 0.531 +- 0.022 with the defaults and the lag
+# chosen before (decision 1, lag 120), paired +0.027 +- 0.024 (docs/controllers.md).
+TORSO_PATH = {"decision": 1, "smooth": 160.0, "hidden": 16, "tau": 8.590995982786515,
+              "lr": 0.0010519617647048454, "action_penalty": 0.0004402899598617512,
+              "explore": 0.0027518999494925}
 # The rig's: the nut force through the rig's force-mode driver, a decision per epoch
 # through a 10-step lag, the best of drive {voltage, force} x decision {1, 30} x lag {1,
 # 10, 30, 60} on the validation runs (studies/classifier_sweep.py --rig ballscrew
