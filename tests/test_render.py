@@ -536,3 +536,58 @@ def test_the_learner_imports_without_loading_the_renderer():
             "assert 'OSMesa' in open('/proc/self/maps').read()\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr[-2000:]
+
+
+def test_project_puts_points_where_the_renderer_draws_them():
+    # Small boxes off the centre: each one's red pixels sit around its projected centre.
+    cam = R.Camera(eye=(1.0, 0.8, 3.0), target=(0.1, 0.0, 0.0), fovy_deg=40)
+    r = plain_renderer()
+    for pos in ((0.5, 0.3, 0.0), (-0.6, -0.2, 0.4), (0.0, 0.0, -0.5)):
+        img = R.render_scene([box(pos, (0.08, 0.08, 0.08))], cam, renderer=r)
+        rows, cols = np.nonzero(is_red(img))
+        u, v = R.project(cam, [pos], W, H)[0]
+        # (a box's faces are not seen alike: its pixels' centroid is a pixel or two off)
+        assert abs(cols.mean() + 0.5 - u) < 3 and abs(rows.mean() + 0.5 - v) < 3
+    assert np.isnan(R.project(cam, [(2.0, 1.6, 6.0)], W, H)).all()  # behind the eye
+
+
+def test_fit_camera_fills_the_frame_with_the_scene():
+    scene = R.scene_arrays([box((0.4, 0.2, 0.0), (0.2, 0.5, 0.3)), box((-0.3, 0.0, 0.1))])
+    corners = R._scene_points(scene, corners=True)
+    for w, h in ((W, H), (200, 300)):
+        wide = R.frame_camera(scene)
+        fit = R.fit_camera(scene, width=w, height=h, margin=1.05)
+        px = R.project(fit, corners, w, h)
+        span = max(np.ptp(px[:, 0]) / w, np.ptp(px[:, 1]) / h)
+        assert span == pytest.approx(1 / 1.05, abs=0.01)
+        assert px.min() > 0 and px[:, 0].max() < w and px[:, 1].max() < h
+        # The sphere framing (landscape) leaves much of the frame empty.
+        loose = R.project(wide, corners, w, h)
+        if w > h:
+            assert max(np.ptp(loose[:, 0]) / w, np.ptp(loose[:, 1]) / h) < 0.8 * span
+        # Same direction of view.
+        d0 = np.subtract(wide.target, wide.eye)
+        d1 = np.subtract(fit.target, fit.eye)
+        np.testing.assert_allclose(d0 / np.linalg.norm(d0), d1 / np.linalg.norm(d1), atol=1e-9)
+    with pytest.raises(ValueError, match="margin"):
+        R.fit_camera(scene, margin=0.5)
+
+
+def test_supersampling_antialiases_edges_and_keeps_the_size():
+    cam = R.Camera(eye=(0.7, 0.5, 3.0), target=(0, 0, 0), fovy_deg=45)
+    scene = [{"kind": "box", "pos": (0, 0, 0), "size": (0.9, 0.9, 0.9),
+              "rot": [[0.8, -0.6, 0], [0.6, 0.8, 0], [0, 0, 1]], "rgba": RED}]
+    one = R.render_scene(scene, cam, width=W, height=H)
+    three = R.render_scene(scene, cam, width=W, height=H, supersample=3)
+    big = R.render_scene(scene, cam, width=3 * W, height=3 * H)
+    assert three.shape == one.shape == (H, W, 3)
+    np.testing.assert_array_equal(
+        three, np.rint(big.reshape(H, 3, W, 3, 3).mean(axis=(1, 3))).astype(np.uint8))
+    # Edge pixels take in-between shades: more distinct colours than the aliased image.
+    assert len(np.unique(three.reshape(-1, 3), axis=0)) > 1.5 * len(
+        np.unique(one.reshape(-1, 3), axis=0))
+    for bad in (0, 9, 2.0, True):
+        with pytest.raises(ValueError, match="supersample"):
+            R.render_scene(scene, cam, width=W, height=H, supersample=bad)
+    with pytest.raises(ValueError, match="supersample"):
+        R.render_scene(scene, cam, renderer=plain_renderer(), supersample=2)

@@ -180,11 +180,10 @@ def _shared_renderer(width: int, height: int) -> Renderer:
         return r
 
 
-def frame_camera(scene, camera: Camera | None = None, margin: float = 1.15) -> Camera:
-    """Return a camera looking at the centre of the scene's bounding sphere from the
-    direction of ``camera`` (default ``Camera()``), far enough to show all of it."""
-    a = scene_arrays(scene)
-    base = Camera() if camera is None else camera
+def _scene_points(a, corners: bool = False) -> np.ndarray:
+    # Two opposite corners of every primitive's axis-aligned box (``corners``: all eight;
+    # an arrow's two ends), (n, 3).
+    signs = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], float)
     pts = []
     for k, p, r, s in zip(a["kind"], a["pos"], a["rot"], a["size"]):
         if k == KINDS["arrow"]:
@@ -197,10 +196,17 @@ def frame_camera(scene, camera: Camera | None = None, margin: float = 1.15) -> C
         else:
             half = np.array([s[0], s[0], 0.5 * s[1]])
         ext = np.abs(r) @ half
-        pts += [p - ext, p + ext]
-    if not pts:
+        pts += list(p + signs * ext) if corners else [p - ext, p + ext]
+    return np.array(pts).reshape(-1, 3)
+
+
+def frame_camera(scene, camera: Camera | None = None, margin: float = 1.15) -> Camera:
+    """Return a camera looking at the centre of the scene's bounding sphere from the
+    direction of ``camera`` (default ``Camera()``), far enough to show all of it."""
+    base = Camera() if camera is None else camera
+    pts = _scene_points(scene_arrays(scene))
+    if not len(pts):
         return base
-    pts = np.array(pts)
     if not np.all(np.isfinite(pts)):
         raise ValueError("scene has non-finite positions or sizes")
     lo, hi = pts.min(axis=0), pts.max(axis=0)
@@ -221,6 +227,61 @@ def frame_camera(scene, camera: Camera | None = None, margin: float = 1.15) -> C
     )
 
 
+def _view_basis(camera: Camera):
+    # The camera's right, up and forward unit vectors (gluLookAt's).
+    f = np.subtract(camera.target, camera.eye).astype(float)
+    f /= np.linalg.norm(f)
+    r = np.cross(f, camera.up)
+    r /= np.linalg.norm(r)
+    return r, np.cross(r, f), f
+
+
+def project(camera: Camera, points, width: int, height: int) -> np.ndarray:
+    """Pixel coordinates (column, row from the top; (n, 2)) of world points in an image of
+    ``width`` x ``height`` drawn through ``camera`` (points behind the eye: NaN)."""
+    r, u, f = _view_basis(camera)
+    d = np.atleast_2d(np.asarray(points, float)) - np.asarray(camera.eye, float)
+    depth = d @ f
+    t = math.tan(math.radians(camera.fovy_deg) / 2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = (d @ r) / (depth * t * width / height)
+        y = (d @ u) / (depth * t)
+    px = np.column_stack([(x + 1) * 0.5 * width, (1 - y) * 0.5 * height])
+    px[depth <= 0] = np.nan
+    return px
+
+
+def fit_camera(scene, camera: Camera | None = None, width: int = 640, height: int = 480,
+               margin: float = 1.04) -> Camera:
+    """A camera that fills a ``width`` x ``height`` image with the scene: from the
+    direction of ``camera`` (default ``Camera()``) at ``frame_camera``'s distance, moved
+    sideways to centre the scene's projection and its field of view narrowed until the
+    projected corners of every primitive span the image's width or height, ``margin``
+    times over (the ground left out)."""
+    width, height = _check_size(width, height)
+    if not (isinstance(margin, (int, float)) and 1.0 <= margin <= 10.0):
+        raise ValueError(f"margin must be a number in [1, 10], got {margin!r}")
+    pts = _scene_points(scene_arrays(scene), corners=True)
+    cam = frame_camera(scene, camera)
+    if not len(pts):
+        return cam
+    for _ in range(4):
+        r, u, f = _view_basis(cam)
+        px = project(cam, pts, width, height)
+        x = px[:, 0] / width * 2 - 1
+        y = 1 - px[:, 1] / height * 2
+        depth = float(np.mean((pts - np.asarray(cam.eye)) @ f))
+        t = math.tan(math.radians(cam.fovy_deg) / 2)
+        shift = (0.5 * (x.min() + x.max()) * t * width / height * r
+                 + 0.5 * (y.min() + y.max()) * t * u) * depth
+        ext = margin * max(0.5 * (x.max() - x.min()), 0.5 * (y.max() - y.min()))
+        cam = Camera(eye=tuple(np.asarray(cam.eye) + shift),
+                     target=tuple(np.asarray(cam.target) + shift), up=cam.up,
+                     fovy_deg=math.degrees(2 * math.atan(t * ext)), znear=cam.znear,
+                     zfar=cam.zfar)
+    return cam
+
+
 def render_scene(
     scene,
     camera: Camera | None = None,
@@ -228,6 +289,7 @@ def render_scene(
     width: int = 640,
     height: int = 480,
     renderer: Renderer | None = None,
+    supersample: int = 1,
 ) -> np.ndarray:
     """Render a scene headless (OSMesa) and return an (height, width, 3) uint8 RGB array,
     top row first.
@@ -235,13 +297,28 @@ def render_scene(
     ``scene`` is anything ``scene_arrays`` accepts; ``camera`` defaults to ``Camera()``.
     Without ``renderer`` a renderer of the requested size is shared within the process;
     with one, its own size, background and ground are used. The GIL is released while
-    drawing. Raises ValueError for bad shapes, non-finite values or a size below 1.
+    drawing. ``supersample`` s > 1 (without ``renderer``): drawn s times larger on each
+    side and averaged over s x s blocks, so edges and lines are antialiased. Raises
+    ValueError for bad shapes, non-finite values, a size below 1 or a supersample
+    outside [1, 8].
     """
+    if (isinstance(supersample, (bool, np.bool_)) or not isinstance(supersample, (int, np.integer))
+            or not 1 <= supersample <= 8):
+        raise ValueError(f"supersample must be an int in [1, 8], got {supersample!r}")
+    s = int(supersample)
+    if renderer is not None and s > 1:
+        raise ValueError("supersample needs the shared renderer (no renderer=)")
     if renderer is None:
-        renderer = _shared_renderer(*_check_size(width, height))
+        w, h = _check_size(width, height)
+        renderer = _shared_renderer(w * s, h * s)
     a = scene_arrays(scene)
     cam = Camera() if camera is None else camera
-    return renderer.render_arrays(a["kind"], a["pos"], a["rot"], a["size"], a["rgba"], cam)
+    img = renderer.render_arrays(a["kind"], a["pos"], a["rot"], a["size"], a["rgba"], cam)
+    if s == 1:
+        return img
+    h, w = img.shape[0] // s, img.shape[1] // s
+    blocks = img.reshape(h, s, w, s, 3).astype(np.float64).mean(axis=(1, 3))
+    return np.rint(blocks).astype(np.uint8)
 
 
 def _chunk(kind: bytes, data: bytes) -> bytes:
