@@ -217,11 +217,17 @@ def test_plot_formats_and_dpi_are_deterministic(quick_dir, tmp_path, fmt, magic)
 
 
 def test_x_motor_learning_curve_has_no_m_x_panel(quick_dir):
-    from PIL import Image
+    from xcsrr.experiment import figures
     d, _ = quick_dir
-    with Image.open(d / "figures" / "fig5_torso_x.png") as x, \
-            Image.open(d / "figures" / "fig5_torso_xz.png") as xz:
-        assert x.size[0] < 0.75 * xz.size[0]  # one panel against two
+    out = json.loads((d / "results.json").read_text())
+    lc, classes = out["learning_curves"], figures.panel_classes(out)
+
+    def columns(fig):
+        return len({round(ax.get_position().x0, 3) for ax in fig.axes})
+    x = figures.draw_learning_curves(lc["torso_x"], "x", figures.CURVES["fig5_torso_x"][2],
+                                     classes)
+    xz = figures.draw_learning_curves(lc["torso_xz"], "xz", None, classes)
+    assert columns(x) == 1 and columns(xz) == 2  # one panel a row against two
 
 
 def test_compare_tables_two_results_folders(quick_dir, capsys):

@@ -177,7 +177,7 @@ def test_run_writes_results_with_the_schema_figures_and_report(tiny_run):
                                             abs=1e-6)
     assert parts["lqr"]["total"] == pytest.approx(1.0 - head["lqr"]["mean"])
     for name in ("fig1_dendrogram", "fig2_threshold", "fig4_disturbances", "fig5_torso_x",
-                 "fig5_torso_xz", "fig5_ballscrew", "fig6_ballscrew", "bars", "timescale",
+                 "fig5_torso_xz", "fig6_ballscrew_learning", "fig6_ballscrew", "bars", "timescale",
                  "torso_snapshot"):
         png = d / "figures" / f"{name}.png"
         data = png.read_bytes()

@@ -84,15 +84,63 @@ def torso_scene(trace: Optional[Dict[str, Any]], hold: float, test_seed: int) ->
     return np.array(p.scene_array(), dtype=float)
 
 
-def torso_snapshot(scene: Any) -> Dict[str, Any]:
-    """The render of ``torso_scene``'s rows and what the snapshot figure states."""
-    from ..render import frame_camera, render_scene
-    scene = np.asarray(scene, float)
+def _arrow_in_view(scene: np.ndarray, scale: float) -> np.ndarray:
+    # The disturbance arrows scaled by `scale` and moved back along their line of action
+    # until the head leaves the box it ends in (the shoulder bar hides it otherwise):
+    # the same force, drawn where it shows.
+    from ..render import KINDS
+    scene = scene.copy()
+    boxes = scene[scene[:, 0] == KINDS["box"]]
+    for i in np.flatnonzero(scene[:, 0] == KINDS["arrow"]):
+        row = scene[i]
+        vec = row[13:16] * scale
+        n = float(np.linalg.norm(vec))
+        if n == 0.0:
+            continue
+        w, tip = vec / n, row[1:4] + row[13:16]
+        back = 0.0
+        for b in boxes:
+            R, half = b[4:13].reshape(3, 3), 0.5 * np.abs(b[13:16])
+            p, d = R.T @ (tip - b[1:4]), R.T @ (-w)
+            if np.all(np.abs(p) <= half):
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    exits = np.where(np.abs(d) > 1e-12, (np.sign(d) * half - p) / d, np.inf)
+                back = max(back, float(exits.min()) + 0.01)
+        row[1:4] = tip - back * w - vec
+        row[13:16] = vec
+    return scene
+
+
+#: The snapshot's disturbance arrow: metres per newton (the scene's own is 0.04).
+ARROW_SCALE = 0.05
+#: The snapshot's view direction (the camera's eye for a target at the origin): from the
+#: front and a little from the side the disturbance arrow (along X) shows its length.
+SNAPSHOT_EYE = (-0.6, 1.4, 3.0)
+#: The snapshot's supersampling (drawn this many times larger on each side, averaged).
+SUPERSAMPLE = 3
+
+
+def snapshot_camera(scene: Any) -> Any:
+    """The snapshot's camera: from ``SNAPSHOT_EYE``'s direction, fitted to the scene's rows
+    (``render.fit_camera``) in an image of ``SNAPSHOT_SIZE``."""
+    from ..render import Camera, fit_camera
     w, h = SNAPSHOT_SIZE
-    img = render_scene(scene, frame_camera(scene), width=w, height=h)
+    return fit_camera(scene, Camera(eye=SNAPSHOT_EYE, target=(0.0, 0.0, 0.0)), width=w,
+                      height=h)
+
+
+def torso_snapshot(scene: Any) -> Dict[str, Any]:
+    """The render of ``torso_scene``'s rows (the arrow ``ARROW_SCALE`` m per N, clear of
+    the shoulder bar), framed tight and supersampled, and what the snapshot states."""
+    from ..render import render_scene
+    scene = _arrow_in_view(np.asarray(scene, float), ARROW_SCALE / 0.04)
+    w, h = SNAPSHOT_SIZE
+    img = render_scene(scene, snapshot_camera(scene), width=w, height=h,
+                       supersample=SUPERSAMPLE)
     return {"image": img,
-            "title": "Torso at the final test's largest X disturbance\n"
-                     "(a trained xcsrr's test actions replayed; seed 0)"}
+            "title": "Torso at the largest X disturbance of test sequence 1\n"
+                     f"({HEADLINE_LEARNER}'s test actions, training seed 0; arrow "
+                     f"{ARROW_SCALE:g} m per N)"}
 
 
 def _result(res, spec) -> Optional[Dict[str, Any]]:

@@ -8,7 +8,7 @@ import os
 from typing import Any, Dict, List, Optional
 
 from .._atomic import atomic_write
-from .protocol import BOOTSTRAP_RESAMPLES, PAPER_NN_REDUCTION, PAPER_REDUCTION
+from .protocol import BOOTSTRAP_RESAMPLES, PAPER_NN_REDUCTION, PAPER_PEAK, PAPER_REDUCTION
 
 
 def _lags(out: Dict[str, Any]) -> str:
@@ -31,6 +31,11 @@ def _f(v: Optional[float], pct: bool = True) -> str:
         return "-"
     s = f"{100 * v:.1f}%" if pct else f"{v:.2f}"
     return s[1:] if s in ("-0.0%", "-0.00") else s
+
+
+def percent(v: Optional[float]) -> str:
+    """A reduction as the report and the figures print it (one decimal, in percent)."""
+    return _f(v)
 
 
 def _st(st: Optional[Dict[str, Any]], pct: bool = True) -> str:
@@ -70,8 +75,124 @@ def _table(header: List[str], rows: List[List[str]]) -> str:
     return "\n".join(lines)
 
 
-def _img(paths: Dict[str, str], key: str, alt: str) -> str:
-    return f"![{alt}]({paths[key]})" if key in paths else ""
+def _img(paths: Dict[str, str], key: str, alt: str,
+         captions: Optional[Dict[str, str]] = None) -> str:
+    # The figure and, below it, its numbered caption.
+    if key not in paths:
+        return ""
+    cap = (captions or {}).get(key)
+    if not cap:
+        return f"![{alt}]({paths[key]})"
+    return f"![{alt}]({paths[key]})\n\n*{alt[0].upper() + alt[1:]}.* {cap}"
+
+
+def _learner_seeds(curves: Dict[str, Any]) -> str:
+    ns = sorted({c["n"] for cc in curves.get("controllers", {}).values() for c in cc.values()})
+    return "/".join(str(n) for n in ns) or "?"
+
+
+def captions(out: Dict[str, Any]) -> Dict[str, str]:
+    """The caption of every figure (``figures.FILES``' keys), its numbers from ``out``
+    as the tables print them."""
+    cfg = out["config"]
+    lc = out["learning_curves"]
+    nseq = lc["torso_x"].get("sequences", "?")
+    curve = (f"against training time on the first {nseq} test sequences (learning off; the "
+             "last point is the final test on them, not the headline's "
+             f"{len(cfg['test_seeds'])} sequences); one row of panels per information "
+             "class, each row with its own y range and the oracle (given the future, "
+             "dotted) in every row for scale; learners: mean over their {seeds} training "
+             "seeds and its 95% t band, cut at the panel's edge where wider; dashed: the "
+             "fixed controllers on the same sequences; locked is 0 by definition.")
+    start = ("At t = 0 (no rules yet) the model-given classifier controllers command the "
+             "centre of their action box, the cancelling box, whose centre is close to the "
+             "best constant command: they start near the constant's level; the reward-only "
+             "learners command 0 (the centre of the full range) and start at 0%.")
+    c = {}
+    c["bars"] = ("Every controller's reduction on the torso's final test (the headline "
+                 "table: a tick label carries its M_z column), mean and 95% interval "
+                 "(two-level bootstrap for the learners, over test sequences for the "
+                 "rest), grouped by information class; locked is the zero line (0 by "
+                 f"definition). Dotted and dash-dotted: the paper's {PAPER_REDUCTION:.0%} "
+                 f"for its xcsrr and {PAPER_NN_REDUCTION:.0%} for its neural network.")
+    c["fig5_torso_x"] = ("Fig. 5 analogue, the torso with the X motor (the paper's "
+                         "setting): the M_z reduction "
+                         + curve.format(seeds=_learner_seeds(lc["torso_x"])) + " " + start)
+    c["fig5_torso_xz"] = ("The torso with the X and Z motors: the M_z (X motor) and M_x "
+                          "(Z motor) reductions "
+                          + curve.format(seeds=_learner_seeds(lc["torso_xz"]))
+                          + " The panels of a row share their y range.")
+    c["timescale"] = ("The torso's M_z reduction at each mean hold time of the disturbance "
+                      "steps (the time-scale table), mean and 95% interval; at each hold "
+                      "the series stand side by side so that every one shows; one panel "
+                      "per information class, each with its own y range, the oracle in "
+                      "both.")
+    b = out.get("ballscrew", {})
+    peaks = b.get("peak", {})
+    traced = [n for n in ("locked", "xcsrr_model", "feedforward", "oracle", "lqr")
+              if n in (out.get("figure_inputs", {}).get("rig_traces") or {})]
+    parts = []
+    for n in traced:
+        pk = peaks.get(n)
+        if pk and pk.get("mean") is not None:
+            seeds = (f" (mean over {pk['n']} training seeds)"
+                     if pk.get("over") == "training seeds" else "")
+            parts.append(f"{n} {_f(pk['mean'], pct=False)} N{seeds}")
+    c["fig6_ballscrew"] = ("Fig. 6 analogue: the total force on the rig's sensor on test "
+                           "sequence 1, (a) locked against xcsrr_model (training seed 0), "
+                           "(b) the 2 s around its largest disturbance, every traced "
+                           "controller; dotted: the paper's largest peak, "
+                           f"{b.get('paper_peak', PAPER_PEAK):g} N."
+                           + (" The largest peaks over all the test sequences are the "
+                              "table's, not this sequence's: " + "; ".join(parts) + "."
+                              if parts else ""))
+    rc = lc.get("ballscrew", {})
+    flat = [n for n in ("nn", "constant")
+            if n in rc.get("controllers", {}) or n in rc.get("reference", {})]
+    flat = [n for n in flat if abs(_final(rc, n)) < 0.005]
+    note = ""
+    if flat:
+        note += (f" {_names(flat)} stay at 0%, on the locked line: on zero-impulse cycles "
+                 "the best constant force is none, and the trained network's command stays "
+                 "about zero (docs/controllers.md, nn).") if set(flat) == {"nn", "constant"} \
+            else f" {_names(flat)} stay at 0%, on the locked line."
+    orc = rc.get("reference", {}).get("oracle", {}).get("force_x")
+    above = [n for n in rc.get("controllers", {}) if orc is not None and _final(rc, n) > orc]
+    if above:
+        note += (" The oracle lies below the learners on the force-mode driver: its "
+                 "identified linear model has no Coulomb friction, which the driver "
+                 "compensates (docs/controllers.md, oracle).")
+    c["fig6_ballscrew_learning"] = ("The ball-screw rig under Fig. 5's protocol: the F_x "
+                                    "reduction " + curve.format(seeds=_learner_seeds(rc))
+                                    + note)
+    c["fig1_dendrogram"] = ("Fig. 1 analogue: agglomerative clustering (median linkage) "
+                            "of Table 3's ten actions; a label is the classifier's number "
+                            "and its action, the height of a join the merge distance.")
+    c["fig2_threshold"] = ("Fig. 2 analogue: the number of action sets (top) and their "
+                           "weighted within-set RMS spread (bottom) against the clustering "
+                           "threshold, for Table 3's actions scaled to [0, 1] and for one "
+                           "match set of a trained xcsrr_model (at the largest disturbance "
+                           "of test sequence 1); dotted: the default threshold.")
+    c["fig4_disturbances"] = ("Fig. 4 analogue: the disturbances of training sequence 0, "
+                              "(a) the torso's steps along X and Z (0-10 N, mean hold "
+                              f"{cfg['default']['hold']:g} s, through a 50 ms lag), (b) the "
+                              "rig's zero-impulse cycles (1.5-3 Hz, up to 10 N either way).")
+    from .figdata import ARROW_SCALE, SUPERSAMPLE
+    c["snapshot"] = (f"The torso (OSMesa, drawn {SUPERSAMPLE} times larger and averaged "
+                     "down) at the largest X disturbance of test sequence 1, xcsrr_model's "
+                     "test actions (training seed 0) replayed up to it; the arrow is the "
+                     "disturbance on its line of action through the shoulder, "
+                     f"{ARROW_SCALE:g} m per N, drawn clear of the shoulder bar.")
+    return c
+
+
+def _final(curves: Dict[str, Any], name: str) -> float:
+    # A controller's last learning-curve value (a fixed one's reference), first signal.
+    cc = curves.get("controllers", {}).get(name)
+    if cc:
+        return float(next(iter(cc.values()))["mean"][-1])
+    ref = curves.get("reference", {}).get(name) or {0: 0.0}
+    return float(next(iter(ref.values())))
 
 
 def _diff_text(d: Optional[Dict[str, Any]]) -> str:
@@ -201,6 +322,7 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     d = cfg["default"]
     head = out["controllers"]
     hz = out["headline"]
+    cap = captions(out)
     s: List[str] = ["# xcsrr reproduce: the paper's experiment", ""]
     cmd = run.get("command") or f"xcsrr reproduce{' --quick' if cfg.get('quick') else ''}"
     s.append(f"Command: `{cmd}`; "
@@ -266,7 +388,7 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
                "With the X motor alone "
                "the Z force's moment M_x is out of reach (analysis 4): its reduction is 0 by "
                "physics."), "",
-          _img(paths, "bars", "bar chart"), ""]
+          _img(paths, "bars", "bar chart", cap), ""]
     s += ["## Learning curves (Fig. 5)", "",
           (f"The test on the first {out['learning_curves']['torso_x'].get('sequences', '?')} "
            f"test sequences ({cfg['test_steps'] * cfg['dt']:g} s each, pooled) with learning "
@@ -277,8 +399,8 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
            "95% t interval over training seeds; dashed: non-learning controllers on the same "
            "sequences."),
           "",
-          _img(paths, "fig5_torso_x", "learning curves, X motor"), "",
-          _img(paths, "fig5_torso_xz", "learning curves, X and Z motors"), ""]
+          _img(paths, "fig5_torso_x", "learning curves, X motor", cap), "",
+          _img(paths, "fig5_torso_xz", "learning curves, X and Z motors", cap), ""]
     xz = out["xz"]
     s += ["## Both motor configurations", "",
           "X and Z motors (the two-axis torso), same protocol; per axis.", ""]
@@ -319,7 +441,7 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
     for n, c in ts["controllers"].items():
         rows.append([n] + [_st({"mean": m, "ci95": ci}) for m, ci in zip(c["mean"], c["ci95"])])
     s += [_table(["controller"] + [f"hold {h:g} s" for h in ts["holds"]], rows), "",
-          _img(paths, "timescale", "time-scale curve"), ""]
+          _img(paths, "timescale", "time-scale curve", cap), ""]
     b = out["ballscrew"]
     s += ["## Ball-screw rig (Fig. 6)", "",
           ("Total sensor force under zero-impulse disturbance cycles of up to "
@@ -361,14 +483,14 @@ def render(out: Dict[str, Any], paths: Dict[str, str]) -> str:
         s += [f"Peaks above the motor's stall force ({stall:.0f} N: {', '.join(above)}) are "
               "not the motor's: they come when the carriage reaches a stroke stop at speed, "
               "and the stop's reaction shows on the sensor (docs/controllers.md, lqr).", ""]
-    s += [_img(paths, "fig6_ballscrew", "rig total force"), "", _img(paths, "fig5_ballscrew",
-                                                                     "rig learning curve"), ""]
+    s += [_img(paths, "fig6_ballscrew", "rig total force", cap), "",
+          _img(paths, "fig6_ballscrew_learning", "rig learning curve", cap), ""]
     s += ["## Clustering of actions (Figs. 1 and 2)", "",
-          _img(paths, "fig1_dendrogram", "dendrogram"), "",
-          _img(paths, "fig2_threshold", "threshold profile"), "",
+          _img(paths, "fig1_dendrogram", "dendrogram", cap), "",
+          _img(paths, "fig2_threshold", "threshold profile", cap), "",
           "## Disturbances (Fig. 4) and the torso", "",
-          _img(paths, "fig4_disturbances", "disturbances"), "",
-          _img(paths, "snapshot", "torso snapshot"), ""]
+          _img(paths, "fig4_disturbances", "disturbances", cap), "",
+          _img(paths, "snapshot", "torso snapshot", cap), ""]
     cpu = out.get("cost", {}).get("cpu_seconds", {})
     if cpu:
         s += ["## Cost", "", "Process seconds per run in the headline setting (learners: mean "
@@ -422,5 +544,5 @@ def write_report(out: Dict[str, Any], paths: Dict[str, str], out_dir: str) -> st
     return path
 
 
-__all__ = ["render", "write_report", "headline_table", "rig_table", "class_sentences",
-           "readme_block", "replace_readme_block", "README_BEGIN", "README_END"]
+__all__ = ["render", "write_report", "captions", "percent", "headline_table", "rig_table",
+           "class_sentences", "readme_block", "replace_readme_block", "README_BEGIN", "README_END"]
