@@ -141,8 +141,13 @@ a = xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.0]], seed=1)
 for t in range(500):
     a.act([t / 500])
     a.reward(1.0, done=True)
+def agent_run():
+    p = sim.Torso()
+    ag = xcsrr.XCSRR([[-50.0, 50.0]] * p.n_obs, [[-1.0, 1.0]] * p.n_act, seed=1)
+    return loop.run_agent(ag, p, 600_000)
 work = {"predict": lambda: a.predict(np.linspace(0, 1, 20_000_000)[:, None]),
-        "run_actions": lambda: loop.run_actions(sim.Torso(), np.zeros((4_000_000, 1)))}
+        "run_actions": lambda: loop.run_actions(sim.Torso(), np.zeros((4_000_000, 1))),
+        "run_agent": agent_run}
 if sys.argv[1] == "handler":  # a signal handler that calls the agent being predicted
     def handler(*_):
         a.act([0.5], learn=False)
@@ -164,10 +169,10 @@ except (KeyboardInterrupt, RuntimeError) as e:
 """
 
 
-@pytest.mark.parametrize("what", ["predict", "run_actions"])
+@pytest.mark.parametrize("what", ["predict", "run_actions", "run_agent"])
 def test_ctrl_c_stops_long_calls_within_a_second(what):
     # Ctrl-C waited for the end: predict on 30M rows ran 21.8 s on, run_actions on 10^7
-    # steps 180 s.
+    # steps 180 s, run_agent to its last step.
     import subprocess
     import sys
     out = subprocess.run([sys.executable, "-c", _INTERRUPT, what], capture_output=True,

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -91,6 +93,18 @@ struct LoopOptions {
   // after every step with the lagged command and the plant's reward, learning only with
   // `learn`.
   PayoffModel* model = nullptr;
+  // Asked every kStopPoll steps whether to end the run early (empty: never); true ends
+  // it with Stopped, the agent and plant as the steps so far left them. What it checks
+  // is the caller's (the bindings: Ctrl-C).
+  std::function<bool()> stop;
+};
+
+// Steps between two calls of LoopOptions::stop.
+inline constexpr int kStopPoll = 256;
+
+// A run ended early by LoopOptions::stop.
+struct Stopped : std::runtime_error {
+  Stopped() : std::runtime_error("the run was stopped") {}
 };
 
 // Runs agent and plant together for steps control steps from the plant's current state

@@ -4,6 +4,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -192,10 +193,27 @@ void bind_loop(nb::module_& m) {
         o.u0 = std::move(u0);
         o.decision = decision;
         loop::Trace t;
+        bool stopped = false;
         {
           ReleasedLock lock(agent);  // the GIL released, the agent locked
-          t = loop::run_agent(agent, plant, steps, o);
+          // Ctrl-C: about every kSignalCheckSeconds the loop's stop check takes the GIL to
+          // run Python's signal handlers; one that raises stops the run with its error.
+          auto last = std::chrono::steady_clock::now();
+          o.stop = [&last] {
+            const auto now = std::chrono::steady_clock::now();
+            if (std::chrono::duration<double>(now - last).count() < kSignalCheckSeconds)
+              return false;
+            last = now;
+            nb::gil_scoped_acquire gil;
+            return PyErr_CheckSignals() != 0;
+          };
+          try {
+            t = loop::run_agent(agent, plant, steps, o);
+          } catch (const loop::Stopped&) {
+            stopped = true;
+          }
         }
+        if (stopped) throw nb::python_error();
         return trace_dict(std::move(t));
       },
       "agent"_a, "plant"_a, "steps"_a, "learn"_a = true, "explore"_a = true, "episode"_a = 1,
