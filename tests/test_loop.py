@@ -147,7 +147,9 @@ def agent_run():
     return loop.run_agent(ag, p, 600_000)
 work = {"predict": lambda: a.predict(np.linspace(0, 1, 20_000_000)[:, None]),
         "run_actions": lambda: loop.run_actions(sim.Torso(), np.zeros((4_000_000, 1))),
-        "run_agent": agent_run}
+        "run_agent": agent_run,
+        "run_linear": lambda: loop.run_linear(
+            sim.Torso(), np.zeros((1, len(sim.feature_names(sim.Torso())))), 1_000_000)}
 if sys.argv[1] == "handler":  # a signal handler that calls the agent being predicted
     def handler(*_):
         a.act([0.5], learn=False)
@@ -169,7 +171,7 @@ except (KeyboardInterrupt, RuntimeError) as e:
 """
 
 
-@pytest.mark.parametrize("what", ["predict", "run_actions", "run_agent"])
+@pytest.mark.parametrize("what", ["predict", "run_actions", "run_agent", "run_linear"])
 def test_ctrl_c_stops_long_calls_within_a_second(what):
     # Ctrl-C waited for the end: predict on 30M rows ran 21.8 s on, run_actions on 10^7
     # steps 180 s, run_agent to its last step.

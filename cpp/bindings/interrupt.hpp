@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
+#include <functional>
 
 namespace xcsrr::bindings {
 
@@ -32,6 +33,20 @@ void in_pieces(std::size_t n, std::size_t piece, F&& work) {
       last = clock::now();
     }
   }
+}
+
+// A stop check for a loop that polls one (loop::LoopOptions::stop), called with the GIL
+// released: about every kSignalCheckSeconds it takes the GIL to run Python's signal
+// handlers and is true once one raised (its exception stays set for python_error).
+inline std::function<bool()> signal_check() {
+  using clock = std::chrono::steady_clock;
+  return [last = clock::now()]() mutable {
+    const auto now = clock::now();
+    if (std::chrono::duration<double>(now - last).count() < kSignalCheckSeconds) return false;
+    last = now;
+    nanobind::gil_scoped_acquire gil;
+    return PyErr_CheckSignals() != 0;
+  };
 }
 
 }  // namespace xcsrr::bindings

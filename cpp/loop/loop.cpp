@@ -270,13 +270,14 @@ void features(const Plant& p, const double* prev, double* z) {
   z[i] = 1.0;
 }
 
-Trace run_linear(Plant& plant, const double* K, int steps) {
+Trace run_linear(Plant& plant, const double* K, int steps, const std::function<bool()>& stop) {
   const int nz = n_features(plant), na = plant.n_act();
   check_finite(K, nz * na, "gain");
   Trace tr;
   tr.allocate(plant, steps);
   std::vector<double> o(plant.n_obs()), z(nz), u(na, 0.0);
   for (int k = 0; k < steps; ++k) {
+    if (stop && k % kStopPoll == 0 && k > 0 && stop()) throw Stopped();
     // u = clip(-K z) on the features after the previous step.
     features(plant, u.data(), z.data());
     for (int a = 0; a < na; ++a) {

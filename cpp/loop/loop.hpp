@@ -116,8 +116,9 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& option
 Trace run_actions(Plant& plant, const double* actions, int steps);
 
 // Linear state feedback u = clip(-K z, -1, 1), K of shape n_act x n_features
-// (row-major), z the feature vector of feature_names() (constant 1 last, for offsets).
-Trace run_linear(Plant& plant, const double* K, int steps);
+// (row-major), z the feature vector of feature_names() (constant 1 last, for offsets);
+// `stop` as LoopOptions::stop.
+Trace run_linear(Plant& plant, const double* K, int steps, const std::function<bool()>& stop = {});
 int n_features(const Plant& plant);
 std::vector<std::string> feature_names(const Plant& plant);
 // Features of the plant's current state after applying prev_action.

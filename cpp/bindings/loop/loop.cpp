@@ -4,7 +4,6 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
-#include <chrono>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -196,17 +195,7 @@ void bind_loop(nb::module_& m) {
         bool stopped = false;
         {
           ReleasedLock lock(agent);  // the GIL released, the agent locked
-          // Ctrl-C: about every kSignalCheckSeconds the loop's stop check takes the GIL to
-          // run Python's signal handlers; one that raises stops the run with its error.
-          auto last = std::chrono::steady_clock::now();
-          o.stop = [&last] {
-            const auto now = std::chrono::steady_clock::now();
-            if (std::chrono::duration<double>(now - last).count() < kSignalCheckSeconds)
-              return false;
-            last = now;
-            nb::gil_scoped_acquire gil;
-            return PyErr_CheckSignals() != 0;
-          };
+          o.stop = signal_check();   // Ctrl-C
           try {
             t = loop::run_agent(agent, plant, steps, o);
           } catch (const loop::Stopped&) {
@@ -252,10 +241,16 @@ void bind_loop(nb::module_& m) {
             static_cast<int>(K.shape(1)) != loop::n_features(plant))
           throw nb::value_error("K must have shape (n_act, n_features)");
         loop::Trace t;
+        bool stopped = false;
         {
           nb::gil_scoped_release release;
-          t = loop::run_linear(plant, K.data(), steps);
+          try {
+            t = loop::run_linear(plant, K.data(), steps, signal_check());  // Ctrl-C
+          } catch (const loop::Stopped&) {
+            stopped = true;
+          }
         }
+        if (stopped) throw nb::python_error();
         return trace_dict(std::move(t));
       },
       "plant"_a, "K"_a, "steps"_a,
