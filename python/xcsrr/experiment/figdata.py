@@ -17,7 +17,13 @@ import numpy as np
 
 from .. import loop
 from ..seeds import train_seed
-from .protocol import HEADLINE_LEARNER, cluster_threshold, task_key
+from .protocol import (
+    HEADLINE_LEARNER,
+    SNAPSHOT_ARROW_SCALE,
+    SNAPSHOT_SUPERSAMPLE,
+    cluster_threshold,
+    task_key,
+)
 from .tasks import make_plant
 
 #: Thresholds of the profile of Fig. 2 (scaled action units).
@@ -112,12 +118,12 @@ def _arrow_in_view(scene: np.ndarray, scale: float) -> np.ndarray:
 
 
 #: The snapshot's disturbance arrow: metres per newton (the scene's own is 0.04).
-ARROW_SCALE = 0.05
+ARROW_SCALE = SNAPSHOT_ARROW_SCALE
 #: The snapshot's view direction (the camera's eye for a target at the origin): from the
 #: front and a little from the side the disturbance arrow (along X) shows its length.
 SNAPSHOT_EYE = (-0.6, 1.4, 3.0)
 #: The snapshot's supersampling (drawn this many times larger on each side, averaged).
-SUPERSAMPLE = 3
+SUPERSAMPLE = SNAPSHOT_SUPERSAMPLE
 
 
 def snapshot_camera(scene: Any) -> Any:

@@ -28,7 +28,7 @@ from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.ticker import PercentFormatter  # noqa: E402
 
-from .protocol import PAPER_NN_REDUCTION, PAPER_PEAK, PAPER_REDUCTION  # noqa: E402
+from .protocol import PAPER_NN_REDUCTION, PAPER_PEAK, PAPER_REDUCTION, percent  # noqa: E402
 
 #: One colour per controller, the same in every figure (tab10, black and dark tones: the
 #: learners apart from each other). Other names: ``FALLBACK`` by a stable hash.
@@ -411,8 +411,7 @@ def draw_bars(out: Dict[str, Any],
     """Every controller's headline reductions on the torso's final test, tipping moment
     and force, with their 95% intervals (two-level bootstrap for learners, over test
     sequences for the rest), grouped by information class; locked is the zero line.
-    The value labels are the report's numbers (``report.percent``)."""
-    from .report import percent
+    A tick label carries the M_z value as the report prints it (``protocol.percent``)."""
     classes = classes if classes is not None else panel_classes(out)
     tab_m, tab_f = out.get("controllers", {}), out.get("force_reduction", {})
     groups = _bar_groups(set(tab_m) | set(tab_f), classes)

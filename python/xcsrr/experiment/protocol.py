@@ -49,6 +49,19 @@ BOOTSTRAP_SEED = 0
 
 #: The paper's largest total force on the ball-screw rig (section 4.2), N.
 PAPER_PEAK = 3.0
+#: The torso snapshot's disturbance arrow (metres per newton; the scene's own is 0.04)
+#: and its supersampling (drawn this many times larger on each side, averaged down).
+SNAPSHOT_ARROW_SCALE = 0.05
+SNAPSHOT_SUPERSAMPLE = 3
+
+
+def percent(v: Optional[float]) -> str:
+    """A reduction as the report and the figures print it: one decimal in percent, "-"
+    for none, never "-0.0%"."""
+    if v is None:
+        return "-"
+    s = f"{100 * v:.1f}%"
+    return s[1:] if s == "-0.0%" else s
 
 
 @functools.lru_cache(maxsize=None)

@@ -8,7 +8,15 @@ import os
 from typing import Any, Dict, List, Optional
 
 from .._atomic import atomic_write
-from .protocol import BOOTSTRAP_RESAMPLES, PAPER_NN_REDUCTION, PAPER_PEAK, PAPER_REDUCTION
+from .protocol import (
+    BOOTSTRAP_RESAMPLES,
+    PAPER_NN_REDUCTION,
+    PAPER_PEAK,
+    PAPER_REDUCTION,
+    SNAPSHOT_ARROW_SCALE,
+    SNAPSHOT_SUPERSAMPLE,
+    percent,
+)
 
 
 def _lags(out: Dict[str, Any]) -> str:
@@ -27,15 +35,10 @@ def _ff_decision(out: Dict[str, Any]) -> Any:
 
 
 def _f(v: Optional[float], pct: bool = True) -> str:
-    if v is None:
-        return "-"
-    s = f"{100 * v:.1f}%" if pct else f"{v:.2f}"
-    return s[1:] if s in ("-0.0%", "-0.00") else s
-
-
-def percent(v: Optional[float]) -> str:
-    """A reduction as the report and the figures print it (one decimal, in percent)."""
-    return _f(v)
+    if v is None or pct:
+        return percent(v)
+    s = f"{v:.2f}"
+    return s[1:] if s == "-0.00" else s
 
 
 def _st(st: Optional[Dict[str, Any]], pct: bool = True) -> str:
@@ -177,12 +180,12 @@ def captions(out: Dict[str, Any]) -> Dict[str, str]:
                               "(a) the torso's steps along X and Z (0-10 N, mean hold "
                               f"{cfg['default']['hold']:g} s, through a 50 ms lag), (b) the "
                               "rig's zero-impulse cycles (1.5-3 Hz, up to 10 N either way).")
-    from .figdata import ARROW_SCALE, SUPERSAMPLE
-    c["snapshot"] = (f"The torso (OSMesa, drawn {SUPERSAMPLE} times larger and averaged "
-                     "down) at the largest X disturbance of test sequence 1, xcsrr_model's "
-                     "test actions (training seed 0) replayed up to it; the arrow is the "
+    c["snapshot"] = (f"The torso (OSMesa, drawn {SNAPSHOT_SUPERSAMPLE} times larger and "
+                     "averaged down) at the largest X disturbance of test sequence 1, "
+                     "xcsrr_model's test actions (training seed 0) replayed up to it; the "
+                     "arrow is the "
                      "disturbance on its line of action through the shoulder, "
-                     f"{ARROW_SCALE:g} m per N, drawn clear of the shoulder bar.")
+                     f"{SNAPSHOT_ARROW_SCALE:g} m per N, drawn clear of the shoulder bar.")
     return c
 
 
