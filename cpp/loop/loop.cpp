@@ -136,6 +136,7 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
   double racc = 0.0;
   int held = 0, decisions = 0;
   for (int k = 0; k < steps; ++k) {
+    if (opt.stop && k % kStopPoll == 0 && k > 0 && opt.stop()) throw Stopped();
     // Observe, decide every `decision` steps, lag the command, step, credit.
     plant.observe(o.data());
     if (k % opt.decision == 0) {
@@ -269,13 +270,14 @@ void features(const Plant& p, const double* prev, double* z) {
   z[i] = 1.0;
 }
 
-Trace run_linear(Plant& plant, const double* K, int steps) {
+Trace run_linear(Plant& plant, const double* K, int steps, const std::function<bool()>& stop) {
   const int nz = n_features(plant), na = plant.n_act();
   check_finite(K, nz * na, "gain");
   Trace tr;
   tr.allocate(plant, steps);
   std::vector<double> o(plant.n_obs()), z(nz), u(na, 0.0);
   for (int k = 0; k < steps; ++k) {
+    if (stop && k % kStopPoll == 0 && k > 0 && stop()) throw Stopped();
     // u = clip(-K z) on the features after the previous step.
     features(plant, u.data(), z.data());
     for (int a = 0; a < na; ++a) {

@@ -192,10 +192,17 @@ void bind_loop(nb::module_& m) {
         o.u0 = std::move(u0);
         o.decision = decision;
         loop::Trace t;
+        bool stopped = false;
         {
           ReleasedLock lock(agent);  // the GIL released, the agent locked
-          t = loop::run_agent(agent, plant, steps, o);
+          o.stop = signal_check();   // Ctrl-C
+          try {
+            t = loop::run_agent(agent, plant, steps, o);
+          } catch (const loop::Stopped&) {
+            stopped = true;
+          }
         }
+        if (stopped) throw nb::python_error();
         return trace_dict(std::move(t));
       },
       "agent"_a, "plant"_a, "steps"_a, "learn"_a = true, "explore"_a = true, "episode"_a = 1,
@@ -234,10 +241,16 @@ void bind_loop(nb::module_& m) {
             static_cast<int>(K.shape(1)) != loop::n_features(plant))
           throw nb::value_error("K must have shape (n_act, n_features)");
         loop::Trace t;
+        bool stopped = false;
         {
           nb::gil_scoped_release release;
-          t = loop::run_linear(plant, K.data(), steps);
+          try {
+            t = loop::run_linear(plant, K.data(), steps, signal_check());  // Ctrl-C
+          } catch (const loop::Stopped&) {
+            stopped = true;
+          }
         }
+        if (stopped) throw nb::python_error();
         return trace_dict(std::move(t));
       },
       "plant"_a, "K"_a, "steps"_a,
