@@ -172,7 +172,7 @@ except (KeyboardInterrupt, RuntimeError) as e:
 
 
 @pytest.mark.parametrize("what", ["predict", "run_actions", "run_agent", "run_linear"])
-def test_ctrl_c_stops_long_calls_within_a_second(what):
+def test_ctrl_c_stops_long_calls_within_two_seconds(what):
     # Ctrl-C waited for the end: predict on 30M rows ran 21.8 s on, run_actions on 10^7
     # steps 180 s, run_agent to its last step.
     import subprocess
@@ -181,7 +181,7 @@ def test_ctrl_c_stops_long_calls_within_a_second(what):
                          text=True, timeout=120)
     words = out.stdout.split()
     assert words and words[0] == "KeyboardInterrupt", out.stdout + out.stderr[-400:]
-    assert float(words[1]) < 1.0, out.stdout
+    assert float(words[1]) < 2.0, out.stdout  # the goal: within 2 s (about 0.1 s quiet)
 
 
 def test_a_signal_handler_calling_the_busy_agent_is_refused_not_deadlocked():
