@@ -145,7 +145,16 @@ def agent_run():
     p = sim.Torso()
     ag = xcsrr.XCSRR([[-50.0, 50.0]] * p.n_obs, [[-1.0, 1.0]] * p.n_act, seed=1)
     return loop.run_agent(ag, p, 600_000)
+ctl = plant = None
+if sys.argv[1] == "controller":  # the counterfactual credit, open rows carried between runs
+    from xcsrr import controllers
+    from xcsrr.experiment import tasks
+    ctl = controllers.make("xcsrr_reward", lambda: tasks.make_plant("torso", "x", 1.0), 0)
+    plant = tasks.make_plant("torso", "x", 1.0)
+    plant.reset(5)
+    ctl.train(plant, 750)
 work = {"predict": lambda: a.predict(np.linspace(0, 1, 20_000_000)[:, None]),
+        "controller": lambda: ctl.train(plant, 3_000_000),
         "run_actions": lambda: loop.run_actions(sim.Torso(), np.zeros((4_000_000, 1))),
         "run_agent": agent_run,
         "run_linear": lambda: loop.run_linear(
@@ -168,6 +177,9 @@ try:
     print("ran to the end")
 except (KeyboardInterrupt, RuntimeError) as e:
     print(type(e).__name__, time.perf_counter() - sent[0], e)
+if ctl is not None:  # the interrupted controller trains on
+    tr = ctl.train(plant, 750)
+    print("trained on", len(tr["reward"]), ctl.agent.stats()["macro_size"] > 0)
 """
 
 
@@ -182,6 +194,18 @@ def test_ctrl_c_stops_long_calls_within_two_seconds(what):
     words = out.stdout.split()
     assert words and words[0] == "KeyboardInterrupt", out.stdout + out.stderr[-400:]
     assert float(words[1]) < 2.0, out.stdout  # the goal: within 2 s (about 0.1 s quiet)
+
+
+def test_an_interrupted_counterfactual_run_leaves_the_controller_trainable():
+    # The open look-ahead's decisions go with the interrupted run: the agent and the
+    # controller both start the next chunk without them.
+    import subprocess
+    import sys
+    out = subprocess.run([sys.executable, "-c", _INTERRUPT, "controller"], capture_output=True,
+                         text=True, timeout=120)
+    lines = out.stdout.splitlines()
+    assert lines and lines[0].startswith("KeyboardInterrupt"), out.stdout + out.stderr[-400:]
+    assert lines[-1] == "trained on 750 True", out.stdout + out.stderr[-400:]
 
 
 def test_a_signal_handler_calling_the_busy_agent_is_refused_not_deadlocked():

@@ -122,6 +122,8 @@ MUTATIONS = [
     ("controller: both motors' axes on the first axis's channels",
      "python/xcsrr/controllers/classifier.py",
      'o["load"] = 3 * k + int(options["load"])', 'o["load"] = int(options["load"])'),
+    ("loop: an interrupted counterfactual run keeps its decisions", "cpp/loop/loop.cpp",
+     "if (counterfactual && opt.learn) agent.hindsight_cancel();", ""),
     ("nn: the step does not decay", "python/xcsrr/controllers/nn.py",
      "lr /= 1.0 + self.t_adam / float(o[\"lr_decay\"])", "pass"),
     ("sim: the force drive ignores the step's implicit gain", "cpp/sim/ballscrew.cpp",

@@ -136,7 +136,12 @@ Trace run_agent(Agent& agent, Plant& plant, int steps, const LoopOptions& opt) {
   double racc = 0.0;
   int held = 0, decisions = 0;
   for (int k = 0; k < steps; ++k) {
-    if (opt.stop && k % kStopPoll == 0 && k > 0 && opt.stop()) throw Stopped();
+    if (opt.stop && k % kStopPoll == 0 && k > 0 && opt.stop()) {
+      // The open look-ahead rows are lost with the run: so are their decisions, and the
+      // agent can start the next run afresh (no pending rows).
+      if (counterfactual && opt.learn) agent.hindsight_cancel();
+      throw Stopped();
+    }
     // Observe, decide every `decision` steps, lag the command, step, credit.
     plant.observe(o.data());
     if (k % opt.decision == 0) {

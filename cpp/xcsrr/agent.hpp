@@ -80,6 +80,9 @@ class Agent {
   // reward_hindsight credits next): its number of clusters, their actions and probes
   // (K x n_actions, row-major, valid until the next hindsight_act or reward_hindsight).
   int hindsight_pending() const { return hs_len_; }
+  // Cancels every decision awaiting reward_hindsight (a run cut short: their rows are
+  // lost with it).
+  void hindsight_cancel() { hs_len_ = 0; }
   int pending_clusters(int i) const { return hs_at(i).K; }
   int pending_choice(int i) const { return hs_at(i).chosen; }  // the greedy choice's cluster
   const double* pending_actions(int i) const { return hs_at(i).act.data(); }

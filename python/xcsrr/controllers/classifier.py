@@ -347,11 +347,17 @@ class ClassifierController(Controller):
 
     def train(self, plant: Any, steps: int) -> Dict[str, np.ndarray]:
         steps = self._check(plant, steps)
-        tr = loop.run_agent(self.agent, plant, steps, learn=True, explore=True,
-                           episode=self.episode, smooth=self.smooth, u0=self._u,
-                           decision=self.decision, input=self.input, drive=self.drive,
-                           reward=self.reward, ahead=self.ahead, pending=self._pending,
-                           stride=self.stride, phase=self._phase, model=self.model)
+        try:
+            tr = loop.run_agent(self.agent, plant, steps, learn=True, explore=True,
+                               episode=self.episode, smooth=self.smooth, u0=self._u,
+                               decision=self.decision, input=self.input, drive=self.drive,
+                               reward=self.reward, ahead=self.ahead, pending=self._pending,
+                               stride=self.stride, phase=self._phase, model=self.model)
+        except KeyboardInterrupt:
+            # The loop dropped the open look-ahead's decisions: the next chunk starts
+            # afresh (the rows in flight go without credit).
+            self._pending, self._phase = None, 0
+            raise
         if steps:
             self._u = tr["command"][-1].copy()
         if self.reward == "counterfactual":
