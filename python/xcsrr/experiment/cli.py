@@ -9,6 +9,7 @@ import importlib
 import importlib.util
 import json
 import os
+import shlex
 import sys
 import time
 from typing import Any, Dict, List, Optional, Tuple
@@ -264,8 +265,9 @@ def run_from_args(args: argparse.Namespace) -> int:
     jobs = args.jobs if args.jobs is not None else (os.cpu_count() or 1)
     t0 = time.perf_counter()
     command = " ".join(["xcsrr reproduce"] + (["--quick"] if args.quick else [])
+                       + (["--sac"] if getattr(args, "sac", False) else [])
                        + ([f"--seeds {args.seeds}"] if args.seeds is not None else [])
-                       + [f"--set {s}" for s in getattr(args, "set", None) or []]
+                       + [f"--set {shlex.quote(s)}" for s in getattr(args, "set", None) or []]
                        + ([f"--controllers {args.controllers}"]
                           if getattr(args, "controllers", None) is not None else [])
                        + [f"--out {args.out}"]
