@@ -22,6 +22,16 @@ The environment's randomness comes from ``seed`` (``env.reset(seed=seed)`` at th
 episode, the environment's own stream after); the agent's comes from its own seed. So an
 agent of a given seed, trained with a given ``seed``, is the same agent every time.
 Every loop is bounded (``steps`` in training, ``max_episode_steps`` per test episode).
+
+``ModelPlanner`` is the model-based alternative, for the same ``train`` and
+``evaluate``: an ``XCSRR`` learns a model of the environment by supervised trials
+(``XCSRR.fit``: per rule an action linear in the input, by recursive least squares) from
+the transitions seen, and every step plans on that model (model-predictive control by
+random shooting)::
+
+    planner = ModelPlanner(env.observation_space, env.action_space, seed=0)
+    train(planner, env, steps=2_000, seed=0)
+    test_returns = evaluate(planner, env, episodes=10, seed=1)
 """
 
 from __future__ import annotations
@@ -33,7 +43,7 @@ import numpy as np
 from . import _check
 from .agent import XCSRR
 
-__all__ = ["train", "evaluate", "random_returns"]
+__all__ = ["train", "evaluate", "random_returns", "ModelPlanner"]
 
 #: The longest test episode when the environment never ends one by itself.
 MAX_EPISODE_STEPS = 100_000
@@ -58,8 +68,9 @@ def _spaces(env: Any) -> Tuple[Any, Any]:
 
 def _check_pair(agent: Any, env: Any) -> Any:
     """The action space, once the agent is checked to fit the environment."""
-    if not isinstance(agent, XCSRR):
-        raise TypeError(f"agent must be an xcsrr.XCSRR, got {type(agent).__name__}")
+    if not isinstance(agent, (XCSRR, ModelPlanner)):
+        raise TypeError(f"agent must be an xcsrr.XCSRR or an xcsrr.rl.ModelPlanner, "
+                        f"got {type(agent).__name__}")
     obs, act = _spaces(env)
     n_obs, n_act = int(np.prod(obs.shape)), int(np.prod(act.shape))
     if agent.n_inputs != n_obs:
@@ -104,6 +115,8 @@ def train(agent: XCSRR, env: Any, steps: int, seed: int = 0) -> np.ndarray:
     act = _check_pair(agent, env)
     steps = _count(steps, "steps")
     seed = _check.seed(seed)
+    if isinstance(agent, ModelPlanner):
+        return _train_planner(agent, env, act, steps, seed)
     returns = []
     obs, _ = env.reset(seed=seed)
     ret = 0.0
@@ -135,6 +148,8 @@ def evaluate(agent: XCSRR, env: Any, episodes: int, seed: int = 0,
     environment terminates or truncates it, or after ``max_episode_steps`` steps.
     """
     act = _check_pair(agent, env)
+    if isinstance(agent, ModelPlanner):
+        return agent._test_episodes(env, act, episodes, seed, max_episode_steps)
     return _episodes(env, episodes, seed, max_episode_steps,
                      lambda o: _action(agent.act(_obs(o), explore=False, learn=False), act))
 
@@ -154,16 +169,195 @@ def random_returns(env: Any, episodes: int, seed: int = 0,
 
 
 def _episodes(env: Any, episodes: int, seed: int, max_episode_steps: int,
-              policy: Any) -> np.ndarray:
+              policy: Any, start: Any = None) -> np.ndarray:
     episodes = _count(episodes, "episodes")
     max_episode_steps = _count(max_episode_steps, "max_episode_steps")
     seed = _check.seed(seed)
     returns = np.zeros(episodes)
     for e in range(episodes):
         obs, _ = env.reset(seed=seed) if e == 0 else env.reset()
+        if start is not None:
+            start()
         for _ in range(max_episode_steps):
             obs, r, terminated, truncated, _ = env.step(policy(obs))
             returns[e] += float(r)
             if terminated or truncated:
                 break
     return returns
+
+
+# ---- model-based control ---------------------------------------------------------------
+
+
+def _train_planner(planner: "ModelPlanner", env: Any, act: Any, steps: int,
+                   seed: int) -> np.ndarray:
+    returns = []
+    obs, _ = env.reset(seed=seed)
+    planner._warm = None
+    ret = 0.0
+    for t in range(steps):
+        x = _obs(obs)
+        a = planner._act(x, planner._rng, explore=True)
+        obs, r, terminated, truncated, _ = env.step(_action(a, act))
+        r = float(r)
+        ret += r
+        planner._observe(x, a, r, _obs(obs), bool(terminated))
+        if terminated or truncated:
+            returns.append(ret)
+            ret = 0.0
+            planner._warm = None
+            if t < steps - 1:
+                obs, _ = env.reset()
+    return np.asarray(returns, dtype=np.float64)
+
+
+class ModelPlanner:
+    """Model-predictive control on a model of the environment that an ``XCSRR`` learns.
+
+    The model is an ``XCSRR`` trained by supervised trials (``XCSRR.fit``, with the
+    regressor's ``SUPERVISED_PARAMS``: rules with actions linear in the input, updated by
+    recursive least squares, XCSF's function approximation) to map an observation and an
+    action to the change of the observation, the reward and whether the episode
+    terminated. Training (``train(planner, env, steps)``) takes ``random_steps`` uniform
+    random actions, then planned ones with Gaussian noise (``noise`` times half of each
+    action range); after ``random_steps`` transitions and every ``fit_every`` more, the
+    model runs ``fit_trials`` supervised trials on transitions drawn uniformly from all
+    seen so far (the first fit builds it, its input bounds from the spaces where finite
+    and from the data where not, its output bounds from the data with half their span of
+    room; queries are clipped into the input bounds).
+
+    Planning (every step): ``candidates`` action sequences of ``horizon`` steps are
+    rolled out on the model from the current observation, all at once; the first action
+    of the sequence of the highest predicted return is applied: the predicted rewards
+    summed, each weighted by the predicted chance that the episode still runs (the product
+    of one minus the predicted termination, clipped into [0, 1], of the steps before).
+    The candidates are uniform at an episode's first step, and after it Gaussian around
+    the previous best sequence shifted by one step (standard deviation half of each
+    action range), that sequence among them. ``evaluate`` plans
+    the same way, without noise and without learning, from a random stream of its own
+    ``seed``: it leaves the planner unchanged.
+
+    The randomness comes from ``seed`` (the planner's stream and the model's seed).
+    """
+
+    def __init__(self, observation_space: Any, action_space: Any, horizon: int = 20,
+                 candidates: int = 100, random_steps: int = 1000, fit_every: int = 200,
+                 fit_trials: int = 20000, noise: float = 0.1, N: int = 2000,
+                 params: Any = None, seed: int = 0):
+        from gymnasium import spaces
+
+        from .estimators import SUPERVISED_PARAMS
+        from .params import Params
+
+        for sp, what in ((observation_space, "observation"), (action_space, "action")):
+            if not isinstance(sp, spaces.Box):
+                raise TypeError(f"the {what} space must be a gymnasium.spaces.Box, got {sp!r}")
+        self.horizon = _count(horizon, "horizon")
+        self.candidates = _count(candidates, "candidates")
+        self.random_steps = _count(random_steps, "random_steps")
+        self.fit_every = _count(fit_every, "fit_every")
+        self.fit_trials = _count(fit_trials, "fit_trials")
+        self.noise = _check.real(noise, "noise")
+        if not np.isfinite(self.noise) or self.noise < 0:
+            raise ValueError(f"noise must be finite and >= 0, got {noise!r}")
+        extra = {} if params is None else dict(params)
+        self.params = Params(**{**SUPERVISED_PARAMS, **extra}).update(N=_count(N, "N"))
+        self.seed = _check.seed(seed)
+        self._obs_low = np.asarray(observation_space.low, float).ravel()
+        self._obs_high = np.asarray(observation_space.high, float).ravel()
+        self._alo = np.asarray(action_space.low, float).ravel()
+        self._ahi = np.asarray(action_space.high, float).ravel()
+        if not (np.all(np.isfinite(self._alo)) and np.all(np.isfinite(self._ahi))):
+            raise ValueError("the action space must have finite bounds")
+        self.n_inputs, self.n_actions = self._obs_low.size, self._alo.size
+        self.action_bounds = np.stack([self._alo, self._ahi], 1)
+        self._rng = np.random.default_rng(np.random.SeedSequence(self.seed))
+        self._X: list = []  # [obs, action] per transition
+        self._Y: list = []  # [next_obs - obs, reward, terminated]
+        self.model: Any = None  # the XCSRR, from the first fit on
+        self._lo = self._hi = None
+        self._warm = None
+
+    @property
+    def transitions(self) -> int:
+        """The number of transitions seen in training."""
+        return len(self._X)
+
+    def _observe(self, x: np.ndarray, a: np.ndarray, r: float, x2: np.ndarray,
+                 terminated: bool) -> None:
+        self._X.append(np.concatenate([x, a]))
+        self._Y.append(np.concatenate([x2 - x, [r, float(terminated)]]))
+        n = len(self._X)
+        if n >= self.random_steps and (n - self.random_steps) % self.fit_every == 0:
+            self.fit()
+
+    def fit(self) -> None:
+        """Run ``fit_trials`` supervised trials of the model on the transitions seen
+        (building the model at the first call)."""
+        if not self._X:
+            raise RuntimeError("no transitions seen yet: train the planner first")
+        X, Y = np.asarray(self._X), np.asarray(self._Y)
+        if self.model is None:
+            dlo, dhi = X.min(0), X.max(0)
+            span = np.where(dhi > dlo, dhi - dlo, 1.0)
+            slo = np.concatenate([self._obs_low, self._alo])
+            shi = np.concatenate([self._obs_high, self._ahi])
+            self._lo = np.where(np.isfinite(slo), slo, dlo - 0.5 * span)
+            self._hi = np.where(np.isfinite(shi), shi, dhi + 0.5 * span)
+            ylo, yhi = Y.min(0), Y.max(0)
+            yspan = np.where(yhi > ylo, yhi - ylo, 1.0)
+            ybounds = np.stack([ylo - 0.5 * yspan, yhi + 0.5 * yspan], 1)
+            self.model = XCSRR(np.stack([self._lo, self._hi], 1), ybounds,
+                               params=self.params, seed=self.seed)
+        self.model.fit(np.clip(X, self._lo, self._hi), Y,
+                       self._rng.integers(0, len(X), self.fit_trials))
+
+    def _plan(self, x: np.ndarray, rng: np.random.Generator, warm: Any) -> np.ndarray:
+        K, H, na = self.candidates, self.horizon, self.n_actions
+        if warm is None:
+            A = rng.uniform(self._alo, self._ahi, (K, H, na))
+        else:
+            sd = (self._ahi - self._alo) / 2
+            A = np.clip(warm + sd * rng.standard_normal((K, H, na)), self._alo, self._ahi)
+            A[0] = warm
+        S = np.repeat(x[None], K, 0)
+        ret, alive = np.zeros(K), np.ones(K)
+        n = self.n_inputs
+        for t in range(H):
+            Z = np.clip(np.concatenate([S, A[:, t]], 1), self._lo, self._hi)
+            Y = self.model.estimate(Z)
+            S = S + Y[:, :n]
+            ret += alive * Y[:, n]
+            alive = alive * (1.0 - np.clip(Y[:, n + 1], 0.0, 1.0))
+        best = A[int(np.argmax(ret))]
+        return np.concatenate([best[1:], best[-1:]]), best[0]
+
+    def _act(self, x: np.ndarray, rng: np.random.Generator, explore: bool) -> np.ndarray:
+        if self.model is None:
+            return rng.uniform(self._alo, self._ahi)
+        self._warm, a = self._plan(x, rng, self._warm)
+        if explore and self.noise > 0:
+            a = a + self.noise * (self._ahi - self._alo) / 2 * rng.standard_normal(a.shape)
+        return np.clip(a, self._alo, self._ahi)
+
+    def _test_episodes(self, env: Any, act: Any, episodes: int, seed: int,
+                       max_episode_steps: int) -> np.ndarray:
+        if self.model is None:
+            raise RuntimeError("the planner has no model yet: train it for at least "
+                               f"random_steps = {self.random_steps} steps first")
+        rng = np.random.default_rng(np.random.SeedSequence(_check.seed(seed),
+                                                           spawn_key=(2,)))
+        saved = self._warm
+        state = {"warm": None}
+
+        def policy(o):
+            state["warm"], a = self._plan(_obs(o), rng, state["warm"])
+            return _action(np.clip(a, self._alo, self._ahi), act)
+
+        def start():
+            state["warm"] = None
+
+        try:
+            return _episodes(env, episodes, seed, max_episode_steps, policy, start)
+        finally:
+            self._warm = saved

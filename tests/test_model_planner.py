@@ -1,0 +1,126 @@
+# SPDX-License-Identifier: MIT
+"""xcsrr.rl.ModelPlanner: model-predictive control on a model an XCSRR learns."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium import spaces
+from xcsrr.rl import ModelPlanner, evaluate, random_returns, train
+
+
+class Drift(gym.Env):
+    """A point on [-1, 1] moved by the action, reward -|p|; TimeLimit truncates."""
+
+    def __init__(self):
+        self.observation_space = spaces.Box(-1.0, 1.0, (1,), np.float64)
+        self.action_space = spaces.Box(-0.5, 0.5, (1,), np.float64)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.p = self.np_random.uniform(-1.0, 1.0)
+        return np.array([self.p]), {}
+
+    def step(self, a):
+        self.p = float(np.clip(self.p + 0.4 * a[0], -1.0, 1.0))
+        return np.array([self.p]), -abs(self.p), False, False, {}
+
+
+class Goal(gym.Env):
+    """Reward -1 a step until the point, moved by the action, reaches p >= 0, which
+    terminates the episode: the sooner the better."""
+
+    def __init__(self):
+        self.observation_space = spaces.Box(-1.0, 1.0, (1,), np.float64)
+        self.action_space = spaces.Box(-0.5, 0.5, (1,), np.float64)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.p = self.np_random.uniform(-0.6, -0.3)
+        return np.array([self.p]), {}
+
+    def step(self, a):
+        self.p = float(np.clip(self.p + 0.4 * a[0], -1.0, 1.0))
+        return np.array([self.p]), -1.0, self.p >= 0.0, False, {}
+
+
+def _planner(env, seed=0, **kw):
+    kw = {"horizon": 8, "candidates": 40, "random_steps": 200, "fit_every": 100,
+          "fit_trials": 3000, "N": 300, **kw}
+    return ModelPlanner(env.observation_space, env.action_space, seed=seed, **kw)
+
+
+def _limited(env, n=25):
+    return gym.wrappers.TimeLimit(env, max_episode_steps=n)
+
+
+def test_planner_learns_to_hold_the_point_at_zero():
+    env = _limited(Drift())
+    planner = _planner(env)
+    train_returns = train(planner, env, 400, seed=0)
+    assert train_returns.shape == (16,)
+    assert planner.transitions == 400 and planner.model is not None
+    rand = random_returns(env, 20, seed=1).mean()
+    test = evaluate(planner, env, 20, seed=1).mean()
+    # Measured on these 20 episodes: random -12.6, the planner -2.71 (seed 0; -2.74 the
+    # worst of seeds 0-4; the best possible about -0.7).
+    assert rand < -10.0
+    assert test > -4.0
+
+
+def test_predicted_termination_ends_a_planned_return():
+    env = _limited(Goal())
+    planner = _planner(env)
+    train(planner, env, 600, seed=0)
+    test = evaluate(planner, env, 20, seed=1).mean()
+    # Measured -3.2 (seed 0; -3.3 the worst of seeds 0-4; the best possible about -2.5).
+    # Rollouts that ignore the predicted end see about -horizon for every sequence and
+    # choose at random: -18.3 on every seed of 0-4, as random actions (-18.4).
+    assert test > -6.0
+
+
+def test_evaluate_leaves_the_planner_unchanged_and_is_repeatable():
+    env = _limited(Drift())
+    planner = _planner(env)
+    train(planner, env, 300, seed=0)
+    data = planner.model.to_bytes()
+    a, b = evaluate(planner, env, 3, seed=3), evaluate(planner, env, 3, seed=3)
+    np.testing.assert_array_equal(a, b)
+    assert planner.model.to_bytes() == data and planner.transitions == 300
+
+
+def test_same_seeds_same_planner():
+    def run(seed):
+        env = _limited(Drift())
+        planner = _planner(env, seed=seed)
+        return train(planner, env, 300, seed=seed), planner.model.to_bytes()
+
+    (r0, b0), (r1, b1), (r2, b2) = run(0), run(0), run(1)
+    np.testing.assert_array_equal(r0, r1)
+    assert b0 == b1 and b0 != b2 and not np.array_equal(r0, r2)
+
+
+def test_bad_arguments_raise_clear_errors():
+    env = _limited(Drift())
+    with pytest.raises(TypeError, match="action space must be a gymnasium.spaces.Box"):
+        ModelPlanner(env.observation_space, spaces.Discrete(3))
+    with pytest.raises(ValueError, match="horizon must be >= 1"):
+        _planner(env, horizon=0)
+    with pytest.raises(ValueError, match="noise must be finite and >= 0"):
+        _planner(env, noise=-0.1)
+    unbounded = spaces.Box(-np.inf, np.inf, (1,), np.float64)
+    with pytest.raises(ValueError, match="action space must have finite bounds"):
+        ModelPlanner(env.observation_space, unbounded)
+    planner = _planner(env)
+    with pytest.raises(RuntimeError, match="no model yet"):
+        evaluate(planner, env, 1)
+    with pytest.raises(RuntimeError, match="no transitions seen yet"):
+        planner.fit()
+    with pytest.raises(ValueError, match="the agent has 1 inputs .* 2 components"):
+        train(planner, _limited(TwoInputs()), 10)
+    assert planner.transitions == 0
+
+
+class TwoInputs(Drift):
+    def __init__(self):
+        super().__init__()
+        self.observation_space = spaces.Box(-1.0, 1.0, (2,), np.float64)
