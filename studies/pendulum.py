@@ -2,12 +2,14 @@
 """XCSRR on Gymnasium's ``Pendulum-v1`` through ``xcsrr.rl``: greedy test returns after
 a training budget, uniform random actions beside them.
 
-Run: python studies/pendulum.py [--steps 100000] [--seeds 3] [--test-episodes 10]
-     [--jobs 1] [--gamma G] [--out results.json]
+Run: python studies/pendulum.py [--planner] [--steps N] [--seeds 3] [--first-seed 0]
+     [--test-episodes 10] [--jobs 1] [--gamma G] [--out results.json]
 
 Training seed i: ``XCSRR.from_spaces(..., seed=i)`` with ``Params()`` (``--gamma``
-overrides its discount), trained for ``--steps`` environment steps on
-``gym.make("Pendulum-v1")`` reset with seed i (200-step episodes, Gymnasium's
+overrides its discount; ``--steps`` default 100000), or with ``--planner``
+``xcsrr.rl.ModelPlanner(..., seed=i)`` with its defaults (model-predictive control on a
+model an XCSRR learns; ``--steps`` default 2000), trained for ``--steps`` environment
+steps on ``gym.make("Pendulum-v1")`` reset with seed i (200-step episodes, Gymnasium's
 ``TimeLimit``). The test: ``--test-episodes`` greedy episodes without learning from
 ``TEST_EPISODE_SEED`` (a Gymnasium reset seed apart from every training seed), the same
 episodes for every agent and for the random policy. Prints one JSON line per seed (mean
@@ -23,7 +25,7 @@ import time
 import gymnasium as gym
 import numpy as np
 import xcsrr
-from xcsrr.rl import evaluate, random_returns, train
+from xcsrr.rl import ModelPlanner, evaluate, random_returns, train
 from xcsrr.seeds import selecting
 
 #: The reset seed of the test episodes (training episodes reset with seeds 0, 1, ...).
@@ -32,29 +34,47 @@ ENV = "Pendulum-v1"
 
 
 def run(task):
-    seed, steps, episodes, gamma = task
+    seed, steps, episodes, gamma, planner = task
     env = gym.make(ENV)
-    kw = {} if gamma is None else {"gamma": gamma}
-    agent = xcsrr.XCSRR.from_spaces(env.observation_space, env.action_space, seed=seed, **kw)
+    if planner:
+        agent = ModelPlanner(env.observation_space, env.action_space, seed=seed)
+    else:
+        kw = {} if gamma is None else {"gamma": gamma}
+        agent = xcsrr.XCSRR.from_spaces(env.observation_space, env.action_space, seed=seed,
+                                        **kw)
     t0 = time.process_time()
     train_returns = train(agent, env, steps, seed=seed)
     cpu = time.process_time() - t0
+    t0 = time.process_time()
     test = evaluate(agent, env, episodes, seed=TEST_EPISODE_SEED)
+    test_cpu = time.process_time() - t0
+    rules = (agent.model if planner else agent).stats()["macro_size"]
     return {"seed": seed, "steps": steps, "test_return": round(float(test.mean()), 1),
+            "worst_test_episode": round(float(test.min()), 1),
             "last_train_returns": round(float(train_returns[-10:].mean()), 1),
-            "train_cpu_seconds": round(cpu, 1), "rules": agent.stats()["macro_size"]}
+            "train_cpu_seconds": round(cpu, 1), "test_cpu_seconds": round(test_cpu, 1),
+            "rules": rules}
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--steps", type=int, default=100_000)
+    ap.add_argument("--planner", action="store_true",
+                    help="xcsrr.rl.ModelPlanner instead of an XCSRR agent")
+    ap.add_argument("--steps", type=int, default=None,
+                    help="training steps (default 100000, or 2000 with --planner)")
     ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--first-seed", type=int, default=0)
     ap.add_argument("--test-episodes", type=int, default=10)
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--gamma", type=float, default=None)
     ap.add_argument("--out", default=None, help="also write the rows and summary here")
     args = ap.parse_args()
-    tasks = [(s, args.steps, args.test_episodes, args.gamma) for s in range(args.seeds)]
+    if args.planner and args.gamma is not None:
+        ap.error("--gamma is the XCSRR agent's discount: not with --planner")
+    if args.steps is None:
+        args.steps = 2000 if args.planner else 100_000
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    tasks = [(s, args.steps, args.test_episodes, args.gamma, args.planner) for s in seeds]
     with multiprocessing.get_context("spawn").Pool(args.jobs) as pool:
         rows = []
         for row in pool.imap(run, tasks):
@@ -62,13 +82,17 @@ def main():
             rows.append(row)
     rand = random_returns(gym.make(ENV), args.test_episodes, seed=TEST_EPISODE_SEED)
     tests = np.array([r["test_return"] for r in rows])
-    summary = {"env": ENV, "steps": args.steps, "seeds": args.seeds,
-               "gamma": xcsrr.Params().gamma if args.gamma is None else args.gamma,
+    summary = {"env": ENV, "learner": "ModelPlanner" if args.planner else "XCSRR",
+               "steps": args.steps, "seeds": list(seeds),
+               "gamma": None if args.planner else
+               (xcsrr.Params().gamma if args.gamma is None else args.gamma),
                "mean_test_return": round(float(tests.mean()), 1),
                "min": round(float(tests.min()), 1), "max": round(float(tests.max()), 1),
                "random_test_return": round(float(rand.mean()), 1),
                "median_train_cpu_seconds":
-                   round(float(np.median([r["train_cpu_seconds"] for r in rows])), 1)}
+                   round(float(np.median([r["train_cpu_seconds"] for r in rows])), 1),
+               "median_test_cpu_seconds":
+                   round(float(np.median([r["test_cpu_seconds"] for r in rows])), 1)}
     print(json.dumps(summary))
     if args.out:
         with open(args.out, "w") as f:
