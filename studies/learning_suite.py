@@ -12,6 +12,7 @@ starts from ``xcsrr.Params.table1()`` instead). Problems (inputs and actions in 
 - plane   2 -> 1, best action 0.5 + 0.35 (x0 - x1)                  RMS
 - curve   1 -> 2, best action (x, 1 - x^2)                          RMS
 - bandit  2 -> 2, smooth best action, reward 10 (1 - |a - y| / sqrt 2)   MAE
+- bandit_plain  the same problem with the plain reward -|a - y|^2         MAE
 - bench   3 -> 3, the problem of xcsrr_bench                        regret of 10
 - steps   2 -> 1, piecewise-constant best action (4 x 4 cells)      MAE
 - mux6    the real 6-multiplexer, action read as a bit, reward 1/0  accuracy (and xcsf)
@@ -20,6 +21,9 @@ starts from ``xcsrr.Params.table1()`` instead). Problems (inputs and actions in 
                 2000 test, XCSRRRegressor's defaults                   test R^2
 - friedman1_15  the same with 15 inputs (10 irrelevant)                test R^2
 - sincos        supervised: sin(3x) cos(2y) on [-1, 1]^2               test RMSE
+- pendulum      Gymnasium's Pendulum-v1, xcsrr.rl.ModelPlanner's defaults (a model an
+                XCSRR learns, overrides on top of its supervised parameters), 2000
+                steps (quick 1000), 5 greedy test episodes        mean test return
 - torso   the experiment's classifier controller at the paper's budget   moment reduction
           (overrides reach it except those its formulation sets: FORMULATION_PARAMS)
 """
@@ -57,16 +61,27 @@ MAPS: Dict[str, tuple] = {
     "plane": (2, 1, problems.plane, 20000, 1000, "rms"),
     "curve": (1, 2, problems.curve, 20000, 1000, "rms"),
     "bandit": (2, 2, problems.bandit, 100000, 2000, "mae"),
+    "bandit_plain": (2, 2, problems.bandit, 100000, 2000, "mae"),
     "bench": (3, 3, problems.bench, 100000, 2000, "regret"),
     "steps": (2, 1, problems.steps, 50000, 2000, "mae"),
 }
 QUICK_STEPS = {"sine": 10000, "plane": 10000, "curve": 10000, "bandit": 30000,
-               "bench": 30000, "steps": 20000, "mux6": 30000, "corridor": 20000}
+               "bandit_plain": 30000, "bench": 30000, "steps": 20000, "mux6": 30000,
+               "corridor": 20000}
 
 
 def _reward_map(a, y):
     # 10 at the best action, falling linearly with the Euclidean distance (scaled).
     return 10.0 * max(0.0, 1.0 - float(np.linalg.norm(a - y)) / math.sqrt(len(y)))
+
+
+def _reward_plain(a, y):
+    # The plain reward of a new user: minus the squared distance to the best action.
+    return -float(np.sum((a - y) ** 2))
+
+
+# The reward of each map (the suite's shape unless named here).
+REWARDS: Dict[str, Callable] = {"bandit_plain": _reward_plain}
 
 
 def _pop_summary(agent):
@@ -107,11 +122,12 @@ def run_map(name: str, seed: int, params: xcsrr.Params, quick: bool,
     target = np.array([best(x) for x in test])
     ga = _GACount()
     widths = []
+    reward = REWARDS.get(name, _reward_map)
     t0 = time.perf_counter()
     for t in range(steps):
         x = rng.uniform(size=d)
         a = agent.act(x)
-        agent.reward(_reward_map(a, best(x)), done=True)
+        agent.reward(reward(a, best(x)), done=True)
         ga.add(agent)
         if (t + 1) % (steps // 10) == 0:
             widths.append(_pop_summary(agent)["width"])
@@ -169,6 +185,33 @@ def run_supervised(name: str, seed: int, params: xcsrr.Params, quick: bool) -> D
     else:
         out["score"] = float(1.0 - np.sum((pred - yte) ** 2) / np.sum((yte - yte.mean()) ** 2))
         out["baseline"] = 0.0
+    return out
+
+
+PENDULUM_STEPS = {False: 2000, True: 1000}  # by quick
+
+
+def run_pendulum(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
+    # xcsrr.rl.ModelPlanner with its defaults on Pendulum-v1; the suite's overrides on top
+    # of its model's supervised parameters. Test: 5 greedy episodes reset from TEST_SEED;
+    # baseline: uniform random actions on the same episodes.
+    import gymnasium as gym
+    from xcsrr.rl import ModelPlanner, evaluate, random_returns, train
+
+    base = xcsrr.Params()
+    over = {k: getattr(params, k) for k in base.names() if getattr(params, k) != getattr(base, k)}
+    env = gym.make("Pendulum-v1")
+    planner = ModelPlanner(env.observation_space, env.action_space, seed=seed,
+                           params=over or None)
+    steps = PENDULUM_STEPS[quick]
+    t0 = time.perf_counter()
+    train(planner, env, steps, seed=seed)
+    wall = time.perf_counter() - t0
+    test = evaluate(planner, env, 5, seed=TEST_SEED)
+    out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
+           "score": float(test.mean()), "worst_episode": float(test.min()),
+           "baseline": float(random_returns(env, 5, seed=TEST_SEED).mean())}
+    out.update(_pop_summary(planner.model))
     return out
 
 
@@ -338,19 +381,22 @@ def run_torso(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
 
 
 PROBLEMS: Dict[str, Callable] = {n: functools.partial(run_map, n) for n in MAPS}
-PROBLEMS.update(mux6=run_mux6, corridor=run_corridor, torso=run_torso)
+PROBLEMS.update(mux6=run_mux6, corridor=run_corridor, torso=run_torso, pendulum=run_pendulum)
 PROBLEMS.update({n: functools.partial(run_supervised, n)
                  for n in ("friedman1", "friedman1_15", "sincos")})
 # What a score means and which way is better.
 METRIC = {"sine": ("RMS", -1), "plane": ("RMS", -1), "curve": ("RMS", -1),
-          "bandit": ("MAE", -1), "bench": ("regret", -1), "steps": ("MAE", -1),
+          "bandit": ("MAE", -1), "bandit_plain": ("MAE", -1), "bench": ("regret", -1),
+          "steps": ("MAE", -1),
           "mux6": ("accuracy", 1), "corridor": ("steps/optimum", -1),
           "torso": ("moment reduction", 1), "friedman1": ("R^2", 1),
-          "friedman1_15": ("R^2", 1), "sincos": ("RMSE", -1)}
+          "friedman1_15": ("R^2", 1), "sincos": ("RMSE", -1),
+          "pendulum": ("test return", 1)}
 # The supervised goals: issue-level targets (R^2 0.9) and xcsf's RMSE on the same data
-# (bench/bench_regression.py, 0.061).
-GOALS = {"sine": 0.02, "bandit": 0.03, "bench": 0.5, "mux6": 0.99, "corridor": 1.10,
-         "torso": 0.60, "friedman1": 0.9, "friedman1_15": 0.9, "sincos": 0.061}
+# (bench/bench_regression.py, 0.061); Pendulum's -400 (random about -1150).
+GOALS = {"sine": 0.02, "bandit": 0.03, "bandit_plain": 0.02, "pendulum": -400.0,
+         "bench": 0.5, "mux6": 0.99, "corridor": 1.10, "torso": 0.60, "friedman1": 0.9,
+         "friedman1_15": 0.9, "sincos": 0.061}
 
 
 # ---- running and summarising ---------------------------------------------------------
