@@ -238,11 +238,23 @@ class ModelPlanner:
     ``seed``: it leaves the planner unchanged.
 
     The randomness comes from ``seed`` (the planner's stream and the model's seed).
+
+    Parameters: ``horizon`` (steps of a planned sequence), ``candidates`` (sequences per
+    step), ``random_steps`` (uniform random actions before the first fit),
+    ``fit_every`` (transitions between fits), ``fit_trials`` (supervised trials per
+    fit), ``noise`` (training steps: Gaussian noise on the planned action, a fraction of
+    half of each action range), ``N`` (the model's population bound), ``params`` (a
+    dict of further ``xcsrr.Params`` values for the model, over ``SUPERVISED_PARAMS``).
+    Each step plans ``candidates * horizon`` model queries (``XCSRR.estimate``), so the
+    cost of a step grows with both and with the model's match sets. The defaults were
+    chosen on ``Pendulum-v1`` (training seeds 1-2, docs/algorithm.md: "Control on
+    Gymnasium"). Terminations are learnt as a 0/1 output; a reward or termination
+    that no transition seen has shown is not planned for.
     """
 
-    def __init__(self, observation_space: Any, action_space: Any, horizon: int = 20,
-                 candidates: int = 100, random_steps: int = 1000, fit_every: int = 200,
-                 fit_trials: int = 20000, noise: float = 0.1, N: int = 2000,
+    def __init__(self, observation_space: Any, action_space: Any, horizon: int = 15,
+                 candidates: int = 50, random_steps: int = 1000, fit_every: int = 200,
+                 fit_trials: int = 20000, noise: float = 0.1, N: int = 1000,
                  params: Any = None, seed: int = 0):
         from gymnasium import spaces
 
