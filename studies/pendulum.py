@@ -2,13 +2,15 @@
 """XCSRR on Gymnasium's ``Pendulum-v1`` through ``xcsrr.rl``: greedy test returns after
 a training budget, uniform random actions beside them.
 
-Run: python studies/pendulum.py [--planner] [--steps N] [--seeds 3] [--first-seed 0]
-     [--test-episodes 10] [--jobs 1] [--gamma G] [--out results.json]
+Run: python studies/pendulum.py [--planner [--planner-option NAME=VALUE ...]] [--steps N]
+     [--seeds 3] [--first-seed 0] [--test-episodes 10] [--jobs 1] [--gamma G]
+     [--out results.json]
 
 Training seed i: ``XCSRR.from_spaces(..., seed=i)`` with ``Params()`` (``--gamma``
 overrides its discount; ``--steps`` default 100000), or with ``--planner``
 ``xcsrr.rl.ModelPlanner(..., seed=i)`` with its defaults (model-predictive control on a
-model an XCSRR learns; ``--steps`` default 2000), trained for ``--steps`` environment
+model an XCSRR learns; ``--steps`` default 2000; ``--planner-option`` sets one of its
+keyword arguments, e.g. ``N=500``), trained for ``--steps`` environment
 steps on ``gym.make("Pendulum-v1")`` reset with seed i (200-step episodes, Gymnasium's
 ``TimeLimit``). The test: ``--test-episodes`` greedy episodes without learning from
 ``TEST_EPISODE_SEED`` (a Gymnasium reset seed apart from every training seed), the same
@@ -36,8 +38,8 @@ ENV = "Pendulum-v1"
 def run(task):
     seed, steps, episodes, gamma, planner = task
     env = gym.make(ENV)
-    if planner:
-        agent = ModelPlanner(env.observation_space, env.action_space, seed=seed)
+    if planner is not None:
+        agent = ModelPlanner(env.observation_space, env.action_space, seed=seed, **planner)
     else:
         kw = {} if gamma is None else {"gamma": gamma}
         agent = xcsrr.XCSRR.from_spaces(env.observation_space, env.action_space, seed=seed,
@@ -48,7 +50,7 @@ def run(task):
     t0 = time.process_time()
     test = evaluate(agent, env, episodes, seed=TEST_EPISODE_SEED)
     test_cpu = time.process_time() - t0
-    rules = (agent.model if planner else agent).stats()["macro_size"]
+    rules = (agent if planner is None else agent.model).stats()["macro_size"]
     return {"seed": seed, "steps": steps, "test_return": round(float(test.mean()), 1),
             "worst_test_episode": round(float(test.min()), 1),
             "last_train_returns": round(float(train_returns[-10:].mean()), 1),
@@ -60,6 +62,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--planner", action="store_true",
                     help="xcsrr.rl.ModelPlanner instead of an XCSRR agent")
+    ap.add_argument("--planner-option", action="append", default=[], metavar="NAME=VALUE",
+                    help="a keyword argument of ModelPlanner (int or float)")
     ap.add_argument("--steps", type=int, default=None,
                     help="training steps (default 100000, or 2000 with --planner)")
     ap.add_argument("--seeds", type=int, default=3)
@@ -71,10 +75,20 @@ def main():
     args = ap.parse_args()
     if args.planner and args.gamma is not None:
         ap.error("--gamma is the XCSRR agent's discount: not with --planner")
+    if args.planner_option and not args.planner:
+        ap.error("--planner-option needs --planner")
+    options = {}
+    for kv in args.planner_option:
+        name, _, value = kv.partition("=")
+        try:
+            options[name] = float(value) if "." in value or "e" in value else int(value)
+        except ValueError:
+            ap.error(f"--planner-option {kv!r}: NAME=VALUE with a number")
     if args.steps is None:
         args.steps = 2000 if args.planner else 100_000
     seeds = range(args.first_seed, args.first_seed + args.seeds)
-    tasks = [(s, args.steps, args.test_episodes, args.gamma, args.planner) for s in seeds]
+    planner = options if args.planner else None
+    tasks = [(s, args.steps, args.test_episodes, args.gamma, planner) for s in seeds]
     with multiprocessing.get_context("spawn").Pool(args.jobs) as pool:
         rows = []
         for row in pool.imap(run, tasks):
@@ -83,6 +97,7 @@ def main():
     rand = random_returns(gym.make(ENV), args.test_episodes, seed=TEST_EPISODE_SEED)
     tests = np.array([r["test_return"] for r in rows])
     summary = {"env": ENV, "learner": "ModelPlanner" if args.planner else "XCSRR",
+               "planner_options": options,
                "steps": args.steps, "seeds": list(seeds),
                "gamma": None if args.planner else
                (xcsrr.Params().gamma if args.gamma is None else args.gamma),
