@@ -124,3 +124,19 @@ class TwoInputs(Drift):
     def __init__(self):
         super().__init__()
         self.observation_space = spaces.Box(-1.0, 1.0, (2,), np.float64)
+
+
+def test_readme_quotes_the_pendulum_results_file():
+    import json
+    import pathlib
+
+    root = pathlib.Path(__file__).resolve().parents[1]
+    doc = json.loads((root / "docs" / "bench" / "pendulum.json").read_text())
+    s = doc["summary"]
+    assert s["learner"] == "ModelPlanner" and s["seeds"] == [0, 1, 2, 3, 4]
+    # the goal of the results file's figure: -400 or better, every seed above random
+    assert s["mean_test_return"] >= -400.0
+    assert all(r["test_return"] > s["random_test_return"] for r in doc["seeds"])
+    readme = " ".join((root / "README.md").read_text().split())
+    assert f"mean greedy return {s['mean_test_return']} " in readme
+    assert f"random {s['random_test_return']})" in readme
