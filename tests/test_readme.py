@@ -123,3 +123,33 @@ def test_readme_headline_is_true_of_the_results_file():
     assert cls["model"]["best"] == "feedforward_ls"
     assert cls["model"]["versus"]["xcsrr_model"]["verdict"] == "better"
     assert head["xcsrr_table1"]["mean"] < head["constant"]["mean"]
+
+
+def test_readme_is_short_and_its_links_resolve():
+    # A newcomer's page: at most 200 lines, the rest in docs/ behind links that exist.
+    text = (ROOT / "README.md").read_text()
+    assert len(text.splitlines()) <= 200
+    links = re.findall(r"\]\(([^)#]+)\)", text)
+    assert {"docs/usage.md", "docs/speed.md", "docs/layout.md"} <= set(links)
+    for link in links:
+        assert (ROOT / link).exists(), link
+    for page in ROOT.glob("docs/*.md"):
+        for link in re.findall(r"\]\(([^)#:]+)\)", page.read_text()):
+            assert (page.parent / link).exists(), (page.name, link)
+
+
+def test_readme_python_plant_example_runs(capsys):
+    # The example of a plant stepped from Python with the counterfactual credit, on a
+    # tenth of its training budget.
+    pytest = __import__("pytest")
+    pytest.importorskip("gymnasium")
+    text = (ROOT / "README.md").read_text()
+    block = re.search(r"<!-- python-plant-example -->\s*```python\n(.*?)```", text, re.S)
+    assert block, "README.md has no example of a Python plant"
+    code = block.group(1).replace("33000", "3000")
+    assert "3000, model" in code
+    exec(compile(code, "README.md", "exec"), {"__name__": "readme"})
+    rms = float(capsys.readouterr().out)
+    # Measured 1.445 N m after 3000 steps (0.951 after the example's 33000); the locked
+    # torso's is 2.588 N m on the same test sequence.
+    assert 1.30 < rms < 1.60

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-"""The Stable-Baselines3 controllers (sac, ppo) and the README's RL example; skipped
+"""The Stable-Baselines3 controllers (sac, ppo) and the RL example of docs/usage.md; skipped
 without the optional sac extra, except the error that names it."""
 
 import functools
@@ -90,20 +90,20 @@ def test_unknown_options_raise():
         controllers.make("ppo", factory, 0, algo={"no_such_argument": 1})
 
 
-def _readme_example():
+def _usage_example():
     import pathlib
     import re
 
-    text = (pathlib.Path(__file__).resolve().parents[1] / "README.md").read_text()
+    text = (pathlib.Path(__file__).resolve().parents[1] / "docs" / "usage.md").read_text()
     block = re.search(r"<!-- rl-example -->\s*```python\n(.*?)```", text, re.S)
-    assert block, "README.md has no RL example"
+    assert block, "docs/usage.md has no RL example"
     return block.group(1)
 
 
-def test_readme_rl_example_runs():
+def test_usage_rl_example_runs():
     pytest.importorskip("stable_baselines3")
-    code = _readme_example()
+    code = _usage_example()
     # A tiny budget: the example's budget is its last number of learn steps.
     code = code.replace("total_timesteps=1100", "total_timesteps=40")
     assert "total_timesteps=40" in code
-    exec(compile(code, "README.md", "exec"), {"__name__": "readme"})
+    exec(compile(code, "docs/usage.md", "exec"), {"__name__": "usage"})
