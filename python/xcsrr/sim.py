@@ -15,6 +15,8 @@ from typing import Any, Dict, Optional
 import numpy as np
 
 from . import _core
+from .plants import ballscrew as _ballscrew
+from .plants import torso as _torso
 from .seeds import TEST_SEED_BASE  # noqa: F401  (envs draws its training seeds below it)
 
 Torso = _core.Torso
@@ -81,8 +83,7 @@ def ballscrew_params(**kw: Any) -> BallScrewParams:
 def torso_cancel_offset(force: float, params: Optional[TorsoParams] = None) -> float:
     """X mass offset (m) whose weight cancels the tipping moment of a steady force
     (N) along X at the shoulder: x = -h F / (m g)."""
-    p = params or TorsoParams()
-    return -p.shoulder_height * force / (p.mass_x * p.gravity)
+    return _torso.cancel_offset(params or TorsoParams(), 1, force)
 
 
 def torso_max_cancellable_force(params: Optional[TorsoParams] = None) -> float:
@@ -120,9 +121,7 @@ def ballscrew_cancel_force(force: float, params: Optional[BallScrewParams] = Non
     """Nut force (N) whose carriage acceleration cancels a disturbance force (N) on the
     sensor, F_x = F_d - m_c x'' = 0 with (m_c + m_r) x'' = f: f = (m_c + m_r) F_d / m_c,
     m_r the rotor's inertia reflected to the nut, J (2 pi / lead)^2."""
-    p = params or BallScrewParams()
-    mr = p.rotor_inertia * (2 * math.pi / p.lead) ** 2
-    return (p.carriage_mass + mr) * force / p.carriage_mass
+    return _ballscrew.cancel_force(force, params or BallScrewParams())
 
 
 def ballscrew_min_frequency(params: Optional[BallScrewParams] = None) -> float:

@@ -1,72 +1,19 @@
 # SPDX-License-Identifier: MIT
-"""Common machinery of the controllers: the plant description and the base class."""
+"""Common machinery of the controllers: traces and the base class (what a controller
+knows of a plant: its description in ``xcsrr.plants``)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional
 
 import numpy as np
 
-from .. import sim
+from .. import plants
+from ..plants import PlantSpec, describe
 
-
-@dataclass
-class PlantSpec:
-    """What the controllers need to know of a plant: the driven joints, their limits,
-    and which sensor components make the cost."""
-
-    kind: str                 # "torso" or "ballscrew"
-    n_act: int
-    n_obs: int
-    n_joints: int
-    dt: float
-    joints: List[int]         # driven joints, in action order
-    stroke: np.ndarray        # per driven joint (m)
-    speed_max: np.ndarray     # per driven joint (m/s)
-    accel_max: np.ndarray     # per driven joint (m/s^2); inf when none
-    servo_gain: float         # torso: position servo rate gain (1/s); 0 for the rig
-    cost: List[tuple]         # cost outputs: ("torque" | "force", axis) per driven axis
-    force: List[tuple]        # horizontal force outputs per driven axis
-    disturbance_axes: List[int]
-    cost_ref: float           # scale of the cost outputs (N m or N)
-
-    @property
-    def outputs(self) -> List[tuple]:
-        return self.cost + self.force
-
-
-def describe(plant: Any) -> PlantSpec:
-    """The ``PlantSpec`` of a torso or ball-screw plant."""
-    if isinstance(plant, sim.Torso):
-        p = plant.params
-        joints = list(plant.active_joints)
-        strokes = {1: p.stroke_x, 3: p.stroke_z}
-        masses = {1: p.mass_x, 3: p.mass_z}
-        cost = [("torque", 2 if j == 1 else 0) for j in joints]
-        force = [("force", 0 if j == 1 else 2) for j in joints]
-        dist = [a for a, on in ((0, p.disturb_x), (2, p.disturb_z)) if on] or [0]
-        return PlantSpec("torso", plant.n_act, plant.n_obs, plant.n_joints, plant.dt, joints,
-                         np.array([strokes[j] for j in joints]),
-                         np.full(len(joints), p.motor_vmax),
-                         np.array([p.motor_fmax / masses[j] for j in joints]),
-                         p.motor_kp, cost, force, dist, float(plant.moment_ref))
-    if isinstance(plant, sim.BallScrew):
-        p = plant.params
-        return PlantSpec("ballscrew", 1, plant.n_obs, plant.n_joints, plant.dt, [0],
-                         np.array([p.stroke]), np.array([plant.no_load_speed]),
-                         np.array([np.inf]), 0.0, [("force", 0)], [("force", 0)], [0],
-                         float(p.force_ref))
-    raise ValueError(f"unsupported plant {type(plant).__name__}")
-
-
-def cancel_command(params: Any, joint: int, force: float) -> float:
-    """The normalised command (fraction of the stroke) of torso joint ``joint`` (1: X,
-    3: Z) whose mass weight cancels a steady force (N) along its axis, unclipped:
-    x = -h F / (m g) (``sim.torso_cancel_offset`` in metres for X) over the stroke."""
-    m, stroke = (params.mass_x, params.stroke_x) if joint == 1 else (params.mass_z,
-                                                                      params.stroke_z)
-    return -params.shoulder_height * force / (m * params.gravity * stroke)
+# The plants' descriptions (xcsrr.plants) are the controllers' only knowledge of a plant.
+__all__ = ["PlantSpec", "describe", "new_trace", "record", "outputs_of", "Controller",
+           "check_options"]
 
 
 def new_trace(spec: "PlantSpec", steps: int) -> Dict[str, np.ndarray]:
@@ -115,13 +62,14 @@ class Controller:
             raise ValueError("seed must be a non-negative integer")
         self.plant_factory = plant_factory
         self.seed = int(seed)
-        self.spec = describe(plant_factory())
+        plant = plant_factory()
+        self.plant_desc = plants.of(plant)
+        self.spec = self.plant_desc.describe(plant)
 
     def _check(self, plant: Any, steps: int) -> int:
         if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 0:
             raise ValueError("steps must be a non-negative integer")
-        kind = ("torso" if isinstance(plant, sim.Torso) else
-                "ballscrew" if isinstance(plant, sim.BallScrew) else type(plant).__name__)
+        kind = plants.name_of(plant)
         if kind != self.spec.kind:
             raise ValueError(f"the controller was made for a {self.spec.kind} plant, got a "
                              f"{kind} plant")

@@ -8,11 +8,11 @@ from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 
-from .. import loop
+from .. import loop, plants
 from ..agent import XCSRR
 from ..params import Params
-from ..sim import CYCLES, BallScrew, ballscrew_cancel_force, ballscrew_stall_force
-from ._base import Controller, cancel_command, check_options
+from ..sim import CYCLES, ballscrew_stall_force
+from ._base import Controller, check_options
 
 # Credit: single-step by default (validation sweep in docs/controllers.md: single-step
 # 0.38 against at most 0.12 for gamma = 0.71 at the chosen decision period and lag);
@@ -132,20 +132,12 @@ def disturbance_range(plant: Any) -> tuple:
 
 
 def cancelling_box(plant: Any, lo: float, hi: float) -> np.ndarray:
-    """Per driven axis, the commands that cancel a disturbance in [lo, hi]: on the
-    torso the normalised commands whose mass weight cancels it steadily (x = -h F /
-    (m g), docs/physics.md), widened by BOX_MARGIN and clipped to [-1, 1]; on the rig the
-    nut forces (N) whose carriage acceleration cancels it (``sim.ballscrew_cancel_force``),
-    widened by BOX_MARGIN of their range either side."""
-    if isinstance(plant, BallScrew):
-        f = sorted(ballscrew_cancel_force(v, plant.params) for v in (lo, hi))
-        pad = BOX_MARGIN * (f[1] - f[0])
-        return np.array([[f[0] - pad, f[1] + pad]])
-    rows = []
-    for j in plant.active_joints:
-        ends = [cancel_command(plant.params, j, f) for f in (lo, hi)]
-        rows.append([max(-1.0, min(ends) - BOX_MARGIN), min(1.0, max(ends) + BOX_MARGIN)])
-    return np.array(rows)
+    """Per driven axis, the commands that cancel a disturbance in [lo, hi], widened by
+    BOX_MARGIN (the plant's ``cancelling_commands``, xcsrr.plants: on the torso the
+    normalised commands whose mass weight cancels it steadily, clipped to [-1, 1]; on the
+    rig the nut forces whose carriage acceleration cancels it, widened by BOX_MARGIN of
+    their range either side)."""
+    return plants.of(plant).cancelling_commands(plant, lo, hi, BOX_MARGIN)
 
 
 class ClassifierController(Controller):
@@ -276,7 +268,7 @@ class ClassifierController(Controller):
             raise ValueError("box must be 'full' or 'cancel'")
         if self.drive not in ("direct", "force"):
             raise ValueError("drive must be 'direct' or 'force'")
-        if self.drive == "force" and not isinstance(plant, BallScrew):
+        if self.drive == "force" and not self.spec.force_drive:
             raise ValueError("drive='force' needs the rig's force-mode driver")
         if box == "cancel" and not torso and self.drive != "force":
             raise ValueError("box='cancel' on the rig is a range of forces: it needs "

@@ -17,7 +17,7 @@ from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
-from .. import _core
+from .. import _core, plants
 from ._base import PlantSpec, describe, new_trace, outputs_of, record
 
 
@@ -98,13 +98,10 @@ def excite(plant: Any, spec: PlantSpec, steps: int,
     n_obs = plant.n_obs
     buf = np.zeros(n_obs + _core.STEP_INFO_SIZE)
     tr = new_trace(spec, steps)
+    track = plants.of(plant).track
     for k in range(steps):
         tr["obs"][k] = plant.observe()
-        if spec.kind == "ballscrew":
-            x, v = plant.joint_positions[0], plant.joint_velocities[0]
-            u = 40.0 * (ref[k] * spec.stroke - x) - 2.0 * v
-        else:
-            u = ref[k].copy()
+        u = track(plant, ref[k], spec.stroke)
         u = np.clip(u + dither[k], -1.0, 1.0)
         record(tr, k, plant, u, plant.step_into(u, buf), buf)
     return tr

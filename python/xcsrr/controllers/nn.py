@@ -15,7 +15,7 @@ from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 
-from .. import _core, sim
+from .. import _core
 from ._base import Controller, check_options, new_trace, record
 from .classifier import cancelling_box, disturbance_range
 
@@ -62,21 +62,20 @@ class CTRNNController(Controller):
             raise ValueError("lr_decay must be None or a positive number of windows")
         if not 0.0 < float(o["forgetting"]) <= 1.0:
             raise ValueError("forgetting must be in (0, 1]")
-        plant = plant_factory()
+        plant, spec = plant_factory(), self.spec
         # drive="force" (the rig): the command in [-1, 1] is a fraction of the largest
         # cancelling nut force, through the rig's force-mode driver.
         if o["drive"] not in ("direct", "force"):
             raise ValueError("drive must be 'direct' or 'force'")
         self.drive = o["drive"]
         if self.drive == "force":
-            if not isinstance(plant, sim.BallScrew):
+            if not spec.force_drive:
                 raise ValueError("drive='force' needs the rig's force-mode driver")
             self.force_scale = float(np.abs(cancelling_box(plant, *disturbance_range(plant))).max())
-        spec = self.spec
         self.rng = np.random.default_rng(self.seed)
         self.scale = np.maximum(np.abs(np.asarray(plant.obs_high, float)), 1e-9)
         # Cost on the normalised observation: the tipping moment(s), or the rig's force.
-        self.cost_idx = [3 * a for a in range(spec.n_act)] if spec.kind == "torso" else [0]
+        self.cost_idx = self.plant_desc.cost_observations(spec)
         self.cost_w = np.zeros(spec.n_obs)
         self.cost_w[self.cost_idx] = (self.scale[self.cost_idx] / spec.cost_ref) ** 2
         nh, ni, na = int(o["hidden"]), spec.n_obs + 1, spec.n_act

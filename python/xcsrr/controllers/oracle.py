@@ -78,8 +78,9 @@ def solve_window(model: LinearModel, s0: np.ndarray, d: np.ndarray, r: float = 1
     vmax = np.tile(SPEED_MARGIN * spec.speed_max, T)
     box(pick_q @ sel_S, -smax, smax)
     box(pick_v @ sel_S, -vmax, vmax)
-    if spec.kind == "torso":
-        # The servo's speed command kp (stroke u - q) within vmax: the linear range.
+    if spec.servo_gain > 0:
+        # A position servo (the torso): its speed command kp (stroke u - q) within vmax,
+        # the linear range.
         k_u = sp.kron(I_T, sp.diags(spec.servo_gain * spec.stroke))
         cmd = (sp.hstack([k_u, sp.csc_matrix((T * nq, T * n))])
                - spec.servo_gain * pick_q @ Sh @ sel_S)

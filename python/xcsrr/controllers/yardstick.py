@@ -15,9 +15,9 @@ from typing import Any, Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
-from .. import _core, loop, sim
+from .. import _core, loop
 from ..seeds import SELECTION, train_seed
-from ._base import Controller, cancel_command, check_options, new_trace, outputs_of, record
+from ._base import Controller, check_options, new_trace, outputs_of, record
 from .classifier import DEFAULTS as CLASSIFIER_DEFAULTS
 from .classifier import FORMULATION, RIG_FORMULATION
 
@@ -147,7 +147,7 @@ class Feedforward(Controller):
             "smooth_grid": [30.0, 60.0, 120.0, 240.0] if torso else [1.0, 2.0, 4.0, 8.0],
             "fit_seeds": [0], "fit_steps": 6000})
         self.options = o
-        self.force = not torso  # the rig: a nut force through the force-mode driver
+        self.force = self.spec.force_drive  # the rig: a nut force, its force-mode driver
         p = plant_factory().params
         self.decision = int(o["decision"])
         if self.decision < 1:
@@ -176,11 +176,7 @@ class Feedforward(Controller):
     def target(self, disturbance: np.ndarray) -> np.ndarray:
         """The command that cancels a disturbance force (N, per driven axis): the
         torso's normalised mass command of a steady force, the rig's nut force (N)."""
-        if self.force:
-            return np.array([sim.ballscrew_cancel_force(float(d), self.params)
-                             for d in disturbance])
-        u = [cancel_command(self.params, j, d) for j, d in zip(self.spec.joints, disturbance)]
-        return np.clip(np.array(u), -1.0, 1.0)
+        return self.plant_desc.cancelling_command(self.params, self.spec.joints, disturbance)
 
     def _run(self, plant: Any, steps: int) -> Dict[str, np.ndarray]:
         spec = self.spec
@@ -227,7 +223,7 @@ class FeedforwardLS(Feedforward):
             "fit_seeds": [0], "fit_steps": 33000,
             "select_seeds": list(SELECTION[:5]), "select_steps": 2000})
         self.options = o
-        self.force = not torso
+        self.force = self.spec.force_drive
         self.params = plant_factory().params
         self.decision = int(o["decision"])
         if self.decision < 1:

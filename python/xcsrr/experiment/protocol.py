@@ -138,8 +138,9 @@ def controller_names(cfg: Dict[str, Any]) -> List[str]:
 
 
 def _setting(rig: str, motors: str, hold: float, credit: Optional[str]) -> Dict[str, Any]:
-    return {"rig": rig, "motors": motors if rig == "torso" else "-",
-            "hold": float(hold) if rig == "torso" else None, "credit": credit}
+    from .. import plants
+    motors, hold = plants.named(rig).setting(motors, hold)
+    return {"rig": rig, "motors": motors, "hold": hold, "credit": credit}
 
 
 def settings(cfg: Dict[str, Any]) -> Dict[str, Dict[str, Any]]:

@@ -17,12 +17,8 @@ from .protocol import task_key
 
 def make_plant(rig: str, motors: str, hold: Optional[float]):
     """A fresh plant of a setting (the plant factory handed to the controllers)."""
-    from .. import sim
-    if rig == "torso":
-        return sim.Torso(sim.torso_params(motors=motors, disturbance={"hold": float(hold)}), 0)
-    if rig == "ballscrew":
-        return sim.BallScrew(sim.ballscrew_params(), 0)
-    raise ValueError(f"unknown rig {rig!r}")
+    from .. import plants
+    return plants.named(rig).make(motors, hold)
 
 
 def trace_metrics(tr: Dict[str, np.ndarray], height_x: Optional[float] = None
@@ -102,7 +98,9 @@ def run_task(spec: Dict[str, Any]) -> Dict[str, Any]:
     c0 = time.process_time()
     factory = functools.partial(make_plant, spec["rig"], spec["motors"], spec["hold"])
     out: Dict[str, Any] = {"key": task_key(spec), "spec": spec}
-    hx = factory().params.height_x if spec["rig"] == "torso" else None
+    from .. import plants
+    plant = factory()
+    hx = plants.of(plant).inertial_height(plant)
     metrics = functools.partial(trace_metrics, height_x=hx)
     learns = spec["kind"] == "learn"
     ctl = mod.make(spec["controller"], factory, spec["seed"] if learns else 0, **spec["options"])
