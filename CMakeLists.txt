@@ -36,16 +36,8 @@ add_subdirectory(cpp/common)
 # Clustering: its own library (cpp/cluster/CMakeLists.txt).
 add_subdirectory(cpp/cluster)
 
-# The learner: the classifier system (no Python, no ODE).
-file(GLOB XCSRR_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/xcsrr/*.cpp)
-add_library(xcsrr_core STATIC ${XCSRR_CORE_SOURCES})
-target_include_directories(xcsrr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
-target_link_libraries(xcsrr_core PUBLIC xcsrr_common xcsrr_cluster Eigen3::Eigen)
-target_compile_options(xcsrr_core PRIVATE -Wall -Wextra)
-
-if(XCSRR_TESTS)
-  add_subdirectory(cpp/xcsrr/tests)
-endif()
+# The learner: the classifier system (cpp/xcsrr/CMakeLists.txt).
+add_subdirectory(cpp/xcsrr)
 
 # The ODE plants (xcsrr_sim) and the agent-plant loop (xcsrr_loop).
 if(XCSRR_WITH_SIM)

@@ -2,7 +2,8 @@
 """The parts depend on each other only as allowed. C++: every ``#include`` of each
 cpp/<part> folder, and the libraries each part's CMakeLists.txt links. Python: the
 experiment's import graph has no cycles, the protocol at the bottom, figures and report
-reached only through the runner; bench/ and studies/ use public names only."""
+reached only through the runner; bench/, studies/, the experiment and the controllers use
+public names only."""
 import ast
 import pathlib
 import re
@@ -89,6 +90,12 @@ def test_the_checker_sees_a_forbidden_include():
 
 LINKS = {
     # library: (folder, links it must have, links it must not have)
+    "xcsrr_cluster": ("cluster", {"xcsrr_common"},
+                      {"xcsrr_core", "xcsrr_sim", "xcsrr_render", "xcsrr_loop", "Eigen3::Eigen",
+                       "PkgConfig::ODE", "PkgConfig::OSMESA", "nanobind", "Python"}),
+    "xcsrr_core": ("xcsrr", {"xcsrr_common", "xcsrr_cluster"},
+                   {"xcsrr_sim", "xcsrr_render", "xcsrr_loop", "PkgConfig::ODE",
+                    "PkgConfig::OSMESA", "nanobind", "Python"}),
     "xcsrr_sim": ("sim", {"xcsrr_common", "PkgConfig::ODE"},
                   {"xcsrr_core", "xcsrr_render", "xcsrr_loop", "PkgConfig::OSMESA"}),
     "xcsrr_render": ("render", {"xcsrr_common", "PkgConfig::OSMESA"},
@@ -107,6 +114,34 @@ def test_libraries_link_only_what_they_may(lib):
         linked |= set(args.split()) - {"PUBLIC", "PRIVATE", "INTERFACE"}
     assert need <= linked
     assert not any(n in item for item in linked for n in never)
+
+
+def test_every_part_defines_its_library_in_its_own_folder():
+    # Each part's library is made by the part's CMakeLists.txt, so that the table above
+    # reads its links; the root one defines no part's library.
+    made = {}
+    for path in sorted(CPP.glob("*/CMakeLists.txt")):
+        for lib in re.findall(r"^\s*add_library\((\w+)", path.read_text(), re.M):
+            made[lib] = path.parent.name
+    assert made == {lib: folder for lib, (folder, _, _) in LINKS.items()} | {
+        "xcsrr_common": "common"}
+    root = (ROOT / "CMakeLists.txt").read_text()
+    assert not re.findall(r"^\s*add_library\(", root, re.M)
+
+
+#: The parts with a doctest suite in cpp/<part>/tests/ (docs/layout.md says which); the
+#: plants, the loop and the renderer are tested through the bindings (tests/).
+DOCTEST_PARTS = {"xcsrr", "cluster"}
+
+
+def test_the_doctest_suites_are_those_the_docs_name():
+    have = {p.name for p in CPP.iterdir() if (p / "tests").is_dir()
+            and list((p / "tests").glob("*.cpp"))}
+    assert have == DOCTEST_PARTS
+    layout = (ROOT / "docs" / "layout.md").read_text()
+    assert "Each C++ part has its doctest suite" not in layout
+    for part in sorted(DOCTEST_PARTS):
+        assert f"`cpp/{part}/tests/`" in layout, part
 
 
 def test_common_is_header_only():
@@ -173,7 +208,33 @@ def test_protocol_is_the_bottom_and_only_the_runner_draws():
     assert graph["figures"] <= {"protocol"} and graph["report"] <= {"protocol"}
 
 
-def test_scripts_use_public_names_only():
-    for path in sorted((ROOT / "bench").glob("*.py")) + sorted((ROOT / "studies").glob("*.py")):
-        text = path.read_text()
-        assert "_core" not in text and "controllers._base" not in text, path.name
+APP = ROOT / "python" / "xcsrr"
+
+
+def _private_uses(path):
+    """The compiled modules (_core, _render) and controllers' private base a file uses."""
+    text = path.read_text()
+    return [w for w in ("_core", "_render", "controllers._base") if re.search(
+        r"\b" + re.escape(w) + r"\b", text)]
+
+
+def test_scripts_and_the_application_use_public_names_only():
+    # bench/, studies/ and the application (the experiment and the controllers) sit on
+    # the library's public names: no compiled module, no controllers' base from outside.
+    files = (sorted((ROOT / "bench").glob("*.py")) + sorted((ROOT / "studies").glob("*.py"))
+             + sorted((APP / "experiment").glob("*.py")))
+    bad = {str(p.relative_to(ROOT)): _private_uses(p) for p in files if _private_uses(p)}
+    for path in sorted((APP / "controllers").glob("*.py")):
+        # The controllers' own base is theirs; the compiled modules are not.
+        used = [w for w in _private_uses(path) if w != "controllers._base"]
+        if used:
+            bad[str(path.relative_to(ROOT))] = used
+    assert not bad, bad
+
+
+def test_the_public_names_check_sees_a_private_use(tmp_path):
+    f = tmp_path / "x.py"
+    f.write_text("from .. import _core\nprint(_core.STEP_INFO_SIZE)\n")
+    assert _private_uses(f) == ["_core"]
+    f.write_text("from xcsrr import sim\nsim.STEP_INFO_SIZE\n")
+    assert _private_uses(f) == []

@@ -31,9 +31,11 @@ __version__ = "0.1.0"
 WITH_SIM = bool(_core.with_sim)
 #: Whether the compiled core has the OSMesa renderer.
 WITH_RENDER = bool(_core.with_render)
+#: The file of the loaded compiled core (its bytes identify the build).
+CORE_FILE: str = _core.__file__
 
 __all__ = ["XCSRR", "Params", "linkage", "cluster_actions", "threshold_profile", "WITH_SIM",
-           "WITH_RENDER", "__version__"]
+           "WITH_RENDER", "CORE_FILE", "__version__"]
 
 if WITH_RENDER:
     __all__ += ["render", "save_png", "snapshot"]

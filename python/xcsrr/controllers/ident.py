@@ -17,7 +17,7 @@ from typing import Any, Dict, Optional, Tuple
 
 import numpy as np
 
-from .. import _core, plants
+from .. import plants, sim
 from ._base import PlantSpec, describe, new_trace, outputs_of, record
 
 
@@ -96,7 +96,7 @@ def excite(plant: Any, spec: PlantSpec, steps: int,
     ref = smooth_noise(steps, spec.n_act, rng, 0.6, (20.0, 60.0), (20, 200))
     dither = 0.004 * rng.standard_normal((steps, spec.n_act))
     n_obs = plant.n_obs
-    buf = np.zeros(n_obs + _core.STEP_INFO_SIZE)
+    buf = np.zeros(n_obs + sim.STEP_INFO_SIZE)
     tr = new_trace(spec, steps)
     track = plants.of(plant).track
     for k in range(steps):

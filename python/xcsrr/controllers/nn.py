@@ -15,7 +15,7 @@ from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 
-from .. import _core
+from .. import sim
 from ._base import Controller, check_options, new_trace, record
 from .classifier import cancelling_box, disturbance_range
 
@@ -114,7 +114,7 @@ class CTRNNController(Controller):
         spec, o = self.spec, self.options
         n_obs, na = spec.n_obs, spec.n_act
         L = int(o["window"])
-        buf = np.zeros(n_obs + _core.STEP_INFO_SIZE)
+        buf = np.zeros(n_obs + sim.STEP_INFO_SIZE)
         tr = new_trace(spec, steps)
         h = self.h.copy() if learn else np.zeros_like(self.h)
         a = np.tanh(h)

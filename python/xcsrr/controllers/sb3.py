@@ -19,7 +19,7 @@ from typing import Any, Callable, Dict, Optional
 
 import numpy as np
 
-from .. import _core
+from .. import sim
 from ._base import Controller, check_options, new_trace, record
 
 NAMES = ("sac", "ppo")
@@ -58,7 +58,7 @@ def _attached_env(spec: Any, scale: np.ndarray):
             self.plant: Any = None
             self.trace: Optional[Dict[str, np.ndarray]] = None
             self.k = 0
-            self._buf = np.zeros(spec.n_obs + _core.STEP_INFO_SIZE)
+            self._buf = np.zeros(spec.n_obs + sim.STEP_INFO_SIZE)
 
         def observation(self) -> np.ndarray:
             return (np.asarray(self.plant.observe()) / scale).astype(np.float32)
@@ -170,7 +170,7 @@ class SB3Controller(Controller):
         steps = self._check(plant, steps)
         spec = self.spec
         tr = new_trace(spec, steps)
-        buf = np.zeros(spec.n_obs + _core.STEP_INFO_SIZE)
+        buf = np.zeros(spec.n_obs + sim.STEP_INFO_SIZE)
         g = 1.0 / self.lag
         u = np.zeros(spec.n_act)
         a = u

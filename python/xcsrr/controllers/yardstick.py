@@ -15,7 +15,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
-from .. import _core, loop
+from .. import loop, sim
 from ..seeds import SELECTION, train_seed
 from ._base import Controller, check_options, new_trace, outputs_of, record
 from .classifier import DEFAULTS as CLASSIFIER_DEFAULTS
@@ -180,7 +180,7 @@ class Feedforward(Controller):
 
     def _run(self, plant: Any, steps: int) -> Dict[str, np.ndarray]:
         spec = self.spec
-        buf = np.zeros(spec.n_obs + _core.STEP_INFO_SIZE)
+        buf = np.zeros(spec.n_obs + sim.STEP_INFO_SIZE)
         tr = new_trace(spec, steps)
         u = np.zeros(spec.n_act)
         a = u.copy()
@@ -261,7 +261,7 @@ class FeedforwardLS(Feedforward):
         # The estimate before each step (as _run reads it) on the locked plant: (steps, n).
         plant = self.plant_factory()
         plant.reset(seed)
-        buf = np.zeros(plant.n_obs + _core.STEP_INFO_SIZE)
+        buf = np.zeros(plant.n_obs + sim.STEP_INFO_SIZE)
         zero = np.zeros(self.spec.n_act)
         out = np.zeros((steps, self.spec.n_act))
         for k in range(steps):

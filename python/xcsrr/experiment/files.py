@@ -40,12 +40,12 @@ class CacheBlocked(ValueError):
 def code_identity() -> str:
     """SHA-256 (hex) of the code a result depends on: every Python source of the xcsrr
     package (by relative path and content) and the loaded compiled core's file."""
-    from .. import _core
+    from .. import CORE_FILE
     root = pathlib.Path(__file__).resolve().parents[1]
     h = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
         h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
-    h.update(pathlib.Path(_core.__file__).read_bytes())
+    h.update(pathlib.Path(CORE_FILE).read_bytes())
     return h.hexdigest()
 
 
