@@ -24,6 +24,7 @@ CHILD = r'''
 import json, resource, struct, sys, time, zlib
 import numpy as np
 import xcsrr
+from savefile import SavedFile
 
 limit = 2 << 30
 resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
@@ -53,103 +54,6 @@ def agents():
             a.reward_hindsight(np.ones(k), np.zeros(k))
     out.append(a.to_bytes())
     return out
-
-
-class Fields:
-    """Offsets of the fields of a saved agent (format version 9, with the noisy-step flags
-    and the decisions awaiting counterfactual credit; cpp/xcsrr/serialize.cpp)."""
-
-    def __init__(self, data):
-        p = 20
-        self.params = []  # offsets of the parameter values
-        (n_params,) = struct.unpack_from("<I", data, p)
-        self.n_params = p
-        p += 4
-        values = {}
-        for _ in range(n_params):
-            (k,) = struct.unpack_from("<I", data, p)
-            self.params.append(p + 4 + k)
-            values[data[p + 4:p + 4 + k].decode()] = struct.unpack_from("<d", data, p + 4 + k)[0]
-            p += 4 + k + 8
-        self.dims = p
-        self.d, self.na = struct.unpack_from("<II", data, p)
-        p += 8
-        self.bounds = p
-        p += 16 * (self.d + self.na)
-        self.counters = p  # seed, t, last_ga
-        p += 24
-        self.payoff = p  # u8 whether a payoff was credited, f64 lowest, f64 highest
-        p += 17
-        self.rng = p
-        p += 64
-        (self.cap,) = struct.unpack_from("<I", data, p)
-        self.cap_at = p
-        p += 4
-        self.genes = p
-        p += 8 * self.cap * (2 * self.d + self.na)
-        self.cls = p  # pred, err, fit, exp, ts, as: cap doubles each
-        p += 8 * self.cap * 6
-        self.num = p
-        p += 4 * self.cap
-        self.alive = p
-        p += self.cap
-        self.gen = p
-        p += 4 * self.cap
-        self.nfree_at = p
-        (nfree,) = struct.unpack_from("<I", data, p)
-        p += 4 + 4 * nfree
-        self.sets = []  # offsets of the counts of the four slot lists
-        self.has = [p]
-        p += 1 + 8
-        self.sets.append(p)
-        p += 4 + 8 * struct.unpack_from("<I", data, p)[0]
-        self.has.append(p)
-        p += 1
-        self.sets.append(p)
-        p += 4 + 8 * struct.unpack_from("<I", data, p)[0]
-        self.pending = p
-        p += 8 * (2 * self.na + 2 * self.d)
-        self.slopes = p
-        p += 8 * self.cap * self.na * self.d
-        self.pred_slopes = p  # then the offsets of the linear predictions
-        p += 8 * self.cap * (self.d + 1)
-        self.best = p  # the best-action shares
-        p += 8 * self.cap
-        for _ in range(2):
-            self.sets.append(p)
-            p += 4 + 8 * struct.unpack_from("<I", data, p)[0]
-        # Pending n-step credit: count, then per set two slot lists, the applied action,
-        # the input, the reward sum (f64) and count (i32).
-        self.window_at = p
-        (nwin,) = struct.unpack_from("<I", data, p)
-        p += 4
-        self.window_values = []
-        for _ in range(nwin):
-            for _ in range(2):
-                self.sets.append(p)
-                p += 4 + 8 * struct.unpack_from("<I", data, p)[0]
-            self.window_values += [p + 8 * j for j in range(self.na + self.d + 1)]
-            p += 8 * (self.na + self.d + 1)
-            self.window_values.append(-p)  # the count (i32), marked negative
-            p += 4
-        # noise_share < 1: a noisy-step flag (u8) for the previous, the current and each
-        # pending set.
-        self.flags = p if values["noise_share"] < 1.0 else None
-        if self.flags is not None:
-            p += 2 + nwin
-        # Decisions awaiting counterfactual credit: count, then per decision K (i32), the
-        # chosen cluster (i32), whether its actions are computed (u8), the input, K
-        # actions, probes and noise, K slot lists, [M].
-        (nhs,) = struct.unpack_from("<I", data, p)
-        self.has_at = p
-        p += 4
-        for _ in range(nhs):
-            (k,) = struct.unpack_from("<i", data, p)
-            p += 9 + 8 * (self.d + 3 * k * self.na)
-            for _ in range(k + 1):
-                self.sets.append(p)
-                p += 4 + 8 * struct.unpack_from("<I", data, p)[0]
-        assert p == len(data) - 4, (p, len(data))
 
 
 SPECIAL_F64 = [0.0, -0.0, 1.0, -1.0, 0.5, 2.0, 1e-300, 5e-324, 1e308, -1e308,
@@ -255,7 +159,7 @@ def forge(base, f):
 
 
 bases = agents()
-fields = [Fields(x) for x in bases]
+fields = [SavedFile(x) for x in bases]
 for x in bases:
     assert xcsrr.XCSRR.from_bytes(x).to_bytes() == x
 loaded = refused = 0
@@ -295,10 +199,12 @@ print(json.dumps({"loaded": loaded, "refused": refused, "slowest_s": slowest}))
 
 def test_forged_files_load_or_raise_value_error():
     # The child imports the xcsrr this process imported (installed, or the source tree
-    # with XCSRR_CORE_DIR in a development build).
+    # with XCSRR_CORE_DIR in a development build), and the tests' parser of the format.
     env = dict(os.environ)
     here = str(pathlib.Path(xcsrr.__file__).resolve().parents[1])
-    env["PYTHONPATH"] = os.pathsep.join([here] + [p for p in [env.get("PYTHONPATH")] if p])
+    tests = str(pathlib.Path(__file__).resolve().parent)
+    env["PYTHONPATH"] = os.pathsep.join([here, tests]
+                                        + [p for p in [env.get("PYTHONPATH")] if p])
     try:
         out = subprocess.run([sys.executable, "-c", CHILD, str(FILES), str(SEED)],
                              capture_output=True, text=True, timeout=240, env=env)

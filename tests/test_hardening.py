@@ -7,12 +7,12 @@ import pathlib
 import struct
 import subprocess
 import sys
-import zlib
 
 import numpy as np
 import pytest
 import xcsrr
 from conftest import needs_plants
+from savefile import SavedFile
 
 
 def _agent(**kw):
@@ -94,54 +94,6 @@ def test_center_spread_dont_care_rules_match_clipped_inputs_at_both_bounds():
 
 # ---- forged files ----------------------------------------------------------------------
 
-class Saved:
-    """Offsets of the fields of a saved agent (format version 6), to forge files."""
-
-    def __init__(self, data: bytes):
-        self.data = bytearray(data)
-        p = 20
-        (n_params,) = struct.unpack_from("<I", data, p)
-        p += 4
-        for _ in range(n_params):
-            (k,) = struct.unpack_from("<I", data, p)
-            p += 4 + k + 8
-        self.d, self.na = struct.unpack_from("<II", data, p)
-        p += 8 + 16 * (self.d + self.na)
-        p += 24  # seed, time, last GA
-        self.payoff = p  # u8 whether a payoff was credited, f64 lowest, f64 highest
-        p += 17
-        self.rng = p
-        p += 64
-        (self.cap,) = struct.unpack_from("<I", data, p)
-        self.cap_at = p
-        p += 4
-        p += 8 * self.cap * (2 * self.d + self.na)
-        # pred, err, fit, exp, ts, as: one f64 per slot each
-        self.field = {k: p + 8 * self.cap * i
-                      for i, k in enumerate(("pred", "err", "fit", "exp", "ts", "as"))}
-        p += 8 * self.cap * 6
-        self.num = p
-        p += 4 * self.cap
-        self.alive = p
-        p += self.cap + 4 * self.cap
-        self.nfree_at = p
-        (self.nfree,) = struct.unpack_from("<I", data, p)
-        self.free = p + 4
-
-    def alive_slots(self):
-        return [s for s in range(self.cap) if self.data[self.alive + s]]
-
-    def free_slots(self):
-        return [s for s in range(self.cap) if not self.data[self.alive + s]]
-
-    def put(self, field, slot, value):
-        struct.pack_into("<d", self.data, self.field[field] + 8 * slot, value)
-
-    def seal(self) -> bytes:
-        payload = bytes(self.data[20:-4])
-        return bytes(self.data[:-4]) + struct.pack("<I", zlib.crc32(payload))
-
-
 def _trained():
     a = _agent(N=40)
     rng = np.random.default_rng(2)
@@ -153,24 +105,24 @@ def _trained():
 
 def test_forged_files_with_valid_checksums_are_refused():
     data = _trained().to_bytes()
-    base = Saved(data)
+    base = SavedFile(data)
     assert base.nfree >= 2 and xcsrr.XCSRR.from_bytes(base.seal()).to_bytes() == data
 
-    dup = Saved(data)  # a free slot listed twice (a cycle in the slot chains)
+    dup = SavedFile(data)  # a free slot listed twice (a cycle in the slot chains)
     first = struct.unpack_from("<i", dup.data, dup.free)[0]
     struct.pack_into("<i", dup.data, dup.free + 4, first)
-    zero = Saved(data)  # an all-zero random state (xoshiro's fixed point)
+    zero = SavedFile(data)  # an all-zero random state (xoshiro's fixed point)
     zero.data[zero.rng:zero.rng + 32] = bytes(32)
-    huge = Saved(data)  # numerosity 2^31 - 1
+    huge = SavedFile(data)  # numerosity 2^31 - 1
     struct.pack_into("<i", huge.data, huge.num + 4 * huge.alive_slots()[0], 2**31 - 1)
-    cap = Saved(data)  # a capacity that does not match N
+    cap = SavedFile(data)  # a capacity that does not match N
     struct.pack_into("<I", cap.data, cap.cap_at, 10**9)
-    flag = Saved(data)  # the payoff-range flag neither 0 nor 1
+    flag = SavedFile(data)  # the payoff-range flag neither 0 nor 1
     flag.data[flag.payoff] = 2
     assert struct.unpack_from("<Bdd", base.data, base.payoff)[0] == 1
-    order = Saved(data)  # the lowest payoff above the highest
+    order = SavedFile(data)  # the lowest payoff above the highest
     struct.pack_into("<dd", order.data, order.payoff + 1, 5.0, 1.0)
-    nan = Saved(data)  # a NaN bound
+    nan = SavedFile(data)  # a NaN bound
     struct.pack_into("<d", nan.data, nan.payoff + 1, math.nan)
     for forged, match in ((dup, "free-slot list"), (zero, "zero random state"),
                           (huge, "numerosity outside"), (cap, "capacity"),
@@ -184,13 +136,8 @@ def test_forged_sizes_fail_before_allocating():
     # N = 10^7 with the matching capacity in a file of a few kB: the slot arrays would
     # need over 1 GB; the loader must refuse before allocating (a child limited to 1 GB).
     data = _trained().to_bytes()
-    f = Saved(data)
-    p = 24
-    for _ in range(struct.unpack_from("<I", data, 20)[0]):
-        (k,) = struct.unpack_from("<I", data, p)
-        if data[p + 4:p + 4 + k] == b"N":
-            struct.pack_into("<d", f.data, p + 4 + k, 1e7)
-        p += 4 + k + 8
+    f = SavedFile(data)
+    struct.pack_into("<d", f.data, f.param_at["N"], 1e7)
     struct.pack_into("<I", f.data, f.cap_at, 10**7 + 2)
     forged = f.seal()
     code = ("import resource, sys, xcsrr\n"
@@ -207,7 +154,7 @@ def test_forged_free_slot_state_is_refused():
     # deletion roulette, freed twice and handed out twice: a crash in population().
     data = _trained().to_bytes()
     for field, value in (("num", 5), ("fit", 0.5), ("as", 1e6)):
-        f = Saved(data)
+        f = SavedFile(data)
         s = f.free_slots()[0]
         if field == "num":
             struct.pack_into("<i", f.data, f.num + 4 * s, value)
@@ -313,7 +260,7 @@ def test_forged_prediction_and_error_are_refused():
     for field, value, match in (("pred", 1e308, "prediction outside"),
                                 ("err", -1.0, "negative or implausible prediction error"),
                                 ("err", 1e308, "negative or implausible prediction error")):
-        f = Saved(data)
+        f = SavedFile(data)
         f.put(field, f.alive_slots()[0], value)
         with pytest.raises(ValueError, match=match):
             xcsrr.XCSRR.from_bytes(f.seal())
@@ -323,7 +270,7 @@ def test_forged_prediction_and_error_are_refused():
     for _ in range(300):
         out = a.act(rng.uniform(size=2))
         a.reward(10 - abs(out[0] - 0.5), done=True)
-    f = Saved(a.to_bytes())
+    f = SavedFile(a.to_bytes())
     f.put("err", f.alive_slots()[0], -1.0)
     assert xcsrr.XCSRR.from_bytes(f.seal()).population()["error"].min() == -1.0
     with pytest.raises(ValueError, match="prediction must be within"):

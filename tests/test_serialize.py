@@ -90,7 +90,8 @@ def test_version_mismatch_named():
 
 def test_waiting_counterfactual_decisions_are_saved_and_forgeries_refused():
     import struct
-    import zlib
+
+    from savefile import SavedFile, seal
     a = xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=7, N=300, theta_mna=6, theta_ga=10,
                     gamma=0.0)
     rng = np.random.default_rng(8)
@@ -109,10 +110,11 @@ def test_waiting_counterfactual_decisions_are_saved_and_forgeries_refused():
     start = len(data) - 4 - length
 
     def forged(pos, fmt, value):
-        body = bytearray(data[:-4])
+        body = bytearray(data)
         struct.pack_into(fmt, body, pos, value)
-        return bytes(body) + struct.pack("<I", zlib.crc32(bytes(body[20:])))
+        return seal(body)
 
+    assert SavedFile(data).has_at == start  # the tests' parser agrees
     assert struct.unpack_from("<I", data, start)[0] == 1
     assert forged(start + 4, "<i", K) == data  # the layout is where the test says
     for pos, fmt, value, msg in (
