@@ -85,20 +85,18 @@ nb::dict population(const BoundAgent& a) {
   return out;
 }
 
-}  // namespace
+using AgentClass = nb::class_<BoundAgent>;
 
-void bind_agent(nb::module_& m) {
-  // Every method that touches the agent's state holds its lock (agent_lock.hpp); the
-  // shape, seed, parameters and bounds are fixed at construction and read unlocked.
-  nb::class_<BoundAgent>(m, "Agent")
-      .def(
-          "__init__",
-          [](BoundAgent* self, const std::map<std::string, double>& params,
-             const Eigen::MatrixX2d& input_bounds, const Eigen::MatrixX2d& action_bounds,
-             std::uint64_t seed) {
-            new (self) BoundAgent(params_from_map(params), input_bounds, action_bounds, seed);
-          },
-          nb::arg("params"), nb::arg("input_bounds"), nb::arg("action_bounds"), nb::arg("seed"))
+// The constructor and what is fixed at construction or read as one value.
+void def_construction(AgentClass& c) {
+  c.def(
+       "__init__",
+       [](BoundAgent* self, const std::map<std::string, double>& params,
+          const Eigen::MatrixX2d& input_bounds, const Eigen::MatrixX2d& action_bounds,
+          std::uint64_t seed) {
+         new (self) BoundAgent(params_from_map(params), input_bounds, action_bounds, seed);
+       },
+       nb::arg("params"), nb::arg("input_bounds"), nb::arg("action_bounds"), nb::arg("seed"))
       .def_prop_ro("n_inputs", [](const BoundAgent& a) { return a.n_inputs(); })
       .def_prop_ro("n_actions", [](const BoundAgent& a) { return a.n_actions(); })
       .def_prop_ro("time", [](const BoundAgent& a) { return locked(a, [&] { return a.time(); }); })
@@ -114,42 +112,49 @@ void bind_agent(nb::module_& m) {
                    [](const BoundAgent& a) -> const Eigen::MatrixX2d& { return a.input_bounds(); })
       .def_prop_ro("action_bounds",
                    [](const BoundAgent& a) -> const Eigen::MatrixX2d& { return a.action_bounds(); })
-      .def("params", [](const BoundAgent& a) { return params_to_map(a.params()); })
-      .def(
-          "act",
-          [](BoundAgent& a, Vec x, bool explore, bool learn) {
-            need(x.shape(0) == static_cast<std::size_t>(a.n_inputs()), "x has the wrong length");
-            auto out = owned<double>({static_cast<std::size_t>(a.n_actions())});
-            locked(a, [&] {
-              const double* r = a.act(x.data(), explore, learn);
-              std::memcpy(out.data(), r, sizeof(double) * a.n_actions());
-            });
-            return out;
-          },
-          nb::arg("x"), nb::arg("explore"), nb::arg("learn"))
+      .def("params", [](const BoundAgent& a) { return params_to_map(a.params()); });
+}
+
+// One learning or test step: act, then its reward.
+void def_stepping(AgentClass& c) {
+  c.def(
+       "act",
+       [](BoundAgent& a, Vec x, bool explore, bool learn) {
+         need(x.shape(0) == static_cast<std::size_t>(a.n_inputs()), "x has the wrong length");
+         auto out = owned<double>({static_cast<std::size_t>(a.n_actions())});
+         locked(a, [&] {
+           const double* r = a.act(x.data(), explore, learn);
+           std::memcpy(out.data(), r, sizeof(double) * a.n_actions());
+         });
+         return out;
+       },
+       nb::arg("x"), nb::arg("explore"), nb::arg("learn"))
       .def(
           "reward",
           [](BoundAgent& a, double r, bool done) { locked(a, [&] { a.reward(r, done); }); },
-          nb::arg("r"), nb::arg("done"))
-      .def(
-          "hindsight_act",
-          [](BoundAgent& a, Vec x, int keep, bool actions) {
-            need(x.shape(0) == static_cast<std::size_t>(a.n_inputs()), "x has the wrong length");
-            const std::size_t na = static_cast<std::size_t>(a.n_actions());
-            return locked(a, [&] {
-              const std::size_t K =
-                  static_cast<std::size_t>(a.hindsight_act(x.data(), keep, actions));
-              auto acts = owned<double>({K, na});
-              auto probes = owned<double>({K, na});
-              if (K > 0) {
-                const int last = a.hindsight_pending() - 1;
-                std::memcpy(acts.data(), a.pending_actions(last), sizeof(double) * K * na);
-                std::memcpy(probes.data(), a.pending_probes(last), sizeof(double) * K * na);
-              }
-              return nb::make_tuple(acts, probes);
-            });
-          },
-          nb::arg("x"), nb::arg("keep") = 1, nb::arg("actions") = true)
+          nb::arg("r"), nb::arg("done"));
+}
+
+// Counterfactual credit: every matched cluster's action and probe, credited later.
+void def_counterfactual(AgentClass& c) {
+  c.def(
+       "hindsight_act",
+       [](BoundAgent& a, Vec x, int keep, bool actions) {
+         need(x.shape(0) == static_cast<std::size_t>(a.n_inputs()), "x has the wrong length");
+         const std::size_t na = static_cast<std::size_t>(a.n_actions());
+         return locked(a, [&] {
+           const std::size_t K = static_cast<std::size_t>(a.hindsight_act(x.data(), keep, actions));
+           auto acts = owned<double>({K, na});
+           auto probes = owned<double>({K, na});
+           if (K > 0) {
+             const int last = a.hindsight_pending() - 1;
+             std::memcpy(acts.data(), a.pending_actions(last), sizeof(double) * K * na);
+             std::memcpy(probes.data(), a.pending_probes(last), sizeof(double) * K * na);
+           }
+           return nb::make_tuple(acts, probes);
+         });
+       },
+       nb::arg("x"), nb::arg("keep") = 1, nb::arg("actions") = true)
       .def("last_action",
            [](BoundAgent& a) {
              auto out = owned<double>({static_cast<std::size_t>(a.n_actions())});
@@ -175,42 +180,49 @@ void bind_agent(nb::module_& m) {
            [](BoundAgent& a, int i) { return locked(a, [&] { return a.pending_clusters(i); }); })
       .def("pending_choice",
            [](BoundAgent& a, int i) { return locked(a, [&] { return a.pending_choice(i); }); })
-      .def("reward_hindsight",
-           [](BoundAgent& a, Vec plain, Vec probe) {
-             locked(a, [&] {
-               need(plain.shape(0) == probe.shape(0), "plain and probe differ in length");
-               need(a.hindsight_pending() == 0 ||
-                        static_cast<int>(plain.shape(0)) == a.pending_clusters(0),
-                    "one payoff per cluster");
-               a.reward_hindsight(plain.data(), probe.data());
-             });
-           })
-      .def(
-          "reward_truncated",
-          [](BoundAgent& a, double r, Vec next_x) {
-            need(next_x.shape(0) == static_cast<std::size_t>(a.n_inputs()),
-                 "next_x has the wrong length");
-            locked(a, [&] { a.reward_truncated(r, next_x.data()); });
-          },
-          nb::arg("r"), nb::arg("next_x"))
-      .def(
-          "predict",
-          [](BoundAgent& a, Mat X) {
-            need(X.shape(1) == static_cast<std::size_t>(a.n_inputs()), "X has the wrong width");
-            const std::size_t n = X.shape(0);
-            const std::size_t d = a.n_inputs(), na = a.n_actions();
-            auto out = owned<double>({n, na});
-            {
-              // The agent stays locked from the first row to the last (one call, as
-              // for other threads); Ctrl-C is checked between pieces of rows.
-              ReleasedLock lock(a);
-              in_pieces(n, 1024, [&](std::size_t b, std::size_t e) {
-                a.predict(X.data() + b * d, static_cast<int>(e - b), out.data() + b * na);
-              });
-            }
-            return out;
-          },
-          nb::arg("X"))
+      .def("reward_hindsight", [](BoundAgent& a, Vec plain, Vec probe) {
+        locked(a, [&] {
+          need(plain.shape(0) == probe.shape(0), "plain and probe differ in length");
+          need(a.hindsight_pending() == 0 ||
+                   static_cast<int>(plain.shape(0)) == a.pending_clusters(0),
+               "one payoff per cluster");
+          a.reward_hindsight(plain.data(), probe.data());
+        });
+      });
+}
+
+// The reward of a step cut by a time limit.
+void def_truncation(AgentClass& c) {
+  c.def(
+      "reward_truncated",
+      [](BoundAgent& a, double r, Vec next_x) {
+        need(next_x.shape(0) == static_cast<std::size_t>(a.n_inputs()),
+             "next_x has the wrong length");
+        locked(a, [&] { a.reward_truncated(r, next_x.data()); });
+      },
+      nb::arg("r"), nb::arg("next_x"));
+}
+
+// Batches of inputs, the agent locked once (predict, fit, estimate).
+void def_batches(AgentClass& c) {
+  c.def(
+       "predict",
+       [](BoundAgent& a, Mat X) {
+         need(X.shape(1) == static_cast<std::size_t>(a.n_inputs()), "X has the wrong width");
+         const std::size_t n = X.shape(0);
+         const std::size_t d = a.n_inputs(), na = a.n_actions();
+         auto out = owned<double>({n, na});
+         {
+           // The agent stays locked from the first row to the last (one call, as
+           // for other threads); Ctrl-C is checked between pieces of rows.
+           ReleasedLock lock(a);
+           in_pieces(n, 1024, [&](std::size_t b, std::size_t e) {
+             a.predict(X.data() + b * d, static_cast<int>(e - b), out.data() + b * na);
+           });
+         }
+         return out;
+       },
+       nb::arg("X"))
       .def(
           "fit",
           [](BoundAgent& a, Mat X, Mat Y, In<std::int64_t, nb::ndim<1>> order) {
@@ -240,22 +252,26 @@ void bind_agent(nb::module_& m) {
             }
             return out;
           },
-          nb::arg("X"))
-      .def("last_stats",
-           [](const BoundAgent& a) {
-             const StepStats s = locked(a, [&] { return a.last_stats(); });
-             nb::dict d;
-             d["match_size"] = s.match_size;
-             d["match_numerosity"] = s.match_numerosity;
-             d["clusters"] = s.clusters;
-             d["action_set_size"] = s.action_set_size;
-             d["covered"] = s.covered;
-             d["ga_runs"] = s.ga_runs;
-             d["deleted"] = s.deleted;
-             d["fallback"] = s.fallback;
-             d["threshold"] = s.threshold;
-             return d;
-           })
+          nb::arg("X"));
+}
+
+// The last step's counters, the population and its direct edits.
+void def_inspection(AgentClass& c) {
+  c.def("last_stats",
+        [](const BoundAgent& a) {
+          const StepStats s = locked(a, [&] { return a.last_stats(); });
+          nb::dict d;
+          d["match_size"] = s.match_size;
+          d["match_numerosity"] = s.match_numerosity;
+          d["clusters"] = s.clusters;
+          d["action_set_size"] = s.action_set_size;
+          d["covered"] = s.covered;
+          d["ga_runs"] = s.ga_runs;
+          d["deleted"] = s.deleted;
+          d["fallback"] = s.fallback;
+          d["threshold"] = s.threshold;
+          return d;
+        })
       .def("population", &population)
       .def(
           "insert",
@@ -282,12 +298,16 @@ void bind_agent(nb::module_& m) {
               return a.deletion_vote(slot);
             });
           },
-          nb::arg("slot"))
-      .def("serialize",
-           [](const BoundAgent& a) {
-             const std::string s = locked(a, [&] { return a.serialize(); });
-             return nb::bytes(s.data(), s.size());
-           })
+          nb::arg("slot"));
+}
+
+// Saving, loading and copying.
+void def_saving(AgentClass& c) {
+  c.def("serialize",
+        [](const BoundAgent& a) {
+          const std::string s = locked(a, [&] { return a.serialize(); });
+          return nb::bytes(s.data(), s.size());
+        })
       .def_static(
           "deserialize",
           [](nb::bytes b) {
@@ -297,6 +317,21 @@ void bind_agent(nb::module_& m) {
       .def("copy", [](const BoundAgent& a) {
         return locked(a, [&] { return new BoundAgent(static_cast<const Agent&>(a)); });
       });
+}
+
+}  // namespace
+
+void bind_agent(nb::module_& m) {
+  // Every method that touches the agent's state holds its lock (agent_lock.hpp); the
+  // shape, seed, parameters and bounds are fixed at construction and read unlocked.
+  AgentClass c(m, "Agent");
+  def_construction(c);
+  def_stepping(c);
+  def_counterfactual(c);
+  def_truncation(c);
+  def_batches(c);
+  def_inspection(c);
+  def_saving(c);
   m.attr("MAX_REWARD") = kMaxReward;
   m.attr("MAX_BOUND") = kMaxBound;
 }

@@ -167,6 +167,8 @@ class Agent {
   // Versioned, checksummed, portable byte image of the complete state.
   std::string serialize() const;
   static Agent deserialize(const std::string& bytes);  // throws std::invalid_argument
+  friend struct AgentWriter;                           // serialize's pieces (serialize.cpp)
+  friend struct AgentLoader;                           // deserialize's
 
   // Fast path of serialization for copies.
   Agent(const Agent&) = default;

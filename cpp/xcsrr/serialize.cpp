@@ -115,101 +115,145 @@ class Reader {
 
 }  // namespace
 
-std::string Agent::serialize() const {
-  Writer w;
-  const auto& specs = param_specs();
-  w.u32(static_cast<std::uint32_t>(specs.size()));
-  for (const auto& s : specs) {
-    w.str(s.name);
-    w.f64(get_param(p_, s.name));
+// The pieces of Agent::serialize, in file order (the sections AgentLoader reads).
+struct AgentWriter {
+  Writer& w;
+  const Agent& a;
+
+  // The parameters by name, the dimensions and the bounds.
+  void params() {
+    const auto& specs = param_specs();
+    w.u32(static_cast<std::uint32_t>(specs.size()));
+    for (const auto& s : specs) {
+      w.str(s.name);
+      w.f64(get_param(a.p_, s.name));
+    }
+    w.u32(a.d_);
+    w.u32(a.na_);
+    for (int i = 0; i < a.d_; ++i) {
+      w.f64(a.in_b_(i, 0));
+      w.f64(a.in_b_(i, 1));
+    }
+    for (int k = 0; k < a.na_; ++k) {
+      w.f64(a.act_b_(k, 0));
+      w.f64(a.act_b_(k, 1));
+    }
   }
-  w.u32(d_);
-  w.u32(na_);
-  for (int i = 0; i < d_; ++i) {
-    w.f64(in_b_(i, 0));
-    w.f64(in_b_(i, 1));
+
+  // The clock, the payoff range and the random states.
+  void counters() {
+    w.u64(a.seed_);
+    w.u64(a.t_);
+    w.u64(a.last_ga_);
+    w.u8(a.payoff_seen_ ? 1 : 0);
+    w.f64(a.payoff_lo_);
+    w.f64(a.payoff_hi_);
+    for (auto v : a.rng_.state()) w.u64(v);
+    for (auto v : a.test_rng_.state()) w.u64(v);
   }
-  for (int k = 0; k < na_; ++k) {
-    w.f64(act_b_(k, 0));
-    w.f64(act_b_(k, 1));
+
+  // The slot arrays and the free list.
+  void slots() {
+    w.u32(a.pop_.cap);
+    for (double v : a.pop_.g1) w.f64(v);
+    for (double v : a.pop_.g2) w.f64(v);
+    for (double v : a.pop_.act) w.f64(v);
+    for (const auto* arr :
+         {&a.pop_.pred, &a.pop_.err, &a.pop_.fit, &a.pop_.exp, &a.pop_.ts, &a.pop_.as})
+      for (double v : *arr) w.f64(v);
+    for (int v : a.pop_.num) w.i32(v);
+    for (auto v : a.pop_.alive) w.u8(v);
+    for (auto v : a.pop_.gen) w.u32(v);
+    w.u32(static_cast<std::uint32_t>(a.pop_.free.size()));
+    for (int v : a.pop_.free) w.i32(v);
   }
-  w.u64(seed_);
-  w.u64(t_);
-  w.u64(last_ga_);
-  w.u8(payoff_seen_ ? 1 : 0);
-  w.f64(payoff_lo_);
-  w.f64(payoff_hi_);
-  for (auto v : rng_.state()) w.u64(v);
-  for (auto v : test_rng_.state()) w.u64(v);
-  w.u32(pop_.cap);
-  for (double v : pop_.g1) w.f64(v);
-  for (double v : pop_.g2) w.f64(v);
-  for (double v : pop_.act) w.f64(v);
-  for (const auto* a : {&pop_.pred, &pop_.err, &pop_.fit, &pop_.exp, &pop_.ts, &pop_.as})
-    for (double v : *a) w.f64(v);
-  for (int v : pop_.num) w.i32(v);
-  for (auto v : pop_.alive) w.u8(v);
-  for (auto v : pop_.gen) w.u32(v);
-  w.u32(static_cast<std::uint32_t>(pop_.free.size()));
-  for (int v : pop_.free) w.i32(v);
-  auto write_set = [&](const std::vector<int>& set, const std::vector<std::uint32_t>& gens) {
+
+  // A slot list and its generations.
+  void write_set(const std::vector<int>& set, const std::vector<std::uint32_t>& gens) {
     w.u32(static_cast<std::uint32_t>(set.size()));
     for (std::size_t i = 0; i < set.size(); ++i) {
       w.i32(set[i]);
       w.u32(gens[i]);
     }
-  };
-  w.u8(has_prev_);
-  w.f64(prev_reward_);
-  write_set(prev_, prev_gen_);
-  w.u8(has_cur_);
-  write_set(cur_, cur_gen_);
-  for (double v : prev_applied_) w.f64(v);
-  for (double v : cur_applied_) w.f64(v);
-  for (double v : prev_x_) w.f64(v);
-  for (double v : cur_x_) w.f64(v);
-  for (double v : pop_.W) w.f64(v);
-  for (double v : pop_.V) w.f64(v);
-  for (double v : pop_.Q) w.f64(v);
-  for (double v : pop_.best) w.f64(v);
-  write_set(prev_M_, prev_M_gen_);
-  write_set(cur_M_, cur_M_gen_);
-  w.u32(static_cast<std::uint32_t>(window_len_));
-  for (int i = 0; i < window_len_; ++i) {
-    const Pending& e = window_[(window_head_ + i) % window_.size()];
-    write_set(e.set, e.gen);
-    write_set(e.M, e.M_gen);
-    for (double v : e.applied) w.f64(v);
-    for (double v : e.x) w.f64(v);
-    w.f64(e.sum);
-    w.i32(e.count);
   }
-  // noise_share < 1: whether each pending set comes from a noisy step (files without the
-  // option hold none of these bytes).
-  if (p_.noise_share < 1.0) {
-    w.u8(prev_noisy_ ? 1 : 0);
-    w.u8(cur_noisy_ ? 1 : 0);
-    for (int i = 0; i < window_len_; ++i) w.u8(window_[(window_head_ + i) % window_.size()].noisy);
+
+  // The pending single- and multi-step credit, the slopes and the best-action shares.
+  void pending() {
+    w.u8(a.has_prev_);
+    w.f64(a.prev_reward_);
+    write_set(a.prev_, a.prev_gen_);
+    w.u8(a.has_cur_);
+    write_set(a.cur_, a.cur_gen_);
+    for (double v : a.prev_applied_) w.f64(v);
+    for (double v : a.cur_applied_) w.f64(v);
+    for (double v : a.prev_x_) w.f64(v);
+    for (double v : a.cur_x_) w.f64(v);
+    for (double v : a.pop_.W) w.f64(v);
+    for (double v : a.pop_.V) w.f64(v);
+    for (double v : a.pop_.Q) w.f64(v);
+    for (double v : a.pop_.best) w.f64(v);
+    write_set(a.prev_M_, a.prev_M_gen_);
+    write_set(a.cur_M_, a.cur_M_gen_);
   }
+
+  // Pending n-step credit and the noisy-step flags.
+  void window() {
+    w.u32(static_cast<std::uint32_t>(a.window_len_));
+    for (int i = 0; i < a.window_len_; ++i) {
+      const Agent::Pending& e = a.window_[(a.window_head_ + i) % a.window_.size()];
+      write_set(e.set, e.gen);
+      write_set(e.M, e.M_gen);
+      for (double v : e.applied) w.f64(v);
+      for (double v : e.x) w.f64(v);
+      w.f64(e.sum);
+      w.i32(e.count);
+    }
+    // noise_share < 1: whether each pending set comes from a noisy step (files without the
+    // option hold none of these bytes).
+    if (a.p_.noise_share < 1.0) {
+      w.u8(a.prev_noisy_ ? 1 : 0);
+      w.u8(a.cur_noisy_ ? 1 : 0);
+      for (int i = 0; i < a.window_len_; ++i)
+        w.u8(a.window_[(a.window_head_ + i) % a.window_.size()].noisy);
+    }
+  }
+
   // Decisions awaiting counterfactual credit, oldest first.
-  w.u32(static_cast<std::uint32_t>(hs_len_));
-  for (int i = 0; i < hs_len_; ++i) {
-    const Hindsight& e = hs_at(i);
-    w.i32(e.K);
-    w.i32(e.chosen);
-    w.u8(e.ready ? 1 : 0);
-    for (double v : e.x) w.f64(v);
-    for (auto* v : {&e.act, &e.probe, &e.noise})
-      for (double x : *v) w.f64(x);
-    for (int c = 0; c < e.K; ++c) write_set(e.sets[c], e.gen[c]);
-    write_set(e.M, e.M_gen);
+  void counterfactual() {
+    w.u32(static_cast<std::uint32_t>(a.hs_len_));
+    for (int i = 0; i < a.hs_len_; ++i) {
+      const Agent::Hindsight& e = a.hs_at(i);
+      w.i32(e.K);
+      w.i32(e.chosen);
+      w.u8(e.ready ? 1 : 0);
+      for (double v : e.x) w.f64(v);
+      for (auto* v : {&e.act, &e.probe, &e.noise})
+        for (double x : *v) w.f64(x);
+      for (int c = 0; c < e.K; ++c) write_set(e.sets[c], e.gen[c]);
+      write_set(e.M, e.M_gen);
+    }
   }
+
   // Supervised trials with recursive least squares: the gain matrices (an optional last
   // section, present once a trial allocated them).
-  if (!pop_.gain.empty()) {
-    w.u8(1);
-    for (double v : pop_.gain) w.f64(v);
+  void gains() {
+    if (!a.pop_.gain.empty()) {
+      w.u8(1);
+      for (double v : a.pop_.gain) w.f64(v);
+    }
   }
+};
+
+std::string Agent::serialize() const {
+  Writer w;
+  AgentWriter out{w, *this};
+  out.params();
+  out.counters();
+  out.slots();
+  out.pending();
+  out.window();
+  out.counterfactual();
+  out.gains();
   const std::string& payload = w.bytes();
   Writer h;
   for (char c : kMagic) h.u8(static_cast<std::uint8_t>(c));
@@ -219,6 +263,301 @@ std::string Agent::serialize() const {
   h.u32(crc32(reinterpret_cast<const unsigned char*>(payload.data()), payload.size()));
   return std::move(h.bytes());
 }
+
+// The pieces of Agent::deserialize, in file order: each reads its section into the
+// agent and refuses what a saved agent cannot hold.
+struct AgentLoader {
+  Reader& r;
+  Agent& a;
+  std::size_t size;    // of the payload
+  std::size_t nf = 0;  // free slots listed
+
+  // The parameters, validated as a whole.
+  void params() {
+    const std::size_t np = r.count(1000);
+    for (std::size_t i = 0; i < np; ++i) {
+      const std::string name = r.str();
+      const double v = r.f64();
+      try {
+        set_param(a.p_, name, v);
+      } catch (const std::invalid_argument& e) {
+        damaged(e.what());
+      }
+    }
+    try {
+      a.p_.validate();
+    } catch (const std::invalid_argument& e) {
+      damaged(e.what());
+    }
+  }
+
+  // The dimensions and the input and action bounds.
+  void bounds() {
+    const std::uint32_t d = r.u32(), na = r.u32();
+    if (d < 1 || na < 1 || d > kMaxDim || na > kMaxDim) damaged("bad dimensions");
+    a.d_ = static_cast<int>(d);
+    a.na_ = static_cast<int>(na);
+    r.need(16 * (static_cast<std::size_t>(d) + na));  // the bounds, before they are allocated
+    a.in_b_.resize(a.d_, 2);
+    a.act_b_.resize(a.na_, 2);
+    for (int i = 0; i < a.d_; ++i) {
+      a.in_b_(i, 0) = r.f64();
+      a.in_b_(i, 1) = r.f64();
+    }
+    for (int k = 0; k < a.na_; ++k) {
+      a.act_b_(k, 0) = r.f64();
+      a.act_b_(k, 1) = r.f64();
+    }
+    try {
+      check_bounds(a.in_b_, "input_bounds");
+      check_bounds(a.act_b_, "action_bounds");
+    } catch (const std::invalid_argument& e) {
+      damaged(e.what());
+    }
+  }
+
+  // The clock, the payoff range and the random states.
+  void counters() {
+    a.seed_ = r.u64();
+    a.t_ = r.u64();
+    a.last_ga_ = r.u64();
+    const std::uint8_t seen = r.u8();
+    a.payoff_lo_ = r.f64();
+    a.payoff_hi_ = r.f64();
+    if (seen > 1) damaged("payoff-range flag is not 0 or 1");
+    a.payoff_seen_ = seen == 1;
+    if (!(std::isfinite(a.payoff_lo_) && std::isfinite(a.payoff_hi_) &&
+          a.payoff_lo_ <= a.payoff_hi_))
+      damaged("payoff range is not finite and ordered");
+    if (!a.payoff_seen_ && (a.payoff_lo_ != 0.0 || a.payoff_hi_ != 0.0))
+      damaged("payoff range without a credited payoff");
+    std::array<std::uint64_t, 4> st;
+    for (auto& v : st) v = r.u64();
+    auto nonzero = [](const std::array<std::uint64_t, 4>& v) {
+      return (v[0] | v[1] | v[2] | v[3]) != 0;  // xoshiro's all-zero state is a fixed point
+    };
+    if (!nonzero(st)) damaged("zero random state");
+    a.rng_.set_state(st);
+    for (auto& v : st) v = r.u64();
+    if (!nonzero(st)) damaged("zero random state");
+    a.test_rng_.set_state(st);
+  }
+
+  // The slot arrays, their sizes checked against the file before allocation.
+  void slots() {
+    const std::uint32_t cap = r.u32();
+    if (cap != static_cast<std::uint32_t>(Population::capacity_for(a.p_.N)))
+      damaged("capacity does not match N");
+    // The slot arrays (and the action slopes, further on) must be in the file before they
+    // are allocated, so a forged size cannot make the loader allocate more than the file.
+    // Sizes in 128 bits: forged dimensions and N cannot wrap the sum around.
+    const unsigned __int128 slots = cap, dd = static_cast<std::uint32_t>(a.d_),
+                            nn = static_cast<std::uint32_t>(a.na_);
+    const unsigned __int128 want =
+        slots * (8 * (2 * dd + nn + 6) + 9) + slots * nn * dd * 8 + slots * 8;
+    if (want > static_cast<unsigned __int128>(size))
+      throw std::invalid_argument("saved agent is truncated or damaged");
+    r.need(static_cast<std::size_t>(want));
+    a.allocate();
+    for (auto& v : a.pop_.g1) v = r.f64();
+    for (auto& v : a.pop_.g2) v = r.f64();
+    for (auto& v : a.pop_.act) v = r.f64();
+    for (auto* arr : {&a.pop_.pred, &a.pop_.err, &a.pop_.fit, &a.pop_.exp, &a.pop_.ts, &a.pop_.as})
+      for (auto& v : *arr) v = r.f64();
+    for (auto& v : a.pop_.num) v = r.i32();
+    for (auto& v : a.pop_.alive) v = r.u8();
+    for (auto& v : a.pop_.gen) v = r.u32();
+    nf = r.count(a.pop_.cap);
+    a.pop_.free.resize(nf);
+    // The free list is a permutation of the free slots (each once: the slot chains and the
+    // gene index rely on it).
+    std::vector<std::uint8_t> listed(a.pop_.cap, 0);
+    for (auto& v : a.pop_.free) {
+      v = r.i32();
+      if (v < 0 || v >= a.pop_.cap || a.pop_.alive[v] || listed[v]) damaged("bad free-slot list");
+      listed[v] = 1;
+    }
+  }
+
+  // Every slot as the agent leaves it; the population's counts and derived bounds.
+  void check_slots() {
+    a.pop_.alive_count = 0;
+    std::int64_t micro = 0;
+    for (int s = 0; s < a.pop_.cap; ++s) {
+      if (a.pop_.alive[s] > 1) damaged("bad slot flag");
+      // A free slot is as free_slot() leaves it: the deletion vote and the mean fitness
+      // read these of every slot, so a numerosity there would be deleted from (and freed
+      // again) as if it held a rule.
+      if (!a.pop_.alive[s]) {
+        if (a.pop_.num[s] != 0 || a.pop_.fit[s] != 0.0 || a.pop_.as[s] != 0.0)
+          damaged("a free slot holds a numerosity, fitness or set size");
+        continue;
+      }
+      ++a.pop_.alive_count;
+      if (a.pop_.num[s] < 1 || a.pop_.num[s] > a.p_.N) damaged("numerosity outside [1, N]");
+      micro += a.pop_.num[s];
+      for (double v : {a.pop_.pred[s], a.pop_.err[s], a.pop_.fit[s], a.pop_.exp[s], a.pop_.ts[s],
+                       a.pop_.as[s]})
+        if (!std::isfinite(v)) damaged("non-finite classifier parameter");
+      if (!(a.pop_.fit[s] >= 0.0 && a.pop_.fit[s] <= 1.0)) damaged("fitness outside [0, 1]");
+      if (!(std::fabs(a.pop_.pred[s]) <= kMaxPrediction)) damaged("prediction outside +-1e300");
+      // Errors are means of |P - p| (signed P - p with Table 2 as the paper prints it).
+      if (!(std::fabs(a.pop_.err[s]) <= 2 * kMaxPrediction) ||
+          (a.p_.table2 != Table2::Paper && a.pop_.err[s] < 0.0))
+        damaged("negative or implausible prediction error");
+      if (!(a.pop_.exp[s] >= 0.0 && a.pop_.as[s] >= 0.0))
+        damaged("negative experience or set size");
+      for (int i = 0; i < a.d_; ++i) {
+        if (!std::isfinite(a.pop_.g1[i * a.pop_.cap + s]) ||
+            !std::isfinite(a.pop_.g2[i * a.pop_.cap + s]))
+          damaged("non-finite condition");
+      }
+      for (int k = 0; k < a.na_; ++k)
+        if (!std::isfinite(a.pop_.act[s * a.na_ + k])) damaged("non-finite action");
+    }
+    if (a.pop_.alive_count + static_cast<int>(nf) != a.pop_.cap) damaged("slot count mismatch");
+    if (micro > a.p_.N) damaged("population exceeds N");
+    a.pop_.micro = static_cast<int>(micro);
+    // Derived interval bounds.
+    std::vector<double> c1(a.d_), c2(a.d_);
+    for (int s = 0; s < a.pop_.cap; ++s) {
+      if (!a.pop_.alive[s]) continue;
+      for (int i = 0; i < a.d_; ++i) {
+        c1[i] = a.pop_.g1[i * a.pop_.cap + s];
+        c2[i] = a.pop_.g2[i * a.pop_.cap + s];
+      }
+      a.pop_.set_genes(s, c1.data(), c2.data());
+    }
+    a.pop_.rebuild_index();
+  }
+
+  // A slot list and its generations (each slot within [P]'s capacity).
+  void read_set(std::vector<int>& set, std::vector<std::uint32_t>& gens) {
+    const std::size_t n = r.count(a.pop_.cap);
+    set.resize(n);
+    gens.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      set[i] = r.i32();
+      gens[i] = r.u32();
+      if (set[i] < 0 || set[i] >= a.pop_.cap) damaged("bad action-set slot");
+    }
+  }
+
+  // The pending single- and multi-step credit, the slopes and the best-action shares.
+  void pending() {
+    a.has_prev_ = r.u8() != 0;
+    a.prev_reward_ = r.f64();
+    if (!std::isfinite(a.prev_reward_)) damaged("non-finite pending reward");
+    read_set(a.prev_, a.prev_gen_);
+    a.has_cur_ = r.u8() != 0;
+    read_set(a.cur_, a.cur_gen_);
+    for (auto* v : {&a.prev_applied_, &a.cur_applied_, &a.prev_x_, &a.cur_x_})
+      for (double& x : *v) {
+        x = r.f64();
+        if (!std::isfinite(x)) damaged("non-finite pending action or input");
+      }
+    for (double& x : a.pop_.W) {
+      x = r.f64();
+      if (!std::isfinite(x)) damaged("non-finite action slope");
+    }
+    for (double& x : a.pop_.V) {
+      x = r.f64();
+      if (!std::isfinite(x)) damaged("non-finite prediction slope");
+    }
+    for (double& x : a.pop_.Q) {
+      x = r.f64();
+      if (!std::isfinite(x)) damaged("non-finite prediction offset");
+    }
+    for (double& x : a.pop_.best) {
+      x = r.f64();
+      if (!(x >= 0.0 && x <= 1.0)) damaged("best-action share outside [0, 1]");
+    }
+    read_set(a.prev_M_, a.prev_M_gen_);
+    read_set(a.cur_M_, a.cur_M_gen_);
+  }
+
+  // Pending n-step credit and the noisy-step flags.
+  void window() {
+    // Pending n-step credit, oldest first: fewer than credit_window sets, the i-th oldest
+    // with fewer rewards than the window and more than every younger one.
+    a.window_len_ = static_cast<int>(r.count(a.window_.empty() ? 0 : a.window_.size() - 1));
+    a.window_head_ = 0;
+    for (int i = 0; i < a.window_len_; ++i) {
+      Agent::Pending& e = a.window_[i];
+      read_set(e.set, e.gen);
+      read_set(e.M, e.M_gen);
+      for (auto* v : {&e.applied, &e.x})
+        for (double& x : *v) {
+          x = r.f64();
+          if (!std::isfinite(x)) damaged("non-finite pending action or input");
+        }
+      e.sum = r.f64();
+      e.count = r.i32();
+      if (e.count != a.window_len_ - i) damaged("inconsistent pending credit counts");
+      if (!(std::fabs(e.sum) <= kMaxReward * e.count)) damaged("bad pending reward sum");
+    }
+    if (a.p_.noise_share < 1.0) {
+      auto flag = [&]() {
+        const std::uint8_t v = r.u8();
+        if (v > 1) damaged("bad noisy-step flag");
+        return v != 0;
+      };
+      a.prev_noisy_ = flag();
+      a.cur_noisy_ = flag();
+      for (int i = 0; i < a.window_len_; ++i) a.window_[i].noisy = flag();
+    }
+  }
+
+  // Decisions awaiting counterfactual credit (only with gamma = 0 and no credit window),
+  // each with 1 to [P]'s capacity clusters and its chosen cluster among them.
+  void counterfactual() {
+    const bool counterfactual = a.window_.empty() && a.p_.gamma == 0.0;
+    const int waiting = static_cast<int>(r.count(counterfactual ? 1u << 20 : 0));
+    a.hs_.clear();
+    a.hs_head_ = a.hs_len_ = 0;
+    for (int i = 0; i < waiting; ++i) {  // entries as the bytes hold them (bounded memory)
+      Agent::Hindsight& e = a.hs_.emplace_back();
+      e.K = r.i32();
+      e.chosen = r.i32();
+      if (e.K < 1 || e.K > a.pop_.cap) damaged("bad number of pending clusters");
+      if (e.chosen < 0 || e.chosen >= e.K) damaged("bad pending chosen cluster");
+      const std::uint8_t ready = r.u8();
+      if (ready > 1) damaged("bad pending-actions flag");
+      e.ready = ready != 0;
+      e.x.resize(a.d_);
+      for (double& x : e.x) {
+        x = r.f64();
+        if (!std::isfinite(x)) damaged("non-finite pending input");
+      }
+      for (auto* v : {&e.act, &e.probe, &e.noise}) {
+        v->resize(static_cast<std::size_t>(e.K) * a.na_);
+        for (double& x : *v) {
+          x = r.f64();
+          if (!std::isfinite(x)) damaged("non-finite pending cluster action");
+        }
+      }
+      e.sets.resize(e.K);
+      e.gen.resize(e.K);
+      for (int c = 0; c < e.K; ++c) read_set(e.sets[c], e.gen[c]);
+      read_set(e.M, e.M_gen);
+      ++a.hs_len_;
+    }
+  }
+
+  // The optional last section: the recursive least-squares gains.
+  void gains() {
+    if (!r.done()) {
+      if (r.u8() != 1) damaged("trailing bytes");
+      const double n = static_cast<double>(a.pop_.cap) * (a.d_ + 1.0) * (a.d_ + 1.0);
+      r.need(static_cast<std::size_t>(std::min(n * 8.0, 1e18)));
+      a.pop_.allocate_gains();
+      for (double& x : a.pop_.gain) {
+        x = r.f64();
+        if (!std::isfinite(x)) damaged("non-finite gain matrix");
+      }
+    }
+  }
+};
 
 Agent Agent::deserialize(const std::string& bytes) {
   const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
@@ -237,252 +576,16 @@ Agent Agent::deserialize(const std::string& bytes) {
 
   Reader r(payload, size);
   Agent a;
-  const std::size_t np = r.count(1000);
-  for (std::size_t i = 0; i < np; ++i) {
-    const std::string name = r.str();
-    const double v = r.f64();
-    try {
-      set_param(a.p_, name, v);
-    } catch (const std::invalid_argument& e) {
-      damaged(e.what());
-    }
-  }
-  try {
-    a.p_.validate();
-  } catch (const std::invalid_argument& e) {
-    damaged(e.what());
-  }
-  const std::uint32_t d = r.u32(), na = r.u32();
-  if (d < 1 || na < 1 || d > kMaxDim || na > kMaxDim) damaged("bad dimensions");
-  a.d_ = static_cast<int>(d);
-  a.na_ = static_cast<int>(na);
-  r.need(16 * (static_cast<std::size_t>(d) + na));  // the bounds, before they are allocated
-  a.in_b_.resize(a.d_, 2);
-  a.act_b_.resize(a.na_, 2);
-  for (int i = 0; i < a.d_; ++i) {
-    a.in_b_(i, 0) = r.f64();
-    a.in_b_(i, 1) = r.f64();
-  }
-  for (int k = 0; k < a.na_; ++k) {
-    a.act_b_(k, 0) = r.f64();
-    a.act_b_(k, 1) = r.f64();
-  }
-  try {
-    check_bounds(a.in_b_, "input_bounds");
-    check_bounds(a.act_b_, "action_bounds");
-  } catch (const std::invalid_argument& e) {
-    damaged(e.what());
-  }
-  a.seed_ = r.u64();
-  a.t_ = r.u64();
-  a.last_ga_ = r.u64();
-  const std::uint8_t seen = r.u8();
-  a.payoff_lo_ = r.f64();
-  a.payoff_hi_ = r.f64();
-  if (seen > 1) damaged("payoff-range flag is not 0 or 1");
-  a.payoff_seen_ = seen == 1;
-  if (!(std::isfinite(a.payoff_lo_) && std::isfinite(a.payoff_hi_) && a.payoff_lo_ <= a.payoff_hi_))
-    damaged("payoff range is not finite and ordered");
-  if (!a.payoff_seen_ && (a.payoff_lo_ != 0.0 || a.payoff_hi_ != 0.0))
-    damaged("payoff range without a credited payoff");
-  std::array<std::uint64_t, 4> st;
-  for (auto& v : st) v = r.u64();
-  auto nonzero = [](const std::array<std::uint64_t, 4>& v) {
-    return (v[0] | v[1] | v[2] | v[3]) != 0;  // xoshiro's all-zero state is a fixed point
-  };
-  if (!nonzero(st)) damaged("zero random state");
-  a.rng_.set_state(st);
-  for (auto& v : st) v = r.u64();
-  if (!nonzero(st)) damaged("zero random state");
-  a.test_rng_.set_state(st);
-  const std::uint32_t cap = r.u32();
-  if (cap != static_cast<std::uint32_t>(Population::capacity_for(a.p_.N)))
-    damaged("capacity does not match N");
-  // The slot arrays (and the action slopes, further on) must be in the file before they
-  // are allocated, so a forged size cannot make the loader allocate more than the file.
-  // Sizes in 128 bits: forged dimensions and N cannot wrap the sum around.
-  const unsigned __int128 slots = cap, dd = d, nn = na;
-  const unsigned __int128 want =
-      slots * (8 * (2 * dd + nn + 6) + 9) + slots * nn * dd * 8 + slots * 8;
-  if (want > static_cast<unsigned __int128>(size))
-    throw std::invalid_argument("saved agent is truncated or damaged");
-  r.need(static_cast<std::size_t>(want));
-  a.allocate();
-  for (auto& v : a.pop_.g1) v = r.f64();
-  for (auto& v : a.pop_.g2) v = r.f64();
-  for (auto& v : a.pop_.act) v = r.f64();
-  for (auto* arr : {&a.pop_.pred, &a.pop_.err, &a.pop_.fit, &a.pop_.exp, &a.pop_.ts, &a.pop_.as})
-    for (auto& v : *arr) v = r.f64();
-  for (auto& v : a.pop_.num) v = r.i32();
-  for (auto& v : a.pop_.alive) v = r.u8();
-  for (auto& v : a.pop_.gen) v = r.u32();
-  const std::size_t nf = r.count(a.pop_.cap);
-  a.pop_.free.resize(nf);
-  // The free list is a permutation of the free slots (each once: the slot chains and the
-  // gene index rely on it).
-  std::vector<std::uint8_t> listed(a.pop_.cap, 0);
-  for (auto& v : a.pop_.free) {
-    v = r.i32();
-    if (v < 0 || v >= a.pop_.cap || a.pop_.alive[v] || listed[v]) damaged("bad free-slot list");
-    listed[v] = 1;
-  }
-  a.pop_.alive_count = 0;
-  std::int64_t micro = 0;
-  for (int s = 0; s < a.pop_.cap; ++s) {
-    if (a.pop_.alive[s] > 1) damaged("bad slot flag");
-    // A free slot is as free_slot() leaves it: the deletion vote and the mean fitness
-    // read these of every slot, so a numerosity there would be deleted from (and freed
-    // again) as if it held a rule.
-    if (!a.pop_.alive[s]) {
-      if (a.pop_.num[s] != 0 || a.pop_.fit[s] != 0.0 || a.pop_.as[s] != 0.0)
-        damaged("a free slot holds a numerosity, fitness or set size");
-      continue;
-    }
-    ++a.pop_.alive_count;
-    if (a.pop_.num[s] < 1 || a.pop_.num[s] > a.p_.N) damaged("numerosity outside [1, N]");
-    micro += a.pop_.num[s];
-    for (double v :
-         {a.pop_.pred[s], a.pop_.err[s], a.pop_.fit[s], a.pop_.exp[s], a.pop_.ts[s], a.pop_.as[s]})
-      if (!std::isfinite(v)) damaged("non-finite classifier parameter");
-    if (!(a.pop_.fit[s] >= 0.0 && a.pop_.fit[s] <= 1.0)) damaged("fitness outside [0, 1]");
-    if (!(std::fabs(a.pop_.pred[s]) <= kMaxPrediction)) damaged("prediction outside +-1e300");
-    // Errors are means of |P - p| (signed P - p with Table 2 as the paper prints it).
-    if (!(std::fabs(a.pop_.err[s]) <= 2 * kMaxPrediction) ||
-        (a.p_.table2 != Table2::Paper && a.pop_.err[s] < 0.0))
-      damaged("negative or implausible prediction error");
-    if (!(a.pop_.exp[s] >= 0.0 && a.pop_.as[s] >= 0.0)) damaged("negative experience or set size");
-    for (int i = 0; i < a.d_; ++i) {
-      if (!std::isfinite(a.pop_.g1[i * a.pop_.cap + s]) ||
-          !std::isfinite(a.pop_.g2[i * a.pop_.cap + s]))
-        damaged("non-finite condition");
-    }
-    for (int k = 0; k < a.na_; ++k)
-      if (!std::isfinite(a.pop_.act[s * a.na_ + k])) damaged("non-finite action");
-  }
-  if (a.pop_.alive_count + static_cast<int>(nf) != a.pop_.cap) damaged("slot count mismatch");
-  if (micro > a.p_.N) damaged("population exceeds N");
-  a.pop_.micro = static_cast<int>(micro);
-  // Derived interval bounds.
-  std::vector<double> c1(a.d_), c2(a.d_);
-  for (int s = 0; s < a.pop_.cap; ++s) {
-    if (!a.pop_.alive[s]) continue;
-    for (int i = 0; i < a.d_; ++i) {
-      c1[i] = a.pop_.g1[i * a.pop_.cap + s];
-      c2[i] = a.pop_.g2[i * a.pop_.cap + s];
-    }
-    a.pop_.set_genes(s, c1.data(), c2.data());
-  }
-  a.pop_.rebuild_index();
-  auto read_set = [&](std::vector<int>& set, std::vector<std::uint32_t>& gens) {
-    const std::size_t n = r.count(a.pop_.cap);
-    set.resize(n);
-    gens.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      set[i] = r.i32();
-      gens[i] = r.u32();
-      if (set[i] < 0 || set[i] >= a.pop_.cap) damaged("bad action-set slot");
-    }
-  };
-  a.has_prev_ = r.u8() != 0;
-  a.prev_reward_ = r.f64();
-  if (!std::isfinite(a.prev_reward_)) damaged("non-finite pending reward");
-  read_set(a.prev_, a.prev_gen_);
-  a.has_cur_ = r.u8() != 0;
-  read_set(a.cur_, a.cur_gen_);
-  for (auto* v : {&a.prev_applied_, &a.cur_applied_, &a.prev_x_, &a.cur_x_})
-    for (double& x : *v) {
-      x = r.f64();
-      if (!std::isfinite(x)) damaged("non-finite pending action or input");
-    }
-  for (double& x : a.pop_.W) {
-    x = r.f64();
-    if (!std::isfinite(x)) damaged("non-finite action slope");
-  }
-  for (double& x : a.pop_.V) {
-    x = r.f64();
-    if (!std::isfinite(x)) damaged("non-finite prediction slope");
-  }
-  for (double& x : a.pop_.Q) {
-    x = r.f64();
-    if (!std::isfinite(x)) damaged("non-finite prediction offset");
-  }
-  for (double& x : a.pop_.best) {
-    x = r.f64();
-    if (!(x >= 0.0 && x <= 1.0)) damaged("best-action share outside [0, 1]");
-  }
-  read_set(a.prev_M_, a.prev_M_gen_);
-  read_set(a.cur_M_, a.cur_M_gen_);
-  // Pending n-step credit, oldest first: fewer than credit_window sets, the i-th oldest
-  // with fewer rewards than the window and more than every younger one.
-  a.window_len_ = static_cast<int>(r.count(a.window_.empty() ? 0 : a.window_.size() - 1));
-  a.window_head_ = 0;
-  for (int i = 0; i < a.window_len_; ++i) {
-    Pending& e = a.window_[i];
-    read_set(e.set, e.gen);
-    read_set(e.M, e.M_gen);
-    for (auto* v : {&e.applied, &e.x})
-      for (double& x : *v) {
-        x = r.f64();
-        if (!std::isfinite(x)) damaged("non-finite pending action or input");
-      }
-    e.sum = r.f64();
-    e.count = r.i32();
-    if (e.count != a.window_len_ - i) damaged("inconsistent pending credit counts");
-    if (!(std::fabs(e.sum) <= kMaxReward * e.count)) damaged("bad pending reward sum");
-  }
-  if (a.p_.noise_share < 1.0) {
-    auto flag = [&]() {
-      const std::uint8_t v = r.u8();
-      if (v > 1) damaged("bad noisy-step flag");
-      return v != 0;
-    };
-    a.prev_noisy_ = flag();
-    a.cur_noisy_ = flag();
-    for (int i = 0; i < a.window_len_; ++i) a.window_[i].noisy = flag();
-  }
-  // Decisions awaiting counterfactual credit (only with gamma = 0 and no credit window),
-  // each with 1 to [P]'s capacity clusters and its chosen cluster among them.
-  const bool counterfactual = a.window_.empty() && a.p_.gamma == 0.0;
-  const int waiting = static_cast<int>(r.count(counterfactual ? 1u << 20 : 0));
-  a.hs_.clear();
-  a.hs_head_ = a.hs_len_ = 0;
-  for (int i = 0; i < waiting; ++i) {  // entries as the bytes hold them (bounded memory)
-    Hindsight& e = a.hs_.emplace_back();
-    e.K = r.i32();
-    e.chosen = r.i32();
-    if (e.K < 1 || e.K > a.pop_.cap) damaged("bad number of pending clusters");
-    if (e.chosen < 0 || e.chosen >= e.K) damaged("bad pending chosen cluster");
-    const std::uint8_t ready = r.u8();
-    if (ready > 1) damaged("bad pending-actions flag");
-    e.ready = ready != 0;
-    e.x.resize(a.d_);
-    for (double& x : e.x) {
-      x = r.f64();
-      if (!std::isfinite(x)) damaged("non-finite pending input");
-    }
-    for (auto* v : {&e.act, &e.probe, &e.noise}) {
-      v->resize(static_cast<std::size_t>(e.K) * a.na_);
-      for (double& x : *v) {
-        x = r.f64();
-        if (!std::isfinite(x)) damaged("non-finite pending cluster action");
-      }
-    }
-    e.sets.resize(e.K);
-    e.gen.resize(e.K);
-    for (int c = 0; c < e.K; ++c) read_set(e.sets[c], e.gen[c]);
-    read_set(e.M, e.M_gen);
-    ++a.hs_len_;
-  }
-  if (!r.done()) {
-    if (r.u8() != 1) damaged("trailing bytes");
-    const double n = static_cast<double>(a.pop_.cap) * (a.d_ + 1.0) * (a.d_ + 1.0);
-    r.need(static_cast<std::size_t>(std::min(n * 8.0, 1e18)));
-    a.pop_.allocate_gains();
-    for (double& x : a.pop_.gain) {
-      x = r.f64();
-      if (!std::isfinite(x)) damaged("non-finite gain matrix");
-    }
-  }
+  AgentLoader load{r, a, static_cast<std::size_t>(size)};
+  load.params();
+  load.bounds();
+  load.counters();
+  load.slots();
+  load.check_slots();
+  load.pending();
+  load.window();
+  load.counterfactual();
+  load.gains();
   if (!r.done()) damaged("trailing bytes");
   return a;
 }

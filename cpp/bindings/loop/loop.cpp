@@ -138,71 +138,78 @@ class PyPayoffModel final : public loop::PayoffModel {
   std::vector<double> obs_;
 };
 
-}  // namespace
+// The payoff model of run_agent's model= argument: none (the plant's own), an
+// IdentifiedModel, or a Python object with the protocol (held by py for the run).
+loop::PayoffModel* payoff_model(nb::object model, std::unique_ptr<PyPayoffModel>& py) {
+  if (model.is_none()) return nullptr;
+  loop::IdentifiedModel* im = nullptr;
+  if (nb::try_cast(model, im) && im) return im;
+  for (const char* m : {"begin", "update", "payoff"})
+    if (!nb::hasattr(model, m))
+      throw nb::type_error((std::string("model must be an IdentifiedModel or have begin(), "
+                                        "update() and payoff(); it has no ") +
+                            m + "()")
+                               .c_str());
+  py = std::make_unique<PyPayoffModel>(model);
+  return py.get();
+}
 
-void bind_loop(nb::module_& m) {
-  m.def(
-      "run_agent",
-      [](BoundAgent& agent, sim::Plant& plant, int steps, bool learn, bool explore, int episode,
-         double smooth, std::vector<double> u0, int decision, const std::string& input,
-         const std::string& drive, const std::string& reward, double ahead,
-         std::vector<double> pending, int stride, int phase, nb::object model) {
-        check_steps(steps);
-        loop::LoopOptions o;
-        std::unique_ptr<PyPayoffModel> py;
-        if (!model.is_none()) {
-          loop::IdentifiedModel* im = nullptr;
-          if (nb::try_cast(model, im) && im) {
-            o.model = im;
-          } else {
-            for (const char* m : {"begin", "update", "payoff"})
-              if (!nb::hasattr(model, m))
-                throw nb::type_error(
-                    (std::string("model must be an IdentifiedModel or have begin(), update() "
-                                 "and payoff(); it has no ") +
-                     m + "()")
-                        .c_str());
-            py = std::make_unique<PyPayoffModel>(model);
-            o.model = py.get();
-          }
-        }
-        if (input == "disturbance")
-          o.input = loop::LoopOptions::Input::Disturbance;
-        else if (input != "observation")
-          throw nb::value_error(
-              ("input must be 'observation' or 'disturbance', got '" + input + "'").c_str());
-        if (drive == "force")
-          o.drive = loop::LoopOptions::Drive::Force;
-        else if (drive != "direct")
-          throw nb::value_error(("drive must be 'direct' or 'force', got '" + drive + "'").c_str());
-        if (reward == "hindsight")
-          o.reward = loop::LoopOptions::Reward::Hindsight;
-        else if (reward == "counterfactual")
-          o.reward = loop::LoopOptions::Reward::Counterfactual;
-        else if (reward != "measured")
-          throw nb::value_error(
-              ("reward must be 'measured', 'hindsight' or 'counterfactual', got '" + reward + "'")
-                  .c_str());
-        o.ahead = ahead;
-        o.pending = std::move(pending);
-        o.stride = stride;
-        o.phase = phase;
-        o.learn = learn, o.explore = explore, o.episode = episode;
-        o.smooth = smooth;
-        o.u0 = std::move(u0);
-        o.decision = decision;
-        loop::Trace t;
-        {
-          ReleasedLock lock(agent);  // the GIL released, the agent locked
-          t = loop::run_agent(agent, plant, steps, o);
-        }
-        return trace_dict(std::move(t));
-      },
-      "agent"_a, "plant"_a, "steps"_a, "learn"_a = true, "explore"_a = true, "episode"_a = 1,
-      "smooth"_a = 1.0, "u0"_a = std::vector<double>(), "decision"_a = 1, "input"_a = "observation",
-      "drive"_a = "direct", "reward"_a = "measured", "ahead"_a = 1.0,
-      "pending"_a = std::vector<double>(), "stride"_a = 1, "phase"_a = 0, "model"_a = nb::none(),
-      "Run agent and plant together for steps control steps (GIL released); returns the trace.");
+// The loop's three modes from their names.
+void set_modes(loop::LoopOptions& o, const std::string& input, const std::string& drive,
+               const std::string& reward) {
+  if (input == "disturbance")
+    o.input = loop::LoopOptions::Input::Disturbance;
+  else if (input != "observation")
+    throw nb::value_error(
+        ("input must be 'observation' or 'disturbance', got '" + input + "'").c_str());
+  if (drive == "force")
+    o.drive = loop::LoopOptions::Drive::Force;
+  else if (drive != "direct")
+    throw nb::value_error(("drive must be 'direct' or 'force', got '" + drive + "'").c_str());
+  if (reward == "hindsight")
+    o.reward = loop::LoopOptions::Reward::Hindsight;
+  else if (reward == "counterfactual")
+    o.reward = loop::LoopOptions::Reward::Counterfactual;
+  else if (reward != "measured")
+    throw nb::value_error(
+        ("reward must be 'measured', 'hindsight' or 'counterfactual', got '" + reward + "'")
+            .c_str());
+}
+
+nb::dict run_agent(BoundAgent& agent, sim::Plant& plant, int steps, bool learn, bool explore,
+                   int episode, double smooth, std::vector<double> u0, int decision,
+                   const std::string& input, const std::string& drive, const std::string& reward,
+                   double ahead, std::vector<double> pending, int stride, int phase,
+                   nb::object model) {
+  check_steps(steps);
+  loop::LoopOptions o;
+  std::unique_ptr<PyPayoffModel> py;
+  o.model = payoff_model(model, py);
+  set_modes(o, input, drive, reward);
+  o.ahead = ahead;
+  o.pending = std::move(pending);
+  o.stride = stride;
+  o.phase = phase;
+  o.learn = learn, o.explore = explore, o.episode = episode;
+  o.smooth = smooth;
+  o.u0 = std::move(u0);
+  o.decision = decision;
+  loop::Trace t;
+  {
+    ReleasedLock lock(agent);  // the GIL released, the agent locked
+    t = loop::run_agent(agent, plant, steps, o);
+  }
+  return trace_dict(std::move(t));
+}
+
+// The runs of a plant: with an agent, an action sequence or a linear law.
+void bind_runs(nb::module_& m) {
+  m.def("run_agent", &run_agent, "agent"_a, "plant"_a, "steps"_a, "learn"_a = true,
+        "explore"_a = true, "episode"_a = 1, "smooth"_a = 1.0, "u0"_a = std::vector<double>(),
+        "decision"_a = 1, "input"_a = "observation", "drive"_a = "direct", "reward"_a = "measured",
+        "ahead"_a = 1.0, "pending"_a = std::vector<double>(), "stride"_a = 1, "phase"_a = 0,
+        "model"_a = nb::none(),
+        "Run agent and plant together for steps control steps (GIL released); returns the trace.");
   m.def(
       "run_actions",
       [](sim::Plant& plant, const In<double>& actions) {
@@ -243,44 +250,28 @@ void bind_loop(nb::module_& m) {
       "plant"_a, "K"_a, "steps"_a,
       "Run u = clip(-K z, -1, 1) on the features z of feature_names(); returns the trace.");
   m.def("feature_names", &loop::feature_names, "plant"_a);
+}
 
-  nb::class_<loop::IdentifiedModel>(m, "IdentifiedModel",
-                                    "A payoff model identified online from measured data "
-                                    "(cpp/loop/payoff.hpp; xcsrr.loop.IdentifiedModel).")
-      .def(
-          "__init__",
-          [](loop::IdentifiedModel* self, int load, int actuation, std::vector<int> others,
-             bool acceleration, int bins, double forgetting, double limit, int warmup, double prior,
-             double dt, double low, double high, double dither, std::uint64_t seed) {
-            loop::IdentifiedModel::Options o;
-            o.load = load, o.actuation = actuation, o.others = std::move(others);
-            o.acceleration = acceleration, o.bins = bins, o.forgetting = forgetting;
-            o.limit = limit, o.warmup = warmup, o.prior = prior, o.dt = dt, o.dither = dither,
-            o.seed = seed, o.low = low, o.high = high;
-            new (self) loop::IdentifiedModel(o);
-          },
-          "load"_a = 0, "actuation"_a = 2, "others"_a = std::vector<int>(),
-          "acceleration"_a = false, "bins"_a = 256, "forgetting"_a = 1.0, "limit"_a = 1.5,
-          "warmup"_a = 50, "prior"_a = 1e3, "dt"_a = std::nan(""), "low"_a = std::nan(""),
-          "high"_a = std::nan(""), "dither"_a = 0.0, "seed"_a = 0)
-      // The Python payoff-model protocol (loop.run_credit), on the observation.
-      .def(
-          "begin",
-          [](loop::IdentifiedModel& m, const In<double>& obs, const In<double>& command,
-             bool learn) {
-            need(obs.ndim() == 1 && command.ndim() == 1 && command.shape(0) == 1,
-                 "begin(obs, command): a vector and one command value");
-            const auto& o = m.options();
-            need(m.n_obs() >= 0 ||
-                     (std::isfinite(o.low) && std::isfinite(o.high) && std::isfinite(o.dt)),
-                 "the first begin() on an observation needs the model's low and high (the "
-                 "load's range) and dt (the control step)");
-            double est = 0.0;
-            m.begin_obs(static_cast<int>(obs.shape(0)), o.low, o.high, o.dt, obs.data(),
-                        command.data(), learn, &est);
-            return copy_numpy(&est, 1);
-          },
-          "obs"_a, "command"_a, "learn"_a = true, nb::rv_policy::move)
+using ModelClass = nb::class_<loop::IdentifiedModel>;
+
+// The Python payoff-model protocol (loop.run_credit), on the observation.
+void def_model_protocol(ModelClass& c) {
+  c.def(
+       "begin",
+       [](loop::IdentifiedModel& m, const In<double>& obs, const In<double>& command, bool learn) {
+         need(obs.ndim() == 1 && command.ndim() == 1 && command.shape(0) == 1,
+              "begin(obs, command): a vector and one command value");
+         const auto& o = m.options();
+         need(m.n_obs() >= 0 ||
+                  (std::isfinite(o.low) && std::isfinite(o.high) && std::isfinite(o.dt)),
+              "the first begin() on an observation needs the model's low and high (the "
+              "load's range) and dt (the control step)");
+         double est = 0.0;
+         m.begin_obs(static_cast<int>(obs.shape(0)), o.low, o.high, o.dt, obs.data(),
+                     command.data(), learn, &est);
+         return copy_numpy(&est, 1);
+       },
+       "obs"_a, "command"_a, "learn"_a = true, nb::rv_policy::move)
       .def(
           "update",
           [](loop::IdentifiedModel& m, const In<double>& obs, const In<double>& command,
@@ -314,13 +305,17 @@ void bind_loop(nb::module_& m) {
             m.payoff(commands.data(), static_cast<int>(K), estimate.data(), out.data());
             return to_numpy(std::move(out), {K});
           },
-          "commands"_a, "estimate"_a, nb::rv_policy::move)
-      .def_prop_ro(
-          "theta",
-          [](const loop::IdentifiedModel& m) {
-            return copy_numpy(m.theta().data(), m.theta().size());
-          },
-          nb::rv_policy::move)
+          "commands"_a, "estimate"_a, nb::rv_policy::move);
+}
+
+// What the model has identified, for inspection and tests.
+void def_model_state(ModelClass& c) {
+  c.def_prop_ro(
+       "theta",
+       [](const loop::IdentifiedModel& m) {
+         return copy_numpy(m.theta().data(), m.theta().size());
+       },
+       nb::rv_policy::move)
       .def_prop_ro(
           "phi",
           [](const loop::IdentifiedModel& m) { return copy_numpy(m.phi().data(), m.phi().size()); },
@@ -341,6 +336,37 @@ void bind_loop(nb::module_& m) {
         const std::size_t n = s.size();
         return to_numpy(std::move(s), {n});
       });
+}
+
+void bind_identified_model(nb::module_& m) {
+  ModelClass c(m, "IdentifiedModel",
+               "A payoff model identified online from measured data "
+               "(cpp/loop/payoff.hpp; xcsrr.loop.IdentifiedModel).");
+  c.def(
+      "__init__",
+      [](loop::IdentifiedModel* self, int load, int actuation, std::vector<int> others,
+         bool acceleration, int bins, double forgetting, double limit, int warmup, double prior,
+         double dt, double low, double high, double dither, std::uint64_t seed) {
+        loop::IdentifiedModel::Options o;
+        o.load = load, o.actuation = actuation, o.others = std::move(others);
+        o.acceleration = acceleration, o.bins = bins, o.forgetting = forgetting;
+        o.limit = limit, o.warmup = warmup, o.prior = prior, o.dt = dt, o.dither = dither,
+        o.seed = seed, o.low = low, o.high = high;
+        new (self) loop::IdentifiedModel(o);
+      },
+      "load"_a = 0, "actuation"_a = 2, "others"_a = std::vector<int>(), "acceleration"_a = false,
+      "bins"_a = 256, "forgetting"_a = 1.0, "limit"_a = 1.5, "warmup"_a = 50, "prior"_a = 1e3,
+      "dt"_a = std::nan(""), "low"_a = std::nan(""), "high"_a = std::nan(""), "dither"_a = 0.0,
+      "seed"_a = 0);
+  def_model_protocol(c);
+  def_model_state(c);
+}
+
+}  // namespace
+
+void bind_loop(nb::module_& m) {
+  bind_runs(m);
+  bind_identified_model(m);
 }
 
 }  // namespace xcsrr::bindings

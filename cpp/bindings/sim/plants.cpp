@@ -36,9 +36,8 @@ Out<double> vector_of(int n, Fill fill) {
   return to_numpy(std::move(v), {v.size()});
 }
 
-}  // namespace
-
-void bind_plants(nb::module_& m) {
+// The disturbance laws and streams.
+void bind_disturbance(nb::module_& m) {
   nb::class_<sim::DisturbanceParams> dp(m, "DisturbanceParams",
                                         "Law of one disturbance force (see docs/physics.md).");
   dp.def(nb::init<>())
@@ -70,7 +69,10 @@ void bind_plants(nb::module_& m) {
           },
           "dt"_a, "n"_a, "The next n values at step dt.");
   m.def("stream_seed", &sim::stream_seed, "seed"_a, "axis"_a);
+}
 
+// The parameter tables of the plants, every field read-write.
+void bind_torso_params(nb::module_& m) {
   nb::class_<sim::TorsoParams> tp(m, "TorsoParams", "Parameters of the torso (docs/physics.md).");
   tp.def(nb::init<>())
       .def_rw("dt", &sim::TorsoParams::dt)
@@ -110,7 +112,9 @@ void bind_plants(nb::module_& m) {
       .def(
           "check", [](const sim::TorsoParams& p) { sim::check_params(p); },
           "Raise ValueError naming the first field out of its range.");
+}
 
+void bind_ballscrew_params(nb::module_& m) {
   nb::class_<sim::BallScrewParams> bp(m, "BallScrewParams",
                                       "Parameters of the ball-screw rig (docs/physics.md).");
   bp.def(nb::init<>())
@@ -140,10 +144,15 @@ void bind_plants(nb::module_& m) {
       .def(
           "check", [](const sim::BallScrewParams& p) { sim::check_params(p); },
           "Raise ValueError naming the first field out of its range.");
+}
 
-  nb::class_<Plant>(m, "Plant", "A simulated plant at a fixed control step (Y vertical).")
-      .def("reset", &Plant::reset, "seed"_a,
-           "Rebuild at the initial state; seed selects the disturbances.")
+using PlantClass = nb::class_<Plant>;
+
+// Stepping a plant, and what its model computes (disturbance estimate, force drive,
+// hindsight reward).
+void def_plant_steps(PlantClass& c) {
+  c.def("reset", &Plant::reset, "seed"_a,
+        "Rebuild at the initial state; seed selects the disturbances.")
       .def(
           "step", [](Plant& p, const In<double>& a) { return p.step(action_ptr(p, a)); },
           "action"_a, "One control step (action in [-1, 1], clipped); returns the reward.")
@@ -196,8 +205,12 @@ void bind_plants(nb::module_& m) {
           "command"_a, "disturbance"_a,
           "The reward for command (torso: normalised mass positions, the masses at rest there; "
           "rig: the nut force, N) against a disturbance (N per driven axis), through the "
-          "plant's model of its driven axes.")
-      .def_prop_ro("n_obs", &Plant::n_obs)
+          "plant's model of its driven axes.");
+}
+
+// A plant's state: sizes, bounds, the sensor, the joints, time and the scene.
+void def_plant_state(PlantClass& c) {
+  c.def_prop_ro("n_obs", &Plant::n_obs)
       .def_prop_ro("n_act", &Plant::n_act)
       .def_prop_ro("n_joints", &Plant::n_joints)
       .def_prop_ro(
@@ -244,6 +257,13 @@ void bind_plants(nb::module_& m) {
           },
           "Drawable primitives, one row each (SCENE_COLUMNS values): kind, pos[3], rot[9] "
           "(row-major), size[3], rgba[4].");
+}
+
+// The plant classes: the common interface, the torso and the rig.
+void bind_plant_classes(nb::module_& m) {
+  PlantClass c(m, "Plant", "A simulated plant at a fixed control step (Y vertical).");
+  def_plant_steps(c);
+  def_plant_state(c);
 
   nb::class_<sim::Torso, Plant>(m, "Torso", "The R3P torso on the 6-axis hip sensor.")
       .def(nb::init<const sim::TorsoParams&, std::uint64_t>(), "params"_a = sim::TorsoParams(),
@@ -263,6 +283,15 @@ void bind_plants(nb::module_& m) {
       .def_prop_ro("reflected_mass", &sim::BallScrew::reflected_mass)
       .def_prop_ro("no_load_speed", &sim::BallScrew::no_load_speed)
       .def_prop_ro("implicit_gain", &sim::BallScrew::implicit_gain);
+}
+
+}  // namespace
+
+void bind_plants(nb::module_& m) {
+  bind_disturbance(m);
+  bind_torso_params(m);
+  bind_ballscrew_params(m);
+  bind_plant_classes(m);
 }
 
 }  // namespace xcsrr::bindings
