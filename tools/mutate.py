@@ -113,7 +113,7 @@ MUTATIONS = [
     ("loop: the estimate input is the last step's, not the decision's mean",
      "cpp/loop/loop.cpp", "for (int j = 0; j < na; ++j) est[j] = est_sum[j] / held;", ";"),
     ("controller: the action box half the cancelling range",
-     "python/xcsrr/controllers/classifier.py",
+     "python/xcsrr/plants/torso.py",
      "ends = [cancel_command(plant.params, j, f) for f in (lo, hi)]",
      "ends = [0.5 * cancel_command(plant.params, j, f) for f in (lo, hi)]"),
     ("nn: the step does not decay", "python/xcsrr/controllers/nn.py",
@@ -225,8 +225,8 @@ MUTATIONS = [
      "if (in && pop_.fit[s] / pop_.num[s] > bf) {",
      "if (in && (best < 0 || pop_.fit[s] / pop_.num[s] < bf)) {"),
     ("serialize: the waiting decisions' inputs not saved", "cpp/xcsrr/serialize.cpp",
-     "    for (double v : e.x) w.f64(v);\n    for (auto* v",
-     "    for (double v : e.x) w.f64(0.0 * v);\n    for (auto* v"),
+     "      for (double v : e.x) w.f64(v);\n      for (auto* v",
+     "      for (double v : e.x) w.f64(0.0 * v);\n      for (auto* v"),
 ]
 
 MUTATIONS += [
