@@ -143,6 +143,28 @@ std::string cut_sets_case(const xcsrr::Agent& agent, xcsrr::Rng& env, int sets) 
   return buf;
 }
 
+struct MeasureSums {
+  double msize = 0, clusters = 0, covered = 0, ga = 0;
+};
+
+// The measured learning steps (act + reward, each timed into lat), out of line so that a
+// profile can select them (bench/profile_step.py keeps the samples under this function).
+__attribute__((noinline)) void measured_steps(xcsrr::Agent& agent, xcsrr::Rng& env,
+                                              std::vector<double>& lat, MeasureSums& sums) {
+  double x[3];
+  for (std::size_t t = 0; t < lat.size(); ++t) {
+    for (double& v : x) v = env.uniform();
+    const auto s = Clock::now();
+    const double* a = agent.act(x, true, true);
+    agent.reward(reward_of(x, a), true);
+    lat[t] = std::chrono::duration<double, std::micro>(Clock::now() - s).count();
+    sums.msize += agent.last_stats().match_size;
+    sums.clusters += agent.last_stats().clusters;
+    sums.covered += agent.last_stats().covered;
+    sums.ga += agent.last_stats().ga_runs;
+  }
+}
+
 std::string agent_case(int N, int train, int fill, int measure, int sets,
                        const xcsrr::Params& base) {
   xcsrr::Params p = base;
@@ -163,20 +185,12 @@ std::string agent_case(int N, int train, int fill, int measure, int sets,
   const int micro_trained = agent.micro_size();
   const double train_s = std::chrono::duration<double>(Clock::now() - t0).count();
   std::vector<double> lat(measure), lat_test(measure);
-  double msize = 0, clusters = 0, err = 0, covered = 0, ga = 0;
+  MeasureSums sums;
   const long alloc0 = g_allocations.load();
-  for (int t = 0; t < measure; ++t) {
-    for (double& v : x) v = env.uniform();
-    const auto s = Clock::now();
-    const double* a = agent.act(x, true, true);
-    agent.reward(reward_of(x, a), true);
-    lat[t] = std::chrono::duration<double, std::micro>(Clock::now() - s).count();
-    msize += agent.last_stats().match_size;
-    clusters += agent.last_stats().clusters;
-    covered += agent.last_stats().covered;
-    ga += agent.last_stats().ga_runs;
-  }
+  measured_steps(agent, env, lat, sums);
   const long allocs = g_allocations.load() - alloc0;
+  double err = 0;
+  const double msize = sums.msize, clusters = sums.clusters, covered = sums.covered, ga = sums.ga;
   for (int t = 0; t < measure; ++t) {
     for (double& v : x) v = env.uniform();
     const auto s = Clock::now();
