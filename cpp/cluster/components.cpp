@@ -2,9 +2,12 @@
 #include "cluster/components.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "cluster/kernels.hpp"
+#include "cluster/sweep.hpp"
 
 namespace xcsrr::cluster_detail {
 
@@ -42,120 +45,202 @@ bool group_members(int n, ComponentsWork& ws) {
   return true;
 }
 
-// Runs every dirty group on its own into parent; vpts/vcomp get the points, then the
-// centers kept from the previous round (rerun), then every center formed.
+// Whether every pair of the s points mem[] lies within t, with a margin that no
+// rounding of the centers of their merges can cross: the centers of median and centroid
+// merges are convex combinations of the points (to rounding, and clamped into the box of
+// their parts), two points of the convex hull are never farther apart than the farthest
+// pair of points, so every merge down to one cluster is within t. The margin (relative
+// 1e-9 on the squared distance) exceeds the rounding of up to s merges while s times the
+// largest coordinate stays below 1e5 t; beyond that the group is run.
+bool within_diameter(const double* points, const int* mem, int s, int dim, double t) {
+  double big = 0.0;
+  for (int q = 0; q < s; ++q)
+    for (int k = 0; k < dim; ++k)
+      big = std::max(big, std::fabs(points[static_cast<std::size_t>(mem[q]) * dim + k]));
+  if (!(static_cast<double>(s) * big <= 1e5 * t)) return false;
+  const double lim = t * t * (1.0 - 1e-9);
+  if (!(lim >= std::numeric_limits<double>::min() && lim < kInf)) return false;
+  for (int a = 0; a < s; ++a) {
+    const double* pa = points + static_cast<std::size_t>(mem[a]) * dim;
+    for (int b = a + 1; b < s; ++b)
+      if (!(squared_distance(pa, points + static_cast<std::size_t>(mem[b]) * dim, dim) <= lim))
+        return false;
+  }
+  return true;
+}
+
+// Runs group r (s = its size >= 2 members mem[]) on its own into parent, appending each
+// center formed to vpts/vcomp.
+void run_group(const double* points, int dim, const double* w, double t, bool median, int r,
+               const int* mem, int s, ComponentsWork& ws, ComponentPaths paths,
+               UnionFind& parent) {
+  auto& vpts = ws.vpts;
+  auto& vcomp = ws.vcomp;
+  auto record = [&](int a, int b, double, const double* c) {
+    parent.link(mem[b], mem[a]);
+    vpts.insert(vpts.end(), c, c + dim);
+    vcomp.push_back(r);
+  };
+  ws.formed[r] = 1;
+  if (s == 2) {
+    // A pair within t: one merge into its (weighted) mean, as the dense path does it.
+    ws.lpts.assign(points + static_cast<std::size_t>(mem[0]) * dim,
+                   points + static_cast<std::size_t>(mem[0] + 1) * dim);
+    const double wa = w ? w[mem[0]] : 1.0, wb = w ? w[mem[1]] : 1.0;
+    merge_center(ws.lpts.data(), points + static_cast<std::size_t>(mem[1]) * dim, dim,
+                 median ? 0.5 : wb / (wa + wb));
+    parent.link(mem[1], mem[0]);
+    vpts.insert(vpts.end(), ws.lpts.begin(), ws.lpts.end());
+    vcomp.push_back(r);
+    return;
+  }
+  ws.lpts.resize(static_cast<std::size_t>(s) * dim);
+  ws.lw.resize(s);
+  for (int q = 0; q < s; ++q) {
+    std::copy(points + static_cast<std::size_t>(mem[q]) * dim,
+              points + static_cast<std::size_t>(mem[q] + 1) * dim,
+              ws.lpts.begin() + static_cast<std::size_t>(q) * dim);
+    ws.lw[q] = w ? w[mem[q]] : 1.0;
+  }
+  const double* lw = w ? ws.lw.data() : nullptr;
+  if (s <= kDenseMax) {
+    dense_centers(ws.lpts.data(), s, dim, lw, t, median, paths.dense, record);
+  } else {
+    // A large component: the grid path on its own.
+    generic_linkage_grid(ws.lpts.data(), s, dim, lw, t, median, paths.generic, paths.grid,
+                         record);
+  }
+}
+
+// Every dirty group: its box, and its merges into parent. A group whose points all lie
+// within t of each other (within_diameter) is one cluster; its centers are formed only
+// when the check needs them (formed[r] = 0 until then). vpts/vcomp get the points, then
+// the centers kept from the previous round (rerun), then every center formed.
 void run_groups(const double* points, int n, int dim, const double* w, double t, bool median,
                 bool rerun, ComponentsWork& ws, ComponentPaths paths, UnionFind& parent) {
   auto& vcomp = ws.vcomp;
-  auto& vpts = ws.vpts;
   const auto& cstart = ws.cstart;
   const auto& cdirty = ws.cdirty;
-  vpts.assign(points, points + static_cast<std::size_t>(n) * dim);
+  ws.vpts.assign(points, points + static_cast<std::size_t>(n) * dim);
   if (rerun) {
     for (int i = 0; i < n; ++i)
       if (cdirty[vcomp[i]]) parent.link(i, i);
     for (std::size_t c = 0; c < ws.ocomp.size(); ++c) {
       const int r = ws.groups.find(ws.ocomp[c]);
       if (cdirty[r]) continue;
-      vpts.insert(vpts.end(), ws.opts.begin() + c * dim, ws.opts.begin() + (c + 1) * dim);
+      ws.vpts.insert(ws.vpts.end(), ws.opts.begin() + c * dim, ws.opts.begin() + (c + 1) * dim);
       vcomp.push_back(r);
     }
   }
   for (int r = 0; r < n; ++r) {
     const int s = cstart[r + 1] - cstart[r];
-    if (s < 2 || !cdirty[r]) continue;
+    if (s < 1 || !cdirty[r]) continue;
     const int* mem = &ws.members[cstart[r]];
-    auto record = [&](int a, int b, double, const double* c) {
-      parent.link(mem[b], mem[a]);
-      vpts.insert(vpts.end(), c, c + dim);
-      vcomp.push_back(r);
-    };
-    if (s == 2) {
-      // A pair within t: one merge into its (weighted) mean, as the dense path does it.
-      ws.lpts.assign(points + static_cast<std::size_t>(mem[0]) * dim,
-                     points + static_cast<std::size_t>(mem[0] + 1) * dim);
-      const double wa = w ? w[mem[0]] : 1.0, wb = w ? w[mem[1]] : 1.0;
-      merge_center(ws.lpts.data(), points + static_cast<std::size_t>(mem[1]) * dim, dim,
-                   median ? 0.5 : wb / (wa + wb));
-      parent.link(mem[1], mem[0]);
-      vpts.insert(vpts.end(), ws.lpts.begin(), ws.lpts.end());
-      vcomp.push_back(r);
-      continue;
-    }
-    ws.lpts.resize(static_cast<std::size_t>(s) * dim);
-    ws.lw.resize(s);
-    for (int q = 0; q < s; ++q) {
-      std::copy(points + static_cast<std::size_t>(mem[q]) * dim,
-                points + static_cast<std::size_t>(mem[q] + 1) * dim,
-                ws.lpts.begin() + static_cast<std::size_t>(q) * dim);
-      ws.lw[q] = w ? w[mem[q]] : 1.0;
-    }
-    const double* lw = w ? ws.lw.data() : nullptr;
-    if (s <= kDenseMax) {
-      dense_centers(ws.lpts.data(), s, dim, lw, t, median, paths.dense, record);
+    double* lo = &ws.blo[static_cast<std::size_t>(r) * dim];
+    double* hi = &ws.bhi[static_cast<std::size_t>(r) * dim];
+    std::copy(points + static_cast<std::size_t>(mem[0]) * dim,
+              points + static_cast<std::size_t>(mem[0] + 1) * dim, lo);
+    std::copy(lo, lo + dim, hi);
+    for (int q = 1; q < s; ++q)
+      for (int k = 0; k < dim; ++k) {
+        const double v = points[static_cast<std::size_t>(mem[q]) * dim + k];
+        lo[k] = std::min(lo[k], v);
+        hi[k] = std::max(hi[k], v);
+      }
+    if (s == 1) {
+      ws.formed[r] = 1;
+    } else if (within_diameter(points, mem, s, dim, t)) {
+      for (int q = 1; q < s; ++q) parent.link(mem[q], mem[0]);
+      ws.formed[r] = 0;
     } else {
-      // A large component: the grid path on its own.
-      generic_linkage_grid(ws.lpts.data(), s, dim, lw, t, median, paths.generic, paths.grid,
-                           record);
+      run_group(points, dim, w, t, median, r, mem, s, ws, paths, parent);
     }
   }
 }
 
-// The check: no formed center (vpts rows n..) within t of anything of another group.
+// The check: no formed center (vpts rows n..) within t of a point or center of another
+// group. Centers lie in their group's box (every merged center is clamped into the box of
+// its parts), so only pairs of groups whose boxes come within t (per coordinate, with the
+// sweep's window) can clash; their centers are formed if they were not, and compared.
 // Unites every clashing pair of groups and marks them dirty (cdirty cleared first).
 // Returns whether any clashed.
-bool check_groups(int n, int dim, double t, double window, bool swept, int axis, ComponentsWork& ws,
-                  ComponentPaths paths) {
-  const Within within(t);
-  const auto& vcomp = ws.vcomp;
-  const auto& vpts = ws.vpts;
+bool check_groups(const double* points, int n, int dim, const double* w, double t, bool median,
+                  double window, int axis, ComponentsWork& ws, ComponentPaths paths,
+                  UnionFind& parent) {
+  const auto& cstart = ws.cstart;
   auto& cdirty = ws.cdirty;
   std::fill(cdirty.begin(), cdirty.end(), 0);
-  const int nv = static_cast<int>(vcomp.size());
-  if (nv == n) return false;
-  auto near_other = [&](int i, int j) {
-    return vcomp[j] != vcomp[i] && within(&vpts[static_cast<std::size_t>(i) * dim],
-                                          &vpts[static_cast<std::size_t>(j) * dim], dim);
-  };
-  bool clash = false;
-  auto unite = [&](int i, int j) {
-    const int a = ws.groups.find(vcomp[i]), b = ws.groups.find(vcomp[j]);
-    ws.groups.join_roots(a, b);
-    cdirty[a] = cdirty[b] = 1;
-    clash = true;
-  };
-  if (swept) {
-    // Formed centers along the sweep axis; each against the points (sorted in sorder)
-    // and the later centers within the window.
-    const int m = nv - n;
-    auto& corder = ws.corder;
-    const auto& sx = ws.sx;
-    corder.resize(m);
-    std::iota(corder.begin(), corder.end(), n);
-    const int ax = axis;
-    std::sort(corder.begin(), corder.end(), [&](int a, int b) {
-      return vpts[static_cast<std::size_t>(a) * dim + ax] <
-             vpts[static_cast<std::size_t>(b) * dim + ax];
-    });
-    for (int r = 0; r < m; ++r) {
-      const int i = corder[r];
-      const double xi = vpts[static_cast<std::size_t>(i) * dim + ax];
-      int q =
-          static_cast<int>(std::lower_bound(sx.begin(), sx.begin() + n, xi - window) - sx.begin());
-      for (; q < n && sx[q] <= xi + window; ++q)
-        if (near_other(i, ws.sorder[q])) unite(i, ws.sorder[q]);
-      for (int u = r + 1; u < m; ++u) {
-        const int j = corder[u];
-        if (!(vpts[static_cast<std::size_t>(j) * dim + ax] - xi <= window)) break;
-        if (near_other(i, j)) unite(i, j);
+  // The groups (roots) along the axis by the low side of their boxes.
+  auto& gorder = ws.gorder;
+  gorder.clear();
+  for (int r = 0; r < n; ++r)
+    if (cstart[r + 1] > cstart[r]) gorder.push_back(r);
+  const auto& blo = ws.blo;
+  const auto& bhi = ws.bhi;
+  auto lo = [&](int r, int k) { return blo[static_cast<std::size_t>(r) * dim + k]; };
+  auto hi = [&](int r, int k) { return bhi[static_cast<std::size_t>(r) * dim + k]; };
+  std::sort(gorder.begin(), gorder.end(), [&](int a, int b) {
+    return lo(a, axis) < lo(b, axis) || (lo(a, axis) == lo(b, axis) && a < b);
+  });
+  auto& cand = ws.cand;
+  cand.clear();
+  const int g = static_cast<int>(gorder.size());
+  for (int x = 0; x < g; ++x) {
+    const int a = gorder[x];
+    const int sa = cstart[a + 1] - cstart[a];
+    const double reach = hi(a, axis) + window;
+    for (int y = x + 1; y < g; ++y) {
+      const int b = gorder[y];
+      if (!(lo(b, axis) <= reach)) break;
+      if (sa < 2 && cstart[b + 1] - cstart[b] < 2) continue;  // two points: no center
+      bool near = true;
+      for (int k = 0; k < dim && near; ++k)
+        near = lo(b, k) <= hi(a, k) + window && lo(a, k) <= hi(b, k) + window;
+      if (near) {
+        cand.push_back(a);
+        cand.push_back(b);
       }
     }
-  } else {
-    paths.grid.fill(vpts.data(), nv, dim, t);
-    for (int i = n; i < nv; ++i)
-      paths.grid.visit_filled(&vpts[static_cast<std::size_t>(i) * dim], [&](int j) {
-        if (near_other(i, j)) unite(i, j);
-      });
+  }
+  if (cand.empty()) return false;
+  // The centers of the groups in a candidate pair, formed where they were not.
+  for (const int r : cand)
+    if (!ws.formed[r])
+      run_group(points, dim, w, t, median, r, &ws.members[cstart[r]], cstart[r + 1] - cstart[r],
+                ws, paths, parent);
+  // Centers by group (counting sort over the rows n.. of vpts).
+  const int nv = static_cast<int>(ws.vcomp.size());
+  auto& ccount = ws.ccount;
+  auto& crow = ws.crow;
+  ccount.assign(n + 1, 0);
+  for (int i = n; i < nv; ++i) ++ccount[ws.vcomp[i] + 1];
+  for (int r = 0; r < n; ++r) ccount[r + 1] += ccount[r];
+  crow.resize(nv - n);
+  ws.cfill.assign(ccount.begin(), ccount.end() - 1);
+  for (int i = n; i < nv; ++i) crow[ws.cfill[ws.vcomp[i]]++] = i;
+  const Within within(t);
+  const auto& vpts = ws.vpts;
+  auto row = [&](int i) { return &vpts[static_cast<std::size_t>(i) * dim]; };
+  // Whether a center of group a comes within t of a point or center of group b.
+  auto reaches = [&](int a, int b) {
+    for (int u = ccount[a]; u < ccount[a + 1]; ++u) {
+      const double* c = row(crow[u]);
+      for (int q = cstart[b]; q < cstart[b + 1]; ++q)
+        if (within(c, row(ws.members[q]), dim)) return true;
+      for (int v = ccount[b]; v < ccount[b + 1]; ++v)
+        if (within(c, row(crow[v]), dim)) return true;
+    }
+    return false;
+  };
+  bool clash = false;
+  for (std::size_t p = 0; p < cand.size(); p += 2) {
+    const int a = cand[p], b = cand[p + 1];
+    if (reaches(a, b) || reaches(b, a)) {
+      const int ra = ws.groups.find(a), rb = ws.groups.find(b);
+      ws.groups.join_roots(ra, rb);
+      cdirty[ra] = cdirty[rb] = 1;
+      clash = true;
+    }
   }
   return clash;
 }
@@ -164,8 +249,8 @@ bool check_groups(int n, int dim, double t, double window, bool swept, int axis,
 // center comes within t of another group. Returns kRunsOk, kGroupTooLarge (nothing run),
 // or kClash after uniting every clashing pair of groups.
 RunStatus runs_independent(const double* points, int n, int dim, const double* w, double t,
-                           bool median, double window, bool swept, int axis, bool rerun,
-                           ComponentsWork& ws, ComponentPaths paths, UnionFind& parent) {
+                           bool median, double window, int axis, bool rerun, ComponentsWork& ws,
+                           ComponentPaths paths, UnionFind& parent) {
   // On a rerun, the centers of the groups that did not change are kept.
   if (rerun) {
     ws.opts.assign(ws.vpts.begin() + static_cast<std::size_t>(n) * dim, ws.vpts.end());
@@ -173,7 +258,8 @@ RunStatus runs_independent(const double* points, int n, int dim, const double* w
   }
   if (!group_members(n, ws)) return kGroupTooLarge;
   run_groups(points, n, dim, w, t, median, rerun, ws, paths, parent);
-  return check_groups(n, dim, t, window, swept, axis, ws, paths) ? kClash : kRunsOk;
+  return check_groups(points, n, dim, w, t, median, window, axis, ws, paths, parent) ? kClash
+                                                                                     : kRunsOk;
 }
 
 }  // namespace
@@ -185,11 +271,17 @@ void ComponentsWork::reserve(std::size_t n, std::size_t dim) {
   opts.reserve(2 * n * dim);
   cstart.reserve(n + 1);
   sorder.reserve(2 * n);
-  corder.reserve(n);
   sx.reserve(2 * n);
   vpts.reserve(2 * n * dim);
   lpts.reserve(n * dim);
   lw.reserve(n);
+  blo.reserve(n * dim);
+  bhi.reserve(n * dim);
+  formed.reserve(n);
+  gorder.reserve(n);
+  cand.reserve(2 * n);
+  ccount.reserve(n + 1);
+  crow.reserve(n);
 }
 
 bool components_cut(const double* points, int n, int dim, const double* w, double t, bool median,
@@ -237,8 +329,13 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
   // A clash joins the two components into one group, which is run again: groups that are
   // unions of components are as independent as the components themselves.
   ws.cdirty.assign(n, 1);  // groups (by root) to run: all at first, then the united ones
+  ws.blo.resize(static_cast<std::size_t>(n) * dim);
+  ws.bhi.resize(static_cast<std::size_t>(n) * dim);
+  ws.formed.assign(n, 0);
+  // The check sweeps the groups' boxes along the sweep axis (the widest, when on the grid).
+  const int box_axis = swept ? axis : SweepOrder::widest_axis(points, n, dim);
   for (int round = 0; round < kRegroupRounds; ++round) {
-    const RunStatus status = runs_independent(points, n, dim, w, t, median, window, swept, axis,
+    const RunStatus status = runs_independent(points, n, dim, w, t, median, window, box_axis,
                                               round > 0, ws, paths, parent);
     if (status == kRunsOk) return true;
     if (status == kGroupTooLarge) break;

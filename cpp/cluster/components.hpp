@@ -29,8 +29,12 @@ struct ComponentsWork {
   std::vector<std::uint8_t> cdirty;         // groups (by root) to run
   std::vector<double> opts;                 // centers kept from the previous round
   std::vector<int> ocomp;                   //   and their groups
-  std::vector<int> sorder, corder;          // points, formed centers in sweep order
+  std::vector<int> sorder;                  // points in sweep order
   std::vector<double> sx;                   // sweep coordinate of sorder
+  std::vector<double> blo, bhi;             // box of each group (by root)
+  std::vector<std::uint8_t> formed;         // group (by root) has its centers in vpts
+  std::vector<int> gorder, cand;            // groups by box along the axis; pairs to check
+  std::vector<int> ccount, crow;            // formed centers by group (counting sort)
   void reserve(std::size_t n, std::size_t dim);
 };
 

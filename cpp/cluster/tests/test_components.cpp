@@ -80,3 +80,31 @@ TEST_CASE("components_cut gives up on one giant component") {
   CHECK_FALSE(components_cut(p.data(), n, dim, nullptr, 0.5, true, nullptr, 0, a.ws, a.ref(), uf));
   for (int i = 0; i < n; ++i) CHECK(uf.find(i) == i);
 }
+
+TEST_CASE("components_cut: a center of a compact component reaches another component") {
+  // t = 1: (0, 0) and (0.95, 0) are one component of diameter <= t, whose centers are
+  // formed only for the check; their midpoint lies 0.9 from (0.475, 0.9), which is more
+  // than t from both: the whole run merges all three. (5, 5) and (5, 5.5) are a compact
+  // component whose box reaches no other; (9, 0) stays alone.
+  const std::vector<double> p = {0, 0, 0.95, 0, 0.475, 0.9, 5, 5, 9, 0, 5, 5.5};
+  const int n = 6, dim = 2;
+  for (bool median : {true, false}) {
+    const std::vector<double> w = {1, 2, 1, 1, 1, 3};
+    const double* wp = median ? nullptr : w.data();
+    for (bool swept : {true, false}) {
+      std::vector<int> idx = {0, 1, 2, 3, 4, 5};
+      SweepOrder sweep;
+      const int* order = swept ? sweep.sort(p.data(), n, dim, idx.data(), n, 1.0) : nullptr;
+      Paths a;
+      UnionFind uf;
+      uf.reset(n);
+      REQUIRE(components_cut(p.data(), n, dim, wp, 1.0, median, order, sweep.axis(), a.ws,
+                             a.ref(), uf));
+      CHECK(uf.find(1) == 0);
+      CHECK(uf.find(2) == 0);
+      CHECK(uf.find(3) == 3);
+      CHECK(uf.find(5) == 3);
+      CHECK(uf.find(4) == 4);
+    }
+  }
+}
