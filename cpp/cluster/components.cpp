@@ -20,13 +20,18 @@ inline bool too_large(int size, int n) { return size > kDenseMax && 4 * size > 3
 constexpr int kRegroupRounds = 4;
 enum RunStatus { kRunsOk = 0, kClash = 1, kGroupTooLarge = 2 };
 
-// The points in sweep order, with their coordinate on the sweep axis (sx).
+// The points in sweep order (sp, rows of dim), with their coordinate on the sweep axis
+// (sx).
 void sweep_order(const double* points, int n, int dim, const int* order, int axis,
                  ComponentsWork& ws) {
   ws.sorder.assign(order, order + n);
   ws.sx.resize(n);
-  for (int r = 0; r < n; ++r)
-    ws.sx[r] = points[static_cast<std::size_t>(ws.sorder[r]) * dim + axis];
+  ws.sp.resize(static_cast<std::size_t>(n) * dim);
+  for (int r = 0; r < n; ++r) {
+    const double* p = points + static_cast<std::size_t>(ws.sorder[r]) * dim;
+    std::copy(p, p + dim, ws.sp.begin() + static_cast<std::size_t>(r) * dim);
+    ws.sx[r] = p[axis];
+  }
 }
 
 // Members of each group (named by its root) in index order, by counting sort, into
@@ -272,6 +277,7 @@ void ComponentsWork::reserve(std::size_t n, std::size_t dim) {
   cstart.reserve(n + 1);
   sorder.reserve(2 * n);
   sx.reserve(2 * n);
+  sp.reserve(n * dim);
   vpts.reserve(2 * n * dim);
   lpts.reserve(n * dim);
   lw.reserve(n);
@@ -294,10 +300,7 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
   int largest = 1;
   bool giant = false;  // one component holds most of the set: stop looking
   const Within within(t);
-  auto join = [&](int i, int j) {
-    if (!within(points + static_cast<std::size_t>(i) * dim,
-                points + static_cast<std::size_t>(j) * dim, dim))
-      return;
+  auto link = [&](int i, int j) {
     const int a = groups.find(i), b = groups.find(j);
     if (a == b) return;
     const int lo = std::min(a, b), hi = std::max(a, b);
@@ -306,17 +309,26 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
     largest = std::max(largest, ws.cfill[lo]);
     giant = too_large(largest, n);
   };
+  auto join = [&](int i, int j) {
+    if (within(points + static_cast<std::size_t>(i) * dim,
+               points + static_cast<std::size_t>(j) * dim, dim))
+      link(i, j);
+  };
   // The components do not depend on the order in which the pairs are joined.
   // The sweep window is a little wider than t, so rounding never hides a pair.
   const double window = t + 1e-9 * t;
   const bool swept = order != nullptr;
   if (swept) {
+    // The pairs within the window along the axis, on the points copied in sweep order.
     sweep_order(points, n, dim, order, axis, ws);
-    for (int r = 0; r < n && !giant; ++r)
-      for (int q = r + 1; q < n; ++q) {
-        if (!(ws.sx[q] - ws.sx[r] <= window)) break;
-        join(ws.sorder[r], ws.sorder[q]);
-      }
+    const double* sx = ws.sx.data();
+    const double* sp = ws.sp.data();
+    for (int r = 0; r < n && !giant; ++r) {
+      const double* a = sp + static_cast<std::size_t>(r) * dim;
+      for (int q = r + 1; q < n && sx[q] - sx[r] <= window; ++q)
+        if (within(a, sp + static_cast<std::size_t>(q) * dim, dim))
+          link(ws.sorder[r], ws.sorder[q]);
+    }
   } else {
     paths.grid.fill(points, n, dim, t);
     for (int i = 0; i < n && !giant; ++i)

@@ -30,7 +30,7 @@ struct ComponentsWork {
   std::vector<double> opts;                 // centers kept from the previous round
   std::vector<int> ocomp;                   //   and their groups
   std::vector<int> sorder;                  // points in sweep order
-  std::vector<double> sx;                   // sweep coordinate of sorder
+  std::vector<double> sx, sp;               // sweep coordinate of sorder; its points
   std::vector<double> blo, bhi;             // box of each group (by root)
   std::vector<std::uint8_t> formed;         // group (by root) has its centers in vpts
   std::vector<int> gorder, cand;            // groups by box along the axis; pairs to check
