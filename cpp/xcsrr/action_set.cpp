@@ -15,9 +15,16 @@ void Agent::rule_action_any(int s, const double* x, double* out, bool clip) cons
     return;
   }
   const double* w = pop_.W.data() + static_cast<std::size_t>(s) * na_ * d_;
+  // The centred inputs once per rule (up to 8 inputs; computed per term beyond), the
+  // same values and sums in the same order.
+  constexpr int kHoisted = 8;
+  double c[kHoisted];
+  const bool hoist = d_ <= kHoisted;
+  if (hoist)
+    for (int i = 0; i < d_; ++i) c[i] = centred_input(s, x, i);
   for (int k = 0; k < na_; ++k) {
     double v = a[k];
-    for (int i = 0; i < d_; ++i) v += w[k * d_ + i] * centred_input(s, x, i);
+    for (int i = 0; i < d_; ++i) v += w[k * d_ + i] * (hoist ? c[i] : centred_input(s, x, i));
     out[k] = clip ? std::min(act_b_(k, 1), std::max(act_b_(k, 0), v)) : v;
   }
 }
