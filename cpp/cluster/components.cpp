@@ -34,6 +34,24 @@ void sweep_order(const double* points, int n, int dim, const int* order, int axi
   }
 }
 
+// Calls pair(r, q) for the pairs r < q of the sweep (rows of sp, in sweep order, their
+// axis coordinates in sx) within the window along the axis and within t, until stop().
+// D: the dimension as a constant (2, 3), or 0 for dim given at run time. The squared
+// distance is decided as Within decides it.
+template <int D, class Pair, class Stop>
+void sweep_pairs(const double* sx, const double* sp, int n, double window, const Within& within,
+                 Pair&& pair, Stop&& stop, int dim = D) {
+  const int m = D > 0 ? D : dim;
+  for (int r = 0; r < n && !stop(); ++r) {
+    const double* a = sp + static_cast<std::size_t>(r) * m;
+    for (int q = r + 1; q < n && sx[q] - sx[r] <= window; ++q) {
+      const double s = squared_distance(a, sp + static_cast<std::size_t>(q) * m, m);
+      if (s > within.hi) continue;
+      if (s <= within.lo || std::sqrt(s) <= within.t) pair(r, q);
+    }
+  }
+}
+
 // Members of each group (named by its root) in index order, by counting sort, into
 // cstart/members; vcomp[i] = group of point i. Returns false when a group is too large.
 bool group_members(int n, ComponentsWork& ws) {
@@ -321,14 +339,14 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
   if (swept) {
     // The pairs within the window along the axis, on the points copied in sweep order.
     sweep_order(points, n, dim, order, axis, ws);
-    const double* sx = ws.sx.data();
-    const double* sp = ws.sp.data();
-    for (int r = 0; r < n && !giant; ++r) {
-      const double* a = sp + static_cast<std::size_t>(r) * dim;
-      for (int q = r + 1; q < n && sx[q] - sx[r] <= window; ++q)
-        if (within(a, sp + static_cast<std::size_t>(q) * dim, dim))
-          link(ws.sorder[r], ws.sorder[q]);
-    }
+    auto pair = [&](int r, int q) { link(ws.sorder[r], ws.sorder[q]); };
+    auto stop = [&] { return giant; };
+    if (dim == 2)
+      sweep_pairs<2>(ws.sx.data(), ws.sp.data(), n, window, within, pair, stop);
+    else if (dim == 3)
+      sweep_pairs<3>(ws.sx.data(), ws.sp.data(), n, window, within, pair, stop);
+    else
+      sweep_pairs<0>(ws.sx.data(), ws.sp.data(), n, window, within, pair, stop, dim);
   } else {
     paths.grid.fill(points, n, dim, t);
     for (int i = 0; i < n && !giant; ++i)
