@@ -34,11 +34,14 @@ void Agent::cluster() {
   Mact_.resize(static_cast<std::size_t>(n) * na_);
   Mraw_.resize(static_cast<std::size_t>(n) * na_);
   Mw_.resize(n);
-  // Clustered: the actions at x, or (linear actions, cluster_by=offset) the offsets.
+  // Clustered: the actions at x, or (linear actions, cluster_by=offset) the offsets. By
+  // offset, the actions at x wait for apply_action, which needs its cluster's alone
+  // (hindsight_act asks for all of them here).
   const bool by_offset = p_.cluster_by == ClusterBy::Offset;
+  mraw_full_ = !by_offset || all_actions_;
   for (int j = 0; j < n; ++j) {
     const int s = M_[j];
-    rule_action(s, x_.data(), &Mraw_[j * na_]);
+    if (mraw_full_) rule_action(s, x_.data(), &Mraw_[j * na_]);
     const double* a = by_offset ? &pop_.act[s * na_] : &Mraw_[j * na_];
     for (int k = 0; k < na_; ++k)
       Mact_[j * na_ + k] = (a[k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
@@ -135,7 +138,10 @@ void Agent::apply_action(int c) {
   // Eq. 2, numerosity-weighted for macro-classifiers (or fitness-weighted).
   A_.clear();
   for (std::size_t j = 0; j < M_.size(); ++j)
-    if (labels_[j] == c) A_.push_back(M_[j]);
+    if (labels_[j] == c) {
+      A_.push_back(M_[j]);
+      if (!mraw_full_) rule_action(M_[j], x_.data(), &Mraw_[j * na_]);
+    }
   eq2_action(
       [&](auto&& f) {
         for (std::size_t j = 0; j < M_.size(); ++j)

@@ -288,6 +288,8 @@ class Agent {
   std::vector<int> M_;        // matched slots
   std::vector<double> Mact_;  // scaled actions of [M], row-major
   std::vector<double> Mraw_;  // actions of [M] at x, row-major
+  bool mraw_full_ = false;    // Mraw_ holds every row (else apply_action's cluster's alone)
+  bool all_actions_ = false;  // cluster() fills every row of Mraw_ (hindsight_act)
   std::vector<double> Mw_;    // numerosities of [M]
   std::vector<int> labels_;   // cluster of each [M] member
   int nclusters_ = 0;
