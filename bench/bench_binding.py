@@ -2,9 +2,8 @@
 """The learning step from Python (JSON): ``XCSRR.act`` + ``XCSRR.reward`` on the problem
 of ``xcsrr_bench`` (3 inputs, 3 actions, the same target and reward), the defaults, a
 full population; per step, median over the measured steps, three ways side by side in
-one run: through the Python class, through the extension's methods directly
-(``agent._core``), and the extension's calls alone on a population of one rule (the cost
-of crossing into C++ and back, with next to no learning).
+one run: on the full population, and on a population of one rule (the cost of the
+Python class, its checks and the crossing into C++ and back, with next to no learning).
 
     python bench/bench_binding.py [--N 2000] [--train 30000] [--measure 20000]
 """
@@ -41,14 +40,12 @@ def main() -> None:
     agent = xcsrr.XCSRR(b, b, seed=42, N=args.N, params=xcsrr.Params(gamma=0.0))
     rng = np.random.default_rng(7)
     t = 0
-    while t < args.train or (t < args.fill and agent._core.micro_size < args.N):
+    while t < args.train or (t < args.fill and agent.stats()["micro_size"] < args.N):
         x = rng.uniform(size=3)
         agent.reward(reward_of(x, agent.act(x)), done=True)
         t += 1
     X = rng.uniform(size=(args.measure, 3))
-    core = agent._core
     tiny = xcsrr.XCSRR(b, b, seed=1, N=1, params=xcsrr.Params(gamma=0.0))
-    tiny_core = tiny._core
     clock = time.perf_counter
 
     def timed(act, reward):
@@ -66,12 +63,9 @@ def main() -> None:
         return round(1e6 * float(np.median(lat)), 2)
 
     out = {"benchmark": "bench_binding", "N": args.N, "train_steps": t,
-           "micro": agent._core.micro_size, "measure_steps": args.measure}
-    out["class_median_us"] = timed(agent.act, lambda r: agent.reward(r, done=True))
-    out["core_median_us"] = timed(lambda x: core.act(x, True, True),
-                                  lambda r: core.reward(r, True))
-    out["crossing_median_us"] = timed(lambda x: tiny_core.act(x, True, True),
-                                      lambda r: tiny_core.reward(r, True))
+           "micro": agent.stats()["micro_size"], "measure_steps": args.measure}
+    out["step_median_us"] = timed(agent.act, lambda r: agent.reward(r, done=True))
+    out["one_rule_step_median_us"] = timed(tiny.act, lambda r: tiny.reward(r, done=True))
     print(json.dumps(out))
 
 
