@@ -95,8 +95,7 @@ bool within_diameter(const double* points, const int* mem, int s, int dim, doubl
 // Runs group r (s = its size >= 2 members mem[]) on its own into parent, appending each
 // center formed to vpts/vcomp.
 void run_group(const double* points, int dim, const double* w, double t, bool median, int r,
-               const int* mem, int s, ComponentsWork& ws, ComponentPaths paths,
-               UnionFind& parent) {
+               const int* mem, int s, ComponentsWork& ws, ComponentPaths paths, UnionFind& parent) {
   auto& vpts = ws.vpts;
   auto& vcomp = ws.vcomp;
   auto record = [&](int a, int b, double, const double* c) {
@@ -130,8 +129,7 @@ void run_group(const double* points, int dim, const double* w, double t, bool me
     dense_centers(ws.lpts.data(), s, dim, lw, t, median, paths.dense, record);
   } else {
     // A large component: the grid path on its own.
-    generic_linkage_grid(ws.lpts.data(), s, dim, lw, t, median, paths.generic, paths.grid,
-                         record);
+    generic_linkage_grid(ws.lpts.data(), s, dim, lw, t, median, paths.generic, paths.grid, record);
   }
 }
 
@@ -229,8 +227,8 @@ bool check_groups(const double* points, int n, int dim, const double* w, double 
   // The centers of the groups in a candidate pair, formed where they were not.
   for (const int r : cand)
     if (!ws.formed[r])
-      run_group(points, dim, w, t, median, r, &ws.members[cstart[r]], cstart[r + 1] - cstart[r],
-                ws, paths, parent);
+      run_group(points, dim, w, t, median, r, &ws.members[cstart[r]], cstart[r + 1] - cstart[r], ws,
+                paths, parent);
   // Centers by group (counting sort over the rows n.. of vpts).
   const int nv = static_cast<int>(ws.vcomp.size());
   auto& ccount = ws.ccount;

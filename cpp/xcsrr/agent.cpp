@@ -252,7 +252,7 @@ int Agent::hindsight_act(const double* xin, int keep, bool actions) {
   if (!window_.empty() || p_.gamma != 0.0)
     throw std::invalid_argument("counterfactual credit needs gamma = 0 and credit_window 1");
   if (keep < 1) throw std::invalid_argument("keep must be >= 1");
-  all_actions_ = true;  // every rule's action at x, for the clusters' actions below
+  all_actions_ = true;       // every rule's action at x, for the clusters' actions below
   decide(xin, false, true);  // covering, the clusters, the greedy choice; has_cur_ is set
   all_actions_ = false;
   has_cur_ = false;

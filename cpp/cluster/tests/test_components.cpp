@@ -98,8 +98,8 @@ TEST_CASE("components_cut: a center of a compact component reaches another compo
       Paths a;
       UnionFind uf;
       uf.reset(n);
-      REQUIRE(components_cut(p.data(), n, dim, wp, 1.0, median, order, sweep.axis(), a.ws,
-                             a.ref(), uf));
+      REQUIRE(components_cut(p.data(), n, dim, wp, 1.0, median, order, sweep.axis(), a.ws, a.ref(),
+                             uf));
       CHECK(uf.find(1) == 0);
       CHECK(uf.find(2) == 0);
       CHECK(uf.find(3) == 3);
