@@ -15,9 +15,16 @@ void Agent::rule_action_any(int s, const double* x, double* out, bool clip) cons
     return;
   }
   const double* w = pop_.W.data() + static_cast<std::size_t>(s) * na_ * d_;
+  // The centred inputs once per rule (up to 8 inputs; computed per term beyond), the
+  // same values and sums in the same order.
+  constexpr int kHoisted = 8;
+  double c[kHoisted];
+  const bool hoist = d_ <= kHoisted;
+  if (hoist)
+    for (int i = 0; i < d_; ++i) c[i] = centred_input(s, x, i);
   for (int k = 0; k < na_; ++k) {
     double v = a[k];
-    for (int i = 0; i < d_; ++i) v += w[k * d_ + i] * centred_input(s, x, i);
+    for (int i = 0; i < d_; ++i) v += w[k * d_ + i] * (hoist ? c[i] : centred_input(s, x, i));
     out[k] = clip ? std::min(act_b_(k, 1), std::max(act_b_(k, 0), v)) : v;
   }
 }
@@ -27,11 +34,14 @@ void Agent::cluster() {
   Mact_.resize(static_cast<std::size_t>(n) * na_);
   Mraw_.resize(static_cast<std::size_t>(n) * na_);
   Mw_.resize(n);
-  // Clustered: the actions at x, or (linear actions, cluster_by=offset) the offsets.
+  // Clustered: the actions at x, or (linear actions, cluster_by=offset) the offsets. By
+  // offset, the actions at x wait for apply_action, which needs its cluster's alone
+  // (hindsight_act asks for all of them here).
   const bool by_offset = p_.cluster_by == ClusterBy::Offset;
+  mraw_full_ = !by_offset || all_actions_;
   for (int j = 0; j < n; ++j) {
     const int s = M_[j];
-    rule_action(s, x_.data(), &Mraw_[j * na_]);
+    if (mraw_full_) rule_action(s, x_.data(), &Mraw_[j * na_]);
     const double* a = by_offset ? &pop_.act[s * na_] : &Mraw_[j * na_];
     for (int k = 0; k < na_; ++k)
       Mact_[j * na_ + k] = (a[k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
@@ -128,7 +138,10 @@ void Agent::apply_action(int c) {
   // Eq. 2, numerosity-weighted for macro-classifiers (or fitness-weighted).
   A_.clear();
   for (std::size_t j = 0; j < M_.size(); ++j)
-    if (labels_[j] == c) A_.push_back(M_[j]);
+    if (labels_[j] == c) {
+      A_.push_back(M_[j]);
+      if (!mraw_full_) rule_action(M_[j], x_.data(), &Mraw_[j * na_]);
+    }
   eq2_action(
       [&](auto&& f) {
         for (std::size_t j = 0; j < M_.size(); ++j)
