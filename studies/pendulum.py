@@ -2,7 +2,7 @@
 """XCSRR on Gymnasium's ``Pendulum-v1`` through ``xcsrr.rl``: greedy test returns after
 a training budget, uniform random actions beside them.
 
-Run: python studies/pendulum.py [--planner [--planner-option NAME=VALUE ...]] [--steps N]
+Run: python studies/pendulum.py [--planner [--planner-option NAME=VALUE ...] | --sac] [--steps N]
      [--seeds 3] [--first-seed 0] [--test-episodes 10] [--jobs 1] [--gamma G]
      [--out results.json]
 
@@ -10,7 +10,9 @@ Training seed i: ``XCSRR.from_spaces(..., seed=i)`` with ``Params()`` (``--gamma
 overrides its discount; ``--steps`` default 100000), or with ``--planner``
 ``xcsrr.rl.ModelPlanner(..., seed=i)`` with its defaults (model-predictive control on a
 model an XCSRR learns; ``--steps`` default 2000; ``--planner-option`` sets one of its
-keyword arguments, e.g. ``N=500``), trained for ``--steps`` environment
+keyword arguments, e.g. ``N=500``), or with ``--sac`` Stable-Baselines3's SAC (its
+defaults, ``MlpPolicy``, one torch thread on the CPU; ``--steps`` default 2000; needs the
+``sac`` extra), trained for ``--steps`` environment
 steps on ``gym.make("Pendulum-v1")`` reset with seed i (200-step episodes, Gymnasium's
 ``TimeLimit``). The test: ``--test-episodes`` greedy episodes without learning from
 ``TEST_EPISODE_SEED`` (a Gymnasium reset seed apart from every training seed), the same
@@ -27,7 +29,7 @@ import time
 import gymnasium as gym
 import numpy as np
 import xcsrr
-from xcsrr.rl import ModelPlanner, evaluate, random_returns, train
+from xcsrr.rl import MAX_EPISODE_STEPS, ModelPlanner, evaluate, random_returns, train
 from xcsrr.seeds import selecting
 
 #: The reset seed of the test episodes (training episodes reset with seeds 0, 1, ...).
@@ -35,8 +37,37 @@ TEST_EPISODE_SEED = 10**6
 ENV = "Pendulum-v1"
 
 
+def run_sac(seed, steps, episodes):
+    """SB3's SAC on the same environment, steps and test episodes."""
+    import torch
+    from stable_baselines3 import SAC
+
+    torch.set_num_threads(1)
+    env = gym.make(ENV)
+    t0 = time.process_time()
+    model = SAC("MlpPolicy", env, seed=seed, device="cpu", verbose=0)
+    model.learn(total_timesteps=steps)
+    cpu = time.process_time() - t0
+    t0 = time.process_time()
+    test = np.zeros(episodes)
+    for e in range(episodes):
+        obs, _ = env.reset(seed=TEST_EPISODE_SEED) if e == 0 else env.reset()
+        for _ in range(MAX_EPISODE_STEPS):
+            a, _ = model.predict(obs, deterministic=True)
+            obs, r, terminated, truncated, _ = env.step(a)
+            test[e] += float(r)
+            if terminated or truncated:
+                break
+    return {"seed": seed, "steps": steps, "test_return": round(float(test.mean()), 1),
+            "worst_test_episode": round(float(test.min()), 1),
+            "train_cpu_seconds": round(cpu, 1),
+            "test_cpu_seconds": round(time.process_time() - t0, 1)}
+
+
 def run(task):
     seed, steps, episodes, gamma, planner = task
+    if planner == "sac":
+        return run_sac(seed, steps, episodes)
     env = gym.make(ENV)
     if planner is not None:
         agent = ModelPlanner(env.observation_space, env.action_space, seed=seed, **planner)
@@ -64,8 +95,10 @@ def main():
                     help="xcsrr.rl.ModelPlanner instead of an XCSRR agent")
     ap.add_argument("--planner-option", action="append", default=[], metavar="NAME=VALUE",
                     help="a keyword argument of ModelPlanner (int or float)")
+    ap.add_argument("--sac", action="store_true",
+                    help="Stable-Baselines3's SAC instead (needs the sac extra)")
     ap.add_argument("--steps", type=int, default=None,
-                    help="training steps (default 100000, or 2000 with --planner)")
+                    help="training steps (default 100000, or 2000 with --planner or --sac)")
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--first-seed", type=int, default=0)
     ap.add_argument("--test-episodes", type=int, default=10)
@@ -75,6 +108,8 @@ def main():
     args = ap.parse_args()
     if args.planner and args.gamma is not None:
         ap.error("--gamma is the XCSRR agent's discount: not with --planner")
+    if args.sac and (args.planner or args.gamma is not None):
+        ap.error("--sac is SB3's SAC: not with --planner or --gamma")
     if args.planner_option and not args.planner:
         ap.error("--planner-option needs --planner")
     options = {}
@@ -85,9 +120,9 @@ def main():
         except ValueError:
             ap.error(f"--planner-option {kv!r}: NAME=VALUE with a number")
     if args.steps is None:
-        args.steps = 2000 if args.planner else 100_000
+        args.steps = 2000 if args.planner or args.sac else 100_000
     seeds = range(args.first_seed, args.first_seed + args.seeds)
-    planner = options if args.planner else None
+    planner = options if args.planner else "sac" if args.sac else None
     tasks = [(s, args.steps, args.test_episodes, args.gamma, planner) for s in seeds]
     with multiprocessing.get_context("spawn").Pool(args.jobs) as pool:
         rows = []
@@ -96,10 +131,11 @@ def main():
             rows.append(row)
     rand = random_returns(gym.make(ENV), args.test_episodes, seed=TEST_EPISODE_SEED)
     tests = np.array([r["test_return"] for r in rows])
-    summary = {"env": ENV, "learner": "ModelPlanner" if args.planner else "XCSRR",
+    learner = "ModelPlanner" if args.planner else "SAC" if args.sac else "XCSRR"
+    summary = {"env": ENV, "learner": learner,
                "planner_options": options,
                "steps": args.steps, "seeds": list(seeds),
-               "gamma": None if args.planner else
+               "gamma": None if args.planner or args.sac else
                (xcsrr.Params().gamma if args.gamma is None else args.gamma),
                "mean_test_return": round(float(tests.mean()), 1),
                "min": round(float(tests.min()), 1), "max": round(float(tests.max()), 1),
