@@ -343,9 +343,11 @@ def test_cli_registers_reproduce(tmp_path, monkeypatch):
     assert sets["headline"]["seeds"] >= 10 and all(s["seeds"] >= 3 for s in sets.values())
     assert {s["hold"] for s in sets.values() if s["rig"] == "torso"} == set(
         cfg["timescale"]["holds"])
-    # --seeds sets every setting's training seeds.
+    # --seeds caps every setting's training seeds (the other holds keep their 3 below it).
     assert {s["seeds"] for s in experiment.settings(experiment.default_config(seeds=4)).values()
-            } == {4}
+            } == {4, 3}
+    assert {s["seeds"] for s in experiment.settings(experiment.default_config(seeds=2)).values()
+            } == {2}
 
 
 def test_quick_reproduce_with_the_real_controllers(tmp_path):

@@ -6,8 +6,8 @@ a *learn* task trains one learning controller on one training seed (with a learn
 curve) and tests it on the held-out test seeds; a *fixed* task builds one non-learning
 controller (locked, lqr, oracle) once per setting and runs it on every test sequence
 of that setting. Results are cached per task under ``DIR/cache/``, aggregated into
-``DIR/results.json`` after every task, and turned into figures and ``DIR/report.md`` at
-the end.
+``DIR/results.json`` at most every 30 s while tasks run, and turned into figures and
+``DIR/report.md`` at the end.
 
 Modules, each importing only those above it:
 

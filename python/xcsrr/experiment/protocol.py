@@ -44,8 +44,11 @@ PAPER_REDUCTION, PAPER_NN_REDUCTION = 0.65, 0.50
 #: and the horizontal hip force along X and Z.
 SIGNALS = ("moment_x", "moment_z", "force_x", "force_z")
 
-#: Training seeds of the side settings (the other holds, both motors, the other credit).
+#: Training seeds of the side settings (both motors, the rig, the other credit mode).
 SIDE_SEEDS = 5
+#: Training seeds of each other hold of the time-scale curve (four holds beside the
+#: headline's: the largest side setting).
+TIMESCALE_SEEDS = 3
 
 #: Resamples of the two-level bootstrap of the intervals and the seed of its stream
 #: (fixed: the same results give the same intervals, whatever the order of the calls).
@@ -118,10 +121,11 @@ def default_config(quick: bool = False, seeds: Optional[int] = None) -> Dict[str
         "seeds": 10,
         "default": {"rig": "torso", "motors": "x", "hold": 1.0, "credit": DEFAULT_CREDIT},
         # Every hold: the same test and validation sequences as the headline. The side
-        # settings (the other holds, both motors, the other credit mode, the rig) train
-        # 5 seeds, so that the main job stays within 15 minutes on 2 cores (10 seeds in
-        # all: 23 minutes; the rig at 10 as well: 16 minutes); the headline keeps 10.
-        "timescale": {"holds": [0.25, 0.5, 1.0, 2.0, 4.0], "seeds": SIDE_SEEDS},
+        # settings (both motors, the other credit mode, the rig) train 5 seeds and the
+        # four other holds 3, so that the main job stays within 15 minutes on 2 cores
+        # (10 seeds in all: 23 minutes; the rig at 10 and the holds at 5: 16 to 20
+        # minutes); the headline keeps 10.
+        "timescale": {"holds": [0.25, 0.5, 1.0, 2.0, 4.0], "seeds": TIMESCALE_SEEDS},
         "xz": {"seeds": SIDE_SEEDS},
         # The other credit mode, on the classifier systems.
         "credit": {"seeds": SIDE_SEEDS, "controllers": list(CREDIT_LEARNERS)},

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 """Execution of ``xcsrr reproduce``: the tasks serially, on local processes or on a Dask
-cluster, results.json after every task, then the figure inputs, the figures and
-report.md; ``draw`` (also ``xcsrr plot``) redraws figures and report.md from results.json.
+cluster, each task cached when it ends and results.json every RESULTS_EVERY seconds,
+then the figure inputs, the figures and report.md; ``draw`` (also ``xcsrr plot``) redraws
+figures and report.md from results.json.
 The only module of the experiment that imports ``figures`` and ``report``."""
 
 from __future__ import annotations
@@ -22,6 +23,9 @@ from .tasks import run_task
 #: least every ``PROGRESS_SECONDS`` while tasks run.
 PROGRESS_FRACTION = 0.1
 PROGRESS_SECONDS = 30.0
+#: Seconds between rewrites of results.json while the tasks run (the cache holds every
+#: finished task at once).
+RESULTS_EVERY = 30.0
 
 
 def _exit_with_parent(parent: int) -> None:
@@ -234,8 +238,9 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
         fmt: str = "png", dpi: Optional[int] = None) -> Dict[str, Any]:
     """Run (or resume) the experiment into ``out_dir``; returns results.json's content.
 
-    Finished tasks are read back from ``out_dir/cache``; results.json is rewritten after
-    every task, and once more with its ``figure_inputs`` when every task has run;
+    Finished tasks are read back from ``out_dir/cache`` (each written when it ends);
+    results.json is rewritten at most every ``RESULTS_EVERY`` seconds while tasks run,
+    and once more with its ``figure_inputs`` when every task has run;
     figures (``fmt``, ``dpi``) and report.md are written then. ``progress``: True (a bar
     on a terminal, plain lines otherwise), "bar", "lines" or False.
     """
@@ -265,10 +270,17 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
     client = _connect(scheduler, connect_timeout) if scheduler and todo else None
     bar = _progress(progress, len(specs), cached)
 
+    last = [time.perf_counter()]
+
     def on_result(r: Dict[str, Any]) -> None:
-        write_cache_entry(cache_dir, r)
+        write_cache_entry(cache_dir, r)  # every task is on disk as soon as it ends
         res[r["key"]] = r
-        write()
+        # results.json's aggregation (the two-level bootstraps of every setting) costs
+        # about as much as a task: rewritten at most every RESULTS_EVERY seconds, and at
+        # the end.
+        if time.perf_counter() - last[0] >= RESULTS_EVERY:
+            write()
+            last[0] = time.perf_counter()
         if bar is not None:
             if hasattr(bar, "set_postfix_str"):
                 bar.set_postfix_str(r["key"].rsplit("-", 1)[0], refresh=False)
@@ -278,6 +290,14 @@ def run(cfg: Dict[str, Any], out_dir: str, jobs: int = 1, scheduler: Optional[st
         os.makedirs(cache_dir, exist_ok=True)
         out = write()
         execute(todo, on_result, jobs=jobs, client=client)
+    except BaseException:
+        # Interrupted or failed: results.json holds every task finished so far.
+        if len(res) > cached:
+            try:
+                write()
+            except Exception:  # the cache has them all; the first error is the one to see
+                pass
+        raise
     finally:
         if client is not None:
             client.close()
