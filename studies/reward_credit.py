@@ -13,9 +13,10 @@ seeds of the study range that no study trains on, never a validation or test seq
 
 Prints per variant the mean reduction (1 - RMS / RMS(locked) of the tipping moment M_z on
 the torso, of the sensor force on the rig, over the selection sequences' pooled mean
-squares; with ``--motors xz`` the mean of M_z's and M_x's, each axis's beside it) with its 95% t interval over the training seeds, each variant's paired
-difference against the first, the per-seed values, the worst sequence's reduction, and
-the training CPU seconds per run (median). ``--cost``: the CPU microseconds per training
+squares; with ``--motors xz`` the mean of M_z's and M_x's, each axis's beside it) with
+its 95% t interval over the training seeds, each variant's paired difference against the
+first, the per-seed values, the worst sequence's reduction, and the training CPU seconds
+per run (median). ``--cost``: the CPU microseconds per training
 step of the torso's counterfactual credit with each payoff model (the plant's and the
 identified one in the C++ loop, a Python model through the binding, ``loop.run_credit``).
 """

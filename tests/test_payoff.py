@@ -350,7 +350,8 @@ def test_the_reward_only_controller_learns_both_motors():
     for s in seeds:
         p, lk = two_axes(), two_axes()
         p.reset(s), lk.reset(s)
-        t, t0 = c.test(p, 2000, seed=s)["hip_torque"], loop.run_actions(lk, np.zeros((2000, 2)))["hip_torque"]
+        t = c.test(p, 2000, seed=s)["hip_torque"]
+        t0 = loop.run_actions(lk, np.zeros((2000, 2)))["hip_torque"]
         ms += np.mean(t[:, [2, 0]] ** 2, 0)
         ls += np.mean(t0[:, [2, 0]] ** 2, 0)
     red = 1.0 - np.sqrt(ms / ls)
