@@ -51,6 +51,16 @@ class Stepped:
         return self.plant.step(command)
 
 
+def trained(factory):
+    """xcsrr_reward (seed 0) after the paper's budget, 44 chunks of 750 steps."""
+    c = controllers.make("xcsrr_reward", factory, 0)
+    plant = factory()
+    plant.reset(train_seed(STUDY_SEED_BASE))
+    for _ in range(44):
+        c.train(plant, 750)
+    return c
+
+
 def identified(plant=None, **kw):
     opts = dict(MODEL_OPTIONS, **kw)
     if plant is not None:  # for a plant stepped from Python: the range and step given
@@ -194,11 +204,7 @@ def test_the_reward_only_controller_learns_the_torso():
         return 1.0 - np.sqrt(np.mean(ms) / np.mean(ls))
 
     seeds = [train_seed(STUDY_SEED_BASE + 1000 + j) for j in range(2)]
-    c = controllers.make("xcsrr_reward", torso, 0)
-    plant = torso()
-    plant.reset(train_seed(STUDY_SEED_BASE))
-    for _ in range(44):
-        c.train(plant, 750)
+    c = trained(torso)
     assert reduction(c, torso, lambda t: t["hip_torque"][:, 2], seeds) > 0.60
 
 
@@ -211,11 +217,7 @@ def test_the_reward_only_controller_identifies_and_learns_the_rig():
     def rig():
         return tasks.make_plant("ballscrew", "x", None)
 
-    c = controllers.make("xcsrr_reward", rig, 0)
-    plant = rig()
-    plant.reset(train_seed(STUDY_SEED_BASE))
-    for _ in range(44):
-        c.train(plant, 750)
+    c = trained(rig)
     m = c.model
     assert -2.1 < m.acceleration_response < -1.85
     assert 0.34 < m.command_fit[0] < 0.43
@@ -341,11 +343,7 @@ def test_the_reward_only_controller_learns_both_motors():
     # paper's budget, these two selection sequences) M_z 0.595, M_x 0.555; the measured
     # reward on the observation (the paper's path, before) gave -0.22 / 0.08 on the test.
     seeds = [train_seed(STUDY_SEED_BASE + 1000 + j) for j in range(2)]
-    c = controllers.make("xcsrr_reward", two_axes, 0)
-    plant = two_axes()
-    plant.reset(train_seed(STUDY_SEED_BASE))
-    for _ in range(44):
-        c.train(plant, 750)
+    c = trained(two_axes)
     ms, ls = np.zeros(2), np.zeros(2)
     for s in seeds:
         p, lk = two_axes(), two_axes()
