@@ -2,6 +2,10 @@
 """What an LCS user reaches for: flat populations for pandas, rules as data, a warning when
 an action set goes uncredited, and Gymnasium's terminated/truncated distinction."""
 import json
+import os
+import pathlib
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -87,3 +91,20 @@ def test_truncation_bootstraps_on_the_cut_state():
         c.reward(2.0, truncated=True, next_x=[0.1, 0.2])
     c.reward(2.0, truncated=True, next_x=[0.9])
     assert c.to_bytes() == a.to_bytes() or c.population()["prediction"][0] == low
+
+
+def test_core_dir_without_the_extension_refuses_to_import(tmp_path):
+    # XCSRR_CORE_DIR names a build: a folder without the compiled core must not fall back
+    # on the installed copy (whose code is not the build's).
+    env = dict(os.environ, XCSRR_CORE_DIR=str(tmp_path))
+    run = subprocess.run([sys.executable, "-c", "import xcsrr"], env=env, capture_output=True,
+                         text=True, timeout=120)
+    assert run.returncode != 0
+    assert "holds no compiled xcsrr._core" in run.stderr and str(tmp_path) in run.stderr
+    core = pathlib.Path(xcsrr.CORE_FILE).resolve()
+    env["XCSRR_CORE_DIR"] = str(core.parent)
+    run = subprocess.run([sys.executable, "-c", "import xcsrr; print(xcsrr.CORE_FILE)"],
+                         env=env, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert pathlib.Path(run.stdout.strip()).resolve().parent == core.parent
+

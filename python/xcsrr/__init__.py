@@ -15,7 +15,15 @@ if _os.environ.get("XCSRR_CORE_DIR"):
         @classmethod
         def find_spec(cls, fullname, path=None, target=None):
             if fullname in (__name__ + "._core", __name__ + "._render"):
-                return _machinery.PathFinder.find_spec(fullname, [cls.folder])
+                spec = _machinery.PathFinder.find_spec(fullname, [cls.folder])
+                if spec is None:
+                    # Not a fall-through to an installed copy: that would run other code
+                    # than the build named.
+                    raise ImportError(f"XCSRR_CORE_DIR={cls.folder!r} holds no compiled "
+                                      f"{fullname} (a build with -DXCSRR_PYTHON=ON puts it "
+                                      "there); unset XCSRR_CORE_DIR to use the installed one",
+                                      name=fullname)
+                return spec
             return None
 
     _sys.meta_path.insert(0, _CoreDir)
