@@ -253,3 +253,37 @@ def test_the_public_names_check_sees_a_private_use(tmp_path):
     assert _private_uses(f) == ["_core"]
     f.write_text("from xcsrr import sim\nsim.STEP_INFO_SIZE\n")
     assert _private_uses(f) == []
+
+
+def _long_functions():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("long_functions",
+                                                  ROOT / "tools" / "long_functions.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+FUNCTION_LIMIT = 80  # lines, definition to closing brace or last statement
+
+
+def test_every_function_is_at_most_the_limit():
+    long = [f"{path}:{line} {name} ({n} lines)"
+            for path, name, line, n in _long_functions().functions(ROOT) if n > FUNCTION_LIMIT]
+    assert not long, long
+
+
+def test_the_length_check_sees_a_long_function(tmp_path):
+    mod = _long_functions()
+    body = "".join(f"  x += {i};\n" for i in range(FUNCTION_LIMIT - 2))
+    (tmp_path / "cpp").mkdir()
+    # A function of exactly the limit, then one a line over, with a lambda and a comment
+    # holding a brace inside it.
+    (tmp_path / "cpp" / "a.cpp").write_text(
+        "namespace n {\nint f(int x) {\n" + body + "}\n"
+        "int g(int x) {\n  auto h = [&] { return x; };  // }\n" + body + "}\n}\n")
+    (tmp_path / "python").mkdir()
+    (tmp_path / "python" / "b.py").write_text(
+        "class C:\n    def m(self):\n" + "".join(f"        y = {i}\n" for i in range(80)))
+    got = {name: n for _, name, _, n in mod.functions(tmp_path)}
+    assert got == {"f": FUNCTION_LIMIT, "g": FUNCTION_LIMIT + 1, "C.m": 81}

@@ -185,6 +185,11 @@ class Agent {
   void match(const double* x);
   void nearest_match(const double* x);
   void cover(const double* x);
+  double cover_cluster_target() const;  // the clusters covering aims at (MnaMode::Clusters)
+  // A covering rule's condition around x (into child_cond1_ / child_cond2_), r0 per input.
+  void cover_condition(const double* x, double r0);
+  // A covering rule's action into a (n_actions values); by_clusters: away from [M]'s.
+  void cover_action(bool by_clusters, double* a);
   double random_action(int k);
   void cluster();
   void build_prediction_array();
@@ -225,7 +230,25 @@ class Agent {
   // NLMS regressors z and gains R / h of a rule at x (its centred inputs in centred_);
   // returns 1 + z.z.
   double regressors(int s, const double* x, double* z, double* gain) const;
+  // The GA on an action set: two parents (select_parent), copied (copy_parents), crossed
+  // (cross_over, probability chi), mutated (mutate_genes), their linear models re-anchored
+  // (recentre_children, ga_recentre), inserted (insert_child), then deletion. The
+  // children's genes are in genes1_ / genes2_, their slopes in wbuf1_ / wbuf2_.
   void run_ga(std::vector<int>& set);
+  // The two children's inherited values beside their genes: parents, prediction, error
+  // and fitness per micro-classifier (before the child's 0.1 factor), the swapped genes.
+  struct Offspring {
+    int parent[2] = {-1, -1};
+    double pred[2] = {0.0, 0.0}, err[2] = {0.0, 0.0}, fit[2] = {0.0, 0.0};
+    bool crossed = false;
+    std::uint64_t xa = 0, xb = 0;  // the swapped genes [xa, xb)
+  };
+  int select_parent(const std::vector<int>& set);      // Params::selection
+  int tournament_parent(const std::vector<int>& set);  // Selection::Tournament
+  Offspring copy_parents(int p1, int p2);
+  void cross_over(Offspring& o);
+  void mutate_genes(double* genes);
+  void recentre_children(const Offspring& o);
   void update_fit(const std::vector<int>& set, const double* x, const double* y);
   void reset_gain(int slot);  // a slot's RLS gain matrix to rls_delta I (if allocated)
   void do_action_set_subsumption(std::vector<int>& set);

@@ -42,39 +42,63 @@ void Agent::run_ga(std::vector<int>& set) {
   last_ga_ = t_;
   ++last_.ga_runs;
   for (int s : set) pop_.ts[s] = static_cast<double>(t_);
+  const int p1 = select_parent(set), p2 = select_parent(set);
+  Offspring o = copy_parents(p1, p2);
+  if (rng_.uniform() < p_.chi) cross_over(o);
+  mutate_genes(genes1_.data());
+  mutate_genes(genes2_.data());
+  if (p_.ga_recentre) recentre_children(o);
+  double* kids[2] = {genes1_.data(), genes2_.data()};
+  const double* slopes[2] = {wbuf1_.data(), wbuf2_.data()};
+  for (int c = 0; c < 2; ++c) {
+    const double* g = kids[c];
+    for (int i = 0; i < d_; ++i) {
+      child_cond1_[i] = g[2 * i];
+      child_cond2_[i] = g[2 * i + 1];
+    }
+    insert_child(child_cond1_.data(), child_cond2_.data(), g + 2 * d_, slopes[c], o.pred[c],
+                 o.err[c], 0.1 * o.fit[c], set);
+  }
+  delete_until_fits();
+}
 
-  // Parent selection.
-  auto pick = [&]() -> int {
-    if (p_.selection == Selection::Tournament) {
-      // Each micro-classifier enters with probability tau; best fitness per micro wins.
-      // Rounds repeat while nobody entered; after kMaxRounds, the first member.
-      constexpr int kMaxRounds = 1000;
-      int best = -1;
-      double bf = -1.0;
-      for (int round = 0; best < 0 && round < kMaxRounds; ++round) {
-        for (int s : set) {
-          bool in = false;
-          for (int k = 0; k < pop_.num[s] && !in; ++k) in = rng_.uniform() < p_.tau;
-          if (in && pop_.fit[s] / pop_.num[s] > bf) {
-            bf = pop_.fit[s] / pop_.num[s];
-            best = s;
-          }
-        }
-      }
-      if (best < 0) best = set.front();
-      return best;
-    }
-    double total = 0.0;
-    for (int s : set) total += pop_.fit[s];
-    if (total <= 0.0) return set[rng_.below(set.size())];
-    double r = rng_.uniform() * total;
+int Agent::select_parent(const std::vector<int>& set) {
+  if (p_.selection == Selection::Tournament) return tournament_parent(set);
+  // Roulette wheel on fitness (uniform when every fitness is zero).
+  double total = 0.0;
+  for (int s : set) total += pop_.fit[s];
+  if (total <= 0.0) return set[rng_.below(set.size())];
+  double r = rng_.uniform() * total;
+  for (int s : set) {
+    r -= pop_.fit[s];
+    if (r < 0.0) return s;
+  }
+  return set.back();
+}
+
+int Agent::tournament_parent(const std::vector<int>& set) {
+  // Each micro-classifier enters with probability tau; best fitness per micro wins.
+  // Rounds repeat while nobody entered; after kMaxRounds, the first member.
+  constexpr int kMaxRounds = 1000;
+  int best = -1;
+  double bf = -1.0;
+  for (int round = 0; best < 0 && round < kMaxRounds; ++round) {
     for (int s : set) {
-      r -= pop_.fit[s];
-      if (r < 0.0) return s;
+      bool in = false;
+      for (int k = 0; k < pop_.num[s] && !in; ++k) in = rng_.uniform() < p_.tau;
+      if (in && pop_.fit[s] / pop_.num[s] > bf) {
+        bf = pop_.fit[s] / pop_.num[s];
+        best = s;
+      }
     }
-    return set.back();
-  };
-  const int p1 = pick(), p2 = pick();
+  }
+  if (best < 0) best = set.front();
+  return best;
+}
+
+Agent::Offspring Agent::copy_parents(int p1, int p2) {
+  // The parents' slopes (action rows, then prediction slopes, then the prediction
+  // offset) into wbuf1_ / wbuf2_, their genes into genes1_ / genes2_.
   const std::size_t nw = static_cast<std::size_t>(na_) * d_;
   std::copy_n(pop_.W.begin() + p1 * nw, nw, wbuf1_.begin());
   std::copy_n(pop_.W.begin() + p2 * nw, nw, wbuf2_.begin());
@@ -82,7 +106,6 @@ void Agent::run_ga(std::vector<int>& set) {
   std::copy_n(pop_.V.begin() + static_cast<std::size_t>(p2) * d_, d_, wbuf2_.begin() + nw);
   wbuf1_[nw + d_] = pop_.Q[p1];
   wbuf2_[nw + d_] = pop_.Q[p2];
-  const int L = 2 * d_ + na_;
   double* c1 = genes1_.data();
   double* c2 = genes2_.data();
   gene_vector(p1, c1);
@@ -92,111 +115,110 @@ void Agent::run_ga(std::vector<int>& set) {
     cen1_[i] = gene_centre(c1[2 * i], c1[2 * i + 1], i);
     cen2_[i] = gene_centre(c2[2 * i], c2[2 * i + 1], i);
   }
-  double pr1 = pop_.pred[p1], pr2 = pop_.pred[p2];
-  double er1 = pop_.err[p1], er2 = pop_.err[p2];
-  double f1 = pop_.fit[p1] / pop_.num[p1], f2 = pop_.fit[p2] / pop_.num[p2];
-  // Two-point crossover over condition and action genes.
-  bool crossed = false;
-  std::uint64_t xa = 0, xb = 0;  // the swapped genes [xa, xb)
-  if (rng_.uniform() < p_.chi) {
-    crossed = true;
-    std::uint64_t a = rng_.below(L + 1), b = rng_.below(L + 1);
-    if (a > b) std::swap(a, b);
-    xa = a;
-    xb = b;
-    for (std::uint64_t g = a; g < b; ++g) std::swap(c1[g], c2[g]);
-    pr1 = pr2 = 0.5 * (pop_.pred[p1] + pop_.pred[p2]);
-    for (int i = 0; i <= d_; ++i)
-      wbuf1_[nw + i] = wbuf2_[nw + i] = 0.5 * (wbuf1_[nw + i] + wbuf2_[nw + i]);
-    er1 = er2 = 0.5 * (pop_.err[p1] + pop_.err[p2]);
-    f1 = f2 = 0.5 * (pop_.fit[p1] / pop_.num[p1] + pop_.fit[p2] / pop_.num[p2]);
+  Offspring o;
+  o.parent[0] = p1;
+  o.parent[1] = p2;
+  for (int c = 0; c < 2; ++c) {
+    const int p = o.parent[c];
+    o.pred[c] = pop_.pred[p];
+    o.err[c] = pop_.err[p];
+    o.fit[c] = pop_.fit[p] / pop_.num[p];
   }
-  // Mutation: each gene moves by U(-m, m) of its range with probability mu, clamped.
-  auto mutate = [&](double* g) {
-    for (int i = 0; i < d_; ++i) {
-      const double Lb = in_b_(i, 0), Ub = in_b_(i, 1), R = Ub - Lb;
-      for (int h = 0; h < 2; ++h) {
-        if (rng_.uniform() >= p_.mu) continue;
-        double& v = g[2 * i + h];
-        v += rng_.uniform(-p_.m, p_.m) * R;
-        if (p_.condition == Condition::CenterSpread && h == 1)
-          v = std::min(R, std::max(0.0, v));
-        else
-          v = std::min(Ub, std::max(Lb, v));
-      }
-    }
-    for (int k = 0; k < na_; ++k) {
+  return o;
+}
+
+void Agent::cross_over(Offspring& o) {
+  // Two-point crossover over condition and action genes; the children share their
+  // parents' mean prediction, error, fitness and prediction slopes.
+  const int p1 = o.parent[0], p2 = o.parent[1];
+  const int L = 2 * d_ + na_;
+  const std::size_t nw = static_cast<std::size_t>(na_) * d_;
+  o.crossed = true;
+  std::uint64_t a = rng_.below(L + 1), b = rng_.below(L + 1);
+  if (a > b) std::swap(a, b);
+  o.xa = a;
+  o.xb = b;
+  for (std::uint64_t g = a; g < b; ++g) std::swap(genes1_[g], genes2_[g]);
+  o.pred[0] = o.pred[1] = 0.5 * (pop_.pred[p1] + pop_.pred[p2]);
+  for (int i = 0; i <= d_; ++i)
+    wbuf1_[nw + i] = wbuf2_[nw + i] = 0.5 * (wbuf1_[nw + i] + wbuf2_[nw + i]);
+  o.err[0] = o.err[1] = 0.5 * (pop_.err[p1] + pop_.err[p2]);
+  o.fit[0] = o.fit[1] = 0.5 * (pop_.fit[p1] / pop_.num[p1] + pop_.fit[p2] / pop_.num[p2]);
+}
+
+void Agent::mutate_genes(double* g) {
+  // Each gene moves by U(-m, m) of its range with probability mu, clamped.
+  for (int i = 0; i < d_; ++i) {
+    const double Lb = in_b_(i, 0), Ub = in_b_(i, 1), R = Ub - Lb;
+    for (int h = 0; h < 2; ++h) {
       if (rng_.uniform() >= p_.mu) continue;
-      const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
-      double& v = g[2 * d_ + k];
-      if (p_.action_levels >= 2) {
-        // Discrete actions: another level, uniformly.
-        const double step = (Ub - Lb) / (p_.action_levels - 1);
-        const int cur = static_cast<int>(std::lround((v - Lb) / step));
-        int nxt = static_cast<int>(rng_.below(p_.action_levels - 1));
-        if (nxt >= cur) ++nxt;
-        v = nxt == p_.action_levels - 1 ? Ub : Lb + nxt * step;
-      } else {
-        v = std::min(Ub, std::max(Lb, v + rng_.uniform(-p_.m_action, p_.m_action) * (Ub - Lb)));
-      }
-    }
-  };
-  mutate(c1);
-  mutate(c2);
-  double* kids[2] = {c1, c2};
-  const double kp[2] = {pr1, pr2}, ke[2] = {er1, er2}, kf[2] = {0.1 * f1, 0.1 * f2};
-  if (p_.ga_recentre) {
-    // Each action's slope row goes with its action gene (a swapped gene brings its
-    // parent's row); then every inherited linear model is re-anchored on the child's own
-    // interval, so that it is the same function of x as in the parent it came from.
-    for (int k = 0; k < na_; ++k) {
-      const std::uint64_t g = static_cast<std::uint64_t>(2 * d_ + k);
-      if (g >= xa && g < xb)
-        std::swap_ranges(wbuf1_.begin() + k * d_, wbuf1_.begin() + (k + 1) * d_,
-                         wbuf2_.begin() + k * d_);
-    }
-    const int par[2] = {p1, p2};
-    const double* cen[2] = {cen1_.data(), cen2_.data()};
-    for (int c = 0; c < 2; ++c) {
-      double* g = kids[c];
-      double* w = c == 0 ? wbuf1_.data() : wbuf2_.data();
-      for (int i = 0; i < d_; ++i) cenc_[i] = gene_centre(g[2 * i], g[2 * i + 1], i);
-      auto shift = [&](const double* slope, const double* from) {
-        double v = 0.0;
-        for (int i = 0; i < d_; ++i)
-          v += slope[i] * (cenc_[i] - from[i]) / (in_b_(i, 1) - in_b_(i, 0));
-        return v;
-      };
-      if (p_.action_model == ActionModel::Linear)
-        for (int k = 0; k < na_; ++k) {
-          const std::uint64_t gk = static_cast<std::uint64_t>(2 * d_ + k);
-          const int src = (gk >= xa && gk < xb) ? 1 - c : c;
-          const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
-          g[gk] = std::min(Ub, std::max(Lb, g[gk] + shift(w + k * d_, cen[src])));
-        }
-      if (p_.prediction_model != PredictionModel::Constant) {
-        const std::size_t nw2 = static_cast<std::size_t>(na_) * d_;
-        double q = 0.0;
-        const int np = crossed ? 2 : 1;
-        for (int h = 0; h < np; ++h) {
-          const int src = crossed ? h : c;
-          q += pop_.Q[par[src]] +
-               shift(pop_.V.data() + static_cast<std::size_t>(par[src]) * d_, cen[src]);
-        }
-        w[nw2 + d_] = q / np;
-      }
+      double& v = g[2 * i + h];
+      v += rng_.uniform(-p_.m, p_.m) * R;
+      if (p_.condition == Condition::CenterSpread && h == 1)
+        v = std::min(R, std::max(0.0, v));
+      else
+        v = std::min(Ub, std::max(Lb, v));
     }
   }
+  for (int k = 0; k < na_; ++k) {
+    if (rng_.uniform() >= p_.mu) continue;
+    const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
+    double& v = g[2 * d_ + k];
+    if (p_.action_levels >= 2) {
+      // Discrete actions: another level, uniformly.
+      const double step = (Ub - Lb) / (p_.action_levels - 1);
+      const int cur = static_cast<int>(std::lround((v - Lb) / step));
+      int nxt = static_cast<int>(rng_.below(p_.action_levels - 1));
+      if (nxt >= cur) ++nxt;
+      v = nxt == p_.action_levels - 1 ? Ub : Lb + nxt * step;
+    } else {
+      v = std::min(Ub, std::max(Lb, v + rng_.uniform(-p_.m_action, p_.m_action) * (Ub - Lb)));
+    }
+  }
+}
+
+void Agent::recentre_children(const Offspring& o) {
+  // Each action's slope row goes with its action gene (a swapped gene brings its
+  // parent's row); then every inherited linear model is re-anchored on the child's own
+  // interval, so that it is the same function of x as in the parent it came from.
+  auto swapped = [&](std::uint64_t g) { return g >= o.xa && g < o.xb; };
+  for (int k = 0; k < na_; ++k)
+    if (swapped(static_cast<std::uint64_t>(2 * d_ + k)))
+      std::swap_ranges(wbuf1_.begin() + k * d_, wbuf1_.begin() + (k + 1) * d_,
+                       wbuf2_.begin() + k * d_);
+  double* kids[2] = {genes1_.data(), genes2_.data()};
+  double* slopes[2] = {wbuf1_.data(), wbuf2_.data()};
+  const double* cen[2] = {cen1_.data(), cen2_.data()};
   for (int c = 0; c < 2; ++c) {
     double* g = kids[c];
-    for (int i = 0; i < d_; ++i) {
-      child_cond1_[i] = g[2 * i];
-      child_cond2_[i] = g[2 * i + 1];
+    double* w = slopes[c];
+    for (int i = 0; i < d_; ++i) cenc_[i] = gene_centre(g[2 * i], g[2 * i + 1], i);
+    // A linear model's change of value when its anchor moves from `from` to the child's.
+    auto shift = [&](const double* slope, const double* from) {
+      double v = 0.0;
+      for (int i = 0; i < d_; ++i)
+        v += slope[i] * (cenc_[i] - from[i]) / (in_b_(i, 1) - in_b_(i, 0));
+      return v;
+    };
+    if (p_.action_model == ActionModel::Linear)
+      for (int k = 0; k < na_; ++k) {
+        const std::uint64_t gk = static_cast<std::uint64_t>(2 * d_ + k);
+        const int src = swapped(gk) ? 1 - c : c;
+        const double Lb = act_b_(k, 0), Ub = act_b_(k, 1);
+        g[gk] = std::min(Ub, std::max(Lb, g[gk] + shift(w + k * d_, cen[src])));
+      }
+    if (p_.prediction_model != PredictionModel::Constant) {
+      const std::size_t nw = static_cast<std::size_t>(na_) * d_;
+      double q = 0.0;
+      const int np = o.crossed ? 2 : 1;
+      for (int h = 0; h < np; ++h) {
+        const int src = o.crossed ? h : c;
+        const int par = o.parent[src];
+        q += pop_.Q[par] + shift(pop_.V.data() + static_cast<std::size_t>(par) * d_, cen[src]);
+      }
+      w[nw + d_] = q / np;
     }
-    insert_child(child_cond1_.data(), child_cond2_.data(), g + 2 * d_,
-                 c == 0 ? wbuf1_.data() : wbuf2_.data(), kp[c], ke[c], kf[c], set);
   }
-  delete_until_fits();
 }
 
 int Agent::insert_child(const double* g1, const double* g2, const double* a, const double* w,

@@ -123,14 +123,7 @@ void Agent::cover(const double* x) {
     for (int s : M_) n += pop_.num[s];
     return n;
   };
-  // At most about (1/threshold + 1)^na clusters can coexist at a fixed threshold.
-  double cluster_target = p_.theta_mna;
-  const bool discrete = p_.action_levels >= 2;
-  if (p_.mna_mode == MnaMode::Clusters && (discrete || p_.cluster_threshold > 0)) {
-    const double per_dim =
-        discrete ? p_.action_levels : std::floor(1.0 / p_.cluster_threshold) + 1.0;
-    cluster_target = std::min(cluster_target, std::pow(per_dim, na_));
-  }
+  const double cluster_target = cover_cluster_target();
   const bool by_clusters = p_.mna_mode == MnaMode::Clusters && !fitting_;
   const double r0 = p_.cover_spread == CoverSpread::Volume ? std::pow(p_.r0, 1.0 / d_) : p_.r0;
   while (covered < p_.max_cover) {
@@ -140,58 +133,9 @@ void Agent::cover(const double* x) {
     } else if (numerosity_of_M() >= p_.theta_mna) {
       break;
     }
-    // Condition: an interval around x per input, or don't care with probability P#.
-    for (int i = 0; i < d_; ++i) {
-      const double L = in_b_(i, 0), U = in_b_(i, 1), R = U - L;
-      double a, b;
-      if (rng_.uniform() < p_.p_hash) {
-        if (p_.condition == Condition::CenterSpread) {
-          // The smallest spread whose interval a -/+ b contains [L, U] in floating point
-          // (0.5 R can miss a bound by an ulp, and a clipped input at it would match
-          // nothing); at most a few steps.
-          a = 0.5 * (L + U);
-          b = 0.5 * R;
-          for (int k = 0; k < 8 && (a - b > L || a + b < U); ++k) b = std::nextafter(b, kInf);
-        } else {
-          a = L;
-          b = U;
-        }
-      } else if (p_.condition == Condition::CenterSpread) {
-        a = x[i];
-        b = rng_.uniform() * r0 * R;
-      } else {
-        a = std::max(L, x[i] - rng_.uniform() * r0 * R);
-        b = std::min(U, x[i] + rng_.uniform() * r0 * R);
-        if (p_.condition == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
-      }
-      child_cond1_[i] = a;
-      child_cond2_[i] = b;
-    }
-    // Action: uniform in the bounds; by clusters, away from the existing clusters.
+    cover_condition(x, r0);
     double* a = genes1_.data();
-    double best_gap = -1.0;
-    const int tries = by_clusters && nclusters_ > 0 ? 16 : 1;
-    for (int t = 0; t < tries; ++t) {
-      double* cand = genes2_.data();
-      for (int k = 0; k < na_; ++k) cand[k] = random_action(k);
-      double gap = kInf;
-      if (tries > 1) {
-        for (std::size_t j = 0; j < M_.size(); ++j) {
-          double d2 = 0.0;
-          for (int k = 0; k < na_; ++k) {
-            const double e =
-                (cand[k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0)) - Mact_[j * na_ + k];
-            d2 += e * e;
-          }
-          gap = std::min(gap, std::sqrt(d2));
-        }
-      }
-      if (gap > best_gap) {
-        best_gap = gap;
-        std::copy(cand, cand + na_, a);
-      }
-      if (gap > (discrete ? 0.0 : p_.cluster_threshold)) break;
-    }
+    cover_action(by_clusters, a);
     // A supervised trial's new rule acts its target.
     if (fit_target_)
       for (int k = 0; k < na_; ++k) a[k] = fit_target_[k];
@@ -204,6 +148,77 @@ void Agent::cover(const double* x) {
     match(x);
   }
   last_.covered = covered;
+}
+
+double Agent::cover_cluster_target() const {
+  // At most about (1/threshold + 1)^na clusters can coexist at a fixed threshold.
+  double cluster_target = p_.theta_mna;
+  const bool discrete = p_.action_levels >= 2;
+  if (p_.mna_mode == MnaMode::Clusters && (discrete || p_.cluster_threshold > 0)) {
+    const double per_dim =
+        discrete ? p_.action_levels : std::floor(1.0 / p_.cluster_threshold) + 1.0;
+    cluster_target = std::min(cluster_target, std::pow(per_dim, na_));
+  }
+  return cluster_target;
+}
+
+void Agent::cover_condition(const double* x, double r0) {
+  // An interval around x per input, or don't care with probability P#.
+  for (int i = 0; i < d_; ++i) {
+    const double L = in_b_(i, 0), U = in_b_(i, 1), R = U - L;
+    double a, b;
+    if (rng_.uniform() < p_.p_hash) {
+      if (p_.condition == Condition::CenterSpread) {
+        // The smallest spread whose interval a -/+ b contains [L, U] in floating point
+        // (0.5 R can miss a bound by an ulp, and a clipped input at it would match
+        // nothing); at most a few steps.
+        a = 0.5 * (L + U);
+        b = 0.5 * R;
+        for (int k = 0; k < 8 && (a - b > L || a + b < U); ++k) b = std::nextafter(b, kInf);
+      } else {
+        a = L;
+        b = U;
+      }
+    } else if (p_.condition == Condition::CenterSpread) {
+      a = x[i];
+      b = rng_.uniform() * r0 * R;
+    } else {
+      a = std::max(L, x[i] - rng_.uniform() * r0 * R);
+      b = std::min(U, x[i] + rng_.uniform() * r0 * R);
+      if (p_.condition == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
+    }
+    child_cond1_[i] = a;
+    child_cond2_[i] = b;
+  }
+}
+
+void Agent::cover_action(bool by_clusters, double* a) {
+  // Uniform in the bounds; by clusters, the candidate farthest from the existing clusters
+  // of 16 (the first beyond the clustering threshold).
+  const bool discrete = p_.action_levels >= 2;
+  double best_gap = -1.0;
+  const int tries = by_clusters && nclusters_ > 0 ? 16 : 1;
+  for (int t = 0; t < tries; ++t) {
+    double* cand = genes2_.data();
+    for (int k = 0; k < na_; ++k) cand[k] = random_action(k);
+    double gap = kInf;
+    if (tries > 1) {
+      for (std::size_t j = 0; j < M_.size(); ++j) {
+        double d2 = 0.0;
+        for (int k = 0; k < na_; ++k) {
+          const double e =
+              (cand[k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0)) - Mact_[j * na_ + k];
+          d2 += e * e;
+        }
+        gap = std::min(gap, std::sqrt(d2));
+      }
+    }
+    if (gap > best_gap) {
+      best_gap = gap;
+      std::copy(cand, cand + na_, a);
+    }
+    if (gap > (discrete ? 0.0 : p_.cluster_threshold)) break;
+  }
 }
 
 double Agent::random_action(int k) {
