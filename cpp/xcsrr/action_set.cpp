@@ -60,7 +60,7 @@ void Agent::build_prediction_array() {
   pa_.assign(nclusters_, 0.0);
   pa_fsum_.assign(nclusters_, 0.0);
   choice_.assign(nclusters_, 0.0);
-  scratch_.assign(nclusters_, 0.0);  // plain prediction sums, for clusters of zero fitness
+  pa_plain_.assign(nclusters_, 0.0);
   const bool clip = p_.clip_prediction && p_.prediction_model != PredictionModel::Constant;
   const double k = p_.pessimism;
   for (std::size_t j = 0; j < M_.size(); ++j) {
@@ -70,7 +70,7 @@ void Agent::build_prediction_array() {
     pa_[c] += p * pop_.fit[s];
     choice_[c] += (p - k * pop_.err[s]) * pop_.fit[s];
     pa_fsum_[c] += pop_.fit[s];
-    scratch_[c] += p;
+    pa_plain_[c] += p;
   }
   // Eq. 1; the unweighted mean where every fitness in the cluster is zero. The choice of
   // the best cluster reads the same mean of each prediction less k times its error (a
@@ -94,7 +94,7 @@ void Agent::build_prediction_array() {
           ++members;
           err += pop_.err[M_[j]];
         }
-      pa_[c] = scratch_[c] / members;
+      pa_[c] = pa_plain_[c] / members;
       choice_[c] = pa_[c] - k * err / members;
     }
   }

@@ -44,7 +44,10 @@ void Agent::allocate() {
   prev_x_.assign(d_, 0.0);
   cur_x_.assign(d_, 0.0);
   centred_.assign(d_, 0.0);
-  scratch_fit_.assign(2 * static_cast<std::size_t>(d_ + 1), 0.0);
+  rls_work_.assign(2 * static_cast<std::size_t>(d_ + 1), 0.0);
+  nlms_z_.assign(d_, 0.0);
+  nlms_gain_.assign(d_, 0.0);
+  rule_act_.assign(na_, 0.0);
   eq2_num_.assign(na_, 0.0);
   wbuf1_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
   wbuf2_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
@@ -66,12 +69,16 @@ void Agent::allocate() {
   x_.assign(d_, 0.0);
   mbuf_.assign(pop_.cap, 0);
   clusterer_.reserve(pop_.cap, na_);
-  scratch_.reserve(pop_.cap);
+  pa_plain_.reserve(pop_.cap);
+  share_.reserve(pop_.cap);
+  cf_rule_acts_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
   votes_.assign(pop_.cap, 0.0);
   genes1_.assign(2 * d_ + na_, 0.0);
   genes2_.assign(2 * d_ + na_, 0.0);
-  child_cond1_.assign(2 * d_, 0.0);
-  child_cond2_.assign(2 * d_, 0.0);
+  child_cond1_.assign(d_, 0.0);
+  child_cond2_.assign(d_, 0.0);
+  for (auto* v : {&cover_g1_, &cover_g2_}) v->assign(d_, 0.0);
+  for (auto* v : {&cover_act_, &cover_cand_}) v->assign(na_, 0.0);
   prev_.reserve(pop_.cap);
   prev_gen_.reserve(pop_.cap);
   cur_.reserve(pop_.cap);
@@ -290,14 +297,14 @@ int Agent::counterfactual_act(const double* xin, int keep, bool actions) {
   for (double& v : e.noise) v = p_.action_noise > 0.0 ? rng_.normal() : 0.0;
   e.x.assign(x_.begin(), x_.end());
   if (actions) {
-    scratch_.resize(M_.size() * na_);
+    cf_rule_acts_.resize(M_.size() * na_);
     std::vector<int>& at = cf_start_;
     at.assign(K + 1, 0);
     for (std::size_t j = 0; j < M_.size(); ++j) ++at[labels_[j] + 1];
     for (int c = 0; c < K; ++c) at[c + 1] += at[c];
     for (std::size_t j = 0; j < M_.size(); ++j)
-      std::copy_n(&Mraw_[j * na_], na_, &scratch_[(at[labels_[j]]++) * na_]);
-    counterfactual_actions(e, scratch_.data());
+      std::copy_n(&Mraw_[j * na_], na_, &cf_rule_acts_[(at[labels_[j]]++) * na_]);
+    counterfactual_actions(e, cf_rule_acts_.data());
   }
   e.chosen = chosen_;
   if (p_.fitness_niche == FitnessNiche::MatchSet) {
@@ -345,14 +352,14 @@ int Agent::refresh_counterfactual() {
     pop_.filter_valid(e.sets[c], e.gen[c]);
     n += e.sets[c].size();
   }
-  scratch_.resize(n * na_);
-  double* r = scratch_.data();
+  cf_rule_acts_.resize(n * na_);
+  double* r = cf_rule_acts_.data();
   for (int c = 0; c < e.K; ++c)
     for (int s : e.sets[c]) {
       rule_action(s, e.x.data(), r);
       r += na_;
     }
-  counterfactual_actions(e, scratch_.data());
+  counterfactual_actions(e, cf_rule_acts_.data());
   return e.K;
 }
 

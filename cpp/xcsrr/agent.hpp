@@ -186,7 +186,7 @@ class Agent {
   void nearest_match(const double* x);
   void cover(const double* x);
   double cover_cluster_target() const;  // the clusters covering aims at (MnaMode::Clusters)
-  // A covering rule's condition around x (into child_cond1_ / child_cond2_), r0 per input.
+  // A covering rule's condition around x (into cover_g1_ / cover_g2_), r0 per input.
   void cover_condition(const double* x, double r0);
   // A covering rule's action into a (n_actions values); by_clusters: away from [M]'s.
   void cover_action(bool by_clusters, double* a);
@@ -329,34 +329,43 @@ class Agent {
   std::vector<double> Mw_;    // numerosities of [M]
   std::vector<int> labels_;   // cluster of each [M] member
   int nclusters_ = 0;
-  std::vector<double> pa_, pa_fsum_;  // prediction array
-  std::vector<double> choice_;        // what the best cluster is chosen by (pessimism)
-  std::vector<int> A_;                // chosen action set (slots)
-  std::vector<double> applied_;       // applied action
-  std::vector<double> x_;             // clipped input
-  std::vector<int> mbuf_;             // matching scratch, one per slot
-  std::vector<double> scratch_;
+  std::vector<double> pa_, pa_fsum_;     // prediction array
+  std::vector<double> choice_;           // what the best cluster is chosen by (pessimism)
+  std::vector<int> A_;                   // chosen action set (slots)
+  std::vector<double> applied_;          // applied action
+  std::vector<double> x_;                // clipped input
+  std::vector<int> mbuf_;                // match(): the slots that pass, compacted (capacity)
+  std::vector<double> pa_plain_;         // the prediction array's plain sums (zero fitness)
+  std::vector<double> share_;            // fitness sharing: each credited rule's weight
   std::vector<double> votes_;            // deletion's votes, one per slot
   mutable std::vector<double> centred_;  // regressors(): the centred inputs, n_inputs
-  std::vector<double> genes1_, genes2_;  // GA children
-  std::vector<double> child_cond1_, child_cond2_;
+  std::vector<double> genes1_, genes2_;  // GA children: g1, g2 per input, then the actions
+  std::vector<double> child_cond1_, child_cond2_;  // a GA child's g1 and g2, n_inputs each
+  // Covering: the new rule's g1 and g2 (n_inputs each), its action and a candidate
+  // action (n_actions each).
+  std::vector<double> cover_g1_, cover_g2_, cover_act_, cover_cand_;
+  // A rule's NLMS regressors (x - c) / h and gains R / h (regressors(), n_inputs each)
+  // and its action at x (n_actions), for the action and prediction updates and estimate.
+  std::vector<double> nlms_z_, nlms_gain_, rule_act_;
   Clusterer clusterer_;
   // Supervised trials: whether one runs (subsumption and absorption then ignore actions:
   // [A] = [M] is one niche), the target covering gives its rules, the RLS work buffer.
   bool fitting_ = false;
   const double* fit_target_ = nullptr;
-  std::vector<double> scratch_fit_;
+  std::vector<double> rls_work_;  // P z, then the gain k: 2 (n_inputs + 1)
 
   // Pending multi-step credit: previous action set with slot generations.
   std::vector<int> prev_;
   std::vector<std::uint32_t> prev_gen_;
   std::vector<double> prev_applied_;  // the action applied for prev_ / cur_
   std::vector<double> cur_applied_;
-  // counterfactual_act's scratch: per cluster the numerosity-weighted action sums and the
-  // weights; the probe being credited.
+  // Counterfactual credit: the probe being credited (reward_counterfactual); the rules'
+  // actions at x cluster by cluster (counterfactual_act, refresh_counterfactual) and each
+  // cluster's next row in them (counterfactual_act).
   std::vector<double> cf_probe_;
-  std::vector<double> eq2_num_;  // eq2_action's numerosity-weighted sums, n_actions
+  std::vector<double> cf_rule_acts_;
   std::vector<int> cf_start_;
+  std::vector<double> eq2_num_;  // eq2_action's numerosity-weighted sums, n_actions
   // Decisions awaiting reward_counterfactual, oldest first: a ring of waiting_len_ entries from
   // waiting_head_ (entries keep their buffers). Each: its clusters' actions and probes, their
   // rules with slot generations, the chosen cluster (where the GA runs), the input and
@@ -384,7 +393,7 @@ class Agent {
   int chosen_ = -1;                         // the cluster the last act() chose
   std::vector<double> prev_x_, cur_x_;      // the inputs of prev_ / cur_
   std::vector<double> cen1_, cen2_, cenc_;  // interval centres of the GA parents and a child
-  std::vector<double> wbuf1_, wbuf2_;       // slopes of GA parents: action, then prediction
+  std::vector<double> wbuf1_, wbuf2_;       // GA children: action slopes, prediction slopes, offset
   std::vector<double> pre_pred_;            // predictions of a credited set before its update
   // The match sets of prev_ / cur_ (FitnessNiche::MatchSet), with slot generations.
   std::vector<int> prev_M_, cur_M_;

@@ -65,9 +65,9 @@ void Agent::fit(const double* xin, const double* y) {
 void Agent::update_fit(const std::vector<int>& set, const double* x, const double* y) {
   double ns = 0.0;
   for (int s : set) ns += pop_.num[s];
-  double* out = genes1_.data();        // scratch, n_actions values
-  double* z = genes2_.data();          // scratch, n_inputs values: (x - c) / h
-  double* gain = child_cond1_.data();  // scratch, n_inputs values: R / h
+  double* out = rule_act_.data();
+  double* z = nlms_z_.data();
+  double* gain = nlms_gain_.data();
   const int n = d_ + 1;
   for (int s : set) {
     pop_.exp[s] += 1.0;
@@ -87,7 +87,7 @@ void Agent::update_fit(const std::vector<int>& set, const double* x, const doubl
     if (p_.fit_update == FitUpdate::Rls) {
       // k = P z / (1 + z'P z); theta += k (y - a(x)); P -= k z'P (forgetting factor 1).
       double* P = pop_.gain.data() + static_cast<std::size_t>(s) * n * n;
-      double* Pz = scratch_fit_.data();
+      double* Pz = rls_work_.data();
       double* kg = Pz + n;
       double zPz = 0.0;
       for (int i = 0; i < n; ++i) {
@@ -123,15 +123,15 @@ void Agent::update_fit(const std::vector<int>& set, const double* x, const doubl
   }
   // Accuracy and fitness sharing over [M], the threshold epsilon_0 in target ranges.
   double ksum = 0.0;
-  scratch_.resize(set.size());
+  share_.resize(set.size());
   for (std::size_t j = 0; j < set.size(); ++j) {
-    scratch_[j] = accuracy_at(set[j], p_.epsilon_0) * pop_.num[set[j]];
-    ksum += scratch_[j];
+    share_[j] = accuracy_at(set[j], p_.epsilon_0) * pop_.num[set[j]];
+    ksum += share_[j];
   }
   const bool flat = !(ksum > 0.0);
   for (std::size_t j = 0; j < set.size(); ++j) {
     const int s = set[j];
-    const double share = flat ? 1.0 / static_cast<double>(set.size()) : scratch_[j] / ksum;
+    const double share = flat ? 1.0 / static_cast<double>(set.size()) : share_[j] / ksum;
     pop_.fit[s] += p_.beta * (share - pop_.fit[s]);
   }
 }
@@ -141,7 +141,7 @@ void Agent::estimate(const double* X, int n, double* out) {
   // prediction); the nearest rules when nothing matches.
   const StepStats kept = last_;
   double* x = x_.data();
-  double* a = genes1_.data();
+  double* a = rule_act_.data();
   for (int r = 0; r < n; ++r) {
     const double* xr = X + static_cast<std::size_t>(r) * d_;
     double* o = out + static_cast<std::size_t>(r) * na_;

@@ -83,8 +83,8 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
     } else if (lin) {
       // Normalised LMS on z = (1, (x - c) / h), h the half-width of the interval, with the
       // slopes kept per input range: v (x - c) / R = theta z, so dv = dtheta R / h.
-      double* z = genes2_.data();          // scratch, n_inputs values
-      double* gain = child_cond1_.data();  // scratch, n_inputs values: R / h
+      double* z = nlms_z_.data();
+      double* gain = nlms_gain_.data();
       const double zz = regressors(s, x.data(), z, gain);
       // rule_prediction(s, x), from the centred inputs z_i / gain_i the regressors held.
       double pred = pop_.Q[s];
@@ -119,10 +119,10 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
     return paper ? accuracy_at(s, e0) : accuracy_at(s, e0) * pop_.num[s];
   };
   double ksum = 0.0;
-  scratch_.resize(set.size());
+  share_.resize(set.size());
   for (std::size_t j = 0; j < set.size(); ++j) {
-    scratch_[j] = share_weight(set[j]);
-    if (!niche) ksum += scratch_[j];
+    share_[j] = share_weight(set[j]);
+    if (!niche) ksum += share_[j];
   }
   if (niche)
     for (int s : *niche) ksum += share_weight(s);
@@ -130,7 +130,7 @@ void Agent::update_set(const std::vector<int>& set, double P, const std::vector<
   const bool flat = !(ksum > 0.0);
   for (std::size_t j = 0; j < set.size(); ++j) {
     const int s = set[j];
-    const double share = flat ? 1.0 / static_cast<double>(set.size()) : scratch_[j] / ksum;
+    const double share = flat ? 1.0 / static_cast<double>(set.size()) : share_[j] / ksum;
     pop_.fit[s] += p_.beta * (share - pop_.fit[s]);
   }
 }
@@ -144,9 +144,9 @@ void Agent::move_actions(const std::vector<int>& set, double payoff,
   // order 1, so slopes learn as fast as offsets (in units of R, dW = dtheta R / h).
   // Re-indexed, since the gene index hashes actions.
   const bool linear = p_.action_model == ActionModel::Linear;
-  double* out = genes1_.data();        // scratch, n_actions values
-  double* z = genes2_.data();          // scratch, n_inputs values: (x - c) / h
-  double* gain = child_cond1_.data();  // scratch, n_inputs values: R / h
+  double* out = rule_act_.data();
+  double* z = nlms_z_.data();
+  double* gain = nlms_gain_.data();
   for (std::size_t j = 0; j < set.size(); ++j) {
     const int s = set[j];
     if (!(payoff > (baseline ? *baseline : pre_pred_[j]))) continue;
