@@ -278,8 +278,9 @@ def test_the_length_check_sees_a_long_function(tmp_path):
     body = "".join(f"  x += {i};\n" for i in range(FUNCTION_LIMIT - 2))
     (tmp_path / "cpp").mkdir()
     # A function of exactly the limit, then one a line over, with a lambda and a comment
-    # holding a brace inside it.
+    # holding a brace inside it; a macro table before a struct is neither.
     (tmp_path / "cpp" / "a.cpp").write_text(
+        "#define T(X) \\\n  X(a, b(1)) \\\n  X(c, d)\nstruct S {\n  int v;\n};\n"
         "namespace n {\nint f(int x) {\n" + body + "}\n"
         "int g(int x) {\n  auto h = [&] { return x; };  // }\n" + body + "}\n}\n")
     (tmp_path / "python").mkdir()

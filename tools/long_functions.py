@@ -25,10 +25,13 @@ NOT_A_FUNCTION = re.compile(r"^\s*(namespace|class|struct|union|enum|extern)\b|"
 
 
 def _strip(text: str) -> str:
-    """The C++ text with comments, strings and characters blanked (newlines kept)."""
+    """The C++ text with comments, strings, characters and preprocessor directives (with
+    their continuation lines: a macro's body is no function) blanked (newlines kept)."""
     pat = re.compile(r'//[^\n]*|/\*.*?\*/|R"\((?:.|\n)*?\)"|"(?:\\.|[^"\\\n])*"|'
                      r"'(?:\\.|[^'\\\n])*'", re.S)
-    return pat.sub(lambda m: re.sub(r"[^\n]", " ", m.group(0)), text)
+    text = pat.sub(lambda m: re.sub(r"[^\n]", " ", m.group(0)), text)
+    directive = re.compile(r"^[ \t]*#(?:[^\n]*\\\n)*[^\n]*", re.M)
+    return directive.sub(lambda m: re.sub(r"[^\n]", " ", m.group(0)), text)
 
 
 def cpp_functions(path: pathlib.Path):
