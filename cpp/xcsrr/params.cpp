@@ -61,9 +61,9 @@ std::vector<std::string> split_choices(const char* names) {
 
 const std::vector<ParamSpec>& param_specs() {
   static const std::vector<ParamSpec> specs = {
-#define XCSRR_SPEC(type, name, value, table1, doc) {#name, kind_of<type>(), doc, {}},
+#define XCSRR_SPEC(type, name, value, table1, range, doc) {#name, kind_of<type>(), doc, {}, range},
 #define XCSRR_SPEC_CHOICE(type, name, value, table1, choices, doc) \
-  {#name, ParamKind::Choice, doc, split_choices(choices)},
+  {#name, ParamKind::Choice, doc, split_choices(choices), Range::any()},
       XCSRR_PARAMS(XCSRR_SPEC, XCSRR_SPEC_CHOICE)
 #undef XCSRR_SPEC
 #undef XCSRR_SPEC_CHOICE
@@ -131,82 +131,70 @@ int choice_index(const std::string& param, const std::string& value) {
   throw std::invalid_argument("unknown parameter '" + param + "'");
 }
 
+namespace {
+
+// Throws unless v lies in r (the messages Params::validate gives).
+void check_range(const char* n, double v, const Range& r) {
+  auto bounds = [&](char open) {
+    if (r.text) return std::string(r.text);
+    return std::string(1, open) + std::to_string(r.lo) + ", " + std::to_string(r.hi) + "]";
+  };
+  auto int_bounds = [&](const char* before) {
+    return before + std::to_string(static_cast<long long>(r.lo)) + ", " +
+           std::to_string(static_cast<long long>(r.hi)) + "], got " +
+           std::to_string(static_cast<long long>(v));
+  };
+  switch (r.kind) {
+    case Range::Kind::Any:
+      return;
+    case Range::Kind::Closed:
+      if (!(v >= r.lo && v <= r.hi))
+        bad(n, "must be in " + bounds('[') + ", got " + std::to_string(v));
+      return;
+    case Range::Kind::OpenClosed:
+      if (!(v > r.lo && v <= r.hi))
+        bad(n, "must be in " + bounds('(') + ", got " + std::to_string(v));
+      return;
+    case Range::Kind::Positive:
+      if (!(v > 0.0) || !std::isfinite(v))
+        bad(n, "must be positive and finite, got " + std::to_string(v));
+      return;
+    case Range::Kind::NonNegative:
+      if (!(v >= 0.0) || !std::isfinite(v))
+        bad(n, "must be non-negative and finite, got " + std::to_string(v));
+      return;
+    case Range::Kind::Ints:
+      if (v < r.lo || v > r.hi) bad(n, int_bounds("must be in ["));
+      return;
+    case Range::Kind::Levels:
+      if (v < 0 || (v > 0 && v < r.lo) || v > r.hi) bad(n, int_bounds("must be 0 or in ["));
+      return;
+    case Range::Kind::Magnitude:
+      if (!(std::fabs(v) <= r.hi))
+        bad(n, std::string("must be finite with |") + n + "| <= " + (r.text ? r.text : ""));
+      return;
+  }
+}
+
+}  // namespace
+
 void Params::validate() const {
-  auto in_open_closed = [](const char* n, double v, double lo, double hi) {
-    if (!(v > lo && v <= hi))
-      bad(n, "must be in (" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                 std::to_string(v));
-  };
-  auto in_closed = [](const char* n, double v, double lo, double hi) {
-    if (!(v >= lo && v <= hi))
-      bad(n, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                 std::to_string(v));
-  };
-  auto positive = [](const char* n, double v) {
-    if (!(v > 0.0) || !std::isfinite(v))
-      bad(n, "must be positive and finite, got " + std::to_string(v));
-  };
-  auto nonneg = [](const char* n, double v) {
-    if (!(v >= 0.0) || !std::isfinite(v))
-      bad(n, "must be non-negative and finite, got " + std::to_string(v));
-  };
-  if (N < 1 || N > 10000000) bad("N", "must be in [1, 10000000], got " + std::to_string(N));
-  in_open_closed("beta", beta, 0.0, 1.0);
-  in_open_closed("alpha", alpha, 0.0, 1.0);
-  positive("nu", nu);
-  positive("epsilon_0", epsilon_0);
-  if (epsilon_units == EpsilonUnits::Range && !(epsilon_0 <= 1.0))
-    bad("epsilon_0", "with epsilon_units = range is a fraction of the payoff range, in (0, 1]");
-  in_closed("epsilon_niche", epsilon_niche, 0.0, 100.0);
-  in_open_closed("epsilon_niche_floor", epsilon_niche_floor, 0.0, 1.0);
-  in_closed("gamma", gamma, 0.0, 1.0);
-  if (credit_window < 1 || credit_window > kMaxCreditWindow)
-    bad("credit_window", "must be in [1, " + std::to_string(kMaxCreditWindow) + "], got " +
-                             std::to_string(credit_window));
-  if (credit_window > 1 && gamma != 0.0)
-    bad("credit_window", "> 1 needs gamma = 0 (n-step credit replaces the discounted payoff)");
-  nonneg("theta_ga", theta_ga);
-  in_closed("chi", chi, 0.0, 1.0);
-  in_closed("absorb_radius", absorb_radius, 0.0, 1.0);
-  in_closed("support_margin", support_margin, 0.0, 100.0);
-  in_closed("pessimism", pessimism, 0.0, 100.0);
-  in_closed("support_prior", support_prior, 0.0, 100.0);
-  in_closed("mu", mu, 0.0, 1.0);
-  nonneg("theta_del", theta_del);
-  in_closed("p_hash", p_hash, 0.0, 1.0);
-  if (!(std::fabs(p_init) <= 1e100)) bad("p_init", "must be finite with |p_init| <= 1e100");
-  nonneg("epsilon_init", epsilon_init);
-  in_closed("f_init", f_init, 0.0, 1.0);
-  if (theta_mna < 1 || theta_mna > 100000)
-    bad("theta_mna", "must be in [1, 100000], got " + std::to_string(theta_mna));
-  in_closed("delta", delta, 0.0, 1.0);
-  nonneg("theta_sub", theta_sub);
-  in_open_closed("tau", tau, 0.0, 1.0);
-  in_open_closed("r0", r0, 0.0, 1.0);
-  in_closed("m", m, 0.0, 1.0);
-  in_closed("m_action", m_action, 0.0, 1.0);
-  nonneg("cluster_threshold", cluster_threshold);
-  positive("adaptive_k", adaptive_k);
-  if (action_levels < 0 || action_levels == 1 || action_levels > 1000000)
-    bad("action_levels", "must be 0 or in [2, 1000000], got " + std::to_string(action_levels));
-  in_closed("epsilon", epsilon, 0.0, 1.0);
-  in_closed("action_noise", action_noise, 0.0, 1.0);
-  in_open_closed("beta_action", beta_action, 0.0, 1.0);
-  in_open_closed("noise_share", noise_share, 0.0, 1.0);
-  in_closed("best_action_deletion", best_action_deletion, 0.0, 1e6);
-  nonneg("best_action_margin", best_action_margin);
-  in_open_closed("best_action_rate", best_action_rate, 0.0, 1.0);
-  in_open_closed("eta", eta, 0.0, 1.0);
-  if (!(rls_delta >= 1e-6 && rls_delta <= 1e12))
-    bad("rls_delta", "must be in [1e-6, 1e12], got " + std::to_string(rls_delta));
-  if (max_cover < 1 || max_cover > 100000)
-    bad("max_cover", "must be in [1, 100000], got " + std::to_string(max_cover));
+#define XCSRR_CHECK(type, name, value, table1, range, doc) \
+  check_range(#name, static_cast<double>(name), range);
+#define XCSRR_NO_CHECK(...)
+  XCSRR_PARAMS(XCSRR_CHECK, XCSRR_NO_CHECK)
+#undef XCSRR_CHECK
+#undef XCSRR_NO_CHECK
   visit(*this, [](const char* n, const auto& v, int n_choices) {
     using T = std::decay_t<decltype(v)>;
     if constexpr (std::is_enum_v<T>)
       if (static_cast<int>(v) < 0 || static_cast<int>(v) >= n_choices)
         bad(n, "has an invalid choice index");
   });
+  if (epsilon_units == EpsilonUnits::Range && !(epsilon_0 <= 1.0))
+    bad("epsilon_0", "with epsilon_units = range is a fraction of the payoff range, in (0, 1]");
+  if (credit_window > 1 && gamma != 0.0)
+    bad("credit_window", "> 1 needs gamma = 0 (n-step credit replaces the discounted payoff)");
 }
 
 }  // namespace xcsrr

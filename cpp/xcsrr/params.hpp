@@ -55,12 +55,46 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
 // rule, XCSF's rls_linear).
 enum class FitUpdate { Nlms = 0, Rls = 1 };
 
+// The values a number parameter may take (Params::validate checks them, naming the
+// parameter, the range and the value). Bounds are written as std::to_string writes them
+// unless `text` gives them.
+struct Range {
+  enum class Kind {
+    Any,          // every value (bools)
+    Closed,       // [lo, hi]
+    OpenClosed,   // (lo, hi]
+    Positive,     // > 0 and finite
+    NonNegative,  // >= 0 and finite
+    Ints,         // an int in [lo, hi]
+    Levels,       // 0 or an int in [2, hi] (action_levels)
+    Magnitude,    // finite with |v| <= hi
+  };
+  Kind kind = Kind::Any;
+  double lo = 0.0, hi = 0.0;
+  const char* text = nullptr;
+  static constexpr Range any() { return {}; }
+  static constexpr Range closed(double lo, double hi, const char* text = nullptr) {
+    return {Kind::Closed, lo, hi, text};
+  }
+  static constexpr Range open_closed(double lo, double hi) { return {Kind::OpenClosed, lo, hi}; }
+  static constexpr Range positive() { return {Kind::Positive}; }
+  static constexpr Range non_negative() { return {Kind::NonNegative}; }
+  static constexpr Range ints(int lo, int hi) { return {Kind::Ints, double(lo), double(hi)}; }
+  static constexpr Range levels(int hi) { return {Kind::Levels, 2.0, double(hi)}; }
+  static constexpr Range magnitude(double hi, const char* text) {
+    return {Kind::Magnitude, -hi, hi, text};
+  }
+};
+
+// Largest credit_window (the pending action sets are kept in a ring of that many).
+constexpr int kMaxCreditWindow = 64;
+
 // The parameter table, the single source of every parameter: its type, name, default,
-// its value in the paper's configuration, (for choices) the names of the enum's values in
-// order, and its documentation. The struct's fields, the specs, get/set by name, the
-// paper's configuration (table1_params) and the saved format (in this order) are all
-// generated from it.
-//   X(type, name, default, table1, doc)           int, double or bool
+// its value in the paper's configuration, (for numbers) its range, (for choices) the names
+// of the enum's values in order, and its documentation. The struct's fields, the specs,
+// get/set by name, the paper's configuration (table1_params), validation and the saved
+// format (in this order) are all generated from it.
+//   X(type, name, default, table1, range, doc)    int, double or bool
 //   C(Enum, name, default, table1, "a b c", doc)  a choice among the enum's values, in order
 // Defaults: Table 1's values, and for what the paper leaves open the settings that did
 // best on the learning suite (docs/algorithm.md: every departure from the paper with its
@@ -69,92 +103,92 @@ enum class FitUpdate { Nlms = 0, Rls = 1 };
 // and the default where a mechanism is not the paper's at all.
 // clang-format off
 #define XCSRR_PARAMS(X, C)                                                                         \
-  X(int, N, 7000, 7000,                                                                            \
+  X(int, N, 7000, 7000, Range::ints(1, 10000000),                                                  \
     "maximum population size in micro-classifiers (Table 1: N)")                                   \
-  X(double, beta, 0.15, 0.15,                                                                      \
+  X(double, beta, 0.15, 0.15, Range::open_closed(0, 1),                                            \
     "learning rate of prediction, error, fitness (Table 1: beta)")                                 \
-  X(double, alpha, 0.1, 0.1,                                                                       \
+  X(double, alpha, 0.1, 0.1, Range::open_closed(0, 1),                                             \
     "accuracy fall-off (Table 1: alpha)")                                                          \
-  X(double, nu, 5.0, 5.0,                                                                          \
+  X(double, nu, 5.0, 5.0, Range::positive(),                                                       \
     "accuracy exponent (Table 1: nu)")                                                             \
-  X(double, epsilon_0, 0.02, 0.2,                                                                  \
+  X(double, epsilon_0, 0.02, 0.2, Range::positive(),                                               \
     "error below which a classifier is accurate (Table 1: epsilon_0 = 0.2 in payoff units), in "   \
     "epsilon_units")                                                                               \
   C(EpsilonUnits, epsilon_units, EpsilonUnits::Range, EpsilonUnits::Payoff, "payoff range",        \
     "units of epsilon_0: payoff units (Table 1) or a fraction of the range of the payoffs "        \
     "credited so far (payoff units until two different payoffs were credited)")                    \
-  X(double, epsilon_niche, 0.0, 0.0,                                                               \
+  X(double, epsilon_niche, 0.0, 0.0, Range::closed(0, 100),                                        \
     "accuracy and fitness of an action set against its own threshold: this times the lowest "    \
     "error of its experienced rules (exp >= 1/beta) where that is below the threshold e0, "      \
     "floored at epsilon_niche_floor e0 (0: off, e0 for every set)")                              \
-  X(double, epsilon_niche_floor, 0.1, 0.1,                                                         \
+  X(double, epsilon_niche_floor, 0.1, 0.1, Range::open_closed(0, 1),                               \
     "epsilon_niche > 0: the set's threshold is at least this fraction of e0")                    \
-  X(double, gamma, 0.71, 0.71,                                                                     \
+  X(double, gamma, 0.71, 0.71, Range::closed(0, 1),                                                \
     "discount factor of multi-step payoff (Table 1: gamma)")                                       \
-  X(int, credit_window, 1, 1,                                                                      \
+  X(int, credit_window, 1, 1, Range::ints(1, kMaxCreditWindow),                                    \
     "gamma = 0: an action set is credited with the mean of the rewards of the credit_window "      \
     "decisions starting with its own (1: its own reward, single-step XCS); done credits every "   \
     "pending set with the mean of the rewards it has")                                             \
-  X(double, theta_ga, 60.0, 60.0,                                                                  \
+  X(double, theta_ga, 60.0, 60.0, Range::non_negative(),                                           \
     "GA threshold in steps (Table 1: theta_GA)")                                                   \
-  X(double, chi, 1.0, 1.0,                                                                         \
+  X(double, chi, 1.0, 1.0, Range::closed(0, 1),                                                    \
     "crossover probability (Table 1: chi)")                                                        \
-  X(double, mu, 0.03, 0.03,                                                                        \
+  X(double, mu, 0.03, 0.03, Range::closed(0, 1),                                                   \
     "mutation probability per gene (Table 1: mu)")                                                 \
-  X(double, theta_del, 20.0, 20.0,                                                                 \
+  X(double, theta_del, 20.0, 20.0, Range::non_negative(),                                          \
     "deletion experience threshold (Table 1: theta_del)")                                          \
-  X(double, p_hash, 0.08, 0.08,                                                                    \
+  X(double, p_hash, 0.08, 0.08, Range::closed(0, 1),                                               \
     "probability of a don't-care interval in covering (Table 1: P#)")                              \
-  X(double, p_init, 3.0, 3.0,                                                                      \
+  X(double, p_init, 3.0, 3.0, Range::magnitude(1e100, "1e100"),                                    \
     "initial prediction (Table 1: p_I)")                                                           \
-  X(double, epsilon_init, 0.02, 0.02,                                                              \
+  X(double, epsilon_init, 0.02, 0.02, Range::non_negative(),                                       \
     "initial error (Table 1: epsilon_I)")                                                          \
-  X(double, f_init, 0.01, 0.01,                                                                    \
+  X(double, f_init, 0.01, 0.01, Range::closed(0, 1),                                               \
     "initial fitness (Table 1: F_I)")                                                              \
-  X(int, theta_mna, 25, 25,                                                                        \
+  X(int, theta_mna, 25, 25, Range::ints(1, 100000),                                                \
     "covering threshold (Table 1: theta_mna)")                                                     \
-  X(double, delta, 0.1, 0.1,                                                                       \
+  X(double, delta, 0.1, 0.1, Range::closed(0, 1),                                                  \
     "deletion: fitness fraction below which the vote grows")                                       \
-  X(double, theta_sub, 20.0, 20.0,                                                                 \
+  X(double, theta_sub, 20.0, 20.0, Range::non_negative(),                                          \
     "subsumption experience threshold")                                                            \
-  X(bool, ga_subsumption, false, false,                                                            \
+  X(bool, ga_subsumption, false, false, Range::any(),                                              \
     "GA subsumption (off in the paper)")                                                           \
-  X(bool, set_subsumption, false, false,                                                           \
+  X(bool, set_subsumption, false, false, Range::any(),                                             \
     "action-set subsumption (off in the paper)")                                                   \
-  X(double, tau, 0.4, 0.4,                                                                         \
+  X(double, tau, 0.4, 0.4, Range::open_closed(0, 1),                                               \
     "tournament size as a fraction of the action set")                                             \
   C(Condition, condition, Condition::LowerUpper, Condition::LowerUpper, "lower_upper unordered center_spread",\
     "interval encoding")                                                                           \
-  X(double, r0, 0.2, 0.5,                                                                          \
+  X(double, r0, 0.2, 0.5, Range::open_closed(0, 1),                                                \
     "covering spread, fraction of each input range")                                               \
-  X(double, m, 0.1, 0.1,                                                                           \
+  X(double, m, 0.1, 0.1, Range::closed(0, 1),                                                      \
     "condition mutation step, fraction of each input range")                                       \
-  X(double, m_action, 0.0, 0.1,                                                                    \
+  X(double, m_action, 0.0, 0.1, Range::closed(0, 1),                                               \
     "action mutation step, fraction of each action range")                                         \
-  X(double, absorb_radius, 0.05, 0.0,                                                              \
+  X(double, absorb_radius, 0.05, 0.0, Range::closed(0, 1),                                         \
     "GA children: a child whose interval bounds lie within this fraction of a rule's interval "  \
     "widths of that rule's, the rule in the GA's action set with an action in the child's "      \
     "cluster (discrete actions: the same), raises the nearest such rule's numerosity instead "   \
     "of entering (0: only an identical rule does, XCS)")                                          \
-  X(bool, ga_recentre, false, false,                                                               \
+  X(bool, ga_recentre, false, false, Range::any(),                                                 \
     "GA children re-centre the linear action and prediction they inherit on their own "          \
     "interval (the parent's functions of x; off: the parent's offsets at the child's centre)")    \
-  X(double, cluster_threshold, 0.1, 0.1,                                                           \
+  X(double, cluster_threshold, 0.1, 0.1, Range::non_negative(),                                    \
     "clustering distance threshold, actions scaled to [0, 1]")                                     \
   C(Linkage, linkage, Linkage::Median, Linkage::Median, "median centroid single complete average", \
     "linkage method of the action clustering")                                                     \
   C(Threshold, threshold_mode, Threshold::Fixed, Threshold::Fixed, "fixed adaptive",               \
     "fixed threshold (paper) or adaptive")                                                         \
-  X(double, adaptive_k, 1.0, 1.0,                                                                  \
+  X(double, adaptive_k, 1.0, 1.0, Range::positive(),                                               \
     "scale of the adaptive threshold")                                                             \
-  X(int, action_levels, 0, 0,                                                                      \
+  X(int, action_levels, 0, 0, Range::levels(1000000),                                              \
     "0: real-valued actions (XCSRR); k >= 2: k discrete levels per action dimension, "             \
     "action sets of identical actions (XCSR with a discretised action set)")                       \
   C(ActionWeight, action_weight, ActionWeight::Fitness, ActionWeight::Numerosity, "numerosity fitness",\
     "weights of the applied mean action of the chosen cluster (Eq. 2)")                            \
   C(MnaMode, mna_mode, MnaMode::Numerosity, MnaMode::Numerosity, "numerosity clusters",            \
     "what theta_mna counts")                                                                       \
-  X(int, max_cover, 32, 32,                                                                        \
+  X(int, max_cover, 32, 32, Range::ints(1, 100000),                                                \
     "covering insertions per step at most")                                                        \
   C(Deletion, deletion, Deletion::Xcs, Deletion::Paper, "xcs paper",                               \
     "deletion vote: standard XCS or the paper's")                                                  \
@@ -167,34 +201,34 @@ enum class FitUpdate { Nlms = 0, Rls = 1 };
   C(Exploration, exploration, Exploration::Epsilon, Exploration::Roulette, "roulette greedy epsilon",\
     "explore steps: roulette on the prediction array (paper), the best cluster, or a "             \
     "random cluster with probability epsilon and the best one otherwise")                          \
-  X(double, epsilon, 0.4, 0.4,                                                                     \
+  X(double, epsilon, 0.4, 0.4, Range::closed(0, 1),                                                \
     "exploration=epsilon: probability of a uniformly random cluster")                              \
-  X(bool, clip_prediction, false, false,                                                           \
+  X(bool, clip_prediction, false, false, Range::any(),                                             \
     "the prediction array reads each rule's prediction at x clipped into the range of the "      \
     "payoffs credited so far (a linear prediction can extrapolate beyond it)")                     \
-  X(double, pessimism, 1.0, 0.0,                                                                   \
+  X(double, pessimism, 1.0, 0.0, Range::closed(0, 100),                                            \
     "the prediction array reads each rule's prediction minus this multiple of its error (a "     \
     "lower bound: an inaccurate rule alone in its cluster does not outbid accurate ones; 0: "   \
     "XCS)")                                                                                        \
-  X(double, support_prior, 0.0, 0.0,                                                               \
+  X(double, support_prior, 0.0, 0.0, Range::closed(0, 100),                                        \
     "the best cluster: each cluster's value is shrunk toward the lowest payoff credited so "   \
     "far, as if it held a further support_prior of [M]'s fitness there (a cluster of little "    \
     "fitness cannot outbid on its prediction alone; 0: XCS)")                                      \
-  X(double, support_margin, 1.0, 0.0,                                                              \
+  X(double, support_margin, 1.0, 0.0, Range::closed(0, 100),                                       \
     "the best cluster: among the clusters whose prediction lies within this multiple of the "    \
     "error threshold of the highest, the one of the largest fitness sum (0: the highest "        \
     "prediction, XCS)")                                                                            \
-  X(double, action_noise, 0.05, 0.0,                                                               \
+  X(double, action_noise, 0.05, 0.0, Range::closed(0, 1),                                          \
     "explore steps: standard deviation of Gaussian noise on the applied action, as a "             \
     "fraction of each action range (0: none; never with action_levels >= 2)")                      \
-  X(double, noise_share, 0.5, 1.0,                                                                 \
+  X(double, noise_share, 0.5, 1.0, Range::open_closed(0, 1),                                       \
     "fraction of explore steps with action noise (1: every one); below 1 the error, and with "   \
     "it accuracy and fitness, learns only from the explore steps without noise")                 \
   C(ActionUpdate, action_update, ActionUpdate::Cacla, ActionUpdate::None, "none cacla",            \
     "credit moves the credited rules' actions toward the applied action when the payoff "          \
     "beats their prediction (cacla) or leaves them (none, the paper); discrete actions "           \
     "(action_levels >= 2) are never moved")                                                        \
-  X(double, beta_action, 0.15, 0.15,                                                               \
+  X(double, beta_action, 0.15, 0.15, Range::open_closed(0, 1),                                     \
     "action_update=cacla: step toward the applied action")                                         \
   C(FitnessNiche, fitness_niche, FitnessNiche::ActionSet, FitnessNiche::ActionSet, "action_set match_set",\
     "the set over which relative accuracy is shared: the credited action set (XCS) or the "        \
@@ -212,26 +246,23 @@ enum class FitUpdate { Nlms = 0, Rls = 1 };
     "a rule's payoff prediction at x: constant (XCS); linear in the input around its "             \
     "condition's centre for the prediction array and CACLA, with the error of the average "        \
     "payoff (linear); or linear for the error too (xcsf, XCSF's computed prediction)")            \
-  X(double, best_action_deletion, 4.0, 0.0,                                                        \
+  X(double, best_action_deletion, 4.0, 0.0, Range::closed(0, 1e6),                                 \
     "best-action map deletion: an experienced rule's XCS deletion vote times 1 + this x (1 - "     \
     "b), b its running share of steps its cluster was within best_action_margin of the best "      \
     "prediction of [M] (0: off, XCS's complete map, Table 1)")                                     \
-  X(double, best_action_margin, 5.0, 5.0,                                                          \
+  X(double, best_action_margin, 5.0, 5.0, Range::non_negative(),                                   \
     "best-action map: a cluster counts as best when its prediction is within this many error "     \
     "thresholds of [M]'s best")                                                                    \
-  X(double, best_action_rate, 0.1, 0.1,                                                            \
+  X(double, best_action_rate, 0.1, 0.1, Range::open_closed(0, 1),                                  \
     "best-action map: learning rate of each matched rule's share b")                               \
   C(FitUpdate, fit_update, FitUpdate::Rls, FitUpdate::Rls, "nlms rls",                             \
     "supervised trials (fit): each matched rule's linear action moves toward the target by "     \
     "normalised least mean squares (rate eta) or recursive least squares (XCSF's rls_linear)")    \
-  X(double, eta, 0.1, 0.1,                                                                         \
+  X(double, eta, 0.1, 0.1, Range::open_closed(0, 1),                                               \
     "supervised trials, fit_update=nlms: the learning rate of the linear action")                  \
-  X(double, rls_delta, 1000.0, 1000.0,                                                             \
+  X(double, rls_delta, 1000.0, 1000.0, Range::closed(1e-6, 1e12, "[1e-6, 1e12]"),                  \
     "supervised trials, fit_update=rls: the initial gain matrix, rls_delta times the identity")
 // clang-format on
-
-// Largest credit_window (the pending action sets are kept in a ring of that many).
-constexpr int kMaxCreditWindow = 64;
 
 struct Params {
 #define XCSRR_FIELD(type, name, value, ...) type name = value;
@@ -240,7 +271,8 @@ struct Params {
 #undef XCSRR_FIELD
 #undef XCSRR_CHOICE_FIELD
 
-  // Throws std::invalid_argument naming the first bad parameter.
+  // Throws std::invalid_argument naming the first bad parameter: each number against its
+  // range in the table's order, then the choices, then what depends on two parameters.
   void validate() const;
 };
 
@@ -251,6 +283,7 @@ struct ParamSpec {
   ParamKind kind;
   const char* doc;
   std::vector<std::string> choices;  // for Choice
+  Range range;                       // for Int and Real (Any for Bool and Choice)
 };
 
 // In the table's order (the order of the saved format).

@@ -44,6 +44,9 @@ TEST_CASE("specs follow the table's order and name every choice") {
   for (const auto& spec : s) {
     CHECK(spec.doc[0] != '\0');
     CHECK((spec.kind == ParamKind::Choice) == !spec.choices.empty());
+    // Every number has a range; bools and choices have none.
+    const bool number = spec.kind == ParamKind::Int || spec.kind == ParamKind::Real;
+    CHECK((spec.range.kind != Range::Kind::Any) == number);
   }
   CHECK(choice_index("linkage", "single") == 2);
   CHECK(choice_index("deletion", "paper") == 1);
@@ -83,4 +86,62 @@ TEST_CASE("validate names the first bad parameter") {
   Params q;
   q.action_levels = 1;
   CHECK_THROWS_AS(q.validate(), std::invalid_argument);
+  // Two bad parameters: the first in the table's order is named.
+  Params r;
+  r.eta = 2.0;
+  r.tau = 0.0;
+  CHECK_THROWS_WITH(r.validate(), "parameter tau must be in (0.000000, 1.000000], got 0.000000");
+}
+
+TEST_CASE("each kind of range accepts its bounds and rejects beyond them") {
+  auto msg = [](auto set) {
+    Params p;
+    set(p);
+    try {
+      p.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("ok");
+  };
+  CHECK(msg([](Params& p) { p.beta = 1.0; }) == "ok");
+  CHECK(msg([](Params& p) { p.gamma = 0.0; }) == "ok");
+  CHECK(msg([](Params& p) { p.gamma = 1.0; }) == "ok");
+  CHECK(msg([](Params& p) { p.action_levels = 2; }) == "ok");
+  CHECK(msg([](Params& p) {
+          p.credit_window = kMaxCreditWindow;
+          p.gamma = 0.0;
+        }) == "ok");
+  CHECK(msg([](Params& p) { p.p_init = -1e100; }) == "ok");
+  CHECK(msg([](Params& p) { p.theta_ga = 0.0; }) == "ok");
+  CHECK(msg([](Params& p) { p.rls_delta = 1e12; }) == "ok");
+  CHECK(msg([](Params& p) { p.gamma = 1.5; }) ==
+        "parameter gamma must be in [0.000000, 1.000000], got 1.500000");
+  CHECK(msg([](Params& p) { p.rls_delta = 1e-7; }) ==
+        "parameter rls_delta must be in [1e-6, 1e12], got 0.000000");
+  CHECK(msg([](Params& p) { p.nu = 0.0; }) ==
+        "parameter nu must be positive and finite, got 0.000000");
+  CHECK(msg([](Params& p) { p.theta_sub = -1.0; }) ==
+        "parameter theta_sub must be non-negative and finite, got -1.000000");
+  CHECK(msg([](Params& p) {
+          p.credit_window = 65;
+          p.gamma = 0.0;
+        }) == "parameter credit_window must be in [1, 64], got 65");
+  CHECK(msg([](Params& p) { p.action_levels = 1; }) ==
+        "parameter action_levels must be 0 or in [2, 1000000], got 1");
+  CHECK(msg([](Params& p) { p.action_levels = -1; }) ==
+        "parameter action_levels must be 0 or in [2, 1000000], got -1");
+  CHECK(msg([](Params& p) { p.p_init = 2e100; }) ==
+        "parameter p_init must be finite with |p_init| <= 1e100");
+  // What two parameters decide together.
+  CHECK(
+      msg([](Params& p) { p.credit_window = 2; }) ==
+      "parameter credit_window > 1 needs gamma = 0 (n-step credit replaces the discounted payoff)");
+  CHECK(msg([](Params& p) { p.epsilon_0 = 1.5; }) ==
+        "parameter epsilon_0 with epsilon_units = range is a fraction of the payoff range, in (0, "
+        "1]");
+  CHECK(msg([](Params& p) {
+          p.epsilon_0 = 1.5;
+          p.epsilon_units = EpsilonUnits::Payoff;
+        }) == "ok");
 }
