@@ -43,8 +43,7 @@ void Agent::cluster() {
     const int s = M_[j];
     if (mraw_full_) rule_action(s, x_.data(), &Mraw_[j * na_]);
     const double* a = by_offset ? &pop_.act[s * na_] : &Mraw_[j * na_];
-    for (int k = 0; k < na_; ++k)
-      Mact_[j * na_ + k] = (a[k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
+    for (int k = 0; k < na_; ++k) Mact_[j * na_ + k] = scaled_action(k, a[k]);
     Mw_[j] = pop_.num[s];
   }
   double thr = p_.cluster_threshold;

@@ -300,7 +300,13 @@ class Agent {
     bounded_interval(slot, i, lo, hi);
     return (x[i] - 0.5 * (lo + hi)) / (in_b_(i, 1) - in_b_(i, 0));
   }
+  // The distance of two rules' actions in units of the action ranges (Euclidean).
   double scaled_action_distance(int a, int b) const;
+  // Component k of an action in units of its range: 0 at the lower bound, 1 at the upper
+  // (what the clustering of [M] reads).
+  double scaled_action(int k, double v) const {
+    return (v - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
+  }
   // The rule's payoff prediction at x: p (constant), or q + v (x - c) (linear, xcsf).
   double rule_prediction(int s, const double* x) const {
     if (p_.prediction_model == PredictionModel::Constant) return pop_.pred[s];

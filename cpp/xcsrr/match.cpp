@@ -206,8 +206,7 @@ void Agent::cover_action(bool by_clusters, double* a) {
       for (std::size_t j = 0; j < M_.size(); ++j) {
         double d2 = 0.0;
         for (int k = 0; k < na_; ++k) {
-          const double e =
-              (cand[k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0)) - Mact_[j * na_ + k];
+          const double e = scaled_action(k, cand[k]) - Mact_[j * na_ + k];
           d2 += e * e;
         }
         gap = std::min(gap, std::sqrt(d2));
