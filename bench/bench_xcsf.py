@@ -24,6 +24,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 import numpy as np
 import xcsf
 import xcsrr
+from xcsf_trials import decisions, trial
 
 REWARD = 10.0  # payoff of a correct action (XCSRR's scale); a wrong one earns 0
 
@@ -84,23 +85,9 @@ def xcsrr_block(ag, X, task, k, out):
 def xcsf_block(xc, X, task, k, out, exploit_update):
     # The same pairs through xcsf's step API (its own reinforcement loop, one step a trial).
     for i in range(0, len(X), 2):
-        x = X[i]
-        xc.init_trial()
-        xc.init_step()
-        act = xc.decision(x, True)
-        xc.update(REWARD if act == task(x) else 0.0, True)
-        xc.end_step()
-        xc.end_trial()
-        y = X[i + 1]
-        xc.init_trial()
-        xc.init_step()
-        act = xc.decision(y, False)
-        ok = act == task(y)
-        if exploit_update:
-            xc.update(REWARD if ok else 0.0, True)
-        xc.end_step()
-        xc.end_trial()
-        out.append(ok)
+        x, y = X[i], X[i + 1]
+        trial(xc, x, True, task(x), REWARD)
+        out.append(trial(xc, y, False, task(y) if exploit_update else None, REWARD) == task(y))
 
 
 def heldout_accuracy(ag, xc, task, rng, n):
@@ -109,14 +96,7 @@ def heldout_accuracy(ag, xc, task, rng, n):
     X = rng.random((n, d))
     truth = np.array([f(x) for x in X])
     a_r = np.array([to_discrete(a, k) for a in ag.predict(X)])
-    a_f = []
-    for x in X:
-        xc.init_trial()
-        xc.init_step()
-        a_f.append(xc.decision(np.ascontiguousarray(x), False))
-        xc.end_step()
-        xc.end_trial()
-    return float(np.mean(a_r == truth)), float(np.mean(np.array(a_f) == truth))
+    return float(np.mean(a_r == truth)), float(np.mean(decisions(xc, X) == truth))
 
 
 def match_stats(ag, rng, d, n=200):

@@ -254,6 +254,16 @@ def run_mux6(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
     return out
 
 
+def _bench_module(name: str):
+    # A module of bench/ (the peers' drivers the benchmarks share with this suite).
+    import importlib.util
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bench", name + ".py")
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
 def _xcsf_mux6(seed, pairs, X, test, truth) -> Dict[str, Any]:
     # xcsf 1.5 on the same inputs and trials, single-threaded (its settings mirror Table 1
     # where both have a parameter; docs/xcsf.md). Absent xcsf: no figures.
@@ -272,30 +282,15 @@ def _xcsf_mux6(seed, pairs, X, test, truth) -> Dict[str, Any]:
                    "args": {"min": 0.0, "max": 1.0, "spread_min": 0.1, "eta": 0.0,
                             "sam": False, "p_mu": 0.04, "mu": 0.1}},
         prediction={"type": "constant"}, action={"type": "integer"})
+    xcsf_trials = _bench_module("xcsf_trials")
     t0 = time.perf_counter()
     for i in range(pairs):
         x = np.ascontiguousarray(X[2 * i])
-        xc.init_trial()
-        xc.init_step()
-        act = xc.decision(x, True)
-        xc.update(1.0 if act == problems.mux6(x) else 0.0, True)
-        xc.end_step()
-        xc.end_trial()
-        y = np.ascontiguousarray(X[2 * i + 1])
-        xc.init_trial()
-        xc.init_step()
-        xc.decision(y, False)
-        xc.end_step()
-        xc.end_trial()
+        xcsf_trials.trial(xc, x, True, problems.mux6(x), 1.0)
+        xcsf_trials.trial(xc, np.ascontiguousarray(X[2 * i + 1]), False)
     wall = time.perf_counter() - t0
-    acts = []
-    for x in test:
-        xc.init_trial()
-        xc.init_step()
-        acts.append(xc.decision(np.ascontiguousarray(x), False))
-        xc.end_step()
-        xc.end_trial()
-    return {"xcsf_score": float(np.mean(np.array(acts) == truth)), "xcsf_seconds": wall,
+    acts = xcsf_trials.decisions(xc, test)
+    return {"xcsf_score": float(np.mean(acts == truth)), "xcsf_seconds": wall,
             "xcsf_us_per_step": 1e6 * wall / pairs}
 
 
