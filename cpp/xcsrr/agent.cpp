@@ -83,8 +83,8 @@ void Agent::allocate() {
   prev_gen_.reserve(pop_.cap);
   cur_.reserve(pop_.cap);
   cur_gen_.reserve(pop_.cap);
-  window_.assign(p_.credit_window > 1 ? p_.credit_window : 0, WindowSet{});
-  for (WindowSet& e : window_) {
+  window_.assign(p_.credit_window > 1 ? p_.credit_window : 0);
+  for (WindowSet& e : window_.slots()) {
     e.set.reserve(pop_.cap);
     e.gen.reserve(pop_.cap);
     e.applied.assign(na_, 0.0);
@@ -105,8 +105,8 @@ void Agent::clear() {
   for (auto* v : {&prev_M_, &cur_M_}) v->clear();
   for (auto* v : {&prev_M_gen_, &cur_M_gen_}) v->clear();
   has_prev_ = has_cur_ = prev_rewarded_ = false;
-  window_head_ = window_len_ = 0;
-  waiting_head_ = waiting_len_ = 0;
+  window_.clear();
+  waiting_.clear();
   payoff_seen_ = false;  // the payoff range is learned with the rules
   payoff_lo_ = payoff_hi_ = 0.0;
   M_.clear();
@@ -146,7 +146,7 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
 // ---- the step ----------------------------------------------------------------------
 
 const double* Agent::act(const double* xin, bool explore, bool learn) {
-  if (learn) waiting_len_ = 0;  // a learning act cancels the decisions awaiting hindsight credit
+  if (learn) waiting_.clear();  // a learning act cancels the decisions awaiting hindsight credit
   return decide(xin, explore, learn);
 }
 
@@ -224,16 +224,16 @@ void Agent::reward(double r, bool done) {
   if (!(std::fabs(r) <= kMaxReward))
     throw std::invalid_argument("reward must be finite with |r| <= 1e100");
   pop_.filter_valid(cur_, cur_gen_);
-  if (!window_.empty()) {
+  if (window_.capacity() > 0) {
     // n-step credit: the new set joins the window; every pending set receives r; a set
     // with credit_window rewards (or every set, when the episode ends) is credited with
     // their mean, oldest first.
     push_window_set();
-    for (int i = 0; i < window_len_; ++i) {
-      window_set(i).sum += r;
-      ++window_set(i).count;
+    for (int i = 0; i < window_.size(); ++i) {
+      window_[i].sum += r;
+      ++window_[i].count;
     }
-    while (window_len_ > 0 && (done || window_set(0).count >= p_.credit_window)) credit_oldest();
+    while (window_.size() > 0 && (done || window_[0].count >= p_.credit_window)) credit_oldest();
   } else if (done || p_.gamma == 0.0) {
     credit(cur_noisy_, cur_, r, cur_applied_, cur_x_, cur_M_, cur_M_gen_);
     has_prev_ = false;
@@ -257,7 +257,7 @@ void Agent::reward(double r, bool done) {
 }
 
 int Agent::counterfactual_act(const double* xin, int keep, bool actions) {
-  if (!window_.empty() || p_.gamma != 0.0)
+  if (window_.capacity() > 0 || p_.gamma != 0.0)
     throw std::invalid_argument("counterfactual credit needs gamma = 0 and credit_window 1");
   if (keep < 1) throw std::invalid_argument("keep must be >= 1");
   all_actions_ = true;       // every rule's action at x, for the clusters' actions below
@@ -266,16 +266,8 @@ int Agent::counterfactual_act(const double* xin, int keep, bool actions) {
   has_cur_ = false;
   const int K = nclusters_;
   if (K == 0) return 0;
-  while (waiting_len_ >= keep) {  // the oldest waiting decisions are dropped
-    waiting_head_ = (waiting_head_ + 1) % static_cast<int>(waiting_.size());
-    --waiting_len_;
-  }
-  if (waiting_len_ == static_cast<int>(waiting_.size())) {  // a full ring grows, oldest first
-    std::rotate(waiting_.begin(), waiting_.begin() + waiting_head_, waiting_.end());
-    waiting_head_ = 0;
-    waiting_.emplace_back();
-  }
-  Waiting& e = waiting_[(waiting_head_ + waiting_len_) % waiting_.size()];
+  while (waiting_.size() >= keep) waiting_.pop_front();  // the oldest waiting ones are dropped
+  Waiting& e = waiting_.push_back();
   e.K = K;
   e.ready = false;
   e.act.assign(static_cast<std::size_t>(K) * na_, 0.0);
@@ -311,7 +303,6 @@ int Agent::counterfactual_act(const double* xin, int keep, bool actions) {
     e.M.assign(cur_M_.begin(), cur_M_.end());
     e.M_gen.assign(cur_M_gen_.begin(), cur_M_gen_.end());
   }
-  ++waiting_len_;
   return K;
 }
 
@@ -344,9 +335,9 @@ void Agent::counterfactual_actions(Waiting& e, const double* ea) {
 }
 
 int Agent::refresh_counterfactual() {
-  if (waiting_len_ == 0)
+  if (waiting_.size() == 0)
     throw std::logic_error("refresh_counterfactual() needs a waiting counterfactual_act()");
-  Waiting& e = waiting_[waiting_head_];
+  Waiting& e = waiting_[0];
   std::size_t n = 0;
   for (int c = 0; c < e.K; ++c) {
     pop_.filter_valid(e.sets[c], e.gen[c]);
@@ -364,17 +355,16 @@ int Agent::refresh_counterfactual() {
 }
 
 void Agent::reward_counterfactual(const double* plain, const double* probe) {
-  if (waiting_len_ == 0)
+  if (waiting_.size() == 0)
     throw std::logic_error("reward_counterfactual() needs a preceding counterfactual_act()");
-  Waiting& e = waiting_[waiting_head_];
+  Waiting& e = waiting_[0];
   if (!e.ready)
     throw std::logic_error("the waiting decision's actions were left to refresh_counterfactual()");
   const int K = e.K;
   for (int c = 0; c < K; ++c)
     if (!(std::fabs(plain[c]) <= kMaxReward) || !(std::fabs(probe[c]) <= kMaxReward))
       throw std::invalid_argument("payoffs must be finite with |r| <= 1e100");
-  waiting_head_ = (waiting_head_ + 1) % static_cast<int>(waiting_.size());
-  --waiting_len_;
+  waiting_.pop_front();
   const bool cacla = p_.action_update == ActionUpdate::Cacla && p_.action_levels < 2;
   const bool by_match = p_.fitness_niche == FitnessNiche::MatchSet;
   if (by_match) pop_.filter_valid(e.M, e.M_gen);
@@ -404,7 +394,7 @@ void Agent::reward_counterfactual(const double* plain, const double* probe) {
 }
 
 void Agent::push_window_set() {
-  WindowSet& e = window_set(window_len_++);
+  WindowSet& e = window_.push_back();
   e.set.assign(cur_.begin(), cur_.end());
   e.gen.assign(cur_gen_.begin(), cur_gen_.end());
   e.M.assign(cur_M_.begin(), cur_M_.end());
@@ -417,9 +407,8 @@ void Agent::push_window_set() {
 }
 
 void Agent::credit_oldest() {
-  WindowSet& e = window_set(0);
-  window_head_ = (window_head_ + 1) % static_cast<int>(window_.size());
-  --window_len_;
+  WindowSet& e = window_[0];
+  window_.pop_front();
   // Rules deleted (or their slots reused) since the set was formed are skipped.
   pop_.filter_valid(e.set, e.gen);
   credit(e.noisy, e.set, e.sum / e.count, e.applied, e.x, e.M, e.M_gen);
@@ -430,7 +419,7 @@ void Agent::reward_truncated(double r, const double* next_x) {
   if (!(std::fabs(r) <= kMaxReward))
     throw std::invalid_argument("reward must be finite with |r| <= 1e100");
   // n-step credit has gamma = 0: nothing to bootstrap on; the window is flushed.
-  if (!window_.empty()) return reward(r, true);
+  if (window_.capacity() > 0) return reward(r, true);
   // The episode was cut (a time limit), not ended: the payoff bootstraps on the value of
   // the state it was cut at, max PA there as a test step sees it (no covering, no draw).
   const StepStats kept = last_;

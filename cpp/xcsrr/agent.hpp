@@ -11,6 +11,7 @@
 #include "common/rng.hpp"
 #include "xcsrr/params.hpp"
 #include "xcsrr/population.hpp"
+#include "xcsrr/ring.hpp"
 
 namespace xcsrr {
 
@@ -81,10 +82,10 @@ class Agent {
   // Decisions awaiting reward_counterfactual; decision i of them (0: the oldest, which
   // reward_counterfactual credits next): its number of clusters, their actions and probes
   // (K x n_actions, row-major, valid until the next counterfactual_act or reward_counterfactual).
-  int counterfactual_waiting() const { return waiting_len_; }
+  int counterfactual_waiting() const { return waiting_.size(); }
   // Cancels every decision awaiting reward_counterfactual (a run cut short: their rows are
   // lost with it).
-  void counterfactual_cancel() { waiting_len_ = 0; }
+  void counterfactual_cancel() { waiting_.clear(); }
   int waiting_clusters(int i) const { return waiting_at(i).K; }
   int waiting_choice(int i) const { return waiting_at(i).chosen; }  // the greedy choice's cluster
   const double* waiting_actions(int i) const { return waiting_at(i).act.data(); }
@@ -372,10 +373,9 @@ class Agent {
   std::vector<double> cf_rule_acts_;
   std::vector<int> cf_start_;
   std::vector<double> eq2_num_;  // eq2_action's numerosity-weighted sums, n_actions
-  // Decisions awaiting reward_counterfactual, oldest first: a ring of waiting_len_ entries from
-  // waiting_head_ (entries keep their buffers). Each: its clusters' actions and probes, their
-  // rules with slot generations, the chosen cluster (where the GA runs), the input and
-  // (FitnessNiche::MatchSet) [M].
+  // Decisions awaiting reward_counterfactual, oldest first (entries keep their buffers).
+  // Each: its clusters' actions and probes, their rules with slot generations, the chosen
+  // cluster (where the GA runs), the input and (FitnessNiche::MatchSet) [M].
   struct Waiting {
     int K = 0, chosen = -1;
     bool ready = false;  // act and probe computed (counterfactual_act with actions, or refresh)
@@ -385,12 +385,8 @@ class Agent {
     std::vector<int> M;
     std::vector<std::uint32_t> M_gen;
   };
-  std::vector<Waiting> waiting_;
-  int waiting_head_ = 0, waiting_len_ = 0;
-  const Waiting& waiting_at(int i) const {
-    if (i < 0 || i >= waiting_len_) throw std::out_of_range("no such pending decision");
-    return waiting_[(waiting_head_ + i) % waiting_.size()];
-  }
+  Ring<Waiting> waiting_;
+  const Waiting& waiting_at(int i) const { return waiting_.at(i, "no such pending decision"); }
   // A waiting decision's cluster actions (Eq. 2 over its rules' actions at its input)
   // and probes; the rules' actions at x are in ea (one row per rule, cluster by cluster).
   void counterfactual_actions(Waiting& e, const double* ea);
@@ -411,8 +407,8 @@ class Agent {
   bool prev_noisy_ = false, cur_noisy_ = false;  // noise_share < 1: a noisy step's set
   bool has_prev_ = false;
   bool prev_rewarded_ = false;
-  // n-step credit (credit_window > 1): action sets awaiting the rest of their window, a
-  // ring of credit_window entries from window_head_, oldest first.
+  // n-step credit (credit_window > 1): action sets awaiting the rest of their window,
+  // oldest first, in a ring of credit_window slots (none: single-step credit).
   struct WindowSet {
     std::vector<int> set, M;
     std::vector<std::uint32_t> gen, M_gen;
@@ -421,9 +417,7 @@ class Agent {
     bool noisy = false;
     int count = 0;
   };
-  std::vector<WindowSet> window_;
-  int window_head_ = 0, window_len_ = 0;
-  WindowSet& window_set(int i) { return window_[(window_head_ + i) % window_.size()]; }
+  Ring<WindowSet> window_;
   void push_window_set();
   void credit_oldest();
   // Current (last learning) action set awaiting reward().

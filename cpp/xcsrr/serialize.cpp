@@ -198,9 +198,9 @@ struct AgentWriter {
 
   // Pending n-step credit and the noisy-step flags.
   void window() {
-    w.u32(static_cast<std::uint32_t>(a.window_len_));
-    for (int i = 0; i < a.window_len_; ++i) {
-      const Agent::WindowSet& e = a.window_[(a.window_head_ + i) % a.window_.size()];
+    w.u32(static_cast<std::uint32_t>(a.window_.size()));
+    for (int i = 0; i < a.window_.size(); ++i) {
+      const Agent::WindowSet& e = a.window_[i];
       write_set(e.set, e.gen);
       write_set(e.M, e.M_gen);
       for (double v : e.applied) w.f64(v);
@@ -213,15 +213,14 @@ struct AgentWriter {
     if (a.p_.noise_share < 1.0) {
       w.u8(a.prev_noisy_ ? 1 : 0);
       w.u8(a.cur_noisy_ ? 1 : 0);
-      for (int i = 0; i < a.window_len_; ++i)
-        w.u8(a.window_[(a.window_head_ + i) % a.window_.size()].noisy);
+      for (int i = 0; i < a.window_.size(); ++i) w.u8(a.window_[i].noisy);
     }
   }
 
   // Decisions awaiting counterfactual credit, oldest first.
   void counterfactual() {
-    w.u32(static_cast<std::uint32_t>(a.waiting_len_));
-    for (int i = 0; i < a.waiting_len_; ++i) {
+    w.u32(static_cast<std::uint32_t>(a.waiting_.size()));
+    for (int i = 0; i < a.waiting_.size(); ++i) {
       const Agent::Waiting& e = a.waiting_at(i);
       w.i32(e.K);
       w.i32(e.chosen);
@@ -480,10 +479,11 @@ struct AgentLoader {
   void window() {
     // Pending n-step credit, oldest first: fewer than credit_window sets, the i-th oldest
     // with fewer rewards than the window and more than every younger one.
-    a.window_len_ = static_cast<int>(r.count(a.window_.empty() ? 0 : a.window_.size() - 1));
-    a.window_head_ = 0;
-    for (int i = 0; i < a.window_len_; ++i) {
-      Agent::WindowSet& e = a.window_[i];
+    const int n =
+        static_cast<int>(r.count(a.window_.capacity() == 0 ? 0 : a.window_.capacity() - 1));
+    a.window_.clear();
+    for (int i = 0; i < n; ++i) {
+      Agent::WindowSet& e = a.window_.push_back();
       read_set(e.set, e.gen);
       read_set(e.M, e.M_gen);
       for (auto* v : {&e.applied, &e.x})
@@ -493,7 +493,7 @@ struct AgentLoader {
         }
       e.sum = r.f64();
       e.count = r.i32();
-      if (e.count != a.window_len_ - i) damaged("inconsistent pending credit counts");
+      if (e.count != n - i) damaged("inconsistent pending credit counts");
       if (!(std::fabs(e.sum) <= kMaxReward * e.count)) damaged("bad pending reward sum");
     }
     if (a.p_.noise_share < 1.0) {
@@ -504,19 +504,18 @@ struct AgentLoader {
       };
       a.prev_noisy_ = flag();
       a.cur_noisy_ = flag();
-      for (int i = 0; i < a.window_len_; ++i) a.window_[i].noisy = flag();
+      for (int i = 0; i < a.window_.size(); ++i) a.window_[i].noisy = flag();
     }
   }
 
   // Decisions awaiting counterfactual credit (only with gamma = 0 and no credit window),
   // each with 1 to [P]'s capacity clusters and its chosen cluster among them.
   void counterfactual() {
-    const bool counterfactual = a.window_.empty() && a.p_.gamma == 0.0;
+    const bool counterfactual = a.window_.capacity() == 0 && a.p_.gamma == 0.0;
     const int waiting = static_cast<int>(r.count(counterfactual ? 1u << 20 : 0));
-    a.waiting_.clear();
-    a.waiting_head_ = a.waiting_len_ = 0;
+    a.waiting_.assign(0);
     for (int i = 0; i < waiting; ++i) {  // entries as the bytes hold them (bounded memory)
-      Agent::Waiting& e = a.waiting_.emplace_back();
+      Agent::Waiting& e = a.waiting_.push_back();
       e.K = r.i32();
       e.chosen = r.i32();
       if (e.K < 1 || e.K > a.pop_.cap) damaged("bad number of pending clusters");
@@ -540,7 +539,6 @@ struct AgentLoader {
       e.gen.resize(e.K);
       for (int c = 0; c < e.K; ++c) read_set(e.sets[c], e.gen[c]);
       read_set(e.M, e.M_gen);
-      ++a.waiting_len_;
     }
   }
 

@@ -41,8 +41,8 @@ void Agent::fit(const double* xin, const double* y) {
   has_cur_ = has_prev_ = false;
   cur_.clear();
   prev_.clear();
-  waiting_len_ = 0;
-  window_len_ = 0;
+  waiting_.clear();
+  window_.clear();
   double* x = x_.data();
   for (int i = 0; i < d_; ++i) x[i] = std::min(in_b_(i, 1), std::max(in_b_(i, 0), xin[i]));
   last_ = StepStats{};
