@@ -43,8 +43,7 @@ void Agent::cluster() {
     const int s = M_[j];
     if (mraw_full_) rule_action(s, x_.data(), &Mraw_[j * na_]);
     const double* a = by_offset ? &pop_.act[s * na_] : &Mraw_[j * na_];
-    for (int k = 0; k < na_; ++k)
-      Mact_[j * na_ + k] = (a[k] - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
+    for (int k = 0; k < na_; ++k) Mact_[j * na_ + k] = scaled_action(k, a[k]);
     Mw_[j] = pop_.num[s];
   }
   double thr = p_.cluster_threshold;
@@ -60,7 +59,7 @@ void Agent::build_prediction_array() {
   pa_.assign(nclusters_, 0.0);
   pa_fsum_.assign(nclusters_, 0.0);
   choice_.assign(nclusters_, 0.0);
-  scratch_.assign(nclusters_, 0.0);  // plain prediction sums, for clusters of zero fitness
+  pa_plain_.assign(nclusters_, 0.0);
   const bool clip = p_.clip_prediction && p_.prediction_model != PredictionModel::Constant;
   const double k = p_.pessimism;
   for (std::size_t j = 0; j < M_.size(); ++j) {
@@ -70,7 +69,7 @@ void Agent::build_prediction_array() {
     pa_[c] += p * pop_.fit[s];
     choice_[c] += (p - k * pop_.err[s]) * pop_.fit[s];
     pa_fsum_[c] += pop_.fit[s];
-    scratch_[c] += p;
+    pa_plain_[c] += p;
   }
   // Eq. 1; the unweighted mean where every fitness in the cluster is zero. The choice of
   // the best cluster reads the same mean of each prediction less k times its error (a
@@ -94,7 +93,7 @@ void Agent::build_prediction_array() {
           ++members;
           err += pop_.err[M_[j]];
         }
-      pa_[c] = scratch_[c] / members;
+      pa_[c] = pa_plain_[c] / members;
       choice_[c] = pa_[c] - k * err / members;
     }
   }

@@ -44,7 +44,10 @@ void Agent::allocate() {
   prev_x_.assign(d_, 0.0);
   cur_x_.assign(d_, 0.0);
   centred_.assign(d_, 0.0);
-  scratch_fit_.assign(2 * static_cast<std::size_t>(d_ + 1), 0.0);
+  rls_work_.assign(2 * static_cast<std::size_t>(d_ + 1), 0.0);
+  nlms_z_.assign(d_, 0.0);
+  nlms_gain_.assign(d_, 0.0);
+  rule_act_.assign(na_, 0.0);
   eq2_num_.assign(na_, 0.0);
   wbuf1_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
   wbuf2_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
@@ -66,18 +69,22 @@ void Agent::allocate() {
   x_.assign(d_, 0.0);
   mbuf_.assign(pop_.cap, 0);
   clusterer_.reserve(pop_.cap, na_);
-  scratch_.reserve(pop_.cap);
+  pa_plain_.reserve(pop_.cap);
+  share_.reserve(pop_.cap);
+  cf_rule_acts_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
   votes_.assign(pop_.cap, 0.0);
   genes1_.assign(2 * d_ + na_, 0.0);
   genes2_.assign(2 * d_ + na_, 0.0);
-  child_cond1_.assign(2 * d_, 0.0);
-  child_cond2_.assign(2 * d_, 0.0);
+  child_cond1_.assign(d_, 0.0);
+  child_cond2_.assign(d_, 0.0);
+  for (auto* v : {&cover_g1_, &cover_g2_}) v->assign(d_, 0.0);
+  for (auto* v : {&cover_act_, &cover_cand_}) v->assign(na_, 0.0);
   prev_.reserve(pop_.cap);
   prev_gen_.reserve(pop_.cap);
   cur_.reserve(pop_.cap);
   cur_gen_.reserve(pop_.cap);
-  window_.assign(p_.credit_window > 1 ? p_.credit_window : 0, WindowSet{});
-  for (WindowSet& e : window_) {
+  window_.assign(p_.credit_window > 1 ? p_.credit_window : 0);
+  for (WindowSet& e : window_.slots()) {
     e.set.reserve(pop_.cap);
     e.gen.reserve(pop_.cap);
     e.applied.assign(na_, 0.0);
@@ -98,8 +105,8 @@ void Agent::clear() {
   for (auto* v : {&prev_M_, &cur_M_}) v->clear();
   for (auto* v : {&prev_M_gen_, &cur_M_gen_}) v->clear();
   has_prev_ = has_cur_ = prev_rewarded_ = false;
-  window_head_ = window_len_ = 0;
-  waiting_head_ = waiting_len_ = 0;
+  window_.clear();
+  waiting_.clear();
   payoff_seen_ = false;  // the payoff range is learned with the rules
   payoff_lo_ = payoff_hi_ = 0.0;
   M_.clear();
@@ -139,7 +146,7 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
 // ---- the step ----------------------------------------------------------------------
 
 const double* Agent::act(const double* xin, bool explore, bool learn) {
-  if (learn) waiting_len_ = 0;  // a learning act cancels the decisions awaiting hindsight credit
+  if (learn) waiting_.clear();  // a learning act cancels the decisions awaiting hindsight credit
   return decide(xin, explore, learn);
 }
 
@@ -217,16 +224,16 @@ void Agent::reward(double r, bool done) {
   if (!(std::fabs(r) <= kMaxReward))
     throw std::invalid_argument("reward must be finite with |r| <= 1e100");
   pop_.filter_valid(cur_, cur_gen_);
-  if (!window_.empty()) {
+  if (window_.capacity() > 0) {
     // n-step credit: the new set joins the window; every pending set receives r; a set
     // with credit_window rewards (or every set, when the episode ends) is credited with
     // their mean, oldest first.
     push_window_set();
-    for (int i = 0; i < window_len_; ++i) {
-      window_set(i).sum += r;
-      ++window_set(i).count;
+    for (int i = 0; i < window_.size(); ++i) {
+      window_[i].sum += r;
+      ++window_[i].count;
     }
-    while (window_len_ > 0 && (done || window_set(0).count >= p_.credit_window)) credit_oldest();
+    while (window_.size() > 0 && (done || window_[0].count >= p_.credit_window)) credit_oldest();
   } else if (done || p_.gamma == 0.0) {
     credit(cur_noisy_, cur_, r, cur_applied_, cur_x_, cur_M_, cur_M_gen_);
     has_prev_ = false;
@@ -250,7 +257,7 @@ void Agent::reward(double r, bool done) {
 }
 
 int Agent::counterfactual_act(const double* xin, int keep, bool actions) {
-  if (!window_.empty() || p_.gamma != 0.0)
+  if (window_.capacity() > 0 || p_.gamma != 0.0)
     throw std::invalid_argument("counterfactual credit needs gamma = 0 and credit_window 1");
   if (keep < 1) throw std::invalid_argument("keep must be >= 1");
   all_actions_ = true;       // every rule's action at x, for the clusters' actions below
@@ -259,16 +266,8 @@ int Agent::counterfactual_act(const double* xin, int keep, bool actions) {
   has_cur_ = false;
   const int K = nclusters_;
   if (K == 0) return 0;
-  while (waiting_len_ >= keep) {  // the oldest waiting decisions are dropped
-    waiting_head_ = (waiting_head_ + 1) % static_cast<int>(waiting_.size());
-    --waiting_len_;
-  }
-  if (waiting_len_ == static_cast<int>(waiting_.size())) {  // a full ring grows, oldest first
-    std::rotate(waiting_.begin(), waiting_.begin() + waiting_head_, waiting_.end());
-    waiting_head_ = 0;
-    waiting_.emplace_back();
-  }
-  Waiting& e = waiting_[(waiting_head_ + waiting_len_) % waiting_.size()];
+  while (waiting_.size() >= keep) waiting_.pop_front();  // the oldest waiting ones are dropped
+  Waiting& e = waiting_.push_back();
   e.K = K;
   e.ready = false;
   e.act.assign(static_cast<std::size_t>(K) * na_, 0.0);
@@ -290,21 +289,20 @@ int Agent::counterfactual_act(const double* xin, int keep, bool actions) {
   for (double& v : e.noise) v = p_.action_noise > 0.0 ? rng_.normal() : 0.0;
   e.x.assign(x_.begin(), x_.end());
   if (actions) {
-    scratch_.resize(M_.size() * na_);
+    cf_rule_acts_.resize(M_.size() * na_);
     std::vector<int>& at = cf_start_;
     at.assign(K + 1, 0);
     for (std::size_t j = 0; j < M_.size(); ++j) ++at[labels_[j] + 1];
     for (int c = 0; c < K; ++c) at[c + 1] += at[c];
     for (std::size_t j = 0; j < M_.size(); ++j)
-      std::copy_n(&Mraw_[j * na_], na_, &scratch_[(at[labels_[j]]++) * na_]);
-    counterfactual_actions(e, scratch_.data());
+      std::copy_n(&Mraw_[j * na_], na_, &cf_rule_acts_[(at[labels_[j]]++) * na_]);
+    counterfactual_actions(e, cf_rule_acts_.data());
   }
   e.chosen = chosen_;
   if (p_.fitness_niche == FitnessNiche::MatchSet) {
     e.M.assign(cur_M_.begin(), cur_M_.end());
     e.M_gen.assign(cur_M_gen_.begin(), cur_M_gen_.end());
   }
-  ++waiting_len_;
   return K;
 }
 
@@ -337,37 +335,36 @@ void Agent::counterfactual_actions(Waiting& e, const double* ea) {
 }
 
 int Agent::refresh_counterfactual() {
-  if (waiting_len_ == 0)
+  if (waiting_.size() == 0)
     throw std::logic_error("refresh_counterfactual() needs a waiting counterfactual_act()");
-  Waiting& e = waiting_[waiting_head_];
+  Waiting& e = waiting_[0];
   std::size_t n = 0;
   for (int c = 0; c < e.K; ++c) {
     pop_.filter_valid(e.sets[c], e.gen[c]);
     n += e.sets[c].size();
   }
-  scratch_.resize(n * na_);
-  double* r = scratch_.data();
+  cf_rule_acts_.resize(n * na_);
+  double* r = cf_rule_acts_.data();
   for (int c = 0; c < e.K; ++c)
     for (int s : e.sets[c]) {
       rule_action(s, e.x.data(), r);
       r += na_;
     }
-  counterfactual_actions(e, scratch_.data());
+  counterfactual_actions(e, cf_rule_acts_.data());
   return e.K;
 }
 
 void Agent::reward_counterfactual(const double* plain, const double* probe) {
-  if (waiting_len_ == 0)
+  if (waiting_.size() == 0)
     throw std::logic_error("reward_counterfactual() needs a preceding counterfactual_act()");
-  Waiting& e = waiting_[waiting_head_];
+  Waiting& e = waiting_[0];
   if (!e.ready)
     throw std::logic_error("the waiting decision's actions were left to refresh_counterfactual()");
   const int K = e.K;
   for (int c = 0; c < K; ++c)
     if (!(std::fabs(plain[c]) <= kMaxReward) || !(std::fabs(probe[c]) <= kMaxReward))
       throw std::invalid_argument("payoffs must be finite with |r| <= 1e100");
-  waiting_head_ = (waiting_head_ + 1) % static_cast<int>(waiting_.size());
-  --waiting_len_;
+  waiting_.pop_front();
   const bool cacla = p_.action_update == ActionUpdate::Cacla && p_.action_levels < 2;
   const bool by_match = p_.fitness_niche == FitnessNiche::MatchSet;
   if (by_match) pop_.filter_valid(e.M, e.M_gen);
@@ -397,7 +394,7 @@ void Agent::reward_counterfactual(const double* plain, const double* probe) {
 }
 
 void Agent::push_window_set() {
-  WindowSet& e = window_set(window_len_++);
+  WindowSet& e = window_.push_back();
   e.set.assign(cur_.begin(), cur_.end());
   e.gen.assign(cur_gen_.begin(), cur_gen_.end());
   e.M.assign(cur_M_.begin(), cur_M_.end());
@@ -410,9 +407,8 @@ void Agent::push_window_set() {
 }
 
 void Agent::credit_oldest() {
-  WindowSet& e = window_set(0);
-  window_head_ = (window_head_ + 1) % static_cast<int>(window_.size());
-  --window_len_;
+  WindowSet& e = window_[0];
+  window_.pop_front();
   // Rules deleted (or their slots reused) since the set was formed are skipped.
   pop_.filter_valid(e.set, e.gen);
   credit(e.noisy, e.set, e.sum / e.count, e.applied, e.x, e.M, e.M_gen);
@@ -423,7 +419,7 @@ void Agent::reward_truncated(double r, const double* next_x) {
   if (!(std::fabs(r) <= kMaxReward))
     throw std::invalid_argument("reward must be finite with |r| <= 1e100");
   // n-step credit has gamma = 0: nothing to bootstrap on; the window is flushed.
-  if (!window_.empty()) return reward(r, true);
+  if (window_.capacity() > 0) return reward(r, true);
   // The episode was cut (a time limit), not ended: the payoff bootstraps on the value of
   // the state it was cut at, max PA there as a test step sees it (no covering, no draw).
   const StepStats kept = last_;

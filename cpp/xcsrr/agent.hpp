@@ -11,6 +11,7 @@
 #include "common/rng.hpp"
 #include "xcsrr/params.hpp"
 #include "xcsrr/population.hpp"
+#include "xcsrr/ring.hpp"
 
 namespace xcsrr {
 
@@ -81,10 +82,10 @@ class Agent {
   // Decisions awaiting reward_counterfactual; decision i of them (0: the oldest, which
   // reward_counterfactual credits next): its number of clusters, their actions and probes
   // (K x n_actions, row-major, valid until the next counterfactual_act or reward_counterfactual).
-  int counterfactual_waiting() const { return waiting_len_; }
+  int counterfactual_waiting() const { return waiting_.size(); }
   // Cancels every decision awaiting reward_counterfactual (a run cut short: their rows are
   // lost with it).
-  void counterfactual_cancel() { waiting_len_ = 0; }
+  void counterfactual_cancel() { waiting_.clear(); }
   int waiting_clusters(int i) const { return waiting_at(i).K; }
   int waiting_choice(int i) const { return waiting_at(i).chosen; }  // the greedy choice's cluster
   const double* waiting_actions(int i) const { return waiting_at(i).act.data(); }
@@ -186,7 +187,7 @@ class Agent {
   void nearest_match(const double* x);
   void cover(const double* x);
   double cover_cluster_target() const;  // the clusters covering aims at (MnaMode::Clusters)
-  // A covering rule's condition around x (into child_cond1_ / child_cond2_), r0 per input.
+  // A covering rule's condition around x (into cover_g1_ / cover_g2_), r0 per input.
   void cover_condition(const double* x, double r0);
   // A covering rule's action into a (n_actions values); by_clusters: away from [M]'s.
   void cover_action(bool by_clusters, double* a);
@@ -300,7 +301,13 @@ class Agent {
     bounded_interval(slot, i, lo, hi);
     return (x[i] - 0.5 * (lo + hi)) / (in_b_(i, 1) - in_b_(i, 0));
   }
+  // The distance of two rules' actions in units of the action ranges (Euclidean).
   double scaled_action_distance(int a, int b) const;
+  // Component k of an action in units of its range: 0 at the lower bound, 1 at the upper
+  // (what the clustering of [M] reads).
+  double scaled_action(int k, double v) const {
+    return (v - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
+  }
   // The rule's payoff prediction at x: p (constant), or q + v (x - c) (linear, xcsf).
   double rule_prediction(int s, const double* x) const {
     if (p_.prediction_model == PredictionModel::Constant) return pop_.pred[s];
@@ -329,38 +336,46 @@ class Agent {
   std::vector<double> Mw_;    // numerosities of [M]
   std::vector<int> labels_;   // cluster of each [M] member
   int nclusters_ = 0;
-  std::vector<double> pa_, pa_fsum_;  // prediction array
-  std::vector<double> choice_;        // what the best cluster is chosen by (pessimism)
-  std::vector<int> A_;                // chosen action set (slots)
-  std::vector<double> applied_;       // applied action
-  std::vector<double> x_;             // clipped input
-  std::vector<int> mbuf_;             // matching scratch, one per slot
-  std::vector<double> scratch_;
+  std::vector<double> pa_, pa_fsum_;     // prediction array
+  std::vector<double> choice_;           // what the best cluster is chosen by (pessimism)
+  std::vector<int> A_;                   // chosen action set (slots)
+  std::vector<double> applied_;          // applied action
+  std::vector<double> x_;                // clipped input
+  std::vector<int> mbuf_;                // match(): the slots that pass, compacted (capacity)
+  std::vector<double> pa_plain_;         // the prediction array's plain sums (zero fitness)
+  std::vector<double> share_;            // fitness sharing: each credited rule's weight
   std::vector<double> votes_;            // deletion's votes, one per slot
   mutable std::vector<double> centred_;  // regressors(): the centred inputs, n_inputs
-  std::vector<double> genes1_, genes2_;  // GA children
-  std::vector<double> child_cond1_, child_cond2_;
+  std::vector<double> genes1_, genes2_;  // GA children: g1, g2 per input, then the actions
+  std::vector<double> child_cond1_, child_cond2_;  // a GA child's g1 and g2, n_inputs each
+  // Covering: the new rule's g1 and g2 (n_inputs each), its action and a candidate
+  // action (n_actions each).
+  std::vector<double> cover_g1_, cover_g2_, cover_act_, cover_cand_;
+  // A rule's NLMS regressors (x - c) / h and gains R / h (regressors(), n_inputs each)
+  // and its action at x (n_actions), for the action and prediction updates and estimate.
+  std::vector<double> nlms_z_, nlms_gain_, rule_act_;
   Clusterer clusterer_;
   // Supervised trials: whether one runs (subsumption and absorption then ignore actions:
   // [A] = [M] is one niche), the target covering gives its rules, the RLS work buffer.
   bool fitting_ = false;
   const double* fit_target_ = nullptr;
-  std::vector<double> scratch_fit_;
+  std::vector<double> rls_work_;  // P z, then the gain k: 2 (n_inputs + 1)
 
   // Pending multi-step credit: previous action set with slot generations.
   std::vector<int> prev_;
   std::vector<std::uint32_t> prev_gen_;
   std::vector<double> prev_applied_;  // the action applied for prev_ / cur_
   std::vector<double> cur_applied_;
-  // counterfactual_act's scratch: per cluster the numerosity-weighted action sums and the
-  // weights; the probe being credited.
+  // Counterfactual credit: the probe being credited (reward_counterfactual); the rules'
+  // actions at x cluster by cluster (counterfactual_act, refresh_counterfactual) and each
+  // cluster's next row in them (counterfactual_act).
   std::vector<double> cf_probe_;
-  std::vector<double> eq2_num_;  // eq2_action's numerosity-weighted sums, n_actions
+  std::vector<double> cf_rule_acts_;
   std::vector<int> cf_start_;
-  // Decisions awaiting reward_counterfactual, oldest first: a ring of waiting_len_ entries from
-  // waiting_head_ (entries keep their buffers). Each: its clusters' actions and probes, their
-  // rules with slot generations, the chosen cluster (where the GA runs), the input and
-  // (FitnessNiche::MatchSet) [M].
+  std::vector<double> eq2_num_;  // eq2_action's numerosity-weighted sums, n_actions
+  // Decisions awaiting reward_counterfactual, oldest first (entries keep their buffers).
+  // Each: its clusters' actions and probes, their rules with slot generations, the chosen
+  // cluster (where the GA runs), the input and (FitnessNiche::MatchSet) [M].
   struct Waiting {
     int K = 0, chosen = -1;
     bool ready = false;  // act and probe computed (counterfactual_act with actions, or refresh)
@@ -370,12 +385,8 @@ class Agent {
     std::vector<int> M;
     std::vector<std::uint32_t> M_gen;
   };
-  std::vector<Waiting> waiting_;
-  int waiting_head_ = 0, waiting_len_ = 0;
-  const Waiting& waiting_at(int i) const {
-    if (i < 0 || i >= waiting_len_) throw std::out_of_range("no such pending decision");
-    return waiting_[(waiting_head_ + i) % waiting_.size()];
-  }
+  Ring<Waiting> waiting_;
+  const Waiting& waiting_at(int i) const { return waiting_.at(i, "no such pending decision"); }
   // A waiting decision's cluster actions (Eq. 2 over its rules' actions at its input)
   // and probes; the rules' actions at x are in ea (one row per rule, cluster by cluster).
   void counterfactual_actions(Waiting& e, const double* ea);
@@ -384,7 +395,7 @@ class Agent {
   int chosen_ = -1;                         // the cluster the last act() chose
   std::vector<double> prev_x_, cur_x_;      // the inputs of prev_ / cur_
   std::vector<double> cen1_, cen2_, cenc_;  // interval centres of the GA parents and a child
-  std::vector<double> wbuf1_, wbuf2_;       // slopes of GA parents: action, then prediction
+  std::vector<double> wbuf1_, wbuf2_;       // GA children: action slopes, prediction slopes, offset
   std::vector<double> pre_pred_;            // predictions of a credited set before its update
   // The match sets of prev_ / cur_ (FitnessNiche::MatchSet), with slot generations.
   std::vector<int> prev_M_, cur_M_;
@@ -396,8 +407,8 @@ class Agent {
   bool prev_noisy_ = false, cur_noisy_ = false;  // noise_share < 1: a noisy step's set
   bool has_prev_ = false;
   bool prev_rewarded_ = false;
-  // n-step credit (credit_window > 1): action sets awaiting the rest of their window, a
-  // ring of credit_window entries from window_head_, oldest first.
+  // n-step credit (credit_window > 1): action sets awaiting the rest of their window,
+  // oldest first, in a ring of credit_window slots (none: single-step credit).
   struct WindowSet {
     std::vector<int> set, M;
     std::vector<std::uint32_t> gen, M_gen;
@@ -406,9 +417,7 @@ class Agent {
     bool noisy = false;
     int count = 0;
   };
-  std::vector<WindowSet> window_;
-  int window_head_ = 0, window_len_ = 0;
-  WindowSet& window_set(int i) { return window_[(window_head_ + i) % window_.size()]; }
+  Ring<WindowSet> window_;
   void push_window_set();
   void credit_oldest();
   // Current (last learning) action set awaiting reward().
