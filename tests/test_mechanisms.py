@@ -386,3 +386,19 @@ def test_tournament_picks_the_fittest_per_micro_classifier(bare_agent):
         ag.reward(5.0, done=True)
         got = _by_lower(ag)
         assert got[winner] == 3 and sum(got.values()) == 4, got
+
+
+@pytest.mark.parametrize("exp,floor,rate", [(99, 0.0, 0.15), (99, 0.02, 0.02),
+                                            (29, 0.02, 1 / 30), (1, 0.02, 0.15)])
+def test_beta_action_min_falls_with_the_rule_experience(bare_agent, exp, floor, rate):
+    # CACLA moves a constant action toward the applied (noisy) one by the rate: beta_action
+    # (0.15) when beta_action_min is 0, else max(beta_action_min, min(0.15, 1 / exp)), exp
+    # counted with this credit (99 + 1, 29 + 1, 1 + 1).
+    ag = bare_agent(action_update="cacla", action_noise=0.1, noise_share=1.0,
+                    beta_action_min=floor)
+    ag.insert([0.0], [1.0], [0.5], prediction=0.0, error=0.0, fitness=1.0, experience=exp)
+    applied = ag.act([0.5], explore=True)[0]
+    ag.reward(1.0, done=True)
+    moved = ag.population()["action"][0, 0]
+    assert abs(applied - 0.5) > 1e-3
+    assert near((moved - 0.5) / (applied - 0.5), rate, 1e-9), (moved, applied)

@@ -192,6 +192,9 @@ void Params::validate() const {
   in_closed("epsilon", epsilon, 0.0, 1.0);
   in_closed("action_noise", action_noise, 0.0, 1.0);
   in_open_closed("beta_action", beta_action, 0.0, 1.0);
+  in_closed("beta_action_min", beta_action_min, 0.0, 1.0);
+  if (beta_action_min > beta_action)
+    bad("beta_action_min", "must not exceed beta_action, got " + std::to_string(beta_action_min));
   in_open_closed("noise_share", noise_share, 0.0, 1.0);
   in_closed("best_action_deletion", best_action_deletion, 0.0, 1e6);
   nonneg("best_action_margin", best_action_margin);

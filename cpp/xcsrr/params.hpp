@@ -196,6 +196,10 @@ enum class FitUpdate { Nlms = 0, Rls = 1 };
     "(action_levels >= 2) are never moved")                                                        \
   X(double, beta_action, 0.15, 0.15,                                                               \
     "action_update=cacla: step toward the applied action")                                         \
+  X(double, beta_action_min, 0.0, 0.0,                                                             \
+    "action_update=cacla, > 0: the step of a rule of experience exp is max(beta_action_min, "     \
+    "min(beta_action, 1 / exp)), falling as the rule averages more applied actions (0: "         \
+    "beta_action always)")                                                                         \
   C(FitnessNiche, fitness_niche, FitnessNiche::ActionSet, FitnessNiche::ActionSet, "action_set match_set",\
     "the set over which relative accuracy is shared: the credited action set (XCS) or the "        \
     "match set it came from")                                                                      \

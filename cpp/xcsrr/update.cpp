@@ -152,9 +152,15 @@ void Agent::move_actions(const std::vector<int>& set, double payoff,
     if (!(payoff > (baseline ? *baseline : pre_pred_[j]))) continue;
     rule_action(s, x.data(), out, false);
     const double zz = linear ? regressors(s, x.data(), z, gain) : 1.0;
+    // beta_action_min > 0: the rate falls as 1 / exp to the floor, so that an experienced
+    // rule averages many applied actions and their noise, rather than following the last.
+    const double rate =
+        p_.beta_action_min > 0.0
+            ? std::max(p_.beta_action_min, std::min(p_.beta_action, 1.0 / pop_.exp[s]))
+            : p_.beta_action;
     pop_.index_remove(s);
     for (int k = 0; k < na_; ++k) {
-      const double step = p_.beta_action * (applied[k] - out[k]) / zz;
+      const double step = rate * (applied[k] - out[k]) / zz;
       double& a = pop_.act[s * na_ + k];
       a = std::min(act_b_(k, 1), std::max(act_b_(k, 0), a + step));
       if (linear)
