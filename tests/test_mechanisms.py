@@ -388,6 +388,26 @@ def test_tournament_picks_the_fittest_per_micro_classifier(bare_agent):
         assert got[winner] == 3 and sum(got.values()) == 4, got
 
 
+@pytest.mark.parametrize("error,absorbed", [(0.0, True), (5.0, False)])
+def test_absorb_accurate_spares_the_near_children_of_an_inaccurate_rule(bare_agent, error,
+                                                                        absorbed):
+    # One experienced rule [0.2, 0.8]; the GA copies it twice and moves every bound by at
+    # most 0.01 (width 0.6: within absorb_radius 0.1 of it). Without absorb_accurate both
+    # near children are absorbed whatever its error; with it only an accurate rule (error
+    # below e0 = 0.2) absorbs them, and the children of an inaccurate one (error 5) enter.
+    def run(on):
+        ag = bare_agent(theta_ga=0, chi=0.0, mu=1.0, m=0.01, absorb_radius=0.1,
+                        absorb_accurate=on, N=100)
+        ag.insert([0.2], [0.8], [0.5], prediction=5.0, error=error, fitness=1.0,
+                  experience=100)
+        ag.act([0.5], explore=False)
+        ag.reward(5.0, done=True)
+        pop = ag.population()
+        return len(pop["numerosity"]), int(pop["numerosity"].sum())
+    assert run(False) == (1, 3)
+    assert run(True) == ((1, 3) if absorbed else (3, 3))
+
+
 @pytest.mark.parametrize("exp,floor,rate", [(99, 0.0, 0.15), (99, 0.02, 0.02),
                                             (29, 0.02, 1 / 30), (1, 0.02, 0.15)])
 def test_beta_action_min_falls_with_the_rule_experience(bare_agent, exp, floor, rate):

@@ -261,6 +261,7 @@ int Agent::near_rule(int s, const std::vector<int>& set) const {
   for (int q : set) {
     if (q == s || !pop_.alive[q]) continue;
     if (p_.action_levels >= 2 ? scaled_action_distance(q, s) > 0.0 : !same_action(q, s)) continue;
+    if (p_.absorb_accurate && !could_subsume(q)) continue;
     // The largest move of a bound, in widths of q's interval (both within the bounds).
     double d = 0.0;
     for (int i = 0; i < d_ && d <= p_.absorb_radius; ++i) {

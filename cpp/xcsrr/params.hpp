@@ -136,6 +136,9 @@ enum class FitUpdate { Nlms = 0, Rls = 1 };
     "widths of that rule's, the rule in the GA's action set with an action in the child's "      \
     "cluster (discrete actions: the same), raises the nearest such rule's numerosity instead "   \
     "of entering (0: only an identical rule does, XCS)")                                          \
+  X(bool, absorb_accurate, false, false,                                                           \
+    "absorb_radius > 0: only an accurate, experienced rule (as a subsumer: exp > theta_sub, "     \
+    "error < e0) absorbs a near child; the near children of inaccurate rules enter")              \
   X(bool, ga_recentre, false, false,                                                               \
     "GA children re-centre the linear action and prediction they inherit on their own "          \
     "interval (the parent's functions of x; off: the parent's offsets at the child's centre)")    \
