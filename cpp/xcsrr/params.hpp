@@ -170,6 +170,9 @@ constexpr int kMaxCreditWindow = 64;
     "widths of that rule's, the rule in the GA's action set with an action in the child's "      \
     "cluster (discrete actions: the same), raises the nearest such rule's numerosity instead "   \
     "of entering (0: only an identical rule does, XCS)")                                          \
+  X(bool, absorb_accurate, false, false, Range::any(),                                             \
+    "absorb_radius > 0: only an accurate, experienced rule (as a subsumer: exp > theta_sub, "     \
+    "error < e0) absorbs a near child; the near children of inaccurate rules enter")              \
   X(bool, ga_recentre, false, false, Range::any(),                                                 \
     "GA children re-centre the linear action and prediction they inherit on their own "          \
     "interval (the parent's functions of x; off: the parent's offsets at the child's centre)")    \
@@ -230,6 +233,10 @@ constexpr int kMaxCreditWindow = 64;
     "(action_levels >= 2) are never moved")                                                        \
   X(double, beta_action, 0.15, 0.15, Range::open_closed(0, 1),                                     \
     "action_update=cacla: step toward the applied action")                                         \
+  X(double, beta_action_min, 0.0, 0.0, Range::closed(0, 1),                                       \
+    "action_update=cacla, > 0: the step of a rule of experience exp is max(beta_action_min, "     \
+    "min(beta_action, 1 / exp)), falling as the rule averages more applied actions (0: "         \
+    "beta_action always)")                                                                         \
   C(FitnessNiche, fitness_niche, FitnessNiche::ActionSet, FitnessNiche::ActionSet, "action_set match_set",\
     "the set over which relative accuracy is shared: the credited action set (XCS) or the "        \
     "match set it came from")                                                                      \
