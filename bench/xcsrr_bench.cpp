@@ -415,8 +415,8 @@ int main(int argc, char** argv) {
     } else {
       const bool known = !std::strcmp(argv[i], "--train") || !std::strcmp(argv[i], "--fill") ||
                          !std::strcmp(argv[i], "--measure") || !std::strcmp(argv[i], "--N") ||
-                         !std::strcmp(argv[i], "--cut-sets") || !std::strcmp(argv[i], "--overlap") ||
-                         !std::strcmp(argv[i], "--param");
+                         !std::strcmp(argv[i], "--cut-sets") ||
+                         !std::strcmp(argv[i], "--overlap") || !std::strcmp(argv[i], "--param");
       fail(known ? std::string(argv[i]) + " needs a value"
                  : "unknown argument '" + std::string(argv[i]) + "' (--help lists them)");
     }

@@ -136,8 +136,7 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   int nu;
   const int* order = nullptr;
   if (centers && n <= kSweepMax) {
-    nu = w.dups.group_sorted(points, n, dim, w.sweep.sort_all(points, n, dim),
-                             w.sweep.axis());
+    nu = w.dups.group_sorted(points, n, dim, w.sweep.sort_all(points, n, dim), w.sweep.axis());
     if (nu > kDirectDenseMax) order = w.sweep.distinct(w.dups, n);
   } else {
     nu = w.dups.group(points, n, dim);

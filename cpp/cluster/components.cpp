@@ -468,8 +468,8 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
   // The check sweeps the groups' boxes along the sweep axis (the widest, when on the grid).
   const int box_axis = swept ? axis : SweepOrder::widest_axis(points, n, dim);
   for (int round = 0; round < kRegroupRounds; ++round) {
-    const RunStatus status = runs_independent(points, n, dim, w, t, median, window, box_axis,
-                                              swept, round > 0, ws, paths, parent);
+    const RunStatus status = runs_independent(points, n, dim, w, t, median, window, box_axis, swept,
+                                              round > 0, ws, paths, parent);
     if (status == kRunsOk) return true;
     if (status == kGroupTooLarge) break;
   }
