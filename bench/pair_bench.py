@@ -1,0 +1,70 @@
+# SPDX-License-Identifier: MIT
+"""Two builds of ``xcsrr_bench`` timed side by side: the runs alternate A B A B in one
+process, so that the load of a shared machine falls on both alike. Prints each run's
+median act + reward, the medians of the runs and the ratio B / A pair by pair (its
+median, lowest and highest), and checks that both builds learnt the same (regret, mean
+[M], clusters, population): a change meant to keep the bytes must leave them equal.
+
+    python bench/pair_bench.py --a /tmp/base/xcsrr_bench --b /tmp/new/xcsrr_bench \\
+        --pairs 5 -- --train 30000 --fill 1000000 --measure 20000 --N 2000
+
+The arguments after ``--`` go to both benches (default: the line above).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+
+DEFAULT = ["--train", "30000", "--fill", "1000000", "--measure", "20000", "--N", "2000"]
+SAME = ("exploit_regret", "mean_match_size", "mean_clusters", "macro_size",
+        "micro_after_measure")
+
+
+def run(bench: str, args: list[str]) -> dict:
+    out = subprocess.run([bench, *args], check=True, capture_output=True, text=True).stdout
+    return json.loads(out)["agent"][0]
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--a", required=True, help="the bench before")
+    ap.add_argument("--b", required=True, help="the bench after")
+    ap.add_argument("--pairs", type=int, default=5)
+    ap.add_argument("rest", nargs="*", help="arguments of both benches (after --)")
+    args = ap.parse_args()
+    if args.pairs < 1:
+        ap.error("--pairs must be >= 1")
+    bench_args = args.rest or DEFAULT
+    a_us, b_us, ratio = [], [], []
+    for p in range(args.pairs):
+        ra, rb = run(args.a, bench_args), run(args.b, bench_args)
+        differ = [k for k in SAME if ra.get(k) != rb.get(k)]
+        if differ:
+            print(f"pair {p}: the builds learnt differently ({', '.join(differ)})",
+                  file=sys.stderr)
+            return 1
+        a_us.append(ra["median_us"])
+        b_us.append(rb["median_us"])
+        ratio.append(rb["median_us"] / ra["median_us"])
+        print(f"pair {p}: A {ra['median_us']:.1f} us  B {rb['median_us']:.1f} us  "
+              f"B/A {ratio[-1]:.3f}", flush=True)
+    print(json.dumps({
+        "args": bench_args, "pairs": args.pairs,
+        "a_median_us": round(statistics.median(a_us), 2),
+        "a_range_us": [min(a_us), max(a_us)],
+        "b_median_us": round(statistics.median(b_us), 2),
+        "b_range_us": [min(b_us), max(b_us)],
+        "ratio_median": round(statistics.median(ratio), 3),
+        "ratio_range": [round(min(ratio), 3), round(max(ratio), 3)],
+        "mean_match_size": ra["mean_match_size"], "mean_clusters": ra["mean_clusters"],
+        "exploit_regret": ra["exploit_regret"],
+    }))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
