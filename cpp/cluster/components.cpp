@@ -235,49 +235,65 @@ void run_groups(const double* points, int n, int dim, const double* w, double t,
   }
 }
 
-// The check: no formed center (vpts rows n..) within t of a point or center of another
-// group. Centers lie in their group's box (every merged center is clamped into the box of
-// its parts), so only pairs of groups whose boxes come within t (per coordinate, with the
-// sweep's window) can clash; their centers are formed if they were not, and compared.
-// Unites every clashing pair of groups and marks them dirty (cdirty cleared first).
-// Returns whether any clashed.
 // The pairs of groups whose boxes come within t (flattened into ws.cand), by a sweep of
-// the groups along the axis by the low side of their boxes.
-void candidate_pairs(int n, int dim, double t, double window, int axis, ComponentsWork& ws) {
+// the groups along the axis by the low side of their boxes. swept: the points' sweep order
+// (ws.sorder) is along this axis, so the groups come in the order of their first members
+// in it (a group's low side is its first member's coordinate); else they are sorted. Among
+// groups of equal low sides the order may differ between the two, the pairs do not: every
+// test below is symmetric in the two groups.
+void candidate_pairs(int n, int dim, double t, double window, int axis, bool swept,
+                     ComponentsWork& ws) {
   const auto& cstart = ws.cstart;
   auto& gorder = ws.gorder;
-  gorder.clear();
-  for (int r = 0; r < n; ++r)
-    if (cstart[r + 1] > cstart[r]) gorder.push_back(r);
   const auto& blo = ws.blo;
   const auto& bhi = ws.bhi;
   auto lo = [&](int r, int k) { return blo[static_cast<std::size_t>(r) * dim + k]; };
   auto hi = [&](int r, int k) { return bhi[static_cast<std::size_t>(r) * dim + k]; };
-  std::sort(gorder.begin(), gorder.end(), [&](int a, int b) {
-    return lo(a, axis) < lo(b, axis) || (lo(a, axis) == lo(b, axis) && a < b);
-  });
+  if (swept) {
+    // Each group at its first member in sweep order, without a branch per point.
+    auto& seen = ws.gseen;
+    seen.assign(n, 0);
+    gorder.resize(n);
+    int g = 0;
+    for (int r = 0; r < n; ++r) {
+      const int c = ws.vcomp[ws.sorder[r]];
+      gorder[g] = c;
+      g += 1 - seen[c];
+      seen[c] = 1;
+    }
+    gorder.resize(g);
+  } else {
+    gorder.clear();
+    for (int r = 0; r < n; ++r)
+      if (cstart[r + 1] > cstart[r]) gorder.push_back(r);
+    std::sort(gorder.begin(), gorder.end(), [&](int a, int b) {
+      return lo(a, axis) < lo(b, axis) || (lo(a, axis) == lo(b, axis) && a < b);
+    });
+  }
   auto& cand = ws.cand;
   cand.clear();
   const double far = t * t * (1.0 + 1e-9);
   const int g = static_cast<int>(gorder.size());
   for (int x = 0; x < g; ++x) {
     const int a = gorder[x];
-    const int sa = cstart[a + 1] - cstart[a];
+    const bool single_a = cstart[a + 1] - cstart[a] < 2;
     const double reach = hi(a, axis) + window;
     for (int y = x + 1; y < g; ++y) {
       const int b = gorder[y];
       if (!(lo(b, axis) <= reach)) break;
-      if (sa < 2 && cstart[b + 1] - cstart[b] < 2) continue;  // two points: no center
-      bool near = true;
+      // Two points: no center. Boxes apart by more than the window along a coordinate, or
+      // farther apart than t (with a margin far above the rounding of gap2 and of any
+      // distance between their points and centers), cannot clash. Every coordinate is
+      // tested (no early exit): the same decision, fewer branches.
+      bool ok = !(single_a && cstart[b + 1] - cstart[b] < 2);
       double gap2 = 0.0;  // the squared distance between the two boxes
-      for (int k = 0; k < dim && near; ++k) {
-        near = lo(b, k) <= hi(a, k) + window && lo(a, k) <= hi(b, k) + window;
-        const double gap = std::max(lo(b, k) - hi(a, k), lo(a, k) - hi(b, k));
-        if (gap > 0.0) gap2 += gap * gap;
+      for (int k = 0; k < dim; ++k) {
+        const double la = lo(a, k), ha = hi(a, k), lb = lo(b, k), hb = hi(b, k);
+        ok &= (lb <= ha + window) & (la <= hb + window);
+        const double gap = std::max(lb - ha, la - hb);
+        gap2 += gap > 0.0 ? gap * gap : 0.0;
       }
-      // Boxes farther apart than t (with a margin far above the rounding of gap2 and of
-      // any distance between their points and centers) cannot clash.
-      if (near && !(gap2 > far)) {
+      if (ok & !(gap2 > far)) {
         cand.push_back(a);
         cand.push_back(b);
       }
@@ -285,13 +301,19 @@ void candidate_pairs(int n, int dim, double t, double window, int axis, Componen
   }
 }
 
+// The check: no formed center (vpts rows n..) within t of a point or center of another
+// group. Centers lie in their group's box (every merged center is clamped into the box of
+// its parts), so only pairs of groups whose boxes come within t (per coordinate, with the
+// sweep's window) can clash; their centers are formed if they were not, and compared.
+// Unites every clashing pair of groups and marks them dirty (cdirty cleared first).
+// Returns whether any clashed.
 bool check_groups(const double* points, int n, int dim, const double* w, double t, bool median,
-                  double window, int axis, ComponentsWork& ws, ComponentPaths paths,
+                  double window, int axis, bool swept, ComponentsWork& ws, ComponentPaths paths,
                   UnionFind& parent) {
   const auto& cstart = ws.cstart;
   auto& cdirty = ws.cdirty;
   std::fill(cdirty.begin(), cdirty.end(), 0);
-  candidate_pairs(n, dim, t, window, axis, ws);
+  candidate_pairs(n, dim, t, window, axis, swept, ws);
   const auto& cand = ws.cand;
   if (cand.empty()) return false;
   // The centers of the groups in a candidate pair, formed where they were not.
@@ -340,8 +362,8 @@ bool check_groups(const double* points, int n, int dim, const double* w, double 
 // center comes within t of another group. Returns kRunsOk, kGroupTooLarge (nothing run),
 // or kClash after uniting every clashing pair of groups.
 RunStatus runs_independent(const double* points, int n, int dim, const double* w, double t,
-                           bool median, double window, int axis, bool rerun, ComponentsWork& ws,
-                           ComponentPaths paths, UnionFind& parent) {
+                           bool median, double window, int axis, bool swept, bool rerun,
+                           ComponentsWork& ws, ComponentPaths paths, UnionFind& parent) {
   // On a rerun, the centers of the groups that did not change are kept.
   if (rerun) {
     ws.opts.assign(ws.vpts.begin() + static_cast<std::size_t>(n) * dim, ws.vpts.end());
@@ -349,8 +371,9 @@ RunStatus runs_independent(const double* points, int n, int dim, const double* w
   }
   if (!group_members(n, ws)) return kGroupTooLarge;
   run_groups(points, n, dim, w, t, median, rerun, ws, paths, parent);
-  return check_groups(points, n, dim, w, t, median, window, axis, ws, paths, parent) ? kClash
-                                                                                     : kRunsOk;
+  return check_groups(points, n, dim, w, t, median, window, axis, swept, ws, paths, parent)
+             ? kClash
+             : kRunsOk;
 }
 
 }  // namespace
@@ -370,6 +393,7 @@ void ComponentsWork::reserve(std::size_t n, std::size_t dim) {
   blo.reserve(n * dim);
   bhi.reserve(n * dim);
   formed.reserve(n);
+  gseen.reserve(n);
   gorder.reserve(n);
   cand.reserve(2 * n);
   ccount.reserve(n + 1);
@@ -433,7 +457,7 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
   // The check sweeps the groups' boxes along the sweep axis (the widest, when on the grid).
   const int box_axis = swept ? axis : SweepOrder::widest_axis(points, n, dim);
   for (int round = 0; round < kRegroupRounds; ++round) {
-    const RunStatus status = runs_independent(points, n, dim, w, t, median, window, box_axis,
+    const RunStatus status = runs_independent(points, n, dim, w, t, median, window, box_axis, swept,
                                               round > 0, ws, paths, parent);
     if (status == kRunsOk) return true;
     if (status == kGroupTooLarge) break;

@@ -33,6 +33,7 @@ struct ComponentsWork {
   std::vector<double> sx, sp;               // sweep coordinate of sorder; its points
   std::vector<double> blo, bhi;             // box of each group (by root)
   std::vector<std::uint8_t> formed;         // group (by root) has its centers in vpts
+  std::vector<std::uint8_t> gseen;          // group (by root) met in the sweep order
   std::vector<int> gorder, cand;            // groups by box along the axis; pairs to check
   std::vector<int> ccount, crow;            // formed centers by group (counting sort)
   void reserve(std::size_t n, std::size_t dim);
