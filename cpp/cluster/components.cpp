@@ -410,15 +410,17 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
   int largest = 1;
   bool giant = false;  // one component holds most of the set: stop looking
   const Within within(t);
-  auto link = [&](int i, int j) {
-    const int a = groups.find(i), b = groups.find(j);
-    if (a == b) return;
+  // Unites the sets of roots a and b (under the lower one); returns the root.
+  auto unite = [&](int a, int b) {
+    if (a == b) return a;
     const int lo = std::min(a, b), hi = std::max(a, b);
     groups.link(hi, lo);
     ws.cfill[lo] += ws.cfill[hi];
     largest = std::max(largest, ws.cfill[lo]);
     giant = too_large(largest, n);
+    return lo;
   };
+  auto link = [&](int i, int j) { unite(groups.find(i), groups.find(j)); };
   auto join = [&](int i, int j) {
     if (within(points + static_cast<std::size_t>(i) * dim,
                points + static_cast<std::size_t>(j) * dim, dim))
@@ -431,7 +433,16 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
   if (swept) {
     // The pairs within the window along the axis, on the points copied in sweep order.
     sweep_order(points, n, dim, order, axis, ws);
-    auto pair = [&](int r, int q) { link(ws.sorder[r], ws.sorder[q]); };
+    // The sweep gives the pairs of one r in a row: the root of r's set is found once for
+    // them (only their own unions move it, to the root unite returns).
+    int last_r = -1, root_r = -1;
+    auto pair = [&](int r, int q) {
+      if (r != last_r) {
+        last_r = r;
+        root_r = groups.find(ws.sorder[r]);
+      }
+      root_r = unite(root_r, groups.find(ws.sorder[q]));
+    };
     auto stop = [&] { return giant; };
     if (dim == 2)
       sweep_pairs_by_coordinate<2>(ws.sx.data(), ws.sp.data(), n, window, within, pair, stop);
