@@ -129,12 +129,21 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
           n, m, [&](int i) { return parent.find(w.id[i]); }, w.relabel, labels);
     }
   }
-  const int nu = w.dups.group(points, n, dim);
   // The distinct points along the widest coordinate, for the sweep (only the component
-  // path of median and centroid sweeps).
-  const bool sweep = has_centers(method) && dim >= 2 && nu > kDirectDenseMax && nu <= kSweepMax;
-  const int* order =
-      sweep ? w.sweep.sort(points, n, dim, w.dups.representatives(), nu, threshold) : nullptr;
+  // path of median and centroid sweeps). Up to kSweepMax points, all of them are sorted
+  // and the duplicates found in the runs of equal coordinates; else by the hash table.
+  const bool centers = has_centers(method) && dim >= 2;
+  int nu;
+  const int* order = nullptr;
+  if (centers && n <= kSweepMax) {
+    nu = w.dups.group_sorted(points, n, dim, w.sweep.sort_all(points, n, dim, threshold),
+                             w.sweep.axis());
+    if (nu > kDirectDenseMax) order = w.sweep.distinct(w.dups, n);
+  } else {
+    nu = w.dups.group(points, n, dim);
+    if (centers && nu > kDirectDenseMax && nu <= kSweepMax)
+      order = w.sweep.sort(points, n, dim, w.dups.representatives(), nu, threshold);
+  }
   if (nu == n) return cut_unique(points, n, dim, weights, threshold, method, labels, order);
   w.dups.collapse(points, n, dim, weights);
   w.ulabels.resize(nu);

@@ -14,6 +14,7 @@ void Duplicates::reserve(std::size_t n, std::size_t dim) {
   htab_.reserve(hb);
   uid_.reserve(n);
   rep_.reserve(n);
+  first_.reserve(n);
   upoints_.reserve(n * dim);
   uweights_.reserve(n);
 }
@@ -47,6 +48,45 @@ int Duplicates::group(const double* points, int n, int dim) {
     uid_[i] = g;
   }
   return static_cast<int>(rep_.size());
+}
+
+int Duplicates::group_sorted(const double* points, int n, int dim, const int* sorted, int axis) {
+  auto P = [&](int i) { return points + static_cast<std::size_t>(i) * dim; };
+  first_.resize(n);
+  for (int r = 0; r < n;) {
+    const double key = P(sorted[r])[axis];
+    int e = r + 1;
+    while (e < n && P(sorted[e])[axis] == key) ++e;
+    // The run r..e-1: each point joins the first earlier one of the run equal to it (the
+    // lowest index: the run is in index order), as group() joins it to its group's lowest.
+    for (int u = r; u < e; ++u) {
+      const int i = sorted[u];
+      int f = i;
+      for (int v = r; v < u && f == i; ++v) {
+        const int j = sorted[v];
+        if (first_[j] != j) continue;
+        const double *p = P(i), *q = P(j);
+        bool same = true;
+        for (int k = 0; k < dim && same; ++k) same = q[k] == p[k];
+        if (same) f = j;
+      }
+      first_[i] = f;
+    }
+    r = e;
+  }
+  // Groups numbered by lowest index, without a branch per point.
+  uid_.resize(n);
+  rep_.resize(n);
+  int g = 0;
+  for (int i = 0; i < n; ++i) {
+    const int f = first_[i];
+    const int own = f == i;
+    rep_[g] = i;
+    uid_[i] = own ? g : uid_[f];
+    g += own;
+  }
+  rep_.resize(g);
+  return g;
 }
 
 void Duplicates::collapse(const double* points, int n, int dim, const double* weights) {

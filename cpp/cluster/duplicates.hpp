@@ -13,6 +13,10 @@ class Duplicates {
   void reserve(std::size_t n, std::size_t dim);
   // Groups the n points; returns the number of groups.
   int group(const double* points, int n, int dim);
+  // The same groups from the n points sorted by (coordinate axis, index) (sorted: their
+  // indices in that order): equal points share that coordinate, so they lie in one run of
+  // equal coordinates, in index order; no hash table.
+  int group_sorted(const double* points, int n, int dim, const int* sorted, int axis);
   int groups() const { return static_cast<int>(rep_.size()); }
   // Group of point i, lowest member (representative) of group g.
   int group_of(int i) const { return uid_[i]; }
@@ -24,7 +28,7 @@ class Duplicates {
   const double* weights() const { return uweights_.data(); }
 
  private:
-  std::vector<int> htab_, uid_, rep_;
+  std::vector<int> htab_, uid_, rep_, first_;  // first_: lowest index of the equal points
   std::vector<double> upoints_, uweights_;
 };
 

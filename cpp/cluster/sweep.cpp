@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "cluster/duplicates.hpp"
 #include "cluster/kernels.hpp"
 
 namespace xcsrr::cluster_detail {
@@ -13,6 +14,7 @@ void SweepOrder::reserve(std::size_t n) {
   bucket_.reserve(n);
   bstart_.reserve(2 * n + 18);
   order_.reserve(n);
+  all_.reserve(n);
 }
 
 int SweepOrder::widest_axis(const double* points, int n, int dim) {
@@ -40,6 +42,31 @@ const int* SweepOrder::sort(const double* points, int n, int dim, const int* rep
   sort_keyed(t);
   order_.resize(m);
   for (int r = 0; r < m; ++r) order_[r] = keyed_[r].i;
+  return order_.data();
+}
+
+const int* SweepOrder::sort_all(const double* points, int n, int dim, double t) {
+  const int ax = axis_ = widest_axis(points, n, dim);
+  keyed_.resize(n);
+  for (int i = 0; i < n; ++i) keyed_[i] = {points[static_cast<std::size_t>(i) * dim + ax], i};
+  sort_keyed(t);
+  all_.resize(n);
+  for (int r = 0; r < n; ++r) all_[r] = keyed_[r].i;
+  return all_.data();
+}
+
+const int* SweepOrder::distinct(const Duplicates& dups, int n) {
+  // Representatives keep the order of all_ (keys, then indices, rise along it, and a
+  // group's representative is its lowest index), so this is the order sort() gives.
+  order_.resize(n);
+  const int* rep = dups.representatives();
+  int m = 0;
+  for (int r = 0; r < n; ++r) {
+    const int i = all_[r], g = dups.group_of(i);
+    order_[m] = g;
+    m += rep[g] == i;
+  }
+  order_.resize(m);
   return order_.data();
 }
 

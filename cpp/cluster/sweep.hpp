@@ -7,6 +7,8 @@
 
 namespace xcsrr::cluster_detail {
 
+class Duplicates;
+
 class SweepOrder {
  public:
   void reserve(std::size_t n);
@@ -17,6 +19,12 @@ class SweepOrder {
   // Returns the positions in rep, in sweep order (valid until the next call).
   const int* sort(const double* points, int n, int dim, const int* rep, int m, double t);
   int axis() const { return axis_; }
+  // All n points along the widest axis, equal coordinates by index: their indices in that
+  // order (valid until the next call).
+  const int* sort_all(const double* points, int n, int dim, double t);
+  // After sort_all and dups.group_sorted on its order: the groups' representatives in that
+  // order, by group (what sort(points, n, dim, dups.representatives(), m, t) returns).
+  const int* distinct(const Duplicates& dups, int n);
 
  private:
   struct Keyed {
@@ -26,7 +34,7 @@ class SweepOrder {
   void sort_keyed(double t);
   int axis_ = 0;
   std::vector<Keyed> keyed_, sorted_;  // the points with their sweep coordinate; sort output
-  std::vector<int> bucket_, bstart_, order_;
+  std::vector<int> bucket_, bstart_, order_, all_;
 };
 
 }  // namespace xcsrr::cluster_detail
