@@ -2,7 +2,7 @@
 // Standalone benchmark: per-step cost of the XCSRR loop (act + reward) on a learned
 // population, and of the simulated plants. Prints one JSON object.
 // Usage: xcsrr_bench [--quick] [--train STEPS] [--fill MAX_STEPS] [--measure STEPS] [--N SIZE]
-//                    [--cut-sets K] [--param NAME=VALUE]
+//                    [--cut-sets K] [--overlap K] [--param NAME=VALUE]
 //        xcsrr_bench --cut FILE DIM THRESHOLD METHOD REPEATS
 // The second form times threshold cuts alone on the points of FILE (raw float64 rows of
 // DIM values, as numpy's tofile writes them) and prints one JSON object.
@@ -143,6 +143,68 @@ std::string cut_sets_case(const xcsrr::Agent& agent, xcsrr::Rng& env, int sets) 
   return buf;
 }
 
+// How much of a match set the previous step's already held: `steps` more learning steps
+// (fresh inputs), each with [M] found by its own scan (the rules whose conditions hold x),
+// the share of its rules that were in the previous step's [M] with the same action genes
+// (the points the cut clusters), and the share of [M]'s rules whose action genes the step
+// changed. Returns JSON fields.
+std::string overlap_case(xcsrr::Agent& agent, xcsrr::Rng& env, int steps) {
+  const int na = agent.n_actions(), d = agent.n_inputs();
+  const std::size_t cap = static_cast<std::size_t>(agent.capacity());
+  std::vector<double> x(d);
+  // Action genes of the previous step's [M] after that step, by slot (NaN: not in it).
+  std::vector<double> prev(cap * na, std::nan("")), before(cap * na);
+  std::vector<int> in_m;
+  auto gene = [&](std::vector<double>& v, int s, int k) -> double& {
+    return v[static_cast<std::size_t>(s) * na + k];
+  };
+  double shared = 0, moved = 0, sizes = 0;
+  int counted = 0;
+  for (int t = 0; t <= steps; ++t) {
+    for (double& v : x) v = env.uniform();
+    in_m.clear();
+    for (int s = 0; s < agent.capacity(); ++s) {
+      if (!agent.alive(s)) continue;
+      bool in = true;
+      for (int i = 0; i < d && in; ++i) in = agent.lower(s, i) <= x[i] && x[i] <= agent.upper(s, i);
+      if (in) in_m.push_back(s);
+    }
+    int same = 0;
+    for (const int s : in_m) {
+      bool eq = true;
+      for (int k = 0; k < na; ++k) {
+        gene(before, s, k) = agent.action(s, k);
+        eq = eq && gene(prev, s, k) == agent.action(s, k);
+      }
+      same += eq;
+    }
+    const double* a = agent.act(x.data(), true, true);
+    agent.reward(reward_of(x.data(), a), true);
+    std::fill(prev.begin(), prev.end(), std::nan(""));
+    int changed = 0;
+    for (const int s : in_m) {
+      bool eq = agent.alive(s);
+      for (int k = 0; k < na && eq; ++k) eq = agent.action(s, k) == gene(before, s, k);
+      changed += !eq;
+      if (agent.alive(s))
+        for (int k = 0; k < na; ++k) gene(prev, s, k) = agent.action(s, k);
+    }
+    if (t > 0 && !in_m.empty()) {  // step 0 has no previous [M]
+      shared += static_cast<double>(same) / in_m.size();
+      moved += static_cast<double>(changed) / in_m.size();
+      sizes += in_m.size();
+      ++counted;
+    }
+  }
+  const double c = std::max(counted, 1);
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                ", \"overlap_steps\": %d, \"overlap_mean_match\": %.1f, "
+                "\"overlap_shared\": %.3f, \"overlap_moved\": %.3f",
+                counted, sizes / c, shared / c, moved / c);
+  return buf;
+}
+
 struct MeasureSums {
   double msize = 0, clusters = 0, covered = 0, ga = 0;
 };
@@ -165,7 +227,7 @@ __attribute__((noinline)) void measured_steps(xcsrr::Agent& agent, xcsrr::Rng& e
   }
 }
 
-std::string agent_case(int N, int train, int fill, int measure, int sets,
+std::string agent_case(int N, int train, int fill, int measure, int sets, int overlap,
                        const xcsrr::Params& base) {
   xcsrr::Params p = base;
   p.N = N;
@@ -218,6 +280,10 @@ std::string agent_case(int N, int train, int fill, int measure, int sets,
   if (sets > 0) {
     out.pop_back();  // the closing brace
     out += cut_sets_case(agent, env, sets) + "}";
+  }
+  if (overlap > 0) {
+    out.pop_back();
+    out += overlap_case(agent, env, overlap) + "}";
   }
   return out;
 }
@@ -288,7 +354,7 @@ int main(int argc, char** argv) {
     return cut_file_case(argv[2], arg_int(argv[3], "--cut DIM", 1, 1000000), threshold, argv[5],
                          arg_int(argv[6], "--cut REPEATS", 1, 1000000000));
   }
-  int train = 100000, measure = 20000, fill = 0, sets = 0;
+  int train = 100000, measure = 20000, fill = 0, sets = 0, overlap = 0;
   std::vector<int> sizes = {2000, 7000};
   xcsrr::Params base;
   std::string overrides;
@@ -326,6 +392,8 @@ int main(int argc, char** argv) {
       train = arg_int(argv[++i], "--train", 0, 1000000000);
     } else if (!std::strcmp(argv[i], "--cut-sets") && i + 1 < argc) {
       sets = arg_int(argv[++i], "--cut-sets", 0, 1000000);
+    } else if (!std::strcmp(argv[i], "--overlap") && i + 1 < argc) {
+      overlap = arg_int(argv[++i], "--overlap", 0, 1000000);
     } else if (!std::strcmp(argv[i], "--fill") && i + 1 < argc) {
       fill = arg_int(argv[++i], "--fill", 0, 1000000000);
     } else if (!std::strcmp(argv[i], "--measure") && i + 1 < argc) {
@@ -335,18 +403,20 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
       std::printf(
           "usage: %s [--quick] [--train STEPS] [--fill MAX_STEPS] [--measure STEPS] "
-          "[--N SIZE] [--cut-sets K] [--param NAME=VALUE]\n"
+          "[--N SIZE] [--cut-sets K] [--overlap K] [--param NAME=VALUE]\n"
           "       %s --cut FILE DIM THRESHOLD METHOD REPEATS\n"
           "  --fill: train on after --train steps until the population holds N\n"
           "          micro-classifiers (at most MAX_STEPS training steps in all)\n"
           "  --cut-sets: also time the clustering alone on K match sets\n"
+          "  --overlap: K more steps, the share of [M] the previous step's [M] held\n"
           "  --cut: time threshold cuts alone on the float64 rows of FILE\n",
           argv[0], argv[0]);
       return 0;
     } else {
       const bool known = !std::strcmp(argv[i], "--train") || !std::strcmp(argv[i], "--fill") ||
                          !std::strcmp(argv[i], "--measure") || !std::strcmp(argv[i], "--N") ||
-                         !std::strcmp(argv[i], "--cut-sets") || !std::strcmp(argv[i], "--param");
+                         !std::strcmp(argv[i], "--cut-sets") ||
+                         !std::strcmp(argv[i], "--overlap") || !std::strcmp(argv[i], "--param");
       fail(known ? std::string(argv[i]) + " needs a value"
                  : "unknown argument '" + std::string(argv[i]) + "' (--help lists them)");
     }
@@ -356,7 +426,7 @@ int main(int argc, char** argv) {
       "\"overrides\": {%s}, \"agent\": [\n",
       overrides.c_str());
   for (std::size_t k = 0; k < sizes.size(); ++k)
-    std::printf("  %s%s\n", agent_case(sizes[k], train, fill, measure, sets, base).c_str(),
+    std::printf("  %s%s\n", agent_case(sizes[k], train, fill, measure, sets, overlap, base).c_str(),
                 k + 1 < sizes.size() ? "," : "");
   std::printf("]");
 #ifdef XCSRR_WITH_SIM

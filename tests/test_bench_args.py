@@ -27,7 +27,8 @@ pytestmark = pytest.mark.skipif(BENCH is None, reason="xcsrr_bench is not built"
 BAD = [["--measure", "0"], ["--measure", "-5"], ["--measure", "x"], ["--measure", "10x"],
        ["--measure"], ["--train", "-1"], ["--train", "1e3"], ["--fill", "-2"],
        ["--N", "0"], ["--N", "-3"], ["--N", "99999999999"], ["--N", "20000000"],
-       ["--cut-sets", "-1"], ["--cut-sets", "many"], ["--param", "foo"], ["--param", "=1"],
+       ["--cut-sets", "-1"], ["--cut-sets", "many"], ["--overlap", "-1"], ["--overlap", "2.5"],
+       ["--param", "foo"], ["--param", "=1"],
        ["--param", "N="], ["--param", "N=nan"], ["--param", "N=0"],
        ["--param", "nonsense=3"], ["--param", "selection=bogus"], ["--nonsense"],
        ["--cut"], ["--cut", "/nonexistent", "1", "0.1", "single", "1"],
@@ -53,3 +54,22 @@ def test_small_valid_run_still_works():
     r = subprocess.run([BENCH, "--train", "0", "--measure", "1", "--N", "50", "--cut-sets", "1"],
                        capture_output=True, text=True, timeout=120, check=True)
     assert json.loads(r.stdout)["agent"][0]["measure_steps"] == 1
+
+
+def test_overlap_runs_after_the_measured_steps_and_gives_shares():
+    import json
+    base = [BENCH, "--train", "2000", "--measure", "100", "--N", "200"]
+    plain = json.loads(subprocess.run(base, capture_output=True, text=True, timeout=120,
+                                      check=True).stdout)["agent"][0]
+    got = json.loads(subprocess.run(base + ["--overlap", "200"], capture_output=True, text=True,
+                                    timeout=120, check=True).stdout)["agent"][0]
+    # The measured figures are those of the run without it (it runs after them).
+    for key in ("exploit_regret", "mean_match_size", "mean_clusters", "macro_size"):
+        assert got[key] == plain[key], key
+    # Covering keeps every learning step's [M] non-empty: all 200 steps count.
+    assert got["overlap_steps"] == 200
+    # Measured: [M] of 19.0 rules, 0.250 of them in the previous step's [M] with the same
+    # genes, 0.028 of them moved by the step; a fresh input shares some of [M], not most.
+    assert 12 < got["overlap_mean_match"] < 28
+    assert 0.1 < got["overlap_shared"] < 0.5
+    assert 0.0 < got["overlap_moved"] < 0.2
