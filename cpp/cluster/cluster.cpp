@@ -136,13 +136,12 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   int nu;
   const int* order = nullptr;
   if (centers && n <= kSweepMax) {
-    nu = w.dups.group_sorted(points, n, dim, w.sweep.sort_all(points, n, dim, threshold),
-                             w.sweep.axis());
+    nu = w.dups.group_sorted(points, n, dim, w.sweep.sort_all(points, n, dim), w.sweep.axis());
     if (nu > kDirectDenseMax) order = w.sweep.distinct(w.dups, n);
   } else {
     nu = w.dups.group(points, n, dim);
     if (centers && nu > kDirectDenseMax && nu <= kSweepMax)
-      order = w.sweep.sort(points, n, dim, w.dups.representatives(), nu, threshold);
+      order = w.sweep.sort(points, n, dim, w.dups.representatives(), nu);
   }
   if (nu == n) return cut_unique(points, n, dim, weights, threshold, method, labels, order);
   w.dups.collapse(points, n, dim, weights);

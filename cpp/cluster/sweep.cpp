@@ -35,21 +35,21 @@ int SweepOrder::widest_axis(const double* points, int n, int dim) {
   return best;
 }
 
-const int* SweepOrder::sort(const double* points, int n, int dim, const int* rep, int m, double t) {
+const int* SweepOrder::sort(const double* points, int n, int dim, const int* rep, int m) {
   const int ax = axis_ = widest_axis(points, n, dim);
   keyed_.resize(m);
   for (int g = 0; g < m; ++g) keyed_[g] = {points[static_cast<std::size_t>(rep[g]) * dim + ax], g};
-  sort_keyed(t);
+  sort_keyed();
   order_.resize(m);
   for (int r = 0; r < m; ++r) order_[r] = keyed_[r].i;
   return order_.data();
 }
 
-const int* SweepOrder::sort_all(const double* points, int n, int dim, double t) {
+const int* SweepOrder::sort_all(const double* points, int n, int dim) {
   const int ax = axis_ = widest_axis(points, n, dim);
   keyed_.resize(n);
   for (int i = 0; i < n; ++i) keyed_[i] = {points[static_cast<std::size_t>(i) * dim + ax], i};
-  sort_keyed(t);
+  sort_keyed();
   all_.resize(n);
   for (int r = 0; r < n; ++r) all_[r] = keyed_[r].i;
   return all_.data();
@@ -70,25 +70,27 @@ const int* SweepOrder::distinct(const Duplicates& dups, int n) {
   return order_.data();
 }
 
-// keyed_ in (key, index) order. Keys spread over few multiples of t: a stable counting
-// sort into buckets of t / 4 leaves the keys nearly sorted, and an insertion sort finishes
-// the work with few moves (both keep equal keys in index order); std::sort otherwise.
-void SweepOrder::sort_keyed(double t) {
+// keyed_ in (key, index) order. A stable counting sort into 2n buckets of equal width over
+// the keys' range leaves the keys nearly sorted (half a key a bucket on average, so the
+// insertion sort that finishes the work seldom moves one: few mispredicted exits), and
+// both keep equal keys in index order (a bucket never decreases with its key); std::sort
+// where the range is not finite and positive.
+void SweepOrder::sort_keyed() {
   const int n = static_cast<int>(keyed_.size());
   double lo = kInf, hi = -kInf;
   for (const Keyed& k : keyed_) {
     lo = std::min(lo, k.key);
     hi = std::max(hi, k.key);
   }
-  const double h = 0.25 * t;
-  const double span = h > 0.0 && h < kInf ? (hi - lo) / h : kInf;
-  if (!(span <= 2.0 * n + 16.0)) {
+  if (n < 2 || hi == lo) return;  // in index order already
+  const int nb = 2 * n;
+  const double h = (hi - lo) / nb;
+  if (!(h > 0.0 && h < kInf)) {
     std::sort(keyed_.begin(), keyed_.end(), [](const Keyed& x, const Keyed& y) {
       return x.key < y.key || (x.key == y.key && x.i < y.i);
     });
     return;
   }
-  const int nb = static_cast<int>(span) + 1;
   bstart_.assign(nb + 1, 0);
   bucket_.resize(n);
   for (int r = 0; r < n; ++r) {

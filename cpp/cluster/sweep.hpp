@@ -15,15 +15,16 @@ class SweepOrder {
   // The coordinate of widest span of n points (the lowest one on ties).
   static int widest_axis(const double* points, int n, int dim);
   // Orders the m points rep[0..m-1] (indices into points) along the widest axis of all
-  // n points, equal coordinates by position in rep. Buckets of t / 4 serve the sort.
+  // n points, equal coordinates by position in rep (a counting sort into 2m buckets over
+  // the coordinates' range, finished by an insertion sort).
   // Returns the positions in rep, in sweep order (valid until the next call).
-  const int* sort(const double* points, int n, int dim, const int* rep, int m, double t);
+  const int* sort(const double* points, int n, int dim, const int* rep, int m);
   int axis() const { return axis_; }
   // All n points along the widest axis, equal coordinates by index: their indices in that
   // order (valid until the next call).
-  const int* sort_all(const double* points, int n, int dim, double t);
+  const int* sort_all(const double* points, int n, int dim);
   // After sort_all and dups.group_sorted on its order: the groups' representatives in that
-  // order, by group (what sort(points, n, dim, dups.representatives(), m, t) returns).
+  // order, by group (what sort(points, n, dim, dups.representatives(), m) returns).
   const int* distinct(const Duplicates& dups, int n);
 
  private:
@@ -31,7 +32,7 @@ class SweepOrder {
     double key;
     int i;
   };
-  void sort_keyed(double t);
+  void sort_keyed();
   int axis_ = 0;
   std::vector<Keyed> keyed_, sorted_;  // the points with their sweep coordinate; sort output
   std::vector<int> bucket_, bstart_, order_, all_;

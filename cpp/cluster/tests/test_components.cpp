@@ -50,7 +50,7 @@ TEST_CASE("components_cut agrees with the generic path on the whole set (sweep a
           std::vector<int> idx(n);
           for (int i = 0; i < n; ++i) idx[i] = i;
           SweepOrder sweep;
-          const int* order = swept ? sweep.sort(p.data(), n, dim, idx.data(), n, t) : nullptr;
+          const int* order = swept ? sweep.sort(p.data(), n, dim, idx.data(), n) : nullptr;
           Paths a;
           UnionFind ua;
           ua.reset(n);
@@ -94,7 +94,7 @@ TEST_CASE("components_cut: a center of a compact component reaches another compo
     for (bool swept : {true, false}) {
       std::vector<int> idx = {0, 1, 2, 3, 4, 5};
       SweepOrder sweep;
-      const int* order = swept ? sweep.sort(p.data(), n, dim, idx.data(), n, 1.0) : nullptr;
+      const int* order = swept ? sweep.sort(p.data(), n, dim, idx.data(), n) : nullptr;
       Paths a;
       UnionFind uf;
       uf.reset(n);

@@ -68,11 +68,11 @@ TEST_CASE("Duplicates: group_sorted on the sweep's order of all points gives gro
       Duplicates hashed, sorted;
       const int m = hashed.group(p.data(), n, dim);
       SweepOrder all, reps;
-      const int* order = all.sort_all(p.data(), n, dim, 0.1);
+      const int* order = all.sort_all(p.data(), n, dim);
       REQUIRE(sorted.group_sorted(p.data(), n, dim, order, all.axis()) == m);
       for (int i = 0; i < n; ++i) CHECK(sorted.group_of(i) == hashed.group_of(i));
       for (int g = 0; g < m; ++g) CHECK(sorted.representatives()[g] == hashed.representatives()[g]);
-      const int* want = reps.sort(p.data(), n, dim, hashed.representatives(), m, 0.1);
+      const int* want = reps.sort(p.data(), n, dim, hashed.representatives(), m);
       const int* got = all.distinct(sorted, n);
       CHECK(std::vector<int>(got, got + m) == std::vector<int>(want, want + m));
     }

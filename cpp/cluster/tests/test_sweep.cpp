@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "cluster/sweep.hpp"
@@ -20,15 +21,15 @@ TEST_CASE("SweepOrder sorts along the widest axis, ties by position") {
   const std::vector<double> p = {0.0, 0.5, 0.1, 0.1, 0.0, 0.5, 0.1, 0.3, 0.0, 0.1, 0.2, 0.9};
   const int rep[5] = {0, 1, 2, 3, 4};
   SweepOrder s;
-  for (double t : {0.1, 1e-9, 0.0}) {  // bucket sort, then std::sort (too many buckets, t 0)
-    const int* order = s.sort(p.data(), 6, 2, rep, 5, t);
+  {
+    const int* order = s.sort(p.data(), 6, 2, rep, 5);
     CHECK(s.axis() == 1);
     const std::vector<int> got(order, order + 5);
     CHECK(got == std::vector<int>{1, 4, 3, 0, 2});
   }
   // Positions in rep, not point indices.
   const int rep2[3] = {5, 0, 3};
-  const int* order = s.sort(p.data(), 6, 2, rep2, 3, 0.1);
+  const int* order = s.sort(p.data(), 6, 2, rep2, 3);
   CHECK(std::vector<int>(order, order + 3) == std::vector<int>{2, 1, 0});
 }
 
@@ -38,10 +39,33 @@ TEST_CASE("SweepOrder agrees with a plain sort on random keys") {
   std::vector<int> rep(n);
   for (int i = 0; i < n; ++i) rep[i] = i;
   SweepOrder s;
-  const int* order = s.sort(p.data(), n, 2, rep.data(), n, 0.05);
+  const int* order = s.sort(p.data(), n, 2, rep.data(), n);
   const int ax = s.axis();
   for (int r = 1; r < n; ++r) {
     const double a = p[order[r - 1] * 2 + ax], b = p[order[r] * 2 + ax];
     CHECK((a < b || (a == b && order[r - 1] < order[r])));
+  }
+}
+
+TEST_CASE("SweepOrder: clumped keys, equal keys, and a range that overflows") {
+  // Every key one value (no sort), most keys in one bucket beside a far one (the
+  // insertion sort does the work), and keys at +-1e308 (the range overflows: std::sort);
+  // each against the order by (key, position).
+  std::vector<std::vector<double>> cases;
+  cases.push_back(std::vector<double>(40, 0.5));
+  std::vector<double> clump(60);
+  for (int i = 0; i < 60; ++i) clump[i] = i == 7 ? 1e6 : 1e-9 * ((i * 37) % 11);
+  cases.push_back(clump);
+  std::vector<double> wide(30);
+  for (int i = 0; i < 30; ++i) wide[i] = (i % 3 == 0 ? -1e308 : 1e308) * ((i * 7) % 5) / 4.0;
+  cases.push_back(wide);
+  SweepOrder s;
+  for (const auto& keys : cases) {
+    const int n = static_cast<int>(keys.size());
+    std::vector<int> rep(n), want(n);
+    for (int i = 0; i < n; ++i) rep[i] = want[i] = i;
+    std::stable_sort(want.begin(), want.end(), [&](int a, int b) { return keys[a] < keys[b]; });
+    const int* order = s.sort(keys.data(), n, 1, rep.data(), n);
+    CHECK(std::vector<int>(order, order + n) == want);
   }
 }
