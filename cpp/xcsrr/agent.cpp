@@ -399,8 +399,9 @@ void Agent::push_window_set() {
   e.gen.assign(cur_gen_.begin(), cur_gen_.end());
   e.M.assign(cur_M_.begin(), cur_M_.end());
   e.M_gen.assign(cur_M_gen_.begin(), cur_M_gen_.end());
-  std::copy(cur_applied_.begin(), cur_applied_.end(), e.applied.begin());
-  std::copy(cur_x_.begin(), cur_x_.end(), e.x.begin());
+  // assign: a slot the ring grew is empty (the others keep their buffers' capacity).
+  e.applied.assign(cur_applied_.begin(), cur_applied_.end());
+  e.x.assign(cur_x_.begin(), cur_x_.end());
   e.sum = 0.0;
   e.count = 0;
   e.noisy = cur_noisy_;

@@ -49,16 +49,21 @@ TEST_CASE("SweepOrder agrees with a plain sort on random keys") {
 
 TEST_CASE("SweepOrder: clumped keys, equal keys, and a range that overflows") {
   // Every key one value (no sort), most keys in one bucket beside a far one (the
-  // insertion sort does the work), and keys at +-1e308 (the range overflows: std::sort);
+  // insertion sort does the work), finite keys up to +-1e308 (the range overflows:
+  // std::sort) and infinite ones;
   // each against the order by (key, position).
   std::vector<std::vector<double>> cases;
   cases.push_back(std::vector<double>(40, 0.5));
   std::vector<double> clump(60);
   for (int i = 0; i < 60; ++i) clump[i] = i == 7 ? 1e6 : 1e-9 * ((i * 37) % 11);
   cases.push_back(clump);
-  std::vector<double> wide(30);
-  for (int i = 0; i < 30; ++i) wide[i] = (i % 3 == 0 ? -1e308 : 1e308) * ((i * 7) % 5) / 4.0;
+  std::vector<double> wide(30), infinite(30);
+  for (int i = 0; i < 30; ++i) {
+    wide[i] = (i % 3 == 0 ? -1e308 : 1e308) * (((i * 7) % 5) / 4.0);    // finite, span 2e308
+    infinite[i] = (i % 3 == 0 ? -1e308 : 1e308) * ((i * 7) % 5) / 4.0;  // -inf to inf
+  }
   cases.push_back(wide);
+  cases.push_back(infinite);
   SweepOrder s;
   for (const auto& keys : cases) {
     const int n = static_cast<int>(keys.size());

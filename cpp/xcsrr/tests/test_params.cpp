@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include <doctest/doctest.h>
 
+#include <limits>
 #include <stdexcept>
 
 #include "xcsrr/params.hpp"
@@ -38,7 +39,7 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 63);
+  REQUIRE(s.size() == 65);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "rls_delta");
   for (const auto& spec : s) {
@@ -133,6 +134,20 @@ TEST_CASE("each kind of range accepts its bounds and rejects beyond them") {
         "parameter action_levels must be 0 or in [2, 1000000], got -1");
   CHECK(msg([](Params& p) { p.p_init = 2e100; }) ==
         "parameter p_init must be finite with |p_init| <= 1e100");
+  // NaN and infinity fail every kind of range (each written so that a NaN compares false).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double v : {nan, inf, -inf}) {
+    CHECK(msg([v](Params& p) { p.beta = v; }).rfind("parameter beta must be in (", 0) == 0);
+    CHECK(msg([v](Params& p) { p.gamma = v; }).rfind("parameter gamma must be in [", 0) == 0);
+    CHECK(msg([v](Params& p) { p.nu = v; }).rfind("parameter nu must be positive", 0) == 0);
+    CHECK(msg([v](Params& p) { p.theta_sub = v; }).rfind("parameter theta_sub must be non", 0) ==
+          0);
+    CHECK(msg([v](Params& p) { p.p_init = v; }).rfind("parameter p_init must be finite", 0) == 0);
+    CHECK(msg([v](Params& p) { p.rls_delta = v; }).rfind("parameter rls_delta must be in", 0) == 0);
+  }
+  CHECK(msg([](Params& p) { p.beta = 1.5; }) ==
+        "parameter beta must be in (0.000000, 1.000000], got 1.500000");
   // What two parameters decide together.
   CHECK(
       msg([](Params& p) { p.credit_window = 2; }) ==
