@@ -344,6 +344,75 @@ double plant_step_us(xcsrr::sim::Plant& plant, int steps, int warmup = 1000,
 }
 #endif
 
+// The measured configuration from the command line (everything but --cut).
+struct BenchArgs {
+  int train = 100000, measure = 20000, fill = 0, sets = 0, overlap = 0;
+  std::vector<int> sizes = {2000, 7000};
+  xcsrr::Params base;
+  std::string overrides;  // the --param overrides as JSON members
+  bool help = false;
+};
+
+// --param NAME=VALUE (choices by name, e.g. selection=tournament) into a.base, checked.
+void add_param(BenchArgs& a, const std::string& kv) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == kv.size())
+    fail("--param needs NAME=VALUE, got '" + kv + "'");
+  const std::string name = kv.substr(0, eq), value = kv.substr(eq + 1);
+  try {
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (end && *end == '\0') {
+      if (!std::isfinite(v)) fail("--param " + name + " needs a finite value, got " + value);
+      xcsrr::set_param(a.base, name, v);
+    } else {
+      xcsrr::set_param(a.base, name, xcsrr::choice_index(name, value));
+    }
+    a.base.validate();
+  } catch (const std::exception& e) {
+    std::string m = e.what();
+    for (char& c : m)
+      if (c == '\n') c = ' ';
+    fail("--param " + kv + ": " + m);
+  }
+  a.overrides += (a.overrides.empty() ? "\"" : ", \"") + name + "\": \"" + value + "\"";
+}
+
+BenchArgs parse_args(int argc, char** argv) {
+  BenchArgs a;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--param") && i + 1 < argc) {
+      add_param(a, argv[++i]);
+    } else if (!std::strcmp(argv[i], "--quick")) {
+      a.train = 5000;
+      a.measure = 2000;
+    } else if (!std::strcmp(argv[i], "--train") && i + 1 < argc) {
+      a.train = arg_int(argv[++i], "--train", 0, 1000000000);
+    } else if (!std::strcmp(argv[i], "--cut-sets") && i + 1 < argc) {
+      a.sets = arg_int(argv[++i], "--cut-sets", 0, 1000000);
+    } else if (!std::strcmp(argv[i], "--overlap") && i + 1 < argc) {
+      a.overlap = arg_int(argv[++i], "--overlap", 0, 1000000);
+    } else if (!std::strcmp(argv[i], "--fill") && i + 1 < argc) {
+      a.fill = arg_int(argv[++i], "--fill", 0, 1000000000);
+    } else if (!std::strcmp(argv[i], "--measure") && i + 1 < argc) {
+      a.measure = arg_int(argv[++i], "--measure", 1, 100000000);
+    } else if (!std::strcmp(argv[i], "--N") && i + 1 < argc) {
+      a.sizes = {arg_int(argv[++i], "--N", 1, 10000000)};
+    } else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      a.help = true;
+      return a;
+    } else {
+      const bool known = !std::strcmp(argv[i], "--train") || !std::strcmp(argv[i], "--fill") ||
+                         !std::strcmp(argv[i], "--measure") || !std::strcmp(argv[i], "--N") ||
+                         !std::strcmp(argv[i], "--cut-sets") ||
+                         !std::strcmp(argv[i], "--overlap") || !std::strcmp(argv[i], "--param");
+      fail(known ? std::string(argv[i]) + " needs a value"
+                 : "unknown argument '" + std::string(argv[i]) + "' (--help lists them)");
+    }
+  }
+  return a;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -354,80 +423,29 @@ int main(int argc, char** argv) {
     return cut_file_case(argv[2], arg_int(argv[3], "--cut DIM", 1, 1000000), threshold, argv[5],
                          arg_int(argv[6], "--cut REPEATS", 1, 1000000000));
   }
-  int train = 100000, measure = 20000, fill = 0, sets = 0, overlap = 0;
-  std::vector<int> sizes = {2000, 7000};
-  xcsrr::Params base;
-  std::string overrides;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--param") && i + 1 < argc) {
-      // name=value; choices by name (e.g. selection=tournament).
-      const std::string kv = argv[++i];
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0 || eq + 1 == kv.size())
-        fail("--param needs NAME=VALUE, got '" + kv + "'");
-      const std::string name = kv.substr(0, eq), value = kv.substr(eq + 1);
-      try {
-        char* end = nullptr;
-        const double v = std::strtod(value.c_str(), &end);
-        if (end && *end == '\0') {
-          if (!std::isfinite(v)) fail("--param " + name + " needs a finite value, got " + value);
-          xcsrr::set_param(base, name, v);
-        } else {
-          xcsrr::set_param(base, name, xcsrr::choice_index(name, value));
-        }
-        base.validate();
-      } catch (const std::exception& e) {
-        std::string m = e.what();
-        for (char& c : m)
-          if (c == '\n') c = ' ';
-        fail("--param " + kv + ": " + m);
-      }
-      overrides += (overrides.empty() ? "\"" : ", \"") + name + "\": \"" + value + "\"";
-      continue;
-    }
-    if (!std::strcmp(argv[i], "--quick")) {
-      train = 5000;
-      measure = 2000;
-    } else if (!std::strcmp(argv[i], "--train") && i + 1 < argc) {
-      train = arg_int(argv[++i], "--train", 0, 1000000000);
-    } else if (!std::strcmp(argv[i], "--cut-sets") && i + 1 < argc) {
-      sets = arg_int(argv[++i], "--cut-sets", 0, 1000000);
-    } else if (!std::strcmp(argv[i], "--overlap") && i + 1 < argc) {
-      overlap = arg_int(argv[++i], "--overlap", 0, 1000000);
-    } else if (!std::strcmp(argv[i], "--fill") && i + 1 < argc) {
-      fill = arg_int(argv[++i], "--fill", 0, 1000000000);
-    } else if (!std::strcmp(argv[i], "--measure") && i + 1 < argc) {
-      measure = arg_int(argv[++i], "--measure", 1, 100000000);
-    } else if (!std::strcmp(argv[i], "--N") && i + 1 < argc) {
-      sizes = {arg_int(argv[++i], "--N", 1, 10000000)};
-    } else if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
-      std::printf(
-          "usage: %s [--quick] [--train STEPS] [--fill MAX_STEPS] [--measure STEPS] "
-          "[--N SIZE] [--cut-sets K] [--overlap K] [--param NAME=VALUE]\n"
-          "       %s --cut FILE DIM THRESHOLD METHOD REPEATS\n"
-          "  --fill: train on after --train steps until the population holds N\n"
-          "          micro-classifiers (at most MAX_STEPS training steps in all)\n"
-          "  --cut-sets: also time the clustering alone on K match sets\n"
-          "  --overlap: K more steps, the share of [M] the previous step's [M] held\n"
-          "  --cut: time threshold cuts alone on the float64 rows of FILE\n",
-          argv[0], argv[0]);
-      return 0;
-    } else {
-      const bool known = !std::strcmp(argv[i], "--train") || !std::strcmp(argv[i], "--fill") ||
-                         !std::strcmp(argv[i], "--measure") || !std::strcmp(argv[i], "--N") ||
-                         !std::strcmp(argv[i], "--cut-sets") ||
-                         !std::strcmp(argv[i], "--overlap") || !std::strcmp(argv[i], "--param");
-      fail(known ? std::string(argv[i]) + " needs a value"
-                 : "unknown argument '" + std::string(argv[i]) + "' (--help lists them)");
-    }
+  const BenchArgs a = parse_args(argc, argv);
+  if (a.help) {
+    std::printf(
+        "usage: %s [--quick] [--train STEPS] [--fill MAX_STEPS] [--measure STEPS] "
+        "[--N SIZE] [--cut-sets K] [--overlap K] [--param NAME=VALUE]\n"
+        "       %s --cut FILE DIM THRESHOLD METHOD REPEATS\n"
+        "  --fill: train on after --train steps until the population holds N\n"
+        "          micro-classifiers (at most MAX_STEPS training steps in all)\n"
+        "  --cut-sets: also time the clustering alone on K match sets\n"
+        "  --overlap: K more steps, the share of [M] the previous step's [M] held\n"
+        "  --cut: time threshold cuts alone on the float64 rows of FILE\n",
+        argv[0], argv[0]);
+    return 0;
   }
   std::printf(
       "{\"benchmark\": \"xcsrr_bench\", \"inputs\": 3, \"actions\": 3, "
       "\"overrides\": {%s}, \"agent\": [\n",
-      overrides.c_str());
-  for (std::size_t k = 0; k < sizes.size(); ++k)
-    std::printf("  %s%s\n", agent_case(sizes[k], train, fill, measure, sets, overlap, base).c_str(),
-                k + 1 < sizes.size() ? "," : "");
+      a.overrides.c_str());
+  for (std::size_t k = 0; k < a.sizes.size(); ++k)
+    std::printf(
+        "  %s%s\n",
+        agent_case(a.sizes[k], a.train, a.fill, a.measure, a.sets, a.overlap, a.base).c_str(),
+        k + 1 < a.sizes.size() ? "," : "");
   std::printf("]");
 #ifdef XCSRR_WITH_SIM
   xcsrr::sim::ensure_ode();
@@ -436,7 +454,7 @@ int main(int argc, char** argv) {
   xcsrr::sim::TorsoParams xz;
   xz.drive_z = true;
   xcsrr::sim::Torso torso_xz(xz);
-  const int steps = std::max(2000, measure);
+  const int steps = std::max(2000, a.measure);
   std::printf(
       ",\n\"sim\": {\"torso_step_us\": %.3f, \"ballscrew_step_us\": %.3f, "
       "\"torso_xz_step_us\": %.3f}",

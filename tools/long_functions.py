@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
-"""The functions longer than a limit, longest first: C++ (cpp/) and Python (python/,
+"""The functions longer than a limit, longest first: C++ (cpp/, bench/) and Python (python/,
 bench/, studies/, tools/), with their line counts (definition line to closing line).
 
 Usage:
@@ -75,7 +75,7 @@ def py_functions(path: pathlib.Path):
 
 
 def functions(root: pathlib.Path = ROOT):
-    for path in sorted((root / "cpp").rglob("*.[ch]pp")):
+    for path in sorted([*(root / "cpp").rglob("*.[ch]pp"), *(root / "bench").glob("*.cpp")]):
         for name, a, b in cpp_functions(path):
             yield path.relative_to(root), name, a, b - a + 1
     for folder in ("python", "bench", "studies", "tools"):
