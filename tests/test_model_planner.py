@@ -99,12 +99,66 @@ def test_same_seeds_same_planner():
     assert b0 == b1 and b0 != b2 and not np.array_equal(r0, r2)
 
 
+def test_training_plans_with_its_own_candidates_and_horizon():
+    # Data collection plans train_candidates x train_horizon model queries a step, the
+    # test candidates x horizon.
+    env = _limited(Drift())
+    planner = _planner(env, horizon=6, candidates=30, train_horizon=3, train_candidates=7)
+    train(planner, env, 200, seed=0)  # the random steps: the model is built at the last
+    calls = []
+    estimate = planner.model.estimate
+
+    def counting(Z):
+        calls.append(len(Z))
+        return estimate(Z)
+
+    planner.model.estimate = counting
+    train(planner, env, 10, seed=1)
+    assert calls == [7] * (10 * 3)
+    calls.clear()
+    evaluate(planner, env, 1, seed=2)
+    assert calls == [30] * (25 * 6)
+
+
+def test_refits_run_the_new_transitions_and_a_replay_sample(monkeypatch):
+    import xcsrr
+
+    orders = []
+    fit = xcsrr.XCSRR.fit
+
+    def recording(self, X, Y, order=None):
+        orders.append((len(X), np.array(order)))
+        return fit(self, X, Y, order)
+
+    monkeypatch.setattr(xcsrr.XCSRR, "fit", recording)
+    env = _limited(Drift())
+    planner = _planner(env, random_steps=200, fit_every=100, fit_trials=3000,
+                       refit_trials=500)
+    train(planner, env, 400, seed=0)
+    # the first fit fit_trials uniform trials; then refit_trials, every new transition
+    # among them
+    assert [(n, o.size) for n, o in orders] == [(200, 3000), (300, 500), (400, 500)]
+    for (n, o), start in zip(orders[1:], (200, 300)):
+        assert set(range(start, n)) <= set(o.tolist())
+        assert o.min() >= 0 and o.max() < n and o[:start].size and np.any(o < start)
+    # without refit_trials every fit is fit_trials uniform trials (the earlier schedule)
+    orders.clear()
+    train(_planner(env, random_steps=200, fit_every=100, fit_trials=3000), env, 300, seed=0)
+    assert [(n, o.size) for n, o in orders] == [(200, 3000), (300, 3000)]
+
+
 def test_bad_arguments_raise_clear_errors():
     env = _limited(Drift())
     with pytest.raises(TypeError, match="action space must be a gymnasium.spaces.Box"):
         ModelPlanner(env.observation_space, spaces.Discrete(3))
     with pytest.raises(ValueError, match="horizon must be >= 1"):
         _planner(env, horizon=0)
+    with pytest.raises(ValueError, match="train_candidates must be >= 1"):
+        _planner(env, train_candidates=0)
+    with pytest.raises(ValueError, match="train_horizon must be >= 1"):
+        _planner(env, train_horizon=0)
+    with pytest.raises(ValueError, match="refit_trials must be >= 1"):
+        _planner(env, refit_trials=0)
     with pytest.raises(ValueError, match="noise must be finite and >= 0"):
         _planner(env, noise=-0.1)
     unbounded = spaces.Box(-np.inf, np.inf, (1,), np.float64)

@@ -221,8 +221,11 @@ class ModelPlanner:
     terminated. Training (``train(planner, env, steps)``) takes ``random_steps`` uniform
     random actions, then planned ones with Gaussian noise (``noise`` times half of each
     action range); after ``random_steps`` transitions and every ``fit_every`` more, the
-    model runs ``fit_trials`` supervised trials on transitions drawn uniformly from all
-    seen so far (the first fit builds it, its input bounds from the spaces where finite
+    model runs supervised trials: the first fit ``fit_trials`` on transitions drawn
+    uniformly from all seen so far, every later one the same unless ``refit_trials`` is
+    given, then ``refit_trials`` trials: every transition since the last fit once (the
+    newest ``refit_trials`` of them) and the rest drawn uniformly from all seen, in a
+    random order (the first fit builds the model, its input bounds from the spaces where finite
     and from the data where not, its output bounds from the data with half their span of
     room; queries are clipped into the input bounds).
 
@@ -235,7 +238,9 @@ class ModelPlanner:
     the previous best sequence shifted by one step (standard deviation half of each
     action range), that sequence among them. ``evaluate`` plans
     the same way, without noise and without learning, from a random stream of its own
-    ``seed``: it leaves the planner unchanged.
+    ``seed``: it leaves the planner unchanged. Training steps plan with
+    ``train_candidates`` sequences of ``train_horizon`` steps (default: ``candidates``
+    and ``horizon``), so that collecting data can cost less than acting at test.
 
     The randomness comes from ``seed`` (the planner's stream and the model's seed).
 
@@ -244,9 +249,12 @@ class ModelPlanner:
     ``fit_every`` (transitions between fits), ``fit_trials`` (supervised trials per
     fit), ``noise`` (training steps: Gaussian noise on the planned action, a fraction of
     half of each action range), ``N`` (the model's population bound), ``params`` (a
-    dict of further ``xcsrr.Params`` values for the model, over ``SUPERVISED_PARAMS``).
-    Each step plans ``candidates * horizon`` model queries (``XCSRR.estimate``), so the
-    cost of a step grows with both and with the model's match sets. The defaults were
+    dict of further ``xcsrr.Params`` values for the model, over ``SUPERVISED_PARAMS``),
+    ``train_candidates`` and ``train_horizon`` (the planning of training steps),
+    ``refit_trials`` (supervised trials of every fit after the first). Each test step
+    plans ``candidates * horizon`` model queries (``XCSRR.estimate``), each training step
+    ``train_candidates * train_horizon``, so the cost of a step grows with both and with
+    the model's match sets. The defaults were
     chosen on ``Pendulum-v1`` (training seeds 1-2, docs/algorithm.md: "Control on
     Gymnasium"). Terminations are learnt as a 0/1 output; a reward or termination
     that no transition seen has shown is not planned for.
@@ -255,7 +263,8 @@ class ModelPlanner:
     def __init__(self, observation_space: Any, action_space: Any, horizon: int = 15,
                  candidates: int = 50, random_steps: int = 1000, fit_every: int = 200,
                  fit_trials: int = 20000, noise: float = 0.1, N: int = 1000,
-                 params: Any = None, seed: int = 0):
+                 params: Any = None, seed: int = 0, train_candidates: Any = None,
+                 train_horizon: Any = None, refit_trials: Any = None):
         from gymnasium import spaces
 
         from .estimators import SUPERVISED_PARAMS
@@ -269,6 +278,12 @@ class ModelPlanner:
         self.random_steps = _count(random_steps, "random_steps")
         self.fit_every = _count(fit_every, "fit_every")
         self.fit_trials = _count(fit_trials, "fit_trials")
+        self.refit_trials = None if refit_trials is None else \
+            _count(refit_trials, "refit_trials")
+        self.train_candidates = self.candidates if train_candidates is None else \
+            _count(train_candidates, "train_candidates")
+        self.train_horizon = self.horizon if train_horizon is None else \
+            _count(train_horizon, "train_horizon")
         self.noise = _check.real(noise, "noise")
         if not np.isfinite(self.noise) or self.noise < 0:
             raise ValueError(f"noise must be finite and >= 0, got {noise!r}")
@@ -287,6 +302,7 @@ class ModelPlanner:
         self._X: list = []  # [obs, action] per transition
         self._Y: list = []  # [next_obs - obs, reward, terminated]
         self.model: Any = None  # the XCSRR, from the first fit on
+        self._fitted = 0  # transitions seen at the last fit
         self._lo = self._hi = None
         self._warm = None
 
@@ -321,11 +337,26 @@ class ModelPlanner:
             ybounds = np.stack([ylo - 0.5 * yspan, yhi + 0.5 * yspan], 1)
             self.model = XCSRR(np.stack([self._lo, self._hi], 1), ybounds,
                                params=self.params, seed=self.seed)
-        self.model.fit(np.clip(X, self._lo, self._hi), Y,
-                       self._rng.integers(0, len(X), self.fit_trials))
+            first = True
+        else:
+            first = False
+        if first or self.refit_trials is None:
+            order = self._rng.integers(0, len(X), self.fit_trials)
+        else:
+            # The transitions since the last fit once each (the newest refit_trials of
+            # them), the rest a replay sample drawn uniformly from all seen.
+            new = np.arange(max(self._fitted, len(X) - self.refit_trials), len(X))
+            order = np.concatenate([new, self._rng.integers(
+                0, len(X), self.refit_trials - new.size)])
+            order = order[self._rng.permutation(order.size)]
+        self._fitted = len(X)
+        self.model.fit(np.clip(X, self._lo, self._hi), Y, order)
 
-    def _plan(self, x: np.ndarray, rng: np.random.Generator, warm: Any) -> np.ndarray:
-        K, H, na = self.candidates, self.horizon, self.n_actions
+    def _plan(self, x: np.ndarray, rng: np.random.Generator, warm: Any,
+              train: bool = False) -> np.ndarray:
+        K, H = (self.train_candidates, self.train_horizon) if train else \
+            (self.candidates, self.horizon)
+        na = self.n_actions
         if warm is None:
             A = rng.uniform(self._alo, self._ahi, (K, H, na))
         else:
@@ -347,7 +378,7 @@ class ModelPlanner:
     def _act(self, x: np.ndarray, rng: np.random.Generator, explore: bool) -> np.ndarray:
         if self.model is None:
             return rng.uniform(self._alo, self._ahi)
-        self._warm, a = self._plan(x, rng, self._warm)
+        self._warm, a = self._plan(x, rng, self._warm, train=explore)
         if explore and self.noise > 0:
             a = a + self.noise * (self._ahi - self._alo) / 2 * rng.standard_normal(a.shape)
         return np.clip(a, self._alo, self._ahi)
