@@ -5,7 +5,7 @@ and the constant action at the middle of the action space beside them.
 
 Run: python studies/pendulum.py [--planner [--planner-option NAME=VALUE ...] | --sac] [--steps N]
      [--seeds 3] [--first-seed 0] [--test-episodes 10] [--jobs 1] [--gamma G]
-     [--env Pendulum-v1] [--out results.json]
+     [--env Pendulum-v1] [--out results.json] [--profile]
 
 Training seed i: ``XCSRR.from_spaces(..., seed=i)`` with ``Params()`` (``--gamma``
 overrides its discount; ``--steps`` default 100000), or with ``--planner``
@@ -19,12 +19,18 @@ steps on ``gym.make("Pendulum-v1")`` reset with seed i (200-step episodes, Gymna
 ``TEST_EPISODE_SEED`` (a Gymnasium reset seed apart from every training seed), the same
 episodes for every agent and for the random policy. Prints one JSON line per seed (mean
 test return, CPU seconds of training), then the mean over seeds beside the random
-policy's; ``--out`` also writes both, as one JSON object, to a file.
+policy's; ``--out`` also writes both, as one JSON object, to a file. ``--profile`` runs
+each seed's training under cProfile and prints the functions of the most own time to
+stderr (the CPU seconds then include the profiler's overhead).
 """
 
 import argparse
+import cProfile
+import io
 import json
 import multiprocessing
+import pstats
+import sys
 import time
 
 import gymnasium as gym
@@ -80,7 +86,7 @@ def run_sac(seed, steps, episodes, env_id):
 
 
 def run(task):
-    seed, steps, episodes, gamma, planner, env_id = task
+    seed, steps, episodes, gamma, planner, env_id, profile = task
     if planner == "sac":
         return run_sac(seed, steps, episodes, env_id)
     env = gym.make(env_id)
@@ -90,9 +96,18 @@ def run(task):
         kw = {} if gamma is None else {"gamma": gamma}
         agent = xcsrr.XCSRR.from_spaces(env.observation_space, env.action_space, seed=seed,
                                         **kw)
+    prof = cProfile.Profile() if profile else None
     t0 = time.process_time()
+    if prof:
+        prof.enable()
     train_returns = train(agent, env, steps, seed=seed)
+    if prof:
+        prof.disable()
     cpu = time.process_time() - t0
+    if prof:
+        out = io.StringIO()
+        pstats.Stats(prof, stream=out).sort_stats("tottime").print_stats(8)
+        print(f"seed {seed}, training:\n{out.getvalue()}", file=sys.stderr, flush=True)
     t0 = time.process_time()
     test = evaluate(agent, env, episodes, seed=TEST_EPISODE_SEED)
     test_cpu = time.process_time() - t0
@@ -122,6 +137,8 @@ def main():
     ap.add_argument("--env", default=ENV,
                     help="a Gymnasium id with Box spaces (default %(default)s)")
     ap.add_argument("--out", default=None, help="also write the rows and summary here")
+    ap.add_argument("--profile", action="store_true",
+                    help="profile each seed's training (cProfile, printed to stderr)")
     args = ap.parse_args()
     if args.planner and args.gamma is not None:
         ap.error("--gamma is the XCSRR agent's discount: not with --planner")
@@ -141,7 +158,10 @@ def main():
     seeds = range(args.first_seed, args.first_seed + args.seeds)
     planner = options if args.planner else "sac" if args.sac else None
     env_id = args.env
-    tasks = [(s, args.steps, args.test_episodes, args.gamma, planner, env_id) for s in seeds]
+    if args.profile and args.sac:
+        ap.error("--profile is for --planner or the XCSRR agent")
+    tasks = [(s, args.steps, args.test_episodes, args.gamma, planner, env_id, args.profile)
+             for s in seeds]
     with multiprocessing.get_context("spawn").Pool(args.jobs) as pool:
         rows = []
         for row in pool.imap(run, tasks):
