@@ -44,8 +44,11 @@ class Goal(gym.Env):
 
 
 def _planner(env, seed=0, **kw):
-    kw = {"horizon": 8, "candidates": 40, "random_steps": 200, "fit_every": 100,
-          "fit_trials": 3000, "N": 300, **kw}
+    # Training plans as the test does, with the earlier noise 0.1 (the measured values
+    # below are of these settings).
+    kw = {"horizon": 8, "candidates": 40, "train_horizon": 8, "train_candidates": 40,
+          "noise": 0.1, "random_steps": 200, "fit_every": 100, "fit_trials": 3000,
+          "N": 300, **kw}
     return ModelPlanner(env.observation_space, env.action_space, seed=seed, **kw)
 
 
@@ -194,3 +197,23 @@ def test_readme_quotes_the_pendulum_results_file():
     readme = " ".join((root / "README.md").read_text().split())
     assert f"mean greedy return {s['mean_test_return']} " in readme
     assert f"random {s['random_test_return']})" in readme
+
+
+def test_docs_quote_the_pendulum_moonshot_results_file():
+    import json
+    import pathlib
+
+    root = pathlib.Path(__file__).resolve().parents[1]
+    s = json.loads((root / "docs" / "bench" / "pendulum_3000.json").read_text())["summary"]
+    sac = json.loads((root / "docs" / "bench" / "pendulum_sac_5000.json").read_text())["summary"]
+    assert s["learner"] == "ModelPlanner" and s["seeds"] == [0, 1, 2, 3, 4]
+    assert s["planner_options"] == {} and s["steps"] == 3000
+    # the moonshot: SAC's level (-200) at less than a tenth of SAC's training CPU
+    assert s["mean_test_return"] >= -200.0
+    assert s["median_train_cpu_seconds"] < sac["median_train_cpu_seconds"] / 10
+    readme = " ".join((root / "README.md").read_text().split())
+    doc = " ".join((root / "docs" / "algorithm.md").read_text().split())
+    for text in (readme, doc):
+        assert f"{s['mean_test_return']} at {s['median_train_cpu_seconds']} CPU s" in text \
+            or f"**{s['mean_test_return']}**" in text
+    assert f"**{s['median_train_cpu_seconds']} CPU s of training a seed**" in doc

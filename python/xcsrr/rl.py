@@ -30,7 +30,7 @@ the transitions seen, and every step plans on that model (model-predictive contr
 random shooting)::
 
     planner = ModelPlanner(env.observation_space, env.action_space, seed=0)
-    train(planner, env, steps=2_000, seed=0)
+    train(planner, env, steps=3_000, seed=0)
     test_returns = evaluate(planner, env, episodes=10, seed=1)
 """
 
@@ -225,8 +225,8 @@ class ModelPlanner:
     uniformly from all seen so far, every later one the same unless ``refit_trials`` is
     given, then ``refit_trials`` trials: every transition since the last fit once (the
     newest ``refit_trials`` of them) and the rest drawn uniformly from all seen, in a
-    random order (the first fit builds the model, its input bounds from the spaces where finite
-    and from the data where not, its output bounds from the data with half their span of
+    random order (the first fit builds the model, its input bounds from the spaces where
+    finite and from the data where not, its output bounds from the data with half their span of
     room; queries are clipped into the input bounds).
 
     Planning (every step): ``candidates`` action sequences of ``horizon`` steps are
@@ -239,8 +239,8 @@ class ModelPlanner:
     action range), that sequence among them. ``evaluate`` plans
     the same way, without noise and without learning, from a random stream of its own
     ``seed``: it leaves the planner unchanged. Training steps plan with
-    ``train_candidates`` sequences of ``train_horizon`` steps (default: ``candidates``
-    and ``horizon``), so that collecting data can cost less than acting at test.
+    ``train_candidates`` sequences of ``train_horizon`` steps (``None``: ``candidates``
+    and ``horizon``), so that collecting data costs less than acting at test.
 
     The randomness comes from ``seed`` (the planner's stream and the model's seed).
 
@@ -254,17 +254,18 @@ class ModelPlanner:
     ``refit_trials`` (supervised trials of every fit after the first). Each test step
     plans ``candidates * horizon`` model queries (``XCSRR.estimate``), each training step
     ``train_candidates * train_horizon``, so the cost of a step grows with both and with
-    the model's match sets. The defaults were
-    chosen on ``Pendulum-v1`` (training seeds 1-2, docs/algorithm.md: "Control on
+    the model's match sets. The defaults were chosen on ``Pendulum-v1`` (training
+    seeds 1-2 for the model and the test planning's first settings, 20-25 for the
+    training steps' planning, noise and fits; docs/algorithm.md: "Control on
     Gymnasium"). Terminations are learnt as a 0/1 output; a reward or termination
     that no transition seen has shown is not planned for.
     """
 
-    def __init__(self, observation_space: Any, action_space: Any, horizon: int = 15,
-                 candidates: int = 50, random_steps: int = 1000, fit_every: int = 200,
-                 fit_trials: int = 20000, noise: float = 0.1, N: int = 1000,
-                 params: Any = None, seed: int = 0, train_candidates: Any = None,
-                 train_horizon: Any = None, refit_trials: Any = None):
+    def __init__(self, observation_space: Any, action_space: Any, horizon: int = 20,
+                 candidates: int = 50, random_steps: int = 1000, fit_every: int = 500,
+                 fit_trials: int = 20000, noise: float = 0.3, N: int = 1000,
+                 params: Any = None, seed: int = 0, train_candidates: Any = 25,
+                 train_horizon: Any = 10, refit_trials: Any = None):
         from gymnasium import spaces
 
         from .estimators import SUPERVISED_PARAMS
