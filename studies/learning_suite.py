@@ -3,7 +3,8 @@
 and a JSON file. Mean and 95% CI over the seeds; trivial baselines beside each score.
 
     python studies/learning_suite.py [--seeds 5] [--quick] [--only a,b] [--jobs 2]
-                                     [--json out.json] [--table1] [NAME=VALUE ...]
+                                     [--json out.json [--update]] [--table1]
+                                     [NAME=VALUE ...]
 
 NAME=VALUE overrides a parameter of ``xcsrr.Params()`` on every problem (``--table1``
 starts from ``xcsrr.Params.table1()`` instead). Problems (inputs and actions in [0, 1]):
@@ -481,6 +482,9 @@ def main(argv=None) -> int:
     ap.add_argument("--skip", default="", help="comma-separated problems to leave out")
     ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1))
     ap.add_argument("--json", default="", help="write the results here")
+    ap.add_argument("--update", action="store_true",
+                    help="with --json: replace the rows run in that file (the same half, seeds, "
+                    "budgets and parameters), keep its other rows")
     ap.add_argument("--table1", action="store_true", help="start from Params.table1()")
     ap.add_argument("overrides", nargs="*", help="NAME=VALUE parameter overrides")
     a = ap.parse_args(argv)
@@ -518,9 +522,33 @@ def main(argv=None) -> int:
     if a.json:
         doc = {"params": values, "quick": a.quick, "seeds": seeds[:a.seeds], "half": a.half,
                "summary": summary, "runs": results}
+        if a.update:
+            doc = _updated(a.json, doc)
         with open(a.json, "w") as fh:
             json.dump(doc, fh, indent=1)
     return 0
+
+
+def _updated(path: str, new: Dict[str, Any]) -> Dict[str, Any]:
+    # The file's rows with the new ones in their place; the runs must be comparable: the
+    # same half, seeds and budgets, and every parameter of the file at the same value
+    # (parameters added since, at their defaults, are allowed).
+    with open(path) as fh:
+        old = json.load(fh)
+    for key in ("quick", "seeds", "half"):
+        if old.get(key) != new[key]:
+            raise SystemExit(f"--update: {path} has {key} {old.get(key)!r}, this run "
+                             f"{new[key]!r}")
+    differ = sorted(k for k, v in old["params"].items() if new["params"].get(k) != v)
+    if differ:
+        raise SystemExit(f"--update: {path} was run with other parameters: {', '.join(differ)}")
+    old["params"] = new["params"]
+    old["summary"].update(new["summary"])
+    old["runs"].update(new["runs"])
+    rerun = old.setdefault("rerun", {})
+    for name in new["summary"]:
+        rerun[name] = time.strftime("%Y-%m-%d")
+    return old
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@
 the scores measured with these seeds plus a modest margin; each must also beat the best
 constant action (the trivial baseline) by a margin."""
 import importlib.util
+import json
 import pathlib
 
 import pytest
@@ -56,3 +57,19 @@ def test_mux6_learns_the_real_multiplexer():
     # best cluster 0.955, 0.9595, 0.948); the majority class scores 0.51.
     r = suite.run_mux6(1, xcsrr.Params(), quick=True)
     assert r["score"] > 0.958 and r["online"] > 0.946, r
+
+
+def test_suite_update_replaces_only_the_rows_run_and_refuses_other_runs(tmp_path):
+    path = tmp_path / "suite.json"
+    old = {"params": {"beta": 0.15}, "quick": False, "seeds": [6, 7], "half": "report",
+           "summary": {"sine": {"score": 1}, "mux6": {"score": 2}},
+           "runs": {"sine": [1], "mux6": [2]}}
+    path.write_text(json.dumps(old))
+    new = dict(old, params={"beta": 0.15, "added": 1}, summary={"mux6": {"score": 3}},
+               runs={"mux6": [3]})
+    doc = suite._updated(str(path), new)
+    assert doc["summary"] == {"sine": {"score": 1}, "mux6": {"score": 3}}
+    assert doc["runs"] == {"sine": [1], "mux6": [3]} and list(doc["rerun"]) == ["mux6"]
+    for key, value in [("seeds", [6]), ("quick", True), ("params", {"beta": 0.2})]:
+        with pytest.raises(SystemExit, match=key if key != "params" else "beta"):
+            suite._updated(str(path), dict(new, **{key: value}))
