@@ -39,6 +39,8 @@ def main() -> int:
     if args.pairs < 1:
         ap.error("--pairs must be >= 1")
     bench_args = args.rest or DEFAULT
+    if "--N" not in bench_args:
+        ap.error("give one --N SIZE in the bench arguments (the pair compares one agent)")
     a_us, b_us, ratio = [], [], []
     for p in range(args.pairs):
         ra, rb = run(args.a, bench_args), run(args.b, bench_args)

@@ -62,6 +62,9 @@ def run(seed: int, quick: bool, params: xcsrr.Params) -> dict:
             feats = {"volume": width.prod(axis=1), "error": pop["error"][m][c],
                      "fitness": (pop["fitness"] / pop["numerosity"])[m][c], "prediction": q[c]}
             corr.append({k: spearmanr(v, own[c])[0] for k, v in feats.items()})
+    if not rows or not corr:
+        raise SystemExit(f"seed {seed}: no held-out input has a cluster of 5 rules or more "
+                         "near its exploit action (too short a run?)")
     r = np.mean(rows, axis=0)
     return {"seed": seed, "mae": float(np.mean(np.abs(pred - target))),
             "exploit": float(r[0]), "cluster_mean": float(r[1]), "cluster_best": float(r[2]),

@@ -20,8 +20,10 @@ if _os.environ.get("XCSRR_CORE_DIR"):
                     # Not a fall-through to an installed copy: that would run other code
                     # than the build named.
                     raise ImportError(f"XCSRR_CORE_DIR={cls.folder!r} holds no compiled "
-                                      f"{fullname} (a build with -DXCSRR_PYTHON=ON puts it "
-                                      "there); unset XCSRR_CORE_DIR to use the installed one",
+                                      f"{fullname} (a build with -DXCSRR_PYTHON=ON puts it there"
+                                      + (", with -DXCSRR_WITH_RENDER=ON the renderer"
+                                         if fullname.endswith("_render") else "")
+                                      + "); unset XCSRR_CORE_DIR to use the installed one",
                                       name=fullname)
                 return spec
             return None
