@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
 import math
+import pathlib
 import pickle
 
 import numpy as np
@@ -130,3 +131,11 @@ def test_bad_inputs_raise_and_leave_agent_unchanged():
     with pytest.raises(ValueError, match="seed"):
         xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=-1)
     assert ag.to_bytes() == before
+
+
+def test_the_parameter_table_of_the_docs_names_every_parameter():
+    text = (pathlib.Path(__file__).resolve().parents[1] / "docs" / "algorithm.md").read_text()
+    start = text.index("## Parameters: paper symbol")
+    table = text[start:text.index("\n## ", start + 1)]
+    missing = [n for n in xcsrr.Params().to_dict() if f"`{n}`" not in table]
+    assert not missing, f"docs/algorithm.md's parameter table lacks {missing}"
