@@ -24,7 +24,7 @@ starts from ``xcsrr.Params.table1()`` instead). Problems (inputs and actions in 
 - friedman1_15  the same with 15 inputs (10 irrelevant)                test R^2
 - sincos        supervised: sin(3x) cos(2y) on [-1, 1]^2               test RMSE
 - pendulum      Gymnasium's Pendulum-v1, xcsrr.rl.ModelPlanner's defaults (a model an
-                XCSRR learns, overrides on top of its supervised parameters), 2000
+                XCSRR learns, overrides on top of its supervised parameters), 3000
                 steps (quick 1000), 5 greedy test episodes        mean test return
 - torso   the experiment's classifier controller at the paper's budget   moment reduction
           (overrides reach it except those the torso's formulation sets)
@@ -197,7 +197,7 @@ def run_supervised(name: str, seed: int, params: xcsrr.Params, quick: bool) -> D
     return out
 
 
-PENDULUM_STEPS = {False: 2000, True: 1000}  # by quick
+PENDULUM_STEPS = {False: 3000, True: 1000}  # by quick; 3000: the budget of its defaults
 
 
 def run_pendulum(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
