@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 """Selection sweep of the classifier controllers' options on the torso or the ball-screw
-rig (the figures of docs/controllers.md). Each configuration is trained for 165 s on
+rig (the figures of docs/studies/controllers.md). Each configuration is trained for 165 s on
 training seeds 101.., then tested with learning off on selection disturbances (neither
 training, validation nor test seeds). Prints one line per configuration: mean reduction
 against locked of the tipping moment (torso) or of the total force (rig), per-seed values, options.

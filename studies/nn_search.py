@@ -6,7 +6,7 @@ nn (the online CTRNN, ``xcsrr.controllers.nn``) is in the reward-only class: eve
 it has (network size, time constant, learning rate and its decay, BPTT window, action
 penalty, the identified model's forgetting, exploration, gradient clip, command path) is
 within that class. ``xcsrr_reward``'s formulation search spent about 10 configurations x
-10 training seeds, the chosen one rechecked on 20 fresh seeds (docs/controllers.md,
+10 training seeds, the chosen one rechecked on 20 fresh seeds (docs/studies/controllers.md,
 "Tuning budgets"); this search spends the same on nn: nn's defaults and ``--configs``
 random configurations, each trained on 10 seeds and tested on the 5 selection sequences
 by ``studies/reward_credit.py``'s protocol, then the best ``--recheck`` of them and the

@@ -122,9 +122,10 @@ def run_agent(agent: Any, plant: Any, steps: int, *, learn: bool = True,
     estimate`` (after every step: the observation after it, the lagged command the plant
     got, its reward, and whether the run learns) and ``payoff(commands, estimate) ->
     payoffs`` (commands of shape (K, n_act), K payoffs), every estimate n_act values. A
-    Python model's methods run with the GIL taken (its cost per step: docs/controllers.md,
-    "xcsrr_reward"); they must not use the agent being run (it is locked for the run). An
-    exception in one ends the run as RuntimeError."""
+    Python model's methods run with the GIL taken (its cost per step:
+    docs/studies/controllers.md, "xcsrr_reward: cost per training step"); they must not use
+    the agent being run (it is locked for the run). An exception in one ends the run as
+    RuntimeError."""
     opts = options(learn=learn, explore=explore, episode=episode, smooth=smooth, u0=u0,
                    decision=decision, input=input, drive=drive, reward=reward)
     if credit is not None and not isinstance(credit, CounterfactualCredit):
@@ -203,7 +204,8 @@ def run_credit(agent: Any, plant: Any, steps: int, model: Any, credit: Any = Non
     agent, plant, model and credit give the bytes of ``run_agent`` on a C++ plant (tested
     on the torso). Returns obs, command (the lagged command the plant got), reward and
     input (the agent's input). Cost per step: the agent's as in ``run_agent`` plus the
-    plant's, the model's and the Python loop's (docs/controllers.md, "xcsrr_reward")."""
+    plant's, the model's and the Python loop's (docs/studies/controllers.md, "xcsrr_reward:
+    cost per training step")."""
     steps = _check.integer(steps, "steps")
     if steps < 0:
         raise ValueError("steps must be >= 0")

@@ -125,7 +125,8 @@ def _rig_captions(out: Dict[str, Any], curve: str) -> Dict[str, str]:
     if flat:
         note += (f" {_names(flat)} stay at 0%, on the locked line: on zero-impulse cycles "
                  "the best constant force is none, and the trained network's command stays "
-                 "about zero (docs/controllers.md, nn).") if set(flat) == {"nn", "constant"} \
+                 "about zero (docs/studies/controllers.md, \"nn on the rig\").") \
+            if set(flat) == {"nn", "constant"} \
             else f" {_names(flat)} stay at 0%, on the locked line."
     orc = rc.get("reference", {}).get("oracle", {}).get("force_x")
     above = [n for n in rc.get("controllers", {}) if orc is not None and _final(rc, n) > orc]
@@ -477,8 +478,8 @@ def _credit(out: Dict[str, Any]) -> List[str]:
         s += [f"On the test sequences {cr['better']}-step credit is ahead for "
               f"{cr['multi_minus_single']['controller']} by a paired 95% interval ({agree}).",
               ""]
-    s += ["The default was chosen on selection sequences (docs/controllers.md); this "
-          "comparison on the test sequences is reported, never chosen on.", ""]
+    s += ["The default was chosen on selection sequences (docs/studies/controllers.md); "
+          "this comparison on the test sequences is reported, never chosen on.", ""]
     return s
 
 

@@ -14,7 +14,8 @@ from .. import _core
 from . import Description, Formulation, PlantSpec, register
 
 # The controllers' settings on the rig, each chosen on validation sequences
-# (docs/controllers.md gives the runs; studies/classifier_sweep.py --rig ballscrew).
+# (docs/studies/controllers.md gives the runs; studies/classifier_sweep.py --rig
+# ballscrew).
 #
 # The classifier controllers (xcsrr_table1 too, with Table 1's parameters): the rig's
 # disturbance estimate as the input, the nut force as the action through the rig's

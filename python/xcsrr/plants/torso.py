@@ -17,7 +17,7 @@ from . import Description, Formulation, PlantSpec, register
 AXES = {1: (2, 0), 3: (0, 2)}
 
 # The controllers' settings on the torso, each chosen on validation sequences
-# (docs/controllers.md gives the runs; the studies named there rerun them).
+# (docs/studies/controllers.md gives the runs; the studies named there rerun them).
 #
 # The classifier controllers (all but xcsrr_table1, which keeps the paper's: the
 # observation, actions in [-1, 1], its own decision's measured reward, one decision per
