@@ -295,7 +295,8 @@ MUTATIONS += [
 FAST_TESTS = ["tests/test_payoff.py", "tests/test_mechanisms.py", "tests/test_agent.py",
               "tests/test_cluster.py", "tests/test_experiment.py", "tests/test_serialize.py",
               "tests/test_properties.py", "tests/test_formulation.py",
-              "tests/test_controllers.py", "tests/test_force_drive.py", "tests/test_loop.py"]
+              "tests/test_controllers.py", "tests/test_force_drive.py", "tests/test_loop.py",
+              "tests/test_supervised.py"]
 
 
 def default_test(build: pathlib.Path) -> str:
