@@ -3,6 +3,7 @@
 #include "cluster/cluster.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <vector>
@@ -109,6 +110,14 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   if (n < 0) throw std::invalid_argument("cut: negative number of points");
   if (dim < 1) throw std::invalid_argument("cut: dimension must be >= 1");
   if (!(threshold >= 0.0)) throw std::invalid_argument("cut: threshold must be >= 0");
+  // The sorts and grids below index by coordinate: a NaN or infinite one has no place.
+  const std::size_t values = static_cast<std::size_t>(n) * dim;
+  for (std::size_t k = 0; k < values; ++k)
+    if (!std::isfinite(points[k])) throw std::invalid_argument("cut: points must be finite");
+  if (weights)
+    for (int i = 0; i < n; ++i)
+      if (!(weights[i] >= 0.0) || !std::isfinite(weights[i]))
+        throw std::invalid_argument("cut: weights must be finite and >= 0");
   if (n == 0) return 0;
   if (n < 8) return cut_unique(points, n, dim, weights, threshold, method, labels, nullptr);
   // Exact duplicates merge first, at distance 0, in every method, into a cluster at the

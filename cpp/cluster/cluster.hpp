@@ -32,7 +32,8 @@ class Clusterer {
   // points: n rows of dim doubles, row-major. weights: n multiplicities or nullptr
   // (used by Centroid and Average; ignored by Median, Single, Complete).
   // labels: n outputs in [0, k), numbered by first appearance. Returns k.
-  // Throws std::invalid_argument on n < 0, dim < 1 or a NaN / negative threshold.
+  // Throws std::invalid_argument on n < 0, dim < 1, a NaN / negative threshold, a NaN or
+  // infinite coordinate, or a weight that is negative or not finite.
   int cut(const double* points, int n, int dim, const double* weights, double threshold,
           Linkage method, int* labels);
 

@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 #include <stdexcept>
@@ -112,6 +113,24 @@ TEST_CASE("Clusterer::cut: duplicates, labels by first appearance, argument chec
   CHECK_THROWS_AS(c.cut(p.data(), 1, 0, nullptr, 0.1, Linkage::Median, lab), std::invalid_argument);
   CHECK_THROWS_AS(c.cut(p.data(), 1, 2, nullptr, -1.0, Linkage::Median, lab),
                   std::invalid_argument);
+  // A NaN or infinite coordinate, on every path (n < 8, 1-D chain, sweep, grid), and bad
+  // weights.
+  int labels[500];
+  for (int dim : {1, 2, 3})
+    for (int n : {5, 40, 450})
+      for (double bad : {std::nan(""), double(INFINITY), -double(INFINITY)}) {
+        std::vector<double> q(static_cast<std::size_t>(n) * dim, 0.25);
+        q[static_cast<std::size_t>(n / 2) * dim] = bad;
+        for (int m = 0; m < 5; ++m)
+          CHECK_THROWS_AS(c.cut(q.data(), n, dim, nullptr, 0.1, static_cast<Linkage>(m), labels),
+                          std::invalid_argument);
+      }
+  std::vector<double> q(10 * 2, 0.5), w(10, 1.0);
+  for (double bad : {std::nan(""), double(INFINITY), -1.0}) {
+    w[3] = bad;
+    CHECK_THROWS_AS(c.cut(q.data(), 10, 2, w.data(), 0.1, Linkage::Centroid, labels),
+                    std::invalid_argument);
+  }
 }
 
 TEST_CASE("Clusterer::cut: every path gives the partition of the full dendrogram") {
