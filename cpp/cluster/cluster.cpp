@@ -145,7 +145,9 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   int nu;
   const int* order = nullptr;
   if (centers && n <= kSweepMax) {
-    nu = w.dups.group_sorted(points, n, dim, w.sweep.sort_all(points, n, dim), w.sweep.axis());
+    // The sort first: it sets the axis (the order of a call's arguments is unspecified).
+    const int* all = w.sweep.sort_all(points, n, dim);
+    nu = w.dups.group_sorted(points, n, dim, all, w.sweep.axis());
     if (nu > kDirectDenseMax) order = w.sweep.distinct(w.dups, n);
   } else {
     nu = w.dups.group(points, n, dim);
