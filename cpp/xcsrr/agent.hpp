@@ -304,9 +304,12 @@ class Agent {
   // The distance of two rules' actions in units of the action ranges (Euclidean).
   double scaled_action_distance(int a, int b) const;
   // Component k of an action in units of its range: 0 at the lower bound, 1 at the upper
-  // (what the clustering of [M] reads).
+  // (what the clustering of [M] reads), held within +-1e150 so that it and the squared
+  // distances of the cut stay finite (an action far outside a tiny range: a raw linear
+  // action, a loaded file's).
   double scaled_action(int k, double v) const {
-    return (v - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
+    const double u = (v - act_b_(k, 0)) / (act_b_(k, 1) - act_b_(k, 0));
+    return std::max(-1e150, std::min(1e150, u));
   }
   // The rule's payoff prediction at x: p (constant), or q + v (x - c) (linear, xcsf).
   double rule_prediction(int s, const double* x) const {
