@@ -321,12 +321,14 @@ class ModelPlanner:
             self.fit()
 
     def fit(self) -> None:
-        """Run ``fit_trials`` supervised trials of the model on the transitions seen
-        (building the model at the first call)."""
+        """Run supervised trials of the model on the transitions seen: ``fit_trials``
+        (building the model at the first call), or ``refit_trials`` on the new ones and a
+        replay sample after the first where it is given."""
         if not self._X:
             raise RuntimeError("no transitions seen yet: train the planner first")
         X, Y = np.asarray(self._X), np.asarray(self._Y)
-        if self.model is None:
+        first = self.model is None
+        if first:
             dlo, dhi = X.min(0), X.max(0)
             span = np.where(dhi > dlo, dhi - dlo, 1.0)
             slo = np.concatenate([self._obs_low, self._alo])
@@ -338,9 +340,6 @@ class ModelPlanner:
             ybounds = np.stack([ylo - 0.5 * yspan, yhi + 0.5 * yspan], 1)
             self.model = XCSRR(np.stack([self._lo, self._hi], 1), ybounds,
                                params=self.params, seed=self.seed)
-            first = True
-        else:
-            first = False
         if first or self.refit_trials is None:
             order = self._rng.integers(0, len(X), self.fit_trials)
         else:
