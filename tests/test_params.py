@@ -139,3 +139,34 @@ def test_the_parameter_table_of_the_docs_names_every_parameter():
     table = text[start:text.index("\n## ", start + 1)]
     missing = [n for n in xcsrr.Params().to_dict() if f"`{n}`" not in table]
     assert not missing, f"docs/algorithm.md's parameter table lacks {missing}"
+
+
+def test_every_parameter_shows_its_range_and_the_range_is_what_validation_checks():
+    from xcsrr import params
+
+    assert set(params.RANGES) == set(params.SPECS)
+    # Hand-read from the table (cpp/xcsrr/params.hpp).
+    assert params.RANGES["beta"] == ("open_closed", 0.0, 1.0)
+    assert params.range_text("beta") == "(0, 1]"
+    assert params.range_text("N") == "[1, 1e+07]"
+    assert params.range_text("gamma") == "[0, 1]"
+    assert params.range_text("nu") == "> 0" and params.range_text("theta_ga") == ">= 0"
+    assert params.range_text("action_levels") == "0 or [2, 1e+06]"
+    assert params.range_text("p_init") == "|v| <= 1e+100"
+    assert params.range_text("ga_subsumption") == "0 or 1"
+    assert params.range_text("exploration") == "roulette, greedy, epsilon"
+    with pytest.raises(ValueError, match="unknown parameter"):
+        params.range_text("no_such")
+    # Each bounded range: a value past either end (and an open end) refused by the
+    # validation's range check, which names the parameter.
+    n = 0
+    for name, (kind, lo, hi) in params.RANGES.items():
+        if kind not in ("closed", "open_closed", "ints"):
+            continue
+        step = 1.0 if kind == "ints" else 1e-3 * max(1.0, hi - lo)
+        bads = [lo - step, hi + step] + ([lo] if kind == "open_closed" else [])
+        for bad in bads:
+            with pytest.raises(ValueError, match=rf"parameter {name} must be in"):
+                xcsrr.Params(**{name: int(bad) if kind == "ints" else bad})
+        n += 1
+    assert n >= 30

@@ -25,11 +25,18 @@ std::map<std::string, double> params_to_map(const Params& p) {
 }
 
 void bind_params(nb::module_& m) {
+  // Each parameter: name, kind, doc, choices and its range (kind, lo, hi; Range::Kind's
+  // names in snake case, "any" for bools and choices).
   m.def("param_specs", [] {
-    std::vector<std::tuple<std::string, std::string, std::string, std::vector<std::string>>> out;
+    using R = std::tuple<std::string, double, double>;
+    std::vector<std::tuple<std::string, std::string, std::string, std::vector<std::string>, R>>
+        out;
     static const char* kinds[] = {"int", "real", "bool", "choice"};
+    static const char* ranges[] = {"any",  "closed", "open_closed", "positive",
+                                   "non_negative", "ints", "levels", "magnitude"};
     for (const auto& s : param_specs())
-      out.emplace_back(s.name, kinds[static_cast<int>(s.kind)], s.doc, s.choices);
+      out.emplace_back(s.name, kinds[static_cast<int>(s.kind)], s.doc, s.choices,
+                       R{ranges[static_cast<int>(s.range.kind)], s.range.lo, s.range.hi});
     return out;
   });
   m.def("param_defaults", [] { return params_to_map(Params{}); });

@@ -13,7 +13,29 @@ from . import _check, _core
 
 # name -> (kind, doc, choices); kinds: "int", "real", "bool", "choice"
 SPECS: Dict[str, tuple] = {name: (kind, doc, tuple(choices))
-                           for name, kind, doc, choices in _core.param_specs()}
+                           for name, kind, doc, choices, _ in _core.param_specs()}
+# name -> (kind, lo, hi), the values a parameter may take (the C++ table's, Params::validate
+# checks them): "closed" [lo, hi], "open_closed" (lo, hi], "positive" > 0, "non_negative"
+# >= 0 (both finite), "ints" an integer in [lo, hi], "levels" 0 or an integer in [lo, hi],
+# "magnitude" finite with |v| <= hi, "any" (bools and choices).
+RANGES: Dict[str, tuple] = {name: (kind, float(lo), float(hi))
+                            for name, _, _, _, (kind, lo, hi) in _core.param_specs()}
+
+
+def range_text(name: str) -> str:
+    """A parameter's range as text: "[0, 1]", "(0, 1]", "> 0", ">= 0", "0 or [2, 1e+06]",
+    "|v| <= 1e+100", and for a choice its names ("epsilon, roulette, greedy"); ValueError
+    for an unknown name."""
+    if name not in RANGES:
+        raise ValueError(f"unknown parameter {name!r}")
+    kind, lo, hi = RANGES[name]
+    if SPECS[name][0] == "choice":
+        return ", ".join(SPECS[name][2])
+    texts = {"any": "0 or 1" if SPECS[name][0] == "bool" else "any",
+             "closed": f"[{lo:g}, {hi:g}]", "ints": f"[{lo:g}, {hi:g}]",
+             "open_closed": f"({lo:g}, {hi:g}]", "positive": "> 0", "non_negative": ">= 0",
+             "levels": f"0 or [{lo:g}, {hi:g}]", "magnitude": f"|v| <= {hi:g}"}
+    return texts[kind]
 
 
 def _to_python(name: str, raw: float) -> Any:
