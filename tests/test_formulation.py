@@ -244,6 +244,44 @@ def test_loop_counterfactual_credit_matches_the_same_loop_in_python():
     np.testing.assert_array_equal(credit.rows, rows)
 
 
+def test_the_credit_and_its_agent_save_and_resume_as_one():
+    # A run of 300 steps cut after 107 (stride 3: mid-count; 11 rows open, some waiting),
+    # the credit and its agent saved as one image and resumed: the bytes of one run.
+    cf = dict(smooth=5.0, input="disturbance", reward="counterfactual")
+
+    def agent():
+        return xcsrr.XCSRR([[-2.0, 12.0]], [[-0.9, 0.1]], seed=4, gamma=0.0)
+
+    p = torso()
+    p.reset(train_seed(5))
+    whole, credit = agent(), loop.CounterfactualCredit(4.0, 3)
+    tr = loop.run_agent(whole, p, 300, credit=credit, **cf)
+    p.reset(train_seed(5))
+    cut, c = agent(), loop.CounterfactualCredit(4.0, 3)
+    u0 = loop.run_agent(cut, p, 107, credit=c, **cf)["command"][-1]
+    assert c.open == 11 and c.phase == 107 % 3 and 0 < c.waiting == cut.counterfactual_waiting
+    image = c.save(cut)
+    del cut, c
+    agent2, c2 = loop.resume_credit(image)
+    assert (c2.ahead, c2.stride, c2.phase, c2.open) == (4.0, 3, 107 % 3, 11)
+    assert agent2.counterfactual_waiting == c2.waiting
+    rest = loop.run_agent(agent2, p, 193, u0=u0, credit=c2, **cf)
+    assert agent2.to_bytes() == whole.to_bytes()
+    np.testing.assert_array_equal(rest["command"], tr["command"][107:])
+    np.testing.assert_array_equal(c2.rows, credit.rows)
+    assert c2.save(agent2) == credit.save(whole)
+    # An image that is not one, a damaged one, an agent out of step with the credit.
+    for bad, kind, msg in ((b"XCSRRAG1" + image[8:], ValueError, "bad magic"),
+                           (image[:40], ValueError, "damaged"),
+                           (image[:-1], ValueError, "damaged|checksum|size"),
+                           ("text", TypeError, "bytes")):
+        with pytest.raises(kind, match=msg):
+            loop.resume_credit(bad)
+    with pytest.raises(ValueError, match="awaiting credit differ"):
+        c2.save(agent())
+    assert c2.open == 11 and agent2.to_bytes() == whole.to_bytes()  # unchanged
+
+
 def test_loop_counterfactual_refuses_what_it_cannot_credit():
     p = torso()
     p.reset(train_seed(5))

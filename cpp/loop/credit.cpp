@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -93,7 +95,7 @@ bool CounterfactualCredit::push(const double* input, int n_input, const double* 
   return credit;
 }
 
-void CounterfactualCredit::start(const Agent& agent, int n_input, int n_act) {
+void CounterfactualCredit::start(const Agent& agent, int n_input, int n_act) const {
   if (open_ > 0 && width_ != n_input + n_act)
     throw std::invalid_argument(
         "the credit's open rows have " + std::to_string(width_) +
@@ -130,6 +132,72 @@ void CounterfactualCredit::step(Agent& agent, PayoffModel& model, const double* 
 void CounterfactualCredit::cancel(Agent& agent) {
   agent.counterfactual_cancel();
   clear();
+}
+
+namespace {
+
+constexpr char kCreditMagic[8] = {'X', 'C', 'S', 'R', 'R', 'C', 'F', '1'};
+
+template <class T>
+void put(std::string& out, T v) {
+  char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  out.append(b, sizeof(T));
+}
+
+// Reads the saved image front to back; a short image is damaged.
+struct CreditReader {
+  const std::string& s;
+  std::size_t at = 0;
+  template <class T>
+  T get() {
+    if (s.size() - at < sizeof(T)) damaged();
+    T v;
+    std::memcpy(&v, s.data() + at, sizeof(T));
+    at += sizeof(T);
+    return v;
+  }
+  [[noreturn]] static void damaged() {
+    throw std::invalid_argument("a damaged saved counterfactual credit (too short)");
+  }
+};
+
+}  // namespace
+
+std::string CounterfactualCredit::save(const Agent& agent) const {
+  start(agent, agent.n_inputs(), agent.n_actions());
+  std::string out(kCreditMagic, sizeof(kCreditMagic));
+  put(out, ahead_);
+  put<std::int32_t>(out, stride_);
+  put<std::int32_t>(out, phase_);
+  put<std::int32_t>(out, width_);
+  put<std::int32_t>(out, open_);
+  for (double v : rows()) put(out, v);
+  const std::string a = agent.serialize();
+  put<std::uint64_t>(out, a.size());
+  return out + a;
+}
+
+CounterfactualCredit CounterfactualCredit::resume(const std::string& bytes,
+                                                  std::string& agent_bytes) {
+  if (bytes.size() < sizeof(kCreditMagic) ||
+      std::memcmp(bytes.data(), kCreditMagic, sizeof(kCreditMagic)) != 0)
+    throw std::invalid_argument("not a saved counterfactual credit (bad magic)");
+  CreditReader r{bytes, sizeof(kCreditMagic)};
+  const double ahead = r.get<double>();
+  const int stride = r.get<std::int32_t>(), phase = r.get<std::int32_t>();
+  const int width = r.get<std::int32_t>(), open = r.get<std::int32_t>();
+  CounterfactualCredit c(ahead, stride);  // its own checks of ahead and stride
+  if (width < 0 || open < 0 || open >= c.horizon() || (width == 0 && open > 0))
+    throw std::invalid_argument("a damaged saved counterfactual credit (bad open rows)");
+  std::vector<double> rows(static_cast<std::size_t>(open) * width);
+  for (double& v : rows) v = r.get<double>();
+  c.restore(rows, width, phase);
+  const std::uint64_t n = r.get<std::uint64_t>();
+  if (n != bytes.size() - r.at)
+    throw std::invalid_argument("a damaged saved counterfactual credit (agent size)");
+  agent_bytes.assign(bytes, r.at, std::string::npos);
+  return c;
 }
 
 }  // namespace xcsrr::loop

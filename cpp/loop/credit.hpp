@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
+#include <string>
 #include <vector>
 
 #include "loop/payoff.hpp"
@@ -12,8 +13,9 @@ namespace xcsrr::loop {
 
 // The counterfactual credit's state between steps and between runs: its look-ahead, the
 // rows of the steps whose look-ahead is still open, and the count of steps to the next
-// learning one. One object goes with one agent from run to run (the agent holds the
-// decisions of the open rows that wait for credit: Agent::counterfactual_act).
+// learning one. One object goes with one agent from run to run: the decisions of the open
+// rows that wait for credit are the agent's rules (Agent::counterfactual_act), so the two
+// are saved and resumed as one thing (save, resume).
 //
 // Every stride-th step is a learning decision. A step's row (the agent's input, the
 // disturbance estimate after the step) joins the open rows; once `horizon() =
@@ -60,10 +62,18 @@ class CounterfactualCredit {
   // the action. step: the step's row joins, and the oldest waiting one is credited
   // through the model (its clusters refreshed, their actions' and probes' payoffs against
   // mean()). cancel: the open rows and the agent's waiting decisions dropped.
-  void start(const Agent& agent, int n_input, int n_act);
+  void start(const Agent& agent, int n_input, int n_act) const;
   const double* decide(Agent& agent, const double* x);
   void step(Agent& agent, PayoffModel& model, const double* input, const double* estimate);
   void cancel(Agent& agent);
+
+  // The credit and its agent (the agent's waiting decisions with it) as one saved image:
+  // the credit's look-ahead, open rows and phase, then Agent::serialize(). start()'s
+  // check first (std::invalid_argument when the two are not in step).
+  std::string save(const Agent& agent) const;
+  // The credit of a saved image; the agent's bytes go to agent_bytes (Agent::deserialize
+  // reads them). std::invalid_argument for bytes that are not such an image or are damaged.
+  static CounterfactualCredit resume(const std::string& bytes, std::string& agent_bytes);
 
  private:
   double ahead_;

@@ -18,6 +18,7 @@ from typing import Any, Dict
 import numpy as np
 
 from . import _check, _core
+from .agent import XCSRR
 
 
 def _core_agent(agent: Any) -> Any:
@@ -34,8 +35,24 @@ def _core_agent(agent: Any) -> Any:
 #: ``push(input, estimate)`` adds a step's row and returns the weighted mean of the
 #: estimates of the oldest row's look-ahead when that row, complete, waits for credit
 #: (None otherwise); ``start(agent)`` checks that the agent holds one decision per
-#: waiting row (``run_credit``'s use).
+#: waiting row (``run_credit``'s use). The waiting decisions are the agent's rules, so the
+#: credit and its agent are saved as one image, ``credit.save(agent) -> bytes``, and
+#: resumed as one, ``resume_credit(data) -> (agent, credit)``: a run cut in two and
+#: resumed from the image gives the bytes of one run.
 CounterfactualCredit = getattr(_core, "CounterfactualCredit", None)
+
+
+def resume_credit(data: Any) -> Any:
+    """The agent (an ``XCSRR``) and its ``CounterfactualCredit`` from
+    ``credit.save(agent)``'s image, checked to be in step (``credit.start(agent)``):
+    TypeError for data that is not bytes, ValueError for an image that is not one or is
+    damaged."""
+    if not isinstance(data, (bytes, bytearray, memoryview)):
+        raise TypeError("data must be bytes (CounterfactualCredit.save(agent)'s image)")
+    credit, agent_bytes = CounterfactualCredit._resume(bytes(data))
+    agent = XCSRR.from_bytes(agent_bytes)
+    credit.start(agent._core)
+    return agent, credit
 
 def counterfactual_credit(ahead: Any = 1.0, stride: Any = 1) -> Any:
     """A ``CounterfactualCredit`` with its arguments checked: TypeError for a value of the
@@ -347,4 +364,4 @@ class AxesModel:
 
 
 __all__ = ["run_agent", "run_actions", "run_linear", "run_credit", "options",
-           "CounterfactualCredit", "counterfactual_credit", "IdentifiedModel", "AxesModel"]
+           "CounterfactualCredit", "counterfactual_credit", "resume_credit", "IdentifiedModel", "AxesModel"]

@@ -280,6 +280,28 @@ void bind_credit(nb::module_& m) {
             return nb::cast(copy_numpy(c.mean(), estimate.shape(0)));
           },
           "input"_a, "estimate"_a)
+      .def(
+          "save",
+          [](const C& c, nb::handle agent) {
+            // An XCSRR or its core.
+            BoundAgent& a =
+                nb::cast<BoundAgent&>(nb::hasattr(agent, "_core") ? agent.attr("_core") : agent);
+            std::string b;
+            {
+              HeldLock lock(a);
+              b = c.save(a);
+            }
+            return nb::bytes(b.data(), b.size());
+          },
+          "agent"_a, "The credit and its agent (its waiting decisions with it) as one image.")
+      .def_static(
+          "_resume",
+          [](nb::bytes b) {
+            std::string agent;
+            C c = C::resume(std::string(b.c_str(), b.size()), agent);
+            return nb::make_tuple(c, nb::bytes(agent.data(), agent.size()));
+          },
+          "data"_a, "The credit of a saved image and its agent's bytes.")
       .def("__getstate__",
            [rows](const C& c) { return nb::make_tuple(c.ahead(), c.stride(), rows(c), c.phase()); })
       .def("__setstate__", [restore](C& c, const nb::tuple& t) {
