@@ -288,3 +288,66 @@ def test_the_length_check_sees_a_long_function(tmp_path):
         "class C:\n    def m(self):\n" + "".join(f"        y = {i}\n" for i in range(80)))
     got = {name: n for _, name, _, n in mod.functions(tmp_path)}
     assert got == {"f": FUNCTION_LIMIT, "g": FUNCTION_LIMIT + 1, "C.m": 81}
+
+
+# The plants: each declared by its own header (XCSRR_PLANT(Class, Params), read by the
+# build), bound by the generic binding that names none of them.
+PLANT_MARK = re.compile(r"^XCSRR_PLANT\((\w+), *(\w+)\)$", re.M)
+
+
+def _declared_plants(folder=CPP / "sim"):
+    return {m.groups(): h for h in sorted(folder.glob("*.hpp"))
+            for m in PLANT_MARK.finditer(h.read_text())}
+
+
+def _binding_names_a_plant(text, plants):
+    named = [c for pair in plants for c in pair if re.search(rf"\b{c}\b", text)]
+    headers = [h.name for h in plants.values() if h.name in text]
+    return named + headers
+
+
+def test_a_new_plant_needs_no_binding_edit():
+    plants = _declared_plants()
+    assert {c for c, _ in plants} >= {"Torso", "BallScrew", "SpringDamper"}
+    for path in sorted((CPP / "bindings").rglob("*.cpp")):
+        assert _binding_names_a_plant(path.read_text(), plants) == [], path
+    core = pytest.importorskip("xcsrr._core")
+    if not getattr(core, "with_sim", False):
+        pytest.skip("built without the plants")
+    from xcsrr import sim
+
+    assert set(core.PLANTS) == set(plants)
+    for name, params in plants:
+        assert sim.PLANT_CLASSES[name] == (getattr(sim, name), getattr(sim, params))
+
+
+def test_the_plant_check_sees_a_binding_that_names_a_plant(tmp_path):
+    (tmp_path / "pump.hpp").write_text("struct PumpParams {};\nXCSRR_PLANT(Pump, PumpParams)\n")
+    plants = _declared_plants(tmp_path)
+    assert list(plants) == [("Pump", "PumpParams")]
+    assert _binding_names_a_plant('#include "sim/pump.hpp"\nnb::class_<sim::Pump>', plants) == [
+        "Pump", "pump.hpp"]
+
+
+def _struct_fields(text, struct):
+    body = re.search(rf"struct {struct} {{\n(.*?)\n}};", text, re.S).group(1)
+    body = re.sub(r"//[^\n]*", "", body)
+    body = re.sub(r"\{[^{}]*\}", "", body)  # initialisers
+    names = []
+    for decl in re.findall(r"^\s*(?:double|int|bool|DisturbanceParams)\s+([^;()]*);", body, re.M):
+        names += [d.split("=")[0].strip() for d in decl.split(",")]
+    return names
+
+
+def test_every_plant_parameter_is_in_its_table():
+    core = pytest.importorskip("xcsrr._core")
+    if not getattr(core, "with_sim", False):
+        pytest.skip("built without the plants")
+    for (_, params), header in _declared_plants().items():
+        fields = _struct_fields(header.read_text(), params)
+        assert len(fields) >= 10, (params, fields)
+        p = getattr(core, params)()
+        for f in fields:  # each readable and writable by name
+            setattr(p, f, getattr(p, f))
+        shown = {k for k in dir(p) if not k.startswith("_") and k != "check"}
+        assert shown == set(fields), params

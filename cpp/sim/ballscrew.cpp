@@ -10,6 +10,48 @@
 
 namespace xcsrr::sim {
 
+const std::vector<ParamField<BallScrewParams>>& BallScrewParams::fields() {
+  using P = BallScrewParams;
+  static const std::vector<ParamField<P>> f = {
+      {"dt", &P::dt},
+      {"substeps", &P::substeps},
+      {"gravity", &P::gravity},
+      {"carriage_mass", &P::carriage_mass},
+      {"frame_mass", &P::frame_mass},
+      {"carriage_height", &P::carriage_height},
+      {"stroke", &P::stroke},
+      {"voltage", &P::voltage},
+      {"resistance", &P::resistance},
+      {"inductance", &P::inductance},
+      {"torque_constant", &P::torque_constant},
+      {"emf_constant", &P::emf_constant},
+      {"rotor_inertia", &P::rotor_inertia},
+      {"lead", &P::lead},
+      {"efficiency", &P::efficiency},
+      {"coulomb", &P::coulomb},
+      {"viscous", &P::viscous},
+      {"drive_centring", &P::drive_centring},
+      {"drive_breakaway", &P::drive_breakaway},
+      {"drive_guard", &P::drive_guard},
+      {"disturbance", &P::disturbance},
+      {"reward_scale", &P::reward_scale},
+      {"force_ref", &P::force_ref},
+  };
+  return f;
+}
+
+const std::vector<PlantReadout<BallScrew>>& BallScrew::readouts() {
+  using B = BallScrew;
+  static const std::vector<PlantReadout<B>> r = {
+      {"current", 1, [](const B& b, double* o) { o[0] = b.current(); }},
+      {"voltage", 1, [](const B& b, double* o) { o[0] = b.voltage(); }},
+      {"ratio", 1, [](const B& b, double* o) { o[0] = b.ratio(); }},
+      {"reflected_mass", 1, [](const B& b, double* o) { o[0] = b.reflected_mass(); }},
+      {"no_load_speed", 1, [](const B& b, double* o) { o[0] = b.no_load_speed(); }},
+      {"implicit_gain", 1, [](const B& b, double* o) { o[0] = b.implicit_gain(); }}};
+  return r;
+}
+
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586;

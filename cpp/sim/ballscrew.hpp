@@ -4,12 +4,15 @@
 
 #include "sim/disturbance.hpp"
 #include "sim/plant.hpp"
+#include "sim/plant_table.hpp"
 
 namespace xcsrr::sim {
 
 // Parameters of the ball-screw rig (docs/physics.md gives each one's source or
 // assumption). SI units; the axis is X (horizontal), Y is vertical.
 struct BallScrewParams {
+  static constexpr const char* kDoc = "Parameters of the ball-screw rig (docs/physics.md).";
+  static const std::vector<ParamField<BallScrewParams>>& fields();
   double dt = 0.005;  // control step
   int substeps = 1;   // ODE steps per control step
   double gravity = 9.81;
@@ -48,6 +51,8 @@ void check_params(const BallScrewParams& p);
 // carriage position (m), carriage speed (m/s).
 class BallScrew final : public Plant {
  public:
+  static constexpr const char* kDoc = "The one-axis ball-screw rig on a force sensor.";
+  static const std::vector<PlantReadout<BallScrew>>& readouts();
   explicit BallScrew(const BallScrewParams& p = BallScrewParams(), std::uint64_t seed = 0);
   ~BallScrew() override;
   BallScrew(const BallScrew&) = delete;
@@ -112,3 +117,5 @@ class BallScrew final : public Plant {
 };
 
 }  // namespace xcsrr::sim
+
+XCSRR_PLANT(BallScrew, BallScrewParams)

@@ -8,6 +8,28 @@
 
 namespace xcsrr::sim {
 
+const std::vector<ParamField<SpringDamperParams>>& SpringDamperParams::fields() {
+  using P = SpringDamperParams;
+  static const std::vector<ParamField<P>> f = {
+      {"dt", &P::dt},
+      {"mass", &P::mass},
+      {"stiffness", &P::stiffness},
+      {"damping", &P::damping},
+      {"force_max", &P::force_max},
+      {"stroke", &P::stroke},
+      {"speed_max", &P::speed_max},
+      {"reward_scale", &P::reward_scale},
+      {"force_ref", &P::force_ref},
+      {"disturbance", &P::disturbance},
+  };
+  return f;
+}
+
+const std::vector<PlantReadout<SpringDamper>>& SpringDamper::readouts() {
+  static const std::vector<PlantReadout<SpringDamper>> none;
+  return none;
+}
+
 void check_params(const SpringDamperParams& p) {
   const char* w = "spring-damper";
   check_ranges(w, {{"dt", p.dt, 1e-5, 1.0},

@@ -2,9 +2,11 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "sim/disturbance.hpp"
 #include "sim/plant.hpp"
+#include "sim/plant_table.hpp"
 
 namespace xcsrr::sim {
 
@@ -15,6 +17,8 @@ namespace xcsrr::sim {
 // (semi-implicit Euler, one step per control step): no ODE. The example of a new plant
 // (docs/usage.md, "A new plant").
 struct SpringDamperParams {
+  static constexpr const char* kDoc = "Parameters of the spring-damper (spring_damper.hpp).";
+  static const std::vector<ParamField<SpringDamperParams>>& fields();
   double dt = 0.005;         // s
   double mass = 1.0;         // kg
   double stiffness = 400.0;  // N/m (20 rad/s with the 1 kg mass)
@@ -32,6 +36,8 @@ void check_params(const SpringDamperParams& p);
 
 class SpringDamper final : public Plant {
  public:
+  static constexpr const char* kDoc = "A one-mass spring-damper on a force sensor.";
+  static const std::vector<PlantReadout<SpringDamper>>& readouts();
   explicit SpringDamper(const SpringDamperParams& p = {}, std::uint64_t seed = 0);
 
   void reset(std::uint64_t seed) override;
@@ -67,3 +73,5 @@ class SpringDamper final : public Plant {
 };
 
 }  // namespace xcsrr::sim
+
+XCSRR_PLANT(SpringDamper, SpringDamperParams)

@@ -10,6 +10,54 @@
 
 namespace xcsrr::sim {
 
+const std::vector<ParamField<TorsoParams>>& TorsoParams::fields() {
+  using P = TorsoParams;
+  static const std::vector<ParamField<P>> f = {
+      {"dt", &P::dt},
+      {"substeps", &P::substeps},
+      {"iterations", &P::iterations},
+      {"gravity", &P::gravity},
+      {"base_mass", &P::base_mass},
+      {"base_height", &P::base_height},
+      {"column_mass", &P::column_mass},
+      {"column_height", &P::column_height},
+      {"mass_x", &P::mass_x},
+      {"height_x", &P::height_x},
+      {"stroke_x", &P::stroke_x},
+      {"mass_y", &P::mass_y},
+      {"height_y", &P::height_y},
+      {"stroke_y", &P::stroke_y},
+      {"mass_z", &P::mass_z},
+      {"height_z", &P::height_z},
+      {"stroke_z", &P::stroke_z},
+      {"motor_kp", &P::motor_kp},
+      {"motor_vmax", &P::motor_vmax},
+      {"motor_fmax", &P::motor_fmax},
+      {"yaw", &P::yaw},
+      {"yaw_kp", &P::yaw_kp},
+      {"yaw_vmax", &P::yaw_vmax},
+      {"yaw_tmax", &P::yaw_tmax},
+      {"drive_z", &P::drive_z},
+      {"weld_idle", &P::weld_idle},
+      {"shoulder_height", &P::shoulder_height},
+      {"disturbance", &P::disturbance},
+      {"disturb_x", &P::disturb_x},
+      {"disturb_z", &P::disturb_z},
+      {"reward_scale", &P::reward_scale},
+      {"moment_ref", &P::moment_ref},
+      {"force_ref", &P::force_ref},
+      {"force_weight", &P::force_weight},
+  };
+  return f;
+}
+
+const std::vector<PlantReadout<Torso>>& Torso::readouts() {
+  static const std::vector<PlantReadout<Torso>> r = {
+      {"moment_ref", 1, [](const Torso& t, double* o) { o[0] = t.moment_ref(); }},
+      {"targets", 4, [](const Torso& t, double* o) { std::copy_n(t.targets(), 4, o); }}};
+  return r;
+}
+
 namespace {
 
 double clampd(double v, double lo, double hi) { return std::min(hi, std::max(lo, v)); }

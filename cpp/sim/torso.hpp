@@ -4,6 +4,7 @@
 
 #include "sim/disturbance.hpp"
 #include "sim/plant.hpp"
+#include "sim/plant_table.hpp"
 
 namespace xcsrr::sim {
 
@@ -11,6 +12,8 @@ namespace xcsrr::sim {
 // Lengths in m, masses in kg, forces in N, times in s. Heights are above the hip point,
 // which is the world origin; Y is vertical.
 struct TorsoParams {
+  static constexpr const char* kDoc = "Parameters of the torso (docs/physics.md).";
+  static const std::vector<ParamField<TorsoParams>>& fields();
   double dt = 0.005;   // control step
   int substeps = 1;    // ODE steps per control step
   int iterations = 0;  // 0: exact solver (dWorldStep); > 0: dWorldQuickStep iterations
@@ -54,6 +57,8 @@ void check_params(const TorsoParams& p);
 // mass position (m).
 class Torso final : public Plant {
  public:
+  static constexpr const char* kDoc = "The R3P torso on the 6-axis hip sensor.";
+  static const std::vector<PlantReadout<Torso>>& readouts();
   explicit Torso(const TorsoParams& p = TorsoParams(), std::uint64_t seed = 0);
   ~Torso() override;
   Torso(const Torso&) = delete;
@@ -106,3 +111,5 @@ class Torso final : public Plant {
 };
 
 }  // namespace xcsrr::sim
+
+XCSRR_PLANT(Torso, TorsoParams)

@@ -364,4 +364,5 @@ class AxesModel:
 
 
 __all__ = ["run_agent", "run_actions", "run_linear", "run_credit", "options",
-           "CounterfactualCredit", "counterfactual_credit", "resume_credit", "IdentifiedModel", "AxesModel"]
+           "CounterfactualCredit", "counterfactual_credit", "resume_credit", "IdentifiedModel",
+           "AxesModel"]

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
-"""Simulated plants (the ROBIAN-like torso and the ball-screw rig), their parameters,
-and the analytic bounds of docs/physics.md (the loop that runs them: ``xcsrr.loop``).
+"""Simulated plants (the ROBIAN-like torso, the ball-screw rig, the spring-damper and any
+other of cpp/sim), their parameters, and the torso's and the rig's analytic bounds of
+docs/physics.md (the loop that runs them: ``xcsrr.loop``).
 
 Frame convention: Y is vertical (gravity along -Y), X and Z are horizontal. Sensor
 readings are the load the mechanism exerts on its support, in N and N m about the
@@ -19,14 +20,16 @@ from .plants import ballscrew as _ballscrew
 from .plants import torso as _torso
 from .seeds import TEST_SEED_BASE  # noqa: F401  (envs draws its training seeds below it)
 
-Torso = _core.Torso
-BallScrew = _core.BallScrew
-SpringDamper = _core.SpringDamper
+#: Every plant of the core, its class name -> (the class, its parameters' class): the
+#: plants of cpp/sim, each a name of this module too (``sim.SpringDamper``,
+#: ``sim.SpringDamperParams``); a new plant's C++ class appears here without an edit.
+PLANT_CLASSES: Dict[str, tuple] = {name: (getattr(_core, name), getattr(_core, params))
+                                   for name, params in _core.PLANTS}
+globals().update({c.__name__: c for pair in PLANT_CLASSES.values() for c in pair})
+Torso, TorsoParams = PLANT_CLASSES["Torso"]  # the torso's and the rig's bounds below
+BallScrew, BallScrewParams = PLANT_CLASSES["BallScrew"]
 Plant = _core.Plant
 Disturbance = _core.Disturbance
-TorsoParams = _core.TorsoParams
-BallScrewParams = _core.BallScrewParams
-SpringDamperParams = _core.SpringDamperParams
 DisturbanceParams = _core.DisturbanceParams
 feature_names = _core.feature_names
 

@@ -1,16 +1,18 @@
 // SPDX-License-Identifier: MIT
+#include "sim/plants.inc"
+
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
 #include <string>
+#include <type_traits>
+#include <variant>
 
 #include "bindings/bindings.hpp"
 #include "bindings/ndarray.hpp"
 #include "common/scene.hpp"
-#include "sim/ballscrew.hpp"
 #include "sim/disturbance.hpp"
-#include "sim/spring_damper.hpp"
-#include "sim/torso.hpp"
+#include "sim/plant_table.hpp"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -72,98 +74,29 @@ void bind_disturbance(nb::module_& m) {
   m.def("stream_seed", &sim::stream_seed, "seed"_a, "axis"_a);
 }
 
-// The parameter tables of the plants, every field read-write.
-void bind_torso_params(nb::module_& m) {
-  nb::class_<sim::TorsoParams> tp(m, "TorsoParams", "Parameters of the torso (docs/physics.md).");
-  tp.def(nb::init<>())
-      .def_rw("dt", &sim::TorsoParams::dt)
-      .def_rw("substeps", &sim::TorsoParams::substeps)
-      .def_rw("iterations", &sim::TorsoParams::iterations)
-      .def_rw("gravity", &sim::TorsoParams::gravity)
-      .def_rw("base_mass", &sim::TorsoParams::base_mass)
-      .def_rw("base_height", &sim::TorsoParams::base_height)
-      .def_rw("column_mass", &sim::TorsoParams::column_mass)
-      .def_rw("column_height", &sim::TorsoParams::column_height)
-      .def_rw("mass_x", &sim::TorsoParams::mass_x)
-      .def_rw("height_x", &sim::TorsoParams::height_x)
-      .def_rw("stroke_x", &sim::TorsoParams::stroke_x)
-      .def_rw("mass_y", &sim::TorsoParams::mass_y)
-      .def_rw("height_y", &sim::TorsoParams::height_y)
-      .def_rw("stroke_y", &sim::TorsoParams::stroke_y)
-      .def_rw("mass_z", &sim::TorsoParams::mass_z)
-      .def_rw("height_z", &sim::TorsoParams::height_z)
-      .def_rw("stroke_z", &sim::TorsoParams::stroke_z)
-      .def_rw("motor_kp", &sim::TorsoParams::motor_kp)
-      .def_rw("motor_vmax", &sim::TorsoParams::motor_vmax)
-      .def_rw("motor_fmax", &sim::TorsoParams::motor_fmax)
-      .def_rw("yaw", &sim::TorsoParams::yaw)
-      .def_rw("yaw_kp", &sim::TorsoParams::yaw_kp)
-      .def_rw("yaw_vmax", &sim::TorsoParams::yaw_vmax)
-      .def_rw("yaw_tmax", &sim::TorsoParams::yaw_tmax)
-      .def_rw("drive_z", &sim::TorsoParams::drive_z)
-      .def_rw("weld_idle", &sim::TorsoParams::weld_idle)
-      .def_rw("shoulder_height", &sim::TorsoParams::shoulder_height)
-      .def_rw("disturbance", &sim::TorsoParams::disturbance)
-      .def_rw("disturb_x", &sim::TorsoParams::disturb_x)
-      .def_rw("disturb_z", &sim::TorsoParams::disturb_z)
-      .def_rw("reward_scale", &sim::TorsoParams::reward_scale)
-      .def_rw("moment_ref", &sim::TorsoParams::moment_ref)
-      .def_rw("force_ref", &sim::TorsoParams::force_ref)
-      .def_rw("force_weight", &sim::TorsoParams::force_weight)
-      .def(
-          "check", [](const sim::TorsoParams& p) { sim::check_params(p); },
-          "Raise ValueError naming the first field out of its range.");
-}
-
-void bind_ballscrew_params(nb::module_& m) {
-  nb::class_<sim::BallScrewParams> bp(m, "BallScrewParams",
-                                      "Parameters of the ball-screw rig (docs/physics.md).");
-  bp.def(nb::init<>())
-      .def_rw("dt", &sim::BallScrewParams::dt)
-      .def_rw("substeps", &sim::BallScrewParams::substeps)
-      .def_rw("gravity", &sim::BallScrewParams::gravity)
-      .def_rw("carriage_mass", &sim::BallScrewParams::carriage_mass)
-      .def_rw("frame_mass", &sim::BallScrewParams::frame_mass)
-      .def_rw("carriage_height", &sim::BallScrewParams::carriage_height)
-      .def_rw("stroke", &sim::BallScrewParams::stroke)
-      .def_rw("voltage", &sim::BallScrewParams::voltage)
-      .def_rw("resistance", &sim::BallScrewParams::resistance)
-      .def_rw("inductance", &sim::BallScrewParams::inductance)
-      .def_rw("torque_constant", &sim::BallScrewParams::torque_constant)
-      .def_rw("emf_constant", &sim::BallScrewParams::emf_constant)
-      .def_rw("rotor_inertia", &sim::BallScrewParams::rotor_inertia)
-      .def_rw("lead", &sim::BallScrewParams::lead)
-      .def_rw("efficiency", &sim::BallScrewParams::efficiency)
-      .def_rw("coulomb", &sim::BallScrewParams::coulomb)
-      .def_rw("viscous", &sim::BallScrewParams::viscous)
-      .def_rw("drive_centring", &sim::BallScrewParams::drive_centring)
-      .def_rw("drive_breakaway", &sim::BallScrewParams::drive_breakaway)
-      .def_rw("drive_guard", &sim::BallScrewParams::drive_guard)
-      .def_rw("disturbance", &sim::BallScrewParams::disturbance)
-      .def_rw("reward_scale", &sim::BallScrewParams::reward_scale)
-      .def_rw("force_ref", &sim::BallScrewParams::force_ref)
-      .def(
-          "check", [](const sim::BallScrewParams& p) { sim::check_params(p); },
-          "Raise ValueError naming the first field out of its range.");
-}
-
-void bind_spring_damper(nb::module_& m) {
-  using P = sim::SpringDamperParams;
-  nb::class_<P>(m, "SpringDamperParams", "Parameters of the spring-damper (spring_damper.hpp).")
-      .def(nb::init<>())
-      .def_rw("dt", &P::dt)
-      .def_rw("mass", &P::mass)
-      .def_rw("stiffness", &P::stiffness)
-      .def_rw("damping", &P::damping)
-      .def_rw("force_max", &P::force_max)
-      .def_rw("stroke", &P::stroke)
-      .def_rw("speed_max", &P::speed_max)
-      .def_rw("reward_scale", &P::reward_scale)
-      .def_rw("force_ref", &P::force_ref)
-      .def_rw("disturbance", &P::disturbance)
-      .def(
-          "check", [](const P& p) { sim::check_params(p); },
-          "Raise ValueError naming the first field out of its range.");
+// A plant's parameters (P::fields(): every field read-write; a disturbance law by
+// reference, so that p.disturbance.max = 5 sets it) and check().
+template <class P>
+void bind_params(nb::module_& m, const char* name) {
+  nb::class_<P> c(m, name, P::kDoc);
+  c.def(nb::init<>());
+  for (const sim::ParamField<P>& f : P::fields())
+    std::visit(
+        [&](auto member) {
+          using V = std::remove_reference_t<decltype(std::declval<P&>().*member)>;
+          auto set = [member](P& p, const V& v) { p.*member = v; };
+          if constexpr (std::is_class_v<V>)
+            c.def_prop_rw(
+                f.name, [member](P& p) -> V& { return p.*member; }, set,
+                nb::rv_policy::reference_internal);
+          else
+            c.def_prop_rw(
+                f.name, [member](const P& p) { return p.*member; }, set);
+        },
+        f.member);
+  c.def(
+      "check", [](const P& p) { check_params(p); },
+      "Raise ValueError naming the first field out of its range.");
 }
 
 using PlantClass = nb::class_<Plant>;
@@ -223,9 +156,9 @@ void def_plant_steps(PlantClass& c) {
             return r;
           },
           "command"_a, "disturbance"_a,
-          "The reward for command (torso: normalised mass positions, the masses at rest there; "
-          "rig: the nut force, N) against a disturbance (N per driven axis), through the "
-          "plant's model of its driven axes.");
+          "The reward command would earn against a disturbance (N per driven axis) with the "
+          "driven joints at rest, through the plant's model of its driven axes (command in "
+          "the plant's units: docs/physics.md).");
 }
 
 // A plant's state: sizes, bounds, the sensor, the joints, time and the scene.
@@ -279,46 +212,48 @@ void def_plant_state(PlantClass& c) {
           "(row-major), size[3], rgba[4].");
 }
 
-// The plant classes: the common interface, the torso and the rig.
-void bind_plant_classes(nb::module_& m) {
+// The common interface of the plants.
+void bind_plant_base(nb::module_& m) {
   PlantClass c(m, "Plant", "A simulated plant at a fixed control step (Y vertical).");
   def_plant_steps(c);
   def_plant_state(c);
+}
 
-  nb::class_<sim::Torso, Plant>(m, "Torso", "The R3P torso on the 6-axis hip sensor.")
-      .def(nb::init<const sim::TorsoParams&, std::uint64_t>(), "params"_a = sim::TorsoParams(),
-           "seed"_a = 0)
-      .def_prop_ro("params", &sim::Torso::params)
-      .def_prop_ro("moment_ref", &sim::Torso::moment_ref)
-      .def_prop_ro("targets", [](const sim::Torso& t) { return copy_numpy(t.targets(), 4); });
-
-  nb::class_<sim::BallScrew, Plant>(m, "BallScrew",
-                                    "The one-axis ball-screw rig on a force sensor.")
-      .def(nb::init<const sim::BallScrewParams&, std::uint64_t>(),
-           "params"_a = sim::BallScrewParams(), "seed"_a = 0)
-      .def_prop_ro("params", &sim::BallScrew::params)
-      .def_prop_ro("current", &sim::BallScrew::current)
-      .def_prop_ro("voltage", &sim::BallScrew::voltage)
-      .def_prop_ro("ratio", &sim::BallScrew::ratio)
-      .def_prop_ro("reflected_mass", &sim::BallScrew::reflected_mass)
-      .def_prop_ro("no_load_speed", &sim::BallScrew::no_load_speed)
-      .def_prop_ro("implicit_gain", &sim::BallScrew::implicit_gain);
-
-  nb::class_<sim::SpringDamper, Plant>(m, "SpringDamper",
-                                       "A one-mass spring-damper on a force sensor.")
-      .def(nb::init<const sim::SpringDamperParams&, std::uint64_t>(),
-           "params"_a = sim::SpringDamperParams(), "seed"_a = 0)
-      .def_prop_ro("params", &sim::SpringDamper::params);
+// A plant (T::readouts(): a number, or an array of its values) and its parameters.
+template <class T, class P>
+void bind_plant(nb::module_& m, const char* name, const char* params_name) {
+  bind_params<P>(m, params_name);
+  nb::class_<T, Plant> c(m, name, T::kDoc);
+  c.def(nb::init<const P&, std::uint64_t>(), "params"_a = P(), "seed"_a = 0)
+      .def_prop_ro("params", &T::params);
+  for (const sim::PlantReadout<T>& r : T::readouts()) {
+    if (r.size == 1)
+      c.def_prop_ro(r.name, [r](const T& t) {
+        double v = 0.0;
+        r.read(t, &v);
+        return v;
+      });
+    else
+      c.def_prop_ro(
+          r.name, [r](const T& t) { return vector_of(r.size, [&](double* o) { r.read(t, o); }); },
+          nb::rv_policy::move);
+  }
 }
 
 }  // namespace
 
+// Every plant of cpp/sim (sim/plants.inc, generated by the build from the headers that
+// declare one), and their names (PLANTS: class, parameters, in the build's order).
 void bind_plants(nb::module_& m) {
   bind_disturbance(m);
-  bind_torso_params(m);
-  bind_ballscrew_params(m);
-  bind_spring_damper(m);
-  bind_plant_classes(m);
+  bind_plant_base(m);
+  nb::list names;
+#define XCSRR_BIND_PLANT(T, P)           \
+  bind_plant<sim::T, sim::P>(m, #T, #P); \
+  names.append(nb::make_tuple(#T, #P));
+  XCSRR_SIM_PLANTS(XCSRR_BIND_PLANT)
+#undef XCSRR_BIND_PLANT
+  m.attr("PLANTS") = nb::tuple(names);
 }
 
 }  // namespace xcsrr::bindings
