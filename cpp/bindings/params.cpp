@@ -29,11 +29,10 @@ void bind_params(nb::module_& m) {
   // names in snake case, "any" for bools and choices).
   m.def("param_specs", [] {
     using R = std::tuple<std::string, double, double>;
-    std::vector<std::tuple<std::string, std::string, std::string, std::vector<std::string>, R>>
-        out;
+    std::vector<std::tuple<std::string, std::string, std::string, std::vector<std::string>, R>> out;
     static const char* kinds[] = {"int", "real", "bool", "choice"};
-    static const char* ranges[] = {"any",  "closed", "open_closed", "positive",
-                                   "non_negative", "ints", "levels", "magnitude"};
+    static const char* ranges[] = {"any",          "closed", "open_closed", "positive",
+                                   "non_negative", "ints",   "levels",      "magnitude"};
     for (const auto& s : param_specs())
       out.emplace_back(s.name, kinds[static_cast<int>(s.kind)], s.doc, s.choices,
                        R{ranges[static_cast<int>(s.range.kind)], s.range.lo, s.range.hi});
