@@ -95,6 +95,16 @@ def test_a_new_plant_is_one_cpp_class_and_one_description():
         sim.SpringDamper(q)
 
 
+def test_every_cpp_plant_has_its_description_and_every_module_is_loaded():
+    # The modules of python/xcsrr/plants/ are found without a list to edit, and each C++
+    # plant class (sim.PLANT_CLASSES, the headers that declare one) has its description.
+    files = sorted(f.stem for f in (ROOT / "plants").glob("*.py") if not f.stem.startswith("_"))
+    assert sorted(plants.MODULES) == files and plants.MODULES[:2] == ["torso", "ballscrew"]
+    types = {desc.type for desc in plants.PLANTS.values()}
+    assert {cls for cls, _ in sim.PLANT_CLASSES.values()} == types
+    assert set(sim.PLANT_CLASSES) == {"Torso", "BallScrew", "SpringDamper"}
+
+
 def test_the_new_plant_runs_through_the_experiments_controllers():
     # Trained 6000 steps on a training sequence, tested 2000 on a selection one; the
     # sensor's mean-square force against the locked plant's (measured: locked 44.7 N^2,

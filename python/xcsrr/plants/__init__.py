@@ -4,7 +4,7 @@ need to know of a plant (its name, its C++ type, how to build it for a setting, 
 driven joints, bounds and cost outputs, the commands that cancel a load, each
 controller's settings on it) lives in the plant's own module (``torso``, ``ballscrew``,
 ``spring_damper``). A new plant is a C++ ``Plant`` subclass and one module here that
-calls ``register`` (docs/usage.md, "A new plant").
+calls ``register``, found without an edit here (``MODULES``; docs/usage.md, "A new plant").
 
 ``of(plant)`` gives the description of a plant object, ``named(name)`` the one of a
 name (the experiment's ``rig``); ``PLANTS`` maps every name to its description."""
@@ -169,8 +169,23 @@ def describe(plant: Any) -> PlantSpec:
     return of(plant).describe(plant)
 
 
-from . import torso, ballscrew, spring_damper  # noqa: E402,F401,I001  (each registers itself)
+def _load_modules() -> List[str]:
+    """Imports every module of this package (each registers its plant): the torso and the
+    rig first (the experiment's order), then the others by name; a new plant's module is
+    found without an edit here."""
+    import importlib
+    import pkgutil
 
-__all__ = ["PlantSpec", "Formulation", "Description", "PLANTS", "register", "named", "name_of",
-           "of",
-           "describe", "torso", "ballscrew", "spring_damper"]
+    found = sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_"))
+    order = [n for n in ("torso", "ballscrew") if n in found]
+    order += [n for n in found if n not in order]
+    for n in order:
+        importlib.import_module(f"{__name__}.{n}")
+    return order
+
+
+MODULES: List[str] = _load_modules()
+from . import torso, ballscrew, spring_damper  # noqa: E402,F401,I001  (loaded above)
+
+__all__ = ["PlantSpec", "Formulation", "Description", "PLANTS", "MODULES", "register", "named",
+           "name_of", "of", "describe", "torso", "ballscrew", "spring_damper"]
