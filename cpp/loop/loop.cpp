@@ -112,7 +112,7 @@ class AgentRun {
     if (by_force_ && !plant_.force_drive(applied_.data(), applied_.data()))
       throw std::invalid_argument("the " + plant_.name() + " plant has no force drive");
     std::vector<double> now(na_, 0.0);
-    if (!opt_.model && hindsight_) {
+    if (!opt_.model && by_payoff_) {
       if (!(plant_.estimate_disturbance(now.data()) &&
             plant_.hindsight_reward(applied_.data(), now.data(), &rh_)))
         throw std::invalid_argument("the " + plant_.name() + " plant has no hindsight reward");
@@ -201,9 +201,11 @@ class AgentRun {
   const bool by_estimate_ = opt_.input == LoopOptions::Input::Disturbance;
   const bool by_force_ = opt_.drive == LoopOptions::Drive::Force;
   const bool counterfactual_ = opt_.reward == LoopOptions::Reward::Counterfactual;
-  const bool hindsight_ = opt_.reward == LoopOptions::Reward::Hindsight || counterfactual_;
-  // The payoff model: the plant's own unless one is given.
-  const bool modelled_ = by_estimate_ || hindsight_;
+  const bool hindsight_ = opt_.reward == LoopOptions::Reward::Hindsight;
+  // Credit through the payoff model (hindsight or counterfactual); the model: the plant's
+  // own unless one is given.
+  const bool by_payoff_ = hindsight_ || counterfactual_;
+  const bool modelled_ = by_estimate_ || by_payoff_;
   const bool greedy_ = counterfactual_ && opt_.learn;  // the plant gets the greedy map
   PlantModel own_{&plant_};
   PayoffModel* model_ = nullptr;

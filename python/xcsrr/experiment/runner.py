@@ -104,9 +104,9 @@ def execute(specs: Sequence[Dict[str, Any]], on_result: Callable[[Dict[str, Any]
     pool = ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn"),
                                initializer=_exit_with_parent, initargs=(os.getpid(),))
     try:
-        pending = {pool.submit(run_task, s) for s in specs}
-        while pending:
-            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+        running = {pool.submit(run_task, s) for s in specs}
+        while running:
+            done, running = wait(running, return_when=FIRST_COMPLETED)
             for fut in done:
                 on_result(fut.result())
     except BaseException:
