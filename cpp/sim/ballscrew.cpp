@@ -12,31 +12,17 @@ namespace xcsrr::sim {
 
 const std::vector<ParamField<BallScrewParams>>& BallScrewParams::fields() {
   using P = BallScrewParams;
+  // The fields in the struct's order, packed.
+  // clang-format off
   static const std::vector<ParamField<P>> f = {
-      {"dt", &P::dt},
-      {"substeps", &P::substeps},
-      {"gravity", &P::gravity},
-      {"carriage_mass", &P::carriage_mass},
-      {"frame_mass", &P::frame_mass},
-      {"carriage_height", &P::carriage_height},
-      {"stroke", &P::stroke},
-      {"voltage", &P::voltage},
-      {"resistance", &P::resistance},
-      {"inductance", &P::inductance},
-      {"torque_constant", &P::torque_constant},
-      {"emf_constant", &P::emf_constant},
-      {"rotor_inertia", &P::rotor_inertia},
-      {"lead", &P::lead},
-      {"efficiency", &P::efficiency},
-      {"coulomb", &P::coulomb},
-      {"viscous", &P::viscous},
-      {"drive_centring", &P::drive_centring},
-      {"drive_breakaway", &P::drive_breakaway},
-      {"drive_guard", &P::drive_guard},
-      {"disturbance", &P::disturbance},
-      {"reward_scale", &P::reward_scale},
-      {"force_ref", &P::force_ref},
-  };
+      XCSRR_FIELD(dt), XCSRR_FIELD(substeps), XCSRR_FIELD(gravity), XCSRR_FIELD(carriage_mass),
+      XCSRR_FIELD(frame_mass), XCSRR_FIELD(carriage_height), XCSRR_FIELD(stroke),
+      XCSRR_FIELD(voltage), XCSRR_FIELD(resistance), XCSRR_FIELD(inductance),
+      XCSRR_FIELD(torque_constant), XCSRR_FIELD(emf_constant), XCSRR_FIELD(rotor_inertia),
+      XCSRR_FIELD(lead), XCSRR_FIELD(efficiency), XCSRR_FIELD(coulomb), XCSRR_FIELD(viscous),
+      XCSRR_FIELD(drive_centring), XCSRR_FIELD(drive_breakaway), XCSRR_FIELD(drive_guard),
+      XCSRR_FIELD(disturbance), XCSRR_FIELD(reward_scale), XCSRR_FIELD(force_ref)};
+  // clang-format on
   return f;
 }
 

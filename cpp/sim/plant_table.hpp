@@ -17,6 +17,10 @@
 //   static const std::vector<ParamField<Params>>& fields();   every field, in order,
 // with check_params(const Params&) beside it (std::invalid_argument naming the field).
 #define XCSRR_PLANT(Class, Params)
+// An entry of a parameter table, the field named once (P: the parameters' type in scope):
+// XCSRR_FIELD(dt) is {"dt", &P::dt}.
+#define XCSRR_FIELD(name) \
+  { #name, &P::name }
 
 namespace xcsrr::sim {
 

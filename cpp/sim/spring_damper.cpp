@@ -10,18 +10,13 @@ namespace xcsrr::sim {
 
 const std::vector<ParamField<SpringDamperParams>>& SpringDamperParams::fields() {
   using P = SpringDamperParams;
+  // The fields in the struct's order, packed.
+  // clang-format off
   static const std::vector<ParamField<P>> f = {
-      {"dt", &P::dt},
-      {"mass", &P::mass},
-      {"stiffness", &P::stiffness},
-      {"damping", &P::damping},
-      {"force_max", &P::force_max},
-      {"stroke", &P::stroke},
-      {"speed_max", &P::speed_max},
-      {"reward_scale", &P::reward_scale},
-      {"force_ref", &P::force_ref},
-      {"disturbance", &P::disturbance},
-  };
+      XCSRR_FIELD(dt), XCSRR_FIELD(mass), XCSRR_FIELD(stiffness), XCSRR_FIELD(damping),
+      XCSRR_FIELD(force_max), XCSRR_FIELD(stroke), XCSRR_FIELD(speed_max),
+      XCSRR_FIELD(reward_scale), XCSRR_FIELD(force_ref), XCSRR_FIELD(disturbance)};
+  // clang-format on
   return f;
 }
 

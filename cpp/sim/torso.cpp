@@ -12,42 +12,20 @@ namespace xcsrr::sim {
 
 const std::vector<ParamField<TorsoParams>>& TorsoParams::fields() {
   using P = TorsoParams;
+  // The fields in the struct's order, packed.
+  // clang-format off
   static const std::vector<ParamField<P>> f = {
-      {"dt", &P::dt},
-      {"substeps", &P::substeps},
-      {"iterations", &P::iterations},
-      {"gravity", &P::gravity},
-      {"base_mass", &P::base_mass},
-      {"base_height", &P::base_height},
-      {"column_mass", &P::column_mass},
-      {"column_height", &P::column_height},
-      {"mass_x", &P::mass_x},
-      {"height_x", &P::height_x},
-      {"stroke_x", &P::stroke_x},
-      {"mass_y", &P::mass_y},
-      {"height_y", &P::height_y},
-      {"stroke_y", &P::stroke_y},
-      {"mass_z", &P::mass_z},
-      {"height_z", &P::height_z},
-      {"stroke_z", &P::stroke_z},
-      {"motor_kp", &P::motor_kp},
-      {"motor_vmax", &P::motor_vmax},
-      {"motor_fmax", &P::motor_fmax},
-      {"yaw", &P::yaw},
-      {"yaw_kp", &P::yaw_kp},
-      {"yaw_vmax", &P::yaw_vmax},
-      {"yaw_tmax", &P::yaw_tmax},
-      {"drive_z", &P::drive_z},
-      {"weld_idle", &P::weld_idle},
-      {"shoulder_height", &P::shoulder_height},
-      {"disturbance", &P::disturbance},
-      {"disturb_x", &P::disturb_x},
-      {"disturb_z", &P::disturb_z},
-      {"reward_scale", &P::reward_scale},
-      {"moment_ref", &P::moment_ref},
-      {"force_ref", &P::force_ref},
-      {"force_weight", &P::force_weight},
-  };
+      XCSRR_FIELD(dt), XCSRR_FIELD(substeps), XCSRR_FIELD(iterations), XCSRR_FIELD(gravity),
+      XCSRR_FIELD(base_mass), XCSRR_FIELD(base_height), XCSRR_FIELD(column_mass),
+      XCSRR_FIELD(column_height), XCSRR_FIELD(mass_x), XCSRR_FIELD(height_x), XCSRR_FIELD(stroke_x),
+      XCSRR_FIELD(mass_y), XCSRR_FIELD(height_y), XCSRR_FIELD(stroke_y), XCSRR_FIELD(mass_z),
+      XCSRR_FIELD(height_z), XCSRR_FIELD(stroke_z), XCSRR_FIELD(motor_kp), XCSRR_FIELD(motor_vmax),
+      XCSRR_FIELD(motor_fmax), XCSRR_FIELD(yaw), XCSRR_FIELD(yaw_kp), XCSRR_FIELD(yaw_vmax),
+      XCSRR_FIELD(yaw_tmax), XCSRR_FIELD(drive_z), XCSRR_FIELD(weld_idle),
+      XCSRR_FIELD(shoulder_height), XCSRR_FIELD(disturbance), XCSRR_FIELD(disturb_x),
+      XCSRR_FIELD(disturb_z), XCSRR_FIELD(reward_scale), XCSRR_FIELD(moment_ref),
+      XCSRR_FIELD(force_ref), XCSRR_FIELD(force_weight)};
+  // clang-format on
   return f;
 }
 
