@@ -120,13 +120,13 @@ def test_waiting_counterfactual_decisions_are_saved_and_forgeries_refused():
     for pos, fmt, value, msg in (
             (start, "<I", 1 << 21, "implausible"),
             (start, "<I", 2, "saved agent"),  # a second entry the bytes do not hold
-            (start + 4, "<i", 0, "pending clusters"),
-            (start + 4, "<i", 1 << 30, "pending clusters"),
+            (start + 4, "<i", 0, "waiting clusters"),
+            (start + 4, "<i", 1 << 30, "waiting clusters"),
             (start + 8, "<i", K, "chosen"),
             (start + 8, "<i", -1, "chosen"),
-            (start + 12, "<B", 2, "pending-actions flag"),
-            (start + 13, "<d", float("nan"), "pending input"),
-            (start + 13 + 8 * d, "<d", float("inf"), "pending cluster action"),
+            (start + 12, "<B", 2, "waiting-actions flag"),
+            (start + 13, "<d", float("nan"), "waiting input"),
+            (start + 13 + 8 * d, "<d", float("inf"), "waiting cluster action"),
             (start + 13 + 8 * d + 24 * K * na + 4, "<i", 1 << 30, "slot")):
         with pytest.raises(ValueError, match=msg):
             xcsrr.XCSRR.from_bytes(forged(pos, fmt, value))

@@ -37,21 +37,52 @@ Agent::Agent(const Params& params, const Eigen::MatrixX2d& input_bounds,
   clear();
 }
 
+void Agent::GaWork::allocate(int d, int na) {
+  for (auto* v : {&genes1, &genes2}) v->assign(2 * d + na, 0.0);
+  for (auto* v : {&child_cond1, &child_cond2, &cen1, &cen2, &cenc}) v->assign(d, 0.0);
+  for (auto* v : {&wbuf1, &wbuf2}) v->assign(static_cast<std::size_t>(na + 1) * d + 1, 0.0);
+}
+
+void Agent::CoverWork::allocate(int d, int na) {
+  for (auto* v : {&g1, &g2}) v->assign(d, 0.0);
+  for (auto* v : {&act, &cand}) v->assign(na, 0.0);
+}
+
+void Agent::PendingCredit::allocate(int d, int na, int cap, int credit_window, bool by_match) {
+  for (auto* v : {&prev_x, &cur_x}) v->assign(d, 0.0);
+  for (auto* v : {&prev_applied, &cur_applied}) v->assign(na, 0.0);
+  for (auto* v : {&prev, &cur, &prev_M, &cur_M}) v->reserve(cap);
+  for (auto* v : {&prev_gen, &cur_gen, &prev_M_gen, &cur_M_gen}) v->reserve(cap);
+  window.assign(credit_window > 1 ? credit_window : 0);
+  for (WindowSet& e : window.slots()) {
+    e.set.reserve(cap);
+    e.gen.reserve(cap);
+    e.applied.assign(na, 0.0);
+    e.x.assign(d, 0.0);
+    if (by_match) {
+      e.M.reserve(cap);
+      e.M_gen.reserve(cap);
+    }
+  }
+}
+
+void Agent::PendingCredit::clear() {
+  for (auto* v : {&prev, &cur, &prev_M, &cur_M}) v->clear();
+  for (auto* v : {&prev_gen, &cur_gen, &prev_M_gen, &cur_M_gen}) v->clear();
+  has_prev = has_cur = false;
+  window.clear();
+}
+
 void Agent::allocate() {
   pop_.allocate(Population::capacity_for(p_.N), d_, na_, p_.condition);
   // Work buffers: every per-step set fits in the capacity, so a step allocates nothing.
   Mraw_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
-  prev_x_.assign(d_, 0.0);
-  cur_x_.assign(d_, 0.0);
   centred_.assign(d_, 0.0);
   rls_work_.assign(2 * static_cast<std::size_t>(d_ + 1), 0.0);
   nlms_z_.assign(d_, 0.0);
   nlms_gain_.assign(d_, 0.0);
   rule_act_.assign(na_, 0.0);
   eq2_num_.assign(na_, 0.0);
-  wbuf1_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
-  wbuf2_.assign(static_cast<std::size_t>(na_ + 1) * d_ + 1, 0.0);
-  for (auto* v : {&cen1_, &cen2_, &cenc_}) v->assign(d_, 0.0);
   M_.reserve(pop_.cap);
   Mact_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
   Mw_.reserve(pop_.cap);
@@ -61,52 +92,24 @@ void Agent::allocate() {
   choice_.reserve(pop_.cap);
   A_.reserve(pop_.cap);
   applied_.assign(na_, 0.0);
-  prev_applied_.assign(na_, 0.0);
-  cur_applied_.assign(na_, 0.0);
   pre_pred_.reserve(pop_.cap);
-  for (auto* v : {&prev_M_, &cur_M_}) v->reserve(pop_.cap);
-  for (auto* v : {&prev_M_gen_, &cur_M_gen_}) v->reserve(pop_.cap);
   x_.assign(d_, 0.0);
   mbuf_.assign(pop_.cap, 0);
   clusterer_.reserve(pop_.cap, na_);
   pa_plain_.reserve(pop_.cap);
   share_.reserve(pop_.cap);
-  cf_rule_acts_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
+  cf_.rule_acts.reserve(static_cast<std::size_t>(pop_.cap) * na_);
   votes_.assign(pop_.cap, 0.0);
-  genes1_.assign(2 * d_ + na_, 0.0);
-  genes2_.assign(2 * d_ + na_, 0.0);
-  child_cond1_.assign(d_, 0.0);
-  child_cond2_.assign(d_, 0.0);
-  for (auto* v : {&cover_g1_, &cover_g2_}) v->assign(d_, 0.0);
-  for (auto* v : {&cover_act_, &cover_cand_}) v->assign(na_, 0.0);
-  prev_.reserve(pop_.cap);
-  prev_gen_.reserve(pop_.cap);
-  cur_.reserve(pop_.cap);
-  cur_gen_.reserve(pop_.cap);
-  window_.assign(p_.credit_window > 1 ? p_.credit_window : 0);
-  for (WindowSet& e : window_.slots()) {
-    e.set.reserve(pop_.cap);
-    e.gen.reserve(pop_.cap);
-    e.applied.assign(na_, 0.0);
-    e.x.assign(d_, 0.0);
-    if (p_.fitness_niche == FitnessNiche::MatchSet) {
-      e.M.reserve(pop_.cap);
-      e.M_gen.reserve(pop_.cap);
-    }
-  }
+  ga_.allocate(d_, na_);
+  cover_.allocate(d_, na_);
+  pending_.allocate(d_, na_, pop_.cap, p_.credit_window,
+                    p_.fitness_niche == FitnessNiche::MatchSet);
 }
 
 void Agent::clear() {
   pop_.clear();
-  prev_.clear();
-  prev_gen_.clear();
-  cur_.clear();
-  cur_gen_.clear();
-  for (auto* v : {&prev_M_, &cur_M_}) v->clear();
-  for (auto* v : {&prev_M_gen_, &cur_M_gen_}) v->clear();
-  has_prev_ = has_cur_ = prev_rewarded_ = false;
-  window_.clear();
-  waiting_.clear();
+  pending_.clear();
+  cf_.waiting.clear();
   payoff_seen_ = false;  // the payoff range is learned with the rules
   payoff_lo_ = payoff_hi_ = 0.0;
   M_.clear();
@@ -146,7 +149,8 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
 // ---- the step ----------------------------------------------------------------------
 
 const double* Agent::act(const double* xin, bool explore, bool learn) {
-  if (learn) waiting_.clear();  // a learning act cancels the decisions awaiting hindsight credit
+  if (learn)
+    cf_.waiting.clear();  // a learning act cancels the decisions awaiting counterfactual credit
   return decide(xin, explore, learn);
 }
 
@@ -177,7 +181,7 @@ const double* Agent::decide(const double* xin, bool explore, bool learn) {
   apply_action(c);
   bool noisy = explore && p_.action_noise > 0.0 && p_.action_levels < 2;
   if (noisy && p_.noise_share < 1.0) noisy = (learn ? rng_ : test_rng_).uniform() < p_.noise_share;
-  if (learn) cur_noisy_ = noisy;
+  if (learn) pending_.cur_noisy = noisy;
   if (noisy) {
     // Exploration around the chosen cluster's action, clipped to the bounds.
     Rng& r = learn ? rng_ : test_rng_;
@@ -194,80 +198,86 @@ const double* Agent::decide(const double* xin, bool explore, bool learn) {
   if (!learn) return applied_.data();
 
   // The current action set awaits reward(); keep it with slot generations.
-  cur_.assign(A_.begin(), A_.end());
-  cur_gen_.resize(cur_.size());
-  for (std::size_t i = 0; i < cur_.size(); ++i) cur_gen_[i] = pop_.gen[cur_[i]];
-  has_cur_ = true;
-  std::copy(applied_.begin(), applied_.end(), cur_applied_.begin());
-  std::copy(x_.begin(), x_.end(), cur_x_.begin());
+  pending_.cur.assign(A_.begin(), A_.end());
+  pending_.cur_gen.resize(pending_.cur.size());
+  for (std::size_t i = 0; i < pending_.cur.size(); ++i)
+    pending_.cur_gen[i] = pop_.gen[pending_.cur[i]];
+  pending_.has_cur = true;
+  std::copy(applied_.begin(), applied_.end(), pending_.cur_applied.begin());
+  std::copy(x_.begin(), x_.end(), pending_.cur_x.begin());
   if (p_.fitness_niche == FitnessNiche::MatchSet) {
-    cur_M_.assign(M_.begin(), M_.end());
-    cur_M_gen_.resize(cur_M_.size());
-    for (std::size_t i = 0; i < cur_M_.size(); ++i) cur_M_gen_[i] = pop_.gen[cur_M_[i]];
+    pending_.cur_M.assign(M_.begin(), M_.end());
+    pending_.cur_M_gen.resize(pending_.cur_M.size());
+    for (std::size_t i = 0; i < pending_.cur_M.size(); ++i)
+      pending_.cur_M_gen[i] = pop_.gen[pending_.cur_M[i]];
   }
   // Multi-step credit of the previous action set: P = r_{-1} + gamma max PA.
-  if (has_prev_) {
+  if (pending_.has_prev) {
     double mx = pa_[0];
     for (int k = 1; k < nclusters_; ++k) mx = std::max(mx, pa_[k]);
-    pop_.filter_valid(prev_, prev_gen_);
-    credit(prev_noisy_, prev_, prev_reward_ + p_.gamma * mx, prev_applied_, prev_x_, prev_M_,
-           prev_M_gen_);
-    has_prev_ = false;
-    prev_.clear();
-    prev_gen_.clear();
+    pop_.filter_valid(pending_.prev, pending_.prev_gen);
+    credit(pending_.prev_noisy, pending_.prev, pending_.prev_reward + p_.gamma * mx,
+           pending_.prev_applied, pending_.prev_x, pending_.prev_M, pending_.prev_M_gen);
+    pending_.has_prev = false;
+    pending_.prev.clear();
+    pending_.prev_gen.clear();
   }
   return applied_.data();
 }
 
 void Agent::reward(double r, bool done) {
-  if (!has_cur_) throw std::logic_error("reward() needs a preceding act(..., learn=True)");
+  if (!pending_.has_cur) throw std::logic_error("reward() needs a preceding act(..., learn=True)");
   if (!(std::fabs(r) <= kMaxReward))
     throw std::invalid_argument("reward must be finite with |r| <= 1e100");
-  pop_.filter_valid(cur_, cur_gen_);
-  if (window_.capacity() > 0) {
+  pop_.filter_valid(pending_.cur, pending_.cur_gen);
+  if (pending_.window.capacity() > 0) {
     // n-step credit: the new set joins the window; every pending set receives r; a set
     // with credit_window rewards (or every set, when the episode ends) is credited with
     // their mean, oldest first.
     push_window_set();
-    for (int i = 0; i < window_.size(); ++i) {
-      window_[i].sum += r;
-      ++window_[i].count;
+    for (int i = 0; i < pending_.window.size(); ++i) {
+      pending_.window[i].sum += r;
+      ++pending_.window[i].count;
     }
-    while (window_.size() > 0 && (done || window_[0].count >= p_.credit_window)) credit_oldest();
+    while (pending_.window.size() > 0 && (done || pending_.window[0].count >= p_.credit_window))
+      credit_oldest();
   } else if (done || p_.gamma == 0.0) {
-    credit(cur_noisy_, cur_, r, cur_applied_, cur_x_, cur_M_, cur_M_gen_);
-    has_prev_ = false;
-    prev_.clear();
-    prev_gen_.clear();
+    credit(pending_.cur_noisy, pending_.cur, r, pending_.cur_applied, pending_.cur_x,
+           pending_.cur_M, pending_.cur_M_gen);
+    pending_.has_prev = false;
+    pending_.prev.clear();
+    pending_.prev_gen.clear();
   } else {
-    prev_.assign(cur_.begin(), cur_.end());
-    prev_gen_.resize(prev_.size());
-    for (std::size_t i = 0; i < prev_.size(); ++i) prev_gen_[i] = pop_.gen[prev_[i]];
-    prev_reward_ = r;
-    prev_noisy_ = cur_noisy_;
-    prev_applied_ = cur_applied_;
-    prev_x_ = cur_x_;
-    prev_M_.assign(cur_M_.begin(), cur_M_.end());
-    prev_M_gen_.assign(cur_M_gen_.begin(), cur_M_gen_.end());
-    has_prev_ = true;
+    pending_.prev.assign(pending_.cur.begin(), pending_.cur.end());
+    pending_.prev_gen.resize(pending_.prev.size());
+    for (std::size_t i = 0; i < pending_.prev.size(); ++i)
+      pending_.prev_gen[i] = pop_.gen[pending_.prev[i]];
+    pending_.prev_reward = r;
+    pending_.prev_noisy = pending_.cur_noisy;
+    pending_.prev_applied = pending_.cur_applied;
+    pending_.prev_x = pending_.cur_x;
+    pending_.prev_M.assign(pending_.cur_M.begin(), pending_.cur_M.end());
+    pending_.prev_M_gen.assign(pending_.cur_M_gen.begin(), pending_.cur_M_gen.end());
+    pending_.has_prev = true;
   }
-  has_cur_ = false;
-  cur_.clear();
-  cur_gen_.clear();
+  pending_.has_cur = false;
+  pending_.cur.clear();
+  pending_.cur_gen.clear();
 }
 
 int Agent::counterfactual_act(const double* xin, int keep, bool actions) {
-  if (window_.capacity() > 0 || p_.gamma != 0.0)
+  if (pending_.window.capacity() > 0 || p_.gamma != 0.0)
     throw std::invalid_argument("counterfactual credit needs gamma = 0 and credit_window 1");
   if (keep < 1) throw std::invalid_argument("keep must be >= 1");
   all_actions_ = true;       // every rule's action at x, for the clusters' actions below
-  decide(xin, false, true);  // covering, the clusters, the greedy choice; has_cur_ is set
+  decide(xin, false, true);  // covering, the clusters, the greedy choice; pending_.has_cur is set
   all_actions_ = false;
-  has_cur_ = false;
+  pending_.has_cur = false;
   const int K = nclusters_;
   if (K == 0) return 0;
-  while (waiting_.size() >= keep) waiting_.pop_front();  // the oldest waiting ones are dropped
-  Waiting& e = waiting_.push_back();
+  while (cf_.waiting.size() >= keep)
+    cf_.waiting.pop_front();  // the oldest waiting ones are dropped
+  Waiting& e = cf_.waiting.push_back();
   e.K = K;
   e.ready = false;
   e.act.assign(static_cast<std::size_t>(K) * na_, 0.0);
@@ -289,19 +299,19 @@ int Agent::counterfactual_act(const double* xin, int keep, bool actions) {
   for (double& v : e.noise) v = p_.action_noise > 0.0 ? rng_.normal() : 0.0;
   e.x.assign(x_.begin(), x_.end());
   if (actions) {
-    cf_rule_acts_.resize(M_.size() * na_);
-    std::vector<int>& at = cf_start_;
+    cf_.rule_acts.resize(M_.size() * na_);
+    std::vector<int>& at = cf_.start;
     at.assign(K + 1, 0);
     for (std::size_t j = 0; j < M_.size(); ++j) ++at[labels_[j] + 1];
     for (int c = 0; c < K; ++c) at[c + 1] += at[c];
     for (std::size_t j = 0; j < M_.size(); ++j)
-      std::copy_n(&Mraw_[j * na_], na_, &cf_rule_acts_[(at[labels_[j]]++) * na_]);
-    counterfactual_actions(e, cf_rule_acts_.data());
+      std::copy_n(&Mraw_[j * na_], na_, &cf_.rule_acts[(at[labels_[j]]++) * na_]);
+    counterfactual_actions(e, cf_.rule_acts.data());
   }
   e.chosen = chosen_;
   if (p_.fitness_niche == FitnessNiche::MatchSet) {
-    e.M.assign(cur_M_.begin(), cur_M_.end());
-    e.M_gen.assign(cur_M_gen_.begin(), cur_M_gen_.end());
+    e.M.assign(pending_.cur_M.begin(), pending_.cur_M.end());
+    e.M_gen.assign(pending_.cur_M_gen.begin(), pending_.cur_M_gen.end());
   }
   return K;
 }
@@ -335,40 +345,40 @@ void Agent::counterfactual_actions(Waiting& e, const double* ea) {
 }
 
 int Agent::refresh_counterfactual() {
-  if (waiting_.size() == 0)
+  if (cf_.waiting.size() == 0)
     throw std::logic_error("refresh_counterfactual() needs a waiting counterfactual_act()");
-  Waiting& e = waiting_[0];
+  Waiting& e = cf_.waiting[0];
   std::size_t n = 0;
   for (int c = 0; c < e.K; ++c) {
     pop_.filter_valid(e.sets[c], e.gen[c]);
     n += e.sets[c].size();
   }
-  cf_rule_acts_.resize(n * na_);
-  double* r = cf_rule_acts_.data();
+  cf_.rule_acts.resize(n * na_);
+  double* r = cf_.rule_acts.data();
   for (int c = 0; c < e.K; ++c)
     for (int s : e.sets[c]) {
       rule_action(s, e.x.data(), r);
       r += na_;
     }
-  counterfactual_actions(e, cf_rule_acts_.data());
+  counterfactual_actions(e, cf_.rule_acts.data());
   return e.K;
 }
 
 void Agent::reward_counterfactual(const double* plain, const double* probe) {
-  if (waiting_.size() == 0)
+  if (cf_.waiting.size() == 0)
     throw std::logic_error("reward_counterfactual() needs a preceding counterfactual_act()");
-  Waiting& e = waiting_[0];
+  Waiting& e = cf_.waiting[0];
   if (!e.ready)
     throw std::logic_error("the waiting decision's actions were left to refresh_counterfactual()");
   const int K = e.K;
   for (int c = 0; c < K; ++c)
     if (!(std::fabs(plain[c]) <= kMaxReward) || !(std::fabs(probe[c]) <= kMaxReward))
       throw std::invalid_argument("payoffs must be finite with |r| <= 1e100");
-  waiting_.pop_front();
+  cf_.waiting.pop_front();
   const bool cacla = p_.action_update == ActionUpdate::Cacla && p_.action_levels < 2;
   const bool by_match = p_.fitness_niche == FitnessNiche::MatchSet;
   if (by_match) pop_.filter_valid(e.M, e.M_gen);
-  std::vector<double>& probe_a = cf_probe_;
+  std::vector<double>& probe_a = cf_.probe;
   for (int c = 0; c < K; ++c) {
     std::vector<int>& set = e.sets[c];
     pop_.filter_valid(set, e.gen[c]);
@@ -386,41 +396,41 @@ void Agent::reward_counterfactual(const double* plain, const double* probe) {
     if (p_.set_subsumption) do_action_set_subsumption(set);
     run_ga(set);
   }
-  has_prev_ = false;
-  prev_.clear();
-  prev_gen_.clear();
-  cur_.clear();
-  cur_gen_.clear();
+  pending_.has_prev = false;
+  pending_.prev.clear();
+  pending_.prev_gen.clear();
+  pending_.cur.clear();
+  pending_.cur_gen.clear();
 }
 
 void Agent::push_window_set() {
-  WindowSet& e = window_.push_back();
-  e.set.assign(cur_.begin(), cur_.end());
-  e.gen.assign(cur_gen_.begin(), cur_gen_.end());
-  e.M.assign(cur_M_.begin(), cur_M_.end());
-  e.M_gen.assign(cur_M_gen_.begin(), cur_M_gen_.end());
+  WindowSet& e = pending_.window.push_back();
+  e.set.assign(pending_.cur.begin(), pending_.cur.end());
+  e.gen.assign(pending_.cur_gen.begin(), pending_.cur_gen.end());
+  e.M.assign(pending_.cur_M.begin(), pending_.cur_M.end());
+  e.M_gen.assign(pending_.cur_M_gen.begin(), pending_.cur_M_gen.end());
   // assign: a slot the ring grew is empty (the others keep their buffers' capacity).
-  e.applied.assign(cur_applied_.begin(), cur_applied_.end());
-  e.x.assign(cur_x_.begin(), cur_x_.end());
+  e.applied.assign(pending_.cur_applied.begin(), pending_.cur_applied.end());
+  e.x.assign(pending_.cur_x.begin(), pending_.cur_x.end());
   e.sum = 0.0;
   e.count = 0;
-  e.noisy = cur_noisy_;
+  e.noisy = pending_.cur_noisy;
 }
 
 void Agent::credit_oldest() {
-  WindowSet& e = window_[0];
-  window_.pop_front();
+  WindowSet& e = pending_.window[0];
+  pending_.window.pop_front();
   // Rules deleted (or their slots reused) since the set was formed are skipped.
   pop_.filter_valid(e.set, e.gen);
   credit(e.noisy, e.set, e.sum / e.count, e.applied, e.x, e.M, e.M_gen);
 }
 
 void Agent::reward_truncated(double r, const double* next_x) {
-  if (!has_cur_) throw std::logic_error("reward() needs a preceding act(..., learn=True)");
+  if (!pending_.has_cur) throw std::logic_error("reward() needs a preceding act(..., learn=True)");
   if (!(std::fabs(r) <= kMaxReward))
     throw std::invalid_argument("reward must be finite with |r| <= 1e100");
   // n-step credit has gamma = 0: nothing to bootstrap on; the window is flushed.
-  if (window_.capacity() > 0) return reward(r, true);
+  if (pending_.window.capacity() > 0) return reward(r, true);
   // The episode was cut (a time limit), not ended: the payoff bootstraps on the value of
   // the state it was cut at, max PA there as a test step sees it (no covering, no draw).
   const StepStats kept = last_;
@@ -435,14 +445,15 @@ void Agent::reward_truncated(double r, const double* next_x) {
     mx = *std::max_element(pa_.begin(), pa_.end());
   }
   last_ = kept;
-  pop_.filter_valid(cur_, cur_gen_);
-  credit(cur_noisy_, cur_, r + p_.gamma * mx, cur_applied_, cur_x_, cur_M_, cur_M_gen_);
-  has_prev_ = false;
-  prev_.clear();
-  prev_gen_.clear();
-  has_cur_ = false;
-  cur_.clear();
-  cur_gen_.clear();
+  pop_.filter_valid(pending_.cur, pending_.cur_gen);
+  credit(pending_.cur_noisy, pending_.cur, r + p_.gamma * mx, pending_.cur_applied, pending_.cur_x,
+         pending_.cur_M, pending_.cur_M_gen);
+  pending_.has_prev = false;
+  pending_.prev.clear();
+  pending_.prev_gen.clear();
+  pending_.has_cur = false;
+  pending_.cur.clear();
+  pending_.cur_gen.clear();
 }
 
 void Agent::update_best_action() {

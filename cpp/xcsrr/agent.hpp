@@ -82,10 +82,10 @@ class Agent {
   // Decisions awaiting reward_counterfactual; decision i of them (0: the oldest, which
   // reward_counterfactual credits next): its number of clusters, their actions and probes
   // (K x n_actions, row-major, valid until the next counterfactual_act or reward_counterfactual).
-  int counterfactual_waiting() const { return waiting_.size(); }
+  int counterfactual_waiting() const { return cf_.waiting.size(); }
   // Cancels every decision awaiting reward_counterfactual (a run cut short: their rows are
   // lost with it).
-  void counterfactual_cancel() { waiting_.clear(); }
+  void counterfactual_cancel() { cf_.waiting.clear(); }
   int waiting_clusters(int i) const { return waiting_at(i).K; }
   int waiting_choice(int i) const { return waiting_at(i).chosen; }  // the greedy choice's cluster
   const double* waiting_actions(int i) const { return waiting_at(i).act.data(); }
@@ -187,7 +187,7 @@ class Agent {
   void nearest_match(const double* x);
   void cover(const double* x);
   double cover_cluster_target() const;  // the clusters covering aims at (MnaMode::Clusters)
-  // A covering rule's condition around x (into cover_g1_ / cover_g2_), r0 per input.
+  // A covering rule's condition around x (into cover_.g1 / cover_.g2), r0 per input.
   void cover_condition(const double* x, double r0);
   // A covering rule's action into a (n_actions values); by_clusters: away from [M]'s.
   void cover_action(bool by_clusters, double* a);
@@ -234,7 +234,7 @@ class Agent {
   // The GA on an action set: two parents (select_parent), copied (copy_parents), crossed
   // (cross_over, probability chi), mutated (mutate_genes), their linear models re-anchored
   // (recentre_children, ga_recentre), inserted (insert_child), then deletion. The
-  // children's genes are in genes1_ / genes2_, their slopes in wbuf1_ / wbuf2_.
+  // children's genes are in ga_.genes1 / ga_.genes2, their slopes in ga_.wbuf1 / ga_.wbuf2.
   void run_ga(std::vector<int>& set);
   // The two children's inherited values beside their genes: parents, prediction, error
   // and fitness per micro-classifier (before the child's 0.1 factor), the swapped genes.
@@ -349,11 +349,6 @@ class Agent {
   std::vector<double> share_;            // fitness sharing: each credited rule's weight
   std::vector<double> votes_;            // deletion's votes, one per slot
   mutable std::vector<double> centred_;  // regressors(): the centred inputs, n_inputs
-  std::vector<double> genes1_, genes2_;  // GA children: g1, g2 per input, then the actions
-  std::vector<double> child_cond1_, child_cond2_;  // a GA child's g1 and g2, n_inputs each
-  // Covering: the new rule's g1 and g2 (n_inputs each), its action and a candidate
-  // action (n_actions each).
-  std::vector<double> cover_g1_, cover_g2_, cover_act_, cover_cand_;
   // A rule's NLMS regressors (x - c) / h and gains R / h (regressors(), n_inputs each)
   // and its action at x (n_actions), for the action and prediction updates and estimate.
   std::vector<double> nlms_z_, nlms_gain_, rule_act_;
@@ -364,21 +359,10 @@ class Agent {
   const double* fit_target_ = nullptr;
   std::vector<double> rls_work_;  // P z, then the gain k: 2 (n_inputs + 1)
 
-  // Pending multi-step credit: previous action set with slot generations.
-  std::vector<int> prev_;
-  std::vector<std::uint32_t> prev_gen_;
-  std::vector<double> prev_applied_;  // the action applied for prev_ / cur_
-  std::vector<double> cur_applied_;
-  // Counterfactual credit: the probe being credited (reward_counterfactual); the rules'
-  // actions at x cluster by cluster (counterfactual_act, refresh_counterfactual) and each
-  // cluster's next row in them (counterfactual_act).
-  std::vector<double> cf_probe_;
-  std::vector<double> cf_rule_acts_;
-  std::vector<int> cf_start_;
   std::vector<double> eq2_num_;  // eq2_action's numerosity-weighted sums, n_actions
-  // Decisions awaiting reward_counterfactual, oldest first (entries keep their buffers).
-  // Each: its clusters' actions and probes, their rules with slot generations, the chosen
-  // cluster (where the GA runs), the input and (FitnessNiche::MatchSet) [M].
+  // A decision awaiting reward_counterfactual: its clusters' actions and probes, their
+  // rules with slot generations, the chosen cluster (where the GA runs), the input and
+  // (FitnessNiche::MatchSet) [M].
   struct Waiting {
     int K = 0, chosen = -1;
     bool ready = false;  // act and probe computed (counterfactual_act with actions, or refresh)
@@ -388,30 +372,43 @@ class Agent {
     std::vector<int> M;
     std::vector<std::uint32_t> M_gen;
   };
-  Ring<Waiting> waiting_;
-  const Waiting& waiting_at(int i) const { return waiting_.at(i, "no such pending decision"); }
+  // The counterfactual credit's state: the decisions awaiting it, oldest first (entries
+  // keep their buffers); the probe being credited (reward_counterfactual); the rules'
+  // actions at x cluster by cluster (counterfactual_act, refresh_counterfactual) and each
+  // cluster's next row in them (counterfactual_act).
+  struct Counterfactual {
+    Ring<Waiting> waiting;
+    std::vector<double> probe, rule_acts;
+    std::vector<int> start;
+  };
+  Counterfactual cf_;
+  const Waiting& waiting_at(int i) const { return cf_.waiting.at(i, "no such waiting decision"); }
   // A waiting decision's cluster actions (Eq. 2 over its rules' actions at its input)
   // and probes; the rules' actions at x are in ea (one row per rule, cluster by cluster).
   void counterfactual_actions(Waiting& e, const double* ea);
   // The decision act() and counterfactual_act() share (act() also cancels waiting credit).
   const double* decide(const double* x, bool explore, bool learn);
-  int chosen_ = -1;                         // the cluster the last act() chose
-  std::vector<double> prev_x_, cur_x_;      // the inputs of prev_ / cur_
-  std::vector<double> cen1_, cen2_, cenc_;  // interval centres of the GA parents and a child
-  std::vector<double> wbuf1_, wbuf2_;       // GA children: action slopes, prediction slopes, offset
-  std::vector<double> pre_pred_;            // predictions of a credited set before its update
-  // The match sets of prev_ / cur_ (FitnessNiche::MatchSet), with slot generations.
-  std::vector<int> prev_M_, cur_M_;
-  std::vector<std::uint32_t> prev_M_gen_, cur_M_gen_;
+  int chosen_ = -1;               // the cluster the last act() chose
+  std::vector<double> pre_pred_;  // predictions of a credited set before its update
+  // The GA's work: the two children's genes (g1, g2 per input, then the actions), a
+  // child's g1 and g2 (n_inputs each), the interval centres of the parents and a child,
+  // the children's slopes (actions', predictions', then the offset).
+  struct GaWork {
+    std::vector<double> genes1, genes2, child_cond1, child_cond2, cen1, cen2, cenc, wbuf1, wbuf2;
+    void allocate(int d, int na);
+  };
+  GaWork ga_;
+  // Covering's work: the new rule's g1 and g2 (n_inputs each), its action and a
+  // candidate action (n_actions each).
+  struct CoverWork {
+    std::vector<double> g1, g2, act, cand;
+    void allocate(int d, int na);
+  };
+  CoverWork cover_;
   // The range of the payoffs credited so far (epsilon_units = range), and whether any was.
   double payoff_lo_ = 0.0, payoff_hi_ = 0.0;
   bool payoff_seen_ = false;
-  double prev_reward_ = 0.0;
-  bool prev_noisy_ = false, cur_noisy_ = false;  // noise_share < 1: a noisy step's set
-  bool has_prev_ = false;
-  bool prev_rewarded_ = false;
-  // n-step credit (credit_window > 1): action sets awaiting the rest of their window,
-  // oldest first, in a ring of credit_window slots (none: single-step credit).
+  // An action set of n-step credit (credit_window > 1) awaiting the rest of its window.
   struct WindowSet {
     std::vector<int> set, M;
     std::vector<std::uint32_t> gen, M_gen;
@@ -420,14 +417,28 @@ class Agent {
     bool noisy = false;
     int count = 0;
   };
-  Ring<WindowSet> window_;
+  // The reinforcement credit pending: the current (last learning) action set awaiting
+  // reward() and the previous one awaiting the discounted payoff (multi-step), each with
+  // slot generations, the action applied, the input and (FitnessNiche::MatchSet) its
+  // match set; n-step credit's sets, oldest first, in a ring of credit_window slots
+  // (none: single-step credit).
+  struct PendingCredit {
+    std::vector<int> prev, cur;
+    std::vector<std::uint32_t> prev_gen, cur_gen;
+    std::vector<double> prev_applied, cur_applied;
+    std::vector<double> prev_x, cur_x;
+    std::vector<int> prev_M, cur_M;
+    std::vector<std::uint32_t> prev_M_gen, cur_M_gen;
+    double prev_reward = 0.0;
+    bool prev_noisy = false, cur_noisy = false;  // noise_share < 1: a noisy step's set
+    bool has_prev = false, has_cur = false;
+    Ring<WindowSet> window;
+    void allocate(int d, int na, int cap, int credit_window, bool by_match);
+    void clear();  // no set pending (the buffers kept)
+  };
+  PendingCredit pending_;
   void push_window_set();
   void credit_oldest();
-  // Current (last learning) action set awaiting reward().
-  std::vector<int> cur_;
-  std::vector<std::uint32_t> cur_gen_;
-  bool has_cur_ = false;
-  double cur_max_pa_ = 0.0;
 
   std::uint64_t t_ = 0;
   std::uint64_t last_ga_ = 0;  // GaTrigger::Periodic

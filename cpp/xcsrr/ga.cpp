@@ -45,18 +45,18 @@ void Agent::run_ga(std::vector<int>& set) {
   const int p1 = select_parent(set), p2 = select_parent(set);
   Offspring o = copy_parents(p1, p2);
   if (rng_.uniform() < p_.chi) cross_over(o);
-  mutate_genes(genes1_.data());
-  mutate_genes(genes2_.data());
+  mutate_genes(ga_.genes1.data());
+  mutate_genes(ga_.genes2.data());
   if (p_.ga_recentre) recentre_children(o);
-  double* kids[2] = {genes1_.data(), genes2_.data()};
-  const double* slopes[2] = {wbuf1_.data(), wbuf2_.data()};
+  double* kids[2] = {ga_.genes1.data(), ga_.genes2.data()};
+  const double* slopes[2] = {ga_.wbuf1.data(), ga_.wbuf2.data()};
   for (int c = 0; c < 2; ++c) {
     const double* g = kids[c];
     for (int i = 0; i < d_; ++i) {
-      child_cond1_[i] = g[2 * i];
-      child_cond2_[i] = g[2 * i + 1];
+      ga_.child_cond1[i] = g[2 * i];
+      ga_.child_cond2[i] = g[2 * i + 1];
     }
-    insert_child(child_cond1_.data(), child_cond2_.data(), g + 2 * d_, slopes[c], o.pred[c],
+    insert_child(ga_.child_cond1.data(), ga_.child_cond2.data(), g + 2 * d_, slopes[c], o.pred[c],
                  o.err[c], 0.1 * o.fit[c], set);
   }
   delete_until_fits();
@@ -98,22 +98,22 @@ int Agent::tournament_parent(const std::vector<int>& set) {
 
 Agent::Offspring Agent::copy_parents(int p1, int p2) {
   // The parents' slopes (action rows, then prediction slopes, then the prediction
-  // offset) into wbuf1_ / wbuf2_, their genes into genes1_ / genes2_.
+  // offset) into ga_.wbuf1 / ga_.wbuf2, their genes into ga_.genes1 / ga_.genes2.
   const std::size_t nw = static_cast<std::size_t>(na_) * d_;
-  std::copy_n(pop_.W.begin() + p1 * nw, nw, wbuf1_.begin());
-  std::copy_n(pop_.W.begin() + p2 * nw, nw, wbuf2_.begin());
-  std::copy_n(pop_.V.begin() + static_cast<std::size_t>(p1) * d_, d_, wbuf1_.begin() + nw);
-  std::copy_n(pop_.V.begin() + static_cast<std::size_t>(p2) * d_, d_, wbuf2_.begin() + nw);
-  wbuf1_[nw + d_] = pop_.Q[p1];
-  wbuf2_[nw + d_] = pop_.Q[p2];
-  double* c1 = genes1_.data();
-  double* c2 = genes2_.data();
+  std::copy_n(pop_.W.begin() + p1 * nw, nw, ga_.wbuf1.begin());
+  std::copy_n(pop_.W.begin() + p2 * nw, nw, ga_.wbuf2.begin());
+  std::copy_n(pop_.V.begin() + static_cast<std::size_t>(p1) * d_, d_, ga_.wbuf1.begin() + nw);
+  std::copy_n(pop_.V.begin() + static_cast<std::size_t>(p2) * d_, d_, ga_.wbuf2.begin() + nw);
+  ga_.wbuf1[nw + d_] = pop_.Q[p1];
+  ga_.wbuf2[nw + d_] = pop_.Q[p2];
+  double* c1 = ga_.genes1.data();
+  double* c2 = ga_.genes2.data();
   gene_vector(p1, c1);
   gene_vector(p2, c2);
   // The parents' interval centres, where their linear models are anchored.
   for (int i = 0; i < d_ && p_.ga_recentre; ++i) {
-    cen1_[i] = gene_centre(c1[2 * i], c1[2 * i + 1], i);
-    cen2_[i] = gene_centre(c2[2 * i], c2[2 * i + 1], i);
+    ga_.cen1[i] = gene_centre(c1[2 * i], c1[2 * i + 1], i);
+    ga_.cen2[i] = gene_centre(c2[2 * i], c2[2 * i + 1], i);
   }
   Offspring o;
   o.parent[0] = p1;
@@ -138,10 +138,10 @@ void Agent::cross_over(Offspring& o) {
   if (a > b) std::swap(a, b);
   o.xa = a;
   o.xb = b;
-  for (std::uint64_t g = a; g < b; ++g) std::swap(genes1_[g], genes2_[g]);
+  for (std::uint64_t g = a; g < b; ++g) std::swap(ga_.genes1[g], ga_.genes2[g]);
   o.pred[0] = o.pred[1] = 0.5 * (pop_.pred[p1] + pop_.pred[p2]);
   for (int i = 0; i <= d_; ++i)
-    wbuf1_[nw + i] = wbuf2_[nw + i] = 0.5 * (wbuf1_[nw + i] + wbuf2_[nw + i]);
+    ga_.wbuf1[nw + i] = ga_.wbuf2[nw + i] = 0.5 * (ga_.wbuf1[nw + i] + ga_.wbuf2[nw + i]);
   o.err[0] = o.err[1] = 0.5 * (pop_.err[p1] + pop_.err[p2]);
   o.fit[0] = o.fit[1] = 0.5 * (pop_.fit[p1] / pop_.num[p1] + pop_.fit[p2] / pop_.num[p2]);
 }
@@ -184,20 +184,20 @@ void Agent::recentre_children(const Offspring& o) {
   auto swapped = [&](std::uint64_t g) { return g >= o.xa && g < o.xb; };
   for (int k = 0; k < na_; ++k)
     if (swapped(static_cast<std::uint64_t>(2 * d_ + k)))
-      std::swap_ranges(wbuf1_.begin() + k * d_, wbuf1_.begin() + (k + 1) * d_,
-                       wbuf2_.begin() + k * d_);
-  double* kids[2] = {genes1_.data(), genes2_.data()};
-  double* slopes[2] = {wbuf1_.data(), wbuf2_.data()};
-  const double* cen[2] = {cen1_.data(), cen2_.data()};
+      std::swap_ranges(ga_.wbuf1.begin() + k * d_, ga_.wbuf1.begin() + (k + 1) * d_,
+                       ga_.wbuf2.begin() + k * d_);
+  double* kids[2] = {ga_.genes1.data(), ga_.genes2.data()};
+  double* slopes[2] = {ga_.wbuf1.data(), ga_.wbuf2.data()};
+  const double* cen[2] = {ga_.cen1.data(), ga_.cen2.data()};
   for (int c = 0; c < 2; ++c) {
     double* g = kids[c];
     double* w = slopes[c];
-    for (int i = 0; i < d_; ++i) cenc_[i] = gene_centre(g[2 * i], g[2 * i + 1], i);
+    for (int i = 0; i < d_; ++i) ga_.cenc[i] = gene_centre(g[2 * i], g[2 * i + 1], i);
     // A linear model's change of value when its anchor moves from `from` to the child's.
     auto shift = [&](const double* slope, const double* from) {
       double v = 0.0;
       for (int i = 0; i < d_; ++i)
-        v += slope[i] * (cenc_[i] - from[i]) / (in_b_(i, 1) - in_b_(i, 0));
+        v += slope[i] * (ga_.cenc[i] - from[i]) / (in_b_(i, 1) - in_b_(i, 0));
       return v;
     };
     if (p_.action_model == ActionModel::Linear)

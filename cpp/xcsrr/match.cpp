@@ -134,14 +134,14 @@ void Agent::cover(const double* x) {
       break;
     }
     cover_condition(x, r0);
-    double* a = cover_act_.data();
+    double* a = cover_.act.data();
     cover_action(by_clusters, a);
     // A supervised trial's new rule acts its target.
     if (fit_target_)
       for (int k = 0; k < na_; ++k) a[k] = fit_target_[k];
     // The new rule is spared by the deletion it triggers, so [M] is never left empty.
     protect_ = -2;
-    insert(cover_g1_.data(), cover_g2_.data(), a, p_.p_init, p_.epsilon_init, p_.f_init, 0.0,
+    insert(cover_.g1.data(), cover_.g2.data(), a, p_.p_init, p_.epsilon_init, p_.f_init, 0.0,
            static_cast<double>(t_), 1.0, 1);
     protect_ = -1;
     ++covered;
@@ -187,8 +187,8 @@ void Agent::cover_condition(const double* x, double r0) {
       b = std::min(U, x[i] + rng_.uniform() * r0 * R);
       if (p_.condition == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
     }
-    cover_g1_[i] = a;
-    cover_g2_[i] = b;
+    cover_.g1[i] = a;
+    cover_.g2[i] = b;
   }
 }
 
@@ -199,7 +199,7 @@ void Agent::cover_action(bool by_clusters, double* a) {
   double best_gap = -1.0;
   const int tries = by_clusters && nclusters_ > 0 ? 16 : 1;
   for (int t = 0; t < tries; ++t) {
-    double* cand = cover_cand_.data();
+    double* cand = cover_.cand.data();
     for (int k = 0; k < na_; ++k) cand[k] = random_action(k);
     double gap = kInf;
     if (tries > 1) {

@@ -179,28 +179,28 @@ struct AgentWriter {
 
   // The pending single- and multi-step credit, the slopes and the best-action shares.
   void pending() {
-    w.u8(a.has_prev_);
-    w.f64(a.prev_reward_);
-    write_set(a.prev_, a.prev_gen_);
-    w.u8(a.has_cur_);
-    write_set(a.cur_, a.cur_gen_);
-    for (double v : a.prev_applied_) w.f64(v);
-    for (double v : a.cur_applied_) w.f64(v);
-    for (double v : a.prev_x_) w.f64(v);
-    for (double v : a.cur_x_) w.f64(v);
+    w.u8(a.pending_.has_prev);
+    w.f64(a.pending_.prev_reward);
+    write_set(a.pending_.prev, a.pending_.prev_gen);
+    w.u8(a.pending_.has_cur);
+    write_set(a.pending_.cur, a.pending_.cur_gen);
+    for (double v : a.pending_.prev_applied) w.f64(v);
+    for (double v : a.pending_.cur_applied) w.f64(v);
+    for (double v : a.pending_.prev_x) w.f64(v);
+    for (double v : a.pending_.cur_x) w.f64(v);
     for (double v : a.pop_.W) w.f64(v);
     for (double v : a.pop_.V) w.f64(v);
     for (double v : a.pop_.Q) w.f64(v);
     for (double v : a.pop_.best) w.f64(v);
-    write_set(a.prev_M_, a.prev_M_gen_);
-    write_set(a.cur_M_, a.cur_M_gen_);
+    write_set(a.pending_.prev_M, a.pending_.prev_M_gen);
+    write_set(a.pending_.cur_M, a.pending_.cur_M_gen);
   }
 
   // Pending n-step credit and the noisy-step flags.
   void window() {
-    w.u32(static_cast<std::uint32_t>(a.window_.size()));
-    for (int i = 0; i < a.window_.size(); ++i) {
-      const Agent::WindowSet& e = a.window_[i];
+    w.u32(static_cast<std::uint32_t>(a.pending_.window.size()));
+    for (int i = 0; i < a.pending_.window.size(); ++i) {
+      const Agent::WindowSet& e = a.pending_.window[i];
       write_set(e.set, e.gen);
       write_set(e.M, e.M_gen);
       for (double v : e.applied) w.f64(v);
@@ -211,16 +211,16 @@ struct AgentWriter {
     // noise_share < 1: whether each pending set comes from a noisy step (files without the
     // option hold none of these bytes).
     if (a.p_.noise_share < 1.0) {
-      w.u8(a.prev_noisy_ ? 1 : 0);
-      w.u8(a.cur_noisy_ ? 1 : 0);
-      for (int i = 0; i < a.window_.size(); ++i) w.u8(a.window_[i].noisy);
+      w.u8(a.pending_.prev_noisy ? 1 : 0);
+      w.u8(a.pending_.cur_noisy ? 1 : 0);
+      for (int i = 0; i < a.pending_.window.size(); ++i) w.u8(a.pending_.window[i].noisy);
     }
   }
 
   // Decisions awaiting counterfactual credit, oldest first.
   void counterfactual() {
-    w.u32(static_cast<std::uint32_t>(a.waiting_.size()));
-    for (int i = 0; i < a.waiting_.size(); ++i) {
+    w.u32(static_cast<std::uint32_t>(a.cf_.waiting.size()));
+    for (int i = 0; i < a.cf_.waiting.size(); ++i) {
       const Agent::Waiting& e = a.waiting_at(i);
       w.i32(e.K);
       w.i32(e.chosen);
@@ -444,13 +444,14 @@ struct AgentLoader {
 
   // The pending single- and multi-step credit, the slopes and the best-action shares.
   void pending() {
-    a.has_prev_ = r.u8() != 0;
-    a.prev_reward_ = r.f64();
-    if (!std::isfinite(a.prev_reward_)) damaged("non-finite pending reward");
-    read_set(a.prev_, a.prev_gen_);
-    a.has_cur_ = r.u8() != 0;
-    read_set(a.cur_, a.cur_gen_);
-    for (auto* v : {&a.prev_applied_, &a.cur_applied_, &a.prev_x_, &a.cur_x_})
+    a.pending_.has_prev = r.u8() != 0;
+    a.pending_.prev_reward = r.f64();
+    if (!std::isfinite(a.pending_.prev_reward)) damaged("non-finite pending reward");
+    read_set(a.pending_.prev, a.pending_.prev_gen);
+    a.pending_.has_cur = r.u8() != 0;
+    read_set(a.pending_.cur, a.pending_.cur_gen);
+    for (auto* v :
+         {&a.pending_.prev_applied, &a.pending_.cur_applied, &a.pending_.prev_x, &a.pending_.cur_x})
       for (double& x : *v) {
         x = r.f64();
         if (!std::isfinite(x)) damaged("non-finite pending action or input");
@@ -471,19 +472,19 @@ struct AgentLoader {
       x = r.f64();
       if (!(x >= 0.0 && x <= 1.0)) damaged("best-action share outside [0, 1]");
     }
-    read_set(a.prev_M_, a.prev_M_gen_);
-    read_set(a.cur_M_, a.cur_M_gen_);
+    read_set(a.pending_.prev_M, a.pending_.prev_M_gen);
+    read_set(a.pending_.cur_M, a.pending_.cur_M_gen);
   }
 
   // Pending n-step credit and the noisy-step flags.
   void window() {
     // Pending n-step credit, oldest first: fewer than credit_window sets, the i-th oldest
     // with fewer rewards than the window and more than every younger one.
-    const int n =
-        static_cast<int>(r.count(a.window_.capacity() == 0 ? 0 : a.window_.capacity() - 1));
-    a.window_.clear();
+    const int n = static_cast<int>(
+        r.count(a.pending_.window.capacity() == 0 ? 0 : a.pending_.window.capacity() - 1));
+    a.pending_.window.clear();
     for (int i = 0; i < n; ++i) {
-      Agent::WindowSet& e = a.window_.push_back();
+      Agent::WindowSet& e = a.pending_.window.push_back();
       read_set(e.set, e.gen);
       read_set(e.M, e.M_gen);
       for (auto* v : {&e.applied, &e.x})
@@ -502,37 +503,37 @@ struct AgentLoader {
         if (v > 1) damaged("bad noisy-step flag");
         return v != 0;
       };
-      a.prev_noisy_ = flag();
-      a.cur_noisy_ = flag();
-      for (int i = 0; i < a.window_.size(); ++i) a.window_[i].noisy = flag();
+      a.pending_.prev_noisy = flag();
+      a.pending_.cur_noisy = flag();
+      for (int i = 0; i < a.pending_.window.size(); ++i) a.pending_.window[i].noisy = flag();
     }
   }
 
   // Decisions awaiting counterfactual credit (only with gamma = 0 and no credit window),
   // each with 1 to [P]'s capacity clusters and its chosen cluster among them.
   void counterfactual() {
-    const bool counterfactual = a.window_.capacity() == 0 && a.p_.gamma == 0.0;
+    const bool counterfactual = a.pending_.window.capacity() == 0 && a.p_.gamma == 0.0;
     const int waiting = static_cast<int>(r.count(counterfactual ? 1u << 20 : 0));
-    a.waiting_.assign(0);
+    a.cf_.waiting.assign(0);
     for (int i = 0; i < waiting; ++i) {  // entries as the bytes hold them (bounded memory)
-      Agent::Waiting& e = a.waiting_.push_back();
+      Agent::Waiting& e = a.cf_.waiting.push_back();
       e.K = r.i32();
       e.chosen = r.i32();
-      if (e.K < 1 || e.K > a.pop_.cap) damaged("bad number of pending clusters");
-      if (e.chosen < 0 || e.chosen >= e.K) damaged("bad pending chosen cluster");
+      if (e.K < 1 || e.K > a.pop_.cap) damaged("bad number of waiting clusters");
+      if (e.chosen < 0 || e.chosen >= e.K) damaged("bad waiting chosen cluster");
       const std::uint8_t ready = r.u8();
-      if (ready > 1) damaged("bad pending-actions flag");
+      if (ready > 1) damaged("bad waiting-actions flag");
       e.ready = ready != 0;
       e.x.resize(a.d_);
       for (double& x : e.x) {
         x = r.f64();
-        if (!std::isfinite(x)) damaged("non-finite pending input");
+        if (!std::isfinite(x)) damaged("non-finite waiting input");
       }
       for (auto* v : {&e.act, &e.probe, &e.noise}) {
         v->resize(static_cast<std::size_t>(e.K) * a.na_);
         for (double& x : *v) {
           x = r.f64();
-          if (!std::isfinite(x)) damaged("non-finite pending cluster action");
+          if (!std::isfinite(x)) damaged("non-finite waiting cluster action");
         }
       }
       e.sets.resize(e.K);

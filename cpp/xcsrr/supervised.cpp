@@ -38,11 +38,11 @@ void Agent::fit(const double* xin, const double* y) {
       if (pop_.alive[s]) reset_gain(s);
   }
   // A supervised trial replaces any pending reinforcement credit.
-  has_cur_ = has_prev_ = false;
-  cur_.clear();
-  prev_.clear();
-  waiting_.clear();
-  window_.clear();
+  pending_.has_cur = pending_.has_prev = false;
+  pending_.cur.clear();
+  pending_.prev.clear();
+  cf_.waiting.clear();
+  pending_.window.clear();
   double* x = x_.data();
   for (int i = 0; i < d_; ++i) x[i] = std::min(in_b_(i, 1), std::max(in_b_(i, 0), xin[i]));
   last_ = StepStats{};
