@@ -127,7 +127,7 @@ def test_defaults_and_table1_differ_only_where_documented():
                        "action_noise", "action_weight", "prediction_model", "selection",
                        "epsilon_0", "epsilon_units", "best_action_deletion", "action_model",
                        "cluster_by", "m_action", "noise_share", "absorb_radius",
-                       "exploration", "support_margin", "pessimism"}
+                       "exploration", "support_margin", "pessimism", "clip_test"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
     assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])
@@ -422,3 +422,24 @@ def test_beta_action_min_falls_with_the_rule_experience(bare_agent, exp, floor, 
     moved = ag.population()["action"][0, 0]
     assert abs(applied - 0.5) > 1e-3
     assert near((moved - 0.5) / (applied - 0.5), rate, 1e-9), (moved, applied)
+
+
+def test_clip_test_clips_the_test_decisions_and_leaves_learning_alone():
+    # The real 6-multiplexer, 20k explore trials: the same population with clip_test on
+    # and off (learning reads unclipped predictions either way), and the clipped test
+    # decisions more accurate on 2000 held-out inputs: a child's linear prediction, fitted
+    # at a few inputs, extrapolates above the payoff 1 and outbids an established cluster
+    # at 1 (measured 0.9515 against 0.944).
+    def run(clip):
+        ag = xcsrr.XCSRR([[0, 1]] * 6, [[0, 1]], seed=1, N=2000, gamma=0.0, clip_test=clip)
+        for x in np.random.default_rng(2001).uniform(size=(20000, 6)):
+            a = ag.act(x)
+            ag.reward(1.0 if int(a[0] > 0.5) == problems.mux6(x) else 0.0, done=True)
+        return ag
+    on, off = run(True), run(False)
+    pop_on, pop_off = on.population(), off.population()
+    assert all(np.array_equal(pop_on[k], pop_off[k]) for k in pop_on)
+    test = np.random.default_rng(99).uniform(size=(2000, 6))
+    truth = np.array([problems.mux6(x) for x in test])
+    acc = [np.mean((ag.predict(test)[:, 0] > 0.5) == truth) for ag in (on, off)]
+    assert acc[0] - acc[1] >= 0.004, acc

@@ -37,7 +37,7 @@ def test_table1_is_the_papers_configuration_from_the_parameter_table():
                  action_levels=0, exploration="roulette", action_noise=0.0, noise_share=1.0,
                  action_update="none", m_action=0.1, ga_recentre=False, absorb_radius=0.0,
                  fitness_niche="action_set", action_model="constant", cluster_by="action",
-                 prediction_model="constant", best_action_deletion=0.0,
+                 prediction_model="constant", best_action_deletion=0.0, clip_test=False,
                  clip_prediction=False, pessimism=0.0, support_margin=0.0, support_prior=0.0,
                  epsilon_niche=0.0, epsilon_niche_floor=0.1, r0=0.5, cover_spread="per_input")
     t, d = xcsrr.Params.table1().to_dict(), xcsrr.Params().to_dict()

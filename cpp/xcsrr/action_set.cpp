@@ -55,12 +55,13 @@ void Agent::cluster() {
   nclusters_ = clusterer_.cut(Mact_.data(), n, na_, Mw_.data(), thr, p_.linkage, labels_.data());
 }
 
-void Agent::build_prediction_array() {
+void Agent::build_prediction_array(bool test) {
   pa_.assign(nclusters_, 0.0);
   pa_fsum_.assign(nclusters_, 0.0);
   choice_.assign(nclusters_, 0.0);
   pa_plain_.assign(nclusters_, 0.0);
-  const bool clip = p_.clip_prediction && p_.prediction_model != PredictionModel::Constant;
+  const bool clip = (p_.clip_prediction || (test && p_.clip_test)) &&
+                    p_.prediction_model != PredictionModel::Constant;
   const double k = p_.pessimism;
   for (std::size_t j = 0; j < M_.size(); ++j) {
     const int s = M_[j], c = labels_[j];

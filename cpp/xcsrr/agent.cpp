@@ -170,7 +170,7 @@ const double* Agent::decide(const double* xin, bool explore, bool learn) {
     return applied_.data();
   }
   cluster();
-  build_prediction_array();
+  build_prediction_array(!learn);
   if (learn && p_.best_action_deletion > 0.0) update_best_action();
   const int c = select_cluster(explore, learn ? rng_ : test_rng_);
   chosen_ = c;
@@ -422,7 +422,8 @@ void Agent::reward_truncated(double r, const double* next_x) {
   // n-step credit has gamma = 0: nothing to bootstrap on; the window is flushed.
   if (window_.capacity() > 0) return reward(r, true);
   // The episode was cut (a time limit), not ended: the payoff bootstraps on the value of
-  // the state it was cut at, max PA there as a test step sees it (no covering, no draw).
+  // the state it was cut at, max PA there (no covering, no draw; unclipped, as learning
+  // reads it).
   const StepStats kept = last_;
   double* x = x_.data();
   for (int i = 0; i < d_; ++i) x[i] = std::min(in_b_(i, 1), std::max(in_b_(i, 0), next_x[i]));

@@ -193,7 +193,8 @@ class Agent {
   void cover_action(bool by_clusters, double* a);
   double random_action(int k);
   void cluster();
-  void build_prediction_array();
+  // test: a test decision's array (clip_test clips its predictions as clip_prediction does).
+  void build_prediction_array(bool test = false);
   int select_cluster(bool explore, Rng& rng);
   void apply_action(int cluster);
   // Eq. 2 over a cluster's rules, which each(f) visits in order as f(slot, its action at

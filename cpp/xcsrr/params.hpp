@@ -209,6 +209,11 @@ constexpr int kMaxCreditWindow = 64;
   X(bool, clip_prediction, false, false, Range::any(),                                             \
     "the prediction array reads each rule's prediction at x clipped into the range of the "      \
     "payoffs credited so far (a linear prediction can extrapolate beyond it)")                     \
+  X(bool, clip_test, true, false, Range::any(),                                                   \
+    "test decisions (learn = false: predict, act(learn=False)) read each rule's prediction at "  \
+    "x clipped into the range of the payoffs credited so far, as clip_prediction does for "      \
+    "every decision: an extrapolating linear prediction does not outbid at test; learning is "   \
+    "unchanged")                                                                                   \
   X(double, pessimism, 1.0, 0.0, Range::closed(0, 100),                                            \
     "the prediction array reads each rule's prediction minus this multiple of its error (a "     \
     "lower bound: an inaccurate rule alone in its cluster does not outbid accurate ones; 0: "   \

@@ -37,6 +37,7 @@ inline Params quiet_params() {
   p.absorb_radius = 0.0;         // only identical children are absorbed (XCS)
   p.support_margin = 0.0;        // the highest prediction wins (XCS)
   p.pessimism = 0.0;             // predictions read as they are (XCS)
+  p.clip_test = false;           // test decisions read them as learning ones do
   return p;
 }
 

@@ -113,6 +113,32 @@ TEST_CASE("clip_prediction: the prediction array reads predictions within the pa
   CHECK(pick(true, -0.1, 0.0, -0.6, 0.0, true) == 0.9);
 }
 
+TEST_CASE("clip_test: test decisions read predictions within the payoff range, learning ones not") {
+  // clip_prediction's setting above (0.1's rule flat at 1.0, 0.9's at 0.8 + 2 (0.9 - 0.6) =
+  // 1.4 at x = 0.9) with clip_prediction off: a test decision clips (the tie goes to 0.1's,
+  // the first cluster), a learning greedy decision at the same state does not.
+  auto pick = [&](bool clip_test, bool learn) {
+    Params p = quiet_params();
+    p.prediction_model = PredictionModel::Linear;
+    p.clip_test = clip_test;
+    Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+    put(a, 0.0, 0.05, {0.5}, 0.5);
+    a.set_prediction_slope(put(a, 0.2, 1.0, {0.1}, 1.0, 0.0, 0.5), 0, 0.0);
+    a.set_prediction_slope(put(a, 0.2, 1.0, {0.9}, 0.8, 0.0, 0.5), 0, 2.0);
+    const double x0[1] = {0.01};
+    for (double r : {1.0, 0.0}) {
+      a.act(x0, true, true);
+      a.reward(r, true);
+    }
+    const double x[1] = {0.9};
+    return a.act(x, false, learn)[0];
+  };
+  CHECK(pick(false, false) == 0.9);
+  CHECK(pick(true, false) == 0.1);
+  CHECK(pick(true, true) == 0.9);
+  CHECK(pick(false, true) == 0.9);
+}
+
 TEST_CASE("pessimism: the prediction array reads each prediction minus a multiple of its error") {
   auto pick = [&](double k) {
     Params p = quiet_params();

@@ -32,6 +32,7 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.support_margin == 1.0);
   CHECK(p.pessimism == 1.0);
   CHECK(!p.clip_prediction);
+  CHECK(p.clip_test);
   CHECK(p.support_prior == 0.0);
   CHECK(p.epsilon_niche == 0.0);
   CHECK(p.epsilon_niche_floor == 0.1);
@@ -39,7 +40,7 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 65);
+  REQUIRE(s.size() == 66);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "rls_delta");
   for (const auto& spec : s) {
