@@ -4,10 +4,14 @@ exploit trial pairs, N 2000, the same inputs and test set), then for every miscl
 test input the distance to 0.5 of the inputs that decide its class (the two address bits
 and the addressed bit).
 
-Run: python studies/mux6_errors.py [--seeds 4] [--pairs 100000] [NAME=VALUE ...]
+Run: python studies/mux6_errors.py [--seeds 4] [--pairs 100000] [--dump D] [NAME=VALUE ...]
 
-Prints one JSON line per seed (accuracy, macro-classifiers, errors, the share of errors
-with a deciding input within 0.01 and 0.02 of 0.5) and the mean accuracy.
+Prints one JSON line per seed (accuracy, macro-classifiers, errors, the errors farther than
+0.02 from every deciding boundary, the share within 0.01 and 0.02 of 0.5) and the mean
+accuracy. ``--dump D``: for each misclassified input farther than D from every deciding
+boundary, the clusters of its match set (each cluster's action, as the greedy choice reads
+it, the rules nearest that action with their action and prediction at x, error, fitness,
+experience, numerosity) and which cluster the greedy choice took.
 """
 
 import argparse
@@ -20,7 +24,39 @@ from xcsrr import problems
 from xcsrr.seeds import selecting
 
 
-def run(seed: int, pairs: int, params: xcsrr.Params) -> dict:
+def dump(agent: xcsrr.XCSRR, x: np.ndarray, truth: int) -> None:
+    # The clusters' actions at x from a copy (counterfactual_act learns nothing, but it
+    # would cover an empty match set), each matching rule listed under the cluster whose
+    # action is nearest its own action at x; the chosen cluster is the test decision's
+    # (predict: with clip_test its predictions are clipped, unlike a learning decision's).
+    acts, _ = agent.copy().counterfactual_act(x)
+    chosen = int(np.argmin(np.abs(acts[:, 0] - agent.predict(x[None, :])[0, 0])))
+    pop = agent.population()
+    lo, hi = np.maximum(pop["lower"], 0.0), np.minimum(pop["upper"], 1.0)
+    idx = np.where(np.all((pop["lower"] <= x) & (x <= pop["upper"]), axis=1))[0]
+    c = 0.5 * (lo + hi)
+    a = pop["action"][idx, 0] + np.einsum("ni,ni->n", pop["slope"][idx, 0], x - c[idx])
+    p = pop["prediction_offset"][idx] + np.einsum("ni,ni->n", pop["prediction_slope"][idx],
+                                                   x - c[idx])
+    home = np.argmin(np.abs(a[:, None] - acts[None, :, 0]), axis=1)
+    print(f"x={np.round(x, 3).tolist()} class={truth} clusters={len(acts)} "
+          f"chosen={chosen} action={acts[chosen, 0]:.3f}")
+    for k in np.argsort(acts[:, 0]):
+        rows = np.where(home == k)[0]
+        f = pop["fitness"][idx[rows]]
+        print(f"  cluster {k}{' (chosen)' if k == chosen else ''}: action {acts[k, 0]:.3f}, "
+              f"{len(rows)} rules, fitness sum {f.sum():.3f}, fitness-weighted prediction at x "
+              f"{(f @ p[rows]) / max(f.sum(), 1e-300):.3f}")
+        for j in rows[np.argsort(-f)][:8]:
+            s = idx[j]
+            cond = " ".join("#" if hi[s, i] - lo[s, i] >= 0.999 else
+                            f"[{lo[s, i]:.2f},{hi[s, i]:.2f}]" for i in range(len(x)))
+            print(f"    a(x) {a[j]:.3f} p(x) {p[j]:.3f} e {pop['error'][s]:.4f} "
+                  f"F {pop['fitness'][s]:.3f} exp {pop['experience'][s]:.0f} "
+                  f"n {pop['numerosity'][s]} {cond}")
+
+
+def run(seed: int, pairs: int, params: xcsrr.Params, dump_far: float = -1.0) -> dict:
     # The suite's run_mux6 without xcsf: one explore trial, then one exploit trial.
     agent = xcsrr.XCSRR([[0, 1]] * 6, [[0, 1]], params=params, seed=seed, N=2000, gamma=0.0)
     X = np.random.default_rng(seed + 2000).uniform(size=(2 * pairs, 6))
@@ -37,8 +73,13 @@ def run(seed: int, pairs: int, params: xcsrr.Params) -> dict:
         addr = 2 + 2 * (x[0] > 0.5) + (x[1] > 0.5)
         near.append(min(abs(x[0] - 0.5), abs(x[1] - 0.5), abs(x[addr] - 0.5)))
     near = np.array(near)
+    if dump_far >= 0.0:
+        for x, d in zip(wrong, near):
+            if d > dump_far:
+                dump(agent, x, problems.mux6(x))
     return {"seed": seed, "accuracy": 1.0 - len(wrong) / len(test),
             "macro": int(agent.stats()["macro_size"]), "errors": len(wrong),
+            "far": int(np.sum(near > 0.02)),
             "within_0.01": float(np.mean(near <= 0.01)) if len(near) else None,
             "within_0.02": float(np.mean(near <= 0.02)) if len(near) else None,
             "max_distance": float(near.max()) if len(near) else None}
@@ -48,13 +89,15 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seeds", type=int, default=4, help="the first n selection seeds")
     ap.add_argument("--pairs", type=int, default=100000)
+    ap.add_argument("--dump", type=float, default=-1.0,
+                    help="list the match sets of the errors farther than this from a boundary")
     ap.add_argument("overrides", nargs="*", help="NAME=VALUE parameter overrides")
     a = ap.parse_args()
     params = xcsrr.Params(**{k: parse_value(v)
                              for k, v in (kv.split("=", 1) for kv in a.overrides)})
     acc = []
     for seed in HALVES["selection"][:a.seeds]:
-        r = run(seed, a.pairs, params)
+        r = run(seed, a.pairs, params, a.dump)
         acc.append(r["accuracy"])
         print(json.dumps(r), flush=True)
     print(json.dumps({"mean_accuracy": float(np.mean(acc))}))
