@@ -316,6 +316,66 @@ def test_epsilon_niche_lets_the_ga_select_precise_actions_under_a_flat_top():
     assert on < 0.021 and on < 0.7 * off, (on, off)
 
 
+def _frozen_rules(credit):
+    # Seven rules matching every input, actions 0.3 .. 0.7 held still (no GA, no covering,
+    # a CACLA step of 1e-9), one cluster, the plain reward -(a - 0.5)^2 for 4000 steps.
+    acts = [0.3, 0.4, 0.45, 0.5, 0.55, 0.6, 0.7]
+    ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=1, N=50, gamma=0.0, action_credit=credit,
+                     theta_ga=1e9, theta_mna=1, cluster_threshold=10.0, beta_action=1e-9)
+    for a in acts:
+        ag.insert([0.0], [1.0], [a], prediction=-0.1, error=0.0, fitness=0.1)
+    rng = np.random.default_rng(1)
+    for _ in range(4000):
+        a = ag.act(rng.uniform(size=1))
+        ag.reward(-float((a[0] - 0.5) ** 2), done=True)
+    return ag
+
+
+def test_local_credit_predicts_each_rules_own_action():
+    # Shared credit: every rule of the set learns the payoff of the applied action, so all
+    # seven predict the same (measured -0.0011 each). Local credit: each rule's payoff model
+    # around the set's mean action carries the payoff to its own action, and its
+    # prediction is -(a_j - 0.5)^2 (the payoff is quadratic, so the model is exact; measured
+    # within 1e-5).
+    for credit in ("shared", "local"):
+        pop = _frozen_rules(credit).population()
+        own = -(pop["action"][:, 0] - 0.5) ** 2
+        pred = pop["prediction_offset"]
+        if credit == "shared":
+            assert np.ptp(pred) < 1e-4 and np.ptp(own) > 0.039, pred
+        else:
+            assert np.max(np.abs(pred - own)) < 1e-4, (pred, own)
+
+
+def test_local_credit_survives_a_save_and_leaves_discrete_actions_unchanged():
+    # The payoff models are saved: a copy continues byte for byte like the original.
+    ag = _frozen_rules("local")
+    twin = xcsrr.XCSRR.from_bytes(ag.to_bytes())
+    assert twin.to_bytes() == ag.to_bytes()
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        x = rng.uniform(size=1)
+        a, b = ag.act(x), twin.act(x)
+        assert np.array_equal(a, b)
+        ag.reward(-float((a[0] - 0.5) ** 2), done=True)
+        twin.reward(-float((b[0] - 0.5) ** 2), done=True)
+    assert twin.to_bytes() == ag.to_bytes()
+    # Discrete actions are never moved, so they have no local credit: the same steps.
+    def run(credit):
+        ag = xcsrr.XCSRR([[0, 1]] * 2, [[0, 1]], seed=3, N=200, gamma=0.0, action_levels=2,
+                         action_credit=credit)
+        rng = np.random.default_rng(3)
+        out = []
+        for _ in range(2000):
+            x = rng.uniform(size=2)
+            a = ag.act(x)
+            ag.reward(float(a[0] == (x[0] > 0.5)), done=True)
+            out.append(a[0])
+        return np.array(out), ag.population()["prediction"]
+    (a1, p1), (a2, p2) = run("shared"), run("local")
+    assert np.array_equal(a1, a2) and np.array_equal(p1, p2)
+
+
 def test_best_action_map_shrinks_the_match_sets_and_survives_a_save():
     # The 3-in/3-out bench map at N 600, 6000 steps (seed 1): with the best-action
     # deletion the match sets are smaller (measured 64.7 against 82.5 matched rules over

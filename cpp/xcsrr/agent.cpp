@@ -64,6 +64,13 @@ void Agent::allocate() {
   prev_applied_.assign(na_, 0.0);
   cur_applied_.assign(na_, 0.0);
   pre_pred_.reserve(pop_.cap);
+  own_pay_.reserve(pop_.cap);
+  local_u_.assign(na_, 0.0);
+  local_m_.assign(na_, 0.0);
+  local_g_.assign(na_ + 1, 0.0);
+  own_act_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
+  if (p_.action_credit == ActionCredit::Local)
+    pop_.pgrad.assign(static_cast<std::size_t>(pop_.cap) * ((na_ + 1) * (d_ + 1) + 1), 0.0);
   for (auto* v : {&prev_M_, &cur_M_}) v->reserve(pop_.cap);
   for (auto* v : {&prev_M_gen_, &cur_M_gen_}) v->reserve(pop_.cap);
   x_.assign(d_, 0.0);
@@ -127,6 +134,7 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
   std::fill_n(pop_.W.begin() + static_cast<std::size_t>(s) * na_ * d_, na_ * d_, 0.0);
   std::fill_n(pop_.V.begin() + static_cast<std::size_t>(s) * d_, d_, 0.0);
   reset_gain(s);
+  reset_payoff_model(s);
   pop_.index_add(s);
   pop_.pred[s] = prediction;
   pop_.Q[s] = prediction;

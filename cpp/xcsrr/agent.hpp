@@ -226,8 +226,14 @@ class Agent {
   // niche: the set relative accuracy is shared over (nullptr: the credited set itself).
   // learn_error false: prediction, set size and fitness, not the error (a noisy step with
   // noise_share < 1).
+  // own: each rule's payoff (set order; nullptr: payoff for every rule).
   void update_set(const std::vector<int>& set, double payoff, const std::vector<double>& x,
-                  const std::vector<int>* niche, bool learn_error = true);
+                  const std::vector<int>* niche, bool learn_error = true,
+                  const double* own = nullptr);
+  // action_credit = local: each rule's payoff carried to its own action (own_pay_), its
+  // model of the payoff around that action updated on the way (pre_pred_ filled).
+  void local_credit(const std::vector<int>& set, double payoff, const std::vector<double>& applied,
+                    const std::vector<double>& x);
   // NLMS regressors z and gains R / h of a rule at x (its centred inputs in centred_);
   // returns 1 + z.z.
   double regressors(int s, const double* x, double* z, double* gain) const;
@@ -252,6 +258,7 @@ class Agent {
   void recentre_children(const Offspring& o);
   void update_fit(const std::vector<int>& set, const double* x, const double* y);
   void reset_gain(int slot);  // a slot's RLS gain matrix to rls_delta I (if allocated)
+  void reset_payoff_model(int slot);  // a slot's local payoff model to 0 (if allocated)
   void do_action_set_subsumption(std::vector<int>& set);
   int insert_child(const double* g1, const double* g2, const double* a, const double* w, double p,
                    double e, double f, const std::vector<int>& set);
@@ -400,6 +407,10 @@ class Agent {
   std::vector<double> cen1_, cen2_, cenc_;  // interval centres of the GA parents and a child
   std::vector<double> wbuf1_, wbuf2_;       // GA children: action slopes, prediction slopes, offset
   std::vector<double> pre_pred_;            // predictions of a credited set before its update
+  std::vector<double> own_pay_;             // action_credit = local: each rule's own payoff
+  std::vector<double> local_u_, local_m_;   // action_credit = local: v of the applied action, m
+  std::vector<double> local_g_;             // action_credit = local: a model's offset, gradient
+  std::vector<double> own_act_;             // action_credit = local: the set's own actions at x
   // The match sets of prev_ / cur_ (FitnessNiche::MatchSet), with slot generations.
   std::vector<int> prev_M_, cur_M_;
   std::vector<std::uint32_t> prev_M_gen_, cur_M_gen_;

@@ -231,6 +231,7 @@ int Agent::insert_child(const double* g1, const double* g2, const double* a, con
   std::copy_n(w + na_ * d_, d_, pop_.V.begin() + static_cast<std::size_t>(s) * d_);
   pop_.Q[s] = w[(na_ + 1) * d_];
   reset_gain(s);
+  reset_payoff_model(s);
   pop_.best[s] = 1.0;
   pop_.index_add(s);
   pop_.pred[s] = p;

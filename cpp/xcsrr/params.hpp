@@ -25,6 +25,10 @@ enum class ActionUpdate { None = 0, Cacla = 1 };
 // The niche of fitness sharing: the credited action set (XCS), or the whole match set it
 // came from (accuracy then competes across the clusters of [M]).
 enum class FitnessNiche { ActionSet = 0, MatchSet = 1 };
+// The payoff each rule of a credited set learns its prediction and error from: the payoff of
+// the applied action (XCS: every rule of the set the same), or (local) that payoff carried
+// to the rule's own action by a local model of the payoff in the action around it.
+enum class ActionCredit { Shared = 0, Local = 1 };
 // A rule's action: a constant vector (the paper), or linear in the input around the
 // centre of its condition, a + W (x - c), inputs scaled to [0, 1] (computed actions).
 enum class ActionModel { Constant = 0, Linear = 1 };
@@ -237,6 +241,11 @@ constexpr int kMaxCreditWindow = 64;
     "action_update=cacla, > 0: the step of a rule of experience exp is max(beta_action_min, "     \
     "min(beta_action, 1 / exp)), falling as the rule averages more applied actions (0: "         \
     "beta_action always)")                                                                         \
+  C(ActionCredit, action_credit, ActionCredit::Shared, ActionCredit::Shared, "shared local",        \
+    "action_update=cacla: each credited rule learns its prediction and error from the payoff "   \
+    "of the applied action (shared, XCS) or (local) from its own model's payoff of its own "      \
+    "action: P + g.(v_j - v) - c (|v_j|^2 - |v|^2), v and v_j the applied and its own action "    \
+    "less the set's mean in units of action_noise, g and c fitted to the applied payoffs")       \
   C(FitnessNiche, fitness_niche, FitnessNiche::ActionSet, FitnessNiche::ActionSet, "action_set match_set",\
     "the set over which relative accuracy is shared: the credited action set (XCS) or the "        \
     "match set it came from")                                                                      \

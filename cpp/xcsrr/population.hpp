@@ -57,6 +57,10 @@ class Population {
   // unless allocate_gains() was called.
   std::vector<double> gain;
   void allocate_gains() { gain.assign(static_cast<std::size_t>(cap) * (d + 1) * (d + 1), 0.0); }
+  // Local credit (action_credit = local): each slot's model of the payoff around its set's
+  // mean action, an offset, na gradient components and a curvature at [slot * (na + 2)];
+  // empty otherwise.
+  std::vector<double> pgrad;
   std::vector<double> pred, err, fit, exp, ts, as;
   std::vector<int> num;
   std::vector<std::uint8_t> alive;

@@ -241,6 +241,15 @@ struct AgentWriter {
       for (double v : a.pop_.gain) w.f64(v);
     }
   }
+
+  // Local credit: the payoff models around the rules' actions (an optional last section,
+  // present with action_credit = local).
+  void payoff_models() {
+    if (!a.pop_.pgrad.empty()) {
+      w.u8(2);
+      for (double v : a.pop_.pgrad) w.f64(v);
+    }
+  }
 };
 
 std::string Agent::serialize() const {
@@ -253,6 +262,7 @@ std::string Agent::serialize() const {
   out.window();
   out.counterfactual();
   out.gains();
+  out.payoff_models();
   const std::string& payload = w.bytes();
   Writer h;
   for (char c : kMagic) h.u8(static_cast<std::uint8_t>(c));
@@ -542,10 +552,12 @@ struct AgentLoader {
     }
   }
 
-  // The optional last section: the recursive least-squares gains.
+  // The optional last sections, each after a tag: the recursive least-squares gains (1),
+  // the local payoff models (2, allocated with the parameters that call for them).
   void gains() {
-    if (!r.done()) {
-      if (r.u8() != 1) damaged("trailing bytes");
+    if (r.done()) return;
+    std::uint8_t tag = r.u8();
+    if (tag == 1) {
       const double n = static_cast<double>(a.pop_.cap) * (a.d_ + 1.0) * (a.d_ + 1.0);
       r.need(static_cast<std::size_t>(std::min(n * 8.0, 1e18)));
       a.pop_.allocate_gains();
@@ -553,6 +565,14 @@ struct AgentLoader {
         x = r.f64();
         if (!std::isfinite(x)) damaged("non-finite gain matrix");
       }
+      if (r.done()) return;
+      tag = r.u8();
+    }
+    if (tag != 2 || a.pop_.pgrad.empty()) damaged("trailing bytes");
+    r.need(a.pop_.pgrad.size() * 8);
+    for (double& x : a.pop_.pgrad) {
+      x = r.f64();
+      if (!std::isfinite(x)) damaged("non-finite payoff model");
     }
   }
 };

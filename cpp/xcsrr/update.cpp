@@ -26,7 +26,10 @@ void Agent::credit(bool noisy, std::vector<int>& set, double payoff,
   // explore steps without action noise, so that the spread of payoffs the noise itself
   // makes does not set the accuracy floor.
   const bool learn_error = !(noisy && p_.noise_share < 1.0);
-  update_set(set, payoff, x, by_match ? &niche : nullptr, learn_error);
+  const bool local = cacla && p_.action_credit == ActionCredit::Local;
+  if (local) local_credit(set, payoff, applied, x);
+  update_set(set, payoff, x, by_match ? &niche : nullptr, learn_error,
+             local ? own_pay_.data() : nullptr);
   if (cacla) move_actions(set, payoff, applied, x, baseline);
   if (p_.set_subsumption) do_action_set_subsumption(set);
   run_ga(set);
@@ -65,14 +68,88 @@ double Agent::accuracy_at(int s, double e0) const {
   return p_.alpha * std::pow(pop_.err[s] / e0, -p_.nu);
 }
 
-void Agent::update_set(const std::vector<int>& set, double P, const std::vector<double>& x,
-                       const std::vector<int>* niche, bool learn_error) {
+void Agent::reset_payoff_model(int s) {
+  if (pop_.pgrad.empty()) return;
+  const std::size_t w = static_cast<std::size_t>(na_ + 1) * (d_ + 1) + 1;
+  std::fill_n(pop_.pgrad.begin() + static_cast<std::size_t>(s) * w, w, 0.0);
+}
+
+void Agent::local_credit(const std::vector<int>& set, double payoff,
+                         const std::vector<double>& applied, const std::vector<double>& x) {
+  // Each rule's model of the payoff around the set's mean action m at x (Eq. 2): P(a) = P0
+  // + g.v - c |v|^2, v = (a - m) / (sigma R) per action (sigma the action noise, R the
+  // range), P0 and g linear in the rule's regressors (1, z), trained by normalised LMS on
+  // (1, z) x (1, v) and -|v|^2 at the applied action; the rule is credited with the model's
+  // payoff of its own action a_j, P + g.(v_j - v) - c (|v_j|^2 - |v|^2), so that its
+  // prediction and error measure its action rather than the applied one.
+  const double sigma = std::max(p_.action_noise, 0.01);
+  const std::size_t n = set.size();
+  own_pay_.resize(n);
+  own_act_.resize(n * na_);
+  for (std::size_t j = 0; j < n; ++j) rule_action(set[j], x.data(), &own_act_[j * na_]);
+  double* m = local_m_.data();
+  eq2_action(
+      [&](auto&& f) {
+        for (std::size_t j = 0; j < n; ++j) f(set[j], &own_act_[j * na_]);
+      },
+      m);
+  double* v = local_u_.data();
+  double vv = 0.0;
+  for (int k = 0; k < na_; ++k) {
+    v[k] = (applied[k] - m[k]) / (sigma * (act_b_(k, 1) - act_b_(k, 0)));
+    vv += v[k] * v[k];
+  }
+  // The offset and the gradient are linear in the rule's regressors b = (1, z) at x.
+  const int b1 = d_ + 1, w = (na_ + 1) * b1 + 1;
+  double* z = nlms_z_.data();
+  double* gain = nlms_gain_.data();
+  double* gx = local_g_.data();
+  for (std::size_t j = 0; j < n; ++j) {
+    const int s = set[j];
+    double* g = pop_.pgrad.data() + static_cast<std::size_t>(s) * w;
+    const double zz = regressors(s, x.data(), z, gain);
+    // The offset (row 0) and the gradient (rows 1..na) at x.
+    for (int k = 0; k <= na_; ++k) {
+      const double* row = g + k * b1;
+      double a = row[0];
+      for (int i = 0; i < d_; ++i) a += row[1 + i] * z[i];
+      gx[k] = a;
+    }
+    const double c = g[w - 1];
+    double model = gx[0] - c * vv;
+    for (int k = 0; k < na_; ++k) model += gx[1 + k] * v[k];
+    const double e = payoff - model;
+    const double ne = pop_.exp[s] + 1.0;
+    const double lr = ne < 1.0 / p_.beta ? 1.0 / ne : p_.beta;
+    const double step = lr * e / (zz * (1.0 + vv) + vv * vv);
+    for (int k = 0; k <= na_; ++k) {
+      const double vk = k == 0 ? 1.0 : v[k - 1];
+      double* row = g + k * b1;
+      row[0] += step * vk;
+      for (int i = 0; i < d_; ++i) row[1 + i] += step * vk * z[i];
+      if (k > 0) gx[k] += step * vk * zz;
+    }
+    g[w - 1] -= step * vv;
+    double jj = 0.0, shift = 0.0;
+    for (int k = 0; k < na_; ++k) {
+      const double vj = (own_act_[j * na_ + k] - m[k]) / (sigma * (act_b_(k, 1) - act_b_(k, 0)));
+      jj += vj * vj;
+      shift += gx[1 + k] * (vj - v[k]);
+    }
+    own_pay_[j] = payoff + shift - g[w - 1] * (jj - vv);
+  }
+}
+
+void Agent::update_set(const std::vector<int>& set, double payoff, const std::vector<double>& x,
+                       const std::vector<int>* niche, bool learn_error, const double* own) {
   const bool paper = p_.table2 == Table2::Paper;
   double ns = 0.0;
   for (int s : set) ns += pop_.num[s];
   // Prediction (and the linear model), then error (with the updated prediction), then the
   // set-size estimate; learning rate 1/exp while exp < 1/beta (MAM), beta afterwards.
-  for (int s : set) {
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    const int s = set[j];
+    const double P = own ? own[j] : payoff;
     pop_.exp[s] += 1.0;
     const double lr = pop_.exp[s] < 1.0 / p_.beta ? 1.0 / pop_.exp[s] : p_.beta;
     pop_.pred[s] += lr * (P - pop_.pred[s]);

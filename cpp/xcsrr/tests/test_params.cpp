@@ -35,11 +35,12 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.support_prior == 0.0);
   CHECK(p.epsilon_niche == 0.0);
   CHECK(p.epsilon_niche_floor == 0.1);
+  CHECK(p.action_credit == ActionCredit::Shared);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 65);
+  REQUIRE(s.size() == 66);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "rls_delta");
   for (const auto& spec : s) {
