@@ -70,7 +70,7 @@ void Agent::allocate() {
   local_g_.assign(na_ + 1, 0.0);
   own_act_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
   if (p_.action_credit == ActionCredit::Local)
-    pop_.pgrad.assign(static_cast<std::size_t>(pop_.cap) * ((na_ + 1) * (d_ + 1) + 1), 0.0);
+    pop_.pgrad.assign(static_cast<std::size_t>(pop_.cap) * ((na_ + 1) * (d_ + 1) + 3), 0.0);
   for (auto* v : {&prev_M_, &cur_M_}) v->reserve(pop_.cap);
   for (auto* v : {&prev_M_gen_, &cur_M_gen_}) v->reserve(pop_.cap);
   x_.assign(d_, 0.0);

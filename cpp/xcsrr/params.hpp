@@ -244,8 +244,9 @@ constexpr int kMaxCreditWindow = 64;
   C(ActionCredit, action_credit, ActionCredit::Shared, ActionCredit::Shared, "shared local",        \
     "action_update=cacla: each credited rule learns its prediction and error from the payoff "   \
     "of the applied action (shared, XCS) or (local) from its own model's payoff of its own "      \
-    "action: P + g.(v_j - v) - c (|v_j|^2 - |v|^2), v and v_j the applied and its own action "    \
-    "less the set's mean in units of action_noise, g and c fitted to the applied payoffs")       \
+    "action: P + t (g.(v_j - v) - c (|v_j|^2 - |v|^2)), v and v_j the applied and its own "       \
+    "action less the set's mean in units of action_noise, g and c fitted to the applied "          \
+    "payoffs, t the share of the payoff's spread the action terms explain")                       \
   C(FitnessNiche, fitness_niche, FitnessNiche::ActionSet, FitnessNiche::ActionSet, "action_set match_set",\
     "the set over which relative accuracy is shared: the credited action set (XCS) or the "        \
     "match set it came from")                                                                      \

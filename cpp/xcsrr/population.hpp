@@ -58,8 +58,9 @@ class Population {
   std::vector<double> gain;
   void allocate_gains() { gain.assign(static_cast<std::size_t>(cap) * (d + 1) * (d + 1), 0.0); }
   // Local credit (action_credit = local): each slot's model of the payoff around its set's
-  // mean action, an offset, na gradient components and a curvature at [slot * (na + 2)];
-  // empty otherwise.
+  // mean action, the offset and na gradient components (each d + 1 linear coefficients), a
+  // curvature and the mean squared residuals of the model and of its offset, at
+  // [slot * ((na + 1) (d + 1) + 3)]; empty otherwise.
   std::vector<double> pgrad;
   std::vector<double> pred, err, fit, exp, ts, as;
   std::vector<int> num;

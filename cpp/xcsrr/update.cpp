@@ -70,7 +70,7 @@ double Agent::accuracy_at(int s, double e0) const {
 
 void Agent::reset_payoff_model(int s) {
   if (pop_.pgrad.empty()) return;
-  const std::size_t w = static_cast<std::size_t>(na_ + 1) * (d_ + 1) + 1;
+  const std::size_t w = static_cast<std::size_t>(na_ + 1) * (d_ + 1) + 3;
   std::fill_n(pop_.pgrad.begin() + static_cast<std::size_t>(s) * w, w, 0.0);
 }
 
@@ -80,8 +80,11 @@ void Agent::local_credit(const std::vector<int>& set, double payoff,
   // + g.v - c |v|^2, v = (a - m) / (sigma R) per action (sigma the action noise, R the
   // range), P0 and g linear in the rule's regressors (1, z), trained by normalised LMS on
   // (1, z) x (1, v) and -|v|^2 at the applied action; the rule is credited with the model's
-  // payoff of its own action a_j, P + g.(v_j - v) - c (|v_j|^2 - |v|^2), so that its
-  // prediction and error measure its action rather than the applied one.
+  // payoff of its own action a_j, P + t (g.(v_j - v) - c (|v_j|^2 - |v|^2)), so that its
+  // prediction and error measure its action rather than the applied one. t = max(0, 1 -
+  // r / r0), r and r0 the running mean squared residuals of the model and of its offset
+  // alone: the shift counts as far as the action terms explain the payoff's spread (a
+  // payoff not smooth in the action, a 0/1 step, leaves them noise and t near 0).
   const double sigma = std::max(p_.action_noise, 0.01);
   const std::size_t n = set.size();
   own_pay_.resize(n);
@@ -99,8 +102,9 @@ void Agent::local_credit(const std::vector<int>& set, double payoff,
     v[k] = (applied[k] - m[k]) / (sigma * (act_b_(k, 1) - act_b_(k, 0)));
     vv += v[k] * v[k];
   }
-  // The offset and the gradient are linear in the rule's regressors b = (1, z) at x.
-  const int b1 = d_ + 1, w = (na_ + 1) * b1 + 1;
+  // The offset and the gradient are linear in the rule's regressors b = (1, z) at x; then
+  // the curvature, r and r0.
+  const int b1 = d_ + 1, w = (na_ + 1) * b1 + 3;
   double* z = nlms_z_.data();
   double* gain = nlms_gain_.data();
   double* gx = local_g_.data();
@@ -115,10 +119,10 @@ void Agent::local_credit(const std::vector<int>& set, double payoff,
       for (int i = 0; i < d_; ++i) a += row[1 + i] * z[i];
       gx[k] = a;
     }
-    const double c = g[w - 1];
+    const double c = g[w - 3];
     double model = gx[0] - c * vv;
     for (int k = 0; k < na_; ++k) model += gx[1 + k] * v[k];
-    const double e = payoff - model;
+    const double e = payoff - model, eb = payoff - gx[0];
     const double ne = pop_.exp[s] + 1.0;
     const double lr = ne < 1.0 / p_.beta ? 1.0 / ne : p_.beta;
     const double step = lr * e / (zz * (1.0 + vv) + vv * vv);
@@ -129,14 +133,17 @@ void Agent::local_credit(const std::vector<int>& set, double payoff,
       for (int i = 0; i < d_; ++i) row[1 + i] += step * vk * z[i];
       if (k > 0) gx[k] += step * vk * zz;
     }
-    g[w - 1] -= step * vv;
+    g[w - 3] -= step * vv;
+    g[w - 2] += lr * (e * e - g[w - 2]);
+    g[w - 1] += lr * (eb * eb - g[w - 1]);
+    const double trust = g[w - 1] > 0.0 ? std::max(0.0, 1.0 - g[w - 2] / g[w - 1]) : 0.0;
     double jj = 0.0, shift = 0.0;
     for (int k = 0; k < na_; ++k) {
       const double vj = (own_act_[j * na_ + k] - m[k]) / (sigma * (act_b_(k, 1) - act_b_(k, 0)));
       jj += vj * vj;
       shift += gx[1 + k] * (vj - v[k]);
     }
-    own_pay_[j] = payoff + shift - g[w - 1] * (jj - vv);
+    own_pay_[j] = payoff + trust * (shift - g[w - 3] * (jj - vv));
   }
 }
 
