@@ -257,7 +257,7 @@ class Agent {
   void mutate_genes(double* genes);
   void recentre_children(const Offspring& o);
   void update_fit(const std::vector<int>& set, const double* x, const double* y);
-  void reset_gain(int slot);  // a slot's RLS gain matrix to rls_delta I (if allocated)
+  void reset_gain(int slot);          // a slot's RLS gain matrix to rls_delta I (if allocated)
   void reset_payoff_model(int slot);  // a slot's local payoff model to 0 (if allocated)
   void do_action_set_subsumption(std::vector<int>& set);
   int insert_child(const double* g1, const double* g2, const double* a, const double* w, double p,
