@@ -316,9 +316,13 @@ def test_epsilon_niche_lets_the_ga_select_precise_actions_under_a_flat_top():
     assert on < 0.021 and on < 0.7 * off, (on, off)
 
 
-def _frozen_rules(credit):
+def _frozen_rules(credit, reward=None):
     # Seven rules matching every input, actions 0.3 .. 0.7 held still (no GA, no covering,
-    # a CACLA step of 1e-9), one cluster, the plain reward -(a - 0.5)^2 for 4000 steps.
+    # a CACLA step of 1e-9), one cluster, the plain reward -(a - 0.5)^2 (or reward(a, rng))
+    # for 4000 steps.
+    if reward is None:
+        def reward(a, rng):
+            return -float((a - 0.5) ** 2)
     acts = [0.3, 0.4, 0.45, 0.5, 0.55, 0.6, 0.7]
     ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=1, N=50, gamma=0.0, action_credit=credit,
                      theta_ga=1e9, theta_mna=1, cluster_threshold=10.0, beta_action=1e-9)
@@ -327,8 +331,17 @@ def _frozen_rules(credit):
     rng = np.random.default_rng(1)
     for _ in range(4000):
         a = ag.act(rng.uniform(size=1))
-        ag.reward(-float((a[0] - 0.5) ** 2), done=True)
+        ag.reward(reward(a[0], rng), done=True)
     return ag
+
+
+def test_local_credit_falls_back_to_the_shared_one_where_the_action_explains_nothing():
+    # A payoff of pure noise (standard normal, whatever the action): the payoff model's
+    # gradient is noise, and the shift it gives is weighted by the share of the payoff's
+    # spread the action explains (about 0 here). Measured: the seven predictions span
+    # 0.014 (the shared credit 0); with the shift always counted, 0.93.
+    pop = _frozen_rules("local", lambda a, rng: float(rng.normal())).population()
+    assert np.ptp(pop["prediction_offset"]) < 0.05, pop["prediction_offset"]
 
 
 def test_local_credit_predicts_each_rules_own_action():
