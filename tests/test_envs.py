@@ -89,6 +89,31 @@ def test_numeric_actions_of_any_number_type_step(env_id):
 
 
 @pytest.mark.parametrize("env_id", IDS)
+def test_step_outputs_and_record_are_the_steps_own(env_id):
+    # The observation and the info's arrays are copies: a later step, or a write into
+    # one of them, changes none of the others; the recorded action is a copy of the
+    # caller's (which may change it after the call); a refused action records nothing.
+    e = gym.make(env_id).unwrapped
+    e.reset(seed=3)
+    a = np.full(e.action_space.shape, 0.5)
+    obs, _, _, _, info = e.step(a)
+    kept = [obs.copy()] + [info[k].copy() for k in ("sensor_force", "sensor_torque",
+                                                     "disturbance")]
+    a[:] = -0.25
+    e.step(a)
+    assert np.array_equal(e._actions[0], np.full(a.shape, 0.5))
+    assert np.array_equal(e._actions[1], np.full(a.shape, -0.25))
+    got = [obs] + [info[k] for k in ("sensor_force", "sensor_torque", "disturbance")]
+    assert all(np.array_equal(x, y) for x, y in zip(got, kept))
+    obs[:] = 7.0
+    assert all(np.array_equal(x, y) for x, y in zip(got[1:], kept[1:]))
+    a[0] = np.nan
+    with pytest.raises(ValueError, match="finite"):
+        e.step(a)
+    assert len(e._actions) == 2
+
+
+@pytest.mark.parametrize("env_id", IDS)
 @pytest.mark.parametrize("bad,error", [("1", TypeError), (1.5, TypeError), (True, TypeError),
                                        ([1], TypeError), (-1, ValueError),
                                        (2**64, ValueError)])

@@ -20,6 +20,7 @@ With the default exact solver the copy continues bit for bit; a Torso with
 
 from __future__ import annotations
 
+import math
 from typing import Any, Optional
 
 import numpy as np
@@ -33,6 +34,7 @@ except ImportError:  # pragma: no cover - gymnasium is the "sim" extra
 from .. import _check, _core, sim
 
 _ENV_BASE = gym.Env if gym is not None else object
+_F64 = np.dtype(np.float64)
 
 #: Reward shapes of the ``reward`` option.
 REWARDS = ("clipped", "linear", "quadratic")
@@ -132,22 +134,28 @@ class _PlantEnv(_ENV_BASE):
         or truncates (the episode limit is the ``TimeLimit`` of ``gym.make``). Raises
         TypeError for non-numeric actions (strings, objects, bools), ValueError for a
         wrong shape or non-finite values."""
-        a = _check.numeric_array(action, "action")
+        # A float64 array (the common call) needs no conversion; the finiteness test
+        # element by element (an action has one or two) is ten times np.isfinite's.
+        a = action if type(action) is np.ndarray and action.dtype == _F64 else \
+            _check.numeric_array(action, "action")
         if a.shape != self._ashape:
             raise ValueError(f"action must have shape {self._ashape}, got {a.shape}")
-        if not np.all(np.isfinite(a)):
+        if not all(map(math.isfinite, a.tolist())):
             raise ValueError("action must be finite")
+        # A contiguous copy: the plant's input and the record the replay of a copy reads.
+        a = np.array(a, dtype=np.float64)
         b = self._buf
-        a = np.ascontiguousarray(a, dtype=np.float64)
         r = self.plant.step_into(a, b)
-        self._actions.append(a.copy())
+        self._actions.append(a)
+        # One copy of the buffer; the observation and the info's arrays are its parts.
+        c = b.copy()
         n = self._n
-        f, t = b[n:n + 3].copy(), b[n + 3:n + 6].copy()
+        f, t = c[n:n + 3], c[n + 3:n + 6]
         if self.reward_mode != "clipped":
             e = self._error(f, t)
             r = self._reward_scale * (1.0 - (e if self.reward_mode == "linear" else e * e))
-        return (self._obs(b[:n].copy()), r, False, False,
-                self._info(f, t, b[n + 6:n + 9].copy()))
+        return (self._obs(c[:n]), r, False, False,
+                {"sensor_force": f, "sensor_torque": t, "disturbance": c[n + 6:n + 9]})
 
     # Pickling by reconstruction: rebuild from the constructor arguments, reset with the
     # last plant seed and replay the actions since (the plants have no state snapshot).
