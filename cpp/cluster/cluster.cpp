@@ -127,16 +127,9 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   Workspace& w = *ws_;
   if (dim == 1 && has_centers(method)) {
     // One dimension: duplicates found by the sort the chain needs anyway.
-    const bool median = method == Linkage::Median;
-    const int m = groups_sorted_1d(points, n, weights, median, w.line, w.id);
-    if (m >= 0) {
-      UnionFind& parent = w.parent;
-      parent.reset(m);
-      auto link = [&](int a, int b, double, const double*) { parent.link(b, a); };
-      chain_sorted_1d(m, threshold, median, w.line, link);
-      return relabel_by_first_appearance(
-          n, m, [&](int i) { return parent.find(w.id[i]); }, w.relabel, labels);
-    }
+    const int k = cut_labels_1d(points, n, weights, threshold, method == Linkage::Median,
+                                w.line, labels);
+    if (k >= 0) return k;
   }
   // The distinct points along the widest coordinate, for the sweep (only the component
   // path of median and centroid sweeps). Up to kSweepMax points, all of them are sorted

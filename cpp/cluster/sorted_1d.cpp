@@ -12,7 +12,7 @@ namespace {
 
 // Merges the cluster at position q into the one at p (the merged cluster keeps p; the
 // lower slot is the reference end of the center's interpolation).
-void absorb_into(int p, int q, bool median, Sorted1dWork& ws) {
+inline void absorb_into(int p, int q, bool median, Sorted1dWork& ws) {
   auto& centers = ws.centers;
   auto& size = ws.size;
   auto& slot = ws.slot;
@@ -118,17 +118,26 @@ bool cut_sorted_1d(const double* x, int n, const double* w, double t, bool media
   return true;
 }
 
-void chain_sorted_1d(int n, double t, bool median, Sorted1dWork& ws, MergeFn merge) {
-  auto& centers = ws.centers;
-  auto& slot = ws.slot;
+namespace {
+
+// The chain of chain_sorted_1d; on_merge(a, b, s1, s2, d) before position b (the right
+// cluster) is absorbed into position a (the left). A pair's key is its distance, then the
+// lowest member indices of its two clusters (read only on a tie of distances: a
+// cluster's slot does not change while it waits on the stack).
+template <class OnMerge>
+void chain_core(int n, double t, bool median, Sorted1dWork& ws, OnMerge&& on_merge) {
+  const double* centers = ws.centers.data();
+  const int* slot = ws.slot.data();
   struct Key {
     double d;
-    int s1, s2;
+    int a, b;  // positions, a left of b
   };
-  auto key = [&](int a, int b) {
-    return Key{centers[b] - centers[a], std::min(slot[a], slot[b]), std::max(slot[a], slot[b])};
+  auto key = [&](int a, int b) { return Key{centers[b] - centers[a], a, b}; };
+  auto less = [&](const Key& x, const Key& y) {
+    if (x.d != y.d) return x.d < y.d;
+    return key_less(0.0, std::min(slot[x.a], slot[x.b]), std::max(slot[x.a], slot[x.b]), 0.0,
+                    std::min(slot[y.a], slot[y.b]), std::max(slot[y.a], slot[y.b]));
   };
-  auto less = [](const Key& a, const Key& b) { return key_less(a.d, a.s1, a.s2, b.d, b.s1, b.s2); };
   // stack: clusters whose adjacent pairs' keys decrease upward; pending: merged clusters
   // to re-insert (top first), then the points from `next` on.
   // top: the key of the stack's top pair while the stack holds two or more (the key of
@@ -152,7 +161,7 @@ void chain_sorted_1d(int n, double t, bool median, Sorted1dWork& ws, MergeFn mer
       }
       if (!more || less(k, right)) {
         if (k.d <= t) {
-          merge(k.s1, k.s2, k.d, nullptr);
+          on_merge(a, b, std::min(slot[a], slot[b]), std::max(slot[a], slot[b]), k.d);
           absorb_into(a, b, median, ws);
           st.pop_back();
           st.pop_back();
@@ -176,6 +185,13 @@ void chain_sorted_1d(int n, double t, bool median, Sorted1dWork& ws, MergeFn mer
     if (!st.empty()) top = have_right ? right : key(st.back(), c);
     st.push_back(c);
   }
+}
+
+}  // namespace
+
+void chain_sorted_1d(int n, double t, bool median, Sorted1dWork& ws, MergeFn merge) {
+  chain_core(n, t, median, ws,
+             [&](int, int, int s1, int s2, double d) { merge(s1, s2, d, nullptr); });
 }
 
 namespace {
@@ -271,6 +287,60 @@ int groups_sorted_1d(const double* x, int n, const double* w, bool median, Sorte
   }
   if (median) std::fill(size.begin(), size.end(), 1.0);
   return nu;
+}
+
+int cut_labels_1d(const double* x, int n, const double* w, double t, bool median,
+                  Sorted1dWork& ws, int* labels) {
+  auto& byval = ws.byval;
+  byval.resize(n);
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i])) return -1;
+    byval[i] = {x[i], i};
+  }
+  sort_by_value(ws);
+  // The distinct values in order, each with its lowest index as its slot (the first of
+  // its run): the slots order the pairs' ties as the groups' ranks by first appearance
+  // do, the same comparisons.
+  auto& centers = ws.centers;
+  auto& size = ws.size;
+  auto& slot = ws.slot;
+  centers.resize(n);
+  size.resize(n);
+  slot.resize(n);
+  int m = 0;
+  for (int r = 0; r < n; ++r) {
+    const int i = byval[r].second;
+    if (r == 0 || byval[r].first != byval[r - 1].first) {
+      centers[m] = byval[r].first;
+      size[m] = 0.0;
+      slot[m] = i;
+      ++m;
+    }
+    // Weights summed in index order, from 0 (as the duplicates path collapses them).
+    size[m - 1] += w ? w[i] : 1.0;
+  }
+  if (median) std::fill(size.begin(), size.begin() + m, 1.0);
+  // Clusters are runs of positions: a merge removes the boundary before its right part.
+  auto& starts = ws.alive;
+  starts.assign(m, 1);
+  chain_core(m, t, median, ws, [&](int, int b, int, int, double) { starts[b] = 0; });
+  // Each point's run, then labels by first appearance over the points.
+  auto& run = ws.order;
+  run.resize(n);
+  int c = -1, p = -1;
+  for (int r = 0; r < n; ++r) {
+    if (r == 0 || byval[r].first != byval[r - 1].first) c += starts[++p];
+    run[byval[r].second] = c;
+  }
+  auto& seen = ws.left;
+  seen.assign(c + 1, -1);
+  int k = 0;
+  for (int i = 0; i < n; ++i) {
+    int& g = seen[run[i]];
+    if (g < 0) g = k++;
+    labels[i] = g;
+  }
+  return k;
 }
 
 }  // namespace xcsrr::cluster_detail

@@ -52,4 +52,12 @@ void chain_sorted_1d(int n, double t, bool median, Sorted1dWork& ws, MergeFn mer
 int groups_sorted_1d(const double* x, int n, const double* w, bool median, Sorted1dWork& ws,
                      std::vector<int>& group);
 
+// A cut's labels by first appearance (the number of clusters; -1 for a point that is not
+// finite): exact duplicates merged first, at distance 0, then the chain over the distinct
+// values; the partition of groups_sorted_1d + chain_sorted_1d + a union-find of the
+// merges, labelled by first appearance, with no union-find (a cluster is a run of sorted
+// positions) and no numbering of the groups.
+int cut_labels_1d(const double* x, int n, const double* w, double t, bool median,
+                  Sorted1dWork& ws, int* labels);
+
 }  // namespace xcsrr::cluster_detail

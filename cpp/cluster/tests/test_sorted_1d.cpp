@@ -111,3 +111,42 @@ TEST_CASE("cut_sorted_1d declines duplicates and non-finite points") {
   REQUIRE(m.size() == 2);
   CHECK(partition(4, m) == std::vector<int>{0, 1, 0, 1});
 }
+
+TEST_CASE("cut_labels_1d: the labels of groups_sorted_1d, the chain and a union-find") {
+  // Points with many exact duplicates (gridded) and without, ties of distances included;
+  // the labels must be those of the groups' chain, labelled by first appearance.
+  for (unsigned seed = 0; seed < 60; ++seed)
+    for (bool median : {true, false}) {
+      const int n = 8 + static_cast<int>(seed % 9) * 97;
+      const int grid = seed % 3 == 0 ? 0 : (seed % 3 == 1 ? 4 * n : n / 4 + 1);
+      const auto x = xcsrr::cluster_test::random_points(seed, n, 1, grid);
+      const auto w = xcsrr::cluster_test::random_weights(seed, n);
+      const double* wp = median ? nullptr : w.data();
+      for (double t : {0.0, 0.005, 0.02, 0.1, 0.5, kInf}) {
+        Sorted1dWork a, b;
+        std::vector<int> group;
+        const int m = groups_sorted_1d(x.data(), n, wp, median, a, group);
+        REQUIRE(m > 0);
+        std::vector<Merge> merges;
+        auto rec = [&](int i, int j, double d, const double*) { merges.push_back({i, j, d}); };
+        chain_sorted_1d(m, t, median, a, rec);
+        const auto part = partition(m, merges);
+        std::vector<int> want(n);
+        for (int i = 0; i < n; ++i) want[i] = part[group[i]];
+        want = xcsrr::cluster_test::canonical(want);
+        std::vector<int> got(n, -7);
+        const int k = cut_labels_1d(x.data(), n, wp, t, median, b, got.data());
+        CHECK(got == want);
+        CHECK(k == *std::max_element(want.begin(), want.end()) + 1);
+      }
+    }
+  Sorted1dWork ws;
+  const double nan[3] = {0.1, std::numeric_limits<double>::quiet_NaN(), 0.2};
+  int labels[3] = {5, 5, 5};
+  CHECK(cut_labels_1d(nan, 3, nullptr, 1.0, true, ws, labels) == -1);
+  // By hand: 0.3, 0, 0.3, 1, 0.05 at t = 0.2: {0, 0.05} and {0.3, 0.3} merge, 1 alone.
+  const double x[5] = {0.3, 0.0, 0.3, 1.0, 0.05};
+  int got[5];
+  CHECK(cut_labels_1d(x, 5, nullptr, 0.2, true, ws, got) == 3);
+  CHECK(std::vector<int>(got, got + 5) == std::vector<int>{0, 1, 0, 2, 1});
+}
