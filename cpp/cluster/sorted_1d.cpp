@@ -13,9 +13,9 @@ namespace {
 // Merges the cluster at position q into the one at p (the merged cluster keeps p; the
 // lower slot is the reference end of the center's interpolation).
 inline void absorb_into(int p, int q, bool median, Sorted1dWork& ws) {
-  auto& centers = ws.centers;
-  auto& size = ws.size;
-  auto& slot = ws.slot;
+  double* centers = ws.centers.data();
+  double* size = ws.size.data();
+  int* slot = ws.slot.data();
   // The fraction of the part that moves toward the other (the lower slot's is the
   // reference end): only the one needed is computed.
   if (slot[p] < slot[q]) {
@@ -26,9 +26,9 @@ inline void absorb_into(int p, int q, bool median, Sorted1dWork& ws) {
     double c = centers[q];
     merge_center(&c, &centers[p], 1, g);
     centers[p] = c;
+    slot[p] = slot[q];
   }
   size[p] += size[q];
-  slot[p] = std::min(slot[p], slot[q]);
 }
 
 }  // namespace
@@ -122,68 +122,59 @@ namespace {
 
 // The chain of chain_sorted_1d; on_merge(a, b, s1, s2, d) before position b (the right
 // cluster) is absorbed into position a (the left). A pair's key is its distance, then the
-// lowest member indices of its two clusters (read only on a tie of distances: a
-// cluster's slot does not change while it waits on the stack).
+// lowest member indices of its two clusters, read only on a tie of distances (a
+// cluster's slot does not change while it waits on the stack); the stacks are arrays
+// of n with their heights.
 template <class OnMerge>
 void chain_core(int n, double t, bool median, Sorted1dWork& ws, OnMerge&& on_merge) {
   const double* centers = ws.centers.data();
   const int* slot = ws.slot.data();
-  struct Key {
-    double d;
-    int a, b;  // positions, a left of b
-  };
-  auto key = [&](int a, int b) { return Key{centers[b] - centers[a], a, b}; };
-  auto less = [&](const Key& x, const Key& y) {
-    if (x.d != y.d) return x.d < y.d;
-    return key_less(0.0, std::min(slot[x.a], slot[x.b]), std::max(slot[x.a], slot[x.b]), 0.0,
-                    std::min(slot[y.a], slot[y.b]), std::max(slot[y.a], slot[y.b]));
+  // Whether pair (a, b) comes before pair (c, e) on a tie of their distances.
+  auto tie_less = [slot](int a, int b, int c, int e) {
+    return key_less(0.0, std::min(slot[a], slot[b]), std::max(slot[a], slot[b]), 0.0,
+                    std::min(slot[c], slot[e]), std::max(slot[c], slot[e]));
   };
   // stack: clusters whose adjacent pairs' keys decrease upward; pending: merged clusters
   // to re-insert (top first), then the points from `next` on.
-  // top: the key of the stack's top pair while the stack holds two or more (the key of
-  // the pair each push forms is the one just compared, or computed at the push).
-  auto& st = ws.stack;
-  auto& pend = ws.pending;
-  st.clear();
-  pend.clear();
-  int next = 0;
-  Key top{0.0, 0, 0}, right{0.0, 0, 0};
-  bool have_right = false;
+  // top: the distance of the stack's top pair while the stack holds two or more (the
+  // pair each push forms is the one just compared, or computed at the push).
+  ws.stack.resize(n);
+  ws.pending.resize(n);
+  int* st = ws.stack.data();
+  int* pend = ws.pending.data();
+  int sh = 0, ph = 0, next = 0;
+  double top = 0.0, right = 0.0;
   for (;;) {
-    const bool more = !pend.empty() || next < n;
-    have_right = false;
-    if (st.size() >= 2) {
-      const int a = st[st.size() - 2], b = st.back();
-      const Key k = top;
+    const bool more = ph > 0 || next < n;
+    bool have_right = false;
+    if (sh >= 2) {
+      const int a = st[sh - 2], b = st[sh - 1];
+      const double k = top;
+      bool first = !more;
       if (more) {
-        right = key(b, pend.empty() ? next : pend.back());
+        const int c = ph > 0 ? pend[ph - 1] : next;
+        right = centers[c] - centers[b];
         have_right = true;
+        first = k < right || (k == right && tie_less(a, b, b, c));
       }
-      if (!more || less(k, right)) {
-        if (k.d <= t) {
-          on_merge(a, b, std::min(slot[a], slot[b]), std::max(slot[a], slot[b]), k.d);
+      if (first) {
+        if (k <= t) {
+          on_merge(a, b, std::min(slot[a], slot[b]), std::max(slot[a], slot[b]), k);
           absorb_into(a, b, median, ws);
-          st.pop_back();
-          st.pop_back();
-          pend.push_back(a);
-          if (st.size() >= 2) top = key(st[st.size() - 2], st.back());
+          sh -= 2;
+          pend[ph++] = a;
+          if (sh >= 2) top = centers[st[sh - 1]] - centers[st[sh - 2]];
           continue;
         }
         // A local minimum beyond t: no pair of the stack below b merges any more.
-        st.clear();
-        st.push_back(b);  // right stays the key of b and the next candidate
+        st[0] = b;  // right stays the distance of b and the next candidate
+        sh = 1;
       }
     }
     if (!more) break;
-    int c;
-    if (!pend.empty()) {
-      c = pend.back();
-      pend.pop_back();
-    } else {
-      c = next++;
-    }
-    if (!st.empty()) top = have_right ? right : key(st.back(), c);
-    st.push_back(c);
+    const int c = ph > 0 ? pend[--ph] : next++;
+    if (sh > 0) top = have_right ? right : centers[c] - centers[st[sh - 1]];
+    st[sh++] = c;
   }
 }
 
@@ -209,8 +200,11 @@ void sort_by_value(Sorted1dWork& ws) {
     lo = std::min(lo, e.first);
     hi = std::max(hi, e.first);
   }
-  const double h = (hi - lo) / n;
-  if (n < 32 || !(h > 0.0 && h < std::numeric_limits<double>::infinity())) {
+  // Buckets of width (hi - lo) / n: the key times its inverse (any bucket that grows with
+  // the value gives the same order, the sorts being stable).
+  const double h = (hi - lo) / n, inv = n / (hi - lo);
+  if (n < 32 || !(h > 0.0 && h < std::numeric_limits<double>::infinity()) ||
+      !(inv < std::numeric_limits<double>::infinity())) {
     std::sort(v.begin(), v.end());
     return;
   }
@@ -219,7 +213,7 @@ void sort_by_value(Sorted1dWork& ws) {
   bstart.assign(n + 1, 0);
   bucket.resize(n);
   for (int r = 0; r < n; ++r) {
-    const int b = std::min(n - 1, static_cast<int>((v[r].first - lo) / h));
+    const int b = std::min(n - 1, static_cast<int>((v[r].first - lo) * inv));
     bucket[r] = b;
     ++bstart[b + 1];
   }
