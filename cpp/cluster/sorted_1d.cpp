@@ -143,38 +143,44 @@ void chain_core(int n, double t, bool median, Sorted1dWork& ws, OnMerge&& on_mer
   int* st = ws.stack.data();
   int* pend = ws.pending.data();
   int sh = 0, ph = 0, next = 0;
-  double top = 0.0, right = 0.0;
+  double top = 0.0;
   for (;;) {
-    const bool more = ph > 0 || next < n;
-    bool have_right = false;
-    if (sh >= 2) {
-      const int a = st[sh - 2], b = st[sh - 1];
-      const double k = top;
-      bool first = !more;
-      if (more) {
-        const int c = ph > 0 ? pend[ph - 1] : next;
-        right = centers[c] - centers[b];
-        have_right = true;
-        first = k < right || (k == right && tie_less(a, b, b, c));
+    // The candidate: the last merged cluster waiting, else the next point.
+    const int c = ph > 0 ? pend[ph - 1] : next;
+    if (ph == 0 && next == n) {
+      // None left: the stack's top pair merges if it is within t, else nothing does.
+      if (sh < 2 || !(top <= t)) break;
+    } else if (sh >= 2) {
+      const double right = centers[c] - centers[st[sh - 1]];
+      if (!(top < right || (top == right && tie_less(st[sh - 2], st[sh - 1], st[sh - 1], c)))) {
+        // The top pair is not a local minimum: c goes on the stack.
+        ph > 0 ? --ph : ++next;
+        top = right;
+        st[sh++] = c;
+        continue;
       }
-      if (first) {
-        if (k <= t) {
-          on_merge(a, b, std::min(slot[a], slot[b]), std::max(slot[a], slot[b]), k);
-          absorb_into(a, b, median, ws);
-          sh -= 2;
-          pend[ph++] = a;
-          if (sh >= 2) top = centers[st[sh - 1]] - centers[st[sh - 2]];
-          continue;
-        }
-        // A local minimum beyond t: no pair of the stack below b merges any more.
-        st[0] = b;  // right stays the distance of b and the next candidate
-        sh = 1;
+      if (!(top <= t)) {
+        // A local minimum beyond t: no pair of the stack below its top merges any more.
+        st[0] = st[sh - 1];
+        ph > 0 ? --ph : ++next;
+        top = right;
+        st[1] = c;
+        sh = 2;
+        continue;
       }
+    } else {
+      ph > 0 ? --ph : ++next;
+      if (sh == 1) top = centers[c] - centers[st[0]];
+      st[sh++] = c;
+      continue;
     }
-    if (!more) break;
-    const int c = ph > 0 ? pend[--ph] : next++;
-    if (sh > 0) top = have_right ? right : centers[c] - centers[st[sh - 1]];
-    st[sh++] = c;
+    // The top pair merges.
+    const int p = st[sh - 2], q = st[sh - 1];
+    on_merge(p, q, std::min(slot[p], slot[q]), std::max(slot[p], slot[q]), top);
+    absorb_into(p, q, median, ws);
+    sh -= 2;
+    pend[ph++] = p;
+    if (sh >= 2) top = centers[st[sh - 1]] - centers[st[sh - 2]];
   }
 }
 
