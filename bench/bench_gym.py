@@ -9,6 +9,12 @@ process clock four times a step (a system call, about 1.3 us each: some 0.17 s o
 33,000 steps, so the total of a run without ``--split`` is the figure).
 
     python bench/bench_gym.py [--N 7000] [--steps 33000] [--seeds 0 1 2] [--split]
+                              [--dump-match STEP FILE]
+
+``--dump-match STEP FILE`` (untimed) writes, at step STEP of the first seed, what the
+step's cut clusters: the actions of the rules that match the observation (one action,
+in units of its range; float64, for ``xcsrr_bench --cut FILE 1 0.1 median R``), and
+prints that step's match set size and clusters.
 """
 
 from __future__ import annotations
@@ -16,13 +22,27 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
+import sys
 import time
 
 import gymnasium as gym
+import numpy as np
 import xcsrr
 
 
-def one(seed: int, n: int, steps: int, split: bool = False) -> dict:
+def dump_match(agent, obs, path: str) -> int:
+    """Writes the scaled actions of the rules matching obs (the points the next act's
+    cut clusters, its actions being the genes at the conditions' centres); their count."""
+    pop = agent.population()
+    ib, ab = agent.input_bounds, agent.action_bounds
+    x = np.clip(obs, ib[:, 0], ib[:, 1])
+    m = np.all((pop["lower"] <= x) & (x <= pop["upper"]), axis=1)
+    pts = (pop["action"][m] - ab[:, 0]) / (ab[:, 1] - ab[:, 0])
+    np.ascontiguousarray(pts, dtype=np.float64).tofile(path)
+    return int(m.sum())
+
+
+def one(seed: int, n: int, steps: int, split: bool = False, dump=None) -> dict:
     env = gym.make("xcsrr/Torso-v0")
     agent = xcsrr.XCSRR.from_spaces(env.observation_space, env.action_space, N=n, seed=seed)
     obs, _ = env.reset(seed=seed)
@@ -43,6 +63,23 @@ def one(seed: int, n: int, steps: int, split: bool = False) -> dict:
             t3 = clock()
             in_agent += (t1 - t0) + (t3 - t2)
             in_env += t2 - t1
+            if term or trunc:
+                obs, _ = env.reset()
+    elif dump is not None:
+        for i in range(steps):
+            if i == dump[0]:
+                n_m = dump_match(agent, obs, dump[1])
+            a = agent.act(obs)
+            if i == dump[0]:
+                st = agent.stats()
+                print(json.dumps({"dump_match": dump[1], "step": i, "points": n_m,
+                                  "match_size": st["match_size"], "clusters": st["clusters"]}),
+                      file=sys.stderr)
+            obs, r, term, trunc, _ = env.step(a)
+            if trunc and not term:
+                agent.reward(float(r), truncated=True, next_x=obs)
+            else:
+                agent.reward(float(r), done=bool(term))
             if term or trunc:
                 obs, _ = env.reset()
     else:
@@ -68,8 +105,14 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     ap.add_argument("--split", action="store_true",
                     help="time the agent's calls and the environment's step apart")
+    ap.add_argument("--dump-match", nargs=2, metavar=("STEP", "FILE"),
+                    help="write the points of step STEP's cut (first seed) to FILE")
     args = ap.parse_args()
-    runs = [one(s, args.N, args.steps, args.split) for s in args.seeds]
+    dump = None
+    if args.dump_match:
+        dump = (int(args.dump_match[0]), args.dump_match[1])
+    runs = [one(s, args.N, args.steps, args.split, dump if k == 0 else None)
+            for k, s in enumerate(args.seeds)]
 
     def med(key):
         return statistics.median(r[key] for r in runs)
