@@ -62,14 +62,58 @@ void Agent::build_prediction_array() {
   pa_plain_.assign(nclusters_, 0.0);
   const bool clip = p_.clip_prediction && p_.prediction_model != PredictionModel::Constant;
   const double k = p_.pessimism;
-  for (std::size_t j = 0; j < M_.size(); ++j) {
-    const int s = M_[j], c = labels_[j];
-    double p = rule_prediction(s, x_.data());
-    if (clip && payoff_seen_) p = std::min(payoff_hi_, std::max(payoff_lo_, p));
-    pa_[c] += p * pop_.fit[s];
-    choice_[c] += (p - k * pop_.err[s]) * pop_.fit[s];
-    pa_fsum_[c] += pop_.fit[s];
-    pa_plain_[c] += p;
+  // The sums of Eq. 1 through local pointers and the inputs' bounds read once (the
+  // stores into the sums could alias the population's arrays, which the compiler would
+  // otherwise reload for every rule): rule_prediction's arithmetic, in its order.
+  const bool clamp = clip && payoff_seen_;
+  const double plo = payoff_lo_, phi = payoff_hi_;
+  const bool linear = p_.prediction_model != PredictionModel::Constant;
+  constexpr int kInputs = 8;
+  const bool local = linear && d_ <= kInputs;
+  double lo_b[kInputs], hi_b[kInputs], range[kInputs], xi[kInputs];
+  if (local)
+    for (int i = 0; i < d_; ++i) {
+      const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
+      lo_b[i] = L;
+      hi_b[i] = L + R;
+      range[i] = in_b_(i, 1) - in_b_(i, 0);
+      xi[i] = x_[i];
+    }
+  const int d = d_;
+  const std::size_t cap = static_cast<std::size_t>(pop_.cap);
+  const double* Q = pop_.Q.data();
+  const double* V = pop_.V.data();
+  const double* plo_c = pop_.lo.data();
+  const double* phi_c = pop_.hi.data();
+  const double* fit = pop_.fit.data();
+  const double* err = pop_.err.data();
+  double* pa = pa_.data();
+  double* choice = choice_.data();
+  double* fsum_c = pa_fsum_.data();
+  double* plain = pa_plain_.data();
+  const int* M = M_.data();
+  const int* lab = labels_.data();
+  const int n = static_cast<int>(M_.size());
+  for (int j = 0; j < n; ++j) {
+    const int s = M[j], c = lab[j];
+    double p;
+    if (local) {
+      p = Q[s];
+      const double* v = V + static_cast<std::size_t>(s) * d;
+      for (int i = 0; i < d; ++i) {
+        const double lo = std::max(lo_b[i], plo_c[i * cap + s]);
+        const double hi = std::min(hi_b[i], phi_c[i * cap + s]);
+        p += v[i] * ((xi[i] - 0.5 * (lo + hi)) / range[i]);
+      }
+    } else {
+      p = rule_prediction(s, x_.data());
+    }
+    if (clamp) p = std::min(phi, std::max(plo, p));
+    const double f = fit[s];
+    pa[c] += p * f;
+    choice[c] += (p - k * err[s]) * f;
+    fsum_c[c] += f;
+    plain[c] += p;
   }
   // Eq. 1; the unweighted mean where every fitness in the cluster is zero. The choice of
   // the best cluster reads the same mean of each prediction less k times its error (a
