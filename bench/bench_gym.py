@@ -5,8 +5,8 @@ control step, the defaults with ``N`` = 7000 (``XCSRR.from_spaces``); an episode
 the environment's time limit (the reward then bootstraps on the observation it was cut
 at). Process time of the whole loop, median over the seeds, each seed one run; with
 ``--split`` also the agent's calls and the environment's ``step`` apart, which reads the
-process clock four times a step (a system call, about 1.3 us each: some 0.17 s of the
-33,000 steps, so the total of a run without ``--split`` is the figure).
+process clock four times a step (system calls: some 0.3 s of the 33,000 steps under
+load, so the total of a run without ``--split`` is the figure).
 
     python bench/bench_gym.py [--N 7000] [--steps 33000] [--seeds 0 1 2] [--split]
                               [--dump-match STEP FILE]
