@@ -127,8 +127,8 @@ int Clusterer::cut(const double* points, int n, int dim, const double* weights, 
   Workspace& w = *ws_;
   if (dim == 1 && has_centers(method)) {
     // One dimension: duplicates found by the sort the chain needs anyway.
-    const int k = cut_labels_1d(points, n, weights, threshold, method == Linkage::Median,
-                                w.line, labels);
+    const int k =
+        cut_labels_1d(points, n, weights, threshold, method == Linkage::Median, w.line, labels);
     if (k >= 0) return k;
   }
   // The distinct points along the widest coordinate, for the sweep (only the component

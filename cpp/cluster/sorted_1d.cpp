@@ -289,8 +289,8 @@ int groups_sorted_1d(const double* x, int n, const double* w, bool median, Sorte
   return nu;
 }
 
-int cut_labels_1d(const double* x, int n, const double* w, double t, bool median,
-                  Sorted1dWork& ws, int* labels) {
+int cut_labels_1d(const double* x, int n, const double* w, double t, bool median, Sorted1dWork& ws,
+                  int* labels) {
   auto& byval = ws.byval;
   byval.resize(n);
   for (int i = 0; i < n; ++i) {

@@ -57,7 +57,7 @@ int groups_sorted_1d(const double* x, int n, const double* w, bool median, Sorte
 // values; the partition of groups_sorted_1d + chain_sorted_1d + a union-find of the
 // merges, labelled by first appearance, with no union-find (a cluster is a run of sorted
 // positions) and no numbering of the groups.
-int cut_labels_1d(const double* x, int n, const double* w, double t, bool median,
-                  Sorted1dWork& ws, int* labels);
+int cut_labels_1d(const double* x, int n, const double* w, double t, bool median, Sorted1dWork& ws,
+                  int* labels);
 
 }  // namespace xcsrr::cluster_detail

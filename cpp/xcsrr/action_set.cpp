@@ -67,35 +67,21 @@ void Agent::build_prediction_array() {
   // otherwise reload for every rule): rule_prediction's arithmetic, in its order.
   const bool clamp = clip && payoff_seen_;
   const double plo = payoff_lo_, phi = payoff_hi_;
-  const bool linear = p_.prediction_model != PredictionModel::Constant;
   constexpr int kInputs = 8;
-  const bool local = linear && d_ <= kInputs;
+  const bool local = p_.prediction_model != PredictionModel::Constant && d_ <= kInputs;
   double lo_b[kInputs], hi_b[kInputs], range[kInputs], xi[kInputs];
-  if (local)
-    for (int i = 0; i < d_; ++i) {
-      const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
-      lo_b[i] = L;
-      hi_b[i] = L + R;
-      range[i] = in_b_(i, 1) - in_b_(i, 0);
-      xi[i] = x_[i];
-    }
-  const int d = d_;
+  for (int i = 0; local && i < d_; ++i) {
+    const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
+    lo_b[i] = L, hi_b[i] = L + R, range[i] = in_b_(i, 1) - in_b_(i, 0), xi[i] = x_[i];
+  }
+  const int d = d_, n = static_cast<int>(M_.size());
   const std::size_t cap = static_cast<std::size_t>(pop_.cap);
-  const double* Q = pop_.Q.data();
-  const double* V = pop_.V.data();
-  const double* plo_c = pop_.lo.data();
-  const double* phi_c = pop_.hi.data();
-  const double* fit = pop_.fit.data();
-  const double* err = pop_.err.data();
-  double* pa = pa_.data();
-  double* choice = choice_.data();
-  double* fsum_c = pa_fsum_.data();
-  double* plain = pa_plain_.data();
-  const int* M = M_.data();
-  const int* lab = labels_.data();
-  const int n = static_cast<int>(M_.size());
+  const double *Q = pop_.Q.data(), *V = pop_.V.data(), *plo_c = pop_.lo.data(),
+               *phi_c = pop_.hi.data(), *fit = pop_.fit.data(), *err = pop_.err.data();
+  double *pa = pa_.data(), *choice = choice_.data(), *fsum_c = pa_fsum_.data(),
+         *plain = pa_plain_.data();
   for (int j = 0; j < n; ++j) {
-    const int s = M[j], c = lab[j];
+    const int s = M_[j], c = labels_[j];
     double p;
     if (local) {
       p = Q[s];
