@@ -12,10 +12,10 @@ namespace {
 
 // Merges the cluster at position q into the one at p (the merged cluster keeps p; the
 // lower slot is the reference end of the center's interpolation).
-void absorb_into(int p, int q, bool median, Sorted1dWork& ws) {
-  auto& centers = ws.centers;
-  auto& size = ws.size;
-  auto& slot = ws.slot;
+inline void absorb_into(int p, int q, bool median, Sorted1dWork& ws) {
+  double* centers = ws.centers.data();
+  double* size = ws.size.data();
+  int* slot = ws.slot.data();
   // The fraction of the part that moves toward the other (the lower slot's is the
   // reference end): only the one needed is computed.
   if (slot[p] < slot[q]) {
@@ -26,9 +26,9 @@ void absorb_into(int p, int q, bool median, Sorted1dWork& ws) {
     double c = centers[q];
     merge_center(&c, &centers[p], 1, g);
     centers[p] = c;
+    slot[p] = slot[q];
   }
   size[p] += size[q];
-  slot[p] = std::min(slot[p], slot[q]);
 }
 
 }  // namespace
@@ -118,64 +118,77 @@ bool cut_sorted_1d(const double* x, int n, const double* w, double t, bool media
   return true;
 }
 
-void chain_sorted_1d(int n, double t, bool median, Sorted1dWork& ws, MergeFn merge) {
-  auto& centers = ws.centers;
-  auto& slot = ws.slot;
-  struct Key {
-    double d;
-    int s1, s2;
+namespace {
+
+// The chain of chain_sorted_1d; on_merge(a, b, s1, s2, d) before position b (the right
+// cluster) is absorbed into position a (the left). A pair's key is its distance, then the
+// lowest member indices of its two clusters, read only on a tie of distances (a
+// cluster's slot does not change while it waits on the stack); the stacks are arrays
+// of n with their heights.
+template <class OnMerge>
+void chain_core(int n, double t, bool median, Sorted1dWork& ws, OnMerge&& on_merge) {
+  const double* centers = ws.centers.data();
+  const int* slot = ws.slot.data();
+  // Whether pair (a, b) comes before pair (c, e) on a tie of their distances.
+  auto tie_less = [slot](int a, int b, int c, int e) {
+    return key_less(0.0, std::min(slot[a], slot[b]), std::max(slot[a], slot[b]), 0.0,
+                    std::min(slot[c], slot[e]), std::max(slot[c], slot[e]));
   };
-  auto key = [&](int a, int b) {
-    return Key{centers[b] - centers[a], std::min(slot[a], slot[b]), std::max(slot[a], slot[b])};
-  };
-  auto less = [](const Key& a, const Key& b) { return key_less(a.d, a.s1, a.s2, b.d, b.s1, b.s2); };
   // stack: clusters whose adjacent pairs' keys decrease upward; pending: merged clusters
   // to re-insert (top first), then the points from `next` on.
-  // top: the key of the stack's top pair while the stack holds two or more (the key of
-  // the pair each push forms is the one just compared, or computed at the push).
-  auto& st = ws.stack;
-  auto& pend = ws.pending;
-  st.clear();
-  pend.clear();
-  int next = 0;
-  Key top{0.0, 0, 0}, right{0.0, 0, 0};
-  bool have_right = false;
+  // top: the distance of the stack's top pair while the stack holds two or more (the
+  // pair each push forms is the one just compared, or computed at the push).
+  ws.stack.resize(n);
+  ws.pending.resize(n);
+  int* st = ws.stack.data();
+  int* pend = ws.pending.data();
+  int sh = 0, ph = 0, next = 0;
+  double top = 0.0;
   for (;;) {
-    const bool more = !pend.empty() || next < n;
-    have_right = false;
-    if (st.size() >= 2) {
-      const int a = st[st.size() - 2], b = st.back();
-      const Key k = top;
-      if (more) {
-        right = key(b, pend.empty() ? next : pend.back());
-        have_right = true;
+    // The candidate: the last merged cluster waiting, else the next point.
+    const int c = ph > 0 ? pend[ph - 1] : next;
+    if (ph == 0 && next == n) {
+      // None left: the stack's top pair merges if it is within t, else nothing does.
+      if (sh < 2 || !(top <= t)) break;
+    } else if (sh >= 2) {
+      const double right = centers[c] - centers[st[sh - 1]];
+      if (!(top < right || (top == right && tie_less(st[sh - 2], st[sh - 1], st[sh - 1], c)))) {
+        // The top pair is not a local minimum: c goes on the stack.
+        ph > 0 ? --ph : ++next;
+        top = right;
+        st[sh++] = c;
+        continue;
       }
-      if (!more || less(k, right)) {
-        if (k.d <= t) {
-          merge(k.s1, k.s2, k.d, nullptr);
-          absorb_into(a, b, median, ws);
-          st.pop_back();
-          st.pop_back();
-          pend.push_back(a);
-          if (st.size() >= 2) top = key(st[st.size() - 2], st.back());
-          continue;
-        }
-        // A local minimum beyond t: no pair of the stack below b merges any more.
-        st.clear();
-        st.push_back(b);  // right stays the key of b and the next candidate
+      if (!(top <= t)) {
+        // A local minimum beyond t: no pair of the stack below its top merges any more.
+        st[0] = st[sh - 1];
+        ph > 0 ? --ph : ++next;
+        top = right;
+        st[1] = c;
+        sh = 2;
+        continue;
       }
-    }
-    if (!more) break;
-    int c;
-    if (!pend.empty()) {
-      c = pend.back();
-      pend.pop_back();
     } else {
-      c = next++;
+      ph > 0 ? --ph : ++next;
+      if (sh == 1) top = centers[c] - centers[st[0]];
+      st[sh++] = c;
+      continue;
     }
-    if (!st.empty()) top = have_right ? right : key(st.back(), c);
-    st.push_back(c);
+    // The top pair merges.
+    const int p = st[sh - 2], q = st[sh - 1];
+    on_merge(p, q, std::min(slot[p], slot[q]), std::max(slot[p], slot[q]), top);
+    absorb_into(p, q, median, ws);
+    sh -= 2;
+    pend[ph++] = p;
+    if (sh >= 2) top = centers[st[sh - 1]] - centers[st[sh - 2]];
   }
+}
+
+}  // namespace
+
+void chain_sorted_1d(int n, double t, bool median, Sorted1dWork& ws, MergeFn merge) {
+  chain_core(n, t, median, ws,
+             [&](int, int, int s1, int s2, double d) { merge(s1, s2, d, nullptr); });
 }
 
 namespace {
@@ -193,8 +206,11 @@ void sort_by_value(Sorted1dWork& ws) {
     lo = std::min(lo, e.first);
     hi = std::max(hi, e.first);
   }
-  const double h = (hi - lo) / n;
-  if (n < 32 || !(h > 0.0 && h < std::numeric_limits<double>::infinity())) {
+  // Buckets of width (hi - lo) / n: the key times its inverse (any bucket that grows with
+  // the value gives the same order, the sorts being stable).
+  const double h = (hi - lo) / n, inv = n / (hi - lo);
+  if (n < 32 || !(h > 0.0 && h < std::numeric_limits<double>::infinity()) ||
+      !(inv < std::numeric_limits<double>::infinity())) {
     std::sort(v.begin(), v.end());
     return;
   }
@@ -203,7 +219,7 @@ void sort_by_value(Sorted1dWork& ws) {
   bstart.assign(n + 1, 0);
   bucket.resize(n);
   for (int r = 0; r < n; ++r) {
-    const int b = std::min(n - 1, static_cast<int>((v[r].first - lo) / h));
+    const int b = std::min(n - 1, static_cast<int>((v[r].first - lo) * inv));
     bucket[r] = b;
     ++bstart[b + 1];
   }
@@ -271,6 +287,60 @@ int groups_sorted_1d(const double* x, int n, const double* w, bool median, Sorte
   }
   if (median) std::fill(size.begin(), size.end(), 1.0);
   return nu;
+}
+
+int cut_labels_1d(const double* x, int n, const double* w, double t, bool median, Sorted1dWork& ws,
+                  int* labels) {
+  auto& byval = ws.byval;
+  byval.resize(n);
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i])) return -1;
+    byval[i] = {x[i], i};
+  }
+  sort_by_value(ws);
+  // The distinct values in order, each with its lowest index as its slot (the first of
+  // its run): the slots order the pairs' ties as the groups' ranks by first appearance
+  // do, the same comparisons.
+  auto& centers = ws.centers;
+  auto& size = ws.size;
+  auto& slot = ws.slot;
+  centers.resize(n);
+  size.resize(n);
+  slot.resize(n);
+  int m = 0;
+  for (int r = 0; r < n; ++r) {
+    const int i = byval[r].second;
+    if (r == 0 || byval[r].first != byval[r - 1].first) {
+      centers[m] = byval[r].first;
+      size[m] = 0.0;
+      slot[m] = i;
+      ++m;
+    }
+    // Weights summed in index order, from 0 (as the duplicates path collapses them).
+    size[m - 1] += w ? w[i] : 1.0;
+  }
+  if (median) std::fill(size.begin(), size.begin() + m, 1.0);
+  // Clusters are runs of positions: a merge removes the boundary before its right part.
+  auto& starts = ws.alive;
+  starts.assign(m, 1);
+  chain_core(m, t, median, ws, [&](int, int b, int, int, double) { starts[b] = 0; });
+  // Each point's run, then labels by first appearance over the points.
+  auto& run = ws.order;
+  run.resize(n);
+  int c = -1, p = -1;
+  for (int r = 0; r < n; ++r) {
+    if (r == 0 || byval[r].first != byval[r - 1].first) c += starts[++p];
+    run[byval[r].second] = c;
+  }
+  auto& seen = ws.left;
+  seen.assign(c + 1, -1);
+  int k = 0;
+  for (int i = 0; i < n; ++i) {
+    int& g = seen[run[i]];
+    if (g < 0) g = k++;
+    labels[i] = g;
+  }
+  return k;
 }
 
 }  // namespace xcsrr::cluster_detail
