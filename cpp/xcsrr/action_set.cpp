@@ -9,22 +9,38 @@
 namespace xcsrr {
 
 void Agent::rule_action_any(int s, const double* x, double* out, bool clip) const {
-  const double* a = pop_.act.data() + static_cast<std::size_t>(s) * na_;
+  const int na = na_, d = d_;
+  const double* a = pop_.act.data() + static_cast<std::size_t>(s) * na;
   if (p_.action_model == ActionModel::Constant) {
-    std::copy(a, a + na_, out);
+    std::copy(a, a + na, out);
     return;
   }
-  const double* w = pop_.W.data() + static_cast<std::size_t>(s) * na_ * d_;
-  // The centred inputs once per rule (up to 8 inputs; computed per term beyond), the
-  // same values and sums in the same order.
+  const double* w = pop_.W.data() + static_cast<std::size_t>(s) * na * d;
   constexpr int kHoisted = 8;
+  if (d > kHoisted) {
+    // Beyond 8 inputs, the centred inputs per term.
+    for (int k = 0; k < na; ++k) {
+      double v = a[k];
+      for (int i = 0; i < d; ++i) v += w[k * d + i] * centred_input(s, x, i);
+      out[k] = clip ? std::min(act_b_(k, 1), std::max(act_b_(k, 0), v)) : v;
+    }
+    return;
+  }
+  // The centred inputs once per rule, through local pointers (the stores into out could
+  // alias the population's arrays, which the compiler would otherwise reload): the
+  // values of centred_input and the sums in the same order.
+  const std::size_t cap = static_cast<std::size_t>(pop_.cap);
+  const double *lo_c = pop_.lo.data() + s, *hi_c = pop_.hi.data() + s;
   double c[kHoisted];
-  const bool hoist = d_ <= kHoisted;
-  if (hoist)
-    for (int i = 0; i < d_; ++i) c[i] = centred_input(s, x, i);
-  for (int k = 0; k < na_; ++k) {
+  for (int i = 0; i < d; ++i) {
+    const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
+    const double lo = std::max(L, lo_c[i * cap]), hi = std::min(L + R, hi_c[i * cap]);
+    c[i] = (x[i] - 0.5 * (lo + hi)) / R;
+  }
+  for (int k = 0; k < na; ++k) {
+    const double* wk = w + k * d;
     double v = a[k];
-    for (int i = 0; i < d_; ++i) v += w[k * d_ + i] * (hoist ? c[i] : centred_input(s, x, i));
+    for (int i = 0; i < d; ++i) v += wk[i] * c[i];
     out[k] = clip ? std::min(act_b_(k, 1), std::max(act_b_(k, 0), v)) : v;
   }
 }
