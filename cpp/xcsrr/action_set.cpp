@@ -55,12 +55,35 @@ void Agent::cluster() {
   // (counterfactual_act asks for all of them here).
   const bool by_offset = p_.cluster_by == ClusterBy::Offset;
   mraw_full_ = !by_offset || all_actions_;
+  // Through local pointers and the action bounds read once (the stores into the buffers
+  // could alias the population's arrays, which the compiler would otherwise reload for
+  // every rule): scaled_action's arithmetic, in its order.
+  constexpr int kActions = 8;
+  const int na = na_;
+  const bool local = na <= kActions;
+  double a_lo[kActions], a_w[kActions];
+  for (int k = 0; local && k < na; ++k)
+    a_lo[k] = act_b_(k, 0), a_w[k] = act_b_(k, 1) - act_b_(k, 0);
+  const bool full = mraw_full_;
+  const int* M = M_.data();
+  const int* num = pop_.num.data();
+  const double *act = pop_.act.data(), *x = x_.data();
+  double *mact = Mact_.data(), *mraw = Mraw_.data(), *mw = Mw_.data();
   for (int j = 0; j < n; ++j) {
-    const int s = M_[j];
-    if (mraw_full_) rule_action(s, x_.data(), &Mraw_[j * na_]);
-    const double* a = by_offset ? &pop_.act[s * na_] : &Mraw_[j * na_];
-    for (int k = 0; k < na_; ++k) Mact_[j * na_ + k] = scaled_action(k, a[k]);
-    Mw_[j] = pop_.num[s];
+    const int s = M[j];
+    double* raw = mraw + static_cast<std::size_t>(j) * na;
+    if (full) rule_action(s, x, raw);
+    const double* a = by_offset ? act + static_cast<std::size_t>(s) * na : raw;
+    double* out = mact + static_cast<std::size_t>(j) * na;
+    for (int k = 0; k < na; ++k) {
+      if (local) {
+        const double u = (a[k] - a_lo[k]) / a_w[k];
+        out[k] = std::max(-1e150, std::min(1e150, u));
+      } else {
+        out[k] = scaled_action(k, a[k]);
+      }
+    }
+    mw[j] = num[s];
   }
   double thr = p_.cluster_threshold;
   if (p_.action_levels >= 2)
