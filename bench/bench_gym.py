@@ -42,6 +42,14 @@ def dump_match(agent, obs, path: str) -> int:
     return int(m.sum())
 
 
+def credit(agent, r, term: bool, trunc: bool, obs) -> None:
+    """The step's reward: a cut episode bootstraps on the state it was cut at."""
+    if trunc and not term:
+        agent.reward(float(r), truncated=True, next_x=obs)
+    else:
+        agent.reward(float(r), done=bool(term))
+
+
 def one(seed: int, n: int, steps: int, split: bool = False, dump=None) -> dict:
     env = gym.make("xcsrr/Torso-v0")
     agent = xcsrr.XCSRR.from_spaces(env.observation_space, env.action_space, N=n, seed=seed)
@@ -56,10 +64,7 @@ def one(seed: int, n: int, steps: int, split: bool = False, dump=None) -> dict:
             t1 = clock()
             obs, r, term, trunc, _ = env.step(a)
             t2 = clock()
-            if trunc and not term:
-                agent.reward(float(r), truncated=True, next_x=obs)
-            else:
-                agent.reward(float(r), done=bool(term))
+            credit(agent, r, term, trunc, obs)
             t3 = clock()
             in_agent += (t1 - t0) + (t3 - t2)
             in_env += t2 - t1
@@ -76,19 +81,13 @@ def one(seed: int, n: int, steps: int, split: bool = False, dump=None) -> dict:
                                   "match_size": st["match_size"], "clusters": st["clusters"]}),
                       file=sys.stderr)
             obs, r, term, trunc, _ = env.step(a)
-            if trunc and not term:
-                agent.reward(float(r), truncated=True, next_x=obs)
-            else:
-                agent.reward(float(r), done=bool(term))
+            credit(agent, r, term, trunc, obs)
             if term or trunc:
                 obs, _ = env.reset()
     else:
         for _ in range(steps):
             obs, r, term, trunc, _ = env.step(agent.act(obs))
-            if trunc and not term:
-                agent.reward(float(r), truncated=True, next_x=obs)
-            else:
-                agent.reward(float(r), done=bool(term))
+            credit(agent, r, term, trunc, obs)
             if term or trunc:
                 obs, _ = env.reset()
     total = clock() - start

@@ -245,18 +245,26 @@ void sort_by_value(Sorted1dWork& ws) {
   v.swap(out);
 }
 
+// ws.byval: x's values with their indices, sorted by (value, index); false (nothing
+// sorted) if a value is NaN or infinite.
+bool sort_finite(const double* x, int n, Sorted1dWork& ws) {
+  auto& byval = ws.byval;
+  byval.resize(n);
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(x[i])) return false;
+    byval[i] = {x[i], i};
+  }
+  sort_by_value(ws);
+  return true;
+}
+
 }  // namespace
 
 int groups_sorted_1d(const double* x, int n, const double* w, bool median, Sorted1dWork& ws,
                      std::vector<int>& group) {
   // Sorted by (value, index): equal values are adjacent, each run's lowest index first.
-  auto& byval = ws.byval;
-  byval.resize(n);
-  for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(x[i])) return -1;
-    byval[i] = {x[i], i};
-  }
-  sort_by_value(ws);
+  if (!sort_finite(x, n, ws)) return -1;
+  const auto& byval = ws.byval;
   // A group's slot is the rank of its lowest index among the groups' lowest indices (the
   // numbering of the duplicates path: groups by first appearance).
   auto& rank = ws.order;
@@ -291,13 +299,8 @@ int groups_sorted_1d(const double* x, int n, const double* w, bool median, Sorte
 
 int cut_labels_1d(const double* x, int n, const double* w, double t, bool median, Sorted1dWork& ws,
                   int* labels) {
-  auto& byval = ws.byval;
-  byval.resize(n);
-  for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(x[i])) return -1;
-    byval[i] = {x[i], i};
-  }
-  sort_by_value(ws);
+  if (!sort_finite(x, n, ws)) return -1;
+  const auto& byval = ws.byval;
   // The distinct values in order, each with its lowest index as its slot (the first of
   // its run): the slots order the pairs' ties as the groups' ranks by first appearance
   // do, the same comparisons.
