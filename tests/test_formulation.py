@@ -279,6 +279,9 @@ def test_the_credit_and_its_agent_save_and_resume_as_one():
             loop.resume_credit(bad)
     with pytest.raises(ValueError, match="awaiting credit differ"):
         c2.save(agent())
+    for not_agent in (3, "agent", p):
+        with pytest.raises(TypeError, match="agent must be an XCSRR"):
+            c2.save(not_agent)
     assert c2.open == 11 and agent2.to_bytes() == whole.to_bytes()  # unchanged
 
 

@@ -284,8 +284,10 @@ void bind_credit(nb::module_& m) {
           "save",
           [](const C& c, nb::handle agent) {
             // An XCSRR or its core.
-            BoundAgent& a =
-                nb::cast<BoundAgent&>(nb::hasattr(agent, "_core") ? agent.attr("_core") : agent);
+            BoundAgent* ap = nullptr;
+            if (!nb::try_cast(nb::hasattr(agent, "_core") ? agent.attr("_core") : agent, ap) || !ap)
+              throw nb::type_error("save(agent): agent must be an XCSRR");
+            BoundAgent& a = *ap;
             std::string b;
             {
               HeldLock lock(a);
