@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 import numpy as np
 import pytest
-from xcsrr import controllers, seeds, sim
+from xcsrr import controllers, loop, seeds, sim
 from xcsrr.controllers._base import outputs_of
 
 STEPS = 1500
@@ -294,3 +294,20 @@ def test_a_plant_of_the_other_kind_is_refused(name):
         c.train(rig, 10)
     with pytest.raises(ValueError, match="made for a torso plant"):
         c.test(rig, 10)
+
+
+def test_counterfactual_snapshot_holds_the_credit():
+    # With the counterfactual credit the snapshot is the credit's image (its look-ahead
+    # and open rows with the agent), not the agent's bytes alone: it resumes to the same
+    # agent, and it differs from the agent's bytes while rows are open.
+    c = controllers.make("xcsrr_model", torso, 2, gamma=0.0)
+    assert c.credit is not None
+    p = torso()
+    p.reset(seeds.train_seed(2))
+    c.train(p, 120)
+    blob = c.state_bytes()
+    image = blob[:len(blob) - len(c.model.state().tobytes())] if c.model is not None else blob
+    assert image == c.credit.save(c.agent)
+    assert image != c.agent.to_bytes()
+    agent, _ = loop.resume_credit(image)
+    assert agent.to_bytes() == c.agent.to_bytes()

@@ -270,6 +270,9 @@ class ClassifierController(Controller):
                              model=self.model)
 
     def state_bytes(self) -> bytes:
-        if self.model is not None:  # the agent's bytes, then the identified model's state
-            return self.agent.to_bytes() + self.model.state().tobytes()
-        return self.agent.to_bytes()
+        # The agent's bytes (with the counterfactual credit: the credit's image, which
+        # holds the agent, its look-ahead and its open rows), then the identified model's.
+        out = self.agent.to_bytes() if self.credit is None else self.credit.save(self.agent)
+        if self.model is not None:
+            out += self.model.state().tobytes()
+        return out
