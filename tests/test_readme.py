@@ -20,7 +20,7 @@ def test_readme_gives_exactly_two_commands_and_ci_runs_the_test_one():
     assert test == "bash tools/setup.sh test && .venv/bin/python -m pytest -q"
     ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()
     # The README's command, then the separate builds it deselects (pyproject's addopts).
-    assert ci[-2:] == [test, ".venv/bin/python -m pytest -q -m 'sanitizers or builds'"]
+    assert ci[-2:] == [test, ".venv/bin/python -m pytest -q -n 0 -m 'sanitizers or builds'"]
     addopts = re.search(r"^addopts = (.*)$", (ROOT / "pyproject.toml").read_text(), re.M)
     assert "-m 'not sanitizers and not builds'" in addopts.group(1)
 

@@ -85,8 +85,9 @@ def test_python_tests_of_the_core_under_asan_and_ubsan(tmp_path):
     env = {**os.environ, **ENV, "LD_PRELOAD": " ".join(runtime), "XCSRR_CORE_DIR": str(out),
            "PYTHONPATH": str(ROOT / "python"),
            "ASAN_OPTIONS": ENV["ASAN_OPTIONS"] + f":log_path={log}"}
-    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                          "-k", "not forged_sizes and not out_of_memory", *PYTHON_SUBSET],
+    run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-n", "0", "-p",
+                          "no:cacheprovider", "-k", "not forged_sizes and not out_of_memory",
+                          *PYTHON_SUBSET],
                          cwd=ROOT, env=env, capture_output=True, text=True)
     reports = "".join(p.read_text() for p in tmp_path.glob("asan*"))
     assert run.returncode == 0, run.stdout[-4000:] + reports[-4000:]
