@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: MIT
+// Threshold cuts of clumped sets in 2 and 3 dimensions against the cut of the whole
+// dendrogram (the generic path on every point): sizes around the paths' thresholds, lattice
+// ties and duplicates, thresholds that split the sets along one axis or across several.
+#include <doctest/doctest.h>
+
+#include <random>
+#include <vector>
+
+#include "cluster/cluster.hpp"
+#include "helpers.hpp"
+
+using xcsrr::Clusterer;
+using xcsrr::Linkage;
+using xcsrr::cluster_test::canonical;
+
+namespace {
+
+// n points in k clumps of spread s in [0, 1]^dim; lattice > 0 rounds them to multiples of
+// 1 / lattice (exact ties, pairs exactly one lattice step apart, and duplicates).
+std::vector<double> clumped(unsigned seed, int n, int dim, int k, double s, int lattice) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, s);
+  std::vector<double> c(static_cast<std::size_t>(k) * dim), p(static_cast<std::size_t>(n) * dim);
+  for (double& v : c) v = u(rng);
+  for (int i = 0; i < n; ++i) {
+    const int j = static_cast<int>(rng() % k);
+    for (int d = 0; d < dim; ++d) {
+      double v = c[j * dim + d] + g(rng);
+      if (lattice > 0) v = std::round(v * lattice) / lattice;
+      p[i * dim + d] = v;
+    }
+  }
+  return p;
+}
+
+// The partition of the dendrogram Z of n points cut at t, the rows taken up to the first
+// one above t (median and centroid: the cut stops there).
+std::vector<int> dendrogram_cut(const std::vector<double>& Z, int n, double t) {
+  std::vector<int> parent(2 * n - 1);
+  for (int i = 0; i < 2 * n - 1; ++i) parent[i] = i;
+  auto root = [&](int x) {
+    while (parent[x] != x) x = parent[x];
+    return x;
+  };
+  for (int r = 0; r < n - 1 && Z[4 * r + 2] <= t; ++r) {
+    parent[root(static_cast<int>(Z[4 * r]))] = n + r;
+    parent[root(static_cast<int>(Z[4 * r + 1]))] = n + r;
+  }
+  std::vector<int> want(n);
+  for (int i = 0; i < n; ++i) want[i] = root(i);
+  return canonical(want);
+}
+
+}  // namespace
+
+TEST_CASE("Clusterer::cut: clumped sets around the paths' thresholds give the dendrogram's cut") {
+  // 16 and 17 points: the dense path on the whole set and the first sets the components
+  // take; 64 and 65: the largest dense component; 384 and 385: the sweep and the grid.
+  // t = 0.125 is the step of the coarse lattice (pairs at exactly t); t = 0.45 joins most
+  // clumps (the giant component: the grid path on the whole set).
+  int cuts = 0, split = 0;
+  Clusterer c;
+  for (const int n : {16, 17, 40, 64, 65, 120, 200, 337, 384, 385})
+    for (int dim = 2; dim <= 3; ++dim)
+      for (const int lattice : {0, 8, 40})
+        for (const Linkage method : {Linkage::Median, Linkage::Centroid}) {
+          const unsigned seed = static_cast<unsigned>(n * 7 + dim * 3 + lattice);
+          const auto p = clumped(seed, n, dim, 6 + n / 40, 0.04, lattice);
+          const auto w = xcsrr::cluster_test::random_weights(seed, n);
+          const double* wp = method == Linkage::Centroid ? w.data() : nullptr;
+          std::vector<double> Z(4 * (n - 1));
+          c.linkage(p.data(), n, dim, wp, method, Z.data());
+          for (const double t : {0.05, 0.1, 0.125, 0.45}) {
+            std::vector<int> labels(n);
+            const int k = c.cut(p.data(), n, dim, wp, t, method, labels.data());
+            const auto want = dendrogram_cut(Z, n, t);
+            CHECK(labels == want);
+            ++cuts;
+            split += k > 1;
+          }
+        }
+  CHECK(cuts == 480);
+  CHECK(split > 300);  // most cuts leave several clusters
+}
