@@ -57,12 +57,13 @@ std::vector<int> dendrogram_cut(const std::vector<double>& Z, int n, double t) {
 
 TEST_CASE("Clusterer::cut: clumped sets around the paths' thresholds give the dendrogram's cut") {
   // 16 and 17 points: the dense path on the whole set and the first sets the components
-  // take; 64 and 65: the largest dense component; 384 and 385: the sweep and the grid.
+  // take; 64 and 65: the largest dense component; 384 and 385: the sweep and the grid;
+  // 128 and 129 for a dense path of up to 128 points (tried: docs/studies/speed_rounds.md).
   // t = 0.125 is the step of the coarse lattice (pairs at exactly t); t = 0.45 joins most
   // clumps (the giant component: the grid path on the whole set).
   int cuts = 0, split = 0;
   Clusterer c;
-  for (const int n : {16, 17, 40, 64, 65, 120, 200, 337, 384, 385})
+  for (const int n : {16, 17, 40, 64, 65, 120, 128, 129, 200, 337, 384, 385})
     for (int dim = 2; dim <= 3; ++dim)
       for (const int lattice : {0, 8, 40})
         for (const Linkage method : {Linkage::Median, Linkage::Centroid}) {
@@ -81,6 +82,6 @@ TEST_CASE("Clusterer::cut: clumped sets around the paths' thresholds give the de
             split += k > 1;
           }
         }
-  CHECK(cuts == 480);
-  CHECK(split > 300);  // most cuts leave several clusters
+  CHECK(cuts == 576);
+  CHECK(split > 360);  // most cuts leave several clusters
 }
