@@ -8,9 +8,19 @@ interpreter's share.
 
     python bench/profile_gym.py [--seeds 0] [--steps 33000] [--N 7000]
 
-Needs ``perf``; the extension as installed (symbols of the C++ functions, no frame
-pointers needed). Prints a Markdown table (part, share of the samples, microseconds per
-step at the samples' rate) and the functions with the most samples.
+Needs ``perf``. The installed extension is stripped (nanobind links it with ``-s`` in
+Release): only its exported functions have names, the others are the "rest of the
+extension". A build with every symbol (``XCSRR_SYMBOLS``: no strip, ``-g``, the same code)
+names them all, loaded through ``XCSRR_CORE_DIR``:
+
+    cmake -S . -B /tmp/prof-py -G Ninja -DXCSRR_PYTHON=ON -DXCSRR_SYMBOLS=ON \
+        -DPython_EXECUTABLE=$(which python)
+    ninja -C /tmp/prof-py _core
+    XCSRR_CORE_DIR=/tmp/prof-py python bench/profile_gym.py
+
+No frame pointers are needed (each sample goes to its own function). Prints a Markdown
+table (part, share of the samples, microseconds per step at the samples' rate) and the
+functions with the most samples.
 """
 
 from __future__ import annotations
@@ -35,8 +45,10 @@ PARTS = [
      r"xcsrr::Agent::(delete_until_fits|vote|mean_fitness|run_ga|insert_child|"
      r"tournament_parent|ga_due_for|near_rule|do_action_set_subsumption|could_subsume)\b|"
      r"xcsrr::Population::"),
+    ("the plant (C++ around ODE)", r"xcsrr::sim::"),
+    ("the binding (nanobind)", r"^nanobind::|xcsrr::bindings::"),
     # The extension: the library that holds the xcsrr:: functions.
-    ("the rest of the extension (binding, plant, learner)", None),
+    ("the rest of the extension (learner, library calls)", None),
     ("ODE", r"^libode"),
     ("Python interpreter", r"^libpython"),
     ("NumPy", r"^_multiarray|^_umath|numpy"),
@@ -77,7 +89,8 @@ def main() -> int:
             if (dso in extension) if rx is None else (rx.search(sym) or rx.search(dso)):
                 parts[name] += 1
                 break
-        own[f"{re.sub(r'[(].*', '', sym) or '?'} ({dso})"] += 1
+        name = re.sub(r'[(].*', '', sym.replace("(anonymous namespace)::", ""))
+        own[f"{name or '?'} ({dso})"] += 1
     total = sum(parts.values())
     if total == 0:
         print("no samples", file=sys.stderr)
