@@ -15,7 +15,7 @@ names them all, loaded through ``XCSRR_CORE_DIR``:
 
     cmake -S . -B /tmp/prof-py -G Ninja -DXCSRR_PYTHON=ON -DXCSRR_SYMBOLS=ON \
         -DPython_EXECUTABLE=$(which python)
-    ninja -C /tmp/prof-py _core
+    ninja -C /tmp/prof-py
     XCSRR_CORE_DIR=/tmp/prof-py python bench/profile_gym.py
 
 No frame pointers are needed (each sample goes to its own function). Prints a Markdown
