@@ -1,11 +1,13 @@
 # SPDX-License-Identifier: MIT
 """The learner builds alone (no ODE, no OSMesa) and its C++ unit tests pass under ctest; the
 plants and the loop build without the renderer; the standalone benchmark binary runs and
-prints JSON. Marker ``builds``: deselected by default, run with -m builds."""
+prints JSON; a profiling build (XCSRR_SYMBOLS) keeps the extension's symbols. Marker
+``builds``: deselected by default, run with -m builds."""
 import json
 import pathlib
 import shutil
 import subprocess
+import sys
 
 import pytest
 
@@ -64,3 +66,30 @@ def test_sim_builds_without_the_renderer(tmp_path):
                                     text=True).stdout)
     for name in ("torso", "torso_xz", "ballscrew"):
         assert 0.0 < res["sim"][f"{name}_step_us"] < 1e4
+
+
+def test_symbols_build_keeps_the_extension_symbols(tmp_path):
+    # XCSRR_SYMBOLS (profiling builds, bench/profile_gym.py): the extension keeps its symbol
+    # table, the functions that the stripped module leaves unnamed included, and has debug
+    # information; the default build strips them (nanobind's -s in Release).
+    readelf = shutil.which("readelf")
+    if readelf is None:
+        pytest.skip("needs readelf")
+    sections = {}
+    for name, options in (("symbols", ["-DXCSRR_SYMBOLS=ON"]), ("default", [])):
+        out = tmp_path / name
+        subprocess.run(["cmake", "-S", str(ROOT), "-B", str(out), "-DXCSRR_PYTHON=ON",
+                        "-DXCSRR_WITH_SIM=OFF", "-DXCSRR_BENCH=OFF", "-DCMAKE_BUILD_TYPE=Release",
+                        f"-DPython_EXECUTABLE={sys.executable}", *options],
+                       check=True, capture_output=True)
+        subprocess.run(["cmake", "--build", str(out), "-j2", "--target", "_core"], check=True,
+                       capture_output=True)
+        (core,) = out.glob("_core*.so")
+        sections[name] = subprocess.run([readelf, "-S", "-W", str(core)], check=True,
+                                        capture_output=True, text=True).stdout
+        if name == "symbols":
+            syms = subprocess.run([readelf, "-s", "-W", "-C", str(core)], check=True,
+                                  capture_output=True, text=True).stdout
+            assert "sort_finite" in syms and "cut_labels_1d" in syms
+    assert ".symtab" in sections["symbols"] and ".debug_info" in sections["symbols"]
+    assert ".symtab" not in sections["default"] and ".debug_info" not in sections["default"]
