@@ -481,6 +481,35 @@ def test_absorb_accurate_spares_the_near_children_of_an_inaccurate_rule(bare_age
     assert run(True) == ((1, 3) if absorbed else (3, 3))
 
 
+@pytest.mark.parametrize("decades", [0.0, 2.0])
+def test_m_decades_draws_the_mutation_step_on_a_log_scale(bare_agent, decades):
+    # One GA run per seed on an experienced rule [0.3, 0.7]; mu = 1 moves both bounds of
+    # both children (no crossover), m = 0.1, so no bound reaches the input bounds. Uniform
+    # steps (m_decades 0): |step| ~ U(0, 0.1), a tenth of them below 0.01. Two decades:
+    # |step| = 0.1 10^(-2u), every one in [0.001, 0.1] and half of them below 0.01.
+    steps = []
+    for seed in range(60):
+        ag = bare_agent(theta_ga=0, chi=0.0, mu=1.0, m=0.1, m_decades=decades, N=100,
+                        seed=seed)
+        ag.insert([0.3], [0.7], [0.5], prediction=5.0, error=0.0, fitness=1.0,
+                  experience=100)
+        ag.act([0.5], explore=False)
+        ag.reward(5.0, done=True)
+        pop = ag.population()
+        kids = ~((pop["lower"][:, 0] == 0.3) & (pop["upper"][:, 0] == 0.7))
+        assert int(pop["numerosity"][kids].sum()) == 2
+        steps += list(np.abs(pop["lower"][kids, 0] - 0.3)) + list(np.abs(pop["upper"][kids, 0]
+                                                                          - 0.7))
+    steps = np.array(steps)
+    assert len(steps) == 240 and steps.max() <= 0.1 + 1e-12
+    small = float(np.mean(steps < 0.01))
+    if decades:
+        assert steps.min() >= 0.001 - 1e-12
+        assert 0.38 < small < 0.62, small
+    else:
+        assert small < 0.2, small
+
+
 @pytest.mark.parametrize("exp,floor,rate", [(99, 0.0, 0.15), (99, 0.02, 0.02),
                                             (29, 0.02, 1 / 30), (1, 0.02, 0.15)])
 def test_beta_action_min_falls_with_the_rule_experience(bare_agent, exp, floor, rate):

@@ -197,6 +197,8 @@ MUTATIONS = [
      "const double trust = 1.0;"),
     ("ga: absorb_accurate lets an inaccurate rule absorb", "cpp/xcsrr/ga.cpp",
      "if (p_.absorb_accurate && !could_subsume(q)) continue;", ""),
+    ("ga: m_decades' step drawn uniformly", "cpp/xcsrr/ga.cpp",
+     "p_.m * std::pow(10.0, -p_.m_decades * rng_.uniform())", "p_.m * rng_.uniform()"),
     ("update: beta_action_min's rate ignores the rule's experience", "cpp/xcsrr/update.cpp",
      "std::min(p_.beta_action, 1.0 / pop_.exp[s])", "p_.beta_action"),
     ("action set: clip_test ignored", "cpp/xcsrr/action_set.cpp",

@@ -153,7 +153,12 @@ void Agent::mutate_genes(double* g) {
     for (int h = 0; h < 2; ++h) {
       if (rng_.uniform() >= p_.mu) continue;
       double& v = g[2 * i + h];
-      v += rng_.uniform(-p_.m, p_.m) * R;
+      if (p_.m_decades > 0.0) {
+        const double step = p_.m * std::pow(10.0, -p_.m_decades * rng_.uniform());
+        v += (rng_.uniform() < 0.5 ? -step : step) * R;
+      } else {
+        v += rng_.uniform(-p_.m, p_.m) * R;
+      }
       if (p_.condition == Condition::CenterSpread && h == 1)
         v = std::min(R, std::max(0.0, v));
       else

@@ -167,6 +167,9 @@ constexpr int kMaxCreditWindow = 64;
     "covering spread, fraction of each input range")                                               \
   X(double, m, 0.1, 0.1, Range::closed(0, 1),                                                      \
     "condition mutation step, fraction of each input range")                                       \
+  X(double, m_decades, 0.0, 0.0, Range::closed(0, 6),                                             \
+    "0: a condition gene moves by U(-m, m); D > 0: by m 10^(-D u) with u ~ U(0, 1) and a random " \
+    "sign, as many steps in each decade below m (boundaries refined at every scale)")             \
   X(double, m_action, 0.0, 0.1, Range::closed(0, 1),                                               \
     "action mutation step, fraction of each action range")                                         \
   X(double, absorb_radius, 0.05, 0.0, Range::closed(0, 1),                                         \
