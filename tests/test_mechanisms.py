@@ -389,6 +389,43 @@ def test_local_credit_survives_a_save_and_leaves_discrete_actions_unchanged():
     assert np.array_equal(a1, a2) and np.array_equal(p1, p2)
 
 
+def test_epsilon_niche_trust_keeps_the_sets_own_threshold_where_the_payoff_models_hold():
+    # Local credit with each set's own threshold, that threshold taken only where the set's
+    # payoff models explain the payoff's spread (mean trust >= 0.2). A 0/1 step payoff
+    # leaves the models noise: the sets keep e0 and the run is that of epsilon_niche = 0
+    # (the set's own threshold alone changes it: 65 macro-classifiers against 58).
+    def step(**kw):
+        ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=2, N=200, gamma=0.0, action_credit="local",
+                         **kw)
+        rng = np.random.default_rng(2)
+        for _ in range(3000):
+            x = rng.uniform(size=1)
+            a = ag.act(x)
+            ag.reward(float((a[0] > 0.5) == (x[0] > 0.5)), done=True)
+        return ag.population()["fitness"]
+    off, gated, niche = step(), step(epsilon_niche=2.0, epsilon_niche_trust=0.2), \
+        step(epsilon_niche=2.0)
+    assert np.array_equal(off, gated) and not np.array_equal(off, niche)
+    # The plain reward -(a - g(x))^2 of the epsilon_niche test above, where the models hold:
+    # the sets' own thresholds act. Measured (seeds 1-3, MAE): 0.0142 / 0.0155 / 0.0135
+    # (0.0144) gated, 0.0296 / 0.0237 / 0.0303 (0.0279) with local credit alone.
+    def mae(seed, **kw):
+        ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=seed, N=400, gamma=0.0,
+                         action_credit="local", **kw)
+        rng = np.random.default_rng(seed)
+        def g(x):
+            return 0.5 + 0.3 * np.sin(2 * np.pi * x)
+        for _ in range(8000):
+            x = rng.uniform(size=1)
+            a = ag.act(x)
+            ag.reward(-float((a[0] - g(x[0])) ** 2), done=True)
+        X = np.linspace(0, 1, 201)[:, None]
+        return float(np.mean(np.abs(ag.predict(X)[:, 0] - g(X[:, 0]))))
+    alone = np.mean([mae(s) for s in (1, 2, 3)])
+    on = np.mean([mae(s, epsilon_niche=2.0, epsilon_niche_trust=0.2) for s in (1, 2, 3)])
+    assert on < 0.018 and on < 0.7 * alone, (on, alone)
+
+
 def test_best_action_map_shrinks_the_match_sets_and_survives_a_save():
     # The 3-in/3-out bench map at N 600, 6000 steps (seed 1): with the best-action
     # deletion the match sets are smaller (measured 64.7 against 82.5 matched rules over

@@ -61,7 +61,8 @@ def test_every_param_documented():
     ("best_action_deletion", -1.0), ("best_action_deletion", math.inf),
     ("best_action_margin", -0.5), ("best_action_rate", 0.0), ("best_action_rate", 1.5),
     ("epsilon_niche", -1.0), ("epsilon_niche", math.nan), ("epsilon_niche_floor", 0.0),
-    ("epsilon_niche_floor", 1.5), ("beta_action_min", -0.1), ("beta_action_min", 0.2),
+    ("epsilon_niche_floor", 1.5), ("epsilon_niche_trust", -0.1), ("epsilon_niche_trust", 1.5),
+    ("epsilon_niche_trust", math.nan), ("beta_action_min", -0.1), ("beta_action_min", 0.2),
 ])
 def test_out_of_range_raises_and_leaves_unchanged(name, value):
     p = xcsrr.Params()

@@ -94,6 +94,7 @@ void Agent::allocate() {
   applied_.assign(na_, 0.0);
   pre_pred_.reserve(pop_.cap);
   own_pay_.reserve(pop_.cap);
+  own_trust_.reserve(pop_.cap);
   local_u_.assign(na_, 0.0);
   local_m_.assign(na_, 0.0);
   local_g_.assign(na_ + 1, 0.0);

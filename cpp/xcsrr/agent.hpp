@@ -414,6 +414,7 @@ class Agent {
   };
   CoverWork cover_;
   std::vector<double> own_pay_;            // action_credit = local: each rule's own payoff
+  std::vector<double> own_trust_;          // action_credit = local: each rule's model's trust
   std::vector<double> local_u_, local_m_;  // action_credit = local: v of the applied action, m
   std::vector<double> local_g_;            // action_credit = local: a model's offset, gradient
   std::vector<double> own_act_;            // action_credit = local: the set's own actions at x

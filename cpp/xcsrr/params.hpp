@@ -127,6 +127,10 @@ constexpr int kMaxCreditWindow = 64;
     "floored at epsilon_niche_floor e0 (0: off, e0 for every set)")                              \
   X(double, epsilon_niche_floor, 0.1, 0.1, Range::open_closed(0, 1),                               \
     "epsilon_niche > 0: the set's threshold is at least this fraction of e0")                    \
+  X(double, epsilon_niche_trust, 0.0, 0.0, Range::closed(0, 1),                                    \
+    "epsilon_niche > 0 with action_credit=local: a set takes its own threshold only where the "   \
+    "mean trust t of its rules' payoff models (numerosity-weighted) is at least this, e0 "         \
+    "elsewhere (0: every set; a payoff not smooth in the action leaves t near 0)")               \
   X(double, gamma, 0.71, 0.71, Range::closed(0, 1),                                                \
     "discount factor of multi-step payoff (Table 1: gamma)")                                       \
   X(int, credit_window, 1, 1, Range::ints(1, kMaxCreditWindow),                                    \

@@ -88,6 +88,7 @@ void Agent::local_credit(const std::vector<int>& set, double payoff,
   const double sigma = std::max(p_.action_noise, 0.01);
   const std::size_t n = set.size();
   own_pay_.resize(n);
+  own_trust_.resize(n);
   own_act_.resize(n * na_);
   for (std::size_t j = 0; j < n; ++j) rule_action(set[j], x.data(), &own_act_[j * na_]);
   double* m = local_m_.data();
@@ -144,6 +145,7 @@ void Agent::local_credit(const std::vector<int>& set, double payoff,
       shift += gx[1 + k] * (vj - v[k]);
     }
     own_pay_[j] = payoff + trust * (shift - g[w - 3] * (jj - vv));
+    own_trust_[j] = trust;
   }
 }
 
@@ -192,10 +194,20 @@ void Agent::update_set(const std::vector<int>& set, double payoff, const std::ve
     // The set's own threshold: epsilon_niche times the lowest error of its experienced
     // rules, when that is below e0, floored at epsilon_niche_floor e0 (a payoff flat near
     // its top puts every rule of a niche far below e0, and the step accuracy then tells
-    // none of them apart).
+    // none of them apart). With local credit and epsilon_niche_trust > 0, only where the
+    // set's payoff models explain the payoff's spread (their mean trust at least that): a
+    // payoff not smooth in the action (a 0/1 step) leaves them noise and the set e0.
     double emin = -1.0;
     for (int s : set)
       if (pop_.exp[s] >= 1.0 / p_.beta && (emin < 0.0 || pop_.err[s] < emin)) emin = pop_.err[s];
+    if (own && p_.epsilon_niche_trust > 0.0 && emin >= 0.0) {
+      double tn = 0.0, nn = 0.0;
+      for (std::size_t j = 0; j < set.size(); ++j) {
+        tn += pop_.num[set[j]] * own_trust_[j];
+        nn += pop_.num[set[j]];
+      }
+      if (!(tn >= p_.epsilon_niche_trust * nn)) emin = -1.0;
+    }
     if (emin >= 0.0)
       e0 = std::max(p_.epsilon_niche_floor * e0, std::min(e0, p_.epsilon_niche * emin));
   }

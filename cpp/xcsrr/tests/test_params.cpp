@@ -37,11 +37,12 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.epsilon_niche == 0.0);
   CHECK(p.epsilon_niche_floor == 0.1);
   CHECK(p.action_credit == ActionCredit::Shared);
+  CHECK(p.epsilon_niche_trust == 0.0);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 67);
+  REQUIRE(s.size() == 68);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "rls_delta");
   for (const auto& spec : s) {
