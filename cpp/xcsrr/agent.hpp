@@ -150,6 +150,9 @@ class Agent {
   // The error threshold in payoff units: epsilon_0, or (epsilon_units = range) epsilon_0
   // times the range of the payoffs credited so far, once it is positive.
   double epsilon_threshold() const;
+  // The threshold of a credited set: e0, or with epsilon_niche > 0 the set's own (own: the
+  // set's local-credit trusts are in own_trust_).
+  double set_threshold(const std::vector<int>& set, bool own) const;
   int numerosity(int slot) const { return pop_.num[slot]; }
 
   // Insert a classifier explicitly (tests, seeding). Returns its slot. Checks nothing but

@@ -149,6 +149,31 @@ void Agent::local_credit(const std::vector<int>& set, double payoff,
   }
 }
 
+double Agent::set_threshold(const std::vector<int>& set, bool own) const {
+  double e0 = epsilon_threshold();
+  if (!(p_.epsilon_niche > 0.0)) return e0;
+  // The set's own threshold: epsilon_niche times the lowest error of its experienced
+  // rules, when that is below e0, floored at epsilon_niche_floor e0 (a payoff flat near
+  // its top puts every rule of a niche far below e0, and the step accuracy then tells
+  // none of them apart). With local credit and epsilon_niche_trust > 0, only where the
+  // set's payoff models explain the payoff's spread (their mean trust at least that): a
+  // payoff not smooth in the action (a 0/1 step) leaves them noise and the set e0.
+  double emin = -1.0;
+  for (int s : set)
+    if (pop_.exp[s] >= 1.0 / p_.beta && (emin < 0.0 || pop_.err[s] < emin)) emin = pop_.err[s];
+  if (own && p_.epsilon_niche_trust > 0.0 && emin >= 0.0) {
+    double tn = 0.0, nn = 0.0;
+    for (std::size_t j = 0; j < set.size(); ++j) {
+      tn += pop_.num[set[j]] * own_trust_[j];
+      nn += pop_.num[set[j]];
+    }
+    if (!(tn >= p_.epsilon_niche_trust * nn)) emin = -1.0;
+  }
+  if (emin >= 0.0)
+    e0 = std::max(p_.epsilon_niche_floor * e0, std::min(e0, p_.epsilon_niche * emin));
+  return e0;
+}
+
 void Agent::update_set(const std::vector<int>& set, double payoff, const std::vector<double>& x,
                        const std::vector<int>* niche, bool learn_error, const double* own) {
   const bool paper = p_.table2 == Table2::Paper;
@@ -189,28 +214,7 @@ void Agent::update_set(const std::vector<int>& set, double payoff, const std::ve
     pop_.as[s] += lr * (ns - pop_.as[s]);
   }
   // Accuracy and fitness sharing (no MAM for fitness), over the set or its match set.
-  double e0 = epsilon_threshold();
-  if (p_.epsilon_niche > 0.0 && !paper) {
-    // The set's own threshold: epsilon_niche times the lowest error of its experienced
-    // rules, when that is below e0, floored at epsilon_niche_floor e0 (a payoff flat near
-    // its top puts every rule of a niche far below e0, and the step accuracy then tells
-    // none of them apart). With local credit and epsilon_niche_trust > 0, only where the
-    // set's payoff models explain the payoff's spread (their mean trust at least that): a
-    // payoff not smooth in the action (a 0/1 step) leaves them noise and the set e0.
-    double emin = -1.0;
-    for (int s : set)
-      if (pop_.exp[s] >= 1.0 / p_.beta && (emin < 0.0 || pop_.err[s] < emin)) emin = pop_.err[s];
-    if (own && p_.epsilon_niche_trust > 0.0 && emin >= 0.0) {
-      double tn = 0.0, nn = 0.0;
-      for (std::size_t j = 0; j < set.size(); ++j) {
-        tn += pop_.num[set[j]] * own_trust_[j];
-        nn += pop_.num[set[j]];
-      }
-      if (!(tn >= p_.epsilon_niche_trust * nn)) emin = -1.0;
-    }
-    if (emin >= 0.0)
-      e0 = std::max(p_.epsilon_niche_floor * e0, std::min(e0, p_.epsilon_niche * emin));
-  }
+  const double e0 = paper ? epsilon_threshold() : set_threshold(set, own != nullptr);
   auto share_weight = [&](int s) {
     return paper ? accuracy_at(s, e0) : accuracy_at(s, e0) * pop_.num[s];
   };
