@@ -150,6 +150,9 @@ class Agent {
   // The error threshold in payoff units: epsilon_0, or (epsilon_units = range) epsilon_0
   // times the range of the payoffs credited so far, once it is positive.
   double epsilon_threshold() const;
+  // The threshold of a credited set: e0, or with epsilon_niche > 0 the set's own (own: the
+  // set's local-credit trusts are in own_trust_).
+  double set_threshold(const std::vector<int>& set, bool own) const;
   int numerosity(int slot) const { return pop_.num[slot]; }
 
   // Insert a classifier explicitly (tests, seeding). Returns its slot. Checks nothing but
@@ -414,6 +417,7 @@ class Agent {
   };
   CoverWork cover_;
   std::vector<double> own_pay_;            // action_credit = local: each rule's own payoff
+  std::vector<double> own_trust_;          // action_credit = local: each rule's model's trust
   std::vector<double> local_u_, local_m_;  // action_credit = local: v of the applied action, m
   std::vector<double> local_g_;            // action_credit = local: a model's offset, gradient
   std::vector<double> own_act_;            // action_credit = local: the set's own actions at x

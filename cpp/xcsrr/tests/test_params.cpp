@@ -37,6 +37,7 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.epsilon_niche == 0.0);
   CHECK(p.epsilon_niche_floor == 0.1);
   CHECK(p.action_credit == ActionCredit::Shared);
+  CHECK(p.epsilon_niche_trust == 0.0);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
