@@ -127,7 +127,8 @@ def test_defaults_and_table1_differ_only_where_documented():
                        "action_noise", "action_weight", "prediction_model", "selection",
                        "epsilon_0", "epsilon_units", "best_action_deletion", "action_model",
                        "cluster_by", "m_action", "noise_share", "absorb_radius",
-                       "exploration", "support_margin", "pessimism", "clip_test"}
+                       "exploration", "support_margin", "pessimism", "clip_test",
+                       "action_credit", "epsilon_niche", "epsilon_niche_trust"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
     assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])
@@ -319,13 +320,14 @@ def test_epsilon_niche_lets_the_ga_select_precise_actions_under_a_flat_top():
 def _frozen_rules(credit, reward=None):
     # Seven rules matching every input, actions 0.3 .. 0.7 held still (no GA, no covering,
     # a CACLA step of 1e-9), one cluster, the plain reward -(a - 0.5)^2 (or reward(a, rng))
-    # for 4000 steps.
+    # for 4000 steps; the credit alone (no set's own threshold).
     if reward is None:
         def reward(a, rng):
             return -float((a - 0.5) ** 2)
     acts = [0.3, 0.4, 0.45, 0.5, 0.55, 0.6, 0.7]
     ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=1, N=50, gamma=0.0, action_credit=credit,
-                     theta_ga=1e9, theta_mna=1, cluster_threshold=10.0, beta_action=1e-9)
+                     theta_ga=1e9, theta_mna=1, cluster_threshold=10.0, beta_action=1e-9,
+                     epsilon_niche=0.0)
     for a in acts:
         ag.insert([0.0], [1.0], [a], prediction=-0.1, error=0.0, fitness=0.1)
     rng = np.random.default_rng(1)
@@ -403,8 +405,9 @@ def test_epsilon_niche_trust_keeps_the_sets_own_threshold_where_the_payoff_model
             a = ag.act(x)
             ag.reward(float((a[0] > 0.5) == (x[0] > 0.5)), done=True)
         return ag.population()["fitness"]
-    off, gated, niche = step(), step(epsilon_niche=2.0, epsilon_niche_trust=0.2), \
-        step(epsilon_niche=2.0)
+    off, gated, niche = step(epsilon_niche=0.0), \
+        step(epsilon_niche=2.0, epsilon_niche_trust=0.2), \
+        step(epsilon_niche=2.0, epsilon_niche_trust=0.0)
     assert np.array_equal(off, gated) and not np.array_equal(off, niche)
     # The plain reward -(a - g(x))^2 of the epsilon_niche test above, where the models hold:
     # the sets' own thresholds act. Measured (seeds 1-3, MAE): 0.0142 / 0.0155 / 0.0135
@@ -421,7 +424,7 @@ def test_epsilon_niche_trust_keeps_the_sets_own_threshold_where_the_payoff_model
             ag.reward(-float((a[0] - g(x[0])) ** 2), done=True)
         X = np.linspace(0, 1, 201)[:, None]
         return float(np.mean(np.abs(ag.predict(X)[:, 0] - g(X[:, 0]))))
-    alone = np.mean([mae(s) for s in (1, 2, 3)])
+    alone = np.mean([mae(s, epsilon_niche=0.0) for s in (1, 2, 3)])
     on = np.mean([mae(s, epsilon_niche=2.0, epsilon_niche_trust=0.2) for s in (1, 2, 3)])
     assert on < 0.018 and on < 0.7 * alone, (on, alone)
 
@@ -568,9 +571,10 @@ def test_clip_test_clips_the_test_decisions_and_leaves_learning_alone():
     # and off (learning reads unclipped predictions either way), and the clipped test
     # decisions more accurate on 2000 held-out inputs: a child's linear prediction, fitted
     # at a few inputs, extrapolates above the payoff 1 and outbids an established cluster
-    # at 1 (measured 0.9515 against 0.944).
+    # at 1 (measured 0.9515 against 0.944, with the shared credit it was chosen under).
     def run(clip):
-        ag = xcsrr.XCSRR([[0, 1]] * 6, [[0, 1]], seed=1, N=2000, gamma=0.0, clip_test=clip)
+        ag = xcsrr.XCSRR([[0, 1]] * 6, [[0, 1]], seed=1, N=2000, gamma=0.0, clip_test=clip,
+                         action_credit="shared", epsilon_niche=0.0)
         for x in np.random.default_rng(2001).uniform(size=(20000, 6)):
             a = ag.act(x)
             ag.reward(1.0 if int(a[0] > 0.5) == problems.mux6(x) else 0.0, done=True)

@@ -121,13 +121,13 @@ constexpr int kMaxCreditWindow = 64;
   C(EpsilonUnits, epsilon_units, EpsilonUnits::Range, EpsilonUnits::Payoff, "payoff range",        \
     "units of epsilon_0: payoff units (Table 1) or a fraction of the range of the payoffs "        \
     "credited so far (payoff units until two different payoffs were credited)")                    \
-  X(double, epsilon_niche, 0.0, 0.0, Range::closed(0, 100),                                        \
+  X(double, epsilon_niche, 2.0, 0.0, Range::closed(0, 100),                                        \
     "accuracy and fitness of an action set against its own threshold: this times the lowest "    \
     "error of its experienced rules (exp >= 1/beta) where that is below the threshold e0, "      \
     "floored at epsilon_niche_floor e0 (0: off, e0 for every set)")                              \
   X(double, epsilon_niche_floor, 0.1, 0.1, Range::open_closed(0, 1),                               \
     "epsilon_niche > 0: the set's threshold is at least this fraction of e0")                    \
-  X(double, epsilon_niche_trust, 0.0, 0.0, Range::closed(0, 1),                                    \
+  X(double, epsilon_niche_trust, 0.2, 0.0, Range::closed(0, 1),                                    \
     "epsilon_niche > 0 with action_credit=local: a set takes its own threshold only where the "   \
     "mean trust t of its rules' payoff models (numerosity-weighted) is at least this, e0 "         \
     "elsewhere (0: every set; a payoff not smooth in the action leaves t near 0)")               \
@@ -253,7 +253,7 @@ constexpr int kMaxCreditWindow = 64;
     "action_update=cacla, > 0: the step of a rule of experience exp is max(beta_action_min, "     \
     "min(beta_action, 1 / exp)), falling as the rule averages more applied actions (0: "         \
     "beta_action always)")                                                                         \
-  C(ActionCredit, action_credit, ActionCredit::Shared, ActionCredit::Shared, "shared local",        \
+  C(ActionCredit, action_credit, ActionCredit::Local, ActionCredit::Shared, "shared local",        \
     "action_update=cacla: each credited rule learns its prediction and error from the payoff "   \
     "of the applied action (shared, XCS) or (local) from its own model's payoff of its own "      \
     "action: P + t (g.(v_j - v) - c (|v_j|^2 - |v|^2)), v and v_j the applied and its own "       \
