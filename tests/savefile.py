@@ -110,6 +110,16 @@ class SavedFile:
             for _ in range(k + 1):
                 self.sets.append(p)
                 p += 4 + 8 * struct.unpack_from("<I", data, p)[0]
+        # The optional last sections, each after a tag (u8): the recursive least-squares
+        # gains (1: cap (d + 1)^2 f64), the local credit's payoff models (2: cap ((na + 1)
+        # (d + 1) + 3) f64).
+        self.gains = self.payoff_models = None
+        if p < len(data) - 4 and data[p] == 1:
+            self.gains = p + 1
+            p += 1 + 8 * self.cap * (self.d + 1) ** 2
+        if p < len(data) - 4 and data[p] == 2:
+            self.payoff_models = p + 1
+            p += 1 + 8 * self.cap * ((self.na + 1) * (self.d + 1) + 3)
         assert p == len(data) - 4, (p, len(data))
 
     def alive_slots(self):

@@ -20,16 +20,18 @@ CASES = {
     # The defaults (epsilon-greedy explore steps, epsilon 0.4; noise 0.05 on half of them,
     # the error learnt on the others; no action mutation; near children absorbed; the best
     # cluster chosen by prediction less error, the best-supported within one error
-    # threshold). With XCS's choice (support_margin 0, pessimism 0) instead: sine 0.0392,
-    # plane 0.0082, curve 0.0096, steps 0.0448, bandit 0.0309, bench 0.8245 at these
-    # budgets (steps loses at this budget; over 5 seeds at its full one 0.029 -> 0.030).
-    "sine": (1, 10000, 0.0214, 0.0246, 0.3),
-    "plane": (1, 10000, 0.0102, 0.0117, 0.5),
-    "curve": (1, 10000, 0.0089, 0.0102, 0.4),
-    "steps": (1, 20000, 0.0550, 0.063, 0.4),
-    "bandit": (2, 15000, 0.0243, 0.028, 0.5),
+    # threshold; each rule credited with its payoff model's payoff of its own action, a
+    # set's own threshold where the models hold). With the shared credit
+    # (action_credit="shared", epsilon_niche=0) instead: sine 0.0214, plane 0.0102, curve
+    # 0.0089, steps 0.0550, bandit 0.0243, bench 0.7089 at these budgets (at the suite's
+    # full budgets over 5 seeds the local credit wins on sine, curve and the bandit).
+    "sine": (1, 10000, 0.0266, 0.0306, 0.3),
+    "plane": (1, 10000, 0.0146, 0.0168, 0.5),
+    "curve": (1, 10000, 0.0109, 0.0125, 0.4),
+    "steps": (1, 20000, 0.0343, 0.0395, 0.4),
+    "bandit": (2, 15000, 0.0272, 0.0313, 0.5),
     # 3 -> 3: regret of 10; the best constant action 1.80, constant predictions 1.76.
-    "bench": (1, 15000, 0.7093, 0.79, 0.75),
+    "bench": (1, 15000, 0.6123, 0.70, 0.75),
 }
 
 
@@ -43,8 +45,8 @@ def test_learns_the_suite_maps(name):
 
 def test_corridor_reaches_the_goal_near_the_optimum():
     # Multi-step credit (gamma 0.71): greedy test rollouts within 15% of the optimal
-    # number of steps (measured 1.020 with seed 3, and at most 1.06 at every test from the
-    # second tenth of training on; the first, after 2,000 steps, 2.79: the support margin
+    # number of steps (measured 1.020 with seed 3, and at most 1.15 at every test from the
+    # second tenth of training on; the first, after 2,000 steps, 2.99: the support margin
     # keeps early rollouts on the established clusters, 1.07 without it); a policy that
     # never arrives scores 9.8.
     r = suite.run_corridor(3, xcsrr.Params(), quick=True)
@@ -52,9 +54,10 @@ def test_corridor_reaches_the_goal_near_the_optimum():
 
 
 def test_mux6_learns_the_real_multiplexer():
-    # 30k explore/exploit trial pairs at N 2000: measured 0.968 on 2000 held-out inputs
-    # and 0.956 online with seed 1 (seeds 2, 3: 0.9555, 0.977; with XCS's choice of the
-    # best cluster 0.955, 0.9595, 0.948); the majority class scores 0.51.
+    # 30k explore/exploit trial pairs at N 2000: measured 0.971 on 2000 held-out inputs
+    # and 0.953 online with seed 1 (with the shared credit 0.968 and 0.956, seeds 2, 3:
+    # 0.9555, 0.977; with XCS's choice of the best cluster 0.955, 0.9595, 0.948); the
+    # majority class scores 0.51.
     r = suite.run_mux6(1, xcsrr.Params(), quick=True)
     assert r["score"] > 0.958 and r["online"] > 0.946, r
 

@@ -102,12 +102,14 @@ def test_waiting_counterfactual_decisions_are_saved_and_forgeries_refused():
     data = a.to_bytes()
     b = xcsrr.XCSRR.from_bytes(data)
     assert b.counterfactual_waiting == 1 and b.to_bytes() == data
-    # The section, last in the payload: count, K, chosen, whether its actions are
+    # The section, last in the payload but for the local credit's payoff models (a tag
+    # and cap ((na + 1) (d + 1) + 3) f64): count, K, chosen, whether its actions are
     # computed (u8), x, actions, probes, noise, the clusters' rules (count, then slot and
     # generation each), [M] (empty here).
     K, d, na, m = len(acts), 3, 2, a.step_stats()["match_size"]
     length = 4 + 9 + 8 * d + 24 * K * na + 4 * K + 8 * m + 4
-    start = len(data) - 4 - length
+    models = 1 + 8 * SavedFile(data).cap * ((na + 1) * (d + 1) + 3)
+    start = len(data) - 4 - models - length
 
     def forged(pos, fmt, value):
         body = bytearray(data)
