@@ -34,15 +34,16 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(!p.clip_prediction);
   CHECK(p.clip_test);
   CHECK(p.support_prior == 0.0);
-  CHECK(p.epsilon_niche == 0.0);
+  CHECK(p.epsilon_niche == 2.0);
   CHECK(p.epsilon_niche_floor == 0.1);
-  CHECK(p.action_credit == ActionCredit::Shared);
-  CHECK(p.epsilon_niche_trust == 0.0);
+  CHECK(p.action_credit == ActionCredit::Local);
+  CHECK(p.epsilon_niche_trust == 0.2);
+  CHECK(p.m_decades == 0.0);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 68);
+  REQUIRE(s.size() == 69);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "rls_delta");
   for (const auto& spec : s) {
