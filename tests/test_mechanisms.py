@@ -295,23 +295,29 @@ def test_epsilon_in_range_units_makes_a_0_1_problem_stricter():
     assert np.array_equal(run("range", 0.2), run("payoff", 0.2))
 
 
+def _plain_bandit_mae(seed, **kw):
+    # A 1-D bandit with the plain reward -(a - g(x))^2, 8000 steps at N 400: the MAE of
+    # the exploit action over 201 inputs.
+    ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=seed, N=400, gamma=0.0, **kw)
+    rng = np.random.default_rng(seed)
+
+    def g(x):
+        return 0.5 + 0.3 * np.sin(2 * np.pi * x)
+    for _ in range(8000):
+        x = rng.uniform(size=1)
+        a = ag.act(x)
+        ag.reward(-float((a[0] - g(x[0])) ** 2), done=True)
+    X = np.linspace(0, 1, 201)[:, None]
+    return float(np.mean(np.abs(ag.predict(X)[:, 0] - g(X[:, 0]))))
+
+
 def test_epsilon_niche_lets_the_ga_select_precise_actions_under_a_flat_top():
-    # A 1-D bandit with the plain reward -(a - g(x))^2, flat at its top: every rule near
-    # g errs far below 0.02 of the payoff range, and with the global threshold all are
-    # equally accurate. Measured at 8000 steps, N 400 (MAE of the exploit action over 201
-    # inputs, seeds 1-3): 0.0327 / 0.0443 / 0.0225 (mean 0.0332) with the global
-    # threshold, 0.0169 / 0.0176 / 0.0155 (0.0167) with epsilon_niche = 2.
+    # The plain reward is flat at its top: every rule near g errs far below 0.02 of the
+    # payoff range, and with the global threshold all are equally accurate. Measured with
+    # the shared credit (seeds 1-3): 0.0327 / 0.0443 / 0.0225 (mean 0.0332) with the
+    # global threshold, 0.0169 / 0.0176 / 0.0155 (0.0167) with epsilon_niche = 2.
     def mae(k, seed):
-        ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=seed, N=400, gamma=0.0, epsilon_niche=k)
-        rng = np.random.default_rng(seed)
-        def g(x):
-            return 0.5 + 0.3 * np.sin(2 * np.pi * x)
-        for _ in range(8000):
-            x = rng.uniform(size=1)
-            a = ag.act(x)
-            ag.reward(-float((a[0] - g(x[0])) ** 2), done=True)
-        X = np.linspace(0, 1, 201)[:, None]
-        return float(np.mean(np.abs(ag.predict(X)[:, 0] - g(X[:, 0]))))
+        return _plain_bandit_mae(seed, epsilon_niche=k, action_credit="shared")
     off = np.mean([mae(0.0, s) for s in (1, 2, 3)])
     on = np.mean([mae(2.0, s) for s in (1, 2, 3)])
     assert on < 0.021 and on < 0.7 * off, (on, off)
@@ -413,17 +419,7 @@ def test_epsilon_niche_trust_keeps_the_sets_own_threshold_where_the_payoff_model
     # the sets' own thresholds act. Measured (seeds 1-3, MAE): 0.0142 / 0.0155 / 0.0135
     # (0.0144) gated, 0.0296 / 0.0237 / 0.0303 (0.0279) with local credit alone.
     def mae(seed, **kw):
-        ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=seed, N=400, gamma=0.0,
-                         action_credit="local", **kw)
-        rng = np.random.default_rng(seed)
-        def g(x):
-            return 0.5 + 0.3 * np.sin(2 * np.pi * x)
-        for _ in range(8000):
-            x = rng.uniform(size=1)
-            a = ag.act(x)
-            ag.reward(-float((a[0] - g(x[0])) ** 2), done=True)
-        X = np.linspace(0, 1, 201)[:, None]
-        return float(np.mean(np.abs(ag.predict(X)[:, 0] - g(X[:, 0]))))
+        return _plain_bandit_mae(seed, action_credit="local", **kw)
     alone = np.mean([mae(s, epsilon_niche=0.0) for s in (1, 2, 3)])
     on = np.mean([mae(s, epsilon_niche=2.0, epsilon_niche_trust=0.2) for s in (1, 2, 3)])
     assert on < 0.018 and on < 0.7 * alone, (on, alone)
