@@ -21,6 +21,27 @@ inline std::vector<double> random_points(unsigned seed, int n, int dim, int grid
   return p;
 }
 
+// n points in k clumps of spread s around random centers in [0, 1]^dim; lattice > 0
+// rounds them to multiples of 1 / lattice (exact ties, pairs exactly one lattice step
+// apart, and duplicates).
+inline std::vector<double> clumped(unsigned seed, int n, int dim, int k, double s,
+                                   int lattice = 0) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, s);
+  std::vector<double> c(static_cast<std::size_t>(k) * dim), p(static_cast<std::size_t>(n) * dim);
+  for (double& v : c) v = u(rng);
+  for (int i = 0; i < n; ++i) {
+    const int j = static_cast<int>(rng() % k);
+    for (int d = 0; d < dim; ++d) {
+      double v = c[j * dim + d] + g(rng);
+      if (lattice > 0) v = std::round(v * lattice) / lattice;
+      p[i * dim + d] = v;
+    }
+  }
+  return p;
+}
+
 inline std::vector<double> random_weights(unsigned seed, int n) {
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<int> u(1, 5);

@@ -9,22 +9,9 @@
 #include "helpers.hpp"
 
 using namespace xcsrr::cluster_detail;
+using xcsrr::cluster_test::clumped;
 
 namespace {
-
-// k clumps of spread s around random centers in [0, 1]^dim.
-std::vector<double> clumps(unsigned seed, int n, int dim, int k, double s) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::normal_distribution<double> g(0.0, s);
-  std::vector<double> c(static_cast<std::size_t>(k) * dim), p(static_cast<std::size_t>(n) * dim);
-  for (double& v : c) v = u(rng);
-  for (int i = 0; i < n; ++i) {
-    const int j = static_cast<int>(rng() % k);
-    for (int d = 0; d < dim; ++d) p[i * dim + d] = c[j * dim + d] + g(rng);
-  }
-  return p;
-}
 
 struct Paths {
   DenseWork dense;
@@ -43,7 +30,7 @@ TEST_CASE("components_cut agrees with the generic path on the whole set (sweep a
       for (bool median : {true, false})
         for (bool swept : {true, false}) {
           const int n = 40 + static_cast<int>(seed) * 12;
-          const auto p = clumps(seed, n, dim, 3 + static_cast<int>(seed % 8), 0.02);
+          const auto p = clumped(seed, n, dim, 3 + static_cast<int>(seed % 8), 0.02);
           const auto w = xcsrr::cluster_test::random_weights(seed, n);
           const double* wp = median ? nullptr : w.data();
           const double t = 0.05;

@@ -13,27 +13,9 @@
 using xcsrr::Clusterer;
 using xcsrr::Linkage;
 using xcsrr::cluster_test::canonical;
+using xcsrr::cluster_test::clumped;
 
 namespace {
-
-// n points in k clumps of spread s in [0, 1]^dim; lattice > 0 rounds them to multiples of
-// 1 / lattice (exact ties, pairs exactly one lattice step apart, and duplicates).
-std::vector<double> clumped(unsigned seed, int n, int dim, int k, double s, int lattice) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::normal_distribution<double> g(0.0, s);
-  std::vector<double> c(static_cast<std::size_t>(k) * dim), p(static_cast<std::size_t>(n) * dim);
-  for (double& v : c) v = u(rng);
-  for (int i = 0; i < n; ++i) {
-    const int j = static_cast<int>(rng() % k);
-    for (int d = 0; d < dim; ++d) {
-      double v = c[j * dim + d] + g(rng);
-      if (lattice > 0) v = std::round(v * lattice) / lattice;
-      p[i * dim + d] = v;
-    }
-  }
-  return p;
-}
 
 // The partition of the dendrogram Z of n points cut at t, the rows taken up to the first
 // one above t (median and centroid: the cut stops there).
