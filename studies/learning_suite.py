@@ -447,14 +447,15 @@ def table(summary: Dict[str, Any]) -> str:
         return f"{m} [{fmt.format(ci[0])}, {fmt.format(ci[1])}]"
 
     rows = ["| problem | metric | score [95% CI] | goal | trivial baseline | xcsf | steps | "
-            "s/run | us/step | [M] | clusters | macro | width | GA/step |",
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+            "s/run | us/step | xcsf us/step | [M] | clusters | macro | width | GA/step |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, s in summary.items():
         rows.append(" | ".join([
             f"| {name}", s["metric"], f(s, "score"),
             "" if s["goal"] is None else f"{'<=' if s['better'] < 0 else '>='} {s['goal']}",
             f(s, "baseline"), f(s, "xcsf_score"), f(s, "steps", "{:.0f}"),
-            f(s, "seconds", "{:.1f}"), f(s, "us_per_step", "{:.0f}"), f(s, "match", "{:.0f}"),
+            f(s, "seconds", "{:.1f}"), f(s, "us_per_step", "{:.0f}"),
+            f(s, "xcsf_us_per_step", "{:.0f}"), f(s, "match", "{:.0f}"),
             f(s, "clusters", "{:.1f}"), f(s, "macro", "{:.0f}"), f(s, "width", "{:.2f}"),
             f(s, "ga_per_step", "{:.3f}")]) + " |")
     return "\n".join(rows)
