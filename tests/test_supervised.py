@@ -160,3 +160,30 @@ def test_regressor_defaults_learn_a_2d_sine_cosine_map():
     m = XCSRRRegressor(random_state=0).fit(X[:5000], y[:5000])
     rmse = float(np.sqrt(np.mean((m.predict(X[5000:]) - y[5000:]) ** 2)))
     assert rmse < 0.04  # measured 0.031; xcsf (rls_linear, 20k trials) about 0.06
+
+
+def _bench_regression():
+    # bench/bench_regression.py's xcsf setup (its README's regression example), so the
+    # test and the benchmark run the peer the same way.
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "bench" / "bench_regression.py"
+    spec = importlib.util.spec_from_file_location("bench_regression", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_regressor_beats_xcsf_on_the_same_data():
+    # The peer on the same 2-D sin-cos data (xcsf 1.5, RLS-linear predictions, pop 500,
+    # 20k trials): xcsrr's defaults reach under its RMSE by a margin. Measured on seed 0:
+    # xcsrr 0.028, xcsf 0.057 (a constant 0.46). xcsf is in the test extra.
+    rng = np.random.default_rng(0)
+    X = rng.uniform(-1, 1, (7000, 2))
+    y = np.sin(3 * X[:, 0]) * np.cos(2 * X[:, 1])
+    peer, _ = _bench_regression().fit_xcsf(X[:5000], y[:5000], X[5000:], 0, 20000)
+    own = XCSRRRegressor(random_state=0).fit(X[:5000], y[:5000]).predict(X[5000:])
+    rmse = lambda p: float(np.sqrt(np.mean((p - y[5000:]) ** 2)))  # noqa: E731
+    assert rmse(peer) < 0.1  # the peer learns
+    assert rmse(own) < 0.75 * rmse(peer)
