@@ -234,21 +234,27 @@ void def_batches(AgentClass& c) {
        nb::arg("X"))
       .def(
           "fit",
-          [](BoundAgent& a, Mat X, Mat Y, In<std::int64_t, nb::ndim<1>> order) {
+          [](BoundAgent& a, Mat X, Mat Y, In<std::int64_t, nb::ndim<1>> order,
+             In<std::uint8_t, nb::ndim<1>> held) {
             need(X.shape(1) == static_cast<std::size_t>(a.n_inputs()), "X has the wrong width");
             need(Y.shape(1) == static_cast<std::size_t>(a.n_actions()), "Y has the wrong width");
             need(X.shape(0) == Y.shape(0), "X and Y have different numbers of rows");
             const std::size_t n = X.shape(0), m = order.shape(0);
+            // held: empty (no split), or one flag per row (1: held out).
+            need(held.shape(0) == 0 || held.shape(0) == n, "held has the wrong length");
             for (std::size_t j = 0; j < m; ++j)
               need(order.data()[j] >= 0 && static_cast<std::size_t>(order.data()[j]) < n,
                    "order holds a row index out of range");
+            const bool split = held.shape(0) == n && n > 0;
             ReleasedLock lock(a);
             for (std::size_t j = 0; j < m; ++j) {
               const std::size_t r = static_cast<std::size_t>(order.data()[j]);
-              a.fit(X.data() + r * a.n_inputs(), Y.data() + r * a.n_actions());
+              using Role = xcsrr::Agent::FitRole;
+              const Role role = !split ? Role::Both : held.data()[r] ? Role::Evaluate : Role::Train;
+              a.fit(X.data() + r * a.n_inputs(), Y.data() + r * a.n_actions(), role);
             }
           },
-          nb::arg("X"), nb::arg("Y"), nb::arg("order"))
+          nb::arg("X"), nb::arg("Y"), nb::arg("order"), nb::arg("held"))
       .def(
           "estimate",
           [](BoundAgent& a, Mat X) {

@@ -112,8 +112,11 @@ class Agent {
   // values): covering (new rules act y), then every rule of [M] learns y as the action set
   // [A] = [M]: its error of the action at x before the update, in units of the action
   // ranges, its linear action by fit_update, its fitness shared over [M]; subsumption and
-  // the GA in [M]. Cancels pending reinforcement credit.
-  void fit(const double* x, const double* y);
+  // the GA in [M]. Cancels pending reinforcement credit. A split of the data into
+  // training and held-out inputs (role Train, Evaluate) trains the actions on the one and
+  // measures the errors on the other only (no covering on a held-out input).
+  enum class FitRole { Both = 0, Train = 1, Evaluate = 2 };
+  void fit(const double* x, const double* y, FitRole role = FitRole::Both);
   // Batch estimate of the target: per input (row-major) the fitness-weighted mean of the
   // matched rules' actions at x (the nearest rules when none matches); no learning.
   void estimate(const double* X, int n, double* out);
@@ -260,7 +263,8 @@ class Agent {
   void cross_over(Offspring& o);
   void mutate_genes(double* genes);
   void recentre_children(const Offspring& o);
-  void update_fit(const std::vector<int>& set, const double* x, const double* y);
+  void update_fit(const std::vector<int>& set, const double* x, const double* y, bool evaluate,
+                  bool train);
   void reset_gain(int slot);          // a slot's RLS gain matrix to rls_delta I (if allocated)
   void reset_payoff_model(int slot);  // a slot's local payoff model to 0 (if allocated)
   void do_action_set_subsumption(std::vector<int>& set);

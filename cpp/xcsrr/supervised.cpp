@@ -13,6 +13,7 @@ namespace xcsrr {
 namespace {
 // Gain matrices of recursive least squares above this many bytes are refused.
 constexpr double kMaxGainBytes = 2.0 * 1024 * 1024 * 1024;
+
 }  // namespace
 
 void Agent::reset_gain(int s) {
@@ -23,7 +24,7 @@ void Agent::reset_gain(int s) {
   for (int i = 0; i < n; ++i) P[i * n + i] = p_.rls_delta;
 }
 
-void Agent::fit(const double* xin, const double* y) {
+void Agent::fit(const double* xin, const double* y, FitRole role) {
   for (int k = 0; k < na_; ++k)
     if (!(std::fabs(y[k]) <= kMaxReward))
       throw std::invalid_argument("target must be finite with |y| <= 1e100");
@@ -47,22 +48,32 @@ void Agent::fit(const double* xin, const double* y) {
   for (int i = 0; i < d_; ++i) x[i] = std::min(in_b_(i, 1), std::max(in_b_(i, 0), xin[i]));
   last_ = StepStats{};
   ++t_;
+  // A held-out input (FitRole::Evaluate) measures the rules that match it (error,
+  // fitness) and trains none; a training input of a split (FitRole::Train) trains the
+  // actions and leaves the errors alone, so that every error is measured on inputs its
+  // rule never learnt.
+  const bool evaluate = role != FitRole::Train, train = role != FitRole::Evaluate;
   fitting_ = true;
   fit_target_ = y;
   match(x);
-  cover(x);
+  if (train) cover(x);
   fit_target_ = nullptr;
+  if (M_.empty()) {  // a held-out input that no rule matches: nothing to evaluate
+    fitting_ = false;
+    return;
+  }
   last_.match_size = static_cast<int>(M_.size());
   for (int s : M_) last_.match_numerosity += pop_.num[s];
   last_.clusters = 1;
   last_.action_set_size = last_.match_size;
-  update_fit(M_, x, y);
+  update_fit(M_, x, y, evaluate, train);
   if (p_.set_subsumption) do_action_set_subsumption(M_);
   run_ga(M_);
   fitting_ = false;
 }
 
-void Agent::update_fit(const std::vector<int>& set, const double* x, const double* y) {
+void Agent::update_fit(const std::vector<int>& set, const double* x, const double* y, bool evaluate,
+                       bool train) {
   double ns = 0.0;
   for (int s : set) ns += pop_.num[s];
   double* out = rule_act_.data();
@@ -70,16 +81,19 @@ void Agent::update_fit(const std::vector<int>& set, const double* x, const doubl
   double* gain = nlms_gain_.data();
   const int n = d_ + 1;
   for (int s : set) {
-    pop_.exp[s] += 1.0;
-    const double lr = pop_.exp[s] < 1.0 / p_.beta ? 1.0 / pop_.exp[s] : p_.beta;
-    // The error of the prediction before the update (XCSF), in units of each target's
-    // range (epsilon_0 is then a fraction of it).
     rule_action(s, x, out, false);
-    double e = 0.0;
-    for (int k = 0; k < na_; ++k) e += std::fabs(y[k] - out[k]) / (act_b_(k, 1) - act_b_(k, 0));
-    e /= na_;
-    pop_.err[s] += lr * (e - pop_.err[s]);
-    pop_.as[s] += lr * (ns - pop_.as[s]);
+    if (evaluate) {
+      pop_.exp[s] += 1.0;
+      const double lr = pop_.exp[s] < 1.0 / p_.beta ? 1.0 / pop_.exp[s] : p_.beta;
+      // The error of the prediction before the update (XCSF), in units of each target's
+      // range (epsilon_0 is then a fraction of it).
+      double e = 0.0;
+      for (int k = 0; k < na_; ++k) e += std::fabs(y[k] - out[k]) / (act_b_(k, 1) - act_b_(k, 0));
+      e /= na_;
+      pop_.err[s] += lr * (e - pop_.err[s]);
+      pop_.as[s] += lr * (ns - pop_.as[s]);
+    }
+    if (!train) continue;
     // The linear action a + W (x - c) / R on z = (1, (x - c) / h): slopes in units of R,
     // dW = dtheta R / h.
     const double zz = regressors(s, x, z, gain);
@@ -121,6 +135,7 @@ void Agent::update_fit(const std::vector<int>& set, const double* x, const doubl
     }
     pop_.index_add(s);
   }
+  if (!evaluate) return;
   // Accuracy and fitness sharing over [M], the threshold epsilon_0 in target ranges.
   double ksum = 0.0;
   share_.resize(set.size());

@@ -285,7 +285,7 @@ class XCSRR:
         Runs with the GIL released and the agent locked (see the class notes)."""
         return self._core.predict(self._inputs(X))
 
-    def fit(self, X: Any, Y: Any, order: Any = None) -> "XCSRR":
+    def fit(self, X: Any, Y: Any, order: Any = None, held: Any = None) -> "XCSRR":
         """Supervised trials (XCSF's function approximation): one per index of ``order``
         (default: every row once, in order) on input ``X[i]`` and target ``Y[i]``.
 
@@ -296,7 +296,13 @@ class XCSRR:
         ``params.fit_update``, recursive least squares by default; its fitness shared
         over the match set); subsumption and the GA run in the match set. ``estimate``
         reads what was learnt. Pending reinforcement credit is dropped. Runs with the
-        GIL released and the agent locked. Returns self."""
+        GIL released and the agent locked. Returns self.
+
+        ``held`` (optional, one bool per row) splits the rows: a held-out row only
+        measures the rules that match it (their error and fitness; no covering, no
+        learning of actions), and the other rows only train the actions, so that every
+        error is measured on rows its rule never learnt (``XCSRRRegressor``'s
+        ``validation_fraction``)."""
         Xa = _check.numeric_array(X, "X")
         Ya = _check.numeric_array(Y, "Y")
         if Xa.ndim == 1 and self.n_inputs == 1:
@@ -322,11 +328,19 @@ class XCSRR:
             idx = idx.astype(np.int64)
             if idx.size and (idx.min() < 0 or idx.max() >= Xa.shape[0]):
                 raise ValueError(f"order holds a row index outside [0, {Xa.shape[0]})")
+        if held is None:
+            flags = np.zeros(0, dtype=np.uint8)
+        else:
+            h = np.asarray(held)
+            if h.shape != (Xa.shape[0],) or h.dtype != np.bool_:
+                raise ValueError(f"held must be a bool array of shape ({Xa.shape[0]},), got "
+                                 f"{h.dtype} {h.shape}")
+            flags = np.ascontiguousarray(h, dtype=np.uint8)
         self._awaiting_reward = False
         Xc, Yc = np.ascontiguousarray(Xa), np.ascontiguousarray(Ya)
         # Bounded chunks, so that Ctrl-C is seen between them.
         for i in range(0, idx.size, 20000):
-            self._core.fit(Xc, Yc, np.ascontiguousarray(idx[i:i + 20000]))
+            self._core.fit(Xc, Yc, np.ascontiguousarray(idx[i:i + 20000]), flags)
         return self
 
     def estimate(self, X: Any) -> np.ndarray:

@@ -61,3 +61,21 @@ TEST_CASE("a supervised trial refuses a non-finite target and covers an empty ma
   a.estimate(x, 1, &est);
   CHECK(est == doctest::Approx(0.25));
 }
+
+TEST_CASE("a held-out trial measures a rule and a training trial of a split trains it") {
+  Agent a = one_rule(FitUpdate::Rls);
+  const double x[1] = {2.5}, y[1] = {3.0};
+  a.fit(x, y, Agent::FitRole::Evaluate);
+  CHECK(a.action(0, 0) == 1.0);
+  CHECK(a.slope(0, 0, 0) == 0.0);
+  CHECK(a.error(0) == doctest::Approx(2.0 / 20.0));
+  a.fit(x, y, Agent::FitRole::Train);
+  CHECK(a.action(0, 0) == doctest::Approx(1.0 + 200.0 / 126.0));
+  CHECK(a.error(0) == doctest::Approx(2.0 / 20.0));  // untouched by the training trial
+  // A held-out input that nothing matches covers nothing.
+  const double far[1] = {0.2};
+  a.fit(far, y, Agent::FitRole::Evaluate);
+  CHECK(a.macro_size() == 1);
+  a.fit(far, y, Agent::FitRole::Train);
+  CHECK(a.macro_size() == 2);
+}
