@@ -9,12 +9,14 @@ Problems (5000 train / 2000 test, noise 0): Friedman #1 with 10 inputs (5 irrele
 with 15 (10 irrelevant), and sin(3x) cos(2y) on [-1, 1]^2, the learning suite's.
 ``--held-out`` runs five problems that no choice of a default has seen: Friedman #2 and
 #3 (4 inputs on ranges of 0-100 to 0-1700), Ackley's function on [-2, 2]^2, a random
-linear map of 8 inputs with noise 0.05, and a map of 3 inputs with two steps. Inputs are
+linear map of 8 inputs with noise 0.05, a map of 3 inputs with two steps, and
+scikit-learn's diabetes data (442 rows of a noisy target: 300 train, 142 test). Inputs are
 min-max scaled to [0, 1] for xcsf (its conditions live there) and the target min-max
 scaled on the training data for both classifier systems. xcsf runs its README's
 regression settings (pop 500, 20k trials, e0 1e-4 on the squared error, alpha 1,
 hyperrectangle_csr conditions, rls_linear predictions, one thread); xcsrr
-``XCSRRRegressor()`` with its defaults (20k trials, N 1000). Every learner's fit is timed
+``XCSRRRegressor()`` with its defaults (40k trials, a fifth of the rows held out for the
+rules' errors, N 1000; ``--trials`` sets both learners' trials). Every learner's fit is timed
 in process CPU seconds, one after the other in the same process, per seed.
 """
 
@@ -28,7 +30,7 @@ import time
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
-from sklearn.datasets import make_friedman1, make_friedman2, make_friedman3
+from sklearn.datasets import load_diabetes, make_friedman1, make_friedman2, make_friedman3
 from sklearn.ensemble import GradientBoostingRegressor
 from sklearn.metrics import r2_score
 from sklearn.neighbors import KNeighborsRegressor
@@ -47,7 +49,7 @@ def problem(name, seed):
     return _split(X, y)
 
 
-HELD_OUT = ["friedman2", "friedman3", "ackley2", "linear8", "steps3"]
+HELD_OUT = ["friedman2", "friedman3", "ackley2", "linear8", "steps3", "diabetes"]
 
 
 def held_out_problem(name, seed):
@@ -66,6 +68,12 @@ def held_out_problem(name, seed):
     elif name == "steps3":
         X = rng.uniform(0, 1, (7000, 3))
         y = (X[:, 0] > 0.5) + np.floor(3 * X[:, 1]) / 2 + 0.2 * X[:, 2]
+    elif name == "diabetes":
+        # scikit-learn's bundled diabetes data (442 patients, 10 inputs, a noisy target):
+        # the rows permuted by the seed, 300 to train and 142 to test.
+        X, y = load_diabetes(return_X_y=True)
+        p = rng.permutation(len(y))
+        return X[p[:300]], y[p[:300]], X[p[300:]], y[p[300:]]
     else:
         raise ValueError(f"unknown problem {name!r}")
     return _split(X, y)
@@ -73,6 +81,9 @@ def held_out_problem(name, seed):
 
 def _split(X, y):
     return X[:5000], y[:5000], X[5000:], y[5000:]
+
+
+XCSF_TRIALS = 20000  # its README's regression example
 
 
 def fit_xcsf(Xtr, ytr, Xte, seed, trials):
@@ -101,14 +112,15 @@ def run(name, seed, trials, with_xcsf):
     Xtr, ytr, Xte, yte = (held_out_problem if name in HELD_OUT else problem)(name, seed)
     out = {}
     learners = {
-        "xcsrr": lambda: fit_sklearn(XCSRRRegressor(n_steps=trials, random_state=seed),
-                                     Xtr, ytr, Xte),
+        "xcsrr": lambda: fit_sklearn(
+            XCSRRRegressor(random_state=seed, **({} if trials is None else {"n_steps": trials})),
+            Xtr, ytr, Xte),
         "gradient_boosting": lambda: fit_sklearn(GradientBoostingRegressor(random_state=seed),
                                                  Xtr, ytr, Xte),
         "knn": lambda: fit_sklearn(KNeighborsRegressor(), Xtr, ytr, Xte),
     }
     if with_xcsf:
-        learners["xcsf"] = lambda: fit_xcsf(Xtr, ytr, Xte, seed, trials)
+        learners["xcsf"] = lambda: fit_xcsf(Xtr, ytr, Xte, seed, trials or XCSF_TRIALS)
     for k, f in learners.items():
         pred, cpu = f()
         out[k] = {"r2": float(r2_score(yte, pred)),
@@ -120,10 +132,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
     ap.add_argument("--problems", nargs="+", default=["friedman1", "friedman1_15", "sincos"])
-    ap.add_argument("--trials", type=int, default=20000)
+    ap.add_argument("--trials", type=int, default=None,
+                    help="trials of both learners (default: xcsrr's n_steps, xcsf's 20000)")
     ap.add_argument("--quick", action="store_true", help="one seed, Friedman #1 only")
     ap.add_argument("--held-out", action="store_true",
-                    help="the five problems no default was chosen on: " + ", ".join(HELD_OUT))
+                    help="the problems no default was chosen on: " + ", ".join(HELD_OUT))
     ap.add_argument("--no-xcsf", action="store_true", help="leave xcsf out (not installed)")
     a = ap.parse_args()
     if a.held_out:

@@ -4,10 +4,11 @@ and a JSON file. Mean and 95% CI over the seeds; trivial baselines beside each s
 
     python studies/learning_suite.py [--seeds 5] [--quick] [--only a,b] [--jobs 2]
                                      [--json out.json [--update]] [--table1]
-                                     [NAME=VALUE ...]
+                                     [--regressor NAME=VALUE ...] [NAME=VALUE ...]
 
 NAME=VALUE overrides a parameter of ``xcsrr.Params()`` on every problem (``--table1``
-starts from ``xcsrr.Params.table1()`` instead). Problems (inputs and actions in [0, 1]):
+starts from ``xcsrr.Params.table1()`` instead); ``--regressor`` sets an option of the
+supervised rows' ``XCSRRRegressor`` (``n_steps``, ``validation_fraction``). Problems (inputs and actions in [0, 1]):
 
 - sine    1 -> 1, best action 0.5 + 0.4 sin(2 pi x)                 RMS of the exploit action
 - plane   2 -> 1, best action 0.5 + 0.35 (x0 - x1)                  RMS
@@ -22,6 +23,8 @@ starts from ``xcsrr.Params.table1()`` instead). Problems (inputs and actions in 
 - friedman1     supervised: make_friedman1 (10 inputs, 5 irrelevant), 5000 train /
                 2000 test, XCSRRRegressor's defaults                   test R^2
 - friedman1_15  the same with 15 inputs (10 irrelevant)                test R^2
+- friedman1_noisy  make_friedman1 with noise 1 (10 inputs), 500 train /
+                2000 test (noisy targets): few samples, noise to not fit   test R^2
 - sincos        supervised: sin(3x) cos(2y) on [-1, 1]^2               test RMSE
 - pendulum      Gymnasium's Pendulum-v1, xcsrr.rl.ModelPlanner's defaults (a model an
                 XCSRR learns, overrides on top of its supervised parameters), 3000
@@ -167,10 +170,16 @@ def _supervised_data(name: str, seed: int):
         rng = np.random.default_rng(seed)
         X = rng.uniform(-1, 1, (7000, 2))
         y = np.sin(3 * X[:, 0]) * np.cos(2 * X[:, 1])
+    elif name == "friedman1_noisy":
+        X, y = make_friedman1(2500, n_features=10, noise=1.0, random_state=seed)
+        return X[:500], y[:500], X[500:], y[500:]
     else:
         X, y = make_friedman1(7000, n_features=15 if name == "friedman1_15" else 10,
                               noise=0.0, random_state=seed)
     return X[:5000], y[:5000], X[5000:], y[5000:]
+
+
+REGRESSOR: Dict[str, Any] = {}  # --regressor: options of the supervised rows' regressor
 
 
 def run_supervised(name: str, seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
@@ -180,10 +189,12 @@ def run_supervised(name: str, seed: int, params: xcsrr.Params, quick: bool) -> D
 
     base = xcsrr.Params()
     over = {k: getattr(params, k) for k in base.names() if getattr(params, k) != getattr(base, k)}
-    steps = 10000 if quick else 20000
+    m = XCSRRRegressor(random_state=seed, params=over or None, **REGRESSOR)
+    steps = m.n_steps // 2 if quick else m.n_steps  # the regressor's default budget
+    m.set_params(n_steps=steps)
     Xtr, ytr, Xte, yte = _supervised_data(name, seed)
     t0 = time.perf_counter()
-    m = XCSRRRegressor(n_steps=steps, random_state=seed, params=over or None).fit(Xtr, ytr)
+    m.fit(Xtr, ytr)
     wall = time.perf_counter() - t0
     pred = m.predict(Xte)
     out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps}
@@ -388,7 +399,7 @@ def run_torso(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
 PROBLEMS: Dict[str, Callable] = {n: functools.partial(run_map, n) for n in MAPS}
 PROBLEMS.update(mux6=run_mux6, corridor=run_corridor, torso=run_torso, pendulum=run_pendulum)
 PROBLEMS.update({n: functools.partial(run_supervised, n)
-                 for n in ("friedman1", "friedman1_15", "sincos")})
+                 for n in ("friedman1", "friedman1_15", "friedman1_noisy", "sincos")})
 # What a score means and which way is better.
 METRIC = {"sine": ("RMS", -1), "plane": ("RMS", -1), "curve": ("RMS", -1),
           "bandit": ("MAE", -1), "bandit_plain": ("MAE", -1),
@@ -396,14 +407,15 @@ METRIC = {"sine": ("RMS", -1), "plane": ("RMS", -1), "curve": ("RMS", -1),
           "steps": ("MAE", -1),
           "mux6": ("accuracy", 1), "corridor": ("steps/optimum", -1),
           "torso": ("moment reduction", 1), "friedman1": ("R^2", 1),
-          "friedman1_15": ("R^2", 1), "sincos": ("RMSE", -1),
+          "friedman1_15": ("R^2", 1), "friedman1_noisy": ("R^2", 1), "sincos": ("RMSE", -1),
           "pendulum": ("test return", 1)}
 # The supervised goals: issue-level targets (R^2 0.9) and xcsf's RMSE on the same data
-# (bench/bench_regression.py, 0.061); Pendulum's -400 (random about -1150).
+# (bench/bench_regression.py, 0.061); on the noisy rows above xcsf (about 0.6), ridge
+# (0.72) and KNN (0.65), gradient boosting at 0.88; Pendulum's -400 (random about -1150).
 GOALS = {"sine": 0.02, "bandit": 0.03, "bandit_plain": 0.02, "bandit_noise": 0.03,
          "pendulum": -400.0,
          "bench": 0.5, "mux6": 0.99, "corridor": 1.10, "torso": 0.60, "friedman1": 0.9,
-         "friedman1_15": 0.9, "sincos": 0.061}
+         "friedman1_15": 0.9, "friedman1_noisy": 0.8, "sincos": 0.061}
 
 
 # ---- running and summarising ---------------------------------------------------------
@@ -487,6 +499,9 @@ def main(argv=None) -> int:
                     help="with --json: replace the rows run in that file (the same half, seeds, "
                     "budgets and parameters), keep its other rows")
     ap.add_argument("--table1", action="store_true", help="start from Params.table1()")
+    ap.add_argument("--regressor", action="append", default=[], metavar="NAME=VALUE",
+                    help="an XCSRRRegressor option of the supervised rows (n_steps, "
+                         "validation_fraction), repeatable")
     ap.add_argument("overrides", nargs="*", help="NAME=VALUE parameter overrides")
     a = ap.parse_args(argv)
     seeds = HALVES[a.half]
@@ -505,6 +520,12 @@ def main(argv=None) -> int:
     except (ValueError, TypeError) as exc:
         ap.error(str(exc))
     values = base.to_dict()
+    if any("=" not in kv for kv in a.regressor):
+        ap.error("--regressor takes NAME=VALUE")
+    REGRESSOR.update({k: parse_value(v) for k, v in (kv.split("=", 1) for kv in a.regressor)})
+    bad = sorted(set(REGRESSOR) - {"n_steps", "validation_fraction"})
+    if bad:
+        ap.error(f"--regressor: unknown options {', '.join(bad)}")
     jobs = [(n, s, values, a.quick) for n in names for s in seeds[:a.seeds]]
     results: Dict[str, List[Dict[str, Any]]] = {n: [] for n in names}
     t0 = time.perf_counter()

@@ -48,7 +48,8 @@ def test_clone_params_and_determinism():
     X, y = _sine(200, 2)
     m = XCSRRRegressor(n_steps=3000, N=300, random_state=5, params={"beta": 0.2})
     assert m.get_params() == {"n_steps": 3000, "N": 300, "mode": "supervised",
-                              "params": {"beta": 0.2}, "random_state": 5}
+                              "validation_fraction": 0.2, "params": {"beta": 0.2},
+                              "random_state": 5}
     a = m.fit(X, y).predict(X[:20])
     b = clone(m).fit(X, y).predict(X[:20])
     assert np.array_equal(a, b)
@@ -64,6 +65,11 @@ def test_multi_output_and_partial_fit():
     Y = np.stack([X[:, 0], 1.0 - X[:, 1]], axis=1)
     m = XCSRRRegressor(n_steps=2000, N=300, random_state=1).fit(X, Y)
     assert m.predict(X).shape == (300, 2)
+    before = m.agent_.time
+    m.partial_fit(X, Y)
+    # n_steps trials, then each held-out row (a fifth of 300, drawn) learnt once.
+    assert before + 2000 + 30 <= m.agent_.time <= before + 2000 + 90
+    m.set_params(validation_fraction=0.0)
     before = m.agent_.time
     m.partial_fit(X, Y)
     assert m.agent_.time == before + 2000

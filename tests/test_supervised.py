@@ -145,9 +145,9 @@ def _friedman(n_features, seed):
 
 @pytest.mark.parametrize("n_features, bound", [(10, 0.975), (15, 0.965)])
 def test_regressor_defaults_learn_friedman1_with_irrelevant_inputs(n_features, bound):
-    # Measured on seed 0 (docs/bench/regression.json): 0.987 with 10 inputs (5
-    # irrelevant), 0.979 with 15 (10 irrelevant); xcsf 0.967 and 0.968; a constant scores
-    # 0, the reward mode -2.
+    # Measured on seed 0: 0.989 with 10 inputs (5 irrelevant), 0.986 with 15 (10
+    # irrelevant); xcsf 0.967 and 0.968 (docs/bench/regression.json); a constant scores 0,
+    # the reward mode -2.
     Xtr, ytr, Xte, yte = _friedman(n_features, 0)
     m = XCSRRRegressor(random_state=0).fit(Xtr, ytr)
     assert m.score(Xte, yte) > bound
@@ -159,7 +159,7 @@ def test_regressor_defaults_learn_a_2d_sine_cosine_map():
     y = np.sin(3 * X[:, 0]) * np.cos(2 * X[:, 1])
     m = XCSRRRegressor(random_state=0).fit(X[:5000], y[:5000])
     rmse = float(np.sqrt(np.mean((m.predict(X[5000:]) - y[5000:]) ** 2)))
-    assert rmse < 0.04  # measured 0.031; xcsf (rls_linear, 20k trials) about 0.06
+    assert rmse < 0.04  # measured 0.032; xcsf (rls_linear, 20k trials) about 0.06
 
 
 def _bench_regression():
@@ -178,7 +178,7 @@ def _bench_regression():
 def test_regressor_beats_xcsf_on_the_same_data():
     # The peer on the same 2-D sin-cos data (xcsf 1.5, RLS-linear predictions, pop 500,
     # 20k trials): xcsrr's defaults reach under its RMSE by a margin. Measured on seed 0:
-    # xcsrr 0.028, xcsf 0.057 (a constant 0.46). xcsf is in the test extra.
+    # xcsrr 0.032, xcsf 0.057 (a constant 0.46). xcsf is in the test extra.
     rng = np.random.default_rng(0)
     X = rng.uniform(-1, 1, (7000, 2))
     y = np.sin(3 * X[:, 0]) * np.cos(2 * X[:, 1])
@@ -187,3 +187,52 @@ def test_regressor_beats_xcsf_on_the_same_data():
     rmse = lambda p: float(np.sqrt(np.mean((p - y[5000:]) ** 2)))  # noqa: E731
     assert rmse(peer) < 0.1  # the peer learns
     assert rmse(own) < 0.75 * rmse(peer)
+
+
+def test_a_held_out_row_measures_and_a_training_row_learns_by_hand():
+    a = _one_rule("rls", rls_delta=100.0)
+    # Held out: the error of the action 1 at the target 3 (2 of the range 20, rate 1 at
+    # experience 1), the action untouched.
+    a.fit([[2.5]], [[3.0]], held=np.array([True]))
+    pop = a.population()
+    assert pop["action"][0, 0] == 1.0 and pop["slope"][0, 0, 0] == 0.0
+    assert pop["error"][0] == pytest.approx(0.1, rel=1e-12) and pop["experience"][0] == 1.0
+    # A training row of the split: the RLS step of the one-rule test, the error and the
+    # experience untouched.
+    a.fit([[2.5]], [[3.0]], held=np.array([False]))
+    pop = a.population()
+    assert pop["action"][0, 0] == pytest.approx(1.0 + 200.0 / 126.0, rel=1e-12)
+    assert pop["error"][0] == pytest.approx(0.1, rel=1e-12) and pop["experience"][0] == 1.0
+    # A held-out row no rule matches covers nothing; a training row covers.
+    a.fit([[0.2]], [[3.0]], held=np.array([True]))
+    assert a.stats()["macro_size"] == 1
+    a.fit([[0.2]], [[3.0]], held=np.array([False]))
+    assert a.stats()["macro_size"] == 2
+
+
+def test_held_must_be_one_bool_per_row():
+    a = _one_rule("rls", rls_delta=100.0)
+    t = a.time
+    for bad in (np.array([True, False]), np.array([1]), [1.0], np.array([[True]])):
+        with pytest.raises(ValueError, match="held must be a bool array of shape"):
+            a.fit([[2.5]], [[3.0]], held=bad)
+    assert a.time == t and a.population()["action"][0, 0] == 1.0
+
+
+def test_held_out_errors_keep_the_regressor_from_fitting_noise():
+    # Friedman #1 with noise 1 on 500 rows: every error measured on rows its rule never
+    # learnt, against XCSF's in-sample errors (validation_fraction=0), whose most
+    # accurate rules memorise the noise. Measured on seed 0: 0.852 against 0.222 (the
+    # noise's ceiling about 0.96; gradient boosting about 0.88, xcsf about 0.6).
+    X, y = make_friedman1(2500, n_features=10, noise=1.0, random_state=0)
+    held = XCSRRRegressor(random_state=0).fit(X[:500], y[:500]).score(X[500:], y[500:])
+    plain = XCSRRRegressor(random_state=0, validation_fraction=0.0).fit(X[:500], y[:500])
+    assert held > 0.8
+    assert plain.score(X[500:], y[500:]) < 0.4
+
+
+@pytest.mark.parametrize("bad", [-0.1, 1.0, "0.2", True, float("nan")])
+def test_validation_fraction_is_checked(bad):
+    X, y = make_friedman1(50, n_features=5, random_state=0)
+    with pytest.raises(ValueError, match="validation_fraction must be a number in"):
+        XCSRRRegressor(validation_fraction=bad).fit(X, y)

@@ -73,17 +73,25 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
         ``"supervised"``: ``XCSRR.fit`` on the targets, with ``SUPERVISED_PARAMS`` under
         ``params``; ``"reward"``: rewards ``10 (1 - mean |a - y| / range)`` with
         ``Params()`` under ``params``.
+    validation_fraction : float in [0, 1)
+        Supervised mode: the share of the rows (drawn at random) held out while training:
+        the rules' errors, and so their fitness, are measured on the held-out rows only
+        and their actions learnt on the others, so that a rule that memorises noise is
+        not judged accurate; the held-out rows are learnt once each at the end. 0: every
+        trial both learns and measures (XCSF's).
     params : dict, optional
         Further ``xcsrr.Params`` values (names as in ``Params.names()``).
     random_state : int, RandomState or None
         Seeds the agent and the order of the samples.
     """
 
-    def __init__(self, n_steps: int = 20000, N: int = 1000, mode: str = "supervised",
+    def __init__(self, n_steps: int = 40000, N: int = 1000, mode: str = "supervised",
+                 validation_fraction: float = 0.2,
                  params: Optional[Dict[str, Any]] = None, random_state: Any = None):
         self.n_steps = n_steps
         self.N = N
         self.mode = mode
+        self.validation_fraction = validation_fraction
         self.params = params
         self.random_state = random_state
 
@@ -97,7 +105,16 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
 
     def _train(self, X: np.ndarray, Y: np.ndarray, rng: np.random.RandomState) -> None:
         if self.mode_ == "supervised":
-            self.agent_.fit(X, Y, rng.randint(0, X.shape[0], size=int(self.n_steps)))
+            # A share of the rows held out: the rules' errors (and so fitness, the GA and
+            # deletion) are measured on rows they never learnt, then the held-out rows are
+            # learnt once each at the end (docs/algorithm.md, "Held-out errors").
+            order = rng.randint(0, X.shape[0], size=int(self.n_steps))
+            held = rng.random_sample(X.shape[0]) < self.validation_fraction
+            if not held.any() or held.all():
+                self.agent_.fit(X, Y, order)
+                return
+            self.agent_.fit(X, Y, order, held=held)
+            self.agent_.fit(X, Y, np.flatnonzero(held))
             return
         scale = 10.0 / (self.agent_.action_bounds[:, 1] - self.agent_.action_bounds[:, 0])
         act, reward = self.agent_.act, self.agent_.reward
@@ -107,6 +124,10 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
 
     def _check_setup(self) -> None:
         _check_budget(self)
+        vf = self.validation_fraction
+        if isinstance(vf, bool) or not isinstance(vf, (int, float, np.integer, np.floating)) \
+                or not 0.0 <= float(vf) < 1.0:
+            raise ValueError(f"validation_fraction must be a number in [0, 1), got {vf!r}")
         if not isinstance(self.mode, str) or self.mode not in MODES:
             raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
 
