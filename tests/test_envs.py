@@ -113,6 +113,22 @@ def test_step_outputs_and_record_are_the_steps_own(env_id):
     assert len(e._actions) == 2
 
 
+def test_a_strided_action_steps_as_its_contiguous_copy():
+    # The two-action torso: a float64 view with a stride reaches the plant as its values,
+    # and the record holds them.
+    envs_ = [gym.make("xcsrr/Torso-v0", motors="xz").unwrapped for _ in range(2)]
+    for e in envs_:
+        e.reset(seed=5)
+    grid = np.array([[0.75, 9.0, -0.5, 9.0], [-0.25, 9.0, 0.5, 9.0]])
+    for row in grid:
+        view = row[::2]
+        assert not view.flags.c_contiguous
+        x, y = envs_[0].step(view), envs_[1].step(np.ascontiguousarray(view))
+        assert x[0].tobytes() == y[0].tobytes() and x[1] == y[1]
+    assert np.array_equal(envs_[0]._actions, grid[:, ::2])
+    assert np.array_equal(envs_[0]._actions, envs_[1]._actions)
+
+
 @pytest.mark.parametrize("env_id", IDS)
 @pytest.mark.parametrize("bad,error", [("1", TypeError), (1.5, TypeError), (True, TypeError),
                                        ([1], TypeError), (-1, ValueError),

@@ -134,28 +134,31 @@ class _PlantEnv(_ENV_BASE):
         or truncates (the episode limit is the ``TimeLimit`` of ``gym.make``). Raises
         TypeError for non-numeric actions (strings, objects, bools), ValueError for a
         wrong shape or non-finite values."""
-        # A float64 array (the common call) needs no conversion; the finiteness test
-        # element by element (an action has one or two) is ten times np.isfinite's.
+        # A float64 array (the common call) needs no conversion.
         a = action if type(action) is np.ndarray and action.dtype == _F64 else \
             _check.numeric_array(action, "action")
         if a.shape != self._ashape:
             raise ValueError(f"action must have shape {self._ashape}, got {a.shape}")
-        if not all(map(math.isfinite, a.tolist())):
+        # The values as Python floats: their finiteness element by element (an action has
+        # one or two; ten times np.isfinite's speed) and the record the replay of a copy
+        # reads (the caller may change its array after the call).
+        v = a.tolist()
+        if not all(map(math.isfinite, v)):
             raise ValueError("action must be finite")
-        # A contiguous copy: the plant's input and the record the replay of a copy reads.
-        a = np.array(a, dtype=np.float64)
         b = self._buf
+        # The binding copies a strided view into a contiguous array itself.
         r = self.plant.step_into(a, b)
-        self._actions.append(a)
+        self._actions.append(v)
         # One copy of the buffer; the observation and the info's arrays are its parts.
         c = b.copy()
         n = self._n
-        f, t = c[n:n + 3], c[n + 3:n + 6]
         if self.reward_mode != "clipped":
-            e = self._error(f, t)
+            e = self._error(c[n:n + 3], c[n + 3:n + 6])
             r = self._reward_scale * (1.0 - (e if self.reward_mode == "linear" else e * e))
-        return (self._obs(c[:n]), r, False, False,
-                {"sensor_force": f, "sensor_torque": t, "disturbance": c[n + 6:n + 9]})
+        o = c[:n]
+        return (o if self.dtype is np.float64 else o.astype(self.dtype), r, False, False,
+                {"sensor_force": c[n:n + 3], "sensor_torque": c[n + 3:n + 6],
+                 "disturbance": c[n + 6:n + 9]})
 
     # Pickling by reconstruction: rebuild from the constructor arguments, reset with the
     # last plant seed and replay the actions since (the plants have no state snapshot).
@@ -175,8 +178,8 @@ class _PlantEnv(_ENV_BASE):
         if self._plant_seed is not None:
             self.plant.reset(self._plant_seed)
             for a in actions:
-                self.plant.step_into(np.ascontiguousarray(a), self._buf)
-                self._actions.append(a.copy())
+                self.plant.step_into(a, self._buf)
+                self._actions.append(a.tolist())
 
     def render(self):
         """An RGB snapshot (height, width, 3) of the current state in ``rgb_array``
