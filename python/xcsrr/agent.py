@@ -92,6 +92,9 @@ class XCSRR:
     run in parallel.
     """
 
+    # A learning act() waits for its reward (set per agent; False until the first act).
+    _awaiting_reward = False
+
     def __init__(self, input_bounds: Any, action_bounds: Any,
                  params: Optional[Params] = None, seed: Optional[int] = None,
                  **overrides: Any) -> None:
@@ -141,17 +144,15 @@ class XCSRR:
         """
         core = self._core
         # The common call (a float64 vector, Python bools) goes straight to the extension,
-        # which checks its length and that it is finite; anything else is converted and
-        # checked here first.
-        if not (type(x) is np.ndarray and x.dtype == _F64 and x.ndim == 1
-                and x.flags.c_contiguous):
+        # which checks its length and that it is finite (and copies a strided view into a
+        # contiguous one); anything else is converted and checked here first.
+        if not (type(x) is np.ndarray and x.dtype == _F64 and x.ndim == 1):
             x = _vector(x, core.n_inputs, "x")
         if explore is not True and explore is not False:
             explore = _check.flag(explore, "explore")
         if learn is not True and learn is not False:
             learn = _check.flag(learn, "learn")
-        if learn and (getattr(self, "_awaiting_reward", False)
-                      or core.counterfactual_waiting()):
+        if learn and (self._awaiting_reward or core.counterfactual_waiting()):
             warnings.warn("act(learn=True) again before reward(): the previous action set "
                           "gets no credit", CreditDroppedWarning, stacklevel=2)
         out = core.act(x, explore, learn)
@@ -217,7 +218,7 @@ class XCSRR:
         keep = _check.integer(keep, "keep")
         if not 1 <= keep <= 1 << 20:
             raise ValueError(f"keep must be in [1, {1 << 20}] (got {keep})")
-        if getattr(self, "_awaiting_reward", False) or self._core.counterfactual_waiting() >= keep:
+        if self._awaiting_reward or self._core.counterfactual_waiting() >= keep:
             warnings.warn("counterfactual_act() before the previous credit: its action sets get "
                           "no credit", CreditDroppedWarning, stacklevel=2)
         actions = _check.flag(actions, "actions")
