@@ -5,7 +5,7 @@ Gymnasium environment step.
 ``cpp_step_us`` comes from the standalone bench binary's JSON (``xcsrr_bench``, its
 ``sim`` object; found as ``$XCSRR_BENCH``, in ``$XCSRR_CORE_DIR`` or in the installed
 package's ``bin``; left out when there is none). ``run_actions_step_us`` is the time per
-step of ``sim.run_actions`` (C++ with the GIL released: observe, step, record the
+step of ``loop.run_actions`` (C++ with the GIL released: observe, step, record the
 trace) and ``env_step_us`` that of ``env.step``, both on a slow sine command.
 """
 
@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 import xcsrr
-from xcsrr import envs, sim
+from xcsrr import envs, loop
 
 PLANTS = ("torso", "torso_xz", "ballscrew")
 
@@ -52,9 +52,9 @@ def commands(n_act, steps, warmup):
 def run_actions_step_us(plant, steps=20000, warmup=2000):
     acts = commands(plant.n_act, steps, warmup)
     plant.reset(1)
-    sim.run_actions(plant, acts[:warmup])
+    loop.run_actions(plant, acts[:warmup])
     t0 = time.perf_counter()
-    sim.run_actions(plant, acts[warmup:])
+    loop.run_actions(plant, acts[warmup:])
     return (time.perf_counter() - t0) / steps * 1e6
 
 
