@@ -235,12 +235,49 @@ void run_groups(const double* points, int n, int dim, const double* w, double t,
   }
 }
 
+// Appends to cand the pairs (gorder[x], gorder[y]), x < y, of the g groups whose boxes
+// come within t: the boxes gathered in gorder's order, by coordinate (L[k * g + y],
+// H[k * g + y]), S[y] whether group gorder[y] is a single point. D is the dimension (0: dim
+// at run time). Two points: no center. Boxes apart by more than the window along a
+// coordinate, or farther apart than t (with a margin far above the rounding of gap2 and of
+// any distance between their points and centers), cannot clash. Every coordinate is tested
+// (no early exit): the same decision, fewer branches.
+template <int D>
+void box_pairs(const double* L, const double* H, const std::uint8_t* S, const int* gorder, int g,
+               int dim, int axis, double t, double window, std::vector<int>& cand) {
+  if (D != 0) dim = D;
+  const double far = t * t * (1.0 + 1e-9);
+  const double* Lx = L + static_cast<std::size_t>(axis) * g;
+  const double* Hx = H + static_cast<std::size_t>(axis) * g;
+  for (int x = 0; x < g; ++x) {
+    const int single_a = S[x];
+    const double reach = Hx[x] + window;
+    for (int y = x + 1; y < g; ++y) {
+      if (!(Lx[y] <= reach)) break;
+      bool ok = !(single_a & S[y]);
+      double gap2 = 0.0;  // the squared distance between the two boxes
+      for (int k = 0; k < dim; ++k) {
+        const double* Lk = L + static_cast<std::size_t>(k) * g;
+        const double* Hk = H + static_cast<std::size_t>(k) * g;
+        const double la = Lk[x], ha = Hk[x], lb = Lk[y], hb = Hk[y];
+        ok &= (lb <= ha + window) & (la <= hb + window);
+        const double gap = std::max(lb - ha, la - hb);
+        gap2 += gap > 0.0 ? gap * gap : 0.0;
+      }
+      if (ok & !(gap2 > far)) {
+        cand.push_back(gorder[x]);
+        cand.push_back(gorder[y]);
+      }
+    }
+  }
+}
+
 // The pairs of groups whose boxes come within t (flattened into ws.cand), by a sweep of
 // the groups along the axis by the low side of their boxes. swept: the points' sweep order
 // (ws.sorder) is along this axis, so the groups come in the order of their first members
 // in it (a group's low side is its first member's coordinate); else they are sorted. Among
 // groups of equal low sides the order may differ between the two, the pairs do not: every
-// test below is symmetric in the two groups.
+// test in box_pairs is symmetric in the two groups.
 void candidate_pairs(int n, int dim, double t, double window, int axis, bool swept,
                      ComponentsWork& ws) {
   const auto& cstart = ws.cstart;
@@ -248,7 +285,6 @@ void candidate_pairs(int n, int dim, double t, double window, int axis, bool swe
   const auto& blo = ws.blo;
   const auto& bhi = ws.bhi;
   auto lo = [&](int r, int k) { return blo[static_cast<std::size_t>(r) * dim + k]; };
-  auto hi = [&](int r, int k) { return bhi[static_cast<std::size_t>(r) * dim + k]; };
   if (swept) {
     // Each group at its first member in sweep order, without a branch per point.
     auto& seen = ws.gseen;
@@ -270,35 +306,28 @@ void candidate_pairs(int n, int dim, double t, double window, int axis, bool swe
       return lo(a, axis) < lo(b, axis) || (lo(a, axis) == lo(b, axis) && a < b);
     });
   }
-  auto& cand = ws.cand;
-  cand.clear();
-  const double far = t * t * (1.0 + 1e-9);
+  // The boxes in gorder's order, by coordinate: contiguous loads in the loop over pairs.
   const int g = static_cast<int>(gorder.size());
-  for (int x = 0; x < g; ++x) {
-    const int a = gorder[x];
-    const bool single_a = cstart[a + 1] - cstart[a] < 2;
-    const double reach = hi(a, axis) + window;
-    for (int y = x + 1; y < g; ++y) {
-      const int b = gorder[y];
-      if (!(lo(b, axis) <= reach)) break;
-      // Two points: no center. Boxes apart by more than the window along a coordinate, or
-      // farther apart than t (with a margin far above the rounding of gap2 and of any
-      // distance between their points and centers), cannot clash. Every coordinate is
-      // tested (no early exit): the same decision, fewer branches.
-      bool ok = !(single_a && cstart[b + 1] - cstart[b] < 2);
-      double gap2 = 0.0;  // the squared distance between the two boxes
-      for (int k = 0; k < dim; ++k) {
-        const double la = lo(a, k), ha = hi(a, k), lb = lo(b, k), hb = hi(b, k);
-        ok &= (lb <= ha + window) & (la <= hb + window);
-        const double gap = std::max(lb - ha, la - hb);
-        gap2 += gap > 0.0 ? gap * gap : 0.0;
-      }
-      if (ok & !(gap2 > far)) {
-        cand.push_back(a);
-        cand.push_back(b);
-      }
+  ws.glo.resize(static_cast<std::size_t>(g) * dim);
+  ws.ghi.resize(static_cast<std::size_t>(g) * dim);
+  ws.gsingle.resize(g);
+  for (int y = 0; y < g; ++y) {
+    const int r = gorder[y];
+    for (int k = 0; k < dim; ++k) {
+      ws.glo[static_cast<std::size_t>(k) * g + y] = blo[static_cast<std::size_t>(r) * dim + k];
+      ws.ghi[static_cast<std::size_t>(k) * g + y] = bhi[static_cast<std::size_t>(r) * dim + k];
     }
+    ws.gsingle[y] = cstart[r + 1] - cstart[r] < 2;
   }
+  ws.cand.clear();
+  const double *L = ws.glo.data(), *H = ws.ghi.data();
+  const std::uint8_t* S = ws.gsingle.data();
+  if (dim == 3)
+    box_pairs<3>(L, H, S, gorder.data(), g, dim, axis, t, window, ws.cand);
+  else if (dim == 2)
+    box_pairs<2>(L, H, S, gorder.data(), g, dim, axis, t, window, ws.cand);
+  else
+    box_pairs<0>(L, H, S, gorder.data(), g, dim, axis, t, window, ws.cand);
 }
 
 // The check: no formed center (vpts rows n..) within t of a point or center of another
@@ -395,6 +424,9 @@ void ComponentsWork::reserve(std::size_t n, std::size_t dim) {
   formed.reserve(n);
   gseen.reserve(n);
   gorder.reserve(n);
+  glo.reserve(n * dim);
+  ghi.reserve(n * dim);
+  gsingle.reserve(n);
   cand.reserve(2 * n);
   ccount.reserve(n + 1);
   crow.reserve(n);

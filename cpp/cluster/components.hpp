@@ -35,6 +35,8 @@ struct ComponentsWork {
   std::vector<std::uint8_t> formed;         // group (by root) has its centers in vpts
   std::vector<std::uint8_t> gseen;          // group (by root) met in the sweep order
   std::vector<int> gorder, cand;            // groups by box along the axis; pairs to check
+  std::vector<double> glo, ghi;             // their boxes in that order, by coordinate
+  std::vector<std::uint8_t> gsingle;        //   and whether each is a single point
   std::vector<int> ccount, crow;            // formed centers by group (counting sort)
   void reserve(std::size_t n, std::size_t dim);
 };
