@@ -23,18 +23,26 @@ inline bool too_large(int size, int n) { return size > kDenseMax && 4 * size > 3
 constexpr int kRegroupRounds = 4;
 enum RunStatus { kRunsOk = 0, kClash = 1, kGroupTooLarge = 2 };
 
-// The points in sweep order (sp: rows of dim, or for dim 2 and 3 one array of n per
-// coordinate, sp[k * n + r]), with their coordinate on the sweep axis (sx).
+// Padding after the points in sweep order: the screen of two candidates reads one past the
+// window's end.
+constexpr int kSweepPad = 2;
+
+// The points in sweep order (sp: rows of dim, or for dim 2 and 3 one array of n + kSweepPad
+// per coordinate, sp[k * (n + kSweepPad) + r], the padding +inf), with their coordinate on
+// the sweep axis (sx).
 void sweep_order(const double* points, int n, int dim, const int* order, int axis,
                  ComponentsWork& ws) {
   ws.sorder.assign(order, order + n);
   ws.sx.resize(n);
-  ws.sp.resize(static_cast<std::size_t>(n) * dim);
   const bool by_coordinate = dim == 2 || dim == 3;
+  const std::size_t ns = static_cast<std::size_t>(n) + kSweepPad;
+  ws.sp.resize(by_coordinate ? ns * dim : static_cast<std::size_t>(n) * dim);
+  for (int k = 0; by_coordinate && k < dim; ++k)
+    std::fill_n(ws.sp.begin() + static_cast<std::size_t>(k) * ns + n, kSweepPad, kInf);
   for (int r = 0; r < n; ++r) {
     const double* p = points + static_cast<std::size_t>(ws.sorder[r]) * dim;
     if (by_coordinate)
-      for (int k = 0; k < dim; ++k) ws.sp[static_cast<std::size_t>(k) * n + r] = p[k];
+      for (int k = 0; k < dim; ++k) ws.sp[static_cast<std::size_t>(k) * ns + r] = p[k];
     else
       std::copy(p, p + dim, ws.sp.begin() + static_cast<std::size_t>(r) * dim);
     ws.sx[r] = p[axis];
@@ -57,40 +65,38 @@ void sweep_pairs(const double* sx, const double* sp, int n, int dim, double wind
   }
 }
 
-// The same for D = 2 or 3 coordinates stored by coordinate (c[k * n + r]): the window of
-// each r (the q > r with sx[q] - sx[r] <= window, a run that only moves forwards as r
-// grows) found once, the squared distances screened two at a time where SSE2 serves (the
-// same operations in the same order as squared_distance, lane by lane) and each one
-// not above within.hi decided as Within decides it.
+// The same for D = 2 or 3 coordinates stored by coordinate (c[k * (n + kSweepPad) + r]):
+// the window of each r (the q > r with sx[q] - sx[r] <= window, a run that only moves
+// forwards as r grows) found once, the squared distances screened two at a time where SSE2
+// serves (the same operations in the same order as squared_distance, lane by lane; a lane
+// past the window's end masked off), the candidates not above within.hi gathered without a
+// branch each, and each decided, in order, as Within decides it.
 template <int D, class Pair, class Stop>
 void sweep_pairs_by_coordinate(const double* sx, const double* c, int n, double window,
-                               const Within& within, Pair&& pair, Stop&& stop) {
+                               const Within& within, int* buf, Pair&& pair, Stop&& stop) {
   static_assert(D == 2 || D == 3, "two or three coordinates");
+  const std::size_t ns = static_cast<std::size_t>(n) + kSweepPad;
   const double* c0 = c;
-  const double* c1 = c + n;
-  const double* c2 = D == 3 ? c + 2 * static_cast<std::size_t>(n) : c;
+  const double* c1 = c + ns;
+  const double* c2 = D == 3 ? c + 2 * ns : c;
+  auto squared = [&](int r, int q) {
+    if (D == 3) {
+      const double e0 = c0[r] - c0[q], e1 = c1[r] - c1[q], e2 = c2[r] - c2[q];
+      return (e0 * e0 + e1 * e1) + e2 * e2;
+    }
+    const double e0 = c0[r] - c0[q], e1 = c1[r] - c1[q];
+    return e0 * e0 + e1 * e1;
+  };
   int end = 0;
   for (int r = 0; r < n && !stop(); ++r) {
     if (end <= r) end = r + 1;
     while (end < n && sx[end] - sx[r] <= window) ++end;
-    const double a0 = c0[r], a1 = c1[r], a2 = c2[r];
-    auto decide = [&](int q) {
-      double s;
-      if (D == 3) {
-        const double e0 = a0 - c0[q], e1 = a1 - c1[q], e2 = a2 - c2[q];
-        s = (e0 * e0 + e1 * e1) + e2 * e2;
-      } else {
-        const double e0 = a0 - c0[q], e1 = a1 - c1[q];
-        s = e0 * e0 + e1 * e1;
-      }
-      if (s > within.hi) return;
-      if (s <= within.lo || std::sqrt(s) <= within.t) pair(r, q);
-    };
+    int m = 0;  // candidates of r in buf
     int q = r + 1;
 #ifdef __SSE2__
     const __m128d hi = _mm_set1_pd(within.hi);
-    const __m128d v0 = _mm_set1_pd(a0), v1 = _mm_set1_pd(a1), v2 = _mm_set1_pd(a2);
-    for (; q + 2 <= end; q += 2) {
+    const __m128d v0 = _mm_set1_pd(c0[r]), v1 = _mm_set1_pd(c1[r]), v2 = _mm_set1_pd(c2[r]);
+    for (; q < end; q += 2) {
       const __m128d e0 = _mm_sub_pd(v0, _mm_loadu_pd(c0 + q));
       const __m128d e1 = _mm_sub_pd(v1, _mm_loadu_pd(c1 + q));
       __m128d s = _mm_add_pd(_mm_mul_pd(e0, e0), _mm_mul_pd(e1, e1));
@@ -98,13 +104,24 @@ void sweep_pairs_by_coordinate(const double* sx, const double* c, int n, double 
         const __m128d e2 = _mm_sub_pd(v2, _mm_loadu_pd(c2 + q));
         s = _mm_add_pd(s, _mm_mul_pd(e2, e2));
       }
-      // Not above hi (a NaN included: decide() refuses it as Within does).
-      const int bits = _mm_movemask_pd(_mm_cmpngt_pd(s, hi));
-      if (bits & 1) decide(q);
-      if (bits & 2) decide(q + 1);
+      // Not above hi (a NaN included: the decision below refuses it as Within does).
+      const int bits = _mm_movemask_pd(_mm_cmpngt_pd(s, hi)) & (1 | (q + 1 < end) << 1);
+      buf[m] = q;
+      m += bits & 1;
+      buf[m] = q + 1;
+      m += bits >> 1;
     }
 #endif
-    for (; q < end; ++q) decide(q);
+    for (; q < end; ++q) {
+      buf[m] = q;
+      m += !(squared(r, q) > within.hi);
+    }
+    for (int u = 0; u < m; ++u) {
+      const int qq = buf[u];
+      const double s = squared(r, qq);
+      if (s > within.hi) continue;
+      if (s <= within.lo || std::sqrt(s) <= within.t) pair(r, qq);
+    }
   }
 }
 
@@ -415,7 +432,8 @@ void ComponentsWork::reserve(std::size_t n, std::size_t dim) {
   cstart.reserve(n + 1);
   sorder.reserve(2 * n);
   sx.reserve(2 * n);
-  sp.reserve(n * dim);
+  sp.reserve((n + kSweepPad) * dim);
+  sbuf.reserve(n + 1);
   vpts.reserve(2 * n * dim);
   lpts.reserve(n * dim);
   lw.reserve(n);
@@ -465,6 +483,7 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
   if (swept) {
     // The pairs within the window along the axis, on the points copied in sweep order.
     sweep_order(points, n, dim, order, axis, ws);
+    ws.sbuf.resize(n + 1);
     // The sweep gives the pairs of one r in a row: the root of r's set is found once for
     // them (only their own unions move it, to the root unite returns).
     int last_r = -1, root_r = -1;
@@ -477,9 +496,11 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
     };
     auto stop = [&] { return giant; };
     if (dim == 2)
-      sweep_pairs_by_coordinate<2>(ws.sx.data(), ws.sp.data(), n, window, within, pair, stop);
+      sweep_pairs_by_coordinate<2>(ws.sx.data(), ws.sp.data(), n, window, within, ws.sbuf.data(),
+                                   pair, stop);
     else if (dim == 3)
-      sweep_pairs_by_coordinate<3>(ws.sx.data(), ws.sp.data(), n, window, within, pair, stop);
+      sweep_pairs_by_coordinate<3>(ws.sx.data(), ws.sp.data(), n, window, within, ws.sbuf.data(),
+                                   pair, stop);
     else
       sweep_pairs(ws.sx.data(), ws.sp.data(), n, dim, window, within, pair, stop);
   } else {
