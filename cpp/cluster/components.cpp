@@ -131,7 +131,9 @@ bool group_members(int n, ComponentsWork& ws) {
   auto& cstart = ws.cstart;
   ws.vcomp.resize(n);
   cstart.assign(n + 1, 0);
-  for (int i = 0; i < n; ++i) ++cstart[(ws.vcomp[i] = ws.groups.find(i)) + 1];
+  // The groups' unions put the higher root under the lower.
+  ws.groups.roots_of_ordered(ws.vcomp.data());
+  for (int i = 0; i < n; ++i) ++cstart[ws.vcomp[i] + 1];
   for (int i = 0; i < n; ++i) cstart[i + 1] += cstart[i];
   ws.members.resize(n);
   ws.cfill.assign(cstart.begin(), cstart.end() - 1);

@@ -23,6 +23,16 @@ class UnionFind {
     while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
     return i;
   }
+  // Every element's root into root[0..n), in one pass in index order without a loop per
+  // element, for sets whose every parent is at most its child (link(i, p) with p <= i and
+  // join_roots only: path halving keeps that).
+  void roots_of_ordered(int* root) const {
+    const int n = size();
+    for (int i = 0; i < n; ++i) {
+      root[i] = i;
+      root[i] = root[parent_[i]];
+    }
+  }
   // Sets the parent of i (a root, or i itself to make it a singleton again).
   void link(int i, int parent) { parent_[i] = parent; }
   // Joins the sets of roots a and b under the lower one.

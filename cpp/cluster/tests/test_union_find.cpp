@@ -43,3 +43,27 @@ TEST_CASE("relabel_by_first_appearance numbers groups in order of first use") {
   CHECK(k == 4);
   CHECK(labels == std::vector<int>{0, 1, 0, 2, 1, 3});
 }
+
+TEST_CASE("UnionFind: roots_of_ordered gives find's roots where parents never exceed children") {
+  // Random joins under the lower root, some paths halved by find between them.
+  UnionFind uf;
+  const int n = 300;
+  uf.reset(n);
+  unsigned state = 12345u;
+  auto next = [&] { return (state = state * 1103515245u + 12345u) >> 8; };
+  for (int step = 0; step < 200; ++step) {
+    const int a = static_cast<int>(next() % n), b = static_cast<int>(next() % n);
+    uf.join_roots(uf.find(a), uf.find(b));
+    if (step % 3 == 0) uf.find(static_cast<int>(next() % n));
+  }
+  std::vector<int> root(n, -1);
+  uf.roots_of_ordered(root.data());
+  int roots = 0;
+  for (int i = 0; i < n; ++i) {
+    CHECK(root[i] == uf.find(i));
+    CHECK(root[i] <= i);
+    roots += root[i] == i;
+  }
+  CHECK(roots > 1);
+  CHECK(roots < n);
+}
