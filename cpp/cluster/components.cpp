@@ -23,18 +23,26 @@ inline bool too_large(int size, int n) { return size > kDenseMax && 4 * size > 3
 constexpr int kRegroupRounds = 4;
 enum RunStatus { kRunsOk = 0, kClash = 1, kGroupTooLarge = 2 };
 
-// The points in sweep order (sp: rows of dim, or for dim 2 and 3 one array of n per
-// coordinate, sp[k * n + r]), with their coordinate on the sweep axis (sx).
+// Padding after the points in sweep order: the screen of two candidates reads one past the
+// window's end.
+constexpr int kSweepPad = 2;
+
+// The points in sweep order (sp: rows of dim, or for dim 2 and 3 one array of n + kSweepPad
+// per coordinate, sp[k * (n + kSweepPad) + r], the padding +inf), with their coordinate on
+// the sweep axis (sx).
 void sweep_order(const double* points, int n, int dim, const int* order, int axis,
                  ComponentsWork& ws) {
   ws.sorder.assign(order, order + n);
   ws.sx.resize(n);
-  ws.sp.resize(static_cast<std::size_t>(n) * dim);
   const bool by_coordinate = dim == 2 || dim == 3;
+  const std::size_t ns = static_cast<std::size_t>(n) + kSweepPad;
+  ws.sp.resize(by_coordinate ? ns * dim : static_cast<std::size_t>(n) * dim);
+  for (int k = 0; by_coordinate && k < dim; ++k)
+    std::fill_n(ws.sp.begin() + static_cast<std::size_t>(k) * ns + n, kSweepPad, kInf);
   for (int r = 0; r < n; ++r) {
     const double* p = points + static_cast<std::size_t>(ws.sorder[r]) * dim;
     if (by_coordinate)
-      for (int k = 0; k < dim; ++k) ws.sp[static_cast<std::size_t>(k) * n + r] = p[k];
+      for (int k = 0; k < dim; ++k) ws.sp[static_cast<std::size_t>(k) * ns + r] = p[k];
     else
       std::copy(p, p + dim, ws.sp.begin() + static_cast<std::size_t>(r) * dim);
     ws.sx[r] = p[axis];
@@ -57,40 +65,38 @@ void sweep_pairs(const double* sx, const double* sp, int n, int dim, double wind
   }
 }
 
-// The same for D = 2 or 3 coordinates stored by coordinate (c[k * n + r]): the window of
-// each r (the q > r with sx[q] - sx[r] <= window, a run that only moves forwards as r
-// grows) found once, the squared distances screened two at a time where SSE2 serves (the
-// same operations in the same order as squared_distance, lane by lane) and each one
-// not above within.hi decided as Within decides it.
+// The same for D = 2 or 3 coordinates stored by coordinate (c[k * (n + kSweepPad) + r]):
+// the window of each r (the q > r with sx[q] - sx[r] <= window, a run that only moves
+// forwards as r grows) found once, the squared distances screened two at a time where SSE2
+// serves (the same operations in the same order as squared_distance, lane by lane; a lane
+// past the window's end masked off), the candidates not above within.hi gathered without a
+// branch each, and each decided, in order, as Within decides it.
 template <int D, class Pair, class Stop>
 void sweep_pairs_by_coordinate(const double* sx, const double* c, int n, double window,
-                               const Within& within, Pair&& pair, Stop&& stop) {
+                               const Within& within, int* buf, Pair&& pair, Stop&& stop) {
   static_assert(D == 2 || D == 3, "two or three coordinates");
+  const std::size_t ns = static_cast<std::size_t>(n) + kSweepPad;
   const double* c0 = c;
-  const double* c1 = c + n;
-  const double* c2 = D == 3 ? c + 2 * static_cast<std::size_t>(n) : c;
+  const double* c1 = c + ns;
+  const double* c2 = D == 3 ? c + 2 * ns : c;
+  auto squared = [&](int r, int q) {
+    if (D == 3) {
+      const double e0 = c0[r] - c0[q], e1 = c1[r] - c1[q], e2 = c2[r] - c2[q];
+      return (e0 * e0 + e1 * e1) + e2 * e2;
+    }
+    const double e0 = c0[r] - c0[q], e1 = c1[r] - c1[q];
+    return e0 * e0 + e1 * e1;
+  };
   int end = 0;
   for (int r = 0; r < n && !stop(); ++r) {
     if (end <= r) end = r + 1;
     while (end < n && sx[end] - sx[r] <= window) ++end;
-    const double a0 = c0[r], a1 = c1[r], a2 = c2[r];
-    auto decide = [&](int q) {
-      double s;
-      if (D == 3) {
-        const double e0 = a0 - c0[q], e1 = a1 - c1[q], e2 = a2 - c2[q];
-        s = (e0 * e0 + e1 * e1) + e2 * e2;
-      } else {
-        const double e0 = a0 - c0[q], e1 = a1 - c1[q];
-        s = e0 * e0 + e1 * e1;
-      }
-      if (s > within.hi) return;
-      if (s <= within.lo || std::sqrt(s) <= within.t) pair(r, q);
-    };
+    int m = 0;  // candidates of r in buf
     int q = r + 1;
 #ifdef __SSE2__
     const __m128d hi = _mm_set1_pd(within.hi);
-    const __m128d v0 = _mm_set1_pd(a0), v1 = _mm_set1_pd(a1), v2 = _mm_set1_pd(a2);
-    for (; q + 2 <= end; q += 2) {
+    const __m128d v0 = _mm_set1_pd(c0[r]), v1 = _mm_set1_pd(c1[r]), v2 = _mm_set1_pd(c2[r]);
+    for (; q < end; q += 2) {
       const __m128d e0 = _mm_sub_pd(v0, _mm_loadu_pd(c0 + q));
       const __m128d e1 = _mm_sub_pd(v1, _mm_loadu_pd(c1 + q));
       __m128d s = _mm_add_pd(_mm_mul_pd(e0, e0), _mm_mul_pd(e1, e1));
@@ -98,13 +104,24 @@ void sweep_pairs_by_coordinate(const double* sx, const double* c, int n, double 
         const __m128d e2 = _mm_sub_pd(v2, _mm_loadu_pd(c2 + q));
         s = _mm_add_pd(s, _mm_mul_pd(e2, e2));
       }
-      // Not above hi (a NaN included: decide() refuses it as Within does).
-      const int bits = _mm_movemask_pd(_mm_cmpngt_pd(s, hi));
-      if (bits & 1) decide(q);
-      if (bits & 2) decide(q + 1);
+      // Not above hi (a NaN included: the decision below refuses it as Within does).
+      const int bits = _mm_movemask_pd(_mm_cmpngt_pd(s, hi)) & (1 | (q + 1 < end) << 1);
+      buf[m] = q;
+      m += bits & 1;
+      buf[m] = q + 1;
+      m += bits >> 1;
     }
 #endif
-    for (; q < end; ++q) decide(q);
+    for (; q < end; ++q) {
+      buf[m] = q;
+      m += !(squared(r, q) > within.hi);
+    }
+    for (int u = 0; u < m; ++u) {
+      const int qq = buf[u];
+      const double s = squared(r, qq);
+      if (s > within.hi) continue;
+      if (s <= within.lo || std::sqrt(s) <= within.t) pair(r, qq);
+    }
   }
 }
 
@@ -114,7 +131,9 @@ bool group_members(int n, ComponentsWork& ws) {
   auto& cstart = ws.cstart;
   ws.vcomp.resize(n);
   cstart.assign(n + 1, 0);
-  for (int i = 0; i < n; ++i) ++cstart[(ws.vcomp[i] = ws.groups.find(i)) + 1];
+  // The groups' unions put the higher root under the lower.
+  ws.groups.roots_of_ordered(ws.vcomp.data());
+  for (int i = 0; i < n; ++i) ++cstart[ws.vcomp[i] + 1];
   for (int i = 0; i < n; ++i) cstart[i + 1] += cstart[i];
   ws.members.resize(n);
   ws.cfill.assign(cstart.begin(), cstart.end() - 1);
@@ -235,12 +254,49 @@ void run_groups(const double* points, int n, int dim, const double* w, double t,
   }
 }
 
+// Appends to cand the pairs (gorder[x], gorder[y]), x < y, of the g groups whose boxes
+// come within t: the boxes gathered in gorder's order, by coordinate (L[k * g + y],
+// H[k * g + y]), S[y] whether group gorder[y] is a single point. D is the dimension (0: dim
+// at run time). Two points: no center. Boxes apart by more than the window along a
+// coordinate, or farther apart than t (with a margin far above the rounding of gap2 and of
+// any distance between their points and centers), cannot clash. Every coordinate is tested
+// (no early exit): the same decision, fewer branches.
+template <int D>
+void box_pairs(const double* L, const double* H, const std::uint8_t* S, const int* gorder, int g,
+               int dim, int axis, double t, double window, std::vector<int>& cand) {
+  if (D != 0) dim = D;
+  const double far = t * t * (1.0 + 1e-9);
+  const double* Lx = L + static_cast<std::size_t>(axis) * g;
+  const double* Hx = H + static_cast<std::size_t>(axis) * g;
+  for (int x = 0; x < g; ++x) {
+    const int single_a = S[x];
+    const double reach = Hx[x] + window;
+    for (int y = x + 1; y < g; ++y) {
+      if (!(Lx[y] <= reach)) break;
+      bool ok = !(single_a & S[y]);
+      double gap2 = 0.0;  // the squared distance between the two boxes
+      for (int k = 0; k < dim; ++k) {
+        const double* Lk = L + static_cast<std::size_t>(k) * g;
+        const double* Hk = H + static_cast<std::size_t>(k) * g;
+        const double la = Lk[x], ha = Hk[x], lb = Lk[y], hb = Hk[y];
+        ok &= (lb <= ha + window) & (la <= hb + window);
+        const double gap = std::max(lb - ha, la - hb);
+        gap2 += gap > 0.0 ? gap * gap : 0.0;
+      }
+      if (ok & !(gap2 > far)) {
+        cand.push_back(gorder[x]);
+        cand.push_back(gorder[y]);
+      }
+    }
+  }
+}
+
 // The pairs of groups whose boxes come within t (flattened into ws.cand), by a sweep of
 // the groups along the axis by the low side of their boxes. swept: the points' sweep order
 // (ws.sorder) is along this axis, so the groups come in the order of their first members
 // in it (a group's low side is its first member's coordinate); else they are sorted. Among
 // groups of equal low sides the order may differ between the two, the pairs do not: every
-// test below is symmetric in the two groups.
+// test in box_pairs is symmetric in the two groups.
 void candidate_pairs(int n, int dim, double t, double window, int axis, bool swept,
                      ComponentsWork& ws) {
   const auto& cstart = ws.cstart;
@@ -248,7 +304,6 @@ void candidate_pairs(int n, int dim, double t, double window, int axis, bool swe
   const auto& blo = ws.blo;
   const auto& bhi = ws.bhi;
   auto lo = [&](int r, int k) { return blo[static_cast<std::size_t>(r) * dim + k]; };
-  auto hi = [&](int r, int k) { return bhi[static_cast<std::size_t>(r) * dim + k]; };
   if (swept) {
     // Each group at its first member in sweep order, without a branch per point.
     auto& seen = ws.gseen;
@@ -270,35 +325,28 @@ void candidate_pairs(int n, int dim, double t, double window, int axis, bool swe
       return lo(a, axis) < lo(b, axis) || (lo(a, axis) == lo(b, axis) && a < b);
     });
   }
-  auto& cand = ws.cand;
-  cand.clear();
-  const double far = t * t * (1.0 + 1e-9);
+  // The boxes in gorder's order, by coordinate: contiguous loads in the loop over pairs.
   const int g = static_cast<int>(gorder.size());
-  for (int x = 0; x < g; ++x) {
-    const int a = gorder[x];
-    const bool single_a = cstart[a + 1] - cstart[a] < 2;
-    const double reach = hi(a, axis) + window;
-    for (int y = x + 1; y < g; ++y) {
-      const int b = gorder[y];
-      if (!(lo(b, axis) <= reach)) break;
-      // Two points: no center. Boxes apart by more than the window along a coordinate, or
-      // farther apart than t (with a margin far above the rounding of gap2 and of any
-      // distance between their points and centers), cannot clash. Every coordinate is
-      // tested (no early exit): the same decision, fewer branches.
-      bool ok = !(single_a && cstart[b + 1] - cstart[b] < 2);
-      double gap2 = 0.0;  // the squared distance between the two boxes
-      for (int k = 0; k < dim; ++k) {
-        const double la = lo(a, k), ha = hi(a, k), lb = lo(b, k), hb = hi(b, k);
-        ok &= (lb <= ha + window) & (la <= hb + window);
-        const double gap = std::max(lb - ha, la - hb);
-        gap2 += gap > 0.0 ? gap * gap : 0.0;
-      }
-      if (ok & !(gap2 > far)) {
-        cand.push_back(a);
-        cand.push_back(b);
-      }
+  ws.glo.resize(static_cast<std::size_t>(g) * dim);
+  ws.ghi.resize(static_cast<std::size_t>(g) * dim);
+  ws.gsingle.resize(g);
+  for (int y = 0; y < g; ++y) {
+    const int r = gorder[y];
+    for (int k = 0; k < dim; ++k) {
+      ws.glo[static_cast<std::size_t>(k) * g + y] = blo[static_cast<std::size_t>(r) * dim + k];
+      ws.ghi[static_cast<std::size_t>(k) * g + y] = bhi[static_cast<std::size_t>(r) * dim + k];
     }
+    ws.gsingle[y] = cstart[r + 1] - cstart[r] < 2;
   }
+  ws.cand.clear();
+  const double *L = ws.glo.data(), *H = ws.ghi.data();
+  const std::uint8_t* S = ws.gsingle.data();
+  if (dim == 3)
+    box_pairs<3>(L, H, S, gorder.data(), g, dim, axis, t, window, ws.cand);
+  else if (dim == 2)
+    box_pairs<2>(L, H, S, gorder.data(), g, dim, axis, t, window, ws.cand);
+  else
+    box_pairs<0>(L, H, S, gorder.data(), g, dim, axis, t, window, ws.cand);
 }
 
 // The check: no formed center (vpts rows n..) within t of a point or center of another
@@ -386,7 +434,8 @@ void ComponentsWork::reserve(std::size_t n, std::size_t dim) {
   cstart.reserve(n + 1);
   sorder.reserve(2 * n);
   sx.reserve(2 * n);
-  sp.reserve(n * dim);
+  sp.reserve((n + kSweepPad) * dim);
+  sbuf.reserve(n + 1);
   vpts.reserve(2 * n * dim);
   lpts.reserve(n * dim);
   lw.reserve(n);
@@ -395,6 +444,9 @@ void ComponentsWork::reserve(std::size_t n, std::size_t dim) {
   formed.reserve(n);
   gseen.reserve(n);
   gorder.reserve(n);
+  glo.reserve(n * dim);
+  ghi.reserve(n * dim);
+  gsingle.reserve(n);
   cand.reserve(2 * n);
   ccount.reserve(n + 1);
   crow.reserve(n);
@@ -433,6 +485,7 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
   if (swept) {
     // The pairs within the window along the axis, on the points copied in sweep order.
     sweep_order(points, n, dim, order, axis, ws);
+    ws.sbuf.resize(n + 1);
     // The sweep gives the pairs of one r in a row: the root of r's set is found once for
     // them (only their own unions move it, to the root unite returns).
     int last_r = -1, root_r = -1;
@@ -445,9 +498,11 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
     };
     auto stop = [&] { return giant; };
     if (dim == 2)
-      sweep_pairs_by_coordinate<2>(ws.sx.data(), ws.sp.data(), n, window, within, pair, stop);
+      sweep_pairs_by_coordinate<2>(ws.sx.data(), ws.sp.data(), n, window, within, ws.sbuf.data(),
+                                   pair, stop);
     else if (dim == 3)
-      sweep_pairs_by_coordinate<3>(ws.sx.data(), ws.sp.data(), n, window, within, pair, stop);
+      sweep_pairs_by_coordinate<3>(ws.sx.data(), ws.sp.data(), n, window, within, ws.sbuf.data(),
+                                   pair, stop);
     else
       sweep_pairs(ws.sx.data(), ws.sp.data(), n, dim, window, within, pair, stop);
   } else {

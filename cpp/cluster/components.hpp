@@ -31,10 +31,13 @@ struct ComponentsWork {
   std::vector<int> ocomp;                   //   and their groups
   std::vector<int> sorder;                  // points in sweep order
   std::vector<double> sx, sp;               // sweep coordinate of sorder; its points
+  std::vector<int> sbuf;                    // one point's candidates in the sweep
   std::vector<double> blo, bhi;             // box of each group (by root)
   std::vector<std::uint8_t> formed;         // group (by root) has its centers in vpts
   std::vector<std::uint8_t> gseen;          // group (by root) met in the sweep order
   std::vector<int> gorder, cand;            // groups by box along the axis; pairs to check
+  std::vector<double> glo, ghi;             // their boxes in that order, by coordinate
+  std::vector<std::uint8_t> gsingle;        //   and whether each is a single point
   std::vector<int> ccount, crow;            // formed centers by group (counting sort)
   void reserve(std::size_t n, std::size_t dim);
 };
