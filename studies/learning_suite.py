@@ -8,7 +8,8 @@ and a JSON file. Mean and 95% CI over the seeds; trivial baselines beside each s
 
 NAME=VALUE overrides a parameter of ``xcsrr.Params()`` on every problem (``--table1``
 starts from ``xcsrr.Params.table1()`` instead); ``--regressor`` sets an option of the
-supervised rows' ``XCSRRRegressor`` (``n_steps``, ``validation_fraction``). Problems (inputs and actions in [0, 1]):
+supervised rows' ``XCSRRRegressor`` (``n_steps``, ``validation_fraction``). Problems
+(inputs and actions in [0, 1]):
 
 - sine    1 -> 1, best action 0.5 + 0.4 sin(2 pi x)                 RMS of the exploit action
 - plane   2 -> 1, best action 0.5 + 0.35 (x0 - x1)                  RMS
