@@ -112,14 +112,17 @@ class SavedFile:
                 p += 4 + 8 * struct.unpack_from("<I", data, p)[0]
         # The optional last sections, each after a tag (u8): the recursive least-squares
         # gains (1: cap (d + 1)^2 f64), the local credit's payoff models (2: cap ((na + 1)
-        # (d + 1) + 3) f64).
-        self.gains = self.payoff_models = None
+        # (d + 1) + 3) f64), the self-adaptive mutation steps (3: cap f64).
+        self.gains = self.payoff_models = self.mutation_steps = None
         if p < len(data) - 4 and data[p] == 1:
             self.gains = p + 1
             p += 1 + 8 * self.cap * (self.d + 1) ** 2
         if p < len(data) - 4 and data[p] == 2:
             self.payoff_models = p + 1
             p += 1 + 8 * self.cap * ((self.na + 1) * (self.d + 1) + 3)
+        if p < len(data) - 4 and data[p] == 3:
+            self.mutation_steps = p + 1
+            p += 1 + 8 * self.cap
         assert p == len(data) - 4, (p, len(data))
 
     def alive_slots(self):

@@ -546,6 +546,83 @@ def test_m_decades_draws_the_mutation_step_on_a_log_scale(bare_agent, decades):
         assert small < 0.2, small
 
 
+@pytest.mark.parametrize("tau", [0.0, 1.0])
+def test_m_adapt_mutates_each_child_by_its_own_step(bare_agent, tau):
+    # One GA run per seed on an experienced rule [0.3, 0.7], mu = 1, no crossover, m = 0.1.
+    # Off (m_adapt 0) every child's step is m and a bound moves by U(-0.1, 0.1). tau 1:
+    # a child's step is its parent's (covering's m) times exp(N(0, 1)) clipped to
+    # [0.001, 0.1], so about half the children take a finer step than m, and each of its
+    # bounds moves by at most its own step (about half of it on average).
+    ratios, fine = [], 0
+    for seed in range(60):
+        ag = bare_agent(theta_ga=0, chi=0.0, mu=1.0, m=0.1, m_adapt=tau, N=100, seed=seed)
+        ag.insert([0.3], [0.7], [0.5], prediction=5.0, error=0.0, fitness=1.0,
+                  experience=100)
+        assert ag.population()["mutation_step"][0] == 0.1
+        ag.act([0.5], explore=False)
+        ag.reward(5.0, done=True)
+        pop = ag.population()
+        kids = ~((pop["lower"][:, 0] == 0.3) & (pop["upper"][:, 0] == 0.7))
+        assert int(pop["numerosity"][kids].sum()) == 2
+        step = pop["mutation_step"][kids]
+        assert np.all((step >= 0.001) & (step <= 0.1))
+        fine += int(np.sum(step < 0.099))
+        for lo, hi, s in zip(pop["lower"][kids, 0], pop["upper"][kids, 0], step):
+            ratios += [abs(lo - 0.3) / s, abs(hi - 0.7) / s]
+    ratios = np.array(ratios)
+    assert ratios.max() <= 1.0 + 1e-9
+    assert 0.4 < ratios.mean() < 0.6, ratios.mean()
+    if tau:
+        assert 40 < fine < 80, fine
+    else:
+        assert fine == 0
+
+
+def test_m_adapt_steps_are_inherited_over_generations():
+    # A GA run every step on a 1-D problem: children's steps descend from their parents',
+    # so after many generations some lie several log-normal draws below m. From covering's
+    # m a single draw (tau 0.5) would put about 0.1% of them below m exp(-3 tau) = 0.022
+    # (N(0, 1) < -3); inherited, 9% of the micro-classifiers are there after 6000 steps.
+    def run(tau):
+        ag = xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.0]], seed=4, N=200, theta_ga=0, m=0.1,
+                         m_adapt=tau, absorb_radius=0.0)
+        rng = np.random.default_rng(4)
+        for _ in range(6000):
+            x = rng.uniform(size=1)
+            a = ag.act(x)
+            ag.reward(1.0 if (a[0] > 0.5) == (x[0] > 0.5) else 0.0, done=True)
+        return ag.population()
+    off, on = run(0.0), run(0.5)
+    assert np.all(off["mutation_step"] == 0.1)
+    step = np.repeat(on["mutation_step"], on["numerosity"])
+    assert step.min() >= 0.001 and step.max() <= 0.1
+    assert np.mean(step < 0.1 * np.exp(-3 * 0.5)) > 0.04, np.percentile(step, [10, 50, 90])
+
+
+@pytest.mark.parametrize("on", [False, True])
+def test_m_adapt_absorb_lets_the_refinements_of_fine_steps_enter(bare_agent, on):
+    # An experienced rule [0.2, 0.8] (width 0.6), absorb_radius 0.1: a child within 0.06
+    # of each bound is absorbed. m 0.1, tau 1: half the children step finer than 0.06,
+    # so they move their bounds by less and are always absorbed, unless m_adapt_absorb
+    # shrinks their radius to 0.1 s / m widths (0.6 s of the range: a child whose larger
+    # bound move exceeds 0.6 of its step, about 64% of them, enters).
+    fine_in = 0
+    for seed in range(40):
+        ag = bare_agent(theta_ga=0, chi=0.0, mu=1.0, m=0.1, m_adapt=1.0, absorb_radius=0.1,
+                        m_adapt_absorb=on, N=100, seed=seed)
+        ag.insert([0.2], [0.8], [0.5], prediction=5.0, error=0.0, fitness=1.0,
+                  experience=100)
+        ag.act([0.5], explore=False)
+        ag.reward(5.0, done=True)
+        pop = ag.population()
+        kids = ~((pop["lower"][:, 0] == 0.2) & (pop["upper"][:, 0] == 0.8))
+        fine_in += int(np.sum(kids & (pop["mutation_step"] < 0.06)))
+    if on:
+        assert fine_in > 10, fine_in
+    else:
+        assert fine_in == 0
+
+
 @pytest.mark.parametrize("exp,floor,rate", [(99, 0.0, 0.15), (99, 0.02, 0.02),
                                             (29, 0.02, 1 / 30), (1, 0.02, 0.15)])
 def test_beta_action_min_falls_with_the_rule_experience(bare_agent, exp, floor, rate):

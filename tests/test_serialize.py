@@ -143,3 +143,38 @@ def test_waiting_counterfactual_decisions_are_saved_and_forgeries_refused():
     k = len(c.refresh_counterfactual()[0])
     c.reward_counterfactual(np.zeros(k), np.zeros(k))
     assert c.counterfactual_waiting == 0
+
+
+def test_self_adaptive_mutation_steps_are_saved_and_forgeries_refused():
+    # m_adapt > 0: each slot's mutation step is a tagged last section (3: cap f64), and a
+    # load continues the run exactly; without the option the file has no such section.
+    import struct
+
+    from savefile import SavedFile, seal
+    off = make()
+    run(off, 200, np.random.default_rng(5))
+    assert SavedFile(off.to_bytes()).mutation_steps is None
+    a = xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=7, N=300, theta_mna=6, theta_ga=10,
+                    m_adapt=0.5)
+    run(a, 400, np.random.default_rng(1))
+    data = a.to_bytes()
+    f = SavedFile(data)
+    assert f.mutation_steps == len(data) - 4 - 8 * f.cap
+    steps = a.population()["mutation_step"]
+    assert steps.min() >= 0.001 and steps.max() <= 0.1 and steps.min() < 0.1
+    b = xcsrr.XCSRR.from_bytes(data)
+    assert np.array_equal(b.population()["mutation_step"], steps)
+    ra = run(a, 300, np.random.default_rng(2))
+    assert np.array_equal(run(b, 300, np.random.default_rng(2)), ra)
+    assert b.to_bytes() == a.to_bytes()
+    slot = int(a.population()["slot"][0])
+    for value in (0.2, 1e-4, float("nan")):
+        body = bytearray(data)
+        struct.pack_into("<d", body, f.mutation_steps + 8 * slot, value)
+        with pytest.raises(ValueError, match="mutation step out of range"):
+            xcsrr.XCSRR.from_bytes(seal(body))
+    # The section in a file whose parameters do not call for it.
+    body = bytearray(off.to_bytes()[:-4] + bytes([3]) + struct.pack("<d", 0.1) + b"\0" * 4)
+    struct.pack_into("<Q", body, 12, len(body) - 24)
+    with pytest.raises(ValueError, match="trailing bytes"):
+        xcsrr.XCSRR.from_bytes(seal(body))

@@ -29,14 +29,14 @@ using Mat = In<double, nb::ndim<2>>;
 nb::dict population(const BoundAgent& a) {
   std::size_t n = 0, d = 0, na = 0;
   std::vector<double> lower, upper, g1, g2, action, slope, pslope, poff, pred, err, fit, exp, ts,
-      best, as;
+      best, mstep, as;
   std::vector<std::int64_t> num, slot;
   locked(a, [&] {
     n = a.macro_size(), d = a.n_inputs(), na = a.n_actions();
     for (auto* v : {&lower, &upper, &g1, &g2, &pslope}) v->resize(n * d);
     action.resize(n * na);
     slope.resize(n * na * d);
-    for (auto* v : {&pred, &poff, &err, &fit, &exp, &ts, &as, &best}) v->resize(n);
+    for (auto* v : {&pred, &poff, &err, &fit, &exp, &ts, &as, &best, &mstep}) v->resize(n);
     num.resize(n);
     slot.resize(n);
     std::size_t r = 0;
@@ -56,6 +56,7 @@ nb::dict population(const BoundAgent& a) {
       pred[r] = a.prediction(s);
       poff[r] = a.prediction_offset(s);
       best[r] = a.best_action(s);
+      mstep[r] = a.mutation_step(s);
       err[r] = a.error(s);
       fit[r] = a.fitness(s);
       exp[r] = a.experience(s);
@@ -82,6 +83,7 @@ nb::dict population(const BoundAgent& a) {
   out["time_stamp"] = to_numpy(std::move(ts), {n});
   out["set_size"] = to_numpy(std::move(as), {n});
   out["best_action"] = to_numpy(std::move(best), {n});
+  out["mutation_step"] = to_numpy(std::move(mstep), {n});
   out["numerosity"] = to_numpy(std::move(num), {n});
   out["slot"] = to_numpy(std::move(slot), {n});
   return out;

@@ -101,6 +101,7 @@ void Agent::allocate() {
   own_act_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
   if (p_.action_credit == ActionCredit::Local)
     pop_.pgrad.assign(static_cast<std::size_t>(pop_.cap) * ((na_ + 1) * (d_ + 1) + 3), 0.0);
+  if (p_.m_adapt > 0.0) pop_.mstep.assign(pop_.cap, p_.m);
   x_.assign(d_, 0.0);
   mbuf_.assign(pop_.cap, 0);
   clusterer_.reserve(pop_.cap, na_);
@@ -143,6 +144,7 @@ int Agent::insert(const double* g1, const double* g2, const double* action, doub
   pop_.pred[s] = prediction;
   pop_.Q[s] = prediction;
   pop_.best[s] = 1.0;
+  if (!pop_.mstep.empty()) pop_.mstep[s] = p_.m;
   pop_.err[s] = error;
   pop_.fit[s] = fitness;
   pop_.exp[s] = experience;

@@ -138,6 +138,8 @@ class Agent {
   // The linear prediction q + v (x - c) (PredictionModel::Linear and Xcsf).
   double prediction_offset(int slot) const { return pop_.Q[slot]; }
   double best_action(int slot) const { return pop_.best[slot]; }
+  // The condition mutation step of a slot's children (m unless m_adapt > 0).
+  double mutation_step(int slot) const { return pop_.mstep.empty() ? p_.m : pop_.mstep[slot]; }
   double prediction_slope(int slot, int i) const { return pop_.V[slot * d_ + i]; }
   double prediction(int slot) const { return pop_.pred[slot]; }
   double error(int slot) const { return pop_.err[slot]; }
@@ -251,6 +253,7 @@ class Agent {
   struct Offspring {
     int parent[2] = {-1, -1};
     double pred[2] = {0.0, 0.0}, err[2] = {0.0, 0.0}, fit[2] = {0.0, 0.0};
+    double step[2] = {0.0, 0.0};  // the children's condition mutation steps
     bool crossed = false;
     std::uint64_t xa = 0, xb = 0;  // the swapped genes [xa, xb)
   };
@@ -258,17 +261,19 @@ class Agent {
   int tournament_parent(const std::vector<int>& set);  // Selection::Tournament
   Offspring copy_parents(int p1, int p2);
   void cross_over(Offspring& o);
-  void mutate_genes(double* genes);
+  void mutate_genes(double* genes, double m);  // m: the condition step (Params::m)
+  // A child's self-adaptive step from its parent's (m_adapt > 0).
+  double adapt_step(double parent_step);
   void recentre_children(const Offspring& o);
   void update_fit(const std::vector<int>& set, const double* x, const double* y);
   void reset_gain(int slot);          // a slot's RLS gain matrix to rls_delta I (if allocated)
   void reset_payoff_model(int slot);  // a slot's local payoff model to 0 (if allocated)
   void do_action_set_subsumption(std::vector<int>& set);
   int insert_child(const double* g1, const double* g2, const double* a, const double* w, double p,
-                   double e, double f, const std::vector<int>& set);
+                   double e, double f, double step, const std::vector<int>& set);
   // The rule of set nearest to slot s within absorb_radius (interval bounds in widths of the
   // rule's intervals, the action in s's cluster), or -1.
-  int near_rule(int s, const std::vector<int>& set) const;
+  int near_rule(int s, const std::vector<int>& set, double radius) const;
   void delete_until_fits();
   double mean_fitness() const;  // per micro-classifier, over [P]
   void update_best_action();    // the best-action shares of [M] (best_action_deletion > 0)

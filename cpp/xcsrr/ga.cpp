@@ -45,8 +45,11 @@ void Agent::run_ga(std::vector<int>& set) {
   const int p1 = select_parent(set), p2 = select_parent(set);
   Offspring o = copy_parents(p1, p2);
   if (rng_.uniform() < p_.chi) cross_over(o);
-  mutate_genes(ga_.genes1.data());
-  mutate_genes(ga_.genes2.data());
+  // Each child's condition step: m, or (self-adaptive) its own parent's, perturbed first.
+  for (int c = 0; c < 2; ++c)
+    o.step[c] = pop_.mstep.empty() ? p_.m : adapt_step(pop_.mstep[o.parent[c]]);
+  mutate_genes(ga_.genes1.data(), o.step[0]);
+  mutate_genes(ga_.genes2.data(), o.step[1]);
   if (p_.ga_recentre) recentre_children(o);
   double* kids[2] = {ga_.genes1.data(), ga_.genes2.data()};
   const double* slopes[2] = {ga_.wbuf1.data(), ga_.wbuf2.data()};
@@ -57,7 +60,7 @@ void Agent::run_ga(std::vector<int>& set) {
       ga_.child_cond2[i] = g[2 * i + 1];
     }
     insert_child(ga_.child_cond1.data(), ga_.child_cond2.data(), g + 2 * d_, slopes[c], o.pred[c],
-                 o.err[c], 0.1 * o.fit[c], set);
+                 o.err[c], 0.1 * o.fit[c], o.step[c], set);
   }
   delete_until_fits();
 }
@@ -146,18 +149,25 @@ void Agent::cross_over(Offspring& o) {
   o.fit[0] = o.fit[1] = 0.5 * (pop_.fit[p1] / pop_.num[p1] + pop_.fit[p2] / pop_.num[p2]);
 }
 
-void Agent::mutate_genes(double* g) {
-  // Each gene moves by U(-m, m) of its range with probability mu, clamped.
+double Agent::adapt_step(double parent_step) {
+  // Log-normal self-adaptation (evolution strategies): the step of the lineages whose
+  // children survive is selected with them. m is the coarsest step, covering's.
+  const double s = parent_step * std::exp(p_.m_adapt * rng_.normal());
+  return std::min(p_.m, std::max(std::min(p_.m_adapt_min, p_.m), s));
+}
+
+void Agent::mutate_genes(double* g, double m) {
+  // Each condition gene moves by U(-m, m) of its range with probability mu, clamped.
   for (int i = 0; i < d_; ++i) {
     const double Lb = in_b_(i, 0), Ub = in_b_(i, 1), R = Ub - Lb;
     for (int h = 0; h < 2; ++h) {
       if (rng_.uniform() >= p_.mu) continue;
       double& v = g[2 * i + h];
       if (p_.m_decades > 0.0) {
-        const double step = p_.m * std::pow(10.0, -p_.m_decades * rng_.uniform());
+        const double step = m * std::pow(10.0, -p_.m_decades * rng_.uniform());
         v += (rng_.uniform() < 0.5 ? -step : step) * R;
       } else {
-        v += rng_.uniform(-p_.m, p_.m) * R;
+        v += rng_.uniform(-m, m) * R;
       }
       if (p_.condition == Condition::CenterSpread && h == 1)
         v = std::min(R, std::max(0.0, v));
@@ -227,7 +237,7 @@ void Agent::recentre_children(const Offspring& o) {
 }
 
 int Agent::insert_child(const double* g1, const double* g2, const double* a, const double* w,
-                        double p, double e, double f, const std::vector<int>& set) {
+                        double p, double e, double f, double step, const std::vector<int>& set) {
   // Stage the child in a free slot to compare it with the population.
   const int s = pop_.alloc_slot();
   pop_.set_genes(s, g1, g2);
@@ -238,6 +248,7 @@ int Agent::insert_child(const double* g1, const double* g2, const double* a, con
   reset_gain(s);
   reset_payoff_model(s);
   pop_.best[s] = 1.0;
+  if (!pop_.mstep.empty()) pop_.mstep[s] = step;
   pop_.index_add(s);
   pop_.pred[s] = p;
   pop_.err[s] = e;
@@ -277,13 +288,18 @@ int Agent::insert_child(const double* g1, const double* g2, const double* a, con
   // rarely repeat a rule exactly, and each distinct child would split its niche's
   // experience (docs/algorithm.md).
   if (p_.absorb_radius > 0.0) {
-    const int near = near_rule(s, set);
+    // m_adapt_absorb: the radius shrinks with the child's own step below m, so that a
+    // lineage of fine steps refines a boundary instead of being absorbed.
+    const double r = p_.m_adapt_absorb && !pop_.mstep.empty() && p_.m > 0.0
+                         ? p_.absorb_radius * std::min(1.0, step / p_.m)
+                         : p_.absorb_radius;
+    const int near = near_rule(s, set, r);
     if (near >= 0) return absorb(near);
   }
   return s;
 }
 
-int Agent::near_rule(int s, const std::vector<int>& set) const {
+int Agent::near_rule(int s, const std::vector<int>& set, double radius) const {
   int best = -1;
   double best_d = 0.0;
   for (int q : set) {
@@ -292,14 +308,14 @@ int Agent::near_rule(int s, const std::vector<int>& set) const {
     if (p_.absorb_accurate && !could_subsume(q)) continue;
     // The largest move of a bound, in widths of q's interval (both within the bounds).
     double d = 0.0;
-    for (int i = 0; i < d_ && d <= p_.absorb_radius; ++i) {
+    for (int i = 0; i < d_ && d <= radius; ++i) {
       double lq, hq, ls, hs;
       bounded_interval(q, i, lq, hq);
       bounded_interval(s, i, ls, hs);
       const double w = std::max(hq - lq, 1e-6 * (in_b_(i, 1) - in_b_(i, 0)));
       d = std::max(d, std::max(std::fabs(ls - lq), std::fabs(hs - hq)) / w);
     }
-    if (d <= p_.absorb_radius && (best < 0 || d < best_d)) {
+    if (d <= radius && (best < 0 || d < best_d)) {
       best = q;
       best_d = d;
     }

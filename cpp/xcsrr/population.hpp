@@ -62,6 +62,9 @@ class Population {
   // curvature and the mean squared residuals of the model and of its offset, at
   // [slot * ((na + 1) (d + 1) + 3)]; empty otherwise.
   std::vector<double> pgrad;
+  // Self-adaptive mutation (m_adapt > 0): each slot's own condition mutation step, a
+  // fraction of each input range; empty otherwise.
+  std::vector<double> mstep;
   std::vector<double> pred, err, fit, exp, ts, as;
   std::vector<int> num;
   std::vector<std::uint8_t> alive;

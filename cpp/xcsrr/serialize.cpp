@@ -250,6 +250,15 @@ struct AgentWriter {
       for (double v : a.pop_.pgrad) w.f64(v);
     }
   }
+
+  // Self-adaptive mutation: each slot's mutation step (an optional last section, present
+  // with m_adapt > 0).
+  void mutation_steps() {
+    if (!a.pop_.mstep.empty()) {
+      w.u8(3);
+      for (double v : a.pop_.mstep) w.f64(v);
+    }
+  }
 };
 
 std::string Agent::serialize() const {
@@ -263,6 +272,7 @@ std::string Agent::serialize() const {
   out.counterfactual();
   out.gains();
   out.payoff_models();
+  out.mutation_steps();
   const std::string& payload = w.bytes();
   Writer h;
   for (char c : kMagic) h.u8(static_cast<std::uint8_t>(c));
@@ -553,8 +563,9 @@ struct AgentLoader {
     }
   }
 
-  // The optional last sections, each after a tag: the recursive least-squares gains (1),
-  // the local payoff models (2, allocated with the parameters that call for them).
+  // The optional last sections, each after a tag, in this order: the recursive
+  // least-squares gains (1), the local payoff models (2) and the self-adaptive mutation
+  // steps (3), these two allocated with the parameters that call for them.
   void gains() {
     if (r.done()) return;
     std::uint8_t tag = r.u8();
@@ -569,11 +580,22 @@ struct AgentLoader {
       if (r.done()) return;
       tag = r.u8();
     }
-    if (tag != 2 || a.pop_.pgrad.empty()) damaged("trailing bytes");
-    r.need(a.pop_.pgrad.size() * 8);
-    for (double& x : a.pop_.pgrad) {
+    if (tag == 2) {
+      if (a.pop_.pgrad.empty()) damaged("trailing bytes");
+      r.need(a.pop_.pgrad.size() * 8);
+      for (double& x : a.pop_.pgrad) {
+        x = r.f64();
+        if (!std::isfinite(x)) damaged("non-finite payoff model");
+      }
+      if (r.done()) return;
+      tag = r.u8();
+    }
+    if (tag != 3 || a.pop_.mstep.empty()) damaged("trailing bytes");
+    r.need(a.pop_.mstep.size() * 8);
+    for (double& x : a.pop_.mstep) {
       x = r.f64();
-      if (!std::isfinite(x)) damaged("non-finite payoff model");
+      if (!(x >= std::min(a.p_.m_adapt_min, a.p_.m) && x <= a.p_.m))
+        damaged("mutation step out of range");
     }
   }
 };

@@ -389,7 +389,8 @@ class XCSRR:
         unused with ``prediction_model="constant"``), ``error``,
         ``fitness``, ``experience``, ``time_stamp``, ``set_size``, ``best_action`` (the share of
         steps its cluster was a best one of [M]; 1 unless ``best_action_deletion > 0``),
-        ``numerosity``, ``slot``.
+        ``mutation_step`` (the condition mutation step of its GA children, a fraction of
+        each input range; ``m`` unless ``m_adapt > 0``), ``numerosity``, ``slot``.
 
         ``flat=True``: every column 1-D (``lower_0``, ..., ``action_0``, ...,
         ``slope_0_0``, ... for action k along input i as ``slope_k_i``), ready for

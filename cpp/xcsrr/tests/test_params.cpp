@@ -39,11 +39,14 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.action_credit == ActionCredit::Local);
   CHECK(p.epsilon_niche_trust == 0.2);
   CHECK(p.m_decades == 0.0);
+  CHECK(p.m_adapt == 0.0);
+  CHECK(p.m_adapt_min == 0.001);
+  CHECK(p.m_adapt_absorb == false);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 69);
+  REQUIRE(s.size() == 72);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "rls_delta");
   for (const auto& spec : s) {
