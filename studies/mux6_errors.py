@@ -4,7 +4,8 @@ exploit trial pairs, N 2000, the same inputs and test set), then for every miscl
 test input the distance to 0.5 of the inputs that decide its class (the two address bits
 and the addressed bit).
 
-Run: python studies/mux6_errors.py [--seeds 4] [--pairs 100000] [--dump D] [NAME=VALUE ...]
+Run: python studies/mux6_errors.py [--seeds 4 | --fresh K] [--pairs 100000] [--dump D]
+                                   [NAME=VALUE ...]
 
 Prints one JSON line per seed (accuracy, macro-classifiers, errors, the errors farther than
 0.02 from every deciding boundary, the share within 0.01 and 0.02 of 0.5) and the mean
@@ -91,12 +92,17 @@ def main() -> None:
     ap.add_argument("--pairs", type=int, default=100000)
     ap.add_argument("--dump", type=float, default=-1.0,
                     help="list the match sets of the errors farther than this from a boundary")
+    ap.add_argument("--fresh", type=int, default=0, metavar="K",
+                    help="K fresh seeds instead (11, 12, ...: in neither half of the suite), "
+                         "to recheck a choice made on the selection seeds")
     ap.add_argument("overrides", nargs="*", help="NAME=VALUE parameter overrides")
     a = ap.parse_args()
     params = xcsrr.Params(**{k: parse_value(v)
                              for k, v in (kv.split("=", 1) for kv in a.overrides)})
     acc = []
-    for seed in HALVES["selection"][:a.seeds]:
+    last = max(HALVES["all"])
+    seeds = range(last + 1, last + 1 + a.fresh) if a.fresh > 0 else HALVES["selection"][:a.seeds]
+    for seed in seeds:
         r = run(seed, a.pairs, params, a.dump)
         acc.append(r["accuracy"])
         print(json.dumps(r), flush=True)

@@ -174,13 +174,13 @@ constexpr int kMaxCreditWindow = 64;
   X(double, m_decades, 0.0, 0.0, Range::closed(0, 6),                                             \
     "0: a condition gene moves by U(-m, m); D > 0: by m 10^(-D u) with u ~ U(0, 1) and a random " \
     "sign, as many steps in each decade below m (boundaries refined at every scale)")             \
-  X(double, m_adapt, 0.0, 0.0, Range::closed(0, 4),                                              \
+  X(double, m_adapt, 0.5, 0.0, Range::closed(0, 4),                                              \
     "0: every rule's condition genes mutate by steps of m; tau > 0: self-adaptive steps, each "   \
     "rule carries its own step s (covering: m), a GA child takes its parent's times "              \
     "exp(tau N(0, 1)), clipped to [m_adapt_min, m], and mutates by s in m's place")              \
   X(double, m_adapt_min, 0.001, 0.001, Range::open_closed(0, 1),                                   \
     "m_adapt > 0: the smallest self-adaptive mutation step, fraction of each input range")       \
-  X(bool, m_adapt_absorb, false, false, Range::any(),                                              \
+  X(bool, m_adapt_absorb, true, false, Range::any(),                                               \
     "m_adapt > 0: a child's absorption radius is absorb_radius times min(1, s / m), s its own "  \
     "step, so that the refinements of fine-step lineages enter")                                  \
   X(double, m_action, 0.0, 0.1, Range::closed(0, 1),                                               \

@@ -36,9 +36,10 @@ from .params import Params
 #: of the 2-D sin-cos map): cover only an empty match set (XCSF), no don't-care intervals,
 #: GA children absorbed by identical rules only, and a more frequent GA (every 25 trials of
 #: a niche, XCSF's theta_ea) with smaller tournaments and a higher mutation rate, the
-#: pressure that narrows the relevant inputs and leaves the irrelevant ones wide.
+#: pressure that narrows the relevant inputs and leaves the irrelevant ones wide; and
+#: the fixed mutation step (m_adapt 0: self-adaptive steps cost these maps a little).
 SUPERVISED_PARAMS: Dict[str, Any] = {"theta_mna": 1, "p_hash": 0.0, "absorb_radius": 0.0,
-                                     "theta_ga": 25.0, "tau": 0.2, "mu": 0.05}
+                                     "theta_ga": 25.0, "tau": 0.2, "mu": 0.05, "m_adapt": 0.0}
 MODES = ("supervised", "reward")
 
 

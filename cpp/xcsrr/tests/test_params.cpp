@@ -39,9 +39,9 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.action_credit == ActionCredit::Local);
   CHECK(p.epsilon_niche_trust == 0.2);
   CHECK(p.m_decades == 0.0);
-  CHECK(p.m_adapt == 0.0);
+  CHECK(p.m_adapt == 0.5);
   CHECK(p.m_adapt_min == 0.001);
-  CHECK(p.m_adapt_absorb == false);
+  CHECK(p.m_adapt_absorb);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
