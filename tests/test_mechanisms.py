@@ -128,6 +128,7 @@ def test_defaults_and_table1_differ_only_where_documented():
                        "epsilon_0", "epsilon_units", "best_action_deletion", "action_model",
                        "cluster_by", "m_action", "noise_share", "absorb_radius",
                        "exploration", "support_margin", "pessimism", "clip_test",
+                       "m_adapt", "m_adapt_absorb",
                        "action_credit", "epsilon_niche", "epsilon_niche_trust"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
@@ -526,7 +527,7 @@ def test_m_decades_draws_the_mutation_step_on_a_log_scale(bare_agent, decades):
     steps = []
     for seed in range(60):
         ag = bare_agent(theta_ga=0, chi=0.0, mu=1.0, m=0.1, m_decades=decades, N=100,
-                        seed=seed)
+                        seed=seed, m_adapt=0.0)
         ag.insert([0.3], [0.7], [0.5], prediction=5.0, error=0.0, fitness=1.0,
                   experience=100)
         ag.act([0.5], explore=False)
@@ -644,10 +645,11 @@ def test_clip_test_clips_the_test_decisions_and_leaves_learning_alone():
     # and off (learning reads unclipped predictions either way), and the clipped test
     # decisions more accurate on 2000 held-out inputs: a child's linear prediction, fitted
     # at a few inputs, extrapolates above the payoff 1 and outbids an established cluster
-    # at 1 (measured 0.9515 against 0.944, with the shared credit it was chosen under).
+    # at 1 (measured 0.9515 against 0.944, with the shared credit and the fixed mutation
+    # step it was chosen under).
     def run(clip):
         ag = xcsrr.XCSRR([[0, 1]] * 6, [[0, 1]], seed=1, N=2000, gamma=0.0, clip_test=clip,
-                         action_credit="shared", epsilon_niche=0.0)
+                         action_credit="shared", epsilon_niche=0.0, m_adapt=0.0)
         for x in np.random.default_rng(2001).uniform(size=(20000, 6)):
             a = ag.act(x)
             ag.reward(1.0 if int(a[0] > 0.5) == problems.mux6(x) else 0.0, done=True)

@@ -154,9 +154,10 @@ def test_readme_python_plant_example_runs(capsys):
     assert "3000, model" in code
     exec(compile(code, "README.md", "exec"), {"__name__": "readme"})
     rms = float(capsys.readouterr().out)
-    # Measured 1.445 N m after 3000 steps (0.951 after the example's 33000); the locked
-    # torso's is 2.588 N m on the same test sequence.
-    assert 1.30 < rms < 1.60
+    # Measured 1.128 N m after 3000 steps (1.445 with the fixed mutation step, m_adapt=0;
+    # 0.951 after the example's 33000 then); the locked torso's is 2.588 N m on the same
+    # test sequence.
+    assert 1.00 < rms < 1.25
 
 
 def test_readme_quotes_the_sb3_results_file():

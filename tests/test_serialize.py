@@ -93,7 +93,7 @@ def test_waiting_counterfactual_decisions_are_saved_and_forgeries_refused():
 
     from savefile import SavedFile, seal
     a = xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=7, N=300, theta_mna=6, theta_ga=10,
-                    gamma=0.0)
+                    gamma=0.0, m_adapt=0.0)  # no mutation steps' section after the models
     rng = np.random.default_rng(8)
     for _ in range(30):  # a population, then one decision left waiting
         acts, _ = a.counterfactual_act(rng.uniform(size=3))
@@ -151,9 +151,11 @@ def test_self_adaptive_mutation_steps_are_saved_and_forgeries_refused():
     import struct
 
     from savefile import SavedFile, seal
-    off = make()
+    off = xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=7, N=300, theta_mna=6, theta_ga=10,
+                      m_adapt=0.0)
     run(off, 200, np.random.default_rng(5))
     assert SavedFile(off.to_bytes()).mutation_steps is None
+    assert SavedFile(make().to_bytes()).mutation_steps is not None  # the default: on
     a = xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=7, N=300, theta_mna=6, theta_ga=10,
                     m_adapt=0.5)
     run(a, 400, np.random.default_rng(1))
