@@ -86,6 +86,10 @@ def test_unknown_and_wrong_types():
         p.N = 2.5
     with pytest.raises(TypeError, match="beta"):
         p.beta = "fast"
+    # An integer beyond int's range is named as such, not as a non-integer.
+    with pytest.raises(ValueError, match="N is out of the integer range"):
+        xcsrr.XCSRR([[0, 1]], [[0, 1]], N=10**12)
+    assert p.N == 7000
     with pytest.raises(ValueError, match="linkage"):
         p.linkage = "ward"
     with pytest.raises(TypeError, match="params"):

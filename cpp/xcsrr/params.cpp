@@ -97,7 +97,8 @@ void set_param(Params& p, const std::string& name, double value) {
     if constexpr (std::is_same_v<T, bool>) {
       v = value != 0.0;
     } else if constexpr (std::is_same_v<T, int>) {
-      if (value != std::floor(value) || std::fabs(value) > 2e9) bad(name, "must be an integer");
+      if (value != std::floor(value)) bad(name, "must be an integer");
+      if (std::fabs(value) > 2e9) bad(name, "is out of the integer range [-2e9, 2e9]");
       v = static_cast<int>(value);
     } else if constexpr (std::is_enum_v<T>) {
       if (value != std::floor(value) || value < 0 || value >= n_choices)
