@@ -59,6 +59,28 @@ def _check_budget(est: Any) -> None:
         raise TypeError("params must be a dict of xcsrr.Params values")
 
 
+def _check_validation_fraction(vf: Any) -> None:
+    if isinstance(vf, bool) or not isinstance(vf, (int, float, np.integer, np.floating)) \
+            or not 0.0 <= float(vf) < 1.0:
+        raise ValueError(f"validation_fraction must be a number in [0, 1), got {vf!r}")
+
+
+def _supervised_trials(agent: XCSRR, X: np.ndarray, Y: np.ndarray, n_steps: int,
+                       validation_fraction: float, rng: np.random.RandomState) -> None:
+    # n_steps trials on rows drawn uniformly. A share of the rows held out: the rules'
+    # errors (and so fitness, the GA and deletion) are measured on rows they never learnt,
+    # then the held-out rows are learnt once each at the end (docs/algorithm.md,
+    # "Held-out errors"). No row held out (or every row): every trial both learns and
+    # measures, XCSF's.
+    order = rng.randint(0, X.shape[0], size=int(n_steps))
+    held = rng.random_sample(X.shape[0]) < validation_fraction
+    if not held.any() or held.all():
+        agent.fit(X, Y, order)
+        return
+    agent.fit(X, Y, order, held=held)
+    agent.fit(X, Y, np.flatnonzero(held))
+
+
 class XCSRRRegressor(RegressorMixin, BaseEstimator):
     """An XCSRR agent trained by supervised trials (default) or by rewards.
 
@@ -106,16 +128,7 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
 
     def _train(self, X: np.ndarray, Y: np.ndarray, rng: np.random.RandomState) -> None:
         if self.mode_ == "supervised":
-            # A share of the rows held out: the rules' errors (and so fitness, the GA and
-            # deletion) are measured on rows they never learnt, then the held-out rows are
-            # learnt once each at the end (docs/algorithm.md, "Held-out errors").
-            order = rng.randint(0, X.shape[0], size=int(self.n_steps))
-            held = rng.random_sample(X.shape[0]) < self.validation_fraction
-            if not held.any() or held.all():
-                self.agent_.fit(X, Y, order)
-                return
-            self.agent_.fit(X, Y, order, held=held)
-            self.agent_.fit(X, Y, np.flatnonzero(held))
+            _supervised_trials(self.agent_, X, Y, self.n_steps, self.validation_fraction, rng)
             return
         scale = 10.0 / (self.agent_.action_bounds[:, 1] - self.agent_.action_bounds[:, 0])
         act, reward = self.agent_.act, self.agent_.reward
@@ -125,10 +138,7 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
 
     def _check_setup(self) -> None:
         _check_budget(self)
-        vf = self.validation_fraction
-        if isinstance(vf, bool) or not isinstance(vf, (int, float, np.integer, np.floating)) \
-                or not 0.0 <= float(vf) < 1.0:
-            raise ValueError(f"validation_fraction must be a number in [0, 1), got {vf!r}")
+        _check_validation_fraction(self.validation_fraction)
         if not isinstance(self.mode, str) or self.mode not in MODES:
             raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
 
@@ -181,22 +191,30 @@ class XCSRRClassifier(ClassifierMixin, BaseEstimator):
         Supervised trials of ``fit``, each on a training sample drawn uniformly.
     N : int
         Population bound (micro-classifiers).
+    validation_fraction : float in [0, 1)
+        The share of the rows (drawn at random) held out while training, as the
+        regressor's: the rules' errors, and so their fitness, are measured on the held-out
+        rows only and their actions learnt on the others, so that a rule that memorises
+        noisy labels is not judged accurate; the held-out rows are learnt once each at the
+        end. 0: every trial both learns and measures (XCSF's).
     params : dict, optional
         Further ``xcsrr.Params`` values (names as in ``Params.names()``).
     random_state : int, RandomState or None
         Seeds the agent and the order of the samples.
     """
 
-    def __init__(self, n_steps: int = 20000, N: int = 1000,
+    def __init__(self, n_steps: int = 20000, N: int = 1000, validation_fraction: float = 0.0,
                  params: Optional[Dict[str, Any]] = None, random_state: Any = None):
         self.n_steps = n_steps
         self.N = N
+        self.validation_fraction = validation_fraction
         self.params = params
         self.random_state = random_state
 
     def fit(self, X: Any, y: Any) -> "XCSRRClassifier":
         """Train a fresh agent for ``n_steps`` supervised trials on (X, y); returns self."""
         _check_budget(self)
+        _check_validation_fraction(self.validation_fraction)
         X, y = validate_data(self, X, y, dtype=np.float64)
         check_classification_targets(y)
         self.classes_, code = np.unique(y, return_inverse=True)
@@ -206,7 +224,7 @@ class XCSRRClassifier(ClassifierMixin, BaseEstimator):
         params = Params(**{**SUPERVISED_PARAMS, **(self.params or {})}).update(N=self.N)
         self.agent_ = XCSRR(_bounds(X), _bounds(Y), params=params,
                             seed=int(rng.randint(0, 2**31 - 1)))
-        self.agent_.fit(X, Y, rng.randint(0, X.shape[0], size=int(self.n_steps)))
+        _supervised_trials(self.agent_, X, Y, self.n_steps, self.validation_fraction, rng)
         return self
 
     def predict_proba(self, X: Any) -> np.ndarray:
