@@ -97,3 +97,64 @@ def test_classifier_learns_the_real_6_multiplexer():
     p = m.predict_proba(X[5000:5010])
     assert p.shape == (10, 2) and np.allclose(p.sum(axis=1), 1.0)
     assert set(m.classes_) == {0, 1}
+
+
+def test_classifier_held_out_rows_only_measure_then_learn_once(monkeypatch):
+    # The split reaches the agent: one pass of n_steps trials with the drawn rows held out
+    # (they only measure the rules, the others only train them: tests/test_supervised.py),
+    # then every held-out row learnt once, and nothing else.
+    import xcsrr.estimators as est
+
+    calls = []
+
+    class Spy(est.XCSRR):
+        def fit(self, X, Y, order=None, held=None):
+            calls.append((np.asarray(order).copy(), None if held is None else held.copy()))
+            return super().fit(X, Y, order, held=held)
+
+    monkeypatch.setattr(est, "XCSRR", Spy)
+    rng = np.random.default_rng(4)
+    X = rng.uniform(size=(400, 3))
+    y = (X[:, 0] > 0.5).astype(int)
+    m = est.XCSRRClassifier(n_steps=3000, N=200, validation_fraction=0.25,
+                            random_state=0).fit(X, y)
+    assert len(calls) == 2
+    (order, held), (final, none) = calls
+    assert len(order) == 3000 and held.shape == (400,) and held.dtype == bool
+    assert 0.18 < held.mean() < 0.32                        # a quarter drawn
+    assert np.array_equal(final, np.flatnonzero(held)) and none is None
+    assert m.agent_.time == 3000 + held.sum()
+    calls.clear()
+    est.XCSRRClassifier(n_steps=3000, N=200, validation_fraction=0.0, random_state=0).fit(X, y)
+    assert len(calls) == 1 and calls[0][1] is None and len(calls[0][0]) == 3000
+
+
+@pytest.mark.parametrize("bad", [-0.1, 1.0, "0.2", True, float("nan")])
+def test_classifier_validation_fraction_is_checked(bad):
+    from xcsrr.estimators import XCSRRClassifier
+
+    X = np.linspace(0, 1, 40)[:, None]
+    y = (X[:, 0] > 0.5).astype(int)
+    m = XCSRRClassifier(validation_fraction=bad)
+    with pytest.raises(ValueError, match="validation_fraction must be a number in"):
+        m.fit(X, y)
+    assert not hasattr(m, "agent_")
+
+
+def test_held_out_errors_keep_the_classifier_from_fitting_noisy_labels():
+    # make_classification with a fifth of the labels drawn at random, 560 rows to train:
+    # XCSF's in-sample errors (validation_fraction=0) let narrow rules memorise the wrong
+    # labels. Measured (random_state 0): test 0.8125 against 0.675, training 0.834
+    # against 0.964 (random_state 1-2: 0.767-0.800 against 0.713-0.721; gradient boosting
+    # about 0.80 on such data, bench/bench_classification.py).
+    from sklearn.datasets import make_classification
+    from sklearn.model_selection import train_test_split
+    from xcsrr.estimators import XCSRRClassifier
+
+    X, y = make_classification(800, 10, n_informative=4, flip_y=0.2, random_state=1)
+    Xtr, Xte, ytr, yte = train_test_split(X, y, test_size=0.3, stratify=y, random_state=1)
+    held = XCSRRClassifier(random_state=0).fit(Xtr, ytr)
+    plain = XCSRRClassifier(random_state=0, validation_fraction=0.0).fit(Xtr, ytr)
+    assert held.score(Xte, yte) > 0.78
+    assert plain.score(Xte, yte) < 0.72
+    assert plain.score(Xtr, ytr) > 0.93 and held.score(Xtr, ytr) < 0.9

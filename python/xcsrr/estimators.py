@@ -182,13 +182,16 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
 class XCSRRClassifier(ClassifierMixin, BaseEstimator):
     """A classifier on supervised trials: the agent learns the one-hot code of each
     sample's class (``XCSRR.fit``, one action per class, ``SUPERVISED_PARAMS`` under
-    ``params``); ``predict_proba`` is the estimate clipped to [0, 1] and normalised,
-    ``predict`` its most probable class.
+    ``params``), the rules' errors measured on a held-out share of the rows as the
+    regressor's; ``predict_proba`` is the estimate clipped to [0, 1] and normalised,
+    ``predict`` its most probable class. The defaults (the regressor's: 40k trials, a
+    fifth held out, N 1000) were chosen on bench/bench_classification.py's selection set.
 
     Parameters
     ----------
     n_steps : int
-        Supervised trials of ``fit``, each on a training sample drawn uniformly.
+        Supervised trials of ``fit``, each on a training sample drawn uniformly (then
+        each held-out row once).
     N : int
         Population bound (micro-classifiers).
     validation_fraction : float in [0, 1)
@@ -203,7 +206,7 @@ class XCSRRClassifier(ClassifierMixin, BaseEstimator):
         Seeds the agent and the order of the samples.
     """
 
-    def __init__(self, n_steps: int = 20000, N: int = 1000, validation_fraction: float = 0.0,
+    def __init__(self, n_steps: int = 40000, N: int = 1000, validation_fraction: float = 0.2,
                  params: Optional[Dict[str, Any]] = None, random_state: Any = None):
         self.n_steps = n_steps
         self.N = N
