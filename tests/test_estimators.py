@@ -84,8 +84,9 @@ def test_classifier_passes_scikit_learns_estimator_checks():
 
 
 def test_classifier_learns_the_real_6_multiplexer():
-    # Supervised trials on the class (measured: test accuracy 0.993-0.9945 on seeds 0-2, 20k
-    # trials; a constant scores about 0.5).
+    # Supervised trials on the class (measured at the defaults, 40k trials with a fifth of
+    # the rows held out: test accuracy 0.990-0.995 on seeds 0-2, 0.9925 on seed 0; 20k
+    # trials, every trial both, 0.993-0.9945; a constant scores about 0.5).
     from xcsrr import problems
     from xcsrr.estimators import XCSRRClassifier
 
@@ -158,3 +159,23 @@ def test_held_out_errors_keep_the_classifier_from_fitting_noisy_labels():
     assert held.score(Xte, yte) > 0.78
     assert plain.score(Xte, yte) < 0.72
     assert plain.score(Xtr, ytr) > 0.93 and held.score(Xtr, ytr) < 0.9
+
+
+def test_bench_classification_runs_and_reads_its_settings():
+    # bench/bench_classification.py on the library's public names: its settings parser
+    # splits the classifier's own parameters from Params names, and one small run scores.
+    import importlib.util
+    import pathlib
+
+    path = pathlib.Path(__file__).resolve().parents[1] / "bench" / "bench_classification.py"
+    spec = importlib.util.spec_from_file_location("bench_classification", path)
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    assert bench.xcsrr_settings(["n_steps=500", "validation_fraction=0.3", "beta=0.2"]) == \
+        {"n_steps": 500, "validation_fraction": 0.3, "params": {"beta": 0.2}}
+    with pytest.raises(SystemExit, match="name=value"):
+        bench.xcsrr_settings(["n_steps"])
+    out = bench.run("moons", 0, {"n_steps": 2000, "N": 200}, ["xcsrr", "logistic"])
+    # Measured: xcsrr 0.844 (2000 trials), logistic regression 0.850 (a constant 0.5).
+    assert out["xcsrr"]["accuracy"] > 0.8 and out["logistic"]["accuracy"] > 0.8
+    assert out["xcsrr"]["cpu_s"] > 0.0
