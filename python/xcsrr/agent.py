@@ -302,8 +302,8 @@ class XCSRR:
         ``held`` (optional, one bool per row) splits the rows: a held-out row only
         measures the rules that match it (their error and fitness; no covering, no
         learning of actions), and the other rows only train the actions, so that every
-        error is measured on rows its rule never learnt (``XCSRRRegressor``'s
-        ``validation_fraction``)."""
+        error is measured on rows its rule never learnt (the ``validation_fraction`` of
+        ``XCSRRRegressor`` and ``XCSRRClassifier``)."""
         Xa = _check.numeric_array(X, "X")
         Ya = _check.numeric_array(Y, "Y")
         if Xa.ndim == 1 and self.n_inputs == 1:
