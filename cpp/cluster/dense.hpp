@@ -17,6 +17,10 @@ struct DenseWork {
   std::vector<double> centers, size, nnd;
   std::vector<std::uint8_t> alive;
   std::vector<int> nn;
+  // dense_centers in 2 and 3 dimensions: the alive centers by coordinate in index order
+  // (live_xyz[k * matrix_n + p] for the point live[p]), and one center's distances to them.
+  std::vector<double> live_xyz, row;
+  std::vector<int> live;
   // Per-point state for n points; the distance matrix and centers for up to matrix_n.
   void reserve(std::size_t n, std::size_t dim, std::size_t matrix_n);
   // One-sided nearest neighbour of i among the alive j > i (nn[i] = -1 when none).
