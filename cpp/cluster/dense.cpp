@@ -141,7 +141,7 @@ namespace {
 // one center to all of them run two at a time.
 struct LiveCenters {
   DenseWork& ws;
-  int n, dim, L;
+  int n, dim, L, pa = -1;  // pa: the position of the last merge's a
   bool by_coordinate;
   LiveCenters(DenseWork& w, const double* points, int np, int d)
       : ws(w), n(np), dim(d), L(np), by_coordinate(d == 2 || d == 3) {
@@ -175,18 +175,36 @@ struct LiveCenters {
     const int pb = position(b);
     std::copy(ws.live.begin() + pb + 1, ws.live.begin() + L, ws.live.begin() + pb);
     --L;
+    pa = position(a);
     if (!by_coordinate) {
       for (int p = 0; p < L; ++p) ws.row[p] = distance(C(a), C(ws.live[p]), dim);
       return;
     }
     double* x = ws.live_xyz.data();
-    const int pa = position(a);
     for (int k = 0; k < dim; ++k) {
       double* xk = x + k * stride();
       std::copy(xk + pb + 1, xk + L + 1, xk + pb);
       xk[pa] = C(a)[k];
     }
     distances_by_coordinate(C(a), x, stride(), L, dim, ws.row.data());
+  }
+  // DenseWork::nearest_after(i) for the point at position pi: the same choice over the live
+  // points after it, without the alive test.
+  void nearest_after(int i, int pi) {
+    const std::size_t base = condensed(n, i, i + 1) - static_cast<std::size_t>(i + 1);
+    const double* dist = ws.dist.data();
+    double bd = kInf;
+    int bj = -1;
+    for (int p = pi + 1; p < L; ++p) {
+      const int j = ws.live[p];
+      const double d = dist[base + j];  // the pair (i, j), wrapping back into range
+      if (bj < 0 || d < bd) {
+        bd = d;
+        bj = j;
+      }
+    }
+    ws.nn[i] = bj;
+    ws.nnd[i] = bd;
   }
 };
 
@@ -196,7 +214,6 @@ void dense_centers(const double* points, int n, int dim, const double* w, double
                    DenseWork& ws, MergeFn merge) {
   auto& dist = ws.dist;
   auto& size = ws.size;
-  auto& alive = ws.alive;
   auto& nn = ws.nn;
   auto& nnd = ws.nnd;
   ws.centers.assign(points, points + static_cast<std::size_t>(n) * dim);
@@ -206,10 +223,9 @@ void dense_centers(const double* points, int n, int dim, const double* w, double
   auto C = [&](int i) { return &ws.centers[static_cast<std::size_t>(i) * dim]; };
   LiveCenters live(ws, points, n, dim);
   live.all_distances(dist);
-  alive.assign(n, 1);
   nn.assign(n, -1);
   nnd.assign(n, kInf);
-  for (int i = 0; i + 1 < n; ++i) ws.nearest_after(i, n);
+  for (int i = 0; i + 1 < n; ++i) live.nearest_after(i, i);
   for (int step = 0; step + 1 < n; ++step) {
     int a = -1;
     double best = kInf;
@@ -224,7 +240,6 @@ void dense_centers(const double* points, int n, int dim, const double* w, double
     const int b = nn[a];
     merge_center(C(a), C(b), dim, median ? 0.5 : size[b] / (size[a] + size[b]));
     size[a] += size[b];
-    alive[b] = 0;
     merge(a, b, best, C(a));
     live.merged(a, b);
     for (int p = 0; p < live.L; ++p) {
@@ -234,17 +249,17 @@ void dense_centers(const double* points, int n, int dim, const double* w, double
       if (k < a) {
         dist[condensed(n, k, a)] = d;
         if (nn[k] == a || nn[k] == b) {
-          ws.nearest_after(k, n);
+          live.nearest_after(k, p);
         } else if (d < nnd[k] || (d == nnd[k] && a < nn[k])) {
           nn[k] = a;
           nnd[k] = d;
         }
       } else {
         dist[condensed(n, a, k)] = d;
-        if (k < b && nn[k] == b) ws.nearest_after(k, n);
+        if (k < b && nn[k] == b) live.nearest_after(k, p);
       }
     }
-    ws.nearest_after(a, n);
+    live.nearest_after(a, live.pa);
   }
 }
 
