@@ -640,6 +640,33 @@ def test_beta_action_min_falls_with_the_rule_experience(bare_agent, exp, floor, 
     assert near((moved - 0.5) / (applied - 0.5), rate, 1e-9), (moved, applied)
 
 
+def test_test_experience_discounts_young_rules_at_test_decisions_only(bare_agent):
+    # Two clusters at x: A (action 0.2) holds an experienced rule predicting 8 and a new
+    # one predicting 2, B (action 0.8) an experienced rule predicting 6, all of fitness
+    # 0.5. Eq. 1 gives A (8 + 2) / 2 = 5 < 6: B. With K = 100 the new rule votes with
+    # (0 + 1) / 100 of its fitness: A (8 * 0.5 + 2 * 0.005) / 0.505 = 7.94 > 6: A; the
+    # experienced rules (exp + 1 >= K) keep their whole vote. A learning decision
+    # (learn=True) reads Eq. 1 unchanged.
+    def agent(**kw):
+        ag = bare_agent(**kw)
+        ag.insert([0.0], [1.0], [0.2], prediction=8.0, fitness=0.5, experience=99)
+        ag.insert([0.0], [1.0], [0.2], prediction=2.0, fitness=0.5, experience=0)
+        ag.insert([0.0], [1.0], [0.8], prediction=6.0, fitness=0.5, experience=99)
+        return ag
+    assert near(agent().predict([[0.5]]), [[0.8]])
+    assert near(agent(test_experience=1.0).predict([[0.5]]), [[0.8]])  # K <= 1: off
+    ag = agent(test_experience=100.0)
+    assert near(ag.predict([[0.5]]), [[0.2]])
+    assert near(ag.act([0.5], explore=False, learn=False), [0.2])
+    # K = 12: the new rule votes 1/12, A (4 + 2 / 24) / (0.5 + 0.5 / 12) = 7.54 > 6.
+    assert near(agent(test_experience=12.0).predict([[0.5]]), [[0.2]])
+    # K = 1.5: the new rule votes 2/3, A (4 + 2/3) / (5/6) = 5.6 < 6: B.
+    assert near(agent(test_experience=1.5).predict([[0.5]]), [[0.8]])
+    assert near(ag.act([0.5], explore=False), [0.8])  # a learning decision: Eq. 1
+    with pytest.raises(ValueError, match="test_experience"):
+        xcsrr.Params(test_experience=-1.0)
+
+
 def test_clip_test_clips_the_test_decisions_and_leaves_learning_alone():
     # The real 6-multiplexer, 20k explore trials: the same population with clip_test on
     # and off (learning reads unclipped predictions either way), and the clipped test

@@ -102,6 +102,8 @@ void Agent::build_prediction_array(bool test) {
   const bool clip = (p_.clip_prediction || (test && p_.clip_test)) &&
                     p_.prediction_model != PredictionModel::Constant;
   const double k = p_.pessimism;
+  // test_experience: a test decision discounts each young rule's vote (its fitness here).
+  const double kexp = test ? p_.test_experience : 0.0;
   // The sums of Eq. 1 through local pointers and the inputs' bounds read once (the
   // stores into the sums could alias the population's arrays, which the compiler would
   // otherwise reload for every rule): rule_prediction's arithmetic, in its order.
@@ -117,7 +119,8 @@ void Agent::build_prediction_array(bool test) {
   const int d = d_, n = static_cast<int>(M_.size());
   const std::size_t cap = static_cast<std::size_t>(pop_.cap);
   const double *Q = pop_.Q.data(), *V = pop_.V.data(), *plo_c = pop_.lo.data(),
-               *phi_c = pop_.hi.data(), *fit = pop_.fit.data(), *err = pop_.err.data();
+               *phi_c = pop_.hi.data(), *fit = pop_.fit.data(), *err = pop_.err.data(),
+               *ex = pop_.exp.data();
   double *pa = pa_.data(), *choice = choice_.data(), *fsum_c = pa_fsum_.data(),
          *plain = pa_plain_.data();
   for (int j = 0; j < n; ++j) {
@@ -135,7 +138,7 @@ void Agent::build_prediction_array(bool test) {
       p = rule_prediction(s, x_.data());
     }
     if (clamp) p = std::min(phi, std::max(plo, p));
-    const double f = fit[s];
+    const double f = kexp > 1.0 ? fit[s] * std::min(1.0, (ex[s] + 1.0) / kexp) : fit[s];
     pa[c] += p * f;
     choice[c] += (p - k * err[s]) * f;
     fsum_c[c] += f;

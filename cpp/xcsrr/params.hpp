@@ -234,6 +234,10 @@ constexpr int kMaxCreditWindow = 64;
     "x clipped into the range of the payoffs credited so far, as clip_prediction does for "      \
     "every decision: an extrapolating linear prediction does not outbid at test; learning is "   \
     "unchanged")                                                                                   \
+  X(double, test_experience, 0.0, 0.0, Range::closed(0, 1e6),                                     \
+    "test decisions (learn = false): each rule's fitness in the prediction array times min(1, "  \
+    "(exp + 1) / K), K this value, so that young rules, which have had few trials to err, "       \
+    "weigh less; learning is unchanged (K <= 1: off)")                                            \
   X(double, pessimism, 1.0, 0.0, Range::closed(0, 100),                                            \
     "the prediction array reads each rule's prediction minus this multiple of its error (a "     \
     "lower bound: an inaccurate rule alone in its cluster does not outbid accurate ones; 0: "   \
