@@ -27,14 +27,16 @@ CASES = {
     # full budgets over 5 seeds the local credit wins on sine, curve and the bandit). Each
     # rule's own self-adaptive mutation step (m_adapt 0.5, m_adapt_absorb); with the fixed
     # step (m_adapt=0): sine 0.0266, plane 0.0146, curve 0.0109, steps 0.0343, bandit
-    # 0.0272, bench 0.6123 at these budgets.
-    "sine": (1, 10000, 0.0151, 0.0174, 0.3),
+    # 0.0272, bench 0.6123 at these budgets. Young rules discounted at test
+    # (test_experience 400); with the whole fitness voting (test_experience=0): sine 0.0151,
+    # plane 0.0066, curve 0.0176, steps 0.0394, bandit 0.0240, bench 0.733.
+    "sine": (1, 10000, 0.0163, 0.0187, 0.3),
     "plane": (1, 10000, 0.0066, 0.0076, 0.5),
-    "curve": (1, 10000, 0.0176, 0.0202, 0.4),
-    "steps": (1, 20000, 0.0394, 0.0453, 0.4),
-    "bandit": (2, 15000, 0.0240, 0.0276, 0.5),
+    "curve": (1, 10000, 0.0177, 0.0202, 0.4),
+    "steps": (1, 20000, 0.0387, 0.0445, 0.4),
+    "bandit": (2, 15000, 0.0242, 0.0278, 0.5),
     # 3 -> 3: regret of 10; the best constant action 1.80, constant predictions 1.76.
-    "bench": (1, 15000, 0.733, 0.84, 0.75),
+    "bench": (1, 15000, 0.734, 0.84, 0.75),
 }
 
 
@@ -56,8 +58,9 @@ def test_corridor_reaches_the_goal_near_the_optimum():
 
 
 def test_mux6_learns_the_real_multiplexer():
-    # 30k explore/exploit trial pairs at N 2000: measured 0.9675 on 2000 held-out inputs
-    # and 0.968 online with seed 1 (0.971 and 0.953 with the fixed mutation step, m_adapt=0;
+    # 30k explore/exploit trial pairs at N 2000: measured 0.971 on 2000 held-out inputs
+    # and 0.976 online with seed 1 (0.9675 and 0.968 with the whole fitness voting at test,
+    # test_experience=0; 0.971 and 0.953 with the fixed mutation step, m_adapt=0;
     # with the shared credit 0.968 and 0.956, seeds 2, 3:
     # 0.9555, 0.977; with XCS's choice of the best cluster 0.955, 0.9595, 0.948); the
     # majority class scores 0.51.

@@ -129,7 +129,8 @@ def test_defaults_and_table1_differ_only_where_documented():
                        "cluster_by", "m_action", "noise_share", "absorb_radius",
                        "exploration", "support_margin", "pessimism", "clip_test",
                        "m_adapt", "m_adapt_absorb",
-                       "action_credit", "epsilon_niche", "epsilon_niche_trust"}
+                       "action_credit", "epsilon_niche", "epsilon_niche_trust",
+                       "test_experience"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
     assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])
@@ -672,11 +673,12 @@ def test_clip_test_clips_the_test_decisions_and_leaves_learning_alone():
     # and off (learning reads unclipped predictions either way), and the clipped test
     # decisions more accurate on 2000 held-out inputs: a child's linear prediction, fitted
     # at a few inputs, extrapolates above the payoff 1 and outbids an established cluster
-    # at 1 (measured 0.9515 against 0.944, with the shared credit and the fixed mutation
-    # step it was chosen under).
+    # at 1 (measured 0.9515 against 0.944, with the shared credit, the fixed mutation
+    # step and the whole fitness voting at test it was chosen under).
     def run(clip):
         ag = xcsrr.XCSRR([[0, 1]] * 6, [[0, 1]], seed=1, N=2000, gamma=0.0, clip_test=clip,
-                         action_credit="shared", epsilon_niche=0.0, m_adapt=0.0)
+                         action_credit="shared", epsilon_niche=0.0, m_adapt=0.0,
+                         test_experience=0.0)
         for x in np.random.default_rng(2001).uniform(size=(20000, 6)):
             a = ag.act(x)
             ag.reward(1.0 if int(a[0] > 0.5) == problems.mux6(x) else 0.0, done=True)

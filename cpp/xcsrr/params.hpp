@@ -234,7 +234,7 @@ constexpr int kMaxCreditWindow = 64;
     "x clipped into the range of the payoffs credited so far, as clip_prediction does for "      \
     "every decision: an extrapolating linear prediction does not outbid at test; learning is "   \
     "unchanged")                                                                                   \
-  X(double, test_experience, 0.0, 0.0, Range::closed(0, 1e6),                                     \
+  X(double, test_experience, 400.0, 0.0, Range::closed(0, 1e6),                                   \
     "test decisions (learn = false): each rule's fitness in the prediction array times min(1, "  \
     "(exp + 1) / K), K this value, so that young rules, which have had few trials to err, "       \
     "weigh less; learning is unchanged (K <= 1: off)")                                            \
