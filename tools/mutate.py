@@ -326,13 +326,18 @@ MUTATIONS += [
     ("controllers: xcsrr_reward on the plant's own model", "python/xcsrr/controllers/classifier.py",
      "reward=self.reward, credit=self.credit, model=self.model)",
      "reward=self.reward, credit=self.credit, model=None)"),
+    ("estimators: no row held out", "python/xcsrr/estimators.py",
+     "held = rng.random_sample(X.shape[0]) < validation_fraction",
+     "held = rng.random_sample(X.shape[0]) < 0.0"),
+    ("estimators: the held-out rows never learnt", "python/xcsrr/estimators.py",
+     "    agent.fit(X, Y, np.flatnonzero(held))\n", ""),
 ]
 
 FAST_TESTS = ["tests/test_payoff.py", "tests/test_mechanisms.py", "tests/test_agent.py",
               "tests/test_cluster.py", "tests/test_experiment.py", "tests/test_serialize.py",
               "tests/test_properties.py", "tests/test_formulation.py",
               "tests/test_controllers.py", "tests/test_force_drive.py", "tests/test_loop.py",
-              "tests/test_supervised.py"]
+              "tests/test_supervised.py", "tests/test_estimators.py"]
 
 
 def default_test(build: pathlib.Path) -> str:
