@@ -153,26 +153,38 @@ if sys.argv[1] == "controller":  # the counterfactual credit, open rows carried 
     plant = tasks.make_plant("torso", "x", 1.0)
     plant.reset(5)
     ctl.train(plant, 750)
-work = {"predict": lambda: a.predict(np.linspace(0, 1, 20_000_000)[:, None]),
-        "controller": lambda: ctl.train(plant, 3_000_000),
-        "run_actions": lambda: loop.run_actions(sim.Torso(), np.zeros((4_000_000, 1))),
-        "run_agent": agent_run,
-        "run_linear": lambda: loop.run_linear(
+# Each entry prepares its inputs and returns the long call: the signal is sent 1.5 s after
+# the call starts, never while its inputs are being made (on a loaded machine that took
+# longer than 1.5 s, and a signal before the call left the call to run to its end).
+def predict_call():
+    X = np.linspace(0, 1, 20_000_000)[:, None]
+    return lambda: a.predict(X)
+def actions_call():
+    A = np.zeros((4_000_000, 1))
+    return lambda: loop.run_actions(sim.Torso(), A)
+work = {"predict": predict_call,
+        "controller": lambda: lambda: ctl.train(plant, 3_000_000),
+        "run_actions": actions_call,
+        "run_agent": lambda: agent_run,
+        "run_linear": lambda: lambda: loop.run_linear(
             sim.Torso(), np.zeros((1, len(sim.feature_names(sim.Torso())))), 1_000_000)}
 if sys.argv[1] == "handler":  # a signal handler that calls the agent being predicted
     def handler(*_):
         a.act([0.5], learn=False)
     signal.signal(signal.SIGUSR1, handler)
-    sig, f = signal.SIGUSR1, work["predict"]
+    sig, f = signal.SIGUSR1, work["predict"]()
 else:
-    sig, f = signal.SIGINT, work[sys.argv[1]]
+    sig, f = signal.SIGINT, work[sys.argv[1]]()
 sent = []
+started = threading.Event()
 def fire():
+    started.wait()
     time.sleep(1.5)
     sent.append(time.perf_counter())
     os.kill(os.getpid(), sig)
 threading.Thread(target=fire, daemon=True).start()
 try:
+    started.set()
     f()
     print("ran to the end")
 except (KeyboardInterrupt, RuntimeError) as e:
