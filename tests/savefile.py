@@ -139,6 +139,17 @@ class SavedFile:
         """The file with its CRC-32 recomputed over the payload."""
         return seal(self.data)
 
+    def without_param(self, name) -> bytes:
+        """The file as a version without parameter ``name`` wrote it: its entry (name and
+        value) taken out, the count and the payload size in the header one entry less,
+        sealed."""
+        end = self.param_at[name] + 8
+        start = end - 8 - len(name) - 4
+        body = self.data[:start] + self.data[end:]
+        struct.pack_into("<I", body, 20, len(self.param_at) - 1)
+        struct.pack_into("<Q", body, 12, len(body) - 24)
+        return seal(body)
+
 
 def seal(data) -> bytes:
     """Header and payload of ``data`` with the CRC-32 of the payload after them (the

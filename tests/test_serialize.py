@@ -88,6 +88,34 @@ def test_version_mismatch_named():
         xcsrr.XCSRR.from_bytes(bytes(data))
 
 
+def test_a_parameter_the_file_does_not_list_takes_its_table1_value():
+    # A file written before a parameter existed loads as that version ran: the parameter
+    # at its Table 1 value, where the mechanisms added since are off.
+    import struct
+
+    from savefile import SavedFile
+    a = make()
+    run(a, 500, np.random.default_rng(0))
+    data = a.to_bytes()
+    defaults, table1 = xcsrr.Params().to_dict(), xcsrr.Params.table1().to_dict()
+    for name in ("test_experience", "pessimism", "support_margin"):  # no section of their own
+        assert defaults[name] != table1[name]
+        got = xcsrr.XCSRR.from_bytes(SavedFile(data).without_param(name)).params.to_dict()
+        assert got[name] == table1[name], name
+        assert {k: v for k, v in got.items() if k != name} == \
+            {k: v for k, v in a.params.to_dict().items() if k != name}
+    # With test_experience absent the test decisions are those of a file that sets it 0,
+    # and they differ from the default's on this population.
+    old = xcsrr.XCSRR.from_bytes(SavedFile(data).without_param("test_experience"))
+    f = SavedFile(data)
+    struct.pack_into("<d", f.data, f.param_at["test_experience"], 0.0)
+    off = xcsrr.XCSRR.from_bytes(f.seal())
+    x = np.random.default_rng(3).uniform(0, 1, (200, 3))
+    assert np.array_equal(old.predict(x), off.predict(x))
+    assert not np.array_equal(old.predict(x), a.predict(x))
+    assert xcsrr.XCSRR.from_bytes(data).params.test_experience == 400.0
+
+
 def test_waiting_counterfactual_decisions_are_saved_and_forgeries_refused():
     import struct
 

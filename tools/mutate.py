@@ -326,6 +326,8 @@ MUTATIONS += [
     ("controllers: xcsrr_reward on the plant's own model", "python/xcsrr/controllers/classifier.py",
      "reward=self.reward, credit=self.credit, model=self.model)",
      "reward=self.reward, credit=self.credit, model=None)"),
+    ("serialize: a parameter the file does not list at Params()'s default",
+     "cpp/xcsrr/serialize.cpp", "    a.p_ = table1_params();\n", ""),
     ("estimators: no row held out", "python/xcsrr/estimators.py",
      "held = rng.random_sample(X.shape[0]) < validation_fraction",
      "held = rng.random_sample(X.shape[0]) < 0.0"),

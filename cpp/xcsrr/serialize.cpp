@@ -291,8 +291,11 @@ struct AgentLoader {
   std::size_t size;    // of the payload
   std::size_t nf = 0;  // free slots listed
 
-  // The parameters, validated as a whole.
+  // The parameters, validated as a whole. A parameter the file does not list (written
+  // before the parameter existed) takes its Table 1 value: the mechanisms added since are
+  // off there, so the agent decides and learns as the version that wrote it did.
   void params() {
+    a.p_ = table1_params();
     const std::size_t np = r.count(1000);
     for (std::size_t i = 0; i < np; ++i) {
       const std::string name = r.str();
