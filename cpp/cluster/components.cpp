@@ -97,13 +97,7 @@ void sweep_pairs_by_coordinate(const double* sx, const double* c, int n, double 
     const __m128d hi = _mm_set1_pd(within.hi);
     const __m128d v0 = _mm_set1_pd(c0[r]), v1 = _mm_set1_pd(c1[r]), v2 = _mm_set1_pd(c2[r]);
     for (; q < end; q += 2) {
-      const __m128d e0 = _mm_sub_pd(v0, _mm_loadu_pd(c0 + q));
-      const __m128d e1 = _mm_sub_pd(v1, _mm_loadu_pd(c1 + q));
-      __m128d s = _mm_add_pd(_mm_mul_pd(e0, e0), _mm_mul_pd(e1, e1));
-      if (D == 3) {
-        const __m128d e2 = _mm_sub_pd(v2, _mm_loadu_pd(c2 + q));
-        s = _mm_add_pd(s, _mm_mul_pd(e2, e2));
-      }
+      const __m128d s = squared_distance_pair(v0, v1, v2, c0, c1, c2, q, D == 3);
       // Not above hi (a NaN included: the decision below refuses it as Within does).
       const int bits = _mm_movemask_pd(_mm_cmpngt_pd(s, hi)) & (1 | (q + 1 < end) << 1);
       buf[m] = q;

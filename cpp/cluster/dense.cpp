@@ -2,9 +2,9 @@
 #include "cluster/dense.hpp"
 
 #include <algorithm>
-#ifdef __SSE2__
-#include <emmintrin.h>
-#endif
+#include <cmath>
+
+#include "cluster/kernels.hpp"
 
 namespace xcsrr::cluster_detail {
 
@@ -34,13 +34,7 @@ void distances_by_coordinate(const double* c, const double* x, std::size_t strid
   const __m128d c0 = _mm_set1_pd(c[0]), c1 = _mm_set1_pd(c[1]);
   const __m128d c2 = _mm_set1_pd(dim == 3 ? c[2] : 0.0);
   for (; p + 1 < m; p += 2) {
-    const __m128d e0 = _mm_sub_pd(c0, _mm_loadu_pd(x + p));
-    const __m128d e1 = _mm_sub_pd(c1, _mm_loadu_pd(x1 + p));
-    __m128d s = _mm_add_pd(_mm_mul_pd(e0, e0), _mm_mul_pd(e1, e1));
-    if (dim == 3) {
-      const __m128d e2 = _mm_sub_pd(c2, _mm_loadu_pd(x2 + p));
-      s = _mm_add_pd(s, _mm_mul_pd(e2, e2));
-    }
+    const __m128d s = squared_distance_pair(c0, c1, c2, x, x1, x2, p, dim == 3);
     _mm_storeu_pd(out + p, _mm_sqrt_pd(s));
   }
 #endif

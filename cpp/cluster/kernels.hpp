@@ -7,6 +7,9 @@
 #include <cstddef>
 #include <limits>
 #include <type_traits>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 namespace xcsrr::cluster_detail {
 
@@ -37,6 +40,24 @@ inline double squared_distance(const double* a, const double* b, int dim) {
   }
   return s;
 }
+
+#ifdef __SSE2__
+// The squared distances from the point (v0, v1, v2), each coordinate in both lanes, to
+// the points q and q + 1 of the by-coordinate arrays x0, x1, x2, in 2 or 3 dimensions:
+// squared_distance's arithmetic, lane by lane.
+inline __m128d squared_distance_pair(__m128d v0, __m128d v1, __m128d v2, const double* x0,
+                                     const double* x1, const double* x2, std::ptrdiff_t q,
+                                     bool three) {
+  const __m128d e0 = _mm_sub_pd(v0, _mm_loadu_pd(x0 + q));
+  const __m128d e1 = _mm_sub_pd(v1, _mm_loadu_pd(x1 + q));
+  __m128d s = _mm_add_pd(_mm_mul_pd(e0, e0), _mm_mul_pd(e1, e1));
+  if (three) {
+    const __m128d e2 = _mm_sub_pd(v2, _mm_loadu_pd(x2 + q));
+    s = _mm_add_pd(s, _mm_mul_pd(e2, e2));
+  }
+  return s;
+}
+#endif
 
 inline double distance(const double* a, const double* b, int dim) {
   if (dim == 1) return std::fabs(a[0] - b[0]);
