@@ -499,6 +499,17 @@ def test_tournament_picks_the_fittest_per_micro_classifier(bare_agent):
         assert got[winner] == 3 and sum(got.values()) == 4, got
 
 
+def one_ga_event(ag, lo, hi, error=0.0):
+    """An experienced rule [lo, hi] (action 0.5, prediction 5) and one exploit step on it
+    whose credit runs the GA (theta_ga 0): the population after, and the mask of every
+    rule but the parent."""
+    ag.insert([lo], [hi], [0.5], prediction=5.0, error=error, fitness=1.0, experience=100)
+    ag.act([0.5], explore=False)
+    ag.reward(5.0, done=True)
+    pop = ag.population()
+    return pop, ~((pop["lower"][:, 0] == lo) & (pop["upper"][:, 0] == hi))
+
+
 @pytest.mark.parametrize("error,absorbed", [(0.0, True), (5.0, False)])
 def test_absorb_accurate_spares_the_near_children_of_an_inaccurate_rule(bare_agent, error,
                                                                         absorbed):
@@ -509,11 +520,7 @@ def test_absorb_accurate_spares_the_near_children_of_an_inaccurate_rule(bare_age
     def run(on):
         ag = bare_agent(theta_ga=0, chi=0.0, mu=1.0, m=0.01, absorb_radius=0.1,
                         absorb_accurate=on, N=100)
-        ag.insert([0.2], [0.8], [0.5], prediction=5.0, error=error, fitness=1.0,
-                  experience=100)
-        ag.act([0.5], explore=False)
-        ag.reward(5.0, done=True)
-        pop = ag.population()
+        pop, _ = one_ga_event(ag, 0.2, 0.8, error=error)
         return len(pop["numerosity"]), int(pop["numerosity"].sum())
     assert run(False) == (1, 3)
     assert run(True) == ((1, 3) if absorbed else (3, 3))
@@ -529,12 +536,7 @@ def test_m_decades_draws_the_mutation_step_on_a_log_scale(bare_agent, decades):
     for seed in range(60):
         ag = bare_agent(theta_ga=0, chi=0.0, mu=1.0, m=0.1, m_decades=decades, N=100,
                         seed=seed, m_adapt=0.0)
-        ag.insert([0.3], [0.7], [0.5], prediction=5.0, error=0.0, fitness=1.0,
-                  experience=100)
-        ag.act([0.5], explore=False)
-        ag.reward(5.0, done=True)
-        pop = ag.population()
-        kids = ~((pop["lower"][:, 0] == 0.3) & (pop["upper"][:, 0] == 0.7))
+        pop, kids = one_ga_event(ag, 0.3, 0.7)
         assert int(pop["numerosity"][kids].sum()) == 2
         steps += list(np.abs(pop["lower"][kids, 0] - 0.3)) + list(np.abs(pop["upper"][kids, 0]
                                                                           - 0.7))
@@ -558,13 +560,8 @@ def test_m_adapt_mutates_each_child_by_its_own_step(bare_agent, tau):
     ratios, fine = [], 0
     for seed in range(60):
         ag = bare_agent(theta_ga=0, chi=0.0, mu=1.0, m=0.1, m_adapt=tau, N=100, seed=seed)
-        ag.insert([0.3], [0.7], [0.5], prediction=5.0, error=0.0, fitness=1.0,
-                  experience=100)
-        assert ag.population()["mutation_step"][0] == 0.1
-        ag.act([0.5], explore=False)
-        ag.reward(5.0, done=True)
-        pop = ag.population()
-        kids = ~((pop["lower"][:, 0] == 0.3) & (pop["upper"][:, 0] == 0.7))
+        pop, kids = one_ga_event(ag, 0.3, 0.7)
+        assert np.all(pop["mutation_step"][~kids] == 0.1)  # the parent's: covering's m
         assert int(pop["numerosity"][kids].sum()) == 2
         step = pop["mutation_step"][kids]
         assert np.all((step >= 0.001) & (step <= 0.1))
@@ -612,12 +609,7 @@ def test_m_adapt_absorb_lets_the_refinements_of_fine_steps_enter(bare_agent, on)
     for seed in range(40):
         ag = bare_agent(theta_ga=0, chi=0.0, mu=1.0, m=0.1, m_adapt=1.0, absorb_radius=0.1,
                         m_adapt_absorb=on, N=100, seed=seed)
-        ag.insert([0.2], [0.8], [0.5], prediction=5.0, error=0.0, fitness=1.0,
-                  experience=100)
-        ag.act([0.5], explore=False)
-        ag.reward(5.0, done=True)
-        pop = ag.population()
-        kids = ~((pop["lower"][:, 0] == 0.2) & (pop["upper"][:, 0] == 0.8))
+        pop, kids = one_ga_event(ag, 0.2, 0.8)
         fine_in += int(np.sum(kids & (pop["mutation_step"] < 0.06)))
     if on:
         assert fine_in > 10, fine_in
