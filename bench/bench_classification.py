@@ -10,7 +10,10 @@ The selection set, where the classifier's defaults are chosen: ``make_classifica
 0.2 (that share of the labels drawn at random), ``make_moons`` (600 rows, noise 0.3) and
 the real 6-multiplexer (1000 rows of inputs uniform on [0, 1]^6, the class the boolean
 multiplexer of the inputs thresholded at 0.5), clean and with a fifth of the labels drawn
-at random (a tenth wrong). ``--held-out`` runs the problems no default was chosen on:
+at random (a tenth wrong), and two with few rows: ``make_classification`` with 200 rows, 4
+inputs (2 informative, 1 redundant), 3 classes of one cluster each, ``class_sep`` 1.5,
+clean (``small``) and with label noise 0.1 (``small_noisy``). ``--held-out`` runs the
+problems no default was chosen on:
 scikit-learn's breast_cancer (569 rows, 30 inputs), wine (178, 13, 3 classes), iris
 (150, 4, 3 classes) and digits (1797, 8x8 images, 10 classes), and
 ``make_gaussian_quantiles`` (600 rows, 4 inputs, 3 classes) with 0.15 of the labels drawn
@@ -55,7 +58,8 @@ from sklearn.preprocessing import StandardScaler
 from xcsrr import problems
 from xcsrr.estimators import XCSRRClassifier
 
-SELECTION = ["noise0", "noise10", "noise20", "moons", "mux6", "mux6_noisy"]
+SELECTION = ["noise0", "noise10", "noise20", "moons", "mux6", "mux6_noisy", "small",
+             "small_noisy"]
 HELD_OUT = ["breast_cancer", "wine", "iris", "digits", "quantiles_noisy"]
 LEARNERS = ["xcsrr", "xcsf", "gradient_boosting", "knn", "logistic"]
 
@@ -74,6 +78,11 @@ def problem(name, seed):
     rng = np.random.RandomState(seed)
     if name.startswith("noise"):
         return make_classification(800, 10, n_informative=4, flip_y=int(name[5:]) / 100,
+                                   random_state=seed)
+    if name in ("small", "small_noisy"):
+        return make_classification(200, 4, n_informative=2, n_redundant=1, n_classes=3,
+                                   n_clusters_per_class=1, class_sep=1.5,
+                                   flip_y=0.1 if name == "small_noisy" else 0.0,
                                    random_state=seed)
     if name == "moons":
         return make_moons(600, noise=0.3, random_state=seed)
