@@ -48,7 +48,7 @@ def test_clone_params_and_determinism():
     X, y = _sine(200, 2)
     m = XCSRRRegressor(n_steps=3000, N=300, random_state=5, params={"beta": 0.2})
     assert m.get_params() == {"n_steps": 3000, "N": 300, "mode": "supervised",
-                              "validation_fraction": 0.2, "params": {"beta": 0.2},
+                              "validation_fraction": "auto", "params": {"beta": 0.2},
                               "random_state": 5}
     a = m.fit(X, y).predict(X[:20])
     b = clone(m).fit(X, y).predict(X[:20])
@@ -63,7 +63,8 @@ def test_multi_output_and_partial_fit():
     rng = np.random.default_rng(3)
     X = rng.uniform(size=(300, 2))
     Y = np.stack([X[:, 0], 1.0 - X[:, 1]], axis=1)
-    m = XCSRRRegressor(n_steps=2000, N=300, random_state=1).fit(X, Y)
+    m = XCSRRRegressor(n_steps=2000, N=300, validation_fraction=0.2,
+                       random_state=1).fit(X, Y)
     assert m.predict(X).shape == (300, 2)
     before = m.agent_.time
     m.partial_fit(X, Y)
@@ -130,14 +131,14 @@ def test_classifier_held_out_rows_only_measure_then_learn_once(monkeypatch):
     assert len(calls) == 1 and calls[0][1] is None and len(calls[0][0]) == 3000
 
 
-@pytest.mark.parametrize("bad", [-0.1, 1.0, "0.2", True, float("nan")])
+@pytest.mark.parametrize("bad", [-0.1, 1.0, "0.2", "Auto", True, float("nan")])
 def test_classifier_validation_fraction_is_checked(bad):
     from xcsrr.estimators import XCSRRClassifier
 
     X = np.linspace(0, 1, 40)[:, None]
     y = (X[:, 0] > 0.5).astype(int)
     m = XCSRRClassifier(validation_fraction=bad)
-    with pytest.raises(ValueError, match="validation_fraction must be a number in"):
+    with pytest.raises(ValueError, match="validation_fraction must be 'auto' or a number in"):
         m.fit(X, y)
     assert not hasattr(m, "agent_")
 
@@ -159,6 +160,54 @@ def test_held_out_errors_keep_the_classifier_from_fitting_noisy_labels():
     assert held.score(Xte, yte) > 0.78
     assert plain.score(Xte, yte) < 0.72
     assert plain.score(Xtr, ytr) > 0.93 and held.score(Xtr, ytr) < 0.9
+
+
+def test_noise_share_is_the_delta_tests_share_of_the_variance():
+    # Half the mean squared difference between the targets of each row and of its nearest
+    # neighbour, over the targets' variance: hand-computed on four rows; about 0 for a
+    # smooth map sampled densely, about 1 for targets independent of the inputs.
+    from xcsrr.estimators import noise_share
+
+    X = np.array([[0.0], [0.1], [0.5], [1.0]])          # neighbours: 1, 0, 1, 2
+    y = np.array([0.0, 1.0, 0.0, 1.0])
+    diffs = np.array([1.0, 1.0, 1.0, 1.0])               # (y_i - y_nn(i))^2
+    assert noise_share(X, y) == pytest.approx(diffs.mean() / (2 * y.var()))   # 2.0
+    rng = np.random.default_rng(0)
+    X = rng.uniform(size=(3000, 2))
+    smooth = np.sin(3 * X[:, 0]) * np.cos(2 * X[:, 1])
+    assert noise_share(X, smooth) < 0.005                 # measured 0.0009
+    assert 0.9 < noise_share(X, rng.normal(size=3000)) < 1.1
+    # A duplicated row is its copy's nearest neighbour, not its own; scale-free in X and y;
+    # 0 for a constant target or a single row.
+    Xd = np.repeat(np.array([[0.0], [1.0]]), 2, axis=0)
+    assert noise_share(Xd, np.array([0.0, 1.0, 0.0, 1.0])) == pytest.approx(2.0)  # not 0
+    noisy = smooth + 0.3 * rng.normal(size=3000)
+    assert noise_share(1e3 * X - 5, 7 * noisy) == pytest.approx(noise_share(X, noisy))
+    assert noise_share(X, np.ones(3000)) == 0.0 and noise_share(X[:1], smooth[:1]) == 0.0
+
+
+def test_auto_holds_rows_out_only_where_the_data_carry_noise():
+    # validation_fraction="auto" (the default): a fifth held out where noise_share >= 0.1,
+    # none on a smooth map sampled densely (its trials both learn and measure: n_steps
+    # trials, no final pass); the same bytes as the explicit share.
+    from sklearn.datasets import make_friedman1
+    from xcsrr.estimators import XCSRRClassifier
+
+    rng = np.random.default_rng(1)
+    X = rng.uniform(-1, 1, size=(2000, 2))
+    y = np.sin(3 * X[:, 0]) * np.cos(2 * X[:, 1])
+    m = XCSRRRegressor(n_steps=1500, N=300, random_state=0).fit(X, y)      # share 0.0024
+    assert m.validation_fraction_ == 0.0 and m.agent_.time == 1500
+    Xn, yn = make_friedman1(500, n_features=10, noise=1.0, random_state=0)   # share 0.30
+    m = XCSRRRegressor(n_steps=1500, N=300, random_state=0).fit(Xn, yn)
+    assert m.validation_fraction_ == 0.2 and 1500 + 70 <= m.agent_.time <= 1500 + 130
+    fixed = XCSRRRegressor(n_steps=1500, N=300, validation_fraction=0.2, random_state=0)
+    assert np.array_equal(fixed.fit(Xn, yn).predict(Xn[:50]), m.predict(Xn[:50]))
+    # The classifier's one-hot code: labels of a clean threshold (share 0.016) against
+    # labels drawn at random (about 1).
+    c = XCSRRClassifier(n_steps=1500, N=300, random_state=0)
+    assert c.fit(X, X[:, 0] > 0).validation_fraction_ == 0.0
+    assert c.fit(X, rng.integers(0, 2, size=2000)).validation_fraction_ == 0.2
 
 
 def test_bench_classification_runs_and_reads_its_settings():

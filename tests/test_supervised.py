@@ -231,8 +231,8 @@ def test_held_out_errors_keep_the_regressor_from_fitting_noise():
     assert plain.score(X[500:], y[500:]) < 0.4
 
 
-@pytest.mark.parametrize("bad", [-0.1, 1.0, "0.2", True, float("nan")])
+@pytest.mark.parametrize("bad", [-0.1, 1.0, "0.2", "Auto", True, float("nan")])
 def test_validation_fraction_is_checked(bad):
     X, y = make_friedman1(50, n_features=5, random_state=0)
-    with pytest.raises(ValueError, match="validation_fraction must be a number in"):
+    with pytest.raises(ValueError, match="validation_fraction must be 'auto' or a number in"):
         XCSRRRegressor(validation_fraction=bad).fit(X, y)

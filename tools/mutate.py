@@ -333,6 +333,12 @@ MUTATIONS += [
      "held = rng.random_sample(X.shape[0]) < 0.0"),
     ("estimators: the held-out rows never learnt", "python/xcsrr/estimators.py",
      "    agent.fit(X, Y, np.flatnonzero(held))\n", ""),
+    ("estimators: validation_fraction='auto' holds a fifth out on every data set",
+     "python/xcsrr/estimators.py",
+     "return AUTO_SHARE if noise_share(X, Y) >= AUTO_NOISE else 0.0", "return AUTO_SHARE"),
+    ("estimators: noise_share takes each row for its own nearest neighbour",
+     "python/xcsrr/estimators.py",
+     "nn = np.where(idx[:, 0] == q, idx[:, 1], idx[:, 0])", "nn = idx[:, 0]"),
 ]
 
 FAST_TESTS = ["tests/test_payoff.py", "tests/test_mechanisms.py", "tests/test_agent.py",

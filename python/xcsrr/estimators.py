@@ -9,7 +9,8 @@ XCSF's function approximation): every matching rule learns y with its linear act
 the agent acts ``a = act(x)`` and is rewarded ``10 (1 - mean_k |a_k - y_k| / range_k)``
 (single-step credit), ``range_k`` the span of target k in the training data, and
 ``predict`` is the exploit action. Inputs and targets are scaled from the training data's
-range (with 5% room). It follows
+range (with 5% room). Supervised trials hold a fifth of the rows out for the rules' errors
+where the data carry noise (``validation_fraction="auto"``, ``noise_share``). It follows
 scikit-learn's conventions (``get_params``/``set_params``/``clone``, ``fit`` returns self,
 ``n_features_in_``, ``random_state``) and passes ``check_estimator``.
 """
@@ -50,6 +51,12 @@ def _bounds(a: np.ndarray) -> np.ndarray:
     return np.stack([lo - 0.05 * span, np.where(hi > lo, hi, lo + 1.0) + 0.05 * span], axis=1)
 
 
+def _span(a: np.ndarray) -> np.ndarray:
+    # Each column's range, 1 for a constant column.
+    r = np.ptp(a, axis=0)
+    return np.where(r > 0, r, 1.0)
+
+
 def _check_budget(est: Any) -> None:
     # The settings both estimators share: n_steps and params.
     if not isinstance(est.n_steps, (int, np.integer)) or isinstance(est.n_steps, bool) \
@@ -60,9 +67,53 @@ def _check_budget(est: Any) -> None:
 
 
 def _check_validation_fraction(vf: Any) -> None:
+    if isinstance(vf, str) and vf == "auto":
+        return
     if isinstance(vf, bool) or not isinstance(vf, (int, float, np.integer, np.floating)) \
             or not 0.0 <= float(vf) < 1.0:
-        raise ValueError(f"validation_fraction must be a number in [0, 1), got {vf!r}")
+        raise ValueError(
+            f"validation_fraction must be 'auto' or a number in [0, 1), got {vf!r}")
+
+
+#: ``validation_fraction="auto"``: ``AUTO_SHARE`` of the rows held out where the data's
+#: noise share (``noise_share``) is at least ``AUTO_NOISE``, none below it (every trial
+#: both: a few held-out rows would be the only ones to measure the rules' errors;
+#: docs/algorithm.md, "Held-out errors"; chosen on the selection sets).
+AUTO_SHARE = 0.2
+AUTO_NOISE = 0.1
+_NOISE_QUERIES = 2000  # rows whose nearest neighbour is looked up, at most
+
+
+def noise_share(X: np.ndarray, Y: np.ndarray) -> float:
+    """The share of the targets' variance that the inputs do not explain at the data's own
+    resolution: the delta test's noise estimate (half the mean squared difference between
+    the targets of each row and of its nearest neighbour, inputs scaled to their range)
+    over the targets' variance, targets scaled to their range. About 0 for a smooth map
+    sampled densely, about 1 for targets independent of the inputs; the leave-one-out
+    error of a nearest-neighbour memoriser, so a measure of how much fitting the rows
+    themselves would be fitting noise. At most ``_NOISE_QUERIES`` rows (evenly spaced)
+    are looked up; 0 for fewer than 2 rows or a constant target."""
+    from sklearn.neighbors import NearestNeighbors
+
+    X = np.asarray(X, dtype=np.float64)
+    Y = np.asarray(Y, dtype=np.float64).reshape(len(X), -1)
+    if len(X) < 2:
+        return 0.0
+    Y = Y / _span(Y)
+    var = float(np.sum(Y.var(axis=0)))
+    if var <= 0.0:
+        return 0.0
+    Z = (X - X.min(axis=0)) / _span(X)
+    q = np.unique(np.linspace(0, len(X) - 1, min(len(X), _NOISE_QUERIES)).astype(int))
+    idx = NearestNeighbors(n_neighbors=2).fit(Z).kneighbors(Z[q], return_distance=False)
+    nn = np.where(idx[:, 0] == q, idx[:, 1], idx[:, 0])  # a duplicate row may come first
+    return float(np.mean(np.sum((Y[q] - Y[nn]) ** 2, axis=1)) / (2.0 * var))
+
+
+def _resolve_validation_fraction(vf: Any, X: np.ndarray, Y: np.ndarray) -> float:
+    if isinstance(vf, str):  # "auto"
+        return AUTO_SHARE if noise_share(X, Y) >= AUTO_NOISE else 0.0
+    return float(vf)
 
 
 def _supervised_trials(agent: XCSRR, X: np.ndarray, Y: np.ndarray, n_steps: int,
@@ -96,12 +147,15 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
         ``"supervised"``: ``XCSRR.fit`` on the targets, with ``SUPERVISED_PARAMS`` under
         ``params``; ``"reward"``: rewards ``10 (1 - mean |a - y| / range)`` with
         ``Params()`` under ``params``.
-    validation_fraction : float in [0, 1)
+    validation_fraction : "auto" or float in [0, 1)
         Supervised mode: the share of the rows (drawn at random) held out while training:
         the rules' errors, and so their fitness, are measured on the held-out rows only
         and their actions learnt on the others, so that a rule that memorises noise is
         not judged accurate; the held-out rows are learnt once each at the end. 0: every
-        trial both learns and measures (XCSF's).
+        trial both learns and measures (XCSF's). ``"auto"``: a fifth (``AUTO_SHARE``)
+        where the data's ``noise_share`` (the delta test's share of the targets' variance
+        that nearest neighbours do not explain) is at least ``AUTO_NOISE`` (0.1), else 0;
+        ``validation_fraction_`` holds the share used.
     params : dict, optional
         Further ``xcsrr.Params`` values (names as in ``Params.names()``).
     random_state : int, RandomState or None
@@ -109,7 +163,7 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
     """
 
     def __init__(self, n_steps: int = 40000, N: int = 1000, mode: str = "supervised",
-                 validation_fraction: float = 0.2,
+                 validation_fraction: Any = "auto",
                  params: Optional[Dict[str, Any]] = None, random_state: Any = None):
         self.n_steps = n_steps
         self.N = N
@@ -128,7 +182,9 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
 
     def _train(self, X: np.ndarray, Y: np.ndarray, rng: np.random.RandomState) -> None:
         if self.mode_ == "supervised":
-            _supervised_trials(self.agent_, X, Y, self.n_steps, self.validation_fraction, rng)
+            self.validation_fraction_ = _resolve_validation_fraction(
+                self.validation_fraction, X, Y)
+            _supervised_trials(self.agent_, X, Y, self.n_steps, self.validation_fraction_, rng)
             return
         scale = 10.0 / (self.agent_.action_bounds[:, 1] - self.agent_.action_bounds[:, 0])
         act, reward = self.agent_.act, self.agent_.reward
@@ -185,7 +241,8 @@ class XCSRRClassifier(ClassifierMixin, BaseEstimator):
     ``params``), the rules' errors measured on a held-out share of the rows as the
     regressor's; ``predict_proba`` is the estimate clipped to [0, 1] and normalised,
     ``predict`` its most probable class. The defaults (the regressor's: 40k trials, a
-    fifth held out, N 1000) were chosen on bench/bench_classification.py's selection set.
+    fifth held out where the labels carry noise, N 1000) were chosen on
+    bench/bench_classification.py's selection set.
 
     Parameters
     ----------
@@ -194,19 +251,21 @@ class XCSRRClassifier(ClassifierMixin, BaseEstimator):
         each held-out row once).
     N : int
         Population bound (micro-classifiers).
-    validation_fraction : float in [0, 1)
+    validation_fraction : "auto" or float in [0, 1)
         The share of the rows (drawn at random) held out while training, as the
         regressor's: the rules' errors, and so their fitness, are measured on the held-out
         rows only and their actions learnt on the others, so that a rule that memorises
         noisy labels is not judged accurate; the held-out rows are learnt once each at the
-        end. 0: every trial both learns and measures (XCSF's).
+        end. 0: every trial both learns and measures (XCSF's). ``"auto"``: the regressor's
+        rule on the one-hot code (a fifth where ``noise_share`` >= 0.1, else 0);
+        ``validation_fraction_`` holds the share used.
     params : dict, optional
         Further ``xcsrr.Params`` values (names as in ``Params.names()``).
     random_state : int, RandomState or None
         Seeds the agent and the order of the samples.
     """
 
-    def __init__(self, n_steps: int = 40000, N: int = 1000, validation_fraction: float = 0.2,
+    def __init__(self, n_steps: int = 40000, N: int = 1000, validation_fraction: Any = "auto",
                  params: Optional[Dict[str, Any]] = None, random_state: Any = None):
         self.n_steps = n_steps
         self.N = N
@@ -227,7 +286,8 @@ class XCSRRClassifier(ClassifierMixin, BaseEstimator):
         params = Params(**{**SUPERVISED_PARAMS, **(self.params or {})}).update(N=self.N)
         self.agent_ = XCSRR(_bounds(X), _bounds(Y), params=params,
                             seed=int(rng.randint(0, 2**31 - 1)))
-        _supervised_trials(self.agent_, X, Y, self.n_steps, self.validation_fraction, rng)
+        self.validation_fraction_ = _resolve_validation_fraction(self.validation_fraction, X, Y)
+        _supervised_trials(self.agent_, X, Y, self.n_steps, self.validation_fraction_, rng)
         return self
 
     def predict_proba(self, X: Any) -> np.ndarray:
