@@ -3,6 +3,7 @@
 side, printed as a table (``--json F`` writes every run).
 
 Run: OMP_NUM_THREADS=1 python bench/bench_classification.py [--seeds 0 1 2] [--held-out]
+[--noise-share]
 (xcsf and scikit-learn: ``pip install '.[bench]'``; ``--no-xcsf`` runs without xcsf)
 
 The selection set, where the classifier's defaults are chosen: ``make_classification``
@@ -56,7 +57,7 @@ from sklearn.neighbors import KNeighborsClassifier
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
 from xcsrr import problems
-from xcsrr.estimators import XCSRRClassifier
+from xcsrr.estimators import XCSRRClassifier, noise_share
 
 SELECTION = ["noise0", "noise10", "noise20", "moons", "mux6", "mux6_noisy", "small",
              "small_noisy"]
@@ -150,9 +151,21 @@ def xcsrr_settings(pairs):
     return kw
 
 
-def run(name, seed, settings, learners):
+def _split(name, seed):
     X, y = problem(name, seed)
-    Xtr, Xte, ytr, yte = train_test_split(X, y, test_size=0.3, stratify=y, random_state=seed)
+    return train_test_split(X, y, test_size=0.3, stratify=y, random_state=seed)
+
+
+def noise_share_of(name, seed):
+    """The noise share of a problem's training rows (their one-hot code), as the
+    classifier's ``validation_fraction='auto'`` measures it."""
+    Xtr, _, ytr, _ = _split(name, seed)
+    classes, code = np.unique(ytr, return_inverse=True)
+    return noise_share(Xtr, np.eye(len(classes))[code])
+
+
+def run(name, seed, settings, learners):
+    Xtr, Xte, ytr, yte = _split(name, seed)
     make = {
         "xcsrr": lambda: fit_sklearn(XCSRRClassifier(random_state=seed, **settings),
                                      Xtr, ytr, Xte),
@@ -195,11 +208,19 @@ def main():
                     help="these learners only")
     ap.add_argument("--no-xcsf", action="store_true", help="leave xcsf out (not installed)")
     ap.add_argument("--json", metavar="F", help="write the summary and every run to F")
+    ap.add_argument("--noise-share", action="store_true",
+                    help="print each problem's noise share (the training rows', by seed; "
+                         "the classifier's validation_fraction='auto' reads it) and exit")
     a = ap.parse_args()
     names = a.problems or (HELD_OUT if a.held_out else SELECTION)
     for n in names:
         if n not in SELECTION + HELD_OUT:
             ap.error(f"unknown problem {n!r}")
+    if a.noise_share:
+        for p in names:
+            shares = [noise_share_of(p, s) for s in a.seeds]
+            print(f"{p}: noise share " + " ".join(f"{v:.3f}" for v in shares))
+        return
     learners = [k for k in (a.only or LEARNERS) if not (a.no_xcsf and k == "xcsf")]
     settings = xcsrr_settings(a.xcsrr)
     runs = {p: [run(p, s, settings, learners) for s in a.seeds] for p in names}

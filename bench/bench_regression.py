@@ -3,6 +3,7 @@
 side, printed as JSON.
 
 Run: OMP_NUM_THREADS=1 python bench/bench_regression.py [--seeds 0 1 2 3 4] [--quick]
+[--held-out] [--noise-share]
 (xcsf and scikit-learn: ``pip install '.[bench]'``; ``--no-xcsf`` runs without xcsf)
 
 Problems (5000 train / 2000 test, noise 0): Friedman #1 with 10 inputs (5 irrelevant),
@@ -34,7 +35,7 @@ from sklearn.datasets import load_diabetes, make_friedman1, make_friedman2, make
 from sklearn.ensemble import GradientBoostingRegressor
 from sklearn.metrics import r2_score
 from sklearn.neighbors import KNeighborsRegressor
-from xcsrr.estimators import XCSRRRegressor
+from xcsrr.estimators import XCSRRRegressor, noise_share
 
 
 def problem(name, seed):
@@ -138,11 +139,20 @@ def main():
     ap.add_argument("--held-out", action="store_true",
                     help="the problems no default was chosen on: " + ", ".join(HELD_OUT))
     ap.add_argument("--no-xcsf", action="store_true", help="leave xcsf out (not installed)")
+    ap.add_argument("--noise-share", action="store_true",
+                    help="print each problem's noise share (the training rows', by seed; "
+                         "the regressor's validation_fraction='auto' reads it) and exit")
     a = ap.parse_args()
     if a.held_out:
         a.problems = HELD_OUT
     if a.quick:
         a.seeds, a.problems = a.seeds[:1], a.problems[:1]
+    if a.noise_share:
+        for p in a.problems:
+            shares = [noise_share(*(held_out_problem if p in HELD_OUT else problem)(p, s)[:2])
+                      for s in a.seeds]
+            print(f"{p}: noise share " + " ".join(f"{v:.3f}" for v in shares))
+        return
     with_xcsf = not a.no_xcsf
     runs = {p: [run(p, s, a.trials, with_xcsf) for s in a.seeds] for p in a.problems}
     summary = {}

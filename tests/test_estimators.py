@@ -224,6 +224,9 @@ def test_bench_classification_runs_and_reads_its_settings():
         {"n_steps": 500, "validation_fraction": 0.3, "params": {"beta": 0.2}}
     with pytest.raises(SystemExit, match="name=value"):
         bench.xcsrr_settings(["n_steps"])
+    # The noise shares 'auto' reads (measured: 0.636 with a tenth of the labels wrong, 0.000
+    # on the few clean rows of seed 3).
+    assert bench.noise_share_of("mux6_noisy", 0) > 0.5 > 0.05 > bench.noise_share_of("small", 3)
     out = bench.run("moons", 0, {"n_steps": 2000, "N": 200}, ["xcsrr", "logistic"])
     # Measured: xcsrr 0.844 (2000 trials), logistic regression 0.850 (a constant 0.5).
     assert out["xcsrr"]["accuracy"] > 0.8 and out["logistic"]["accuracy"] > 0.8
