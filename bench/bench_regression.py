@@ -17,7 +17,8 @@ scaled on the training data for both classifier systems. xcsf runs its README's
 regression settings (pop 500, 20k trials, e0 1e-4 on the squared error, alpha 1,
 hyperrectangle_csr conditions, rls_linear predictions, one thread); xcsrr
 ``XCSRRRegressor()`` with its defaults (40k trials, a fifth of the rows held out for the
-rules' errors, N 1000; ``--trials`` sets both learners' trials). Every learner's fit is timed
+rules' errors where the data carry noise, N 1000; ``--trials`` sets both learners'
+trials). Every learner's fit is timed
 in process CPU seconds, one after the other in the same process, per seed.
 """
 
