@@ -215,7 +215,8 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
         return self
 
     def partial_fit(self, X: Any, y: Any) -> "XCSRRRegressor":
-        """``n_steps`` more training steps on (X, y) (a first call fits a new agent)."""
+        """``n_steps`` more training steps on (X, y) (a first call fits a new agent); with
+        ``validation_fraction="auto"`` the share held out is measured on this (X, y)."""
         if not hasattr(self, "agent_"):
             return self.fit(X, y)
         self._check_setup()
