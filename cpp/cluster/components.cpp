@@ -24,29 +24,63 @@ constexpr int kRegroupRounds = 4;
 enum RunStatus { kRunsOk = 0, kClash = 1, kGroupTooLarge = 2 };
 
 // Padding after the points in sweep order: the screen of two candidates reads one past the
-// window's end.
+// window's end, the single-precision screen of four three past it.
 constexpr int kSweepPad = 2;
+constexpr int kSweepPadF = 4;
 
 // The points in sweep order (sp: rows of dim, or for dim 2 and 3 one array of n + kSweepPad
 // per coordinate, sp[k * (n + kSweepPad) + r], the padding +inf), with their coordinate on
 // the sweep axis (sx).
-void sweep_order(const double* points, int n, int dim, const int* order, int axis,
-                 ComponentsWork& ws) {
+// Returns the largest magnitude of a coordinate. For dim 2 and 3 also the coordinates in
+// single precision, by coordinate (spf[k * (n + kSweepPadF) + r], the padding +inf), and
+// sx padded with +inf to n + kSweepPadF.
+double sweep_order(const double* points, int n, int dim, const int* order, int axis,
+                   ComponentsWork& ws) {
   ws.sorder.assign(order, order + n);
-  ws.sx.resize(n);
   const bool by_coordinate = dim == 2 || dim == 3;
+  ws.sx.assign(static_cast<std::size_t>(n) + kSweepPadF, kInf);
   const std::size_t ns = static_cast<std::size_t>(n) + kSweepPad;
+  const std::size_t nf = static_cast<std::size_t>(n) + kSweepPadF;
   ws.sp.resize(by_coordinate ? ns * dim : static_cast<std::size_t>(n) * dim);
-  for (int k = 0; by_coordinate && k < dim; ++k)
+  ws.spf.resize(by_coordinate ? nf * dim : 0);
+  for (int k = 0; by_coordinate && k < dim; ++k) {
     std::fill_n(ws.sp.begin() + static_cast<std::size_t>(k) * ns + n, kSweepPad, kInf);
+    std::fill_n(ws.spf.begin() + static_cast<std::size_t>(k) * nf + n, kSweepPadF,
+                std::numeric_limits<float>::infinity());
+  }
+  double big = 0.0;
   for (int r = 0; r < n; ++r) {
     const double* p = points + static_cast<std::size_t>(ws.sorder[r]) * dim;
-    if (by_coordinate)
-      for (int k = 0; k < dim; ++k) ws.sp[static_cast<std::size_t>(k) * ns + r] = p[k];
-    else
+    if (by_coordinate) {
+      for (int k = 0; k < dim; ++k) {
+        ws.sp[static_cast<std::size_t>(k) * ns + r] = p[k];
+        ws.spf[static_cast<std::size_t>(k) * nf + r] = static_cast<float>(p[k]);
+        big = std::max(big, std::fabs(p[k]));
+      }
+    } else {
       std::copy(p, p + dim, ws.sp.begin() + static_cast<std::size_t>(r) * dim);
+    }
     ws.sx[r] = p[axis];
   }
+  return big;
+}
+
+// The bound of the single-precision screen: every pair whose squared distance in double
+// precision is not above within.hi has a squared distance in single precision not above
+// it. big is the largest magnitude of a coordinate: each coordinate rounded to single
+// precision moves by at most 2^-24 big (and 1e-30 where it is flushed to zero), their
+// difference by 2^-23 big plus its own rounding of 2^-24 of itself, so the difference
+// vector's norm by 3.5 * 2^-24 big plus 2^-24 of the norm, and the sum of the three
+// squares rounds by 3 * 2^-24 of itself: the bound's margins cover each with room. 0 when
+// the screen would not serve: thresholds far from 1, coordinates near single precision's
+// range, or a rounding that is not small against t (the double screen runs then).
+float single_screen_bound(const Within& within, double big) {
+  const double t = within.t;
+  if (!(within.lo > 0.0 && t >= 1e-15 && t <= 1e15 && big <= 1e30)) return 0.0F;
+  const double slack = 8.0 * big * 0x1p-24 + 1e-30;
+  if (!(slack <= 0.01 * t)) return 0.0F;
+  const double b = std::sqrt(within.hi) * (1.0 + 1e-6) + slack;
+  return static_cast<float>(b * b * (1.0 + 1e-5));
 }
 
 // Calls pair(r, q) for the pairs r < q of the sweep (rows of sp, in sweep order, their
@@ -117,6 +151,95 @@ void sweep_pairs_by_coordinate(const double* sx, const double* c, int n, double 
       if (s <= within.lo || std::sqrt(s) <= within.t) pair(r, qq);
     }
   }
+}
+
+#ifdef __SSE2__
+// The sweep of sweep_pairs_by_coordinate with the screen in single precision, four
+// candidates at a time (f: the coordinates as sweep_order gives them in spf; bound from
+// single_screen_bound): each r's candidates run in blocks of four from r + 1 until a
+// block holds the first point beyond the window (sx, the double coordinates, padded with
+// +inf), each candidate whose single-precision squared distance is not above the bound
+// gathered, then each decided in order as Within decides it. Every pair the double
+// screen passes within the window passes this one; the candidates past the window that it
+// passes lie farther than the window along the axis, so the decision refuses them: the
+// same pairs in the same order.
+template <int D, class Pair, class Stop>
+void sweep_pairs_single(const double* sx, const double* c, const float* f, int n, double window,
+                        float bound, const Within& within, int* buf, Pair&& pair, Stop&& stop) {
+  static_assert(D == 2 || D == 3, "two or three coordinates");
+  const std::size_t ns = static_cast<std::size_t>(n) + kSweepPad;
+  const std::size_t nf = static_cast<std::size_t>(n) + kSweepPadF;
+  const double* c0 = c;
+  const double* c1 = c + ns;
+  const double* c2 = D == 3 ? c + 2 * ns : c;
+  const float* f0 = f;
+  const float* f1 = f + nf;
+  const float* f2 = D == 3 ? f + 2 * nf : f;
+  const __m128 hi = _mm_set1_ps(bound);
+  for (int r = 0; r < n && !stop(); ++r) {
+    const __m128 v0 = _mm_set1_ps(f0[r]), v1 = _mm_set1_ps(f1[r]), v2 = _mm_set1_ps(f2[r]);
+    const double reach = sx[r];
+    int m = 0;  // candidates of r in buf
+    for (int q = r + 1;; q += 4) {
+      const __m128 e0 = _mm_sub_ps(v0, _mm_loadu_ps(f0 + q));
+      const __m128 e1 = _mm_sub_ps(v1, _mm_loadu_ps(f1 + q));
+      __m128 s = _mm_add_ps(_mm_mul_ps(e0, e0), _mm_mul_ps(e1, e1));
+      if (D == 3) {
+        const __m128 e2 = _mm_sub_ps(v2, _mm_loadu_ps(f2 + q));
+        s = _mm_add_ps(s, _mm_mul_ps(e2, e2));
+      }
+      // The padding's +inf is above the bound.
+      const int bits = _mm_movemask_ps(_mm_cmple_ps(s, hi));
+      buf[m] = q;
+      m += bits & 1;
+      buf[m] = q + 1;
+      m += (bits >> 1) & 1;
+      buf[m] = q + 2;
+      m += (bits >> 2) & 1;
+      buf[m] = q + 3;
+      m += bits >> 3;
+      if (!(sx[q + 3] - reach <= window)) break;
+    }
+    for (int u = 0; u < m; ++u) {
+      const int qq = buf[u];
+      double s;
+      if (D == 3) {
+        const double e0 = c0[r] - c0[qq], e1 = c1[r] - c1[qq], e2 = c2[r] - c2[qq];
+        s = (e0 * e0 + e1 * e1) + e2 * e2;
+      } else {
+        const double e0 = c0[r] - c0[qq], e1 = c1[r] - c1[qq];
+        s = e0 * e0 + e1 * e1;
+      }
+      if (s > within.hi) continue;
+      if (s <= within.lo || std::sqrt(s) <= within.t) pair(r, qq);
+    }
+  }
+}
+#endif
+
+// The sweep's pairs on the points in sweep order (ws.sx, ws.sp, ws.spf from sweep_order,
+// big its largest magnitude): the single-precision screen where its bound serves, else
+// the double one, and the general loop beyond 3 dimensions.
+template <class Pair, class Stop>
+void sweep_pairs_of(int n, int dim, double window, const Within& within, double big,
+                    ComponentsWork& ws, Pair&& pair, Stop&& stop) {
+  const double *sx = ws.sx.data(), *sp = ws.sp.data();
+  int* buf = ws.sbuf.data();
+#ifdef __SSE2__
+  const float bound = dim == 2 || dim == 3 ? single_screen_bound(within, big) : 0.0F;
+  if (bound > 0.0F && dim == 2)
+    return sweep_pairs_single<2>(sx, sp, ws.spf.data(), n, window, bound, within, buf, pair, stop);
+  if (bound > 0.0F && dim == 3)
+    return sweep_pairs_single<3>(sx, sp, ws.spf.data(), n, window, bound, within, buf, pair, stop);
+#else
+  (void)big;
+#endif
+  if (dim == 2)
+    sweep_pairs_by_coordinate<2>(sx, sp, n, window, within, buf, pair, stop);
+  else if (dim == 3)
+    sweep_pairs_by_coordinate<3>(sx, sp, n, window, within, buf, pair, stop);
+  else
+    sweep_pairs(sx, sp, n, dim, window, within, pair, stop);
 }
 
 // Members of each group (named by its root) in index order, by counting sort, into
@@ -427,9 +550,10 @@ void ComponentsWork::reserve(std::size_t n, std::size_t dim) {
   opts.reserve(2 * n * dim);
   cstart.reserve(n + 1);
   sorder.reserve(2 * n);
-  sx.reserve(2 * n);
+  sx.reserve(2 * n + kSweepPadF);
   sp.reserve((n + kSweepPad) * dim);
-  sbuf.reserve(n + 1);
+  spf.reserve((n + kSweepPadF) * dim);
+  sbuf.reserve(n + kSweepPadF);
   vpts.reserve(2 * n * dim);
   lpts.reserve(n * dim);
   lw.reserve(n);
@@ -478,8 +602,8 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
   const bool swept = order != nullptr;
   if (swept) {
     // The pairs within the window along the axis, on the points copied in sweep order.
-    sweep_order(points, n, dim, order, axis, ws);
-    ws.sbuf.resize(n + 1);
+    const double big = sweep_order(points, n, dim, order, axis, ws);
+    ws.sbuf.resize(n + kSweepPadF);
     // The sweep gives the pairs of one r in a row: the root of r's set is found once for
     // them (only their own unions move it, to the root unite returns).
     int last_r = -1, root_r = -1;
@@ -491,14 +615,7 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
       root_r = unite(root_r, groups.find(ws.sorder[q]));
     };
     auto stop = [&] { return giant; };
-    if (dim == 2)
-      sweep_pairs_by_coordinate<2>(ws.sx.data(), ws.sp.data(), n, window, within, ws.sbuf.data(),
-                                   pair, stop);
-    else if (dim == 3)
-      sweep_pairs_by_coordinate<3>(ws.sx.data(), ws.sp.data(), n, window, within, ws.sbuf.data(),
-                                   pair, stop);
-    else
-      sweep_pairs(ws.sx.data(), ws.sp.data(), n, dim, window, within, pair, stop);
+    sweep_pairs_of(n, dim, window, within, big, ws, pair, stop);
   } else {
     paths.grid.fill(points, n, dim, t);
     for (int i = 0; i < n && !giant; ++i)

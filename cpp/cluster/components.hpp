@@ -31,6 +31,7 @@ struct ComponentsWork {
   std::vector<int> ocomp;                   //   and their groups
   std::vector<int> sorder;                  // points in sweep order
   std::vector<double> sx, sp;               // sweep coordinate of sorder; its points
+  std::vector<float> spf;                   //   and in single precision, for the screen
   std::vector<int> sbuf;                    // one point's candidates in the sweep
   std::vector<double> blo, bhi;             // box of each group (by root)
   std::vector<std::uint8_t> formed;         // group (by root) has its centers in vpts

@@ -67,3 +67,33 @@ TEST_CASE("Clusterer::cut: clumped sets around the paths' thresholds give the de
   CHECK(cuts == 576);
   CHECK(split > 360);  // most cuts leave several clusters
 }
+
+TEST_CASE("Clusterer::cut: sets far from the origin give the dendrogram's cut on both screens") {
+  // The sweep screens its candidates in single precision while the rounding of the
+  // coordinates there stays small against t, else in double. Shifted by 1000 the single
+  // precision coordinates round by up to 3e-5, and the pairs of the lattice of step 1/40 at
+  // exactly t (0.05, 0.1, 0.125) need the bound's margin for that rounding (without it 6
+  // checks fail); shifted by 1e6 the double screen runs. Either way the pairs are the
+  // same, so the cut is the dendrogram's.
+  int cuts = 0, split = 0;
+  Clusterer c;
+  for (const double shift : {1000.0, -1000.0, 1e6})
+    for (const int n : {40, 200, 384})
+      for (int dim = 2; dim <= 3; ++dim)
+        for (const int lattice : {0, 8, 40}) {
+          const unsigned seed = static_cast<unsigned>(n * 5 + dim + lattice);
+          auto p = clumped(seed, n, dim, 6 + n / 40, 0.04, lattice);
+          for (double& v : p) v += shift;
+          std::vector<double> Z(4 * (n - 1));
+          c.linkage(p.data(), n, dim, nullptr, Linkage::Median, Z.data());
+          for (const double t : {0.05, 0.1, 0.125}) {
+            std::vector<int> labels(n);
+            const int k = c.cut(p.data(), n, dim, nullptr, t, Linkage::Median, labels.data());
+            CHECK(labels == dendrogram_cut(Z, n, t));
+            ++cuts;
+            split += k > 1;
+          }
+        }
+  CHECK(cuts == 162);
+  CHECK(split > 130);
+}
