@@ -40,7 +40,7 @@ namespace {
 constexpr int kDirectDenseMax = 16;
 // Up to this many points, neighbours within t are found by a sweep over the points sorted
 // along their widest coordinate instead of a hash grid (cheaper for small sets).
-constexpr int kSweepMax = 384;
+constexpr int kSweepMax = 768;
 
 inline bool has_centers(Linkage method) {
   return method == Linkage::Median || method == Linkage::Centroid;

@@ -39,13 +39,13 @@ std::vector<int> dendrogram_cut(const std::vector<double>& Z, int n, double t) {
 
 TEST_CASE("Clusterer::cut: clumped sets around the paths' thresholds give the dendrogram's cut") {
   // 16 and 17 points: the dense path on the whole set and the first sets the components
-  // take; 64 and 65: the largest dense component; 384 and 385: the sweep and the grid;
+  // take; 64 and 65: the largest dense component; 768 and 769: the sweep and the grid;
   // 128 and 129 for a dense path of up to 128 points (tried: docs/studies/speed_rounds.md).
   // t = 0.125 is the step of the coarse lattice (pairs at exactly t); t = 0.45 joins most
   // clumps (the giant component: the grid path on the whole set).
   int cuts = 0, split = 0;
   Clusterer c;
-  for (const int n : {16, 17, 40, 64, 65, 120, 128, 129, 200, 337, 384, 385})
+  for (const int n : {16, 17, 40, 64, 65, 120, 128, 129, 200, 337, 384, 385, 768, 769})
     for (int dim = 2; dim <= 3; ++dim)
       for (const int lattice : {0, 8, 40})
         for (const Linkage method : {Linkage::Median, Linkage::Centroid}) {
@@ -64,8 +64,8 @@ TEST_CASE("Clusterer::cut: clumped sets around the paths' thresholds give the de
             split += k > 1;
           }
         }
-  CHECK(cuts == 576);
-  CHECK(split > 360);  // most cuts leave several clusters
+  CHECK(cuts == 672);
+  CHECK(split > 420);  // most cuts leave several clusters
 }
 
 TEST_CASE("Clusterer::cut: sets far from the origin give the dendrogram's cut on both screens") {
@@ -78,7 +78,7 @@ TEST_CASE("Clusterer::cut: sets far from the origin give the dendrogram's cut on
   int cuts = 0, split = 0;
   Clusterer c;
   for (const double shift : {1000.0, -1000.0, 1e6})
-    for (const int n : {40, 200, 384})
+    for (const int n : {40, 200, 384, 768})
       for (int dim = 2; dim <= 3; ++dim)
         for (const int lattice : {0, 8, 40}) {
           const unsigned seed = static_cast<unsigned>(n * 5 + dim + lattice);
@@ -94,6 +94,6 @@ TEST_CASE("Clusterer::cut: sets far from the origin give the dendrogram's cut on
             split += k > 1;
           }
         }
-  CHECK(cuts == 162);
-  CHECK(split > 130);
+  CHECK(cuts == 216);
+  CHECK(split > 170);
 }
