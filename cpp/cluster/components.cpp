@@ -154,6 +154,21 @@ void sweep_pairs_by_coordinate(const double* sx, const double* c, int n, double 
 }
 
 #ifdef __SSE2__
+// For each mask of four lanes: the offsets of its set lanes in order, and their number.
+struct PassedLanes {
+  __m128i offsets[16];
+  int count[16];
+  PassedLanes() : offsets(), count() {
+    for (int bits = 0; bits < 16; ++bits) {
+      alignas(16) int o[4] = {0, 0, 0, 0};
+      for (int lane = 0; lane < 4; ++lane)
+        if (bits >> lane & 1) o[count[bits]++] = lane;
+      offsets[bits] = _mm_load_si128(reinterpret_cast<const __m128i*>(o));
+    }
+  }
+};
+const PassedLanes kPassedLanes;
+
 // The sweep of sweep_pairs_by_coordinate with the screen in single precision, four
 // candidates at a time (f: the coordinates as sweep_order gives them in spf; bound from
 // single_screen_bound): each r's candidates run in blocks of four from r + 1 until a
@@ -188,16 +203,12 @@ void sweep_pairs_single(const double* sx, const double* c, const float* f, int n
         const __m128 e2 = _mm_sub_ps(v2, _mm_loadu_ps(f2 + q));
         s = _mm_add_ps(s, _mm_mul_ps(e2, e2));
       }
-      // The padding's +inf is above the bound.
+      // The padding's +inf is above the bound. The lanes that pass, compacted: their
+      // offsets from the table, plus q, stored four at a time (buf has room past m + 3).
       const int bits = _mm_movemask_ps(_mm_cmple_ps(s, hi));
-      buf[m] = q;
-      m += bits & 1;
-      buf[m] = q + 1;
-      m += (bits >> 1) & 1;
-      buf[m] = q + 2;
-      m += (bits >> 2) & 1;
-      buf[m] = q + 3;
-      m += bits >> 3;
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(buf + m),
+                       _mm_add_epi32(_mm_set1_epi32(q), kPassedLanes.offsets[bits]));
+      m += kPassedLanes.count[bits];
       if (!(sx[q + 3] - reach <= window)) break;
     }
     for (int u = 0; u < m; ++u) {
