@@ -217,3 +217,26 @@ def test_docs_quote_the_pendulum_moonshot_results_file():
         assert f"{s['mean_test_return']} at {s['median_train_cpu_seconds']} CPU s" in text \
             or f"**{s['mean_test_return']}**" in text
     assert f"**{s['median_train_cpu_seconds']} CPU s of training a seed**" in doc
+
+
+def test_a_transition_outside_the_models_bounds_rebuilds_it():
+    class Late(Drift):
+        # the reward jumps to about 10 after 250 steps overall
+        n = 0
+
+        def step(self, a):
+            obs, r, term, trunc, info = super().step(a)
+            Late.n += 1
+            return obs, r + 10.0 * (Late.n > 250), term, trunc, info
+
+    env = _limited(Late())
+    planner = _planner(env, random_steps=200, fit_every=100)
+    train(planner, env, 200, seed=0)
+    first = planner.model
+    assert first.action_bounds[1, 1] < 1.0  # the reward's bound from -|p| alone
+    train(planner, env, 100, seed=1)
+    # the fit at 300 transitions built a new model that can predict the new reward
+    assert planner.model is not first and planner.model.action_bounds[1, 1] > 10.0
+    again = planner.model
+    train(planner, env, 100, seed=2)  # nothing new outside: the model is refitted
+    assert planner.model is again

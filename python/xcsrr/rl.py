@@ -227,7 +227,10 @@ class ModelPlanner:
     newest ``refit_trials`` of them) and the rest drawn uniformly from all seen, in a
     random order (the first fit builds the model, its input bounds from the spaces where
     finite and from the data where not, its output bounds from the data with half their span of
-    room; queries are clipped into the input bounds).
+    room; queries are clipped into the input bounds). A fit that finds a transition the
+    model's bounds do not hold (an output, or an input bounded from the data, beyond
+    them: the first reward at a goal, say) builds the model anew as the first fit does,
+    on all transitions seen.
 
     Planning (every step): ``candidates`` action sequences of ``horizon`` steps are
     rolled out on the model from the current observation, all at once; the first action
@@ -304,7 +307,7 @@ class ModelPlanner:
         self._Y: list = []  # [next_obs - obs, reward, terminated]
         self.model: Any = None  # the XCSRR, from the first fit on
         self._fitted = 0  # transitions seen at the last fit
-        self._lo = self._hi = None
+        self._lo = self._hi = self._ybounds = None
         self._warm = None
 
     @property
@@ -327,7 +330,7 @@ class ModelPlanner:
         if not self._X:
             raise RuntimeError("no transitions seen yet: train the planner first")
         X, Y = np.asarray(self._X), np.asarray(self._Y)
-        first = self.model is None
+        first = self.model is None or self._outgrown(X, Y)
         if first:
             dlo, dhi = X.min(0), X.max(0)
             span = np.where(dhi > dlo, dhi - dlo, 1.0)
@@ -338,6 +341,7 @@ class ModelPlanner:
             ylo, yhi = Y.min(0), Y.max(0)
             yspan = np.where(yhi > ylo, yhi - ylo, 1.0)
             ybounds = np.stack([ylo - 0.5 * yspan, yhi + 0.5 * yspan], 1)
+            self._ybounds = ybounds
             self.model = XCSRR(np.stack([self._lo, self._hi], 1), ybounds,
                                params=self.params, seed=self.seed)
         if first or self.refit_trials is None:
@@ -351,6 +355,15 @@ class ModelPlanner:
             order = order[self._rng.permutation(order.size)]
         self._fitted = len(X)
         self.model.fit(np.clip(X, self._lo, self._hi), Y, order)
+
+    def _outgrown(self, X: np.ndarray, Y: np.ndarray) -> bool:
+        # Whether a transition lies outside the model's output bounds, or outside input
+        # bounds taken from the data: the model cannot represent it and is built anew.
+        slo = np.isfinite(np.concatenate([self._obs_low, self._alo]))
+        shi = np.isfinite(np.concatenate([self._obs_high, self._ahi]))
+        xout = ((X < self._lo) & ~slo) | ((X > self._hi) & ~shi)
+        yout = (Y < self._ybounds[:, 0]) | (Y > self._ybounds[:, 1])
+        return bool(np.any(xout) or np.any(yout))
 
     def _plan(self, x: np.ndarray, rng: np.random.Generator, warm: Any,
               train: bool = False) -> np.ndarray:
