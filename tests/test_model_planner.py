@@ -100,6 +100,11 @@ def test_same_seeds_same_planner():
     (r0, b0), (r1, b1), (r2, b2) = run(0), run(0), run(1)
     np.testing.assert_array_equal(r0, r1)
     assert b0 == b1 and b0 != b2 and not np.array_equal(r0, r2)
+    # and with held actions and coloured noise
+    env = _limited(Drift())
+    twice = [train(_planner(env, seed=3, hold=2, noise_beta=1.0), env, 300, seed=3)
+             for _ in range(2)]
+    np.testing.assert_array_equal(*twice)
 
 
 def test_training_plans_with_its_own_candidates_and_horizon():
@@ -164,6 +169,15 @@ def test_bad_arguments_raise_clear_errors():
         _planner(env, refit_trials=0)
     with pytest.raises(ValueError, match="noise must be finite and >= 0"):
         _planner(env, noise=-0.1)
+    with pytest.raises(ValueError, match="hold must be >= 1"):
+        _planner(env, hold=0)
+    with pytest.raises(TypeError, match="hold"):
+        _planner(env, hold=2.5)
+    for bad in (-0.5, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="noise_beta must be finite and >= 0"):
+            _planner(env, noise_beta=bad)
+    with pytest.raises(TypeError, match="noise_beta"):
+        _planner(env, noise_beta="pink")
     unbounded = spaces.Box(-np.inf, np.inf, (1,), np.float64)
     with pytest.raises(ValueError, match="action space must have finite bounds"):
         ModelPlanner(env.observation_space, unbounded)
@@ -217,6 +231,141 @@ def test_docs_quote_the_pendulum_moonshot_results_file():
         assert f"{s['mean_test_return']} at {s['median_train_cpu_seconds']} CPU s" in text \
             or f"**{s['mean_test_return']}**" in text
     assert f"**{s['median_train_cpu_seconds']} CPU s of training a seed**" in doc
+
+
+class Ledge(gym.Env):
+    """A point moved by 0.05 a step, a cost 0.05 a^2 on the action, +5 and the end of
+    the episode at p >= 0.9: doing nothing costs least until the ledge has been seen,
+    which white noise around a standing point does not reach in 60 steps."""
+
+    def __init__(self):
+        self.observation_space = spaces.Box(-1.0, 1.0, (1,), np.float64)
+        self.action_space = spaces.Box(-1.0, 1.0, (1,), np.float64)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.p = self.np_random.uniform(-0.2, 0.2)
+        return np.array([self.p]), {}
+
+    def step(self, a):
+        a = float(a[0])
+        self.p = float(np.clip(self.p + 0.05 * a, -1.0, 1.0))
+        done = self.p >= 0.9
+        return np.array([self.p]), -0.05 * a * a + 5.0 * done, done, False, {}
+
+
+def _ledge_return(seed, **kw):
+    env = _limited(Ledge(), 60)
+    kw = {"horizon": 8, "candidates": 40, "train_horizon": 8, "train_candidates": 20,
+          "noise": 0.3, "random_steps": 300, "fit_every": 150, "fit_trials": 3000,
+          "N": 300, **kw}
+    planner = ModelPlanner(env.observation_space, env.action_space, seed=seed, **kw)
+    train(planner, env, 900, seed=seed)
+    return evaluate(planner, env, 10, seed=99).mean()
+
+
+def test_held_actions_and_pink_noise_reach_a_sparse_goal():
+    # Measured (10 test episodes; random actions -0.96): hold 5 and pink noise 4.16 to
+    # 4.28 on seeds 0-4; on seed 0 white noise -0.17 (4 of seeds 0-4 never reach the
+    # ledge), hold 5 alone -0.39, pink noise alone -0.58: both are needed here.
+    for seed in (0, 1):
+        assert _ledge_return(seed, hold=5, noise_beta=1.0) > 4.0
+    assert _ledge_return(0) < 0.0
+    assert _ledge_return(0, hold=5) < 0.0
+    assert _ledge_return(0, noise_beta=1.0) < 0.0
+
+
+def test_coloured_noise_has_unit_variance_and_its_spectrum():
+    from xcsrr.rl import coloured_noise
+
+    # beta 0 is the generator's white noise itself
+    a = coloured_noise(np.random.default_rng(4), 0.0, 7, 3)
+    np.testing.assert_array_equal(a, np.random.default_rng(4).standard_normal((7, 3)))
+
+    def lag1(x):
+        return float(np.mean([np.corrcoef(c[:-1], c[1:])[0, 1] for c in x.T]))
+
+    rng = np.random.default_rng(0)
+    white, pink, red = (coloured_noise(rng, b, 1000, 200) for b in (0.0, 1.0, 2.0))
+    # Measured: the variance within a sequence 1.00, 1.02, 0.96 (all values, with the
+    # sequences' means: 1.00, 1.10, 1.27); lag-1 autocorrelations 0.00, 0.75, 0.99.
+    for x in (white, pink, red):
+        assert x.shape == (1000, 200) and abs(x.var(0).mean() - 1.0) < 0.1
+    assert abs(lag1(white)) < 0.02
+    assert 0.65 < lag1(pink) < 0.85
+    assert lag1(red) > 0.95
+    # the spectrum: pink's power per octave is about flat, white's doubles
+    def octave_power(x, lo):
+        p = np.abs(np.fft.rfft(x, axis=0)) ** 2
+        return p[lo:2 * lo].sum(0).mean()
+    assert 0.7 < octave_power(pink, 128) / octave_power(pink, 16) < 1.4
+    assert 6.0 < octave_power(white, 128) / octave_power(white, 16) < 10.0
+    assert coloured_noise(rng, 1.0, 1, 2).shape == (1, 2)
+    with pytest.raises(ValueError, match="beta must be finite and >= 0"):
+        coloured_noise(rng, -1.0, 10)
+    with pytest.raises(ValueError, match="n must be >= 1"):
+        coloured_noise(rng, 1.0, 0)
+
+
+class Recording(gym.Wrapper):
+    def __init__(self, env):
+        super().__init__(env)
+        self.actions = []
+
+    def step(self, a):
+        self.actions.append(float(a[0]))
+        return self.env.step(a)
+
+
+def test_held_actions_plan_every_hold_steps_over_hold_times_the_horizon():
+    env = Recording(_limited(Drift(), 12))
+    planner = _planner(env, horizon=4, candidates=6, train_horizon=2, train_candidates=5,
+                       random_steps=204, hold=3)
+    train(planner, env, 204, seed=0)  # random decisions, held 3 steps in each episode
+    acts = np.array(env.actions).reshape(-1, 12)
+    assert np.all(acts[:, 0::3] == acts[:, 1::3]) and np.all(acts[:, 0::3] == acts[:, 2::3])
+    assert np.all(acts[:, 0::3][:, 1:] != acts[:, 0::3][:, :-1])
+    calls = []
+    estimate = planner.model.estimate
+
+    def counting(Z):
+        calls.append(len(Z))
+        return estimate(Z)
+
+    planner.model.estimate = counting
+    env.actions.clear()
+    train(planner, env, 12, seed=1)
+    # 4 decisions (with the noise held too) of train_horizon 2 held 3 steps each
+    assert calls == [5] * (4 * 2 * 3)
+    acts = np.array(env.actions).reshape(4, 3)
+    assert np.all(acts == acts[:, :1])
+    calls.clear()
+    evaluate(planner, env, 1, seed=2)
+    assert calls == [6] * (4 * 4 * 3)
+
+
+def test_coloured_random_steps_and_training_noise():
+    env = Recording(_limited(Drift(), 1000))
+    planner = _planner(env, random_steps=1000, noise_beta=1.0)
+    train(planner, env, 1000, seed=0)
+    a = np.array(env.actions)
+    # centred on the middle of the action range, clipped into it, correlated in time
+    # (measured lag-1 autocorrelation 0.70; uniform random steps about 0)
+    assert np.all(np.abs(a) <= 0.5) and abs(a.mean()) < 0.15
+    assert np.corrcoef(a[:-1], a[1:])[0, 1] > 0.5
+    # the noise on planned actions: with a plan of 0 every step, the actions are the noise
+    lag1 = {}
+    for beta in (0.0, 1.0):
+        planner = _planner(env, random_steps=200, noise_beta=beta, noise=0.3)
+        train(planner, env, 200, seed=0)
+        planner._plan = lambda x, rng, warm, train=False: (None, np.zeros(1))
+        env.actions.clear()
+        train(planner, env, 1000, seed=1)
+        a = np.array(env.actions)
+        lag1[beta] = np.corrcoef(a[:-1], a[1:])[0, 1]
+        assert 0.1 < a.std() < 0.2  # 0.3 of half the range (0.5): 0.15, a little clipped
+    # measured 0.01 and 0.70
+    assert abs(lag1[0.0]) < 0.1 and lag1[1.0] > 0.5
 
 
 def test_a_transition_outside_the_models_bounds_rebuilds_it():

@@ -43,7 +43,7 @@ import numpy as np
 from . import _check
 from .agent import XCSRR
 
-__all__ = ["train", "evaluate", "random_returns", "ModelPlanner"]
+__all__ = ["train", "evaluate", "random_returns", "ModelPlanner", "coloured_noise"]
 
 #: The longest test episode when the environment never ends one by itself.
 MAX_EPISODE_STEPS = 100_000
@@ -193,11 +193,11 @@ def _train_planner(planner: "ModelPlanner", env: Any, act: Any, steps: int,
                    seed: int) -> np.ndarray:
     returns = []
     obs, _ = env.reset(seed=seed)
-    planner._warm = None
+    planner._episode = _Episode()
     ret = 0.0
     for t in range(steps):
         x = _obs(obs)
-        a = planner._act(x, planner._rng, explore=True)
+        a = planner._act(x, planner._rng, planner._episode, explore=True)
         obs, r, terminated, truncated, _ = env.step(_action(a, act))
         r = float(r)
         ret += r
@@ -205,10 +205,55 @@ def _train_planner(planner: "ModelPlanner", env: Any, act: Any, steps: int,
         if terminated or truncated:
             returns.append(ret)
             ret = 0.0
-            planner._warm = None
+            planner._episode = _Episode()
             if t < steps - 1:
                 obs, _ = env.reset()
     return np.asarray(returns, dtype=np.float64)
+
+
+#: Decisions of coloured noise drawn at once (a new stretch when one is used up).
+NOISE_STRETCH = 1000
+
+
+def coloured_noise(rng: np.random.Generator, beta: float, n: int,
+                   size: int = 1) -> np.ndarray:
+    """``size`` independent sequences of ``n`` Gaussian values of unit variance whose
+    power spectrum falls as ``1 / f**beta`` (0 white, 1 pink, 2 red), as an (n, size)
+    array: the method of Timmer and Koenig (1995), scaled by the spectrum's theoretical
+    variance as in the ``colorednoise`` package. ``beta = 0`` is
+    ``rng.standard_normal((n, size))`` itself."""
+    beta = _check.real(beta, "beta")
+    if not np.isfinite(beta) or beta < 0:
+        raise ValueError(f"beta must be finite and >= 0, got {beta!r}")
+    n, size = _count(n, "n"), _count(size, "size")
+    if beta == 0 or n == 1:
+        return rng.standard_normal((n, size))
+    f = np.fft.rfftfreq(n)
+    f[0] = 1.0 / n
+    s = f ** (-beta / 2)
+    w = s[1:].copy()
+    w[-1] *= (1 + n % 2) / 2
+    sigma = 2 * np.sqrt(np.sum(w ** 2)) / n
+    re = s[:, None] * rng.standard_normal((f.size, size))
+    im = s[:, None] * rng.standard_normal((f.size, size))
+    if n % 2 == 0:
+        im[-1] = 0.0
+        re[-1] *= np.sqrt(2)
+    im[0] = 0.0
+    re[0] *= np.sqrt(2)
+    return np.fft.irfft(re + 1j * im, n, axis=0) / sigma
+
+
+class _Episode:
+    """What planning carries from one step of an episode to the next: the previous best
+    sequence, the action held and its steps left, the exploration noise's stretch."""
+
+    def __init__(self):
+        self.warm = None
+        self.held = None
+        self.left = 0
+        self.noise = None
+        self.at = 0
 
 
 class ModelPlanner:
@@ -245,6 +290,25 @@ class ModelPlanner:
     ``train_candidates`` sequences of ``train_horizon`` steps (``None``: ``candidates``
     and ``horizon``), so that collecting data costs less than acting at test.
 
+    Two options make exploration and planning reach further, for tasks where a reward
+    is only found by a long, consistent push (``MountainCarContinuous-v0``: the flag is
+    about 100 steps of swinging away, and every action costs until then):
+
+    - ``hold``: every decision (a random action, a planned one with its noise) is held
+      for ``hold`` environment steps, and the planned sequences are sequences of held
+      actions: a rollout covers ``horizon * hold`` steps at the same cost per
+      environment step (a plan every ``hold`` steps, ``hold`` model queries per action
+      of the sequence);
+    - ``noise_beta``: the exponent of the exploration noise's power spectrum, 1 / f**beta
+      (``coloured_noise``; 0, the default, white; 1 pink, as in Eberhard et al., "Pink
+      noise is all you need", ICLR 2023; 2 red): the random steps are then the middle of
+      each action range plus half the range times such noise (clipped), not uniform;
+      the training noise on planned actions is the same noise, one sequence along each
+      episode; the candidates' perturbations around the previous best sequence are
+      coloured along the horizon (iCEM's coloured candidates).
+
+    Both default to the behaviour before (1, 0.0: the same actions for the same seeds).
+
     The randomness comes from ``seed`` (the planner's stream and the model's seed).
 
     Parameters: ``horizon`` (steps of a planned sequence), ``candidates`` (sequences per
@@ -254,10 +318,11 @@ class ModelPlanner:
     half of each action range), ``N`` (the model's population bound), ``params`` (a
     dict of further ``xcsrr.Params`` values for the model, over ``SUPERVISED_PARAMS``),
     ``train_candidates`` and ``train_horizon`` (the planning of training steps),
-    ``refit_trials`` (supervised trials of every fit after the first). Each test step
-    plans ``candidates * horizon`` model queries (``XCSRR.estimate``), each training step
-    ``train_candidates * train_horizon``, so the cost of a step grows with both and with
-    the model's match sets. The defaults were chosen on ``Pendulum-v1`` (training
+    ``refit_trials`` (supervised trials of every fit after the first), ``hold`` and
+    ``noise_beta`` (above). Each test step plans ``candidates * horizon`` model queries
+    (``XCSRR.estimate``), each training step ``train_candidates * train_horizon`` (on
+    average over the ``hold`` steps of a decision), so the cost of a step grows with
+    both and with the model's match sets. The defaults were chosen on ``Pendulum-v1`` (training
     seeds 1-2 for the model and the test planning's first settings, 20-25 for the
     training steps' planning, noise and fits; docs/algorithm.md: "Control on
     Gymnasium"). Terminations are learnt as a 0/1 output; a reward or termination
@@ -268,7 +333,8 @@ class ModelPlanner:
                  candidates: int = 50, random_steps: int = 1000, fit_every: int = 500,
                  fit_trials: int = 20000, noise: float = 0.3, N: int = 1000,
                  params: Any = None, seed: int = 0, train_candidates: Any = 25,
-                 train_horizon: Any = 10, refit_trials: Any = None):
+                 train_horizon: Any = 10, refit_trials: Any = None, hold: int = 1,
+                 noise_beta: float = 0.0):
         from gymnasium import spaces
 
         from .estimators import SUPERVISED_PARAMS
@@ -291,6 +357,10 @@ class ModelPlanner:
         self.noise = _check.real(noise, "noise")
         if not np.isfinite(self.noise) or self.noise < 0:
             raise ValueError(f"noise must be finite and >= 0, got {noise!r}")
+        self.hold = _count(hold, "hold")
+        self.noise_beta = _check.real(noise_beta, "noise_beta")
+        if not np.isfinite(self.noise_beta) or self.noise_beta < 0:
+            raise ValueError(f"noise_beta must be finite and >= 0, got {noise_beta!r}")
         extra = {} if params is None else dict(params)
         self.params = Params(**{**SUPERVISED_PARAMS, **extra}).update(N=_count(N, "N"))
         self.seed = _check.seed(seed)
@@ -308,7 +378,7 @@ class ModelPlanner:
         self.model: Any = None  # the XCSRR, from the first fit on
         self._fitted = 0  # transitions seen at the last fit
         self._lo = self._hi = self._ybounds = None
-        self._warm = None
+        self._episode = _Episode()
 
     @property
     def transitions(self) -> int:
@@ -369,18 +439,23 @@ class ModelPlanner:
               train: bool = False) -> np.ndarray:
         K, H = (self.train_candidates, self.train_horizon) if train else \
             (self.candidates, self.horizon)
-        na = self.n_actions
+        na, hold = self.n_actions, self.hold
         if warm is None:
             A = rng.uniform(self._alo, self._ahi, (K, H, na))
         else:
             sd = (self._ahi - self._alo) / 2
-            A = np.clip(warm + sd * rng.standard_normal((K, H, na)), self._alo, self._ahi)
+            if self.noise_beta == 0:
+                E = rng.standard_normal((K, H, na))
+            else:
+                E = coloured_noise(rng, self.noise_beta, H, K * na).reshape(H, K, na)
+                E = E.transpose(1, 0, 2)
+            A = np.clip(warm + sd * E, self._alo, self._ahi)
             A[0] = warm
         S = np.repeat(x[None], K, 0)
         ret, alive = np.zeros(K), np.ones(K)
         n = self.n_inputs
-        for t in range(H):
-            Z = np.clip(np.concatenate([S, A[:, t]], 1), self._lo, self._hi)
+        for t in range(H * hold):
+            Z = np.clip(np.concatenate([S, A[:, t // hold]], 1), self._lo, self._hi)
             Y = self.model.estimate(Z)
             S = S + Y[:, :n]
             ret += alive * Y[:, n]
@@ -388,13 +463,36 @@ class ModelPlanner:
         best = A[int(np.argmax(ret))]
         return np.concatenate([best[1:], best[-1:]]), best[0]
 
-    def _act(self, x: np.ndarray, rng: np.random.Generator, explore: bool) -> np.ndarray:
+    def _noise(self, rng: np.random.Generator, ep: _Episode) -> np.ndarray:
+        # The next value of the episode's coloured exploration noise (unit variance).
+        if ep.noise is None or ep.at == len(ep.noise):
+            ep.noise = coloured_noise(rng, self.noise_beta, NOISE_STRETCH, self.n_actions)
+            ep.at = 0
+        ep.at += 1
+        return ep.noise[ep.at - 1]
+
+    def _decide(self, x: np.ndarray, rng: np.random.Generator, ep: _Episode,
+                explore: bool) -> np.ndarray:
+        half = (self._ahi - self._alo) / 2
         if self.model is None:
-            return rng.uniform(self._alo, self._ahi)
-        self._warm, a = self._plan(x, rng, self._warm, train=explore)
+            if self.noise_beta == 0:
+                return rng.uniform(self._alo, self._ahi)
+            return np.clip(self._alo + half + half * self._noise(rng, ep),
+                           self._alo, self._ahi)
+        ep.warm, a = self._plan(x, rng, ep.warm, train=explore)
         if explore and self.noise > 0:
-            a = a + self.noise * (self._ahi - self._alo) / 2 * rng.standard_normal(a.shape)
+            e = rng.standard_normal(a.shape) if self.noise_beta == 0 else \
+                self._noise(rng, ep)
+            a = a + self.noise * half * e
         return np.clip(a, self._alo, self._ahi)
+
+    def _act(self, x: np.ndarray, rng: np.random.Generator, ep: _Episode,
+             explore: bool) -> np.ndarray:
+        # A decision every hold steps of the episode, its action held in between.
+        if ep.left == 0:
+            ep.held, ep.left = self._decide(x, rng, ep, explore), self.hold
+        ep.left -= 1
+        return ep.held
 
     def _test_episodes(self, env: Any, act: Any, episodes: int, seed: int,
                        max_episode_steps: int) -> np.ndarray:
@@ -403,17 +501,13 @@ class ModelPlanner:
                                f"random_steps = {self.random_steps} steps first")
         rng = np.random.default_rng(np.random.SeedSequence(_check.seed(seed),
                                                            spawn_key=(2,)))
-        saved = self._warm
-        state = {"warm": None}
+        state = {"episode": _Episode()}
 
         def policy(o):
-            state["warm"], a = self._plan(_obs(o), rng, state["warm"])
-            return _action(np.clip(a, self._alo, self._ahi), act)
+            a = self._act(_obs(o), rng, state["episode"], explore=False)
+            return _action(a, act)
 
         def start():
-            state["warm"] = None
+            state["episode"] = _Episode()
 
-        try:
-            return _episodes(env, episodes, seed, max_episode_steps, policy, start)
-        finally:
-            self._warm = saved
+        return _episodes(env, episodes, seed, max_episode_steps, policy, start)
