@@ -233,6 +233,25 @@ def test_docs_quote_the_pendulum_moonshot_results_file():
     assert f"**{s['median_train_cpu_seconds']} CPU s of training a seed**" in doc
 
 
+def test_docs_quote_the_mountaincar_results_file():
+    import json
+    import pathlib
+
+    root = pathlib.Path(__file__).resolve().parents[1]
+    doc = json.loads((root / "docs" / "bench" / "mountaincar_planner.json").read_text())
+    s = doc["summary"]
+    assert s["env"] == "MountainCarContinuous-v0" and s["seeds"] == [0, 1, 2]
+    assert s["planner_options"] == {"hold": 5, "noise_beta": 1.0} and s["steps"] == 5000
+    # Gymnasium's threshold (90) on the mean, and clearly above the zero action on every seed
+    assert s["mean_test_return"] >= 90.0
+    assert all(r["test_return"] > 50.0 for r in doc["seeds"])
+    text = " ".join((root / "docs" / "learning_suite.md").read_text().split())
+    assert f"**{s['mean_test_return']}** (per seed " + ", ".join(
+        str(r["test_return"]) for r in doc["seeds"]) + ";" in text
+    assert f"{s['median_train_cpu_seconds']} CPU s of training a seed" in text
+    assert f"{s['median_test_cpu_seconds']} s for the 5 test episodes" in text
+
+
 class Ledge(gym.Env):
     """A point moved by 0.05 a step, a cost 0.05 a^2 on the action, +5 and the end of
     the episode at p >= 0.9: doing nothing costs least until the ledge has been seen,

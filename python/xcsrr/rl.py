@@ -32,6 +32,10 @@ random shooting)::
     planner = ModelPlanner(env.observation_space, env.action_space, seed=0)
     train(planner, env, steps=3_000, seed=0)
     test_returns = evaluate(planner, env, episodes=10, seed=1)
+
+Where the reward lies far away behind a cost on every action (``MountainCarContinuous-v0``),
+``ModelPlanner(..., hold=5, noise_beta=1.0)`` holds every decision 5 steps (plans reach 5
+times further at the same cost a step) and explores with pink noise.
 """
 
 from __future__ import annotations
