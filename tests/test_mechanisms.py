@@ -660,6 +660,42 @@ def test_test_experience_discounts_young_rules_at_test_decisions_only(bare_agent
         xcsrr.Params(test_experience=-1.0)
 
 
+def test_test_support_prior_shrinks_thin_clusters_at_test_decisions_only(bare_agent):
+    # At x = 0.6 cluster A (action 0.1) is one rule predicting 12 of fitness 0.01, B
+    # (action 0.9) two rules predicting 9.6 of fitness 0.5; payoffs 10 and 0 credited
+    # first to a rule elsewhere (the prior's payoff, the lowest credited, is 0). Eq. 1: A.
+    # With test_support_prior s a test decision reads a cluster of fitness sum F and
+    # prediction p as F p / (F + s 1.01): s = 0.01, A 0.12 / 0.0201 = 5.97 against B 9.6 /
+    # 1.0101 = 9.50: B; s = 1e-4, A 0.12 / 0.010101 = 11.88: A still. A learning decision
+    # reads no prior (support_prior 0).
+    def agent(**kw):
+        ag = bare_agent(**kw)
+        ag.insert([0.0], [0.05], [0.5], prediction=5.0, fitness=0.5)
+        ag.insert([0.2], [1.0], [0.1], prediction=12.0, fitness=0.01)
+        for _ in range(2):
+            ag.insert([0.2], [1.0], [0.9], prediction=9.6, fitness=0.5)
+        for r in (10.0, 0.0):
+            ag.act([0.01])
+            ag.reward(r, done=True)
+        return ag
+    assert near(agent().predict([[0.6]]), [[0.1]])
+    ag = agent(test_support_prior=0.01)
+    assert near(ag.predict([[0.6]]), [[0.9]])
+    assert near(ag.act([0.6], explore=False, learn=False), [0.9])
+    assert near(agent(test_support_prior=1e-4).predict([[0.6]]), [[0.1]])
+    assert near(ag.act([0.6], explore=False), [0.1])  # a learning decision: no prior
+    # Added to support_prior at test: each of 0.002 alone leaves A (0.12 / 0.01202 = 9.98
+    # against 9.58), the two together read 0.004 (0.12 / 0.01404 = 8.55 against 9.56: B);
+    # the learning decision reads support_prior's 0.002 alone (A).
+    assert near(agent(support_prior=0.002).predict([[0.6]]), [[0.1]])
+    assert near(agent(test_support_prior=0.002).predict([[0.6]]), [[0.1]])
+    both = agent(support_prior=0.002, test_support_prior=0.002)
+    assert near(both.predict([[0.6]]), [[0.9]])
+    assert near(both.act([0.6], explore=False), [0.1])
+    with pytest.raises(ValueError, match="test_support_prior"):
+        xcsrr.Params(test_support_prior=-1.0)
+
+
 def test_clip_test_clips_the_test_decisions_and_leaves_learning_alone():
     # The real 6-multiplexer, 20k explore trials: the same population with clip_test on
     # and off (learning reads unclipped predictions either way), and the clipped test

@@ -227,6 +227,13 @@ MUTATIONS = [
      "build_prediction_array(!learn);", "build_prediction_array(true);"),
     ("action set: support_prior ignored", "cpp/xcsrr/action_set.cpp",
      "choice_[c] = (choice_[c] + f0 * m0) / (pa_fsum_[c] + f0);", "choice_[c] /= pa_fsum_[c];"),
+    ("action set: test_support_prior ignored", "cpp/xcsrr/action_set.cpp",
+     "test ? p_.support_prior + p_.test_support_prior : p_.support_prior",
+     "p_.support_prior"),
+    ("action set: test_support_prior read by the learning decisions too",
+     "cpp/xcsrr/action_set.cpp",
+     "test ? p_.support_prior + p_.test_support_prior : p_.support_prior",
+     "p_.support_prior + p_.test_support_prior"),
     ("cluster: the 1-D chain merges its top pair without the local-minimum check",
      "cpp/cluster/sorted_1d.cpp",
      "      if (!(top < right || (top == right && tie_less(st[sh - 2], st[sh - 1], st[sh - 1], "

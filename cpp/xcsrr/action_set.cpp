@@ -153,7 +153,9 @@ void Agent::build_prediction_array(bool test) {
   // there: a cluster of little fitness cannot outbid on its prediction alone.
   double fsum = 0.0;
   for (int c = 0; c < nclusters_; ++c) fsum += pa_fsum_[c];
-  const double f0 = payoff_seen_ ? p_.support_prior * fsum : 0.0, m0 = payoff_lo_;
+  // test_support_prior: test decisions add their own prior (learning reads support_prior).
+  const double prior = test ? p_.support_prior + p_.test_support_prior : p_.support_prior;
+  const double f0 = payoff_seen_ ? prior * fsum : 0.0, m0 = payoff_lo_;
   for (int c = 0; c < nclusters_; ++c) {
     if (pa_fsum_[c] > 0.0) {
       pa_[c] /= pa_fsum_[c];

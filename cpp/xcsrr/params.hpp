@@ -246,6 +246,10 @@ constexpr int kMaxCreditWindow = 64;
     "the best cluster: each cluster's value is shrunk toward the lowest payoff credited so "   \
     "far, as if it held a further support_prior of [M]'s fitness there (a cluster of little "    \
     "fitness cannot outbid on its prediction alone; 0: XCS)")                                      \
+  X(double, test_support_prior, 0.0, 0.0, Range::closed(0, 100),                                   \
+    "test decisions (learn = false): a further support prior, added to support_prior (the "      \
+    "fitness as test_experience discounts it): a cluster of little such fitness, few trials "    \
+    "behind it, does not outbid an established one at test; learning is unchanged (0: off)")     \
   X(double, support_margin, 1.0, 0.0, Range::closed(0, 100),                                       \
     "the best cluster: among the clusters whose prediction lies within this multiple of the "    \
     "error threshold of the highest, the one of the largest fitness sum (0: the highest "        \

@@ -188,3 +188,32 @@ TEST_CASE("support_prior: a cluster's value shrinks toward the lowest payoff by 
   const double x[1] = {0.6};
   CHECK(a.act(x, false, false)[0] == 0.1);
 }
+
+TEST_CASE("test_support_prior: the prior at test decisions only") {
+  // The setting of the test above, the established rules' fitness discounted at test by
+  // test_experience 400 at experience 399 (weight 1) and the lone rule's at experience 0
+  // (0.0025: 0.000025). With test_support_prior 0.01 a test decision (learn = false) reads
+  // 0.0003 / 0.010125 = 0.03 for the lone rule against 9.6 / 1.01 = 9.50 and takes the
+  // established cluster; a learning decision (learn = true, no prior) takes the lone
+  // rule's 12, and so does a test decision with the option off.
+  auto pick = [&](double s, bool learn) {
+    Params p = quiet_params();
+    p.test_support_prior = s;
+    Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+    put(a, 0.0, 0.05, {0.5}, 5.0);  // takes the credits below
+    put(a, 0.2, 1.0, {0.1}, 12.0, 0.0, 0.01);
+    put(a, 0.2, 1.0, {0.9}, 9.6, 0.0, 0.5, 399.0);
+    put(a, 0.2, 1.0, {0.9}, 9.6, 0.0, 0.5, 399.0);
+    const double x0[1] = {0.01};
+    for (double r : {10.0, 0.0}) {
+      a.act(x0, true, true);
+      a.reward(r, true);
+    }
+    const double x[1] = {0.6};
+    return a.act(x, false, learn)[0];
+  };
+  CHECK(pick(0.0, false) == 0.1);
+  CHECK(pick(0.01, false) == 0.9);
+  CHECK(pick(0.01, true) == 0.1);
+  CHECK(pick(1e-6, false) == 0.1);  // 0.0003 / 0.000026 = 11.5 > 9.6
+}
