@@ -660,6 +660,22 @@ def test_test_experience_discounts_young_rules_at_test_decisions_only(bare_agent
         xcsrr.Params(test_experience=-1.0)
 
 
+def test_explore_thin_draws_the_thin_clusters_on_random_explore_steps(bare_agent):
+    # Three clusters at x of fitness 0.6, 0.3 and 0.1 (actions 0.1, 0.5, 0.9), every
+    # explore step random (epsilon 1): uniform, a third each; with explore_thin q the
+    # weights (share + 0.01)^-q, at q = 1 1/0.61, 1/0.31, 1/0.11: 0.118, 0.232, 0.651.
+    def shares(q):
+        ag = bare_agent(exploration="epsilon", epsilon=1.0, explore_thin=q)
+        for a, f in ((0.1, 0.6), (0.5, 0.3), (0.9, 0.1)):
+            ag.insert([0.0], [1.0], [a], prediction=5.0, fitness=f)
+        acts = np.array([ag.act([0.5], learn=False)[0] for _ in range(6000)])
+        return [float(np.mean(np.isclose(acts, a))) for a in (0.1, 0.5, 0.9)]
+    assert np.allclose(shares(0.0), [1 / 3] * 3, atol=0.03)
+    assert np.allclose(shares(1.0), [0.118, 0.232, 0.651], atol=0.03)
+    with pytest.raises(ValueError, match="explore_thin"):
+        xcsrr.Params(explore_thin=-1.0)
+
+
 def test_test_support_prior_shrinks_thin_clusters_at_test_decisions_only(bare_agent):
     # At x = 0.6 cluster A (action 0.1) is one rule predicting 12 of fitness 0.01, B
     # (action 0.9) two rules predicting 9.6 of fitness 0.5; payoffs 10 and 0 credited

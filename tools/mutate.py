@@ -227,6 +227,8 @@ MUTATIONS = [
      "build_prediction_array(!learn);", "build_prediction_array(true);"),
     ("action set: support_prior ignored", "cpp/xcsrr/action_set.cpp",
      "choice_[c] = (choice_[c] + f0 * m0) / (pa_fsum_[c] + f0);", "choice_[c] /= pa_fsum_[c];"),
+    ("action set: explore_thin ignored (uniform random clusters)", "cpp/xcsrr/action_set.cpp",
+     "if (!(p_.explore_thin > 0.0)) return", "if (true) return"),
     ("action set: test_support_prior ignored", "cpp/xcsrr/action_set.cpp",
      "test ? p_.support_prior + p_.test_support_prior : p_.support_prior",
      "p_.support_prior"),

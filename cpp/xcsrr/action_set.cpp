@@ -177,8 +177,23 @@ void Agent::build_prediction_array(bool test) {
 int Agent::select_cluster(bool explore, Rng& rng) {
   if (nclusters_ == 1) return 0;
   const auto mode = p_.exploration;
-  if (explore && mode == Exploration::Epsilon && rng.uniform() < p_.epsilon)
-    return static_cast<int>(rng.below(nclusters_));
+  if (explore && mode == Exploration::Epsilon && rng.uniform() < p_.epsilon) {
+    if (!(p_.explore_thin > 0.0)) return static_cast<int>(rng.below(nclusters_));
+    // explore_thin: the clusters of the least fitness at x drawn the most often.
+    double fsum = 0.0;
+    for (int c = 0; c < nclusters_; ++c) fsum += pa_fsum_[c];
+    const auto weight = [&](int c) {
+      return std::pow((fsum > 0.0 ? pa_fsum_[c] / fsum : 0.0) + 0.01, -p_.explore_thin);
+    };
+    double total = 0.0;
+    for (int c = 0; c < nclusters_; ++c) total += weight(c);
+    double r = rng.uniform() * total;
+    for (int c = 0; c < nclusters_; ++c) {
+      r -= weight(c);
+      if (r < 0.0) return c;
+    }
+    return nclusters_ - 1;
+  }
   if (explore && mode == Exploration::Roulette) {
     // Roulette wheel on the prediction array (negative entries count as zero).
     double total = 0.0;

@@ -226,6 +226,10 @@ constexpr int kMaxCreditWindow = 64;
     "random cluster with probability epsilon and the best one otherwise")                          \
   X(double, epsilon, 0.4, 0.4, Range::closed(0, 1),                                                \
     "exploration=epsilon: probability of a uniformly random cluster")                              \
+  X(double, explore_thin, 0.0, 0.0, Range::closed(0, 8),                                          \
+    "exploration=epsilon: the random cluster drawn in proportion to (its share of [M]'s "       \
+    "fitness + 0.01)^-q, q this value: the clusters of little support at x, credited least "   \
+    "there, are credited more often (0: uniform)")                                                \
   X(bool, clip_prediction, false, false, Range::any(),                                             \
     "the prediction array reads each rule's prediction at x clipped into the range of the "      \
     "payoffs credited so far (a linear prediction can extrapolate beyond it)")                     \

@@ -189,6 +189,28 @@ TEST_CASE("support_prior: a cluster's value shrinks toward the lowest payoff by 
   CHECK(a.act(x, false, false)[0] == 0.1);
 }
 
+TEST_CASE("explore_thin: the random explore steps draw the clusters of little fitness") {
+  // Two clusters at x, fitness sums 0.9 (action 0.1) and 0.1 (action 0.9), every explore
+  // step random (epsilon 1). Uniform: each half the steps. With q = 1 the weights are
+  // 1 / 0.91 and 1 / 0.11: the thin cluster 0.892 of the steps; q = 2: 0.986.
+  auto share = [&](double q) {
+    Params p = quiet_params();
+    p.exploration = Exploration::Epsilon;
+    p.epsilon = 1.0;
+    p.explore_thin = q;
+    Agent a(p, unit_bounds(1), unit_bounds(1), 7);
+    put(a, 0.0, 1.0, {0.1}, 5.0, 0.0, 0.9);
+    put(a, 0.0, 1.0, {0.9}, 5.0, 0.0, 0.1);
+    const double x[1] = {0.5};
+    int thin = 0;
+    for (int t = 0; t < 4000; ++t) thin += a.act(x, true, false)[0] > 0.5;
+    return thin / 4000.0;
+  };
+  CHECK(share(0.0) == doctest::Approx(0.5).epsilon(0.05));
+  CHECK(share(1.0) == doctest::Approx(0.892).epsilon(0.03));
+  CHECK(share(2.0) == doctest::Approx(0.986).epsilon(0.01));
+}
+
 TEST_CASE("test_support_prior: the prior at test decisions only") {
   // The setting of the test above, the established rules' fitness discounted at test by
   // test_experience 400 at experience 399 (weight 1) and the lone rule's at experience 0
