@@ -4,15 +4,18 @@ exploit trial pairs, N 2000, the same inputs and test set), then for every miscl
 test input the distance to 0.5 of the inputs that decide its class (the two address bits
 and the addressed bit).
 
-Run: python studies/mux6_errors.py [--seeds 4 | --fresh K] [--pairs 100000] [--dump D]
-                                   [NAME=VALUE ...]
+Run: python studies/mux6_errors.py [--seeds 4 | --fresh K | --seed S] [--pairs 100000]
+                                   [--dump D] [NAME=VALUE ...]
 
 Prints one JSON line per seed (accuracy, macro-classifiers, errors, the errors farther than
 0.02 from every deciding boundary, the share within 0.01 and 0.02 of 0.5) and the mean
 accuracy. ``--dump D``: for each misclassified input farther than D from every deciding
 boundary, the clusters of its match set (each cluster's action, as the greedy choice reads
 it, the rules nearest that action with their action and prediction at x, error, fitness,
-experience, numerosity) and which cluster the greedy choice took.
+experience, numerosity) and which cluster the greedy choice took; each cluster's fitness
+sum, prediction and choice value also as the test decision reads them (``test_experience``,
+``clip_test``, ``pessimism``; the clusters there are the rules' nearest actions, an
+approximation of the learner's own).
 """
 
 import argparse
@@ -40,14 +43,25 @@ def dump(agent: xcsrr.XCSRR, x: np.ndarray, truth: int) -> None:
     p = pop["prediction_offset"][idx] + np.einsum("ni,ni->n", pop["prediction_slope"][idx],
                                                    x - c[idx])
     home = np.argmin(np.abs(a[:, None] - acts[None, :, 0]), axis=1)
+    # As the test decision reads them: each fitness discounted by test_experience, each
+    # prediction clipped into the payoffs credited (0 and 1) by clip_test, the choice's
+    # value the prediction less pessimism times the error.
+    prm = agent.params
+    K = prm.test_experience
+    ft = pop["fitness"][idx] * (np.minimum(1.0, (pop["experience"][idx] + 1.0) / K)
+                                if K > 1.0 else 1.0)
+    pt = np.clip(p, 0.0, 1.0) if prm.clip_test else p
+    vt = pt - prm.pessimism * pop["error"][idx]
     print(f"x={np.round(x, 3).tolist()} class={truth} clusters={len(acts)} "
           f"chosen={chosen} action={acts[chosen, 0]:.3f}")
     for k in np.argsort(acts[:, 0]):
         rows = np.where(home == k)[0]
-        f = pop["fitness"][idx[rows]]
+        f, ftk = pop["fitness"][idx[rows]], ft[rows]
         print(f"  cluster {k}{' (chosen)' if k == chosen else ''}: action {acts[k, 0]:.3f}, "
               f"{len(rows)} rules, fitness sum {f.sum():.3f}, fitness-weighted prediction at x "
-              f"{(f @ p[rows]) / max(f.sum(), 1e-300):.3f}")
+              f"{(f @ p[rows]) / max(f.sum(), 1e-300):.3f}; at test: fitness sum "
+              f"{ftk.sum():.4f}, prediction {(ftk @ pt[rows]) / max(ftk.sum(), 1e-300):.3f}, "
+              f"choice {(ftk @ vt[rows]) / max(ftk.sum(), 1e-300):.3f}")
         for j in rows[np.argsort(-f)][:8]:
             s = idx[j]
             cond = " ".join("#" if hi[s, i] - lo[s, i] >= 0.999 else
@@ -95,6 +109,7 @@ def main() -> None:
     ap.add_argument("--fresh", type=int, default=0, metavar="K",
                     help="K fresh seeds instead (11, 12, ...: in neither half of the suite), "
                          "to recheck a choice made on the selection seeds")
+    ap.add_argument("--seed", type=int, default=0, help="this one seed instead")
     ap.add_argument("overrides", nargs="*", help="NAME=VALUE parameter overrides")
     a = ap.parse_args()
     params = xcsrr.Params(**{k: parse_value(v)
@@ -102,6 +117,8 @@ def main() -> None:
     acc = []
     last = max(HALVES["all"])
     seeds = range(last + 1, last + 1 + a.fresh) if a.fresh > 0 else HALVES["selection"][:a.seeds]
+    if a.seed > 0:
+        seeds = [a.seed]
     for seed in seeds:
         r = run(seed, a.pairs, params, a.dump)
         acc.append(r["accuracy"])
