@@ -153,7 +153,9 @@ void Agent::build_prediction_array(bool test) {
   // there: a cluster of little fitness cannot outbid on its prediction alone.
   double fsum = 0.0;
   for (int c = 0; c < nclusters_; ++c) fsum += pa_fsum_[c];
-  const double f0 = payoff_seen_ ? p_.support_prior * fsum : 0.0, m0 = payoff_lo_;
+  // test_support_prior: test decisions add their own prior (learning reads support_prior).
+  const double prior = test ? p_.support_prior + p_.test_support_prior : p_.support_prior;
+  const double f0 = payoff_seen_ ? prior * fsum : 0.0, m0 = payoff_lo_;
   for (int c = 0; c < nclusters_; ++c) {
     if (pa_fsum_[c] > 0.0) {
       pa_[c] /= pa_fsum_[c];
@@ -175,8 +177,23 @@ void Agent::build_prediction_array(bool test) {
 int Agent::select_cluster(bool explore, Rng& rng) {
   if (nclusters_ == 1) return 0;
   const auto mode = p_.exploration;
-  if (explore && mode == Exploration::Epsilon && rng.uniform() < p_.epsilon)
-    return static_cast<int>(rng.below(nclusters_));
+  if (explore && mode == Exploration::Epsilon && rng.uniform() < p_.epsilon) {
+    if (!(p_.explore_thin > 0.0)) return static_cast<int>(rng.below(nclusters_));
+    // explore_thin: the clusters of the least fitness at x drawn the most often.
+    double fsum = 0.0;
+    for (int c = 0; c < nclusters_; ++c) fsum += pa_fsum_[c];
+    const auto weight = [&](int c) {
+      return std::pow((fsum > 0.0 ? pa_fsum_[c] / fsum : 0.0) + 0.01, -p_.explore_thin);
+    };
+    double total = 0.0;
+    for (int c = 0; c < nclusters_; ++c) total += weight(c);
+    double r = rng.uniform() * total;
+    for (int c = 0; c < nclusters_; ++c) {
+      r -= weight(c);
+      if (r < 0.0) return c;
+    }
+    return nclusters_ - 1;
+  }
   if (explore && mode == Exploration::Roulette) {
     // Roulette wheel on the prediction array (negative entries count as zero).
     double total = 0.0;
