@@ -326,6 +326,26 @@ def test_coloured_noise_has_unit_variance_and_its_spectrum():
         coloured_noise(rng, 1.0, 0)
 
 
+
+def test_coloured_noise_refuses_a_spectrum_that_overflows():
+    from xcsrr.rl import coloured_noise
+
+    # n**beta is the largest power of the spectrum: below 1e308 the noise is drawn (beta 100
+    # on 1000 values: 1e300, a sequence of unit variance, measured 1.2 over 2 sequences),
+    # beyond it the sums overflowed to a noise of 0 (beta 110) or NaN (beta 210, 1e300).
+    rng = np.random.default_rng(0)
+    x = coloured_noise(rng, 100.0, 1000, 2)
+    assert np.all(np.isfinite(x)) and 0.3 < x.std() < 3.0
+    before = rng.bit_generator.state
+    for beta in (110.0, 210.0, 1e300):
+        with pytest.raises(ValueError, match="too large for 1000 values"):
+            coloured_noise(rng, beta, 1000, 2)
+    assert rng.bit_generator.state == before  # nothing drawn
+    assert np.all(np.isfinite(coloured_noise(rng, 110.0, 10)))  # 10**110: fine
+    for bad in (None, 0, np.random.SeedSequence(0)):
+        with pytest.raises(TypeError, match="rng must be a numpy.random.Generator"):
+            coloured_noise(bad, 1.0, 10)
+
 class Recording(gym.Wrapper):
     def __init__(self, env):
         super().__init__(env)

@@ -219,27 +219,44 @@ def _train_planner(planner: "ModelPlanner", env: Any, act: Any, steps: int,
 NOISE_STRETCH = 1000
 
 
+def _spectrum(beta: float, n: int) -> Tuple[np.ndarray, float]:
+    # The amplitudes f**(-beta / 2) of the rfft frequencies of n values, and the standard
+    # deviation they give; ValueError where they overflow (a large beta on a long n).
+    f = np.fft.rfftfreq(n)
+    f[0] = 1.0 / n
+    with np.errstate(over="ignore"):
+        s = f ** (-beta / 2)
+        w = s[1:].copy()
+        w[-1] *= (1 + n % 2) / 2
+        sigma = 2 * np.sqrt(np.sum(w ** 2)) / n
+    if not (np.all(np.isfinite(s)) and np.isfinite(sigma)):
+        raise ValueError(f"beta {beta!r} is too large for {n} values: the spectrum "
+                         f"1 / f**beta overflows (a float64 reaches f**-beta up to "
+                         f"n**beta only below 1e308)")
+    return s, float(sigma)
+
+
 def coloured_noise(rng: np.random.Generator, beta: float, n: int,
                    size: int = 1) -> np.ndarray:
     """``size`` independent sequences of ``n`` Gaussian values of unit variance whose
     power spectrum falls as ``1 / f**beta`` (0 white, 1 pink, 2 red), as an (n, size)
     array: the method of Timmer and Koenig (1995), scaled by the spectrum's theoretical
     variance as in the ``colorednoise`` package. ``beta = 0`` is
-    ``rng.standard_normal((n, size))`` itself."""
+    ``rng.standard_normal((n, size))`` itself. ``rng`` is a ``numpy.random.Generator``
+    (or a ``RandomState``); a ``beta`` whose spectrum overflows float64 at this ``n``
+    (``n**beta`` beyond about 1e308) raises ValueError."""
+    if not isinstance(rng, (np.random.Generator, np.random.RandomState)):
+        raise TypeError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
     beta = _check.real(beta, "beta")
     if not np.isfinite(beta) or beta < 0:
         raise ValueError(f"beta must be finite and >= 0, got {beta!r}")
     n, size = _count(n, "n"), _count(size, "size")
     if beta == 0 or n == 1:
         return rng.standard_normal((n, size))
-    f = np.fft.rfftfreq(n)
-    f[0] = 1.0 / n
-    s = f ** (-beta / 2)
-    w = s[1:].copy()
-    w[-1] *= (1 + n % 2) / 2
-    sigma = 2 * np.sqrt(np.sum(w ** 2)) / n
-    re = s[:, None] * rng.standard_normal((f.size, size))
-    im = s[:, None] * rng.standard_normal((f.size, size))
+    s, sigma = _spectrum(beta, n)
+    f_size = s.size
+    re = s[:, None] * rng.standard_normal((f_size, size))
+    im = s[:, None] * rng.standard_normal((f_size, size))
     if n % 2 == 0:
         im[-1] = 0.0
         re[-1] *= np.sqrt(2)
