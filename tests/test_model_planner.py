@@ -173,6 +173,16 @@ def test_bad_arguments_raise_clear_errors():
         _planner(env, hold=0)
     with pytest.raises(TypeError, match="hold"):
         _planner(env, hold=2.5)
+    # A rollout of horizon * hold steps, each a model query per candidate: at most
+    # MAX_EPISODE_STEPS (hold 10**9 planned 2e10 queries a decision).
+    from xcsrr.rl import MAX_EPISODE_STEPS
+    for kw in ({"hold": 10**9}, {"hold": 10**30}, {"horizon": 10**6},
+               {"train_horizon": 2, "hold": MAX_EPISODE_STEPS}):
+        with pytest.raises(ValueError, match="hold .the steps a planned rollout covers. "
+                                             "must be at most MAX_EPISODE_STEPS"):
+            _planner(env, **kw)
+    assert _planner(env, horizon=1, train_horizon=1, hold=MAX_EPISODE_STEPS).hold == \
+        MAX_EPISODE_STEPS
     for bad in (-0.5, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="noise_beta must be finite and >= 0"):
             _planner(env, noise_beta=bad)

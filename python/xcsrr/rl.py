@@ -343,7 +343,8 @@ class ModelPlanner:
     ``noise_beta`` (above). Each test step plans ``candidates * horizon`` model queries
     (``XCSRR.estimate``), each training step ``train_candidates * train_horizon`` (on
     average over the ``hold`` steps of a decision), so the cost of a step grows with
-    both and with the model's match sets. The defaults were chosen on ``Pendulum-v1`` (training
+    both and with the model's match sets; a rollout covers at most ``MAX_EPISODE_STEPS``
+    steps (``horizon * hold`` and ``train_horizon * hold``, else ValueError). The defaults were chosen on ``Pendulum-v1`` (training
     seeds 1-2 for the model and the test planning's first settings, 20-25 for the
     training steps' planning, noise and fits; docs/algorithm.md: "Control on
     Gymnasium"). Terminations are learnt as a 0/1 output; a reward or termination
@@ -379,6 +380,12 @@ class ModelPlanner:
         if not np.isfinite(self.noise) or self.noise < 0:
             raise ValueError(f"noise must be finite and >= 0, got {noise!r}")
         self.hold = _count(hold, "hold")
+        for h, name in ((self.horizon, "horizon"), (self.train_horizon, "train_horizon")):
+            # A rollout's steps, every one a model query per candidate: bounded.
+            if h * self.hold > MAX_EPISODE_STEPS:
+                raise ValueError(f"{name} * hold (the steps a planned rollout covers) must "
+                                 f"be at most MAX_EPISODE_STEPS = {MAX_EPISODE_STEPS}, got "
+                                 f"{h} * {self.hold}")
         self.noise_beta = _check.real(noise_beta, "noise_beta")
         if not np.isfinite(self.noise_beta) or self.noise_beta < 0:
             raise ValueError(f"noise_beta must be finite and >= 0, got {noise_beta!r}")
