@@ -188,6 +188,13 @@ def test_bad_arguments_raise_clear_errors():
             _planner(env, noise_beta=bad)
     with pytest.raises(TypeError, match="noise_beta"):
         _planner(env, noise_beta="pink")
+    # A spectrum that overflows on the noise's lengths (a stretch of NOISE_STRETCH = 1000
+    # values: beyond beta 102.8) is refused at construction; before, the random steps
+    # were NaN actions sent to the environment (beta 1e300) or a noise of 0 (110).
+    for bad in (110.0, 1e300):
+        with pytest.raises(ValueError, match="noise_beta .* is too large"):
+            _planner(env, noise_beta=bad)
+    assert _planner(env, noise_beta=100.0).noise_beta == 100.0
     unbounded = spaces.Box(-np.inf, np.inf, (1,), np.float64)
     with pytest.raises(ValueError, match="action space must have finite bounds"):
         ModelPlanner(env.observation_space, unbounded)

@@ -389,6 +389,16 @@ class ModelPlanner:
         self.noise_beta = _check.real(noise_beta, "noise_beta")
         if not np.isfinite(self.noise_beta) or self.noise_beta < 0:
             raise ValueError(f"noise_beta must be finite and >= 0, got {noise_beta!r}")
+        if self.noise_beta > 0:
+            # The lengths of the noise drawn: a stretch of the exploration noise, the
+            # candidates' perturbations along a horizon.
+            for n in sorted({NOISE_STRETCH, self.horizon, self.train_horizon} - {1}):
+                try:
+                    _spectrum(self.noise_beta, n)
+                except ValueError:
+                    raise ValueError(f"noise_beta {noise_beta!r} is too large: its spectrum "
+                                     f"1 / f**noise_beta overflows float64 on {n} values "
+                                     f"(n**noise_beta beyond 1e308)") from None
         extra = {} if params is None else dict(params)
         self.params = Params(**{**SUPERVISED_PARAMS, **extra}).update(N=_count(N, "N"))
         self.seed = _check.seed(seed)
