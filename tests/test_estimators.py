@@ -143,6 +143,43 @@ def test_classifier_validation_fraction_is_checked(bad):
     assert not hasattr(m, "agent_")
 
 
+
+def test_a_fit_that_raises_leaves_the_fitted_estimator_as_it_was():
+    # validate_data sets n_features_in_ before the later checks: a refit on 3 inputs that
+    # failed on its params (or a classifier's on a continuous target) left n_features_in_
+    # 3 beside the old agent of 2 inputs, and predict refused the old data.
+    from xcsrr.estimators import XCSRRClassifier
+
+    rng = np.random.default_rng(0)
+    X, X3 = rng.uniform(size=(60, 2)), rng.uniform(size=(60, 3))
+    y = X[:, 0] + X[:, 1]
+    for est, target, bad in [
+            (XCSRRRegressor(n_steps=300, N=100, random_state=0), y, [
+                ({"params": {"bogus": 1}}, X3, y, "unknown parameter 'bogus'"),
+                ({"params": {"explore_thin": 9.0}}, X3, y, "explore_thin"),
+                ({"validation_fraction": "Auto"}, X3, y, "validation_fraction")]),
+            (XCSRRClassifier(n_steps=300, N=100, random_state=0), y > 1, [
+                ({}, X3, y, "Unknown label type"),
+                ({"params": {"test_support_prior": -1.0}}, X3, y > 1, "test_support_prior")])]:
+        est.fit(X, target)
+        before = (dict(vars(est)), est.agent_.to_bytes(), est.predict(X))
+        for settings, Xb, yb, message in bad:
+            est.set_params(**settings)
+            with pytest.raises(ValueError, match=message):
+                est.fit(Xb, yb)
+            est.set_params(params=None, validation_fraction="auto")
+            assert vars(est).keys() == before[0].keys() and est.n_features_in_ == 2
+            assert all(vars(est)[k] is v for k, v in before[0].items())
+            assert est.agent_.to_bytes() == before[1]
+            np.testing.assert_array_equal(est.predict(X), before[2])
+    # partial_fit: 3 inputs refused, the agent and its share as they were
+    m = XCSRRRegressor(n_steps=300, N=100, validation_fraction=0.2, random_state=0).fit(X, y)
+    saved = m.agent_.to_bytes()
+    m.set_params(validation_fraction=0.5)
+    with pytest.raises(ValueError, match="features"):
+        m.partial_fit(X3, y)
+    assert m.validation_fraction_ == 0.2 and m.agent_.to_bytes() == saved
+
 def test_held_out_errors_keep_the_classifier_from_fitting_noisy_labels():
     # make_classification with a fifth of the labels drawn at random, 560 rows to train:
     # XCSF's in-sample errors (validation_fraction=0) let narrow rules memorise the wrong

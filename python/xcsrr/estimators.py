@@ -66,6 +66,18 @@ def _check_budget(est: Any) -> None:
         raise TypeError("params must be a dict of xcsrr.Params values")
 
 
+def _unchanged_on_error(est: Any, fit: Any) -> Any:
+    # A fit that raises leaves the estimator's attributes as they were (validate_data
+    # sets n_features_in_ before the checks after it, a new agent_ replaces the old).
+    saved = dict(vars(est))
+    try:
+        return fit()
+    except BaseException:
+        vars(est).clear()
+        vars(est).update(saved)
+        raise
+
+
 def _check_validation_fraction(vf: Any) -> None:
     if isinstance(vf, str) and vf == "auto":
         return
@@ -199,7 +211,11 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
             raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
 
     def fit(self, X: Any, y: Any) -> "XCSRRRegressor":
-        """Train a fresh agent for ``n_steps`` steps on (X, y); returns self."""
+        """Train a fresh agent for ``n_steps`` steps on (X, y); returns self. Bad input
+        raises and leaves a fitted estimator as it was."""
+        return _unchanged_on_error(self, lambda: self._fit(X, y))
+
+    def _fit(self, X: Any, y: Any) -> "XCSRRRegressor":
         self._check_setup()
         X, y = validate_data(self, X, y, multi_output=True, y_numeric=True, dtype=np.float64)
         Y = y.reshape(len(y), -1)
@@ -219,6 +235,9 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
         ``validation_fraction="auto"`` the share held out is measured on this (X, y)."""
         if not hasattr(self, "agent_"):
             return self.fit(X, y)
+        return _unchanged_on_error(self, lambda: self._partial_fit(X, y))
+
+    def _partial_fit(self, X: Any, y: Any) -> "XCSRRRegressor":
         self._check_setup()
         X, y = validate_data(self, X, y, multi_output=True, y_numeric=True, dtype=np.float64,
                              reset=False)
@@ -275,7 +294,11 @@ class XCSRRClassifier(ClassifierMixin, BaseEstimator):
         self.random_state = random_state
 
     def fit(self, X: Any, y: Any) -> "XCSRRClassifier":
-        """Train a fresh agent for ``n_steps`` supervised trials on (X, y); returns self."""
+        """Train a fresh agent for ``n_steps`` supervised trials on (X, y); returns self.
+        Bad input raises and leaves a fitted estimator as it was."""
+        return _unchanged_on_error(self, lambda: self._fit(X, y))
+
+    def _fit(self, X: Any, y: Any) -> "XCSRRClassifier":
         _check_budget(self)
         _check_validation_fraction(self.validation_fraction)
         X, y = validate_data(self, X, y, dtype=np.float64)
