@@ -223,6 +223,31 @@ def test_noise_share_is_the_delta_tests_share_of_the_variance():
     assert noise_share(X, np.ones(3000)) == 0.0 and noise_share(X[:1], smooth[:1]) == 0.0
 
 
+
+def test_noise_share_refuses_what_is_not_its_data():
+    # Y of another length was silently reshaped (10 targets on 5 rows: a share of 1.55),
+    # NaN or inf gave nan, a range beyond float64 a share of 0, no rows a reshape error.
+    from xcsrr.estimators import noise_share
+
+    X, y = np.linspace(0, 1, 5)[:, None], np.arange(5.0)
+    for Xb, yb, error, message in [
+            (X, np.arange(10.0), ValueError, r"Y must be \(n,\) or \(n, k >= 1\) for the 5 rows"),
+            (X, np.arange(4.0), ValueError, "for the 5 rows of X, got shape"),
+            (X, np.zeros((5, 2, 2)), ValueError, "Y must be"),
+            (X, np.zeros((5, 0)), ValueError, "Y must be"),
+            (np.arange(5.0), y, ValueError, "X must be a 2-D array"),
+            (np.zeros((5, 0)), y, ValueError, "X must be a 2-D array"),
+            (X, np.where(y > 2, np.nan, y), ValueError, "Y must hold finite values"),
+            (np.where(X > 0.5, np.inf, X), y, ValueError, "X must hold finite values"),
+            (np.array([[-1e308], [0.0], [1e308]]), y[:3], ValueError, "range of X's values"),
+            (X, np.array([-1e308, 0, 1e308, 0, 0]), ValueError, "range of Y's values"),
+            ([["a"]] * 5, y, TypeError, "X must be a numeric array"),
+            (X, X[:, 0] > 0.5, TypeError, "Y must be a numeric array")]:
+        with pytest.raises(error, match=message):
+            noise_share(Xb, yb)
+    assert noise_share(np.zeros((0, 2)), np.zeros(0)) == 0.0   # fewer than 2 rows
+    assert noise_share(X, y) == noise_share(X.tolist(), y[:, None])
+
 def test_auto_holds_rows_out_only_where_the_data_carry_noise():
     # validation_fraction="auto" (the default): a fifth held out where noise_share >= 0.1,
     # none on a smooth map sampled densely (its trials both learn and measure: n_steps

@@ -29,6 +29,7 @@ try:
 except ImportError as exc:  # pragma: no cover - exercised without scikit-learn
     raise ImportError("xcsrr.estimators needs scikit-learn: pip install scikit-learn") from exc
 
+from . import _check
 from .agent import XCSRR
 from .params import Params
 
@@ -104,13 +105,25 @@ def noise_share(X: np.ndarray, Y: np.ndarray) -> float:
     sampled densely, about 1 for targets independent of the inputs; the leave-one-out
     error of a nearest-neighbour memoriser, so a measure of how much fitting the rows
     themselves would be fitting noise. At most ``_NOISE_QUERIES`` rows (evenly spaced)
-    are looked up; 0 for fewer than 2 rows or a constant target."""
+    are looked up; 0 for fewer than 2 rows or a constant target. ``X`` is (n, d), ``Y``
+    (n,) or (n, k), both finite numbers; anything else raises ValueError or TypeError."""
     from sklearn.neighbors import NearestNeighbors
 
-    X = np.asarray(X, dtype=np.float64)
-    Y = np.asarray(Y, dtype=np.float64).reshape(len(X), -1)
+    X, Y = _check.numeric_array(X, "X"), _check.numeric_array(Y, "Y")
+    if X.ndim != 2 or X.shape[1] < 1:
+        raise ValueError(f"X must be a 2-D array (n rows, d >= 1 inputs), got shape {X.shape}")
+    if Y.ndim not in (1, 2) or len(Y) != len(X) or (Y.ndim == 2 and Y.shape[1] < 1):
+        raise ValueError(f"Y must be (n,) or (n, k >= 1) for the {len(X)} rows of X, got "
+                         f"shape {Y.shape}")
+    for a, name in ((X, "X"), (Y, "Y")):
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{name} must hold finite values (no NaN or inf)")
+        with np.errstate(over="ignore"):
+            if len(a) and not np.all(np.isfinite(np.ptp(a, axis=0))):
+                raise ValueError(f"the range of {name}'s values overflows float64")
     if len(X) < 2:
         return 0.0
+    Y = Y.reshape(len(X), -1)
     Y = Y / _span(Y)
     var = float(np.sum(Y.var(axis=0)))
     if var <= 0.0:
