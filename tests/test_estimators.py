@@ -248,6 +248,27 @@ def test_noise_share_refuses_what_is_not_its_data():
     assert noise_share(np.zeros((0, 2)), np.zeros(0)) == 0.0   # fewer than 2 rows
     assert noise_share(X, y) == noise_share(X.tolist(), y[:, None])
 
+
+def test_noise_share_of_tied_neighbours_does_not_depend_on_blas():
+    # iris (bench/bench_classification.py's split, seed 0): rows at equal distances.
+    # scikit-learn searches by brute force through BLAS beyond 15 inputs, and its
+    # rounding chose other neighbours among the tied ones once 20 constant columns were
+    # added (0.0857 for 0.1000, and so no row held out); constant columns add exact zeros
+    # to a k-d tree's sums.
+    from sklearn.datasets import load_iris
+    from sklearn.model_selection import train_test_split
+    from xcsrr.estimators import noise_share
+
+    X, y = load_iris(return_X_y=True)
+    Xtr, _, ytr, _ = train_test_split(X, y, test_size=0.3, stratify=y, random_state=0)
+    Y = np.eye(3)[ytr]
+    share = noise_share(Xtr, Y)
+    assert share == pytest.approx(0.1, abs=1e-12)  # 7 of the 105 rows' neighbours differ
+    for pad in (12, 20, 60):
+        for Xp in (np.hstack([Xtr, np.zeros((len(Xtr), pad))]),
+                   np.hstack([np.full((len(Xtr), pad), 3.0), Xtr])):
+            assert noise_share(Xp, Y) == share
+
 def test_auto_holds_rows_out_only_where_the_data_carry_noise():
     # validation_fraction="auto" (the default): a fifth held out where noise_share >= 0.1,
     # none on a smooth map sampled densely (its trials both learn and measure: n_steps

@@ -130,7 +130,12 @@ def noise_share(X: np.ndarray, Y: np.ndarray) -> float:
         return 0.0
     Z = (X - X.min(axis=0)) / _span(X)
     q = np.unique(np.linspace(0, len(X) - 1, min(len(X), _NOISE_QUERIES)).astype(int))
-    idx = NearestNeighbors(n_neighbors=2).fit(Z).kneighbors(Z[q], return_distance=False)
+    # A k-d tree at any dimension: its sums of squares run in a fixed order, where the
+    # brute-force search scikit-learn picks beyond 15 inputs goes through BLAS, whose
+    # rounding decides between neighbours at equal distances (iris, with 20 constant
+    # columns added: 0.086 for 0.100).
+    nbrs = NearestNeighbors(n_neighbors=2, algorithm="kd_tree").fit(Z)
+    idx = nbrs.kneighbors(Z[q], return_distance=False)
     nn = np.where(idx[:, 0] == q, idx[:, 1], idx[:, 0])  # a duplicate row may come first
     return float(np.mean(np.sum((Y[q] - Y[nn]) ** 2, axis=1)) / (2.0 * var))
 
