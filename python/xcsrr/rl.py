@@ -344,11 +344,11 @@ class ModelPlanner:
     (``XCSRR.estimate``), each training step ``train_candidates * train_horizon`` (on
     average over the ``hold`` steps of a decision), so the cost of a step grows with
     both and with the model's match sets; a rollout covers at most ``MAX_EPISODE_STEPS``
-    steps (``horizon * hold`` and ``train_horizon * hold``, else ValueError). The defaults were chosen on ``Pendulum-v1`` (training
-    seeds 1-2 for the model and the test planning's first settings, 20-25 for the
-    training steps' planning, noise and fits; docs/algorithm.md: "Control on
-    Gymnasium"). Terminations are learnt as a 0/1 output; a reward or termination
-    that no transition seen has shown is not planned for.
+    steps (``horizon * hold`` and ``train_horizon * hold``, else ValueError). The
+    defaults were chosen on ``Pendulum-v1`` (training seeds 1-2 for the model and the
+    test planning's first settings, 20-25 for the training steps' planning, noise and
+    fits; docs/algorithm.md: "Control on Gymnasium"). Terminations are learnt as a 0/1
+    output; a reward or termination that no transition seen has shown is not planned for.
     """
 
     def __init__(self, observation_space: Any, action_space: Any, horizon: int = 20,
