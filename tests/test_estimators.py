@@ -293,6 +293,28 @@ def test_auto_holds_rows_out_only_where_the_data_carry_noise():
     assert c.fit(X, rng.integers(0, 2, size=2000)).validation_fraction_ == 0.2
 
 
+
+def test_auto_decides_a_share_of_exactly_the_threshold_the_same_in_any_rounding():
+    # 36 rows whose neighbour is the row before (the first row's the second), 6 labels 1
+    # then 30 labels 0: one neighbour of another label, a share of 36 / (2 * 6 * 30) = 0.1
+    # exactly. float64 gave 0.09999999999999999 for the 1-D target and its complement and
+    # 0.10000000000000005 for the one-hot code of the same rows: the regressor held no
+    # row out, the classifier a fifth. A tie counts as at the threshold in every form.
+    from xcsrr.estimators import XCSRRClassifier, noise_share
+
+    X = (np.arange(36.0) ** 2)[:, None]
+    y = np.r_[np.ones(6), np.zeros(30)]
+    for target in (y, 1 - y, np.stack([y, 1 - y], 1)):
+        assert noise_share(X, target) == pytest.approx(0.1, abs=1e-15)
+        m = XCSRRRegressor(n_steps=50, N=50, random_state=0).fit(X, target)
+        assert m.validation_fraction_ == 0.2
+    c = XCSRRClassifier(n_steps=50, N=50, random_state=0).fit(X, y.astype(int))
+    assert c.validation_fraction_ == 0.2
+    # 7 labels 1: 36 / (2 * 7 * 29) = 0.0887, below by far more than a rounding
+    y2 = np.r_[np.ones(7), np.zeros(29)]
+    assert XCSRRRegressor(n_steps=50, N=50, random_state=0).fit(
+        X, y2).validation_fraction_ == 0.0
+
 def test_bench_classification_runs_and_reads_its_settings():
     # bench/bench_classification.py on the library's public names: its settings parser
     # splits the classifier's own parameters from Params names, and one small run scores.

@@ -94,6 +94,10 @@ def _check_validation_fraction(vf: Any) -> None:
 #: docs/algorithm.md, "Held-out errors"; chosen on the selection sets).
 AUTO_SHARE = 0.2
 AUTO_NOISE = 0.1
+#: A share within ``AUTO_TIE`` of ``AUTO_NOISE`` counts as at it: shares are ratios of
+#: counts (iris': 7 / 70 exactly, 0.10000000000000016 in float64), and the order of a sum
+#: rounds such a tie to either side.
+AUTO_TIE = 1e-9
 _NOISE_QUERIES = 2000  # rows whose nearest neighbour is looked up, at most
 
 
@@ -142,7 +146,7 @@ def noise_share(X: np.ndarray, Y: np.ndarray) -> float:
 
 def _resolve_validation_fraction(vf: Any, X: np.ndarray, Y: np.ndarray) -> float:
     if isinstance(vf, str):  # "auto"
-        return AUTO_SHARE if noise_share(X, Y) >= AUTO_NOISE else 0.0
+        return AUTO_SHARE if noise_share(X, Y) >= AUTO_NOISE - AUTO_TIE else 0.0
     return float(vf)
 
 
@@ -184,7 +188,8 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
         not judged accurate; the held-out rows are learnt once each at the end. 0: every
         trial both learns and measures (XCSF's). ``"auto"``: a fifth (``AUTO_SHARE``)
         where the data's ``noise_share`` (the delta test's share of the targets' variance
-        that nearest neighbours do not explain) is at least ``AUTO_NOISE`` (0.1), else 0;
+        that nearest neighbours do not explain) is at least ``AUTO_NOISE`` (0.1, within
+        ``AUTO_TIE``), else 0;
         ``validation_fraction_`` holds the share used.
     params : dict, optional
         Further ``xcsrr.Params`` values (names as in ``Params.names()``).
