@@ -180,6 +180,25 @@ def test_a_fit_that_raises_leaves_the_fitted_estimator_as_it_was():
         m.partial_fit(X3, y)
     assert m.validation_fraction_ == 0.2 and m.agent_.to_bytes() == saved
 
+
+def test_regressor_refuses_a_target_that_is_not_numbers():
+    # Strings and bools passed scikit-learn's validation (it converts object targets only)
+    # and failed in the bounds: "ufunc 'minimum' did not contain a loop", "numpy boolean
+    # subtract ... is not supported".
+    X = np.linspace(0, 1, 30)[:, None]
+    m = XCSRRRegressor(n_steps=100, N=50, random_state=0).fit(X, X[:, 0])
+    saved = m.agent_.to_bytes()
+    for y, message in [(np.array(["1.5"] * 30), "got dtype <U3"),
+                       (X[:, 0] > 0.5, "got dtype bool: pass y.astype.float. for 0/1")]:
+        with pytest.raises(ValueError, match="y must hold numbers"):
+            XCSRRRegressor(n_steps=100).fit(X, y)
+        with pytest.raises(ValueError, match=message):
+            m.partial_fit(X, y)
+    assert m.agent_.to_bytes() == saved
+    ints = XCSRRRegressor(n_steps=100, N=50, random_state=0).fit(X, np.arange(30) % 3)
+    floats = XCSRRRegressor(n_steps=100, N=50, random_state=0).fit(X, np.arange(30.0) % 3)
+    np.testing.assert_array_equal(ints.predict(X), floats.predict(X))
+
 def test_held_out_errors_keep_the_classifier_from_fitting_noisy_labels():
     # make_classification with a fifth of the labels drawn at random, 560 rows to train:
     # XCSF's in-sample errors (validation_fraction=0) let narrow rules memorise the wrong

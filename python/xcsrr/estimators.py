@@ -58,6 +58,15 @@ def _span(a: np.ndarray) -> np.ndarray:
     return np.where(r > 0, r, 1.0)
 
 
+def _numeric_target(y: np.ndarray) -> np.ndarray:
+    # validate_data converts an object target only: strings and bools reached the bounds.
+    if y.dtype.kind not in "iuf":
+        raise ValueError(f"y must hold numbers (integers or floats), got dtype {y.dtype}"
+                         + (": pass y.astype(float) for 0/1 targets" if y.dtype.kind == "b"
+                            else ""))
+    return y.astype(np.float64, copy=False)
+
+
 def _check_budget(est: Any) -> None:
     # The settings both estimators share: n_steps and params.
     if not isinstance(est.n_steps, (int, np.integer)) or isinstance(est.n_steps, bool) \
@@ -241,6 +250,7 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
     def _fit(self, X: Any, y: Any) -> "XCSRRRegressor":
         self._check_setup()
         X, y = validate_data(self, X, y, multi_output=True, y_numeric=True, dtype=np.float64)
+        y = _numeric_target(y)
         Y = y.reshape(len(y), -1)
         rng = check_random_state(self.random_state)
         base = dict(SUPERVISED_PARAMS) if self.mode == "supervised" else {}
@@ -264,6 +274,7 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
         self._check_setup()
         X, y = validate_data(self, X, y, multi_output=True, y_numeric=True, dtype=np.float64,
                              reset=False)
+        y = _numeric_target(y)
         Y = y.reshape(len(y), -1)
         if Y.shape[1] != self.n_outputs_:
             raise ValueError(f"y has {Y.shape[1]} outputs, the fitted agent {self.n_outputs_}")
