@@ -199,6 +199,16 @@ def test_regressor_refuses_a_target_that_is_not_numbers():
     floats = XCSRRRegressor(n_steps=100, N=50, random_state=0).fit(X, np.arange(30.0) % 3)
     np.testing.assert_array_equal(ints.predict(X), floats.predict(X))
 
+
+def test_validation_fraction_is_the_share_of_the_last_fit_in_either_mode():
+    # A refit from rewards kept the supervised fit's share (0.5) though it held none out.
+    X = np.linspace(0, 1, 30)[:, None]
+    m = XCSRRRegressor(n_steps=100, N=50, validation_fraction=0.5, random_state=0)
+    assert m.fit(X, X[:, 0]).validation_fraction_ == 0.5
+    assert m.set_params(mode="reward").fit(X, X[:, 0]).validation_fraction_ == 0.0
+    assert m.partial_fit(X, X[:, 0]).validation_fraction_ == 0.0
+    assert m.set_params(mode="supervised").fit(X, X[:, 0]).validation_fraction_ == 0.5
+
 def test_held_out_errors_keep_the_classifier_from_fitting_noisy_labels():
     # make_classification with a fifth of the labels drawn at random, 560 rows to train:
     # XCSF's in-sample errors (validation_fraction=0) let narrow rules memorise the wrong

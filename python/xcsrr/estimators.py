@@ -199,7 +199,7 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
         where the data's ``noise_share`` (the delta test's share of the targets' variance
         that nearest neighbours do not explain) is at least ``AUTO_NOISE`` (0.1, within
         ``AUTO_TIE``), else 0;
-        ``validation_fraction_`` holds the share used.
+        ``validation_fraction_`` holds the share used (0.0 in reward mode).
     params : dict, optional
         Further ``xcsrr.Params`` values (names as in ``Params.names()``).
     random_state : int, RandomState or None
@@ -230,6 +230,7 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
                 self.validation_fraction, X, Y)
             _supervised_trials(self.agent_, X, Y, self.n_steps, self.validation_fraction_, rng)
             return
+        self.validation_fraction_ = 0.0  # rewards: no row held out
         scale = 10.0 / (self.agent_.action_bounds[:, 1] - self.agent_.action_bounds[:, 0])
         act, reward = self.agent_.act, self.agent_.reward
         for i in rng.randint(0, X.shape[0], size=int(self.n_steps)):
