@@ -445,3 +445,37 @@ def test_a_transition_outside_the_models_bounds_rebuilds_it():
     again = planner.model
     train(planner, env, 100, seed=2)  # nothing new outside: the model is refitted
     assert planner.model is again
+
+
+def test_a_transition_that_is_not_finite_is_refused_and_the_planner_kept():
+    # A NaN or inf reward, or an observation beyond the model's bounds, was kept: every
+    # later fit failed on it ("X and Y must be finite"), the first one with "action_bounds
+    # must be finite" after the planner's bounds had been overwritten.
+    class Bad(Drift):
+        at, value, where = 0, 0.0, "reward"
+
+        def step(self, a):
+            obs, r, term, trunc, info = super().step(a)
+            Bad.at -= 1
+            if Bad.at == 0:
+                if Bad.where == "reward":
+                    r = Bad.value
+                else:
+                    obs = np.array([Bad.value])
+            return obs, r, term, trunc, info
+
+    env = _limited(Bad())
+    for where, value in (("reward", np.inf), ("reward", np.nan), ("obs", np.nan),
+                         ("obs", 1e300)):
+        planner = _planner(env, random_steps=100, fit_every=50, fit_trials=500)
+        train(planner, env, 100, seed=0)
+        saved = (planner.model.to_bytes(), planner._lo.copy(), planner._ybounds.copy())
+        Bad.at, Bad.value, Bad.where = 30, value, where
+        with pytest.raises(ValueError, match="the environment gave a transition that is not "
+                                             "finite or beyond"):
+            train(planner, env, 100, seed=1)
+        assert planner.transitions == 129 and planner.model.to_bytes() == saved[0]
+        assert np.array_equal(planner._lo, saved[1])
+        assert np.array_equal(planner._ybounds, saved[2])
+        train(planner, env, 50, seed=2)  # the planner still trains
+        assert planner.transitions == 179

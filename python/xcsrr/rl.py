@@ -45,7 +45,7 @@ from typing import Any, Tuple
 import numpy as np
 
 from . import _check
-from .agent import XCSRR
+from .agent import MAX_BOUND, XCSRR
 
 __all__ = ["train", "evaluate", "random_returns", "ModelPlanner", "coloured_noise"]
 
@@ -296,7 +296,8 @@ class ModelPlanner:
     room; queries are clipped into the input bounds). A fit that finds a transition the
     model's bounds do not hold (an output, or an input bounded from the data, beyond
     them: the first reward at a goal, say) builds the model anew as the first fit does,
-    on all transitions seen.
+    on all transitions seen. A transition that is not finite, or beyond
+    ``MAX_BOUND / 2``, raises ValueError in ``train`` and is not kept.
 
     Planning (every step): ``candidates`` action sequences of ``horizon`` steps are
     rolled out on the model from the current observation, all at once; the first action
@@ -425,8 +426,16 @@ class ModelPlanner:
 
     def _observe(self, x: np.ndarray, a: np.ndarray, r: float, x2: np.ndarray,
                  terminated: bool) -> None:
-        self._X.append(np.concatenate([x, a]))
-        self._Y.append(np.concatenate([x2 - x, [r, float(terminated)]]))
+        row_x, row_y = np.concatenate([x, a]), np.concatenate([x2 - x, [r, float(terminated)]])
+        # A transition the model cannot bound is refused before it is kept (kept, every
+        # later fit would fail on it): the bounds reach half a span beyond the data.
+        bound = MAX_BOUND / 2
+        if not (np.all(np.abs(row_x) <= bound) and np.all(np.abs(row_y) <= bound)):
+            raise ValueError(f"the environment gave a transition that is not finite or beyond "
+                             f"+-MAX_BOUND / 2 = {bound:g} (observation {x.tolist()} "
+                             f"-> {x2.tolist()}, reward {r!r}); the planner keeps none of it")
+        self._X.append(row_x)
+        self._Y.append(row_y)
         n = len(self._X)
         if n >= self.random_steps and (n - self.random_steps) % self.fit_every == 0:
             self.fit()
