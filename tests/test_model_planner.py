@@ -173,6 +173,14 @@ def test_bad_arguments_raise_clear_errors():
         _planner(env, hold=0)
     with pytest.raises(TypeError, match="hold"):
         _planner(env, hold=2.5)
+    # Finite space bounds are the model's input bounds: beyond MAX_BOUND the first fit
+    # failed, after the random steps ("input_bounds must lie within").
+    big = spaces.Box(-1e200, 1e200, (1,), np.float64)
+    with pytest.raises(ValueError, match="observation space's finite bounds must lie within"):
+        ModelPlanner(big, env.action_space)
+    with pytest.raises(ValueError, match="action space's finite bounds must lie within"):
+        ModelPlanner(env.observation_space, big)
+    assert ModelPlanner(spaces.Box(-np.inf, np.inf, (1,)), env.action_space).n_inputs == 1
     # A rollout of horizon * hold steps, each a model query per candidate: at most
     # MAX_EPISODE_STEPS (hold 10**9 planned 2e10 queries a decision).
     from xcsrr.rl import MAX_EPISODE_STEPS

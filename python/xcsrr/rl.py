@@ -409,6 +409,12 @@ class ModelPlanner:
         self._ahi = np.asarray(action_space.high, float).ravel()
         if not (np.all(np.isfinite(self._alo)) and np.all(np.isfinite(self._ahi))):
             raise ValueError("the action space must have finite bounds")
+        for b, what in ((np.r_[self._obs_low, self._obs_high], "observation"),
+                        (np.r_[self._alo, self._ahi], "action")):
+            # The model's input bounds where finite: within the agent's MAX_BOUND.
+            if np.any(np.isfinite(b) & (np.abs(b) > MAX_BOUND)):
+                raise ValueError(f"the {what} space's finite bounds must lie within "
+                                 f"+-MAX_BOUND = {MAX_BOUND:g}")
         self.n_inputs, self.n_actions = self._obs_low.size, self._alo.size
         self.action_bounds = np.stack([self._alo, self._ahi], 1)
         self._rng = np.random.default_rng(np.random.SeedSequence(self.seed))
