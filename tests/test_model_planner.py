@@ -173,6 +173,13 @@ def test_bad_arguments_raise_clear_errors():
         _planner(env, hold=0)
     with pytest.raises(TypeError, match="hold"):
         _planner(env, hold=2.5)
+    # params: a dict ("abc" failed in dict() with "dictionary update sequence element")
+    for bad in ("abc", 5, [("mu", 0.1)]):
+        with pytest.raises(TypeError, match="params must be a dict of xcsrr.Params values"):
+            _planner(env, params=bad)
+    with pytest.raises(ValueError, match="unknown parameter 'bogus'"):
+        _planner(env, params={"bogus": 1})
+    assert _planner(env, params={"mu": 0.1}).params.mu == 0.1
     # Finite space bounds are the model's input bounds: beyond MAX_BOUND the first fit
     # failed, after the random steps ("input_bounds must lie within").
     big = spaces.Box(-1e200, 1e200, (1,), np.float64)

@@ -40,6 +40,7 @@ times further at the same cost a step) and explores with pink noise.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any, Tuple
 
 import numpy as np
@@ -400,6 +401,9 @@ class ModelPlanner:
                     raise ValueError(f"noise_beta {noise_beta!r} is too large: its spectrum "
                                      f"1 / f**noise_beta overflows float64 on {n} values "
                                      f"(n**noise_beta beyond 1e308)") from None
+        if params is not None and not isinstance(params, Mapping):
+            raise TypeError(f"params must be a dict of xcsrr.Params values, got "
+                            f"{type(params).__name__}")
         extra = {} if params is None else dict(params)
         self.params = Params(**{**SUPERVISED_PARAMS, **extra}).update(N=_count(N, "N"))
         self.seed = _check.seed(seed)
