@@ -143,6 +143,72 @@ def test_classifier_validation_fraction_is_checked(bad):
     assert not hasattr(m, "agent_")
 
 
+
+def test_a_fit_that_raises_leaves_the_fitted_estimator_as_it_was():
+    # validate_data sets n_features_in_ before the later checks: a refit on 3 inputs that
+    # failed on its params (or a classifier's on a continuous target) left n_features_in_
+    # 3 beside the old agent of 2 inputs, and predict refused the old data.
+    from xcsrr.estimators import XCSRRClassifier
+
+    rng = np.random.default_rng(0)
+    X, X3 = rng.uniform(size=(60, 2)), rng.uniform(size=(60, 3))
+    y = X[:, 0] + X[:, 1]
+    for est, target, bad in [
+            (XCSRRRegressor(n_steps=300, N=100, random_state=0), y, [
+                ({"params": {"bogus": 1}}, X3, y, "unknown parameter 'bogus'"),
+                ({"params": {"explore_thin": 9.0}}, X3, y, "explore_thin"),
+                ({"validation_fraction": "Auto"}, X3, y, "validation_fraction")]),
+            (XCSRRClassifier(n_steps=300, N=100, random_state=0), y > 1, [
+                ({}, X3, y, "Unknown label type"),
+                ({"params": {"test_support_prior": -1.0}}, X3, y > 1, "test_support_prior")])]:
+        est.fit(X, target)
+        before = (dict(vars(est)), est.agent_.to_bytes(), est.predict(X))
+        for settings, Xb, yb, message in bad:
+            est.set_params(**settings)
+            with pytest.raises(ValueError, match=message):
+                est.fit(Xb, yb)
+            est.set_params(params=None, validation_fraction="auto")
+            assert vars(est).keys() == before[0].keys() and est.n_features_in_ == 2
+            assert all(vars(est)[k] is v for k, v in before[0].items())
+            assert est.agent_.to_bytes() == before[1]
+            np.testing.assert_array_equal(est.predict(X), before[2])
+    # partial_fit: 3 inputs refused, the agent and its share as they were
+    m = XCSRRRegressor(n_steps=300, N=100, validation_fraction=0.2, random_state=0).fit(X, y)
+    saved = m.agent_.to_bytes()
+    m.set_params(validation_fraction=0.5)
+    with pytest.raises(ValueError, match="features"):
+        m.partial_fit(X3, y)
+    assert m.validation_fraction_ == 0.2 and m.agent_.to_bytes() == saved
+
+
+def test_regressor_refuses_a_target_that_is_not_numbers():
+    # Strings and bools passed scikit-learn's validation (it converts object targets only)
+    # and failed in the bounds: "ufunc 'minimum' did not contain a loop", "numpy boolean
+    # subtract ... is not supported".
+    X = np.linspace(0, 1, 30)[:, None]
+    m = XCSRRRegressor(n_steps=100, N=50, random_state=0).fit(X, X[:, 0])
+    saved = m.agent_.to_bytes()
+    for y, message in [(np.array(["1.5"] * 30), "got dtype <U3"),
+                       (X[:, 0] > 0.5, "got dtype bool: pass y.astype.float. for 0/1")]:
+        with pytest.raises(ValueError, match="y must hold numbers"):
+            XCSRRRegressor(n_steps=100).fit(X, y)
+        with pytest.raises(ValueError, match=message):
+            m.partial_fit(X, y)
+    assert m.agent_.to_bytes() == saved
+    ints = XCSRRRegressor(n_steps=100, N=50, random_state=0).fit(X, np.arange(30) % 3)
+    floats = XCSRRRegressor(n_steps=100, N=50, random_state=0).fit(X, np.arange(30.0) % 3)
+    np.testing.assert_array_equal(ints.predict(X), floats.predict(X))
+
+
+def test_validation_fraction_is_the_share_of_the_last_fit_in_either_mode():
+    # A refit from rewards kept the supervised fit's share (0.5) though it held none out.
+    X = np.linspace(0, 1, 30)[:, None]
+    m = XCSRRRegressor(n_steps=100, N=50, validation_fraction=0.5, random_state=0)
+    assert m.fit(X, X[:, 0]).validation_fraction_ == 0.5
+    assert m.set_params(mode="reward").fit(X, X[:, 0]).validation_fraction_ == 0.0
+    assert m.partial_fit(X, X[:, 0]).validation_fraction_ == 0.0
+    assert m.set_params(mode="supervised").fit(X, X[:, 0]).validation_fraction_ == 0.5
+
 def test_held_out_errors_keep_the_classifier_from_fitting_noisy_labels():
     # make_classification with a fifth of the labels drawn at random, 560 rows to train:
     # XCSF's in-sample errors (validation_fraction=0) let narrow rules memorise the wrong
@@ -186,6 +252,52 @@ def test_noise_share_is_the_delta_tests_share_of_the_variance():
     assert noise_share(X, np.ones(3000)) == 0.0 and noise_share(X[:1], smooth[:1]) == 0.0
 
 
+
+def test_noise_share_refuses_what_is_not_its_data():
+    # Y of another length was silently reshaped (10 targets on 5 rows: a share of 1.55),
+    # NaN or inf gave nan, a range beyond float64 a share of 0, no rows a reshape error.
+    from xcsrr.estimators import noise_share
+
+    X, y = np.linspace(0, 1, 5)[:, None], np.arange(5.0)
+    for Xb, yb, error, message in [
+            (X, np.arange(10.0), ValueError, r"Y must be \(n,\) or \(n, k >= 1\) for the 5 rows"),
+            (X, np.arange(4.0), ValueError, "for the 5 rows of X, got shape"),
+            (X, np.zeros((5, 2, 2)), ValueError, "Y must be"),
+            (X, np.zeros((5, 0)), ValueError, "Y must be"),
+            (np.arange(5.0), y, ValueError, "X must be a 2-D array"),
+            (np.zeros((5, 0)), y, ValueError, "X must be a 2-D array"),
+            (X, np.where(y > 2, np.nan, y), ValueError, "Y must hold finite values"),
+            (np.where(X > 0.5, np.inf, X), y, ValueError, "X must hold finite values"),
+            (np.array([[-1e308], [0.0], [1e308]]), y[:3], ValueError, "range of X's values"),
+            (X, np.array([-1e308, 0, 1e308, 0, 0]), ValueError, "range of Y's values"),
+            ([["a"]] * 5, y, TypeError, "X must be a numeric array"),
+            (X, X[:, 0] > 0.5, TypeError, "Y must be a numeric array")]:
+        with pytest.raises(error, match=message):
+            noise_share(Xb, yb)
+    assert noise_share(np.zeros((0, 2)), np.zeros(0)) == 0.0   # fewer than 2 rows
+    assert noise_share(X, y) == noise_share(X.tolist(), y[:, None])
+
+
+def test_noise_share_of_tied_neighbours_does_not_depend_on_blas():
+    # iris (bench/bench_classification.py's split, seed 0): rows at equal distances.
+    # scikit-learn searches by brute force through BLAS beyond 15 inputs, and its
+    # rounding chose other neighbours among the tied ones once 20 constant columns were
+    # added (0.0857 for 0.1000, and so no row held out); constant columns add exact zeros
+    # to a k-d tree's sums.
+    from sklearn.datasets import load_iris
+    from sklearn.model_selection import train_test_split
+    from xcsrr.estimators import noise_share
+
+    X, y = load_iris(return_X_y=True)
+    Xtr, _, ytr, _ = train_test_split(X, y, test_size=0.3, stratify=y, random_state=0)
+    Y = np.eye(3)[ytr]
+    share = noise_share(Xtr, Y)
+    assert share == pytest.approx(0.1, abs=1e-12)  # 7 of the 105 rows' neighbours differ
+    for pad in (12, 20, 60):
+        for Xp in (np.hstack([Xtr, np.zeros((len(Xtr), pad))]),
+                   np.hstack([np.full((len(Xtr), pad), 3.0), Xtr])):
+            assert noise_share(Xp, Y) == share
+
 def test_auto_holds_rows_out_only_where_the_data_carry_noise():
     # validation_fraction="auto" (the default): a fifth held out where noise_share >= 0.1,
     # none on a smooth map sampled densely (its trials both learn and measure: n_steps
@@ -209,6 +321,28 @@ def test_auto_holds_rows_out_only_where_the_data_carry_noise():
     assert c.fit(X, X[:, 0] > 0).validation_fraction_ == 0.0
     assert c.fit(X, rng.integers(0, 2, size=2000)).validation_fraction_ == 0.2
 
+
+
+def test_auto_decides_a_share_of_exactly_the_threshold_the_same_in_any_rounding():
+    # 36 rows whose neighbour is the row before (the first row's the second), 6 labels 1
+    # then 30 labels 0: one neighbour of another label, a share of 36 / (2 * 6 * 30) = 0.1
+    # exactly. float64 gave 0.09999999999999999 for the 1-D target and its complement and
+    # 0.10000000000000005 for the one-hot code of the same rows: the regressor held no
+    # row out, the classifier a fifth. A tie counts as at the threshold in every form.
+    from xcsrr.estimators import XCSRRClassifier, noise_share
+
+    X = (np.arange(36.0) ** 2)[:, None]
+    y = np.r_[np.ones(6), np.zeros(30)]
+    for target in (y, 1 - y, np.stack([y, 1 - y], 1)):
+        assert noise_share(X, target) == pytest.approx(0.1, abs=1e-15)
+        m = XCSRRRegressor(n_steps=50, N=50, random_state=0).fit(X, target)
+        assert m.validation_fraction_ == 0.2
+    c = XCSRRClassifier(n_steps=50, N=50, random_state=0).fit(X, y.astype(int))
+    assert c.validation_fraction_ == 0.2
+    # 7 labels 1: 36 / (2 * 7 * 29) = 0.0887, below by far more than a rounding
+    y2 = np.r_[np.ones(7), np.zeros(29)]
+    assert XCSRRRegressor(n_steps=50, N=50, random_state=0).fit(
+        X, y2).validation_fraction_ == 0.0
 
 def test_bench_classification_runs_and_reads_its_settings():
     # bench/bench_classification.py on the library's public names: its settings parser

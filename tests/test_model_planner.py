@@ -173,11 +173,43 @@ def test_bad_arguments_raise_clear_errors():
         _planner(env, hold=0)
     with pytest.raises(TypeError, match="hold"):
         _planner(env, hold=2.5)
+    # params: a dict ("abc" failed in dict() with "dictionary update sequence element")
+    for bad in ("abc", 5, [("mu", 0.1)]):
+        with pytest.raises(TypeError, match="params must be a dict of xcsrr.Params values"):
+            _planner(env, params=bad)
+    with pytest.raises(ValueError, match="unknown parameter 'bogus'"):
+        _planner(env, params={"bogus": 1})
+    assert _planner(env, params={"mu": 0.1}).params.mu == 0.1
+    # Finite space bounds are the model's input bounds: beyond MAX_BOUND the first fit
+    # failed, after the random steps ("input_bounds must lie within").
+    big = spaces.Box(-1e200, 1e200, (1,), np.float64)
+    with pytest.raises(ValueError, match="observation space's finite bounds must lie within"):
+        ModelPlanner(big, env.action_space)
+    with pytest.raises(ValueError, match="action space's finite bounds must lie within"):
+        ModelPlanner(env.observation_space, big)
+    assert ModelPlanner(spaces.Box(-np.inf, np.inf, (1,)), env.action_space).n_inputs == 1
+    # A rollout of horizon * hold steps, each a model query per candidate: at most
+    # MAX_EPISODE_STEPS (hold 10**9 planned 2e10 queries a decision).
+    from xcsrr.rl import MAX_EPISODE_STEPS
+    for kw in ({"hold": 10**9}, {"hold": 10**30}, {"horizon": 10**6},
+               {"train_horizon": 2, "hold": MAX_EPISODE_STEPS}):
+        with pytest.raises(ValueError, match="hold .the steps a planned rollout covers. "
+                                             "must be at most MAX_EPISODE_STEPS"):
+            _planner(env, **kw)
+    assert _planner(env, horizon=1, train_horizon=1, hold=MAX_EPISODE_STEPS).hold == \
+        MAX_EPISODE_STEPS
     for bad in (-0.5, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="noise_beta must be finite and >= 0"):
             _planner(env, noise_beta=bad)
     with pytest.raises(TypeError, match="noise_beta"):
         _planner(env, noise_beta="pink")
+    # A spectrum that overflows on the noise's lengths (a stretch of NOISE_STRETCH = 1000
+    # values: beyond beta 102.8) is refused at construction; before, the random steps
+    # were NaN actions sent to the environment (beta 1e300) or a noise of 0 (110).
+    for bad in (110.0, 1e300):
+        with pytest.raises(ValueError, match="noise_beta .* is too large"):
+            _planner(env, noise_beta=bad)
+    assert _planner(env, noise_beta=100.0).noise_beta == 100.0
     unbounded = spaces.Box(-np.inf, np.inf, (1,), np.float64)
     with pytest.raises(ValueError, match="action space must have finite bounds"):
         ModelPlanner(env.observation_space, unbounded)
@@ -326,6 +358,26 @@ def test_coloured_noise_has_unit_variance_and_its_spectrum():
         coloured_noise(rng, 1.0, 0)
 
 
+
+def test_coloured_noise_refuses_a_spectrum_that_overflows():
+    from xcsrr.rl import coloured_noise
+
+    # n**beta is the largest power of the spectrum: below 1e308 the noise is drawn (beta 100
+    # on 1000 values: 1e300, a sequence of unit variance, measured 1.2 over 2 sequences),
+    # beyond it the sums overflowed to a noise of 0 (beta 110) or NaN (beta 210, 1e300).
+    rng = np.random.default_rng(0)
+    x = coloured_noise(rng, 100.0, 1000, 2)
+    assert np.all(np.isfinite(x)) and 0.3 < x.std() < 3.0
+    before = rng.bit_generator.state
+    for beta in (110.0, 210.0, 1e300):
+        with pytest.raises(ValueError, match="too large for 1000 values"):
+            coloured_noise(rng, beta, 1000, 2)
+    assert rng.bit_generator.state == before  # nothing drawn
+    assert np.all(np.isfinite(coloured_noise(rng, 110.0, 10)))  # 10**110: fine
+    for bad in (None, 0, np.random.SeedSequence(0)):
+        with pytest.raises(TypeError, match="rng must be a numpy.random.Generator"):
+            coloured_noise(bad, 1.0, 10)
+
 class Recording(gym.Wrapper):
     def __init__(self, env):
         super().__init__(env)
@@ -408,3 +460,37 @@ def test_a_transition_outside_the_models_bounds_rebuilds_it():
     again = planner.model
     train(planner, env, 100, seed=2)  # nothing new outside: the model is refitted
     assert planner.model is again
+
+
+def test_a_transition_that_is_not_finite_is_refused_and_the_planner_kept():
+    # A NaN or inf reward, or an observation beyond the model's bounds, was kept: every
+    # later fit failed on it ("X and Y must be finite"), the first one with "action_bounds
+    # must be finite" after the planner's bounds had been overwritten.
+    class Bad(Drift):
+        at, value, where = 0, 0.0, "reward"
+
+        def step(self, a):
+            obs, r, term, trunc, info = super().step(a)
+            Bad.at -= 1
+            if Bad.at == 0:
+                if Bad.where == "reward":
+                    r = Bad.value
+                else:
+                    obs = np.array([Bad.value])
+            return obs, r, term, trunc, info
+
+    env = _limited(Bad())
+    for where, value in (("reward", np.inf), ("reward", np.nan), ("obs", np.nan),
+                         ("obs", 1e300)):
+        planner = _planner(env, random_steps=100, fit_every=50, fit_trials=500)
+        train(planner, env, 100, seed=0)
+        saved = (planner.model.to_bytes(), planner._lo.copy(), planner._ybounds.copy())
+        Bad.at, Bad.value, Bad.where = 30, value, where
+        with pytest.raises(ValueError, match="the environment gave a transition that is not "
+                                             "finite or beyond"):
+            train(planner, env, 100, seed=1)
+        assert planner.transitions == 129 and planner.model.to_bytes() == saved[0]
+        assert np.array_equal(planner._lo, saved[1])
+        assert np.array_equal(planner._ybounds, saved[2])
+        train(planner, env, 50, seed=2)  # the planner still trains
+        assert planner.transitions == 179

@@ -29,6 +29,7 @@ try:
 except ImportError as exc:  # pragma: no cover - exercised without scikit-learn
     raise ImportError("xcsrr.estimators needs scikit-learn: pip install scikit-learn") from exc
 
+from . import _check
 from .agent import XCSRR
 from .params import Params
 
@@ -57,6 +58,15 @@ def _span(a: np.ndarray) -> np.ndarray:
     return np.where(r > 0, r, 1.0)
 
 
+def _numeric_target(y: np.ndarray) -> np.ndarray:
+    # validate_data converts an object target only: strings and bools reached the bounds.
+    if y.dtype.kind not in "iuf":
+        raise ValueError(f"y must hold numbers (integers or floats), got dtype {y.dtype}"
+                         + (": pass y.astype(float) for 0/1 targets" if y.dtype.kind == "b"
+                            else ""))
+    return y.astype(np.float64, copy=False)
+
+
 def _check_budget(est: Any) -> None:
     # The settings both estimators share: n_steps and params.
     if not isinstance(est.n_steps, (int, np.integer)) or isinstance(est.n_steps, bool) \
@@ -64,6 +74,18 @@ def _check_budget(est: Any) -> None:
         raise ValueError(f"n_steps must be a positive integer, got {est.n_steps!r}")
     if est.params is not None and not isinstance(est.params, dict):
         raise TypeError("params must be a dict of xcsrr.Params values")
+
+
+def _unchanged_on_error(est: Any, fit: Any) -> Any:
+    # A fit that raises leaves the estimator's attributes as they were (validate_data
+    # sets n_features_in_ before the checks after it, a new agent_ replaces the old).
+    saved = dict(vars(est))
+    try:
+        return fit()
+    except BaseException:
+        vars(est).clear()
+        vars(est).update(saved)
+        raise
 
 
 def _check_validation_fraction(vf: Any) -> None:
@@ -81,6 +103,10 @@ def _check_validation_fraction(vf: Any) -> None:
 #: docs/algorithm.md, "Held-out errors"; chosen on the selection sets).
 AUTO_SHARE = 0.2
 AUTO_NOISE = 0.1
+#: A share within ``AUTO_TIE`` of ``AUTO_NOISE`` counts as at it: shares are ratios of
+#: counts (iris': 7 / 70 exactly, 0.10000000000000016 in float64), and the order of a sum
+#: rounds such a tie to either side.
+AUTO_TIE = 1e-9
 _NOISE_QUERIES = 2000  # rows whose nearest neighbour is looked up, at most
 
 
@@ -92,27 +118,44 @@ def noise_share(X: np.ndarray, Y: np.ndarray) -> float:
     sampled densely, about 1 for targets independent of the inputs; the leave-one-out
     error of a nearest-neighbour memoriser, so a measure of how much fitting the rows
     themselves would be fitting noise. At most ``_NOISE_QUERIES`` rows (evenly spaced)
-    are looked up; 0 for fewer than 2 rows or a constant target."""
+    are looked up; 0 for fewer than 2 rows or a constant target. ``X`` is (n, d), ``Y``
+    (n,) or (n, k), both finite numbers; anything else raises ValueError or TypeError."""
     from sklearn.neighbors import NearestNeighbors
 
-    X = np.asarray(X, dtype=np.float64)
-    Y = np.asarray(Y, dtype=np.float64).reshape(len(X), -1)
+    X, Y = _check.numeric_array(X, "X"), _check.numeric_array(Y, "Y")
+    if X.ndim != 2 or X.shape[1] < 1:
+        raise ValueError(f"X must be a 2-D array (n rows, d >= 1 inputs), got shape {X.shape}")
+    if Y.ndim not in (1, 2) or len(Y) != len(X) or (Y.ndim == 2 and Y.shape[1] < 1):
+        raise ValueError(f"Y must be (n,) or (n, k >= 1) for the {len(X)} rows of X, got "
+                         f"shape {Y.shape}")
+    for a, name in ((X, "X"), (Y, "Y")):
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"{name} must hold finite values (no NaN or inf)")
+        with np.errstate(over="ignore"):
+            if len(a) and not np.all(np.isfinite(np.ptp(a, axis=0))):
+                raise ValueError(f"the range of {name}'s values overflows float64")
     if len(X) < 2:
         return 0.0
+    Y = Y.reshape(len(X), -1)
     Y = Y / _span(Y)
     var = float(np.sum(Y.var(axis=0)))
     if var <= 0.0:
         return 0.0
     Z = (X - X.min(axis=0)) / _span(X)
     q = np.unique(np.linspace(0, len(X) - 1, min(len(X), _NOISE_QUERIES)).astype(int))
-    idx = NearestNeighbors(n_neighbors=2).fit(Z).kneighbors(Z[q], return_distance=False)
+    # A k-d tree at any dimension: its sums of squares run in a fixed order, where the
+    # brute-force search scikit-learn picks beyond 15 inputs goes through BLAS, whose
+    # rounding decides between neighbours at equal distances (iris, with 20 constant
+    # columns added: 0.086 for 0.100).
+    nbrs = NearestNeighbors(n_neighbors=2, algorithm="kd_tree").fit(Z)
+    idx = nbrs.kneighbors(Z[q], return_distance=False)
     nn = np.where(idx[:, 0] == q, idx[:, 1], idx[:, 0])  # a duplicate row may come first
     return float(np.mean(np.sum((Y[q] - Y[nn]) ** 2, axis=1)) / (2.0 * var))
 
 
 def _resolve_validation_fraction(vf: Any, X: np.ndarray, Y: np.ndarray) -> float:
     if isinstance(vf, str):  # "auto"
-        return AUTO_SHARE if noise_share(X, Y) >= AUTO_NOISE else 0.0
+        return AUTO_SHARE if noise_share(X, Y) >= AUTO_NOISE - AUTO_TIE else 0.0
     return float(vf)
 
 
@@ -154,8 +197,9 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
         not judged accurate; the held-out rows are learnt once each at the end. 0: every
         trial both learns and measures (XCSF's). ``"auto"``: a fifth (``AUTO_SHARE``)
         where the data's ``noise_share`` (the delta test's share of the targets' variance
-        that nearest neighbours do not explain) is at least ``AUTO_NOISE`` (0.1), else 0;
-        ``validation_fraction_`` holds the share used.
+        that nearest neighbours do not explain) is at least ``AUTO_NOISE`` (0.1, within
+        ``AUTO_TIE``), else 0;
+        ``validation_fraction_`` holds the share used (0.0 in reward mode).
     params : dict, optional
         Further ``xcsrr.Params`` values (names as in ``Params.names()``).
     random_state : int, RandomState or None
@@ -186,6 +230,7 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
                 self.validation_fraction, X, Y)
             _supervised_trials(self.agent_, X, Y, self.n_steps, self.validation_fraction_, rng)
             return
+        self.validation_fraction_ = 0.0  # rewards: no row held out
         scale = 10.0 / (self.agent_.action_bounds[:, 1] - self.agent_.action_bounds[:, 0])
         act, reward = self.agent_.act, self.agent_.reward
         for i in rng.randint(0, X.shape[0], size=int(self.n_steps)):
@@ -199,9 +244,14 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
             raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
 
     def fit(self, X: Any, y: Any) -> "XCSRRRegressor":
-        """Train a fresh agent for ``n_steps`` steps on (X, y); returns self."""
+        """Train a fresh agent for ``n_steps`` steps on (X, y); returns self. Bad input
+        raises and leaves a fitted estimator as it was."""
+        return _unchanged_on_error(self, lambda: self._fit(X, y))
+
+    def _fit(self, X: Any, y: Any) -> "XCSRRRegressor":
         self._check_setup()
         X, y = validate_data(self, X, y, multi_output=True, y_numeric=True, dtype=np.float64)
+        y = _numeric_target(y)
         Y = y.reshape(len(y), -1)
         rng = check_random_state(self.random_state)
         base = dict(SUPERVISED_PARAMS) if self.mode == "supervised" else {}
@@ -219,9 +269,13 @@ class XCSRRRegressor(RegressorMixin, BaseEstimator):
         ``validation_fraction="auto"`` the share held out is measured on this (X, y)."""
         if not hasattr(self, "agent_"):
             return self.fit(X, y)
+        return _unchanged_on_error(self, lambda: self._partial_fit(X, y))
+
+    def _partial_fit(self, X: Any, y: Any) -> "XCSRRRegressor":
         self._check_setup()
         X, y = validate_data(self, X, y, multi_output=True, y_numeric=True, dtype=np.float64,
                              reset=False)
+        y = _numeric_target(y)
         Y = y.reshape(len(y), -1)
         if Y.shape[1] != self.n_outputs_:
             raise ValueError(f"y has {Y.shape[1]} outputs, the fitted agent {self.n_outputs_}")
@@ -275,7 +329,11 @@ class XCSRRClassifier(ClassifierMixin, BaseEstimator):
         self.random_state = random_state
 
     def fit(self, X: Any, y: Any) -> "XCSRRClassifier":
-        """Train a fresh agent for ``n_steps`` supervised trials on (X, y); returns self."""
+        """Train a fresh agent for ``n_steps`` supervised trials on (X, y); returns self.
+        Bad input raises and leaves a fitted estimator as it was."""
+        return _unchanged_on_error(self, lambda: self._fit(X, y))
+
+    def _fit(self, X: Any, y: Any) -> "XCSRRClassifier":
         _check_budget(self)
         _check_validation_fraction(self.validation_fraction)
         X, y = validate_data(self, X, y, dtype=np.float64)

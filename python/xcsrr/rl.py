@@ -40,12 +40,13 @@ times further at the same cost a step) and explores with pink noise.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any, Tuple
 
 import numpy as np
 
 from . import _check
-from .agent import XCSRR
+from .agent import MAX_BOUND, XCSRR
 
 __all__ = ["train", "evaluate", "random_returns", "ModelPlanner", "coloured_noise"]
 
@@ -219,27 +220,44 @@ def _train_planner(planner: "ModelPlanner", env: Any, act: Any, steps: int,
 NOISE_STRETCH = 1000
 
 
+def _spectrum(beta: float, n: int) -> Tuple[np.ndarray, float]:
+    # The amplitudes f**(-beta / 2) of the rfft frequencies of n values, and the standard
+    # deviation they give; ValueError where they overflow (a large beta on a long n).
+    f = np.fft.rfftfreq(n)
+    f[0] = 1.0 / n
+    with np.errstate(over="ignore"):
+        s = f ** (-beta / 2)
+        w = s[1:].copy()
+        w[-1] *= (1 + n % 2) / 2
+        sigma = 2 * np.sqrt(np.sum(w ** 2)) / n
+    if not (np.all(np.isfinite(s)) and np.isfinite(sigma)):
+        raise ValueError(f"beta {beta!r} is too large for {n} values: the spectrum "
+                         f"1 / f**beta overflows (a float64 reaches f**-beta up to "
+                         f"n**beta only below 1e308)")
+    return s, float(sigma)
+
+
 def coloured_noise(rng: np.random.Generator, beta: float, n: int,
                    size: int = 1) -> np.ndarray:
     """``size`` independent sequences of ``n`` Gaussian values of unit variance whose
     power spectrum falls as ``1 / f**beta`` (0 white, 1 pink, 2 red), as an (n, size)
     array: the method of Timmer and Koenig (1995), scaled by the spectrum's theoretical
     variance as in the ``colorednoise`` package. ``beta = 0`` is
-    ``rng.standard_normal((n, size))`` itself."""
+    ``rng.standard_normal((n, size))`` itself. ``rng`` is a ``numpy.random.Generator``
+    (or a ``RandomState``); a ``beta`` whose spectrum overflows float64 at this ``n``
+    (``n**beta`` beyond about 1e308) raises ValueError."""
+    if not isinstance(rng, (np.random.Generator, np.random.RandomState)):
+        raise TypeError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
     beta = _check.real(beta, "beta")
     if not np.isfinite(beta) or beta < 0:
         raise ValueError(f"beta must be finite and >= 0, got {beta!r}")
     n, size = _count(n, "n"), _count(size, "size")
     if beta == 0 or n == 1:
         return rng.standard_normal((n, size))
-    f = np.fft.rfftfreq(n)
-    f[0] = 1.0 / n
-    s = f ** (-beta / 2)
-    w = s[1:].copy()
-    w[-1] *= (1 + n % 2) / 2
-    sigma = 2 * np.sqrt(np.sum(w ** 2)) / n
-    re = s[:, None] * rng.standard_normal((f.size, size))
-    im = s[:, None] * rng.standard_normal((f.size, size))
+    s, sigma = _spectrum(beta, n)
+    f_size = s.size
+    re = s[:, None] * rng.standard_normal((f_size, size))
+    im = s[:, None] * rng.standard_normal((f_size, size))
     if n % 2 == 0:
         im[-1] = 0.0
         re[-1] *= np.sqrt(2)
@@ -279,7 +297,8 @@ class ModelPlanner:
     room; queries are clipped into the input bounds). A fit that finds a transition the
     model's bounds do not hold (an output, or an input bounded from the data, beyond
     them: the first reward at a goal, say) builds the model anew as the first fit does,
-    on all transitions seen.
+    on all transitions seen. A transition that is not finite, or beyond
+    ``MAX_BOUND / 2``, raises ValueError in ``train`` and is not kept.
 
     Planning (every step): ``candidates`` action sequences of ``horizon`` steps are
     rolled out on the model from the current observation, all at once; the first action
@@ -326,11 +345,12 @@ class ModelPlanner:
     ``noise_beta`` (above). Each test step plans ``candidates * horizon`` model queries
     (``XCSRR.estimate``), each training step ``train_candidates * train_horizon`` (on
     average over the ``hold`` steps of a decision), so the cost of a step grows with
-    both and with the model's match sets. The defaults were chosen on ``Pendulum-v1`` (training
-    seeds 1-2 for the model and the test planning's first settings, 20-25 for the
-    training steps' planning, noise and fits; docs/algorithm.md: "Control on
-    Gymnasium"). Terminations are learnt as a 0/1 output; a reward or termination
-    that no transition seen has shown is not planned for.
+    both and with the model's match sets; a rollout covers at most ``MAX_EPISODE_STEPS``
+    steps (``horizon * hold`` and ``train_horizon * hold``, else ValueError). The
+    defaults were chosen on ``Pendulum-v1`` (training seeds 1-2 for the model and the
+    test planning's first settings, 20-25 for the training steps' planning, noise and
+    fits; docs/algorithm.md: "Control on Gymnasium"). Terminations are learnt as a 0/1
+    output; a reward or termination that no transition seen has shown is not planned for.
     """
 
     def __init__(self, observation_space: Any, action_space: Any, horizon: int = 20,
@@ -362,9 +382,28 @@ class ModelPlanner:
         if not np.isfinite(self.noise) or self.noise < 0:
             raise ValueError(f"noise must be finite and >= 0, got {noise!r}")
         self.hold = _count(hold, "hold")
+        for h, name in ((self.horizon, "horizon"), (self.train_horizon, "train_horizon")):
+            # A rollout's steps, every one a model query per candidate: bounded.
+            if h * self.hold > MAX_EPISODE_STEPS:
+                raise ValueError(f"{name} * hold (the steps a planned rollout covers) must "
+                                 f"be at most MAX_EPISODE_STEPS = {MAX_EPISODE_STEPS}, got "
+                                 f"{h} * {self.hold}")
         self.noise_beta = _check.real(noise_beta, "noise_beta")
         if not np.isfinite(self.noise_beta) or self.noise_beta < 0:
             raise ValueError(f"noise_beta must be finite and >= 0, got {noise_beta!r}")
+        if self.noise_beta > 0:
+            # The lengths of the noise drawn: a stretch of the exploration noise, the
+            # candidates' perturbations along a horizon.
+            for n in sorted({NOISE_STRETCH, self.horizon, self.train_horizon} - {1}):
+                try:
+                    _spectrum(self.noise_beta, n)
+                except ValueError:
+                    raise ValueError(f"noise_beta {noise_beta!r} is too large: its spectrum "
+                                     f"1 / f**noise_beta overflows float64 on {n} values "
+                                     f"(n**noise_beta beyond 1e308)") from None
+        if params is not None and not isinstance(params, Mapping):
+            raise TypeError(f"params must be a dict of xcsrr.Params values, got "
+                            f"{type(params).__name__}")
         extra = {} if params is None else dict(params)
         self.params = Params(**{**SUPERVISED_PARAMS, **extra}).update(N=_count(N, "N"))
         self.seed = _check.seed(seed)
@@ -374,6 +413,12 @@ class ModelPlanner:
         self._ahi = np.asarray(action_space.high, float).ravel()
         if not (np.all(np.isfinite(self._alo)) and np.all(np.isfinite(self._ahi))):
             raise ValueError("the action space must have finite bounds")
+        for b, what in ((np.r_[self._obs_low, self._obs_high], "observation"),
+                        (np.r_[self._alo, self._ahi], "action")):
+            # The model's input bounds where finite: within the agent's MAX_BOUND.
+            if np.any(np.isfinite(b) & (np.abs(b) > MAX_BOUND)):
+                raise ValueError(f"the {what} space's finite bounds must lie within "
+                                 f"+-MAX_BOUND = {MAX_BOUND:g}")
         self.n_inputs, self.n_actions = self._obs_low.size, self._alo.size
         self.action_bounds = np.stack([self._alo, self._ahi], 1)
         self._rng = np.random.default_rng(np.random.SeedSequence(self.seed))
@@ -391,8 +436,16 @@ class ModelPlanner:
 
     def _observe(self, x: np.ndarray, a: np.ndarray, r: float, x2: np.ndarray,
                  terminated: bool) -> None:
-        self._X.append(np.concatenate([x, a]))
-        self._Y.append(np.concatenate([x2 - x, [r, float(terminated)]]))
+        row_x, row_y = np.concatenate([x, a]), np.concatenate([x2 - x, [r, float(terminated)]])
+        # A transition the model cannot bound is refused before it is kept (kept, every
+        # later fit would fail on it): the bounds reach half a span beyond the data.
+        bound = MAX_BOUND / 2
+        if not (np.all(np.abs(row_x) <= bound) and np.all(np.abs(row_y) <= bound)):
+            raise ValueError(f"the environment gave a transition that is not finite or beyond "
+                             f"+-MAX_BOUND / 2 = {bound:g} (observation {x.tolist()} "
+                             f"-> {x2.tolist()}, reward {r!r}); the planner keeps none of it")
+        self._X.append(row_x)
+        self._Y.append(row_y)
         n = len(self._X)
         if n >= self.random_steps and (n - self.random_steps) % self.fit_every == 0:
             self.fit()
