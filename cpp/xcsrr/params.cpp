@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "xcsrr/params.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <type_traits>
@@ -134,11 +135,19 @@ int choice_index(const std::string& param, const std::string& value) {
 
 namespace {
 
+// v in the fewest digits that read back as v (1e-07, 0.5, 1e+300, nan): std::to_string's
+// six fixed decimals wrote 1e-7 as 0.000000 and 1e300 in 301 digits.
+std::string number(double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
 // Throws unless v lies in r (the messages Params::validate gives).
 void check_range(const char* n, double v, const Range& r) {
   auto bounds = [&](char open) {
     if (r.text) return std::string(r.text);
-    return std::string(1, open) + std::to_string(r.lo) + ", " + std::to_string(r.hi) + "]";
+    return std::string(1, open) + number(r.lo) + ", " + number(r.hi) + "]";
   };
   auto int_bounds = [&](const char* before) {
     return before + std::to_string(static_cast<long long>(r.lo)) + ", " +
@@ -149,20 +158,17 @@ void check_range(const char* n, double v, const Range& r) {
     case Range::Kind::Any:
       return;
     case Range::Kind::Closed:
-      if (!(v >= r.lo && v <= r.hi))
-        bad(n, "must be in " + bounds('[') + ", got " + std::to_string(v));
+      if (!(v >= r.lo && v <= r.hi)) bad(n, "must be in " + bounds('[') + ", got " + number(v));
       return;
     case Range::Kind::OpenClosed:
-      if (!(v > r.lo && v <= r.hi))
-        bad(n, "must be in " + bounds('(') + ", got " + std::to_string(v));
+      if (!(v > r.lo && v <= r.hi)) bad(n, "must be in " + bounds('(') + ", got " + number(v));
       return;
     case Range::Kind::Positive:
-      if (!(v > 0.0) || !std::isfinite(v))
-        bad(n, "must be positive and finite, got " + std::to_string(v));
+      if (!(v > 0.0) || !std::isfinite(v)) bad(n, "must be positive and finite, got " + number(v));
       return;
     case Range::Kind::NonNegative:
       if (!(v >= 0.0) || !std::isfinite(v))
-        bad(n, "must be non-negative and finite, got " + std::to_string(v));
+        bad(n, "must be non-negative and finite, got " + number(v));
       return;
     case Range::Kind::Ints:
       if (v < r.lo || v > r.hi) bad(n, int_bounds("must be in ["));
@@ -197,7 +203,7 @@ void Params::validate() const {
   if (credit_window > 1 && gamma != 0.0)
     bad("credit_window", "> 1 needs gamma = 0 (n-step credit replaces the discounted payoff)");
   if (beta_action_min > beta_action)
-    bad("beta_action_min", "must not exceed beta_action, got " + std::to_string(beta_action_min));
+    bad("beta_action_min", "must not exceed beta_action, got " + number(beta_action_min));
 }
 
 }  // namespace xcsrr

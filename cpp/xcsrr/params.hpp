@@ -60,8 +60,8 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
 enum class FitUpdate { Nlms = 0, Rls = 1 };
 
 // The values a number parameter may take (Params::validate checks them, naming the
-// parameter, the range and the value). Bounds are written as std::to_string writes them
-// unless `text` gives them.
+// parameter, the range and the value). Bounds are written in the fewest digits that
+// read back as them unless `text` gives them.
 struct Range {
   enum class Kind {
     Any,          // every value (bools)

@@ -98,7 +98,7 @@ TEST_CASE("validate names the first bad parameter") {
   Params r;
   r.eta = 2.0;
   r.tau = 0.0;
-  CHECK_THROWS_WITH(r.validate(), "parameter tau must be in (0.000000, 1.000000], got 0.000000");
+  CHECK_THROWS_WITH(r.validate(), "parameter tau must be in (0, 1], got 0");
 }
 
 TEST_CASE("each kind of range accepts its bounds and rejects beyond them") {
@@ -123,14 +123,16 @@ TEST_CASE("each kind of range accepts its bounds and rejects beyond them") {
   CHECK(msg([](Params& p) { p.p_init = -1e100; }) == "ok");
   CHECK(msg([](Params& p) { p.theta_ga = 0.0; }) == "ok");
   CHECK(msg([](Params& p) { p.rls_delta = 1e12; }) == "ok");
-  CHECK(msg([](Params& p) { p.gamma = 1.5; }) ==
-        "parameter gamma must be in [0.000000, 1.000000], got 1.500000");
+  CHECK(msg([](Params& p) { p.gamma = 1.5; }) == "parameter gamma must be in [0, 1], got 1.5");
   CHECK(msg([](Params& p) { p.rls_delta = 1e-7; }) ==
-        "parameter rls_delta must be in [1e-6, 1e12], got 0.000000");
-  CHECK(msg([](Params& p) { p.nu = 0.0; }) ==
-        "parameter nu must be positive and finite, got 0.000000");
+        "parameter rls_delta must be in [1e-6, 1e12], got 1e-07");
+  CHECK(msg([](Params& p) { p.nu = 0.0; }) == "parameter nu must be positive and finite, got 0");
   CHECK(msg([](Params& p) { p.theta_sub = -1.0; }) ==
-        "parameter theta_sub must be non-negative and finite, got -1.000000");
+        "parameter theta_sub must be non-negative and finite, got -1");
+  // Values far from 1 keep their digits: neither 0.000000 nor 301 of them.
+  CHECK(msg([](Params& p) { p.theta_sub = -1e-300; }) ==
+        "parameter theta_sub must be non-negative and finite, got -1e-300");
+  CHECK(msg([](Params& p) { p.gamma = 1e300; }) == "parameter gamma must be in [0, 1], got 1e+300");
   CHECK(msg([](Params& p) {
           p.credit_window = 65;
           p.gamma = 0.0;
@@ -153,8 +155,7 @@ TEST_CASE("each kind of range accepts its bounds and rejects beyond them") {
     CHECK(msg([v](Params& p) { p.p_init = v; }).rfind("parameter p_init must be finite", 0) == 0);
     CHECK(msg([v](Params& p) { p.rls_delta = v; }).rfind("parameter rls_delta must be in", 0) == 0);
   }
-  CHECK(msg([](Params& p) { p.beta = 1.5; }) ==
-        "parameter beta must be in (0.000000, 1.000000], got 1.500000");
+  CHECK(msg([](Params& p) { p.beta = 1.5; }) == "parameter beta must be in (0, 1], got 1.5");
   // What two parameters decide together.
   CHECK(
       msg([](Params& p) { p.credit_window = 2; }) ==
