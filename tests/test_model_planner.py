@@ -180,6 +180,9 @@ def test_bad_arguments_raise_clear_errors():
     with pytest.raises(ValueError, match="unknown parameter 'bogus'"):
         _planner(env, params={"bogus": 1})
     assert _planner(env, params={"mu": 0.1}).params.mu == 0.1
+    # N in params was silently replaced by the N argument
+    with pytest.raises(ValueError, match="params must not hold N"):
+        _planner(env, params={"N": 50})
     # Finite space bounds are the model's input bounds: beyond MAX_BOUND the first fit
     # failed, after the random steps ("input_bounds must lie within").
     big = spaces.Box(-1e200, 1e200, (1,), np.float64)

@@ -339,7 +339,7 @@ class ModelPlanner:
     ``fit_every`` (transitions between fits), ``fit_trials`` (supervised trials per
     fit), ``noise`` (training steps: Gaussian noise on the planned action, a fraction of
     half of each action range), ``N`` (the model's population bound), ``params`` (a
-    dict of further ``xcsrr.Params`` values for the model, over ``SUPERVISED_PARAMS``),
+    dict of further ``xcsrr.Params`` values for the model, over ``SUPERVISED_PARAMS``; not ``N``),
     ``train_candidates`` and ``train_horizon`` (the planning of training steps),
     ``refit_trials`` (supervised trials of every fit after the first), ``hold`` and
     ``noise_beta`` (above). Each test step plans ``candidates * horizon`` model queries
@@ -405,6 +405,9 @@ class ModelPlanner:
             raise TypeError(f"params must be a dict of xcsrr.Params values, got "
                             f"{type(params).__name__}")
         extra = {} if params is None else dict(params)
+        if "N" in extra:
+            raise ValueError("params must not hold N: the model's population bound is "
+                             "ModelPlanner's own N argument")
         self.params = Params(**{**SUPERVISED_PARAMS, **extra}).update(N=_count(N, "N"))
         self.seed = _check.seed(seed)
         self._obs_low = np.asarray(observation_space.low, float).ravel()
