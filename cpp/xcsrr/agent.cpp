@@ -99,6 +99,7 @@ void Agent::allocate() {
   local_m_.assign(na_, 0.0);
   local_g_.assign(na_ + 1, 0.0);
   own_act_.reserve(static_cast<std::size_t>(pop_.cap) * na_);
+  set_in_.reserve(pop_.cap, d_);
   if (p_.action_credit == ActionCredit::Local)
     pop_.pgrad.assign(static_cast<std::size_t>(pop_.cap) * ((na_ + 1) * (d_ + 1) + 3), 0.0);
   if (p_.m_adapt > 0.0) pop_.mstep.assign(pop_.cap, p_.m);

@@ -189,6 +189,12 @@ class Agent {
   Agent& operator=(const Agent&) = default;
 
  private:
+  // A set's regressors at its input, by member j (rows of n_inputs): the centred inputs c,
+  // z and the gains of regressors, and 1 + z.z.
+  struct SetInputs {
+    std::vector<double> c, z, gain, zz;
+    void reserve(std::size_t n, int d);
+  };
   Agent() = default;
   void allocate();
   void match(const double* x);
@@ -236,16 +242,23 @@ class Agent {
   // learn_error false: prediction, set size and fitness, not the error (a noisy step with
   // noise_share < 1).
   // own: each rule's payoff (set order; nullptr: payoff for every rule).
+  // in: the set's regressors at x (fill_set_inputs), else each is computed where needed.
   void update_set(const std::vector<int>& set, double payoff, const std::vector<double>& x,
                   const std::vector<int>* niche, bool learn_error = true,
-                  const double* own = nullptr);
+                  const double* own = nullptr, const SetInputs* in = nullptr);
   // action_credit = local: each rule's payoff carried to its own action (own_pay_), its
   // model of the payoff around that action updated on the way (pre_pred_ filled).
   void local_credit(const std::vector<int>& set, double payoff, const std::vector<double>& applied,
-                    const std::vector<double>& x);
+                    const SetInputs& in);
   // NLMS regressors z and gains R / h of a rule at x (its centred inputs in centred_);
   // returns 1 + z.z.
   double regressors(int s, const double* x, double* z, double* gain) const;
+  // Every rule's regressors at x once for a set's credit, whose stages read them several
+  // times (the conditions do not change until subsumption and the GA): the values of
+  // regressors, rule_action and rule_prediction, the same arithmetic.
+  void fill_set_inputs(const std::vector<int>& set, const double* x, SetInputs& in) const;
+  // rule_action's value from the slot's centred inputs c (rule_action_any's arithmetic).
+  void action_from_centred(int s, const double* c, double* out, bool clip) const;
   // The GA on an action set: two parents (select_parent), copied (copy_parents), crossed
   // (cross_over, probability chi), mutated (mutate_genes), their linear models re-anchored
   // (recentre_children, ga_recentre), inserted (insert_child), then deletion. The
@@ -291,7 +304,8 @@ class Agent {
               const std::vector<double>& x, std::vector<int>& niche,
               const std::vector<std::uint32_t>& niche_gen, const double* baseline = nullptr);
   void move_actions(const std::vector<int>& set, double payoff, const std::vector<double>& applied,
-                    const std::vector<double>& x, const double* baseline);
+                    const std::vector<double>& x, const double* baseline,
+                    const SetInputs* in = nullptr);
   // The action of a slot at input x (constant, or linear around its condition's centre),
   // clipped to the action bounds unless clip is false (the linear model's raw value,
   // which its least-mean-squares update reads).
@@ -430,6 +444,7 @@ class Agent {
   std::vector<double> local_u_, local_m_;  // action_credit = local: v of the applied action, m
   std::vector<double> local_g_;            // action_credit = local: a model's offset, gradient
   std::vector<double> own_act_;            // action_credit = local: the set's own actions at x
+  SetInputs set_in_;                       // credit: the set's regressors at x
   // The range of the payoffs credited so far (epsilon_units = range), and whether any was.
   double payoff_lo_ = 0.0, payoff_hi_ = 0.0;
   bool payoff_seen_ = false;

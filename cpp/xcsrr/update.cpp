@@ -18,19 +18,37 @@ void Agent::credit(bool noisy, std::vector<int>& set, double payoff,
   if (by_match) pop_.filter_valid(niche, niche_gen);
   // Discrete actions (XCSR) stay on their levels: no action update.
   const bool cacla = p_.action_update == ActionUpdate::Cacla && p_.action_levels < 2;
+  // The regressors of the set's rules once, for the stages below.
+  const bool linear = p_.prediction_model != PredictionModel::Constant;
+  const SetInputs* in = nullptr;
+  if (cacla || linear) {
+    fill_set_inputs(set, x.data(), set_in_);
+    in = &set_in_;
+  }
   if (cacla) {
     pre_pred_.resize(set.size());
-    for (std::size_t j = 0; j < set.size(); ++j) pre_pred_[j] = rule_prediction(set[j], x.data());
+    const int d = d_;
+    for (std::size_t j = 0; j < set.size(); ++j) {
+      // rule_prediction(s, x) from the centred inputs.
+      const int s = set[j];
+      double p = pop_.pred[s];
+      if (linear) {
+        p = pop_.Q[s];
+        const double* c = in->c.data() + j * d;
+        for (int i = 0; i < d; ++i) p += pop_.V[static_cast<std::size_t>(s) * d + i] * c[i];
+      }
+      pre_pred_[j] = p;
+    }
   }
   // noise_share < 1: the error (and with it accuracy and fitness) learns only from the
   // explore steps without action noise, so that the spread of payoffs the noise itself
   // makes does not set the accuracy floor.
   const bool learn_error = !(noisy && p_.noise_share < 1.0);
   const bool local = cacla && p_.action_credit == ActionCredit::Local;
-  if (local) local_credit(set, payoff, applied, x);
+  if (local) local_credit(set, payoff, applied, *in);
   update_set(set, payoff, x, by_match ? &niche : nullptr, learn_error,
-             local ? own_pay_.data() : nullptr);
-  if (cacla) move_actions(set, payoff, applied, x, baseline);
+             local ? own_pay_.data() : nullptr, in);
+  if (cacla) move_actions(set, payoff, applied, x, baseline, in);
   if (p_.set_subsumption) do_action_set_subsumption(set);
   run_ga(set);
 }
@@ -54,6 +72,39 @@ double Agent::regressors(int s, const double* x, double* z, double* gain) const 
   return zz;
 }
 
+void Agent::SetInputs::reserve(std::size_t n, int d) {
+  for (auto* v : {&c, &z, &gain}) v->reserve(n * static_cast<std::size_t>(d));
+  zz.reserve(n);
+}
+
+void Agent::fill_set_inputs(const std::vector<int>& set, const double* x, SetInputs& in) const {
+  const std::size_t n = set.size(), d = static_cast<std::size_t>(d_);
+  in.c.resize(n * d);
+  in.z.resize(n * d);
+  in.gain.resize(n * d);
+  in.zz.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    in.zz[j] = regressors(set[j], x, &in.z[j * d], &in.gain[j * d]);
+    std::copy(centred_.begin(), centred_.end(), in.c.begin() + static_cast<std::ptrdiff_t>(j * d));
+  }
+}
+
+void Agent::action_from_centred(int s, const double* c, double* out, bool clip) const {
+  const int na = na_, d = d_;
+  const double* a = pop_.act.data() + static_cast<std::size_t>(s) * na;
+  if (p_.action_model == ActionModel::Constant) {
+    std::copy(a, a + na, out);
+    return;
+  }
+  const double* w = pop_.W.data() + static_cast<std::size_t>(s) * na * d;
+  for (int k = 0; k < na; ++k) {
+    const double* wk = w + k * d;
+    double v = a[k];
+    for (int i = 0; i < d; ++i) v += wk[i] * c[i];
+    out[k] = clip ? std::min(act_b_(k, 1), std::max(act_b_(k, 0), v)) : v;
+  }
+}
+
 double Agent::epsilon_threshold() const {
   const double range = payoff_hi_ - payoff_lo_;
   if (p_.epsilon_units == EpsilonUnits::Range && range > 0.0) return p_.epsilon_0 * range;
@@ -75,7 +126,7 @@ void Agent::reset_payoff_model(int s) {
 }
 
 void Agent::local_credit(const std::vector<int>& set, double payoff,
-                         const std::vector<double>& applied, const std::vector<double>& x) {
+                         const std::vector<double>& applied, const SetInputs& in) {
   // Each rule's model of the payoff around the set's mean action m at x (Eq. 2): P(a) = P0
   // + g.v - c |v|^2, v = (a - m) / (sigma R) per action (sigma the action noise, R the
   // range), P0 and g linear in the rule's regressors (1, z), trained by normalised LMS on
@@ -90,7 +141,9 @@ void Agent::local_credit(const std::vector<int>& set, double payoff,
   own_pay_.resize(n);
   own_trust_.resize(n);
   own_act_.resize(n * na_);
-  for (std::size_t j = 0; j < n; ++j) rule_action(set[j], x.data(), &own_act_[j * na_]);
+  const std::size_t dn = static_cast<std::size_t>(d_);
+  for (std::size_t j = 0; j < n; ++j)
+    action_from_centred(set[j], &in.c[j * dn], &own_act_[j * na_], true);
   double* m = local_m_.data();
   eq2_action(
       [&](auto&& f) {
@@ -106,13 +159,12 @@ void Agent::local_credit(const std::vector<int>& set, double payoff,
   // The offset and the gradient are linear in the rule's regressors b = (1, z) at x; then
   // the curvature, r and r0.
   const int b1 = d_ + 1, w = (na_ + 1) * b1 + 3;
-  double* z = nlms_z_.data();
-  double* gain = nlms_gain_.data();
   double* gx = local_g_.data();
   for (std::size_t j = 0; j < n; ++j) {
     const int s = set[j];
     double* g = pop_.pgrad.data() + static_cast<std::size_t>(s) * w;
-    const double zz = regressors(s, x.data(), z, gain);
+    const double* z = &in.z[j * dn];
+    const double zz = in.zz[j];
     // The offset (row 0) and the gradient (rows 1..na) at x.
     for (int k = 0; k <= na_; ++k) {
       const double* row = g + k * b1;
@@ -175,7 +227,8 @@ double Agent::set_threshold(const std::vector<int>& set, bool own) const {
 }
 
 void Agent::update_set(const std::vector<int>& set, double payoff, const std::vector<double>& x,
-                       const std::vector<int>* niche, bool learn_error, const double* own) {
+                       const std::vector<int>* niche, bool learn_error, const double* own,
+                       const SetInputs* in) {
   const bool paper = p_.table2 == Table2::Paper;
   double ns = 0.0;
   for (int s : set) ns += pop_.num[s];
@@ -194,13 +247,17 @@ void Agent::update_set(const std::vector<int>& set, double payoff, const std::ve
     } else if (lin) {
       // Normalised LMS on z = (1, (x - c) / h), h the half-width of the interval, with the
       // slopes kept per input range: v (x - c) / R = theta z, so dv = dtheta R / h.
-      double* z = nlms_z_.data();
-      double* gain = nlms_gain_.data();
-      const double zz = regressors(s, x.data(), z, gain);
+      const double *z = nlms_z_.data(), *gain = nlms_gain_.data(), *c = centred_.data();
+      double zz;
+      if (in) {
+        const std::size_t o = j * static_cast<std::size_t>(d_);
+        z = &in->z[o], gain = &in->gain[o], c = &in->c[o], zz = in->zz[j];
+      } else {
+        zz = regressors(s, x.data(), nlms_z_.data(), nlms_gain_.data());
+      }
       // rule_prediction(s, x), from the centred inputs z_i / gain_i the regressors held.
       double pred = pop_.Q[s];
-      for (int i = 0; i < d_; ++i)
-        pred += pop_.V[static_cast<std::size_t>(s) * d_ + i] * centred_[i];
+      for (int i = 0; i < d_; ++i) pred += pop_.V[static_cast<std::size_t>(s) * d_ + i] * c[i];
       const double step = lr * (P - pred) / zz;
       pop_.Q[s] += step;
       for (int i = 0; i < d_; ++i)
@@ -237,7 +294,7 @@ void Agent::update_set(const std::vector<int>& set, double payoff, const std::ve
 
 void Agent::move_actions(const std::vector<int>& set, double payoff,
                          const std::vector<double>& applied, const std::vector<double>& x,
-                         const double* baseline) {
+                         const double* baseline, const SetInputs* in) {
   // CACLA: a rule whose prediction the payoff beat moves its action at x toward the
   // applied one. Linear actions a + W (x - c) / R by normalised least mean squares on
   // z = (1, (x - c) / h), h the half-width of the rule's interval: each regressor of
@@ -245,13 +302,20 @@ void Agent::move_actions(const std::vector<int>& set, double payoff,
   // Re-indexed, since the gene index hashes actions.
   const bool linear = p_.action_model == ActionModel::Linear;
   double* out = rule_act_.data();
-  double* z = nlms_z_.data();
-  double* gain = nlms_gain_.data();
+  const std::size_t dn = static_cast<std::size_t>(d_);
   for (std::size_t j = 0; j < set.size(); ++j) {
     const int s = set[j];
     if (!(payoff > (baseline ? *baseline : pre_pred_[j]))) continue;
-    rule_action(s, x.data(), out, false);
-    const double zz = linear ? regressors(s, x.data(), z, gain) : 1.0;
+    const double *z = nlms_z_.data(), *gain = nlms_gain_.data();
+    double zz = 1.0;
+    if (in) {
+      action_from_centred(s, &in->c[j * dn], out, false);
+      z = &in->z[j * dn], gain = &in->gain[j * dn];
+      if (linear) zz = in->zz[j];
+    } else {
+      rule_action(s, x.data(), out, false);
+      if (linear) zz = regressors(s, x.data(), nlms_z_.data(), nlms_gain_.data());
+    }
     // beta_action_min > 0: the rate falls as 1 / exp to the floor, so that an experienced
     // rule averages many applied actions and their noise, rather than following the last.
     const double rate =
