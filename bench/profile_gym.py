@@ -38,7 +38,7 @@ PARTS = [
     ("the cut (1-D chain, sort, labels)", r"xcsrr::cluster_detail::|xcsrr::Clusterer::"),
     ("prediction array, choice, Eq. 2",
      r"xcsrr::Agent::(build_prediction_array|select_cluster|apply_action|update_best_action)\b"),
-    ("actions of [M] and at x", r"xcsrr::Agent::(cluster|rule_action_any|regressors)\b"),
+    ("actions of [M] and at x", r"xcsrr::Agent::(cluster|rule_action_any|regressors|fill_set_inputs|action_from_centred)\b"),
     ("matching, covering", r"xcsrr::Agent::(match|cover|nearest_match)\b"),
     ("update", r"xcsrr::Agent::(credit|update_set|move_actions|reward)\b"),
     ("deletion, GA, population",
