@@ -83,9 +83,37 @@ void Agent::fill_set_inputs(const std::vector<int>& set, const double* x, SetInp
   in.z.resize(n * d);
   in.gain.resize(n * d);
   in.zz.resize(n);
+  // regressors' arithmetic, through local pointers and the bounds read once.
+  constexpr int kInputs = 8;
+  if (d_ > kInputs) {
+    for (std::size_t j = 0; j < n; ++j) {
+      in.zz[j] = regressors(set[j], x, &in.z[j * d], &in.gain[j * d]);
+      std::copy(centred_.begin(), centred_.end(),
+                in.c.begin() + static_cast<std::ptrdiff_t>(j * d));
+    }
+    return;
+  }
+  double L[kInputs], U[kInputs], R[kInputs];
+  for (int i = 0; i < d_; ++i) {
+    L[i] = in_b_(i, 0), R[i] = in_b_(i, 1) - in_b_(i, 0);
+    U[i] = L[i] + (in_b_(i, 1) - L[i]);
+  }
+  const std::size_t cap = static_cast<std::size_t>(pop_.cap);
+  const double *lo_p = pop_.lo.data(), *hi_p = pop_.hi.data();
+  double *c = in.c.data(), *z = in.z.data(), *gain = in.gain.data(), *zzp = in.zz.data();
   for (std::size_t j = 0; j < n; ++j) {
-    in.zz[j] = regressors(set[j], x, &in.z[j * d], &in.gain[j * d]);
-    std::copy(centred_.begin(), centred_.end(), in.c.begin() + static_cast<std::ptrdiff_t>(j * d));
+    const std::size_t s = static_cast<std::size_t>(set[j]);
+    double zz = 1.0;
+    for (std::size_t i = 0; i < d; ++i) {
+      const double lo = std::max(L[i], lo_p[i * cap + s]), hi = std::min(U[i], hi_p[i * cap + s]);
+      const double h = std::max(0.5 * (hi - lo), 1e-6 * R[i]);
+      const double g = R[i] / h, ci = (x[i] - 0.5 * (lo + hi)) / R[i];
+      gain[j * d + i] = g;
+      c[j * d + i] = ci;
+      z[j * d + i] = ci * g;
+      zz += (ci * g) * (ci * g);
+    }
+    zzp[j] = zz;
   }
 }
 
