@@ -83,6 +83,19 @@ float single_screen_bound(const Within& within, double big) {
   return static_cast<float>(b * b * (1.0 + 1e-5));
 }
 
+// The lower bound of the same screen, where single_screen_bound serves (big as there): a
+// pair whose squared distance in single precision is not above it lies within t for sure.
+// Its single-precision distance F and its exact distance D differ by at most the rounding
+// that single_screen_bound covers (D <= (1 + 2e-7) F + 3.5 * 2^-24 big + the flush to
+// zero), so F <= a = t (1 - 1e-6) - slack gives D <= t (1 - 8e-7), and the squared
+// distance in double, D^2 to a few ulps, is below within.lo (t^2 (1 - 1e-12)): Within
+// accepts the pair. The factor 1 - 1e-5 covers the conversion of a^2 to single precision.
+float single_sure_bound(const Within& within, double big) {
+  const double slack = 8.0 * big * 0x1p-24 + 1e-30;
+  const double a = within.t * (1.0 - 1e-6) - slack;
+  return static_cast<float>(a * a * (1.0 - 1e-5));
+}
+
 // Calls pair(r, q) for the pairs r < q of the sweep (rows of sp, in sweep order, their
 // axis coordinates in sx) within the window along the axis and within t, until stop().
 // The squared distance is decided as Within decides it.
@@ -177,10 +190,13 @@ const PassedLanes kPassedLanes;
 // gathered, then each decided in order as Within decides it. Every pair the double
 // screen passes within the window passes this one; the candidates past the window that it
 // passes lie farther than the window along the axis, so the decision refuses them: the
-// same pairs in the same order.
+// same pairs in the same order. Where every candidate of r is also not above sure
+// (single_sure_bound), each is a pair without the decision (most sets: clumps well within
+// t).
 template <int D, class Pair, class Stop>
 void sweep_pairs_single(const double* sx, const double* c, const float* f, int n, double window,
-                        float bound, const Within& within, int* buf, Pair&& pair, Stop&& stop) {
+                        float bound, float sure, const Within& within, int* buf, Pair&& pair,
+                        Stop&& stop) {
   static_assert(D == 2 || D == 3, "two or three coordinates");
   const std::size_t ns = static_cast<std::size_t>(n) + kSweepPad;
   const std::size_t nf = static_cast<std::size_t>(n) + kSweepPadF;
@@ -190,11 +206,12 @@ void sweep_pairs_single(const double* sx, const double* c, const float* f, int n
   const float* f0 = f;
   const float* f1 = f + nf;
   const float* f2 = D == 3 ? f + 2 * nf : f;
-  const __m128 hi = _mm_set1_ps(bound);
+  const __m128 hi = _mm_set1_ps(bound), lo = _mm_set1_ps(sure);
   for (int r = 0; r < n && !stop(); ++r) {
     const __m128 v0 = _mm_set1_ps(f0[r]), v1 = _mm_set1_ps(f1[r]), v2 = _mm_set1_ps(f2[r]);
     const double reach = sx[r];
-    int m = 0;  // candidates of r in buf
+    int m = 0;       // candidates of r in buf
+    int unsure = 0;  // lanes of the candidates above sure
     for (int q = r + 1;; q += 4) {
       const __m128 e0 = _mm_sub_ps(v0, _mm_loadu_ps(f0 + q));
       const __m128 e1 = _mm_sub_ps(v1, _mm_loadu_ps(f1 + q));
@@ -206,10 +223,15 @@ void sweep_pairs_single(const double* sx, const double* c, const float* f, int n
       // The padding's +inf is above the bound. The lanes that pass, compacted: their
       // offsets from the table, plus q, stored four at a time (buf has room past m + 3).
       const int bits = _mm_movemask_ps(_mm_cmple_ps(s, hi));
+      unsure |= bits & ~_mm_movemask_ps(_mm_cmple_ps(s, lo));
       _mm_storeu_si128(reinterpret_cast<__m128i*>(buf + m),
                        _mm_add_epi32(_mm_set1_epi32(q), kPassedLanes.offsets[bits]));
       m += kPassedLanes.count[bits];
       if (!(sx[q + 3] - reach <= window)) break;
+    }
+    if (!unsure) {
+      for (int u = 0; u < m; ++u) pair(r, buf[u]);
+      continue;
     }
     for (int u = 0; u < m; ++u) {
       const int qq = buf[u];
@@ -238,10 +260,13 @@ void sweep_pairs_of(int n, int dim, double window, const Within& within, double 
   int* buf = ws.sbuf.data();
 #ifdef __SSE2__
   const float bound = dim == 2 || dim == 3 ? single_screen_bound(within, big) : 0.0F;
+  const float sure = bound > 0.0F ? single_sure_bound(within, big) : 0.0F;
   if (bound > 0.0F && dim == 2)
-    return sweep_pairs_single<2>(sx, sp, ws.spf.data(), n, window, bound, within, buf, pair, stop);
+    return sweep_pairs_single<2>(sx, sp, ws.spf.data(), n, window, bound, sure, within, buf, pair,
+                                 stop);
   if (bound > 0.0F && dim == 3)
-    return sweep_pairs_single<3>(sx, sp, ws.spf.data(), n, window, bound, within, buf, pair, stop);
+    return sweep_pairs_single<3>(sx, sp, ws.spf.data(), n, window, bound, sure, within, buf, pair,
+                                 stop);
 #else
   (void)big;
 #endif
