@@ -302,15 +302,20 @@ bool group_members(int n, ComponentsWork& ws) {
 // their parts), two points of the convex hull are never farther apart than the farthest
 // pair of points, so every merge down to one cluster is within t. The margin (relative
 // 1e-9 on the squared distance) exceeds the rounding of up to s merges while s times the
-// largest coordinate stays below 1e5 t; beyond that the group is run.
-bool within_diameter(const double* points, const int* mem, int s, int dim, double t) {
+// largest coordinate stays below 1e5 t; beyond that the group is run. lo, hi: the box of
+// the points. The largest magnitude of a coordinate is read from the box (it lies at a
+// side of it). Where the box's diagonal passes the test, every pair does: each pair's
+// computed squared distance is at most the diagonal's (|fl(a - b)| <= fl(hi - lo) per
+// coordinate, and the squares and their sums in the same order are monotone in them), so
+// the answer is the pairs' own without their loop.
+bool within_diameter(const double* points, const int* mem, int s, int dim, double t,
+                     const double* lo, const double* hi) {
   double big = 0.0;
-  for (int q = 0; q < s; ++q)
-    for (int k = 0; k < dim; ++k)
-      big = std::max(big, std::fabs(points[static_cast<std::size_t>(mem[q]) * dim + k]));
+  for (int k = 0; k < dim; ++k) big = std::max(big, std::max(std::fabs(lo[k]), std::fabs(hi[k])));
   if (!(static_cast<double>(s) * big <= 1e5 * t)) return false;
   const double lim = t * t * (1.0 - 1e-9);
   if (!(lim >= std::numeric_limits<double>::min() && lim < kInf)) return false;
+  if (squared_distance(hi, lo, dim) <= lim) return true;
   for (int a = 0; a < s; ++a) {
     const double* pa = points + static_cast<std::size_t>(mem[a]) * dim;
     for (int b = a + 1; b < s; ++b)
@@ -398,7 +403,7 @@ void run_groups(const double* points, int n, int dim, const double* w, double t,
       }
     if (s == 1) {
       ws.formed[r] = 1;
-    } else if (within_diameter(points, mem, s, dim, t)) {
+    } else if (within_diameter(points, mem, s, dim, t, lo, hi)) {
       for (int q = 1; q < s; ++q) parent.link(mem[q], mem[0]);
       ws.formed[r] = 0;
     } else {
