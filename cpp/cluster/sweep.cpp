@@ -17,7 +17,38 @@ void SweepOrder::reserve(std::size_t n) {
   all_.reserve(n);
 }
 
+namespace {
+
+// widest_axis for D coordinates: every coordinate's range in one pass over the points.
+template <int D>
+int widest_axis_of(const double* points, int n) {
+  double lo[D], hi[D];
+  for (int k = 0; k < D; ++k) {
+    lo[k] = kInf;
+    hi[k] = -kInf;
+  }
+  for (int i = 0; i < n; ++i) {
+    const double* p = points + static_cast<std::size_t>(i) * D;
+    for (int k = 0; k < D; ++k) {
+      lo[k] = std::min(lo[k], p[k]);
+      hi[k] = std::max(hi[k], p[k]);
+    }
+  }
+  int best = 0;
+  double span = -1.0;
+  for (int k = 0; k < D; ++k)
+    if (hi[k] - lo[k] > span) {
+      span = hi[k] - lo[k];
+      best = k;
+    }
+  return best;
+}
+
+}  // namespace
+
 int SweepOrder::widest_axis(const double* points, int n, int dim) {
+  if (dim == 2) return widest_axis_of<2>(points, n);
+  if (dim == 3) return widest_axis_of<3>(points, n);
   int best = 0;
   double span = -1.0;
   for (int k = 0; k < dim; ++k) {
