@@ -432,7 +432,7 @@ def test_coloured_random_steps_and_training_noise():
     for beta in (0.0, 1.0):
         planner = _planner(env, random_steps=200, noise_beta=beta, noise=0.3)
         train(planner, env, 200, seed=0)
-        planner._plan = lambda x, rng, warm, train=False: (None, np.zeros(1))
+        planner._plan = lambda x, rng, warm, train=False: (None, np.zeros(1), 1)
         env.actions.clear()
         train(planner, env, 1000, seed=1)
         a = np.array(env.actions)
@@ -497,3 +497,75 @@ def test_a_transition_that_is_not_finite_is_refused_and_the_planner_kept():
         assert np.array_equal(planner._ybounds, saved[2])
         train(planner, env, 50, seed=2)  # the planner still trains
         assert planner.transitions == 179
+
+
+def test_a_mixture_of_long_and_short_candidates_reaches_a_sparse_goal():
+    # Without hold or pink noise set, the mixture's long candidates (held mix_hold
+    # steps, pink along their decisions) and its coloured exploration episodes reach the
+    # ledge that white short candidates alone do not (seed 0: -0.17 above); measured on
+    # seeds 0-1: MIXED_LEDGE.
+    for seed in (0, 1):
+        assert _ledge_return(seed, mix=0.2) > 4.0
+    # The mixture broken: long candidates that are no longer than the short ones and
+    # white (mix_hold 1, mix_beta 0) leave only the coloured exploration: measured
+    # BROKEN_LEDGE on seed 0.
+    assert _ledge_return(0, mix=0.2, mix_hold=1, mix_beta=0.0) < 0.0
+
+
+def test_the_mixtures_rollouts_and_its_exploration():
+    env = Recording(_limited(Drift(), 100))
+    planner = _planner(env, horizon=4, candidates=10, train_horizon=3, train_candidates=5,
+                       random_steps=200, mix=0.4, mix_hold=3)
+    train(planner, env, 200, seed=0)  # random steps: episode 0 pink, episode 1 white
+    a = np.array(env.actions).reshape(2, 100)
+
+    def lag1(x):
+        return np.corrcoef(x[:-1], x[1:])[0, 1]
+    assert lag1(a[0]) > 0.5 and abs(lag1(a[1])) < 0.3
+    calls = []
+    estimate = planner.model.estimate
+
+    def counting(Z):
+        calls.append(len(Z))
+        return estimate(Z)
+
+    planner.model.estimate = counting
+    train(planner, env, 1, seed=1)
+    # 5 candidates, 2 of them long: all for 3 steps, the long ones for 3 * 3
+    assert calls == [5] * 3 + [2] * 6
+    calls.clear()
+    evaluate(planner, env, 1, seed=2)
+    assert calls == ([10] * 4 + [4] * 8) * 100
+    # the same seed, the same actions
+    twice = []
+    for _ in range(2):
+        env.actions.clear()
+        p = _planner(env, seed=5, random_steps=100, mix=0.3)
+        train(p, env, 300, seed=5)
+        twice.append(list(env.actions) + list(evaluate(p, env, 2, seed=3)))
+    assert twice[0] == twice[1]
+
+
+def test_the_mixtures_bad_input():
+    env = _limited(Drift())
+    for bad in (-0.1, 1.5, float("nan")):
+        with pytest.raises(ValueError, match="mix .the share of long candidates. must be in"):
+            _planner(env, mix=bad)
+    with pytest.raises(TypeError, match="mix"):
+        _planner(env, mix="half")
+    with pytest.raises(ValueError, match="mix_hold must be >= 1"):
+        _planner(env, mix=0.2, mix_hold=0)
+    for bad in (-1.0, float("inf")):
+        with pytest.raises(ValueError, match="mix_beta must be finite and >= 0"):
+            _planner(env, mix=0.2, mix_beta=bad)
+    with pytest.raises(ValueError, match="mix_beta .* is too large"):
+        _planner(env, mix=0.2, mix_beta=1e300)
+    from xcsrr.rl import MAX_EPISODE_STEPS
+    with pytest.raises(ValueError, match="hold \\* mix_hold .the steps a long candidate's "
+                                         "rollout covers. must be at most"):
+        _planner(env, mix=0.2, horizon=10, mix_hold=MAX_EPISODE_STEPS)
+    # the long candidates among k: the share rounded, at least one
+    p = _planner(env, mix=0.01)
+    assert p._long_candidates(40) == 1 and p._long_candidates(1) == 1
+    assert _planner(env, mix=1.0)._long_candidates(40) == 40
+    assert _planner(env)._long_candidates(40) == 0

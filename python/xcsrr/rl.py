@@ -198,7 +198,7 @@ def _train_planner(planner: "ModelPlanner", env: Any, act: Any, steps: int,
                    seed: int) -> np.ndarray:
     returns = []
     obs, _ = env.reset(seed=seed)
-    planner._episode = _Episode()
+    planner._episode = planner._new_training_episode()
     ret = 0.0
     for t in range(steps):
         x = _obs(obs)
@@ -210,7 +210,7 @@ def _train_planner(planner: "ModelPlanner", env: Any, act: Any, steps: int,
         if terminated or truncated:
             returns.append(ret)
             ret = 0.0
-            planner._episode = _Episode()
+            planner._episode = planner._new_training_episode()
             if t < steps - 1:
                 obs, _ = env.reset()
     return np.asarray(returns, dtype=np.float64)
@@ -268,14 +268,18 @@ def coloured_noise(rng: np.random.Generator, beta: float, n: int,
 
 class _Episode:
     """What planning carries from one step of an episode to the next: the previous best
-    sequence, the action held and its steps left, the exploration noise's stretch."""
+    sequence, the action held and its steps left, the exploration noise's stretch and
+    its colour (the exponent of its spectrum)."""
 
-    def __init__(self):
+    def __init__(self, beta: float = 0.0, repeat: int = 1):
+        self.repeat = repeat  # the decisions each value of the noise lasts
         self.warm = None
         self.held = None
         self.left = 0
         self.noise = None
         self.at = 0
+        self.beta = beta
+        self.decisions = 1  # the planner's decisions the action held covers
 
 
 class ModelPlanner:
@@ -332,6 +336,28 @@ class ModelPlanner:
 
     Both default to the behaviour before (1, 0.0: the same actions for the same seeds).
 
+    ``mix`` (a share in [0, 1]) makes both a choice of the model's, made at every
+    decision and in every other training episode, rather than of the task's:
+
+    - a share ``mix`` of the candidates (rounded, at least one) are long: sequences of
+      the horizon's decisions each held ``mix_hold`` decisions (``horizon * mix_hold``
+      decisions in all), perturbed around the warm sequence by noise of spectrum
+      1 / f**``mix_beta`` along their decisions (pink by default); the rest are the
+      short candidates as above, perturbing the warm sequence's first ``horizon``
+      decisions. All are rolled out at once, the long ones further, and the highest
+      predicted return is chosen among all: where every step costs (a negative reward),
+      a longer rollout sums more cost, so a long candidate wins only by a reward it
+      reaches beyond the short ones' horizon or by costing less on the way. A long
+      winner's first decision is held ``mix_hold`` decisions, as its rollout held it; a
+      short winner's one, and its sequence replaces the warm sequence's first
+      ``horizon`` decisions (the rest kept);
+    - the training episodes alternate, from the first: the random steps and the
+      training noise of one are noise of ``mix_beta``'s colour whose every value lasts
+      ``mix_hold`` decisions (exploration that travels), of the next the noise of
+      ``noise_beta`` as without the mixture.
+
+    ``mix = 0`` (no long candidates) is the behaviour without the mixture.
+
     The randomness comes from ``seed`` (the planner's stream and the model's seed).
 
     Parameters: ``horizon`` (steps of a planned sequence), ``candidates`` (sequences per
@@ -341,12 +367,14 @@ class ModelPlanner:
     half of each action range), ``N`` (the model's population bound), ``params`` (a
     dict of further ``xcsrr.Params`` values for the model, over ``SUPERVISED_PARAMS``; not ``N``),
     ``train_candidates`` and ``train_horizon`` (the planning of training steps),
-    ``refit_trials`` (supervised trials of every fit after the first), ``hold`` and
-    ``noise_beta`` (above). Each test step plans ``candidates * horizon`` model queries
+    ``refit_trials`` (supervised trials of every fit after the first), ``hold``,
+    ``noise_beta``, ``mix``, ``mix_hold`` and ``mix_beta`` (above). Each test step plans ``candidates * horizon`` model queries
     (``XCSRR.estimate``), each training step ``train_candidates * train_horizon`` (on
     average over the ``hold`` steps of a decision), so the cost of a step grows with
     both and with the model's match sets; a rollout covers at most ``MAX_EPISODE_STEPS``
-    steps (``horizon * hold`` and ``train_horizon * hold``, else ValueError). The
+    steps (``horizon * hold`` and ``train_horizon * hold``, with a mixture times
+    ``mix_hold``, else ValueError); a long candidate costs ``mix_hold`` times a short
+    one's queries. The
     defaults were chosen on ``Pendulum-v1`` (training seeds 1-2 for the model and the
     test planning's first settings, 20-25 for the training steps' planning, noise and
     fits; docs/algorithm.md: "Control on Gymnasium"). Terminations are learnt as a 0/1
@@ -358,7 +386,8 @@ class ModelPlanner:
                  fit_trials: int = 20000, noise: float = 0.3, N: int = 1000,
                  params: Any = None, seed: int = 0, train_candidates: Any = 25,
                  train_horizon: Any = 10, refit_trials: Any = None, hold: int = 1,
-                 noise_beta: float = 0.0):
+                 noise_beta: float = 0.0, mix: float = 0.0, mix_hold: int = 5,
+                 mix_beta: float = 1.0):
         from gymnasium import spaces
 
         from .estimators import SUPERVISED_PARAMS
@@ -388,19 +417,33 @@ class ModelPlanner:
                 raise ValueError(f"{name} * hold (the steps a planned rollout covers) must "
                                  f"be at most MAX_EPISODE_STEPS = {MAX_EPISODE_STEPS}, got "
                                  f"{h} * {self.hold}")
-        self.noise_beta = _check.real(noise_beta, "noise_beta")
-        if not np.isfinite(self.noise_beta) or self.noise_beta < 0:
-            raise ValueError(f"noise_beta must be finite and >= 0, got {noise_beta!r}")
-        if self.noise_beta > 0:
-            # The lengths of the noise drawn: a stretch of the exploration noise, the
-            # candidates' perturbations along a horizon.
-            for n in sorted({NOISE_STRETCH, self.horizon, self.train_horizon} - {1}):
-                try:
-                    _spectrum(self.noise_beta, n)
-                except ValueError:
-                    raise ValueError(f"noise_beta {noise_beta!r} is too large: its spectrum "
-                                     f"1 / f**noise_beta overflows float64 on {n} values "
-                                     f"(n**noise_beta beyond 1e308)") from None
+        self.mix = _check.real(mix, "mix")
+        if not 0.0 <= self.mix <= 1.0:
+            raise ValueError(f"mix (the share of long candidates) must be in [0, 1], got "
+                             f"{mix!r}")
+        self.mix_hold = _count(mix_hold, "mix_hold")
+        if self.mix > 0:
+            for h, name in ((self.horizon, "horizon"), (self.train_horizon, "train_horizon")):
+                if h * self.hold * self.mix_hold > MAX_EPISODE_STEPS:
+                    raise ValueError(f"{name} * hold * mix_hold (the steps a long candidate's "
+                                     f"rollout covers) must be at most MAX_EPISODE_STEPS = "
+                                     f"{MAX_EPISODE_STEPS}, got {h} * {self.hold} * "
+                                     f"{self.mix_hold}")
+        for value, name in ((noise_beta, "noise_beta"), (mix_beta, "mix_beta")):
+            beta = _check.real(value, name)
+            if not np.isfinite(beta) or beta < 0:
+                raise ValueError(f"{name} must be finite and >= 0, got {value!r}")
+            if beta > 0 and (name == "noise_beta" or self.mix > 0):
+                # The lengths of the noise drawn: a stretch of the exploration noise, the
+                # candidates' perturbations along a horizon.
+                for n in sorted({NOISE_STRETCH, self.horizon, self.train_horizon} - {1}):
+                    try:
+                        _spectrum(beta, n)
+                    except ValueError:
+                        raise ValueError(f"{name} {value!r} is too large: its spectrum "
+                                         f"1 / f**{name} overflows float64 on {n} values "
+                                         f"(n**{name} beyond 1e308)") from None
+            setattr(self, name, beta)
         if params is not None and not isinstance(params, Mapping):
             raise TypeError(f"params must be a dict of xcsrr.Params values, got "
                             f"{type(params).__name__}")
@@ -431,6 +474,19 @@ class ModelPlanner:
         self._fitted = 0  # transitions seen at the last fit
         self._lo = self._hi = self._ybounds = None
         self._episode = _Episode()
+        self._train_episodes = 0  # training episodes begun
+        self._commit = True
+
+    def _new_training_episode(self) -> _Episode:
+        # With a mixture, every other training episode (the first among them) explores
+        # with noise of mix_beta's colour, the others with noise_beta's.
+        mixed = self.mix > 0 and self._train_episodes % 2 == 0
+        self._train_episodes += 1
+        return _Episode(self.mix_beta, self.mix_hold) if mixed else _Episode(self.noise_beta)
+
+    def _long_candidates(self, k: int) -> int:
+        # The long candidates among k: the share mix, rounded, at least one if mix > 0.
+        return 0 if self.mix == 0 else min(k, max(1, int(round(self.mix * k))))
 
     @property
     def transitions(self) -> int:
@@ -499,6 +555,8 @@ class ModelPlanner:
               train: bool = False) -> np.ndarray:
         K, H = (self.train_candidates, self.train_horizon) if train else \
             (self.candidates, self.horizon)
+        if self.mix > 0:
+            return self._plan_mixed(x, rng, warm, K, H)
         na, hold = self.n_actions, self.hold
         if warm is None:
             A = rng.uniform(self._alo, self._ahi, (K, H, na))
@@ -511,37 +569,97 @@ class ModelPlanner:
                 E = E.transpose(1, 0, 2)
             A = np.clip(warm + sd * E, self._alo, self._ahi)
             A[0] = warm
+        ret = self._returns(x, A, H * hold)
+        best = A[int(np.argmax(ret))]
+        return np.concatenate([best[1:], best[-1:]]), best[0], 1
+
+    def _returns(self, x: np.ndarray, A: np.ndarray, steps: int,
+                 short: int = 0, short_steps: int = 0) -> np.ndarray:
+        # The predicted returns of the decision sequences A (candidates, decisions,
+        # actions), each decision held hold steps, rolled out over steps environment
+        # steps; the first short candidates stop after short_steps.
+        K, hold, n = len(A), self.hold, self.n_inputs
         S = np.repeat(x[None], K, 0)
         ret, alive = np.zeros(K), np.ones(K)
-        n = self.n_inputs
-        for t in range(H * hold):
-            Z = np.clip(np.concatenate([S, A[:, t // hold]], 1), self._lo, self._hi)
+        rows = slice(0, K)
+        for t in range(steps):
+            if t == short_steps and short:
+                rows = slice(short, K)
+            Z = np.clip(np.concatenate([S[rows], A[rows, t // hold]], 1), self._lo, self._hi)
             Y = self.model.estimate(Z)
-            S = S + Y[:, :n]
-            ret += alive * Y[:, n]
-            alive = alive * (1.0 - np.clip(Y[:, n + 1], 0.0, 1.0))
-        best = A[int(np.argmax(ret))]
-        return np.concatenate([best[1:], best[-1:]]), best[0]
+            S[rows] = S[rows] + Y[:, :n]
+            ret[rows] += alive[rows] * Y[:, n]
+            alive[rows] = alive[rows] * (1.0 - np.clip(Y[:, n + 1], 0.0, 1.0))
+        return ret
+
+    def _plan_mixed(self, x: np.ndarray, rng: np.random.Generator, warm: Any, K: int,
+                    H: int) -> np.ndarray:
+        # The mixture: K - L short candidates of H decisions, perturbed along them by
+        # noise_beta's noise (white by default) as without it, and L long ones of H
+        # decisions each held mix_hold of the planner's decisions (H * mix_hold of them),
+        # perturbed by mix_beta's noise along their H decisions. The warm sequence is
+        # kept H * mix_hold decisions long: the short candidates perturb its first H.
+        # All are rolled out from x at once, the long ones further, and the one of the
+        # highest predicted return is chosen: where every step costs, a longer rollout
+        # sums more cost, so a long candidate wins only by a reward it reaches beyond
+        # the short ones' horizon or by costing less on the way.
+        na, hold, m = self.n_actions, self.hold, self.mix_hold
+        L = self._long_candidates(K)
+        W, HL = K - L, H * m
+        if warm is None:
+            short = rng.uniform(self._alo, self._ahi, (W, H, na))
+            long = np.repeat(rng.uniform(self._alo, self._ahi, (L, H, na)), m, 1)
+        else:
+            sd = (self._ahi - self._alo) / 2
+            if self.noise_beta == 0:
+                E = rng.standard_normal((W, H, na))
+            else:
+                E = coloured_noise(rng, self.noise_beta, H, W * na).reshape(H, W, na)
+                E = E.transpose(1, 0, 2)
+            short = np.clip(warm[:H] + sd * E, self._alo, self._ahi)
+            if W:
+                short[0] = warm[:H]
+            if self.mix_beta == 0:
+                E = rng.standard_normal((L, H, na))
+            else:
+                E = coloured_noise(rng, self.mix_beta, H, L * na).reshape(H, L, na)
+                E = E.transpose(1, 0, 2)
+            long = np.clip(warm + sd * np.repeat(E, m, 1), self._alo, self._ahi)
+            long[0] = warm
+        # The short candidates padded to the long ones' length (their padding unread).
+        pad = np.repeat(short[:, -1:], HL - H, 1)
+        A = np.concatenate([np.concatenate([short, pad], 1), long], 0)
+        ret = self._returns(x, A, HL * hold, short=W, short_steps=H * hold)
+        i = int(np.argmax(ret))
+        if i < W and warm is not None:
+            # A short winner refines the near part of the warm sequence, its far part kept.
+            best = np.concatenate([A[i, :H], warm[H:]])
+        else:
+            best = A[i]
+        # A long winner's first decision is held as its rollout held it (mix_hold of the
+        # planner's decisions), a short one's for one decision.
+        d = m if i >= W and self._commit else 1
+        return np.concatenate([best[d:], np.repeat(best[-1:], d, 0)]), best[0], d
 
     def _noise(self, rng: np.random.Generator, ep: _Episode) -> np.ndarray:
         # The next value of the episode's coloured exploration noise (unit variance).
-        if ep.noise is None or ep.at == len(ep.noise):
-            ep.noise = coloured_noise(rng, self.noise_beta, NOISE_STRETCH, self.n_actions)
+        if ep.noise is None or ep.at == len(ep.noise) * ep.repeat:
+            ep.noise = coloured_noise(rng, ep.beta, NOISE_STRETCH, self.n_actions)
             ep.at = 0
         ep.at += 1
-        return ep.noise[ep.at - 1]
+        return ep.noise[(ep.at - 1) // ep.repeat]
 
     def _decide(self, x: np.ndarray, rng: np.random.Generator, ep: _Episode,
                 explore: bool) -> np.ndarray:
         half = (self._ahi - self._alo) / 2
         if self.model is None:
-            if self.noise_beta == 0:
+            if ep.beta == 0 and ep.repeat == 1:
                 return rng.uniform(self._alo, self._ahi)
             return np.clip(self._alo + half + half * self._noise(rng, ep),
                            self._alo, self._ahi)
-        ep.warm, a = self._plan(x, rng, ep.warm, train=explore)
+        ep.warm, a, ep.decisions = self._plan(x, rng, ep.warm, train=explore)
         if explore and self.noise > 0:
-            e = rng.standard_normal(a.shape) if self.noise_beta == 0 else \
+            e = rng.standard_normal(a.shape) if ep.beta == 0 and ep.repeat == 1 else \
                 self._noise(rng, ep)
             a = a + self.noise * half * e
         return np.clip(a, self._alo, self._ahi)
@@ -550,7 +668,9 @@ class ModelPlanner:
              explore: bool) -> np.ndarray:
         # A decision every hold steps of the episode, its action held in between.
         if ep.left == 0:
-            ep.held, ep.left = self._decide(x, rng, ep, explore), self.hold
+            ep.decisions = 1
+            ep.held = self._decide(x, rng, ep, explore)
+            ep.left = self.hold * ep.decisions
         ep.left -= 1
         return ep.held
 
