@@ -368,13 +368,13 @@ class ModelPlanner:
     dict of further ``xcsrr.Params`` values for the model, over ``SUPERVISED_PARAMS``; not ``N``),
     ``train_candidates`` and ``train_horizon`` (the planning of training steps),
     ``refit_trials`` (supervised trials of every fit after the first), ``hold``,
-    ``noise_beta``, ``mix``, ``mix_hold`` and ``mix_beta`` (above). Each test step plans ``candidates * horizon`` model queries
-    (``XCSRR.estimate``), each training step ``train_candidates * train_horizon`` (on
-    average over the ``hold`` steps of a decision), so the cost of a step grows with
-    both and with the model's match sets; a rollout covers at most ``MAX_EPISODE_STEPS``
-    steps (``horizon * hold`` and ``train_horizon * hold``, with a mixture times
-    ``mix_hold``, else ValueError); a long candidate costs ``mix_hold`` times a short
-    one's queries. The
+    ``noise_beta``, ``mix``, ``mix_hold`` and ``mix_beta`` (above). Each test step
+    plans ``candidates * horizon`` model queries (``XCSRR.estimate``), each training
+    step ``train_candidates * train_horizon`` (on average over the ``hold`` steps of a
+    decision; a long candidate of the mixture costs ``mix_hold`` times a short one's),
+    so the cost of a step grows with both and with the model's match sets; a rollout
+    covers at most ``MAX_EPISODE_STEPS`` steps (``horizon * hold`` and ``train_horizon *
+    hold``, with a mixture times ``mix_hold``, else ValueError). The
     defaults were chosen on ``Pendulum-v1`` (training seeds 1-2 for the model and the
     test planning's first settings, 20-25 for the training steps' planning, noise and
     fits; docs/algorithm.md: "Control on Gymnasium"). Terminations are learnt as a 0/1
@@ -475,7 +475,6 @@ class ModelPlanner:
         self._lo = self._hi = self._ybounds = None
         self._episode = _Episode()
         self._train_episodes = 0  # training episodes begun
-        self._commit = True
 
     def _new_training_episode(self) -> _Episode:
         # With a mixture, every other training episode (the first among them) explores
@@ -638,7 +637,7 @@ class ModelPlanner:
             best = A[i]
         # A long winner's first decision is held as its rollout held it (mix_hold of the
         # planner's decisions), a short one's for one decision.
-        d = m if i >= W and self._commit else 1
+        d = m if i >= W else 1
         return np.concatenate([best[d:], np.repeat(best[-1:], d, 0)]), best[0], d
 
     def _noise(self, rng: np.random.Generator, ep: _Episode) -> np.ndarray:
