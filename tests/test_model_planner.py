@@ -503,7 +503,7 @@ def test_a_mixture_of_long_and_short_candidates_reaches_a_sparse_goal():
     # Without hold or pink noise set, the mixture's long candidates (held mix_hold
     # steps, pink along their decisions) and its coloured exploration episodes reach the
     # ledge that white short candidates alone do not (seed 0: -0.17 above); measured on
-    # seeds 0-2: 4.18, 4.21, -0.28 (seed 2 fails, as MountainCar's seed 22).
+    # seeds 0-2: 4.18, 4.21, -0.28.
     for seed in (0, 1):
         assert _ledge_return(seed, mix=0.2) > 4.0
     # The mixture broken: long candidates that are no longer than the short ones and

@@ -417,33 +417,7 @@ class ModelPlanner:
                 raise ValueError(f"{name} * hold (the steps a planned rollout covers) must "
                                  f"be at most MAX_EPISODE_STEPS = {MAX_EPISODE_STEPS}, got "
                                  f"{h} * {self.hold}")
-        self.mix = _check.real(mix, "mix")
-        if not 0.0 <= self.mix <= 1.0:
-            raise ValueError(f"mix (the share of long candidates) must be in [0, 1], got "
-                             f"{mix!r}")
-        self.mix_hold = _count(mix_hold, "mix_hold")
-        if self.mix > 0:
-            for h, name in ((self.horizon, "horizon"), (self.train_horizon, "train_horizon")):
-                if h * self.hold * self.mix_hold > MAX_EPISODE_STEPS:
-                    raise ValueError(f"{name} * hold * mix_hold (the steps a long candidate's "
-                                     f"rollout covers) must be at most MAX_EPISODE_STEPS = "
-                                     f"{MAX_EPISODE_STEPS}, got {h} * {self.hold} * "
-                                     f"{self.mix_hold}")
-        for value, name in ((noise_beta, "noise_beta"), (mix_beta, "mix_beta")):
-            beta = _check.real(value, name)
-            if not np.isfinite(beta) or beta < 0:
-                raise ValueError(f"{name} must be finite and >= 0, got {value!r}")
-            if beta > 0 and (name == "noise_beta" or self.mix > 0):
-                # The lengths of the noise drawn: a stretch of the exploration noise, the
-                # candidates' perturbations along a horizon.
-                for n in sorted({NOISE_STRETCH, self.horizon, self.train_horizon} - {1}):
-                    try:
-                        _spectrum(beta, n)
-                    except ValueError:
-                        raise ValueError(f"{name} {value!r} is too large: its spectrum "
-                                         f"1 / f**{name} overflows float64 on {n} values "
-                                         f"(n**{name} beyond 1e308)") from None
-            setattr(self, name, beta)
+        self._check_mix(noise_beta, mix, mix_hold, mix_beta)
         if params is not None and not isinstance(params, Mapping):
             raise TypeError(f"params must be a dict of xcsrr.Params values, got "
                             f"{type(params).__name__}")
@@ -486,6 +460,37 @@ class ModelPlanner:
     def _long_candidates(self, k: int) -> int:
         # The long candidates among k: the share mix, rounded, at least one if mix > 0.
         return 0 if self.mix == 0 else min(k, max(1, int(round(self.mix * k))))
+
+    def _check_mix(self, noise_beta: Any, mix: Any, mix_hold: Any, mix_beta: Any) -> None:
+        # noise_beta and the mixture's options, checked and set (after hold and the
+        # horizons).
+        self.mix = _check.real(mix, "mix")
+        if not 0.0 <= self.mix <= 1.0:
+            raise ValueError(f"mix (the share of long candidates) must be in [0, 1], got "
+                             f"{mix!r}")
+        self.mix_hold = _count(mix_hold, "mix_hold")
+        if self.mix > 0:
+            for h, name in ((self.horizon, "horizon"), (self.train_horizon, "train_horizon")):
+                if h * self.hold * self.mix_hold > MAX_EPISODE_STEPS:
+                    raise ValueError(f"{name} * hold * mix_hold (the steps a long candidate's "
+                                     f"rollout covers) must be at most MAX_EPISODE_STEPS = "
+                                     f"{MAX_EPISODE_STEPS}, got {h} * {self.hold} * "
+                                     f"{self.mix_hold}")
+        for value, name in ((noise_beta, "noise_beta"), (mix_beta, "mix_beta")):
+            beta = _check.real(value, name)
+            if not np.isfinite(beta) or beta < 0:
+                raise ValueError(f"{name} must be finite and >= 0, got {value!r}")
+            if beta > 0 and (name == "noise_beta" or self.mix > 0):
+                # The lengths of the noise drawn: a stretch of the exploration noise, the
+                # candidates' perturbations along a horizon.
+                for n in sorted({NOISE_STRETCH, self.horizon, self.train_horizon} - {1}):
+                    try:
+                        _spectrum(beta, n)
+                    except ValueError:
+                        raise ValueError(f"{name} {value!r} is too large: its spectrum "
+                                         f"1 / f**{name} overflows float64 on {n} values "
+                                         f"(n**{name} beyond 1e308)") from None
+            setattr(self, name, beta)
 
     @property
     def transitions(self) -> int:
