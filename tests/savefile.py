@@ -98,6 +98,11 @@ class SavedFile:
         self.flags = p if values["noise_share"] < 1.0 else None
         if self.flags is not None:
             p += 2 + nwin
+        # explore_ipw > 0: an error weight (f64) for the previous, the current and each
+        # pending set.
+        self.weights = p if values.get("explore_ipw", 0.0) > 0.0 else None
+        if self.weights is not None:
+            p += 8 * (2 + nwin)
         # Decisions awaiting counterfactual credit: count, then per decision K (i32), the
         # chosen cluster (i32), whether its actions are computed (u8), the input, K
         # actions, probes and noise, K slot lists, [M].

@@ -734,3 +734,38 @@ def test_clip_test_clips_the_test_decisions_and_leaves_learning_alone():
     truth = np.array([problems.mux6(x) for x in test])
     acc = [np.mean((ag.predict(test)[:, 0] > 0.5) == truth) for ag in (on, off)]
     assert acc[0] - acc[1] >= 0.004, acc
+
+
+def test_explore_ipw_weighs_each_credited_error_by_its_choice_probability(bare_agent):
+    # Cluster A (action 0.2, prediction 8) is the greedy choice over B (action 0.8,
+    # prediction 2); epsilon 0.5 over two clusters: a random draw takes each with
+    # probability pr = 0.25, so A is chosen with pc = 0.75 and B with 0.25. Payoff 10, rate
+    # beta 0.15 (experience 99): A's prediction 8.3, its error 0.15 w 1.7 with w = (0.25 /
+    # 0.75)^q; B's prediction 3.2, its error 0.15 * 6.8 (w = 1) whatever q.
+    seen = set()
+    for seed in range(1, 9):
+        for q in (0.0, 0.5, 1.0):
+            ag = bare_agent(exploration="epsilon", epsilon=0.5, explore_ipw=q, seed=seed)
+            ag.insert([0.0], [1.0], [0.2], prediction=8.0, error=0.0, fitness=0.5,
+                      experience=99)
+            ag.insert([0.0], [1.0], [0.8], prediction=2.0, error=0.0, fitness=0.5,
+                      experience=99)
+            a = ag.act([0.5])[0]
+            ag.reward(10.0, done=True)
+            pop = ag.population()
+            j = int(np.argmin(np.abs(pop["action"][:, 0] - a)))
+            w = (1.0 / 3.0) ** q if a < 0.5 else 1.0
+            dev = 1.7 if a < 0.5 else 6.8
+            assert near(pop["error"][j], 0.15 * w * dev)
+            assert near(pop["error"][1 - j], 0.0)
+            seen.add(a < 0.5)
+    assert seen == {True, False}
+    # A learning step that does not explore weighs nothing.
+    ag = bare_agent(exploration="epsilon", epsilon=0.5, explore_ipw=1.0)
+    ag.insert([0.0], [1.0], [0.2], prediction=8.0, error=0.0, fitness=0.5, experience=99)
+    ag.insert([0.0], [1.0], [0.8], prediction=2.0, error=0.0, fitness=0.5, experience=99)
+    ag.act([0.5], explore=False)
+    ag.reward(10.0, done=True)
+    assert near(ag.population()["error"][0], 0.15 * 1.7)
+    with pytest.raises(ValueError, match="explore_ipw"):
+        xcsrr.Params(explore_ipw=2.0)

@@ -208,3 +208,34 @@ def test_self_adaptive_mutation_steps_are_saved_and_forgeries_refused():
     struct.pack_into("<Q", body, 12, len(body) - 24)
     with pytest.raises(ValueError, match="trailing bytes"):
         xcsrr.XCSRR.from_bytes(seal(body))
+
+
+def test_explore_ipw_weights_of_pending_credit_are_saved_and_forgeries_refused():
+    # explore_ipw > 0: the error weight of the previous and the current pending set (f64
+    # each, after the noisy-step flags), so that a load between act and reward continues
+    # the run exactly; without the option the file holds none of these bytes.
+    import struct
+
+    from savefile import SavedFile, seal
+    assert SavedFile(make().to_bytes()).weights is None
+    a = xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=7, N=300, theta_mna=6, theta_ga=10,
+                    explore_ipw=1.0)
+    run(a, 400, np.random.default_rng(1))
+    a.act(np.full(3, 0.3))
+    a.reward(4.0, done=False)   # the previous set pending (gamma 0.71)
+    a.act(np.full(3, 0.6))      # and the current one
+    data = a.to_bytes()
+    f = SavedFile(data)
+    prev, cur = struct.unpack_from("<2d", data, f.weights)
+    assert 0.0 < prev <= 1.0 and 0.0 < cur < 1.0   # the current set: a greedy choice
+    b = xcsrr.XCSRR.from_bytes(data)
+    a.reward(3.0, done=True)
+    b.reward(3.0, done=True)
+    ra = run(a, 300, np.random.default_rng(2))
+    assert np.array_equal(run(b, 300, np.random.default_rng(2)), ra)
+    assert b.to_bytes() == a.to_bytes()
+    for value in (0.0, 1.5, float("nan")):
+        body = bytearray(data)
+        struct.pack_into("<d", body, f.weights + 8, value)
+        with pytest.raises(ValueError, match="bad pending error weight"):
+            xcsrr.XCSRR.from_bytes(seal(body))

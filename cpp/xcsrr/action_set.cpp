@@ -175,7 +175,19 @@ void Agent::build_prediction_array(bool test) {
 }
 
 int Agent::select_cluster(bool explore, Rng& rng) {
+  choice_weight_ = 1.0;
   if (nclusters_ == 1) return 0;
+  const int c = select_cluster_draw(explore, rng);
+  if (explore && p_.exploration == Exploration::Epsilon && p_.explore_ipw > 0.0) {
+    // explore_ipw: the chosen cluster's probability pc against the random draw's pr.
+    const double pr = p_.epsilon / nclusters_;
+    const double pc = pr + (c == greedy_cluster() ? 1.0 - p_.epsilon : 0.0);
+    choice_weight_ = pc > 0.0 ? std::pow(pr / pc, p_.explore_ipw) : 1.0;
+  }
+  return c;
+}
+
+int Agent::select_cluster_draw(bool explore, Rng& rng) {
   const auto mode = p_.exploration;
   if (explore && mode == Exploration::Epsilon && rng.uniform() < p_.epsilon) {
     if (!(p_.explore_thin > 0.0)) return static_cast<int>(rng.below(nclusters_));
@@ -208,6 +220,10 @@ int Agent::select_cluster(bool explore, Rng& rng) {
       if (pa_[c] > 0.0) return c;
     return nclusters_ - 1;
   }
+  return greedy_cluster();
+}
+
+int Agent::greedy_cluster() const {
   int best = 0;
   for (int c = 1; c < nclusters_; ++c)
     if (choice_[c] > choice_[best]) best = c;

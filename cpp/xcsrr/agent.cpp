@@ -194,6 +194,7 @@ const double* Agent::decide(const double* xin, bool explore, bool learn) {
   bool noisy = explore && p_.action_noise > 0.0 && p_.action_levels < 2;
   if (noisy && p_.noise_share < 1.0) noisy = (learn ? rng_ : test_rng_).uniform() < p_.noise_share;
   if (learn) pending_.cur_noisy = noisy;
+  if (learn) pending_.cur_weight = choice_weight_;
   if (noisy) {
     // Exploration around the chosen cluster's action, clipped to the bounds.
     Rng& r = learn ? rng_ : test_rng_;
@@ -228,6 +229,7 @@ const double* Agent::decide(const double* xin, bool explore, bool learn) {
     double mx = pa_[0];
     for (int k = 1; k < nclusters_; ++k) mx = std::max(mx, pa_[k]);
     pop_.filter_valid(pending_.prev, pending_.prev_gen);
+    credit_weight_ = pending_.prev_weight;
     credit(pending_.prev_noisy, pending_.prev, pending_.prev_reward + p_.gamma * mx,
            pending_.prev_applied, pending_.prev_x, pending_.prev_M, pending_.prev_M_gen);
     pending_.has_prev = false;
@@ -254,6 +256,7 @@ void Agent::reward(double r, bool done) {
     while (pending_.window.size() > 0 && (done || pending_.window[0].count >= p_.credit_window))
       credit_oldest();
   } else if (done || p_.gamma == 0.0) {
+    credit_weight_ = pending_.cur_weight;
     credit(pending_.cur_noisy, pending_.cur, r, pending_.cur_applied, pending_.cur_x,
            pending_.cur_M, pending_.cur_M_gen);
     pending_.has_prev = false;
@@ -266,6 +269,7 @@ void Agent::reward(double r, bool done) {
       pending_.prev_gen[i] = pop_.gen[pending_.prev[i]];
     pending_.prev_reward = r;
     pending_.prev_noisy = pending_.cur_noisy;
+    pending_.prev_weight = pending_.cur_weight;
     pending_.prev_applied = pending_.cur_applied;
     pending_.prev_x = pending_.cur_x;
     pending_.prev_M.assign(pending_.cur_M.begin(), pending_.cur_M.end());
@@ -427,6 +431,7 @@ void Agent::push_window_set() {
   e.sum = 0.0;
   e.count = 0;
   e.noisy = pending_.cur_noisy;
+  e.weight = pending_.cur_weight;
 }
 
 void Agent::credit_oldest() {
@@ -434,6 +439,7 @@ void Agent::credit_oldest() {
   pending_.window.pop_front();
   // Rules deleted (or their slots reused) since the set was formed are skipped.
   pop_.filter_valid(e.set, e.gen);
+  credit_weight_ = e.weight;
   credit(e.noisy, e.set, e.sum / e.count, e.applied, e.x, e.M, e.M_gen);
 }
 
@@ -459,6 +465,7 @@ void Agent::reward_truncated(double r, const double* next_x) {
   }
   last_ = kept;
   pop_.filter_valid(pending_.cur, pending_.cur_gen);
+  credit_weight_ = pending_.cur_weight;
   credit(pending_.cur_noisy, pending_.cur, r + p_.gamma * mx, pending_.cur_applied, pending_.cur_x,
          pending_.cur_M, pending_.cur_M_gen);
   pending_.has_prev = false;

@@ -210,6 +210,8 @@ class Agent {
   // test: a test decision's array (clip_test clips its predictions as clip_prediction does).
   void build_prediction_array(bool test = false);
   int select_cluster(bool explore, Rng& rng);
+  int select_cluster_draw(bool explore, Rng& rng);  // the draw of select_cluster
+  int greedy_cluster() const;                       // the choice's best cluster
   void apply_action(int cluster);
   // Eq. 2 over a cluster's rules, which each(f) visits in order as f(slot, its action at
   // x): the action_weight-weighted mean (numerosity, or fitness), the numerosity-weighted
@@ -245,7 +247,7 @@ class Agent {
   // in: the set's regressors at x (fill_set_inputs), else each is computed where needed.
   void update_set(const std::vector<int>& set, double payoff, const std::vector<double>& x,
                   const std::vector<int>* niche, bool learn_error = true,
-                  const double* own = nullptr, const SetInputs* in = nullptr);
+                  const double* own = nullptr, const SetInputs* in = nullptr, double weight = 1.0);
   // action_credit = local: each rule's payoff carried to its own action (own_pay_), its
   // model of the payoff around that action updated on the way (pre_pred_ filled).
   void local_credit(const std::vector<int>& set, double payoff, const std::vector<double>& applied,
@@ -423,6 +425,8 @@ class Agent {
   // The decision act() and counterfactual_act() share (act() also cancels waiting credit).
   const double* decide(const double* x, bool explore, bool learn);
   int chosen_ = -1;               // the cluster the last act() chose
+  double choice_weight_ = 1.0;    // explore_ipw: (pr / pc)^q of the last choice
+  double credit_weight_ = 1.0;    // explore_ipw: the weight of the set being credited
   std::vector<double> pre_pred_;  // predictions of a credited set before its update
   // The GA's work: the two children's genes (g1, g2 per input, then the actions), a
   // child's g1 and g2 (n_inputs each), the interval centres of the parents and a child,
@@ -455,6 +459,7 @@ class Agent {
     std::vector<double> applied, x;
     double sum = 0.0;  // rewards received so far
     bool noisy = false;
+    double weight = 1.0;  // explore_ipw: the error's weight
     int count = 0;
   };
   // The reinforcement credit pending: the current (last learning) action set awaiting
@@ -471,6 +476,7 @@ class Agent {
     std::vector<std::uint32_t> prev_M_gen, cur_M_gen;
     double prev_reward = 0.0;
     bool prev_noisy = false, cur_noisy = false;  // noise_share < 1: a noisy step's set
+    double prev_weight = 1.0, cur_weight = 1.0;  // explore_ipw: the error's weight
     bool has_prev = false, has_cur = false;
     Ring<WindowSet> window;
     void allocate(int d, int na, int cap, int credit_window, bool by_match);

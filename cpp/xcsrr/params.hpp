@@ -230,6 +230,11 @@ constexpr int kMaxCreditWindow = 64;
     "exploration=epsilon: the random cluster drawn in proportion to (its share of [M]'s "       \
     "fitness + 0.01)^-q, q this value: the clusters of little support at x, credited least "   \
     "there, are credited more often (0: uniform)")                                                \
+  X(double, explore_ipw, 0.0, 0.0, Range::closed(0, 1),                                          \
+    "exploration=epsilon: each credited rule's error learns at its rate times (pr / pc)^q, q "    \
+    "this value, pc the probability with which the explore step chose the cluster and pr "      \
+    "that of the random draw alone (epsilon / clusters): a rule's error weighs the inputs of "   \
+    "its interval alike rather than where its cluster wins the choice (0: off)")                 \
   X(bool, clip_prediction, false, false, Range::any(),                                             \
     "the prediction array reads each rule's prediction at x clipped into the range of the "      \
     "payoffs credited so far (a linear prediction can extrapolate beyond it)")                     \

@@ -215,6 +215,12 @@ struct AgentWriter {
       w.u8(a.pending_.cur_noisy ? 1 : 0);
       for (int i = 0; i < a.pending_.window.size(); ++i) w.u8(a.pending_.window[i].noisy);
     }
+    // explore_ipw > 0: each pending set's error weight (files without the option hold none).
+    if (a.p_.explore_ipw > 0.0) {
+      w.f64(a.pending_.prev_weight);
+      w.f64(a.pending_.cur_weight);
+      for (int i = 0; i < a.pending_.window.size(); ++i) w.f64(a.pending_.window[i].weight);
+    }
   }
 
   // Decisions awaiting counterfactual credit, oldest first.
@@ -529,6 +535,16 @@ struct AgentLoader {
       a.pending_.prev_noisy = flag();
       a.pending_.cur_noisy = flag();
       for (int i = 0; i < a.pending_.window.size(); ++i) a.pending_.window[i].noisy = flag();
+    }
+    if (a.p_.explore_ipw > 0.0) {
+      auto weight = [&]() {
+        const double v = r.f64();
+        if (!(v > 0.0 && v <= 1.0)) damaged("bad pending error weight");
+        return v;
+      };
+      a.pending_.prev_weight = weight();
+      a.pending_.cur_weight = weight();
+      for (int i = 0; i < a.pending_.window.size(); ++i) a.pending_.window[i].weight = weight();
     }
   }
 

@@ -44,10 +44,13 @@ void Agent::credit(bool noisy, std::vector<int>& set, double payoff,
   // explore steps without action noise, so that the spread of payoffs the noise itself
   // makes does not set the accuracy floor.
   const bool learn_error = !(noisy && p_.noise_share < 1.0);
+  // explore_ipw: the weight of this set's choice (1 unless the option is on), read once.
+  const double weight = credit_weight_;
+  credit_weight_ = 1.0;
   const bool local = cacla && p_.action_credit == ActionCredit::Local;
   if (local) local_credit(set, payoff, applied, *in);
   update_set(set, payoff, x, by_match ? &niche : nullptr, learn_error,
-             local ? own_pay_.data() : nullptr, in);
+             local ? own_pay_.data() : nullptr, in, weight);
   if (cacla) move_actions(set, payoff, applied, x, baseline, in);
   if (p_.set_subsumption) do_action_set_subsumption(set);
   run_ga(set);
@@ -256,7 +259,7 @@ double Agent::set_threshold(const std::vector<int>& set, bool own) const {
 
 void Agent::update_set(const std::vector<int>& set, double payoff, const std::vector<double>& x,
                        const std::vector<int>* niche, bool learn_error, const double* own,
-                       const SetInputs* in) {
+                       const SetInputs* in, double weight) {
   const bool paper = p_.table2 == Table2::Paper;
   double ns = 0.0;
   for (int s : set) ns += pop_.num[s];
@@ -295,7 +298,8 @@ void Agent::update_set(const std::vector<int>& set, double payoff, const std::ve
     const double pe =
         p_.prediction_model == PredictionModel::Xcsf ? rule_prediction(s, x.data()) : pop_.pred[s];
     const double dev = paper ? (P - pe) : std::fabs(P - pe);
-    if (learn_error) pop_.err[s] += lr * (dev - pop_.err[s]);
+    // explore_ipw: weight = (pr / pc)^q, 1 when off (the same bytes).
+    if (learn_error) pop_.err[s] += lr * weight * (dev - pop_.err[s]);
     pop_.as[s] += lr * (ns - pop_.as[s]);
   }
   // Accuracy and fitness sharing (no MAM for fitness), over the set or its match set.
