@@ -14,8 +14,8 @@ boundary, the clusters of its match set (each cluster's action, as the greedy ch
 it, the rules nearest that action with their action and prediction at x, error, fitness,
 experience, numerosity) and which cluster the greedy choice took; each cluster's fitness
 sum, prediction and choice value also as the test decision reads them (``test_experience``,
-``clip_test``, ``pessimism``; the clusters there are the rules' nearest actions, an
-approximation of the learner's own).
+``test_experience_optimism``, ``clip_test``, ``pessimism``; the clusters there are the
+rules' nearest actions, an approximation of the learner's own).
 """
 
 import argparse
@@ -48,9 +48,11 @@ def dump(agent: xcsrr.XCSRR, x: np.ndarray, truth: int) -> None:
     # value the prediction less pessimism times the error.
     prm = agent.params
     K = prm.test_experience
-    ft = pop["fitness"][idx] * (np.minimum(1.0, (pop["experience"][idx] + 1.0) / K)
-                                if K > 1.0 else 1.0)
     pt = np.clip(p, 0.0, 1.0) if prm.clip_test else p
+    dsc = np.minimum(1.0, (pop["experience"][idx] + 1.0) / K) if K > 1.0 else 1.0
+    if K > 1.0 and prm.test_experience_optimism:  # the discount scaled by p's place in [0, 1]
+        dsc = 1.0 - (1.0 - dsc) * np.clip(pt, 0.0, 1.0)
+    ft = pop["fitness"][idx] * dsc
     vt = pt - prm.pessimism * pop["error"][idx]
     print(f"x={np.round(x, 3).tolist()} class={truth} clusters={len(acts)} "
           f"chosen={chosen} action={acts[chosen, 0]:.3f}")

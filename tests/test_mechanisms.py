@@ -769,3 +769,26 @@ def test_explore_ipw_weighs_each_credited_error_by_its_choice_probability(bare_a
     assert near(ag.population()["error"][0], 0.15 * 1.7)
     with pytest.raises(ValueError, match="explore_ipw"):
         xcsrr.Params(explore_ipw=2.0)
+
+
+def test_test_experience_optimism_discounts_only_what_a_young_rule_promises(bare_agent):
+    # The payoffs credited span 0-10 (two trials at x = 0.05, whose covering rule does not
+    # reach x = 0.6). At x = 0.6 cluster A (action 0.2) holds a rule of experience 99
+    # predicting 8 and a new one predicting 2, B (action 0.8) one of experience 99
+    # predicting 6, fitness 0.5 each; K = 100. The plain discount weighs the new rule
+    # 1/100: A (4 + 0.01) / 0.505 = 7.94 > 6, A. Scaled by the place of its prediction in
+    # the range (u = 0.2), 1 - 0.99 * 0.2 = 0.802: A (4 + 0.802) / 0.901 = 5.33 < 6, B.
+    def agent(**kw):
+        ag = bare_agent(test_experience=100.0, **kw)
+        for r in (0.0, 10.0):
+            ag.act([0.05])
+            ag.reward(r, done=True)
+        assert ag.population()["upper"].max() < 0.6
+        ag.insert([0.3], [1.0], [0.2], prediction=8.0, fitness=0.5, experience=99)
+        ag.insert([0.3], [1.0], [0.2], prediction=2.0, fitness=0.5, experience=0)
+        ag.insert([0.3], [1.0], [0.8], prediction=6.0, fitness=0.5, experience=99)
+        return ag
+    assert near(agent().predict([[0.6]]), [[0.2]])
+    assert near(agent(test_experience_optimism=True).predict([[0.6]]), [[0.8]])
+    # Learning decisions read the whole fitness either way: A (8 + 2) / 2 = 5 < 6, B.
+    assert near(agent(test_experience_optimism=True).act([0.6], explore=False), [0.8])

@@ -94,6 +94,22 @@ void Agent::cluster() {
   nclusters_ = clusterer_.cut(Mact_.data(), n, na_, Mw_.data(), thr, p_.linkage, labels_.data());
 }
 
+namespace {
+
+// A rule's vote (fitness f) at a test decision: test_experience's discount d = min(1, (exp
+// + 1) / kexp) (kexp <= 1: none); test_experience_optimism (opt) scales it by the place u
+// of the rule's prediction p in the payoffs credited, [plo, phi]: 1 - (1 - d) u.
+inline double test_vote(double f, double ex, double p, double kexp, bool opt, double plo,
+                        double phi) {
+  if (!(kexp > 1.0)) return f;
+  const double d = std::min(1.0, (ex + 1.0) / kexp);
+  if (opt && phi > plo)
+    return f * (1.0 - (1.0 - d) * std::min(1.0, std::max(0.0, (p - plo) / (phi - plo))));
+  return f * d;
+}
+
+}  // namespace
+
 void Agent::build_prediction_array(bool test) {
   pa_.assign(nclusters_, 0.0);
   pa_fsum_.assign(nclusters_, 0.0);
@@ -107,7 +123,7 @@ void Agent::build_prediction_array(bool test) {
   // The sums of Eq. 1 through local pointers and the inputs' bounds read once (the
   // stores into the sums could alias the population's arrays, which the compiler would
   // otherwise reload for every rule): rule_prediction's arithmetic, in its order.
-  const bool clamp = clip && payoff_seen_;
+  const bool clamp = clip && payoff_seen_, opt = p_.test_experience_optimism && payoff_seen_;
   const double plo = payoff_lo_, phi = payoff_hi_;
   constexpr int kInputs = 8;
   const bool local = p_.prediction_model != PredictionModel::Constant && d_ <= kInputs;
@@ -138,7 +154,7 @@ void Agent::build_prediction_array(bool test) {
       p = rule_prediction(s, x_.data());
     }
     if (clamp) p = std::min(phi, std::max(plo, p));
-    const double f = kexp > 1.0 ? fit[s] * std::min(1.0, (ex[s] + 1.0) / kexp) : fit[s];
+    const double f = test_vote(fit[s], ex[s], p, kexp, opt, plo, phi);
     pa[c] += p * f;
     choice[c] += (p - k * err[s]) * f;
     fsum_c[c] += f;

@@ -247,6 +247,10 @@ constexpr int kMaxCreditWindow = 64;
     "test decisions (learn = false): each rule's fitness in the prediction array times min(1, "  \
     "(exp + 1) / K), K this value, so that young rules, which have had few trials to err, "       \
     "weigh less; learning is unchanged (K <= 1: off)")                                            \
+  X(bool, test_experience_optimism, false, false, Range::any(),                                   \
+    "test_experience's discount scaled by the place of the rule's prediction at x in the "      \
+    "range of the payoffs credited so far, 1 - (1 - d) u: a young rule that predicts the "       \
+    "lowest payoff keeps its whole vote, one that predicts the highest is discounted fully")    \
   X(double, pessimism, 1.0, 0.0, Range::closed(0, 100),                                            \
     "the prediction array reads each rule's prediction minus this multiple of its error (a "     \
     "lower bound: an inaccurate rule alone in its cluster does not outbid accurate ones; 0: "   \
