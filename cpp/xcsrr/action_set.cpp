@@ -94,6 +94,22 @@ void Agent::cluster() {
   nclusters_ = clusterer_.cut(Mact_.data(), n, na_, Mw_.data(), thr, p_.linkage, labels_.data());
 }
 
+namespace {
+
+// A rule's vote (fitness f) at a test decision: test_experience's discount d = min(1, (exp
+// + 1) / kexp) (kexp <= 1: none); test_experience_optimism (opt) scales it by the place u
+// of the rule's prediction p in the payoffs credited, [plo, phi]: 1 - (1 - d) u.
+inline double test_vote(double f, double ex, double p, double kexp, bool opt, double plo,
+                        double phi) {
+  if (!(kexp > 1.0)) return f;
+  const double d = std::min(1.0, (ex + 1.0) / kexp);
+  if (opt && phi > plo)
+    return f * (1.0 - (1.0 - d) * std::min(1.0, std::max(0.0, (p - plo) / (phi - plo))));
+  return f * d;
+}
+
+}  // namespace
+
 void Agent::build_prediction_array(bool test) {
   pa_.assign(nclusters_, 0.0);
   pa_fsum_.assign(nclusters_, 0.0);
@@ -107,7 +123,7 @@ void Agent::build_prediction_array(bool test) {
   // The sums of Eq. 1 through local pointers and the inputs' bounds read once (the
   // stores into the sums could alias the population's arrays, which the compiler would
   // otherwise reload for every rule): rule_prediction's arithmetic, in its order.
-  const bool clamp = clip && payoff_seen_;
+  const bool clamp = clip && payoff_seen_, opt = p_.test_experience_optimism && payoff_seen_;
   const double plo = payoff_lo_, phi = payoff_hi_;
   constexpr int kInputs = 8;
   const bool local = p_.prediction_model != PredictionModel::Constant && d_ <= kInputs;
@@ -138,7 +154,7 @@ void Agent::build_prediction_array(bool test) {
       p = rule_prediction(s, x_.data());
     }
     if (clamp) p = std::min(phi, std::max(plo, p));
-    const double f = kexp > 1.0 ? fit[s] * std::min(1.0, (ex[s] + 1.0) / kexp) : fit[s];
+    const double f = test_vote(fit[s], ex[s], p, kexp, opt, plo, phi);
     pa[c] += p * f;
     choice[c] += (p - k * err[s]) * f;
     fsum_c[c] += f;
@@ -175,7 +191,19 @@ void Agent::build_prediction_array(bool test) {
 }
 
 int Agent::select_cluster(bool explore, Rng& rng) {
+  choice_weight_ = 1.0;
   if (nclusters_ == 1) return 0;
+  const int c = select_cluster_draw(explore, rng);
+  if (explore && p_.exploration == Exploration::Epsilon && p_.explore_ipw > 0.0) {
+    // explore_ipw: the chosen cluster's probability pc against the random draw's pr.
+    const double pr = p_.epsilon / nclusters_;
+    const double pc = pr + (c == greedy_cluster() ? 1.0 - p_.epsilon : 0.0);
+    choice_weight_ = pc > 0.0 ? std::pow(pr / pc, p_.explore_ipw) : 1.0;
+  }
+  return c;
+}
+
+int Agent::select_cluster_draw(bool explore, Rng& rng) {
   const auto mode = p_.exploration;
   if (explore && mode == Exploration::Epsilon && rng.uniform() < p_.epsilon) {
     if (!(p_.explore_thin > 0.0)) return static_cast<int>(rng.below(nclusters_));
@@ -208,6 +236,10 @@ int Agent::select_cluster(bool explore, Rng& rng) {
       if (pa_[c] > 0.0) return c;
     return nclusters_ - 1;
   }
+  return greedy_cluster();
+}
+
+int Agent::greedy_cluster() const {
   int best = 0;
   for (int c = 1; c < nclusters_; ++c)
     if (choice_[c] > choice_[best]) best = c;
