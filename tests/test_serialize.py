@@ -234,8 +234,31 @@ def test_explore_ipw_weights_of_pending_credit_are_saved_and_forgeries_refused()
     ra = run(a, 300, np.random.default_rng(2))
     assert np.array_equal(run(b, 300, np.random.default_rng(2)), ra)
     assert b.to_bytes() == a.to_bytes()
-    for value in (0.0, 1.5, float("nan")):
+    for value in (-0.5, 1.5, float("nan")):
         body = bytearray(data)
         struct.pack_into("<d", body, f.weights + 8, value)
         with pytest.raises(ValueError, match="bad pending error weight"):
             xcsrr.XCSRR.from_bytes(seal(body))
+
+
+def test_explore_ipw_weights_of_zero_are_saved_and_loaded():
+    # epsilon 0: every explore step takes the greedy cluster (pc = 1) and a random draw
+    # none (pr = 0), so the weight (pr / pc)^q is 0, a value the agent holds: its file
+    # loads and continues exactly (it was refused as a bad pending error weight).
+    import struct
+
+    from savefile import SavedFile
+    a = xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=7, N=300, theta_mna=6, theta_ga=10,
+                    epsilon=0.0, explore_ipw=1.0)
+    run(a, 400, np.random.default_rng(1))
+    a.act(np.full(3, 0.3))
+    a.reward(4.0, done=False)
+    a.act(np.full(3, 0.6))
+    data = a.to_bytes()
+    assert struct.unpack_from("<2d", data, SavedFile(data).weights) == (0.0, 0.0)
+    b = xcsrr.XCSRR.from_bytes(data)
+    a.reward(3.0, done=True)
+    b.reward(3.0, done=True)
+    ra = run(a, 300, np.random.default_rng(2))
+    assert np.array_equal(run(b, 300, np.random.default_rng(2)), ra)
+    assert b.to_bytes() == a.to_bytes()

@@ -537,9 +537,11 @@ struct AgentLoader {
       for (int i = 0; i < a.pending_.window.size(); ++i) a.pending_.window[i].noisy = flag();
     }
     if (a.p_.explore_ipw > 0.0) {
+      // (pr / pc)^q lies in [0, 1]: 0 where a random draw cannot take the cluster
+      // (epsilon 0, or pr / pc underflowing).
       auto weight = [&]() {
         const double v = r.f64();
-        if (!(v > 0.0 && v <= 1.0)) damaged("bad pending error weight");
+        if (!(v >= 0.0 && v <= 1.0)) damaged("bad pending error weight");
         return v;
       };
       a.pending_.prev_weight = weight();
