@@ -546,6 +546,21 @@ def test_the_mixtures_rollouts_and_its_exploration():
     assert twice[0] == twice[1]
 
 
+def test_the_mixtures_exploration_alternates_across_calls_of_train():
+    # Two calls of train of two episodes each explore as one call of four: pink, white,
+    # pink, white (the episode that would follow the budget's last step is not begun, so
+    # it does not take a turn of the alternation).
+    def lag1(x):
+        return np.corrcoef(x[:-1], x[1:])[0, 1]
+    env = Recording(_limited(Drift(), 100))
+    planner = _planner(env, random_steps=1000, mix=0.4, mix_hold=3)
+    train(planner, env, 200, seed=0)
+    train(planner, env, 200, seed=1)
+    a = np.array(env.actions).reshape(4, 100)
+    assert [lag1(e) > 0.5 for e in a] == [True, False, True, False]
+    assert all(abs(lag1(e)) < 0.3 for e in a[1::2])
+
+
 def test_the_mixtures_bad_input():
     env = _limited(Drift())
     for bad in (-0.1, 1.5, float("nan")):

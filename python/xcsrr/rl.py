@@ -210,8 +210,10 @@ def _train_planner(planner: "ModelPlanner", env: Any, act: Any, steps: int,
         if terminated or truncated:
             returns.append(ret)
             ret = 0.0
-            planner._episode = planner._new_training_episode()
             if t < steps - 1:
+                # (Not after the budget's last step: an episode not begun would take a
+                # turn of the mixture's alternation from the next call's first.)
+                planner._episode = planner._new_training_episode()
                 obs, _ = env.reset()
     return np.asarray(returns, dtype=np.float64)
 
