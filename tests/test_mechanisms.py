@@ -771,6 +771,29 @@ def test_explore_ipw_weighs_each_credited_error_by_its_choice_probability(bare_a
         xcsrr.Params(explore_ipw=2.0)
 
 
+def test_explore_ipw_reads_explore_thins_draw(bare_agent):
+    # With explore_thin the random draw is not uniform: pr is the chosen cluster's own
+    # chance in it. A (action 0.2, prediction 8, fitness 0.8) is the greedy choice over B
+    # (0.8, 2, fitness 0.2); explore_thin 1 weighs A 1 / 0.81 and B 1 / 0.21, so the draw
+    # takes A with 0.21 / 1.02 of it: pr = 0.5 * 0.2059, pc = pr + 0.5, A's error weight
+    # pr / pc = 0.1707 (0.25 / 0.75 = 1/3 read as uniform); B's weight 1.
+    seen = set()
+    pr = 0.5 * 0.21 / 1.02
+    for seed in range(1, 9):
+        ag = bare_agent(exploration="epsilon", epsilon=0.5, explore_thin=1.0, explore_ipw=1.0,
+                        seed=seed)
+        ag.insert([0.0], [1.0], [0.2], prediction=8.0, error=0.0, fitness=0.8, experience=99)
+        ag.insert([0.0], [1.0], [0.8], prediction=2.0, error=0.0, fitness=0.2, experience=99)
+        a = ag.act([0.5])[0]
+        ag.reward(10.0, done=True)
+        pop = ag.population()
+        j = int(np.argmin(np.abs(pop["action"][:, 0] - a)))
+        w, dev = (pr / (pr + 0.5), 1.7) if a < 0.5 else (1.0, 6.8)
+        assert near(pop["error"][j], 0.15 * w * dev)
+        seen.add(a < 0.5)
+    assert seen == {True, False}
+
+
 def test_test_experience_optimism_discounts_only_what_a_young_rule_promises(bare_agent):
     # The payoffs credited span 0-10 (two trials at x = 0.05, whose covering rule does not
     # reach x = 0.6). At x = 0.6 cluster A (action 0.2) holds a rule of experience 99

@@ -195,8 +195,9 @@ int Agent::select_cluster(bool explore, Rng& rng) {
   if (nclusters_ == 1) return 0;
   const int c = select_cluster_draw(explore, rng);
   if (explore && p_.exploration == Exploration::Epsilon && p_.explore_ipw > 0.0) {
-    // explore_ipw: the chosen cluster's probability pc against the random draw's pr.
-    const double pr = p_.epsilon / nclusters_;
+    // explore_ipw: the chosen cluster's probability pc against the random draw's pr (with
+    // explore_thin the cluster's share of that draw, not 1 / clusters).
+    const double pr = p_.explore_thin > 0.0 ? p_.epsilon * thin_share(c) : p_.epsilon / nclusters_;
     const double pc = pr + (c == greedy_cluster() ? 1.0 - p_.epsilon : 0.0);
     choice_weight_ = pc > 0.0 ? std::pow(pr / pc, p_.explore_ipw) : 1.0;
   }
@@ -208,16 +209,12 @@ int Agent::select_cluster_draw(bool explore, Rng& rng) {
   if (explore && mode == Exploration::Epsilon && rng.uniform() < p_.epsilon) {
     if (!(p_.explore_thin > 0.0)) return static_cast<int>(rng.below(nclusters_));
     // explore_thin: the clusters of the least fitness at x drawn the most often.
-    double fsum = 0.0;
-    for (int c = 0; c < nclusters_; ++c) fsum += pa_fsum_[c];
-    const auto weight = [&](int c) {
-      return std::pow((fsum > 0.0 ? pa_fsum_[c] / fsum : 0.0) + 0.01, -p_.explore_thin);
-    };
+    const double fsum = thin_fsum();
     double total = 0.0;
-    for (int c = 0; c < nclusters_; ++c) total += weight(c);
+    for (int c = 0; c < nclusters_; ++c) total += thin_weight(c, fsum);
     double r = rng.uniform() * total;
     for (int c = 0; c < nclusters_; ++c) {
-      r -= weight(c);
+      r -= thin_weight(c, fsum);
       if (r < 0.0) return c;
     }
     return nclusters_ - 1;
@@ -237,6 +234,23 @@ int Agent::select_cluster_draw(bool explore, Rng& rng) {
     return nclusters_ - 1;
   }
   return greedy_cluster();
+}
+
+double Agent::thin_fsum() const {
+  double fsum = 0.0;
+  for (int c = 0; c < nclusters_; ++c) fsum += pa_fsum_[c];
+  return fsum;
+}
+
+double Agent::thin_weight(int c, double fsum) const {
+  return std::pow((fsum > 0.0 ? pa_fsum_[c] / fsum : 0.0) + 0.01, -p_.explore_thin);
+}
+
+double Agent::thin_share(int c) const {
+  const double fsum = thin_fsum();
+  double total = 0.0;
+  for (int k = 0; k < nclusters_; ++k) total += thin_weight(k, fsum);
+  return thin_weight(c, fsum) / total;
 }
 
 int Agent::greedy_cluster() const {

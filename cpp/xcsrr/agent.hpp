@@ -212,6 +212,11 @@ class Agent {
   int select_cluster(bool explore, Rng& rng);
   int select_cluster_draw(bool explore, Rng& rng);  // the draw of select_cluster
   int greedy_cluster() const;                       // the choice's best cluster
+  // explore_thin's draw: [M]'s fitness summed over the clusters, a cluster's weight (its
+  // share of that sum + 0.01)^-explore_thin, and its chance among the clusters.
+  double thin_fsum() const;
+  double thin_weight(int c, double fsum) const;
+  double thin_share(int c) const;
   void apply_action(int cluster);
   // Eq. 2 over a cluster's rules, which each(f) visits in order as f(slot, its action at
   // x): the action_weight-weighted mean (numerosity, or fitness), the numerosity-weighted

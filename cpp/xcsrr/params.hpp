@@ -233,7 +233,8 @@ constexpr int kMaxCreditWindow = 64;
   X(double, explore_ipw, 0.0, 0.0, Range::closed(0, 1),                                          \
     "exploration=epsilon: each credited rule's error learns at its rate times (pr / pc)^q, q "    \
     "this value, pc the probability with which the explore step chose the cluster and pr "      \
-    "that of the random draw alone (epsilon / clusters): a rule's error weighs the inputs of "   \
+    "that of the random draw alone (epsilon / clusters; with explore_thin epsilon times the "   \
+    "cluster's share of that draw): a rule's error weighs the inputs of "                        \
     "its interval alike rather than where its cluster wins the choice (0: off)")                 \
   X(bool, clip_prediction, false, false, Range::any(),                                             \
     "the prediction array reads each rule's prediction at x clipped into the range of the "      \
