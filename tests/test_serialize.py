@@ -116,6 +116,23 @@ def test_a_parameter_the_file_does_not_list_takes_its_table1_value():
     assert xcsrr.XCSRR.from_bytes(data).params.test_experience == 400.0
 
 
+def test_a_bool_parameter_other_than_0_or_1_is_refused():
+    # Params writes a bool as 0 or 1; another value is a forgery (it loaded as true).
+    import struct
+
+    from savefile import SavedFile
+    data = make().to_bytes()
+    for name in ("test_experience_optimism", "clip_prediction"):
+        for value in (0.5, 2.0, -1.0):
+            f = SavedFile(data)
+            struct.pack_into("<d", f.data, f.param_at[name], value)
+            with pytest.raises(ValueError, match=f"parameter {name} must be 0 or 1"):
+                xcsrr.XCSRR.from_bytes(f.seal())
+        f = SavedFile(data)
+        struct.pack_into("<d", f.data, f.param_at[name], 1.0)
+        assert getattr(xcsrr.XCSRR.from_bytes(f.seal()).params, name) is True
+
+
 def test_waiting_counterfactual_decisions_are_saved_and_forgeries_refused():
     import struct
 

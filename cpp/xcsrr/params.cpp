@@ -96,6 +96,8 @@ void set_param(Params& p, const std::string& name, double value) {
     found = true;
     if (!std::isfinite(value)) bad(name, "must be finite");
     if constexpr (std::is_same_v<T, bool>) {
+      // As Params writes it: 0 or 1 (another value is a forgery, not a choice).
+      if (value != 0.0 && value != 1.0) bad(name, "must be 0 or 1 (a bool)");
       v = value != 0.0;
     } else if constexpr (std::is_same_v<T, int>) {
       if (value != std::floor(value)) bad(name, "must be an integer");

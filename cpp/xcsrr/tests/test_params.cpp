@@ -77,6 +77,8 @@ TEST_CASE("get and set by name round-trip and reject what the field cannot hold"
   CHECK_THROWS_AS(set_param(p, "N", 2.5), std::invalid_argument);
   CHECK_THROWS_AS(set_param(p, "beta", 1.0 / 0.0), std::invalid_argument);
   CHECK_THROWS_AS(set_param(p, "nope", 1), std::invalid_argument);
+  CHECK_THROWS_AS(set_param(p, "ga_subsumption", 0.5), std::invalid_argument);
+  CHECK_THROWS_AS(set_param(p, "ga_subsumption", 2), std::invalid_argument);
   CHECK_THROWS_AS(get_param(p, "nope"), std::invalid_argument);
   CHECK(p.linkage == Linkage::Complete);  // unchanged by the rejected calls
 }
