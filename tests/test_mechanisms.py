@@ -771,6 +771,25 @@ def test_explore_ipw_weighs_each_credited_error_by_its_choice_probability(bare_a
         xcsrr.Params(explore_ipw=2.0)
 
 
+def test_explore_ipw_weighs_the_sets_of_n_step_credit(bare_agent):
+    # The same choice as above under credit_window 3: the set waits in the window with
+    # its weight and is credited with it when the episode ends (payoff 10).
+    seen = set()
+    for seed in range(1, 9):
+        ag = bare_agent(exploration="epsilon", epsilon=0.5, explore_ipw=1.0, credit_window=3,
+                        seed=seed)
+        ag.insert([0.0], [1.0], [0.2], prediction=8.0, error=0.0, fitness=0.5, experience=99)
+        ag.insert([0.0], [1.0], [0.8], prediction=2.0, error=0.0, fitness=0.5, experience=99)
+        a = ag.act([0.5])[0]
+        ag.reward(10.0, done=True)
+        pop = ag.population()
+        j = int(np.argmin(np.abs(pop["action"][:, 0] - a)))
+        w, dev = (1.0 / 3.0, 1.7) if a < 0.5 else (1.0, 6.8)
+        assert near(pop["error"][j], 0.15 * w * dev)
+        seen.add(a < 0.5)
+    assert seen == {True, False}
+
+
 def test_explore_ipw_reads_explore_thins_draw(bare_agent):
     # With explore_thin the random draw is not uniform: pr is the chosen cluster's own
     # chance in it. A (action 0.2, prediction 8, fitness 0.8) is the greedy choice over B

@@ -133,6 +133,22 @@ def test_a_bool_parameter_other_than_0_or_1_is_refused():
         assert getattr(xcsrr.XCSRR.from_bytes(f.seal()).params, name) is True
 
 
+def test_a_file_written_before_explore_ipw_and_test_experience_optimism_loads():
+    # As the version before them wrote it (neither parameter listed, no pending weights):
+    # it loads with both off and continues as the file's own agent does.
+    from savefile import SavedFile
+    a = make()
+    run(a, 400, np.random.default_rng(1))
+    a.act(np.full(3, 0.3))
+    a.reward(4.0, done=False)
+    f = SavedFile(SavedFile(a.to_bytes()).without_param("explore_ipw"))
+    b = xcsrr.XCSRR.from_bytes(f.without_param("test_experience_optimism"))
+    assert b.params.explore_ipw == 0.0 and b.params.test_experience_optimism is False
+    assert b.params.to_dict() == a.params.to_dict()
+    ra = run(a, 300, np.random.default_rng(2))
+    assert np.array_equal(run(b, 300, np.random.default_rng(2)), ra)
+
+
 def test_waiting_counterfactual_decisions_are_saved_and_forgeries_refused():
     import struct
 
