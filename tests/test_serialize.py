@@ -133,6 +133,18 @@ def test_a_bool_parameter_other_than_0_or_1_is_refused():
         assert getattr(xcsrr.XCSRR.from_bytes(f.seal()).params, name) is True
 
 
+def test_a_parameter_this_build_does_not_know_is_named_as_such():
+    # A file of a newer version lists a parameter added since: the error says so.
+    from savefile import SavedFile, seal
+    f = SavedFile(make().to_bytes())
+    at = f.param_at["explore_ipw"] - len("explore_ipw")
+    body = bytearray(f.data)
+    body[at:at + len("explore_ipw")] = b"explore_new"
+    with pytest.raises(ValueError, match="lists parameter 'explore_new', which this build "
+                                         "does not know .written by a newer xcsrr"):
+        xcsrr.XCSRR.from_bytes(seal(body))
+
+
 def test_a_file_written_before_explore_ipw_and_test_experience_optimism_loads():
     # As the version before them wrote it (neither parameter listed, no pending weights):
     # it loads with both off and continues as the file's own agent does.

@@ -306,6 +306,14 @@ struct AgentLoader {
     for (std::size_t i = 0; i < np; ++i) {
       const std::string name = r.str();
       const double v = r.f64();
+      // A name this build does not know: most likely a parameter added since (the format
+      // is the same), so say so rather than only "damaged".
+      bool known = false;
+      for (const auto& spec : param_specs()) known = known || name == spec.name;
+      if (!known)
+        throw std::invalid_argument("saved agent lists parameter '" + name.substr(0, 64) +
+                                    "', which this build does not know (written by a newer "
+                                    "xcsrr, or damaged)");
       try {
         set_param(a.p_, name, v);
       } catch (const std::invalid_argument& e) {
