@@ -193,10 +193,10 @@ const PassedLanes kPassedLanes;
 // same pairs in the same order. Where every candidate of r is also not above sure
 // (single_sure_bound), each is a pair without the decision (most sets: clumps well within
 // t).
-template <int D, class Pair, class Stop>
+template <int D, class Pair, class Run, class Stop>
 void sweep_pairs_single(const double* sx, const double* c, const float* f, int n, double window,
                         float bound, float sure, const Within& within, int* buf, Pair&& pair,
-                        Stop&& stop) {
+                        Run&& run, Stop&& stop) {
   static_assert(D == 2 || D == 3, "two or three coordinates");
   const std::size_t ns = static_cast<std::size_t>(n) + kSweepPad;
   const std::size_t nf = static_cast<std::size_t>(n) + kSweepPadF;
@@ -230,7 +230,7 @@ void sweep_pairs_single(const double* sx, const double* c, const float* f, int n
       if (!(sx[q + 3] - reach <= window)) break;
     }
     if (!unsure) {
-      for (int u = 0; u < m; ++u) pair(r, buf[u]);
+      run(r, buf, m);  // pair(r, buf[u]) for each u
       continue;
     }
     for (int u = 0; u < m; ++u) {
@@ -253,9 +253,9 @@ void sweep_pairs_single(const double* sx, const double* c, const float* f, int n
 // The sweep's pairs on the points in sweep order (ws.sx, ws.sp, ws.spf from sweep_order,
 // big its largest magnitude): the single-precision screen where its bound serves, else
 // the double one, and the general loop beyond 3 dimensions.
-template <class Pair, class Stop>
+template <class Pair, class Run, class Stop>
 void sweep_pairs_of(int n, int dim, double window, const Within& within, double big,
-                    ComponentsWork& ws, Pair&& pair, Stop&& stop) {
+                    ComponentsWork& ws, Pair&& pair, Run&& run, Stop&& stop) {
   const double *sx = ws.sx.data(), *sp = ws.sp.data();
   int* buf = ws.sbuf.data();
 #ifdef __SSE2__
@@ -263,12 +263,13 @@ void sweep_pairs_of(int n, int dim, double window, const Within& within, double 
   const float sure = bound > 0.0F ? single_sure_bound(within, big) : 0.0F;
   if (bound > 0.0F && dim == 2)
     return sweep_pairs_single<2>(sx, sp, ws.spf.data(), n, window, bound, sure, within, buf, pair,
-                                 stop);
+                                 run, stop);
   if (bound > 0.0F && dim == 3)
     return sweep_pairs_single<3>(sx, sp, ws.spf.data(), n, window, bound, sure, within, buf, pair,
-                                 stop);
+                                 run, stop);
 #else
   (void)big;
+  (void)run;
 #endif
   if (dim == 2)
     sweep_pairs_by_coordinate<2>(sx, sp, n, window, within, buf, pair, stop);
@@ -655,8 +656,25 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
       }
       root_r = unite(root_r, groups.find(ws.sorder[q]));
     };
+    // A point's sure pairs, q ascending (the screen's most common case): the points of the
+    // sweep order from at most r to run_hi are known to lie in one set, so the pairs of r
+    // with q in them join nothing and are passed over (a point's candidates are mostly the
+    // points right after it, which the last points' pairs have joined). The sets and their
+    // sizes are those of every union taken.
+    int run_hi = -1;
+    auto run = [&](int r, const int* q, int m) {
+      int u = 0;
+      if (r <= run_hi)
+        while (u < m && q[u] <= run_hi) ++u;
+      else
+        run_hi = r;  // a run of r alone
+      for (; u < m; ++u) {
+        pair(r, q[u]);
+        if (q[u] == run_hi + 1) run_hi = q[u];  // r's set holds the run, and now q[u]
+      }
+    };
     auto stop = [&] { return giant; };
-    sweep_pairs_of(n, dim, window, within, big, ws, pair, stop);
+    sweep_pairs_of(n, dim, window, within, big, ws, pair, run, stop);
   } else {
     paths.grid.fill(points, n, dim, t);
     for (int i = 0; i < n && !giant; ++i)
