@@ -612,6 +612,25 @@ void ComponentsWork::reserve(std::size_t n, std::size_t dim) {
   crow.reserve(n);
 }
 
+// A point r's sure pairs with q[0..m) ascending (the screen's most common case), for a sweep
+// whose points come in order: the points of the sweep order from at most r to run_hi are
+// known to lie in one set, so the pairs of r with q in them join nothing and are passed
+// over (a point's candidates are mostly the points right after it, which the last points'
+// pairs have joined); pair(r, q) for the others. The sets and their sizes are those of
+// every union taken.
+template <class Pair>
+void pair_run(int r, const int* q, int m, int& run_hi, Pair&& pair) {
+  int u = 0;
+  if (r <= run_hi)
+    while (u < m && q[u] <= run_hi) ++u;
+  else
+    run_hi = r;  // a run of r alone
+  for (; u < m; ++u) {
+    pair(r, q[u]);
+    if (q[u] == run_hi + 1) run_hi = q[u];  // r's set holds the run, and now q[u]
+  }
+}
+
 bool components_cut(const double* points, int n, int dim, const double* w, double t, bool median,
                     const int* order, int axis, ComponentsWork& ws, ComponentPaths paths,
                     UnionFind& parent) {
@@ -656,23 +675,8 @@ bool components_cut(const double* points, int n, int dim, const double* w, doubl
       }
       root_r = unite(root_r, groups.find(ws.sorder[q]));
     };
-    // A point's sure pairs, q ascending (the screen's most common case): the points of the
-    // sweep order from at most r to run_hi are known to lie in one set, so the pairs of r
-    // with q in them join nothing and are passed over (a point's candidates are mostly the
-    // points right after it, which the last points' pairs have joined). The sets and their
-    // sizes are those of every union taken.
-    int run_hi = -1;
-    auto run = [&](int r, const int* q, int m) {
-      int u = 0;
-      if (r <= run_hi)
-        while (u < m && q[u] <= run_hi) ++u;
-      else
-        run_hi = r;  // a run of r alone
-      for (; u < m; ++u) {
-        pair(r, q[u]);
-        if (q[u] == run_hi + 1) run_hi = q[u];  // r's set holds the run, and now q[u]
-      }
-    };
+    int run_hi = -1;  // pair_run's run of one set
+    auto run = [&](int r, const int* q, int m) { pair_run(r, q, m, run_hi, pair); };
     auto stop = [&] { return giant; };
     sweep_pairs_of(n, dim, window, within, big, ws, pair, run, stop);
   } else {
