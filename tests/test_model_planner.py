@@ -107,12 +107,9 @@ def test_same_seeds_same_planner():
     np.testing.assert_array_equal(*twice)
 
 
-def test_training_plans_with_its_own_candidates_and_horizon():
-    # Data collection plans train_candidates x train_horizon model queries a step, the
-    # test candidates x horizon.
-    env = _limited(Drift())
-    planner = _planner(env, horizon=6, candidates=30, train_horizon=3, train_candidates=7)
-    train(planner, env, 200, seed=0)  # the random steps: the model is built at the last
+def _count_queries(planner):
+    """Wraps the planner's model so that each batch of queries appends its row count to
+    the returned list."""
     calls = []
     estimate = planner.model.estimate
 
@@ -121,6 +118,16 @@ def test_training_plans_with_its_own_candidates_and_horizon():
         return estimate(Z)
 
     planner.model.estimate = counting
+    return calls
+
+
+def test_training_plans_with_its_own_candidates_and_horizon():
+    # Data collection plans train_candidates x train_horizon model queries a step, the
+    # test candidates x horizon.
+    env = _limited(Drift())
+    planner = _planner(env, horizon=6, candidates=30, train_horizon=3, train_candidates=7)
+    train(planner, env, 200, seed=0)  # the random steps: the model is built at the last
+    calls = _count_queries(planner)
     train(planner, env, 10, seed=1)
     assert calls == [7] * (10 * 3)
     calls.clear()
@@ -399,14 +406,7 @@ def test_held_actions_plan_every_hold_steps_over_hold_times_the_horizon():
     acts = np.array(env.actions).reshape(-1, 12)
     assert np.all(acts[:, 0::3] == acts[:, 1::3]) and np.all(acts[:, 0::3] == acts[:, 2::3])
     assert np.all(acts[:, 0::3][:, 1:] != acts[:, 0::3][:, :-1])
-    calls = []
-    estimate = planner.model.estimate
-
-    def counting(Z):
-        calls.append(len(Z))
-        return estimate(Z)
-
-    planner.model.estimate = counting
+    calls = _count_queries(planner)
     env.actions.clear()
     train(planner, env, 12, seed=1)
     # 4 decisions (with the noise held too) of train_horizon 2 held 3 steps each
@@ -522,14 +522,7 @@ def test_the_mixtures_rollouts_and_its_exploration():
     def lag1(x):
         return np.corrcoef(x[:-1], x[1:])[0, 1]
     assert lag1(a[0]) > 0.5 and abs(lag1(a[1])) < 0.3
-    calls = []
-    estimate = planner.model.estimate
-
-    def counting(Z):
-        calls.append(len(Z))
-        return estimate(Z)
-
-    planner.model.estimate = counting
+    calls = _count_queries(planner)
     train(planner, env, 1, seed=1)
     # 5 candidates, 2 of them long: all for 3 steps, the long ones for 3 * 3
     assert calls == [5] * 3 + [2] * 6
