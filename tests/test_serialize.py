@@ -255,6 +255,17 @@ def test_self_adaptive_mutation_steps_are_saved_and_forgeries_refused():
         xcsrr.XCSRR.from_bytes(seal(body))
 
 
+def _continues_exactly(a, data):
+    """The agent loaded from ``data`` (saved by ``a`` with a set pending) takes the same
+    reward, then the same 300 actions, and ends in the same bytes as ``a``."""
+    b = xcsrr.XCSRR.from_bytes(data)
+    a.reward(3.0, done=True)
+    b.reward(3.0, done=True)
+    ra = run(a, 300, np.random.default_rng(2))
+    assert np.array_equal(run(b, 300, np.random.default_rng(2)), ra)
+    assert b.to_bytes() == a.to_bytes()
+
+
 def test_explore_ipw_weights_of_pending_credit_are_saved_and_forgeries_refused():
     # explore_ipw > 0: the error weight of the previous and the current pending set (f64
     # each, after the noisy-step flags), so that a load between act and reward continues
@@ -273,12 +284,7 @@ def test_explore_ipw_weights_of_pending_credit_are_saved_and_forgeries_refused()
     f = SavedFile(data)
     prev, cur = struct.unpack_from("<2d", data, f.weights)
     assert 0.0 < prev <= 1.0 and 0.0 < cur < 1.0   # the current set: a greedy choice
-    b = xcsrr.XCSRR.from_bytes(data)
-    a.reward(3.0, done=True)
-    b.reward(3.0, done=True)
-    ra = run(a, 300, np.random.default_rng(2))
-    assert np.array_equal(run(b, 300, np.random.default_rng(2)), ra)
-    assert b.to_bytes() == a.to_bytes()
+    _continues_exactly(a, data)
     for value in (-0.5, 1.5, float("nan")):
         body = bytearray(data)
         struct.pack_into("<d", body, f.weights + 8, value)
@@ -301,9 +307,4 @@ def test_explore_ipw_weights_of_zero_are_saved_and_loaded():
     a.act(np.full(3, 0.6))
     data = a.to_bytes()
     assert struct.unpack_from("<2d", data, SavedFile(data).weights) == (0.0, 0.0)
-    b = xcsrr.XCSRR.from_bytes(data)
-    a.reward(3.0, done=True)
-    b.reward(3.0, done=True)
-    ra = run(a, 300, np.random.default_rng(2))
-    assert np.array_equal(run(b, 300, np.random.default_rng(2)), ra)
-    assert b.to_bytes() == a.to_bytes()
+    _continues_exactly(a, data)
