@@ -179,3 +179,22 @@ def test_an_interrupt_leaves_the_agent_usable():
     # only the action set in flight lost its credit, and the next learning act says so
     with pytest.warns(xcsrr.agent.CreditDroppedWarning):
         assert train(agent, env, 10, seed=0).shape == (10,)
+
+
+def test_from_spaces_names_a_space_it_cannot_bound():
+    # A new user's first env is often CartPole: a Discrete action and unbounded velocities.
+    box = spaces.Box(-1.0, 1.0, (2,), np.float64)
+    with pytest.raises(TypeError, match="action_space must be a gymnasium.spaces.Box"):
+        xcsrr.XCSRR.from_spaces(box, spaces.Discrete(2), seed=0)
+    with pytest.raises(TypeError, match="observation_space must be a gymnasium.spaces.Box"):
+        xcsrr.XCSRR.from_spaces(spaces.Discrete(4), box, seed=0)
+    cart = gym.make("CartPole-v1").observation_space  # inf in components 1 and 3
+    with pytest.raises(ValueError, match=r"observation_space is unbounded in components "
+                                         r"\[1, 3\].*the range you expect"):
+        xcsrr.XCSRR.from_spaces(cart, box, seed=0)
+    half = spaces.Box(np.array([0.0, -np.inf]), np.array([1.0, 1.0]), dtype=np.float64)
+    with pytest.raises(ValueError, match=r"action_space is unbounded in components \[1\]"):
+        xcsrr.XCSRR.from_spaces(box, half, seed=0)
+    agent = xcsrr.XCSRR.from_spaces(box, spaces.Box(-2.0, 3.0, (1,), np.float32), seed=0)
+    assert agent.input_bounds.tolist() == [[-1, 1], [-1, 1]]
+    assert agent.action_bounds.tolist() == [[-2, 3]]

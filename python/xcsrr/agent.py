@@ -115,11 +115,28 @@ class XCSRR:
 
     @classmethod
     def from_spaces(cls, observation_space: Any, action_space: Any, **kwargs: Any) -> "XCSRR":
-        """An agent whose bounds come from two Gymnasium ``Box`` spaces."""
-        lo, hi = np.asarray(observation_space.low, float), np.asarray(observation_space.high, float)
-        alo, ahi = np.asarray(action_space.low, float), np.asarray(action_space.high, float)
-        return cls(np.stack([lo.ravel(), hi.ravel()], 1), np.stack([alo.ravel(), ahi.ravel()], 1),
-                   **kwargs)
+        """An agent whose bounds come from two Gymnasium ``Box`` spaces. Both need finite
+        bounds: a space that is not a ``Box`` (a ``Discrete`` action, say) raises
+        TypeError, one with an unbounded component (CartPole's velocities) ValueError
+        naming the components; give ``XCSRR`` the bounds you expect there instead (inputs
+        beyond them are clipped)."""
+        rows = []
+        for space, what in ((observation_space, "observation_space"),
+                            (action_space, "action_space")):
+            low, high = getattr(space, "low", None), getattr(space, "high", None)
+            if low is None or high is None:
+                raise TypeError(f"{what} must be a gymnasium.spaces.Box (real vectors with "
+                                f"low and high bounds), got {space!r}")
+            lo, hi = np.asarray(low, float).ravel(), np.asarray(high, float).ravel()
+            bad = np.flatnonzero(~(np.isfinite(lo) & np.isfinite(hi)))
+            if bad.size:
+                raise ValueError(
+                    f"{what} is unbounded in components {bad.tolist()} (low {lo[bad].tolist()}, "
+                    f"high {hi[bad].tolist()}): XCSRR needs finite bounds; pass "
+                    f"XCSRR(input_bounds, action_bounds, ...) the range you expect there "
+                    f"(inputs beyond it are clipped)")
+            rows.append(np.stack([lo, hi], 1))
+        return cls(rows[0], rows[1], **kwargs)
 
     @classmethod
     def _wrap(cls, core: "_core.Agent") -> "XCSRR":
