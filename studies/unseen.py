@@ -4,7 +4,8 @@ user would run them (the README's and docs/usage.md's calls), beside references 
 the same run on the same data and seeds.
 
 Run: OMP_NUM_THREADS=1 python studies/unseen.py [--seeds 3] [--only a,b] [--quick]
-[--out unseen.json] [--no-xcsf]
+[--out unseen.json] [--no-xcsf] [NAME=VALUE ...] (``xcsrr.Params`` overrides of the agents
+that learn from rewards: the bandits and the multi-step problems)
 
 Families (docs/learning_suite.md, "Problems the suite does not hold"):
 
@@ -22,9 +23,9 @@ Families (docs/learning_suite.md, "Problems the suite does not hold"):
   shapes and scales: a Gaussian bump exp(-|a-g|^2/0.1), the suite's shape times 1000, the
   suite's shape minus 500, a two-peaked 1-D continuous-armed bandit with a constant input,
   a 3-D action; the score is the mean reward of greedy actions (``predict``) on held-out
-  inputs, as a share of the way from the best constant action's (0) to the optimum's (1),
-  beside the mean action's and the best constant action's share. ``bandit_suite`` is the
-  suite's own reward at the same budget, the calibration.
+  inputs, as a share of the way from uniform random actions' (0) to the optimum's (1),
+  beside the best constant action's and the mean action's (0.5 in every component) share;
+  ``bandit_suite`` is the suite's own reward at the same budget, the calibration.
 - ``nav2d`` (a point steered to a goal disc, -1 a step, 40 steps at most) and
   ``mountaincar`` (Gymnasium's MountainCarContinuous-v0): ``XCSRR.from_spaces(...)`` with
   ``xcsrr.rl.train`` and ``evaluate`` (model-free), beside random actions, the zero action
@@ -45,11 +46,12 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import numpy as np
 import xcsrr
-from xcsrr import problems
+from xcsrr import problems, seeds
 
 SEEDS = [1, 2, 3]
 TEST_SEED = 12345
 QUICK_SCALE = 0.05  # --quick: budgets times this (the plumbing test)
+OVERRIDES: Dict[str, Any] = {}  # NAME=VALUE: Params overrides of the reward-learning agents
 
 
 # ---- supervised --------------------------------------------------------------------------
@@ -259,7 +261,8 @@ def run_bandit(name: str, seed: int, quick: bool, with_xcsf: bool) -> Dict[str, 
     d, na, best, reward = BANDITS[name]
     steps = max(500, int(BANDIT_STEPS * QUICK_SCALE)) if quick else BANDIT_STEPS
     arm = name == "bandit_arm1d"  # a constant input
-    agent = xcsrr.XCSRR([[0, 1]] * d, [[0, 1]] * na, seed=seed, N=BANDIT_N, gamma=0.0)
+    agent = xcsrr.XCSRR([[0, 1]] * d, [[0, 1]] * na, seed=seed, N=BANDIT_N, gamma=0.0,
+                        **OVERRIDES)
     rng = np.random.default_rng(seed + 1000)
     t0 = time.process_time()
     for _ in range(steps):
@@ -275,11 +278,18 @@ def run_bandit(name: str, seed: int, quick: bool, with_xcsf: bool) -> Dict[str, 
     r_opt = float(np.mean([reward(best(x), x) for x in X]))
     r_mid = float(np.mean([reward(np.full(na, 0.5), x) for x in X]))
     _, r_const = _best_constant(reward, d, na, X, np.random.default_rng(seed))
-    span = r_opt - r_const
+    draws = np.random.default_rng(seed + 2000).uniform(size=(len(X), 50, na))
+    r_random = float(np.mean([[reward(a, x) for a in A] for A, x in zip(draws, X)]))
+    span = r_opt - r_random
     st = agent.stats()
-    share = (lambda r: (r - r_const) / span) if span > 0 else (lambda r: float("nan"))
-    return {"score": share(r_agent), "mean_action": share(r_mid), "best_constant": 0.0,
+
+    def share(r):
+        return (r - r_random) / span
+
+    return {"score": share(r_agent), "best_constant": share(r_const),
+            "mean_action": share(r_mid), "random": 0.0,
             "reward": r_agent, "reward_optimum": r_opt, "reward_constant": r_const,
+            "reward_random": r_random,
             "mae": float(np.mean(np.abs(pred - np.array([best(x) for x in X])))),
             "macro": int(st["macro_size"]), "cpu": cpu}
 
@@ -333,7 +343,8 @@ def run_multistep(name: str, seed: int, quick: bool, with_xcsf: bool) -> Dict[st
     env = nav_env() if name == "nav2d" else gym.make("MountainCarContinuous-v0")
     steps = max(300, int(MULTI[name] * QUICK_SCALE)) if quick else MULTI[name]
     episodes = 3 if quick else (30 if name == "nav2d" else 5)
-    agent = xcsrr.XCSRR.from_spaces(env.observation_space, env.action_space, seed=seed)
+    agent = xcsrr.XCSRR.from_spaces(env.observation_space, env.action_space, seed=seed,
+                                    **OVERRIDES)
     t0 = time.process_time()
     train_returns = train(agent, env, steps=steps, seed=seed)
     cpu = time.process_time() - t0
@@ -363,7 +374,7 @@ FAMILIES = {
                     "reg_offset", "reg_small"], run_regression, "R^2",
                    ["ridge", "knn", "gradient_boosting", "xcsf", "mean"]),
     "bandit": (list(BANDITS), run_bandit, "share of optimum",
-               ["mean_action", "best_constant"]),
+               ["best_constant", "mean_action", "random"]),
     "multistep": (list(MULTI), run_multistep, "greedy return", ["random", "zero", "straight"]),
 }
 PROBLEMS = {p: (fam, fn, metric, refs) for fam, (ps, fn, metric, refs) in FAMILIES.items()
@@ -387,6 +398,17 @@ def table(summary: Dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _parse_value(v: str) -> Any:
+    for conv in (int, float):
+        try:
+            return conv(v)
+        except ValueError:
+            pass
+    if v.lower() in ("true", "false"):
+        return v.lower() == "true"
+    return v
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seeds", type=int, default=len(SEEDS), help="seeds 1..K")
@@ -394,9 +416,18 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="tiny budgets (the plumbing test)")
     ap.add_argument("--no-xcsf", action="store_true", help="leave xcsf out")
     ap.add_argument("--out", default="", help="write the results as JSON here")
+    ap.add_argument("overrides", nargs="*", metavar="NAME=VALUE",
+                    help="Params overrides of the bandits' and multi-step agents")
     a = ap.parse_args(argv)
     if a.seeds < 1:
         ap.error("--seeds must be at least 1")
+    OVERRIDES.clear()
+    for item in a.overrides:
+        name, eq, value = item.partition("=")
+        if not eq:
+            ap.error(f"an override is NAME=VALUE, got {item!r}")
+        OVERRIDES[name] = _parse_value(value)
+    xcsrr.Params(**OVERRIDES)  # an unknown name or a bad value raises here
     names = list(PROBLEMS)
     if a.only:
         want = [w for w in a.only.split(",") if w]
@@ -417,10 +448,12 @@ def main(argv=None) -> int:
     print(table(summary))
     if a.out:
         with open(a.out, "w") as f:
-            json.dump({"seeds": seeds, "quick": a.quick, "summary": summary,
+            json.dump({"seeds": seeds, "quick": a.quick, "params": dict(OVERRIDES),
+                       "summary": summary,
                        "runs": results, "xcsrr": xcsrr.__version__}, f, indent=1)
     return 0
 
 
 if __name__ == "__main__":
+    seeds.selecting()  # a chooser: the experiment's validation and test sequences out of reach
     sys.exit(main())

@@ -27,7 +27,7 @@ def test_unseen_runs_each_family_and_writes_its_table(tmp_path, capsys):
     s = doc["summary"]
     assert {"logistic", "knn", "majority"} <= set(s["clf_moons"])
     assert 0.0 <= s["clf_moons"]["score"] <= 1.0 and "mean" in s["reg_step1d"]
-    assert s["bandit_arm1d"]["best_constant"] == 0.0
+    assert s["bandit_arm1d"]["random"] == 0.0 and s["bandit_arm1d"]["best_constant"] > 0.9
     assert s["nav2d"]["straight"] > s["nav2d"]["random"]  # the oracle line reaches the goal
     table = capsys.readouterr().out
     assert all(f"| {n} |" in table for n in names.split(","))
