@@ -29,14 +29,18 @@ CASES = {
     # step (m_adapt=0): sine 0.0266, plane 0.0146, curve 0.0109, steps 0.0343, bandit
     # 0.0272, bench 0.6123 at these budgets. Young rules discounted at test
     # (test_experience 400); with the whole fitness voting (test_experience=0): sine 0.0151,
-    # plane 0.0066, curve 0.0176, steps 0.0394, bandit 0.0240, bench 0.733.
-    "sine": (1, 10000, 0.0163, 0.0187, 0.3),
-    "plane": (1, 10000, 0.0066, 0.0076, 0.5),
-    "curve": (1, 10000, 0.0177, 0.0202, 0.4),
-    "steps": (1, 20000, 0.0387, 0.0445, 0.4),
-    "bandit": (2, 15000, 0.0242, 0.0278, 0.5),
+    # plane 0.0066, curve 0.0176, steps 0.0394, bandit 0.0240, bench 0.733. A rule's first
+    # credit fits its payoff model's offset alone (local_first); with the models started at
+    # 0 (local_first=False): sine 0.0163, plane 0.0066, curve 0.0177, steps 0.0387, bandit
+    # 0.0242, bench 0.734 at these budgets (at the suite's full budgets over 5 seeds
+    # local_first wins on every map: docs/algorithm.md).
+    "sine": (1, 10000, 0.0171, 0.0197, 0.3),
+    "plane": (1, 10000, 0.0120, 0.0138, 0.5),
+    "curve": (1, 10000, 0.0168, 0.0193, 0.4),
+    "steps": (1, 20000, 0.0350, 0.0403, 0.4),
+    "bandit": (2, 15000, 0.0244, 0.0281, 0.5),
     # 3 -> 3: regret of 10; the best constant action 1.80, constant predictions 1.76.
-    "bench": (1, 15000, 0.734, 0.84, 0.75),
+    "bench": (1, 15000, 0.799, 0.92, 0.75),
 }
 
 
@@ -58,8 +62,9 @@ def test_corridor_reaches_the_goal_near_the_optimum():
 
 
 def test_mux6_learns_the_real_multiplexer():
-    # 30k explore/exploit trial pairs at N 2000: measured 0.971 on 2000 held-out inputs
-    # and 0.976 online with seed 1 (0.9675 and 0.968 with the whole fitness voting at test,
+    # 30k explore/exploit trial pairs at N 2000: measured 0.9705 on 2000 held-out inputs
+    # and 0.961 online (local_first; before it 0.971 and 0.976 online) with seed 1
+    # (0.9675 and 0.968 with the whole fitness voting at test,
     # test_experience=0; 0.971 and 0.953 with the fixed mutation step, m_adapt=0;
     # with the shared credit 0.968 and 0.956, seeds 2, 3:
     # 0.9555, 0.977; with XCS's choice of the best cluster 0.955, 0.9595, 0.948); the

@@ -128,7 +128,7 @@ def test_defaults_and_table1_differ_only_where_documented():
                        "epsilon_0", "epsilon_units", "best_action_deletion", "action_model",
                        "cluster_by", "m_action", "noise_share", "absorb_radius",
                        "exploration", "support_margin", "pessimism", "clip_test",
-                       "m_adapt", "m_adapt_absorb",
+                       "m_adapt", "m_adapt_absorb", "local_first",
                        "action_credit", "epsilon_niche", "epsilon_niche_trust",
                        "test_experience"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
@@ -370,6 +370,30 @@ def test_local_credit_predicts_each_rules_own_action():
             assert np.max(np.abs(pred - own)) < 1e-4, (pred, own)
 
 
+def _offset_bandit_mae(offset, **kw):
+    # The suite's 2-D bandit (its reward 10 (1 - |a - g| / sqrt 2)) plus a constant offset,
+    # 10000 steps at N 1000, seed 1: the MAE of the exploit action on 300 inputs.
+    ag = xcsrr.XCSRR([[0, 1]] * 2, [[0, 1]] * 2, seed=1, N=1000, gamma=0.0, **kw)
+    rng = np.random.default_rng(1001)
+    for _ in range(10000):
+        x = rng.uniform(size=2)
+        a = ag.act(x)
+        d = float(np.linalg.norm(a - problems.bandit(x)))
+        ag.reward(offset + 10.0 * max(0.0, 1.0 - d / np.sqrt(2.0)), done=True)
+    X = np.random.default_rng(12345).uniform(size=(300, 2))
+    return float(np.mean(np.abs(ag.predict(X) - np.array([problems.bandit(x) for x in X]))))
+
+
+def test_local_first_makes_the_local_credit_blind_to_a_payoff_offset():
+    # A payoff model started at 0 takes a payoff of -500 as a residual of 500, spread over
+    # its action terms, and its residuals (which set the trust) remember it for about a
+    # hundred credits. Measured (seed 1): 0.0363 without the offset, 0.0366 with -500;
+    # without local_first 0.0345 and 0.0821 (seeds 2, 3: 0.030 -> 0.060, 0.043 -> 0.061).
+    base, shifted = _offset_bandit_mae(0.0), _offset_bandit_mae(-500.0)
+    assert shifted < 1.25 * base and shifted < 0.045, (base, shifted)
+    assert _offset_bandit_mae(-500.0, local_first=False) > 1.5 * base
+
+
 def test_local_credit_survives_a_save_and_leaves_discrete_actions_unchanged():
     # The payoff models are saved: a copy continues byte for byte like the original.
     ag = _frozen_rules("local")
@@ -418,10 +442,12 @@ def test_epsilon_niche_trust_keeps_the_sets_own_threshold_where_the_payoff_model
         step(epsilon_niche=2.0, epsilon_niche_trust=0.0)
     assert np.array_equal(off, gated) and not np.array_equal(off, niche)
     # The plain reward -(a - g(x))^2 of the epsilon_niche test above, where the models hold:
-    # the sets' own thresholds act. Measured (seeds 1-3, MAE): 0.0142 / 0.0155 / 0.0135
-    # (0.0144) gated, 0.0296 / 0.0237 / 0.0303 (0.0279) with local credit alone.
+    # the sets' own thresholds act. Measured (seeds 1-3, MAE) with the payoff models
+    # started at 0 (local_first off, as the gate was measured): 0.0142 / 0.0155 / 0.0135
+    # (0.0144) gated, 0.0296 / 0.0237 / 0.0303 (0.0279) with local credit alone; with
+    # local_first (the default) the local credit alone improves: 0.0168 gated, 0.0224 alone.
     def mae(seed, **kw):
-        return _plain_bandit_mae(seed, action_credit="local", **kw)
+        return _plain_bandit_mae(seed, action_credit="local", local_first=False, **kw)
     alone = np.mean([mae(s, epsilon_niche=0.0) for s in (1, 2, 3)])
     on = np.mean([mae(s, epsilon_niche=2.0, epsilon_niche_trust=0.2) for s in (1, 2, 3)])
     assert on < 0.018 and on < 0.7 * alone, (on, alone)

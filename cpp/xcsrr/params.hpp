@@ -290,6 +290,10 @@ constexpr int kMaxCreditWindow = 64;
     "action: P + t (g.(v_j - v) - c (|v_j|^2 - |v|^2)), v and v_j the applied and its own "       \
     "action less the set's mean in units of action_noise, g and c fitted to the applied "          \
     "payoffs, t the share of the payoff's spread the action terms explain")                       \
+  X(bool, local_first, true, false, Range::any(),                                                  \
+    "action_credit=local: a rule's first credit (experience 0) sets its payoff model's offset "   \
+    "to the payoff, as the linear prediction's first payoff does (off: the model starts at 0, "   \
+    "so a payoff far from 0 enters the action terms and the residuals that judge them)")         \
   C(FitnessNiche, fitness_niche, FitnessNiche::ActionSet, FitnessNiche::ActionSet, "action_set match_set",\
     "the set over which relative accuracy is shared: the credited action set (XCS) or the "        \
     "match set it came from")                                                                      \

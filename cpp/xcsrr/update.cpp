@@ -156,17 +156,20 @@ void Agent::reset_payoff_model(int s) {
   std::fill_n(pop_.pgrad.begin() + static_cast<std::size_t>(s) * w, w, 0.0);
 }
 
+// Each rule's model of the payoff around the set's mean action m at x (Eq. 2): P(a) = P0
+// + g.v - c |v|^2, v = (a - m) / (sigma R) per action (sigma the action noise, R the
+// range), P0 and g linear in the rule's regressors (1, z), trained by normalised LMS on
+// (1, z) x (1, v) and -|v|^2 at the applied action; the rule is credited with the model's
+// payoff of its own action a_j, P + t (g.(v_j - v) - c (|v_j|^2 - |v|^2)), so that its
+// prediction and error measure its action rather than the applied one. t = max(0, 1 -
+// r / r0), r and r0 the running mean squared residuals of the model and of its offset
+// alone: the shift counts as far as the action terms explain the payoff's spread (a
+// payoff not smooth in the action, a 0/1 step, leaves them noise and t near 0).
+// With local_first, a rule's first payoff fits the offset alone (the prediction's first
+// payoff does too): a model started at 0 would spread a payoff far from 0 over the action
+// terms, and its residuals (which set t) would remember that first error for long.
 void Agent::local_credit(const std::vector<int>& set, double payoff,
                          const std::vector<double>& applied, const SetInputs& in) {
-  // Each rule's model of the payoff around the set's mean action m at x (Eq. 2): P(a) = P0
-  // + g.v - c |v|^2, v = (a - m) / (sigma R) per action (sigma the action noise, R the
-  // range), P0 and g linear in the rule's regressors (1, z), trained by normalised LMS on
-  // (1, z) x (1, v) and -|v|^2 at the applied action; the rule is credited with the model's
-  // payoff of its own action a_j, P + t (g.(v_j - v) - c (|v_j|^2 - |v|^2)), so that its
-  // prediction and error measure its action rather than the applied one. t = max(0, 1 -
-  // r / r0), r and r0 the running mean squared residuals of the model and of its offset
-  // alone: the shift counts as far as the action terms explain the payoff's spread (a
-  // payoff not smooth in the action, a 0/1 step, leaves them noise and t near 0).
   const double sigma = std::max(p_.action_noise, 0.01);
   const std::size_t n = set.size();
   own_pay_.resize(n);
@@ -202,6 +205,12 @@ void Agent::local_credit(const std::vector<int>& set, double payoff,
       double a = row[0];
       for (int i = 0; i < d_; ++i) a += row[1 + i] * z[i];
       gx[k] = a;
+    }
+    if (p_.local_first && pop_.exp[s] <= 0.0) {  // the first payoff: the offset alone
+      g[0] += payoff - gx[0];
+      own_pay_[j] = payoff;
+      own_trust_[j] = 0.0;
+      continue;
     }
     const double c = g[w - 3];
     double model = gx[0] - c * vv;
