@@ -199,6 +199,8 @@ MUTATIONS = [
      "cpp/xcsrr/update.cpp",
      "const double trust = g[w - 1] > 0.0 ? std::max(0.0, 1.0 - g[w - 2] / g[w - 1]) : 0.0;",
      "const double trust = 1.0;"),
+    ("local credit: local_first ignored (the model's first residual the payoff's level)",
+     "cpp/xcsrr/update.cpp", "if (p_.local_first && pop_.exp[s] <= 0.0) {", "if (false) {"),
     ("update: epsilon_niche_trust's gate left open", "cpp/xcsrr/update.cpp",
      "    if (!(tn >= p_.epsilon_niche_trust * nn)) emin = -1.0;\n", ""),
     ("update: epsilon_niche_trust's gate always closed", "cpp/xcsrr/update.cpp",
