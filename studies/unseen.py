@@ -22,9 +22,11 @@ Families (docs/learning_suite.md, "Problems the suite does not hold"):
   ``reward(r, done=True)`` (the README's loop) on the suite's 2-D target with other reward
   shapes and scales: a Gaussian bump exp(-|a-g|^2/0.1), the suite's shape times 1000, the
   suite's shape minus 500, a two-peaked 1-D continuous-armed bandit with a constant input,
-  a 3-D action; the score is the mean reward of greedy actions (``predict``) on held-out
-  inputs, as a share of the way from uniform random actions' (0) to the optimum's (1),
-  beside the best constant action's and the mean action's (0.5 in every component) share;
+  a 3-D action, the suite's reward with Gaussian noise of 1 (a tenth of its range) in
+  training (the test reads the clean reward); the score is the mean reward of greedy
+  actions (``predict``) on held-out inputs, as a share of the way from uniform random
+  actions' (0) to the optimum's (1), beside the best constant action's and the mean
+  action's (0.5 in every component) share;
   ``bandit_suite`` is the suite's own reward at the same budget, the calibration.
 - ``nav2d`` (a point steered to a goal disc, -1 a step, 40 steps at most) and
   ``mountaincar`` (Gymnasium's MountainCarContinuous-v0): ``XCSRR.from_spaces(...)`` with
@@ -234,7 +236,11 @@ BANDITS: Dict[str, tuple] = {
                         lambda a, x: _suite_shape(a, problems.bandit(x)) - 500.0),
     "bandit_arm1d": (1, 1, lambda x: np.array([0.8]), lambda a, x: _two_peaks(a)),
     "bandit_act3d": (2, 3, _target3, lambda a, x: _suite_shape(a, _target3(x))),
+    "bandit_noisy": (2, 2, problems.bandit, lambda a, x: _suite_shape(a, problems.bandit(x))),
 }
+#: Gaussian noise (its standard deviation) added to the training rewards (a tenth of the
+#: suite's 0-10 range); the test reads the clean reward.
+REWARD_NOISE = {"bandit_noisy": 1.0}
 BANDIT_STEPS = 30000  # the README's loop at 1.5 times its 20000 steps
 BANDIT_N = 1000       # the README's N
 
@@ -264,11 +270,12 @@ def run_bandit(name: str, seed: int, quick: bool, with_xcsf: bool) -> Dict[str, 
     agent = xcsrr.XCSRR([[0, 1]] * d, [[0, 1]] * na, seed=seed, N=BANDIT_N, gamma=0.0,
                         **OVERRIDES)
     rng = np.random.default_rng(seed + 1000)
+    noise, sd = np.random.default_rng(seed + 3000), REWARD_NOISE.get(name, 0.0)
     t0 = time.process_time()
     for _ in range(steps):
         x = np.full(d, 0.5) if arm else rng.uniform(size=d)
         a = agent.act(x)
-        agent.reward(reward(a, x), done=True)
+        agent.reward(reward(a, x) + (sd * float(noise.normal()) if sd else 0.0), done=True)
     cpu = time.process_time() - t0
     n_test = 20 if quick else 300
     X = np.full((1, d), 0.5) if arm else np.random.default_rng(TEST_SEED).uniform(size=(n_test,
