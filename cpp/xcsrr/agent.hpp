@@ -203,6 +203,10 @@ class Agent {
   double cover_cluster_target() const;  // the clusters covering aims at (MnaMode::Clusters)
   // A covering rule's condition around x (into cover_.g1 / cover_.g2), r0 per input.
   void cover_condition(const double* x, double r0);
+  // cover_spread = shares: widths whose product is r0, intervals shifted inside the bounds.
+  void cover_condition_shares(const double* x);
+  // The whole range of input i as genes (a, b): a don't-care interval.
+  void whole_range(int i, double& a, double& b) const;
   // A covering rule's action into a (n_actions values); by_clusters: away from [M]'s.
   void cover_action(bool by_clusters, double* a);
   double random_action(int k);

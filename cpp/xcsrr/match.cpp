@@ -164,21 +164,15 @@ double Agent::cover_cluster_target() const {
 
 void Agent::cover_condition(const double* x, double r0) {
   // An interval around x per input, or don't care with probability P#.
+  if (p_.cover_spread == CoverSpread::Shares) {
+    cover_condition_shares(x);
+    return;
+  }
   for (int i = 0; i < d_; ++i) {
     const double L = in_b_(i, 0), U = in_b_(i, 1), R = U - L;
     double a, b;
     if (rng_.uniform() < p_.p_hash) {
-      if (p_.condition == Condition::CenterSpread) {
-        // The smallest spread whose interval a -/+ b contains [L, U] in floating point
-        // (0.5 R can miss a bound by an ulp, and a clipped input at it would match
-        // nothing); at most a few steps.
-        a = 0.5 * (L + U);
-        b = 0.5 * R;
-        for (int k = 0; k < 8 && (a - b > L || a + b < U); ++k) b = std::nextafter(b, kInf);
-      } else {
-        a = L;
-        b = U;
-      }
+      whole_range(i, a, b);
     } else if (p_.condition == Condition::CenterSpread) {
       a = x[i];
       b = rng_.uniform() * r0 * R;
@@ -186,6 +180,79 @@ void Agent::cover_condition(const double* x, double r0) {
       a = std::max(L, x[i] - rng_.uniform() * r0 * R);
       b = std::min(U, x[i] + rng_.uniform() * r0 * R);
       if (p_.condition == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
+    }
+    cover_.g1[i] = a;
+    cover_.g2[i] = b;
+  }
+}
+
+void Agent::whole_range(int i, double& a, double& b) const {
+  const double L = in_b_(i, 0), U = in_b_(i, 1), R = U - L;
+  if (p_.condition == Condition::CenterSpread) {
+    // The smallest spread whose interval a -/+ b contains [L, U] in floating point
+    // (0.5 R can miss a bound by an ulp, and a clipped input at it would match
+    // nothing); at most a few steps.
+    a = 0.5 * (L + U);
+    b = 0.5 * R;
+    for (int k = 0; k < 8 && (a - b > L || a + b < U); ++k) b = std::nextafter(b, kInf);
+  } else {
+    a = L;
+    b = U;
+  }
+}
+
+void Agent::cover_condition_shares(const double* x) {
+  // cover_spread = shares: the inputs that are not don't care (probability P#) split the
+  // volume r0 by log-shares s from a Dirichlet of concentration cover_shape, input i's
+  // width r0^(s_i) of its range; each interval holds x at a uniform position and is
+  // shifted (not clipped) inside the bounds, so the rule matches exactly r0 of the space
+  // (of the inputs it cares for) in any dimension.
+  // Log-Gamma(alpha) draws (Marsaglia and Tsang; alpha < 1 by Gamma(alpha + 1) U^(1/alpha)),
+  // in logs so that small alphas do not underflow; shares exp(g_i - log sum exp g).
+  const double alpha = p_.cover_shape;
+  const double shape = alpha < 1.0 ? alpha + 1.0 : alpha;
+  const double dd = shape - 1.0 / 3.0, cc = 1.0 / std::sqrt(9.0 * dd);
+  double gmax = -kInf;
+  for (int i = 0; i < d_; ++i) {
+    if (rng_.uniform() < p_.p_hash) {
+      cover_.g2[i] = kInf;  // don't care
+      continue;
+    }
+    double g = 0.0;
+    for (;;) {
+      const double z = rng_.normal(), v = std::pow(1.0 + cc * z, 3);
+      if (v <= 0.0) continue;
+      const double u = rng_.uniform();
+      if (std::log1p(-u) < 0.5 * z * z + dd - dd * v + dd * std::log(v)) {
+        g = std::log(dd * v);
+        break;
+      }
+    }
+    if (alpha < 1.0) g += std::log1p(-rng_.uniform()) / alpha;
+    cover_.g2[i] = g;
+    gmax = std::max(gmax, g);
+  }
+  double total = 0.0;
+  for (int i = 0; i < d_; ++i)
+    if (cover_.g2[i] != kInf) total += std::exp(cover_.g2[i] - gmax);
+  for (int i = 0; i < d_; ++i) {
+    double a, b;
+    if (cover_.g2[i] == kInf) {
+      whole_range(i, a, b);
+    } else {
+      const double L = in_b_(i, 0), U = in_b_(i, 1), R = U - L;
+      const double w = R * std::pow(p_.r0, std::exp(cover_.g2[i] - gmax) / total);
+      double lo = x[i] - rng_.uniform() * w;
+      lo = std::min(std::max(lo, L), U - w);
+      // (x inside [a, b] despite rounding)
+      if (p_.condition == Condition::CenterSpread) {
+        a = lo + 0.5 * w;
+        b = std::max(0.5 * w, std::abs(x[i] - a));
+      } else {
+        a = std::min(lo, x[i]);
+        b = std::max(x[i], std::min(U, lo + w));
+        if (p_.condition == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
+      }
     }
     cover_.g1[i] = a;
     cover_.g2[i] = b;

@@ -43,9 +43,11 @@ enum class ClusterBy { Action = 0, Offset = 1 };
 // and fitness) stays that of XCS's average payoff p (linear); or the linear model for the
 // error too (xcsf, XCSF's computed prediction).
 enum class PredictionModel { Constant = 0, Linear = 1, Xcsf = 2 };
-// The covering spread r0: per input (each interval spans ~r0 of its range), or by volume
-// (per-input spread r0^(1/d), so a covering rule matches ~r0 of the input space).
-enum class CoverSpread { PerInput = 0, Volume = 1 };
+// The covering spread r0: per input (each side U(0, r0) of the range, clipped), by volume
+// (each side U(0, r0^(1/d)), clipped: ~r0 of the space in 1-2 inputs only), or by shares
+// (widths r0^(s_i), s from a flat Dirichlet, intervals shifted inside the bounds: exactly
+// r0 of the space in any dimension).
+enum class CoverSpread { PerInput = 0, Volume = 1, Shares = 2 };
 enum class Threshold { Fixed = 0, Adaptive = 1 };
 // The units of epsilon_0: payoff units (Table 1), or a fraction of the range of the
 // payoffs credited so far (XCS's "1% of the maximum payoff", invariant to the reward's
@@ -299,9 +301,14 @@ constexpr int kMaxCreditWindow = 64;
   C(ClusterBy, cluster_by, ClusterBy::Offset, ClusterBy::Action, "action offset",                  \
     "linear actions: the clustering of [M] reads each rule's action at x (action) or at its "      \
     "condition's centre (offset); the applied action is the mean of the actions at x")             \
-  C(CoverSpread, cover_spread, CoverSpread::Volume, CoverSpread::PerInput, "per_input volume",     \
-    "r0 per input, or by volume (per-input spread r0^(1/n_inputs): a covering rule "               \
-    "matches about r0 of the input space in any dimension)")                                     \
+  C(CoverSpread, cover_spread, CoverSpread::Volume, CoverSpread::PerInput, "per_input volume shares",\
+    "covering: each side U(0, r) of the range, clipped, r = r0 (per_input) or r0^(1/n_inputs) " \
+    "(volume: about r0 of the input space in 1-2 inputs, far less in more); or (shares) widths " \
+    "r0^(s_i) of the ranges, s a flat Dirichlet over the inputs that are not don't care, each " \
+    "interval holding x at a uniform place and shifted inside the bounds: r0 of the space")      \
+  X(double, cover_shape, 1.0, 1.0, Range::closed(0.01, 100),                                      \
+    "cover_spread=shares: the Dirichlet's concentration (1: flat; below 1 the volume "          \
+    "concentrates on few inputs, the others near their whole range; above 1 even shares)")     \
   C(PredictionModel, prediction_model, PredictionModel::Linear, PredictionModel::Constant, "constant linear xcsf",\
     "a rule's payoff prediction at x: constant (XCS); linear in the input around its "             \
     "condition's centre for the prediction array and CACLA, with the error of the average "        \
