@@ -20,6 +20,7 @@ supervised rows' ``XCSRRRegressor`` (``n_steps``, ``validation_fraction``). Prob
 - bench   3 -> 3, the problem of xcsrr_bench                        regret of 10
 - steps   2 -> 1, piecewise-constant best action (4 x 4 cells)      MAE
 - mux6    the real 6-multiplexer, action read as a bit, reward 1/0  accuracy (and xcsf)
+- mux11   the real 11-multiplexer, the same protocol (200k pairs, quick 50k)  accuracy (and xcsf)
 - corridor  multi-step (gamma > 0): reach x >= 1 by steps of 0.15 (2a - 1)  steps / optimum
 - friedman1     supervised: make_friedman1 (10 inputs, 5 irrelevant), 5000 train /
                 2000 test, XCSRRRegressor's defaults                   test R^2
@@ -80,7 +81,9 @@ MAPS: Dict[str, tuple] = {
 }
 QUICK_STEPS = {"sine": 10000, "plane": 10000, "curve": 10000, "bandit": 30000,
                "bandit_plain": 30000, "bandit_noise": 30000, "bench": 30000, "steps": 20000,
-               "mux6": 30000, "corridor": 20000}
+               "mux6": 30000, "mux11": 50000, "corridor": 20000}
+# The multiplexers: name -> address bits, function, trial pairs of the full budget.
+MUX = {"mux6": (2, problems.mux6, 100000), "mux11": (3, problems.mux11, 200000)}
 
 
 def _reward_map(a, y):
@@ -236,26 +239,28 @@ def run_pendulum(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]
     return out
 
 
-def run_mux6(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
+def run_mux(name: str, seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
     # One explore trial, then one exploit trial on a fresh input; accuracy over the last
     # 5% of exploit trials and on 2000 held-out inputs.
-    pairs = QUICK_STEPS["mux6"] if quick else 100000
-    agent = xcsrr.XCSRR([[0, 1]] * 6, [[0, 1]], params=params, seed=seed, N=2000, gamma=0.0)
+    k, mux, full = MUX[name]
+    n = k + 2 ** k
+    pairs = QUICK_STEPS[name] if quick else full
+    agent = xcsrr.XCSRR([[0, 1]] * n, [[0, 1]], params=params, seed=seed, N=2000, gamma=0.0)
     rng = np.random.default_rng(seed + 2000)
-    X = rng.uniform(size=(2 * pairs, 6))
+    X = rng.uniform(size=(2 * pairs, n))
     hits = []
     ga = _GACount()
     t0 = time.perf_counter()
     for i in range(pairs):
         x = X[2 * i]
         a = agent.act(x)
-        agent.reward(1.0 if int(a[0] > 0.5) == problems.mux6(x) else 0.0, done=True)
+        agent.reward(1.0 if int(a[0] > 0.5) == mux(x) else 0.0, done=True)
         ga.add(agent)
         y = X[2 * i + 1]
-        hits.append(int(agent.act(y, explore=False, learn=False)[0] > 0.5) == problems.mux6(y))
+        hits.append(int(agent.act(y, explore=False, learn=False)[0] > 0.5) == mux(y))
     wall = time.perf_counter() - t0 - ga.seconds
-    test = np.random.default_rng(TEST_SEED).uniform(size=(2000, 6))
-    truth = np.array([problems.mux6(x) for x in test])
+    test = np.random.default_rng(TEST_SEED).uniform(size=(2000, n))
+    truth = np.array([mux(x) for x in test])
     acc = float(np.mean((agent.predict(test)[:, 0] > 0.5).astype(int) == truth))
     out = {"steps": pairs, "seconds": wall, "us_per_step": 1e6 * wall / pairs,
            "ga_per_step": ga.runs / pairs, "score": acc, "baseline": float(max(truth.mean(),
@@ -263,8 +268,13 @@ def run_mux6(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
            "online": float(np.mean(hits[-max(1, pairs // 20):]))}
     out.update(_pop_summary(agent))
     out["match"], out["clusters"] = _match_summary(agent, test[:200])
-    out.update(_xcsf_mux6(seed, pairs, X, test, truth))
+    out.update(_xcsf_mux(mux, seed, pairs, X, test, truth))
+    if "xcsf_seconds" in out:
+        out["xcsf_time_ratio"] = wall / out["xcsf_seconds"]
     return out
+
+
+run_mux6 = functools.partial(run_mux, "mux6")
 
 
 def _bench_module(name: str):
@@ -277,7 +287,7 @@ def _bench_module(name: str):
     return mod
 
 
-def _xcsf_mux6(seed, pairs, X, test, truth) -> Dict[str, Any]:
+def _xcsf_mux(mux, seed, pairs, X, test, truth) -> Dict[str, Any]:
     # xcsf 1.5 on the same inputs and trials, single-threaded (its settings mirror Table 1
     # where both have a parameter; docs/xcsf.md). Absent xcsf: no figures.
     try:
@@ -285,7 +295,7 @@ def _xcsf_mux6(seed, pairs, X, test, truth) -> Dict[str, Any]:
     except ImportError:
         return {}
     xc = xcsf.XCS(
-        x_dim=6, y_dim=1, n_actions=2, omp_num_threads=1, random_state=seed,
+        x_dim=X.shape[1], y_dim=1, n_actions=2, omp_num_threads=1, random_state=seed,
         pop_init=False, pop_size=2000, loss_func="mae", gamma=0.0, p_explore=1.0,
         e0=0.01, alpha=0.1, nu=5, beta=0.2, delta=0.1, theta_del=20, init_fitness=0.01,
         init_error=0.0, set_subsumption=False, theta_sub=20,
@@ -299,7 +309,7 @@ def _xcsf_mux6(seed, pairs, X, test, truth) -> Dict[str, Any]:
     t0 = time.perf_counter()
     for i in range(pairs):
         x = np.ascontiguousarray(X[2 * i])
-        xcsf_trials.trial(xc, x, True, problems.mux6(x), 1.0)
+        xcsf_trials.trial(xc, x, True, mux(x), 1.0)
         xcsf_trials.trial(xc, np.ascontiguousarray(X[2 * i + 1]), False)
     wall = time.perf_counter() - t0
     acts = xcsf_trials.decisions(xc, test)
@@ -398,7 +408,8 @@ def run_torso(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
 
 
 PROBLEMS: Dict[str, Callable] = {n: functools.partial(run_map, n) for n in MAPS}
-PROBLEMS.update(mux6=run_mux6, corridor=run_corridor, torso=run_torso, pendulum=run_pendulum)
+PROBLEMS.update(mux6=run_mux6, mux11=functools.partial(run_mux, "mux11"), corridor=run_corridor,
+                torso=run_torso, pendulum=run_pendulum)
 PROBLEMS.update({n: functools.partial(run_supervised, n)
                  for n in ("friedman1", "friedman1_15", "friedman1_noisy", "sincos")})
 # What a score means and which way is better.
@@ -406,7 +417,7 @@ METRIC = {"sine": ("RMS", -1), "plane": ("RMS", -1), "curve": ("RMS", -1),
           "bandit": ("MAE", -1), "bandit_plain": ("MAE", -1),
           "bandit_noise": ("MAE", -1), "bench": ("regret", -1),
           "steps": ("MAE", -1),
-          "mux6": ("accuracy", 1), "corridor": ("steps/optimum", -1),
+          "mux6": ("accuracy", 1), "mux11": ("accuracy", 1), "corridor": ("steps/optimum", -1),
           "torso": ("moment reduction", 1), "friedman1": ("R^2", 1),
           "friedman1_15": ("R^2", 1), "friedman1_noisy": ("R^2", 1), "sincos": ("RMSE", -1),
           "pendulum": ("test return", 1)}
@@ -415,8 +426,8 @@ METRIC = {"sine": ("RMS", -1), "plane": ("RMS", -1), "curve": ("RMS", -1),
 # (0.72) and KNN (0.65), gradient boosting at 0.88; Pendulum's -400 (random about -1150).
 GOALS = {"sine": 0.02, "bandit": 0.03, "bandit_plain": 0.02, "bandit_noise": 0.03,
          "pendulum": -400.0,
-         "bench": 0.5, "mux6": 0.99, "corridor": 1.10, "torso": 0.60, "friedman1": 0.9,
-         "friedman1_15": 0.9, "friedman1_noisy": 0.8, "sincos": 0.061}
+         "bench": 0.5, "mux6": 0.99, "mux11": 0.99, "corridor": 1.10, "torso": 0.60,
+         "friedman1": 0.9, "friedman1_15": 0.9, "friedman1_noisy": 0.8, "sincos": 0.061}
 
 
 # ---- running and summarising ---------------------------------------------------------

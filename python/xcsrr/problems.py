@@ -52,4 +52,9 @@ def mux6(x) -> int:
     return int(x[2 + 2 * (x[0] > 0.5) + (x[1] > 0.5)] > 0.5)
 
 
-__all__ = ["sine", "plane", "curve", "bandit", "bench", "steps", "mux6"]
+def mux11(x) -> int:
+    """The real 11-multiplexer: the addressed bit of x[3:] (inputs thresholded at 0.5)."""
+    return int(x[3 + 4 * (x[0] > 0.5) + 2 * (x[1] > 0.5) + (x[2] > 0.5)] > 0.5)
+
+
+__all__ = ["sine", "plane", "curve", "bandit", "bench", "steps", "mux6", "mux11"]
