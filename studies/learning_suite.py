@@ -239,9 +239,10 @@ def run_pendulum(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]
     return out
 
 
-def run_mux(name: str, seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
+def run_mux(name: str, seed: int, params: xcsrr.Params, quick: bool,
+            peer: bool = True) -> Dict[str, Any]:
     # One explore trial, then one exploit trial on a fresh input; accuracy over the last
-    # 5% of exploit trials and on 2000 held-out inputs.
+    # 5% of exploit trials and on 2000 held-out inputs; xcsf on the same trials (peer).
     k, mux, full = MUX[name]
     n = k + 2 ** k
     pairs = QUICK_STEPS[name] if quick else full
@@ -268,7 +269,9 @@ def run_mux(name: str, seed: int, params: xcsrr.Params, quick: bool) -> Dict[str
            "online": float(np.mean(hits[-max(1, pairs // 20):]))}
     out.update(_pop_summary(agent))
     out["match"], out["clusters"] = _match_summary(agent, test[:200])
-    out.update(_xcsf_mux(mux, seed, pairs, X, test, truth))
+    out["experience"] = float(agent.stats()["mean_experience"])
+    if peer:
+        out.update(_xcsf_mux(mux, seed, pairs, X, test, truth))
     if "xcsf_seconds" in out:
         out["xcsf_time_ratio"] = wall / out["xcsf_seconds"]
     return out

@@ -68,6 +68,17 @@ def test_mux6_learns_the_real_multiplexer():
     assert r["score"] > 0.958 and r["online"] > 0.946, r
 
 
+def test_mux11_escapes_the_covering_deletion_cycle():
+    # The real 11-multiplexer, 50k trial pairs at N 2000 (xcsf aside): covering rules
+    # that match r0 of the space on average (cover_spread="shifted") leave covering and
+    # learn, measured 0.670 held out, mean experience 13.1 with seed 1 (cover_spread=
+    # "shares", r0 0.1: 0.649, 14.9); by volume (each side U(0, 0.2^(1/11)), clipped:
+    # 0.0045 of the space) covering ran at every step and deleted every rule before it was
+    # credited again: 0.537 held out, mean experience 0.09.
+    r = suite.run_mux("mux11", 1, xcsrr.Params(), quick=True, peer=False)
+    assert r["score"] > 0.6 and r["experience"] > 5, r
+
+
 def test_suite_update_replaces_only_the_rows_run_and_refuses_other_runs(tmp_path):
     path = tmp_path / "suite.json"
     old = {"params": {"beta": 0.15}, "quick": False, "seeds": [6, 7], "half": "report",

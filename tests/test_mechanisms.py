@@ -173,6 +173,72 @@ def test_cover_spread_by_volume():
     assert abs(mean_width("volume") - 0.5) < 0.07
 
 
+def _covered(d, seed=0, **kw):
+    # The rules a fresh agent covers around one input in d inputs of [0, 2] (the defaults
+    # otherwise), their matched intervals and the input.
+    x = np.random.default_rng(100 * d + seed).uniform(0, 2, size=d)
+    ag = xcsrr.XCSRR([[0, 2]] * d, [[0, 1]], seed=5 + seed, theta_mna=200, max_cover=200,
+                     **kw)
+    ag.act(x)
+    pop = ag.population()
+    return pop["lower"], pop["upper"], x
+
+
+@pytest.mark.parametrize("d", [1, 2, 6, 11, 20])
+def test_covering_matches_r0_of_the_space_in_any_dimension(d):
+    # The default covering (cover_spread="shifted"): the mean volume of new rules is r0
+    # of the input space in any dimension, each interval holding the input inside the
+    # bounds. By volume (each side U(0, r0^(1/n)), clipped) the mean fell to 0.034 in 6
+    # inputs, 0.0045 in 11 and 0.0002 in 20 (r0 0.2): every step covered on the
+    # 11-multiplexer.
+    r0 = xcsrr.Params().r0
+    vols = []
+    for k in range(5):
+        lo, hi, x = _covered(d, p_hash=0.0, seed=k)
+        assert (lo <= x).all() and (x <= hi).all() and (lo >= 0).all() and (hi <= 2).all()
+        vols.append(np.prod((hi - lo) / 2.0, axis=1))
+    vol = np.concatenate(vols).mean()
+    assert 0.8 * r0 < vol < 1.25 * r0, vol
+    if d >= 11:
+        lo, hi, x = _covered(d, p_hash=0.0, cover_spread="volume", r0=0.2)
+        assert np.prod((hi - lo) / 2.0, axis=1).mean() < 0.1 * 0.2
+
+
+@pytest.mark.parametrize("d", [1, 2, 6, 11, 20])
+def test_covering_by_shares_matches_exactly_r0(d):
+    # cover_spread="shares": each new rule's widths multiply to r0 exactly, don't-care
+    # inputs whole (all of them with probability p_hash^d: the whole space).
+    lo, hi, x = _covered(d, cover_spread="shares", r0=0.2)
+    vol = np.prod((hi - lo) / 2.0, axis=1)
+    assert len(vol) == 200
+    whole = np.isclose(vol, 1.0, rtol=1e-12)
+    assert np.allclose(vol[~whole], 0.2, rtol=1e-9), (vol.min(), vol.max())
+    assert whole.mean() < 0.08 ** d + 0.04
+    assert (lo <= x).all() and (x <= hi).all() and (lo >= 0).all() and (hi <= 2).all()
+
+
+@pytest.mark.parametrize("condition", ["center_spread", "unordered"])
+def test_covering_in_every_encoding(condition):
+    # The other encodings cover the same intervals (matched bounds from the genes).
+    lo, hi, x = _covered(11, condition=condition, cover_spread="shares", r0=0.1, p_hash=0.3)
+    assert np.allclose(np.prod((hi - lo) / 2.0, axis=1), 0.1, rtol=1e-9)
+    assert (lo <= x).all() and (x <= hi).all()
+    lo, hi, x = _covered(11, condition=condition, cover_spread="shifted", p_hash=0.3)
+    assert (lo <= x).all() and (x <= hi).all() and (lo >= 0).all() and (hi <= 2).all()
+
+
+def test_cover_shape_concentrates_the_volume():
+    # A small Dirichlet concentration puts the volume on few inputs: more inputs near their
+    # whole range, and more narrow ones, than the flat one (cover_shape=1).
+    def shares(shape):
+        lo, hi, _ = _covered(11, p_hash=0.0, cover_spread="shares", cover_shape=shape)
+        w = (hi - lo) / 2.0
+        return (w > 0.99).mean(), (w < 0.5).mean()
+    wide1, narrow1 = shares(1.0)
+    wide, narrow = shares(0.1)
+    assert wide > wide1 + 0.3 and narrow > narrow1 + 0.03, (wide, wide1, narrow, narrow1)
+
+
 @pytest.mark.parametrize("weight, expected", [
     ("numerosity", (3 * 0.20 + 1 * 0.24) / 4),    # Eq. 2 over macro-classifiers
     ("fitness", (0.1 * 0.20 + 0.9 * 0.24) / 1.0),

@@ -205,6 +205,10 @@ class Agent {
   void cover_condition(const double* x, double r0);
   // cover_spread = shares: widths whose product is r0, intervals shifted inside the bounds.
   void cover_condition_shares(const double* x);
+  // cover_spread = shifted: volume's sides, capped and shifted inside the bounds; the side
+  // r whose mean covered volume in d inputs is r0.
+  void cover_condition_shifted(const double* x, double r);
+  static double shifted_spread(double r0, int d);
   // The whole range of input i as genes (a, b): a don't-care interval.
   void whole_range(int i, double& a, double& b) const;
   // A covering rule's action into a (n_actions values); by_clusters: away from [M]'s.

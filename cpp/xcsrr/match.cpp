@@ -125,7 +125,9 @@ void Agent::cover(const double* x) {
   };
   const double cluster_target = cover_cluster_target();
   const bool by_clusters = p_.mna_mode == MnaMode::Clusters && !fitting_;
-  const double r0 = p_.cover_spread == CoverSpread::Volume ? std::pow(p_.r0, 1.0 / d_) : p_.r0;
+  const double r0 = p_.cover_spread == CoverSpread::Volume    ? std::pow(p_.r0, 1.0 / d_)
+                    : p_.cover_spread == CoverSpread::Shifted ? shifted_spread(p_.r0, d_)
+                                                              : p_.r0;
   while (covered < p_.max_cover) {
     if (by_clusters) {
       if (!M_.empty()) cluster();
@@ -168,6 +170,10 @@ void Agent::cover_condition(const double* x, double r0) {
     cover_condition_shares(x);
     return;
   }
+  if (p_.cover_spread == CoverSpread::Shifted) {
+    cover_condition_shifted(x, r0);
+    return;
+  }
   for (int i = 0; i < d_; ++i) {
     const double L = in_b_(i, 0), U = in_b_(i, 1), R = U - L;
     double a, b;
@@ -198,6 +204,52 @@ void Agent::whole_range(int i, double& a, double& b) const {
   } else {
     a = L;
     b = U;
+  }
+}
+
+double Agent::shifted_spread(double r0, int d) {
+  // The side r with E[min(1, r S)] = r0^(1/d), S = U1 + U2 (triangular on [0, 2]): the
+  // mean width, as a fraction of the range, of an interval of sides U(0, r) capped at the
+  // range; by bisection (the mean rises with r).
+  auto mean_width = [](double r) {
+    const double c = 1.0 / r;  // the S at which the width reaches the range
+    if (c >= 2.0) return r;
+    if (c >= 1.0) return r * (c * c - c * c * c / 3.0 - 1.0 / 3.0) + 0.5 * (2.0 - c) * (2.0 - c);
+    return 1.0 - c * c / 6.0;
+  };
+  const double target = std::pow(r0, 1.0 / d);
+  double lo = 0.0, hi = 1e6;
+  for (int k = 0; k < 100; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (mean_width(mid) < target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+void Agent::cover_condition_shifted(const double* x, double r) {
+  // cover_spread = shifted: sides U(0, r) of the range around x (volume's draws), the width
+  // capped at the range and the interval shifted (not clipped) inside the bounds.
+  for (int i = 0; i < d_; ++i) {
+    double a, b;
+    if (rng_.uniform() < p_.p_hash) {
+      whole_range(i, a, b);
+    } else {
+      const double L = in_b_(i, 0), U = in_b_(i, 1), R = U - L;
+      const double left = rng_.uniform() * r * R, right = rng_.uniform() * r * R;
+      const double w = std::min(R, left + right);
+      double lo = x[i] - (left + right > 0.0 ? left * (w / (left + right)) : 0.0);
+      lo = std::min(std::max(lo, L), U - w);
+      if (p_.condition == Condition::CenterSpread) {
+        a = lo + 0.5 * w;
+        b = std::max(0.5 * w, std::abs(x[i] - a));
+      } else {
+        a = std::min(lo, x[i]);
+        b = std::max(x[i], std::min(U, lo + w));
+        if (p_.condition == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
+      }
+    }
+    cover_.g1[i] = a;
+    cover_.g2[i] = b;
   }
 }
 

@@ -46,8 +46,10 @@ enum class PredictionModel { Constant = 0, Linear = 1, Xcsf = 2 };
 // The covering spread r0: per input (each side U(0, r0) of the range, clipped), by volume
 // (each side U(0, r0^(1/d)), clipped: ~r0 of the space in 1-2 inputs only), or by shares
 // (widths r0^(s_i), s from a flat Dirichlet, intervals shifted inside the bounds: exactly
-// r0 of the space in any dimension).
-enum class CoverSpread { PerInput = 0, Volume = 1, Shares = 2 };
+// r0 of the space in any dimension), or shifted (each side U(0, r) as volume's, the width
+// capped at the range and the interval shifted, not clipped, inside the bounds, r set so
+// that the mean covered volume is r0 in any dimension).
+enum class CoverSpread { PerInput = 0, Volume = 1, Shares = 2, Shifted = 3 };
 enum class Threshold { Fixed = 0, Adaptive = 1 };
 // The units of epsilon_0: payoff units (Table 1), or a fraction of the range of the
 // payoffs credited so far (XCS's "1% of the maximum payoff", invariant to the reward's
@@ -169,7 +171,7 @@ constexpr int kMaxCreditWindow = 64;
     "tournament size as a fraction of the action set")                                             \
   C(Condition, condition, Condition::LowerUpper, Condition::LowerUpper, "lower_upper unordered center_spread",\
     "interval encoding")                                                                           \
-  X(double, r0, 0.2, 0.5, Range::open_closed(0, 1),                                                \
+  X(double, r0, 0.1, 0.5, Range::open_closed(0, 1),                                                \
     "covering spread, fraction of each input range")                                               \
   X(double, m, 0.1, 0.1, Range::closed(0, 1),                                                      \
     "condition mutation step, fraction of each input range")                                       \
@@ -301,12 +303,14 @@ constexpr int kMaxCreditWindow = 64;
   C(ClusterBy, cluster_by, ClusterBy::Offset, ClusterBy::Action, "action offset",                  \
     "linear actions: the clustering of [M] reads each rule's action at x (action) or at its "      \
     "condition's centre (offset); the applied action is the mean of the actions at x")             \
-  C(CoverSpread, cover_spread, CoverSpread::Volume, CoverSpread::PerInput, "per_input volume shares",\
+  C(CoverSpread, cover_spread, CoverSpread::Shifted, CoverSpread::PerInput, "per_input volume shares shifted",\
     "covering: each side U(0, r) of the range, clipped, r = r0 (per_input) or r0^(1/n_inputs) " \
     "(volume: about r0 of the input space in 1-2 inputs, far less in more); or (shares) widths " \
     "r0^(s_i) of the ranges, s a flat Dirichlet over the inputs that are not don't care, each " \
-    "interval holding x at a uniform place and shifted inside the bounds: r0 of the space")      \
-  X(double, cover_shape, 1.0, 1.0, Range::closed(0.01, 100),                                      \
+    "interval holding x at a uniform place and shifted inside the bounds: r0 of the space; or "  \
+    "(shifted) volume's sides U(0, r), the width capped at the range, the interval shifted "    \
+    "inside the bounds, r such that the mean covered volume is r0")                            \
+  X(double, cover_shape, 0.1, 1.0, Range::closed(0.01, 100),                                      \
     "cover_spread=shares: the Dirichlet's concentration (1: flat; below 1 the volume "          \
     "concentrates on few inputs, the others near their whole range; above 1 even shares)")     \
   C(PredictionModel, prediction_model, PredictionModel::Linear, PredictionModel::Constant, "constant linear xcsf",\

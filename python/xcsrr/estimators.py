@@ -39,9 +39,13 @@ from .params import Params
 #: GA children absorbed by identical rules only, and a more frequent GA (every 25 trials of
 #: a niche, XCSF's theta_ea) with smaller tournaments and a higher mutation rate, the
 #: pressure that narrows the relevant inputs and leaves the irrelevant ones wide; and
-#: the fixed mutation step (m_adapt 0: self-adaptive steps cost these maps a little).
+#: the fixed mutation step (m_adapt 0: self-adaptive steps cost these maps a little); and
+#: the covering by volume, r0 0.2 (covering an empty match set only, it never meets the
+#: covering challenge the shifted covering answers, and its narrower rules fit better:
+#: the real 11-multiplexer's classifier 0.941 against 0.863 shifted, r0 0.1).
 SUPERVISED_PARAMS: Dict[str, Any] = {"theta_mna": 1, "p_hash": 0.0, "absorb_radius": 0.0,
-                                     "theta_ga": 25.0, "tau": 0.2, "mu": 0.05, "m_adapt": 0.0}
+                                     "theta_ga": 25.0, "tau": 0.2, "mu": 0.05, "m_adapt": 0.0,
+                                     "cover_spread": "volume", "r0": 0.2}
 MODES = ("supervised", "reward")
 
 

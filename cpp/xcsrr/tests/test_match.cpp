@@ -62,6 +62,7 @@ TEST_CASE("covering fills [M] up to theta_mna, at most max_cover rules per step"
 TEST_CASE("covering by volume spans about r0 of the input space") {
   // Per input r0^(1/d): with r0 = 0.04 in 2-D each half-width is below 0.2 of the range.
   Params p = quiet_params();
+  p.cover_spread = CoverSpread::Volume;
   p.r0 = 0.04;
   p.theta_mna = 20;
   p.max_cover = 20;
@@ -73,4 +74,68 @@ TEST_CASE("covering by volume spans about r0 of the input space") {
     if (a.alive(s)) widest = std::max(widest, a.upper(s, 0) - a.lower(s, 0));
   CHECK(widest <= 0.4);
   CHECK(widest > 0.2);  // per input it would be at most 0.08
+}
+
+TEST_CASE("covering shifted spans r0 of the input space on average, inside the bounds") {
+  // 11 inputs: the mean volume of 400 covering rules (around 4 inputs) near r0; by volume
+  // (clipped sides) it is about 0.005.
+  Params p = quiet_params();
+  p.cover_spread = CoverSpread::Shifted;
+  p.r0 = 0.2;
+  p.N = 500;
+  p.theta_mna = 100;
+  p.max_cover = 100;
+  double sum = 0.0;
+  int n = 0;
+  for (int k = 0; k < 4; ++k) {
+    Agent a(p, unit_bounds(11), unit_bounds(1), 10 + k);
+    double x[11];
+    for (int i = 0; i < 11; ++i) x[i] = (i * 7 + k * 3) % 10 / 9.0;
+    a.act(x, true, true);
+    for (int s = 0; s < a.capacity(); ++s) {
+      if (!a.alive(s)) continue;
+      double v = 1.0;
+      for (int i = 0; i < 11; ++i) {
+        CHECK(a.lower(s, i) <= x[i]);
+        CHECK(a.upper(s, i) >= x[i]);
+        CHECK(a.lower(s, i) >= 0.0);
+        CHECK(a.upper(s, i) <= 1.0);
+        v *= a.upper(s, i) - a.lower(s, i);
+      }
+      sum += v;
+      ++n;
+    }
+  }
+  CHECK(n == 400);
+  CHECK(sum / n > 0.15);
+  CHECK(sum / n < 0.27);
+}
+
+TEST_CASE("covering by shares spans exactly r0 of the input space, shifted inside") {
+  // 11 inputs, x at a corner: each rule's widths multiply to r0 and hold x in the bounds.
+  Params p = quiet_params();
+  p.cover_spread = CoverSpread::Shares;
+  p.r0 = 0.1;
+  p.p_hash = 0.2;
+  p.theta_mna = 30;
+  p.max_cover = 30;
+  Agent a(p, unit_bounds(11), unit_bounds(1), 4);
+  double x[11];
+  for (int i = 0; i < 11; ++i) x[i] = i % 2 ? 1.0 : 0.02;
+  a.act(x, true, true);
+  int n = 0;
+  for (int s = 0; s < a.capacity(); ++s) {
+    if (!a.alive(s)) continue;
+    double v = 1.0;
+    for (int i = 0; i < 11; ++i) {
+      CHECK(a.lower(s, i) <= x[i]);
+      CHECK(a.upper(s, i) >= x[i]);
+      CHECK(a.lower(s, i) >= 0.0);
+      CHECK(a.upper(s, i) <= 1.0);
+      v *= a.upper(s, i) - a.lower(s, i);
+    }
+    CHECK(v == doctest::Approx(0.1).epsilon(1e-9));
+    ++n;
+  }
+  CHECK(n == 30);
 }

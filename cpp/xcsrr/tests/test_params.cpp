@@ -17,7 +17,9 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.theta_mna == 25);
   CHECK(p.linkage == Linkage::Median);
   CHECK(p.condition == Condition::LowerUpper);
-  CHECK(p.cover_spread == CoverSpread::Volume);
+  CHECK(p.cover_spread == CoverSpread::Shifted);
+  CHECK(p.r0 == 0.1);
+  CHECK(p.cover_shape == 0.1);
   CHECK(p.action_update == ActionUpdate::Cacla);
   CHECK(p.prediction_model == PredictionModel::Linear);
   CHECK(p.action_model == ActionModel::Linear);
