@@ -29,14 +29,17 @@ CASES = {
     # step (m_adapt=0): sine 0.0266, plane 0.0146, curve 0.0109, steps 0.0343, bandit
     # 0.0272, bench 0.6123 at these budgets. Young rules discounted at test
     # (test_experience 400); with the whole fitness voting (test_experience=0): sine 0.0151,
-    # plane 0.0066, curve 0.0176, steps 0.0394, bandit 0.0240, bench 0.733.
-    "sine": (1, 10000, 0.0163, 0.0187, 0.3),
-    "plane": (1, 10000, 0.0066, 0.0076, 0.5),
-    "curve": (1, 10000, 0.0177, 0.0202, 0.4),
-    "steps": (1, 20000, 0.0387, 0.0445, 0.4),
-    "bandit": (2, 15000, 0.0242, 0.0278, 0.5),
+    # plane 0.0066, curve 0.0176, steps 0.0394, bandit 0.0240, bench 0.733. The shifted
+    # covering at r0 0.1 (narrower new rules in 1-3 inputs learn slower at these budgets,
+    # not at the suite's); with the clipped volume at r0 0.2 (cover_spread=volume r0=0.2):
+    # sine 0.0163, plane 0.0066, curve 0.0177, steps 0.0387, bandit 0.0242, bench 0.734.
+    "sine": (1, 10000, 0.0290, 0.0334, 0.3),
+    "plane": (1, 10000, 0.0088, 0.0101, 0.5),
+    "curve": (1, 10000, 0.0229, 0.0263, 0.4),
+    "steps": (1, 20000, 0.0394, 0.0453, 0.4),
+    "bandit": (2, 15000, 0.0254, 0.0292, 0.5),
     # 3 -> 3: regret of 10; the best constant action 1.80, constant predictions 1.76.
-    "bench": (1, 15000, 0.734, 0.84, 0.75),
+    "bench": (1, 15000, 0.829, 0.95, 0.75),
 }
 
 
@@ -50,16 +53,18 @@ def test_learns_the_suite_maps(name):
 
 def test_corridor_reaches_the_goal_near_the_optimum():
     # Multi-step credit (gamma 0.71): greedy test rollouts within 15% of the optimal
-    # number of steps (measured 1.031 with seed 3, and at most 1.14 at every test from the
-    # second tenth of training on; the first, after 2,000 steps, 9.8, does not arrive yet:
-    # 2.99 with the fixed mutation step, m_adapt=0); a policy that never arrives scores 9.8.
+    # number of steps (measured 1.010 with seed 3, and at most 1.07 at every test from the
+    # second tenth of training on; with the clipped volume covering 1.031 and 1.14; the
+    # first, after 2,000 steps, 9.8, does not arrive yet: 2.99 with the fixed mutation
+    # step, m_adapt=0); a policy that never arrives scores 9.8.
     r = suite.run_corridor(3, xcsrr.Params(), quick=True)
     assert r["score"] < 1.15 and max(r["curve"][1:]) < 1.2, r
 
 
 def test_mux6_learns_the_real_multiplexer():
-    # 30k explore/exploit trial pairs at N 2000: measured 0.971 on 2000 held-out inputs
-    # and 0.976 online with seed 1 (0.9675 and 0.968 with the whole fitness voting at test,
+    # 30k explore/exploit trial pairs at N 2000: measured 0.964 on 2000 held-out inputs
+    # and 0.957 online with seed 1 (the clipped volume covering at r0 0.2: 0.971, 0.976;
+    # 0.9675 and 0.968 with the whole fitness voting at test,
     # test_experience=0; 0.971 and 0.953 with the fixed mutation step, m_adapt=0;
     # with the shared credit 0.968 and 0.956, seeds 2, 3:
     # 0.9555, 0.977; with XCS's choice of the best cluster 0.955, 0.9595, 0.948); the
