@@ -310,7 +310,7 @@ constexpr int kMaxCreditWindow = 64;
     "interval holding x at a uniform place and shifted inside the bounds: r0 of the space; or "  \
     "(shifted) volume's sides U(0, r), the width capped at the range, the interval shifted "    \
     "inside the bounds, r such that the mean covered volume is r0")                            \
-  X(double, cover_shape, 0.1, 1.0, Range::closed(0.01, 100),                                      \
+  X(double, cover_shape, 0.1, 0.1, Range::closed(0.01, 100),                                      \
     "cover_spread=shares: the Dirichlet's concentration (1: flat; below 1 the volume "          \
     "concentrates on few inputs, the others near their whole range; above 1 even shares)")     \
   C(PredictionModel, prediction_model, PredictionModel::Linear, PredictionModel::Constant, "constant linear xcsf",\
