@@ -467,11 +467,11 @@ def test_act_and_reward_refuse_bad_input_on_the_direct_path():
         agent.reward(1.0, done=1)
     assert agent.to_bytes() == before
     # A strided view, a list, a float32 array and a 0-d reward give what the float64
-    # vector gives.
-    X = np.array([[0.3, 9.0], [0.6, 9.0], [0.9, 9.0]])
+    # vector gives (values a float32 holds exactly: the float32 array is the same input).
+    X = np.array([[0.25, 9.0], [0.5, 9.0], [0.75, 9.0]])
     outs = []
-    for x in (np.array([0.3, 0.6, 0.9]), X[:, 0], [0.3, 0.6, 0.9],
-              np.array([0.3, 0.6, 0.9], dtype=np.float32).astype(np.float64)):
+    for x in (np.array([0.25, 0.5, 0.75]), X[:, 0], [0.25, 0.5, 0.75],
+              np.array([0.25, 0.5, 0.75], dtype=np.float32).astype(np.float64)):
         a = xcsrr.XCSRR.from_bytes(before)
         outs.append(a.act(x, explore=False, learn=False).tobytes())
     assert len(set(outs)) == 1

@@ -469,10 +469,12 @@ def test_epsilon_niche_trust_keeps_the_sets_own_threshold_where_the_payoff_model
     # Local credit with each set's own threshold, that threshold taken only where the set's
     # payoff models explain the payoff's spread (mean trust >= 0.2). A 0/1 step payoff
     # leaves the models noise: the sets keep e0 and the run is that of epsilon_niche = 0
-    # (the set's own threshold alone changes it: 65 macro-classifiers against 58).
+    # (the set's own threshold alone changes it: 65 macro-classifiers against 58; the
+    # clipped volume covering it was measured with: the shifted one at r0 0.1 lets the
+    # gate pass once).
     def step(**kw):
         ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=2, N=200, gamma=0.0, action_credit="local",
-                         **kw)
+                         cover_spread="volume", r0=0.2, **kw)
         rng = np.random.default_rng(2)
         for _ in range(3000):
             x = rng.uniform(size=1)
@@ -784,11 +786,12 @@ def test_clip_test_clips_the_test_decisions_and_leaves_learning_alone():
     # decisions more accurate on 2000 held-out inputs: a child's linear prediction, fitted
     # at a few inputs, extrapolates above the payoff 1 and outbids an established cluster
     # at 1 (measured 0.9515 against 0.944, with the shared credit, the fixed mutation
-    # step and the whole fitness voting at test it was chosen under).
+    # step, the whole fitness voting at test and the clipped volume covering it was chosen
+    # under; with the shifted covering at r0 0.1: 0.9275 against 0.926).
     def run(clip):
         ag = xcsrr.XCSRR([[0, 1]] * 6, [[0, 1]], seed=1, N=2000, gamma=0.0, clip_test=clip,
                          action_credit="shared", epsilon_niche=0.0, m_adapt=0.0,
-                         test_experience=0.0)
+                         test_experience=0.0, cover_spread="volume", r0=0.2)
         for x in np.random.default_rng(2001).uniform(size=(20000, 6)):
             a = ag.act(x)
             ag.reward(1.0 if int(a[0] > 0.5) == problems.mux6(x) else 0.0, done=True)

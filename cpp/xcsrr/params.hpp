@@ -172,7 +172,9 @@ constexpr int kMaxCreditWindow = 64;
   C(Condition, condition, Condition::LowerUpper, Condition::LowerUpper, "lower_upper unordered center_spread",\
     "interval encoding")                                                                           \
   X(double, r0, 0.1, 0.5, Range::open_closed(0, 1),                                                \
-    "covering spread, fraction of each input range")                                               \
+    "covering spread: the share of the input space a new rule matches (cover_spread shifted, "  \
+    "on average; shares, exactly); per_input: each side's largest fraction of its range; "      \
+    "volume: r0^(1/n_inputs) of it")                                                                \
   X(double, m, 0.1, 0.1, Range::closed(0, 1),                                                      \
     "condition mutation step, fraction of each input range")                                       \
   X(double, m_decades, 0.0, 0.0, Range::closed(0, 6),                                             \
