@@ -29,18 +29,20 @@ CASES = {
     # step (m_adapt=0): sine 0.0266, plane 0.0146, curve 0.0109, steps 0.0343, bandit
     # 0.0272, bench 0.6123 at these budgets. Young rules discounted at test
     # (test_experience 400); with the whole fitness voting (test_experience=0): sine 0.0151,
-    # plane 0.0066, curve 0.0176, steps 0.0394, bandit 0.0240, bench 0.733. A rule's first
-    # credit fits its payoff model's offset alone (local_first); with the models started at
-    # 0 (local_first=False): sine 0.0163, plane 0.0066, curve 0.0177, steps 0.0387, bandit
-    # 0.0242, bench 0.734 at these budgets (at the suite's full budgets over 5 seeds
-    # local_first wins on every map: docs/algorithm.md).
-    "sine": (1, 10000, 0.0171, 0.0197, 0.3),
-    "plane": (1, 10000, 0.0120, 0.0138, 0.5),
-    "curve": (1, 10000, 0.0168, 0.0193, 0.4),
-    "steps": (1, 20000, 0.0350, 0.0403, 0.4),
-    "bandit": (2, 15000, 0.0244, 0.0281, 0.5),
+    # plane 0.0066, curve 0.0176, steps 0.0394, bandit 0.0240, bench 0.733. The shifted
+    # covering at r0 0.1 (narrower new rules in 1-3 inputs learn slower at these budgets,
+    # not at the suite's) and a rule's first credit fitting its payoff model's offset alone
+    # (local_first); with the shifted covering alone (local_first=False): sine 0.0290, plane
+    # 0.0088, curve 0.0229, steps 0.0394, bandit 0.0254, bench 0.829; with the clipped
+    # volume at r0 0.2 (cover_spread=volume r0=0.2) and local_first: sine 0.0171, plane
+    # 0.0120, curve 0.0168, steps 0.0350, bandit 0.0244, bench 0.799.
+    "sine": (1, 10000, 0.0161, 0.0185, 0.3),
+    "plane": (1, 10000, 0.0056, 0.0065, 0.5),
+    "curve": (1, 10000, 0.0146, 0.0168, 0.4),
+    "steps": (1, 20000, 0.0348, 0.0400, 0.4),
+    "bandit": (2, 15000, 0.0235, 0.0270, 0.5),
     # 3 -> 3: regret of 10; the best constant action 1.80, constant predictions 1.76.
-    "bench": (1, 15000, 0.799, 0.92, 0.75),
+    "bench": (1, 15000, 0.820, 0.94, 0.75),
 }
 
 
@@ -54,23 +56,36 @@ def test_learns_the_suite_maps(name):
 
 def test_corridor_reaches_the_goal_near_the_optimum():
     # Multi-step credit (gamma 0.71): greedy test rollouts within 15% of the optimal
-    # number of steps (measured 1.031 with seed 3, and at most 1.14 at every test from the
-    # second tenth of training on; the first, after 2,000 steps, 9.8, does not arrive yet:
-    # 2.99 with the fixed mutation step, m_adapt=0); a policy that never arrives scores 9.8.
+    # number of steps (measured 1.010 with seed 3, and at most 1.07 at every test from the
+    # second tenth of training on; with the clipped volume covering 1.031 and 1.14; the
+    # first, after 2,000 steps, 9.8, does not arrive yet: 2.99 with the fixed mutation
+    # step, m_adapt=0); a policy that never arrives scores 9.8.
     r = suite.run_corridor(3, xcsrr.Params(), quick=True)
     assert r["score"] < 1.15 and max(r["curve"][1:]) < 1.2, r
 
 
 def test_mux6_learns_the_real_multiplexer():
-    # 30k explore/exploit trial pairs at N 2000: measured 0.9705 on 2000 held-out inputs
-    # and 0.961 online (local_first; before it 0.971 and 0.976 online) with seed 1
-    # (0.9675 and 0.968 with the whole fitness voting at test,
+    # 30k explore/exploit trial pairs at N 2000: measured 0.9725 on 2000 held-out inputs
+    # and 0.969 online with seed 1 (local_first=False: 0.964, 0.957; the clipped volume
+    # covering at r0 0.2 with local_first: 0.9705, 0.961; with neither 0.971, 0.976;
+    # 0.9675 and 0.968 with the whole fitness voting at test,
     # test_experience=0; 0.971 and 0.953 with the fixed mutation step, m_adapt=0;
     # with the shared credit 0.968 and 0.956, seeds 2, 3:
     # 0.9555, 0.977; with XCS's choice of the best cluster 0.955, 0.9595, 0.948); the
     # majority class scores 0.51.
     r = suite.run_mux6(1, xcsrr.Params(), quick=True)
     assert r["score"] > 0.958 and r["online"] > 0.946, r
+
+
+def test_mux11_escapes_the_covering_deletion_cycle():
+    # The real 11-multiplexer, 50k trial pairs at N 2000 (xcsf aside): covering rules
+    # that match r0 of the space on average (cover_spread="shifted") leave covering and
+    # learn, measured 0.6965 held out, mean experience 14.8 with seed 1 (0.670 and 13.1 with
+    # local_first=False; cover_spread="shares", r0 0.1: 0.649, 14.9); by volume (each side U(0, 0.2^(1/11)), clipped:
+    # 0.0045 of the space) covering ran at every step and deleted every rule before it was
+    # credited again: 0.537 held out, mean experience 0.09.
+    r = suite.run_mux("mux11", 1, xcsrr.Params(), quick=True, peer=False)
+    assert r["score"] > 0.6 and r["experience"] > 5, r
 
 
 def test_suite_update_replaces_only_the_rows_run_and_refuses_other_runs(tmp_path):
