@@ -198,3 +198,22 @@ def test_from_spaces_names_a_space_it_cannot_bound():
     agent = xcsrr.XCSRR.from_spaces(box, spaces.Box(-2.0, 3.0, (1,), np.float32), seed=0)
     assert agent.input_bounds.tolist() == [[-1, 1], [-1, 1]]
     assert agent.action_bounds.tolist() == [[-2, 3]]
+
+
+def test_from_spaces_names_a_space_whose_bounds_xcsrr_cannot_take():
+    # Finite bounds can still be unusable: a component fixed at one value (low == high),
+    # no component at all, or beyond MAX_BOUND; the message names the space and the
+    # components, not the input_bounds the caller never passed.
+    box = spaces.Box(-1.0, 1.0, (2,), np.float64)
+    fixed = spaces.Box(np.array([0.0, 0.5, 0.0]), np.array([1.0, 0.5, 1.0]), dtype=np.float64)
+    with pytest.raises(ValueError, match=r"observation_space has low == high in components "
+                                         r"\[1\]"):
+        xcsrr.XCSRR.from_spaces(fixed, box, seed=0)
+    with pytest.raises(ValueError, match=r"action_space has low == high in components \[1\]"):
+        xcsrr.XCSRR.from_spaces(box, fixed, seed=0)
+    with pytest.raises(ValueError, match="observation_space has no components"):
+        xcsrr.XCSRR.from_spaces(spaces.Box(0.0, 1.0, (0,), np.float64), box, seed=0)
+    huge = spaces.Box(np.array([0.0, -1e200]), np.array([1.0, 1e200]), dtype=np.float64)
+    with pytest.raises(ValueError, match=r"action_space's bounds exceed MAX_BOUND .* in "
+                                         r"components \[1\]"):
+        xcsrr.XCSRR.from_spaces(box, huge, seed=0)

@@ -119,7 +119,8 @@ class XCSRR:
         bounds: a space that is not a ``Box`` (a ``Discrete`` action, say) raises
         TypeError, one with an unbounded component (CartPole's velocities) ValueError
         naming the components; give ``XCSRR`` the bounds you expect there instead (inputs
-        beyond them are clipped)."""
+        beyond them are clipped). A component with low == high, an empty space or bounds
+        beyond ``MAX_BOUND`` raise ValueError naming the space and the components."""
         rows = []
         for space, what in ((observation_space, "observation_space"),
                             (action_space, "action_space")):
@@ -135,6 +136,18 @@ class XCSRR:
                     f"high {hi[bad].tolist()}): XCSRR needs finite bounds; pass "
                     f"XCSRR(input_bounds, action_bounds, ...) the range you expect there "
                     f"(inputs beyond it are clipped)")
+            # What XCSRR would refuse, named by space and component, not as input_bounds.
+            if lo.size == 0:
+                raise ValueError(f"{what} has no components (shape {np.shape(low)})")
+            flat = np.flatnonzero(~(lo < hi))
+            if flat.size:
+                raise ValueError(f"{what} has low == high in components {flat.tolist()} "
+                                 f"(at {lo[flat].tolist()}): XCSRR needs low < high; pass "
+                                 f"XCSRR(input_bounds, action_bounds, ...) a range there")
+            far = np.flatnonzero(~((np.abs(lo) <= MAX_BOUND) & (np.abs(hi) <= MAX_BOUND)))
+            if far.size:
+                raise ValueError(f"{what}'s bounds exceed MAX_BOUND ({MAX_BOUND:g}) in "
+                                 f"components {far.tolist()}")
             rows.append(np.stack([lo, hi], 1))
         return cls(rows[0], rows[1], **kwargs)
 
