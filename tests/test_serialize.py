@@ -161,6 +161,30 @@ def test_a_file_written_before_explore_ipw_and_test_experience_optimism_loads():
     assert np.array_equal(run(b, 300, np.random.default_rng(2)), ra)
 
 
+def test_a_file_written_before_local_first_loads_with_it_off():
+    # A version before local_first started every payoff model at 0: its file loads with the
+    # option off and continues as the same file with local_first = 0 does, which differs
+    # from the saved agent's own continuation (new rules are covered on the way).
+    import struct
+
+    from savefile import SavedFile
+    a = make()
+    run(a, 400, np.random.default_rng(1))
+    data = a.to_bytes()
+    old = xcsrr.XCSRR.from_bytes(SavedFile(data).without_param("local_first"))
+    assert old.params.local_first is False and a.params.local_first is True
+    f = SavedFile(data)
+    struct.pack_into("<d", f.data, f.param_at["local_first"], 0.0)
+    off = xcsrr.XCSRR.from_bytes(f.seal())
+    r_old, r_off = (run(b, 300, np.random.default_rng(2)) for b in (old, off))
+    assert np.array_equal(r_old, r_off)
+    assert not np.array_equal(run(a, 300, np.random.default_rng(2)), r_old)
+    for value in (0.5, 2.0):
+        struct.pack_into("<d", f.data, f.param_at["local_first"], value)
+        with pytest.raises(ValueError, match="parameter local_first must be 0 or 1"):
+            xcsrr.XCSRR.from_bytes(f.seal())
+
+
 def test_waiting_counterfactual_decisions_are_saved_and_forgeries_refused():
     import struct
 
