@@ -209,6 +209,8 @@ class Agent {
   // r whose mean covered volume in d inputs is r0.
   void cover_condition_shifted(const double* x, double r);
   static double shifted_spread(double r0, int d);
+  // A center-spread interval (a, b) widened by ulps until it holds x in floating point.
+  static void hold(double x, double a, double& b);
   // The whole range of input i as genes (a, b): a don't-care interval.
   void whole_range(int i, double& a, double& b) const;
   // A covering rule's action into a (n_actions values); by_clusters: away from [M]'s.

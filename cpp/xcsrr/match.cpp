@@ -207,6 +207,12 @@ void Agent::whole_range(int i, double& a, double& b) const {
   }
 }
 
+void Agent::hold(double x, double a, double& b) {
+  // a - b and a + b round on their own: a - |x - a| can land above x (x at a lower bound
+  // far from 0, a far from x); the smallest b whose interval holds x, in a few steps.
+  for (int k = 0; k < 8 && (a - b > x || a + b < x); ++k) b = std::nextafter(b, kInf);
+}
+
 double Agent::shifted_spread(double r0, int d) {
   // The side r with E[min(1, r S)] = r0^(1/d), S = U1 + U2 (triangular on [0, 2]): the
   // mean width, as a fraction of the range, of an interval of sides U(0, r) capped at the
@@ -242,6 +248,7 @@ void Agent::cover_condition_shifted(const double* x, double r) {
       if (p_.condition == Condition::CenterSpread) {
         a = lo + 0.5 * w;
         b = std::max(0.5 * w, std::abs(x[i] - a));
+        hold(x[i], a, b);
       } else {
         a = std::min(lo, x[i]);
         b = std::max(x[i], std::min(U, lo + w));
@@ -300,6 +307,7 @@ void Agent::cover_condition_shares(const double* x) {
       if (p_.condition == Condition::CenterSpread) {
         a = lo + 0.5 * w;
         b = std::max(0.5 * w, std::abs(x[i] - a));
+        hold(x[i], a, b);
       } else {
         a = std::min(lo, x[i]);
         b = std::max(x[i], std::min(U, lo + w));

@@ -139,3 +139,35 @@ TEST_CASE("covering by shares spans exactly r0 of the input space, shifted insid
   }
   CHECK(n == 30);
 }
+
+TEST_CASE("covering shifted or by shares holds x in floating point, center-spread too") {
+  // Bounds away from 0 with x at the lower bound: the centre-spread interval's a - b can
+  // round above x (a - |x - a| is not x when a and x are far apart), and x then matched
+  // none of the rules covered for it.
+  for (auto spread : {CoverSpread::Shifted, CoverSpread::Shares}) {
+    for (auto cond : {Condition::CenterSpread, Condition::LowerUpper, Condition::Unordered}) {
+      Params p = quiet_params();
+      p.cover_spread = spread;
+      p.condition = cond;
+      p.N = 500;
+      p.theta_mna = 200;
+      p.max_cover = 200;
+      Eigen::MatrixX2d b(3, 2);
+      b << 0.1, 13.1, 0.001, 0.701, 100.0, 1000100.0;
+      Agent a(p, b, unit_bounds(1), 7);
+      const double x[3] = {0.1, 0.001, 100.0};
+      a.act(x, true, true);
+      int n = 0;
+      for (int s = 0; s < a.capacity(); ++s) {
+        if (!a.alive(s)) continue;
+        for (int i = 0; i < 3; ++i) {
+          CHECK(a.lower(s, i) <= x[i]);
+          CHECK(a.upper(s, i) >= x[i]);
+        }
+        ++n;
+      }
+      CHECK(n == 200);
+      CHECK(a.last_stats().match_size == 200);
+    }
+  }
+}
