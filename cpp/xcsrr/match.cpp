@@ -224,6 +224,10 @@ double Agent::shifted_spread(double r0, int d) {
     return 1.0 - c * c / 6.0;
   };
   const double target = std::pow(r0, 1.0 / d);
+  // Up to r = 0.5 the mean width is r itself; the bisection below resolves 1e6 / 2^100
+  // (8e-25) only, so a tiny target is its own side (above 1e-9 the bisection is kept: the
+  // same bytes as before).
+  if (target < 1e-9) return target;
   double lo = 0.0, hi = 1e6;
   for (int k = 0; k < 100; ++k) {
     const double mid = 0.5 * (lo + hi);

@@ -171,3 +171,27 @@ TEST_CASE("covering shifted or by shares holds x in floating point, center-sprea
     }
   }
 }
+
+TEST_CASE("covering shifted keeps a tiny r0 in one input") {
+  // One input: the side r is r0 itself (the mean width r E[S] = r while r S stays below
+  // 1); a bisection on [0, 1e6] resolves only 1e6 / 2^100 (8e-25) and gave r0 1e-30 a
+  // side of 4e-25. x near 0 so that widths of 1e-30 are representable.
+  Params p = quiet_params();
+  p.cover_spread = CoverSpread::Shifted;
+  p.r0 = 1e-30;
+  p.theta_mna = 100;
+  p.max_cover = 100;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 3);
+  const double x[1] = {1e-20};
+  a.act(x, true, true);
+  double sum = 0.0;
+  int n = 0;
+  for (int s = 0; s < a.capacity(); ++s) {
+    if (!a.alive(s)) continue;
+    sum += a.upper(s, 0) - a.lower(s, 0);
+    ++n;
+  }
+  CHECK(n == 100);
+  CHECK(sum / n > 0.7e-30);  // the mean width r0 (sides U(0, r0))
+  CHECK(sum / n < 1.3e-30);
+}
