@@ -125,9 +125,9 @@ void Agent::cover(const double* x) {
   };
   const double cluster_target = cover_cluster_target();
   const bool by_clusters = p_.mna_mode == MnaMode::Clusters && !fitting_;
-  const double r0 = p_.cover_spread == CoverSpread::Volume    ? std::pow(p_.r0, 1.0 / d_)
-                    : p_.cover_spread == CoverSpread::Shifted ? shifted_spread(p_.r0, d_)
-                                                              : p_.r0;
+  // The side, solved once a rule is to be covered: cover runs at every learning step, and
+  // the shifted side's bisection (1-3 us) would cost every step that covers nothing.
+  double r0 = -1.0;
   while (covered < p_.max_cover) {
     if (by_clusters) {
       if (!M_.empty()) cluster();
@@ -135,6 +135,10 @@ void Agent::cover(const double* x) {
     } else if (numerosity_of_M() >= p_.theta_mna) {
       break;
     }
+    if (r0 < 0.0)
+      r0 = p_.cover_spread == CoverSpread::Volume    ? std::pow(p_.r0, 1.0 / d_)
+           : p_.cover_spread == CoverSpread::Shifted ? shifted_spread(p_.r0, d_)
+                                                     : p_.r0;
     cover_condition(x, r0);
     double* a = cover_.act.data();
     cover_action(by_clusters, a);
