@@ -125,9 +125,9 @@ void Agent::cover(const double* x) {
   };
   const double cluster_target = cover_cluster_target();
   const bool by_clusters = p_.mna_mode == MnaMode::Clusters && !fitting_;
-  const double r0 = p_.cover_spread == CoverSpread::Volume    ? std::pow(p_.r0, 1.0 / d_)
-                    : p_.cover_spread == CoverSpread::Shifted ? shifted_spread(p_.r0, d_)
-                                                              : p_.r0;
+  // The side, solved once a rule is to be covered: cover runs at every learning step, and
+  // the shifted side's bisection (1-3 us) would cost every step that covers nothing.
+  double r0 = -1.0;
   while (covered < p_.max_cover) {
     if (by_clusters) {
       if (!M_.empty()) cluster();
@@ -135,6 +135,10 @@ void Agent::cover(const double* x) {
     } else if (numerosity_of_M() >= p_.theta_mna) {
       break;
     }
+    if (r0 < 0.0)
+      r0 = p_.cover_spread == CoverSpread::Volume    ? std::pow(p_.r0, 1.0 / d_)
+           : p_.cover_spread == CoverSpread::Shifted ? shifted_spread(p_.r0, d_)
+                                                     : p_.r0;
     cover_condition(x, r0);
     double* a = cover_.act.data();
     cover_action(by_clusters, a);
@@ -207,6 +211,12 @@ void Agent::whole_range(int i, double& a, double& b) const {
   }
 }
 
+void Agent::hold(double x, double a, double& b) {
+  // a - b and a + b round on their own: a - |x - a| can land above x (x at a lower bound
+  // far from 0, a far from x); the smallest b whose interval holds x, in a few steps.
+  for (int k = 0; k < 8 && (a - b > x || a + b < x); ++k) b = std::nextafter(b, kInf);
+}
+
 double Agent::shifted_spread(double r0, int d) {
   // The side r with E[min(1, r S)] = r0^(1/d), S = U1 + U2 (triangular on [0, 2]): the
   // mean width, as a fraction of the range, of an interval of sides U(0, r) capped at the
@@ -218,6 +228,10 @@ double Agent::shifted_spread(double r0, int d) {
     return 1.0 - c * c / 6.0;
   };
   const double target = std::pow(r0, 1.0 / d);
+  // Up to r = 0.5 the mean width is r itself; the bisection below resolves 1e6 / 2^100
+  // (8e-25) only, so a tiny target is its own side (above 1e-9 the bisection is kept: the
+  // same bytes as before).
+  if (target < 1e-9) return target;
   double lo = 0.0, hi = 1e6;
   for (int k = 0; k < 100; ++k) {
     const double mid = 0.5 * (lo + hi);
@@ -242,6 +256,7 @@ void Agent::cover_condition_shifted(const double* x, double r) {
       if (p_.condition == Condition::CenterSpread) {
         a = lo + 0.5 * w;
         b = std::max(0.5 * w, std::abs(x[i] - a));
+        hold(x[i], a, b);
       } else {
         a = std::min(lo, x[i]);
         b = std::max(x[i], std::min(U, lo + w));
@@ -300,6 +315,7 @@ void Agent::cover_condition_shares(const double* x) {
       if (p_.condition == Condition::CenterSpread) {
         a = lo + 0.5 * w;
         b = std::max(0.5 * w, std::abs(x[i] - a));
+        hold(x[i], a, b);
       } else {
         a = std::min(lo, x[i]);
         b = std::max(x[i], std::min(U, lo + w));
