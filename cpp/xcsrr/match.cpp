@@ -285,8 +285,9 @@ void Agent::cover_condition_shares(const double* x) {
       cover_.g2[i] = kInf;  // don't care
       continue;
     }
-    double g = 0.0;
-    for (;;) {
+    // Each try is accepted with probability above 0.95 (shape >= 1); after 256 the mode.
+    double g = std::log(dd);
+    for (int tries = 0; tries < 256; ++tries) {
       const double z = rng_.normal(), v = std::pow(1.0 + cc * z, 3);
       if (v <= 0.0) continue;
       const double u = rng_.uniform();
