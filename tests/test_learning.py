@@ -81,9 +81,9 @@ def test_mux11_escapes_the_covering_deletion_cycle():
     # The real 11-multiplexer, 50k trial pairs at N 2000 (xcsf aside): covering rules
     # that match r0 of the space on average (cover_spread="shifted") leave covering and
     # learn, measured 0.6965 held out, mean experience 14.8 with seed 1 (0.670 and 13.1 with
-    # local_first=False; cover_spread="shares", r0 0.1: 0.649, 14.9); by volume (each side U(0, 0.2^(1/11)), clipped:
-    # 0.0045 of the space) covering ran at every step and deleted every rule before it was
-    # credited again: 0.537 held out, mean experience 0.09.
+    # local_first=False; cover_spread="shares", r0 0.1: 0.649, 14.9); by volume (each side
+    # U(0, 0.2^(1/11)), clipped: 0.0045 of the space) covering ran at every step and
+    # deleted every rule before it was credited again: 0.537 held out, mean experience 0.09.
     r = suite.run_mux("mux11", 1, xcsrr.Params(), quick=True, peer=False)
     assert r["score"] > 0.6 and r["experience"] > 5, r
 
