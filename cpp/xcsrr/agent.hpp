@@ -209,6 +209,8 @@ class Agent {
   // r whose mean covered volume in d inputs is r0.
   void cover_condition_shifted(const double* x, double r);
   static double shifted_spread(double r0, int d);
+  // Genes of an interval of width w from lo, shifted inside input i's bounds, holding xi.
+  void place_interval(int i, double xi, double lo, double w, double& a, double& b);
   // A center-spread interval (a, b) widened by ulps until it holds x in floating point.
   static void hold(double x, double a, double& b);
   // The whole range of input i as genes (a, b): a don't-care interval.

@@ -240,6 +240,22 @@ double Agent::shifted_spread(double r0, int d) {
   return 0.5 * (lo + hi);
 }
 
+void Agent::place_interval(int i, double xi, double lo, double w, double& a, double& b) {
+  // An interval of width w starting at lo, shifted (not clipped) inside input i's bounds,
+  // as genes that hold xi despite rounding.
+  const double L = in_b_(i, 0), U = in_b_(i, 1);
+  lo = std::min(std::max(lo, L), U - w);
+  if (p_.condition == Condition::CenterSpread) {
+    a = lo + 0.5 * w;
+    b = std::max(0.5 * w, std::abs(xi - a));
+    hold(xi, a, b);
+  } else {
+    a = std::min(lo, xi);
+    b = std::max(xi, std::min(U, lo + w));
+    if (p_.condition == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
+  }
+}
+
 void Agent::cover_condition_shifted(const double* x, double r) {
   // cover_spread = shifted: sides U(0, r) of the range around x (volume's draws), the width
   // capped at the range and the interval shifted (not clipped) inside the bounds.
@@ -248,20 +264,11 @@ void Agent::cover_condition_shifted(const double* x, double r) {
     if (rng_.uniform() < p_.p_hash) {
       whole_range(i, a, b);
     } else {
-      const double L = in_b_(i, 0), U = in_b_(i, 1), R = U - L;
+      const double R = in_b_(i, 1) - in_b_(i, 0);
       const double left = rng_.uniform() * r * R, right = rng_.uniform() * r * R;
       const double w = std::min(R, left + right);
-      double lo = x[i] - (left + right > 0.0 ? left * (w / (left + right)) : 0.0);
-      lo = std::min(std::max(lo, L), U - w);
-      if (p_.condition == Condition::CenterSpread) {
-        a = lo + 0.5 * w;
-        b = std::max(0.5 * w, std::abs(x[i] - a));
-        hold(x[i], a, b);
-      } else {
-        a = std::min(lo, x[i]);
-        b = std::max(x[i], std::min(U, lo + w));
-        if (p_.condition == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
-      }
+      place_interval(i, x[i], x[i] - (left + right > 0.0 ? left * (w / (left + right)) : 0.0), w, a,
+                     b);
     }
     cover_.g1[i] = a;
     cover_.g2[i] = b;
@@ -308,20 +315,9 @@ void Agent::cover_condition_shares(const double* x) {
     if (cover_.g2[i] == kInf) {
       whole_range(i, a, b);
     } else {
-      const double L = in_b_(i, 0), U = in_b_(i, 1), R = U - L;
+      const double R = in_b_(i, 1) - in_b_(i, 0);
       const double w = R * std::pow(p_.r0, std::exp(cover_.g2[i] - gmax) / total);
-      double lo = x[i] - rng_.uniform() * w;
-      lo = std::min(std::max(lo, L), U - w);
-      // (x inside [a, b] despite rounding)
-      if (p_.condition == Condition::CenterSpread) {
-        a = lo + 0.5 * w;
-        b = std::max(0.5 * w, std::abs(x[i] - a));
-        hold(x[i], a, b);
-      } else {
-        a = std::min(lo, x[i]);
-        b = std::max(x[i], std::min(U, lo + w));
-        if (p_.condition == Condition::Unordered && rng_.uniform() < 0.5) std::swap(a, b);
-      }
+      place_interval(i, x[i], x[i] - rng_.uniform() * w, w, a, b);
     }
     cover_.g1[i] = a;
     cover_.g2[i] = b;
