@@ -109,7 +109,7 @@ def problem(name, seed):
 XCSF_TRIALS = 20000  # its README's regression example
 
 
-def fit_xcsf(Xtr, ytr, Xte, seed):
+def fit_xcsf(Xtr, ytr, Xte, seed, trials=XCSF_TRIALS):
     import xcsf
 
     classes, code = np.unique(ytr, return_inverse=True)
@@ -118,7 +118,7 @@ def fit_xcsf(Xtr, ytr, Xte, seed):
     lo, hi = Xtr.min(0), Xtr.max(0)
     span = np.where(hi > lo, hi - lo, 1.0)
     m = xcsf.XCS(x_dim=Xtr.shape[1], y_dim=len(classes), n_actions=1, pop_size=500,
-                 max_trials=XCSF_TRIALS, e0=1e-4, alpha=1, omp_num_threads=1,
+                 max_trials=trials, e0=1e-4, alpha=1, omp_num_threads=1,
                  random_state=seed, loss_func="mse", condition={"type": "hyperrectangle_csr"},
                  prediction={"type": "rls_linear"})
     t = time.process_time()

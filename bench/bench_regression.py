@@ -92,8 +92,9 @@ def fit_xcsf(Xtr, ytr, Xte, seed, trials):
     import xcsf
 
     lo, hi = Xtr.min(0), Xtr.max(0)
+    span = np.where(hi > lo, hi - lo, 1.0)  # a constant column: a unit span
     ylo, yhi = ytr.min(), ytr.max()
-    sx = lambda X: (X - lo) / (hi - lo)
+    sx = lambda X: (X - lo) / span
     m = xcsf.XCS(x_dim=Xtr.shape[1], y_dim=1, n_actions=1, pop_size=500, max_trials=trials,
                  e0=1e-4, alpha=1, omp_num_threads=1, random_state=seed, loss_func="mse",
                  condition={"type": "hyperrectangle_csr"},

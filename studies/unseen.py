@@ -79,33 +79,16 @@ def _clf_data(name: str, seed: int):
     raise ValueError(f"unknown problem {name!r}")
 
 
-def _xcsf_classify(Xtr, ytr, Xte, seed, trials):
-    import xcsf
+def _bench(name: str):
+    # A driver of bench/ (xcsf fitted as bench/bench_classification.py and
+    # bench/bench_regression.py fit it).
+    import importlib.util
 
-    classes, code = np.unique(ytr, return_inverse=True)
-    Y = np.zeros((len(ytr), len(classes)))
-    Y[np.arange(len(ytr)), code] = 1.0
-    lo, hi = Xtr.min(0), Xtr.max(0)
-    span = np.where(hi > lo, hi - lo, 1.0)
-    m = xcsf.XCS(x_dim=Xtr.shape[1], y_dim=len(classes), n_actions=1, pop_size=500,
-                 max_trials=trials, e0=1e-4, alpha=1, omp_num_threads=1,
-                 random_state=seed, loss_func="mse", condition={"type": "hyperrectangle_csr"},
-                 prediction={"type": "rls_linear"})
-    m.fit((Xtr - lo) / span, Y, verbose=False)
-    return classes[np.argmax(m.predict((Xte - lo) / span), axis=1)]
-
-
-def _xcsf_regress(Xtr, ytr, Xte, seed, trials):
-    import xcsf
-
-    lo, hi = Xtr.min(0), Xtr.max(0)
-    span = np.where(hi > lo, hi - lo, 1.0)
-    ylo, yhi = ytr.min(), ytr.max()
-    m = xcsf.XCS(x_dim=Xtr.shape[1], y_dim=1, n_actions=1, pop_size=500, max_trials=trials,
-                 e0=1e-4, alpha=1, omp_num_threads=1, random_state=seed, loss_func="mse",
-                 condition={"type": "hyperrectangle_csr"}, prediction={"type": "rls_linear"})
-    m.fit((Xtr - lo) / span, ((ytr - ylo) / (yhi - ylo))[:, None], verbose=False)
-    return m.predict((Xte - lo) / span)[:, 0] * (yhi - ylo) + ylo
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bench", name + ".py")
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
 
 
 def _scaled(model):
@@ -141,8 +124,9 @@ def run_classification(name: str, seed: int, quick: bool, with_xcsf: bool) -> Di
         out[k] = float(np.mean(pred == yte))
         out[k + "_cpu"] = time.process_time() - t
     if with_xcsf:
-        out["xcsf"] = float(np.mean(_xcsf_classify(Xtr, ytr, Xte, seed,
-                                                   500 if quick else 20000) == yte))
+        pred, _ = _bench("bench_classification").fit_xcsf(Xtr, ytr, Xte, seed,
+                                                          500 if quick else 20000)
+        out["xcsf"] = float(np.mean(pred == yte))
     values, counts = np.unique(ytr, return_counts=True)
     out["majority"] = float(np.mean(yte == values[np.argmax(counts)]))
     out["score"] = out["xcsrr"]
@@ -199,8 +183,9 @@ def run_regression(name: str, seed: int, quick: bool, with_xcsf: bool) -> Dict[s
         out[k] = float(r2_score(yte, make().fit(Xtr, ytr).predict(Xte)))
         out[k + "_cpu"] = time.process_time() - t
     if with_xcsf:
-        out["xcsf"] = float(r2_score(yte, _xcsf_regress(Xtr, ytr, Xte, seed,
-                                                       500 if quick else 20000)))
+        pred, _ = _bench("bench_regression").fit_xcsf(Xtr, ytr, Xte, seed,
+                                                      500 if quick else 20000)
+        out["xcsf"] = float(r2_score(yte, pred))
     out["mean"] = float(r2_score(yte, np.full(len(yte), ytr.mean())))
     out["score"] = out["xcsrr"]
     return out
