@@ -866,23 +866,33 @@ def test_explore_ipw_weighs_each_credited_error_by_its_choice_probability(bare_a
         xcsrr.Params(explore_ipw=2.0)
 
 
-def test_explore_ipw_weighs_the_sets_of_n_step_credit(bare_agent):
-    # The same choice as above under credit_window 3: the set waits in the window with
-    # its weight and is credited with it when the episode ends (payoff 10).
+def _ipw_error_weights(bare_agent, fitness, low_weight, **options):
+    # Two rules, A (action 0.2, prediction 8) and B (0.8, prediction 2), of the given
+    # fitnesses; the episode ends with payoff 10 after the first act: the chosen rule's
+    # error is 0.15 times its weight times |10 - prediction| (1.7 for A, 6.8 for B), A's
+    # weight low_weight and B's 1. Both choices must be seen over the seeds.
     seen = set()
     for seed in range(1, 9):
-        ag = bare_agent(exploration="epsilon", epsilon=0.5, explore_ipw=1.0, credit_window=3,
-                        seed=seed)
-        ag.insert([0.0], [1.0], [0.2], prediction=8.0, error=0.0, fitness=0.5, experience=99)
-        ag.insert([0.0], [1.0], [0.8], prediction=2.0, error=0.0, fitness=0.5, experience=99)
+        ag = bare_agent(exploration="epsilon", epsilon=0.5, explore_ipw=1.0, seed=seed,
+                        **options)
+        ag.insert([0.0], [1.0], [0.2], prediction=8.0, error=0.0, fitness=fitness[0],
+                  experience=99)
+        ag.insert([0.0], [1.0], [0.8], prediction=2.0, error=0.0, fitness=fitness[1],
+                  experience=99)
         a = ag.act([0.5])[0]
         ag.reward(10.0, done=True)
         pop = ag.population()
         j = int(np.argmin(np.abs(pop["action"][:, 0] - a)))
-        w, dev = (1.0 / 3.0, 1.7) if a < 0.5 else (1.0, 6.8)
+        w, dev = (low_weight, 1.7) if a < 0.5 else (1.0, 6.8)
         assert near(pop["error"][j], 0.15 * w * dev)
         seen.add(a < 0.5)
     assert seen == {True, False}
+
+
+def test_explore_ipw_weighs_the_sets_of_n_step_credit(bare_agent):
+    # The same choice as above under credit_window 3: the set waits in the window with
+    # its weight and is credited with it when the episode ends (payoff 10).
+    _ipw_error_weights(bare_agent, (0.5, 0.5), 1.0 / 3.0, credit_window=3)
 
 
 def test_explore_ipw_reads_explore_thins_draw(bare_agent):
@@ -891,21 +901,8 @@ def test_explore_ipw_reads_explore_thins_draw(bare_agent):
     # (0.8, 2, fitness 0.2); explore_thin 1 weighs A 1 / 0.81 and B 1 / 0.21, so the draw
     # takes A with 0.21 / 1.02 of it: pr = 0.5 * 0.2059, pc = pr + 0.5, A's error weight
     # pr / pc = 0.1707 (0.25 / 0.75 = 1/3 read as uniform); B's weight 1.
-    seen = set()
     pr = 0.5 * 0.21 / 1.02
-    for seed in range(1, 9):
-        ag = bare_agent(exploration="epsilon", epsilon=0.5, explore_thin=1.0, explore_ipw=1.0,
-                        seed=seed)
-        ag.insert([0.0], [1.0], [0.2], prediction=8.0, error=0.0, fitness=0.8, experience=99)
-        ag.insert([0.0], [1.0], [0.8], prediction=2.0, error=0.0, fitness=0.2, experience=99)
-        a = ag.act([0.5])[0]
-        ag.reward(10.0, done=True)
-        pop = ag.population()
-        j = int(np.argmin(np.abs(pop["action"][:, 0] - a)))
-        w, dev = (pr / (pr + 0.5), 1.7) if a < 0.5 else (1.0, 6.8)
-        assert near(pop["error"][j], 0.15 * w * dev)
-        seen.add(a < 0.5)
-    assert seen == {True, False}
+    _ipw_error_weights(bare_agent, (0.8, 0.2), pr / (pr + 0.5), explore_thin=1.0)
 
 
 def test_test_experience_optimism_discounts_only_what_a_young_rule_promises(bare_agent):

@@ -76,6 +76,25 @@ TEST_CASE("covering by volume spans about r0 of the input space") {
   CHECK(widest > 0.2);  // per input it would be at most 0.08
 }
 
+// The volumes of a's live rules over d unit inputs, each rule checked to hold x inside
+// the bounds.
+static std::vector<double> covered_volumes(const Agent& a, const double* x, int d) {
+  std::vector<double> out;
+  for (int s = 0; s < a.capacity(); ++s) {
+    if (!a.alive(s)) continue;
+    double v = 1.0;
+    for (int i = 0; i < d; ++i) {
+      CHECK(a.lower(s, i) <= x[i]);
+      CHECK(a.upper(s, i) >= x[i]);
+      CHECK(a.lower(s, i) >= 0.0);
+      CHECK(a.upper(s, i) <= 1.0);
+      v *= a.upper(s, i) - a.lower(s, i);
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
 TEST_CASE("covering shifted spans r0 of the input space on average, inside the bounds") {
   // 11 inputs: the mean volume of 400 covering rules (around 4 inputs) near r0; by volume
   // (clipped sides) it is about 0.005.
@@ -92,16 +111,7 @@ TEST_CASE("covering shifted spans r0 of the input space on average, inside the b
     double x[11];
     for (int i = 0; i < 11; ++i) x[i] = (i * 7 + k * 3) % 10 / 9.0;
     a.act(x, true, true);
-    for (int s = 0; s < a.capacity(); ++s) {
-      if (!a.alive(s)) continue;
-      double v = 1.0;
-      for (int i = 0; i < 11; ++i) {
-        CHECK(a.lower(s, i) <= x[i]);
-        CHECK(a.upper(s, i) >= x[i]);
-        CHECK(a.lower(s, i) >= 0.0);
-        CHECK(a.upper(s, i) <= 1.0);
-        v *= a.upper(s, i) - a.lower(s, i);
-      }
+    for (double v : covered_volumes(a, x, 11)) {
       sum += v;
       ++n;
     }
@@ -123,21 +133,9 @@ TEST_CASE("covering by shares spans exactly r0 of the input space, shifted insid
   double x[11];
   for (int i = 0; i < 11; ++i) x[i] = i % 2 ? 1.0 : 0.02;
   a.act(x, true, true);
-  int n = 0;
-  for (int s = 0; s < a.capacity(); ++s) {
-    if (!a.alive(s)) continue;
-    double v = 1.0;
-    for (int i = 0; i < 11; ++i) {
-      CHECK(a.lower(s, i) <= x[i]);
-      CHECK(a.upper(s, i) >= x[i]);
-      CHECK(a.lower(s, i) >= 0.0);
-      CHECK(a.upper(s, i) <= 1.0);
-      v *= a.upper(s, i) - a.lower(s, i);
-    }
-    CHECK(v == doctest::Approx(0.1).epsilon(1e-9));
-    ++n;
-  }
-  CHECK(n == 30);
+  const std::vector<double> vols = covered_volumes(a, x, 11);
+  for (double v : vols) CHECK(v == doctest::Approx(0.1).epsilon(1e-9));
+  CHECK(vols.size() == 30);
 }
 
 TEST_CASE("covering shifted or by shares holds x in floating point, center-spread too") {
