@@ -22,6 +22,8 @@ supervised rows' ``XCSRRRegressor`` (``n_steps``, ``validation_fraction``). Prob
 - mux6    the real 6-multiplexer, action read as a bit, reward 1/0  accuracy (and xcsf)
 - mux11   the real 11-multiplexer, the same protocol (200k pairs, quick 50k)  accuracy (and xcsf)
 - corridor  multi-step (gamma > 0): reach x >= 1 by steps of 0.15 (2a - 1)  steps / optimum
+- long_corridor  multi-step, a long horizon: reach x >= 1 by steps of 0.04 (2a - 1) from
+          x0 in [0, 0.3] (18-25 steps), -1 a step, 100 steps at most   steps / optimum
 - friedman1     supervised: make_friedman1 (10 inputs, 5 irrelevant), 5000 train /
                 2000 test, XCSRRRegressor's defaults                   test R^2
 - friedman1_15  the same with 15 inputs (10 irrelevant)                test R^2
@@ -81,7 +83,8 @@ MAPS: Dict[str, tuple] = {
 }
 QUICK_STEPS = {"sine": 10000, "plane": 10000, "curve": 10000, "bandit": 30000,
                "bandit_plain": 30000, "bandit_noise": 30000, "bench": 30000, "steps": 20000,
-               "mux6": 30000, "mux11": 50000, "corridor": 20000}
+               "mux6": 30000, "mux11": 50000, "corridor": 20000,
+               "long_corridor": 20000}
 # The multiplexers: name -> address bits, function, trial pairs of the full budget.
 MUX = {"mux6": (2, problems.mux6, 100000), "mux11": (3, problems.mux11, 200000)}
 
@@ -376,6 +379,68 @@ def run_corridor(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]
     return out
 
 
+LONG_STEP = 0.04   # long_corridor: x += LONG_STEP (2a - 1), -1 a step, goal at x >= 1
+LONG_MAX = 100     # per episode
+
+
+def _long_optimum(x0):
+    return math.ceil((1.0 - x0) / LONG_STEP - 1e-12)
+
+
+def _long_episode(policy, x0):
+    x, n = x0, 0
+    while x < 1.0 and n < LONG_MAX:
+        x = min(1.0, max(0.0, x + LONG_STEP * (2 * policy(x) - 1)))
+        n += 1
+    return n
+
+
+def run_long_corridor(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
+    # A multi-step row whose horizon is longer than gamma 0.71 resolves: episodes from
+    # x0 ~ U[0, 0.3], 18-25 steps at best, a reward of -1 a step and nothing at the goal
+    # (the cost alone tells the paths apart). Baseline: uniform random actions (capped at
+    # LONG_MAX); the optimum is 1.
+    steps = QUICK_STEPS["long_corridor"] if quick else 60000
+    g = params.gamma if params.gamma > 0 else 0.71
+    agent = xcsrr.XCSRR([[0, 1]], [[0, 1]], params=params, seed=seed, N=1000, gamma=g)
+    rng = np.random.default_rng(seed + 4000)
+    starts = np.linspace(0.0, 0.3, 16)
+    opt = float(np.mean([_long_optimum(s) for s in starts]))
+
+    def test():
+        act = lambda x: agent.act([x], explore=False, learn=False)[0]  # noqa: E731
+        return float(np.mean([_long_episode(act, s) for s in starts])) / opt
+
+    rand = np.random.default_rng(TEST_SEED)
+    baseline = float(np.mean([_long_episode(lambda x: rand.uniform(), s)
+                              for s in starts for _ in range(10)])) / opt
+    curve = []
+    t, ga = 0, _GACount()
+    t0 = time.perf_counter()
+    while t < steps:
+        x, n = rng.uniform(0, 0.3), 0
+        while True:
+            a = agent.act([x])[0]
+            x = min(1.0, max(0.0, x + LONG_STEP * (2 * a - 1)))
+            n += 1
+            t += 1
+            done = x >= 1.0
+            # A time limit cuts the episode: bootstrapped on the cut state, not ended.
+            agent.reward(-1.0, done=done, truncated=not done and n >= LONG_MAX, next_x=[x])
+            ga.add(agent)
+            if t % (steps // 10) == 0:
+                curve.append(test())
+            if done or n >= LONG_MAX or t >= steps:
+                break
+    wall = time.perf_counter() - t0 - ga.seconds
+    out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
+           "ga_per_step": ga.runs / steps, "score": test(), "baseline": baseline,
+           "curve": curve, "worst_late": float(max(curve[len(curve) // 2:]))}
+    out.update(_pop_summary(agent))
+    out["match"], out["clusters"] = _match_summary(agent, np.linspace(0, 1, 50)[:, None])
+    return out
+
+
 def torso_specs(seed: int, params: xcsrr.Params) -> tuple:
     """The task specs of the torso row: the experiment's xcsrr_model controller in the
     headline setting at the paper's budget (165 s online), tested on the first 5
@@ -412,7 +477,7 @@ def run_torso(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
 
 PROBLEMS: Dict[str, Callable] = {n: functools.partial(run_map, n) for n in MAPS}
 PROBLEMS.update(mux6=run_mux6, mux11=functools.partial(run_mux, "mux11"), corridor=run_corridor,
-                torso=run_torso, pendulum=run_pendulum)
+                long_corridor=run_long_corridor, torso=run_torso, pendulum=run_pendulum)
 PROBLEMS.update({n: functools.partial(run_supervised, n)
                  for n in ("friedman1", "friedman1_15", "friedman1_noisy", "sincos")})
 # What a score means and which way is better.
@@ -421,6 +486,7 @@ METRIC = {"sine": ("RMS", -1), "plane": ("RMS", -1), "curve": ("RMS", -1),
           "bandit_noise": ("MAE", -1), "bench": ("regret", -1),
           "steps": ("MAE", -1),
           "mux6": ("accuracy", 1), "mux11": ("accuracy", 1), "corridor": ("steps/optimum", -1),
+          "long_corridor": ("steps/optimum", -1),
           "torso": ("moment reduction", 1), "friedman1": ("R^2", 1),
           "friedman1_15": ("R^2", 1), "friedman1_noisy": ("R^2", 1), "sincos": ("RMSE", -1),
           "pendulum": ("test return", 1)}
@@ -429,7 +495,8 @@ METRIC = {"sine": ("RMS", -1), "plane": ("RMS", -1), "curve": ("RMS", -1),
 # (0.72) and KNN (0.65), gradient boosting at 0.88; Pendulum's -400 (random about -1150).
 GOALS = {"sine": 0.02, "bandit": 0.03, "bandit_plain": 0.02, "bandit_noise": 0.03,
          "pendulum": -400.0,
-         "bench": 0.5, "mux6": 0.99, "mux11": 0.99, "corridor": 1.10, "torso": 0.60,
+         "bench": 0.5, "mux6": 0.99, "mux11": 0.99, "corridor": 1.10, "long_corridor": 1.20,
+         "torso": 0.60,
          "friedman1": 0.9, "friedman1_15": 0.9, "friedman1_noisy": 0.8, "sincos": 0.061}
 
 
