@@ -55,13 +55,27 @@ def test_learns_the_suite_maps(name):
 
 
 def test_corridor_reaches_the_goal_near_the_optimum():
-    # Multi-step credit (gamma 0.71): greedy test rollouts within 15% of the optimal
+    # Multi-step credit (gamma 0.95): greedy test rollouts within 15% of the optimal
     # number of steps (measured 1.010 with seed 3, and at most 1.07 at every test from the
     # second tenth of training on; with the clipped volume covering 1.031 and 1.14; the
     # first, after 2,000 steps, 9.8, does not arrive yet: 2.99 with the fixed mutation
     # step, m_adapt=0); a policy that never arrives scores 9.8.
     r = suite.run_corridor(3, xcsrr.Params(), quick=True)
     assert r["score"] < 1.15 and max(r["curve"][1:]) < 1.2, r
+
+
+def test_long_corridor_needs_a_long_discount_and_e0_for_bootstrapped_payoffs():
+    # -1 a step over 18-25 steps: with gamma 0.95 and a bootstrapped payoff judged against
+    # e0 (Params()) the greedy rollouts are within 10% of the optimum (measured 1.078 with
+    # seed 1); with the set's own threshold for bootstrapped payoffs too
+    # (epsilon_niche_bootstrap=True, before) 3.27, and with Table 1's gamma 0.71 4.65, a
+    # policy that never arrives (payoffs beyond ~9 steps within e0 of their floor).
+    def score(**kw):
+        return suite.run_long_corridor(1, xcsrr.Params(**kw), quick=False)["score"]
+
+    assert score() < 1.2
+    assert score(epsilon_niche_bootstrap=True) > 2.0
+    assert score(gamma=0.71) > 2.0
 
 
 def test_mux6_learns_the_real_multiplexer():

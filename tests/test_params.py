@@ -17,7 +17,7 @@ def test_defaults_are_table1():
     # Table 1's 0.2 in payoff units).
     p = xcsrr.Params()
     for k, v in TABLE1.items():
-        assert getattr(p, k) == (0.02 if k == "epsilon_0" else v), k
+        assert getattr(p, k) == {"epsilon_0": 0.02, "gamma": 0.95}.get(k, v), k
     assert p.epsilon_units == "range"
     t = xcsrr.Params.table1()
     assert t.epsilon_0 == 0.2 and t.epsilon_units == "payoff"
@@ -41,7 +41,8 @@ def test_table1_is_the_papers_configuration_from_the_parameter_table():
                  clip_prediction=False, pessimism=0.0, support_margin=0.0, support_prior=0.0,
                  epsilon_niche=0.0, epsilon_niche_floor=0.1, epsilon_niche_trust=0.0,
                  action_credit="shared", r0=0.5, cover_spread="per_input", m_adapt=0.0,
-                 m_adapt_absorb=False, test_experience=0.0, local_first=False)
+                 m_adapt_absorb=False, test_experience=0.0, local_first=False,
+                 epsilon_niche_bootstrap=True)
     t, d = xcsrr.Params.table1().to_dict(), xcsrr.Params().to_dict()
     assert {k: t[k] for k in paper} == paper
     assert {k: t[k] for k in t if k not in paper} == {k: d[k] for k in d if k not in paper}

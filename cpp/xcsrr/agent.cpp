@@ -230,6 +230,7 @@ const double* Agent::decide(const double* xin, bool explore, bool learn) {
     for (int k = 1; k < nclusters_; ++k) mx = std::max(mx, pa_[k]);
     pop_.filter_valid(pending_.prev, pending_.prev_gen);
     credit_weight_ = pending_.prev_weight;
+    credit_bootstrap_ = true;
     credit(pending_.prev_noisy, pending_.prev, pending_.prev_reward + p_.gamma * mx,
            pending_.prev_applied, pending_.prev_x, pending_.prev_M, pending_.prev_M_gen);
     pending_.has_prev = false;
@@ -466,6 +467,7 @@ void Agent::reward_truncated(double r, const double* next_x) {
   last_ = kept;
   pop_.filter_valid(pending_.cur, pending_.cur_gen);
   credit_weight_ = pending_.cur_weight;
+  credit_bootstrap_ = true;
   credit(pending_.cur_noisy, pending_.cur, r + p_.gamma * mx, pending_.cur_applied, pending_.cur_x,
          pending_.cur_M, pending_.cur_M_gen);
   pending_.has_prev = false;

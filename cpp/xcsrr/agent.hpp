@@ -441,10 +441,11 @@ class Agent {
   void counterfactual_actions(Waiting& e, const double* ea);
   // The decision act() and counterfactual_act() share (act() also cancels waiting credit).
   const double* decide(const double* x, bool explore, bool learn);
-  int chosen_ = -1;               // the cluster the last act() chose
-  double choice_weight_ = 1.0;    // explore_ipw: (pr / pc)^q of the last choice
-  double credit_weight_ = 1.0;    // explore_ipw: the weight of the set being credited
-  std::vector<double> pre_pred_;  // predictions of a credited set before its update
+  int chosen_ = -1;                // the cluster the last act() chose
+  double choice_weight_ = 1.0;     // explore_ipw: (pr / pc)^q of the last choice
+  double credit_weight_ = 1.0;     // explore_ipw: the weight of the set being credited
+  bool credit_bootstrap_ = false;  // the set being credited has r + gamma max PA
+  std::vector<double> pre_pred_;   // predictions of a credited set before its update
   // The GA's work: the two children's genes (g1, g2 per input, then the actions), a
   // child's g1 and g2 (n_inputs each), the interval centres of the parents and a child,
   // the children's slopes (actions', predictions', then the offset).

@@ -135,7 +135,11 @@ constexpr int kMaxCreditWindow = 64;
     "epsilon_niche > 0 with action_credit=local: a set takes its own threshold only where the "   \
     "mean trust t of its rules' payoff models (numerosity-weighted) is at least this, e0 "         \
     "elsewhere (0: every set; a payoff not smooth in the action leaves t near 0)")               \
-  X(double, gamma, 0.71, 0.71, Range::closed(0, 1),                                                \
+  X(bool, epsilon_niche_bootstrap, false, true, Range::any(),                                     \
+    "epsilon_niche > 0: a set credited with a bootstrapped payoff (r + gamma max PA) takes its "  \
+    "own threshold too (off: such a set keeps e0; its payoff moves with the estimates it reads, " \
+    "so its rules' lowest error is no noise floor)")                                              \
+  X(double, gamma, 0.95, 0.71, Range::closed(0, 1),                                                \
     "discount factor of multi-step payoff (Table 1: gamma)")                                       \
   X(int, credit_window, 1, 1, Range::ints(1, kMaxCreditWindow),                                    \
     "gamma = 0: an action set is credited with the mean of the rewards of the credit_window "      \

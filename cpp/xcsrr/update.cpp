@@ -12,7 +12,10 @@ void Agent::credit(bool noisy, std::vector<int>& set, double payoff,
                    const std::vector<double>& applied, const std::vector<double>& x,
                    std::vector<int>& niche, const std::vector<std::uint32_t>& niche_gen,
                    const double* baseline) {
-  if (set.empty()) return;
+  if (set.empty()) {
+    credit_bootstrap_ = false;
+    return;
+  }
   see_payoff(payoff);
   const bool by_match = p_.fitness_niche == FitnessNiche::MatchSet;
   if (by_match) pop_.filter_valid(niche, niche_gen);
@@ -54,6 +57,7 @@ void Agent::credit(bool noisy, std::vector<int>& set, double payoff,
   if (cacla) move_actions(set, payoff, applied, x, baseline, in);
   if (p_.set_subsumption) do_action_set_subsumption(set);
   run_ga(set);
+  credit_bootstrap_ = false;
 }
 
 double Agent::regressors(int s, const double* x, double* z, double* gain) const {
@@ -244,6 +248,10 @@ void Agent::local_credit(const std::vector<int>& set, double payoff,
 double Agent::set_threshold(const std::vector<int>& set, bool own) const {
   double e0 = epsilon_threshold();
   if (!(p_.epsilon_niche > 0.0)) return e0;
+  // A bootstrapped payoff (r + gamma max PA) moves as the estimates it reads learn: the
+  // lowest error of its set measures how still they have been, not the payoff's noise, and
+  // a threshold below e0 there makes the rules that last saw a moving target inaccurate.
+  if (credit_bootstrap_ && !p_.epsilon_niche_bootstrap) return e0;
   // The set's own threshold: epsilon_niche times the lowest error of its experienced
   // rules, when that is below e0, floored at epsilon_niche_floor e0 (a payoff flat near
   // its top puts every rule of a niche far below e0, and the step accuracy then tells

@@ -45,11 +45,13 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.m_adapt_min == 0.001);
   CHECK(p.m_adapt_absorb);
   CHECK(p.local_first);
+  CHECK(p.gamma == 0.95);
+  CHECK(!p.epsilon_niche_bootstrap);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 79);
+  REQUIRE(s.size() == 80);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "rls_delta");
   for (const auto& spec : s) {
