@@ -130,13 +130,15 @@ def test_defaults_and_table1_differ_only_where_documented():
                        "exploration", "support_margin", "pessimism", "clip_test",
                        "m_adapt", "m_adapt_absorb", "local_first",
                        "action_credit", "epsilon_niche", "epsilon_niche_trust",
-                       "test_experience"}
+                       "test_experience", "gamma", "epsilon_niche_bootstrap"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
     assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])
     assert t["ga_trigger"] == "periodic" and t["exploration"] == "roulette"
     assert t["action_update"] == "none" and t["action_noise"] == 0.0
-    for k in ("N", "beta", "alpha", "nu", "gamma", "theta_ga", "chi", "mu",
+    # gamma: XCS's usual 0.95 for long horizons (Table 1's 0.71 in table1()).
+    assert d["gamma"] == 0.95 and t["gamma"] == 0.71
+    for k in ("N", "beta", "alpha", "nu", "theta_ga", "chi", "mu",
               "theta_del", "p_hash", "p_init", "epsilon_init", "f_init", "theta_mna"):
         assert d[k] == t[k], k
 
