@@ -319,6 +319,12 @@ MUTATIONS = [
     ("serialize: the waiting decisions' inputs not saved", "cpp/xcsrr/serialize.cpp",
      "      for (double v : e.x) w.f64(v);\n      for (auto* v",
      "      for (double v : e.x) w.f64(0.0 * v);\n      for (auto* v"),
+    ("update: a bootstrapped payoff judged against its set's own threshold",
+     "cpp/xcsrr/update.cpp",
+     "  if (credit_bootstrap_ && !p_.epsilon_niche_bootstrap) return e0;\n", ""),
+    ("agent: the multi-step credit not marked bootstrapped", "cpp/xcsrr/agent.cpp",
+     "    credit_bootstrap_ = true;\n    credit(pending_.prev_noisy",
+     "    credit(pending_.prev_noisy"),
 ]
 
 MUTATIONS += [
@@ -375,7 +381,9 @@ FAST_TESTS = ["tests/test_payoff.py", "tests/test_mechanisms.py", "tests/test_ag
               "tests/test_cluster.py", "tests/test_experiment.py", "tests/test_serialize.py",
               "tests/test_properties.py", "tests/test_formulation.py",
               "tests/test_controllers.py", "tests/test_force_drive.py", "tests/test_loop.py",
-              "tests/test_supervised.py", "tests/test_estimators.py"]
+              "tests/test_supervised.py", "tests/test_estimators.py",
+              "tests/test_learning.py::"
+              "test_long_corridor_needs_a_long_discount_and_e0_for_bootstrapped_payoffs"]
 
 
 def default_test(build: pathlib.Path) -> str:
