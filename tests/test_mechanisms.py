@@ -929,3 +929,33 @@ def test_test_experience_optimism_discounts_only_what_a_young_rule_promises(bare
     assert near(agent(test_experience_optimism=True).predict([[0.6]]), [[0.8]])
     # Learning decisions read the whole fitness either way: A (8 + 2) / 2 = 5 < 6, B.
     assert near(agent(test_experience_optimism=True).act([0.6], explore=False), [0.8])
+
+
+@pytest.mark.parametrize("merge", [0.0, 1.0])
+def test_cluster_merge_joins_neighbouring_clusters_of_equal_payoff(bare_agent, merge):
+    # Four accurate rules at x: actions 0.1 (prediction 0), 0.5, 0.7 and 0.9 (prediction 1
+    # each), four clusters at cluster_threshold 0.1. With cluster_merge the three of
+    # payoff 1, neighbours, become one action set (their Eq. 2 mean applied, 0.7); the
+    # one of payoff 0 stays apart. An inaccurate rule keeps its cluster apart, and so does
+    # a cluster of payoff 0 between two of payoff 1.
+    def run(actions, preds, errors):
+        ag = bare_agent(cluster_merge=merge)
+        for a, p, e in zip(actions, preds, errors):
+            ag.insert([0.0], [1.0], [a], prediction=p, error=e, fitness=1.0, experience=100)
+        a = ag.act([0.5], explore=False, learn=False)
+        return ag.step_stats()["clusters"], float(a[0])
+    acc = [0.0] * 4
+    clusters, a = run([0.1, 0.5, 0.7, 0.9], [0.0, 1.0, 1.0, 1.0], acc)
+    assert clusters == (2 if merge else 4)
+    assert a == pytest.approx(0.7 if merge else 0.5)
+    clusters, _ = run([0.1, 0.5, 0.7, 0.9], [0.0, 1.0, 1.0, 1.0], [0.0, 0.0, 0.0, 5.0])
+    assert clusters == (3 if merge else 4)
+    clusters, _ = run([0.1, 0.5, 0.7, 0.9], [0.0, 1.0, 1.0, 1.0], [0.0, 0.0, 5.0, 0.0])
+    assert clusters == 4
+    clusters, _ = run([0.1, 0.5, 0.7, 0.9], [1.0, 1.0, 0.0, 1.0], acc)
+    assert clusters == (3 if merge else 4)
+    # Within the tolerance (cluster_merge e0 = 0.2): 1.0 and 1.15 join, 1.0 and 1.5 do not.
+    clusters, _ = run([0.3, 0.6], [1.0, 1.15], [0.0, 0.0])
+    assert clusters == (1 if merge else 2)
+    clusters, _ = run([0.3, 0.6], [1.0, 1.5], [0.0, 0.0])
+    assert clusters == 2

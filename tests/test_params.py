@@ -65,6 +65,7 @@ def test_every_param_documented():
     ("epsilon_niche", -1.0), ("epsilon_niche", math.nan), ("epsilon_niche_floor", 0.0),
     ("epsilon_niche_floor", 1.5), ("epsilon_niche_trust", -0.1), ("epsilon_niche_trust", 1.5),
     ("epsilon_niche_trust", math.nan), ("beta_action_min", -0.1), ("beta_action_min", 0.2),
+    ("cluster_merge", -0.5), ("cluster_merge", math.nan),
 ])
 def test_out_of_range_raises_and_leaves_unchanged(name, value):
     p = xcsrr.Params()

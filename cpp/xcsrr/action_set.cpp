@@ -190,6 +190,101 @@ void Agent::build_prediction_array(bool test) {
   }
 }
 
+// cluster_merge = K > 0: the clusters of one payoff level become one action set. Two
+// clusters are neighbours when no third cluster's centroid (numerosity-weighted, scaled
+// actions) lies in the ball whose diameter joins their centroids (the Gabriel graph: in
+// one action dimension, the clusters next to each other); neighbours whose rules are
+// accurate on average (fitness-weighted error below e0) and whose predictions (Eq. 1) lie
+// within K e0 of each other are joined, the pairs of closest predictions first, a group
+// never spanning more than K e0 (no chain along a slope). A step payoff (every action
+// above 0.5 pays the same) leaves the actions of one niche in several clusters, each
+// credited and evolved on a share of its trials; joined, they are one niche for the
+// credit and the GA, and the applied action is their Eq. 2 mean.
+void Agent::merge_clusters(bool test) {
+  const int K = nclusters_, na = na_, n = static_cast<int>(M_.size());
+  if (K < 2) return;
+  const double e0 = epsilon_threshold(), tol = p_.cluster_merge * e0;
+  // Per cluster: centroid (na), numerosity, fitness, fitness-weighted error.
+  const std::size_t stride = static_cast<std::size_t>(na) + 3;
+  merge_buf_.assign(stride * K, 0.0);
+  for (int j = 0; j < n; ++j) {
+    const int s = M_[j];
+    double* b = merge_buf_.data() + stride * labels_[j];
+    const double w = Mw_[j];
+    for (int k = 0; k < na; ++k) b[k] += w * Mact_[static_cast<std::size_t>(j) * na + k];
+    b[na] += w;
+    b[na + 1] += pop_.fit[s];
+    b[na + 2] += pop_.fit[s] * pop_.err[s];
+  }
+  for (int c = 0; c < K; ++c) {
+    double* b = merge_buf_.data() + stride * c;
+    for (int k = 0; k < na; ++k) b[k] /= b[na];
+  }
+  auto cen = [&](int c) { return merge_buf_.data() + stride * c; };
+  auto dist2 = [&](int a, int b) {
+    double d = 0.0;
+    for (int k = 0; k < na; ++k) d += (cen(a)[k] - cen(b)[k]) * (cen(a)[k] - cen(b)[k]);
+    return d;
+  };
+  auto accurate = [&](int c) {
+    const double* b = cen(c);
+    return b[na + 1] > 0.0 && b[na + 2] / b[na + 1] < e0;
+  };
+  struct Edge {
+    double gap;
+    int a, b;
+  };
+  std::vector<Edge> edges;
+  for (int a = 0; a < K; ++a) {
+    if (!accurate(a)) continue;
+    for (int b = a + 1; b < K; ++b) {
+      const double gap = std::fabs(pa_[a] - pa_[b]);
+      if (!(gap <= tol) || !accurate(b)) continue;
+      const double dab = dist2(a, b);
+      bool adjacent = true;
+      for (int c = 0; c < K && adjacent; ++c)
+        if (c != a && c != b && dist2(a, c) + dist2(b, c) < dab) adjacent = false;
+      if (adjacent) edges.push_back({gap, a, b});
+    }
+  }
+  if (edges.empty()) return;
+  std::stable_sort(edges.begin(), edges.end(),
+                   [](const Edge& u, const Edge& v) { return u.gap < v.gap; });
+  // Union-find over the clusters, each group's lowest and highest prediction.
+  merge_ibuf_.resize(2 * static_cast<std::size_t>(K));
+  int* parent = merge_ibuf_.data();
+  int* relabel = parent + K;
+  std::vector<double> lo(pa_.begin(), pa_.end()), hi(pa_.begin(), pa_.end());
+  for (int c = 0; c < K; ++c) parent[c] = c;
+  auto root = [&](int c) {
+    while (parent[c] != c) c = parent[c] = parent[parent[c]];
+    return c;
+  };
+  bool joined = false;
+  for (const Edge& e : edges) {
+    const int ra = root(e.a), rb = root(e.b);
+    if (ra == rb) continue;
+    const double l = std::min(lo[ra], lo[rb]), h = std::max(hi[ra], hi[rb]);
+    if (!(h - l <= tol)) continue;
+    const int r = std::min(ra, rb), o = std::max(ra, rb);
+    parent[o] = r;
+    lo[r] = l, hi[r] = h;
+    joined = true;
+  }
+  if (!joined) return;
+  // The groups numbered in the order of their lowest cluster.
+  int G = 0;
+  for (int c = 0; c < K; ++c) relabel[c] = -1;
+  for (int c = 0; c < K; ++c) {
+    const int r = root(c);
+    if (relabel[r] < 0) relabel[r] = G++;
+    relabel[c] = relabel[r];
+  }
+  for (int j = 0; j < n; ++j) labels_[j] = relabel[labels_[j]];
+  nclusters_ = G;
+  build_prediction_array(test);
+}
+
 int Agent::select_cluster(bool explore, Rng& rng) {
   choice_weight_ = 1.0;
   if (nclusters_ == 1) return 0;

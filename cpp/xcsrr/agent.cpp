@@ -187,6 +187,7 @@ const double* Agent::decide(const double* xin, bool explore, bool learn) {
   }
   cluster();
   build_prediction_array(!learn);
+  if (p_.cluster_merge > 0.0) merge_clusters(!learn);
   if (learn && p_.best_action_deletion > 0.0) update_best_action();
   const int c = select_cluster(explore, learn ? rng_ : test_rng_);
   chosen_ = c;

@@ -221,6 +221,9 @@ class Agent {
   void cluster();
   // test: a test decision's array (clip_test clips its predictions as clip_prediction does).
   void build_prediction_array(bool test = false);
+  // cluster_merge > 0: joins neighbouring accurate clusters of equal payoff (after the
+  // prediction array, which it then rebuilds for the joined clusters).
+  void merge_clusters(bool test);
   int select_cluster(bool explore, Rng& rng);
   int select_cluster_draw(bool explore, Rng& rng);  // the draw of select_cluster
   int greedy_cluster() const;                       // the choice's best cluster
@@ -398,6 +401,8 @@ class Agent {
   std::vector<double> applied_;          // applied action
   std::vector<double> x_;                // clipped input
   std::vector<int> mbuf_;                // match(): the slots that pass, compacted (capacity)
+  std::vector<double> merge_buf_;        // merge_clusters: centroids, sums (per cluster)
+  std::vector<int> merge_ibuf_;          // merge_clusters: union-find parents, new labels
   std::vector<double> pa_plain_;         // the prediction array's plain sums (zero fitness)
   std::vector<double> share_;            // fitness sharing: each credited rule's weight
   std::vector<double> votes_;            // deletion's votes, one per slot

@@ -204,6 +204,10 @@ constexpr int kMaxCreditWindow = 64;
     "interval (the parent's functions of x; off: the parent's offsets at the child's centre)")    \
   X(double, cluster_threshold, 0.1, 0.1, Range::non_negative(),                                    \
     "clustering distance threshold, actions scaled to [0, 1]")                                     \
+  X(double, cluster_merge, 0.0, 0.0, Range::non_negative(),                                        \
+    "K > 0: neighbouring clusters of [M] (no other cluster's centroid in the ball on the two "    \
+    "centroids' segment) whose rules are accurate on average and whose predictions at x lie "   \
+    "within K error thresholds e0 of each other form one action set (0: off)")                  \
   C(Linkage, linkage, Linkage::Median, Linkage::Median, "median centroid single complete average", \
     "linkage method of the action clustering")                                                     \
   C(Threshold, threshold_mode, Threshold::Fixed, Threshold::Fixed, "fixed adaptive",               \
