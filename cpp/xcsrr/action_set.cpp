@@ -193,18 +193,21 @@ void Agent::build_prediction_array(bool test) {
 // cluster_merge = K > 0: the clusters of one payoff level become one action set. Two
 // clusters are neighbours when no third cluster's centroid (numerosity-weighted, scaled
 // actions) lies in the ball whose diameter joins their centroids (the Gabriel graph: in
-// one action dimension, the clusters next to each other); neighbours whose rules are
-// accurate on average (fitness-weighted error below e0) and whose predictions (Eq. 1) lie
-// within K e0 of each other are joined, the pairs of closest predictions first, a group
-// never spanning more than K e0 (no chain along a slope). A step payoff (every action
-// above 0.5 pays the same) leaves the actions of one niche in several clusters, each
-// credited and evolved on a share of its trials; joined, they are one niche for the
-// credit and the GA, and the applied action is their Eq. 2 mean.
+// one action dimension, the clusters next to each other). A cluster's payoff at x is
+// vouched for by its accurate, experienced rules (as a subsumer's: exp > theta_sub, error
+// below e0), their fitness-weighted prediction at x; neighbours that both have such rules
+// and whose vouched payoffs lie within K e0 of each other are joined, the pairs of closest
+// payoffs first, a group never spanning more than K e0 (no chain along a slope). A step
+// payoff (every action above 0.5 pays the same) leaves the actions of one niche in
+// several clusters, each credited and evolved on a share of its trials; joined, they are
+// one niche for the choice, the credit and the GA, and the applied action is their Eq. 2
+// mean.
 void Agent::merge_clusters(bool test) {
   const int K = nclusters_, na = na_, n = static_cast<int>(M_.size());
   if (K < 2) return;
   const double e0 = epsilon_threshold(), tol = p_.cluster_merge * e0;
-  // Per cluster: centroid (na), numerosity, fitness, fitness-weighted error.
+  // Per cluster: centroid (na values), numerosity, the accurate rules' fitness and
+  // fitness-weighted prediction at x.
   const std::size_t stride = static_cast<std::size_t>(na) + 3;
   merge_buf_.assign(stride * K, 0.0);
   for (int j = 0; j < n; ++j) {
@@ -213,55 +216,56 @@ void Agent::merge_clusters(bool test) {
     const double w = Mw_[j];
     for (int k = 0; k < na; ++k) b[k] += w * Mact_[static_cast<std::size_t>(j) * na + k];
     b[na] += w;
-    b[na + 1] += pop_.fit[s];
-    b[na + 2] += pop_.fit[s] * pop_.err[s];
-  }
-  for (int c = 0; c < K; ++c) {
-    double* b = merge_buf_.data() + stride * c;
-    for (int k = 0; k < na; ++k) b[k] /= b[na];
+    if (pop_.exp[s] > p_.theta_sub && pop_.err[s] < e0) {
+      b[na + 1] += pop_.fit[s];
+      b[na + 2] += pop_.fit[s] * rule_prediction(s, x_.data());
+    }
   }
   auto cen = [&](int c) { return merge_buf_.data() + stride * c; };
+  for (int c = 0; c < K; ++c) {
+    double* b = cen(c);
+    for (int k = 0; k < na; ++k) b[k] /= b[na];
+  }
   auto dist2 = [&](int a, int b) {
     double d = 0.0;
     for (int k = 0; k < na; ++k) d += (cen(a)[k] - cen(b)[k]) * (cen(a)[k] - cen(b)[k]);
     return d;
   };
-  auto accurate = [&](int c) {
-    const double* b = cen(c);
-    return b[na + 1] > 0.0 && b[na + 2] / b[na + 1] < e0;
-  };
-  struct Edge {
-    double gap;
-    int a, b;
-  };
-  std::vector<Edge> edges;
+  auto vouch = [&](int c) { return cen(c)[na + 1] > 0.0; };
+  auto payoff = [&](int c) { return cen(c)[na + 2] / cen(c)[na + 1]; };
+  merge_edges_.clear();
   for (int a = 0; a < K; ++a) {
-    if (!accurate(a)) continue;
+    if (!vouch(a)) continue;
     for (int b = a + 1; b < K; ++b) {
-      const double gap = std::fabs(pa_[a] - pa_[b]);
-      if (!(gap <= tol) || !accurate(b)) continue;
+      if (!vouch(b)) continue;
+      const double gap = std::fabs(payoff(a) - payoff(b));
+      if (!(gap <= tol)) continue;
       const double dab = dist2(a, b);
       bool adjacent = true;
       for (int c = 0; c < K && adjacent; ++c)
         if (c != a && c != b && dist2(a, c) + dist2(b, c) < dab) adjacent = false;
-      if (adjacent) edges.push_back({gap, a, b});
+      if (adjacent) merge_edges_.push_back({gap, a, b});
     }
   }
-  if (edges.empty()) return;
-  std::stable_sort(edges.begin(), edges.end(),
-                   [](const Edge& u, const Edge& v) { return u.gap < v.gap; });
-  // Union-find over the clusters, each group's lowest and highest prediction.
+  if (merge_edges_.empty()) return;
+  std::stable_sort(merge_edges_.begin(), merge_edges_.end(),
+                   [](const MergeEdge& u, const MergeEdge& v) { return u.gap < v.gap; });
+  // Union-find over the clusters, each group's lowest and highest vouched payoff.
   merge_ibuf_.resize(2 * static_cast<std::size_t>(K));
   int* parent = merge_ibuf_.data();
   int* relabel = parent + K;
-  std::vector<double> lo(pa_.begin(), pa_.end()), hi(pa_.begin(), pa_.end());
-  for (int c = 0; c < K; ++c) parent[c] = c;
+  merge_span_.resize(2 * static_cast<std::size_t>(K));
+  double *lo = merge_span_.data(), *hi = lo + K;
+  for (int c = 0; c < K; ++c) {
+    parent[c] = c;
+    lo[c] = hi[c] = vouch(c) ? payoff(c) : 0.0;
+  }
   auto root = [&](int c) {
     while (parent[c] != c) c = parent[c] = parent[parent[c]];
     return c;
   };
   bool joined = false;
-  for (const Edge& e : edges) {
+  for (const MergeEdge& e : merge_edges_) {
     const int ra = root(e.a), rb = root(e.b);
     if (ra == rb) continue;
     const double l = std::min(lo[ra], lo[rb]), h = std::max(hi[ra], hi[rb]);

@@ -395,14 +395,21 @@ class Agent {
   std::vector<double> Mw_;    // numerosities of [M]
   std::vector<int> labels_;   // cluster of each [M] member
   int nclusters_ = 0;
-  std::vector<double> pa_, pa_fsum_;     // prediction array
-  std::vector<double> choice_;           // what the best cluster is chosen by (pessimism)
-  std::vector<int> A_;                   // chosen action set (slots)
-  std::vector<double> applied_;          // applied action
-  std::vector<double> x_;                // clipped input
-  std::vector<int> mbuf_;                // match(): the slots that pass, compacted (capacity)
-  std::vector<double> merge_buf_;        // merge_clusters: centroids, sums (per cluster)
-  std::vector<int> merge_ibuf_;          // merge_clusters: union-find parents, new labels
+  std::vector<double> pa_, pa_fsum_;  // prediction array
+  std::vector<double> choice_;        // what the best cluster is chosen by (pessimism)
+  std::vector<int> A_;                // chosen action set (slots)
+  std::vector<double> applied_;       // applied action
+  std::vector<double> x_;             // clipped input
+  std::vector<int> mbuf_;             // match(): the slots that pass, compacted (capacity)
+  // merge_clusters' buffers: per cluster its centroid and sums, the union-find's parents and
+  // new labels, its groups' payoff spans, and the candidate pairs.
+  struct MergeEdge {
+    double gap;
+    int a, b;
+  };
+  std::vector<double> merge_buf_, merge_span_;
+  std::vector<int> merge_ibuf_;
+  std::vector<MergeEdge> merge_edges_;
   std::vector<double> pa_plain_;         // the prediction array's plain sums (zero fitness)
   std::vector<double> share_;            // fitness sharing: each credited rule's weight
   std::vector<double> votes_;            // deletion's votes, one per slot

@@ -206,8 +206,8 @@ constexpr int kMaxCreditWindow = 64;
     "clustering distance threshold, actions scaled to [0, 1]")                                     \
   X(double, cluster_merge, 0.0, 0.0, Range::non_negative(),                                        \
     "K > 0: neighbouring clusters of [M] (no other cluster's centroid in the ball on the two "    \
-    "centroids' segment) whose rules are accurate on average and whose predictions at x lie "   \
-    "within K error thresholds e0 of each other form one action set (0: off)")                  \
+    "centroids' segment) whose accurate experienced rules' predictions at x lie within K error " \
+    "thresholds e0 of each other form one action set (0: off)")                                  \
   C(Linkage, linkage, Linkage::Median, Linkage::Median, "median centroid single complete average", \
     "linkage method of the action clustering")                                                     \
   C(Threshold, threshold_mode, Threshold::Fixed, Threshold::Fixed, "fixed adaptive",               \
