@@ -936,12 +936,14 @@ def test_cluster_merge_joins_neighbouring_clusters_of_equal_payoff(bare_agent, m
     # Four accurate rules at x: actions 0.1 (prediction 0), 0.5, 0.7 and 0.9 (prediction 1
     # each), four clusters at cluster_threshold 0.1. With cluster_merge the three of
     # payoff 1, neighbours, become one action set (their Eq. 2 mean applied, 0.7); the
-    # one of payoff 0 stays apart. An inaccurate rule keeps its cluster apart, and so does
-    # a cluster of payoff 0 between two of payoff 1.
-    def run(actions, preds, errors):
+    # one of payoff 0 stays apart. An inaccurate rule vouches for nothing (its cluster
+    # stays apart, and splits its neighbours), and a cluster of payoff 0 between two of
+    # payoff 1 keeps them apart.
+    def run(actions, preds, errors, experience=100):
         ag = bare_agent(cluster_merge=merge)
         for a, p, e in zip(actions, preds, errors):
-            ag.insert([0.0], [1.0], [a], prediction=p, error=e, fitness=1.0, experience=100)
+            ag.insert([0.0], [1.0], [a], prediction=p, error=e, fitness=1.0,
+                      experience=experience)
         a = ag.act([0.5], explore=False, learn=False)
         return ag.step_stats()["clusters"], float(a[0])
     acc = [0.0] * 4
@@ -958,4 +960,10 @@ def test_cluster_merge_joins_neighbouring_clusters_of_equal_payoff(bare_agent, m
     clusters, _ = run([0.3, 0.6], [1.0, 1.15], [0.0, 0.0])
     assert clusters == (1 if merge else 2)
     clusters, _ = run([0.3, 0.6], [1.0, 1.5], [0.0, 0.0])
+    assert clusters == 2
+    # No chain along a slope: 1.0, 1.15, 1.3 join two by two at most (a group spans K e0).
+    clusters, _ = run([0.2, 0.5, 0.8], [1.0, 1.15, 1.3], [0.0, 0.0, 0.0])
+    assert clusters == (2 if merge else 3)
+    # Young rules (experience up to theta_sub 20) vouch for nothing.
+    clusters, _ = run([0.3, 0.6], [1.0, 1.0], [0.0, 0.0], experience=10)
     assert clusters == 2
