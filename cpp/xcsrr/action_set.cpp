@@ -202,10 +202,8 @@ void Agent::build_prediction_array(bool test) {
 // several clusters, each credited and evolved on a share of its trials; joined, they are
 // one niche for the choice, the credit and the GA, and the applied action is their Eq. 2
 // mean.
-void Agent::merge_clusters(bool test) {
+void Agent::merge_candidates(double e0, double tol) {
   const int K = nclusters_, na = na_, n = static_cast<int>(M_.size());
-  if (K < 2) return;
-  const double e0 = epsilon_threshold(), tol = p_.cluster_merge * e0;
   // Per cluster: centroid (na values), numerosity, the accurate rules' fitness and
   // fitness-weighted prediction at x.
   const std::size_t stride = static_cast<std::size_t>(na) + 3;
@@ -247,6 +245,16 @@ void Agent::merge_clusters(bool test) {
       if (adjacent) merge_edges_.push_back({gap, a, b});
     }
   }
+  // Each cluster's vouched payoff as the lowest and highest of its group, to begin with.
+  merge_span_.resize(2 * static_cast<std::size_t>(K));
+  for (int c = 0; c < K; ++c) merge_span_[c] = merge_span_[K + c] = vouch(c) ? payoff(c) : 0.0;
+}
+
+void Agent::merge_clusters(bool test) {
+  const int K = nclusters_, n = static_cast<int>(M_.size());
+  if (K < 2) return;
+  const double e0 = epsilon_threshold(), tol = p_.cluster_merge * e0;
+  merge_candidates(e0, tol);
   if (merge_edges_.empty()) return;
   std::stable_sort(merge_edges_.begin(), merge_edges_.end(),
                    [](const MergeEdge& u, const MergeEdge& v) { return u.gap < v.gap; });
@@ -254,12 +262,8 @@ void Agent::merge_clusters(bool test) {
   merge_ibuf_.resize(2 * static_cast<std::size_t>(K));
   int* parent = merge_ibuf_.data();
   int* relabel = parent + K;
-  merge_span_.resize(2 * static_cast<std::size_t>(K));
   double *lo = merge_span_.data(), *hi = lo + K;
-  for (int c = 0; c < K; ++c) {
-    parent[c] = c;
-    lo[c] = hi[c] = vouch(c) ? payoff(c) : 0.0;
-  }
+  for (int c = 0; c < K; ++c) parent[c] = c;
   auto root = [&](int c) {
     while (parent[c] != c) c = parent[c] = parent[parent[c]];
     return c;

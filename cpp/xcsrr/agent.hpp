@@ -224,6 +224,10 @@ class Agent {
   // cluster_merge > 0: joins neighbouring accurate clusters of equal payoff (after the
   // prediction array, which it then rebuilds for the joined clusters).
   void merge_clusters(bool test);
+  // merge_clusters' candidates: each cluster's centroid and vouched payoff (merge_buf_),
+  // the neighbouring vouched pairs within tol (merge_edges_), the payoffs as the spans
+  // the groups begin with (merge_span_: lows, then highs).
+  void merge_candidates(double e0, double tol);
   int select_cluster(bool explore, Rng& rng);
   int select_cluster_draw(bool explore, Rng& rng);  // the draw of select_cluster
   int greedy_cluster() const;                       // the choice's best cluster
