@@ -221,6 +221,13 @@ class Agent {
   void cluster();
   // test: a test decision's array (clip_test clips its predictions as clip_prediction does).
   void build_prediction_array(bool test = false);
+  // cluster_merge > 0: joins neighbouring accurate clusters of equal payoff (after the
+  // prediction array, which it then rebuilds for the joined clusters).
+  void merge_clusters(bool test);
+  // merge_clusters' candidates: each cluster's centroid and vouched payoff (merge_buf_),
+  // the neighbouring vouched pairs within tol (merge_edges_), the payoffs as the spans
+  // the groups begin with (merge_span_: lows, then highs).
+  void merge_candidates(double e0, double tol);
   int select_cluster(bool explore, Rng& rng);
   int select_cluster_draw(bool explore, Rng& rng);  // the draw of select_cluster
   int greedy_cluster() const;                       // the choice's best cluster
@@ -392,12 +399,21 @@ class Agent {
   std::vector<double> Mw_;    // numerosities of [M]
   std::vector<int> labels_;   // cluster of each [M] member
   int nclusters_ = 0;
-  std::vector<double> pa_, pa_fsum_;     // prediction array
-  std::vector<double> choice_;           // what the best cluster is chosen by (pessimism)
-  std::vector<int> A_;                   // chosen action set (slots)
-  std::vector<double> applied_;          // applied action
-  std::vector<double> x_;                // clipped input
-  std::vector<int> mbuf_;                // match(): the slots that pass, compacted (capacity)
+  std::vector<double> pa_, pa_fsum_;  // prediction array
+  std::vector<double> choice_;        // what the best cluster is chosen by (pessimism)
+  std::vector<int> A_;                // chosen action set (slots)
+  std::vector<double> applied_;       // applied action
+  std::vector<double> x_;             // clipped input
+  std::vector<int> mbuf_;             // match(): the slots that pass, compacted (capacity)
+  // merge_clusters' buffers: per cluster its centroid and sums, the union-find's parents and
+  // new labels, its groups' payoff spans, and the candidate pairs.
+  struct MergeEdge {
+    double gap;
+    int a, b;
+  };
+  std::vector<double> merge_buf_, merge_span_;
+  std::vector<int> merge_ibuf_;
+  std::vector<MergeEdge> merge_edges_;
   std::vector<double> pa_plain_;         // the prediction array's plain sums (zero fitness)
   std::vector<double> share_;            // fitness sharing: each credited rule's weight
   std::vector<double> votes_;            // deletion's votes, one per slot
