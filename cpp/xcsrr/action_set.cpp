@@ -3,6 +3,7 @@
 // array over the clusters (Eq. 1), the choice of a cluster and its applied action (Eq. 2).
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "xcsrr/agent.hpp"
 
@@ -69,22 +70,35 @@ void Agent::cluster() {
   const int* num = pop_.num.data();
   const double *act = pop_.act.data(), *x = x_.data();
   double *mact = Mact_.data(), *mraw = Mraw_.data(), *mw = Mw_.data();
-  for (int j = 0; j < n; ++j) {
-    const int s = M[j];
-    double* raw = mraw + static_cast<std::size_t>(j) * na;
-    if (full) rule_action(s, x, raw);
-    const double* a = by_offset ? act + static_cast<std::size_t>(s) * na : raw;
-    double* out = mact + static_cast<std::size_t>(j) * na;
-    for (int k = 0; k < na; ++k) {
-      if (local) {
-        const double u = (a[k] - a_lo[k]) / a_w[k];
-        out[k] = std::max(-1e150, std::min(1e150, u));
-      } else {
-        out[k] = scaled_action(k, a[k]);
+  // The actions' loop unrolled for NA (0: na at run time) actions.
+  auto rows = [&](auto na_c) {
+    constexpr int NA = decltype(na_c)::value;
+    const int nk = NA > 0 ? NA : na;
+    for (int j = 0; j < n; ++j) {
+      const int s = M[j];
+      double* raw = mraw + static_cast<std::size_t>(j) * nk;
+      if (full) rule_action(s, x, raw);
+      const double* a = by_offset ? act + static_cast<std::size_t>(s) * nk : raw;
+      double* out = mact + static_cast<std::size_t>(j) * nk;
+      for (int k = 0; k < nk; ++k) {
+        if (local) {
+          const double u = (a[k] - a_lo[k]) / a_w[k];
+          out[k] = std::max(-1e150, std::min(1e150, u));
+        } else {
+          out[k] = scaled_action(k, a[k]);
+        }
       }
+      mw[j] = num[s];
     }
-    mw[j] = num[s];
-  }
+  };
+  if (na == 1)
+    rows(std::integral_constant<int, 1>{});
+  else if (na == 2)
+    rows(std::integral_constant<int, 2>{});
+  else if (na == 3)
+    rows(std::integral_constant<int, 3>{});
+  else
+    rows(std::integral_constant<int, 0>{});
   double thr = p_.cluster_threshold;
   if (p_.action_levels >= 2)
     thr = 0.0;  // discrete actions: one action set per distinct action (XCS)
