@@ -310,6 +310,37 @@ def test_linear_predictions_rank_clusters_by_their_value_at_x(bare_agent):
     assert picks("constant") == pytest.approx([0.9, 0.9])
 
 
+@pytest.mark.parametrize("d, na", [(1, 1), (2, 2), (3, 3), (2, 3), (5, 4), (9, 1)])
+@pytest.mark.parametrize("cluster_by", ["action", "offset"])
+def test_linear_predictions_rank_clusters_in_any_dimension(d, na, cluster_by):
+    # The ranking above with d inputs and na actions (the prediction array's and the
+    # clustering's loops, unrolled for up to 3 inputs and actions, on every path): the
+    # last input varies, the others stay at their rules' centre (their centred input 0),
+    # so the same credits give the same predictions and picks.
+    ag = xcsrr.XCSRR([[0.0, 1.0]] * d, [[0.0, 1.0]] * na, gamma=0.0, theta_mna=1,
+                     theta_ga=1e9, N=50, seed=3, exploration="greedy", action_noise=0.0,
+                     action_update="none", action_weight="numerosity",
+                     prediction_model="linear", action_model="constant", cluster_by=cluster_by,
+                     epsilon_units="payoff", epsilon_0=0.2, best_action_deletion=0.0,
+                     absorb_radius=0.0, support_margin=0.0, pessimism=0.0, test_experience=0.0)
+    ag.insert([0.0] * d, [1.0] * d, [0.1] * na, prediction=5.0, fitness=0.5)
+    ag.insert([0.0] * d, [1.0] * d, [0.9] * na, prediction=4.0, fitness=0.5)
+    if na > 1:  # a third cluster, apart from the first in the last action alone, never picked
+        ag.insert([0.0] * d, [1.0] * d, [0.1] * (na - 1) + [0.6], prediction=1.0, fitness=0.5)
+    clusters = 3 if na > 1 else 2
+
+    def x_at(v):
+        return [0.5] * (d - 1) + [v]
+    for v, r in ((0.1, 9.0), (0.9, 1.0), (0.9, 1.0)):
+        assert ag.act(x_at(v), explore=False) == pytest.approx([0.1] * na)
+        assert ag.stats()["clusters"] == clusters
+        ag.reward(r, done=True)
+    assert near(ag.population()["prediction"][0], 11.0 / 3.0)
+    for v, a in ((0.1, 0.1), (0.9, 0.9)):
+        assert ag.act(x_at(v), explore=False, learn=False) == pytest.approx([a] * na)
+        assert ag.stats()["clusters"] == clusters
+
+
 def test_ga_children_inherit_the_linear_prediction(bare_agent):
     # One rule; a GA after its credit (periodic, theta_ga 0) without crossover makes two
     # children that differ from it by a tiny condition mutation: each starts from the
