@@ -73,3 +73,27 @@ def test_overlap_runs_after_the_measured_steps_and_gives_shares():
     assert 12 < got["overlap_mean_match"] < 28
     assert 0.1 < got["overlap_shared"] < 0.5
     assert 0.0 < got["overlap_moved"] < 0.2
+
+
+def test_pair_bench_gives_each_bench_its_own_params():
+    import json
+    import sys
+    script = pathlib.Path(__file__).parent.parent / "bench" / "pair_bench.py"
+    run = [sys.executable, str(script), "--a", BENCH, "--b", BENCH, "--pairs", "1"]
+    small = ["--", "--train", "500", "--measure", "50", "--N", "100"]
+    # One bench with other parameters learns differently: refused unless allowed.
+    other = ["--a-param", "cover_spread=volume", "--a-param", "r0=0.2"]
+    r = subprocess.run(run + other + small, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 1 and "learnt differently" in r.stderr
+    r = subprocess.run(run + other + ["--learnt-may-differ"] + small, capture_output=True,
+                       text=True, timeout=120, check=True)
+    out = json.loads(r.stdout.strip().splitlines()[-1])
+    assert out["mean_match_size"] != out["b_mean_match_size"]
+    # The same parameter on both: the same learning, checked.
+    same = ["--a-param", "r0=0.2", "--b-param", "r0=0.2"]
+    r = subprocess.run(run + same + small, capture_output=True, text=True, timeout=120,
+                       check=True)
+    assert "b_mean_match_size" not in json.loads(r.stdout.strip().splitlines()[-1])
+    r = subprocess.run(run + ["--a-param", "r0"] + small, capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 2 and "NAME=VALUE" in r.stderr
