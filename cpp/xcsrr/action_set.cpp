@@ -122,47 +122,51 @@ inline double test_vote(double f, double ex, double p, double kexp, bool opt, do
   return f * d;
 }
 
-// The sums of Eq. 1 over [M] (build_prediction_array's loop) for linear predictions: D
-// inputs (0: d at run time, at most 8), each rule's prediction from the centred inputs
-// (rule_prediction's arithmetic, in its order).
-struct PaSums {
-  const int *M, *labels;
-  int n, d;
-  std::size_t cap;
-  const double *Q, *V, *lo, *hi, *fit, *err, *ex;
-  const double *lo_b, *hi_b, *range, *xi;
-  bool clamp, opt;
-  double plo, phi, kexp, k;
-  double *pa, *choice, *fsum, *plain;
-};
+}  // namespace
 
 template <int D>
-void pa_sums(const PaSums& a) {
-  const int d = D > 0 ? D : a.d;
-  const std::size_t cap = a.cap;
-  // The inputs' bounds in local arrays: the stores into the sums cannot alias them.
-  double lo_b[8], hi_b[8], range[8], xi[8];
-  for (int i = 0; i < d; ++i) lo_b[i] = a.lo_b[i], hi_b[i] = a.hi_b[i], range[i] = a.range[i];
-  for (int i = 0; i < d; ++i) xi[i] = a.xi[i];
-  for (int j = 0; j < a.n; ++j) {
-    const int s = a.M[j], c = a.labels[j];
-    double p = a.Q[s];
-    const double* v = a.V + static_cast<std::size_t>(s) * d;
-    for (int i = 0; i < d; ++i) {
-      const double lo = std::max(lo_b[i], a.lo[i * cap + s]);
-      const double hi = std::min(hi_b[i], a.hi[i * cap + s]);
-      p += v[i] * ((xi[i] - 0.5 * (lo + hi)) / range[i]);
+void Agent::prediction_sums(bool clamp, bool opt, double kexp) {
+  // Through local pointers and the inputs' bounds in local arrays (the stores into the sums
+  // could alias the population's arrays, which the compiler would otherwise reload for
+  // every rule): rule_prediction's arithmetic, in its order.
+  constexpr int kInputs = 8;
+  const int d = D > 0 ? D : d_;
+  double lo_b[kInputs], hi_b[kInputs], range[kInputs], xi[kInputs];
+  for (int i = 0; D >= 0 && i < d; ++i) {
+    const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
+    lo_b[i] = L, hi_b[i] = L + R, range[i] = in_b_(i, 1) - in_b_(i, 0), xi[i] = x_[i];
+  }
+  const double plo = payoff_lo_, phi = payoff_hi_, k = p_.pessimism;
+  const int n = static_cast<int>(M_.size());
+  const std::size_t cap = static_cast<std::size_t>(pop_.cap);
+  const int *M = M_.data(), *labels = labels_.data();
+  const double *Q = pop_.Q.data(), *V = pop_.V.data(), *plo_c = pop_.lo.data(),
+               *phi_c = pop_.hi.data(), *fit = pop_.fit.data(), *err = pop_.err.data(),
+               *ex = pop_.exp.data();
+  double *pa = pa_.data(), *choice = choice_.data(), *fsum_c = pa_fsum_.data(),
+         *plain = pa_plain_.data();
+  for (int j = 0; j < n; ++j) {
+    const int s = M[j], c = labels[j];
+    double p;
+    if (D < 0) {
+      p = rule_prediction(s, x_.data());
+    } else {
+      p = Q[s];
+      const double* v = V + static_cast<std::size_t>(s) * d;
+      for (int i = 0; i < d; ++i) {
+        const double lo = std::max(lo_b[i], plo_c[i * cap + s]);
+        const double hi = std::min(hi_b[i], phi_c[i * cap + s]);
+        p += v[i] * ((xi[i] - 0.5 * (lo + hi)) / range[i]);
+      }
     }
-    if (a.clamp) p = std::min(a.phi, std::max(a.plo, p));
-    const double f = test_vote(a.fit[s], a.ex[s], p, a.kexp, a.opt, a.plo, a.phi);
-    a.pa[c] += p * f;
-    a.choice[c] += (p - a.k * a.err[s]) * f;
-    a.fsum[c] += f;
-    a.plain[c] += p;
+    if (clamp) p = std::min(phi, std::max(plo, p));
+    const double f = test_vote(fit[s], ex[s], p, kexp, opt, plo, phi);
+    pa[c] += p * f;
+    choice[c] += (p - k * err[s]) * f;
+    fsum_c[c] += f;
+    plain[c] += p;
   }
 }
-
-}  // namespace
 
 void Agent::build_prediction_array(bool test) {
   pa_.assign(nclusters_, 0.0);
@@ -174,71 +178,26 @@ void Agent::build_prediction_array(bool test) {
   const double k = p_.pessimism;
   // test_experience: a test decision discounts each young rule's vote (its fitness here).
   const double kexp = test ? p_.test_experience : 0.0;
-  // The sums of Eq. 1 through local pointers and the inputs' bounds read once (the
-  // stores into the sums could alias the population's arrays, which the compiler would
-  // otherwise reload for every rule): rule_prediction's arithmetic, in its order.
   const bool clamp = clip && payoff_seen_, opt = p_.test_experience_optimism && payoff_seen_;
-  const double plo = payoff_lo_, phi = payoff_hi_;
   constexpr int kInputs = 8;
-  const bool constant = p_.prediction_model == PredictionModel::Constant;
-  if (constant || d_ > kInputs) {
-    for (std::size_t j = 0; j < M_.size(); ++j) {
-      const int s = M_[j], c = labels_[j];
-      double p = rule_prediction(s, x_.data());
-      if (clamp) p = std::min(phi, std::max(plo, p));
-      const double f = test_vote(pop_.fit[s], pop_.exp[s], p, kexp, opt, plo, phi);
-      pa_[c] += p * f;
-      choice_[c] += (p - k * pop_.err[s]) * f;
-      pa_fsum_[c] += f;
-      pa_plain_[c] += p;
-    }
-  } else {
-    double lo_b[kInputs], hi_b[kInputs], range[kInputs], xi[kInputs];
-    for (int i = 0; i < d_; ++i) {
-      const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
-      lo_b[i] = L, hi_b[i] = L + R, range[i] = in_b_(i, 1) - in_b_(i, 0), xi[i] = x_[i];
-    }
-    const PaSums a{M_.data(),
-                   labels_.data(),
-                   static_cast<int>(M_.size()),
-                   d_,
-                   static_cast<std::size_t>(pop_.cap),
-                   pop_.Q.data(),
-                   pop_.V.data(),
-                   pop_.lo.data(),
-                   pop_.hi.data(),
-                   pop_.fit.data(),
-                   pop_.err.data(),
-                   pop_.exp.data(),
-                   lo_b,
-                   hi_b,
-                   range,
-                   xi,
-                   clamp,
-                   opt,
-                   plo,
-                   phi,
-                   kexp,
-                   k,
-                   pa_.data(),
-                   choice_.data(),
-                   pa_fsum_.data(),
-                   pa_plain_.data()};
-    // The inputs' loop unrolled where their number is small (the same sums in order).
-    switch (d_) {
-      case 1:
-        pa_sums<1>(a);
-        break;
-      case 2:
-        pa_sums<2>(a);
-        break;
-      case 3:
-        pa_sums<3>(a);
-        break;
-      default:
-        pa_sums<0>(a);
-        break;
-    }
+  const bool general = p_.prediction_model == PredictionModel::Constant || d_ > kInputs;
+  // The inputs' loop unrolled where their number is small (the same sums in order).
+  switch (general ? -1 : d_) {
+    case -1:
+      prediction_sums<-1>(clamp, opt, kexp);
+      break;
+    case 1:
+      prediction_sums<1>(clamp, opt, kexp);
+      break;
+    case 2:
+      prediction_sums<2>(clamp, opt, kexp);
+      break;
+    case 3:
+      prediction_sums<3>(clamp, opt, kexp);
+      break;
+    default:
+      prediction_sums<0>(clamp, opt, kexp);
+      break;
   }
   // Eq. 1; the unweighted mean where every fitness in the cluster is zero. The choice of
   // the best cluster reads the same mean of each prediction less k times its error (a

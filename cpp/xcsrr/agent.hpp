@@ -221,6 +221,10 @@ class Agent {
   void cluster();
   // test: a test decision's array (clip_test clips its predictions as clip_prediction does).
   void build_prediction_array(bool test = false);
+  // Its sums over [M]: D inputs unrolled (1-3), 0 for the linear loop over d_ (up to 8), -1
+  // for rule_prediction (constant predictions, or more inputs).
+  template <int D>
+  void prediction_sums(bool clamp, bool opt, double kexp);
   int select_cluster(bool explore, Rng& rng);
   int select_cluster_draw(bool explore, Rng& rng);  // the draw of select_cluster
   int greedy_cluster() const;                       // the choice's best cluster
