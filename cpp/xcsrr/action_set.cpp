@@ -3,6 +3,7 @@
 // array over the clusters (Eq. 1), the choice of a cluster and its applied action (Eq. 2).
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "xcsrr/agent.hpp"
 
@@ -69,22 +70,35 @@ void Agent::cluster() {
   const int* num = pop_.num.data();
   const double *act = pop_.act.data(), *x = x_.data();
   double *mact = Mact_.data(), *mraw = Mraw_.data(), *mw = Mw_.data();
-  for (int j = 0; j < n; ++j) {
-    const int s = M[j];
-    double* raw = mraw + static_cast<std::size_t>(j) * na;
-    if (full) rule_action(s, x, raw);
-    const double* a = by_offset ? act + static_cast<std::size_t>(s) * na : raw;
-    double* out = mact + static_cast<std::size_t>(j) * na;
-    for (int k = 0; k < na; ++k) {
-      if (local) {
-        const double u = (a[k] - a_lo[k]) / a_w[k];
-        out[k] = std::max(-1e150, std::min(1e150, u));
-      } else {
-        out[k] = scaled_action(k, a[k]);
+  // The actions' loop unrolled for NA (0: na at run time) actions.
+  auto rows = [&](auto na_c) {
+    constexpr int NA = decltype(na_c)::value;
+    const int nk = NA > 0 ? NA : na;
+    for (int j = 0; j < n; ++j) {
+      const int s = M[j];
+      double* raw = mraw + static_cast<std::size_t>(j) * nk;
+      if (full) rule_action(s, x, raw);
+      const double* a = by_offset ? act + static_cast<std::size_t>(s) * nk : raw;
+      double* out = mact + static_cast<std::size_t>(j) * nk;
+      for (int k = 0; k < nk; ++k) {
+        if (local) {
+          const double u = (a[k] - a_lo[k]) / a_w[k];
+          out[k] = std::max(-1e150, std::min(1e150, u));
+        } else {
+          out[k] = scaled_action(k, a[k]);
+        }
       }
+      mw[j] = num[s];
     }
-    mw[j] = num[s];
-  }
+  };
+  if (na == 1)
+    rows(std::integral_constant<int, 1>{});
+  else if (na == 2)
+    rows(std::integral_constant<int, 2>{});
+  else if (na == 3)
+    rows(std::integral_constant<int, 3>{});
+  else
+    rows(std::integral_constant<int, 0>{});
   double thr = p_.cluster_threshold;
   if (p_.action_levels >= 2)
     thr = 0.0;  // discrete actions: one action set per distinct action (XCS)
@@ -110,6 +124,50 @@ inline double test_vote(double f, double ex, double p, double kexp, bool opt, do
 
 }  // namespace
 
+template <int D>
+void Agent::prediction_sums(bool clamp, bool opt, double kexp) {
+  // Through local pointers and the inputs' bounds in local arrays (the stores into the sums
+  // could alias the population's arrays, which the compiler would otherwise reload for
+  // every rule): rule_prediction's arithmetic, in its order.
+  constexpr int kInputs = 8;
+  const int d = D > 0 ? D : d_;
+  double lo_b[kInputs], hi_b[kInputs], range[kInputs], xi[kInputs];
+  for (int i = 0; D >= 0 && i < d; ++i) {
+    const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
+    lo_b[i] = L, hi_b[i] = L + R, range[i] = in_b_(i, 1) - in_b_(i, 0), xi[i] = x_[i];
+  }
+  const double plo = payoff_lo_, phi = payoff_hi_, k = p_.pessimism;
+  const int n = static_cast<int>(M_.size());
+  const std::size_t cap = static_cast<std::size_t>(pop_.cap);
+  const int *M = M_.data(), *labels = labels_.data();
+  const double *Q = pop_.Q.data(), *V = pop_.V.data(), *plo_c = pop_.lo.data(),
+               *phi_c = pop_.hi.data(), *fit = pop_.fit.data(), *err = pop_.err.data(),
+               *ex = pop_.exp.data();
+  double *pa = pa_.data(), *choice = choice_.data(), *fsum_c = pa_fsum_.data(),
+         *plain = pa_plain_.data();
+  for (int j = 0; j < n; ++j) {
+    const int s = M[j], c = labels[j];
+    double p;
+    if (D < 0) {
+      p = rule_prediction(s, x_.data());
+    } else {
+      p = Q[s];
+      const double* v = V + static_cast<std::size_t>(s) * d;
+      for (int i = 0; i < d; ++i) {
+        const double lo = std::max(lo_b[i], plo_c[i * cap + s]);
+        const double hi = std::min(hi_b[i], phi_c[i * cap + s]);
+        p += v[i] * ((xi[i] - 0.5 * (lo + hi)) / range[i]);
+      }
+    }
+    if (clamp) p = std::min(phi, std::max(plo, p));
+    const double f = test_vote(fit[s], ex[s], p, kexp, opt, plo, phi);
+    pa[c] += p * f;
+    choice[c] += (p - k * err[s]) * f;
+    fsum_c[c] += f;
+    plain[c] += p;
+  }
+}
+
 void Agent::build_prediction_array(bool test) {
   pa_.assign(nclusters_, 0.0);
   pa_fsum_.assign(nclusters_, 0.0);
@@ -120,45 +178,26 @@ void Agent::build_prediction_array(bool test) {
   const double k = p_.pessimism;
   // test_experience: a test decision discounts each young rule's vote (its fitness here).
   const double kexp = test ? p_.test_experience : 0.0;
-  // The sums of Eq. 1 through local pointers and the inputs' bounds read once (the
-  // stores into the sums could alias the population's arrays, which the compiler would
-  // otherwise reload for every rule): rule_prediction's arithmetic, in its order.
   const bool clamp = clip && payoff_seen_, opt = p_.test_experience_optimism && payoff_seen_;
-  const double plo = payoff_lo_, phi = payoff_hi_;
   constexpr int kInputs = 8;
-  const bool local = p_.prediction_model != PredictionModel::Constant && d_ <= kInputs;
-  double lo_b[kInputs], hi_b[kInputs], range[kInputs], xi[kInputs];
-  for (int i = 0; local && i < d_; ++i) {
-    const double L = in_b_(i, 0), R = in_b_(i, 1) - L;
-    lo_b[i] = L, hi_b[i] = L + R, range[i] = in_b_(i, 1) - in_b_(i, 0), xi[i] = x_[i];
-  }
-  const int d = d_, n = static_cast<int>(M_.size());
-  const std::size_t cap = static_cast<std::size_t>(pop_.cap);
-  const double *Q = pop_.Q.data(), *V = pop_.V.data(), *plo_c = pop_.lo.data(),
-               *phi_c = pop_.hi.data(), *fit = pop_.fit.data(), *err = pop_.err.data(),
-               *ex = pop_.exp.data();
-  double *pa = pa_.data(), *choice = choice_.data(), *fsum_c = pa_fsum_.data(),
-         *plain = pa_plain_.data();
-  for (int j = 0; j < n; ++j) {
-    const int s = M_[j], c = labels_[j];
-    double p;
-    if (local) {
-      p = Q[s];
-      const double* v = V + static_cast<std::size_t>(s) * d;
-      for (int i = 0; i < d; ++i) {
-        const double lo = std::max(lo_b[i], plo_c[i * cap + s]);
-        const double hi = std::min(hi_b[i], phi_c[i * cap + s]);
-        p += v[i] * ((xi[i] - 0.5 * (lo + hi)) / range[i]);
-      }
-    } else {
-      p = rule_prediction(s, x_.data());
-    }
-    if (clamp) p = std::min(phi, std::max(plo, p));
-    const double f = test_vote(fit[s], ex[s], p, kexp, opt, plo, phi);
-    pa[c] += p * f;
-    choice[c] += (p - k * err[s]) * f;
-    fsum_c[c] += f;
-    plain[c] += p;
+  const bool general = p_.prediction_model == PredictionModel::Constant || d_ > kInputs;
+  // The inputs' loop unrolled where their number is small (the same sums in order).
+  switch (general ? -1 : d_) {
+    case -1:
+      prediction_sums<-1>(clamp, opt, kexp);
+      break;
+    case 1:
+      prediction_sums<1>(clamp, opt, kexp);
+      break;
+    case 2:
+      prediction_sums<2>(clamp, opt, kexp);
+      break;
+    case 3:
+      prediction_sums<3>(clamp, opt, kexp);
+      break;
+    default:
+      prediction_sums<0>(clamp, opt, kexp);
+      break;
   }
   // Eq. 1; the unweighted mean where every fitness in the cluster is zero. The choice of
   // the best cluster reads the same mean of each prediction less k times its error (a

@@ -228,6 +228,10 @@ class Agent {
   // the neighbouring vouched pairs within tol (merge_edges_), the payoffs as the spans
   // the groups begin with (merge_span_: lows, then highs).
   void merge_candidates(double e0, double tol);
+  // Its sums over [M]: D inputs unrolled (1-3), 0 for the linear loop over d_ (up to 8), -1
+  // for rule_prediction (constant predictions, or more inputs).
+  template <int D>
+  void prediction_sums(bool clamp, bool opt, double kexp);
   int select_cluster(bool explore, Rng& rng);
   int select_cluster_draw(bool explore, Rng& rng);  // the draw of select_cluster
   int greedy_cluster() const;                       // the choice's best cluster
