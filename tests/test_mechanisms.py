@@ -997,3 +997,16 @@ def test_cluster_merge_joins_neighbouring_clusters_of_equal_payoff(bare_agent, m
     # Young rules (experience up to theta_sub 20) vouch for nothing.
     clusters, _ = run([0.3, 0.6], [1.0, 1.0], [0.0, 0.0], experience=10)
     assert clusters == 2
+
+
+def test_cluster_merge_keeps_discrete_actions_on_their_levels(bare_agent):
+    # Three levels 0, 0.5, 1; the two upper ones pay 1 (accurate, experienced), 0 pays 0.
+    # With action_levels each level is its own action set (XCS): cluster_merge joins none,
+    # so the applied action is a level (joined, it would be their mean 0.75).
+    for merge in (0.0, 1.0):
+        ag = bare_agent(action_levels=3, cluster_merge=merge)
+        for a, p in ((0.0, 0.0), (0.5, 1.0), (1.0, 1.0)):
+            ag.insert([0.0], [1.0], [a], prediction=p, error=0.0, fitness=1.0, experience=100)
+        a = ag.act([0.5], explore=False, learn=False)
+        assert ag.step_stats()["clusters"] == 3
+        assert float(a[0]) in (0.0, 0.5, 1.0)

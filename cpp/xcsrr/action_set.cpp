@@ -291,7 +291,9 @@ void Agent::merge_candidates(double e0, double tol) {
 
 void Agent::merge_clusters(bool test) {
   const int K = nclusters_, n = static_cast<int>(M_.size());
-  if (K < 2) return;
+  // Discrete actions: each level stays its own action set (XCS), and the mean of joined
+  // levels would be no level.
+  if (K < 2 || p_.action_levels >= 2) return;
   const double e0 = epsilon_threshold(), tol = p_.cluster_merge * e0;
   merge_candidates(e0, tol);
   if (merge_edges_.empty()) return;

@@ -211,7 +211,7 @@ constexpr int kMaxCreditWindow = 64;
   X(double, cluster_merge, 0.0, 0.0, Range::non_negative(),                                        \
     "K > 0: neighbouring clusters of [M] (no other cluster's centroid in the ball on the two "    \
     "centroids' segment) whose accurate experienced rules' predictions at x lie within K error " \
-    "thresholds e0 of each other form one action set (0: off)")                                  \
+    "thresholds e0 of each other form one action set (0: off; with action_levels, none)")        \
   C(Linkage, linkage, Linkage::Median, Linkage::Median, "median centroid single complete average", \
     "linkage method of the action clustering")                                                     \
   C(Threshold, threshold_mode, Threshold::Fixed, Threshold::Fixed, "fixed adaptive",               \
