@@ -1010,3 +1010,25 @@ def test_cluster_merge_keeps_discrete_actions_on_their_levels(bare_agent):
         a = ag.act([0.5], explore=False, learn=False)
         assert ag.step_stats()["clusters"] == 3
         assert float(a[0]) in (0.0, 0.5, 1.0)
+
+
+def test_cluster_merge_truncated_credit_bootstraps_on_the_joined_sets(bare_agent):
+    # A rule alone at x = 0.1 (prediction 0, new) is credited r + gamma max PA of x = 0.5,
+    # where two accurate clusters predict 1.0 and 1.15 (joined by cluster_merge 1, e0 0.2:
+    # one action set of PA 1.075). The truncated episode bootstraps on the same array as
+    # the next learning step does: 0.5 * 1.075 with the merge, 0.5 * 1.15 without.
+    def credited(merge, truncated):
+        ag = bare_agent(gamma=0.5, cluster_merge=merge)
+        ag.insert([0.0], [0.2], [0.5], prediction=0.0, error=0.0, fitness=1.0)
+        for a, p in ((0.3, 1.0), (0.6, 1.15)):
+            ag.insert([0.4], [1.0], [a], prediction=p, error=0.0, fitness=1.0, experience=100)
+        ag.act([0.1], explore=False)
+        if truncated:
+            ag.reward(0.0, truncated=True, next_x=[0.5])
+        else:
+            ag.reward(0.0)
+            ag.act([0.5], explore=False)
+        return float(ag.population()["prediction"][0])
+    for merge, pa in ((0.0, 1.15), (1.0, 1.075)):
+        assert credited(merge, False) == pytest.approx(0.5 * pa)
+        assert credited(merge, True) == pytest.approx(0.5 * pa)

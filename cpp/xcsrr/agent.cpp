@@ -453,7 +453,7 @@ void Agent::reward_truncated(double r, const double* next_x) {
   if (pending_.window.capacity() > 0) return reward(r, true);
   // The episode was cut (a time limit), not ended: the payoff bootstraps on the value of
   // the state it was cut at, max PA there (no covering, no draw; unclipped, as learning
-  // reads it).
+  // reads it; over the action sets a learning step there would choose from).
   const StepStats kept = last_;
   double* x = x_.data();
   for (int i = 0; i < d_; ++i) x[i] = std::min(in_b_(i, 1), std::max(in_b_(i, 0), next_x[i]));
@@ -463,6 +463,7 @@ void Agent::reward_truncated(double r, const double* next_x) {
   if (!M_.empty()) {
     cluster();
     build_prediction_array();
+    if (p_.cluster_merge > 0.0) merge_clusters(false);
     mx = *std::max_element(pa_.begin(), pa_.end());
   }
   last_ = kept;
