@@ -1032,3 +1032,40 @@ def test_cluster_merge_truncated_credit_bootstraps_on_the_joined_sets(bare_agent
     for merge, pa in ((0.0, 1.15), (1.0, 1.075)):
         assert credited(merge, False) == pytest.approx(0.5 * pa)
         assert credited(merge, True) == pytest.approx(0.5 * pa)
+
+
+@pytest.mark.parametrize("keep_own", [False, True])
+def test_bootstrapped_credit_takes_e0_on_every_bootstrapping_path(bare_agent, keep_own):
+    # The set S at x = 0.1: A (error 0.01) and B (error 0.05), experienced, predicting the
+    # payoff 1 exactly, fitness 0.5 each; e0 0.2. Its own threshold (epsilon_niche 2 times
+    # A's error, 0.017 after the update) leaves B inaccurate, and A's fitness rises; e0
+    # keeps both accurate and their fitness equal. A terminal credit takes the set's own
+    # threshold (also right after a bootstrapped credit of another set: the mark is
+    # reset); r + gamma max PA, at the next learning step or at a truncation, takes e0
+    # (epsilon_niche_bootstrap: its own threshold too).
+    def fitness_gap(path):
+        ag = bare_agent(gamma=0.5, epsilon_niche=2.0, epsilon_niche_trust=0.0,
+                        epsilon_niche_bootstrap=keep_own)
+        for e in (0.01, 0.05):
+            ag.insert([0.0], [0.2], [0.5], prediction=1.0, error=e, fitness=0.5,
+                      experience=100)
+        ag.insert([0.4], [1.0], [0.5], prediction=2.0, error=0.0, fitness=0.5,
+                  experience=100)
+        if path == "after bootstrap":
+            ag.act([0.5], explore=False)
+            ag.reward(0.0)
+        ag.act([0.1], explore=False)
+        if path == "next step":
+            ag.reward(0.0)
+            ag.act([0.5], explore=False)
+        elif path == "truncated":
+            ag.reward(0.0, truncated=True, next_x=[0.5])
+        else:
+            ag.reward(1.0, done=True)
+        f = ag.population()["fitness"]
+        return float(f[0] - f[1])
+    own = pytest.approx(0.15, abs=0.01)   # 0.575 - 0.425
+    assert fitness_gap("terminal") == own
+    assert fitness_gap("after bootstrap") == own
+    for path in ("next step", "truncated"):
+        assert fitness_gap(path) == (own if keep_own else pytest.approx(0.0, abs=1e-12))
