@@ -212,6 +212,10 @@ MUTATIONS = [
      "if (pop_.exp[s] > p_.theta_sub && pop_.err[s] < e0) {", "if (pop_.exp[s] > p_.theta_sub) {"),
     ("action_set: cluster_merge chains along a slope", "cpp/xcsrr/action_set.cpp",
      "    if (!(h - l <= tol)) continue;\n", ""),
+    ("action_set: cluster_merge joins discrete action levels", "cpp/xcsrr/action_set.cpp",
+     "  if (K < 2 || p_.action_levels >= 2) return;", "  if (K < 2) return;"),
+    ("agent: a truncated episode bootstraps on the clusters before cluster_merge",
+     "cpp/xcsrr/agent.cpp", "    if (p_.cluster_merge > 0.0) merge_clusters(false);\n", ""),
     ("ga: absorb_accurate lets an inaccurate rule absorb", "cpp/xcsrr/ga.cpp",
      "if (p_.absorb_accurate && !could_subsume(q)) continue;", ""),
     ("ga: m_decades' step drawn uniformly", "cpp/xcsrr/ga.cpp",
@@ -332,6 +336,10 @@ MUTATIONS = [
     ("agent: the multi-step credit not marked bootstrapped", "cpp/xcsrr/agent.cpp",
      "    credit_bootstrap_ = true;\n    credit(pending_.prev_noisy",
      "    credit(pending_.prev_noisy"),
+    ("agent: the truncated credit not marked bootstrapped", "cpp/xcsrr/agent.cpp",
+     "  credit_bootstrap_ = true;\n  credit(pending_.cur_noisy", "  credit(pending_.cur_noisy"),
+    ("update: the bootstrapped mark kept after the credit", "cpp/xcsrr/update.cpp",
+     "  run_ga(set);\n  credit_bootstrap_ = false;\n", "  run_ga(set);\n"),
 ]
 
 MUTATIONS += [
