@@ -484,7 +484,7 @@ def test_the_counterfactual_credit_beats_the_constant_at_short_holds():
 
 def test_bad_options_name_the_problem():
     with pytest.raises(ValueError, match="credit_window"):
-        xcsrr.Params(credit_window=2)  # gamma 0.71 by default: n-step credit needs 0
+        xcsrr.Params(credit_window=2)  # gamma 0.95 by default: n-step credit needs 0
     with pytest.raises(ValueError, match="credit_window"):
         xcsrr.Params(gamma=0.0, credit_window=65)
     with pytest.raises(ValueError, match="credit_window"):

@@ -33,7 +33,7 @@ def test_same_seed_same_actions_same_bytes():
 def test_load_continues_exactly(tmp_path):
     a = make()
     run(a, 400, np.random.default_rng(1))
-    # Leave multi-step credit pending (gamma = 0.71 and no episode end).
+    # Leave multi-step credit pending (gamma > 0 and no episode end).
     a.act(np.full(3, 0.3))
     a.reward(4.0, done=False)
     path = tmp_path / "agent.xcsrr"
@@ -302,7 +302,7 @@ def test_explore_ipw_weights_of_pending_credit_are_saved_and_forgeries_refused()
                     explore_ipw=1.0)
     run(a, 400, np.random.default_rng(1))
     a.act(np.full(3, 0.3))
-    a.reward(4.0, done=False)   # the previous set pending (gamma 0.71)
+    a.reward(4.0, done=False)   # the previous set pending (gamma 0.95)
     a.act(np.full(3, 0.6))      # and the current one
     data = a.to_bytes()
     f = SavedFile(data)
