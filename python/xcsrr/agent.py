@@ -199,8 +199,9 @@ class XCSRR:
         ``r + gamma * max(PA)`` when the next learning step's prediction array is known.
         ``truncated`` (a time limit cut the episode, which did not end): the credit
         bootstraps on ``next_x``, the observation it was cut at:
-        ``r + gamma * max(PA(next_x))``, PA as a test step sees it. ``done`` wins when both
-        are set. With ``gamma == 0`` every reward is credited at once; with
+        ``r + gamma * max(PA(next_x))``, PA there as learning reads it (no covering: the
+        nearest rules if none match; every fitness whole, no ``clip_test``). ``done`` wins
+        when both are set. With ``gamma == 0`` every reward is credited at once; with
         ``credit_window = W > 1`` each action set is credited with the mean of the rewards
         of the W decisions starting with its own (``done`` or ``truncated``: every
         pending set with the mean of the rewards it has).
