@@ -385,9 +385,10 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
     assert c.stride == 1
     # The learner's defaults for all the formulation does not set (theta_GA in decisions:
     # Table 1's 60 steps at one decision per step), but the counterfactual credit's slow
-    # learning rates.
+    # learning rates and the choice and noise the formulation was chosen with.
     assert c.agent.params == xcsrr.Params(gamma=0.0, credit_window=1, beta=0.005,
-                                          beta_action=0.005, absorb_radius=0.3)
+                                          beta_action=0.005, absorb_radius=0.3,
+                                          support_margin=1.0, noise_share=0.5)
     # A slower decision (or multi-step credit) takes the hindsight reward and the
     # learner's rates; asked for explicitly, the counterfactual credit refuses them.
     slow = controllers.make("xcsrr_model", torso, 0, decision=30)
@@ -401,6 +402,7 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
     xz = lambda: tasks.make_plant("torso", "xz", 1.0)  # noqa: E731
     assert controllers.make("xcsrr_model", xz, 0).agent.params.N == 1000
     assert controllers.make("xcsrr_model", xz, 0, params={"N": 500}).agent.params.N == 500
+    assert controllers.make("xcsrr_model", xz, 0).agent.params.support_margin == 1.0
     np.testing.assert_allclose(c.agent.input_bounds, [[-2.0, 12.0]])
     # The cancelling box: x = -h F / (m g) for F in [0, 10] N, as a stroke fraction, +-0.1.
     lo = sim.torso_cancel_offset(10.0) / torso().params.stroke_x

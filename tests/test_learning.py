@@ -17,11 +17,14 @@ _spec.loader.exec_module(suite)
 
 # name: (seed, steps, measured score, bound, largest fraction of the constant baseline)
 CASES = {
-    # The defaults (epsilon-greedy explore steps, epsilon 0.4; noise 0.05 on half of them,
-    # the error learnt on the others; no action mutation; near children absorbed; the best
-    # cluster chosen by prediction less error, the best-supported within one error
-    # threshold; each rule credited with its payoff model's payoff of its own action, a
-    # set's own threshold where the models hold). With the shared credit
+    # The defaults (epsilon-greedy explore steps, epsilon 0.4; noise 0.05 on every one of
+    # them; no action mutation; near children absorbed; the best cluster chosen by
+    # prediction less error; each rule credited with its payoff model's payoff of its own
+    # action, a set's own threshold where the models hold). With noise on half the explore
+    # steps, the error learnt on the others, and the best-supported cluster within one error
+    # threshold (noise_share=0.5 support_margin=1, the defaults before): sine 0.0161, plane
+    # 0.0056, curve 0.0146, steps 0.0348, bandit 0.0235, bench 0.820; the figures below
+    # were measured with those. With the shared credit
     # (action_credit="shared", epsilon_niche=0) instead: sine 0.0214, plane 0.0102, curve
     # 0.0089, steps 0.0550, bandit 0.0243, bench 0.7089 at these budgets (at the suite's
     # full budgets over 5 seeds the local credit wins on sine, curve and the bandit). Each
@@ -36,13 +39,13 @@ CASES = {
     # 0.0088, curve 0.0229, steps 0.0394, bandit 0.0254, bench 0.829; with the clipped
     # volume at r0 0.2 (cover_spread=volume r0=0.2) and local_first: sine 0.0171, plane
     # 0.0120, curve 0.0168, steps 0.0350, bandit 0.0244, bench 0.799.
-    "sine": (1, 10000, 0.0161, 0.0185, 0.3),
-    "plane": (1, 10000, 0.0056, 0.0065, 0.5),
-    "curve": (1, 10000, 0.0146, 0.0168, 0.4),
-    "steps": (1, 20000, 0.0348, 0.0400, 0.4),
-    "bandit": (2, 15000, 0.0235, 0.0270, 0.5),
+    "sine": (1, 10000, 0.0082, 0.0095, 0.3),
+    "plane": (1, 10000, 0.0091, 0.0105, 0.5),
+    "curve": (1, 10000, 0.0109, 0.0125, 0.4),
+    "steps": (1, 20000, 0.0485, 0.0555, 0.4),
+    "bandit": (2, 15000, 0.0168, 0.0195, 0.5),
     # 3 -> 3: regret of 10; the best constant action 1.80, constant predictions 1.76.
-    "bench": (1, 15000, 0.820, 0.94, 0.75),
+    "bench": (1, 15000, 0.531, 0.62, 0.75),
 }
 
 
@@ -66,16 +69,20 @@ def test_corridor_reaches_the_goal_near_the_optimum():
 
 def test_long_corridor_needs_a_long_discount_and_e0_for_bootstrapped_payoffs():
     # -1 a step over 18-25 steps: with gamma 0.95 and a bootstrapped payoff judged against
-    # e0 (Params()) the greedy rollouts are within 10% of the optimum (measured 1.078 with
-    # seed 1); with the set's own threshold for bootstrapped payoffs too
-    # (epsilon_niche_bootstrap=True, before) 3.27, and with Table 1's gamma 0.71 4.65, a
-    # policy that never arrives (payoffs beyond ~9 steps within e0 of their floor).
+    # e0 (Params()) the greedy rollouts are within 5% of the optimum (measured 1.023 on
+    # seeds 2 and 3); with the set's own threshold for bootstrapped payoffs too
+    # (epsilon_niche_bootstrap=True) 1.244 and 1.259, with the best-supported cluster within
+    # one error threshold (support_margin=1) 1.023 and 1.270, and with Table 1's gamma 0.71
+    # 4.43 and 4.65, a policy that never arrives (payoffs beyond ~9 steps within e0 of their
+    # floor).
     def score(**kw):
-        return suite.run_long_corridor(1, xcsrr.Params(**kw), quick=False)["score"]
+        return [suite.run_long_corridor(s, xcsrr.Params(**kw), quick=False)["score"]
+                for s in (2, 3)]
 
-    assert score() < 1.2
-    assert score(epsilon_niche_bootstrap=True) > 2.0
-    assert score(gamma=0.71) > 2.0
+    assert max(score()) < 1.05
+    assert min(score(epsilon_niche_bootstrap=True)) > 1.15
+    assert max(score(support_margin=1.0)) > 1.15
+    assert min(score(gamma=0.71)) > 2.0
 
 
 def test_mux6_learns_the_real_multiplexer():

@@ -126,8 +126,8 @@ def test_defaults_and_table1_differ_only_where_documented():
     assert changed == {"ga_trigger", "deletion", "r0", "cover_spread", "action_update",
                        "action_noise", "action_weight", "prediction_model", "selection",
                        "epsilon_0", "epsilon_units", "best_action_deletion", "action_model",
-                       "cluster_by", "m_action", "noise_share", "absorb_radius",
-                       "exploration", "support_margin", "pessimism", "clip_test",
+                       "cluster_by", "m_action", "absorb_radius",
+                       "exploration", "pessimism", "clip_test",
                        "m_adapt", "m_adapt_absorb", "local_first",
                        "action_credit", "epsilon_niche", "epsilon_niche_trust",
                        "test_experience", "gamma", "epsilon_niche_bootstrap"}
@@ -845,12 +845,14 @@ def test_clip_test_clips_the_test_decisions_and_leaves_learning_alone():
     # decisions more accurate on 2000 held-out inputs: a child's linear prediction, fitted
     # at a few inputs, extrapolates above the payoff 1 and outbids an established cluster
     # at 1 (measured 0.9515 against 0.944, with the shared credit, the fixed mutation
-    # step, the whole fitness voting at test and the clipped volume covering it was chosen
+    # step, the whole fitness voting at test, the clipped volume covering, noise on half the
+    # explore steps and the best-supported cluster within one error threshold it was chosen
     # under; with the shifted covering at r0 0.1: 0.9275 against 0.926).
     def run(clip):
         ag = xcsrr.XCSRR([[0, 1]] * 6, [[0, 1]], seed=1, N=2000, gamma=0.0, clip_test=clip,
                          action_credit="shared", epsilon_niche=0.0, m_adapt=0.0,
-                         test_experience=0.0, cover_spread="volume", r0=0.2)
+                         test_experience=0.0, cover_spread="volume", r0=0.2,
+                         noise_share=0.5, support_margin=1.0)
         for x in np.random.default_rng(2001).uniform(size=(20000, 6)):
             a = ag.act(x)
             ag.reward(1.0 if int(a[0] > 0.5) == problems.mux6(x) else 0.0, done=True)

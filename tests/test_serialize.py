@@ -98,7 +98,7 @@ def test_a_parameter_the_file_does_not_list_takes_its_table1_value():
     run(a, 500, np.random.default_rng(0))
     data = a.to_bytes()
     defaults, table1 = xcsrr.Params().to_dict(), xcsrr.Params.table1().to_dict()
-    for name in ("test_experience", "pessimism", "support_margin"):  # no section of their own
+    for name in ("test_experience", "pessimism"):  # no section of their own
         assert defaults[name] != table1[name]
         got = xcsrr.XCSRR.from_bytes(SavedFile(data).without_param(name)).params.to_dict()
         assert got[name] == table1[name], name
@@ -307,7 +307,8 @@ def test_explore_ipw_weights_of_pending_credit_are_saved_and_forgeries_refused()
     data = a.to_bytes()
     f = SavedFile(data)
     prev, cur = struct.unpack_from("<2d", data, f.weights)
-    assert 0.0 < prev <= 1.0 and 0.0 < cur < 1.0   # the current set: a greedy choice
+    # the previous set a greedy choice (0.087), the current a random one (weight 1)
+    assert 0.0 < prev < 1.0 and cur == 1.0
     _continues_exactly(a, data)
     for value in (-0.5, 1.5, float("nan")):
         body = bytearray(data)

@@ -278,14 +278,14 @@ constexpr int kMaxCreditWindow = 64;
     "test decisions (learn = false): a further support prior, added to support_prior (the "      \
     "fitness as test_experience discounts it): a cluster of little such fitness, few trials "    \
     "behind it, does not outbid an established one at test; learning is unchanged (0: off)")     \
-  X(double, support_margin, 1.0, 0.0, Range::closed(0, 100),                                       \
+  X(double, support_margin, 0.0, 0.0, Range::closed(0, 100),                                       \
     "the best cluster: among the clusters whose prediction lies within this multiple of the "    \
     "error threshold of the highest, the one of the largest fitness sum (0: the highest "        \
     "prediction, XCS)")                                                                            \
   X(double, action_noise, 0.05, 0.0, Range::closed(0, 1),                                          \
     "explore steps: standard deviation of Gaussian noise on the applied action, as a "             \
     "fraction of each action range (0: none; never with action_levels >= 2)")                      \
-  X(double, noise_share, 0.5, 1.0, Range::open_closed(0, 1),                                       \
+  X(double, noise_share, 1.0, 1.0, Range::open_closed(0, 1),                                       \
     "fraction of explore steps with action noise (1: every one); below 1 the error, and with "   \
     "it accuracy and fitness, learns only from the explore steps without noise")                 \
   C(ActionUpdate, action_update, ActionUpdate::Cacla, ActionUpdate::None, "none cacla",            \

@@ -30,6 +30,13 @@ AXES = {1: (2, 0), 3: (0, 2)}
 # disturbance estimates of the next 180 steps, weighted like a 60-step lag.
 FORMULATION = {"input": "disturbance", "box": "cancel", "window": 1, "smooth": 90.0,
                "decision": 1, "reward": "counterfactual", "ahead": 60.0}
+# The learner's settings these formulations were chosen with, Params()' until 2026-12-24:
+# among the clusters within one error threshold of the best, the best-supported
+# (support_margin 1; at 0 the learning suite's torso row on its report half gives 0.634
+# against 0.674, seed 9 0.490 against 0.684), and the exploration noise on half the
+# explore steps, the error learnt on the others (noise_share 0.5; read by the hindsight
+# reward of both motors and of multi-step credit, not by the counterfactual credit).
+FORMULATION_PARAMS = {"support_margin": 1.0, "noise_share": 0.5}
 # The counterfactual credit learns slowly (its look-ahead payoffs vary from step to step
 # with the disturbance to come, and a step's input lasts a hold): learning rates 0.005
 # for the predictions and the actions, every step learning; near GA children absorbed
@@ -38,7 +45,7 @@ COUNTERFACTUAL_PARAMS = {"beta": 0.005, "beta_action": 0.005, "absorb_radius": 0
 # With both motors (2-D inputs and actions) a smaller population (2-D match sets of a
 # large one cost milliseconds a step), the hindsight reward of each decision's target
 # and a 120-step lag (studies/torso_formulation.py --motors xz).
-FORMULATION_PARAMS_XZ = {"N": 1000}
+FORMULATION_PARAMS_XZ = {"N": 1000, **FORMULATION_PARAMS}
 FORMULATION_XZ = {"reward": "hindsight", "smooth": 120.0}
 # xcsrr_reward, the reward-only class: the plant's model gives way to one identified
 # online from the measured data; the input is the command the identified model says
@@ -83,7 +90,7 @@ class Torso(Description):
     name = "torso"
     type = _core.Torso if _core.with_sim else ()
     formulations = {
-        "xcsrr": Formulation(FORMULATION),
+        "xcsrr": Formulation(FORMULATION, FORMULATION_PARAMS),
         "xcsrr_reward": Formulation(REWARD_FORMULATION, model=REWARD_MODEL),
         "counterfactual": Formulation(params=COUNTERFACTUAL_PARAMS),
         "nn": Formulation(NN_PATH),
