@@ -31,7 +31,8 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.absorb_radius == 0.05);
   CHECK(p.exploration == Exploration::Epsilon);
   CHECK(p.epsilon == 0.4);
-  CHECK(p.support_margin == 1.0);
+  CHECK(p.support_margin == 0.0);
+  CHECK(p.noise_share == 1.0);
   CHECK(p.pessimism == 1.0);
   CHECK(!p.clip_prediction);
   CHECK(p.clip_test);
