@@ -344,13 +344,29 @@ def _corridor_test(agent, starts):
     return total / len(starts)
 
 
+def _corridor_setup(seed: int, params: xcsrr.Params, stream: int) -> tuple:
+    # The corridor rows' agent (N 1000; gamma 0.71 where params has none), the training
+    # episodes' generator (seed + stream) and the 16 test starts in [0, 0.3].
+    g = params.gamma if params.gamma > 0 else 0.71
+    agent = xcsrr.XCSRR([[0, 1]], [[0, 1]], params=params, seed=seed, N=1000, gamma=g)
+    return agent, np.random.default_rng(seed + stream), np.linspace(0.0, 0.3, 16)
+
+
+def _corridor_result(agent, steps: int, wall: float, ga, score: float, baseline: float,
+                     curve: List[float]) -> Dict[str, Any]:
+    # A corridor row's output: the score, the curve of tests and its worst late point.
+    out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
+           "ga_per_step": ga.runs / steps, "score": score, "baseline": baseline,
+           "curve": curve, "worst_late": float(max(curve[len(curve) // 2:]))}
+    out.update(_pop_summary(agent))
+    out["match"], out["clusters"] = _match_summary(agent, np.linspace(0, 1, 50)[:, None])
+    return out
+
+
 def run_corridor(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
     # Episodes from x0 ~ U[0, 0.3]; reward 10 at the goal, 0 elsewhere; gamma > 0.
     steps = QUICK_STEPS["corridor"] if quick else 50000
-    g = params.gamma if params.gamma > 0 else 0.71
-    agent = xcsrr.XCSRR([[0, 1]], [[0, 1]], params=params, seed=seed, N=1000, gamma=g)
-    rng = np.random.default_rng(seed + 3000)
-    starts = np.linspace(0.0, 0.3, 16)
+    agent, rng, starts = _corridor_setup(seed, params, 3000)
     opt = float(np.mean([_corridor_optimum(s) for s in starts]))
     curve = []
     t, ga = 0, _GACount()
@@ -370,13 +386,8 @@ def run_corridor(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]
             if done or n >= MAX_STEPS or t >= steps:
                 break
     wall = time.perf_counter() - t0 - ga.seconds
-    out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
-           "ga_per_step": ga.runs / steps, "score": _corridor_test(agent, starts) / opt,
-           "baseline": MAX_STEPS / opt, "curve": curve,
-           "worst_late": float(max(curve[len(curve) // 2:]))}
-    out.update(_pop_summary(agent))
-    out["match"], out["clusters"] = _match_summary(agent, np.linspace(0, 1, 50)[:, None])
-    return out
+    return _corridor_result(agent, steps, wall, ga, _corridor_test(agent, starts) / opt,
+                            MAX_STEPS / opt, curve)
 
 
 LONG_STEP = 0.04   # long_corridor: x += LONG_STEP (2a - 1), -1 a step, goal at x >= 1
@@ -401,10 +412,7 @@ def run_long_corridor(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str,
     # (the cost alone tells the paths apart). Baseline: uniform random actions (capped at
     # LONG_MAX); the optimum is 1.
     steps = QUICK_STEPS["long_corridor"] if quick else 60000
-    g = params.gamma if params.gamma > 0 else 0.71
-    agent = xcsrr.XCSRR([[0, 1]], [[0, 1]], params=params, seed=seed, N=1000, gamma=g)
-    rng = np.random.default_rng(seed + 4000)
-    starts = np.linspace(0.0, 0.3, 16)
+    agent, rng, starts = _corridor_setup(seed, params, 4000)
     opt = float(np.mean([_long_optimum(s) for s in starts]))
 
     def test():
@@ -433,12 +441,7 @@ def run_long_corridor(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str,
             if done or n >= LONG_MAX or t >= steps:
                 break
     wall = time.perf_counter() - t0 - ga.seconds
-    out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
-           "ga_per_step": ga.runs / steps, "score": test(), "baseline": baseline,
-           "curve": curve, "worst_late": float(max(curve[len(curve) // 2:]))}
-    out.update(_pop_summary(agent))
-    out["match"], out["clusters"] = _match_summary(agent, np.linspace(0, 1, 50)[:, None])
-    return out
+    return _corridor_result(agent, steps, wall, ga, test(), baseline, curve)
 
 
 def torso_specs(seed: int, params: xcsrr.Params) -> tuple:
