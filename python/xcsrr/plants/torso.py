@@ -32,10 +32,11 @@ FORMULATION = {"input": "disturbance", "box": "cancel", "window": 1, "smooth": 9
                "decision": 1, "reward": "counterfactual", "ahead": 60.0}
 # The learner's settings these formulations were chosen with, Params()' until 2026-12-24:
 # among the clusters within one error threshold of the best, the best-supported
-# (support_margin 1; at 0 the learning suite's torso row on its report half gives 0.634
-# against 0.674, seed 9 0.490 against 0.684), and the exploration noise on half the
-# explore steps, the error learnt on the others (noise_share 0.5; read by the hindsight
-# reward of both motors and of multi-step credit, not by the counterfactual credit).
+# (support_margin 1; at 0 the learning suite's torso row on its selection half gives
+# 0.671 against 0.674; its report half, read after, 0.634, seed 9 0.490), and the noise
+# on half the explore steps, the error learnt on the others (noise_share 0.5; read by the
+# hindsight reward of both motors and of multi-step credit, not by the counterfactual
+# credit).
 FORMULATION_PARAMS = {"support_margin": 1.0, "noise_share": 0.5}
 # The counterfactual credit learns slowly (its look-ahead payoffs vary from step to step
 # with the disturbance to come, and a step's input lasts a hold): learning rates 0.005
