@@ -17,6 +17,8 @@ supervised rows' ``XCSRRRegressor`` (``n_steps``, ``validation_fraction``). Prob
 - bandit  2 -> 2, smooth best action, reward 10 (1 - |a - y| / sqrt 2)   MAE
 - bandit_plain  the same problem with the plain reward -|a - y|^2         MAE
 - bandit_noise  the bandit with 5 more inputs of uniform noise (7 -> 2)   MAE
+- bandit_reward_noise  the bandit, Gaussian noise of 1 (a tenth of the reward's range) on
+          every training reward; the test reads the clean best action     MAE
 - bench   3 -> 3, the problem of xcsrr_bench                        regret of 10
 - steps   2 -> 1, piecewise-constant best action (4 x 4 cells)      MAE
 - mux6    the real 6-multiplexer, action read as a bit, reward 1/0  accuracy (and xcsf)
@@ -78,11 +80,13 @@ MAPS: Dict[str, tuple] = {
     "bandit": (2, 2, problems.bandit, 100000, 2000, "mae"),
     "bandit_plain": (2, 2, problems.bandit, 100000, 2000, "mae"),
     "bandit_noise": (7, 2, _bandit_noise, 100000, 2000, "mae"),
+    "bandit_reward_noise": (2, 2, problems.bandit, 100000, 2000, "mae"),
     "bench": (3, 3, problems.bench, 100000, 2000, "regret"),
     "steps": (2, 1, problems.steps, 50000, 2000, "mae"),
 }
 QUICK_STEPS = {"sine": 10000, "plane": 10000, "curve": 10000, "bandit": 30000,
-               "bandit_plain": 30000, "bandit_noise": 30000, "bench": 30000, "steps": 20000,
+               "bandit_plain": 30000, "bandit_noise": 30000, "bandit_reward_noise": 30000,
+               "bench": 30000, "steps": 20000,
                "mux6": 30000, "mux11": 50000, "corridor": 20000,
                "long_corridor": 20000}
 # The multiplexers: name -> address bits, function, trial pairs of the full budget.
@@ -101,6 +105,8 @@ def _reward_plain(a, y):
 
 # The reward of each map (the suite's shape unless named here).
 REWARDS: Dict[str, Callable] = {"bandit_plain": _reward_plain}
+# The standard deviation of the Gaussian noise on each training reward (0 unless named).
+REWARD_NOISE: Dict[str, float] = {"bandit_reward_noise": 1.0}
 
 
 def _pop_summary(agent):
@@ -142,11 +148,12 @@ def run_map(name: str, seed: int, params: xcsrr.Params, quick: bool,
     ga = _GACount()
     widths = []
     reward = REWARDS.get(name, _reward_map)
+    noise, sd = np.random.default_rng(seed + 3000), REWARD_NOISE.get(name, 0.0)
     t0 = time.perf_counter()
     for t in range(steps):
         x = rng.uniform(size=d)
         a = agent.act(x)
-        agent.reward(reward(a, best(x)), done=True)
+        agent.reward(reward(a, best(x)) + (sd * float(noise.normal()) if sd else 0.0), done=True)
         ga.add(agent)
         if (t + 1) % (steps // 10) == 0:
             widths.append(_pop_summary(agent)["width"])
@@ -486,7 +493,7 @@ PROBLEMS.update({n: functools.partial(run_supervised, n)
 # What a score means and which way is better.
 METRIC = {"sine": ("RMS", -1), "plane": ("RMS", -1), "curve": ("RMS", -1),
           "bandit": ("MAE", -1), "bandit_plain": ("MAE", -1),
-          "bandit_noise": ("MAE", -1), "bench": ("regret", -1),
+          "bandit_noise": ("MAE", -1), "bandit_reward_noise": ("MAE", -1), "bench": ("regret", -1),
           "steps": ("MAE", -1),
           "mux6": ("accuracy", 1), "mux11": ("accuracy", 1), "corridor": ("steps/optimum", -1),
           "long_corridor": ("steps/optimum", -1),

@@ -57,6 +57,16 @@ def test_learns_the_suite_maps(name):
     assert r["score"] < frac * r["baseline"], (name, r["score"], r["baseline"])
 
 
+def test_learns_the_bandit_under_reward_noise():
+    # Gaussian noise of 1 (a tenth of the reward's range) on every training reward: MAE
+    # 0.0648 with seed 2 at 15000 steps (the same budget without the noise 0.0168; the best
+    # constant action 0.152): the learner still learns, and the row's noise is there.
+    r = suite.run_map("bandit_reward_noise", 2, xcsrr.Params(), quick=True, steps=15000)
+    clean = suite.run_map("bandit", 2, xcsrr.Params(), quick=True, steps=15000)
+    assert r["score"] < 0.075 and r["score"] < 0.5 * r["baseline"], r["score"]
+    assert r["score"] > 2.0 * clean["score"], (r["score"], clean["score"])
+
+
 def test_corridor_reaches_the_goal_near_the_optimum():
     # Multi-step credit (gamma 0.95): greedy test rollouts within 15% of the optimal
     # number of steps (measured 1.010 with seed 3, and at most 1.07 at every test from the
