@@ -219,7 +219,9 @@ const double* Agent::decide(const double* xin, bool explore, bool learn) {
   pending_.has_cur = true;
   std::copy(applied_.begin(), applied_.end(), pending_.cur_applied.begin());
   std::copy(x_.begin(), x_.end(), pending_.cur_x.begin());
-  if (p_.fitness_niche == FitnessNiche::MatchSet) {
+  // The set's match set: the niche of fitness sharing (fitness_niche = match_set) or the
+  // GA's mates (mate_trust).
+  if (p_.fitness_niche == FitnessNiche::MatchSet || p_.mate_trust > 0.0) {
     pending_.cur_M.assign(M_.begin(), M_.end());
     pending_.cur_M_gen.resize(pending_.cur_M.size());
     for (std::size_t i = 0; i < pending_.cur_M.size(); ++i)

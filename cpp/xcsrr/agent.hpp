@@ -293,7 +293,10 @@ class Agent {
   // (cross_over, probability chi), mutated (mutate_genes), their linear models re-anchored
   // (recentre_children, ga_recentre), inserted (insert_child), then deletion. The
   // children's genes are in ga_.genes1 / ga_.genes2, their slopes in ga_.wbuf1 / ga_.wbuf2.
-  void run_ga(std::vector<int>& set);
+  // mates: where the second parent is selected (nullptr: set, XCS).
+  void run_ga(std::vector<int>& set, const std::vector<int>* mates = nullptr);
+  // mate_trust: whether the GA of the set just credited takes its mates from [M].
+  bool mates_from_match_set(const std::vector<int>& set) const;
   // The two children's inherited values beside their genes: parents, prediction, error
   // and fitness per micro-classifier (before the child's 0.1 factor), the swapped genes.
   struct Offspring {

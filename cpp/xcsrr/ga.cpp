@@ -36,13 +36,15 @@ double Agent::gene_centre(double g1, double g2, int i) const {
   return 0.5 * (std::max(L, lo) + std::min(U, hi));
 }
 
-void Agent::run_ga(std::vector<int>& set) {
+void Agent::run_ga(std::vector<int>& set, const std::vector<int>* mates) {
   // Trigger: XCS time stamps (default) or every theta_ga steps (the paper's wording).
   if (!ga_due_for(set)) return;
   last_ga_ = t_;
   ++last_.ga_runs;
   for (int s : set) pop_.ts[s] = static_cast<double>(t_);
-  const int p1 = select_parent(set), p2 = select_parent(set);
+  // mates (mate_trust): the second parent from the set's match set.
+  const int p1 = select_parent(set);
+  const int p2 = select_parent(mates && !mates->empty() ? *mates : set);
   Offspring o = copy_parents(p1, p2);
   if (rng_.uniform() < p_.chi) cross_over(o);
   // Each child's condition step: m, or (self-adaptive) its own parent's, perturbed first.

@@ -18,7 +18,7 @@ void Agent::credit(bool noisy, std::vector<int>& set, double payoff,
   }
   see_payoff(payoff);
   const bool by_match = p_.fitness_niche == FitnessNiche::MatchSet;
-  if (by_match) pop_.filter_valid(niche, niche_gen);
+  if (by_match || p_.mate_trust > 0.0) pop_.filter_valid(niche, niche_gen);
   // Discrete actions (XCSR) stay on their levels: no action update.
   const bool cacla = p_.action_update == ActionUpdate::Cacla && p_.action_levels < 2;
   // The regressors of the set's rules once, for the stages below.
@@ -56,8 +56,22 @@ void Agent::credit(bool noisy, std::vector<int>& set, double payoff,
              local ? own_pay_.data() : nullptr, in, weight);
   if (cacla) move_actions(set, payoff, applied, x, baseline, in);
   if (p_.set_subsumption) do_action_set_subsumption(set);
-  run_ga(set);
+  run_ga(set, local && mates_from_match_set(set) ? &niche : nullptr);
   credit_bootstrap_ = false;
+}
+
+bool Agent::mates_from_match_set(const std::vector<int>& set) const {
+  // mate_trust: the set's numerosity-weighted mean trust in its payoff models (local_credit
+  // just computed them, own_trust_) below mate_trust: the payoff does not follow the action
+  // smoothly there (a 0/1 step), so the clusters of [M] are levels of one choice, and a
+  // condition that tells the payoff apart under one of them does under the others.
+  if (!(p_.mate_trust > 0.0) || own_trust_.size() != set.size()) return false;
+  double tn = 0.0, nn = 0.0;
+  for (std::size_t j = 0; j < set.size(); ++j) {
+    tn += pop_.num[set[j]] * own_trust_[j];
+    nn += pop_.num[set[j]];
+  }
+  return tn < p_.mate_trust * nn;
 }
 
 double Agent::regressors(int s, const double* x, double* z, double* gain) const {
