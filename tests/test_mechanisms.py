@@ -1071,3 +1071,26 @@ def test_bootstrapped_credit_takes_e0_on_every_bootstrapping_path(bare_agent, ke
     assert fitness_gap("after bootstrap") == own
     for path in ("next step", "truncated"):
         assert fitness_gap(path) == (own if keep_own else pytest.approx(0.0, abs=1e-12))
+
+
+def test_mate_trust_takes_the_second_parent_from_the_match_set(bare_agent):
+    # Two rules over the whole input, one cluster each: A (action 0.2, prediction 8), which
+    # every exploit step picks, and B (action 0.8, fitness 0.9), never credited. The GA runs
+    # in A's set at every credit. Without mates both parents are A and every child copies
+    # its action 0.2: B's action keeps numerosity 1. With mate_trust 1 (the payoff models'
+    # trust is 0 < 1 here: a constant payoff) the second parent is drawn from [M], B nine
+    # times in ten by roulette, and children carry B's action: numerosity 12 of 42 at
+    # action > 0.5 with seed 3 (9-15 with seeds 1-5).
+    def high_actions(mate_trust):
+        ag = bare_agent(action_update="cacla", action_credit="local", theta_ga=0.0,
+                        mate_trust=mate_trust, N=400)
+        ag.insert([0.0], [1.0], [0.2], prediction=8.0, fitness=0.1)
+        ag.insert([0.0], [1.0], [0.8], prediction=2.0, fitness=0.9)
+        for _ in range(20):
+            ag.act([0.5], explore=False)
+            ag.reward(8.0, done=True)
+        pop = ag.population()
+        return int(pop["numerosity"][pop["action"][:, 0] > 0.5].sum())
+
+    assert high_actions(0.0) == 1
+    assert high_actions(1.0) >= 8

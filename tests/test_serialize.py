@@ -48,6 +48,26 @@ def test_load_continues_exactly(tmp_path):
     assert b.params == a.params and b.seed == a.seed
 
 
+def test_load_continues_exactly_with_the_gas_mates_of_pending_credit():
+    # mate_trust keeps each pending set's match set for its GA's mates (multi-step credit
+    # here: gamma 0.95, the previous set credited at the next step): saved, loaded and run
+    # on, the same actions and bytes; and the mates change the run.
+    def mk(**kw):
+        return xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=7, N=300, theta_mna=6,
+                           theta_ga=10, **kw)
+    a = mk(mate_trust=0.5)
+    run(a, 400, np.random.default_rng(1))
+    a.act(np.full(3, 0.3))
+    a.reward(4.0, done=False)
+    b = xcsrr.XCSRR.from_bytes(a.to_bytes())
+    ra = run(a, 300, np.random.default_rng(2))
+    assert np.array_equal(run(b, 300, np.random.default_rng(2)), ra)
+    assert b.to_bytes() == a.to_bytes()
+    plain = mk()
+    assert not np.array_equal(run(plain, 700, np.random.default_rng(1))[400:],
+                              run(mk(mate_trust=0.5), 700, np.random.default_rng(1))[400:])
+
+
 def test_save_bytes_are_stable():
     a = make()
     run(a, 100, np.random.default_rng(3))

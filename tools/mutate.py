@@ -339,7 +339,16 @@ MUTATIONS = [
     ("agent: the truncated credit not marked bootstrapped", "cpp/xcsrr/agent.cpp",
      "  credit_bootstrap_ = true;\n  credit(pending_.cur_noisy", "  credit(pending_.cur_noisy"),
     ("update: the bootstrapped mark kept after the credit", "cpp/xcsrr/update.cpp",
-     "  run_ga(set);\n  credit_bootstrap_ = false;\n", "  run_ga(set);\n"),
+     "  run_ga(set, local && mates_from_match_set(set) ? &niche : nullptr);\n"
+     "  credit_bootstrap_ = false;\n",
+     "  run_ga(set, local && mates_from_match_set(set) ? &niche : nullptr);\n"),
+    ("ga: mate_trust's mates ignored (both parents from the action set)", "cpp/xcsrr/ga.cpp",
+     "select_parent(mates && !mates->empty() ? *mates : set)", "select_parent(set)"),
+    ("update: mate_trust's gate inverted", "cpp/xcsrr/update.cpp",
+     "  return tn < p_.mate_trust * nn;", "  return tn >= p_.mate_trust * nn;"),
+    ("agent: the pending set's match set not kept for the GA's mates", "cpp/xcsrr/agent.cpp",
+     "if (p_.fitness_niche == FitnessNiche::MatchSet || p_.mate_trust > 0.0) {",
+     "if (p_.fitness_niche == FitnessNiche::MatchSet) {"),
 ]
 
 MUTATIONS += [

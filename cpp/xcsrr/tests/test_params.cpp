@@ -46,12 +46,13 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.m_adapt_min == 0.001);
   CHECK(p.m_adapt_absorb);
   CHECK(p.local_first);
+  CHECK(p.mate_trust == 0.0);  // an option, off
   CHECK(!p.epsilon_niche_bootstrap);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 81);
+  REQUIRE(s.size() == 82);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "rls_delta");
   for (const auto& spec : s) {
