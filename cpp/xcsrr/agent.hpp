@@ -297,6 +297,8 @@ class Agent {
   void run_ga(std::vector<int>& set, const std::vector<int>* mates = nullptr);
   // mate_trust: whether the GA of the set just credited takes its mates from [M].
   bool mates_from_match_set(const std::vector<int>& set) const;
+  // Whether the set just credited trusts its payoff models at least k on average.
+  bool trust_at_least(const std::vector<int>& set, double k) const;
   // The two children's inherited values beside their genes: parents, prediction, error
   // and fitness per micro-classifier (before the child's 0.1 factor), the swapped genes.
   struct Offspring {

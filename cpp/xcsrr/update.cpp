@@ -60,18 +60,23 @@ void Agent::credit(bool noisy, std::vector<int>& set, double payoff,
   credit_bootstrap_ = false;
 }
 
-bool Agent::mates_from_match_set(const std::vector<int>& set) const {
-  // mate_trust: the set's numerosity-weighted mean trust in its payoff models (local_credit
-  // just computed them, own_trust_) below mate_trust: the payoff does not follow the action
-  // smoothly there (a 0/1 step), so the clusters of [M] are levels of one choice, and a
-  // condition that tells the payoff apart under one of them does under the others.
-  if (!(p_.mate_trust > 0.0) || own_trust_.size() != set.size()) return false;
+bool Agent::trust_at_least(const std::vector<int>& set, double k) const {
+  // The set's numerosity-weighted mean trust in its payoff models (own_trust_, which
+  // local_credit just computed for it) at least k.
   double tn = 0.0, nn = 0.0;
   for (std::size_t j = 0; j < set.size(); ++j) {
     tn += pop_.num[set[j]] * own_trust_[j];
     nn += pop_.num[set[j]];
   }
-  return tn < p_.mate_trust * nn;
+  return tn >= k * nn;
+}
+
+bool Agent::mates_from_match_set(const std::vector<int>& set) const {
+  // mate_trust: the set's mean trust below mate_trust: the payoff does not follow the
+  // action smoothly there (a 0/1 step), so the clusters of [M] are levels of one choice,
+  // and a condition that tells the payoff apart under one of them does under the others.
+  if (!(p_.mate_trust > 0.0) || own_trust_.size() != set.size()) return false;
+  return !trust_at_least(set, p_.mate_trust);
 }
 
 double Agent::regressors(int s, const double* x, double* z, double* gain) const {
@@ -275,14 +280,9 @@ double Agent::set_threshold(const std::vector<int>& set, bool own) const {
   double emin = -1.0;
   for (int s : set)
     if (pop_.exp[s] >= 1.0 / p_.beta && (emin < 0.0 || pop_.err[s] < emin)) emin = pop_.err[s];
-  if (own && p_.epsilon_niche_trust > 0.0 && emin >= 0.0) {
-    double tn = 0.0, nn = 0.0;
-    for (std::size_t j = 0; j < set.size(); ++j) {
-      tn += pop_.num[set[j]] * own_trust_[j];
-      nn += pop_.num[set[j]];
-    }
-    if (!(tn >= p_.epsilon_niche_trust * nn)) emin = -1.0;
-  }
+  if (own && p_.epsilon_niche_trust > 0.0 && emin >= 0.0 &&
+      !trust_at_least(set, p_.epsilon_niche_trust))
+    emin = -1.0;
   if (emin >= 0.0)
     e0 = std::max(p_.epsilon_niche_floor * e0, std::min(e0, p_.epsilon_niche * emin));
   return e0;
