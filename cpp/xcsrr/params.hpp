@@ -149,7 +149,7 @@ constexpr int kMaxCreditWindow = 64;
     "action_credit=local: where the credited set's payoff models explain less than this share "   \
     "of the payoff's spread (its mean trust), the GA's second parent is selected in the set's "    \
     "match set, so that conditions found under one action reach the others, as on a 0/1 step "   \
-    "(0: in the action set, XCS)")                                                                 \
+    "(0: in the action set, XCS; counterfactual credit keeps the action set)")                    \
   X(double, theta_ga, 60.0, 60.0, Range::non_negative(),                                           \
     "GA threshold in steps (Table 1: theta_GA)")                                                   \
   X(double, chi, 1.0, 1.0, Range::closed(0, 1),                                                    \
