@@ -35,6 +35,9 @@ supervised rows' ``XCSRRRegressor`` (``n_steps``, ``validation_fraction``). Prob
 - pendulum      Gymnasium's Pendulum-v1, xcsrr.rl.ModelPlanner's defaults (a model an
                 XCSRR learns, overrides on top of its supervised parameters), 3000
                 steps (quick 1000), 5 greedy test episodes        mean test return
+- pendulum_free  Pendulum-v1 model-free: XCSRR.from_spaces with the Params() under test,
+                xcsrr.rl.train for 100k steps (quick 20k), 5 greedy test episodes
+                                                                  mean test return
 - torso   the experiment's classifier controller at the paper's budget   moment reduction
           (overrides reach it except those the torso's formulation sets)
 """
@@ -247,6 +250,49 @@ def run_pendulum(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]
            "baseline": float(random_returns(env, 5, seed=TEST_SEED).mean())}
     out.update(_pop_summary(planner.model))
     return out
+
+
+PENDULUM_FREE_STEPS = {False: 100_000, True: 20_000}  # by quick
+
+
+def run_pendulum_free(seed: int, params: xcsrr.Params, quick: bool,
+                      peer: bool = True) -> Dict[str, Any]:
+    # An XCSRR agent with the Params() under test on Pendulum-v1 through xcsrr.rl (multi-
+    # step credit, bounds from the spaces); the pendulum row's test episodes and baseline;
+    # xcsf on the same (peer).
+    import gymnasium as gym
+    from xcsrr.rl import evaluate, random_returns, train
+
+    env = gym.make("Pendulum-v1")
+    agent = xcsrr.XCSRR.from_spaces(env.observation_space, env.action_space, params=params,
+                                    seed=seed)
+    steps = PENDULUM_FREE_STEPS[quick]
+    t0 = time.perf_counter()
+    train(agent, env, steps, seed=seed)
+    wall = time.perf_counter() - t0
+    test = evaluate(agent, env, 5, seed=TEST_SEED)
+    out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
+           "score": float(test.mean()), "worst_episode": float(test.min()),
+           "baseline": float(random_returns(env, 5, seed=TEST_SEED).mean())}
+    out.update(_pop_summary(agent))
+    if peer:
+        out.update(_xcsf_pendulum(seed, steps))
+    return out
+
+
+def _xcsf_pendulum(seed, steps) -> Dict[str, Any]:
+    # xcsf's multi-step XCS on the same episodes (studies/pendulum.py's run_xcsf: discrete
+    # torques, its maze example's settings). Absent xcsf: no figures.
+    try:
+        import xcsf  # noqa: F401
+    except ImportError:
+        return {}
+    from pendulum import XCSF_GAMMA, run_xcsf
+    t0 = time.perf_counter()
+    r = run_xcsf(seed, steps, 5, "Pendulum-v1", XCSF_GAMMA, test_seed=TEST_SEED)
+    wall = time.perf_counter() - t0
+    return {"xcsf_score": r["test_return"], "xcsf_seconds": wall,
+            "xcsf_us_per_step": 1e6 * wall / steps}
 
 
 def run_mux(name: str, seed: int, params: xcsrr.Params, quick: bool,
@@ -487,7 +533,8 @@ def run_torso(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]:
 
 PROBLEMS: Dict[str, Callable] = {n: functools.partial(run_map, n) for n in MAPS}
 PROBLEMS.update(mux6=run_mux6, mux11=functools.partial(run_mux, "mux11"), corridor=run_corridor,
-                long_corridor=run_long_corridor, torso=run_torso, pendulum=run_pendulum)
+                long_corridor=run_long_corridor, torso=run_torso, pendulum=run_pendulum,
+                pendulum_free=run_pendulum_free)
 PROBLEMS.update({n: functools.partial(run_supervised, n)
                  for n in ("friedman1", "friedman1_15", "friedman1_noisy", "sincos")})
 # What a score means and which way is better.
@@ -499,7 +546,7 @@ METRIC = {"sine": ("RMS", -1), "plane": ("RMS", -1), "curve": ("RMS", -1),
           "long_corridor": ("steps/optimum", -1),
           "torso": ("moment reduction", 1), "friedman1": ("R^2", 1),
           "friedman1_15": ("R^2", 1), "friedman1_noisy": ("R^2", 1), "sincos": ("RMSE", -1),
-          "pendulum": ("test return", 1)}
+          "pendulum": ("test return", 1), "pendulum_free": ("test return", 1)}
 # The supervised goals: issue-level targets (R^2 0.9) and xcsf's RMSE on the same data
 # (bench/bench_regression.py, 0.061); on the noisy rows above xcsf (about 0.6), ridge
 # (0.72) and KNN (0.65), gradient boosting at 0.88; Pendulum's -400 (random about -1150).

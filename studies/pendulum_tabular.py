@@ -3,11 +3,13 @@
 what a given number of environment steps buys a plain value learner.
 
 Run: python studies/pendulum_tabular.py [--steps 100000] [--seeds 3] [--bins 16]
-     [--levels 5] [--gamma 0.98] [--alpha 0.1] [--epsilon 0.1]
+     [--levels 5] [--gamma 0.98] [--alpha 0.1] [--epsilon 0.1] [--n 1]
 
 The angle (from cos, sin) and the angular velocity are cut into ``--bins`` equal cells
-each, the torque into ``--levels`` evenly spaced values; one-step Q-learning with
-epsilon-greedy exploration, Q starting at 0 (above every return: optimistic), a
+each, the torque into ``--levels`` evenly spaced values; one-step Q-learning (``--n``
+> 1: n-step Q-learning, each pair updated n steps on with the discounted rewards of the
+steps between, exploratory or not, and gamma^n max Q there) with epsilon-greedy
+exploration, Q starting at 0 (above every return: optimistic), a
 truncated episode bootstrapping on the state it was cut at. Training seed i resets the
 environment with seed i; the test is ``studies/pendulum.py``'s: 10 greedy episodes from
 its ``TEST_EPISODE_SEED``. Prints one JSON line per seed, then the mean.
@@ -39,12 +41,19 @@ def run(seed, a):
     t0 = time.process_time()
     obs, _ = env.reset(seed=seed)
     s = cell(obs, a.bins)
+    window = []  # (cell, torque index, reward) of the pairs awaiting their update
     for _ in range(a.steps):
         k = int(rng.integers(a.levels)) if rng.random() < a.epsilon else int(np.argmax(Q[s]))
         obs, r, terminated, truncated, _ = env.step(np.array([torques[k]], np.float32))
         s2 = cell(obs, a.bins)
-        target = r if terminated else r + a.gamma * Q[s2].max()
-        Q[s, k] += a.alpha * (target - Q[s, k])
+        window.append((s, k, float(r)))
+        # The oldest pair once it has n rewards; every pair when the episode ends or is cut.
+        while window and (len(window) >= a.n or terminated or truncated):
+            g = 0.0 if terminated else Q[s2].max()
+            for _, _, rr in reversed(window):
+                g = rr + a.gamma * g
+            s0, k0, _ = window.pop(0)
+            Q[s0, k0] += a.alpha * (g - Q[s0, k0])
         s = s2
         if terminated or truncated:
             obs, _ = env.reset()
@@ -65,6 +74,7 @@ def main():
     ap.add_argument("--gamma", type=float, default=0.98)
     ap.add_argument("--alpha", type=float, default=0.1)
     ap.add_argument("--epsilon", type=float, default=0.1)
+    ap.add_argument("--n", type=int, default=1, help="steps of the return (1: one-step)")
     a = ap.parse_args()
     rows = []
     for seed in range(a.seeds):
@@ -72,7 +82,7 @@ def main():
         print(json.dumps(rows[-1]), flush=True)
     print(json.dumps({"mean_test_return": round(float(np.mean(
         [r["test_return"] for r in rows])), 1), **{k: getattr(a, k) for k in
-        ("steps", "bins", "levels", "gamma", "alpha", "epsilon")}}))
+        ("steps", "bins", "levels", "gamma", "alpha", "epsilon", "n")}}))
 
 
 if __name__ == "__main__":
