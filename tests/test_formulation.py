@@ -486,9 +486,9 @@ def test_the_counterfactual_credit_beats_the_constant_at_short_holds():
 
 def test_bad_options_name_the_problem():
     with pytest.raises(ValueError, match="credit_window"):
-        xcsrr.Params(credit_window=2)  # gamma 0.95 by default: n-step credit needs 0
-    with pytest.raises(ValueError, match="credit_window"):
-        xcsrr.Params(gamma=0.0, credit_window=65)
+        xcsrr.Params(credit_window=65)
+    with pytest.raises(ValueError, match="credit_cut"):
+        xcsrr.Params(credit_window=2, credit_cut=-1.0)
     with pytest.raises(ValueError, match="credit_window"):
         xcsrr.Params(gamma=0.0, credit_window=0)
     for bad in ({"window": 0}, {"window": True}, {"window": 2.5}, {"input": "obs"},

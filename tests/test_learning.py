@@ -104,6 +104,33 @@ def test_long_corridor_needs_a_long_discount_and_e0_for_bootstrapped_payoffs():
     assert min(score(gamma=0.71)) > 2.0
 
 
+def test_n_step_q_credit_cuts_at_exploration_and_carries_the_pendulum():
+    # n-step Q credit (gamma 0.95, credit_window 10). On the long corridor, windows that
+    # end at a non-greedy decision (credit_cut 0) keep the greedy rollouts near the
+    # optimum (measured 1.058, 1.044 on seeds 2 and 3; one-step credit 1.023); windows
+    # that run through exploration (credit_cut 1e6) learn the exploring policy's costs
+    # (1.282, 4.651). On Pendulum-v1 at 30k steps those long windows carry the swing's
+    # credit: the greedy return -1183, -1143 with one-step credit, -908, -844 with them.
+    def corridor(**kw):
+        return [suite.run_long_corridor(s, xcsrr.Params(credit_window=10, **kw),
+                                        quick=False)["score"] for s in (2, 3)]
+
+    assert max(corridor()) < 1.1
+    assert max(corridor(credit_cut=1e6)) > 1.2
+
+    def pendulum(**kw):
+        old = suite.PENDULUM_FREE_STEPS[True]
+        suite.PENDULUM_FREE_STEPS[True] = 30000
+        try:
+            return sum(suite.run_pendulum_free(s, xcsrr.Params(**kw), True, peer=False)
+                       ["score"] for s in (2, 3)) / 2
+        finally:
+            suite.PENDULUM_FREE_STEPS[True] = old
+
+    one, long = pendulum(), pendulum(credit_window=10, credit_cut=1e6)
+    assert long > one + 150 and long > -1000, (one, long)
+
+
 def test_mux6_learns_the_real_multiplexer():
     # 30k explore/exploit trial pairs at N 2000: measured 0.9725 on 2000 held-out inputs
     # and 0.969 online with seed 1 (local_first=False: 0.964, 0.957; the clipped volume

@@ -211,6 +211,11 @@ const double* Agent::decide(const double* xin, bool explore, bool learn) {
   last_.action_set_size = static_cast<int>(A_.size());
   if (!learn) return applied_.data();
 
+  hold_pending();
+  return applied_.data();
+}
+
+void Agent::hold_pending() {
   // The current action set awaits reward(); keep it with slot generations.
   pending_.cur.assign(A_.begin(), A_.end());
   pending_.cur_gen.resize(pending_.cur.size());
@@ -227,6 +232,16 @@ const double* Agent::decide(const double* xin, bool explore, bool learn) {
     for (std::size_t i = 0; i < pending_.cur_M.size(); ++i)
       pending_.cur_M_gen[i] = pop_.gen[pending_.cur_M[i]];
   }
+  // n-step credit with gamma > 0: a set with credit_window rewards bootstraps on this
+  // state's max PA, and every pending set does where this decision's cluster predicts
+  // more than credit_cut error thresholds below the best (0: any non-greedy decision,
+  // Watkins's n-step Q, whose returns are the greedy policy's).
+  if (pending_.window.capacity() > 0 && p_.gamma != 0.0) {
+    const double mx = *std::max_element(pa_.begin(), pa_.begin() + nclusters_);
+    const bool cut = pa_[chosen_] < mx - p_.credit_cut * epsilon_threshold();
+    while (pending_.window.size() > 0 && (cut || pending_.window[0].count >= p_.credit_window))
+      credit_oldest(&mx);
+  }
   // Multi-step credit of the previous action set: P = r_{-1} + gamma max PA.
   if (pending_.has_prev) {
     double mx = pa_[0];
@@ -240,7 +255,6 @@ const double* Agent::decide(const double* xin, bool explore, bool learn) {
     pending_.prev.clear();
     pending_.prev_gen.clear();
   }
-  return applied_.data();
 }
 
 void Agent::reward(double r, bool done) {
@@ -249,16 +263,14 @@ void Agent::reward(double r, bool done) {
     throw std::invalid_argument("reward must be finite with |r| <= 1e100");
   pop_.filter_valid(pending_.cur, pending_.cur_gen);
   if (pending_.window.capacity() > 0) {
-    // n-step credit: the new set joins the window; every pending set receives r; a set
-    // with credit_window rewards (or every set, when the episode ends) is credited with
-    // their mean, oldest first.
-    push_window_set();
-    for (int i = 0; i < pending_.window.size(); ++i) {
-      pending_.window[i].sum += r;
-      ++pending_.window[i].count;
-    }
-    while (pending_.window.size() > 0 && (done || pending_.window[0].count >= p_.credit_window))
-      credit_oldest();
+    // n-step credit: the new set joins the window; every pending set receives r (gamma >
+    // 0: discounted by its age); a set with credit_window rewards is credited with their
+    // mean (gamma = 0) or, at the next act, with their discounted sum plus gamma^W max PA
+    // there; when the episode ends every set is credited with what it has, oldest first.
+    add_window_reward(r);
+    while (pending_.window.size() > 0 &&
+           (done || (p_.gamma == 0.0 && pending_.window[0].count >= p_.credit_window)))
+      credit_oldest(nullptr);
   } else if (done || p_.gamma == 0.0) {
     credit_weight_ = pending_.cur_weight;
     credit(pending_.cur_noisy, pending_.cur, r, pending_.cur_applied, pending_.cur_x,
@@ -438,24 +450,67 @@ void Agent::push_window_set() {
   e.weight = pending_.cur_weight;
 }
 
-void Agent::credit_oldest() {
+void Agent::add_window_reward(double r) {
+  push_window_set();
+  for (int i = 0; i < pending_.window.size(); ++i) {
+    WindowSet& e = pending_.window[i];
+    e.sum += p_.gamma == 0.0 ? r : std::pow(p_.gamma, e.count) * r;
+    ++e.count;
+  }
+}
+
+void Agent::credit_oldest(const double* value) {
   WindowSet& e = pending_.window[0];
   pending_.window.pop_front();
   // Rules deleted (or their slots reused) since the set was formed are skipped.
   pop_.filter_valid(e.set, e.gen);
   credit_weight_ = e.weight;
-  credit(e.noisy, e.set, e.sum / e.count, e.applied, e.x, e.M, e.M_gen);
+  double payoff = e.sum / e.count;  // gamma = 0: the window's mean reward
+  if (p_.gamma != 0.0) {
+    payoff = e.sum;  // the episode ended: the discounted rewards alone
+    if (value) {
+      payoff += std::pow(p_.gamma, e.count) * *value;
+      credit_bootstrap_ = true;
+    }
+  }
+  credit(e.noisy, e.set, payoff, e.applied, e.x, e.M, e.M_gen);
 }
 
 void Agent::reward_truncated(double r, const double* next_x) {
   if (!pending_.has_cur) throw std::logic_error("reward() needs a preceding act(..., learn=True)");
   if (!(std::fabs(r) <= kMaxReward))
     throw std::invalid_argument("reward must be finite with |r| <= 1e100");
-  // n-step credit has gamma = 0: nothing to bootstrap on; the window is flushed.
-  if (pending_.window.capacity() > 0) return reward(r, true);
+  // n-step credit with gamma = 0: nothing to bootstrap on; the window is flushed.
+  if (pending_.window.capacity() > 0 && p_.gamma == 0.0) return reward(r, true);
   // The episode was cut (a time limit), not ended: the payoff bootstraps on the value of
   // the state it was cut at, max PA there (no covering, no draw; unclipped, as learning
   // reads it; over the action sets a learning step there would choose from).
+  const double mx = value_at(next_x);
+  if (pending_.window.capacity() > 0) {
+    pop_.filter_valid(pending_.cur, pending_.cur_gen);
+    add_window_reward(r);
+    while (pending_.window.size() > 0) credit_oldest(&mx);
+    pending_.has_cur = false;
+    pending_.cur.clear();
+    pending_.cur_gen.clear();
+    return;
+  }
+  pop_.filter_valid(pending_.cur, pending_.cur_gen);
+  credit_weight_ = pending_.cur_weight;
+  credit_bootstrap_ = true;
+  credit(pending_.cur_noisy, pending_.cur, r + p_.gamma * mx, pending_.cur_applied, pending_.cur_x,
+         pending_.cur_M, pending_.cur_M_gen);
+  pending_.has_prev = false;
+  pending_.prev.clear();
+  pending_.prev_gen.clear();
+  pending_.has_cur = false;
+  pending_.cur.clear();
+  pending_.cur_gen.clear();
+}
+
+double Agent::value_at(const double* next_x) {
+  // max PA at next_x as learning reads it, without covering or a draw; the step's
+  // statistics kept.
   const StepStats kept = last_;
   double* x = x_.data();
   for (int i = 0; i < d_; ++i) x[i] = std::min(in_b_(i, 1), std::max(in_b_(i, 0), next_x[i]));
@@ -469,17 +524,7 @@ void Agent::reward_truncated(double r, const double* next_x) {
     mx = *std::max_element(pa_.begin(), pa_.end());
   }
   last_ = kept;
-  pop_.filter_valid(pending_.cur, pending_.cur_gen);
-  credit_weight_ = pending_.cur_weight;
-  credit_bootstrap_ = true;
-  credit(pending_.cur_noisy, pending_.cur, r + p_.gamma * mx, pending_.cur_applied, pending_.cur_x,
-         pending_.cur_M, pending_.cur_M_gen);
-  pending_.has_prev = false;
-  pending_.prev.clear();
-  pending_.prev_gen.clear();
-  pending_.has_cur = false;
-  pending_.cur.clear();
-  pending_.cur_gen.clear();
+  return mx;
 }
 
 void Agent::update_best_action() {

@@ -527,7 +527,14 @@ class Agent {
   };
   PendingCredit pending_;
   void push_window_set();
-  void credit_oldest();
+  // A learning decision's tail: the chosen set held for reward(); the sets whose credit
+  // waited for this state's max PA (multi-step, n-step Q) credited.
+  void hold_pending();
+  void add_window_reward(double r);  // the current set joins the window; each set gets r
+  // The oldest window set credited: gamma = 0 its mean reward, else its discounted sum
+  // plus gamma^count *value (max PA where it bootstraps; nullptr: the episode ended).
+  void credit_oldest(const double* value);
+  double value_at(const double* next_x);  // max PA at next_x (0 with no rule there)
 
   std::uint64_t t_ = 0;
   std::uint64_t last_ga_ = 0;  // GaTrigger::Periodic

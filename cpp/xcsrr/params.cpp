@@ -202,8 +202,6 @@ void Params::validate() const {
   });
   if (epsilon_units == EpsilonUnits::Range && !(epsilon_0 <= 1.0))
     bad("epsilon_0", "with epsilon_units = range is a fraction of the payoff range, in (0, 1]");
-  if (credit_window > 1 && gamma != 0.0)
-    bad("credit_window", "> 1 needs gamma = 0 (n-step credit replaces the discounted payoff)");
   if (beta_action_min > beta_action)
     bad("beta_action_min", "must not exceed beta_action, got " + number(beta_action_min));
 }

@@ -142,9 +142,14 @@ constexpr int kMaxCreditWindow = 64;
   X(double, gamma, 0.95, 0.71, Range::closed(0, 1),                                                \
     "discount factor of multi-step payoff (Table 1: gamma)")                                       \
   X(int, credit_window, 1, 1, Range::ints(1, kMaxCreditWindow),                                    \
-    "gamma = 0: an action set is credited with the mean of the rewards of the credit_window "      \
-    "decisions starting with its own (1: its own reward, single-step XCS); done credits every "   \
-    "pending set with the mean of the rewards it has")                                             \
+    "n-step credit over the credit_window decisions starting with a set's own (1: one-step "     \
+    "credit): gamma = 0 the mean of their rewards; gamma > 0 their discounted sum plus gamma^W " \
+    "max PA where the window ends (n-step Q-learning); done credits every pending set with "     \
+    "the rewards it has")                                                                          \
+  X(double, credit_cut, 0.0, 0.0, Range::non_negative(),                                         \
+    "n-step credit with gamma > 0: a decision whose cluster's prediction is more than "          \
+    "credit_cut error thresholds below the best ends the windows of the pending sets, which "    \
+    "bootstrap on its state's max PA (0: any decision other than the greedy one, Watkins's Q)")  \
   X(double, mate_trust, 0.0, 0.0, Range::closed(0, 1),                                            \
     "action_credit=local: where the credited set's payoff models explain less than this share "   \
     "of the payoff's spread (its mean trust), the GA's second parent is selected in the set's "    \

@@ -515,10 +515,10 @@ struct AgentLoader {
 
   // Pending n-step credit and the noisy-step flags.
   void window() {
-    // Pending n-step credit, oldest first: fewer than credit_window sets, the i-th oldest
-    // with fewer rewards than the window and more than every younger one.
-    const int n = static_cast<int>(
-        r.count(a.pending_.window.capacity() == 0 ? 0 : a.pending_.window.capacity() - 1));
+    // Pending n-step credit, oldest first: fewer than credit_window sets (gamma > 0: as
+    // many, the oldest awaiting the next state's max PA), the i-th oldest with n - i rewards.
+    const int cap = a.pending_.window.capacity();
+    const int n = static_cast<int>(r.count(cap == 0 ? 0 : a.p_.gamma != 0.0 ? cap : cap - 1));
     a.pending_.window.clear();
     for (int i = 0; i < n; ++i) {
       Agent::WindowSet& e = a.pending_.window.push_back();

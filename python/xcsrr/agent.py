@@ -204,7 +204,12 @@ class XCSRR:
         when both are set. With ``gamma == 0`` every reward is credited at once; with
         ``credit_window = W > 1`` each action set is credited with the mean of the rewards
         of the W decisions starting with its own (``done`` or ``truncated``: every
-        pending set with the mean of the rewards it has).
+        pending set with the mean of the rewards it has), or with ``gamma > 0`` (n-step
+        Q credit) with ``r_t + gamma r_t+1 + ... + gamma^(W-1) r_t+W-1 + gamma^W max(PA)``
+        at the learning step W decisions on; a decision whose cluster predicts more than
+        ``credit_cut`` error thresholds below the best ends the pending windows there;
+        ``done`` credits every pending set with its discounted rewards alone,
+        ``truncated`` with them plus ``gamma^k max(PA(next_x))`` (k: its rewards).
         """
         # A Python float within the bounds and bool flags (the common call) need no
         # conversion.

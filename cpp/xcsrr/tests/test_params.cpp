@@ -52,7 +52,7 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 82);
+  REQUIRE(s.size() == 83);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "rls_delta");
   for (const auto& spec : s) {
@@ -165,9 +165,7 @@ TEST_CASE("each kind of range accepts its bounds and rejects beyond them") {
   }
   CHECK(msg([](Params& p) { p.beta = 1.5; }) == "parameter beta must be in (0, 1], got 1.5");
   // What two parameters decide together.
-  CHECK(
-      msg([](Params& p) { p.credit_window = 2; }) ==
-      "parameter credit_window > 1 needs gamma = 0 (n-step credit replaces the discounted payoff)");
+  CHECK(msg([](Params& p) { p.credit_window = 2; }) == "ok");  // n-step Q credit (gamma > 0)
   CHECK(msg([](Params& p) { p.epsilon_0 = 1.5; }) ==
         "parameter epsilon_0 with epsilon_units = range is a fraction of the payoff range, in (0, "
         "1]");

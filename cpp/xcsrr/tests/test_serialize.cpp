@@ -10,11 +10,11 @@ using namespace xcsrr;
 using test::unit_bounds;
 
 namespace {
-Agent trained(std::uint64_t seed, int window = 1, double noise_share = 1.0) {
+Agent trained(std::uint64_t seed, int window = 1, double noise_share = 1.0, double gamma = 0.0) {
   Params p;
   p.N = 200;
   p.noise_share = noise_share;
-  if (window > 1) p.gamma = 0.0, p.credit_window = window;
+  if (window > 1) p.gamma = gamma, p.credit_window = window;
   Agent a(p, unit_bounds(2), unit_bounds(1), seed);
   Rng env(seed + 1);
   for (int t = 0; t < 500; ++t) {
@@ -43,9 +43,12 @@ TEST_CASE("a saved agent loads to the same bytes and continues identically") {
 }
 
 TEST_CASE("pending n-step credit is saved and continues identically") {
-  for (int window : {2, 5, -5}) {
-    // -5: a window of 5 with noise_share 0.5, whose pending sets carry a noisy-step flag.
-    Agent a = trained(7, std::abs(window), window < 0 ? 0.5 : 1.0);
+  for (int window : {2, 5, -5, 102, 105}) {
+    // -5: a window of 5 with noise_share 0.5, whose pending sets carry a noisy-step flag;
+    // 102, 105: windows of 2 and 5 with gamma 0.5 (n-step Q credit), where after a reward
+    // the oldest set, its window full, awaits the next state's max PA.
+    const int w = std::abs(window) % 100;
+    Agent a = trained(7, w, window < 0 ? 0.5 : 1.0, window > 100 ? 0.5 : 0.0);
     const double x[2] = {0.4, 0.6};
     const double v = a.act(x, true, true)[0];
     a.reward(v, false);  // leaves sets pending in the window

@@ -341,11 +341,94 @@ TEST_CASE("n-step credit: each set gets the mean of the window's rewards, done f
   CHECK(a.prediction(B) == doctest::Approx(9.0 + 0.5 * (12.0 - 9.0)));
 }
 
-TEST_CASE("n-step credit needs gamma = 0 and a window within bounds") {
+TEST_CASE("n-step Q credit (gamma > 0): discounted rewards, then gamma^W max PA") {
+  // Decisions A, B, A, B, A with rewards 3, 6, 9, 12, 15 under gamma 0.5 and a window of
+  // 2: a set is credited at the act two decisions on, on that state's max PA; B's
+  // prediction stays 8 (experienced, rate beta 0.15) until its own credit.
   Params p = quiet_params();
   p.credit_window = 2;
   p.gamma = 0.5;
-  CHECK_THROWS_AS(p.validate(), std::invalid_argument);
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  const int A = put(a, 0.0, 0.5, {0.2}, 4.0, 0.0, 0.5, 100.0);
+  const int B = put(a, 0.5001, 1.0, {0.8}, 8.0, 0.0, 0.5, 100.0);
+  const double xa[1] = {0.2}, xb[1] = {0.9};
+  a.act(xa, false, true);
+  a.reward(3.0, false);
+  a.act(xb, false, true);
+  a.reward(6.0, false);
+  CHECK(a.prediction(A) == 4.0);  // two rewards, awaiting the next state's max PA
+  a.act(xa, false, true);         // A: 3 + 0.5 * 6 + 0.25 * 4 (A's own prediction at xa)
+  const double pA = 4.0 + 0.15 * (3.0 + 3.0 + 1.0 - 4.0);
+  CHECK(a.prediction(A) == doctest::Approx(pA));
+  CHECK(a.prediction(B) == 8.0);
+  a.reward(9.0, false);
+  a.act(xb, false, true);  // B: 6 + 0.5 * 9 + 0.25 * 8
+  const double pB = 8.0 + 0.15 * (6.0 + 4.5 + 2.0 - 8.0);
+  CHECK(a.prediction(B) == doctest::Approx(pB));
+  a.reward(12.0, false);
+  // Then a truncated step: the pending B (12) and the new A (15) bootstrap on max PA at
+  // the cut state (B's pB, read before either credit), each by its number of rewards.
+  a.act(xa, false, true);  // the A of reward 9: 9 + 0.5 * 12 + 0.25 * pA
+  const double pA2 = pA + 0.15 * (9.0 + 6.0 + 0.25 * pA - pA);
+  CHECK(a.prediction(A) == doctest::Approx(pA2));
+  const double xn[1] = {0.9};
+  a.reward_truncated(15.0, xn);
+  const double pB2 = pB + 0.15 * (12.0 + 0.5 * 15.0 + 0.25 * pB - pB);
+  CHECK(a.prediction(B) == doctest::Approx(pB2));
+  CHECK(a.prediction(A) == doctest::Approx(pA2 + 0.15 * (15.0 + 0.5 * pB - pA2)));
+}
+
+TEST_CASE(
+    "n-step Q credit: done credits the discounted rewards alone; a non-greedy "
+    "decision cuts the windows") {
+  Params p = quiet_params();
+  p.credit_window = 3;
+  p.gamma = 0.5;
+  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
+  const int A = put(a, 0.0, 0.5, {0.2}, 4.0, 0.0, 0.5, 100.0);
+  const int B = put(a, 0.5001, 1.0, {0.8}, 8.0, 0.0, 0.5, 100.0);
+  const double xa[1] = {0.2}, xb[1] = {0.9};
+  a.act(xa, false, true);
+  a.reward(2.0, false);
+  a.act(xb, false, true);
+  a.reward(4.0, true);  // A: 2 + 0.5 * 4, B: 4, no bootstrap
+  CHECK(a.prediction(A) == doctest::Approx(4.0 + 0.15 * (4.0 - 4.0)));
+  CHECK(a.prediction(B) == doctest::Approx(8.0 + 0.15 * (4.0 - 8.0)));
+  // Two rules at x = 0.9, C predicting 20 (the greedy choice) and D 1; every decision
+  // explores (a uniform cluster). D's choice ends A's window at once, on max PA 20 there
+  // (credit_cut 0); C's, or any choice at a cut of 1e6 error thresholds, leaves it open.
+  Params q = quiet_params();
+  q.credit_window = 3;
+  q.gamma = 0.5;
+  q.exploration = Exploration::Epsilon;
+  q.epsilon = 1.0;
+  int seen[2][2] = {{0, 0}, {0, 0}};  // [cut 0 / 1e6][C / D chosen]
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    for (int c = 0; c < 2; ++c) {
+      q.credit_cut = c == 0 ? 0.0 : 1e6;
+      Agent b(q, unit_bounds(1), unit_bounds(1), seed);
+      const int A2 = put(b, 0.0, 0.5, {0.2}, 4.0, 0.0, 0.5, 100.0);
+      put(b, 0.5001, 1.0, {0.8}, 20.0, 0.0, 0.5, 100.0);
+      put(b, 0.5001, 1.0, {0.1}, 1.0, 0.0, 0.5, 100.0);
+      b.act(xa, true, true);
+      b.reward(2.0, false);
+      const bool d = b.act(xb, true, true)[0] < 0.5;
+      ++seen[c][d];
+      if (c == 0 && d)
+        CHECK(b.prediction(A2) == doctest::Approx(4.0 + 0.15 * (2.0 + 0.5 * 20.0 - 4.0)));
+      else
+        CHECK(b.prediction(A2) == 4.0);
+    }
+  }
+  CHECK(seen[0][0] > 5);
+  CHECK(seen[0][1] > 5);
+}
+
+TEST_CASE("n-step credit needs a window within bounds") {
+  Params p = quiet_params();
+  p.credit_window = 2;
+  p.gamma = 0.5;
+  CHECK_NOTHROW(p.validate());
   p.gamma = 0.0;
   p.credit_window = kMaxCreditWindow + 1;
   CHECK_THROWS_AS(p.validate(), std::invalid_argument);
