@@ -131,6 +131,17 @@ def test_n_step_q_credit_cuts_at_exploration_and_carries_the_pendulum():
     assert long > one + 150 and long > -1000, (one, long)
 
 
+def test_pendulum_is_learnt_model_free_with_bang_bang_torques_and_3_step_credit():
+    # The model-free agent on Pendulum-v1, 100k steps, the suite's 5 test episodes: with
+    # two torque levels (the bounds) and 3-step Q credit through exploration, -152.7 and
+    # -153.9 on seeds 2 and 3 (the suite's selection half -159.7 [-174.8, -144.6]; random
+    # -1008.7); two levels with one-step credit -803.5, -670.9 on the same seeds, and the
+    # continuous action with the same credit -555.0, -791.4.
+    p = xcsrr.Params(action_levels=2, credit_window=3, credit_cut=1e6)
+    scores = [suite.run_pendulum_free(s, p, False, peer=False)["score"] for s in (2, 3)]
+    assert max(scores) < -100 and min(scores) > -300, scores
+
+
 def test_mux6_learns_the_real_multiplexer():
     # 30k explore/exploit trial pairs at N 2000: measured 0.9725 on 2000 held-out inputs
     # and 0.969 online with seed 1 (local_first=False: 0.964, 0.957; the clipped volume
