@@ -180,3 +180,30 @@ def test_readme_quotes_the_sb3_results_file():
     main = json.loads((root / "docs" / "results" / "results.json").read_text())
     assert res["controllers"]["xcsrr_reward"]["per_seed"] == \
         main["controllers"]["xcsrr_reward"]["per_seed"]
+
+
+def test_readme_and_usage_quote_the_model_free_pendulum_files():
+    # The model-free Pendulum figures are those of docs/bench (studies/pendulum.py): the
+    # defaults, xcsf beside them, and two torque levels with 3-step credit.
+    import json
+    import pathlib
+
+    root = pathlib.Path(__file__).resolve().parents[1]
+
+    def summary(name):
+        return json.loads((root / "docs" / "bench" / name).read_text())["summary"]
+
+    free, xcsf, bang = (summary(f"pendulum_{n}.json")
+                        for n in ("model_free", "xcsf", "bang_bang"))
+    assert free["learner"] == "XCSRR" and free["agent_options"] == {}
+    assert xcsf["learner"] == "xcsf" and xcsf["steps"] == free["steps"] == 100000
+    assert bang["agent_options"] == {"action_levels": 2, "credit_window": 3,
+                                     "credit_cut": 1e6} and bang["steps"] == 100000
+    assert bang["mean_test_return"] >= -400.0 > free["mean_test_return"]
+    assert xcsf["mean_test_return"] < free["mean_test_return"]
+    readme = " ".join((root / "README.md").read_text().split())
+    usage = " ".join((root / "docs" / "usage.md").read_text().split())
+    assert f"-{round(-free['mean_test_return'])} after 100k steps" in readme
+    assert f"xcsf {xcsf['mean_test_return']})" in readme
+    assert f"reach {bang['mean_test_return']}" in readme
+    assert f"gives {bang['mean_test_return']} after 100k steps" in usage
