@@ -233,23 +233,30 @@ def run_pendulum(seed: int, params: xcsrr.Params, quick: bool) -> Dict[str, Any]
     # of its model's supervised parameters. Test: 5 greedy episodes reset from TEST_SEED;
     # baseline: uniform random actions on the same episodes.
     import gymnasium as gym
-    from xcsrr.rl import ModelPlanner, evaluate, random_returns, train
+    from xcsrr.rl import ModelPlanner
 
     base = xcsrr.Params()
     over = {k: getattr(params, k) for k in base.names() if getattr(params, k) != getattr(base, k)}
     env = gym.make("Pendulum-v1")
     planner = ModelPlanner(env.observation_space, env.action_space, seed=seed,
                            params=over or None)
-    steps = PENDULUM_STEPS[quick]
-    t0 = time.perf_counter()
-    train(planner, env, steps, seed=seed)
-    wall = time.perf_counter() - t0
-    test = evaluate(planner, env, 5, seed=TEST_SEED)
-    out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
-           "score": float(test.mean()), "worst_episode": float(test.min()),
-           "baseline": float(random_returns(env, 5, seed=TEST_SEED).mean())}
+    out = _pendulum_run(planner, env, PENDULUM_STEPS[quick], seed)
     out.update(_pop_summary(planner.model))
     return out
+
+
+def _pendulum_run(agent, env, steps: int, seed: int) -> Dict[str, Any]:
+    # Training on env for steps, then the pendulum rows' test: 5 greedy episodes reset from
+    # TEST_SEED; baseline: uniform random actions on the same episodes.
+    from xcsrr.rl import evaluate, random_returns, train
+
+    t0 = time.perf_counter()
+    train(agent, env, steps, seed=seed)
+    wall = time.perf_counter() - t0
+    test = evaluate(agent, env, 5, seed=TEST_SEED)
+    return {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
+            "score": float(test.mean()), "worst_episode": float(test.min()),
+            "baseline": float(random_returns(env, 5, seed=TEST_SEED).mean())}
 
 
 PENDULUM_FREE_STEPS = {False: 100_000, True: 20_000}  # by quick
@@ -261,19 +268,12 @@ def run_pendulum_free(seed: int, params: xcsrr.Params, quick: bool,
     # step credit, bounds from the spaces); the pendulum row's test episodes and baseline;
     # xcsf on the same (peer).
     import gymnasium as gym
-    from xcsrr.rl import evaluate, random_returns, train
 
     env = gym.make("Pendulum-v1")
     agent = xcsrr.XCSRR.from_spaces(env.observation_space, env.action_space, params=params,
                                     seed=seed)
     steps = PENDULUM_FREE_STEPS[quick]
-    t0 = time.perf_counter()
-    train(agent, env, steps, seed=seed)
-    wall = time.perf_counter() - t0
-    test = evaluate(agent, env, 5, seed=TEST_SEED)
-    out = {"steps": steps, "seconds": wall, "us_per_step": 1e6 * wall / steps,
-           "score": float(test.mean()), "worst_episode": float(test.min()),
-           "baseline": float(random_returns(env, 5, seed=TEST_SEED).mean())}
+    out = _pendulum_run(agent, env, steps, seed)
     out.update(_pop_summary(agent))
     if peer:
         out.update(_xcsf_pendulum(seed, steps))
