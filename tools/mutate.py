@@ -183,10 +183,8 @@ MUTATIONS = [
     ("action set: no pessimism", "cpp/xcsrr/action_set.cpp",
      "choice[c] += (p - k * err[s]) * f;", "choice[c] += p * f;"),
     ("action set: max PA reads the pessimistic choice", "cpp/xcsrr/agent.cpp",
-     "    double mx = pa_[0];\n    for (int k = 1; k < nclusters_; ++k) "
-     "mx = std::max(mx, pa_[k]);\n    pop_",
-     "    double mx = choice_[0];\n    for (int k = 1; k < nclusters_; ++k) "
-     "mx = std::max(mx, choice_[k]);\n    pop_"),
+     "const double mx = *std::max_element(pa_.begin(), pa_.begin() + nclusters_);",
+     "const double mx = *std::max_element(choice_.begin(), choice_.begin() + nclusters_);"),
     ("action set: predictions clipped from above only", "cpp/xcsrr/action_set.cpp",
      "std::min(phi, std::max(plo, p))", "std::min(phi, p)"),
     ("ga: GA subsumption searches the current step's set", "cpp/xcsrr/ga.cpp",

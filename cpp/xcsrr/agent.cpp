@@ -236,16 +236,14 @@ void Agent::hold_pending() {
   // state's max PA, and every pending set does where this decision's cluster predicts
   // more than credit_cut error thresholds below the best (0: any non-greedy decision,
   // Watkins's n-step Q, whose returns are the greedy policy's).
+  const double mx = *std::max_element(pa_.begin(), pa_.begin() + nclusters_);  // max PA
   if (pending_.window.capacity() > 0 && p_.gamma != 0.0) {
-    const double mx = *std::max_element(pa_.begin(), pa_.begin() + nclusters_);
     const bool cut = pa_[chosen_] < mx - p_.credit_cut * epsilon_threshold();
     while (pending_.window.size() > 0 && (cut || pending_.window[0].count >= p_.credit_window))
       credit_oldest(&mx);
   }
   // Multi-step credit of the previous action set: P = r_{-1} + gamma max PA.
   if (pending_.has_prev) {
-    double mx = pa_[0];
-    for (int k = 1; k < nclusters_; ++k) mx = std::max(mx, pa_[k]);
     pop_.filter_valid(pending_.prev, pending_.prev_gen);
     credit_weight_ = pending_.prev_weight;
     credit_bootstrap_ = true;

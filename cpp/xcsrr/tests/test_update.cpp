@@ -341,16 +341,32 @@ TEST_CASE("n-step credit: each set gets the mean of the window's rewards, done f
   CHECK(a.prediction(B) == doctest::Approx(9.0 + 0.5 * (12.0 - 9.0)));
 }
 
+namespace {
+// n-step Q credit at gamma 0.5 with a window of w: A over [0, 0.5] predicting 4, B over
+// (0.5, 1] predicting 8, both experienced (rate beta).
+struct NStepPair {
+  static Params params(int w) {
+    Params p = quiet_params();
+    p.credit_window = w;
+    p.gamma = 0.5;
+    return p;
+  }
+  explicit NStepPair(int w)
+      : agent(params(w), unit_bounds(1), unit_bounds(1), 1),
+        A(put(agent, 0.0, 0.5, {0.2}, 4.0, 0.0, 0.5, 100.0)),
+        B(put(agent, 0.5001, 1.0, {0.8}, 8.0, 0.0, 0.5, 100.0)) {}
+  Agent agent;
+  int A, B;
+};
+}  // namespace
+
 TEST_CASE("n-step Q credit (gamma > 0): discounted rewards, then gamma^W max PA") {
   // Decisions A, B, A, B, A with rewards 3, 6, 9, 12, 15 under gamma 0.5 and a window of
   // 2: a set is credited at the act two decisions on, on that state's max PA; B's
   // prediction stays 8 (experienced, rate beta 0.15) until its own credit.
-  Params p = quiet_params();
-  p.credit_window = 2;
-  p.gamma = 0.5;
-  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
-  const int A = put(a, 0.0, 0.5, {0.2}, 4.0, 0.0, 0.5, 100.0);
-  const int B = put(a, 0.5001, 1.0, {0.8}, 8.0, 0.0, 0.5, 100.0);
+  NStepPair n(2);
+  Agent& a = n.agent;
+  const int A = n.A, B = n.B;
   const double xa[1] = {0.2}, xb[1] = {0.9};
   a.act(xa, false, true);
   a.reward(3.0, false);
@@ -381,12 +397,9 @@ TEST_CASE("n-step Q credit (gamma > 0): discounted rewards, then gamma^W max PA"
 TEST_CASE(
     "n-step Q credit: done credits the discounted rewards alone; a non-greedy "
     "decision cuts the windows") {
-  Params p = quiet_params();
-  p.credit_window = 3;
-  p.gamma = 0.5;
-  Agent a(p, unit_bounds(1), unit_bounds(1), 1);
-  const int A = put(a, 0.0, 0.5, {0.2}, 4.0, 0.0, 0.5, 100.0);
-  const int B = put(a, 0.5001, 1.0, {0.8}, 8.0, 0.0, 0.5, 100.0);
+  NStepPair n(3);
+  Agent& a = n.agent;
+  const int A = n.A, B = n.B;
   const double xa[1] = {0.2}, xb[1] = {0.9};
   a.act(xa, false, true);
   a.reward(2.0, false);
