@@ -40,7 +40,14 @@ import time
 import gymnasium as gym
 import numpy as np
 import xcsrr
-from xcsrr.rl import MAX_EPISODE_STEPS, ModelPlanner, _episodes, evaluate, random_returns, train
+from xcsrr.rl import (
+    MAX_EPISODE_STEPS,
+    ModelPlanner,
+    evaluate,
+    evaluate_policy,
+    random_returns,
+    train,
+)
 from xcsrr.seeds import selecting
 
 #: The reset seed of the test episodes (training episodes reset with seeds 0, 1, ...).
@@ -123,7 +130,7 @@ def run_xcsf(seed, steps, episodes, env_id, gamma, test_seed=TEST_EPISODE_SEED):
         return torques[k].astype(np.float32)
 
     t0 = time.process_time()
-    test = _episodes(env, episodes, test_seed, MAX_EPISODE_STEPS, greedy)
+    test = evaluate_policy(greedy, env, episodes, test_seed, MAX_EPISODE_STEPS)
     return {"seed": seed, "steps": steps, "test_return": round(float(test.mean()), 1),
             "worst_test_episode": round(float(test.min()), 1),
             "train_cpu_seconds": round(cpu, 1),

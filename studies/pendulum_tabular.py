@@ -22,7 +22,7 @@ import time
 import gymnasium as gym
 import numpy as np
 from pendulum import ENV, TEST_EPISODE_SEED
-from xcsrr.rl import _episodes
+from xcsrr.rl import evaluate_policy
 from xcsrr.seeds import selecting
 
 
@@ -59,8 +59,11 @@ def run(seed, a):
             obs, _ = env.reset()
             s = cell(obs, a.bins)
     cpu = time.process_time() - t0
-    test = _episodes(env, 10, TEST_EPISODE_SEED, 1000, lambda o: np.array(
-        [torques[int(np.argmax(Q[cell(o, a.bins)]))]], np.float32))
+
+    def greedy(o):
+        return np.array([torques[int(np.argmax(Q[cell(o, a.bins)]))]], np.float32)
+
+    test = evaluate_policy(greedy, env, 10, TEST_EPISODE_SEED, 1000)
     return {"seed": seed, "steps": a.steps, "test_return": round(float(test.mean()), 1),
             "train_cpu_seconds": round(cpu, 1)}
 

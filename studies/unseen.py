@@ -320,9 +320,9 @@ def nav_env(max_steps: int = 40):
 
 
 def _policy_returns(env, policy, episodes, seed):
-    from xcsrr.rl import _episodes
+    from xcsrr.rl import evaluate_policy
 
-    return _episodes(env, episodes, seed, 10 ** 6, policy)
+    return evaluate_policy(policy, env, episodes, seed, 10 ** 6)
 
 
 MULTI = {"nav2d": 30000, "mountaincar": 50000}  # training steps

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import xcsrr
 from gymnasium import spaces
-from xcsrr.rl import evaluate, random_returns, train
+from xcsrr.rl import evaluate, evaluate_policy, random_returns, train
 
 
 class Target(gym.Env):
@@ -71,6 +71,28 @@ def test_evaluate_leaves_the_agent_unchanged_and_is_repeatable():
     a, b = evaluate(agent, env, 20, seed=3), evaluate(agent, env, 20, seed=3)
     np.testing.assert_array_equal(a, b)
     assert agent.to_bytes() == data
+
+
+def test_evaluate_policy_scores_any_callable_on_evaluates_episodes():
+    env = Target()
+    # The exact policy scores 0; the zero action -0.8 |x| on the episodes' own inputs (the
+    # first reset seeded, the rest continuing its stream, as evaluate runs them).
+    np.testing.assert_array_equal(
+        evaluate_policy(lambda o: np.array([0.8 * float(o[0])]), env, 5, seed=2), np.zeros(5))
+    xs = [env.reset(seed=2)[0][0]] + [env.reset()[0][0] for _ in range(4)]
+    np.testing.assert_allclose(evaluate_policy(lambda o: np.zeros(1), env, 5, seed=2),
+                               [-0.8 * abs(float(x)) for x in xs], rtol=1e-12)
+    agent = _agent(env)
+    train(agent, env, 300, seed=0)
+    def greedy(o):  # as evaluate applies it: in the action space's dtype
+        return agent.act(o, explore=False, learn=False).astype(np.float32)
+
+    np.testing.assert_array_equal(evaluate_policy(greedy, env, 20, 4),
+                                  evaluate(agent, env, 20, seed=4))
+    with pytest.raises(TypeError, match="policy must be a callable"):
+        evaluate_policy(np.zeros(1), env, 1)
+    with pytest.raises(ValueError, match="episodes must be >= 1"):
+        evaluate_policy(lambda o: np.zeros(1), env, 0)
 
 
 def test_same_seeds_same_agent_and_returns():

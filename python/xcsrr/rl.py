@@ -41,14 +41,15 @@ times further at the same cost a step) and explores with pink noise.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, Tuple
+from typing import Any, Callable, Tuple
 
 import numpy as np
 
 from . import _check
 from .agent import MAX_BOUND, XCSRR
 
-__all__ = ["train", "evaluate", "random_returns", "ModelPlanner", "coloured_noise"]
+__all__ = ["train", "evaluate", "evaluate_policy", "random_returns", "ModelPlanner",
+           "coloured_noise"]
 
 #: The longest test episode when the environment never ends one by itself.
 MAX_EPISODE_STEPS = 100_000
@@ -157,6 +158,21 @@ def evaluate(agent: XCSRR, env: Any, episodes: int, seed: int = 0,
         return agent._test_episodes(env, act, episodes, seed, max_episode_steps)
     return _episodes(env, episodes, seed, max_episode_steps,
                      lambda o: _action(agent.act(_obs(o), explore=False, learn=False), act))
+
+
+def evaluate_policy(policy: Callable[[np.ndarray], Any], env: Any, episodes: int, seed: int = 0,
+                    max_episode_steps: int = MAX_EPISODE_STEPS) -> np.ndarray:
+    """The returns of any policy, a callable from an observation to an action, on the
+    episodes ``evaluate`` runs with the same ``seed``: a peer's or a hand-written
+    controller scored beside an agent.
+
+    An episode ends when the environment terminates or truncates it, or after
+    ``max_episode_steps`` steps; the policy's actions go to ``env.step`` as it returns them.
+    """
+    if not callable(policy):
+        raise TypeError(f"policy must be a callable (observation -> action), "
+                        f"not {type(policy).__name__}")
+    return _episodes(env, episodes, seed, max_episode_steps, policy)
 
 
 def random_returns(env: Any, episodes: int, seed: int = 0,
