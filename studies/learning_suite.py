@@ -2,7 +2,8 @@
 """The learning suite: every problem class XCSRR must learn, with fixed seeds, a table
 and a JSON file. Mean and 95% CI over the seeds; trivial baselines beside each score.
 
-    python studies/learning_suite.py [--seeds 5] [--quick] [--only a,b] [--jobs 2]
+    python studies/learning_suite.py [--half selection|report|all|stability] [--seeds 5]
+                                     [--quick] [--only a,b] [--jobs 2]
                                      [--json out.json [--update]] [--table1]
                                      [--regressor NAME=VALUE ...] [NAME=VALUE ...]
 
@@ -61,8 +62,10 @@ from xcsrr.seeds import SELECTION, selecting
 
 SEEDS = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
 # Params() is chosen on the first half of the seeds and reported on the second
-# (``--half report``), which no choice reads.
-HALVES = {"selection": SEEDS[:5], "report": SEEDS[5:], "all": SEEDS}
+# (``--half report``), which no choice reads; ``--half stability``, 20 further seeds of
+# the selection class, measures how often a row fails (its quick rows: the corridors).
+HALVES = {"selection": SEEDS[:5], "report": SEEDS[5:], "all": SEEDS,
+          "stability": list(range(101, 121))}
 TEST_SEED = 12345  # held-out inputs, the same for every training seed
 TORSO = "xcsrr_model"  # the torso row's controller
 
@@ -628,7 +631,7 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", type=int, default=5, help="the first n seeds of the half")
     ap.add_argument("--half", choices=sorted(HALVES), default="selection",
                     help="selection seeds (1-5, where Params() is chosen), report seeds "
-                         "(6-10) or all")
+                         "(6-10), all, or stability (101-120, selection seeds too)")
     ap.add_argument("--quick", action="store_true", help="reduced budgets")
     ap.add_argument("--only", default="", help="comma-separated problems")
     ap.add_argument("--skip", default="", help="comma-separated problems to leave out")

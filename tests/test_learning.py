@@ -104,6 +104,20 @@ def test_long_corridor_needs_a_long_discount_and_e0_for_bootstrapped_payoffs():
     assert min(score(gamma=0.71)) > 2.0
 
 
+def test_long_corridor_fails_on_a_stability_seed_that_less_exploration_learns():
+    # The stability seeds (101-120, selection class, disjoint from both halves):
+    # Params() fails the long corridor on 5 of 20 (`--half stability --seeds 20`: 1.594,
+    # seed 105 at 4.651, a policy that never arrives); epsilon 0.2 on none (1.036; seed
+    # 105 1.023), at the cost of the 6-multiplexer and a two-peak bandit (docs/studies/
+    # learning_goals.md). A known failure of the defaults, kept measured.
+    halves = suite.HALVES
+    assert len(halves["stability"]) == 20
+    assert not set(halves["stability"]) & (set(halves["selection"]) | set(halves["report"]))
+    base = suite.run_long_corridor(105, xcsrr.Params(), quick=False)["score"]
+    less = suite.run_long_corridor(105, xcsrr.Params(epsilon=0.2), quick=False)["score"]
+    assert base > 4.0 and less < 1.05, (base, less)
+
+
 def test_n_step_q_credit_cuts_at_exploration_and_carries_the_pendulum():
     # n-step Q credit (gamma 0.95, credit_window 10). On the long corridor, windows that
     # end at a non-greedy decision (credit_cut 0) keep the greedy rollouts near the
