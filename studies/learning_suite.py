@@ -3,7 +3,7 @@
 and a JSON file. Mean and 95% CI over the seeds; trivial baselines beside each score.
 
     python studies/learning_suite.py [--half selection|report|all|stability] [--seeds 5]
-                                     [--quick] [--only a,b] [--jobs 2]
+                                     [--quick] [--only a,b] [--jobs 2] [--no-xcsf]
                                      [--json out.json [--update]] [--table1]
                                      [--regressor NAME=VALUE ...] [NAME=VALUE ...]
 
@@ -562,10 +562,15 @@ GOALS = {"sine": 0.02, "bandit": 0.03, "bandit_plain": 0.02, "bandit_noise": 0.0
 
 # ---- running and summarising ---------------------------------------------------------
 
+# The rows that run xcsf beside the learner (``--no-xcsf`` leaves it out).
+PEERED = ("mux6", "mux11", "pendulum_free")
+
+
 def _job(args):
-    name, seed, values, quick = args
+    name, seed, values, quick, peer = args
     params = xcsrr.Params(**values)
-    return name, seed, PROBLEMS[name](seed, params, quick)
+    extra = {} if peer or name not in PEERED else {"peer": False}
+    return name, seed, PROBLEMS[name](seed, params, quick, **extra)
 
 
 def ci95(v: List[float]) -> Dict[str, Any]:
@@ -641,6 +646,9 @@ def main(argv=None) -> int:
                     help="with --json: replace the rows run in that file (the same half, seeds, "
                     "budgets and parameters), keep its other rows")
     ap.add_argument("--table1", action="store_true", help="start from Params.table1()")
+    ap.add_argument("--no-xcsf", action="store_true",
+                    help="leave xcsf out of the rows that run it beside the learner "
+                         f"({', '.join(PEERED)})")
     ap.add_argument("--regressor", action="append", default=[], metavar="NAME=VALUE",
                     help="an XCSRRRegressor option of the supervised rows (n_steps, "
                          "validation_fraction), repeatable")
@@ -668,7 +676,7 @@ def main(argv=None) -> int:
     bad = sorted(set(REGRESSOR) - {"n_steps", "validation_fraction"})
     if bad:
         ap.error(f"--regressor: unknown options {', '.join(bad)}")
-    jobs = [(n, s, values, a.quick) for n in names for s in seeds[:a.seeds]]
+    jobs = [(n, s, values, a.quick, not a.no_xcsf) for n in names for s in seeds[:a.seeds]]
     results: Dict[str, List[Dict[str, Any]]] = {n: [] for n in names}
     t0 = time.perf_counter()
     ctx = mp.get_context("fork")
@@ -685,7 +693,7 @@ def main(argv=None) -> int:
           f"{time.perf_counter() - t0:.0f} s wall on {a.jobs} processes", file=sys.stderr)
     if a.json:
         doc = {"params": values, "quick": a.quick, "seeds": seeds[:a.seeds], "half": a.half,
-               "summary": summary, "runs": results}
+               "xcsf": not a.no_xcsf, "summary": summary, "runs": results}
         if a.update:
             doc = _updated(a.json, doc)
         with open(a.json, "w") as fh:

@@ -194,3 +194,28 @@ def test_suite_update_replaces_only_the_rows_run_and_refuses_other_runs(tmp_path
     for key, value in [("seeds", [6]), ("quick", True), ("params", {"beta": 0.2})]:
         with pytest.raises(SystemExit, match=key if key != "params" else "beta"):
             suite._updated(str(path), dict(new, **{key: value}))
+
+
+def test_suite_no_xcsf_leaves_the_peer_out_of_its_rows(monkeypatch, capsys):
+    # A job without the peer passes peer=False to the rows that run xcsf (and to no other
+    # row); --no-xcsf is the flag that sets it.
+    seen = {}
+
+    def fake(name):
+        def run(seed, params, quick, **kw):
+            seen[name] = kw
+            return {"score": 0.5, "seconds": 0.0}
+        return run
+
+    for name in ("mux6", "sine"):
+        monkeypatch.setitem(suite.PROBLEMS, name, fake(name))
+    values = xcsrr.Params().to_dict()
+    assert suite._job(("mux6", 1, values, True, False))[2]["score"] == 0.5
+    assert seen == {"mux6": {"peer": False}}
+    suite._job(("sine", 1, values, True, False))
+    assert seen["sine"] == {}
+    suite._job(("mux6", 1, values, True, True))
+    assert seen["mux6"] == {}
+    with pytest.raises(SystemExit):
+        suite.main(["--help"])
+    assert "--no-xcsf" in capsys.readouterr().out
