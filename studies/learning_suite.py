@@ -63,7 +63,8 @@ from xcsrr.seeds import SELECTION, selecting
 SEEDS = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
 # Params() is chosen on the first half of the seeds and reported on the second
 # (``--half report``), which no choice reads; ``--half stability``, 20 further seeds of
-# the selection class, measures how often a row fails (its quick rows: the corridors).
+# the selection class, measures how often a cheap row fails (the corridors; mux6 with
+# --no-xcsf).
 HALVES = {"selection": SEEDS[:5], "report": SEEDS[5:], "all": SEEDS,
           "stability": list(range(101, 121))}
 TEST_SEED = 12345  # held-out inputs, the same for every training seed

@@ -84,6 +84,7 @@ def test_evaluate_policy_scores_any_callable_on_evaluates_episodes():
                                [-0.8 * abs(float(x)) for x in xs], rtol=1e-12)
     agent = _agent(env)
     train(agent, env, 300, seed=0)
+
     def greedy(o):  # as evaluate applies it: in the action space's dtype
         return agent.act(o, explore=False, learn=False).astype(np.float32)
 

@@ -357,6 +357,7 @@ struct NStepPair {
         B(put(agent, 0.5001, 1.0, {0.8}, 8.0, 0.0, 0.5, 100.0)) {}
   Agent agent;
   int A, B;
+  const double xa[1] = {0.2}, xb[1] = {0.9};  // A's and B's inputs
 };
 }  // namespace
 
@@ -367,7 +368,7 @@ TEST_CASE("n-step Q credit (gamma > 0): discounted rewards, then gamma^W max PA"
   NStepPair n(2);
   Agent& a = n.agent;
   const int A = n.A, B = n.B;
-  const double xa[1] = {0.2}, xb[1] = {0.9};
+  const double *xa = n.xa, *xb = n.xb;
   a.act(xa, false, true);
   a.reward(3.0, false);
   a.act(xb, false, true);
@@ -400,7 +401,7 @@ TEST_CASE(
   NStepPair n(3);
   Agent& a = n.agent;
   const int A = n.A, B = n.B;
-  const double xa[1] = {0.2}, xb[1] = {0.9};
+  const double *xa = n.xa, *xb = n.xb;
   a.act(xa, false, true);
   a.reward(2.0, false);
   a.act(xb, false, true);
