@@ -83,6 +83,7 @@ class SavedFile:
         # the input, the reward sum (f64) and count (i32).
         self.window_at = p
         (nwin,) = struct.unpack_from("<I", data, p)
+        self.nwin = nwin
         p += 4
         self.window_values = []
         for _ in range(nwin):
@@ -102,6 +103,11 @@ class SavedFile:
         # pending set.
         self.weights = p if values.get("explore_ipw", 0.0) > 0.0 else None
         if self.weights is not None:
+            p += 8 * (2 + nwin)
+        # advantage > 0: an action gap (f64) for the previous, the current and each pending
+        # set.
+        self.gaps = p if values.get("advantage", 0.0) > 0.0 else None
+        if self.gaps is not None:
             p += 8 * (2 + nwin)
         # Decisions awaiting counterfactual credit: count, then per decision K (i32), the
         # chosen cluster (i32), whether its actions are computed (u8), the input, K

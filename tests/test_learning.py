@@ -87,35 +87,36 @@ def test_corridor_reaches_the_goal_near_the_optimum():
 
 
 def test_long_corridor_needs_a_long_discount_and_e0_for_bootstrapped_payoffs():
-    # -1 a step over 18-25 steps: with gamma 0.95 and a bootstrapped payoff judged against
-    # e0 (Params()) the greedy rollouts are within 5% of the optimum (measured 1.023 on
-    # seeds 2 and 3); with the set's own threshold for bootstrapped payoffs too
-    # (epsilon_niche_bootstrap=True) 1.244 and 1.259, with the best-supported cluster within
-    # one error threshold (support_margin=1) 1.023 and 1.270, and with Table 1's gamma 0.71
-    # 4.43 and 4.65, a policy that never arrives (payoffs beyond ~9 steps within e0 of their
-    # floor).
+    # -1 a step over 18-25 steps: with gamma 0.95, a bootstrapped payoff judged against e0
+    # and advantage learning (Params()) the greedy rollouts are within 6% of the optimum
+    # (measured 1.026 and 1.058 on seeds 2 and 3); with Table 1's gamma 0.71 4.65 on both,
+    # a policy that never arrives (payoffs beyond ~9 steps within e0 of their floor).
+    # Without advantage learning, the set's own threshold for bootstrapped payoffs too
+    # (epsilon_niche_bootstrap=True) gives 1.244 and 1.259, and the best-supported cluster
+    # within one error threshold (support_margin=1) 1.023 and 1.270 (with it: 4.651 and
+    # 1.044; 1.023 and 1.023).
     def score(**kw):
         return [suite.run_long_corridor(s, xcsrr.Params(**kw), quick=False)["score"]
                 for s in (2, 3)]
 
-    assert max(score()) < 1.05
-    assert min(score(epsilon_niche_bootstrap=True)) > 1.15
-    assert max(score(support_margin=1.0)) > 1.15
+    assert max(score()) < 1.1
     assert min(score(gamma=0.71)) > 2.0
+    assert min(score(advantage=0.0, epsilon_niche_bootstrap=True)) > 1.15
+    assert max(score(advantage=0.0, support_margin=1.0)) > 1.15
 
 
-def test_long_corridor_fails_on_a_stability_seed_that_less_exploration_learns():
-    # The stability seeds (101-120, selection class, disjoint from both halves):
-    # Params() fails the long corridor on 5 of 20 (`--half stability --seeds 20`: 1.594,
-    # seed 105 at 4.651, a policy that never arrives); epsilon 0.2 on none (1.036; seed
-    # 105 1.023), at the cost of the 6-multiplexer and a two-peak bandit (docs/studies/
-    # learning_goals.md). A known failure of the defaults, kept measured.
+def test_advantage_learning_frees_the_long_corridor_on_a_stability_seed():
+    # The stability seeds (101-120, selection class, disjoint from both halves): without
+    # advantage learning the long corridor fails on 5 of 20 (`--half stability --seeds
+    # 20 advantage=0`: 1.594, seed 105 at 4.651, a greedy policy that stands still: its
+    # cluster's smooth payoff -1 + gamma max PA there reads more accurate than the
+    # forward ones); with it (Params(), advantage 0.8) on none (1.026; seed 105 1.047).
     halves = suite.HALVES
     assert len(halves["stability"]) == 20
     assert not set(halves["stability"]) & (set(halves["selection"]) | set(halves["report"]))
     base = suite.run_long_corridor(105, xcsrr.Params(), quick=False)["score"]
-    less = suite.run_long_corridor(105, xcsrr.Params(epsilon=0.2), quick=False)["score"]
-    assert base > 4.0 and less < 1.05, (base, less)
+    off = suite.run_long_corridor(105, xcsrr.Params(advantage=0.0), quick=False)["score"]
+    assert base < 1.1 and off > 4.0, (base, off)
 
 
 def test_n_step_q_credit_cuts_at_exploration_and_carries_the_pendulum():
@@ -125,8 +126,11 @@ def test_n_step_q_credit_cuts_at_exploration_and_carries_the_pendulum():
     # that run through exploration (credit_cut 1e6) learn the exploring policy's costs
     # (1.282, 4.651). On Pendulum-v1 at 30k steps those long windows carry the swing's
     # credit: the greedy return -1183, -1143 with one-step credit, -908, -844 with them.
+    # Measured without advantage learning (advantage=0 throughout; with it the cut's
+    # effect on these two seeds blurs: 1.198, 1.735 cut and 1.302, 1.172 through
+    # exploration, and on the 20 stability seeds 1.071 and 1.447).
     def corridor(**kw):
-        return [suite.run_long_corridor(s, xcsrr.Params(credit_window=10, **kw),
+        return [suite.run_long_corridor(s, xcsrr.Params(credit_window=10, advantage=0.0, **kw),
                                         quick=False)["score"] for s in (2, 3)]
 
     assert max(corridor()) < 1.1
@@ -136,8 +140,8 @@ def test_n_step_q_credit_cuts_at_exploration_and_carries_the_pendulum():
         old = suite.PENDULUM_FREE_STEPS[True]
         suite.PENDULUM_FREE_STEPS[True] = 30000
         try:
-            return sum(suite.run_pendulum_free(s, xcsrr.Params(**kw), True, peer=False)
-                       ["score"] for s in (2, 3)) / 2
+            return sum(suite.run_pendulum_free(s, xcsrr.Params(advantage=0.0, **kw), True,
+                                               peer=False)["score"] for s in (2, 3)) / 2
         finally:
             suite.PENDULUM_FREE_STEPS[True] = old
 
@@ -150,8 +154,9 @@ def test_pendulum_is_learnt_model_free_with_bang_bang_torques_and_3_step_credit(
     # two torque levels (the bounds) and 3-step Q credit through exploration, -152.7 and
     # -153.9 on seeds 2 and 3 (the suite's selection half -159.7 [-174.8, -144.6]; random
     # -1008.7); two levels with one-step credit -803.5, -670.9 on the same seeds, and the
-    # continuous action with the same credit -555.0, -791.4.
-    p = xcsrr.Params(action_levels=2, credit_window=3, credit_cut=1e6)
+    # continuous action with the same credit -555.0, -791.4. Measured without advantage
+    # learning (advantage=0; with it -156.7 and -466.2, the selection half -241.4).
+    p = xcsrr.Params(action_levels=2, credit_window=3, credit_cut=1e6, advantage=0.0)
     scores = [suite.run_pendulum_free(s, p, False, peer=False)["score"] for s in (2, 3)]
     assert max(scores) < -100 and min(scores) > -300, scores
 

@@ -130,7 +130,7 @@ def test_defaults_and_table1_differ_only_where_documented():
                        "exploration", "pessimism", "clip_test",
                        "m_adapt", "m_adapt_absorb", "local_first",
                        "action_credit", "epsilon_niche", "epsilon_niche_trust",
-                       "test_experience", "gamma", "epsilon_niche_bootstrap"}
+                       "test_experience", "gamma", "epsilon_niche_bootstrap", "advantage"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
     assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])

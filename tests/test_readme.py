@@ -198,7 +198,8 @@ def test_readme_and_usage_quote_the_model_free_pendulum_files():
     assert free["learner"] == "XCSRR" and free["agent_options"] == {}
     assert xcsf["learner"] == "xcsf" and xcsf["steps"] == free["steps"] == 100000
     assert bang["agent_options"] == {"action_levels": 2, "credit_window": 3,
-                                     "credit_cut": 1e6} and bang["steps"] == 100000
+                                     "credit_cut": 1e6, "advantage": 0.0}
+    assert bang["steps"] == 100000
     assert bang["mean_test_return"] >= -400.0 > free["mean_test_return"]
     assert xcsf["mean_test_return"] < free["mean_test_return"]
     readme = " ".join((root / "README.md").read_text().split())

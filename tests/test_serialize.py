@@ -17,8 +17,9 @@ def run(ag, steps, rng, done_every=5):
     return np.array(out)
 
 
-def make(seed=7):
-    return xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=seed, N=300, theta_mna=6, theta_ga=10)
+def make(seed=7, **kw):
+    return xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=seed, N=300, theta_mna=6, theta_ga=10,
+                       **kw)
 
 
 def test_same_seed_same_actions_same_bytes():
@@ -165,17 +166,20 @@ def test_a_parameter_this_build_does_not_know_is_named_as_such():
         xcsrr.XCSRR.from_bytes(seal(body))
 
 
-def test_a_file_written_before_explore_ipw_and_test_experience_optimism_loads():
-    # As the version before them wrote it (neither parameter listed, no pending weights):
-    # it loads with both off and continues as the file's own agent does.
+def test_a_file_written_before_explore_ipw_test_experience_optimism_and_advantage_loads():
+    # As the version before them wrote it (none of the parameters listed, no pending
+    # weights or gaps): it loads with all three off and continues as the file's own agent
+    # does.
     from savefile import SavedFile
-    a = make()
+    a = make(advantage=0.0)
     run(a, 400, np.random.default_rng(1))
     a.act(np.full(3, 0.3))
     a.reward(4.0, done=False)
     f = SavedFile(SavedFile(a.to_bytes()).without_param("explore_ipw"))
-    b = xcsrr.XCSRR.from_bytes(f.without_param("test_experience_optimism"))
+    f = SavedFile(f.without_param("test_experience_optimism"))
+    b = xcsrr.XCSRR.from_bytes(f.without_param("advantage"))
     assert b.params.explore_ipw == 0.0 and b.params.test_experience_optimism is False
+    assert b.params.advantage == 0.0
     assert b.params.to_dict() == a.params.to_dict()
     ra = run(a, 300, np.random.default_rng(2))
     assert np.array_equal(run(b, 300, np.random.default_rng(2)), ra)
@@ -319,7 +323,7 @@ def test_explore_ipw_weights_of_pending_credit_are_saved_and_forgeries_refused()
     from savefile import SavedFile, seal
     assert SavedFile(make().to_bytes()).weights is None
     a = xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=7, N=300, theta_mna=6, theta_ga=10,
-                    explore_ipw=1.0)
+                    explore_ipw=1.0, advantage=0.0)
     run(a, 400, np.random.default_rng(1))
     a.act(np.full(3, 0.3))
     a.reward(4.0, done=False)   # the previous set pending (gamma 0.95)
@@ -335,6 +339,38 @@ def test_explore_ipw_weights_of_pending_credit_are_saved_and_forgeries_refused()
         struct.pack_into("<d", body, f.weights + 8, value)
         with pytest.raises(ValueError, match="bad pending error weight"):
             xcsrr.XCSRR.from_bytes(seal(body))
+
+
+def test_advantage_gaps_of_pending_credit_are_saved_and_forgeries_refused():
+    # advantage > 0 (the default): the action gap of the previous, the current and each
+    # windowed pending set (f64 each, after the error weights), so that a load between act
+    # and reward continues the run exactly; advantage 0 (Table 1) writes none of them.
+    import struct
+
+    from savefile import SavedFile, seal
+    assert SavedFile(make(advantage=0.0).to_bytes()).gaps is None
+    for window in (1, 3):
+        # Every explore step a uniformly random cluster: a few decisions on, one pending
+        # set's cluster is not the best of its state (a gap above 0).
+        a = make(credit_window=window, epsilon=1.0, exploration="epsilon")
+        run(a, 400, np.random.default_rng(1))
+        a.act(np.full(3, 0.3))
+        for x in np.random.default_rng(3).uniform(0, 1, (20, 3)):
+            a.reward(4.0, done=False)
+            a.act(x)
+            data = a.to_bytes()
+            f = SavedFile(data)
+            gaps = struct.unpack_from(f"<{2 + f.nwin}d", data, f.gaps)
+            if (gaps[0] if window == 1 else max(gaps[2:], default=0.0)) > 0.0:
+                break
+        assert (f.nwin == 0) == (window == 1)
+        assert all(g >= 0.0 for g in gaps) and max(gaps) > 0.0, gaps
+        _continues_exactly(a, data)
+        for value in (-0.5, float("inf"), float("nan")):
+            body = bytearray(data)
+            struct.pack_into("<d", body, f.gaps + 8, value)
+            with pytest.raises(ValueError, match="bad pending action gap"):
+                xcsrr.XCSRR.from_bytes(seal(body))
 
 
 def test_explore_ipw_weights_of_zero_are_saved_and_loaded():

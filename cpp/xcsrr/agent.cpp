@@ -237,17 +237,27 @@ void Agent::hold_pending() {
   // more than credit_cut error thresholds below the best (0: any non-greedy decision,
   // Watkins's n-step Q, whose returns are the greedy policy's).
   const double mx = *std::max_element(pa_.begin(), pa_.begin() + nclusters_);  // max PA
+  pending_.cur_gap = mx - pa_[chosen_];
   if (pending_.window.capacity() > 0 && p_.gamma != 0.0) {
     const bool cut = pa_[chosen_] < mx - p_.credit_cut * epsilon_threshold();
     while (pending_.window.size() > 0 && (cut || pending_.window[0].count >= p_.credit_window))
       credit_oldest(&mx);
+    // advantage: a window that runs on through this decision adds gamma^k (1 - advantage)
+    // times its gap (k the window's rewards so far), so that its return is the one the
+    // one-step payoff r + gamma max PA - advantage gap unrolls to along the decisions taken.
+    if (p_.advantage > 0.0)
+      for (int i = 0; i < pending_.window.size(); ++i) {
+        WindowSet& e = pending_.window[i];
+        e.sum += std::pow(p_.gamma, e.count) * (1.0 - p_.advantage) * pending_.cur_gap;
+      }
   }
   // Multi-step credit of the previous action set: P = r_{-1} + gamma max PA.
   if (pending_.has_prev) {
     pop_.filter_valid(pending_.prev, pending_.prev_gen);
     credit_weight_ = pending_.prev_weight;
     credit_bootstrap_ = true;
-    credit(pending_.prev_noisy, pending_.prev, pending_.prev_reward + p_.gamma * mx,
+    credit(pending_.prev_noisy, pending_.prev,
+           pending_.prev_reward + p_.gamma * mx - p_.advantage * pending_.prev_gap,
            pending_.prev_applied, pending_.prev_x, pending_.prev_M, pending_.prev_M_gen);
     pending_.has_prev = false;
     pending_.prev.clear();
@@ -284,6 +294,7 @@ void Agent::reward(double r, bool done) {
     pending_.prev_reward = r;
     pending_.prev_noisy = pending_.cur_noisy;
     pending_.prev_weight = pending_.cur_weight;
+    pending_.prev_gap = pending_.cur_gap;
     pending_.prev_applied = pending_.cur_applied;
     pending_.prev_x = pending_.cur_x;
     pending_.prev_M.assign(pending_.cur_M.begin(), pending_.cur_M.end());
@@ -446,6 +457,7 @@ void Agent::push_window_set() {
   e.count = 0;
   e.noisy = pending_.cur_noisy;
   e.weight = pending_.cur_weight;
+  e.gap = pending_.cur_gap;
 }
 
 void Agent::add_window_reward(double r) {
@@ -467,7 +479,7 @@ void Agent::credit_oldest(const double* value) {
   if (p_.gamma != 0.0) {
     payoff = e.sum;  // the episode ended: the discounted rewards alone
     if (value) {
-      payoff += std::pow(p_.gamma, e.count) * *value;
+      payoff += std::pow(p_.gamma, e.count) * *value - p_.advantage * e.gap;
       credit_bootstrap_ = true;
     }
   }
@@ -496,8 +508,8 @@ void Agent::reward_truncated(double r, const double* next_x) {
   pop_.filter_valid(pending_.cur, pending_.cur_gen);
   credit_weight_ = pending_.cur_weight;
   credit_bootstrap_ = true;
-  credit(pending_.cur_noisy, pending_.cur, r + p_.gamma * mx, pending_.cur_applied, pending_.cur_x,
-         pending_.cur_M, pending_.cur_M_gen);
+  credit(pending_.cur_noisy, pending_.cur, r + p_.gamma * mx - p_.advantage * pending_.cur_gap,
+         pending_.cur_applied, pending_.cur_x, pending_.cur_M, pending_.cur_M_gen);
   pending_.has_prev = false;
   pending_.prev.clear();
   pending_.prev_gen.clear();

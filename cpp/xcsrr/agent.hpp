@@ -503,6 +503,7 @@ class Agent {
     double sum = 0.0;  // rewards received so far
     bool noisy = false;
     double weight = 1.0;  // explore_ipw: the error's weight
+    double gap = 0.0;     // advantage: max PA less the chosen cluster's PA at its decision
     int count = 0;
   };
   // The reinforcement credit pending: the current (last learning) action set awaiting
@@ -520,6 +521,7 @@ class Agent {
     double prev_reward = 0.0;
     bool prev_noisy = false, cur_noisy = false;  // noise_share < 1: a noisy step's set
     double prev_weight = 1.0, cur_weight = 1.0;  // explore_ipw: the error's weight
+    double prev_gap = 0.0, cur_gap = 0.0;        // advantage: each decision's action gap
     bool has_prev = false, has_cur = false;
     Ring<WindowSet> window;
     void allocate(int d, int na, int cap, int credit_window, bool by_match);

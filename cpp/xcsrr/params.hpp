@@ -150,6 +150,11 @@ constexpr int kMaxCreditWindow = 64;
     "n-step credit with gamma > 0: a decision whose cluster's prediction is more than "          \
     "credit_cut error thresholds below the best ends the windows of the pending sets, which "    \
     "bootstrap on its state's max PA (0: any decision other than the greedy one, Watkins's Q)")  \
+  X(double, advantage, 0.8, 0.0, Range::closed(0, 0.99, "[0, 0.99]"),                            \
+    "gamma > 0: advantage learning (Baird 1999; Bellemare et al. 2016): a payoff that "          \
+    "bootstraps on max PA less advantage times its decision's action gap, max PA less the "     \
+    "chosen cluster's PA there, so that a choice below its state's value is priced below it "  \
+    "(0: off; a final payoff, done, takes none)")                                                 \
   X(double, mate_trust, 0.0, 0.0, Range::closed(0, 1),                                            \
     "action_credit=local: where the credited set's payoff models explain less than this share "   \
     "of the payoff's spread (its mean trust), the GA's second parent is selected in the set's "    \

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "xcsrr/agent.hpp"
@@ -220,6 +221,12 @@ struct AgentWriter {
       w.f64(a.pending_.prev_weight);
       w.f64(a.pending_.cur_weight);
       for (int i = 0; i < a.pending_.window.size(); ++i) w.f64(a.pending_.window[i].weight);
+    }
+    // advantage > 0: each pending set's action gap (files without the option hold none).
+    if (a.p_.advantage > 0.0) {
+      w.f64(a.pending_.prev_gap);
+      w.f64(a.pending_.cur_gap);
+      for (int i = 0; i < a.pending_.window.size(); ++i) w.f64(a.pending_.window[i].gap);
     }
   }
 
@@ -555,6 +562,18 @@ struct AgentLoader {
       a.pending_.prev_weight = weight();
       a.pending_.cur_weight = weight();
       for (int i = 0; i < a.pending_.window.size(); ++i) a.pending_.window[i].weight = weight();
+    }
+    if (a.p_.advantage > 0.0) {
+      // max PA less the chosen cluster's PA: finite and never negative.
+      auto gap = [&]() {
+        const double v = r.f64();
+        if (!(v >= 0.0 && v <= std::numeric_limits<double>::max()))
+          damaged("bad pending action gap");
+        return v;
+      };
+      a.pending_.prev_gap = gap();
+      a.pending_.cur_gap = gap();
+      for (int i = 0; i < a.pending_.window.size(); ++i) a.pending_.window[i].gap = gap();
     }
   }
 

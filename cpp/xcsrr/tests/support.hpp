@@ -26,6 +26,7 @@ inline Params quiet_params() {
   p.p_hash = 0.0;
   p.theta_mna = 1;
   p.gamma = 0.0;
+  p.advantage = 0.0;                               // multi-step payoffs as XCS's, r + gamma max PA
   p.prediction_model = PredictionModel::Constant;  // the hand-computed updates of XCS
   p.action_model = ActionModel::Constant;          // and its constant actions
   p.cluster_by = ClusterBy::Action;

@@ -209,6 +209,94 @@ TEST_CASE("multi-step credit: r + gamma max PA of the next step") {
   run(1.0, 2.0);  // bootstraps on Eq. 1, not on the pessimistic choice (6)
 }
 
+// Advantage learning's pair of states: at x1, A (action 0.2, predicting 4, error 0) is the
+// pessimistic choice over C (0.8, 10, error 8: 10 - 8 = 2), while max PA there is Eq. 1's
+// 10: the decision's gap is 6. At x2 only B (8) matches: its gap is 0. Advantage 0.5.
+struct AdvantagePair {
+  Agent agent;
+  int A, B;
+  const double x1[1] = {0.2}, x2[1] = {0.9};
+  static Params params(int window, double gamma, double cut) {
+    Params p = quiet_params();
+    p.gamma = gamma;
+    p.pessimism = 1.0;
+    p.advantage = 0.5;
+    p.credit_window = window;
+    p.credit_cut = cut;
+    return p;
+  }
+  AdvantagePair(int window, double gamma, double cut = 0.0)
+      : agent(params(window, gamma, cut), unit_bounds(1), unit_bounds(1), 1) {
+    A = put(agent, 0.0, 0.5, {0.2}, 4.0, 0.0, 0.5, 10.0);
+    put(agent, 0.0, 0.5, {0.8}, 10.0, 8.0, 0.5, 10.0);
+    B = put(agent, 0.5001, 1.0, {0.8}, 8.0, 0.0, 0.5, 10.0);
+  }
+};
+
+TEST_CASE("advantage learning: a bootstrapped payoff less advantage times its decision's gap") {
+  {  // one-step credit: A gets 2 + 0.5 * 8 - 0.5 * 6 = 3 (XCS's payoff 6); B's own gap is 0
+    AdvantagePair n(1, 0.5);
+    Agent& a = n.agent;
+    CHECK(a.act(n.x1, false, true)[0] == 0.2);
+    a.reward(2.0, false);
+    a.act(n.x2, false, true);
+    CHECK(a.prediction(n.A) == doctest::Approx(4.0 + 0.15 * (3.0 - 4.0)));
+    a.reward(5.0, true);
+    CHECK(a.prediction(n.B) == doctest::Approx(8.0 + 0.15 * (5.0 - 8.0)));
+  }
+  {  // a final payoff takes no gap: A ends the episode with 2
+    AdvantagePair n(1, 0.5);
+    n.agent.act(n.x1, false, true);
+    n.agent.reward(2.0, true);
+    CHECK(n.agent.prediction(n.A) == doctest::Approx(4.0 + 0.15 * (2.0 - 4.0)));
+  }
+  {  // a truncated step bootstraps on max PA at the cut state, less the gap
+    AdvantagePair n(1, 0.5);
+    n.agent.act(n.x1, false, true);
+    n.agent.reward_truncated(2.0, n.x2);
+    CHECK(n.agent.prediction(n.A) == doctest::Approx(4.0 + 0.15 * (3.0 - 4.0)));
+  }
+  {  // gamma 0 (single-step payoffs): no gap is taken
+    AdvantagePair n(1, 0.0);
+    n.agent.act(n.x1, false, true);
+    n.agent.reward(2.0, false);
+    CHECK(n.agent.prediction(n.A) == doctest::Approx(4.0 + 0.15 * (2.0 - 4.0)));
+  }
+}
+
+TEST_CASE("advantage learning in n-step windows: the gap of the first decision, and those run on") {
+  {  // A's window of 2 closes at x1 again, on max PA 10 there: 2 + 0.5 * 4 + 0.25 * 10 - 0.5
+     // * 6 = 3.5; A's choice there (below max PA) cuts B's window at once: 4 + 0.5 * 10, its
+     // own gap 0
+    AdvantagePair n(2, 0.5);
+    Agent& a = n.agent;
+    a.act(n.x1, false, true);
+    a.reward(2.0, false);
+    a.act(n.x2, false, true);
+    a.reward(4.0, false);
+    a.act(n.x1, false, true);
+    CHECK(a.prediction(n.A) == doctest::Approx(4.0 + 0.15 * (3.5 - 4.0)));
+    CHECK(a.prediction(n.B) == doctest::Approx(8.0 + 0.15 * (9.0 - 8.0)));
+  }
+  {  // a window through exploration (credit_cut 1e6) adds the gaps of the decisions it runs
+     // on through: A's window of 3 (rewards 2, 4, 1, then max PA 8) closes with 2 + 0.5 * 4
+     // + 0.25 * 1 + 0.125 * 8, plus 0.5 (1 - 0.5) 6 for its second decision (A again,
+     // gap 6) and 0.25 (1 - 0.5) 0 for its third (B), less 0.5 * 6: 3.75
+    AdvantagePair n(3, 0.5, 1e6);
+    Agent& a = n.agent;
+    a.act(n.x1, false, true);
+    a.reward(2.0, false);
+    a.act(n.x1, false, true);
+    a.reward(4.0, false);
+    a.act(n.x2, false, true);
+    a.reward(1.0, false);
+    CHECK(a.prediction(n.A) == 4.0);
+    a.act(n.x2, false, true);
+    CHECK(a.prediction(n.A) == doctest::Approx(4.0 + 0.15 * (3.75 - 4.0)));
+    CHECK(a.prediction(n.B) == 8.0);
+  }
+}
+
 TEST_CASE("linear actions: NLMS on z = (1, (x - c) / h), slopes per range") {
   Params p = quiet_params();
   p.action_update = ActionUpdate::Cacla;
