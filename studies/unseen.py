@@ -28,10 +28,11 @@ Families (docs/learning_suite.md, "Problems the suite does not hold"):
   actions' (0) to the optimum's (1), beside the best constant action's and the mean
   action's (0.5 in every component) share;
   ``bandit_suite`` is the suite's own reward at the same budget, the calibration.
-- ``nav2d`` (a point steered to a goal disc, -1 a step, 40 steps at most) and
-  ``mountaincar`` (Gymnasium's MountainCarContinuous-v0): ``XCSRR.from_spaces(...)`` with
-  ``xcsrr.rl.train`` and ``evaluate`` (model-free), beside random actions, the zero action
-  and, on nav2d, the straight line to the goal.
+- ``nav2d`` (a point steered to a goal disc, -1 a step, 40 steps at most),
+  ``mountaincar`` (Gymnasium's MountainCarContinuous-v0) and ``cartpole`` (CartPole-v1
+  with a continuous action whose sign picks the push): ``XCSRR.from_spaces(...)`` with
+  ``xcsrr.rl.train`` and ``evaluate`` (model-free), beside random actions, the zero action,
+  on nav2d the straight line to the goal and on cartpole the push the way the pole falls.
 """
 
 from __future__ import annotations
@@ -319,22 +320,45 @@ def nav_env(max_steps: int = 40):
     return gym.wrappers.TimeLimit(Nav2D(), max_steps)
 
 
+def cartpole_env():
+    """Gymnasium's CartPole-v1 with a continuous action: a Box [-1, 1] whose sign picks
+    the push (right when positive), and the observation bounded where the pole is still
+    up (cart position 2.4, velocity 3, angle 0.21 rad, angular velocity 3.5): +1 a step,
+    ended when the pole falls or the cart leaves the track, truncated at 500 steps."""
+    import gymnasium as gym
+    from gymnasium import spaces
+
+    class ContinuousCartPole(gym.Wrapper):
+        HIGH = np.array([2.4, 3.0, 0.21, 3.5], np.float32)
+
+        def __init__(self, env):
+            super().__init__(env)
+            self.action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
+            self.observation_space = spaces.Box(-self.HIGH, self.HIGH, dtype=np.float32)
+
+        def step(self, a):
+            return self.env.step(int(float(np.asarray(a).ravel()[0]) > 0.0))
+
+    return ContinuousCartPole(gym.make("CartPole-v1"))
+
+
 def _policy_returns(env, policy, episodes, seed):
     from xcsrr.rl import evaluate_policy
 
     return evaluate_policy(policy, env, episodes, seed, 10 ** 6)
 
 
-MULTI = {"nav2d": 30000, "mountaincar": 50000}  # training steps
+MULTI = {"nav2d": 30000, "mountaincar": 50000, "cartpole": 80000}  # training steps
 
 
 def run_multistep(name: str, seed: int, quick: bool, with_xcsf: bool) -> Dict[str, Any]:
     import gymnasium as gym
     from xcsrr.rl import evaluate, random_returns, train
 
-    env = nav_env() if name == "nav2d" else gym.make("MountainCarContinuous-v0")
+    env = {"nav2d": nav_env, "cartpole": cartpole_env}.get(
+        name, lambda: gym.make("MountainCarContinuous-v0"))()
     steps = max(300, int(MULTI[name] * QUICK_SCALE)) if quick else MULTI[name]
-    episodes = 3 if quick else (30 if name == "nav2d" else 5)
+    episodes = 3 if quick else (30 if name == "nav2d" else 5 if name == "mountaincar" else 10)
     agent = xcsrr.XCSRR.from_spaces(env.observation_space, env.action_space, seed=seed,
                                     **OVERRIDES)
     t0 = time.process_time()
@@ -352,6 +376,10 @@ def run_multistep(name: str, seed: int, quick: bool, with_xcsf: bool) -> Dict[st
         goal = nav_env().unwrapped.GOAL
         out["straight"] = float(_policy_returns(
             env, lambda o: np.clip((goal - o) / 0.05, -1, 1), episodes, test_seed).mean())
+    if name == "cartpole":  # push the way the pole falls (its angle plus angular velocity)
+        out["heuristic"] = float(_policy_returns(
+            env, lambda o: np.array([1.0 if o[2] + o[3] > 0 else -1.0]), episodes,
+            test_seed).mean())
     return out
 
 
@@ -367,7 +395,8 @@ FAMILIES = {
                    ["ridge", "knn", "gradient_boosting", "xcsf", "mean"]),
     "bandit": (list(BANDITS), run_bandit, "share of optimum",
                ["best_constant", "mean_action", "random"]),
-    "multistep": (list(MULTI), run_multistep, "greedy return", ["random", "zero", "straight"]),
+    "multistep": (list(MULTI), run_multistep, "greedy return",
+                  ["random", "zero", "straight", "heuristic"]),
 }
 PROBLEMS = {p: (fam, fn, metric, refs) for fam, (ps, fn, metric, refs) in FAMILIES.items()
             for p in ps}
