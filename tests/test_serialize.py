@@ -373,6 +373,35 @@ def test_advantage_gaps_of_pending_credit_are_saved_and_forgeries_refused():
                 xcsrr.XCSRR.from_bytes(seal(body))
 
 
+def test_a_pending_windows_reward_sum_beyond_its_bound_is_refused():
+    # A window's sum holds its discounted rewards (|r| <= 1e100 each) and, with advantage,
+    # the gaps of the decisions it ran on through (each within twice the predictions'
+    # bound 1e300): a sum beyond (1e100 + those) per reward, or not a number, is forged.
+    import struct
+
+    from savefile import SavedFile, seal
+    for advantage, ok in ((0.0, ()), (0.8, (1e200,))):
+        a = make(credit_window=3, advantage=advantage)
+        run(a, 300, np.random.default_rng(1))
+        a.act(np.full(3, 0.3))
+        a.reward(4.0, done=False)
+        a.act(np.full(3, 0.6))
+        a.reward(5.0, done=False)
+        f = SavedFile(a.to_bytes())
+        assert f.nwin >= 1
+        at = f.window_values[a.n_actions + a.n_inputs]  # the first set's sum
+        (count,) = struct.unpack_from("<i", f.data, -f.window_values[a.n_actions + a.n_inputs + 1])
+        assert 1 <= count <= 2  # rewards so far: 1e301 is beyond (1e100 + 2e300) count
+        for value in (float("nan"), 1e200, 1e301):
+            body = bytearray(f.data)
+            struct.pack_into("<d", body, at, value)
+            if value in ok:
+                xcsrr.XCSRR.from_bytes(seal(body))
+            else:
+                with pytest.raises(ValueError, match="bad pending reward sum"):
+                    xcsrr.XCSRR.from_bytes(seal(body))
+
+
 def test_explore_ipw_weights_of_zero_are_saved_and_loaded():
     # epsilon 0: every explore step takes the greedy cluster (pc = 1) and a random draw
     # none (pr = 0), so the weight (pr / pc)^q is 0, a value the agent holds: its file

@@ -290,6 +290,8 @@ MUTATIONS = [
     ("agent: advantage's windows add no gap of the decisions they run on through",
      "cpp/xcsrr/agent.cpp",
      "e.sum += std::pow(p_.gamma, e.count) * (1.0 - p_.advantage) * pending_.cur_gap;", ""),
+    ("serialize: a window's reward sum bound without the gaps", "cpp/xcsrr/serialize.cpp",
+     "a.p_.advantage > 0.0 ? 2.0 * kMaxPrediction : 0.0", "0.0"),
     ("serialize: advantage's pending gaps not restored", "cpp/xcsrr/serialize.cpp",
      "      a.pending_.cur_gap = gap();\n", "      gap();\n"),
     ("cluster: the sweep's sure pairs without the test of every candidate",

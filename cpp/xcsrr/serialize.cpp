@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <stdexcept>
 
 #include "xcsrr/agent.hpp"
@@ -539,7 +538,10 @@ struct AgentLoader {
       e.sum = r.f64();
       e.count = r.i32();
       if (e.count != n - i) damaged("inconsistent pending credit counts");
-      if (!(std::fabs(e.sum) <= kMaxReward * e.count)) damaged("bad pending reward sum");
+      // Discounted rewards (each |r| <= kMaxReward); with advantage also the gaps of the
+      // decisions the window ran on through (each within twice the predictions' bound).
+      const double gaps = a.p_.advantage > 0.0 ? 2.0 * kMaxPrediction : 0.0;
+      if (!(std::fabs(e.sum) <= (kMaxReward + gaps) * e.count)) damaged("bad pending reward sum");
     }
     if (a.p_.noise_share < 1.0) {
       auto flag = [&]() {
@@ -564,11 +566,11 @@ struct AgentLoader {
       for (int i = 0; i < a.pending_.window.size(); ++i) a.pending_.window[i].weight = weight();
     }
     if (a.p_.advantage > 0.0) {
-      // max PA less the chosen cluster's PA: finite and never negative.
+      // max PA less the chosen cluster's PA: never negative, within twice the predictions'
+      // bound.
       auto gap = [&]() {
         const double v = r.f64();
-        if (!(v >= 0.0 && v <= std::numeric_limits<double>::max()))
-          damaged("bad pending action gap");
+        if (!(v >= 0.0 && v <= 2.0 * kMaxPrediction)) damaged("bad pending action gap");
         return v;
       };
       a.pending_.prev_gap = gap();
