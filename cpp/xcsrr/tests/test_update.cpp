@@ -231,6 +231,11 @@ struct AdvantagePair {
     put(agent, 0.0, 0.5, {0.8}, 10.0, 8.0, 0.5, 10.0);
     B = put(agent, 0.5001, 1.0, {0.8}, 8.0, 0.0, 0.5, 10.0);
   }
+  // A greedy learning decision at x, then its reward (the episode goes on).
+  void step(const double* x, double r) {
+    agent.act(x, false, true);
+    agent.reward(r, false);
+  }
 };
 
 TEST_CASE("advantage learning: a bootstrapped payoff less advantage times its decision's gap") {
@@ -270,10 +275,8 @@ TEST_CASE("advantage learning in n-step windows: the gap of the first decision, 
      // own gap 0
     AdvantagePair n(2, 0.5);
     Agent& a = n.agent;
-    a.act(n.x1, false, true);
-    a.reward(2.0, false);
-    a.act(n.x2, false, true);
-    a.reward(4.0, false);
+    n.step(n.x1, 2.0);
+    n.step(n.x2, 4.0);
     a.act(n.x1, false, true);
     CHECK(a.prediction(n.A) == doctest::Approx(4.0 + 0.15 * (3.5 - 4.0)));
     CHECK(a.prediction(n.B) == doctest::Approx(8.0 + 0.15 * (9.0 - 8.0)));
@@ -284,12 +287,9 @@ TEST_CASE("advantage learning in n-step windows: the gap of the first decision, 
      // gap 6) and 0.25 (1 - 0.5) 0 for its third (B), less 0.5 * 6: 3.75
     AdvantagePair n(3, 0.5, 1e6);
     Agent& a = n.agent;
-    a.act(n.x1, false, true);
-    a.reward(2.0, false);
-    a.act(n.x1, false, true);
-    a.reward(4.0, false);
-    a.act(n.x2, false, true);
-    a.reward(1.0, false);
+    n.step(n.x1, 2.0);
+    n.step(n.x1, 4.0);
+    n.step(n.x2, 1.0);
     CHECK(a.prediction(n.A) == 4.0);
     a.act(n.x2, false, true);
     CHECK(a.prediction(n.A) == doctest::Approx(4.0 + 0.15 * (3.75 - 4.0)));
