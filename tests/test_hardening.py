@@ -117,8 +117,8 @@ def test_forged_files_with_valid_checksums_are_refused():
     struct.pack_into("<i", huge.data, huge.num + 4 * huge.alive_slots()[0], 2**31 - 1)
     cap = SavedFile(data)  # a capacity that does not match N
     struct.pack_into("<I", cap.data, cap.cap_at, 10**9)
-    flag = SavedFile(data)  # the payoff-range flag neither 0 nor 1
-    flag.data[flag.payoff] = 2
+    flag = SavedFile(data)  # the payoff-range flag neither 0, 1 nor 2 (two values at most)
+    flag.data[flag.payoff] = 3
     assert struct.unpack_from("<Bdd", base.data, base.payoff)[0] == 1
     order = SavedFile(data)  # the lowest payoff above the highest
     struct.pack_into("<dd", order.data, order.payoff + 1, 5.0, 1.0)

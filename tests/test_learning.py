@@ -69,10 +69,11 @@ def test_learns_the_bandit_under_reward_noise():
 
 def test_mate_trust_speeds_the_multiplexer():
     # The real 6-multiplexer at the quick budget (30k trial pairs), seed 2: 0.9555 with
-    # Params(), 0.9905 with mate_trust 0.1 (seeds 1 and 3: 0.973 -> 0.986, 0.967 ->
-    # 0.9915): a condition found under one action level reaches the others.
-    base = suite.run_mux("mux6", 2, xcsrr.Params(), True, peer=False)["score"]
-    mates = suite.run_mux("mux6", 2, xcsrr.Params(mate_trust=0.1), True, peer=False)["score"]
+    # mate_trust 0, 0.9905 with Params() (mate_trust 0.1, its gate open on the 0/1 reward;
+    # seeds 1 and 3: 0.973 -> 0.986, 0.967 -> 0.9915): a condition found under one action
+    # level reaches the others.
+    base = suite.run_mux("mux6", 2, xcsrr.Params(mate_trust=0.0), True, peer=False)["score"]
+    mates = suite.run_mux("mux6", 2, xcsrr.Params(), True, peer=False)["score"]
     assert mates >= 0.985 and mates - base >= 0.02, (base, mates)
 
 

@@ -130,7 +130,8 @@ def test_defaults_and_table1_differ_only_where_documented():
                        "exploration", "pessimism", "clip_test",
                        "m_adapt", "m_adapt_absorb", "local_first",
                        "action_credit", "epsilon_niche", "epsilon_niche_trust",
-                       "test_experience", "gamma", "epsilon_niche_bootstrap", "advantage"}
+                       "test_experience", "gamma", "epsilon_niche_bootstrap", "advantage",
+                       "mate_trust", "mate_binary"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
     assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])
@@ -528,10 +529,10 @@ def test_epsilon_niche_trust_keeps_the_sets_own_threshold_where_the_payoff_model
     # leaves the models noise: the sets keep e0 and the run is that of epsilon_niche = 0
     # (the set's own threshold alone changes it: 65 macro-classifiers against 58; the
     # clipped volume covering it was measured with: the shifted one at r0 0.1 lets the
-    # gate pass once).
+    # gate pass once; so do the GA's mates from [M], mate_trust, which this 0/1 payoff opens).
     def step(**kw):
         ag = xcsrr.XCSRR([[0, 1]], [[0, 1]], seed=2, N=200, gamma=0.0, action_credit="local",
-                         cover_spread="volume", r0=0.2, **kw)
+                         cover_spread="volume", r0=0.2, mate_trust=0.0, **kw)
         rng = np.random.default_rng(2)
         for _ in range(3000):
             x = rng.uniform(size=1)
@@ -1080,17 +1081,22 @@ def test_mate_trust_takes_the_second_parent_from_the_match_set(bare_agent):
     # its action 0.2: B's action keeps numerosity 1. With mate_trust 1 (the payoff models'
     # trust is 0 < 1 here: a constant payoff) the second parent is drawn from [M], B nine
     # times in ten by roulette, and children carry B's action: numerosity 12 of 42 at
-    # action > 0.5 with seed 3 (9-15 with seeds 1-5).
-    def high_actions(mate_trust):
+    # action > 0.5 with seed 3 (9-15 with seeds 1-5). mate_binary (the default): the gate
+    # opens only while the payoffs are of two values at most; a third (8, 7, 9 in turn)
+    # shuts it for good, and mate_binary=False opens it again.
+    def high_actions(mate_trust, payoffs=(8.0,), **kw):
         ag = bare_agent(action_update="cacla", action_credit="local", theta_ga=0.0,
-                        mate_trust=mate_trust, N=400)
+                        mate_trust=mate_trust, N=400, **kw)
         ag.insert([0.0], [1.0], [0.2], prediction=8.0, fitness=0.1)
         ag.insert([0.0], [1.0], [0.8], prediction=2.0, fitness=0.9)
-        for _ in range(20):
+        for t in range(20):
             ag.act([0.5], explore=False)
-            ag.reward(8.0, done=True)
+            ag.reward(payoffs[t % len(payoffs)], done=True)
         pop = ag.population()
         return int(pop["numerosity"][pop["action"][:, 0] > 0.5].sum())
 
     assert high_actions(0.0) == 1
     assert high_actions(1.0) >= 8
+    assert high_actions(1.0, (8.0, 0.0)) >= 8
+    assert high_actions(1.0, (8.0, 7.0, 9.0)) <= 2
+    assert high_actions(1.0, (8.0, 7.0, 9.0), mate_binary=False) >= 8

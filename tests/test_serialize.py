@@ -52,10 +52,11 @@ def test_load_continues_exactly(tmp_path):
 def test_load_continues_exactly_with_the_gas_mates_of_pending_credit():
     # mate_trust keeps each pending set's match set for its GA's mates (multi-step credit
     # here: gamma 0.95, the previous set credited at the next step): saved, loaded and run
-    # on, the same actions and bytes; and the mates change the run.
+    # on, the same actions and bytes; and the mates change the run. The payoff here takes
+    # many values, so mate_binary (the default) would shut the gate: off.
     def mk(**kw):
         return xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=7, N=300, theta_mna=6,
-                           theta_ga=10, **kw)
+                           theta_ga=10, mate_binary=False, **kw)
     a = mk(mate_trust=0.5)
     run(a, 400, np.random.default_rng(1))
     a.act(np.full(3, 0.3))
@@ -67,6 +68,39 @@ def test_load_continues_exactly_with_the_gas_mates_of_pending_credit():
     plain = mk()
     assert not np.array_equal(run(plain, 700, np.random.default_rng(1))[400:],
                               run(mk(mate_trust=0.5), 700, np.random.default_rng(1))[400:])
+
+
+def test_load_keeps_whether_the_payoff_was_binary():
+    # mate_binary's flag (every payoff so far one of two) is saved: an agent saved on a 0/1
+    # reward and run on continues as the original, the gate open; one that saw a third
+    # value keeps it shut. Dropping the flag on load (loading it as "more than two") changes
+    # the run, so the flag is what carries the gate across the save.
+    def binary_run(ag, steps, rng, third=False):
+        out = []
+        for t in range(steps):
+            x = rng.uniform(size=3)
+            a = ag.act(x)
+            out.append(a)
+            r = float((a[0] > 0.5) == (x[0] > 0.5))
+            ag.reward(0.5 if third and t == 0 else r, done=True)
+        return np.array(out)
+    for third in (False, True):
+        a = make(mate_trust=0.5, gamma=0.0)
+        binary_run(a, 300, np.random.default_rng(1), third)
+        data = a.to_bytes()
+        b = xcsrr.XCSRR.from_bytes(data)
+        ra = binary_run(a, 300, np.random.default_rng(2))
+        assert np.array_equal(binary_run(b, 300, np.random.default_rng(2)), ra)
+        assert b.to_bytes() == a.to_bytes()
+    from savefile import SavedFile
+    a = make(mate_trust=0.5, gamma=0.0)
+    binary_run(a, 300, np.random.default_rng(1))
+    f = SavedFile(a.to_bytes())
+    assert f.data[f.payoff] == 2  # two values at most
+    f.data[f.payoff] = 1
+    b = xcsrr.XCSRR.from_bytes(f.seal())
+    ra = binary_run(a, 300, np.random.default_rng(2))
+    assert not np.array_equal(binary_run(b, 300, np.random.default_rng(2)), ra)
 
 
 def test_save_bytes_are_stable():

@@ -120,7 +120,7 @@ void Agent::clear() {
   pop_.clear();
   pending_.clear();
   cf_.waiting.clear();
-  payoff_seen_ = false;  // the payoff range is learned with the rules
+  payoff_seen_ = payoff_two_ = false;  // the payoff range is learned with the rules
   payoff_lo_ = payoff_hi_ = 0.0;
   M_.clear();
   A_.clear();
@@ -225,12 +225,17 @@ void Agent::hold_pending() {
   std::copy(applied_.begin(), applied_.end(), pending_.cur_applied.begin());
   std::copy(x_.begin(), x_.end(), pending_.cur_x.begin());
   // The set's match set: the niche of fitness sharing (fitness_niche = match_set) or the
-  // GA's mates (mate_trust).
-  if (p_.fitness_niche == FitnessNiche::MatchSet || p_.mate_trust > 0.0) {
+  // GA's mates (mate_trust; with mate_binary only while the payoff is binary: it stays not
+  // binary once a third value was seen).
+  if (p_.fitness_niche == FitnessNiche::MatchSet ||
+      (p_.mate_trust > 0.0 && (payoff_two_ || !payoff_seen_ || !p_.mate_binary))) {
     pending_.cur_M.assign(M_.begin(), M_.end());
     pending_.cur_M_gen.resize(pending_.cur_M.size());
     for (std::size_t i = 0; i < pending_.cur_M.size(); ++i)
       pending_.cur_M_gen[i] = pop_.gen[pending_.cur_M[i]];
+  } else {
+    pending_.cur_M.clear();
+    pending_.cur_M_gen.clear();
   }
   // n-step credit with gamma > 0: a set with credit_window rewards bootstraps on this
   // state's max PA, and every pending set does where this decision's cluster predicts

@@ -263,7 +263,10 @@ class Agent {
     for (int k = 0; k < na_; ++k) out[k] = wf > 0.0 ? out[k] / wf : wn > 0.0 ? num[k] / wn : num[k];
   }
   // Widens the range of the payoffs credited so far (epsilon_units = range) to hold P.
+  // payoff_two_: every payoff so far is payoff_lo_ or payoff_hi_ (mate_binary).
   void see_payoff(double P) {
+    if (!payoff_seen_) payoff_two_ = true;
+    else if (P != payoff_lo_ && P != payoff_hi_ && payoff_lo_ != payoff_hi_) payoff_two_ = false;
     if (!payoff_seen_ || P < payoff_lo_) payoff_lo_ = P;
     if (!payoff_seen_ || P > payoff_hi_) payoff_hi_ = P;
     payoff_seen_ = true;
@@ -494,7 +497,7 @@ class Agent {
   SetInputs set_in_;                       // credit: the set's regressors at x
   // The range of the payoffs credited so far (epsilon_units = range), and whether any was.
   double payoff_lo_ = 0.0, payoff_hi_ = 0.0;
-  bool payoff_seen_ = false;
+  bool payoff_seen_ = false, payoff_two_ = false;
   // An action set of n-step credit (credit_window > 1) awaiting the rest of its window.
   struct WindowSet {
     std::vector<int> set, M;

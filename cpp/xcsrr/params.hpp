@@ -155,11 +155,15 @@ constexpr int kMaxCreditWindow = 64;
     "bootstraps on max PA less advantage times its decision's action gap, max PA less the "     \
     "chosen cluster's PA there, so that a choice below its state's value is priced below it "  \
     "(0: off; a final payoff, done, takes none)")                                                 \
-  X(double, mate_trust, 0.0, 0.0, Range::closed(0, 1),                                            \
+  X(double, mate_trust, 0.1, 0.0, Range::closed(0, 1),                                            \
     "action_credit=local: where the credited set's payoff models explain less than this share "   \
     "of the payoff's spread (its mean trust), the GA's second parent is selected in the set's "    \
     "match set, so that conditions found under one action reach the others, as on a 0/1 step "   \
     "(0: in the action set, XCS; counterfactual credit keeps the action set)")                    \
+  X(bool, mate_binary, true, false, Range::any(),                                                 \
+    "mate_trust's gate opens only while every payoff credited so far is one of two values (a "    \
+    "0/1 reward, whose step in the action the payoff models cannot fit): a smooth payoff's "      \
+    "young sets, whose trust is low for want of data, keep their mates in the action set")        \
   X(double, theta_ga, 60.0, 60.0, Range::non_negative(),                                           \
     "GA threshold in steps (Table 1: theta_GA)")                                                   \
   X(double, chi, 1.0, 1.0, Range::closed(0, 1),                                                    \

@@ -145,7 +145,8 @@ struct AgentWriter {
     w.u64(a.seed_);
     w.u64(a.t_);
     w.u64(a.last_ga_);
-    w.u8(a.payoff_seen_ ? 1 : 0);
+    // 0: no payoff yet; 1: payoffs of more than two values; 2: of two values at most.
+    w.u8(a.payoff_seen_ ? (a.payoff_two_ ? 2 : 1) : 0);
     w.f64(a.payoff_lo_);
     w.f64(a.payoff_hi_);
     for (auto v : a.rng_.state()) w.u64(v);
@@ -366,8 +367,9 @@ struct AgentLoader {
     const std::uint8_t seen = r.u8();
     a.payoff_lo_ = r.f64();
     a.payoff_hi_ = r.f64();
-    if (seen > 1) damaged("payoff-range flag is not 0 or 1");
-    a.payoff_seen_ = seen == 1;
+    if (seen > 2) damaged("payoff-range flag is not 0, 1 or 2");
+    a.payoff_seen_ = seen >= 1;
+    a.payoff_two_ = seen == 2;
     if (!(std::isfinite(a.payoff_lo_) && std::isfinite(a.payoff_hi_) &&
           a.payoff_lo_ <= a.payoff_hi_))
       damaged("payoff range is not finite and ordered");

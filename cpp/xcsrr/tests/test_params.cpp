@@ -46,13 +46,14 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.m_adapt_min == 0.001);
   CHECK(p.m_adapt_absorb);
   CHECK(p.local_first);
-  CHECK(p.mate_trust == 0.0);  // an option, off
+  CHECK(p.mate_trust == 0.1);
+  CHECK(p.mate_binary);
   CHECK(!p.epsilon_niche_bootstrap);
 }
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 84);
+  REQUIRE(s.size() == 85);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "rls_delta");
   for (const auto& spec : s) {
