@@ -294,6 +294,12 @@ MUTATIONS = [
      "a.p_.advantage > 0.0 ? 2.0 * kMaxPrediction : 0.0", "0.0"),
     ("serialize: advantage's pending gaps not restored", "cpp/xcsrr/serialize.cpp",
      "      a.pending_.cur_gap = gap();\n", "      gap();\n"),
+    ("update: mate_binary's gate ignored (mates on any payoff)", "cpp/xcsrr/update.cpp",
+     "  if (p_.mate_binary && !payoff_two_) return false;\n", ""),
+    ("agent: a third payoff value keeps the payoff binary", "cpp/xcsrr/agent.hpp",
+     "      payoff_two_ = false;\n", "      {}\n"),
+    ("serialize: the binary-payoff flag not restored", "cpp/xcsrr/serialize.cpp",
+     "    a.payoff_two_ = seen == 2;\n", ""),
     ("cluster: the sweep's sure pairs without the test of every candidate",
      "cpp/cluster/components.cpp", "    if (!unsure) {", "    if (true) {"),
     ("cluster: a group within the diameter without its pairs' test",
@@ -373,8 +379,8 @@ MUTATIONS = [
      "  return !trust_at_least(set, p_.mate_trust);",
      "  return trust_at_least(set, p_.mate_trust);"),
     ("agent: the pending set's match set not kept for the GA's mates", "cpp/xcsrr/agent.cpp",
-     "if (p_.fitness_niche == FitnessNiche::MatchSet || p_.mate_trust > 0.0) {",
-     "if (p_.fitness_niche == FitnessNiche::MatchSet) {"),
+     "      (p_.mate_trust > 0.0 && (payoff_two_ || !payoff_seen_ || !p_.mate_binary))) {",
+     "      false) {"),
 ]
 
 MUTATIONS += [

@@ -265,8 +265,10 @@ class Agent {
   // Widens the range of the payoffs credited so far (epsilon_units = range) to hold P.
   // payoff_two_: every payoff so far is payoff_lo_ or payoff_hi_ (mate_binary).
   void see_payoff(double P) {
-    if (!payoff_seen_) payoff_two_ = true;
-    else if (P != payoff_lo_ && P != payoff_hi_ && payoff_lo_ != payoff_hi_) payoff_two_ = false;
+    if (!payoff_seen_)
+      payoff_two_ = true;
+    else if (P != payoff_lo_ && P != payoff_hi_ && payoff_lo_ != payoff_hi_)
+      payoff_two_ = false;
     if (!payoff_seen_ || P < payoff_lo_) payoff_lo_ = P;
     if (!payoff_seen_ || P > payoff_hi_) payoff_hi_ = P;
     payoff_seen_ = true;
