@@ -22,7 +22,7 @@ def bare_agent():
     update, constant actions, numerosity-weighted Eq. 2, constant predictions, roulette
     parents, Table 1's epsilon_0 in payoff units, XCS's deletion vote, only identical
     children absorbed, the highest plain prediction exploited, every rule's whole fitness
-    voting at test) unless a test asks for others."""
+    voting at test, no support prior at test) unless a test asks for others."""
     def make(**kw):
         opts = dict(gamma=0.0, theta_mna=1, theta_ga=1e9, N=50, seed=3,
                     exploration="roulette", action_noise=0.0, action_update="none",
@@ -30,7 +30,8 @@ def bare_agent():
                     action_model="constant", cluster_by="action",
                     selection="roulette", epsilon_units="payoff", epsilon_0=0.2,
                     best_action_deletion=0.0, absorb_radius=0.0,
-                    support_margin=0.0, pessimism=0.0, test_experience=0.0)
+                    support_margin=0.0, pessimism=0.0, test_experience=0.0,
+                    test_support_prior=0.0, support_target="lowest")
         opts.update(kw)
         return xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.0]], **opts)
     return make

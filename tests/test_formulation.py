@@ -385,10 +385,12 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
     assert c.stride == 1
     # The learner's defaults for all the formulation does not set (theta_GA in decisions:
     # Table 1's 60 steps at one decision per step), but the counterfactual credit's slow
-    # learning rates and the choice and noise the formulation was chosen with.
+    # learning rates and the choice, noise and test decisions the formulation was chosen
+    # with.
     assert c.agent.params == xcsrr.Params(gamma=0.0, credit_window=1, beta=0.005,
                                           beta_action=0.005, absorb_radius=0.3,
-                                          support_margin=1.0, noise_share=0.5)
+                                          support_margin=1.0, noise_share=0.5,
+                                          test_support_prior=0.0)
     # A slower decision (or multi-step credit) takes the hindsight reward and the
     # learner's rates; asked for explicitly, the counterfactual credit refuses them.
     slow = controllers.make("xcsrr_model", torso, 0, decision=30)

@@ -131,7 +131,7 @@ def test_defaults_and_table1_differ_only_where_documented():
                        "m_adapt", "m_adapt_absorb", "local_first",
                        "action_credit", "epsilon_niche", "epsilon_niche_trust",
                        "test_experience", "gamma", "epsilon_niche_bootstrap", "advantage",
-                       "mate_trust", "mate_binary"}
+                       "mate_trust", "mate_binary", "test_support_prior", "support_target"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
     assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])
@@ -838,6 +838,41 @@ def test_test_support_prior_shrinks_thin_clusters_at_test_decisions_only(bare_ag
     assert near(both.act([0.6], explore=False), [0.1])
     with pytest.raises(ValueError, match="test_support_prior"):
         xcsrr.Params(test_support_prior=-1.0)
+
+
+def test_support_target_mean_shrinks_toward_the_match_sets_mean_value(bare_agent):
+    # Three clusters at x = 0.6: A (action 0.1) one rule predicting 12 of fitness 0.01, B
+    # (0.9) one of 9.6 at 0.5, C (0.5) one of 2 at 0.5; payoffs 10 and 0 credited first
+    # elsewhere. [M]'s mean value m = (0.12 + 4.8 + 1) / 1.01 = 5.861. With
+    # test_support_prior s and support_target "mean" a cluster of fitness sum F and
+    # prediction p reads (F p + s 1.01 m) / (F + s 1.01): s = 0.01, A (0.12 + 0.0592) /
+    # 0.0201 = 8.92 against B (4.8 + 0.0592) / 0.5101 = 9.53: B; s = 1e-4, A 11.94: A.
+    # Toward the lowest payoff (0, "lowest") at s = 0.01: A 5.97, B 9.41: B; at s = 1e-4
+    # A 11.88: A. With only A and B, m = 4.92 / 0.51 = 9.647 lies near B's value and A,
+    # above it, keeps the choice under "mean" at any s (s = 1: A (0.12 + 0.51 m) / 0.52 =
+    # 9.69 > B (4.8 + 0.51 m) / 1.01 = 9.62), where "lowest" gives B (A 0.12 / 0.52 = 0.23).
+    def agent(clusters=3, **kw):
+        ag = bare_agent(**kw)
+        ag.insert([0.0], [0.05], [0.5], prediction=5.0, fitness=0.5)
+        ag.insert([0.2], [1.0], [0.1], prediction=12.0, fitness=0.01)
+        ag.insert([0.2], [1.0], [0.9], prediction=9.6, fitness=0.5)
+        if clusters == 3:
+            ag.insert([0.2], [1.0], [0.5], prediction=2.0, fitness=0.5)
+        for r in (10.0, 0.0):
+            ag.act([0.01])
+            ag.reward(r, done=True)
+        return ag
+    for target in ("mean", "lowest"):
+        assert near(agent(test_support_prior=0.01, support_target=target).predict([[0.6]]),
+                    [[0.9]])
+        assert near(agent(test_support_prior=1e-4, support_target=target).predict([[0.6]]),
+                    [[0.1]])
+    assert near(agent(2, test_support_prior=1.0, support_target="mean").predict([[0.6]]),
+                [[0.1]])
+    assert near(agent(2, test_support_prior=1.0, support_target="lowest").predict([[0.6]]),
+                [[0.9]])
+    with pytest.raises(ValueError, match="support_target"):
+        xcsrr.Params(support_target="median")
 
 
 def test_clip_test_clips_the_test_decisions_and_leaves_learning_alone():

@@ -294,6 +294,8 @@ MUTATIONS = [
      "a.p_.advantage > 0.0 ? 2.0 * kMaxPrediction : 0.0", "0.0"),
     ("serialize: advantage's pending gaps not restored", "cpp/xcsrr/serialize.cpp",
      "      a.pending_.cur_gap = gap();\n", "      gap();\n"),
+    ("action set: support_target mean shrinks toward the lowest payoff",
+     "cpp/xcsrr/action_set.cpp", "    m0 = csum / fsum;\n", ""),
     ("update: mate_binary's gate ignored (mates on any payoff)", "cpp/xcsrr/update.cpp",
      "  if (p_.mate_binary && !payoff_two_) return false;\n", ""),
     ("agent: a third payoff value keeps the payoff binary", "cpp/xcsrr/agent.hpp",

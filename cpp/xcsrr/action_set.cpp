@@ -210,7 +210,14 @@ void Agent::build_prediction_array(bool test) {
   for (int c = 0; c < nclusters_; ++c) fsum += pa_fsum_[c];
   // test_support_prior: test decisions add their own prior (learning reads support_prior).
   const double prior = test ? p_.support_prior + p_.test_support_prior : p_.support_prior;
-  const double f0 = payoff_seen_ ? prior * fsum : 0.0, m0 = payoff_lo_;
+  // support_target: the lowest payoff credited, or [M]'s fitness-weighted mean choice value.
+  double m0 = payoff_lo_;
+  if (p_.support_target == SupportTarget::Mean && fsum > 0.0) {
+    double csum = 0.0;
+    for (int c = 0; c < nclusters_; ++c) csum += choice_[c];
+    m0 = csum / fsum;
+  }
+  const double f0 = payoff_seen_ ? prior * fsum : 0.0;
   for (int c = 0; c < nclusters_; ++c) {
     if (pa_fsum_[c] > 0.0) {
       pa_[c] /= pa_fsum_[c];

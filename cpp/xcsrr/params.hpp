@@ -62,6 +62,10 @@ enum class ActionWeight { Numerosity = 0, Fitness = 1 };
 // normalised least mean squares (rate eta), or recursive least squares (a gain matrix per
 // rule, XCSF's rls_linear).
 enum class FitUpdate { Nlms = 0, Rls = 1 };
+// Where support_prior and test_support_prior shrink a cluster's value: toward the lowest
+// payoff credited so far, or toward the mean value of the match set (its fitness-weighted
+// choice values over every cluster at x).
+enum class SupportTarget { Lowest = 0, Mean = 1 };
 
 // The values a number parameter may take (Params::validate checks them, naming the
 // parameter, the range and the value). Bounds are written in the fewest digits that
@@ -290,13 +294,18 @@ constexpr int kMaxCreditWindow = 64;
     "lower bound: an inaccurate rule alone in its cluster does not outbid accurate ones; 0: "   \
     "XCS)")                                                                                        \
   X(double, support_prior, 0.0, 0.0, Range::closed(0, 100),                                        \
-    "the best cluster: each cluster's value is shrunk toward the lowest payoff credited so "   \
-    "far, as if it held a further support_prior of [M]'s fitness there (a cluster of little "    \
-    "fitness cannot outbid on its prediction alone; 0: XCS)")                                      \
-  X(double, test_support_prior, 0.0, 0.0, Range::closed(0, 100),                                   \
+    "the best cluster: each cluster's value is shrunk toward support_target (the lowest "      \
+    "payoff credited so far, or [M]'s mean value at x), as if it held a further support_prior " \
+    "of [M]'s fitness there (a cluster of little fitness cannot outbid on its prediction "       \
+    "alone; 0: XCS)")                                                                              \
+  X(double, test_support_prior, 0.003, 0.0, Range::closed(0, 100),                                 \
     "test decisions (learn = false): a further support prior, added to support_prior (the "      \
     "fitness as test_experience discounts it): a cluster of little such fitness, few trials "    \
     "behind it, does not outbid an established one at test; learning is unchanged (0: off)")     \
+  C(SupportTarget, support_target, SupportTarget::Mean, SupportTarget::Lowest, "lowest mean",     \
+    "where the support priors shrink a cluster's value: toward the lowest payoff credited so "   \
+    "far, or toward the match set's mean value at x (its fitness-weighted choice values over "   \
+    "every cluster): a thin cluster reads as the state's average action, not its worst")        \
   X(double, support_margin, 0.0, 0.0, Range::closed(0, 100),                                       \
     "the best cluster: among the clusters whose prediction lies within this multiple of the "    \
     "error threshold of the highest, the one of the largest fitness sum (0: the highest "        \

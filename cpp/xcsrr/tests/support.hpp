@@ -34,11 +34,13 @@ inline Params quiet_params() {
   p.exploration = Exploration::Roulette;   // the paper's explore steps
   p.epsilon_units = EpsilonUnits::Payoff;  // Table 1's epsilon_0 = 0.2 in payoff units
   p.epsilon_0 = 0.2;
-  p.best_action_deletion = 0.0;  // XCS's deletion vote
-  p.absorb_radius = 0.0;         // only identical children are absorbed (XCS)
-  p.support_margin = 0.0;        // the highest prediction wins (XCS)
-  p.pessimism = 0.0;             // predictions read as they are (XCS)
-  p.clip_test = false;           // test decisions read them as learning ones do
+  p.best_action_deletion = 0.0;              // XCS's deletion vote
+  p.absorb_radius = 0.0;                     // only identical children are absorbed (XCS)
+  p.support_margin = 0.0;                    // the highest prediction wins (XCS)
+  p.pessimism = 0.0;                         // predictions read as they are (XCS)
+  p.clip_test = false;                       // test decisions read them as learning ones do
+  p.test_support_prior = 0.0;                // and without a support prior
+  p.support_target = SupportTarget::Lowest;  // which, set, shrinks toward the lowest payoff
   return p;
 }
 

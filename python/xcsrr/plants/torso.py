@@ -36,8 +36,10 @@ FORMULATION = {"input": "disturbance", "box": "cancel", "window": 1, "smooth": 9
 # 0.671 against 0.674; its report half, read after, 0.634, seed 9 0.490), and the noise
 # on half the explore steps, the error learnt on the others (noise_share 0.5; read by the
 # hindsight reward of both motors and of multi-step credit, not by the counterfactual
-# credit).
-FORMULATION_PARAMS = {"support_margin": 1.0, "noise_share": 0.5}
+# credit), and no support prior at test decisions (test_support_prior 0, Params()' until
+# 2026-12-25; at 0.003 toward the match set's mean, the default since, the suite's torso
+# row on its selection half gives 0.6737 against 0.6736).
+FORMULATION_PARAMS = {"support_margin": 1.0, "noise_share": 0.5, "test_support_prior": 0.0}
 # The counterfactual credit learns slowly (its look-ahead payoffs vary from step to step
 # with the disturbance to come, and a step's input lasts a hold): learning rates 0.005
 # for the predictions and the actions, every step learning; near GA children absorbed
