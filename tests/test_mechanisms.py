@@ -840,6 +840,27 @@ def test_test_support_prior_shrinks_thin_clusters_at_test_decisions_only(bare_ag
         xcsrr.Params(test_support_prior=-1.0)
 
 
+def test_noise_steps_greedy_leaves_a_random_draws_action_as_it_is(bare_agent):
+    # Two rules over the whole input: A (action 0.2, prediction 8), the best cluster, and B
+    # (0.8, prediction 2). Every explore step draws a cluster at random (epsilon 1), noise
+    # 0.05 of the range; test steps (learn=False) leave the population as it is. With
+    # noise_steps "greedy" (an option) a draw of B applies 0.8 exactly and a draw of A
+    # its action with noise; with "all" both carry noise (none exactly 0.2 or 0.8).
+    def applied(mode):
+        ag = bare_agent(exploration="epsilon", epsilon=1.0, action_noise=0.05,
+                        noise_steps=mode)
+        ag.insert([0.0], [1.0], [0.2], prediction=8.0, fitness=0.5)
+        ag.insert([0.0], [1.0], [0.8], prediction=2.0, fitness=0.5)
+        return np.array([ag.act([0.5], explore=True, learn=False)[0] for _ in range(400)])
+    greedy, every = applied("greedy"), applied("all")
+    exact_b = np.isclose(greedy, 0.8, rtol=0, atol=1e-12)
+    assert 150 < exact_b.sum() < 250  # half the draws
+    assert np.all(np.abs(greedy[~exact_b] - 0.2) < 0.25)
+    assert not np.any(np.isclose(greedy[~exact_b], 0.2, rtol=0, atol=1e-12))
+    assert not np.any(np.isclose(every, 0.8, rtol=0, atol=1e-12) |
+                      np.isclose(every, 0.2, rtol=0, atol=1e-12))
+
+
 def test_support_target_mean_shrinks_toward_the_match_sets_mean_value(bare_agent):
     # Three clusters at x = 0.6: A (action 0.1) one rule predicting 12 of fitness 0.01, B
     # (0.9) one of 9.6 at 0.5, C (0.5) one of 2 at 0.5; payoffs 10 and 0 credited first

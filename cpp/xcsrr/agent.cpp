@@ -194,6 +194,9 @@ const double* Agent::decide(const double* xin, bool explore, bool learn) {
   apply_action(c);
   bool noisy = explore && p_.action_noise > 0.0 && p_.action_levels < 2;
   if (noisy && p_.noise_share < 1.0) noisy = (learn ? rng_ : test_rng_).uniform() < p_.noise_share;
+  // noise_steps = greedy: a random explore draw other than the best cluster applies that
+  // cluster's mean as it is, so that its payoff measures its own action.
+  if (noisy && p_.noise_steps == NoiseSteps::Greedy) noisy = c == greedy_cluster();
   if (learn) pending_.cur_noisy = noisy;
   if (learn) pending_.cur_weight = choice_weight_;
   if (noisy) {

@@ -66,6 +66,9 @@ enum class FitUpdate { Nlms = 0, Rls = 1 };
 // payoff credited so far, or toward the mean value of the match set (its fitness-weighted
 // choice values over every cluster at x).
 enum class SupportTarget { Lowest = 0, Mean = 1 };
+// Which explore steps carry the action noise: every one, or only those that take the best
+// cluster (a random draw of another cluster applies its mean as it is).
+enum class NoiseSteps { All = 0, Greedy = 1 };
 
 // The values a number parameter may take (Params::validate checks them, naming the
 // parameter, the range and the value). Bounds are written in the fewest digits that
@@ -316,6 +319,10 @@ constexpr int kMaxCreditWindow = 64;
   X(double, noise_share, 1.0, 1.0, Range::open_closed(0, 1),                                       \
     "fraction of explore steps with action noise (1: every one); below 1 the error, and with "   \
     "it accuracy and fitness, learns only from the explore steps without noise")                 \
+  C(NoiseSteps, noise_steps, NoiseSteps::All, NoiseSteps::All, "all greedy",                  \
+    "which explore steps carry the action noise: every one (all), or only those that take the "  \
+    "best cluster (greedy): a random draw of another cluster applies its mean as it is, so that " \
+    "its payoff measures its own action, and the noise searches around the best")               \
   C(ActionUpdate, action_update, ActionUpdate::Cacla, ActionUpdate::None, "none cacla",            \
     "credit moves the credited rules' actions toward the applied action when the payoff "          \
     "beats their prediction (cacla) or leaves them (none, the paper); discrete actions "           \

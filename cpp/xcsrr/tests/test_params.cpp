@@ -39,6 +39,7 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
   CHECK(p.support_prior == 0.0);
   CHECK(p.test_support_prior == 0.003);
   CHECK(p.support_target == SupportTarget::Mean);
+  CHECK(p.noise_steps == NoiseSteps::All);  // an option
   CHECK(p.epsilon_niche == 2.0);
   CHECK(p.epsilon_niche_floor == 0.1);
   CHECK(p.action_credit == ActionCredit::Local);
@@ -55,7 +56,7 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 86);
+  REQUIRE(s.size() == 87);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "rls_delta");
   for (const auto& spec : s) {
