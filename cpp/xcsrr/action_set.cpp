@@ -203,16 +203,18 @@ void Agent::build_prediction_array(bool test) {
   // the best cluster reads the same mean of each prediction less k times its error (a
   // lower bound: an inaccurate rule alone in its cluster does not outbid accurate ones);
   // max PA, which the payoff bootstraps on, stays Eq. 1.
-  // support_prior: the choice shrinks each cluster's value toward the lowest payoff
-  // credited so far, as if the cluster held a further support_prior of [M]'s fitness
-  // there: a cluster of little fitness cannot outbid on its prediction alone.
+  // support_prior: the choice shrinks each cluster's value toward support_target (the
+  // lowest payoff credited so far, or [M]'s mean value), as if the cluster held a further
+  // support_prior of [M]'s fitness there: a cluster of little fitness cannot outbid on its
+  // prediction alone.
   double fsum = 0.0;
   for (int c = 0; c < nclusters_; ++c) fsum += pa_fsum_[c];
   // test_support_prior: test decisions add their own prior (learning reads support_prior).
   const double prior = test ? p_.support_prior + p_.test_support_prior : p_.support_prior;
-  // support_target: the lowest payoff credited, or [M]'s fitness-weighted mean choice value.
+  // support_target: the lowest payoff credited, or [M]'s fitness-weighted mean choice value
+  // (read only where a prior is on: learning decisions at support_prior 0 skip it).
   double m0 = payoff_lo_;
-  if (p_.support_target == SupportTarget::Mean && fsum > 0.0) {
+  if (prior > 0.0 && p_.support_target == SupportTarget::Mean && fsum > 0.0) {
     double csum = 0.0;
     for (int c = 0; c < nclusters_; ++c) csum += choice_[c];
     m0 = csum / fsum;
