@@ -299,8 +299,8 @@ MUTATIONS = [
      ""),
     ("action set: support_target mean shrinks toward the lowest payoff",
      "cpp/xcsrr/action_set.cpp", "    m0 = csum / fsum;\n", ""),
-    ("update: mate_binary's gate ignored (mates on any payoff)", "cpp/xcsrr/update.cpp",
-     "  if (p_.mate_binary && !payoff_two_) return false;\n", ""),
+    ("agent: mate_binary's gate ignored (mates on any payoff)", "cpp/xcsrr/agent.hpp",
+     "(!p_.mate_binary || !payoff_seen_ || payoff_two_)", "true"),
     ("agent: a third payoff value keeps the payoff binary", "cpp/xcsrr/agent.hpp",
      "      payoff_two_ = false;\n", "      {}\n"),
     ("serialize: the binary-payoff flag not restored", "cpp/xcsrr/serialize.cpp",
@@ -384,8 +384,8 @@ MUTATIONS = [
      "  return !trust_at_least(set, p_.mate_trust);",
      "  return trust_at_least(set, p_.mate_trust);"),
     ("agent: the pending set's match set not kept for the GA's mates", "cpp/xcsrr/agent.cpp",
-     "      (p_.mate_trust > 0.0 && (payoff_two_ || !payoff_seen_ || !p_.mate_binary))) {",
-     "      false) {"),
+     "  if (p_.fitness_niche == FitnessNiche::MatchSet || mates_possible()) {",
+     "  if (p_.fitness_niche == FitnessNiche::MatchSet) {"),
 ]
 
 MUTATIONS += [

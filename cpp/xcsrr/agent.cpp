@@ -230,8 +230,7 @@ void Agent::hold_pending() {
   // The set's match set: the niche of fitness sharing (fitness_niche = match_set) or the
   // GA's mates (mate_trust; with mate_binary only while the payoff is binary: it stays not
   // binary once a third value was seen).
-  if (p_.fitness_niche == FitnessNiche::MatchSet ||
-      (p_.mate_trust > 0.0 && (payoff_two_ || !payoff_seen_ || !p_.mate_binary))) {
+  if (p_.fitness_niche == FitnessNiche::MatchSet || mates_possible()) {
     pending_.cur_M.assign(M_.begin(), M_.end());
     pending_.cur_M_gen.resize(pending_.cur_M.size());
     for (std::size_t i = 0; i < pending_.cur_M.size(); ++i)

@@ -302,6 +302,11 @@ class Agent {
   void run_ga(std::vector<int>& set, const std::vector<int>* mates = nullptr);
   // mate_trust: whether the GA of the set just credited takes its mates from [M].
   bool mates_from_match_set(const std::vector<int>& set) const;
+  // mate_trust > 0 and, with mate_binary, no third payoff value seen yet: the mates' gate
+  // can open (the pending sets keep their match sets for it).
+  bool mates_possible() const {
+    return p_.mate_trust > 0.0 && (!p_.mate_binary || !payoff_seen_ || payoff_two_);
+  }
   // Whether the set just credited trusts its payoff models at least k on average.
   bool trust_at_least(const std::vector<int>& set, double k) const;
   // The two children's inherited values beside their genes: parents, prediction, error

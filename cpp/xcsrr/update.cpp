@@ -76,8 +76,7 @@ bool Agent::mates_from_match_set(const std::vector<int>& set) const {
   // action smoothly there (a 0/1 step), so the clusters of [M] are levels of one choice,
   // and a condition that tells the payoff apart under one of them does under the others.
   // mate_binary: the gate opens only while every payoff credited so far is one of two.
-  if (!(p_.mate_trust > 0.0) || own_trust_.size() != set.size()) return false;
-  if (p_.mate_binary && !payoff_two_) return false;
+  if (!mates_possible() || own_trust_.size() != set.size()) return false;
   return !trust_at_least(set, p_.mate_trust);
 }
 
