@@ -119,6 +119,10 @@ def test_forged_files_with_valid_checksums_are_refused():
     struct.pack_into("<I", cap.data, cap.cap_at, 10**9)
     flag = SavedFile(data)  # the payoff-range flag neither 0, 1 nor 2 (two values at most)
     flag.data[flag.payoff] = 3
+    boot = SavedFile(data)  # a bootstrapped payoff (4) without a credited one
+    boot.data[boot.payoff] = 4
+    seven = SavedFile(data)  # bootstrapped, and a flag 3
+    seven.data[seven.payoff] = 7
     assert struct.unpack_from("<Bdd", base.data, base.payoff)[0] == 1
     order = SavedFile(data)  # the lowest payoff above the highest
     struct.pack_into("<dd", order.data, order.payoff + 1, 5.0, 1.0)
@@ -126,7 +130,8 @@ def test_forged_files_with_valid_checksums_are_refused():
     struct.pack_into("<d", nan.data, nan.payoff + 1, math.nan)
     for forged, match in ((dup, "free-slot list"), (zero, "zero random state"),
                           (huge, "numerosity outside"), (cap, "capacity"),
-                          (flag, "payoff-range flag"), (order, "payoff range"),
+                          (flag, "payoff-range flag"), (boot, "payoff-range flag"),
+                          (seven, "payoff-range flag"), (order, "payoff range"),
                           (nan, "payoff range")):
         with pytest.raises(ValueError, match=match):
             xcsrr.XCSRR.from_bytes(forged.seal())

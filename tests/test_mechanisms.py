@@ -131,7 +131,8 @@ def test_defaults_and_table1_differ_only_where_documented():
                        "m_adapt", "m_adapt_absorb", "local_first",
                        "action_credit", "epsilon_niche", "epsilon_niche_trust",
                        "test_experience", "gamma", "epsilon_niche_bootstrap", "advantage",
-                       "mate_trust", "mate_binary", "test_support_prior", "support_target"}
+                       "mate_trust", "mate_binary", "test_support_prior", "support_target",
+                       "edge_step"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
     assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])
@@ -1156,3 +1157,73 @@ def test_mate_trust_takes_the_second_parent_from_the_match_set(bare_agent):
     assert high_actions(1.0, (8.0, 0.0)) >= 8
     assert high_actions(1.0, (8.0, 7.0, 9.0)) <= 2
     assert high_actions(1.0, (8.0, 7.0, 9.0), mate_binary=False) >= 8
+
+
+def test_edge_step_applies_beyond_the_outermost_best_cluster_once_payoffs_bootstrap(bare_agent):
+    # At x = 0.5 cluster A (action 0.6, prediction 10) and B (action 0.4, prediction 1),
+    # both experienced (no MAM step): the greedy explore step takes A. Before any payoff
+    # has bootstrapped the applied action is A's, 0.6; the second act credits the first
+    # (r 0 + gamma 0.5 max PA 10: A's prediction 10 -> 9.25, still the best), and from the
+    # third on A, the outermost cluster above B, applies 0.6 + k (0.6 - 0.4): k 1 -> 0.8,
+    # 0.5 -> 0.7. Test decisions apply A's own action.
+    def agent(a=0.6, b=0.4, pa=10.0, pb=1.0, **kw):
+        opts = dict(gamma=0.5, exploration="greedy", edge_step=1.0)
+        opts.update(kw)
+        ag = bare_agent(**opts)
+        ag.insert([0.0], [1.0], [a], prediction=pa, fitness=0.5, experience=100.0)
+        ag.insert([0.0], [1.0], [b], prediction=pb, fitness=0.5, experience=100.0)
+        return ag
+
+    def steps(ag, n=3):
+        out = []
+        for _ in range(n):
+            out.append(float(ag.act([0.5])[0]))
+            ag.reward(0.0, done=False)
+        return out
+    assert near(steps(agent()), [0.6, 0.6, 0.8])
+    assert near(steps(agent(edge_step=0.5)), [0.6, 0.6, 0.7])
+    assert near(steps(agent(edge_step=0.0)), [0.6, 0.6, 0.6])
+    ag = agent()
+    steps(ag)
+    assert near(ag.act([0.5], explore=False, learn=False), [0.6])
+    # Saved and loaded, the bootstrap mark is kept.
+    copy = xcsrr.XCSRR.from_bytes(ag.to_bytes())
+    assert near(copy.act([0.5]), [0.8]) and near(ag.act([0.5]), [0.8])
+    # B the best: below A, the step goes down, 0.4 - (0.6 - 0.4) = 0.2; A at 0.9 clips to
+    # the bound 1.0; single-step credit (done) never bootstraps.
+    assert near(steps(agent(pa=1.0, pb=10.0)), [0.4, 0.4, 0.2])
+    assert near(steps(agent(a=0.9)), [0.9, 0.9, 1.0])
+    ag = agent()
+    for _ in range(3):
+        ag.act([0.5])
+        ag.reward(0.0, done=True)
+    assert near(ag.act([0.5]), [0.6])
+    # Discrete levels (action_levels 3: 0, 0.5, 1) stay on them: A at 0.5 above B at 0
+    # would step to 1.
+    assert near(steps(agent(a=0.5, b=0.0, action_levels=3)), [0.5, 0.5, 0.5])
+    assert near(steps(agent(a=0.5, b=0.0)), [0.5, 0.5, 1.0])
+    # A third cluster above A (action 0.8, prediction 2): A is not outermost, no step.
+    ag = agent()
+    ag.insert([0.0], [1.0], [0.8], prediction=2.0, fitness=0.5, experience=100.0)
+    assert near(steps(ag), [0.6, 0.6, 0.6])
+    with pytest.raises(ValueError, match="edge_step"):
+        xcsrr.Params(edge_step=-1.0)
+
+
+def test_edge_step_moves_each_action_dimension_where_the_best_is_outermost(bare_agent):
+    # Two actions: A (0.6, 0.5) best, B (0.4, 0.7): along the first A is above B, so it
+    # steps to 0.6 + 0.2 = 0.8; along the second A is below B, so it steps to 0.5 - 0.2
+    # = 0.3.
+    ag = xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.0], [0.0, 1.0]], gamma=0.5, theta_mna=1,
+                     theta_ga=1e9, N=50, seed=3, exploration="greedy", action_noise=0.0,
+                     action_update="none", prediction_model="constant",
+                     action_model="constant", cluster_by="action", edge_step=1.0,
+                     epsilon_units="payoff", epsilon_0=0.2)
+    ag.insert([0.0], [1.0], [0.6, 0.5], prediction=10.0, fitness=0.5, experience=100.0)
+    ag.insert([0.0], [1.0], [0.4, 0.7], prediction=1.0, fitness=0.5, experience=100.0)
+    out = []
+    for _ in range(3):
+        out.append(ag.act([0.5]))
+        ag.reward(0.0, done=False)
+    assert near(out[0], [0.6, 0.5]) and near(out[1], [0.6, 0.5])
+    assert near(out[2], [0.8, 0.3])

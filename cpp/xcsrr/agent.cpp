@@ -121,6 +121,7 @@ void Agent::clear() {
   pending_.clear();
   cf_.waiting.clear();
   payoff_seen_ = payoff_two_ = false;  // the payoff range is learned with the rules
+  bootstrap_seen_ = false;
   payoff_lo_ = payoff_hi_ = 0.0;
   M_.clear();
   A_.clear();
@@ -192,6 +193,11 @@ const double* Agent::decide(const double* xin, bool explore, bool learn) {
   const int c = select_cluster(explore, learn ? rng_ : test_rng_);
   chosen_ = c;
   apply_action(c);
+  // edge_step: only where payoffs bootstrap (multi-step credit), at learning decisions
+  // that take the best cluster, for continuous actions (discrete ones stay on their levels).
+  if (p_.edge_step > 0.0 && learn && bootstrap_seen_ && p_.action_levels < 2 && nclusters_ > 1 &&
+      c == greedy_cluster())
+    edge_step(c);
   bool noisy = explore && p_.action_noise > 0.0 && p_.action_levels < 2;
   if (noisy && p_.noise_share < 1.0) noisy = (learn ? rng_ : test_rng_).uniform() < p_.noise_share;
   // noise_steps = greedy: a random explore draw other than the best cluster applies that
@@ -262,6 +268,7 @@ void Agent::hold_pending() {
   if (pending_.has_prev) {
     pop_.filter_valid(pending_.prev, pending_.prev_gen);
     credit_weight_ = pending_.prev_weight;
+    bootstrap_seen_ = true;
     credit_bootstrap_ = true;
     credit(pending_.prev_noisy, pending_.prev,
            pending_.prev_reward + p_.gamma * mx - p_.advantage * pending_.prev_gap,
@@ -487,6 +494,7 @@ void Agent::credit_oldest(const double* value) {
     payoff = e.sum;  // the episode ended: the discounted rewards alone
     if (value) {
       payoff += std::pow(p_.gamma, e.count) * *value - p_.advantage * e.gap;
+      bootstrap_seen_ = true;
       credit_bootstrap_ = true;
     }
   }
@@ -514,6 +522,7 @@ void Agent::reward_truncated(double r, const double* next_x) {
   }
   pop_.filter_valid(pending_.cur, pending_.cur_gen);
   credit_weight_ = pending_.cur_weight;
+  bootstrap_seen_ = true;
   credit_bootstrap_ = true;
   credit(pending_.cur_noisy, pending_.cur, r + p_.gamma * mx - p_.advantage * pending_.cur_gap,
          pending_.cur_applied, pending_.cur_x, pending_.cur_M, pending_.cur_M_gen);

@@ -241,6 +241,7 @@ class Agent {
   double thin_weight(int c, double fsum) const;
   double thin_share(int c) const;
   void apply_action(int cluster);
+  void edge_step(int best);  // edge_step: beyond the outermost best cluster
   // Eq. 2 over a cluster's rules, which each(f) visits in order as f(slot, its action at
   // x): the action_weight-weighted mean (numerosity, or fitness), the numerosity-weighted
   // mean when the weights sum to zero (the sums themselves when both do).
@@ -476,6 +477,8 @@ class Agent {
   void counterfactual_actions(Waiting& e, const double* ea);
   // The decision act() and counterfactual_act() share (act() also cancels waiting credit).
   const double* decide(const double* x, bool explore, bool learn);
+  std::vector<double> edge_u_, edge_w_, edge_a_;  // edge_step: the clusters' means at x
+  bool bootstrap_seen_ = false;    // a payoff has bootstrapped (r + gamma max PA): edge_step
   int chosen_ = -1;                // the cluster the last act() chose
   double choice_weight_ = 1.0;     // explore_ipw: (pr / pc)^q of the last choice
   double credit_weight_ = 1.0;     // explore_ipw: the weight of the set being credited

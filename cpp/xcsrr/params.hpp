@@ -301,6 +301,11 @@ constexpr int kMaxCreditWindow = 64;
     "payoff credited so far, or [M]'s mean value at x), as if it held a further support_prior " \
     "of [M]'s fitness there (a cluster of little fitness cannot outbid on its prediction "       \
     "alone; 0: XCS)")                                                                              \
+  X(double, edge_step, 1.0, 0.0, Range::closed(0, 10),                                            \
+    "learning decisions that take the best cluster, once a payoff has bootstrapped (multi-step "  \
+    "credit): along each action dimension where that cluster is the outermost of [M] at x, "      \
+    "the applied action steps beyond it by edge_step times its gap to the next cluster (the "     \
+    "clipped noise at a bound explores inward only; 0: off)")                                     \
   X(double, test_support_prior, 0.003, 0.0, Range::closed(0, 100),                                 \
     "test decisions (learn = false): a further support prior, added to support_prior (the "      \
     "fitness as test_experience discounts it): a cluster of little such fitness, few trials "    \

@@ -145,8 +145,9 @@ struct AgentWriter {
     w.u64(a.seed_);
     w.u64(a.t_);
     w.u64(a.last_ga_);
-    // 0: no payoff yet; 1: payoffs of more than two values; 2: of two values at most.
-    w.u8(a.payoff_seen_ ? (a.payoff_two_ ? 2 : 1) : 0);
+    // 0: no payoff yet; 1: payoffs of more than two values; 2: of two values at most; plus
+    // 4 once a payoff has bootstrapped (edge_step).
+    w.u8((a.payoff_seen_ ? (a.payoff_two_ ? 2 : 1) : 0) | (a.bootstrap_seen_ ? 4 : 0));
     w.f64(a.payoff_lo_);
     w.f64(a.payoff_hi_);
     for (auto v : a.rng_.state()) w.u64(v);
@@ -367,9 +368,12 @@ struct AgentLoader {
     const std::uint8_t seen = r.u8();
     a.payoff_lo_ = r.f64();
     a.payoff_hi_ = r.f64();
-    if (seen > 2) damaged("payoff-range flag is not 0, 1 or 2");
-    a.payoff_seen_ = seen >= 1;
-    a.payoff_two_ = seen == 2;
+    // A bootstrapped payoff (4) is a credited one (1 or 2).
+    if (seen != 0 && seen != 1 && seen != 2 && seen != 5 && seen != 6)
+      damaged("payoff-range flag is not 0, 1, 2, 5 or 6");
+    a.payoff_seen_ = (seen & 3) >= 1;
+    a.payoff_two_ = (seen & 3) == 2;
+    a.bootstrap_seen_ = (seen & 4) != 0;
     if (!(std::isfinite(a.payoff_lo_) && std::isfinite(a.payoff_hi_) &&
           a.payoff_lo_ <= a.payoff_hi_))
       damaged("payoff range is not finite and ordered");

@@ -38,8 +38,10 @@ FORMULATION = {"input": "disturbance", "box": "cancel", "window": 1, "smooth": 9
 # hindsight reward of both motors and of multi-step credit, not by the counterfactual
 # credit), and no support prior at test decisions (test_support_prior 0, Params()' until
 # 2026-12-25; at 0.003 toward the match set's mean, the default since, the suite's torso
-# row on its selection half gives 0.6737 against 0.6736).
-FORMULATION_PARAMS = {"support_margin": 1.0, "noise_share": 0.5, "test_support_prior": 0.0}
+# row on its selection half gives 0.6737 against 0.6736), and the applied action its cluster's
+# alone (edge_step 0, as chosen with; the default 1 since 2026-12-25).
+FORMULATION_PARAMS = {"support_margin": 1.0, "noise_share": 0.5, "test_support_prior": 0.0,
+                      "edge_step": 0.0}
 # The counterfactual credit learns slowly (its look-ahead payoffs vary from step to step
 # with the disturbance to come, and a step's input lasts a hold): learning rates 0.005
 # for the predictions and the actions, every step learning; near GA children absorbed
