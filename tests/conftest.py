@@ -31,7 +31,8 @@ def bare_agent():
                     selection="roulette", epsilon_units="payoff", epsilon_0=0.2,
                     best_action_deletion=0.0, absorb_radius=0.0,
                     support_margin=0.0, pessimism=0.0, test_experience=0.0,
-                    test_support_prior=0.0, support_target="lowest", edge_step=0.0)
+                    test_support_prior=0.0, support_target="lowest", edge_step=0.0,
+                    q_window=1)
         opts.update(kw)
         return xcsrr.XCSRR([[0.0, 1.0]], [[0.0, 1.0]], **opts)
     return make

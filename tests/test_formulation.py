@@ -390,7 +390,8 @@ def test_controllers_take_the_formulation_and_table1_the_papers():
     assert c.agent.params == xcsrr.Params(gamma=0.0, credit_window=1, beta=0.005,
                                           beta_action=0.005, absorb_radius=0.3,
                                           support_margin=1.0, noise_share=0.5,
-                                          test_support_prior=0.0, edge_step=0.0)
+                                          test_support_prior=0.0, edge_step=0.0,
+                                          q_window=1)
     # A slower decision (or multi-step credit) takes the hindsight reward and the
     # learner's rates; asked for explicitly, the counterfactual credit refuses them.
     slow = controllers.make("xcsrr_model", torso, 0, decision=30)

@@ -178,11 +178,11 @@ def test_readme_example_runs(capsys):
     assert block, "README.md has no xcsrr.rl example"
     exec(compile(block.group(1), "README.md", "exec"), {"__name__": "readme"})
     greedy, rand = map(float, capsys.readouterr().out.split())
-    # Measured -1092.6 (greedy after 20k steps, agent seed 0; -1331.9 without the edge
-    # step, edge_step=0; -1201.1 without advantage learning too; -1156.8 when the test
-    # was written) and -1224.0 (random) on these 10 episodes: 20k steps are too few to
-    # learn the swing, a Pendulum return in range, about 10% either side.
-    assert -1200 < greedy < -980 and -1340 < rand < -1100
+    # Measured -953.6 (greedy after 20k steps, agent seed 0; -1092.6 with one-step
+    # credit, q_window=1; -1331.9 without the edge step too, edge_step=0; -1156.8 when
+    # the test was written) and -1224.0 (random) on these 10 episodes: 20k steps are too
+    # few to learn the swing, a Pendulum return in range, about 10% either side.
+    assert -1050 < greedy < -860 and -1340 < rand < -1100
 
 
 def test_an_interrupt_leaves_the_agent_usable():

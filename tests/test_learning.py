@@ -92,7 +92,8 @@ def test_long_corridor_needs_a_long_discount_and_e0_for_bootstrapped_payoffs():
     # and advantage learning (Params()) the greedy rollouts are within 6% of the optimum
     # (measured 1.026 and 1.058 on seeds 2 and 3); with Table 1's gamma 0.71 4.65 on both,
     # a policy that never arrives (payoffs beyond ~9 steps within e0 of their floor).
-    # Without advantage learning and the edge step (edge_step 0), the set's own threshold
+    # Without advantage learning, the edge step and the 2-step window (edge_step 0,
+    # q_window 1: one-step credit), the set's own threshold
     # for bootstrapped payoffs too (epsilon_niche_bootstrap=True) gives 1.244 and 1.259,
     # and the best-supported cluster within one error threshold (support_margin=1) 1.023
     # and 1.270 (with advantage learning: 4.651 and 1.044; 1.023 and 1.023; with the edge
@@ -103,8 +104,9 @@ def test_long_corridor_needs_a_long_discount_and_e0_for_bootstrapped_payoffs():
 
     assert max(score()) < 1.1
     assert min(score(gamma=0.71)) > 2.0
-    assert min(score(advantage=0.0, epsilon_niche_bootstrap=True, edge_step=0.0)) > 1.15
-    assert max(score(advantage=0.0, support_margin=1.0, edge_step=0.0)) > 1.15
+    one_step = dict(advantage=0.0, edge_step=0.0, q_window=1)
+    assert min(score(epsilon_niche_bootstrap=True, **one_step)) > 1.15
+    assert max(score(support_margin=1.0, **one_step)) > 1.15
 
 
 def test_advantage_learning_frees_the_long_corridor_on_a_stability_seed():
@@ -113,15 +115,17 @@ def test_advantage_learning_frees_the_long_corridor_on_a_stability_seed():
     # 20 advantage=0`: 1.594, seed 105 at 4.651, a greedy policy that stands still: its
     # cluster's smooth payoff -1 + gamma max PA there reads more accurate than the
     # forward ones); with it (advantage 0.8) on none (1.026; seed 105 1.047). Measured
-    # without the edge step (edge_step 0); the edge step alone gives seed 105 1.985.
+    # with one-step credit (q_window 1) and without the edge step (edge_step 0); the edge
+    # step alone gives seed 105 1.985.
     halves = suite.HALVES
     assert len(halves["stability"]) == 20
     assert not set(halves["stability"]) & (set(halves["selection"]) | set(halves["report"]))
     base = suite.run_long_corridor(105, xcsrr.Params(), quick=False)["score"]
-    off = suite.run_long_corridor(105, xcsrr.Params(advantage=0.0, edge_step=0.0),
-                                  quick=False)["score"]
+    off = suite.run_long_corridor(105, xcsrr.Params(advantage=0.0, edge_step=0.0,
+                                                    q_window=1), quick=False)["score"]
     assert base < 1.1 and off > 4.0, (base, off)
-    edge = suite.run_long_corridor(105, xcsrr.Params(advantage=0.0), quick=False)["score"]
+    edge = suite.run_long_corridor(105, xcsrr.Params(advantage=0.0, q_window=1),
+                                  quick=False)["score"]
     assert 1.5 < edge < 2.5, edge
 
 

@@ -132,7 +132,7 @@ def test_defaults_and_table1_differ_only_where_documented():
                        "action_credit", "epsilon_niche", "epsilon_niche_trust",
                        "test_experience", "gamma", "epsilon_niche_bootstrap", "advantage",
                        "mate_trust", "mate_binary", "test_support_prior", "support_target",
-                       "edge_step"}
+                       "edge_step", "q_window"}
     # epsilon_0 in units of the payoff range: Table 1's 0.2 on a 0-10 range.
     assert d["epsilon_units"] == "range" and t["epsilon_units"] == "payoff"
     assert d["epsilon_0"] * 10 == pytest.approx(t["epsilon_0"])
@@ -1218,7 +1218,7 @@ def test_edge_step_moves_each_action_dimension_where_the_best_is_outermost(bare_
                      theta_ga=1e9, N=50, seed=3, exploration="greedy", action_noise=0.0,
                      action_update="none", prediction_model="constant",
                      action_model="constant", cluster_by="action", edge_step=1.0,
-                     epsilon_units="payoff", epsilon_0=0.2)
+                     epsilon_units="payoff", epsilon_0=0.2, q_window=1)
     ag.insert([0.0], [1.0], [0.6, 0.5], prediction=10.0, fitness=0.5, experience=100.0)
     ag.insert([0.0], [1.0], [0.4, 0.7], prediction=1.0, fitness=0.5, experience=100.0)
     out = []
@@ -1227,3 +1227,60 @@ def test_edge_step_moves_each_action_dimension_where_the_best_is_outermost(bare_
         ag.reward(0.0, done=False)
     assert near(out[0], [0.6, 0.5]) and near(out[1], [0.6, 0.5])
     assert near(out[2], [0.8, 0.3])
+
+
+def test_q_window_credits_the_discounted_rewards_of_its_window_where_gamma_is_above_0(
+        bare_agent):
+    # One rule (prediction 10, experience 100: beta 0.15) and gamma 0.5. With q_window 2
+    # the first set waits for its second reward: after act, r 1, act, r 2, act it is
+    # credited with 1 + 0.5 * 2 + 0.25 * max PA 10 = 4.5 (prediction 10 + 0.15 (4.5 - 10)
+    # = 9.175); one-step credit (q_window 1) credits 1 + 0.5 * 10 = 6 at the second act
+    # (9.4) and 2 + 0.5 * 9.4 = 6.7 at the third (8.995).
+    def run(**kw):
+        ag = bare_agent(gamma=0.5, **kw)
+        ag.insert([0.0], [1.0], [0.6], prediction=10.0, fitness=0.5, experience=100.0)
+        out = []
+        for r in (1.0, 2.0, None):
+            ag.act([0.5])
+            out.append(float(ag.population()["prediction"][0]))
+            if r is not None:
+                ag.reward(r, done=False)
+        return out
+    assert near(run(q_window=2), [10.0, 10.0, 9.175])
+    assert near(run(q_window=1), [10.0, 9.4, 8.995])
+    # credit_window 3 is read instead: no set has its three rewards yet.
+    assert near(run(q_window=2, credit_window=3), [10.0, 10.0, 10.0])
+    # gamma 0 reads credit_window alone: each reward credited at once (10 + 0.15 (1 - 10)).
+    ag = bare_agent(gamma=0.0, q_window=2)
+    ag.insert([0.0], [1.0], [0.6], prediction=10.0, fitness=0.5, experience=100.0)
+    ag.act([0.5])
+    ag.reward(1.0, done=False)
+    assert near(ag.population()["prediction"], [8.65])
+    # An episode's end credits what the set has: r 1 alone.
+    ag = bare_agent(gamma=0.5, q_window=2)
+    ag.insert([0.0], [1.0], [0.6], prediction=10.0, fitness=0.5, experience=100.0)
+    ag.act([0.5])
+    ag.reward(1.0, done=True)
+    assert near(ag.population()["prediction"], [8.65])
+    with pytest.raises(ValueError, match="q_window"):
+        xcsrr.Params(q_window=0)
+
+
+def test_q_window_runs_through_exploration(bare_agent):
+    # Two clusters, A (action 0.6, prediction 10) the greedy one and B (0.2, prediction
+    # 1), every explore choice a random one (epsilon 1). Where the second decision takes
+    # B (a non-greedy one), the first set still waits for its second reward: no
+    # prediction moves (Watkins's cut, as credit_window's windows take at credit_cut 0,
+    # would credit it there).
+    seen = 0
+    for seed in range(40):
+        ag = bare_agent(gamma=0.5, q_window=2, exploration="epsilon", epsilon=1.0, seed=seed)
+        ag.insert([0.0], [1.0], [0.6], prediction=10.0, fitness=0.5, experience=100.0)
+        ag.insert([0.0], [1.0], [0.2], prediction=1.0, fitness=0.5, experience=100.0)
+        ag.act([0.5])
+        ag.reward(1.0, done=False)
+        before = ag.population()["prediction"].copy()
+        if near(ag.act([0.5]), [0.2]):
+            seen += 1
+            assert near(ag.population()["prediction"], before)
+    assert seen >= 5

@@ -44,7 +44,7 @@ def test_table1_is_the_papers_configuration_from_the_parameter_table():
                  m_adapt_absorb=False, test_experience=0.0, local_first=False,
                  epsilon_niche_bootstrap=True, advantage=0.0, mate_trust=0.0,
                  mate_binary=False, test_support_prior=0.0, support_target="lowest",
-                 noise_steps="all", edge_step=0.0)
+                 noise_steps="all", edge_step=0.0, q_window=1)
     t, d = xcsrr.Params.table1().to_dict(), xcsrr.Params().to_dict()
     assert {k: t[k] for k in paper} == paper
     assert {k: t[k] for k in t if k not in paper} == {k: d[k] for k in d if k not in paper}

@@ -18,6 +18,7 @@ def run(ag, steps, rng, done_every=5):
 
 
 def make(seed=7, **kw):
+    kw.setdefault("q_window", 1)  # one-step Q credit unless a test asks for a window
     return xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=seed, N=300, theta_mna=6, theta_ga=10,
                        **kw)
 
@@ -357,7 +358,7 @@ def test_explore_ipw_weights_of_pending_credit_are_saved_and_forgeries_refused()
     from savefile import SavedFile, seal
     assert SavedFile(make().to_bytes()).weights is None
     a = xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=7, N=300, theta_mna=6, theta_ga=10,
-                    explore_ipw=1.0, advantage=0.0)
+                    explore_ipw=1.0, advantage=0.0, q_window=1)
     run(a, 400, np.random.default_rng(1))
     a.act(np.full(3, 0.3))
     a.reward(4.0, done=False)   # the previous set pending (gamma 0.95)
@@ -444,7 +445,7 @@ def test_explore_ipw_weights_of_zero_are_saved_and_loaded():
 
     from savefile import SavedFile
     a = xcsrr.XCSRR([[0, 1]] * 3, [[0, 1]] * 2, seed=7, N=300, theta_mna=6, theta_ga=10,
-                    epsilon=0.0, explore_ipw=1.0)
+                    epsilon=0.0, explore_ipw=1.0, q_window=1)
     run(a, 400, np.random.default_rng(1))
     a.act(np.full(3, 0.3))
     a.reward(4.0, done=False)

@@ -112,8 +112,11 @@ void Agent::allocate() {
   votes_.assign(pop_.cap, 0.0);
   ga_.allocate(d_, na_);
   cover_.allocate(d_, na_);
-  pending_.allocate(d_, na_, pop_.cap, p_.credit_window,
-                    p_.fitness_niche == FitnessNiche::MatchSet);
+  // The n-step window: credit_window, or where gamma > 0 and it is 1, q_window (run through
+  // exploration: no cut).
+  window_ = p_.credit_window > 1 ? p_.credit_window : (p_.gamma != 0.0 ? p_.q_window : 1);
+  window_cut_ = p_.credit_window > 1;
+  pending_.allocate(d_, na_, pop_.cap, window_, p_.fitness_niche == FitnessNiche::MatchSet);
 }
 
 void Agent::clear() {
@@ -252,8 +255,8 @@ void Agent::hold_pending() {
   const double mx = *std::max_element(pa_.begin(), pa_.begin() + nclusters_);  // max PA
   pending_.cur_gap = mx - pa_[chosen_];
   if (pending_.window.capacity() > 0 && p_.gamma != 0.0) {
-    const bool cut = pa_[chosen_] < mx - p_.credit_cut * epsilon_threshold();
-    while (pending_.window.size() > 0 && (cut || pending_.window[0].count >= p_.credit_window))
+    const bool cut = window_cut_ && pa_[chosen_] < mx - p_.credit_cut * epsilon_threshold();
+    while (pending_.window.size() > 0 && (cut || pending_.window[0].count >= window_))
       credit_oldest(&mx);
     // advantage: a window that runs on through this decision adds gamma^k (1 - advantage)
     // times its gap (k the window's rewards so far), so that its return is the one the
@@ -291,7 +294,7 @@ void Agent::reward(double r, bool done) {
     // there; when the episode ends every set is credited with what it has, oldest first.
     add_window_reward(r);
     while (pending_.window.size() > 0 &&
-           (done || (p_.gamma == 0.0 && pending_.window[0].count >= p_.credit_window)))
+           (done || (p_.gamma == 0.0 && pending_.window[0].count >= window_)))
       credit_oldest(nullptr);
   } else if (done || p_.gamma == 0.0) {
     credit_weight_ = pending_.cur_weight;

@@ -153,6 +153,10 @@ constexpr int kMaxCreditWindow = 64;
     "credit): gamma = 0 the mean of their rewards; gamma > 0 their discounted sum plus gamma^W " \
     "max PA where the window ends (n-step Q-learning); done credits every pending set with "     \
     "the rewards it has")                                                                          \
+  X(int, q_window, 2, 1, Range::ints(1, kMaxCreditWindow),                                         \
+    "gamma > 0 and credit_window 1: the n-step window of the bootstrapped credit (the "          \
+    "discounted sum of q_window rewards plus gamma^q_window max PA where it ends), run "         \
+    "through exploration (credit_cut not read); 1: one-step Q; gamma = 0 reads credit_window")    \
   X(double, credit_cut, 0.0, 0.0, Range::non_negative(),                                         \
     "n-step credit with gamma > 0: a decision whose cluster's prediction is more than "          \
     "credit_cut error thresholds below the best ends the windows of the pending sets, which "    \

@@ -41,6 +41,7 @@ inline Params quiet_params() {
   p.clip_test = false;                       // test decisions read them as learning ones do
   p.test_support_prior = 0.0;                // and without a support prior
   p.support_target = SupportTarget::Lowest;  // which, set, shrinks toward the lowest payoff
+  p.q_window = 1;                            // one-step Q credit (XCS)
   p.edge_step = 0.0;                         // the applied action is the cluster's (XCSRR)
   return p;
 }

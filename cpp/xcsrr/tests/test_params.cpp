@@ -56,7 +56,7 @@ TEST_CASE("the table gives Table 1's values and typed choices") {
 
 TEST_CASE("specs follow the table's order and name every choice") {
   const auto& s = param_specs();
-  REQUIRE(s.size() == 88);
+  REQUIRE(s.size() == 89);
   CHECK(std::string(s.front().name) == "N");
   CHECK(std::string(s.back().name) == "rls_delta");
   for (const auto& spec : s) {

@@ -29,7 +29,8 @@ FORMULATION = {"input": "disturbance", "box": "cancel", "drive": "force", "decis
 # at test decisions and no step beyond an outermost cluster (test_support_prior and
 # edge_step 0, as the formulation was chosen with).
 FORMULATION_PARAMS = {"exploration": "greedy", "absorb_radius": 0.0, "support_margin": 0.0,
-                      "pessimism": 0.0, "test_support_prior": 0.0, "edge_step": 0.0}
+                      "pessimism": 0.0, "test_support_prior": 0.0, "edge_step": 0.0,
+                      "q_window": 1}
 # xcsrr_table1: Table 1's parameters in the formulation above, with the covering spread
 # Table 1 does not give (XCSR's r0 = 0.5 in Params.table1()) chosen on the rig.
 TABLE1_PARAMS = {"r0": 0.15}

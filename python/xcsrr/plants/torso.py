@@ -41,7 +41,7 @@ FORMULATION = {"input": "disturbance", "box": "cancel", "window": 1, "smooth": 9
 # row on its selection half gives 0.6737 against 0.6736), and the applied action its cluster's
 # alone (edge_step 0, as chosen with; the default 1 since 2026-12-25).
 FORMULATION_PARAMS = {"support_margin": 1.0, "noise_share": 0.5, "test_support_prior": 0.0,
-                      "edge_step": 0.0}
+                      "edge_step": 0.0, "q_window": 1}
 # The counterfactual credit learns slowly (its look-ahead payoffs vary from step to step
 # with the disturbance to come, and a step's input lasts a hold): learning rates 0.005
 # for the predictions and the actions, every step learning; near GA children absorbed
