@@ -441,27 +441,26 @@ void Agent::apply_action(int c) {
 void Agent::edge_step(int best) {
   // edge_step: along each action dimension where the best cluster is the outermost of
   // [M] at x, its applied action steps beyond it, away from the next cluster, by
-  // edge_step times their gap (clipped to the bounds).
+  // edge_step times their gap (clipped to the bounds). The clusters' actions are their
+  // Eq. 2 means at x, from every rule's action there (apply_action computed the chosen
+  // cluster's alone where clustering by offset).
   const int K = nclusters_, n = static_cast<int>(M_.size()), na = na_;
-  edge_u_.assign(static_cast<std::size_t>(K) * na, 0.0);
-  edge_w_.assign(K, 0.0);
-  edge_a_.resize(na);
-  for (int j = 0; j < n; ++j) {
-    const int s = M_[j], c = labels_[j];
-    rule_action(s, x_.data(), edge_a_.data());
-    const double w = p_.action_weight == ActionWeight::Fitness ? pop_.fit[s] : pop_.num[s];
-    for (int k = 0; k < na; ++k) edge_u_[c * na + k] += w * edge_a_[k];
-    edge_w_[c] += w;
-  }
-  if (!(edge_w_[best] > 0.0)) return;
+  if (!mraw_full_)
+    for (int j = 0; j < n; ++j)
+      if (labels_[j] != best) rule_action(M_[j], x_.data(), &Mraw_[j * na]);
+  edge_u_.resize(static_cast<std::size_t>(K) * na);
   for (int c = 0; c < K; ++c)
-    if (edge_w_[c] > 0.0)
-      for (int k = 0; k < na; ++k) edge_u_[c * na + k] /= edge_w_[c];
+    eq2_action(
+        [&](auto&& f) {
+          for (int j = 0; j < n; ++j)
+            if (labels_[j] == c) f(M_[j], &Mraw_[j * na]);
+        },
+        &edge_u_[c * na]);
   for (int k = 0; k < na; ++k) {
     const double ub = edge_u_[best * na + k];
     double below = -1e300, above = 1e300;
     for (int c = 0; c < K; ++c) {
-      if (c == best || !(edge_w_[c] > 0.0)) continue;
+      if (c == best) continue;
       const double v = edge_u_[c * na + k];
       if (v < ub) below = std::max(below, v);
       if (v > ub) above = std::min(above, v);

@@ -477,7 +477,7 @@ class Agent {
   void counterfactual_actions(Waiting& e, const double* ea);
   // The decision act() and counterfactual_act() share (act() also cancels waiting credit).
   const double* decide(const double* x, bool explore, bool learn);
-  std::vector<double> edge_u_, edge_w_, edge_a_;  // edge_step: the clusters' means at x
+  std::vector<double> edge_u_;     // edge_step: the clusters' Eq. 2 actions at x
   int window_ = 1;                 // the n-step window: credit_window, or q_window (gamma > 0)
   bool window_cut_ = false;        // credit_cut ends windows (credit_window > 1)
   bool bootstrap_seen_ = false;    // a payoff has bootstrapped (r + gamma max PA): edge_step
